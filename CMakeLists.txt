@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(stepsynth VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STEPSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STEPSYNTH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(STEPSYNTH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+if(STEPSYNTH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(stepsynth_core
+  core/units.cpp
+  core/profile.cpp
+  core/scenario.cpp
+  core/scenario_toml.cpp
+  core/scenario_json.cpp
+  core/phase.cpp
+  core/step_geometry.cpp
+  core/rigid_model.cpp
+  core/hybrid_simulator.cpp
+  core/cvode_integrator.cpp
+  core/result.cpp
+  core/result_io.cpp
+  core/atomic_file.cpp
+)
+target_include_directories(stepsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stepsynth_core PUBLIC
+  Eigen3::Eigen
+  SUNDIALS::cvode SUNDIALS::nvecserial
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+
+add_executable(stepsynth cli/main.cpp)
+target_link_libraries(stepsynth PRIVATE stepsynth_core CLI11::CLI11)
+
+if(STEPSYNTH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(STEPSYNTH_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+file(GLOB STEPSYNTH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${STEPSYNTH_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE stepsynth_core benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

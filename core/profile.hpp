@@ -1,0 +1,48 @@
+// The drive input: the horizontal acceleration of the driven axle against time.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace stepsynth {
+
+/// A piecewise-linear acceleration profile a(t) of the driven axle, given by
+/// knots (t_i s, a_i m/s^2) with strictly increasing times. Before the first
+/// knot the first value holds, after the last knot the last value holds.
+/// Immutable once built; all evaluation is pure.
+class AccelerationProfile {
+ public:
+  struct Knot {
+    double time_s = 0.0;
+    double accel_mps2 = 0.0;
+  };
+
+  AccelerationProfile() = default;
+  /// Throws std::invalid_argument naming the knot if times are not strictly
+  /// increasing or a value is not finite.
+  explicit AccelerationProfile(std::vector<Knot> knots);
+
+  /// The compact template of MODEL.md: accelerate `accel` for `accel_time`,
+  /// brake `brake` for `brake_time`, then hold `after`. Steps between levels
+  /// are ramps of `ramp_time` seconds (the thesis used 1 ms).
+  static AccelerationProfile FromTemplate(double accel, double accel_time, double brake,
+                                          double brake_time, double after,
+                                          double ramp_time = 1e-3);
+
+  /// a(t) in m/s^2.
+  double Acceleration(double t) const;
+  /// Integral of a from 0 to t in m/s (the velocity change since t = 0).
+  double VelocityChange(double t) const;
+  /// Peak |a| over the knots, m/s^2.
+  double PeakAbsAcceleration() const;
+  const std::vector<Knot>& knots() const { return knots_; }
+  /// Knot times strictly inside (t0, t1): places where a(t) has a kink and the
+  /// integrator must stop and restart.
+  std::vector<double> BreakpointsBetween(double t0, double t1) const;
+
+ private:
+  std::vector<Knot> knots_;
+};
+
+}  // namespace stepsynth

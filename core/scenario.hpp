@@ -1,0 +1,125 @@
+// The immutable description of one simulation run: robot, slider, step,
+// drive profile, initial condition and simulation options. Every number is SI
+// (m, kg, s, rad, N). Built by LoadScenarioToml (scenario_toml.hpp) or in code;
+// Validate() checks a hand-built value the same way the loader does.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "core/profile.hpp"
+
+namespace stepsynth {
+
+/// Which wheels the motors drive. An undriven wheel rolls freely: it passes no
+/// horizontal force to the body.
+enum class DriveLayout { kRear, kFront, kAll };
+
+/// The base robot (without the slider). Body frame: origin at the rear axle,
+/// x_b towards the front axle, z_b up.
+struct Robot {
+  double mass_kg = 4.0 * 0.45359237;        ///< M
+  double wheelbase_m = 6.75 * 0.0254;       ///< L, rear axle to front axle
+  double wheel_radius_m = 1.5 * 0.0254;     ///< r, both axles
+  double cog_x_m = 3.25 * 0.0254;           ///< a_x, base COG ahead of the rear axle
+  double cog_y_m = 3.0 * 0.0254;            ///< a_y, base COG above the axle line
+  double body_height_m = 5.0 * 0.0254;      ///< h, height of the body box (drawing, default inertia)
+  /// I_G about the base's own COG, kg m^2. Unset: a uniform box L x h,
+  /// M (L^2 + h^2) / 12 (MODEL.md: the thesis's own routines disagree).
+  std::optional<double> inertia_kgm2;
+  DriveLayout drive = DriveLayout::kRear;
+  double tire_friction = 0.8;               ///< mu of tire on ground, for the traction margin
+
+  double InertiaAboutCog() const;
+};
+
+/// The passive sliding mass on its rail at height b_y above the axle line.
+/// Rail position b_x = rest - delta; delta > 0: slider moved back, spring compressed.
+struct Slider {
+  double mass_kg = 1.69 * 0.45359237;       ///< m
+  double stiffness_npm = 25.0;              ///< k, N/m
+  double damping_nspm = 1.0;                ///< b, N s/m
+  double rail_friction = 0.005;             ///< Coulomb coefficient slider/rail
+  double rest_m = 6.0 * 0.0254;             ///< b_x0, spring unstretched
+  double height_m = 7.0 * 0.0254;           ///< b_y
+  double rail_min_m = -3.0 * 0.0254;        ///< rear end stop on b_x
+  double rail_max_m = 9.0 * 0.0254;         ///< front end stop on b_x
+  double inertia_kgm2 = 0.0;                ///< I_m about its own centre
+  bool locked = false;                      ///< welded at rest to the body
+  /// Coefficient of restitution at an end stop (0 = plastic).
+  double stop_restitution = 0.0;
+
+  /// delta at the rear stop (b_x = rail_min) and at the front stop.
+  double DeltaAtRearStop() const { return rest_m - rail_min_m; }
+  double DeltaAtFrontStop() const { return rest_m - rail_max_m; }
+};
+
+/// The step: riser at world x = x_s, top at height H, flat ground z = 0 before it.
+struct Step {
+  double height_m = 1.625 * 0.0254;         ///< H; 0 = flat ground, no step
+  double gap_m = 0.6;                       ///< front wheel's foremost point to the riser at t = 0
+};
+
+struct InitialState {
+  double theta_rad = 0.0;
+  double delta_m = 0.0;
+  double theta_dot_radps = 0.0;
+  double delta_dot_mps = 0.0;
+};
+
+enum class ModelFamily { kRigid, kThesis };
+enum class IntegratorKind { kCvode, kEuler };
+enum class CvodeMethod { kAdams, kBdf };
+/// Landing impulse: the complementarity impulse over all contacts (default), or
+/// the thesis's simple "theta_dot -> 0, slider rail momentum kept".
+enum class ImpactModel { kComplementarity, kSimple };
+/// Reaction torque of the traction on the body: r times the exact horizontal
+/// contact force (default), or the thesis's r (M + m) a.
+enum class TractionTorque { kExact, kSimple };
+
+struct SimulationOptions {
+  ModelFamily model = ModelFamily::kRigid;
+  IntegratorKind integrator = IntegratorKind::kCvode;
+  CvodeMethod method = CvodeMethod::kAdams;
+  double rtol = 1e-8;                        ///< CVODE relative tolerance
+  double atol = 1e-10;                       ///< CVODE absolute tolerance (SI units of each state)
+  double max_step_s = 0.05;                  ///< CVODE largest internal step, s
+  double dt_s = 1e-3;                        ///< Euler step, s
+  double duration_s = 3.0;                   ///< simulated time, s
+  double settle_time_s = 0.5;                ///< time kept on the step top before declaring `climbed`, s
+  double tip_limit_rad = 80.0 * 3.14159265358979323846 / 180.0;   ///< theta beyond which it flipped backward
+  double nose_limit_rad = 80.0 * 3.14159265358979323846 / 180.0;  ///< -theta beyond which it flipped forward
+  double sample_rate_hz = 200.0;             ///< trajectory samples per second (0: events only)
+  ImpactModel impact = ImpactModel::kComplementarity;
+  TractionTorque traction_torque = TractionTorque::kExact;
+  /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s.
+  double friction_smoothing_mps = 1e-4;
+  int max_events = 1000;                     ///< guard against Zeno chattering
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  Robot robot;
+  Slider slider;
+  Step step;
+  AccelerationProfile profile;
+  double start_speed_mps = 0.2;              ///< forward speed at t = 0
+  InitialState initial;
+  SimulationOptions simulation;
+
+  /// World x of the riser, with the rear axle at x = 0 at t = 0.
+  double RiserX() const { return robot.wheelbase_m + robot.wheel_radius_m + step.gap_m; }
+};
+
+/// Throws std::invalid_argument with a message naming the field and the
+/// allowed range if the scenario is not physically possible.
+void Validate(const Scenario& scenario);
+
+const char* ToString(DriveLayout d);
+const char* ToString(ModelFamily m);
+const char* ToString(IntegratorKind i);
+const char* ToString(CvodeMethod m);
+const char* ToString(ImpactModel m);
+const char* ToString(TractionTorque t);
+
+}  // namespace stepsynth
