@@ -1,0 +1,69 @@
+// Outcome names and the text reports.
+#include "core/result.hpp"
+
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace stepsynth {
+namespace {
+
+TEST(Outcome, NamesAreTheDocumentedOnes) {
+  EXPECT_STREQ(ToString(Outcome::kClimbed), "climbed");
+  EXPECT_STREQ(ToString(Outcome::kFlippedBackward), "flipped_backward");
+  EXPECT_STREQ(ToString(Outcome::kFlippedForward), "flipped_forward");
+  EXPECT_STREQ(ToString(Outcome::kFrontBlocked), "front_blocked");
+  EXPECT_STREQ(ToString(Outcome::kRearBlocked), "rear_blocked");
+  EXPECT_STREQ(ToString(Outcome::kStalled), "stalled");
+  EXPECT_STREQ(ToString(Outcome::kFellBack), "fell_back");
+  EXPECT_STREQ(ToString(Outcome::kAirborne), "airborne");
+  EXPECT_STREQ(ToString(Outcome::kTimeout), "timeout");
+  EXPECT_STREQ(ToString(Outcome::kSolverFailure), "solver_failure");
+}
+
+TEST(Outcome, OnlyClimbedIsSuccess) {
+  for (int i = 0; i <= static_cast<int>(Outcome::kSolverFailure); ++i) {
+    const auto o = static_cast<Outcome>(i);
+    EXPECT_EQ(IsSuccess(o), o == Outcome::kClimbed) << ToString(o);
+  }
+}
+
+Result MakeResult() {
+  Result r;
+  r.outcome = Outcome::kFellBack;
+  r.message = "rear wheel dropped back below the step";
+  r.end_time_s = 1.5;
+  r.margins.climb_margin_m = -0.0042;   // -4.2 mm
+  r.margins.front_clearance_m = 0.003;  // 3 mm
+  r.margins.rear_clearance_m = -0.0042;
+  r.margins.tip_margin_rad = 0.5;       // 28.6 deg
+  r.solver.steps = 1234;
+  r.events = {{0.25, "front_liftoff", "BOTH_DOWN", "REAR_PIVOT", 0.0},
+              {0.61, "front_landing_top", "REAR_PIVOT", "STRADDLE", 0.0375}};
+  return r;
+}
+
+TEST(BriefReport, ShowsOutcomeMarginsInMmAndDegWithFlags) {
+  const std::string s = MakeResult().BriefReport();
+  EXPECT_NE(s.find("fell_back"), std::string::npos);
+  EXPECT_NE(s.find("rear wheel dropped back"), std::string::npos);
+  EXPECT_NE(s.find("-4.200 mm  VIOLATED"), std::string::npos) << s;
+  EXPECT_NE(s.find("+3.000 mm  OK"), std::string::npos) << s;
+  EXPECT_NE(s.find("+28.648 deg OK"), std::string::npos) << s;
+  EXPECT_NE(s.find("1234 steps"), std::string::npos) << s;
+  EXPECT_EQ(s.find("front_landing_top"), std::string::npos) << "events belong to FullReport";
+}
+
+TEST(FullReport, AddsTheEventTableAndPeaks) {
+  const Result r = MakeResult();
+  const std::string s = r.FullReport();
+  EXPECT_EQ(s.rfind(r.BriefReport(), 0), 0u) << "starts with the brief report";
+  EXPECT_NE(s.find("front_landing_top"), std::string::npos);
+  EXPECT_NE(s.find("REAR_PIVOT -> STRADDLE"), std::string::npos);
+  EXPECT_NE(s.find("0.0375"), std::string::npos);
+  EXPECT_NE(s.find("friction_required_max"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace stepsynth
