@@ -42,6 +42,8 @@ add_library(stepsynth_core
   core/atomic_file.cpp
 )
 target_include_directories(stepsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# core/version.hpp reads it; results carry it as stepsynth_version.
+target_compile_definitions(stepsynth_core PUBLIC STEPSYNTH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(stepsynth_core PUBLIC
   Eigen3::Eigen
   SUNDIALS::cvode SUNDIALS::nvecserial
