@@ -49,7 +49,11 @@ target_link_libraries(stepsynth_core PUBLIC
   SUNDIALS::cvode SUNDIALS::nvecserial
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
-add_executable(stepsynth cli/main.cpp)
+# One source per subcommand (cli/<name>_command.cpp), registered in cli/main.cpp.
+add_executable(stepsynth
+  cli/main.cpp
+  cli/simulate_command.cpp
+)
 target_link_libraries(stepsynth PRIVATE stepsynth_core CLI11::CLI11)
 
 if(STEPSYNTH_BUILD_TESTS)

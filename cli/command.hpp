@@ -1,0 +1,36 @@
+// The pieces every stepsynth subcommand shares: exit codes, the input-error
+// type and the registration signature. To add a subcommand `foo`: write
+// cli/foo_command.cpp defining AddFooCommand, declare it here, list the file
+// in CMakeLists.txt (target stepsynth) and call it in cli/main.cpp.
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+
+namespace stepsynth::cli {
+
+inline constexpr int kExitOk = 0;        ///< the command ran (whatever the outcome of the run)
+inline constexpr int kExitFailure = 1;   ///< it could not finish, e.g. an output not writable
+inline constexpr int kExitBadInput = 2;  ///< bad command line or scenario; nothing was written
+
+/// Bad input from the user (unreadable scenario, out-of-range override).
+/// main() prints "stepsynth: error: <what>" and exits with kExitBadInput, as
+/// for std::invalid_argument.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A registered subcommand: its CLI11 app, and what to run when it was chosen.
+/// `run` is called after parsing and returns the exit code; it may throw.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+/// `stepsynth simulate SCENARIO.toml [...]` (cli/simulate_command.cpp).
+Command AddSimulateCommand(CLI::App& parent);
+
+}  // namespace stepsynth::cli

@@ -1,0 +1,73 @@
+// stepsynth's command line: parses, dispatches to one subcommand, and turns
+// exceptions into the exit codes of cli/command.hpp with a one-line message.
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/command.hpp"
+#include "core/version.hpp"
+
+namespace {
+
+/// The message on one line: line breaks become "; ", trailing blanks go.
+std::string OneLine(std::string_view text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '\n' || ch == '\r') {
+      if (!out.empty() && !out.ends_with("; ")) out += "; ";
+    } else {
+      out += ch;
+    }
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+  return out;
+}
+
+int Fail(int code, std::string_view message) {
+  std::cerr << "stepsynth: error: " << OneLine(message) << '\n';
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace stepsynth::cli;
+
+  CLI::App app{
+      "stepsynth: finds, verifies and explains passive spring-loaded sliders that make a "
+      "wheeled robot hop up a step.",
+      "stepsynth"};
+  app.set_version_flag("--version", std::string("stepsynth ") + stepsynth::kVersion,
+                       "Print the version and exit");
+  app.require_subcommand(1);
+
+  const std::vector<Command> commands = {
+      AddSimulateCommand(app),
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" with exit code 0: let CLI11 print them.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    return Fail(kExitBadInput, std::string(e.what()) + " (run 'stepsynth --help')");
+  }
+
+  try {
+    for (const Command& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+    return Fail(kExitBadInput, "no subcommand given (run 'stepsynth --help')");
+  } catch (const InputError& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const std::invalid_argument& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const std::exception& e) {
+    return Fail(kExitFailure, e.what());
+  }
+}

@@ -1,0 +1,185 @@
+// `stepsynth simulate`: load a scenario, apply command-line overrides, run it,
+// print the report and write the JSON / CSV results atomically.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "cli/command.hpp"
+#include "core/atomic_file.hpp"
+#include "core/hybrid_simulator.hpp"
+#include "core/result_io.hpp"
+#include "core/scenario.hpp"
+#include "core/scenario_toml.hpp"
+
+namespace stepsynth::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Values of the options; the CLI::Option pointers tell which were given.
+struct SimulateArgs {
+  std::string scenario_path;
+  std::string json_path;
+  std::string csv_path;
+  bool full = false;
+
+  double rate_hz = 0.0;
+  std::string model_name;       ///< "rigid" | "thesis" (checked by CLI11)
+  std::string integrator_name;  ///< "cvode" | "euler" (checked by CLI11)
+  double dt_s = 0.0;
+  double rtol = 0.0;
+  double atol = 0.0;
+  double duration_s = 0.0;
+
+  CLI::Option* json = nullptr;
+  CLI::Option* csv = nullptr;
+  CLI::Option* rate = nullptr;
+  CLI::Option* model_opt = nullptr;
+  CLI::Option* integrator_opt = nullptr;
+  CLI::Option* dt = nullptr;
+  CLI::Option* rtol_opt = nullptr;
+  CLI::Option* atol_opt = nullptr;
+  CLI::Option* duration = nullptr;
+};
+
+/// Loads the scenario; every failure is the user's input: InputError or
+/// std::invalid_argument, with the file named.
+Scenario LoadScenario(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    throw InputError(fmt::format("cannot read scenario file '{}': no such file", path));
+  }
+  if (fs::is_directory(path, ec)) {
+    throw InputError(fmt::format("cannot read scenario file '{}': it is a directory", path));
+  }
+  auto named = [&](const char* what) {
+    const std::string message = what;
+    return message.find(path) == std::string::npos ? fmt::format("{}: {}", path, message)
+                                                   : message;
+  };
+  try {
+    return LoadScenarioToml(path);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(named(e.what()));
+  } catch (const std::runtime_error& e) {
+    throw InputError(named(e.what()));
+  }
+}
+
+/// Applies the options that were given; returns whether any was.
+bool ApplyOverrides(const SimulateArgs& a, Scenario& s) {
+  bool any = false;
+  auto given = [&](const CLI::Option* opt) {
+    const bool yes = opt->count() > 0;
+    any = any || yes;
+    return yes;
+  };
+  SimulationOptions& sim = s.simulation;
+  if (given(a.rate)) sim.sample_rate_hz = a.rate_hz;
+  if (given(a.model_opt)) {
+    sim.model = a.model_name == "thesis" ? ModelFamily::kThesis : ModelFamily::kRigid;
+  }
+  if (given(a.integrator_opt)) {
+    sim.integrator = a.integrator_name == "euler" ? IntegratorKind::kEuler : IntegratorKind::kCvode;
+  }
+  if (given(a.dt)) sim.dt_s = a.dt_s;
+  if (given(a.rtol_opt)) sim.rtol = a.rtol;
+  if (given(a.atol_opt)) sim.atol = a.atol;
+  if (given(a.duration)) sim.duration_s = a.duration_s;
+  return any;
+}
+
+/// Writes `content` to `path`, creating its directory first.
+void WriteOutput(const std::string& path, const std::string& content) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  WriteFileAtomically(path, content);
+}
+
+int RunSimulate(const SimulateArgs& a) {
+  if (a.json->count() > 0 && a.csv->count() > 0 &&
+      fs::path(a.json_path).lexically_normal() == fs::path(a.csv_path).lexically_normal()) {
+    throw InputError(fmt::format("--json and --csv name the same file '{}'", a.json_path));
+  }
+
+  Scenario scenario = LoadScenario(a.scenario_path);
+  if (ApplyOverrides(a, scenario)) {
+    try {
+      Validate(scenario);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("invalid command-line override: {}", e.what()));
+    }
+  }
+
+  const Result result = Simulate(scenario);
+
+  // Render everything before writing anything.
+  const std::string json = a.json->count() > 0 ? ResultJsonText(result, scenario) : "";
+  const std::string csv = a.csv->count() > 0 ? TrajectoryCsv(result) : "";
+
+  std::cout << fmt::format("scenario: {} ({}; model {}, integrator {})\n", scenario.name,
+                           a.scenario_path, ToString(scenario.simulation.model),
+                           ToString(scenario.simulation.integrator))
+            << (a.full ? result.FullReport() : result.BriefReport());
+  std::cout.flush();
+
+  if (a.json->count() > 0) {
+    WriteOutput(a.json_path, json);
+    std::cout << "wrote " << a.json_path << '\n';
+  }
+  if (a.csv->count() > 0) {
+    WriteOutput(a.csv_path, csv);
+    std::cout << "wrote " << a.csv_path << '\n';
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddSimulateCommand(CLI::App& parent) {
+  auto args = std::make_shared<SimulateArgs>();
+  SimulateArgs& a = *args;
+  CLI::App* sub = parent.add_subcommand(
+      "simulate",
+      "Simulate one scenario and report its outcome and margins. Exits 0 whether or not the "
+      "robot climbed, 2 on bad input (nothing written).");
+
+  sub->add_option("scenario", a.scenario_path, "Scenario file (TOML)")->required();
+  a.json = sub->add_option("--json", a.json_path,
+                           "Write the result (outcome, margins, events, trajectory, scenario "
+                           "echo) as JSON to FILE")
+               ->type_name("FILE");
+  a.csv = sub->add_option("--csv", a.csv_path, "Write the sampled trajectory as CSV to FILE")
+              ->type_name("FILE");
+  a.rate = sub->add_option("--rate", a.rate_hz,
+                           "Trajectory samples per second, 0 = events only "
+                           "(overrides simulation.sample_rate)")
+               ->type_name("HZ");
+
+  a.model_opt = sub->add_option("--model", a.model_name, "Model family (overrides simulation.model)")
+                    ->check(CLI::IsMember({"rigid", "thesis"}));
+  a.integrator_opt =
+      sub->add_option("--integrator", a.integrator_name,
+                      "Integrator (overrides simulation.integrator)")
+          ->check(CLI::IsMember({"cvode", "euler"}));
+  a.dt = sub->add_option("--dt", a.dt_s, "Euler step in s (overrides simulation.dt)")
+             ->type_name("S");
+  a.rtol_opt = sub->add_option("--rtol", a.rtol, "CVODE relative tolerance (overrides simulation.rtol)")
+                   ->type_name("X");
+  a.atol_opt = sub->add_option("--atol", a.atol, "CVODE absolute tolerance (overrides simulation.atol)")
+                   ->type_name("X");
+  a.duration = sub->add_option("--duration", a.duration_s,
+                               "Simulated time in s (overrides simulation.duration)")
+                   ->type_name("S");
+  sub->add_flag("--full", a.full, "Print the full report: every event and peak");
+
+  return Command{sub, [args] { return RunSimulate(*args); }};
+}
+
+}  // namespace stepsynth::cli
