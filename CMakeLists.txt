@@ -46,7 +46,7 @@ target_include_directories(stepsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(stepsynth_core PUBLIC STEPSYNTH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(stepsynth_core PUBLIC
   Eigen3::Eigen
-  SUNDIALS::cvode SUNDIALS::nvecserial
+  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
 # One source per subcommand (cli/<name>_command.cpp), registered in cli/main.cpp.

@@ -8,15 +8,19 @@ namespace stepsynth {
 
 enum class Surface { kNone, kGround, kTop };
 enum class SliderState { kFree, kAtRearStop, kAtFrontStop, kLocked };
+/// Which driven wheel, if any, is held in a zero-load sliding contact.
+enum class Skid { kNone, kRear, kFront };
 
 struct Phase {
   Surface rear = Surface::kGround;
   Surface front = Surface::kGround;
   SliderState slider = SliderState::kFree;
-  /// Rear-drive zero-load contact (Filippov sliding mode): the rear wheel keeps
-  /// touching at zero load and its drive passes only the force that keeps it
-  /// there. See docs/model.md, "the rear-drive braking trap".
-  bool rear_skid = false;
+  /// Zero-load contact of the only driven wheel (a Filippov sliding mode): the
+  /// wheel keeps touching at zero load and its drive passes only the force
+  /// that keeps it there, instead of the profile's. Resolves the rear-drive
+  /// braking trap of MODEL.md (and the front-drive wheelie one); see
+  /// docs/model.md.
+  Skid skid = Skid::kNone;
 
   bool RearTouches() const { return rear != Surface::kNone; }
   bool FrontTouches() const { return front != Surface::kNone; }
