@@ -16,8 +16,10 @@ class AccelerationProfile {
   struct Knot {
     double time_s = 0.0;
     double accel_mps2 = 0.0;
+    bool operator==(const Knot&) const = default;
   };
 
+  /// No knots: a(t) = 0 everywhere (no drive).
   AccelerationProfile() = default;
   /// Throws std::invalid_argument naming the knot if times are not strictly
   /// increasing or a value is not finite.
@@ -40,6 +42,9 @@ class AccelerationProfile {
   /// Knot times strictly inside (t0, t1): places where a(t) has a kink and the
   /// integrator must stop and restart.
   std::vector<double> BreakpointsBetween(double t0, double t1) const;
+
+  /// Same knots (exact comparison).
+  bool operator==(const AccelerationProfile&) const = default;
 
  private:
   std::vector<Knot> knots_;
