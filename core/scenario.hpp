@@ -31,6 +31,7 @@ struct Robot {
   double tire_friction = 0.8;               ///< mu of tire on ground, for the traction margin
 
   double InertiaAboutCog() const;
+  bool operator==(const Robot&) const = default;
 };
 
 /// The passive sliding mass on its rail at height b_y above the axle line.
@@ -52,12 +53,14 @@ struct Slider {
   /// delta at the rear stop (b_x = rail_min) and at the front stop.
   double DeltaAtRearStop() const { return rest_m - rail_min_m; }
   double DeltaAtFrontStop() const { return rest_m - rail_max_m; }
+  bool operator==(const Slider&) const = default;
 };
 
 /// The step: riser at world x = x_s, top at height H, flat ground z = 0 before it.
 struct Step {
   double height_m = 1.625 * 0.0254;         ///< H; 0 = flat ground, no step
   double gap_m = 0.6;                       ///< front wheel's foremost point to the riser at t = 0
+  bool operator==(const Step&) const = default;
 };
 
 struct InitialState {
@@ -65,6 +68,7 @@ struct InitialState {
   double delta_m = 0.0;
   double theta_dot_radps = 0.0;
   double delta_dot_mps = 0.0;
+  bool operator==(const InitialState&) const = default;
 };
 
 enum class ModelFamily { kRigid, kThesis };
@@ -95,6 +99,7 @@ struct SimulationOptions {
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s.
   double friction_smoothing_mps = 1e-4;
   int max_events = 1000;                     ///< guard against Zeno chattering
+  bool operator==(const SimulationOptions&) const = default;
 };
 
 struct Scenario {
@@ -109,6 +114,8 @@ struct Scenario {
 
   /// World x of the riser, with the rear axle at x = 0 at t = 0.
   double RiserX() const { return robot.wheelbase_m + robot.wheel_radius_m + step.gap_m; }
+  /// Field-by-field exact comparison (the TOML round trip is exact).
+  bool operator==(const Scenario&) const = default;
 };
 
 /// Throws std::invalid_argument with a message naming the field and the
