@@ -22,7 +22,7 @@ namespace stepsynth {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kFrictionCap = 1e6;  // reported "infinite" friction requirement
+constexpr double kFrictionCap = 100.0;  // reported when driven wheels carry drive force at zero load
 
 /// The fixed guard set: CVODE keeps one root function per entry; guards that
 /// do not apply in the current mode return a constant and never fire.
@@ -354,7 +354,9 @@ bool HybridRun::Land(double t, StateVector& y, int wheel, Surface surface, const
   const bool simple = sc_.simulation.impact == ImpactModel::kSimple;
   const double tol = 1e-9;
   bool applied = false;
+  int tried = 0;
   for (const Phase& p : candidates) {
+    ++tried;
     StateVector yp = y;
     const Pivot pp = PivotFor(p, mode_.pivot);
     ChangePivot(model_, mode_.pivot, pp, yp.data());
@@ -372,6 +374,25 @@ bool HybridRun::Land(double t, StateVector& y, int wheel, Surface surface, const
       }
     }
     if (!valid) continue;
+    if (tried == 2) {
+      // The other wheel is thrown up. If only slowly, a rocking sequence of
+      // ever smaller impacts would follow (Zeno): end it in contact with both
+      // wheels closed instead.
+      const int other = 1 - wheel;
+      const double v = other == kRear ? imp.rear_vertical_velocity : imp.front_vertical_velocity;
+      if (v < sc_.simulation.zeno_velocity_mps) {
+        StateVector yb = y;
+        ChangePivot(model_, mode_.pivot, Pivot::kRear, yb.data());
+        const ImpactSolution both = SolveImpact(model_, all, Pivot::kRear, yb.data());
+        if (both.ok) {
+          for (int i = 0; i < 4; ++i) yb[4 + i] = both.qd_after(i);
+          ChangePivot(model_, Pivot::kRear, mode_.pivot, yb.data());
+          y = yb;
+          applied = true;
+          break;
+        }
+      }
+    }
     for (int i = 0; i < 4; ++i) yp[4 + i] = imp.qd_after(i);
     ChangePivot(model_, pp, mode_.pivot, yp.data());
     y = yp;

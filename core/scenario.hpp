@@ -99,6 +99,9 @@ struct SimulationOptions {
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s.
   double friction_smoothing_mps = 1e-4;
   int max_events = 1000;                     ///< guard against Zeno chattering
+  /// A landing whose impulse would throw the other wheel up slower than this
+  /// keeps both wheels down instead (ends a rocking sequence in contact), m/s.
+  double zeno_velocity_mps = 0.01;
   bool operator==(const SimulationOptions&) const = default;
 };
 
