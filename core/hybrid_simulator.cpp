@@ -107,6 +107,7 @@ class HybridRun final : public OdeSystem {
   bool Lift(double t, StateVector& y, int wheel);
   bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
   bool ConsistentAt(const Phase& phase, const StateVector& y_in, double a) const;
+  int SkidWheel(const Phase& candidate) const;
   void SetMode(StateVector& y, const Mode& next);
   void LogEvent(double t, const std::string& kind, const std::string& from, const std::string& to,
                 double energy_loss = 0.0);
@@ -146,6 +147,7 @@ class HybridRun final : public OdeSystem {
   double travel_min_ = kInf;
   double initial_energy_ = 0.0;
   double impact_loss_ = 0.0;
+  bool rear_rose_above_top_ = false;  // rear wheel bottom above the step top during a pop-up
   long rhs_count_ = 0, guard_count_ = 0;
   int events_ = 0;
 };
@@ -245,6 +247,17 @@ void HybridRun::SetMode(StateVector& y, const Mode& next) {
   if (mode_.phase.ContactCount() == 2 && mode_.phase.rear == Surface::kTop && !top_time_) top_time_ = t_;
 }
 
+/// The wheel that would skid in the drive trap of this contact set: the only
+/// driven wheel among the touching ones, if releasing it leaves no drive.
+int HybridRun::SkidWheel(const Phase& candidate) const {
+  const bool touch[2] = {candidate.RearTouches(), candidate.FrontTouches()};
+  const bool driven[2] = {touch[kRear] && model_.rear_driven, touch[kFront] && model_.front_driven};
+  if (driven[kRear] && driven[kFront]) return -1;  // the other axle keeps driving
+  if (driven[kRear]) return kRear;
+  if (driven[kFront]) return kFront;
+  return -1;
+}
+
 bool HybridRun::ConsistentAt(const Phase& phase, const StateVector& y_in, double a) const {
   StateVector y = y_in;
   const Pivot p = PivotFor(phase, mode_.pivot);
@@ -312,8 +325,7 @@ bool HybridRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int
     if (candidate.slider == SliderState::kAtFrontStop && p.slider == SliderState::kFree && d.qdd(3) < -tol_accel) ok = false;
     if (exclude_wheel >= 0 && touch[exclude_wheel]) {
       const double acc = exclude_wheel == kRear ? d.rear_vertical_accel : d.front_vertical_accel;
-      if (acc < -tol_accel && allow_skid && candidate.ContactCount() == 2 && model_.drive != DriveLayout::kAll &&
-          model_.Driven(exclude_wheel == kRear)) {
+      if (acc < -tol_accel && allow_skid && SkidWheel(candidate) == exclude_wheel) {
         ok = false;  // releasing the driven wheel removes its drive and it would fall back: skid instead
       }
     }
@@ -323,10 +335,10 @@ bool HybridRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int
   }
   // No consistent set: a driven wheel at zero load that can neither push nor
   // lift (the rear-drive braking trap) skids.
-  if (allow_skid && candidate.ContactCount() == 2 && model_.drive != DriveLayout::kAll) {
+  if (allow_skid && SkidWheel(candidate) >= 0) {
     Phase p = candidate;
-    p.skid = model_.rear_driven ? Skid::kRear : Skid::kFront;
-    SetMode(y, Mode{p, Pivot::kRear});
+    p.skid = SkidWheel(candidate) == kRear ? Skid::kRear : Skid::kFront;
+    SetMode(y, Mode{p, PivotFor(p, mode_.pivot)});
     return !(mode_.phase == before);
   }
   // Fall back to the largest admissible set (reported as an event).
@@ -466,9 +478,11 @@ bool HybridRun::HandleFired(double t, StateVector& y, const std::vector<int>& fi
   }
   for (int w = 0; w < 2; ++w) {
     if (!fired[kRearGround + w]) continue;
-    if (w == kRear && mode_.phase.front == Surface::kTop) {
+    if (w == kRear && mode_.phase.front == Surface::kTop && rear_rose_above_top_) {
+      // The pop-up lifted the rear wheel clear of the step height and it
+      // dropped back below it: the attempt is over.
       Land(t, y, w, Surface::kGround, "rear_landing_ground");
-      Terminate(Outcome::kFellBack, "the rear wheels dropped back to the ground below the step");
+      Terminate(Outcome::kFellBack, "the rear wheels rose above the step top but dropped back to the ground");
       return false;
     }
     return Land(t, y, w, Surface::kGround, w == kRear ? "rear_landing_ground" : "front_landing_ground");
@@ -516,7 +530,7 @@ bool HybridRun::HandleFired(double t, StateVector& y, const std::vector<int>& fi
       const Phase before = mode_.phase;
       Phase p = mode_.phase;
       p.skid = Skid::kNone;
-      SetMode(y, Mode{p, Pivot::kRear});
+      SetMode(y, Mode{p, PivotFor(p, mode_.pivot)});
       LogEvent(t, std::string(WheelName(w)) + "_skid_end", before.Name(), mode_.phase.Name());
       return true;
     }
@@ -557,6 +571,9 @@ void HybridRun::Track(double t, const StateVector& y) {
     for (int w = 0; w < 2; ++w)
       if (wk[w]->x <= model_.step.riser_x_m)
         clearance_min_[w] = std::min(clearance_min_[w], model_.step.Clearance(wk[w]->x, wk[w]->z));
+    if (mode_.phase.front == Surface::kTop && !mode_.phase.RearTouches() &&
+        wh.rear.z - model_.wheel_radius > model_.step.height_m)
+      rear_rose_above_top_ = true;
   }
   const Dynamics d = SolveDynamics(model_, mode_.phase, mode_.pivot, profile_.Acceleration(t), y.data());
   friction_max_ = std::max(friction_max_, std::min(d.friction_required, kFrictionCap));

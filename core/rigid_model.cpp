@@ -143,6 +143,17 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
     for (int k = 0; k < n; ++k)
       if (free_index[k] == kTheta) weights(k, kX) = -rt;
   }
+  if (contacts == 1 && skid) {
+    // The only (driven) wheel skids at zero load: X is free and the Z row,
+    // with no normal force left in it, becomes an equation.
+    for (int k = 0; k < n; ++k) {
+      if (free_index[k] == kX) {
+        weights.row(k).setZero();
+        weights(k, kZ) = 1.0;
+      }
+      if (free_index[k] == kTheta) weights(k, kX) = -rt;
+    }
+  }
   if (two && skid) {
     // X is free; its row defines the traction. Replace it by the moment
     // balance that makes the skidding wheel's load zero.
@@ -160,7 +171,7 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
   }
 
   Vector4d h = mb.bias;
-  const bool driven_contact = prescribed || (two && skid);
+  const bool driven_contact = prescribed || skid;
   if (model.simple_torque && prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
 
   Dynamics d;
@@ -204,7 +215,7 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
   const double F = driven_contact ? residual(kX) : 0.0;
   if (contacts == 1) {
     if (pivot_touches) {
-      pivot_load = residual(kZ);
+      pivot_load = skid ? 0.0 : residual(kZ);
       pivot_traction = F;
     }
   } else if (two) {

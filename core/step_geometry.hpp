@@ -19,10 +19,12 @@ struct StepGeometry {
   /// d/dt of GapToStep along a centre velocity (vx, vz).
   double GapToStepRate(double x, double z, double vx, double vz) const;
 
-  /// Clearance of a wheel to the corner and riser while its centre is before
-  /// the riser line (x <= riser): distance to the corner (centre above the
-  /// top) or to the riser (centre below it), minus the radius. Continuous in
-  /// (x, z); negative when the circle overlaps the step. MODEL.md's
+  /// Clearance of a wheel to the step corner while its centre is before the
+  /// riser line (x <= riser): with the centre above the top, the distance to
+  /// the corner minus the radius (MODEL.md); below the top, the distance to
+  /// the riser plus the height deficit, minus the radius. Continuous in
+  /// (x, z), equal to the true gap wherever success and failure meet (at the
+  /// corner), and more negative the lower a wheel would cross the riser line.
   /// front_clearance/rear_clearance is the least of this over a run.
   double Clearance(double x, double z) const;
   double ClearanceRate(double x, double z, double vx, double vz) const;
