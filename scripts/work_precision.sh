@@ -215,9 +215,10 @@ def fit_slope(xs, ys):
     mx = sum(lx) / len(lx); my = sum(ly) / len(ly)
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
 
-derived = ["", f"**Derived: cost of an error <= {TARGET:g}** (CPU time; wall-time ratio in brackets)", ""]
-derived.append("| quantity | fastest CVODE setting | its time (us) | fastest Euler setting | its time (us) | Euler / CVODE time |")
-derived.append("|---|---|---:|---|---:|---:|")
+derived = ["", f"**Derived: cost of an error <= {TARGET:g}** (CPU time; wall-time ratio in brackets; "
+           "the rhs-evaluation ratio is deterministic, free of timing noise)", ""]
+derived.append("| quantity | fastest CVODE setting | its time (us) | fastest Euler setting | its time (us) | Euler / CVODE time | Euler / CVODE rhs evals |")
+derived.append("|---|---|---:|---|---:|---:|---:|")
 notes = []
 good = [p for p in points if "error" not in p]
 for key, title in (("err_theta", "theta_max"), ("err_event", "first event time")):
@@ -225,24 +226,26 @@ for key, title in (("err_theta", "theta_max"), ("err_event", "first event time")
     eu_all = [p for p in good if p["kind"] == "Euler" and ok(p[key]) and p[key] > 0 and not p["kind_mismatch"]]
     eu_ok = [p for p in eu_all if p[key] <= TARGET]
     if not cv_ok:
-        derived.append(f"| {title} | none reaches {TARGET:g} | | | | |")
+        derived.append(f"| {title} | none reaches {TARGET:g} | | | | | |")
         continue
     c = min(cv_ok, key=lambda p: p["cpu"])
     if eu_ok:
         e = min(eu_ok, key=lambda p: p["cpu"])
         derived.append(f"| {title} | {c['setting']} | {fmt_us(c['cpu'])} | {e['setting']} | {fmt_us(e['cpu'])} | "
-                       f"{e['cpu'] / c['cpu']:,.0f}x [{e['real'] / c['real']:,.0f}x] |")
+                       f"{e['cpu'] / c['cpu']:,.0f}x [{e['real'] / c['real']:,.0f}x] | {e['rhs'] / c['rhs']:,.0f}x |")
     elif eu_all:
         f = min(eu_all, key=lambda p: p["param"])   # finest Euler step measured
         # First order: err ~ dt, and time ~ number of steps ~ 1/dt.
         dt_need = f["param"] * TARGET / f[key]
         t_need = f["cpu"] * f[key] / TARGET
         t_need_real = f["real"] * f[key] / TARGET
+        rhs_need = f["rhs"] * f[key] / TARGET
         slope_err = fit_slope([p["param"] for p in eu_all], [p[key] for p in eu_all]) if len(eu_all) > 1 else float("nan")
         slope_t = fit_slope([p["param"] for p in eu_all], [p["cpu"] for p in eu_all]) if len(eu_all) > 1 else float("nan")
         derived.append(f"| {title} | {c['setting']} | {fmt_us(c['cpu'])} | none measured reaches it; "
                        f"**extrapolated** dt ~ {dt_need:.1e} s | ~{fmt_us(t_need)} (extrapolated) | "
-                       f"~{t_need / c['cpu']:,.0f}x [~{t_need_real / c['real']:,.0f}x] (extrapolated) |")
+                       f"~{t_need / c['cpu']:,.0f}x [~{t_need_real / c['real']:,.0f}x] (extrapolated) | "
+                       f"~{rhs_need / c['rhs']:,.0f}x (extrapolated) |")
         notes.append(f"{title}: no Euler step down to {f['param']:g} s reaches {TARGET:g} (finest: {f[key]:.2e}). "
                      f"Extrapolation from that point assuming first order (error ~ dt, time ~ 1/dt); "
                      f"the least-squares log-log slopes over the {len(eu_all)} Euler points are "
