@@ -108,13 +108,13 @@ int RunSimulate(const SimulateArgs& a) {
     throw InputError(fmt::format("--json and --csv name the same file '{}'", a.json_path));
   }
 
-  Scenario scenario = LoadScenario(a.scenario_path);
-  if (ApplyOverrides(a, scenario)) {
-    try {
-      Validate(scenario);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(fmt::format("invalid command-line override: {}", e.what()));
-    }
+  Scenario scenario = LoadScenario(a.scenario_path);  // validated by the loader
+  const bool overridden = ApplyOverrides(a, scenario);
+  try {
+    Validate(scenario);
+  } catch (const std::invalid_argument& e) {
+    if (!overridden) throw;
+    throw InputError(fmt::format("invalid command-line override: {}", e.what()));
   }
 
   const Result result = Simulate(scenario);
