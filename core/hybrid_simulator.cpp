@@ -41,7 +41,7 @@ enum Guard : int {
   kFrontEdge,
   kTip,               // theta reaches the backward tip limit
   kNose,              // -theta reaches the forward limit
-  kStall,             // centre of mass stops or rolls back before the climb
+  kStall,             // the rolling axle (in flight: the centre of mass) stops before the climb
   kThetaExtremum,     // theta' = 0: exact theta peaks
   kDeltaExtremum,     // delta' = 0: exact delta peaks
   kRearClearanceMin,  // local minimum of the rear clearance
@@ -205,7 +205,9 @@ void HybridRun::EvaluateGuards(double t, const double* y, double* g) const {
   }
   g[kTip] = sc_.simulation.tip_limit_rad - y[2];
   g[kNose] = sc_.simulation.nose_limit_rad + y[2];
-  if (!top_time_) g[kStall] = ComputeCentreOfMass(model_, mode_.pivot, y).vx;
+  // Stall: the axle the robot rolls on stops (a brake does not drive it
+  // backwards in any useful climb); in flight, the centre of mass.
+  if (!top_time_) g[kStall] = ph.ContactCount() > 0 ? y[4] : ComputeCentreOfMass(model_, mode_.pivot, y).vx;
   if (ph.ContactCount() < 2) g[kThetaExtremum] = y[6];
 }
 
