@@ -108,6 +108,7 @@ class HybridRun final : public OdeSystem {
   bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
   bool ConsistentAt(const Phase& phase, const StateVector& y_in, double a) const;
   int SkidWheel(const Phase& candidate) const;
+  int RollingDrivenWheel(const Phase& phase) const;
   void SetMode(StateVector& y, const Mode& next);
   void LogEvent(double t, const std::string& kind, const std::string& from, const std::string& to,
                 double energy_loss = 0.0);
@@ -260,6 +261,14 @@ int HybridRun::SkidWheel(const Phase& candidate) const {
   return -1;
 }
 
+/// A driven wheel touching in `phase` (the rear first), or -1.
+int HybridRun::RollingDrivenWheel(const Phase& phase) const {
+  if (phase.skid != Skid::kNone) return -1;
+  for (int w = 0; w < 2; ++w)
+    if (SurfaceOf(phase, w) != Surface::kNone && model_.Driven(w == kRear)) return w;
+  return -1;
+}
+
 bool HybridRun::ConsistentAt(const Phase& phase, const StateVector& y_in, double a) const {
   StateVector y = y_in;
   const Pivot p = PivotFor(phase, mode_.pivot);
@@ -357,63 +366,65 @@ bool HybridRun::Land(double t, StateVector& y, int wheel, Surface surface, const
   Phase all = mode_.phase;
   all.skid = Skid::kNone;
   SurfaceOf(all, wheel) = surface;
-  // Candidate closed sets for the impulse: every touching contact, then the
-  // landing wheel alone (the other may be thrown off).
-  std::vector<Phase> candidates{all};
-  if (all.ContactCount() == 2) {
-    Phase alone = all;
-    SurfaceOf(alone, 1 - wheel) = Surface::kNone;
-    candidates.push_back(alone);
-  }
   const bool simple = sc_.simulation.impact == ImpactModel::kSimple;
   const double tol = 1e-9;
-  bool applied = false;
-  int tried = 0;
-  for (const Phase& p : candidates) {
-    ++tried;
-    StateVector yp = y;
+  // The driven wheel that was already rolling keeps its speed through the impact.
+  const int rolling_driven = RollingDrivenWheel(before);
+  struct Trial {
+    ImpactSolution impulse;
+    StateVector y;
+    bool valid = false;
+  };
+  // Solves the impulse with the contacts of p closed; valid if every closed
+  // contact pushes and every open touching wheel separates (complementarity).
+  auto trial = [&](const Phase& p) {
+    Trial tr;
+    tr.y = y;
     const Pivot pp = PivotFor(p, mode_.pivot);
-    ChangePivot(model_, mode_.pivot, pp, yp.data());
-    const ImpactSolution imp = SolveImpact(model_, p, pp, yp.data());
-    if (!imp.ok) continue;
-    bool valid = true;
-    if (!simple) {
-      if (p.RearTouches() && imp.rear_impulse < -tol) valid = false;
-      if (p.FrontTouches() && imp.front_impulse < -tol) valid = false;
-      for (int w = 0; w < 2; ++w) {
-        if (SurfaceOf(all, w) != Surface::kNone && SurfaceOf(p, w) == Surface::kNone) {
-          const double v = w == kRear ? imp.rear_vertical_velocity : imp.front_vertical_velocity;
-          if (v < -tol) valid = false;
-        }
+    ChangePivot(model_, mode_.pivot, pp, tr.y.data());
+    const int drive_wheel = rolling_driven >= 0 && SurfaceOf(p, rolling_driven) != Surface::kNone ? rolling_driven : -1;
+    tr.impulse = SolveImpact(model_, p, pp, tr.y.data(), drive_wheel);
+    if (!tr.impulse.ok) return tr;
+    for (int i = 0; i < 4; ++i) tr.y[4 + i] = tr.impulse.qd_after(i);
+    ChangePivot(model_, pp, mode_.pivot, tr.y.data());
+    tr.valid = true;
+    if (p.RearTouches() && tr.impulse.rear_impulse < -tol) tr.valid = false;
+    if (p.FrontTouches() && tr.impulse.front_impulse < -tol) tr.valid = false;
+    for (int w = 0; w < 2; ++w) {
+      if (SurfaceOf(all, w) != Surface::kNone && SurfaceOf(p, w) == Surface::kNone) {
+        const double v = w == kRear ? tr.impulse.rear_vertical_velocity : tr.impulse.front_vertical_velocity;
+        if (v < -tol) tr.valid = false;
       }
     }
-    if (!valid) continue;
-    if (tried == 2) {
+    return tr;
+  };
+  // Every touching contact closed first (also the thesis's simple rule), then
+  // the landing wheel alone (a hard landing throws the other wheel up), then
+  // the other wheel alone (its impulse lifts the landing wheel clear).
+  const Trial closed_all = trial(all);
+  const Trial* chosen = (simple || closed_all.valid) ? &closed_all : nullptr;
+  Trial landing_alone, other_alone;
+  if (!chosen && all.ContactCount() == 2) {
+    Phase p = all;
+    SurfaceOf(p, 1 - wheel) = Surface::kNone;
+    landing_alone = trial(p);
+    if (landing_alone.valid) {
       // The other wheel is thrown up. If only slowly, a rocking sequence of
-      // ever smaller impacts would follow (Zeno): end it in contact with both
-      // wheels closed instead.
-      const int other = 1 - wheel;
-      const double v = other == kRear ? imp.rear_vertical_velocity : imp.front_vertical_velocity;
-      if (v < sc_.simulation.zeno_velocity_mps) {
-        StateVector yb = y;
-        ChangePivot(model_, mode_.pivot, Pivot::kRear, yb.data());
-        const ImpactSolution both = SolveImpact(model_, all, Pivot::kRear, yb.data());
-        if (both.ok) {
-          for (int i = 0; i < 4; ++i) yb[4 + i] = both.qd_after(i);
-          ChangePivot(model_, Pivot::kRear, mode_.pivot, yb.data());
-          y = yb;
-          applied = true;
-          break;
-        }
-      }
+      // ever smaller impacts would follow (Zeno): end it with both closed.
+      const double v = wheel == kRear ? landing_alone.impulse.front_vertical_velocity
+                                      : landing_alone.impulse.rear_vertical_velocity;
+      chosen = (v < sc_.simulation.zeno_velocity_mps && closed_all.impulse.ok) ? &closed_all : &landing_alone;
+    } else {
+      Phase q = all;
+      SurfaceOf(q, wheel) = Surface::kNone;
+      other_alone = trial(q);
+      if (other_alone.valid) chosen = &other_alone;
     }
-    for (int i = 0; i < 4; ++i) yp[4 + i] = imp.qd_after(i);
-    ChangePivot(model_, pp, mode_.pivot, yp.data());
-    y = yp;
-    applied = true;
-    break;
   }
-  if (!applied) return false;
+  if (!chosen && closed_all.impulse.ok) chosen = &closed_all;  // no complementary set found: simple rule
+  if (!chosen) return false;
+  y = chosen->y;
+  const double drive_work = chosen->impulse.drive_work;
   // Which contacts are closed after the impulse.
   Phase closed = all;
   const BothWheels wh = ComputeWheels(model_, mode_.pivot, y.data());
@@ -422,8 +433,10 @@ bool HybridRun::Land(double t, StateVector& y, int wheel, Surface surface, const
     if (SurfaceOf(closed, w) != Surface::kNone && vz[w] > 1e-9 && w != wheel) SurfaceOf(closed, w) = Surface::kNone;
   SelectConsistentMode(y, closed, -1, true);
   const double e_after = MechanicalEnergy(model_, mode_.pivot, y.data());
-  impact_loss_ += e_before - e_after;
-  LogEvent(t, kind, before.Name(), mode_.phase.Name(), e_before - e_after);
+  // E_after = E_before + drive impulse work - loss.
+  y[8] += drive_work;
+  impact_loss_ += e_before + drive_work - e_after;
+  LogEvent(t, kind, before.Name(), mode_.phase.Name(), e_before + drive_work - e_after);
   return true;
 }
 
@@ -507,10 +520,16 @@ bool HybridRun::HandleFired(double t, StateVector& y, const std::vector<int>& fi
     const double speed = std::abs(y[7]);
     Phase p = mode_.phase;
     p.slider = rear_stop ? SliderState::kAtRearStop : SliderState::kAtFrontStop;
-    const ImpactSolution imp = SolveImpact(model_, p, mode_.pivot, y.data());
+    const ImpactSolution imp = SolveImpact(model_, p, mode_.pivot, y.data(), RollingDrivenWheel(p));
+    double drive_work = 0.0;
     if (imp.ok) {
       const double e = sc_.slider.stop_restitution;
+      const Eigen::Vector4d before_qd(y[4], y[5], y[6], y[7]);
       for (int i = 0; i < 4; ++i) y[4 + i] += (1.0 + e) * (imp.qd_after(i) - y[4 + i]);
+      // With restitution the impulses scale by (1 + e); work = impulse times
+      // the mean velocity along it.
+      const Eigen::Vector4d after_qd(y[4], y[5], y[6], y[7]);
+      drive_work = (1.0 + e) * imp.drive_impulse * imp.drive_direction.dot(0.5 * (before_qd + after_qd));
     }
     const double overtravel = sc_.slider.stiffness_npm > 0
                                   ? speed * std::sqrt(sc_.slider.mass_kg / sc_.slider.stiffness_npm)
@@ -522,8 +541,10 @@ bool HybridRun::HandleFired(double t, StateVector& y, const std::vector<int>& fi
       SelectConsistentMode(y, p, -1, true);
     }
     const double e_after = MechanicalEnergy(model_, mode_.pivot, y.data());
-    impact_loss_ += e_before - e_after;
-    LogEvent(t, rear_stop ? "rear_stop_impact" : "front_stop_impact", before.Name(), mode_.phase.Name(), e_before - e_after);
+    y[8] += drive_work;
+    impact_loss_ += e_before + drive_work - e_after;
+    LogEvent(t, rear_stop ? "rear_stop_impact" : "front_stop_impact", before.Name(), mode_.phase.Name(),
+             e_before + drive_work - e_after);
     return true;
   }
   if (fired[kRearLoad] || fired[kFrontLoad]) {

@@ -320,7 +320,8 @@ void ChangePivot(const RigidModel& model, Pivot from, Pivot to, double* y) {
   y[4 + kZ] += Lo * c * w;
 }
 
-ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y) {
+ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
+                           int drive_wheel) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
   const double Lo = model.OtherOffset(pivot);
@@ -328,8 +329,7 @@ ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pi
   const bool pivot_is_rear = pivot == Pivot::kRear;
   const bool pivot_touches = pivot_is_rear ? after.RearTouches() : after.FrontTouches();
   const bool other_touches = pivot_is_rear ? after.FrontTouches() : after.RearTouches();
-  const bool pivot_driven = model.Driven(pivot_is_rear);
-  const bool other_driven = model.Driven(!pivot_is_rear);
+  const int pivot_wheel = pivot_is_rear ? 0 : 1;
 
   // Impulse directions B (generalised) and constraint rows J, with targets.
   using Vec = Eigen::Vector4d;
@@ -346,18 +346,19 @@ ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pi
     B[n] = J[n] = Vec(0, 1, Lo * c, 0);
     target[n] = 0.0, role[n++] = 1;
   }
-  // One horizontal constraint for the drive: the driven axle keeps its
-  // horizontal velocity (the profile prescribes its acceleration, so its
-  // velocity cannot jump). Undriven wheels roll freely: no horizontal impulse.
-  if (after.skid == Skid::kNone) {
-    if (pivot_touches && pivot_driven) {
+  // One horizontal constraint for the drive: the driven axle that was
+  // rolling keeps its horizontal velocity. Undriven wheels roll freely and a
+  // wheel arriving from the air has no speed to hold: no horizontal impulse.
+  int drive_row = -1;
+  if (after.skid == Skid::kNone && drive_wheel >= 0 && model.Driven(drive_wheel == 0)) {
+    if (drive_wheel == pivot_wheel && pivot_touches) {
       B[n] = Vec(1, 0, rt, 0);
       J[n] = Vec(1, 0, 0, 0);
-      target[n] = qd.dot(J[n]), role[n++] = 2;
-    } else if (other_touches && other_driven) {
+      target[n] = qd.dot(J[n]), drive_row = n, role[n++] = 2;
+    } else if (drive_wheel != pivot_wheel && other_touches) {
       B[n] = Vec(1, 0, rt - Lo * s, 0);
       J[n] = Vec(1, 0, -Lo * s, 0);
-      target[n] = qd.dot(J[n]), role[n++] = 2;
+      target[n] = qd.dot(J[n]), drive_row = n, role[n++] = 2;
     }
   }
   if (after.slider != SliderState::kFree) {
@@ -385,6 +386,13 @@ ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pi
     if (role[k] == 0) (pivot_is_rear ? out.rear_impulse : out.front_impulse) = impulse;
     if (role[k] == 1) (pivot_is_rear ? out.front_impulse : out.rear_impulse) = impulse;
     if (role[k] == 3) out.stop_impulse = impulse;
+  }
+  // Work of an impulse: impulse times the mean of the velocities before and
+  // after along its direction.
+  if (drive_row >= 0) {
+    out.drive_impulse = sol(4 + drive_row);
+    out.drive_direction = B[drive_row];
+    out.drive_work = out.drive_impulse * B[drive_row].dot(0.5 * (qd + out.qd_after));
   }
   const double vz_pivot = out.qd_after(1);
   const double vz_other = out.qd_after(1) + Lo * c * out.qd_after(2);

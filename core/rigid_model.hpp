@@ -101,8 +101,11 @@ WheelKinematics ComputeCentreOfMass(const RigidModel& model, Pivot pivot, const 
 void ChangePivot(const RigidModel& model, Pivot from, Pivot to, double* y);
 
 /// An impulsive reset: velocities after a plastic impact with the contacts of
-/// `after` closed (normal velocity 0), driven contacts keeping their axle's
-/// horizontal velocity, a stopped slider keeping zero rail velocity.
+/// `after` closed (normal velocity 0), a stopped slider keeping zero rail
+/// velocity, and the driven wheel `drive_wheel` (0 rear, 1 front, -1 none),
+/// which was already rolling under the profile, keeping its axle's horizontal
+/// velocity (its acceleration is prescribed, so its speed cannot jump). Other
+/// wheels take no horizontal impulse.
 struct ImpactSolution {
   Eigen::Vector4d qd_after;
   double rear_impulse = 0.0;    ///< N s, normal impulse on each wheel (0 if not closed)
@@ -110,8 +113,12 @@ struct ImpactSolution {
   double stop_impulse = 0.0;
   double rear_vertical_velocity = 0.0;   ///< after, m/s (for open contacts)
   double front_vertical_velocity = 0.0;
+  double drive_work = 0.0;      ///< J, work of the drive's horizontal impulse (motor holding speed)
+  double drive_impulse = 0.0;   ///< N s, that impulse
+  Eigen::Vector4d drive_direction = Eigen::Vector4d::Zero();  ///< its generalised direction
   bool ok = true;
 };
-ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y);
+ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
+                           int drive_wheel);
 
 }  // namespace stepsynth

@@ -234,6 +234,22 @@ TEST(HybridSimulator, ThesisFinalDesignDoesNotClimbInTheRigidModel) {
   EXPECT_NE(FirstEvent(r, "front_liftoff"), nullptr);
 }
 
+TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
+  // Plastic landings and stop impacts only dissipate; the drive's horizontal
+  // impulse is booked as drive work, not as negative loss.
+  for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
+    for (double gap : {0.3, 0.6, 1.0, 1.313}) {
+      Scenario sc = ThesisFinal();
+      sc.robot.drive = drive;
+      sc.step.gap_m = gap;
+      sc.slider.height_m = 0.25;
+      sc.slider.mass_kg = 0.9;
+      const Result r = Simulate(sc);
+      for (const Event& e : r.events) EXPECT_GE(e.energy_loss_j, -1e-9) << e.kind << " at " << e.t_s << " s";
+    }
+  }
+}
+
 TEST(HybridSimulator, ResultsAreDeterministic) {
   const Result a = Simulate(ThesisFinal());
   const Result b = Simulate(ThesisFinal());

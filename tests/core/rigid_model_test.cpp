@@ -178,7 +178,7 @@ TEST(RigidModel, ImpactOfTheFrontAloneKeepsAngularMomentumAboutItAndSliderRailMo
   Phase front_only;
   front_only.rear = Surface::kNone;
   front_only.front = Surface::kGround;
-  const ImpactSolution imp = SolveImpact(model, front_only, Pivot::kFront, y);
+  const ImpactSolution imp = SolveImpact(model, front_only, Pivot::kFront, y, /*drive_wheel=*/-1);
   ASSERT_TRUE(imp.ok);
   EXPECT_GT(imp.front_impulse, 0.0);
   for (int i = 0; i < 4; ++i) y[4 + i] = imp.qd_after(i);
@@ -194,7 +194,7 @@ TEST(RigidModel, PlasticLandingOnBothWheelsStopsRotationAndKeepsSliderRailMoment
   const Eigen::Matrix4d M = ComputeMassMatrixAndBias(model, Pivot::kRear, y).mass;
   const double p_rail_before = (M * Eigen::Map<Eigen::Vector4d>(y + 4))(3);
   Phase both;
-  const ImpactSolution imp = SolveImpact(model, both, Pivot::kRear, y);
+  const ImpactSolution imp = SolveImpact(model, both, Pivot::kRear, y, /*drive_wheel=*/0);
   ASSERT_TRUE(imp.ok);
   EXPECT_NEAR(imp.qd_after(2), 0.0, 1e-12);
   EXPECT_NEAR(imp.qd_after(0), 0.8, 1e-12);  // the driven rear axle keeps its speed
