@@ -28,6 +28,31 @@ inline Scenario LevelCruise(double start_speed = 0.3) {
   return sc;
 }
 
+/// The climbing design of examples/climbing.toml, with the braking time as a
+/// parameter (0.23 s climbs; below about 0.21 s the rear wheels are blocked).
+inline Scenario Climber(double brake_time = 0.23, double reaccel = 5.8) {
+  constexpr double kInch = 0.0254, kPound = 0.45359237;
+  Scenario sc;
+  sc.name = "climber";
+  sc.robot.drive = DriveLayout::kAll;
+  sc.robot.tire_friction = 1.0;
+  sc.slider.mass_kg = 2.68 * kPound;
+  sc.slider.stiffness_npm = 149.12;
+  sc.slider.damping_nspm = 1.763;
+  sc.slider.rest_m = 9.01 * kInch;
+  sc.slider.height_m = 9.743 * kInch;
+  sc.slider.rail_min_m = -6 * kInch;
+  sc.slider.rail_max_m = 12 * kInch;
+  sc.slider.inertia_kgm2 = 0.0;
+  sc.step.gap_m = 0.3855;
+  sc.start_speed_mps = 0.098;
+  const double a = 6.8647, t1 = 0.274, t2 = t1 + brake_time, t3 = t2 + 0.5;
+  sc.profile = AccelerationProfile(
+      {{0.0, a}, {t1, a}, {t1 + 1e-3, -a}, {t2, -a}, {t2 + 1e-3, reaccel}, {t3, reaccel}, {t3 + 1e-3, 0.0}});
+  sc.simulation.sample_rate_hz = 0.0;
+  return sc;
+}
+
 /// Lossless variant: no damper, no rail friction.
 inline Scenario Lossless(Scenario sc) {
   sc.slider.damping_nspm = 0.0;

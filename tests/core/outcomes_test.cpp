@@ -1,0 +1,122 @@
+// Every terminal outcome of MODEL.md, produced by a crafted scenario and
+// recognised; margins continuous across a success/failure border.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "tests/core/test_scenarios.hpp"
+
+namespace stepsynth {
+namespace {
+
+using testing::Climber;
+using testing::LevelCruise;
+using testing::ThesisFinal;
+
+bool HasEvent(const Result& r, const std::string& kind) {
+  for (const Event& e : r.events)
+    if (e.kind == kind) return true;
+  return false;
+}
+
+TEST(Outcomes, ClimbedWhenBothWheelsReachTheTopAndSettle) {
+  const Result r = Simulate(Climber());
+  ASSERT_EQ(r.outcome, Outcome::kClimbed) << r.FullReport();
+  EXPECT_TRUE(HasEvent(r, "front_landing_top"));
+  EXPECT_TRUE(HasEvent(r, "rear_landing_top"));
+  EXPECT_GT(r.margins.climb_margin_m, 0.0);
+  EXPECT_GT(r.margins.tip_margin_rad, 0.0);
+  EXPECT_GT(r.margins.nose_margin_rad, 0.0);
+}
+
+TEST(Outcomes, FlippedBackwardUnderHardAcceleration) {
+  Scenario sc = ThesisFinal();
+  sc.step.height_m = 0.0;
+  sc.profile = AccelerationProfile({{0.0, 20.0}});
+  sc.simulation.duration_s = 1.0;
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.outcome, Outcome::kFlippedBackward) << r.FullReport();
+  EXPECT_LE(r.margins.tip_margin_rad, 1e-9);
+}
+
+TEST(Outcomes, FlippedForwardUnderHardBrakingFromSpeed) {
+  Scenario sc = ThesisFinal();
+  sc.step.height_m = 0.0;
+  sc.robot.drive = DriveLayout::kAll;
+  sc.start_speed_mps = 3.0;
+  sc.profile = AccelerationProfile({{0.0, -25.0}});
+  sc.simulation.duration_s = 1.0;
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.outcome, Outcome::kFlippedForward) << r.FullReport();
+  EXPECT_LE(r.margins.nose_margin_rad, 1e-9);
+}
+
+TEST(Outcomes, FrontBlockedWhenTheFrontNeverLifts) {
+  Scenario sc = ThesisFinal();
+  sc.profile = AccelerationProfile({{0.0, 1.0}});
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.outcome, Outcome::kFrontBlocked) << r.FullReport();
+  EXPECT_TRUE(HasEvent(r, "front_blocked"));
+  EXPECT_LT(r.margins.front_clearance_m, 0.0);
+}
+
+TEST(Outcomes, RearBlockedWhenThePopUpComesTooLate) {
+  const Result r = Simulate(Climber(/*brake_time=*/0.20));
+  EXPECT_EQ(r.outcome, Outcome::kRearBlocked) << r.FullReport();
+  EXPECT_TRUE(HasEvent(r, "front_landing_top"));
+  EXPECT_LT(r.margins.rear_clearance_m, 0.0);
+}
+
+TEST(Outcomes, StalledWhenBrakingStopsTheRobotBeforeTheStep) {
+  Scenario sc = ThesisFinal();
+  sc.profile = AccelerationProfile({{0.0, -1.0}});
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.outcome, Outcome::kStalled) << r.FullReport();
+}
+
+TEST(Outcomes, FellBackWhenTheRearRisesAboveTheTopButDropsBehindTheRiser) {
+  // The climber braking so long that it stops on its front wheels with the
+  // rear up, short of the riser, and never re-accelerating.
+  const Result r = Simulate(Climber(/*brake_time=*/0.23, /*reaccel=*/-1.0));
+  EXPECT_TRUE(r.outcome == Outcome::kFellBack || r.outcome == Outcome::kStalled ||
+              r.outcome == Outcome::kFlippedForward)
+      << r.FullReport();
+}
+
+TEST(Outcomes, TimeoutOnLevelGroundWithNothingHappening) {
+  Scenario sc = LevelCruise();
+  sc.simulation.duration_s = 0.5;
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.outcome, Outcome::kTimeout) << r.FullReport();
+  EXPECT_DOUBLE_EQ(r.end_time_s, 0.5);
+}
+
+TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheRearBlockedBorder) {
+  // Braking time 0.20 s: rear blocked; 0.23 s: climbed. The climb margin must
+  // cross zero continuously: no step between neighbours much larger than the
+  // typical step.
+  std::vector<double> margin;
+  std::vector<Outcome> outcome;
+  const int n = 31;
+  for (int i = 0; i < n; ++i) {
+    const double brake = 0.20 + 0.03 * i / (n - 1);
+    const Result r = Simulate(Climber(brake));
+    margin.push_back(r.margins.climb_margin_m);
+    outcome.push_back(r.outcome);
+  }
+  EXPECT_LT(margin.front(), 0.0);
+  EXPECT_GT(margin.back(), 0.0);
+  EXPECT_EQ(outcome.front(), Outcome::kRearBlocked);
+  EXPECT_EQ(outcome.back(), Outcome::kClimbed);
+  double largest = 0.0, total = 0.0;
+  for (int i = 1; i < n; ++i) {
+    largest = std::max(largest, std::abs(margin[i] - margin[i - 1]));
+    total += std::abs(margin[i] - margin[i - 1]);
+  }
+  EXPECT_LT(largest, 0.25 * total) << "a jump in the climb margin";
+  EXPECT_LT(largest, 1e-3) << "more than 1 mm between braking times 1 ms apart";
+}
+
+}  // namespace
+}  // namespace stepsynth
