@@ -133,6 +133,7 @@ void Validate(const Scenario& s) {
   NonNegative("simulation.sample_rate", o.sample_rate_hz, "Hz");
   Positive("simulation.friction_smoothing", o.friction_smoothing_mps, "m/s");
   if (o.max_events < 1) Fail("simulation.max_events", o.max_events, "", "must be >= 1");
+  NonNegative("simulation.zeno_velocity", o.zeno_velocity_mps, "m/s");
 }
 
 const char* ToString(DriveLayout d) {

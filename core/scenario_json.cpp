@@ -72,6 +72,7 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       {"traction_torque", ToString(o.traction_torque)},
       {"friction_smoothing", o.friction_smoothing_mps},
       {"max_events", o.max_events},
+      {"zeno_velocity", o.zeno_velocity_mps},
   };
   return j;
 }

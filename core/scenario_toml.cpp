@@ -63,6 +63,7 @@
 // | simulation.traction_torque    | "exact" / "simple"            | "exact"                         |
 // | simulation.friction_smoothing | speed                         | 1e-4 m/s                        |
 // | simulation.max_events         | integer >= 1                  | 1000                            |
+// | simulation.zeno_velocity      | speed >= 0                    | 0.01 m/s                        |
 //
 // The profile is either `knots` (piecewise linear, times strictly increasing,
 // constant before the first and after the last knot) or the template keys
@@ -456,7 +457,7 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   Section sim(loc, SubTable(loc, root, "simulation"), "simulation",
               {"model", "integrator", "method", "rtol", "atol", "max_step", "dt", "duration",
                "settle_time", "tip_limit", "nose_limit", "sample_rate", "impact",
-               "traction_torque", "friction_smoothing", "max_events"});
+               "traction_torque", "friction_smoothing", "max_events", "zeno_velocity"});
   SimulationOptions& o = s.simulation;
   o.model = sim.Enum("model", {ModelFamily::kRigid, ModelFamily::kThesis}, o.model);
   o.integrator =
@@ -477,6 +478,7 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   o.friction_smoothing_mps =
       sim.Quantity("friction_smoothing", Dimension::kSpeed, o.friction_smoothing_mps);
   o.max_events = sim.Int("max_events", o.max_events);
+  o.zeno_velocity_mps = sim.Quantity("zeno_velocity", Dimension::kSpeed, o.zeno_velocity_mps);
 
   // Physical checks; point at the key the message names when the file has it.
   try {
@@ -625,6 +627,7 @@ std::string ScenarioToToml(const Scenario& s) {
   line("traction_torque", Quoted(ToString(o.traction_torque)));
   line("friction_smoothing", Num(o.friction_smoothing_mps));
   line("max_events", fmt::format("{}", o.max_events));
+  line("zeno_velocity", Num(o.zeno_velocity_mps));
   return out;
 }
 
