@@ -17,6 +17,7 @@
 
 #include "core/cvode_integrator.hpp"
 #include "core/rigid_model.hpp"
+#include "core/thesis_model.hpp"
 
 namespace stepsynth {
 namespace {
@@ -41,7 +42,7 @@ enum Guard : int {
   kFrontEdge,
   kTip,               // theta reaches the backward tip limit
   kNose,              // -theta reaches the forward limit
-  kStall,             // the rolling axle (in flight: the centre of mass) stops before the climb
+  kStall,             // braking brings the driven axle to rest: the brake holds it
   kThetaExtremum,     // theta' = 0: exact theta peaks
   kDeltaExtremum,     // delta' = 0: exact delta peaks
   kRearClearanceMin,  // local minimum of the rear clearance
@@ -76,7 +77,7 @@ class HybridRun final : public OdeSystem {
   Result Execute();
 
   int Rhs(double t, const double* y, double* ydot) override {
-    const Dynamics d = SolveDynamics(model_, mode_.phase, mode_.pivot, profile_.Acceleration(t), y);
+    const Dynamics d = SolveDynamics(model_, mode_.phase, mode_.pivot, DriveAccel(t), y);
     if (!d.ok) return 1;
     for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
     for (int i = 0; i < 4; ++i) ydot[4 + i] = d.qdd(i);
@@ -109,6 +110,24 @@ class HybridRun final : public OdeSystem {
   bool ConsistentAt(const Phase& phase, const StateVector& y_in, double a) const;
   int SkidWheel(const Phase& candidate) const;
   int RollingDrivenWheel(const Phase& phase) const;
+  /// The profile's acceleration, or 0 while the brake holds the driven axle at rest.
+  double DriveAccel(double t) const { return held_ ? 0.0 : profile_.Acceleration(t); }
+  /// True if the profile commands a forward acceleration at some time after t.
+  bool DriveAheadAfter(double t) const {
+    for (const auto& k : profile_.knots())
+      if (k.time_s >= t && k.accel_mps2 > 0.0) return true;
+    return !profile_.knots().empty() && profile_.knots().back().accel_mps2 > 0.0;
+  }
+  /// Releases the brake hold when the profile drives forward again or no driven wheel touches.
+  void UpdateHold(double t, StateVector& y) {
+    if (!held_) return;
+    if (profile_.Acceleration(t) > 0.0 || RollingDrivenWheel(mode_.phase) < 0) {
+      held_ = false;
+      LogEvent(t, "brake_release", mode_.phase.Name(), mode_.phase.Name());
+    } else if (mode_.phase.ContactCount() > 0) {
+      y[4] = 0.0;
+    }
+  }
   void SetMode(StateVector& y, const Mode& next);
   void LogEvent(double t, const std::string& kind, const std::string& from, const std::string& to,
                 double energy_loss = 0.0);
@@ -148,7 +167,8 @@ class HybridRun final : public OdeSystem {
   double travel_min_ = kInf;
   double initial_energy_ = 0.0;
   double impact_loss_ = 0.0;
-  bool rear_rose_above_top_ = false;  // rear wheel bottom above the step top during a pop-up
+  bool rear_rose_above_top_ = false;
+  bool held_ = false;                 // the brake holds the driven axle at rest  // rear wheel bottom above the step top during a pop-up
   long rhs_count_ = 0, guard_count_ = 0;
   int events_ = 0;
 };
@@ -157,7 +177,7 @@ class HybridRun final : public OdeSystem {
 void HybridRun::EvaluateGuards(double t, const double* y, double* g) const {
   for (int i = 0; i < kGuardCount; ++i) g[i] = 1.0;
   const Phase& ph = mode_.phase;
-  const double a = profile_.Acceleration(t);
+  const double a = DriveAccel(t);
   const BothWheels wheels = ComputeWheels(model_, mode_.pivot, y);
   const WheelKinematics* wk[2] = {&wheels.rear, &wheels.front};
   const StepGeometry& step = model_.step;
@@ -206,9 +226,8 @@ void HybridRun::EvaluateGuards(double t, const double* y, double* g) const {
   }
   g[kTip] = sc_.simulation.tip_limit_rad - y[2];
   g[kNose] = sc_.simulation.nose_limit_rad + y[2];
-  // Stall: the axle the robot rolls on stops (a brake does not drive it
-  // backwards in any useful climb); in flight, the centre of mass.
-  if (!top_time_) g[kStall] = ph.ContactCount() > 0 ? y[4] : ComputeCentreOfMass(model_, mode_.pivot, y).vx;
+  // A brake stops the driven axle but does not drive it backwards.
+  if (!held_ && RollingDrivenWheel(ph) >= 0 && a < 0.0) g[kStall] = y[4];
   if (ph.ContactCount() < 2) g[kThetaExtremum] = y[6];
 }
 
@@ -292,7 +311,7 @@ bool HybridRun::ConsistentAt(const Phase& phase, const StateVector& y_in, double
 /// consistent and exactly one driven wheel is involved, that wheel skids at
 /// zero load (the Filippov sliding mode). Returns true if the mode changed.
 bool HybridRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid) {
-  const double a = profile_.Acceleration(t_);
+  const double a = DriveAccel(t_);
   const double tol_accel = 1e-9 * kGravity;
   std::vector<Phase> options;
   const bool touch[2] = {candidate.RearTouches(), candidate.FrontTouches()};
@@ -509,9 +528,16 @@ bool HybridRun::HandleFired(double t, StateVector& y, const std::vector<int>& fi
     return false;
   }
   if (fired[kStall]) {
-    LogEvent(t, "stall", mode_.phase.Name(), mode_.phase.Name());
-    Terminate(Outcome::kStalled, "the robot stopped or rolled back before climbing");
-    return false;
+    held_ = true;
+    y[4] = 0.0;
+    LogEvent(t, "brake_hold", mode_.phase.Name(), mode_.phase.Name());
+    // Standing on both wheels with no forward drive left in the profile: it
+    // will not move again.
+    if (mode_.phase.ContactCount() == 2 && !top_time_ && !DriveAheadAfter(t)) {
+      Terminate(Outcome::kStalled, "braking stopped the robot before it climbed, and the profile never drives again");
+      return false;
+    }
+    return true;
   }
   if (fired[kRearStopHit] || fired[kFrontStopHit]) {
     const bool rear_stop = fired[kRearStopHit];
@@ -598,14 +624,14 @@ void HybridRun::Track(double t, const StateVector& y) {
         wh.rear.z - model_.wheel_radius > model_.step.height_m)
       rear_rose_above_top_ = true;
   }
-  const Dynamics d = SolveDynamics(model_, mode_.phase, mode_.pivot, profile_.Acceleration(t), y.data());
+  const Dynamics d = SolveDynamics(model_, mode_.phase, mode_.pivot, DriveAccel(t), y.data());
   friction_max_ = std::max(friction_max_, std::min(d.friction_required, kFrictionCap));
 }
 
 Sample HybridRun::MakeSample(double t, const StateVector& y) const {
   StateVector yr = y;
   ChangePivot(model_, mode_.pivot, Pivot::kRear, yr.data());
-  const double a = profile_.Acceleration(t);
+  const double a = DriveAccel(t);
   const Dynamics d = SolveDynamics(model_, mode_.phase, mode_.pivot, a, y.data());
   const BothWheels wh = ComputeWheels(model_, mode_.pivot, y.data());
   Sample s;
@@ -659,6 +685,8 @@ void HybridRun::Finish(double t, const StateVector& y) {
         result_.message = t >= *top_time_ + sc_.simulation.settle_time_s - 1e-9
                               ? fmt::format("on the step top since t = {:.3f} s and settled", *top_time_)
                               : fmt::format("on the step top since t = {:.3f} s (run ended before the settle time)", *top_time_);
+      } else if (held_) {
+        result_.outcome = Outcome::kStalled, result_.message = "the brake holds the robot at rest before the step";
       } else if (mode_.phase.ContactCount() == 0) {
         result_.outcome = Outcome::kAirborne, result_.message = "no wheel touches at the end of the run";
       } else {
@@ -687,6 +715,7 @@ void HybridRun::RunCvode(StateVector& y) {
   opt.max_step = sc_.simulation.max_step_s;
   CvodeIntegrator cv(kStateSize, kGuardCount, this, opt);
   auto restart = [&]() {
+    UpdateHold(t_, y);
     cv.Restart(t_, y.data());
     cv.SetGuardDirections(Directions());
     cv.SetStopTime(NextStop(t_));
@@ -796,6 +825,7 @@ void HybridRun::RunEuler(StateVector& y) {
     if (finished_) break;
     if (t_ >= sc_.simulation.duration_s - 1e-12) break;
     if (top_time_ && t_ >= *top_time_ + sc_.simulation.settle_time_s - 1e-12) break;
+    if (reset || first > 1.0) UpdateHold(t_, y);
     if (reset) dir = Directions();
     EvaluateGuards(t_, y.data(), g_old.data());
     ++guard_count_;
@@ -857,8 +887,8 @@ Result HybridRun::Execute() {
 
 Result Simulate(const Scenario& scenario) {
   Validate(scenario);
-  if (scenario.simulation.model != ModelFamily::kRigid)
-    throw std::invalid_argument("simulation.model = \"thesis\": the thesis model family is not available in this build");
+  // The thesis family (Appendix B's equations) lives in core/thesis_model.cpp.
+  if (scenario.simulation.model == ModelFamily::kThesis) return SimulateThesis(scenario);
   HybridRun run(scenario);
   try {
     return run.Execute();
