@@ -36,6 +36,7 @@ add_library(stepsynth_core
   core/step_geometry.cpp
   core/rigid_model.cpp
   core/hybrid_simulator.cpp
+  core/thesis_model.cpp
   core/cvode_integrator.cpp
   core/result.cpp
   core/result_io.cpp
