@@ -46,7 +46,7 @@ inline Scenario Climber(double brake_time = 0.23, double reaccel = 5.8) {
   sc.slider.inertia_kgm2 = 0.0;
   sc.step.gap_m = 0.3855;
   sc.start_speed_mps = 0.098;
-  const double a = 6.8647, t1 = 0.274, t2 = t1 + brake_time, t3 = t2 + 0.5;
+  const double a = 6.864655, t1 = 0.274, t2 = t1 + brake_time, t3 = t2 + 0.5;
   sc.profile = AccelerationProfile(
       {{0.0, a}, {t1, a}, {t1 + 1e-3, -a}, {t2, -a}, {t2 + 1e-3, reaccel}, {t3, reaccel}, {t3 + 1e-3, 0.0}});
   sc.simulation.sample_rate_hz = 0.0;

@@ -1,0 +1,86 @@
+#include "problems/climb_problem.hpp"
+
+#include <cmath>
+#include <exception>
+
+#include "core/hybrid_simulator.hpp"
+
+namespace stepsynth::problems {
+
+const char* ToString(Objective o) {
+  switch (o) {
+    case Objective::kSliderHeight: return "slider_height";
+    case Objective::kPeakAccel: return "peak_accel";
+    case Objective::kAccelSquared: return "accel_squared";
+  }
+  return "?";
+}
+
+ClimbProblem::ClimbProblem(DesignSpace space, Objective objective, Requirements requirements)
+    : space_(std::move(space)), objective_(objective), requirements_(requirements) {}
+
+std::vector<optimize::Variable> ClimbProblem::Variables() const {
+  std::vector<optimize::Variable> vars;
+  for (const DesignParameter& p : space_.free()) {
+    optimize::Variable v;
+    v.name = p.key;
+    v.unit = SiUnit(FindParameter(p.key)->dimension);
+    v.lower = p.lower;
+    v.upper = p.upper;
+    v.initial = p.initial;
+    v.scale = p.upper - p.lower;
+    vars.push_back(v);
+  }
+  return vars;
+}
+
+std::vector<std::string> ClimbProblem::ConstraintNames() const {
+  std::vector<std::string> names{"climbed", "climb_margin", "tip_margin", "nose_margin", "travel_margin"};
+  if (requirements_.traction) names.push_back("traction_margin");
+  return names;
+}
+
+double ClimbProblem::ObjectiveAt(const std::vector<double>& x) const {
+  switch (objective_) {
+    case Objective::kSliderHeight: return space_.Apply(x).slider.height_m;
+    case Objective::kPeakAccel: return space_.ProfileAt(x).PeakAbs();
+    case Objective::kAccelSquared: return space_.ProfileAt(x).IntegralOfSquare();
+  }
+  return 0.0;
+}
+
+optimize::Evaluation ClimbProblem::Assess(const std::vector<double>& x, const Result& r) const {
+  optimize::Evaluation e;
+  e.objective = ObjectiveAt(x);
+  if (r.outcome == Outcome::kSolverFailure) {
+    e.ok = false;
+    e.message = "simulation failed: " + r.message;
+    return e;
+  }
+  auto finite = [](double v, double cap) { return std::isfinite(v) ? v : cap; };
+  const Margins& m = r.margins;
+  e.constraints.push_back(r.Climbed() ? 0.0 : -1.0);
+  e.constraints.push_back(finite((m.climb_margin_m - requirements_.climb_margin_m) / 0.01, 10.0));
+  e.constraints.push_back(m.tip_margin_rad);
+  e.constraints.push_back(m.nose_margin_rad);
+  e.constraints.push_back(finite(m.travel_margin_m / 0.01, 10.0));
+  if (requirements_.traction) e.constraints.push_back(finite(m.traction_margin, -100.0));
+  e.message = ToString(r.outcome);
+  return e;
+}
+
+optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const {
+  try {
+    const Scenario sc = space_.Apply(x);
+    Validate(sc);
+    return Assess(x, Simulate(sc));
+  } catch (const std::exception& ex) {
+    optimize::Evaluation e;
+    e.ok = false;
+    e.objective = ObjectiveAt(x);
+    e.message = ex.what();
+    return e;
+  }
+}
+
+}  // namespace stepsynth::problems

@@ -1,0 +1,61 @@
+// The design problem users ask, as an optimize::Problem: move the free design
+// parameters, simulate, and turn the result into an objective and the
+// constraints of MODEL.md's margins. Knows no solver.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "optimize/problem.hpp"
+#include "problems/design_space.hpp"
+
+namespace stepsynth::problems {
+
+enum class Objective {
+  kSliderHeight,    ///< b_y, m: "the shortest (lowest) slider that climbs"
+  kPeakAccel,       ///< max |a| of the profile, m/s^2: "the minimum acceleration profile"
+  kAccelSquared,    ///< integral of a^2 dt, m^2/s^3
+};
+const char* ToString(Objective o);
+
+/// What "climbs the step" must mean at the answer.
+struct Requirements {
+  double climb_margin_m = 0.002;   ///< climb_margin >= this (default 2 mm)
+  double accel_limit_mps2 = 0.5 * kStandardGravity;  ///< bound on the accelerating levels
+  double brake_limit_mps2 = 0.5 * kStandardGravity;  ///< bound on the braking level
+  double rail_length_m = 0.0;      ///< the slider's rail (stops at rest -/+ half); 0: the base scenario's
+  bool traction = true;            ///< require traction_margin >= 0 (tire friction of the base robot)
+};
+
+/// Constraint names, in order. Each value is normalised to O(1) and feasible when >= 0:
+///   climbed        0 if the run's outcome is `climbed`, else -1 (an indicator:
+///                  outcomes are discrete; the margins below carry the gradient)
+///   climb_margin   (climb_margin - required) / 1 cm
+///   tip_margin     rad
+///   nose_margin    rad
+///   travel_margin  m / 1 cm
+///   traction_margin (dimensionless; omitted if Requirements::traction is false)
+class ClimbProblem final : public optimize::Problem {
+ public:
+  ClimbProblem(DesignSpace space, Objective objective, Requirements requirements);
+
+  std::vector<optimize::Variable> Variables() const override;
+  std::vector<std::string> ConstraintNames() const override;
+  optimize::Evaluation Evaluate(const std::vector<double>& x) const override;
+
+  /// The same evaluation from a finished simulation (used for reports).
+  optimize::Evaluation Assess(const std::vector<double>& x, const Result& result) const;
+  double ObjectiveAt(const std::vector<double>& x) const;
+
+  const DesignSpace& space() const { return space_; }
+  Objective objective() const { return objective_; }
+  const Requirements& requirements() const { return requirements_; }
+
+ private:
+  DesignSpace space_;
+  Objective objective_;
+  Requirements requirements_;
+};
+
+}  // namespace stepsynth::problems

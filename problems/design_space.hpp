@@ -1,0 +1,67 @@
+// The design parameters an optimiser may move, by name, and how a point x maps
+// onto a Scenario (a pure function: base scenario + x -> scenario).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "core/units.hpp"
+
+namespace stepsynth::problems {
+
+/// A design parameter the problems know. The drive profile is the four-level
+/// template: accelerate `profile.accel` for `profile.accel_time`, brake
+/// `profile.brake` (a magnitude) for `profile.brake_time`, accelerate
+/// `profile.reaccel` (signed) for `profile.reaccel_time`, then coast; 1 ms
+/// ramps between levels, as in the thesis.
+struct ParameterInfo {
+  const char* key;        ///< "slider.height"
+  Dimension dimension;
+  const char* meaning;
+};
+const std::vector<ParameterInfo>& KnownParameters();
+const ParameterInfo* FindParameter(const std::string& key);
+
+/// One design parameter in a problem: free within [lower, upper] from
+/// `initial`, or fixed at `initial` (lower = upper = initial).
+struct DesignParameter {
+  std::string key;
+  double lower = 0.0, upper = 0.0, initial = 0.0;  ///< SI
+  bool free() const { return upper > lower; }
+};
+
+/// The four-level drive profile (see ParameterInfo).
+struct FourLevelProfile {
+  double accel = 0.0, accel_time = 0.0, brake = 0.0, brake_time = 0.0, reaccel = 0.0, reaccel_time = 0.0;
+  AccelerationProfile ToProfile() const;
+  double PeakAbs() const;
+  double IntegralOfSquare() const;  ///< integral of a^2 dt, m^2/s^3
+};
+
+/// How the rail follows the slider: end stops at rest -/+ half the rail
+/// length (the rail length is a requirement of the problem, not a variable).
+struct RailRule {
+  double length_m = 0.0;  ///< 0: keep the base scenario's rail
+};
+
+class DesignSpace {
+ public:
+  DesignSpace(Scenario base, std::vector<DesignParameter> parameters, RailRule rail);
+  /// The free parameters, in the order of x.
+  const std::vector<DesignParameter>& free() const { return free_; }
+  const std::vector<DesignParameter>& all() const { return all_; }
+  const Scenario& base() const { return base_; }
+  /// The scenario at x (free parameters in order). Does not validate.
+  Scenario Apply(const std::vector<double>& x) const;
+  /// The profile parameters at x.
+  FourLevelProfile ProfileAt(const std::vector<double>& x) const;
+  std::vector<double> InitialPoint() const;
+
+ private:
+  Scenario base_;
+  std::vector<DesignParameter> all_, free_;
+  RailRule rail_;
+};
+
+}  // namespace stepsynth::problems

@@ -1,0 +1,38 @@
+// Problem files (PROBLEM.toml) for `stepsynth optimise`: a base scenario, the
+// free and fixed design parameters, the requirements, and solver options.
+// README.md ("Problem files") documents every key.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "optimize/solver.hpp"
+#include "problems/climb_problem.hpp"
+#include "problems/design_space.hpp"
+
+namespace stepsynth::problems {
+
+enum class Question { kShortestSlider, kMinAccel };
+const char* ToString(Question q);
+
+struct ProblemSpec {
+  std::string name;
+  Question question = Question::kShortestSlider;
+  std::string base_path;                 ///< the base scenario file, as given
+  Scenario base;
+  std::vector<DesignParameter> parameters;
+  Requirements requirements;
+  Objective objective = Objective::kSliderHeight;
+  optimize::Options solver;
+
+  DesignSpace Space() const { return DesignSpace(base, parameters, RailRule{requirements.rail_length_m}); }
+};
+
+/// Reads a problem file; the base scenario path is relative to it. Throws
+/// std::invalid_argument naming the key and the allowed range for bad
+/// content, std::runtime_error if a file cannot be read.
+ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question);
+
+}  // namespace stepsynth::problems

@@ -1,0 +1,342 @@
+#include "problems/questions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "core/result_io.hpp"
+#include "core/scenario_json.hpp"
+#include "core/scenario_toml.hpp"
+#include "core/units.hpp"
+
+namespace stepsynth::problems {
+
+bool Verify(const Scenario& scenario, const Requirements& req, Result* verification, std::string* why) {
+  Scenario tight = scenario;
+  tight.simulation.rtol /= 100.0;
+  tight.simulation.atol /= 100.0;
+  *verification = Simulate(tight);
+  const Result& r = *verification;
+  const Margins& m = r.margins;
+  std::vector<std::string> failed;
+  if (!r.Climbed()) failed.push_back(fmt::format("outcome {}", ToString(r.outcome)));
+  if (!(m.climb_margin_m >= req.climb_margin_m - 1e-9))
+    failed.push_back(fmt::format("climb_margin {:.3f} mm < {:.3f} mm", m.climb_margin_m * 1e3, req.climb_margin_m * 1e3));
+  if (!(m.tip_margin_rad >= 0)) failed.push_back("tip_margin < 0");
+  if (!(m.nose_margin_rad >= 0)) failed.push_back("nose_margin < 0");
+  if (!(m.travel_margin_m >= 0)) failed.push_back("travel_margin < 0");
+  if (req.traction && !(m.traction_margin >= 0)) failed.push_back(fmt::format("traction_margin {:.3f} < 0", m.traction_margin));
+  std::string text;
+  for (const auto& f : failed) text += (text.empty() ? "" : ", ") + f;
+  *why = text;
+  return failed.empty();
+}
+
+Answer SolveProblem(const ProblemSpec& spec) {
+  Answer a;
+  a.spec = spec;
+  const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  a.summary = optimize::Solve(spec.solver, problem);
+  if (a.summary.x.empty()) {
+    a.verdict = "the solver returned no point: " + a.summary.message;
+    a.best = spec.base;
+    return a;
+  }
+  a.best = problem.space().Apply(a.summary.x);
+  a.best.name = spec.name + " (optimised)";
+  a.result = Simulate(a.best);
+  std::string why;
+  a.verified = Verify(a.best, spec.requirements, &a.verification, &why);
+  const std::string objective = spec.objective == Objective::kSliderHeight
+                                    ? fmt::format("slider height {:.2f} mm ({:.3f} in)", a.summary.objective * 1e3,
+                                                  a.summary.objective / 0.0254)
+                                    : fmt::format("{} {:.4g}", ToString(spec.objective), a.summary.objective);
+  if (!a.summary.feasible) {
+    double worst = 0.0;
+    for (size_t i = 0; i < a.summary.constraints.size(); ++i)
+      if (a.summary.constraint_names[i] == a.summary.worst_constraint_name) worst = a.summary.constraints[i];
+    a.verdict = fmt::format(
+        "no design within the bounds met every requirement: at the best point found ({}) the constraint {} is "
+        "violated by {:.4g} (normalised; see the constraint list)",
+        objective, a.summary.worst_constraint_name, -worst);
+  } else if (a.verified) {
+    a.verdict = fmt::format("found: {}, climbs with every requirement met, verified at tolerances 100x tighter",
+                            objective);
+  } else {
+    a.verdict = fmt::format("the optimum ({}) does not survive tolerances 100x tighter: {}", objective, why);
+  }
+  return a;
+}
+
+SweepSpec ParseSweep(const std::string& text) {
+  SweepSpec s;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw std::invalid_argument("--sweep: expected KEY=FROM:TO:STEP, e.g. step.height=1.5in:3.5in:0.25in");
+  s.key = text.substr(0, eq);
+  if (s.key != "step.height") throw std::invalid_argument("--sweep: only step.height can be swept (got \"" + s.key + "\")");
+  const std::string range = text.substr(eq + 1);
+  const auto c1 = range.find(':'), c2 = range.find(':', c1 == std::string::npos ? 0 : c1 + 1);
+  if (c1 == std::string::npos || c2 == std::string::npos) throw std::invalid_argument("--sweep: expected FROM:TO:STEP");
+  s.from = ParseQuantity(range.substr(0, c1), Dimension::kLength, "--sweep from");
+  s.to = ParseQuantity(range.substr(c1 + 1, c2 - c1 - 1), Dimension::kLength, "--sweep to");
+  s.step = ParseQuantity(range.substr(c2 + 1), Dimension::kLength, "--sweep step");
+  if (!(s.step > 0)) throw std::invalid_argument("--sweep: STEP must be > 0");
+  if (!(s.to >= s.from)) throw std::invalid_argument("--sweep: TO must be >= FROM");
+  if ((s.to - s.from) / s.step > 200) throw std::invalid_argument("--sweep: more than 200 points");
+  return s;
+}
+
+std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep) {
+  std::vector<Answer> out;
+  const int n = static_cast<int>(std::floor((sweep.to - sweep.from) / sweep.step + 1e-9)) + 1;
+  for (int i = 0; i < n; ++i) {
+    ProblemSpec s = spec;
+    s.base.step.height_m = sweep.from + i * sweep.step;
+    s.name = fmt::format("{} (step {:.3f} in)", spec.name, s.base.step.height_m / 0.0254);
+    std::cerr << fmt::format("sweep {}/{}: step height {:.3f} in\n", i + 1, n, s.base.step.height_m / 0.0254);
+    try {
+      Validate(s.base);
+    } catch (const std::invalid_argument& e) {
+      Answer a;
+      a.spec = s;
+      a.best = s.base;
+      a.verdict = std::string("invalid at this step height: ") + e.what();
+      out.push_back(a);
+      continue;
+    }
+    out.push_back(SolveProblem(s));
+    if (out.back().summary.status == optimize::Status::kInterrupted) break;
+  }
+  return out;
+}
+
+namespace {
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json BriefResult(const Result& r) {
+  return {{"outcome", ToString(r.outcome)},
+          {"message", r.message},
+          {"margins",
+           {{"climb_margin", Finite(r.margins.climb_margin_m)},
+            {"front_clearance", Finite(r.margins.front_clearance_m)},
+            {"rear_clearance", Finite(r.margins.rear_clearance_m)},
+            {"tip_margin", Finite(r.margins.tip_margin_rad)},
+            {"nose_margin", Finite(r.margins.nose_margin_rad)},
+            {"travel_margin", Finite(r.margins.travel_margin_m)},
+            {"traction_margin", Finite(r.margins.traction_margin)}}}};
+}
+}  // namespace
+
+nlohmann::json AnswerToJson(const Answer& a) {
+  const optimize::Summary& s = a.summary;
+  nlohmann::json vars = nlohmann::json::array();
+  const auto free = a.spec.Space().free();
+  for (size_t i = 0; i < free.size() && i < s.x.size(); ++i) {
+    const DesignParameter& p = free[i];
+    const double span = p.upper - p.lower;
+    vars.push_back({{"name", p.key},
+                    {"unit", SiUnit(FindParameter(p.key)->dimension)},
+                    {"value", s.x[i]},
+                    {"initial", p.initial},
+                    {"lower", p.lower},
+                    {"upper", p.upper},
+                    {"moved", std::abs(s.x[i] - p.initial) > 1e-6 * span},
+                    {"at_bound", std::abs(s.x[i] - p.lower) < 1e-6 * span || std::abs(s.x[i] - p.upper) < 1e-6 * span}});
+  }
+  nlohmann::json fixed = nlohmann::json::array();
+  for (const DesignParameter& p : a.spec.parameters)
+    if (!p.free()) fixed.push_back({{"name", p.key}, {"value", p.initial}});
+  nlohmann::json cons = nlohmann::json::array();
+  for (size_t i = 0; i < s.constraints.size() && i < s.constraint_names.size(); ++i)
+    cons.push_back({{"name", s.constraint_names[i]}, {"value", Finite(s.constraints[i])},
+                    {"active", std::abs(s.constraints[i]) < 1e-3}, {"satisfied", s.constraints[i] >= -1e-7}});
+  nlohmann::json history = nlohmann::json::array();
+  for (const optimize::HistoryEntry& h : s.history)
+    history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(h.objective)},
+                       {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok}});
+  const Requirements& req = a.spec.requirements;
+  const optimize::Options& o = a.spec.solver;
+  return {{"question", ToString(a.spec.question)},
+          {"name", a.spec.name},
+          {"objective", {{"kind", ToString(a.spec.objective)}, {"value", Finite(s.objective)}}},
+          {"status", optimize::ToString(s.status)},
+          {"message", s.message},
+          {"backend", s.backend},
+          {"feasible", s.feasible},
+          {"verified", a.verified},
+          {"verdict", a.verdict},
+          {"evaluations", s.evaluations},
+          {"wall_time", s.wall_time_s},
+          {"variables", vars},
+          {"fixed", fixed},
+          {"constraints", cons},
+          {"history", history},
+          {"problem",
+           {{"base", a.spec.base_path},
+            {"requirements",
+             {{"climb_margin", req.climb_margin_m}, {"accel_limit", req.accel_limit_mps2},
+              {"brake_limit", req.brake_limit_mps2}, {"rail_length", req.rail_length_m}, {"traction", req.traction}}},
+            {"solver",
+             {{"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
+              {"local_algorithm", o.local_algorithm}, {"polish", o.polish}, {"max_evaluations", o.max_evaluations},
+              {"max_time", o.max_time_s}, {"starts", o.starts}, {"seed", o.seed}, {"threads", o.threads}}}}},
+          {"scenario", ScenarioToJson(a.best)},
+          {"scenario_toml", ScenarioToToml(a.best)},
+          {"result", ResultToJson(a.result, a.best)},
+          {"verification", BriefResult(a.verification)}};
+}
+
+std::string Answer::Report() const {
+  std::string out = fmt::format("{} - {}\n{}\n", ToString(spec.question), spec.name, summary.BriefReport());
+  const auto free = spec.Space().free();
+  out += "design:\n";
+  for (size_t i = 0; i < free.size() && i < summary.x.size(); ++i) {
+    const DesignParameter& p = free[i];
+    out += fmt::format("  {:22s} {:12.6g} {:6s} in [{:.4g}, {:.4g}]{}\n", p.key, summary.x[i],
+                       SiUnit(FindParameter(p.key)->dimension), p.lower, p.upper,
+                       (std::abs(summary.x[i] - p.lower) < 1e-6 * (p.upper - p.lower) ||
+                        std::abs(summary.x[i] - p.upper) < 1e-6 * (p.upper - p.lower))
+                           ? "  (at a bound)"
+                           : "");
+  }
+  out += fmt::format("simulation: {}; climb margin {:.2f} mm\n", ToString(result.outcome), result.margins.climb_margin_m * 1e3);
+  out += fmt::format("verification (tolerances / 100): {}; climb margin {:.2f} mm -> {}\n", ToString(verification.outcome),
+                     verification.margins.climb_margin_m * 1e3, verified ? "verified" : "NOT verified");
+  out += "verdict: " + verdict + "\n";
+  return out;
+}
+
+nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& sweep) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const Answer& a : answers) {
+    points.push_back({{"step_height", a.spec.base.step.height_m},
+                      {"feasible", a.summary.feasible},
+                      {"verified", a.verified},
+                      {"objective", a.summary.x.empty() ? nlohmann::json(nullptr) : Finite(a.summary.objective)},
+                      {"verdict", a.verdict},
+                      {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});
+  }
+  return {{"sweep", {{"key", sweep.key}, {"from", sweep.from}, {"to", sweep.to}, {"step", sweep.step}}}, {"frontier", points}};
+}
+
+std::string SweepTable(const std::vector<Answer>& answers) {
+  std::string out = fmt::format("{:>12s}  {:>14s}  {:>9s}  {:>9s}  {}\n", "step [in]", "objective", "feasible", "verified", "verdict");
+  for (const Answer& a : answers) {
+    const bool height = a.spec.objective == Objective::kSliderHeight;
+    const std::string obj = a.summary.x.empty() ? "-"
+                            : height ? fmt::format("{:.3f} in", a.summary.objective / 0.0254)
+                                     : fmt::format("{:.3f} m/s^2", a.summary.objective);
+    out += fmt::format("{:12.3f}  {:>14s}  {:>9s}  {:>9s}  {}\n", a.spec.base.step.height_m / 0.0254, obj,
+                       a.summary.feasible ? "yes" : "no", a.verified ? "yes" : "no", a.verdict);
+  }
+  return out;
+}
+
+Scenario HandTuned(const Scenario& base, double accel_limit_mps2) {
+  Scenario sc = base;
+  const double L = base.robot.wheelbase_m;
+  sc.name = base.name + " (hand-tuned by the thesis's rules)";
+  sc.slider.rest_m = L;                                   // "near the front axle"
+  sc.slider.mass_kg = 0.25 * base.robot.mass_kg;          // "near 25% of the base robot's mass"
+  sc.slider.stiffness_npm = 2.0 * sc.slider.mass_kg * accel_limit_mps2 / L;  // peak deflection ~ reaches the rear axle
+  sc.slider.height_m = base.robot.cog_x_m;                // "as high above the axles as the COG is between the axles"
+  sc.slider.rail_min_m = std::min(base.slider.rail_min_m, sc.slider.rest_m - 1.5 * L);
+  sc.slider.rail_max_m = std::max(base.slider.rail_max_m, sc.slider.rest_m + 0.5 * L);
+  return sc;
+}
+
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(designs_path);
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(fmt::format("{}: not a valid TOML file: {}", designs_path, e.description()));
+  }
+  for (const auto& [k, v] : root) {
+    (void)v;
+    if (k.str() != "design" && k.str() != "common")
+      throw std::invalid_argument(fmt::format("{}: {}: unknown key; allowed: common, design", designs_path, k.str()));
+  }
+  const std::filesystem::path dir = std::filesystem::path(designs_path).parent_path();
+  std::optional<double> step_height;
+  if (const toml::table* c = root["common"].as_table()) {
+    for (const auto& [k, v] : *c)
+      if (k.str() != "step_height")
+        throw std::invalid_argument(fmt::format("{}: common.{}: unknown key; allowed: step_height", designs_path, k.str()));
+    if (auto* n = c->get("step_height")) {
+      step_height = n->is_string() ? ParseQuantity(n->as_string()->get(), Dimension::kLength, "common.step_height")
+                                   : n->value<double>().value_or(NAN);
+    }
+  }
+  const toml::array* designs = root["design"].as_array();
+  if (!designs || designs->empty()) throw std::invalid_argument(designs_path + ": design: at least one [[design]] table is needed");
+  std::vector<ComparedDesign> out;
+  int index = 0;
+  for (const toml::node& node : *designs) {
+    ++index;
+    const toml::table* t = node.as_table();
+    const std::string where = fmt::format("{}: design[{}]", designs_path, index);
+    if (!t) throw std::invalid_argument(where + ": expected a table");
+    for (const auto& [k, v] : *t)
+      if (k.str() != "name" && k.str() != "scenario" && k.str() != "hand_tuned" && k.str() != "accel_limit")
+        throw std::invalid_argument(fmt::format("{}.{}: unknown key; allowed: name, scenario, hand_tuned, accel_limit", where, k.str()));
+    ComparedDesign d;
+    const auto scen = (*t)["scenario"].value<std::string>();
+    const auto hand = (*t)["hand_tuned"].value<std::string>();
+    if (scen.has_value() == hand.has_value()) throw std::invalid_argument(where + ": give exactly one of scenario = FILE or hand_tuned = FILE");
+    if (scen) {
+      d.scenario = LoadScenarioToml(dir / *scen);
+      d.source = *scen;
+    } else {
+      double accel = 0.5 * kStandardGravity;
+      if (auto* n = t->get("accel_limit"))
+        accel = n->is_string() ? ParseQuantity(n->as_string()->get(), Dimension::kAcceleration, "accel_limit")
+                               : n->value<double>().value_or(NAN);
+      d.scenario = HandTuned(LoadScenarioToml(dir / *hand), accel);
+      d.source = "hand-tuned from " + *hand;
+    }
+    d.name = (*t)["name"].value_or(d.scenario.name);
+    if (step_height) d.scenario.step.height_m = *step_height;
+    Validate(d.scenario);
+    out.push_back(std::move(d));
+  }
+  for (ComparedDesign& d : out) d.result = Simulate(d.scenario);
+  return out;
+}
+
+std::string CompareTable(const std::vector<ComparedDesign>& designs) {
+  std::string out = fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s}\n", "design",
+                                "outcome", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction");
+  out += fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s}\n", "", "", "", "", "",
+                     "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "");
+  for (const ComparedDesign& d : designs) {
+    const Margins& m = d.result.margins;
+    out += fmt::format("{:34.34s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f}\n", d.name,
+                       ToString(d.result.outcome), d.scenario.slider.height_m / 0.0254,
+                       d.scenario.slider.mass_kg / 0.45359237, d.scenario.slider.stiffness_npm,
+                       d.scenario.profile.PeakAbsAcceleration(), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
+                       m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin);
+  }
+  return out;
+}
+
+nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
+  nlohmann::json arr = nlohmann::json::array();
+  for (const ComparedDesign& d : designs) {
+    arr.push_back({{"name", d.name},
+                   {"source", d.source},
+                   {"slider_height", d.scenario.slider.height_m},
+                   {"slider_mass", d.scenario.slider.mass_kg},
+                   {"stiffness", d.scenario.slider.stiffness_npm},
+                   {"peak_accel", d.scenario.profile.PeakAbsAcceleration()},
+                   {"result", ResultToJson(d.result, d.scenario)}});
+  }
+  return {{"designs", arr}};
+}
+
+}  // namespace stepsynth::problems

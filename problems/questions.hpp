@@ -1,0 +1,67 @@
+// The questions users ask stepsynth, as functions: the shortest slider that
+// climbs, the least acceleration profile that climbs, the frontier over step
+// heights, and a side-by-side comparison of designs. Each answer is verified
+// by re-simulating at tolerances 100x tighter and carries its scenario.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+#include "optimize/solver.hpp"
+#include "problems/problem_spec.hpp"
+
+namespace stepsynth::problems {
+
+struct Answer {
+  ProblemSpec spec;
+  optimize::Summary summary;
+  Scenario best;               ///< the optimum as a scenario `stepsynth simulate` accepts unchanged
+  Result result;               ///< at the scenario's tolerances
+  Result verification;         ///< at tolerances 100x tighter
+  bool verified = false;       ///< the verification climbs with every requirement met
+  std::string verdict;         ///< one sentence: what was found, or which constraint could not be met and by how much
+
+  std::string Report() const;
+};
+
+/// Solves the problem (spec.solver says how) and verifies the answer.
+Answer SolveProblem(const ProblemSpec& spec);
+
+/// Re-simulates at rtol and atol / 100: climbed, and every requirement met?
+bool Verify(const Scenario& scenario, const Requirements& req, Result* verification, std::string* why);
+
+/// `--sweep step.height=FROM:TO:STEP`: one answer per step height.
+struct SweepSpec {
+  std::string key = "step.height";
+  double from = 0.0, to = 0.0, step = 0.0;  ///< SI
+};
+SweepSpec ParseSweep(const std::string& text);
+std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep);
+
+nlohmann::json AnswerToJson(const Answer& answer);
+nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& sweep);
+std::string SweepTable(const std::vector<Answer>& answers);
+
+/// The thesis's hand-tuning starting point (end of Section 2.9) applied to a
+/// base robot: rest position at the front axle, slider mass 25% of the base,
+/// stiffness so that the peak deflection under the available acceleration
+/// (2 m a / k for a step input) reaches the rear axle, slider as high above
+/// the axles as the base COG is ahead of the rear axle. Profile and step kept.
+Scenario HandTuned(const Scenario& base, double accel_limit_mps2);
+
+/// `stepsynth compare DESIGNS.toml`: several designs on the same step.
+struct ComparedDesign {
+  std::string name;
+  std::string source;          ///< file, or "hand-tuned from FILE"
+  Scenario scenario;
+  Result result;
+};
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path);
+std::string CompareTable(const std::vector<ComparedDesign>& designs);
+nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs);
+
+}  // namespace stepsynth::problems
