@@ -1,0 +1,219 @@
+// Specification of the design questions: the problem over simulations, its
+// files, verification, infeasibility reporting, and both back-ends against a
+// dense grid search on a two-variable slice of the real problem.
+#include "problems/questions.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "core/scenario_toml.hpp"
+#include "tests/core/test_scenarios.hpp"
+
+namespace stepsynth::problems {
+namespace {
+
+constexpr double kInch = 0.0254;
+
+Requirements ClimberLimits() {
+  Requirements req;
+  req.climb_margin_m = 0.002;
+  req.accel_limit_mps2 = req.brake_limit_mps2 = 0.7 * kStandardGravity;
+  return req;
+}
+
+/// Slider height and start gap free, everything else the climbing design.
+ProblemSpec HeightGapSlice() {
+  ProblemSpec spec;
+  spec.name = "height/gap slice";
+  spec.base = testing::Climber();
+  spec.parameters = {{"slider.height", 0.20, 0.28, 0.2475}, {"step.gap", 0.33, 0.45, 0.3855}};
+  spec.requirements = ClimberLimits();
+  spec.objective = Objective::kSliderHeight;
+  spec.solver.progress = false;
+  return spec;
+}
+
+bool Feasible(const optimize::Evaluation& e) {
+  if (!e.ok) return false;
+  for (double c : e.constraints)
+    if (c < 0) return false;
+  return true;
+}
+
+TEST(DesignSpace, AppliesFreeAndFixedParametersAndTheFourLevelProfile) {
+  std::vector<DesignParameter> ps = {{"slider.height", 0.1, 0.3, 0.2},   {"slider.mass", 1.0, 1.0, 1.0},
+                                     {"profile.accel", 0, 5, 4},         {"profile.accel_time", 0.1, 0.5, 0.3},
+                                     {"profile.brake", 3, 3, 3},         {"profile.brake_time", 0.2, 0.2, 0.2},
+                                     {"profile.reaccel", -1, 1, 0.5},    {"profile.reaccel_time", 0.4, 0.4, 0.4}};
+  const DesignSpace space(testing::ThesisFinal(), ps, RailRule{0.4});
+  ASSERT_EQ(space.free().size(), 4u);
+  const Scenario sc = space.Apply({0.25, 4.5, 0.3, 0.5});
+  EXPECT_DOUBLE_EQ(sc.slider.height_m, 0.25);
+  EXPECT_DOUBLE_EQ(sc.slider.mass_kg, 1.0);
+  EXPECT_DOUBLE_EQ(sc.profile.Acceleration(0.1), 4.5);
+  EXPECT_DOUBLE_EQ(sc.profile.Acceleration(0.4), -3.0);
+  EXPECT_DOUBLE_EQ(sc.profile.Acceleration(0.7), 0.5);
+  EXPECT_DOUBLE_EQ(sc.profile.Acceleration(2.0), 0.0);
+  EXPECT_DOUBLE_EQ(sc.slider.rail_max_m - sc.slider.rail_min_m, 0.4);
+  EXPECT_NEAR(space.ProfileAt({0.25, 4.5, 0.3, 0.5}).PeakAbs(), 4.5, 1e-12);
+}
+
+TEST(ClimbProblem, TheClimbingDesignIsFeasibleAndTheThesisDesignIsNot) {
+  const ProblemSpec spec = HeightGapSlice();
+  const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  EXPECT_TRUE(Feasible(problem.Evaluate({0.2475, 0.3855})));
+  EXPECT_EQ(problem.ConstraintNames().front(), "climbed");
+  const optimize::Evaluation low = problem.Evaluate({0.20, 0.3855});
+  EXPECT_FALSE(Feasible(low));
+  EXPECT_DOUBLE_EQ(problem.Evaluate({0.21, 0.4}).objective, 0.21);
+}
+
+TEST(Verify, ReSimulatesAtTighterTolerances) {
+  Result verification;
+  std::string why;
+  EXPECT_TRUE(Verify(testing::Climber(), ClimberLimits(), &verification, &why)) << why;
+  EXPECT_EQ(verification.outcome, Outcome::kClimbed);
+  EXPECT_FALSE(Verify(testing::ThesisFinal(), ClimberLimits(), &verification, &why));
+  EXPECT_NE(why.find("outcome"), std::string::npos);
+}
+
+class BackendsOnASliceOfTheRealProblem : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // Dense grid: the lowest feasible slider height over the slice.
+    const ProblemSpec spec = HeightGapSlice();
+    const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+    grid_best_ = INFINITY;
+    for (int i = 0; i <= 40; ++i)
+      for (int j = 0; j <= 30; ++j) {
+        const std::vector<double> x = {0.20 + 0.08 * i / 40, 0.33 + 0.12 * j / 30};
+        if (Feasible(problem.Evaluate(x))) grid_best_ = std::min(grid_best_, x[0]);
+      }
+  }
+  static double grid_best_;
+};
+double BackendsOnASliceOfTheRealProblem::grid_best_ = INFINITY;
+
+TEST_F(BackendsOnASliceOfTheRealProblem, NloptGlobalSearchFindsTheGridOptimumWithinOnePercent) {
+  ASSERT_TRUE(std::isfinite(grid_best_));
+  ProblemSpec spec = HeightGapSlice();
+  spec.solver.backend = optimize::Backend::kNlopt;
+  spec.solver.algorithm = "GN_ISRES";
+  spec.solver.max_evaluations = 800;
+  spec.solver.seed = 3;
+  const Answer a = SolveProblem(spec);
+  ASSERT_TRUE(a.summary.feasible) << a.summary.FullReport();
+  EXPECT_TRUE(a.verified) << a.verdict;
+  EXPECT_LT(a.summary.objective, grid_best_ * 1.01) << a.Report();
+  EXPECT_GT(a.summary.objective, grid_best_ * 0.97) << "below the grid's optimum by more than its spacing";
+}
+
+TEST_F(BackendsOnASliceOfTheRealProblem, IpoptFromAFeasibleStartStaysFeasibleAndDoesNotGetWorse) {
+  // Ipopt needs smooth constraints; the climb indicator is not. From the
+  // feasible climbing design it must return a feasible point no higher than
+  // the start (the difference to the grid optimum is reported, not hidden).
+  ProblemSpec spec = HeightGapSlice();
+  spec.solver.backend = optimize::Backend::kIpopt;
+  spec.solver.max_evaluations = 400;
+  const Answer a = SolveProblem(spec);
+  ASSERT_FALSE(a.summary.x.empty()) << a.summary.FullReport();
+  EXPECT_TRUE(a.summary.feasible) << a.summary.FullReport();
+  EXPECT_LE(a.summary.objective, 0.2475 + 1e-9);
+  RecordProperty("ipopt_objective", std::to_string(a.summary.objective));
+  RecordProperty("grid_optimum", std::to_string(grid_best_));
+}
+
+TEST(SolveProblem, AnImpossibleProblemIsReportedInfeasibleWithTheViolatedConstraint) {
+  ProblemSpec spec = HeightGapSlice();
+  spec.parameters = {{"slider.height", 0.03, 0.06, 0.05}};  // a 1-2 in slider cannot climb
+  spec.solver.algorithm = "LN_COBYLA";
+  spec.solver.max_evaluations = 40;
+  const Answer a = SolveProblem(spec);
+  EXPECT_FALSE(a.summary.feasible);
+  EXPECT_EQ(a.summary.status, optimize::Status::kInfeasible) << a.summary.FullReport();
+  EXPECT_FALSE(a.verified);
+  EXPECT_NE(a.verdict.find("no design within the bounds"), std::string::npos) << a.verdict;
+  EXPECT_NE(a.verdict.find(a.summary.worst_constraint_name), std::string::npos);
+  EXPECT_FALSE(a.summary.worst_constraint_name.empty());
+}
+
+TEST(SolveProblem, TheAnswerIsAScenarioThatSimulatesToTheSameOutcome) {
+  ProblemSpec spec = HeightGapSlice();
+  spec.solver.algorithm = "LN_COBYLA";
+  spec.solver.max_evaluations = 60;
+  const Answer a = SolveProblem(spec);
+  const nlohmann::json j = AnswerToJson(a);
+  for (const char* key : {"question", "status", "feasible", "verified", "verdict", "variables", "constraints",
+                          "history", "scenario", "scenario_toml", "result", "verification", "problem"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  const std::string toml = j["scenario_toml"].get<std::string>();
+  const Scenario back = ParseScenarioToml(toml, "answer");
+  EXPECT_EQ(Simulate(back).outcome, a.result.outcome);
+}
+
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST(ProblemFiles, BadContentNamesTheKey) {
+  const std::string dir = ::testing::TempDir();
+  const std::string base = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
+  auto expect_error = [&](const std::string& body, const std::string& key) {
+    const std::string path = dir + "/problem.toml";
+    WriteText(path, "base = \"" + base + "\"\n" + body);
+    try {
+      LoadProblemToml(path, Question::kShortestSlider);
+      ADD_FAILURE() << "no error for " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error("[variables]\n\"slider.colour\" = [1, 2]\n", "variables.slider.colour");
+  expect_error("[variables]\n\"slider.height\" = [\"9 in\", \"5 in\"]\n", "variables.slider.height");
+  expect_error("[variables]\n\"slider.height\" = [\"5 in\", \"9 in\", \"12 in\"]\n", "variables.slider.height");
+  expect_error("[requirements]\naccel_limit = \"0.5 g\"\n[variables]\n\"profile.accel\" = [0, \"0.7 g\", 1]\n", "variables.profile.accel");
+  expect_error("[requirements]\nclimb_margin = \"-1 mm\"\n[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n", "requirements.climb_margin");
+  expect_error("[solver]\nmax_evaluations = -5\n[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n", "max_evaluations");
+  expect_error("[varaibles]\n", "varaibles");
+}
+
+TEST(ProblemFiles, EveryBundledProblemLoads) {
+  for (const char* name : {"shortest_slider.toml", "shortest_slider_0.5g.toml", "shortest_slider_tall_step.toml"})
+    EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name, Question::kShortestSlider)) << name;
+  EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/min_accel.toml", Question::kMinAccel));
+}
+
+TEST(HandTuned, FollowsTheThesisRules) {
+  const Scenario base = testing::ThesisFinal();
+  const double a = 0.5 * kStandardGravity;
+  const Scenario h = HandTuned(base, a);
+  EXPECT_DOUBLE_EQ(h.slider.rest_m, base.robot.wheelbase_m);
+  EXPECT_DOUBLE_EQ(h.slider.mass_kg, 0.25 * base.robot.mass_kg);
+  EXPECT_NEAR(2.0 * h.slider.mass_kg * a / h.slider.stiffness_npm, base.robot.wheelbase_m, 1e-12);
+  EXPECT_DOUBLE_EQ(h.slider.height_m, base.robot.cog_x_m);
+  EXPECT_NO_THROW(Validate(h));
+}
+
+TEST(Compare, TheBundledComparisonSetsTheDesignsSideBySide) {
+  const auto designs = LoadAndCompare(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/compare.toml");
+  ASSERT_EQ(designs.size(), 3u);
+  EXPECT_FALSE(designs[0].result.Climbed());  // the thesis's design, as built
+  EXPECT_TRUE(designs[2].result.Climbed());   // the searched design
+  const std::string table = CompareTable(designs);
+  EXPECT_NE(table.find("thesis final"), std::string::npos);
+  EXPECT_EQ(CompareToJson(designs)["designs"].size(), 3u);
+}
+
+TEST(Sweep, ParsesUnitsAndRejectsBadRanges) {
+  const SweepSpec s = ParseSweep("step.height=1.5in:3.5in:0.25in");
+  EXPECT_NEAR(s.from, 1.5 * kInch, 1e-12);
+  EXPECT_NEAR(s.to, 3.5 * kInch, 1e-12);
+  EXPECT_NEAR(s.step, 0.25 * kInch, 1e-12);
+  EXPECT_THROW(ParseSweep("slider.mass=1:2:0.1"), std::invalid_argument);
+  EXPECT_THROW(ParseSweep("step.height=2in:1in:0.1in"), std::invalid_argument);
+  EXPECT_THROW(ParseSweep("step.height=1in:2in:0in"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepsynth::problems
