@@ -76,12 +76,14 @@ TEST(Outcomes, StalledWhenBrakingStopsTheRobotBeforeTheStep) {
 }
 
 TEST(Outcomes, FellBackWhenTheRearRisesAboveTheTopButDropsBehindTheRiser) {
-  // The climber braking so long that it stops on its front wheels with the
-  // rear up, short of the riser, and never re-accelerating.
-  const Result r = Simulate(Climber(/*brake_time=*/0.23, /*reaccel=*/-1.0));
-  EXPECT_TRUE(r.outcome == Outcome::kFellBack || r.outcome == Outcome::kStalled ||
-              r.outcome == Outcome::kFlippedForward)
-      << r.FullReport();
+  // Found by the random search at 0.7 g: the brake holds the robot straddling
+  // the step, the slider pops the rear wheels above the top, and they drop
+  // back behind the riser.
+  const Result r = Simulate(testing::SearchedDesign(1.8170, 116.525, 1.3428, 3.2368, 11.6510, 0.3973, 0.2929,
+                                                    0.7 * 9.80665, 0.2355, 0.4991, 5.7309, 0.1981));
+  EXPECT_EQ(r.outcome, Outcome::kFellBack) << r.FullReport();
+  EXPECT_TRUE(HasEvent(r, "rear_liftoff"));
+  EXPECT_TRUE(HasEvent(r, "rear_landing_ground"));
 }
 
 TEST(Outcomes, TimeoutOnLevelGroundWithNothingHappening) {

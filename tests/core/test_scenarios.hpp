@@ -53,6 +53,31 @@ inline Scenario Climber(double brake_time = 0.23, double reaccel = 5.8) {
   return sc;
 }
 
+/// A design of the random search (all-wheel drive, four-level profile at
+/// +/- accel): slider in lb / N/m / N s/m / in, gap m, speed m/s, times s.
+inline Scenario SearchedDesign(double mass_lb, double k, double b, double rest_in, double height_in, double gap,
+                               double v0, double accel, double t1, double t2, double reaccel, double t3) {
+  constexpr double kInch = 0.0254, kPound = 0.45359237;
+  Scenario sc;
+  sc.name = "searched";
+  sc.robot.drive = DriveLayout::kAll;
+  sc.slider.mass_kg = mass_lb * kPound;
+  sc.slider.stiffness_npm = k;
+  sc.slider.damping_nspm = b;
+  sc.slider.rest_m = rest_in * kInch;
+  sc.slider.height_m = height_in * kInch;
+  sc.slider.rail_min_m = -6 * kInch;
+  sc.slider.rail_max_m = 12 * kInch;
+  sc.slider.inertia_kgm2 = 0.0;
+  sc.step.gap_m = gap;
+  sc.start_speed_mps = v0;
+  const double e1 = t1, e2 = e1 + t2, e3 = e2 + t3;
+  sc.profile = AccelerationProfile(
+      {{0.0, accel}, {e1, accel}, {e1 + 1e-3, -accel}, {e2, -accel}, {e2 + 1e-3, reaccel}, {e3, reaccel}, {e3 + 1e-3, 0.0}});
+  sc.simulation.sample_rate_hz = 0.0;
+  return sc;
+}
+
 /// Lossless variant: no damper, no rail friction.
 inline Scenario Lossless(Scenario sc) {
   sc.slider.damping_nspm = 0.0;
