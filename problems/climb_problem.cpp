@@ -16,6 +16,31 @@ const char* ToString(Objective o) {
   return "?";
 }
 
+std::vector<std::string> ClimbStagesReached(const Result& r) {
+  // Each stage is an event kind; a pop-up lift counts only after the front is on the top.
+  const char* kinds[] = {"front_liftoff", "front_over_riser", "front_landing_top", "rear_liftoff", "rear_over_riser",
+                         "rear_landing_top"};
+  const char* names[] = {"front lifts", "front over the riser", "front on the top", "rear pops up",
+                         "rear over the riser", "rear on the top"};
+  std::vector<std::string> reached;
+  bool front_on_top = false;
+  for (int stage = 0; stage < 6; ++stage) {
+    bool found = false;
+    for (const Event& e : r.events) {
+      if (e.kind == "front_landing_top") front_on_top = true;
+      if (e.kind == kinds[stage] && (stage != 3 || front_on_top)) found = true;
+    }
+    if (!found) break;
+    reached.push_back(names[stage]);
+  }
+  return reached;
+}
+
+double ClimbProgressConstraint(const Result& r) {
+  if (r.Climbed()) return 0.0;
+  return -1.0 + 0.9 * static_cast<double>(ClimbStagesReached(r).size()) / 6.0;
+}
+
 ClimbProblem::ClimbProblem(DesignSpace space, Objective objective, Requirements requirements)
     : space_(std::move(space)), objective_(objective), requirements_(requirements) {}
 
@@ -59,7 +84,7 @@ optimize::Evaluation ClimbProblem::Assess(const std::vector<double>& x, const Re
   }
   auto finite = [](double v, double cap) { return std::isfinite(v) ? v : cap; };
   const Margins& m = r.margins;
-  e.constraints.push_back(r.Climbed() ? 0.0 : -1.0);
+  e.constraints.push_back(ClimbProgressConstraint(r));
   e.constraints.push_back(finite((m.climb_margin_m - requirements_.climb_margin_m) / 0.01, 10.0));
   e.constraints.push_back(m.tip_margin_rad);
   e.constraints.push_back(m.nose_margin_rad);

@@ -28,9 +28,18 @@ struct Requirements {
   bool traction = true;            ///< require traction_margin >= 0 (tire friction of the base robot)
 };
 
+/// Stages of a climb reached in a run (see ClimbProblem), in order, and their names;
+/// the `climbed` constraint value of that run.
+std::vector<std::string> ClimbStagesReached(const Result& result);
+double ClimbProgressConstraint(const Result& result);
+
 /// Constraint names, in order. Each value is normalised to O(1) and feasible when >= 0:
-///   climbed        0 if the run's outcome is `climbed`, else -1 (an indicator:
-///                  outcomes are discrete; the margins below carry the gradient)
+///   climbed        0 if the run's outcome is `climbed`; otherwise -1 + 0.9 *
+///                  (stages of the climb reached) / 6, the stages being: front
+///                  lifts, front over the riser line, front on the top, rear lifts
+///                  in a pop-up, rear over the riser line, rear on the top. A
+///                  staircase, so that searches see progress; the margins below
+///                  carry the gradient near a climb.
 ///   climb_margin   (climb_margin - required) / 1 cm
 ///   tip_margin     rad
 ///   nose_margin    rad

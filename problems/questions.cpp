@@ -60,10 +60,13 @@ Answer SolveProblem(const ProblemSpec& spec) {
     double worst = 0.0;
     for (size_t i = 0; i < a.summary.constraints.size(); ++i)
       if (a.summary.constraint_names[i] == a.summary.worst_constraint_name) worst = a.summary.constraints[i];
+    std::string stages;
+    for (const std::string& st : ClimbStagesReached(a.result)) stages += (stages.empty() ? "" : ", ") + st;
     a.verdict = fmt::format(
         "no design within the bounds met every requirement: at the best point found ({}) the constraint {} is "
-        "violated by {:.4g} (normalised; see the constraint list)",
-        objective, a.summary.worst_constraint_name, -worst);
+        "violated by {:.4g} (normalised; see the constraint list); that run ended {} having reached: {}",
+        objective, a.summary.worst_constraint_name, -worst, ToString(a.result.outcome),
+        stages.empty() ? "no stage of the climb" : stages);
   } else if (a.verified) {
     a.verdict = fmt::format("found: {}, climbs with every requirement met, verified at tolerances 100x tighter",
                             objective);
