@@ -134,6 +134,25 @@ void Validate(const Scenario& s) {
   Positive("simulation.friction_smoothing", o.friction_smoothing_mps, "m/s");
   if (o.max_events < 1) Fail("simulation.max_events", o.max_events, "", "must be >= 1");
   NonNegative("simulation.zeno_velocity", o.zeno_velocity_mps, "m/s");
+
+  const ThesisOptions& th = s.thesis;
+  Positive("thesis.tire_stiffness", th.tire_stiffness_npm, "N/m");
+  NonNegative("thesis.tire_damping", th.tire_damping_nspm, "N s/m");
+  if (th.inertia_rear_kgm2) Positive("thesis.inertia_rear", *th.inertia_rear_kgm2, "kg m^2");
+  if (th.inertia_front_kgm2) Positive("thesis.inertia_front", *th.inertia_front_kgm2, "kg m^2");
+  if (th.inertia == ThesisInertia::kGiven && !(th.inertia_rear_kgm2 && th.inertia_front_kgm2)) {
+    throw std::invalid_argument(
+        "thesis.inertia = \"given\": needs both thesis.inertia_rear and thesis.inertia_front");
+  }
+  if (th.pop_theta_rad) {
+    Finite("thesis.pop_theta", *th.pop_theta_rad, "rad");
+    if (!(*th.pop_theta_rad > 0.0 && *th.pop_theta_rad < kHalfPi)) {
+      Fail("thesis.pop_theta", *th.pop_theta_rad, "rad", "must be in (0, pi/2) rad");
+    }
+  }
+  Positive("thesis.pop_tolerance", th.pop_tolerance_rad, "rad");
+  Finite("thesis.pop_rate", th.pop_rate_radps, "rad/s");
+  NonNegative("thesis.sign_deadband", th.sign_deadband_mps, "m/s");
 }
 
 const char* ToString(DriveLayout d) {
@@ -181,6 +200,15 @@ const char* ToString(TractionTorque t) {
   switch (t) {
     case TractionTorque::kExact: return "exact";
     case TractionTorque::kSimple: return "simple";
+  }
+  return "?";
+}
+
+const char* ToString(ThesisInertia i) {
+  switch (i) {
+    case ThesisInertia::kBy7: return "by7";
+    case ThesisInertia::kBox: return "box";
+    case ThesisInertia::kGiven: return "given";
   }
   return "?";
 }

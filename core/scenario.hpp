@@ -81,6 +81,37 @@ enum class ImpactModel { kComplementarity, kSimple };
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
 
+/// How the `thesis` model computes the moments of inertia J1 (about the rear
+/// axle) and J2 (about the front axle) of Appendix B. kBy7: the program's
+/// calc_I_M1_by7 / calc_I_M2_by7 component sums (the final robot, slider at
+/// 7 in), J = I_M + I_m + m L_b^2. kBox: the program's other branch,
+/// J1 = M L_a^2 + m L_b^2 + M (L^2 + h^2) / 12 (no I_m). kGiven: I_M1 and I_M2
+/// from thesis.inertia_rear / thesis.inertia_front, J = I_M + I_m + m L_b^2.
+enum class ThesisInertia { kBy7, kBox, kGiven };
+
+/// The `thesis` model family's own parameters (the [thesis] table). Defaults
+/// are the Appendix B program's. The switches after `sign_deadband_mps` take
+/// one of the thesis's modelling differences out of its equations (defaults:
+/// the thesis as published); docs/validation.md uses them one at a time.
+struct ThesisOptions {
+  double tire_stiffness_npm = 2500.0;        ///< K_tire
+  double tire_damping_nspm = 50.0;           ///< B_tire
+  ThesisInertia inertia = ThesisInertia::kBy7;
+  std::optional<double> inertia_rear_kgm2;   ///< I_M1 about the rear axle (kGiven)
+  std::optional<double> inertia_front_kgm2;  ///< I_M2 about the front axle (kGiven)
+  /// track_pop_theta; unset: asin(step.height / robot.wheelbase).
+  std::optional<double> pop_theta_rad;
+  double pop_tolerance_rad = 0.01;           ///< |theta - pop_theta| < this ...
+  double pop_rate_radps = 0.001;             ///< ... and theta_dot <= this starts the pop-up
+  double sign_deadband_mps = 0.001;          ///< sign(delta_dot) = 0 below this speed
+  bool slider_in_inertia = true;   ///< J includes m L_b^2 (m L_d^2): the slider as if welded
+  bool extra_inertia_term = true;  ///< the "- m alpha L_a^2" / "- M alpha L_c^2" torque term
+  bool coriolis = false;           ///< add the missing -2 m theta_dot delta_dot to the rail normal force
+  bool tire_compliance = true;     ///< false: the program's commented-out rigid-tire lines
+  bool step_geometry = false;      ///< true: pop-up only over the step top; riser/corner contact blocks
+  bool operator==(const ThesisOptions&) const = default;
+};
+
 struct SimulationOptions {
   ModelFamily model = ModelFamily::kRigid;
   IntegratorKind integrator = IntegratorKind::kCvode;
@@ -114,6 +145,7 @@ struct Scenario {
   double start_speed_mps = 0.2;              ///< forward speed at t = 0
   InitialState initial;
   SimulationOptions simulation;
+  ThesisOptions thesis;                      ///< used only by simulation.model = "thesis"
 
   /// World x of the riser, with the rear axle at x = 0 at t = 0.
   double RiserX() const { return robot.wheelbase_m + robot.wheel_radius_m + step.gap_m; }
@@ -131,5 +163,6 @@ const char* ToString(IntegratorKind i);
 const char* ToString(CvodeMethod m);
 const char* ToString(ImpactModel m);
 const char* ToString(TractionTorque t);
+const char* ToString(ThesisInertia i);
 
 }  // namespace stepsynth

@@ -74,6 +74,23 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       {"max_events", o.max_events},
       {"zeno_velocity", o.zeno_velocity_mps},
   };
+  const ThesisOptions& th = s.thesis;
+  j["thesis"] = {
+      {"tire_stiffness", th.tire_stiffness_npm},
+      {"tire_damping", th.tire_damping_nspm},
+      {"inertia", ToString(th.inertia)},
+      {"inertia_rear", th.inertia_rear_kgm2 ? json(*th.inertia_rear_kgm2) : json(nullptr)},
+      {"inertia_front", th.inertia_front_kgm2 ? json(*th.inertia_front_kgm2) : json(nullptr)},
+      {"pop_theta", th.pop_theta_rad ? json(*th.pop_theta_rad) : json(nullptr)},
+      {"pop_tolerance", th.pop_tolerance_rad},
+      {"pop_rate", th.pop_rate_radps},
+      {"sign_deadband", th.sign_deadband_mps},
+      {"slider_in_inertia", th.slider_in_inertia},
+      {"extra_inertia_term", th.extra_inertia_term},
+      {"coriolis", th.coriolis},
+      {"tire_compliance", th.tire_compliance},
+      {"step_geometry", th.step_geometry},
+  };
   return j;
 }
 

@@ -64,6 +64,21 @@
 // | simulation.friction_smoothing | speed                         | 1e-4 m/s                        |
 // | simulation.max_events         | integer >= 1                  | 1000                            |
 // | simulation.zeno_velocity      | speed >= 0                    | 0.01 m/s                        |
+// | [thesis]                      | table, optional (model thesis)|                                 |
+// | thesis.tire_stiffness         | stiffness (K_tire)            | 2500 N/m                        |
+// | thesis.tire_damping           | damping (B_tire)              | 50 N s/m                        |
+// | thesis.inertia                | "by7" / "box" / "given"       | "by7"                           |
+// | thesis.inertia_rear           | inertia (I_M1, rear axle)     | required with "given"           |
+// | thesis.inertia_front          | inertia (I_M2, front axle)    | required with "given"           |
+// | thesis.pop_theta              | angle (track_pop_theta)       | asin(step.height / wheelbase)   |
+// | thesis.pop_tolerance          | angle                         | 0.01 rad                        |
+// | thesis.pop_rate               | angular speed                 | 0.001 rad/s                     |
+// | thesis.sign_deadband          | speed                         | 0.001 m/s                       |
+// | thesis.slider_in_inertia      | boolean                       | true (as published)             |
+// | thesis.extra_inertia_term     | boolean                       | true (as published)             |
+// | thesis.coriolis               | boolean                       | false (as published)            |
+// | thesis.tire_compliance        | boolean                       | true (as published)             |
+// | thesis.step_geometry          | boolean                       | false (as published)            |
 //
 // The profile is either `knots` (piecewise linear, times strictly increasing,
 // constant before the first and after the last knot) or the template keys
@@ -364,8 +379,8 @@ AccelerationProfile ReadProfile(const Locator& loc, const Section& p) {
 
 Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   // Root: `name` and the tables.
-  static constexpr std::string_view kTables[] = {"robot",   "slider",  "step",
-                                                 "profile", "initial", "simulation"};
+  static constexpr std::string_view kTables[] = {"robot",   "slider",  "step",      "profile",
+                                                 "initial", "simulation", "thesis"};
   for (auto&& [k, v] : root) {
     if (k.str() == "name") continue;
     bool is_known_table = false;
@@ -380,7 +395,7 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
                                      k.str(), JoinNames(kTables)));
   }
   Section top(loc, &root, "", {"name", "robot", "slider", "step", "profile", "initial",
-                               "simulation"});
+                               "simulation", "thesis"});
 
   Scenario s;
   if (auto name = top.String("name")) s.name = *name;
@@ -479,6 +494,29 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
       sim.Quantity("friction_smoothing", Dimension::kSpeed, o.friction_smoothing_mps);
   o.max_events = sim.Int("max_events", o.max_events);
   o.zeno_velocity_mps = sim.Quantity("zeno_velocity", Dimension::kSpeed, o.zeno_velocity_mps);
+
+  // [thesis]: the thesis model family's own parameters (core/thesis_model.hpp).
+  Section thesis(loc, SubTable(loc, root, "thesis"), "thesis",
+                 {"tire_stiffness", "tire_damping", "inertia", "inertia_rear", "inertia_front",
+                  "pop_theta", "pop_tolerance", "pop_rate", "sign_deadband", "slider_in_inertia",
+                  "extra_inertia_term", "coriolis", "tire_compliance", "step_geometry"});
+  ThesisOptions& th = s.thesis;
+  th.tire_stiffness_npm =
+      thesis.Quantity("tire_stiffness", Dimension::kStiffness, th.tire_stiffness_npm);
+  th.tire_damping_nspm = thesis.Quantity("tire_damping", Dimension::kDamping, th.tire_damping_nspm);
+  th.inertia = thesis.Enum("inertia", {ThesisInertia::kBy7, ThesisInertia::kBox,
+                                       ThesisInertia::kGiven}, th.inertia);
+  th.inertia_rear_kgm2 = thesis.OptionalQuantity("inertia_rear", Dimension::kInertia);
+  th.inertia_front_kgm2 = thesis.OptionalQuantity("inertia_front", Dimension::kInertia);
+  th.pop_theta_rad = thesis.OptionalQuantity("pop_theta", Dimension::kAngle);
+  th.pop_tolerance_rad = thesis.Quantity("pop_tolerance", Dimension::kAngle, th.pop_tolerance_rad);
+  th.pop_rate_radps = thesis.Quantity("pop_rate", Dimension::kAngularSpeed, th.pop_rate_radps);
+  th.sign_deadband_mps = thesis.Quantity("sign_deadband", Dimension::kSpeed, th.sign_deadband_mps);
+  th.slider_in_inertia = thesis.Bool("slider_in_inertia", th.slider_in_inertia);
+  th.extra_inertia_term = thesis.Bool("extra_inertia_term", th.extra_inertia_term);
+  th.coriolis = thesis.Bool("coriolis", th.coriolis);
+  th.tire_compliance = thesis.Bool("tire_compliance", th.tire_compliance);
+  th.step_geometry = thesis.Bool("step_geometry", th.step_geometry);
 
   // Physical checks; point at the key the message names when the file has it.
   try {
@@ -628,6 +666,27 @@ std::string ScenarioToToml(const Scenario& s) {
   line("friction_smoothing", Num(o.friction_smoothing_mps));
   line("max_events", fmt::format("{}", o.max_events));
   line("zeno_velocity", Num(o.zeno_velocity_mps));
+
+  const ThesisOptions& th = s.thesis;
+  out += "\n[thesis]\n";
+  line("tire_stiffness", Num(th.tire_stiffness_npm));
+  line("tire_damping", Num(th.tire_damping_nspm));
+  line("inertia", Quoted(ToString(th.inertia)));
+  if (th.inertia_rear_kgm2) line("inertia_rear", Num(*th.inertia_rear_kgm2));
+  if (th.inertia_front_kgm2) line("inertia_front", Num(*th.inertia_front_kgm2));
+  if (th.pop_theta_rad) {
+    line("pop_theta", Num(*th.pop_theta_rad));
+  } else {
+    out += "# pop_theta: default asin(step.height / robot.wheelbase)\n";
+  }
+  line("pop_tolerance", Num(th.pop_tolerance_rad));
+  line("pop_rate", Num(th.pop_rate_radps));
+  line("sign_deadband", Num(th.sign_deadband_mps));
+  line("slider_in_inertia", th.slider_in_inertia ? "true" : "false");
+  line("extra_inertia_term", th.extra_inertia_term ? "true" : "false");
+  line("coriolis", th.coriolis ? "true" : "false");
+  line("tire_compliance", th.tire_compliance ? "true" : "false");
+  line("step_geometry", th.step_geometry ? "true" : "false");
   return out;
 }
 

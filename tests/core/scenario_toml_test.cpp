@@ -223,7 +223,9 @@ TEST(ScenarioToml, UnknownTopLevelKey) {
 }
 
 TEST(ScenarioToml, UnknownTable) {
-  EXPECT_CONTAINS(ErrorOf(Plus("[thesis]\nK_tire = 2500")), "[thesis]: unknown table");
+  EXPECT_CONTAINS(ErrorOf(Plus("[planar]\nK_tire = 2500")), "[planar]: unknown table");
+  // [thesis] is known; its keys are checked like any other table's.
+  EXPECT_CONTAINS(ErrorOf(Plus("[thesis]\nK_tire = 2500")), "thesis.K_tire: unknown key");
   EXPECT_CONTAINS(ErrorOf(Plus("[robto]\nmass = 1")), "allowed tables: robot, slider, step");
 }
 
