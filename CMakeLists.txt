@@ -37,6 +37,7 @@ add_library(stepsynth_core
   core/rigid_model.cpp
   core/hybrid_simulator.cpp
   core/thesis_model.cpp
+  core/thesis_equations.cpp
   core/cvode_integrator.cpp
   core/result.cpp
   core/result_io.cpp
