@@ -38,6 +38,7 @@ add_library(stepsynth_core
   core/hybrid_simulator.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
+  core/thesis_validation.cpp
   core/cvode_integrator.cpp
   core/result.cpp
   core/result_io.cpp
@@ -57,6 +58,11 @@ add_executable(stepsynth
   cli/simulate_command.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core CLI11::CLI11)
+
+# The numbers and plots of docs/validation.md (scripts/validation.py runs it).
+add_executable(thesis_validation scripts/validation.cpp)
+target_link_libraries(thesis_validation PRIVATE stepsynth_core)
+target_compile_definitions(thesis_validation PRIVATE STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(STEPSYNTH_BUILD_TESTS)
   enable_testing()

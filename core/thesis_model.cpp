@@ -343,7 +343,7 @@ struct Mode {
 struct Eval {
   double a = 0, alpha = 0, theta_rate = 0, delta_acc = 0, d1_acc = 0, d2_acc = 0, d2_rate = 0;
   double R1 = 0, R2 = 0, d1 = 0, d2 = 0, d1_rate = 0;
-  double alpha_free = 0;  // rigid tires: alpha were theta not held
+  double alpha_free = 0;  // alpha were theta not held (rigid tires; = alpha otherwise)
 };
 
 class ThesisOde final : public OdeSystem {
@@ -374,7 +374,7 @@ class ThesisOde final : public OdeSystem {
       };
       const double t0 = torque(0.0), t1 = torque(1.0);
       e.alpha_free = t0 / (J - (t1 - t0));
-      e.alpha = mode.grounded ? 0.0 : e.alpha_free;
+      e.alpha = e.alpha_free;  // held theta: the program still feeds alpha to the slider
       const double n = thesis::NormalForceLiftoff(p_, th, om, e.alpha, e.a, b_x, b_y, dd);
       e.delta_acc = thesis::Eq25SliderLiftoff(p_, th, om, e.alpha, e.a, de, dd, b_x, b_y, sg);
       e.R1 = std::max(0.0, thesis::Eq212RearEquilibrium(p_, th, om, e.alpha, de, dd, n, sg, e.R2));
@@ -399,7 +399,7 @@ class ThesisOde final : public OdeSystem {
       };
       const double t0 = torque(0.0), t1 = torque(1.0);
       e.alpha_free = t0 / (J - (t1 - t0));
-      e.alpha = mode.grounded ? 0.0 : e.alpha_free;
+      e.alpha = e.alpha_free;  // held theta: the program still feeds alpha to the slider
       const double n = thesis::NormalForcePopup(p_, th, om, e.alpha, e.a, d_x, d_y, dd);
       e.delta_acc = thesis::Eq29SliderPopup(p_, th, om, e.alpha, e.a, de, dd, d_x, d_y, sg);
       e.R2 = std::max(0.0, thesis::FrontEquilibriumPopup(p_, th, om, e.alpha, de, dd, n, sg, e.R1));
@@ -413,7 +413,7 @@ class ThesisOde final : public OdeSystem {
     ydot[kX] = y[kV];
     ydot[kV] = e.a;
     ydot[kTheta] = e.theta_rate;
-    ydot[kOmega] = e.alpha;
+    ydot[kOmega] = mode.grounded ? 0.0 : e.alpha;
     ydot[kDelta] = y[kDeltaDot];
     ydot[kDeltaDot] = e.delta_acc;
     ydot[kD1] = (!mode.pop_up && p_.tire_compliance) ? y[kD1Dot] : 0.0;
