@@ -52,12 +52,18 @@ target_link_libraries(stepsynth_core PUBLIC
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
+# The HTML report writer and SVG figures (report/CMakeLists.txt).
+add_subdirectory(report)
+
 # One source per subcommand (cli/<name>_command.cpp), registered in cli/main.cpp.
 add_executable(stepsynth
   cli/main.cpp
   cli/simulate_command.cpp
+  cli/report_command.cpp
+  cli/plot_command.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core CLI11::CLI11)
+target_link_libraries(stepsynth PRIVATE stepsynth_report)
 
 # The numbers and plots of docs/validation.md (scripts/validation.py runs it).
 add_executable(thesis_validation scripts/validation.cpp)

@@ -32,5 +32,9 @@ struct Command {
 
 /// `stepsynth simulate SCENARIO.toml [...]` (cli/simulate_command.cpp).
 Command AddSimulateCommand(CLI::App& parent);
+/// `stepsynth report PAYLOAD.json -o FILE.html` (cli/report_command.cpp).
+Command AddReportCommand(CLI::App& parent);
+/// `stepsynth plot RESULT.json --svg DIR` (cli/plot_command.cpp).
+Command AddPlotCommand(CLI::App& parent);
 
 }  // namespace stepsynth::cli

@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -15,6 +16,7 @@
 #include "core/result_io.hpp"
 #include "core/scenario.hpp"
 #include "core/scenario_toml.hpp"
+#include "report/report_html.hpp"
 
 namespace stepsynth::cli {
 
@@ -27,6 +29,7 @@ struct SimulateArgs {
   std::string scenario_path;
   std::string json_path;
   std::string csv_path;
+  std::string report_path;
   bool full = false;
 
   double rate_hz = 0.0;
@@ -39,6 +42,7 @@ struct SimulateArgs {
 
   CLI::Option* json = nullptr;
   CLI::Option* csv = nullptr;
+  CLI::Option* report = nullptr;
   CLI::Option* rate = nullptr;
   CLI::Option* model_opt = nullptr;
   CLI::Option* integrator_opt = nullptr;
@@ -107,6 +111,15 @@ int RunSimulate(const SimulateArgs& a) {
       fs::path(a.json_path).lexically_normal() == fs::path(a.csv_path).lexically_normal()) {
     throw InputError(fmt::format("--json and --csv name the same file '{}'", a.json_path));
   }
+  if (a.report->count() > 0) {
+    for (const auto& [opt, path, name] : {std::tuple{a.json, a.json_path, "--json"},
+                                          std::tuple{a.csv, a.csv_path, "--csv"}}) {
+      if (opt->count() > 0 &&
+          fs::path(path).lexically_normal() == fs::path(a.report_path).lexically_normal()) {
+        throw InputError(fmt::format("{} and --report name the same file '{}'", name, path));
+      }
+    }
+  }
 
   Scenario scenario = LoadScenario(a.scenario_path);  // validated by the loader
   const bool overridden = ApplyOverrides(a, scenario);
@@ -122,6 +135,12 @@ int RunSimulate(const SimulateArgs& a) {
   // Render everything before writing anything.
   const std::string json = a.json->count() > 0 ? ResultJsonText(result, scenario) : "";
   const std::string csv = a.csv->count() > 0 ? TrajectoryCsv(result) : "";
+  std::string report;
+  if (a.report->count() > 0) {
+    nlohmann::json payload = ResultToJson(result, scenario);
+    payload["kind"] = "simulate";
+    report = RenderReportHtml(payload);
+  }
 
   std::cout << fmt::format("scenario: {} ({}; model {}, integrator {})\n", scenario.name,
                            a.scenario_path, ToString(scenario.simulation.model),
@@ -136,6 +155,10 @@ int RunSimulate(const SimulateArgs& a) {
   if (a.csv->count() > 0) {
     WriteOutput(a.csv_path, csv);
     std::cout << "wrote " << a.csv_path << '\n';
+  }
+  if (a.report->count() > 0) {
+    WriteOutput(a.report_path, report);
+    std::cout << "wrote " << a.report_path << '\n';
   }
   return kExitOk;
 }
@@ -157,6 +180,10 @@ Command AddSimulateCommand(CLI::App& parent) {
                ->type_name("FILE");
   a.csv = sub->add_option("--csv", a.csv_path, "Write the sampled trajectory as CSV to FILE")
               ->type_name("FILE");
+  a.report = sub->add_option("--report", a.report_path,
+                             "Write a self-contained HTML report (plots, animation of the climb) "
+                             "to FILE")
+                 ->type_name("FILE.html");
   a.rate = sub->add_option("--rate", a.rate_hz,
                            "Trajectory samples per second, 0 = events only "
                            "(overrides simulation.sample_rate)")

@@ -12,3 +12,6 @@ foreach(src ${STEPSYNTH_TEST_SOURCES})
   add_dependencies(${name} stepsynth)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The report writer's tests link stepsynth_report.
+add_subdirectory(report)

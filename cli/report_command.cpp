@@ -1,0 +1,69 @@
+// `stepsynth report PAYLOAD.json -o FILE.html`: renders a result file or any
+// report payload (report/report_html.hpp) as a self-contained HTML page. The
+// commands write their own reports with --report; this one serves payloads
+// made by scripts (and the browser test's hand-made compare/sweep/optimise pages).
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.hpp"
+#include "core/atomic_file.hpp"
+#include "report/report_html.hpp"
+
+namespace stepsynth::cli {
+
+namespace {
+
+struct ReportArgs {
+  std::string input_path;
+  std::string output_path;
+};
+
+}  // namespace
+
+/// Reads a JSON file; every failure is the user's input.
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot read '{}'", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
+  }
+}
+
+Command AddReportCommand(CLI::App& parent) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* sub = parent.add_subcommand(
+      "report",
+      "Render a result JSON file or a report payload (kind simulate, compare, sweep or "
+      "optimise; see report/report_html.hpp) as one self-contained HTML file.");
+  sub->add_option("payload", args->input_path, "Result or payload JSON file")->required();
+  sub->add_option("-o,--output", args->output_path, "The HTML file to write")
+      ->required()
+      ->type_name("FILE.html");
+  return Command{sub, [args] {
+                   const nlohmann::json payload = ReadJsonFile(args->input_path);
+                   std::string html;
+                   try {
+                     html = RenderReportHtml(payload);
+                   } catch (const std::invalid_argument& e) {
+                     throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
+                   }
+                   const std::filesystem::path out(args->output_path);
+                   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+                   WriteFileAtomically(out, html);
+                   std::cout << "wrote " << args->output_path << " (" << html.size() << " bytes)\n";
+                   return kExitOk;
+                 }};
+}
+
+}  // namespace stepsynth::cli

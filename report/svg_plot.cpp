@@ -1,0 +1,325 @@
+// Hand-written SVG line plots (see svg_plot.hpp).
+#include "report/svg_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "report/report_html.hpp"
+
+namespace stepsynth {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"};
+
+std::string Esc(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+std::string PhaseColor(const std::string& name) {
+  const std::string base = name.substr(0, name.find('+'));
+  static const std::map<std::string, std::string> colors = {
+      {"BOTH_DOWN", "#e8e8e8"}, {"REAR_PIVOT", "#fde2c4"}, {"STRADDLE", "#d6ecd2"},
+      {"FRONT_PIVOT", "#d9e4f5"}, {"AIRBORNE", "#f6d4e6"}, {"TOP", "#e6ddf3"}};
+  const auto it = colors.find(base);
+  return it == colors.end() ? "#f0f0f0" : it->second;
+}
+
+/// "Nice" tick positions covering [lo, hi].
+std::vector<double> Ticks(double lo, double hi, int target = 6) {
+  std::vector<double> out;
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    if (m * mag >= raw) { step = m * mag; break; }
+  }
+  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
+    out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+  }
+  return out;
+}
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  void Add(double v) { if (std::isfinite(v)) { lo = std::min(lo, v); hi = std::max(hi, v); } }
+  void Finish() {
+    if (!std::isfinite(lo)) { lo = 0; hi = 1; }
+    if (hi - lo < 1e-12) { lo -= 0.5; hi += 0.5; }
+    const double pad = 0.05 * (hi - lo);
+    lo -= pad; hi += pad;
+  }
+};
+
+std::string Num(double v) { return fmt::format("{:.5g}", v); }
+
+}  // namespace
+
+std::string RenderSvgPlot(const SvgPlot& p) {
+  const double left = 70, right = p.y2_label.empty() ? 20 : 70, top = 52, bottom = 48;
+  const double w = p.width - left - right, h = p.height - top - bottom;
+  Range xr, yr, y2r;
+  for (const SvgSeries& s : p.series) {
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.y[i])) continue;
+      xr.Add(s.x[i]);
+      (s.right_axis ? y2r : yr).Add(s.y[i]);
+    }
+  }
+  xr.Finish(); yr.Finish(); y2r.Finish();
+  auto X = [&](double v) { return left + (v - xr.lo) / (xr.hi - xr.lo) * w; };
+  auto Y = [&](double v, bool r) {
+    const Range& q = r ? y2r : yr;
+    return top + h - (v - q.lo) / (q.hi - q.lo) * h;
+  };
+
+  std::string o = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      "<text x=\"{2}\" y=\"20\" font-size=\"14\" font-weight=\"bold\">{3}</text>\n",
+      p.width, p.height, left, Esc(p.title));
+  o += fmt::format("<defs><clipPath id=\"area\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+                   left, top, w, h);
+  // Phase shading and its legend.
+  std::vector<std::string> phase_names;
+  for (const SvgSpan& s : p.spans) {
+    const double x0 = std::max(X(s.x0), left), x1 = std::min(X(s.x1), left + w);
+    if (x1 <= x0) continue;
+    o += fmt::format("<rect x=\"{:.2f}\" y=\"{}\" width=\"{:.2f}\" height=\"{}\" fill=\"{}\"/>\n", x0, top,
+                     x1 - x0, h, PhaseColor(s.name));
+    const std::string base = s.name.substr(0, s.name.find('+'));
+    if (std::find(phase_names.begin(), phase_names.end(), base) == phase_names.end()) phase_names.push_back(base);
+  }
+  // Grid and ticks.
+  for (double v : Ticks(xr.lo, xr.hi)) {
+    o += fmt::format("<line x1=\"{0:.2f}\" x2=\"{0:.2f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#000\" stroke-opacity=\"0.08\"/>"
+                     "<text x=\"{0:.2f}\" y=\"{3}\" text-anchor=\"middle\">{4}</text>\n",
+                     X(v), top, top + h, top + h + 16, Num(v));
+  }
+  for (double v : Ticks(yr.lo, yr.hi)) {
+    o += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.2f}\" y2=\"{2:.2f}\" stroke=\"#000\" stroke-opacity=\"0.08\"/>"
+                     "<text x=\"{3}\" y=\"{4:.2f}\" text-anchor=\"end\">{5}</text>\n",
+                     left, left + w, Y(v, false), left - 6, Y(v, false) + 4, Num(v));
+  }
+  if (!p.y2_label.empty()) {
+    for (double v : Ticks(y2r.lo, y2r.hi)) {
+      o += fmt::format("<text x=\"{}\" y=\"{:.2f}\" text-anchor=\"start\">{}</text>\n", left + w + 6,
+                       Y(v, true) + 4, Num(v));
+    }
+    o += fmt::format("<text transform=\"translate({},{}) rotate(90)\" text-anchor=\"middle\">{}</text>\n",
+                     p.width - 14, top + h / 2, Esc(p.y2_label));
+  }
+  if (yr.lo < 0 && yr.hi > 0) {
+    o += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"#555\" stroke-width=\"0.8\"/>\n",
+                     left, left + w, Y(0, false), Y(0, false));
+  }
+  for (double m : p.markers) {
+    if (m < xr.lo || m > xr.hi) continue;
+    o += fmt::format("<line class=\"event\" x1=\"{0:.2f}\" x2=\"{0:.2f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#444\" "
+                     "stroke-dasharray=\"4 3\" stroke-width=\"0.8\"/>\n",
+                     X(m), top, top + h);
+  }
+  // Series.
+  for (std::size_t k = 0; k < p.series.size(); ++k) {
+    const SvgSeries& s = p.series[k];
+    const char* color = kColors[k % std::size(kColors)];
+    std::string d;
+    bool pen = false;
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.y[i]) || !std::isfinite(s.x[i])) { pen = false; continue; }
+      d += fmt::format("{}{:.2f},{:.2f} ", pen ? "L" : "M", X(s.x[i]), Y(s.y[i], s.right_axis));
+      pen = true;
+    }
+    o += fmt::format("<path class=\"series\" d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\"{} clip-path=\"url(#area)\"/>\n",
+                     d, color, s.right_axis ? " stroke-dasharray=\"6 3\"" : "");
+    if (s.points) {
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (!std::isfinite(s.y[i])) continue;
+        o += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", X(s.x[i]),
+                         Y(s.y[i], s.right_axis), color);
+      }
+    }
+  }
+  o += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", left, top, w, h);
+  o += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", left + w / 2, p.height - 10,
+                   Esc(p.x_label));
+  o += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+                   top + h / 2, Esc(p.y_label));
+  // Legend: series, then phases.
+  double lx = left + w;
+  std::string legend;
+  auto item = [&](const std::string& swatch, const std::string& label) {
+    const double width = 18 + 7.2 * static_cast<double>(label.size()) + 12;
+    lx -= width;
+    legend += fmt::format("<g transform=\"translate({:.1f},{})\">{}<text x=\"18\" y=\"4\">{}</text></g>\n", lx,
+                          top - 12, swatch, Esc(label));
+  };
+  for (auto it = phase_names.rbegin(); it != phase_names.rend(); ++it) {
+    item(fmt::format("<rect x=\"0\" y=\"-5\" width=\"14\" height=\"10\" fill=\"{}\" stroke=\"#999\"/>", PhaseColor(*it)), *it);
+  }
+  if (p.series.size() > 1 || !p.series.empty() && !p.series[0].label.empty()) {
+    for (std::size_t k = p.series.size(); k-- > 0;) {
+      item(fmt::format("<line x1=\"0\" x2=\"14\" y1=\"0\" y2=\"0\" stroke=\"{}\" stroke-width=\"2\"/>",
+                       kColors[k % std::size(kColors)]),
+           p.series[k].label);
+    }
+  }
+  o += legend;
+  o += "</svg>\n";
+  return o;
+}
+
+namespace {
+
+std::vector<double> Column(const json& traj, const char* name, double scale) {
+  std::vector<double> out;
+  if (!traj.contains(name)) return out;
+  for (const json& v : traj[name]) {
+    out.push_back(v.is_number() ? v.get<double>() * scale : std::numeric_limits<double>::quiet_NaN());
+  }
+  return out;
+}
+
+std::string Label(const json& r, std::size_t i) {
+  if (r.contains("label") && r["label"].is_string()) return r["label"].get<std::string>();
+  if (r.contains("scenario") && r["scenario"].contains("name")) {
+    return fmt::format("{} ({})", r["scenario"]["name"].get<std::string>(), r.value("outcome", "?"));
+  }
+  return fmt::format("design {}", i + 1);
+}
+
+/// theta.svg and delta.svg over one or more results (phases and events of the first).
+void TimeFigures(const std::vector<const json*>& results, const std::string& what,
+                 std::vector<std::pair<std::string, std::string>>& out) {
+  struct Spec { const char* file; const char* column; const char* title; const char* unit; double scale; };
+  const double kDeg = 180.0 / 3.14159265358979323846;
+  for (const Spec& spec : {Spec{"theta.svg", "theta", "pitch theta", "theta, deg (positive nose-up)", kDeg},
+                           Spec{"delta.svg", "delta", "slider deflection delta", "delta, mm (positive backwards)", 1000.0}}) {
+    SvgPlot plot;
+    plot.title = fmt::format("{}: {}", what, spec.title);
+    plot.x_label = "t, s";
+    plot.y_label = spec.unit;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const json& traj = (*results[i])["trajectory"];
+      plot.series.push_back({results.size() > 1 ? Label(*results[i], i) : "", Column(traj, "t", 1.0),
+                             Column(traj, spec.column, spec.scale)});
+    }
+    const json& first = *results.front();
+    const json& traj = first["trajectory"];
+    if (results.size() == 1 && traj.contains("phase")) {
+      const std::vector<double> t = Column(traj, "t", 1.0);
+      std::size_t start = 0;
+      for (std::size_t i = 1; i <= t.size(); ++i) {
+        if (i == t.size() || traj["phase"][i] != traj["phase"][start]) {
+          plot.spans.push_back({t[start], t[std::min(i, t.size() - 1)], traj["phase"][start].get<std::string>()});
+          start = i;
+        }
+      }
+    }
+    for (const json* r : results) {
+      for (const json& e : (*r)["events"]) {
+        if (e.contains("t") && e["t"].is_number()) plot.markers.push_back(e["t"].get<double>());
+      }
+    }
+    out.emplace_back(spec.file, RenderSvgPlot(plot));
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> ResultFigures(const json& payload) {
+  const std::string kind = ReportKind(payload);
+  std::vector<std::pair<std::string, std::string>> out;
+  auto need = [&](const json& r) {
+    if (!r.is_object() || !r.contains("trajectory") || !r["trajectory"].contains("t") || !r.contains("events")) {
+      throw std::invalid_argument("plot: a result without trajectory or events");
+    }
+    return &r;
+  };
+  if (kind == "simulate") {
+    const std::string name = payload.contains("scenario") ? payload["scenario"].value("name", "result") : "result";
+    TimeFigures({need(payload)}, fmt::format("{} ({})", name, payload.value("outcome", "?")), out);
+  } else if (kind == "compare") {
+    std::vector<const json*> results;
+    for (const json& r : payload.at("results")) results.push_back(need(r));
+    if (results.empty()) throw std::invalid_argument("plot: compare payload with no results");
+    TimeFigures(results, "compare", out);
+  } else if (kind == "sweep") {
+    SvgPlot plot;
+    plot.title = "frontier: what it takes to climb a step";
+    plot.x_label = "step height H, mm";
+    plot.y_label = "lowest slider height b_y, mm";
+    plot.y2_label = "least peak acceleration, m/s^2";
+    SvgSeries height{"lowest slider height", {}, {}, true, false};
+    SvgSeries accel{"least peak acceleration", {}, {}, true, true};
+    std::vector<json> points(payload.at("frontier").begin(), payload.at("frontier").end());
+    std::stable_sort(points.begin(), points.end(), [](const json& a, const json& b) {
+      return a.at("step_height").get<double>() < b.at("step_height").get<double>();
+    });
+    auto num = [](const json& pt, const char* key, double scale) {
+      return pt.contains(key) && pt[key].is_number() ? pt[key].get<double>() * scale
+                                                     : std::numeric_limits<double>::quiet_NaN();
+    };
+    for (const json& pt : points) {
+      const double h = num(pt, "step_height", 1000.0);
+      height.x.push_back(h); height.y.push_back(num(pt, "slider_height", 1000.0));
+      accel.x.push_back(h); accel.y.push_back(num(pt, "peak_accel", 1.0));
+    }
+    plot.series = {height, accel};
+    out.emplace_back("frontier.svg", RenderSvgPlot(plot));
+  } else {  // optimise
+    SvgPlot plot;
+    const std::string objective = payload.value("objective_name", std::string("objective"));
+    plot.title = "convergence";
+    plot.x_label = "evaluation";
+    plot.y_label = objective;
+    plot.y2_label = "worst constraint (>= 0 feasible)";
+    SvgSeries obj{objective, {}, {}, true, false};
+    SvgSeries worst{"worst constraint", {}, {}, true, true};
+    std::size_t i = 0;
+    for (const json& h : payload.at("history")) {
+      const double e = h.contains("evaluation") && h["evaluation"].is_number() ? h["evaluation"].get<double>()
+                                                                              : static_cast<double>(i);
+      auto num = [&](const char* key) {
+        return h.contains(key) && h[key].is_number() ? h[key].get<double>() : std::numeric_limits<double>::quiet_NaN();
+      };
+      obj.x.push_back(e); obj.y.push_back(num("objective"));
+      worst.x.push_back(e); worst.y.push_back(num("worst_constraint"));
+      ++i;
+    }
+    plot.series = {obj, worst};
+    out.emplace_back("convergence.svg", RenderSvgPlot(plot));
+    std::vector<const json*> results;
+    if (payload.contains("designs")) {
+      for (const json& d : payload["designs"]) {
+        if (d.contains("result") && d["result"].is_object()) {
+          json const* r = need(d["result"]);
+          results.push_back(r);
+        }
+      }
+    }
+    if (!results.empty()) TimeFigures(results, "designs", out);
+  }
+  return out;
+}
+
+}  // namespace stepsynth

@@ -1,0 +1,372 @@
+// stepsynth report: the page for each payload kind (schema in
+// report/report_html.hpp): simulate, compare, sweep, optimise. Exposes
+// window.stepsynthReport, a small API the browser test (tests/browser/) and
+// curious users can drive: time(), play(), pause(), seek(t), plots(), ...
+(function (SS) {
+"use strict";
+
+const el = SS.el;
+const API = (window.stepsynthReport = { ready: false, errors: [] });
+
+function requirementsOf(result, payload) {
+  return Object.assign({}, payload.requirements || {}, result.requirements || {});
+}
+
+function outcomeBadge(result) {
+  const ok = result.outcome === "climbed";
+  return el("span", { class: "ss-badge " + (ok ? "ss-good" : "ss-bad"), "data-outcome": result.outcome, text: result.outcome });
+}
+
+// The margins table of one result, each margin green (>= requirement) or red.
+function marginsTable(result, req) {
+  const t = el("table", { class: "ss-table ss-margins" });
+  t.appendChild(el("tr", {}, el("th", { text: "margin" }), el("th", { text: "value" }), el("th", { text: "required" }), el("th", { text: "" })));
+  for (const [key, label, scale, unit] of SS.MARGINS) {
+    const v = result.margins ? result.margins[key] : null;
+    const need = typeof req[key] === "number" ? req[key] : 0;
+    const known = typeof v === "number" && isFinite(v);
+    const ok = known && v >= need;
+    const u = unit ? " " + unit : "";
+    const row = el("tr", { class: known ? (ok ? "ss-good" : "ss-bad") : "ss-unknown", "data-margin": key, "data-ok": String(ok) },
+      el("td", { text: label }),
+      el("td", { class: "ss-num", text: known ? SS.fmt(v * scale, 4) + u : "n/a" }),
+      el("td", { class: "ss-num", text: "\u2265 " + SS.fmt(need * scale, 4) + u }),
+      el("td", { text: known ? (ok ? "OK" : "VIOLATED") : "n/a" }));
+    t.appendChild(row);
+  }
+  return t;
+}
+
+function summaryCard(result, k, payload, color) {
+  const card = el("div", { class: "ss-card" });
+  const label = SS.resultLabel(result, k);
+  card.appendChild(el("h3", { style: color ? "color:" + color : null }, label + " ", outcomeBadge(result)));
+  if (result.message) card.appendChild(el("p", { class: "ss-message", text: result.message }));
+  const p = result.peaks || {};
+  const deg = (v) => (typeof v === "number" ? SS.fmt((v * 180) / Math.PI, 4) + " deg" : "n/a");
+  const mm = (v) => (typeof v === "number" ? SS.fmt(v * 1000, 4) + " mm" : "n/a");
+  card.appendChild(el("p", { class: "ss-peaks" },
+    `end ${SS.fmt(result.end_time, 4)} s \u00b7 \u03b8 ${deg(p.theta_min)} .. ${deg(p.theta_max)} \u00b7 ` +
+    `\u03b4 ${mm(p.delta_min)} .. ${mm(p.delta_max)} \u00b7 peak \u03bc ${SS.fmt(p.friction_required_max, 3)} \u00b7 ` +
+    `${(result.events || []).length} events`));
+  card.appendChild(marginsTable(result, requirementsOf(result, payload)));
+  if (result.report_samples) {
+    card.appendChild(el("p", { class: "ss-note", text: `trajectory thinned for the report: ${result.report_samples.embedded} of ${result.report_samples.original} samples (events exact)` }));
+  }
+  return card;
+}
+
+// The design table: every scenario parameter with its unit; several results side by side.
+function designTable(results, moved) {
+  const rowsPer = results.map((r) => new Map(SS.flattenScenario(r.scenario)));
+  const keys = [];
+  for (const m of rowsPer) for (const k of m.keys()) if (!keys.includes(k)) keys.push(k);
+  const t = el("table", { class: "ss-table ss-design" });
+  const head = el("tr", {}, el("th", { text: "parameter" }), el("th", { text: "unit (SI)" }));
+  results.forEach((r, k) => head.appendChild(el("th", { text: results.length > 1 ? SS.resultLabel(r, k) : "value" })));
+  if (results.length === 1) head.appendChild(el("th", { text: "reads" }));
+  t.appendChild(head);
+  for (const key of keys) {
+    const unit = key in SS.SCENARIO_UNITS ? SS.SCENARIO_UNITS[key] : "?";
+    const vals = rowsPer.map((m) => m.get(key));
+    const differs = vals.some((v) => JSON.stringify(v) !== JSON.stringify(vals[0]));
+    const isMoved = moved && moved.has(key);
+    const row = el("tr", { class: (differs ? "ss-differs " : "") + (isMoved ? "ss-moved" : ""), "data-key": key },
+      el("td", { text: key + (isMoved ? "  (moved)" : "") }), el("td", { text: unit }));
+    vals.forEach((v) => row.appendChild(el("td", { class: "ss-num", text: v === undefined ? "" : SS.fmt(v, 6) })));
+    if (results.length === 1) row.appendChild(el("td", { class: "ss-num ss-dim", text: SS.display(vals[0], unit) }));
+    t.appendChild(row);
+  }
+  return el("details", { class: "ss-details", open: "" }, el("summary", { text: "design: every parameter (SI units)" }), t);
+}
+
+function eventsTable(results, seek) {
+  const t = el("table", { class: "ss-table ss-events" });
+  t.appendChild(el("tr", {}, ...(results.length > 1 ? [el("th", { text: "design" })] : []),
+    el("th", { text: "t, s" }), el("th", { text: "event" }), el("th", { text: "phase before \u2192 after" }), el("th", { text: "energy lost, J" })));
+  const all = [];
+  results.forEach((r, k) => (r.events || []).forEach((e) => all.push([k, e])));
+  all.sort((a, b) => a[1].t - b[1].t);
+  for (const [k, e] of all) {
+    t.appendChild(el("tr", { class: "ss-clickable", onclick: () => seek(e.t) },
+      ...(results.length > 1 ? [el("td", { text: SS.resultLabel(results[k], k) })] : []),
+      el("td", { class: "ss-num", text: SS.fmt(e.t, 6) }), el("td", { text: e.kind }),
+      el("td", { text: `${e.from} \u2192 ${e.to}` }), el("td", { class: "ss-num", text: SS.fmt(e.energy_loss, 4) })));
+  }
+  return el("details", { class: "ss-details" }, el("summary", { text: `events (${all.length}; click one to go there)` }), t);
+}
+
+function phaseLegend(results) {
+  const seen = new Set();
+  results.forEach((r) => (r.trajectory.phase || []).forEach((p) => seen.add(SS.phaseBase(p))));
+  const box = el("div", { class: "ss-legend" }, el("span", { text: "phases: " }));
+  for (const p of seen) box.appendChild(el("span", { class: "ss-swatch", style: "background:" + SS.phaseColor(p) }, p));
+  box.appendChild(el("span", { class: "ss-swatch ss-event-swatch" }, "event"));
+  box.appendChild(el("span", { class: "ss-swatch ss-cursor-swatch" }, "animation time"));
+  return box;
+}
+
+// A climb: summaries, design table, animation with its controls, plots; one clock.
+class Climb {
+  constructor(container, results, payload, opts) {
+    this.results = results;
+    this.tracks = results.map((r) => new SS.Track(r));
+    this.T = 0;
+    this.speed = 0.25;
+    this.playing = false;
+    this.tEnd = Math.max(...this.tracks.map((t) => t.tEnd), 1e-6);
+    this.root = el("section", { class: "ss-climb" });
+    container.appendChild(this.root);
+    const compare = results.length > 1;
+
+    const cards = el("div", { class: "ss-cards" });
+    results.forEach((r, k) => cards.appendChild(summaryCard(r, k, payload, compare ? SS.COLORS[k % SS.COLORS.length] : null)));
+    this.root.appendChild(cards);
+    if (opts.before) this.root.appendChild(opts.before);
+    this.root.appendChild(designTable(results, opts.moved));
+
+    // Controls.
+    this.playBtn = el("button", { id: "ss-play", class: "ss-btn", onclick: () => (this.playing ? this.pause() : this.play()) }, "\u25b6 play");
+    const speedSel = el("select", { id: "ss-speed", onchange: (e) => (this.speed = Number(e.target.value)) });
+    for (const s of [0.05, 0.1, 0.25, 0.5, 1, 2]) speedSel.appendChild(el("option", { value: String(s), text: s + "\u00d7" }));
+    speedSel.value = String(this.speed);
+    this.scrub = el("input", { id: "ss-scrubber", type: "range", min: "0", max: String(this.tEnd), step: "any", value: "0",
+      oninput: (e) => { this.pause(); this.seek(Number(e.target.value)); } });
+    this.timeLabel = el("span", { id: "ss-time", class: "ss-num" });
+    const viewSel = el("select", { id: "ss-view", onchange: (e) => this.setView(e.target.value) });
+    for (const [v, text] of [["both", "both views"], ["step", "fixed on the step"], ["robot", "riding with the robot"]]) {
+      viewSel.appendChild(el("option", { value: v, text }));
+    }
+    this.viewMode = compare ? "step" : "both";
+    viewSel.value = this.viewMode;
+    const arrows = el("input", { id: "ss-arrows", type: "checkbox", onchange: (e) => { this.views.forEach((v) => (v.arrows = e.target.checked)); this.render(); } });
+    this.root.appendChild(el("div", { class: "ss-controls" }, this.playBtn,
+      el("label", {}, "speed ", speedSel), el("label", { class: "ss-scrub" }, "time ", this.scrub), this.timeLabel,
+      el("label", {}, "view ", viewSel), el("label", {}, arrows, " load & traction arrows")));
+
+    this.stage = el("div", { class: "ss-stage" });
+    this.root.appendChild(this.stage);
+    this.views = [];
+    this.setView(this.viewMode, true);
+
+    this.root.appendChild(phaseLegend(results));
+    const plotBox = el("div", { class: "ss-plots" });
+    this.root.appendChild(plotBox);
+    this.plots = SS.makeTimePlots(plotBox, results, { onSeek: (t) => { this.pause(); this.seek(t); }, syncKey: "ss-" + Math.random() });
+    this.root.appendChild(eventsTable(results, (t) => { this.pause(); this.seek(t); }));
+
+    this.raf = null;
+    this.lastFrame = null;
+    this.onResize = () => this.render();
+    window.addEventListener("resize", this.onResize);
+    this.seek(0);
+  }
+
+  setView(mode, initial) {
+    this.viewMode = mode;
+    const arrows = this.views.length ? this.views[0].arrows : false;
+    this.stage.innerHTML = "";
+    this.views = [];
+    const compare = this.results.length > 1;
+    const modes = mode === "both" ? ["step", "robot"] : [mode];
+    this.stage.className = "ss-stage ss-cols-" + (compare ? this.results.length * modes.length : modes.length);
+    this.tracks.forEach((tk, k) => {
+      for (const m of modes) {
+        const cv = el("canvas", { class: "ss-canvas", "data-view": m, "data-design": String(k) });
+        this.stage.appendChild(cv);
+        this.views.push(new SS.ClimbView(cv, tk, { view: m, arrows, label: compare ? SS.resultLabel(this.results[k], k) : "",
+          color: compare ? SS.COLORS[k % SS.COLORS.length] : "#1f4e79" }));
+      }
+    });
+    if (!initial) this.render();
+  }
+
+  render() {
+    for (const v of this.views) v.draw(this.T);
+    this.plots.setTime(this.T);
+    this.scrub.value = String(this.T);
+    this.timeLabel.textContent = `${this.T.toFixed(3)} / ${this.tEnd.toFixed(3)} s`;
+  }
+
+  seek(t) {
+    this.T = Math.min(this.tEnd, Math.max(0, Number(t) || 0));
+    this.render();
+  }
+
+  play() {
+    if (this.T >= this.tEnd) this.T = 0;
+    this.playing = true;
+    this.playBtn.textContent = "\u275a\u275a pause";
+    this.playBtn.setAttribute("data-playing", "true");
+    this.lastFrame = null;
+    const step = (now) => {
+      if (!this.playing) return;
+      if (this.lastFrame !== null) this.T += ((now - this.lastFrame) / 1000) * this.speed;
+      this.lastFrame = now;
+      if (this.T >= this.tEnd) { this.T = this.tEnd; this.render(); this.pause(); return; }
+      this.render();
+      this.raf = requestAnimationFrame(step);
+    };
+    this.raf = requestAnimationFrame(step);
+  }
+
+  pause() {
+    this.playing = false;
+    if (this.raf) cancelAnimationFrame(this.raf);
+    this.raf = null;
+    this.playBtn.textContent = "\u25b6 play";
+    this.playBtn.setAttribute("data-playing", "false");
+  }
+
+  destroy() {
+    this.pause();
+    window.removeEventListener("resize", this.onResize);
+    this.plots.destroy();
+    this.root.remove();
+  }
+}
+
+function header(app, payload, title, lines) {
+  const h = el("header", { class: "ss-header" }, el("h1", { text: title }));
+  for (const line of lines) h.appendChild(line);
+  app.appendChild(h);
+}
+
+function variablesTable(design) {
+  const t = el("table", { class: "ss-table ss-variables" });
+  t.appendChild(el("tr", {}, ...["variable", "unit", "initial", "value", "lower", "upper", "moved"].map((x) => el("th", { text: x }))));
+  const moved = new Set();
+  for (const v of design.variables || []) {
+    const m = typeof v.moved === "boolean" ? v.moved
+      : Math.abs(v.value - v.initial) > 1e-9 * Math.max(1, Math.abs(v.initial));
+    if (m) moved.add(v.name);
+    const atBound = (typeof v.lower === "number" && Math.abs(v.value - v.lower) <= 1e-9 * Math.max(1, Math.abs(v.lower))) ||
+                    (typeof v.upper === "number" && Math.abs(v.value - v.upper) <= 1e-9 * Math.max(1, Math.abs(v.upper)));
+    t.appendChild(el("tr", { class: m ? "ss-moved" : "", "data-variable": v.name, "data-moved": String(m) },
+      el("td", { text: v.name }), el("td", { text: v.unit || "" }), el("td", { class: "ss-num", text: SS.fmt(v.initial, 6) }),
+      el("td", { class: "ss-num", text: SS.fmt(v.value, 6) + (atBound ? " (at bound)" : "") }),
+      el("td", { class: "ss-num", text: SS.fmt(v.lower, 6) }), el("td", { class: "ss-num", text: SS.fmt(v.upper, 6) }),
+      el("td", { text: m ? "moved" : "\u2014" })));
+  }
+  return { table: t, moved };
+}
+
+function constraintsTable(design) {
+  const t = el("table", { class: "ss-table ss-constraints" });
+  t.appendChild(el("tr", {}, ...["constraint", "value", "unit", "satisfied", "active"].map((x) => el("th", { text: x }))));
+  for (const c of design.constraints || []) {
+    const ok = typeof c.value === "number" && c.value >= 0;
+    const active = typeof c.active === "boolean" ? c.active : typeof c.value === "number" && Math.abs(c.value) <= 1e-6;
+    t.appendChild(el("tr", { class: (ok ? "ss-good" : "ss-bad") + (active ? " ss-active" : ""), "data-constraint": c.name, "data-active": String(active) },
+      el("td", { text: c.name }), el("td", { class: "ss-num", text: SS.fmt(c.value, 5) }), el("td", { text: c.unit || "" }),
+      el("td", { text: ok ? "yes" : "NO" }), el("td", { text: active ? "active" : "" })));
+  }
+  return t;
+}
+
+function main() {
+  const app = document.getElementById("app");
+  app.innerHTML = "";
+  const payload = JSON.parse(document.getElementById("stepsynth-payload").textContent);
+  const kind = payload.kind || (payload.outcome ? "simulate" : "?");
+  API.kind = kind;
+  let climb = null;
+  const setClimb = (c) => { if (climb) climb.destroy(); climb = c; };
+  API.time = () => (climb ? climb.T : null);
+  API.duration = () => (climb ? climb.tEnd : null);
+  API.playing = () => !!(climb && climb.playing);
+  API.play = () => climb && climb.play();
+  API.pause = () => climb && climb.pause();
+  API.seek = (t) => climb && climb.seek(t);
+  API.setSpeed = (s) => climb && (climb.speed = s);
+  API.setView = (v) => climb && climb.setView(v);
+  API.plots = () => (climb ? climb.plots.plots.map((p) => ({
+    id: p.id, points: p.u.data[0].length, series: p.u.series.length - 1, events: p.events,
+    cursorLeft: parseFloat(p.cursor.style.left), cursorT: Number(p.cursor.getAttribute("data-t")) })) : []);
+  API.animations = () => (climb ? climb.views.map((v) => ({ view: v.view, label: v.label, time: v.lastT, design: v.track.result.label || null })) : []);
+  API.results = () => (climb ? climb.results.map((r) => ({ outcome: r.outcome, samples: r.trajectory.t.length, events: (r.events || []).length })) : []);
+  const version = payload.stepsynth_version || (payload.results && payload.results[0] && payload.results[0].stepsynth_version) || "";
+  const meta = el("p", { class: "ss-meta", text: `stepsynth ${version} \u00b7 ${kind} report \u00b7 self-contained: opens offline, no network` });
+
+  if (kind === "simulate") {
+    header(app, payload, payload.title || `${payload.scenario.name}: ${payload.outcome}`, [meta]);
+    setClimb(new Climb(app, [payload], payload, {}));
+  } else if (kind === "compare") {
+    header(app, payload, payload.title || `comparison of ${payload.results.length} designs`, [meta]);
+    setClimb(new Climb(app, payload.results, payload, {}));
+  } else if (kind === "sweep") {
+    header(app, payload, payload.title || "frontier: what it takes to climb a step", [meta,
+      el("p", { text: "Each point is a step height; click one that has a climb to open it below." })]);
+    const plotBox = el("div", { class: "ss-plots" });
+    app.appendChild(plotBox);
+    const area = el("div", { id: "ss-opened" });
+    const pts = payload.frontier.map((p) => ({
+      x: p.step_height * 1000,
+      y1: typeof p.slider_height === "number" ? p.slider_height * 1000 : null,
+      y2: typeof p.peak_accel === "number" ? p.peak_accel : null,
+    }));
+    const open = (i) => {
+      const p = payload.frontier[i];
+      area.innerHTML = "";
+      area.setAttribute("data-point", String(i));
+      API.openedPoint = i;
+      area.appendChild(el("h2", { text: `step height ${SS.fmt(p.step_height * 1000, 4)} mm` + (p.label ? ` \u00b7 ${p.label}` : "") }));
+      if (!p.result) { setClimb(null); area.appendChild(el("p", { text: "no climb stored for this point" })); return; }
+      const r = Object.assign({ label: p.label }, p.result);
+      setClimb(new Climb(area, [r], payload, {}));
+    };
+    const fp = SS.makePointPlot(plotBox, pts, { id: "frontier", title: "lowest slider height and least peak acceleration vs step height",
+      xLabel: "step height H, mm", y1Label: "slider height b_y, mm", y2Label: "peak |a|, m/s\u00b2",
+      y1Name: "lowest slider height", y2Name: "least peak acceleration", onPick: open });
+    app.appendChild(area);
+    API.frontier = { points: () => fp.u.data[0].length, position: (i) => fp.position(i), open };
+    API.openedPoint = null;
+  } else if (kind === "optimise") {
+    const hist = payload.history || [];
+    const designs = payload.designs || [];
+    const objName = payload.objective_name || "objective";
+    header(app, payload, payload.title || `optimisation: ${objName}`, [meta,
+      el("p", { text: `${hist.length} evaluations, ${designs.length} design(s)` })]);
+    const plotBox = el("div", { class: "ss-plots" });
+    app.appendChild(plotBox);
+    const pts = hist.map((h, i) => ({ x: typeof h.evaluation === "number" ? h.evaluation : i, y1: h.objective, y2: h.worst_constraint }));
+    const cp = SS.makePointPlot(plotBox, pts, { id: "convergence", title: "convergence: objective and worst constraint per evaluation",
+      xLabel: "evaluation", y1Label: objName, y2Label: "worst constraint (\u2265 0 feasible)",
+      y1Name: objName, y2Name: "worst constraint", zeroY2: true });
+    API.convergence = { points: () => cp.u.data[0].length };
+    const picker = el("div", { class: "ss-controls" }, el("span", { text: "design: " }));
+    app.appendChild(picker);
+    const area = el("div", { id: "ss-opened" });
+    app.appendChild(area);
+    const show = (i) => {
+      const d = designs[i];
+      area.innerHTML = "";
+      area.setAttribute("data-design", String(i));
+      API.openedDesign = i;
+      picker.querySelectorAll("button").forEach((b, k) => b.classList.toggle("ss-on", k === i));
+      const vars = variablesTable(d);
+      const before = el("div", { class: "ss-cards" },
+        el("div", { class: "ss-card" }, el("h3", { text: "variables (what the optimiser moved)" }), vars.table),
+        el("div", { class: "ss-card" }, el("h3", { text: "constraints (active ones highlighted)" }), constraintsTable(d)));
+      if (d.result) {
+        const r = Object.assign({ label: d.label }, d.result);
+        setClimb(new Climb(area, [r], payload, { before, moved: vars.moved }));
+      } else {
+        setClimb(null);
+        area.appendChild(before);
+      }
+    };
+    designs.forEach((d, i) => picker.appendChild(el("button", { class: "ss-btn", "data-design": String(i), onclick: () => show(i) }, d.label || `design ${i + 1}`)));
+    API.openDesign = show;
+    if (designs.length) show(designs.length - 1);
+  } else {
+    app.appendChild(el("p", { text: "unknown report kind: " + kind }));
+  }
+  API.ready = true;
+  document.body.setAttribute("data-ready", "true");
+}
+
+window.addEventListener("error", (e) => API.errors.push(String(e.message)));
+if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", main);
+else main();
+})(window.SS);
