@@ -25,6 +25,14 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+# Debian 12 ships two configs: cmake/nlopt (target NLopt::nlopt, the C
+# library; <nlopt.hpp> is header-only over it) and cmake/nlopt_cxx
+# (NLopt::nlopt_cxx, the build with the C++ algorithms). Either serves.
+find_package(NLopt 2.7 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# The imported target carries -DHAVE_CSTDDEF and puts coin/ on the SYSTEM path.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(stepsynth_core
   core/units.cpp
@@ -52,6 +60,27 @@ target_link_libraries(stepsynth_core PUBLIC
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
+# Optimisation back-ends (NLopt, Ipopt) behind optimize/solver.hpp; knows no
+# simulator: problems/ adapts simulations to optimize::Problem.
+add_library(stepsynth_optimize
+  optimize/solver.cpp
+  optimize/report.cpp
+  optimize/thread_pool.cpp
+  optimize/evaluator.cpp
+  optimize/finite_difference.cpp
+  optimize/nlopt_backend.cpp
+  optimize/ipopt_backend.cpp
+)
+target_include_directories(stepsynth_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET NLopt::nlopt)
+  set(STEPSYNTH_NLOPT_TARGET NLopt::nlopt)
+else()
+  set(STEPSYNTH_NLOPT_TARGET NLopt::nlopt_cxx)
+endif()
+target_link_libraries(stepsynth_optimize
+  PUBLIC fmt::fmt Threads::Threads
+  PRIVATE ${STEPSYNTH_NLOPT_TARGET} PkgConfig::IPOPT)
+
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
 
@@ -62,7 +91,7 @@ add_executable(stepsynth
   cli/report_command.cpp
   cli/plot_command.cpp
 )
-target_link_libraries(stepsynth PRIVATE stepsynth_core CLI11::CLI11)
+target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize CLI11::CLI11)
 target_link_libraries(stepsynth PRIVATE stepsynth_report)
 
 # The numbers and plots of docs/validation.md (scripts/validation.py runs it).

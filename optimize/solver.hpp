@@ -21,6 +21,9 @@ struct Options {
   std::string algorithm = "GN_ISRES";
   std::string local_algorithm = "LN_COBYLA";  ///< for G_MLSL_LDS and the polish after a global run
   bool polish = true;              ///< after a global NLopt method, refine the best point with local_algorithm
+  /// With polish, the share of max_evaluations the global phase may use; the
+  /// polish gets the rest (and whatever the global phase left), in (0, 1].
+  double global_fraction = 0.7;
   int max_evaluations = 3000;      ///< objective+constraint evaluations (simulations) in all, per start
   double max_time_s = 120.0;       ///< wall-clock budget for the whole solve
   double xtol_rel = 1e-6;          ///< relative step tolerance (scaled variables)
@@ -30,10 +33,17 @@ struct Options {
   unsigned seed = 1;               ///< random seed (NLopt's stochastic methods and the start points)
   int threads = 0;                 ///< worker threads for independent evaluations; 0 = all cores
   double fd_relative_step = 1e-6;  ///< finite-difference step, relative to each variable's scale (SLSQP, Ipopt)
-  bool progress = true;            ///< one line per improvement on stderr
-  double penalty = 1e3;            ///< weight of constraint violations for bound-only methods
+  bool fd_central = true;          ///< central differences (2n simulations per gradient); false: forward (n)
+  bool progress = true;            ///< one line per improvement on stderr (at most two a second, and a last one)
+  /// Bound-only methods (GN_CRS2_LM, GN_DIRECT_L, G_MLSL_LDS, LN_BOBYQA)
+  /// minimise objective + penalty * sum_i max(0, -g_i)^2; the reported best
+  /// point is still the best feasible one evaluated.
+  double penalty = 1e3;
   /// Ipopt: maximum iterations; L-BFGS Hessian always.
   int ipopt_max_iterations = 200;
+  /// Ipopt: convergence tolerance "tol" (scaled NLP error); Ipopt's own
+  /// default 1e-8 is too tight for finite-difference gradients.
+  double ipopt_tol = 1e-6;
 
   /// false with a message naming the option and the allowed range.
   bool IsValid(std::string* error) const;
@@ -62,6 +72,7 @@ struct Summary {
   std::string message;           ///< why it stopped, in words (incl. the back-end's own code)
   std::string backend;           ///< "nlopt GN_ISRES + LN_COBYLA", "ipopt 3.11.9"...
   std::vector<std::string> variable_names;
+  std::vector<Variable> variables;  ///< the problem's variables (units, bounds, scales), for FullReport
   std::vector<double> x;         ///< best point (SI); feasible if any feasible point was seen
   double objective = 0.0;
   std::vector<std::string> constraint_names;
@@ -82,9 +93,11 @@ struct Summary {
 Summary Solve(const Options& options, const Problem& problem);
 
 /// Asks any running Solve to stop at the next evaluation and return the best
-/// point so far (safe to call from a signal handler).
+/// point so far (safe to call from a signal handler). The request stays until
+/// ResetStop(): a Solve started meanwhile returns kInterrupted at once.
 void RequestStop();
-/// Installs a SIGINT handler that calls RequestStop() (the CLI does this).
+/// Installs a SIGINT handler that calls RequestStop() (the CLI does this); a
+/// second SIGINT while the request is pending terminates as usual.
 void InstallInterruptHandler();
 /// Clears a previous stop request.
 void ResetStop();
