@@ -2,13 +2,33 @@
 # Installs the Debian 12 packages stepsynth needs, and only those missing:
 # apt-get runs only when `dpkg -s` finds something not installed.
 # Needs root (or sudo) only when something is missing.
+# Then, if npm is on the PATH, installs the browser test's Node packages
+# (tests/browser: playwright-core, from package-lock.json) with `npm ci`,
+# only when they are missing or the lock file changed.
 set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+browser_deps() {
+  local dir="$root/tests/browser"
+  if ! command -v npm >/dev/null 2>&1; then
+    echo "install-deps: npm not found: the browser test (tests/browser) will not run"
+    return 0
+  fi
+  if cmp -s "$dir/package-lock.json" "$dir/node_modules/.stepsynth-lock" 2>/dev/null; then
+    echo "install-deps: tests/browser node packages are installed"
+    return 0
+  fi
+  echo "install-deps: npm ci in tests/browser"
+  (cd "$dir" && npm ci --no-audit --no-fund)
+  cp "$dir/package-lock.json" "$dir/node_modules/.stepsynth-lock"
+}
 
 packages=(
   cmake g++ pkg-config
   libsundials-dev libnlopt-cxx-dev coinor-libipopt-dev libeigen3-dev
   libgtest-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  chromium
 )
 
 missing=()
@@ -20,6 +40,7 @@ done
 
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} Debian packages are installed"
+  browser_deps
   exit 0
 fi
 
@@ -35,3 +56,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo[@]}" apt-get update
 "${sudo[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+browser_deps

@@ -13,5 +13,6 @@ foreach(src ${STEPSYNTH_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
-# The report writer's tests link stepsynth_report.
+# The report writer's tests link stepsynth_report; the headless-Chromium test.
 add_subdirectory(report)
+add_subdirectory(browser)

@@ -1,0 +1,253 @@
+// End-to-end test of stepsynth's HTML reports in headless Chromium.
+//
+//   node report_e2e.mjs --stepsynth BUILD/stepsynth --examples examples --out DIR [--chromium /usr/bin/chromium]
+//
+// Generates reports with the real CLI (simulate --report for a climbing and a
+// failing scenario; `stepsynth report` for hand-made compare, sweep and
+// optimise payloads built from those results), opens each in Debian's Chromium
+// through playwright-core and checks: no console errors, no network requests,
+// the plots hold the expected number of points and event markers, pressing play
+// advances the animation and moves the plots' time cursor, the scrubber seeks;
+// and saves a screenshot of each page to DIR. Exits 1 if any check fails, 77
+// (ctest's skip code here) if playwright-core is not installed (npm ci).
+import { execFileSync } from "node:child_process";
+import fs from "node:fs";
+import path from "node:path";
+import { pathToFileURL } from "node:url";
+
+const args = Object.fromEntries(
+  process.argv.slice(2).reduce((acc, a, i, all) => (a.startsWith("--") ? [...acc, [a.slice(2), all[i + 1]]] : acc), []));
+const stepsynth = args.stepsynth;
+const examples = args.examples;
+const out = args.out;
+const chromiumPath = args.chromium || "/usr/bin/chromium";
+if (!stepsynth || !examples || !out) {
+  console.error("usage: node report_e2e.mjs --stepsynth BIN --examples DIR --out DIR [--chromium PATH]");
+  process.exit(2);
+}
+
+let chromium;
+try {
+  ({ chromium } = await import("playwright-core"));
+} catch {
+  console.error("SKIP: playwright-core is not installed; run `npm ci` in tests/browser");
+  process.exit(77);
+}
+
+fs.mkdirSync(out, { recursive: true });
+const failures = [];
+const check = (cond, what) => {
+  if (cond) console.log("  ok   " + what);
+  else { console.log("  FAIL " + what); failures.push(what); }
+};
+
+// --- Reports from the CLI -------------------------------------------------
+function simulate(name) {
+  const json = path.join(out, name + ".json");
+  const html = path.join(out, name + ".html");
+  execFileSync(stepsynth, ["simulate", path.join(examples, name + ".toml"), "--json", json, "--report", html], { stdio: "pipe" });
+  return { name, json, html, result: JSON.parse(fs.readFileSync(json, "utf8")) };
+}
+function render(name, payload) {
+  const json = path.join(out, name + ".payload.json");
+  const html = path.join(out, name + ".html");
+  fs.writeFileSync(json, JSON.stringify(payload));
+  execFileSync(stepsynth, ["report", json, "-o", html], { stdio: "pipe" });
+  return { name, json, html, payload };
+}
+
+const climbing = simulate("climbing");
+const failing = simulate("thesis_final");
+check(climbing.result.outcome === "climbed", `climbing.toml climbs (outcome ${climbing.result.outcome})`);
+check(failing.result.outcome !== "climbed", `thesis_final.toml fails (outcome ${failing.result.outcome})`);
+
+const compare = render("compare", {
+  kind: "compare",
+  results: [Object.assign({ label: "climbing" }, climbing.result), Object.assign({ label: "thesis final" }, failing.result)],
+  requirements: { climb_margin: 0.002 },
+});
+const sweep = render("sweep", {
+  kind: "sweep",
+  frontier: [
+    { step_height: 0.035, slider_height: 0.21, peak_accel: 5.9, label: "H = 35 mm (hand-made)", result: climbing.result },
+    { step_height: 0.041275, slider_height: 0.2475, peak_accel: 6.86, label: "H = 1.625 in", result: failing.result },
+    { step_height: 0.05, slider_height: null, peak_accel: null, label: "no design found" },
+  ],
+});
+const history = Array.from({ length: 25 }, (_, i) => ({
+  evaluation: i, objective: 0.3 - 0.05 * (1 - Math.exp(-i / 6)), worst_constraint: -0.01 * Math.exp(-i / 5) + (i > 15 ? 0.0004 : 0),
+}));
+const optimise = render("optimise", {
+  kind: "optimise",
+  objective_name: "slider height b_y, m",
+  history,
+  designs: [
+    { label: "start", result: failing.result,
+      variables: [{ name: "slider.height", unit: "m", initial: 0.2475, value: 0.2475, lower: 0.05, upper: 0.3 }],
+      constraints: [{ name: "climb_margin", value: -0.01, unit: "m" }] },
+    { label: "optimum", result: climbing.result,
+      variables: [
+        { name: "slider.height", unit: "m", initial: 0.2475, value: 0.24747, lower: 0.05, upper: 0.3 },
+        { name: "slider.mass", unit: "kg", initial: 1.2156, value: 1.2156, lower: 0.1, upper: 2 },
+        { name: "slider.stiffness", unit: "N/m", initial: 100, value: 149.12, lower: 0, upper: 500 },
+      ],
+      constraints: [
+        { name: "climb_margin", value: 0.0, unit: "m" },
+        { name: "traction_margin", value: 0.04, unit: "1" },
+      ] },
+  ],
+});
+
+// --- The browser ------------------------------------------------------------
+const userDataDir = fs.mkdtempSync(path.join(out, "chromium-profile-"));
+const context = await chromium.launchPersistentContext(userDataDir, {
+  executablePath: chromiumPath,
+  headless: true,
+  args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", "--no-first-run", "--disable-quic"],
+  viewport: { width: 1400, height: 1000 },
+});
+
+async function open(report) {
+  const url = pathToFileURL(path.resolve(report.html)).href;
+  const page = await context.newPage();
+  const errors = [], requests = [];
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  page.on("pageerror", (e) => errors.push(String(e)));
+  page.on("request", (r) => { if (r.url() !== url) requests.push(r.url()); });
+  await page.route("**/*", (route) => (route.request().url() === url ? route.continue() : route.abort()));
+  await page.goto(url);
+  await page.waitForSelector("body[data-ready=true]", { timeout: 15000 });
+  const size = fs.statSync(report.html).size;
+  return { page, errors, requests, url, size };
+}
+
+function trajectoryStats(results) {
+  let points = 0, events = 0;
+  for (const r of results) {
+    const t = r.trajectory.t;
+    points += t.length;
+    events += r.events.filter((e) => e.t >= t[0] && e.t <= t[t.length - 1]).length;
+  }
+  return { points, events };
+}
+
+async function checkClimbPage(page, name, results) {
+  const api = (fn, arg) => page.evaluate(fn, arg);
+  const expected = trajectoryStats(results);
+  const plots = await api(() => window.stepsynthReport.plots());
+  check(plots.length === 7, `${name}: 7 time plots (got ${plots.length})`);
+  for (const p of plots) {
+    check(p.points === expected.points, `${name}: plot ${p.id} holds ${expected.points} points (got ${p.points})`);
+    check(p.events === expected.events, `${name}: plot ${p.id} marks ${expected.events} events (got ${p.events})`);
+  }
+  const domPoints = await page.$$eval(".ss-plot[data-plot-id=theta]", (els) => els.map((e) => Number(e.getAttribute("data-points"))));
+  check(domPoints[0] === expected.points, `${name}: data-points attribute of the theta plot = ${expected.points}`);
+  const badges = await page.$$eval(".ss-badge", (els) => els.map((e) => e.getAttribute("data-outcome")));
+  check(JSON.stringify(badges) === JSON.stringify(results.map((r) => r.outcome)), `${name}: outcome badges ${badges.join(", ")}`);
+  const margins = await page.$$eval("tr[data-margin]", (els) => els.map((e) => [e.getAttribute("data-margin"), e.getAttribute("data-ok")]));
+  check(margins.length === 7 * results.length, `${name}: ${7 * results.length} margin rows (got ${margins.length})`);
+  const views = await api(() => window.stepsynthReport.animations());
+  check(views.length >= results.length, `${name}: ${views.length} animation views for ${results.length} design(s)`);
+
+  // Play: the clock advances, every view redraws at the new time, the cursor moves.
+  await api(() => window.stepsynthReport.seek(0));
+  const before = await api(() => window.stepsynthReport.plots()[0].cursorLeft);
+  await page.click("#ss-play");
+  await page.waitForTimeout(700);
+  const t1 = await api(() => window.stepsynthReport.time());
+  const playing = await api(() => window.stepsynthReport.playing());
+  const after = await api(() => window.stepsynthReport.plots());
+  const views1 = await api(() => window.stepsynthReport.animations());
+  await page.click("#ss-play");  // pause
+  const t2 = await api(() => window.stepsynthReport.time());
+  await page.waitForTimeout(300);
+  const t3 = await api(() => window.stepsynthReport.time());
+  check(playing && t1 > 0.02, `${name}: play advances the animation (t = ${t1.toFixed(3)} s after 0.7 s at 0.25x)`);
+  check(after.every((p) => p.cursorLeft > before + 1), `${name}: every plot's time cursor moved (${before.toFixed(1)} -> ${after[0].cursorLeft.toFixed(1)} px)`);
+  check(after.every((p) => Math.abs(p.cursorT - t1) < 0.05), `${name}: the plot cursors show the animation's time`);
+  check(views1.every((v) => v.time > 0.02), `${name}: every animation view drew a later frame`);
+  check(t3 === t2, `${name}: pause stops the clock`);
+
+  // The scrubber seeks.
+  const target = results[0].peaks.theta_max_time || 0.3;
+  await page.$eval("#ss-scrubber", (e, v) => { e.value = String(v); e.dispatchEvent(new Event("input", { bubbles: true })); }, target);
+  const ts = await api(() => window.stepsynthReport.time());
+  check(Math.abs(ts - target) < 1e-3, `${name}: the scrubber seeks to ${target.toFixed(3)} s (got ${ts.toFixed(3)})`);
+  await page.check("#ss-arrows");
+}
+
+async function finish(report, opened, name) {
+  const { page, errors, requests, size } = opened;
+  check(errors.length === 0, `${name}: no console errors${errors.length ? ": " + errors.join(" | ") : ""}`);
+  check(requests.length === 0, `${name}: no network requests${requests.length ? ": " + requests.join(", ") : ""}`);
+  check(size < 2 * 1024 * 1024, `${name}: report ${(size / 1024).toFixed(0)} KiB < 2 MiB`);
+  const shot = path.join(out, name + ".png");
+  await page.screenshot({ path: shot, fullPage: true });
+  const stage = await page.$(".ss-stage");
+  if (stage) await stage.screenshot({ path: path.join(out, name + "-animation.png") });
+  console.log(`  screenshot ${shot}`);
+  await page.close();
+}
+
+for (const report of [climbing, failing]) {
+  console.log(`${report.name}: ${report.html}`);
+  const o = await open(report);
+  check((await o.page.evaluate(() => window.stepsynthReport.kind)) === "simulate", `${report.name}: kind simulate`);
+  await checkClimbPage(o.page, report.name, [report.result]);
+  await finish(report, o, report.name);
+}
+
+{
+  console.log(`compare: ${compare.html}`);
+  const o = await open(compare);
+  await checkClimbPage(o.page, "compare", compare.payload.results);
+  const canvases = await o.page.$$eval("canvas.ss-canvas", (e) => e.length);
+  check(canvases === 2, `compare: two animations side by side (got ${canvases})`);
+  const series = await o.page.evaluate(() => window.stepsynthReport.plots().find((p) => p.id === "theta").series);
+  check(series === 2, `compare: theta plot overlays 2 designs (got ${series})`);
+  const red = await o.page.$$eval("tr[data-margin=climb_margin]", (e) => e.map((x) => x.getAttribute("data-ok")));
+  const want = compare.payload.results.map((r) => String(r.margins.climb_margin >= 0.002));
+  check(JSON.stringify(red) === JSON.stringify(want), `compare: climb margins judged against the payload's 2 mm requirement (${red})`);
+  await finish(compare, o, "compare");
+}
+
+{
+  console.log(`sweep: ${sweep.html}`);
+  const o = await open(sweep);
+  const n = await o.page.evaluate(() => window.stepsynthReport.frontier.points());
+  check(n === 3, `sweep: the frontier plot holds 3 points (got ${n})`);
+  for (const i of [1, 0]) {
+    const pos = await o.page.evaluate((k) => window.stepsynthReport.frontier.position(k), i);
+    await o.page.mouse.move(pos.x, pos.y);
+    await o.page.mouse.click(pos.x, pos.y);
+    const opened = await o.page.evaluate(() => window.stepsynthReport.openedPoint);
+    check(opened === i, `sweep: clicking point ${i} opens its climb (opened ${opened})`);
+  }
+  await checkClimbPage(o.page, "sweep point 0", [sweep.payload.frontier[0].result]);
+  await finish(sweep, o, "sweep");
+}
+
+{
+  console.log(`optimise: ${optimise.html}`);
+  const o = await open(optimise);
+  const n = await o.page.evaluate(() => window.stepsynthReport.convergence.points());
+  check(n === history.length, `optimise: the convergence plot holds ${history.length} evaluations (got ${n})`);
+  const moved = await o.page.$$eval("tr[data-variable]", (e) => e.map((x) => x.getAttribute("data-variable") + "=" + x.getAttribute("data-moved")));
+  check(JSON.stringify(moved) === JSON.stringify(["slider.height=true", "slider.mass=false", "slider.stiffness=true"]),
+        `optimise: moved variables flagged (${moved.join(", ")})`);
+  const active = await o.page.$$eval("tr[data-constraint]", (e) => e.map((x) => x.getAttribute("data-constraint") + "=" + x.getAttribute("data-active")));
+  check(JSON.stringify(active) === JSON.stringify(["climb_margin=true", "traction_margin=false"]), `optimise: active constraints flagged (${active.join(", ")})`);
+  const movedRows = await o.page.$$eval("tr.ss-moved[data-key]", (e) => e.map((x) => x.getAttribute("data-key")));
+  check(movedRows.includes("slider.height") && movedRows.includes("slider.stiffness"), `optimise: design table marks the moved parameters (${movedRows})`);
+  await checkClimbPage(o.page, "optimise design", [optimise.payload.designs[1].result]);
+  await finish(optimise, o, "optimise");
+}
+
+await context.close();
+fs.rmSync(userDataDir, { recursive: true, force: true });
+if (failures.length) {
+  console.log(`\n${failures.length} check(s) failed`);
+  process.exit(1);
+}
+console.log("\nall browser checks passed");
