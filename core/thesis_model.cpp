@@ -548,7 +548,9 @@ class ThesisOde final : public OdeSystem {
       const double n = thesis::NormalForcePopup(p_, th, om, al, a, d_x, d_y, dd);
       return thesis::Eq211TorquePopup(p_, th, a, de, dd, d_x, d_y, n, mode.sign, 0.0, 0.0, al);
     };
-    const double D = p_.J2(d_x) - (torque(1.0) - torque(0.0));
+    const double T1 = torque(1.0) - torque(0.0);  // d(torque)/d(alpha_prev)
+    const double J = p_.J2(d_x);
+    const double D = J - T1;
     const double d_omega = -p_.B_tire * p_.L * jump / D;
     const double slider_coef =
         thesis::Eq29SliderPopup(p_, th, om, 1.0, a, de, dd, d_x, d_y, mode.sign) -
@@ -560,8 +562,17 @@ class ThesisOde final : public OdeSystem {
     const double front_coef = front_eq(1.0) - front_eq(0.0);
     y[kOmega] += d_omega;
     y[kDeltaDot] += slider_coef * d_omega;
-    // R2 is clamped at 0: an impulse pulling the tire up is cut off entirely.
-    if (p_.tire_compliance) y[kD2Dot] += std::max(0.0, front_coef * d_omega) / (p_.m + p_.M);
+    // The program spreads the impulse over the steps after the switch as
+    // alpha_k = alpha_0 r^k (r = T1 / J: every alpha on its right-hand sides is
+    // last step's), and R2 = max(0, ...) passes only the terms that push: at
+    // any dt the passed part is sum_k max(0, front_coef dw (1 - r) r^k).
+    if (p_.tire_compliance) {
+      const double r = T1 / J;
+      double passed = 0.0, term = front_coef * d_omega * (1.0 - r);
+      for (int k = 0; k < 400 && std::fabs(term) > 1e-300; ++k, term *= r) passed += std::max(0.0, term);
+      if (!(std::fabs(r) < 1.0)) passed = std::max(0.0, front_coef * d_omega);  // no geometric spread
+      y[kD2Dot] += passed / (p_.m + p_.M);
+    }
     impulse_ = d_omega;
   }
 
