@@ -81,6 +81,17 @@ target_link_libraries(stepsynth_optimize
   PUBLIC fmt::fmt Threads::Threads
   PRIVATE ${STEPSYNTH_NLOPT_TARGET} PkgConfig::IPOPT)
 
+# The design questions (shortest slider, least acceleration, frontier,
+# comparison) as optimize::Problem instances over simulations.
+add_library(stepsynth_problems
+  problems/design_space.cpp
+  problems/climb_problem.cpp
+  problems/problem_spec.cpp
+  problems/questions.cpp
+)
+target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)
+
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
 
@@ -88,11 +99,11 @@ add_subdirectory(report)
 add_executable(stepsynth
   cli/main.cpp
   cli/simulate_command.cpp
+  cli/optimise_command.cpp
   cli/report_command.cpp
   cli/plot_command.cpp
 )
-target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize CLI11::CLI11)
-target_link_libraries(stepsynth PRIVATE stepsynth_report)
+target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_report CLI11::CLI11)
 
 # The numbers and plots of docs/validation.md (scripts/validation.py runs it).
 add_executable(thesis_validation scripts/validation.cpp)

@@ -32,6 +32,10 @@ struct Command {
 
 /// `stepsynth simulate SCENARIO.toml [...]` (cli/simulate_command.cpp).
 Command AddSimulateCommand(CLI::App& parent);
+/// `stepsynth optimise shortest-slider|min-accel PROBLEM.toml` (cli/optimise_command.cpp).
+Command AddOptimiseCommand(CLI::App& parent);
+/// `stepsynth compare DESIGNS.toml` (cli/optimise_command.cpp).
+Command AddCompareCommand(CLI::App& parent);
 /// `stepsynth report PAYLOAD.json -o FILE.html` (cli/report_command.cpp).
 Command AddReportCommand(CLI::App& parent);
 /// `stepsynth plot RESULT.json --svg DIR` (cli/plot_command.cpp).

@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
 
   const std::vector<Command> commands = {
       AddSimulateCommand(app),
+      AddOptimiseCommand(app),
+      AddCompareCommand(app),
       AddReportCommand(app),
       AddPlotCommand(app),
   };

@@ -5,7 +5,7 @@ file(GLOB_RECURSE STEPSYNTH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 foreach(src ${STEPSYNTH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE stepsynth_core stepsynth_optimize GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEPSYNTH_CLI="$<TARGET_FILE:stepsynth>")
