@@ -180,8 +180,9 @@ TEST(ProblemFiles, BadContentNamesTheKey) {
 
 TEST(ProblemFiles, EveryBundledProblemLoads) {
   for (const char* name : {"shortest_slider.toml", "shortest_slider_0.5g.toml", "shortest_slider_tall_step.toml"})
-    EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name, Question::kShortestSlider)) << name;
-  EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/min_accel.toml", Question::kMinAccel));
+    EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/" + name, Question::kShortestSlider)) << name;
+  for (const char* name : {"min_accel.toml", "min_accel_thesis_final.toml"})
+    EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/" + name, Question::kMinAccel)) << name;
 }
 
 TEST(HandTuned, FollowsTheThesisRules) {
@@ -196,7 +197,7 @@ TEST(HandTuned, FollowsTheThesisRules) {
 }
 
 TEST(Compare, TheBundledComparisonSetsTheDesignsSideBySide) {
-  const auto designs = LoadAndCompare(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/compare.toml");
+  const auto designs = LoadAndCompare(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/compare.toml");
   ASSERT_EQ(designs.size(), 3u);
   EXPECT_FALSE(designs[0].result.Climbed());  // the thesis's design, as built
   EXPECT_TRUE(designs[2].result.Climbed());   // the searched design
