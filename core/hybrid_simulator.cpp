@@ -162,7 +162,7 @@ class HybridRun final : public OdeSystem {
   bool ghost_[2] = {false, false};   // wheel passing through the step after being blocked
   std::optional<double> top_time_;   // first time both wheels stood on the top
   double next_sample_ = 0.0;
-  double friction_max_ = 0.0;
+  mutable double friction_max_ = 0.0;  // peak friction requirement, updated by EvaluateGuards
   double clearance_min_[2] = {kInf, kInf};
   double travel_min_ = kInf;
   double initial_energy_ = 0.0;
@@ -185,6 +185,10 @@ void HybridRun::EvaluateGuards(double t, const double* y, double* g) const {
 
   if (ph.ContactCount() > 0 || ph.slider != SliderState::kFree) {
     const Dynamics d = SolveDynamics(model_, ph, mode_.pivot, a, y);
+    // The integrator evaluates the guards at every step's end (and at points
+    // inside steps while locating roots): track the friction peak here rather
+    // than solving the dynamics once more per step.
+    friction_max_ = std::max(friction_max_, std::min(d.friction_required, kFrictionCap));
     if (ph.RearTouches() && ph.skid != Skid::kRear) g[kRearLoad] = d.rear_load;
     if (ph.FrontTouches() && ph.skid != Skid::kFront) g[kFrontLoad] = d.front_load;
     if (ph.slider == SliderState::kAtRearStop) g[kStopRelease] = -d.stop_force;
@@ -624,8 +628,6 @@ void HybridRun::Track(double t, const StateVector& y) {
         wh.rear.z - model_.wheel_radius > model_.step.height_m)
       rear_rose_above_top_ = true;
   }
-  const Dynamics d = SolveDynamics(model_, mode_.phase, mode_.pivot, DriveAccel(t), y.data());
-  friction_max_ = std::max(friction_max_, std::min(d.friction_required, kFrictionCap));
 }
 
 Sample HybridRun::MakeSample(double t, const StateVector& y) const {
