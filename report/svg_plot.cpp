@@ -176,7 +176,7 @@ std::string RenderSvgPlot(const SvgPlot& p) {
   for (auto it = phase_names.rbegin(); it != phase_names.rend(); ++it) {
     item(fmt::format("<rect x=\"0\" y=\"-5\" width=\"14\" height=\"10\" fill=\"{}\" stroke=\"#999\"/>", PhaseColor(*it)), *it);
   }
-  if (p.series.size() > 1 || !p.series.empty() && !p.series[0].label.empty()) {
+  if (p.series.size() > 1 || (!p.series.empty() && !p.series[0].label.empty())) {
     for (std::size_t k = p.series.size(); k-- > 0;) {
       item(fmt::format("<line x1=\"0\" x2=\"14\" y1=\"0\" y2=\"0\" stroke=\"{}\" stroke-width=\"2\"/>",
                        kColors[k % std::size(kColors)]),
