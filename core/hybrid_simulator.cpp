@@ -107,7 +107,7 @@ class HybridRun final : public OdeSystem {
   bool Land(double t, StateVector& y, int wheel, Surface surface, const char* kind);
   bool Lift(double t, StateVector& y, int wheel);
   bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
-  bool ConsistentAt(const Phase& phase, const StateVector& y_in, double a) const;
+  bool LoadsConsistent(const Phase& phase, const Dynamics& d) const;
   int SkidWheel(const Phase& candidate) const;
   int RollingDrivenWheel(const Phase& phase) const;
   /// The profile's acceleration, or 0 while the brake holds the driven axle at rest.
@@ -165,7 +165,6 @@ class HybridRun final : public OdeSystem {
   mutable double friction_max_ = 0.0;  // peak friction requirement, updated by EvaluateGuards
   double clearance_min_[2] = {kInf, kInf};
   double travel_min_ = kInf;
-  double initial_energy_ = 0.0;
   double impact_loss_ = 0.0;
   bool rear_rose_above_top_ = false;
   bool held_ = false;                 // the brake holds the driven axle at rest  // rear wheel bottom above the step top during a pop-up
@@ -292,19 +291,14 @@ int HybridRun::RollingDrivenWheel(const Phase& phase) const {
   return -1;
 }
 
-bool HybridRun::ConsistentAt(const Phase& phase, const StateVector& y_in, double a) const {
-  StateVector y = y_in;
-  const Pivot p = PivotFor(phase, mode_.pivot);
-  ChangePivot(model_, mode_.pivot, p, y.data());
-  const Dynamics d = SolveDynamics(model_, phase, p, a, y.data());
+/// True if the contact and stop forces of `d` (dynamics of `phase`) all push.
+bool HybridRun::LoadsConsistent(const Phase& phase, const Dynamics& d) const {
   if (!d.ok) return false;
   const double tol_force = 1e-9 * model_.total_mass * kGravity;
-  const double tol_accel = 1e-9 * kGravity;
   if (phase.RearTouches() && phase.skid != Skid::kRear && d.rear_load < -tol_force) return false;
   if (phase.FrontTouches() && phase.skid != Skid::kFront && d.front_load < -tol_force) return false;
   if (phase.slider == SliderState::kAtRearStop && d.stop_force > tol_force) return false;
   if (phase.slider == SliderState::kAtFrontStop && d.stop_force < -tol_force) return false;
-  (void)tol_accel;
   return true;
 }
 
@@ -342,12 +336,12 @@ bool HybridRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int
   }
   const Phase before = mode_.phase;
   for (const Phase& p : options) {
-    if (!ConsistentAt(p, y, a)) continue;
-    // Released wheels must not accelerate into their surface.
     StateVector yp = y;
     const Pivot pp = PivotFor(p, mode_.pivot);
     ChangePivot(model_, mode_.pivot, pp, yp.data());
     const Dynamics d = SolveDynamics(model_, p, pp, a, yp.data());
+    if (!LoadsConsistent(p, d)) continue;
+    // Released wheels must not accelerate into their surface.
     bool ok = true;
     for (int w = 0; w < 2; ++w) {
       if (touch[w] && SurfaceOf(p, w) == Surface::kNone && w != exclude_wheel) {
@@ -876,7 +870,6 @@ Result HybridRun::Execute() {
   Phase start = mode_.phase;
   SelectConsistentMode(y, start, -1, true);
   if (!(mode_.phase == start)) LogEvent(0.0, "initial_contact", start.Name(), mode_.phase.Name());
-  initial_energy_ = MechanicalEnergy(model_, mode_.pivot, y.data());
   Track(0.0, y);
 
   if (sc_.simulation.integrator == IntegratorKind::kCvode) RunCvode(y);
