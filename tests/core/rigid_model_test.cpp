@@ -127,7 +127,10 @@ TEST_P(DropTest, EffectiveInertiaMatchesTable31) {
 }
 INSTANTIATE_TEST_SUITE_P(Table31, DropTest,
                          ::testing::Values(DropCase{0.1, 2.00, 0.02, 8.06}, DropCase{0.38, 2.04, 0.289, 8.35},
-                                           DropCase{0.999, 2.24, 1.99, 10.0}));
+                                           DropCase{0.999, 2.24, 1.99, 10.0}),
+                         [](const ::testing::TestParamInfo<DropCase>& info) {
+                           return "b_x_" + std::to_string(static_cast<int>(info.param.b_x * 1000)) + "mm";
+                         });
 
 TEST(RigidModel, DrivenWheelieAtRestNeedsTheClassicThreshold) {
   // Both wheels down with a locked slider: the front load vanishes exactly at
