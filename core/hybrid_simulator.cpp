@@ -442,12 +442,13 @@ bool HybridRun::Land(double t, StateVector& y, int wheel, Surface surface, const
   if (!chosen) return false;
   y = chosen->y;
   const double drive_work = chosen->impulse.drive_work;
-  // Which contacts are closed after the impulse.
+  // Which contacts are closed after the impulse: a wheel the impulse sends
+  // upwards (the other one, or the landing one itself) is open.
   Phase closed = all;
   const BothWheels wh = ComputeWheels(model_, mode_.pivot, y.data());
   const double vz[2] = {wh.rear.vz, wh.front.vz};
   for (int w = 0; w < 2; ++w)
-    if (SurfaceOf(closed, w) != Surface::kNone && vz[w] > 1e-9 && w != wheel) SurfaceOf(closed, w) = Surface::kNone;
+    if (SurfaceOf(closed, w) != Surface::kNone && vz[w] > 1e-9) SurfaceOf(closed, w) = Surface::kNone;
   SelectConsistentMode(y, closed, -1, true);
   const double e_after = MechanicalEnergy(model_, mode_.pivot, y.data());
   // E_after = E_before + drive impulse work - loss.
