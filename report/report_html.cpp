@@ -1,5 +1,6 @@
 // The HTML report writer (schema and embedding rules in report_html.hpp).
 #include "report/report_html.hpp"
+#include "report/xml_escape.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -145,20 +146,6 @@ std::string ScriptSafeJson(const json& j) {
   return out;
 }
 
-std::string HtmlEscape(std::string_view text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
-
 /// Inlined script text must not close its element early.
 std::string ScriptSafe(std::string_view js) {
   std::string out(js);
@@ -293,7 +280,7 @@ std::string RenderReportHtml(const json& payload, const ReportOptions& options) 
     script.append(part).append("\n;\n");
   }
 
-  std::string html = FillTemplate(a::kTemplateHtml, {{"@@TITLE@@", HtmlEscape(DefaultTitle(p, kind))},
+  std::string html = FillTemplate(a::kTemplateHtml, {{"@@TITLE@@", XmlEscape(DefaultTitle(p, kind))},
                                                      {"@@STYLE@@", ScriptSafe(style)},
                                                      {"@@PAYLOAD@@", ScriptSafeJson(p)},
                                                      {"@@SCRIPT@@", ScriptSafe(script)}});

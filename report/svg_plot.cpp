@@ -1,5 +1,6 @@
 // Hand-written SVG line plots (see svg_plot.hpp).
 #include "report/svg_plot.hpp"
+#include "report/xml_escape.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,19 +20,6 @@ using nlohmann::json;
 
 constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"};
 
-std::string Esc(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
 
 std::string PhaseColor(const std::string& name) {
   const std::string base = name.substr(0, name.find('+'));
@@ -96,7 +84,7 @@ std::string RenderSvgPlot(const SvgPlot& p) {
       "font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n"
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       "<text x=\"{2}\" y=\"20\" font-size=\"14\" font-weight=\"bold\">{3}</text>\n",
-      p.width, p.height, left, Esc(p.title));
+      p.width, p.height, left, XmlEscape(p.title));
   o += fmt::format("<defs><clipPath id=\"area\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
                    left, top, w, h);
   // Phase shading and its legend.
@@ -126,7 +114,7 @@ std::string RenderSvgPlot(const SvgPlot& p) {
                        Y(v, true) + 4, Num(v));
     }
     o += fmt::format("<text transform=\"translate({},{}) rotate(90)\" text-anchor=\"middle\">{}</text>\n",
-                     p.width - 14, top + h / 2, Esc(p.y2_label));
+                     p.width - 14, top + h / 2, XmlEscape(p.y2_label));
   }
   if (yr.lo < 0 && yr.hi > 0) {
     o += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"#555\" stroke-width=\"0.8\"/>\n",
@@ -161,9 +149,9 @@ std::string RenderSvgPlot(const SvgPlot& p) {
   }
   o += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", left, top, w, h);
   o += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", left + w / 2, p.height - 10,
-                   Esc(p.x_label));
+                   XmlEscape(p.x_label));
   o += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
-                   top + h / 2, Esc(p.y_label));
+                   top + h / 2, XmlEscape(p.y_label));
   // Legend: series, then phases.
   double lx = left + w;
   std::string legend;
@@ -171,7 +159,7 @@ std::string RenderSvgPlot(const SvgPlot& p) {
     const double width = 18 + 7.2 * static_cast<double>(label.size()) + 12;
     lx -= width;
     legend += fmt::format("<g transform=\"translate({:.1f},{})\">{}<text x=\"18\" y=\"4\">{}</text></g>\n", lx,
-                          top - 12, swatch, Esc(label));
+                          top - 12, swatch, XmlEscape(label));
   };
   for (auto it = phase_names.rbegin(); it != phase_names.rend(); ++it) {
     item(fmt::format("<rect x=\"0\" y=\"-5\" width=\"14\" height=\"10\" fill=\"{}\" stroke=\"#999\"/>", PhaseColor(*it)), *it);
