@@ -11,6 +11,11 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 browser_deps() {
   local dir="$root/tests/browser"
   if ! command -v npm >/dev/null 2>&1; then
+    # Only when no Node.js is on PATH: a machine's own Node.js is left alone.
+    echo "install-deps: npm not found: installing Debian's nodejs and npm for the browser test"
+    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends nodejs npm || true
+  fi
+  if ! command -v npm >/dev/null 2>&1; then
     echo "install-deps: npm not found: the browser test (tests/browser) will not run"
     return 0
   fi
