@@ -133,6 +133,11 @@ struct SimulationOptions {
   /// A landing whose impulse would throw the other wheel up slower than this
   /// keeps both wheels down instead (ends a rocking sequence in contact), m/s.
   double zeno_velocity_mps = 0.01;
+  /// Budgets that bound every run (issue 14). An exhausted budget ends the run
+  /// as Outcome::kSolverFailure with a message naming the budget.
+  long max_steps = 1000000;                  ///< integrator steps per run, summed over restarts
+  double max_wall_time_s = 0.0;              ///< wall-clock time per run, s; 0 = no wall-clock budget
+  long max_samples = 1000000;                ///< trajectory samples kept per run (duration * sample_rate is checked against it)
   bool operator==(const SimulationOptions&) const = default;
 };
 
