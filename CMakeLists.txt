@@ -92,6 +92,21 @@ add_library(stepsynth_problems
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)
 
+# Robustness under uncertainty: the [uncertainty] model, deterministic
+# sampling, evaluation on a thread pool, summaries, shards and robust margins.
+add_library(stepsynth_robust
+  robust/statistics.cpp
+  robust/sampling.cpp
+  robust/uncertainty.cpp
+  robust/uncertainty_toml.cpp
+  robust/evaluation.cpp
+  robust/summary.cpp
+  robust/shards.cpp
+  robust/robust_margin.cpp
+)
+target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stepsynth_robust PUBLIC stepsynth_core stepsynth_optimize)
+
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
 
@@ -102,8 +117,10 @@ add_executable(stepsynth
   cli/optimise_command.cpp
   cli/report_command.cpp
   cli/plot_command.cpp
+  cli/robustness_command.cpp
+  cli/merge_command.cpp
 )
-target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_report CLI11::CLI11)
+target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust stepsynth_report CLI11::CLI11)
 
 # The numbers and plots of docs/validation.md (scripts/validation.py runs it).
 add_executable(thesis_validation scripts/validation.cpp)

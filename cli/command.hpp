@@ -40,5 +40,9 @@ Command AddCompareCommand(CLI::App& parent);
 Command AddReportCommand(CLI::App& parent);
 /// `stepsynth plot RESULT.json --svg DIR` (cli/plot_command.cpp).
 Command AddPlotCommand(CLI::App& parent);
+/// `stepsynth robustness SCENARIO.toml` (cli/robustness_command.cpp).
+Command AddRobustnessCommand(CLI::App& parent);
+/// `stepsynth merge SHARDS... --json F` (cli/merge_command.cpp).
+Command AddMergeCommand(CLI::App& parent);
 
 }  // namespace stepsynth::cli

@@ -382,7 +382,8 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   static constexpr std::string_view kTables[] = {"robot",   "slider",  "step",      "profile",
                                                  "initial", "simulation", "thesis"};
   for (auto&& [k, v] : root) {
-    if (k.str() == "name") continue;
+    // [uncertainty] belongs to the robustness analysis (robust/uncertainty_toml.hpp).
+    if (k.str() == "name" || k.str() == "uncertainty") continue;
     bool is_known_table = false;
     for (std::string_view t : kTables) is_known_table = is_known_table || k.str() == t;
     if (is_known_table) continue;
@@ -395,7 +396,7 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
                                      k.str(), JoinNames(kTables)));
   }
   Section top(loc, &root, "", {"name", "robot", "slider", "step", "profile", "initial",
-                               "simulation", "thesis"});
+                               "simulation", "thesis", "uncertainty"});
 
   Scenario s;
   if (auto name = top.String("name")) s.name = *name;

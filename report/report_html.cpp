@@ -109,6 +109,11 @@ void CheckPayload(const json& p, const std::string& kind) {
         CheckResult(pt["result"], fmt::format("frontier[{}].result", i));
       }
     }
+  } else if (kind == "robustness") {
+    // robust/summary.hpp: the page needs the probability and the outcomes.
+    for (const char* key : {"probability", "wilson95", "outcomes", "samples"}) {
+      if (!p.contains(key)) Bad(fmt::format("kind \"robustness\" needs \"{}\"", key));
+    }
   } else if (kind == "optimise") {
     const json& history = array_of("history");
     for (std::size_t i = 0; i < history.size(); ++i) {
@@ -208,8 +213,9 @@ std::string ReportKind(const json& payload) {
   if (!payload["kind"].is_string()) Bad("\"kind\" is not a string");
   const std::string kind = payload["kind"].get<std::string>();
   if (kind == "optimize") return "optimise";
-  if (kind != "simulate" && kind != "compare" && kind != "sweep" && kind != "optimise") {
-    Bad(fmt::format("unknown kind \"{}\" (one of simulate, compare, sweep, optimise)", kind));
+  if (kind != "simulate" && kind != "compare" && kind != "sweep" && kind != "optimise" &&
+      kind != "robustness") {
+    Bad(fmt::format("unknown kind \"{}\" (one of simulate, compare, sweep, optimise, robustness)", kind));
   }
   return kind;
 }

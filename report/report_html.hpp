@@ -13,7 +13,7 @@
 //                   below. Missing requirements are 0 (margins are negative
 //                   when violated).
 // Top level, every kind:
-//   "kind":         "simulate" | "compare" | "sweep" | "optimise" (required),
+//   "kind":         "simulate" | "compare" | "sweep" | "optimise" | "robustness" (required),
 //   "title":        string (optional; default from the kind and scenario name),
 //   "requirements": as above, the default for every result of the payload.
 // kind "simulate": the result's own keys at the top level, i.e.
@@ -43,6 +43,10 @@
 //   The page shows the convergence history (objective and worst constraint per
 //   evaluation) and, for the chosen design (the last by default), which
 //   variables moved, which constraints are active, and its climb.
+// kind "robustness": the summary of `stepsynth robustness` (robust/summary.hpp:
+//   probability, wilson95, outcomes, margins, sensitivity, map, worst); the page
+//   shows the probability, the outcome histogram, the margin quantiles, the
+//   sensitivity ranking and the outcome map over two inputs.
 //
 // WHAT IS EMBEDDED (PrepareReportPayload): the payload as given, except that
 // each result's trajectory is (1) thinned to at most

@@ -34,6 +34,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   chromium
+  parallel
 )
 
 missing=()

@@ -264,6 +264,50 @@ function constraintsTable(design) {
   return t;
 }
 
+// kind "robustness" (robust/summary.hpp): probability, outcomes, margins,
+// sensitivity and the outcome map over two inputs (an HTML table heat map).
+function robustnessView(app, p, meta) {
+  const pct = (x) => (typeof x === "number" ? (100 * x).toFixed(1) + " %" : "\u2014");
+  header(app, p, p.title || "robustness", [meta,
+    el("p", { class: "ss-prob", "data-probability": String(p.probability),
+      text: `P(climbed) = ${pct(p.probability)} (${p.climbed} of ${p.samples} samples; 95 % Wilson interval ${pct(p.wilson95[0])} to ${pct(p.wilson95[1])}), seed ${p.seed}` +
+        (p.interrupted ? " \u00b7 INTERRUPTED" : "") }),
+    el("p", { text: `nominal design: ${p.nominal ? p.nominal.outcome : "?"}` })]);
+  const table = (head, rows, cls) => {
+    const t = el("table", { class: "ss-table " + (cls || "") });
+    t.appendChild(el("tr", {}, ...head.map((x) => el("th", { text: x }))));
+    for (const r of rows) t.appendChild(el("tr", {}, ...r.map((x) => el("td", { class: typeof x === "number" ? "ss-num" : "", text: typeof x === "number" ? SS.fmt(x, 4) : String(x) }))));
+    return t;
+  };
+  const cards = el("div", { class: "ss-cards" });
+  cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "outcomes" }),
+    table(["outcome", "samples", "share"], Object.entries(p.outcomes).map(([k, v]) => [k, v, pct(v / p.samples)]), "ss-outcomes")));
+  const q = ["min", "q05", "q25", "q50", "q75", "q95", "max"];
+  cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "margins (SI units: m, rad, 1)" }),
+    table(["margin", ...q], Object.entries(p.margins || {}).map(([k, v]) => [k, ...q.map((x) => (typeof v[x] === "number" ? v[x] : "\u2014"))]))));
+  cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "sensitivity (Spearman rank correlation)" }),
+    table(["input", "with climb_margin", "with climbed"], (p.sensitivity || []).map((e) => [e.parameter, e.spearman_climb_margin, e.spearman_climbed]), "ss-sensitivity")));
+  cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "worst samples (scenario TOML in the JSON)" }),
+    table(["sample", "outcome", "climb_margin, m"], (p.worst || []).map((w) => [w.sample, w.outcome, typeof w.climb_margin === "number" ? w.climb_margin : "\u2014"]))));
+  app.appendChild(cards);
+  const m = p.map;
+  if (!m) return;
+  const box = el("div", { class: "ss-card ss-map" }, el("h3", { text: `P(climbed) over ${m.x} (rows) and ${m.y} (columns); empty cells blank` }));
+  const t = el("table", { class: "ss-table ss-heat" });
+  const mid = (e, i) => SS.fmt(0.5 * (e[i] + e[i + 1]), 4);
+  t.appendChild(el("tr", {}, el("th", { text: `${m.x} \\ ${m.y}` }), ...m.y_edges.slice(0, -1).map((_, j) => el("th", { text: mid(m.y_edges, j) }))));
+  m.samples.forEach((row, i) => {
+    t.appendChild(el("tr", {}, el("th", { text: mid(m.x_edges, i) }), ...row.map((n, j) => {
+      if (!n) return el("td", {});
+      const f = m.climbed[i][j] / n;
+      return el("td", { class: "ss-num", title: `${m.climbed[i][j]} of ${n} climbed`,
+        style: `background: hsl(${Math.round(120 * f)}, 70%, 75%)`, text: (100 * f).toFixed(0) });
+    })));
+  });
+  box.appendChild(t);
+  app.appendChild(box);
+}
+
 function main() {
   const app = document.getElementById("app");
   app.innerHTML = "";
@@ -359,6 +403,8 @@ function main() {
     designs.forEach((d, i) => picker.appendChild(el("button", { class: "ss-btn", "data-design": String(i), onclick: () => show(i) }, d.label || `design ${i + 1}`)));
     API.openDesign = show;
     if (designs.length) show(designs.length - 1);
+  } else if (kind === "robustness") {
+    robustnessView(app, payload, meta);
   } else {
     app.appendChild(el("p", { text: "unknown report kind: " + kind }));
   }

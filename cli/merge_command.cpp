@@ -1,0 +1,53 @@
+// `stepsynth merge SHARDS... --json F`: combines the JSON Lines shards of a
+// `stepsynth robustness --shard K/N` run into the summary one run would have
+// written, byte for byte (robust/shards.hpp).
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "cli/command.hpp"
+#include "cli/robustness_outputs.hpp"
+#include "robust/shards.hpp"
+#include "robust/summary.hpp"
+
+namespace stepsynth::cli {
+
+namespace {
+
+struct MergeArgs {
+  std::vector<std::string> shard_paths;
+  RobustnessOutputs outputs;
+};
+
+int RunMerge(const MergeArgs& a) {
+  std::vector<std::string> texts;
+  for (const std::string& path : a.shard_paths) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fmt::format("cannot read shard file '{}'", path));
+    std::ostringstream text;
+    text << in.rdbuf();
+    texts.push_back(text.str());
+  }
+  const robust::MergedRun run = robust::MergeShards(texts, a.shard_paths);
+  WriteRobustnessOutputs(robust::Summarize(run.header, run.records, run.worst_toml, false), a.outputs);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddMergeCommand(CLI::App& parent) {
+  auto args = std::make_shared<MergeArgs>();
+  CLI::App* sub = parent.add_subcommand("merge", "Combine the shards of 'stepsynth robustness --shard K/N' into one result");
+  sub->add_option("shards", args->shard_paths, "Shard files (JSON Lines), every K of one N, in any order")->required();
+  sub->add_option("--json", args->outputs.json_path, "Write the summary JSON (identical to an unsharded run's)")->type_name("FILE");
+  sub->add_option("--report", args->outputs.report_path, "Write a self-contained HTML report")->type_name("FILE");
+  sub->add_option("--worst-dir", args->outputs.worst_dir, "Write the worst samples as scenario TOML files")->type_name("DIR");
+  return {sub, [args] { return RunMerge(*args); }};
+}
+
+}  // namespace stepsynth::cli

@@ -1,0 +1,243 @@
+// `stepsynth robustness SCENARIO.toml`: the probability that a design climbs
+// when the world scatters. Draws samples of the scenario's [uncertainty]
+// table (or the default set), simulates them on a thread pool and prints and
+// writes the summary (robust/summary.hpp), or with --shard K/N one slice of
+// the samples as JSON Lines for `stepsynth merge` (robust/shards.hpp).
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "cli/command.hpp"
+#include "cli/robustness_outputs.hpp"
+#include "core/atomic_file.hpp"
+#include "core/hybrid_simulator.hpp"
+#include "core/scenario_toml.hpp"
+#include "optimize/solver.hpp"
+#include "optimize/thread_pool.hpp"
+#include "report/report_html.hpp"
+#include "robust/evaluation.hpp"
+#include "robust/shards.hpp"
+#include "robust/summary.hpp"
+#include "robust/uncertainty_toml.hpp"
+
+namespace stepsynth::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RobustnessArgs {
+  std::string scenario_path;
+  long samples = 0;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  std::string shard;
+  std::string map;
+  long worst = 5;
+  bool quiet = false;
+  RobustnessOutputs outputs;
+
+  CLI::Option* samples_opt = nullptr;
+  CLI::Option* seed_opt = nullptr;
+  CLI::Option* shard_opt = nullptr;
+};
+
+void WriteOutput(const fs::path& path, const std::string& content) {
+  if (!path.parent_path().empty()) fs::create_directories(path.parent_path());
+  WriteFileAtomically(path, content);
+}
+
+/// The scenario and its uncertainty model; failures are the user's input.
+std::pair<Scenario, robust::UncertaintyModel> LoadInputs(const std::string& path, bool& defaulted) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError(fmt::format("cannot read scenario file '{}': no such file", path));
+  }
+  auto named = [&](const char* what) {
+    const std::string m = what;
+    return m.find(path) == std::string::npos ? fmt::format("{}: {}", path, m) : m;
+  };
+  try {
+    Scenario s = LoadScenarioToml(path);
+    std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(path);
+    defaulted = !model.has_value();
+    return {std::move(s), model ? *model : robust::DefaultUncertainty()};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(named(e.what()));
+  } catch (const std::runtime_error& e) {
+    throw InputError(named(e.what()));
+  }
+}
+
+std::vector<std::string> ParseMap(const std::string& text, const robust::SampleSpace& space) {
+  if (text.empty()) return {};
+  const auto comma = text.find(',');
+  std::vector<std::string> names = {text.substr(0, comma),
+                                    comma == std::string::npos ? "" : text.substr(comma + 1)};
+  std::string all;
+  for (const auto& p : space.parameters()) all += (all.empty() ? "" : ", ") + p.name;
+  for (const std::string& n : names) {
+    const bool known = std::any_of(space.parameters().begin(), space.parameters().end(),
+                                   [&](const robust::Parameter& p) { return p.name == n; });
+    if (!known || names[0] == names[1]) {
+      throw InputError(fmt::format("--map {}: expected two different parameters X,Y among: {}", text, all));
+    }
+  }
+  return names;
+}
+
+/// Progress on stderr, at most once a second and at the end.
+std::function<void(long, long)> ProgressLine(bool quiet) {
+  if (quiet) return {};
+  const auto start = std::chrono::steady_clock::now();
+  auto last = std::make_shared<double>(-1.0);
+  return [start, last](long done, long total) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (done < total && t - *last < 1.0) return;
+    *last = t;
+    std::cerr << fmt::format("robustness: {}/{} samples, {:.1f} samples/s{}", done, total,
+                             t > 0 ? done / t : 0.0, done < total ? "\r" : "\n")
+              << std::flush;
+  };
+}
+
+std::map<long, std::string> WorstScenarios(const robust::SampleSpace& space, const Scenario& nominal,
+                                           std::uint64_t seed, const std::vector<robust::SampleRecord>& records,
+                                           long count) {
+  std::map<long, std::string> out;
+  for (long i : robust::WorstIndices(records, count)) {
+    out[i] = ScenarioToToml(robust::SampleScenario(space, nominal, seed, i));
+  }
+  return out;
+}
+
+int RunRobustness(const RobustnessArgs& a) {
+  bool defaulted = false;
+  auto [scenario, model] = LoadInputs(a.scenario_path, defaulted);
+  const long samples = a.samples_opt->count() ? a.samples : model.samples;
+  const std::uint64_t seed = a.seed_opt->count() ? a.seed : model.seed;
+  if (samples < 1) throw InputError(fmt::format("--samples {}: must be >= 1", samples));
+  if (a.worst < 0) throw InputError(fmt::format("--worst {}: must be >= 0", a.worst));
+  const robust::SampleSpace space = [&] {
+    try {
+      return robust::SampleSpace(scenario, model);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("{}: {}", a.scenario_path, e.what()));
+    }
+  }();
+  robust::SummaryOptions summary_options;
+  summary_options.worst_count = a.worst;
+  summary_options.map_inputs = ParseMap(a.map, space);
+
+  int shard = 1, shards = 1;
+  if (a.shard_opt->count()) {
+    try {
+      std::tie(shard, shards) = robust::ParseShard(a.shard);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+    if (a.outputs.json_path.empty()) throw InputError("--shard needs --json FILE (the shard's JSON Lines)");
+    if (!a.outputs.report_path.empty() || !a.outputs.worst_dir.empty()) {
+      throw InputError("--report and --worst-dir belong to the merged run: give them to 'stepsynth merge'");
+    }
+  }
+  if (!a.quiet) {
+    std::cerr << fmt::format("robustness: {} uncertain parameters ({}), seed {}\n", space.parameters().size(),
+                             defaulted ? "the default set: the scenario has no [uncertainty]" : "[uncertainty]", seed);
+  }
+
+  Scenario nominal_run = scenario;
+  nominal_run.simulation.sample_rate_hz = 0.0;
+  const Result nominal = Simulate(nominal_run);
+  const nlohmann::json header = robust::MakeRunHeader(space, scenario, nominal, seed, samples, summary_options);
+
+  const auto [first, end] = robust::ShardRange(samples, shard, shards);
+  robust::EvaluationOptions eo;
+  eo.seed = seed;
+  eo.first = first;
+  eo.end = end;
+  eo.threads = a.threads;
+  eo.progress = ProgressLine(a.quiet);
+  optimize::ResetStop();
+  optimize::InstallInterruptHandler();
+  const robust::Evaluation ev = robust::EvaluateSamples(space, scenario, eo);
+  const auto worst = WorstScenarios(space, scenario, seed, ev.records, a.worst);
+
+  const double rate = ev.wall_time_s > 0 ? ev.records.size() / ev.wall_time_s : 0.0;
+  const std::string speed = fmt::format("{} samples in {:.2f} s on {} threads: {:.1f} samples/s",
+                                        ev.records.size(), ev.wall_time_s,
+                                        a.threads > 0 ? a.threads : optimize::ThreadPool::HardwareThreads(), rate);
+  if (a.shard_opt->count()) {
+    WriteOutput(a.outputs.json_path, robust::ShardToJsonLines(header, shard, shards, first, end, !ev.interrupted,
+                                                              ev.records, worst));
+    std::cout << fmt::format("shard {}/{}: samples {} to {}; {}\nwrote {}\n", shard, shards, first, end - 1, speed,
+                             a.outputs.json_path);
+  } else {
+    WriteRobustnessOutputs(robust::Summarize(header, ev.records, worst, ev.interrupted), a.outputs);
+    std::cout << speed << '\n';
+  }
+  if (ev.interrupted) {
+    std::cerr << fmt::format("stepsynth: interrupted after {} of {} samples; the outputs hold those\n",
+                             ev.records.size(), end - first);
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs) {
+  std::cout << robust::SummaryText(summary);
+  // Render everything first: a bad payload writes nothing.
+  const std::string json_text = summary.dump(2) + "\n";
+  const std::string html = outputs.report_path.empty() ? "" : RenderReportHtml(summary);
+  if (!outputs.json_path.empty()) {
+    WriteOutput(outputs.json_path, json_text);
+    std::cout << "wrote " << outputs.json_path << '\n';
+  }
+  if (!outputs.report_path.empty()) {
+    WriteOutput(outputs.report_path, html);
+    std::cout << "wrote " << outputs.report_path << '\n';
+  }
+  if (!outputs.worst_dir.empty()) {
+    int rank = 0;
+    for (const nlohmann::json& w : summary["worst"]) {
+      ++rank;
+      if (!w["scenario_toml"].is_string()) continue;
+      const fs::path file = fs::path(outputs.worst_dir) /
+                            fmt::format("worst_{}_sample_{}_{}.toml", rank, w["sample"].get<long>(),
+                                        w["outcome"].get<std::string>());
+      WriteOutput(file, w["scenario_toml"].get<std::string>());
+      std::cout << "wrote " << file.string() << '\n';
+    }
+  }
+}
+
+Command AddRobustnessCommand(CLI::App& parent) {
+  auto args = std::make_shared<RobustnessArgs>();
+  RobustnessArgs& a = *args;
+  CLI::App* sub = parent.add_subcommand(
+      "robustness", "Probability of climbing under the scenario's [uncertainty] (or the default set)");
+  sub->add_option("scenario", a.scenario_path, "Scenario file (TOML), optionally with an [uncertainty] table")->required();
+  a.samples_opt = sub->add_option("--samples", a.samples, "Number of samples (default: uncertainty.samples, else 1000)");
+  a.seed_opt = sub->add_option("--seed", a.seed, "Seed of the draws (default: uncertainty.seed, else 1)");
+  sub->add_option("--threads", a.threads, "Threads, 0 = all cores (default 0)")->check(CLI::NonNegativeNumber);
+  a.shard_opt = sub->add_option("--shard", a.shard, "Evaluate only slice K of N (1-based) and write JSON Lines to --json")->type_name("K/N");
+  sub->add_option("--json", a.outputs.json_path, "Write the summary JSON (with --shard: the shard's JSON Lines)")->type_name("FILE");
+  sub->add_option("--report", a.outputs.report_path, "Write a self-contained HTML report")->type_name("FILE");
+  sub->add_option("--worst-dir", a.outputs.worst_dir, "Write the worst samples as scenario TOML files")->type_name("DIR");
+  sub->add_option("--worst", a.worst, "How many worst samples to keep (default 5)");
+  sub->add_option("--map", a.map, "The two inputs of the outcome map, e.g. step.gap,profile.knot_time[1] (default: the two most sensitive)")->type_name("X,Y");
+  sub->add_flag("--quiet", a.quiet, "No progress on stderr");
+  return {sub, [args] { return RunRobustness(*args); }};
+}
+
+}  // namespace stepsynth::cli

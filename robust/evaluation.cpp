@@ -1,0 +1,105 @@
+#include "robust/evaluation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "optimize/stop.hpp"
+#include "optimize/thread_pool.hpp"
+
+namespace stepsynth::robust {
+
+namespace {
+
+void SampleValues(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed, long index,
+                  std::vector<double>& draws, std::vector<double>& applied) {
+  space.Draw(seed, static_cast<std::uint64_t>(index), draws);
+  space.AppliedValues(nominal, draws, applied);
+}
+
+}  // namespace
+
+Scenario SampleScenario(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
+                        long index) {
+  std::vector<double> draws, applied;
+  SampleValues(space, nominal, seed, index, draws, applied);
+  Scenario out;
+  space.Apply(nominal, applied, out);
+  out.name = fmt::format("{} (robustness sample {}, seed {})", nominal.name, index, seed);
+  return out;
+}
+
+SampleRecord EvaluateSample(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
+                            long index, Scenario& scratch) {
+  thread_local std::vector<double> draws;
+  SampleRecord r;
+  r.index = index;
+  SampleValues(space, nominal, seed, index, draws, r.values);
+  space.Apply(nominal, r.values, scratch);
+  // Trajectory samples change nothing in the run (they interpolate the
+  // integrator's state): leave them out.
+  scratch.simulation.sample_rate_hz = 0.0;
+  try {
+    Validate(scratch);
+  } catch (const std::invalid_argument& e) {
+    r.valid = false;
+    r.outcome = kInvalidSample;
+    r.message = e.what();
+    return r;
+  }
+  const Result result = Simulate(scratch);
+  r.outcome = ToString(result.outcome);
+  r.climbed = result.Climbed();
+  r.margins = result.margins;
+  return r;
+}
+
+Evaluation EvaluateSamples(const SampleSpace& space, const Scenario& nominal,
+                           const EvaluationOptions& options) {
+  if (options.first < 0 || options.end < options.first) {
+    throw std::invalid_argument("EvaluateSamples: need 0 <= first <= end");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const int threads = options.threads <= 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
+  optimize::ThreadPool pool(threads - 1);
+  const long total = options.end - options.first;
+  Evaluation ev;
+  ev.records.resize(static_cast<std::size_t>(total));
+  // Batches bound the latency of Ctrl-C and of the progress line.
+  const long batch = std::max<long>(16, 4L * threads);
+  long done = 0;
+  while (done < total) {
+    if (optimize::StopRequested()) {
+      ev.interrupted = true;
+      break;
+    }
+    const long n = std::min(batch, total - done);
+    pool.ParallelFor(static_cast<int>(n), [&](int k) {
+      // Per-thread storage reused across samples: the scenario's knot vector
+      // and name keep their capacity.
+      thread_local Scenario scratch;
+      const long i = done + k;
+      ev.records[static_cast<std::size_t>(i)] =
+          EvaluateSample(space, nominal, options.seed, options.first + i, scratch);
+    });
+    done += n;
+    if (options.progress) options.progress(done, total);
+  }
+  ev.records.resize(static_cast<std::size_t>(done));
+  ev.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ev;
+}
+
+double SampleScore(const SampleRecord& r, double failure_offset_m) {
+  if (!r.valid) return -std::numeric_limits<double>::infinity();
+  const double m = r.margins.climb_margin_m;
+  if (r.climbed) return m;
+  return (std::isnan(m) ? 0.0 : std::min(m, 0.0)) - failure_offset_m;
+}
+
+}  // namespace stepsynth::robust

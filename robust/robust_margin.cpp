@@ -1,0 +1,74 @@
+#include "robust/robust_margin.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/hybrid_simulator.hpp"
+#include "optimize/thread_pool.hpp"
+#include "robust/evaluation.hpp"
+#include "robust/statistics.hpp"
+
+namespace stepsynth::robust {
+
+RobustSampleSet::RobustSampleSet(SampleSpace space, long samples, std::uint64_t seed)
+    : space_(std::move(space)), seed_(seed) {
+  if (samples < 1) throw std::invalid_argument("RobustSampleSet: samples must be >= 1");
+  draws_.resize(static_cast<std::size_t>(samples));
+  for (long i = 0; i < samples; ++i) space_.Draw(seed, static_cast<std::uint64_t>(i), draws_[i]);
+}
+
+RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& set,
+                               const RobustMarginOptions& options) {
+  if (!(options.success_probability > 0.0 && options.success_probability < 1.0)) {
+    throw std::invalid_argument("success_probability must be in (0, 1)");
+  }
+  if (!(options.softmin_temperature_m > 0.0)) throw std::invalid_argument("softmin_temperature_m must be > 0");
+  const long n = set.size();
+  std::vector<SampleRecord> records(static_cast<std::size_t>(n));
+  const int threads = options.threads <= 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
+  optimize::ThreadPool pool(threads - 1);
+  pool.ParallelFor(static_cast<int>(n), [&](int i) {
+    thread_local Scenario scratch;
+    SampleRecord& r = records[static_cast<std::size_t>(i)];
+    r.index = i;
+    set.space().AppliedValues(design, set.draws(i), r.values);
+    set.space().Apply(design, r.values, scratch);
+    scratch.simulation.sample_rate_hz = 0.0;
+    try {
+      Validate(scratch);
+    } catch (const std::invalid_argument& e) {
+      r.valid = false;
+      r.outcome = kInvalidSample;
+      return;
+    }
+    const Result result = Simulate(scratch);
+    r.climbed = result.Climbed();
+    r.margins = result.margins;
+  });
+  RobustMargin out;
+  out.samples = n;
+  std::vector<double> scores;
+  for (const SampleRecord& r : records) {
+    out.climbed += r.climbed ? 1 : 0;
+    out.invalid += r.valid ? 0 : 1;
+    scores.push_back(SampleScore(r, options.failure_offset_m));
+  }
+  out.probability = static_cast<double>(out.climbed) / static_cast<double>(n);
+  out.wilson95 = WilsonInterval(out.climbed, n);
+  std::sort(scores.begin(), scores.end());
+  // An invalid sample (-inf) would make both surrogates -inf: give it a
+  // finite floor far below any failure, so the surrogates stay usable.
+  for (double& s : scores) s = std::max(s, -1.0);
+  out.quantile_margin_m = HarrellDavisQuantile(scores, 1.0 - options.success_probability);
+  // Log-mean-exp, shifted by the minimum for stability.
+  const double tau = options.softmin_temperature_m;
+  const double lowest = scores.front();
+  double sum = 0.0;
+  for (double s : scores) sum += std::exp(-(s - lowest) / tau);
+  out.soft_min_margin_m = lowest - tau * std::log(sum / static_cast<double>(n));
+  return out;
+}
+
+}  // namespace stepsynth::robust

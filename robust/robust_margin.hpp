@@ -1,0 +1,65 @@
+// Robust synthesis support: the climb margin of a design over a fixed sample
+// set (common random numbers: every design sees the same draws, so the
+// objective is a deterministic function of the design), reduced to smooth
+// surrogates an optimiser can use for "climbs with probability >= P".
+//
+// Wiring into problems/ (requirements.success_probability = P with an
+// [uncertainty] table): build one RobustSampleSet from the base scenario and
+// the model at problem load; for each candidate design scenario call
+// RobustClimbMargin(design, set, {P}) and use quantile_margin_m in place of the
+// nominal climb_margin constraint (>= requirements.climb_margin); after the
+// solve, verify with a fresh, larger set (another seed) and report
+// probability and wilson95 of the optimum.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "robust/uncertainty.hpp"
+
+namespace stepsynth::robust {
+
+/// The draws of `samples` samples of a space, made once.
+class RobustSampleSet {
+ public:
+  RobustSampleSet(SampleSpace space, long samples, std::uint64_t seed);
+  const SampleSpace& space() const { return space_; }
+  long size() const { return static_cast<long>(draws_.size()); }
+  std::uint64_t seed() const { return seed_; }
+  const std::vector<double>& draws(long i) const { return draws_[static_cast<std::size_t>(i)]; }
+
+ private:
+  SampleSpace space_;
+  std::uint64_t seed_;
+  std::vector<std::vector<double>> draws_;
+};
+
+struct RobustMarginOptions {
+  double success_probability = 0.95;  ///< P in (0, 1): the surrogate is the (1 - P) quantile
+  double softmin_temperature_m = 0.002;  ///< tau of the soft minimum, m
+  double failure_offset_m = 0.001;    ///< SampleScore's offset of a failure below 0, m
+  int threads = 1;                    ///< including the caller; 0 = all hardware threads
+};
+
+struct RobustMargin {
+  /// Harrell-Davis (1 - P) quantile of the sample scores (SampleScore), m:
+  /// continuous in every sample's margin; >= 0 roughly means P(climbed) >= P.
+  double quantile_margin_m = 0.0;
+  /// -tau log(mean exp(-score / tau)), m: a smooth lower bound on the mean score.
+  double soft_min_margin_m = 0.0;
+  double probability = 0.0;           ///< fraction of samples that climbed
+  std::pair<double, double> wilson95{0.0, 1.0};
+  long samples = 0;
+  long climbed = 0;
+  long invalid = 0;                   ///< sampled scenarios Validate rejected (score -inf)
+};
+
+/// Simulates `design` under every sample of `set` and reduces the scores.
+/// `design` must have the profile structure (knot count) the set's space was
+/// built for; offsets and fractions apply to the design's own values.
+RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& set,
+                               const RobustMarginOptions& options = {});
+
+}  // namespace stepsynth::robust

@@ -1,0 +1,61 @@
+#include "robust/robust_margin.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "robust/evaluation.hpp"
+#include "test_support.hpp"
+
+namespace stepsynth::robust {
+namespace {
+
+using testing::ClimbingExample;
+using testing::Uniform;
+
+TEST(RobustClimbMargin, AgreesWithTheSampledRunAndOrdersTheSurrogates) {
+  const Scenario sc = ClimbingExample();
+  UncertaintyModel m;
+  m.inputs = {Uniform(Target::kStepGap, -0.012, 0.012)};
+  const RobustSampleSet set(SampleSpace(sc, m), 16, 7);
+  const RobustMargin rm = RobustClimbMargin(sc, set, {0.9, 0.002, 0.001, 2});
+  EvaluationOptions o;
+  o.seed = 7, o.end = 16, o.threads = 1;
+  const auto records = EvaluateSamples(set.space(), sc, o).records;
+  long climbed = 0;
+  double lowest = 1e9;
+  for (const SampleRecord& r : records) climbed += r.climbed, lowest = std::min(lowest, SampleScore(r));
+  EXPECT_EQ(rm.climbed, climbed);
+  EXPECT_EQ(rm.samples, 16);
+  EXPECT_DOUBLE_EQ(rm.probability, climbed / 16.0);
+  // The soft minimum lies below the mean and above the minimum minus tau log n.
+  EXPECT_GE(rm.soft_min_margin_m, lowest);
+  EXPECT_GE(rm.quantile_margin_m, lowest);
+  // Some samples fail at +/- 12 mm, so the 10 % quantile is a failure's score.
+  ASSERT_LT(climbed, 16);
+  EXPECT_LT(rm.quantile_margin_m, 0.0);
+}
+
+TEST(RobustClimbMargin, CommonRandomNumbersMakeItDeterministicAndSmallScatterNearNominal) {
+  const Scenario sc = ClimbingExample();
+  UncertaintyModel m;
+  m.inputs = {Uniform(Target::kStepGap, -0.0001, 0.0001)};
+  const RobustSampleSet set(SampleSpace(sc, m), 6, 1);
+  const RobustMargin a = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 1});
+  const RobustMargin b = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 2});
+  EXPECT_EQ(a.quantile_margin_m, b.quantile_margin_m);
+  EXPECT_EQ(a.soft_min_margin_m, b.soft_min_margin_m);
+  Scenario nominal = sc;
+  nominal.simulation.sample_rate_hz = 0;
+  const Result r = Simulate(nominal);
+  ASSERT_TRUE(r.Climbed());
+  EXPECT_EQ(a.probability, 1.0);
+  EXPECT_NEAR(a.quantile_margin_m, r.margins.climb_margin_m, 1e-3);
+  // A design change is seen through the same draws: a lower slider changes the margin.
+  Scenario lower = sc;
+  lower.slider.height_m -= 0.005;
+  EXPECT_NE(RobustClimbMargin(lower, set, {0.95, 0.002, 0.001, 1}).quantile_margin_m, a.quantile_margin_m);
+  EXPECT_THROW(RobustClimbMargin(sc, set, {1.0, 0.002, 0.001, 1}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepsynth::robust
