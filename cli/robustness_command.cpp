@@ -9,8 +9,11 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -103,8 +106,10 @@ std::function<void(long, long)> ProgressLine(bool quiet) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (done < total && t - *last < 1.0) return;
     *last = t;
+    // On a terminal the line is rewritten in place; in a log, one line each.
+    const bool tty = isatty(STDERR_FILENO) != 0;
     std::cerr << fmt::format("robustness: {}/{} samples, {:.1f} samples/s{}", done, total,
-                             t > 0 ? done / t : 0.0, done < total ? "\r" : "\n")
+                             t > 0 ? done / t : 0.0, done < total && tty ? "\r" : "\n")
               << std::flush;
   };
 }
@@ -121,7 +126,9 @@ std::map<long, std::string> WorstScenarios(const robust::SampleSpace& space, con
 
 int RunRobustness(const RobustnessArgs& a) {
   bool defaulted = false;
-  auto [scenario, model] = LoadInputs(a.scenario_path, defaulted);
+  auto inputs = LoadInputs(a.scenario_path, defaulted);
+  const Scenario& scenario = inputs.first;
+  const robust::UncertaintyModel& model = inputs.second;
   const long samples = a.samples_opt->count() ? a.samples : model.samples;
   const std::uint64_t seed = a.seed_opt->count() ? a.seed : model.seed;
   if (samples < 1) throw InputError(fmt::format("--samples {}: must be >= 1", samples));
@@ -172,7 +179,7 @@ int RunRobustness(const RobustnessArgs& a) {
   const auto worst = WorstScenarios(space, scenario, seed, ev.records, a.worst);
 
   const double rate = ev.wall_time_s > 0 ? ev.records.size() / ev.wall_time_s : 0.0;
-  const std::string speed = fmt::format("{} samples in {:.2f} s on {} threads: {:.1f} samples/s",
+  const std::string speed = fmt::format("{} samples in {:.2f} s on {} thread(s): {:.1f} samples/s",
                                         ev.records.size(), ev.wall_time_s,
                                         a.threads > 0 ? a.threads : optimize::ThreadPool::HardwareThreads(), rate);
   if (a.shard_opt->count()) {
