@@ -18,7 +18,9 @@ std::pair<double, double> WilsonInterval(long successes, long trials, double z) 
   const double z2 = z * z;
   const double centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
   const double half = z / (1.0 + z2 / n) * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n));
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At 0 or n successes the interval ends exactly at 0 or 1 (rounding aside).
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half),
+          successes == trials ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double SortedQuantile(std::span<const double> sorted, double p) {

@@ -1,5 +1,6 @@
 #include "robust/uncertainty_toml.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -214,6 +215,9 @@ std::optional<UncertaintyModel> Read(const toml::table& root, std::string_view s
   reader.Inputs(*table, "", model);
   // A table with only samples / seed / knot_group scatters the default set.
   if (model.inputs.empty()) model.inputs = DefaultUncertainty().inputs;
+  // toml++ iterates keys in sorted order; the enum's order is the canonical one.
+  std::stable_sort(model.inputs.begin(), model.inputs.end(),
+                   [](const UncertainInput& a, const UncertainInput& b) { return a.target < b.target; });
   return model;
 }
 

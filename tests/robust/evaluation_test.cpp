@@ -18,7 +18,7 @@ namespace {
 using testing::ClimbingExample;
 using testing::Uniform;
 
-std::vector<SampleRecord> Run(const SampleSpace& space, const Scenario& sc, std::uint64_t seed, long first,
+std::vector<SampleRecord> Evaluate(const SampleSpace& space, const Scenario& sc, std::uint64_t seed, long first,
                               long end, int threads) {
   EvaluationOptions o;
   o.seed = seed, o.first = first, o.end = end, o.threads = threads;
@@ -39,12 +39,12 @@ TEST(EvaluateSamples, SameSamplesWithOneTwoThreadsAndThreeShards) {
   const Scenario sc = ClimbingExample();
   const SampleSpace space(sc, DefaultUncertainty());
   const long n = 10;
-  const auto serial = Run(space, sc, 3, 0, n, 1);
-  const auto two = Run(space, sc, 3, 0, n, 2);
+  const auto serial = Evaluate(space, sc, 3, 0, n, 1);
+  const auto two = Evaluate(space, sc, 3, 0, n, 2);
   std::vector<SampleRecord> sharded;
   for (int k = 1; k <= 3; ++k) {
     const auto [a, b] = ShardRange(n, k, 3);
-    for (SampleRecord& r : Run(space, sc, 3, a, b, 2)) sharded.push_back(std::move(r));
+    for (SampleRecord& r : Evaluate(space, sc, 3, a, b, 2)) sharded.push_back(std::move(r));
   }
   ASSERT_EQ(serial.size(), static_cast<std::size_t>(n));
   ASSERT_EQ(two.size(), serial.size());
@@ -54,7 +54,7 @@ TEST(EvaluateSamples, SameSamplesWithOneTwoThreadsAndThreeShards) {
     ExpectSame(serial[i], sharded[i]);
   }
   // Another seed draws other samples.
-  const auto other = Run(space, sc, 4, 0, 2, 1);
+  const auto other = Evaluate(space, sc, 4, 0, 2, 1);
   EXPECT_NE(other[0].values, serial[0].values);
   EXPECT_NE(other[1].values, serial[1].values);
 }
@@ -62,7 +62,7 @@ TEST(EvaluateSamples, SameSamplesWithOneTwoThreadsAndThreeShards) {
 TEST(EvaluateSamples, WorstSamplesReproduceWithSimulate) {
   const Scenario sc = ClimbingExample();
   const SampleSpace space(sc, DefaultUncertainty());
-  const auto records = Run(space, sc, 1, 0, 12, 2);
+  const auto records = Evaluate(space, sc, 1, 0, 12, 2);
   const std::vector<long> worst = WorstIndices(records, 4);
   ASSERT_EQ(worst.size(), 4u);
   for (long i : worst) {
@@ -114,7 +114,7 @@ TEST(EvaluateSamples, GapWindowGivesTheAnalyticProbability) {
   m.inputs = {Uniform(Target::kStepGap, lo - 0.4 * width, hi + 0.6 * width, Mode::kAbsolute)};
   const SampleSpace space(sc, m);
   const long n = 120;
-  const auto records = Run(space, sc, 11, 0, n, 2);
+  const auto records = Evaluate(space, sc, 11, 0, n, 2);
   long climbed = 0;
   for (const SampleRecord& r : records) {
     climbed += r.climbed ? 1 : 0;

@@ -38,17 +38,22 @@ knot_time = { values = ["-5 ms", "0 ms", "5 ms"] }
   EXPECT_EQ(m->seed, 9u);
   EXPECT_DOUBLE_EQ(m->knot_group_s, 0.002);
   ASSERT_EQ(m->inputs.size(), 6u);
+  // In the order of enum Target, not the file's.
   EXPECT_EQ(m->inputs[0].target, Target::kStepGap);
   EXPECT_DOUBLE_EQ(m->inputs[0].distribution.lower, -0.01);
   EXPECT_DOUBLE_EQ(m->inputs[0].distribution.upper, 0.01);
-  EXPECT_EQ(m->inputs[1].mode, Mode::kAbsolute);
+  EXPECT_EQ(m->inputs[0].mode, Mode::kOffset);
+  EXPECT_EQ(m->inputs[1].target, Target::kKnotTime);
+  EXPECT_DOUBLE_EQ(m->inputs[1].distribution.values[2], 0.005);
+  EXPECT_EQ(m->inputs[2].target, Target::kKnotLevel);
   EXPECT_EQ(m->inputs[2].mode, Mode::kFraction);
   EXPECT_EQ(m->inputs[3].distribution.kind, Distribution::Kind::kNormal);
   EXPECT_DOUBLE_EQ(m->inputs[3].distribution.sd, 0.01);
   EXPECT_DOUBLE_EQ(m->inputs[3].distribution.upper, 0.02);
-  EXPECT_EQ(m->inputs[4].distribution.values, (std::vector<double>{1.0, 0.0}));
-  EXPECT_EQ(m->inputs[5].target, Target::kKnotTime);
-  EXPECT_DOUBLE_EQ(m->inputs[5].distribution.values[2], 0.005);
+  EXPECT_EQ(m->inputs[4].target, Target::kTireFriction);
+  EXPECT_EQ(m->inputs[4].mode, Mode::kAbsolute);
+  EXPECT_EQ(m->inputs[5].target, Target::kImpactLaw);
+  EXPECT_EQ(m->inputs[5].distribution.values, (std::vector<double>{1.0, 0.0}));
 }
 
 TEST(UncertaintyToml, AbsentTableAndEmptyTable) {
