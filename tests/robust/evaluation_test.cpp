@@ -120,8 +120,12 @@ TEST(EvaluateSamples, GapWindowGivesTheAnalyticProbability) {
     climbed += r.climbed ? 1 : 0;
     // Each sample is on the side of the border the bisection found.
     const double gap = r.values[0];
-    if (gap < lo - 1e-5 || gap > hi + 1e-5) EXPECT_FALSE(r.climbed) << gap;
-    if (gap > lo + 1e-5 && gap < hi - 1e-5) EXPECT_TRUE(r.climbed) << gap;
+    if (gap < lo - 1e-5 || gap > hi + 1e-5) {
+      EXPECT_FALSE(r.climbed) << gap;
+    }
+    if (gap > lo + 1e-5 && gap < hi - 1e-5) {
+      EXPECT_TRUE(r.climbed) << gap;
+    }
   }
   const double expected = width / (2.0 * width);
   const auto [wlo, whi] = WilsonInterval(climbed, n);

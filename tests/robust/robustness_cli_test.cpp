@@ -1,0 +1,105 @@
+// The robustness and merge commands through the real binary (STEPSYNTH_CLI):
+// bad input exits 2 naming the problem; Ctrl-C stops cleanly with the
+// samples done written. The sharded run is tested by shard_merge_parallel.sh.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kCli = STEPSYNTH_CLI;
+const std::string kClimbing = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
+
+fs::path Scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("stepsynth_robustness_cli_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs the CLI with `args`; returns the exit code, stderr in `err`.
+int Run(const std::string& args, std::string* err = nullptr) {
+  const fs::path e = Scratch("stderr.txt");
+  const int status = std::system((kCli + " " + args + " >/dev/null 2>" + e.string()).c_str());
+  if (err != nullptr) *err = Slurp(e);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(RobustnessCli, BadInputExitsTwoNamingTheProblem) {
+  std::string err;
+  EXPECT_EQ(Run("robustness " + kClimbing + " --shard 3/2 --json x.jsonl", &err), 2);
+  EXPECT_NE(err.find("--shard 3/2"), std::string::npos) << err;
+  EXPECT_EQ(Run("robustness " + kClimbing + " --shard 1/2", &err), 2);
+  EXPECT_NE(err.find("--shard needs --json"), std::string::npos) << err;
+  EXPECT_EQ(Run("robustness " + kClimbing + " --map step.gap,nothing", &err), 2);
+  EXPECT_NE(err.find("profile.knot_time[1]"), std::string::npos) << err;  // lists the names
+
+  const fs::path bad = Scratch("bad.toml");
+  std::ofstream(bad) << Slurp(kClimbing) << "\n[uncertainty]\n\"slider.mass\" = { uniform = [\"1 m\", \"2 m\"] }\n";
+  EXPECT_EQ(Run("robustness " + bad.string(), &err), 2);
+  EXPECT_NE(err.find("bad.toml:"), std::string::npos) << err;
+  EXPECT_NE(err.find("uncertainty.\"slider.mass\".uniform[0]"), std::string::npos) << err;
+
+  const fs::path junk = Scratch("junk.jsonl");
+  std::ofstream(junk) << "{\"x\": 1}\n";
+  EXPECT_EQ(Run("merge " + junk.string() + " --json m.json", &err), 2);
+  EXPECT_NE(err.find("not a robustness shard"), std::string::npos) << err;
+}
+
+TEST(RobustnessCli, CtrlCStopsCleanlyAndWritesTheSamplesDone) {
+  const fs::path json = Scratch("interrupted.json"), err = Scratch("progress.txt");
+  fs::remove(json);
+  const std::vector<std::string> args = {kCli, "robustness", kClimbing, "--samples", "1000000", "--threads", "1",
+                                         "--json", json.string()};
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, kCli.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // Wait for the first progress line: the handler is installed by then.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (Slurp(err).find("samples/s") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal, not a clean stop";
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(Slurp(err).find("interrupted after"), std::string::npos) << Slurp(err);
+  const nlohmann::json s = nlohmann::json::parse(Slurp(json));
+  EXPECT_TRUE(s["interrupted"].get<bool>());
+  EXPECT_GT(s["samples"].get<long>(), 0);
+  EXPECT_LT(s["samples"].get<long>(), 1000000);
+}
+
+}  // namespace
