@@ -184,7 +184,10 @@ json MakeRunHeader(const SampleSpace& space, const Scenario& nominal, const Resu
 
 std::vector<long> WorstIndices(std::span<const SampleRecord> records, long count) {
   std::vector<std::pair<double, long>> scored;
-  for (const SampleRecord& r : records) scored.emplace_back(SampleScore(r), r.index);
+  for (const SampleRecord& r : records) {
+    // An invalid sample has no run to reproduce: it is listed apart.
+    if (r.valid) scored.emplace_back(SampleScore(r), r.index);
+  }
   std::sort(scored.begin(), scored.end());
   std::vector<long> out;
   for (std::size_t i = 0; i < scored.size() && static_cast<long>(i) < count; ++i) {
@@ -224,6 +227,10 @@ json Summarize(const json& header, std::span<const SampleRecord> records,
                      {"climb_margin", NumberToJson(it->margins.climb_margin_m)}, {"values", values},
                      {"scenario_toml", toml == worst_toml.end() ? json(nullptr) : json(toml->second)}});
   }
+  json invalid = json::array();
+  for (const SampleRecord& r : records) {
+    if (!r.valid && invalid.size() < 5) invalid.push_back({{"sample", r.index}, {"message", r.message}});
+  }
   return {{"kind", "robustness"},
           {"title", fmt::format("robustness of {}", header["scenario"].get<std::string>())},
           {"scenario", header["scenario"]},
@@ -237,6 +244,7 @@ json Summarize(const json& header, std::span<const SampleRecord> records,
           {"wilson95", {lo, hi}},
           {"outcomes", outcomes},
           {"invalid_samples", outcomes.contains(kInvalidSample) ? outcomes[kInvalidSample] : 0},
+          {"invalid_examples", invalid},
           {"margins", margins},
           {"sensitivity", sensitivity},
           {"map", OutcomeMap(header, records, sensitivity)},

@@ -6,7 +6,8 @@
 //   parameters[] {name, key, unit, mode, nominal, distribution{kind, ...}},
 //   nominal {outcome, climbed, margins},
 //   climbed (count), probability, wilson95 [lower, upper],
-//   outcomes {outcome: count}, invalid_samples,
+//   outcomes {outcome: count}, invalid_samples, invalid_examples[] {sample,
+//     message} (the first 5 samples the scenario's Validate rejected),
 //   margins {margin: {count, mean, min, q05, q25, q50, q75, q95, max}} (finite values),
 //   sensitivity[] {parameter, spearman_climb_margin, spearman_climbed}, by
 //     decreasing |spearman_climb_margin|,
@@ -52,7 +53,7 @@ nlohmann::json MakeRunHeader(const SampleSpace& space, const Scenario& nominal,
                              const Result& nominal_result, std::uint64_t seed, long samples,
                              const SummaryOptions& options);
 
-/// Indices of the `count` worst records: lowest SampleScore first, ties by index.
+/// Indices of the `count` worst valid records: lowest SampleScore first, ties by index.
 std::vector<long> WorstIndices(std::span<const SampleRecord> records, long count);
 
 /// The summary of `records` (sorted by index). `worst_toml` maps the index of
