@@ -80,19 +80,32 @@ json Sensitivity(const json& header, std::span<const SampleRecord> valid) {
   return out;
 }
 
-std::vector<double> Edges(std::span<const SampleRecord> records, std::size_t p, int bins) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const SampleRecord& r : records) lo = std::min(lo, r.values[p]), hi = std::max(hi, r.values[p]);
-  if (!(lo < hi)) hi = lo + 1.0;  // a constant input: one populated cell
+/// Cell edges over the values of parameter p: `bins` equal cells over the
+/// range, or, for a discrete input with at most `bins` values, one cell per
+/// value (edges half-way between neighbours).
+std::vector<double> Edges(std::span<const SampleRecord> records, std::size_t p, int bins, bool discrete) {
+  std::vector<double> v;
+  for (const SampleRecord& r : records) v.push_back(r.values[p]);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
   std::vector<double> e;
+  if (discrete && static_cast<int>(v.size()) <= bins) {
+    const double pad = v.size() > 1 ? 0.5 * (v[1] - v[0]) : 0.5;
+    e.push_back(v.front() - pad);
+    for (std::size_t i = 1; i < v.size(); ++i) e.push_back(0.5 * (v[i - 1] + v[i]));
+    e.push_back(v.back() + (v.size() > 1 ? 0.5 * (v.back() - v[v.size() - 2]) : 0.5));
+    return e;
+  }
+  const double lo = v.front();
+  const double hi = lo < v.back() ? v.back() : lo + 1.0;  // a constant input: one populated cell
   for (int i = 0; i <= bins; ++i) e.push_back(lo + (hi - lo) * i / bins);
   return e;
 }
 
 int Bin(const std::vector<double>& edges, double v) {
-  const int bins = static_cast<int>(edges.size()) - 1;
-  const double f = (v - edges.front()) / (edges.back() - edges.front());
-  return std::clamp(static_cast<int>(std::floor(f * bins)), 0, bins - 1);
+  const int cells = static_cast<int>(edges.size()) - 1;
+  const auto it = std::upper_bound(edges.begin(), edges.end(), v);
+  return std::clamp(static_cast<int>(it - edges.begin()) - 1, 0, cells - 1);
 }
 
 json OutcomeMap(const json& header, std::span<const SampleRecord> records, const json& sensitivity) {
@@ -111,8 +124,9 @@ json OutcomeMap(const json& header, std::span<const SampleRecord> records, const
   };
   const std::size_t px = index_of(names[0]), py = index_of(names[1]);
   const int bins = header["map_bins"];
-  const auto ex = Edges(records, px, bins), ey = Edges(records, py, bins);
-  std::vector<std::vector<long>> count(bins, std::vector<long>(bins, 0)), climbed = count;
+  auto discrete = [&](std::size_t p) { return params[p]["distribution"]["kind"] == "discrete"; };
+  const auto ex = Edges(records, px, bins, discrete(px)), ey = Edges(records, py, bins, discrete(py));
+  std::vector<std::vector<long>> count(ex.size() - 1, std::vector<long>(ey.size() - 1, 0)), climbed = count;
   for (const SampleRecord& r : records) {
     const int ix = Bin(ex, r.values[px]), iy = Bin(ey, r.values[py]);
     ++count[ix][iy];

@@ -12,7 +12,8 @@
 //   sensitivity[] {parameter, spearman_climb_margin, spearman_climbed}, by
 //     decreasing |spearman_climb_margin|,
 //   map {x, y, x_edges[], y_edges[], samples[ix][iy], climbed[ix][iy]}
-//     (outcome over two inputs: the --map pair, else the two most sensitive),
+//     (outcome over two inputs: the --map pair, else the two most sensitive;
+//     map_bins equal cells, or one cell per value of a discrete input),
 //   worst[] {sample, outcome, climbed, climb_margin, values{name: value}, scenario_toml},
 //   stepsynth_version.
 #pragma once

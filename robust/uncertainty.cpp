@@ -198,6 +198,9 @@ SampleSpace::SampleSpace(const Scenario& nominal, const UncertaintyModel& model)
     : model_(model), knot_count_(nominal.profile.knots().size()) {
   const auto& knots = nominal.profile.knots();
   for (const UncertainInput& in : model.inputs) {
+    if (in.distribution.kind == Distribution::Kind::kDiscrete && in.distribution.values.empty()) {
+      throw std::invalid_argument(fmt::format("uncertainty.\"{}\": values = []: give at least one value", KeyOf(in.target)));
+    }
     auto add = [&](std::string name, std::vector<int> group) {
       Parameter p;
       p.name = std::move(name);

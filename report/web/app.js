@@ -283,7 +283,7 @@ function robustnessView(app, p, meta) {
   cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "outcomes" }),
     table(["outcome", "samples", "share"], Object.entries(p.outcomes).map(([k, v]) => [k, v, pct(v / p.samples)]), "ss-outcomes")));
   const q = ["min", "q05", "q25", "q50", "q75", "q95", "max"];
-  cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "margins (SI units: m, rad, 1)" }),
+  cards.appendChild(el("div", { class: "ss-card", style: "overflow-x: auto" }, el("h3", { text: "margins (SI units: m, rad, 1)" }),
     table(["margin", ...q], Object.entries(p.margins || {}).map(([k, v]) => [k, ...q.map((x) => (typeof v[x] === "number" ? v[x] : "\u2014"))]))));
   cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "sensitivity (Spearman rank correlation)" }),
     table(["input", "with climb_margin", "with climbed"], (p.sensitivity || []).map((e) => [e.parameter, e.spearman_climb_margin, e.spearman_climbed]), "ss-sensitivity")));
@@ -292,7 +292,7 @@ function robustnessView(app, p, meta) {
   app.appendChild(cards);
   const m = p.map;
   if (!m) return;
-  const box = el("div", { class: "ss-card ss-map" }, el("h3", { text: `P(climbed) over ${m.x} (rows) and ${m.y} (columns); empty cells blank` }));
+  const box = el("div", { class: "ss-card ss-map", style: "overflow-x: auto" }, el("h3", { text: `P(climbed) over ${m.x} (rows) and ${m.y} (columns); empty cells blank` }));
   const t = el("table", { class: "ss-table ss-heat" });
   const mid = (e, i) => SS.fmt(0.5 * (e[i] + e[i + 1]), 4);
   t.appendChild(el("tr", {}, el("th", { text: `${m.x} \\ ${m.y}` }), ...m.y_edges.slice(0, -1).map((_, j) => el("th", { text: mid(m.y_edges, j) }))));
