@@ -42,7 +42,7 @@ std::string Slurp(const fs::path& p) {
 }
 
 /// Runs the CLI with `args`; returns the exit code, stderr in `err`.
-int Run(const std::string& args, std::string* err = nullptr) {
+int RunCli(const std::string& args, std::string* err = nullptr) {
   const fs::path e = Scratch("stderr.txt");
   const int status = std::system((kCli + " " + args + " >/dev/null 2>" + e.string()).c_str());
   if (err != nullptr) *err = Slurp(e);
@@ -51,22 +51,22 @@ int Run(const std::string& args, std::string* err = nullptr) {
 
 TEST(RobustnessCli, BadInputExitsTwoNamingTheProblem) {
   std::string err;
-  EXPECT_EQ(Run("robustness " + kClimbing + " --shard 3/2 --json x.jsonl", &err), 2);
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --shard 3/2 --json x.jsonl", &err), 2);
   EXPECT_NE(err.find("--shard 3/2"), std::string::npos) << err;
-  EXPECT_EQ(Run("robustness " + kClimbing + " --shard 1/2", &err), 2);
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --shard 1/2", &err), 2);
   EXPECT_NE(err.find("--shard needs --json"), std::string::npos) << err;
-  EXPECT_EQ(Run("robustness " + kClimbing + " --map step.gap,nothing", &err), 2);
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --map step.gap,nothing", &err), 2);
   EXPECT_NE(err.find("profile.knot_time[1]"), std::string::npos) << err;  // lists the names
 
   const fs::path bad = Scratch("bad.toml");
   std::ofstream(bad) << Slurp(kClimbing) << "\n[uncertainty]\n\"slider.mass\" = { uniform = [\"1 m\", \"2 m\"] }\n";
-  EXPECT_EQ(Run("robustness " + bad.string(), &err), 2);
+  EXPECT_EQ(RunCli("robustness " + bad.string(), &err), 2);
   EXPECT_NE(err.find("bad.toml:"), std::string::npos) << err;
   EXPECT_NE(err.find("uncertainty.\"slider.mass\".uniform[0]"), std::string::npos) << err;
 
   const fs::path junk = Scratch("junk.jsonl");
   std::ofstream(junk) << "{\"x\": 1}\n";
-  EXPECT_EQ(Run("merge " + junk.string() + " --json m.json", &err), 2);
+  EXPECT_EQ(RunCli("merge " + junk.string() + " --json m.json", &err), 2);
   EXPECT_NE(err.find("not a robustness shard"), std::string::npos) << err;
 }
 
