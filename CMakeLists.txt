@@ -44,9 +44,13 @@ add_library(stepsynth_core
   core/step_geometry.cpp
   core/rigid_model.cpp
   core/hybrid_simulator.cpp
+  core/event_loop.cpp
+  core/euler_integrator.cpp
+  core/rigid_guards.cpp
+  core/rigid_run.cpp
+  core/rigid_resets.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
-  core/thesis_validation.cpp
   core/cvode_integrator.cpp
   core/result.cpp
   core/result_io.cpp
@@ -106,8 +110,12 @@ add_executable(stepsynth
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_report CLI11::CLI11)
 
 # The numbers and plots of docs/validation.md (scripts/validation.py runs it).
+# ThesisValidationTables() is an application over the core (it reads examples/
+# and writes Markdown), so it is its own library, not part of stepsynth_core.
+add_library(stepsynth_validation core/thesis_validation.cpp)
+target_link_libraries(stepsynth_validation PUBLIC stepsynth_core)
 add_executable(thesis_validation scripts/validation.cpp)
-target_link_libraries(thesis_validation PRIVATE stepsynth_core)
+target_link_libraries(thesis_validation PRIVATE stepsynth_validation)
 target_compile_definitions(thesis_validation PRIVATE STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(STEPSYNTH_BUILD_TESTS)

@@ -75,8 +75,8 @@ const Result& Reference() {
     const Event* first = FirstEvent(r);
     std::fprintf(stderr, "reference (CVODE Adams rtol 1e-12 atol 1e-14): outcome %s, theta_max %.15g rad, %zu events, first %s at %.15g s\n",
                  stepsynth::ToString(r.outcome), r.peaks.theta_max_rad, r.events.size(),
-                 first ? first->kind.c_str() : "(none)", first ? first->t_s : std::nan(""));
-    for (const Event& e : r.events) std::fprintf(stderr, "  ref event %.12f %s\n", e.t_s, e.kind.c_str());
+                 first ? stepsynth::ToString(*first).c_str() : "(none)", first ? first->t_s : std::nan(""));
+    for (const Event& e : r.events) std::fprintf(stderr, "  ref event %.12f %s\n", e.t_s, stepsynth::ToString(e).c_str());
     return r;
   }();
   return ref;
@@ -100,12 +100,12 @@ void RunPoint(benchmark::State& state, const Scenario& scenario) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   state.counters["err_theta_max"] = std::abs(r.peaks.theta_max_rad - ref.peaks.theta_max_rad);
   state.counters["err_first_event"] = (first && ref_first) ? std::abs(first->t_s - ref_first->t_s) : nan;
-  state.counters["kind_mismatch"] = (first && ref_first && first->kind == ref_first->kind) ? 0.0 : 1.0;
+  state.counters["kind_mismatch"] = (first && ref_first && stepsynth::ToString(*first) == stepsynth::ToString(*ref_first)) ? 0.0 : 1.0;
   state.counters["outcome_mismatch"] = r.outcome == ref.outcome ? 0.0 : 1.0;
   state.counters["rhs_evals"] = static_cast<double>(r.solver.rhs_evals);
   state.counters["steps"] = static_cast<double>(r.solver.steps);
   state.counters["events"] = static_cast<double>(r.events.size());
-  state.SetLabel(std::string(stepsynth::ToString(r.outcome)) + (first ? " first=" + first->kind : " first=none"));
+  state.SetLabel(std::string(stepsynth::ToString(r.outcome)) + (first ? " first=" + stepsynth::ToString(*first) : " first=none"));
 }
 
 int RegisterAll() {

@@ -119,6 +119,13 @@ void CvodeIntegrator::Restart(double t, const double* y) {
   }
 }
 
+void CvodeIntegrator::Restart(double t, const double* y, const GuardDirections& directions,
+                              double t_stop) {
+  Restart(t, y);
+  SetGuardDirections(directions);
+  SetStopTime(t_stop);
+}
+
 void CvodeIntegrator::Accumulate() {
   Impl& s = *impl_;
   const SolverStats c = s.Current();

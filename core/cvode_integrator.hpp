@@ -7,20 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "core/integrator.hpp"
 #include "core/result.hpp"
 #include "core/scenario.hpp"
 
 namespace stepsynth {
-
-/// The system CVODE integrates. Implementations must not throw: return 0 on
-/// success, > 0 for a recoverable failure (CVODE retries a smaller step), < 0
-/// to abort.
-class OdeSystem {
- public:
-  virtual ~OdeSystem() = default;
-  virtual int Rhs(double t, const double* y, double* ydot) = 0;
-  virtual int Guards(double t, const double* y, double* g) = 0;
-};
 
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::kAdams;  ///< Adams + fixed point (non-stiff) or BDF + Newton/dense
@@ -30,31 +21,35 @@ struct CvodeOptions {
   long max_steps_per_call = 100000;          ///< internal steps before CVODE gives up
 };
 
-class CvodeIntegrator {
+/// CVODE in one-step mode (CV_ONE_STEP): every Step is one internal step, so
+/// the event loop's step budget, not CVODE's mxstep, bounds a run.
+class CvodeIntegrator final : public Integrator {
  public:
-  enum class StepStatus { kStepped, kRoot, kReachedStop, kFailed };
+  using StepStatus = stepsynth::StepStatus;
 
   CvodeIntegrator(int state_size, int guard_count, OdeSystem* system, const CvodeOptions& options);
-  ~CvodeIntegrator();
+  ~CvodeIntegrator() override;
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   /// (Re)starts at (t, y): CVodeInit the first time, CVodeReInit after.
   void Restart(double t, const double* y);
+  /// Integrator: Restart, SetGuardDirections and SetStopTime in one.
+  void Restart(double t, const double* y, const GuardDirections& directions, double t_stop) override;
   /// Direction of each guard: +1 only increasing crossings, -1 only
   /// decreasing, 0 both. Must be called after every Restart (CVODE resets them).
   void SetGuardDirections(const std::vector<int>& directions);
   void SetStopTime(double t_stop);
   /// One internal step towards t_stop: writes the new (t, y).
-  StepStatus Step(double* t, double* y);
+  StepStatus Step(double* t, double* y) override;
   /// Dense output at t inside the last step.
-  void Interpolate(double t, double* y) const;
+  void Interpolate(double t, double* y) const override;
   /// Which guards fired at the last kRoot (+1 increasing, -1 decreasing, 0 not).
-  std::vector<int> FiredGuards() const;
+  std::vector<int> FiredGuards() const override;
   /// The message of the last failure.
-  const std::string& error() const { return error_; }
+  const std::string& error() const override { return error_; }
   /// Totals since construction (summed over restarts).
-  SolverStats Stats() const;
+  SolverStats Stats() const override;
 
  private:
   void Accumulate();

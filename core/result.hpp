@@ -1,5 +1,5 @@
 // What a simulation returns: outcome, event log, margins, peaks, solver
-// statistics and the sampled trajectory. A plain value; see result_io.hpp for
+// statistics, warnings and the sampled trajectory. A plain value; see result_io.hpp for
 // JSON and CSV.
 #pragma once
 
@@ -26,12 +26,63 @@ enum class Outcome {
 const char* ToString(Outcome o);
 bool IsSuccess(Outcome o);
 
+/// What happened at an event. The text form (ToString(const Event&), e.g.
+/// "front_liftoff") is built only at the JSON/CSV/report edge.
+enum class EventKind {
+  kLiftoff,              ///< a wheel leaves its surface ("<side>_liftoff")
+  kTouchdown,            ///< thesis model: a tire touches again ("<side>_touchdown")
+  kLandingGround,        ///< impact on the ground ("<side>_landing_ground")
+  kLandingTop,           ///< impact on the step top ("<side>_landing_top")
+  kBlocked,              ///< a wheel met the riser or corner ("<side>_blocked")
+  kOverRiser,            ///< a wheel centre crossed the riser line ("<side>_over_riser")
+  kOffEdge,              ///< a wheel rolled back off the top ("<side>_off_edge")
+  kSkidStart,            ///< zero-load skid of a driven wheel begins ("<side>_skid_start")
+  kSkidEnd,              ///< ... and ends ("<side>_skid_end")
+  kStopImpact,           ///< the slider hit an end stop ("<side>_stop_impact")
+  kSliderRelease,        ///< the slider left its stop ("slider_release")
+  kBrakeHold,            ///< the brake holds the driven axle at rest ("brake_hold")
+  kBrakeRelease,         ///< ... released ("brake_release")
+  kTipLimit,             ///< "tip_limit"
+  kNoseLimit,            ///< "nose_limit"
+  kInitialContact,       ///< the start was inconsistent; contacts re-selected ("initial_contact")
+  kInconsistentContact,  ///< no consistent contact set ("inconsistent_contact")
+  kPopUpStart,           ///< thesis model ("pop_up_start")
+  kPopUpComplete,        ///< thesis model ("pop_up_complete")
+};
+/// Which wheel (or which end stop, for kStopImpact) an event concerns.
+enum class Side { kNone, kRear, kFront };
+const char* ToString(EventKind kind);
+const char* ToString(Side side);
+
 struct Event {
   double t_s = 0.0;
-  std::string kind;        ///< e.g. "front_liftoff", "front_landing_top", "rear_stop_impact"
-  std::string from;        ///< phase name before
-  std::string to;          ///< phase name after
+  EventKind kind = EventKind::kLiftoff;
+  Side side = Side::kNone;     ///< the wheel / stop, kNone for events of the whole robot
+  Phase from;                  ///< phase before
+  Phase to;                    ///< phase after
   double energy_loss_j = 0.0;  ///< mechanical energy removed by the reset (impacts)
+  bool Is(EventKind k, Side s) const { return kind == k && side == s; }
+};
+/// The JSON/CSV/report name, e.g. "front_liftoff", "rear_stop_impact", "tip_limit".
+std::string ToString(const Event& event);
+
+/// Conditions a run met that make its numbers less trustworthy than usual.
+/// Counted per kind; written in the JSON `warnings` array and the text reports.
+enum class WarningKind {
+  kInconsistentImpact,     ///< no complementary impulse set: all touching contacts closed anyway
+  kNoConsistentContactSet, ///< no consistent contact set: the largest admissible kept
+  kFrictionCapped,         ///< drive force at zero load: the friction requirement reported as 100
+  kZenoStop,               ///< a rocking sequence of shrinking impacts ended by closing both contacts
+  kEventLimit,             ///< more than simulation.max_events events (chattering, Zeno)
+  kBudgetExhausted,        ///< simulation.max_steps or simulation.max_wall_time_s ran out
+};
+const char* ToString(WarningKind kind);
+
+struct Warning {
+  WarningKind kind = WarningKind::kInconsistentImpact;
+  long count = 0;            ///< how many times it happened
+  double first_time_s = 0.0; ///< when it first happened
+  std::string message;       ///< the first occurrence, in words
 };
 
 /// Signed, SI, negative when violated (MODEL.md, "Margins").
@@ -75,7 +126,7 @@ struct Sample {
   double delta_dot_mps = 0.0;
   double speed_mps = 0.0;      ///< rear axle horizontal speed
   double drive_accel_mps2 = 0.0;  ///< profile a(t)
-  std::string phase;
+  Phase phase;                 ///< written as Phase::Name() ("BOTH_DOWN", ...)
   double rear_load_n = 0.0;    ///< normal force on the rear wheels (0 when off)
   double front_load_n = 0.0;
   double traction_n = 0.0;     ///< total horizontal force of the driven wheels on the ground
@@ -93,9 +144,20 @@ struct Result {
   double end_time_s = 0.0;
   std::vector<Event> events;
   Margins margins;
+  /// False when the run failed (solver failure, exhausted budget): the margins
+  /// then say nothing; reports print "unknown" and the JSON writes null.
+  bool margins_known = true;
   Peaks peaks;
   SolverStats solver;
   std::vector<Sample> trajectory;
+  std::vector<Warning> warnings;  ///< one entry per kind that occurred, in order of first occurrence
+
+  /// Counts one occurrence of `kind` at t (the message is kept from the first).
+  void AddWarning(WarningKind kind, double t_s, std::string message);
+  /// The count of `kind` (0 if it never occurred).
+  long WarningCount(WarningKind kind) const;
+  /// Ends the result as a failure: outcome kSolverFailure, margins unknown.
+  void Fail(std::string why);
 
   bool Climbed() const { return outcome == Outcome::kClimbed; }
   /// One paragraph: outcome, margins, counts.

@@ -20,7 +20,14 @@ using nlohmann::json;
 /// A number, or null when it is not finite (JSON has no NaN or infinity).
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json MarginsToJson(const Margins& m) {
+json MarginsToJson(const Margins& m, bool known) {
+  if (!known) {
+    json out = json::object();
+    for (const char* key : {"climb_margin", "front_clearance", "rear_clearance", "tip_margin",
+                            "nose_margin", "travel_margin", "traction_margin"})
+      out[key] = nullptr;
+    return out;
+  }
   return {
       {"climb_margin", Num(m.climb_margin_m)},
       {"front_clearance", Num(m.front_clearance_m)},
@@ -48,10 +55,21 @@ json EventsToJson(const std::vector<Event>& events) {
   json out = json::array();
   for (const Event& e : events) {
     out.push_back({{"t", Num(e.t_s)},
-                   {"kind", e.kind},
-                   {"from", e.from},
-                   {"to", e.to},
+                   {"kind", ToString(e)},
+                   {"from", e.from.Name()},
+                   {"to", e.to.Name()},
                    {"energy_loss", Num(e.energy_loss_j)}});
+  }
+  return out;
+}
+
+json WarningsToJson(const std::vector<Warning>& warnings) {
+  json out = json::array();
+  for (const Warning& w : warnings) {
+    out.push_back({{"kind", ToString(w.kind)},
+                   {"count", w.count},
+                   {"first_time", Num(w.first_time_s)},
+                   {"message", w.message}});
   }
   return out;
 }
@@ -90,7 +108,7 @@ json TrajectoryToJson(const std::vector<Sample>& samples) {
   for (std::size_t c = 0; c < kTrajectoryColumns.size(); ++c) {
     json column = json::array();
     for (const Sample& s : samples) {
-      column.push_back(c == kPhaseColumn ? json(s.phase) : Num(s.*kFields[c]));
+      column.push_back(c == kPhaseColumn ? json(s.phase.Name()) : Num(s.*kFields[c]));
     }
     out[std::string(kTrajectoryColumns[c])] = std::move(column);
   }
@@ -119,10 +137,11 @@ nlohmann::json ResultToJson(const Result& result, const Scenario& scenario) {
   j["outcome"] = ToString(result.outcome);
   j["message"] = result.message;
   j["end_time"] = Num(result.end_time_s);
-  j["margins"] = MarginsToJson(result.margins);
+  j["margins"] = MarginsToJson(result.margins, result.margins_known);
   j["peaks"] = PeaksToJson(result.peaks);
   j["events"] = EventsToJson(result.events);
   j["solver"] = SolverToJson(result.solver);
+  j["warnings"] = WarningsToJson(result.warnings);
   j["scenario"] = ScenarioToJson(scenario);
   j["trajectory"] = TrajectoryToJson(result.trajectory);
   return j;
@@ -145,7 +164,7 @@ std::string TrajectoryCsv(const Result& result) {
     for (std::size_t c = 0; c < kTrajectoryColumns.size(); ++c) {
       if (c > 0) out.push_back(',');
       if (c == kPhaseColumn) {
-        AppendCsvText(out, s.phase);
+        AppendCsvText(out, s.phase.Name());
       } else {
         // fmt's "{}" is the shortest text that reads back to the same double.
         fmt::format_to(it, "{}", s.*kFields[c]);

@@ -7,7 +7,9 @@
 //           nose_margin, travel_margin, traction_margin},
 //   peaks{theta_max, theta_max_time, theta_min, theta_min_time, delta_max,
 //         delta_min, friction_required_max},
+//   (margins are all null when the run failed: Result::margins_known false),
 //   events[]{t, kind, from, to, energy_loss},
+//   warnings[]{kind, count, first_time, message} (WarningKind names),
 //   solver{steps, rhs_evals, root_evals, restarts, error_test_failures,
 //          nonlinear_failures},
 //   scenario (ScenarioToJson: the full echo), trajectory (an object of

@@ -34,7 +34,9 @@ struct Figures {
 Figures Analyse(Result r) {
   Figures f;
   for (const Event& e : r.events) {
-    if (e.kind == "pop_up_start" || e.kind.starts_with("front_landing")) {
+    const bool front_landing = e.side == Side::kFront &&
+                               (e.kind == EventKind::kLandingTop || e.kind == EventKind::kLandingGround);
+    if (e.kind == EventKind::kPopUpStart || front_landing) {
       f.land_t = e.t_s;
       break;
     }
@@ -65,7 +67,7 @@ std::string EventList(const Result& r) {
   std::string out;
   for (const Event& e : r.events) {
     if (!out.empty()) out += ", ";
-    out += fmt::format("{} {:.3f}", e.kind, e.t_s);
+    out += fmt::format("{} {:.3f}", ToString(e), e.t_s);
   }
   return out.empty() ? "-" : out;
 }
@@ -159,7 +161,7 @@ std::string ThesisValidationTables(const std::string& examples_dir, const std::s
       double t_at = 0;
       const double gap = MaxThetaGap(eu, cv, &t_at);
       auto pop = [](const Result& r) -> double {
-        for (const Event& e : r.events) if (e.kind == "pop_up_start") return e.t_s;
+        for (const Event& e : r.events) if (e.kind == EventKind::kPopUpStart) return e.t_s;
         return NAN;
       };
       md += fmt::format("| {} | {:g} | {:.3f} | {:.3f} | {:+.3f} | {:+.1f} |\n", robots[k].name, dt * 1e3, gap, t_at,

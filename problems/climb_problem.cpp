@@ -18,8 +18,13 @@ const char* ToString(Objective o) {
 
 std::vector<std::string> ClimbStagesReached(const Result& r) {
   // Each stage is an event kind; a pop-up lift counts only after the front is on the top.
-  const char* kinds[] = {"front_liftoff", "front_over_riser", "front_landing_top", "rear_liftoff", "rear_over_riser",
-                         "rear_landing_top"};
+  struct Stage {
+    EventKind kind;
+    Side side;
+  };
+  const Stage kinds[] = {{EventKind::kLiftoff, Side::kFront},    {EventKind::kOverRiser, Side::kFront},
+                         {EventKind::kLandingTop, Side::kFront}, {EventKind::kLiftoff, Side::kRear},
+                         {EventKind::kOverRiser, Side::kRear},   {EventKind::kLandingTop, Side::kRear}};
   const char* names[] = {"front lifts", "front over the riser", "front on the top", "rear pops up",
                          "rear over the riser", "rear on the top"};
   std::vector<std::string> reached;
@@ -27,8 +32,8 @@ std::vector<std::string> ClimbStagesReached(const Result& r) {
   for (int stage = 0; stage < 6; ++stage) {
     bool found = false;
     for (const Event& e : r.events) {
-      if (e.kind == "front_landing_top") front_on_top = true;
-      if (e.kind == kinds[stage] && (stage != 3 || front_on_top)) found = true;
+      if (e.Is(EventKind::kLandingTop, Side::kFront)) front_on_top = true;
+      if (e.Is(kinds[stage].kind, kinds[stage].side) && (stage != 3 || front_on_top)) found = true;
     }
     if (!found) break;
     reached.push_back(names[stage]);

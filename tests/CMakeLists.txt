@@ -6,6 +6,9 @@ foreach(src ${STEPSYNTH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems GTest::gtest_main)
+  if(name STREQUAL "thesis_validation_test")
+    target_link_libraries(${name} PRIVATE stepsynth_validation)
+  endif()
   target_compile_definitions(${name} PRIVATE
     STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEPSYNTH_CLI="$<TARGET_FILE:stepsynth>")

@@ -20,12 +20,12 @@ using testing::ThesisFinal;
 
 const Event* FirstEvent(const Result& r, const std::string& kind) {
   for (const Event& e : r.events)
-    if (e.kind == kind) return &e;
+    if (ToString(e) == kind) return &e;
   return nullptr;
 }
 int CountEvents(const Result& r, const std::string& kind) {
   int n = 0;
-  for (const Event& e : r.events) n += e.kind == kind;
+  for (const Event& e : r.events) n += ToString(e) == kind;
   return n;
 }
 
@@ -156,7 +156,7 @@ TEST(HybridSimulator, EventTimesConvergeAsTolerancesTighten) {
     sc.simulation.rtol = rtol;
     sc.simulation.atol = rtol * 1e-2;
     const Result r = Simulate(sc);
-    ASSERT_EQ(r.events.front().kind, ref.events.front().kind);
+    ASSERT_EQ(ToString(r.events.front()), ToString(ref.events.front()));
     const double error = std::abs(r.events.front().t_s - t_ref);
     EXPECT_LT(error, std::max(last_error, 1e-12)) << "rtol " << rtol;
     last_error = error;
@@ -204,7 +204,7 @@ TEST(HybridSimulator, EventSequenceDoesNotDependOnTheMaximumStep) {
     ASSERT_EQ(fine.events.size(), coarse.events.size()) << sc.name;
     ASSERT_FALSE(fine.events.empty());
     for (size_t i = 0; i < fine.events.size(); ++i) {
-      EXPECT_EQ(fine.events[i].kind, coarse.events[i].kind) << sc.name << " event " << i;
+      EXPECT_EQ(ToString(fine.events[i]), ToString(coarse.events[i])) << sc.name << " event " << i;
       EXPECT_NEAR(fine.events[i].t_s, coarse.events[i].t_s, 1e-6) << sc.name << " event " << i;
     }
   }
@@ -245,7 +245,7 @@ TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
       sc.slider.height_m = 0.25;
       sc.slider.mass_kg = 0.9;
       const Result r = Simulate(sc);
-      for (const Event& e : r.events) EXPECT_GE(e.energy_loss_j, -1e-9) << e.kind << " at " << e.t_s << " s";
+      for (const Event& e : r.events) EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
     }
   }
 }

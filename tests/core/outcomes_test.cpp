@@ -16,7 +16,7 @@ using testing::ThesisFinal;
 
 bool HasEvent(const Result& r, const std::string& kind) {
   for (const Event& e : r.events)
-    if (e.kind == kind) return true;
+    if (ToString(e) == kind) return true;
   return false;
 }
 

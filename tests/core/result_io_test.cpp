@@ -25,8 +25,11 @@ Result MakeResult() {
   r.outcome = Outcome::kFrontBlocked;
   r.message = "front wheel met the riser";
   r.end_time_s = 1.25;
-  r.events = {{0.1, "front_liftoff", "BOTH_DOWN", "REAR_PIVOT", 0.0},
-              {0.7, "front_landing_top", "REAR_PIVOT", "STRADDLE", 0.0125}};
+  Phase both_down, rear_pivot, straddle;
+  rear_pivot.front = Surface::kNone;
+  straddle.front = Surface::kTop;
+  r.events = {{0.1, EventKind::kLiftoff, Side::kFront, both_down, rear_pivot, 0.0},
+              {0.7, EventKind::kLandingTop, Side::kFront, rear_pivot, straddle, 0.0125}};
   r.margins = {-0.002, -0.002, 0.01, 0.5, 1.2, 0.03, 0.4};
   r.peaks = {0.6, 0.4, -0.1, 0.9, 0.05, -0.02, 0.3};
   r.solver = {120, 300, 450, 4, 2, 1};
@@ -35,7 +38,10 @@ Result MakeResult() {
     s.t_s = 0.1 * i;
     s.x_m = 0.01 * i + 1.0 / 3.0;
     s.theta_rad = 0.001 * i;
-    s.phase = i < 3 ? "BOTH_DOWN" : "REAR_PIVOT+REAR_STOP";
+    Phase rear_stop;
+    rear_stop.front = Surface::kNone;
+    rear_stop.slider = SliderState::kAtRearStop;
+    s.phase = i < 3 ? Phase{} : rear_stop;  // "BOTH_DOWN", "REAR_PIVOT+REAR_STOP"
     s.energy_j = 2.0 + i;
     r.trajectory.push_back(s);
   }
@@ -172,7 +178,7 @@ TEST(TrajectoryCsv, HeaderThenOneRowPerSample) {
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string> f = Fields(lines[i]);
     ASSERT_EQ(f.size(), 19u) << lines[i];
-    EXPECT_EQ(f[9], r.trajectory[i - 1].phase);
+    EXPECT_EQ(f[9], r.trajectory[i - 1].phase.Name());
     EXPECT_EQ(std::stod(f[0]), r.trajectory[i - 1].t_s);
     EXPECT_EQ(std::stod(f[1]), r.trajectory[i - 1].x_m);  // full precision
   }

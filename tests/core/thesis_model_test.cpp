@@ -34,7 +34,7 @@ Scenario Final(IntegratorKind i = IntegratorKind::kEuler, double dt = 1e-3) {
 
 double EventTime(const Result& r, const std::string& kind) {
   for (const Event& e : r.events) {
-    if (e.kind == kind) return e.t_s;
+    if (ToString(e) == kind) return e.t_s;
   }
   return NAN;
 }
@@ -127,7 +127,7 @@ TEST(ThesisModel, DispatchedBySimulateAndFillsTheResult) {
   EXPECT_GT(r.solver.steps, 0);
   EXPECT_TRUE(std::isfinite(r.margins.tip_margin_rad));
   EXPECT_TRUE(std::isnan(r.margins.traction_margin));  // not defined for the thesis model
-  EXPECT_EQ(r.trajectory.front().phase, "BOTH_DOWN");
+  EXPECT_EQ(r.trajectory.front().phase.Name(), "BOTH_DOWN");
 }
 
 TEST(ThesisModel, IssueCommandWritesTheProgramsTrajectory) {
