@@ -10,6 +10,7 @@
 #include "core/cvode_integrator.hpp"
 #include "core/rigid_model.hpp"
 #include "tests/core/test_scenarios.hpp"
+#include "tests/core/warning_expectations.hpp"
 
 namespace stepsynth {
 namespace {
@@ -245,7 +246,15 @@ TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
       sc.slider.height_m = 0.25;
       sc.slider.mass_kg = 0.9;
       const Result r = Simulate(sc);
-      for (const Event& e : r.events) EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
+      int impacts = 0;
+      for (const Event& e : r.events) {
+        EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
+        impacts += e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop ||
+                   e.kind == EventKind::kStopImpact;
+      }
+      // The test says nothing unless an impact happened.
+      EXPECT_GE(impacts, 1) << ToString(drive) << " drive, gap " << gap << " m: no impact";
+      testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop});
     }
   }
 }
@@ -253,6 +262,7 @@ TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
 TEST(HybridSimulator, ResultsAreDeterministic) {
   const Result a = Simulate(ThesisFinal());
   const Result b = Simulate(ThesisFinal());
+  testing::ExpectOnlyWarnings(a);
   ASSERT_EQ(a.events.size(), b.events.size());
   for (size_t i = 0; i < a.events.size(); ++i) EXPECT_EQ(a.events[i].t_s, b.events[i].t_s);
   EXPECT_EQ(a.margins.climb_margin_m, b.margins.climb_margin_m);

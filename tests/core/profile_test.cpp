@@ -160,15 +160,8 @@ TEST(Profile, TemplateRejectsImpossibleTimes) {
                std::invalid_argument);
 }
 
-TEST(Profile, AccelerationIsFastOnLongProfiles) {
-  // Binary search: a million evaluations on 10^4 knots take well under a second.
-  std::vector<Knot> knots;
-  for (int i = 0; i < 10000; ++i) knots.push_back({i * 1e-3, std::sin(i * 1e-2)});
-  const AccelerationProfile p(std::move(knots));
-  double sum = 0.0;
-  for (int i = 0; i < 1000000; ++i) sum += p.Acceleration(i * 1e-5);
-  EXPECT_TRUE(std::isfinite(sum));
-}
+// The speed of Acceleration() on long profiles (binary search over the knots)
+// is measured in bench/profile_bench.cpp, not asserted here.
 
 }  // namespace
 }  // namespace stepsynth

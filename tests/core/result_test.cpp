@@ -29,6 +29,44 @@ TEST(Outcome, OnlyClimbedIsSuccess) {
   }
 }
 
+TEST(Event, NamesAreTheJsonOnes) {
+  Event e;
+  e.kind = EventKind::kLiftoff, e.side = Side::kFront;
+  EXPECT_EQ(ToString(e), "front_liftoff");
+  e.kind = EventKind::kStopImpact, e.side = Side::kRear;
+  EXPECT_EQ(ToString(e), "rear_stop_impact");
+  e.kind = EventKind::kLandingTop;
+  EXPECT_EQ(ToString(e), "rear_landing_top");
+  e.kind = EventKind::kTipLimit, e.side = Side::kNone;
+  EXPECT_EQ(ToString(e), "tip_limit");
+  e.kind = EventKind::kPopUpStart;
+  EXPECT_EQ(ToString(e), "pop_up_start");
+}
+
+TEST(Warnings, AreCountedPerKindWithTheFirstTimeAndMessage) {
+  Result r;
+  r.AddWarning(WarningKind::kFrictionCapped, 0.5, "first");
+  r.AddWarning(WarningKind::kZenoStop, 0.6, "zeno");
+  r.AddWarning(WarningKind::kFrictionCapped, 0.7, "second");
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_EQ(r.WarningCount(WarningKind::kFrictionCapped), 2);
+  EXPECT_EQ(r.warnings[0].first_time_s, 0.5);
+  EXPECT_EQ(r.warnings[0].message, "first");
+  EXPECT_EQ(r.WarningCount(WarningKind::kInconsistentImpact), 0);
+  EXPECT_NE(r.BriefReport().find("friction_capped x2"), std::string::npos) << r.BriefReport();
+}
+
+TEST(Result, AFailedRunPrintsUnknownMargins) {
+  Result r;
+  r.Fail("budget");
+  EXPECT_EQ(r.outcome, Outcome::kSolverFailure);
+  EXPECT_FALSE(r.margins_known);
+  const std::string brief = r.BriefReport();
+  EXPECT_EQ(brief.find(" OK"), std::string::npos) << brief;
+  EXPECT_EQ(brief.find("VIOLATED"), std::string::npos) << brief;
+  EXPECT_NE(brief.find("unknown"), std::string::npos) << brief;
+}
+
 Result MakeResult() {
   Result r;
   r.outcome = Outcome::kFellBack;
@@ -39,8 +77,11 @@ Result MakeResult() {
   r.margins.rear_clearance_m = -0.0042;
   r.margins.tip_margin_rad = 0.5;       // 28.6 deg
   r.solver.steps = 1234;
-  r.events = {{0.25, "front_liftoff", "BOTH_DOWN", "REAR_PIVOT", 0.0},
-              {0.61, "front_landing_top", "REAR_PIVOT", "STRADDLE", 0.0375}};
+  Phase both_down, rear_pivot, straddle;
+  rear_pivot.front = Surface::kNone;
+  straddle.front = Surface::kTop;
+  r.events = {{0.25, EventKind::kLiftoff, Side::kFront, both_down, rear_pivot, 0.0},
+              {0.61, EventKind::kLandingTop, Side::kFront, rear_pivot, straddle, 0.0375}};
   return r;
 }
 
