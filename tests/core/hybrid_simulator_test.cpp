@@ -237,32 +237,57 @@ TEST(HybridSimulator, ThesisFinalDesignDoesNotClimbInTheRigidModel) {
 
 TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
   // Plastic landings and stop impacts only dissipate; the drive's horizontal
-  // impulse is booked as drive work, not as negative loss.
+  // impulse is booked as drive work, not as negative loss. The short-rail
+  // variant puts an end-stop impact (with the drive's impulse) in every run;
+  // the flat-ground runs below give the landings.
+  int landings = 0;
   for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
     for (double gap : {0.3, 0.6, 1.0, 1.313}) {
-      Scenario sc = ThesisFinal();
-      sc.robot.drive = drive;
-      sc.step.gap_m = gap;
-      sc.slider.height_m = 0.25;
-      sc.slider.mass_kg = 0.9;
-      const Result r = Simulate(sc);
-      int impacts = 0;
-      for (const Event& e : r.events) {
-        EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
-        impacts += e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop ||
-                   e.kind == EventKind::kStopImpact;
+      for (bool short_rail : {false, true}) {
+        Scenario sc = ThesisFinal();
+        sc.robot.drive = drive;
+        sc.step.gap_m = gap;
+        sc.slider.height_m = 0.25;
+        sc.slider.mass_kg = 0.9;
+        if (short_rail) sc.slider.rail_min_m = sc.slider.rest_m - 0.01;  // rear stop 10 mm behind rest
+        const Result r = Simulate(sc);
+        int impacts = 0;
+        for (const Event& e : r.events) {
+          EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
+          const bool landing = e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop;
+          landings += landing;
+          impacts += landing || e.kind == EventKind::kStopImpact;
+        }
+        if (short_rail) EXPECT_GE(impacts, 1) << ToString(drive) << " drive, gap " << gap << " m: no impact";
+        testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop,
+                                        WarningKind::kInconsistentImpact});
       }
-      // The test says nothing unless an impact happened.
-      EXPECT_GE(impacts, 1) << ToString(drive) << " drive, gap " << gap << " m: no impact";
-      testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop});
     }
   }
+  // Flat ground, the thesis's slider: the wheelie ends in a front landing.
+  for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
+    Scenario sc = ThesisFinal();
+    sc.robot.drive = drive;
+    sc.step.height_m = 0.0;
+    const Result r = Simulate(sc);
+    for (const Event& e : r.events) {
+      EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
+      landings += e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop;
+    }
+    // The rear-drive front landing finds no complementary impulse set today
+    // (the all-closed fallback, counted): the frictional impact law replaces it.
+    testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop,
+                                    WarningKind::kInconsistentImpact});
+  }
+  EXPECT_GE(landings, 1) << "the test must exercise landings";
 }
 
 TEST(HybridSimulator, ResultsAreDeterministic) {
   const Result a = Simulate(ThesisFinal());
   const Result b = Simulate(ThesisFinal());
-  testing::ExpectOnlyWarnings(a);
+  // thesis_final's front wheel lands in the ghost pass with no complementary
+  // impulse set (the all-closed fallback, now a counted warning).
+  testing::ExpectOnlyWarnings(a, {WarningKind::kInconsistentImpact});
   ASSERT_EQ(a.events.size(), b.events.size());
   for (size_t i = 0; i < a.events.size(); ++i) EXPECT_EQ(a.events[i].t_s, b.events[i].t_s);
   EXPECT_EQ(a.margins.climb_margin_m, b.margins.climb_margin_m);
