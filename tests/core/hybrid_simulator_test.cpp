@@ -10,6 +10,7 @@
 #include "core/cvode_integrator.hpp"
 #include "core/rigid_model.hpp"
 #include "tests/core/test_scenarios.hpp"
+#include "tests/core/warning_expectations.hpp"
 
 namespace stepsynth {
 namespace {
@@ -20,12 +21,12 @@ using testing::ThesisFinal;
 
 const Event* FirstEvent(const Result& r, const std::string& kind) {
   for (const Event& e : r.events)
-    if (e.kind == kind) return &e;
+    if (ToString(e) == kind) return &e;
   return nullptr;
 }
 int CountEvents(const Result& r, const std::string& kind) {
   int n = 0;
-  for (const Event& e : r.events) n += e.kind == kind;
+  for (const Event& e : r.events) n += ToString(e) == kind;
   return n;
 }
 
@@ -156,7 +157,7 @@ TEST(HybridSimulator, EventTimesConvergeAsTolerancesTighten) {
     sc.simulation.rtol = rtol;
     sc.simulation.atol = rtol * 1e-2;
     const Result r = Simulate(sc);
-    ASSERT_EQ(r.events.front().kind, ref.events.front().kind);
+    ASSERT_EQ(ToString(r.events.front()), ToString(ref.events.front()));
     const double error = std::abs(r.events.front().t_s - t_ref);
     EXPECT_LT(error, std::max(last_error, 1e-12)) << "rtol " << rtol;
     last_error = error;
@@ -204,7 +205,7 @@ TEST(HybridSimulator, EventSequenceDoesNotDependOnTheMaximumStep) {
     ASSERT_EQ(fine.events.size(), coarse.events.size()) << sc.name;
     ASSERT_FALSE(fine.events.empty());
     for (size_t i = 0; i < fine.events.size(); ++i) {
-      EXPECT_EQ(fine.events[i].kind, coarse.events[i].kind) << sc.name << " event " << i;
+      EXPECT_EQ(ToString(fine.events[i]), ToString(coarse.events[i])) << sc.name << " event " << i;
       EXPECT_NEAR(fine.events[i].t_s, coarse.events[i].t_s, 1e-6) << sc.name << " event " << i;
     }
   }
@@ -236,23 +237,57 @@ TEST(HybridSimulator, ThesisFinalDesignDoesNotClimbInTheRigidModel) {
 
 TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
   // Plastic landings and stop impacts only dissipate; the drive's horizontal
-  // impulse is booked as drive work, not as negative loss.
+  // impulse is booked as drive work, not as negative loss. The short-rail
+  // variant puts an end-stop impact (with the drive's impulse) in every run;
+  // the flat-ground runs below give the landings.
+  int landings = 0;
   for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
     for (double gap : {0.3, 0.6, 1.0, 1.313}) {
-      Scenario sc = ThesisFinal();
-      sc.robot.drive = drive;
-      sc.step.gap_m = gap;
-      sc.slider.height_m = 0.25;
-      sc.slider.mass_kg = 0.9;
-      const Result r = Simulate(sc);
-      for (const Event& e : r.events) EXPECT_GE(e.energy_loss_j, -1e-9) << e.kind << " at " << e.t_s << " s";
+      for (bool short_rail : {false, true}) {
+        Scenario sc = ThesisFinal();
+        sc.robot.drive = drive;
+        sc.step.gap_m = gap;
+        sc.slider.height_m = 0.25;
+        sc.slider.mass_kg = 0.9;
+        if (short_rail) sc.slider.rail_min_m = sc.slider.rest_m - 0.01;  // rear stop 10 mm behind rest
+        const Result r = Simulate(sc);
+        int impacts = 0;
+        for (const Event& e : r.events) {
+          EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
+          const bool landing = e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop;
+          landings += landing;
+          impacts += landing || e.kind == EventKind::kStopImpact;
+        }
+        if (short_rail) EXPECT_GE(impacts, 1) << ToString(drive) << " drive, gap " << gap << " m: no impact";
+        testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop,
+                                        WarningKind::kInconsistentImpact});
+      }
     }
   }
+  // Flat ground, the thesis's slider: the wheelie ends in a front landing.
+  for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
+    Scenario sc = ThesisFinal();
+    sc.robot.drive = drive;
+    sc.step.height_m = 0.0;
+    const Result r = Simulate(sc);
+    for (const Event& e : r.events) {
+      EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
+      landings += e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop;
+    }
+    // The rear-drive front landing finds no complementary impulse set today
+    // (the all-closed fallback, counted): the frictional impact law replaces it.
+    testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop,
+                                    WarningKind::kInconsistentImpact});
+  }
+  EXPECT_GE(landings, 1) << "the test must exercise landings";
 }
 
 TEST(HybridSimulator, ResultsAreDeterministic) {
   const Result a = Simulate(ThesisFinal());
   const Result b = Simulate(ThesisFinal());
+  // thesis_final's front wheel lands in the ghost pass with no complementary
+  // impulse set (the all-closed fallback, now a counted warning).
+  testing::ExpectOnlyWarnings(a, {WarningKind::kInconsistentImpact});
   ASSERT_EQ(a.events.size(), b.events.size());
   for (size_t i = 0; i < a.events.size(); ++i) EXPECT_EQ(a.events[i].t_s, b.events[i].t_s);
   EXPECT_EQ(a.margins.climb_margin_m, b.margins.climb_margin_m);
