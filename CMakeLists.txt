@@ -38,7 +38,9 @@ add_library(stepsynth_core
   core/units.cpp
   core/profile.cpp
   core/scenario.cpp
+  core/scenario_schema.cpp
   core/scenario_toml.cpp
+  core/toml_reader.cpp
   core/scenario_json.cpp
   core/phase.cpp
   core/step_geometry.cpp

@@ -43,13 +43,20 @@ AccelerationProfile AccelerationProfile::FromTemplate(double accel, double accel
   require(std::isfinite(accel_time) && accel_time > 0.0, "accel_time", accel_time, "> 0 s");
   require(std::isfinite(brake_time) && brake_time > ramp_time, "brake_time", brake_time,
           "> ramp_time s");
-  const double t1 = accel_time;
-  const double t2 = accel_time + brake_time;
-  return AccelerationProfile({{0.0, accel},
-                              {t1, accel},
-                              {t1 + ramp_time, brake},
-                              {t2, brake},
-                              {t2 + ramp_time, after}});
+  return FromLevels({{accel, accel_time}, {brake, accel_time + brake_time}}, after, ramp_time);
+}
+
+AccelerationProfile AccelerationProfile::FromLevels(const std::vector<Level>& levels, double final_accel,
+                                                    double ramp_time) {
+  std::vector<Knot> knots;
+  double start = 0.0;
+  for (size_t i = 0; i < levels.size(); ++i) {
+    knots.push_back({i == 0 ? 0.0 : start + ramp_time, levels[i].accel_mps2});
+    knots.push_back({levels[i].end_s, levels[i].accel_mps2});
+    start = levels[i].end_s;
+  }
+  knots.push_back({levels.empty() ? 0.0 : start + ramp_time, final_accel});
+  return AccelerationProfile(std::move(knots));
 }
 
 double AccelerationProfile::Acceleration(double t) const {

@@ -25,8 +25,21 @@ class AccelerationProfile {
   /// increasing or a value is not finite.
   explicit AccelerationProfile(std::vector<Knot> knots);
 
+  /// One constant level of a level profile: `accel_mps2` until `end_s`.
+  struct Level {
+    double accel_mps2 = 0.0;
+    double end_s = 0.0;
+  };
+  /// The one template builder: each level held from the end of the previous
+  /// one (+ `ramp_time`, the first from t = 0) to its end, then `final_accel`
+  /// from the last end + `ramp_time`; linear ramps between. FromTemplate and
+  /// the problem files' four-level profile (problems/design_space) use it.
+  static AccelerationProfile FromLevels(const std::vector<Level>& levels, double final_accel,
+                                        double ramp_time);
+
   /// The compact template of MODEL.md: accelerate `accel` for `accel_time`,
-  /// brake `brake` for `brake_time`, then hold `after`. Steps between levels
+  /// brake `brake` (the signed level; scenario files give its magnitude) for
+  /// `brake_time`, then hold `after`. Steps between levels
   /// are ramps of `ramp_time` seconds (the thesis used 1 ms).
   static AccelerationProfile FromTemplate(double accel, double accel_time, double brake,
                                           double brake_time, double after,

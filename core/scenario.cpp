@@ -1,9 +1,12 @@
 #include "core/scenario.hpp"
 
+#include "core/scenario_schema.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -16,143 +19,192 @@ double Robot::InertiaAboutCog() const {
 
 namespace {
 
-// Each check names the scenario file's key (section.key), the value in SI with
-// its unit, and the allowed range, e.g. "slider.mass = -1 kg: must be > 0".
-[[noreturn]] void Fail(std::string_view key, double value, std::string_view unit,
-                       std::string_view requirement) {
-  if (unit.empty()) {
-    throw std::invalid_argument(fmt::format("{} = {:.6g}: {}", key, value, requirement));
+/// Collects the problems of one scenario in file order.
+class Checker {
+ public:
+  std::vector<FieldError> errors;
+
+  void Add(std::string key, std::string message) {
+    errors.push_back({std::move(key), std::move(message)});
   }
-  throw std::invalid_argument(fmt::format("{} = {:.6g} {}: {}", key, value, unit, requirement));
+  /// "slider.mass = -1 kg: must be > 0".
+  void Fail(std::string_view key, double value, std::string_view unit, std::string_view requirement) {
+    Add(std::string(key), unit.empty() ? fmt::format("{} = {:.6g}: {}", key, value, requirement)
+                                       : fmt::format("{} = {:.6g} {}: {}", key, value, unit, requirement));
+  }
+  /// A number against its table range; false if it failed.
+  bool Number(std::string_view key, double v, const FieldSpec& f) {
+    const char* unit = SiUnit(f.dimension);
+    if (!std::isfinite(v)) {
+      Fail(key, v, unit, "must be a finite number");
+      return false;
+    }
+    if (!f.range.Contains(v)) {
+      Fail(key, v, unit, RangeRequirement(f.range, v, unit));
+      return false;
+    }
+    return true;
+  }
+  void Field(const FieldSpec& f, const Scenario& s);
+};
+
+void Checker::Field(const FieldSpec& f, const Scenario& s) {
+  Scenario& m = const_cast<Scenario&>(s);  // the accessors only read here
+  switch (f.kind) {
+    case FieldKind::kQuantity: Number(f.key, *f.number(m), f); break;
+    case FieldKind::kOptionalQuantity:
+      if (const auto& v = *f.optional(m)) Number(f.key, *v, f);
+      break;
+    case FieldKind::kPair:
+      Number(fmt::format("{}[0]", f.key), *f.number(m), f);
+      Number(fmt::format("{}[1]", f.key), *f.second(m), f);
+      break;
+    case FieldKind::kInteger: {
+      const long long v = f.get_integer(s);
+      if (!f.range.Contains(static_cast<double>(v))) {
+        Add(std::string(f.key), fmt::format("{} = {}: {}", f.key, v,
+                                            RangeRequirement(f.range, static_cast<double>(v), "")));
+      }
+      break;
+    }
+    default: break;  // strings, booleans and enums hold no wrong value; knots below
+  }
 }
 
-void Finite(std::string_view key, double v, std::string_view unit) {
-  if (!std::isfinite(v)) Fail(key, v, unit, "must be a finite number");
-}
-void Positive(std::string_view key, double v, std::string_view unit) {
-  Finite(key, v, unit);
-  if (!(v > 0.0)) Fail(key, v, unit, "must be > 0");
-}
-void NonNegative(std::string_view key, double v, std::string_view unit) {
-  Finite(key, v, unit);
-  if (!(v >= 0.0)) Fail(key, v, unit, "must be >= 0");
-}
-void OpenUnit(std::string_view key, double v) {
-  Finite(key, v, "");
-  if (!(v > 0.0 && v < 1.0)) Fail(key, v, "", "must be in (0, 1)");
-}
+constexpr double kMassRatioMin = 1e-4;   // slider.mass / robot.mass
+constexpr double kMassRatioMax = 1e4;
+constexpr double kMaxKnotAccel = 1e4;    // m/s^2, |a| of every profile knot
 
-}  // namespace
-
-void Validate(const Scenario& s) {
-  const Robot& r = s.robot;
-  Positive("robot.mass", r.mass_kg, "kg");
-  Positive("robot.wheelbase", r.wheelbase_m, "m");
-  Positive("robot.wheel_radius", r.wheel_radius_m, "m");
-  Finite("robot.cog[0]", r.cog_x_m, "m");
-  Finite("robot.cog[1]", r.cog_y_m, "m");
-  Positive("robot.height", r.body_height_m, "m");
-  if (r.inertia_kgm2) Positive("robot.inertia", *r.inertia_kgm2, "kg m^2");
-  Positive("robot.tire_friction", r.tire_friction, "");
-
+void CheckSlider(Checker& c, const Scenario& s) {
   const Slider& sl = s.slider;
-  Positive("slider.mass", sl.mass_kg, "kg");
-  NonNegative("slider.stiffness", sl.stiffness_npm, "N/m");
-  NonNegative("slider.damping", sl.damping_nspm, "N s/m");
-  NonNegative("slider.rail_friction", sl.rail_friction, "");
-  Finite("slider.rest", sl.rest_m, "m");
-  Finite("slider.height", sl.height_m, "m");
-  Finite("slider.rail[0]", sl.rail_min_m, "m");
-  Finite("slider.rail[1]", sl.rail_max_m, "m");
-  NonNegative("slider.inertia", sl.inertia_kgm2, "kg m^2");
-  Finite("slider.stop_restitution", sl.stop_restitution, "");
-  if (!(sl.stop_restitution >= 0.0 && sl.stop_restitution <= 1.0)) {
-    Fail("slider.stop_restitution", sl.stop_restitution, "", "must be in [0, 1]");
+  const double ratio = sl.mass_kg / s.robot.mass_kg;
+  if (std::isfinite(ratio) && !(ratio >= kMassRatioMin && ratio <= kMassRatioMax)) {
+    c.Add("slider.mass", fmt::format("slider.mass = {:.6g} kg: is {:.3g} times robot.mass = {:.6g} kg; "
+                                     "the ratio must be in [{:g}, {:g}]",
+                                     sl.mass_kg, ratio, s.robot.mass_kg, kMassRatioMin, kMassRatioMax));
   }
   if (!(sl.rail_min_m < sl.rail_max_m)) {
-    throw std::invalid_argument(fmt::format(
-        "slider.rail = [{:.6g}, {:.6g}] m: the rear stop rail[0] must be < the front stop rail[1]",
-        sl.rail_min_m, sl.rail_max_m));
+    c.Add("slider.rail", fmt::format("slider.rail = [{:.6g}, {:.6g}] m: the rear stop rail[0] must be < "
+                                     "the front stop rail[1]",
+                                     sl.rail_min_m, sl.rail_max_m));
+  } else if (sl.rest_m < sl.rail_min_m || sl.rest_m > sl.rail_max_m) {
+    c.Add("slider.rest", fmt::format("slider.rest = {:.6g} m: must be within slider.rail = [{:.6g}, {:.6g}] m",
+                                     sl.rest_m, sl.rail_min_m, sl.rail_max_m));
   }
-  if (sl.rest_m < sl.rail_min_m || sl.rest_m > sl.rail_max_m) {
-    throw std::invalid_argument(
-        fmt::format("slider.rest = {:.6g} m: must be within slider.rail = [{:.6g}, {:.6g}] m", sl.rest_m,
-                    sl.rail_min_m, sl.rail_max_m));
-  }
+}
 
+void CheckStep(Checker& c, const Scenario& s) {
   const Step& st = s.step;
-  NonNegative("step.height", st.height_m, "m");
-  NonNegative("step.gap", st.gap_m, "m");
+  const Robot& r = s.robot;
   if (st.height_m > 0.0 && st.height_m < r.wheel_radius_m) {
-    throw std::invalid_argument(fmt::format(
+    c.Add("step.height", fmt::format(
         "step.height = {:.6g} m: lower than robot.wheel_radius = {:.6g} m; the wheels roll over such a "
         "step and the rigid model does not cover it (use step.height = 0 for flat ground or a "
         "step at least as tall as the wheel radius)",
         st.height_m, r.wheel_radius_m));
   }
   if (st.height_m >= r.wheelbase_m) {
-    throw std::invalid_argument(fmt::format(
+    c.Add("step.height", fmt::format(
         "step.height = {:.6g} m: must be < robot.wheelbase = {:.6g} m; the front wheel cannot get on "
         "top of a step as tall as the wheelbase",
         st.height_m, r.wheelbase_m));
   }
+}
 
-  Finite("profile.start_speed", s.start_speed_mps, "m/s");
-
-  const InitialState& in = s.initial;
-  Finite("initial.theta", in.theta_rad, "rad");
-  Finite("initial.delta", in.delta_m, "m");
-  Finite("initial.theta_dot", in.theta_dot_radps, "rad/s");
-  Finite("initial.delta_dot", in.delta_dot_mps, "m/s");
-  const double b_x = sl.rest_m - in.delta_m;
-  if (b_x < sl.rail_min_m || b_x > sl.rail_max_m) {
-    throw std::invalid_argument(fmt::format(
-        "initial.delta = {:.6g} m: puts the slider at b_x = rest - delta = {:.6g} m, outside "
-        "slider.rail = [{:.6g}, {:.6g}] m; delta must be in [{:.6g}, {:.6g}] m",
-        in.delta_m, b_x, sl.rail_min_m, sl.rail_max_m, sl.DeltaAtFrontStop(),
-        sl.DeltaAtRearStop()));
-  }
-
-  const SimulationOptions& o = s.simulation;
-  OpenUnit("simulation.rtol", o.rtol);
-  OpenUnit("simulation.atol", o.atol);
-  Positive("simulation.max_step", o.max_step_s, "s");
-  Positive("simulation.duration", o.duration_s, "s");
-  Positive("simulation.dt", o.dt_s, "s");
-  if (o.dt_s > o.duration_s) {
-    Fail("simulation.dt", o.dt_s, "s",
-         fmt::format("must be <= simulation.duration = {:.6g} s", o.duration_s));
-  }
-  NonNegative("simulation.settle_time", o.settle_time_s, "s");
-  constexpr double kHalfPi = std::numbers::pi / 2.0;
-  for (auto [key, v] : {std::pair{"simulation.tip_limit", o.tip_limit_rad},
-                        std::pair{"simulation.nose_limit", o.nose_limit_rad}}) {
-    Finite(key, v, "rad");
-    if (!(v > 0.0 && v <= kHalfPi)) Fail(key, v, "rad", "must be in (0, pi/2] rad (0 to 90 deg]");
-  }
-  NonNegative("simulation.sample_rate", o.sample_rate_hz, "Hz");
-  Positive("simulation.friction_smoothing", o.friction_smoothing_mps, "m/s");
-  if (o.max_events < 1) Fail("simulation.max_events", o.max_events, "", "must be >= 1");
-  NonNegative("simulation.zeno_velocity", o.zeno_velocity_mps, "m/s");
-
-  const ThesisOptions& th = s.thesis;
-  Positive("thesis.tire_stiffness", th.tire_stiffness_npm, "N/m");
-  NonNegative("thesis.tire_damping", th.tire_damping_nspm, "N s/m");
-  if (th.inertia_rear_kgm2) Positive("thesis.inertia_rear", *th.inertia_rear_kgm2, "kg m^2");
-  if (th.inertia_front_kgm2) Positive("thesis.inertia_front", *th.inertia_front_kgm2, "kg m^2");
-  if (th.inertia == ThesisInertia::kGiven && !(th.inertia_rear_kgm2 && th.inertia_front_kgm2)) {
-    throw std::invalid_argument(
-        "thesis.inertia = \"given\": needs both thesis.inertia_rear and thesis.inertia_front");
-  }
-  if (th.pop_theta_rad) {
-    Finite("thesis.pop_theta", *th.pop_theta_rad, "rad");
-    if (!(*th.pop_theta_rad > 0.0 && *th.pop_theta_rad < kHalfPi)) {
-      Fail("thesis.pop_theta", *th.pop_theta_rad, "rad", "must be in (0, pi/2) rad");
+void CheckProfile(Checker& c, const Scenario& s) {
+  const auto& knots = s.profile.knots();
+  for (size_t i = 0; i < knots.size(); ++i) {
+    if (!(std::abs(knots[i].accel_mps2) <= kMaxKnotAccel)) {
+      c.Add(fmt::format("profile.knots[{}]", i),
+            fmt::format("profile.knots[{}] = ({:.6g} s, {:.6g} m/s^2): the acceleration must be within "
+                        "+-{:g} m/s^2",
+                        i, knots[i].time_s, knots[i].accel_mps2, kMaxKnotAccel));
     }
   }
-  Positive("thesis.pop_tolerance", th.pop_tolerance_rad, "rad");
-  Finite("thesis.pop_rate", th.pop_rate_radps, "rad/s");
-  NonNegative("thesis.sign_deadband", th.sign_deadband_mps, "m/s");
+  if (s.simulation.model == ModelFamily::kThesis && s.start_speed_mps < 0.0) {
+    c.Fail("profile.start_speed", s.start_speed_mps, "m/s",
+           "must be >= 0 with simulation.model = \"thesis\" (its pop-up trigger assumes the robot "
+           "drives towards the step)");
+  }
+}
+
+void CheckInitial(Checker& c, const Scenario& s) {
+  const Slider& sl = s.slider;
+  const InitialState& in = s.initial;
+  const double b_x = sl.rest_m - in.delta_m;
+  if (std::isfinite(b_x) && (b_x < sl.rail_min_m || b_x > sl.rail_max_m)) {
+    c.Add("initial.delta", fmt::format(
+        "initial.delta = {:.6g} m: puts the slider at b_x = rest - delta = {:.6g} m, outside "
+        "slider.rail = [{:.6g}, {:.6g}] m; delta must be in [{:.6g}, {:.6g}] m",
+        in.delta_m, b_x, sl.rail_min_m, sl.rail_max_m, sl.DeltaAtFrontStop(), sl.DeltaAtRearStop()));
+  }
+  // A start beyond a flip limit would end (or, through a landing reset, be
+  // snapped back) at t = 0: it is no run of the robot.
+  const SimulationOptions& o = s.simulation;
+  if (std::isfinite(in.theta_rad) && !(in.theta_rad < o.tip_limit_rad && in.theta_rad > -o.nose_limit_rad)) {
+    c.Add("initial.theta", fmt::format(
+        "initial.theta = {:.6g} rad ({:.4g} deg): must be strictly inside the flip limits "
+        "(-simulation.nose_limit, simulation.tip_limit) = ({:.4g}, {:.4g}) deg",
+        in.theta_rad, in.theta_rad * 180.0 / std::numbers::pi, -o.nose_limit_rad * 180.0 / std::numbers::pi,
+        o.tip_limit_rad * 180.0 / std::numbers::pi));
+  }
+}
+
+void CheckSimulation(Checker& c, const Scenario& s) {
+  const SimulationOptions& o = s.simulation;
+  if (o.dt_s > o.duration_s) {
+    c.Fail("simulation.dt", o.dt_s, "s", fmt::format("must be <= simulation.duration = {:.6g} s", o.duration_s));
+  }
+  const double samples = o.sample_rate_hz * o.duration_s;
+  if (samples > static_cast<double>(o.max_samples)) {
+    c.Add("simulation.sample_rate", fmt::format(
+        "simulation.sample_rate = {:.6g} Hz: with simulation.duration = {:.6g} s gives {:.4g} samples, "
+        "more than simulation.max_samples = {}; lower the rate or raise max_samples",
+        o.sample_rate_hz, o.duration_s, samples, o.max_samples));
+  }
+}
+
+void CheckThesis(Checker& c, const Scenario& s) {
+  const ThesisOptions& th = s.thesis;
+  if (th.inertia == ThesisInertia::kGiven && !(th.inertia_rear_kgm2 && th.inertia_front_kgm2)) {
+    c.Add("thesis.inertia", "thesis.inertia = \"given\": needs both thesis.inertia_rear and thesis.inertia_front");
+  }
+}
+
+}  // namespace
+
+std::vector<FieldError> CheckScenario(const Scenario& s) {
+  Checker c;
+  std::string_view section;
+  auto relations = [&](std::string_view done) {
+    if (done == "slider") CheckSlider(c, s);
+    if (done == "step") CheckStep(c, s);
+    if (done == "profile") CheckProfile(c, s);
+    if (done == "initial") CheckInitial(c, s);
+    if (done == "simulation") CheckSimulation(c, s);
+    if (done == "thesis") CheckThesis(c, s);
+  };
+  for (const FieldSpec& f : ScenarioFields()) {
+    if (f.Section() != section) {
+      relations(section);
+      section = f.Section();
+    }
+    c.Field(f, s);
+  }
+  relations(section);
+  return c.errors;
+}
+
+bool IsValid(const Scenario& s, FieldError* error) {
+  std::vector<FieldError> errors = CheckScenario(s);
+  if (errors.empty()) return true;
+  if (error != nullptr) *error = std::move(errors.front());
+  return false;
+}
+
+void Validate(const Scenario& s) {
+  FieldError error;
+  if (!IsValid(s, &error)) throw ScenarioError(std::move(error));
 }
 
 const char* ToString(DriveLayout d) {

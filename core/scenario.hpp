@@ -5,7 +5,9 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/profile.hpp"
 
@@ -158,8 +160,35 @@ struct Scenario {
   bool operator==(const Scenario&) const = default;
 };
 
-/// Throws std::invalid_argument with a message naming the field and the
-/// allowed range if the scenario is not physically possible.
+/// One problem with a scenario: the scenario-file key it is about
+/// ("slider.mass", "robot.cog[1]", "profile.knots[3]") and the whole message
+/// ("slider.mass = -1 kg: must be > 0"), naming the value and the allowed range.
+struct FieldError {
+  std::string key;
+  std::string message;
+};
+
+/// Every problem of the scenario, in file order (empty: valid). The ranges of
+/// single keys come from the field table (core/scenario_schema.hpp); the
+/// relations between keys (rail order, step height against the wheels, masses
+/// relative to each other, the initial state against the limits) are checked here.
+std::vector<FieldError> CheckScenario(const Scenario& scenario);
+/// Ceres-style: true if valid; else the first problem in *error (if given).
+bool IsValid(const Scenario& scenario, FieldError* error = nullptr);
+
+/// What Validate throws: a std::invalid_argument whose what() is the message,
+/// carrying the key so that a reader can point at the file's node.
+class ScenarioError : public std::invalid_argument {
+ public:
+  explicit ScenarioError(FieldError error)
+      : std::invalid_argument(error.message), error_(std::move(error)) {}
+  const FieldError& error() const { return error_; }
+
+ private:
+  FieldError error_;
+};
+
+/// Throws ScenarioError (the first problem) if the scenario is not physically possible.
 void Validate(const Scenario& scenario);
 
 const char* ToString(DriveLayout d);

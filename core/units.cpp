@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -74,12 +75,31 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
-std::string Pack(std::string_view unit) {
-  std::string out;
+/// The words of a unit, split at spaces and '*' ("N*s/m" -> N, s/m).
+std::vector<std::string> Words(std::string_view unit) {
+  std::vector<std::string> out(1);
   for (char c : unit) {
-    if (!IsSpace(c) && c != '*') out.push_back(c);
+    if (IsSpace(c) || c == '*') {
+      if (!out.back().empty()) out.emplace_back();
+    } else {
+      out.back().push_back(c);
+    }
   }
+  if (out.back().empty()) out.pop_back();
   return out;
+}
+
+std::string Joined(const std::vector<std::string>& words, std::string_view separator) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : std::string(separator)) + w;
+  return out;
+}
+
+/// A unit is one token: written packed ("Ns/m", "mm") or split exactly where
+/// its spelling has a space or '*' ("N s/m", "kg m^2"); "m m" is not "mm".
+bool Spells(const std::vector<std::string>& words, const UnitDef& u) {
+  if (Joined(words, "") != u.packed) return false;
+  return words.size() == 1 || Joined(words, " ") == u.shown;
 }
 
 }  // namespace
@@ -159,16 +179,19 @@ double ParseQuantity(std::string_view text, Dimension dim, std::string_view key)
     if (dim == Dimension::kDimensionless) return value;
     throw fail("missing unit");
   }
-  const std::string packed = Pack(unit);
+  const std::vector<std::string> words = Words(unit);
   bool known_elsewhere = false;
+  bool split_wrongly = false;
   for (const UnitDef& u : kUnits) {
-    if (packed != u.packed) continue;
+    if (Joined(words, "") == u.packed && !Spells(words, u)) split_wrongly = true;
+    if (!Spells(words, u)) continue;
     if (u.dim == dim) return value * u.to_si;
     known_elsewhere = true;
   }
   if (known_elsewhere) {
     throw fail(fmt::format("unit \"{}\" is not a unit of {}", unit, ToString(dim)));
   }
+  if (split_wrongly) throw fail(fmt::format("unit \"{}\" is split by a space (a unit is one token)", unit));
   throw fail(fmt::format("unknown unit \"{}\"", unit));
 }
 

@@ -82,23 +82,28 @@ optimize::Evaluation ClimbProblem::Assess(const std::vector<double>& x, const Re
     e.message = "simulation failed: " + r.message;
     return e;
   }
-  auto finite = [](double v, double cap) { return std::isfinite(v) ? v : cap; };
+  // A margin of +inf (no limit was approached) is capped to a finite "well
+  // satisfied"; -inf or NaN is a violation, never a satisfied constraint.
+  auto bounded = [](double v, double cap, double violation) {
+    if (std::isfinite(v)) return v;
+    return v == INFINITY ? cap : violation;
+  };
   const Margins& m = r.margins;
   e.constraints.push_back(ClimbProgressConstraint(r));
-  e.constraints.push_back(finite((m.climb_margin_m - requirements_.climb_margin_m) / 0.01, 10.0));
-  e.constraints.push_back(m.tip_margin_rad);
-  e.constraints.push_back(m.nose_margin_rad);
-  e.constraints.push_back(finite(m.travel_margin_m / 0.01, 10.0));
-  if (requirements_.traction) e.constraints.push_back(finite(m.traction_margin, -100.0));
+  e.constraints.push_back(bounded((m.climb_margin_m - requirements_.climb_margin_m) / 0.01, 10.0, -10.0));
+  e.constraints.push_back(bounded(m.tip_margin_rad, 10.0, -10.0));
+  e.constraints.push_back(bounded(m.nose_margin_rad, 10.0, -10.0));
+  e.constraints.push_back(bounded(m.travel_margin_m / 0.01, 10.0, -10.0));
+  if (requirements_.traction) e.constraints.push_back(bounded(m.traction_margin, -100.0, -100.0));
   e.message = ToString(r.outcome);
   return e;
 }
 
 optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const {
   try {
-    const Scenario sc = space_.Apply(x);
-    Validate(sc);
-    return Assess(x, Simulate(sc));
+    // Simulate() validates the scenario (throwing ScenarioError, caught
+    // below): validation runs once per evaluation, not again here.
+    return Assess(x, Simulate(space_.Apply(x)));
   } catch (const std::exception& ex) {
     optimize::Evaluation e;
     e.ok = false;

@@ -3,24 +3,45 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "core/scenario_schema.hpp"
 
 namespace stepsynth::problems {
 
+namespace {
+
+/// A parameter that is a scenario-file key: its member from the field table.
+ParameterInfo ScenarioParameter(const char* key, const char* meaning) {
+  const FieldSpec* f = FindField(key);
+  if (f == nullptr || f->kind != FieldKind::kQuantity) {
+    throw std::logic_error(std::string("design parameter without a scenario quantity: ") + key);
+  }
+  return {key, f->dimension, meaning, f->number, nullptr};
+}
+
+ParameterInfo ProfileParameter(const char* key, Dimension dim, const char* meaning,
+                               double FourLevelProfile::*level) {
+  return {key, dim, meaning, nullptr, level};
+}
+
+}  // namespace
+
 const std::vector<ParameterInfo>& KnownParameters() {
   static const std::vector<ParameterInfo> kParams = {
-      {"slider.mass", Dimension::kMass, "slider mass m"},
-      {"slider.stiffness", Dimension::kStiffness, "spring stiffness k"},
-      {"slider.damping", Dimension::kDamping, "damper b"},
-      {"slider.rest", Dimension::kLength, "rest position b_x0 ahead of the rear axle"},
-      {"slider.height", Dimension::kLength, "slider height b_y above the axles"},
-      {"profile.start_speed", Dimension::kSpeed, "speed at t = 0"},
-      {"profile.accel", Dimension::kAcceleration, "first level: acceleration (>= 0)"},
-      {"profile.accel_time", Dimension::kTime, "duration of the acceleration"},
-      {"profile.brake", Dimension::kAcceleration, "second level: braking deceleration, a magnitude (>= 0)"},
-      {"profile.brake_time", Dimension::kTime, "duration of the braking"},
-      {"profile.reaccel", Dimension::kAcceleration, "third level: acceleration after braking (signed)"},
-      {"profile.reaccel_time", Dimension::kTime, "duration of the third level, then coast"},
-      {"step.gap", Dimension::kLength, "front wheel to riser at t = 0"},
+      ScenarioParameter("slider.mass", "slider mass m"),
+      ScenarioParameter("slider.stiffness", "spring stiffness k"),
+      ScenarioParameter("slider.damping", "damper b"),
+      ScenarioParameter("slider.rest", "rest position b_x0 ahead of the rear axle"),
+      ScenarioParameter("slider.height", "slider height b_y above the axles"),
+      ScenarioParameter("profile.start_speed", "speed at t = 0"),
+      ProfileParameter("profile.accel", Dimension::kAcceleration, "first level: acceleration (>= 0)", &FourLevelProfile::accel),
+      ProfileParameter("profile.accel_time", Dimension::kTime, "duration of the acceleration", &FourLevelProfile::accel_time),
+      ProfileParameter("profile.brake", Dimension::kAcceleration, "second level: braking deceleration, a magnitude (>= 0)", &FourLevelProfile::brake),
+      ProfileParameter("profile.brake_time", Dimension::kTime, "duration of the braking", &FourLevelProfile::brake_time),
+      ProfileParameter("profile.reaccel", Dimension::kAcceleration, "third level: acceleration after braking (signed)", &FourLevelProfile::reaccel),
+      ProfileParameter("profile.reaccel_time", Dimension::kTime, "duration of the third level, then coast", &FourLevelProfile::reaccel_time),
+      ScenarioParameter("step.gap", "front wheel to riser at t = 0"),
   };
   return kParams;
 }
@@ -32,20 +53,12 @@ const ParameterInfo* FindParameter(const std::string& key) {
 }
 
 AccelerationProfile FourLevelProfile::ToProfile() const {
+  // Levels never shorter than their ramps, so that an optimiser may push a time to 0.
   constexpr double kRamp = 1e-3;
-  std::vector<AccelerationProfile::Knot> k;
-  double t = 0.0;
-  k.push_back({t, accel});
-  t += std::max(accel_time, kRamp);
-  k.push_back({t, accel});
-  k.push_back({t + kRamp, -brake});
-  t += std::max(brake_time, 2 * kRamp);
-  k.push_back({t, -brake});
-  k.push_back({t + kRamp, reaccel});
-  t += std::max(reaccel_time, 2 * kRamp);
-  k.push_back({t, reaccel});
-  k.push_back({t + kRamp, 0.0});
-  return AccelerationProfile(std::move(k));
+  const double t1 = std::max(accel_time, kRamp);
+  const double t2 = t1 + std::max(brake_time, 2 * kRamp);
+  const double t3 = t2 + std::max(reaccel_time, 2 * kRamp);
+  return AccelerationProfile::FromLevels({{accel, t1}, {-brake, t2}, {reaccel, t3}}, 0.0, kRamp);
 }
 
 double FourLevelProfile::PeakAbs() const {
@@ -62,8 +75,17 @@ double FourLevelProfile::IntegralOfSquare() const {
 DesignSpace::DesignSpace(Scenario base, std::vector<DesignParameter> parameters, RailRule rail)
     : base_(std::move(base)), all_(std::move(parameters)), rail_(rail) {
   for (const DesignParameter& p : all_) {
-    if (!FindParameter(p.key)) throw std::invalid_argument("unknown design parameter \"" + p.key + "\"");
-    if (p.free()) free_.push_back(p);
+    const ParameterInfo* info = FindParameter(p.key);
+    if (!info) throw std::invalid_argument("unknown design parameter \"" + p.key + "\"");
+    Slot slot;
+    slot.info = info;
+    slot.fixed = p.initial;
+    if (p.free()) {
+      slot.x_index = static_cast<int>(free_.size());
+      free_.push_back(p);
+    }
+    has_profile_ = has_profile_ || info->level != nullptr;
+    slots_.push_back(slot);
   }
 }
 
@@ -73,41 +95,20 @@ std::vector<double> DesignSpace::InitialPoint() const {
   return x;
 }
 
-namespace {
-double ValueOf(const std::vector<DesignParameter>& all, const std::vector<DesignParameter>& free,
-               const std::vector<double>& x, const std::string& key, double fallback) {
-  for (size_t i = 0; i < free.size(); ++i)
-    if (free[i].key == key) return x.at(i);
-  for (const DesignParameter& p : all)
-    if (p.key == key) return p.initial;
-  return fallback;
-}
-}  // namespace
-
 FourLevelProfile DesignSpace::ProfileAt(const std::vector<double>& x) const {
   FourLevelProfile f;
-  f.accel = ValueOf(all_, free_, x, "profile.accel", 0.0);
-  f.accel_time = ValueOf(all_, free_, x, "profile.accel_time", 0.0);
-  f.brake = ValueOf(all_, free_, x, "profile.brake", 0.0);
-  f.brake_time = ValueOf(all_, free_, x, "profile.brake_time", 0.0);
-  f.reaccel = ValueOf(all_, free_, x, "profile.reaccel", 0.0);
-  f.reaccel_time = ValueOf(all_, free_, x, "profile.reaccel_time", 0.0);
+  for (const Slot& s : slots_) {
+    if (s.info->level != nullptr) f.*(s.info->level) = s.At(x);
+  }
   return f;
 }
 
 Scenario DesignSpace::Apply(const std::vector<double>& x) const {
   Scenario sc = base_;
-  auto get = [&](const char* key, double fallback) { return ValueOf(all_, free_, x, key, fallback); };
-  sc.slider.mass_kg = get("slider.mass", sc.slider.mass_kg);
-  sc.slider.stiffness_npm = get("slider.stiffness", sc.slider.stiffness_npm);
-  sc.slider.damping_nspm = get("slider.damping", sc.slider.damping_nspm);
-  sc.slider.rest_m = get("slider.rest", sc.slider.rest_m);
-  sc.slider.height_m = get("slider.height", sc.slider.height_m);
-  sc.start_speed_mps = get("profile.start_speed", sc.start_speed_mps);
-  sc.step.gap_m = get("step.gap", sc.step.gap_m);
-  bool has_profile = false;
-  for (const DesignParameter& p : all_) has_profile |= p.key.rfind("profile.", 0) == 0 && p.key != "profile.start_speed";
-  if (has_profile) sc.profile = ProfileAt(x).ToProfile();
+  for (const Slot& s : slots_) {
+    if (s.info->field != nullptr) *s.info->field(sc) = s.At(x);
+  }
+  if (has_profile_) sc.profile = ProfileAt(x).ToProfile();
   if (rail_.length_m > 0.0) {
     sc.slider.rail_min_m = sc.slider.rest_m - 0.5 * rail_.length_m;
     sc.slider.rail_max_m = sc.slider.rest_m + 0.5 * rail_.length_m;

@@ -10,15 +10,20 @@
 
 namespace stepsynth::problems {
 
-/// A design parameter the problems know. The drive profile is the four-level
-/// template: accelerate `profile.accel` for `profile.accel_time`, brake
-/// `profile.brake` (a magnitude) for `profile.brake_time`, accelerate
-/// `profile.reaccel` (signed) for `profile.reaccel_time`, then coast; 1 ms
-/// ramps between levels, as in the thesis.
+struct FourLevelProfile;
+
+/// A design parameter the problems know: a scenario-file key of the field
+/// table (core/scenario_schema.hpp; its member resolved once, here) or a level
+/// of the four-level drive profile: accelerate `profile.accel` for
+/// `profile.accel_time`, brake `profile.brake` (a magnitude, as in scenario
+/// files) for `profile.brake_time`, accelerate `profile.reaccel` (signed) for
+/// `profile.reaccel_time`, then coast; 1 ms ramps between levels, as in the thesis.
 struct ParameterInfo {
   const char* key;        ///< "slider.height"
   Dimension dimension;
   const char* meaning;
+  double* (*field)(Scenario&) = nullptr;          ///< a scenario member, or
+  double FourLevelProfile::*level = nullptr;      ///< a profile level
 };
 const std::vector<ParameterInfo>& KnownParameters();
 const ParameterInfo* FindParameter(const std::string& key);
@@ -46,13 +51,22 @@ struct RailRule {
 };
 
 class DesignSpace {
+  /// Where one parameter's value goes, resolved from its key at construction.
+  struct Slot {
+    const ParameterInfo* info = nullptr;
+    int x_index = -1;      ///< index into x if free, else -1
+    double fixed = 0.0;    ///< the value if fixed
+    double At(const std::vector<double>& x) const { return x_index >= 0 ? x.at(x_index) : fixed; }
+  };
+
  public:
   DesignSpace(Scenario base, std::vector<DesignParameter> parameters, RailRule rail);
   /// The free parameters, in the order of x.
   const std::vector<DesignParameter>& free() const { return free_; }
   const std::vector<DesignParameter>& all() const { return all_; }
   const Scenario& base() const { return base_; }
-  /// The scenario at x (free parameters in order). Does not validate.
+  /// The scenario at x (free parameters in order). Does not validate. No key
+  /// lookup: every parameter writes through its resolved member.
   Scenario Apply(const std::vector<double>& x) const;
   /// The profile parameters at x.
   FourLevelProfile ProfileAt(const std::vector<double>& x) const;
@@ -62,6 +76,8 @@ class DesignSpace {
   Scenario base_;
   std::vector<DesignParameter> all_, free_;
   RailRule rail_;
+  std::vector<Slot> slots_;
+  bool has_profile_ = false;  ///< any profile level given: the profile is the four-level template
 };
 
 }  // namespace stepsynth::problems

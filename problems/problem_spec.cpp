@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "core/scenario_toml.hpp"
+#include "core/toml_reader.hpp"
 #include "core/units.hpp"
 
 namespace stepsynth::problems {
@@ -17,136 +18,98 @@ const char* ToString(Question q) { return q == Question::kShortestSlider ? "shor
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& source, const std::string& key, const std::string& what) {
-  throw std::invalid_argument(fmt::format("{}: {}: {}", source, key, what));
+/// A quantity of `sec` within [min, max] (closed), else an error at its node.
+void Bounded(const Section& sec, std::string_view key, Dimension dim, double min, double max, double* out,
+             std::string_view why = "") {
+  const toml::node* n = sec.Find(key);
+  if (n == nullptr) return;
+  const double v = QuantityOf(sec.locator(), *n, dim, sec.Key(key));
+  if (!(v >= min && v <= max)) {
+    sec.locator().Fail(n, fmt::format("{} = {:.6g} {}: must be in [{:.6g}, {:.6g}] {}{}", sec.Key(key), v,
+                                      SiUnit(dim), min, max, SiUnit(dim), why));
+  }
+  *out = v;
 }
 
-double Quantity(const toml::node& n, Dimension dim, const std::string& key, const std::string& source) {
-  try {
-    if (const auto* s = n.as_string()) return ParseQuantity(s->get(), dim, key);
-    if (const auto* f = n.as_floating_point()) return CheckFinite(f->get(), key);
-    if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{}: {}", source, e.what()));
+void ReadRequirements(const Section& top, Requirements& req) {
+  const Section t(top.locator(), top.SubTable("requirements"), "requirements",
+                  {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction"});
+  // Ranges: a requirement beyond these would overflow the normalised constraints.
+  Bounded(t, "climb_margin", Dimension::kLength, 0.0, 1.0, &req.climb_margin_m);
+  const double g = kStandardGravity;
+  for (auto [key, out] : {std::pair{"accel_limit", &req.accel_limit_mps2}, std::pair{"brake_limit", &req.brake_limit_mps2}}) {
+    Bounded(t, key, Dimension::kAcceleration, 0.0, 100.0 * g, out);
+    if (!(*out > 0.0)) t.locator().Fail(t.Find(key), fmt::format("requirements.{}: must be > 0", key));
   }
-  Fail(source, key, fmt::format("expected a number or a string with a {} unit", ToString(dim)));
+  Bounded(t, "rail_length", Dimension::kLength, 0.0, 100.0, &req.rail_length_m, " (0: keep the base scenario's rail)");
+  req.traction = t.Bool("traction", req.traction);
 }
 
-void CheckKeys(const toml::table& t, const std::string& section, const std::set<std::string>& allowed,
-               const std::string& source) {
-  for (const auto& [k, v] : t) {
-    (void)v;
-    const std::string key(k.str());
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(source, section.empty() ? key : section + "." + key, "unknown key; allowed: " + list);
-    }
-  }
+/// The value of a parameter in the base scenario (NaN for a profile level:
+/// a general base profile has none).
+double CurrentValue(const Scenario& base, const ParameterInfo& info) {
+  if (info.field == nullptr) return NAN;
+  return *info.field(const_cast<Scenario&>(base));
 }
 
-double CurrentValue(const Scenario& base, const std::string& key) {
-  if (key == "slider.mass") return base.slider.mass_kg;
-  if (key == "slider.stiffness") return base.slider.stiffness_npm;
-  if (key == "slider.damping") return base.slider.damping_nspm;
-  if (key == "slider.rest") return base.slider.rest_m;
-  if (key == "slider.height") return base.slider.height_m;
-  if (key == "profile.start_speed") return base.start_speed_mps;
-  if (key == "step.gap") return base.step.gap_m;
-  return NAN;  // profile levels: no value in a general base profile
-}
-
-}  // namespace
-
-ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question) {
-  const std::string source = path.string();
-  toml::table root;
-  try {
-    root = toml::parse_file(source);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}: not a valid TOML file: {}", source, e.description()));
-  }
-  CheckKeys(root, "", {"name", "base", "step_height", "requirements", "variables", "solver", "objective"}, source);
-  ProblemSpec spec;
-  spec.question = question;
-  spec.objective = question == Question::kShortestSlider ? Objective::kSliderHeight : Objective::kPeakAccel;
-  spec.name = root["name"].value_or(std::string(path.stem().string()));
-  const auto base = root["base"].value<std::string>();
-  if (!base) Fail(source, "base", "missing: the scenario file with the robot and the step (a path relative to this file)");
-  spec.base_path = *base;
-  spec.base = LoadScenarioToml(path.parent_path() / *base);
-  if (const toml::node* n = root.get("step_height")) {
-    spec.base.step.height_m = Quantity(*n, Dimension::kLength, "step_height", source);
-    try {
-      Validate(spec.base);
-    } catch (const std::invalid_argument& e) {
-      Fail(source, "step_height", e.what());
-    }
-  }
-
-  // Requirements.
-  Requirements& req = spec.requirements;
-  if (const toml::table* t = root["requirements"].as_table()) {
-    CheckKeys(*t, "requirements", {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction"}, source);
-    if (auto* n = t->get("climb_margin")) req.climb_margin_m = Quantity(*n, Dimension::kLength, "requirements.climb_margin", source);
-    if (auto* n = t->get("accel_limit")) req.accel_limit_mps2 = Quantity(*n, Dimension::kAcceleration, "requirements.accel_limit", source);
-    if (auto* n = t->get("brake_limit")) req.brake_limit_mps2 = Quantity(*n, Dimension::kAcceleration, "requirements.brake_limit", source);
-    if (auto* n = t->get("rail_length")) req.rail_length_m = Quantity(*n, Dimension::kLength, "requirements.rail_length", source);
-    if (auto* n = t->get("traction")) {
-      if (!n->is_boolean()) Fail(source, "requirements.traction", "expected true or false");
-      req.traction = n->as_boolean()->get();
-    }
-  }
-  if (req.climb_margin_m < 0) Fail(source, "requirements.climb_margin", "must be >= 0");
-  if (!(req.accel_limit_mps2 > 0)) Fail(source, "requirements.accel_limit", "must be > 0");
-  if (!(req.brake_limit_mps2 > 0)) Fail(source, "requirements.brake_limit", "must be > 0");
-  if (req.rail_length_m < 0) Fail(source, "requirements.rail_length", "must be >= 0 (0: keep the base scenario's rail)");
-
-  // Design parameters.
-  const toml::table* vars = root["variables"].as_table();
-  if (!vars || vars->empty()) Fail(source, "variables", "missing: at least one free design parameter");
+std::vector<DesignParameter> ReadVariables(const Section& top, const Scenario& base) {
+  const toml::table* vars = top.SubTable("variables");
+  if (!vars || vars->empty()) top.locator().Fail(vars, "variables: missing: at least one free design parameter");
+  const Locator& loc = top.locator();
+  std::vector<DesignParameter> out;
   for (const auto& [k, node] : *vars) {
     const std::string key(k.str());
+    const std::string full = "variables." + key;
     const ParameterInfo* info = FindParameter(key);
     if (!info) {
       std::string list;
       for (const ParameterInfo& p : KnownParameters()) list += (list.empty() ? "" : ", ") + std::string(p.key);
-      Fail(source, "variables." + key, "unknown design parameter; allowed: " + list);
+      loc.Fail(k.source(), full + ": unknown design parameter; allowed: " + list);
     }
-    const std::string full = "variables." + key;
     DesignParameter p;
     p.key = key;
     if (const toml::array* a = node.as_array()) {
-      if (a->size() < 2 || a->size() > 3) Fail(source, full, "expected [lower, upper] or [lower, upper, initial], or a single value (fixed)");
-      p.lower = Quantity(*a->get(0), info->dimension, full, source);
-      p.upper = Quantity(*a->get(1), info->dimension, full, source);
-      if (!(p.lower < p.upper)) Fail(source, full, fmt::format("lower bound {} must be below the upper bound {}", p.lower, p.upper));
+      if (a->size() < 2 || a->size() > 3)
+        loc.Fail(&node, full + ": expected [lower, upper] or [lower, upper, initial], or a single value (fixed)");
+      p.lower = QuantityOf(loc, *a->get(0), info->dimension, full + "[0]");
+      p.upper = QuantityOf(loc, *a->get(1), info->dimension, full + "[1]");
+      if (!(p.lower < p.upper))
+        loc.Fail(&node, fmt::format("{}: lower bound {} must be below the upper bound {}", full, p.lower, p.upper));
       if (a->size() == 3) {
-        p.initial = Quantity(*a->get(2), info->dimension, full, source);
+        p.initial = QuantityOf(loc, *a->get(2), info->dimension, full + "[2]");
       } else {
-        p.initial = CurrentValue(spec.base, key);
-        if (std::isnan(p.initial)) Fail(source, full, "a profile level needs an initial value: [lower, upper, initial]");
+        p.initial = CurrentValue(base, *info);
+        if (std::isnan(p.initial)) loc.Fail(&node, full + ": a profile level needs an initial value: [lower, upper, initial]");
       }
       if (p.initial < p.lower || p.initial > p.upper)
-        Fail(source, full, fmt::format("initial value {} outside [{}, {}]", p.initial, p.lower, p.upper));
+        loc.Fail(&node, fmt::format("{}: initial value {} outside [{}, {}]", full, p.initial, p.lower, p.upper));
     } else {
-      p.initial = p.lower = p.upper = Quantity(node, info->dimension, full, source);
+      p.initial = p.lower = p.upper = QuantityOf(loc, node, info->dimension, full);
     }
-    spec.parameters.push_back(p);
+    out.push_back(p);
   }
-  // The acceleration limits bound the profile's levels.
-  for (DesignParameter& p : spec.parameters) {
+  return out;
+}
+
+void CheckVariables(const Section& top, const ProblemSpec& spec) {
+  const Locator& loc = top.locator();
+  const toml::table* vars = top.SubTable("variables");
+  const Requirements& req = spec.requirements;
+  // The acceleration limits bound the profile's levels (brake: a magnitude, as in scenario files).
+  for (const DesignParameter& p : spec.parameters) {
+    const toml::node* at = vars->get(p.key);
     auto clip = [&](double lo, double hi) {
       if (p.lower < lo - 1e-12 || p.upper > hi + 1e-12)
-        Fail(source, "variables." + p.key,
-             fmt::format("[{:.4g}, {:.4g}] m/s^2 exceeds the requirements' limits [{:.4g}, {:.4g}] m/s^2", p.lower,
-                         p.upper, lo, hi));
+        loc.Fail(at, fmt::format("variables.{}: [{:.4g}, {:.4g}] m/s^2 exceeds the requirements' limits [{:.4g}, "
+                                 "{:.4g}] m/s^2{}",
+                                 p.key, p.lower, p.upper, lo, hi,
+                                 p.key == "profile.brake" ? " (brake is a magnitude, >= 0)" : ""));
     };
     if (p.key == "profile.accel") clip(0.0, req.accel_limit_mps2);
     if (p.key == "profile.brake") clip(0.0, req.brake_limit_mps2);
     if (p.key == "profile.reaccel") clip(-req.brake_limit_mps2, req.accel_limit_mps2);
     if ((p.key.find("_time") != std::string::npos || p.key == "slider.mass" || p.key == "slider.height") && p.lower < 0)
-      Fail(source, "variables." + p.key, "must be >= 0");
+      loc.Fail(at, "variables." + p.key + ": must be >= 0");
   }
   bool any_profile = false, all_profile = true;
   for (const char* key : {"profile.accel", "profile.accel_time", "profile.brake", "profile.brake_time",
@@ -156,41 +119,74 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
     all_profile &= has;
   }
   if (any_profile && !all_profile)
-    Fail(source, "variables", "the profile template needs all six of profile.accel, accel_time, brake, brake_time, reaccel, reaccel_time (fixed or free)");
-  if (question == Question::kMinAccel && !any_profile)
-    Fail(source, "variables", "min-accel moves the profile: give the six profile.* parameters");
+    loc.Fail(vars, "variables: the profile template needs all six of profile.accel, accel_time, brake, brake_time, "
+                   "reaccel, reaccel_time (fixed or free)");
+  if (spec.question == Question::kMinAccel && !any_profile)
+    loc.Fail(vars, "variables: min-accel moves the profile: give the six profile.* parameters");
+  if (std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.free(); }))
+    loc.Fail(vars, "variables: every design parameter is fixed; give at least one a range [lower, upper]");
+}
 
-  if (const toml::table* t = root["objective"].as_table()) {
-    CheckKeys(*t, "objective", {"kind"}, source);
-    const std::string kind = (*t)["kind"].value_or(std::string("peak"));
-    if (question != Question::kMinAccel) Fail(source, "objective", "only min-accel has a choice of objective");
-    if (kind == "peak") spec.objective = Objective::kPeakAccel;
-    else if (kind == "squared") spec.objective = Objective::kAccelSquared;
-    else Fail(source, "objective.kind", "\"" + kind + "\": allowed: peak, squared");
-  }
+void ReadObjective(const Section& top, ProblemSpec& spec) {
+  const toml::table* table = top.SubTable("objective");
+  if (table == nullptr) return;
+  const Section t(top.locator(), table, "objective", {"kind"});
+  if (spec.question != Question::kMinAccel) top.locator().Fail(table, "objective: only min-accel has a choice of objective");
+  const int kind = t.Choice("kind", {"peak", "squared"}, 0);
+  spec.objective = kind == 0 ? Objective::kPeakAccel : Objective::kAccelSquared;
+}
 
-  // Solver options.
-  optimize::Options& o = spec.solver;
-  if (const toml::table* t = root["solver"].as_table()) {
-    CheckKeys(*t, "solver", {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts",
-                             "seed", "threads", "xtol_rel", "ipopt_max_iterations"}, source);
-    const std::string backend = (*t)["backend"].value_or(std::string("nlopt"));
-    if (backend == "nlopt") o.backend = optimize::Backend::kNlopt;
-    else if (backend == "ipopt") o.backend = optimize::Backend::kIpopt;
-    else Fail(source, "solver.backend", "\"" + backend + "\": allowed: nlopt, ipopt");
-    o.algorithm = (*t)["algorithm"].value_or(o.algorithm);
-    o.local_algorithm = (*t)["local_algorithm"].value_or(o.local_algorithm);
-    o.polish = (*t)["polish"].value_or(o.polish);
-    o.max_evaluations = static_cast<int>((*t)["max_evaluations"].value_or<int64_t>(o.max_evaluations));
-    o.max_time_s = (*t)["max_time"].value_or(o.max_time_s);
-    o.starts = static_cast<int>((*t)["starts"].value_or<int64_t>(o.starts));
-    o.seed = static_cast<unsigned>((*t)["seed"].value_or<int64_t>(o.seed));
-    o.threads = static_cast<int>((*t)["threads"].value_or<int64_t>(o.threads));
-    o.xtol_rel = (*t)["xtol_rel"].value_or(o.xtol_rel);
-    o.ipopt_max_iterations = static_cast<int>((*t)["ipopt_max_iterations"].value_or<int64_t>(o.ipopt_max_iterations));
-  }
+void ReadSolver(const Section& top, optimize::Options& o) {
+  const Section t(top.locator(), top.SubTable("solver"), "solver",
+                  {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts", "seed",
+                   "threads", "xtol_rel", "ipopt_max_iterations"});
+  const int backend = t.Choice("backend", {"nlopt", "ipopt"}, o.backend == optimize::Backend::kNlopt ? 0 : 1);
+  o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;
+  o.algorithm = t.String("algorithm").value_or(o.algorithm);
+  o.local_algorithm = t.String("local_algorithm").value_or(o.local_algorithm);
+  o.polish = t.Bool("polish", o.polish);
+  // Integers are range-checked before narrowing (no wrap-around).
+  o.max_evaluations = static_cast<int>(t.Integer("max_evaluations", o.max_evaluations, 1, 100000000));
+  o.starts = static_cast<int>(t.Integer("starts", o.starts, 1, 10000));
+  o.seed = static_cast<unsigned>(t.Integer("seed", o.seed, 0, std::numeric_limits<unsigned>::max()));
+  o.threads = static_cast<int>(t.Integer("threads", o.threads, 0, 1024));
+  o.ipopt_max_iterations = static_cast<int>(t.Integer("ipopt_max_iterations", o.ipopt_max_iterations, 1, 1000000));
+  o.max_time_s = t.Number("max_time", o.max_time_s);
+  if (!(o.max_time_s >= 1e-3 && o.max_time_s <= 1e7))
+    t.locator().Fail(t.Find("max_time"), fmt::format("solver.max_time = {:.6g} s: must be in [0.001, 1e7] s", o.max_time_s));
+  o.xtol_rel = t.Number("xtol_rel", o.xtol_rel);
+  if (!(o.xtol_rel >= 0.0 && o.xtol_rel <= 1.0))
+    t.locator().Fail(t.Find("xtol_rel"), fmt::format("solver.xtol_rel = {:.6g}: must be in [0, 1]", o.xtol_rel));
   std::string error;
-  if (!o.IsValid(&error)) Fail(source, "solver", error);
+  if (!o.IsValid(&error)) t.locator().Fail(t.table(), "solver: " + error);
+}
+
+}  // namespace
+
+ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question) {
+  const std::string source = path.string();
+  const toml::table root = ParseTomlText(ReadInputFile(path, "problem file"), source);
+  const Locator loc(source);
+  const Section top(loc, &root, "",
+                    {"name", "base", "step_height", "requirements", "variables", "solver", "objective"});
+  ProblemSpec spec;
+  spec.question = question;
+  spec.objective = question == Question::kShortestSlider ? Objective::kSliderHeight : Objective::kPeakAccel;
+  spec.name = top.String("name").value_or(path.stem().string());
+  const auto base = top.String("base");
+  if (!base) loc.Fail(&root, "base: missing: the scenario file with the robot and the step (a path relative to this file)");
+  spec.base_path = *base;
+  spec.base = LoadScenarioToml(path.parent_path() / *base);
+  if (const toml::node* n = top.Find("step_height")) {
+    spec.base.step.height_m = QuantityOf(loc, *n, Dimension::kLength, "step_height");
+    FieldError error;
+    if (!IsValid(spec.base, &error)) loc.Fail(n, "step_height: " + error.message);
+  }
+  ReadRequirements(top, spec.requirements);
+  spec.parameters = ReadVariables(top, spec.base);
+  CheckVariables(top, spec);
+  ReadObjective(top, spec);
+  ReadSolver(top, spec.solver);
   return spec;
 }
 

@@ -12,6 +12,7 @@
 #include "core/result_io.hpp"
 #include "core/scenario_json.hpp"
 #include "core/scenario_toml.hpp"
+#include "core/toml_reader.hpp"
 #include "core/units.hpp"
 
 namespace stepsynth::problems {
@@ -42,8 +43,10 @@ Answer SolveProblem(const ProblemSpec& spec) {
   a.spec = spec;
   const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
   a.summary = optimize::Solve(spec.solver, problem);
-  if (a.summary.x.empty()) {
-    a.verdict = "the solver returned no point: " + a.summary.message;
+  if (a.summary.x.empty() || a.summary.evaluations == 0) {
+    // Nothing was simulated: never `verified`, whatever the status says.
+    a.verdict = (a.summary.x.empty() ? "the solver returned no point: " : "the solver evaluated no point: ") +
+                a.summary.message;
     a.best = spec.base;
     return a;
   }
@@ -253,61 +256,51 @@ Scenario HandTuned(const Scenario& base, double accel_limit_mps2) {
   return sc;
 }
 
+namespace {
+
+/// One [[design]] table of a designs file, loaded (not yet simulated).
+ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index, const std::filesystem::path& dir,
+                          std::optional<double> step_height) {
+  const std::string where = fmt::format("design[{}]", index);
+  const toml::table* t = node.as_table();
+  if (!t) loc.Fail(&node, where + ": expected a table");
+  const Section sec(loc, t, where, {"name", "scenario", "hand_tuned", "accel_limit"});
+  ComparedDesign d;
+  const auto scen = sec.String("scenario");
+  const auto hand = sec.String("hand_tuned");
+  if (scen.has_value() == hand.has_value()) loc.Fail(t, where + ": give exactly one of scenario = FILE or hand_tuned = FILE");
+  if (scen) {
+    d.scenario = LoadScenarioToml(dir / *scen);
+    d.source = *scen;
+  } else {
+    const double accel = sec.Quantity("accel_limit", Dimension::kAcceleration, 0.5 * kStandardGravity);
+    if (!(accel > 0.0 && accel <= 100.0 * kStandardGravity))
+      loc.Fail(sec.Find("accel_limit"), fmt::format("{}.accel_limit = {:.6g} m/s^2: must be in (0, 980.665] m/s^2", where, accel));
+    d.scenario = HandTuned(LoadScenarioToml(dir / *hand), accel);
+    d.source = "hand-tuned from " + *hand;
+  }
+  d.name = sec.String("name").value_or(d.scenario.name);
+  if (step_height) d.scenario.step.height_m = *step_height;
+  FieldError error;
+  if (!IsValid(d.scenario, &error)) loc.Fail(t, fmt::format("{} ({}): {}", where, d.source, error.message));
+  return d;
+}
+
+}  // namespace
+
 std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(designs_path);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}: not a valid TOML file: {}", designs_path, e.description()));
-  }
-  for (const auto& [k, v] : root) {
-    (void)v;
-    if (k.str() != "design" && k.str() != "common")
-      throw std::invalid_argument(fmt::format("{}: {}: unknown key; allowed: common, design", designs_path, k.str()));
-  }
+  const toml::table root = ParseTomlText(ReadInputFile(designs_path, "designs file"), designs_path);
+  const Locator loc(designs_path);
+  const Section top(loc, &root, "", {"common", "design"});
+  const Section common(loc, top.SubTable("common"), "common", {"step_height"});
+  const std::optional<double> step_height = common.OptionalQuantity("step_height", Dimension::kLength);
+  const toml::node* designs_node = top.Find("design");
+  const toml::array* designs = designs_node ? designs_node->as_array() : nullptr;
+  if (!designs || designs->empty()) loc.Fail(designs_node, "design: at least one [[design]] table is needed");
   const std::filesystem::path dir = std::filesystem::path(designs_path).parent_path();
-  std::optional<double> step_height;
-  if (const toml::table* c = root["common"].as_table()) {
-    for (const auto& [k, v] : *c)
-      if (k.str() != "step_height")
-        throw std::invalid_argument(fmt::format("{}: common.{}: unknown key; allowed: step_height", designs_path, k.str()));
-    if (auto* n = c->get("step_height")) {
-      step_height = n->is_string() ? ParseQuantity(n->as_string()->get(), Dimension::kLength, "common.step_height")
-                                   : n->value<double>().value_or(NAN);
-    }
-  }
-  const toml::array* designs = root["design"].as_array();
-  if (!designs || designs->empty()) throw std::invalid_argument(designs_path + ": design: at least one [[design]] table is needed");
   std::vector<ComparedDesign> out;
   int index = 0;
-  for (const toml::node& node : *designs) {
-    ++index;
-    const toml::table* t = node.as_table();
-    const std::string where = fmt::format("{}: design[{}]", designs_path, index);
-    if (!t) throw std::invalid_argument(where + ": expected a table");
-    for (const auto& [k, v] : *t)
-      if (k.str() != "name" && k.str() != "scenario" && k.str() != "hand_tuned" && k.str() != "accel_limit")
-        throw std::invalid_argument(fmt::format("{}.{}: unknown key; allowed: name, scenario, hand_tuned, accel_limit", where, k.str()));
-    ComparedDesign d;
-    const auto scen = (*t)["scenario"].value<std::string>();
-    const auto hand = (*t)["hand_tuned"].value<std::string>();
-    if (scen.has_value() == hand.has_value()) throw std::invalid_argument(where + ": give exactly one of scenario = FILE or hand_tuned = FILE");
-    if (scen) {
-      d.scenario = LoadScenarioToml(dir / *scen);
-      d.source = *scen;
-    } else {
-      double accel = 0.5 * kStandardGravity;
-      if (auto* n = t->get("accel_limit"))
-        accel = n->is_string() ? ParseQuantity(n->as_string()->get(), Dimension::kAcceleration, "accel_limit")
-                               : n->value<double>().value_or(NAN);
-      d.scenario = HandTuned(LoadScenarioToml(dir / *hand), accel);
-      d.source = "hand-tuned from " + *hand;
-    }
-    d.name = (*t)["name"].value_or(d.scenario.name);
-    if (step_height) d.scenario.step.height_m = *step_height;
-    Validate(d.scenario);
-    out.push_back(std::move(d));
-  }
+  for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height));
   for (ComparedDesign& d : out) d.result = Simulate(d.scenario);
   return out;
 }
