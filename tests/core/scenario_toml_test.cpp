@@ -410,5 +410,38 @@ TEST(ScenarioJson, UsesTheTomlKeysInSi) {
   EXPECT_EQ(j["simulation"]["max_events"], 1000);
 }
 
+// ---------------------------------------------------------------- issue 14
+
+TEST(ScenarioToml, ErrorsPointAtTheNodeOfTheKeyTheCheckNames) {
+  // A cross check (initial.theta against the flip limits) points at [initial] theta.
+  const std::string msg = ErrorOf(Plus("[initial]\ntheta = \"180 deg\""));
+  EXPECT_EQ(msg.rfind("bad.toml:16:9: initial.theta", 0), 0u) << msg;
+  EXPECT_CONTAINS(ErrorOf(Plus("[initial]\ntheta = \"81 deg\"")), "strictly inside the flip limits");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nsample_rate = 1e9")), "simulation.max_samples");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nmax_step = 1e-300")), "simulation.max_step");
+  EXPECT_CONTAINS(ErrorOf(With("mass = \"1.69 lb\"", "mass = \"1e9 lb\"")), "slider.mass");
+  EXPECT_CONTAINS(ErrorOf(With("height = \"7 in\"", "height = \"2147483648 in\"")), "slider.height");
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25", "stiffness = 25\ndamping = 2147483647")), "slider.damping");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nmax_events = 4294967297")), "simulation.max_events = 4294967297");
+  EXPECT_CONTAINS(ErrorOf(With("height = \"7 in\"", "height = \"7 i n\"")), "one token");
+}
+
+TEST(ScenarioToml, TheTemplateBrakeIsAMagnitude) {
+  const std::string knots = "knots = [[0.0, 3.65], [0.63, 3.65], [0.631, -4.8], [0.94, -4.8], [0.941, 0.0]]";
+  const std::string tmpl = "accel = 3.65\naccel_time = 0.63\nbrake = 4.8\nbrake_time = 0.31\n";
+  const Scenario s = ParseScenarioToml(With(knots, tmpl));
+  EXPECT_DOUBLE_EQ(s.profile.Acceleration(0.8), -4.8);
+  const std::string msg = ErrorOf(With(knots, "accel = 3.65\naccel_time = 0.63\nbrake = -4.8\nbrake_time = 0.31\n"));
+  EXPECT_CONTAINS(msg, "profile.brake = -4.8 m/s^2: is the braking deceleration, a magnitude >= 0");
+  EXPECT_CONTAINS(msg, "write 4.8");
+}
+
+TEST(ScenarioToml, BudgetKeysAreRead) {
+  const Scenario s = ParseScenarioToml(Plus("[simulation]\nmax_steps = 20000\nmax_wall_time = \"500 ms\"\nmax_samples = 999"));
+  EXPECT_EQ(s.simulation.max_steps, 20000);
+  EXPECT_DOUBLE_EQ(s.simulation.max_wall_time_s, 0.5);
+  EXPECT_EQ(s.simulation.max_samples, 999);
+}
+
 }  // namespace
 }  // namespace stepsynth

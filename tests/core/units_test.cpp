@@ -137,3 +137,27 @@ TEST(Units, EveryDimensionListsItsSiUnitFirst) {
 
 }  // namespace
 }  // namespace stepsynth
+
+namespace stepsynth {
+namespace {
+
+// Issue 14: a unit is one token; spaces inside it are not stripped.
+TEST(Units, AUnitIsOneToken) {
+  EXPECT_THROW(ParseQuantity("5 m m", Dimension::kLength, "x"), std::invalid_argument);
+  EXPECT_THROW(ParseQuantity("6.75 i n", Dimension::kLength, "x"), std::invalid_argument);
+  try {
+    ParseQuantity("5 m m", Dimension::kLength, "step.height");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("one token"), std::string::npos) << e.what();
+  }
+  EXPECT_DOUBLE_EQ(ParseQuantity("5 mm", Dimension::kLength, "x"), 0.005);
+  EXPECT_DOUBLE_EQ(ParseQuantity("5mm", Dimension::kLength, "x"), 0.005);
+  EXPECT_DOUBLE_EQ(ParseQuantity("2 N s/m", Dimension::kDamping, "x"), 2.0);
+  EXPECT_DOUBLE_EQ(ParseQuantity("2 N*s/m", Dimension::kDamping, "x"), 2.0);
+  EXPECT_DOUBLE_EQ(ParseQuantity("2 Ns/m", Dimension::kDamping, "x"), 2.0);
+  EXPECT_DOUBLE_EQ(ParseQuantity("1 kg m^2", Dimension::kInertia, "x"), 1.0);
+  EXPECT_THROW(ParseQuantity("2 N s / m", Dimension::kDamping, "x"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepsynth

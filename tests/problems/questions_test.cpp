@@ -218,3 +218,34 @@ TEST(Sweep, ParsesUnitsAndRejectsBadRanges) {
 
 }  // namespace
 }  // namespace stepsynth::problems
+
+namespace stepsynth::problems {
+namespace {
+
+// Issue 14: a designs file gets the scenario reader's standard.
+std::string DesignsErrorOf(const std::string& body) {
+  const std::string path = ::testing::TempDir() + "/hostile_designs.toml";
+  std::ofstream(path) << body;
+  try {
+    LoadAndCompare(path);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Compare, DesignsFilesWithWrongTypesNameTheFileLineAndKey) {
+  const std::string scenario = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
+  const std::string design = "[[design]]\nscenario = \"" + scenario + "\"\n";
+  const std::string a = DesignsErrorOf("[common]\nstep_height = true\n" + design);
+  EXPECT_NE(a.find("hostile_designs.toml:2:15: common.step_height: expected a length"), std::string::npos) << a;
+  const std::string b = DesignsErrorOf(design + "name = 5\n");
+  EXPECT_NE(b.find("hostile_designs.toml:3:8: design[1].name: expected a string"), std::string::npos) << b;
+  const std::string c = DesignsErrorOf(design + "colour = 5\n");
+  EXPECT_NE(c.find("design[1].colour: unknown key"), std::string::npos) << c;
+  const std::string d = DesignsErrorOf("[[design]]\nhand_tuned = \"" + scenario + "\"\naccel_limit = \"1e9 g\"\n");
+  EXPECT_NE(d.find("design[1].accel_limit"), std::string::npos) << d;
+}
+
+}  // namespace
+}  // namespace stepsynth::problems

@@ -1,0 +1,69 @@
+// Problem files under hostile input (issue 14): wrong types, wrapping
+// integers, requirements out of range and degenerate problems are errors
+// naming the file, the line and the key.
+#include "problems/problem_spec.hpp"
+
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace stepsynth::problems {
+namespace {
+
+const std::string kBase = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
+const std::string kVariables = "[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n";
+
+std::string ErrorOf(const std::string& body, const std::string& base = kBase) {
+  const std::string path = ::testing::TempDir() + "/hostile_problem.toml";
+  std::ofstream(path) << "base = \"" << base << "\"\n" << body;
+  try {
+    LoadProblemToml(path, Question::kShortestSlider);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+#define EXPECT_CONTAINS(haystack, needle) \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "expected \"" << (needle) << "\" in: " << (haystack)
+
+TEST(ProblemSpec, WrongTypesInTheSolverTableAreErrors) {
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_evaluations = \"10\"\n"),
+                  "hostile_problem.toml:5:19: solver.max_evaluations: expected an integer");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nseed = \"abc\"\n"), "solver.seed: expected an integer");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\npolish = \"no\"\n"), "solver.polish: expected a boolean");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_time = \"5 s\"\n"), "solver.max_time: expected a number");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nbackend = 3\n"), "solver.backend");
+}
+
+TEST(ProblemSpec, IntegersDoNotWrap) {
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nstarts = 4294967297\n"), "solver.starts = 4294967297: out of range");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nseed = -1\n"), "solver.seed = -1: out of range");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nthreads = 100000\n"), "solver.threads");
+}
+
+TEST(ProblemSpec, RequirementsAndBudgetsOutOfRangeAreErrors) {
+  EXPECT_CONTAINS(ErrorOf("[requirements]\nclimb_margin = 1e308\n" + kVariables), "requirements.climb_margin = 1e+308");
+  EXPECT_CONTAINS(ErrorOf("[requirements]\naccel_limit = 1e308\n" + kVariables), "requirements.accel_limit");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_time = 1e-300\n"), "solver.max_time = 1e-300 s: must be in");
+}
+
+TEST(ProblemSpec, AProblemWithEveryVariableFixedIsBadInput) {
+  EXPECT_CONTAINS(ErrorOf("[variables]\n\"slider.height\" = \"5 in\"\n"), "every design parameter is fixed");
+}
+
+TEST(ProblemSpec, TheBaseMustBeARegularFile) {
+  EXPECT_CONTAINS(ErrorOf(kVariables, "/dev/zero"), "not a regular file");
+}
+
+TEST(ProblemSpec, ANegativeBrakeInAProblemNamesTheConvention) {
+  EXPECT_CONTAINS(ErrorOf("[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n\"profile.accel\" = 3\n"
+                          "\"profile.accel_time\" = 0.3\n\"profile.brake\" = [\"-0.5 g\", 0, -1]\n"
+                          "\"profile.brake_time\" = 0.2\n\"profile.reaccel\" = 0\n\"profile.reaccel_time\" = 0.1\n"),
+                  "brake is a magnitude");
+}
+
+}  // namespace
+}  // namespace stepsynth::problems
