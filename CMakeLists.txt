@@ -90,6 +90,7 @@ add_library(stepsynth_problems
   problems/climb_problem.cpp
   problems/problem_spec.cpp
   problems/questions.cpp
+  problems/report_payloads.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)

@@ -11,23 +11,19 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_file.hpp"
 #include "core/atomic_file.hpp"
 #include "core/result_io.hpp"
 #include "core/scenario_toml.hpp"
 #include "optimize/solver.hpp"
 #include "problems/questions.hpp"
+#include "problems/report_payloads.hpp"
 #include "report/report_html.hpp"
 
 namespace stepsynth::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-void WriteOutput(const std::string& path, const std::string& content) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
-  WriteFileAtomically(path, content);
-}
 
 struct OptimiseArgs {
   problems::Question question = problems::Question::kShortestSlider;
@@ -40,24 +36,6 @@ struct OptimiseArgs {
               *algorithm_opt = nullptr, *evals_opt = nullptr, *starts_opt = nullptr, *threads_opt = nullptr,
               *seed_opt = nullptr, *time_opt = nullptr;
 };
-
-nlohmann::json OptimiseReportPayload(const problems::Answer& a) {
-  nlohmann::json answer = problems::AnswerToJson(a);
-  nlohmann::json history = nlohmann::json::array();
-  for (const auto& h : answer["history"])
-    history.push_back({{"evaluation", h["evaluation"]}, {"objective", h["objective"]},
-                       {"worst_constraint", h["worst_constraint"]},
-                       {"feasible", h["worst_constraint"].is_number() && h["worst_constraint"].get<double>() >= 0}});
-  nlohmann::json result = answer["result"];
-  result["label"] = a.best.name;
-  result["requirements"] = {{"climb_margin", a.spec.requirements.climb_margin_m}};
-  return {{"kind", "optimise"},
-          {"title", fmt::format("{}: {}", ToString(a.spec.question), a.spec.name)},
-          {"objective_name", ToString(a.spec.objective)},
-          {"history", history},
-          {"designs", {{{"label", a.best.name}, {"result", result}, {"variables", answer["variables"]},
-                        {"constraints", answer["constraints"]}}}}};
-}
 
 int RunOptimise(const OptimiseArgs& a) {
   problems::ProblemSpec spec;
@@ -94,17 +72,7 @@ int RunOptimise(const OptimiseArgs& a) {
     const nlohmann::json json = problems::SweepToJson(answers, sweep);
     if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), std::cout << "wrote " << a.json_path << '\n';
     if (a.report->count()) {
-      nlohmann::json frontier = nlohmann::json::array();
-      for (const problems::Answer& ans : answers) {
-        nlohmann::json point = {{"step_height", ans.spec.base.step.height_m}, {"label", ans.verdict}};
-        const bool ok = ans.summary.feasible && !ans.summary.x.empty();
-        const double value = ans.summary.objective;
-        point["slider_height"] = ok && spec.objective == problems::Objective::kSliderHeight ? nlohmann::json(value) : nlohmann::json(nullptr);
-        point["peak_accel"] = ok && spec.objective != problems::Objective::kSliderHeight ? nlohmann::json(value) : nlohmann::json(nullptr);
-        if (!ans.summary.x.empty()) point["result"] = ResultToJson(ans.result, ans.best);
-        frontier.push_back(point);
-      }
-      WriteReportHtml(a.report_path, {{"kind", "sweep"}, {"title", "frontier: " + spec.name}, {"frontier", frontier}});
+      WriteReportHtml(a.report_path, problems::SweepReportPayload(answers, spec.objective, spec.name));
       std::cout << "wrote " << a.report_path << '\n';
     }
     return kExitOk;
@@ -119,7 +87,7 @@ int RunOptimise(const OptimiseArgs& a) {
   }
   if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), std::cout << "wrote " << a.json_path << '\n';
   if (a.report->count()) {
-    WriteReportHtml(a.report_path, OptimiseReportPayload(answer));
+    WriteReportHtml(a.report_path, problems::OptimiseReportPayload(answer));
     std::cout << "wrote " << a.report_path << '\n';
   }
   return kExitOk;
@@ -167,13 +135,7 @@ int RunCompare(const CompareArgs& a) {
     std::cout << "wrote " << a.json_path << '\n';
   }
   if (a.report->count()) {
-    nlohmann::json results = nlohmann::json::array();
-    for (const auto& d : designs) {
-      nlohmann::json r = ResultToJson(d.result, d.scenario);
-      r["label"] = d.name;
-      results.push_back(r);
-    }
-    WriteReportHtml(a.report_path, {{"kind", "compare"}, {"title", "compare: " + a.designs_path}, {"results", results}});
+    WriteReportHtml(a.report_path, problems::CompareReportPayload(designs, "compare: " + a.designs_path));
     std::cout << "wrote " << a.report_path << '\n';
   }
   return kExitOk;

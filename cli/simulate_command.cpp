@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_file.hpp"
 #include "core/atomic_file.hpp"
 #include "core/hybrid_simulator.hpp"
 #include "core/result_io.hpp"
@@ -97,13 +98,6 @@ bool ApplyOverrides(const SimulateArgs& a, Scenario& s) {
   if (given(a.atol_opt)) sim.atol = a.atol;
   if (given(a.duration)) sim.duration_s = a.duration_s;
   return any;
-}
-
-/// Writes `content` to `path`, creating its directory first.
-void WriteOutput(const std::string& path, const std::string& content) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
-  WriteFileAtomically(path, content);
 }
 
 int RunSimulate(const SimulateArgs& a) {

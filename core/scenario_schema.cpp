@@ -163,6 +163,7 @@ std::vector<FieldSpec> BuildTable() {
   t.push_back(Quantity("simulation.tip_limit", D::kAngle, NUM(simulation.tip_limit_rad), "80 deg", "theta beyond which it flipped backward", {0.0, kHalfPi, true, false, "must be in (0, pi/2] rad (0 to 90 deg]"}));
   t.push_back(Quantity("simulation.nose_limit", D::kAngle, NUM(simulation.nose_limit_rad), "80 deg", "-theta beyond which it flipped forward", {0.0, kHalfPi, true, false, "must be in (0, pi/2] rad (0 to 90 deg]"}));
   t.push_back(Quantity("simulation.sample_rate", D::kDimensionless, NUM(simulation.sample_rate_hz), "200", "trajectory samples per second, Hz (0: events only)", NonNegative(1e9)));
+  t.back().unit = "Hz";
   t.push_back(ENUM(ImpactModel, 2, simulation.impact, "simulation.impact", "\"complementarity\"", "landing impulse"));
   t.push_back(ENUM(TractionTorque, 2, simulation.traction_torque, "simulation.traction_torque", "\"exact\"", "reaction torque of the traction"));
   t.push_back(Quantity("simulation.friction_smoothing", D::kSpeed, NUM(simulation.friction_smoothing_mps), "1e-4 m/s", "rail-friction sign smoothing tanh(v / this)", Positive(kMaxSpeed)));
@@ -218,6 +219,19 @@ const std::vector<std::string_view>& ScenarioSections() {
   static const std::vector<std::string_view> kSections = {"robot",   "slider",     "step",  "profile",
                                                           "initial", "simulation", "thesis"};
   return kSections;
+}
+
+std::string DisplayUnit(const FieldSpec& f) {
+  if (f.unit != nullptr) return f.unit;
+  switch (f.kind) {
+    case FieldKind::kQuantity:
+    case FieldKind::kOptionalQuantity:
+    case FieldKind::kPair:
+    case FieldKind::kTemplate:
+      return f.dimension == Dimension::kDimensionless ? "1" : SiUnit(f.dimension);
+    case FieldKind::kKnots: return "[s, m/s^2]";
+    default: return "";
+  }
 }
 
 std::string RangeRequirement(const FieldRange& r, double v, std::string_view unit) {

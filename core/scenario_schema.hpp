@@ -48,6 +48,7 @@ struct FieldSpec {
   const char* doc = "";        ///< one line
   FieldRange range;            ///< numbers only (each element of a pair)
   bool required = false;
+  const char* unit = nullptr;  ///< display unit when the dimension has none that fits ("Hz")
 
   // Member access: the one matching `kind` is set.
   double* (*number)(Scenario&) = nullptr;                 ///< kQuantity; kPair element 0
@@ -72,6 +73,11 @@ const std::vector<FieldSpec>& ScenarioFields();
 const FieldSpec* FindField(std::string_view key);
 /// The tables of a scenario file, in order.
 const std::vector<std::string_view>& ScenarioSections();
+
+/// The unit the report shows for the key (report/web/format.js SCENARIO_UNITS):
+/// the SI unit of its dimension, "1" for a plain number, "" for text, booleans,
+/// enums and integers.
+std::string DisplayUnit(const FieldSpec& field);
 
 /// "must be > 0", "must be in [0, 1]": the requirement a value outside the range breaks.
 std::string RangeRequirement(const FieldRange& range, double value, std::string_view unit);

@@ -1,7 +1,7 @@
 // stepsynth report: units and number formatting (shared by the other files).
 // Every scenario key of the result JSON's "scenario" echo (core/scenario_json.cpp)
-// has its SI unit here; tests/report/report_html_test.cpp checks that none is
-// missing. A display conversion (to mm, deg, g) is shown next to the SI value.
+// has its SI unit here, the one the field table gives (core/scenario_schema.cpp,
+// DisplayUnit); tests/core/scenario_schema_test.cpp checks every entry against it. A display conversion (to mm, deg, g) is shown next to the SI value.
 window.SS = window.SS || {};
 (function (SS) {
 "use strict";
@@ -52,6 +52,9 @@ SS.SCENARIO_UNITS = {
   "simulation.friction_smoothing": "m/s",
   "simulation.max_events": "",
   "simulation.zeno_velocity": "m/s",
+  "simulation.max_steps": "",
+  "simulation.max_wall_time": "s",
+  "simulation.max_samples": "",
   "thesis.tire_stiffness": "N/m",
   "thesis.tire_damping": "N s/m",
   "thesis.inertia": "",

@@ -50,6 +50,15 @@ TEST(ScenarioSchema, EveryTableKeyIsInTheReadmeAndViceVersa) {
   EXPECT_GE(table.size(), 60u);
 }
 
+TEST(ScenarioSchema, TheReportUnitTableIsTheFieldTables) {
+  const std::string units = ReadText(kSource + "/report/web/format.js");
+  for (const FieldSpec& f : ScenarioFields()) {
+    if (f.kind == FieldKind::kTemplate) continue;  // not in the result's scenario echo
+    const std::string entry = "\"" + std::string(f.key) + "\": \"" + DisplayUnit(f) + "\",";
+    EXPECT_NE(units.find(entry), std::string::npos) << "report/web/format.js lacks " << entry;
+  }
+}
+
 TEST(ScenarioSchema, EveryKeyIsUniqueAndResolves) {
   std::set<std::string_view> seen;
   for (const FieldSpec& f : ScenarioFields()) {
