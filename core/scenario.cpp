@@ -166,6 +166,18 @@ void CheckSimulation(Checker& c, const Scenario& s) {
 
 void CheckThesis(Checker& c, const Scenario& s) {
   const ThesisOptions& th = s.thesis;
+  // The thesis model's tire springs carry the whole weight: compressed by more
+  // than the wheel radius, its geometry (asin of the deflections) has no value
+  // and the first right-hand side fails (a 100 kg slider on the final robot).
+  const double deflection = (s.robot.mass_kg + s.slider.mass_kg) * 9.80665 / (2.0 * th.tire_stiffness_npm);
+  if (s.simulation.model == ModelFamily::kThesis && th.tire_compliance && std::isfinite(deflection) &&
+      !(deflection < s.robot.wheel_radius_m)) {
+    c.Add("thesis.tire_stiffness", fmt::format(
+        "thesis.tire_stiffness = {:.6g} N/m: the static tire deflection (robot.mass + slider.mass) g / "
+        "(2 tire_stiffness) = {:.4g} m is not below robot.wheel_radius = {:.4g} m; the thesis model's tire "
+        "springs cannot carry this robot (raise thesis.tire_stiffness)",
+        th.tire_stiffness_npm, deflection, s.robot.wheel_radius_m));
+  }
   if (th.inertia == ThesisInertia::kGiven && !(th.inertia_rear_kgm2 && th.inertia_front_kgm2)) {
     c.Add("thesis.inertia", "thesis.inertia = \"given\": needs both thesis.inertia_rear and thesis.inertia_front");
   }

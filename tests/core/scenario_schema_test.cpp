@@ -182,6 +182,16 @@ TEST(ScenarioSchema, TheThesisModelNeedsAForwardStartSpeed) {
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.start_speed_mps = -1000; }), "profile.start_speed");
 }
 
+TEST(ScenarioSchema, TheThesisModelRejectsTiresThatCannotCarryTheRobot) {
+  auto heavy = [](Scenario& s) {
+    s.simulation.model = ModelFamily::kThesis;
+    s.slider.mass_kg = 100;
+  };
+  EXPECT_CONTAINS(ErrorOf(heavy), "thesis.tire_stiffness | thesis.tire_stiffness = 2500 N/m: the static tire deflection");
+  EXPECT_EQ(ErrorOf([&](Scenario& s) { heavy(s); s.thesis.tire_stiffness_npm = 1e6; }), "no error");
+  EXPECT_EQ(ErrorOf([](Scenario& s) { s.slider.mass_kg = 100; }), "no error");  // rigid wheels
+}
+
 TEST(ScenarioSchema, BudgetsAreFileKeys) {
   const Scenario s = ParseScenarioToml(ScenarioToToml(Scenario{}) + "", "x");
   EXPECT_EQ(s.simulation.max_steps, Scenario{}.simulation.max_steps);
