@@ -102,8 +102,7 @@ FieldSpec Integer(std::string_view key, long long (*get)(const Scenario&),
   Integer(key, [](const Scenario& s) { return static_cast<long long>(s.path); },        \
              [](Scenario& s, long long v) { s.path = static_cast<T>(v); }, def, doc, range)
 
-std::vector<FieldSpec> BuildTable() {
-  std::vector<FieldSpec> t;
+void AddRobotAndSlider(std::vector<FieldSpec>& t) {
   FieldSpec name = Make("name", FieldKind::kString, D::kDimensionless, "\"unnamed\"", "scenario name");
   name.text = [](Scenario& s) { return &s.name; };
   t.push_back(name);
@@ -130,6 +129,9 @@ std::vector<FieldSpec> BuildTable() {
   t.push_back(Bool("slider.locked", FLAG(slider.locked), "false", "welded at rest to the body"));
   t.push_back(Quantity("slider.stop_restitution", D::kDimensionless, NUM(slider.stop_restitution), "0 (plastic)", "restitution at an end stop", {0.0, 1.0, false, false, "must be in [0, 1]"}));
 
+}
+
+void AddStepProfileAndInitial(std::vector<FieldSpec>& t) {
   // [step]
   t.push_back(Quantity("step.height", D::kLength, NUM(step.height_m), "1.625 in (0.041275 m)", "H, 0 = flat ground", NonNegative(kMaxLength)));
   t.push_back(Quantity("step.gap", D::kLength, NUM(step.gap_m), "0.6 m", "front wheel's foremost point to the riser at t = 0", NonNegative(kMaxLength)));
@@ -150,6 +152,9 @@ std::vector<FieldSpec> BuildTable() {
   t.push_back(Quantity("initial.theta_dot", D::kAngularSpeed, NUM(initial.theta_dot_radps), "0", "pitch rate at t = 0", Symmetric(kMaxRate)));
   t.push_back(Quantity("initial.delta_dot", D::kSpeed, NUM(initial.delta_dot_mps), "0", "slider speed on the rail at t = 0", Symmetric(kMaxSpeed)));
 
+}
+
+void AddSimulation(std::vector<FieldSpec>& t) {
   // [simulation]
   t.push_back(ENUM(ModelFamily, 2, simulation.model, "simulation.model", "\"rigid\"", "model family"));
   t.push_back(ENUM(IntegratorKind, 2, simulation.integrator, "simulation.integrator", "\"cvode\"", "integrator"));
@@ -173,6 +178,9 @@ std::vector<FieldSpec> BuildTable() {
   t.push_back(Quantity("simulation.max_wall_time", D::kTime, NUM(simulation.max_wall_time_s), "0 (none)", "wall-clock budget per run", NonNegative(1e6)));
   t.push_back(INTEGER(long, simulation.max_samples, "simulation.max_samples", "1000000", "trajectory samples kept per run (sample_rate * duration must not exceed it)", Between(1.0, 1e9)));
 
+}
+
+void AddThesis(std::vector<FieldSpec>& t) {
   // [thesis]
   t.push_back(Quantity("thesis.tire_stiffness", D::kStiffness, NUM(thesis.tire_stiffness_npm), "2500 N/m", "K_tire", Positive(1e8)));
   t.push_back(Quantity("thesis.tire_damping", D::kDamping, NUM(thesis.tire_damping_nspm), "50 N s/m", "B_tire", NonNegative(1e6)));
@@ -188,6 +196,14 @@ std::vector<FieldSpec> BuildTable() {
   t.push_back(Bool("thesis.coriolis", FLAG(thesis.coriolis), "false", "add -2 m theta_dot delta_dot to the rail normal force"));
   t.push_back(Bool("thesis.tire_compliance", FLAG(thesis.tire_compliance), "true", "false: rigid tires"));
   t.push_back(Bool("thesis.step_geometry", FLAG(thesis.step_geometry), "false", "pop-up only over the step top"));
+}
+
+std::vector<FieldSpec> BuildTable() {
+  std::vector<FieldSpec> t;
+  AddRobotAndSlider(t);
+  AddStepProfileAndInitial(t);
+  AddSimulation(t);
+  AddThesis(t);
   return t;
 }
 

@@ -54,7 +54,8 @@ TEST(ScenarioSchema, TheReportUnitTableIsTheFieldTables) {
   const std::string units = ReadText(kSource + "/report/web/format.js");
   for (const FieldSpec& f : ScenarioFields()) {
     if (f.kind == FieldKind::kTemplate) continue;  // not in the result's scenario echo
-    const std::string entry = "\"" + std::string(f.key) + "\": \"" + DisplayUnit(f) + "\",";
+    std::string entry = "\"";
+    entry.append(f.key).append("\": \"").append(DisplayUnit(f)).append("\",");
     EXPECT_NE(units.find(entry), std::string::npos) << "report/web/format.js lacks " << entry;
   }
 }
@@ -72,7 +73,9 @@ TEST(ScenarioSchema, EveryKeyIsUniqueAndResolves) {
 TEST(ScenarioSchema, DefaultScenarioIsInsideEveryRange) {
   const Scenario s;
   for (const FieldSpec& f : ScenarioFields()) {
-    if (f.kind == FieldKind::kQuantity) EXPECT_TRUE(f.range.Contains(f.Number(s))) << f.key;
+    if (f.kind == FieldKind::kQuantity) {
+      EXPECT_TRUE(f.range.Contains(f.Number(s))) << f.key;
+    }
   }
   EXPECT_TRUE(IsValid(s));
 }
