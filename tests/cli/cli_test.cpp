@@ -234,4 +234,13 @@ TEST_F(CliTest, ThesisFinalRunsAndWritesParsableResults) {
 }
 
 }  // namespace
+// Issue 14: optimiser overrides are bounded (100000 threads aborted the program).
+TEST_F(CliTest, OptimiseOverridesOutOfRangeAreBadInput) {
+  const std::string problem = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/shortest_slider.toml";
+  for (const char* option : {"--threads 100000", "--starts 0", "--max-evaluations 0", "--max-time 1e-300"}) {
+    const CliRun r = RunCli("optimise shortest-slider " + Quote(problem) + " " + option);
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
+  }
+}
+
 }  // namespace stepsynth
