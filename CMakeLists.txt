@@ -92,6 +92,21 @@ add_library(stepsynth_problems
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)
 
+# MuJoCo 2.2.2 (Debian's libmujoco-dev) as a second opinion: export-mjcf and
+# crosscheck. find_path/find_library, not find_package: the Debian config
+# names libqhull_r's include directory, which breaks without libqhull-dev.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(stepsynth_mujoco
+  mujoco/mujoco_model.cpp
+  mujoco/mjcf_export.cpp
+  mujoco/mujoco_run.cpp
+  mujoco/crosscheck.cpp
+)
+target_include_directories(stepsynth_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(stepsynth_mujoco SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(stepsynth_mujoco PUBLIC stepsynth_core ${MUJOCO_LIBRARY})
+
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
 
@@ -102,8 +117,10 @@ add_executable(stepsynth
   cli/optimise_command.cpp
   cli/report_command.cpp
   cli/plot_command.cpp
+  cli/export_mjcf_command.cpp
+  cli/crosscheck_command.cpp
 )
-target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_report CLI11::CLI11)
+target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_report stepsynth_mujoco CLI11::CLI11)
 
 # The numbers and plots of docs/validation.md (scripts/validation.py runs it).
 add_executable(thesis_validation scripts/validation.cpp)

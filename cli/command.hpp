@@ -40,5 +40,9 @@ Command AddCompareCommand(CLI::App& parent);
 Command AddReportCommand(CLI::App& parent);
 /// `stepsynth plot RESULT.json --svg DIR` (cli/plot_command.cpp).
 Command AddPlotCommand(CLI::App& parent);
+/// `stepsynth export-mjcf SCENARIO.toml -o model.xml` (cli/export_mjcf_command.cpp).
+Command AddExportMjcfCommand(CLI::App& parent);
+/// `stepsynth crosscheck SCENARIO.toml` (cli/crosscheck_command.cpp).
+Command AddCrosscheckCommand(CLI::App& parent);
 
 }  // namespace stepsynth::cli

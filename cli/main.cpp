@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
       AddCompareCommand(app),
       AddReportCommand(app),
       AddPlotCommand(app),
+      AddExportMjcfCommand(app),
+      AddCrosscheckCommand(app),
   };
 
   try {

@@ -10,6 +10,9 @@ foreach(src ${STEPSYNTH_TEST_SOURCES})
     STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEPSYNTH_CLI="$<TARGET_FILE:stepsynth>")
   add_dependencies(${name} stepsynth)
+  if(src MATCHES "/tests/mujoco/")
+    target_link_libraries(${name} PRIVATE stepsynth_mujoco)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

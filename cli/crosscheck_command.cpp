@@ -1,0 +1,94 @@
+// `stepsynth crosscheck SCENARIO.toml [--json F] [--mjcf F]`: the scenario in
+// stepsynth's rigid model and in MuJoCo, verdicts side by side
+// (mujoco/crosscheck.hpp). Exits 0 whatever the verdicts.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "cli/command.hpp"
+#include "core/atomic_file.hpp"
+#include "core/scenario_toml.hpp"
+#include "mujoco/crosscheck.hpp"
+
+namespace stepsynth::cli {
+
+namespace {
+
+struct CrosscheckArgs {
+  std::string scenario_path;
+  std::string json_path;
+  std::string mjcf_path;
+  double duration_s = 0.0;
+  CLI::Option* json = nullptr;
+  CLI::Option* mjcf = nullptr;
+  CLI::Option* duration = nullptr;
+};
+
+void WriteOutput(const std::string& path, const std::string& content) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  WriteFileAtomically(path, content);
+}
+
+int RunCrosscheckCommand(const CrosscheckArgs& a) {
+  if (a.json->count() > 0 && a.mjcf->count() > 0 &&
+      std::filesystem::path(a.json_path).lexically_normal() == std::filesystem::path(a.mjcf_path).lexically_normal()) {
+    throw InputError(fmt::format("--json and --mjcf name the same file '{}'", a.json_path));
+  }
+  Scenario scenario;
+  try {
+    scenario = LoadScenarioToml(a.scenario_path);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", a.scenario_path, e.what()));
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  if (a.duration->count() > 0) {
+    scenario.simulation.duration_s = a.duration_s;
+    try {
+      Validate(scenario);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("invalid command-line override: {}", e.what()));
+    }
+  }
+  const mujoco::Crosscheck c = mujoco::RunCrosscheck(scenario);
+  const std::string json = a.json->count() > 0 ? mujoco::CrosscheckToJson(c).dump(2) + "\n" : "";
+  const std::string mjcf = a.mjcf->count() > 0 ? mujoco::ExportMjcf(scenario).xml : "";
+
+  std::cout << fmt::format("scenario: {} ({})\n", scenario.name, a.scenario_path) << mujoco::CrosscheckTable(c);
+  std::cout.flush();
+  if (a.json->count() > 0) {
+    WriteOutput(a.json_path, json);
+    std::cout << "wrote " << a.json_path << '\n';
+  }
+  if (a.mjcf->count() > 0) {
+    WriteOutput(a.mjcf_path, mjcf);
+    std::cout << "wrote " << a.mjcf_path << '\n';
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddCrosscheckCommand(CLI::App& parent) {
+  auto args = std::make_shared<CrosscheckArgs>();
+  CrosscheckArgs& a = *args;
+  CLI::App* sub = parent.add_subcommand(
+      "crosscheck",
+      "Run a scenario in stepsynth's rigid model and in MuJoCo and print both verdicts side by side. "
+      "Exits 0 whatever the verdicts, 2 on bad input.");
+  sub->add_option("scenario", a.scenario_path, "Scenario file (TOML)")->required();
+  a.json = sub->add_option("--json", a.json_path, "Write both verdicts (and MuJoCo's trajectory) as JSON to FILE")
+               ->type_name("FILE");
+  a.mjcf = sub->add_option("--mjcf", a.mjcf_path, "Also write the MJCF model that was run to FILE")
+               ->type_name("FILE.xml");
+  a.duration = sub->add_option("--duration", a.duration_s, "Simulated time, s (overrides simulation.duration)")
+                   ->type_name("S");
+  return {sub, [args] { return RunCrosscheckCommand(*args); }};
+}
+
+}  // namespace stepsynth::cli

@@ -1,0 +1,58 @@
+// `stepsynth export-mjcf SCENARIO.toml -o model.xml`: the scenario as an MJCF
+// model for MuJoCo (mujoco/mjcf_export.hpp), written atomically.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "cli/command.hpp"
+#include "core/atomic_file.hpp"
+#include "core/scenario_toml.hpp"
+#include "mujoco/mjcf_export.hpp"
+
+namespace stepsynth::cli {
+
+namespace {
+
+struct ExportArgs {
+  std::string scenario_path;
+  std::string output_path;
+};
+
+int RunExport(const ExportArgs& a) {
+  Scenario scenario;
+  try {
+    scenario = LoadScenarioToml(a.scenario_path);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", a.scenario_path, e.what()));
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  const mujoco::MjcfExport exported = mujoco::ExportMjcf(scenario);
+  const std::filesystem::path parent = std::filesystem::path(a.output_path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  WriteFileAtomically(a.output_path, exported.xml);
+  std::cout << fmt::format(
+      "wrote {} (tyres K = {} N/m, B = {:.1f} / {:.1f} N s/m rear / front; drive kv = {:.4g} N m s/rad)\n",
+      a.output_path, exported.rear.stiffness_npm, exported.rear.damping_nspm, exported.front.damping_nspm,
+      exported.drive_gain);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddExportMjcfCommand(CLI::App& parent) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* sub = parent.add_subcommand(
+      "export-mjcf",
+      "Write a scenario's design, step and drive as an MJCF model for MuJoCo "
+      "(docs/physics-crosscheck.md).");
+  sub->add_option("scenario", args->scenario_path, "Scenario file (TOML)")->required();
+  sub->add_option("-o,--output", args->output_path, "MJCF file to write")->required()->type_name("FILE.xml");
+  return {sub, [args] { return RunExport(*args); }};
+}
+
+}  // namespace stepsynth::cli

@@ -1,0 +1,137 @@
+#include "mujoco/crosscheck.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "core/scenario_json.hpp"
+
+namespace stepsynth::mujoco {
+
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+std::string Time(const std::optional<double>& t) { return t ? fmt::format("{:.3f} s", *t) : "-"; }
+std::string Mm(double m) { return std::isfinite(m) ? fmt::format("{:+.2f} mm", 1000.0 * m) : "-"; }
+std::string Deg(double rad) { return fmt::format("{:.2f} deg", rad * kDeg); }
+
+nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json Number(const std::optional<double>& x) { return x ? Number(*x) : nlohmann::json(nullptr); }
+
+nlohmann::json EventsJson(const ClimbEventTimes& e) {
+  return {{"front_liftoff", Number(e.front_liftoff_s)},
+          {"front_on_top", Number(e.front_on_top_s)},
+          {"rear_liftoff", Number(e.rear_liftoff_s)},
+          {"rear_on_top", Number(e.rear_on_top_s)}};
+}
+
+nlohmann::json VerdictJson(Outcome outcome, const std::string& message, double end_time, const ClimbEventTimes& e,
+                           const Peaks& p, const Margins& m) {
+  return {{"outcome", ToString(outcome)},
+          {"message", message},
+          {"end_time", Number(end_time)},
+          {"events", EventsJson(e)},
+          {"peaks",
+           {{"theta_max", Number(p.theta_max_rad)},
+            {"theta_max_time", Number(p.theta_max_time_s)},
+            {"theta_min", Number(p.theta_min_rad)},
+            {"theta_min_time", Number(p.theta_min_time_s)},
+            {"delta_max", Number(p.delta_max_m)},
+            {"delta_min", Number(p.delta_min_m)},
+            {"friction_required_max", Number(p.friction_required_max)}}},
+          {"margins",
+           {{"climb_margin", Number(m.climb_margin_m)},
+            {"front_clearance", Number(m.front_clearance_m)},
+            {"rear_clearance", Number(m.rear_clearance_m)},
+            {"tip_margin", Number(m.tip_margin_rad)},
+            {"nose_margin", Number(m.nose_margin_rad)},
+            {"travel_margin", Number(m.travel_margin_m)},
+            {"traction_margin", Number(m.traction_margin)}}}};
+}
+
+}  // namespace
+
+ClimbEventTimes RigidEventTimes(const Result& result) {
+  ClimbEventTimes out;
+  for (const Event& e : result.events) {
+    const std::string kind = e.kind;  // the one read of Event::kind (it becomes an enum: ToString it here)
+    std::optional<double>* slot = nullptr;
+    if (kind == "front_liftoff") slot = &out.front_liftoff_s;
+    if (kind == "front_landing_top") slot = &out.front_on_top_s;
+    if (kind == "rear_liftoff") slot = &out.rear_liftoff_s;
+    if (kind == "rear_landing_top") slot = &out.rear_on_top_s;
+    if (slot && !*slot) *slot = e.t_s;
+  }
+  return out;
+}
+
+Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& options) {
+  Crosscheck c;
+  c.scenario = scenario;
+  c.mujoco = RunMujoco(scenario, options);  // validates the scenario first
+  c.rigid = Simulate(scenario);
+  c.rigid_events = RigidEventTimes(c.rigid);
+  return c;
+}
+
+std::string CrosscheckTable(const Crosscheck& c) {
+  const Result& r = c.rigid;
+  const MujocoRun& j = c.mujoco;
+  std::string out = fmt::format("{:<24} {:<22} {:<22}\n", "", "stepsynth (rigid)", "MuJoCo");
+  auto row = [&](const char* name, const std::string& a, const std::string& b) {
+    out += fmt::format("{:<24} {:<22} {:<22}\n", name, a, b);
+  };
+  row("outcome", ToString(r.outcome), ToString(j.outcome));
+  row("end time", fmt::format("{:.3f} s", r.end_time_s), fmt::format("{:.3f} s", j.end_time_s));
+  row("front lift-off", Time(c.rigid_events.front_liftoff_s), Time(j.events.front_liftoff_s));
+  row("front on top", Time(c.rigid_events.front_on_top_s), Time(j.events.front_on_top_s));
+  row("rear lift-off", Time(c.rigid_events.rear_liftoff_s), Time(j.events.rear_liftoff_s));
+  row("rear on top", Time(c.rigid_events.rear_on_top_s), Time(j.events.rear_on_top_s));
+  row("theta max", Deg(r.peaks.theta_max_rad), Deg(j.peaks.theta_max_rad));
+  row("  at", fmt::format("{:.3f} s", r.peaks.theta_max_time_s), fmt::format("{:.3f} s", j.peaks.theta_max_time_s));
+  row("theta min", Deg(r.peaks.theta_min_rad), Deg(j.peaks.theta_min_rad));
+  row("  at", fmt::format("{:.3f} s", r.peaks.theta_min_time_s), fmt::format("{:.3f} s", j.peaks.theta_min_time_s));
+  row("delta max", Mm(r.peaks.delta_max_m), Mm(j.peaks.delta_max_m));
+  row("climb margin", Mm(r.margins.climb_margin_m), Mm(j.margins.climb_margin_m));
+  row("front clearance", Mm(r.margins.front_clearance_m), Mm(j.margins.front_clearance_m));
+  row("rear clearance", Mm(r.margins.rear_clearance_m), Mm(j.margins.rear_clearance_m));
+  row("required friction", fmt::format("{:.3f}", r.peaks.friction_required_max),
+      fmt::format("{:.3f}", j.peaks.friction_required_max));
+  out += fmt::format("stepsynth: {}\nMuJoCo:    {}\n", r.message, j.message);
+  out += fmt::format("MuJoCo run: {} steps, {:.2f} s wall, warnings: {}\n", j.steps, j.wall_time_s,
+                     j.warning_summary.empty() ? "none" : j.warning_summary);
+  out += c.SameOutcome() ? "verdict: same outcome\n" : "verdict: DIFFERENT outcomes (see docs/physics-crosscheck.md)\n";
+  return out;
+}
+
+nlohmann::json CrosscheckToJson(const Crosscheck& c) {
+  const Result& r = c.rigid;
+  const MujocoRun& j = c.mujoco;
+  nlohmann::json mujoco = VerdictJson(j.outcome, j.message, j.end_time_s, j.events, j.peaks, j.margins);
+  mujoco["steps"] = j.steps;
+  mujoco["wall_time"] = Number(j.wall_time_s);
+  mujoco["warnings"] = j.warnings;
+  mujoco["warning_summary"] = j.warning_summary;
+  mujoco["drive_gain"] = Number(j.drive_gain);
+  mujoco["tyres"] = {
+      {"rear", {{"diag_approx", Number(j.rear_contact.diag_approx)}, {"stiffness", Number(j.rear_contact.stiffness_npm)}, {"damping", Number(j.rear_contact.damping_nspm)}}},
+      {"front", {{"diag_approx", Number(j.front_contact.diag_approx)}, {"stiffness", Number(j.front_contact.stiffness_npm)}, {"damping", Number(j.front_contact.damping_nspm)}}}};
+  nlohmann::json trajectory = nlohmann::json::object();
+  for (const char* key : {"t", "x", "z", "theta", "thetadot", "delta", "deltadot", "speed"}) trajectory[key] = nlohmann::json::array();
+  for (const MujocoSample& s : j.trajectory) {
+    const double values[] = {s.t_s, s.x_m, s.z_m, s.theta_rad, s.theta_dot_radps, s.delta_m, s.delta_dot_mps, s.speed_mps};
+    int i = 0;
+    for (const char* key : {"t", "x", "z", "theta", "thetadot", "delta", "deltadot", "speed"}) trajectory[key].push_back(Number(values[i++]));
+  }
+  mujoco["trajectory"] = std::move(trajectory);
+  return {{"kind", "crosscheck"},
+          {"scenario_name", c.scenario.name},
+          {"same_outcome", c.SameOutcome()},
+          {"rigid", VerdictJson(r.outcome, r.message, r.end_time_s, c.rigid_events, r.peaks, r.margins)},
+          {"mujoco", std::move(mujoco)},
+          {"scenario", ScenarioToJson(c.scenario)}};
+}
+
+}  // namespace stepsynth::mujoco

@@ -1,0 +1,37 @@
+// stepsynth's rigid model and MuJoCo on the same scenario, side by side:
+// outcome, the climb's event times, pitch peaks and margins.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+#include "mujoco/mujoco_run.hpp"
+
+namespace stepsynth::mujoco {
+
+struct Crosscheck {
+  Scenario scenario;
+  Result rigid;                 ///< Simulate(scenario)
+  ClimbEventTimes rigid_events; ///< RigidEventTimes(rigid)
+  MujocoRun mujoco;
+  bool SameOutcome() const { return rigid.outcome == mujoco.outcome; }
+};
+
+/// Runs both. Throws as ExportMjcf does for a scenario MuJoCo cannot take.
+Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& options = {});
+
+/// The climb's stage times in a stepsynth result (the one place that reads
+/// Event::kind: front_liftoff, front_landing_top, rear_liftoff, rear_landing_top).
+ClimbEventTimes RigidEventTimes(const Result& result);
+
+/// The two verdicts as a table of rows "quantity | stepsynth | MuJoCo".
+std::string CrosscheckTable(const Crosscheck& c);
+
+/// {"scenario_name", "same_outcome", "rigid": {...}, "mujoco": {...}}; SI,
+/// radians; an event that did not happen and a non-finite number are null.
+nlohmann::json CrosscheckToJson(const Crosscheck& c);
+
+}  // namespace stepsynth::mujoco

@@ -1,0 +1,144 @@
+// mujoco/mjcf_export: the exported model loads cleanly, carries the robot's
+// mass properties, gives the tyres the chosen stiffness, and reproduces the
+// thesis's Table 3.1 drop test (free slider m b_x^2, locked slider m L_b^2).
+#include "mujoco/mjcf_export.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/rigid_model.hpp"
+#include "core/scenario_toml.hpp"
+#include "mujoco/mujoco_model.hpp"
+
+namespace stepsynth::mujoco {
+namespace {
+
+Scenario ThesisFinal() { return LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/thesis_final.toml"); }
+
+std::string MessageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MjcfExport, ThesisFinalLoadsWithoutMujocoErrorsOrWarnings) {
+  const MjcfExport out = ExportMjcf(ThesisFinal());
+  const MujocoModel mj = MujocoModel::FromXml(out.xml);
+  mj.ResetToKey(names::kInitialKey);
+  for (int i = 0; i < 100; ++i) mj_step(mj.model(), mj.data());
+  EXPECT_EQ(mj.WarningCount(), 0) << mj.WarningSummary();
+  EXPECT_NE(out.xml.find("noslip_iterations=\"20\""), std::string::npos);
+  EXPECT_NE(out.xml.find("cone=\"elliptic\""), std::string::npos);
+  EXPECT_NE(out.xml.find("integrator=\"implicit\""), std::string::npos);
+}
+
+TEST(MjcfExport, BaseAndWheelsKeepTheRobotsMassCogAndInertia) {
+  const Scenario s = ThesisFinal();
+  const MujocoModel mj = MujocoModel::FromXml(ExportMjcf(s).xml);
+  mj.ResetToKey(names::kInitialKey);
+  const mjModel* m = mj.model();
+  const mjData* d = mj.data();
+  const int base = mj.Id(mjOBJ_BODY, names::kBase);
+  const int slider = mj.Id(mjOBJ_BODY, "slider");
+  EXPECT_NEAR(m->body_subtreemass[base], s.robot.mass_kg + s.slider.mass_kg, 1e-12);
+  // Robot without the slider: sum over base and wheels of mass and mass * position.
+  double mass = 0.0, mx = 0.0, mz = 0.0;
+  for (const char* b : {names::kBase, "rear_wheel", "front_wheel"}) {
+    const int id = mj.Id(mjOBJ_BODY, b);
+    mass += m->body_mass[id];
+    mx += m->body_mass[id] * d->xipos[3 * id];
+    mz += m->body_mass[id] * (d->xipos[3 * id + 2] - s.robot.wheel_radius_m);
+  }
+  EXPECT_NEAR(mass, s.robot.mass_kg, 1e-12);
+  EXPECT_NEAR(mx / mass, s.robot.cog_x_m, 1e-12);
+  EXPECT_NEAR(mz / mass, s.robot.cog_y_m, 1e-12);
+  EXPECT_NEAR(d->xipos[3 * slider], s.slider.rest_m, 1e-12);
+  EXPECT_NEAR(d->xipos[3 * slider + 2] - s.robot.wheel_radius_m, s.slider.height_m, 1e-12);
+}
+
+TEST(MjcfExport, TyresSinkByTheirLoadOverTheChosenStiffness) {
+  Scenario s = ThesisFinal();
+  s.start_speed_mps = 0.0;
+  s.profile = AccelerationProfile();
+  MjcfOptions o;
+  o.tyre_stiffness_npm = 2e4;  // softer than the default, so the sinkage is well resolved
+  const MjcfExport out = ExportMjcf(s, o);
+  const MujocoModel mj = MujocoModel::FromXml(out.xml);
+  mj.ResetToKey(names::kInitialKey);
+  for (int i = 0; i < 3000; ++i) mj_step(mj.model(), mj.data());  // 0.3 s: settled
+  const mjData* d = mj.data();
+  double total = 0.0;
+  for (int i = 0; i < d->ncon; ++i) {
+    mjtNum f[6];
+    mj_contactForce(mj.model(), d, i, f);
+    total += f[0];
+    // Each tyre's normal force is its stiffness times its sinkage.
+    EXPECT_NEAR(f[0], o.tyre_stiffness_npm * -d->contact[i].dist, 0.03 * f[0]) << "contact " << i;
+  }
+  EXPECT_NEAR(total, (s.robot.mass_kg + s.slider.mass_kg) * kGravity, 0.01 * total);
+}
+
+TEST(MjcfExport, BadScenarioIsAClearError) {
+  Scenario s = ThesisFinal();
+  s.slider.mass_kg = -1.0;
+  EXPECT_NE(MessageOf([&] { ExportMjcf(s); }).find("slider.mass"), std::string::npos);
+  MjcfOptions o;
+  o.tyre_stiffness_npm = 0.0;
+  const std::string message = MessageOf([&] { ExportMjcf(ThesisFinal(), o); });
+  EXPECT_NE(message.find("tyre_stiffness"), std::string::npos) << message;
+  EXPECT_THROW(ExportMjcf(s), std::invalid_argument);
+}
+
+TEST(MujocoModel, RejectedMjcfIsAnErrorMessageNotACrash) {
+  const std::string message =
+      MessageOf([] { MujocoModel::FromXml("<mujoco><worldbody><geom type=\"nonsense\"/></worldbody></mujoco>"); });
+  EXPECT_NE(message.find("MuJoCo rejected the model"), std::string::npos) << message;
+  EXPECT_NE(MessageOf([] { MujocoModel::FromXml("not xml at all"); }).find("MuJoCo rejected"), std::string::npos);
+}
+
+/// Thesis Table 3.1: a 2 kg slider at (b_x, b_y) with L_b = |(b_x, b_y)| on a
+/// massless body held about the rear axle and released from rest.
+struct DropCase {
+  double b_x, l_b, free_inertia, locked_inertia;
+};
+class MujocoDropTest : public ::testing::TestWithParam<DropCase> {};
+
+TEST_P(MujocoDropTest, EffectiveInertiaMatchesTable31) {
+  const DropCase c = GetParam();
+  for (bool locked : {false, true}) {
+    Scenario s = ThesisFinal();
+    s.robot.mass_kg = 1e-6;          // MuJoCo needs a body with some mass and inertia
+    s.robot.inertia_kgm2 = 1e-9;
+    s.slider.mass_kg = 2.0;
+    s.slider.rest_m = c.b_x;
+    s.slider.height_m = std::sqrt(c.l_b * c.l_b - c.b_x * c.b_x);
+    s.slider.rail_min_m = c.b_x - 1.0;
+    s.slider.rail_max_m = c.b_x + 1.0;
+    s.slider.rail_friction = 0.0;
+    s.slider.inertia_kgm2 = 0.0;
+    s.slider.locked = locked;
+    MjcfOptions o;
+    o.pin_rear_axle = true;
+    const MujocoModel mj = MujocoModel::FromXml(ExportMjcf(s, o).xml);
+    mj.ResetToKey(names::kInitialKey);
+    const int pitch = mj.model()->jnt_dofadr[mj.Id(mjOBJ_JOINT, names::kJointPitch)];
+    const double inertia = s.slider.mass_kg * kGravity * c.b_x / -mj.data()->qacc[pitch];
+    const double expected = locked ? c.locked_inertia : c.free_inertia;
+    EXPECT_NEAR(inertia, expected, 0.01 * expected) << (locked ? "locked" : "free") << " b_x = " << c.b_x;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Table31, MujocoDropTest,
+                         ::testing::Values(DropCase{0.1, 2.00, 0.02, 8.06}, DropCase{0.38, 2.04, 0.289, 8.35},
+                                           DropCase{0.999, 2.24, 1.99, 10.0}),
+                         [](const ::testing::TestParamInfo<DropCase>& info) {
+                           return "b_x_" + std::to_string(static_cast<int>(info.param.b_x * 1000)) + "mm";
+                         });
+
+}  // namespace
+}  // namespace stepsynth::mujoco
