@@ -1,0 +1,68 @@
+// mujoco/crosscheck: every example in both engines. The outcomes must agree,
+// or the difference is the one docs/physics-crosscheck.md explains (listed
+// here with the reason): the rigid model's verdict ends the run at the
+// first touch of the step, MuJoCo shows what the robot does afterwards.
+#include "mujoco/crosscheck.hpp"
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/scenario_toml.hpp"
+
+namespace stepsynth::mujoco {
+namespace {
+
+TEST(Crosscheck, RigidEventTimesTakeTheFirstOfEachKind) {
+  Result r;
+  r.events = {{0.1, "front_liftoff", "", "", 0.0}, {0.2, "front_landing_top", "", "", 0.0},
+              {0.25, "front_liftoff", "", "", 0.0}, {0.3, "rear_liftoff", "", "", 0.0},
+              {0.4, "rear_landing_top", "", "", 0.0}};
+  const ClimbEventTimes e = RigidEventTimes(r);
+  EXPECT_DOUBLE_EQ(*e.front_liftoff_s, 0.1);
+  EXPECT_DOUBLE_EQ(*e.front_on_top_s, 0.2);
+  EXPECT_DOUBLE_EQ(*e.rear_liftoff_s, 0.3);
+  EXPECT_DOUBLE_EQ(*e.rear_on_top_s, 0.4);
+  EXPECT_FALSE(RigidEventTimes(Result{}).front_liftoff_s.has_value());
+}
+
+/// Measured differences (docs/physics-crosscheck.md, "Every example").
+const std::map<std::string, std::pair<Outcome, Outcome>> kExpectedDifferences = {
+    // climbs in the rigid model's 0.5 s settle window; in MuJoCo the
+    // re-acceleration after the landing tips it over the nose (issue 9).
+    {"climbing", {Outcome::kClimbed, Outcome::kFlippedForward}},
+    // the front wheel meets the riser (rigid: blocked at the touch); the
+    // speed-held drive keeps pushing and MuJoCo's robot tips over the front wheel.
+    {"thesis_final", {Outcome::kFrontBlocked, Outcome::kFlippedForward}},
+    {"thesis_prelim", {Outcome::kFrontBlocked, Outcome::kFlippedForward}},
+};
+
+TEST(Crosscheck, EveryExampleAgreesOrDiffersAsDocumented) {
+  const std::filesystem::path dir = std::filesystem::path(STEPSYNTH_SOURCE_DIR) / "examples";
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    const Crosscheck c = RunCrosscheck(LoadScenarioToml(entry.path()));
+    const std::string name = entry.path().stem().string();
+    ++checked;
+    EXPECT_EQ(c.mujoco.warnings, 0) << name << ": " << c.mujoco.warning_summary;
+    const auto expected = kExpectedDifferences.find(name);
+    if (expected == kExpectedDifferences.end()) {
+      EXPECT_EQ(ToString(c.mujoco.outcome), std::string(ToString(c.rigid.outcome))) << name << ": " << c.mujoco.message;
+    } else {
+      EXPECT_EQ(ToString(c.rigid.outcome), std::string(ToString(expected->second.first))) << name;
+      EXPECT_EQ(ToString(c.mujoco.outcome), std::string(ToString(expected->second.second)))
+          << name << ": " << c.mujoco.message;
+    }
+    const nlohmann::json j = CrosscheckToJson(c);
+    EXPECT_EQ(j["rigid"]["outcome"], ToString(c.rigid.outcome));
+    EXPECT_EQ(j["mujoco"]["outcome"], ToString(c.mujoco.outcome));
+    EXPECT_EQ(j["same_outcome"], c.SameOutcome());
+  }
+  EXPECT_GE(checked, 3);
+}
+
+}  // namespace
+}  // namespace stepsynth::mujoco

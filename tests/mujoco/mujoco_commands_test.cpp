@@ -1,0 +1,99 @@
+// cli/export_mjcf_command.cpp and cli/crosscheck_command.cpp through the
+// stepsynth binary: a bad scenario is exit 2 with one line naming the key and
+// nothing written; an exported model loads in MuJoCo; crosscheck exits 0
+// whatever the verdicts and writes both verdicts as JSON.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "mujoco/mujoco_model.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class MujocoCommandsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("stepsynth_mujoco_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliRun Run(const std::string& args) {
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    const std::string cmd = std::string("'") + STEPSYNTH_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
+                            err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+    r.out = ReadFile(out);
+    r.err = ReadFile(err);
+    return r;
+  }
+
+  std::string Example(const char* name) const { return std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name; }
+
+  fs::path dir_;
+};
+
+TEST_F(MujocoCommandsTest, ExportOfABadScenarioIsAClearErrorAndWritesNothing) {
+  std::string text = ReadFile(Example("thesis_final.toml"));
+  text.replace(text.find("mass = \"1.69 lb\""), 16, "mass = -1");
+  std::ofstream(dir_ / "bad.toml") << text;
+  const CliRun r = Run("export-mjcf '" + (dir_ / "bad.toml").string() + "' -o '" + (dir_ / "m.xml").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("stepsynth: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("slider.mass"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m.xml"));
+  EXPECT_EQ(Run("export-mjcf '" + (dir_ / "missing.toml").string() + "' -o '" + (dir_ / "m.xml").string() + "'")
+                .exit_code,
+            2);
+}
+
+TEST_F(MujocoCommandsTest, ExportedModelLoadsWithoutMujocoErrors) {
+  const fs::path xml = dir_ / "out" / "climbing.xml";
+  const CliRun r = Run("export-mjcf '" + Example("climbing.toml") + "' -o '" + xml.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const stepsynth::mujoco::MujocoModel mj = stepsynth::mujoco::MujocoModel::FromXml(ReadFile(xml));
+  mj.ResetToKey("initial");
+  EXPECT_EQ(mj.WarningCount(), 0);
+  EXPECT_EQ(mj.model()->nu, 2);  // all-wheel drive: two velocity actuators
+}
+
+TEST_F(MujocoCommandsTest, CrosscheckExitsZeroAndWritesBothVerdicts) {
+  const fs::path json = dir_ / "c.json", xml = dir_ / "c.xml";
+  const CliRun r = Run("crosscheck '" + Example("thesis_final.toml") + "' --duration 1.2 --json '" + json.string() +
+                       "' --mjcf '" + xml.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("stepsynth (rigid)"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["kind"], "crosscheck");
+  EXPECT_TRUE(j["rigid"].contains("outcome"));
+  EXPECT_TRUE(j["mujoco"]["events"].contains("front_liftoff"));
+  EXPECT_TRUE(fs::exists(xml));
+  EXPECT_EQ(Run("crosscheck '" + Example("thesis_final.toml") + "' --duration -1").exit_code, 2);
+}
+
+}  // namespace

@@ -1,0 +1,62 @@
+// mujoco/mujoco_run: MuJoCo's run of the thesis robot's wheelie on flat
+// ground agrees with the rigid model (issue 9: 1.5 deg in peak pitch, 30 ms
+// in its time), and a steady cruise stays down and on its speed.
+#include "mujoco/mujoco_run.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "core/scenario_toml.hpp"
+#include "mujoco/crosscheck.hpp"
+
+namespace stepsynth::mujoco {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// examples/thesis_final.toml (the thesis profile) on flat ground.
+Scenario FlatThesisFinal(double duration_s) {
+  Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/thesis_final.toml");
+  s.step.height_m = 0.0;
+  s.simulation.duration_s = duration_s;
+  return s;
+}
+
+TEST(MujocoRun, ThesisWheelieOnFlatGroundAgreesWithTheRigidModel) {
+  const Scenario s = FlatThesisFinal(1.0);  // the wheelie peaks at about 0.7 s
+  const Result rigid = Simulate(s);
+  const MujocoRun mj = RunMujoco(s);
+  EXPECT_EQ(mj.warnings, 0) << mj.warning_summary;
+  ASSERT_GT(rigid.peaks.theta_max_rad, 10.0 * kDeg);  // a real wheelie, not a twitch
+  EXPECT_NEAR(mj.peaks.theta_max_rad, rigid.peaks.theta_max_rad, 1.5 * kDeg);
+  EXPECT_NEAR(mj.peaks.theta_max_time_s, rigid.peaks.theta_max_time_s, 0.030);
+  ASSERT_TRUE(mj.events.front_liftoff_s.has_value());
+  // Lift-off: the rigid model's is an exact event; MuJoCo's waits for the tyre force to vanish.
+  const ClimbEventTimes rigid_events = RigidEventTimes(rigid);
+  ASSERT_TRUE(rigid_events.front_liftoff_s.has_value());
+  EXPECT_NEAR(*mj.events.front_liftoff_s, *rigid_events.front_liftoff_s, 0.030);
+}
+
+TEST(MujocoRun, SteadyCruiseStaysDownAtItsSpeed) {
+  Scenario s = FlatThesisFinal(0.5);
+  s.profile = AccelerationProfile({{0.0, 0.0}});
+  const MujocoRun mj = RunMujoco(s);
+  EXPECT_EQ(mj.outcome, Outcome::kStalled);  // flat ground: nothing to climb
+  EXPECT_FALSE(mj.events.front_liftoff_s.has_value());
+  EXPECT_FALSE(mj.events.rear_liftoff_s.has_value());
+  EXPECT_LT(std::abs(mj.peaks.theta_max_rad), 0.2 * kDeg);
+  ASSERT_FALSE(mj.trajectory.empty());
+  EXPECT_NEAR(mj.trajectory.back().speed_mps, s.start_speed_mps, 0.01 * s.start_speed_mps);
+}
+
+TEST(MujocoRun, PinnedFixtureIsRefused) {
+  MujocoRunOptions o;
+  o.mjcf.pin_rear_axle = true;
+  EXPECT_THROW(RunMujoco(FlatThesisFinal(0.1), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stepsynth::mujoco
