@@ -177,7 +177,10 @@ void Classify(const Scenario& s, const MujocoRunOptions& o, const State& st, con
   const bool rear_top = on_top(st.rear_x, st.rear_z);
   const bool at_rest = std::abs(st.theta) < o.rest_theta_rad && std::abs(st.theta_dot) < o.rest_theta_dot_radps &&
                        std::abs(st.delta_dot) < o.rest_delta_dot_mps;
-  if (front_top && rear_top) {
+  if (!(s.step.height_m > 0.0)) {
+    run.outcome = Outcome::kTimeout;  // as the rigid model: nothing to climb, nothing failed
+    run.message = "flat ground: the run ended without climbing or failing";
+  } else if (front_top && rear_top) {
     run.outcome = at_rest ? Outcome::kClimbed : Outcome::kTimeout;
     run.message = at_rest ? "both axles on the top and at rest at the end"
                           : fmt::format("both axles on the top but still moving at the end (theta {:.2f} deg, "
@@ -192,7 +195,7 @@ void Classify(const Scenario& s, const MujocoRunOptions& o, const State& st, con
       run.message = "the front tyre met the riser or corner from below and never got onto the top";
     } else {
       run.outcome = Outcome::kStalled;
-      run.message = s.step.height_m > 0.0 ? "the front never reached the step" : "flat ground: no step to climb";
+      run.message = "the front never reached the step";
     }
   } else if (tr.rear_hit_riser) {
     run.outcome = Outcome::kRearBlocked;

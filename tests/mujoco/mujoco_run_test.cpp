@@ -30,6 +30,7 @@ TEST(MujocoRun, ThesisWheelieOnFlatGroundAgreesWithTheRigidModel) {
   const Result rigid = Simulate(s);
   const MujocoRun mj = RunMujoco(s);
   EXPECT_EQ(mj.warnings, 0) << mj.warning_summary;
+  EXPECT_EQ(mj.outcome, rigid.outcome);
   ASSERT_GT(rigid.peaks.theta_max_rad, 10.0 * kDeg);  // a real wheelie, not a twitch
   EXPECT_NEAR(mj.peaks.theta_max_rad, rigid.peaks.theta_max_rad, 1.5 * kDeg);
   EXPECT_NEAR(mj.peaks.theta_max_time_s, rigid.peaks.theta_max_time_s, 0.030);
@@ -44,7 +45,7 @@ TEST(MujocoRun, SteadyCruiseStaysDownAtItsSpeed) {
   Scenario s = FlatThesisFinal(0.5);
   s.profile = AccelerationProfile({{0.0, 0.0}});
   const MujocoRun mj = RunMujoco(s);
-  EXPECT_EQ(mj.outcome, Outcome::kStalled);  // flat ground: nothing to climb
+  EXPECT_EQ(mj.outcome, Outcome::kTimeout);  // flat ground: nothing to climb, as the rigid model says
   EXPECT_FALSE(mj.events.front_liftoff_s.has_value());
   EXPECT_FALSE(mj.events.rear_liftoff_s.has_value());
   EXPECT_LT(std::abs(mj.peaks.theta_max_rad), 0.2 * kDeg);
