@@ -79,7 +79,8 @@ Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& optio
 std::string CrosscheckTable(const Crosscheck& c) {
   const Result& r = c.rigid;
   const MujocoRun& j = c.mujoco;
-  std::string out = fmt::format("{:<24} {:<22} {:<22}\n", "", "stepsynth (rigid)", "MuJoCo");
+  const std::string ours = fmt::format("stepsynth ({})", ToString(c.scenario.simulation.model));
+  std::string out = fmt::format("{:<24} {:<22} {:<22}\n", "", ours, "MuJoCo");
   auto row = [&](const char* name, const std::string& a, const std::string& b) {
     out += fmt::format("{:<24} {:<22} {:<22}\n", name, a, b);
   };
@@ -129,6 +130,7 @@ nlohmann::json CrosscheckToJson(const Crosscheck& c) {
   return {{"kind", "crosscheck"},
           {"scenario_name", c.scenario.name},
           {"same_outcome", c.SameOutcome()},
+          {"stepsynth_model", ToString(c.scenario.simulation.model)},
           {"rigid", VerdictJson(r.outcome, r.message, r.end_time_s, c.rigid_events, r.peaks, r.margins)},
           {"mujoco", std::move(mujoco)},
           {"scenario", ScenarioToJson(c.scenario)}};

@@ -30,7 +30,8 @@ ClimbEventTimes RigidEventTimes(const Result& result);
 /// The two verdicts as a table of rows "quantity | stepsynth | MuJoCo".
 std::string CrosscheckTable(const Crosscheck& c);
 
-/// {"scenario_name", "same_outcome", "rigid": {...}, "mujoco": {...}}; SI,
+/// {"kind": "crosscheck", "scenario_name", "same_outcome", "stepsynth_model",
+/// "rigid": {...} (stepsynth's run, of simulation.model), "mujoco": {...}, "scenario"}; SI,
 /// radians; an event that did not happen and a non-finite number are null.
 nlohmann::json CrosscheckToJson(const Crosscheck& c);
 

@@ -19,7 +19,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Addresses of what the runner reads and writes in the exported model.
 struct Ids {
-  int x_q, z_q, pitch_q, pitch_v, rear_spin_v, front_spin_v;
+  int x_q, x_v, pitch_q, pitch_v, rear_spin_v, front_spin_v;
   int slider_q = -1, slider_v = -1;
   int rear_body, front_body, rear_tyre, front_tyre, floor, step = -1;
   int rear_act = -1, front_act = -1;
@@ -31,7 +31,7 @@ Ids FindIds(const MujocoModel& mj, const Scenario& s) {
   auto dof = [&](const char* j) { return m->jnt_dofadr[mj.Id(mjOBJ_JOINT, j)]; };
   Ids ids{};
   ids.x_q = qpos(names::kJointX);
-  ids.z_q = qpos(names::kJointZ);
+  ids.x_v = dof(names::kJointX);
   ids.pitch_q = qpos(names::kJointPitch);
   ids.pitch_v = dof(names::kJointPitch);
   ids.rear_spin_v = dof(names::kJointRearSpin);
@@ -113,7 +113,7 @@ State ReadState(const mjData* d, const Ids& ids) {
   s.x = d->qpos[ids.x_q];
   s.theta = d->qpos[ids.pitch_q];
   s.theta_dot = d->qvel[ids.pitch_v];
-  s.speed = d->qvel[ids.x_q];  // slide x: qpos and dof addresses coincide (the first joint)
+  s.speed = d->qvel[ids.x_v];
   if (ids.slider_q >= 0) {
     s.delta = -d->qpos[ids.slider_q];
     s.delta_dot = -d->qvel[ids.slider_v];
