@@ -44,5 +44,9 @@ Command AddPlotCommand(CLI::App& parent);
 Command AddRobustnessCommand(CLI::App& parent);
 /// `stepsynth merge SHARDS... --json F` (cli/merge_command.cpp).
 Command AddMergeCommand(CLI::App& parent);
+/// `stepsynth export-mjcf SCENARIO.toml -o model.xml` (cli/export_mjcf_command.cpp).
+Command AddExportMjcfCommand(CLI::App& parent);
+/// `stepsynth crosscheck SCENARIO.toml` (cli/crosscheck_command.cpp).
+Command AddCrosscheckCommand(CLI::App& parent);
 
 }  // namespace stepsynth::cli

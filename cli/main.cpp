@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
       AddPlotCommand(app),
       AddRobustnessCommand(app),
       AddMergeCommand(app),
+      AddExportMjcfCommand(app),
+      AddCrosscheckCommand(app),
   };
 
   try {
