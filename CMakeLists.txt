@@ -70,6 +70,9 @@ add_library(stepsynth_optimize
   optimize/finite_difference.cpp
   optimize/nlopt_backend.cpp
   optimize/ipopt_backend.cpp
+  optimize/sobol.cpp
+  optimize/differential_evolution.cpp
+  optimize/local_polish.cpp
 )
 target_include_directories(stepsynth_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET NLopt::nlopt)
@@ -88,6 +91,10 @@ add_library(stepsynth_problems
   problems/climb_problem.cpp
   problems/problem_spec.cpp
   problems/questions.cpp
+  problems/progress.cpp
+  problems/synthesis.cpp
+  problems/thesis_procedure.cpp
+  problems/method_designs.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)

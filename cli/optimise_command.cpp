@@ -31,14 +31,14 @@ void WriteOutput(const std::string& path, const std::string& content) {
 
 struct OptimiseArgs {
   problems::Question question = problems::Question::kShortestSlider;
-  std::string problem_path, json_path, scenario_out, report_path, sweep, backend, algorithm;
+  std::string problem_path, json_path, scenario_out, report_path, sweep, backend, algorithm, strategy;
   int max_evaluations = 0, starts = 0, threads = -1;
   unsigned seed = 0;
   double max_time = 0.0;
   bool quiet = false;
   CLI::Option *json = nullptr, *scenario = nullptr, *report = nullptr, *sweep_opt = nullptr, *backend_opt = nullptr,
               *algorithm_opt = nullptr, *evals_opt = nullptr, *starts_opt = nullptr, *threads_opt = nullptr,
-              *seed_opt = nullptr, *time_opt = nullptr;
+              *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr;
 };
 
 nlohmann::json OptimiseReportPayload(const problems::Answer& a) {
@@ -67,6 +67,10 @@ int RunOptimise(const OptimiseArgs& a) {
     throw InputError(e.what());
   }
   optimize::Options& o = spec.solver;
+  // --backend / --algorithm name the backend strategy's solver: giving one selects it.
+  if (a.backend_opt->count() || a.algorithm_opt->count()) spec.strategy = problems::Strategy::kBackend;
+  if (a.strategy_opt->count())
+    spec.strategy = a.strategy == "backend" ? problems::Strategy::kBackend : problems::Strategy::kSynthesis;
   if (a.backend_opt->count()) o.backend = a.backend == "ipopt" ? optimize::Backend::kIpopt : optimize::Backend::kNlopt;
   if (a.algorithm_opt->count()) o.algorithm = a.algorithm;
   if (a.evals_opt->count()) o.max_evaluations = a.max_evaluations;
@@ -139,9 +143,10 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.scenario = sub->add_option("--scenario-out", a.scenario_out, "Write the optimum as a scenario TOML `stepsynth simulate` accepts")->type_name("FILE");
   a.report = sub->add_option("--report", a.report_path, "Write a self-contained HTML report")->type_name("FILE");
   a.sweep_opt = sub->add_option("--sweep", a.sweep, "Frontier over the step height: step.height=FROM:TO:STEP (units allowed, e.g. 1.5in:3.5in:0.25in)")->type_name("SPEC");
+  a.strategy_opt = sub->add_option("--strategy", a.strategy, "synthesis (default) | backend: the NLopt/Ipopt back-end alone (overrides solver.strategy)")->check(CLI::IsMember({"synthesis", "backend"}));
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
-  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget per start");
+  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)");
   a.starts_opt = sub->add_option("--starts", a.starts, "Multi-start count");
   a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores");
   a.seed_opt = sub->add_option("--seed", a.seed, "Random seed");

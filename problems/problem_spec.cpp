@@ -14,6 +14,7 @@
 namespace stepsynth::problems {
 
 const char* ToString(Question q) { return q == Question::kShortestSlider ? "shortest-slider" : "min-accel"; }
+const char* ToString(Strategy s) { return s == Strategy::kSynthesis ? "synthesis" : "backend"; }
 
 namespace {
 
@@ -173,7 +174,11 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
   optimize::Options& o = spec.solver;
   if (const toml::table* t = root["solver"].as_table()) {
     CheckKeys(*t, "solver", {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts",
-                             "seed", "threads", "xtol_rel", "ipopt_max_iterations"}, source);
+                             "seed", "threads", "xtol_rel", "ipopt_max_iterations", "strategy"}, source);
+    const std::string strategy = (*t)["strategy"].value_or(std::string("synthesis"));
+    if (strategy == "synthesis") spec.strategy = Strategy::kSynthesis;
+    else if (strategy == "backend") spec.strategy = Strategy::kBackend;
+    else Fail(source, "solver.strategy", "\"" + strategy + "\": allowed: synthesis, backend");
     const std::string backend = (*t)["backend"].value_or(std::string("nlopt"));
     if (backend == "nlopt") o.backend = optimize::Backend::kNlopt;
     else if (backend == "ipopt") o.backend = optimize::Backend::kIpopt;

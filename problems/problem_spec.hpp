@@ -11,11 +11,17 @@
 #include "optimize/solver.hpp"
 #include "problems/climb_problem.hpp"
 #include "problems/design_space.hpp"
+#include "problems/synthesis.hpp"
 
 namespace stepsynth::problems {
 
 enum class Question { kShortestSlider, kMinAccel };
 const char* ToString(Question q);
+
+/// solver.strategy: "synthesis" (problems/synthesis.hpp, the default) or
+/// "backend" (optimize::Solve with solver.backend / solver.algorithm, kept for comparison).
+enum class Strategy { kSynthesis, kBackend };
+const char* ToString(Strategy s);
 
 struct ProblemSpec {
   std::string name;
@@ -26,6 +32,9 @@ struct ProblemSpec {
   Requirements requirements;
   Objective objective = Objective::kSliderHeight;
   optimize::Options solver;
+  Strategy strategy = Strategy::kSynthesis;
+  SynthesisOptions synthesis;
+  std::vector<std::vector<double>> seeds;  ///< synthesis: extra start points (SI, the free variables), e.g. a continuation's last answer
 
   DesignSpace Space() const { return DesignSpace(base, parameters, RailRule{requirements.rail_length_m}); }
 };

@@ -13,6 +13,8 @@
 #include "core/scenario_json.hpp"
 #include "core/scenario_toml.hpp"
 #include "core/units.hpp"
+#include "problems/method_designs.hpp"
+#include "problems/progress.hpp"
 
 namespace stepsynth::problems {
 
@@ -41,7 +43,8 @@ Answer SolveProblem(const ProblemSpec& spec) {
   Answer a;
   a.spec = spec;
   const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
-  a.summary = optimize::Solve(spec.solver, problem);
+  a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
+                                                    : optimize::Solve(spec.solver, problem);
   if (a.summary.x.empty()) {
     a.verdict = "the solver returned no point: " + a.summary.message;
     a.best = spec.base;
@@ -61,7 +64,7 @@ Answer SolveProblem(const ProblemSpec& spec) {
     for (size_t i = 0; i < a.summary.constraints.size(); ++i)
       if (a.summary.constraint_names[i] == a.summary.worst_constraint_name) worst = a.summary.constraints[i];
     std::string stages;
-    for (const std::string& st : ClimbStagesReached(a.result)) stages += (stages.empty() ? "" : ", ") + st;
+    for (const std::string& st : ClimbStageNames(a.result, a.best)) stages += (stages.empty() ? "" : ", ") + st;
     a.verdict = fmt::format(
         "no design within the bounds met every requirement: at the best point found ({}) the constraint {} is "
         "violated by {:.4g} (normalised; see the constraint list); that run ended {} having reached: {}",
@@ -185,7 +188,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
              {{"climb_margin", req.climb_margin_m}, {"accel_limit", req.accel_limit_mps2},
               {"brake_limit", req.brake_limit_mps2}, {"rail_length", req.rail_length_m}, {"traction", req.traction}}},
             {"solver",
-             {{"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
+             {{"strategy", ToString(a.spec.strategy)},
+              {"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
               {"local_algorithm", o.local_algorithm}, {"polish", o.polish}, {"max_evaluations", o.max_evaluations},
               {"max_time", o.max_time_s}, {"starts", o.starts}, {"seed", o.seed}, {"threads", o.threads}}}}},
           {"scenario", ScenarioToJson(a.best)},
@@ -286,9 +290,23 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
     const std::string where = fmt::format("{}: design[{}]", designs_path, index);
     if (!t) throw std::invalid_argument(where + ": expected a table");
     for (const auto& [k, v] : *t)
-      if (k.str() != "name" && k.str() != "scenario" && k.str() != "hand_tuned" && k.str() != "accel_limit")
-        throw std::invalid_argument(fmt::format("{}.{}: unknown key; allowed: name, scenario, hand_tuned, accel_limit", where, k.str()));
+      if (k.str() != "name" && k.str() != "scenario" && k.str() != "hand_tuned" && k.str() != "accel_limit" &&
+          k.str() != "thesis_procedure" && k.str() != "synthesis")
+        throw std::invalid_argument(fmt::format(
+            "{}.{}: unknown key; allowed: name, scenario, hand_tuned, accel_limit, thesis_procedure, synthesis", where, k.str()));
     ComparedDesign d;
+    if (const char* method = t->contains("thesis_procedure") ? "thesis_procedure" : t->contains("synthesis") ? "synthesis" : nullptr) {
+      const auto problem = (*t)[method].value<std::string>();
+      if (!problem || t->contains("scenario") || t->contains("hand_tuned") || (t->contains("thesis_procedure") && t->contains("synthesis")))
+        throw std::invalid_argument(where + ": give exactly one of scenario, hand_tuned, thesis_procedure or synthesis (a file)");
+      const MethodDesign m = DesignByMethod(method, dir / *problem);
+      d.scenario = m.scenario;
+      d.source = m.source;
+      d.simulations = m.simulations;
+      d.name = (*t)["name"].value_or(d.scenario.name);
+      out.push_back(std::move(d));  // the method ran on the problem's own step: common.step_height does not apply
+      continue;
+    }
     const auto scen = (*t)["scenario"].value<std::string>();
     const auto hand = (*t)["hand_tuned"].value<std::string>();
     if (scen.has_value() == hand.has_value()) throw std::invalid_argument(where + ": give exactly one of scenario = FILE or hand_tuned = FILE");
@@ -313,17 +331,18 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
 }
 
 std::string CompareTable(const std::vector<ComparedDesign>& designs) {
-  std::string out = fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s}\n", "design",
-                                "outcome", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction");
-  out += fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s}\n", "", "", "", "", "",
-                     "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "");
+  std::string out = fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "design",
+                                "outcome", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
+  out += fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "", "", "", "", "",
+                     "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "", "");
   for (const ComparedDesign& d : designs) {
     const Margins& m = d.result.margins;
-    out += fmt::format("{:34.34s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f}\n", d.name,
+    out += fmt::format("{:34.34s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f} {:>6s}\n", d.name,
                        ToString(d.result.outcome), d.scenario.slider.height_m / 0.0254,
                        d.scenario.slider.mass_kg / 0.45359237, d.scenario.slider.stiffness_npm,
                        d.scenario.profile.PeakAbsAcceleration(), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
-                       m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin);
+                       m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin,
+                       d.simulations > 0 ? std::to_string(d.simulations) : "-");
   }
   return out;
 }
@@ -337,6 +356,7 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"slider_mass", d.scenario.slider.mass_kg},
                    {"stiffness", d.scenario.slider.stiffness_npm},
                    {"peak_accel", d.scenario.profile.PeakAbsAcceleration()},
+                   {"simulations", d.simulations},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }
   return {{"designs", arr}};

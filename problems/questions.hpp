@@ -24,6 +24,7 @@ struct Answer {
   Result verification;         ///< at tolerances 100x tighter
   bool verified = false;       ///< the verification climbs with every requirement met
   std::string verdict;         ///< one sentence: what was found, or which constraint could not be met and by how much
+  SynthesisTrace synthesis;    ///< the synthesis strategy's phases and first feasible design (empty for the backend strategy)
 
   std::string Report() const;
 };
@@ -59,6 +60,7 @@ struct ComparedDesign {
   std::string source;          ///< file, or "hand-tuned from FILE"
   Scenario scenario;
   Result result;
+  int simulations = 0;         ///< spent finding the design (thesis_procedure / synthesis entries; 0 for a given one)
 };
 std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path);
 std::string CompareTable(const std::vector<ComparedDesign>& designs);

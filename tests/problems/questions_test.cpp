@@ -33,6 +33,7 @@ ProblemSpec HeightGapSlice() {
   spec.requirements = ClimberLimits();
   spec.objective = Objective::kSliderHeight;
   spec.solver.progress = false;
+  spec.strategy = Strategy::kBackend;  // these tests are of the back-ends; tests/problems/synthesis_test.cpp of the default
   return spec;
 }
 

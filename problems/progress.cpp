@@ -1,0 +1,159 @@
+#include "problems/progress.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "core/units.hpp"
+
+namespace stepsynth::problems {
+
+const char* ToString(ClimbStage stage) {
+  switch (stage) {
+    case ClimbStage::kNone: return "no stage of the climb";
+    case ClimbStage::kFrontLifts: return "front lifts";
+    case ClimbStage::kFrontOverRiser: return "front over the riser";
+    case ClimbStage::kFrontOnTop: return "front on the top";
+    case ClimbStage::kRearUnloads: return "rear unloads";
+    case ClimbStage::kRearLifts: return "rear lifts";
+    case ClimbStage::kRearOverCorner: return "rear over the corner";
+    case ClimbStage::kRearOnTop: return "rear on the top";
+    case ClimbStage::kAtRest: return "at rest on the top";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kMaxFraction = 0.999;          // keeps P below the next integer
+constexpr double kClearanceScale_m = 0.005;     // a clearance of 5 mm is "most of the way"
+constexpr double kNever = std::numeric_limits<double>::infinity();
+
+/// The only place that reads event kinds (they become an enum later): the
+/// milestone an event marks, if any.
+std::optional<ClimbStage> MilestoneOfEvent(const Event& e) {
+  const std::string& k = e.kind;
+  if (k == "front_liftoff") return ClimbStage::kFrontLifts;
+  if (k == "front_over_riser") return ClimbStage::kFrontOverRiser;
+  if (k == "front_landing_top") return ClimbStage::kFrontOnTop;
+  if (k == "rear_liftoff") return ClimbStage::kRearUnloads;
+  if (k == "rear_over_riser") return ClimbStage::kRearOverCorner;
+  if (k == "rear_landing_top") return ClimbStage::kRearOnTop;
+  return std::nullopt;
+}
+
+/// First time >= after at which an event marks `stage`; kNever if none.
+double FirstEventTime(const Result& r, ClimbStage stage, double after) {
+  for (const Event& e : r.events)
+    if (e.t_s >= after && MilestoneOfEvent(e) == stage) return e.t_s;
+  return kNever;
+}
+
+double Clamp01(double f) { return std::isfinite(f) ? std::clamp(f, 0.0, kMaxFraction) : 0.0; }
+double Squash(double clearance_m) {
+  return std::isfinite(clearance_m) ? Clamp01(0.5 + 0.5 * std::tanh(clearance_m / kClearanceScale_m)) : 0.0;
+}
+
+/// Rear axle height above its first sample; the first sample time at or after
+/// `after` when it reached `rise_m`, kNever if never.
+double RearRiseTime(const Result& r, double after, double rise_m) {
+  if (r.trajectory.empty()) return kNever;
+  const double z0 = r.trajectory.front().z_m;
+  for (const Sample& s : r.trajectory)
+    if (s.t_s >= after && s.z_m - z0 >= rise_m) return s.t_s;
+  return kNever;
+}
+
+/// 1 - (least load from `after` on) / (load at `after`): how far a wheel unloaded.
+template <typename Load>
+double Unloading(const Result& r, double after, double fallback_ref_n, Load load) {
+  double ref = NAN, least = kNever;
+  for (const Sample& s : r.trajectory) {
+    if (s.t_s < after) continue;
+    if (std::isnan(ref)) ref = load(s);
+    least = std::min(least, load(s));
+  }
+  if (std::isnan(ref)) return 0.0;
+  if (!(ref > 0.0)) ref = fallback_ref_n;
+  return Clamp01(1.0 - least / ref);
+}
+
+/// The continuation inside the stage after `reached` (times[k]: when milestone k happened).
+double Fraction(const Result& r, const Scenario& sc, ClimbStage reached, const std::array<double, kClimbStages + 1>& t) {
+  const double H = sc.step.height_m, L = sc.robot.wheelbase_m;
+  const double weight_n = (sc.robot.mass_kg + sc.slider.mass_kg) * kStandardGravity;
+  switch (reached) {
+    case ClimbStage::kNone:  // the front wheel unloads before it lifts
+      return Unloading(r, 0.0, 0.5 * weight_n, [](const Sample& s) { return s.front_load_n; });
+    case ClimbStage::kFrontLifts: {  // pitch gained against the pitch that lifts the front wheel by H
+      const double needed = std::asin(std::clamp(H / L, 0.05, 0.99));
+      return Clamp01(r.peaks.theta_max_rad / needed);
+    }
+    case ClimbStage::kFrontOverRiser: return Squash(r.margins.front_clearance_m);
+    case ClimbStage::kFrontOnTop:
+      return Unloading(r, t[3], 0.5 * weight_n, [](const Sample& s) { return s.rear_load_n; });
+    case ClimbStage::kRearUnloads: {
+      if (r.trajectory.empty() || !(H > 0)) return 0.0;
+      const double z0 = r.trajectory.front().z_m;
+      double rise = 0.0;
+      for (const Sample& s : r.trajectory)
+        if (s.t_s >= t[4]) rise = std::max(rise, s.z_m - z0);
+      return Clamp01(rise / H);
+    }
+    case ClimbStage::kRearLifts:
+    case ClimbStage::kRearOverCorner: return Squash(r.margins.rear_clearance_m);
+    case ClimbStage::kRearOnTop: {
+      const double settle = std::max(sc.simulation.settle_time_s, 1e-3);
+      return Clamp01((r.end_time_s - t[7]) / settle);
+    }
+    case ClimbStage::kAtRest: return 0.0;
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+ClimbProgressParts MeasureClimbProgress(const Result& r, const Scenario& sc) {
+  ClimbProgressParts p;
+  if (r.Climbed()) {
+    p.stage = ClimbStage::kAtRest;
+    p.value = kClimbStages;
+    return p;
+  }
+  // t[k]: when milestone k happened (in order), kNever once one is missing.
+  std::array<double, kClimbStages + 1> t;
+  t.fill(kNever);
+  t[0] = 0.0;
+  int k = 0;
+  for (int next = 1; next < kClimbStages; ++next) {
+    const auto stage = static_cast<ClimbStage>(next);
+    double when = kNever;
+    if (stage == ClimbStage::kRearLifts) {
+      when = RearRiseTime(r, t[next - 1], sc.step.height_m);
+      // Without samples the rise is seen only through the rear crossing the riser.
+      if (r.trajectory.empty()) when = FirstEventTime(r, ClimbStage::kRearOverCorner, t[next - 1]);
+    } else if (stage == ClimbStage::kRearOverCorner) {
+      when = FirstEventTime(r, stage, t[next - 2]);  // the crossing may come a sample before the rise is seen
+    } else {
+      when = FirstEventTime(r, stage, t[next - 1]);
+    }
+    if (when == kNever) break;
+    t[next] = std::max(when, t[next - 1]);
+    k = next;
+  }
+  p.stage = static_cast<ClimbStage>(k);
+  p.fraction = Fraction(r, sc, p.stage, t);
+  p.value = k + p.fraction;
+  return p;
+}
+
+std::vector<std::string> ClimbStageNames(const Result& r, const Scenario& sc) {
+  std::vector<std::string> names;
+  const int reached = static_cast<int>(MeasureClimbProgress(r, sc).stage);
+  for (int k = 1; k <= reached; ++k) names.emplace_back(ToString(static_cast<ClimbStage>(k)));
+  return names;
+}
+
+}  // namespace stepsynth::problems

@@ -1,0 +1,290 @@
+#include "problems/synthesis.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+#include <fmt/format.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "optimize/evaluator.hpp"
+#include "optimize/local_polish.hpp"
+#include "optimize/sobol.hpp"
+#include "optimize/stop.hpp"
+#include "optimize/thread_pool.hpp"
+#include "problems/progress.hpp"
+#include "problems/questions.hpp"
+
+namespace stepsynth::problems {
+
+optimize::Evaluation SynthesisProblem::Evaluate(const std::vector<double>& x) const {
+  try {
+    const Scenario sc = climb_.space().Apply(x);
+    Validate(sc);
+    const Result r = Simulate(sc);
+    optimize::Evaluation e = climb_.Assess(x, r);
+    if (e.ok && !e.constraints.empty()) e.constraints[0] = ClimbProgress(r, sc) - kClimbStages;
+    if (e.ok) e.message += fmt::format(" (progress {:.3f})", ClimbProgress(r, sc));
+    return e;
+  } catch (const std::exception& ex) {
+    optimize::Evaluation e;
+    e.ok = false;
+    e.objective = climb_.ObjectiveAt(x);
+    e.message = ex.what();
+    return e;
+  }
+}
+
+namespace {
+
+using optimize::PointPtr;
+
+bool ByMerit(const PointPtr& a, const PointPtr& b) { return a && (!b || optimize::Better(*a, *b)); }
+
+int AutoSobolPoints(const SynthesisOptions& o, int n) {
+  if (o.sobol_points > 0) return o.sobol_points;
+  return static_cast<int>(std::bit_ceil(static_cast<unsigned>(std::clamp(32 * n, 128, 1024))));
+}
+int AutoPopulation(const SynthesisOptions& o, int n) { return o.population > 0 ? o.population : std::clamp(5 * n, 20, 60); }
+
+/// Sobol points mapped into the box, after the seeds.
+std::vector<std::vector<double>> DesignOfExperiments(const std::vector<optimize::Variable>& vars, int count,
+                                                     unsigned seed, std::vector<std::vector<double>> points) {
+  const int n = static_cast<int>(vars.size());
+  optimize::ScrambledSobol sobol(std::min(n, optimize::ScrambledSobol::kMaxDimensions), seed + 1);
+  std::mt19937 extra(seed);  // dimensions beyond the Sobol table: plain uniform draws
+  for (int k = 0; k < count; ++k) {
+    const std::vector<double> u = sobol.Next();
+    std::vector<double> x(vars.size());
+    for (int j = 0; j < n; ++j) {
+      const double t = j < sobol.dimensions() ? u[static_cast<std::size_t>(j)]
+                                              : std::uniform_real_distribution<double>(0.0, 1.0)(extra);
+      x[static_cast<std::size_t>(j)] = vars[j].lower + t * (vars[j].upper - vars[j].lower);
+    }
+    points.push_back(std::move(x));
+  }
+  return points;
+}
+
+/// Up to `count` points from `ranked` (best first) at least `spacing` apart
+/// in the unit cube.
+std::vector<PointPtr> Distinct(const std::vector<PointPtr>& ranked, const std::vector<optimize::Variable>& vars,
+                               int count, double spacing) {
+  std::vector<PointPtr> out;
+  for (const PointPtr& p : ranked) {
+    if (!p || !p->ok || static_cast<int>(out.size()) >= count) continue;
+    bool far = true;
+    for (const PointPtr& q : out) {
+      double d2 = 0.0;
+      for (std::size_t j = 0; j < vars.size(); ++j) {
+        const double d = (p->x[j] - q->x[j]) / (vars[j].upper - vars[j].lower);
+        d2 += d * d;
+      }
+      far = far && std::sqrt(d2) > spacing;
+    }
+    if (far) out.push_back(p);
+  }
+  return out;
+}
+
+/// Notes the first feasible point of the run.
+void NoteFeasible(const optimize::Evaluator& ev, SynthesisTrace& trace, const optimize::Options& o) {
+  const PointPtr best = ev.best();
+  if (trace.first_feasible_evaluation > 0 || !best || !best->feasible) return;
+  trace.first_feasible_evaluation = best->evaluation_index;
+  trace.first_feasible_time_s = ev.ElapsedSeconds();
+  if (o.progress)
+    std::fputs(fmt::format("[synthesis] first feasible design at evaluation {} ({:.2f} s)\n", best->evaluation_index,
+                           trace.first_feasible_time_s).c_str(), stderr);
+}
+
+void Phase(SynthesisTrace& trace, const optimize::Options& o, const std::string& line) {
+  trace.phases += line + "\n";
+  if (o.progress) std::fputs(("[synthesis] " + line + "\n").c_str(), stderr);
+}
+
+}  // namespace
+
+namespace {
+
+struct Run {
+  optimize::Evaluator& ev;
+  const optimize::Options& options;
+  const SynthesisOptions& tuning;
+  SynthesisTrace& trace;
+  optimize::StopReason stop = optimize::StopReason::kNone;
+};
+
+/// Phases 1 and 2: the design of experiments, then differential evolution.
+std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double>>& seeds, int budget) {
+  optimize::Evaluator& ev = run.ev;
+  optimize::StartContext ctx;
+  ctx.limit = budget;
+  const int n = ev.n();
+  std::vector<std::vector<double>> starts = seeds;
+  std::vector<double> x0;
+  for (const auto& v : ev.variables()) x0.push_back(v.initial);
+  starts.push_back(x0);
+  const int sobol = std::min(AutoSobolPoints(run.tuning, n), std::max(4, budget / 3));
+  run.trace.sobol_points = sobol;
+  const std::vector<PointPtr> sample = ev.EvaluateMany(DesignOfExperiments(ev.variables(), sobol, run.options.seed, starts), ctx);
+  NoteFeasible(ev, run.trace, run.options);
+  std::vector<PointPtr> ranked = sample;
+  ranked.erase(std::remove(ranked.begin(), ranked.end(), nullptr), ranked.end());
+  std::sort(ranked.begin(), ranked.end(), ByMerit);
+  ranked.erase(std::unique(ranked.begin(), ranked.end()), ranked.end());
+  const PointPtr sbest = ranked.empty() ? nullptr : ranked.front();
+  Phase(run.trace, run.options,
+        fmt::format("design of experiments: {} scrambled Sobol points + {} seed(s); best {} (worst constraint {:.4g})",
+                    sobol, starts.size(), sbest && sbest->feasible ? "feasible" : "infeasible",
+                    sbest ? sbest->worst_constraint : NAN));
+  const int population = std::min<int>(AutoPopulation(run.tuning, n), static_cast<int>(ranked.size()));
+  if (population < 4 || ctx.stop != optimize::StopReason::kNone) {
+    run.stop = ctx.stop;
+    return ranked;
+  }
+  ranked.resize(static_cast<std::size_t>(population));
+  optimize::DeOptions de = run.tuning.de;
+  de.seed = run.options.seed;
+  const optimize::DeResult r = optimize::RunDifferentialEvolution(ev, ctx, ranked, de);
+  run.trace.generations = r.generations;
+  run.stop = r.stop == optimize::StopReason::kMaxEvaluations ? optimize::StopReason::kNone : r.stop;
+  NoteFeasible(ev, run.trace, run.options);
+  const PointPtr best = r.population.front();
+  Phase(run.trace, run.options,
+        fmt::format("differential evolution: population {}, {} generations, {}; best {} objective {:.6g} "
+                    "(worst constraint {:.4g})", population, r.generations,
+                    r.stop == optimize::StopReason::kNone ? "stalled" : "budget reached",
+                    best->feasible ? "feasible" : "infeasible", best->evaluation.objective, best->worst_constraint));
+  return r.population;
+}
+
+/// Phase 3: COBYLA from several distinct points of the population.
+std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& population, int budget) {
+  std::vector<PointPtr> ranked = population;
+  std::sort(ranked.begin(), ranked.end(), ByMerit);
+  const std::vector<PointPtr> from = Distinct(ranked, run.ev.variables(), run.tuning.polish_starts, 0.02);
+  std::vector<PointPtr> out;
+  optimize::PolishOptions po;
+  po.algorithm = run.options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA";
+  po.initial_step = run.tuning.polish_step;
+  int left = budget;
+  for (std::size_t k = 0; k < from.size() && left > 0 && run.stop == optimize::StopReason::kNone; ++k) {
+    optimize::StartContext ctx;
+    ctx.index = static_cast<int>(k) + 1;
+    ctx.limit = left / static_cast<int>(from.size() - k);
+    ctx.best = from[k];
+    const optimize::PolishOutcome p = optimize::Polish(run.ev, ctx, from[k]->x, po);
+    left -= ctx.used;
+    ++run.trace.polishes;
+    if (ctx.stop == optimize::StopReason::kInterrupted || ctx.stop == optimize::StopReason::kMaxTime) run.stop = ctx.stop;
+    if (ctx.best) out.push_back(ctx.best);
+    NoteFeasible(run.ev, run.trace, run.options);
+    Phase(run.trace, run.options,
+          fmt::format("polish {} of {} ({} evaluations): {}; objective {:.6g} -> {:.6g} ({})", k + 1, from.size(),
+                      ctx.used, p.message, from[k]->evaluation.objective,
+                      ctx.best ? ctx.best->evaluation.objective : NAN,
+                      ctx.best && ctx.best->feasible ? "feasible" : "infeasible"));
+  }
+  return out;
+}
+
+/// Phase 4: the best feasible candidate that survives tighter tolerances.
+PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<PointPtr> candidates, bool* verified) {
+  candidates.push_back(run.ev.best());
+  std::sort(candidates.begin(), candidates.end(), ByMerit);
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  *verified = false;
+  for (const PointPtr& c : candidates) {
+    if (!c || !c->feasible || run.trace.verifications >= run.tuning.verify_candidates || optimize::StopRequested()) break;
+    Result verification;
+    std::string why;
+    ++run.trace.verifications;
+    if (Verify(problem.space().Apply(c->x), problem.requirements(), &verification, &why)) {
+      *verified = true;
+      return c;
+    }
+    Phase(run.trace, run.options, fmt::format("candidate objective {:.6g} does not verify: {}", c->evaluation.objective, why));
+  }
+  return candidates.empty() ? nullptr : candidates.front();
+}
+
+}  // namespace
+
+optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Options& options, const SynthesisOptions& tuning,
+                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace_out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  optimize::Summary s;
+  s.backend = fmt::format("synthesis (scrambled Sobol, differential evolution on progress then objective, {} polish)",
+                          options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA");
+  const SynthesisProblem synthesis(problem);
+  s.variables = synthesis.Variables();
+  for (const auto& v : s.variables) s.variable_names.push_back(v.name);
+  s.constraint_names = synthesis.ConstraintNames();
+  std::string error;
+  if (!options.IsValid(&error)) {
+    s.status = optimize::Status::kInvalidOptions;
+    s.message = error;
+    return s;
+  }
+  SynthesisTrace trace;
+  const int threads = options.threads == 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
+  optimize::ThreadPool pool(threads - 1);
+  optimize::Evaluator ev(synthesis, options, &pool);
+  Run run{ev, options, tuning, trace};
+  const int global_budget = std::max(8, static_cast<int>(tuning.global_fraction * options.max_evaluations));
+  std::vector<PointPtr> candidates = GlobalPhase(run, seeds, global_budget);
+  if (run.stop == optimize::StopReason::kNone) {
+    const std::vector<PointPtr> polished = PolishPhase(run, candidates, options.max_evaluations - ev.evaluations());
+    candidates.insert(candidates.end(), polished.begin(), polished.end());
+  }
+  bool verified = false;
+  const PointPtr chosen = ChooseVerified(run, problem, candidates, &verified);
+
+  s.history = ev.history();
+  s.evaluations = ev.evaluations();
+  s.starts_completed = 1;
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (trace_out) *trace_out = trace;
+  if (!chosen || !chosen->ok) {
+    for (const auto& v : s.variables) s.x.push_back(v.initial);
+    s.objective = NAN;
+    s.status = optimize::StopRequested() ? optimize::Status::kInterrupted : optimize::Status::kFailed;
+    s.message = "no point could be evaluated" + (chosen ? ": " + chosen->evaluation.message : std::string());
+    return s;
+  }
+  s.x = chosen->x;
+  s.objective = chosen->evaluation.objective;
+  s.constraints = chosen->evaluation.constraints;
+  s.feasible = chosen->feasible;
+  if (chosen->worst_index >= 0) s.worst_constraint_name = s.constraint_names[static_cast<std::size_t>(chosen->worst_index)];
+  const std::string first = trace.first_feasible_evaluation > 0
+                                ? fmt::format("first feasible design at evaluation {} ({:.1f} s)",
+                                              trace.first_feasible_evaluation, trace.first_feasible_time_s)
+                                : "no feasible design";
+  const std::string counts = fmt::format("{}; {} Sobol points, {} generations, {} polishes, {} verifications", first,
+                                         trace.sobol_points, trace.generations, trace.polishes, trace.verifications);
+  if (optimize::StopRequested()) {
+    s.status = optimize::Status::kInterrupted;
+    s.message = fmt::format("stop requested after {} evaluations; best {} design so far returned", s.evaluations,
+                            verified ? "verified" : s.feasible ? "feasible (not verified)" : "infeasible");
+  } else if (!s.feasible) {
+    s.status = optimize::Status::kInfeasible;
+    s.message = fmt::format("no evaluated design met every requirement; the best violates '{}' by {:.6g}",
+                            s.worst_constraint_name, -chosen->worst_constraint);
+  } else if (run.stop == optimize::StopReason::kMaxTime) {
+    s.status = optimize::Status::kMaxTime;
+    s.message = fmt::format("wall-time budget of {:g} s used up; best {} design returned", options.max_time_s,
+                            verified ? "verified" : "feasible");
+  } else {
+    s.status = ev.evaluations() >= options.max_evaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
+    s.message = fmt::format("{} design returned", verified ? "best verified" : "best feasible (none verified)");
+  }
+  s.message += "; " + counts;
+  ev.PrintProgress("done");
+  return s;
+}
+
+}  // namespace stepsynth::problems

@@ -1,0 +1,73 @@
+// The synthesis strategy: find the climbing designs that exist with no
+// climbing start point, then the best of them. Feasibility first, then the
+// objective:
+//   1. a space-filling design of experiments (a scrambled Sobol sample of the
+//      box, plus any seed points, e.g. the problem's initial point or the
+//      answer of an easier problem);
+//   2. differential evolution from the best of that sample, ranked by Deb's
+//      rules on constraints whose first one is the continuous progress through
+//      the climb (problems/progress.hpp), so that runs that get further, and
+//      then runs with larger margins, win until designs climb, after which
+//      the objective decides;
+//   3. local polishing (NLopt COBYLA, small initial step) of the objective
+//      under the constraints from several distinct good points;
+//   4. the best design that survives re-simulation at tolerances 100x
+//      tighter (Verify) is the answer.
+// Seeded: the same seed gives the same answer with any number of threads.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "optimize/differential_evolution.hpp"
+#include "optimize/problem.hpp"
+#include "optimize/solver.hpp"
+#include "problems/climb_problem.hpp"
+
+namespace stepsynth::problems {
+
+/// ClimbProblem with the staircase `climbed` constraint replaced by the
+/// continuous progress: climbed = ClimbProgress - kClimbStages, in stages
+/// (0 for a climb, down to -8 for a run that did not even unload the front
+/// wheel; one stage weighs as much as 1 cm of climb margin). The other
+/// constraints are ClimbProblem's.
+class SynthesisProblem final : public optimize::Problem {
+ public:
+  explicit SynthesisProblem(const ClimbProblem& climb) : climb_(climb) {}
+  std::vector<optimize::Variable> Variables() const override { return climb_.Variables(); }
+  std::vector<std::string> ConstraintNames() const override { return climb_.ConstraintNames(); }
+  optimize::Evaluation Evaluate(const std::vector<double>& x) const override;
+
+ private:
+  const ClimbProblem& climb_;
+};
+
+/// Tuning of the strategy; every default is meant for any problem file (none
+/// is tuned to one landscape). The budget and the seed are optimize::Options'.
+struct SynthesisOptions {
+  double global_fraction = 0.8;  ///< share of max_evaluations for phases 1-2; the polish gets the rest
+  int sobol_points = 0;          ///< 0: 32 per free variable, in [128, 1024], rounded up to a power of 2
+  int population = 0;            ///< 0: 5 per free variable, in [20, 60]
+  int polish_starts = 4;         ///< distinct points polished (best first)
+  double polish_step = 0.02;     ///< COBYLA's initial step, share of each range
+  int verify_candidates = 8;     ///< feasible designs tried, best first, until one verifies
+  optimize::DeOptions de;        ///< its seed is set from optimize::Options::seed
+};
+
+/// What happened on the way, for reports and the figures of the closing note.
+struct SynthesisTrace {
+  int first_feasible_evaluation = 0;   ///< 0: none
+  double first_feasible_time_s = 0.0;
+  int sobol_points = 0, generations = 0, polishes = 0, verifications = 0;
+  std::string phases;                  ///< one line per phase
+};
+
+/// Solves `problem` by the strategy above within options' budget
+/// (max_evaluations in all, max_time_s), starting from `seeds` (SI points,
+/// may be empty) and the problem's initial point. The summary's point is
+/// the best verified design when one exists (else the best feasible one, else
+/// the best infeasible one); backend = "synthesis (...)".
+optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Options& options, const SynthesisOptions& tuning,
+                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace = nullptr);
+
+}  // namespace stepsynth::problems

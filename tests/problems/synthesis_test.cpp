@@ -1,0 +1,113 @@
+// The synthesis strategy on a reduced real problem (slider height and start
+// gap free, the rest the climbing design) whose feasible region a dense grid
+// maps: from an infeasible start it finds a feasible design within 1 % of the
+// grid's optimum for several seeds, gives the same answer with 1 and 2
+// threads, and reports an impossible problem INFEASIBLE with the stage reached
+// and the worst constraint named.
+#include "problems/synthesis.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "problems/progress.hpp"
+#include "problems/questions.hpp"
+#include "tests/core/test_scenarios.hpp"
+
+namespace stepsynth::problems {
+namespace {
+
+ProblemSpec Slice() {
+  ProblemSpec spec;
+  spec.name = "height/gap slice from an infeasible start";
+  spec.base = testing::Climber();
+  spec.parameters = {{"slider.height", 0.20, 0.28, 0.20}, {"step.gap", 0.30, 0.50, 0.30}};
+  spec.requirements.accel_limit_mps2 = spec.requirements.brake_limit_mps2 = 0.7 * kStandardGravity;
+  spec.objective = Objective::kSliderHeight;
+  spec.strategy = Strategy::kSynthesis;
+  spec.solver.progress = false;
+  spec.solver.max_evaluations = 500;
+  spec.solver.threads = 1;
+  return spec;
+}
+
+bool Feasible(const optimize::Evaluation& e) {
+  if (!e.ok) return false;
+  for (double c : e.constraints)
+    if (c < 0) return false;
+  return true;
+}
+
+class SynthesisOnASlice : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const ProblemSpec spec = Slice();
+    const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+    ASSERT_FALSE(Feasible(problem.Evaluate(problem.space().InitialPoint()))) << "the start must not climb";
+    grid_best_ = INFINITY;
+    for (int i = 0; i <= 40; ++i)
+      for (int j = 0; j <= 40; ++j) {
+        const std::vector<double> x = {0.20 + 0.08 * i / 40, 0.30 + 0.20 * j / 40};
+        if (x[0] < grid_best_ && Feasible(problem.Evaluate(x))) grid_best_ = x[0];
+      }
+  }
+  static double grid_best_;
+};
+double SynthesisOnASlice::grid_best_ = INFINITY;
+
+TEST_F(SynthesisOnASlice, FindsAFeasibleDesignWithinOnePercentOfTheGridOptimumForSeveralSeeds) {
+  ASSERT_TRUE(std::isfinite(grid_best_));
+  for (unsigned seed : {1u, 2u, 3u}) {
+    ProblemSpec spec = Slice();
+    spec.solver.seed = seed;
+    const Answer a = SolveProblem(spec);
+    ASSERT_TRUE(a.summary.feasible) << "seed " << seed << ": " << a.summary.FullReport();
+    EXPECT_TRUE(a.verified) << "seed " << seed << ": " << a.verdict;
+    EXPECT_LT(a.summary.objective, grid_best_ * 1.01) << "seed " << seed << ": " << a.Report();
+    EXPECT_GT(a.summary.objective, grid_best_ * 0.97) << "seed " << seed << ": below the grid optimum by more than its spacing";
+    EXPECT_LE(a.summary.evaluations, spec.solver.max_evaluations + spec.synthesis.verify_candidates);
+  }
+}
+
+TEST_F(SynthesisOnASlice, SameSeedSameAnswerWithOneAndTwoThreads) {
+  ProblemSpec spec = Slice();
+  spec.solver.seed = 4;
+  spec.solver.max_evaluations = 300;
+  const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  const optimize::Summary one = Synthesise(problem, spec.solver, spec.synthesis, {});
+  spec.solver.threads = 2;
+  const optimize::Summary two = Synthesise(problem, spec.solver, spec.synthesis, {});
+  EXPECT_EQ(one.x, two.x);
+  EXPECT_EQ(one.evaluations, two.evaluations);
+  EXPECT_EQ(one.feasible, two.feasible);
+}
+
+TEST(Synthesis, AnImpossibleProblemEndsInfeasibleWithTheStageReachedAndTheWorstConstraint) {
+  ProblemSpec spec = Slice();
+  spec.parameters = {{"slider.height", 0.03, 0.06, 0.05}, {"step.gap", 0.30, 0.50, 0.30}};  // a 1-2 in slider cannot climb
+  spec.solver.max_evaluations = 150;
+  const Answer a = SolveProblem(spec);
+  EXPECT_FALSE(a.summary.feasible);
+  EXPECT_EQ(a.summary.status, optimize::Status::kInfeasible) << a.summary.FullReport();
+  EXPECT_FALSE(a.verified);
+  EXPECT_FALSE(a.summary.worst_constraint_name.empty());
+  EXPECT_NE(a.verdict.find(a.summary.worst_constraint_name), std::string::npos) << a.verdict;
+  EXPECT_NE(a.verdict.find("having reached: "), std::string::npos) << a.verdict;  // the stage, named
+}
+
+TEST(Synthesis, TheProgressConstraintIsContinuousAndZeroExactlyForAClimb) {
+  const ProblemSpec spec = Slice();
+  const ClimbProblem climb(spec.Space(), spec.objective, spec.requirements);
+  const SynthesisProblem problem(climb);
+  const optimize::Evaluation climbs = problem.Evaluate({0.2475, 0.3855});
+  ASSERT_TRUE(climbs.ok);
+  EXPECT_DOUBLE_EQ(climbs.constraints[0], 0.0);
+  const optimize::Evaluation low = problem.Evaluate({0.20, 0.3855});
+  ASSERT_TRUE(low.ok);
+  EXPECT_LT(low.constraints[0], 0.0);
+  EXPECT_GT(low.constraints[0], -kClimbStages);
+  EXPECT_NE(low.constraints[0], std::round(low.constraints[0])) << "continued inside the stage";
+}
+
+}  // namespace
+}  // namespace stepsynth::problems
