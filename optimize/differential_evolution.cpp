@@ -86,6 +86,7 @@ DeResult RunDifferentialEvolution(Evaluator& ev, StartContext& ctx, std::vector<
       if (!Better(*pop[i], *got[i])) pop[i] = got[i];  // ties go to the trial: keeps the population moving
     }
     ++out.generations;
+    if (o.on_generation) o.on_generation();
     const PointPtr best = *std::min_element(pop.begin(), pop.end(), ByMerit);
     if (Improved(*best, *reference, o.stall_tolerance)) {
       reference = best;

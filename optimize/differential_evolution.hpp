@@ -8,6 +8,7 @@
 // the seed, so the answer is the same with any number of threads.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,9 +20,10 @@ struct DeOptions {
   double weight = 0.6;             ///< F, the mutation's step factor
   double crossover = 0.9;          ///< CR, the binomial crossover's rate
   double pbest_share = 0.2;        ///< p: the donor is drawn from the best p * population
-  int stall_generations = 40;      ///< stop when the best point has not improved for this many generations
-  double stall_tolerance = 1e-4;   ///< relative change below which the best "has not improved"
+  int stall_generations = 25;      ///< stop when the best point has not improved for this many generations
+  double stall_tolerance = 1e-3;   ///< relative change below which the best "has not improved" (the polish refines)
   unsigned seed = 1;
+  std::function<void()> on_generation;  ///< called after each generation (e.g. progress notes); may be empty
 };
 
 struct DeResult {

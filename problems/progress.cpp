@@ -80,6 +80,30 @@ double Unloading(const Result& r, double after, double fallback_ref_n, Load load
   return Clamp01(1.0 - least / ref);
 }
 
+/// How close a wheel came to being over the corner: the largest, over the
+/// samples from `after` on, of min(its lowest point's rise / H, 1 - its
+/// foremost point's distance to the riser line / that distance at `after`).
+/// 1 when it was at the riser line at least H up. `front`: the front wheel
+/// (axle at x + L cos theta, z + L sin theta), else the rear one (x, z).
+double OverCornerReach(const Result& r, const Scenario& sc, double after, bool front) {
+  if (r.trajectory.empty() || !(sc.step.height_m > 0)) return 0.0;
+  const Sample& first = r.trajectory.front();
+  const double L = sc.robot.wheelbase_m, rw = sc.robot.wheel_radius_m, H = sc.step.height_m;
+  const double riser_x = first.x_m + L * std::cos(first.theta_rad) + rw + sc.step.gap_m;
+  auto wheel_x = [&](const Sample& s) { return front ? s.x_m + L * std::cos(s.theta_rad) : s.x_m; };
+  auto wheel_rise = [&](const Sample& s) {
+    return (s.z_m - first.z_m) + (front ? L * (std::sin(s.theta_rad) - std::sin(first.theta_rad)) : 0.0);
+  };
+  double d0 = NAN, best = 0.0;
+  for (const Sample& s : r.trajectory) {
+    if (s.t_s < after) continue;
+    const double d = riser_x - (wheel_x(s) + rw);
+    if (std::isnan(d0)) d0 = std::max(d, 0.01);
+    best = std::max(best, std::min(wheel_rise(s) / H, 1.0 - std::max(d, 0.0) / d0));
+  }
+  return Clamp01(best);
+}
+
 /// The continuation inside the stage after `reached` (times[k]: when milestone k happened).
 double Fraction(const Result& r, const Scenario& sc, ClimbStage reached, const std::array<double, kClimbStages + 1>& t) {
   const double H = sc.step.height_m, L = sc.robot.wheelbase_m;
@@ -87,9 +111,9 @@ double Fraction(const Result& r, const Scenario& sc, ClimbStage reached, const s
   switch (reached) {
     case ClimbStage::kNone:  // the front wheel unloads before it lifts
       return Unloading(r, 0.0, 0.5 * weight_n, [](const Sample& s) { return s.front_load_n; });
-    case ClimbStage::kFrontLifts: {  // pitch gained against the pitch that lifts the front wheel by H
+    case ClimbStage::kFrontLifts: {  // pitch gained (that lifts the front wheel by H), and lifted where the riser is
       const double needed = std::asin(std::clamp(H / L, 0.05, 0.99));
-      return Clamp01(r.peaks.theta_max_rad / needed);
+      return Clamp01(0.25 * std::min(1.0, r.peaks.theta_max_rad / needed) + 0.75 * OverCornerReach(r, sc, t[1], true));
     }
     case ClimbStage::kFrontOverRiser: return Squash(r.margins.front_clearance_m);
     case ClimbStage::kFrontOnTop:
@@ -102,8 +126,12 @@ double Fraction(const Result& r, const Scenario& sc, ClimbStage reached, const s
         if (s.t_s >= t[4]) rise = std::max(rise, s.z_m - z0);
       return Clamp01(rise / H);
     }
-    case ClimbStage::kRearLifts:
-    case ClimbStage::kRearOverCorner: return Squash(r.margins.rear_clearance_m);
+    case ClimbStage::kRearLifts:  // lifted where the riser is, and clear of the corner
+      return Clamp01(0.75 * OverCornerReach(r, sc, t[5], false) + 0.25 * Squash(r.margins.rear_clearance_m));
+    case ClimbStage::kRearOverCorner: {  // clear of the corner, and not nosing over before the rear lands
+      const double nose = r.margins.nose_margin_rad / std::max(sc.simulation.nose_limit_rad, 1e-3);
+      return Clamp01(0.5 * Squash(r.margins.rear_clearance_m) + 0.5 * Clamp01(nose));
+    }
     case ClimbStage::kRearOnTop: {
       const double settle = std::max(sc.simulation.settle_time_s, 1e-3);
       return Clamp01((r.end_time_s - t[7]) / settle);

@@ -148,6 +148,7 @@ std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double
   ranked.resize(static_cast<std::size_t>(population));
   optimize::DeOptions de = run.tuning.de;
   de.seed = run.options.seed;
+  de.on_generation = [&run] { NoteFeasible(run.ev, run.trace, run.options); };
   const optimize::DeResult r = optimize::RunDifferentialEvolution(ev, ctx, ranked, de);
   run.trace.generations = r.generations;
   run.stop = r.stop == optimize::StopReason::kMaxEvaluations ? optimize::StopReason::kNone : r.stop;
@@ -247,6 +248,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   s.evaluations = ev.evaluations();
   s.starts_completed = 1;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (chosen) trace.answer_evaluation = chosen->evaluation_index;
   if (trace_out) *trace_out = trace;
   if (!chosen || !chosen->ok) {
     for (const auto& v : s.variables) s.x.push_back(v.initial);
@@ -266,6 +268,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
                                 : "no feasible design";
   const std::string counts = fmt::format("{}; {} Sobol points, {} generations, {} polishes, {} verifications", first,
                                          trace.sobol_points, trace.generations, trace.polishes, trace.verifications);
+  const std::string answer_at = fmt::format("; the answer is evaluation {}", trace.answer_evaluation);
   if (optimize::StopRequested()) {
     s.status = optimize::Status::kInterrupted;
     s.message = fmt::format("stop requested after {} evaluations; best {} design so far returned", s.evaluations,
@@ -282,7 +285,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
     s.status = ev.evaluations() >= options.max_evaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
     s.message = fmt::format("{} design returned", verified ? "best verified" : "best feasible (none verified)");
   }
-  s.message += "; " + counts;
+  s.message += "; " + counts + answer_at;
   ev.PrintProgress("done");
   return s;
 }

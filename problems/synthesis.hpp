@@ -58,6 +58,7 @@ struct SynthesisOptions {
 struct SynthesisTrace {
   int first_feasible_evaluation = 0;   ///< 0: none
   double first_feasible_time_s = 0.0;
+  int answer_evaluation = 0;           ///< the evaluation (1-based) that found the answer
   int sobol_points = 0, generations = 0, polishes = 0, verifications = 0;
   std::string phases;                  ///< one line per phase
 };

@@ -43,7 +43,15 @@ Result Crafted(const Scenario& sc, int stage, bool late) {
   const double front = stage == 0 && late ? 0.01 : 10.0;
   const double rear = stage == 3 && late ? 0.01 : stage >= 4 ? 0.0 : 10.0;
   r.trajectory = {At(0.0, 10.0, 10.0, r0), At(0.3, front, 10.0, r0), At(0.35, front, rear, r0),
-                  At(0.45, front, rear, rise ? r0 + rise_m : r0)};
+                  At(0.45, front, rear, rise ? r0 + rise_m : r0), At(0.55, front, rear, rise ? r0 + rise_m : r0)};
+  const double L = sc.robot.wheelbase_m, gap = sc.step.gap_m;
+  if (stage == 1 && late) {  // the front wheel at the riser line, H up
+    Sample& s = r.trajectory[2];
+    s.theta_rad = 1.01 * std::asin(H / L);
+    s.x_m = L + gap - L * std::cos(s.theta_rad);
+  }
+  if (stage == 5 && late) r.trajectory[4].x_m = L + gap;  // the rear wheel at the riser line, H up
+  r.margins.nose_margin_rad = late ? 1.0 : 0.0;
   if (stage >= 7) r.end_time_s = 0.6 + (late ? 0.99 : 0.0) * sc.simulation.settle_time_s;
   return r;
 }
