@@ -95,6 +95,7 @@ add_library(stepsynth_problems
   problems/synthesis.cpp
   problems/thesis_procedure.cpp
   problems/method_designs.cpp
+  problems/gap_parametrisation.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)

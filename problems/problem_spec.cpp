@@ -174,7 +174,18 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
   optimize::Options& o = spec.solver;
   if (const toml::table* t = root["solver"].as_table()) {
     CheckKeys(*t, "solver", {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts",
-                             "seed", "threads", "xtol_rel", "ipopt_max_iterations", "strategy"}, source);
+                             "seed", "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing"}, source);
+    if (const toml::array* l = (*t)["landing"].as_array()) {
+      if (l->size() != 2) Fail(source, "solver.landing", "expected [lower, upper]: where the front wheel lands past the riser");
+      spec.synthesis.landing_m = {Quantity(*l->get(0), Dimension::kLength, "solver.landing", source),
+                                  Quantity(*l->get(1), Dimension::kLength, "solver.landing", source)};
+      if (!(spec.synthesis.landing_m.first < spec.synthesis.landing_m.second))
+        Fail(source, "solver.landing", "lower must be below upper");
+      if (std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.key == "step.gap" && p.free(); }))
+        Fail(source, "solver.landing", "needs step.gap free in [variables] (its bounds bound the gap that follows)");
+    } else if (t->contains("landing")) {
+      Fail(source, "solver.landing", "expected [lower, upper] (lengths)");
+    }
     const std::string strategy = (*t)["strategy"].value_or(std::string("synthesis"));
     if (strategy == "synthesis") spec.strategy = Strategy::kSynthesis;
     else if (strategy == "backend") spec.strategy = Strategy::kBackend;

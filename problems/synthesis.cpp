@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <memory>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -14,13 +16,47 @@
 #include "optimize/sobol.hpp"
 #include "optimize/stop.hpp"
 #include "optimize/thread_pool.hpp"
+#include "problems/gap_parametrisation.hpp"
 #include "problems/progress.hpp"
 #include "problems/questions.hpp"
 
 namespace stepsynth::problems {
 
-optimize::Evaluation SynthesisProblem::Evaluate(const std::vector<double>& x) const {
+SynthesisProblem::SynthesisProblem(const ClimbProblem& climb, std::pair<double, double> landing_m)
+    : climb_(climb), landing_m_(landing_m) {
+  if (!(landing_m.first < landing_m.second)) return;
+  const auto& free = climb_.space().free();
+  for (std::size_t j = 0; j < free.size(); ++j)
+    if (free[j].key == "step.gap") gap_index_ = static_cast<int>(j);
+  if (gap_index_ < 0) throw std::invalid_argument("solver.landing: needs step.gap among the free variables");
+}
+
+std::vector<optimize::Variable> SynthesisProblem::Variables() const {
+  std::vector<optimize::Variable> vars = climb_.Variables();
+  if (gap_index_ >= 0) {
+    optimize::Variable& v = vars[static_cast<std::size_t>(gap_index_)];
+    v.name = "front_landing_past_riser";
+    v.lower = landing_m_.first;
+    v.upper = landing_m_.second;
+    v.initial = 0.5 * (v.lower + v.upper);
+    v.scale = v.upper - v.lower;
+  }
+  return vars;
+}
+
+std::vector<double> SynthesisProblem::ToDesign(const std::vector<double>& x) const {
+  if (gap_index_ < 0) return x;
+  std::vector<double> d = x;
+  const auto j = static_cast<std::size_t>(gap_index_);
+  const DesignParameter& gap = climb_.space().free()[j];
+  d[j] = std::clamp(GapForLanding(climb_.space().Apply(d), x[j]), gap.lower, gap.upper);
+  return d;
+}
+
+optimize::Evaluation SynthesisProblem::Evaluate(const std::vector<double>& x_in) const {
+  std::vector<double> x = x_in;
   try {
+    x = ToDesign(x_in);
     const Scenario sc = climb_.space().Apply(x);
     Validate(sc);
     const Result r = Simulate(sc);
@@ -110,6 +146,7 @@ void Phase(SynthesisTrace& trace, const optimize::Options& o, const std::string&
 namespace {
 
 struct Run {
+  const SynthesisProblem& problem;
   optimize::Evaluator& ev;
   const optimize::Options& options;
   const SynthesisOptions& tuning;
@@ -203,7 +240,7 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
     Result verification;
     std::string why;
     ++run.trace.verifications;
-    if (Verify(problem.space().Apply(c->x), problem.requirements(), &verification, &why)) {
+    if (Verify(problem.space().Apply(run.problem.ToDesign(c->x)), problem.requirements(), &verification, &why)) {
       *verified = true;
       return c;
     }
@@ -220,8 +257,19 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   optimize::Summary s;
   s.backend = fmt::format("synthesis (scrambled Sobol, differential evolution on progress then objective, {} polish)",
                           options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA");
-  const SynthesisProblem synthesis(problem);
-  s.variables = synthesis.Variables();
+  if (tuning.landing_m.first < tuning.landing_m.second)
+    s.backend += fmt::format("; searching the front wheel's landing past the riser in [{:.3g}, {:.3g}] m, the gap follows",
+                             tuning.landing_m.first, tuning.landing_m.second);
+  std::unique_ptr<SynthesisProblem> owned;
+  try {
+    owned = std::make_unique<SynthesisProblem>(problem, tuning.landing_m);
+  } catch (const std::invalid_argument& e) {
+    s.status = optimize::Status::kInvalidOptions;
+    s.message = e.what();
+    return s;
+  }
+  const SynthesisProblem& synthesis = *owned;
+  s.variables = problem.Variables();  // the answer is reported in the problem's own variables
   for (const auto& v : s.variables) s.variable_names.push_back(v.name);
   s.constraint_names = synthesis.ConstraintNames();
   std::string error;
@@ -234,7 +282,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   const int threads = options.threads == 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
   optimize::ThreadPool pool(threads - 1);
   optimize::Evaluator ev(synthesis, options, &pool);
-  Run run{ev, options, tuning, trace};
+  Run run{synthesis, ev, options, tuning, trace};
   const int global_budget = std::max(8, static_cast<int>(tuning.global_fraction * options.max_evaluations));
   std::vector<PointPtr> candidates = GlobalPhase(run, seeds, global_budget);
   if (run.stop == optimize::StopReason::kNone) {
@@ -257,7 +305,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
     s.message = "no point could be evaluated" + (chosen ? ": " + chosen->evaluation.message : std::string());
     return s;
   }
-  s.x = chosen->x;
+  s.x = synthesis.ToDesign(chosen->x);
   s.objective = chosen->evaluation.objective;
   s.constraints = chosen->evaluation.constraints;
   s.feasible = chosen->feasible;

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "optimize/differential_evolution.hpp"
@@ -33,13 +34,20 @@ namespace stepsynth::problems {
 /// constraints are ClimbProblem's.
 class SynthesisProblem final : public optimize::Problem {
  public:
-  explicit SynthesisProblem(const ClimbProblem& climb) : climb_(climb) {}
-  std::vector<optimize::Variable> Variables() const override { return climb_.Variables(); }
+  /// landing_m = {lower, upper} with lower < upper: search where the front
+  /// wheel lands past the riser (problems/gap_parametrisation.hpp) instead of
+  /// step.gap, which must be free; the gap follows, clamped into its bounds.
+  SynthesisProblem(const ClimbProblem& climb, std::pair<double, double> landing_m = {0.0, 0.0});
+  std::vector<optimize::Variable> Variables() const override;
   std::vector<std::string> ConstraintNames() const override { return climb_.ConstraintNames(); }
   optimize::Evaluation Evaluate(const std::vector<double>& x) const override;
+  /// x in this problem's variables -> the ClimbProblem's (the gap from the landing).
+  std::vector<double> ToDesign(const std::vector<double>& x) const;
 
  private:
   const ClimbProblem& climb_;
+  int gap_index_ = -1;  ///< the free step.gap replaced by the landing distance, -1 if none
+  std::pair<double, double> landing_m_;
 };
 
 /// Tuning of the strategy; every default is meant for any problem file (none
@@ -51,6 +59,9 @@ struct SynthesisOptions {
   int polish_starts = 4;         ///< distinct points polished (best first)
   double polish_step = 0.02;     ///< COBYLA's initial step, share of each range
   int verify_candidates = 8;     ///< feasible designs tried, best first, until one verifies
+  /// solver.landing: search the front wheel's landing distance past the riser
+  /// in [first, second] m instead of step.gap (off when first >= second).
+  std::pair<double, double> landing_m{0.0, 0.0};
   optimize::DeOptions de;        ///< its seed is set from optimize::Options::seed
 };
 
