@@ -96,6 +96,7 @@ add_library(stepsynth_problems
   problems/thesis_procedure.cpp
   problems/method_designs.cpp
   problems/gap_parametrisation.cpp
+  problems/continuation.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)

@@ -15,6 +15,7 @@
 #include "core/result_io.hpp"
 #include "core/scenario_toml.hpp"
 #include "optimize/solver.hpp"
+#include "problems/continuation.hpp"
 #include "problems/questions.hpp"
 #include "report/report_html.hpp"
 
@@ -114,7 +115,7 @@ int RunOptimise(const OptimiseArgs& a) {
     return kExitOk;
   }
 
-  const problems::Answer answer = problems::SolveProblem(spec);
+  const problems::Answer answer = problems::SolveWithContinuation(spec);
   std::cout << answer.Report();
   const nlohmann::json json = problems::AnswerToJson(answer);
   if (a.scenario->count()) {

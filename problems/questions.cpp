@@ -115,6 +115,9 @@ std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep) {
       out.push_back(a);
       continue;
     }
+    // Continuation: seed each step height with the answers found so far, the last first.
+    for (auto it = out.rbegin(); it != out.rend(); ++it)
+      if (it->summary.feasible && !it->summary.x.empty()) s.seeds.push_back(it->summary.x);
     out.push_back(SolveProblem(s));
     if (out.back().summary.status == optimize::Status::kInterrupted) break;
   }

@@ -1,0 +1,41 @@
+// Continuation: a target no rung can reach stays INFEASIBLE and says so; a
+// feasible target is answered from scratch without a ladder.
+#include "problems/continuation.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tests/core/test_scenarios.hpp"
+
+namespace stepsynth::problems {
+namespace {
+
+ProblemSpec Spec(double height_lower, double height_upper) {
+  ProblemSpec spec;
+  spec.name = "continuation";
+  spec.base = testing::Climber();
+  spec.parameters = {{"slider.height", height_lower, height_upper, height_lower}, {"step.gap", 0.30, 0.50, 0.30}};
+  spec.requirements.accel_limit_mps2 = spec.requirements.brake_limit_mps2 = 0.7 * kStandardGravity;
+  spec.strategy = Strategy::kSynthesis;
+  spec.solver.progress = false;
+  spec.solver.threads = 1;
+  return spec;
+}
+
+TEST(Continuation, AnImpossibleTargetStaysInfeasibleAndReportsTheLadder) {
+  ProblemSpec spec = Spec(0.03, 0.06);  // a 1-2 in slider
+  spec.solver.max_evaluations = 60;
+  const Answer a = SolveWithContinuation(spec, {2});
+  EXPECT_EQ(a.summary.status, optimize::Status::kInfeasible);
+  EXPECT_NE(a.verdict.find("continuation"), std::string::npos) << a.verdict;
+}
+
+TEST(Continuation, AFeasibleTargetNeedsNoLadder) {
+  ProblemSpec spec = Spec(0.20, 0.28);
+  spec.solver.max_evaluations = 300;
+  const Answer a = SolveWithContinuation(spec);
+  ASSERT_TRUE(a.summary.feasible) << a.verdict;
+  EXPECT_EQ(a.verdict.find("continuation"), std::string::npos) << a.verdict;
+}
+
+}  // namespace
+}  // namespace stepsynth::problems

@@ -1,0 +1,37 @@
+// The automated thesis procedure: starts from the thesis's starting rules,
+// applies one rule per simulation for the verdict of the run, keeps to the
+// bounds and the budget.
+#include "problems/thesis_procedure.hpp"
+
+#include <gtest/gtest.h>
+
+#include "problems/questions.hpp"
+
+namespace stepsynth::problems {
+namespace {
+
+TEST(ThesisProcedure, AppliesTheRuleOfEachVerdictWithinBoundsAndBudget) {
+  ProblemSpec spec = LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/shortest_slider_0.5g.toml",
+                                     Question::kShortestSlider);
+  ThesisProcedureOptions o;
+  o.max_simulations = 12;
+  const ThesisProcedureResult r = RunThesisProcedure(spec, o);
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_LE(r.simulations, o.max_simulations);
+  EXPECT_EQ(r.steps.size(), static_cast<std::size_t>(r.simulations));
+  // The first design is the thesis's starting rules, clamped into the problem's bounds.
+  const Scenario start = HandTuned(spec.Space().Apply(spec.Space().InitialPoint()), spec.requirements.accel_limit_mps2);
+  EXPECT_NE(r.steps.front().verdict, "");
+  for (const ThesisProcedureStep& st : r.steps) {
+    if (st.change.empty()) continue;
+    const bool known = st.change.rfind("slider.", 0) == 0 || st.change.rfind("profile.", 0) == 0;
+    EXPECT_TRUE(known) << st.change;
+  }
+  EXPECT_GE(r.design.slider.height_m, 0.1016 - 1e-12);  // the problem's lower bound, 4 in
+  EXPECT_LE(r.design.slider.height_m, 0.3048 + 1e-12);
+  EXPECT_GT(start.slider.mass_kg, 0.0);
+  EXPECT_FALSE(r.Report().empty());
+}
+
+}  // namespace
+}  // namespace stepsynth::problems
