@@ -70,8 +70,29 @@ DeResult RunDifferentialEvolution(Evaluator& ev, StartContext& ctx, std::vector<
   const std::size_t pbest = std::max<std::size_t>(2, static_cast<std::size_t>(o.pbest_share * pop.size()));
   PointPtr reference = *std::min_element(pop.begin(), pop.end(), ByMerit);
   int stalled = 0;
-  while (stalled < o.stall_generations) {
+  for (;;) {
     std::sort(pop.begin(), pop.end(), ByMerit);  // a total order: no dependence on evaluation order
+    if (stalled >= o.stall_generations) {
+      if (pop.front()->feasible) break;  // converged on a feasible design: the polish takes over
+      // Stalled short of feasibility: keep the better half, draw the rest afresh.
+      std::vector<std::vector<double>> fresh;
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      for (std::size_t i = pop.size() / 2; i < pop.size(); ++i) {
+        std::vector<double> u(vars.size());
+        for (double& v : u) v = unit(rng);
+        fresh.push_back(to_si(u));
+      }
+      const std::vector<PointPtr> got = ev.EvaluateMany(fresh, ctx);
+      for (std::size_t k = 0; k < got.size(); ++k)
+        if (got[k]) pop[pop.size() / 2 + k] = got[k];
+      ++out.restarts;
+      stalled = 0;
+      std::sort(pop.begin(), pop.end(), ByMerit);
+      if (ev.CheckStop(ctx) != StopReason::kNone) {
+        out.stop = ctx.stop;
+        break;
+      }
+    }
     std::vector<std::vector<double>> units;
     for (const PointPtr& p : pop) units.push_back(to_unit(p->x));
     std::vector<std::vector<double>> trials;

@@ -20,7 +20,9 @@ struct DeOptions {
   double weight = 0.6;             ///< F, the mutation's step factor
   double crossover = 0.9;          ///< CR, the binomial crossover's rate
   double pbest_share = 0.2;        ///< p: the donor is drawn from the best p * population
-  int stall_generations = 25;      ///< stop when the best point has not improved for this many generations
+  /// When the best point has not improved for this many generations: stop if
+  /// it is feasible, else keep the better half and draw the other half afresh.
+  int stall_generations = 25;
   double stall_tolerance = 1e-3;   ///< relative change below which the best "has not improved" (the polish refines)
   unsigned seed = 1;
   std::function<void()> on_generation;  ///< called after each generation (e.g. progress notes); may be empty
@@ -29,11 +31,12 @@ struct DeOptions {
 struct DeResult {
   std::vector<PointPtr> population;  ///< the final population, best first
   int generations = 0;
+  int restarts = 0;                  ///< partial restarts after stalling short of feasibility
   StopReason stop = StopReason::kNone;  ///< budget, time or interrupt; kNone: stalled
 };
 
 /// Evolves `initial` (at least 4 evaluated points) until ctx's budget, the
-/// wall time or the stall criterion ends it.
+/// wall time or the stall criterion (at a feasible best) ends it.
 DeResult RunDifferentialEvolution(Evaluator& evaluator, StartContext& ctx, std::vector<PointPtr> initial,
                                   const DeOptions& options);
 

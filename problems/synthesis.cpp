@@ -192,8 +192,8 @@ std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double
   NoteFeasible(ev, run.trace, run.options);
   const PointPtr best = r.population.front();
   Phase(run.trace, run.options,
-        fmt::format("differential evolution: population {}, {} generations, {}; best {} objective {:.6g} "
-                    "(worst constraint {:.4g})", population, r.generations,
+        fmt::format("differential evolution: population {}, {} generations ({} partial restarts), {}; best {} objective {:.6g} "
+                    "(worst constraint {:.4g})", population, r.generations, r.restarts,
                     r.stop == optimize::StopReason::kNone ? "stalled" : "budget reached",
                     best->feasible ? "feasible" : "infeasible", best->evaluation.objective, best->worst_constraint));
   return r.population;
