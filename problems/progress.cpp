@@ -38,7 +38,8 @@ std::optional<ClimbStage> MilestoneOfEvent(const Event& e) {
   if (k == "front_liftoff") return ClimbStage::kFrontLifts;
   if (k == "front_over_riser") return ClimbStage::kFrontOverRiser;
   if (k == "front_landing_top") return ClimbStage::kFrontOnTop;
-  if (k == "rear_liftoff") return ClimbStage::kRearUnloads;
+  // A rear-driven wheel at zero load enters the skid mode instead of lifting (docs/model.md): unloaded too.
+  if (k == "rear_liftoff" || k == "rear_skid_start") return ClimbStage::kRearUnloads;
   if (k == "rear_over_riser") return ClimbStage::kRearOverCorner;
   if (k == "rear_landing_top") return ClimbStage::kRearOnTop;
   return std::nullopt;

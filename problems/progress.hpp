@@ -25,7 +25,7 @@ enum class ClimbStage {
   kFrontLifts,       ///< the front wheel leaves the ground (front_liftoff)
   kFrontOverRiser,   ///< the front wheel passes the riser line (front_over_riser)
   kFrontOnTop,       ///< the front wheel lands on the step top (front_landing_top)
-  kRearUnloads,      ///< then the rear wheel's load reaches 0 (rear_liftoff)
+  kRearUnloads,      ///< then the rear wheel's load reaches 0 (rear_liftoff, or rear_skid_start for a driven rear wheel)
   kRearLifts,        ///< the rear axle rises by the step height
   kRearOverCorner,   ///< the rear wheel passes the riser line (rear_over_riser)
   kRearOnTop,        ///< the rear wheel lands on the step top (rear_landing_top)
