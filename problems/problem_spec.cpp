@@ -15,6 +15,7 @@
 namespace stepsynth::problems {
 
 const char* ToString(Question q) { return q == Question::kShortestSlider ? "shortest-slider" : "min-accel"; }
+const char* ToString(Strategy s) { return s == Strategy::kSynthesis ? "synthesis" : "backend"; }
 
 namespace {
 
@@ -136,10 +137,30 @@ void ReadObjective(const Section& top, ProblemSpec& spec) {
   spec.objective = kind == 0 ? Objective::kPeakAccel : Objective::kAccelSquared;
 }
 
-void ReadSolver(const Section& top, optimize::Options& o) {
+/// solver.landing = [lower, upper]: where the front wheel lands past the riser
+/// (problems/gap_parametrisation.hpp); the gap follows from it.
+void ReadLanding(const Section& t, ProblemSpec& spec) {
+  const toml::node* n = t.Find("landing");
+  if (n == nullptr) return;
+  const toml::array* l = n->as_array();
+  if (l == nullptr || l->size() != 2)
+    t.locator().Fail(n, "solver.landing: expected [lower, upper] (lengths): where the front wheel lands past the riser");
+  spec.synthesis.landing_m = {QuantityOf(t.locator(), *l->get(0), Dimension::kLength, "solver.landing[0]"),
+                              QuantityOf(t.locator(), *l->get(1), Dimension::kLength, "solver.landing[1]")};
+  if (!(spec.synthesis.landing_m.first < spec.synthesis.landing_m.second))
+    t.locator().Fail(n, "solver.landing: lower must be below upper");
+  if (std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.key == "step.gap" && p.free(); }))
+    t.locator().Fail(n, "solver.landing: needs step.gap free in [variables] (its bounds bound the gap that follows)");
+}
+
+void ReadSolver(const Section& top, ProblemSpec& spec) {
+  optimize::Options& o = spec.solver;
   const Section t(top.locator(), top.SubTable("solver"), "solver",
                   {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts", "seed",
-                   "threads", "xtol_rel", "ipopt_max_iterations"});
+                   "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing"});
+  const int strategy = t.Choice("strategy", {"synthesis", "backend"}, spec.strategy == Strategy::kSynthesis ? 0 : 1);
+  spec.strategy = strategy == 0 ? Strategy::kSynthesis : Strategy::kBackend;
+  ReadLanding(t, spec);
   const int backend = t.Choice("backend", {"nlopt", "ipopt"}, o.backend == optimize::Backend::kNlopt ? 0 : 1);
   o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;
   o.algorithm = t.String("algorithm").value_or(o.algorithm);
@@ -186,7 +207,7 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
   spec.parameters = ReadVariables(top, spec.base);
   CheckVariables(top, spec);
   ReadObjective(top, spec);
-  ReadSolver(top, spec.solver);
+  ReadSolver(top, spec);
   return spec;
 }
 

@@ -14,6 +14,8 @@
 #include "core/scenario_toml.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
+#include "problems/method_designs.hpp"
+#include "problems/progress.hpp"
 
 namespace stepsynth::problems {
 
@@ -42,7 +44,8 @@ Answer SolveProblem(const ProblemSpec& spec) {
   Answer a;
   a.spec = spec;
   const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
-  a.summary = optimize::Solve(spec.solver, problem);
+  a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
+                                                    : optimize::Solve(spec.solver, problem);
   if (a.summary.x.empty() || a.summary.evaluations == 0) {
     // Nothing was simulated: never `verified`, whatever the status says.
     a.verdict = (a.summary.x.empty() ? "the solver returned no point: " : "the solver evaluated no point: ") +
@@ -64,7 +67,7 @@ Answer SolveProblem(const ProblemSpec& spec) {
     for (size_t i = 0; i < a.summary.constraints.size(); ++i)
       if (a.summary.constraint_names[i] == a.summary.worst_constraint_name) worst = a.summary.constraints[i];
     std::string stages;
-    for (const std::string& st : ClimbStagesReached(a.result)) stages += (stages.empty() ? "" : ", ") + st;
+    for (const std::string& st : ClimbStageNames(a.result, a.best)) stages += (stages.empty() ? "" : ", ") + st;
     a.verdict = fmt::format(
         "no design within the bounds met every requirement: at the best point found ({}) the constraint {} is "
         "violated by {:.4g} (normalised; see the constraint list); that run ended {} having reached: {}",
@@ -115,6 +118,9 @@ std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep) {
       out.push_back(a);
       continue;
     }
+    // Continuation: seed each step height with the answers found so far, the last first.
+    for (auto it = out.rbegin(); it != out.rend(); ++it)
+      if (it->summary.feasible && !it->summary.x.empty()) s.seeds.push_back(it->summary.x);
     out.push_back(SolveProblem(s));
     if (out.back().summary.status == optimize::Status::kInterrupted) break;
   }
@@ -188,7 +194,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
              {{"climb_margin", req.climb_margin_m}, {"accel_limit", req.accel_limit_mps2},
               {"brake_limit", req.brake_limit_mps2}, {"rail_length", req.rail_length_m}, {"traction", req.traction}}},
             {"solver",
-             {{"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
+             {{"strategy", ToString(a.spec.strategy)},
+              {"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
               {"local_algorithm", o.local_algorithm}, {"polish", o.polish}, {"max_evaluations", o.max_evaluations},
               {"max_time", o.max_time_s}, {"starts", o.starts}, {"seed", o.seed}, {"threads", o.threads}}}}},
           {"scenario", ScenarioToJson(a.best)},
@@ -264,11 +271,24 @@ ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index,
   const std::string where = fmt::format("design[{}]", index);
   const toml::table* t = node.as_table();
   if (!t) loc.Fail(&node, where + ": expected a table");
-  const Section sec(loc, t, where, {"name", "scenario", "hand_tuned", "accel_limit"});
+  const Section sec(loc, t, where, {"name", "scenario", "hand_tuned", "accel_limit", "thesis_procedure", "synthesis"});
   ComparedDesign d;
   const auto scen = sec.String("scenario");
   const auto hand = sec.String("hand_tuned");
-  if (scen.has_value() == hand.has_value()) loc.Fail(t, where + ": give exactly one of scenario = FILE or hand_tuned = FILE");
+  const auto procedure = sec.String("thesis_procedure");
+  const auto synthesis = sec.String("synthesis");
+  if (scen.has_value() + hand.has_value() + procedure.has_value() + synthesis.has_value() != 1)
+    loc.Fail(t, where + ": give exactly one of scenario, hand_tuned, thesis_procedure or synthesis (a file)");
+  if (procedure || synthesis) {
+    // A design found by a method on a problem file, on the problem's own step:
+    // common.step_height does not apply.
+    const MethodDesign m = DesignByMethod(procedure ? "thesis_procedure" : "synthesis", dir / (procedure ? *procedure : *synthesis));
+    d.scenario = m.scenario;
+    d.source = m.source;
+    d.simulations = m.simulations;
+    d.name = sec.String("name").value_or(d.scenario.name);
+    return d;
+  }
   if (scen) {
     d.scenario = LoadScenarioToml(dir / *scen);
     d.source = *scen;
@@ -306,17 +326,18 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
 }
 
 std::string CompareTable(const std::vector<ComparedDesign>& designs) {
-  std::string out = fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s}\n", "design",
-                                "outcome", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction");
-  out += fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s}\n", "", "", "", "", "",
-                     "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "");
+  std::string out = fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "design",
+                                "outcome", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
+  out += fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "", "", "", "", "",
+                     "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "", "");
   for (const ComparedDesign& d : designs) {
     const Margins& m = d.result.margins;
-    out += fmt::format("{:34.34s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f}\n", d.name,
+    out += fmt::format("{:34.34s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f} {:>6s}\n", d.name,
                        ToString(d.result.outcome), d.scenario.slider.height_m / 0.0254,
                        d.scenario.slider.mass_kg / 0.45359237, d.scenario.slider.stiffness_npm,
                        d.scenario.profile.PeakAbsAcceleration(), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
-                       m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin);
+                       m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin,
+                       d.simulations > 0 ? std::to_string(d.simulations) : "-");
   }
   return out;
 }
@@ -330,6 +351,7 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"slider_mass", d.scenario.slider.mass_kg},
                    {"stiffness", d.scenario.slider.stiffness_npm},
                    {"peak_accel", d.scenario.profile.PeakAbsAcceleration()},
+                   {"simulations", d.simulations},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }
   return {{"designs", arr}};
