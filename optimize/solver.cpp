@@ -89,7 +89,8 @@ bool Options::IsValid(std::string* error) const {
   if (!(constraint_tolerance >= 0.0) || !std::isfinite(constraint_tolerance))
     return fail(fmt::format("constraint_tolerance: must be >= 0 and finite, got {}", constraint_tolerance));
   if (starts < 1) return fail(fmt::format("starts: must be >= 1, got {}", starts));
-  if (threads < 0) return fail(fmt::format("threads: must be >= 0 (0 = all cores), got {}", threads));
+  if (threads < 0 || threads > ThreadPool::kMaxWorkers)
+    return fail(fmt::format("threads: must be 0 (all cores) to {}, got {}", ThreadPool::kMaxWorkers, threads));
   if (!(fd_relative_step > 0.0 && fd_relative_step <= 0.1))
     return fail(fmt::format("fd_relative_step: must be in (0, 0.1], got {}", fd_relative_step));
   if (!(penalty > 0.0) || !std::isfinite(penalty))

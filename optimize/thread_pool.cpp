@@ -4,25 +4,49 @@
 #include <atomic>
 #include <exception>
 #include <memory>
+#include <stdexcept>
+#include <system_error>
+
+#include <fmt/format.h>
 
 namespace stepsynth::optimize {
 
 ThreadPool::ThreadPool(int workers) {
-  threads_.reserve(static_cast<std::size_t>(std::max(workers, 0)));
-  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { WorkerLoop(); });
+  if (workers < 0 || workers > kMaxWorkers) {
+    throw std::invalid_argument(fmt::format(
+        "thread pool: {} worker threads requested; allowed 0 to {}", workers, kMaxWorkers));
+  }
+  threads_.reserve(static_cast<std::size_t>(workers));
+  for (int i = 0; i < workers; ++i) {
+    try {
+      threads_.emplace_back([this] { WorkerLoop(); });
+    } catch (const std::system_error& e) {
+      // The destructor does not run for a half-built object, and a joinable
+      // std::thread destroyed unjoined calls std::terminate: stop and join
+      // the workers that did start, then report.
+      StopAndJoin();
+      throw std::runtime_error(fmt::format(
+          "cannot start worker thread {} of {} ({}); use fewer threads (--threads, "
+          "solver.threads)",
+          i + 1, workers, e.what()));
+    }
+  }
 }
 
-ThreadPool::~ThreadPool() {
+ThreadPool::~ThreadPool() { StopAndJoin(); }
+
+void ThreadPool::StopAndJoin() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
   }
   wake_.notify_all();
   for (auto& t : threads_) t.join();
+  threads_.clear();
 }
 
 int ThreadPool::HardwareThreads() {
-  return std::max(1u, std::thread::hardware_concurrency());
+  return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxWorkers);
 }
 
 void ThreadPool::Submit(std::function<void()> task) {

@@ -13,7 +13,13 @@ namespace stepsynth::optimize {
 
 class ThreadPool {
  public:
+  /// The most workers a pool starts (the bound of --threads / solver.threads).
+  static constexpr int kMaxWorkers = 256;
+
   /// workers = 0: no threads, ParallelFor runs everything on the caller.
+  /// Throws std::invalid_argument for workers outside [0, kMaxWorkers], and
+  /// std::runtime_error (after joining the ones started) if a thread cannot
+  /// be started, e.g. under a low memory or process limit.
   explicit ThreadPool(int workers);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
@@ -27,11 +33,12 @@ class ThreadPool {
   /// it cannot deadlock). The first exception thrown by fn is rethrown here.
   void ParallelFor(int n, const std::function<void(int)>& fn);
 
-  /// std::thread::hardware_concurrency(), at least 1.
+  /// std::thread::hardware_concurrency(), clamped to [1, kMaxWorkers].
   static int HardwareThreads();
 
  private:
   void Submit(std::function<void()> task);
+  void StopAndJoin();
   void WorkerLoop();
 
   std::mutex mutex_;

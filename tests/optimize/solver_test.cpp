@@ -44,6 +44,7 @@ TEST_F(SolverTest, InvalidOptionsAreReportedByName) {
       {"algorithm", [](Options& o) { o.algorithm = "GN_NO_SUCH_THING"; }},
       {"local_algorithm", [](Options& o) { o.local_algorithm = "GN_ISRES"; }},
       {"threads", [](Options& o) { o.threads = -1; }},
+      {"threads", [](Options& o) { o.threads = 100000; }},
       {"starts", [](Options& o) { o.starts = 0; }},
       {"max_time_s", [](Options& o) { o.max_time_s = 0.0; }},
       {"xtol_rel", [](Options& o) { o.xtol_rel = -1.0; }},
