@@ -12,10 +12,20 @@ endif()
 option(STEPSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STEPSYNTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEPSYNTH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(STEPSYNTH_BUILD_FUZZ "Build the libFuzzer targets (clang only; fuzz/run.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(STEPSYNTH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(STEPSYNTH_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "STEPSYNTH_BUILD_FUZZ needs clang (libFuzzer): CXX=clang++; see fuzz/run.sh")
+  endif()
+  # Coverage for libFuzzer in every library; the fuzz binaries add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -51,6 +61,7 @@ add_library(stepsynth_core
   core/result.cpp
   core/result_io.cpp
   core/atomic_file.cpp
+  core/json_input.cpp
 )
 target_include_directories(stepsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # core/version.hpp reads it; results carry it as stepsynth_version.
@@ -102,6 +113,7 @@ add_executable(stepsynth
   cli/optimise_command.cpp
   cli/report_command.cpp
   cli/plot_command.cpp
+  cli/output_paths.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_report CLI11::CLI11)
 
@@ -109,6 +121,12 @@ target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsy
 add_executable(thesis_validation scripts/validation.cpp)
 target_link_libraries(thesis_validation PRIVATE stepsynth_core)
 target_compile_definitions(thesis_validation PRIVATE STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The readers as fuzz entry points (fuzz/CMakeLists.txt), for the fuzz targets
+# and the corpus replay test.
+if(STEPSYNTH_BUILD_TESTS OR STEPSYNTH_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(STEPSYNTH_BUILD_TESTS)
   enable_testing()

@@ -6,15 +6,18 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_paths.hpp"
 #include "core/atomic_file.hpp"
 #include "core/result_io.hpp"
 #include "core/scenario_toml.hpp"
 #include "optimize/solver.hpp"
+#include "optimize/thread_pool.hpp"
 #include "problems/questions.hpp"
 #include "report/report_html.hpp"
 
@@ -66,6 +69,15 @@ int RunOptimise(const OptimiseArgs& a) {
   } catch (const std::runtime_error& e) {  // unreadable file, not TOML (bad content is std::invalid_argument)
     throw InputError(e.what());
   }
+  std::vector<NamedPath> outputs;
+  AddIfGiven(outputs, a.json, "--json", a.json_path);
+  AddIfGiven(outputs, a.scenario, "--scenario-out", a.scenario_out);
+  AddIfGiven(outputs, a.report, "--report", a.report_path);
+  const fs::path base = fs::path(a.problem_path).parent_path() / spec.base_path;
+  CheckOutputPaths({{"the problem file", a.problem_path}, {"the base scenario", base.string()}}, outputs);
+  std::ostream& out = MessageStream(outputs);
+  if (a.threads_opt->count() && (a.threads < 0 || a.threads > optimize::ThreadPool::kMaxWorkers))
+    throw InputError(fmt::format("--threads {}: must be 0 (all cores) to {}", a.threads, optimize::ThreadPool::kMaxWorkers));
   optimize::Options& o = spec.solver;
   if (a.backend_opt->count()) o.backend = a.backend == "ipopt" ? optimize::Backend::kIpopt : optimize::Backend::kNlopt;
   if (a.algorithm_opt->count()) o.algorithm = a.algorithm;
@@ -90,9 +102,9 @@ int RunOptimise(const OptimiseArgs& a) {
   optimize::InstallInterruptHandler();
   if (a.sweep_opt->count()) {
     const std::vector<problems::Answer> answers = problems::Sweep(spec, sweep);
-    std::cout << problems::SweepTable(answers);
+    out << problems::SweepTable(answers);
     const nlohmann::json json = problems::SweepToJson(answers, sweep);
-    if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), std::cout << "wrote " << a.json_path << '\n';
+    if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), out << "wrote " << a.json_path << '\n';
     if (a.report->count()) {
       nlohmann::json frontier = nlohmann::json::array();
       for (const problems::Answer& ans : answers) {
@@ -105,22 +117,22 @@ int RunOptimise(const OptimiseArgs& a) {
         frontier.push_back(point);
       }
       WriteReportHtml(a.report_path, {{"kind", "sweep"}, {"title", "frontier: " + spec.name}, {"frontier", frontier}});
-      std::cout << "wrote " << a.report_path << '\n';
+      out << "wrote " << a.report_path << '\n';
     }
     return kExitOk;
   }
 
   const problems::Answer answer = problems::SolveProblem(spec);
-  std::cout << answer.Report();
+  out << answer.Report();
   const nlohmann::json json = problems::AnswerToJson(answer);
   if (a.scenario->count()) {
     WriteOutput(a.scenario_out, "# " + answer.verdict + "\n" + ScenarioToToml(answer.best));
-    std::cout << "wrote " << a.scenario_out << '\n';
+    out << "wrote " << a.scenario_out << '\n';
   }
-  if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), std::cout << "wrote " << a.json_path << '\n';
+  if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), out << "wrote " << a.json_path << '\n';
   if (a.report->count()) {
     WriteReportHtml(a.report_path, OptimiseReportPayload(answer));
-    std::cout << "wrote " << a.report_path << '\n';
+    out << "wrote " << a.report_path << '\n';
   }
   return kExitOk;
 }
@@ -155,16 +167,28 @@ struct CompareArgs {
 };
 
 int RunCompare(const CompareArgs& a) {
+  std::vector<NamedPath> outputs;
+  AddIfGiven(outputs, a.json, "--json", a.json_path);
+  AddIfGiven(outputs, a.report, "--report", a.report_path);
+  std::vector<NamedPath> inputs = {{"the designs file", a.designs_path}};
+  CheckOutputPaths(inputs, outputs);
+  std::ostream& out = MessageStream(outputs);
   std::vector<problems::ComparedDesign> designs;
   try {
     designs = problems::LoadAndCompare(a.designs_path);
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
-  std::cout << problems::CompareTable(designs);
+  for (const auto& d : designs) {  // the scenarios it read: "FILE" or "hand-tuned from FILE"
+    const std::string file = d.source.starts_with("hand-tuned from ") ? d.source.substr(16) : d.source;
+    inputs.push_back({fmt::format("the scenario of design '{}'", d.name),
+                      (fs::path(a.designs_path).parent_path() / file).string()});
+  }
+  CheckOutputPaths(inputs, outputs);
+  out << problems::CompareTable(designs);
   if (a.json->count()) {
     WriteOutput(a.json_path, problems::CompareToJson(designs).dump(2) + "\n");
-    std::cout << "wrote " << a.json_path << '\n';
+    out << "wrote " << a.json_path << '\n';
   }
   if (a.report->count()) {
     nlohmann::json results = nlohmann::json::array();
@@ -174,7 +198,7 @@ int RunCompare(const CompareArgs& a) {
       results.push_back(r);
     }
     WriteReportHtml(a.report_path, {{"kind", "compare"}, {"title", "compare: " + a.designs_path}, {"results", results}});
-    std::cout << "wrote " << a.report_path << '\n';
+    out << "wrote " << a.report_path << '\n';
   }
   return kExitOk;
 }

@@ -5,18 +5,19 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/output_paths.hpp"
 #include "core/atomic_file.hpp"
+#include "core/json_input.hpp"
 #include "report/svg_plot.hpp"
 
 namespace stepsynth::cli {
-
-nlohmann::json ReadJsonFile(const std::string& path);  // cli/report_command.cpp
 
 namespace {
 
@@ -38,7 +39,8 @@ Command AddPlotCommand(CLI::App& parent) {
       ->required()
       ->type_name("DIR");
   return Command{sub, [args] {
-                   const nlohmann::json payload = ReadJsonFile(args->input_path);
+                   if (args->svg_dir == "-") throw InputError("--svg names a directory; '-' (standard output) cannot hold several figures");
+                   const nlohmann::json payload = ReadJsonFile(args->input_path);  // depth- and size-bounded
                    std::vector<std::pair<std::string, std::string>> figures;
                    try {
                      figures = ResultFigures(payload);
@@ -48,6 +50,9 @@ Command AddPlotCommand(CLI::App& parent) {
                      throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
                    }
                    const std::filesystem::path dir(args->svg_dir);
+                   std::vector<NamedPath> outputs;
+                   for (const auto& figure : figures) outputs.push_back({"--svg", (dir / figure.first).string()});
+                   CheckOutputPaths({{"the result file", args->input_path}}, outputs);
                    std::filesystem::create_directories(dir);
                    for (const auto& [name, svg] : figures) {
                      WriteFileAtomically(dir / name, svg);

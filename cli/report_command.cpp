@@ -2,18 +2,19 @@
 // report payload (report/report_html.hpp) as a self-contained HTML page. The
 // commands write their own reports with --report; this one serves payloads
 // made by scripts (and the browser test's hand-made compare/sweep/optimise pages).
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/output_paths.hpp"
 #include "core/atomic_file.hpp"
+#include "core/json_input.hpp"
 #include "report/report_html.hpp"
 
 namespace stepsynth::cli {
@@ -27,19 +28,6 @@ struct ReportArgs {
 
 }  // namespace
 
-/// Reads a JSON file; every failure is the user's input.
-nlohmann::json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("cannot read '{}'", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
-  }
-}
-
 Command AddReportCommand(CLI::App& parent) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* sub = parent.add_subcommand(
@@ -51,17 +39,21 @@ Command AddReportCommand(CLI::App& parent) {
       ->required()
       ->type_name("FILE.html");
   return Command{sub, [args] {
-                   const nlohmann::json payload = ReadJsonFile(args->input_path);
+                   const std::vector<NamedPath> outputs = {{"-o/--output", args->output_path}};
+                   CheckOutputPaths({{"the payload", args->input_path}}, outputs);
+                   const nlohmann::json payload = ReadJsonFile(args->input_path);  // depth- and size-bounded
                    std::string html;
                    try {
                      html = RenderReportHtml(payload);
                    } catch (const std::invalid_argument& e) {
                      throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
+                   } catch (const nlohmann::json::exception& e) {  // a key of the wrong type
+                     throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
                    }
                    const std::filesystem::path out(args->output_path);
                    if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
                    WriteFileAtomically(out, html);
-                   std::cout << "wrote " << args->output_path << " (" << html.size() << " bytes)\n";
+                   MessageStream(outputs) << "wrote " << args->output_path << " (" << html.size() << " bytes)\n";
                    return kExitOk;
                  }};
 }

@@ -5,12 +5,13 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <tuple>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_paths.hpp"
 #include "core/atomic_file.hpp"
 #include "core/hybrid_simulator.hpp"
 #include "core/result_io.hpp"
@@ -107,19 +108,12 @@ void WriteOutput(const std::string& path, const std::string& content) {
 }
 
 int RunSimulate(const SimulateArgs& a) {
-  if (a.json->count() > 0 && a.csv->count() > 0 &&
-      fs::path(a.json_path).lexically_normal() == fs::path(a.csv_path).lexically_normal()) {
-    throw InputError(fmt::format("--json and --csv name the same file '{}'", a.json_path));
-  }
-  if (a.report->count() > 0) {
-    for (const auto& [opt, path, name] : {std::tuple{a.json, a.json_path, "--json"},
-                                          std::tuple{a.csv, a.csv_path, "--csv"}}) {
-      if (opt->count() > 0 &&
-          fs::path(path).lexically_normal() == fs::path(a.report_path).lexically_normal()) {
-        throw InputError(fmt::format("{} and --report name the same file '{}'", name, path));
-      }
-    }
-  }
+  std::vector<NamedPath> outputs;
+  AddIfGiven(outputs, a.json, "--json", a.json_path);
+  AddIfGiven(outputs, a.csv, "--csv", a.csv_path);
+  AddIfGiven(outputs, a.report, "--report", a.report_path);
+  CheckOutputPaths({{"the scenario file", a.scenario_path}}, outputs);
+  std::ostream& out = MessageStream(outputs);
 
   Scenario scenario = LoadScenario(a.scenario_path);  // validated by the loader
   const bool overridden = ApplyOverrides(a, scenario);
@@ -142,23 +136,23 @@ int RunSimulate(const SimulateArgs& a) {
     report = RenderReportHtml(payload);
   }
 
-  std::cout << fmt::format("scenario: {} ({}; model {}, integrator {})\n", scenario.name,
-                           a.scenario_path, ToString(scenario.simulation.model),
-                           ToString(scenario.simulation.integrator))
-            << (a.full ? result.FullReport() : result.BriefReport());
-  std::cout.flush();
+  out << fmt::format("scenario: {} ({}; model {}, integrator {})\n", scenario.name,
+                     a.scenario_path, ToString(scenario.simulation.model),
+                     ToString(scenario.simulation.integrator))
+      << (a.full ? result.FullReport() : result.BriefReport());
+  out.flush();
 
   if (a.json->count() > 0) {
     WriteOutput(a.json_path, json);
-    std::cout << "wrote " << a.json_path << '\n';
+    out << "wrote " << a.json_path << '\n';
   }
   if (a.csv->count() > 0) {
     WriteOutput(a.csv_path, csv);
-    std::cout << "wrote " << a.csv_path << '\n';
+    out << "wrote " << a.csv_path << '\n';
   }
   if (a.report->count() > 0) {
     WriteOutput(a.report_path, report);
-    std::cout << "wrote " << a.report_path << '\n';
+    out << "wrote " << a.report_path << '\n';
   }
   return kExitOk;
 }

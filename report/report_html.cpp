@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
+#include "core/json_input.hpp"
 #include "report/report_assets.hpp"
 
 namespace stepsynth {
@@ -300,7 +301,7 @@ json ExtractReportPayload(std::string_view html) {
   const std::size_t begin = open + kPayloadOpen.size();
   const std::size_t end = html.find("</script>", begin);
   if (end == std::string_view::npos) Bad("the payload element is not closed");
-  return json::parse(html.substr(begin, end - begin));
+  return ParseJsonInput(html.substr(begin, end - begin), "the report's payload");
 }
 
 }  // namespace stepsynth
