@@ -33,6 +33,7 @@ packages=(
   libsundials-dev libnlopt-cxx-dev coinor-libipopt-dev libeigen3-dev
   libgtest-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  clang libclang-rt-14-dev
   chromium
 )
 

@@ -15,4 +15,5 @@ endforeach()
 
 # The report writer's tests link stepsynth_report; the headless-Chromium test.
 add_subdirectory(report)
+add_subdirectory(fuzz)
 add_subdirectory(browser)

@@ -1,0 +1,31 @@
+// The readers of hostile input, one function each, as the fuzz targets
+// (fuzz/fuzz_main.cpp) and the corpus replay test
+// (tests/fuzz/corpus_replay_test.cpp) call them. Each returns normally when the
+// reader accepts the input or rejects it cleanly (std::invalid_argument or
+// std::runtime_error with a message; for the payload also a nlohmann::json
+// type error, which the commands report as bad input too). Anything else
+// (another exception, a crash, a sanitizer report, a leak, a hang) is a bug.
+#pragma once
+
+#include <string_view>
+
+namespace stepsynth::fuzz {
+
+/// A scenario TOML text through ParseScenarioToml.
+void ReadScenario(std::string_view data);
+/// A problem TOML text through LoadProblemToml (both questions), written to a
+/// file beside copies of examples/ so that `base = "../climbing.toml"` resolves.
+void ReadProblem(std::string_view data);
+/// A designs TOML text through LoadAndCompare (which also simulates the
+/// designs), written to a file as above.
+void ReadDesigns(std::string_view data);
+/// A report payload through the depth-limited JSON reader, PrepareReportPayload
+/// and the SVG figures (what `stepsynth report` and `stepsynth plot` do).
+void ReadReportPayload(std::string_view data);
+
+using EntryPoint = void (*)(std::string_view);
+/// The entry point of a target: "scenario", "problem", "designs" or "payload"
+/// (the names of fuzz/corpus/*); nullptr for another name.
+EntryPoint EntryPointNamed(std::string_view target);
+
+}  // namespace stepsynth::fuzz
