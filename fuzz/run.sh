@@ -19,11 +19,14 @@ jobs="${JOBS:-2}"
 targets=("$@")
 [ "${#targets[@]}" -gt 0 ] || targets=(scenario problem designs payload)
 
-# clang and its fuzzer runtime come with the other Debian packages.
-"$root/scripts/install-deps.sh"
-for tool in clang clang++; do
-  command -v "$tool" >/dev/null 2>&1 || { echo "fuzz/run.sh: error: $tool not found" >&2; exit 1; }
-done
+# clang and its fuzzer runtime (clang, libclang-rt-14-dev) come with the other
+# Debian packages: install them if either is missing.
+have_fuzzer() {
+  command -v clang++ >/dev/null 2>&1 &&
+    [ -f "$(clang++ -print-file-name=libclang_rt.fuzzer-x86_64.a)" ]
+}
+have_fuzzer || "$root/scripts/install-deps.sh"
+have_fuzzer || { echo "fuzz/run.sh: error: clang++ or its libFuzzer runtime not found" >&2; exit 1; }
 
 launcher=()
 [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] || launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER="$CMAKE_CXX_COMPILER_LAUNCHER")

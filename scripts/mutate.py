@@ -15,6 +15,8 @@ and reports what a hostile user must never see:
             that claims success, a verified answer with no evaluation...
   BADERROR  exit 2 without the one-line "stepsynth: error:" message, or with
             a file written
+  SUSPECT   exit 0, `climbed` with a margin other than tip/nose violated
+            (listed: a margin is reported, not enforced, by simulate)
   EXIT1     exit 1 (listed: may be legitimate, e.g. out of memory)
 
   /usr/bin/python3 scripts/mutate.py --stepsynth build/stepsynth --cases 3000 --jobs 2
@@ -92,7 +94,8 @@ def mutate_once(rng, lines):
         return f"truncate@{cut}"
     i = rng.choice(keys)
     key = KEY_LINE.match(lines[i]).group(2)
-    table = next((l.strip().strip("[]") for l in reversed(lines[:i]) if l.strip().startswith("[")), "")
+    table = next((l.split("#")[0].strip().strip("[]") for l in reversed(lines[:i])
+                  if l.strip().startswith("[")), "")
     key = f"{table}.{key}" if table else key
     if op == "number":
         lines[i], what = mutate_number(rng, lines[i])
@@ -155,9 +158,17 @@ def judge_simulate(out_json, stdout, what):
     if outcome == "solver_failure" and re.search(r"\bOK\b", stdout):
         return "HIDDEN", f"solver_failure with margins printed OK: {message[:120]}"
     if outcome == "climbed":
-        bad = [k for k, v in margins.items() if v is None or (isinstance(v, float) and v < 0)]
-        if bad:
-            return "HIDDEN", f"climbed with margins violated or unknown: {bad}"
+        unknown = [k for k, v in margins.items() if v is None]
+        if unknown:
+            return "HIDDEN", f"climbed with margins unknown: {unknown}"
+        # A violated tip or nose margin means the robot went over: not a climb.
+        over = [k for k in ("tip_margin", "nose_margin")
+                if isinstance(margins.get(k), float) and margins[k] < 0]
+        if over:
+            return "HIDDEN", f"climbed with {over} violated"
+        violated = [k for k, v in margins.items() if isinstance(v, float) and v < 0]
+        if violated:
+            return "SUSPECT", f"climbed with {violated} violated"
         if not finite_all(r.get("peaks", {})):
             return "HIDDEN", "climbed with non-finite peaks"
     if any("nan" in w for w in what):
