@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_file.hpp"
+#include "cli/output_paths.hpp"
 #include "core/atomic_file.hpp"
 #include "core/scenario_toml.hpp"
 #include "mujoco/crosscheck.hpp"
@@ -28,17 +30,11 @@ struct CrosscheckArgs {
   CLI::Option* duration = nullptr;
 };
 
-void WriteOutput(const std::string& path, const std::string& content) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
-  WriteFileAtomically(path, content);
-}
-
 int RunCrosscheckCommand(const CrosscheckArgs& a) {
-  if (a.json->count() > 0 && a.mjcf->count() > 0 &&
-      std::filesystem::path(a.json_path).lexically_normal() == std::filesystem::path(a.mjcf_path).lexically_normal()) {
-    throw InputError(fmt::format("--json and --mjcf name the same file '{}'", a.json_path));
-  }
+  std::vector<NamedPath> outputs;
+  AddIfGiven(outputs, a.json, "--json", a.json_path);
+  AddIfGiven(outputs, a.mjcf, "--mjcf", a.mjcf_path);
+  CheckOutputPaths({{"the scenario file", a.scenario_path}}, outputs);
   Scenario scenario;
   try {
     scenario = LoadScenarioToml(a.scenario_path);
@@ -59,15 +55,16 @@ int RunCrosscheckCommand(const CrosscheckArgs& a) {
   const std::string json = a.json->count() > 0 ? mujoco::CrosscheckToJson(c).dump(2) + "\n" : "";
   const std::string mjcf = a.mjcf->count() > 0 ? mujoco::ExportMjcf(scenario).xml : "";
 
-  std::cout << fmt::format("scenario: {} ({})\n", scenario.name, a.scenario_path) << mujoco::CrosscheckTable(c);
-  std::cout.flush();
+  std::ostream& out = MessageStream(outputs);
+  out << fmt::format("scenario: {} ({})\n", scenario.name, a.scenario_path) << mujoco::CrosscheckTable(c);
+  out.flush();
   if (a.json->count() > 0) {
     WriteOutput(a.json_path, json);
-    std::cout << "wrote " << a.json_path << '\n';
+    out << "wrote " << a.json_path << '\n';
   }
   if (a.mjcf->count() > 0) {
     WriteOutput(a.mjcf_path, mjcf);
-    std::cout << "wrote " << a.mjcf_path << '\n';
+    out << "wrote " << a.mjcf_path << '\n';
   }
   return kExitOk;
 }

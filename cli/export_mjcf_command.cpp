@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_file.hpp"
+#include "cli/output_paths.hpp"
 #include "core/atomic_file.hpp"
 #include "core/scenario_toml.hpp"
 #include "mujoco/mjcf_export.hpp"
@@ -23,6 +25,7 @@ struct ExportArgs {
 };
 
 int RunExport(const ExportArgs& a) {
+  CheckOutputPaths({{"the scenario file", a.scenario_path}}, {{"--output", a.output_path}});
   Scenario scenario;
   try {
     scenario = LoadScenarioToml(a.scenario_path);
@@ -32,10 +35,8 @@ int RunExport(const ExportArgs& a) {
     throw InputError(e.what());
   }
   const mujoco::MjcfExport exported = mujoco::ExportMjcf(scenario);
-  const std::filesystem::path parent = std::filesystem::path(a.output_path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
-  WriteFileAtomically(a.output_path, exported.xml);
-  std::cout << fmt::format(
+  WriteOutput(a.output_path, exported.xml);
+  MessageStream({{"--output", a.output_path}}) << fmt::format(
       "wrote {} (tyres K = {} N/m, B = {:.1f} / {:.1f} N s/m rear / front; drive kv = {:.4g} N m s/rad)\n",
       a.output_path, exported.rear.stiffness_npm, exported.rear.damping_nspm, exported.front.damping_nspm,
       exported.drive_gain);

@@ -1,6 +1,7 @@
 // `stepsynth merge SHARDS... --json F`: combines the JSON Lines shards of a
 // `stepsynth robustness --shard K/N` run into the summary one run would have
 // written, byte for byte (robust/shards.hpp).
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_paths.hpp"
 #include "cli/robustness_outputs.hpp"
 #include "robust/shards.hpp"
 #include "robust/summary.hpp"
@@ -26,7 +28,14 @@ struct MergeArgs {
 
 int RunMerge(const MergeArgs& a) {
   std::vector<std::string> texts;
+  std::vector<NamedPath> inputs, outputs;
+  for (const std::string& path : a.shard_paths) inputs.push_back({"shard file", path});
+  if (!a.outputs.json_path.empty()) outputs.push_back({"--json", a.outputs.json_path});
+  if (!a.outputs.report_path.empty()) outputs.push_back({"--report", a.outputs.report_path});
+  CheckOutputPaths(inputs, outputs);
   for (const std::string& path : a.shard_paths) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("shard file '{}': not a regular file", path));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fmt::format("cannot read shard file '{}'", path));
     std::ostringstream text;

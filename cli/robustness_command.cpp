@@ -19,6 +19,8 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/output_file.hpp"
+#include "cli/output_paths.hpp"
 #include "cli/robustness_outputs.hpp"
 #include "core/atomic_file.hpp"
 #include "core/hybrid_simulator.hpp"
@@ -52,11 +54,6 @@ struct RobustnessArgs {
   CLI::Option* seed_opt = nullptr;
   CLI::Option* shard_opt = nullptr;
 };
-
-void WriteOutput(const fs::path& path, const std::string& content) {
-  if (!path.parent_path().empty()) fs::create_directories(path.parent_path());
-  WriteFileAtomically(path, content);
-}
 
 /// The scenario and its uncertainty model; failures are the user's input.
 std::pair<Scenario, robust::UncertaintyModel> LoadInputs(const std::string& path, bool& defaulted) {
@@ -125,6 +122,10 @@ std::map<long, std::string> WorstScenarios(const robust::SampleSpace& space, con
 }
 
 int RunRobustness(const RobustnessArgs& a) {
+  std::vector<NamedPath> outputs;
+  if (!a.outputs.json_path.empty()) outputs.push_back({"--json", a.outputs.json_path});
+  if (!a.outputs.report_path.empty()) outputs.push_back({"--report", a.outputs.report_path});
+  CheckOutputPaths({{"the scenario file", a.scenario_path}}, outputs);
   bool defaulted = false;
   auto inputs = LoadInputs(a.scenario_path, defaulted);
   const Scenario& scenario = inputs.first;
@@ -236,7 +237,7 @@ Command AddRobustnessCommand(CLI::App& parent) {
   sub->add_option("scenario", a.scenario_path, "Scenario file (TOML), optionally with an [uncertainty] table")->required();
   a.samples_opt = sub->add_option("--samples", a.samples, "Number of samples (default: uncertainty.samples, else 1000)");
   a.seed_opt = sub->add_option("--seed", a.seed, "Seed of the draws (default: uncertainty.seed, else 1)");
-  sub->add_option("--threads", a.threads, "Threads, 0 = all cores (default 0)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", a.threads, "Threads, 0 = all cores (default 0, at most 256)")->check(CLI::Range(0, 256));
   a.shard_opt = sub->add_option("--shard", a.shard, "Evaluate only slice K of N (1-based) and write JSON Lines to --json")->type_name("K/N");
   sub->add_option("--json", a.outputs.json_path, "Write the summary JSON (with --shard: the shard's JSON Lines)")->type_name("FILE");
   sub->add_option("--report", a.outputs.report_path, "Write a self-contained HTML report")->type_name("FILE");

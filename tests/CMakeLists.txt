@@ -27,4 +27,5 @@ set_tests_properties(robustness_shard_merge_parallel PROPERTIES TIMEOUT 600)
 
 # The report writer's tests link stepsynth_report; the headless-Chromium test.
 add_subdirectory(report)
+add_subdirectory(fuzz)
 add_subdirectory(browser)
