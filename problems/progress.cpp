@@ -31,17 +31,15 @@ constexpr double kMaxFraction = 0.999;          // keeps P below the next intege
 constexpr double kClearanceScale_m = 0.005;     // a clearance of 5 mm is "most of the way"
 constexpr double kNever = std::numeric_limits<double>::infinity();
 
-/// The only place that reads event kinds (they become an enum later): the
-/// milestone an event marks, if any.
+/// The only place that reads event kinds: the milestone an event marks, if any.
 std::optional<ClimbStage> MilestoneOfEvent(const Event& e) {
-  const std::string& k = e.kind;
-  if (k == "front_liftoff") return ClimbStage::kFrontLifts;
-  if (k == "front_over_riser") return ClimbStage::kFrontOverRiser;
-  if (k == "front_landing_top") return ClimbStage::kFrontOnTop;
+  if (e.Is(EventKind::kLiftoff, Side::kFront)) return ClimbStage::kFrontLifts;
+  if (e.Is(EventKind::kOverRiser, Side::kFront)) return ClimbStage::kFrontOverRiser;
+  if (e.Is(EventKind::kLandingTop, Side::kFront)) return ClimbStage::kFrontOnTop;
   // A rear-driven wheel at zero load enters the skid mode instead of lifting (docs/model.md): unloaded too.
-  if (k == "rear_liftoff" || k == "rear_skid_start") return ClimbStage::kRearUnloads;
-  if (k == "rear_over_riser") return ClimbStage::kRearOverCorner;
-  if (k == "rear_landing_top") return ClimbStage::kRearOnTop;
+  if (e.Is(EventKind::kLiftoff, Side::kRear) || e.Is(EventKind::kSkidStart, Side::kRear)) return ClimbStage::kRearUnloads;
+  if (e.Is(EventKind::kOverRiser, Side::kRear)) return ClimbStage::kRearOverCorner;
+  if (e.Is(EventKind::kLandingTop, Side::kRear)) return ClimbStage::kRearOnTop;
   return std::nullopt;
 }
 

@@ -19,7 +19,7 @@ double LandingPastRiser(const Scenario& sc) {
   const Result r = Simulate(s);
   double t_land = NAN;
   for (const Event& e : r.events)
-    if (e.kind == "front_landing_top") {
+    if (e.Is(EventKind::kLandingTop, Side::kFront)) {
       t_land = e.t_s;
       break;
     }

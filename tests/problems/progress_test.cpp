@@ -13,6 +13,12 @@
 namespace stepsynth::problems {
 namespace {
 
+Event MakeEvent(double t, EventKind kind, Side side) {
+  Event e;
+  e.t_s = t, e.kind = kind, e.side = side;
+  return e;
+}
+
 Sample At(double t, double front_load, double rear_load, double z) {
   Sample s;
   s.t_s = t;
@@ -31,11 +37,14 @@ Result Crafted(const Scenario& sc, int stage, bool late) {
   r.end_time_s = 1.0;
   r.margins.front_clearance_m = r.margins.rear_clearance_m = late ? 0.05 : -0.05;
   r.peaks.theta_max_rad = stage >= 1 && late ? 0.99 * std::asin(H / sc.robot.wheelbase_m) : 0.0;
-  const char* kinds[] = {"front_liftoff", "front_over_riser", "front_landing_top", "rear_liftoff"};
+  const std::pair<EventKind, Side> kinds[] = {{EventKind::kLiftoff, Side::kFront},
+                                               {EventKind::kOverRiser, Side::kFront},
+                                               {EventKind::kLandingTop, Side::kFront},
+                                               {EventKind::kLiftoff, Side::kRear}};
   const double times[] = {0.1, 0.2, 0.3, 0.4};
-  for (int k = 0; k < std::min(stage, 4); ++k) r.events.push_back({times[k], kinds[k], "", "", 0.0});
-  if (stage >= 6) r.events.push_back({0.5, "rear_over_riser", "", "", 0.0});
-  if (stage >= 7) r.events.push_back({0.6, "rear_landing_top", "", "", 0.0});
+  for (int k = 0; k < std::min(stage, 4); ++k) r.events.push_back(MakeEvent(times[k], kinds[k].first, kinds[k].second));
+  if (stage >= 6) r.events.push_back(MakeEvent(0.5, EventKind::kOverRiser, Side::kRear));
+  if (stage >= 7) r.events.push_back(MakeEvent(0.6, EventKind::kLandingTop, Side::kRear));
   const bool rise = stage >= 5 || (stage == 4 && late);
   const double rise_m = stage >= 5 ? 1.05 * H : 0.95 * H;
   // Front load: falls to almost 0 only in a late stage 0; rear load: from
@@ -81,7 +90,7 @@ TEST(ClimbProgress, IncreasesAcrossEveryStageBoundaryAndInsideEachStage) {
 TEST(ClimbProgress, MilestonesCountOnlyInOrder) {
   const Scenario sc = testing::Climber();
   Result r = Crafted(sc, 3, false);
-  r.events.insert(r.events.begin(), {0.05, "rear_liftoff", "", "", 0.0});  // before the front lands: not a pop-up
+  r.events.insert(r.events.begin(), MakeEvent(0.05, EventKind::kLiftoff, Side::kRear));  // before the front lands: not a pop-up
   r.events.pop_back();  // no front landing on the top any more
   EXPECT_EQ(MeasureClimbProgress(r, sc).stage, ClimbStage::kFrontOverRiser);
   EXPECT_EQ(ClimbStageNames(r, sc), (std::vector<std::string>{"front lifts", "front over the riser"}));
