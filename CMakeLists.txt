@@ -115,9 +115,10 @@ add_library(stepsynth_problems
   problems/method_designs.cpp
   problems/gap_parametrisation.cpp
   problems/continuation.cpp
+  problems/robust_requirement.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)
+target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize stepsynth_robust)
 
 # Robustness under uncertainty: the [uncertainty] model, deterministic
 # sampling, evaluation on a thread pool, summaries, shards and robust margins.

@@ -1,5 +1,7 @@
 #include "problems/climb_problem.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <exception>
 
@@ -108,7 +110,11 @@ optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const 
   try {
     // Simulate() validates the scenario (throwing ScenarioError, caught
     // below): validation runs once per evaluation, not again here.
-    return Assess(x, Simulate(space_.Apply(x)));
+    const Scenario design = space_.Apply(x);
+    const Result nominal = Simulate(design);
+    optimize::Evaluation e = Assess(x, nominal);
+    ApplyRobust(design, nominal, &e);
+    return e;
   } catch (const std::exception& ex) {
     optimize::Evaluation e;
     e.ok = false;
@@ -116,6 +122,22 @@ optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const 
     e.message = ex.what();
     return e;
   }
+}
+
+void ClimbProblem::SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability) {
+  robust_samples_ = std::move(samples);
+  robust_probability_ = probability;
+}
+
+void ClimbProblem::ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const {
+  if (!robust_samples_ || !e->ok || !nominal.Climbed() || e->constraints.size() < 2) return;
+  robust::RobustMarginOptions options;
+  options.success_probability = robust_probability_;
+  options.threads = 1;  // the optimiser already evaluates designs in parallel
+  const robust::RobustMargin m = robust::RobustClimbMargin(design, *robust_samples_, options);
+  const double value = (m.quantile_margin_m - requirements_.climb_margin_m) / 0.01;
+  e->constraints[1] = std::isfinite(value) ? value : -10.0;
+  e->message += fmt::format(" (P(climbed) {:.3f} on {} samples)", m.probability, m.samples);
 }
 
 }  // namespace stepsynth::problems

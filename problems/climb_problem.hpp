@@ -6,9 +6,12 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include "core/result.hpp"
 #include "optimize/problem.hpp"
 #include "problems/design_space.hpp"
+#include "robust/robust_margin.hpp"
 
 namespace stepsynth::problems {
 
@@ -61,10 +64,21 @@ class ClimbProblem final : public optimize::Problem {
   Objective objective() const { return objective_; }
   const Requirements& requirements() const { return requirements_; }
 
+  /// Robust requirement (problems/robust_requirement.hpp): with a sample set,
+  /// the climb_margin constraint of a design whose nominal run climbs becomes
+  /// the (1 - probability) quantile of its climb margin over the set (a
+  /// design that does not climb nominally keeps its nominal constraints: the
+  /// search first needs progress, and its N extra runs would be wasted).
+  void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability);
+  /// Applies the robust requirement to `e`, the nominal assessment of `design`.
+  void ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const;
+
  private:
   DesignSpace space_;
   Objective objective_;
   Requirements requirements_;
+  std::shared_ptr<const robust::RobustSampleSet> robust_samples_;
+  double robust_probability_ = 0.0;
 };
 
 }  // namespace stepsynth::problems

@@ -11,6 +11,7 @@
 #include "core/scenario_toml.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
+#include "robust/uncertainty_toml.hpp"
 
 namespace stepsynth::problems {
 
@@ -32,9 +33,21 @@ void Bounded(const Section& sec, std::string_view key, Dimension dim, double min
   *out = v;
 }
 
-void ReadRequirements(const Section& top, Requirements& req) {
+void ReadRobust(const Section& t, RobustRequirement& robust) {
+  if (const toml::node* n = t.Find("success_probability")) {
+    robust.success_probability = t.Number("success_probability", 0.0);
+    if (!(robust.success_probability > 0.0 && robust.success_probability < 1.0))
+      t.locator().Fail(n, fmt::format("requirements.success_probability = {:.6g}: must be in (0, 1)",
+                                      robust.success_probability));
+  }
+  robust.search_samples = t.Integer("robust_samples", robust.search_samples, 8, 100000);
+  robust.verification_samples = t.Integer("verification_samples", robust.verification_samples, 100, 10000000);
+}
+
+void ReadRequirements(const Section& top, Requirements& req, RobustRequirement& robust) {
   const Section t(top.locator(), top.SubTable("requirements"), "requirements",
-                  {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction"});
+                  {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction", "success_probability",
+                   "robust_samples", "verification_samples"});
   // Ranges: a requirement beyond these would overflow the normalised constraints.
   Bounded(t, "climb_margin", Dimension::kLength, 0.0, 1.0, &req.climb_margin_m);
   const double g = kStandardGravity;
@@ -44,6 +57,7 @@ void ReadRequirements(const Section& top, Requirements& req) {
   }
   Bounded(t, "rail_length", Dimension::kLength, 0.0, 100.0, &req.rail_length_m, " (0: keep the base scenario's rail)");
   req.traction = t.Bool("traction", req.traction);
+  ReadRobust(t, robust);
 }
 
 /// The value of a parameter in the base scenario (NaN for a profile level:
@@ -189,7 +203,7 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
   const toml::table root = ParseTomlText(ReadInputFile(path, "problem file"), source);
   const Locator loc(source);
   const Section top(loc, &root, "",
-                    {"name", "base", "step_height", "requirements", "variables", "solver", "objective"});
+                    {"name", "base", "step_height", "requirements", "variables", "solver", "objective", "uncertainty"});
   ProblemSpec spec;
   spec.question = question;
   spec.objective = question == Question::kShortestSlider ? Objective::kSliderHeight : Objective::kPeakAccel;
@@ -203,11 +217,20 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
     FieldError error;
     if (!IsValid(spec.base, &error)) loc.Fail(n, "step_height: " + error.message);
   }
-  ReadRequirements(top, spec.requirements);
+  ReadRequirements(top, spec.requirements, spec.robust);
+  if (spec.robust.enabled()) {
+    // The scatter: this file's [uncertainty], else the base scenario's, else the default set.
+    std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(path);
+    if (!model) model = robust::LoadUncertaintyToml(path.parent_path() / *base);
+    if (model) spec.robust.uncertainty = *model;
+  } else if (top.Has("uncertainty")) {
+    loc.Fail(top.Find("uncertainty"), "uncertainty: needs requirements.success_probability (the probability of climbing to require)");
+  }
   spec.parameters = ReadVariables(top, spec.base);
   CheckVariables(top, spec);
   ReadObjective(top, spec);
   ReadSolver(top, spec);
+  spec.robust.seed = spec.solver.seed;  // the search samples follow the problem's seed
   return spec;
 }
 

@@ -11,6 +11,7 @@
 #include "optimize/solver.hpp"
 #include "problems/climb_problem.hpp"
 #include "problems/design_space.hpp"
+#include "problems/robust_requirement.hpp"
 #include "problems/synthesis.hpp"
 
 namespace stepsynth::problems {
@@ -30,6 +31,7 @@ struct ProblemSpec {
   Scenario base;
   std::vector<DesignParameter> parameters;
   Requirements requirements;
+  RobustRequirement robust;              ///< requirements.success_probability and the [uncertainty] table
   Objective objective = Objective::kSliderHeight;
   optimize::Options solver;
   Strategy strategy = Strategy::kSynthesis;

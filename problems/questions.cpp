@@ -43,7 +43,8 @@ bool Verify(const Scenario& scenario, const Requirements& req, Result* verificat
 Answer SolveProblem(const ProblemSpec& spec) {
   Answer a;
   a.spec = spec;
-  const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  problem.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), spec.robust.success_probability);
   a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
                                                     : optimize::Solve(spec.solver, problem);
   if (a.summary.x.empty() || a.summary.evaluations == 0) {
@@ -58,6 +59,15 @@ Answer SolveProblem(const ProblemSpec& spec) {
   a.result = Simulate(a.best);
   std::string why;
   a.verified = Verify(a.best, spec.requirements, &a.verification, &why);
+  if (spec.robust.enabled() && a.summary.feasible) {
+    a.robust = VerifyRobust(spec.robust, a.best);
+    if (a.robust->probability < spec.robust.success_probability) {
+      why = fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
+                        100 * a.robust->probability, a.robust->samples, 100 * a.robust->wilson95.first,
+                        100 * a.robust->wilson95.second, 100 * spec.robust.success_probability);
+      a.verified = false;
+    }
+  }
   const std::string objective = spec.objective == Objective::kSliderHeight
                                     ? fmt::format("slider height {:.2f} mm ({:.3f} in)", a.summary.objective * 1e3,
                                                   a.summary.objective / 0.0254)
@@ -76,6 +86,10 @@ Answer SolveProblem(const ProblemSpec& spec) {
   } else if (a.verified) {
     a.verdict = fmt::format("found: {}, climbs with every requirement met, verified at tolerances 100x tighter",
                             objective);
+    if (a.robust)
+      a.verdict += fmt::format("; climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %)",
+                               100 * a.robust->probability, a.robust->samples, 100 * a.robust->wilson95.first,
+                               100 * a.robust->wilson95.second);
   } else {
     a.verdict = fmt::format("the optimum ({}) does not survive tolerances 100x tighter: {}", objective, why);
   }
@@ -173,8 +187,19 @@ nlohmann::json AnswerToJson(const Answer& a) {
                        {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok}});
   const Requirements& req = a.spec.requirements;
   const optimize::Options& o = a.spec.solver;
+  nlohmann::json robust = nullptr;
+  if (a.robust)
+    robust = {{"required_probability", a.spec.robust.success_probability},
+              {"probability", a.robust->probability},
+              {"wilson95", {a.robust->wilson95.first, a.robust->wilson95.second}},
+              {"samples", a.robust->samples},
+              {"climbed", a.robust->climbed},
+              {"quantile_margin", Finite(a.robust->quantile_margin_m)},
+              {"search_samples", a.spec.robust.search_samples},
+              {"seed", a.spec.robust.seed}};
   return {{"question", ToString(a.spec.question)},
           {"name", a.spec.name},
+          {"robust", robust},
           {"objective", {{"kind", ToString(a.spec.objective)}, {"value", Finite(s.objective)}}},
           {"status", optimize::ToString(s.status)},
           {"message", s.message},

@@ -4,6 +4,7 @@
 // by re-simulating at tolerances 100x tighter and carries its scenario.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct Answer {
   Result verification;         ///< at tolerances 100x tighter
   bool verified = false;       ///< the verification climbs with every requirement met
   std::string verdict;         ///< one sentence: what was found, or which constraint could not be met and by how much
+  /// With requirements.success_probability: the answer's probability of
+  /// climbing on a fresh sample set (RobustRequirement::verification_samples).
+  std::optional<robust::RobustMargin> robust;
   SynthesisTrace synthesis;    ///< the synthesis strategy's phases and first feasible design (empty for the backend strategy)
 
   std::string Report() const;

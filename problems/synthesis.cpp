@@ -58,9 +58,9 @@ optimize::Evaluation SynthesisProblem::Evaluate(const std::vector<double>& x_in)
   try {
     x = ToDesign(x_in);
     const Scenario sc = climb_.space().Apply(x);
-    Validate(sc);
-    const Result r = Simulate(sc);
+    const Result r = Simulate(sc);  // validates sc (once per evaluation)
     optimize::Evaluation e = climb_.Assess(x, r);
+    climb_.ApplyRobust(sc, r, &e);
     if (e.ok && !e.constraints.empty()) e.constraints[0] = ClimbProgress(r, sc) - kClimbStages;
     if (e.ok) e.message += fmt::format(" (progress {:.3f})", ClimbProgress(r, sc));
     return e;

@@ -1,0 +1,101 @@
+// requirements.success_probability: the problem file's robust requirement,
+// its surrogate constraint and its verification on fresh samples.
+#include "problems/robust_requirement.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/hybrid_simulator.hpp"
+#include "core/scenario_toml.hpp"
+#include "problems/climb_problem.hpp"
+#include "problems/problem_spec.hpp"
+
+namespace stepsynth::problems {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path WriteProblem(const std::string& name, const std::string& body) {
+  const fs::path dir = fs::temp_directory_path() / "stepsynth_robust_requirement_test";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << "base = \"" << STEPSYNTH_SOURCE_DIR << "/examples/climbing.toml\"\n" << body;
+  return p;
+}
+
+const std::string kVariables = R"(
+[variables]
+"slider.height" = ["8 in", "12 in"]
+)";
+
+TEST(RobustRequirement, IsOffUnlessAProbabilityIsRequired) {
+  const ProblemSpec spec = LoadProblemToml(WriteProblem("off.toml", kVariables), Question::kShortestSlider);
+  EXPECT_FALSE(spec.robust.enabled());
+  EXPECT_EQ(MakeSearchSamples(spec.robust, spec.base), nullptr);
+}
+
+TEST(RobustRequirement, ProbabilityOutsideTheOpenUnitIntervalIsAnError) {
+  for (const char* p : {"0", "1", "1.5", "-0.1", "nan"}) {
+    const fs::path file = WriteProblem("bad.toml", std::string("[requirements]\nsuccess_probability = ") + p + "\n" + kVariables);
+    try {
+      LoadProblemToml(file, Question::kShortestSlider);
+      ADD_FAILURE() << "accepted success_probability = " << p;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("requirements.success_probability"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(RobustRequirement, AnUncertaintyTableWithoutARequiredProbabilityIsAnError) {
+  const fs::path file = WriteProblem("orphan.toml", "[uncertainty]\n\"step.gap\" = { uniform = [\"-5 mm\", \"5 mm\"] }\n" + kVariables);
+  EXPECT_THROW(LoadProblemToml(file, Question::kShortestSlider), std::invalid_argument);
+}
+
+TEST(RobustRequirement, TheClimbMarginConstraintBecomesTheQuantileOverTheSearchSamples) {
+  const ProblemSpec spec = LoadProblemToml(
+      WriteProblem("on.toml", "[requirements]\nsuccess_probability = 0.9\nrobust_samples = 16\n" + kVariables),
+      Question::kShortestSlider);
+  ASSERT_TRUE(spec.robust.enabled());
+  ClimbProblem nominal(spec.Space(), spec.objective, spec.requirements);
+  ClimbProblem robust(spec.Space(), spec.objective, spec.requirements);
+  const auto samples = MakeSearchSamples(spec.robust, spec.base);
+  ASSERT_NE(samples, nullptr);
+  EXPECT_EQ(samples->size(), 16);
+  robust.SetRobustSamples(samples, 0.9);
+  const std::vector<double> x{spec.base.slider.height_m};
+  const Scenario design = robust.space().Apply(x);
+  ASSERT_TRUE(Simulate(design).Climbed()) << "the example must climb nominally for this test";
+  const optimize::Evaluation e_nominal = nominal.Evaluate(x);
+  const optimize::Evaluation e_robust = robust.Evaluate(x);
+  ASSERT_TRUE(e_robust.ok) << e_robust.message;
+  robust::RobustMarginOptions options;
+  options.success_probability = 0.9;
+  const robust::RobustMargin m = robust::RobustClimbMargin(design, *samples, options);
+  EXPECT_NEAR(e_robust.constraints[1], (m.quantile_margin_m - spec.requirements.climb_margin_m) / 0.01, 1e-12);
+  // The other constraints are the nominal run's.
+  for (std::size_t i = 0; i < e_nominal.constraints.size(); ++i)
+    if (i != 1) EXPECT_EQ(e_robust.constraints[i], e_nominal.constraints[i]) << i;
+  // Scatter can only make the low quantile worse than a lucky nominal run's margin
+  // when some samples fail: the example is fragile, so it must here.
+  EXPECT_LT(m.probability, 1.0);
+  EXPECT_LT(e_robust.constraints[1], e_nominal.constraints[1]);
+}
+
+TEST(RobustRequirement, VerificationUsesAFreshLargerSampleSet) {
+  RobustRequirement req;
+  req.success_probability = 0.95;
+  req.verification_samples = 200;
+  req.seed = 7;
+  const Scenario design = LoadScenarioToml(fs::path(STEPSYNTH_SOURCE_DIR) / "examples/climbing.toml");
+  const robust::RobustMargin m = VerifyRobust(req, design);
+  EXPECT_EQ(m.samples, 200);
+  EXPECT_GE(m.probability, m.wilson95.first);
+  EXPECT_LE(m.probability, m.wilson95.second);
+  EXPECT_EQ(m.climbed, static_cast<long>(m.probability * 200 + 0.5));
+}
+
+}  // namespace
+}  // namespace stepsynth::problems
