@@ -46,6 +46,9 @@ add_library(stepsynth_core
   core/hybrid_simulator.cpp
   core/event_loop.cpp
   core/euler_integrator.cpp
+  core/dopri5_integrator.cpp
+  core/hot_path.cpp
+  core/batch_simulator.cpp
   core/rigid_guards.cpp
   core/rigid_run.cpp
   core/rigid_resets.cpp

@@ -1,5 +1,7 @@
 #include "core/cvode_integrator.hpp"
 
+#include "core/hot_path.hpp"
+
 #include <cstdlib>
 #include <stdexcept>
 
@@ -77,6 +79,9 @@ CvodeIntegrator::CvodeIntegrator(int state_size, int guard_count, OdeSystem* sys
   s.scratch = N_VNew_Serial(state_size, s.context);
   s.memory = CVodeCreate(options.method == CvodeMethod::kAdams ? CV_ADAMS : CV_BDF, s.context);
   if (!s.y || !s.scratch || !s.memory) throw std::runtime_error("CVODE allocation failed");
+  // Fused vector operations: fewer calls per step on the small state (CVODE
+  // clones its work vectors from y, so they inherit the setting).
+  if (HotPath().cvode_fused_ops) N_VEnableFusedOps_Serial(s.y, SUNTRUE);
 }
 
 CvodeIntegrator::~CvodeIntegrator() {

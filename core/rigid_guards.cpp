@@ -112,11 +112,13 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable() { return kTable; }
 
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
-                              const SimState& state, double t, const double* y, double accel) {
+                              const SimState& state, double t, const double* y, double accel,
+                              DynamicsCache* cache) {
   GuardContext c{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {}, false};
   const Phase& ph = state.mode.phase;
   if (ph.ContactCount() > 0 || ph.slider != SliderState::kFree) {
-    c.dynamics = SolveDynamics(model, ph, state.mode.pivot, accel, y);
+    c.dynamics = cache ? cache->Solve(model, ph, state.mode.pivot, accel, y)
+                       : SolveDynamics(model, ph, state.mode.pivot, accel, y);
     c.has_dynamics = true;
   }
   if (ph.skid != Skid::kNone) {

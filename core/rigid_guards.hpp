@@ -7,6 +7,7 @@
 
 #include <array>
 
+#include "core/dynamics_cache.hpp"
 #include "core/integrator.hpp"
 #include "core/rigid_model.hpp"
 #include "core/sim_state.hpp"
@@ -80,8 +81,10 @@ struct GuardSpec {
 /// The table, indexed by GuardId.
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable();
 
-/// Fills the context's dynamics for the current mode (the shared part).
+/// Fills the context's dynamics for the current mode (the shared part); with
+/// a cache, the current phase's solve is shared with the right-hand side.
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
-                              const SimState& state, double t, const double* y, double accel);
+                              const SimState& state, double t, const double* y, double accel,
+                              DynamicsCache* cache = nullptr);
 
 }  // namespace stepsynth

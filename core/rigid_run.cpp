@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 
 #include "core/cvode_integrator.hpp"
+#include "core/dopri5_integrator.hpp"
 #include "core/euler_integrator.hpp"
+#include "core/hot_path.hpp"
 
 namespace stepsynth {
 
@@ -25,11 +27,13 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
   return -1;
 }
 
-RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {}
+RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {
+  dynamics_cache_.Enable(HotPath().share_dynamics);
+}
 
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
-  const Dynamics d = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y);
+  const Dynamics& d = dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
   for (int i = 0; i < 4; ++i) ydot[4 + i] = d.qdd(i);
@@ -42,7 +46,7 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 }
 
 int RigidRun::Guards(double t, const double* y, double* g) {
-  const GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t));
+  const GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), &dynamics_cache_);
   if (c.has_dynamics) {
     // The integrator evaluates the guards at every step's end (and at points
     // inside steps while locating roots): track the friction peak here rather
@@ -299,7 +303,7 @@ Result RigidRun::Execute() {
   SetInitialState();
   const SimulationOptions& o = sc_.simulation;
   LoopLimits limits{o.max_events, o.max_steps, o.max_wall_time_s, o.sample_rate_hz,
-                    o.integrator == IntegratorKind::kCvode};
+                    o.integrator != IntegratorKind::kEuler};
   std::vector<double> y(state_.y.begin(), state_.y.end());
   double t = 0.0;
   if (o.integrator == IntegratorKind::kCvode) {
@@ -311,6 +315,10 @@ Result RigidRun::Execute() {
     CvodeIntegrator cv(kStateSize, kGuardCount, this, opt);
     RunEventLoop(*this, cv, limits, t, y);
     result_.solver = cv.Stats();
+  } else if (o.integrator == IntegratorKind::kDopri5) {
+    Dopri5Integrator dopri(kStateSize, kGuardCount, this, Dopri5Options{o.rtol, o.atol, o.max_step_s});
+    RunEventLoop(*this, dopri, limits, t, y);
+    result_.solver = dopri.Stats();
   } else {
     EulerIntegrator euler(kStateSize, kGuardCount, this, o.dt_s);
     RunEventLoop(*this, euler, limits, t, y);

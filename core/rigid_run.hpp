@@ -85,6 +85,7 @@ class RigidRun final : public HybridSystem {
   const RigidModel model_;
   const AccelerationProfile& profile_;
   SimState state_;
+  DynamicsCache dynamics_cache_;  ///< one contact solve shared by the rhs and the guards
   Result result_;
 };
 

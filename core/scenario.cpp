@@ -176,6 +176,7 @@ const char* ToString(IntegratorKind i) {
   switch (i) {
     case IntegratorKind::kCvode: return "cvode";
     case IntegratorKind::kEuler: return "euler";
+    case IntegratorKind::kDopri5: return "dopri5";
   }
   return "?";
 }

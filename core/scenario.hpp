@@ -72,7 +72,7 @@ struct InitialState {
 };
 
 enum class ModelFamily { kRigid, kThesis };
-enum class IntegratorKind { kCvode, kEuler };
+enum class IntegratorKind { kCvode, kEuler, kDopri5 };
 enum class CvodeMethod { kAdams, kBdf };
 /// Landing impulse: the complementarity impulse over all contacts (default), or
 /// the thesis's simple "theta_dot -> 0, slider rail momentum kept".

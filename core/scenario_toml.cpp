@@ -48,7 +48,7 @@
 // | initial.delta_dot             | speed                         | 0 m/s                           |
 // | [simulation]                  | table, optional               |                                 |
 // | simulation.model              | "rigid" / "thesis"            | "rigid"                         |
-// | simulation.integrator         | "cvode" / "euler"             | "cvode"                         |
+// | simulation.integrator         | "cvode" / "euler" / "dopri5"  | "cvode"                         |
 // | simulation.method             | "adams" / "bdf"               | "adams"                         |
 // | simulation.rtol               | number in (0, 1)              | 1e-8                            |
 // | simulation.atol               | number in (0, 1)              | 1e-10                           |
@@ -476,7 +476,8 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   SimulationOptions& o = s.simulation;
   o.model = sim.Enum("model", {ModelFamily::kRigid, ModelFamily::kThesis}, o.model);
   o.integrator =
-      sim.Enum("integrator", {IntegratorKind::kCvode, IntegratorKind::kEuler}, o.integrator);
+      sim.Enum("integrator", {IntegratorKind::kCvode, IntegratorKind::kEuler, IntegratorKind::kDopri5},
+               o.integrator);
   o.method = sim.Enum("method", {CvodeMethod::kAdams, CvodeMethod::kBdf}, o.method);
   o.rtol = sim.Quantity("rtol", Dimension::kDimensionless, o.rtol);
   o.atol = sim.Quantity("atol", Dimension::kDimensionless, o.atol);

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/cvode_integrator.hpp"
+#include "core/dopri5_integrator.hpp"
 #include "core/event_loop.hpp"
 #include "core/thesis_ode.hpp"
 #include "core/thesis_recorder.hpp"
@@ -172,8 +173,13 @@ Result RunCvode(const Scenario& s, const Params& p) {
   co.atol = o.atol;
   co.max_step = o.max_step_s;
   ThesisRun run(s, p);
+  const LoopLimits limits{o.max_events, o.max_steps, o.max_wall_time_s, o.sample_rate_hz, true};
+  if (o.integrator == IntegratorKind::kDopri5) {
+    Dopri5Integrator dopri(kN, kGuards, &run, Dopri5Options{o.rtol, o.atol, o.max_step_s});
+    return run.Execute(dopri, limits, p);
+  }
   CvodeIntegrator cv(kN, kGuards, &run, co);
-  return run.Execute(cv, LoopLimits{o.max_events, o.max_steps, o.max_wall_time_s, o.sample_rate_hz, true}, p);
+  return run.Execute(cv, limits, p);
 }
 
 }  // namespace
