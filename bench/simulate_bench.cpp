@@ -1,15 +1,26 @@
-// Wall time of one full thesis_final simulation (examples/thesis_final.toml)
-// with CVODE Adams (the default), CVODE BDF and the thesis-style fixed-step
-// explicit Euler at 1 ms, without trajectory sampling, plus CVODE with the
-// trajectory sampled at 200 Hz to show what sampling costs.
+// Time of one full simulation, per simulated second, of examples/thesis_final.toml
+// and examples/climbing.toml at the default tolerances (rtol 1e-8, atol 1e-10),
+// events only (no trajectory sampling):
+//   Baseline   - CVODE Adams with the hot path of before issue 13 (no shared
+//                contact solve, no fused vector ops: core/hot_path.hpp),
+//   Cvode      - CVODE Adams, optimised hot path (the default),
+//   CvodeBdf   - CVODE BDF,
+//   Dopri5     - Dormand-Prince 5(4) with dense-output root finding,
+//   Euler1ms   - the thesis's method: fixed-step explicit Euler, 1 ms,
+// plus thesis_final with CVODE sampled at 200 Hz, DOPRI5 at rtol 1e-6 (the
+// thesis-program comparison), and SimulateBatch throughput on 2 threads.
 //
-// Each case reports the median (and mean, stddev, cv) over 5 repetitions and
-// the solver statistics of one (deterministic) run as counters. docs/performance.md
-// gives the commands and the measured numbers.
+// Counters: sim_s (simulated seconds of one run: the end time), steps, rhs and
+// root evaluations of one (deterministic) untimed run. Divide the CPU time by
+// sim_s for the time per simulated second; docs/performance.md gives the
+// commands and the measured numbers.
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
+#include "core/batch_simulator.hpp"
+#include "core/hot_path.hpp"
 #include "core/hybrid_simulator.hpp"
 #include "core/result.hpp"
 #include "core/scenario.hpp"
@@ -22,23 +33,31 @@ using stepsynth::IntegratorKind;
 using stepsynth::Result;
 using stepsynth::Scenario;
 
-/// The example is read once per process, outside every timed loop.
-const Scenario& ThesisFinal() {
-  static const Scenario scenario =
+/// The examples are read once per process, outside every timed loop.
+const Scenario& Example(const std::string& name) {
+  static const Scenario thesis =
       stepsynth::LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/thesis_final.toml");
-  return scenario;
+  static const Scenario climbing =
+      stepsynth::LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  return name == "climbing" ? climbing : thesis;
 }
 
-/// thesis_final with its default tolerances (rtol 1e-8, atol 1e-10) and no sampling.
-Scenario BaseScenario() {
-  Scenario s = ThesisFinal();
+/// The example at the default tolerances (rtol 1e-8, atol 1e-10), no sampling.
+Scenario Base(const std::string& example, IntegratorKind kind, CvodeMethod method = CvodeMethod::kAdams) {
+  Scenario s = Example(example);
   s.simulation.sample_rate_hz = 0.0;
   s.simulation.rtol = 1e-8;
   s.simulation.atol = 1e-10;
+  s.simulation.integrator = kind;
+  s.simulation.method = method;
+  s.simulation.dt_s = 1e-3;
   return s;
 }
 
-void RunSimulation(benchmark::State& state, const Scenario& scenario) {
+/// Times Simulate(scenario) with the given hot-path switches.
+void RunSimulation(benchmark::State& state, const Scenario& scenario, bool baseline = false) {
+  const stepsynth::HotPathOptions saved = stepsynth::HotPath();
+  if (baseline) stepsynth::HotPath() = stepsynth::HotPathOptions{false, false};
   for (auto _ : state) {
     Result r = stepsynth::Simulate(scenario);
     benchmark::DoNotOptimize(r);
@@ -47,10 +66,12 @@ void RunSimulation(benchmark::State& state, const Scenario& scenario) {
   // One more run after the timed loop (untimed) for the counters: the run is
   // deterministic, so its statistics are those of every timed run.
   const Result last = stepsynth::Simulate(scenario);
+  stepsynth::HotPath() = saved;
   if (last.outcome == stepsynth::Outcome::kSolverFailure) {
     state.SkipWithError(("solver failure: " + last.message).c_str());
     return;
   }
+  state.counters["sim_s"] = last.end_time_s;
   state.counters["steps"] = static_cast<double>(last.solver.steps);
   state.counters["rhs_evals"] = static_cast<double>(last.solver.rhs_evals);
   state.counters["root_evals"] = static_cast<double>(last.solver.root_evals);
@@ -59,41 +80,69 @@ void RunSimulation(benchmark::State& state, const Scenario& scenario) {
   state.SetLabel(stepsynth::ToString(last.outcome));
 }
 
-void BM_SimulateThesisFinal_Cvode(benchmark::State& state) {
-  Scenario s = BaseScenario();
-  s.simulation.integrator = IntegratorKind::kCvode;
-  s.simulation.method = CvodeMethod::kAdams;
-  RunSimulation(state, s);
-}
+#define STEPSYNTH_EXAMPLE_CASES(Example, example)                                                      \
+  void BM_##Example##_Baseline(benchmark::State& st) {                                                \
+    RunSimulation(st, Base(example, IntegratorKind::kCvode), true);                                   \
+  }                                                                                                   \
+  void BM_##Example##_Cvode(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kCvode)); } \
+  void BM_##Example##_CvodeBdf(benchmark::State& st) {                                                \
+    RunSimulation(st, Base(example, IntegratorKind::kCvode, CvodeMethod::kBdf));                      \
+  }                                                                                                   \
+  void BM_##Example##_Dopri5(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kDopri5)); } \
+  void BM_##Example##_Euler1ms(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kEuler)); }
 
-void BM_SimulateThesisFinal_CvodeBdf(benchmark::State& state) {
-  Scenario s = BaseScenario();
-  s.simulation.integrator = IntegratorKind::kCvode;
-  s.simulation.method = CvodeMethod::kBdf;
-  RunSimulation(state, s);
-}
+STEPSYNTH_EXAMPLE_CASES(ThesisFinal, "thesis_final")
+STEPSYNTH_EXAMPLE_CASES(Climbing, "climbing")
 
-void BM_SimulateThesisFinal_Euler1ms(benchmark::State& state) {
-  Scenario s = BaseScenario();
-  s.simulation.integrator = IntegratorKind::kEuler;
-  s.simulation.dt_s = 1e-3;
-  RunSimulation(state, s);
-}
-
-void BM_SimulateThesisFinal_Cvode_Sampled200Hz(benchmark::State& state) {
-  Scenario s = BaseScenario();
-  s.simulation.integrator = IntegratorKind::kCvode;
-  s.simulation.method = CvodeMethod::kAdams;
+void BM_ThesisFinal_Cvode_Sampled200Hz(benchmark::State& st) {
+  Scenario s = Base("thesis_final", IntegratorKind::kCvode);
   s.simulation.sample_rate_hz = 200.0;
-  RunSimulation(state, s);
+  RunSimulation(st, s);
+}
+
+/// DOPRI5 at rtol 1e-6, atol 1e-8: the accuracy class of the thesis-program comparison.
+void BM_ThesisFinal_Dopri5_Rtol1e6(benchmark::State& st) {
+  Scenario s = Base("thesis_final", IntegratorKind::kDopri5);
+  s.simulation.rtol = 1e-6;
+  s.simulation.atol = 1e-8;
+  RunSimulation(st, s);
+}
+
+/// SimulateBatch throughput: 64 variants of thesis_final and climbing (slider
+/// mass +-10 %), on range(0) threads, with range(1) = the integrator (0 CVODE,
+/// 1 DOPRI5). items/s = simulations per second (wall clock: threads).
+void BM_Batch(benchmark::State& st) {
+  std::vector<Scenario> batch;
+  const IntegratorKind kind = st.range(1) == 0 ? IntegratorKind::kCvode : IntegratorKind::kDopri5;
+  for (int i = 0; i < 64; ++i) {
+    Scenario s = Base(i % 2 ? "climbing" : "thesis_final", kind);
+    s.slider.mass_kg *= 0.9 + 0.2 * (i / 2) / 31.0;
+    batch.push_back(s);
+  }
+  for (auto _ : st) {
+    std::vector<Result> r = stepsynth::SimulateBatch(batch, stepsynth::BatchOptions{static_cast<int>(st.range(0))});
+    benchmark::DoNotOptimize(r);
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(batch.size()));
 }
 
 #define STEPSYNTH_SIM_BENCH(fn) \
   BENCHMARK(fn)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true)
 
-STEPSYNTH_SIM_BENCH(BM_SimulateThesisFinal_Cvode);
-STEPSYNTH_SIM_BENCH(BM_SimulateThesisFinal_Euler1ms);
-STEPSYNTH_SIM_BENCH(BM_SimulateThesisFinal_CvodeBdf);
-STEPSYNTH_SIM_BENCH(BM_SimulateThesisFinal_Cvode_Sampled200Hz);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Baseline);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Cvode);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Euler1ms);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_CvodeBdf);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Cvode_Sampled200Hz);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5_Rtol1e6);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Baseline);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Cvode);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Euler1ms);
+STEPSYNTH_SIM_BENCH(BM_Climbing_CvodeBdf);
+BENCHMARK(BM_Batch)
+    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(3)->ReportAggregatesOnly(true);
 
 }  // namespace

@@ -3,7 +3,9 @@
 // with respect to a tight CVODE reference (Adams, rtol 1e-12, atol 1e-14,
 // computed once, untimed).
 //
-//   WP_Cvode/rtol:1e-NN   CVODE Adams, rtol 1e-4 ... 1e-11, atol = rtol * 1e-2
+//   WP_Cvode/rtol:1e-NN     CVODE Adams, rtol 1e-4 ... 1e-11, atol = rtol * 1e-2
+//   WP_CvodeBdf/rtol:1e-NN  CVODE BDF, same tolerances
+//   WP_Dopri5/rtol:1e-NN    Dormand-Prince 5(4), same tolerances
 //   WP_Euler/dt:X         fixed-step explicit Euler, dt 2e-3 ... 1e-5 s
 //
 // Counters (deterministic, identical in every repetition):
@@ -46,10 +48,11 @@ Scenario ThesisFinalUnsampled() {
   return s;
 }
 
-Scenario CvodeScenario(double rtol, double atol) {
+Scenario CvodeScenario(double rtol, double atol, IntegratorKind kind = IntegratorKind::kCvode,
+                       CvodeMethod method = CvodeMethod::kAdams) {
   Scenario s = ThesisFinalUnsampled();
-  s.simulation.integrator = IntegratorKind::kCvode;
-  s.simulation.method = CvodeMethod::kAdams;
+  s.simulation.integrator = kind;
+  s.simulation.method = method;
   s.simulation.rtol = rtol;
   s.simulation.atol = atol;
   return s;
@@ -110,14 +113,23 @@ void RunPoint(benchmark::State& state, const Scenario& scenario) {
 
 int RegisterAll() {
   constexpr int kRepetitions = 3;
-  for (int e = 4; e <= 11; ++e) {
-    const double rtol = std::pow(10.0, -e);
-    char name[64];
-    std::snprintf(name, sizeof name, "WP_Cvode/rtol:1e-%02d", e);
-    benchmark::RegisterBenchmark(name, [rtol](benchmark::State& st) {
-      RunPoint(st, CvodeScenario(rtol, rtol * 1e-2));
-      st.counters["rtol"] = rtol;
-    })->Unit(benchmark::kMicrosecond)->Repetitions(kRepetitions)->ReportAggregatesOnly(true);
+  struct Family {
+    const char* name;
+    IntegratorKind kind;
+    CvodeMethod method;
+  };
+  for (const Family& f : {Family{"Cvode", IntegratorKind::kCvode, CvodeMethod::kAdams},
+                          Family{"CvodeBdf", IntegratorKind::kCvode, CvodeMethod::kBdf},
+                          Family{"Dopri5", IntegratorKind::kDopri5, CvodeMethod::kAdams}}) {
+    for (int e = 4; e <= 11; ++e) {
+      const double rtol = std::pow(10.0, -e);
+      char name[64];
+      std::snprintf(name, sizeof name, "WP_%s/rtol:1e-%02d", f.name, e);
+      benchmark::RegisterBenchmark(name, [rtol, f](benchmark::State& st) {
+        RunPoint(st, CvodeScenario(rtol, rtol * 1e-2, f.kind, f.method));
+        st.counters["rtol"] = rtol;
+      })->Unit(benchmark::kMicrosecond)->Repetitions(kRepetitions)->ReportAggregatesOnly(true);
+    }
   }
   const std::vector<std::pair<const char*, double>> dts = {
       {"2e-3", 2e-3}, {"1e-3", 1e-3}, {"5e-4", 5e-4}, {"2e-4", 2e-4},

@@ -214,7 +214,9 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
   double h = std::min(h_, options_.max_step);
   bool rejected_before = false;
   for (;;) {
-    const bool reaches_stop = t_ + 1.01 * h >= t_stop_;
+    // Stretch a step by up to 1 % onto the stop rather than leave a sliver,
+    // but never beyond max_step.
+    const bool reaches_stop = t_ + 1.01 * h >= t_stop_ && t_stop_ - t_ <= options_.max_step;
     if (reaches_stop) h = t_stop_ - t_;
     if (h <= 16.0 * kEps * std::max(1.0, std::abs(t_))) {
       error_ = fmt::format("DOPRI5: step size {:.3g} s too small at t = {:.9g} s", h, t_);

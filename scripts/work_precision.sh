@@ -148,51 +148,56 @@ context_line = (f"Measured {stamp} on {cpu_model}, {nproc} CPUs (shared), load a
 sim_block = []
 if sim_path:
     sim = medians(load(sim_path))
-    base = sim.get("BM_SimulateThesisFinal_Euler1ms")
     sim_block.append(context_line)
     sim_block.append("")
-    sim_block.append("| case | median wall time (us) | median CPU time (us) | CPU cv | speed-up vs Euler 1 ms (CPU) | steps | rhs evals | root evals | events | outcome |")
-    sim_block.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
-    order = ["BM_SimulateThesisFinal_Cvode", "BM_SimulateThesisFinal_CvodeBdf",
-             "BM_SimulateThesisFinal_Euler1ms", "BM_SimulateThesisFinal_Cvode_Sampled200Hz"]
-    for name in order + sorted(set(sim) - set(order)):
-        if name not in sim:
+    sim_block.append("| example | case | median wall time (us) | median CPU time (us) | CPU cv | CPU us per simulated s | speed-up vs Baseline (CPU) | steps | rhs evals | root evals | events | outcome |")
+    sim_block.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    for name in sorted(sim):
+        m = re.match(r"BM_(ThesisFinal|Climbing)_(.*)$", name)
+        if not m:
             continue
         r = sim[name]
         if r.get("error_occurred"):
-            sim_block.append(f"| {name} | error: {r.get('error_message', '')} | | | | | | | | |")
+            sim_block.append(f"| {m.group(1)} | {m.group(2)} | error: {r.get('error_message', '')} | | | | | | | | | |")
             continue
+        base = sim.get(f"BM_{m.group(1)}_Baseline")
         ratio = to_us(base, "cpu_time") / to_us(r, "cpu_time") if base and not base.get("error_occurred") else float("nan")
+        per_s = to_us(r, "cpu_time") / r["sim_s"] if r.get("sim_s") else float("nan")
         sim_block.append(
-            f"| {name.replace('BM_SimulateThesisFinal_', '')} | {fmt_us(to_us(r, 'real_time'))} | {fmt_us(to_us(r, 'cpu_time'))} | "
-            f"{cv(r['cv_cpu'])} | {ratio:.2f}x | {r.get('steps', 0):.0f} | {r.get('rhs_evals', 0):.0f} | "
+            f"| {m.group(1)} | {m.group(2)} | {fmt_us(to_us(r, 'real_time'))} | {fmt_us(to_us(r, 'cpu_time'))} | "
+            f"{cv(r['cv_cpu'])} | {fmt_us(per_s)} | {ratio:.2f}x | {r.get('steps', 0):.0f} | {r.get('rhs_evals', 0):.0f} | "
             f"{r.get('root_evals', 0):.0f} | {r.get('events', 0):.0f} | {r.get('label', '')} |")
+    for name in sorted(sim):
+        if name.startswith("BM_Batch") and not sim[name].get("error_occurred"):
+            r = sim[name]
+            sim_block.append(f"\n{name}: {r.get('items_per_second', float('nan')):,.0f} simulations/s (wall clock)")
 
 # ---------------------------------------------------------------- work precision
 points = []
 for name, r in medians(wp).items():
-    m = re.match(r"WP_(Cvode|Euler)/(rtol|dt):(.*)$", name)
+    m = re.match(r"WP_(Cvode|CvodeBdf|Dopri5|Euler)/(rtol|dt):(.*)$", name)
     if not m:
         continue
     if r.get("error_occurred"):
         points.append(dict(kind=m.group(1), setting=f"{m.group(2)} {m.group(3)}", error=r.get("error_message", "error")))
         continue
-    param = r.get("rtol") if m.group(1) == "Cvode" else r.get("dt_s")
+    param = r.get("rtol") if m.group(1) != "Euler" else r.get("dt_s")
     points.append(dict(
         kind=m.group(1), param=param,
-        setting=(f"rtol {param:.0e}, atol {param * 1e-2:.0e}" if m.group(1) == "Cvode" else f"dt {param:.0e} s"),
+        setting=(f"rtol {param:.0e}, atol {param * 1e-2:.0e}" if m.group(1) != "Euler" else f"dt {param:.0e} s"),
         real=to_us(r, "real_time"), cpu=to_us(r, "cpu_time"), cv_cpu=r["cv_cpu"],
         err_theta=r.get("err_theta_max"), err_event=r.get("err_first_event"),
         rhs=r.get("rhs_evals"), kind_mismatch=r.get("kind_mismatch", 0) == 1,
         outcome_mismatch=r.get("outcome_mismatch", 0) == 1, label=r.get("label", "")))
 points.sort(key=lambda p: (p["kind"], -(p.get("param") or 0)))
 
+NAMES = {"Cvode": "CVODE Adams", "CvodeBdf": "CVODE BDF", "Dopri5": "DOPRI5", "Euler": "Euler"}
 wp_block = [context_line, ""]
 wp_block.append("| integrator | setting | median time (us) | median CPU time (us) | CPU cv | err theta_max (rad) | err first event (s) | rhs evals |")
 wp_block.append("|---|---|---:|---:|---:|---:|---:|---:|")
 any_mismatch = False
 for p in points:
-    integ = "CVODE Adams" if p["kind"] == "Cvode" else "Euler"
+    integ = NAMES[p["kind"]]
     if "error" in p:
         wp_block.append(f"| {integ} | {p['setting']} | error: {p['error']} | | | | | |")
         continue
@@ -217,18 +222,19 @@ def fit_slope(xs, ys):
 
 derived = ["", f"**Derived: cost of an error <= {TARGET:g}** (CPU time; wall-time ratio in brackets; "
            "the rhs-evaluation ratio is deterministic, free of timing noise)", ""]
-derived.append("| quantity | fastest CVODE setting | its time (us) | fastest Euler setting | its time (us) | Euler / CVODE time | Euler / CVODE rhs evals |")
+derived.append("| quantity | fastest adaptive setting | its time (us) | fastest Euler setting | its time (us) | Euler / adaptive time | Euler / adaptive rhs evals |")
 derived.append("|---|---|---:|---|---:|---:|---:|")
 notes = []
 good = [p for p in points if "error" not in p]
 for key, title in (("err_theta", "theta_max"), ("err_event", "first event time")):
-    cv_ok = [p for p in good if p["kind"] == "Cvode" and ok(p[key]) and p[key] <= TARGET and not p["kind_mismatch"]]
+    cv_ok = [p for p in good if p["kind"] != "Euler" and ok(p[key]) and p[key] <= TARGET and not p["kind_mismatch"]]
     eu_all = [p for p in good if p["kind"] == "Euler" and ok(p[key]) and p[key] > 0 and not p["kind_mismatch"]]
     eu_ok = [p for p in eu_all if p[key] <= TARGET]
     if not cv_ok:
         derived.append(f"| {title} | none reaches {TARGET:g} | | | | | |")
         continue
-    c = min(cv_ok, key=lambda p: p["cpu"])
+    c = dict(min(cv_ok, key=lambda p: p["cpu"]))
+    c["setting"] = f"{NAMES[c['kind']]} {c['setting']}"
     if eu_ok:
         e = min(eu_ok, key=lambda p: p["cpu"])
         derived.append(f"| {title} | {c['setting']} | {fmt_us(c['cpu'])} | {e['setting']} | {fmt_us(e['cpu'])} | "
@@ -283,10 +289,10 @@ if plot_path:
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     for ax, key, title in ((axes[0], "err_theta", "theta_max error (rad)"),
                            (axes[1], "err_event", "first event time error (s)")):
-        for kind, style in (("Cvode", "o-"), ("Euler", "s--")):
+        for kind, style in (("Cvode", "o-"), ("CvodeBdf", "v-"), ("Dopri5", "D-"), ("Euler", "s--")):
             ps = [p for p in good if p["kind"] == kind and ok(p[key]) and p[key] > 0]
             ax.loglog([p["cpu"] for p in ps], [p[key] for p in ps], style,
-                      label="CVODE Adams (rtol 1e-4..1e-11)" if kind == "Cvode" else "explicit Euler (dt 2e-3..1e-5 s)")
+                      label=f"{NAMES[kind]} (rtol 1e-4..1e-11)" if kind != "Euler" else "explicit Euler (dt 2e-3..1e-5 s)")
         ax.axhline(TARGET, color="grey", lw=0.8, ls=":")
         ax.set_xlabel("median CPU time per simulation (us)")
         ax.set_ylabel(title)
