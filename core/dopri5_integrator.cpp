@@ -174,7 +174,7 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
   std::vector<double>& g_hi = g_new_;
   const double ttol = 100.0 * kEps * (std::abs(t_hi) + std::abs(h_old_));
   double alpha = 1.0;
-  int side = 0, side_prev = -1;
+  int side = 0, side_prev = -1, clamps = 0;
   for (int iteration = 0; iteration < 200 && t_hi - t_lo > ttol; ++iteration) {
     if (side == side_prev) alpha = side == 2 ? alpha * 2.0 : alpha * 0.5;
     else alpha = 1.0;
@@ -187,11 +187,15 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
       if (ratio > best) best = ratio, imax = i;
     }
     double t_mid = t_hi - (t_hi - t_lo) * g_hi[imax] / (g_hi[imax] - alpha * g_lo_[imax]);
-    // Keep t_mid well inside the bracket so it shrinks on both sides.
+    // A secant point within ttol / 2 of an end moves to ttol / 2 from it: if
+    // the root is there, the bracket is then below ttol at once. Two such
+    // moves in a row without closing the bracket: bisect.
     const double width = t_hi - t_lo;
-    const double frac = width / std::max(h_old_, ttol) > 0.1 ? 0.05 : 0.5;
-    if (!(t_mid - t_lo >= 0.5 * ttol)) t_mid = t_lo + frac * width;
-    if (!(t_hi - t_mid >= 0.5 * ttol)) t_mid = t_hi - frac * width;
+    const bool near_lo = !(t_mid - t_lo >= 0.5 * ttol), near_hi = !(t_hi - t_mid >= 0.5 * ttol);
+    clamps = (near_lo || near_hi) ? clamps + 1 : 0;
+    if (clamps > 2) t_mid = t_lo + 0.5 * width;
+    else if (near_lo) t_mid = t_lo + 0.5 * ttol;
+    else if (near_hi) t_mid = t_hi - 0.5 * ttol;
     Interpolate(t_mid, y_root_.data());
     EvaluateGuards(t_mid, y_root_.data(), g_mid_);
     side_prev = side;
