@@ -133,6 +133,15 @@ TEST_P(IntegratorPhysics, ExampleEventsAgreeWithTheCvodeReference) {
   }
 }
 
+TEST(IntegratorChoice, Dopri5IsReadAndWrittenAsSimulationIntegrator) {
+  Scenario sc = testing::ThesisFinal();
+  sc.simulation.integrator = IntegratorKind::kDopri5;
+  const std::string text = ScenarioToToml(sc);
+  EXPECT_NE(text.find("\"dopri5\""), std::string::npos) << text;
+  EXPECT_EQ(ParseScenarioToml(text).simulation.integrator, IntegratorKind::kDopri5);
+  EXPECT_STREQ(ToString(IntegratorKind::kDopri5), "dopri5");
+}
+
 INSTANTIATE_TEST_SUITE_P(
     EveryIntegrator, IntegratorPhysics,
     ::testing::Values(IntegratorCase{"CvodeAdams", IntegratorKind::kCvode, CvodeMethod::kAdams, 1e-3},
