@@ -12,6 +12,7 @@
 #include "cli/command.hpp"
 #include "cli/output_file.hpp"
 #include "cli/output_paths.hpp"
+#include "cli/scenario_input.hpp"
 #include "core/atomic_file.hpp"
 #include "core/scenario_toml.hpp"
 #include "mujoco/crosscheck.hpp"
@@ -35,14 +36,7 @@ int RunCrosscheckCommand(const CrosscheckArgs& a) {
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.mjcf, "--mjcf", a.mjcf_path);
   CheckOutputPaths({{"the scenario file", a.scenario_path}}, outputs);
-  Scenario scenario;
-  try {
-    scenario = LoadScenarioToml(a.scenario_path);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", a.scenario_path, e.what()));
-  } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
-  }
+  Scenario scenario = LoadScenarioInput(a.scenario_path);
   if (a.duration->count() > 0) {
     scenario.simulation.duration_s = a.duration_s;
     try {

@@ -11,6 +11,7 @@
 #include "cli/command.hpp"
 #include "cli/output_file.hpp"
 #include "cli/output_paths.hpp"
+#include "cli/scenario_input.hpp"
 #include "core/atomic_file.hpp"
 #include "core/scenario_toml.hpp"
 #include "mujoco/mjcf_export.hpp"
@@ -26,14 +27,7 @@ struct ExportArgs {
 
 int RunExport(const ExportArgs& a) {
   CheckOutputPaths({{"the scenario file", a.scenario_path}}, {{"--output", a.output_path}});
-  Scenario scenario;
-  try {
-    scenario = LoadScenarioToml(a.scenario_path);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(fmt::format("{}: {}", a.scenario_path, e.what()));
-  } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
-  }
+  Scenario scenario = LoadScenarioInput(a.scenario_path);
   const mujoco::MjcfExport exported = mujoco::ExportMjcf(scenario);
   WriteOutput(a.output_path, exported.xml);
   MessageStream({{"--output", a.output_path}}) << fmt::format(

@@ -35,7 +35,7 @@ void ExpectBudgetFailure(const Scenario& sc, const std::string& budget) {
 
 TEST(EventLoopBudget, TinyMaxStepEndsAtTheStepBudget) {
   Scenario sc = ThesisFinal();
-  sc.simulation.max_step_s = 1e-300;
+  sc.simulation.max_step_s = 1e-9;  // the least the schema allows: 3e9 steps for the run
   sc.simulation.max_steps = 2000;
   ExpectBudgetFailure(sc, "simulation.max_steps");
 }
@@ -43,7 +43,7 @@ TEST(EventLoopBudget, TinyMaxStepEndsAtTheStepBudget) {
 TEST(EventLoopBudget, TinyEulerStepEndsAtTheStepBudget) {
   Scenario sc = ThesisFinal();
   sc.simulation.integrator = IntegratorKind::kEuler;
-  sc.simulation.dt_s = 1e-300;
+  sc.simulation.dt_s = 1e-9;  // the least the schema allows
   sc.simulation.max_steps = 2000;
   ExpectBudgetFailure(sc, "simulation.max_steps");
   sc.simulation.model = ModelFamily::kThesis;  // the program replay has the same budget
@@ -52,15 +52,15 @@ TEST(EventLoopBudget, TinyEulerStepEndsAtTheStepBudget) {
 
 TEST(EventLoopBudget, TinyAtolEndsAtTheStepBudget) {
   Scenario sc = ThesisFinal();
-  sc.simulation.atol = 1e-300;
+  sc.simulation.atol = 1e-14;  // the least the schema allows
   sc.simulation.rtol = 1e-14;
-  sc.simulation.max_steps = 3000;
+  sc.simulation.max_steps = 400;  // the default tolerances need 301 steps
   ExpectBudgetFailure(sc, "simulation.max_steps");
 }
 
 TEST(EventLoopBudget, WallClockBudget) {
   Scenario sc = ThesisFinal();
-  sc.simulation.max_step_s = 1e-300;  // would run for ever
+  sc.simulation.max_step_s = 1e-9;  // the least the schema allows: 3e9 steps for the run  // would run for ever
   sc.simulation.max_steps = 1L << 40;
   sc.simulation.max_wall_time_s = 0.2;
   ExpectBudgetFailure(sc, "simulation.max_wall_time_s");
@@ -84,7 +84,7 @@ TEST(EventLoopBudget, TooManySamplesAreRefusedBeforeTheRun) {
 
 TEST(EventLoopBudget, AFailedRunReportsItsMarginsAsUnknown) {
   Scenario sc = ThesisFinal();
-  sc.simulation.max_step_s = 1e-300;
+  sc.simulation.max_step_s = 1e-9;  // the least the schema allows: 3e9 steps for the run
   sc.simulation.max_steps = 100;
   const Result r = Simulate(sc);
   ASSERT_FALSE(r.margins_known);
