@@ -43,6 +43,8 @@ add_library(stepsynth_core
   core/phase.cpp
   core/step_geometry.cpp
   core/rigid_model.cpp
+  core/impact.cpp
+  core/rest_criterion.cpp
   core/hybrid_simulator.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp

@@ -20,6 +20,8 @@ std::string Phase::Name() const {
   if (slider == SliderState::kAtFrontStop) name += "+FRONT_STOP";
   if (skid == Skid::kRear) name += "+REAR_SKID";
   if (skid == Skid::kFront) name += "+FRONT_SKID";
+  if (slip == Slip::kForward) name += "+SLIP_FORWARD";
+  if (slip == Slip::kBackward) name += "+SLIP_BACKWARD";
   return name;
 }
 

@@ -10,6 +10,11 @@ enum class Surface { kNone, kGround, kTop };
 enum class SliderState { kFree, kAtRearStop, kAtFrontStop, kLocked };
 /// Which driven wheel, if any, is held in a zero-load sliding contact.
 enum class Skid { kNone, kRear, kFront };
+/// Tyre slip of the driven wheels in contact (robot.traction = "slip"): the
+/// drive spins the rims at the commanded speed and the tyres pass only the
+/// sliding friction mu N, against the slip. kForward: the axles move faster
+/// than the rims (friction pulls back); kBackward: slower (wheelspin).
+enum class Slip { kNone, kForward, kBackward };
 
 struct Phase {
   Surface rear = Surface::kGround;
@@ -21,6 +26,7 @@ struct Phase {
   /// braking trap of MODEL.md (and the front-drive wheelie one); see
   /// docs/model.md.
   Skid skid = Skid::kNone;
+  Slip slip = Slip::kNone;
 
   bool RearTouches() const { return rear != Surface::kNone; }
   bool FrontTouches() const { return front != Surface::kNone; }

@@ -56,6 +56,7 @@ RigidModel::RigidModel(const Scenario& sc)
       friction_smoothing(sc.simulation.friction_smoothing_mps),
       traction_arm(sc.simulation.traction_torque == TractionTorque::kExact ? sc.robot.wheel_radius_m : 0.0),
       simple_torque(sc.simulation.traction_torque == TractionTorque::kSimple),
+      tire_friction(sc.robot.tire_friction),
       rear_driven(sc.robot.drive != DriveLayout::kFront),
       front_driven(sc.robot.drive != DriveLayout::kRear),
       drive(sc.robot.drive),
@@ -105,8 +106,37 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
   return out;
 }
 
+/// Generalised directions of the contact forces of a phase whose driven
+/// tyres slip: per wheel in contact its normal plus -sigma mu times its
+/// traction direction (if driven), then the end stop's. Columns; rear-pivot
+/// order: pivot wheel, other wheel, stop.
+Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> SlipForceDirections(const RigidModel& model, const Phase& phase,
+                                                                      Pivot pivot, const double* y) {
+  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  const double sigma = phase.slip == Slip::kForward ? 1.0 : -1.0;
+  const double Lo = model.OtherOffset(pivot), rt = model.traction_arm;
+  const bool pivot_is_rear = pivot == Pivot::kRear;
+  const bool touches[2] = {pivot_is_rear ? phase.RearTouches() : phase.FrontTouches(),
+                           pivot_is_rear ? phase.FrontTouches() : phase.RearTouches()};
+  const bool driven[2] = {model.Driven(pivot_is_rear), model.Driven(!pivot_is_rear)};
+  const double lever[2] = {0.0, Lo};
+  Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> W(4, 0);
+  for (int k = 0; k < 2; ++k) {
+    if (!touches[k]) continue;
+    Vector4d w(0.0, 1.0, lever[k] * c, 0.0);
+    if (driven[k]) w -= sigma * model.tire_friction * Vector4d(1.0, 0.0, rt - lever[k] * s, 0.0);
+    W.conservativeResize(4, W.cols() + 1);
+    W.col(W.cols() - 1) = w;
+  }
+  if (SliderFixed(phase)) {
+    W.conservativeResize(4, W.cols() + 1);
+    W.col(W.cols() - 1) = Vector4d(0.0, 0.0, 0.0, 1.0);
+  }
+  return W;
+}
+
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
-                       const double* y) {
+                       const double* y, double rim_speed_mps) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
   const double L = model.wheelbase;
@@ -117,8 +147,9 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
   const bool pivot_driven = model.Driven(pivot_is_rear);
   const bool two = contacts == 2;
   const bool skid = phase.skid != Skid::kNone;
-  // A driven wheel in contact whose axle follows the profile (not skidding).
-  const bool prescribed = !skid && ((two) || (contacts == 1 && pivot_touches && pivot_driven));
+  const bool slipping = !skid && phase.slip != Slip::kNone && contacts > 0;
+  // A driven wheel in contact whose axle follows the profile (not skidding or slipping).
+  const bool prescribed = !skid && !slipping && ((two) || (contacts == 1 && pivot_touches && pivot_driven));
   const bool slider_fixed = SliderFixed(phase);
 
   // Which accelerations are known, and their values.
@@ -170,6 +201,16 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
     }
   }
 
+  // Tyre slip: X is free and every driven contact passes -sigma mu N with its
+  // normal force N. The equations are the combinations of rows orthogonal to
+  // every contact force's generalised direction (the complement of their span).
+  Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> slip_dirs;
+  if (slipping) {
+    slip_dirs = SlipForceDirections(model, phase, pivot, y);
+    const Matrix4d Q = Eigen::HouseholderQR<Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3>>(slip_dirs).householderQ();
+    for (int k = 0; k < n; ++k) weights.row(k) = Q.col(slip_dirs.cols() + k).transpose();
+  }
+
   Vector4d h = mb.bias;
   const bool driven_contact = prescribed || skid;
   if (model.simple_torque && prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
@@ -212,8 +253,20 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
 
   // Decode the contact forces from the residuals (generalised constraint forces).
   double pivot_load = 0.0, other_load = 0.0, pivot_traction = 0.0, other_traction = 0.0;
-  const double F = driven_contact ? residual(kX) : 0.0;
-  if (contacts == 1) {
+  double F = driven_contact ? residual(kX) : 0.0;
+  if (slipping) {
+    // residual = W N: the normal forces, and each driven tyre's friction.
+    const Eigen::VectorXd N = slip_dirs.colPivHouseholderQr().solve(residual);
+    const double sigma = phase.slip == Slip::kForward ? 1.0 : -1.0;
+    const bool other_touches = pivot_is_rear ? phase.FrontTouches() : phase.RearTouches();
+    int col = 0;
+    if (pivot_touches) pivot_load = N(col++);
+    if (other_touches) other_load = N(col++);
+    if (slider_fixed) d.stop_force = N(col);
+    pivot_traction = pivot_driven ? -sigma * model.tire_friction * pivot_load : 0.0;
+    other_traction = model.Driven(!pivot_is_rear) ? -sigma * model.tire_friction * other_load : 0.0;
+    F = pivot_traction + other_traction;
+  } else if (contacts == 1) {
     if (pivot_touches) {
       pivot_load = skid ? 0.0 : residual(kZ);
       pivot_traction = F;
@@ -241,7 +294,7 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
     if (phase.skid == Skid::kRear) pivot_load = 0.0;   // exact by construction; kill round-off
     if (phase.skid == Skid::kFront) other_load = 0.0;
   }
-  if (slider_fixed) d.stop_force = residual(kDelta);
+  if (slider_fixed && !slipping) d.stop_force = residual(kDelta);
 
   if (pivot_is_rear) {
     d.rear_load = pivot_load, d.front_load = other_load;
@@ -261,9 +314,15 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
   // with the velocities (theta' = 0 whenever both wheels touch).
   const double* qd = y + 4;
   d.drive_power = F * (qd[kX] + rt * qd[kTheta]);
+  if (slipping) {
+    // The motor turns the rims at rim_speed: it does F (rim + r theta'); the
+    // rest of F's power, F (axle speed - rim), is lost in the slip.
+    d.drive_power = F * (rim_speed_mps + rt * qd[kTheta]);
+    d.slip_power = -F * (qd[kX] - rim_speed_mps);
+  }
   if (model.simple_torque && prescribed) d.drive_power += model.wheel_radius * model.total_mass * accel * qd[kTheta];
   d.dissipation_power = model.damping * qd[kDelta] * qd[kDelta] +
-                        model.rail_friction * std::abs(d.rail_normal) * fric_t * qd[kDelta];
+                        model.rail_friction * std::abs(d.rail_normal) * fric_t * qd[kDelta] + d.slip_power;
 
   // Vertical accelerations of both axles.
   const double Lo = model.OtherOffset(pivot);

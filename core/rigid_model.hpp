@@ -38,6 +38,7 @@ struct RigidModel {
   double friction_smoothing;                   ///< m/s
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
+  double tire_friction;                        ///< mu of the tyres (slip phases, impacts)
   bool rear_driven, front_driven;
   DriveLayout drive;
   StepGeometry step;
@@ -71,16 +72,20 @@ struct Dynamics {
   double stop_force = 0.0;       ///< generalised force of an end stop on delta (N)
   double rail_normal = 0.0;      ///< N
   double drive_power = 0.0;      ///< W, power of the drive forces on the body
-  double dissipation_power = 0.0;  ///< W, damper + rail friction (>= 0)
+  double dissipation_power = 0.0;  ///< W, damper + rail friction + tyre slip (>= 0)
+  double slip_power = 0.0;       ///< W, lost in the driven tyres' slip (>= 0; phases with Slip)
   double rear_vertical_accel = 0.0;   ///< m/s^2 of each axle (separation checks)
   double front_vertical_accel = 0.0;
   bool ok = true;                ///< false: singular system (reported, not propagated)
 };
 
 /// Solves the phase's equations for accelerations and contact forces.
-/// `accel` is the drive profile a(t).
+/// `accel` is the drive profile a(t). `rim_speed_mps`, the speed the drive
+/// turns the rims at, matters only while the tyres slip (phase.slip): the
+/// axles then move freely under the sliding friction mu N, and the motor's
+/// power and the slip loss follow from the rims' speed.
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
-                       const double* y);
+                       const double* y, double rim_speed_mps = 0.0);
 
 /// Kinetic + gravitational + spring energy (J).
 double MechanicalEnergy(const RigidModel& model, Pivot pivot, const double* y);

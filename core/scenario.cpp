@@ -134,6 +134,17 @@ void Validate(const Scenario& s) {
   Positive("simulation.friction_smoothing", o.friction_smoothing_mps, "m/s");
   if (o.max_events < 1) Fail("simulation.max_events", o.max_events, "", "must be >= 1");
   NonNegative("simulation.zeno_velocity", o.zeno_velocity_mps, "m/s");
+  NonNegative("simulation.rest_pitch", o.rest_pitch_rad, "rad");
+  NonNegative("simulation.rest_pitch_rate", o.rest_pitch_rate_radps, "rad/s");
+  NonNegative("simulation.rest_slider_speed", o.rest_slider_speed_mps, "m/s");
+  NonNegative("simulation.rest_slider_swing", o.rest_slider_swing_m, "m");
+  // The frictional law (core/impact.hpp) is solved and tested on its own; the
+  // event loop calls it once the simulator's rewrite has landed (issue 9).
+  if (o.impact == ImpactModel::kFrictional && o.model == ModelFamily::kRigid) {
+    throw std::invalid_argument(
+        "simulation.impact = \"frictional\": not yet used by the rigid simulator; use \"complementarity\" "
+        "or \"simple\"");
+  }
 
   const ThesisOptions& th = s.thesis;
   Positive("thesis.tire_stiffness", th.tire_stiffness_npm, "N/m");
@@ -192,6 +203,7 @@ const char* ToString(ImpactModel m) {
   switch (m) {
     case ImpactModel::kComplementarity: return "complementarity";
     case ImpactModel::kSimple: return "simple";
+    case ImpactModel::kFrictional: return "frictional";
   }
   return "?";
 }

@@ -74,9 +74,11 @@ struct InitialState {
 enum class ModelFamily { kRigid, kThesis };
 enum class IntegratorKind { kCvode, kEuler };
 enum class CvodeMethod { kAdams, kBdf };
-/// Landing impulse: the complementarity impulse over all contacts (default), or
-/// the thesis's simple "theta_dot -> 0, slider rail momentum kept".
-enum class ImpactModel { kComplementarity, kSimple };
+/// Landing impulse: the complementarity impulse over all contacts without
+/// friction limits (default), the thesis's simple "theta_dot -> 0, slider rail
+/// momentum kept", or the frictional complementarity law of core/impact.hpp
+/// (Coulomb friction at every driven contact, the landing wheel included).
+enum class ImpactModel { kComplementarity, kSimple, kFrictional };
 /// Reaction torque of the traction on the body: r times the exact horizontal
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
@@ -133,6 +135,15 @@ struct SimulationOptions {
   /// A landing whose impulse would throw the other wheel up slower than this
   /// keeps both wheels down instead (ends a rocking sequence in contact), m/s.
   double zeno_velocity_mps = 0.01;
+  /// `climbed` means at rest on the step top (core/rest_criterion.hpp): both
+  /// wheels on the top, no acceleration left in the profile, and these four
+  /// below their thresholds.
+  double rest_pitch_rad = 3.14159265358979323846 / 180.0;  ///< |theta|, rad (1 deg)
+  double rest_pitch_rate_radps = 0.05;       ///< |theta_dot|, rad/s
+  double rest_slider_speed_mps = 0.01;       ///< |delta_dot|, m/s
+  /// The slider's remaining swing about its equilibrium,
+  /// sqrt((delta - delta_eq)^2 + delta_dot^2 m / k), m.
+  double rest_slider_swing_m = 0.005;
   /// Budgets that bound every run (issue 14). An exhausted budget ends the run
   /// as Outcome::kSolverFailure with a message naming the budget.
   long max_steps = 1000000;                  ///< integrator steps per run, summed over restarts

@@ -59,11 +59,15 @@
 // | simulation.tip_limit          | angle in (0, 90 deg]          | 80 deg                          |
 // | simulation.nose_limit         | angle in (0, 90 deg]          | 80 deg                          |
 // | simulation.sample_rate        | number, Hz (0: events only)   | 200                             |
-// | simulation.impact             | "complementarity" / "simple"  | "complementarity"               |
+// | simulation.impact             | "complementarity" / "simple" / "frictional" | "complementarity" |
 // | simulation.traction_torque    | "exact" / "simple"            | "exact"                         |
 // | simulation.friction_smoothing | speed                         | 1e-4 m/s                        |
 // | simulation.max_events         | integer >= 1                  | 1000                            |
 // | simulation.zeno_velocity      | speed >= 0                    | 0.01 m/s                        |
+// | simulation.rest_pitch         | angle >= 0 (at rest: |theta|) | 1 deg                           |
+// | simulation.rest_pitch_rate    | angular speed >= 0            | 0.05 rad/s                      |
+// | simulation.rest_slider_speed  | speed >= 0 (|delta_dot|)      | 0.01 m/s                        |
+// | simulation.rest_slider_swing  | length >= 0 (slider swing)    | 0.005 m                         |
 // | [thesis]                      | table, optional (model thesis)|                                 |
 // | thesis.tire_stiffness         | stiffness (K_tire)            | 2500 N/m                        |
 // | thesis.tire_damping           | damping (B_tire)              | 50 N s/m                        |
@@ -472,7 +476,8 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   Section sim(loc, SubTable(loc, root, "simulation"), "simulation",
               {"model", "integrator", "method", "rtol", "atol", "max_step", "dt", "duration",
                "settle_time", "tip_limit", "nose_limit", "sample_rate", "impact",
-               "traction_torque", "friction_smoothing", "max_events", "zeno_velocity"});
+               "traction_torque", "friction_smoothing", "max_events", "zeno_velocity", "rest_pitch",
+               "rest_pitch_rate", "rest_slider_speed", "rest_slider_swing"});
   SimulationOptions& o = s.simulation;
   o.model = sim.Enum("model", {ModelFamily::kRigid, ModelFamily::kThesis}, o.model);
   o.integrator =
@@ -487,13 +492,17 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   o.tip_limit_rad = sim.Quantity("tip_limit", Dimension::kAngle, o.tip_limit_rad);
   o.nose_limit_rad = sim.Quantity("nose_limit", Dimension::kAngle, o.nose_limit_rad);
   o.sample_rate_hz = sim.Quantity("sample_rate", Dimension::kDimensionless, o.sample_rate_hz);
-  o.impact = sim.Enum("impact", {ImpactModel::kComplementarity, ImpactModel::kSimple}, o.impact);
+  o.impact = sim.Enum("impact", {ImpactModel::kComplementarity, ImpactModel::kSimple, ImpactModel::kFrictional}, o.impact);
   o.traction_torque = sim.Enum("traction_torque", {TractionTorque::kExact, TractionTorque::kSimple},
                                o.traction_torque);
   o.friction_smoothing_mps =
       sim.Quantity("friction_smoothing", Dimension::kSpeed, o.friction_smoothing_mps);
   o.max_events = sim.Int("max_events", o.max_events);
   o.zeno_velocity_mps = sim.Quantity("zeno_velocity", Dimension::kSpeed, o.zeno_velocity_mps);
+  o.rest_pitch_rad = sim.Quantity("rest_pitch", Dimension::kAngle, o.rest_pitch_rad);
+  o.rest_pitch_rate_radps = sim.Quantity("rest_pitch_rate", Dimension::kAngularSpeed, o.rest_pitch_rate_radps);
+  o.rest_slider_speed_mps = sim.Quantity("rest_slider_speed", Dimension::kSpeed, o.rest_slider_speed_mps);
+  o.rest_slider_swing_m = sim.Quantity("rest_slider_swing", Dimension::kLength, o.rest_slider_swing_m);
 
   // [thesis]: the thesis model family's own parameters (core/thesis_model.hpp).
   Section thesis(loc, SubTable(loc, root, "thesis"), "thesis",
@@ -666,6 +675,10 @@ std::string ScenarioToToml(const Scenario& s) {
   line("friction_smoothing", Num(o.friction_smoothing_mps));
   line("max_events", fmt::format("{}", o.max_events));
   line("zeno_velocity", Num(o.zeno_velocity_mps));
+  line("rest_pitch", Num(o.rest_pitch_rad));
+  line("rest_pitch_rate", Num(o.rest_pitch_rate_radps));
+  line("rest_slider_speed", Num(o.rest_slider_speed_mps));
+  line("rest_slider_swing", Num(o.rest_slider_swing_m));
 
   const ThesisOptions& th = s.thesis;
   out += "\n[thesis]\n";

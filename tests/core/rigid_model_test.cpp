@@ -257,5 +257,72 @@ TEST(RigidModel, DriveForceIsTheRateOfHorizontalMomentumNotTotalMassTimesAccel) 
   EXPECT_GT(std::abs(d.traction - model.total_mass * a), 0.05);
 }
 
+TEST(RigidModel, SlippingTyrePassesSlidingFrictionAndTheMotionFollowsNewtonAndEuler) {
+  // A wheelie whose driven rear tyre spins (rim faster than the axle): the
+  // axle moves freely, the ground pushes forward with mu N. Checked against
+  // finite differences of the bodies' momenta: horizontal and vertical force,
+  // and the moment about the (fixed) point under the axle.
+  Scenario sc = ThesisFinalRobot();
+  sc.robot.tire_friction = 0.4;
+  const RigidModel model(sc);
+  Phase wheelie;
+  wheelie.front = Surface::kNone;
+  wheelie.slip = Slip::kBackward;
+  const double y[kStateSize] = {0.0, model.wheel_radius, 0.3, 0.02, 1.0, 0.0, 0.8, 0.1, 0, 0};
+  const double rim = 1.5;
+  const Dynamics d = SolveDynamics(model, wheelie, Pivot::kRear, 3.65, y, rim);
+  ASSERT_TRUE(d.ok);
+  EXPECT_GT(d.rear_load, 0.0);
+  EXPECT_NEAR(d.rear_traction, 0.4 * d.rear_load, 1e-12);
+  EXPECT_NEAR(d.friction_required, 0.4, 1e-12);
+  const double h = 1e-6;
+  double yp[kStateSize], ym[kStateSize];
+  for (int i = 0; i < 8; ++i) {
+    const double rate = i < 4 ? y[4 + i] : d.qdd(i - 4);
+    yp[i] = y[i] + h * rate;
+    ym[i] = y[i] - h * rate;
+  }
+  yp[8] = yp[9] = ym[8] = ym[9] = 0;
+  auto momentum = [&](const double* s) {
+    const Points p = WorldPoints(model, Pivot::kRear, s);
+    return Eigen::Vector2d(model.base_mass * p.vg + model.slider_mass * p.vs);
+  };
+  const Eigen::Vector2d force = (momentum(yp) - momentum(ym)) / (2 * h);
+  EXPECT_NEAR(force.x(), d.rear_traction, 1e-5 * d.rear_load);
+  EXPECT_NEAR(force.y(), d.rear_load - model.total_mass * kGravity, 1e-5 * d.rear_load);
+  const Eigen::Vector2d contact(y[0], 0.0);
+  const double dH = (AngularMomentumAbout(model, Pivot::kRear, yp, contact) -
+                     AngularMomentumAbout(model, Pivot::kRear, ym, contact)) / (2 * h);
+  const Points p = WorldPoints(model, Pivot::kRear, y);
+  // The contact force acts at the point under the axle, fixed in the world and
+  // passed by the sliding tyre at this instant: only gravity has a moment there.
+  const double gravity_moment = -kGravity * (model.base_mass * (p.g.x() - contact.x()) +
+                                             model.slider_mass * (p.s.x() - contact.x()));
+  EXPECT_NEAR(dH, gravity_moment, 1e-5 * std::abs(gravity_moment));
+  // Power: the motor turns the rim at 1.5 m/s; the slip loses F (rim - axle).
+  EXPECT_NEAR(d.slip_power, d.rear_traction * (rim - y[4]), 1e-12);
+  EXPECT_GT(d.slip_power, 0.0);
+}
+
+TEST(RigidModel, SlidingBothWheelsDownDecelerateAtMuTimesTheDrivenLoadShare) {
+  // Braking too hard on level ground with all-wheel drive: the tyres slide
+  // forward and the whole robot decelerates at mu g (slider locked).
+  Scenario sc = ThesisFinalRobot();
+  sc.robot.drive = DriveLayout::kAll;
+  sc.robot.tire_friction = 0.6;
+  sc.slider.locked = true;
+  const RigidModel model(sc);
+  Phase both;
+  both.slider = SliderState::kLocked;
+  both.slip = Slip::kForward;
+  const double y[kStateSize] = {0.0, model.wheel_radius, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0, 0};
+  const Dynamics d = SolveDynamics(model, both, Pivot::kRear, -9.0, y, 0.2);
+  ASSERT_TRUE(d.ok);
+  EXPECT_NEAR(d.qdd(0), -0.6 * kGravity, 1e-9);
+  EXPECT_NEAR(d.rear_load + d.front_load, model.total_mass * kGravity, 1e-9);
+  EXPECT_NEAR(d.traction, -0.6 * model.total_mass * kGravity, 1e-9);
+  EXPECT_GT(d.front_load, 0.0);
+}
+
 }  // namespace
 }  // namespace stepsynth
