@@ -54,6 +54,7 @@ void AppendBrief(Buffer& out, const Result& r) {
   if (!r.message.empty()) fmt::format_to(it, "message: {}\n", r.message);
   fmt::format_to(it, "end time: {:.4f} s, {} events, {} samples\n", r.end_time_s,
                  r.events.size(), r.trajectory.size());
+  if (r.rest_time_s) fmt::format_to(it, "at rest on the top from: {:.4f} s\n", *r.rest_time_s);
 
   const Margins& m = r.margins;
   fmt::format_to(it, "margins (negative = violated):\n");

@@ -3,6 +3,7 @@
 // JSON and CSV.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,9 @@ struct Result {
   Peaks peaks;
   SolverStats solver;
   std::vector<Sample> trajectory;
+  /// `climbed`: the time the robot came to rest on the step top (the start
+  /// of the at-rest interval held for simulation.settle_time).
+  std::optional<double> rest_time_s;
 
   bool Climbed() const { return outcome == Outcome::kClimbed; }
   /// One paragraph: outcome, margins, counts.

@@ -119,6 +119,7 @@ nlohmann::json ResultToJson(const Result& result, const Scenario& scenario) {
   j["outcome"] = ToString(result.outcome);
   j["message"] = result.message;
   j["end_time"] = Num(result.end_time_s);
+  if (result.rest_time_s) j["rest_time"] = Num(*result.rest_time_s);
   j["margins"] = MarginsToJson(result.margins);
   j["peaks"] = PeaksToJson(result.peaks);
   j["events"] = EventsToJson(result.events);

@@ -73,6 +73,10 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       {"friction_smoothing", o.friction_smoothing_mps},
       {"max_events", o.max_events},
       {"zeno_velocity", o.zeno_velocity_mps},
+      {"rest_pitch", o.rest_pitch_rad},
+      {"rest_pitch_rate", o.rest_pitch_rate_radps},
+      {"rest_slider_speed", o.rest_slider_speed_mps},
+      {"rest_slider_swing", o.rest_slider_swing_m},
   };
   const ThesisOptions& th = s.thesis;
   j["thesis"] = {
