@@ -38,7 +38,9 @@ add_library(stepsynth_core
   core/units.cpp
   core/profile.cpp
   core/scenario.cpp
+  core/scenario_schema.cpp
   core/scenario_toml.cpp
+  core/toml_reader.cpp
   core/scenario_json.cpp
   core/phase.cpp
   core/step_geometry.cpp
@@ -46,9 +48,13 @@ add_library(stepsynth_core
   core/impact.cpp
   core/rest_criterion.cpp
   core/hybrid_simulator.cpp
+  core/event_loop.cpp
+  core/euler_integrator.cpp
+  core/rigid_guards.cpp
+  core/rigid_run.cpp
+  core/rigid_resets.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
-  core/thesis_validation.cpp
   core/cvode_integrator.cpp
   core/result.cpp
   core/result_io.cpp
@@ -90,9 +96,25 @@ add_library(stepsynth_problems
   problems/climb_problem.cpp
   problems/problem_spec.cpp
   problems/questions.cpp
+  problems/report_payloads.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)
+
+# Robustness under uncertainty: the [uncertainty] model, deterministic
+# sampling, evaluation on a thread pool, summaries, shards and robust margins.
+add_library(stepsynth_robust
+  robust/statistics.cpp
+  robust/sampling.cpp
+  robust/uncertainty.cpp
+  robust/uncertainty_toml.cpp
+  robust/evaluation.cpp
+  robust/summary.cpp
+  robust/shards.cpp
+  robust/robust_margin.cpp
+)
+target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stepsynth_robust PUBLIC stepsynth_core stepsynth_optimize)
 
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
@@ -104,12 +126,18 @@ add_executable(stepsynth
   cli/optimise_command.cpp
   cli/report_command.cpp
   cli/plot_command.cpp
+  cli/robustness_command.cpp
+  cli/merge_command.cpp
 )
-target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_report CLI11::CLI11)
+target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust stepsynth_report CLI11::CLI11)
 
 # The numbers and plots of docs/validation.md (scripts/validation.py runs it).
+# ThesisValidationTables() is an application over the core (it reads examples/
+# and writes Markdown), so it is its own library, not part of stepsynth_core.
+add_library(stepsynth_validation core/thesis_validation.cpp)
+target_link_libraries(stepsynth_validation PUBLIC stepsynth_core)
 add_executable(thesis_validation scripts/validation.cpp)
-target_link_libraries(thesis_validation PRIVATE stepsynth_core)
+target_link_libraries(thesis_validation PRIVATE stepsynth_validation)
 target_compile_definitions(thesis_validation PRIVATE STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(STEPSYNTH_BUILD_TESTS)
