@@ -70,7 +70,7 @@ std::string ToString(const Event& event);
 /// Conditions a run met that make its numbers less trustworthy than usual.
 /// Counted per kind; written in the JSON `warnings` array and the text reports.
 enum class WarningKind {
-  kInconsistentImpact,     ///< no complementary impulse set: all touching contacts closed anyway
+  kInconsistentImpact,     ///< no consistent impulse: frictional law -> complementarity law; complementarity law -> all touching contacts closed
   kNoConsistentContactSet, ///< no consistent contact set: the largest admissible kept
   kFrictionCapped,         ///< drive force at zero load: the friction requirement reported as 100
   kZenoStop,               ///< a rocking sequence of shrinking impacts ended by closing both contacts

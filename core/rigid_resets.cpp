@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/impact.hpp"
 #include "core/rigid_run.hpp"
 
 namespace stepsynth {
@@ -157,6 +158,13 @@ bool RigidRun::Land(double t, StateVector& y, int wheel, Surface surface, EventK
   const bool simple = sc_.simulation.impact == ImpactModel::kSimple;
   // The driven wheel that was already rolling keeps its speed through the impact.
   const int rolling = RollingDrivenWheel(model_, before);
+  if (sc_.simulation.impact == ImpactModel::kFrictional) {
+    if (LandFrictional(t, y, wheel, all, rolling, kind, e_before)) return true;
+    result_.AddWarning(WarningKind::kInconsistentImpact, t,
+                       fmt::format("no consistent frictional impulse for the {} landing in {}: the "
+                                   "complementarity law was used",
+                                   WheelName(wheel), before.Name()));
+  }
   // Every touching contact closed first (also the thesis's simple rule), then
   // the landing wheel alone (a hard landing throws the other wheel up), then
   // the other wheel alone (its impulse lifts the landing wheel clear).
@@ -210,6 +218,34 @@ bool RigidRun::Land(double t, StateVector& y, int wheel, Surface surface, EventK
   y[kIdriveWork] += drive_work;
   state_.impact_loss += e_before + drive_work - e_after;
   LogEvent(t, kind, SideOf(wheel), before, state_.mode.phase, e_before + drive_work - e_after);
+  return true;
+}
+
+/// The frictional law (core/impact.hpp). The drive turns the rims at the
+/// commanded speed: the rolling driven axle's speed, or, with no driven wheel
+/// rolling, the landing axle's own (an airborne wheel spins at its axle's
+/// ground speed). False if no case is consistent (y unchanged).
+bool RigidRun::LandFrictional(double t, StateVector& y, int wheel, const Phase& all, int rolling, EventKind kind,
+                              double e_before) {
+  const Phase before = state_.mode.phase;
+  const BothWheels wb = ComputeWheels(model_, state_.mode.pivot, y.data());
+  const int rim_wheel = rolling >= 0 ? rolling : wheel;
+  const double rim = rim_wheel == kRearWheel ? wb.rear.vx : wb.front.vx;
+  const FrictionalLanding fl =
+      SolveFrictionalLanding(model_, all, state_.mode.pivot, y, rim, sc_.simulation.zeno_velocity_mps);
+  if (!fl.consistent) return false;
+  if (fl.zeno_closed) {
+    result_.AddWarning(WarningKind::kZenoStop, t,
+                       fmt::format("a landing would throw the other wheel up slower than "
+                                   "simulation.zeno_velocity = {} m/s: both contacts closed",
+                                   sc_.simulation.zeno_velocity_mps));
+  }
+  y = fl.y;
+  SelectConsistentMode(y, fl.closed, -1, true);
+  const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
+  y[kIdriveWork] += fl.drive_work_j;
+  state_.impact_loss += e_before + fl.drive_work_j - e_after;
+  LogEvent(t, kind, SideOf(wheel), before, state_.mode.phase, e_before + fl.drive_work_j - e_after);
   return true;
 }
 

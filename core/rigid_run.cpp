@@ -9,6 +9,7 @@
 
 #include "core/cvode_integrator.hpp"
 #include "core/euler_integrator.hpp"
+#include "core/rest_criterion.hpp"
 
 namespace stepsynth {
 
@@ -67,8 +68,7 @@ GuardDirections RigidRun::Directions() const {
 }
 
 double RigidRun::NextStop(double t) const {
-  double stop = sc_.simulation.duration_s;
-  if (state_.top_time) stop = std::min(stop, *state_.top_time + sc_.simulation.settle_time_s);
+  const double stop = sc_.simulation.duration_s;
   for (double k : profile_.BreakpointsBetween(t, stop)) {
     if (k > t + 1e-12) return std::min(stop, k);
   }
@@ -85,6 +85,23 @@ void RigidRun::AfterStep(double t, const double* y, StepStatus) {
   std::copy(y, y + kStateSize, state_.y.begin());
   state_.t = t;
   Track(t, state_.y);
+  if (AtRestLongEnough(t, state_.y)) state_.stopped = true;
+}
+
+bool RigidRun::AtRestLongEnough(double t, const StateVector& y) {
+  if (state_.decided || !state_.top_time) return false;
+  StateVector yr = y;
+  ChangePivot(model_, state_.mode.pivot, Pivot::kRear, yr.data());
+  const bool drive_done = DriveFinished(profile_, t) || (state_.held && !DriveAheadAfter(t));
+  const RestCheck rc =
+      CheckAtRest(sc_, state_.mode.phase, drive_done, yr[kItheta], yr[kIthetaDot], yr[kIdelta], yr[kIdeltaDot]);
+  if (!rc.at_rest) {
+    state_.rest_since.reset();
+    state_.rest_unmet = rc.unmet;
+    return false;
+  }
+  if (!state_.rest_since) state_.rest_since = t;
+  return t >= *state_.rest_since + sc_.simulation.settle_time_s - 1e-12;
 }
 
 namespace {
@@ -117,7 +134,7 @@ bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
 
 bool RigidRun::HandleStop(double t, double*) {
   const SimulationOptions& o = sc_.simulation;
-  if (t >= o.duration_s - 1e-12 || (state_.top_time && t >= *state_.top_time + o.settle_time_s - 1e-12)) {
+  if (t >= o.duration_s - 1e-12) {
     state_.stopped = true;
     return false;
   }
@@ -274,11 +291,17 @@ void RigidRun::Finish() {
       const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
       const bool over = wh.rear.x >= model_.step.riser_x_m && wh.front.x >= model_.step.riser_x_m;
       const auto& top = state_.top_time;
-      if (top && over) {
+      const auto& rest = state_.rest_since;
+      if (top && over && rest && t >= *rest + sc_.simulation.settle_time_s - 1e-9) {
         result_.outcome = Outcome::kClimbed;
-        result_.message = t >= *top + sc_.simulation.settle_time_s - 1e-9
-                              ? fmt::format("on the step top since t = {:.3f} s and settled", *top)
-                              : fmt::format("on the step top since t = {:.3f} s (run ended before the settle time)", *top);
+        result_.rest_time_s = *rest;
+        result_.message = fmt::format("at rest on the step top from t = {:.3f} s (on the top since t = {:.3f} s)",
+                                      *rest, *top);
+      } else if (top && over) {
+        result_.outcome = Outcome::kTimeout;
+        result_.message = fmt::format(
+            "on the step top since t = {:.3f} s but not at rest when the run ended at {:.3f} s ({})", *top, t,
+            state_.rest_unmet);
       } else if (state_.held) {
         result_.outcome = Outcome::kStalled, result_.message = "the brake holds the robot at rest before the step";
       } else if (state_.mode.phase.ContactCount() == 0) {

@@ -60,6 +60,8 @@ class RigidRun final : public HybridSystem {
  private:
   // rigid_resets.cpp
   bool Land(double t, StateVector& y, int wheel, Surface surface, EventKind kind);
+  bool LandFrictional(double t, StateVector& y, int wheel, const Phase& all, int rolling, EventKind kind,
+                      double e_before);
   bool Lift(double t, StateVector& y, int wheel);
   bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
   bool ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, const Dynamics& d, int exclude_wheel,
@@ -71,6 +73,8 @@ class RigidRun final : public HybridSystem {
   void SetInitialState();
   double DriveAccel(double t) const { return state_.held ? 0.0 : profile_.Acceleration(t); }
   bool DriveAheadAfter(double t) const;
+  /// True once the robot has been at rest on the top (rest_criterion.hpp) for settle_time.
+  bool AtRestLongEnough(double t, const StateVector& y);
   void UpdateHold(double t, StateVector& y);
   void SetMode(StateVector& y, const Mode& next);
   void LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,

@@ -124,12 +124,12 @@ struct SimulationOptions {
   double atol = 1e-10;                       ///< CVODE absolute tolerance (SI units of each state)
   double max_step_s = 0.05;                  ///< CVODE largest internal step, s
   double dt_s = 1e-3;                        ///< Euler step, s
-  double duration_s = 3.0;                   ///< simulated time, s
-  double settle_time_s = 0.5;                ///< time kept on the step top before declaring `climbed`, s
+  double duration_s = 6.0;                   ///< simulated time, s
+  double settle_time_s = 0.5;                ///< time at rest on the step top before declaring `climbed`, s
   double tip_limit_rad = 80.0 * 3.14159265358979323846 / 180.0;   ///< theta beyond which it flipped backward
   double nose_limit_rad = 80.0 * 3.14159265358979323846 / 180.0;  ///< -theta beyond which it flipped forward
   double sample_rate_hz = 200.0;             ///< trajectory samples per second (0: events only)
-  ImpactModel impact = ImpactModel::kComplementarity;
+  ImpactModel impact = ImpactModel::kFrictional;
   TractionTorque traction_torque = TractionTorque::kExact;
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s.
   double friction_smoothing_mps = 1e-4;

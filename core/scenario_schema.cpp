@@ -163,8 +163,8 @@ void AddSimulation(std::vector<FieldSpec>& t) {
   t.push_back(Quantity("simulation.atol", D::kDimensionless, NUM(simulation.atol), "1e-10", "CVODE absolute tolerance", {kMinTolerance, 1.0, false, true, "must be in (0, 1) and >= 1e-14 (a tighter tolerance never finishes)"}));
   t.push_back(Quantity("simulation.max_step", D::kTime, NUM(simulation.max_step_s), "0.05 s", "CVODE largest step", {kMinStep, kMaxTime, false, false}));
   t.push_back(Quantity("simulation.dt", D::kTime, NUM(simulation.dt_s), "0.001 s", "Euler step", {kMinStep, kMaxTime, false, false}));
-  t.push_back(Quantity("simulation.duration", D::kTime, NUM(simulation.duration_s), "3 s", "time simulated", Positive(kMaxTime)));
-  t.push_back(Quantity("simulation.settle_time", D::kTime, NUM(simulation.settle_time_s), "0.5 s", "time on the step top before `climbed`", NonNegative(kMaxTime)));
+  t.push_back(Quantity("simulation.duration", D::kTime, NUM(simulation.duration_s), "6 s", "time simulated (a climb runs until it is at rest on the top)", Positive(kMaxTime)));
+  t.push_back(Quantity("simulation.settle_time", D::kTime, NUM(simulation.settle_time_s), "0.5 s", "time at rest on the step top before `climbed`", NonNegative(kMaxTime)));
   t.push_back(Quantity("simulation.tip_limit", D::kAngle, NUM(simulation.tip_limit_rad), "80 deg", "theta beyond which it flipped backward", {0.0, kHalfPi, true, false, "must be in (0, pi/2] rad (0 to 90 deg]"}));
   t.push_back(Quantity("simulation.nose_limit", D::kAngle, NUM(simulation.nose_limit_rad), "80 deg", "-theta beyond which it flipped forward", {0.0, kHalfPi, true, false, "must be in (0, pi/2] rad (0 to 90 deg]"}));
   t.push_back(Quantity("simulation.sample_rate", D::kDimensionless, NUM(simulation.sample_rate_hz), "200", "trajectory samples per second, Hz (0: events only)", NonNegative(1e9)));

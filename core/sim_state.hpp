@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "core/phase.hpp"
 #include "core/rigid_model.hpp"
@@ -42,6 +43,8 @@ struct SimState {
   bool finished = false;       ///< terminal: nothing more to record
   bool stopped = false;        ///< reached the end of the run (duration or settle time)
   std::optional<double> top_time;   ///< first time both wheels stood on the top
+  std::optional<double> rest_since; ///< start of the current at-rest interval on the top (rest_criterion.hpp)
+  std::string rest_unmet = "not both wheels on the step top";  ///< why it was not at rest when last checked
   bool rear_rose_above_top = false; ///< rear wheel bottom above the step top during a pop-up
 
   RunTracker tracker;          ///< peaks, clearance and travel minima

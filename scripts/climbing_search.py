@@ -67,6 +67,10 @@ def main():
     if "[simulation]" not in base:
         base += "\n[simulation]\n"
     extra = args.extra.replace("\\n", "\n")
+    for line in extra.splitlines():  # a key given in --extra replaces the base's
+        key = line.split("=")[0].strip()
+        if key:
+            base = re.sub(rf"(?m)^{re.escape(key)}\s*=.*$\n?", "", base)
     rows = []
     i = 0
     for gap in grid(args.gap):

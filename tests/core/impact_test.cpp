@@ -372,7 +372,7 @@ TEST(FrictionalImpact, RandomLandingsAreSolvedConsistentlyOrFlagged) {
 /// The first event of this kind (event kinds are read here only).
 std::optional<double> FirstEventTime(const Result& r, const std::string& kind) {
   for (const Event& e : r.events)
-    if (e.kind == kind) return e.t_s;
+    if (ToString(e) == kind) return e.t_s;
   return std::nullopt;
 }
 
@@ -384,7 +384,7 @@ TEST(FrictionalImpact, ClimbingExampleFrontLandingOnTheTop) {
   sc.simulation.duration_s = *t_land - 1e-6;
   const Result pre = Simulate(sc);
   const Sample& s = pre.trajectory.back();
-  ASSERT_EQ(s.phase, "REAR_PIVOT");  // rear wheel rolling on the ground: Z' = 0
+  ASSERT_EQ(s.phase.Name(), "REAR_PIVOT");  // rear wheel rolling on the ground: Z' = 0
   const RigidModel model(sc);
   double y[kStateSize] = {s.x_m, s.z_m, s.theta_rad, s.delta_m, s.speed_mps, 0.0, s.theta_dot_radps, s.delta_dot_mps, 0, 0};
   const Eigen::Vector4d qd(y[4], y[5], y[6], y[7]);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/hybrid_simulator.hpp"
+#include "core/scenario_toml.hpp"
 #include "tests/core/test_scenarios.hpp"
 
 namespace stepsynth {
@@ -20,7 +21,7 @@ bool HasEvent(const Result& r, const std::string& kind) {
   return false;
 }
 
-TEST(Outcomes, ClimbedWhenBothWheelsReachTheTopAndSettle) {
+TEST(Outcomes, ClimbedWhenBothWheelsReachTheTopAndComeToRest) {
   const Result r = Simulate(Climber());
   ASSERT_EQ(r.outcome, Outcome::kClimbed) << r.FullReport();
   EXPECT_TRUE(HasEvent(r, "front_landing_top"));
@@ -28,6 +29,35 @@ TEST(Outcomes, ClimbedWhenBothWheelsReachTheTopAndSettle) {
   EXPECT_GT(r.margins.climb_margin_m, 0.0);
   EXPECT_GT(r.margins.tip_margin_rad, 0.0);
   EXPECT_GT(r.margins.nose_margin_rad, 0.0);
+  // At rest well after reaching the top (the slider swings out first), and
+  // the run ends once the rest has been held for the settle time.
+  ASSERT_TRUE(r.rest_time_s.has_value());
+  EXPECT_GT(*r.rest_time_s, 1.0);
+  EXPECT_NEAR(r.end_time_s, *r.rest_time_s + Climber().simulation.settle_time_s, 0.06);
+  EXPECT_NE(r.message.find("at rest"), std::string::npos) << r.message;
+}
+
+TEST(Outcomes, ReachingTheTopAndThenTippingOverIsNotClimbed) {
+  // The first climbing design: both wheels reach the top, then its long third
+  // level pitches it up until it tips (issue 9). Under the old rule (climbed
+  // 0.5 s after reaching the top) it was `climbed`.
+  const Result r = Simulate(testing::FirstClimber());
+  EXPECT_TRUE(HasEvent(r, "front_landing_top"));
+  EXPECT_TRUE(HasEvent(r, "rear_landing_top"));
+  EXPECT_FALSE(r.Climbed()) << r.FullReport();
+  EXPECT_TRUE(r.outcome == Outcome::kFlippedBackward || r.outcome == Outcome::kFlippedForward) << r.FullReport();
+  EXPECT_FALSE(r.rest_time_s.has_value());
+}
+
+TEST(Outcomes, ALongSettleGivesTheSameVerdictOnEveryExample) {
+  for (const char* name : {"climbing", "thesis_final", "thesis_prelim"}) {
+    const Scenario sc = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name + ".toml");
+    Scenario long_settle = sc;
+    long_settle.simulation.settle_time_s = 3.0;
+    long_settle.simulation.duration_s = 12.0;
+    const Result a = Simulate(sc), b = Simulate(long_settle);
+    EXPECT_EQ(a.outcome, b.outcome) << name << ": " << a.message << " / " << b.message;
+  }
 }
 
 TEST(Outcomes, FlippedBackwardUnderHardAcceleration) {
@@ -95,14 +125,14 @@ TEST(Outcomes, TimeoutOnLevelGroundWithNothingHappening) {
 }
 
 TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheRearBlockedBorder) {
-  // Braking time 0.20 s: rear blocked; 0.23 s: climbed. The climb margin must
+  // Braking time 0.19 s: rear blocked; 0.21 s: climbed. The climb margin must
   // cross zero continuously: no step between neighbours much larger than the
   // typical step.
   std::vector<double> margin;
   std::vector<Outcome> outcome;
-  const int n = 31;
+  const int n = 21;
   for (int i = 0; i < n; ++i) {
-    const double brake = 0.20 + 0.03 * i / (n - 1);
+    const double brake = 0.19 + 0.02 * i / (n - 1);
     const Result r = Simulate(Climber(brake));
     margin.push_back(r.margins.climb_margin_m);
     outcome.push_back(r.outcome);

@@ -28,9 +28,10 @@ inline Scenario LevelCruise(double start_speed = 0.3) {
   return sc;
 }
 
-/// The climbing design of examples/climbing.toml, with the braking time as a
-/// parameter (0.23 s climbs; below about 0.21 s the rear wheels are blocked).
-inline Scenario Climber(double brake_time = 0.23, double reaccel = 5.8) {
+/// The climbing design of examples/climbing.toml (docs/climbing-search.md), with
+/// the braking time as a parameter (0.2075 s climbs and comes to rest on the
+/// top; at 0.20 s the rear wheels are blocked, from 0.2175 s it flips forward).
+inline Scenario Climber(double brake_time = 0.2075, double reaccel = 5.0, double reaccel_time = 0.2) {
   constexpr double kInch = 0.0254, kPound = 0.45359237;
   Scenario sc;
   sc.name = "climber";
@@ -44,12 +45,24 @@ inline Scenario Climber(double brake_time = 0.23, double reaccel = 5.8) {
   sc.slider.rail_min_m = -6 * kInch;
   sc.slider.rail_max_m = 12 * kInch;
   sc.slider.inertia_kgm2 = 0.0;
-  sc.step.gap_m = 0.3855;
+  sc.step.gap_m = 0.3825;
   sc.start_speed_mps = 0.098;
-  const double a = 6.864655, t1 = 0.274, t2 = t1 + brake_time, t3 = t2 + 0.5;
+  const double a = 6.864655, t1 = 0.274, t2 = t1 + 1e-3 + brake_time, t3 = t2 + 1e-3 + reaccel_time;
   sc.profile = AccelerationProfile(
       {{0.0, a}, {t1, a}, {t1 + 1e-3, -a}, {t2, -a}, {t2 + 1e-3, reaccel}, {t3, reaccel}, {t3 + 1e-3, 0.0}});
   sc.simulation.sample_rate_hz = 0.0;
+  return sc;
+}
+
+/// The first climbing design (before issue 9): it reaches the top, and the
+/// long third level then pitches it up until it tips over.
+inline Scenario FirstClimber() {
+  Scenario sc = Climber(0.23, 5.8, 0.5);
+  sc.step.gap_m = 0.3855;
+  // Its knots as they were: third level from 0.504 s to 1.004 s.
+  const double a = 6.864655;
+  sc.profile = AccelerationProfile(
+      {{0.0, a}, {0.274, a}, {0.275, -a}, {0.504, -a}, {0.505, 5.8}, {1.004, 5.8}, {1.005, 0.0}});
   return sc;
 }
 

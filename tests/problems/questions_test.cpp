@@ -29,7 +29,7 @@ ProblemSpec HeightGapSlice() {
   ProblemSpec spec;
   spec.name = "height/gap slice";
   spec.base = testing::Climber();
-  spec.parameters = {{"slider.height", 0.20, 0.28, 0.2475}, {"step.gap", 0.33, 0.45, 0.3855}};
+  spec.parameters = {{"slider.height", 0.20, 0.28, 0.2475}, {"step.gap", 0.33, 0.45, 0.3825}};
   spec.requirements = ClimberLimits();
   spec.objective = Objective::kSliderHeight;
   spec.solver.progress = false;
@@ -64,9 +64,9 @@ TEST(DesignSpace, AppliesFreeAndFixedParametersAndTheFourLevelProfile) {
 TEST(ClimbProblem, TheClimbingDesignIsFeasibleAndTheThesisDesignIsNot) {
   const ProblemSpec spec = HeightGapSlice();
   const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
-  EXPECT_TRUE(Feasible(problem.Evaluate({0.2475, 0.3855})));
+  EXPECT_TRUE(Feasible(problem.Evaluate({0.2475, 0.3825})));
   EXPECT_EQ(problem.ConstraintNames().front(), "climbed");
-  const optimize::Evaluation low = problem.Evaluate({0.20, 0.3855});
+  const optimize::Evaluation low = problem.Evaluate({0.20, 0.3825});
   EXPECT_FALSE(Feasible(low));
   EXPECT_DOUBLE_EQ(problem.Evaluate({0.21, 0.4}).objective, 0.21);
 }

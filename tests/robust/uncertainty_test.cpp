@@ -22,7 +22,7 @@ std::vector<std::string> Names(const SampleSpace& s) {
 TEST(SampleSpace, DefaultSetOnTheClimbingExample) {
   const Scenario sc = Climbing();
   const SampleSpace space(sc, DefaultUncertainty());
-  // Switches: the ramps at 0.274, 0.504 and 1.004 s (the knot at t = 0 is the
+  // Switches: the ramps at 0.274, 0.4825 and 0.6835 s (the knot at t = 0 is the
   // start, not a switch); levels: the three non-zero plateaus.
   EXPECT_EQ(Names(space), (std::vector<std::string>{
                               "step.gap", "profile.knot_time[1]", "profile.knot_time[2]",
@@ -30,7 +30,7 @@ TEST(SampleSpace, DefaultSetOnTheClimbingExample) {
                               "profile.knot_level[2]", "robot.tire_friction"}));
   EXPECT_EQ(space.parameters()[1].knots, (std::vector<int>{1, 2}));
   EXPECT_EQ(space.parameters()[5].knots, (std::vector<int>{2, 3}));
-  EXPECT_DOUBLE_EQ(space.parameters()[0].nominal, 0.3855);
+  EXPECT_DOUBLE_EQ(space.parameters()[0].nominal, 0.3825);
 }
 
 TEST(SampleSpace, ApplyMovesSwitchesRigidlyAndScalesPlateaus) {
@@ -40,7 +40,7 @@ TEST(SampleSpace, ApplyMovesSwitchesRigidlyAndScalesPlateaus) {
   space.AppliedValues(sc, draws, applied);
   Scenario out;
   space.Apply(sc, applied, out);
-  EXPECT_DOUBLE_EQ(out.step.gap_m, 0.3855 + 0.004);
+  EXPECT_DOUBLE_EQ(out.step.gap_m, 0.3825 + 0.004);
   EXPECT_EQ(out.robot.tire_friction, 0.75);
   const auto& k = out.profile.knots();
   const auto& k0 = sc.profile.knots();
