@@ -325,7 +325,7 @@ TEST(ScenarioToml, MissingRequiredTable) {
 
 TEST(ScenarioToml, OtherRangeChecks) {
   EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nrtol = 0")), "simulation.rtol = 0: must be in (0, 1)");
-  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ndt = 5")), "simulation.dt");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ndt = 10")), "simulation.dt");  // > duration (6 s)
   EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ntip_limit = \"100 deg\"")), "simulation.tip_limit");
   EXPECT_CONTAINS(ErrorOf(With("rest = \"6 in\"", "rest = \"6 in\"\nstop_restitution = 1.5")),
                   "slider.stop_restitution");
@@ -406,7 +406,7 @@ TEST(ScenarioJson, UsesTheTomlKeysInSi) {
   EXPECT_EQ(j["profile"]["knots"].size(), 5u);
   EXPECT_DOUBLE_EQ(j["profile"]["knots"][2][1].get<double>(), -4.8);
   EXPECT_DOUBLE_EQ(j["profile"]["start_speed"].get<double>(), 0.2);
-  EXPECT_EQ(j["simulation"]["impact"], "complementarity");
+  EXPECT_EQ(j["simulation"]["impact"], "frictional");
   EXPECT_EQ(j["simulation"]["max_events"], 1000);
 }
 
@@ -437,7 +437,7 @@ TEST(ScenarioToml, TheTemplateBrakeIsAMagnitude) {
 }
 
 TEST(ScenarioToml, BudgetKeysAreRead) {
-  const Scenario s = ParseScenarioToml(Plus("[simulation]\nmax_steps = 20000\nmax_wall_time = \"500 ms\"\nmax_samples = 999"));
+  const Scenario s = ParseScenarioToml(Plus("[simulation]\nduration = 3\nmax_steps = 20000\nmax_wall_time = \"500 ms\"\nmax_samples = 999"));
   EXPECT_EQ(s.simulation.max_steps, 20000);
   EXPECT_DOUBLE_EQ(s.simulation.max_wall_time_s, 0.5);
   EXPECT_EQ(s.simulation.max_samples, 999);
