@@ -55,6 +55,8 @@ add_library(stepsynth_core
   core/phase.cpp
   core/step_geometry.cpp
   core/rigid_model.cpp
+  core/impact.cpp
+  core/rest_criterion.cpp
   core/hybrid_simulator.cpp
   core/event_loop.cpp
   core/euler_integrator.cpp

@@ -3,6 +3,7 @@
 // JSON and CSV.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,7 @@ std::string ToString(const Event& event);
 /// Conditions a run met that make its numbers less trustworthy than usual.
 /// Counted per kind; written in the JSON `warnings` array and the text reports.
 enum class WarningKind {
-  kInconsistentImpact,     ///< no complementary impulse set: all touching contacts closed anyway
+  kInconsistentImpact,     ///< no consistent impulse: frictional law -> complementarity law; complementarity law -> all touching contacts closed
   kNoConsistentContactSet, ///< no consistent contact set: the largest admissible kept
   kFrictionCapped,         ///< drive force at zero load: the friction requirement reported as 100
   kZenoStop,               ///< a rocking sequence of shrinking impacts ended by closing both contacts
@@ -150,6 +151,9 @@ struct Result {
   Peaks peaks;
   SolverStats solver;
   std::vector<Sample> trajectory;
+  /// `climbed`: the time the robot came to rest on the step top (the start
+  /// of the at-rest interval held for simulation.settle_time).
+  std::optional<double> rest_time_s;
   std::vector<Warning> warnings;  ///< one entry per kind that occurred, in order of first occurrence
 
   /// Counts one occurrence of `kind` at t (the message is kept from the first).

@@ -257,6 +257,7 @@ const char* ToString(ImpactModel m) {
   switch (m) {
     case ImpactModel::kComplementarity: return "complementarity";
     case ImpactModel::kSimple: return "simple";
+    case ImpactModel::kFrictional: return "frictional";
   }
   return "?";
 }

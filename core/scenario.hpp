@@ -76,9 +76,11 @@ struct InitialState {
 enum class ModelFamily { kRigid, kThesis };
 enum class IntegratorKind { kCvode, kEuler, kDopri5 };
 enum class CvodeMethod { kAdams, kBdf };
-/// Landing impulse: the complementarity impulse over all contacts (default), or
-/// the thesis's simple "theta_dot -> 0, slider rail momentum kept".
-enum class ImpactModel { kComplementarity, kSimple };
+/// Landing impulse: the complementarity impulse over all contacts without
+/// friction limits (default), the thesis's simple "theta_dot -> 0, slider rail
+/// momentum kept", or the frictional complementarity law of core/impact.hpp
+/// (Coulomb friction at every driven contact, the landing wheel included).
+enum class ImpactModel { kComplementarity, kSimple, kFrictional };
 /// Reaction torque of the traction on the body: r times the exact horizontal
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
@@ -122,12 +124,12 @@ struct SimulationOptions {
   double atol = 1e-10;                       ///< CVODE absolute tolerance (SI units of each state)
   double max_step_s = 0.05;                  ///< CVODE largest internal step, s
   double dt_s = 1e-3;                        ///< Euler step, s
-  double duration_s = 3.0;                   ///< simulated time, s
-  double settle_time_s = 0.5;                ///< time kept on the step top before declaring `climbed`, s
+  double duration_s = 6.0;                   ///< simulated time, s
+  double settle_time_s = 0.5;                ///< time at rest on the step top before declaring `climbed`, s
   double tip_limit_rad = 80.0 * 3.14159265358979323846 / 180.0;   ///< theta beyond which it flipped backward
   double nose_limit_rad = 80.0 * 3.14159265358979323846 / 180.0;  ///< -theta beyond which it flipped forward
   double sample_rate_hz = 200.0;             ///< trajectory samples per second (0: events only)
-  ImpactModel impact = ImpactModel::kComplementarity;
+  ImpactModel impact = ImpactModel::kFrictional;
   TractionTorque traction_torque = TractionTorque::kExact;
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s.
   double friction_smoothing_mps = 1e-4;
@@ -135,6 +137,15 @@ struct SimulationOptions {
   /// A landing whose impulse would throw the other wheel up slower than this
   /// keeps both wheels down instead (ends a rocking sequence in contact), m/s.
   double zeno_velocity_mps = 0.01;
+  /// `climbed` means at rest on the step top (core/rest_criterion.hpp): both
+  /// wheels on the top, no acceleration left in the profile, and these four
+  /// below their thresholds.
+  double rest_pitch_rad = 3.14159265358979323846 / 180.0;  ///< |theta|, rad (1 deg)
+  double rest_pitch_rate_radps = 0.05;       ///< |theta_dot|, rad/s
+  double rest_slider_speed_mps = 0.01;       ///< |delta_dot|, m/s
+  /// The slider's remaining swing about its equilibrium,
+  /// sqrt((delta - delta_eq)^2 + delta_dot^2 m / k), m.
+  double rest_slider_swing_m = 0.005;
   /// Budgets that bound every run (issue 14). An exhausted budget ends the run
   /// as Outcome::kSolverFailure with a message naming the budget.
   long max_steps = 1000000;                  ///< integrator steps per run, summed over restarts
