@@ -42,6 +42,7 @@ add_library(stepsynth_core
   core/scenario_json.cpp
   core/phase.cpp
   core/step_geometry.cpp
+  core/corner_contact.cpp
   core/rigid_model.cpp
   core/hybrid_simulator.cpp
   core/thesis_model.cpp

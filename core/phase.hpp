@@ -6,10 +6,18 @@
 
 namespace stepsynth {
 
-enum class Surface { kNone, kGround, kTop };
+/// kCorner: the wheel rests or rolls on the step's corner point, the contact
+/// normal through its centre; kFace: it presses against the riser face
+/// (centre below the corner's height), a horizontal normal (docs/model.md, 9).
+enum class Surface { kNone, kGround, kTop, kCorner, kFace };
 enum class SliderState { kFree, kAtRearStop, kAtFrontStop, kLocked };
 /// Which driven wheel, if any, is held in a zero-load sliding contact.
 enum class Skid { kNone, kRear, kFront };
+/// Tangential state of the wheel on the step's corner or face: rolling
+/// without slip, or sliding with its contact point moving forward (over the
+/// corner / up the face) or backward relative to the step; friction mu N
+/// then acts against the slip.
+enum class CornerSlip { kStick, kSlideForward, kSlideBackward };
 
 struct Phase {
   Surface rear = Surface::kGround;
@@ -21,14 +29,23 @@ struct Phase {
   /// braking trap of MODEL.md (and the front-drive wheelie one); see
   /// docs/model.md.
   Skid skid = Skid::kNone;
+  /// Only meaningful while a wheel is on the corner or the face.
+  CornerSlip corner_slip = CornerSlip::kStick;
 
   bool RearTouches() const { return rear != Surface::kNone; }
   bool FrontTouches() const { return front != Surface::kNone; }
   int ContactCount() const { return RearTouches() + FrontTouches(); }
+  /// The wheel on the step's corner or face (0 rear, 1 front), or -1.
+  int StepContactWheel() const {
+    if (rear == Surface::kCorner || rear == Surface::kFace) return 0;
+    if (front == Surface::kCorner || front == Surface::kFace) return 1;
+    return -1;
+  }
   bool operator==(const Phase&) const = default;
 
   /// MODEL.md's names: BOTH_DOWN, REAR_PIVOT, STRADDLE, FRONT_PIVOT, AIRBORNE,
-  /// TOP; with a suffix for the slider at a stop ("+REAR_STOP") or a skid.
+  /// TOP; a wheel on the step's corner or face names it (REAR_CORNER+FRONT_TOP,
+  /// REAR_GROUND+FRONT_CORNER, REAR_CORNER, ...); with a suffix for the slider at a stop ("+REAR_STOP") or a skid.
   std::string Name() const;
   /// The contact part only (no slider suffix).
   std::string ContactName() const;

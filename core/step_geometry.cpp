@@ -41,4 +41,26 @@ double StepGeometry::ClearanceRate(double x, double z, double vx, double vz) con
   return -vx + vz;
 }
 
+StepContactFrame StepGeometry::CornerFrame(double x, double z) const {
+  const double ex = x - riser_x_m, ez = z - height_m;
+  const double d = std::hypot(ex, ez);
+  StepContactFrame f;
+  f.distance_m = d;
+  if (d > 0.0) f.normal_x = ex / d, f.normal_z = ez / d;
+  f.tangent_x = f.normal_z, f.tangent_z = -f.normal_x;
+  f.corner_angle_rad = std::atan2(-ex, ez);
+  f.curvature_per_m = d > 0.0 ? 1.0 / d : 0.0;
+  return f;
+}
+
+StepContactFrame StepGeometry::FaceFrame(double x, double z) const {
+  StepContactFrame f;
+  f.normal_x = -1.0, f.normal_z = 0.0;
+  f.tangent_x = 0.0, f.tangent_z = 1.0;
+  f.distance_m = riser_x_m - x;
+  f.corner_angle_rad = std::atan2(riser_x_m - x, z - height_m);
+  f.curvature_per_m = 0.0;
+  return f;
+}
+
 }  // namespace stepsynth

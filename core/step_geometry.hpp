@@ -4,6 +4,16 @@
 
 namespace stepsynth {
 
+/// A wheel's contact with the step's corner point or riser face (docs/model.md, 9).
+struct StepContactFrame {
+  double normal_x = 0.0, normal_z = 1.0;   ///< unit normal, contact point -> wheel centre
+  double tangent_x = 1.0, tangent_z = 0.0; ///< (n_z, -n_x): forward over the corner, up the face
+  double distance_m = 0.0;                 ///< centre to the corner point, or to the face plane
+  double corner_angle_rad = 0.0;           ///< psi: centre's angle from the vertical above the corner
+                                           ///< (0 rolled over, pi/2 level with the corner)
+  double curvature_per_m = 0.0;            ///< 1/distance for the corner (its normal turns), 0 for the face
+};
+
 /// Riser at world x = riser_x_m, top at height_m, ground z = 0 before it.
 struct StepGeometry {
   double riser_x_m = 0.0;
@@ -28,6 +38,11 @@ struct StepGeometry {
   /// front_clearance/rear_clearance is the least of this over a run.
   double Clearance(double x, double z) const;
   double ClearanceRate(double x, double z, double vx, double vz) const;
+
+  /// Frame of a wheel centred at (x, z) touching the corner point.
+  StepContactFrame CornerFrame(double x, double z) const;
+  /// Frame of a wheel centred at (x, z) against the riser face (normal -x).
+  StepContactFrame FaceFrame(double x, double z) const;
 };
 
 }  // namespace stepsynth
