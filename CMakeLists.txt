@@ -43,6 +43,7 @@ add_library(stepsynth_core
   core/phase.cpp
   core/step_geometry.cpp
   core/corner_contact.cpp
+  core/corner_phase.cpp
   core/rigid_model.cpp
   core/hybrid_simulator.cpp
   core/thesis_model.cpp

@@ -248,7 +248,6 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
                                    int drive_wheel, double tire_friction) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const Eigen::Map<const Vector4d> qd(y + 4);
-  const int step_wheel = after.StepContactWheel();
   std::array<WheelContact, 2> wc;
   for (int w = 0; w < 2; ++w) {
     const Surface s = SurfaceOfWheel(after, w);
@@ -271,7 +270,7 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
       if (SurfaceOfWheel(after, w) == Surface::kNone) continue;
       ConstraintRow row;
       row.jacobian = row.direction = wc[w].normal_row;  // plastic: normal velocity 0 after
-      if (w == step_wheel && slide != 0.0) row.direction += slide * tire_friction * wc[w].force_dir;
+      if (w == drive_wheel && slide != 0.0) row.direction += slide * tire_friction * wc[w].force_dir;
       p.normal[w] = p.rows.Add(row);
     }
     if (hold) {
@@ -289,16 +288,35 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
   Problem prob = build(holds, 0.0);
   ConstrainedSolution sol = SolveConstrained(mb.mass, mb.mass * qd, prob.rows);
   double slide = 0.0;
-  // Coulomb at the step wheel: a sticking impulse outside the cone becomes
-  // sliding on its edge, in the direction the sticking impulse had (the
-  // impact is plastic and short, so the slip does not reverse within it).
-  if (sol.ok && holds && drive_wheel == step_wheel) {
-    const double pn = sol.multipliers[prob.normal[step_wheel]], pt = sol.multipliers[prob.drive];
+  // Coulomb at the held wheel: a sticking impulse outside the cone (or one
+  // that needs the surface to pull) becomes sliding on the cone's edge. The
+  // friction impulse must oppose the slip left after the impact (slip = axle
+  // speed minus the held rim speed along the tangent); the direction the
+  // sticking impulse had is tried first, then the other. If neither is
+  // consistent (a Painleve-like jam), the sticking solution is returned and
+  // flagged.
+  if (sol.ok && holds) {
+    const double pn = sol.multipliers[prob.normal[drive_wheel]], pt = sol.multipliers[prob.drive];
     if (std::abs(pt) > tire_friction * std::max(pn, 0.0)) {
-      slide = pt > 0.0 ? 1.0 : -1.0;
-      prob = build(false, slide);
-      sol = SolveConstrained(mb.mass, mb.mass * qd, prob.rows);
-      out.slid = true;
+      const double first = pt > 0.0 ? 1.0 : -1.0;
+      bool found = false;
+      for (double sign : {first, -first}) {
+        const Problem trial = build(false, sign);
+        const ConstrainedSolution ts = SolveConstrained(mb.mass, mb.mass * qd, trial.rows);
+        if (!ts.ok) continue;
+        const Vector2d v = wc[drive_wheel].axle.jacobian * ts.x;
+        const double slip = wc[drive_wheel].t.dot(v) - wc[drive_wheel].tangent_speed;
+        const double tol = 1e-12 * (1.0 + std::abs(wc[drive_wheel].tangent_speed));
+        if (sign * slip > tol || ts.multipliers[trial.normal[drive_wheel]] < 0.0) continue;
+        prob = trial, sol = ts, slide = sign, found = true;
+        break;
+      }
+      if (found) {
+        out.slid = true;
+        out.slid_wheel = drive_wheel;
+      } else {
+        out.consistent = false;
+      }
     }
   }
   out.ok = sol.ok;
@@ -309,7 +327,7 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
     const Vector2d v = wc[w].axle.jacobian * out.qd_after;
     out.normal_velocity[w] = prob.normal[w] >= 0 ? wc[w].n.dot(v) : v.y();
   }
-  if (out.slid) out.tangential_impulse[step_wheel] = slide * tire_friction * out.normal_impulse[step_wheel];
+  if (out.slid) out.tangential_impulse[drive_wheel] = slide * tire_friction * out.normal_impulse[drive_wheel];
   if (prob.drive >= 0) {
     out.drive_impulse = sol.multipliers[prob.drive];
     out.tangential_impulse[drive_wheel] = out.drive_impulse;

@@ -113,10 +113,12 @@ StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phas
                                              const double* y, const StepContactOptions& options);
 
 /// A plastic impulse with every contact of `after` closed (normal velocity 0)
-/// and friction at the wheel on the corner or face: the wheel `drive_wheel`
-/// (0 rear, 1 front, -1 none), which was rolling under the profile, keeps its
-/// speed along its contact tangent while the tangential impulse stays within
-/// mu times the normal one; beyond that it slides on the cone's edge.
+/// and Coulomb friction at the driven wheel: the wheel `drive_wheel` (0 rear,
+/// 1 front, -1 none), which was rolling under the profile, keeps its speed
+/// along its contact tangent while the tangential impulse stays within mu
+/// times the normal one; beyond that (or if it would need the surface to
+/// pull) it slides on the cone's edge. Other wheels are free (massless,
+/// undriven, or arriving from the air): normal impulses only.
 struct StepImpactSolution {
   Eigen::Vector4d qd_after = Eigen::Vector4d::Zero();
   std::array<double, 2> normal_impulse{};      ///< N s
@@ -126,7 +128,9 @@ struct StepImpactSolution {
   double drive_impulse = 0.0;                  ///< N s of the held-speed row (0 if none or slid)
   Eigen::Vector4d drive_direction = Eigen::Vector4d::Zero();
   double drive_work = 0.0;                     ///< J, work of that impulse
-  bool slid = false;                           ///< the step wheel slid during the impact
+  bool slid = false;                           ///< the held wheel slid during the impact
+  int slid_wheel = -1;                         ///< which (0 rear, 1 front)
+  bool consistent = true;                      ///< false: no Coulomb-consistent slide exists; sticking returned
   bool ok = true;
 };
 StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
