@@ -245,7 +245,7 @@ StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phas
 }
 
 StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
-                                   int drive_wheel, double tire_friction) {
+                                   int drive_wheel, double tire_friction, double rim_speed_mps) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const Eigen::Map<const Vector4d> qd(y + 4);
   std::array<WheelContact, 2> wc;
@@ -255,6 +255,7 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
   }
   const bool holds = drive_wheel >= 0 && after.skid == Skid::kNone && model.Driven(drive_wheel == 0) &&
                      SurfaceOfWheel(after, drive_wheel) != Surface::kNone;
+  const double rim = !holds ? 0.0 : std::isnan(rim_speed_mps) ? wc[drive_wheel].tangent_speed : rim_speed_mps;
 
   // The impulse problem with the drive wheel holding its rim speed, or (slide
   // != 0) with the step wheel sliding: its tangential impulse slide * mu *
@@ -277,7 +278,7 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
       ConstraintRow row;
       row.jacobian = wc[drive_wheel].tangent_row;
       row.direction = wc[drive_wheel].force_dir;
-      row.target = wc[drive_wheel].tangent_speed;  // the motor holds the rim speed
+      row.target = rim;  // the motor holds the rim speed
       p.drive = p.rows.Add(row);
     }
     if (after.slider != SliderState::kFree) p.stop = p.rows.Add(StopRow(0.0));
@@ -305,8 +306,8 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
         const ConstrainedSolution ts = SolveConstrained(mb.mass, mb.mass * qd, trial.rows);
         if (!ts.ok) continue;
         const Vector2d v = wc[drive_wheel].axle.jacobian * ts.x;
-        const double slip = wc[drive_wheel].t.dot(v) - wc[drive_wheel].tangent_speed;
-        const double tol = 1e-12 * (1.0 + std::abs(wc[drive_wheel].tangent_speed));
+        const double slip = wc[drive_wheel].t.dot(v) - rim;
+        const double tol = 1e-12 * (1.0 + std::abs(rim));
         if (sign * slip > tol || ts.multipliers[trial.normal[drive_wheel]] < 0.0) continue;
         prob = trial, sol = ts, slide = sign, found = true;
         break;

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -133,8 +134,13 @@ struct StepImpactSolution {
   bool consistent = true;                      ///< false: no Coulomb-consistent slide exists; sticking returned
   bool ok = true;
 };
+/// `rim_speed_mps`: the held rim speed along the drive wheel's new tangent;
+/// NaN (the default) holds the axle's own speed along it (a wheel rolling on
+/// through the impact). A wheel rolling on the ground into the riser face
+/// holds its rolling speed, now directed up the face.
 StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
-                                   int drive_wheel, double tire_friction);
+                                   int drive_wheel, double tire_friction,
+                                   double rim_speed_mps = std::numeric_limits<double>::quiet_NaN());
 
 /// A second derivation, for checking: the pivot axle on the corner described
 /// by its polar angle psi about the corner (X = x_s - d sin psi, Z = H + d cos

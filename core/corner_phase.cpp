@@ -49,6 +49,15 @@ Dynamics SolvePhaseDynamics(const RigidModel& model, const Phase& phase, Pivot p
   return d;
 }
 
+double GapAcceleration(const RigidModel& model, Surface surface, Pivot pivot, int wheel, const double* y,
+                       const Eigen::Vector4d& qdd) {
+  const AxlePoint a = ComputeAxlePoint(model, pivot, wheel, y);
+  const StepContactFrame f = SurfaceFrame(model.step, surface, a.position.x(), a.position.y());
+  const Eigen::Vector2d acc = a.jacobian * qdd + a.velocity_product;
+  const double vt = f.tangent_x * a.velocity.x() + f.tangent_z * a.velocity.y();
+  return f.normal_x * acc.x() + f.normal_z * acc.y() + f.curvature_per_m * vt * vt;
+}
+
 void ProjectOntoStepContact(const RigidModel& model, const Phase& phase, Pivot pivot, double* y) {
   const int w = phase.StepContactWheel();
   if (w < 0) return;
@@ -142,12 +151,12 @@ Phase RollOntoTop(const Phase& phase) {
   return p;
 }
 
-CornerLanding LandOnCorner(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
-                           int drive_wheel, double tire_friction) {
+CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
+                         Surface surface, int drive_wheel, double tire_friction, double rim_speed_mps) {
   Phase all = before;
   all.skid = Skid::kNone;
   all.corner_slip = CornerSlip::kStick;
-  SurfaceOf(all, wheel) = Surface::kCorner;
+  SurfaceOf(all, wheel) = surface;
   const double tol = 1e-9;
   struct Trial {
     CornerLanding landing;
@@ -161,7 +170,8 @@ CornerLanding LandOnCorner(const RigidModel& model, const Phase& before, Pivot p
     std::copy(y, y + kStateSize, l.y_after.begin());
     ChangePivot(model, pivot, l.pivot, l.y_after.data());
     const int dw = drive_wheel >= 0 && SurfaceOf(p, drive_wheel) != Surface::kNone ? drive_wheel : -1;
-    const StepImpactSolution imp = SolveStepImpact(model, p, l.pivot, l.y_after.data(), dw, tire_friction);
+    const StepImpactSolution imp =
+        SolveStepImpact(model, p, l.pivot, l.y_after.data(), dw, tire_friction, dw == wheel ? rim_speed_mps : NAN);
     l.ok = imp.ok;
     if (!imp.ok) return tr;
     for (int i = 0; i < 4; ++i) l.y_after[4 + i] = imp.qd_after(i);
@@ -177,6 +187,11 @@ CornerLanding LandOnCorner(const RigidModel& model, const Phase& before, Pivot p
       if (SurfaceOf(p, w) != Surface::kNone && imp.normal_impulse[w] < -tol) tr.valid = false;
       if (SurfaceOf(p, w) == Surface::kNone && NormalVelocity(model, l.pivot, w, sw, l.y_after.data()) < -tol)
         tr.valid = false;
+    }
+    // On the face the wheel has left the ground: it must move up.
+    if (surface == Surface::kFace && SurfaceOf(p, wheel) == Surface::kFace) {
+      const AxlePoint a = ComputeAxlePoint(model, l.pivot, wheel, l.y_after.data());
+      if (a.velocity.y() <= tol) tr.valid = false;
     }
     return tr;
   };

@@ -19,6 +19,12 @@ namespace stepsynth {
 Dynamics SolvePhaseDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
                             const StepContactOptions& options);
 
+/// gap'' of a wheel relative to `surface` (its acceleration along that
+/// surface's normal, with the corner's curvature term) for accelerations qdd:
+/// negative means a released wheel would move into the surface.
+double GapAcceleration(const RigidModel& model, Surface surface, Pivot pivot, int wheel, const double* y,
+                       const Eigen::Vector4d& qdd);
+
 /// Snaps the state onto the phase's step contact (position and velocity), so
 /// that no drift enters a new phase: the step wheel's centre at distance r
 /// from the corner with no normal velocity, and a flat contact of the other
@@ -66,7 +72,8 @@ CornerSlip SlideFor(const StepContactDynamics& d, int step_wheel);
 /// (continuous: the tangent is horizontal at the riser line).
 Phase RollOntoTop(const Phase& phase);
 
-/// A wheel coming down onto the corner: the impulse (plastic, friction at the
+/// A wheel meeting the step, on its corner (coming down with its centre
+/// above the corner) or on its riser face (`surface`): the impulse (plastic, friction at the
 /// corner wheel) over the contacts that stay closed. Tries every touching
 /// contact closed, then the landing wheel alone (the other thrown up), then
 /// the other alone; a set is consistent if its normal impulses push and its
@@ -80,7 +87,12 @@ struct CornerLanding {
   bool consistent = true;
   bool ok = true;
 };
-CornerLanding LandOnCorner(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
-                           int drive_wheel, double tire_friction);
+/// `rim_speed_mps` as in SolveStepImpact (NaN: the axle's own tangent speed).
+/// On the face the wheel leaves the ground (one surface per wheel): the set is
+/// consistent only if the impulse sends it up (a driven wheel climbing the face
+/// at its rim speed, or thrown up by friction).
+CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
+                         Surface surface, int drive_wheel, double tire_friction,
+                         double rim_speed_mps = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace stepsynth

@@ -61,7 +61,7 @@ TEST(CornerPhase, LandingTheFrontOnTheCornerFromAWheelie) {
   y[4] = 0.6, y[6] = -1.5, y[7] = 0.2;
   const Phase before{Surface::kGround, Surface::kNone};
   ASSERT_LT(CornerNormalVelocity(m, Pivot::kRear, 1, y), 0.0);
-  const CornerLanding l = LandOnCorner(m, before, Pivot::kRear, y.data(), 1, 0, 0.8);
+  const CornerLanding l = LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, 0, 0.8);
   ASSERT_TRUE(l.ok);
   EXPECT_TRUE(l.consistent);
   EXPECT_EQ(l.phase.front, Surface::kCorner);
