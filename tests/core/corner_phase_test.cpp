@@ -2,6 +2,7 @@
 #include "core/corner_phase.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +74,40 @@ TEST(CornerPhase, LandingTheFrontOnTheCornerFromAWheelie) {
   EXPECT_NE(l.y_after[4], 0.6);
   const double e_before = MechanicalEnergy(m, Pivot::kRear, y.data());
   EXPECT_LE(MechanicalEnergy(m, l.pivot, l.y_after.data()), e_before + l.drive_work + 1e-12);
+}
+
+TEST(CornerPhase, ADrivenWheelRollingIntoTheFaceClimbsItOnlyWithFriction) {
+  const RigidModel m = Robot(DriveLayout::kRear);
+  const double r = m.wheel_radius;
+  ASSERT_GT(m.step.height_m, r);
+  // A wheelie: rear rolling on the ground at 1 m/s into the riser face.
+  StateVector y{};
+  y[0] = m.step.riser_x_m - r, y[1] = r, y[2] = 0.6, y[4] = 1.0, y[6] = 0.5;
+  const Phase before{Surface::kGround, Surface::kNone};
+  const double e_before = MechanicalEnergy(m, Pivot::kRear, y.data());
+  std::vector<double> climb_speed;
+  for (double mu : {0.0, 0.8, 100.0}) {
+    const CornerLanding l = LandOnStep(m, before, Pivot::kRear, y.data(), 0, Surface::kFace, 0, mu, 1.0);
+    ASSERT_TRUE(l.ok);
+    const AxlePoint a = ComputeAxlePoint(m, l.pivot, 0, l.y_after.data());
+    EXPECT_NEAR(a.velocity.x(), 0.0, 1e-12) << mu;  // plastic against the face
+    EXPECT_LE(MechanicalEnergy(m, l.pivot, l.y_after.data()), e_before + l.drive_work + 1e-12) << mu;
+    climb_speed.push_back(l.phase.rear == Surface::kFace ? a.velocity.y() : 0.0);
+    if (mu == 0.0) {
+      EXPECT_TRUE(l.slid);  // a zero-width cone: the held rim slips, the impulse is horizontal
+    } else if (mu == 100.0) {
+      EXPECT_FALSE(l.slid);
+      EXPECT_NEAR(a.velocity.y(), 1.0, 1e-12);  // it climbs the face at its rim speed
+    } else {
+      EXPECT_TRUE(l.slid);
+      EXPECT_EQ(l.phase.corner_slip, CornerSlip::kSlideBackward);  // the rim runs faster than the axle climbs
+      EXPECT_GT(a.velocity.y(), 0.0);
+      EXPECT_LT(a.velocity.y(), 1.0);
+    }
+  }
+  // Friction lifts the wheel: the more, the faster it goes up the face.
+  EXPECT_LT(climb_speed[0], climb_speed[1]);
+  EXPECT_LT(climb_speed[1], climb_speed[2]);
 }
 
 TEST(CornerPhase, GuardsSignalRollOverStopAndSlide) {
