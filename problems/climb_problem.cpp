@@ -18,8 +18,13 @@ const char* ToString(Objective o) {
 
 std::vector<std::string> ClimbStagesReached(const Result& r) {
   // Each stage is an event kind; a pop-up lift counts only after the front is on the top.
-  const char* kinds[] = {"front_liftoff", "front_over_riser", "front_landing_top", "rear_liftoff", "rear_over_riser",
-                         "rear_landing_top"};
+  struct Stage {
+    EventKind kind;
+    Side side;
+  };
+  const Stage kinds[] = {{EventKind::kLiftoff, Side::kFront},    {EventKind::kOverRiser, Side::kFront},
+                         {EventKind::kLandingTop, Side::kFront}, {EventKind::kLiftoff, Side::kRear},
+                         {EventKind::kOverRiser, Side::kRear},   {EventKind::kLandingTop, Side::kRear}};
   const char* names[] = {"front lifts", "front over the riser", "front on the top", "rear pops up",
                          "rear over the riser", "rear on the top"};
   std::vector<std::string> reached;
@@ -27,8 +32,8 @@ std::vector<std::string> ClimbStagesReached(const Result& r) {
   for (int stage = 0; stage < 6; ++stage) {
     bool found = false;
     for (const Event& e : r.events) {
-      if (e.kind == "front_landing_top") front_on_top = true;
-      if (e.kind == kinds[stage] && (stage != 3 || front_on_top)) found = true;
+      if (e.Is(EventKind::kLandingTop, Side::kFront)) front_on_top = true;
+      if (e.Is(kinds[stage].kind, kinds[stage].side) && (stage != 3 || front_on_top)) found = true;
     }
     if (!found) break;
     reached.push_back(names[stage]);
@@ -82,23 +87,28 @@ optimize::Evaluation ClimbProblem::Assess(const std::vector<double>& x, const Re
     e.message = "simulation failed: " + r.message;
     return e;
   }
-  auto finite = [](double v, double cap) { return std::isfinite(v) ? v : cap; };
+  // A margin of +inf (no limit was approached) is capped to a finite "well
+  // satisfied"; -inf or NaN is a violation, never a satisfied constraint.
+  auto bounded = [](double v, double cap, double violation) {
+    if (std::isfinite(v)) return v;
+    return v == INFINITY ? cap : violation;
+  };
   const Margins& m = r.margins;
   e.constraints.push_back(ClimbProgressConstraint(r));
-  e.constraints.push_back(finite((m.climb_margin_m - requirements_.climb_margin_m) / 0.01, 10.0));
-  e.constraints.push_back(m.tip_margin_rad);
-  e.constraints.push_back(m.nose_margin_rad);
-  e.constraints.push_back(finite(m.travel_margin_m / 0.01, 10.0));
-  if (requirements_.traction) e.constraints.push_back(finite(m.traction_margin, -100.0));
+  e.constraints.push_back(bounded((m.climb_margin_m - requirements_.climb_margin_m) / 0.01, 10.0, -10.0));
+  e.constraints.push_back(bounded(m.tip_margin_rad, 10.0, -10.0));
+  e.constraints.push_back(bounded(m.nose_margin_rad, 10.0, -10.0));
+  e.constraints.push_back(bounded(m.travel_margin_m / 0.01, 10.0, -10.0));
+  if (requirements_.traction) e.constraints.push_back(bounded(m.traction_margin, -100.0, -100.0));
   e.message = ToString(r.outcome);
   return e;
 }
 
 optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const {
   try {
-    const Scenario sc = space_.Apply(x);
-    Validate(sc);
-    return Assess(x, Simulate(sc));
+    // Simulate() validates the scenario (throwing ScenarioError, caught
+    // below): validation runs once per evaluation, not again here.
+    return Assess(x, Simulate(space_.Apply(x)));
   } catch (const std::exception& ex) {
     optimize::Evaluation e;
     e.ok = false;
