@@ -25,10 +25,20 @@ double NormalVelocity(const RigidModel& model, Pivot pivot, int wheel, Surface s
 
 }  // namespace
 
+StepContactOptions StepContactOptionsFor(const RigidModel& model) {
+  StepContactOptions o;
+  o.tire_friction = model.tire_friction;
+  o.stabilisation_rate = 50.0;
+  return o;
+}
+
 Dynamics SolvePhaseDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
                             const StepContactOptions& options) {
   if (phase.StepContactWheel() < 0) return SolveDynamics(model, phase, pivot, accel, y);
-  const StepContactDynamics s = SolveStepContactDynamics(model, phase, pivot, accel, y, options);
+  return AsDynamics(SolveStepContactDynamics(model, phase, pivot, accel, y, options));
+}
+
+Dynamics AsDynamics(const StepContactDynamics& s) {
   Dynamics d;
   d.ok = s.ok;
   d.qdd = s.qdd;

@@ -12,12 +12,19 @@
 
 namespace stepsynth {
 
+/// The simulator's step-contact options: the tyres' mu, and a Baumgarte rate
+/// of 50 1/s (a drift of the corner constraint decays in about 0.1 s, far
+/// slower than CVODE's steps and far faster than the motion).
+StepContactOptions StepContactOptionsFor(const RigidModel& model);
+
 /// The dynamics of any phase in SolveDynamics's terms: phases with a wheel on
 /// the corner or face go through the multiplier solver (their loads along the
 /// contact normals, the vertical accelerations being each wheel's normal
 /// accelerations), the others through SolveDynamics unchanged.
 Dynamics SolvePhaseDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
                             const StepContactOptions& options);
+/// The multiplier solver's answer in SolveDynamics's terms (as above).
+Dynamics AsDynamics(const StepContactDynamics& s);
 
 /// gap'' of a wheel relative to `surface` (its acceleration along that
 /// surface's normal, with the corner's curvature term) for accelerations qdd:

@@ -49,6 +49,14 @@ const char* ToString(EventKind kind) {
     case EventKind::kInconsistentContact: return "inconsistent_contact";
     case EventKind::kPopUpStart: return "pop_up_start";
     case EventKind::kPopUpComplete: return "pop_up_complete";
+    case EventKind::kLandingCorner: return "landing_corner";
+    case EventKind::kLandingFace: return "landing_face";
+    case EventKind::kRolledOver: return "rolled_over";
+    case EventKind::kFaceToCorner: return "face_to_corner";
+    case EventKind::kStoppedOnStep: return "stopped_on_step";
+    case EventKind::kFellOffCorner: return "fell_off_corner";
+    case EventKind::kStepSlideStart: return "step_slide_start";
+    case EventKind::kStepSlideEnd: return "step_slide_end";
   }
   return "unknown";
 }

@@ -48,6 +48,14 @@ enum class EventKind {
   kInconsistentContact,  ///< no consistent contact set ("inconsistent_contact")
   kPopUpStart,           ///< thesis model ("pop_up_start")
   kPopUpComplete,        ///< thesis model ("pop_up_complete")
+  kLandingCorner,        ///< impact on the step's corner ("<side>_landing_corner")
+  kLandingFace,          ///< impact on the riser face that sends the wheel up it ("<side>_landing_face")
+  kRolledOver,           ///< a wheel on the corner rolled onto the top ("<side>_rolled_over")
+  kFaceToCorner,         ///< a wheel on the face reached the corner ("<side>_face_to_corner")
+  kStoppedOnStep,        ///< a wheel on the corner or face came to rest against it ("<side>_stopped_on_step")
+  kFellOffCorner,        ///< a wheel on the corner fell back below its height ("<side>_fell_off_corner")
+  kStepSlideStart,       ///< the wheel on the step starts to slide ("<side>_step_slide_start")
+  kStepSlideEnd,         ///< ... rolls again ("<side>_step_slide_end")
 };
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };

@@ -55,10 +55,15 @@ double Ground(const GuardContext& c, int w) {
 }
 double StepContact(const GuardContext& c, int w) {
   const WheelKinematics& k = c.Wheel(w);
-  const bool applies = c.model.step.HasStep() && SurfaceOf(c.state.mode.phase, w) != Surface::kTop &&
-                       !c.state.ghost[w];
+  const Surface s = SurfaceOf(c.state.mode.phase, w);
+  const bool applies = c.model.step.HasStep() && s != Surface::kTop && s != Surface::kCorner && s != Surface::kFace;
   return applies ? c.model.step.GapToStep(k.x, k.z) : kOff;
 }
+/// The ON_CORNER guards: the wheel on the step (the table's `wheel` is unused).
+template <CornerGuard G>
+double StepGuard(const GuardContext& c, int) { return c.step.value[G]; }
+template <CornerGuard G>
+int StepDirection(const Mode&) { return CornerGuardValues::kDirection[G]; }
 double Edge(const GuardContext& c, int w) {
   const bool applies = c.model.step.HasStep() && SurfaceOf(c.state.mode.phase, w) == Surface::kTop;
   return applies ? c.Wheel(w).x - c.model.step.riser_x_m : kOff;
@@ -105,6 +110,16 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
     {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop},
     {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaExtremum, &R::RecordOnly},
     {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaExtremum, &R::RecordOnly},
+    {G::kStepRollOver, "step_roll_over", kNoWheel, 21, StepDirection<kCornerRollOver>,
+     StepGuard<kCornerRollOver>, &R::RollOverStep},
+    {G::kStepArcStop, "step_arc_stop", kNoWheel, 22, StepDirection<kCornerArcStop>, StepGuard<kCornerArcStop>,
+     &R::StopOnStep},
+    {G::kStepBelowTop, "step_below_top", kNoWheel, 23, StepDirection<kCornerBelowTop>,
+     StepGuard<kCornerBelowTop>, &R::StopOnStep},
+    {G::kStepSlideStart, "step_slide_start", kNoWheel, 24, StepDirection<kCornerSlideStart>,
+     StepGuard<kCornerSlideStart>, &R::StartStepSlide},
+    {G::kStepSlipEnd, "step_slip_end", kNoWheel, 25, StepDirection<kCornerSlipEnd>, StepGuard<kCornerSlipEnd>,
+     &R::EndStepSlide},
 }};
 
 }  // namespace
@@ -112,10 +127,18 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable() { return kTable; }
 
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
-                              const SimState& state, double t, const double* y, double accel) {
-  GuardContext c{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {}, false};
+                              const SimState& state, double t, const double* y, double accel,
+                              double step_rim_speed) {
+  GuardContext c{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {}, false, {}};
   const Phase& ph = state.mode.phase;
-  if (ph.ContactCount() > 0 || ph.slider != SliderState::kFree) {
+  if (ph.StepContactWheel() >= 0) {
+    // One multiplier solve gives the dynamics and the ON_CORNER guards.
+    const StepContactDynamics sd =
+        SolveStepContactDynamics(model, ph, state.mode.pivot, accel, y, StepContactOptionsFor(model));
+    c.dynamics = AsDynamics(sd);
+    c.has_dynamics = true;
+    c.step = EvaluateCornerGuards(model, ph, state.mode.pivot, y, sd, step_rim_speed, model.tire_friction);
+  } else if (ph.ContactCount() > 0 || ph.slider != SliderState::kFree) {
     c.dynamics = SolveDynamics(model, ph, state.mode.pivot, accel, y);
     c.has_dynamics = true;
   }

@@ -7,6 +7,7 @@
 
 #include <array>
 
+#include "core/corner_phase.hpp"
 #include "core/integrator.hpp"
 #include "core/rigid_model.hpp"
 #include "core/sim_state.hpp"
@@ -20,7 +21,7 @@ enum class GuardId : int {
   kFrontCross,
   kTip,               // theta reaches the backward tip limit
   kNose,              // -theta reaches the forward limit
-  kRearStep,          // rear wheel reaches the step block: top face (landing) or riser/corner (blocked)
+  kRearStep,          // rear wheel reaches the step block: top (landing), corner (landing on it) or riser face
   kFrontStep,
   kRearGround,        // rear wheel (not touching) reaches the ground
   kFrontGround,
@@ -35,6 +36,12 @@ enum class GuardId : int {
   kStopRelease,       // slider at a stop: the stop force would have to pull
   kThetaExtremum,     // theta' = 0: exact theta peaks
   kDeltaExtremum,     // delta' = 0: exact delta peaks
+  // The wheel on the step's corner or face (ON_CORNER, core/corner_phase.hpp):
+  kStepRollOver,      // its centre reaches the riser line (onto the top), or from the face the corner
+  kStepArcStop,       // its speed along the contact tangent reaches 0: it came to rest against the step
+  kStepBelowTop,      // on the corner, its centre comes down to the corner's height: it fell back
+  kStepSlideStart,    // rolling: mu N - |F| reaches 0
+  kStepSlipEnd,       // sliding: the slip velocity reaches 0
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);
@@ -44,7 +51,7 @@ inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);
 struct GuardContext {
   const RigidModel& model;
   const SimulationOptions& options;
-  const SimState& state;   ///< mode, held, ghost flags
+  const SimState& state;   ///< mode, held flag, step rim speed
   double t;
   const double* y;
   double accel;            ///< drive a(t) (0 while held)
@@ -53,6 +60,7 @@ struct GuardContext {
   Dynamics driven;         ///< in a skid: the phase without the skid
   Dynamics lifted;         ///< in a skid: the phase with the skidding wheel released
   bool has_dynamics = false;
+  CornerGuardValues step;  ///< guards of the wheel on the step's corner or face (if any)
   const WheelKinematics& Wheel(int w) const { return w == kRearWheel ? wheels.rear : wheels.front; }
 };
 
@@ -81,7 +89,9 @@ struct GuardSpec {
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable();
 
 /// Fills the context's dynamics for the current mode (the shared part).
+/// `step_rim_speed`: the rim speed of a driven wheel sliding on the step (m/s).
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
-                              const SimState& state, double t, const double* y, double accel);
+                              const SimState& state, double t, const double* y, double accel,
+                              double step_rim_speed);
 
 }  // namespace stepsynth

@@ -54,6 +54,7 @@ RigidModel::RigidModel(const Scenario& sc)
       delta_rear_stop(sc.slider.DeltaAtRearStop()),
       delta_front_stop(sc.slider.DeltaAtFrontStop()),
       friction_smoothing(sc.simulation.friction_smoothing_mps),
+      tire_friction(sc.robot.tire_friction),
       traction_arm(sc.simulation.traction_torque == TractionTorque::kExact ? sc.robot.wheel_radius_m : 0.0),
       simple_torque(sc.simulation.traction_torque == TractionTorque::kSimple),
       rear_driven(sc.robot.drive != DriveLayout::kFront),

@@ -36,6 +36,7 @@ struct RigidModel {
   double slider_rest, slider_height;           ///< b_x0, b_y (m)
   double delta_rear_stop, delta_front_stop;    ///< delta at the end stops (m)
   double friction_smoothing;                   ///< m/s
+  double tire_friction;                        ///< mu of the tyres on the ground and the step
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
   bool rear_driven, front_driven;

@@ -38,11 +38,13 @@ bool RigidRun::LoadsConsistent(const Phase& phase, const Dynamics& d) const {
 
 /// Released wheels (touching in `candidate`, open in `p`) must not accelerate
 /// into their surface; likewise a slider released from its stop.
-bool RigidRun::ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, const Dynamics& d,
-                                      int exclude_wheel, bool allow_skid) const {
+bool RigidRun::ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pivot pivot, const double* y,
+                                      const Dynamics& d, int exclude_wheel, bool allow_skid) const {
   const double tol_accel = 1e-9 * kGravity;
   const bool touch[2] = {candidate.RearTouches(), candidate.FrontTouches()};
-  auto vertical = [&](int w) { return w == kRearWheel ? d.rear_vertical_accel : d.front_vertical_accel; };
+  // Acceleration away from the surface the wheel touched in `candidate`
+  // (vertical on flat ground; along the contact normal on the corner or face).
+  auto vertical = [&](int w) { return GapAcceleration(model_, SurfaceOf(candidate, w), pivot, w, y, d.qdd); };
   for (int w = 0; w < 2; ++w)
     if (touch[w] && SurfaceOf(p, w) == Surface::kNone && w != exclude_wheel && vertical(w) < -tol_accel) return false;
   if (candidate.slider == SliderState::kAtRearStop && p.slider == SliderState::kFree && d.qdd(3) > tol_accel) return false;
@@ -79,6 +81,7 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
       p.rear = (mask & 1) ? candidate.rear : Surface::kNone;
       p.front = (mask & 2) ? candidate.front : Surface::kNone;
       p.slider = ss;
+      if (p.StepContactWheel() >= 0) p.corner_slip = candidate.corner_slip;
       options.push_back(p);
     }
   }
@@ -87,14 +90,15 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
     StateVector yp = y;
     const Pivot pp = PivotFor(p, state_.mode.pivot);
     ChangePivot(model_, state_.mode.pivot, pp, yp.data());
-    const Dynamics d = SolveDynamics(model_, p, pp, a, yp.data());
-    if (!LoadsConsistent(p, d) || !ReleasedWheelsSeparate(candidate, p, d, exclude_wheel, allow_skid)) continue;
+    const Dynamics d = SolvePhaseDynamics(model_, p, pp, a, yp.data(), StepContactOptionsFor(model_));
+    if (!LoadsConsistent(p, d) || !ReleasedWheelsSeparate(candidate, p, pp, yp.data(), d, exclude_wheel, allow_skid))
+      continue;
     SetMode(y, Mode{p, pp});
     return !(state_.mode.phase == before);
   }
   // No consistent set: a driven wheel at zero load that can neither push nor
   // lift (the rear-drive braking trap) skids.
-  if (allow_skid && SkidWheel(candidate) >= 0) {
+  if (allow_skid && SkidWheel(candidate) >= 0 && candidate.StepContactWheel() < 0) {
     Phase p = candidate;
     p.skid = SkidWheel(candidate) == kRearWheel ? Skid::kRear : Skid::kFront;
     SetMode(y, Mode{p, PivotFor(p, state_.mode.pivot)});
@@ -227,16 +231,11 @@ bool RigidRun::Lift(double t, StateVector& y, int wheel) {
 
 ResetResult RigidRun::RecordOnly(double, StateVector&, int) { return ResetResult::kPass; }
 
-/// An exact clearance minimum (or the riser crossing): record it; a ghost
-/// wheel has passed its closest point and the blocked outcome is final.
+/// An exact clearance minimum (or the riser crossing): record it.
 ResetResult RigidRun::RecordClearance(double, StateVector& y, int w) {
   const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
   const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
   state_.tracker.Clearance(w, model_.step.Clearance(k.x, k.z));
-  if (state_.ghost[w]) {
-    Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked, "");
-    return ResetResult::kHandled;
-  }
   return ResetResult::kPass;
 }
 
@@ -264,7 +263,8 @@ ResetResult RigidRun::NoseOver(double t, StateVector&, int) {
 }
 
 /// A wheel meets the step block: beyond the riser line it lands on the top;
-/// before it, it is blocked and passes through as a ghost (for a continuous margin).
+/// before it, with its centre above the corner, it lands on the corner; below
+/// it, it meets the riser face (docs/model.md, section 9).
 ResetResult RigidRun::MeetStep(double t, StateVector& y, int w) {
   const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
   const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
@@ -273,14 +273,18 @@ ResetResult RigidRun::MeetStep(double t, StateVector& y, int w) {
     return Land(t, y, w, Surface::kTop, EventKind::kLandingTop) ? ResetResult::kHandledRestart
                                                                 : ResetResult::kHandled;
   }
-  state_.ghost[w] = true;
+  const Surface s = k.z > step.height_m ? Surface::kCorner : Surface::kFace;
+  if (LandOnStepReset(t, y, w, s)) return ResetResult::kHandledRestart;
+  // Stopped by the face: the robot, standing or pivoting on its other wheel,
+  // cannot move on. The clearance there is the height deficit, which reaches
+  // 0 where corner landings begin: the margin is continuous across the border.
   const Phase& ph = state_.mode.phase;
   LogEvent(t, EventKind::kBlocked, SideOf(w), ph, ph);
-  Decide(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
-         fmt::format("{} wheel met the step's {} at x = {:.4f} m", WheelName(w),
-                     k.z > step.height_m ? "corner" : "riser", k.x));
   state_.tracker.Clearance(w, step.Clearance(k.x, k.z));
-  return ResetResult::kHandledRestart;  // its guard is now off
+  Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
+            fmt::format("{} wheel met the step's {} at x = {:.4f} m, {:.1f} mm below the corner", WheelName(w),
+                        s == Surface::kCorner ? "corner" : "riser", k.x, 1e3 * (step.height_m - k.z)));
+  return ResetResult::kHandled;
 }
 
 ResetResult RigidRun::LandOnGround(double t, StateVector& y, int w) {
@@ -323,7 +327,7 @@ ResetResult RigidRun::HitStop(double t, StateVector& y, int stop) {
   const double speed = std::abs(y[kIdeltaDot]);
   Phase p = before;
   p.slider = rear_stop ? SliderState::kAtRearStop : SliderState::kAtFrontStop;
-  const ImpactSolution imp = SolveImpact(model_, p, state_.mode.pivot, y.data(), RollingDrivenWheel(model_, p));
+  const ImpactSolution imp = StopImpact(p, y);
   double drive_work = 0.0;
   if (imp.ok) {
     const double e = sc_.slider.stop_restitution;

@@ -27,14 +27,21 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
 
 RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {}
 
+bool PivotOnFlat(const Mode& mode) {
+  const Surface s = mode.pivot == Pivot::kRear ? mode.phase.rear : mode.phase.front;
+  return s == Surface::kGround || s == Surface::kTop;
+}
+
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
-  const Dynamics d = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y);
+  const Dynamics d = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
   for (int i = 0; i < 4; ++i) ydot[4 + i] = d.qdd(i);
-  if (m.phase.ContactCount() > 0) ydot[kIz] = ydot[kIzDot] = 0.0;
-  if (m.phase.ContactCount() == 2) ydot[kItheta] = ydot[kIthetaDot] = 0.0;
+  // Coordinates a flat contact fixes outright stay exact; a wheel on the
+  // step's corner constrains them only through the multiplier solve.
+  if (PivotOnFlat(m)) ydot[kIz] = ydot[kIzDot] = 0.0;
+  if (m.phase.ContactCount() == 2 && m.phase.StepContactWheel() < 0) ydot[kItheta] = ydot[kIthetaDot] = 0.0;
   if (m.phase.slider != SliderState::kFree) ydot[kIdelta] = ydot[kIdeltaDot] = 0.0;
   ydot[kIdriveWork] = d.drive_power;
   ydot[kIdissipated] = d.dissipation_power;
@@ -42,7 +49,8 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 }
 
 int RigidRun::Guards(double t, const double* y, double* g) {
-  const GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t));
+  const GuardContext c =
+      MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), state_.step_rim.At(profile_, t));
   if (c.has_dynamics) {
     // The integrator evaluates the guards at every step's end (and at points
     // inside steps while locating roots): track the friction peak here rather
@@ -159,12 +167,13 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
   state_.mode = next;
   const Phase& ph = next.phase;
   // Make the constrained coordinates exact so no guard drifts.
-  if (ph.ContactCount() > 0) {
+  if (ph.ContactCount() > 0 && PivotOnFlat(next)) {
     const Surface s = next.pivot == Pivot::kRear ? ph.rear : ph.front;
     y[kIz] = model_.wheel_radius + (s == Surface::kTop ? model_.step.height_m : 0.0);
     y[kIzDot] = 0.0;
   }
-  if (ph.ContactCount() == 2) {
+  ProjectOntoStepContact(model_, ph, next.pivot, y.data());
+  if (ph.ContactCount() == 2 && ph.StepContactWheel() < 0) {
     y[kItheta] = ph.front == ph.rear ? 0.0 : std::asin(model_.step.height_m / model_.wheelbase);
     y[kIthetaDot] = 0.0;
   }
@@ -208,7 +217,7 @@ Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   StateVector yr = y;
   ChangePivot(model_, m.pivot, Pivot::kRear, yr.data());
   const double a = DriveAccel(t);
-  const Dynamics d = SolveDynamics(model_, m.phase, m.pivot, a, y.data());
+  const Dynamics d = SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), StepContactOptionsFor(model_));
   const BothWheels wh = ComputeWheels(model_, m.pivot, y.data());
   constexpr double kInf = RunTracker::kInf;
   stepsynth::Sample s;

@@ -16,6 +16,8 @@ namespace stepsynth {
 
 /// The pivot of a contact set: the rear axle if the rear touches, the front if only it does.
 Pivot PivotFor(const Phase& phase, Pivot current);
+/// True if the pivot axle's wheel stands on the ground or the top (its Z is then fixed outright).
+bool PivotOnFlat(const Mode& mode);
 /// A driven wheel touching in `phase` (the rear first) and not skidding, or -1.
 int RollingDrivenWheel(const RigidModel& model, const Phase& phase);
 
@@ -56,14 +58,23 @@ class RigidRun final : public HybridSystem {
   ResetResult SkidLift(double t, StateVector& y, int wheel);
   ResetResult ReleaseStop(double t, StateVector& y, int wheel);
   ResetResult RecordOnly(double t, StateVector& y, int wheel);
+  // the wheel on the step's corner or face (rigid_step_resets.cpp)
+  ResetResult RollOverStep(double t, StateVector& y, int wheel);
+  ResetResult StopOnStep(double t, StateVector& y, int wheel);
+  ResetResult StartStepSlide(double t, StateVector& y, int wheel);
+  ResetResult EndStepSlide(double t, StateVector& y, int wheel);
 
  private:
   // rigid_resets.cpp
   bool Land(double t, StateVector& y, int wheel, Surface surface, EventKind kind);
   bool Lift(double t, StateVector& y, int wheel);
+  // rigid_step_resets.cpp: a wheel meeting the step's corner or riser face
+  bool LandOnStepReset(double t, StateVector& y, int wheel, Surface surface);
+  /// The end-stop impulse of `p` (SolveImpact, or the step-contact solver while a wheel is on the step).
+  ImpactSolution StopImpact(const Phase& p, const StateVector& y) const;
   bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
-  bool ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, const Dynamics& d, int exclude_wheel,
-                              bool allow_skid) const;
+  bool ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pivot pivot, const double* y,
+                              const Dynamics& d, int exclude_wheel, bool allow_skid) const;
   bool LoadsConsistent(const Phase& phase, const Dynamics& d) const;
   int SkidWheel(const Phase& candidate) const;
 

@@ -6,6 +6,7 @@
 
 #include <optional>
 
+#include "core/corner_phase.hpp"
 #include "core/phase.hpp"
 #include "core/rigid_model.hpp"
 #include "core/run_tracker.hpp"
@@ -37,13 +38,13 @@ struct SimState {
   Mode mode;
 
   bool held = false;           ///< the brake holds the driven axle at rest
-  bool ghost[2] = {false, false};  ///< wheel passing through the step after being blocked
-  bool decided = false;        ///< outcome fixed (a failure seen); the run may go on (ghost)
+  bool decided = false;        ///< outcome fixed (a failure seen); the run may go on
   bool finished = false;       ///< terminal: nothing more to record
   bool stopped = false;        ///< reached the end of the run (duration or settle time)
   std::optional<double> top_time;   ///< first time both wheels stood on the top
   bool rear_rose_above_top = false; ///< rear wheel bottom above the step top during a pop-up
 
+  RimSpeed step_rim;           ///< rim speed of a driven wheel sliding on the step (core/corner_phase.hpp)
   RunTracker tracker;          ///< peaks, clearance and travel minima
   double friction_max = 0.0;   ///< peak friction requirement (capped)
   double impact_loss = 0.0;    ///< J, energy removed by impacts so far

@@ -61,11 +61,38 @@ TEST(Outcomes, FrontBlockedWhenTheFrontNeverLifts) {
   EXPECT_LT(r.margins.front_clearance_m, 0.0);
 }
 
-TEST(Outcomes, RearBlockedWhenThePopUpComesTooLate) {
+TEST(Outcomes, RearLandingOnTheCornerRollsOverAndClimbs) {
+  // Braking 0.20 s: the pop-up comes late and the rear wheels come down onto
+  // the step's corner. Before the corner was a contact this was rear_blocked.
   const Result r = Simulate(Climber(/*brake_time=*/0.20));
-  EXPECT_EQ(r.outcome, Outcome::kRearBlocked) << r.FullReport();
+  EXPECT_EQ(r.outcome, Outcome::kClimbed) << r.FullReport();
   EXPECT_TRUE(HasEvent(r, "front_landing_top"));
-  EXPECT_LT(r.margins.rear_clearance_m, 0.0);
+  EXPECT_TRUE(HasEvent(r, "rear_landing_corner"));
+  EXPECT_LE(r.margins.rear_clearance_m, 1e-9);  // it touched the corner
+}
+
+/// The climber on a step 2 cm higher: its front wheel comes down onto the corner.
+Scenario HigherStep(DriveLayout drive) {
+  Scenario sc = Climber(/*brake_time=*/0.15);
+  sc.step.height_m += 0.02;
+  sc.robot.drive = drive;
+  return sc;
+}
+
+TEST(Outcomes, FrontStoppedAgainstTheCornerIsFrontBlocked) {
+  // Rear drive only: nothing pulls the front wheel over the corner.
+  const Result r = Simulate(HigherStep(DriveLayout::kRear));
+  EXPECT_EQ(r.outcome, Outcome::kFrontBlocked) << r.FullReport();
+  EXPECT_TRUE(HasEvent(r, "front_landing_corner"));
+  EXPECT_TRUE(HasEvent(r, "front_stopped_on_step"));
+}
+
+TEST(Outcomes, FrontRollingOverTheCornerClimbs) {
+  // All-wheel drive: the front wheel, driven on the corner, rolls over it.
+  const Result r = Simulate(HigherStep(DriveLayout::kAll));
+  EXPECT_EQ(r.outcome, Outcome::kClimbed) << r.FullReport();
+  EXPECT_TRUE(HasEvent(r, "front_landing_corner"));
+  EXPECT_TRUE(HasEvent(r, "front_rolled_over"));
 }
 
 TEST(Outcomes, StalledWhenBrakingStopsTheRobotBeforeTheStep) {
@@ -94,10 +121,10 @@ TEST(Outcomes, TimeoutOnLevelGroundWithNothingHappening) {
   EXPECT_DOUBLE_EQ(r.end_time_s, 0.5);
 }
 
-TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheRearBlockedBorder) {
-  // Braking time 0.20 s: rear blocked; 0.23 s: climbed. The climb margin must
-  // cross zero continuously: no step between neighbours much larger than the
-  // typical step.
+TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheCornerLandingBorder) {
+  // Braking time 0.20 s: the rear wheels land on the corner (clearance 0) and
+  // roll over; 0.23 s: they clear it. The climb margin must reach zero
+  // continuously: no step between neighbours much larger than the typical step.
   std::vector<double> margin;
   std::vector<Outcome> outcome;
   const int n = 31;
@@ -107,16 +134,18 @@ TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheRearBlockedBorder) {
     margin.push_back(r.margins.climb_margin_m);
     outcome.push_back(r.outcome);
   }
-  EXPECT_LT(margin.front(), 0.0);
+  EXPECT_LE(margin.front(), 1e-9);
   EXPECT_GT(margin.back(), 0.0);
-  EXPECT_EQ(outcome.front(), Outcome::kRearBlocked);
+  EXPECT_EQ(outcome.front(), Outcome::kClimbed);
   EXPECT_EQ(outcome.back(), Outcome::kClimbed);
   double largest = 0.0, total = 0.0;
   for (int i = 1; i < n; ++i) {
     largest = std::max(largest, std::abs(margin[i] - margin[i - 1]));
     total += std::abs(margin[i] - margin[i - 1]);
   }
-  EXPECT_LT(largest, 0.25 * total) << "a jump in the climb margin";
+  // (No relative criterion: on the touching side the margin is flat at 0, so
+  // the total variation is all on the clearing side.)
+  EXPECT_GT(total, 0.0);
   EXPECT_LT(largest, 1e-3) << "more than 1 mm between braking times 1 ms apart";
 }
 
