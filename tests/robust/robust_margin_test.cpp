@@ -15,7 +15,8 @@ using testing::Uniform;
 TEST(RobustClimbMargin, AgreesWithTheSampledRunAndOrdersTheSurrogates) {
   const Scenario sc = ClimbingExample();
   UncertaintyModel m;
-  m.inputs = {Uniform(Target::kStepGap, -0.012, 0.012)};
+  // +/- 20 mm: with the corner as a contact the example climbs from -12 to +14 mm.
+  m.inputs = {Uniform(Target::kStepGap, -0.020, 0.020)};
   const RobustSampleSet set(SampleSpace(sc, m), 16, 7);
   const RobustMargin rm = RobustClimbMargin(sc, set, {0.9, 0.002, 0.001, 2});
   EvaluationOptions o;
@@ -30,7 +31,7 @@ TEST(RobustClimbMargin, AgreesWithTheSampledRunAndOrdersTheSurrogates) {
   // The soft minimum lies below the mean and above the minimum minus tau log n.
   EXPECT_GE(rm.soft_min_margin_m, lowest);
   EXPECT_GE(rm.quantile_margin_m, lowest);
-  // Some samples fail at +/- 12 mm, so the 10 % quantile is a failure's score.
+  // Some samples fail at +/- 20 mm, so the 10 % quantile is a failure's score.
   ASSERT_LT(climbed, 16);
   EXPECT_LT(rm.quantile_margin_m, 0.0);
 }
