@@ -54,6 +54,8 @@ add_library(stepsynth_core
   core/scenario_json.cpp
   core/phase.cpp
   core/step_geometry.cpp
+  core/corner_contact.cpp
+  core/corner_phase.cpp
   core/rigid_model.cpp
   core/impact.cpp
   core/rest_criterion.cpp
@@ -66,6 +68,7 @@ add_library(stepsynth_core
   core/rigid_guards.cpp
   core/rigid_run.cpp
   core/rigid_resets.cpp
+  core/rigid_step_resets.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
   core/cvode_integrator.cpp
