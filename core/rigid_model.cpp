@@ -57,7 +57,6 @@ RigidModel::RigidModel(const Scenario& sc)
       tire_friction(sc.robot.tire_friction),
       traction_arm(sc.simulation.traction_torque == TractionTorque::kExact ? sc.robot.wheel_radius_m : 0.0),
       simple_torque(sc.simulation.traction_torque == TractionTorque::kSimple),
-      tire_friction(sc.robot.tire_friction),
       rear_driven(sc.robot.drive != DriveLayout::kFront),
       front_driven(sc.robot.drive != DriveLayout::kRear),
       drive(sc.robot.drive),

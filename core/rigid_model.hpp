@@ -39,7 +39,6 @@ struct RigidModel {
   double tire_friction;                        ///< mu of the tyres on the ground and the step
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
-  double tire_friction;                        ///< mu of the tyres (slip phases, impacts)
   bool rear_driven, front_driven;
   DriveLayout drive;
   StepGeometry step;
