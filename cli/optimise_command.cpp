@@ -129,7 +129,7 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
   a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(CLI::Range(1, 100000000));
   a.starts_opt = sub->add_option("--starts", a.starts, "Multi-start count")->check(CLI::Range(1, 10000));
-  a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 1024)")->check(CLI::Range(0, 1024));
+  a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(CLI::Range(0, 256));
   a.seed_opt = sub->add_option("--seed", a.seed, "Random seed");
   a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(CLI::Range(1e-3, 1e7));
   sub->add_flag("--quiet", a.quiet, "No progress lines on stderr");

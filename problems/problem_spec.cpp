@@ -184,7 +184,7 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   o.max_evaluations = static_cast<int>(t.Integer("max_evaluations", o.max_evaluations, 1, 100000000));
   o.starts = static_cast<int>(t.Integer("starts", o.starts, 1, 10000));
   o.seed = static_cast<unsigned>(t.Integer("seed", o.seed, 0, std::numeric_limits<unsigned>::max()));
-  o.threads = static_cast<int>(t.Integer("threads", o.threads, 0, 1024));
+  o.threads = static_cast<int>(t.Integer("threads", o.threads, 0, 256));
   o.ipopt_max_iterations = static_cast<int>(t.Integer("ipopt_max_iterations", o.ipopt_max_iterations, 1, 1000000));
   o.max_time_s = t.Number("max_time", o.max_time_s);
   if (!(o.max_time_s >= 1e-3 && o.max_time_s <= 1e7))

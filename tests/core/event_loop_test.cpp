@@ -61,7 +61,7 @@ TEST(EventLoopBudget, TinyAtolEndsAtTheStepBudget) {
 TEST(EventLoopBudget, WallClockBudget) {
   Scenario sc = ThesisFinal();
   sc.simulation.max_step_s = 1e-9;  // the least the schema allows: 3e9 steps for the run  // would run for ever
-  sc.simulation.max_steps = 1L << 40;
+  sc.simulation.max_steps = 1000000000000L;  // the most the schema allows
   sc.simulation.max_wall_time_s = 0.2;
   ExpectBudgetFailure(sc, "simulation.max_wall_time_s");
   sc.simulation.model = ModelFamily::kThesis;

@@ -35,9 +35,8 @@ TEST(Crosscheck, RigidEventTimesTakeTheFirstOfEachKind) {
 
 /// Measured differences (docs/physics-crosscheck.md, "Every example").
 const std::map<std::string, std::pair<Outcome, Outcome>> kExpectedDifferences = {
-    // climbs in the rigid model's 0.5 s settle window; in MuJoCo the
-    // re-acceleration after the landing tips it over the nose (issue 9).
-    {"climbing", {Outcome::kClimbed, Outcome::kFlippedForward}},
+    // (examples/climbing.toml, re-tuned for the frictional impacts and the
+    // at-rest rule, climbs and comes to rest in both engines: no entry.)
     // the front wheel meets the riser (rigid: blocked at the touch); the
     // speed-held drive keeps pushing and MuJoCo's robot tips over the front wheel.
     {"thesis_final", {Outcome::kFrontBlocked, Outcome::kFlippedForward}},

@@ -113,8 +113,8 @@ TEST_P(MujocoDropTest, EffectiveInertiaMatchesTable31) {
   const DropCase c = GetParam();
   for (bool locked : {false, true}) {
     Scenario s = ThesisFinal();
-    s.robot.mass_kg = 1e-6;          // MuJoCo needs a body with some mass and inertia
-    s.robot.inertia_kgm2 = 1e-9;
+    s.robot.mass_kg = 2.5e-4;        // nearly massless (slider / robot = 8000, inside the schema's 1e4 window); MuJoCo needs some mass and inertia
+    s.robot.inertia_kgm2 = 1e-7;     // negligible beside m b_x^2 >= 0.02 kg m^2, and room for the wheels' share
     s.slider.mass_kg = 2.0;
     s.slider.rest_m = c.b_x;
     s.slider.height_m = std::sqrt(c.l_b * c.l_b - c.b_x * c.b_x);
