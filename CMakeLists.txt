@@ -44,38 +44,48 @@ find_package(PkgConfig REQUIRED)
 # The imported target carries -DHAVE_CSTDDEF and puts coin/ on the SYSTEM path.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
+# Readers and writers that know no physics: quantities with units, the TOML
+# reader with file:line:column errors, bounded JSON input, atomic files.
+add_library(stepsynth_io
+  io/units.cpp
+  io/toml_reader.cpp
+  io/json_input.cpp
+  io/atomic_file.cpp
+)
+target_include_directories(stepsynth_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stepsynth_io PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+
+# The simulator: core/scenario (the immutable input and its schema), core/model
+# (dynamics, contacts, impacts), core/sim (integrators, the event loop, the
+# guard/reset table, results), core/thesis (the thesis's equations).
 add_library(stepsynth_core
-  core/units.cpp
-  core/profile.cpp
-  core/scenario.cpp
-  core/scenario_schema.cpp
-  core/scenario_toml.cpp
-  core/toml_reader.cpp
-  core/scenario_json.cpp
-  core/phase.cpp
-  core/step_geometry.cpp
-  core/corner_contact.cpp
-  core/corner_phase.cpp
-  core/rigid_model.cpp
-  core/impact.cpp
-  core/rest_criterion.cpp
-  core/hybrid_simulator.cpp
-  core/event_loop.cpp
-  core/euler_integrator.cpp
-  core/dopri5_integrator.cpp
-  core/hot_path.cpp
-  core/batch_simulator.cpp
-  core/rigid_guards.cpp
-  core/rigid_run.cpp
-  core/rigid_resets.cpp
-  core/rigid_step_resets.cpp
-  core/thesis_model.cpp
-  core/thesis_equations.cpp
-  core/cvode_integrator.cpp
-  core/result.cpp
-  core/result_io.cpp
-  core/atomic_file.cpp
-  core/json_input.cpp
+  core/scenario/profile.cpp
+  core/scenario/scenario.cpp
+  core/scenario/scenario_schema.cpp
+  core/scenario/scenario_toml.cpp
+  core/scenario/scenario_json.cpp
+  core/model/phase.cpp
+  core/model/step_geometry.cpp
+  core/model/corner_contact.cpp
+  core/model/corner_phase.cpp
+  core/model/rigid_model.cpp
+  core/model/impact.cpp
+  core/model/rest_criterion.cpp
+  core/model/hot_path.cpp
+  core/sim/cvode_integrator.cpp
+  core/sim/euler_integrator.cpp
+  core/sim/dopri5_integrator.cpp
+  core/sim/event_loop.cpp
+  core/sim/rigid_guards.cpp
+  core/sim/rigid_resets.cpp
+  core/sim/rigid_step_resets.cpp
+  core/sim/rigid_run.cpp
+  core/sim/hybrid_simulator.cpp
+  core/sim/batch_simulator.cpp
+  core/sim/result.cpp
+  core/sim/result_io.cpp
+  core/thesis/thesis_model.cpp
+  core/thesis/thesis_equations.cpp
 )
 target_include_directories(stepsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # core/version.hpp reads it; results carry it as stepsynth_version.
@@ -83,7 +93,7 @@ target_compile_definitions(stepsynth_core PUBLIC STEPSYNTH_VERSION="${PROJECT_VE
 target_link_libraries(stepsynth_core PUBLIC
   Eigen3::Eigen
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+  stepsynth_io)
 
 # Optimisation back-ends (NLopt, Ipopt) behind optimize/solver.hpp; knows no
 # simulator: problems/ adapts simulations to optimize::Problem.
@@ -176,12 +186,12 @@ add_executable(stepsynth
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
   stepsynth_report stepsynth_mujoco CLI11::CLI11)
 
-# The numbers and plots of docs/validation.md (scripts/validation.py runs it).
-# ThesisValidationTables() is an application over the core (it reads examples/
-# and writes Markdown), so it is its own library, not part of stepsynth_core.
-add_library(stepsynth_validation core/thesis_validation.cpp)
+# apps/thesis_validation: the numbers and plots of docs/validation.md
+# (scripts/validation.py runs it). An application over the core (it reads
+# examples/ and writes Markdown), so it is its own library, not part of stepsynth_core.
+add_library(stepsynth_validation apps/thesis_validation/thesis_validation.cpp)
 target_link_libraries(stepsynth_validation PUBLIC stepsynth_core)
-add_executable(thesis_validation scripts/validation.cpp)
+add_executable(thesis_validation apps/thesis_validation/main.cpp)
 target_link_libraries(thesis_validation PRIVATE stepsynth_validation)
 target_compile_definitions(thesis_validation PRIVATE STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

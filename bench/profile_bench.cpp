@@ -1,12 +1,12 @@
 // AccelerationProfile::Acceleration on a long profile (10^4 knots): a binary
 // search over the knots, so the time per evaluation grows with log(knots).
-// Moved here from tests/core/profile_test.cpp (timing is not a unit test).
+// Moved here from tests/core/scenario/profile_test.cpp (timing is not a unit test).
 #include <cmath>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
-#include "core/profile.hpp"
+#include "core/scenario/profile.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // and examples/climbing.toml at the default tolerances (rtol 1e-8, atol 1e-10),
 // events only (no trajectory sampling):
 //   Baseline   - CVODE Adams with the hot path of before issue 13 (no shared
-//                contact solve, no fused vector ops: core/hot_path.hpp),
+//                contact solve, no fused vector ops: core/model/hot_path.hpp),
 //   Cvode      - CVODE Adams, optimised hot path (the default),
 //   CvodeBdf   - CVODE BDF,
 //   Dopri5     - Dormand-Prince 5(4) with dense-output root finding,
@@ -19,12 +19,12 @@
 #include <string>
 #include <vector>
 
-#include "core/batch_simulator.hpp"
-#include "core/hot_path.hpp"
-#include "core/hybrid_simulator.hpp"
-#include "core/result.hpp"
-#include "core/scenario.hpp"
-#include "core/scenario_toml.hpp"
+#include "core/sim/batch_simulator.hpp"
+#include "core/model/hot_path.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
+#include "core/scenario/scenario_toml.hpp"
 
 namespace {
 

@@ -27,10 +27,10 @@
 #include <string>
 #include <vector>
 
-#include "core/hybrid_simulator.hpp"
-#include "core/result.hpp"
-#include "core/scenario.hpp"
-#include "core/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
+#include "core/scenario/scenario_toml.hpp"
 
 namespace {
 

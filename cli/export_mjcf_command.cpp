@@ -12,8 +12,8 @@
 #include "cli/output_file.hpp"
 #include "cli/output_paths.hpp"
 #include "cli/scenario_input.hpp"
-#include "core/atomic_file.hpp"
-#include "core/scenario_toml.hpp"
+#include "io/atomic_file.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "mujoco/mjcf_export.hpp"
 
 namespace stepsynth::cli {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace stepsynth::cli {
 

@@ -13,8 +13,8 @@
 
 #include "cli/command.hpp"
 #include "cli/output_paths.hpp"
-#include "core/atomic_file.hpp"
-#include "core/json_input.hpp"
+#include "io/atomic_file.hpp"
+#include "io/json_input.hpp"
 #include "report/svg_plot.hpp"
 
 namespace stepsynth::cli {

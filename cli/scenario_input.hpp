@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "core/scenario_toml.hpp"
+#include "core/scenario/scenario_toml.hpp"
 
 namespace stepsynth::cli {
 

@@ -13,11 +13,11 @@
 #include "cli/command.hpp"
 #include "cli/output_file.hpp"
 #include "cli/output_paths.hpp"
-#include "core/atomic_file.hpp"
-#include "core/hybrid_simulator.hpp"
-#include "core/result_io.hpp"
-#include "core/scenario.hpp"
-#include "core/scenario_toml.hpp"
+#include "io/atomic_file.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/sim/result_io.hpp"
+#include "core/scenario/scenario.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "report/report_html.hpp"
 
 namespace stepsynth::cli {

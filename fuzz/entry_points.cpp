@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/json_input.hpp"
-#include "core/scenario_toml.hpp"
+#include "io/json_input.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "problems/problem_spec.hpp"
 #include "problems/questions.hpp"
 #include "report/report_html.hpp"

@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "core/hybrid_simulator.hpp"
-#include "core/scenario_json.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/scenario/scenario_json.hpp"
 
 namespace stepsynth::mujoco {
 

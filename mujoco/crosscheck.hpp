@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/result.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
 #include "mujoco/mujoco_run.hpp"
 
 namespace stepsynth::mujoco {

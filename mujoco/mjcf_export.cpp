@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "core/rigid_model.hpp"
+#include "core/model/rigid_model.hpp"
 #include "mujoco/mujoco_model.hpp"
 
 namespace stepsynth::mujoco {

@@ -12,7 +12,7 @@
 
 #include <string>
 
-#include "core/scenario.hpp"
+#include "core/scenario/scenario.hpp"
 
 namespace stepsynth::mujoco {
 

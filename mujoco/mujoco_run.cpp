@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "core/rigid_model.hpp"
-#include "core/step_geometry.hpp"
+#include "core/model/rigid_model.hpp"
+#include "core/model/step_geometry.hpp"
 #include "mujoco/mujoco_model.hpp"
 
 namespace stepsynth::mujoco {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
 #include "mujoco/mjcf_export.hpp"
 
 namespace stepsynth::mujoco {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <exception>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 
 namespace stepsynth::problems {
 

@@ -8,7 +8,7 @@
 
 #include <memory>
 
-#include "core/result.hpp"
+#include "core/sim/result.hpp"
 #include "optimize/problem.hpp"
 #include "problems/design_space.hpp"
 #include "robust/robust_margin.hpp"

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/scenario_schema.hpp"
+#include "core/scenario/scenario_schema.hpp"
 
 namespace stepsynth::problems {
 

@@ -5,15 +5,15 @@
 #include <string>
 #include <vector>
 
-#include "core/scenario.hpp"
-#include "core/units.hpp"
+#include "core/scenario/scenario.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::problems {
 
 struct FourLevelProfile;
 
 /// A design parameter the problems know: a scenario-file key of the field
-/// table (core/scenario_schema.hpp; its member resolved once, here) or a level
+/// table (core/scenario/scenario_schema.hpp; its member resolved once, here) or a level
 /// of the four-level drive profile: accelerate `profile.accel` for
 /// `profile.accel_time`, brake `profile.brake` (a magnitude, as in scenario
 /// files) for `profile.brake_time`, accelerate `profile.reaccel` (signed) for

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 
 namespace stepsynth::problems {
 

@@ -14,7 +14,7 @@
 // wheel never rises by the step height takes the travel at its highest point.
 #pragma once
 
-#include "core/scenario.hpp"
+#include "core/scenario/scenario.hpp"
 
 namespace stepsynth::problems {
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/scenario.hpp"
+#include "core/scenario/scenario.hpp"
 
 namespace stepsynth::problems {
 

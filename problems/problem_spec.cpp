@@ -8,9 +8,9 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "core/scenario_toml.hpp"
-#include "core/toml_reader.hpp"
-#include "core/units.hpp"
+#include "core/scenario/scenario_toml.hpp"
+#include "io/toml_reader.hpp"
+#include "io/units.hpp"
 #include "robust/uncertainty_toml.hpp"
 
 namespace stepsynth::problems {

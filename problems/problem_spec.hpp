@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/scenario.hpp"
+#include "core/scenario/scenario.hpp"
 #include "optimize/solver.hpp"
 #include "problems/climb_problem.hpp"
 #include "problems/design_space.hpp"

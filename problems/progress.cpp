@@ -6,7 +6,7 @@
 #include <limits>
 #include <optional>
 
-#include "core/units.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::problems {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
 
 namespace stepsynth::problems {
 

@@ -8,12 +8,12 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "core/hybrid_simulator.hpp"
-#include "core/result_io.hpp"
-#include "core/scenario_json.hpp"
-#include "core/scenario_toml.hpp"
-#include "core/toml_reader.hpp"
-#include "core/units.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/sim/result_io.hpp"
+#include "core/scenario/scenario_json.hpp"
+#include "core/scenario/scenario_toml.hpp"
+#include "io/toml_reader.hpp"
+#include "io/units.hpp"
 #include "problems/method_designs.hpp"
 #include "problems/progress.hpp"
 

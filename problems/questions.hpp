@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/result.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
 #include "optimize/solver.hpp"
 #include "problems/problem_spec.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "core/result_io.hpp"
+#include "core/sim/result_io.hpp"
 
 namespace stepsynth::problems {
 

@@ -10,7 +10,7 @@
 
 #include <fmt/format.h>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 #include "optimize/evaluator.hpp"
 #include "optimize/local_polish.hpp"
 #include "optimize/sobol.hpp"

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 #include "optimize/stop.hpp"
 #include "problems/progress.hpp"
 #include "problems/questions.hpp"

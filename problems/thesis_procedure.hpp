@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
 #include "problems/problem_spec.hpp"
 
 namespace stepsynth::problems {

@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
-#include "core/atomic_file.hpp"
-#include "core/json_input.hpp"
+#include "io/atomic_file.hpp"
+#include "io/json_input.hpp"
 #include "report/report_assets.hpp"
 
 namespace stepsynth {

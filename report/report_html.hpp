@@ -4,7 +4,7 @@
 // builds a payload (a JSON value, below) and calls WriteReportHtml.
 //
 // PAYLOAD SCHEMA. SI units everywhere (m, s, kg, N, rad), as in the result JSON.
-// A "result" is a ResultToJson object (core/result_io.hpp: outcome, message,
+// A "result" is a ResultToJson object (core/sim/result_io.hpp: outcome, message,
 // end_time, margins, peaks, events, solver, scenario, trajectory,
 // stepsynth_version), to which a producer may add
 //   "label":        string, the design's name in legends (default: scenario.name),
@@ -94,7 +94,7 @@ std::vector<std::size_t> ThinTrajectoryIndices(const nlohmann::json& trajectory,
 /// The whole HTML page for a payload (PrepareReportPayload applied).
 std::string RenderReportHtml(const nlohmann::json& payload, const ReportOptions& options = {});
 
-/// RenderReportHtml written atomically (core/atomic_file.hpp), creating the
+/// RenderReportHtml written atomically (io/atomic_file.hpp), creating the
 /// parent directory if needed.
 void WriteReportHtml(const std::filesystem::path& path, const nlohmann::json& payload,
                      const ReportOptions& options = {});

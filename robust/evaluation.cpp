@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 #include "optimize/stop.hpp"
 #include "optimize/thread_pool.hpp"
 

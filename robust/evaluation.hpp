@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/result.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
 #include "robust/uncertainty.hpp"
 
 namespace stepsynth::robust {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 #include "optimize/thread_pool.hpp"
 #include "robust/evaluation.hpp"
 #include "robust/statistics.hpp"

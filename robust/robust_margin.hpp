@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/scenario.hpp"
+#include "core/scenario/scenario.hpp"
 #include "robust/uncertainty.hpp"
 
 namespace stepsynth::robust {

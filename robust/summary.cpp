@@ -16,7 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-/// The margins of Margins, in the order of core/result.hpp.
+/// The margins of Margins, in the order of core/sim/result.hpp.
 struct MarginField {
   const char* name;
   double Margins::*member;

@@ -25,8 +25,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/result.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/result.hpp"
+#include "core/scenario/scenario.hpp"
 #include "robust/evaluation.hpp"
 #include "robust/uncertainty.hpp"
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/scenario.hpp"
-#include "core/units.hpp"
+#include "core/scenario/scenario.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::robust {
 

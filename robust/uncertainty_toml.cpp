@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include "core/units.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::robust {
 

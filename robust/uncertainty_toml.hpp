@@ -17,7 +17,7 @@
 //   values = [v1, v2, ...]            (equally likely; impact laws by name)
 // and optionally mode = "offset" (default: nominal + draw), "absolute" (the
 // draw is the value) or "fraction" (nominal * (1 + draw); plain numbers).
-// Numbers take units as in scenario files (core/units.hpp) with the target's
+// Numbers take units as in scenario files (io/units.hpp) with the target's
 // dimension. A table that declares no input uses DefaultUncertainty()'s.
 // The inputs come out in the order of enum Target, whatever the file's order.
 // Errors: "<source>:<line>:<column>: uncertainty.<key>...: why".

@@ -3,14 +3,14 @@
 
     python3 scripts/validation.py [--bin BUILD/thesis_validation] (--write | --check) [--no-plots]
 
-Runs the `thesis_validation` program (scripts/validation.cpp: every run goes
+Runs the `thesis_validation` program (apps/thesis_validation/main.cpp: every run goes
 through stepsynth's Simulate()), then
   --write  replaces the block between <!-- validation:begin --> and
            <!-- validation:end --> in docs/validation.md and redraws the plots
            docs/validation_<robot>.svg (theta(t), delta(t), both models);
   --check  exits 1 if any number in the document's block differs from the
            recomputed one by more than 1 in its last printed digit (the same
-           check as tests/core/thesis_validation_test.cpp).
+           check as tests/apps/thesis_validation_test.cpp).
 Needs /usr/bin/python3 with python3-matplotlib for the plots only.
 """
 import argparse, csv, os, re, subprocess, sys, tempfile

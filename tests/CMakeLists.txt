@@ -1,20 +1,52 @@
 # One GoogleTest executable per *_test.cpp, mirroring the source tree
-# (tests/core/x_test.cpp tests core/x.*). Each is registered with ctest.
+# (tests/core/sim/x_test.cpp tests core/sim/x.*). Each links only the library
+# of the directory it tests (stepsynth_library_for below); tests that run the
+# command-line program read its path from STEPSYNTH_CLI.
 include(GoogleTest)
+
+# The library a test directory tests (its path under tests/).
+function(stepsynth_library_for rel out)
+  if(rel MATCHES "^core/")
+    set(lib stepsynth_core)
+  elseif(rel MATCHES "^io/")
+    set(lib stepsynth_io)
+  elseif(rel MATCHES "^optimize/")
+    set(lib stepsynth_optimize)
+  elseif(rel MATCHES "^problems/")
+    set(lib stepsynth_problems)
+  elseif(rel MATCHES "^robust/")
+    set(lib stepsynth_robust)
+  elseif(rel MATCHES "^mujoco/")
+    set(lib stepsynth_mujoco)
+  elseif(rel MATCHES "^report/")
+    set(lib stepsynth_report)
+  elseif(rel MATCHES "^apps/")
+    set(lib stepsynth_validation)
+  elseif(rel MATCHES "^fuzz/")
+    set(lib stepsynth_fuzz_entry)
+  elseif(rel MATCHES "^cli/")
+    # The CLI is tested end to end through the program; the tests read
+    # scenarios and results with the core.
+    set(lib stepsynth_core)
+  else()
+    message(FATAL_ERROR "tests/${rel}: no library is mapped to this directory (tests/CMakeLists.txt)")
+  endif()
+  set(${out} ${lib} PARENT_SCOPE)
+endfunction()
+
 file(GLOB_RECURSE STEPSYNTH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${STEPSYNTH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+  stepsynth_library_for(${rel} lib)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust GTest::gtest_main)
-  if(name STREQUAL "thesis_validation_test")
-    target_link_libraries(${name} PRIVATE stepsynth_validation)
-  endif()
+  target_link_libraries(${name} PRIVATE ${lib} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEPSYNTH_CLI="$<TARGET_FILE:stepsynth>")
-  add_dependencies(${name} stepsynth)
-  if(src MATCHES "/tests/mujoco/")
-    target_link_libraries(${name} PRIVATE stepsynth_mujoco)
+  file(READ ${src} test_text)
+  if(test_text MATCHES "STEPSYNTH_CLI")
+    add_dependencies(${name} stepsynth)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
@@ -25,7 +57,5 @@ add_test(NAME robustness_shard_merge_parallel
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/robust_shard_merge)
 set_tests_properties(robustness_shard_merge_parallel PROPERTIES TIMEOUT 600)
 
-# The report writer's tests link stepsynth_report; the headless-Chromium test.
-add_subdirectory(report)
-add_subdirectory(fuzz)
+# The report's end-to-end test in headless Chromium.
 add_subdirectory(browser)

@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/scenario_toml.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "core/version.hpp"
 
 namespace stepsynth {

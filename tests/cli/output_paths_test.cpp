@@ -1,4 +1,4 @@
-// End-to-end checks of the output rules (cli/output_paths.cpp, core/atomic_file.cpp)
+// End-to-end checks of the output rules (cli/output_paths.cpp, io/atomic_file.cpp)
 // and the input limits through the binary (STEPSYNTH_CLI): outputs that are the
 // same file or an input, "-" as standard output, non-regular targets, the JSON
 // depth limit and the --threads bound. Every refusal is exit 2, one line, and

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hybrid_simulator.hpp"
-#include "core/rigid_model.hpp"
-#include "core/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/model/rigid_model.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "tests/core/test_scenarios.hpp"
 
 namespace stepsynth {

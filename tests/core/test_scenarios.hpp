@@ -1,7 +1,7 @@
 // Scenarios built in code for the simulator's specification tests.
 #pragma once
 
-#include "core/scenario.hpp"
+#include "core/scenario/scenario.hpp"
 
 namespace stepsynth::testing {
 

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/result.hpp"
+#include "core/sim/result.hpp"
 
 namespace stepsynth::testing {
 

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/rigid_model.hpp"
-#include "core/scenario_toml.hpp"
+#include "core/model/rigid_model.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "mujoco/mujoco_model.hpp"
 
 namespace stepsynth::mujoco {

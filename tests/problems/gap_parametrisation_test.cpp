@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 #include "tests/core/test_scenarios.hpp"
 
 namespace stepsynth::problems {

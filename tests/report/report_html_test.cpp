@@ -16,11 +16,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/hybrid_simulator.hpp"
-#include "core/result_io.hpp"
-#include "core/scenario.hpp"
-#include "core/scenario_json.hpp"
-#include "core/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/sim/result_io.hpp"
+#include "core/scenario/scenario.hpp"
+#include "core/scenario/scenario_json.hpp"
+#include "core/scenario/scenario_toml.hpp"
 
 namespace stepsynth {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hybrid_simulator.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 #include "robust/evaluation.hpp"
 #include "test_support.hpp"
 

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hybrid_simulator.hpp"
-#include "core/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "robust/summary.hpp"
 #include "test_support.hpp"
 

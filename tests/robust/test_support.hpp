@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "core/scenario_toml.hpp"
+#include "core/scenario/scenario_toml.hpp"
 #include "robust/uncertainty.hpp"
 
 namespace stepsynth::robust::testing {

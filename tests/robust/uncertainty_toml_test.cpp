@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/scenario_toml.hpp"
+#include "core/scenario/scenario_toml.hpp"
 
 namespace stepsynth::robust {
 namespace {

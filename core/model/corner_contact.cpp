@@ -1,0 +1,367 @@
+#include "core/model/corner_contact.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace stepsynth {
+namespace {
+
+using Eigen::Matrix4d;
+using Eigen::Vector2d;
+using Eigen::Vector4d;
+
+enum Coordinate { kX = 0, kZ = 1, kTheta = 2, kDelta = 3 };
+
+Surface SurfaceOfWheel(const Phase& p, int wheel) { return wheel == 0 ? p.rear : p.front; }
+
+bool OnStep(Surface s) { return s == Surface::kCorner || s == Surface::kFace; }
+
+/// Rows of one touching wheel: its geometry in the contact frame.
+struct WheelContact {
+  AxlePoint axle;
+  StepContactFrame frame;
+  Vector2d n, t;
+  Vector4d normal_row;    // J^T n
+  Vector4d tangent_row;   // J^T t: the axle's velocity along the tangent
+  Vector4d force_dir;     // J^T t + r e_theta: a tangential force at the contact point
+  double normal_speed, tangent_speed;
+};
+
+WheelContact MakeWheelContact(const RigidModel& model, Pivot pivot, int wheel, Surface surface, const double* y) {
+  WheelContact c;
+  c.axle = ComputeAxlePoint(model, pivot, wheel, y);
+  c.frame = SurfaceFrame(model.step, surface, c.axle.position.x(), c.axle.position.y());
+  c.n = Vector2d(c.frame.normal_x, c.frame.normal_z);
+  c.t = Vector2d(c.frame.tangent_x, c.frame.tangent_z);
+  c.normal_row = c.axle.jacobian.transpose() * c.n;
+  c.tangent_row = c.axle.jacobian.transpose() * c.t;
+  // The massless wheel passes a force at its contact point to the body as the
+  // same force at the axle plus the torque (-r n) x (F t) = r F: the motor's
+  // reaction (model.traction_arm is r, or 0 for the thesis's simple torque).
+  c.force_dir = c.tangent_row;
+  c.force_dir(kTheta) += model.traction_arm;
+  c.normal_speed = c.n.dot(c.axle.velocity);
+  c.tangent_speed = c.t.dot(c.axle.velocity);
+  return c;
+}
+
+/// gap'' = n . (J q'' + J' q') + kappa (t . v)^2 for a contact whose normal
+/// turns with curvature kappa (the corner); the row asks gap'' = -2 beta gap'
+/// - beta^2 gap (Baumgarte), which is gap'' = 0 on an exact contact.
+ConstraintRow NormalAccelRow(const WheelContact& c, double radius, double beta) {
+  ConstraintRow row;
+  row.jacobian = row.direction = c.normal_row;
+  const double gap = c.frame.distance_m - radius;
+  row.target = -c.n.dot(c.axle.velocity_product) - c.frame.curvature_per_m * c.tangent_speed * c.tangent_speed -
+               2.0 * beta * c.normal_speed - beta * beta * gap;
+  return row;
+}
+
+/// d/dt (t . v) = accel: t . (J q'' + J' q') + (dt/dt) . v = accel, with
+/// dt/dt = -kappa (t . v) n for the corner (the tangent turns with the normal).
+ConstraintRow DriveAccelRow(const WheelContact& c, double accel) {
+  ConstraintRow row;
+  row.jacobian = c.tangent_row;
+  row.direction = c.force_dir;
+  const double tdot_v = -c.frame.curvature_per_m * c.tangent_speed * c.normal_speed;
+  row.target = accel - c.t.dot(c.axle.velocity_product) - tdot_v;
+  return row;
+}
+
+double SlideSign(CornerSlip slip) {
+  if (slip == CornerSlip::kSlideForward) return 1.0;
+  if (slip == CornerSlip::kSlideBackward) return -1.0;
+  return 0.0;
+}
+
+ConstraintRow StopRow(double target) {
+  ConstraintRow row;
+  row.jacobian = row.direction = Vector4d(0, 0, 0, 1);
+  row.target = target;
+  return row;
+}
+
+}  // namespace
+
+ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, const ConstraintSet& rows) {
+  const int n = rows.count;
+  const int size = 4 + n;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxConstraintRows, 4 + kMaxConstraintRows> K(size,
+                                                                                                             size);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxConstraintRows, 1> b(size);
+  K.setZero();
+  K.topLeftCorner<4, 4>() = mass;
+  b.head<4>() = rhs;
+  for (int k = 0; k < n; ++k) {
+    K.block<4, 1>(0, 4 + k) = -rows.rows[k].direction;
+    K.block<1, 4>(4 + k, 0) = rows.rows[k].jacobian.transpose();
+    b(4 + k) = rows.rows[k].target;
+  }
+  const auto lu = K.fullPivLu();
+  ConstrainedSolution out;
+  // A rank-deficient system (contradicting or redundant constraints, e.g. a
+  // wheel on the ground and against the face with the axle driven into it)
+  // has no unique solution: report it rather than return one of many.
+  if (!lu.isInvertible()) {
+    out.ok = false;
+    return out;
+  }
+  const auto sol = lu.solve(b).eval();
+  out.ok = sol.allFinite();
+  out.x = sol.head<4>();
+  for (int k = 0; k < n; ++k) out.multipliers[k] = sol(4 + k);
+  return out;
+}
+
+AxlePoint ComputeAxlePoint(const RigidModel& model, Pivot pivot, int wheel, const double* y) {
+  const bool is_pivot = (wheel == 0) == (pivot == Pivot::kRear);
+  const double lo = is_pivot ? 0.0 : model.OtherOffset(pivot);
+  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  const double w = y[4 + kTheta];
+  AxlePoint a;
+  a.position = Vector2d(y[kX] + lo * c, y[kZ] + lo * s);
+  a.velocity = Vector2d(y[4 + kX] - lo * s * w, y[4 + kZ] + lo * c * w);
+  a.velocity_product = Vector2d(-lo * c * w * w, -lo * s * w * w);
+  a.jacobian << 1, 0, -lo * s, 0, 0, 1, lo * c, 0;
+  return a;
+}
+
+StepContactFrame SurfaceFrame(const StepGeometry& step, Surface surface, double x, double z) {
+  switch (surface) {
+    case Surface::kCorner: return step.CornerFrame(x, z);
+    case Surface::kFace: return step.FaceFrame(x, z);
+    case Surface::kTop: {
+      StepContactFrame f;
+      f.distance_m = z - step.height_m;
+      return f;
+    }
+    case Surface::kGround:
+    case Surface::kNone: break;
+  }
+  StepContactFrame f;
+  f.distance_m = z;
+  return f;
+}
+
+int ProfileWheel(const RigidModel& model, const Phase& phase) {
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int w = 0; w < 2; ++w) {
+      const Surface s = SurfaceOfWheel(phase, w);
+      if (s == Surface::kNone || !model.Driven(w == 0)) continue;
+      if (pass == 0 && OnStep(s)) continue;  // flat surfaces first
+      if (OnStep(s) && phase.corner_slip != CornerSlip::kStick) continue;  // sliding: no speed held
+      return w;
+    }
+  }
+  return -1;
+}
+
+StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
+                                             const double* y, const StepContactOptions& options) {
+  StepContactDynamics d;
+  if (phase.skid != Skid::kNone) {  // the zero-load skid is SolveDynamics's
+    d.ok = false;
+    return d;
+  }
+  const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
+  const double r = model.wheel_radius;
+  const Eigen::Map<const Vector4d> qd(y + 4);
+  const int step_wheel = phase.StepContactWheel();
+  const double slide = SlideSign(phase.corner_slip);
+  d.drive_wheel = ProfileWheel(model, phase);
+
+  std::array<WheelContact, 2> wc;
+  std::array<int, 2> normal_index{-1, -1};
+  int drive_index = -1;
+  ConstraintSet rows;
+  for (int w = 0; w < 2; ++w) {
+    const Surface s = SurfaceOfWheel(phase, w);
+    wc[w] = MakeWheelContact(model, pivot, w, s == Surface::kNone ? Surface::kGround : s, y);
+    if (s == Surface::kNone) continue;
+    ConstraintRow row = NormalAccelRow(wc[w], r, options.stabilisation_rate);
+    // A sliding driven wheel on the step: friction mu N against the slip
+    // rides on the normal multiplier.
+    if (w == step_wheel && slide != 0.0 && model.Driven(w == 0))
+      row.direction -= slide * options.tire_friction * wc[w].force_dir;
+    normal_index[w] = rows.Add(row);
+  }
+  if (d.drive_wheel >= 0) drive_index = rows.Add(DriveAccelRow(wc[d.drive_wheel], accel));
+  int stop_index = -1;
+  if (phase.slider != SliderState::kFree) stop_index = rows.Add(StopRow(0.0));
+
+  // Coulomb rail friction, as in SolveDynamics: the rail's normal force
+  // depends on the accelerations, so it enters the delta row.
+  const bool slider_moves = phase.slider == SliderState::kFree;
+  const double fric_t = (model.rail_friction > 0.0 && slider_moves)
+                            ? std::tanh(y[4 + kDelta] / model.friction_smoothing)
+                            : 0.0;
+  ConstrainedSolution sol;
+  double sigma = 1.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    Matrix4d A = mb.mass;
+    Vector4d h = mb.bias;
+    if (fric_t != 0.0) {
+      const double f = model.rail_friction * sigma * fric_t;
+      A.row(kDelta) += f * mb.rail_normal_row.transpose();
+      h(kDelta) -= f * mb.rail_normal_offset;
+    }
+    sol = SolveConstrained(A, h, rows);
+    d.rail_normal = mb.rail_normal_row.dot(sol.x) + mb.rail_normal_offset;
+    if (fric_t == 0.0 || sigma * d.rail_normal >= 0.0 || !sol.ok) break;
+    sigma = -1.0;
+  }
+  d.ok = sol.ok;
+  if (!d.ok) return d;
+  d.qdd = sol.x;
+
+  for (int w = 0; w < 2; ++w) {
+    const WheelContact& c = wc[w];
+    const Vector2d a = c.axle.jacobian * d.qdd + c.axle.velocity_product;
+    if (normal_index[w] < 0) {
+      d.normal_accel[w] = a.y();
+      continue;
+    }
+    d.load[w] = sol.multipliers[normal_index[w]];
+    d.normal_accel[w] = c.n.dot(a) + c.frame.curvature_per_m * c.tangent_speed * c.tangent_speed;
+    if (w == step_wheel && slide != 0.0 && model.Driven(w == 0))
+      d.tangential[w] = -slide * options.tire_friction * d.load[w];
+    d.contact_power += d.tangential[w] * c.force_dir.dot(qd);
+  }
+  if (drive_index >= 0) {
+    const int w = d.drive_wheel;
+    d.tangential[w] = sol.multipliers[drive_index];
+    d.contact_power += d.tangential[w] * wc[w].force_dir.dot(qd);
+  }
+  if (step_wheel >= 0) {
+    const double n = d.load[step_wheel], f = std::abs(d.tangential[step_wheel]);
+    d.friction_required = f == 0.0 ? 0.0 : (n > 0.0 ? f / n : std::numeric_limits<double>::infinity());
+    d.arc_speed = wc[step_wheel].tangent_speed;
+  }
+  if (stop_index >= 0) d.stop_force = sol.multipliers[stop_index];
+  d.dissipation_power = model.damping * qd(kDelta) * qd(kDelta) +
+                        model.rail_friction * std::abs(d.rail_normal) * fric_t * qd(kDelta);
+  if (!d.qdd.allFinite()) d.ok = false;
+  return d;
+}
+
+StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
+                                   int drive_wheel, double tire_friction, double rim_speed_mps) {
+  const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
+  const Eigen::Map<const Vector4d> qd(y + 4);
+  std::array<WheelContact, 2> wc;
+  for (int w = 0; w < 2; ++w) {
+    const Surface s = SurfaceOfWheel(after, w);
+    wc[w] = MakeWheelContact(model, pivot, w, s == Surface::kNone ? Surface::kGround : s, y);
+  }
+  const bool holds = drive_wheel >= 0 && after.skid == Skid::kNone && model.Driven(drive_wheel == 0) &&
+                     SurfaceOfWheel(after, drive_wheel) != Surface::kNone;
+  const double rim = !holds ? 0.0 : std::isnan(rim_speed_mps) ? wc[drive_wheel].tangent_speed : rim_speed_mps;
+
+  // The impulse problem with the drive wheel holding its rim speed, or (slide
+  // != 0) with the step wheel sliding: its tangential impulse slide * mu *
+  // (normal impulse) rides on the normal multiplier.
+  struct Problem {
+    ConstraintSet rows;
+    std::array<int, 2> normal{-1, -1};
+    int drive = -1, stop = -1;
+  };
+  auto build = [&](bool hold, double slide) {
+    Problem p;
+    for (int w = 0; w < 2; ++w) {
+      if (SurfaceOfWheel(after, w) == Surface::kNone) continue;
+      ConstraintRow row;
+      row.jacobian = row.direction = wc[w].normal_row;  // plastic: normal velocity 0 after
+      if (w == drive_wheel && slide != 0.0) row.direction += slide * tire_friction * wc[w].force_dir;
+      p.normal[w] = p.rows.Add(row);
+    }
+    if (hold) {
+      ConstraintRow row;
+      row.jacobian = wc[drive_wheel].tangent_row;
+      row.direction = wc[drive_wheel].force_dir;
+      row.target = rim;  // the motor holds the rim speed
+      p.drive = p.rows.Add(row);
+    }
+    if (after.slider != SliderState::kFree) p.stop = p.rows.Add(StopRow(0.0));
+    return p;
+  };
+
+  StepImpactSolution out;
+  Problem prob = build(holds, 0.0);
+  ConstrainedSolution sol = SolveConstrained(mb.mass, mb.mass * qd, prob.rows);
+  double slide = 0.0;
+  // Coulomb at the held wheel: a sticking impulse outside the cone (or one
+  // that needs the surface to pull) becomes sliding on the cone's edge. The
+  // friction impulse must oppose the slip left after the impact (slip = axle
+  // speed minus the held rim speed along the tangent); the direction the
+  // sticking impulse had is tried first, then the other. If neither is
+  // consistent (a Painleve-like jam), the sticking solution is returned and
+  // flagged.
+  if (sol.ok && holds) {
+    const double pn = sol.multipliers[prob.normal[drive_wheel]], pt = sol.multipliers[prob.drive];
+    if (std::abs(pt) > tire_friction * std::max(pn, 0.0)) {
+      const double first = pt > 0.0 ? 1.0 : -1.0;
+      bool found = false;
+      for (double sign : {first, -first}) {
+        const Problem trial = build(false, sign);
+        const ConstrainedSolution ts = SolveConstrained(mb.mass, mb.mass * qd, trial.rows);
+        if (!ts.ok) continue;
+        const Vector2d v = wc[drive_wheel].axle.jacobian * ts.x;
+        const double slip = wc[drive_wheel].t.dot(v) - rim;
+        const double tol = 1e-12 * (1.0 + std::abs(rim));
+        if (sign * slip > tol || ts.multipliers[trial.normal[drive_wheel]] < 0.0) continue;
+        prob = trial, sol = ts, slide = sign, found = true;
+        break;
+      }
+      if (found) {
+        out.slid = true;
+        out.slid_wheel = drive_wheel;
+      } else {
+        out.consistent = false;
+      }
+    }
+  }
+  out.ok = sol.ok;
+  if (!sol.ok) return out;
+  out.qd_after = sol.x;
+  for (int w = 0; w < 2; ++w) {
+    if (prob.normal[w] >= 0) out.normal_impulse[w] = sol.multipliers[prob.normal[w]];
+    const Vector2d v = wc[w].axle.jacobian * out.qd_after;
+    out.normal_velocity[w] = prob.normal[w] >= 0 ? wc[w].n.dot(v) : v.y();
+  }
+  if (out.slid) out.tangential_impulse[drive_wheel] = slide * tire_friction * out.normal_impulse[drive_wheel];
+  if (prob.drive >= 0) {
+    out.drive_impulse = sol.multipliers[prob.drive];
+    out.tangential_impulse[drive_wheel] = out.drive_impulse;
+    out.drive_direction = wc[drive_wheel].force_dir;
+    out.drive_work = out.drive_impulse * out.drive_direction.dot(0.5 * (qd + out.qd_after));
+  }
+  if (prob.stop >= 0) out.stop_impulse = sol.multipliers[prob.stop];
+  return out;
+}
+
+PolarCornerDynamics SolvePolarCornerDynamics(const RigidModel& model, Pivot pivot, const double* y) {
+  const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
+  const StepContactFrame f = model.step.CornerFrame(y[kX], y[kZ]);
+  const double d = f.distance_m, psi = f.corner_angle_rad;
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  // p' = (psi', theta', delta'): X' = -d cos psi psi', Z' = -d sin psi psi'.
+  const double tangent_speed = f.tangent_x * y[4 + kX] + f.tangent_z * y[4 + kZ];
+  const double psid = -tangent_speed / d;
+  Eigen::Matrix<double, 4, 3> T = Eigen::Matrix<double, 4, 3>::Zero();
+  T(kX, 0) = -d * cp;
+  T(kZ, 0) = -d * sp;
+  T(kTheta, 1) = 1.0;
+  T(kDelta, 2) = 1.0;
+  const Vector4d tdot_pdot(d * sp * psid * psid, -d * cp * psid * psid, 0.0, 0.0);
+  PolarCornerDynamics out;
+  out.mass = T.transpose() * mb.mass * T;
+  out.bias = T.transpose() * (mb.bias - mb.mass * tdot_pdot);
+  out.pdd = out.mass.ldlt().solve(out.bias);
+  out.qdd = T * out.pdd + tdot_pdot;
+  // The residual of the full equations is the corner's force on the axle.
+  const Vector4d residual = mb.mass * out.qdd - mb.bias;
+  out.normal_force = f.normal_x * residual(kX) + f.normal_z * residual(kZ);
+  return out;
+}
+
+}  // namespace stepsynth

@@ -1,0 +1,22 @@
+// Benchmark-only switches that put back the simulator's hot path as it was
+// before issue 13, so that bench/simulate_bench.cpp can time the baseline and
+// the optimised paths in one run of one binary. Process-wide: set them before
+// simulating, never while simulations run on other threads. Users never need
+// them; the defaults are the optimised path.
+#pragma once
+
+namespace stepsynth {
+
+struct HotPathOptions {
+  /// Share the contact solve between the right-hand side and the guards at the
+  /// same state (core/model/dynamics_cache.hpp). false: solve at every call.
+  bool share_dynamics = true;
+  /// CVODE's fused vector operations (N_VEnableFusedOps_Serial). false: off,
+  /// SUNDIALS' default.
+  bool cvode_fused_ops = true;
+};
+
+/// The process-wide switches (defaults: the optimised path).
+HotPathOptions& HotPath();
+
+}  // namespace stepsynth

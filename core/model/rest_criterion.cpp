@@ -1,0 +1,46 @@
+#include "core/model/rest_criterion.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/model/rigid_model.hpp"
+
+namespace stepsynth {
+bool DriveFinished(const AccelerationProfile& profile, double t) {
+  if (profile.Acceleration(t) != 0.0) return false;
+  for (const auto& k : profile.knots())
+    if (k.time_s > t && k.accel_mps2 != 0.0) return false;
+  return true;
+}
+
+double SliderSwing(const Slider& slider, double theta, double delta, double delta_dot) {
+  if (slider.locked || slider.stiffness_npm <= 0.0) return 0.0;
+  const double delta_eq = slider.mass_kg * kGravity * std::sin(theta) / slider.stiffness_npm;
+  const double offset = delta - delta_eq;
+  return std::sqrt(offset * offset + delta_dot * delta_dot * slider.mass_kg / slider.stiffness_npm);
+}
+
+RestCheck CheckAtRest(const Scenario& sc, const Phase& phase, bool drive_finished, double theta, double theta_dot,
+                      double delta, double delta_dot) {
+  const SimulationOptions& o = sc.simulation;
+  RestCheck out;
+  if (phase.rear != Surface::kTop || phase.front != Surface::kTop) {
+    out.unmet = "not both wheels on the step top";
+  } else if (!drive_finished) {
+    out.unmet = "the drive profile still accelerates";
+  } else if (std::abs(theta) > o.rest_pitch_rad) {
+    out.unmet = fmt::format("|pitch| = {:.3g} rad > {:.3g} rad", std::abs(theta), o.rest_pitch_rad);
+  } else if (std::abs(theta_dot) > o.rest_pitch_rate_radps) {
+    out.unmet = fmt::format("|pitch rate| = {:.3g} rad/s > {:.3g} rad/s", std::abs(theta_dot), o.rest_pitch_rate_radps);
+  } else if (std::abs(delta_dot) > o.rest_slider_speed_mps) {
+    out.unmet = fmt::format("|slider speed| = {:.3g} m/s > {:.3g} m/s", std::abs(delta_dot), o.rest_slider_speed_mps);
+  } else if (const double swing = SliderSwing(sc.slider, theta, delta, delta_dot); swing > o.rest_slider_swing_m) {
+    out.unmet = fmt::format("slider swing = {:.3g} m > {:.3g} m", swing, o.rest_slider_swing_m);
+  } else {
+    out.at_rest = true;
+  }
+  return out;
+}
+
+}  // namespace stepsynth

@@ -1,0 +1,37 @@
+// When a climb is over: `climbed` means at rest on the step top (issue 9,
+// MODEL.md "TOP"), not merely "both wheels reached it". A robot that reaches
+// the top while its slider still swings, or while the profile still drives,
+// can pitch up again and tip over; the run goes on until the robot is at rest
+// or the run's duration ends.
+#pragma once
+
+#include <string>
+
+#include "core/model/phase.hpp"
+#include "core/scenario/profile.hpp"
+#include "core/scenario/scenario.hpp"
+
+namespace stepsynth {
+
+/// True if the profile commands no acceleration at t or at any time after it.
+bool DriveFinished(const AccelerationProfile& profile, double t);
+
+/// The slider's remaining swing about its static equilibrium on a rail
+/// pitched by theta: sqrt((delta - delta_eq)^2 + delta_dot^2 m / k), with
+/// delta_eq = m g sin(theta) / k (m). Without a spring (k = 0) there is no
+/// equilibrium to swing about: the swing is 0 and only |delta_dot| counts.
+double SliderSwing(const Slider& slider, double theta, double delta, double delta_dot);
+
+struct RestCheck {
+  bool at_rest = false;
+  std::string unmet;  ///< the first condition not met, in words ("" when at rest)
+};
+
+/// The rest conditions, in order: both wheels on the top, the drive finished
+/// (`drive_finished`: DriveFinished(), or a brake holding the robot with no
+/// forward drive left), |theta|, |theta_dot|, |delta_dot| and the slider's
+/// swing below the thresholds of SimulationOptions (rest_*). Angles in rad.
+RestCheck CheckAtRest(const Scenario& scenario, const Phase& phase, bool drive_finished, double theta,
+                      double theta_dot, double delta, double delta_dot);
+
+}  // namespace stepsynth

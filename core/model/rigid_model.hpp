@@ -1,0 +1,129 @@
+// The `rigid` model: body + slider with rigid wheels, derived from Lagrange's
+// equations (docs/model.md). Pure functions of (model constants, phase, state).
+//
+// Generalised coordinates are taken in a *pivot frame*: q = (X, Z, theta,
+// delta) where (X, Z) is the world position of the pivot axle (the rear axle,
+// or the front axle while only the front wheel touches). A contact then fixes
+// coordinates outright (Z, and theta when both wheels touch), so constraints
+// cannot drift. State vector y (kStateSize):
+//   y[0..3] = q, y[4..7] = dq/dt, y[8] = drive work (J), y[9] = dissipated (J).
+#pragma once
+
+#include <array>
+
+#include <Eigen/Dense>
+
+#include "core/model/phase.hpp"
+#include "core/scenario/scenario.hpp"
+#include "core/model/step_geometry.hpp"
+
+namespace stepsynth {
+
+enum class Pivot { kRear, kFront };
+inline constexpr int kStateSize = 10;
+using StateVector = std::array<double, kStateSize>;
+inline constexpr double kGravity = 9.80665;  ///< m/s^2
+
+/// Constants of the rigid model, derived once from a validated Scenario.
+struct RigidModel {
+  explicit RigidModel(const Scenario& scenario);
+
+  double base_mass, slider_mass, total_mass;   ///< M, m, M + m (kg)
+  double wheelbase, wheel_radius;              ///< L, r (m)
+  double cog_x, cog_y;                         ///< a_x, a_y (m)
+  double base_inertia, slider_inertia;         ///< I_G, I_m (kg m^2)
+  double stiffness, damping, rail_friction;    ///< k (N/m), b (N s/m), mu
+  double slider_rest, slider_height;           ///< b_x0, b_y (m)
+  double delta_rear_stop, delta_front_stop;    ///< delta at the end stops (m)
+  double friction_smoothing;                   ///< m/s
+  double tire_friction;                        ///< mu of the tyres on the ground and the step
+  double traction_arm;                         ///< r (exact torque) or 0 (simple)
+  bool simple_torque;
+  bool rear_driven, front_driven;
+  DriveLayout drive;
+  StepGeometry step;
+
+  /// Body-frame x of the pivot axle and of the other axle relative to it.
+  double PivotOffset(Pivot p) const { return p == Pivot::kRear ? 0.0 : wheelbase; }
+  double OtherOffset(Pivot p) const { return p == Pivot::kRear ? wheelbase : -wheelbase; }
+  bool Driven(bool rear_wheel) const { return rear_wheel ? rear_driven : front_driven; }
+};
+
+/// M(q) (symmetric positive definite) and h(q, dq) = generalised forces minus
+/// Coriolis/centripetal terms, so that free motion is M ddq = h.
+struct MassMatrixAndBias {
+  Eigen::Matrix4d mass;
+  Eigen::Vector4d bias;
+  /// Normal force of the rail on the slider is rail_normal_row . ddq + rail_normal_offset.
+  Eigen::Vector4d rail_normal_row;
+  double rail_normal_offset;
+};
+MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y);
+
+/// Everything the phase's constrained dynamics give at one instant.
+struct Dynamics {
+  Eigen::Vector4d qdd = Eigen::Vector4d::Zero();
+  double rear_load = 0.0;        ///< N, normal force on the rear wheels (0 off contact)
+  double front_load = 0.0;
+  double rear_traction = 0.0;    ///< N, horizontal ground force on the rear wheels (+ forward)
+  double front_traction = 0.0;
+  double traction = 0.0;         ///< total
+  double friction_required = 0.0;  ///< |traction| / load on driven wheels in contact
+  double stop_force = 0.0;       ///< generalised force of an end stop on delta (N)
+  double rail_normal = 0.0;      ///< N
+  double drive_power = 0.0;      ///< W, power of the drive forces on the body
+  double dissipation_power = 0.0;  ///< W, damper + rail friction + tyre slip (>= 0)
+  double slip_power = 0.0;       ///< W, lost in the driven tyres' slip (>= 0; phases with Slip)
+  double rear_vertical_accel = 0.0;   ///< m/s^2 of each axle (separation checks)
+  double front_vertical_accel = 0.0;
+  bool ok = true;                ///< false: singular system (reported, not propagated)
+};
+
+/// Solves the phase's equations for accelerations and contact forces.
+/// `accel` is the drive profile a(t). `rim_speed_mps`, the speed the drive
+/// turns the rims at, matters only while the tyres slip (phase.slip): the
+/// axles then move freely under the sliding friction mu N, and the motor's
+/// power and the slip loss follow from the rims' speed.
+Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
+                       const double* y, double rim_speed_mps = 0.0);
+
+/// Kinetic + gravitational + spring energy (J).
+double MechanicalEnergy(const RigidModel& model, Pivot pivot, const double* y);
+
+/// Centre (x, z) and velocity (vx, vz) of the rear and front wheels in the world.
+struct WheelKinematics {
+  double x, z, vx, vz;
+};
+struct BothWheels {
+  WheelKinematics rear, front;
+};
+BothWheels ComputeWheels(const RigidModel& model, Pivot pivot, const double* y);
+
+/// World position and velocity of the system's centre of mass (x, z, vx, vz).
+WheelKinematics ComputeCentreOfMass(const RigidModel& model, Pivot pivot, const double* y);
+
+/// Rewrites y from one pivot frame to the other (same physical state).
+void ChangePivot(const RigidModel& model, Pivot from, Pivot to, double* y);
+
+/// An impulsive reset: velocities after a plastic impact with the contacts of
+/// `after` closed (normal velocity 0), a stopped slider keeping zero rail
+/// velocity, and the driven wheel `drive_wheel` (0 rear, 1 front, -1 none),
+/// which was already rolling under the profile, keeping its axle's horizontal
+/// velocity (its acceleration is prescribed, so its speed cannot jump). Other
+/// wheels take no horizontal impulse.
+struct ImpactSolution {
+  Eigen::Vector4d qd_after;
+  double rear_impulse = 0.0;    ///< N s, normal impulse on each wheel (0 if not closed)
+  double front_impulse = 0.0;
+  double stop_impulse = 0.0;
+  double rear_vertical_velocity = 0.0;   ///< after, m/s (for open contacts)
+  double front_vertical_velocity = 0.0;
+  double drive_work = 0.0;      ///< J, work of the drive's horizontal impulse (motor holding speed)
+  double drive_impulse = 0.0;   ///< N s, that impulse
+  Eigen::Vector4d drive_direction = Eigen::Vector4d::Zero();  ///< its generalised direction
+  bool ok = true;
+};
+ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
+                           int drive_wheel);
+
+}  // namespace stepsynth

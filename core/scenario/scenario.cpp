@@ -1,0 +1,282 @@
+#include "core/scenario/scenario.hpp"
+
+#include "core/scenario/scenario_schema.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace stepsynth {
+
+double Robot::InertiaAboutCog() const {
+  if (inertia_kgm2) return *inertia_kgm2;
+  return mass_kg * (wheelbase_m * wheelbase_m + body_height_m * body_height_m) / 12.0;
+}
+
+namespace {
+
+/// Collects the problems of one scenario in file order.
+class Checker {
+ public:
+  std::vector<FieldError> errors;
+
+  void Add(std::string key, std::string message) {
+    errors.push_back({std::move(key), std::move(message)});
+  }
+  /// "slider.mass = -1 kg: must be > 0".
+  void Fail(std::string_view key, double value, std::string_view unit, std::string_view requirement) {
+    Add(std::string(key), unit.empty() ? fmt::format("{} = {:.6g}: {}", key, value, requirement)
+                                       : fmt::format("{} = {:.6g} {}: {}", key, value, unit, requirement));
+  }
+  /// A number against its table range; false if it failed.
+  bool Number(std::string_view key, double v, const FieldSpec& f) {
+    const char* unit = SiUnit(f.dimension);
+    if (!std::isfinite(v)) {
+      Fail(key, v, unit, "must be a finite number");
+      return false;
+    }
+    if (!f.range.Contains(v)) {
+      Fail(key, v, unit, RangeRequirement(f.range, v, unit));
+      return false;
+    }
+    return true;
+  }
+  void Field(const FieldSpec& f, const Scenario& s);
+};
+
+void Checker::Field(const FieldSpec& f, const Scenario& s) {
+  Scenario& m = const_cast<Scenario&>(s);  // the accessors only read here
+  switch (f.kind) {
+    case FieldKind::kQuantity: Number(f.key, *f.number(m), f); break;
+    case FieldKind::kOptionalQuantity:
+      if (const auto& v = *f.optional(m)) Number(f.key, *v, f);
+      break;
+    case FieldKind::kPair:
+      Number(fmt::format("{}[0]", f.key), *f.number(m), f);
+      Number(fmt::format("{}[1]", f.key), *f.second(m), f);
+      break;
+    case FieldKind::kInteger: {
+      const long long v = f.get_integer(s);
+      if (!f.range.Contains(static_cast<double>(v))) {
+        Add(std::string(f.key), fmt::format("{} = {}: {}", f.key, v,
+                                            RangeRequirement(f.range, static_cast<double>(v), "")));
+      }
+      break;
+    }
+    default: break;  // strings, booleans and enums hold no wrong value; knots below
+  }
+}
+
+constexpr double kMassRatioMin = 1e-4;   // slider.mass / robot.mass
+constexpr double kMassRatioMax = 1e4;
+constexpr double kMaxKnotAccel = 1e4;    // m/s^2, |a| of every profile knot
+
+void CheckSlider(Checker& c, const Scenario& s) {
+  const Slider& sl = s.slider;
+  const double ratio = sl.mass_kg / s.robot.mass_kg;
+  if (std::isfinite(ratio) && !(ratio >= kMassRatioMin && ratio <= kMassRatioMax)) {
+    c.Add("slider.mass", fmt::format("slider.mass = {:.6g} kg: is {:.3g} times robot.mass = {:.6g} kg; "
+                                     "the ratio must be in [{:g}, {:g}]",
+                                     sl.mass_kg, ratio, s.robot.mass_kg, kMassRatioMin, kMassRatioMax));
+  }
+  if (!(sl.rail_min_m < sl.rail_max_m)) {
+    c.Add("slider.rail", fmt::format("slider.rail = [{:.6g}, {:.6g}] m: the rear stop rail[0] must be < "
+                                     "the front stop rail[1]",
+                                     sl.rail_min_m, sl.rail_max_m));
+  } else if (sl.rest_m < sl.rail_min_m || sl.rest_m > sl.rail_max_m) {
+    c.Add("slider.rest", fmt::format("slider.rest = {:.6g} m: must be within slider.rail = [{:.6g}, {:.6g}] m",
+                                     sl.rest_m, sl.rail_min_m, sl.rail_max_m));
+  }
+}
+
+void CheckStep(Checker& c, const Scenario& s) {
+  const Step& st = s.step;
+  const Robot& r = s.robot;
+  if (st.height_m > 0.0 && st.height_m < r.wheel_radius_m) {
+    c.Add("step.height", fmt::format(
+        "step.height = {:.6g} m: lower than robot.wheel_radius = {:.6g} m; the wheels roll over such a "
+        "step and the rigid model does not cover it (use step.height = 0 for flat ground or a "
+        "step at least as tall as the wheel radius)",
+        st.height_m, r.wheel_radius_m));
+  }
+  if (st.height_m >= r.wheelbase_m) {
+    c.Add("step.height", fmt::format(
+        "step.height = {:.6g} m: must be < robot.wheelbase = {:.6g} m; the front wheel cannot get on "
+        "top of a step as tall as the wheelbase",
+        st.height_m, r.wheelbase_m));
+  }
+}
+
+void CheckProfile(Checker& c, const Scenario& s) {
+  const auto& knots = s.profile.knots();
+  for (size_t i = 0; i < knots.size(); ++i) {
+    if (!(std::abs(knots[i].accel_mps2) <= kMaxKnotAccel)) {
+      c.Add(fmt::format("profile.knots[{}]", i),
+            fmt::format("profile.knots[{}] = ({:.6g} s, {:.6g} m/s^2): the acceleration must be within "
+                        "+-{:g} m/s^2",
+                        i, knots[i].time_s, knots[i].accel_mps2, kMaxKnotAccel));
+    }
+  }
+  if (s.simulation.model == ModelFamily::kThesis && s.start_speed_mps < 0.0) {
+    c.Fail("profile.start_speed", s.start_speed_mps, "m/s",
+           "must be >= 0 with simulation.model = \"thesis\" (its pop-up trigger assumes the robot "
+           "drives towards the step)");
+  }
+}
+
+void CheckInitial(Checker& c, const Scenario& s) {
+  const Slider& sl = s.slider;
+  const InitialState& in = s.initial;
+  const double b_x = sl.rest_m - in.delta_m;
+  if (std::isfinite(b_x) && (b_x < sl.rail_min_m || b_x > sl.rail_max_m)) {
+    c.Add("initial.delta", fmt::format(
+        "initial.delta = {:.6g} m: puts the slider at b_x = rest - delta = {:.6g} m, outside "
+        "slider.rail = [{:.6g}, {:.6g}] m; delta must be in [{:.6g}, {:.6g}] m",
+        in.delta_m, b_x, sl.rail_min_m, sl.rail_max_m, sl.DeltaAtFrontStop(), sl.DeltaAtRearStop()));
+  }
+  // A start beyond a flip limit would end (or, through a landing reset, be
+  // snapped back) at t = 0: it is no run of the robot.
+  const SimulationOptions& o = s.simulation;
+  if (std::isfinite(in.theta_rad) && !(in.theta_rad < o.tip_limit_rad && in.theta_rad > -o.nose_limit_rad)) {
+    c.Add("initial.theta", fmt::format(
+        "initial.theta = {:.6g} rad ({:.4g} deg): must be strictly inside the flip limits "
+        "(-simulation.nose_limit, simulation.tip_limit) = ({:.4g}, {:.4g}) deg",
+        in.theta_rad, in.theta_rad * 180.0 / std::numbers::pi, -o.nose_limit_rad * 180.0 / std::numbers::pi,
+        o.tip_limit_rad * 180.0 / std::numbers::pi));
+  }
+}
+
+void CheckSimulation(Checker& c, const Scenario& s) {
+  const SimulationOptions& o = s.simulation;
+  if (o.dt_s > o.duration_s) {
+    c.Fail("simulation.dt", o.dt_s, "s", fmt::format("must be <= simulation.duration = {:.6g} s", o.duration_s));
+  }
+  const double samples = o.sample_rate_hz * o.duration_s;
+  if (samples > static_cast<double>(o.max_samples)) {
+    c.Add("simulation.sample_rate", fmt::format(
+        "simulation.sample_rate = {:.6g} Hz: with simulation.duration = {:.6g} s gives {:.4g} samples, "
+        "more than simulation.max_samples = {}; lower the rate or raise max_samples",
+        o.sample_rate_hz, o.duration_s, samples, o.max_samples));
+  }
+}
+
+void CheckThesis(Checker& c, const Scenario& s) {
+  const ThesisOptions& th = s.thesis;
+  // The thesis model's tire springs carry the whole weight: compressed by more
+  // than the wheel radius, its geometry (asin of the deflections) has no value
+  // and the first right-hand side fails (a 100 kg slider on the final robot).
+  const double deflection = (s.robot.mass_kg + s.slider.mass_kg) * 9.80665 / (2.0 * th.tire_stiffness_npm);
+  if (s.simulation.model == ModelFamily::kThesis && th.tire_compliance && std::isfinite(deflection) &&
+      !(deflection < s.robot.wheel_radius_m)) {
+    c.Add("thesis.tire_stiffness", fmt::format(
+        "thesis.tire_stiffness = {:.6g} N/m: the static tire deflection (robot.mass + slider.mass) g / "
+        "(2 tire_stiffness) = {:.4g} m is not below robot.wheel_radius = {:.4g} m; the thesis model's tire "
+        "springs cannot carry this robot (raise thesis.tire_stiffness)",
+        th.tire_stiffness_npm, deflection, s.robot.wheel_radius_m));
+  }
+  if (th.inertia == ThesisInertia::kGiven && !(th.inertia_rear_kgm2 && th.inertia_front_kgm2)) {
+    c.Add("thesis.inertia", "thesis.inertia = \"given\": needs both thesis.inertia_rear and thesis.inertia_front");
+  }
+}
+
+}  // namespace
+
+std::vector<FieldError> CheckScenario(const Scenario& s) {
+  Checker c;
+  std::string_view section;
+  auto relations = [&](std::string_view done) {
+    if (done == "slider") CheckSlider(c, s);
+    if (done == "step") CheckStep(c, s);
+    if (done == "profile") CheckProfile(c, s);
+    if (done == "initial") CheckInitial(c, s);
+    if (done == "simulation") CheckSimulation(c, s);
+    if (done == "thesis") CheckThesis(c, s);
+  };
+  for (const FieldSpec& f : ScenarioFields()) {
+    if (f.Section() != section) {
+      relations(section);
+      section = f.Section();
+    }
+    c.Field(f, s);
+  }
+  relations(section);
+  return c.errors;
+}
+
+bool IsValid(const Scenario& s, FieldError* error) {
+  std::vector<FieldError> errors = CheckScenario(s);
+  if (errors.empty()) return true;
+  if (error != nullptr) *error = std::move(errors.front());
+  return false;
+}
+
+void Validate(const Scenario& s) {
+  FieldError error;
+  if (!IsValid(s, &error)) throw ScenarioError(std::move(error));
+}
+
+const char* ToString(DriveLayout d) {
+  switch (d) {
+    case DriveLayout::kRear: return "rear";
+    case DriveLayout::kFront: return "front";
+    case DriveLayout::kAll: return "all";
+  }
+  return "?";
+}
+
+const char* ToString(ModelFamily m) {
+  switch (m) {
+    case ModelFamily::kRigid: return "rigid";
+    case ModelFamily::kThesis: return "thesis";
+  }
+  return "?";
+}
+
+const char* ToString(IntegratorKind i) {
+  switch (i) {
+    case IntegratorKind::kCvode: return "cvode";
+    case IntegratorKind::kEuler: return "euler";
+    case IntegratorKind::kDopri5: return "dopri5";
+  }
+  return "?";
+}
+
+const char* ToString(CvodeMethod m) {
+  switch (m) {
+    case CvodeMethod::kAdams: return "adams";
+    case CvodeMethod::kBdf: return "bdf";
+  }
+  return "?";
+}
+
+const char* ToString(ImpactModel m) {
+  switch (m) {
+    case ImpactModel::kComplementarity: return "complementarity";
+    case ImpactModel::kSimple: return "simple";
+    case ImpactModel::kFrictional: return "frictional";
+  }
+  return "?";
+}
+
+const char* ToString(TractionTorque t) {
+  switch (t) {
+    case TractionTorque::kExact: return "exact";
+    case TractionTorque::kSimple: return "simple";
+  }
+  return "?";
+}
+
+const char* ToString(ThesisInertia i) {
+  switch (i) {
+    case ThesisInertia::kBy7: return "by7";
+    case ThesisInertia::kBox: return "box";
+    case ThesisInertia::kGiven: return "given";
+  }
+  return "?";
+}
+
+}  // namespace stepsynth

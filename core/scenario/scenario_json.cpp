@@ -1,0 +1,43 @@
+#include "core/scenario/scenario_json.hpp"
+
+#include <string>
+
+#include "core/scenario/scenario_schema.hpp"
+
+namespace stepsynth {
+
+// Same tables and keys as the TOML file, from the field table
+// (core/scenario/scenario_schema.hpp), SI numbers. An unset optional (robot.inertia:
+// the default box applies) is null; the inertia used is robot.inertia_used.
+// The profile is always written as knots.
+nlohmann::json ScenarioToJson(const Scenario& s) {
+  using nlohmann::json;
+  Scenario& m = const_cast<Scenario&>(s);  // the accessors only read here
+  json j;
+  for (const FieldSpec& f : ScenarioFields()) {
+    json value;
+    switch (f.kind) {
+      case FieldKind::kString: value = *f.text(m); break;
+      case FieldKind::kQuantity: value = *f.number(m); break;
+      case FieldKind::kOptionalQuantity: value = *f.optional(m) ? json(**f.optional(m)) : json(nullptr); break;
+      case FieldKind::kPair: value = json::array({*f.number(m), *f.second(m)}); break;
+      case FieldKind::kBool: value = *f.flag(m); break;
+      case FieldKind::kInteger: value = f.get_integer(s); break;
+      case FieldKind::kEnum: value = f.enum_names.at(static_cast<size_t>(f.get_enum(s))); break;
+      case FieldKind::kKnots:
+        value = json::array();
+        for (const AccelerationProfile::Knot& k : s.profile.knots()) value.push_back(json::array({k.time_s, k.accel_mps2}));
+        break;
+      case FieldKind::kTemplate: continue;  // written as knots
+    }
+    if (f.Section().empty()) {
+      j[std::string(f.key)] = value;
+    } else {
+      j[std::string(f.Section())][std::string(f.Name())] = value;
+    }
+  }
+  j["robot"]["inertia_used"] = s.robot.InertiaAboutCog();
+  return j;
+}
+
+}  // namespace stepsynth

@@ -1,0 +1,196 @@
+#include "core/sim/cvode_integrator.hpp"
+
+#include "core/model/hot_path.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+namespace stepsynth {
+
+struct CvodeIntegrator::Impl {
+  SUNContext context = nullptr;
+  void* memory = nullptr;
+  N_Vector y = nullptr;
+  N_Vector scratch = nullptr;
+  SUNNonlinearSolver nonlinear = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linear = nullptr;
+  OdeSystem* system = nullptr;
+  int n = 0, guards = 0;
+  bool initialised = false;
+  CvodeOptions options;
+  SolverStats totals;   // counters of finished restarts
+  std::string last_message;
+
+  static int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    return self->system->Rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  }
+  static int Guards(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    return self->system->Guards(t, N_VGetArrayPointer(y), g);
+  }
+  static void ErrorHandler(int, const char* module, const char* function, char* msg, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    self->last_message = std::string(module) + "/" + function + ": " + msg;
+  }
+  SolverStats Current() const {
+    SolverStats s;
+    if (!initialised) return s;
+    long v = 0;
+    CVodeGetNumSteps(memory, &v), s.steps = v;
+    CVodeGetNumRhsEvals(memory, &v), s.rhs_evals = v;
+    if (linear) CVodeGetNumLinRhsEvals(memory, &v), s.rhs_evals += v;
+    CVodeGetNumGEvals(memory, &v), s.root_evals = v;
+    CVodeGetNumErrTestFails(memory, &v), s.error_test_failures = v;
+    CVodeGetNumNonlinSolvConvFails(memory, &v), s.nonlinear_failures = v;
+    return s;
+  }
+};
+
+namespace {
+void Check(int flag, const char* what) {
+  if (flag < 0) {
+    char* name = CVodeGetReturnFlagName(flag);
+    std::string message = std::string(what) + " failed: " + (name ? name : "?");
+    std::free(name);
+    throw std::runtime_error(message);
+  }
+}
+}  // namespace
+
+CvodeIntegrator::CvodeIntegrator(int state_size, int guard_count, OdeSystem* system,
+                                 const CvodeOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.system = system;
+  s.n = state_size;
+  s.guards = guard_count;
+  s.options = options;
+  if (SUNContext_Create(nullptr, &s.context) != 0) throw std::runtime_error("SUNContext_Create failed");
+  s.y = N_VNew_Serial(state_size, s.context);
+  s.scratch = N_VNew_Serial(state_size, s.context);
+  s.memory = CVodeCreate(options.method == CvodeMethod::kAdams ? CV_ADAMS : CV_BDF, s.context);
+  if (!s.y || !s.scratch || !s.memory) throw std::runtime_error("CVODE allocation failed");
+  // Fused vector operations: fewer calls per step on the small state (CVODE
+  // clones its work vectors from y, so they inherit the setting).
+  if (HotPath().cvode_fused_ops) N_VEnableFusedOps_Serial(s.y, SUNTRUE);
+}
+
+CvodeIntegrator::~CvodeIntegrator() {
+  Impl& s = *impl_;
+  if (s.memory) CVodeFree(&s.memory);
+  if (s.linear) SUNLinSolFree(s.linear);
+  if (s.matrix) SUNMatDestroy(s.matrix);
+  if (s.nonlinear) SUNNonlinSolFree(s.nonlinear);
+  if (s.y) N_VDestroy(s.y);
+  if (s.scratch) N_VDestroy(s.scratch);
+  if (s.context) SUNContext_Free(&s.context);
+}
+
+void CvodeIntegrator::Restart(double t, const double* y) {
+  Impl& s = *impl_;
+  double* data = N_VGetArrayPointer(s.y);
+  for (int i = 0; i < s.n; ++i) data[i] = y[i];
+  if (!s.initialised) {
+    Check(CVodeInit(s.memory, &Impl::Rhs, t, s.y), "CVodeInit");
+    Check(CVodeSetUserData(s.memory, &s), "CVodeSetUserData");
+    Check(CVodeSetErrHandlerFn(s.memory, &Impl::ErrorHandler, &s), "CVodeSetErrHandlerFn");
+    Check(CVodeSStolerances(s.memory, s.options.rtol, s.options.atol), "CVodeSStolerances");
+    Check(CVodeSetMaxStep(s.memory, s.options.max_step), "CVodeSetMaxStep");
+    Check(CVodeSetMaxNumSteps(s.memory, s.options.max_steps_per_call), "CVodeSetMaxNumSteps");
+    if (s.options.method == CvodeMethod::kAdams) {
+      s.nonlinear = SUNNonlinSol_FixedPoint(s.y, 0, s.context);
+      Check(CVodeSetNonlinearSolver(s.memory, s.nonlinear), "CVodeSetNonlinearSolver");
+    } else {
+      s.matrix = SUNDenseMatrix(s.n, s.n, s.context);
+      s.linear = SUNLinSol_Dense(s.y, s.matrix, s.context);
+      Check(CVodeSetLinearSolver(s.memory, s.linear, s.matrix), "CVodeSetLinearSolver");
+    }
+    Check(CVodeRootInit(s.memory, s.guards, &Impl::Guards), "CVodeRootInit");
+    Check(CVodeSetNoInactiveRootWarn(s.memory), "CVodeSetNoInactiveRootWarn");
+    s.initialised = true;
+  } else {
+    Accumulate();
+    Check(CVodeReInit(s.memory, t, s.y), "CVodeReInit");
+    s.totals.restarts += 1;
+  }
+}
+
+void CvodeIntegrator::Restart(double t, const double* y, const GuardDirections& directions,
+                              double t_stop) {
+  Restart(t, y);
+  SetGuardDirections(directions);
+  SetStopTime(t_stop);
+}
+
+void CvodeIntegrator::Accumulate() {
+  Impl& s = *impl_;
+  const SolverStats c = s.Current();
+  s.totals.steps += c.steps;
+  s.totals.rhs_evals += c.rhs_evals;
+  s.totals.root_evals += c.root_evals;
+  s.totals.error_test_failures += c.error_test_failures;
+  s.totals.nonlinear_failures += c.nonlinear_failures;
+}
+
+SolverStats CvodeIntegrator::Stats() const {
+  SolverStats s = impl_->totals;
+  const SolverStats c = impl_->Current();
+  s.steps += c.steps;
+  s.rhs_evals += c.rhs_evals;
+  s.root_evals += c.root_evals;
+  s.error_test_failures += c.error_test_failures;
+  s.nonlinear_failures += c.nonlinear_failures;
+  return s;
+}
+
+void CvodeIntegrator::SetGuardDirections(const std::vector<int>& directions) {
+  std::vector<int> d = directions;
+  Check(CVodeSetRootDirection(impl_->memory, d.data()), "CVodeSetRootDirection");
+}
+
+void CvodeIntegrator::SetStopTime(double t_stop) {
+  Check(CVodeSetStopTime(impl_->memory, t_stop), "CVodeSetStopTime");
+}
+
+CvodeIntegrator::StepStatus CvodeIntegrator::Step(double* t, double* y) {
+  Impl& s = *impl_;
+  sunrealtype t_out = 0.0;
+  // In one-step mode tout only gives the direction; the stop time bounds the step.
+  const int flag = CVode(s.memory, *t + 1e6, s.y, &t_out, CV_ONE_STEP);
+  const double* data = N_VGetArrayPointer(s.y);
+  if (flag < 0) {
+    char* name = CVodeGetReturnFlagName(flag);
+    error_ = std::string("CVODE: ") + (name ? name : "?") + (s.last_message.empty() ? "" : " (" + s.last_message + ")");
+    std::free(name);
+    return StepStatus::kFailed;
+  }
+  *t = t_out;
+  for (int i = 0; i < s.n; ++i) y[i] = data[i];
+  if (flag == CV_ROOT_RETURN) return StepStatus::kRoot;
+  if (flag == CV_TSTOP_RETURN) return StepStatus::kReachedStop;
+  return StepStatus::kStepped;
+}
+
+void CvodeIntegrator::Interpolate(double t, double* y) const {
+  Impl& s = *impl_;
+  Check(CVodeGetDky(s.memory, t, 0, s.scratch), "CVodeGetDky");
+  const double* data = N_VGetArrayPointer(s.scratch);
+  for (int i = 0; i < s.n; ++i) y[i] = data[i];
+}
+
+std::vector<int> CvodeIntegrator::FiredGuards() const {
+  std::vector<int> info(impl_->guards, 0);
+  CVodeGetRootInfo(impl_->memory, info.data());
+  return info;
+}
+
+}  // namespace stepsynth

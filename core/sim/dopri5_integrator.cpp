@@ -1,0 +1,284 @@
+#include "core/sim/dopri5_integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+namespace stepsynth {
+namespace {
+
+// Dormand-Prince 5(4) tableau (Hairer's DOPRI5).
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
+constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784,
+                 a76 = 11.0 / 84;
+// Difference of the 5th- and 4th-order weights: the local error estimate.
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                 e6 = 22.0 / 525, e7 = -1.0 / 40;
+// Continuous extension (CONTD5).
+constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
+                 d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
+                 d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+
+// Step-size controller (Hairer's PI controller and its default constants).
+constexpr double kSafety = 0.9, kBeta = 0.04, kExpo1 = 0.2 - kBeta * 0.75;
+constexpr double kShrinkMax = 5.0;   // h_new >= h / 5
+constexpr double kGrowMax = 10.0;    // h_new <= 10 h
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+}  // namespace
+
+Dopri5Integrator::Dopri5Integrator(int state_size, int guard_count, OdeSystem* system,
+                                   const Dopri5Options& options)
+    : n_(state_size), guards_(guard_count), system_(system), options_(options),
+      y_(state_size), y_trial_(state_size), y_stage_(state_size), y_root_(state_size),
+      g_old_(guard_count), g_new_(guard_count), g_mid_(guard_count), g_lo_(guard_count),
+      directions_(guard_count, 0), fired_(guard_count, 0) {
+  for (auto& k : k_) k.assign(state_size, 0.0);
+  for (auto& d : dense_) d.assign(state_size, 0.0);
+}
+
+int Dopri5Integrator::EvaluateGuards(double t, const double* y, std::vector<double>& g) {
+  ++stats_.root_evals;
+  return system_->Guards(t, y, g.data());
+}
+
+void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections& directions,
+                               double t_stop) {
+  t_ = t_old_ = t;
+  h_old_ = 0.0;
+  std::copy(y, y + n_, y_.begin());
+  directions_ = directions;
+  t_stop_ = t_stop;
+  std::fill(fired_.begin(), fired_.end(), 0);
+  if (started_) ++stats_.restarts;
+  started_ = true;
+  ++stats_.rhs_evals;
+  if (system_->Rhs(t_, y_.data(), k_[0].data()) != 0) {
+    error_ = fmt::format("DOPRI5: the right-hand side fails at the restart, t = {:.9g} s", t);
+    h_ = -1.0;  // Step reports the failure
+    return;
+  }
+  EvaluateGuards(t_, y_.data(), g_old_);
+  h_ = InitialStep();
+}
+
+double Dopri5Integrator::InitialStep() {
+  const std::vector<double>& f0 = k_[0];
+  double dnf = 0.0, dny = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const double sk = options_.atol + options_.rtol * std::abs(y_[i]);
+    dnf += (f0[i] / sk) * (f0[i] / sk);
+    dny += (y_[i] / sk) * (y_[i] / sk);
+  }
+  double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : 0.01 * std::sqrt(dny / dnf);
+  h = std::min(h, options_.max_step);
+  for (int i = 0; i < n_; ++i) y_stage_[i] = y_[i] + h * f0[i];
+  std::vector<double>& f1 = k_[1];
+  ++stats_.rhs_evals;
+  if (system_->Rhs(t_ + h, y_stage_.data(), f1.data()) != 0) return h * 0.01;
+  double der2 = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const double sk = options_.atol + options_.rtol * std::abs(y_[i]);
+    der2 += ((f1[i] - f0[i]) / sk) * ((f1[i] - f0[i]) / sk);
+  }
+  der2 = std::sqrt(der2) / h;
+  const double der12 = std::max(der2, std::sqrt(dnf));
+  const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
+  return std::min({100.0 * h, h1, options_.max_step});
+}
+
+double Dopri5Integrator::TrialStep(double h, int* rhs_flag) {
+  const double* y = y_.data();
+  double* ys = y_stage_.data();
+  const double *k1 = k_[0].data();
+  double *k2 = k_[1].data(), *k3 = k_[2].data(), *k4 = k_[3].data(), *k5 = k_[4].data(),
+         *k6 = k_[5].data(), *k7 = k_[6].data();
+  auto rhs = [&](double t, const double* yy, double* k) {
+    ++stats_.rhs_evals;
+    *rhs_flag = system_->Rhs(t, yy, k);
+    return *rhs_flag == 0;
+  };
+  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * a21 * k1[i];
+  if (!rhs(t_ + c2 * h, ys, k2)) return -1.0;
+  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
+  if (!rhs(t_ + c3 * h, ys, k3)) return -1.0;
+  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+  if (!rhs(t_ + c4 * h, ys, k4)) return -1.0;
+  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+  if (!rhs(t_ + c5 * h, ys, k5)) return -1.0;
+  for (int i = 0; i < n_; ++i)
+    ys[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
+  if (!rhs(t_ + h, ys, k6)) return -1.0;
+  double* y1 = y_trial_.data();
+  for (int i = 0; i < n_; ++i)
+    y1[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
+  if (!rhs(t_ + h, y1, k7)) return -1.0;
+  double err = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
+    const double sk = options_.atol + options_.rtol * std::max(std::abs(y[i]), std::abs(y1[i]));
+    err += (e / sk) * (e / sk);
+  }
+  return std::sqrt(err / n_);
+}
+
+void Dopri5Integrator::BuildDenseOutput(double h) {
+  const auto &k1 = k_[0], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5], &k7 = k_[6];
+  for (int i = 0; i < n_; ++i) {
+    const double ydiff = y_trial_[i] - y_[i];
+    const double bspl = h * k1[i] - ydiff;
+    dense_[0][i] = y_[i];
+    dense_[1][i] = ydiff;
+    dense_[2][i] = bspl;
+    dense_[3][i] = ydiff - h * k7[i] - bspl;
+    dense_[4][i] = h * (d1 * k1[i] + d3 * k3[i] + d4 * k4[i] + d5 * k5[i] + d6 * k6[i] + d7 * k7[i]);
+  }
+}
+
+void Dopri5Integrator::Interpolate(double t, double* y) const {
+  const double s = h_old_ > 0.0 ? (t - t_old_) / h_old_ : 1.0;
+  const double s1 = 1.0 - s;
+  for (int i = 0; i < n_; ++i)
+    y[i] = dense_[0][i] +
+           s * (dense_[1][i] + s1 * (dense_[2][i] + s * (dense_[3][i] + s1 * dense_[4][i])));
+}
+
+bool Dopri5Integrator::Counted(int i, double a, double b) const {
+  if (a == 0.0) return false;  // sitting at its zero: fired already (or starts there)
+  const bool up = a < 0.0 && b >= 0.0;
+  const bool down = a > 0.0 && b <= 0.0;
+  return (up && directions_[i] >= 0) || (down && directions_[i] <= 0);
+}
+
+bool Dopri5Integrator::LocateRoot(double* t_root) {
+  std::fill(fired_.begin(), fired_.end(), 0);
+  auto any_counted = [&](const std::vector<double>& lo, const std::vector<double>& hi) {
+    for (int i = 0; i < guards_; ++i)
+      if (Counted(i, lo[i], hi[i])) return true;
+    return false;
+  };
+  if (!any_counted(g_old_, g_new_)) return false;
+  // Illinois on the dense output, bracketing the earliest counted root of all
+  // guards at once (CVODE's cvRootfind): the secant point of the guard whose
+  // root looks earliest, the weight of an endpoint kept twice halved.
+  double t_lo = t_old_, t_hi = t_;
+  g_lo_ = g_old_;
+  std::vector<double>& g_hi = g_new_;
+  const double ttol = 100.0 * kEps * (std::abs(t_hi) + std::abs(h_old_));
+  double alpha = 1.0;
+  int side = 0, side_prev = -1, clamps = 0;
+  for (int iteration = 0; iteration < 200 && t_hi - t_lo > ttol; ++iteration) {
+    if (side == side_prev) alpha = side == 2 ? alpha * 2.0 : alpha * 0.5;
+    else alpha = 1.0;
+    int imax = -1;
+    double best = -1.0;
+    for (int i = 0; i < guards_; ++i) {
+      if (!Counted(i, g_lo_[i], g_hi[i])) continue;
+      const double denom = std::abs(g_hi[i] - alpha * g_lo_[i]);
+      const double ratio = denom > 0.0 ? std::abs(g_hi[i]) / denom : 0.0;
+      if (ratio > best) best = ratio, imax = i;
+    }
+    double t_mid = t_hi - (t_hi - t_lo) * g_hi[imax] / (g_hi[imax] - alpha * g_lo_[imax]);
+    // A secant point within ttol / 2 of an end moves to ttol / 2 from it: if
+    // the root is there, the bracket is then below ttol at once. Two such
+    // moves in a row without closing the bracket: bisect.
+    const double width = t_hi - t_lo;
+    const bool near_lo = !(t_mid - t_lo >= 0.5 * ttol), near_hi = !(t_hi - t_mid >= 0.5 * ttol);
+    clamps = (near_lo || near_hi) ? clamps + 1 : 0;
+    if (clamps > 2) t_mid = t_lo + 0.5 * width;
+    else if (near_lo) t_mid = t_lo + 0.5 * ttol;
+    else if (near_hi) t_mid = t_hi - 0.5 * ttol;
+    Interpolate(t_mid, y_root_.data());
+    EvaluateGuards(t_mid, y_root_.data(), g_mid_);
+    side_prev = side;
+    if (any_counted(g_lo_, g_mid_)) {
+      t_hi = t_mid, g_hi.swap(g_mid_), side = 1;
+    } else {
+      t_lo = t_mid, g_lo_.swap(g_mid_), side = 2;
+    }
+  }
+  for (int i = 0; i < guards_; ++i)
+    if (Counted(i, g_lo_[i], g_hi[i])) fired_[i] = g_hi[i] >= g_lo_[i] ? 1 : -1;
+  *t_root = t_hi;
+  if (t_hi == t_) y_root_ = y_trial_;
+  else Interpolate(t_hi, y_root_.data());
+  return true;
+}
+
+StepStatus Dopri5Integrator::Step(double* t, double* y) {
+  if (h_ < 0.0) return StepStatus::kFailed;  // the restart failed
+  double h = std::min(h_, options_.max_step);
+  bool rejected_before = false;
+  for (;;) {
+    // Stretch a step by up to 1 % onto the stop rather than leave a sliver,
+    // but never beyond max_step.
+    const bool reaches_stop = t_ + 1.01 * h >= t_stop_ && t_stop_ - t_ <= options_.max_step;
+    if (reaches_stop) h = t_stop_ - t_;
+    if (h <= 16.0 * kEps * std::max(1.0, std::abs(t_))) {
+      error_ = fmt::format("DOPRI5: step size {:.3g} s too small at t = {:.9g} s", h, t_);
+      return StepStatus::kFailed;
+    }
+    int rhs_flag = 0;
+    const double err = TrialStep(h, &rhs_flag);
+    if (rhs_flag < 0) {
+      error_ = fmt::format("DOPRI5: the right-hand side failed at t = {:.9g} s", t_);
+      return StepStatus::kFailed;
+    }
+    if (rhs_flag > 0 || !(err <= 1.0)) {  // a recoverable rhs failure or a too-large error
+      ++(rhs_flag > 0 ? stats_.nonlinear_failures : stats_.error_test_failures);
+      const double fac = rhs_flag > 0 ? kShrinkMax : std::min(kShrinkMax, std::pow(err, kExpo1) / kSafety);
+      h /= std::isfinite(fac) ? fac : kShrinkMax;
+      rejected_before = true;
+      continue;
+    }
+    ++stats_.steps;
+    // Next step from the PI controller; no growth right after a rejection.
+    const double err_c = std::max(err, 1e-16);
+    double fac = std::pow(err_c, kExpo1) / std::pow(error_old_, kBeta) / kSafety;
+    fac = std::clamp(fac, 1.0 / kGrowMax, kShrinkMax);
+    double h_next = h / fac;
+    if (rejected_before) h_next = std::min(h_next, h);
+    error_old_ = std::max(err, 1e-4);
+    BuildDenseOutput(h);
+    t_old_ = t_, h_old_ = h;
+    t_ = reaches_stop ? t_stop_ : t_ + h;
+    if (h_next > 0.0) h_ = h_next;
+    if (EvaluateGuards(t_, y_trial_.data(), g_new_) != 0) {
+      error_ = fmt::format("DOPRI5: the guards failed at t = {:.9g} s", t_);
+      return StepStatus::kFailed;
+    }
+    double t_root = t_;
+    if (LocateRoot(&t_root)) {
+      // Continue from the root: f and the guards there, fired ones held at zero.
+      t_ = t_root;
+      y_ = y_root_;
+      ++stats_.rhs_evals;
+      if (system_->Rhs(t_, y_.data(), k_[0].data()) != 0) {
+        error_ = fmt::format("DOPRI5: the right-hand side fails at the root, t = {:.9g} s", t_);
+        return StepStatus::kFailed;
+      }
+      g_old_ = g_new_;
+      for (int i = 0; i < guards_; ++i)
+        if (fired_[i]) g_old_[i] = 0.0;
+      *t = t_;
+      std::copy(y_.begin(), y_.end(), y);
+      return StepStatus::kRoot;
+    }
+    y_.swap(y_trial_);
+    k_[0].swap(k_[6]);  // FSAL: f(t_new, y_new) is the next step's first stage
+    g_old_.swap(g_new_);
+    *t = t_;
+    std::copy(y_.begin(), y_.end(), y);
+    return reaches_stop ? StepStatus::kReachedStop : StepStatus::kStepped;
+  }
+}
+
+}  // namespace stepsynth

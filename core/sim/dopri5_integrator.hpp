@@ -1,0 +1,72 @@
+// Dormand-Prince 5(4) with its standard 4th-order continuous extension
+// (Hairer, Norsett & Wanner, "Solving ODEs I", DOPRI5 / CONTD5) behind the
+// Integrator interface: an explicit embedded Runge-Kutta pair for small,
+// non-stiff states such as the rigid model's 10 entries. Guard roots are
+// located on the dense output of each accepted step by the Illinois method
+// over all counted sign changes at once (CVODE's rootfinding scheme), with
+// CVODE's direction filtering: a guard that fired sits at zero and is not
+// reported again until it has moved away.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/sim/integrator.hpp"
+
+namespace stepsynth {
+
+struct Dopri5Options {
+  double rtol = 1e-8;      ///< relative tolerance (per component, mixed with atol)
+  double atol = 1e-10;     ///< absolute tolerance, SI units of each state
+  double max_step = 0.05;  ///< s, largest step
+};
+
+class Dopri5Integrator final : public Integrator {
+ public:
+  /// The system must outlive the integrator. All storage is allocated here,
+  /// none per step or per restart.
+  Dopri5Integrator(int state_size, int guard_count, OdeSystem* system, const Dopri5Options& options);
+
+  void Restart(double t, const double* y, const GuardDirections& directions, double t_stop) override;
+  StepStatus Step(double* t, double* y) override;
+  /// The continuous extension of the last accepted step (4th order).
+  void Interpolate(double t, double* y) const override;
+  std::vector<int> FiredGuards() const override { return fired_; }
+  const std::string& error() const override { return error_; }
+  SolverStats Stats() const override { return stats_; }
+
+ private:
+  /// Hairer's starting-step heuristic from f(t0, y0) (one extra rhs).
+  double InitialStep();
+  /// One trial step of size h from (t_, y_) into y_trial_; returns the scaled
+  /// error norm (<= 1 accepts), or a negative value if the rhs failed.
+  double TrialStep(double h, int* rhs_flag);
+  /// Fills the dense-output coefficients of the step just accepted.
+  void BuildDenseOutput(double h);
+  int EvaluateGuards(double t, const double* y, std::vector<double>& g);
+  /// True if guard i changes sign from a to b in a direction it counts.
+  bool Counted(int i, double a, double b) const;
+  /// The earliest counted root in (t_old_, t_new_]: writes its time to *t_root
+  /// and its state into y_root_, fills fired_; false if there is none.
+  bool LocateRoot(double* t_root);
+
+  int n_, guards_;
+  OdeSystem* system_;
+  Dopri5Options options_;
+  double t_ = 0.0, t_stop_ = 0.0;
+  double h_ = 0.0;              ///< proposed next step (0: none yet)
+  double t_old_ = 0.0, h_old_ = 0.0;  ///< the last accepted step (dense output)
+  std::vector<double> y_, y_trial_, y_stage_, y_root_;
+  std::array<std::vector<double>, 7> k_;      ///< stage derivatives; k_[0] = f(t_, y_) (FSAL)
+  std::array<std::vector<double>, 5> dense_;  ///< continuous-extension coefficients
+  std::vector<double> g_old_, g_new_, g_mid_, g_lo_;
+  GuardDirections directions_;
+  std::vector<int> fired_;
+  double error_old_ = 1e-4;     ///< previous accepted error norm (step-size controller)
+  std::string error_;
+  SolverStats stats_;
+  bool started_ = false;
+};
+
+}  // namespace stepsynth

@@ -1,0 +1,54 @@
+// The one interface the event loop (event_loop.hpp) drives: restart at a
+// state, step to the next stop or guard root, dense output inside the last
+// step, which guards fired, counters. CVODE (cvode_integrator.hpp) and
+// fixed-step Euler (euler_integrator.hpp) implement it; another method is one
+// more class.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/sim/result.hpp"
+
+namespace stepsynth {
+
+/// The system an integrator integrates: dy/dt = f(t, y) and the guard
+/// functions g(t, y) whose sign changes are events. Implementations must not
+/// throw: return 0 on success, > 0 for a recoverable failure (the integrator
+/// may retry a smaller step), < 0 to abort.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int Rhs(double t, const double* y, double* ydot) = 0;
+  virtual int Guards(double t, const double* y, double* g) = 0;
+};
+
+/// Which sign changes of a guard count: +1 increasing only, -1 decreasing
+/// only, 0 both.
+using GuardDirections = std::vector<int>;
+
+enum class StepStatus {
+  kStepped,      ///< an ordinary step
+  kRoot,         ///< stopped at a guard root (FiredGuards says which)
+  kReachedStop,  ///< stopped exactly at the stop time
+  kFailed,       ///< error() says why
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  /// (Re)starts at (t, y) with these guard directions; no step goes past t_stop.
+  virtual void Restart(double t, const double* y, const GuardDirections& directions, double t_stop) = 0;
+  /// One step from the current (t, y); writes the new (t, y).
+  virtual StepStatus Step(double* t, double* y) = 0;
+  /// The solution at t inside the last step (dense output).
+  virtual void Interpolate(double t, double* y) const = 0;
+  /// After kRoot: per guard +1 (increasing crossing), -1 (decreasing), 0 (not fired).
+  virtual std::vector<int> FiredGuards() const = 0;
+  /// The message of the last kFailed.
+  virtual const std::string& error() const = 0;
+  /// Totals since construction, summed over restarts.
+  virtual SolverStats Stats() const = 0;
+};
+
+}  // namespace stepsynth

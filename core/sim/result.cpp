@@ -1,0 +1,222 @@
+// Outcome names and the human-readable reports of a Result.
+#include "core/sim/result.hpp"
+
+#include <cmath>
+#include <iterator>
+#include <numbers>
+#include <string_view>
+
+#include <fmt/format.h>
+
+namespace stepsynth {
+
+const char* ToString(Outcome o) {
+  switch (o) {
+    case Outcome::kClimbed: return "climbed";
+    case Outcome::kFlippedBackward: return "flipped_backward";
+    case Outcome::kFlippedForward: return "flipped_forward";
+    case Outcome::kFrontBlocked: return "front_blocked";
+    case Outcome::kRearBlocked: return "rear_blocked";
+    case Outcome::kStalled: return "stalled";
+    case Outcome::kFellBack: return "fell_back";
+    case Outcome::kAirborne: return "airborne";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kSolverFailure: return "solver_failure";
+  }
+  return "unknown";
+}
+
+bool IsSuccess(Outcome o) { return o == Outcome::kClimbed; }
+
+const char* ToString(EventKind kind) {
+  switch (kind) {
+    case EventKind::kLiftoff: return "liftoff";
+    case EventKind::kTouchdown: return "touchdown";
+    case EventKind::kLandingGround: return "landing_ground";
+    case EventKind::kLandingTop: return "landing_top";
+    case EventKind::kBlocked: return "blocked";
+    case EventKind::kOverRiser: return "over_riser";
+    case EventKind::kOffEdge: return "off_edge";
+    case EventKind::kSkidStart: return "skid_start";
+    case EventKind::kSkidEnd: return "skid_end";
+    case EventKind::kStopImpact: return "stop_impact";
+    case EventKind::kSliderRelease: return "slider_release";
+    case EventKind::kBrakeHold: return "brake_hold";
+    case EventKind::kBrakeRelease: return "brake_release";
+    case EventKind::kTipLimit: return "tip_limit";
+    case EventKind::kNoseLimit: return "nose_limit";
+    case EventKind::kInitialContact: return "initial_contact";
+    case EventKind::kInconsistentContact: return "inconsistent_contact";
+    case EventKind::kPopUpStart: return "pop_up_start";
+    case EventKind::kPopUpComplete: return "pop_up_complete";
+    case EventKind::kLandingCorner: return "landing_corner";
+    case EventKind::kLandingFace: return "landing_face";
+    case EventKind::kRolledOver: return "rolled_over";
+    case EventKind::kFaceToCorner: return "face_to_corner";
+    case EventKind::kStoppedOnStep: return "stopped_on_step";
+    case EventKind::kFellOffCorner: return "fell_off_corner";
+    case EventKind::kStepSlideStart: return "step_slide_start";
+    case EventKind::kStepSlideEnd: return "step_slide_end";
+  }
+  return "unknown";
+}
+
+const char* ToString(Side side) {
+  switch (side) {
+    case Side::kNone: return "";
+    case Side::kRear: return "rear";
+    case Side::kFront: return "front";
+  }
+  return "";
+}
+
+std::string ToString(const Event& event) {
+  if (event.side == Side::kNone) return ToString(event.kind);
+  return fmt::format("{}_{}", ToString(event.side), ToString(event.kind));
+}
+
+const char* ToString(WarningKind kind) {
+  switch (kind) {
+    case WarningKind::kInconsistentImpact: return "inconsistent_impact";
+    case WarningKind::kNoConsistentContactSet: return "no_consistent_contact_set";
+    case WarningKind::kFrictionCapped: return "friction_capped";
+    case WarningKind::kZenoStop: return "zeno_stop";
+    case WarningKind::kEventLimit: return "event_limit";
+    case WarningKind::kBudgetExhausted: return "budget_exhausted";
+  }
+  return "unknown";
+}
+
+void Result::AddWarning(WarningKind kind, double t_s, std::string text) {
+  for (Warning& w : warnings) {
+    if (w.kind == kind) {
+      ++w.count;
+      return;
+    }
+  }
+  warnings.push_back(Warning{kind, 1, t_s, std::move(text)});
+}
+
+long Result::WarningCount(WarningKind kind) const {
+  for (const Warning& w : warnings)
+    if (w.kind == kind) return w.count;
+  return 0;
+}
+
+void Result::Fail(std::string why) {
+  outcome = Outcome::kSolverFailure;
+  message = std::move(why);
+  margins_known = false;
+}
+
+namespace {
+
+constexpr double kMmPerM = 1000.0;
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+using Buffer = fmt::memory_buffer;
+
+/// "OK" for a margin >= 0, "VIOLATED" below, "n/a" when it is not a number,
+/// "unknown" when the run failed (its margins say nothing).
+std::string_view Flag(double margin, bool known) {
+  if (!known) return "unknown";
+  if (std::isnan(margin)) return "n/a";
+  return margin >= 0.0 ? "OK" : "VIOLATED";
+}
+
+void MarginLine(Buffer& out, std::string_view name, double value, double scale,
+                std::string_view unit, bool known) {
+  if (!known) {
+    fmt::format_to(std::back_inserter(out), "  {:<16} {:>10} {:<3} {}\n", name, "-", unit,
+                   Flag(value, known));
+    return;
+  }
+  fmt::format_to(std::back_inserter(out), "  {:<16} {:>+10.3f} {:<3} {}\n", name, value * scale,
+                 unit, Flag(value, known));
+}
+
+void AppendWarnings(Buffer& out, const Result& r) {
+  auto it = std::back_inserter(out);
+  if (r.warnings.empty()) return;
+  fmt::format_to(it, "warnings:\n");
+  for (const Warning& w : r.warnings) {
+    fmt::format_to(it, "  {} x{} (first at t = {:.4f} s): {}\n", ToString(w.kind), w.count,
+                   w.first_time_s, w.message);
+  }
+}
+
+void AppendBrief(Buffer& out, const Result& r) {
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, "outcome: {} ({})\n", ToString(r.outcome),
+                 IsSuccess(r.outcome) ? "success" : "failure");
+  if (!r.message.empty()) fmt::format_to(it, "message: {}\n", r.message);
+  fmt::format_to(it, "end time: {:.4f} s, {} events, {} samples\n", r.end_time_s,
+                 r.events.size(), r.trajectory.size());
+  if (r.rest_time_s) fmt::format_to(it, "at rest on the top from: {:.4f} s\n", *r.rest_time_s);
+
+  const Margins& m = r.margins;
+  out.append(std::string_view(r.margins_known ? "margins (negative = violated):\n"
+                                               : "margins (unknown: the run failed):\n"));
+  MarginLine(out, "climb_margin", m.climb_margin_m, kMmPerM, "mm", r.margins_known);
+  MarginLine(out, "front_clearance", m.front_clearance_m, kMmPerM, "mm", r.margins_known);
+  MarginLine(out, "rear_clearance", m.rear_clearance_m, kMmPerM, "mm", r.margins_known);
+  MarginLine(out, "tip_margin", m.tip_margin_rad, kDegPerRad, "deg", r.margins_known);
+  MarginLine(out, "nose_margin", m.nose_margin_rad, kDegPerRad, "deg", r.margins_known);
+  MarginLine(out, "travel_margin", m.travel_margin_m, kMmPerM, "mm", r.margins_known);
+  MarginLine(out, "traction_margin", m.traction_margin, 1.0, "", r.margins_known);
+
+  const Peaks& p = r.peaks;
+  fmt::format_to(it,
+                 "peaks: theta {:+.2f} deg at {:.3f} s / {:+.2f} deg at {:.3f} s, "
+                 "delta {:+.2f} .. {:+.2f} mm, friction required {:.3f}\n",
+                 p.theta_max_rad * kDegPerRad, p.theta_max_time_s, p.theta_min_rad * kDegPerRad,
+                 p.theta_min_time_s, p.delta_min_m * kMmPerM, p.delta_max_m * kMmPerM,
+                 p.friction_required_max);
+
+  const SolverStats& s = r.solver;
+  fmt::format_to(it,
+                 "solver: {} steps, {} rhs evals, {} root evals, {} restarts, "
+                 "{} error-test failures, {} nonlinear failures\n",
+                 s.steps, s.rhs_evals, s.root_evals, s.restarts, s.error_test_failures,
+                 s.nonlinear_failures);
+  AppendWarnings(out, r);
+}
+
+}  // namespace
+
+std::string Result::BriefReport() const {
+  Buffer out;
+  AppendBrief(out, *this);
+  return fmt::to_string(out);
+}
+
+std::string Result::FullReport() const {
+  Buffer out;
+  AppendBrief(out, *this);
+  auto it = std::back_inserter(out);
+
+  fmt::format_to(it, "\nevents:\n");
+  if (events.empty()) {
+    fmt::format_to(it, "  (none)\n");
+  } else {
+    fmt::format_to(it, "  {:>10}  {:<24} {:<40} {:>14}\n", "t [s]", "kind", "from -> to",
+                   "energy loss [J]");
+    for (const Event& e : events) {
+      fmt::format_to(it, "  {:>10.5f}  {:<24} {:<40} {:>14.6g}\n", e.t_s, ToString(e),
+                     fmt::format("{} -> {}", e.from.Name(), e.to.Name()), e.energy_loss_j);
+    }
+  }
+
+  const Peaks& p = peaks;
+  fmt::format_to(it, "\npeaks:\n");
+  fmt::format_to(it, "  {:<22} {:>+12.4f} deg ({:+.6g} rad) at t = {:.5f} s\n", "theta_max",
+                 p.theta_max_rad * kDegPerRad, p.theta_max_rad, p.theta_max_time_s);
+  fmt::format_to(it, "  {:<22} {:>+12.4f} deg ({:+.6g} rad) at t = {:.5f} s\n", "theta_min",
+                 p.theta_min_rad * kDegPerRad, p.theta_min_rad, p.theta_min_time_s);
+  fmt::format_to(it, "  {:<22} {:>+12.4f} mm\n", "delta_max", p.delta_max_m * kMmPerM);
+  fmt::format_to(it, "  {:<22} {:>+12.4f} mm\n", "delta_min", p.delta_min_m * kMmPerM);
+  fmt::format_to(it, "  {:<22} {:>12.4f}\n", "friction_required_max", p.friction_required_max);
+  return fmt::to_string(out);
+}
+
+}  // namespace stepsynth

@@ -1,0 +1,181 @@
+// What a simulation returns: outcome, event log, margins, peaks, solver
+// statistics, warnings and the sampled trajectory. A plain value; see result_io.hpp for
+// JSON and CSV.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/phase.hpp"
+
+namespace stepsynth {
+
+/// Terminal outcomes of MODEL.md. Every run ends in exactly one.
+enum class Outcome {
+  kClimbed,
+  kFlippedBackward,
+  kFlippedForward,
+  kFrontBlocked,
+  kRearBlocked,
+  kStalled,
+  kFellBack,
+  kAirborne,   ///< lost all contact and did not land within the run (reported, not a crash)
+  kTimeout,
+  kSolverFailure,
+};
+const char* ToString(Outcome o);
+bool IsSuccess(Outcome o);
+
+/// What happened at an event. The text form (ToString(const Event&), e.g.
+/// "front_liftoff") is built only at the JSON/CSV/report edge.
+enum class EventKind {
+  kLiftoff,              ///< a wheel leaves its surface ("<side>_liftoff")
+  kTouchdown,            ///< thesis model: a tire touches again ("<side>_touchdown")
+  kLandingGround,        ///< impact on the ground ("<side>_landing_ground")
+  kLandingTop,           ///< impact on the step top ("<side>_landing_top")
+  kBlocked,              ///< a wheel met the riser or corner ("<side>_blocked")
+  kOverRiser,            ///< a wheel centre crossed the riser line ("<side>_over_riser")
+  kOffEdge,              ///< a wheel rolled back off the top ("<side>_off_edge")
+  kSkidStart,            ///< zero-load skid of a driven wheel begins ("<side>_skid_start")
+  kSkidEnd,              ///< ... and ends ("<side>_skid_end")
+  kStopImpact,           ///< the slider hit an end stop ("<side>_stop_impact")
+  kSliderRelease,        ///< the slider left its stop ("slider_release")
+  kBrakeHold,            ///< the brake holds the driven axle at rest ("brake_hold")
+  kBrakeRelease,         ///< ... released ("brake_release")
+  kTipLimit,             ///< "tip_limit"
+  kNoseLimit,            ///< "nose_limit"
+  kInitialContact,       ///< the start was inconsistent; contacts re-selected ("initial_contact")
+  kInconsistentContact,  ///< no consistent contact set ("inconsistent_contact")
+  kPopUpStart,           ///< thesis model ("pop_up_start")
+  kPopUpComplete,        ///< thesis model ("pop_up_complete")
+  kLandingCorner,        ///< impact on the step's corner ("<side>_landing_corner")
+  kLandingFace,          ///< impact on the riser face that sends the wheel up it ("<side>_landing_face")
+  kRolledOver,           ///< a wheel on the corner rolled onto the top ("<side>_rolled_over")
+  kFaceToCorner,         ///< a wheel on the face reached the corner ("<side>_face_to_corner")
+  kStoppedOnStep,        ///< a wheel on the corner or face came to rest against it ("<side>_stopped_on_step")
+  kFellOffCorner,        ///< a wheel on the corner fell back below its height ("<side>_fell_off_corner")
+  kStepSlideStart,       ///< the wheel on the step starts to slide ("<side>_step_slide_start")
+  kStepSlideEnd,         ///< ... rolls again ("<side>_step_slide_end")
+};
+/// Which wheel (or which end stop, for kStopImpact) an event concerns.
+enum class Side { kNone, kRear, kFront };
+const char* ToString(EventKind kind);
+const char* ToString(Side side);
+
+struct Event {
+  double t_s = 0.0;
+  EventKind kind = EventKind::kLiftoff;
+  Side side = Side::kNone;     ///< the wheel / stop, kNone for events of the whole robot
+  Phase from;                  ///< phase before
+  Phase to;                    ///< phase after
+  double energy_loss_j = 0.0;  ///< mechanical energy removed by the reset (impacts)
+  bool Is(EventKind k, Side s) const { return kind == k && side == s; }
+};
+/// The JSON/CSV/report name, e.g. "front_liftoff", "rear_stop_impact", "tip_limit".
+std::string ToString(const Event& event);
+
+/// Conditions a run met that make its numbers less trustworthy than usual.
+/// Counted per kind; written in the JSON `warnings` array and the text reports.
+enum class WarningKind {
+  kInconsistentImpact,     ///< no consistent impulse: frictional law -> complementarity law; complementarity law -> all touching contacts closed
+  kNoConsistentContactSet, ///< no consistent contact set: the largest admissible kept
+  kFrictionCapped,         ///< drive force at zero load: the friction requirement reported as 100
+  kZenoStop,               ///< a rocking sequence of shrinking impacts ended by closing both contacts
+  kEventLimit,             ///< more than simulation.max_events events (chattering, Zeno)
+  kBudgetExhausted,        ///< simulation.max_steps or simulation.max_wall_time_s ran out
+};
+const char* ToString(WarningKind kind);
+
+struct Warning {
+  WarningKind kind = WarningKind::kInconsistentImpact;
+  long count = 0;            ///< how many times it happened
+  double first_time_s = 0.0; ///< when it first happened
+  std::string message;       ///< the first occurrence, in words
+};
+
+/// Signed, SI, negative when violated (MODEL.md, "Margins").
+struct Margins {
+  double climb_margin_m = 0.0;     ///< min(front_clearance, rear_clearance)
+  double front_clearance_m = 0.0;  ///< least distance front wheel circle to the step corner/riser
+  double rear_clearance_m = 0.0;   ///< same for the rear wheel
+  double tip_margin_rad = 0.0;     ///< tip_limit - theta_max
+  double nose_margin_rad = 0.0;    ///< nose_limit + theta_min
+  double travel_margin_m = 0.0;    ///< rail left before the end stops (negative: see docs)
+  double traction_margin = 0.0;    ///< tire_friction - peak required friction
+};
+
+struct Peaks {
+  double theta_max_rad = 0.0;
+  double theta_max_time_s = 0.0;
+  double theta_min_rad = 0.0;
+  double theta_min_time_s = 0.0;
+  double delta_max_m = 0.0;
+  double delta_min_m = 0.0;
+  double friction_required_max = 0.0;  ///< peak |traction| / load on driven wheels
+};
+
+struct SolverStats {
+  long steps = 0;        ///< internal integrator steps, summed over restarts
+  long rhs_evals = 0;    ///< right-hand-side evaluations (incl. those inside root finding)
+  long root_evals = 0;   ///< root (guard) function evaluations
+  long restarts = 0;     ///< CVodeReInit calls (events and profile knots)
+  long error_test_failures = 0;
+  long nonlinear_failures = 0;
+};
+
+/// One trajectory sample.
+struct Sample {
+  double t_s = 0.0;
+  double x_m = 0.0;            ///< rear axle world x
+  double z_m = 0.0;            ///< rear axle world z
+  double theta_rad = 0.0;
+  double theta_dot_radps = 0.0;
+  double delta_m = 0.0;
+  double delta_dot_mps = 0.0;
+  double speed_mps = 0.0;      ///< rear axle horizontal speed
+  double drive_accel_mps2 = 0.0;  ///< profile a(t)
+  Phase phase;                 ///< written as Phase::Name() ("BOTH_DOWN", ...)
+  double rear_load_n = 0.0;    ///< normal force on the rear wheels (0 when off)
+  double front_load_n = 0.0;
+  double traction_n = 0.0;     ///< total horizontal force of the driven wheels on the ground
+  double friction_required = 0.0;
+  double front_clearance_m = 0.0;  ///< instantaneous clearance to corner/riser
+  double rear_clearance_m = 0.0;
+  double energy_j = 0.0;       ///< total mechanical energy (kinetic + gravity + spring)
+  double drive_work_j = 0.0;   ///< work done by the drive since t = 0
+  double dissipated_j = 0.0;   ///< damper + rail friction + impacts since t = 0
+};
+
+struct Result {
+  Outcome outcome = Outcome::kTimeout;
+  std::string message;         ///< why it ended, in words
+  double end_time_s = 0.0;
+  std::vector<Event> events;
+  Margins margins;
+  /// False when the run failed (solver failure, exhausted budget): the margins
+  /// then say nothing; reports print "unknown" and the JSON writes null.
+  bool margins_known = true;
+  Peaks peaks;
+  SolverStats solver;
+  std::vector<Sample> trajectory;
+  /// `climbed`: the time the robot came to rest on the step top (the start
+  /// of the at-rest interval held for simulation.settle_time).
+  std::optional<double> rest_time_s;
+  std::vector<Warning> warnings;  ///< one entry per kind that occurred, in order of first occurrence
+
+  /// Counts one occurrence of `kind` at t (the message is kept from the first).
+  void AddWarning(WarningKind kind, double t_s, std::string message);
+  /// The count of `kind` (0 if it never occurred).
+  long WarningCount(WarningKind kind) const;
+  /// Ends the result as a failure: outcome kSolverFailure, margins unknown.
+  void Fail(std::string why);
+
+  bool Climbed() const { return outcome == Outcome::kClimbed; }
+  /// One paragraph: outcome, margins, counts.
+  std::string BriefReport() const;
+  /// BriefReport plus every event and peak.
+  std::string FullReport() const;
+};
+
+}  // namespace stepsynth

@@ -1,0 +1,188 @@
+// JSON and CSV forms of a Result (layout documented in result_io.hpp).
+#include "core/sim/result_io.hpp"
+
+#include <cmath>
+#include <iterator>
+#include <string_view>
+
+#include <fmt/format.h>
+
+#include "io/atomic_file.hpp"
+#include "core/scenario/scenario_json.hpp"
+#include "core/version.hpp"
+
+namespace stepsynth {
+
+namespace {
+
+using nlohmann::json;
+
+/// A number, or null when it is not finite (JSON has no NaN or infinity).
+json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json MarginsToJson(const Margins& m, bool known) {
+  if (!known) {
+    json out = json::object();
+    for (const char* key : {"climb_margin", "front_clearance", "rear_clearance", "tip_margin",
+                            "nose_margin", "travel_margin", "traction_margin"})
+      out[key] = nullptr;
+    return out;
+  }
+  return {
+      {"climb_margin", Num(m.climb_margin_m)},
+      {"front_clearance", Num(m.front_clearance_m)},
+      {"rear_clearance", Num(m.rear_clearance_m)},
+      {"tip_margin", Num(m.tip_margin_rad)},
+      {"nose_margin", Num(m.nose_margin_rad)},
+      {"travel_margin", Num(m.travel_margin_m)},
+      {"traction_margin", Num(m.traction_margin)},
+  };
+}
+
+json PeaksToJson(const Peaks& p) {
+  return {
+      {"theta_max", Num(p.theta_max_rad)},
+      {"theta_max_time", Num(p.theta_max_time_s)},
+      {"theta_min", Num(p.theta_min_rad)},
+      {"theta_min_time", Num(p.theta_min_time_s)},
+      {"delta_max", Num(p.delta_max_m)},
+      {"delta_min", Num(p.delta_min_m)},
+      {"friction_required_max", Num(p.friction_required_max)},
+  };
+}
+
+json EventsToJson(const std::vector<Event>& events) {
+  json out = json::array();
+  for (const Event& e : events) {
+    out.push_back({{"t", Num(e.t_s)},
+                   {"kind", ToString(e)},
+                   {"from", e.from.Name()},
+                   {"to", e.to.Name()},
+                   {"energy_loss", Num(e.energy_loss_j)}});
+  }
+  return out;
+}
+
+json WarningsToJson(const std::vector<Warning>& warnings) {
+  json out = json::array();
+  for (const Warning& w : warnings) {
+    out.push_back({{"kind", ToString(w.kind)},
+                   {"count", w.count},
+                   {"first_time", Num(w.first_time_s)},
+                   {"message", w.message}});
+  }
+  return out;
+}
+
+json SolverToJson(const SolverStats& s) {
+  return {
+      {"steps", s.steps},
+      {"rhs_evals", s.rhs_evals},
+      {"root_evals", s.root_evals},
+      {"restarts", s.restarts},
+      {"error_test_failures", s.error_test_failures},
+      {"nonlinear_failures", s.nonlinear_failures},
+  };
+}
+
+/// The numeric columns of a sample, in kTrajectoryColumns order; phase
+/// (index kPhaseColumn) is the one string column and is handled apart.
+constexpr std::size_t kPhaseColumn = 9;
+using NumericField = double Sample::*;
+constexpr std::array<NumericField, kTrajectoryColumns.size()> kFields = {
+    &Sample::t_s,           &Sample::x_m,
+    &Sample::z_m,           &Sample::theta_rad,
+    &Sample::theta_dot_radps, &Sample::delta_m,
+    &Sample::delta_dot_mps, &Sample::speed_mps,
+    &Sample::drive_accel_mps2, nullptr,  // phase
+    &Sample::rear_load_n,   &Sample::front_load_n,
+    &Sample::traction_n,    &Sample::friction_required,
+    &Sample::front_clearance_m, &Sample::rear_clearance_m,
+    &Sample::energy_j,      &Sample::drive_work_j,
+    &Sample::dissipated_j,
+};
+static_assert(kTrajectoryColumns[kPhaseColumn] == "phase");
+
+json TrajectoryToJson(const std::vector<Sample>& samples) {
+  json out = json::object();
+  for (std::size_t c = 0; c < kTrajectoryColumns.size(); ++c) {
+    json column = json::array();
+    for (const Sample& s : samples) {
+      column.push_back(c == kPhaseColumn ? json(s.phase.Name()) : Num(s.*kFields[c]));
+    }
+    out[std::string(kTrajectoryColumns[c])] = std::move(column);
+  }
+  return out;
+}
+
+/// A CSV field: quoted (RFC 4180) only if it holds a comma, quote or newline.
+void AppendCsvText(fmt::memory_buffer& out, std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) {
+    out.append(text);
+    return;
+  }
+  out.push_back('"');
+  for (char ch : text) {
+    if (ch == '"') out.push_back('"');
+    out.push_back(ch);
+  }
+  out.push_back('"');
+}
+
+}  // namespace
+
+nlohmann::json ResultToJson(const Result& result, const Scenario& scenario) {
+  json j;
+  j["stepsynth_version"] = kVersion;
+  j["outcome"] = ToString(result.outcome);
+  j["message"] = result.message;
+  j["end_time"] = Num(result.end_time_s);
+  if (result.rest_time_s) j["rest_time"] = Num(*result.rest_time_s);
+  j["margins"] = MarginsToJson(result.margins, result.margins_known);
+  j["peaks"] = PeaksToJson(result.peaks);
+  j["events"] = EventsToJson(result.events);
+  j["solver"] = SolverToJson(result.solver);
+  j["warnings"] = WarningsToJson(result.warnings);
+  j["scenario"] = ScenarioToJson(scenario);
+  j["trajectory"] = TrajectoryToJson(result.trajectory);
+  return j;
+}
+
+std::string ResultJsonText(const Result& result, const Scenario& scenario) {
+  // dump() would also print a non-finite double as null; Num() already made them null.
+  return ResultToJson(result, scenario).dump(2) + "\n";
+}
+
+std::string TrajectoryCsv(const Result& result) {
+  fmt::memory_buffer out;
+  auto it = std::back_inserter(out);
+  for (std::size_t c = 0; c < kTrajectoryColumns.size(); ++c) {
+    if (c > 0) out.push_back(',');
+    out.append(kTrajectoryColumns[c]);
+  }
+  out.push_back('\n');
+  for (const Sample& s : result.trajectory) {
+    for (std::size_t c = 0; c < kTrajectoryColumns.size(); ++c) {
+      if (c > 0) out.push_back(',');
+      if (c == kPhaseColumn) {
+        AppendCsvText(out, s.phase.Name());
+      } else {
+        // fmt's "{}" is the shortest text that reads back to the same double.
+        fmt::format_to(it, "{}", s.*kFields[c]);
+      }
+    }
+    out.push_back('\n');
+  }
+  return fmt::to_string(out);
+}
+
+void WriteResultJson(const std::filesystem::path& path, const Result& result,
+                     const Scenario& scenario) {
+  WriteFileAtomically(path, ResultJsonText(result, scenario));
+}
+
+void WriteTrajectoryCsv(const std::filesystem::path& path, const Result& result) {
+  WriteFileAtomically(path, TrajectoryCsv(result));
+}
+
+}  // namespace stepsynth

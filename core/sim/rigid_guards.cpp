@@ -1,0 +1,162 @@
+#include "core/sim/rigid_guards.hpp"
+
+#include <algorithm>
+
+#include "core/sim/rigid_run.hpp"
+
+namespace stepsynth {
+namespace {
+
+using G = GuardId;
+constexpr double kOff = kInactiveGuard;
+
+int Decreasing(const Mode&) { return -1; }
+int Increasing(const Mode&) { return +1; }
+int Both(const Mode&) { return 0; }
+/// A load guard: lift-off when the load falls to zero; in that wheel's skid,
+/// the end of the skid when the driven-phase load rises back to zero.
+int LoadDirection(const Mode& m, Skid own) { return m.phase.skid == own ? +1 : -1; }
+int RearLoadDirection(const Mode& m) { return LoadDirection(m, Skid::kRear); }
+int FrontLoadDirection(const Mode& m) { return LoadDirection(m, Skid::kFront); }
+
+Skid SkidOf(int w) { return w == kRearWheel ? Skid::kRear : Skid::kFront; }
+double LoadOf(const Dynamics& d, int w) { return w == kRearWheel ? d.rear_load : d.front_load; }
+
+double Load(const GuardContext& c, int w) {
+  const Phase& ph = c.state.mode.phase;
+  if (ph.skid == SkidOf(w)) return LoadOf(c.driven, w);
+  if (SurfaceOf(ph, w) != Surface::kNone && c.has_dynamics) return LoadOf(c.dynamics, w);
+  return kOff;
+}
+double SkidLift(const GuardContext& c, int) {
+  const Skid s = c.state.mode.phase.skid;
+  if (s == Skid::kNone) return kOff;
+  return s == Skid::kRear ? c.lifted.rear_vertical_accel : c.lifted.front_vertical_accel;
+}
+double StopRelease(const GuardContext& c, int) {
+  const SliderState s = c.state.mode.phase.slider;
+  if (s == SliderState::kAtRearStop) return -c.dynamics.stop_force;
+  if (s == SliderState::kAtFrontStop) return c.dynamics.stop_force;
+  return kOff;
+}
+bool SliderFree(const GuardContext& c) { return c.state.mode.phase.slider == SliderState::kFree; }
+double RearStopHit(const GuardContext& c, int) {
+  return SliderFree(c) ? c.model.delta_rear_stop - c.y[kIdelta] : kOff;
+}
+double FrontStopHit(const GuardContext& c, int) {
+  return SliderFree(c) ? c.y[kIdelta] - c.model.delta_front_stop : kOff;
+}
+double DeltaExtremum(const GuardContext& c, int) { return SliderFree(c) ? c.y[kIdeltaDot] : kOff; }
+double ThetaExtremum(const GuardContext& c, int) {
+  return c.state.mode.phase.ContactCount() < 2 ? c.y[kIthetaDot] : kOff;
+}
+double Ground(const GuardContext& c, int w) {
+  return SurfaceOf(c.state.mode.phase, w) == Surface::kNone ? c.Wheel(w).z - c.model.wheel_radius : kOff;
+}
+double StepContact(const GuardContext& c, int w) {
+  const WheelKinematics& k = c.Wheel(w);
+  const Surface s = SurfaceOf(c.state.mode.phase, w);
+  const bool applies = c.model.step.HasStep() && s != Surface::kTop && s != Surface::kCorner && s != Surface::kFace;
+  return applies ? c.model.step.GapToStep(k.x, k.z) : kOff;
+}
+/// The ON_CORNER guards: the wheel on the step (the table's `wheel` is unused).
+template <CornerGuard G>
+double StepGuard(const GuardContext& c, int) { return c.step.value[G]; }
+template <CornerGuard G>
+int StepDirection(const Mode&) { return CornerGuardValues::kDirection[G]; }
+double Edge(const GuardContext& c, int w) {
+  const bool applies = c.model.step.HasStep() && SurfaceOf(c.state.mode.phase, w) == Surface::kTop;
+  return applies ? c.Wheel(w).x - c.model.step.riser_x_m : kOff;
+}
+bool BeforeRiser(const GuardContext& c, int w) {
+  return c.model.step.HasStep() && c.Wheel(w).x < c.model.step.riser_x_m;
+}
+double ClearanceMin(const GuardContext& c, int w) {
+  const WheelKinematics& k = c.Wheel(w);
+  return BeforeRiser(c, w) ? c.model.step.ClearanceRate(k.x, k.z, k.vx, k.vz) : kOff;
+}
+double Cross(const GuardContext& c, int w) {
+  return BeforeRiser(c, w) ? c.Wheel(w).x - c.model.step.riser_x_m : kOff;
+}
+double Tip(const GuardContext& c, int) { return c.options.tip_limit_rad - c.y[kItheta]; }
+double Nose(const GuardContext& c, int) { return c.options.nose_limit_rad + c.y[kItheta]; }
+/// A brake stops the driven axle but does not drive it backwards.
+double Stall(const GuardContext& c, int) {
+  const bool braking = !c.state.held && RollingDrivenWheel(c.model, c.state.mode.phase) >= 0 && c.accel < 0.0;
+  return braking ? c.y[kIxDot] : kOff;
+}
+
+using R = RigidRun;
+constexpr int kNoWheel = -1;
+const std::array<GuardSpec, kGuardCount> kTable = {{
+    {G::kRearClearanceMin, "rear_clearance_min", kRearWheel, 0, Increasing, ClearanceMin, &R::RecordClearance},
+    {G::kRearCross, "rear_cross", kRearWheel, 1, Increasing, Cross, &R::CrossRiser},
+    {G::kFrontClearanceMin, "front_clearance_min", kFrontWheel, 2, Increasing, ClearanceMin, &R::RecordClearance},
+    {G::kFrontCross, "front_cross", kFrontWheel, 3, Increasing, Cross, &R::CrossRiser},
+    {G::kTip, "tip", kNoWheel, 4, Decreasing, Tip, &R::TipOver},
+    {G::kNose, "nose", kNoWheel, 5, Decreasing, Nose, &R::NoseOver},
+    {G::kRearStep, "rear_step", kRearWheel, 6, Decreasing, StepContact, &R::MeetStep},
+    {G::kFrontStep, "front_step", kFrontWheel, 7, Decreasing, StepContact, &R::MeetStep},
+    {G::kRearGround, "rear_ground", kRearWheel, 8, Decreasing, Ground, &R::LandOnGround},
+    {G::kFrontGround, "front_ground", kFrontWheel, 9, Decreasing, Ground, &R::LandOnGround},
+    {G::kRearEdge, "rear_edge", kRearWheel, 10, Decreasing, Edge, &R::RollOffEdge},
+    {G::kFrontEdge, "front_edge", kFrontWheel, 11, Decreasing, Edge, &R::RollOffEdge},
+    {G::kStall, "stall", kNoWheel, 12, Decreasing, Stall, &R::BrakeHold},
+    {G::kRearStopHit, "rear_stop_hit", kRearWheel, 13, Decreasing, RearStopHit, &R::HitStop},
+    {G::kFrontStopHit, "front_stop_hit", kFrontWheel, 14, Decreasing, FrontStopHit, &R::HitStop},
+    {G::kRearLoad, "rear_load", kRearWheel, 15, RearLoadDirection, Load, &R::LoadZero},
+    {G::kFrontLoad, "front_load", kFrontWheel, 16, FrontLoadDirection, Load, &R::LoadZero},
+    {G::kSkidLift, "skid_lift", kNoWheel, 17, Increasing, SkidLift, &R::SkidLift},
+    {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop},
+    {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaExtremum, &R::RecordOnly},
+    {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaExtremum, &R::RecordOnly},
+    {G::kStepRollOver, "step_roll_over", kNoWheel, 21, StepDirection<kCornerRollOver>,
+     StepGuard<kCornerRollOver>, &R::RollOverStep},
+    {G::kStepArcStop, "step_arc_stop", kNoWheel, 22, StepDirection<kCornerArcStop>, StepGuard<kCornerArcStop>,
+     &R::StopOnStep},
+    {G::kStepBelowTop, "step_below_top", kNoWheel, 23, StepDirection<kCornerBelowTop>,
+     StepGuard<kCornerBelowTop>, &R::StopOnStep},
+    {G::kStepSlideStart, "step_slide_start", kNoWheel, 24, StepDirection<kCornerSlideStart>,
+     StepGuard<kCornerSlideStart>, &R::StartStepSlide},
+    {G::kStepSlipEnd, "step_slip_end", kNoWheel, 25, StepDirection<kCornerSlipEnd>, StepGuard<kCornerSlipEnd>,
+     &R::EndStepSlide},
+}};
+
+}  // namespace
+
+const std::array<GuardSpec, kGuardCount>& RigidGuardTable() { return kTable; }
+
+GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
+                              const SimState& state, double t, const double* y, double accel,
+                              double step_rim_speed, DynamicsCache* cache) {
+  GuardContext c{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {}, false, {}};
+  const Phase& ph = state.mode.phase;
+  if (ph.StepContactWheel() >= 0) {
+    // One multiplier solve gives the dynamics and the ON_CORNER guards.
+    const StepContactDynamics sd =
+        SolveStepContactDynamics(model, ph, state.mode.pivot, accel, y, StepContactOptionsFor(model));
+    c.dynamics = AsDynamics(sd);
+    c.has_dynamics = true;
+    c.step = EvaluateCornerGuards(model, ph, state.mode.pivot, y, sd, step_rim_speed, model.tire_friction);
+  } else if (ph.ContactCount() > 0 || ph.slider != SliderState::kFree) {
+    c.dynamics = cache ? cache->Solve(model, ph, state.mode.pivot, accel, y)
+                       : SolveDynamics(model, ph, state.mode.pivot, accel, y);
+    c.has_dynamics = true;
+  }
+  if (ph.skid != Skid::kNone) {
+    const int w = ph.skid == Skid::kRear ? kRearWheel : kFrontWheel;
+    Phase driven = ph;
+    driven.skid = Skid::kNone;
+    c.driven = SolveDynamics(model, driven, state.mode.pivot, accel, y);
+    Phase lifted = driven;
+    SurfaceOf(lifted, w) = Surface::kNone;
+    StateVector yl;
+    std::copy(y, y + kStateSize, yl.begin());
+    const Pivot pl = PivotFor(lifted, state.mode.pivot);
+    ChangePivot(model, state.mode.pivot, pl, yl.data());
+    c.lifted = SolveDynamics(model, lifted, pl, accel, yl.data());
+  }
+  return c;
+}
+
+}  // namespace stepsynth

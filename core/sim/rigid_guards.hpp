@@ -1,0 +1,99 @@
+// The rigid model's events as ONE table of guard/reset pairs. Each entry:
+// a name, the wheel it concerns, a priority (resets of guards that fire
+// together run in priority order, lowest first, until one handles the event),
+// a direction, a value function and a reset. Adding an event is adding one
+// GuardId and one entry.
+#pragma once
+
+#include <array>
+
+#include "core/model/dynamics_cache.hpp"
+#include "core/model/corner_phase.hpp"
+#include "core/sim/integrator.hpp"
+#include "core/model/rigid_model.hpp"
+#include "core/sim/sim_state.hpp"
+
+namespace stepsynth {
+
+enum class GuardId : int {
+  kRearClearanceMin,  // local minimum of the rear clearance (margin, exact)
+  kRearCross,         // rear wheel centre crosses the riser line
+  kFrontClearanceMin,
+  kFrontCross,
+  kTip,               // theta reaches the backward tip limit
+  kNose,              // -theta reaches the forward limit
+  kRearStep,          // rear wheel reaches the step block: top (landing), corner (landing on it) or riser face
+  kFrontStep,
+  kRearGround,        // rear wheel (not touching) reaches the ground
+  kFrontGround,
+  kRearEdge,          // rear wheel on the top rolls back past the riser line
+  kFrontEdge,
+  kStall,             // braking brings the driven axle to rest: the brake holds it
+  kRearStopHit,       // slider reaches its rear stop
+  kFrontStopHit,
+  kRearLoad,          // rear load reaches zero (lift); in a rear skid: driven-phase load back to >= 0
+  kFrontLoad,
+  kSkidLift,          // in a skid: the skidding wheel would accelerate away once released
+  kStopRelease,       // slider at a stop: the stop force would have to pull
+  kThetaExtremum,     // theta' = 0: exact theta peaks
+  kDeltaExtremum,     // delta' = 0: exact delta peaks
+  // The wheel on the step's corner or face (ON_CORNER, core/model/corner_phase.hpp):
+  kStepRollOver,      // its centre reaches the riser line (onto the top), or from the face the corner
+  kStepArcStop,       // its speed along the contact tangent reaches 0: it came to rest against the step
+  kStepBelowTop,      // on the corner, its centre comes down to the corner's height: it fell back
+  kStepSlideStart,    // rolling: mu N - |F| reaches 0
+  kStepSlipEnd,       // sliding: the slip velocity reaches 0
+  kCount
+};
+inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);
+
+/// What every guard value is computed from at one (t, y): the dynamics are
+/// solved once per evaluation and shared.
+struct GuardContext {
+  const RigidModel& model;
+  const SimulationOptions& options;
+  const SimState& state;   ///< mode, held flag, step rim speed
+  double t;
+  const double* y;
+  double accel;            ///< drive a(t) (0 while held)
+  BothWheels wheels;
+  Dynamics dynamics;       ///< of the current phase (if any contact or stop)
+  Dynamics driven;         ///< in a skid: the phase without the skid
+  Dynamics lifted;         ///< in a skid: the phase with the skidding wheel released
+  bool has_dynamics = false;
+  CornerGuardValues step;  ///< guards of the wheel on the step's corner or face (if any)
+  const WheelKinematics& Wheel(int w) const { return w == kRearWheel ? wheels.rear : wheels.front; }
+};
+
+/// A guard that does not apply in the current mode returns this constant.
+inline constexpr double kInactiveGuard = 1.0;
+
+enum class ResetResult {
+  kPass,            ///< nothing to do: the next fired guard's reset runs
+  kHandled,         ///< handled; the continuous problem is unchanged
+  kHandledRestart,  ///< handled; the mode or state changed: restart the integrator
+};
+
+class RigidRun;
+struct GuardSpec {
+  GuardId id;
+  const char* name;
+  int wheel;      ///< kRearWheel, kFrontWheel or -1
+  int priority;   ///< unique; lower runs first
+  /// +1 increasing crossings only, -1 decreasing only, 0 both.
+  int (*direction)(const Mode& mode);
+  double (*value)(const GuardContext& c, int wheel);
+  ResetResult (RigidRun::*reset)(double t, StateVector& y, int wheel);
+};
+
+/// The table, indexed by GuardId.
+const std::array<GuardSpec, kGuardCount>& RigidGuardTable();
+
+/// Fills the context's dynamics for the current mode (the shared part).
+/// `step_rim_speed`: the rim speed of a driven wheel sliding on the step (m/s);
+/// with a cache, the current phase's solve is shared with the right-hand side.
+GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
+                              const SimState& state, double t, const double* y, double accel,
+                              double step_rim_speed, DynamicsCache* cache = nullptr);
+
+}  // namespace stepsynth

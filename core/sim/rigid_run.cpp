@@ -1,0 +1,367 @@
+// The step functions of the rigid model's run (rigid_run.hpp): right-hand
+// side, guards, restarts, tracking, samples, the initial state and the end.
+#include "core/sim/rigid_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/sim/cvode_integrator.hpp"
+#include "core/sim/dopri5_integrator.hpp"
+#include "core/sim/euler_integrator.hpp"
+#include "core/model/hot_path.hpp"
+#include "core/model/rest_criterion.hpp"
+
+namespace stepsynth {
+
+Pivot PivotFor(const Phase& phase, Pivot current) {
+  if (phase.RearTouches()) return Pivot::kRear;
+  if (phase.FrontTouches()) return Pivot::kFront;
+  return current;
+}
+
+int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
+  if (phase.skid != Skid::kNone) return -1;
+  for (int w = 0; w < 2; ++w)
+    if (SurfaceOf(phase, w) != Surface::kNone && model.Driven(w == kRearWheel)) return w;
+  return -1;
+}
+
+RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {
+  dynamics_cache_.Enable(HotPath().share_dynamics);
+}
+
+bool PivotOnFlat(const Mode& mode) {
+  const Surface s = mode.pivot == Pivot::kRear ? mode.phase.rear : mode.phase.front;
+  return s == Surface::kGround || s == Surface::kTop;
+}
+
+int RigidRun::Rhs(double t, const double* y, double* ydot) {
+  const Mode& m = state_.mode;
+  const Dynamics d = m.phase.StepContactWheel() >= 0
+                         ? SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_))
+                         : dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
+  if (!d.ok) return 1;
+  for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
+  for (int i = 0; i < 4; ++i) ydot[4 + i] = d.qdd(i);
+  // Coordinates a flat contact fixes outright stay exact; a wheel on the
+  // step's corner constrains them only through the multiplier solve.
+  if (PivotOnFlat(m)) ydot[kIz] = ydot[kIzDot] = 0.0;
+  if (m.phase.ContactCount() == 2 && m.phase.StepContactWheel() < 0) ydot[kItheta] = ydot[kIthetaDot] = 0.0;
+  if (m.phase.slider != SliderState::kFree) ydot[kIdelta] = ydot[kIdeltaDot] = 0.0;
+  ydot[kIdriveWork] = d.drive_power;
+  ydot[kIdissipated] = d.dissipation_power;
+  return 0;
+}
+
+int RigidRun::Guards(double t, const double* y, double* g) {
+  const GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t),
+                                          state_.step_rim.At(profile_, t), &dynamics_cache_);
+  if (c.has_dynamics) {
+    // The integrator evaluates the guards at every step's end (and at points
+    // inside steps while locating roots): track the friction peak here rather
+    // than solving the dynamics once more per step.
+    const double required = c.dynamics.friction_required;
+    if (required > kFrictionCap) {
+      result_.AddWarning(WarningKind::kFrictionCapped, t,
+                         fmt::format("drive force at (near) zero load: friction requirement {:.3g} "
+                                     "reported as {}",
+                                     required, kFrictionCap));
+    }
+    state_.friction_max = std::max(state_.friction_max, std::min(required, kFrictionCap));
+  }
+  for (const GuardSpec& spec : RigidGuardTable()) g[static_cast<int>(spec.id)] = spec.value(c, spec.wheel);
+  return 0;
+}
+
+GuardDirections RigidRun::Directions() const {
+  GuardDirections dir(kGuardCount);
+  for (const GuardSpec& spec : RigidGuardTable()) dir[static_cast<int>(spec.id)] = spec.direction(state_.mode);
+  return dir;
+}
+
+double RigidRun::NextStop(double t) const {
+  const double stop = sc_.simulation.duration_s;
+  for (double k : profile_.BreakpointsBetween(t, stop)) {
+    if (k > t + 1e-12) return std::min(stop, k);
+  }
+  return stop;
+}
+
+void RigidRun::BeforeRestart(double t, double* y) {
+  std::copy(y, y + kStateSize, state_.y.begin());
+  UpdateHold(t, state_.y);
+  std::copy(state_.y.begin(), state_.y.end(), y);
+}
+
+void RigidRun::AfterStep(double t, const double* y, StepStatus) {
+  std::copy(y, y + kStateSize, state_.y.begin());
+  state_.t = t;
+  Track(t, state_.y);
+  if (AtRestLongEnough(t, state_.y)) state_.stopped = true;
+}
+
+bool RigidRun::AtRestLongEnough(double t, const StateVector& y) {
+  if (state_.decided || !state_.top_time) return false;
+  StateVector yr = y;
+  ChangePivot(model_, state_.mode.pivot, Pivot::kRear, yr.data());
+  const bool drive_done = DriveFinished(profile_, t) || (state_.held && !DriveAheadAfter(t));
+  const RestCheck rc =
+      CheckAtRest(sc_, state_.mode.phase, drive_done, yr[kItheta], yr[kIthetaDot], yr[kIdelta], yr[kIdeltaDot]);
+  if (!rc.at_rest) {
+    state_.rest_since.reset();
+    state_.rest_unmet = rc.unmet;
+    return false;
+  }
+  if (!state_.rest_since) state_.rest_since = t;
+  return t >= *state_.rest_since + sc_.simulation.settle_time_s - 1e-12;
+}
+
+namespace {
+/// The guard table in priority order.
+const std::vector<const GuardSpec*>& ByPriority() {
+  static const std::vector<const GuardSpec*> order = [] {
+    std::vector<const GuardSpec*> o;
+    for (const GuardSpec& s : RigidGuardTable()) o.push_back(&s);
+    std::sort(o.begin(), o.end(), [](auto* a, auto* b) { return a->priority < b->priority; });
+    return o;
+  }();
+  return order;
+}
+}  // namespace
+
+bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
+  state_.t = t;
+  std::copy(y, y + kStateSize, state_.y.begin());
+  bool restart = false;
+  for (const GuardSpec* spec : ByPriority()) {
+    if (!fired[static_cast<int>(spec->id)]) continue;
+    const ResetResult r = (this->*(spec->reset))(t, state_.y, spec->wheel);
+    if (r == ResetResult::kPass) continue;
+    restart = r == ResetResult::kHandledRestart;
+    break;
+  }
+  std::copy(state_.y.begin(), state_.y.end(), y);
+  return restart;
+}
+
+bool RigidRun::HandleStop(double t, double*) {
+  const SimulationOptions& o = sc_.simulation;
+  if (t >= o.duration_s - 1e-12) {
+    state_.stopped = true;
+    return false;
+  }
+  return true;  // a profile knot: a(t) has a kink
+}
+
+void RigidRun::AfterReset(double t, const double* y) {
+  std::copy(y, y + kStateSize, state_.y.begin());
+  Track(t, state_.y);
+  result_.trajectory.push_back(MakeSample(t, state_.y));
+}
+
+void RigidRun::Sample(double t, const double* y) {
+  StateVector ys;
+  std::copy(y, y + kStateSize, ys.begin());
+  result_.trajectory.push_back(MakeSample(t, ys));
+}
+
+bool RigidRun::DriveAheadAfter(double t) const {
+  for (const auto& k : profile_.knots())
+    if (k.time_s >= t && k.accel_mps2 > 0.0) return true;
+  return !profile_.knots().empty() && profile_.knots().back().accel_mps2 > 0.0;
+}
+
+/// Releases the brake hold when the profile drives forward again or no driven wheel touches.
+void RigidRun::UpdateHold(double t, StateVector& y) {
+  if (!state_.held) return;
+  const Phase& ph = state_.mode.phase;
+  if (profile_.Acceleration(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
+    state_.held = false;
+    LogEvent(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
+  } else if (ph.ContactCount() > 0) {
+    y[kIxDot] = 0.0;
+  }
+}
+
+void RigidRun::SetMode(StateVector& y, const Mode& next) {
+  ChangePivot(model_, state_.mode.pivot, next.pivot, y.data());
+  state_.mode = next;
+  const Phase& ph = next.phase;
+  // Make the constrained coordinates exact so no guard drifts.
+  if (ph.ContactCount() > 0 && PivotOnFlat(next)) {
+    const Surface s = next.pivot == Pivot::kRear ? ph.rear : ph.front;
+    y[kIz] = model_.wheel_radius + (s == Surface::kTop ? model_.step.height_m : 0.0);
+    y[kIzDot] = 0.0;
+  }
+  ProjectOntoStepContact(model_, ph, next.pivot, y.data());
+  if (ph.ContactCount() == 2 && ph.StepContactWheel() < 0) {
+    y[kItheta] = ph.front == ph.rear ? 0.0 : std::asin(model_.step.height_m / model_.wheelbase);
+    y[kIthetaDot] = 0.0;
+  }
+  if (ph.slider == SliderState::kAtRearStop) y[kIdelta] = model_.delta_rear_stop, y[kIdeltaDot] = 0.0;
+  if (ph.slider == SliderState::kAtFrontStop) y[kIdelta] = model_.delta_front_stop, y[kIdeltaDot] = 0.0;
+  if (ph.slider == SliderState::kLocked) y[kIdeltaDot] = 0.0;
+  if (ph.ContactCount() == 2 && ph.rear == Surface::kTop && !state_.top_time) state_.top_time = state_.t;
+}
+
+void RigidRun::LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,
+                        double energy_loss) {
+  result_.events.push_back(Event{t, kind, side, from, to, energy_loss});
+}
+
+void RigidRun::Terminate(Outcome outcome, const std::string& message) {
+  if (state_.finished) return;
+  if (!state_.decided) result_.outcome = outcome, result_.message = message;
+  state_.finished = true;
+}
+
+void RigidRun::Decide(Outcome outcome, const std::string& message) {
+  if (!state_.decided) result_.outcome = outcome, result_.message = message, state_.decided = true;
+}
+
+void RigidRun::Track(double t, const StateVector& y) {
+  RunTracker& tr = state_.tracker;
+  tr.Pose(t, y[kItheta], y[kIdelta]);
+  tr.Travel(std::min(model_.delta_rear_stop - y[kIdelta], y[kIdelta] - model_.delta_front_stop));
+  if (!model_.step.HasStep()) return;
+  const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+  const WheelKinematics* wk[2] = {&wh.rear, &wh.front};
+  for (int w = 0; w < 2; ++w)
+    if (wk[w]->x <= model_.step.riser_x_m) tr.Clearance(w, model_.step.Clearance(wk[w]->x, wk[w]->z));
+  const Phase& ph = state_.mode.phase;
+  if (ph.front == Surface::kTop && !ph.RearTouches() && wh.rear.z - model_.wheel_radius > model_.step.height_m)
+    state_.rear_rose_above_top = true;
+}
+
+Sample RigidRun::MakeSample(double t, const StateVector& y) const {
+  const Mode& m = state_.mode;
+  StateVector yr = y;
+  ChangePivot(model_, m.pivot, Pivot::kRear, yr.data());
+  const double a = DriveAccel(t);
+  const Dynamics d = SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), StepContactOptionsFor(model_));
+  const BothWheels wh = ComputeWheels(model_, m.pivot, y.data());
+  constexpr double kInf = RunTracker::kInf;
+  stepsynth::Sample s;
+  s.t_s = t;
+  s.x_m = yr[kIx], s.z_m = yr[kIz], s.theta_rad = yr[kItheta], s.theta_dot_radps = yr[kIthetaDot];
+  s.delta_m = yr[kIdelta], s.delta_dot_mps = yr[kIdeltaDot], s.speed_mps = yr[kIxDot];
+  s.drive_accel_mps2 = a;
+  s.phase = m.phase;
+  s.rear_load_n = d.rear_load, s.front_load_n = d.front_load;
+  s.traction_n = d.traction;
+  s.friction_required = std::min(d.friction_required, kFrictionCap);
+  s.front_clearance_m = model_.step.HasStep() ? model_.step.Clearance(wh.front.x, wh.front.z) : kInf;
+  s.rear_clearance_m = model_.step.HasStep() ? model_.step.Clearance(wh.rear.x, wh.rear.z) : kInf;
+  s.energy_j = MechanicalEnergy(model_, m.pivot, y.data());
+  s.drive_work_j = y[kIdriveWork];
+  s.dissipated_j = y[kIdissipated] + state_.impact_loss;
+  return s;
+}
+
+void RigidRun::SetInitialState() {
+  StateVector& y = state_.y;
+  const InitialState& ini = sc_.initial;
+  Phase phase;
+  phase.slider = sc_.slider.locked ? SliderState::kLocked : SliderState::kFree;
+  if (!sc_.slider.locked) {
+    if (ini.delta_m >= model_.delta_rear_stop) phase.slider = SliderState::kAtRearStop;
+    if (ini.delta_m <= model_.delta_front_stop) phase.slider = SliderState::kAtFrontStop;
+  }
+  Pivot pivot = Pivot::kRear;
+  if (ini.theta_rad == 0.0 && ini.theta_dot_radps == 0.0) {
+    phase.rear = phase.front = Surface::kGround;
+  } else if (ini.theta_rad > 0.0 || (ini.theta_rad == 0.0 && ini.theta_dot_radps > 0.0)) {
+    phase.rear = Surface::kGround, phase.front = Surface::kNone;
+  } else {
+    phase.rear = Surface::kNone, phase.front = Surface::kGround;
+    pivot = Pivot::kFront;
+  }
+  y[kIx] = pivot == Pivot::kRear ? 0.0 : model_.wheelbase * std::cos(ini.theta_rad);
+  y[kIz] = model_.wheel_radius;
+  y[kItheta] = ini.theta_rad;
+  y[kIdelta] = ini.delta_m;
+  y[kIxDot] = sc_.start_speed_mps;
+  y[kIthetaDot] = ini.theta_dot_radps;
+  y[kIdeltaDot] = ini.delta_dot_mps;
+  state_.mode = Mode{phase, pivot};
+  SetMode(y, state_.mode);
+  state_.tracker.Pose(0.0, y[kItheta], y[kIdelta]);
+  // A start that is already inconsistent (e.g. a wheelie at t = 0).
+  const Phase start = state_.mode.phase;
+  SelectConsistentMode(y, start, -1, true);
+  if (!(state_.mode.phase == start))
+    LogEvent(0.0, EventKind::kInitialContact, Side::kNone, start, state_.mode.phase);
+  Track(0.0, y);
+}
+
+void RigidRun::Finish() {
+  const double t = state_.t;
+  const StateVector& y = state_.y;
+  result_.end_time_s = t;
+  if (!state_.finished && result_.margins_known) {
+    state_.finished = true;
+    if (!state_.decided) {
+      const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+      const bool over = wh.rear.x >= model_.step.riser_x_m && wh.front.x >= model_.step.riser_x_m;
+      const auto& top = state_.top_time;
+      const auto& rest = state_.rest_since;
+      if (top && over && rest && t >= *rest + sc_.simulation.settle_time_s - 1e-9) {
+        result_.outcome = Outcome::kClimbed;
+        result_.rest_time_s = *rest;
+        result_.message = fmt::format("at rest on the step top from t = {:.3f} s (on the top since t = {:.3f} s)",
+                                      *rest, *top);
+      } else if (top && over) {
+        result_.outcome = Outcome::kTimeout;
+        result_.message = fmt::format(
+            "on the step top since t = {:.3f} s but not at rest when the run ended at {:.3f} s ({})", *top, t,
+            state_.rest_unmet);
+      } else if (state_.held) {
+        result_.outcome = Outcome::kStalled, result_.message = "the brake holds the robot at rest before the step";
+      } else if (state_.mode.phase.ContactCount() == 0) {
+        result_.outcome = Outcome::kAirborne, result_.message = "no wheel touches at the end of the run";
+      } else {
+        result_.outcome = Outcome::kTimeout, result_.message = "the run ended without climbing or failing";
+      }
+    }
+  }
+  if (result_.trajectory.empty() || result_.trajectory.back().t_s < t) result_.trajectory.push_back(MakeSample(t, y));
+  state_.tracker.WriteMargins(sc_.simulation, result_.margins);
+  result_.peaks = state_.tracker.peaks;
+  result_.peaks.friction_required_max = state_.friction_max;
+  result_.margins.traction_margin = sc_.robot.tire_friction - state_.friction_max;
+}
+
+Result RigidRun::Execute() {
+  SetInitialState();
+  const SimulationOptions& o = sc_.simulation;
+  LoopLimits limits{o.max_events, o.max_steps, o.max_wall_time_s, o.sample_rate_hz,
+                    o.integrator != IntegratorKind::kEuler};
+  std::vector<double> y(state_.y.begin(), state_.y.end());
+  double t = 0.0;
+  if (o.integrator == IntegratorKind::kCvode) {
+    CvodeOptions opt;
+    opt.method = o.method;
+    opt.rtol = o.rtol;
+    opt.atol = o.atol;
+    opt.max_step = o.max_step_s;
+    CvodeIntegrator cv(kStateSize, kGuardCount, this, opt);
+    RunEventLoop(*this, cv, limits, t, y);
+    result_.solver = cv.Stats();
+  } else if (o.integrator == IntegratorKind::kDopri5) {
+    Dopri5Integrator dopri(kStateSize, kGuardCount, this, Dopri5Options{o.rtol, o.atol, o.max_step_s});
+    RunEventLoop(*this, dopri, limits, t, y);
+    result_.solver = dopri.Stats();
+  } else {
+    EulerIntegrator euler(kStateSize, kGuardCount, this, o.dt_s);
+    RunEventLoop(*this, euler, limits, t, y);
+    result_.solver = euler.Stats();
+  }
+  state_.t = t;
+  std::copy(y.begin(), y.end(), state_.y.begin());
+  Finish();
+  return result_;
+}
+
+}  // namespace stepsynth

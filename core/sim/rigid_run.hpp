@@ -1,0 +1,107 @@
+// One run of the rigid model as a HybridSystem: the immutable RigidModel and
+// Scenario, the mutable SimState, the step functions the event loop calls,
+// and the resets of the guard table (rigid_guards.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/sim/event_loop.hpp"
+#include "core/sim/rigid_guards.hpp"
+#include "core/model/rigid_model.hpp"
+#include "core/scenario/scenario.hpp"
+#include "core/sim/sim_state.hpp"
+
+namespace stepsynth {
+
+/// The pivot of a contact set: the rear axle if the rear touches, the front if only it does.
+Pivot PivotFor(const Phase& phase, Pivot current);
+/// True if the pivot axle's wheel stands on the ground or the top (its Z is then fixed outright).
+bool PivotOnFlat(const Mode& mode);
+/// A driven wheel touching in `phase` (the rear first) and not skidding, or -1.
+int RollingDrivenWheel(const RigidModel& model, const Phase& phase);
+
+/// Drive force at zero load makes the friction requirement infinite; it is reported as this.
+inline constexpr double kFrictionCap = 100.0;
+
+class RigidRun final : public HybridSystem {
+ public:
+  explicit RigidRun(const Scenario& scenario);
+  /// The whole run: initial state, the event loop with the scenario's integrator, the result.
+  Result Execute();
+
+  // ---- OdeSystem / HybridSystem (rigid_run.cpp) ---------------------------
+  int Rhs(double t, const double* y, double* ydot) override;
+  int Guards(double t, const double* y, double* g) override;
+  GuardDirections Directions() const override;
+  double NextStop(double t) const override;
+  void BeforeRestart(double t, double* y) override;
+  void AfterStep(double t, const double* y, StepStatus status) override;
+  bool HandleRoots(double t, double* y, const std::vector<int>& fired) override;
+  bool HandleStop(double t, double* y) override;
+  void AfterReset(double t, const double* y) override;
+  void Sample(double t, const double* y) override;
+  bool Done() const override { return state_.finished || state_.stopped || !result_.margins_known; }
+  Result& result() override { return result_; }
+
+  // ---- resets of the guard table (rigid_resets.cpp) ------------------------
+  ResetResult RecordClearance(double t, StateVector& y, int wheel);
+  ResetResult CrossRiser(double t, StateVector& y, int wheel);
+  ResetResult TipOver(double t, StateVector& y, int wheel);
+  ResetResult NoseOver(double t, StateVector& y, int wheel);
+  ResetResult MeetStep(double t, StateVector& y, int wheel);
+  ResetResult LandOnGround(double t, StateVector& y, int wheel);
+  ResetResult RollOffEdge(double t, StateVector& y, int wheel);
+  ResetResult BrakeHold(double t, StateVector& y, int wheel);
+  ResetResult HitStop(double t, StateVector& y, int wheel);
+  ResetResult LoadZero(double t, StateVector& y, int wheel);
+  ResetResult SkidLift(double t, StateVector& y, int wheel);
+  ResetResult ReleaseStop(double t, StateVector& y, int wheel);
+  ResetResult RecordOnly(double t, StateVector& y, int wheel);
+  // the wheel on the step's corner or face (rigid_step_resets.cpp)
+  ResetResult RollOverStep(double t, StateVector& y, int wheel);
+  ResetResult StopOnStep(double t, StateVector& y, int wheel);
+  ResetResult StartStepSlide(double t, StateVector& y, int wheel);
+  ResetResult EndStepSlide(double t, StateVector& y, int wheel);
+
+ private:
+  // rigid_resets.cpp
+  bool Land(double t, StateVector& y, int wheel, Surface surface, EventKind kind);
+  bool LandFrictional(double t, StateVector& y, int wheel, const Phase& all, int rolling, EventKind kind,
+                      double e_before);
+  bool Lift(double t, StateVector& y, int wheel);
+  // rigid_step_resets.cpp: a wheel meeting the step's corner or riser face
+  bool LandOnStepReset(double t, StateVector& y, int wheel, Surface surface);
+  /// The end-stop impulse of `p` (SolveImpact, or the step-contact solver while a wheel is on the step).
+  ImpactSolution StopImpact(const Phase& p, const StateVector& y) const;
+  bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
+  bool ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pivot pivot, const double* y,
+                              const Dynamics& d, int exclude_wheel, bool allow_skid) const;
+  bool LoadsConsistent(const Phase& phase, const Dynamics& d) const;
+  int SkidWheel(const Phase& candidate) const;
+
+  // rigid_run.cpp
+  void SetInitialState();
+  double DriveAccel(double t) const { return state_.held ? 0.0 : profile_.Acceleration(t); }
+  bool DriveAheadAfter(double t) const;
+  /// True once the robot has been at rest on the top (rest_criterion.hpp) for settle_time.
+  bool AtRestLongEnough(double t, const StateVector& y);
+  void UpdateHold(double t, StateVector& y);
+  void SetMode(StateVector& y, const Mode& next);
+  void LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,
+                double energy_loss = 0.0);
+  void Terminate(Outcome outcome, const std::string& message);
+  void Decide(Outcome outcome, const std::string& message);
+  void Track(double t, const StateVector& y);
+  stepsynth::Sample MakeSample(double t, const StateVector& y) const;
+  void Finish();
+
+  const Scenario& sc_;
+  const RigidModel model_;
+  const AccelerationProfile& profile_;
+  SimState state_;
+  DynamicsCache dynamics_cache_;  ///< one contact solve shared by the rhs and the guards
+  Result result_;
+};
+
+}  // namespace stepsynth

@@ -1,0 +1,135 @@
+// The resets of the ON_CORNER entries of the guard table (rigid_guards.hpp):
+// a wheel landing on the step's corner or riser face, rolling over onto the
+// top, coming to rest against the step, and starting or ending a slide on it.
+// docs/model.md section 9 is the reference.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/model/corner_phase.hpp"
+#include "core/sim/rigid_run.hpp"
+
+namespace stepsynth {
+
+/// The impact on the corner (centre above it) or the face (below it). On the
+/// face it counts only if it sends the wheel up the face (a driven wheel
+/// rolling into it keeps its rim speed, now up the face, as far as friction
+/// allows); otherwise the caller declares the wheel blocked.
+bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surface) {
+  const Phase before = state_.mode.phase;
+  const Pivot pivot = state_.mode.pivot;
+  const int rolling = RollingDrivenWheel(model_, before);
+  const BothWheels wh = ComputeWheels(model_, pivot, y.data());
+  const WheelKinematics& k = wheel == kRearWheel ? wh.rear : wh.front;
+  // A driven wheel rolling on the ground into the face spins at its rolling speed.
+  const bool rolls_in = rolling == wheel && surface == Surface::kFace;
+  const double rim = rolls_in ? k.vx : std::numeric_limits<double>::quiet_NaN();
+  const double e_before = MechanicalEnergy(model_, pivot, y.data());
+  const CornerLanding l =
+      LandOnStep(model_, before, pivot, y.data(), wheel, surface, rolling, model_.tire_friction, rim);
+  if (!l.ok) return false;
+  if (surface == Surface::kFace && (!l.consistent || SurfaceOf(l.phase, wheel) != Surface::kFace)) return false;
+  StateVector ya = l.y_after;
+  ChangePivot(model_, l.pivot, pivot, ya.data());
+  y = ya;
+  if (l.phase.corner_slip != CornerSlip::kStick)
+    state_.step_rim = RimSpeed{t, rolls_in ? k.vx : StepSlipVelocity(model_, l.phase, pivot, y.data(), 0.0)};
+  if (!l.consistent) {
+    result_.AddWarning(WarningKind::kInconsistentImpact, t,
+                       fmt::format("no complementary impulse for the {} wheel meeting the step's {} in {}: all "
+                                   "touching contacts closed",
+                                   WheelName(wheel), surface == Surface::kCorner ? "corner" : "face", before.Name()));
+  }
+  state_.tracker.Clearance(wheel, model_.step.Clearance(k.x, k.z));
+  SelectConsistentMode(y, l.phase, -1, true);
+  const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
+  y[kIdriveWork] += l.drive_work;
+  state_.impact_loss += e_before + l.drive_work - e_after;
+  LogEvent(t, surface == Surface::kCorner ? EventKind::kLandingCorner : EventKind::kLandingFace, SideOf(wheel),
+           before, state_.mode.phase, e_before + l.drive_work - e_after);
+  return true;
+}
+
+ImpactSolution RigidRun::StopImpact(const Phase& p, const StateVector& y) const {
+  const int drive = RollingDrivenWheel(model_, p);
+  if (p.StepContactWheel() < 0) return SolveImpact(model_, p, state_.mode.pivot, y.data(), drive);
+  const StepImpactSolution s = SolveStepImpact(model_, p, state_.mode.pivot, y.data(), drive, model_.tire_friction);
+  ImpactSolution out;
+  out.ok = s.ok;
+  out.qd_after = s.qd_after;
+  out.stop_impulse = s.stop_impulse;
+  out.drive_impulse = s.drive_impulse;
+  out.drive_direction = s.drive_direction;
+  out.drive_work = s.drive_work;
+  return out;
+}
+
+/// On the corner the centre reached the riser line: the wheel rolls onto the
+/// top (no impulse: the tangent is horizontal there). On the face it reached
+/// the corner's height: it goes on rolling (or sliding) on the corner.
+ResetResult RigidRun::RollOverStep(double t, StateVector& y, int) {
+  const Phase before = state_.mode.phase;
+  const int w = before.StepContactWheel();
+  if (w < 0) return ResetResult::kPass;
+  const bool on_corner = SurfaceOf(before, w) == Surface::kCorner;
+  Phase p = before;
+  if (on_corner) {
+    p = RollOntoTop(before);
+  } else {
+    SurfaceOf(p, w) = Surface::kCorner;
+  }
+  SetMode(y, Mode{p, PivotFor(p, state_.mode.pivot)});
+  SelectConsistentMode(y, state_.mode.phase, -1, true);
+  LogEvent(t, on_corner ? EventKind::kRolledOver : EventKind::kFaceToCorner, SideOf(w), before, state_.mode.phase);
+  return ResetResult::kHandledRestart;
+}
+
+/// The wheel on the step came to rest against it (its speed along the
+/// contact tangent reached zero) or fell back below the corner: it was
+/// stopped by the step.
+ResetResult RigidRun::StopOnStep(double t, StateVector& y, int) {
+  const Phase& ph = state_.mode.phase;
+  const int w = ph.StepContactWheel();
+  if (w < 0) return ResetResult::kPass;
+  const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+  const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
+  const bool below = k.z <= model_.step.height_m + 1e-12 && SurfaceOf(ph, w) == Surface::kCorner;
+  LogEvent(t, below ? EventKind::kFellOffCorner : EventKind::kStoppedOnStep, SideOf(w), ph, ph);
+  Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
+            fmt::format("the {} wheel {} the step's {} at t = {:.3f} s", WheelName(w),
+                        below ? "fell back off" : "came to rest against",
+                        SurfaceOf(ph, w) == Surface::kCorner ? "corner" : "riser face", t));
+  return ResetResult::kHandled;
+}
+
+/// Rolling needs more friction than mu N: the driven wheel on the step
+/// slides, its motor still holding the rim speed it had.
+ResetResult RigidRun::StartStepSlide(double t, StateVector& y, int) {
+  const Phase before = state_.mode.phase;
+  const int w = before.StepContactWheel();
+  if (w < 0) return ResetResult::kPass;
+  const StepContactDynamics sd = SolveStepContactDynamics(model_, before, state_.mode.pivot, DriveAccel(t), y.data(),
+                                                          StepContactOptionsFor(model_));
+  Phase p = before;
+  p.corner_slip = SlideFor(sd, w);
+  state_.step_rim = RimSpeed{t, StepSlipVelocity(model_, before, state_.mode.pivot, y.data(), 0.0)};
+  SetMode(y, Mode{p, state_.mode.pivot});
+  LogEvent(t, EventKind::kStepSlideStart, SideOf(w), before, state_.mode.phase);
+  return ResetResult::kHandledRestart;
+}
+
+/// The slip stopped: the wheel rolls again (if friction then suffices; if
+/// not, the slide-start guard fires at once the other way).
+ResetResult RigidRun::EndStepSlide(double t, StateVector& y, int) {
+  const Phase before = state_.mode.phase;
+  const int w = before.StepContactWheel();
+  if (w < 0) return ResetResult::kPass;
+  Phase p = before;
+  p.corner_slip = CornerSlip::kStick;
+  SetMode(y, Mode{p, state_.mode.pivot});
+  LogEvent(t, EventKind::kStepSlideEnd, SideOf(w), before, state_.mode.phase);
+  return ResetResult::kHandledRestart;
+}
+
+}  // namespace stepsynth

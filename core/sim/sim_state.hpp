@@ -1,0 +1,64 @@
+// The mutable state of one rigid-model run (MuJoCo's mjData beside the
+// immutable RigidModel, its mjModel): time, state vector with named
+// coordinates, mode, flags and counters. Everything the step and event
+// functions of rigid_run.hpp read and write, and nothing else.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "core/model/corner_phase.hpp"
+#include "core/model/phase.hpp"
+#include "core/model/rigid_model.hpp"
+#include "core/sim/run_tracker.hpp"
+
+namespace stepsynth {
+
+/// Indices into the rigid model's StateVector (rigid_model.hpp).
+enum StateIndex : int {
+  kIx = 0, kIz, kItheta, kIdelta,            // q: pivot axle X, Z (m), theta (rad), delta (m)
+  kIxDot, kIzDot, kIthetaDot, kIdeltaDot,    // dq/dt
+  kIdriveWork, kIdissipated,                 // J, integrated
+};
+
+enum Wheel : int { kRearWheel = 0, kFrontWheel = 1 };
+inline Side SideOf(int wheel) { return wheel == kRearWheel ? Side::kRear : Side::kFront; }
+inline const char* WheelName(int wheel) { return wheel == kRearWheel ? "rear" : "front"; }
+inline Surface& SurfaceOf(Phase& p, int wheel) { return wheel == kRearWheel ? p.rear : p.front; }
+inline Surface SurfaceOf(const Phase& p, int wheel) { return wheel == kRearWheel ? p.rear : p.front; }
+
+/// Which contacts hold, and in which frame the coordinates are.
+struct Mode {
+  Phase phase;
+  Pivot pivot = Pivot::kRear;
+};
+
+struct SimState {
+  double t = 0.0;              ///< s
+  StateVector y{};             ///< see StateIndex
+  Mode mode;
+
+  bool held = false;           ///< the brake holds the driven axle at rest
+  bool decided = false;        ///< outcome fixed (a failure seen); the run may go on
+  bool finished = false;       ///< terminal: nothing more to record
+  bool stopped = false;        ///< reached the end of the run (duration or settle time)
+  std::optional<double> top_time;   ///< first time both wheels stood on the top
+  std::optional<double> rest_since; ///< start of the current at-rest interval on the top (rest_criterion.hpp)
+  std::string rest_unmet = "not both wheels on the step top";  ///< why it was not at rest when last checked
+  bool rear_rose_above_top = false; ///< rear wheel bottom above the step top during a pop-up
+
+  RimSpeed step_rim;           ///< rim speed of a driven wheel sliding on the step (core/model/corner_phase.hpp)
+  RunTracker tracker;          ///< peaks, clearance and travel minima
+  double friction_max = 0.0;   ///< peak friction requirement (capped)
+  double impact_loss = 0.0;    ///< J, energy removed by impacts so far
+
+  double x() const { return y[kIx]; }
+  double z() const { return y[kIz]; }
+  double theta() const { return y[kItheta]; }
+  double delta() const { return y[kIdelta]; }
+  double x_dot() const { return y[kIxDot]; }
+  double theta_dot() const { return y[kIthetaDot]; }
+  double delta_dot() const { return y[kIdeltaDot]; }
+};
+
+}  // namespace stepsynth

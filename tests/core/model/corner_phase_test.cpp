@@ -1,0 +1,142 @@
+// Specification of the ON_CORNER guards and resets (core/model/corner_phase.*).
+#include "core/model/corner_phase.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace stepsynth {
+namespace {
+
+RigidModel Robot(DriveLayout drive) {
+  Scenario sc;  // the thesis's final robot
+  sc.robot.drive = drive;
+  sc.profile = AccelerationProfile({{0.0, 0.0}});
+  return RigidModel(sc);
+}
+
+double CornerDistance(const RigidModel& m, Pivot pivot, int wheel, const StateVector& y) {
+  const AxlePoint a = ComputeAxlePoint(m, pivot, wheel, y.data());
+  return m.step.CornerFrame(a.position.x(), a.position.y()).distance_m;
+}
+double CornerNormalVelocity(const RigidModel& m, Pivot pivot, int wheel, const StateVector& y) {
+  const AxlePoint a = ComputeAxlePoint(m, pivot, wheel, y.data());
+  const StepContactFrame f = m.step.CornerFrame(a.position.x(), a.position.y());
+  return f.normal_x * a.velocity.x() + f.normal_z * a.velocity.y();
+}
+
+TEST(CornerPhase, ProjectionPutsTheStepWheelExactlyOnTheCorner) {
+  const RigidModel m = Robot(DriveLayout::kRear);
+  const double r = m.wheel_radius, H = m.step.height_m;
+  // Rear on the corner (pivot), front on the top, both slightly off.
+  StateVector y{};
+  y[0] = m.step.riser_x_m - 0.6 * r + 1e-4, y[1] = H + 0.8 * r - 2e-4, y[2] = 0.05;
+  y[4] = 0.3, y[5] = 0.2, y[6] = 0.1;
+  const Phase corner_top{Surface::kCorner, Surface::kTop};
+  ProjectOntoStepContact(m, corner_top, Pivot::kRear, y.data());
+  EXPECT_NEAR(CornerDistance(m, Pivot::kRear, 0, y), r, 1e-15);
+  EXPECT_NEAR(CornerNormalVelocity(m, Pivot::kRear, 0, y), 0.0, 1e-15);
+  const AxlePoint front = ComputeAxlePoint(m, Pivot::kRear, 1, y.data());
+  EXPECT_NEAR(front.position.y(), H + r, 1e-15);
+  EXPECT_NEAR(front.velocity.y(), 0.0, 1e-15);
+  // Front on the corner, rear on the ground (pivot): X shifts, X' is kept.
+  StateVector z{};
+  z[1] = r, z[2] = 0.1, z[4] = 0.5, z[6] = 0.3;
+  const Phase ground_corner{Surface::kGround, Surface::kCorner};
+  ProjectOntoStepContact(m, ground_corner, Pivot::kRear, z.data());
+  EXPECT_NEAR(CornerDistance(m, Pivot::kRear, 1, z), r, 1e-12);
+  EXPECT_NEAR(CornerNormalVelocity(m, Pivot::kRear, 1, z), 0.0, 1e-12);
+  EXPECT_EQ(z[4], 0.5);
+}
+
+TEST(CornerPhase, LandingTheFrontOnTheCornerFromAWheelie) {
+  const RigidModel m = Robot(DriveLayout::kRear);
+  const double r = m.wheel_radius, H = m.step.height_m, L = m.wheelbase;
+  // Rear rolling on the ground at 0.6 m/s, front coming down onto the corner.
+  const double psi = 0.5;
+  StateVector y{};
+  y[1] = r;
+  y[2] = std::asin((H + r * std::cos(psi) - r) / L);
+  y[0] = m.step.riser_x_m - r * std::sin(psi) - L * std::cos(y[2]);
+  y[4] = 0.6, y[6] = -1.5, y[7] = 0.2;
+  const Phase before{Surface::kGround, Surface::kNone};
+  ASSERT_LT(CornerNormalVelocity(m, Pivot::kRear, 1, y), 0.0);
+  const CornerLanding l = LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, 0, 0.8);
+  ASSERT_TRUE(l.ok);
+  EXPECT_TRUE(l.consistent);
+  EXPECT_EQ(l.phase.front, Surface::kCorner);
+  EXPECT_EQ(l.phase.rear, Surface::kGround);
+  EXPECT_NEAR(CornerNormalVelocity(m, l.pivot, 1, l.y_after), 0.0, 1e-12);
+  // Holding the rear's speed would need the ground to pull on it (a negative
+  // normal impulse): the driven rear slides on the friction cone's edge.
+  EXPECT_TRUE(l.slid);
+  EXPECT_NE(l.y_after[4], 0.6);
+  const double e_before = MechanicalEnergy(m, Pivot::kRear, y.data());
+  EXPECT_LE(MechanicalEnergy(m, l.pivot, l.y_after.data()), e_before + l.drive_work + 1e-12);
+}
+
+TEST(CornerPhase, ADrivenWheelRollingIntoTheFaceClimbsItOnlyWithFriction) {
+  const RigidModel m = Robot(DriveLayout::kRear);
+  const double r = m.wheel_radius;
+  ASSERT_GT(m.step.height_m, r);
+  // A wheelie: rear rolling on the ground at 1 m/s into the riser face.
+  StateVector y{};
+  y[0] = m.step.riser_x_m - r, y[1] = r, y[2] = 0.6, y[4] = 1.0, y[6] = 0.5;
+  const Phase before{Surface::kGround, Surface::kNone};
+  const double e_before = MechanicalEnergy(m, Pivot::kRear, y.data());
+  std::vector<double> climb_speed;
+  for (double mu : {0.0, 0.8, 100.0}) {
+    const CornerLanding l = LandOnStep(m, before, Pivot::kRear, y.data(), 0, Surface::kFace, 0, mu, 1.0);
+    ASSERT_TRUE(l.ok);
+    const AxlePoint a = ComputeAxlePoint(m, l.pivot, 0, l.y_after.data());
+    EXPECT_NEAR(a.velocity.x(), 0.0, 1e-12) << mu;  // plastic against the face
+    EXPECT_LE(MechanicalEnergy(m, l.pivot, l.y_after.data()), e_before + l.drive_work + 1e-12) << mu;
+    climb_speed.push_back(l.phase.rear == Surface::kFace ? a.velocity.y() : 0.0);
+    if (mu == 0.0) {
+      EXPECT_TRUE(l.slid);  // a zero-width cone: the held rim slips, the impulse is horizontal
+    } else if (mu == 100.0) {
+      EXPECT_FALSE(l.slid);
+      EXPECT_NEAR(a.velocity.y(), 1.0, 1e-12);  // it climbs the face at its rim speed
+    } else {
+      EXPECT_TRUE(l.slid);
+      EXPECT_EQ(l.phase.corner_slip, CornerSlip::kSlideBackward);  // the rim runs faster than the axle climbs
+      EXPECT_GT(a.velocity.y(), 0.0);
+      EXPECT_LT(a.velocity.y(), 1.0);
+    }
+  }
+  // Friction lifts the wheel: the more, the faster it goes up the face.
+  EXPECT_LT(climb_speed[0], climb_speed[1]);
+  EXPECT_LT(climb_speed[1], climb_speed[2]);
+}
+
+TEST(CornerPhase, GuardsSignalRollOverStopAndSlide) {
+  const RigidModel m = Robot(DriveLayout::kRear);
+  const double r = m.wheel_radius, H = m.step.height_m;
+  const double psi = 0.4;
+  StateVector y{};
+  y[0] = m.step.riser_x_m - r * std::sin(psi), y[1] = H + r * std::cos(psi), y[2] = 0.3;
+  y[4] = 0.4 * std::cos(psi), y[5] = 0.4 * std::sin(psi);
+  const Phase ph{Surface::kCorner, Surface::kNone};
+  const StepContactOptions opt;
+  const StepContactDynamics d = SolveStepContactDynamics(m, ph, Pivot::kRear, 1.0, y.data(), opt);
+  const CornerGuardValues g = EvaluateCornerGuards(m, ph, Pivot::kRear, y.data(), d, 0.0, 0.8);
+  EXPECT_NEAR(g.value[kCornerRollOver], -r * std::sin(psi), 1e-15);  // reaches 0 at the riser line
+  EXPECT_NEAR(g.value[kCornerArcStop], 0.4, 1e-12);
+  EXPECT_NEAR(g.value[kCornerBelowTop], r * std::cos(psi), 1e-15);
+  EXPECT_NEAR(g.value[kCornerSlideStart], 0.8 * d.load[0] - std::abs(d.tangential[0]), 1e-12);
+  EXPECT_EQ(g.value[kCornerSlipEnd], 1.0);
+  // Sliding backward (the wheel spins faster than its axle moves): the slip
+  // guard is the negated slip velocity, reaching 0 from above.
+  Phase sliding = ph;
+  sliding.corner_slip = SlideFor(d, 0);
+  const StepContactDynamics ds = SolveStepContactDynamics(m, sliding, Pivot::kRear, 1.0, y.data(), opt);
+  const CornerGuardValues gs = EvaluateCornerGuards(m, sliding, Pivot::kRear, y.data(), ds, 0.5, 0.8);
+  const double slip = StepSlipVelocity(m, sliding, Pivot::kRear, y.data(), 0.5);
+  EXPECT_NEAR(slip, 0.4 - 0.5, 1e-12);
+  EXPECT_GT(gs.value[kCornerSlipEnd], 0.0);
+  EXPECT_EQ(RollOntoTop(ph).rear, Surface::kTop);
+}
+
+}  // namespace
+}  // namespace stepsynth

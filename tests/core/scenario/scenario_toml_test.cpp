@@ -1,0 +1,453 @@
+// Scenario files: every example parses, every kind of bad input is an error that
+// names the file and the key, and writing a scenario back out reads back equal.
+#include "core/scenario/scenario_toml.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/scenario/scenario_json.hpp"
+
+namespace stepsynth {
+namespace {
+
+const std::filesystem::path kExamples = std::filesystem::path(STEPSYNTH_SOURCE_DIR) / "examples";
+constexpr double kIn = 0.0254;
+constexpr double kLb = 0.45359237;
+
+/// A small valid file; tests change one thing in it.
+const std::string kMinimal = R"(
+name = "minimal"
+[robot]
+mass = "4 lb"
+wheelbase = "6.75 in"
+wheel_radius = "1.5 in"
+cog = ["3.25 in", "3 in"]
+[slider]
+mass = "1.69 lb"
+stiffness = 25
+rest = "6 in"
+height = "7 in"
+[profile]
+knots = [[0.0, 3.65], [0.63, 3.65], [0.631, -4.8], [0.94, -4.8], [0.941, 0.0]]
+)";
+
+/// kMinimal with `from` replaced by `to` (which must occur).
+std::string With(std::string_view from, std::string_view to) {
+  std::string text = kMinimal;
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+/// kMinimal with `extra` lines added at the end (inside the last table unless it opens one).
+std::string Plus(std::string_view extra) { return kMinimal + std::string(extra) + "\n"; }
+
+/// The message of the std::invalid_argument the text gives.
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseScenarioToml(text, "bad.toml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "parsed without error:\n" << text;
+  return "";
+}
+
+#define EXPECT_CONTAINS(haystack, needle)                                        \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos)               \
+      << "expected \"" << (needle) << "\" in: " << (haystack)
+
+// ---------------------------------------------------------------- examples
+
+TEST(ScenarioToml, EveryExampleFileParsesAndValidates) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kExamples)) {
+    if (entry.path().extension() != ".toml") continue;
+    ++count;
+    SCOPED_TRACE(entry.path().string());
+    Scenario s;
+    ASSERT_NO_THROW(s = LoadScenarioToml(entry.path()));
+    EXPECT_NO_THROW(Validate(s));
+    EXPECT_EQ(s.name, entry.path().stem().string());
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(ScenarioToml, ThesisFinalHasTheAppendixBNumbers) {
+  const Scenario s = LoadScenarioToml(kExamples / "thesis_final.toml");
+  EXPECT_DOUBLE_EQ(s.robot.mass_kg, 4 * kLb);
+  EXPECT_DOUBLE_EQ(s.robot.wheelbase_m, 6.75 * kIn);
+  EXPECT_DOUBLE_EQ(s.robot.wheel_radius_m, 1.5 * kIn);
+  EXPECT_DOUBLE_EQ(s.robot.cog_x_m, 3.25 * kIn);
+  EXPECT_DOUBLE_EQ(s.robot.cog_y_m, 3 * kIn);
+  EXPECT_DOUBLE_EQ(s.robot.body_height_m, 5 * kIn);
+  EXPECT_EQ(s.robot.drive, DriveLayout::kRear);
+  EXPECT_DOUBLE_EQ(s.slider.mass_kg, 1.69 * kLb);
+  EXPECT_DOUBLE_EQ(s.slider.stiffness_npm, 25);
+  EXPECT_DOUBLE_EQ(s.slider.damping_nspm, 1);
+  EXPECT_DOUBLE_EQ(s.slider.rail_friction, 0.005);
+  EXPECT_DOUBLE_EQ(s.slider.rest_m, 6 * kIn);
+  EXPECT_DOUBLE_EQ(s.slider.height_m, 7 * kIn);
+  EXPECT_DOUBLE_EQ(s.step.height_m, 1.625 * kIn);
+  EXPECT_DOUBLE_EQ(s.start_speed_mps, 0.2);
+  EXPECT_EQ(s.profile, AccelerationProfile(
+                           {{0.0, 3.65}, {0.63, 3.65}, {0.631, -4.8}, {0.94, -4.8}, {0.941, 0.0}}));
+}
+
+TEST(ScenarioToml, ThesisPrelimHasTheTable41Numbers) {
+  const Scenario s = LoadScenarioToml(kExamples / "thesis_prelim.toml");
+  EXPECT_DOUBLE_EQ(s.robot.mass_kg, 2.01);
+  EXPECT_DOUBLE_EQ(s.robot.cog_x_m, 0.0825);
+  EXPECT_DOUBLE_EQ(s.robot.cog_y_m, 0.191);
+  EXPECT_DOUBLE_EQ(s.robot.wheelbase_m, 0.171);
+  EXPECT_DOUBLE_EQ(s.robot.body_height_m, 0.483);
+  EXPECT_DOUBLE_EQ(s.slider.mass_kg, 0.77);
+  EXPECT_DOUBLE_EQ(s.slider.rest_m, 0.178);
+  EXPECT_DOUBLE_EQ(s.slider.height_m, 0.533);
+  EXPECT_DOUBLE_EQ(s.slider.stiffness_npm, 26);
+  // The template: braking from 0.4 s for 0.31 s.
+  EXPECT_DOUBLE_EQ(s.profile.Acceleration(0.2), 3.65);
+  EXPECT_DOUBLE_EQ(s.profile.Acceleration(0.6), -4.8);
+  EXPECT_DOUBLE_EQ(s.profile.Acceleration(1.0), 0.0);
+}
+
+// ---------------------------------------------------------------- defaults
+
+TEST(ScenarioToml, AbsentKeysTakeTheDocumentedDefaults) {
+  const Scenario s = ParseScenarioToml(kMinimal);
+  const Scenario d;
+  EXPECT_EQ(s.name, "minimal");
+  EXPECT_DOUBLE_EQ(s.robot.body_height_m, 2 * 3 * kIn);  // 2 a_y
+  EXPECT_FALSE(s.robot.inertia_kgm2.has_value());
+  EXPECT_DOUBLE_EQ(s.robot.InertiaAboutCog(),
+                   4 * kLb * (std::pow(6.75 * kIn, 2) + std::pow(6 * kIn, 2)) / 12);
+  EXPECT_EQ(s.robot.drive, d.robot.drive);
+  EXPECT_EQ(s.robot.tire_friction, d.robot.tire_friction);
+  EXPECT_EQ(s.slider.damping_nspm, d.slider.damping_nspm);
+  EXPECT_EQ(s.slider.rail_friction, d.slider.rail_friction);
+  EXPECT_DOUBLE_EQ(s.slider.rail_min_m, -6.75 * kIn);  // [-L, 2L]
+  EXPECT_DOUBLE_EQ(s.slider.rail_max_m, 2 * 6.75 * kIn);
+  EXPECT_EQ(s.slider.locked, false);
+  EXPECT_EQ(s.step, d.step);
+  EXPECT_EQ(s.start_speed_mps, d.start_speed_mps);
+  EXPECT_EQ(s.initial, d.initial);
+  EXPECT_EQ(s.simulation, d.simulation);
+}
+
+TEST(ScenarioToml, ReadsEveryOptionalKey) {
+  const Scenario s = ParseScenarioToml(Plus(R"(
+start_speed = "20 cm/s"
+[initial]
+theta = "2 deg"
+delta = "1 cm"
+theta_dot = "0.5 rad/s"
+delta_dot = 0.1
+[step]
+height = 0
+gap = "1 ft"
+[simulation]
+model = "thesis"
+integrator = "euler"
+method = "bdf"
+rtol = 1e-6
+atol = 1e-9
+max_step = "10 ms"
+dt = "0.5 ms"
+duration = 2
+settle_time = 0.25
+tip_limit = "60 deg"
+nose_limit = 1.0
+sample_rate = 0
+impact = "simple"
+traction_torque = "simple"
+friction_smoothing = 1e-3
+max_events = 50)"));
+  EXPECT_DOUBLE_EQ(s.start_speed_mps, 0.2);
+  EXPECT_DOUBLE_EQ(s.initial.theta_rad, 2 * M_PI / 180);
+  EXPECT_DOUBLE_EQ(s.initial.delta_m, 0.01);
+  EXPECT_DOUBLE_EQ(s.initial.theta_dot_radps, 0.5);
+  EXPECT_DOUBLE_EQ(s.step.height_m, 0.0);
+  EXPECT_DOUBLE_EQ(s.step.gap_m, 0.3048);
+  EXPECT_EQ(s.simulation.model, ModelFamily::kThesis);
+  EXPECT_EQ(s.simulation.integrator, IntegratorKind::kEuler);
+  EXPECT_EQ(s.simulation.method, CvodeMethod::kBdf);
+  EXPECT_DOUBLE_EQ(s.simulation.max_step_s, 0.01);
+  EXPECT_DOUBLE_EQ(s.simulation.dt_s, 0.0005);
+  EXPECT_DOUBLE_EQ(s.simulation.tip_limit_rad, M_PI / 3);
+  EXPECT_EQ(s.simulation.impact, ImpactModel::kSimple);
+  EXPECT_EQ(s.simulation.traction_torque, TractionTorque::kSimple);
+  EXPECT_EQ(s.simulation.max_events, 50);
+}
+
+TEST(ScenarioToml, KnotsMayCarryUnits) {
+  const Scenario s = ParseScenarioToml(
+      With("knots = [[0.0, 3.65], [0.63, 3.65], [0.631, -4.8], [0.94, -4.8], [0.941, 0.0]]",
+           R"(knots = [["0 ms", "0.5 g"], ["630 ms", 3.65]])"));
+  ASSERT_EQ(s.profile.knots().size(), 2u);
+  EXPECT_DOUBLE_EQ(s.profile.knots()[0].accel_mps2, 0.5 * 9.80665);
+  EXPECT_DOUBLE_EQ(s.profile.knots()[1].time_s, 0.63);
+}
+
+// ---------------------------------------------------------------- errors
+
+TEST(ScenarioToml, ErrorsStartWithTheSourceAndLine) {
+  const std::string msg = ErrorOf(With("mass = \"4 lb\"", "mass = \"-1 kg\""));
+  EXPECT_EQ(msg.rfind("bad.toml:4:", 0), 0u) << msg;
+}
+
+TEST(ScenarioToml, NegativeMass) {
+  const std::string msg = ErrorOf(With("mass = \"1.69 lb\"", "mass = \"-1 kg\""));
+  EXPECT_CONTAINS(msg, "slider.mass = -1 kg: must be > 0");
+}
+
+TEST(ScenarioToml, NaN) {
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25", "stiffness = nan")), "slider.stiffness");
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25", "stiffness = nan")), "finite");
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25", "stiffness = \"inf N/m\"")), "finite");
+  EXPECT_CONTAINS(ErrorOf(With("[0.63, 3.65]", "[0.63, -nan]")), "profile.knots[1][1]");
+}
+
+TEST(ScenarioToml, UnknownKey) {
+  const std::string msg = ErrorOf(With("stiffness = 25", "stiffness = 25\nstifness = 25"));
+  EXPECT_CONTAINS(msg, "slider.stifness: unknown key; allowed: mass, stiffness, damping");
+  EXPECT_EQ(msg.rfind("bad.toml:", 0), 0u) << msg;
+}
+
+TEST(ScenarioToml, UnknownTopLevelKey) {
+  EXPECT_CONTAINS(ErrorOf("title = \"x\"\n" + kMinimal), "title: unknown key");
+}
+
+TEST(ScenarioToml, UnknownTable) {
+  EXPECT_CONTAINS(ErrorOf(Plus("[planar]\nK_tire = 2500")), "[planar]: unknown table");
+  // [thesis] is known; its keys are checked like any other table's.
+  EXPECT_CONTAINS(ErrorOf(Plus("[thesis]\nK_tire = 2500")), "thesis.K_tire: unknown key");
+  EXPECT_CONTAINS(ErrorOf(Plus("[robto]\nmass = 1")), "allowed tables: robot, slider, step");
+}
+
+TEST(ScenarioToml, WrongUnit) {
+  const std::string msg = ErrorOf(With("wheelbase = \"6.75 in\"", "wheelbase = \"5 kg\""));
+  EXPECT_CONTAINS(msg, "robot.wheelbase");
+  EXPECT_CONTAINS(msg, "not a unit of length");
+  EXPECT_CONTAINS(msg, "m, cm, mm, in, ft");
+  EXPECT_CONTAINS(ErrorOf(With("\"3 in\"]", "\"3 lb\"]")), "robot.cog[1]");
+}
+
+TEST(ScenarioToml, WrongType) {
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25", "stiffness = true")),
+                  "slider.stiffness: expected a stiffness");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nmax_events = 1.5")),
+                  "simulation.max_events: expected an integer");
+  EXPECT_CONTAINS(ErrorOf(With("rest = \"6 in\"", "rest = \"6 in\"\nlocked = \"yes\"")),
+                  "slider.locked: expected a boolean");
+  EXPECT_CONTAINS(ErrorOf(With("cog = [\"3.25 in\", \"3 in\"]", "cog = \"3 in\"")),
+                  "robot.cog: expected an array of two lengths");
+  EXPECT_CONTAINS(ErrorOf(With("name = \"minimal\"", "name = 3")), "name: expected a string");
+  EXPECT_CONTAINS(ErrorOf("step = 3\n" + kMinimal), "step: expected a table");
+}
+
+TEST(ScenarioToml, UnknownEnumerationValueListsTheAllowedOnes) {
+  const std::string msg = ErrorOf(With("cog = [", "drive = \"4wd\"\ncog = ["));
+  EXPECT_CONTAINS(msg, "robot.drive = \"4wd\": unknown value; allowed: \"rear\", \"front\", \"all\"");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nintegrator = \"rk4\"")), "\"cvode\", \"euler\"");
+}
+
+TEST(ScenarioToml, NonIncreasingKnotTimes) {
+  const std::string msg = ErrorOf(With("[0.631, -4.8]", "[0.63, -4.8]"));
+  EXPECT_CONTAINS(msg, "profile.knots[2]");
+  EXPECT_CONTAINS(msg, "strictly increasing");
+  EXPECT_EQ(msg.rfind("bad.toml:14:", 0), 0u) << msg;
+}
+
+TEST(ScenarioToml, BothKnotsAndTemplate) {
+  EXPECT_CONTAINS(ErrorOf(Plus("accel = 3.0")), "not both");
+}
+
+TEST(ScenarioToml, NeitherKnotsNorTemplate) {
+  const std::string msg = ErrorOf(With(
+      "knots = [[0.0, 3.65], [0.63, 3.65], [0.631, -4.8], [0.94, -4.8], [0.941, 0.0]]",
+      "start_speed = 0.2"));
+  EXPECT_CONTAINS(msg, "profile: missing the drive profile");
+}
+
+TEST(ScenarioToml, TemplateNeedsItsRequiredKeys) {
+  const std::string msg = ErrorOf(With(
+      "knots = [[0.0, 3.65], [0.63, 3.65], [0.631, -4.8], [0.94, -4.8], [0.941, 0.0]]",
+      "accel = 3.65\naccel_time = 0.63\nbrake = -4.8"));
+  EXPECT_CONTAINS(msg, "profile.brake_time: missing required key");
+}
+
+TEST(ScenarioToml, SliderRestOutsideTheRail) {
+  const std::string msg =
+      ErrorOf(With("rest = \"6 in\"", "rest = \"6 in\"\nrail = [\"-3 in\", \"5 in\"]"));
+  EXPECT_CONTAINS(msg, "slider.rest");
+  EXPECT_CONTAINS(msg, "must be within slider.rail");
+}
+
+TEST(ScenarioToml, InitialDeltaOutsideTheRail) {
+  EXPECT_CONTAINS(ErrorOf(Plus("[initial]\ndelta = \"20 in\"")), "initial.delta");
+}
+
+TEST(ScenarioToml, StepLowerThanTheWheelRadius) {
+  const std::string msg = ErrorOf(Plus("[step]\nheight = \"1 in\""));
+  EXPECT_CONTAINS(msg, "step.height");
+  EXPECT_CONTAINS(msg, "rigid model does not cover");
+  EXPECT_EQ(msg.rfind("bad.toml:16:", 0), 0u) << msg;  // the line of step.height
+}
+
+TEST(ScenarioToml, StepTallerThanTheWheelbase) {
+  const std::string msg = ErrorOf(Plus("[step]\nheight = \"7 in\""));
+  EXPECT_CONTAINS(msg, "step.height");
+  EXPECT_CONTAINS(msg, "robot.wheelbase");
+}
+
+TEST(ScenarioToml, FlatGroundIsAllowed) {
+  EXPECT_NO_THROW(ParseScenarioToml(Plus("[step]\nheight = 0")));
+}
+
+TEST(ScenarioToml, MissingRequiredKey) {
+  EXPECT_CONTAINS(ErrorOf(With("wheel_radius = \"1.5 in\"\n", "")),
+                  "robot.wheel_radius: missing required key");
+  EXPECT_CONTAINS(ErrorOf(With("cog = [\"3.25 in\", \"3 in\"]\n", "")),
+                  "robot.cog: missing required key");
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25\n", "")), "slider.stiffness: missing required key");
+}
+
+TEST(ScenarioToml, MissingRequiredTable) {
+  const std::string no_slider = With(
+      "[slider]\nmass = \"1.69 lb\"\nstiffness = 25\nrest = \"6 in\"\nheight = \"7 in\"\n", "");
+  EXPECT_CONTAINS(ErrorOf(no_slider), "slider: missing required table [slider]");
+}
+
+TEST(ScenarioToml, OtherRangeChecks) {
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nrtol = 0")), "simulation.rtol = 0: must be in (0, 1)");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ndt = 10")), "simulation.dt");  // > duration (6 s)
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ntip_limit = \"100 deg\"")), "simulation.tip_limit");
+  EXPECT_CONTAINS(ErrorOf(With("rest = \"6 in\"", "rest = \"6 in\"\nstop_restitution = 1.5")),
+                  "slider.stop_restitution");
+  EXPECT_CONTAINS(ErrorOf(With("cog = [", "tire_friction = 0\ncog = [")), "robot.tire_friction");
+  EXPECT_CONTAINS(ErrorOf(Plus("[step]\ngap = -1")), "step.gap = -1 m: must be >= 0");
+}
+
+TEST(ScenarioToml, SyntaxErrorIsARuntimeErrorWithTheLine) {
+  try {
+    ParseScenarioToml("[robot\nmass = 1", "broken.toml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("broken.toml:1:", 0), 0u) << e.what();
+  }
+}
+
+TEST(ScenarioToml, MissingFileIsARuntimeErrorNamingThePath) {
+  try {
+    LoadScenarioToml("/nonexistent/dir/scenario.toml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_CONTAINS(e.what(), "/nonexistent/dir/scenario.toml");
+  }
+}
+
+// ---------------------------------------------------------------- round trip
+
+TEST(ScenarioToml, RoundTripOfEveryExampleIsExact) {
+  for (const char* name : {"thesis_final.toml", "thesis_prelim.toml"}) {
+    SCOPED_TRACE(name);
+    const Scenario s = LoadScenarioToml(kExamples / name);
+    const std::string text = ScenarioToToml(s);
+    Scenario back;
+    ASSERT_NO_THROW(back = ParseScenarioToml(text, "round_trip.toml")) << text;
+    EXPECT_EQ(back, s) << text;
+    EXPECT_EQ(ScenarioToToml(back), text);
+  }
+}
+
+TEST(ScenarioToml, RoundTripKeepsEveryNonDefaultField) {
+  Scenario s = ParseScenarioToml(kMinimal);
+  s.name = "quote \" and \\ backslash";
+  s.robot.inertia_kgm2 = 0.0032;
+  s.robot.drive = DriveLayout::kAll;
+  s.robot.tire_friction = 1.1;
+  s.slider.locked = true;
+  s.slider.inertia_kgm2 = 1e-4;
+  s.slider.stop_restitution = 0.3;
+  s.step = {0.05, 0.25};
+  s.start_speed_mps = 0.1 + 0.2;  // not a short decimal
+  s.initial = {0.01, 0.02, -0.3, 0.4};
+  s.simulation.model = ModelFamily::kThesis;
+  s.simulation.integrator = IntegratorKind::kEuler;
+  s.simulation.method = CvodeMethod::kBdf;
+  s.simulation.impact = ImpactModel::kSimple;
+  s.simulation.traction_torque = TractionTorque::kSimple;
+  s.simulation.rtol = 1e-7;
+  s.simulation.duration_s = 4;
+  s.simulation.max_events = 77;
+  s.profile = AccelerationProfile::FromTemplate(3.0, 0.5, -4.0, 0.3, 0.5);
+  const Scenario back = ParseScenarioToml(ScenarioToToml(s));
+  EXPECT_EQ(back, s) << ScenarioToToml(s);
+}
+
+// ---------------------------------------------------------------- JSON echo
+
+TEST(ScenarioJson, UsesTheTomlKeysInSi) {
+  const Scenario s = LoadScenarioToml(kExamples / "thesis_final.toml");
+  const nlohmann::json j = ScenarioToJson(s);
+  EXPECT_EQ(j["name"], "thesis_final");
+  EXPECT_DOUBLE_EQ(j["robot"]["mass"].get<double>(), 4 * kLb);
+  EXPECT_DOUBLE_EQ(j["robot"]["cog"][1].get<double>(), 3 * kIn);
+  EXPECT_TRUE(j["robot"]["inertia"].is_null());
+  EXPECT_DOUBLE_EQ(j["robot"]["inertia_used"].get<double>(), s.robot.InertiaAboutCog());
+  EXPECT_EQ(j["robot"]["drive"], "rear");
+  EXPECT_DOUBLE_EQ(j["slider"]["rail"][0].get<double>(), -3 * kIn);
+  EXPECT_DOUBLE_EQ(j["step"]["height"].get<double>(), 1.625 * kIn);
+  EXPECT_EQ(j["profile"]["knots"].size(), 5u);
+  EXPECT_DOUBLE_EQ(j["profile"]["knots"][2][1].get<double>(), -4.8);
+  EXPECT_DOUBLE_EQ(j["profile"]["start_speed"].get<double>(), 0.2);
+  EXPECT_EQ(j["simulation"]["impact"], "frictional");
+  EXPECT_EQ(j["simulation"]["max_events"], 1000);
+}
+
+// ---------------------------------------------------------------- issue 14
+
+TEST(ScenarioToml, ErrorsPointAtTheNodeOfTheKeyTheCheckNames) {
+  // A cross check (initial.theta against the flip limits) points at [initial] theta.
+  const std::string msg = ErrorOf(Plus("[initial]\ntheta = \"180 deg\""));
+  EXPECT_EQ(msg.rfind("bad.toml:16:9: initial.theta", 0), 0u) << msg;
+  EXPECT_CONTAINS(ErrorOf(Plus("[initial]\ntheta = \"81 deg\"")), "strictly inside the flip limits");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nsample_rate = 1e9")), "simulation.max_samples");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nmax_step = 1e-300")), "simulation.max_step");
+  EXPECT_CONTAINS(ErrorOf(With("mass = \"1.69 lb\"", "mass = \"1e9 lb\"")), "slider.mass");
+  EXPECT_CONTAINS(ErrorOf(With("height = \"7 in\"", "height = \"2147483648 in\"")), "slider.height");
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25", "stiffness = 25\ndamping = 2147483647")), "slider.damping");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\nmax_events = 4294967297")), "simulation.max_events = 4294967297");
+  EXPECT_CONTAINS(ErrorOf(With("height = \"7 in\"", "height = \"7 i n\"")), "one token");
+}
+
+TEST(ScenarioToml, TheTemplateBrakeIsAMagnitude) {
+  const std::string knots = "knots = [[0.0, 3.65], [0.63, 3.65], [0.631, -4.8], [0.94, -4.8], [0.941, 0.0]]";
+  const std::string tmpl = "accel = 3.65\naccel_time = 0.63\nbrake = 4.8\nbrake_time = 0.31\n";
+  const Scenario s = ParseScenarioToml(With(knots, tmpl));
+  EXPECT_DOUBLE_EQ(s.profile.Acceleration(0.8), -4.8);
+  const std::string msg = ErrorOf(With(knots, "accel = 3.65\naccel_time = 0.63\nbrake = -4.8\nbrake_time = 0.31\n"));
+  EXPECT_CONTAINS(msg, "profile.brake = -4.8 m/s^2: is the braking deceleration, a magnitude >= 0");
+  EXPECT_CONTAINS(msg, "write 4.8");
+}
+
+TEST(ScenarioToml, BudgetKeysAreRead) {
+  const Scenario s = ParseScenarioToml(Plus("[simulation]\nduration = 3\nmax_steps = 20000\nmax_wall_time = \"500 ms\"\nmax_samples = 999"));
+  EXPECT_EQ(s.simulation.max_steps, 20000);
+  EXPECT_DOUBLE_EQ(s.simulation.max_wall_time_s, 0.5);
+  EXPECT_EQ(s.simulation.max_samples, 999);
+}
+
+// The scenario loader goes through the one input reader (io/toml_reader),
+// so a device is refused before anything is read from it.
+TEST(ScenarioToml, LoadingADeviceIsAnErrorNotAHang) {
+  EXPECT_THROW(LoadScenarioToml("/dev/zero"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace stepsynth
