@@ -57,7 +57,7 @@ Scenario Base(const std::string& example, IntegratorKind kind, CvodeMethod metho
 /// Times Simulate(scenario) with the given hot-path switches.
 void RunSimulation(benchmark::State& state, const Scenario& scenario, bool baseline = false) {
   const stepsynth::HotPathOptions saved = stepsynth::HotPath();
-  if (baseline) stepsynth::HotPath() = stepsynth::HotPathOptions{false, false};
+  if (baseline) stepsynth::HotPath() = stepsynth::HotPathOptions::Baseline();
   for (auto _ : state) {
     Result r = stepsynth::Simulate(scenario);
     benchmark::DoNotOptimize(r);

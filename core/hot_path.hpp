@@ -14,6 +14,12 @@ struct HotPathOptions {
   /// CVODE's fused vector operations (N_VEnableFusedOps_Serial). false: off,
   /// SUNDIALS' default.
   bool cvode_fused_ops = true;
+  /// SolveDynamics' reduced system in closed form (core/small_linear_solve.hpp).
+  /// false: a general pivoted LU of a dynamic-size matrix. Read when a RigidModel is built.
+  bool closed_form_solve = true;
+
+  /// Every switch off: the hot path of before issue 13.
+  static HotPathOptions Baseline() { return HotPathOptions{false, false, false}; }
 };
 
 /// The process-wide switches (defaults: the optimised path).

@@ -23,20 +23,28 @@ double SliderSwing(const Slider& slider, double theta, double delta, double delt
 
 RestCheck CheckAtRest(const Scenario& sc, const Phase& phase, bool drive_finished, double theta, double theta_dot,
                       double delta, double delta_dot) {
+  return CheckAtRest(sc, RestQuery{phase, drive_finished, theta, theta_dot, delta, delta_dot});
+}
+
+RestCheck CheckAtRest(const Scenario& sc, const RestQuery& q, bool describe) {
   const SimulationOptions& o = sc.simulation;
   RestCheck out;
-  if (phase.rear != Surface::kTop || phase.front != Surface::kTop) {
-    out.unmet = "not both wheels on the step top";
-  } else if (!drive_finished) {
-    out.unmet = "the drive profile still accelerates";
-  } else if (std::abs(theta) > o.rest_pitch_rad) {
-    out.unmet = fmt::format("|pitch| = {:.3g} rad > {:.3g} rad", std::abs(theta), o.rest_pitch_rad);
-  } else if (std::abs(theta_dot) > o.rest_pitch_rate_radps) {
-    out.unmet = fmt::format("|pitch rate| = {:.3g} rad/s > {:.3g} rad/s", std::abs(theta_dot), o.rest_pitch_rate_radps);
-  } else if (std::abs(delta_dot) > o.rest_slider_speed_mps) {
-    out.unmet = fmt::format("|slider speed| = {:.3g} m/s > {:.3g} m/s", std::abs(delta_dot), o.rest_slider_speed_mps);
-  } else if (const double swing = SliderSwing(sc.slider, theta, delta, delta_dot); swing > o.rest_slider_swing_m) {
-    out.unmet = fmt::format("slider swing = {:.3g} m > {:.3g} m", swing, o.rest_slider_swing_m);
+  auto unmet = [&](const char* words, auto... values) {
+    if (describe) out.unmet = fmt::format(fmt::runtime(words), values...);
+  };
+  if (q.phase.rear != Surface::kTop || q.phase.front != Surface::kTop) {
+    unmet("not both wheels on the step top");
+  } else if (!q.drive_finished) {
+    unmet("the drive profile still accelerates");
+  } else if (std::abs(q.theta) > o.rest_pitch_rad) {
+    unmet("|pitch| = {:.3g} rad > {:.3g} rad", std::abs(q.theta), o.rest_pitch_rad);
+  } else if (std::abs(q.theta_dot) > o.rest_pitch_rate_radps) {
+    unmet("|pitch rate| = {:.3g} rad/s > {:.3g} rad/s", std::abs(q.theta_dot), o.rest_pitch_rate_radps);
+  } else if (std::abs(q.delta_dot) > o.rest_slider_speed_mps) {
+    unmet("|slider speed| = {:.3g} m/s > {:.3g} m/s", std::abs(q.delta_dot), o.rest_slider_speed_mps);
+  } else if (const double swing = SliderSwing(sc.slider, q.theta, q.delta, q.delta_dot);
+             swing > o.rest_slider_swing_m) {
+    unmet("slider swing = {:.3g} m > {:.3g} m", swing, o.rest_slider_swing_m);
   } else {
     out.at_rest = true;
   }

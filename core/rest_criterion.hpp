@@ -34,4 +34,15 @@ struct RestCheck {
 RestCheck CheckAtRest(const Scenario& scenario, const Phase& phase, bool drive_finished, double theta,
                       double theta_dot, double delta, double delta_dot);
 
+/// The arguments of one CheckAtRest, kept so that the words of an unmet
+/// condition are written only when a result needs them (formatting them at
+/// every step was ~7 % of a climb's simulation, issue 13).
+struct RestQuery {
+  Phase phase;
+  bool drive_finished = false;
+  double theta = 0.0, theta_dot = 0.0, delta = 0.0, delta_dot = 0.0;  ///< rad, rad/s, m, m/s
+};
+/// CheckAtRest of the query; `describe` false leaves `unmet` empty (same `at_rest`).
+RestCheck CheckAtRest(const Scenario& scenario, const RestQuery& query, bool describe = true);
+
 }  // namespace stepsynth

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "core/hot_path.hpp"
+#include "core/small_linear_solve.hpp"
+
 namespace stepsynth {
 namespace {
 
@@ -60,6 +63,7 @@ RigidModel::RigidModel(const Scenario& sc)
       rear_driven(sc.robot.drive != DriveLayout::kFront),
       front_driven(sc.robot.drive != DriveLayout::kRear),
       drive(sc.robot.drive),
+      closed_form_solve(HotPath().closed_form_solve),
       step{sc.RiserX(), sc.step.height_m, sc.robot.wheel_radius_m} {}
 
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y) {
@@ -103,6 +107,7 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
 
   out.rail_normal_row = Vector4d(-m * s, m * c, m * g.sx, 0.0);
   out.rail_normal_offset = m * (-w2 * g.sz - 2.0 * w * dd + grav * c);
+  out.cos_theta = c, out.sin_theta = s;
   return out;
 }
 
@@ -138,7 +143,7 @@ Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> SlipForceDirections(const Rigi
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                        const double* y, double rim_speed_mps) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
-  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  const double c = mb.cos_theta, s = mb.sin_theta;
   const double L = model.wheelbase;
   const double rt = model.traction_arm;
   const int contacts = phase.ContactCount();
@@ -234,15 +239,19 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
     Vector4d qdd = qdd_known;
     if (n > 0) {
       const Vector4d rhs_full = hh - A * qdd_known;
-      SmallMatrix Ar(n, n);
-      SmallVector br(n);
+      Matrix4d Ar;
+      Vector4d br, sol;
       for (int i = 0; i < n; ++i) {
         br(i) = weights.row(i).dot(rhs_full);
         for (int j = 0; j < n; ++j) Ar(i, j) = weights.row(i).dot(A.col(free_index[j]));
       }
-      const SmallVector sol = Ar.partialPivLu().solve(br);
+      if (model.closed_form_solve) {
+        SolveSmallSystem(n, Ar, br, sol);
+      } else {
+        sol.head(n) = SmallMatrix(Ar.topLeftCorner(n, n)).partialPivLu().solve(SmallVector(br.head(n)));
+      }
       for (int j = 0; j < n; ++j) qdd(free_index[j]) = sol(j);
-      if (!sol.allFinite()) d.ok = false;
+      if (!sol.head(n).allFinite()) d.ok = false;
     }
     d.qdd = qdd;
     residual = A * qdd - hh;

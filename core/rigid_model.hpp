@@ -41,6 +41,9 @@ struct RigidModel {
   bool simple_torque;
   bool rear_driven, front_driven;
   DriveLayout drive;
+  /// SolveDynamics solves its reduced system in closed form (small_linear_solve.hpp);
+  /// false: a general pivoted LU, the pre-issue-13 path (HotPath(), the baseline benchmark).
+  bool closed_form_solve;
   StepGeometry step;
 
   /// Body-frame x of the pivot axle and of the other axle relative to it.
@@ -57,6 +60,7 @@ struct MassMatrixAndBias {
   /// Normal force of the rail on the slider is rail_normal_row . ddq + rail_normal_offset.
   Eigen::Vector4d rail_normal_row;
   double rail_normal_offset;
+  double cos_theta, sin_theta;  ///< of y[2], for callers that need them too
 };
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y);
 

@@ -56,8 +56,10 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 }
 
 int RigidRun::Guards(double t, const double* y, double* g) {
-  const GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t),
-                                          state_.step_rim.At(profile_, t), &dynamics_cache_);
+  // The rim speed matters only to a driven wheel on the step's corner or face.
+  const double step_rim = state_.mode.phase.StepContactWheel() >= 0 ? state_.step_rim.At(profile_, t) : 0.0;
+  const GuardContext c =
+      MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), step_rim, &dynamics_cache_);
   if (c.has_dynamics) {
     // The integrator evaluates the guards at every step's end (and at points
     // inside steps while locating roots): track the friction peak here rather
@@ -107,11 +109,10 @@ bool RigidRun::AtRestLongEnough(double t, const StateVector& y) {
   StateVector yr = y;
   ChangePivot(model_, state_.mode.pivot, Pivot::kRear, yr.data());
   const bool drive_done = DriveFinished(profile_, t) || (state_.held && !DriveAheadAfter(t));
-  const RestCheck rc =
-      CheckAtRest(sc_, state_.mode.phase, drive_done, yr[kItheta], yr[kIthetaDot], yr[kIdelta], yr[kIdeltaDot]);
-  if (!rc.at_rest) {
+  const RestQuery query{state_.mode.phase, drive_done, yr[kItheta], yr[kIthetaDot], yr[kIdelta], yr[kIdeltaDot]};
+  if (!CheckAtRest(sc_, query, false).at_rest) {
     state_.rest_since.reset();
-    state_.rest_unmet = rc.unmet;
+    state_.rest_unmet = query;
     return false;
   }
   if (!state_.rest_since) state_.rest_since = t;
@@ -316,7 +317,7 @@ void RigidRun::Finish() {
         result_.outcome = Outcome::kTimeout;
         result_.message = fmt::format(
             "on the step top since t = {:.3f} s but not at rest when the run ended at {:.3f} s ({})", *top, t,
-            state_.rest_unmet);
+            state_.rest_unmet ? CheckAtRest(sc_, *state_.rest_unmet).unmet : "not both wheels on the step top");
       } else if (state_.held) {
         result_.outcome = Outcome::kStalled, result_.message = "the brake holds the robot at rest before the step";
       } else if (state_.mode.phase.ContactCount() == 0) {

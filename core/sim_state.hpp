@@ -9,6 +9,7 @@
 
 #include "core/corner_phase.hpp"
 #include "core/phase.hpp"
+#include "core/rest_criterion.hpp"
 #include "core/rigid_model.hpp"
 #include "core/run_tracker.hpp"
 
@@ -44,7 +45,7 @@ struct SimState {
   bool stopped = false;        ///< reached the end of the run (duration or settle time)
   std::optional<double> top_time;   ///< first time both wheels stood on the top
   std::optional<double> rest_since; ///< start of the current at-rest interval on the top (rest_criterion.hpp)
-  std::string rest_unmet = "not both wheels on the step top";  ///< why it was not at rest when last checked
+  std::optional<RestQuery> rest_unmet;  ///< the last rest check that failed (its words: CheckAtRest)
   bool rear_rose_above_top = false; ///< rear wheel bottom above the step top during a pop-up
 
   RimSpeed step_rim;           ///< rim speed of a driven wheel sliding on the step (core/corner_phase.hpp)
