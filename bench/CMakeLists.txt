@@ -5,3 +5,7 @@ foreach(src ${STEPSYNTH_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE stepsynth_core benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(${name} PRIVATE STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# Not a benchmark: one simulation, for callgrind and for diffing results (see its header).
+add_executable(simulate_once simulate_once.cpp)
+target_link_libraries(simulate_once PRIVATE stepsynth_core)
