@@ -69,6 +69,8 @@ add_library(stepsynth_core
   core/rigid_run.cpp
   core/rigid_resets.cpp
   core/rigid_step_resets.cpp
+  core/tyre_slip.cpp
+  core/rigid_slip_resets.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
   core/cvode_integrator.cpp

@@ -57,6 +57,8 @@ const char* ToString(EventKind kind) {
     case EventKind::kFellOffCorner: return "fell_off_corner";
     case EventKind::kStepSlideStart: return "step_slide_start";
     case EventKind::kStepSlideEnd: return "step_slide_end";
+    case EventKind::kSlipStart: return "slip_start";
+    case EventKind::kSlipEnd: return "slip_end";
   }
   return "unknown";
 }

@@ -57,6 +57,8 @@ enum class EventKind {
   kFellOffCorner,        ///< a wheel on the corner fell back below its height ("<side>_fell_off_corner")
   kStepSlideStart,       ///< the wheel on the step starts to slide ("<side>_step_slide_start")
   kStepSlideEnd,         ///< ... rolls again ("<side>_step_slide_end")
+  kSlipStart,            ///< the driven tyres on the ground or top start to slide ("<side>_slip_start")
+  kSlipEnd,              ///< ... roll again ("<side>_slip_end")
 };
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };

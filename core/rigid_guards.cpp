@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/rigid_run.hpp"
+#include "core/tyre_slip.hpp"
 
 namespace stepsynth {
 namespace {
@@ -86,6 +87,22 @@ double Stall(const GuardContext& c, int) {
   return braking ? c.y[kIxDot] : kOff;
 }
 
+/// Tyre slip (core/tyre_slip.hpp): while rolling, the friction left at the
+/// driven tyres; while slipping, the slip velocity (axle minus rims), whose
+/// zero is approached from above in a forward slip and from below in a
+/// backward one.
+double TyreSlipStart(const GuardContext& c, int) {
+  const Phase& ph = c.state.mode.phase;
+  if (ph.slip != Slip::kNone || c.state.held || !c.has_dynamics || !TyreSlipApplies(c.model, ph)) return kOff;
+  return TractionReserve(c.model, ph, c.dynamics);
+}
+double TyreSlipEnd(const GuardContext& c, int) {
+  const Phase& ph = c.state.mode.phase;
+  if (ph.slip == Slip::kNone || !TyreSlipApplies(c.model, ph)) return kOff;
+  return DrivenAxleSpeed(c.model, ph, c.state.mode.pivot, c.y) - c.slip_rim_speed;
+}
+int TyreSlipEndDirection(const Mode& m) { return m.phase.slip == Slip::kBackward ? +1 : -1; }
+
 using R = RigidRun;
 constexpr int kNoWheel = -1;
 const std::array<GuardSpec, kGuardCount> kTable = {{
@@ -120,6 +137,8 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      StepGuard<kCornerSlideStart>, &R::StartStepSlide},
     {G::kStepSlipEnd, "step_slip_end", kNoWheel, 25, StepDirection<kCornerSlipEnd>, StepGuard<kCornerSlipEnd>,
      &R::EndStepSlide},
+    {G::kTyreSlipStart, "tyre_slip_start", kNoWheel, 26, Decreasing, TyreSlipStart, &R::StartTyreSlip},
+    {G::kTyreSlipEnd, "tyre_slip_end", kNoWheel, 27, TyreSlipEndDirection, TyreSlipEnd, &R::EndTyreSlip},
 }};
 
 }  // namespace
@@ -129,7 +148,7 @@ const std::array<GuardSpec, kGuardCount>& RigidGuardTable() { return kTable; }
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
                               const SimState& state, double t, const double* y, double accel,
                               double step_rim_speed, DynamicsCache* cache) {
-  GuardContext c{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {}, false, {}};
+  GuardContext c{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {}, false, {}, 0.0};
   const Phase& ph = state.mode.phase;
   if (ph.StepContactWheel() >= 0) {
     // One multiplier solve gives the dynamics and the ON_CORNER guards.

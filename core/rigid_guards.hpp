@@ -43,6 +43,9 @@ enum class GuardId : int {
   kStepBelowTop,      // on the corner, its centre comes down to the corner's height: it fell back
   kStepSlideStart,    // rolling: mu N - |F| reaches 0
   kStepSlipEnd,       // sliding: the slip velocity reaches 0
+  // Tyre slip on the ground or the top (robot.traction = "slip", core/tyre_slip.hpp):
+  kTyreSlipStart,     // rolling: mu N - |F| at the driven tyres reaches 0
+  kTyreSlipEnd,       // slipping: the axle's speed meets the rims' (slip velocity 0)
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);
@@ -62,6 +65,7 @@ struct GuardContext {
   Dynamics lifted;         ///< in a skid: the phase with the skidding wheel released
   bool has_dynamics = false;
   CornerGuardValues step;  ///< guards of the wheel on the step's corner or face (if any)
+  double slip_rim_speed = 0.0;  ///< m/s, rim speed of slipping driven tyres (set by the caller)
   const WheelKinematics& Wheel(int w) const { return w == kRearWheel ? wheels.rear : wheels.front; }
 };
 

@@ -59,6 +59,7 @@ RigidModel::RigidModel(const Scenario& sc)
       simple_torque(sc.simulation.traction_torque == TractionTorque::kSimple),
       rear_driven(sc.robot.drive != DriveLayout::kFront),
       front_driven(sc.robot.drive != DriveLayout::kRear),
+      tyre_slip(sc.robot.traction == Traction::kSlip),
       drive(sc.robot.drive),
       step{sc.RiserX(), sc.step.height_m, sc.robot.wheel_radius_m} {}
 

@@ -40,6 +40,7 @@ struct RigidModel {
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
   bool rear_driven, front_driven;
+  bool tyre_slip;                              ///< robot.traction = "slip" (core/tyre_slip.hpp)
   DriveLayout drive;
   StepGeometry step;
 

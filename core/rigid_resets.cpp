@@ -234,7 +234,10 @@ bool RigidRun::LandFrictional(double t, StateVector& y, int wheel, const Phase& 
   const Phase before = state_.mode.phase;
   const BothWheels wb = ComputeWheels(model_, state_.mode.pivot, y.data());
   const int rim_wheel = rolling >= 0 ? rolling : wheel;
-  const double rim = rim_wheel == kRearWheel ? wb.rear.vx : wb.front.vx;
+  // Slipping tyres (robot.traction = "slip"): the rims turn at the slip's rim speed.
+  const double rim = before.slip != Slip::kNone ? state_.slip_rim.At(profile_, t)
+                     : rim_wheel == kRearWheel  ? wb.rear.vx
+                                                : wb.front.vx;
   const FrictionalLanding fl =
       SolveFrictionalLanding(model_, all, state_.mode.pivot, y, rim, sc_.simulation.zeno_velocity_mps);
   if (!fl.consistent) return false;

@@ -39,8 +39,11 @@ bool PivotOnFlat(const Mode& mode) {
 
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
+  // Slipping tyres: the drive's power follows from the rims' speed (not cached).
   const Dynamics d = m.phase.StepContactWheel() >= 0
                          ? SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_))
+                     : m.phase.slip != Slip::kNone
+                         ? SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t))
                          : dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
@@ -56,8 +59,9 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 }
 
 int RigidRun::Guards(double t, const double* y, double* g) {
-  const GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t),
-                                          state_.step_rim.At(profile_, t), &dynamics_cache_);
+  GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t),
+                                    state_.step_rim.At(profile_, t), &dynamics_cache_);
+  if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
   if (c.has_dynamics) {
     // The integrator evaluates the guards at every step's end (and at points
     // inside steps while locating roots): track the friction peak here rather
@@ -92,6 +96,7 @@ double RigidRun::NextStop(double t) const {
 void RigidRun::BeforeRestart(double t, double* y) {
   std::copy(y, y + kStateSize, state_.y.begin());
   UpdateHold(t, state_.y);
+  SettleTyreSlip(t, state_.y, RimSpeedNow(t, state_.y));  // a profile knot can change the friction need
   std::copy(state_.y.begin(), state_.y.end(), y);
 }
 
@@ -134,6 +139,7 @@ const std::vector<const GuardSpec*>& ByPriority() {
 bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
   state_.t = t;
   std::copy(y, y + kStateSize, state_.y.begin());
+  const double rim_before = RimSpeedNow(t, state_.y);  // an impact can change the axle's speed, not the rims'
   bool restart = false;
   for (const GuardSpec* spec : ByPriority()) {
     if (!fired[static_cast<int>(spec->id)]) continue;
@@ -142,6 +148,7 @@ bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
     restart = r == ResetResult::kHandledRestart;
     break;
   }
+  if (restart && !state_.finished) SettleTyreSlip(t, state_.y, rim_before);
   std::copy(state_.y.begin(), state_.y.end(), y);
   return restart;
 }

@@ -63,6 +63,9 @@ class RigidRun final : public HybridSystem {
   ResetResult StopOnStep(double t, StateVector& y, int wheel);
   ResetResult StartStepSlide(double t, StateVector& y, int wheel);
   ResetResult EndStepSlide(double t, StateVector& y, int wheel);
+  // tyre slip on the ground or the top (rigid_slip_resets.cpp)
+  ResetResult StartTyreSlip(double t, StateVector& y, int wheel);
+  ResetResult EndTyreSlip(double t, StateVector& y, int wheel);
 
  private:
   // rigid_resets.cpp
@@ -78,6 +81,14 @@ class RigidRun final : public HybridSystem {
   bool ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pivot pivot, const double* y,
                               const Dynamics& d, int exclude_wheel, bool allow_skid) const;
   bool LoadsConsistent(const Phase& phase, const Dynamics& d) const;
+  // rigid_slip_resets.cpp
+  /// The speed the drive turns the driven rims at now (m/s): the slip's rim
+  /// speed while slipping, else the driven axle's speed.
+  double RimSpeedNow(double t, const StateVector& y) const;
+  /// After a reset or at a restart: the tyre slip the current contact set
+  /// takes, from the rims' speed before the reset (`rim_speed_mps`) and, if
+  /// there is no slip velocity, from the rolling phase's friction need.
+  void SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps);
   int SkidWheel(const Phase& candidate) const;
 
   // rigid_run.cpp

@@ -228,6 +228,14 @@ const char* ToString(DriveLayout d) {
   return "?";
 }
 
+const char* ToString(Traction t) {
+  switch (t) {
+    case Traction::kRolling: return "rolling";
+    case Traction::kSlip: return "slip";
+  }
+  return "?";
+}
+
 const char* ToString(ModelFamily m) {
   switch (m) {
     case ModelFamily::kRigid: return "rigid";

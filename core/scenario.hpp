@@ -17,6 +17,14 @@ namespace stepsynth {
 /// horizontal force to the body.
 enum class DriveLayout { kRear, kFront, kAll };
 
+/// Traction of the driven tyres in the continuous phases (docs/model.md, 3):
+/// kRolling, ideal traction (the axle always follows the profile; a friction
+/// requirement above mu only lowers traction_margin); kSlip, Coulomb friction:
+/// once the profile needs more than mu N the tyres slide, passing mu N against
+/// the slip while the motor keeps turning the rims at the profile's speed,
+/// until the axle's speed meets the rims' again.
+enum class Traction { kRolling, kSlip };
+
 /// The base robot (without the slider). Body frame: origin at the rear axle,
 /// x_b towards the front axle, z_b up.
 struct Robot {
@@ -31,6 +39,7 @@ struct Robot {
   std::optional<double> inertia_kgm2;
   DriveLayout drive = DriveLayout::kRear;
   double tire_friction = 0.8;               ///< mu of tire on ground, for the traction margin
+  Traction traction = Traction::kRolling;   ///< robot.traction: ideal rolling, or slip beyond mu N
 
   double InertiaAboutCog() const;
   bool operator==(const Robot&) const = default;
@@ -203,6 +212,7 @@ class ScenarioError : public std::invalid_argument {
 void Validate(const Scenario& scenario);
 
 const char* ToString(DriveLayout d);
+const char* ToString(Traction t);
 const char* ToString(ModelFamily m);
 const char* ToString(IntegratorKind i);
 const char* ToString(CvodeMethod m);

@@ -116,6 +116,7 @@ void AddRobotAndSlider(std::vector<FieldSpec>& t) {
   t.push_back(Optional("robot.inertia", D::kInertia, OPT(robot.inertia_kgm2), "box M (L^2 + h^2) / 12", "about the base's own COG", Positive(kMaxInertia)));
   t.push_back(ENUM(DriveLayout, 3, robot.drive, "robot.drive", "\"rear\"", "the driven wheels"));
   t.push_back(Quantity("robot.tire_friction", D::kDimensionless, NUM(robot.tire_friction), "0.8", "mu tire/ground, for the traction margin", Positive(kMaxFriction)));
+  t.push_back(ENUM(Traction, 2, robot.traction, "robot.traction", "\"rolling\"", "driven tyres in the continuous phases: \"rolling\" (ideal traction, the profile always obeyed) or \"slip\" (Coulomb: they slide at mu N once the profile needs more)"));
 
   // [slider]
   t.push_back(Quantity("slider.mass", D::kMass, NUM(slider.mass_kg), "required", "m", Positive(kMaxMass), true));

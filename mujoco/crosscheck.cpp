@@ -55,14 +55,24 @@ nlohmann::json VerdictJson(Outcome outcome, const std::string& message, double e
 
 ClimbEventTimes RigidEventTimes(const Result& result) {
   ClimbEventTimes out;
+  auto take = [](std::optional<double>& slot, double t) {
+    if (!slot) slot = t;
+  };
   for (const Event& e : result.events) {
     const std::string kind = ToString(e);  // the one read of Event::kind: its JSON name
-    std::optional<double>* slot = nullptr;
-    if (kind == "front_liftoff") slot = &out.front_liftoff_s;
-    if (kind == "front_landing_top") slot = &out.front_on_top_s;
-    if (kind == "rear_liftoff") slot = &out.rear_liftoff_s;
-    if (kind == "rear_landing_top") slot = &out.rear_on_top_s;
-    if (slot && !*slot) *slot = e.t_s;
+    // A wheel also leaves the ground inside another wheel's impact (the front
+    // landing on the top lifts the rear: REAR_PIVOT -> FRONT_PIVOT), and
+    // reaches the top by rolling over the corner: read the phases too. (The
+    // thesis model's events carry no phases; their kinds still count.)
+    for (const Surface Phase::*wheel : {&Phase::rear, &Phase::front}) {
+      const bool rear = wheel == &Phase::rear;
+      const bool lifts = e.from.*wheel == Surface::kGround && e.to.*wheel == Surface::kNone;
+      const bool onto_top = e.from.*wheel != Surface::kTop && e.to.*wheel == Surface::kTop;
+      if (lifts || kind == (rear ? "rear_liftoff" : "front_liftoff"))
+        take(rear ? out.rear_liftoff_s : out.front_liftoff_s, e.t_s);
+      if (onto_top || kind == (rear ? "rear_landing_top" : "front_landing_top"))
+        take(rear ? out.rear_on_top_s : out.front_on_top_s, e.t_s);
+    }
   }
   return out;
 }

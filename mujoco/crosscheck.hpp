@@ -23,8 +23,12 @@ struct Crosscheck {
 /// Runs both. Throws as ExportMjcf does for a scenario MuJoCo cannot take.
 Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& options = {});
 
-/// The climb's stage times in a stepsynth result (the one place that reads
-/// Event::kind: front_liftoff, front_landing_top, rear_liftoff, rear_landing_top).
+/// The climb's stage times in a stepsynth result: the first time each wheel
+/// leaves the ground (a liftoff event, or any event whose phases take it from
+/// the ground into the air, such as the other wheel's landing impact) and
+/// reaches the step top (a landing there, or rolling onto it from the corner).
+/// The one place that reads Event::kind (front_liftoff, front_landing_top,
+/// rear_liftoff, rear_landing_top).
 ClimbEventTimes RigidEventTimes(const Result& result);
 
 /// The two verdicts as a table of rows "quantity | stepsynth | MuJoCo".

@@ -33,6 +33,36 @@ TEST(Crosscheck, RigidEventTimesTakeTheFirstOfEachKind) {
   EXPECT_FALSE(RigidEventTimes(Result{}).front_liftoff_s.has_value());
 }
 
+TEST(Crosscheck, RigidEventTimesReadLiftsAndArrivalsFromThePhases) {
+  // The front wheel's landing on the top lifts the rear inside the impact
+  // (REAR_PIVOT -> FRONT_PIVOT): no rear_liftoff event, but the rear left the
+  // ground then; later the rear rolls over the corner onto the top.
+  Phase rear_pivot;
+  rear_pivot.front = Surface::kNone;
+  Phase front_pivot_top;
+  front_pivot_top.rear = Surface::kNone, front_pivot_top.front = Surface::kTop;
+  Phase rear_corner = front_pivot_top;
+  rear_corner.rear = Surface::kCorner;
+  Phase top = front_pivot_top;
+  top.rear = Surface::kTop;
+  Result r;
+  auto event = [](double t, EventKind kind, Side side, const Phase& from, const Phase& to) {
+    Event e;
+    e.t_s = t, e.kind = kind, e.side = side, e.from = from, e.to = to;
+    return e;
+  };
+  r.events = {event(0.2, EventKind::kLiftoff, Side::kFront, Phase{}, rear_pivot),
+              event(0.397, EventKind::kLandingTop, Side::kFront, rear_pivot, front_pivot_top),
+              event(0.6, EventKind::kLandingCorner, Side::kRear, front_pivot_top, rear_corner),
+              event(0.7, EventKind::kRolledOver, Side::kRear, rear_corner, top),
+              event(1.208, EventKind::kLiftoff, Side::kRear, top, front_pivot_top)};
+  const ClimbEventTimes e = RigidEventTimes(r);
+  EXPECT_DOUBLE_EQ(*e.front_liftoff_s, 0.2);
+  EXPECT_DOUBLE_EQ(*e.front_on_top_s, 0.397);
+  EXPECT_DOUBLE_EQ(*e.rear_liftoff_s, 0.397);
+  EXPECT_DOUBLE_EQ(*e.rear_on_top_s, 0.7);
+}
+
 /// Measured differences (docs/physics-crosscheck.md, "Every example").
 const std::map<std::string, std::pair<Outcome, Outcome>> kExpectedDifferences = {
     // (examples/climbing.toml, re-tuned for the frictional impacts and the

@@ -1,0 +1,85 @@
+// The tyre-slip entries of the rigid model's guard table (robot.traction =
+// "slip", core/tyre_slip.hpp, docs/model.md section 3): the driven tyres on
+// the ground or the top start to slide when the profile needs more than
+// mu N, and roll again when the axle's speed meets the rims'. After every
+// other reset the slip state is settled from the rims' speed before it.
+#include <algorithm>
+#include <cmath>
+
+#include "core/rigid_run.hpp"
+#include "core/tyre_slip.hpp"
+
+namespace stepsynth {
+namespace {
+/// A slip velocity below this (m/s) is no slip: round-off of a sticking impact.
+constexpr double kSlipVelocityTolerance = 1e-9;
+/// The side of the driven wheel an event names (the rear first, as DrivenAxleSpeed).
+Side DrivenSide(const RigidModel& model, const Phase& phase) {
+  if (phase.RearTouches() && model.rear_driven) return Side::kRear;
+  if (phase.FrontTouches() && model.front_driven) return Side::kFront;
+  return model.rear_driven ? Side::kRear : Side::kFront;
+}
+}  // namespace
+
+double RigidRun::RimSpeedNow(double t, const StateVector& y) const {
+  const Mode& m = state_.mode;
+  if (m.phase.slip != Slip::kNone) return state_.slip_rim.At(profile_, t);
+  return DrivenAxleSpeed(model_, m.phase, m.pivot, y.data());
+}
+
+void RigidRun::SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps) {
+  Phase& ph = state_.mode.phase;
+  const Phase before = ph;
+  if (!model_.tyre_slip) return;
+  Slip next = Slip::kNone;
+  if (TyreSlipApplies(model_, ph) && !state_.held) {
+    const double slip_velocity = DrivenAxleSpeed(model_, ph, state_.mode.pivot, y.data()) - rim_speed_mps;
+    next = SlipOfVelocity(slip_velocity, kSlipVelocityTolerance * std::max(1.0, std::abs(rim_speed_mps)));
+    if (next == Slip::kNone && ph.slip != Slip::kNone) {
+      next = ph.slip;  // at the start of a slip its velocity is still 0; its end is the guard's
+    } else if (next == Slip::kNone) {
+      Phase rolling = ph;
+      rolling.slip = Slip::kNone;
+      const Dynamics d = SolveDynamics(model_, rolling, state_.mode.pivot, DriveAccel(t), y.data());
+      const double tol_force = 1e-9 * model_.total_mass * kGravity;
+      if (TractionReserve(model_, rolling, d) < -tol_force) next = SlipFor(d);
+    }
+  }
+  if (next == before.slip) return;
+  if (before.slip == Slip::kNone) state_.slip_rim = RimSpeed{t, rim_speed_mps};
+  ph.slip = next;
+  const EventKind kind = next == Slip::kNone ? EventKind::kSlipEnd : EventKind::kSlipStart;
+  LogEvent(t, kind, DrivenSide(model_, next == Slip::kNone ? before : ph), before, ph);
+}
+
+ResetResult RigidRun::StartTyreSlip(double t, StateVector& y, int) {
+  const Phase before = state_.mode.phase;
+  const Dynamics d = SolveDynamics(model_, before, state_.mode.pivot, DriveAccel(t), y.data());
+  state_.mode.phase.slip = SlipFor(d);
+  // The rims keep the axle's speed at the start: the slip grows from zero.
+  state_.slip_rim = RimSpeed{t, DrivenAxleSpeed(model_, before, state_.mode.pivot, y.data())};
+  LogEvent(t, EventKind::kSlipStart, DrivenSide(model_, before), before, state_.mode.phase);
+  return ResetResult::kHandledRestart;
+}
+
+/// The axle caught up with its rims: they roll together again if friction
+/// suffices for the profile; otherwise the slip goes on the other way.
+ResetResult RigidRun::EndTyreSlip(double t, StateVector& y, int) {
+  const Phase before = state_.mode.phase;
+  Phase rolling = before;
+  rolling.slip = Slip::kNone;
+  const Dynamics d = SolveDynamics(model_, rolling, state_.mode.pivot, DriveAccel(t), y.data());
+  const double tol_force = 1e-9 * model_.total_mass * kGravity;
+  const bool short_of_friction = TractionReserve(model_, rolling, d) < -tol_force;
+  state_.mode.phase.slip = short_of_friction ? SlipFor(d) : Slip::kNone;
+  if (short_of_friction && state_.mode.phase.slip == before.slip) {
+    // Friction cannot stop the slip here (its sign is that of the slip it
+    // opposes): the guard crossed only numerically; keep slipping.
+    return ResetResult::kHandled;
+  }
+  LogEvent(t, short_of_friction ? EventKind::kSlipStart : EventKind::kSlipEnd, DrivenSide(model_, before), before,
+           state_.mode.phase);
+  return ResetResult::kHandledRestart;
+}
+
+}  // namespace stepsynth

@@ -1,0 +1,40 @@
+// Tyre slip of the driven wheels on flat surfaces (robot.traction = "slip",
+// docs/model.md section 3): when the profile would need more horizontal force
+// than the friction mu N of the driven tyres, they slide. The speed-controlled
+// motor keeps turning the rims at the profile's speed; the axle is then free
+// horizontally and each driven tyre passes mu N against the slip (the
+// Phase::slip path of SolveDynamics). The slip ends when the axle's speed
+// meets the rims' again. Pure functions of (model, phase, state); the guards
+// and resets that use them are in rigid_guards.cpp and rigid_slip_resets.cpp.
+#pragma once
+
+#include "core/phase.hpp"
+#include "core/rigid_model.hpp"
+
+namespace stepsynth {
+
+/// True if `phase` can slip: the option is on, a driven wheel stands on the
+/// ground or the top, and no wheel is on the step's corner or face (that wheel
+/// has its own slide, corner_phase.hpp) or skids at zero load.
+bool TyreSlipApplies(const RigidModel& model, const Phase& phase);
+
+/// Horizontal speed (m/s) of the driven axle that touches in `phase` (the rear
+/// first), or of the first driven axle if none touches (its rim then spins at
+/// its own ground speed).
+double DrivenAxleSpeed(const RigidModel& model, const Phase& phase, Pivot pivot, const double* y);
+
+/// Friction left at the driven tyres of a rolling phase: mu N_driven - |F|
+/// (N), with N_driven the loads of the driven wheels in contact and F their
+/// traction. Negative: the profile needs more than friction gives.
+double TractionReserve(const RigidModel& model, const Phase& phase, const Dynamics& rolling);
+
+/// The slide a rolling phase short of friction enters: a drive pushing forward
+/// (F > 0) spins the rims faster than the axle (kBackward: the axle lags its
+/// rims); a brake (F < 0) lets the axle run ahead of them (kForward).
+Slip SlipFor(const Dynamics& rolling);
+
+/// The slip that a slip velocity v_axle - v_rim (m/s) declares: kForward if
+/// positive beyond `tolerance`, kBackward if negative beyond it, else kNone.
+Slip SlipOfVelocity(double slip_velocity_mps, double tolerance_mps);
+
+}  // namespace stepsynth
