@@ -234,8 +234,8 @@ bool RigidRun::LandFrictional(double t, StateVector& y, int wheel, const Phase& 
   const Phase before = state_.mode.phase;
   const BothWheels wb = ComputeWheels(model_, state_.mode.pivot, y.data());
   const int rim_wheel = rolling >= 0 ? rolling : wheel;
-  // Slipping tyres (robot.traction = "slip"): the rims turn at the slip's rim speed.
-  const double rim = before.slip != Slip::kNone ? state_.slip_rim.At(profile_, t)
+  // With robot.traction = "slip" the rims turn at the speed servo's reference.
+  const double rim = model_.tyre_slip           ? RimSpeedNow(t, y)
                      : rim_wheel == kRearWheel  ? wb.rear.vx
                                                 : wb.front.vx;
   const FrictionalLanding fl =

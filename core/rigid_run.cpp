@@ -186,6 +186,7 @@ void RigidRun::UpdateHold(double t, StateVector& y) {
   const Phase& ph = state_.mode.phase;
   if (profile_.Acceleration(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
     state_.held = false;
+    state_.slip_rim = RimSpeed{t, 0.0};  // the rims start again from rest
     LogEvent(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
   } else if (ph.ContactCount() > 0) {
     y[kIxDot] = 0.0;
@@ -293,6 +294,7 @@ void RigidRun::SetInitialState() {
   y[kIthetaDot] = ini.theta_dot_radps;
   y[kIdeltaDot] = ini.delta_dot_mps;
   state_.mode = Mode{phase, pivot};
+  state_.slip_rim = RimSpeed{0.0, sc_.start_speed_mps};
   SetMode(y, state_.mode);
   state_.tracker.Pose(0.0, y[kItheta], y[kIdelta]);
   // A start that is already inconsistent (e.g. a wheelie at t = 0).

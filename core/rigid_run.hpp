@@ -82,8 +82,7 @@ class RigidRun final : public HybridSystem {
                               const Dynamics& d, int exclude_wheel, bool allow_skid) const;
   bool LoadsConsistent(const Phase& phase, const Dynamics& d) const;
   // rigid_slip_resets.cpp
-  /// The speed the drive turns the driven rims at now (m/s): the slip's rim
-  /// speed while slipping, else the driven axle's speed.
+  /// The speed the drive turns the driven rims at now (m/s, robot.traction = "slip").
   double RimSpeedNow(double t, const StateVector& y) const;
   /// After a reset or at a restart: the tyre slip the current contact set
   /// takes, from the rims' speed before the reset (`rim_speed_mps`) and, if

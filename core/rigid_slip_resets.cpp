@@ -3,7 +3,6 @@
 // the ground or the top start to slide when the profile needs more than
 // mu N, and roll again when the axle's speed meets the rims'. After every
 // other reset the slip state is settled from the rims' speed before it.
-#include <algorithm>
 #include <cmath>
 
 #include "core/rigid_run.hpp"
@@ -11,8 +10,9 @@
 
 namespace stepsynth {
 namespace {
-/// A slip velocity below this (m/s) is no slip: round-off of a sticking impact.
-constexpr double kSlipVelocityTolerance = 1e-9;
+/// A slip velocity below this (m/s) is no slip: the integration error of a
+/// rolling axle against its rims' analytic speed, or round-off of a sticking impact.
+constexpr double kSlipVelocityTolerance = 1e-6;
 /// The side of the driven wheel an event names (the rear first, as DrivenAxleSpeed).
 Side DrivenSide(const RigidModel& model, const Phase& phase) {
   if (phase.RearTouches() && model.rear_driven) return Side::kRear;
@@ -21,10 +21,11 @@ Side DrivenSide(const RigidModel& model, const Phase& phase) {
 }
 }  // namespace
 
-double RigidRun::RimSpeedNow(double t, const StateVector& y) const {
-  const Mode& m = state_.mode;
-  if (m.phase.slip != Slip::kNone) return state_.slip_rim.At(profile_, t);
-  return DrivenAxleSpeed(model_, m.phase, m.pivot, y.data());
+/// The speed servo's reference: the rims turn at the profile's speed from the
+/// start speed (or from rest since the brake last let go), in the air and
+/// through impacts alike; held by the brake they stand still.
+double RigidRun::RimSpeedNow(double t, const StateVector&) const {
+  return state_.held ? 0.0 : state_.slip_rim.At(profile_, t);
 }
 
 void RigidRun::SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps) {
@@ -34,7 +35,7 @@ void RigidRun::SettleTyreSlip(double t, const StateVector& y, double rim_speed_m
   Slip next = Slip::kNone;
   if (TyreSlipApplies(model_, ph) && !state_.held) {
     const double slip_velocity = DrivenAxleSpeed(model_, ph, state_.mode.pivot, y.data()) - rim_speed_mps;
-    next = SlipOfVelocity(slip_velocity, kSlipVelocityTolerance * std::max(1.0, std::abs(rim_speed_mps)));
+    next = SlipOfVelocity(slip_velocity, kSlipVelocityTolerance);
     if (next == Slip::kNone && ph.slip != Slip::kNone) {
       next = ph.slip;  // at the start of a slip its velocity is still 0; its end is the guard's
     } else if (next == Slip::kNone) {
@@ -46,7 +47,6 @@ void RigidRun::SettleTyreSlip(double t, const StateVector& y, double rim_speed_m
     }
   }
   if (next == before.slip) return;
-  if (before.slip == Slip::kNone) state_.slip_rim = RimSpeed{t, rim_speed_mps};
   ph.slip = next;
   const EventKind kind = next == Slip::kNone ? EventKind::kSlipEnd : EventKind::kSlipStart;
   LogEvent(t, kind, DrivenSide(model_, next == Slip::kNone ? before : ph), before, ph);
@@ -55,9 +55,7 @@ void RigidRun::SettleTyreSlip(double t, const StateVector& y, double rim_speed_m
 ResetResult RigidRun::StartTyreSlip(double t, StateVector& y, int) {
   const Phase before = state_.mode.phase;
   const Dynamics d = SolveDynamics(model_, before, state_.mode.pivot, DriveAccel(t), y.data());
-  state_.mode.phase.slip = SlipFor(d);
-  // The rims keep the axle's speed at the start: the slip grows from zero.
-  state_.slip_rim = RimSpeed{t, DrivenAxleSpeed(model_, before, state_.mode.pivot, y.data())};
+  state_.mode.phase.slip = SlipFor(d);  // rolling, the axle had its rims' speed: the slip grows from zero
   LogEvent(t, EventKind::kSlipStart, DrivenSide(model_, before), before, state_.mode.phase);
   return ResetResult::kHandledRestart;
 }

@@ -48,7 +48,7 @@ struct SimState {
   bool rear_rose_above_top = false; ///< rear wheel bottom above the step top during a pop-up
 
   RimSpeed step_rim;           ///< rim speed of a driven wheel sliding on the step (core/corner_phase.hpp)
-  RimSpeed slip_rim;           ///< rim speed of the driven tyres slipping on the ground or top (core/tyre_slip.hpp)
+  RimSpeed slip_rim;           ///< the drive's rim speed reference, robot.traction = "slip" (core/tyre_slip.hpp)
   RunTracker tracker;          ///< peaks, clearance and travel minima
   double friction_max = 0.0;   ///< peak friction requirement (capped)
   double impact_loss = 0.0;    ///< J, energy removed by impacts so far

@@ -91,21 +91,40 @@ TEST(Outcomes, FrontBlockedWhenTheFrontNeverLifts) {
   EXPECT_LT(r.margins.front_clearance_m, 0.0);
 }
 
-// DISABLED (issue 9, open): written for the climber of the corner branch
-// (before examples/climbing.toml was re-tuned for the frictional impacts and
-// the at-rest rule). With the merged physics, a late pop-up (braking 0.19 to
-// 0.20 s) lands the rear wheels on the corner, the corner impact throws the
-// robot off the ground (FRONT_PIVOT -> AIRBORNE) and it ends flipped_forward,
-// under the frictional and the old impact law alike. To be re-derived with a
-// design whose rear wheels come down on the corner under today's physics.
-TEST(Outcomes, DISABLED_RearLandingOnTheCornerRollsOverAndClimbs) {
-  // Braking 0.20 s: the pop-up comes late and the rear wheels come down onto
-  // the step's corner. Before the corner was a contact this was rear_blocked.
-  const Result r = Simulate(Climber(/*brake_time=*/0.20));
+/// The climber with a speed-servo drive (robot.traction = "slip"): the rims
+/// keep the profile's speed through impacts and flight, as MuJoCo's velocity
+/// actuators do (docs/model.md, section 3).
+Scenario ServoClimber(double brake_time) {
+  Scenario sc = Climber(brake_time);
+  sc.robot.traction = Traction::kSlip;
+  return sc;
+}
+
+// Braking 0.19 to 0.20 s the pop-up comes late: while the robot pitches down on
+// its front wheel (on the top), the rising rear wheel clips the step's corner.
+// The corner impulse (up and back, through the wheel centre) slows the robot
+// (0.78 -> 0.42 m/s at 0.19 s) and speeds up its nose-down rotation (-2.0 ->
+// -4.0 rad/s): MuJoCo's run of the same design shows the same kick (-2.0 ->
+// -4.0 rad/s, 0.83 -> 0.57 m/s). Then the drives part: MuJoCo's velocity servo
+// catches the profile's speed up again within 40 ms, and that forward
+// acceleration of the front pivot pitches the body back until the rear comes
+// down on the top (climbed). The default drive (`rolling`) prescribes the
+// axle's acceleration, never its speed, so the speed lost in the impact stays
+// lost, the rotation carries on past the balance point over the front wheel
+// and the robot noses over (flipped_forward). With the speed servo
+// (`robot.traction = "slip"`) the rigid model climbs as MuJoCo does.
+TEST(Outcomes, RearClippingTheCornerIsKickedOverAndLandsOnTheTopWithASpeedServo) {
+  const Result r = Simulate(ServoClimber(/*brake_time=*/0.20));
   EXPECT_EQ(r.outcome, Outcome::kClimbed) << r.FullReport();
   EXPECT_TRUE(HasEvent(r, "front_landing_top"));
   EXPECT_TRUE(HasEvent(r, "rear_landing_corner"));
+  EXPECT_TRUE(HasEvent(r, "front_slip_start"));  // the servo pulls the speed back up
+  EXPECT_TRUE(HasEvent(r, "rear_landing_top"));
   EXPECT_LE(r.margins.rear_clearance_m, 1e-9);  // it touched the corner
+  // The acceleration-prescribed default loses the impact's speed for good.
+  const Result rolling = Simulate(Climber(/*brake_time=*/0.20));
+  EXPECT_TRUE(HasEvent(rolling, "rear_landing_corner"));
+  EXPECT_EQ(rolling.outcome, Outcome::kFlippedForward) << rolling.FullReport();
 }
 
 /// The climber on a step 2 cm higher: its front wheel comes down onto the corner.
@@ -124,13 +143,15 @@ TEST(Outcomes, FrontStoppedAgainstTheCornerIsFrontBlocked) {
   EXPECT_TRUE(HasEvent(r, "front_stopped_on_step"));
 }
 
-// DISABLED (issue 9, open): written for the climber of the corner branch
-// (before examples/climbing.toml was re-tuned for the frictional impacts and
-// the at-rest rule). With the merged physics, a late pop-up (braking 0.19 to
-// 0.20 s) lands the rear wheels on the corner, the corner impact throws the
-// robot off the ground (FRONT_PIVOT -> AIRBORNE) and it ends flipped_forward,
-// under the frictional and the old impact law alike. To be re-derived with a
-// design whose rear wheels come down on the corner under today's physics.
+// DISABLED (issue 9, open): written for the climber of the corner branch.
+// Measured on today's physics: the front wheel lands on the corner of the
+// higher step (0.337 s), rolls over onto the top (0.523 s), and the robot then
+// balances on its front wheel with the rear in the air until it noses over
+// (flipped_forward at 0.867 s); the speed-servo drive (robot.traction =
+// "slip") does the same (0.865 s), and so does MuJoCo (`stepsynth crosscheck`:
+// flipped_forward at 1.496 s). The flip is physical for this design: to be
+// re-derived with a design whose front wheel rolls over the corner and whose
+// rear then comes down.
 TEST(Outcomes, DISABLED_FrontRollingOverTheCornerClimbs) {
   // All-wheel drive: the front wheel, driven on the corner, rolls over it.
   const Result r = Simulate(HigherStep(DriveLayout::kAll));
@@ -165,30 +186,23 @@ TEST(Outcomes, TimeoutOnLevelGroundWithNothingHappening) {
   EXPECT_DOUBLE_EQ(r.end_time_s, 0.5);
 }
 
-// DISABLED (issue 9, open): written for the climber of the corner branch
-// (before examples/climbing.toml was re-tuned for the frictional impacts and
-// the at-rest rule). With the merged physics, a late pop-up (braking 0.19 to
-// 0.20 s) lands the rear wheels on the corner, the corner impact throws the
-// robot off the ground (FRONT_PIVOT -> AIRBORNE) and it ends flipped_forward,
-// under the frictional and the old impact law alike. To be re-derived with a
-// design whose rear wheels come down on the corner under today's physics.
-TEST(Margins, DISABLED_ClimbMarginChangesSignWithoutAJumpAcrossTheCornerLandingBorder) {
-  // Braking time 0.19 s: the rear wheels land on the corner (clearance 0) and
-  // roll over; 0.21 s: they clear it. The climb margin must reach zero
+TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheCornerLandingBorder) {
+  // Braking 0.19 s: the rear wheels clip the corner (clearance 0) and, with the
+  // speed servo, land on the top (see above); 0.21 s: they clear it. Every
+  // braking time between climbs (measured), and the climb margin reaches zero
   // continuously: no step between neighbours much larger than the typical step.
   std::vector<double> margin;
   std::vector<Outcome> outcome;
   const int n = 21;
   for (int i = 0; i < n; ++i) {
     const double brake = 0.19 + 0.02 * i / (n - 1);
-    const Result r = Simulate(Climber(brake));
+    const Result r = Simulate(ServoClimber(brake));
     margin.push_back(r.margins.climb_margin_m);
     outcome.push_back(r.outcome);
   }
   EXPECT_LE(margin.front(), 1e-9);
   EXPECT_GT(margin.back(), 0.0);
-  EXPECT_EQ(outcome.front(), Outcome::kClimbed);
-  EXPECT_EQ(outcome.back(), Outcome::kClimbed);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(outcome[i], Outcome::kClimbed) << "braking " << 0.19 + 0.02 * i / (n - 1);
   double largest = 0.0, total = 0.0;
   for (int i = 1; i < n; ++i) {
     largest = std::max(largest, std::abs(margin[i] - margin[i - 1]));
