@@ -17,6 +17,7 @@ SS.SCENARIO_UNITS = {
   "robot.inertia_used": "kg m^2",
   "robot.drive": "",
   "robot.tire_friction": "1",
+  "robot.traction": "",
   "slider.mass": "kg",
   "slider.stiffness": "N/m",
   "slider.damping": "N s/m",
