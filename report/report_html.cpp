@@ -110,6 +110,13 @@ void CheckPayload(const json& p, const std::string& kind) {
         CheckResult(pt["result"], fmt::format("frontier[{}].result", i));
       }
     }
+  } else if (kind == "crosscheck") {
+    // mujoco/crosscheck.hpp: both verdicts side by side.
+    for (const char* side : {"rigid", "mujoco"}) {
+      if (!p.contains(side) || !p[side].is_object() || !p[side].contains("outcome")) {
+        Bad(fmt::format("kind \"crosscheck\" needs an object \"{}\" with an \"outcome\"", side));
+      }
+    }
   } else if (kind == "robustness") {
     // robust/summary.hpp: the page needs the probability and the outcomes.
     for (const char* key : {"probability", "wilson95", "outcomes", "samples"}) {
@@ -215,8 +222,9 @@ std::string ReportKind(const json& payload) {
   const std::string kind = payload["kind"].get<std::string>();
   if (kind == "optimize") return "optimise";
   if (kind != "simulate" && kind != "compare" && kind != "sweep" && kind != "optimise" &&
-      kind != "robustness") {
-    Bad(fmt::format("unknown kind \"{}\" (one of simulate, compare, sweep, optimise, robustness)", kind));
+      kind != "robustness" && kind != "crosscheck") {
+    Bad(fmt::format("unknown kind \"{}\" (one of simulate, compare, sweep, optimise, robustness, crosscheck)",
+                    kind));
   }
   return kind;
 }

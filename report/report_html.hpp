@@ -13,7 +13,7 @@
 //                   below. Missing requirements are 0 (margins are negative
 //                   when violated).
 // Top level, every kind:
-//   "kind":         "simulate" | "compare" | "sweep" | "optimise" | "robustness" (required),
+//   "kind":         "simulate" | "compare" | "sweep" | "optimise" | "robustness" | "crosscheck" (required),
 //   "title":        string (optional; default from the kind and scenario name),
 //   "requirements": as above, the default for every result of the payload.
 // kind "simulate": the result's own keys at the top level, i.e.
@@ -47,6 +47,11 @@
 //   probability, wilson95, outcomes, margins, sensitivity, map, worst); the page
 //   shows the probability, the outcome histogram, the margin quantiles, the
 //   sensitivity ranking and the outcome map over two inputs.
+// kind "crosscheck": the JSON of `stepsynth crosscheck --json`
+//   (mujoco/crosscheck.hpp: "rigid" and "mujoco", each with outcome, message,
+//   end_time, events, peaks, margins; "mujoco" also its trajectory); the page
+//   shows both verdicts side by side and MuJoCo's pitch and speed. Embedded as
+//   given (no result trajectories to thin).
 //
 // WHAT IS EMBEDDED (PrepareReportPayload): the payload as given, except that
 // each result's trajectory is (1) thinned to at most

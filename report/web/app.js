@@ -308,6 +308,49 @@ function robustnessView(app, p, meta) {
   app.appendChild(box);
 }
 
+// kind "crosscheck" (mujoco/crosscheck.hpp): stepsynth's verdict and
+// MuJoCo's side by side, and MuJoCo's pitch and speed against time.
+function crosscheckView(app, p, meta) {
+  const r = Object.assign({ peaks: {}, margins: {}, events: {} }, p.rigid);
+  const m = Object.assign({ peaks: {}, margins: {}, events: {} }, p.mujoco);
+  const same = r.outcome === m.outcome;
+  header(app, p, p.title || `${p.scenario_name || "scenario"}: stepsynth ${r.outcome}, MuJoCo ${m.outcome}`, [meta,
+    el("p", { class: same ? "ss-good" : "ss-bad", "data-same-outcome": String(same),
+      text: same ? "verdict: same outcome" : "verdict: DIFFERENT outcomes (docs/physics-crosscheck.md explains the known ones)" })]);
+  const s = (x, unit, k) => (typeof x === "number" ? SS.fmt(x * (k || 1), 4) + (unit ? " " + unit : "") : "\u2014");
+  const deg = 180 / Math.PI;
+  const ev = (v, key) => s(v.events && v.events[key], "s");
+  const rows = [
+    ["outcome", r.outcome, m.outcome], ["message", r.message, m.message], ["end time", s(r.end_time, "s"), s(m.end_time, "s")],
+    ["front lift-off", ev(r, "front_liftoff"), ev(m, "front_liftoff")], ["front on top", ev(r, "front_on_top"), ev(m, "front_on_top")],
+    ["rear lift-off", ev(r, "rear_liftoff"), ev(m, "rear_liftoff")], ["rear on top", ev(r, "rear_on_top"), ev(m, "rear_on_top")],
+    ["theta max", s(r.peaks.theta_max, "deg", deg), s(m.peaks.theta_max, "deg", deg)],
+    ["  at", s(r.peaks.theta_max_time, "s"), s(m.peaks.theta_max_time, "s")],
+    ["theta min", s(r.peaks.theta_min, "deg", deg), s(m.peaks.theta_min, "deg", deg)],
+    ["  at", s(r.peaks.theta_min_time, "s"), s(m.peaks.theta_min_time, "s")],
+    ["delta max", s(r.peaks.delta_max, "mm", 1000), s(m.peaks.delta_max, "mm", 1000)],
+    ["climb margin", s(r.margins.climb_margin, "mm", 1000), s(m.margins.climb_margin, "mm", 1000)],
+    ["front clearance", s(r.margins.front_clearance, "mm", 1000), s(m.margins.front_clearance, "mm", 1000)],
+    ["rear clearance", s(r.margins.rear_clearance, "mm", 1000), s(m.margins.rear_clearance, "mm", 1000)],
+    ["required friction", s(r.peaks.friction_required_max), s(m.peaks.friction_required_max)]];
+  const t = el("table", { class: "ss-table ss-crosscheck" });
+  t.appendChild(el("tr", {}, ...["", `stepsynth (${p.stepsynth_model || "rigid"})`, "MuJoCo"].map((x) => el("th", { text: x }))));
+  for (const row of rows) t.appendChild(el("tr", { "data-row": row[0].trim() }, ...row.map((x) => el("td", { text: String(x) }))));
+  const cards = el("div", { class: "ss-cards" });
+  cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "both verdicts" }), t));
+  cards.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "MuJoCo run" }),
+    el("p", { text: `${m.steps} steps, ${s(m.wall_time, "s")} wall, warnings: ${m.warning_summary || "none"}` })));
+  app.appendChild(cards);
+  const tr = m.trajectory;
+  if (!tr || !tr.t || !tr.t.length || typeof uPlot === "undefined") return;
+  const box = el("div", { class: "ss-card ss-crosscheck-plot" }, el("h3", { text: "MuJoCo: pitch (deg) and speed (m/s) against time (s)" }));
+  app.appendChild(box);
+  new uPlot({ width: Math.min(900, app.clientWidth || 900), height: 260, scales: { x: { time: false }, y: {}, v: {} },
+    series: [{}, { label: "theta, deg", stroke: "#1f77b4" }, { label: "speed, m/s", stroke: "#d62728", scale: "v" }],
+    axes: [{}, {}, { scale: "v", side: 1 }] },
+  [tr.t, tr.theta.map((x) => x * deg), tr.speed], box);
+}
+
 function main() {
   const app = document.getElementById("app");
   app.innerHTML = "";
@@ -405,6 +448,8 @@ function main() {
     if (designs.length) show(designs.length - 1);
   } else if (kind === "robustness") {
     robustnessView(app, payload, meta);
+  } else if (kind === "crosscheck") {
+    crosscheckView(app, payload, meta);
   } else {
     app.appendChild(el("p", { text: "unknown report kind: " + kind }));
   }

@@ -247,6 +247,33 @@ TEST(ReportHtml, EveryKindRenders) {
   ExpectEmbeddedMatches(ExtractReportPayload(RenderReportHtml(optimise))["designs"][0]["result"], a);
 }
 
+TEST(ReportHtml, CrosscheckRendersBothVerdicts) {
+  // The shape of `stepsynth crosscheck --json` (mujoco/crosscheck.hpp), trimmed.
+  const json verdict = {{"outcome", "climbed"}, {"message", "at rest"}, {"end_time", 3.86},
+                        {"events", {{"front_liftoff", 0.13}, {"front_on_top", 0.369}, {"rear_liftoff", 0.369},
+                                    {"rear_on_top", nullptr}}},
+                        {"peaks", {{"theta_max", 0.27}}}, {"margins", {{"climb_margin", 0.0024}}}};
+  json mujoco = verdict;
+  mujoco["outcome"] = "flipped_forward";
+  mujoco["trajectory"] = {{"t", {0.0, 0.005}}, {"theta", {0.0, 0.01}}, {"speed", {0.1, 0.11}}};
+  const json cc = {{"kind", "crosscheck"}, {"scenario_name", "climbing"}, {"same_outcome", false},
+                   {"stepsynth_model", "rigid"}, {"rigid", verdict}, {"mujoco", mujoco}};
+  const std::string html = RenderReportHtml(cc);
+  const json e = ExtractReportPayload(html);
+  EXPECT_EQ(e.at("kind"), "crosscheck");
+  EXPECT_EQ(e.at("mujoco").at("outcome"), "flipped_forward");
+  EXPECT_EQ(e.at("rigid").at("events").at("rear_liftoff"), 0.369);
+  EXPECT_NE(html.find("crosscheckView"), std::string::npos);  // the page's view of this kind
+  json no_mujoco = cc;
+  no_mujoco.erase("mujoco");
+  try {
+    RenderReportHtml(no_mujoco);
+    ADD_FAILURE() << "a crosscheck without its MuJoCo verdict rendered";
+  } catch (const std::invalid_argument& err) {
+    EXPECT_NE(std::string(err.what()).find("\"mujoco\""), std::string::npos) << err.what();
+  }
+}
+
 TEST(ReportHtml, RejectsMalformedPayloads) {
   const json a = ExampleResult("climbing");
   json no_traj = a;
