@@ -1,8 +1,10 @@
 // The tyre-slip entries of the rigid model's guard table (robot.traction =
 // "slip", core/tyre_slip.hpp, docs/model.md section 3): the driven tyres on
 // the ground or the top start to slide when the profile needs more than
-// mu N, and roll again when the axle's speed meets the rims'. After every
-// other reset the slip state is settled from the rims' speed before it.
+// mu N, and roll again when the axle's speed meets the rims'. The rims turn
+// at the speed servo's reference (RimSpeedNow); after every other reset and
+// at every restart the slip state is settled against it (an impact or a
+// flight changes the axle's speed, not the rims').
 #include <cmath>
 
 #include "core/rigid_run.hpp"
