@@ -58,6 +58,7 @@ void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections&
   directions_ = directions;
   t_stop_ = t_stop;
   std::fill(fired_.begin(), fired_.end(), 0);
+  root_stage_missing_ = false;
   if (started_) ++stats_.restarts;
   started_ = true;
   ++stats_.rhs_evals;
@@ -215,6 +216,14 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
 
 StepStatus Dopri5Integrator::Step(double* t, double* y) {
   if (h_ < 0.0) return StepStatus::kFailed;  // the restart failed
+  if (root_stage_missing_) {  // continuing through a root without a reset
+    ++stats_.rhs_evals;
+    if (system_->Rhs(t_, y_.data(), k_[0].data()) != 0) {
+      error_ = fmt::format("DOPRI5: the right-hand side fails at the root, t = {:.9g} s", t_);
+      return StepStatus::kFailed;
+    }
+    root_stage_missing_ = false;
+  }
   double h = std::min(h_, options_.max_step);
   bool rejected_before = false;
   for (;;) {
@@ -260,11 +269,12 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
       // Continue from the root: f and the guards there, fired ones held at zero.
       t_ = t_root;
       y_ = y_root_;
+      // The old mode's right-hand side can be singular exactly at its guard
+      // (a wheel on the riser face reaching the corner's height: the face's
+      // and the drive's horizontal forces fall on one line): defer it to the
+      // next step, which a reset replaces by a restart.
       ++stats_.rhs_evals;
-      if (system_->Rhs(t_, y_.data(), k_[0].data()) != 0) {
-        error_ = fmt::format("DOPRI5: the right-hand side fails at the root, t = {:.9g} s", t_);
-        return StepStatus::kFailed;
-      }
+      root_stage_missing_ = system_->Rhs(t_, y_.data(), k_[0].data()) != 0;
       g_old_ = g_new_;
       for (int i = 0; i < guards_; ++i)
         if (fired_[i]) g_old_[i] = 0.0;

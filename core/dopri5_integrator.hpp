@@ -67,6 +67,10 @@ class Dopri5Integrator final : public Integrator {
   std::string error_;
   SolverStats stats_;
   bool started_ = false;
+  /// The right-hand side failed at a located root: the FSAL stage there is
+  /// missing. A reset usually follows (Restart evaluates it anew); only a
+  /// step without one needs it, and fails if it still cannot be evaluated.
+  bool root_stage_missing_ = false;
 };
 
 }  // namespace stepsynth

@@ -160,6 +160,24 @@ TEST(Outcomes, DISABLED_FrontRollingOverTheCornerClimbs) {
   EXPECT_TRUE(HasEvent(r, "front_rolled_over"));
 }
 
+TEST(Outcomes, DopriGivesCvodesVerdictThroughTheFaceToCornerSingularity) {
+  // Braking 0.08 s: the rear wheel runs into the riser face and climbs it to
+  // the corner's height (rear_face_to_corner). Exactly there the face's normal
+  // force and the front wheel's traction are collinear and the face phase's
+  // contact solve is singular. DOPRI5 evaluated that right-hand side at the
+  // root and ended solver_failure; it now defers it to the restart.
+  Scenario sc = Climber(/*brake_time=*/0.08);
+  const Result cvode = Simulate(sc);
+  sc.simulation.integrator = IntegratorKind::kDopri5;
+  const Result dopri = Simulate(sc);
+  EXPECT_TRUE(HasEvent(dopri, "rear_landing_face")) << dopri.FullReport();
+  bool left_the_face = false;  // CVODE names it rear_face_to_corner, DOPRI5 rear_liftoff (same root)
+  for (const Event& e : dopri.events) left_the_face |= e.from.rear == Surface::kFace && !e.to.RearTouches();
+  EXPECT_TRUE(left_the_face) << dopri.FullReport();
+  EXPECT_EQ(ToString(dopri.outcome), std::string(ToString(cvode.outcome))) << dopri.FullReport();
+  EXPECT_EQ(cvode.outcome, Outcome::kFlippedForward) << cvode.FullReport();
+}
+
 TEST(Outcomes, StalledWhenBrakingStopsTheRobotBeforeTheStep) {
   Scenario sc = ThesisFinal();
   sc.profile = AccelerationProfile({{0.0, -1.0}});
