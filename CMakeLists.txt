@@ -72,6 +72,7 @@ add_library(stepsynth_core
   core/model/impact.cpp
   core/model/rest_criterion.cpp
   core/model/hot_path.cpp
+  core/model/tyre_slip.cpp
   core/sim/cvode_integrator.cpp
   core/sim/euler_integrator.cpp
   core/sim/dopri5_integrator.cpp
@@ -79,6 +80,7 @@ add_library(stepsynth_core
   core/sim/rigid_guards.cpp
   core/sim/rigid_resets.cpp
   core/sim/rigid_step_resets.cpp
+  core/sim/rigid_slip_resets.cpp
   core/sim/rigid_run.cpp
   core/sim/hybrid_simulator.cpp
   core/sim/batch_simulator.cpp

@@ -40,6 +40,7 @@ struct RigidModel {
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
   bool rear_driven, front_driven;
+  bool tyre_slip;                              ///< robot.traction = "slip" (core/model/tyre_slip.hpp)
   DriveLayout drive;
   /// SolveDynamics solves its reduced system in closed form (small_linear_solve.hpp);
   /// false: a general pivoted LU, the pre-issue-13 path (HotPath(), the baseline benchmark).

@@ -39,8 +39,11 @@ bool PivotOnFlat(const Mode& mode) {
 
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
+  // Slipping tyres: the drive's power follows from the rims' speed (not cached).
   const Dynamics d = m.phase.StepContactWheel() >= 0
                          ? SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_))
+                     : m.phase.slip != Slip::kNone
+                         ? SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t))
                          : dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
@@ -58,8 +61,9 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 int RigidRun::Guards(double t, const double* y, double* g) {
   // The rim speed matters only to a driven wheel on the step's corner or face.
   const double step_rim = state_.mode.phase.StepContactWheel() >= 0 ? state_.step_rim.At(profile_, t) : 0.0;
-  const GuardContext c =
+  GuardContext c =
       MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), step_rim, &dynamics_cache_);
+  if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
   if (c.has_dynamics) {
     // The integrator evaluates the guards at every step's end (and at points
     // inside steps while locating roots): track the friction peak here rather
@@ -94,6 +98,7 @@ double RigidRun::NextStop(double t) const {
 void RigidRun::BeforeRestart(double t, double* y) {
   std::copy(y, y + kStateSize, state_.y.begin());
   UpdateHold(t, state_.y);
+  SettleTyreSlip(t, state_.y, RimSpeedNow(t, state_.y));  // a profile knot can change the friction need
   std::copy(state_.y.begin(), state_.y.end(), y);
 }
 
@@ -135,6 +140,7 @@ const std::vector<const GuardSpec*>& ByPriority() {
 bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
   state_.t = t;
   std::copy(y, y + kStateSize, state_.y.begin());
+  const double rim_before = RimSpeedNow(t, state_.y);  // an impact can change the axle's speed, not the rims'
   bool restart = false;
   for (const GuardSpec* spec : ByPriority()) {
     if (!fired[static_cast<int>(spec->id)]) continue;
@@ -143,6 +149,7 @@ bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
     restart = r == ResetResult::kHandledRestart;
     break;
   }
+  if (restart && !state_.finished) SettleTyreSlip(t, state_.y, rim_before);
   std::copy(state_.y.begin(), state_.y.end(), y);
   return restart;
 }
@@ -180,6 +187,7 @@ void RigidRun::UpdateHold(double t, StateVector& y) {
   const Phase& ph = state_.mode.phase;
   if (profile_.Acceleration(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
     state_.held = false;
+    state_.slip_rim = RimSpeed{t, 0.0};  // the rims start again from rest
     LogEvent(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
   } else if (ph.ContactCount() > 0) {
     y[kIxDot] = 0.0;
@@ -287,6 +295,7 @@ void RigidRun::SetInitialState() {
   y[kIthetaDot] = ini.theta_dot_radps;
   y[kIdeltaDot] = ini.delta_dot_mps;
   state_.mode = Mode{phase, pivot};
+  state_.slip_rim = RimSpeed{0.0, sc_.start_speed_mps};
   SetMode(y, state_.mode);
   state_.tracker.Pose(0.0, y[kItheta], y[kIdelta]);
   // A start that is already inconsistent (e.g. a wheelie at t = 0).
