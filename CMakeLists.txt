@@ -98,6 +98,7 @@ add_library(stepsynth_optimize
   optimize/sobol.cpp
   optimize/differential_evolution.cpp
   optimize/local_polish.cpp
+  optimize/nlopt_call.cpp
 )
 target_include_directories(stepsynth_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET NLopt::nlopt)

@@ -8,11 +8,30 @@
 #include <new>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "core/event_loop.hpp"
 #include "core/rigid_run.hpp"
 #include "core/thesis_model.hpp"
 
 namespace stepsynth {
+namespace {
+
+/// The rigid model drives the axle as the profile prescribes and reports the
+/// friction that takes (traction_margin) without limiting the traction by it.
+/// A `climbed` that needs more than robot.tire_friction relies on grip the
+/// tyres do not have: the verdict stays the model's, with a warning saying
+/// so. (The optimiser's requirements.traction rejects such designs.)
+void WarnIfTheClimbNeedsMoreFriction(const Scenario& s, Result& r) {
+  if (!r.Climbed() || !r.margins_known || !(r.margins.traction_margin < 0.0)) return;
+  r.AddWarning(WarningKind::kTractionExceeded, r.end_time_s,
+               fmt::format("the climb needs a friction coefficient of {:.4g} at its peak but robot.tire_friction "
+                           "= {:.4g} (traction_margin {:.4g}): the tyres would slip under this drive profile, "
+                           "which the rigid model does not simulate",
+                           r.peaks.friction_required_max, s.robot.tire_friction, r.margins.traction_margin));
+}
+
+}  // namespace
 
 Result Simulate(const Scenario& scenario) {
   Validate(scenario);
@@ -21,7 +40,9 @@ Result Simulate(const Scenario& scenario) {
   if (scenario.simulation.model == ModelFamily::kThesis) return SimulateThesis(scenario);
   RigidRun run(scenario);
   try {
-    return run.Execute();
+    Result r = run.Execute();
+    WarnIfTheClimbNeedsMoreFriction(scenario, r);
+    return r;
   } catch (const std::bad_alloc&) {
     throw;  // out of memory is not a result (the CLI exits 1)
   } catch (const std::exception& e) {

@@ -83,6 +83,7 @@ const char* ToString(WarningKind kind) {
     case WarningKind::kZenoStop: return "zeno_stop";
     case WarningKind::kEventLimit: return "event_limit";
     case WarningKind::kBudgetExhausted: return "budget_exhausted";
+    case WarningKind::kTractionExceeded: return "traction_exceeded";
   }
   return "unknown";
 }

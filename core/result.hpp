@@ -84,6 +84,7 @@ enum class WarningKind {
   kZenoStop,               ///< a rocking sequence of shrinking impacts ended by closing both contacts
   kEventLimit,             ///< more than simulation.max_events events (chattering, Zeno)
   kBudgetExhausted,        ///< simulation.max_steps or simulation.max_wall_time_s ran out
+  kTractionExceeded,       ///< `climbed`, but the drive needs more friction than robot.tire_friction (traction_margin < 0)
 };
 const char* ToString(WarningKind kind);
 

@@ -58,19 +58,11 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 int RigidRun::Guards(double t, const double* y, double* g) {
   const GuardContext c = MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t),
                                           state_.step_rim.At(profile_, t), &dynamics_cache_);
-  if (c.has_dynamics) {
-    // The integrator evaluates the guards at every step's end (and at points
-    // inside steps while locating roots): track the friction peak here rather
-    // than solving the dynamics once more per step.
-    const double required = c.dynamics.friction_required;
-    if (required > kFrictionCap) {
-      result_.AddWarning(WarningKind::kFrictionCapped, t,
-                         fmt::format("drive force at (near) zero load: friction requirement {:.3g} "
-                                     "reported as {}",
-                                     required, kFrictionCap));
-    }
-    state_.friction_max = std::max(state_.friction_max, std::min(required, kFrictionCap));
-  }
+  // The integrator evaluates the guards at every step's end (and at points
+  // inside steps while locating roots): note the friction requirement here
+  // rather than solving the dynamics once more per step; AfterStep keeps the
+  // evaluations up to the accepted time.
+  if (c.has_dynamics) friction_seen_.emplace_back(t, c.dynamics.friction_required);
   for (const GuardSpec& spec : RigidGuardTable()) g[static_cast<int>(spec.id)] = spec.value(c, spec.wheel);
   return 0;
 }
@@ -95,7 +87,22 @@ void RigidRun::BeforeRestart(double t, double* y) {
   std::copy(state_.y.begin(), state_.y.end(), y);
 }
 
+void RigidRun::CommitFriction(double t) {
+  for (const auto& [ts, required] : friction_seen_) {
+    if (ts > t + 1e-12) continue;  // past the root that ended the step
+    if (required > kFrictionCap) {
+      result_.AddWarning(WarningKind::kFrictionCapped, ts,
+                         fmt::format("drive force at (near) zero load: friction requirement {:.3g} "
+                                     "reported as {}",
+                                     required, kFrictionCap));
+    }
+    state_.friction_max = std::max(state_.friction_max, std::min(required, kFrictionCap));
+  }
+  friction_seen_.clear();
+}
+
 void RigidRun::AfterStep(double t, const double* y, StepStatus) {
+  CommitFriction(t);
   std::copy(y, y + kStateSize, state_.y.begin());
   state_.t = t;
   Track(t, state_.y);
@@ -266,8 +273,10 @@ void RigidRun::SetInitialState() {
   Phase phase;
   phase.slider = sc_.slider.locked ? SliderState::kLocked : SliderState::kFree;
   if (!sc_.slider.locked) {
-    if (ini.delta_m >= model_.delta_rear_stop) phase.slider = SliderState::kAtRearStop;
-    if (ini.delta_m <= model_.delta_front_stop) phase.slider = SliderState::kAtFrontStop;
+    // On a stop only when not leaving it (moving into it is rejected by
+    // CheckInitial): a slider moving off the stop starts free.
+    if (ini.delta_m >= model_.delta_rear_stop && ini.delta_dot_mps >= 0.0) phase.slider = SliderState::kAtRearStop;
+    if (ini.delta_m <= model_.delta_front_stop && ini.delta_dot_mps <= 0.0) phase.slider = SliderState::kAtFrontStop;
   }
   Pivot pivot = Pivot::kRear;
   if (ini.theta_rad == 0.0 && ini.theta_dot_radps == 0.0) {
@@ -298,6 +307,7 @@ void RigidRun::SetInitialState() {
 
 void RigidRun::Finish() {
   const double t = state_.t;
+  CommitFriction(t);
   const StateVector& y = state_.y;
   result_.end_time_s = t;
   if (!state_.finished && result_.margins_known) {

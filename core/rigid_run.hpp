@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/event_loop.hpp"
@@ -93,6 +94,9 @@ class RigidRun final : public HybridSystem {
   void Terminate(Outcome outcome, const std::string& message);
   void Decide(Outcome outcome, const std::string& message);
   void Track(double t, const StateVector& y);
+  /// Takes the friction requirements of the guard evaluations at or before
+  /// the accepted time t into the peak (and the capped-friction warning).
+  void CommitFriction(double t);
   stepsynth::Sample MakeSample(double t, const StateVector& y) const;
   void Finish();
 
@@ -101,6 +105,11 @@ class RigidRun final : public HybridSystem {
   const AccelerationProfile& profile_;
   SimState state_;
   DynamicsCache dynamics_cache_;  ///< one contact solve shared by the rhs and the guards
+  /// (t, friction required) at each guard evaluation since the last accepted
+  /// step. The integrators evaluate the guards past a root too (the end of the
+  /// step in which they locate it): those states are the old phase continued
+  /// beyond its event, not the robot's, and must not set the peak.
+  std::vector<std::pair<double, double>> friction_seen_;
   Result result_;
 };
 

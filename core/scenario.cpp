@@ -103,6 +103,16 @@ void CheckStep(Checker& c, const Scenario& s) {
         "step at least as tall as the wheel radius)",
         st.height_m, r.wheel_radius_m));
   }
+  // gap = 0 starts the front wheel touching the riser face: a contact the
+  // start (both wheels on the ground before the step) does not have, and a
+  // guard that is exactly zero at t = 0, which the integrators do not report
+  // (the wheel would pass through the riser).
+  if (st.height_m > 0.0 && st.gap_m == 0.0) {
+    c.Add("step.gap", fmt::format(
+        "step.gap = 0 m: the front wheel would start touching the riser of the {:.6g} m step; the run "
+        "starts on the ground before the step, so step.gap must be > 0",
+        st.height_m));
+  }
   if (st.height_m >= r.wheelbase_m) {
     c.Add("step.height", fmt::format(
         "step.height = {:.6g} m: must be < robot.wheelbase = {:.6g} m; the front wheel cannot get on "
@@ -137,6 +147,25 @@ void CheckInitial(Checker& c, const Scenario& s) {
         "initial.delta = {:.6g} m: puts the slider at b_x = rest - delta = {:.6g} m, outside "
         "slider.rail = [{:.6g}, {:.6g}] m; delta must be in [{:.6g}, {:.6g}] m",
         in.delta_m, b_x, sl.rail_min_m, sl.rail_max_m, sl.DeltaAtFrontStop(), sl.DeltaAtRearStop()));
+  }
+  // The slider's contact at t = 0 must be one it can have: a welded slider
+  // does not move on its rail, and a slider on an end stop cannot be moving
+  // into it (that is an impact at t = 0, whose outcome the run would hide by
+  // zeroing the speed).
+  if (sl.locked && in.delta_dot_mps != 0.0) {
+    c.Add("initial.delta_dot", fmt::format(
+        "initial.delta_dot = {:.6g} m/s: slider.locked = true welds the slider to the body; its rail speed "
+        "must be 0",
+        in.delta_dot_mps));
+  } else if (!sl.locked && std::isfinite(b_x)) {
+    // The same test as the run's start (core/rigid_run.cpp SetInitialState).
+    const bool at_rear = in.delta_m >= sl.DeltaAtRearStop(), at_front = in.delta_m <= sl.DeltaAtFrontStop();
+    if ((at_rear && in.delta_dot_mps > 0.0) || (at_front && in.delta_dot_mps < 0.0)) {
+      c.Add("initial.delta_dot", fmt::format(
+          "initial.delta_dot = {:.6g} m/s: the slider starts on its {} end stop (b_x = {:.6g} m) moving into "
+          "it; start it off the stop, or at rest or moving away from it (delta_dot {} 0)",
+          in.delta_dot_mps, at_rear ? "rear" : "front", b_x, at_rear ? "<=" : ">="));
+    }
   }
   // A start beyond a flip limit would end (or, through a landing reset, be
   // snapped back) at t = 0: it is no run of the robot.

@@ -47,6 +47,17 @@ struct Sampler {
   }
 };
 
+/// The thesis's own "Euler" run: a replay of the Appendix B program's tick
+/// (thesis::Tick), not an ODE method, so it does not go through
+/// RunEventLoop and EulerIntegrator. Within one tick the program updates in
+/// a fixed order that mixes old and new values (mass_vel first and deflect
+/// with the new mass_vel; x with the old v; theta with the new thetadot), it
+/// clamps state inside the tick (rigid tires: theta < 0 -> 0) and decides the
+/// pop-up between the slider and the body updates. None of that is
+/// y_{n+1} = y_n + h f(t_n, y_n) over one right-hand side: putting it behind
+/// the Integrator interface would change the trajectory and with it the
+/// numbers in docs/validation.md. What can be shared is: the Recorder (peaks,
+/// margins, outcome), RunTracker and RunBudget (the step budget).
 Result RunEuler(const Scenario& s, const Params& p) {
   Recorder rec(s, p);
   const double dt = s.simulation.dt_s;

@@ -1,18 +1,14 @@
-// NLopt 2.7.1 adapter. In its C++ API optimize() throws for every negative
-// result (roundoff_limited and forced_stop included); our callbacks catch
-// everything themselves and stop NLopt with force_stop().
+// NLopt 2.7.1 adapter: one start (a global phase, optionally a local polish),
+// each phase one RunNlopt call (optimize/nlopt_call.hpp), its result code
+// mapped to a solver-neutral Status.
 #include <algorithm>
 #include <cmath>
-#include <exception>
-#include <limits>
-#include <new>
-#include <stdexcept>
 
 #include <fmt/format.h>
 #include <nlopt.hpp>
 
 #include "optimize/backend.hpp"
-#include "optimize/finite_difference.hpp"
+#include "optimize/nlopt_call.hpp"
 
 namespace stepsynth::optimize {
 namespace {
@@ -24,98 +20,6 @@ bool Contains(const auto& list, const std::string& name) {
   return std::find(std::begin(list), std::end(list), name) != std::end(list);
 }
 
-/// The callbacks' view of one NLopt run.
-struct RunData {
-  Evaluator* evaluator = nullptr;
-  StartContext* ctx = nullptr;
-  nlopt::opt* opt = nullptr;
-  bool penalty = false;    ///< objective + penalty * sum max(0, -g_i)^2
-  double largest = -std::numeric_limits<double>::infinity();  ///< largest value handed to NLopt this run
-  std::string error;       ///< an exception caught in a callback
-
-  double Value(const Point& p) {
-    double v = p.evaluation.objective;
-    if (penalty) {
-      const double w = evaluator->options().penalty;
-      for (double g : p.evaluation.constraints) v += w * std::pow(std::max(0.0, -g), 2);
-    }
-    largest = std::max(largest, v);
-    return v;
-  }
-  /// A failed evaluation is a very bad point: worse than anything seen.
-  double FailedValue() const {
-    const double w = evaluator->options().penalty;
-    return std::isfinite(largest) ? largest + w * (1.0 + std::abs(largest)) : w;
-  }
-  void Stop() { opt->force_stop(); }
-};
-
-double Objective(unsigned n, const double* u, double* grad, void* data) {
-  auto& d = *static_cast<RunData*>(data);
-  try {
-    if (grad) {
-      Derivatives der = FiniteDifferences(*d.evaluator, *d.ctx, u,
-                                          [&d](const Point& p) { return d.Value(p); });
-      std::copy(der.grad.begin(), der.grad.end(), grad);
-      if (d.ctx->stop != StopReason::kNone || !der.center) {
-        d.Stop();
-        return HUGE_VAL;
-      }
-      return der.center->ok ? d.Value(*der.center) : d.FailedValue();
-    }
-    PointPtr p = d.evaluator->Evaluate(d.evaluator->ToSi(u), *d.ctx);
-    if (!p) {
-      d.Stop();
-      return HUGE_VAL;
-    }
-    return p->ok ? d.Value(*p) : d.FailedValue();
-  } catch (const std::exception& e) {
-    d.error = e.what();
-  } catch (...) {
-    d.error = "unknown exception in the objective callback";
-  }
-  if (grad) std::fill(grad, grad + n, 0.0);
-  d.Stop();
-  return HUGE_VAL;
-}
-
-/// NLopt's convention is fc(u) <= 0; ours g(x) >= 0, so fc = -g.
-void Constraints(unsigned m, double* result, unsigned n, const double* u, double* grad, void* data) {
-  auto& d = *static_cast<RunData*>(data);
-  try {
-    PointPtr p;
-    if (grad) {
-      Derivatives der = FiniteDifferences(*d.evaluator, *d.ctx, u,
-                                          [&d](const Point& q) { return d.Value(q); });
-      for (std::size_t k = 0; k < der.jac.size(); ++k) grad[k] = -der.jac[k];
-      if (d.ctx->stop != StopReason::kNone) p = nullptr;
-      else p = der.center;
-    } else {
-      p = d.evaluator->Evaluate(d.evaluator->ToSi(u), *d.ctx);
-    }
-    if (!p) {
-      std::fill(result, result + m, HUGE_VAL);
-      d.Stop();
-      return;
-    }
-    for (unsigned i = 0; i < m; ++i) result[i] = p->ok ? -p->evaluation.constraints[i] : 1.0;
-    return;
-  } catch (const std::exception& e) {
-    d.error = e.what();
-  } catch (...) {
-    d.error = "unknown exception in the constraint callback";
-  }
-  std::fill(result, result + m, HUGE_VAL);
-  if (grad) std::fill(grad, grad + static_cast<std::size_t>(m) * n, 0.0);
-  d.Stop();
-}
-
-nlopt::algorithm Algorithm(const std::string& name) {
-  const int a = nlopt_algorithm_from_string(name.c_str());
-  if (a < 0) throw std::invalid_argument("unknown NLopt algorithm " + name);
-  return static_cast<nlopt::algorithm>(a);
-}
-
 struct PhaseOutcome {
   Status status = Status::kFailed;
   std::string message;
@@ -125,54 +29,17 @@ struct PhaseOutcome {
 PhaseOutcome RunPhase(Evaluator& ev, StartContext& ctx, const std::string& name,
                       const std::vector<double>& x0) {
   const Options& o = ev.options();
-  const auto n = static_cast<unsigned>(ev.n());
-  const auto m = static_cast<unsigned>(ev.m());
   PhaseOutcome out;
-  nlopt::result code = nlopt::FAILURE;
-  std::string what;
-  RunData data;
-  try {
-    nlopt::opt opt(Algorithm(name), n);
-    data.evaluator = &ev;
-    data.ctx = &ctx;
-    data.opt = &opt;
-    data.penalty = m > 0 && !NloptHandlesConstraints(name);
-    opt.set_lower_bounds(ev.ScaledLower());
-    opt.set_upper_bounds(ev.ScaledUpper());
-    opt.set_min_objective(Objective, &data);
-    if (m > 0 && !data.penalty)
-      opt.add_inequality_mconstraint(Constraints, &data, std::vector<double>(m, o.constraint_tolerance));
-    // All of NLopt's stopping criteria are off by default.
-    opt.set_maxeval(std::max(1, ctx.limit - ctx.used));
-    opt.set_maxtime(std::max(1e-3, ev.RemainingSeconds()));
-    opt.set_xtol_rel(o.xtol_rel);
-    opt.set_ftol_rel(o.ftol_rel);
-    if (name == "G_MLSL_LDS") {
-      nlopt::opt local(Algorithm(o.local_algorithm), n);
-      local.set_xtol_rel(o.xtol_rel);
-      local.set_ftol_rel(o.ftol_rel);
-      opt.set_local_optimizer(local);
-    }
-    std::vector<double> u = ev.ToScaled(ev.Clamp(x0));
-    double f = 0.0;
-    try {
-      code = opt.optimize(u, f);
-    } catch (const nlopt::roundoff_limited&) {
-      code = nlopt::ROUNDOFF_LIMITED;
-    } catch (const nlopt::forced_stop&) {
-      code = nlopt::FORCED_STOP;
-    }
-  } catch (const std::invalid_argument& e) {
-    code = nlopt::INVALID_ARGS;
-    what = e.what();
-  } catch (const std::bad_alloc&) {
-    code = nlopt::OUT_OF_MEMORY;
-  } catch (const std::exception& e) {
-    code = nlopt::FAILURE;
-    what = e.what();
-  }
-  const char* code_name = nlopt_result_to_string(static_cast<nlopt_result>(code));
-  out.message = fmt::format("{}: {}", name, code_name ? code_name : "unknown result");
+  NloptCall call;
+  call.algorithm = name;
+  call.penalty = ev.m() > 0 && !NloptHandlesConstraints(name);
+  call.xtol_rel = o.xtol_rel;
+  call.ftol_rel = o.ftol_rel;
+  if (name == "G_MLSL_LDS") call.local_algorithm = o.local_algorithm;
+  const NloptCallResult run = RunNlopt(ev, ctx, call, x0);
+  const nlopt::result code = run.code;
+  const std::string& what = run.setup_error;
+  out.message = fmt::format("{}: {}", name, NloptResultName(code));
   switch (code) {
     case nlopt::SUCCESS:
     case nlopt::STOPVAL_REACHED:
@@ -191,9 +58,9 @@ PhaseOutcome RunPhase(Evaluator& ev, StartContext& ctx, const std::string& name,
       out.status = Status::kMaxTime;
       break;
     case nlopt::FORCED_STOP:
-      if (!data.error.empty()) {
+      if (!run.callback_error.empty()) {
         out.status = Status::kFailed;
-        out.message += " after an exception in a callback: " + data.error;
+        out.message += " after an exception in a callback: " + run.callback_error;
       } else if (ctx.stop != StopReason::kNone) {
         out.status = ToStatus(ctx.stop);
         out.message += ctx.stop == StopReason::kInterrupted ? " (stop requested)"

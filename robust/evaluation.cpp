@@ -34,12 +34,11 @@ Scenario SampleScenario(const SampleSpace& space, const Scenario& nominal, std::
   return out;
 }
 
-SampleRecord EvaluateSample(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
-                            long index, Scenario& scratch) {
-  thread_local std::vector<double> draws;
+SampleRecord EvaluateDraws(const SampleSpace& space, const Scenario& nominal, const std::vector<double>& draws,
+                           long index, Scenario& scratch) {
   SampleRecord r;
   r.index = index;
-  SampleValues(space, nominal, seed, index, draws, r.values);
+  space.AppliedValues(nominal, draws, r.values);
   space.Apply(nominal, r.values, scratch);
   // Trajectory samples change nothing in the run (they interpolate the
   // integrator's state): leave them out.
@@ -57,6 +56,13 @@ SampleRecord EvaluateSample(const SampleSpace& space, const Scenario& nominal, s
   r.climbed = result.Climbed();
   r.margins = result.margins;
   return r;
+}
+
+SampleRecord EvaluateSample(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
+                            long index, Scenario& scratch) {
+  thread_local std::vector<double> draws;
+  space.Draw(seed, static_cast<std::uint64_t>(index), draws);
+  return EvaluateDraws(space, nominal, draws, index, scratch);
 }
 
 Evaluation EvaluateSamples(const SampleSpace& space, const Scenario& nominal,

@@ -47,6 +47,12 @@ struct Evaluation {
 Scenario SampleScenario(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
                         long index);
 
+/// Simulates the sample with these `draws` (SampleSpace::Draw) on `nominal`:
+/// `scratch` is reused storage for the sample's scenario. The one evaluation
+/// of a sample, shared by EvaluateSample and RobustClimbMargin.
+SampleRecord EvaluateDraws(const SampleSpace& space, const Scenario& nominal, const std::vector<double>& draws,
+                           long index, Scenario& scratch);
+
 /// Simulates one sample: `scratch` is reused storage for the sample's scenario.
 SampleRecord EvaluateSample(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
                             long index, Scenario& scratch);

@@ -5,7 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/hybrid_simulator.hpp"
 #include "optimize/thread_pool.hpp"
 #include "robust/evaluation.hpp"
 #include "robust/statistics.hpp"
@@ -31,21 +30,7 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
   optimize::ThreadPool pool(threads - 1);
   pool.ParallelFor(static_cast<int>(n), [&](int i) {
     thread_local Scenario scratch;
-    SampleRecord& r = records[static_cast<std::size_t>(i)];
-    r.index = i;
-    set.space().AppliedValues(design, set.draws(i), r.values);
-    set.space().Apply(design, r.values, scratch);
-    scratch.simulation.sample_rate_hz = 0.0;
-    try {
-      Validate(scratch);
-    } catch (const std::invalid_argument& e) {
-      r.valid = false;
-      r.outcome = kInvalidSample;
-      return;
-    }
-    const Result result = Simulate(scratch);
-    r.climbed = result.Climbed();
-    r.margins = result.margins;
+    records[static_cast<std::size_t>(i)] = EvaluateDraws(set.space(), design, set.draws(i), i, scratch);
   });
   RobustMargin out;
   out.samples = n;

@@ -192,6 +192,24 @@ def judge_optimise(out_json, what):
     return None, None
 
 
+# The tiny optimise budget of every problem case, by [solver] key. A key the
+# case gives a new value keeps it (its reading is what the case tests); a key
+# the case dropped, or never touched, gets the tiny value, so that a dropped
+# budget key (falling back to the default of hundreds of evaluations) does not
+# turn into a timeout.
+TINY_BUDGET = {"max_evaluations": ["--max-evaluations", "8"], "starts": ["--starts", "1"],
+               "threads": ["--threads", "1"]}
+
+
+def tiny_budget_flags(what):
+    flags = []
+    for key, flag in TINY_BUDGET.items():
+        changed = any(w.startswith(f"solver.{key}:") and not w.endswith(": dropped") for w in what)
+        if not changed:
+            flags += flag
+    return flags
+
+
 def run_case(args, index, kind, src, text, what):
     work = Path(tempfile.mkdtemp(prefix=f"case{index}_", dir=args.scratch))
     try:
@@ -208,8 +226,7 @@ def run_case(args, index, kind, src, text, what):
             question = "min-accel" if "min_accel" in src.name else "shortest-slider"
             cmd = [args.stepsynth, "optimise", question, str(case), "--quiet",
                    "--json", str(out / "r.json"), "--max-time", "5"]
-            if not any(w.startswith("solver.") for w in what):
-                cmd += ["--max-evaluations", "8", "--starts", "1", "--threads", "1"]
+            cmd += tiny_budget_flags(what)
         t0 = time.monotonic()
         try:
             p = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout,

@@ -11,30 +11,12 @@
 namespace stepsynth {
 namespace {
 
-StepStatus StepUntilEvent(Integrator& in, double* t, double* y) {
-  StepStatus s = StepStatus::kStepped;
-  for (int i = 0; i < 100000 && s == StepStatus::kStepped; ++i) s = in.Step(t, y);
-  return s;
-}
+using testing::StepUntilEvent;
 
 TEST(CvodeIntegrator, IntegratesExponentialDecayToTolerance) {
   testing::Decay sys;
   CvodeIntegrator cv(1, 3, &sys, CvodeOptions{});
-  double y = 1.0, t = 0.0;
-  cv.Restart(0.0, &y, {0, 0, 0}, 0.2);
-  double t_before = t;
-  StepStatus s = StepStatus::kStepped;
-  while (s == StepStatus::kStepped) {
-    t_before = t;
-    s = cv.Step(&t, &y);
-  }
-  ASSERT_EQ(s, StepStatus::kReachedStop);
-  EXPECT_DOUBLE_EQ(t, 0.2);
-  EXPECT_NEAR(y, std::exp(-0.2), 1e-7);
-  const double tm = 0.5 * (t_before + t);
-  double yi = 0.0;
-  cv.Interpolate(tm, &yi);  // dense output inside the last step
-  EXPECT_NEAR(yi, std::exp(-tm), 1e-7);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectDecayAndDenseOutput(cv, 0.2, 1e-7));
 }
 
 TEST(CvodeIntegrator, LocatesRootsAccuratelyAndFiltersDirections) {

@@ -13,11 +13,7 @@
 namespace stepsynth {
 namespace {
 
-StepStatus StepUntilEvent(Integrator& in, double* t, double* y) {
-  StepStatus s = StepStatus::kStepped;
-  for (int i = 0; i < 100000 && s == StepStatus::kStepped; ++i) s = in.Step(t, y);
-  return s;
-}
+using testing::StepUntilEvent;
 
 /// x'' = -x as (x, v); guard g0 = x (both directions).
 class Oscillator final : public OdeSystem {
@@ -36,22 +32,8 @@ class Oscillator final : public OdeSystem {
 TEST(Dopri5Integrator, IntegratesExponentialDecayToTolerance) {
   testing::Decay sys;
   Dopri5Integrator dp(1, 3, &sys, Dopri5Options{});
-  double y = 1.0, t = 0.0;
-  dp.Restart(0.0, &y, {0, 0, 0}, 0.2);
-  // Guards g1 and g2 do not cross before 0.2 except g1 at 0.25: none fires.
-  double t_before = t;
-  StepStatus s = StepStatus::kStepped;
-  while (s == StepStatus::kStepped) {
-    t_before = t;
-    s = dp.Step(&t, &y);
-  }
-  ASSERT_EQ(s, StepStatus::kReachedStop);
-  EXPECT_DOUBLE_EQ(t, 0.2);
-  EXPECT_NEAR(y, std::exp(-0.2), 1e-9);
-  const double tm = 0.5 * (t_before + t);
-  double yi = 0.0;
-  dp.Interpolate(tm, &yi);
-  EXPECT_NEAR(yi, std::exp(-tm), 1e-9);
+  // No guard crosses before 0.2 (g1 does at 0.25): none fires.
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectDecayAndDenseOutput(dp, 0.2, 1e-9));
   EXPECT_EQ(sys.rhs, dp.Stats().rhs_evals);
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/cvode_integrator.hpp"
 #include "core/rigid_model.hpp"
+#include "tests/core/physics_expectations.hpp"
 #include "tests/core/test_scenarios.hpp"
 #include "tests/core/warning_expectations.hpp"
 
@@ -40,15 +41,9 @@ TEST(HybridSimulator, SliderOscillatesAtSqrtKOverMOnLevelGround) {
   const Result r = Simulate(sc);
   ASSERT_EQ(r.outcome, Outcome::kTimeout) << r.message;
   ASSERT_TRUE(r.events.empty());  // the wheels stay down, the slider stays free
-  // Upward zero crossings of delta, interpolated.
-  std::vector<double> crossings;
-  for (size_t i = 1; i < r.trajectory.size(); ++i) {
-    const Sample &a = r.trajectory[i - 1], &b = r.trajectory[i];
-    if (a.delta_m < 0.0 && b.delta_m >= 0.0)
-      crossings.push_back(a.t_s + (b.t_s - a.t_s) * (-a.delta_m) / (b.delta_m - a.delta_m));
-  }
-  ASSERT_GE(crossings.size(), 3u);
-  const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+  std::size_t crossings = 0;
+  const double period = testing::SliderPeriodFromZeroCrossings(r, &crossings);
+  ASSERT_GE(crossings, 3u);
   const double expected = 2.0 * std::numbers::pi * std::sqrt(sc.slider.mass_kg / sc.slider.stiffness_npm);
   EXPECT_NEAR(period, expected, 1e-3 * expected);
 }
@@ -61,10 +56,7 @@ TEST(HybridSimulator, WheelieStartsAtTheClassicThresholdUnderASlowRamp) {
   const Result r = Simulate(sc);
   const Event* lift = FirstEvent(r, "front_liftoff");
   ASSERT_NE(lift, nullptr);
-  const double M = sc.robot.mass_kg, m = sc.slider.mass_kg;
-  const double x_cg = (M * sc.robot.cog_x_m + m * sc.slider.rest_m) / (M + m);
-  const double z_cg = (M * sc.robot.cog_y_m + m * sc.slider.height_m) / (M + m);
-  const double threshold = kGravity * x_cg / (z_cg + sc.robot.wheel_radius_m);
+  const double threshold = testing::ClassicWheelieThreshold(sc);
   EXPECT_NEAR(sc.profile.Acceleration(lift->t_s), threshold, 0.01 * threshold);
 }
 
@@ -291,6 +283,62 @@ TEST(HybridSimulator, ResultsAreDeterministic) {
   ASSERT_EQ(a.events.size(), b.events.size());
   for (size_t i = 0; i < a.events.size(); ++i) EXPECT_EQ(a.events[i].t_s, b.events[i].t_s);
   EXPECT_EQ(a.margins.climb_margin_m, b.margins.climb_margin_m);
+}
+
+}  // namespace
+}  // namespace stepsynth
+
+namespace stepsynth {
+namespace {
+
+// ---------------------------------------------------------------- issue 14: silent wrong answers
+
+TEST(HybridSimulator, ASliderLeavingItsEndStopAtTheStartIsFree) {
+  // Before: a start on the stop zeroed the rail speed, whatever its sign.
+  Scenario sc = testing::LevelCruise();
+  sc.initial.delta_m = sc.slider.DeltaAtRearStop();
+  sc.initial.delta_dot_mps = -0.2;  // moving forward, off the rear stop
+  sc.simulation.duration_s = 0.05;
+  sc.simulation.sample_rate_hz = 1000.0;
+  const Result r = Simulate(sc);
+  ASSERT_GE(r.trajectory.size(), 3u) << r.message;
+  EXPECT_DOUBLE_EQ(r.trajectory[0].delta_dot_mps, -0.2);
+  EXPECT_LT(r.trajectory[2].delta_m, sc.initial.delta_m - 1e-4);
+}
+
+TEST(HybridSimulator, TheFrictionPeakIsTheRobotsNotTheOldPhaseContinuedPastAnEvent) {
+  // The integrators evaluate the guards at the end of the step in which they
+  // locate a root: there the old phase runs on past its event (here the rear
+  // wheels keep braking while the front has already landed on the top). Such
+  // states set the peak to 1.127 with the default 50 ms step and 0.993 with
+  // 0.1 ms; sampled every 10 us, the run's own peak is 0.991.
+  Scenario sc = testing::Climber();
+  sc.start_speed_mps = 0.0;
+  sc.simulation.duration_s = 0.6;
+  std::vector<double> peaks;
+  for (double max_step : {0.05, 1e-4}) {
+    sc.simulation.max_step_s = max_step;
+    peaks.push_back(Simulate(sc).peaks.friction_required_max);
+  }
+  EXPECT_NEAR(peaks[0], peaks[1], 0.005) << "max_step 0.05 s: " << peaks[0] << ", 1e-4 s: " << peaks[1];
+  EXPECT_LT(peaks[0], 1.0);
+}
+
+TEST(HybridSimulator, AClimbThatNeedsMoreFrictionThanTheTyresHaveIsFlagged) {
+  // The climbing design needs 0.68 at its peak: with mu = 0.6 the rigid model
+  // (which does not limit traction) still climbs, and says it relied on grip
+  // the tyres do not have.
+  Scenario sc = testing::Climber();
+  sc.robot.tire_friction = 0.6;
+  const Result low = Simulate(sc);
+  ASSERT_EQ(low.outcome, Outcome::kClimbed) << low.message;
+  ASSERT_LT(low.margins.traction_margin, 0.0);
+  EXPECT_EQ(low.WarningCount(WarningKind::kTractionExceeded), 1);
+  sc.robot.tire_friction = 1.0;
+  const Result enough = Simulate(sc);
+  ASSERT_EQ(enough.outcome, Outcome::kClimbed) << enough.message;
+  EXPECT_GT(enough.margins.traction_margin, 0.0);
+  EXPECT_EQ(enough.WarningCount(WarningKind::kTractionExceeded), 0);
 }
 
 }  // namespace

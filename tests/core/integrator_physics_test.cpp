@@ -13,6 +13,7 @@
 #include "core/hybrid_simulator.hpp"
 #include "core/rigid_model.hpp"
 #include "core/scenario_toml.hpp"
+#include "tests/core/physics_expectations.hpp"
 #include "tests/core/test_scenarios.hpp"
 
 namespace stepsynth {
@@ -53,14 +54,9 @@ TEST_P(IntegratorPhysics, SliderPeriodIsTwoPiSqrtMOverK) {
   sc.simulation.atol = 1e-12;
   const Result r = Simulate(With(sc));
   ASSERT_EQ(r.outcome, Outcome::kTimeout) << r.message;
-  std::vector<double> crossings;
-  for (size_t i = 1; i < r.trajectory.size(); ++i) {
-    const Sample &a = r.trajectory[i - 1], &b = r.trajectory[i];
-    if (a.delta_m < 0.0 && b.delta_m >= 0.0)
-      crossings.push_back(a.t_s + (b.t_s - a.t_s) * (-a.delta_m) / (b.delta_m - a.delta_m));
-  }
-  ASSERT_GE(crossings.size(), 3u);
-  const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+  std::size_t crossings = 0;
+  const double period = testing::SliderPeriodFromZeroCrossings(r, &crossings);
+  ASSERT_GE(crossings, 3u);
   const double expected = 2.0 * std::numbers::pi * std::sqrt(sc.slider.mass_kg / sc.slider.stiffness_npm);
   EXPECT_NEAR(period, expected, 1e-3 * expected);
 }
@@ -73,10 +69,7 @@ TEST_P(IntegratorPhysics, WheelieStartsAtTheClassicThreshold) {
   const Result r = Simulate(With(sc));
   const Event* lift = FirstEvent(r, EventKind::kLiftoff);
   ASSERT_NE(lift, nullptr) << r.FullReport();
-  const double M = sc.robot.mass_kg, m = sc.slider.mass_kg;
-  const double x_cg = (M * sc.robot.cog_x_m + m * sc.slider.rest_m) / (M + m);
-  const double z_cg = (M * sc.robot.cog_y_m + m * sc.slider.height_m) / (M + m);
-  const double threshold = kGravity * x_cg / (z_cg + sc.robot.wheel_radius_m);
+  const double threshold = testing::ClassicWheelieThreshold(sc);
   EXPECT_NEAR(sc.profile.Acceleration(lift->t_s), threshold, 0.01 * threshold);
 }
 

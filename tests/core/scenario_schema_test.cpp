@@ -178,6 +178,26 @@ TEST(ScenarioSchema, AnInitialStateBeyondTheFlipLimitsIsRejected) {
   EXPECT_EQ(ErrorOf([](Scenario& s) { s.initial.theta_rad = 79 * kDeg; }), "no error");
 }
 
+TEST(ScenarioSchema, AStartInAContactTheRobotCannotHaveIsRejected) {
+  // gap = 0: the front wheel would start touching the riser (a guard exactly
+  // zero at t = 0, which no integrator reports: the wheel passed through it).
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.step.gap_m = 0.0; }), "step.gap | step.gap = 0 m: the front wheel would start touching the riser");
+  EXPECT_EQ(ErrorOf([](Scenario& s) { s.step.gap_m = 0.0; s.step.height_m = 0.0; }), "no error");  // flat ground
+  EXPECT_EQ(ErrorOf([](Scenario& s) { s.step.gap_m = 1e-6; }), "no error");
+  // A welded slider does not move on its rail.
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.locked = true; s.initial.delta_dot_mps = 0.1; }),
+                  "initial.delta_dot | initial.delta_dot = 0.1 m/s: slider.locked = true welds");
+  // A slider on an end stop cannot start moving into it (an impact at t = 0).
+  auto at_rear_stop = [](Scenario& s) { s.initial.delta_m = s.slider.DeltaAtRearStop(); };
+  auto at_front_stop = [](Scenario& s) { s.initial.delta_m = s.slider.DeltaAtFrontStop(); };
+  EXPECT_CONTAINS(ErrorOf([&](Scenario& s) { at_rear_stop(s); s.initial.delta_dot_mps = 0.2; }),
+                  "initial.delta_dot | initial.delta_dot = 0.2 m/s: the slider starts on its rear end stop");
+  EXPECT_CONTAINS(ErrorOf([&](Scenario& s) { at_front_stop(s); s.initial.delta_dot_mps = -0.2; }),
+                  "the slider starts on its front end stop");
+  EXPECT_EQ(ErrorOf([&](Scenario& s) { at_rear_stop(s); s.initial.delta_dot_mps = -0.2; }), "no error");  // leaving it
+  EXPECT_EQ(ErrorOf([&](Scenario& s) { at_front_stop(s); s.initial.delta_dot_mps = 0.0; }), "no error");
+}
+
 TEST(ScenarioSchema, TheThesisModelNeedsAForwardStartSpeed) {
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.simulation.model = ModelFamily::kThesis; s.start_speed_mps = -10; }),
                   "profile.start_speed");

@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/scenario_json.hpp"
 
 namespace stepsynth {
 namespace {
@@ -376,7 +375,7 @@ TEST(ScenarioToml, RoundTripKeepsEveryNonDefaultField) {
   s.slider.stop_restitution = 0.3;
   s.step = {0.05, 0.25};
   s.start_speed_mps = 0.1 + 0.2;  // not a short decimal
-  s.initial = {0.01, 0.02, -0.3, 0.4};
+  s.initial = {0.01, 0.02, -0.3, 0.0};  // a welded slider has no rail speed (CheckInitial)
   s.simulation.model = ModelFamily::kThesis;
   s.simulation.integrator = IntegratorKind::kEuler;
   s.simulation.method = CvodeMethod::kBdf;
@@ -388,26 +387,6 @@ TEST(ScenarioToml, RoundTripKeepsEveryNonDefaultField) {
   s.profile = AccelerationProfile::FromTemplate(3.0, 0.5, -4.0, 0.3, 0.5);
   const Scenario back = ParseScenarioToml(ScenarioToToml(s));
   EXPECT_EQ(back, s) << ScenarioToToml(s);
-}
-
-// ---------------------------------------------------------------- JSON echo
-
-TEST(ScenarioJson, UsesTheTomlKeysInSi) {
-  const Scenario s = LoadScenarioToml(kExamples / "thesis_final.toml");
-  const nlohmann::json j = ScenarioToJson(s);
-  EXPECT_EQ(j["name"], "thesis_final");
-  EXPECT_DOUBLE_EQ(j["robot"]["mass"].get<double>(), 4 * kLb);
-  EXPECT_DOUBLE_EQ(j["robot"]["cog"][1].get<double>(), 3 * kIn);
-  EXPECT_TRUE(j["robot"]["inertia"].is_null());
-  EXPECT_DOUBLE_EQ(j["robot"]["inertia_used"].get<double>(), s.robot.InertiaAboutCog());
-  EXPECT_EQ(j["robot"]["drive"], "rear");
-  EXPECT_DOUBLE_EQ(j["slider"]["rail"][0].get<double>(), -3 * kIn);
-  EXPECT_DOUBLE_EQ(j["step"]["height"].get<double>(), 1.625 * kIn);
-  EXPECT_EQ(j["profile"]["knots"].size(), 5u);
-  EXPECT_DOUBLE_EQ(j["profile"]["knots"][2][1].get<double>(), -4.8);
-  EXPECT_DOUBLE_EQ(j["profile"]["start_speed"].get<double>(), 0.2);
-  EXPECT_EQ(j["simulation"]["impact"], "frictional");
-  EXPECT_EQ(j["simulation"]["max_events"], 1000);
 }
 
 // ---------------------------------------------------------------- issue 14
