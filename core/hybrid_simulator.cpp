@@ -39,17 +39,9 @@ Result Simulate(const Scenario& scenario) {
   // The thesis family (Appendix B's equations) lives in core/thesis_model.cpp.
   if (scenario.simulation.model == ModelFamily::kThesis) return SimulateThesis(scenario);
   RigidRun run(scenario);
-  try {
-    Result r = run.Execute();
-    WarnIfTheClimbNeedsMoreFriction(scenario, r);
-    return r;
-  } catch (const std::bad_alloc&) {
-    throw;  // out of memory is not a result (the CLI exits 1)
-  } catch (const std::exception& e) {
-    Result r;
-    r.Fail(e.what());
-    return r;
-  }
+  Result r = ResultOrFailure([&] { return run.Execute(); });
+  WarnIfTheClimbNeedsMoreFriction(scenario, r);
+  return r;
 }
 
 }  // namespace stepsynth

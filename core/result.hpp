@@ -4,6 +4,8 @@
 #pragma once
 
 #include <optional>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -178,5 +180,22 @@ struct Result {
   /// BriefReport plus every event and peak.
   std::string FullReport() const;
 };
+
+/// run() (a simulation returning its Result), with an exception from it
+/// turned into a failed Result carrying its message; out of memory is never
+/// a result (it propagates: the CLI exits 1). Both model families end a run
+/// that threw this way.
+template <class Run>
+Result ResultOrFailure(Run&& run) {
+  try {
+    return run();
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    Result r;
+    r.Fail(e.what());
+    return r;
+  }
+}
 
 }  // namespace stepsynth

@@ -199,16 +199,9 @@ Result SimulateThesis(const Scenario& scenario) {
   Validate(scenario);
   CheckSampleBudget(scenario.simulation);
   const Params p = Params::From(scenario);
-  try {
-    if (scenario.simulation.integrator == IntegratorKind::kEuler) return RunEuler(scenario, p);
-    return RunCvode(scenario, p);
-  } catch (const std::bad_alloc&) {
-    throw;  // out of memory is not a result (the CLI exits 1)
-  } catch (const std::exception& e) {
-    Result r;
-    r.Fail(e.what());
-    return r;
-  }
+  return ResultOrFailure([&] {
+    return scenario.simulation.integrator == IntegratorKind::kEuler ? RunEuler(scenario, p) : RunCvode(scenario, p);
+  });
 }
 
 }  // namespace stepsynth

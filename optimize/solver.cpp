@@ -155,6 +155,93 @@ struct StartRecord {
   PointPtr best;
 };
 
+/// Runs every start (in parallel for NLopt only: the Debian Ipopt, with
+/// sequential MUMPS, must not run twice at once); a start is skipped once a
+/// stop is requested or the wall time is used up.
+std::vector<StartRecord> RunStarts(Evaluator& ev, const Options& options, const std::vector<std::vector<double>>& x0s,
+                                   bool nlopt, int threads) {
+  std::vector<StartRecord> records(x0s.size());
+  auto run_start = [&](std::size_t k) {
+    if (StopRequested() || ev.RemainingSeconds() <= 0.0) return;
+    StartContext ctx;
+    ctx.index = static_cast<int>(k);
+    StartRecord& r = records[k];
+    r.outcome = nlopt ? RunNloptStart(ev, ctx, x0s[k], options.seed + static_cast<unsigned>(k))
+                      : RunIpoptStart(ev, ctx, x0s[k]);
+    r.best = ctx.best;
+    r.ran = true;
+  };
+  const int parallel_starts = nlopt ? std::min<int>(threads, options.starts) : 1;
+  if (parallel_starts > 1) {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> workers;
+    for (int t = 0; t < parallel_starts; ++t) {
+      workers.emplace_back([&] {
+        for (std::size_t k = next.fetch_add(1); k < x0s.size(); k = next.fetch_add(1)) run_start(k);
+      });
+    }
+    for (auto& w : workers) w.join();
+  } else {
+    for (std::size_t k = 0; k < x0s.size(); ++k) run_start(k);
+  }
+  return records;
+}
+
+/// Which start found the best point, and whether time ran out for any.
+struct StartsSeen {
+  int best_start = -1;        ///< the start whose best is the overall best (else the first that ran; -1: none ran)
+  bool any_max_time = false;  ///< a start ran out of time, or never ran for lack of it
+  int completed = 0;
+};
+
+StartsSeen ReviewStarts(const std::vector<StartRecord>& records, const PointPtr& best) {
+  StartsSeen seen;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const StartRecord& r = records[k];
+    if (!r.ran) {
+      seen.any_max_time = seen.any_max_time || !StopRequested();
+      continue;
+    }
+    ++seen.completed;
+    seen.any_max_time = seen.any_max_time || r.outcome.status == Status::kMaxTime;
+    // Better() is a total order (ties broken on x): "neither is better" is the same point.
+    if (seen.best_start < 0 && r.best && best && !Better(*best, *r.best) && !Better(*r.best, *best))
+      seen.best_start = static_cast<int>(k);
+  }
+  if (seen.best_start < 0) {  // nothing evaluated: report the first start that ran
+    for (std::size_t k = 0; k < records.size() && seen.best_start < 0; ++k)
+      if (records[k].ran) seen.best_start = static_cast<int>(k);
+  }
+  return seen;
+}
+
+/// The status and message of a run whose best point was evaluated.
+void SetVerdict(Summary& s, const Options& options, const Point& best, const std::vector<StartRecord>& records,
+                const StartsSeen& seen) {
+  if (StopRequested()) {
+    s.status = Status::kInterrupted;
+    s.message = fmt::format("stop requested after {} evaluations; best {} point so far returned",
+                            s.evaluations, s.feasible ? "feasible" : "infeasible");
+  } else if (!s.feasible) {
+    s.status = Status::kInfeasible;
+    s.message = fmt::format(
+        "no evaluated point satisfied every constraint (tolerance {:g}); the best infeasible point "
+        "violates '{}' by {:.6g} (total violation {:.6g})",
+        options.constraint_tolerance, s.worst_constraint_name, -best.worst_constraint, best.violation);
+  } else if (seen.any_max_time) {
+    s.status = Status::kMaxTime;
+    s.message = fmt::format("wall-time budget of {:g} s used up ({} of {} starts run); best feasible point returned",
+                            options.max_time_s, s.starts_completed, options.starts);
+  } else {
+    s.status = seen.best_start >= 0 ? records[static_cast<std::size_t>(seen.best_start)].outcome.status : Status::kFailed;
+    if (s.status == Status::kInfeasible) s.status = Status::kFailed;  // the back-end said so, yet the point is feasible
+    s.message = s.status == Status::kConverged        ? "converged at a feasible point"
+                : s.status == Status::kMaxEvaluations ? "evaluation budget used up; best feasible point returned"
+                : s.status == Status::kMaxTime        ? "wall-time budget used up; best feasible point returned"
+                                                      : "the back-end failed; best feasible point seen returned";
+  }
+}
+
 }  // namespace
 
 Summary Solve(const Options& options, const Problem& problem) {
@@ -185,63 +272,20 @@ Summary Solve(const Options& options, const Problem& problem) {
   const int threads = options.threads == 0 ? ThreadPool::HardwareThreads() : options.threads;
   ThreadPool pool(threads - 1);  // the calling thread takes part too
   Evaluator ev(problem, options, &pool);
-  const auto x0s = StartPoints(vars, options.starts, options.seed);
-  std::vector<StartRecord> records(x0s.size());
-
-  auto run_start = [&](std::size_t k) {
-    if (StopRequested() || ev.RemainingSeconds() <= 0.0) return;
-    StartContext ctx;
-    ctx.index = static_cast<int>(k);
-    StartRecord& r = records[k];
-    r.outcome = nlopt ? RunNloptStart(ev, ctx, x0s[k], options.seed + static_cast<unsigned>(k))
-                      : RunIpoptStart(ev, ctx, x0s[k]);
-    r.best = ctx.best;
-    r.ran = true;
-  };
-  // Starts in parallel for NLopt only: the Debian Ipopt (sequential MUMPS)
-  // must not run twice at once.
-  const int parallel_starts = nlopt ? std::min<int>(threads, options.starts) : 1;
-  if (parallel_starts > 1) {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::thread> workers;
-    for (int t = 0; t < parallel_starts; ++t) {
-      workers.emplace_back([&] {
-        for (std::size_t k = next.fetch_add(1); k < x0s.size(); k = next.fetch_add(1)) run_start(k);
-      });
-    }
-    for (auto& w : workers) w.join();
-  } else {
-    for (std::size_t k = 0; k < x0s.size(); ++k) run_start(k);
-  }
+  const std::vector<StartRecord> records = RunStarts(ev, options, StartPoints(vars, options.starts, options.seed), nlopt, threads);
 
   // The best point over every evaluation, and the start that found it.
   s.history = ev.history();
   s.evaluations = ev.evaluations();
   const PointPtr best = ev.best();
-  int best_start = -1;
-  bool any_max_time = false;  // a start ran out of time, or never ran for lack of it
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    const StartRecord& r = records[k];
-    if (!r.ran) {
-      any_max_time = any_max_time || !StopRequested();
-      continue;
-    }
-    ++s.starts_completed;
-    any_max_time = any_max_time || r.outcome.status == Status::kMaxTime;
-    // Better() is a total order (ties broken on x): "neither is better" is the same point.
-    if (best_start < 0 && r.best && best && !Better(*best, *r.best) && !Better(*r.best, *best))
-      best_start = static_cast<int>(k);
-  }
-  if (best_start < 0) {  // nothing evaluated: report the first start that ran
-    for (std::size_t k = 0; k < records.size() && best_start < 0; ++k)
-      if (records[k].ran) best_start = static_cast<int>(k);
-  }
+  const StartsSeen seen = ReviewStarts(records, best);
+  s.starts_completed = seen.completed;
   const std::string start_note =
-      options.starts > 1 && best_start >= 0
-          ? fmt::format(" (start {} of {} found the best point)", best_start + 1, options.starts)
+      options.starts > 1 && seen.best_start >= 0
+          ? fmt::format(" (start {} of {} found the best point)", seen.best_start + 1, options.starts)
           : std::string();
   const std::string backend_message =
-      best_start >= 0 ? records[static_cast<std::size_t>(best_start)].outcome.message : std::string();
+      seen.best_start >= 0 ? records[static_cast<std::size_t>(seen.best_start)].outcome.message : std::string();
 
   if (!best || !best->ok) {
     s.x.clear();
@@ -262,29 +306,7 @@ Summary Solve(const Options& options, const Problem& problem) {
   s.constraints = best->evaluation.constraints;
   s.feasible = best->feasible;
   if (best->worst_index >= 0) s.worst_constraint_name = s.constraint_names[static_cast<std::size_t>(best->worst_index)];
-
-  if (StopRequested()) {
-    s.status = Status::kInterrupted;
-    s.message = fmt::format("stop requested after {} evaluations; best {} point so far returned",
-                            s.evaluations, s.feasible ? "feasible" : "infeasible");
-  } else if (!s.feasible) {
-    s.status = Status::kInfeasible;
-    s.message = fmt::format(
-        "no evaluated point satisfied every constraint (tolerance {:g}); the best infeasible point "
-        "violates '{}' by {:.6g} (total violation {:.6g})",
-        options.constraint_tolerance, s.worst_constraint_name, -best->worst_constraint, best->violation);
-  } else if (any_max_time) {
-    s.status = Status::kMaxTime;
-    s.message = fmt::format("wall-time budget of {:g} s used up ({} of {} starts run); best feasible point returned",
-                            options.max_time_s, s.starts_completed, options.starts);
-  } else {
-    s.status = best_start >= 0 ? records[static_cast<std::size_t>(best_start)].outcome.status : Status::kFailed;
-    if (s.status == Status::kInfeasible) s.status = Status::kFailed;  // the back-end said so, yet the point is feasible
-    s.message = s.status == Status::kConverged        ? "converged at a feasible point"
-                : s.status == Status::kMaxEvaluations ? "evaluation budget used up; best feasible point returned"
-                : s.status == Status::kMaxTime        ? "wall-time budget used up; best feasible point returned"
-                                                      : "the back-end failed; best feasible point seen returned";
-  }
+  SetVerdict(s, options, *best, records, seen);
   if (!backend_message.empty()) s.message += "; " + backend_message;
   s.message += start_note;
   ev.PrintProgress("done");

@@ -1,5 +1,6 @@
 #include "problems/continuation.hpp"
 
+#include <chrono>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -9,6 +10,13 @@
 namespace stepsynth::problems {
 
 Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions& o) {
+  // solver.max_time is the wall-clock budget of the whole run, the ladder
+  // included: each later solve gets what is left (below 1 ms, none is run).
+  const auto start = std::chrono::steady_clock::now();
+  auto time_left = [&] {
+    return spec.solver.max_time_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  constexpr double kLeastTime = 1e-3;  // s, the smallest solver.max_time
   Answer first = SolveProblem(spec);
   const double H = spec.base.step.height_m, r = spec.base.robot.wheel_radius_m;
   if (first.summary.feasible || spec.strategy != Strategy::kSynthesis || optimize::StopRequested() || !(H > r) ||
@@ -16,8 +24,14 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
     return first;
   std::vector<std::vector<double>> seeds;
   std::string ladder;
+  bool out_of_time = false;
   for (int k = 0; k < o.rungs && !optimize::StopRequested(); ++k) {
+    if (time_left() < kLeastTime) {
+      out_of_time = true;
+      break;
+    }
     ProblemSpec rung = spec;
+    rung.solver.max_time_s = time_left();
     rung.base.step.height_m = r + (H - r) * k / o.rungs;
     rung.solver.max_evaluations = std::max(50, spec.solver.max_evaluations / 2);
     rung.seeds = seeds;
@@ -28,11 +42,16 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
                           a.summary.feasible ? "climbs" : "infeasible");
     if (a.summary.feasible) seeds.insert(seeds.begin(), a.summary.x);
   }
-  if (seeds.empty() || optimize::StopRequested()) {
-    first.verdict += "; continuation: no easier rung climbed either (" + ladder + ")";
+  if (seeds.empty() || optimize::StopRequested() || time_left() < kLeastTime) {
+    if (out_of_time || time_left() < kLeastTime)
+      first.verdict += fmt::format("; continuation: the wall-time budget of {:g} s (solver.max_time) ran out{}",
+                                   spec.solver.max_time_s, ladder.empty() ? "" : " after " + ladder);
+    else
+      first.verdict += "; continuation: no easier rung climbed either (" + ladder + ")";
     return first;
   }
   ProblemSpec target = spec;
+  target.solver.max_time_s = time_left();
   target.seeds = seeds;
   Answer a = SolveProblem(target);
   a.verdict += "; by continuation from " + ladder;

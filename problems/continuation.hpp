@@ -16,6 +16,8 @@ struct ContinuationOptions {
 /// step is above the wheel radius, the ladder above, each rung with
 /// spec.solver.max_evaluations / 2 evaluations and the target again with the
 /// full budget, seeded. The answer's verdict says which rungs climbed.
+/// spec.solver.max_time_s bounds the whole run: each solve after the first
+/// gets the wall time left, and the ladder stops when none is.
 Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions& options = {});
 
 }  // namespace stepsynth::problems

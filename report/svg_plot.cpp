@@ -59,74 +59,81 @@ struct Range {
 
 std::string Num(double v) { return fmt::format("{:.5g}", v); }
 
-}  // namespace
-
-std::string RenderSvgPlot(const SvgPlot& p) {
-  const double left = 70, right = p.y2_label.empty() ? 20 : 70, top = 52, bottom = 48;
-  const double w = p.width - left - right, h = p.height - top - bottom;
+/// The plot area (pixels) and the maps from data to it.
+struct Frame {
+  double left = 0, top = 0, w = 0, h = 0;
   Range xr, yr, y2r;
+  double X(double v) const { return left + (v - xr.lo) / (xr.hi - xr.lo) * w; }
+  double Y(double v, bool right_axis) const {
+    const Range& q = right_axis ? y2r : yr;
+    return top + h - (v - q.lo) / (q.hi - q.lo) * h;
+  }
+};
+
+Frame MakeFrame(const SvgPlot& p) {
+  Frame f;
+  f.left = 70, f.top = 52;
+  const double right = p.y2_label.empty() ? 20 : 70, bottom = 48;
+  f.w = p.width - f.left - right, f.h = p.height - f.top - bottom;
   for (const SvgSeries& s : p.series) {
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (!std::isfinite(s.y[i])) continue;
-      xr.Add(s.x[i]);
-      (s.right_axis ? y2r : yr).Add(s.y[i]);
+      f.xr.Add(s.x[i]);
+      (s.right_axis ? f.y2r : f.yr).Add(s.y[i]);
     }
   }
-  xr.Finish(); yr.Finish(); y2r.Finish();
-  auto X = [&](double v) { return left + (v - xr.lo) / (xr.hi - xr.lo) * w; };
-  auto Y = [&](double v, bool r) {
-    const Range& q = r ? y2r : yr;
-    return top + h - (v - q.lo) / (q.hi - q.lo) * h;
-  };
+  f.xr.Finish(); f.yr.Finish(); f.y2r.Finish();
+  return f;
+}
 
-  std::string o = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
-      "font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n"
-      "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      "<text x=\"{2}\" y=\"20\" font-size=\"14\" font-weight=\"bold\">{3}</text>\n",
-      p.width, p.height, left, XmlEscape(p.title));
-  o += fmt::format("<defs><clipPath id=\"area\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
-                   left, top, w, h);
-  // Phase shading and its legend.
+/// Phase shading; returns the phase names shown, for the legend.
+std::vector<std::string> AppendPhaseSpans(std::string& o, const Frame& f, const SvgPlot& p) {
   std::vector<std::string> phase_names;
   for (const SvgSpan& s : p.spans) {
-    const double x0 = std::max(X(s.x0), left), x1 = std::min(X(s.x1), left + w);
+    const double x0 = std::max(f.X(s.x0), f.left), x1 = std::min(f.X(s.x1), f.left + f.w);
     if (x1 <= x0) continue;
-    o += fmt::format("<rect x=\"{:.2f}\" y=\"{}\" width=\"{:.2f}\" height=\"{}\" fill=\"{}\"/>\n", x0, top,
-                     x1 - x0, h, PhaseColor(s.name));
+    o += fmt::format("<rect x=\"{:.2f}\" y=\"{}\" width=\"{:.2f}\" height=\"{}\" fill=\"{}\"/>\n", x0, f.top,
+                     x1 - x0, f.h, PhaseColor(s.name));
     const std::string base = s.name.substr(0, s.name.find('+'));
     if (std::find(phase_names.begin(), phase_names.end(), base) == phase_names.end()) phase_names.push_back(base);
   }
-  // Grid and ticks.
-  for (double v : Ticks(xr.lo, xr.hi)) {
+  return phase_names;
+}
+
+/// Grid and ticks, the right axis, the zero line and the event markers.
+void AppendGridAndAxes(std::string& o, const Frame& f, const SvgPlot& p) {
+  const double left = f.left, top = f.top, w = f.w, h = f.h;
+  for (double v : Ticks(f.xr.lo, f.xr.hi)) {
     o += fmt::format("<line x1=\"{0:.2f}\" x2=\"{0:.2f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#000\" stroke-opacity=\"0.08\"/>"
                      "<text x=\"{0:.2f}\" y=\"{3}\" text-anchor=\"middle\">{4}</text>\n",
-                     X(v), top, top + h, top + h + 16, Num(v));
+                     f.X(v), top, top + h, top + h + 16, Num(v));
   }
-  for (double v : Ticks(yr.lo, yr.hi)) {
+  for (double v : Ticks(f.yr.lo, f.yr.hi)) {
     o += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.2f}\" y2=\"{2:.2f}\" stroke=\"#000\" stroke-opacity=\"0.08\"/>"
                      "<text x=\"{3}\" y=\"{4:.2f}\" text-anchor=\"end\">{5}</text>\n",
-                     left, left + w, Y(v, false), left - 6, Y(v, false) + 4, Num(v));
+                     left, left + w, f.Y(v, false), left - 6, f.Y(v, false) + 4, Num(v));
   }
   if (!p.y2_label.empty()) {
-    for (double v : Ticks(y2r.lo, y2r.hi)) {
+    for (double v : Ticks(f.y2r.lo, f.y2r.hi)) {
       o += fmt::format("<text x=\"{}\" y=\"{:.2f}\" text-anchor=\"start\">{}</text>\n", left + w + 6,
-                       Y(v, true) + 4, Num(v));
+                       f.Y(v, true) + 4, Num(v));
     }
     o += fmt::format("<text transform=\"translate({},{}) rotate(90)\" text-anchor=\"middle\">{}</text>\n",
                      p.width - 14, top + h / 2, XmlEscape(p.y2_label));
   }
-  if (yr.lo < 0 && yr.hi > 0) {
+  if (f.yr.lo < 0 && f.yr.hi > 0) {
     o += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"#555\" stroke-width=\"0.8\"/>\n",
-                     left, left + w, Y(0, false), Y(0, false));
+                     left, left + w, f.Y(0, false), f.Y(0, false));
   }
   for (double m : p.markers) {
-    if (m < xr.lo || m > xr.hi) continue;
+    if (m < f.xr.lo || m > f.xr.hi) continue;
     o += fmt::format("<line class=\"event\" x1=\"{0:.2f}\" x2=\"{0:.2f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#444\" "
                      "stroke-dasharray=\"4 3\" stroke-width=\"0.8\"/>\n",
-                     X(m), top, top + h);
+                     f.X(m), top, top + h);
   }
-  // Series.
+}
+
+void AppendSeries(std::string& o, const Frame& f, const SvgPlot& p) {
   for (std::size_t k = 0; k < p.series.size(); ++k) {
     const SvgSeries& s = p.series[k];
     const char* color = kColors[k % std::size(kColors)];
@@ -134,7 +141,7 @@ std::string RenderSvgPlot(const SvgPlot& p) {
     bool pen = false;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (!std::isfinite(s.y[i]) || !std::isfinite(s.x[i])) { pen = false; continue; }
-      d += fmt::format("{}{:.2f},{:.2f} ", pen ? "L" : "M", X(s.x[i]), Y(s.y[i], s.right_axis));
+      d += fmt::format("{}{:.2f},{:.2f} ", pen ? "L" : "M", f.X(s.x[i]), f.Y(s.y[i], s.right_axis));
       pen = true;
     }
     o += fmt::format("<path class=\"series\" d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\"{} clip-path=\"url(#area)\"/>\n",
@@ -142,24 +149,22 @@ std::string RenderSvgPlot(const SvgPlot& p) {
     if (s.points) {
       for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
         if (!std::isfinite(s.y[i])) continue;
-        o += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", X(s.x[i]),
-                         Y(s.y[i], s.right_axis), color);
+        o += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", f.X(s.x[i]),
+                         f.Y(s.y[i], s.right_axis), color);
       }
     }
   }
-  o += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", left, top, w, h);
-  o += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", left + w / 2, p.height - 10,
-                   XmlEscape(p.x_label));
-  o += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
-                   top + h / 2, XmlEscape(p.y_label));
-  // Legend: series, then phases.
-  double lx = left + w;
+}
+
+/// Legend above the plot, right-aligned: the series, then the phases.
+void AppendLegend(std::string& o, const Frame& f, const SvgPlot& p, const std::vector<std::string>& phase_names) {
+  double lx = f.left + f.w;
   std::string legend;
   auto item = [&](const std::string& swatch, const std::string& label) {
     const double width = 18 + 7.2 * static_cast<double>(label.size()) + 12;
     lx -= width;
     legend += fmt::format("<g transform=\"translate({:.1f},{})\">{}<text x=\"18\" y=\"4\">{}</text></g>\n", lx,
-                          top - 12, swatch, XmlEscape(label));
+                          f.top - 12, swatch, XmlEscape(label));
   };
   for (auto it = phase_names.rbegin(); it != phase_names.rend(); ++it) {
     item(fmt::format("<rect x=\"0\" y=\"-5\" width=\"14\" height=\"10\" fill=\"{}\" stroke=\"#999\"/>", PhaseColor(*it)), *it);
@@ -172,6 +177,30 @@ std::string RenderSvgPlot(const SvgPlot& p) {
     }
   }
   o += legend;
+}
+
+}  // namespace
+
+std::string RenderSvgPlot(const SvgPlot& p) {
+  const Frame f = MakeFrame(p);
+  std::string o = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      "<text x=\"{2}\" y=\"20\" font-size=\"14\" font-weight=\"bold\">{3}</text>\n",
+      p.width, p.height, f.left, XmlEscape(p.title));
+  o += fmt::format("<defs><clipPath id=\"area\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+                   f.left, f.top, f.w, f.h);
+  const std::vector<std::string> phase_names = AppendPhaseSpans(o, f, p);
+  AppendGridAndAxes(o, f, p);
+  AppendSeries(o, f, p);
+  o += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#333\"/>\n", f.left,
+                   f.top, f.w, f.h);
+  o += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", f.left + f.w / 2, p.height - 10,
+                   XmlEscape(p.x_label));
+  o += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+                   f.top + f.h / 2, XmlEscape(p.y_label));
+  AppendLegend(o, f, p, phase_names);
   o += "</svg>\n";
   return o;
 }

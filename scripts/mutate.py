@@ -11,12 +11,15 @@ and reports what a hostile user must never see:
   TIMEOUT   it ran longer than --timeout seconds (default 15)
   HIDDEN    exit 0 with a result that hides a failure: a failed run whose
             margins print OK, bad_alloc as a result, NaN accepted as input,
-            `climbed` with a violated margin, non-finite numbers in a result
+            `climbed` with the tip or nose margin violated, non-finite numbers in a result
             that claims success, a verified answer with no evaluation...
   BADERROR  exit 2 without the one-line "stepsynth: error:" message, or with
             a file written
-  SUSPECT   exit 0, `climbed` with a margin other than tip/nose violated
-            (listed: a margin is reported, not enforced, by simulate)
+  SUSPECT   exit 0, `climbed` with the travel margin violated (listed: a
+            margin is reported, not enforced, by simulate). A climb with a
+            negative traction margin must carry the warning traction_exceeded
+            (else HIDDEN); negative clearances on a climb are a wheel that
+            touched the corner and rolled over it, not listed.
   EXIT1     exit 1 (listed: may be legitimate, e.g. out of memory)
 
   /usr/bin/python3 scripts/mutate.py --stepsynth build/stepsynth --cases 3000 --jobs 2
@@ -166,7 +169,15 @@ def judge_simulate(out_json, stdout, what):
                 if isinstance(margins.get(k), float) and margins[k] < 0]
         if over:
             return "HIDDEN", f"climbed with {over} violated"
-        violated = [k for k, v in margins.items() if isinstance(v, float) and v < 0]
+        # A climb the tyres cannot drive must say so (warning traction_exceeded).
+        warned = {w.get("kind") for w in r.get("warnings", [])}
+        traction = margins.get("traction_margin")
+        if isinstance(traction, float) and traction < 0 and "traction_exceeded" not in warned:
+            return "HIDDEN", f"climbed with traction_margin {traction:.3g} and no traction_exceeded warning"
+        # Negative clearances on a climb are a wheel that touched the corner and
+        # rolled over it (MODEL.md: negative when touched); anything else is listed.
+        explained = {"traction_margin", "climb_margin", "front_clearance", "rear_clearance"}
+        violated = [k for k, v in margins.items() if isinstance(v, float) and v < 0 and k not in explained]
         if violated:
             return "SUSPECT", f"climbed with {violated} violated"
         if not finite_all(r.get("peaks", {})):

@@ -2,6 +2,8 @@
 // feasible target is answered from scratch without a ladder.
 #include "problems/continuation.hpp"
 
+#include <chrono>
+
 #include <gtest/gtest.h>
 
 #include "tests/core/test_scenarios.hpp"
@@ -35,6 +37,20 @@ TEST(Continuation, AFeasibleTargetNeedsNoLadder) {
   const Answer a = SolveWithContinuation(spec);
   ASSERT_TRUE(a.summary.feasible) << a.verdict;
   EXPECT_EQ(a.verdict.find("continuation"), std::string::npos) << a.verdict;
+}
+
+TEST(Continuation, TheWallTimeBudgetBoundsTheWholeLadder) {
+  // Before: every rung and the target again had the full solver.max_time
+  // (`optimise --max-time 5` ran for more than a minute).
+  ProblemSpec spec = Spec(0.03, 0.06);
+  spec.solver.max_evaluations = 100000;
+  spec.solver.max_time_s = 1.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Answer a = SolveWithContinuation(spec, {3});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 3.0) << a.verdict;  // 1 s, plus the last evaluations and the verification
+  EXPECT_FALSE(a.summary.feasible);
+  EXPECT_NE(a.verdict.find("wall-time budget"), std::string::npos) << a.verdict;
 }
 
 }  // namespace

@@ -91,12 +91,16 @@ class BackendsOnASliceOfTheRealProblem : public ::testing::Test {
     for (int i = 0; i <= 40; ++i)
       for (int j = 0; j <= 30; ++j) {
         const std::vector<double> x = {0.20 + 0.08 * i / 40, 0.33 + 0.12 * j / 30};
-        if (Feasible(problem.Evaluate(x))) grid_best_ = std::min(grid_best_, x[0]);
+        if (!Feasible(problem.Evaluate(x))) continue;
+        if (x[0] < grid_best_) grid_best_ = x[0];
+        if (!(x[0] <= grid_worst_[0])) grid_worst_ = x;
       }
   }
   static double grid_best_;
+  static std::vector<double> grid_worst_;  ///< the feasible grid point with the tallest slider
 };
 double BackendsOnASliceOfTheRealProblem::grid_best_ = INFINITY;
+std::vector<double> BackendsOnASliceOfTheRealProblem::grid_worst_ = {-INFINITY, 0.0};
 
 TEST_F(BackendsOnASliceOfTheRealProblem, NloptGlobalSearchFindsTheGridOptimumWithinOnePercent) {
   ASSERT_TRUE(std::isfinite(grid_best_));
@@ -125,6 +129,28 @@ TEST_F(BackendsOnASliceOfTheRealProblem, IpoptFromAFeasibleStartStaysFeasibleAnd
   EXPECT_LE(a.summary.objective, 0.2475 + 1e-9);
   RecordProperty("ipopt_objective", std::to_string(a.summary.objective));
   RecordProperty("grid_optimum", std::to_string(grid_best_));
+}
+
+TEST_F(BackendsOnASliceOfTheRealProblem, IpoptFromATallerFeasibleSliderGetsCloseToTheGridOptimum) {
+  // The start above is within one grid step (2 mm) of the grid optimum, so an
+  // Ipopt that did nothing would pass it. From the feasible grid point with
+  // the tallest slider, Ipopt must get within 10 mm (5 grid steps) of it.
+  ASSERT_TRUE(std::isfinite(grid_best_));
+  ProblemSpec spec = HeightGapSlice();
+  spec.parameters[0].initial = grid_worst_[0];
+  spec.parameters[1].initial = grid_worst_[1];
+  RecordProperty("ipopt_start", std::to_string(grid_worst_[0]));
+  spec.solver.backend = optimize::Backend::kIpopt;
+  spec.solver.max_evaluations = 400;
+  const Answer a = SolveProblem(spec);
+  ASSERT_FALSE(a.summary.x.empty()) << a.summary.FullReport();
+  EXPECT_TRUE(a.summary.feasible) << a.summary.FullReport();
+  RecordProperty("ipopt_objective_from_taller", std::to_string(a.summary.objective));
+  // Measured: from 0.280 m to 0.2516 m against the grid's 0.246 m (5.6 mm,
+  // under three grid steps, above it; Ipopt's finite differences of the
+  // non-smooth climb indicator stop it there). An Ipopt that did nothing
+  // would stay 34 mm away.
+  EXPECT_LT(a.summary.objective, grid_best_ + 0.010) << a.summary.FullReport();
 }
 
 TEST(SolveProblem, AnImpossibleProblemIsReportedInfeasibleWithTheViolatedConstraint) {
