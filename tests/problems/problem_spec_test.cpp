@@ -3,6 +3,7 @@
 // naming the file, the line and the key.
 #include "problems/problem_spec.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -16,7 +17,11 @@ const std::string kBase = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbin
 const std::string kVariables = "[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n";
 
 std::string ErrorOf(const std::string& body, const std::string& base = kBase) {
-  const std::string path = ::testing::TempDir() + "/hostile_problem.toml";
+  // One directory per test: ctest runs the tests of this binary in parallel processes.
+  const std::string dir = ::testing::TempDir() + "/problem_spec_test_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/hostile_problem.toml";
   std::ofstream(path) << "base = \"" << base << "\"\n" << body;
   try {
     LoadProblemToml(path, Question::kShortestSlider);
