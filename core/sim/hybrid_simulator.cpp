@@ -11,8 +11,26 @@
 #include "core/sim/event_loop.hpp"
 #include "core/sim/rigid_run.hpp"
 #include "core/thesis/thesis_model.hpp"
+#include <fmt/format.h>
 
 namespace stepsynth {
+namespace {
+
+/// The rigid model drives the axle as the profile prescribes and reports the
+/// friction that takes (traction_margin) without limiting the traction by it.
+/// A `climbed` that needs more than robot.tire_friction relies on grip the
+/// tyres do not have: the verdict stays the model's, with a warning saying
+/// so. (The optimiser's requirements.traction rejects such designs.)
+void WarnIfTheClimbNeedsMoreFriction(const Scenario& s, Result& r) {
+  if (!r.Climbed() || !r.margins_known || !(r.margins.traction_margin < 0.0)) return;
+  r.AddWarning(WarningKind::kTractionExceeded, r.end_time_s,
+               fmt::format("the climb needs a friction coefficient of {:.4g} at its peak but robot.tire_friction "
+                           "= {:.4g} (traction_margin {:.4g}): the tyres would slip under this drive profile, "
+                           "which the rigid model does not simulate",
+                           r.peaks.friction_required_max, s.robot.tire_friction, r.margins.traction_margin));
+}
+
+}  // namespace
 
 Result Simulate(const Scenario& scenario) {
   Validate(scenario);
@@ -20,15 +38,9 @@ Result Simulate(const Scenario& scenario) {
   // The thesis family (Appendix B's equations) lives in core/thesis/thesis_model.cpp.
   if (scenario.simulation.model == ModelFamily::kThesis) return SimulateThesis(scenario);
   RigidRun run(scenario);
-  try {
-    return run.Execute();
-  } catch (const std::bad_alloc&) {
-    throw;  // out of memory is not a result (the CLI exits 1)
-  } catch (const std::exception& e) {
-    Result r;
-    r.Fail(e.what());
-    return r;
-  }
+  Result r = ResultOrFailure([&] { return run.Execute(); });
+  WarnIfTheClimbNeedsMoreFriction(scenario, r);
+  return r;
 }
 
 }  // namespace stepsynth

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <optional>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,7 @@ enum class WarningKind {
   kZenoStop,               ///< a rocking sequence of shrinking impacts ended by closing both contacts
   kEventLimit,             ///< more than simulation.max_events events (chattering, Zeno)
   kBudgetExhausted,        ///< simulation.max_steps or simulation.max_wall_time_s ran out
+  kTractionExceeded,       ///< `climbed`, but the drive needs more friction than robot.tire_friction (traction_margin < 0)
 };
 const char* ToString(WarningKind kind);
 
@@ -179,5 +182,22 @@ struct Result {
   /// BriefReport plus every event and peak.
   std::string FullReport() const;
 };
+
+/// run() (a simulation returning its Result), with an exception from it
+/// turned into a failed Result carrying its message; out of memory is never
+/// a result (it propagates: the CLI exits 1). Both model families end a run
+/// that threw this way.
+template <class Run>
+Result ResultOrFailure(Run&& run) {
+  try {
+    return run();
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    Result r;
+    r.Fail(e.what());
+    return r;
+  }
+}
 
 }  // namespace stepsynth
