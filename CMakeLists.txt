@@ -49,6 +49,9 @@ add_library(stepsynth_core
   core/rigid_guards.cpp
   core/rigid_run.cpp
   core/rigid_resets.cpp
+  core/drive_phases.cpp
+  core/trigger_guards.cpp
+  core/rigid_triggers.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
   core/cvode_integrator.cpp

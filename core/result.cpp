@@ -49,6 +49,7 @@ const char* ToString(EventKind kind) {
     case EventKind::kInconsistentContact: return "inconsistent_contact";
     case EventKind::kPopUpStart: return "pop_up_start";
     case EventKind::kPopUpComplete: return "pop_up_complete";
+    case EventKind::kTrigger: return "trigger";
   }
   return "unknown";
 }

@@ -48,6 +48,7 @@ enum class EventKind {
   kInconsistentContact,  ///< no consistent contact set ("inconsistent_contact")
   kPopUpStart,           ///< thesis model ("pop_up_start")
   kPopUpComplete,        ///< thesis model ("pop_up_complete")
+  kTrigger,              ///< a drive phase ended on its trigger or time-out ("trigger"; detail: the phases)
 };
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };
@@ -61,6 +62,7 @@ struct Event {
   Phase from;                  ///< phase before
   Phase to;                    ///< phase after
   double energy_loss_j = 0.0;  ///< mechanical energy removed by the reset (impacts)
+  std::string detail;          ///< kTrigger: "<from phase> -> <to phase> (<trigger kind or timeout>)"; else empty
   bool Is(EventKind k, Side s) const { return kind == k && side == s; }
 };
 /// The JSON/CSV/report name, e.g. "front_liftoff", "rear_stop_impact", "tip_limit".

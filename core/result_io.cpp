@@ -59,6 +59,7 @@ json EventsToJson(const std::vector<Event>& events) {
                    {"from", e.from.Name()},
                    {"to", e.to.Name()},
                    {"energy_loss", Num(e.energy_loss_j)}});
+    if (!e.detail.empty()) out.back()["detail"] = e.detail;
   }
   return out;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/rigid_run.hpp"
+#include "core/trigger_guards.hpp"
 
 namespace stepsynth {
 namespace {
@@ -81,6 +82,10 @@ double Stall(const GuardContext& c, int) {
   return braking ? c.y[kIxDot] : kOff;
 }
 
+double DriveTrigger(const GuardContext& c, int) {
+  return TriggerValue(c.model, c.state.drive, c.state.mode.pivot, c.y, kOff);
+}
+
 using R = RigidRun;
 constexpr int kNoWheel = -1;
 const std::array<GuardSpec, kGuardCount> kTable = {{
@@ -105,6 +110,8 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
     {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop},
     {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaExtremum, &R::RecordOnly},
     {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaExtremum, &R::RecordOnly},
+    // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
+    {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger},
 }};
 
 }  // namespace

@@ -35,6 +35,7 @@ enum class GuardId : int {
   kStopRelease,       // slider at a stop: the stop force would have to pull
   kThetaExtremum,     // theta' = 0: exact theta peaks
   kDeltaExtremum,     // delta' = 0: exact delta peaks
+  kDriveTrigger,      // the current drive phase's trigger condition becomes true (trigger_guards.hpp)
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);

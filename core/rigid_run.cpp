@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -25,7 +26,9 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
   return -1;
 }
 
-RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {}
+RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {
+  state_.drive.phases = &sc_.drive_phases;
+}
 
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
@@ -69,6 +72,7 @@ GuardDirections RigidRun::Directions() const {
 double RigidRun::NextStop(double t) const {
   double stop = sc_.simulation.duration_s;
   if (state_.top_time) stop = std::min(stop, *state_.top_time + sc_.simulation.settle_time_s);
+  stop = std::min(stop, state_.drive.NextStop(t));
   for (double k : profile_.BreakpointsBetween(t, stop)) {
     if (k > t + 1e-12) return std::min(stop, k);
   }
@@ -77,6 +81,7 @@ double RigidRun::NextStop(double t) const {
 
 void RigidRun::BeforeRestart(double t, double* y) {
   std::copy(y, y + kStateSize, state_.y.begin());
+  AdvanceDrivePhases(t, state_.y);
   UpdateHold(t, state_.y);
   std::copy(state_.y.begin(), state_.y.end(), y);
 }
@@ -111,6 +116,10 @@ bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
     restart = r == ResetResult::kHandledRestart;
     break;
   }
+  // A trigger whose root came with another event that was reset first fires
+  // now; one that fired inside a reset (a contact event) changes the stop times.
+  if (fired[static_cast<int>(GuardId::kDriveTrigger)] && state_.drive.armed) TriggerNow(t);
+  restart = std::exchange(state_.drive.needs_restart, false) || restart;
   std::copy(state_.y.begin(), state_.y.end(), y);
   return restart;
 }
@@ -137,6 +146,7 @@ void RigidRun::Sample(double t, const double* y) {
 }
 
 bool RigidRun::DriveAheadAfter(double t) const {
+  if (state_.drive.Active()) return state_.drive.DrivesAheadFrom();
   for (const auto& k : profile_.knots())
     if (k.time_s >= t && k.accel_mps2 > 0.0) return true;
   return !profile_.knots().empty() && profile_.knots().back().accel_mps2 > 0.0;
@@ -146,7 +156,7 @@ bool RigidRun::DriveAheadAfter(double t) const {
 void RigidRun::UpdateHold(double t, StateVector& y) {
   if (!state_.held) return;
   const Phase& ph = state_.mode.phase;
-  if (profile_.Acceleration(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
+  if (PlannedAccel(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
     state_.held = false;
     LogEvent(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
   } else if (ph.ContactCount() > 0) {
@@ -177,6 +187,7 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
 void RigidRun::LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,
                         double energy_loss) {
   result_.events.push_back(Event{t, kind, side, from, to, energy_loss});
+  NoteEventForTriggers(t, kind, side);
 }
 
 void RigidRun::Terminate(Outcome outcome, const std::string& message) {
@@ -261,6 +272,7 @@ void RigidRun::SetInitialState() {
   SelectConsistentMode(y, start, -1, true);
   if (!(state_.mode.phase == start))
     LogEvent(0.0, EventKind::kInitialContact, Side::kNone, start, state_.mode.phase);
+  if (state_.drive.Active()) EnterDrivePhase(0, 0.0, y);
   Track(0.0, y);
 }
 

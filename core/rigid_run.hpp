@@ -56,6 +56,7 @@ class RigidRun final : public HybridSystem {
   ResetResult SkidLift(double t, StateVector& y, int wheel);
   ResetResult ReleaseStop(double t, StateVector& y, int wheel);
   ResetResult RecordOnly(double t, StateVector& y, int wheel);
+  ResetResult FireTrigger(double t, StateVector& y, int wheel);  // rigid_triggers.cpp
 
  private:
   // rigid_resets.cpp
@@ -67,9 +68,16 @@ class RigidRun final : public HybridSystem {
   bool LoadsConsistent(const Phase& phase, const Dynamics& d) const;
   int SkidWheel(const Phase& candidate) const;
 
+  // rigid_triggers.cpp: the phased profile (profile.phases)
+  double PlannedAccel(double t) const;
+  void EnterDrivePhase(int index, double t, const StateVector& y);
+  void AdvanceDrivePhases(double t, StateVector& y);
+  void TriggerNow(double t);
+  void NoteEventForTriggers(double t, EventKind kind, Side side);
+
   // rigid_run.cpp
   void SetInitialState();
-  double DriveAccel(double t) const { return state_.held ? 0.0 : profile_.Acceleration(t); }
+  double DriveAccel(double t) const { return state_.held ? 0.0 : PlannedAccel(t); }
   bool DriveAheadAfter(double t) const;
   void UpdateHold(double t, StateVector& y);
   void SetMode(StateVector& y, const Mode& next);

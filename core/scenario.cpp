@@ -98,6 +98,11 @@ void Validate(const Scenario& s) {
   }
 
   Finite("profile.start_speed", s.start_speed_mps, "m/s");
+  ValidateDrivePhases(s.drive_phases);
+  if (!s.drive_phases.empty() && !s.profile.knots().empty())
+    throw std::invalid_argument("profile.phases: give phases or knots/the template, not both");
+  if (!s.drive_phases.empty() && s.simulation.model == ModelFamily::kThesis)
+    throw std::invalid_argument("profile.phases: supported by simulation.model = \"rigid\" only");
 
   const InitialState& in = s.initial;
   Finite("initial.theta", in.theta_rad, "rad");

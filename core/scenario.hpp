@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/drive_phases.hpp"
 #include "core/profile.hpp"
 
 namespace stepsynth {
@@ -147,6 +148,7 @@ struct Scenario {
   Slider slider;
   Step step;
   AccelerationProfile profile;
+  std::vector<DrivePhase> drive_phases;      ///< profile.phases (core/drive_phases.hpp); non-empty replaces `profile`
   double start_speed_mps = 0.2;              ///< forward speed at t = 0
   InitialState initial;
   SimulationOptions simulation;

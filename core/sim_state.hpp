@@ -6,6 +6,7 @@
 
 #include <optional>
 
+#include "core/drive_phases.hpp"
 #include "core/phase.hpp"
 #include "core/rigid_model.hpp"
 #include "core/run_tracker.hpp"
@@ -47,6 +48,7 @@ struct SimState {
   RunTracker tracker;          ///< peaks, clearance and travel minima
   double friction_max = 0.0;   ///< peak friction requirement (capped)
   double impact_loss = 0.0;    ///< J, energy removed by impacts so far
+  DriveProgress drive;         ///< phased profile (profile.phases): current phase, armed trigger
 
   double x() const { return y[kIx]; }
   double z() const { return y[kIz]; }
