@@ -38,7 +38,9 @@ add_library(stepsynth_core
   core/units.cpp
   core/profile.cpp
   core/scenario.cpp
+  core/scenario_schema.cpp
   core/scenario_toml.cpp
+  core/toml_reader.cpp
   core/scenario_json.cpp
   core/phase.cpp
   core/step_geometry.cpp
@@ -95,6 +97,7 @@ add_library(stepsynth_problems
   problems/climb_problem.cpp
   problems/problem_spec.cpp
   problems/questions.cpp
+  problems/report_payloads.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize)

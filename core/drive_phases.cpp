@@ -33,42 +33,51 @@ bool IsContactTrigger(TriggerKind kind) {
 
 namespace {
 
-[[noreturn]] void Fail(size_t i, const std::string& field, const std::string& what) {
-  throw std::invalid_argument(fmt::format("profile.phases[{}].{}: {}", i, field, what));
-}
+class PhaseErrors {
+ public:
+  std::vector<DrivePhaseError> errors;
+  void Add(size_t i, const std::string& field, const std::string& what) {
+    const std::string key = fmt::format("profile.phases[{}].{}", i, field);
+    errors.push_back({key, fmt::format("{}: {}", key, what)});
+  }
+};
 
-void ValidateTrigger(size_t i, const Trigger& tr) {
-  if (!std::isfinite(tr.threshold)) Fail(i, "until", fmt::format("threshold {} must be finite", tr.threshold));
-  if (tr.kind == TriggerKind::kElapsed && !(tr.threshold > 0.0))
-    Fail(i, "until.elapsed", fmt::format("{} s must be > 0", tr.threshold));
-  if (tr.kind == TriggerKind::kEncoderDistance && !(tr.threshold > 0.0))
-    Fail(i, "until.encoder_distance", fmt::format("{} m must be > 0", tr.threshold));
+void CheckTrigger(PhaseErrors& e, size_t i, const Trigger& tr) {
+  const std::string field = fmt::format("until.{}", ToString(tr.kind));
+  if (!std::isfinite(tr.threshold)) e.Add(i, field, fmt::format("{} must be a finite number", tr.threshold));
+  if ((tr.kind == TriggerKind::kElapsed || tr.kind == TriggerKind::kEncoderDistance) && !(tr.threshold > 0.0))
+    e.Add(i, field, fmt::format("{} must be > 0 ({})", tr.threshold, tr.kind == TriggerKind::kElapsed ? "s" : "m"));
   if (!std::isfinite(tr.delay_s) || tr.delay_s < 0.0)
-    Fail(i, "until.delay", fmt::format("{} s must be finite and >= 0", tr.delay_s));
+    e.Add(i, "until.delay", fmt::format("{} s must be finite and >= 0", tr.delay_s));
   if (!std::isfinite(tr.noise) || tr.noise < 0.0)
-    Fail(i, "until.noise", fmt::format("{} must be finite and >= 0", tr.noise));
+    e.Add(i, "until.noise", fmt::format("{} must be finite and >= 0", tr.noise));
 }
 
 }  // namespace
 
-void ValidateDrivePhases(const std::vector<DrivePhase>& phases) {
+std::vector<DrivePhaseError> CheckDrivePhases(const std::vector<DrivePhase>& phases) {
+  PhaseErrors e;
   std::set<std::string> names;
   for (size_t i = 0; i < phases.size(); ++i) {
     const DrivePhase& p = phases[i];
-    if (p.name.empty()) Fail(i, "name", "must be a non-empty string");
-    if (!names.insert(p.name).second) Fail(i, "name", fmt::format("\"{}\" is used by an earlier phase", p.name));
-    if (p.level.knots().empty()) Fail(i, "accel", "give accel (a level) or knots ([[t, a], ...] from the phase start)");
-    if (p.level.knots().front().time_s < 0.0)
-      Fail(i, "knots", fmt::format("first time {} s must be >= 0 (times from the phase start)",
-                                   p.level.knots().front().time_s));
-    if (!(p.timeout_s > 0.0)) Fail(i, "timeout", fmt::format("{} s must be > 0", p.timeout_s));
-    if (p.until) ValidateTrigger(i, *p.until);
-    const bool last = i + 1 == phases.size();
-    if (last && p.Ends())
-      Fail(i, "until", fmt::format("the last phase (\"{}\") drives to the end of the run: give it no until and no "
-                                   "timeout (add a final phase after it)",
-                                   p.name));
+    if (p.name.empty()) e.Add(i, "name", "must be a non-empty string");
+    if (!p.name.empty() && !names.insert(p.name).second)
+      e.Add(i, "name", fmt::format("\"{}\" is used by an earlier phase (names must be unique)", p.name));
+    if (p.level.knots().empty()) {
+      e.Add(i, "accel", "give accel (a level) or knots ([[t, a], ...], t from the phase start)");
+    } else if (p.level.knots().front().time_s < 0.0) {
+      e.Add(i, "knots", fmt::format("first time {} s must be >= 0 (times from the phase start)",
+                                    p.level.knots().front().time_s));
+    }
+    if (!(p.timeout_s > 0.0)) e.Add(i, "timeout", fmt::format("{} s must be > 0", p.timeout_s));
+    if (p.until) CheckTrigger(e, i, *p.until);
+    if (i + 1 == phases.size() && p.Ends())
+      e.Add(i, p.until ? "until" : "timeout",
+            fmt::format("the last phase (\"{}\") drives to the end of the run: give it no until and no "
+                        "timeout (add a final phase after it)",
+                        p.name));
   }
+  return e.errors;
 }
 
 double DriveProgress::NextStop(double t) const {

@@ -59,11 +59,17 @@ struct DrivePhase {
   bool Ends() const { return until.has_value() || timeout_s < std::numeric_limits<double>::infinity(); }
 };
 
-/// Throws std::invalid_argument naming `profile.phases[i].<field>` and the
-/// allowed range: names unique and non-empty, levels given, thresholds and
-/// delays finite (delays and noise >= 0, elapsed > 0), time-outs > 0, and the
-/// last phase open-ended (no trigger, no time-out: it drives to the end).
-void ValidateDrivePhases(const std::vector<DrivePhase>& phases);
+/// One problem of a phase list: the key (`profile.phases[i].<field>`) and a
+/// message naming the value and the allowed range.
+struct DrivePhaseError {
+  std::string key;
+  std::string message;
+};
+/// Every problem, in order (empty: valid): names unique and non-empty,
+/// levels given, thresholds and delays finite (delays and noise >= 0, elapsed
+/// and encoder distance > 0), time-outs > 0, and the last phase open-ended
+/// (no trigger, no time-out: it drives to the end of the run).
+std::vector<DrivePhaseError> CheckDrivePhases(const std::vector<DrivePhase>& phases);
 
 /// The run-time progress through the phases (part of SimState).
 struct DriveProgress {
