@@ -122,6 +122,12 @@ void CheckProfile(Checker& c, const Scenario& s) {
     }
   }
   for (DrivePhaseError& e : CheckDrivePhases(s.drive_phases)) c.Add(std::move(e.key), std::move(e.message));
+  for (size_t i = 0; i < s.drive_phases.size(); ++i)
+    for (const auto& k : s.drive_phases[i].level.knots())
+      if (!(std::abs(k.accel_mps2) <= kMaxKnotAccel))
+        c.Add(fmt::format("profile.phases[{}].accel", i),
+              fmt::format("profile.phases[{}].accel = {:.6g} m/s^2: must be within +-{:g} m/s^2", i, k.accel_mps2,
+                          kMaxKnotAccel));
   if (!s.drive_phases.empty() && !knots.empty())
     c.Add("profile.phases", "profile.phases: give phases or knots (or the template), not both");
   if (!s.drive_phases.empty() && s.simulation.model == ModelFamily::kThesis)

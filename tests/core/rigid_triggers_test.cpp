@@ -17,6 +17,7 @@ namespace stepsynth {
 namespace {
 
 using testing::Climber;
+using testing::ExpectOnlyWarnings;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kClimbAccel = 6.864655;  // m/s^2, examples/climbing.toml
 
@@ -85,22 +86,56 @@ TEST(RigidTriggers, PitchTriggerFiresAtItsThresholdAndSwitchesExactlyTheDelayLat
   EXPECT_NEAR(fired_later[0].t_s - fired[0].t_s, delay, 1e-6) << "the switch comes exactly the delay later";
 }
 
-TEST(RigidTriggers, ATriggerFiresOnceEvenWhenTheConditionRecrossesDuringItsDelay) {
-  // A small threshold crossed on the way up and again on the way down (the
-  // front lands during the long delay), then up again: one switch only.
-  const double threshold = 0.5 * kDeg;
-  Scenario sc = PhasedClimber(Trigger{TriggerKind::kPitchAbove, threshold, 0.0, 0.0});
-  sc.drive_phases[0].level = AccelerationProfile({{0.0, 3.0}, {0.15, 3.0}, {0.16, -3.0}, {0.3, -3.0}, {0.31, 3.0}});
-  sc.drive_phases[0].until->delay_s = 0.45;
+/// The accelerate phase of Climber() with its whole clock-timed profile as
+/// the level and a trigger with a long delay: the pitch rises through the
+/// threshold, falls back through it (and the front lands on the top) while
+/// the switch is pending.
+Result RunWithPendingSwitch(Trigger until) {
+  const double a = kClimbAccel;
+  Scenario sc = PhasedClimber(until);
+  sc.drive_phases[0].level = AccelerationProfile({{0.0, a}, {0.274, a}, {0.275, -a}, {0.504, -a}, {0.505, 5.8}});
   sc.simulation.sample_rate_hz = 1000.0;
-  const Result r = Simulate(sc);
-  int crossings = 0;
-  for (size_t i = 1; i < r.trajectory.size() && r.trajectory[i].t_s < 0.45; ++i)
-    crossings += (r.trajectory[i - 1].theta_rad - threshold) * (r.trajectory[i].theta_rad - threshold) < 0.0;
-  EXPECT_GE(crossings, 3) << "the test needs the pitch to recross the threshold during the delay";
+  return Simulate(sc);
+}
+
+int SignChanges(const Result& r, double t0, double t1, double (*value)(const Sample&)) {
+  int changes = 0;
+  double last = 0.0;
+  for (const Sample& s : r.trajectory) {
+    if (s.t_s < t0 || s.t_s > t1 || value(s) == 0.0) continue;
+    if (last != 0.0 && (last > 0.0) != (value(s) > 0.0)) ++changes;
+    last = value(s);
+  }
+  return changes;
+}
+
+TEST(RigidTriggers, ATriggerFiresOnceWhileItsSwitchIsPending) {
+  const double threshold = 2.0 * kDeg, delay = 0.4;
+  const Result r = RunWithPendingSwitch(Trigger{TriggerKind::kPitchAbove, threshold, delay, 0.0});
   const std::vector<Event> fired = Triggers(r);
   ASSERT_GE(fired.size(), 1u);
   EXPECT_EQ(fired[0].detail, "accelerate -> brake (pitch_above)");
+  const double t_cross = fired[0].t_s - delay;
+  static double th = threshold;
+  EXPECT_GE(SignChanges(r, t_cross + 1e-3, fired[0].t_s, [](const Sample& s) { return s.theta_rad - th; }), 1)
+      << "the pitch must fall back through the threshold while the switch is pending";
+  int accelerate_ends = 0;
+  for (const Event& e : fired) accelerate_ends += e.detail.rfind("accelerate ->", 0) == 0;
+  EXPECT_EQ(accelerate_ends, 1);
+}
+
+TEST(RigidTriggers, APitchRateTriggerFiresOnceThroughALandingThatZeroesThePitchRate) {
+  // theta' falls through 0 at the wheelie's peak; the front's landing on the
+  // top sets theta' = 0 (the guard value back to 0) and it goes negative
+  // again: no second crossing.
+  const Result r = RunWithPendingSwitch(Trigger{TriggerKind::kPitchRateBelow, 0.0, 0.2, 0.0});
+  const std::vector<Event> fired = Triggers(r);
+  ASSERT_GE(fired.size(), 1u);
+  EXPECT_EQ(fired[0].detail, "accelerate -> brake (pitch_rate_below)");
+  bool landed_while_pending = false;
+  for (const Event& e : r.events)
+    landed_while_pending |= e.kind == EventKind::kLandingTop && e.t_s > fired[0].t_s - 0.2 && e.t_s < fired[0].t_s;
+  EXPECT_TRUE(landed_while_pending) << "the test needs a landing while the switch is pending";
   int accelerate_ends = 0;
   for (const Event& e : fired) accelerate_ends += e.detail.rfind("accelerate ->", 0) == 0;
   EXPECT_EQ(accelerate_ends, 1);
@@ -136,7 +171,7 @@ TEST(RigidTriggers, ElapsedTimeTriggersReproduceTheClockTimedProfile) {
   const Result clock = Simulate(Climber());
   ASSERT_EQ(clock.outcome, Outcome::kClimbed);
   const Result phased = Simulate(PhasedClimber(Trigger{TriggerKind::kElapsed, 0.274, 0.0, 0.0}));
-  ExpectOnlyWarnings(phased);
+  EXPECT_EQ(phased.warnings.size(), clock.warnings.size()) << "the same warnings as the reference";
   EXPECT_EQ(Triggers(phased).size(), 3u);
   ExpectSameRun(clock, phased, 1e-9);
 }
