@@ -36,9 +36,10 @@ const char* ToString(TriggerKind kind);
 bool IsContactTrigger(TriggerKind kind);
 
 /// One trigger: fires when its condition becomes true (on the crossing, found
-/// by root finding; if the condition already holds strictly when the phase
-/// starts, at the phase start; exactly at its threshold then, at the next
-/// crossing); the phase switch follows exactly `delay_s` later. It fires once.
+/// by root finding; if the condition already holds when the phase starts, at
+/// the phase start). Conditions are inclusive (theta' <= 0 holds at rest: for
+/// "after the wheelie's peak" use a small negative pitch_rate_below). The
+/// phase switch follows exactly `delay_s` later. It fires once per phase.
 struct Trigger {
   TriggerKind kind = TriggerKind::kElapsed;
   double threshold = 0.0;  ///< SI unit of the kind (s, rad, rad/s, m); unused by contact kinds

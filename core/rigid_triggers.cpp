@@ -64,7 +64,7 @@ void RigidRun::NoteEventForTriggers(double t, EventKind kind, Side side) {
   if (d.Active() && d.armed && ContactMatches(d.Current().until->kind, kind, side)) TriggerNow(t);
 }
 
-/// At every restart: a condition that already holds strictly (value > 0) fires now; a switch or a
+/// At every restart: a condition that already holds (value >= 0) fires now; a switch or a
 /// time-out that is due moves to the next phase (repeatedly: a zero-delay
 /// trigger true at its phase start passes straight through). A switch that
 /// changes the loads re-selects the consistent contact set.
@@ -73,8 +73,9 @@ void RigidRun::AdvanceDrivePhases(double t, StateVector& y) {
   if (!d.Active()) return;
   state_.t = t;
   while (true) {
-    // Strictly: at rest, pitch_rate_below 0 is not yet "the pitch rate changed sign".
-    if (d.armed && TriggerValue(model_, d, state_.mode.pivot, y.data(), -1.0) > 0.0) TriggerNow(t);
+    // Inclusive, like a controller's `range <= threshold`: a guard exactly at
+    // zero at a restart is not reported by the integrator, so it is caught here.
+    if (d.armed && TriggerValue(model_, d, state_.mode.pivot, y.data(), -1.0) >= 0.0) TriggerNow(t);
     const DrivePhase& p = d.Current();
     std::string reason;
     if (d.switch_at && t >= *d.switch_at - kTimeTolerance) {

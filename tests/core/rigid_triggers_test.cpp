@@ -125,10 +125,10 @@ TEST(RigidTriggers, ATriggerFiresOnceWhileItsSwitchIsPending) {
 }
 
 TEST(RigidTriggers, APitchRateTriggerFiresOnceThroughALandingThatZeroesThePitchRate) {
-  // theta' falls through 0 at the wheelie's peak; the front's landing on the
-  // top sets theta' = 0 (the guard value back to 0) and it goes negative
-  // again: no second crossing.
-  const Result r = RunWithPendingSwitch(Trigger{TriggerKind::kPitchRateBelow, 0.0, 0.2, 0.0});
+  // theta' falls through -0.05 rad/s just after the wheelie's peak (0 would
+  // hold at rest: conditions are inclusive); the front's landing on the top
+  // sets theta' = 0 and it goes negative again: no second firing.
+  const Result r = RunWithPendingSwitch(Trigger{TriggerKind::kPitchRateBelow, -0.05, 0.2, 0.0});
   const std::vector<Event> fired = Triggers(r);
   ASSERT_GE(fired.size(), 1u);
   EXPECT_EQ(fired[0].detail, "accelerate -> brake (pitch_rate_below)");
@@ -192,6 +192,46 @@ TEST(RigidTriggers, APitchTriggerAtTheReferencePitchReproducesTheClockTimedProfi
   ASSERT_EQ(fired.size(), 3u);
   EXPECT_NEAR(fired[0].t_s, 0.274, 1e-6);
   ExpectSameRun(clock, phased, 1e-5);
+}
+
+}  // namespace
+}  // namespace stepsynth
+
+namespace stepsynth {
+namespace {
+
+/// Climber() with a range-sensor start: cruise at the start speed until the
+/// front wheel is `range` m from the riser (seen `delay` s late), then the
+/// reference's four levels, clock-timed from there.
+Scenario RangeStartedClimber(double gap, double range, double delay) {
+  Scenario sc = PhasedClimber(Trigger{TriggerKind::kElapsed, 0.274, 0.0, 0.0});
+  sc.step.gap_m = gap;
+  sc.simulation.duration_s = 5.0;
+  sc.drive_phases.insert(sc.drive_phases.begin(),
+                         Until(Level("approach", {{0.0, 0.0}}), TriggerKind::kRangeBelow, range, delay));
+  return sc;
+}
+
+TEST(RigidTriggers, ARangeTriggeredStartClimbsAcrossStartGapsWhereTheClockTimedDesignFails) {
+  // The sensor reads 0.386 m, 5 ms late at 0.098 m/s: 0.38551 m, the
+  // reference's start gap 0.3855 m (to 0.01 mm).
+  const double range = 0.386, delay = 0.005;
+  // Measured with 1 mm steps: the clock-timed design climbs for start gaps
+  // 0.376 .. 0.399 m (rear blocked below, front blocked above); the triggered
+  // one from 0.376 m (below its sensing range it starts at t = 0, like the
+  // clock-timed one) to at least 0.600 m.
+  for (double gap = 0.376; gap <= 0.600 + 1e-9; gap += 0.004) {
+    EXPECT_EQ(Simulate(RangeStartedClimber(gap, range, delay)).outcome, Outcome::kClimbed) << "gap " << gap;
+  }
+  for (double gap : {0.370, 0.375, 0.400, 0.450, 0.500, 0.600}) {
+    Scenario clock = Climber();
+    clock.step.gap_m = gap;
+    clock.simulation.duration_s = 5.0;
+    EXPECT_NE(Simulate(clock).outcome, Outcome::kClimbed) << "gap " << gap;
+  }
+  Scenario at_design = Climber();
+  at_design.simulation.duration_s = 5.0;
+  EXPECT_EQ(Simulate(at_design).outcome, Outcome::kClimbed);
 }
 
 }  // namespace
