@@ -54,6 +54,7 @@ add_library(stepsynth_core
   core/drive_phases.cpp
   core/trigger_guards.cpp
   core/rigid_triggers.cpp
+  core/drive_phases_toml.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
   core/cvode_integrator.cpp

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "core/drive_phases_toml.hpp"
 #include "core/scenario_schema.hpp"
 
 namespace stepsynth {
@@ -29,6 +30,10 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
         for (const AccelerationProfile::Knot& k : s.profile.knots()) value.push_back(json::array({k.time_s, k.accel_mps2}));
         break;
       case FieldKind::kTemplate: continue;  // written as knots
+      case FieldKind::kPhases:
+        if (s.drive_phases.empty()) continue;
+        value = DrivePhasesToJson(s.drive_phases);
+        break;
     }
     if (f.Section().empty()) {
       j[std::string(f.key)] = value;

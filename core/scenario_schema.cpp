@@ -139,6 +139,7 @@ void AddStepProfileAndInitial(std::vector<FieldSpec>& t) {
   // [profile]
   t.push_back(Quantity("profile.start_speed", D::kSpeed, NUM(start_speed_mps), "0.2 m/s", "forward speed at t = 0", Symmetric(kMaxSpeed)));
   t.push_back(Make("profile.knots", FieldKind::kKnots, D::kAcceleration, "(knots or template)", "[[time, acceleration], ...], piecewise linear"));
+  t.push_back(Make("profile.phases", FieldKind::kPhases, D::kAcceleration, "(knots, template or phases)", "drive phases ended by sensed triggers"));
   t.push_back(Template("profile.accel", D::kAcceleration, "required with the template", "first level (signed)", Symmetric(kMaxSpeed * 100)));
   t.push_back(Template("profile.accel_time", D::kTime, "required with the template", "duration of the first level", Positive(kMaxTime)));
   t.push_back(Template("profile.brake", D::kAcceleration, "required with the template", "braking deceleration, a magnitude: the level is -brake", NonNegative(kMaxSpeed * 100)));

@@ -27,6 +27,7 @@ enum class FieldKind {
   kEnum,              ///< written as its ToString() name
   kKnots,             ///< profile.knots
   kTemplate,          ///< a profile template key (read into the knots; not stored)
+  kPhases,            ///< profile.phases (core/drive_phases_toml.hpp)
 };
 
 /// Allowed values of a number: [min, max] with open or closed ends. `text`,

@@ -12,6 +12,8 @@
 // `after`); giving both or neither is an error.
 #include "core/scenario_toml.hpp"
 
+#include "core/drive_phases_toml.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -71,7 +73,8 @@ void ReadField(const Section& sec, const FieldSpec& f, Scenario& s) {
       break;
     case FieldKind::kEnum: f.set_enum(s, sec.Choice(name, f.enum_names, f.get_enum(s))); break;
     case FieldKind::kKnots:
-    case FieldKind::kTemplate: break;  // ReadProfile
+    case FieldKind::kTemplate:
+    case FieldKind::kPhases: break;  // ReadProfile
   }
 }
 
@@ -144,6 +147,11 @@ AccelerationProfile ReadProfile(const Locator& loc, const Section& p) {
   for (std::string_view k : {"accel", "accel_time", "brake", "brake_time", "after", "ramp_time"}) {
     if (first_template == nullptr) first_template = p.Find(k);
   }
+  if (p.Has("phases")) {
+    if (knots != nullptr || first_template != nullptr)
+      loc.Fail(knots != nullptr ? knots : first_template, "profile: give `phases` or `knots` or the template keys, not two of them");
+    return AccelerationProfile();  // the drive is in s.drive_phases
+  }
   if (knots != nullptr && first_template != nullptr) {
     loc.Fail(first_template,
              "profile: give either `knots` or the template keys (accel, accel_time, brake, "
@@ -208,6 +216,7 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
       s.slider.rail_max_m = 2.0 * s.robot.wheelbase_m;
     }
     if (name == "profile") s.profile = ReadProfile(loc, sec);
+    if (name == "profile" && sec.Has("phases")) s.drive_phases = ReadDrivePhases(loc, *sec.Find("phases"));
   }
   // Physical checks, pointing at the node of the key the error is about.
   FieldError error;
@@ -272,6 +281,7 @@ std::string ValueText(const FieldSpec& f, const Scenario& s) {
       std::string knots = "[\n";
       // A default-constructed profile (no knots, a = 0) has no file form with
       // zero knots; one knot at a = 0 drives identically.
+      if (s.profile.knots().empty() && !s.drive_phases.empty()) return "";  // written as phases
       if (s.profile.knots().empty()) knots += "  [0.0, 0.0],\n";
       for (const AccelerationProfile::Knot& k : s.profile.knots()) {
         knots += fmt::format("  [{}, {}],\n", Num(k.time_s), Num(k.accel_mps2));
@@ -279,6 +289,7 @@ std::string ValueText(const FieldSpec& f, const Scenario& s) {
       return knots + "]";
     }
     case FieldKind::kTemplate: return "";  // the profile is written as knots
+    case FieldKind::kPhases: return DrivePhasesToToml(s.drive_phases);
   }
   return "";
 }

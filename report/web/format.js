@@ -31,6 +31,7 @@ SS.SCENARIO_UNITS = {
   "step.gap": "m",
   "profile.start_speed": "m/s",
   "profile.knots": "[s, m/s^2]",
+  "profile.phases": "",
   "initial.theta": "rad",
   "initial.delta": "m",
   "initial.theta_dot": "rad/s",

@@ -107,7 +107,8 @@ TEST(ScenarioSchema, EveryKeyIsWrittenAndReadBackEqual) {
   const Scenario s = EveryKeyChanged();
   const std::string text = ScenarioToToml(s);
   for (const FieldSpec& f : ScenarioFields()) {
-    if (f.kind == FieldKind::kTemplate || f.Section().empty()) continue;
+    // Phases exclude knots: their round trip is tests/core/drive_phases_toml_test.cpp.
+    if (f.kind == FieldKind::kTemplate || f.kind == FieldKind::kPhases || f.Section().empty()) continue;
     EXPECT_NE(text.find(std::string("\n") + std::string(f.Name()) + " = "), std::string::npos) << f.key;
   }
   Scenario back;
