@@ -186,7 +186,7 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
 
 void RigidRun::LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,
                         double energy_loss) {
-  result_.events.push_back(Event{t, kind, side, from, to, energy_loss});
+  result_.events.push_back(Event{t, kind, side, from, to, energy_loss, {}});
   NoteEventForTriggers(t, kind, side);
 }
 

@@ -28,8 +28,8 @@ Result MakeResult() {
   Phase both_down, rear_pivot, straddle;
   rear_pivot.front = Surface::kNone;
   straddle.front = Surface::kTop;
-  r.events = {{0.1, EventKind::kLiftoff, Side::kFront, both_down, rear_pivot, 0.0},
-              {0.7, EventKind::kLandingTop, Side::kFront, rear_pivot, straddle, 0.0125}};
+  r.events = {{0.1, EventKind::kLiftoff, Side::kFront, both_down, rear_pivot, 0.0, {}},
+              {0.7, EventKind::kLandingTop, Side::kFront, rear_pivot, straddle, 0.0125, {}}};
   r.margins = {-0.002, -0.002, 0.01, 0.5, 1.2, 0.03, 0.4};
   r.peaks = {0.6, 0.4, -0.1, 0.9, 0.05, -0.02, 0.3};
   r.solver = {120, 300, 450, 4, 2, 1};

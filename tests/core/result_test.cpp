@@ -80,8 +80,8 @@ Result MakeResult() {
   Phase both_down, rear_pivot, straddle;
   rear_pivot.front = Surface::kNone;
   straddle.front = Surface::kTop;
-  r.events = {{0.25, EventKind::kLiftoff, Side::kFront, both_down, rear_pivot, 0.0},
-              {0.61, EventKind::kLandingTop, Side::kFront, rear_pivot, straddle, 0.0375}};
+  r.events = {{0.25, EventKind::kLiftoff, Side::kFront, both_down, rear_pivot, 0.0, {}},
+              {0.61, EventKind::kLandingTop, Side::kFront, rear_pivot, straddle, 0.0375, {}}};
   return r;
 }
 
