@@ -69,6 +69,11 @@ add_library(stepsynth_core
   core/rigid_run.cpp
   core/rigid_resets.cpp
   core/rigid_step_resets.cpp
+  core/drive_phases.cpp
+  core/trigger_guards.cpp
+  core/rigid_triggers.cpp
+  core/drive_phases_toml.cpp
+  core/phase_replay.cpp
   core/thesis_model.cpp
   core/thesis_equations.cpp
   core/cvode_integrator.cpp

@@ -57,6 +57,7 @@ const char* ToString(EventKind kind) {
     case EventKind::kFellOffCorner: return "fell_off_corner";
     case EventKind::kStepSlideStart: return "step_slide_start";
     case EventKind::kStepSlideEnd: return "step_slide_end";
+    case EventKind::kTrigger: return "trigger";
   }
   return "unknown";
 }

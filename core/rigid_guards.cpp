@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/rigid_run.hpp"
+#include "core/trigger_guards.hpp"
 
 namespace stepsynth {
 namespace {
@@ -86,6 +87,10 @@ double Stall(const GuardContext& c, int) {
   return braking ? c.y[kIxDot] : kOff;
 }
 
+double DriveTrigger(const GuardContext& c, int) {
+  return TriggerValue(c.model, c.state.drive, c.state.mode.pivot, c.y, kOff);
+}
+
 using R = RigidRun;
 constexpr int kNoWheel = -1;
 const std::array<GuardSpec, kGuardCount> kTable = {{
@@ -120,6 +125,8 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      StepGuard<kCornerSlideStart>, &R::StartStepSlide},
     {G::kStepSlipEnd, "step_slip_end", kNoWheel, 25, StepDirection<kCornerSlipEnd>, StepGuard<kCornerSlipEnd>,
      &R::EndStepSlide},
+    // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
+    {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger},
 }};
 
 }  // namespace

@@ -43,6 +43,7 @@ enum class GuardId : int {
   kStepBelowTop,      // on the corner, its centre comes down to the corner's height: it fell back
   kStepSlideStart,    // rolling: mu N - |F| reaches 0
   kStepSlipEnd,       // sliding: the slip velocity reaches 0
+  kDriveTrigger,      // the current drive phase's trigger condition becomes true (trigger_guards.hpp)
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);

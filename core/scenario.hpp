@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/drive_phases.hpp"
 #include "core/profile.hpp"
 
 namespace stepsynth {
@@ -160,6 +161,7 @@ struct Scenario {
   Slider slider;
   Step step;
   AccelerationProfile profile;
+  std::vector<DrivePhase> drive_phases;      ///< profile.phases (core/drive_phases.hpp); non-empty replaces `profile`
   double start_speed_mps = 0.2;              ///< forward speed at t = 0
   InitialState initial;
   SimulationOptions simulation;

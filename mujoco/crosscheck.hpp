@@ -20,7 +20,8 @@ struct Crosscheck {
   bool SameOutcome() const { return rigid.outcome == mujoco.outcome; }
 };
 
-/// Runs both. Throws as ExportMjcf does for a scenario MuJoCo cannot take.
+/// Runs both. A phased profile (profile.phases) reaches MuJoCo as the
+/// rigid run's switch instants (ReplayedProfile, core/phase_replay.hpp). Throws as ExportMjcf does for a scenario MuJoCo cannot take.
 Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& options = {});
 
 /// The climb's stage times in a stepsynth result (the one place that reads
