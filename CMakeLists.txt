@@ -118,6 +118,7 @@ target_link_libraries(stepsynth_optimize
 # comparison) as optimize::Problem instances over simulations.
 add_library(stepsynth_problems
   problems/design_space.cpp
+  problems/phase_parameters.cpp
   problems/climb_problem.cpp
   problems/problem_spec.cpp
   problems/questions.cpp

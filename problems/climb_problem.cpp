@@ -75,8 +75,11 @@ std::vector<std::string> ClimbProblem::ConstraintNames() const {
 double ClimbProblem::ObjectiveAt(const std::vector<double>& x) const {
   switch (objective_) {
     case Objective::kSliderHeight: return space_.Apply(x).slider.height_m;
-    case Objective::kPeakAccel: return space_.ProfileAt(x).PeakAbs();
-    case Objective::kAccelSquared: return space_.ProfileAt(x).IntegralOfSquare();
+    case Objective::kPeakAccel:
+      return space_.has_phases() ? PhasesPeakAbs(space_.Apply(x).drive_phases) : space_.ProfileAt(x).PeakAbs();
+    case Objective::kAccelSquared:
+      return space_.has_phases() ? PhasesIntegralOfSquare(space_.Apply(x).drive_phases)
+                                 : space_.ProfileAt(x).IntegralOfSquare();
   }
   return 0.0;
 }

@@ -49,7 +49,7 @@ const std::vector<ParameterInfo>& KnownParameters() {
 const ParameterInfo* FindParameter(const std::string& key) {
   for (const ParameterInfo& p : KnownParameters())
     if (key == p.key) return &p;
-  return nullptr;
+  return FindPhaseParameter(key);
 }
 
 AccelerationProfile FourLevelProfile::ToProfile() const {
@@ -80,6 +80,12 @@ DesignSpace::DesignSpace(Scenario base, std::vector<DesignParameter> parameters,
     Slot slot;
     slot.info = info;
     slot.fixed = p.initial;
+    if (info->phase != PhaseMember::kNone) {
+      if (!base_.profile.knots().empty() || base_.drive_phases.empty())
+        throw std::invalid_argument(p.key + ": the base scenario has no phased profile (profile.phases)");
+      slot.phase_index = ResolvePhase(base_.drive_phases, p.key, info->phase);
+      has_phases_ = true;
+    }
     if (p.free()) {
       slot.x_index = static_cast<int>(free_.size());
       free_.push_back(p);
@@ -107,6 +113,7 @@ Scenario DesignSpace::Apply(const std::vector<double>& x) const {
   Scenario sc = base_;
   for (const Slot& s : slots_) {
     if (s.info->field != nullptr) *s.info->field(sc) = s.At(x);
+    if (s.phase_index >= 0) SetPhaseValue(sc.drive_phases, s.phase_index, s.info->phase, s.At(x));
   }
   if (has_profile_) sc.profile = ProfileAt(x).ToProfile();
   if (rail_.length_m > 0.0) {

@@ -7,6 +7,7 @@
 
 #include "core/scenario.hpp"
 #include "core/units.hpp"
+#include "problems/phase_parameters.hpp"
 
 namespace stepsynth::problems {
 
@@ -17,15 +18,18 @@ struct FourLevelProfile;
 /// of the four-level drive profile: accelerate `profile.accel` for
 /// `profile.accel_time`, brake `profile.brake` (a magnitude, as in scenario
 /// files) for `profile.brake_time`, accelerate `profile.reaccel` (signed) for
-/// `profile.reaccel_time`, then coast; 1 ms ramps between levels, as in the thesis.
+/// `profile.reaccel_time`, then coast; 1 ms ramps between levels, as in the thesis;
+/// or a member of a drive phase (problems/phase_parameters.hpp).
 struct ParameterInfo {
   const char* key;        ///< "slider.height"
   Dimension dimension;
   const char* meaning;
   double* (*field)(Scenario&) = nullptr;          ///< a scenario member, or
-  double FourLevelProfile::*level = nullptr;      ///< a profile level
+  double FourLevelProfile::*level = nullptr;      ///< a profile level, or
+  PhaseMember phase = PhaseMember::kNone;          ///< a member of the phase the key names
 };
 const std::vector<ParameterInfo>& KnownParameters();
+/// The known parameter `key`, or a phase parameter ("phases.<name>.<suffix>"), or null.
 const ParameterInfo* FindParameter(const std::string& key);
 
 /// One design parameter in a problem: free within [lower, upper] from
@@ -55,6 +59,7 @@ class DesignSpace {
   struct Slot {
     const ParameterInfo* info = nullptr;
     int x_index = -1;      ///< index into x if free, else -1
+    int phase_index = -1;  ///< a phase parameter: the phase in base().drive_phases
     double fixed = 0.0;    ///< the value if fixed
     double At(const std::vector<double>& x) const { return x_index >= 0 ? x.at(x_index) : fixed; }
   };
@@ -71,6 +76,8 @@ class DesignSpace {
   /// The profile parameters at x.
   FourLevelProfile ProfileAt(const std::vector<double>& x) const;
   std::vector<double> InitialPoint() const;
+  /// True if any parameter moves a drive phase (the objectives then read the phases).
+  bool has_phases() const { return has_phases_; }
 
  private:
   Scenario base_;
@@ -78,6 +85,7 @@ class DesignSpace {
   RailRule rail_;
   std::vector<Slot> slots_;
   bool has_profile_ = false;  ///< any profile level given: the profile is the four-level template
+  bool has_phases_ = false;   ///< any phase parameter given
 };
 
 }  // namespace stepsynth::problems

@@ -61,8 +61,19 @@ void ReadRequirements(const Section& top, Requirements& req, RobustRequirement& 
 }
 
 /// The value of a parameter in the base scenario (NaN for a profile level:
-/// a general base profile has none).
-double CurrentValue(const Scenario& base, const ParameterInfo& info) {
+/// a general base profile has none). A phase parameter is checked against
+/// the base scenario's phases here, so that a wrong one is an error at its key.
+double CurrentValue(const Locator& loc, const toml::node& node, const Scenario& base, const std::string& key,
+                    const ParameterInfo& info) {
+  if (info.phase != PhaseMember::kNone) {
+    if (base.drive_phases.empty())
+      loc.Fail(&node, "variables." + key + ": the base scenario has no phased profile (profile.phases)");
+    try {
+      return PhaseValue(base.drive_phases[ResolvePhase(base.drive_phases, key, info.phase)], info.phase);
+    } catch (const std::invalid_argument& e) {
+      loc.Fail(&node, std::string("variables.") + e.what());
+    }
+  }
   if (info.field == nullptr) return NAN;
   return *info.field(const_cast<Scenario&>(base));
 }
@@ -79,10 +90,12 @@ std::vector<DesignParameter> ReadVariables(const Section& top, const Scenario& b
     if (!info) {
       std::string list;
       for (const ParameterInfo& p : KnownParameters()) list += (list.empty() ? "" : ", ") + std::string(p.key);
+      list += std::string(", ") + PhaseParameterForms();
       loc.Fail(k.source(), full + ": unknown design parameter; allowed: " + list);
     }
     DesignParameter p;
     p.key = key;
+    const double current = CurrentValue(loc, node, base, key, *info);
     if (const toml::array* a = node.as_array()) {
       if (a->size() < 2 || a->size() > 3)
         loc.Fail(&node, full + ": expected [lower, upper] or [lower, upper, initial], or a single value (fixed)");
@@ -93,7 +106,7 @@ std::vector<DesignParameter> ReadVariables(const Section& top, const Scenario& b
       if (a->size() == 3) {
         p.initial = QuantityOf(loc, *a->get(2), info->dimension, full + "[2]");
       } else {
-        p.initial = CurrentValue(base, *info);
+        p.initial = current;
         if (std::isnan(p.initial)) loc.Fail(&node, full + ": a profile level needs an initial value: [lower, upper, initial]");
       }
       if (p.initial < p.lower || p.initial > p.upper)
@@ -123,6 +136,8 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
     if (p.key == "profile.accel") clip(0.0, req.accel_limit_mps2);
     if (p.key == "profile.brake") clip(0.0, req.brake_limit_mps2);
     if (p.key == "profile.reaccel") clip(-req.brake_limit_mps2, req.accel_limit_mps2);
+    if (const ParameterInfo* info = FindParameter(p.key); info && info->phase == PhaseMember::kLevel)
+      clip(-req.brake_limit_mps2, req.accel_limit_mps2);
     if ((p.key.find("_time") != std::string::npos || p.key == "slider.mass" || p.key == "slider.height") && p.lower < 0)
       loc.Fail(at, "variables." + p.key + ": must be >= 0");
   }
@@ -136,8 +151,16 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
   if (any_profile && !all_profile)
     loc.Fail(vars, "variables: the profile template needs all six of profile.accel, accel_time, brake, brake_time, "
                    "reaccel, reaccel_time (fixed or free)");
-  if (spec.question == Question::kMinAccel && !any_profile)
-    loc.Fail(vars, "variables: min-accel moves the profile: give the six profile.* parameters");
+  const bool any_phase_level = std::any_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) {
+    const ParameterInfo* info = FindParameter(p.key);
+    return info && info->phase == PhaseMember::kLevel && p.free();
+  });
+  if (spec.question == Question::kMinAccel && !any_profile && !any_phase_level)
+    loc.Fail(vars, "variables: min-accel moves the profile: give the six profile.* parameters, or free "
+                   "phases.<name>.accel levels of a phased base profile");
+  if (any_profile && !spec.base.drive_phases.empty())
+    loc.Fail(vars, "variables: the profile.* template parameters replace the profile: the base scenario's "
+                   "profile.phases would be lost; move phases.<name>.* parameters instead");
   if (std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.free(); }))
     loc.Fail(vars, "variables: every design parameter is fixed; give at least one a range [lower, upper]");
 }
