@@ -17,7 +17,8 @@ constexpr Target kTargets[] = {
     Target::kStepGap,      Target::kStartSpeed,      Target::kStepHeight,
     Target::kKnotTime,     Target::kKnotLevel,       Target::kSliderMass,
     Target::kSliderStiffness, Target::kSliderDamping, Target::kSliderRest,
-    Target::kTireFriction, Target::kImpactLaw};
+    Target::kTireFriction, Target::kImpactLaw,      Target::kTriggerNoise,
+    Target::kTriggerDelay};
 
 constexpr ImpactModel kImpactLaws[] = {ImpactModel::kComplementarity, ImpactModel::kSimple};
 
@@ -37,6 +38,7 @@ LowerBound LowerBoundOf(Target t) {
     case Target::kSliderStiffness: return {0.0, false};
     case Target::kSliderDamping: return {0.0, false};
     case Target::kTireFriction: return {0.0, true};
+    case Target::kTriggerDelay: return {0.0, false};
     default: return {};
   }
 }
@@ -80,8 +82,23 @@ double NominalValue(const Parameter& p, const Scenario& s) {
       const auto it = std::find(std::begin(kImpactLaws), std::end(kImpactLaws), s.simulation.impact);
       return static_cast<double>(it - std::begin(kImpactLaws));
     }
+    case Target::kTriggerNoise: {
+      const Trigger& tr = *s.drive_phases.at(static_cast<std::size_t>(p.phase)).until;
+      return IsContactTrigger(tr.kind) ? tr.delay_s : tr.threshold;
+    }
+    case Target::kTriggerDelay: return s.drive_phases.at(static_cast<std::size_t>(p.phase)).until->delay_s;
   }
   return 0.0;
+}
+
+/// The value a trigger.noise draw gives: nominal + noise x draw, kept
+/// physical (a delay >= 0, an elapsed time > 0).
+double NoisyTriggerValue(const Parameter& p, const Scenario& s, double draw) {
+  const Trigger& tr = *s.drive_phases.at(static_cast<std::size_t>(p.phase)).until;
+  const double v = NominalValue(p, s) + p.noise * draw;
+  if (IsContactTrigger(tr.kind)) return std::max(v, 0.0);
+  if (tr.kind == TriggerKind::kElapsed) return std::max(v, 1e-6);
+  return v;
 }
 
 /// Checks that every value the parameter can take is allowed for its target.
@@ -115,6 +132,8 @@ const char* KeyOf(Target t) {
     case Target::kSliderRest: return "slider.rest";
     case Target::kTireFriction: return "robot.tire_friction";
     case Target::kImpactLaw: return "simulation.impact";
+    case Target::kTriggerNoise: return "trigger.noise";
+    case Target::kTriggerDelay: return "trigger.delay";
   }
   return "?";
 }
@@ -125,13 +144,15 @@ Dimension DimensionOf(Target t) {
     case Target::kStepHeight:
     case Target::kSliderRest: return Dimension::kLength;
     case Target::kStartSpeed: return Dimension::kSpeed;
-    case Target::kKnotTime: return Dimension::kTime;
+    case Target::kKnotTime:
+    case Target::kTriggerDelay: return Dimension::kTime;
     case Target::kKnotLevel: return Dimension::kAcceleration;
     case Target::kSliderMass: return Dimension::kMass;
     case Target::kSliderStiffness: return Dimension::kStiffness;
     case Target::kSliderDamping: return Dimension::kDamping;
     case Target::kTireFriction:
-    case Target::kImpactLaw: return Dimension::kDimensionless;
+    case Target::kImpactLaw:
+    case Target::kTriggerNoise: return Dimension::kDimensionless;
   }
   return Dimension::kDimensionless;
 }
@@ -191,23 +212,33 @@ UncertaintyModel DefaultUncertainty() {
               uniform(Target::kKnotTime, -0.010, 0.010, Mode::kOffset),
               uniform(Target::kKnotLevel, -0.05, 0.05, Mode::kFraction),
               uniform(Target::kTireFriction, 0.7, 1.0, Mode::kAbsolute)};
+  UncertainInput noise;
+  noise.target = Target::kTriggerNoise;
+  noise.distribution.kind = Distribution::Kind::kNormal;
+  noise.distribution.mean = 0.0;
+  noise.distribution.sd = 1.0;
+  noise.distribution.lower = -3.0;
+  noise.distribution.upper = 3.0;
+  m.inputs.push_back(noise);
   return m;
 }
 
 SampleSpace::SampleSpace(const Scenario& nominal, const UncertaintyModel& model)
-    : model_(model), knot_count_(nominal.profile.knots().size()) {
+    : model_(model), knot_count_(nominal.profile.knots().size()), phase_count_(nominal.drive_phases.size()) {
   const auto& knots = nominal.profile.knots();
   for (const UncertainInput& in : model.inputs) {
     if (in.distribution.kind == Distribution::Kind::kDiscrete && in.distribution.values.empty()) {
       throw std::invalid_argument(fmt::format("uncertainty.\"{}\": values = []: give at least one value", KeyOf(in.target)));
     }
-    auto add = [&](std::string name, std::vector<int> group) {
+    auto add = [&](std::string name, std::vector<int> group, int phase = -1) {
       Parameter p;
       p.name = std::move(name);
       p.target = in.target;
       p.distribution = in.distribution;
       p.mode = in.mode;
       p.knots = std::move(group);
+      p.phase = phase;
+      if (phase >= 0) p.noise = nominal.drive_phases[static_cast<std::size_t>(phase)].until->noise;
       p.nominal = NominalValue(p, nominal);
       p.id = ParameterId(p.name);
       CheckSupport(p);
@@ -223,6 +254,19 @@ SampleSpace::SampleSpace(const Scenario& nominal, const UncertaintyModel& model)
         if (!by_level && first.time_s <= 0.0) continue;
         if (by_level && in.mode == Mode::kFraction && first.accel_mps2 == 0.0) continue;
         add(fmt::format("{}[{}]", KeyOf(in.target), g), groups[g]);
+      }
+    } else if (in.target == Target::kTriggerNoise || in.target == Target::kTriggerDelay) {
+      if (in.target == Target::kTriggerNoise && in.mode != Mode::kOffset)
+        throw std::invalid_argument("uncertainty.\"trigger.noise\": the draw is in units of each trigger's noise: "
+                                    "mode = \"offset\" only");
+      // One parameter per phase: trigger.noise for a trigger with a noise,
+      // trigger.delay for a sensed trigger (an elapsed time is the clock).
+      for (std::size_t i = 0; i < nominal.drive_phases.size(); ++i) {
+        const std::optional<Trigger>& tr = nominal.drive_phases[i].until;
+        if (!tr) continue;
+        if (in.target == Target::kTriggerNoise && !(tr->noise > 0.0)) continue;
+        if (in.target == Target::kTriggerDelay && tr->kind == TriggerKind::kElapsed) continue;
+        add(fmt::format("{}[{}]", KeyOf(in.target), nominal.drive_phases[i].name), {}, static_cast<int>(i));
       }
     } else {
       add(KeyOf(in.target), {});
@@ -242,8 +286,9 @@ void SampleSpace::AppliedValues(const Scenario& nominal, std::span<const double>
   applied.resize(parameters_.size());
   for (std::size_t p = 0; p < parameters_.size(); ++p) {
     const Parameter& par = parameters_[p];
-    applied[p] = par.target == Target::kImpactLaw ? draws[p]
-                                                  : Combine(par.mode, NominalValue(par, nominal), draws[p]);
+    applied[p] = par.target == Target::kImpactLaw      ? draws[p]
+                 : par.target == Target::kTriggerNoise ? NoisyTriggerValue(par, nominal, draws[p])
+                                                       : Combine(par.mode, NominalValue(par, nominal), draws[p]);
   }
 }
 
@@ -252,6 +297,10 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
     throw std::invalid_argument(fmt::format(
         "uncertainty: the profile has {} knots, the sample space was built for {}",
         nominal.profile.knots().size(), knot_count_));
+  }
+  if (nominal.drive_phases.size() != phase_count_) {
+    throw std::invalid_argument(fmt::format("uncertainty: the profile has {} phases, the sample space was built for {}",
+                                            nominal.drive_phases.size(), phase_count_));
   }
   out = nominal;
   std::vector<AccelerationProfile::Knot> knots;
@@ -271,6 +320,8 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
         out.simulation.impact = kImpactLaws[std::clamp<std::size_t>(static_cast<std::size_t>(v), 0,
                                                                      std::size(kImpactLaws) - 1)];
         break;
+      case Target::kTriggerNoise: break;  // below: after the delays, which a contact's jitter adds to
+      case Target::kTriggerDelay: out.drive_phases[static_cast<std::size_t>(par.phase)].until->delay_s = v; break;
       case Target::kKnotTime:
       case Target::kKnotLevel: {
         if (knots.empty()) knots = nominal.profile.knots();
@@ -281,6 +332,16 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
         }
         break;
       }
+    }
+  }
+  for (std::size_t p = 0; p < parameters_.size(); ++p) {
+    const Parameter& par = parameters_[p];
+    if (par.target != Target::kTriggerNoise) continue;
+    Trigger& tr = *out.drive_phases[static_cast<std::size_t>(par.phase)].until;
+    if (IsContactTrigger(tr.kind)) {
+      tr.delay_s = std::max(0.0, tr.delay_s + applied[p] - NominalValue(par, nominal));
+    } else {
+      tr.threshold = applied[p];
     }
   }
   if (!knots.empty()) {

@@ -28,6 +28,13 @@ enum class Target {
   kSliderRest,       ///< slider.rest, m
   kTireFriction,     ///< robot.tire_friction, 1
   kImpactLaw,        ///< simulation.impact, the index in ImpactLaws()
+  /// trigger.noise: each drive phase's trigger with a `noise` > 0 (profile.phases):
+  /// the draw is in units of that trigger's noise (dimensionless; offset mode
+  /// only): its threshold moves by noise x draw (an elapsed time stays > 0), a
+  /// contact trigger's delay by noise x draw s (clamped at 0: a sensor cannot
+  /// act before the contact).
+  kTriggerNoise,
+  kTriggerDelay,     ///< trigger.delay: each sensed trigger's delay-to-act, s (>= 0)
 };
 
 /// The key of a target as written in [uncertainty] ("step.gap").
@@ -83,7 +90,8 @@ struct UncertaintyModel {
 
 /// The stated default set used when a scenario has no [uncertainty] table:
 /// gap +/- 10 mm, every profile switch time +/- 10 ms, every non-zero level
-/// +/- 5 %, tyre friction 0.7 to 1.0 (all uniform).
+/// +/- 5 %, tyre friction 0.7 to 1.0 (all uniform); each drive-phase trigger
+/// off by its own noise (trigger.noise: normal, sd 1, truncated at +/- 3).
 UncertaintyModel DefaultUncertainty();
 
 /// One scalar the sampler draws.
@@ -93,6 +101,8 @@ struct Parameter {
   Distribution distribution;
   Mode mode = Mode::kOffset;
   std::vector<int> knots;      ///< knot targets: the knot indices it moves
+  int phase = -1;              ///< trigger targets: the index in profile.phases
+  double noise = 0.0;          ///< trigger.noise: the trigger's noise (its threshold's unit, or s)
   double nominal = 0.0;        ///< the scenario's value (SI; impact law: index)
   std::uint64_t id = 0;        ///< ParameterId(name)
 };
@@ -121,6 +131,7 @@ class SampleSpace {
  private:
   UncertaintyModel model_;
   std::size_t knot_count_ = 0;
+  std::size_t phase_count_ = 0;
   std::vector<Parameter> parameters_;
 };
 
