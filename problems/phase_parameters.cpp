@@ -125,6 +125,10 @@ double PhasesPeakAbs(const std::vector<DrivePhase>& phases) {
   return peak;
 }
 
+double PeakDriveAccel(const Scenario& scenario) {
+  return std::max(scenario.profile.PeakAbsAcceleration(), PhasesPeakAbs(scenario.drive_phases));
+}
+
 double PhasesIntegralOfSquare(const std::vector<DrivePhase>& phases) {
   double sum = 0.0;
   for (const DrivePhase& p : phases) {

@@ -52,6 +52,8 @@ void SetPhaseValue(std::vector<DrivePhase>& phases, int index, PhaseMember membe
 
 /// Peak |a| over every phase's knots (m/s^2).
 double PhasesPeakAbs(const std::vector<DrivePhase>& phases);
+/// Peak |a| a scenario commands: its knots or its phases (m/s^2).
+double PeakDriveAccel(const Scenario& scenario);
 /// Integral of a^2 dt over the phases (m^2/s^3), each phase lasting its
 /// `elapsed` threshold plus its delay, else its time-out (an upper bound),
 /// else up to its last knot if that commands a = 0 (a closing ramp).

@@ -15,6 +15,7 @@
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
 #include "problems/method_designs.hpp"
+#include "problems/phase_parameters.hpp"
 #include "problems/progress.hpp"
 
 namespace stepsynth::problems {
@@ -360,7 +361,7 @@ std::string CompareTable(const std::vector<ComparedDesign>& designs) {
     out += fmt::format("{:34.34s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f} {:>6s}\n", d.name,
                        ToString(d.result.outcome), d.scenario.slider.height_m / 0.0254,
                        d.scenario.slider.mass_kg / 0.45359237, d.scenario.slider.stiffness_npm,
-                       d.scenario.profile.PeakAbsAcceleration(), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
+                       PeakDriveAccel(d.scenario), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
                        m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin,
                        d.simulations > 0 ? std::to_string(d.simulations) : "-");
   }
@@ -375,7 +376,7 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"slider_height", d.scenario.slider.height_m},
                    {"slider_mass", d.scenario.slider.mass_kg},
                    {"stiffness", d.scenario.slider.stiffness_npm},
-                   {"peak_accel", d.scenario.profile.PeakAbsAcceleration()},
+                   {"peak_accel", PeakDriveAccel(d.scenario)},
                    {"simulations", d.simulations},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }

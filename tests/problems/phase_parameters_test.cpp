@@ -56,6 +56,9 @@ TEST(PhaseParameters, ApplyWritesThresholdsDelaysAndLevelsKeepingTheRampsContinu
   EXPECT_NO_THROW(Validate(sc));
   EXPECT_TRUE(space.has_phases());
   EXPECT_DOUBLE_EQ(PhasesPeakAbs(sc.drive_phases), kA);
+  EXPECT_DOUBLE_EQ(PeakDriveAccel(sc), kA) << "a phased scenario's peak is in its phases";
+  Scenario clock = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  EXPECT_DOUBLE_EQ(PeakDriveAccel(clock), kA);
 }
 
 TEST(PhaseParameters, WrongPhaseParametersAreErrorsNamingTheKey) {
