@@ -64,6 +64,8 @@ add_library(stepsynth_core
   core/scenario/scenario_schema.cpp
   core/scenario/scenario_toml.cpp
   core/scenario/scenario_json.cpp
+  core/scenario/drive_phases.cpp
+  core/scenario/drive_phases_toml.cpp
   core/model/phase.cpp
   core/model/step_geometry.cpp
   core/model/corner_contact.cpp
@@ -81,6 +83,9 @@ add_library(stepsynth_core
   core/sim/rigid_resets.cpp
   core/sim/rigid_step_resets.cpp
   core/sim/rigid_slip_resets.cpp
+  core/sim/rigid_triggers.cpp
+  core/sim/trigger_guards.cpp
+  core/sim/phase_replay.cpp
   core/sim/rigid_run.cpp
   core/sim/hybrid_simulator.cpp
   core/sim/batch_simulator.cpp
@@ -126,6 +131,7 @@ target_link_libraries(stepsynth_optimize
 # comparison) as optimize::Problem instances over simulations.
 add_library(stepsynth_problems
   problems/design_space.cpp
+  problems/phase_parameters.cpp
   problems/climb_problem.cpp
   problems/problem_spec.cpp
   problems/questions.cpp

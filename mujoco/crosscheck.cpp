@@ -4,8 +4,9 @@
 
 #include <fmt/format.h>
 
-#include "core/sim/hybrid_simulator.hpp"
 #include "core/scenario/scenario_json.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+#include "core/sim/phase_replay.hpp"
 
 namespace stepsynth::mujoco {
 
@@ -80,8 +81,17 @@ ClimbEventTimes RigidEventTimes(const Result& result) {
 Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& options) {
   Crosscheck c;
   c.scenario = scenario;
-  c.mujoco = RunMujoco(scenario, options);  // validates the scenario first
-  c.rigid = Simulate(scenario);
+  if (scenario.drive_phases.empty()) {
+    c.mujoco = RunMujoco(scenario, options);  // validates the scenario first
+    c.rigid = Simulate(scenario);
+  } else {
+    // MuJoCo has no triggers: it drives the phases at the instants the rigid run switched them.
+    c.rigid = Simulate(scenario);
+    Scenario replayed = scenario;
+    replayed.profile = ReplayedProfile(scenario.drive_phases, c.rigid.events);
+    replayed.drive_phases.clear();
+    c.mujoco = RunMujoco(replayed, options);
+  }
   c.rigid_events = RigidEventTimes(c.rigid);
   return c;
 }

@@ -131,6 +131,17 @@ void CheckProfile(Checker& c, const Scenario& s) {
                         i, knots[i].time_s, knots[i].accel_mps2, kMaxKnotAccel));
     }
   }
+  for (DrivePhaseError& e : CheckDrivePhases(s.drive_phases)) c.Add(std::move(e.key), std::move(e.message));
+  for (size_t i = 0; i < s.drive_phases.size(); ++i)
+    for (const auto& k : s.drive_phases[i].level.knots())
+      if (!(std::abs(k.accel_mps2) <= kMaxKnotAccel))
+        c.Add(fmt::format("profile.phases[{}].accel", i),
+              fmt::format("profile.phases[{}].accel = {:.6g} m/s^2: must be within +-{:g} m/s^2", i, k.accel_mps2,
+                          kMaxKnotAccel));
+  if (!s.drive_phases.empty() && !knots.empty())
+    c.Add("profile.phases", "profile.phases: give phases or knots (or the template), not both");
+  if (!s.drive_phases.empty() && s.simulation.model == ModelFamily::kThesis)
+    c.Add("profile.phases", "profile.phases: supported by simulation.model = \"rigid\" only");
   if (s.simulation.model == ModelFamily::kThesis && s.start_speed_mps < 0.0) {
     c.Fail("profile.start_speed", s.start_speed_mps, "m/s",
            "must be >= 0 with simulation.model = \"thesis\" (its pop-up trigger assumes the robot "

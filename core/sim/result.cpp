@@ -59,6 +59,7 @@ const char* ToString(EventKind kind) {
     case EventKind::kStepSlideEnd: return "step_slide_end";
     case EventKind::kSlipStart: return "slip_start";
     case EventKind::kSlipEnd: return "slip_end";
+    case EventKind::kTrigger: return "trigger";
   }
   return "unknown";
 }

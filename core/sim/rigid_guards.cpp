@@ -4,6 +4,7 @@
 
 #include "core/model/tyre_slip.hpp"
 #include "core/sim/rigid_run.hpp"
+#include "core/sim/trigger_guards.hpp"
 
 namespace stepsynth {
 namespace {
@@ -102,6 +103,9 @@ double TyreSlipEnd(const GuardContext& c, int) {
   return DrivenAxleSpeed(c.model, ph, c.state.mode.pivot, c.y) - c.slip_rim_speed;
 }
 int TyreSlipEndDirection(const Mode& m) { return m.phase.slip == Slip::kBackward ? +1 : -1; }
+double DriveTrigger(const GuardContext& c, int) {
+  return TriggerValue(c.model, c.state.drive, c.state.mode.pivot, c.y, kOff);
+}
 
 using R = RigidRun;
 constexpr int kNoWheel = -1;
@@ -139,6 +143,8 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      &R::EndStepSlide},
     {G::kTyreSlipStart, "tyre_slip_start", kNoWheel, 26, Decreasing, TyreSlipStart, &R::StartTyreSlip},
     {G::kTyreSlipEnd, "tyre_slip_end", kNoWheel, 27, TyreSlipEndDirection, TyreSlipEnd, &R::EndTyreSlip},
+    // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
+    {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger},
 }};
 
 }  // namespace

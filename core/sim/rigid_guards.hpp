@@ -46,6 +46,7 @@ enum class GuardId : int {
   // Tyre slip on the ground or the top (robot.traction = "slip", core/model/tyre_slip.hpp):
   kTyreSlipStart,     // rolling: mu N - |F| at the driven tyres reaches 0
   kTyreSlipEnd,       // slipping: the axle's speed meets the rims' (slip velocity 0)
+  kDriveTrigger,      // the current drive phase's trigger condition becomes true (trigger_guards.hpp)
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -30,6 +31,7 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
 
 RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {
   dynamics_cache_.Enable(HotPath().share_dynamics);
+  state_.drive.phases = &sc_.drive_phases;
 }
 
 bool PivotOnFlat(const Mode& mode) {
@@ -60,7 +62,7 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 
 int RigidRun::Guards(double t, const double* y, double* g) {
   // The rim speed matters only to a driven wheel on the step's corner or face.
-  const double step_rim = state_.mode.phase.StepContactWheel() >= 0 ? state_.step_rim.At(profile_, t) : 0.0;
+  const double step_rim = state_.mode.phase.StepContactWheel() >= 0 ? StepRimSpeed(t) : 0.0;
   GuardContext c =
       MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), step_rim, &dynamics_cache_);
   if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
@@ -80,7 +82,7 @@ GuardDirections RigidRun::Directions() const {
 }
 
 double RigidRun::NextStop(double t) const {
-  const double stop = sc_.simulation.duration_s;
+  const double stop = std::min(sc_.simulation.duration_s, state_.drive.NextStop(t));
   for (double k : profile_.BreakpointsBetween(t, stop)) {
     if (k > t + 1e-12) return std::min(stop, k);
   }
@@ -89,6 +91,7 @@ double RigidRun::NextStop(double t) const {
 
 void RigidRun::BeforeRestart(double t, double* y) {
   std::copy(y, y + kStateSize, state_.y.begin());
+  AdvanceDrivePhases(t, state_.y);
   UpdateHold(t, state_.y);
   SettleTyreSlip(t, state_.y, RimSpeedNow(t, state_.y));  // a profile knot can change the friction need
   std::copy(state_.y.begin(), state_.y.end(), y);
@@ -120,7 +123,7 @@ bool RigidRun::AtRestLongEnough(double t, const StateVector& y) {
   if (state_.decided || !state_.top_time) return false;
   StateVector yr = y;
   ChangePivot(model_, state_.mode.pivot, Pivot::kRear, yr.data());
-  const bool drive_done = DriveFinished(profile_, t) || (state_.held && !DriveAheadAfter(t));
+  const bool drive_done = PlannedDriveFinished(t) || (state_.held && !DriveAheadAfter(t));
   const RestQuery query{state_.mode.phase, drive_done, yr[kItheta], yr[kIthetaDot], yr[kIdelta], yr[kIdeltaDot]};
   if (!CheckAtRest(sc_, query, false).at_rest) {
     state_.rest_since.reset();
@@ -156,6 +159,10 @@ bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
     restart = r == ResetResult::kHandledRestart;
     break;
   }
+  // A trigger whose root came with another event that was reset first fires
+  // now; one that fired inside a reset (a contact event) changes the stop times.
+  if (fired[static_cast<int>(GuardId::kDriveTrigger)] && state_.drive.armed) TriggerNow(t);
+  restart = std::exchange(state_.drive.needs_restart, false) || restart;
   if (restart && !state_.finished) SettleTyreSlip(t, state_.y, rim_before);
   std::copy(state_.y.begin(), state_.y.end(), y);
   return restart;
@@ -183,6 +190,7 @@ void RigidRun::Sample(double t, const double* y) {
 }
 
 bool RigidRun::DriveAheadAfter(double t) const {
+  if (state_.drive.Active()) return state_.drive.DrivesAheadFrom();
   for (const auto& k : profile_.knots())
     if (k.time_s >= t && k.accel_mps2 > 0.0) return true;
   return !profile_.knots().empty() && profile_.knots().back().accel_mps2 > 0.0;
@@ -192,7 +200,7 @@ bool RigidRun::DriveAheadAfter(double t) const {
 void RigidRun::UpdateHold(double t, StateVector& y) {
   if (!state_.held) return;
   const Phase& ph = state_.mode.phase;
-  if (profile_.Acceleration(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
+  if (PlannedAccel(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
     state_.held = false;
     state_.slip_rim = RimSpeed{t, 0.0};  // the rims start again from rest
     LogEvent(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
@@ -224,7 +232,8 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
 
 void RigidRun::LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,
                         double energy_loss) {
-  result_.events.push_back(Event{t, kind, side, from, to, energy_loss});
+  result_.events.push_back(Event{t, kind, side, from, to, energy_loss, {}});
+  NoteEventForTriggers(t, kind, side);
 }
 
 void RigidRun::Terminate(Outcome outcome, const std::string& message) {
@@ -312,6 +321,7 @@ void RigidRun::SetInitialState() {
   SelectConsistentMode(y, start, -1, true);
   if (!(state_.mode.phase == start))
     LogEvent(0.0, EventKind::kInitialContact, Side::kNone, start, state_.mode.phase);
+  if (state_.drive.Active()) EnterDrivePhase(0, 0.0, y);
   Track(0.0, y);
 }
 

@@ -67,6 +67,7 @@ class RigidRun final : public HybridSystem {
   // tyre slip on the ground or the top (rigid_slip_resets.cpp)
   ResetResult StartTyreSlip(double t, StateVector& y, int wheel);
   ResetResult EndTyreSlip(double t, StateVector& y, int wheel);
+  ResetResult FireTrigger(double t, StateVector& y, int wheel);  // rigid_triggers.cpp
 
  private:
   // rigid_resets.cpp
@@ -91,9 +92,21 @@ class RigidRun final : public HybridSystem {
   void SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps);
   int SkidWheel(const Phase& candidate) const;
 
+  // rigid_triggers.cpp: the phased profile (profile.phases)
+  double PlannedAccel(double t) const;
+  /// DriveFinished() of the clock-timed profile or of the phases (rest criterion).
+  bool PlannedDriveFinished(double t) const;
+  /// Rim speed of a driven wheel sliding on the step (m/s): state_.step_rim
+  /// carried forward by the planned drive.
+  double StepRimSpeed(double t) const;
+  void EnterDrivePhase(int index, double t, const StateVector& y);
+  void AdvanceDrivePhases(double t, StateVector& y);
+  void TriggerNow(double t);
+  void NoteEventForTriggers(double t, EventKind kind, Side side);
+
   // rigid_run.cpp
   void SetInitialState();
-  double DriveAccel(double t) const { return state_.held ? 0.0 : profile_.Acceleration(t); }
+  double DriveAccel(double t) const { return state_.held ? 0.0 : PlannedAccel(t); }
   bool DriveAheadAfter(double t) const;
   /// True once the robot has been at rest on the top (rest_criterion.hpp) for settle_time.
   bool AtRestLongEnough(double t, const StateVector& y);

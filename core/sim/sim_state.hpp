@@ -11,6 +11,7 @@
 #include "core/model/phase.hpp"
 #include "core/model/rest_criterion.hpp"
 #include "core/model/rigid_model.hpp"
+#include "core/scenario/drive_phases.hpp"
 #include "core/sim/run_tracker.hpp"
 
 namespace stepsynth {
@@ -53,6 +54,7 @@ struct SimState {
   RunTracker tracker;          ///< peaks, clearance and travel minima
   double friction_max = 0.0;   ///< peak friction requirement (capped)
   double impact_loss = 0.0;    ///< J, energy removed by impacts so far
+  DriveProgress drive;         ///< phased profile (profile.phases): current phase, armed trigger
 
   double x() const { return y[kIx]; }
   double z() const { return y[kIz]; }
