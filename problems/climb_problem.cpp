@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -41,6 +42,14 @@ std::vector<std::string> ClimbStagesReached(const Result& r) {
     reached.push_back(names[stage]);
   }
   return reached;
+}
+
+double RobustMarginConstraint(const robust::RobustMargin& m, double required_probability, double climb_margin_m) {
+  // A failed sample scores a flat -1 mm whatever made it fail, so while more
+  // than 1 - P of the samples fail the quantile sits on that plateau: the
+  // probability shortfall (one sample = 1 / samples) keeps a slope there.
+  const double shortfall = std::max(0.0, required_probability - m.probability);
+  return (m.quantile_margin_m - climb_margin_m) / 0.01 - shortfall;
 }
 
 double ClimbProgressConstraint(const Result& r) {
@@ -135,7 +144,7 @@ void ClimbProblem::ApplyRobust(const Scenario& design, const Result& nominal, op
   options.success_probability = robust_probability_;
   options.threads = 1;  // the optimiser already evaluates designs in parallel
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *robust_samples_, options);
-  const double value = (m.quantile_margin_m - requirements_.climb_margin_m) / 0.01;
+  const double value = RobustMarginConstraint(m, robust_probability_, requirements_.climb_margin_m);
   e->constraints[1] = std::isfinite(value) ? value : -10.0;
   e->message += fmt::format(" (P(climbed) {:.3f} on {} samples)", m.probability, m.samples);
 }

@@ -35,6 +35,12 @@ struct Requirements {
 /// the `climbed` constraint value of that run.
 std::vector<std::string> ClimbStagesReached(const Result& result);
 double ClimbProgressConstraint(const Result& result);
+/// The climb_margin constraint of a robust requirement (success probability
+/// P): (the sample set's (1 - P) quantile margin - climb_margin_m) / 1 cm,
+/// minus the shortfall max(0, P - fraction climbed), so that it still rises
+/// with every further sample that climbs while the quantile sits on the
+/// failures' flat score.
+double RobustMarginConstraint(const robust::RobustMargin& m, double required_probability, double climb_margin_m);
 
 /// Constraint names, in order. Each value is normalised to O(1) and feasible when >= 0:
 ///   climbed        0 if the run's outcome is `climbed`; otherwise -1 + 0.9 *

@@ -74,7 +74,7 @@ TEST(RobustRequirement, TheClimbMarginConstraintBecomesTheQuantileOverTheSearchS
   robust::RobustMarginOptions options;
   options.success_probability = 0.9;
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *samples, options);
-  EXPECT_NEAR(e_robust.constraints[1], (m.quantile_margin_m - spec.requirements.climb_margin_m) / 0.01, 1e-12);
+  EXPECT_NEAR(e_robust.constraints[1], RobustMarginConstraint(m, 0.9, spec.requirements.climb_margin_m), 1e-12);
   // The other constraints are the nominal run's.
   for (std::size_t i = 0; i < e_nominal.constraints.size(); ++i)
     if (i != 1) EXPECT_EQ(e_robust.constraints[i], e_nominal.constraints[i]) << i;
@@ -82,6 +82,20 @@ TEST(RobustRequirement, TheClimbMarginConstraintBecomesTheQuantileOverTheSearchS
   // when some samples fail: the example is fragile, so it must here.
   EXPECT_LT(m.probability, 1.0);
   EXPECT_LT(e_robust.constraints[1], e_nominal.constraints[1]);
+}
+
+TEST(RobustRequirement, TheConstraintKeepsASlopeWhileTheQuantileSitsOnTheFailures) {
+  // Two designs whose quantile is the failures' flat score: the one with more
+  // climbing samples must be less violated; at or above P only the quantile counts.
+  robust::RobustMargin few, more, enough;
+  few.quantile_margin_m = more.quantile_margin_m = -0.001;
+  few.probability = 0.30;
+  more.probability = 0.60;
+  EXPECT_LT(RobustMarginConstraint(few, 0.95, 0.002), RobustMarginConstraint(more, 0.95, 0.002));
+  EXPECT_NEAR(RobustMarginConstraint(more, 0.95, 0.002) - RobustMarginConstraint(few, 0.95, 0.002), 0.30, 1e-12);
+  enough.quantile_margin_m = 0.003;
+  enough.probability = 0.97;
+  EXPECT_NEAR(RobustMarginConstraint(enough, 0.95, 0.002), 0.1, 1e-12);
 }
 
 TEST(RobustRequirement, VerificationUsesAFreshLargerSampleSet) {
