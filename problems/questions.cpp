@@ -14,8 +14,10 @@
 #include "core/scenario_toml.hpp"
 #include "core/toml_reader.hpp"
 #include "core/units.hpp"
+#include "problems/compare_robustness.hpp"
 #include "problems/method_designs.hpp"
 #include "problems/progress.hpp"
+#include "robust/uncertainty_toml.hpp"
 
 namespace stepsynth::problems {
 
@@ -337,16 +339,26 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
   const toml::table root = ParseTomlText(ReadInputFile(designs_path, "designs file"), designs_path);
   const Locator loc(designs_path);
   const Section top(loc, &root, "", {"common", "design"});
-  const Section common(loc, top.SubTable("common"), "common", {"step_height"});
+  const Section common(loc, top.SubTable("common"), "common",
+                       {"step_height", "robustness_samples", "robustness_seed", "uncertainty"});
   const std::optional<double> step_height = common.OptionalQuantity("step_height", Dimension::kLength);
+  const std::filesystem::path dir = std::filesystem::path(designs_path).parent_path();
+  CompareRobustnessSpec robustness;
+  robustness.samples = common.Integer("robustness_samples", 0, 0, 10000000);
+  robustness.seed = static_cast<std::uint64_t>(common.Integer("robustness_seed", 2, 0, 1LL << 62));
+  if (const auto file = common.String("uncertainty")) {
+    const std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(dir / *file);
+    if (!model) loc.Fail(common.Find("uncertainty"), "common.uncertainty = \"" + *file + "\": that file has no [uncertainty] table");
+    robustness.uncertainty = *model;
+  }
   const toml::node* designs_node = top.Find("design");
   const toml::array* designs = designs_node ? designs_node->as_array() : nullptr;
   if (!designs || designs->empty()) loc.Fail(designs_node, "design: at least one [[design]] table is needed");
-  const std::filesystem::path dir = std::filesystem::path(designs_path).parent_path();
   std::vector<ComparedDesign> out;
   int index = 0;
   for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height));
   for (ComparedDesign& d : out) d.result = Simulate(d.scenario);
+  AddRobustness(out, robustness);
   return out;
 }
 
@@ -364,7 +376,21 @@ std::string CompareTable(const std::vector<ComparedDesign>& designs) {
                        m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin,
                        d.simulations > 0 ? std::to_string(d.simulations) : "-");
   }
+  bool any_robust = false;
+  for (const ComparedDesign& d : designs) any_robust = any_robust || d.robust.has_value();
+  if (!any_robust) return out;
+  out += "\nprobability of climbing under scatter (the same samples for every design; 95 % Wilson interval):\n";
+  for (const ComparedDesign& d : designs)
+    if (d.robust)
+      out += fmt::format("{:34.34s} b_y {:6.3f} in  P(climbed) {}  ({} of {})\n", d.name, d.scenario.slider.height_m / 0.0254,
+                         ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples);
   return out;
+}
+
+nlohmann::json RobustToJson(const std::optional<robust::RobustMargin>& m) {
+  if (!m) return nullptr;
+  return {{"probability", m->probability}, {"wilson95", {m->wilson95.first, m->wilson95.second}},
+          {"samples", m->samples}, {"climbed", m->climbed}, {"invalid", m->invalid}};
 }
 
 nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
@@ -377,6 +403,7 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"stiffness", d.scenario.slider.stiffness_npm},
                    {"peak_accel", d.scenario.profile.PeakAbsAcceleration()},
                    {"simulations", d.simulations},
+                   {"robust", RobustToJson(d.robust)},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }
   return {{"designs", arr}};

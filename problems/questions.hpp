@@ -65,9 +65,13 @@ struct ComparedDesign {
   Scenario scenario;
   Result result;
   int simulations = 0;         ///< spent finding the design (thesis_procedure / synthesis entries; 0 for a given one)
+  /// P(climbed) under scatter ([common] robustness_samples; problems/compare_robustness.hpp), else unset.
+  std::optional<robust::RobustMargin> robust;
 };
 std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path);
 std::string CompareTable(const std::vector<ComparedDesign>& designs);
 nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs);
+/// A design's probability of climbing as JSON (null when not measured).
+nlohmann::json RobustToJson(const std::optional<robust::RobustMargin>& m);
 
 }  // namespace stepsynth::problems

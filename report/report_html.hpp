@@ -20,7 +20,10 @@
 //   ResultToJson(result, scenario) plus "kind": "simulate". A payload without a
 //   "kind" but with an "outcome" (a plain result file) is read as "simulate".
 // kind "compare":  "results": [result, ...] (at least one). Plots overlay the
-//   designs; the animations run side by side on one clock.
+//   designs; the animations run side by side on one clock. Optional
+//   "robustness": [{"label": string, "slider_height": m, "robust":
+//   {"probability", "wilson95": [lo, hi], "samples", "climbed", "invalid"}}, ...]
+//   (problems/compare_robustness.hpp) adds a table of P(climbed) per design.
 // kind "sweep":    "frontier": [point, ...] (at least one), a point being
 //     {"step_height": m, "slider_height": m or null (lowest slider height that
 //      climbs), "peak_accel": m/s^2 or null (least peak |drive acceleration|),

@@ -264,6 +264,25 @@ function constraintsTable(design) {
   return t;
 }
 
+// compare payload's "robustness" (problems/compare_robustness.hpp): each
+// design's slider height against its probability of climbing under scatter
+// (the same samples for every design), e.g. a robust optimum beside the nominal one.
+function robustnessComparison(rows) {
+  const pct = (x) => (typeof x === "number" ? (100 * x).toFixed(1) + " %" : "\u2014");
+  const t = el("table", { class: "ss-table ss-robust-compare" });
+  t.appendChild(el("tr", {}, ...["design", "slider height, in", "P(climbed)", "95 % Wilson interval", "climbed / samples"].map((x) => el("th", { text: x }))));
+  for (const r of rows) {
+    const m = r.robust || {};
+    t.appendChild(el("tr", { "data-probability": String(m.probability) },
+      el("td", { text: r.label }),
+      el("td", { class: "ss-num", text: SS.fmt(r.slider_height / 0.0254, 4) }),
+      el("td", { class: "ss-num", text: pct(m.probability) }),
+      el("td", { class: "ss-num", text: m.wilson95 ? `${pct(m.wilson95[0])} to ${pct(m.wilson95[1])}` : "\u2014" }),
+      el("td", { class: "ss-num", text: `${m.climbed} / ${m.samples}` })));
+  }
+  return el("div", { class: "ss-card" }, el("h3", { text: "probability of climbing under scatter (the same samples for every design)" }), t);
+}
+
 // kind "robustness" (robust/summary.hpp): probability, outcomes, margins,
 // sensitivity and the outcome map over two inputs (an HTML table heat map).
 function robustnessView(app, p, meta) {
@@ -337,6 +356,7 @@ function main() {
     setClimb(new Climb(app, [payload], payload, {}));
   } else if (kind === "compare") {
     header(app, payload, payload.title || `comparison of ${payload.results.length} designs`, [meta]);
+    if (payload.robustness) app.appendChild(robustnessComparison(payload.robustness));
     setClimb(new Climb(app, payload.results, payload, {}));
   } else if (kind === "sweep") {
     header(app, payload, payload.title || "frontier: what it takes to climb a step", [meta,
