@@ -139,8 +139,18 @@ void ClimbProblem::SetRobustSamples(std::shared_ptr<const robust::RobustSampleSe
 }
 
 void ClimbProblem::ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const {
-  if (!robust_samples_ || !e->ok || !nominal.Climbed() || e->constraints.size() < 2) return;
+  if (!robust_samples_ || !e->ok || e->constraints.size() < 2) return;
   robust::RobustMarginOptions options;
+  if (!nominal.Climbed()) {
+    // The samples are not run for a design that fails nominally; it counts
+    // as climbing in none of them, else a near-miss (a tiny nominal
+    // violation) would outrank every design that climbs in too few samples.
+    robust::RobustMargin none;
+    none.quantile_margin_m = -options.failure_offset_m;
+    none.probability = 0.0;
+    e->constraints[1] = std::min(e->constraints[1], RobustMarginConstraint(none, robust_probability_, requirements_.climb_margin_m));
+    return;
+  }
   options.success_probability = robust_probability_;
   options.threads = 1;  // the optimiser already evaluates designs in parallel
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *robust_samples_, options);

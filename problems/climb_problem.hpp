@@ -72,9 +72,10 @@ class ClimbProblem final : public optimize::Problem {
 
   /// Robust requirement (problems/robust_requirement.hpp): with a sample set,
   /// the climb_margin constraint of a design whose nominal run climbs becomes
-  /// the (1 - probability) quantile of its climb margin over the set (a
-  /// design that does not climb nominally keeps its nominal constraints: the
-  /// search first needs progress, and its N extra runs would be wasted).
+  /// the (1 - probability) quantile of its climb margin over the set (see
+  /// RobustMarginConstraint). A design that does not climb nominally is not
+  /// run on the samples (its N extra runs would be wasted); its climb_margin
+  /// constraint is at most that of a design climbing in none of them.
   void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability);
   /// Applies the robust requirement to `e`, the nominal assessment of `design`.
   void ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const;

@@ -98,6 +98,22 @@ TEST(RobustRequirement, TheConstraintKeepsASlopeWhileTheQuantileSitsOnTheFailure
   EXPECT_NEAR(RobustMarginConstraint(enough, 0.95, 0.002), 0.1, 1e-12);
 }
 
+TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
+  const ProblemSpec spec = LoadProblemToml(
+      WriteProblem("fail.toml", "[requirements]\nsuccess_probability = 0.9\nrobust_samples = 8\n"
+                                "[variables]\n\"slider.height\" = [\"4 in\", \"12 in\"]\n"),
+      Question::kShortestSlider);
+  ClimbProblem robust(spec.Space(), spec.objective, spec.requirements);
+  robust.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), 0.9);
+  const std::vector<double> x{0.1016};  // 4 in: too low a slider for the example to climb
+  ASSERT_FALSE(Simulate(robust.space().Apply(x)).Climbed()) << "this test needs a design that fails nominally";
+  const optimize::Evaluation e = robust.Evaluate(x);
+  ASSERT_TRUE(e.ok) << e.message;
+  robust::RobustMargin none;
+  none.quantile_margin_m = -0.001;
+  EXPECT_LE(e.constraints[1], RobustMarginConstraint(none, 0.9, spec.requirements.climb_margin_m) + 1e-12);
+}
+
 TEST(RobustRequirement, VerificationUsesAFreshLargerSampleSet) {
   RobustRequirement req;
   req.success_probability = 0.95;
