@@ -90,8 +90,12 @@ void ReadProblem(std::string_view data) {
 void ReadDesigns(std::string_view data) {
   // A design given by a method (thesis_procedure = / synthesis = PROBLEM.toml)
   // runs that optimisation: a legitimate computation of minutes, not the
-  // reader. Those keys are checked by tests/problems/questions_test.cpp.
-  if (data.find("thesis_procedure") != std::string_view::npos || data.find("synthesis") != std::string_view::npos) return;
+  // reader. Those keys are checked by tests/problems/questions_test.cpp. So
+  // does [common] robustness_samples (up to 10^7 simulations per design;
+  // tests/problems/compare_robustness_test.cpp checks the key).
+  if (data.find("thesis_procedure") != std::string_view::npos || data.find("synthesis") != std::string_view::npos ||
+      data.find("robustness_samples") != std::string_view::npos)
+    return;
   const fs::path path = WriteInput(data, "fuzz_designs.toml");
   Cleanly([&] { (void)problems::LoadAndCompare(path.string()); });
 }
