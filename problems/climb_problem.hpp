@@ -35,6 +35,12 @@ struct Requirements {
 /// the `climbed` constraint value of that run.
 std::vector<std::string> ClimbStagesReached(const Result& result);
 double ClimbProgressConstraint(const Result& result);
+/// The climb_margin constraint of a robust requirement (success probability
+/// P): (the sample set's (1 - P) quantile margin - climb_margin_m) / 1 cm,
+/// minus the shortfall max(0, P - fraction climbed), so that it still rises
+/// with every further sample that climbs while the quantile sits on the
+/// failures' flat score.
+double RobustMarginConstraint(const robust::RobustMargin& m, double required_probability, double climb_margin_m);
 
 /// Constraint names, in order. Each value is normalised to O(1) and feasible when >= 0:
 ///   climbed        0 if the run's outcome is `climbed`; otherwise -1 + 0.9 *
@@ -66,9 +72,10 @@ class ClimbProblem final : public optimize::Problem {
 
   /// Robust requirement (problems/robust_requirement.hpp): with a sample set,
   /// the climb_margin constraint of a design whose nominal run climbs becomes
-  /// the (1 - probability) quantile of its climb margin over the set (a
-  /// design that does not climb nominally keeps its nominal constraints: the
-  /// search first needs progress, and its N extra runs would be wasted).
+  /// the (1 - probability) quantile of its climb margin over the set (see
+  /// RobustMarginConstraint). A design that does not climb nominally is not
+  /// run on the samples (its N extra runs would be wasted); its climb_margin
+  /// constraint is at most that of a design climbing in none of them.
   void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability);
   /// Applies the robust requirement to `e`, the nominal assessment of `design`.
   void ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const;
