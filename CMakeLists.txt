@@ -71,6 +71,7 @@ add_library(stepsynth_core
   core/model/corner_contact.cpp
   core/model/corner_phase.cpp
   core/model/rigid_model.cpp
+  core/model/phase_dynamics.cpp
   core/model/impact.cpp
   core/model/rest_criterion.cpp
   core/model/hot_path.cpp

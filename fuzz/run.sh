@@ -30,8 +30,12 @@ have_fuzzer || { echo "fuzz/run.sh: error: clang++ or its libFuzzer runtime not 
 
 launcher=()
 [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] || launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER="$CMAKE_CXX_COMPILER_LAUNCHER")
-CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DSTEPSYNTH_BUILD_FUZZ=ON -DSTEPSYNTH_BUILD_TESTS=OFF -DSTEPSYNTH_BUILD_BENCH=OFF "${launcher[@]}"
+# A build directory already configured for fuzzing (e.g. CI's sanitizer build,
+# which also holds the tests) is reused as it is; otherwise configure one.
+if ! grep -qs '^STEPSYNTH_BUILD_FUZZ:BOOL=ON$' "$build/CMakeCache.txt"; then
+  CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSTEPSYNTH_BUILD_FUZZ=ON -DSTEPSYNTH_BUILD_TESTS=OFF -DSTEPSYNTH_BUILD_BENCH=OFF "${launcher[@]}"
+fi
 cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}"
 
 seeds_for() {

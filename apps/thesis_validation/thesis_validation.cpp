@@ -102,27 +102,31 @@ double MaxThetaGap(const Result& a, const Result& b, double* t_at) {
   return gap * kDeg;
 }
 
-}  // namespace
+struct ThesisRobot {
+  std::string name;
+  Scenario s;
+};
+using EulerAndCvode = std::vector<std::pair<Result, Result>>;
 
-std::string ThesisValidationTables(const std::string& examples_dir, const std::string& csv_dir) {
-  std::string md;
-  struct Robot {
-    std::string name;
-    Scenario s;
-  };
-  std::vector<Robot> robots;
+std::vector<ThesisRobot> ThesisRobots(const std::string& examples_dir) {
+  std::vector<ThesisRobot> robots;
   for (const char* n : {"thesis_final", "thesis_prelim"}) {
     robots.push_back({n, LoadScenarioToml(std::filesystem::path(examples_dir) / (std::string(n) + ".toml"))});
   }
+  return robots;
+}
 
+/// Tables V1 and V2; keeps each robot's thesis-model Euler and CVODE runs for V3.
+std::string RobotsUnderBothModels(const std::vector<ThesisRobot>& robots, const std::string& csv_dir,
+                                  EulerAndCvode& euler_cvode) {
+  std::string md;
   // 1. The robots under both models.
   md += "### Table V1: the thesis robots under both models\n\n";
   md += "| robot | model (integrator) | outcome | max theta before front landing [deg] | at [s] | "
         "front landing [s] | pause after landing [deg] | at [s] | pop-up completes? |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> event_rows;
-  std::vector<std::pair<Result, Result>> euler_cvode;
-  for (const Robot& rb : robots) {
+  for (const ThesisRobot& rb : robots) {
     struct Run {
       const char* label;
       const char* file;
@@ -149,6 +153,11 @@ std::string ThesisValidationTables(const std::string& examples_dir, const std::s
   md += "\n### Table V2: events of those runs (kind, time in s)\n\n| robot | model | events |\n|---|---|---|\n";
   for (const std::string& row : event_rows) md += row + "\n";
 
+  return md;
+}
+
+std::string EulerAgainstCvode(const std::vector<ThesisRobot>& robots, const EulerAndCvode& euler_cvode) {
+  std::string md;
   // 2. Euler at 1 ms (and finer) against CVODE, thesis model.
   md += "\n### Table V3: the thesis model's 1 ms Euler (the program) against CVODE (rtol 1e-8)\n\n";
   md += "| robot | Euler dt [ms] | max abs(theta_Euler - theta_CVODE) [deg] | at [s] | peak theta Euler - CVODE [deg] | "
@@ -169,6 +178,11 @@ std::string ThesisValidationTables(const std::string& examples_dir, const std::s
     }
   }
 
+  return md;
+}
+
+std::string DropTest(const std::vector<ThesisRobot>& robots) {
+  std::string md;
   // 3. Thesis Table 3.1: massless base, 2 kg slider, dropped from rest about the pinned rear axle.
   md += "\n### Table V4: thesis Table 3.1 (drop test) under both models, I = torque / alpha [kg m^2]\n\n";
   md += "| b_x [m] | L_B [m] | thesis: Working Model | thesis: m L_B^2 | thesis: m b_x^2 | thesis model, "
@@ -223,6 +237,11 @@ std::string ThesisValidationTables(const std::string& examples_dir, const std::s
                       torque / -alpha_conv, rigid[0], rigid[1]);
   }
 
+  return md;
+}
+
+std::string ModellingDifferences(const std::vector<ThesisRobot>& robots) {
+  std::string md;
   // 4. The thesis's modelling differences, one at a time.
   md += "\n### Table V5: the thesis model with one modelling difference taken out at a time\n\n";
   md += "| robot | variant ([thesis] keys) | integrator | outcome | max theta before front landing [deg] | at [s] | "
@@ -246,7 +265,7 @@ std::string ThesisValidationTables(const std::string& examples_dir, const std::s
          o.step_geometry = true;
        }},
   };
-  for (const Robot& rb : robots) {
+  for (const ThesisRobot& rb : robots) {
     for (const Variant& v : variants) {
       for (IntegratorKind integ : {IntegratorKind::kEuler, IntegratorKind::kCvode}) {
         Scenario s = WithModel(rb.s, ModelFamily::kThesis, integ);
@@ -261,6 +280,18 @@ std::string ThesisValidationTables(const std::string& examples_dir, const std::s
       }
     }
   }
+  return md;
+}
+
+}  // namespace
+
+std::string ThesisValidationTables(const std::string& examples_dir, const std::string& csv_dir) {
+  const std::vector<ThesisRobot> robots = ThesisRobots(examples_dir);
+  EulerAndCvode euler_cvode;
+  std::string md = RobotsUnderBothModels(robots, csv_dir, euler_cvode);
+  md += EulerAgainstCvode(robots, euler_cvode);
+  md += DropTest(robots);
+  md += ModellingDifferences(robots);
   return md;
 }
 

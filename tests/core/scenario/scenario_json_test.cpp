@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +43,9 @@ TEST(ScenarioJson, HasEveryKeyOfTheFieldTable) {
       EXPECT_FALSE(j["profile"].contains(std::string(f.Name()))) << f.key << ": the profile is written as knots";
       continue;
     }
+    // Written only for a phased profile (a default scenario is clock-timed);
+    // its JSON echo is tested in tests/core/scenario/drive_phases_toml_test.cpp.
+    if (f.key == std::string_view("profile.phases")) continue;
     const bool found = f.Section().empty() ? j.contains(std::string(f.key))
                                            : j.contains(std::string(f.Section())) &&
                                                  j[std::string(f.Section())].contains(std::string(f.Name()));

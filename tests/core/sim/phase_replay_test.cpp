@@ -7,7 +7,7 @@
 
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/phase_replay.hpp"
-#include "test_scenarios.hpp"
+#include "tests/core/test_scenarios.hpp"
 
 namespace stepsynth {
 namespace {

@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "core/sim/hybrid_simulator.hpp"
-#include "test_scenarios.hpp"
-#include "warning_expectations.hpp"
+#include "tests/core/test_scenarios.hpp"
+#include "tests/core/warning_expectations.hpp"
 
 namespace stepsynth {
 namespace {

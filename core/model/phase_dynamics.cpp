@@ -1,0 +1,308 @@
+// SolveDynamics (declared in core/model/rigid_model.hpp): a contact phase's
+// equations of motion solved for the accelerations and the contact forces.
+// The known accelerations of the phase (a contact fixes Z, two fix theta, a
+// prescribed drive fixes X, an end stop fixes delta) leave one equation per
+// free coordinate: a combination of the dynamics rows in which the unknown
+// contact forces cancel (docs/model.md §2-§4).
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/model/rigid_model.hpp"
+#include "core/model/small_linear_solve.hpp"
+
+namespace stepsynth {
+namespace {
+
+using Eigen::Matrix4d;
+using Eigen::Vector4d;
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+
+enum Coordinate { kX = 0, kZ = 1, kTheta = 2, kDelta = 3 };
+
+bool SliderFixed(const Phase& phase) { return phase.slider != SliderState::kFree; }
+
+/// Generalised directions of the contact forces of a phase whose driven
+/// tyres slip: per wheel in contact its normal plus -sigma mu times its
+/// traction direction (if driven), then the end stop's. Columns; rear-pivot
+/// order: pivot wheel, other wheel, stop.
+Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> SlipForceDirections(const RigidModel& model, const Phase& phase,
+                                                                      Pivot pivot, const double* y) {
+  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  const double sigma = phase.slip == Slip::kForward ? 1.0 : -1.0;
+  const double Lo = model.OtherOffset(pivot), rt = model.traction_arm;
+  const bool pivot_is_rear = pivot == Pivot::kRear;
+  const bool touches[2] = {pivot_is_rear ? phase.RearTouches() : phase.FrontTouches(),
+                           pivot_is_rear ? phase.FrontTouches() : phase.RearTouches()};
+  const bool driven[2] = {model.Driven(pivot_is_rear), model.Driven(!pivot_is_rear)};
+  const double lever[2] = {0.0, Lo};
+  Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> W(4, 0);
+  for (int k = 0; k < 2; ++k) {
+    if (!touches[k]) continue;
+    Vector4d w(0.0, 1.0, lever[k] * c, 0.0);
+    if (driven[k]) w -= sigma * model.tire_friction * Vector4d(1.0, 0.0, rt - lever[k] * s, 0.0);
+    W.conservativeResize(4, W.cols() + 1);
+    W.col(W.cols() - 1) = w;
+  }
+  if (SliderFixed(phase)) {
+    W.conservativeResize(4, W.cols() + 1);
+    W.col(W.cols() - 1) = Vector4d(0.0, 0.0, 0.0, 1.0);
+  }
+  return W;
+}
+
+/// The shape of a phase for the solve: which wheels touch and drive, and how
+/// the axle's horizontal motion is set (prescribed by the profile, skidding
+/// at zero load, or sliding under mu N).
+struct PhaseCase {
+  int contacts = 0;
+  bool pivot_is_rear = false, pivot_touches = false, pivot_driven = false;
+  bool two = false, skid = false, slipping = false, prescribed = false, slider_fixed = false;
+};
+
+PhaseCase Classify(const RigidModel& model, const Phase& phase, Pivot pivot) {
+  PhaseCase pc;
+  pc.contacts = phase.ContactCount();
+  pc.pivot_is_rear = pivot == Pivot::kRear;
+  pc.pivot_touches = pc.pivot_is_rear ? phase.RearTouches() : phase.FrontTouches();
+  pc.pivot_driven = model.Driven(pc.pivot_is_rear);
+  pc.two = pc.contacts == 2;
+  pc.skid = phase.skid != Skid::kNone;
+  pc.slipping = !pc.skid && phase.slip != Slip::kNone && pc.contacts > 0;
+  // A driven wheel in contact whose axle follows the profile (not skidding or slipping).
+  pc.prescribed = !pc.skid && !pc.slipping && (pc.two || (pc.contacts == 1 && pc.pivot_touches && pc.pivot_driven));
+  pc.slider_fixed = SliderFixed(phase);
+  return pc;
+}
+
+/// The reduced system: the known accelerations, and one equation per free
+/// coordinate, each a combination (a row of `weights`) of the dynamics rows
+/// in which the unknown contact forces cancel.
+struct Equations {
+  Vector4d qdd_known = Vector4d::Zero();
+  int free_index[4] = {0, 0, 0, 0};
+  int n = 0;
+  Matrix4d weights = Matrix4d::Zero();
+  Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> slip_dirs;  ///< force directions while slipping
+};
+
+Equations BuildEquations(const RigidModel& model, const Phase& phase, Pivot pivot, const PhaseCase& pc,
+                         double accel, const double* y, double c, double s) {
+  const double L = model.wheelbase;
+  const double rt = model.traction_arm;
+  std::array<bool, 4> known{};
+  Equations eq;
+  known[kZ] = pc.contacts > 0;
+  known[kTheta] = pc.two;
+  known[kX] = pc.prescribed;
+  eq.qdd_known(kX) = pc.prescribed ? accel : 0.0;
+  known[kDelta] = pc.slider_fixed;
+  int& n = eq.n;
+  Matrix4d& weights = eq.weights;
+  for (int i = 0; i < 4; ++i)
+    if (!known[i]) eq.free_index[n++] = i;
+  for (int k = 0; k < n; ++k) weights(k, eq.free_index[k]) = 1.0;
+  if (pc.contacts == 1 && pc.prescribed) {
+    // theta row minus r times X row: moment balance about the contact point.
+    for (int k = 0; k < n; ++k)
+      if (eq.free_index[k] == kTheta) weights(k, kX) = -rt;
+  }
+  if (pc.contacts == 1 && pc.skid) {
+    // The only (driven) wheel skids at zero load: X is free and the Z row,
+    // with no normal force left in it, becomes an equation.
+    for (int k = 0; k < n; ++k) {
+      if (eq.free_index[k] == kX) {
+        weights.row(k).setZero();
+        weights(k, kZ) = 1.0;
+      }
+      if (eq.free_index[k] == kTheta) weights(k, kX) = -rt;
+    }
+  }
+  if (pc.two && pc.skid) {
+    // X is free; its row defines the traction. Replace it by the moment
+    // balance that makes the skidding wheel's load zero.
+    for (int k = 0; k < n; ++k) {
+      if (eq.free_index[k] != kX) continue;
+      weights.row(k).setZero();
+      weights(k, kTheta) = 1.0;
+      if (phase.skid == Skid::kRear) {  // rear (pivot) load zero: all load on the front
+        weights(k, kZ) = -L * c;
+        weights(k, kX) = -rt;
+      } else {  // front load zero: the front's traction acts a height L s above the rear contact
+        weights(k, kX) = -(rt - L * s);
+      }
+    }
+  }
+  // Tyre slip: X is free and every driven contact passes -sigma mu N with its
+  // normal force N. The equations are the combinations of rows orthogonal to
+  // every contact force's generalised direction (the complement of their span).
+  if (pc.slipping) {
+    eq.slip_dirs = SlipForceDirections(model, phase, pivot, y);
+    const Matrix4d Q =
+        Eigen::HouseholderQR<Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3>>(eq.slip_dirs).householderQ();
+    for (int k = 0; k < n; ++k) weights.row(k) = Q.col(eq.slip_dirs.cols() + k).transpose();
+  }
+  return eq;
+}
+
+/// Solves the reduced system for the accelerations, with the Coulomb rail
+/// friction -mu |N| sign(delta') (sign smoothed by tanh, `fric_t`): N depends
+/// on the accelerations, so it enters the delta row, and a second pass flips
+/// the sign when N comes out negative. Returns the residual A qdd - h: the
+/// generalised contact forces.
+Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb, const Equations& eq,
+                            const Vector4d& h, double fric_t, Dynamics& d) {
+  const int n = eq.n;
+  double sigma = 1.0;
+  Vector4d residual;
+  for (int pass = 0; pass < 2; ++pass) {
+    Matrix4d A = mb.mass;
+    Vector4d hh = h;
+    if (fric_t != 0.0) {
+      const double f = model.rail_friction * sigma * fric_t;
+      A.row(kDelta) += f * mb.rail_normal_row.transpose();
+      hh(kDelta) -= f * mb.rail_normal_offset;
+    }
+    Vector4d qdd = eq.qdd_known;
+    if (n > 0) {
+      const Vector4d rhs_full = hh - A * eq.qdd_known;
+      Matrix4d Ar;
+      Vector4d br, sol;
+      for (int i = 0; i < n; ++i) {
+        br(i) = eq.weights.row(i).dot(rhs_full);
+        for (int j = 0; j < n; ++j) Ar(i, j) = eq.weights.row(i).dot(A.col(eq.free_index[j]));
+      }
+      if (model.closed_form_solve) {
+        SolveSmallSystem(n, Ar, br, sol);
+      } else {
+        sol.head(n) = SmallMatrix(Ar.topLeftCorner(n, n)).partialPivLu().solve(SmallVector(br.head(n)));
+      }
+      for (int j = 0; j < n; ++j) qdd(eq.free_index[j]) = sol(j);
+      if (!sol.head(n).allFinite()) d.ok = false;
+    }
+    d.qdd = qdd;
+    residual = A * qdd - hh;
+    d.rail_normal = mb.rail_normal_row.dot(qdd) + mb.rail_normal_offset;
+    if (fric_t == 0.0 || sigma * d.rail_normal >= 0.0) break;
+    sigma = -1.0;
+  }
+  return residual;
+}
+
+/// Decodes the wheels' loads and tractions, the end stop's force and the
+/// friction requirement from the residuals (generalised constraint forces).
+void DecodeContactForces(const RigidModel& model, const Phase& phase, const PhaseCase& pc, const Equations& eq,
+                         const Vector4d& residual, double c, double s, Dynamics& d) {
+  const double L = model.wheelbase;
+  const double rt = model.traction_arm;
+  double pivot_load = 0.0, other_load = 0.0, pivot_traction = 0.0, other_traction = 0.0;
+  double F = (pc.prescribed || pc.skid) ? residual(kX) : 0.0;
+  if (pc.slipping) {
+    // residual = W N: the normal forces, and each driven tyre's friction.
+    const Eigen::VectorXd N = eq.slip_dirs.colPivHouseholderQr().solve(residual);
+    const double sigma = phase.slip == Slip::kForward ? 1.0 : -1.0;
+    const bool other_touches = pc.pivot_is_rear ? phase.FrontTouches() : phase.RearTouches();
+    int col = 0;
+    if (pc.pivot_touches) pivot_load = N(col++);
+    if (other_touches) other_load = N(col++);
+    if (pc.slider_fixed) d.stop_force = N(col);
+    pivot_traction = pc.pivot_driven ? -sigma * model.tire_friction * pivot_load : 0.0;
+    other_traction = model.Driven(!pc.pivot_is_rear) ? -sigma * model.tire_friction * other_load : 0.0;
+    F = pivot_traction + other_traction;
+  } else if (pc.contacts == 1) {
+    if (pc.pivot_touches) {
+      pivot_load = pc.skid ? 0.0 : residual(kZ);
+      pivot_traction = F;
+    }
+  } else if (pc.two) {
+    const double n_total = residual(kZ);
+    const double res_theta = residual(kTheta);
+    const bool rear_only = model.drive == DriveLayout::kRear || phase.skid == Skid::kRear;
+    const bool front_only = model.drive == DriveLayout::kFront || phase.skid == Skid::kFront;
+    if (rear_only) {
+      other_load = (res_theta - rt * F) / (L * c);
+      pivot_traction = F;
+    } else if (front_only) {
+      other_load = (res_theta - (rt - L * s) * F) / (L * c);
+      other_traction = F;
+    } else {
+      // All-wheel drive: the split between the axles is statically
+      // indeterminate for rigid wheels; take equal friction utilisation.
+      const double u = n_total != 0.0 ? F / n_total : 0.0;
+      other_load = (res_theta - rt * F) / (L * (c - s * u));
+      other_traction = u * other_load;
+      pivot_traction = F - other_traction;
+    }
+    pivot_load = n_total - other_load;
+    if (phase.skid == Skid::kRear) pivot_load = 0.0;   // exact by construction; kill round-off
+    if (phase.skid == Skid::kFront) other_load = 0.0;
+  }
+  if (pc.slider_fixed && !pc.slipping) d.stop_force = residual(kDelta);
+
+  if (pc.pivot_is_rear) {
+    d.rear_load = pivot_load, d.front_load = other_load;
+    d.rear_traction = pivot_traction, d.front_traction = other_traction;
+  } else {
+    d.front_load = pivot_load, d.rear_load = other_load;
+    d.front_traction = pivot_traction, d.rear_traction = other_traction;
+  }
+  d.traction = F;
+  double driven_load = 0.0;
+  if (model.rear_driven && phase.RearTouches()) driven_load += d.rear_load;
+  if (model.front_driven && phase.FrontTouches()) driven_load += d.front_load;
+  if (F == 0.0) d.friction_required = 0.0;
+  else d.friction_required = driven_load > 0.0 ? std::abs(F) / driven_load : std::numeric_limits<double>::infinity();
+}
+
+/// The drive's and the dissipative forces' powers, and both axles' vertical
+/// accelerations (for the separation checks).
+void PowersAndAxleAccelerations(const RigidModel& model, const PhaseCase& pc, Pivot pivot, double accel,
+                                const double* y, double rim_speed_mps, double fric_t, double c, double s,
+                                Dynamics& d) {
+  const double rt = model.traction_arm;
+  const double F = d.traction;
+  // Power of the drive forces: the generalised force of the traction dotted
+  // with the velocities (theta' = 0 whenever both wheels touch).
+  const double* qd = y + 4;
+  d.drive_power = F * (qd[kX] + rt * qd[kTheta]);
+  if (pc.slipping) {
+    // The motor turns the rims at rim_speed: it does F (rim + r theta'); the
+    // rest of F's power, F (axle speed - rim), is lost in the slip.
+    d.drive_power = F * (rim_speed_mps + rt * qd[kTheta]);
+    d.slip_power = -F * (qd[kX] - rim_speed_mps);
+  }
+  if (model.simple_torque && pc.prescribed) d.drive_power += model.wheel_radius * model.total_mass * accel * qd[kTheta];
+  d.dissipation_power = model.damping * qd[kDelta] * qd[kDelta] +
+                        model.rail_friction * std::abs(d.rail_normal) * fric_t * qd[kDelta] + d.slip_power;
+
+  const double Lo = model.OtherOffset(pivot);
+  const double zdd_pivot = d.qdd(kZ);
+  const double zdd_other = d.qdd(kZ) + Lo * (c * d.qdd(kTheta) - s * qd[kTheta] * qd[kTheta]);
+  d.rear_vertical_accel = pc.pivot_is_rear ? zdd_pivot : zdd_other;
+  d.front_vertical_accel = pc.pivot_is_rear ? zdd_other : zdd_pivot;
+}
+
+}  // namespace
+
+Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
+                       const double* y, double rim_speed_mps) {
+  const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
+  const double c = mb.cos_theta, s = mb.sin_theta;
+  const PhaseCase pc = Classify(model, phase, pivot);
+  const Equations eq = BuildEquations(model, phase, pivot, pc, accel, y, c, s);
+
+  Vector4d h = mb.bias;
+  if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
+  const double fric_t = (model.rail_friction > 0.0 && !pc.slider_fixed)
+                            ? std::tanh(y[4 + kDelta] / model.friction_smoothing)
+                            : 0.0;
+  Dynamics d;
+  const Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
+  DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
+  PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
+  if (!d.ok || !d.qdd.allFinite()) d.ok = false;
+  return d;
+}
+
+}  // namespace stepsynth
