@@ -165,7 +165,10 @@ NloptCallResult RunNlopt(Evaluator& ev, StartContext& ctx, const NloptCall& call
   return out;
 }
 
-const char* NloptResultName(nlopt::result code) {
+const char* NloptResultName(int code) {
+  // Outside NLopt's codes the value is no nlopt_result at all: converting it
+  // would be undefined behaviour (clang's UBSan checks enum loads).
+  if (code < NLOPT_FORCED_STOP || code > NLOPT_MAXTIME_REACHED) return "unknown result";
   const char* name = nlopt_result_to_string(static_cast<nlopt_result>(code));
   return name ? name : "unknown result";
 }

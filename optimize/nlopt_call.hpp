@@ -51,6 +51,7 @@ NloptCallResult RunNlopt(Evaluator& evaluator, StartContext& ctx, const NloptCal
                          const std::vector<double>& x0);
 
 /// NLopt's name of a result code ("XTOL_REACHED"), "unknown result" if none.
-const char* NloptResultName(nlopt::result code);
+/// An int, so that a code NLopt does not define is representable.
+const char* NloptResultName(int code);
 
 }  // namespace stepsynth::optimize

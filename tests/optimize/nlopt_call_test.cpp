@@ -111,7 +111,7 @@ TEST(NloptCall, AThrowingProblemEndsAsAResultCode) {
 
 TEST(NloptCall, ResultNamesAreNloptsOwn) {
   EXPECT_STREQ(NloptResultName(nlopt::XTOL_REACHED), "XTOL_REACHED");
-  EXPECT_STREQ(NloptResultName(static_cast<nlopt::result>(12345)), "unknown result");
+  EXPECT_STREQ(NloptResultName(12345), "unknown result");
 }
 
 }  // namespace
