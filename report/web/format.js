@@ -1,7 +1,7 @@
 // stepsynth report: units and number formatting (shared by the other files).
-// Every scenario key of the result JSON's "scenario" echo (core/scenario_json.cpp)
-// has its SI unit here, the one the field table gives (core/scenario_schema.cpp,
-// DisplayUnit); tests/core/scenario_schema_test.cpp checks every entry against it. A display conversion (to mm, deg, g) is shown next to the SI value.
+// Every scenario key of the result JSON's "scenario" echo (core/scenario/scenario_json.cpp)
+// has its SI unit here, the one the field table gives (core/scenario/scenario_schema.cpp,
+// DisplayUnit); tests/core/scenario/scenario_schema_test.cpp checks every entry against it. A display conversion (to mm, deg, g) is shown next to the SI value.
 window.SS = window.SS || {};
 (function (SS) {
 "use strict";
