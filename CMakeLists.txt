@@ -145,7 +145,6 @@ add_library(stepsynth_problems
   problems/continuation.cpp
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
-  problems/corner_margin.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize stepsynth_robust)

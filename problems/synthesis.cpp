@@ -16,7 +16,6 @@
 #include "optimize/sobol.hpp"
 #include "optimize/stop.hpp"
 #include "optimize/thread_pool.hpp"
-#include "problems/corner_margin.hpp"
 #include "problems/gap_parametrisation.hpp"
 #include "problems/progress.hpp"
 #include "problems/questions.hpp"
@@ -61,11 +60,10 @@ optimize::Evaluation SynthesisProblem::Evaluate(const std::vector<double>& x_in)
     const Scenario sc = climb_.space().Apply(x);
     const Result r = Simulate(sc);  // validates sc (once per evaluation)
     optimize::Evaluation e = climb_.Assess(x, r);
-    // The corner plateau (problems/corner_margin.hpp): a climb over the corner
-    // has climb_margin 0 whatever the design; continue it below 0. A robust
-    // requirement then replaces the constraint by its quantile.
-    if (e.ok && e.constraints.size() > 1 && std::abs(r.margins.climb_margin_m) <= kCornerTouch_m)
-      e.constraints[1] = (CornerAwareClimbMargin(r, sc) - climb_.requirements().climb_margin_m) / 0.01;
+    // A climb over the corner has a negative climb margin that still moves
+    // with the design (StepGeometry::TouchMargin), so no plateau needs
+    // patching here. A robust requirement replaces the margin constraint by
+    // its quantile.
     climb_.ApplyRobust(sc, r, &e);
     if (e.ok && !e.constraints.empty()) e.constraints[0] = ClimbProgress(r, sc) - kClimbStages;
     if (e.ok) e.message += fmt::format(" (progress {:.3f})", ClimbProgress(r, sc));

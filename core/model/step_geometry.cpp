@@ -1,6 +1,8 @@
 #include "core/model/step_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace stepsynth {
 
@@ -39,6 +41,18 @@ double StepGeometry::ClearanceRate(double x, double z, double vx, double vz) con
     return d > 0.0 ? (-dx * vx + dz * vz) / d : vz;
   }
   return -vx + vz;
+}
+
+double StepGeometry::TouchMargin(double x, double z, double vx, double vz) const {
+  const double dx = riser_x_m - x;  // > 0: centre before the riser
+  const double dz = z - height_m;   // > 0: centre above the top
+  const double speed = std::hypot(vx, vz);
+  // Corner minus centre is (dx, -dz); its distance below the line of motion
+  // (unit direction v / |v|) is the cross product (dx, -dz) x v / |v|, taken
+  // positive when the corner lies to the right of a rightward motion.
+  double below_line = -std::numeric_limits<double>::infinity();
+  if (speed > 1e-9) below_line = (dx * vz + dz * vx) / speed;
+  return std::max(below_line, dz) - wheel_radius_m;
 }
 
 StepContactFrame StepGeometry::CornerFrame(double x, double z) const {

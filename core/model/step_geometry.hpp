@@ -39,6 +39,20 @@ struct StepGeometry {
   double Clearance(double x, double z) const;
   double ClearanceRate(double x, double z, double vx, double vz) const;
 
+  /// The clearance recorded when a wheel centred at (x, z), moving at
+  /// (vx, vz), touches the corner or the riser face: how far it missed
+  /// passing over the corner, as a signed distance (m, <= 0 at a touch).
+  ///   max(s, z - height) - radius,
+  /// where s is the distance of the corner below the centre's line of motion
+  /// (positive when the wheel heads over the corner, negative when it heads
+  /// down in front of it). A graze that passes over has s = radius, a wheel
+  /// about to land on the top has z - height = radius: both give 0, so the
+  /// margin is continuous with Clearance (>= 0) of a wheel that never touched
+  /// and with a landing on the top; lower and harder hits score lower, and
+  /// the corner and face landings meet continuously (docs/model.md, 9.6).
+  /// Without a usable velocity, the height term alone.
+  double TouchMargin(double x, double z, double vx, double vz) const;
+
   /// Frame of a wheel centred at (x, z) touching the corner point.
   StepContactFrame CornerFrame(double x, double z) const;
   /// Frame of a wheel centred at (x, z) against the riser face (normal -x).

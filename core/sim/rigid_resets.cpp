@@ -315,11 +315,12 @@ ResetResult RigidRun::MeetStep(double t, StateVector& y, int w) {
   const Surface s = k.z > step.height_m ? Surface::kCorner : Surface::kFace;
   if (LandOnStepReset(t, y, w, s)) return ResetResult::kHandledRestart;
   // Stopped by the face: the robot, standing or pivoting on its other wheel,
-  // cannot move on. The clearance there is the height deficit, which reaches
-  // 0 where corner landings begin: the margin is continuous across the border.
+  // cannot move on. Its clearance is the touch margin (StepGeometry::
+  // TouchMargin), the same function as for a landing on the corner or the
+  // face, so the margin is continuous across both borders.
   const Phase& ph = state_.mode.phase;
   LogEvent(t, EventKind::kBlocked, SideOf(w), ph, ph);
-  state_.tracker.Clearance(w, step.Clearance(k.x, k.z));
+  state_.tracker.Clearance(w, step.TouchMargin(k.x, k.z, k.vx, k.vz));
   Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
             fmt::format("{} wheel met the step's {} at x = {:.4f} m, {:.1f} mm below the corner", WheelName(w),
                         s == Surface::kCorner ? "corner" : "riser", k.x, 1e3 * (step.height_m - k.z)));

@@ -41,7 +41,7 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
                                    "touching contacts closed",
                                    WheelName(wheel), surface == Surface::kCorner ? "corner" : "face", before.Name()));
   }
-  state_.tracker.Clearance(wheel, model_.step.Clearance(k.x, k.z));
+  state_.tracker.Clearance(wheel, model_.step.TouchMargin(k.x, k.z, k.vx, k.vz));
   SelectConsistentMode(y, l.phase, -1, true);
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   y[kIdriveWork] += l.drive_work;

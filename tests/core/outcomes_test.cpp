@@ -205,7 +205,7 @@ TEST(Outcomes, TimeoutOnLevelGroundWithNothingHappening) {
 }
 
 TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheCornerLandingBorder) {
-  // Braking 0.19 s: the rear wheels clip the corner (clearance 0) and, with the
+  // Braking 0.19 s: the rear wheels clip the corner (clearance < 0) and, with the
   // speed servo, land on the top (see above); 0.21 s: they clear it. Every
   // braking time between climbs (measured), and the climb margin reaches zero
   // continuously: no step between neighbours much larger than the typical step.
@@ -218,7 +218,7 @@ TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheCornerLandingBorder) {
     margin.push_back(r.margins.climb_margin_m);
     outcome.push_back(r.outcome);
   }
-  EXPECT_LE(margin.front(), 1e-9);
+  EXPECT_LT(margin.front(), 0.0);
   EXPECT_GT(margin.back(), 0.0);
   for (int i = 0; i < n; ++i) EXPECT_EQ(outcome[i], Outcome::kClimbed) << "braking " << 0.19 + 0.02 * i / (n - 1);
   double largest = 0.0, total = 0.0;
@@ -226,10 +226,17 @@ TEST(Margins, ClimbMarginChangesSignWithoutAJumpAcrossTheCornerLandingBorder) {
     largest = std::max(largest, std::abs(margin[i] - margin[i - 1]));
     total += std::abs(margin[i] - margin[i - 1]);
   }
-  // (No relative criterion: on the touching side the margin is flat at 0, so
-  // the total variation is all on the clearing side.)
   EXPECT_GT(total, 0.0);
   EXPECT_LT(largest, 1e-3) << "more than 1 mm between braking times 1 ms apart";
+  // On the touching side the margin is the touch margin (docs/model.md,
+  // section 5): negative and still moving with the design, not a plateau at 0
+  // that a search could not climb off.
+  std::vector<double> touching;
+  for (double m : margin)
+    if (m < 0.0) touching.push_back(m);
+  ASSERT_GE(touching.size(), 3u);
+  for (std::size_t i = 1; i < touching.size(); ++i) EXPECT_NE(touching[i], touching[i - 1]);
+  EXPECT_LT(touching.front(), -1e-4);
 }
 
 }  // namespace

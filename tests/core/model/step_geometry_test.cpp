@@ -36,5 +36,49 @@ TEST(StepGeometry, RatesAreTheTimeDerivatives) {
   }
 }
 
+// A wheel touching the corner at angle psi from the vertical above it:
+// centre at (riser - r sin psi, height + r cos psi).
+double TouchAt(double psi, double vx, double vz) {
+  const double r = kStep.wheel_radius_m;
+  return kStep.TouchMargin(1.0 - r * std::sin(psi), 0.05 + r * std::cos(psi), vx, vz);
+}
+
+TEST(StepGeometry, TouchMarginIsZeroForAGrazeThatPassesOverTheCorner) {
+  // Moving along the tangent at the touch point (forward and up over the
+  // corner), the corner lies exactly one radius below the line of motion.
+  for (double psi : {0.2, 0.7, 1.2}) EXPECT_NEAR(TouchAt(psi, std::cos(psi), std::sin(psi)), 0.0, 1e-15) << psi;
+}
+
+TEST(StepGeometry, TouchMarginOfAHorizontalHitIsTheMissingHeight) {
+  // Horizontal motion: the centre must rise by r - (z - height) to pass.
+  for (double psi : {0.3, 0.9, 1.4}) {
+    const double r = kStep.wheel_radius_m;
+    EXPECT_NEAR(TouchAt(psi, 0.5, 0.0), r * std::cos(psi) - r, 1e-15) << psi;
+  }
+  // A head-on hit along the normal scores no better than a horizontal one
+  // (the missing height still counts), and one heading up along the
+  // tangent scores better than both.
+  EXPECT_LE(TouchAt(0.8, std::sin(0.8), -std::cos(0.8)), TouchAt(0.8, 1.0, 0.0));
+  EXPECT_LT(TouchAt(0.8, 1.0, 0.0), TouchAt(0.8, std::cos(0.8) + 1.0, std::sin(0.8)));
+}
+
+TEST(StepGeometry, TouchMarginMeetsATopLandingAndTheFaceContinuously) {
+  // Falling straight down onto the corner with the centre almost over it:
+  // nearly a landing on the top, whose clearance is 0.
+  EXPECT_NEAR(TouchAt(1e-9, 0.0, -1.0), 0.0, 1e-12);
+  // At the corner's height the corner and the face formulas are one function
+  // of the state: a face touch a hair below scores like a corner touch a hair above.
+  const double r = kStep.wheel_radius_m;
+  for (auto [vx, vz] : {std::pair{0.5, 0.0}, std::pair{0.4, -0.3}, std::pair{0.4, 0.2}}) {
+    EXPECT_NEAR(kStep.TouchMargin(1.0 - r, 0.05 - 1e-12, vx, vz), kStep.TouchMargin(1.0 - r, 0.05 + 1e-12, vx, vz),
+                1e-9);
+  }
+  // Lower on the face scores lower.
+  EXPECT_LT(kStep.TouchMargin(1.0 - r, 0.02, 0.5, 0.0), kStep.TouchMargin(1.0 - r, 0.04, 0.5, 0.0));
+  // Every touch is at most 0, and without a velocity the height term rules.
+  EXPECT_LE(TouchAt(0.5, -0.3, -0.4), 0.0);
+  EXPECT_NEAR(TouchAt(0.5, 0.0, 0.0), r * std::cos(0.5) - r, 1e-15);
+}
+
 }  // namespace
 }  // namespace stepsynth
