@@ -118,11 +118,17 @@ optimize::Evaluation ClimbProblem::Assess(const std::vector<double>& x, const Re
   return e;
 }
 
+Scenario ClimbProblem::SearchScenario(const std::vector<double>& x) const {
+  Scenario design = space_.Apply(x);
+  if (search_integrator_) design.simulation.integrator = *search_integrator_;
+  return design;
+}
+
 optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const {
   try {
     // Simulate() validates the scenario (throwing ScenarioError, caught
     // below): validation runs once per evaluation, not again here.
-    const Scenario design = space_.Apply(x);
+    const Scenario design = SearchScenario(x);
     const Result nominal = Simulate(design);
     optimize::Evaluation e = Assess(x, nominal);
     ApplyRobust(design, nominal, &e);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <memory>
+#include <optional>
 
 #include "core/sim/result.hpp"
 #include "optimize/problem.hpp"
@@ -67,6 +68,14 @@ class ClimbProblem final : public optimize::Problem {
   double ObjectiveAt(const std::vector<double>& x) const;
 
   const DesignSpace& space() const { return space_; }
+  /// The integrator of every search evaluation: the design's own
+  /// (simulation.integrator) when unset. Verify() always re-simulates with
+  /// CVODE, the reference, so a faster search integrator only changes the
+  /// cost of the search, never the verdict on an answer.
+  void SetSearchIntegrator(std::optional<IntegratorKind> kind) { search_integrator_ = kind; }
+  /// The scenario a search evaluation simulates: space().Apply(x), with the
+  /// search integrator.
+  Scenario SearchScenario(const std::vector<double>& x) const;
   Objective objective() const { return objective_; }
   const Requirements& requirements() const { return requirements_; }
 
@@ -86,6 +95,7 @@ class ClimbProblem final : public optimize::Problem {
   Requirements requirements_;
   std::shared_ptr<const robust::RobustSampleSet> robust_samples_;
   double robust_probability_ = 0.0;
+  std::optional<IntegratorKind> search_integrator_;
 };
 
 }  // namespace stepsynth::problems

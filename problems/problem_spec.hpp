@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,11 @@ struct ProblemSpec {
   optimize::Options solver;
   Strategy strategy = Strategy::kSynthesis;
   SynthesisOptions synthesis;
+  /// solver.search_integrator: "dopri5" (the default: about 4x cheaper per
+  /// run than CVODE, docs/performance.md), "cvode", or "scenario" (unset:
+  /// the base scenario's simulation.integrator). The answer is verified with
+  /// CVODE at tolerances 100x tighter whatever this says.
+  std::optional<IntegratorKind> search_integrator = IntegratorKind::kDopri5;
   std::vector<std::vector<double>> seeds;  ///< synthesis: extra start points (SI, the free variables), e.g. a continuation's last answer
 
   DesignSpace Space() const { return DesignSpace(base, parameters, RailRule{requirements.rail_length_m}); }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 
+#include "core/model/rest_criterion.hpp"
 #include "io/units.hpp"
 
 namespace stepsynth::problems {
@@ -103,6 +104,23 @@ double OverCornerReach(const Result& r, const Scenario& sc, double after, bool f
   return Clamp01(best);
 }
 
+/// How near a state on the top is to the rest thresholds of
+/// core/model/rest_criterion.hpp, in [0, 1]: the product over pitch, pitch
+/// rate, slider speed and slider swing of min(1, threshold / value). A run
+/// that stays on the top but never comes to rest (a lightly damped slider
+/// still swinging when the run ends) thus still has a slope toward rest.
+double RestCloseness(const Sample& s, const Scenario& sc) {
+  const SimulationOptions& o = sc.simulation;
+  auto ratio = [](double threshold, double value) {
+    value = std::abs(value);
+    return value <= threshold ? 1.0 : threshold / value;
+  };
+  const double swing = SliderSwing(sc.slider, s.theta_rad, s.delta_m, s.delta_dot_mps);
+  const double c = ratio(o.rest_pitch_rad, s.theta_rad) * ratio(o.rest_pitch_rate_radps, s.theta_dot_radps) *
+                   ratio(o.rest_slider_speed_mps, s.delta_dot_mps) * ratio(o.rest_slider_swing_m, swing);
+  return std::isfinite(c) ? c : 0.0;
+}
+
 /// The continuation inside the stage after `reached` (times[k]: when milestone k happened).
 double Fraction(const Result& r, const Scenario& sc, ClimbStage reached, const std::array<double, kClimbStages + 1>& t) {
   const double H = sc.step.height_m, L = sc.robot.wheelbase_m;
@@ -131,9 +149,11 @@ double Fraction(const Result& r, const Scenario& sc, ClimbStage reached, const s
       const double nose = r.margins.nose_margin_rad / std::max(sc.simulation.nose_limit_rad, 1e-3);
       return Clamp01(0.5 * Squash(r.margins.rear_clearance_m) + 0.5 * Clamp01(nose));
     }
-    case ClimbStage::kRearOnTop: {
+    case ClimbStage::kRearOnTop: {  // held on the top, and (still there at the end) how near to rest
       const double settle = std::max(sc.simulation.settle_time_s, 1e-3);
-      return Clamp01((r.end_time_s - t[7]) / settle);
+      const double held = Clamp01((r.end_time_s - t[7]) / settle);
+      const bool still_on_top = r.outcome == Outcome::kTimeout && !r.trajectory.empty();
+      return Clamp01(0.75 * held + (still_on_top ? 0.25 * RestCloseness(r.trajectory.back(), sc) : 0.0));
     }
     case ClimbStage::kAtRest: return 0.0;
   }

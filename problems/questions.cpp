@@ -24,6 +24,7 @@ namespace stepsynth::problems {
 
 bool Verify(const Scenario& scenario, const Requirements& req, Result* verification, std::string* why) {
   Scenario tight = scenario;
+  tight.simulation.integrator = IntegratorKind::kCvode;  // the reference, whatever the search used
   tight.simulation.rtol /= 100.0;
   tight.simulation.atol /= 100.0;
   *verification = Simulate(tight);
@@ -47,6 +48,7 @@ Answer SolveProblem(const ProblemSpec& spec) {
   Answer a;
   a.spec = spec;
   ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  problem.SetSearchIntegrator(spec.search_integrator);
   problem.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), spec.robust.success_probability);
   a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
                                                     : optimize::Solve(spec.solver, problem);

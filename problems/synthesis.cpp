@@ -57,7 +57,7 @@ optimize::Evaluation SynthesisProblem::Evaluate(const std::vector<double>& x_in)
   std::vector<double> x = x_in;
   try {
     x = ToDesign(x_in);
-    const Scenario sc = climb_.space().Apply(x);
+    const Scenario sc = climb_.SearchScenario(x);
     const Result r = Simulate(sc);  // validates sc (once per evaluation)
     optimize::Evaluation e = climb_.Assess(x, r);
     // A climb over the corner has a negative climb margin that still moves

@@ -87,6 +87,30 @@ TEST(ClimbProgress, IncreasesAcrossEveryStageBoundaryAndInsideEachStage) {
   EXPECT_GT(kClimbStages, previous);
 }
 
+TEST(ClimbProgress, ARunStillSwingingOnTheTopMovesTowardRestAsTheSwingDecays) {
+  // On the top for longer than the settle time when the run ends (timeout),
+  // the slider still swinging: the smaller the swing, the more progress, and
+  // never a climb's kClimbStages.
+  const Scenario sc = testing::Climber();
+  Result r = Crafted(sc, 7, true);
+  r.outcome = Outcome::kTimeout;
+  r.end_time_s = 6.0;
+  double previous = 0.0;
+  for (double amplitude : {0.05, 0.02, 0.01, 0.006}) {
+    Sample end = r.trajectory.back();
+    end.t_s = 6.0;
+    end.delta_m = amplitude;  // at a turning point: the swing is the displacement from rest
+    end.delta_dot_mps = 0.0;
+    r.trajectory.push_back(end);
+    const ClimbProgressParts p = MeasureClimbProgress(r, sc);
+    r.trajectory.pop_back();
+    EXPECT_EQ(p.stage, ClimbStage::kRearOnTop);
+    EXPECT_GT(p.value, previous) << amplitude;
+    EXPECT_LT(p.value, kClimbStages);
+    previous = p.value;
+  }
+}
+
 TEST(ClimbProgress, MilestonesCountOnlyInOrder) {
   const Scenario sc = testing::Climber();
   Result r = Crafted(sc, 3, false);

@@ -81,6 +81,29 @@ TEST(Verify, ReSimulatesAtTighterTolerances) {
   EXPECT_NE(why.find("outcome"), std::string::npos);
 }
 
+TEST(Verify, UsesCvodeWhateverIntegratorTheSearchUsed) {
+  Scenario dopri = testing::Climber();
+  dopri.simulation.integrator = IntegratorKind::kDopri5;
+  Result verification;
+  std::string why;
+  ASSERT_TRUE(Verify(dopri, ClimberLimits(), &verification, &why)) << why;
+  Result reference;
+  ASSERT_TRUE(Verify(testing::Climber(), ClimberLimits(), &reference, &why)) << why;
+  EXPECT_EQ(verification.solver.rhs_evals, reference.solver.rhs_evals);  // the same CVODE run
+  EXPECT_EQ(verification.end_time_s, reference.end_time_s);
+}
+
+TEST(ClimbProblem, SearchRunsUseTheSearchIntegrator) {
+  const ProblemSpec spec = HeightGapSlice();
+  ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  const std::vector<double> x = {0.2475, 0.3825};
+  EXPECT_EQ(problem.SearchScenario(x).simulation.integrator, spec.base.simulation.integrator);
+  problem.SetSearchIntegrator(IntegratorKind::kDopri5);
+  EXPECT_EQ(problem.SearchScenario(x).simulation.integrator, IntegratorKind::kDopri5);
+  // DOPRI5 gives CVODE's verdict on the climbing design, so the search sees it feasible.
+  EXPECT_TRUE(Feasible(problem.Evaluate(x)));
+}
+
 class BackendsOnASliceOfTheRealProblem : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -203,12 +226,27 @@ TEST(ProblemFiles, BadContentNamesTheKey) {
   expect_error("[requirements]\nclimb_margin = \"-1 mm\"\n[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n", "requirements.climb_margin");
   expect_error("[solver]\nmax_evaluations = -5\n[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n", "max_evaluations");
   expect_error("[varaibles]\n", "varaibles");
+  expect_error("[solver]\nsearch_integrator = \"rk4\"\n[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n",
+               "solver.search_integrator");
+}
+
+TEST(ProblemFiles, TheSearchIntegratorIsDopri5UnlessTheFileSaysOtherwise) {
+  const std::string dir = ::testing::TempDir();
+  const std::string base = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
+  auto load = [&](const std::string& solver) {
+    const std::string path = dir + "/search_integrator.toml";
+    WriteText(path, "base = \"" + base + "\"\n[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n" + solver);
+    return LoadProblemToml(path, Question::kShortestSlider).search_integrator;
+  };
+  EXPECT_EQ(load(""), std::optional(IntegratorKind::kDopri5));
+  EXPECT_EQ(load("[solver]\nsearch_integrator = \"cvode\"\n"), std::optional(IntegratorKind::kCvode));
+  EXPECT_EQ(load("[solver]\nsearch_integrator = \"scenario\"\n"), std::nullopt);
 }
 
 TEST(ProblemFiles, EveryBundledProblemLoads) {
   for (const char* name : {"shortest_slider.toml", "shortest_slider_0.5g.toml", "shortest_slider_tall_step.toml"})
     EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/" + name, Question::kShortestSlider)) << name;
-  for (const char* name : {"min_accel.toml", "min_accel_thesis_final.toml"})
+  for (const char* name : {"min_accel.toml", "min_accel_thesis_final.toml", "min_accel_from_scratch.toml"})
     EXPECT_NO_THROW(LoadProblemToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/" + name, Question::kMinAccel)) << name;
 }
 
