@@ -1,6 +1,8 @@
 #include "problems/continuation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -18,6 +20,7 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
   };
   constexpr double kLeastTime = 1e-3;  // s, the smallest solver.max_time
   Answer first = SolveProblem(spec);
+  long evaluations = first.summary.evaluations;  // of the whole run: target, rungs, target again
   const double H = spec.base.step.height_m, r = spec.base.robot.wheel_radius_m;
   if (first.summary.feasible || spec.strategy != Strategy::kSynthesis || optimize::StopRequested() || !(H > r) ||
       o.rungs < 1)
@@ -38,6 +41,7 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
     if (spec.solver.progress)
       std::cerr << fmt::format("[continuation] rung {}/{}: step height {:.3f} in\n", k + 1, o.rungs, rung.base.step.height_m / 0.0254);
     const Answer a = SolveProblem(rung);
+    evaluations += a.summary.evaluations;
     ladder += fmt::format("{}{:.3f} in {}", ladder.empty() ? "" : ", ", rung.base.step.height_m / 0.0254,
                           a.summary.feasible ? "climbs" : "infeasible");
     if (a.summary.feasible) seeds.insert(seeds.begin(), a.summary.x);
@@ -54,7 +58,14 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
   target.solver.max_time_s = time_left();
   target.seeds = seeds;
   Answer a = SolveProblem(target);
-  a.verdict += "; by continuation from " + ladder;
+  evaluations += a.summary.evaluations;
+  // The summary counts the whole run, so that its budget figures are honest;
+  // the evaluation numbers inside its message are the last solve's.
+  a.summary.evaluations = static_cast<int>(std::min<long>(evaluations, std::numeric_limits<int>::max()));
+  a.summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  a.summary.message += "; evaluation numbers above count from the last, seeded solve of the continuation";
+  a.verdict += fmt::format("; by continuation from {} ({} evaluations in {:.1f} s in all)", ladder,
+                           a.summary.evaluations, a.summary.wall_time_s);
   return a;
 }
 

@@ -169,7 +169,7 @@ std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double
   for (const auto& v : ev.variables()) x0.push_back(v.initial);
   starts.push_back(x0);
   const int sobol = std::min(AutoSobolPoints(run.tuning, n), std::max(4, budget / 3));
-  run.trace.sobol_points = sobol;
+  run.trace.sobol_points += sobol;
   const std::vector<PointPtr> sample = ev.EvaluateMany(DesignOfExperiments(ev.variables(), sobol, run.options.seed, starts), ctx);
   NoteFeasible(ev, run.trace, run.options);
   std::vector<PointPtr> ranked = sample;
@@ -191,7 +191,7 @@ std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double
   de.seed = run.options.seed;
   de.on_generation = [&run] { NoteFeasible(run.ev, run.trace, run.options); };
   const optimize::DeResult r = optimize::RunDifferentialEvolution(ev, ctx, ranked, de);
-  run.trace.generations = r.generations;
+  run.trace.generations += r.generations;
   run.stop = r.stop == optimize::StopReason::kMaxEvaluations ? optimize::StopReason::kNone : r.stop;
   NoteFeasible(ev, run.trace, run.options);
   const PointPtr best = r.population.front();
@@ -239,10 +239,12 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
   std::sort(candidates.begin(), candidates.end(), ByMerit);
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   *verified = false;
+  int tried = 0;  // this round's
   for (const PointPtr& c : candidates) {
-    if (!c || !c->feasible || run.trace.verifications >= run.tuning.verify_candidates || optimize::StopRequested()) break;
+    if (!c || !c->feasible || tried >= run.tuning.verify_candidates || optimize::StopRequested()) break;
     Result verification;
     std::string why;
+    ++tried;
     ++run.trace.verifications;
     if (Verify(problem.space().Apply(run.problem.ToDesign(c->x)), problem.requirements(), &verification, &why)) {
       *verified = true;
@@ -251,6 +253,66 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
     Phase(run.trace, run.options, fmt::format("candidate objective {:.6g} does not verify: {}", c->evaluation.objective, why));
   }
   return candidates.empty() ? nullptr : candidates.front();
+}
+
+/// The synthesis problem with one more constraint, objective <= bound, for
+/// the later rounds (SynthesisOptions::max_rounds): designs as good as the
+/// best verified one so far become infeasible by a margin, so a new search
+/// has to find a better basin instead of collapsing onto the known one.
+class ObjectiveBoundProblem final : public optimize::Problem {
+ public:
+  ObjectiveBoundProblem(const SynthesisProblem& inner, double bound) : inner_(inner), bound_(bound) {}
+  std::vector<optimize::Variable> Variables() const override { return inner_.Variables(); }
+  std::vector<std::string> ConstraintNames() const override {
+    std::vector<std::string> names = inner_.ConstraintNames();
+    names.push_back("objective_bound");
+    return names;
+  }
+  optimize::Evaluation Evaluate(const std::vector<double>& x) const override {
+    optimize::Evaluation e = inner_.Evaluate(x);
+    // 10 % above the bound scores -1, as 1 cm of climb margin does.
+    e.constraints.push_back((bound_ - e.objective) / (0.1 * std::abs(bound_)));
+    return e;
+  }
+
+ private:
+  const SynthesisProblem& inner_;
+  double bound_;
+};
+
+/// One round: phases 1 to 4 on `p` (the synthesis problem, or it with an
+/// objective bound) within `o`'s budget.
+struct Round {
+  PointPtr chosen;
+  bool verified = false;
+  bool bounded = false;  ///< chosen's constraints end with the objective bound
+  optimize::StopReason stop = optimize::StopReason::kNone;
+  int evaluations = 0;
+  int evaluation_offset = 0;  ///< evaluations of the rounds before: chosen's index + this is the run's
+  std::vector<optimize::HistoryEntry> history;
+};
+
+Round RunRound(const optimize::Problem& p, const SynthesisProblem& synthesis, const ClimbProblem& problem,
+               const optimize::Options& o, const SynthesisOptions& tuning, const std::vector<std::vector<double>>& seeds,
+               SynthesisTrace& trace, optimize::ThreadPool* pool, int evaluation_offset) {
+  optimize::Evaluator ev(p, o, pool);
+  Run run{synthesis, ev, o, tuning, trace};
+  const int global_budget = std::max(8, static_cast<int>(tuning.global_fraction * o.max_evaluations));
+  const int first_before = trace.first_feasible_evaluation;
+  std::vector<PointPtr> candidates = GlobalPhase(run, seeds, global_budget);
+  if (run.stop == optimize::StopReason::kNone) {
+    const std::vector<PointPtr> polished = PolishPhase(run, candidates, o.max_evaluations - ev.evaluations());
+    candidates.insert(candidates.end(), polished.begin(), polished.end());
+  }
+  Round r;
+  r.chosen = ChooseVerified(run, problem, candidates, &r.verified);
+  r.stop = run.stop;
+  r.evaluations = ev.evaluations();
+  r.evaluation_offset = evaluation_offset;
+  r.history = ev.history();
+  for (auto& h : r.history) h.evaluation += evaluation_offset;
+  if (first_before == 0 && trace.first_feasible_evaluation > 0) trace.first_feasible_evaluation += evaluation_offset;
+  return r;
 }
 
 }  // namespace
@@ -285,22 +347,45 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   SynthesisTrace trace;
   const int threads = options.threads == 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
   optimize::ThreadPool pool(threads - 1);
-  optimize::Evaluator ev(synthesis, options, &pool);
-  Run run{synthesis, ev, options, tuning, trace};
-  const int global_budget = std::max(8, static_cast<int>(tuning.global_fraction * options.max_evaluations));
-  std::vector<PointPtr> candidates = GlobalPhase(run, seeds, global_budget);
-  if (run.stop == optimize::StopReason::kNone) {
-    const std::vector<PointPtr> polished = PolishPhase(run, candidates, options.max_evaluations - ev.evaluations());
-    candidates.insert(candidates.end(), polished.begin(), polished.end());
+  Round best = RunRound(synthesis, synthesis, problem, options, tuning, seeds, trace, &pool, 0);
+  int evaluations = best.evaluations;
+  std::vector<optimize::HistoryEntry> history = best.history;
+  optimize::StopReason stop = best.stop;
+  // Later rounds: while a verified design exists and budget is left, search
+  // again for one at least ratchet_step better (ObjectiveBoundProblem), from
+  // a fresh Sobol sample (the next seed) and the best design so far.
+  for (int k = 1; k < tuning.max_rounds && best.verified && stop == optimize::StopReason::kNone; ++k) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    optimize::Options o = options;
+    o.max_evaluations = options.max_evaluations - evaluations;
+    o.max_time_s = options.max_time_s - elapsed;
+    o.seed = options.seed + static_cast<unsigned>(k);
+    const double objective = best.chosen->evaluation.objective;
+    if (o.max_evaluations < 100 || o.max_time_s < 1.0 || !(std::abs(objective) > 0.0) || optimize::StopRequested()) break;
+    const double bound = objective - tuning.ratchet_step * std::abs(objective);
+    Phase(trace, options, fmt::format("round {}: searching for a design with objective <= {:.6g} ({} evaluations, "
+                                      "{:.1f} s left)", k + 1, bound, o.max_evaluations, o.max_time_s));
+    const ObjectiveBoundProblem bounded(synthesis, bound);
+    Round r = RunRound(bounded, synthesis, problem, o, tuning, {best.chosen->x}, trace, &pool, evaluations);
+    ++trace.rounds;
+    evaluations += r.evaluations;
+    history.insert(history.end(), r.history.begin(), r.history.end());
+    stop = r.stop;
+    if (!(r.verified && r.chosen->feasible && r.chosen->evaluation.objective < objective)) {
+      Phase(trace, options, fmt::format("round {}: no better verified design; the answer stays at {:.6g}", k + 1, objective));
+      break;
+    }
+    r.bounded = true;
+    best = r;
   }
-  bool verified = false;
-  const PointPtr chosen = ChooseVerified(run, problem, candidates, &verified);
+  const PointPtr chosen = best.chosen;
+  const bool verified = best.verified;
 
-  s.history = ev.history();
-  s.evaluations = ev.evaluations();
+  s.history = history;
+  s.evaluations = evaluations;
   s.starts_completed = 1;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (chosen) trace.answer_evaluation = chosen->evaluation_index;
+  if (chosen) trace.answer_evaluation = chosen->evaluation_index + best.evaluation_offset;
   if (trace_out) *trace_out = trace;
   if (!chosen || !chosen->ok) {
     for (const auto& v : s.variables) s.x.push_back(v.initial);
@@ -312,14 +397,17 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   s.x = synthesis.ToDesign(chosen->x);
   s.objective = chosen->evaluation.objective;
   s.constraints = chosen->evaluation.constraints;
+  if (best.bounded) s.constraints.pop_back();  // the round's objective bound: not a constraint of the problem
   s.feasible = chosen->feasible;
-  if (chosen->worst_index >= 0) s.worst_constraint_name = s.constraint_names[static_cast<std::size_t>(chosen->worst_index)];
+  if (chosen->worst_index >= 0 && chosen->worst_index < static_cast<int>(s.constraint_names.size()))
+    s.worst_constraint_name = s.constraint_names[static_cast<std::size_t>(chosen->worst_index)];
   const std::string first = trace.first_feasible_evaluation > 0
                                 ? fmt::format("first feasible design at evaluation {} ({:.1f} s)",
                                               trace.first_feasible_evaluation, trace.first_feasible_time_s)
                                 : "no feasible design";
-  const std::string counts = fmt::format("{}; {} Sobol points, {} generations, {} polishes, {} verifications", first,
-                                         trace.sobol_points, trace.generations, trace.polishes, trace.verifications);
+  const std::string counts = fmt::format("{}; {} round(s), {} Sobol points, {} generations, {} polishes, {} verifications",
+                                         first, 1 + trace.rounds, trace.sobol_points, trace.generations, trace.polishes,
+                                         trace.verifications);
   const std::string answer_at = fmt::format("; the answer is evaluation {}", trace.answer_evaluation);
   if (optimize::StopRequested()) {
     s.status = optimize::Status::kInterrupted;
@@ -329,16 +417,18 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
     s.status = optimize::Status::kInfeasible;
     s.message = fmt::format("no evaluated design met every requirement; the best violates '{}' by {:.6g}",
                             s.worst_constraint_name, -chosen->worst_constraint);
-  } else if (run.stop == optimize::StopReason::kMaxTime) {
+  } else if (stop == optimize::StopReason::kMaxTime) {
     s.status = optimize::Status::kMaxTime;
     s.message = fmt::format("wall-time budget of {:g} s used up; best {} design returned", options.max_time_s,
                             verified ? "verified" : "feasible");
   } else {
-    s.status = ev.evaluations() >= options.max_evaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
+    s.status = evaluations >= options.max_evaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
     s.message = fmt::format("{} design returned", verified ? "best verified" : "best feasible (none verified)");
   }
   s.message += "; " + counts + answer_at;
-  ev.PrintProgress("done");
+  if (options.progress)
+    std::fputs(fmt::format("[optimize] {:5d} evaluations {:8.2f} s  done objective {:.10g} ({})\n", s.evaluations,
+                           s.wall_time_s, s.objective, s.feasible ? "feasible" : "infeasible").c_str(), stderr);
   return s;
 }
 

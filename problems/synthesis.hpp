@@ -58,7 +58,14 @@ struct SynthesisOptions {
   int population = 0;            ///< 0: 5 per free variable, in [20, 60]
   int polish_starts = 4;         ///< distinct points polished (best first)
   double polish_step = 0.02;     ///< COBYLA's initial step, share of each range
-  int verify_candidates = 8;     ///< feasible designs tried, best first, until one verifies
+  int verify_candidates = 8;     ///< feasible designs tried per round, best first, until one verifies
+  /// Rounds of the whole strategy: after the first verified design, each
+  /// later round searches again (fresh Sobol sample, the next seed, the best
+  /// design as a seed) under the extra constraint objective <= best - step
+  /// x |best|, with what is left of the budget; the first round that finds
+  /// no better verified design ends the run. 1: a single round.
+  int max_rounds = 8;
+  double ratchet_step = 0.03;    ///< the share by which each later round must improve the objective
   /// solver.landing: search the front wheel's landing distance past the riser
   /// in [first, second] m instead of step.gap (off when first >= second).
   std::pair<double, double> landing_m{0.0, 0.0};
@@ -71,6 +78,7 @@ struct SynthesisTrace {
   double first_feasible_time_s = 0.0;
   int answer_evaluation = 0;           ///< the evaluation (1-based) that found the answer
   int sobol_points = 0, generations = 0, polishes = 0, verifications = 0;
+  int rounds = 0;                      ///< later rounds run (SynthesisOptions::max_rounds)
   std::string phases;                  ///< one line per phase
 };
 
