@@ -301,7 +301,10 @@ Round RunRound(const optimize::Problem& p, const SynthesisProblem& synthesis, co
   const int first_before = trace.first_feasible_evaluation;
   std::vector<PointPtr> candidates = GlobalPhase(run, seeds, global_budget);
   if (run.stop == optimize::StopReason::kNone) {
-    const std::vector<PointPtr> polished = PolishPhase(run, candidates, o.max_evaluations - ev.evaluations());
+    // The polish's share of the round (what a stalled evolution leaves is the later rounds').
+    const int polish_budget = std::min(o.max_evaluations - ev.evaluations(),
+                                       std::max(8, o.max_evaluations - global_budget));
+    const std::vector<PointPtr> polished = PolishPhase(run, candidates, polish_budget);
     candidates.insert(candidates.end(), polished.begin(), polished.end());
   }
   Round r;

@@ -69,6 +69,32 @@ TEST_F(SynthesisOnASlice, FindsAFeasibleDesignWithinOnePercentOfTheGridOptimumFo
   }
 }
 
+TEST_F(SynthesisOnASlice, LaterRoundsOnlyEverImproveTheVerifiedAnswer) {
+  ProblemSpec spec = Slice();
+  spec.solver.seed = 2;
+  spec.solver.max_evaluations = 800;
+  spec.synthesis.sobol_points = 32;
+  spec.synthesis.de.stall_generations = 3;  // a short first round, so that budget is left for more
+  const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  spec.synthesis.max_rounds = 1;
+  SynthesisTrace single_trace;
+  const optimize::Summary single = Synthesise(problem, spec.solver, spec.synthesis, {}, &single_trace);
+  spec.synthesis.max_rounds = 8;
+  SynthesisTrace rounds_trace;
+  const optimize::Summary rounds = Synthesise(problem, spec.solver, spec.synthesis, {}, &rounds_trace);
+  ASSERT_TRUE(single.feasible && rounds.feasible) << single.FullReport() << rounds.FullReport();
+  EXPECT_EQ(single_trace.rounds, 0);
+  EXPECT_GE(rounds_trace.rounds, 1) << rounds_trace.phases;
+  EXPECT_LE(rounds.objective, single.objective);
+  EXPECT_LE(rounds.evaluations, spec.solver.max_evaluations + 8 * spec.synthesis.verify_candidates);
+  // The answer is reported in the problem's own constraints (the rounds'
+  // objective bound is not one of them), and it verifies.
+  EXPECT_EQ(rounds.constraints.size(), problem.ConstraintNames().size());
+  Result verification;
+  std::string why;
+  EXPECT_TRUE(Verify(problem.space().Apply(rounds.x), spec.requirements, &verification, &why)) << why;
+}
+
 TEST_F(SynthesisOnASlice, SameSeedSameAnswerWithOneAndTwoThreads) {
   ProblemSpec spec = Slice();
   spec.solver.seed = 4;
