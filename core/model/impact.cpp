@@ -1,15 +1,26 @@
 #include "core/model/impact.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace stepsynth {
 namespace {
 
 using Eigen::Matrix4d;
 using Eigen::Vector4d;
-using Matrix = Eigen::MatrixXd;
-using Vector = Eigen::VectorXd;
+// The unknowns of one case: a normal impulse per closed contact and a
+// tangential one per sticking contact, at most two per contact. The rigid
+// model has at most three contacts (two wheels and the slider's end stop);
+// fixed-capacity types keep the enumeration free of heap allocation.
+constexpr int kMaxUnknowns = 6;
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
+using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
+using ColumnMatrix = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxUnknowns>;  // 4 x m
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, 4, 0, kMaxUnknowns, 4>;     // m x 4
 
 /// Absolute tolerances from the problem's own scales, so that the checks do
 /// not depend on units or on the size of the robot.
@@ -49,42 +60,36 @@ double SlipSign(ContactMode m) {
 /// tangential impulse per sticking contact, each with its generalised
 /// direction (column of W) and the velocity row it makes zero (row of C).
 struct CaseSystem {
-  Matrix W;        // 4 x m
-  Matrix C;        // m x 4
+  ColumnMatrix W;  // 4 x m
+  RowMatrix C;     // m x 4
   Vector target;   // m
-  std::vector<int> contact_of;    // unknown -> contact index
-  std::vector<bool> is_tangent;   // unknown is a stick contact's tangential impulse
+  std::array<int, kMaxUnknowns> contact_of{};    // unknown -> contact index
+  std::array<bool, kMaxUnknowns> is_tangent{};   // unknown is a stick contact's tangential impulse
 };
 
 CaseSystem BuildCase(const std::vector<ImpactContact>& contacts, const std::vector<ContactMode>& modes) {
-  std::vector<Vector4d> cols, rows;
+  int n = 0;
+  for (size_t k = 0; k < contacts.size(); ++k)
+    n += modes[k] == ContactMode::kOpen ? 0 : (modes[k] == ContactMode::kStick ? 2 : 1);
   CaseSystem cs;
-  std::vector<double> target;
+  cs.W.resize(4, n);
+  cs.C.resize(n, 4);
+  cs.target.resize(n);
+  int i = 0;
+  auto add = [&](int k, bool tangent, const Vector4d& col, const Vector4d& row, double target) {
+    cs.W.col(i) = col;
+    cs.C.row(i) = row.transpose();
+    cs.target(i) = target;
+    cs.contact_of[i] = k;
+    cs.is_tangent[i] = tangent;
+    ++i;
+  };
   for (size_t k = 0; k < contacts.size(); ++k) {
     const ImpactContact& c = contacts[k];
     const ContactMode m = modes[k];
     if (m == ContactMode::kOpen) continue;
-    cols.push_back(c.normal - SlipSign(m) * c.mu * c.tangent_impulse);
-    rows.push_back(c.normal);
-    target.push_back(0.0);
-    cs.contact_of.push_back(static_cast<int>(k));
-    cs.is_tangent.push_back(false);
-    if (m == ContactMode::kStick) {
-      cols.push_back(c.tangent_impulse);
-      rows.push_back(c.tangent_velocity);
-      target.push_back(c.rim_speed_mps);
-      cs.contact_of.push_back(static_cast<int>(k));
-      cs.is_tangent.push_back(true);
-    }
-  }
-  const int n = static_cast<int>(cols.size());
-  cs.W.resize(4, n);
-  cs.C.resize(n, 4);
-  cs.target.resize(n);
-  for (int i = 0; i < n; ++i) {
-    cs.W.col(i) = cols[i];
-    cs.C.row(i) = rows[i].transpose();
-    cs.target(i) = target[i];
+    add(static_cast<int>(k), false, c.normal - SlipSign(m) * c.mu * c.tangent_impulse, c.normal, 0.0);
+    if (m == ContactMode::kStick) add(static_cast<int>(k), true, c.tangent_impulse, c.tangent_velocity, c.rim_speed_mps);
   }
   return cs;
 }
@@ -216,10 +221,15 @@ FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4
   const Matrix4d Minv = llt.solve(Matrix4d::Identity());
   const double t_before = 0.5 * qd_before.dot(mass * qd_before);
 
-  int total = 1;
-  for (const ImpactContact& c : contacts) total *= ModeCount(c);
+  int total = 1, max_unknowns = 0;
+  for (const ImpactContact& c : contacts) total *= ModeCount(c), max_unknowns += c.frictional ? 2 : 1;
+  if (max_unknowns > kMaxUnknowns) {
+    throw std::invalid_argument(fmt::format("SolveFrictionalImpact: {} contacts need up to {} impulses, more than "
+                                            "the {} it supports (two wheels and the slider's end stop)",
+                                            contacts.size(), max_unknowns, kMaxUnknowns));
+  }
   std::vector<ContactMode> modes(contacts.size());
-  Candidate best;
+  Candidate best, cand;  // reused across the cases: no allocation per case
   bool have_best = false;
   int consistent_cases = 0;
   for (int code = 0; code < total; ++code) {
@@ -235,8 +245,9 @@ FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4
       const Vector e = cs.target - cs.C * qd_before;
       if (!SolveCase(contacts, modes, cs, G, e, tol, lambda)) continue;
     }
-    Candidate cand;
+    cand.closed = cand.sticking = 0;
     FrictionalImpactResult& r = cand.r;
+    r.drive_work_j = r.loss_j = 0.0;
     r.qd_after = qd_before + (cs.W.cols() > 0 ? Vector4d(Minv * cs.W * lambda) : Vector4d::Zero());
     SplitImpulses(contacts, modes, cs, lambda, r.contacts);
     const Vector4d mean = 0.5 * (qd_before + r.qd_after);

@@ -439,5 +439,20 @@ TEST(FrictionalImpact, ClimbingExampleFrontLandingOnTheTop) {
   EXPECT_GE(r.loss_j, 0.0);
 }
 
+TEST(FrictionalImpact, RefusesMoreContactsThanItsFixedCapacity) {
+  // Three frictional contacts (6 impulses) are the most the allocation-free
+  // solver holds; a fourth is a clear error, not an overrun.
+  ImpactContact wheel;
+  wheel.name = "wheel";
+  wheel.normal = Eigen::Vector4d(0.0, 1.0, 0.0, 0.0);
+  wheel.frictional = true;
+  wheel.tangent_velocity = wheel.tangent_impulse = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
+  wheel.mu = 0.5;
+  const Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  const Eigen::Vector4d qd(0.1, -0.2, 0.0, 0.0);
+  EXPECT_NO_THROW(SolveFrictionalImpact(M, qd, std::vector<ImpactContact>(3, wheel)));
+  EXPECT_THROW(SolveFrictionalImpact(M, qd, std::vector<ImpactContact>(4, wheel)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace stepsynth
