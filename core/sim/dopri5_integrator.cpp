@@ -153,20 +153,23 @@ void Dopri5Integrator::Interpolate(double t, double* y) const {
 }
 
 bool Dopri5Integrator::Counted(int i, double a, double b) const {
-  if (a == 0.0) return false;  // sitting at its zero: fired already (or starts there)
-  const bool up = a < 0.0 && b >= 0.0;
-  const bool down = a > 0.0 && b <= 0.0;
-  return (up && directions_[i] >= 0) || (down && directions_[i] <= 0);
+  // a == 0 (sitting at its zero: fired already, or starts there) counts
+  // neither way. One test of a's sign picks the only direction that can
+  // count: this runs for every guard at every step and rarely finds a crossing.
+  if (a < 0.0) return b >= 0.0 && directions_[i] >= 0;
+  if (a > 0.0) return b <= 0.0 && directions_[i] <= 0;
+  return false;
+}
+
+bool Dopri5Integrator::AnyCounted(const std::vector<double>& lo, const std::vector<double>& hi) const {
+  for (int i = 0; i < guards_; ++i)
+    if (Counted(i, lo[i], hi[i])) return true;
+  return false;
 }
 
 bool Dopri5Integrator::LocateRoot(double* t_root) {
   std::fill(fired_.begin(), fired_.end(), 0);
-  auto any_counted = [&](const std::vector<double>& lo, const std::vector<double>& hi) {
-    for (int i = 0; i < guards_; ++i)
-      if (Counted(i, lo[i], hi[i])) return true;
-    return false;
-  };
-  if (!any_counted(g_old_, g_new_)) return false;
+  if (!AnyCounted(g_old_, g_new_)) return false;
   // Illinois on the dense output, bracketing the earliest counted root of all
   // guards at once (CVODE's cvRootfind): the secant point of the guard whose
   // root looks earliest, the weight of an endpoint kept twice halved.
@@ -200,7 +203,7 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
     Interpolate(t_mid, y_root_.data());
     EvaluateGuards(t_mid, y_root_.data(), g_mid_);
     side_prev = side;
-    if (any_counted(g_lo_, g_mid_)) {
+    if (AnyCounted(g_lo_, g_mid_)) {
       t_hi = t_mid, g_hi.swap(g_mid_), side = 1;
     } else {
       t_lo = t_mid, g_lo_.swap(g_mid_), side = 2;

@@ -47,6 +47,8 @@ class Dopri5Integrator final : public Integrator {
   int EvaluateGuards(double t, const double* y, std::vector<double>& g);
   /// True if guard i changes sign from a to b in a direction it counts.
   bool Counted(int i, double a, double b) const;
+  /// True if any guard changes sign from lo to hi in a direction it counts.
+  bool AnyCounted(const std::vector<double>& lo, const std::vector<double>& hi) const;
   /// The earliest counted root in (t_old_, t_new_]: writes its time to *t_root
   /// and its state into y_root_, fills fired_; false if there is none.
   bool LocateRoot(double* t_root);
