@@ -55,6 +55,10 @@ void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections&
   t_ = t_old_ = t;
   h_old_ = 0.0;
   std::copy(y, y + n_, y_.begin());
+  // Until the first step: the dense output is the restart state.
+  for (int j = 0; j < 5; ++j) std::fill(dense_[j].begin(), dense_[j].end(), 0.0);
+  std::copy(y, y + n_, dense_[0].begin());
+  dense_ready_ = true;
   directions_ = directions;
   t_stop_ = t_stop;
   std::fill(fired_.begin(), fired_.end(), 0);
@@ -131,12 +135,14 @@ double Dopri5Integrator::TrialStep(double h, int* rhs_flag) {
   return std::sqrt(err / n_);
 }
 
-void Dopri5Integrator::BuildDenseOutput(double h) {
-  const auto &k1 = k_[0], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5], &k7 = k_[6];
+void Dopri5Integrator::BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,
+                                        const std::vector<double>& k1, const std::vector<double>& k7) const {
+  const double h = h_old_;
+  const auto &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5];
   for (int i = 0; i < n_; ++i) {
-    const double ydiff = y_trial_[i] - y_[i];
+    const double ydiff = y1[i] - y0[i];
     const double bspl = h * k1[i] - ydiff;
-    dense_[0][i] = y_[i];
+    dense_[0][i] = y0[i];
     dense_[1][i] = ydiff;
     dense_[2][i] = bspl;
     dense_[3][i] = ydiff - h * k7[i] - bspl;
@@ -145,6 +151,12 @@ void Dopri5Integrator::BuildDenseOutput(double h) {
 }
 
 void Dopri5Integrator::Interpolate(double t, double* y) const {
+  if (!dense_ready_) {
+    // The last step was accepted without a root: its start is in y_trial_ and
+    // its first stage in k_[6] since the FSAL swap (Step).
+    BuildDenseOutput(y_trial_, y_, k_[6], k_[0]);
+    dense_ready_ = true;
+  }
   const double s = h_old_ > 0.0 ? (t - t_old_) / h_old_ : 1.0;
   const double s1 = 1.0 - s;
   for (int i = 0; i < n_; ++i)
@@ -170,6 +182,8 @@ bool Dopri5Integrator::AnyCounted(const std::vector<double>& lo, const std::vect
 bool Dopri5Integrator::LocateRoot(double* t_root) {
   std::fill(fired_.begin(), fired_.end(), 0);
   if (!AnyCounted(g_old_, g_new_)) return false;
+  BuildDenseOutput(y_, y_trial_, k_[0], k_[6]);  // the step as TrialStep left it
+  dense_ready_ = true;
   // Illinois on the dense output, bracketing the earliest counted root of all
   // guards at once (CVODE's cvRootfind): the secant point of the guard whose
   // root looks earliest, the weight of an endpoint kept twice halved.
@@ -259,7 +273,9 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
     double h_next = h / fac;
     if (rejected_before) h_next = std::min(h_next, h);
     error_old_ = std::max(err, 1e-4);
-    BuildDenseOutput(h);
+    // The dense output is built when it is needed: by LocateRoot on a sign
+    // change, or by Interpolate (most steps need neither).
+    dense_ready_ = false;
     t_old_ = t_, h_old_ = h;
     t_ = reaches_stop ? t_stop_ : t_ + h;
     if (h_next > 0.0) h_ = h_next;

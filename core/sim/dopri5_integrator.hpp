@@ -42,8 +42,11 @@ class Dopri5Integrator final : public Integrator {
   /// One trial step of size h from (t_, y_) into y_trial_; returns the scaled
   /// error norm (<= 1 accepts), or a negative value if the rhs failed.
   double TrialStep(double h, int* rhs_flag);
-  /// Fills the dense-output coefficients of the step just accepted.
-  void BuildDenseOutput(double h);
+  /// Fills the dense-output coefficients of the last accepted step (size
+  /// h_old_) from its start y0, end y1, first and last stages k1, k7 and the
+  /// inner stages k_[2..5].
+  void BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,
+                        const std::vector<double>& k1, const std::vector<double>& k7) const;
   int EvaluateGuards(double t, const double* y, std::vector<double>& g);
   /// True if guard i changes sign from a to b in a direction it counts.
   bool Counted(int i, double a, double b) const;
@@ -61,7 +64,10 @@ class Dopri5Integrator final : public Integrator {
   double t_old_ = 0.0, h_old_ = 0.0;  ///< the last accepted step (dense output)
   std::vector<double> y_, y_trial_, y_stage_, y_root_;
   std::array<std::vector<double>, 7> k_;      ///< stage derivatives; k_[0] = f(t_, y_) (FSAL)
-  std::array<std::vector<double>, 5> dense_;  ///< continuous-extension coefficients
+  /// Continuous-extension coefficients of the last accepted step, built on
+  /// first use (LocateRoot, Interpolate): a cache, hence mutable.
+  mutable std::array<std::vector<double>, 5> dense_;
+  mutable bool dense_ready_ = false;
   std::vector<double> g_old_, g_new_, g_mid_, g_lo_;
   GuardDirections directions_;
   std::vector<int> fired_;

@@ -128,5 +128,39 @@ TEST(Dopri5Integrator, NeverStepsPastTheStopOrTheMaxStep) {
   EXPECT_DOUBLE_EQ(t, 0.37);
 }
 
+TEST(Dopri5Integrator, DenseOutputOfEveryKindOfStepAndAfterARestart) {
+  // The dense output is built on first use: after a plain step (from the
+  // buffers the FSAL swap left), after a root (by the root search) and, before
+  // any step, it is the restart state.
+  Oscillator sys;
+  Dopri5Integrator dp(2, 1, &sys, Dopri5Options{1e-10, 1e-12, 0.05});
+  double y[2] = {1.0, 0.0}, t = 0.0, yi[2];
+  dp.Restart(0.0, y, {0}, 10.0);
+  dp.Interpolate(0.0, yi);
+  EXPECT_EQ(yi[0], 1.0);
+  EXPECT_EQ(yi[1], 0.0);
+  const double pi = std::acos(-1.0);
+  int roots = 0, steps = 0;
+  while (roots < 2) {
+    const double t_before = t;
+    const StepStatus s = dp.Step(&t, y);
+    ASSERT_NE(s, StepStatus::kFailed);
+    roots += s == StepStatus::kRoot;
+    ++steps;
+    for (double f : {0.25, 0.5, 0.9, 1.0}) {
+      const double ts = t_before + f * (t - t_before);
+      dp.Interpolate(ts, yi);
+      EXPECT_NEAR(yi[0], std::cos(ts), 1e-8) << "t = " << ts;
+      EXPECT_NEAR(yi[1], -std::sin(ts), 1e-8) << "t = " << ts;
+    }
+  }
+  EXPECT_NEAR(t, 1.5 * pi, 1e-8);
+  EXPECT_GT(steps, 2 * roots);  // plain steps were checked, too
+  dp.Restart(t, y, {0}, 10.0);
+  dp.Interpolate(t, yi);
+  EXPECT_EQ(yi[0], y[0]);
+  EXPECT_EQ(yi[1], y[1]);
+}
+
 }  // namespace
 }  // namespace stepsynth
