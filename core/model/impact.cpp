@@ -108,14 +108,36 @@ void SplitImpulses(const std::vector<ImpactContact>& contacts, const std::vector
     if (SlipSign(modes[k]) != 0.0) out[k].tangent_impulse_ns = -SlipSign(modes[k]) * contacts[k].mu * out[k].normal_impulse_ns;
 }
 
-/// Largest friction utilisation among the sticking contacts (infinity when
-/// a sticking contact would need a negative normal impulse).
-double WorstUtilisation(const std::vector<ImpactContact>& contacts, const std::vector<ContactImpulse>& ci) {
+/// The unknowns of each sticking contact (its normal and tangential
+/// impulse), in the order of the contacts.
+struct StickUnknowns {
+  std::array<int, kMaxUnknowns> normal{}, tangent{};
+  int count = 0;
+};
+
+StickUnknowns SticksOf(const std::vector<ContactMode>& modes, const CaseSystem& cs, int unknowns) {
+  StickUnknowns st;
+  for (size_t k = 0; k < modes.size(); ++k) {
+    if (modes[k] != ContactMode::kStick) continue;
+    for (int i = 0; i < unknowns; ++i) {
+      if (cs.contact_of[i] != static_cast<int>(k)) continue;
+      (cs.is_tangent[i] ? st.tangent : st.normal)[st.count] = i;
+    }
+    ++st.count;
+  }
+  return st;
+}
+
+/// Largest friction utilisation |tangential| / normal among the sticking
+/// contacts at the impulses lambda + alpha v (infinity when a sticking
+/// contact would need a negative normal impulse).
+double WorstUtilisation(const StickUnknowns& st, const Vector& lambda, const Vector& v, double alpha) {
   double worst = 0.0;
-  for (size_t k = 0; k < contacts.size(); ++k) {
-    if (ci[k].mode != ContactMode::kStick) continue;
-    if (ci[k].normal_impulse_ns <= 0.0) return std::abs(ci[k].tangent_impulse_ns) > 0.0 ? HUGE_VAL : worst;
-    worst = std::max(worst, std::abs(ci[k].tangent_impulse_ns) / ci[k].normal_impulse_ns);
+  for (int j = 0; j < st.count; ++j) {
+    const double normal = lambda(st.normal[j]) + alpha * v(st.normal[j]);
+    const double tangent = lambda(st.tangent[j]) + alpha * v(st.tangent[j]);
+    if (normal <= 0.0) return std::abs(tangent) > 0.0 ? HUGE_VAL : worst;
+    worst = std::max(worst, std::abs(tangent) / normal);
   }
   return worst;
 }
@@ -136,11 +158,8 @@ bool SolveCase(const std::vector<ImpactContact>& contacts, const std::vector<Con
   // A null direction that changes the motion would be a free mechanism: not a
   // case this model has; refuse it rather than pick an arbitrary motion.
   if ((cs.W * v).norm() > 1e-9 * (cs.W.norm() * v.norm())) return false;
-  std::vector<ContactImpulse> ci;
-  auto worst_at = [&](double alpha) {
-    SplitImpulses(contacts, modes, cs, lambda + alpha * v, ci);
-    return WorstUtilisation(contacts, ci);
-  };
+  const StickUnknowns sticks = SticksOf(modes, cs, static_cast<int>(lambda.size()));
+  auto worst_at = [&](double alpha) { return WorstUtilisation(sticks, lambda, v, alpha); };
   // Along the line the normal impulses are linear in alpha: keep them all
   // non-negative (a wide bracket where they do not change), then minimise the
   // worst utilisation, quasi-convex there (a maximum of linear-fractional
