@@ -33,6 +33,11 @@ constexpr double kShrinkMax = 5.0;   // h_new >= h / 5
 constexpr double kGrowMax = 10.0;    // h_new <= 10 h
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
+// The state size of the rigid and of the thesis model (kStateSize, thesis
+// kN): their stage loops are compiled for it (2 % fewer instructions in a
+// run); any other size takes the same code with the size at run time.
+constexpr int kCompiledSize = 10;
+
 }  // namespace
 
 Dopri5Integrator::Dopri5Integrator(int state_size, int guard_count, OdeSystem* system,
@@ -101,6 +106,12 @@ double Dopri5Integrator::InitialStep() {
 }
 
 double Dopri5Integrator::TrialStep(double h, int* rhs_flag) {
+  return n_ == kCompiledSize ? TrialStepOf<kCompiledSize>(h, rhs_flag) : TrialStepOf<0>(h, rhs_flag);
+}
+
+template <int kSize>
+double Dopri5Integrator::TrialStepOf(double h, int* rhs_flag) {
+  const int n = kSize > 0 ? kSize : n_;
   const double* y = y_.data();
   double* ys = y_stage_.data();
   const double *k1 = k_[0].data();
@@ -111,28 +122,28 @@ double Dopri5Integrator::TrialStep(double h, int* rhs_flag) {
     *rhs_flag = system_->Rhs(t, yy, k);
     return *rhs_flag == 0;
   };
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * a21 * k1[i];
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * a21 * k1[i];
   if (!rhs(t_ + c2 * h, ys, k2)) return -1.0;
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
   if (!rhs(t_ + c3 * h, ys, k3)) return -1.0;
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
   if (!rhs(t_ + c4 * h, ys, k4)) return -1.0;
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
   if (!rhs(t_ + c5 * h, ys, k5)) return -1.0;
-  for (int i = 0; i < n_; ++i)
+  for (int i = 0; i < n; ++i)
     ys[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
   if (!rhs(t_ + h, ys, k6)) return -1.0;
   double* y1 = y_trial_.data();
-  for (int i = 0; i < n_; ++i)
+  for (int i = 0; i < n; ++i)
     y1[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
   if (!rhs(t_ + h, y1, k7)) return -1.0;
   double err = 0.0;
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
     const double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
     const double sk = options_.atol + options_.rtol * std::max(std::abs(y[i]), std::abs(y1[i]));
     err += (e / sk) * (e / sk);
   }
-  return std::sqrt(err / n_);
+  return std::sqrt(err / n);
 }
 
 void Dopri5Integrator::BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,

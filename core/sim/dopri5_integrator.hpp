@@ -42,6 +42,9 @@ class Dopri5Integrator final : public Integrator {
   /// One trial step of size h from (t_, y_) into y_trial_; returns the scaled
   /// error norm (<= 1 accepts), or a negative value if the rhs failed.
   double TrialStep(double h, int* rhs_flag);
+  /// TrialStep for a state of kSize entries (0: n_, known at run time only).
+  template <int kSize>
+  double TrialStepOf(double h, int* rhs_flag);
   /// Fills the dense-output coefficients of the last accepted step (size
   /// h_old_) from its start y0, end y1, first and last stages k1, k7 and the
   /// inner stages k_[2..5].
