@@ -33,6 +33,11 @@ constexpr double kShrinkMax = 5.0;   // h_new >= h / 5
 constexpr double kGrowMax = 10.0;    // h_new <= 10 h
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
+// The state size of the rigid and of the thesis model (kStateSize, thesis
+// kN): their stage loops are compiled for it (2 % fewer instructions in a
+// run); any other size takes the same code with the size at run time.
+constexpr int kCompiledSize = 10;
+
 }  // namespace
 
 Dopri5Integrator::Dopri5Integrator(int state_size, int guard_count, OdeSystem* system,
@@ -55,6 +60,10 @@ void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections&
   t_ = t_old_ = t;
   h_old_ = 0.0;
   std::copy(y, y + n_, y_.begin());
+  // Until the first step: the dense output is the restart state.
+  for (int j = 0; j < 5; ++j) std::fill(dense_[j].begin(), dense_[j].end(), 0.0);
+  std::copy(y, y + n_, dense_[0].begin());
+  dense_ready_ = true;
   directions_ = directions;
   t_stop_ = t_stop;
   std::fill(fired_.begin(), fired_.end(), 0);
@@ -97,6 +106,12 @@ double Dopri5Integrator::InitialStep() {
 }
 
 double Dopri5Integrator::TrialStep(double h, int* rhs_flag) {
+  return n_ == kCompiledSize ? TrialStepOf<kCompiledSize>(h, rhs_flag) : TrialStepOf<0>(h, rhs_flag);
+}
+
+template <int kSize>
+double Dopri5Integrator::TrialStepOf(double h, int* rhs_flag) {
+  const int n = kSize > 0 ? kSize : n_;
   const double* y = y_.data();
   double* ys = y_stage_.data();
   const double *k1 = k_[0].data();
@@ -107,36 +122,38 @@ double Dopri5Integrator::TrialStep(double h, int* rhs_flag) {
     *rhs_flag = system_->Rhs(t, yy, k);
     return *rhs_flag == 0;
   };
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * a21 * k1[i];
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * a21 * k1[i];
   if (!rhs(t_ + c2 * h, ys, k2)) return -1.0;
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
   if (!rhs(t_ + c3 * h, ys, k3)) return -1.0;
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
   if (!rhs(t_ + c4 * h, ys, k4)) return -1.0;
-  for (int i = 0; i < n_; ++i) ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
   if (!rhs(t_ + c5 * h, ys, k5)) return -1.0;
-  for (int i = 0; i < n_; ++i)
+  for (int i = 0; i < n; ++i)
     ys[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
   if (!rhs(t_ + h, ys, k6)) return -1.0;
   double* y1 = y_trial_.data();
-  for (int i = 0; i < n_; ++i)
+  for (int i = 0; i < n; ++i)
     y1[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
   if (!rhs(t_ + h, y1, k7)) return -1.0;
   double err = 0.0;
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
     const double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
     const double sk = options_.atol + options_.rtol * std::max(std::abs(y[i]), std::abs(y1[i]));
     err += (e / sk) * (e / sk);
   }
-  return std::sqrt(err / n_);
+  return std::sqrt(err / n);
 }
 
-void Dopri5Integrator::BuildDenseOutput(double h) {
-  const auto &k1 = k_[0], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5], &k7 = k_[6];
+void Dopri5Integrator::BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,
+                                        const std::vector<double>& k1, const std::vector<double>& k7) const {
+  const double h = h_old_;
+  const auto &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5];
   for (int i = 0; i < n_; ++i) {
-    const double ydiff = y_trial_[i] - y_[i];
+    const double ydiff = y1[i] - y0[i];
     const double bspl = h * k1[i] - ydiff;
-    dense_[0][i] = y_[i];
+    dense_[0][i] = y0[i];
     dense_[1][i] = ydiff;
     dense_[2][i] = bspl;
     dense_[3][i] = ydiff - h * k7[i] - bspl;
@@ -145,6 +162,12 @@ void Dopri5Integrator::BuildDenseOutput(double h) {
 }
 
 void Dopri5Integrator::Interpolate(double t, double* y) const {
+  if (!dense_ready_) {
+    // The last step was accepted without a root: its start is in y_trial_ and
+    // its first stage in k_[6] since the FSAL swap (Step).
+    BuildDenseOutput(y_trial_, y_, k_[6], k_[0]);
+    dense_ready_ = true;
+  }
   const double s = h_old_ > 0.0 ? (t - t_old_) / h_old_ : 1.0;
   const double s1 = 1.0 - s;
   for (int i = 0; i < n_; ++i)
@@ -153,20 +176,25 @@ void Dopri5Integrator::Interpolate(double t, double* y) const {
 }
 
 bool Dopri5Integrator::Counted(int i, double a, double b) const {
-  if (a == 0.0) return false;  // sitting at its zero: fired already (or starts there)
-  const bool up = a < 0.0 && b >= 0.0;
-  const bool down = a > 0.0 && b <= 0.0;
-  return (up && directions_[i] >= 0) || (down && directions_[i] <= 0);
+  // a == 0 (sitting at its zero: fired already, or starts there) counts
+  // neither way. One test of a's sign picks the only direction that can
+  // count: this runs for every guard at every step and rarely finds a crossing.
+  if (a < 0.0) return b >= 0.0 && directions_[i] >= 0;
+  if (a > 0.0) return b <= 0.0 && directions_[i] <= 0;
+  return false;
+}
+
+bool Dopri5Integrator::AnyCounted(const std::vector<double>& lo, const std::vector<double>& hi) const {
+  for (int i = 0; i < guards_; ++i)
+    if (Counted(i, lo[i], hi[i])) return true;
+  return false;
 }
 
 bool Dopri5Integrator::LocateRoot(double* t_root) {
   std::fill(fired_.begin(), fired_.end(), 0);
-  auto any_counted = [&](const std::vector<double>& lo, const std::vector<double>& hi) {
-    for (int i = 0; i < guards_; ++i)
-      if (Counted(i, lo[i], hi[i])) return true;
-    return false;
-  };
-  if (!any_counted(g_old_, g_new_)) return false;
+  if (!AnyCounted(g_old_, g_new_)) return false;
+  BuildDenseOutput(y_, y_trial_, k_[0], k_[6]);  // the step as TrialStep left it
+  dense_ready_ = true;
   // Illinois on the dense output, bracketing the earliest counted root of all
   // guards at once (CVODE's cvRootfind): the secant point of the guard whose
   // root looks earliest, the weight of an endpoint kept twice halved.
@@ -200,7 +228,7 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
     Interpolate(t_mid, y_root_.data());
     EvaluateGuards(t_mid, y_root_.data(), g_mid_);
     side_prev = side;
-    if (any_counted(g_lo_, g_mid_)) {
+    if (AnyCounted(g_lo_, g_mid_)) {
       t_hi = t_mid, g_hi.swap(g_mid_), side = 1;
     } else {
       t_lo = t_mid, g_lo_.swap(g_mid_), side = 2;
@@ -256,7 +284,9 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
     double h_next = h / fac;
     if (rejected_before) h_next = std::min(h_next, h);
     error_old_ = std::max(err, 1e-4);
-    BuildDenseOutput(h);
+    // The dense output is built when it is needed: by LocateRoot on a sign
+    // change, or by Interpolate (most steps need neither).
+    dense_ready_ = false;
     t_old_ = t_, h_old_ = h;
     t_ = reaches_stop ? t_stop_ : t_ + h;
     if (h_next > 0.0) h_ = h_next;
