@@ -97,6 +97,8 @@ struct Tracker {
   ClimbEventTimes events;
   Peaks peaks{-kInf, 0.0, kInf, 0.0, -kInf, kInf, 0.0};
   double front_clearance = kInf, rear_clearance = kInf, travel = kInf;
+  double drive_speed_mps = std::numeric_limits<double>::quiet_NaN();  ///< the drive's speed reference (Command)
+  double drive_time_s = 0.0;                                          ///< when it was last advanced
   bool front_hit_riser = false, rear_hit_riser = false;
   LiftoffDetector rear_lift, front_lift;
   TyreTouch rear_now, front_now;
@@ -128,8 +130,17 @@ State ReadState(const mjData* d, const Ids& ids) {
 
 /// Drive command of one wheel: the profile's speed over the loaded radius,
 /// plus the body's pitch rate (the hinge turns relative to the body).
-void Command(const Scenario& s, mjData* d, const Ids& ids, const State& st, const Tracker& tr) {
-  const double v_ref = s.start_speed_mps + s.profile.VelocityChange(st.t);
+/// The speed follows the profile's acceleration, but braking only brings it
+/// to 0, never below: the rigid model's brake hold (a braking driven axle
+/// stops and is held, never driven backwards; docs/model.md). Tracking
+/// start + integral of a instead reversed the wheels after a hard brake and
+/// pulled the body over its front wheel.
+void Command(const Scenario& s, mjData* d, const Ids& ids, const State& st, Tracker& tr) {
+  if (std::isnan(tr.drive_speed_mps)) tr.drive_speed_mps = s.start_speed_mps, tr.drive_time_s = st.t;
+  tr.drive_speed_mps += s.profile.VelocityChange(st.t) - s.profile.VelocityChange(tr.drive_time_s);
+  tr.drive_time_s = st.t;
+  tr.drive_speed_mps = std::max(tr.drive_speed_mps, 0.0);
+  const double v_ref = tr.drive_speed_mps;
   const double r = s.robot.wheel_radius_m;
   if (ids.rear_act >= 0) d->ctrl[ids.rear_act] = v_ref / (r - 0.5 * tr.rear_now.penetration_m) + st.theta_dot;
   if (ids.front_act >= 0) d->ctrl[ids.front_act] = v_ref / (r - 0.5 * tr.front_now.penetration_m) + st.theta_dot;

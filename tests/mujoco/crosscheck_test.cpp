@@ -71,10 +71,9 @@ const std::map<std::string, std::pair<Outcome, Outcome>> kExpectedDifferences = 
     // speed-held drive keeps pushing and MuJoCo's robot tips over the front wheel.
     {"thesis_final", {Outcome::kFrontBlocked, Outcome::kFlippedForward}},
     {"thesis_prelim", {Outcome::kFrontBlocked, Outcome::kFlippedForward}},
-    // The synthesis's answers under the default (acceleration-prescribed)
-    // drive: climbed in the rigid model, not in MuJoCo's speed servo
+    // A synthesis answer under the default (acceleration-prescribed) drive:
+    // climbed in the rigid model, not in MuJoCo's speed servo
     // (docs/physics-crosscheck.md, "The synthesised designs").
-    {"optimum_0.5g_seed1", {Outcome::kClimbed, Outcome::kFlippedForward}},
     {"robust_candidate_0.5g", {Outcome::kClimbed, Outcome::kFlippedBackward}},
 };
 

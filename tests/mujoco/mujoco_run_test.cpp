@@ -3,6 +3,7 @@
 // in its time), and a steady cruise stays down and on its speed.
 #include "mujoco/mujoco_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -51,6 +52,25 @@ TEST(MujocoRun, SteadyCruiseStaysDownAtItsSpeed) {
   EXPECT_LT(std::abs(mj.peaks.theta_max_rad), 0.2 * kDeg);
   ASSERT_FALSE(mj.trajectory.empty());
   EXPECT_NEAR(mj.trajectory.back().speed_mps, s.start_speed_mps, 0.01 * s.start_speed_mps);
+}
+
+TEST(MujocoRun, BrakingStopsTheRobotAndNeverDrivesItBackwards) {
+  // The profile's integral would reach -0.6 m/s (0.4 m/s, then -1 m/s^2 for
+  // 1 s): the drive, like the rigid model's brake hold, stops at 0 and holds.
+  Scenario s = FlatThesisFinal(1.5);
+  s.start_speed_mps = 0.4;
+  s.profile = AccelerationProfile({{0.0, -1.0}, {1.0, -1.0}, {1.001, 0.0}});
+  const MujocoRun mj = RunMujoco(s);
+  const Result rigid = Simulate(s);
+  ASSERT_FALSE(mj.trajectory.empty());
+  double least_speed = 0.0;
+  for (const MujocoSample& sample : mj.trajectory) least_speed = std::min(least_speed, sample.speed_mps);
+  EXPECT_GT(least_speed, -0.01);
+  EXPECT_NEAR(mj.trajectory.back().speed_mps, 0.0, 0.01);
+  // It stops at 0.4 s, 0.4 x 0.4 / 2 = 0.08 m on.
+  EXPECT_NEAR(mj.trajectory.back().x_m - mj.trajectory.front().x_m, 0.08, 0.01);
+  ASSERT_FALSE(rigid.trajectory.empty());
+  EXPECT_NEAR(rigid.trajectory.back().x_m - rigid.trajectory.front().x_m, 0.08, 0.005);
 }
 
 TEST(MujocoRun, PinnedFixtureIsRefused) {
