@@ -73,7 +73,14 @@ double Edge(const GuardContext& c, int w) {
 bool BeforeRiser(const GuardContext& c, int w) {
   return c.model.step.HasStep() && c.Wheel(w).x < c.model.step.riser_x_m;
 }
+/// The clearance's rate, whose increasing zero is an exact clearance minimum.
+/// Off for a wheel on the corner: its centre is held at distance r from the
+/// corner, so its clearance is 0 throughout and the rate is round-off noise
+/// around 0, which the root finder takes for minima; two exact zeros in a row
+/// stop CVODE ("cvRcheck2: Root found at and very near t", CV_ILL_INPUT).
+/// The contact's clearance is recorded at its landing and at every step.
 double ClearanceMin(const GuardContext& c, int w) {
+  if (SurfaceOf(c.state.mode.phase, w) == Surface::kCorner) return kOff;
   const WheelKinematics& k = c.Wheel(w);
   return BeforeRiser(c, w) ? c.model.step.ClearanceRate(k.x, k.z, k.vx, k.vz) : kOff;
 }

@@ -1,10 +1,16 @@
-// The rigid model's guard table: complete, named, ordered.
+// The rigid model's guard table: complete, named, ordered; and its guards do
+// not stop the integrator where a wheel's contact pins their value.
 #include "core/sim/rigid_guards.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "core/scenario/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 
 namespace stepsynth {
 namespace {
@@ -42,6 +48,52 @@ TEST(RigidGuards, DirectionsAreOneOfTheThree) {
   }
   m.phase.skid = Skid::kRear;
   EXPECT_EQ(RigidGuardTable()[static_cast<int>(GuardId::kRearLoad)].direction(m), +1) << "skid end: load rises";
+}
+
+// A wheel on the step's corner is held at distance r from it: its clearance is
+// 0 throughout and its rate round-off noise around 0, which CVODE's root
+// finder takes for minima (and stops on, CV_ILL_INPUT, when two evaluations in
+// a row give exactly 0). The clearance-minimum guard is off there; the other
+// wheel's still applies.
+TEST(RigidGuards, TheClearanceMinimumIsOffForAWheelOnTheCorner) {
+  Scenario sc;  // the thesis's final robot
+  sc.profile = AccelerationProfile({{0.0, 0.0}});
+  const RigidModel m(sc);
+  SimState state;
+  state.mode.phase = Phase{Surface::kGround, Surface::kCorner};
+  StateVector y{};
+  y[kIz] = m.wheel_radius, y[kItheta] = 0.1, y[kIxDot] = 0.5, y[kIthetaDot] = 0.3;
+  ProjectOntoStepContact(m, state.mode.phase, Pivot::kRear, y.data());
+  const GuardContext c = MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0, 0.0);
+  const auto& table = RigidGuardTable();
+  const GuardSpec& front = table[static_cast<int>(GuardId::kFrontClearanceMin)];
+  EXPECT_EQ(front.value(c, kFrontWheel), kInactiveGuard);
+  // The rear wheel, on the ground before the riser, keeps its exact minimum.
+  const GuardSpec& rear = table[static_cast<int>(GuardId::kRearClearanceMin)];
+  EXPECT_NE(rear.value(c, kRearWheel), kInactiveGuard);
+  EXPECT_LT(std::abs(rear.value(c, kRearWheel)), 10.0) << "a clearance rate in m/s";
+}
+
+// Regression, end to end: examples/climbing.toml started 0.48 m from the riser
+// pushes its front wheel up the riser face onto the corner, where it is held
+// while the robot pitches forward; the clearance-minimum guard on the corner
+// made the run end in solver_failure ("cvRcheck2: Root found at and very near
+// t"), also at 0.515, 0.53 and 0.55 m (5 mm sweep of 0.3-1.2 m). The exact zeros
+// depend on round-off, so the test reads the example itself (Climber() differs
+// from it by 1e-17 s in two knot times and never hit them).
+TEST(RigidGuards, TheClimbingExampleHeldOnTheCornerEndsInAnOutcomeNotASolverFailure) {
+  for (const double gap_m : {0.48, 0.515, 0.53, 0.55}) {
+    Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/climbing.toml");
+    sc.step.gap_m = gap_m;
+    sc.simulation.sample_rate_hz = 0.0;
+    const Result r = Simulate(sc);
+    EXPECT_EQ(r.outcome, Outcome::kFlippedForward) << "gap " << gap_m << ": " << r.message;
+    const bool reached_corner = std::any_of(r.events.begin(), r.events.end(), [](const Event& e) {
+      return e.Is(EventKind::kFaceToCorner, Side::kFront);
+    });
+    EXPECT_TRUE(reached_corner) << "gap " << gap_m << ": the run no longer holds the front wheel on the corner";
+    EXPECT_LT(r.margins.front_clearance_m, 0.0) << "gap " << gap_m << ": it touched the riser";
+  }
 }
 
 }  // namespace
