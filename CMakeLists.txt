@@ -156,6 +156,7 @@ add_library(stepsynth_robust
   robust/statistics.cpp
   robust/sampling.cpp
   robust/uncertainty.cpp
+  robust/phase_uncertainty.cpp
   robust/uncertainty_toml.cpp
   robust/evaluation.cpp
   robust/summary.cpp

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "robust/phase_uncertainty.hpp"
 #include "robust/sampling.hpp"
 
 namespace stepsynth::robust {
@@ -67,6 +68,7 @@ double Combine(Mode mode, double nominal, double draw) {
 }
 
 double NominalValue(const Parameter& p, const Scenario& s) {
+  if (IsPhaseKnotParameter(p)) return PhaseKnotNominal(p, s);
   switch (p.target) {
     case Target::kStepGap: return s.step.gap_m;
     case Target::kStartSpeed: return s.start_speed_mps;
@@ -226,11 +228,13 @@ UncertaintyModel DefaultUncertainty() {
 SampleSpace::SampleSpace(const Scenario& nominal, const UncertaintyModel& model)
     : model_(model), knot_count_(nominal.profile.knots().size()), phase_count_(nominal.drive_phases.size()) {
   const auto& knots = nominal.profile.knots();
+  for (const DrivePhase& ph : nominal.drive_phases) phase_knot_counts_.push_back(ph.level.knots().size());
   for (const UncertainInput& in : model.inputs) {
     if (in.distribution.kind == Distribution::Kind::kDiscrete && in.distribution.values.empty()) {
       throw std::invalid_argument(fmt::format("uncertainty.\"{}\": values = []: give at least one value", KeyOf(in.target)));
     }
-    auto add = [&](std::string name, std::vector<int> group, int phase = -1) {
+    const bool trigger = in.target == Target::kTriggerNoise || in.target == Target::kTriggerDelay;
+    auto add = [&](std::string name, std::vector<int> group, int phase = -1, const PhaseSlot* slot = nullptr) {
       Parameter p;
       p.name = std::move(name);
       p.target = in.target;
@@ -238,13 +242,22 @@ SampleSpace::SampleSpace(const Scenario& nominal, const UncertaintyModel& model)
       p.mode = in.mode;
       p.knots = std::move(group);
       p.phase = phase;
-      if (phase >= 0) p.noise = nominal.drive_phases[static_cast<std::size_t>(phase)].until->noise;
+      if (slot) p.phase_knots = slot->knots, p.phase_time = slot->time;
+      if (trigger) p.noise = nominal.drive_phases[static_cast<std::size_t>(phase)].until->noise;
       p.nominal = NominalValue(p, nominal);
       p.id = ParameterId(p.name);
       CheckSupport(p);
       parameters_.push_back(std::move(p));
     };
-    if (in.target == Target::kKnotTime || in.target == Target::kKnotLevel) {
+    const bool knot_target = in.target == Target::kKnotTime || in.target == Target::kKnotLevel;
+    if (knot_target && !nominal.drive_phases.empty()) {
+      // A phased profile: its durations, time-outs, inner switches and plateaus.
+      const auto slots = in.target == Target::kKnotTime
+                             ? PhaseTimeSlots(nominal.drive_phases, model.knot_group_s)
+                             : PhaseLevelSlots(nominal.drive_phases, in.mode == Mode::kFraction);
+      for (const PhaseSlot& slot : slots)
+        add(fmt::format("{}[{}]", KeyOf(in.target), slot.label), {}, slot.phase, &slot);
+    } else if (knot_target) {
       const bool by_level = in.target == Target::kKnotLevel;
       const auto groups = KnotGroups(knots, by_level, model.knot_group_s);
       for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -255,7 +268,7 @@ SampleSpace::SampleSpace(const Scenario& nominal, const UncertaintyModel& model)
         if (by_level && in.mode == Mode::kFraction && first.accel_mps2 == 0.0) continue;
         add(fmt::format("{}[{}]", KeyOf(in.target), g), groups[g]);
       }
-    } else if (in.target == Target::kTriggerNoise || in.target == Target::kTriggerDelay) {
+    } else if (trigger) {
       if (in.target == Target::kTriggerNoise && in.mode != Mode::kOffset)
         throw std::invalid_argument("uncertainty.\"trigger.noise\": the draw is in units of each trigger's noise: "
                                     "mode = \"offset\" only");
@@ -289,6 +302,7 @@ void SampleSpace::AppliedValues(const Scenario& nominal, std::span<const double>
     applied[p] = par.target == Target::kImpactLaw      ? draws[p]
                  : par.target == Target::kTriggerNoise ? NoisyTriggerValue(par, nominal, draws[p])
                                                        : Combine(par.mode, NominalValue(par, nominal), draws[p]);
+    if (IsPhaseKnotParameter(par)) applied[p] = KeepPhaseTimePhysical(par, applied[p]);
   }
 }
 
@@ -302,8 +316,16 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
     throw std::invalid_argument(fmt::format("uncertainty: the profile has {} phases, the sample space was built for {}",
                                             nominal.drive_phases.size(), phase_count_));
   }
+  for (std::size_t i = 0; i < phase_count_; ++i) {
+    const std::size_t n = nominal.drive_phases[i].level.knots().size();
+    if (n != phase_knot_counts_[i]) {
+      throw std::invalid_argument(fmt::format("uncertainty: phase {} has {} level knots, the sample space was built for {}",
+                                              nominal.drive_phases[i].name, n, phase_knot_counts_[i]));
+    }
+  }
   out = nominal;
   std::vector<AccelerationProfile::Knot> knots;
+  PhaseKnotEdits phase_edits;
   for (std::size_t p = 0; p < parameters_.size(); ++p) {
     const Parameter& par = parameters_[p];
     const double v = applied[p];
@@ -324,6 +346,10 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
       case Target::kTriggerDelay: out.drive_phases[static_cast<std::size_t>(par.phase)].until->delay_s = v; break;
       case Target::kKnotTime:
       case Target::kKnotLevel: {
+        if (IsPhaseKnotParameter(par)) {
+          phase_edits.Apply(par, nominal, v, out);
+          break;
+        }
         if (knots.empty()) knots = nominal.profile.knots();
         const double shift = v - NominalValue(par, nominal);
         for (int k : par.knots) {
@@ -334,6 +360,7 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
       }
     }
   }
+  phase_edits.Finish(out);
   for (std::size_t p = 0; p < parameters_.size(); ++p) {
     const Parameter& par = parameters_[p];
     if (par.target != Target::kTriggerNoise) continue;
@@ -341,7 +368,10 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
     if (IsContactTrigger(tr.kind)) {
       tr.delay_s = std::max(0.0, tr.delay_s + applied[p] - NominalValue(par, nominal));
     } else {
-      tr.threshold = applied[p];
+      // On top of a knot_time jitter of an elapsed duration (0 without one).
+      const double jitter = tr.threshold - NominalValue(par, nominal);
+      tr.threshold = applied[p] + jitter;
+      if (tr.kind == TriggerKind::kElapsed) tr.threshold = std::max(tr.threshold, 1e-6);
     }
   }
   if (!knots.empty()) {

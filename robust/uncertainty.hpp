@@ -94,6 +94,22 @@ struct UncertaintyModel {
 /// off by its own noise (trigger.noise: normal, sd 1, truncated at +/- 3).
 UncertaintyModel DefaultUncertainty();
 
+/// A knot of a drive phase's level (profile.phases): the phase's index in
+/// profile.phases and the knot's index in that phase's level.
+struct PhaseKnot {
+  int phase = 0;
+  int knot = 0;
+  bool operator==(const PhaseKnot&) const = default;
+};
+/// Which time of a drive phase a profile.knot_time parameter of a phased
+/// profile moves (robust/phase_uncertainty.hpp).
+enum class PhaseTime {
+  kNone,     ///< not a phase time
+  kElapsed,  ///< the phase's `elapsed` trigger: its duration, s
+  kTimeout,  ///< its time-out, s after the phase start
+  kKnot,     ///< a switch inside its level (knots at t > 0 of the phase, moved together)
+};
+
 /// One scalar the sampler draws.
 struct Parameter {
   std::string name;            ///< "step.gap", "profile.knot_time[1]" (switch 1), ...
@@ -101,13 +117,18 @@ struct Parameter {
   Distribution distribution;
   Mode mode = Mode::kOffset;
   std::vector<int> knots;      ///< knot targets: the knot indices it moves
-  int phase = -1;              ///< trigger targets: the index in profile.phases
+  int phase = -1;              ///< trigger and phase-time targets: the index in profile.phases
+  /// knot targets of a phased profile: the phase-level knots it moves (a
+  /// plateau may run on from one phase into the next one's opening ramp)
+  std::vector<PhaseKnot> phase_knots;
+  PhaseTime phase_time = PhaseTime::kNone;  ///< knot_time of a phased profile: which time of `phase`
   double noise = 0.0;          ///< trigger.noise: the trigger's noise (its threshold's unit, or s)
   double nominal = 0.0;        ///< the scenario's value (SI; impact law: index)
   std::uint64_t id = 0;        ///< ParameterId(name)
 };
 
-/// A model expanded for a scenario's structure (its knots).
+/// A model expanded for a scenario's structure (its knots, or its drive
+/// phases: robust/phase_uncertainty.hpp).
 class SampleSpace {
  public:
   /// Throws std::invalid_argument naming the key when a distribution can
@@ -132,6 +153,7 @@ class SampleSpace {
   UncertaintyModel model_;
   std::size_t knot_count_ = 0;
   std::size_t phase_count_ = 0;
+  std::vector<std::size_t> phase_knot_counts_;  ///< level knots of each drive phase
   std::vector<Parameter> parameters_;
 };
 

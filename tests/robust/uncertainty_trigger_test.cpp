@@ -27,9 +27,15 @@ std::vector<std::string> Names(const SampleSpace& s) {
 TEST(UncertaintyTriggers, TheDefaultSetMovesEachNoisyTriggerByItsOwnNoise) {
   const Scenario sc = Triggered();  // approach: range_below 0.383 m, noise 2 mm; the others are clock-timed
   const SampleSpace space(sc, DefaultUncertainty());
-  EXPECT_EQ(Names(space), (std::vector<std::string>{"step.gap", "robot.tire_friction", "trigger.noise[approach]"}))
-      << "a phased profile has no knots to jitter";
-  const Parameter& p = space.parameters()[2];
+  // The phases' durations, time-out and levels scatter like a knot profile's
+  // (robust/phase_uncertainty.hpp); the range trigger by its noise.
+  EXPECT_EQ(Names(space), (std::vector<std::string>{
+                              "step.gap", "profile.knot_time[approach.timeout]", "profile.knot_time[accelerate]",
+                              "profile.knot_time[brake]", "profile.knot_time[reaccelerate]",
+                              "profile.knot_level[accelerate]", "profile.knot_level[brake]",
+                              "profile.knot_level[reaccelerate]", "robot.tire_friction", "trigger.noise[approach]"}));
+  const std::size_t noise = 9;
+  const Parameter& p = space.parameters()[noise];
   EXPECT_DOUBLE_EQ(p.noise, 0.002);
   EXPECT_DOUBLE_EQ(p.nominal, 0.383);
   std::vector<double> draws, applied;
@@ -37,12 +43,12 @@ TEST(UncertaintyTriggers, TheDefaultSetMovesEachNoisyTriggerByItsOwnNoise) {
   for (std::uint64_t i = 0; i < 500; ++i) {
     space.Draw(7, i, draws);
     space.AppliedValues(sc, draws, applied);
-    EXPECT_DOUBLE_EQ(applied[2], 0.383 + 0.002 * draws[2]);
-    lo = std::min(lo, applied[2]);
-    hi = std::max(hi, applied[2]);
+    EXPECT_DOUBLE_EQ(applied[noise], 0.383 + 0.002 * draws[noise]);
+    lo = std::min(lo, applied[noise]);
+    hi = std::max(hi, applied[noise]);
     Scenario out;
     space.Apply(sc, applied, out);
-    EXPECT_DOUBLE_EQ(out.drive_phases[0].until->threshold, applied[2]);
+    EXPECT_DOUBLE_EQ(out.drive_phases[0].until->threshold, applied[noise]);
   }
   EXPECT_GE(lo, 0.383 - 3 * 0.002);
   EXPECT_LE(hi, 0.383 + 3 * 0.002);
