@@ -145,6 +145,7 @@ add_library(stepsynth_problems
   problems/continuation.cpp
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
+  problems/compare_gap_sweep.cpp
   problems/corner_margin.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

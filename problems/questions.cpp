@@ -341,7 +341,7 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
   const Locator loc(designs_path);
   const Section top(loc, &root, "", {"common", "design"});
   const Section common(loc, top.SubTable("common"), "common",
-                       {"step_height", "robustness_samples", "robustness_seed", "uncertainty"});
+                       {"step_height", "robustness_samples", "robustness_seed", "uncertainty", "gap_sweep"});
   const std::optional<double> step_height = common.OptionalQuantity("step_height", Dimension::kLength);
   const std::filesystem::path dir = std::filesystem::path(designs_path).parent_path();
   CompareRobustnessSpec robustness;
@@ -352,6 +352,7 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
     if (!model) loc.Fail(common.Find("uncertainty"), "common.uncertainty = \"" + *file + "\": that file has no [uncertainty] table");
     robustness.uncertainty = *model;
   }
+  const GapSweepSpec gap_sweep = ReadGapSweep(common);
   const toml::node* designs_node = top.Find("design");
   const toml::array* designs = designs_node ? designs_node->as_array() : nullptr;
   if (!designs || designs->empty()) loc.Fail(designs_node, "design: at least one [[design]] table is needed");
@@ -360,6 +361,7 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
   for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height));
   for (ComparedDesign& d : out) d.result = Simulate(d.scenario);
   AddRobustness(out, robustness);
+  AddGapSweeps(out, gap_sweep);
   return out;
 }
 
@@ -379,13 +381,13 @@ std::string CompareTable(const std::vector<ComparedDesign>& designs) {
   }
   bool any_robust = false;
   for (const ComparedDesign& d : designs) any_robust = any_robust || d.robust.has_value();
-  if (!any_robust) return out;
+  if (!any_robust) return out + GapSweepTable(designs);
   out += "\nprobability of climbing under scatter (the same samples for every design; 95 % Wilson interval):\n";
   for (const ComparedDesign& d : designs)
     if (d.robust)
       out += fmt::format("{:34.34s} b_y {:6.3f} in  P(climbed) {}  ({} of {})\n", d.name, d.scenario.slider.height_m / 0.0254,
                          ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples);
-  return out;
+  return out + GapSweepTable(designs);
 }
 
 nlohmann::json RobustToJson(const std::optional<robust::RobustMargin>& m) {
@@ -405,6 +407,7 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"peak_accel", PeakDriveAccel(d.scenario)},
                    {"simulations", d.simulations},
                    {"robust", RobustToJson(d.robust)},
+                   {"gap_sweep", d.gap_sweep ? GapSweepToJson(*d.gap_sweep) : nlohmann::json(nullptr)},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }
   return {{"designs", arr}};

@@ -13,6 +13,7 @@
 #include "core/sim/result.hpp"
 #include "core/scenario/scenario.hpp"
 #include "optimize/solver.hpp"
+#include "problems/compare_gap_sweep.hpp"
 #include "problems/problem_spec.hpp"
 
 namespace stepsynth::problems {
@@ -67,6 +68,8 @@ struct ComparedDesign {
   int simulations = 0;         ///< spent finding the design (thesis_procedure / synthesis entries; 0 for a given one)
   /// P(climbed) under scatter ([common] robustness_samples; problems/compare_robustness.hpp), else unset.
   std::optional<robust::RobustMargin> robust;
+  /// Outcome at every start gap of [common] gap_sweep (problems/compare_gap_sweep.hpp), else unset.
+  std::optional<GapSweep> gap_sweep;
 };
 std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path);
 std::string CompareTable(const std::vector<ComparedDesign>& designs);

@@ -40,16 +40,20 @@ nlohmann::json SweepReportPayload(const std::vector<Answer>& answers, Objective 
 }
 
 nlohmann::json CompareReportPayload(const std::vector<ComparedDesign>& designs, const std::string& title) {
-  nlohmann::json results = nlohmann::json::array(), robustness = nlohmann::json::array();
+  nlohmann::json results = nlohmann::json::array(), robustness = nlohmann::json::array(),
+                 gap_sweep = nlohmann::json::array();
   for (const ComparedDesign& d : designs) {
     nlohmann::json r = ResultToJson(d.result, d.scenario);
     r["label"] = d.name;
     results.push_back(r);
     if (d.robust)
       robustness.push_back({{"label", d.name}, {"slider_height", d.scenario.slider.height_m}, {"robust", RobustToJson(d.robust)}});
+    if (d.gap_sweep)
+      gap_sweep.push_back({{"label", d.name}, {"gap", d.scenario.step.gap_m}, {"sweep", GapSweepToJson(*d.gap_sweep)}});
   }
   nlohmann::json payload = {{"kind", "compare"}, {"title", title}, {"results", results}};
   if (!robustness.empty()) payload["robustness"] = robustness;
+  if (!gap_sweep.empty()) payload["gap_sweep"] = gap_sweep;
   return payload;
 }
 

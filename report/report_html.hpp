@@ -24,6 +24,11 @@
 //   "robustness": [{"label": string, "slider_height": m, "robust":
 //   {"probability", "wilson95": [lo, hi], "samples", "climbed", "invalid"}}, ...]
 //   (problems/compare_robustness.hpp) adds a table of P(climbed) per design.
+//   Optional "gap_sweep": [{"label": string, "gap": m (the design's own start
+//   gap), "sweep": {"gaps": [m, ...], "outcomes": [outcome name per gap],
+//   "climbs": [[from, to], ...] (m), "widest": [from, to] or null, "climbed":
+//   integer}}, ...] (problems/compare_gap_sweep.hpp) adds the start-gap ranges
+//   that climb and a strip of the outcome at each gap, one row per design.
 // kind "sweep":    "frontier": [point, ...] (at least one), a point being
 //     {"step_height": m, "slider_height": m or null (lowest slider height that
 //      climbs), "peak_accel": m/s^2 or null (least peak |drive acceleration|),

@@ -80,20 +80,29 @@ function designTable(results, moved) {
   return el("details", { class: "ss-details", open: "" }, el("summary", { text: "design: every parameter (SI units)" }), t);
 }
 
-function eventsTable(results, seek) {
+// One design's events: time, kind, the trigger's phases and cause (its
+// `detail`, e.g. "approach -> accelerate (range_below)"), the contact phases
+// before and after, the energy lost; a click seeks the animation.
+function eventRows(r, seek) {
   const t = el("table", { class: "ss-table ss-events" });
-  t.appendChild(el("tr", {}, ...(results.length > 1 ? [el("th", { text: "design" })] : []),
-    el("th", { text: "t, s" }), el("th", { text: "event" }), el("th", { text: "phase before \u2192 after" }), el("th", { text: "energy lost, J" })));
-  const all = [];
-  results.forEach((r, k) => (r.events || []).forEach((e) => all.push([k, e])));
-  all.sort((a, b) => a[1].t - b[1].t);
-  for (const [k, e] of all) {
-    t.appendChild(el("tr", { class: "ss-clickable", onclick: () => seek(e.t) },
-      ...(results.length > 1 ? [el("td", { text: SS.resultLabel(results[k], k) })] : []),
-      el("td", { class: "ss-num", text: SS.fmt(e.t, 6) }), el("td", { text: e.kind }),
+  t.appendChild(el("tr", {}, el("th", { text: "t, s" }), el("th", { text: "event" }), el("th", { text: "drive phase (trigger)" }),
+    el("th", { text: "phase before \u2192 after" }), el("th", { text: "energy lost, J" })));
+  for (const e of r.events || []) {
+    t.appendChild(el("tr", { class: "ss-clickable" + (e.detail ? " ss-trigger" : ""), onclick: () => seek(e.t) },
+      el("td", { class: "ss-num", text: SS.fmt(e.t, 6) }), el("td", { text: e.kind }), el("td", { text: e.detail || "" }),
       el("td", { text: `${e.from} \u2192 ${e.to}` }), el("td", { class: "ss-num", text: SS.fmt(e.energy_loss, 4) })));
   }
-  return el("details", { class: "ss-details" }, el("summary", { text: `events (${all.length}; click one to go there)` }), t);
+  return t;
+}
+
+// The event lists, one per design side by side (a compare payload).
+function eventsTable(results, seek) {
+  const count = results.reduce((n, r) => n + (r.events || []).length, 0);
+  const box = el("div", { class: "ss-events-side" });
+  results.forEach((r, k) => box.appendChild(el("div", { class: "ss-events-col", "data-design": String(k) },
+    ...(results.length > 1 ? [el("h3", { text: `${SS.resultLabel(r, k)} (${(r.events || []).length})`, style: "color:" + SS.COLORS[k % SS.COLORS.length] })] : []),
+    eventRows(r, seek))));
+  return el("details", { class: "ss-details" }, el("summary", { text: `events (${count}; click one to go there)` }), box);
 }
 
 function phaseLegend(results) {
@@ -283,6 +292,32 @@ function robustnessComparison(rows) {
   return el("div", { class: "ss-card" }, el("h3", { text: "probability of climbing under scatter (the same samples for every design)" }), t);
 }
 
+// compare payload's "gap_sweep" (problems/compare_gap_sweep.hpp): each
+// design's outcome at every start gap of one grid, the ranges that climb and
+// a strip of cells (green: climbed), its own gap outlined.
+function gapSweepComparison(rows) {
+  const t = el("table", { class: "ss-table ss-gap-compare" });
+  t.appendChild(el("tr", {}, ...["design", "its gap, m", "climbs at, m", "widest, mm", "climbed / gaps", "outcome at each gap"].map((x) => el("th", { text: x }))));
+  for (const r of rows) {
+    const s = r.sweep;
+    const strip = el("div", { class: "ss-gap-strip" });
+    const step = s.gaps.length > 1 ? s.gaps[1] - s.gaps[0] : 0;
+    s.gaps.forEach((g, i) => {
+      const own = Math.abs(g - r.gap) <= step / 2;
+      strip.appendChild(el("span", { class: (s.outcomes[i] === "climbed" ? "ss-gap-ok" : "ss-gap-fail") + (own ? " ss-gap-own" : ""),
+        title: `${SS.fmt(g, 4)} m: ${s.outcomes[i]}` }));
+    });
+    const ranges = s.climbs.map(([a, b]) => (a === b ? SS.fmt(a, 4) : `${SS.fmt(a, 4)}\u2013${SS.fmt(b, 4)}`)).join(", ") || "none";
+    t.appendChild(el("tr", { "data-climbed": String(s.climbed) },
+      el("td", { text: r.label }), el("td", { class: "ss-num", text: SS.fmt(r.gap, 4) }), el("td", { text: ranges }),
+      el("td", { class: "ss-num", text: s.widest ? SS.fmt(1000 * (s.widest[1] - s.widest[0]), 4) : "\u2014" }),
+      el("td", { class: "ss-num", text: `${s.climbed} / ${s.gaps.length}` }), el("td", {}, strip)));
+  }
+  const g = rows[0].sweep.gaps;
+  const grid = g.length ? `${SS.fmt(g[0], 4)} to ${SS.fmt(g[g.length - 1], 4)} m` : "";
+  return el("div", { class: "ss-card" }, el("h3", { text: `start gaps that climb (${grid}, the same grid for every design)` }), t);
+}
+
 // kind "robustness" (robust/summary.hpp): probability, outcomes, margins,
 // sensitivity and the outcome map over two inputs (an HTML table heat map).
 function robustnessView(app, p, meta) {
@@ -400,6 +435,7 @@ function main() {
   } else if (kind === "compare") {
     header(app, payload, payload.title || `comparison of ${payload.results.length} designs`, [meta]);
     if (payload.robustness) app.appendChild(robustnessComparison(payload.robustness));
+    if (payload.gap_sweep) app.appendChild(gapSweepComparison(payload.gap_sweep));
     setClimb(new Climb(app, payload.results, payload, {}));
   } else if (kind === "sweep") {
     header(app, payload, payload.title || "frontier: what it takes to climb a step", [meta,
