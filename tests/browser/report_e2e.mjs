@@ -98,6 +98,22 @@ const optimise = render("optimise", {
   ],
 });
 
+// A clock-timed and a range-triggered design side by side through `stepsynth
+// compare` (issue 12): events per design with the trigger's phases, P(climbed)
+// on the same samples, the start-gap strip.
+function compareCli(name, designs) {
+  const file = path.join(out, name + ".designs.toml");
+  const html = path.join(out, name + ".html");
+  const json = path.join(out, name + ".json");
+  fs.writeFileSync(file, designs);
+  execFileSync(stepsynth, ["compare", file, "--json", json, "--report", html], { stdio: "pipe" });
+  return { name, html, data: JSON.parse(fs.readFileSync(json, "utf8")) };
+}
+const clockVsTriggered = compareCli("clock_vs_triggered", [
+  "[common]", "robustness_samples = 16", 'gap_sweep = ["0.37 m", "0.6 m", "10 mm"]',
+  "[[design]]", 'name = "clock"', `scenario = ${JSON.stringify(path.resolve(examples, "climbing.toml"))}`,
+  "[[design]]", 'name = "triggered"', `scenario = ${JSON.stringify(path.resolve(examples, "climbing_triggered.toml"))}`, ""].join("\n"));
+
 // --- The browser ------------------------------------------------------------
 const userDataDir = fs.mkdtempSync(path.join(out, "chromium-profile-"));
 const context = await chromium.launchPersistentContext(userDataDir, {
@@ -210,6 +226,32 @@ for (const report of [climbing, failing]) {
   const want = compare.payload.results.map((r) => String(r.margins.climb_margin >= 0.002));
   check(JSON.stringify(red) === JSON.stringify(want), `compare: climb margins judged against the payload's 2 mm requirement (${red})`);
   await finish(compare, o, "compare");
+}
+
+{
+  const c = clockVsTriggered;
+  console.log(`clock vs triggered: ${c.html}`);
+  const o = await open(c);
+  await checkClimbPage(o.page, c.name, c.data.designs.map((d) => d.result));
+  const columns = await o.page.$$eval(".ss-events-col", (e) => e.length);
+  check(columns === 2, `${c.name}: two event lists side by side (got ${columns})`);
+  const triggers = await o.page.$$eval('.ss-events-col[data-design="1"] tr.ss-trigger td:nth-child(3)', (e) => e.map((x) => x.textContent));
+  const want = c.data.designs[1].result.events.filter((e) => e.kind === "trigger").map((e) => e.detail);
+  check(want.length === 4 && JSON.stringify(triggers) === JSON.stringify(want),
+        `${c.name}: the triggered design's trigger events name its phases (${triggers.join("; ")})`);
+  const clockTriggers = await o.page.$$eval('.ss-events-col[data-design="0"] tr.ss-trigger', (e) => e.length);
+  check(clockTriggers === 0, `${c.name}: the clock-timed design has no trigger events (got ${clockTriggers})`);
+  const probabilities = await o.page.$$eval("tr[data-probability]", (e) => e.map((x) => Number(x.getAttribute("data-probability"))));
+  check(JSON.stringify(probabilities) === JSON.stringify(c.data.designs.map((d) => d.robust.probability)),
+        `${c.name}: P(climbed) of both on the same samples (${probabilities.join(", ")})`);
+  const strips = await o.page.$$eval(".ss-gap-compare tr[data-climbed]", (rows) => rows.map((r) => ({
+    cells: r.querySelectorAll(".ss-gap-strip span").length, green: r.querySelectorAll(".ss-gap-ok").length,
+    own: r.querySelectorAll(".ss-gap-own").length })));
+  const sweeps = c.data.designs.map((d) => d.gap_sweep);
+  check(strips.length === 2 && strips.every((s, k) => s.cells === sweeps[k].gaps.length && s.green === sweeps[k].climbed),
+        `${c.name}: a start-gap strip per design, green where it climbs (${JSON.stringify(strips)})`);
+  check(strips[1].green > strips[0].green, `${c.name}: the triggered design climbs at more gaps (${strips[1].green} > ${strips[0].green})`);
+  await finish(c, o, c.name);
 }
 
 {
