@@ -28,6 +28,15 @@ struct CvodeIntegrator::Impl {
   CvodeOptions options;
   SolverStats totals;   // counters of finished restarts
   std::string last_message;
+  std::string last_function;  // the CVODE function that reported the last error
+  // The last state handed out (restart point of RestartAtCloseRoots) and the
+  // settings a CVodeReInit there must keep.
+  double last_t = 0.0;
+  std::vector<double> last_y;
+  std::vector<int> directions;
+  double t_stop = 0.0;
+  bool has_stop = false;
+  long close_root_restarts = 0;
 
   static int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -40,6 +49,7 @@ struct CvodeIntegrator::Impl {
   static void ErrorHandler(int, const char* module, const char* function, char* msg, void* user) {
     auto* self = static_cast<Impl*>(user);
     self->last_message = std::string(module) + "/" + function + ": " + msg;
+    self->last_function = function;
   }
   SolverStats Current() const {
     SolverStats s;
@@ -99,6 +109,8 @@ void CvodeIntegrator::Restart(double t, const double* y) {
   Impl& s = *impl_;
   double* data = N_VGetArrayPointer(s.y);
   for (int i = 0; i < s.n; ++i) data[i] = y[i];
+  s.last_t = t;
+  s.last_y.assign(y, y + s.n);
   if (!s.initialised) {
     Check(CVodeInit(s.memory, &Impl::Rhs, t, s.y), "CVodeInit");
     Check(CVodeSetUserData(s.memory, &s), "CVodeSetUserData");
@@ -141,6 +153,8 @@ void CvodeIntegrator::Accumulate() {
   s.totals.nonlinear_failures += c.nonlinear_failures;
 }
 
+long CvodeIntegrator::close_root_restarts() const { return impl_->close_root_restarts; }
+
 SolverStats CvodeIntegrator::Stats() const {
   SolverStats s = impl_->totals;
   const SolverStats c = impl_->Current();
@@ -153,19 +167,42 @@ SolverStats CvodeIntegrator::Stats() const {
 }
 
 void CvodeIntegrator::SetGuardDirections(const std::vector<int>& directions) {
-  std::vector<int> d = directions;
-  Check(CVodeSetRootDirection(impl_->memory, d.data()), "CVodeSetRootDirection");
+  impl_->directions = directions;
+  Check(CVodeSetRootDirection(impl_->memory, impl_->directions.data()), "CVodeSetRootDirection");
 }
 
 void CvodeIntegrator::SetStopTime(double t_stop) {
+  impl_->t_stop = t_stop;
+  impl_->has_stop = true;
   Check(CVodeSetStopTime(impl_->memory, t_stop), "CVodeSetStopTime");
+}
+
+bool CvodeIntegrator::RestartAtCloseRoots() {
+  Impl& s = *impl_;
+  // cvRcheck2 runs at the start of the step after a root return: a guard that
+  // is exactly 0 at the root and still exactly 0 a round-off later (a wheel
+  // left resting exactly on a surface it does not touch) is "Root found at
+  // and very near t", CV_ILL_INPUT. A restart at that root hands the guard to
+  // cvRcheck1, which deactivates a guard that is zero at the initial time
+  // until it moves away from zero (CVODE's own treatment of zeros at t0).
+  if (s.last_function != "cvRcheck2") return false;
+  Restart(s.last_t, s.last_y.data());
+  if (!s.directions.empty()) SetGuardDirections(std::vector<int>(s.directions));
+  if (s.has_stop) SetStopTime(s.t_stop);
+  s.close_root_restarts += 1;
+  return true;
 }
 
 CvodeIntegrator::StepStatus CvodeIntegrator::Step(double* t, double* y) {
   Impl& s = *impl_;
   sunrealtype t_out = 0.0;
   // In one-step mode tout only gives the direction; the stop time bounds the step.
-  const int flag = CVode(s.memory, *t + 1e6, s.y, &t_out, CV_ONE_STEP);
+  s.last_function.clear();
+  int flag = CVode(s.memory, *t + 1e6, s.y, &t_out, CV_ONE_STEP);
+  if (flag == CV_ILL_INPUT && RestartAtCloseRoots()) {
+    s.last_function.clear();
+    flag = CVode(s.memory, *t + 1e6, s.y, &t_out, CV_ONE_STEP);
+  }
   const double* data = N_VGetArrayPointer(s.y);
   if (flag < 0) {
     char* name = CVodeGetReturnFlagName(flag);
@@ -175,6 +212,8 @@ CvodeIntegrator::StepStatus CvodeIntegrator::Step(double* t, double* y) {
   }
   *t = t_out;
   for (int i = 0; i < s.n; ++i) y[i] = data[i];
+  s.last_t = t_out;
+  s.last_y.assign(data, data + s.n);
   if (flag == CV_ROOT_RETURN) return StepStatus::kRoot;
   if (flag == CV_TSTOP_RETURN) return StepStatus::kReachedStop;
   return StepStatus::kStepped;

@@ -1,6 +1,8 @@
 // One RAII owner of everything CVODE needs (context, memory, vector, nonlinear
 // and linear solvers), with root finding. Restarts keep running totals of the
-// counters that CVodeReInit zeroes.
+// counters that CVodeReInit zeroes. A guard left exactly at zero after a root
+// (CVODE: "Root found at and very near t") is handled by one restart at that
+// root (counted in SolverStats::restarts and close_root_restarts()).
 #pragma once
 
 #include <memory>
@@ -50,9 +52,14 @@ class CvodeIntegrator final : public Integrator {
   const std::string& error() const override { return error_; }
   /// Totals since construction (summed over restarts).
   SolverStats Stats() const override;
+  /// Restarts made for close roots (RestartAtCloseRoots), part of Stats().restarts.
+  long close_root_restarts() const;
 
  private:
   void Accumulate();
+  /// After CV_ILL_INPUT: true (and restarted at the last state handed out,
+  /// same directions and stop time) if cvRcheck2 found close roots.
+  bool RestartAtCloseRoots();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string error_;
