@@ -9,6 +9,7 @@ set(STEPSYNTH_REPORT_ASSETS
   "kFormatJs=${CMAKE_CURRENT_SOURCE_DIR}/web/format.js"
   "kAnimationJs=${CMAKE_CURRENT_SOURCE_DIR}/web/animation.js"
   "kPlotsJs=${CMAKE_CURRENT_SOURCE_DIR}/web/plots.js"
+  "kCompareJs=${CMAKE_CURRENT_SOURCE_DIR}/web/compare.js"
   "kAppJs=${CMAKE_CURRENT_SOURCE_DIR}/web/app.js"
   "kUplotJs=${CMAKE_CURRENT_SOURCE_DIR}/vendor/uplot/uPlot.iife.min.js"
   "kUplotCss=${CMAKE_CURRENT_SOURCE_DIR}/vendor/uplot/uPlot.min.css"

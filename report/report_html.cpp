@@ -291,7 +291,7 @@ std::string RenderReportHtml(const json& payload, const ReportOptions& options) 
   std::string style;
   style.append(a::kUplotCss).append("\n").append(a::kStyleCss);
   std::string script;
-  for (std::string_view part : {a::kUplotJs, a::kFormatJs, a::kAnimationJs, a::kPlotsJs, a::kAppJs}) {
+  for (std::string_view part : {a::kUplotJs, a::kFormatJs, a::kAnimationJs, a::kPlotsJs, a::kCompareJs, a::kAppJs}) {
     script.append(part).append("\n;\n");
   }
 
