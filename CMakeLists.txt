@@ -145,6 +145,7 @@ add_library(stepsynth_problems
   problems/continuation.cpp
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
+  problems/compare_gap_sweep.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize stepsynth_robust)
@@ -155,6 +156,7 @@ add_library(stepsynth_robust
   robust/statistics.cpp
   robust/sampling.cpp
   robust/uncertainty.cpp
+  robust/phase_uncertainty.cpp
   robust/uncertainty_toml.cpp
   robust/evaluation.cpp
   robust/summary.cpp

@@ -80,20 +80,29 @@ function designTable(results, moved) {
   return el("details", { class: "ss-details", open: "" }, el("summary", { text: "design: every parameter (SI units)" }), t);
 }
 
-function eventsTable(results, seek) {
+// One design's events: time, kind, the trigger's phases and cause (its
+// `detail`, e.g. "approach -> accelerate (range_below)"), the contact phases
+// before and after, the energy lost; a click seeks the animation.
+function eventRows(r, seek) {
   const t = el("table", { class: "ss-table ss-events" });
-  t.appendChild(el("tr", {}, ...(results.length > 1 ? [el("th", { text: "design" })] : []),
-    el("th", { text: "t, s" }), el("th", { text: "event" }), el("th", { text: "phase before \u2192 after" }), el("th", { text: "energy lost, J" })));
-  const all = [];
-  results.forEach((r, k) => (r.events || []).forEach((e) => all.push([k, e])));
-  all.sort((a, b) => a[1].t - b[1].t);
-  for (const [k, e] of all) {
-    t.appendChild(el("tr", { class: "ss-clickable", onclick: () => seek(e.t) },
-      ...(results.length > 1 ? [el("td", { text: SS.resultLabel(results[k], k) })] : []),
-      el("td", { class: "ss-num", text: SS.fmt(e.t, 6) }), el("td", { text: e.kind }),
+  t.appendChild(el("tr", {}, el("th", { text: "t, s" }), el("th", { text: "event" }), el("th", { text: "drive phase (trigger)" }),
+    el("th", { text: "phase before \u2192 after" }), el("th", { text: "energy lost, J" })));
+  for (const e of r.events || []) {
+    t.appendChild(el("tr", { class: "ss-clickable" + (e.detail ? " ss-trigger" : ""), onclick: () => seek(e.t) },
+      el("td", { class: "ss-num", text: SS.fmt(e.t, 6) }), el("td", { text: e.kind }), el("td", { text: e.detail || "" }),
       el("td", { text: `${e.from} \u2192 ${e.to}` }), el("td", { class: "ss-num", text: SS.fmt(e.energy_loss, 4) })));
   }
-  return el("details", { class: "ss-details" }, el("summary", { text: `events (${all.length}; click one to go there)` }), t);
+  return t;
+}
+
+// The event lists, one per design side by side (a compare payload).
+function eventsTable(results, seek) {
+  const count = results.reduce((n, r) => n + (r.events || []).length, 0);
+  const box = el("div", { class: "ss-events-side" });
+  results.forEach((r, k) => box.appendChild(el("div", { class: "ss-events-col", "data-design": String(k) },
+    ...(results.length > 1 ? [el("h3", { text: `${SS.resultLabel(r, k)} (${(r.events || []).length})`, style: "color:" + SS.COLORS[k % SS.COLORS.length] })] : []),
+    eventRows(r, seek))));
+  return el("details", { class: "ss-details" }, el("summary", { text: `events (${count}; click one to go there)` }), box);
 }
 
 function phaseLegend(results) {
@@ -264,25 +273,6 @@ function constraintsTable(design) {
   return t;
 }
 
-// compare payload's "robustness" (problems/compare_robustness.hpp): each
-// design's slider height against its probability of climbing under scatter
-// (the same samples for every design), e.g. a robust optimum beside the nominal one.
-function robustnessComparison(rows) {
-  const pct = (x) => (typeof x === "number" ? (100 * x).toFixed(1) + " %" : "\u2014");
-  const t = el("table", { class: "ss-table ss-robust-compare" });
-  t.appendChild(el("tr", {}, ...["design", "slider height, in", "P(climbed)", "95 % Wilson interval", "climbed / samples"].map((x) => el("th", { text: x }))));
-  for (const r of rows) {
-    const m = r.robust || {};
-    t.appendChild(el("tr", { "data-probability": String(m.probability) },
-      el("td", { text: r.label }),
-      el("td", { class: "ss-num", text: SS.fmt(r.slider_height / 0.0254, 4) }),
-      el("td", { class: "ss-num", text: pct(m.probability) }),
-      el("td", { class: "ss-num", text: m.wilson95 ? `${pct(m.wilson95[0])} to ${pct(m.wilson95[1])}` : "\u2014" }),
-      el("td", { class: "ss-num", text: `${m.climbed} / ${m.samples}` })));
-  }
-  return el("div", { class: "ss-card" }, el("h3", { text: "probability of climbing under scatter (the same samples for every design)" }), t);
-}
-
 // kind "robustness" (robust/summary.hpp): probability, outcomes, margins,
 // sensitivity and the outcome map over two inputs (an HTML table heat map).
 function robustnessView(app, p, meta) {
@@ -399,7 +389,8 @@ function main() {
     setClimb(new Climb(app, [payload], payload, {}));
   } else if (kind === "compare") {
     header(app, payload, payload.title || `comparison of ${payload.results.length} designs`, [meta]);
-    if (payload.robustness) app.appendChild(robustnessComparison(payload.robustness));
+    if (payload.robustness) app.appendChild(SS.robustnessComparison(payload.robustness));
+    if (payload.gap_sweep) app.appendChild(SS.gapSweepComparison(payload.gap_sweep));
     setClimb(new Climb(app, payload.results, payload, {}));
   } else if (kind === "sweep") {
     header(app, payload, payload.title || "frontier: what it takes to climb a step", [meta,
