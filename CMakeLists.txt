@@ -146,6 +146,7 @@ add_library(stepsynth_problems
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
   problems/corner_margin.cpp
+  problems/confirmation.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize stepsynth_robust)
@@ -194,6 +195,7 @@ add_executable(stepsynth
   cli/export_mjcf_command.cpp
   cli/crosscheck_command.cpp
   cli/output_paths.cpp
+  cli/mujoco_opinion.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
   stepsynth_report stepsynth_mujoco CLI11::CLI11)

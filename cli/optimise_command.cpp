@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/mujoco_opinion.hpp"
 #include "cli/output_file.hpp"
 #include "cli/output_paths.hpp"
 #include "io/atomic_file.hpp"
@@ -36,6 +37,7 @@ struct OptimiseArgs {
   unsigned seed = 0;
   double max_time = 0.0;
   bool quiet = false;
+  bool no_mujoco = false;
   CLI::Option *json = nullptr, *scenario = nullptr, *report = nullptr, *sweep_opt = nullptr, *backend_opt = nullptr,
               *algorithm_opt = nullptr, *evals_opt = nullptr, *starts_opt = nullptr, *threads_opt = nullptr,
               *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr;
@@ -70,6 +72,8 @@ int RunOptimise(const OptimiseArgs& a) {
   if (a.seed_opt->count()) o.seed = a.seed;
   if (a.time_opt->count()) o.max_time_s = a.max_time;
   o.progress = !a.quiet;
+  if (a.no_mujoco) spec.confirm.required = false;
+  spec.confirm.engine = MujocoSecondOpinion();  // asked when solver.confirm_with_mujoco (problems/confirmation.hpp)
   std::string error;
   if (!o.IsValid(&error)) throw InputError("invalid solver option: " + error);
   problems::SweepSpec sweep;
@@ -133,10 +137,12 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.seed_opt = sub->add_option("--seed", a.seed, "Random seed");
   a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(CLI::Range(1e-3, 1e7));
   sub->add_flag("--quiet", a.quiet, "No progress lines on stderr");
+  sub->add_flag("--no-mujoco", a.no_mujoco, "Verify in the rigid model only (sets solver.confirm_with_mujoco = false)");
 }
 
 struct CompareArgs {
   std::string designs_path, json_path, report_path;
+  bool no_mujoco = false;
   CLI::Option *json = nullptr, *report = nullptr;
 };
 
@@ -149,7 +155,7 @@ int RunCompare(const CompareArgs& a) {
   std::ostream& out = MessageStream(outputs);
   std::vector<problems::ComparedDesign> designs;
   try {
-    designs = problems::LoadAndCompare(a.designs_path);
+    designs = problems::LoadAndCompare(a.designs_path, a.no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion());
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
@@ -196,6 +202,9 @@ Command AddCompareCommand(CLI::App& parent) {
   sub->add_option("designs", args->designs_path, "Designs file (TOML; README: Designs files)")->required();
   args->json = sub->add_option("--json", args->json_path, "Write the comparison as JSON")->type_name("FILE");
   args->report = sub->add_option("--report", args->report_path, "Write a self-contained HTML report")->type_name("FILE");
+  sub->add_flag("--no-mujoco", args->no_mujoco,
+                "Do not ask MuJoCo about the climbing designs (method designs: solver.confirm_with_mujoco still applies, "
+                "and with no engine they are not verified)");
   return Command{sub, [args] { return RunCompare(*args); }};
 }
 

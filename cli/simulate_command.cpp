@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/mujoco_opinion.hpp"
 #include "cli/output_file.hpp"
 #include "cli/output_paths.hpp"
 #include "io/atomic_file.hpp"
@@ -33,6 +35,7 @@ struct SimulateArgs {
   std::string csv_path;
   std::string report_path;
   bool full = false;
+  bool no_mujoco = false;  ///< --no-mujoco: no second opinion on a climb
 
   double rate_hz = 0.0;
   std::string model_name;       ///< "rigid" | "thesis" (checked by CLI11)
@@ -121,9 +124,18 @@ int RunSimulate(const SimulateArgs& a) {
   }
 
   const Result result = Simulate(scenario);
+  // A rigid `climbed` gets MuJoCo's second opinion (problems/confirmation.hpp).
+  std::optional<problems::SecondOpinion> mujoco;
+  if (result.Climbed() && !a.no_mujoco)
+    mujoco = problems::AskSecondOpinion({.required = true, .engine = MujocoSecondOpinion()}, scenario);
 
   // Render everything before writing anything.
-  const std::string json = a.json->count() > 0 ? ResultJsonText(result, scenario) : "";
+  std::string json;
+  if (a.json->count() > 0) {
+    nlohmann::json j = ResultToJson(result, scenario);
+    j["mujoco_check"] = problems::SecondOpinionToJson(mujoco);
+    json = j.dump(2) + "\n";
+  }
   const std::string csv = a.csv->count() > 0 ? TrajectoryCsv(result) : "";
   std::string report;
   if (a.report->count() > 0) {
@@ -136,6 +148,8 @@ int RunSimulate(const SimulateArgs& a) {
                      a.scenario_path, ToString(scenario.simulation.model),
                      ToString(scenario.simulation.integrator))
       << (a.full ? result.FullReport() : result.BriefReport());
+  if (mujoco) out << "second opinion " << problems::SecondOpinionLine(*mujoco) << '\n';
+  else if (result.Climbed()) out << "second opinion: MuJoCo not asked (--no-mujoco)\n";
   out.flush();
 
   if (a.json->count() > 0) {
@@ -195,6 +209,8 @@ Command AddSimulateCommand(CLI::App& parent) {
                                "Simulated time in s (overrides simulation.duration)")
                    ->type_name("S");
   sub->add_flag("--full", a.full, "Print the full report: every event and peak");
+  sub->add_flag("--no-mujoco", a.no_mujoco,
+                "Skip MuJoCo's second opinion, which a rigid `climbed` otherwise gets (text and JSON mujoco_check)");
 
   return Command{sub, [args] { return RunSimulate(*args); }};
 }

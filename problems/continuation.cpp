@@ -35,6 +35,7 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
     rung.base.step.height_m = r + (H - r) * k / o.rungs;
     rung.solver.max_evaluations = std::max(50, spec.solver.max_evaluations / 2);
     rung.seeds = seeds;
+    rung.confirm.required = false;  // a rung's answer is only a seed; the target's answer is confirmed
     if (spec.solver.progress)
       std::cerr << fmt::format("[continuation] rung {}/{}: step height {:.3f} in\n", k + 1, o.rungs, rung.base.step.height_m / 0.0254);
     const Answer a = SolveProblem(rung);

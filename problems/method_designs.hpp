@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/scenario/scenario.hpp"
+#include "problems/confirmation.hpp"
 
 namespace stepsynth::problems {
 
@@ -16,11 +17,14 @@ struct MethodDesign {
   Scenario scenario;
   std::string source;     ///< "thesis procedure on FILE", "synthesis on FILE"
   int simulations = 0;    ///< spent by the method (verification included)
-  bool met = false;       ///< climbs with every requirement of the problem met (verified)
+  bool met = false;       ///< climbs with every requirement of the problem met (verified; confirmed by MuJoCo when the problem requires it)
+  std::optional<SecondOpinion> mujoco;  ///< MuJoCo's run of the design when it was asked
 };
 
 /// method: "thesis_procedure" or "synthesis"; problem: a shortest-slider
-/// problem file. Throws like LoadProblemToml.
-MethodDesign DesignByMethod(const std::string& method, const std::filesystem::path& problem);
+/// problem file, whose solver.confirm_with_mujoco says whether `met` needs
+/// `engine` to confirm the design too. Throws like LoadProblemToml.
+MethodDesign DesignByMethod(const std::string& method, const std::filesystem::path& problem,
+                            const SecondOpinionEngine& engine = {});
 
 }  // namespace stepsynth::problems

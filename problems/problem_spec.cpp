@@ -194,10 +194,11 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   optimize::Options& o = spec.solver;
   const Section t(top.locator(), top.SubTable("solver"), "solver",
                   {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts", "seed",
-                   "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing"});
+                   "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing", "confirm_with_mujoco"});
   const int strategy = t.Choice("strategy", {"synthesis", "backend"}, spec.strategy == Strategy::kSynthesis ? 0 : 1);
   spec.strategy = strategy == 0 ? Strategy::kSynthesis : Strategy::kBackend;
   ReadLanding(t, spec);
+  spec.confirm.required = t.Bool("confirm_with_mujoco", spec.confirm.required);
   const int backend = t.Choice("backend", {"nlopt", "ipopt"}, o.backend == optimize::Backend::kNlopt ? 0 : 1);
   o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;
   o.algorithm = t.String("algorithm").value_or(o.algorithm);

@@ -10,6 +10,7 @@
 #include "core/scenario/scenario.hpp"
 #include "optimize/solver.hpp"
 #include "problems/climb_problem.hpp"
+#include "problems/confirmation.hpp"
 #include "problems/design_space.hpp"
 #include "problems/robust_requirement.hpp"
 #include "problems/synthesis.hpp"
@@ -37,6 +38,10 @@ struct ProblemSpec {
   Strategy strategy = Strategy::kSynthesis;
   SynthesisOptions synthesis;
   std::vector<std::vector<double>> seeds;  ///< synthesis: extra start points (SI, the free variables), e.g. a continuation's last answer
+  /// solver.confirm_with_mujoco (default true): the answer is verified only when
+  /// MuJoCo also says climbed. The engine is attached by the caller (the cli:
+  /// cli/mujoco_opinion.hpp); problems/ does not link MuJoCo.
+  ConfirmPolicy confirm;
 
   DesignSpace Space() const { return DesignSpace(base, parameters, RailRule{requirements.rail_length_m}); }
 };

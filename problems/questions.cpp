@@ -43,31 +43,76 @@ bool Verify(const Scenario& scenario, const Requirements& req, Result* verificat
   return failed.empty();
 }
 
+bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const ConfirmPolicy& policy, Result* verification,
+                      std::optional<SecondOpinion>* opinion, Unverified* reason, std::string* why) {
+  opinion->reset();
+  if (!Verify(scenario, req, verification, why)) {
+    *reason = Unverified::kTighterTolerances;
+    return false;
+  }
+  *reason = Unverified::kNone;
+  if (!policy.required) return true;
+  if (!policy.engine) {
+    *reason = Unverified::kNoEngine;
+    *why = "solver.confirm_with_mujoco = true but no MuJoCo engine was attached (a library call without one)";
+    return false;
+  }
+  *opinion = AskSecondOpinion(policy, scenario);
+  if ((*opinion)->confirmed()) return true;
+  *reason = Unverified::kNotConfirmed;
+  *why = fmt::format("MuJoCo's run of it ends {} ({})", ToString((*opinion)->outcome), (*opinion)->message);
+  return false;
+}
+
+namespace {
+
+/// The verdict's clause on MuJoCo for a verified answer.
+std::string ConfirmationClause(const Answer& a) {
+  if (!a.mujoco) return "; not run in MuJoCo (solver.confirm_with_mujoco = false)";
+  const double m = a.mujoco->margins.climb_margin_m;
+  return fmt::format(" and confirmed by MuJoCo (climbed{})",
+                     std::isfinite(m) ? fmt::format(", climb margin {:+.2f} mm", 1e3 * m) : "");
+}
+
+/// How many of the synthesis's candidates were tried, for an answer MuJoCo did not confirm.
+std::string CandidatesClause(const Answer& a) {
+  if (a.spec.strategy != Strategy::kSynthesis) return "";
+  return fmt::format("; {} feasible candidate(s) re-simulated, {} asked MuJoCo, none confirmed", a.synthesis.verifications,
+                     a.synthesis.confirmations);
+}
+
+}  // namespace
+
 Answer SolveProblem(const ProblemSpec& spec) {
   Answer a;
   a.spec = spec;
   ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
   problem.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), spec.robust.success_probability);
-  a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
-                                                    : optimize::Solve(spec.solver, problem);
+  a.summary = spec.strategy == Strategy::kSynthesis
+                  ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis, &spec.confirm)
+                  : optimize::Solve(spec.solver, problem);
   if (a.summary.x.empty() || a.summary.evaluations == 0) {
     // Nothing was simulated: never `verified`, whatever the status says.
     a.verdict = (a.summary.x.empty() ? "the solver returned no point: " : "the solver evaluated no point: ") +
                 a.summary.message;
     a.best = spec.base;
+    a.unverified = Unverified::kNoPoint;
     return a;
   }
   a.best = problem.space().Apply(a.summary.x);
   a.best.name = spec.name + " (optimised)";
   a.result = Simulate(a.best);
   std::string why;
-  a.verified = Verify(a.best, spec.requirements, &a.verification, &why);
+  a.verified = VerifyAndConfirm(a.best, spec.requirements, spec.confirm, &a.verification, &a.mujoco, &a.unverified, &why);
+  a.rigid_verified = a.unverified != Unverified::kTighterTolerances;
+  if (a.mujoco) a.summary.message += "; second opinion " + SecondOpinionLine(*a.mujoco);
   if (spec.robust.enabled() && a.summary.feasible) {
     a.robust = VerifyRobust(spec.robust, a.best);
     if (a.robust->probability < spec.robust.success_probability) {
       why = fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
                         100 * a.robust->probability, a.robust->samples, 100 * a.robust->wilson95.first,
                         100 * a.robust->wilson95.second, 100 * spec.robust.success_probability);
+      if (a.verified) a.unverified = Unverified::kRobustProbability;
       a.verified = false;
     }
   }
@@ -76,6 +121,7 @@ Answer SolveProblem(const ProblemSpec& spec) {
                                                   a.summary.objective / 0.0254)
                                     : fmt::format("{} {:.4g}", ToString(spec.objective), a.summary.objective);
   if (!a.summary.feasible) {
+    if (!a.verified) a.unverified = Unverified::kInfeasible;
     double worst = 0.0;
     for (size_t i = 0; i < a.summary.constraints.size(); ++i)
       if (a.summary.constraint_names[i] == a.summary.worst_constraint_name) worst = a.summary.constraints[i];
@@ -87,14 +133,20 @@ Answer SolveProblem(const ProblemSpec& spec) {
         objective, a.summary.worst_constraint_name, -worst, ToString(a.result.outcome),
         stages.empty() ? "no stage of the climb" : stages);
   } else if (a.verified) {
-    a.verdict = fmt::format("found: {}, climbs with every requirement met, verified at tolerances 100x tighter",
-                            objective);
+    a.verdict = fmt::format("found: {}, climbs with every requirement met, verified at tolerances 100x tighter{}",
+                            objective, ConfirmationClause(a));
     if (a.robust)
       a.verdict += fmt::format("; climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %)",
                                100 * a.robust->probability, a.robust->samples, 100 * a.robust->wilson95.first,
                                100 * a.robust->wilson95.second);
+  } else if (a.unverified == Unverified::kNotConfirmed || a.unverified == Unverified::kNoEngine) {
+    a.verdict = fmt::format("the optimum ({}) verifies at tolerances 100x tighter but is NOT confirmed by MuJoCo ({}): {}{}",
+                            objective, ToString(a.unverified), why, CandidatesClause(a));
+  } else if (a.unverified == Unverified::kTighterTolerances) {
+    a.verdict = fmt::format("the optimum ({}) does not survive tolerances 100x tighter ({}): {}", objective,
+                            ToString(a.unverified), why);
   } else {
-    a.verdict = fmt::format("the optimum ({}) does not survive tolerances 100x tighter: {}", objective, why);
+    a.verdict = fmt::format("the optimum ({}) is not verified ({}): {}", objective, ToString(a.unverified), why);
   }
   return a;
 }
@@ -161,6 +213,18 @@ nlohmann::json BriefResult(const Result& r) {
 }
 }  // namespace
 
+namespace {
+/// The answer's MuJoCo opinion (null when not asked), with the synthesis's count of candidates asked.
+nlohmann::json MujocoCheckJson(const Answer& a) {
+  nlohmann::json j = SecondOpinionToJson(a.mujoco);
+  if (!j.is_null() && a.spec.strategy == Strategy::kSynthesis) {
+    j["candidates_verified"] = a.synthesis.verifications;
+    j["candidates_asked"] = a.synthesis.confirmations;
+  }
+  return j;
+}
+}  // namespace
+
 nlohmann::json AnswerToJson(const Answer& a) {
   const optimize::Summary& s = a.summary;
   nlohmann::json vars = nlohmann::json::array();
@@ -209,6 +273,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"backend", s.backend},
           {"feasible", s.feasible},
           {"verified", a.verified},
+          {"unverified_reason", a.verified ? nlohmann::json(nullptr) : nlohmann::json(ToString(a.unverified))},
+          {"mujoco_check", MujocoCheckJson(a)},
           {"verdict", a.verdict},
           {"evaluations", s.evaluations},
           {"wall_time", s.wall_time_s},
@@ -225,7 +291,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
              {{"strategy", ToString(a.spec.strategy)},
               {"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
               {"local_algorithm", o.local_algorithm}, {"polish", o.polish}, {"max_evaluations", o.max_evaluations},
-              {"max_time", o.max_time_s}, {"starts", o.starts}, {"seed", o.seed}, {"threads", o.threads}}}}},
+              {"max_time", o.max_time_s}, {"starts", o.starts}, {"seed", o.seed}, {"threads", o.threads},
+              {"confirm_with_mujoco", a.spec.confirm.required}}}}},
           {"scenario", ScenarioToJson(a.best)},
           {"scenario_toml", ScenarioToToml(a.best)},
           {"result", ResultToJson(a.result, a.best)},
@@ -247,7 +314,11 @@ std::string Answer::Report() const {
   }
   out += fmt::format("simulation: {}; climb margin {:.2f} mm\n", ToString(result.outcome), result.margins.climb_margin_m * 1e3);
   out += fmt::format("verification (tolerances / 100): {}; climb margin {:.2f} mm -> {}\n", ToString(verification.outcome),
-                     verification.margins.climb_margin_m * 1e3, verified ? "verified" : "NOT verified");
+                     verification.margins.climb_margin_m * 1e3,
+                     rigid_verified ? "passed" : "NOT passed");
+  if (mujoco) out += "second opinion " + SecondOpinionLine(*mujoco) + "\n";
+  else if (!spec.confirm.required) out += "MuJoCo (second opinion): not asked (solver.confirm_with_mujoco = false)\n";
+  out += verified ? "verified\n" : fmt::format("NOT verified ({})\n", ToString(unverified));
   out += "verdict: " + verdict + "\n";
   return out;
 }
@@ -258,6 +329,7 @@ nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& 
     points.push_back({{"step_height", a.spec.base.step.height_m},
                       {"feasible", a.summary.feasible},
                       {"verified", a.verified},
+                      {"mujoco_confirmed", a.mujoco ? nlohmann::json(a.mujoco->confirmed()) : nlohmann::json(nullptr)},
                       {"objective", a.summary.x.empty() ? nlohmann::json(nullptr) : Finite(a.summary.objective)},
                       {"verdict", a.verdict},
                       {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});
@@ -266,14 +338,16 @@ nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& 
 }
 
 std::string SweepTable(const std::vector<Answer>& answers) {
-  std::string out = fmt::format("{:>12s}  {:>14s}  {:>9s}  {:>9s}  {}\n", "step [in]", "objective", "feasible", "verified", "verdict");
+  std::string out = fmt::format("{:>12s}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", "step [in]", "objective", "feasible",
+                                "MuJoCo", "verified", "verdict");
   for (const Answer& a : answers) {
     const bool height = a.spec.objective == Objective::kSliderHeight;
     const std::string obj = a.summary.x.empty() ? "-"
                             : height ? fmt::format("{:.3f} in", a.summary.objective / 0.0254)
                                      : fmt::format("{:.3f} m/s^2", a.summary.objective);
-    out += fmt::format("{:12.3f}  {:>14s}  {:>9s}  {:>9s}  {}\n", a.spec.base.step.height_m / 0.0254, obj,
-                       a.summary.feasible ? "yes" : "no", a.verified ? "yes" : "no", a.verdict);
+    out += fmt::format("{:12.3f}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", a.spec.base.step.height_m / 0.0254, obj,
+                       a.summary.feasible ? "yes" : "no", a.mujoco ? ToString(a.mujoco->outcome) : "-",
+                       a.verified ? "yes" : "no", a.verdict);
   }
   return out;
 }
@@ -295,7 +369,7 @@ namespace {
 
 /// One [[design]] table of a designs file, loaded (not yet simulated).
 ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index, const std::filesystem::path& dir,
-                          std::optional<double> step_height) {
+                          std::optional<double> step_height, const SecondOpinionEngine& engine) {
   const std::string where = fmt::format("design[{}]", index);
   const toml::table* t = node.as_table();
   if (!t) loc.Fail(&node, where + ": expected a table");
@@ -310,10 +384,13 @@ ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index,
   if (procedure || synthesis) {
     // A design found by a method on a problem file, on the problem's own step:
     // common.step_height does not apply.
-    const MethodDesign m = DesignByMethod(procedure ? "thesis_procedure" : "synthesis", dir / (procedure ? *procedure : *synthesis));
+    const MethodDesign m =
+        DesignByMethod(procedure ? "thesis_procedure" : "synthesis", dir / (procedure ? *procedure : *synthesis), engine);
     d.scenario = m.scenario;
     d.source = m.source;
     d.simulations = m.simulations;
+    d.method_verified = m.met;
+    d.mujoco = m.mujoco;
     d.name = sec.String("name").value_or(d.scenario.name);
     return d;
   }
@@ -336,7 +413,7 @@ ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index,
 
 }  // namespace
 
-std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine) {
   const toml::table root = ParseTomlText(ReadInputFile(designs_path, "designs file"), designs_path);
   const Locator loc(designs_path);
   const Section top(loc, &root, "", {"common", "design"});
@@ -357,21 +434,26 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path) {
   if (!designs || designs->empty()) loc.Fail(designs_node, "design: at least one [[design]] table is needed");
   std::vector<ComparedDesign> out;
   int index = 0;
-  for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height));
-  for (ComparedDesign& d : out) d.result = Simulate(d.scenario);
+  for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height, engine));
+  for (ComparedDesign& d : out) {
+    d.result = Simulate(d.scenario);
+    // MuJoCo's opinion of every rigid climb (a method design may bring its own).
+    if (engine && d.result.Climbed() && !d.mujoco) d.mujoco = AskSecondOpinion({.required = true, .engine = engine}, d.scenario);
+  }
   AddRobustness(out, robustness);
   return out;
 }
 
 std::string CompareTable(const std::vector<ComparedDesign>& designs) {
-  std::string out = fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "design",
-                                "outcome", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
-  out += fmt::format("{:34s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "", "", "", "", "",
+  std::string out = fmt::format("{:34s} {:>16s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "design",
+                                "outcome", "MuJoCo", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
+  out += fmt::format("{:34s} {:>16s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "", "", "", "", "", "",
                      "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "", "");
   for (const ComparedDesign& d : designs) {
     const Margins& m = d.result.margins;
-    out += fmt::format("{:34.34s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f} {:>6s}\n", d.name,
-                       ToString(d.result.outcome), d.scenario.slider.height_m / 0.0254,
+    out += fmt::format("{:34.34s} {:>16s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f} {:>6s}\n",
+                       d.name, ToString(d.result.outcome), d.mujoco ? ToString(d.mujoco->outcome) : "-",
+                       d.scenario.slider.height_m / 0.0254,
                        d.scenario.slider.mass_kg / 0.45359237, d.scenario.slider.stiffness_npm,
                        PeakDriveAccel(d.scenario), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
                        m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin,
@@ -405,6 +487,8 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"peak_accel", PeakDriveAccel(d.scenario)},
                    {"simulations", d.simulations},
                    {"robust", RobustToJson(d.robust)},
+                   {"mujoco_check", SecondOpinionToJson(d.mujoco)},
+                   {"method_verified", d.method_verified ? nlohmann::json(*d.method_verified) : nlohmann::json(nullptr)},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }
   return {{"designs", arr}};

@@ -13,6 +13,7 @@
 #include "core/sim/result.hpp"
 #include "core/scenario/scenario.hpp"
 #include "optimize/solver.hpp"
+#include "problems/confirmation.hpp"
 #include "problems/problem_spec.hpp"
 
 namespace stepsynth::problems {
@@ -23,7 +24,12 @@ struct Answer {
   Scenario best;               ///< the optimum as a scenario `stepsynth simulate` accepts unchanged
   Result result;               ///< at the scenario's tolerances
   Result verification;         ///< at tolerances 100x tighter
-  bool verified = false;       ///< the verification climbs with every requirement met
+  bool verified = false;       ///< the verification climbs with every requirement met (and MuJoCo confirms it, spec.confirm)
+  Unverified unverified = Unverified::kNone;  ///< why not verified (kNone when verified)
+  bool rigid_verified = false; ///< the re-simulation at tolerances 100x tighter alone passed (Verify)
+  /// MuJoCo's run of the answer (spec.confirm.required), asked once the rigid
+  /// verification passed; unset when it was not asked.
+  std::optional<SecondOpinion> mujoco;
   std::string verdict;         ///< one sentence: what was found, or which constraint could not be met and by how much
   /// With requirements.success_probability: the answer's probability of
   /// climbing on a fresh sample set (RobustRequirement::verification_samples).
@@ -38,6 +44,12 @@ Answer SolveProblem(const ProblemSpec& spec);
 
 /// Re-simulates at rtol and atol / 100: climbed, and every requirement met?
 bool Verify(const Scenario& scenario, const Requirements& req, Result* verification, std::string* why);
+
+/// Verify, then, when policy.required and the rigid verification passed, the
+/// second opinion (*opinion set when asked): true only if it also climbed.
+/// *reason says why not (kTighterTolerances, kNotConfirmed, kNoEngine), *why in words.
+bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const ConfirmPolicy& policy, Result* verification,
+                      std::optional<SecondOpinion>* opinion, Unverified* reason, std::string* why);
 
 /// `--sweep step.height=FROM:TO:STEP`: one answer per step height.
 struct SweepSpec {
@@ -67,8 +79,16 @@ struct ComparedDesign {
   int simulations = 0;         ///< spent finding the design (thesis_procedure / synthesis entries; 0 for a given one)
   /// P(climbed) under scatter ([common] robustness_samples; problems/compare_robustness.hpp), else unset.
   std::optional<robust::RobustMargin> robust;
+  /// MuJoCo's opinion of a design whose rigid outcome is climbed (when an engine was given), else unset.
+  std::optional<SecondOpinion> mujoco;
+  /// A design found by a method (thesis_procedure, synthesis): it met the problem's requirements, verified
+  /// (and confirmed by MuJoCo when the problem requires it); unset for a given design.
+  std::optional<bool> method_verified;
 };
-std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path);
+/// `engine` (MuJoCo from the cli; empty: none): asked about every design whose
+/// rigid outcome is climbed, and attached to the method designs' problems
+/// (their solver.confirm_with_mujoco decides whether `met` needs it).
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine = {});
 std::string CompareTable(const std::vector<ComparedDesign>& designs);
 nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs);
 /// A design's probability of climbing as JSON (null when not measured).

@@ -12,7 +12,9 @@
 //   3. local polishing (NLopt COBYLA, small initial step) of the objective
 //      under the constraints from several distinct good points;
 //   4. the best design that survives re-simulation at tolerances 100x
-//      tighter (Verify) is the answer.
+//      tighter (Verify) and, with a ConfirmPolicy, MuJoCo's second opinion
+//      (VerifyAndConfirm) is the answer: feasible candidates are tried in
+//      order of merit, at most SynthesisOptions::verify_candidates of them.
 // Seeded: the same seed gives the same answer with any number of threads.
 #pragma once
 
@@ -24,6 +26,7 @@
 #include "optimize/problem.hpp"
 #include "optimize/solver.hpp"
 #include "problems/climb_problem.hpp"
+#include "problems/confirmation.hpp"
 
 namespace stepsynth::problems {
 
@@ -71,6 +74,8 @@ struct SynthesisTrace {
   double first_feasible_time_s = 0.0;
   int answer_evaluation = 0;           ///< the evaluation (1-based) that found the answer
   int sobol_points = 0, generations = 0, polishes = 0, verifications = 0;
+  int confirmations = 0;               ///< candidates that verified and were then asked MuJoCo (ConfirmPolicy)
+  int confirmed = 0;                   ///< of those, the ones MuJoCo confirmed (0 or 1: the first ends the search)
   std::string phases;                  ///< one line per phase
 };
 
@@ -78,8 +83,10 @@ struct SynthesisTrace {
 /// (max_evaluations in all, max_time_s), starting from `seeds` (SI points,
 /// may be empty) and the problem's initial point. The summary's point is
 /// the best verified design when one exists (else the best feasible one, else
-/// the best infeasible one); backend = "synthesis (...)".
+/// the best infeasible one); backend = "synthesis (...)". `confirm` (may be
+/// null: the rigid verification alone) adds MuJoCo's opinion to "verified".
 optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Options& options, const SynthesisOptions& tuning,
-                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace = nullptr);
+                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace = nullptr,
+                             const ConfirmPolicy* confirm = nullptr);
 
 }  // namespace stepsynth::problems

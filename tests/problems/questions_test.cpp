@@ -34,6 +34,7 @@ ProblemSpec HeightGapSlice() {
   spec.objective = Objective::kSliderHeight;
   spec.solver.progress = false;
   spec.strategy = Strategy::kBackend;  // these tests are of the back-ends; tests/problems/synthesis_test.cpp of the default
+  spec.confirm.required = false;  // the rigid search; MuJoCo's confirmation is tested with fake engines below
   return spec;
 }
 

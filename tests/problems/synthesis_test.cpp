@@ -28,6 +28,7 @@ ProblemSpec Slice() {
   spec.solver.progress = false;
   spec.solver.max_evaluations = 500;
   spec.solver.threads = 1;
+  spec.confirm.required = false;  // the rigid search; MuJoCo's confirmation is tested with fake engines below
   return spec;
 }
 

@@ -1,0 +1,67 @@
+#include "problems/confirmation.hpp"
+
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace stepsynth::problems {
+
+const char* ToString(Unverified u) {
+  switch (u) {
+    case Unverified::kNone: return "none";
+    case Unverified::kNoPoint: return "no_point";
+    case Unverified::kInfeasible: return "infeasible";
+    case Unverified::kTighterTolerances: return "tighter_tolerances";
+    case Unverified::kNotConfirmed: return "not_confirmed_by_mujoco";
+    case Unverified::kNoEngine: return "no_mujoco_engine";
+    case Unverified::kRobustProbability: return "robust_probability";
+  }
+  return "unknown";
+}
+
+SecondOpinion AskSecondOpinion(const ConfirmPolicy& policy, const Scenario& scenario) {
+  if (!policy.engine) throw std::logic_error("AskSecondOpinion: no engine attached");
+  try {
+    return policy.engine(scenario);
+  } catch (const std::exception& e) {
+    // An engine that cannot run the design has not confirmed it.
+    SecondOpinion o;
+    o.engine = "MuJoCo";
+    o.outcome = Outcome::kSolverFailure;
+    o.message = std::string("the engine could not run the design: ") + e.what();
+    return o;
+  }
+}
+
+std::string SecondOpinionLine(const SecondOpinion& o) {
+  const std::string margin =
+      std::isfinite(o.margins.climb_margin_m) ? fmt::format(", climb margin {:+.2f} mm", 1e3 * o.margins.climb_margin_m) : "";
+  return fmt::format("{}: {}{} ({:.2f} s) -> {}", o.engine, ToString(o.outcome), margin, o.wall_time_s,
+                     o.confirmed() ? "confirmed" : "NOT confirmed");
+}
+
+namespace {
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json SecondOpinionToJson(const std::optional<SecondOpinion>& opinion) {
+  if (!opinion) return nullptr;
+  const Margins& m = opinion->margins;
+  return {{"engine", opinion->engine},
+          {"outcome", ToString(opinion->outcome)},
+          {"confirmed", opinion->confirmed()},
+          {"message", opinion->message},
+          {"wall_time", Finite(opinion->wall_time_s)},
+          {"margins",
+           {{"climb_margin", Finite(m.climb_margin_m)},
+            {"front_clearance", Finite(m.front_clearance_m)},
+            {"rear_clearance", Finite(m.rear_clearance_m)},
+            {"tip_margin", Finite(m.tip_margin_rad)},
+            {"nose_margin", Finite(m.nose_margin_rad)},
+            {"travel_margin", Finite(m.travel_margin_m)},
+            {"traction_margin", Finite(m.traction_margin)}}}};
+}
+
+}  // namespace stepsynth::problems
