@@ -83,6 +83,59 @@ TEST_F(SynthesisOnASlice, SameSeedSameAnswerWithOneAndTwoThreads) {
   EXPECT_EQ(one.feasible, two.feasible);
 }
 
+/// A stand-in for MuJoCo that climbs only designs with a slider at least
+/// `min_height_m` tall, counting its calls.
+ConfirmPolicy TallSlidersOnly(double min_height_m, int* calls) {
+  return {.required = true, .engine = [min_height_m, calls](const Scenario& s) {
+            ++*calls;
+            SecondOpinion o;
+            o.engine = "fake";
+            o.outcome = s.slider.height_m >= min_height_m ? Outcome::kClimbed : Outcome::kFlippedForward;
+            return o;
+          }};
+}
+
+TEST(Synthesis, WhenTheBestCandidateIsNotConfirmedTheNextOnesAreTriedInOrder) {
+  ProblemSpec spec = Slice();
+  spec.solver.seed = 1;
+  spec.solver.max_evaluations = 300;
+  const Answer rigid = SolveProblem(spec);  // confirm.required = false
+  ASSERT_TRUE(rigid.verified) << rigid.verdict;
+  const double best = rigid.summary.objective;
+  // The engine refuses the rigid optimum (and anything within 0.05 mm of it).
+  int calls = 0;
+  spec.confirm = TallSlidersOnly(best + 5e-5, &calls);
+  const Answer a = SolveProblem(spec);
+  ASSERT_TRUE(a.verified) << a.Report() << a.synthesis.phases;
+  EXPECT_GE(a.summary.objective, best + 5e-5) << "the confirmed answer is not the refused optimum";
+  EXPECT_GE(a.synthesis.confirmations, 2) << a.synthesis.phases;
+  EXPECT_EQ(a.synthesis.confirmed, 1);
+  EXPECT_NE(a.synthesis.phases.find("not_confirmed_by_mujoco"), std::string::npos) << a.synthesis.phases;
+  EXPECT_NE(a.summary.message.find("asked MuJoCo (1 confirmed)"), std::string::npos) << a.summary.message;
+  EXPECT_EQ(calls, a.synthesis.confirmations + 1);  // + SolveProblem's confirmation of the answer
+}
+
+TEST(Synthesis, WhenNoCandidateIsConfirmedTheAnswerSaysSoAndHowManyWereTried) {
+  ProblemSpec spec = Slice();
+  spec.solver.seed = 1;
+  spec.solver.max_evaluations = 300;
+  int calls = 0;
+  spec.confirm = TallSlidersOnly(1.0, &calls);  // no slider in the box is 1 m tall
+  const Answer a = SolveProblem(spec);
+  ASSERT_TRUE(a.summary.feasible) << a.Report();
+  EXPECT_FALSE(a.verified);
+  EXPECT_EQ(a.unverified, Unverified::kNotConfirmed);
+  EXPECT_EQ(a.synthesis.confirmed, 0);
+  EXPECT_GE(a.synthesis.confirmations, 2);
+  EXPECT_LE(a.synthesis.verifications, spec.synthesis.verify_candidates);
+  EXPECT_NE(a.summary.message.find("none confirmed by MuJoCo"), std::string::npos) << a.summary.message;
+  EXPECT_NE(a.verdict.find(std::to_string(a.synthesis.confirmations) + " asked MuJoCo, none confirmed"), std::string::npos)
+      << a.verdict;
+  const nlohmann::json j = AnswerToJson(a);
+  EXPECT_EQ(j["unverified_reason"], "not_confirmed_by_mujoco");
+  EXPECT_EQ(j["mujoco_check"]["candidates_asked"], a.synthesis.confirmations);
+}
+
 TEST(Synthesis, AnImpossibleProblemEndsInfeasibleWithTheStageReachedAndTheWorstConstraint) {
   ProblemSpec spec = Slice();
   spec.parameters = {{"slider.height", 0.03, 0.06, 0.05}, {"step.gap", 0.30, 0.50, 0.30}};  // a 1-2 in slider cannot climb
