@@ -19,6 +19,9 @@ nlohmann::json OptimiseReportPayload(const Answer& a) {
   return {{"kind", "optimise"},
           {"title", fmt::format("{}: {}", ToString(a.spec.question), a.spec.name)},
           {"objective_name", ToString(a.spec.objective)},
+          {"verified", a.verified},
+          {"verdict", a.verdict},
+          {"mujoco_check", answer["mujoco_check"]},
           {"history", history},
           {"designs", {{{"label", a.best.name}, {"result", result}, {"variables", answer["variables"]},
                         {"constraints", answer["constraints"]}}}}};

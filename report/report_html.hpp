@@ -43,6 +43,9 @@
 //     "constraints": [{"name": string, "value": number (margin, >= 0 when
 //                      satisfied), "unit": string (optional), "active": bool
 //                      (optional; default |value| <= 1e-6)}, ...]}, ...].
+//   Optional "verified": bool, "verdict": string, "mujoco_check": null or
+//   {"outcome": string, "confirmed": bool, ...} (problems/confirmation.hpp):
+//   shown as a line under the title.
 //   The page shows the convergence history (objective and worst constraint per
 //   evaluation) and, for the chosen design (the last by default), which
 //   variables moved, which constraints are active, and its climb.

@@ -432,8 +432,14 @@ function main() {
     const hist = payload.history || [];
     const designs = payload.designs || [];
     const objName = payload.objective_name || "objective";
-    header(app, payload, payload.title || `optimisation: ${objName}`, [meta,
-      el("p", { text: `${hist.length} evaluations, ${designs.length} design(s)` })]);
+    const lines = [meta, el("p", { text: `${hist.length} evaluations, ${designs.length} design(s)` })];
+    if (typeof payload.verdict === "string") {
+      // problems/confirmation.hpp: verified only when MuJoCo also climbs.
+      const mj = payload.mujoco_check;
+      const second = mj ? ` \u00b7 MuJoCo: ${mj.outcome} (${mj.confirmed ? "confirmed" : "NOT confirmed"})` : "";
+      lines.push(el("p", { class: "ss-verdict", text: `${payload.verified ? "verified" : "NOT verified"}${second}: ${payload.verdict}` }));
+    }
+    header(app, payload, payload.title || `optimisation: ${objName}`, lines);
     const plotBox = el("div", { class: "ss-plots" });
     app.appendChild(plotBox);
     const pts = hist.map((h, i) => ({ x: typeof h.evaluation === "number" ? h.evaluation : i, y1: h.objective, y2: h.worst_constraint }));

@@ -34,5 +34,23 @@ TEST(ReportPayloads, SweepPointsWithoutAnAnswerHaveNoValue) {
   EXPECT_FALSE(p["frontier"][0].contains("result"));
 }
 
+TEST(ReportPayloads, OptimiseCarriesTheVerdictAndMujocosOpinion) {
+  Answer a;
+  a.best = stepsynth::testing::Climber();
+  a.result = Simulate(a.best);
+  a.verdict = "the optimum is NOT confirmed by MuJoCo (not_confirmed_by_mujoco)";
+  a.unverified = Unverified::kNotConfirmed;
+  SecondOpinion o;
+  o.engine = "MuJoCo 2.2.2";
+  o.outcome = Outcome::kFlippedForward;
+  a.mujoco = o;
+  const nlohmann::json p = OptimiseReportPayload(a);
+  EXPECT_EQ(p["kind"], "optimise");
+  EXPECT_EQ(p["verified"], false);
+  EXPECT_EQ(p["verdict"], a.verdict);
+  EXPECT_EQ(p["mujoco_check"]["outcome"], "flipped_forward");
+  EXPECT_EQ(p["mujoco_check"]["confirmed"], false);
+}
+
 }  // namespace
 }  // namespace stepsynth::problems
