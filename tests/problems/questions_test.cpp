@@ -164,6 +164,23 @@ TEST(SolveProblem, AnAnswerTheEngineDoesNotConfirmIsNotVerifiedAndSaysWhyEverywh
   EXPECT_NE(c.verdict.find("not run in MuJoCo"), std::string::npos) << c.verdict;
 }
 
+TEST(Sweep, EachPointIsConfirmedAndTheTableAndJsonSaySo) {
+  ProblemSpec spec = HeightGapSlice();
+  spec.solver.algorithm = "LN_COBYLA";
+  spec.solver.max_evaluations = 20;
+  spec.parameters = {{"slider.height", 0.24, 0.26, 0.2475}, {"step.gap", 0.38, 0.39, 0.3825}};
+  int calls = 0;
+  spec.confirm = FakeEngine(Outcome::kFlippedForward, &calls);
+  const SweepSpec sweep{.key = "step.height", .from = 1.625 * kInch, .to = 1.625 * kInch, .step = 0.1 * kInch};
+  const std::vector<Answer> answers = Sweep(spec, sweep);
+  ASSERT_EQ(answers.size(), 1u);
+  ASSERT_TRUE(answers[0].mujoco.has_value()) << answers[0].verdict;
+  EXPECT_FALSE(answers[0].verified);
+  EXPECT_EQ(calls, 1);
+  EXPECT_NE(SweepTable(answers).find("flipped_forward"), std::string::npos) << SweepTable(answers);
+  EXPECT_EQ(SweepToJson(answers, sweep)["frontier"][0]["mujoco_confirmed"], false);
+}
+
 class BackendsOnASliceOfTheRealProblem : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
