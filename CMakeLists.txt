@@ -132,6 +132,7 @@ target_link_libraries(stepsynth_optimize
 # comparison) as optimize::Problem instances over simulations.
 add_library(stepsynth_problems
   problems/design_space.cpp
+  problems/confirmation.cpp
   problems/phase_parameters.cpp
   problems/climb_problem.cpp
   problems/problem_spec.cpp
@@ -146,7 +147,6 @@ add_library(stepsynth_problems
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
   problems/corner_margin.cpp
-  problems/confirmation.cpp
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize stepsynth_robust)

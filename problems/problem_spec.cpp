@@ -198,7 +198,6 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   const int strategy = t.Choice("strategy", {"synthesis", "backend"}, spec.strategy == Strategy::kSynthesis ? 0 : 1);
   spec.strategy = strategy == 0 ? Strategy::kSynthesis : Strategy::kBackend;
   ReadLanding(t, spec);
-  spec.confirm.required = t.Bool("confirm_with_mujoco", spec.confirm.required);
   const int backend = t.Choice("backend", {"nlopt", "ipopt"}, o.backend == optimize::Backend::kNlopt ? 0 : 1);
   o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;
   o.algorithm = t.String("algorithm").value_or(o.algorithm);
@@ -216,6 +215,7 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   o.xtol_rel = t.Number("xtol_rel", o.xtol_rel);
   if (!(o.xtol_rel >= 0.0 && o.xtol_rel <= 1.0))
     t.locator().Fail(t.Find("xtol_rel"), fmt::format("solver.xtol_rel = {:.6g}: must be in [0, 1]", o.xtol_rel));
+  spec.confirm.required = t.Bool("confirm_with_mujoco", spec.confirm.required);
   std::string error;
   if (!o.IsValid(&error)) t.locator().Fail(t.table(), "solver: " + error);
 }

@@ -82,105 +82,6 @@ TEST(Verify, ReSimulatesAtTighterTolerances) {
   EXPECT_NE(why.find("outcome"), std::string::npos);
 }
 
-/// A stand-in for MuJoCo that answers `outcome` and counts its calls.
-ConfirmPolicy FakeEngine(Outcome outcome, int* calls) {
-  return {.required = true, .engine = [outcome, calls](const Scenario&) {
-            ++*calls;
-            SecondOpinion o;
-            o.engine = "fake";
-            o.outcome = outcome;
-            o.margins.climb_margin_m = 0.001;
-            return o;
-          }};
-}
-
-TEST(VerifyAndConfirm, VerifiedOnlyWhenTheRigidCheckPassesAndTheEngineClimbs) {
-  Result verification;
-  std::optional<SecondOpinion> opinion;
-  Unverified reason = Unverified::kNone;
-  std::string why;
-  int calls = 0;
-  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls), &verification,
-                               &opinion, &reason, &why)) << why;
-  ASSERT_TRUE(opinion.has_value());
-  EXPECT_TRUE(opinion->confirmed());
-  EXPECT_EQ(reason, Unverified::kNone);
-  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kFlippedForward, &calls),
-                                &verification, &opinion, &reason, &why));
-  EXPECT_EQ(reason, Unverified::kNotConfirmed);
-  EXPECT_NE(why.find("flipped_forward"), std::string::npos) << why;
-  EXPECT_EQ(calls, 2);
-  // A design the rigid model does not verify is never sent to the engine.
-  EXPECT_FALSE(VerifyAndConfirm(testing::ThesisFinal(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls),
-                                &verification, &opinion, &reason, &why));
-  EXPECT_EQ(reason, Unverified::kTighterTolerances);
-  EXPECT_FALSE(opinion.has_value());
-  EXPECT_EQ(calls, 2);
-  // Required with no engine: not verified, with its own reason, never silently confirmed.
-  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{}, &verification, &opinion, &reason, &why));
-  EXPECT_EQ(reason, Unverified::kNoEngine);
-  // Not required: the rigid verification alone.
-  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{.required = false, .engine = {}},
-                               &verification, &opinion, &reason, &why));
-  EXPECT_FALSE(opinion.has_value());
-}
-
-TEST(SolveProblem, AnAnswerTheEngineDoesNotConfirmIsNotVerifiedAndSaysWhyEverywhere) {
-  ProblemSpec spec = HeightGapSlice();
-  spec.solver.algorithm = "LN_COBYLA";
-  spec.solver.max_evaluations = 30;
-  spec.parameters = {{"slider.height", 0.24, 0.26, 0.2475}, {"step.gap", 0.38, 0.39, 0.3825}};  // starts at the climber
-  int calls = 0;
-  spec.confirm = FakeEngine(Outcome::kFlippedForward, &calls);
-  const Answer a = SolveProblem(spec);
-  ASSERT_TRUE(a.summary.feasible) << a.Report();
-  EXPECT_TRUE(a.rigid_verified) << a.Report();
-  EXPECT_FALSE(a.verified);
-  EXPECT_EQ(a.unverified, Unverified::kNotConfirmed);
-  EXPECT_EQ(calls, 1);
-  EXPECT_NE(a.verdict.find("NOT confirmed by MuJoCo (not_confirmed_by_mujoco)"), std::string::npos) << a.verdict;
-  EXPECT_NE(a.Report().find("NOT verified (not_confirmed_by_mujoco)"), std::string::npos) << a.Report();
-  EXPECT_NE(a.summary.BriefReport().find("NOT confirmed"), std::string::npos) << a.summary.BriefReport();
-  const nlohmann::json j = AnswerToJson(a);
-  EXPECT_EQ(j["verified"], false);
-  EXPECT_EQ(j["unverified_reason"], "not_confirmed_by_mujoco");
-  EXPECT_EQ(j["mujoco_check"]["outcome"], "flipped_forward");
-  EXPECT_EQ(j["mujoco_check"]["confirmed"], false);
-  EXPECT_EQ(j["problem"]["solver"]["confirm_with_mujoco"], true);
-
-  spec.confirm = FakeEngine(Outcome::kClimbed, &calls);
-  const Answer b = SolveProblem(spec);
-  EXPECT_TRUE(b.verified) << b.verdict;
-  EXPECT_NE(b.verdict.find("confirmed by MuJoCo"), std::string::npos) << b.verdict;
-  const nlohmann::json k = AnswerToJson(b);
-  EXPECT_TRUE(k["unverified_reason"].is_null());
-  EXPECT_EQ(k["mujoco_check"]["confirmed"], true);
-  EXPECT_DOUBLE_EQ(k["mujoco_check"]["margins"]["climb_margin"].get<double>(), 0.001);
-
-  spec.confirm.required = false;
-  const Answer c = SolveProblem(spec);
-  EXPECT_TRUE(c.verified) << c.verdict;
-  EXPECT_TRUE(AnswerToJson(c)["mujoco_check"].is_null());
-  EXPECT_NE(c.verdict.find("not run in MuJoCo"), std::string::npos) << c.verdict;
-}
-
-TEST(Sweep, EachPointIsConfirmedAndTheTableAndJsonSaySo) {
-  ProblemSpec spec = HeightGapSlice();
-  spec.solver.algorithm = "LN_COBYLA";
-  spec.solver.max_evaluations = 20;
-  spec.parameters = {{"slider.height", 0.24, 0.26, 0.2475}, {"step.gap", 0.38, 0.39, 0.3825}};
-  int calls = 0;
-  spec.confirm = FakeEngine(Outcome::kFlippedForward, &calls);
-  const SweepSpec sweep{.key = "step.height", .from = 1.625 * kInch, .to = 1.625 * kInch, .step = 0.1 * kInch};
-  const std::vector<Answer> answers = Sweep(spec, sweep);
-  ASSERT_EQ(answers.size(), 1u);
-  ASSERT_TRUE(answers[0].mujoco.has_value()) << answers[0].verdict;
-  EXPECT_FALSE(answers[0].verified);
-  EXPECT_EQ(calls, 1);
-  EXPECT_NE(SweepTable(answers).find("flipped_forward"), std::string::npos) << SweepTable(answers);
-  EXPECT_EQ(SweepToJson(answers, sweep)["frontier"][0]["mujoco_confirmed"], false);
-}
-
 class BackendsOnASliceOfTheRealProblem : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -333,38 +234,6 @@ TEST(Compare, TheBundledComparisonSetsTheDesignsSideBySide) {
   EXPECT_EQ(CompareToJson(designs)["designs"].size(), 3u);
 }
 
-TEST(Compare, EveryRigidClimbIsSentToTheEngineAndItsOpinionIsInTheTableAndJson) {
-  int calls = 0;
-  const auto designs = LoadAndCompare(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/compare.toml",
-                                      FakeEngine(Outcome::kFlippedBackward, &calls).engine);
-  ASSERT_EQ(designs.size(), 3u);
-  EXPECT_FALSE(designs[0].mujoco.has_value());  // no rigid climb: not asked
-  ASSERT_TRUE(designs[2].mujoco.has_value());
-  EXPECT_EQ(calls, 1);
-  EXPECT_NE(CompareTable(designs).find("flipped_backward"), std::string::npos) << CompareTable(designs);
-  const nlohmann::json j = CompareToJson(designs);
-  EXPECT_TRUE(j["designs"][0]["mujoco_check"].is_null());
-  EXPECT_EQ(j["designs"][2]["mujoco_check"]["confirmed"], false);
-}
-
-TEST(ProblemFiles, ConfirmWithMujocoDefaultsToTrueAndIsReadAsABoolean) {
-  const std::string dir = ::testing::TempDir();
-  const std::string base = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
-  const std::string path = dir + "/confirm.toml";
-  const std::string vars = "[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n";
-  WriteText(path, "base = \"" + base + "\"\n" + vars);
-  EXPECT_TRUE(LoadProblemToml(path, Question::kShortestSlider).confirm.required);
-  WriteText(path, "base = \"" + base + "\"\n" + vars + "[solver]\nconfirm_with_mujoco = false\n");
-  EXPECT_FALSE(LoadProblemToml(path, Question::kShortestSlider).confirm.required);
-  WriteText(path, "base = \"" + base + "\"\n" + vars + "[solver]\nconfirm_with_mujoco = \"yes\"\n");
-  try {
-    LoadProblemToml(path, Question::kShortestSlider);
-    ADD_FAILURE() << "a string was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("confirm_with_mujoco"), std::string::npos) << e.what();
-  }
-}
-
 TEST(Sweep, ParsesUnitsAndRejectsBadRanges) {
   const SweepSpec s = ParseSweep("step.height=1.5in:3.5in:0.25in");
   EXPECT_NEAR(s.from, 1.5 * kInch, 1e-12);
@@ -404,6 +273,144 @@ TEST(Compare, DesignsFilesWithWrongTypesNameTheFileLineAndKey) {
   EXPECT_NE(c.find("design[1].colour: unknown key"), std::string::npos) << c;
   const std::string d = DesignsErrorOf("[[design]]\nhand_tuned = \"" + scenario + "\"\naccel_limit = \"1e9 g\"\n");
   EXPECT_NE(d.find("design[1].accel_limit"), std::string::npos) << d;
+}
+
+}  // namespace
+}  // namespace stepsynth::problems
+
+// MuJoCo's confirmation of the answers (problems/confirmation.hpp), with fake engines.
+namespace stepsynth::problems {
+namespace {
+
+/// A stand-in for MuJoCo that answers `outcome` and counts its calls.
+ConfirmPolicy FakeEngine(Outcome outcome, int* calls) {
+  return {.required = true, .engine = [outcome, calls](const Scenario&) {
+            ++*calls;
+            SecondOpinion o;
+            o.engine = "fake";
+            o.outcome = outcome;
+            o.margins.climb_margin_m = 0.001;
+            return o;
+          }};
+}
+
+TEST(VerifyAndConfirm, VerifiedOnlyWhenTheRigidCheckPassesAndTheEngineClimbs) {
+  Result verification;
+  std::optional<SecondOpinion> opinion;
+  Unverified reason = Unverified::kNone;
+  std::string why;
+  int calls = 0;
+  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls), &verification,
+                               &opinion, &reason, &why)) << why;
+  ASSERT_TRUE(opinion.has_value());
+  EXPECT_TRUE(opinion->confirmed());
+  EXPECT_EQ(reason, Unverified::kNone);
+  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kFlippedForward, &calls),
+                                &verification, &opinion, &reason, &why));
+  EXPECT_EQ(reason, Unverified::kNotConfirmed);
+  EXPECT_NE(why.find("flipped_forward"), std::string::npos) << why;
+  EXPECT_EQ(calls, 2);
+  // A design the rigid model does not verify is never sent to the engine.
+  EXPECT_FALSE(VerifyAndConfirm(testing::ThesisFinal(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls),
+                                &verification, &opinion, &reason, &why));
+  EXPECT_EQ(reason, Unverified::kTighterTolerances);
+  EXPECT_FALSE(opinion.has_value());
+  EXPECT_EQ(calls, 2);
+  // Required with no engine: not verified, with its own reason, never silently confirmed.
+  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{}, &verification, &opinion, &reason, &why));
+  EXPECT_EQ(reason, Unverified::kNoEngine);
+  // Not required: the rigid verification alone.
+  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{.required = false, .engine = {}},
+                               &verification, &opinion, &reason, &why));
+  EXPECT_FALSE(opinion.has_value());
+}
+
+TEST(SolveProblem, AnAnswerTheEngineDoesNotConfirmIsNotVerifiedAndSaysWhyEverywhere) {
+  ProblemSpec spec = HeightGapSlice();
+  spec.solver.algorithm = "LN_COBYLA";
+  spec.solver.max_evaluations = 30;
+  spec.parameters = {{"slider.height", 0.24, 0.26, 0.2475}, {"step.gap", 0.38, 0.39, 0.3825}};  // starts at the climber
+  int calls = 0;
+  spec.confirm = FakeEngine(Outcome::kFlippedForward, &calls);
+  const Answer a = SolveProblem(spec);
+  ASSERT_TRUE(a.summary.feasible) << a.Report();
+  EXPECT_TRUE(a.rigid_verified) << a.Report();
+  EXPECT_FALSE(a.verified);
+  EXPECT_EQ(a.unverified, Unverified::kNotConfirmed);
+  EXPECT_EQ(calls, 1);
+  EXPECT_NE(a.verdict.find("NOT confirmed by MuJoCo (not_confirmed_by_mujoco)"), std::string::npos) << a.verdict;
+  EXPECT_NE(a.Report().find("NOT verified (not_confirmed_by_mujoco)"), std::string::npos) << a.Report();
+  EXPECT_NE(a.summary.BriefReport().find("NOT confirmed"), std::string::npos) << a.summary.BriefReport();
+  const nlohmann::json j = AnswerToJson(a);
+  EXPECT_EQ(j["verified"], false);
+  EXPECT_EQ(j["unverified_reason"], "not_confirmed_by_mujoco");
+  EXPECT_EQ(j["mujoco_check"]["outcome"], "flipped_forward");
+  EXPECT_EQ(j["mujoco_check"]["confirmed"], false);
+  EXPECT_EQ(j["problem"]["solver"]["confirm_with_mujoco"], true);
+
+  spec.confirm = FakeEngine(Outcome::kClimbed, &calls);
+  const Answer b = SolveProblem(spec);
+  EXPECT_TRUE(b.verified) << b.verdict;
+  EXPECT_NE(b.verdict.find("confirmed by MuJoCo"), std::string::npos) << b.verdict;
+  const nlohmann::json k = AnswerToJson(b);
+  EXPECT_TRUE(k["unverified_reason"].is_null());
+  EXPECT_EQ(k["mujoco_check"]["confirmed"], true);
+  EXPECT_DOUBLE_EQ(k["mujoco_check"]["margins"]["climb_margin"].get<double>(), 0.001);
+
+  spec.confirm.required = false;
+  const Answer c = SolveProblem(spec);
+  EXPECT_TRUE(c.verified) << c.verdict;
+  EXPECT_TRUE(AnswerToJson(c)["mujoco_check"].is_null());
+  EXPECT_NE(c.verdict.find("not run in MuJoCo"), std::string::npos) << c.verdict;
+}
+
+TEST(Sweep, EachPointIsConfirmedAndTheTableAndJsonSaySo) {
+  ProblemSpec spec = HeightGapSlice();
+  spec.solver.algorithm = "LN_COBYLA";
+  spec.solver.max_evaluations = 20;
+  spec.parameters = {{"slider.height", 0.24, 0.26, 0.2475}, {"step.gap", 0.38, 0.39, 0.3825}};
+  int calls = 0;
+  spec.confirm = FakeEngine(Outcome::kFlippedForward, &calls);
+  const SweepSpec sweep{.key = "step.height", .from = 1.625 * kInch, .to = 1.625 * kInch, .step = 0.1 * kInch};
+  const std::vector<Answer> answers = Sweep(spec, sweep);
+  ASSERT_EQ(answers.size(), 1u);
+  ASSERT_TRUE(answers[0].mujoco.has_value()) << answers[0].verdict;
+  EXPECT_FALSE(answers[0].verified);
+  EXPECT_EQ(calls, 1);
+  EXPECT_NE(SweepTable(answers).find("flipped_forward"), std::string::npos) << SweepTable(answers);
+  EXPECT_EQ(SweepToJson(answers, sweep)["frontier"][0]["mujoco_confirmed"], false);
+}
+
+TEST(Compare, EveryRigidClimbIsSentToTheEngineAndItsOpinionIsInTheTableAndJson) {
+  int calls = 0;
+  const auto designs = LoadAndCompare(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/compare.toml",
+                                      FakeEngine(Outcome::kFlippedBackward, &calls).engine);
+  ASSERT_EQ(designs.size(), 3u);
+  EXPECT_FALSE(designs[0].mujoco.has_value());  // no rigid climb: not asked
+  ASSERT_TRUE(designs[2].mujoco.has_value());
+  EXPECT_EQ(calls, 1);
+  EXPECT_NE(CompareTable(designs).find("flipped_backward"), std::string::npos) << CompareTable(designs);
+  const nlohmann::json j = CompareToJson(designs);
+  EXPECT_TRUE(j["designs"][0]["mujoco_check"].is_null());
+  EXPECT_EQ(j["designs"][2]["mujoco_check"]["confirmed"], false);
+}
+
+TEST(ProblemFiles, ConfirmWithMujocoDefaultsToTrueAndIsReadAsABoolean) {
+  const std::string dir = ::testing::TempDir();
+  const std::string base = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
+  const std::string path = dir + "/confirm.toml";
+  const std::string vars = "[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n";
+  WriteText(path, "base = \"" + base + "\"\n" + vars);
+  EXPECT_TRUE(LoadProblemToml(path, Question::kShortestSlider).confirm.required);
+  WriteText(path, "base = \"" + base + "\"\n" + vars + "[solver]\nconfirm_with_mujoco = false\n");
+  EXPECT_FALSE(LoadProblemToml(path, Question::kShortestSlider).confirm.required);
+  WriteText(path, "base = \"" + base + "\"\n" + vars + "[solver]\nconfirm_with_mujoco = \"yes\"\n");
+  try {
+    LoadProblemToml(path, Question::kShortestSlider);
+    ADD_FAILURE() << "a string was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("confirm_with_mujoco"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
