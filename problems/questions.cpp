@@ -83,14 +83,17 @@ std::string CandidatesClause(const Answer& a) {
 
 }  // namespace
 
-Answer SolveProblem(const ProblemSpec& spec) {
+Answer SolveProblem(const ProblemSpec& given) {
+  // The synthesis's candidate choice asks the problem's second opinion too.
+  ProblemSpec with_confirm = given;
+  with_confirm.synthesis.confirm = given.confirm;
+  const ProblemSpec& spec = with_confirm;
   Answer a;
   a.spec = spec;
   ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
   problem.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), spec.robust.success_probability);
-  a.summary = spec.strategy == Strategy::kSynthesis
-                  ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis, &spec.confirm)
-                  : optimize::Solve(spec.solver, problem);
+  a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
+                                                    : optimize::Solve(spec.solver, problem);
   if (a.summary.x.empty() || a.summary.evaluations == 0) {
     // Nothing was simulated: never `verified`, whatever the status says.
     a.verdict = (a.summary.x.empty() ? "the solver returned no point: " : "the solver evaluated no point: ") +
@@ -105,6 +108,11 @@ Answer SolveProblem(const ProblemSpec& spec) {
   std::string why;
   a.verified = VerifyAndConfirm(a.best, spec.requirements, spec.confirm, &a.verification, &a.mujoco, &a.unverified, &why);
   a.rigid_verified = a.unverified != Unverified::kTighterTolerances;
+  if (spec.strategy == Strategy::kSynthesis && spec.confirm.required)
+    a.summary.message += a.synthesis.confirmed > 0 ? fmt::format("; {} candidate(s) asked MuJoCo ({} confirmed)",
+                                                                 a.synthesis.confirmations, a.synthesis.confirmed)
+                                                   : fmt::format("; none of the {} candidate(s) asked was confirmed by MuJoCo",
+                                                                 a.synthesis.confirmations);
   if (a.mujoco) a.summary.message += "; second opinion " + SecondOpinionLine(*a.mujoco);
   if (spec.robust.enabled() && a.summary.feasible) {
     a.robust = VerifyRobust(spec.robust, a.best);

@@ -158,7 +158,6 @@ struct Run {
   const SynthesisOptions& tuning;
   SynthesisTrace& trace;
   optimize::StopReason stop = optimize::StopReason::kNone;
-  const ConfirmPolicy* confirm = nullptr;  ///< MuJoCo's second opinion on a verified candidate; null: none asked
 };
 
 /// Phases 1 and 2: the design of experiments, then differential evolution.
@@ -236,13 +235,7 @@ std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& populat
   return out;
 }
 
-/// ", N asked MuJoCo (M confirmed)" when a confirmation was required.
-std::string ConfirmationCount(const SynthesisTrace& trace, const ConfirmPolicy* confirm) {
-  if (!confirm || !confirm->required) return "";
-  return fmt::format(", {} asked MuJoCo ({} confirmed)", trace.confirmations, trace.confirmed);
-}
-
-/// Phase 4: the best feasible candidate that survives tighter tolerances (and MuJoCo, with a ConfirmPolicy).
+/// Phase 4: the best feasible candidate that survives tighter tolerances.
 PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<PointPtr> candidates, bool* verified) {
   candidates.push_back(run.ev.best());
   std::sort(candidates.begin(), candidates.end(), ByMerit);
@@ -255,9 +248,8 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
     ++run.trace.verifications;
     std::optional<SecondOpinion> opinion;
     Unverified reason = Unverified::kNone;
-    const ConfirmPolicy rigid_only{.required = false, .engine = {}};
     const bool ok = VerifyAndConfirm(problem.space().Apply(run.problem.ToDesign(c->x)), problem.requirements(),
-                                     run.confirm ? *run.confirm : rigid_only, &verification, &opinion, &reason, &why);
+                                     run.tuning.confirm, &verification, &opinion, &reason, &why);
     run.trace.confirmations += opinion.has_value();
     if (ok) {
       run.trace.confirmed += opinion.has_value();
@@ -274,8 +266,7 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
 }  // namespace
 
 optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Options& options, const SynthesisOptions& tuning,
-                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace_out,
-                             const ConfirmPolicy* confirm) {
+                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace_out) {
   const auto t0 = std::chrono::steady_clock::now();
   optimize::Summary s;
   s.backend = fmt::format("synthesis (scrambled Sobol, differential evolution on progress then objective, {} polish)",
@@ -306,7 +297,6 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   optimize::ThreadPool pool(threads - 1);
   optimize::Evaluator ev(synthesis, options, &pool);
   Run run{synthesis, ev, options, tuning, trace};
-  run.confirm = confirm;
   const int global_budget = std::max(8, static_cast<int>(tuning.global_fraction * options.max_evaluations));
   std::vector<PointPtr> candidates = GlobalPhase(run, seeds, global_budget);
   if (run.stop == optimize::StopReason::kNone) {
@@ -339,8 +329,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
                                               trace.first_feasible_evaluation, trace.first_feasible_time_s)
                                 : "no feasible design";
   const std::string counts = fmt::format("{}; {} Sobol points, {} generations, {} polishes, {} verifications", first,
-                                         trace.sobol_points, trace.generations, trace.polishes, trace.verifications) +
-                             ConfirmationCount(trace, confirm);
+                                         trace.sobol_points, trace.generations, trace.polishes, trace.verifications);
   const std::string answer_at = fmt::format("; the answer is evaluation {}", trace.answer_evaluation);
   if (optimize::StopRequested()) {
     s.status = optimize::Status::kInterrupted;
@@ -356,9 +345,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
                             verified ? "verified" : "feasible");
   } else {
     s.status = ev.evaluations() >= options.max_evaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
-    s.message = fmt::format("{} design returned", verified                             ? "best verified"
-                                                  : trace.confirmations > 0 ? "best feasible (none confirmed by MuJoCo)"
-                                                                            : "best feasible (none verified)");
+    s.message = fmt::format("{} design returned", verified ? "best verified" : "best feasible (none verified)");
   }
   s.message += "; " + counts + answer_at;
   ev.PrintProgress("done");

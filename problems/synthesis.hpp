@@ -12,9 +12,9 @@
 //   3. local polishing (NLopt COBYLA, small initial step) of the objective
 //      under the constraints from several distinct good points;
 //   4. the best design that survives re-simulation at tolerances 100x
-//      tighter (Verify) and, with a ConfirmPolicy, MuJoCo's second opinion
-//      (VerifyAndConfirm) is the answer: feasible candidates are tried in
-//      order of merit, at most SynthesisOptions::verify_candidates of them.
+//      tighter (Verify) and, with SynthesisOptions::confirm, MuJoCo's second
+//      opinion (VerifyAndConfirm) is the answer: feasible candidates are tried
+//      in order of merit, at most SynthesisOptions::verify_candidates of them.
 // Seeded: the same seed gives the same answer with any number of threads.
 #pragma once
 
@@ -57,6 +57,9 @@ class SynthesisProblem final : public optimize::Problem {
 /// is tuned to one landscape). The budget and the seed are optimize::Options'.
 struct SynthesisOptions {
   double global_fraction = 0.8;  ///< share of max_evaluations for phases 1-2; the polish gets the rest
+  /// The second opinion a candidate that verifies must also pass. SolveProblem
+  /// sets it from ProblemSpec::confirm; the default asks none (rigid only).
+  ConfirmPolicy confirm{.required = false, .engine = {}};
   int sobol_points = 0;          ///< 0: 32 per free variable, in [128, 1024], rounded up to a power of 2
   int population = 0;            ///< 0: 5 per free variable, in [20, 60]
   int polish_starts = 4;         ///< distinct points polished (best first)
@@ -73,9 +76,8 @@ struct SynthesisTrace {
   int first_feasible_evaluation = 0;   ///< 0: none
   double first_feasible_time_s = 0.0;
   int answer_evaluation = 0;           ///< the evaluation (1-based) that found the answer
+  int confirmations = 0, confirmed = 0; ///< verified candidates asked MuJoCo (SynthesisOptions::confirm), and confirmed by it
   int sobol_points = 0, generations = 0, polishes = 0, verifications = 0;
-  int confirmations = 0;               ///< candidates that verified and were then asked MuJoCo (ConfirmPolicy)
-  int confirmed = 0;                   ///< of those, the ones MuJoCo confirmed (0 or 1: the first ends the search)
   std::string phases;                  ///< one line per phase
 };
 
@@ -83,10 +85,8 @@ struct SynthesisTrace {
 /// (max_evaluations in all, max_time_s), starting from `seeds` (SI points,
 /// may be empty) and the problem's initial point. The summary's point is
 /// the best verified design when one exists (else the best feasible one, else
-/// the best infeasible one); backend = "synthesis (...)". `confirm` (may be
-/// null: the rigid verification alone) adds MuJoCo's opinion to "verified".
+/// the best infeasible one); backend = "synthesis (...)".
 optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Options& options, const SynthesisOptions& tuning,
-                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace = nullptr,
-                             const ConfirmPolicy* confirm = nullptr);
+                             const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace = nullptr);
 
 }  // namespace stepsynth::problems

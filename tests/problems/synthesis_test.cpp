@@ -111,7 +111,7 @@ TEST(Synthesis, WhenTheBestCandidateIsNotConfirmedTheNextOnesAreTriedInOrder) {
   EXPECT_GE(a.synthesis.confirmations, 2) << a.synthesis.phases;
   EXPECT_EQ(a.synthesis.confirmed, 1);
   EXPECT_NE(a.synthesis.phases.find("not_confirmed_by_mujoco"), std::string::npos) << a.synthesis.phases;
-  EXPECT_NE(a.summary.message.find("asked MuJoCo (1 confirmed)"), std::string::npos) << a.summary.message;
+  EXPECT_NE(a.summary.message.find("candidate(s) asked MuJoCo (1 confirmed)"), std::string::npos) << a.summary.message;
   EXPECT_EQ(calls, a.synthesis.confirmations + 1);  // + SolveProblem's confirmation of the answer
 }
 
@@ -128,7 +128,10 @@ TEST(Synthesis, WhenNoCandidateIsConfirmedTheAnswerSaysSoAndHowManyWereTried) {
   EXPECT_EQ(a.synthesis.confirmed, 0);
   EXPECT_GE(a.synthesis.confirmations, 2);
   EXPECT_LE(a.synthesis.verifications, spec.synthesis.verify_candidates);
-  EXPECT_NE(a.summary.message.find("none confirmed by MuJoCo"), std::string::npos) << a.summary.message;
+  EXPECT_NE(a.summary.message.find("none of the " + std::to_string(a.synthesis.confirmations) +
+                                    " candidate(s) asked was confirmed by MuJoCo"),
+            std::string::npos)
+      << a.summary.message;
   EXPECT_NE(a.verdict.find(std::to_string(a.synthesis.confirmations) + " asked MuJoCo, none confirmed"), std::string::npos)
       << a.verdict;
   const nlohmann::json j = AnswerToJson(a);
