@@ -240,6 +240,9 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
   candidates.push_back(run.ev.best());
   std::sort(candidates.begin(), candidates.end(), ByMerit);
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  // MuJoCo refuses near-copies of a refused design alike: with a second opinion
+  // required, the candidates tried are at least 2 % of the box apart.
+  if (run.tuning.confirm.required) candidates = Distinct(candidates, run.ev.variables(), static_cast<int>(candidates.size()), 0.02);
   *verified = false;
   for (const PointPtr& c : candidates) {
     if (!c || !c->feasible || run.trace.verifications >= run.tuning.verify_candidates || optimize::StopRequested()) break;
