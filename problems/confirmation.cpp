@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "problems/questions.hpp"
+
 namespace stepsynth::problems {
 
 const char* ToString(Unverified u) {
@@ -33,6 +35,27 @@ SecondOpinion AskSecondOpinion(const ConfirmPolicy& policy, const Scenario& scen
     o.message = std::string("the engine could not run the design: ") + e.what();
     return o;
   }
+}
+
+bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const ConfirmPolicy& policy, Result* verification,
+                      std::optional<SecondOpinion>* opinion, Unverified* reason, std::string* why) {
+  opinion->reset();
+  if (!Verify(scenario, req, verification, why)) {
+    *reason = Unverified::kTighterTolerances;
+    return false;
+  }
+  *reason = Unverified::kNone;
+  if (!policy.required) return true;
+  if (!policy.engine) {
+    *reason = Unverified::kNoEngine;
+    *why = "solver.confirm_with_mujoco = true but no MuJoCo engine was attached (a library call without one)";
+    return false;
+  }
+  *opinion = AskSecondOpinion(policy, scenario);
+  if ((*opinion)->confirmed()) return true;
+  *reason = Unverified::kNotConfirmed;
+  *why = fmt::format("MuJoCo's run of it ends {} ({})", ToString((*opinion)->outcome), (*opinion)->message);
+  return false;
 }
 
 std::string SecondOpinionLine(const SecondOpinion& o) {

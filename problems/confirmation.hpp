@@ -16,6 +16,7 @@
 
 #include "core/scenario/scenario.hpp"
 #include "core/sim/result.hpp"
+#include "problems/climb_problem.hpp"
 
 namespace stepsynth::problems {
 
@@ -57,6 +58,13 @@ const char* ToString(Unverified u);
 /// The engine's opinion; an engine that throws gives outcome solver_failure
 /// with the exception's message. Requires policy.engine.
 SecondOpinion AskSecondOpinion(const ConfirmPolicy& policy, const Scenario& scenario);
+
+/// Verify (problems/questions.hpp: tolerances 100x tighter), then, when
+/// policy.required and that passed, the second opinion (*opinion set when
+/// asked): true only if it also climbed. *reason says why not
+/// (kTighterTolerances, kNotConfirmed, kNoEngine), *why in words.
+bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const ConfirmPolicy& policy, Result* verification,
+                      std::optional<SecondOpinion>* opinion, Unverified* reason, std::string* why);
 
 /// One line: "MuJoCo 2.2.2: climbed, climb margin -0.77 mm (0.85 s) -> confirmed".
 std::string SecondOpinionLine(const SecondOpinion& opinion);

@@ -43,27 +43,6 @@ bool Verify(const Scenario& scenario, const Requirements& req, Result* verificat
   return failed.empty();
 }
 
-bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const ConfirmPolicy& policy, Result* verification,
-                      std::optional<SecondOpinion>* opinion, Unverified* reason, std::string* why) {
-  opinion->reset();
-  if (!Verify(scenario, req, verification, why)) {
-    *reason = Unverified::kTighterTolerances;
-    return false;
-  }
-  *reason = Unverified::kNone;
-  if (!policy.required) return true;
-  if (!policy.engine) {
-    *reason = Unverified::kNoEngine;
-    *why = "solver.confirm_with_mujoco = true but no MuJoCo engine was attached (a library call without one)";
-    return false;
-  }
-  *opinion = AskSecondOpinion(policy, scenario);
-  if ((*opinion)->confirmed()) return true;
-  *reason = Unverified::kNotConfirmed;
-  *why = fmt::format("MuJoCo's run of it ends {} ({})", ToString((*opinion)->outcome), (*opinion)->message);
-  return false;
-}
-
 namespace {
 
 /// The verdict's clause on MuJoCo for a verified answer.

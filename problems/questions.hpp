@@ -44,12 +44,7 @@ Answer SolveProblem(const ProblemSpec& spec);
 
 /// Re-simulates at rtol and atol / 100: climbed, and every requirement met?
 bool Verify(const Scenario& scenario, const Requirements& req, Result* verification, std::string* why);
-
-/// Verify, then, when policy.required and the rigid verification passed, the
-/// second opinion (*opinion set when asked): true only if it also climbed.
-/// *reason says why not (kTighterTolerances, kNotConfirmed, kNoEngine), *why in words.
-bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const ConfirmPolicy& policy, Result* verification,
-                      std::optional<SecondOpinion>* opinion, Unverified* reason, std::string* why);
+/// (VerifyAndConfirm, the rigid verification and MuJoCo's: problems/confirmation.hpp.)
 
 /// `--sweep step.height=FROM:TO:STEP`: one answer per step height.
 struct SweepSpec {

@@ -1,6 +1,8 @@
 // problems/confirmation: the second opinion on a rigid climb. An engine that
-// throws is an unconfirmed opinion, never an exception or a confirmation; the
-// reasons have stable JSON names; the JSON carries the outcome and margins.
+// throws is an unconfirmed opinion, never an exception or a confirmation; a
+// design is sent to it only after the rigid verification passed, and verified
+// only if it climbs; the reasons have stable JSON names; the JSON carries the
+// outcome and margins.
 #include "problems/confirmation.hpp"
 
 #include <cmath>
@@ -8,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "problems/questions.hpp"
 #include "tests/core/test_scenarios.hpp"
 
 namespace stepsynth::problems {
@@ -66,6 +69,55 @@ TEST(SecondOpinion, JsonCarriesOutcomeConfirmationAndMarginsAndIsNullWhenNotAske
   EXPECT_NE(line.find("flipped_forward"), std::string::npos) << line;
   EXPECT_NE(line.find("NOT confirmed"), std::string::npos) << line;
   EXPECT_NE(line.find("-0.80 mm"), std::string::npos) << line;
+}
+
+Requirements ClimberLimits() {
+  Requirements req;
+  req.climb_margin_m = 0.002;
+  req.accel_limit_mps2 = req.brake_limit_mps2 = 0.7 * kStandardGravity;
+  return req;
+}
+
+/// A stand-in for MuJoCo that answers `outcome` and counts its calls.
+ConfirmPolicy FakeEngine(Outcome outcome, int* calls) {
+  return {.required = true, .engine = [outcome, calls](const Scenario&) {
+            ++*calls;
+            SecondOpinion o;
+            o.engine = "fake";
+            o.outcome = outcome;
+            return o;
+          }};
+}
+
+TEST(VerifyAndConfirm, VerifiedOnlyWhenTheRigidCheckPassesAndTheEngineClimbs) {
+  Result verification;
+  std::optional<SecondOpinion> opinion;
+  Unverified reason = Unverified::kNone;
+  std::string why;
+  int calls = 0;
+  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls), &verification,
+                               &opinion, &reason, &why)) << why;
+  ASSERT_TRUE(opinion.has_value());
+  EXPECT_TRUE(opinion->confirmed());
+  EXPECT_EQ(reason, Unverified::kNone);
+  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kFlippedForward, &calls),
+                                &verification, &opinion, &reason, &why));
+  EXPECT_EQ(reason, Unverified::kNotConfirmed);
+  EXPECT_NE(why.find("flipped_forward"), std::string::npos) << why;
+  EXPECT_EQ(calls, 2);
+  // A design the rigid model does not verify is never sent to the engine.
+  EXPECT_FALSE(VerifyAndConfirm(testing::ThesisFinal(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls),
+                                &verification, &opinion, &reason, &why));
+  EXPECT_EQ(reason, Unverified::kTighterTolerances);
+  EXPECT_FALSE(opinion.has_value());
+  EXPECT_EQ(calls, 2);
+  // Required with no engine: not verified, with its own reason, never silently confirmed.
+  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{}, &verification, &opinion, &reason, &why));
+  EXPECT_EQ(reason, Unverified::kNoEngine);
+  // Not required: the rigid verification alone.
+  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{.required = false, .engine = {}},
+                               &verification, &opinion, &reason, &why));
+  EXPECT_FALSE(opinion.has_value());
 }
 
 TEST(Unverified, EveryReasonHasADistinctName) {

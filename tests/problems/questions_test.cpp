@@ -294,37 +294,6 @@ ConfirmPolicy FakeEngine(Outcome outcome, int* calls) {
           }};
 }
 
-TEST(VerifyAndConfirm, VerifiedOnlyWhenTheRigidCheckPassesAndTheEngineClimbs) {
-  Result verification;
-  std::optional<SecondOpinion> opinion;
-  Unverified reason = Unverified::kNone;
-  std::string why;
-  int calls = 0;
-  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls), &verification,
-                               &opinion, &reason, &why)) << why;
-  ASSERT_TRUE(opinion.has_value());
-  EXPECT_TRUE(opinion->confirmed());
-  EXPECT_EQ(reason, Unverified::kNone);
-  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), FakeEngine(Outcome::kFlippedForward, &calls),
-                                &verification, &opinion, &reason, &why));
-  EXPECT_EQ(reason, Unverified::kNotConfirmed);
-  EXPECT_NE(why.find("flipped_forward"), std::string::npos) << why;
-  EXPECT_EQ(calls, 2);
-  // A design the rigid model does not verify is never sent to the engine.
-  EXPECT_FALSE(VerifyAndConfirm(testing::ThesisFinal(), ClimberLimits(), FakeEngine(Outcome::kClimbed, &calls),
-                                &verification, &opinion, &reason, &why));
-  EXPECT_EQ(reason, Unverified::kTighterTolerances);
-  EXPECT_FALSE(opinion.has_value());
-  EXPECT_EQ(calls, 2);
-  // Required with no engine: not verified, with its own reason, never silently confirmed.
-  EXPECT_FALSE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{}, &verification, &opinion, &reason, &why));
-  EXPECT_EQ(reason, Unverified::kNoEngine);
-  // Not required: the rigid verification alone.
-  EXPECT_TRUE(VerifyAndConfirm(testing::Climber(), ClimberLimits(), ConfirmPolicy{.required = false, .engine = {}},
-                               &verification, &opinion, &reason, &why));
-  EXPECT_FALSE(opinion.has_value());
-}
-
 TEST(SolveProblem, AnAnswerTheEngineDoesNotConfirmIsNotVerifiedAndSaysWhyEverywhere) {
   ProblemSpec spec = HeightGapSlice();
   spec.solver.algorithm = "LN_COBYLA";
