@@ -132,6 +132,7 @@ target_link_libraries(stepsynth_optimize
 # comparison) as optimize::Problem instances over simulations.
 add_library(stepsynth_problems
   problems/design_space.cpp
+  problems/confirmation.cpp
   problems/phase_parameters.cpp
   problems/climb_problem.cpp
   problems/problem_spec.cpp
@@ -195,6 +196,7 @@ add_executable(stepsynth
   cli/export_mjcf_command.cpp
   cli/crosscheck_command.cpp
   cli/output_paths.cpp
+  cli/mujoco_opinion.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
   stepsynth_report stepsynth_mujoco CLI11::CLI11)

@@ -194,7 +194,8 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   optimize::Options& o = spec.solver;
   const Section t(top.locator(), top.SubTable("solver"), "solver",
                   {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts", "seed",
-                   "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing", "search_integrator"});
+                   "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing", "search_integrator",
+                   "confirm_with_mujoco"});
   const int strategy = t.Choice("strategy", {"synthesis", "backend"}, spec.strategy == Strategy::kSynthesis ? 0 : 1);
   spec.strategy = strategy == 0 ? Strategy::kSynthesis : Strategy::kBackend;
   ReadLanding(t, spec);
@@ -219,6 +220,7 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   o.xtol_rel = t.Number("xtol_rel", o.xtol_rel);
   if (!(o.xtol_rel >= 0.0 && o.xtol_rel <= 1.0))
     t.locator().Fail(t.Find("xtol_rel"), fmt::format("solver.xtol_rel = {:.6g}: must be in [0, 1]", o.xtol_rel));
+  spec.confirm.required = t.Bool("confirm_with_mujoco", spec.confirm.required);
   std::string error;
   if (!o.IsValid(&error)) t.locator().Fail(t.table(), "solver: " + error);
 }

@@ -14,6 +14,7 @@
 #include "core/scenario/scenario.hpp"
 #include "optimize/solver.hpp"
 #include "problems/compare_gap_sweep.hpp"
+#include "problems/confirmation.hpp"
 #include "problems/problem_spec.hpp"
 
 namespace stepsynth::problems {
@@ -24,7 +25,12 @@ struct Answer {
   Scenario best;               ///< the optimum as a scenario `stepsynth simulate` accepts unchanged
   Result result;               ///< at the scenario's tolerances
   Result verification;         ///< at tolerances 100x tighter
-  bool verified = false;       ///< the verification climbs with every requirement met
+  bool verified = false;       ///< the verification climbs with every requirement met (and MuJoCo confirms it, spec.confirm)
+  Unverified unverified = Unverified::kNone;  ///< why not verified (kNone when verified)
+  bool rigid_verified = false; ///< the re-simulation at tolerances 100x tighter alone passed (Verify)
+  /// MuJoCo's run of the answer (spec.confirm.required), asked once the rigid
+  /// verification passed; unset when it was not asked.
+  std::optional<SecondOpinion> mujoco;
   std::string verdict;         ///< one sentence: what was found, or which constraint could not be met and by how much
   /// With requirements.success_probability: the answer's probability of
   /// climbing on a fresh sample set (RobustRequirement::verification_samples).
@@ -39,6 +45,7 @@ Answer SolveProblem(const ProblemSpec& spec);
 
 /// Re-simulates at rtol and atol / 100: climbed, and every requirement met?
 bool Verify(const Scenario& scenario, const Requirements& req, Result* verification, std::string* why);
+/// (VerifyAndConfirm, the rigid verification and MuJoCo's: problems/confirmation.hpp.)
 
 /// `--sweep step.height=FROM:TO:STEP`: one answer per step height.
 struct SweepSpec {
@@ -70,8 +77,16 @@ struct ComparedDesign {
   std::optional<robust::RobustMargin> robust;
   /// Outcome at every start gap of [common] gap_sweep (problems/compare_gap_sweep.hpp), else unset.
   std::optional<GapSweep> gap_sweep;
+  /// MuJoCo's opinion of a design whose rigid outcome is climbed (when an engine was given), else unset.
+  std::optional<SecondOpinion> mujoco;
+  /// A design found by a method (thesis_procedure, synthesis): it met the problem's requirements, verified
+  /// (and confirmed by MuJoCo when the problem requires it); unset for a given design.
+  std::optional<bool> method_verified;
 };
-std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path);
+/// `engine` (MuJoCo from the cli; empty: none): asked about every design whose
+/// rigid outcome is climbed, and attached to the method designs' problems
+/// (their solver.confirm_with_mujoco decides whether `met` needs it).
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine = {});
 std::string CompareTable(const std::vector<ComparedDesign>& designs);
 nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs);
 /// A design's probability of climbing as JSON (null when not measured).

@@ -238,6 +238,9 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
   candidates.push_back(run.ev.best());
   std::sort(candidates.begin(), candidates.end(), ByMerit);
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  // MuJoCo refuses near-copies of a refused design alike: with a second opinion
+  // required, the candidates tried are at least 2 % of the box apart.
+  if (run.tuning.confirm.required) candidates = Distinct(candidates, run.ev.variables(), static_cast<int>(candidates.size()), 0.02);
   *verified = false;
   int tried = 0;  // this round's
   for (const PointPtr& c : candidates) {
@@ -246,11 +249,19 @@ PointPtr ChooseVerified(Run& run, const ClimbProblem& problem, std::vector<Point
     std::string why;
     ++tried;
     ++run.trace.verifications;
-    if (Verify(problem.space().Apply(run.problem.ToDesign(c->x)), problem.requirements(), &verification, &why)) {
+    std::optional<SecondOpinion> opinion;
+    Unverified reason = Unverified::kNone;
+    const bool ok = VerifyAndConfirm(problem.space().Apply(run.problem.ToDesign(c->x)), problem.requirements(),
+                                     run.tuning.confirm, &verification, &opinion, &reason, &why);
+    run.trace.confirmations += opinion.has_value();
+    if (ok) {
+      run.trace.confirmed += opinion.has_value();
       *verified = true;
       return c;
     }
-    Phase(run.trace, run.options, fmt::format("candidate objective {:.6g} does not verify: {}", c->evaluation.objective, why));
+    Phase(run.trace, run.options, fmt::format("candidate objective {:.6g} does not verify ({}): {}", c->evaluation.objective,
+                                              ToString(reason), why));
+    if (reason == Unverified::kNoEngine) break;  // the same for every candidate
   }
   return candidates.empty() ? nullptr : candidates.front();
 }
