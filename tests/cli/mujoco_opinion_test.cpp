@@ -2,8 +2,8 @@
 // on a rigid `climbed` in `simulate` (text and JSON mujoco_check, --no-mujoco
 // skips it), in `optimise` (an answer is verified only when MuJoCo also climbs)
 // and in `compare`. The examples are docs/physics-crosscheck.md's: climbing
-// climbs in both engines, optimum_0.5g_seed1 climbs in the rigid model and
-// tips forward in MuJoCo.
+// climbs in both engines, robust_candidate_0.5g climbs in the rigid model and
+// tips backward in MuJoCo.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -81,11 +81,11 @@ TEST_F(MujocoOpinionTest, SimulateConfirmsTheClimbingExample) {
 
 TEST_F(MujocoOpinionTest, SimulateFlagsADocumentedDifferenceAsNotConfirmed) {
   std::string text;
-  const nlohmann::json j = Simulate("optimum_0.5g_seed1.toml", "", &text);
+  const nlohmann::json j = Simulate("robust_candidate_0.5g.toml", "", &text);
   ASSERT_EQ(j["outcome"], "climbed");
-  EXPECT_EQ(j["mujoco_check"]["outcome"], "flipped_forward");
+  EXPECT_EQ(j["mujoco_check"]["outcome"], "flipped_backward");
   EXPECT_EQ(j["mujoco_check"]["confirmed"], false);
-  EXPECT_NE(text.find("flipped_forward"), std::string::npos) << text;
+  EXPECT_NE(text.find("flipped_backward"), std::string::npos) << text;
   EXPECT_NE(text.find("NOT confirmed"), std::string::npos) << text;
 }
 
@@ -128,7 +128,7 @@ TEST_F(MujocoOpinionTest, AnOptimiseAnswerIsVerifiedOnlyWithMujocosConfirmation)
 TEST_F(MujocoOpinionTest, CompareShowsMujocosOutcomeOfEachClimb) {
   const fs::path designs = dir_ / "designs.toml";
   std::ofstream(designs) << "[[design]]\nname = \"climbing\"\nscenario = \"" << Example("climbing.toml")
-                         << "\"\n[[design]]\nname = \"seed1\"\nscenario = \"" << Example("optimum_0.5g_seed1.toml")
+                         << "\"\n[[design]]\nname = \"robust\"\nscenario = \"" << Example("robust_candidate_0.5g.toml")
                          << "\"\n[[design]]\nname = \"thesis\"\nscenario = \"" << Example("thesis_final.toml") << "\"\n";
   const fs::path json = dir_ / "c.json";
   const CliRun r = Run("compare '" + designs.string() + "' --json '" + json.string() + "'");
