@@ -100,6 +100,11 @@ struct Tracker {
   double drive_speed_mps = std::numeric_limits<double>::quiet_NaN();  ///< the drive's speed reference (Command)
   double drive_time_s = 0.0;                                          ///< when it was last advanced
   bool front_hit_riser = false, rear_hit_riser = false;
+  /// The previous step's wheel centres (for the touch margin's velocity) and
+  /// whether each wheel was touching the step then.
+  double previous_t = std::numeric_limits<double>::quiet_NaN();
+  double previous_rear_x = 0.0, previous_rear_z = 0.0, previous_front_x = 0.0, previous_front_z = 0.0;
+  bool rear_touching = false, front_touching = false;
   LiftoffDetector rear_lift, front_lift;
   TyreTouch rear_now, front_now;
 };
@@ -171,9 +176,28 @@ void Track(const Scenario& s, const MujocoRunOptions& o, const mjModel* m, const
 
   if (h > 0.0) {
     const StepGeometry g{s.RiserX(), h, s.robot.wheel_radius_m};
-    if (st.front_x <= g.riser_x_m) tr.front_clearance = std::min(tr.front_clearance, g.Clearance(st.front_x, st.front_z));
-    if (st.rear_x <= g.riser_x_m) tr.rear_clearance = std::min(tr.rear_clearance, g.Clearance(st.rear_x, st.rear_z));
+    // As in the rigid model (docs/model.md, section 5): the least clearance
+    // before the riser line, and where a wheel first touches the corner or
+    // riser, its touch margin from the centre's velocity over the last step.
+    const double dt = st.t - tr.previous_t;
+    auto wheel = [&](double x, double z, double previous_x, double previous_z, bool& touching, double& clearance) {
+      if (x > g.riser_x_m) {
+        touching = false;
+        return;
+      }
+      const double c = g.Clearance(x, z);
+      clearance = std::min(clearance, c);
+      const bool touch = c <= 0.0;
+      if (touch && !touching && dt > 0.0)
+        clearance = std::min(clearance, g.TouchMargin(x, z, (x - previous_x) / dt, (z - previous_z) / dt));
+      touching = touch;
+    };
+    wheel(st.front_x, st.front_z, tr.previous_front_x, tr.previous_front_z, tr.front_touching, tr.front_clearance);
+    wheel(st.rear_x, st.rear_z, tr.previous_rear_x, tr.previous_rear_z, tr.rear_touching, tr.rear_clearance);
   }
+  tr.previous_t = st.t;
+  tr.previous_rear_x = st.rear_x, tr.previous_rear_z = st.rear_z;
+  tr.previous_front_x = st.front_x, tr.previous_front_z = st.front_z;
   const double b_x = s.slider.rest_m - st.delta;
   tr.travel = std::min({tr.travel, b_x - s.slider.rail_min_m, s.slider.rail_max_m - b_x});
 }
