@@ -365,32 +365,47 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   int evaluations = best.evaluations;
   std::vector<optimize::HistoryEntry> history = best.history;
   optimize::StopReason stop = best.stop;
-  // Later rounds: while a verified design exists and budget is left, search
-  // again for one at least ratchet_step better (ObjectiveBoundProblem), from
-  // a fresh Sobol sample (the next seed) and the best design so far.
-  for (int k = 1; k < tuning.max_rounds && best.verified && stop == optimize::StopReason::kNone; ++k) {
+  // Later rounds, with what is left of the budget. After a verified design:
+  // search again for one at least ratchet_step better (ObjectiveBoundProblem)
+  // from a fresh Sobol sample (the next seed) and the best design so far; the
+  // first round that finds none ends the run. Before one (every candidate
+  // refused, e.g. by MuJoCo): search again from a fresh sample with the next seed.
+  for (int k = 1; k < tuning.max_rounds && stop == optimize::StopReason::kNone; ++k) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     optimize::Options o = options;
     o.max_evaluations = options.max_evaluations - evaluations;
     o.max_time_s = options.max_time_s - elapsed;
     o.seed = options.seed + static_cast<unsigned>(k);
-    const double objective = best.chosen->evaluation.objective;
-    if (o.max_evaluations < 100 || o.max_time_s < 1.0 || !(std::abs(objective) > 0.0) || optimize::StopRequested()) break;
-    const double bound = objective - tuning.ratchet_step * std::abs(objective);
-    Phase(trace, options, fmt::format("round {}: searching for a design with objective <= {:.6g} ({} evaluations, "
-                                      "{:.1f} s left)", k + 1, bound, o.max_evaluations, o.max_time_s));
-    const ObjectiveBoundProblem bounded(synthesis, bound);
-    Round r = RunRound(bounded, synthesis, problem, o, tuning, {best.chosen->x}, trace, &pool, evaluations);
+    if (o.max_evaluations < 100 || o.max_time_s < 1.0 || optimize::StopRequested()) break;
+    Round r;
+    if (best.verified) {
+      const double objective = best.chosen->evaluation.objective;
+      if (!(std::abs(objective) > 0.0)) break;
+      const double bound = objective - tuning.ratchet_step * std::abs(objective);
+      Phase(trace, options, fmt::format("round {}: searching for a design with objective <= {:.6g} ({} evaluations, "
+                                        "{:.1f} s left)", k + 1, bound, o.max_evaluations, o.max_time_s));
+      const ObjectiveBoundProblem bounded(synthesis, bound);
+      r = RunRound(bounded, synthesis, problem, o, tuning, {best.chosen->x}, trace, &pool, evaluations);
+    } else {
+      Phase(trace, options, fmt::format("round {}: no verified design yet; searching again from a fresh sample (seed {}, "
+                                        "{} evaluations, {:.1f} s left)", k + 1, o.seed, o.max_evaluations, o.max_time_s));
+      r = RunRound(synthesis, synthesis, problem, o, tuning, {}, trace, &pool, evaluations);
+    }
     ++trace.rounds;
     evaluations += r.evaluations;
     history.insert(history.end(), r.history.begin(), r.history.end());
     stop = r.stop;
-    if (!(r.verified && r.chosen->feasible && r.chosen->evaluation.objective < objective)) {
-      Phase(trace, options, fmt::format("round {}: no better verified design; the answer stays at {:.6g}", k + 1, objective));
-      break;
+    if (best.verified) {
+      if (!(r.verified && r.chosen->feasible && r.chosen->evaluation.objective < best.chosen->evaluation.objective)) {
+        Phase(trace, options, fmt::format("round {}: no better verified design; the answer stays at {:.6g}", k + 1,
+                                          best.chosen->evaluation.objective));
+        break;
+      }
+      r.bounded = true;
+      best = r;
+    } else if (r.verified) {
+      best = r;
     }
-    r.bounded = true;
-    best = r;
   }
   const PointPtr chosen = best.chosen;
   const bool verified = best.verified;

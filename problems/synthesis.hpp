@@ -65,11 +65,13 @@ struct SynthesisOptions {
   int polish_starts = 4;         ///< distinct points polished (best first)
   double polish_step = 0.02;     ///< COBYLA's initial step, share of each range
   int verify_candidates = 8;     ///< feasible designs tried per round, best first, until one verifies
-  /// Rounds of the whole strategy: after the first verified design, each
-  /// later round searches again (fresh Sobol sample, the next seed, the best
-  /// design as a seed) under the extra constraint objective <= best - step
-  /// x |best|, with what is left of the budget; the first round that finds
-  /// no better verified design ends the run. 1: a single round.
+  /// Rounds of the whole strategy, each with what is left of the budget:
+  /// after the first verified design, each later round searches again (fresh
+  /// Sobol sample, the next seed, the best design as a seed) under the extra
+  /// constraint objective <= best - step x |best|, and the first round that
+  /// finds no better verified design ends the run; while no candidate has
+  /// verified (e.g. MuJoCo refused them all), a round searches again from a
+  /// fresh sample with the next seed. 1: a single round.
   int max_rounds = 8;
   double ratchet_step = 0.03;    ///< the share by which each later round must improve the objective
   /// solver.landing: search the front wheel's landing distance past the riser
