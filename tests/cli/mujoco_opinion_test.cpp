@@ -4,9 +4,6 @@
 // and in `compare`. The examples are docs/physics-crosscheck.md's: climbing
 // climbs in both engines, robust_candidate_0.5g climbs in the rigid model and
 // tips backward in MuJoCo.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,42 +13,18 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/cli_runner.hpp"
+
 namespace {
+
+using stepsynth::testing::CliRun;
+using stepsynth::testing::ReadFile;
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-class MujocoOpinionTest : public ::testing::Test {
+class MujocoOpinionTest : public stepsynth::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("stepsynth_mujoco_opinion_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CliRun Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("'") + STEPSYNTH_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-    r.out = ReadFile(out);
-    r.err = ReadFile(err);
-    return r;
-  }
+  MujocoOpinionTest() : CliTest("stepsynth_mujoco_opinion") {}
 
   /// `simulate EXAMPLE --json` plus `extra`; returns the JSON (the text in *text).
   nlohmann::json Simulate(const std::string& example, const std::string& extra, std::string* text) {
@@ -61,10 +34,6 @@ class MujocoOpinionTest : public ::testing::Test {
     *text = r.out;
     return nlohmann::json::parse(ReadFile(json));
   }
-
-  static std::string Example(const std::string& name) { return std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name; }
-
-  fs::path dir_;
 };
 
 TEST_F(MujocoOpinionTest, SimulateConfirmsTheClimbingExample) {

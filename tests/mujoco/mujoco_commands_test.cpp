@@ -2,9 +2,6 @@
 // stepsynth binary: a bad scenario is exit 2 with one line naming the key and
 // nothing written; an exported model loads in MuJoCo; crosscheck exits 0
 // whatever the verdicts and writes both verdicts as JSON.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,48 +11,20 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/cli_runner.hpp"
+
 #include "mujoco/mujoco_model.hpp"
 
 namespace {
 
+using stepsynth::testing::CliRun;
+using stepsynth::testing::ReadFile;
+
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class MujocoCommandsTest : public ::testing::Test {
+class MujocoCommandsTest : public stepsynth::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("stepsynth_mujoco_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CliRun Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("'") + STEPSYNTH_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-    r.out = ReadFile(out);
-    r.err = ReadFile(err);
-    return r;
-  }
-
-  std::string Example(const char* name) const { return std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name; }
-
-  fs::path dir_;
+  MujocoCommandsTest() : CliTest("stepsynth_mujoco_cli") {}
 };
 
 TEST_F(MujocoCommandsTest, ExportOfABadScenarioIsAClearErrorAndWritesNothing) {
