@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <exception>
 #include <memory>
@@ -291,6 +292,16 @@ class ObjectiveBoundProblem final : public optimize::Problem {
   double bound_;
 };
 
+/// The seed of round k (k >= 1) of a run seeded `seed`: a SplitMix64 mix, so
+/// that no round of one seed's run repeats a round of another seed's (with
+/// seed + k, seed 1's second round was seed 2's first, and the runs shared answers).
+unsigned RoundSeed(unsigned seed, int k) {
+  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + static_cast<std::uint64_t>(k) + 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return static_cast<unsigned>((z ^ (z >> 31)) >> 32);
+}
+
 /// One round: phases 1 to 4 on `p` (the synthesis problem, or it with an
 /// objective bound) within `o`'s budget.
 struct Round {
@@ -305,7 +316,7 @@ struct Round {
 
 Round RunRound(const optimize::Problem& p, const SynthesisProblem& synthesis, const ClimbProblem& problem,
                const optimize::Options& o, const SynthesisOptions& tuning, const std::vector<std::vector<double>>& seeds,
-               SynthesisTrace& trace, optimize::ThreadPool* pool, int evaluation_offset) {
+               SynthesisTrace& trace, optimize::ThreadPool* pool, int evaluation_offset, double time_offset_s) {
   optimize::Evaluator ev(p, o, pool);
   Run run{synthesis, ev, o, tuning, trace};
   const int global_budget = std::max(8, static_cast<int>(tuning.global_fraction * o.max_evaluations));
@@ -325,7 +336,10 @@ Round RunRound(const optimize::Problem& p, const SynthesisProblem& synthesis, co
   r.evaluation_offset = evaluation_offset;
   r.history = ev.history();
   for (auto& h : r.history) h.evaluation += evaluation_offset;
-  if (first_before == 0 && trace.first_feasible_evaluation > 0) trace.first_feasible_evaluation += evaluation_offset;
+  if (first_before == 0 && trace.first_feasible_evaluation > 0) {
+    trace.first_feasible_evaluation += evaluation_offset;  // counted and timed from the run's start
+    trace.first_feasible_time_s += time_offset_s;
+  }
   return r;
 }
 
@@ -361,7 +375,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   SynthesisTrace trace;
   const int threads = options.threads == 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
   optimize::ThreadPool pool(threads - 1);
-  Round best = RunRound(synthesis, synthesis, problem, options, tuning, seeds, trace, &pool, 0);
+  Round best = RunRound(synthesis, synthesis, problem, options, tuning, seeds, trace, &pool, 0, 0.0);
   int evaluations = best.evaluations;
   std::vector<optimize::HistoryEntry> history = best.history;
   optimize::StopReason stop = best.stop;
@@ -375,7 +389,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
     optimize::Options o = options;
     o.max_evaluations = options.max_evaluations - evaluations;
     o.max_time_s = options.max_time_s - elapsed;
-    o.seed = options.seed + static_cast<unsigned>(k);
+    o.seed = RoundSeed(options.seed, k);
     if (o.max_evaluations < 100 || o.max_time_s < 1.0 || optimize::StopRequested()) break;
     Round r;
     if (best.verified) {
@@ -385,11 +399,11 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
       Phase(trace, options, fmt::format("round {}: searching for a design with objective <= {:.6g} ({} evaluations, "
                                         "{:.1f} s left)", k + 1, bound, o.max_evaluations, o.max_time_s));
       const ObjectiveBoundProblem bounded(synthesis, bound);
-      r = RunRound(bounded, synthesis, problem, o, tuning, {best.chosen->x}, trace, &pool, evaluations);
+      r = RunRound(bounded, synthesis, problem, o, tuning, {best.chosen->x}, trace, &pool, evaluations, elapsed);
     } else {
       Phase(trace, options, fmt::format("round {}: no verified design yet; searching again from a fresh sample (seed {}, "
                                         "{} evaluations, {:.1f} s left)", k + 1, o.seed, o.max_evaluations, o.max_time_s));
-      r = RunRound(synthesis, synthesis, problem, o, tuning, {}, trace, &pool, evaluations);
+      r = RunRound(synthesis, synthesis, problem, o, tuning, {}, trace, &pool, evaluations, elapsed);
     }
     ++trace.rounds;
     evaluations += r.evaluations;
