@@ -417,8 +417,8 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
       }
       r.bounded = true;
       best = r;
-    } else if (r.verified) {
-      best = r;
+    } else if (r.verified || (r.chosen && r.chosen->feasible && !(best.chosen && best.chosen->feasible))) {
+      best = r;  // verified at last, or at least feasible where the answer so far was not
     }
   }
   const PointPtr chosen = best.chosen;
