@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "core/sim/result_io.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/phase_replay.hpp"
@@ -34,22 +35,8 @@ nlohmann::json VerdictJson(Outcome outcome, const std::string& message, double e
           {"message", message},
           {"end_time", Number(end_time)},
           {"events", EventsJson(e)},
-          {"peaks",
-           {{"theta_max", Number(p.theta_max_rad)},
-            {"theta_max_time", Number(p.theta_max_time_s)},
-            {"theta_min", Number(p.theta_min_rad)},
-            {"theta_min_time", Number(p.theta_min_time_s)},
-            {"delta_max", Number(p.delta_max_m)},
-            {"delta_min", Number(p.delta_min_m)},
-            {"friction_required_max", Number(p.friction_required_max)}}},
-          {"margins",
-           {{"climb_margin", Number(m.climb_margin_m)},
-            {"front_clearance", Number(m.front_clearance_m)},
-            {"rear_clearance", Number(m.rear_clearance_m)},
-            {"tip_margin", Number(m.tip_margin_rad)},
-            {"nose_margin", Number(m.nose_margin_rad)},
-            {"travel_margin", Number(m.travel_margin_m)},
-            {"traction_margin", Number(m.traction_margin)}}}};
+          {"peaks", PeaksToJson(p)},
+          {"margins", MarginsToJson(m)}};
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/sim/result_io.hpp"
 #include "problems/questions.hpp"
 
 namespace stepsynth::problems {
@@ -71,20 +72,12 @@ nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 
 nlohmann::json SecondOpinionToJson(const std::optional<SecondOpinion>& opinion) {
   if (!opinion) return nullptr;
-  const Margins& m = opinion->margins;
   return {{"engine", opinion->engine},
           {"outcome", ToString(opinion->outcome)},
           {"confirmed", opinion->confirmed()},
           {"message", opinion->message},
           {"wall_time", Finite(opinion->wall_time_s)},
-          {"margins",
-           {{"climb_margin", Finite(m.climb_margin_m)},
-            {"front_clearance", Finite(m.front_clearance_m)},
-            {"rear_clearance", Finite(m.rear_clearance_m)},
-            {"tip_margin", Finite(m.tip_margin_rad)},
-            {"nose_margin", Finite(m.nose_margin_rad)},
-            {"travel_margin", Finite(m.travel_margin_m)},
-            {"traction_margin", Finite(m.traction_margin)}}}};
+          {"margins", MarginsToJson(opinion->margins)}};
 }
 
 }  // namespace stepsynth::problems

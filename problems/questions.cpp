@@ -191,14 +191,7 @@ nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 nlohmann::json BriefResult(const Result& r) {
   return {{"outcome", ToString(r.outcome)},
           {"message", r.message},
-          {"margins",
-           {{"climb_margin", Finite(r.margins.climb_margin_m)},
-            {"front_clearance", Finite(r.margins.front_clearance_m)},
-            {"rear_clearance", Finite(r.margins.rear_clearance_m)},
-            {"tip_margin", Finite(r.margins.tip_margin_rad)},
-            {"nose_margin", Finite(r.margins.nose_margin_rad)},
-            {"travel_margin", Finite(r.margins.travel_margin_m)},
-            {"traction_margin", Finite(r.margins.traction_margin)}}}};
+          {"margins", MarginsToJson(r.margins)}};
 }
 }  // namespace
 

@@ -20,37 +20,6 @@ using nlohmann::json;
 /// A number, or null when it is not finite (JSON has no NaN or infinity).
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json MarginsToJson(const Margins& m, bool known) {
-  if (!known) {
-    json out = json::object();
-    for (const char* key : {"climb_margin", "front_clearance", "rear_clearance", "tip_margin",
-                            "nose_margin", "travel_margin", "traction_margin"})
-      out[key] = nullptr;
-    return out;
-  }
-  return {
-      {"climb_margin", Num(m.climb_margin_m)},
-      {"front_clearance", Num(m.front_clearance_m)},
-      {"rear_clearance", Num(m.rear_clearance_m)},
-      {"tip_margin", Num(m.tip_margin_rad)},
-      {"nose_margin", Num(m.nose_margin_rad)},
-      {"travel_margin", Num(m.travel_margin_m)},
-      {"traction_margin", Num(m.traction_margin)},
-  };
-}
-
-json PeaksToJson(const Peaks& p) {
-  return {
-      {"theta_max", Num(p.theta_max_rad)},
-      {"theta_max_time", Num(p.theta_max_time_s)},
-      {"theta_min", Num(p.theta_min_rad)},
-      {"theta_min_time", Num(p.theta_min_time_s)},
-      {"delta_max", Num(p.delta_max_m)},
-      {"delta_min", Num(p.delta_min_m)},
-      {"friction_required_max", Num(p.friction_required_max)},
-  };
-}
-
 json EventsToJson(const std::vector<Event>& events) {
   json out = json::array();
   for (const Event& e : events) {
@@ -131,6 +100,37 @@ void AppendCsvText(fmt::memory_buffer& out, std::string_view text) {
 }
 
 }  // namespace
+
+json MarginsToJson(const Margins& m, bool known) {
+  if (!known) {
+    json out = json::object();
+    for (const char* key : {"climb_margin", "front_clearance", "rear_clearance", "tip_margin",
+                            "nose_margin", "travel_margin", "traction_margin"})
+      out[key] = nullptr;
+    return out;
+  }
+  return {
+      {"climb_margin", Num(m.climb_margin_m)},
+      {"front_clearance", Num(m.front_clearance_m)},
+      {"rear_clearance", Num(m.rear_clearance_m)},
+      {"tip_margin", Num(m.tip_margin_rad)},
+      {"nose_margin", Num(m.nose_margin_rad)},
+      {"travel_margin", Num(m.travel_margin_m)},
+      {"traction_margin", Num(m.traction_margin)},
+  };
+}
+
+json PeaksToJson(const Peaks& p) {
+  return {
+      {"theta_max", Num(p.theta_max_rad)},
+      {"theta_max_time", Num(p.theta_max_time_s)},
+      {"theta_min", Num(p.theta_min_rad)},
+      {"theta_min_time", Num(p.theta_min_time_s)},
+      {"delta_max", Num(p.delta_max_m)},
+      {"delta_min", Num(p.delta_min_m)},
+      {"friction_required_max", Num(p.friction_required_max)},
+  };
+}
 
 nlohmann::json ResultToJson(const Result& result, const Scenario& scenario) {
   json j;

@@ -42,6 +42,11 @@ inline constexpr std::array<std::string_view, 19> kTrajectoryColumns = {
     "rear_clearance", "energy", "drive_work", "dissipated"};
 
 nlohmann::json ResultToJson(const Result& result, const Scenario& scenario);
+/// The "margins" object of ResultToJson (SI; non-finite numbers null; every
+/// value null when !known), for other writers of margins (MuJoCo's, answers').
+nlohmann::json MarginsToJson(const Margins& margins, bool known = true);
+/// The "peaks" object of ResultToJson (SI; non-finite numbers null).
+nlohmann::json PeaksToJson(const Peaks& peaks);
 /// ResultToJson as the text WriteResultJson writes (indented, trailing newline).
 std::string ResultJsonText(const Result& result, const Scenario& scenario);
 std::string TrajectoryCsv(const Result& result);
