@@ -163,6 +163,7 @@ add_library(stepsynth_robust
   robust/summary.cpp
   robust/shards.cpp
   robust/robust_margin.cpp
+  robust/engine_agreement.cpp
 )
 target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_robust PUBLIC stepsynth_core stepsynth_optimize)

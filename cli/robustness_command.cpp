@@ -17,8 +17,10 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <mujoco/mujoco.h>
 
 #include "cli/command.hpp"
+#include "cli/mujoco_opinion.hpp"
 #include "cli/output_file.hpp"
 #include "cli/output_paths.hpp"
 #include "cli/robustness_outputs.hpp"
@@ -28,6 +30,7 @@
 #include "optimize/solver.hpp"
 #include "optimize/thread_pool.hpp"
 #include "report/report_html.hpp"
+#include "robust/engine_agreement.hpp"
 #include "robust/evaluation.hpp"
 #include "robust/shards.hpp"
 #include "robust/summary.hpp"
@@ -47,6 +50,7 @@ struct RobustnessArgs {
   std::string shard;
   std::string map;
   long worst = 5;
+  long mujoco = 0;  ///< --mujoco N: samples also run in MuJoCo (0: none)
   bool quiet = false;
   RobustnessOutputs outputs;
 
@@ -94,18 +98,19 @@ std::vector<std::string> ParseMap(const std::string& text, const robust::SampleS
   return names;
 }
 
-/// Progress on stderr, at most once a second and at the end.
-std::function<void(long, long)> ProgressLine(bool quiet) {
+/// Progress on stderr, at most once a second and at the end; `engine` names
+/// the runs that are not the rigid model's ("MuJoCo "), else empty.
+std::function<void(long, long)> ProgressLine(bool quiet, std::string engine = "") {
   if (quiet) return {};
   const auto start = std::chrono::steady_clock::now();
   auto last = std::make_shared<double>(-1.0);
-  return [start, last](long done, long total) {
+  return [start, last, engine](long done, long total) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (done < total && t - *last < 1.0) return;
     *last = t;
     // On a terminal the line is rewritten in place; in a log, one line each.
     const bool tty = isatty(STDERR_FILENO) != 0;
-    std::cerr << fmt::format("robustness: {}/{} samples, {:.1f} samples/s{}", done, total,
+    std::cerr << fmt::format("robustness: {}{}/{} samples, {:.1f} samples/s{}", engine, done, total,
                              t > 0 ? done / t : 0.0, done < total && tty ? "\r" : "\n")
               << std::flush;
   };
@@ -134,6 +139,8 @@ int RunRobustness(const RobustnessArgs& a) {
   const std::uint64_t seed = a.seed_opt->count() ? a.seed : model.seed;
   if (samples < 1) throw InputError(fmt::format("--samples {}: must be >= 1", samples));
   if (a.worst < 0) throw InputError(fmt::format("--worst {}: must be >= 0", a.worst));
+  if (a.mujoco < 0 || a.mujoco > samples)
+    throw InputError(fmt::format("--mujoco {}: must be in [0, --samples = {}]", a.mujoco, samples));
   const robust::SampleSpace space = [&] {
     try {
       return robust::SampleSpace(scenario, model);
@@ -156,6 +163,7 @@ int RunRobustness(const RobustnessArgs& a) {
     if (!a.outputs.report_path.empty() || !a.outputs.worst_dir.empty()) {
       throw InputError("--report and --worst-dir belong to the merged run: give them to 'stepsynth merge'");
     }
+    if (a.mujoco > 0) throw InputError("--mujoco belongs to an unsharded run: run it without --shard");
   }
   if (!a.quiet) {
     std::cerr << fmt::format("robustness: {} uncertain parameters ({}), seed {}\n", space.parameters().size(),
@@ -189,7 +197,18 @@ int RunRobustness(const RobustnessArgs& a) {
     std::cout << fmt::format("shard {}/{}: samples {} to {}; {}\nwrote {}\n", shard, shards, first, end - 1, speed,
                              a.outputs.json_path);
   } else {
-    WriteRobustnessOutputs(robust::Summarize(header, ev.records, worst, ev.interrupted), a.outputs);
+    nlohmann::json summary = robust::Summarize(header, ev.records, worst, ev.interrupted);
+    std::string extra;
+    if (a.mujoco > 0 && !ev.interrupted) {
+      // The rigid model's probability checked by an independent engine on the
+      // first samples (robust/engine_agreement.hpp).
+      const robust::EngineAgreement agreement = robust::CompareWithEngine(
+          space, scenario, seed, ev.records, a.mujoco, fmt::format("MuJoCo {}", mj_versionString()),
+          [](const Scenario& s) { return MujocoOpinion(s).outcome; }, ProgressLine(a.quiet, "MuJoCo "));
+      summary["mujoco_check"] = robust::ToJson(agreement);
+      extra = robust::AgreementText(agreement);
+    }
+    WriteRobustnessOutputs(summary, a.outputs, extra);
     std::cout << speed << '\n';
   }
   if (ev.interrupted) {
@@ -202,8 +221,9 @@ int RunRobustness(const RobustnessArgs& a) {
 
 }  // namespace
 
-void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs) {
-  std::cout << robust::SummaryText(summary);
+void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs,
+                            const std::string& extra_text) {
+  std::cout << robust::SummaryText(summary) << extra_text;
   // Render everything first: a bad payload writes nothing.
   const std::string json_text = summary.dump(2) + "\n";
   const std::string html = outputs.report_path.empty() ? "" : RenderReportHtml(summary);
@@ -244,6 +264,7 @@ Command AddRobustnessCommand(CLI::App& parent) {
   sub->add_option("--worst-dir", a.outputs.worst_dir, "Write the worst samples as scenario TOML files")->type_name("DIR");
   sub->add_option("--worst", a.worst, "How many worst samples to keep (default 5)");
   sub->add_option("--map", a.map, "The two inputs of the outcome map, e.g. step.gap,profile.knot_time[1] (default: the two most sensitive)")->type_name("X,Y");
+  sub->add_option("--mujoco", a.mujoco, "Also run the first N samples in MuJoCo: agreement and P(climbed in both) (default 0: none)")->type_name("N");
   sub->add_flag("--quiet", a.quiet, "No progress on stderr");
   return {sub, [args] { return RunRobustness(*args); }};
 }

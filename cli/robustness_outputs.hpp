@@ -16,7 +16,9 @@ struct RobustnessOutputs {
 };
 
 /// Prints the summary to stdout and writes the outputs (atomically, creating
-/// directories); every output is rendered before any is written.
-void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs);
+/// directories); every output is rendered before any is written. `extra_text`
+/// is printed after the summary (the MuJoCo check of `robustness --mujoco`).
+void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs,
+                            const std::string& extra_text = "");
 
 }  // namespace stepsynth::cli

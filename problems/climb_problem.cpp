@@ -44,12 +44,13 @@ std::vector<std::string> ClimbStagesReached(const Result& r) {
   return reached;
 }
 
-double RobustMarginConstraint(const robust::RobustMargin& m, double required_probability, double climb_margin_m) {
-  // A failed sample scores a flat -1 mm whatever made it fail, so while more
-  // than 1 - P of the samples fail the quantile sits on that plateau: the
-  // probability shortfall (one sample = 1 / samples) keeps a slope there.
+double RobustProbabilityConstraint(const robust::RobustMargin& m, double required_probability) {
+  // A failed sample scores at most -c whatever made it fail, so while more
+  // than 1 - P of the samples fail the quantile sits among the failures'
+  // scores: the probability shortfall (one sample = 1 / samples) keeps a
+  // slope there.
   const double shortfall = std::max(0.0, required_probability - m.probability);
-  return (m.quantile_margin_m - climb_margin_m) / 0.01 - shortfall;
+  return m.quantile_score_m / 0.01 - shortfall;
 }
 
 double ClimbProgressConstraint(const Result& r) {
@@ -78,6 +79,7 @@ std::vector<optimize::Variable> ClimbProblem::Variables() const {
 std::vector<std::string> ClimbProblem::ConstraintNames() const {
   std::vector<std::string> names{"climbed", "climb_margin", "tip_margin", "nose_margin", "travel_margin"};
   if (requirements_.traction) names.push_back("traction_margin");
+  if (robust_samples_) names.push_back("success_probability");
   return names;
 }
 
@@ -114,6 +116,8 @@ optimize::Evaluation ClimbProblem::Assess(const std::vector<double>& x, const Re
   e.constraints.push_back(bounded(m.nose_margin_rad, 10.0, -10.0));
   e.constraints.push_back(bounded(m.travel_margin_m / 0.01, 10.0, -10.0));
   if (requirements_.traction) e.constraints.push_back(bounded(m.traction_margin, -100.0, -100.0));
+  // Set by ApplyRobust; until then as violated as a design climbing in no sample.
+  if (robust_samples_) e.constraints.push_back(RobustProbabilityConstraint(NoSampleClimbs(), robust_probability_));
   e.message = ToString(r.outcome);
   return e;
 }
@@ -147,24 +151,27 @@ void ClimbProblem::SetRobustSamples(std::shared_ptr<const robust::RobustSampleSe
   robust_probability_ = probability;
 }
 
+robust::RobustMargin ClimbProblem::NoSampleClimbs() const {
+  robust::RobustMargin none;
+  none.quantile_score_m = -robust::RobustMarginOptions{}.failure_offset_m;
+  none.probability = 0.0;
+  none.samples = robust_samples_ ? robust_samples_->size() : 0;
+  return none;
+}
+
 void ClimbProblem::ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const {
-  if (!robust_samples_ || !e->ok || e->constraints.size() < 2) return;
+  if (!robust_samples_ || !e->ok || e->constraints.empty()) return;
+  // The samples are not run for a design that fails nominally: it keeps
+  // Assess's value, that of a design climbing in no sample, else a near-miss
+  // (a tiny nominal violation) would outrank every design that climbs in too
+  // few samples.
+  if (!nominal.Climbed()) return;
   robust::RobustMarginOptions options;
-  if (!nominal.Climbed()) {
-    // The samples are not run for a design that fails nominally; it counts
-    // as climbing in none of them, else a near-miss (a tiny nominal
-    // violation) would outrank every design that climbs in too few samples.
-    robust::RobustMargin none;
-    none.quantile_margin_m = -options.failure_offset_m;
-    none.probability = 0.0;
-    e->constraints[1] = std::min(e->constraints[1], RobustMarginConstraint(none, robust_probability_, requirements_.climb_margin_m));
-    return;
-  }
   options.success_probability = robust_probability_;
   options.threads = 1;  // the optimiser already evaluates designs in parallel
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *robust_samples_, options);
-  const double value = RobustMarginConstraint(m, robust_probability_, requirements_.climb_margin_m);
-  e->constraints[1] = std::isfinite(value) ? value : -10.0;
+  const double value = RobustProbabilityConstraint(m, robust_probability_);
+  e->constraints.back() = std::isfinite(value) ? value : -10.0;
   e->message += fmt::format(" (P(climbed) {:.3f} on {} samples)", m.probability, m.samples);
 }
 

@@ -36,12 +36,13 @@ struct Requirements {
 /// the `climbed` constraint value of that run.
 std::vector<std::string> ClimbStagesReached(const Result& result);
 double ClimbProgressConstraint(const Result& result);
-/// The climb_margin constraint of a robust requirement (success probability
-/// P): (the sample set's (1 - P) quantile margin - climb_margin_m) / 1 cm,
-/// minus the shortfall max(0, P - fraction climbed), so that it still rises
-/// with every further sample that climbs while the quantile sits on the
-/// failures' flat score.
-double RobustMarginConstraint(const robust::RobustMargin& m, double required_probability, double climb_margin_m);
+/// The success_probability constraint of a robust requirement (success
+/// probability P): the sample set's (1 - P) quantile of the sample scores
+/// (robust::SampleScore: > 0 exactly for a sample that climbed) / 1 cm, minus
+/// the shortfall max(0, P - fraction climbed), so that it still rises with
+/// every further sample that climbs while the quantile sits among the
+/// failures' scores. Feasible (>= 0) about when P(climbed) >= P on the set.
+double RobustProbabilityConstraint(const robust::RobustMargin& m, double required_probability);
 
 /// Constraint names, in order. Each value is normalised to O(1) and feasible when >= 0:
 ///   climbed        0 if the run's outcome is `climbed`; otherwise -1 + 0.9 *
@@ -55,6 +56,7 @@ double RobustMarginConstraint(const robust::RobustMargin& m, double required_pro
 ///   nose_margin    rad
 ///   travel_margin  m / 1 cm
 ///   traction_margin (dimensionless; omitted if Requirements::traction is false)
+///   success_probability (only with a robust requirement: RobustProbabilityConstraint)
 class ClimbProblem final : public optimize::Problem {
  public:
   ClimbProblem(DesignSpace space, Objective objective, Requirements requirements);
@@ -80,16 +82,19 @@ class ClimbProblem final : public optimize::Problem {
   const Requirements& requirements() const { return requirements_; }
 
   /// Robust requirement (problems/robust_requirement.hpp): with a sample set,
-  /// the climb_margin constraint of a design whose nominal run climbs becomes
-  /// the (1 - probability) quantile of its climb margin over the set (see
-  /// RobustMarginConstraint). A design that does not climb nominally is not
-  /// run on the samples (its N extra runs would be wasted); its climb_margin
-  /// constraint is at most that of a design climbing in none of them.
+  /// a last constraint, success_probability, is the set's
+  /// RobustProbabilityConstraint for a design whose nominal run climbs (the
+  /// other constraints stay the nominal run's). A design that does not climb
+  /// nominally is not run on the samples (its N extra runs would be wasted);
+  /// it scores as a design climbing in none of them. Call before the
+  /// optimiser asks for ConstraintNames().
   void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability);
   /// Applies the robust requirement to `e`, the nominal assessment of `design`.
   void ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const;
 
  private:
+  robust::RobustMargin NoSampleClimbs() const;
+
   DesignSpace space_;
   Objective objective_;
   Requirements requirements_;

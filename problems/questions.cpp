@@ -243,7 +243,7 @@ nlohmann::json AnswerToJson(const Answer& a) {
               {"wilson95", {a.robust->wilson95.first, a.robust->wilson95.second}},
               {"samples", a.robust->samples},
               {"climbed", a.robust->climbed},
-              {"quantile_margin", Finite(a.robust->quantile_margin_m)},
+              {"quantile_score", Finite(a.robust->quantile_score_m)},
               {"search_samples", a.spec.robust.search_samples},
               {"seed", a.spec.robust.seed}};
   return {{"question", ToString(a.spec.question)},

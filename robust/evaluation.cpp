@@ -104,8 +104,20 @@ Evaluation EvaluateSamples(const SampleSpace& space, const Scenario& nominal,
 double SampleScore(const SampleRecord& r, double failure_offset_m) {
   if (!r.valid) return -std::numeric_limits<double>::infinity();
   const double m = r.margins.climb_margin_m;
-  if (r.climbed) return m;
-  return (std::isnan(m) ? 0.0 : std::min(m, 0.0)) - failure_offset_m;
+  const double c = failure_offset_m;
+  if (r.climbed) {
+    // A climb over the corner has a negative touch margin (docs/model.md,
+    // section 5) but is still a climb: map it into (0, c) with c exp(m / c),
+    // which meets c + m (a clear climb) at m = 0 with the same slope, so the
+    // score is continuous and increasing in the margin across that border.
+    if (std::isnan(m)) return c;
+    return m >= 0.0 ? c + m : c * std::exp(m / c);
+  }
+  // Every failure alike: a failure's climb margin says nothing of how near
+  // it came to climbing (a wheel blocked by the riser records -41 mm, a
+  // flip after clearing the corner +5 mm), and a floor at -c keeps a design
+  // climbing in no sample the worst a robust constraint can see.
+  return -c;
 }
 
 }  // namespace stepsynth::robust

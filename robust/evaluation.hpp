@@ -62,10 +62,14 @@ SampleRecord EvaluateSample(const SampleSpace& space, const Scenario& nominal, s
 Evaluation EvaluateSamples(const SampleSpace& space, const Scenario& nominal,
                            const EvaluationOptions& options);
 
-/// A per-sample score for smooth surrogates and the worst-sample ranking: the
-/// climb margin (m) for a climb; for any other end min(climb margin, 0) minus
-/// `failure_offset_m`, so every failure scores below every climb; an invalid
-/// sample scores -inf.
+/// A per-sample score for smooth surrogates and the worst-sample ranking, m,
+/// positive exactly for the samples that climbed. With c = `failure_offset_m`
+/// and m the climb margin: a clear climb (m >= 0) scores c + m; a climb over
+/// the corner (a touch, m < 0) scores c exp(m / c), in (0, c), continuous and
+/// with the same slope at m = 0; any other end scores -c.
+/// So every climb, however deep its touch, scores above every failure, and a
+/// quantile of the scores is >= 0 about when that fraction of samples climbed.
+/// An invalid sample scores -inf.
 double SampleScore(const SampleRecord& r, double failure_offset_m = 0.001);
 
 }  // namespace stepsynth::robust

@@ -44,16 +44,16 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
   out.probability = static_cast<double>(out.climbed) / static_cast<double>(n);
   out.wilson95 = WilsonInterval(out.climbed, n);
   std::sort(scores.begin(), scores.end());
-  // An invalid sample (-inf) would make both surrogates -inf: give it a
-  // finite floor far below any failure, so the surrogates stay usable.
-  for (double& s : scores) s = std::max(s, -1.0);
-  out.quantile_margin_m = HarrellDavisQuantile(scores, 1.0 - options.success_probability);
+  // An invalid sample (-inf) did not climb: it scores as a failure, so both
+  // surrogates stay finite and a design climbing in no sample stays the floor.
+  for (double& s : scores) s = std::max(s, -options.failure_offset_m);
+  out.quantile_score_m = HarrellDavisQuantile(scores, 1.0 - options.success_probability);
   // Log-mean-exp, shifted by the minimum for stability.
   const double tau = options.softmin_temperature_m;
   const double lowest = scores.front();
   double sum = 0.0;
   for (double s : scores) sum += std::exp(-(s - lowest) / tau);
-  out.soft_min_margin_m = lowest - tau * std::log(sum / static_cast<double>(n));
+  out.soft_min_score_m = lowest - tau * std::log(sum / static_cast<double>(n));
   return out;
 }
 

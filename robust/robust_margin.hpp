@@ -4,12 +4,11 @@
 // surrogates an optimiser can use for "climbs with probability >= P".
 //
 // Wiring into problems/ (requirements.success_probability = P with an
-// [uncertainty] table): build one RobustSampleSet from the base scenario and
-// the model at problem load; for each candidate design scenario call
-// RobustClimbMargin(design, set, {P}) and use quantile_margin_m in place of the
-// nominal climb_margin constraint (>= requirements.climb_margin); after the
-// solve, verify with a fresh, larger set (another seed) and report
-// probability and wilson95 of the optimum.
+// [uncertainty] table): one RobustSampleSet is built from the base scenario at
+// problem load; each candidate design whose nominal run climbs is run on it,
+// and the `success_probability` constraint is built from quantile_score_m
+// (problems/climb_problem.hpp, RobustProbabilityConstraint). The answer is
+// re-checked on a fresh, larger set (another seed).
 #pragma once
 
 #include <cstdint>
@@ -39,21 +38,21 @@ class RobustSampleSet {
 struct RobustMarginOptions {
   double success_probability = 0.95;  ///< P in (0, 1): the surrogate is the (1 - P) quantile
   double softmin_temperature_m = 0.002;  ///< tau of the soft minimum, m
-  double failure_offset_m = 0.001;    ///< SampleScore's offset of a failure below 0, m
+  double failure_offset_m = 0.001;    ///< SampleScore's c: a failure scores -c, a climb > 0, m
   int threads = 1;                    ///< including the caller; 0 = all hardware threads
 };
 
 struct RobustMargin {
   /// Harrell-Davis (1 - P) quantile of the sample scores (SampleScore), m:
   /// continuous in every sample's margin; >= 0 roughly means P(climbed) >= P.
-  double quantile_margin_m = 0.0;
+  double quantile_score_m = 0.0;
   /// -tau log(mean exp(-score / tau)), m: a smooth lower bound on the mean score.
-  double soft_min_margin_m = 0.0;
+  double soft_min_score_m = 0.0;
   double probability = 0.0;           ///< fraction of samples that climbed
   std::pair<double, double> wilson95{0.0, 1.0};
   long samples = 0;
   long climbed = 0;
-  long invalid = 0;                   ///< sampled scenarios Validate rejected (score -inf)
+  long invalid = 0;                   ///< sampled scenarios Validate rejected (scored as failures)
 };
 
 /// Simulates `design` under every sample of `set` and reduces the scores.

@@ -1,6 +1,7 @@
 #include "robust/summary.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -197,15 +198,19 @@ json MakeRunHeader(const SampleSpace& space, const Scenario& nominal, const Resu
 }
 
 std::vector<long> WorstIndices(std::span<const SampleRecord> records, long count) {
-  std::vector<std::pair<double, long>> scored;
+  // Failures first, then climbs; within each, by climb margin (an unknown
+  // margin as 0), ties by index. SampleScore orders the same way between
+  // failures and climbs but scores every failure alike.
+  std::vector<std::tuple<bool, double, long>> ranked;
   for (const SampleRecord& r : records) {
     // An invalid sample has no run to reproduce: it is listed apart.
-    if (r.valid) scored.emplace_back(SampleScore(r), r.index);
+    const double m = r.margins.climb_margin_m;
+    if (r.valid) ranked.emplace_back(r.climbed, std::isnan(m) ? 0.0 : m, r.index);
   }
-  std::sort(scored.begin(), scored.end());
+  std::sort(ranked.begin(), ranked.end());
   std::vector<long> out;
-  for (std::size_t i = 0; i < scored.size() && static_cast<long>(i) < count; ++i) {
-    out.push_back(scored[i].second);
+  for (std::size_t i = 0; i < ranked.size() && static_cast<long>(i) < count; ++i) {
+    out.push_back(std::get<2>(ranked[i]));
   }
   return out;
 }

@@ -54,7 +54,8 @@ nlohmann::json MakeRunHeader(const SampleSpace& space, const Scenario& nominal,
                              const Result& nominal_result, std::uint64_t seed, long samples,
                              const SummaryOptions& options);
 
-/// Indices of the `count` worst valid records: lowest SampleScore first, ties by index.
+/// Indices of the `count` worst valid records: failures before climbs, each by
+/// increasing climb margin, ties by index.
 std::vector<long> WorstIndices(std::span<const SampleRecord> records, long count);
 
 /// The summary of `records` (sorted by index). `worst_toml` maps the index of

@@ -74,28 +74,30 @@ TEST(RobustRequirement, TheClimbMarginConstraintBecomesTheQuantileOverTheSearchS
   robust::RobustMarginOptions options;
   options.success_probability = 0.9;
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *samples, options);
-  EXPECT_NEAR(e_robust.constraints[1], RobustMarginConstraint(m, 0.9, spec.requirements.climb_margin_m), 1e-12);
-  // The other constraints are the nominal run's.
+  // One more constraint, last, named success_probability; the others are the nominal run's.
+  ASSERT_EQ(e_robust.constraints.size(), e_nominal.constraints.size() + 1);
+  EXPECT_EQ(robust.ConstraintNames().back(), "success_probability");
+  EXPECT_NEAR(e_robust.constraints.back(), RobustProbabilityConstraint(m, 0.9), 1e-12);
   for (std::size_t i = 0; i < e_nominal.constraints.size(); ++i)
-    if (i != 1) EXPECT_EQ(e_robust.constraints[i], e_nominal.constraints[i]) << i;
-  // Scatter can only make the low quantile worse than a lucky nominal run's margin
-  // when some samples fail: the example is fragile, so it must here.
-  EXPECT_LT(m.probability, 1.0);
-  EXPECT_LT(e_robust.constraints[1], e_nominal.constraints[1]);
+    EXPECT_EQ(e_robust.constraints[i], e_nominal.constraints[i]) << i;
+  // The example is fragile: under this scatter it climbs in far fewer than 90 %
+  // of the samples, so the requirement is violated.
+  EXPECT_LT(m.probability, 0.9);
+  EXPECT_LT(e_robust.constraints.back(), 0.0);
 }
 
 TEST(RobustRequirement, TheConstraintKeepsASlopeWhileTheQuantileSitsOnTheFailures) {
   // Two designs whose quantile is the failures' flat score: the one with more
   // climbing samples must be less violated; at or above P only the quantile counts.
   robust::RobustMargin few, more, enough;
-  few.quantile_margin_m = more.quantile_margin_m = -0.001;
+  few.quantile_score_m = more.quantile_score_m = -0.001;
   few.probability = 0.30;
   more.probability = 0.60;
-  EXPECT_LT(RobustMarginConstraint(few, 0.95, 0.002), RobustMarginConstraint(more, 0.95, 0.002));
-  EXPECT_NEAR(RobustMarginConstraint(more, 0.95, 0.002) - RobustMarginConstraint(few, 0.95, 0.002), 0.30, 1e-12);
-  enough.quantile_margin_m = 0.003;
+  EXPECT_LT(RobustProbabilityConstraint(few, 0.95), RobustProbabilityConstraint(more, 0.95));
+  EXPECT_NEAR(RobustProbabilityConstraint(more, 0.95) - RobustProbabilityConstraint(few, 0.95), 0.30, 1e-12);
+  enough.quantile_score_m = 0.003;
   enough.probability = 0.97;
-  EXPECT_NEAR(RobustMarginConstraint(enough, 0.95, 0.002), 0.1, 1e-12);
+  EXPECT_NEAR(RobustProbabilityConstraint(enough, 0.95), 0.3, 1e-12);
 }
 
 TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
@@ -110,8 +112,8 @@ TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
   const optimize::Evaluation e = robust.Evaluate(x);
   ASSERT_TRUE(e.ok) << e.message;
   robust::RobustMargin none;
-  none.quantile_margin_m = -0.001;
-  EXPECT_LE(e.constraints[1], RobustMarginConstraint(none, 0.9, spec.requirements.climb_margin_m) + 1e-12);
+  none.quantile_score_m = -0.001;
+  EXPECT_NEAR(e.constraints.back(), RobustProbabilityConstraint(none, 0.9), 1e-12);
 }
 
 TEST(RobustRequirement, VerificationUsesAFreshLargerSampleSet) {

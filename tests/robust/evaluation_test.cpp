@@ -71,10 +71,49 @@ TEST(EvaluateSamples, WorstSamplesReproduceWithSimulate) {
     EXPECT_EQ(ToString(again.outcome), records[i].outcome) << "sample " << i;
     EXPECT_NEAR(again.margins.climb_margin_m, records[i].margins.climb_margin_m, 1e-9) << "sample " << i;
   }
-  // Worst first: the scores do not decrease along the list.
+  // Worst first: the scores do not decrease along the list, nor the climb
+  // margins among failures.
   for (std::size_t k = 1; k < worst.size(); ++k) {
-    EXPECT_LE(SampleScore(records[worst[k - 1]]), SampleScore(records[worst[k]]));
+    const SampleRecord& a = records[worst[k - 1]];
+    const SampleRecord& b = records[worst[k]];
+    EXPECT_LE(SampleScore(a), SampleScore(b));
+    if (a.climbed == b.climbed) EXPECT_LE(a.margins.climb_margin_m, b.margins.climb_margin_m);
   }
+}
+
+SampleRecord Record(bool climbed, double climb_margin_m) {
+  SampleRecord r;
+  r.climbed = climbed;
+  r.outcome = climbed ? "climbed" : "flipped_forward";
+  r.margins.climb_margin_m = climb_margin_m;
+  return r;
+}
+
+TEST(SampleScore, EveryClimbScoresAboveEveryFailureHoweverDeepItsCornerTouch) {
+  // A climb over the corner records a negative touch margin (tens of mm for a
+  // wheel rolling over it); a failure can have cleared the corner first.
+  const double deep_corner_climb = SampleScore(Record(true, -0.050));
+  EXPECT_GT(deep_corner_climb, 0.0);
+  EXPECT_LT(SampleScore(Record(false, +0.020)), 0.0);
+  EXPECT_LT(SampleScore(Record(false, +0.020)), deep_corner_climb);
+  EXPECT_DOUBLE_EQ(SampleScore(Record(false, +0.020)), -0.001);
+  EXPECT_DOUBLE_EQ(SampleScore(Record(false, -0.030)), -0.001);
+  // A clear climb scores c + margin.
+  EXPECT_DOUBLE_EQ(SampleScore(Record(true, 0.004)), 0.005);
+  SampleRecord invalid;
+  invalid.valid = false;
+  EXPECT_EQ(SampleScore(invalid), -INFINITY);
+}
+
+TEST(SampleScore, IsContinuousAndIncreasingAcrossTheCornerBorderOfAClimb) {
+  double previous = SampleScore(Record(true, -0.010));
+  for (double m = -0.010 + 1e-4; m <= 0.010; m += 1e-4) {
+    const double s = SampleScore(Record(true, m));
+    EXPECT_GT(s, previous) << m;
+    EXPECT_LT(s - previous, 1.0001e-4) << m;  // slope at most 1
+    previous = s;
+  }
+  EXPECT_NEAR(SampleScore(Record(true, -1e-9)), SampleScore(Record(true, 1e-9)), 3e-9);
 }
 
 /// Whether the climbing example climbs with the front wheel `gap` from the riser.

@@ -29,11 +29,11 @@ TEST(RobustClimbMargin, AgreesWithTheSampledRunAndOrdersTheSurrogates) {
   EXPECT_EQ(rm.samples, 16);
   EXPECT_DOUBLE_EQ(rm.probability, climbed / 16.0);
   // The soft minimum lies below the mean and above the minimum minus tau log n.
-  EXPECT_GE(rm.soft_min_margin_m, lowest);
-  EXPECT_GE(rm.quantile_margin_m, lowest);
+  EXPECT_GE(rm.soft_min_score_m, lowest);
+  EXPECT_GE(rm.quantile_score_m, lowest);
   // Some samples fail at +/- 20 mm, so the 10 % quantile is a failure's score.
   ASSERT_LT(climbed, 16);
-  EXPECT_LT(rm.quantile_margin_m, 0.0);
+  EXPECT_LT(rm.quantile_score_m, 0.0);
 }
 
 TEST(RobustClimbMargin, CommonRandomNumbersMakeItDeterministicAndSmallScatterNearNominal) {
@@ -43,18 +43,20 @@ TEST(RobustClimbMargin, CommonRandomNumbersMakeItDeterministicAndSmallScatterNea
   const RobustSampleSet set(SampleSpace(sc, m), 6, 1);
   const RobustMargin a = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 1});
   const RobustMargin b = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 2});
-  EXPECT_EQ(a.quantile_margin_m, b.quantile_margin_m);
-  EXPECT_EQ(a.soft_min_margin_m, b.soft_min_margin_m);
+  EXPECT_EQ(a.quantile_score_m, b.quantile_score_m);
+  EXPECT_EQ(a.soft_min_score_m, b.soft_min_score_m);
   Scenario nominal = sc;
   nominal.simulation.sample_rate_hz = 0;
   const Result r = Simulate(nominal);
   ASSERT_TRUE(r.Climbed());
   EXPECT_EQ(a.probability, 1.0);
-  EXPECT_NEAR(a.quantile_margin_m, r.margins.climb_margin_m, 1e-3);
+  // Every sample climbs, so the score is c + margin (c = 1 mm) near the nominal margin.
+  ASSERT_GE(r.margins.climb_margin_m, 0.0);
+  EXPECT_NEAR(a.quantile_score_m, 0.001 + r.margins.climb_margin_m, 1e-3);
   // A design change is seen through the same draws: a lower slider changes the margin.
   Scenario lower = sc;
   lower.slider.height_m -= 0.005;
-  EXPECT_NE(RobustClimbMargin(lower, set, {0.95, 0.002, 0.001, 1}).quantile_margin_m, a.quantile_margin_m);
+  EXPECT_NE(RobustClimbMargin(lower, set, {0.95, 0.002, 0.001, 1}).quantile_score_m, a.quantile_score_m);
   EXPECT_THROW(RobustClimbMargin(sc, set, {1.0, 0.002, 0.001, 1}), std::invalid_argument);
 }
 

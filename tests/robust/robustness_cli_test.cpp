@@ -70,6 +70,28 @@ TEST(RobustnessCli, BadInputExitsTwoNamingTheProblem) {
   EXPECT_NE(err.find("not a robustness shard"), std::string::npos) << err;
 }
 
+TEST(RobustnessCli, MujocoChecksTheFirstSamplesAndCountsEveryOneOnce) {
+  const fs::path json = Scratch("mujoco_check.json");
+  std::string err;
+  ASSERT_EQ(RunCli("robustness " + kClimbing + " --samples 4 --seed 3 --threads 1 --mujoco 3 --quiet --json " +
+                       json.string(), &err), 0) << err;
+  const nlohmann::json s = nlohmann::json::parse(Slurp(json));
+  const nlohmann::json& m = s.at("mujoco_check");
+  EXPECT_EQ(m.at("engine").get<std::string>().rfind("MuJoCo ", 0), 0u);
+  EXPECT_EQ(m.at("samples"), 3);
+  EXPECT_EQ(m.at("first_sample"), 0);
+  EXPECT_EQ(m.at("last_sample"), 2);
+  EXPECT_EQ(m.at("both_climbed").get<long>() + m.at("rigid_only").get<long>() + m.at("engine_only").get<long>() +
+                m.at("neither").get<long>(), 3);
+  EXPECT_EQ(m.at("agree").get<long>(), m.at("both_climbed").get<long>() + m.at("neither").get<long>());
+  // Bad counts and a sharded run are refused with the option named.
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --samples 4 --mujoco 5", &err), 2);
+  EXPECT_NE(err.find("--mujoco 5"), std::string::npos) << err;
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --samples 4 --mujoco 1 --shard 1/2 --json " +
+                       Scratch("shard.jsonl").string(), &err), 2);
+  EXPECT_NE(err.find("--mujoco"), std::string::npos) << err;
+}
+
 TEST(RobustnessCli, CtrlCStopsCleanlyAndWritesTheSamplesDone) {
   const fs::path json = Scratch("interrupted.json"), err = Scratch("progress.txt");
   fs::remove(json);
