@@ -55,6 +55,12 @@ std::string ConfirmationClause(const Answer& a) {
 }
 
 /// How many of the synthesis's candidates were tried, for an answer MuJoCo did not confirm.
+/// "; climbs in 94.1 % of 2000 fresh samples (95 % interval 93.0 to 95.1 %)".
+std::string RobustClause(const robust::RobustMargin& m) {
+  return fmt::format("; climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %)", 100 * m.probability,
+                     m.samples, 100 * m.wilson95.first, 100 * m.wilson95.second);
+}
+
 std::string CandidatesClause(const Answer& a) {
   if (a.spec.strategy != Strategy::kSynthesis) return "";
   return fmt::format("; {} feasible candidate(s) re-simulated, {} asked MuJoCo, none confirmed", a.synthesis.verifications,
@@ -95,7 +101,9 @@ Answer SolveProblem(const ProblemSpec& given) {
                                                    : fmt::format("; none of the {} candidate(s) asked was confirmed by MuJoCo",
                                                                  a.synthesis.confirmations);
   if (a.mujoco) a.summary.message += "; second opinion " + SecondOpinionLine(*a.mujoco);
-  if (spec.robust.enabled() && a.summary.feasible) {
+  // The fresh samples are worth running on any answer that climbs: an
+  // infeasible one then says how far its probability is from the requirement.
+  if (spec.robust.enabled() && a.result.Climbed()) {
     a.robust = VerifyRobust(spec.robust, a.best);
     if (a.robust->probability < spec.robust.success_probability) {
       why = fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
@@ -110,7 +118,10 @@ Answer SolveProblem(const ProblemSpec& given) {
                                                   a.summary.objective / 0.0254)
                                     : fmt::format("{} {:.4g}", ToString(spec.objective), a.summary.objective);
   if (!a.summary.feasible) {
-    if (!a.verified) a.unverified = Unverified::kInfeasible;
+    // An infeasible answer is never verified, whatever its re-simulation and
+    // MuJoCo said of its nominal run (a robust requirement can fail alone).
+    a.unverified = Unverified::kInfeasible;
+    a.verified = false;
     double worst = 0.0;
     for (size_t i = 0; i < a.summary.constraints.size(); ++i)
       if (a.summary.constraint_names[i] == a.summary.worst_constraint_name) worst = a.summary.constraints[i];
@@ -121,13 +132,11 @@ Answer SolveProblem(const ProblemSpec& given) {
         "violated by {:.4g} (normalised; see the constraint list); that run ended {} having reached: {}",
         objective, a.summary.worst_constraint_name, -worst, ToString(a.result.outcome),
         stages.empty() ? "no stage of the climb" : stages);
+    if (a.robust) a.verdict += RobustClause(*a.robust);
   } else if (a.verified) {
     a.verdict = fmt::format("found: {}, climbs with every requirement met, verified at tolerances 100x tighter{}",
                             objective, ConfirmationClause(a));
-    if (a.robust)
-      a.verdict += fmt::format("; climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %)",
-                               100 * a.robust->probability, a.robust->samples, 100 * a.robust->wilson95.first,
-                               100 * a.robust->wilson95.second);
+    if (a.robust) a.verdict += RobustClause(*a.robust);
   } else if (a.unverified == Unverified::kNotConfirmed || a.unverified == Unverified::kNoEngine) {
     a.verdict = fmt::format("the optimum ({}) verifies at tolerances 100x tighter but is NOT confirmed by MuJoCo ({}): {}{}",
                             objective, ToString(a.unverified), why, CandidatesClause(a));

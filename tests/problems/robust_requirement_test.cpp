@@ -12,6 +12,7 @@
 #include "core/scenario/scenario_toml.hpp"
 #include "problems/climb_problem.hpp"
 #include "problems/problem_spec.hpp"
+#include "problems/questions.hpp"
 
 namespace stepsynth::problems {
 namespace {
@@ -114,6 +115,30 @@ TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
   robust::RobustMargin none;
   none.quantile_score_m = -0.001;
   EXPECT_NEAR(e.constraints.back(), RobustProbabilityConstraint(none, 0.9), 1e-12);
+}
+
+TEST(RobustRequirement, AnInfeasibleAnswerIsNeverVerifiedAndSaysItsFreshSampleProbability) {
+  // The climbing example climbs nominally (its re-simulation passes) but in
+  // about a fifth of the samples: P >= 0.99 cannot be met by its height alone.
+  const ProblemSpec spec = LoadProblemToml(
+      WriteProblem("unmet.toml", "[requirements]\nclimb_margin = \"0 mm\"\naccel_limit = \"0.7 g\"\nbrake_limit = \"0.7 g\"\n"
+                                 "traction = false\nsuccess_probability = 0.99\nrobust_samples = 8\n"
+                                 "verification_samples = 100\n"
+                                 "[variables]\n\"slider.height\" = [\"9.7 in\", \"9.8 in\", \"9.743 in\"]\n"
+                                 "[solver]\nstrategy = \"backend\"\nalgorithm = \"LN_COBYLA\"\nmax_evaluations = 3\n"
+                                 "confirm_with_mujoco = false\n"),
+      Question::kShortestSlider);
+  const Answer a = SolveProblem(spec);
+  ASSERT_FALSE(a.summary.feasible) << a.summary.FullReport();
+  EXPECT_EQ(a.summary.worst_constraint_name, "success_probability");
+  ASSERT_TRUE(a.result.Climbed()) << "this test needs an answer that climbs nominally";
+  EXPECT_FALSE(a.verified);
+  EXPECT_EQ(a.unverified, Unverified::kInfeasible);
+  ASSERT_TRUE(a.robust.has_value());
+  EXPECT_EQ(a.robust->samples, 100);
+  EXPECT_LT(a.robust->probability, 0.99);
+  EXPECT_NE(a.verdict.find("fresh samples"), std::string::npos) << a.verdict;
+  EXPECT_EQ(AnswerToJson(a).at("verified"), false);
 }
 
 TEST(RobustRequirement, VerificationUsesAFreshLargerSampleSet) {
