@@ -42,12 +42,13 @@ void ReadRobust(const Section& t, RobustRequirement& robust) {
   }
   robust.search_samples = t.Integer("robust_samples", robust.search_samples, 8, 100000);
   robust.verification_samples = t.Integer("verification_samples", robust.verification_samples, 100, 10000000);
+  robust.engine_samples = t.Integer("mujoco_samples", robust.engine_samples, 0, 100000);
 }
 
 void ReadRequirements(const Section& top, Requirements& req, RobustRequirement& robust) {
   const Section t(top.locator(), top.SubTable("requirements"), "requirements",
                   {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction", "success_probability",
-                   "robust_samples", "verification_samples"});
+                   "robust_samples", "verification_samples", "mujoco_samples"});
   // Ranges: a requirement beyond these would overflow the normalised constraints.
   Bounded(t, "climb_margin", Dimension::kLength, 0.0, 1.0, &req.climb_margin_m);
   const double g = kStandardGravity;

@@ -61,6 +61,14 @@ std::string RobustClause(const robust::RobustMargin& m) {
                      m.samples, 100 * m.wilson95.first, 100 * m.wilson95.second);
 }
 
+/// "; MuJoCo 2.2.2 climbs in 37 of the first 100 of them (both engines: 35 %, 95 % interval 26 to 45 %)".
+std::string EngineClause(const robust::EngineAgreement& e) {
+  const auto w = e.both_wilson95();
+  return fmt::format("; {} climbs in {} of the first {} of them (both engines: {:.0f} %, 95 % interval {:.0f} to {:.0f} %)",
+                     e.engine, e.both_climbed + e.engine_only, e.samples, 100 * e.both_probability(), 100 * w.first,
+                     100 * w.second);
+}
+
 std::string CandidatesClause(const Answer& a) {
   if (a.spec.strategy != Strategy::kSynthesis) return "";
   return fmt::format("; {} feasible candidate(s) re-simulated, {} asked MuJoCo, none confirmed", a.synthesis.verifications,
@@ -112,6 +120,13 @@ Answer SolveProblem(const ProblemSpec& given) {
       if (a.verified) a.unverified = Unverified::kRobustProbability;
       a.verified = false;
     }
+    // The rigid probability checked by the second engine on the first fresh
+    // samples: reported, not required (MuJoCo takes about 1 s a run).
+    if (spec.confirm.required && spec.confirm.engine && spec.robust.engine_samples > 0) {
+      const SecondOpinionEngine& engine = spec.confirm.engine;
+      a.robust_engine = CheckRobustWithEngine(spec.robust, a.best, a.mujoco ? a.mujoco->engine : "the second engine",
+                                              [&engine](const Scenario& s) { return engine(s).outcome; });
+    }
   }
   const std::string objective = spec.objective == Objective::kSliderHeight
                                     ? fmt::format("slider height {:.2f} mm ({:.3f} in)", a.summary.objective * 1e3,
@@ -133,10 +148,12 @@ Answer SolveProblem(const ProblemSpec& given) {
         objective, a.summary.worst_constraint_name, -worst, ToString(a.result.outcome),
         stages.empty() ? "no stage of the climb" : stages);
     if (a.robust) a.verdict += RobustClause(*a.robust);
+    if (a.robust_engine) a.verdict += EngineClause(*a.robust_engine);
   } else if (a.verified) {
     a.verdict = fmt::format("found: {}, climbs with every requirement met, verified at tolerances 100x tighter{}",
                             objective, ConfirmationClause(a));
     if (a.robust) a.verdict += RobustClause(*a.robust);
+    if (a.robust_engine) a.verdict += EngineClause(*a.robust_engine);
   } else if (a.unverified == Unverified::kNotConfirmed || a.unverified == Unverified::kNoEngine) {
     a.verdict = fmt::format("the optimum ({}) verifies at tolerances 100x tighter but is NOT confirmed by MuJoCo ({}): {}{}",
                             objective, ToString(a.unverified), why, CandidatesClause(a));
@@ -254,7 +271,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
               {"climbed", a.robust->climbed},
               {"quantile_score", Finite(a.robust->quantile_score_m)},
               {"search_samples", a.spec.robust.search_samples},
-              {"seed", a.spec.robust.seed}};
+              {"seed", a.spec.robust.seed},
+              {"mujoco_check", a.robust_engine ? robust::ToJson(*a.robust_engine) : nlohmann::json(nullptr)}};
   return {{"question", ToString(a.spec.question)},
           {"name", a.spec.name},
           {"robust", robust},

@@ -35,6 +35,9 @@ struct Answer {
   /// With requirements.success_probability: the answer's probability of
   /// climbing on a fresh sample set (RobustRequirement::verification_samples).
   std::optional<robust::RobustMargin> robust;
+  /// With it and a second engine (spec.confirm): that engine's verdicts on the
+  /// first RobustRequirement::engine_samples of the same fresh samples.
+  std::optional<robust::EngineAgreement> robust_engine;
   SynthesisTrace synthesis;    ///< the synthesis strategy's phases and first feasible design (empty for the backend strategy)
 
   std::string Report() const;

@@ -141,6 +141,34 @@ TEST(RobustRequirement, AnInfeasibleAnswerIsNeverVerifiedAndSaysItsFreshSamplePr
   EXPECT_EQ(AnswerToJson(a).at("verified"), false);
 }
 
+TEST(RobustRequirement, TheSecondEngineRunsTheFirstFreshSamplesBesideTheRigidModel) {
+  ProblemSpec spec = LoadProblemToml(
+      WriteProblem("engine.toml", "[requirements]\nclimb_margin = \"0 mm\"\naccel_limit = \"0.7 g\"\nbrake_limit = \"0.7 g\"\n"
+                                  "traction = false\nsuccess_probability = 0.99\nrobust_samples = 8\n"
+                                  "verification_samples = 100\nmujoco_samples = 5\n"
+                                  "[variables]\n\"slider.height\" = [\"9.7 in\", \"9.8 in\", \"9.743 in\"]\n"
+                                  "[solver]\nstrategy = \"backend\"\nalgorithm = \"LN_COBYLA\"\nmax_evaluations = 3\n"),
+      Question::kShortestSlider);
+  EXPECT_EQ(spec.robust.engine_samples, 5);
+  int runs = 0;
+  spec.confirm.engine = [&runs](const Scenario&) {
+    ++runs;
+    SecondOpinion o;
+    o.engine = "fake engine";
+    o.outcome = Outcome::kClimbed;
+    return o;
+  };
+  const Answer a = SolveProblem(spec);
+  ASSERT_TRUE(a.result.Climbed());
+  ASSERT_TRUE(a.robust_engine.has_value());
+  EXPECT_EQ(a.robust_engine->engine, "fake engine");
+  EXPECT_EQ(a.robust_engine->samples, 5);
+  EXPECT_EQ(a.robust_engine->both_climbed + a.robust_engine->engine_only, 5);  // the fake always climbs
+  EXPECT_EQ(runs, 1 + 5);  // the nominal answer, then the five samples
+  EXPECT_NE(a.verdict.find("fake engine climbs in 5 of the first 5"), std::string::npos) << a.verdict;
+  EXPECT_EQ(AnswerToJson(a).at("robust").at("mujoco_check").at("samples"), 5);
+}
+
 TEST(RobustRequirement, VerificationUsesAFreshLargerSampleSet) {
   RobustRequirement req;
   req.success_probability = 0.95;
