@@ -45,7 +45,10 @@ Dopri5Integrator::Dopri5Integrator(int state_size, int guard_count, OdeSystem* s
     : n_(state_size), guards_(guard_count), system_(system), options_(options),
       y_(state_size), y_trial_(state_size), y_stage_(state_size), y_root_(state_size),
       g_old_(guard_count), g_new_(guard_count), g_mid_(guard_count), g_lo_(guard_count),
-      directions_(guard_count, 0), fired_(guard_count, 0) {
+      g_step_end_(guard_count), directions_(guard_count, 0), fired_(guard_count, 0),
+      all_guards_(guard_count) {
+  for (int i = 0; i < guard_count; ++i) all_guards_[i] = i;
+  bracketing_.reserve(guard_count);
   for (auto& k : k_) k.assign(state_size, 0.0);
   for (auto& d : dense_) d.assign(state_size, 0.0);
 }
@@ -184,20 +187,33 @@ bool Dopri5Integrator::Counted(int i, double a, double b) const {
   return false;
 }
 
-bool Dopri5Integrator::AnyCounted(const std::vector<double>& lo, const std::vector<double>& hi) const {
-  for (int i = 0; i < guards_; ++i)
-    if (Counted(i, lo[i], hi[i])) return true;
-  return false;
-}
-
 bool Dopri5Integrator::LocateRoot(double* t_root) {
   std::fill(fired_.begin(), fired_.end(), 0);
-  if (!AnyCounted(g_old_, g_new_)) return false;
+  bracketing_.clear();
+  for (int i = 0; i < guards_; ++i)
+    if (Counted(i, g_old_[i], g_new_[i])) bracketing_.push_back(i);
+  if (bracketing_.empty()) return false;
   BuildDenseOutput(y_, y_trial_, k_[0], k_[6]);  // the step as TrialStep left it
   dense_ready_ = true;
-  // Illinois on the dense output, bracketing the earliest counted root of all
-  // guards at once (CVODE's cvRootfind): the secant point of the guard whose
-  // root looks earliest, the weight of an endpoint kept twice halved.
+  g_step_end_ = g_new_;
+  if (Bracket(bracketing_, t_root)) return true;
+  // A guard that did not change sign over the step did inside it (it crossed
+  // and, before the step's end, crossed back): search again over every guard.
+  g_new_ = g_step_end_;
+  Bracket(all_guards_, t_root);
+  return true;
+}
+
+bool Dopri5Integrator::Bracket(const std::vector<int>& which, double* t_root) {
+  const bool every_guard = static_cast<int>(which.size()) == guards_;
+  auto counted_in = [&](const std::vector<double>& lo, const std::vector<double>& hi) {
+    for (int i : which)
+      if (Counted(i, lo[i], hi[i])) return true;
+    return false;
+  };
+  // Illinois on the dense output, bracketing the earliest counted root of the
+  // guards in `which` at once (CVODE's cvRootfind): the secant point of the
+  // guard whose root looks earliest, the weight of an endpoint kept twice halved.
   double t_lo = t_old_, t_hi = t_;
   g_lo_ = g_old_;
   std::vector<double>& g_hi = g_new_;
@@ -209,7 +225,7 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
     else alpha = 1.0;
     int imax = -1;
     double best = -1.0;
-    for (int i = 0; i < guards_; ++i) {
+    for (int i : which) {
       if (!Counted(i, g_lo_[i], g_hi[i])) continue;
       const double denom = std::abs(g_hi[i] - alpha * g_lo_[i]);
       const double ratio = denom > 0.0 ? std::abs(g_hi[i]) / denom : 0.0;
@@ -226,19 +242,28 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
     else if (near_lo) t_mid = t_lo + 0.5 * ttol;
     else if (near_hi) t_mid = t_hi - 0.5 * ttol;
     Interpolate(t_mid, y_root_.data());
-    EvaluateGuards(t_mid, y_root_.data(), g_mid_);
+    ++stats_.root_evals;
+    if (every_guard) system_->Guards(t_mid, y_root_.data(), g_mid_.data());
+    else system_->GuardsOf(t_mid, y_root_.data(), which, g_mid_.data());
     side_prev = side;
-    if (AnyCounted(g_lo_, g_mid_)) {
+    if (counted_in(g_lo_, g_mid_)) {
       t_hi = t_mid, g_hi.swap(g_mid_), side = 1;
     } else {
       t_lo = t_mid, g_lo_.swap(g_mid_), side = 2;
     }
   }
-  for (int i = 0; i < guards_; ++i)
-    if (Counted(i, g_lo_[i], g_hi[i])) fired_[i] = g_hi[i] >= g_lo_[i] ? 1 : -1;
-  *t_root = t_hi;
   if (t_hi == t_) y_root_ = y_trial_;
   else Interpolate(t_hi, y_root_.data());
+  if (!every_guard && t_hi != t_) {
+    // Every guard at the root (the next step starts from these values), and
+    // none of the others may have changed sign before it.
+    EvaluateGuards(t_hi, y_root_.data(), g_hi);
+    for (int i = 0; i < guards_; ++i)
+      if (Counted(i, g_old_[i], g_hi[i]) && std::find(which.begin(), which.end(), i) == which.end()) return false;
+  }
+  for (int i : which)
+    if (Counted(i, g_lo_[i], g_hi[i])) fired_[i] = g_hi[i] >= g_lo_[i] ? 1 : -1;
+  *t_root = t_hi;
   return true;
 }
 

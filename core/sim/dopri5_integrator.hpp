@@ -53,11 +53,16 @@ class Dopri5Integrator final : public Integrator {
   int EvaluateGuards(double t, const double* y, std::vector<double>& g);
   /// True if guard i changes sign from a to b in a direction it counts.
   bool Counted(int i, double a, double b) const;
-  /// True if any guard changes sign from lo to hi in a direction it counts.
-  bool AnyCounted(const std::vector<double>& lo, const std::vector<double>& hi) const;
   /// The earliest counted root in (t_old_, t_new_]: writes its time to *t_root
-  /// and its state into y_root_, fills fired_; false if there is none.
+  /// and its state into y_root_, fills fired_ and leaves every guard's value
+  /// at the root in g_new_; false if there is none.
   bool LocateRoot(double* t_root);
+  /// The Illinois search over the guards in `which` only (those that change
+  /// sign over the step: the others are evaluated at the root alone, which
+  /// spares the contact solves of most searches). False if another guard
+  /// changed sign before the root found (the caller then searches again
+  /// over every guard).
+  bool Bracket(const std::vector<int>& which, double* t_root);
 
   int n_, guards_;
   OdeSystem* system_;
@@ -72,8 +77,11 @@ class Dopri5Integrator final : public Integrator {
   mutable std::array<std::vector<double>, 5> dense_;
   mutable bool dense_ready_ = false;
   std::vector<double> g_old_, g_new_, g_mid_, g_lo_;
+  std::vector<double> g_step_end_;  ///< the guards at the step's end (a second search starts there)
   GuardDirections directions_;
   std::vector<int> fired_;
+  std::vector<int> bracketing_;  ///< the guards with a counted sign change over the step
+  std::vector<int> all_guards_;  ///< 0 .. guards_ - 1
   double error_old_ = 1e-4;     ///< previous accepted error norm (step-size controller)
   std::string error_;
   SolverStats stats_;

@@ -158,10 +158,27 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
 
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable() { return kTable; }
 
+bool GuardNeedsDynamics(GuardId id) {
+  switch (id) {
+    case G::kRearLoad: case G::kFrontLoad: case G::kSkidLift: case G::kStopRelease:
+    case G::kStepRollOver: case G::kStepArcStop: case G::kStepBelowTop: case G::kStepSlideStart:
+    case G::kStepSlipEnd: case G::kTyreSlipStart:
+      return true;
+    default:
+      return false;
+  }
+}
+
+GuardContext MakeStateGuardContext(const RigidModel& model, const SimulationOptions& options,
+                                   const SimState& state, double t, const double* y, double accel) {
+  return GuardContext{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {},
+                      false, {}, 0.0};
+}
+
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
                               const SimState& state, double t, const double* y, double accel,
                               double step_rim_speed, DynamicsCache* cache) {
-  GuardContext c{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {}, false, {}, 0.0};
+  GuardContext c = MakeStateGuardContext(model, options, state, t, y, accel);
   const Phase& ph = state.mode.phase;
   if (ph.StepContactWheel() >= 0) {
     // One multiplier solve gives the dynamics and the ON_CORNER guards.

@@ -94,6 +94,16 @@ struct GuardSpec {
 /// The table, indexed by GuardId.
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable();
 
+/// True if the guard's value reads the contact solve of the context
+/// (dynamics, driven, lifted or step); the others need only the state, the
+/// wheels' kinematics and the mode.
+bool GuardNeedsDynamics(GuardId id);
+
+/// A context without any contact solve (has_dynamics false): enough for the
+/// guards for which GuardNeedsDynamics is false.
+GuardContext MakeStateGuardContext(const RigidModel& model, const SimulationOptions& options,
+                                   const SimState& state, double t, const double* y, double accel);
+
 /// Fills the context's dynamics for the current mode (the shared part).
 /// `step_rim_speed`: the rim speed of a driven wheel sliding on the step (m/s);
 /// with a cache, the current phase's solve is shared with the right-hand side.

@@ -75,6 +75,18 @@ int RigidRun::Guards(double t, const double* y, double* g) {
   return 0;
 }
 
+int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) {
+  const auto& table = RigidGuardTable();
+  for (int i : which)
+    if (GuardNeedsDynamics(table[i].id)) return Guards(t, y, g);
+  // No contact solve, so no friction requirement is noted here: the root
+  // search's inner points add nothing to the step ends' and the roots'.
+  GuardContext c = MakeStateGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t));
+  if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
+  for (int i : which) g[i] = table[i].value(c, table[i].wheel);
+  return 0;
+}
+
 GuardDirections RigidRun::Directions() const {
   GuardDirections dir(kGuardCount);
   for (const GuardSpec& spec : RigidGuardTable()) dir[static_cast<int>(spec.id)] = spec.direction(state_.mode);

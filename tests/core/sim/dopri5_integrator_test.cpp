@@ -5,6 +5,7 @@
 #include "core/sim/dopri5_integrator.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -160,6 +161,80 @@ TEST(Dopri5Integrator, DenseOutputOfEveryKindOfStepAndAfterARestart) {
   dp.Interpolate(t, yi);
   EXPECT_EQ(yi[0], y[0]);
   EXPECT_EQ(yi[1], y[1]);
+}
+
+/// y' = 1 from y(0) = 0 (so y = t, which every step gets exactly and the
+/// steps grow to max_step). Guard 0 = y - 0.3. Guard 1 = 1 or, if `hide`,
+/// from the end of the step that holds t = 0.3 on, (t - a)(t - b) with a
+/// before 0.3 and b after it, both inside that step: it changes sign inside
+/// the step but not over it (its values before are positive either way).
+/// Counts the evaluations of every guard and those of some only.
+class HiddenCrossing final : public OdeSystem {
+ public:
+  explicit HiddenCrossing(bool hide) : hide_(hide) {}
+  int Rhs(double, const double*, double* ydot) override {
+    ydot[0] = 1.0;
+    return 0;
+  }
+  int Guards(double t, const double* y, double* g) override {
+    ++every;
+    if (hide_ && !placed_ && t > 0.3) {
+      a = last_ + 0.5 * (0.3 - last_), b = 0.3 + 0.5 * (t - 0.3);
+      placed_ = true;
+    }
+    if (!placed_) last_ = t;
+    g[0] = y[0] - 0.3;
+    g[1] = placed_ ? (t - a) * (t - b) : 1.0;
+    return 0;
+  }
+  int GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) override {
+    ++some;
+    for (int i : which) {
+      if (i != 0) return Guards(t, y, g);
+      g[0] = y[0] - 0.3;
+    }
+    return 0;
+  }
+  long every = 0, some = 0;
+  double a = 0.0, b = 0.0;
+
+ private:
+  bool hide_;
+  bool placed_ = false;
+  double last_ = 0.0;
+};
+
+TEST(Dopri5Integrator, SearchesARootOverTheGuardsThatChangeSignAndEvaluatesEveryGuardAtIt) {
+  HiddenCrossing sys(false);
+  Dopri5Integrator dp(1, 2, &sys, Dopri5Options{1e-8, 1e-10, 0.5});
+  double y = 0.0, t = 0.0;
+  dp.Restart(0.0, &y, {+1, -1}, 1.0);
+  ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
+  EXPECT_NEAR(t, 0.3, 1e-12);
+  EXPECT_EQ(dp.FiredGuards()[0], +1);
+  EXPECT_EQ(dp.FiredGuards()[1], 0);
+  EXPECT_GE(sys.some, 1);  // the search's inner points: guard 0 only
+  // Every guard at the restart, at each step's end and once at the root.
+  EXPECT_EQ(sys.every, dp.Stats().steps + 2);
+  EXPECT_EQ(dp.Stats().root_evals, sys.every + sys.some);
+}
+
+TEST(Dopri5Integrator, FindsAnEarlierRootOfAGuardThatCrossesAndReturnsWithinTheStep) {
+  HiddenCrossing sys(true);
+  Dopri5Integrator dp(1, 2, &sys, Dopri5Options{1e-8, 1e-10, 0.5});
+  double y = 0.0, t = 0.0;
+  dp.Restart(0.0, &y, {+1, -1}, 1.0);
+  ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
+  ASSERT_GT(sys.a, 0.0);  // the step that holds 0.3 also held a and b
+  ASSERT_LT(sys.a, 0.3);
+  EXPECT_NEAR(t, sys.a, 1e-12);
+  EXPECT_NEAR(y, sys.a, 1e-12);
+  EXPECT_EQ(dp.FiredGuards()[0], 0);
+  EXPECT_EQ(dp.FiredGuards()[1], -1);
+  // Continuing, guard 0's root at 0.3 comes next.
+  ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
+  EXPECT_NEAR(t, 0.3, 1e-12);
+  EXPECT_EQ(dp.FiredGuards()[0], +1);
 }
 
 }  // namespace

@@ -74,6 +74,52 @@ TEST(RigidGuards, TheClearanceMinimumIsOffForAWheelOnTheCorner) {
   EXPECT_LT(std::abs(rear.value(c, kRearWheel)), 10.0) << "a clearance rate in m/s";
 }
 
+// The root search of DOPRI5 evaluates the guards that change sign inside a
+// step without a contact solve when none of them needs one
+// (RigidRun::GuardsOf): those guards must read nothing of it.
+TEST(RigidGuards, TheGuardsThatNeedNoContactSolveGiveTheSameValuesWithoutOne) {
+  Scenario sc;  // the thesis's final robot
+  sc.profile = AccelerationProfile({{0.0, 0.0}});
+  const RigidModel m(sc);
+  Phase skid{Surface::kGround, Surface::kGround};
+  skid.skid = Skid::kRear;
+  Phase stop{Surface::kGround, Surface::kNone};
+  stop.slider = SliderState::kAtRearStop;
+  Phase slip{Surface::kGround, Surface::kGround};
+  slip.slip = Slip::kForward;
+  const Phase phases[] = {Phase{Surface::kGround, Surface::kGround}, Phase{Surface::kGround, Surface::kNone},
+                          Phase{Surface::kNone, Surface::kNone},     Phase{Surface::kGround, Surface::kCorner},
+                          Phase{Surface::kTop, Surface::kTop},       skid, stop, slip};
+  const auto& table = RigidGuardTable();
+  int compared = 0;
+  for (const Phase& phase : phases) {
+    SimState state;
+    state.mode.phase = phase;
+    StateVector y{};
+    y[kIx] = 0.3, y[kIz] = m.wheel_radius + 0.01, y[kItheta] = 0.1, y[kIdelta] = 0.05;
+    y[kIxDot] = 0.5, y[kIzDot] = -0.1, y[kIthetaDot] = 0.3, y[kIdeltaDot] = -0.2;
+    if (phase.StepContactWheel() >= 0) ProjectOntoStepContact(m, phase, Pivot::kRear, y.data());
+    const GuardContext full = MakeGuardContext(m, sc.simulation, state, 0.1, y.data(), 0.5, 0.0);
+    const GuardContext bare = MakeStateGuardContext(m, sc.simulation, state, 0.1, y.data(), 0.5);
+    EXPECT_FALSE(bare.has_dynamics);
+    for (const GuardSpec& g : table) {
+      if (GuardNeedsDynamics(g.id)) continue;
+      const double a = g.value(full, g.wheel), b = g.value(bare, g.wheel);
+      EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << g.name << " in " << phase.Name();
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 8 * 15);
+  // And the others do read it: a wheel's load is off without a solve.
+  SimState state;
+  StateVector y{};
+  y[kIz] = m.wheel_radius;
+  const GuardSpec& load = table[static_cast<int>(GuardId::kRearLoad)];
+  EXPECT_TRUE(GuardNeedsDynamics(load.id));
+  EXPECT_NE(load.value(MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0, 0.0), kRearWheel),
+            load.value(MakeStateGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0), kRearWheel));
+}
+
 // Regression, end to end: examples/climbing.toml started 0.48 m from the riser
 // pushes its front wheel up the riser face onto the corner, where it is held
 // while the robot pitches forward; the clearance-minimum guard on the corner
