@@ -17,9 +17,13 @@ struct HotPathOptions {
   /// SolveDynamics' reduced system in closed form (core/model/small_linear_solve.hpp).
   /// false: a general pivoted LU of a dynamic-size matrix. Read when a RigidModel is built.
   bool closed_form_solve = true;
+  /// SolveDynamics keeps the set-up of the phase it solved last (its case and
+  /// reduced equations, core/model/phase_dynamics.cpp) for the next call.
+  /// false: set up at every call. Read when a RigidModel is built.
+  bool memo_phase_equations = true;
 
   /// Every switch off: the hot path of before issue 13.
-  static HotPathOptions Baseline() { return HotPathOptions{false, false, false}; }
+  static HotPathOptions Baseline() { return HotPathOptions{false, false, false, false}; }
 };
 
 /// The process-wide switches (defaults: the optimised path).

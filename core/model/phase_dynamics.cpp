@@ -146,6 +146,41 @@ Equations BuildEquations(const RigidModel& model, const Phase& phase, Pivot pivo
   return eq;
 }
 
+/// Classify and BuildEquations of the last phase solved on this thread.
+/// They depend on the state and the drive only through qdd_known(kX) =
+/// accel, and, in a skid or a tyre slip, through theta and the contact
+/// directions: outside those two the memo holds until the phase, the pivot
+/// or the model's drive layout or traction arm change. The right-hand side
+/// solves one phase many times in a row, so this spares most of the set-up.
+struct EquationsMemo {
+  bool valid = false;
+  Phase phase;
+  Pivot pivot = Pivot::kRear;
+  bool rear_driven = false, front_driven = false;
+  double traction_arm = 0.0;
+  PhaseCase pc;
+  Equations eq;
+};
+
+/// The memo's entry for (phase, pivot) at this state and drive acceleration
+/// (filled anew if it does not hold); valid until the next call on the thread.
+const EquationsMemo& PhaseEquations(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
+                                    const double* y, double c, double s) {
+  thread_local EquationsMemo memo;
+  if (!(model.memo_phase_equations && memo.valid && memo.pivot == pivot && memo.rear_driven == model.rear_driven &&
+        memo.front_driven == model.front_driven && memo.traction_arm == model.traction_arm &&
+        memo.phase == phase)) {
+    memo.pc = Classify(model, phase, pivot);
+    memo.eq = BuildEquations(model, phase, pivot, memo.pc, accel, y, c, s);
+    memo.phase = phase, memo.pivot = pivot;
+    memo.rear_driven = model.rear_driven, memo.front_driven = model.front_driven;
+    memo.traction_arm = model.traction_arm;
+    memo.valid = !memo.pc.skid && !memo.pc.slipping;
+  }
+  memo.eq.qdd_known(kX) = memo.pc.prescribed ? accel : 0.0;
+  return memo;
+}
+
 /// Solves the reduced system for the accelerations, with the Coulomb rail
 /// friction -mu |N| sign(delta') (sign smoothed by tanh, `fric_t`): N depends
 /// on the accelerations, so it enters the delta row, and a second pass flips
@@ -168,7 +203,7 @@ Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb
     if (n > 0) {
       const Vector4d rhs_full = hh - A * eq.qdd_known;
       Matrix4d Ar;
-      Vector4d br, sol;
+      Vector4d br, sol = Vector4d::Zero();  // zero: SolveSmallSystem writes the first n only
       for (int i = 0; i < n; ++i) {
         br(i) = eq.weights.row(i).dot(rhs_full);
         for (int j = 0; j < n; ++j) Ar(i, j) = eq.weights.row(i).dot(A.col(eq.free_index[j]));
@@ -289,8 +324,9 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
                        const double* y, double rim_speed_mps) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const double c = mb.cos_theta, s = mb.sin_theta;
-  const PhaseCase pc = Classify(model, phase, pivot);
-  const Equations eq = BuildEquations(model, phase, pivot, pc, accel, y, c, s);
+  const EquationsMemo& memo = PhaseEquations(model, phase, pivot, accel, y, c, s);
+  const PhaseCase& pc = memo.pc;
+  const Equations& eq = memo.eq;
 
   Vector4d h = mb.bias;
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;

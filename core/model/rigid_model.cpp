@@ -60,6 +60,7 @@ RigidModel::RigidModel(const Scenario& sc)
       tyre_slip(sc.robot.traction == Traction::kSlip),
       drive(sc.robot.drive),
       closed_form_solve(HotPath().closed_form_solve),
+      memo_phase_equations(HotPath().memo_phase_equations),
       step{sc.RiserX(), sc.step.height_m, sc.robot.wheel_radius_m} {}
 
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y) {
