@@ -3,9 +3,10 @@
 // Integrator interface: an explicit embedded Runge-Kutta pair for small,
 // non-stiff states such as the rigid model's 10 entries. Guard roots are
 // located on the dense output of each accepted step by the Illinois method
-// over all counted sign changes at once (CVODE's rootfinding scheme), with
-// CVODE's direction filtering: a guard that fired sits at zero and is not
-// reported again until it has moved away.
+// over all counted sign changes at once (CVODE's rootfinding scheme; the
+// inner points evaluate only the guards that changed sign, every guard is
+// evaluated at the root), with CVODE's direction filtering: a guard that
+// fired sits at zero and is not reported again until it has moved away.
 #pragma once
 
 #include <array>
