@@ -21,9 +21,10 @@ class OdeSystem {
   virtual ~OdeSystem() = default;
   virtual int Rhs(double t, const double* y, double* ydot) = 0;
   virtual int Guards(double t, const double* y, double* g) = 0;
-  /// The guards listed in `which` (indices into g): a root search that
-  /// brackets only these calls it at the points inside a step. Entries of g
-  /// not listed may be left as they were; the default evaluates every guard.
+  /// The guards listed in `which` (indices into g), with the values Guards
+  /// gives them: a root search that brackets only these calls it at the
+  /// points inside a step. Entries of g not listed may be left as they were;
+  /// the default evaluates every guard.
   virtual int GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) {
     (void)which;
     return Guards(t, y, g);
