@@ -126,7 +126,7 @@ TEST(Unverified, EveryReasonHasADistinctName) {
                             Unverified::kRobustProbability};
   for (Unverified a : all)
     for (Unverified b : all)
-      if (a != b) EXPECT_STRNE(ToString(a), ToString(b));
+      if (a != b) { EXPECT_STRNE(ToString(a), ToString(b)); }
   EXPECT_STREQ(ToString(Unverified::kNotConfirmed), "not_confirmed_by_mujoco");
 }
 

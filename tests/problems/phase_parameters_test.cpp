@@ -124,8 +124,8 @@ TEST(PhaseParameters, BothQuestionsReadPhaseVariablesFromProblemFiles) {
     const std::vector<double> x = space.InitialPoint();
     const optimize::Evaluation e = problem.Evaluate(x);
     EXPECT_TRUE(e.ok) << e.message;
-    if (q == Question::kMinAccel) EXPECT_DOUBLE_EQ(problem.ObjectiveAt(x), kA);
-    if (q == Question::kShortestSlider) EXPECT_DOUBLE_EQ(problem.ObjectiveAt(x), 9.743 * 0.0254);
+    if (q == Question::kMinAccel) { EXPECT_DOUBLE_EQ(problem.ObjectiveAt(x), kA); }
+    if (q == Question::kShortestSlider) { EXPECT_DOUBLE_EQ(problem.ObjectiveAt(x), 9.743 * 0.0254); }
     EXPECT_EQ(e.constraints.at(0), 0.0) << "the base design climbs: the `climbed` constraint is met";
   }
 }

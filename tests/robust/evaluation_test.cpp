@@ -77,7 +77,7 @@ TEST(EvaluateSamples, WorstSamplesReproduceWithSimulate) {
     const SampleRecord& a = records[worst[k - 1]];
     const SampleRecord& b = records[worst[k]];
     EXPECT_LE(SampleScore(a), SampleScore(b));
-    if (a.climbed == b.climbed) EXPECT_LE(a.margins.climb_margin_m, b.margins.climb_margin_m);
+    if (a.climbed == b.climbed) { EXPECT_LE(a.margins.climb_margin_m, b.margins.climb_margin_m); }
   }
 }
 

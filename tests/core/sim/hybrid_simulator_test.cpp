@@ -250,7 +250,7 @@ TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
           landings += landing;
           impacts += landing || e.kind == EventKind::kStopImpact;
         }
-        if (short_rail) EXPECT_GE(impacts, 1) << ToString(drive) << " drive, gap " << gap << " m: no impact";
+        if (short_rail) { EXPECT_GE(impacts, 1) << ToString(drive) << " drive, gap " << gap << " m: no impact"; }
         testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop,
                                         WarningKind::kInconsistentImpact});
       }
