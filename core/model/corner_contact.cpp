@@ -156,8 +156,10 @@ int ProfileWheel(const RigidModel& model, const Phase& phase) {
   return -1;
 }
 
-StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
-                                             const double* y, const StepContactOptions& options) {
+namespace {
+/// SolveStepContactDynamics at one state, without the retry at a singular one.
+StepContactDynamics SolveStepContactDynamicsAt(const RigidModel& model, const Phase& phase, Pivot pivot,
+                                               double accel, const double* y, const StepContactOptions& options) {
   StepContactDynamics d;
   if (phase.skid != Skid::kNone) {  // the zero-load skid is SolveDynamics's
     d.ok = false;
@@ -242,6 +244,28 @@ StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phas
                         model.rail_friction * std::abs(d.rail_normal) * fric_t * qd(kDelta);
   if (!d.qdd.allFinite()) d.ok = false;
   return d;
+}
+}  // namespace
+
+StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
+                                             const double* y, const StepContactOptions& options) {
+  StepContactDynamics d = SolveStepContactDynamicsAt(model, phase, pivot, accel, y, options);
+  if (d.ok || phase.skid != Skid::kNone || phase.StepContactWheel() < 0) return d;
+  // A wheel on the step's corner or face with its centre exactly at the
+  // corner's height, the other on the top following the profile: the step's
+  // normal force (horizontal, through the corner) and the flat tyre's drive
+  // force (horizontal, at the top's height) are collinear, so the bordered
+  // system is singular there. Near it the two multipliers grow as 1/(z - H)
+  // in opposite senses while their resultant, and so the accelerations, stay
+  // finite and continuous (tested). The integrator lands exactly on that
+  // configuration at a face-to-corner switch and when the wheel falls back
+  // below the corner: take the accelerations there from the solve 1 nm
+  // above it (their error is of that order; the multipliers are ~1e9 N).
+  constexpr double kSingularNudge_m = 1e-9;
+  std::array<double, kStateSize> nudged;
+  std::copy(y, y + kStateSize, nudged.begin());
+  nudged[kZ] += kSingularNudge_m;
+  return SolveStepContactDynamicsAt(model, phase, pivot, accel, nudged.data(), options);
 }
 
 StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,

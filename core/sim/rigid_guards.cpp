@@ -11,6 +11,7 @@ namespace {
 
 using G = GuardId;
 constexpr double kOff = kInactiveGuard;
+constexpr double kStepTouchSlack_m = 1e-9;  ///< m, see StepContact
 
 int Decreasing(const Mode&) { return -1; }
 int Increasing(const Mode&) { return +1; }
@@ -59,7 +60,12 @@ double StepContact(const GuardContext& c, int w) {
   const WheelKinematics& k = c.Wheel(w);
   const Surface s = SurfaceOf(c.state.mode.phase, w);
   const bool applies = c.model.step.HasStep() && s != Surface::kTop && s != Surface::kCorner && s != Surface::kFace;
-  return applies ? c.model.step.GapToStep(k.x, k.z) : kOff;
+  // The slack: a wheel that has just left the step's corner or face starts
+  // this guard at exactly 0, and CVODE deactivates a guard that is 0 at a
+  // restart until it moves away from 0, so a wheel moving back into the
+  // block from there gave no sign change and passed through the riser
+  // unseen. With the slack it meets the step after 1 nm of penetration.
+  return applies ? c.model.step.GapToStep(k.x, k.z) + kStepTouchSlack_m : kOff;
 }
 /// The ON_CORNER guards: the wheel on the step (the table's `wheel` is unused).
 template <CornerGuard G>

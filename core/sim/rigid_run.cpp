@@ -216,8 +216,17 @@ void RigidRun::UpdateHold(double t, StateVector& y) {
     state_.held = false;
     state_.slip_rim = RimSpeed{t, 0.0};  // the rims start again from rest
     LogEvent(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
-  } else if (ph.ContactCount() > 0) {
+  } else if (ph.ContactCount() > 0 && PivotOnFlat(state_.mode)) {
+    // The pivot's X' is a free coordinate only on a flat surface. On the
+    // step's corner or face its velocity is tied to that contact: zeroing X'
+    // there drove the wheel into the corner at the tangent's slope times its
+    // speed, and near the corner's height (where the corner's force and the
+    // held tyre's become collinear and grow without bound) that drift made
+    // the bookkept drive work diverge and CVODE stall (issue 11's
+    // solver_failure samples). A step contact of the other wheel depends on
+    // X' too, so it is re-projected.
     y[kIxDot] = 0.0;
+    ProjectOntoStepContact(model_, ph, state_.mode.pivot, y.data());
   }
 }
 

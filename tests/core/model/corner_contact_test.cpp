@@ -173,6 +173,43 @@ TEST(CornerContact, TangentialForcesFollowTheDriveAndCoulomb) {
   EXPECT_NEAR(ds.tangential[0], -opt.tire_friction * ds.load[0], 1e-12);
 }
 
+TEST(CornerContact, AtTheCornersHeightWithTheFrontDrivenOnTheTopTheAccelerationsStayFinite) {
+  // Rear axle on the corner level with it (psi = pi/2), front driven on the
+  // top: the corner's normal force (horizontal, through the corner) and the
+  // front tyre's drive force (horizontal, at the top's height H) lie on one
+  // line, so the bordered system is singular exactly there. Off it, at a
+  // height e above the corner, the corner's normal n = (-cos, e / r) gives the
+  // squeeze pair a lever arm of order e: the two multipliers grow as 1/e in
+  // opposite senses, their sum (the net horizontal force) and the
+  // accelerations stay finite and continuous through e = 0 (the integrator
+  // must be able to cross it: issue 11's solver_failure samples stalled
+  // there, and a wheel switching from the face to the corner starts on it).
+  const RigidModel m(Robot(DriveLayout::kFront));
+  const StepContactOptions opt;
+  const Phase corner_top{Surface::kCorner, Surface::kTop};
+  auto at = [&](double e) {
+    const double psi = std::acos(e / m.wheel_radius);
+    StateVector y = RearOnCorner(m, psi, -0.1, true);  // moving down the arc
+    return SolveStepContactDynamics(m, corner_top, Pivot::kRear, 0.0, y.data(), opt);
+  };
+  const StepContactDynamics exact = at(0.0);
+  ASSERT_TRUE(exact.ok);
+  EXPECT_EQ(exact.drive_wheel, 1);
+  for (double e : {1e-6, 1e-7}) {
+    const StepContactDynamics above = at(e), below = at(-e);
+    ASSERT_TRUE(above.ok && below.ok);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(above.qdd(i), exact.qdd(i), 1e-3 * (1.0 + std::abs(exact.qdd(i)))) << i << " at e = " << e;
+      EXPECT_NEAR(below.qdd(i), exact.qdd(i), 1e-3 * (1.0 + std::abs(exact.qdd(i)))) << i << " at e = " << -e;
+    }
+    // The squeeze: load * e is the same on both sides, with opposite signs.
+    EXPECT_NEAR(above.load[0] * e, -below.load[0] * e, 1e-3 * std::abs(above.load[0] * e));
+    EXPECT_GT(std::abs(above.load[0]), 1e3 * m.total_mass * kGravity * 1e-6 / e);
+  }
+  const StepContactDynamics a6 = at(1e-6), a7 = at(1e-7);
+  EXPECT_NEAR(a7.load[0] / a6.load[0], 10.0, 0.1);  // ~ 1 / e
+}
+
 TEST(CornerContact, PolarCoordinateDerivationAgreesAndItsMassMatrixIsSymmetric) {
   const RigidModel m(Robot(DriveLayout::kFront));  // rear undriven: no tangential force
   const StepContactOptions opt;

@@ -251,8 +251,13 @@ TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
           impacts += landing || e.kind == EventKind::kStopImpact;
         }
         if (short_rail) EXPECT_GE(impacts, 1) << ToString(drive) << " drive, gap " << gap << " m: no impact";
+        // kTractionExceeded: with the rear-drive robot at gap 0.6 m the rear,
+        // released from the corner by the front's landing on the top, moves
+        // back into the corner and lands on it (it used to pass through the
+        // step unseen, issue 11); rolling over with the front driven on the
+        // top then needs mu = 5.0 of the ideal rolling tyre, a warning only.
         testing::ExpectOnlyWarnings(r, {WarningKind::kFrictionCapped, WarningKind::kZenoStop,
-                                        WarningKind::kInconsistentImpact});
+                                        WarningKind::kInconsistentImpact, WarningKind::kTractionExceeded});
       }
     }
   }

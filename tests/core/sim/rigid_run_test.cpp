@@ -1,0 +1,93 @@
+// Specification of the rigid model's run (core/sim/rigid_run.cpp) at two
+// configurations of issue 11's robustness samples about
+// examples/optimum_0.5g_clock.toml that used to end `solver_failure` (a rear
+// wheel coming down onto the corner while the brake holds the front on the
+// top) and `timeout` (a rear wheel that left the corner passed through the
+// riser unseen).
+#include "core/sim/rigid_run.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/model/rigid_model.hpp"
+#include "core/scenario/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
+
+namespace stepsynth {
+namespace {
+
+/// A sample of the default robustness scatter about the clock-timed 0.5 g
+/// optimum: start gap (m), the profile's three switch times (s, each a 1 ms
+/// ramp) and levels (m/s^2), the tyre friction.
+Scenario OptimumClockSample(double gap, double t1, double t2, double t3, double a0, double a1, double a2,
+                            double tire_friction) {
+  Scenario sc = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/optimum_0.5g_clock.toml");
+  sc.step.gap_m = gap;
+  sc.robot.tire_friction = tire_friction;
+  sc.profile = AccelerationProfile(
+      {{0.0, a0}, {t1, a0}, {t1 + 1e-3, a1}, {t2, a1}, {t2 + 1e-3, a2}, {t3, a2}, {t3 + 1e-3, 0.0}});
+  return sc;
+}
+
+double EnergyBalance(const Sample& s) { return s.energy_j - s.drive_work_j + s.dissipated_j; }
+
+bool HasEvent(const Result& r, EventKind kind, Side side) {
+  for (const Event& e : r.events)
+    if (e.kind == kind && e.side == side) return true;
+  return false;
+}
+
+TEST(RigidRun, ARearWheelComingDownOntoTheCornerAtItsHeightWhileTheBrakeHoldsFallsBackToTheFace) {
+  // Sample 238 (seed 1): the front lands on the top, the brake holds it
+  // (brake_hold), the body pitches nose-up about the front axle and the rear
+  // wheel comes down onto the corner with its centre 0.11 mm above the
+  // corner's height, moving down at 0.1 m/s: within about 1 ms it is below
+  // the corner, against the riser: stopped by the step. The hold used to set
+  // the pivot's X' to 0 at each restart although the pivot (the rear) was on
+  // the corner, which pushed the wheel into the corner at 0.3 mm/s; where the
+  // corner's force and the held front tyre's are collinear (centre at the
+  // corner's height, forces ~ 1/(z - H)) the unbooked work of that drift made
+  // CVODE crawl for 10^6 steps.
+  const Scenario sc = OptimumClockSample(0.8517789670423053, 0.36658758757897203, 0.8726292062469829,
+                                         1.0309147186632905, 5.074873084726883, -4.382097206104572,
+                                         2.625134482616103, 0.9382396107135946);
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.outcome, Outcome::kRearBlocked) << r.message;
+  EXPECT_TRUE(HasEvent(r, EventKind::kBrakeHold, Side::kNone));
+  EXPECT_TRUE(HasEvent(r, EventKind::kFellOffCorner, Side::kRear));
+  EXPECT_LT(r.solver.steps, 5000);
+  EXPECT_NEAR(r.end_time_s, 0.806, 0.002);
+  // E - W + D stays constant through the squeeze (the drive's work booked right).
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_NEAR(EnergyBalance(r.trajectory.back()), EnergyBalance(r.trajectory.front()), 1e-6);
+}
+
+TEST(RigidRun, AWheelThatLeftTheCornerCannotPassThroughTheRiser) {
+  // Sample 300 (seed 1): the rear wheel slides up the face onto the corner;
+  // at the front's lift-off the contact selection drops the rear from the
+  // corner too, and it moves back into the step block at once. Its guard
+  // (the gap to the step) started at exactly 0, which CVODE deactivates at a
+  // restart, so the wheel went into the block unseen, landed on the ground
+  // inside the riser and drove through it (the run timed out at 6 s, the
+  // rear 41 mm inside the step). A rigid wheel never overlaps the step:
+  // checked at every sample, for both wheels.
+  const Scenario sc = OptimumClockSample(0.8472621023613718, 0.3708435883506212, 0.866223432210614,
+                                         1.0337717874430097, 5.0760269573927745, -4.24629159965776,
+                                         2.627458525053845, 0.8988420780246513);
+  const Result r = Simulate(sc);
+  EXPECT_NE(r.outcome, Outcome::kTimeout) << r.message;
+  EXPECT_NE(r.outcome, Outcome::kSolverFailure) << r.message;
+  const RigidModel m(sc);
+  ASSERT_GT(r.trajectory.size(), 100u);
+  double worst = 0.0;
+  for (const Sample& s : r.trajectory) {
+    const double fx = s.x_m + m.wheelbase * std::cos(s.theta_rad), fz = s.z_m + m.wheelbase * std::sin(s.theta_rad);
+    worst = std::min({worst, m.step.GapToStep(s.x_m, s.z_m), m.step.GapToStep(fx, fz)});
+  }
+  EXPECT_GT(worst, -1e-6) << "a wheel overlapped the step by " << -worst << " m";
+}
+
+}  // namespace
+}  // namespace stepsynth
