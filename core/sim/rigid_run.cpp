@@ -129,6 +129,44 @@ void RigidRun::AfterStep(double t, const double* y, StepStatus) {
   state_.t = t;
   Track(t, state_.y);
   if (AtRestLongEnough(t, state_.y)) state_.stopped = true;
+  CheckHaltedBeforeStep(t, state_.y);
+}
+
+void RigidRun::CheckHaltedBeforeStep(double t, const StateVector& y) {
+  const Phase& ph = state_.mode.phase;
+  const SimulationOptions& o = sc_.simulation;
+  StateVector yr = y;
+  ChangePivot(model_, state_.mode.pivot, Pivot::kRear, yr.data());
+  // Both wheels rolling on the ground with no drive left: the driven
+  // axle's acceleration is the profile's, 0, so its speed stays what it is
+  // whatever the slider does (and with both wheels down the pitch is fixed).
+  // A robot at rest or rolling away from the step (issue 11: a sample bounced
+  // off the step and coasted back at 0.19 m/s until the 6 s duration,
+  // `timeout`) never reaches it again. Only on the ground: a robot rolling
+  // back in STRADDLE rolls its front wheel off the top's edge, `fell_back`.
+  const bool flat = ph.rear == Surface::kGround && ph.front == Surface::kGround && ph.skid == Skid::kNone &&
+                    ph.slip == Slip::kNone;
+  const bool halted = !state_.decided && !state_.top_time && model_.step.HasStep() && flat &&
+                      (PlannedDriveFinished(t) || (state_.held && !DriveAheadAfter(t))) && yr[kIxDot] <= 0.0;
+  if (!halted) {
+    state_.halt_since.reset();
+    return;
+  }
+  if (!state_.halt_since) state_.halt_since = t;
+  if (t < *state_.halt_since + o.settle_time_s - 1e-12) return;
+  const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+  const WheelKinematics* wk[2] = {&wh.rear, &wh.front};
+  for (int w = 0; w < 2; ++w) {
+    if (wk[w]->x >= model_.step.riser_x_m || model_.step.GapToStep(wk[w]->x, wk[w]->z) > 1e-6) continue;
+    Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
+              fmt::format("the drive finished and the robot is at rest from t = {:.3f} s with its {} wheel "
+                          "against the riser",
+                          *state_.halt_since, WheelName(w)));
+    return;
+  }
+  Terminate(Outcome::kStalled,
+            fmt::format("the drive finished and from t = {:.3f} s the robot {} before the step", *state_.halt_since,
+                        yr[kIxDot] < 0.0 ? "rolls back, away from it," : "is at rest"));
 }
 
 bool RigidRun::AtRestLongEnough(double t, const StateVector& y) {

@@ -112,6 +112,11 @@ class RigidRun final : public HybridSystem {
   bool DriveAheadAfter(double t) const;
   /// True once the robot has been at rest on the top (rest_criterion.hpp) for settle_time.
   bool AtRestLongEnough(double t, const StateVector& y);
+  /// Before the climb, both wheels rolling on the ground, the drive
+  /// finished and the robot not moving toward the step (X' <= 0): it will not
+  /// reach it. Held for settle_time, the run ends `stalled` (or `*_blocked`
+  /// for a wheel touching the riser).
+  void CheckHaltedBeforeStep(double t, const StateVector& y);
   void UpdateHold(double t, StateVector& y);
   void SetMode(StateVector& y, const Mode& next);
   void LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,

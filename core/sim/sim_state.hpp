@@ -47,6 +47,7 @@ struct SimState {
   std::optional<double> top_time;   ///< first time both wheels stood on the top
   std::optional<double> rest_since; ///< start of the current at-rest interval on the top (rest_criterion.hpp)
   std::optional<RestQuery> rest_unmet;  ///< the last rest check that failed (its words: CheckAtRest)
+  std::optional<double> halt_since; ///< start of the current interval halted before the step (RigidRun::HaltedBeforeStep)
   bool rear_rose_above_top = false; ///< rear wheel bottom above the step top during a pop-up
 
   RimSpeed step_rim;           ///< rim speed of a driven wheel sliding on the step (core/model/corner_phase.hpp)

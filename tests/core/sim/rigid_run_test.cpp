@@ -3,7 +3,8 @@
 // examples/optimum_0.5g_clock.toml that used to end `solver_failure` (a rear
 // wheel coming down onto the corner while the brake holds the front on the
 // top) and `timeout` (a rear wheel that left the corner passed through the
-// riser unseen).
+// riser unseen), and one that rolled back from the step with no drive left
+// until the run's duration (`timeout`, now `stalled`).
 #include "core/sim/rigid_run.hpp"
 
 #include <cmath>
@@ -87,6 +88,28 @@ TEST(RigidRun, AWheelThatLeftTheCornerCannotPassThroughTheRiser) {
     worst = std::min({worst, m.step.GapToStep(s.x_m, s.z_m), m.step.GapToStep(fx, fz)});
   }
   EXPECT_GT(worst, -1e-6) << "a wheel overlapped the step by " << -worst << " m";
+}
+
+TEST(RigidRun, ARobotRollingBackFromTheStepWithNoDriveLeftHasStalled) {
+  // Sample 92 (seed 1): the rear wheel bounces off the step, the robot lands
+  // on both wheels on the ground and rolls back, away from the riser, at
+  // 0.19 m/s with the profile finished. With both wheels down the driven
+  // axle's acceleration is the profile's, 0: its speed never changes sign, so
+  // the robot never reaches the step again. It used to coast until the 6 s
+  // duration and end `timeout`; now `stalled`, settle_time after it started
+  // to roll back.
+  const Scenario sc = OptimumClockSample(0.8607032609339548, 0.37399151434622485, 0.8706526301741936,
+                                         1.036004370249844, 5.068147474907286, -4.261590554283564,
+                                         2.466962664931775, 0.9775662065578179);
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.outcome, Outcome::kStalled) << r.message;
+  ASSERT_FALSE(r.events.empty());
+  const Event& last = r.events.back();  // the landing on both wheels
+  EXPECT_EQ(last.to.rear, Surface::kGround);
+  EXPECT_EQ(last.to.front, Surface::kGround);
+  EXPECT_LT(r.trajectory.back().speed_mps, 0.0);
+  EXPECT_LE(r.end_time_s, last.t_s + sc.simulation.settle_time_s + 0.01);
+  EXPECT_LT(r.end_time_s, sc.simulation.duration_s);
 }
 
 }  // namespace
