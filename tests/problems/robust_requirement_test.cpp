@@ -55,7 +55,7 @@ TEST(RobustRequirement, AnUncertaintyTableWithoutARequiredProbabilityIsAnError) 
   EXPECT_THROW(LoadProblemToml(file, Question::kShortestSlider), std::invalid_argument);
 }
 
-TEST(RobustRequirement, TheClimbMarginConstraintBecomesTheQuantileOverTheSearchSamples) {
+TEST(RobustRequirement, ASuccessProbabilityConstraintIsAddedFromTheQuantileOverTheSearchSamples) {
   const ProblemSpec spec = LoadProblemToml(
       WriteProblem("on.toml", "[requirements]\nsuccess_probability = 0.9\nrobust_samples = 16\n" + kVariables),
       Question::kShortestSlider);
