@@ -273,6 +273,16 @@ function constraintsTable(design) {
   return t;
 }
 
+// The second engine's verdicts on the first samples (`robustness --mujoco N`,
+// robust/engine_agreement.hpp): the rigid probability checked by MuJoCo.
+function mujocoCheckLine(m, pct) {
+  return el("p", { class: "ss-mujoco-check", "data-both-climbed": String(m.both_climbed), "data-samples": String(m.samples),
+    text: `second opinion ${m.engine} on samples ${m.first_sample} to ${m.last_sample}: same verdict in ${m.agree} of ${m.samples}; ` +
+      `climbed in both ${m.both_climbed}, rigid only ${m.rigid_only}, ${m.engine} only ${m.engine_only}, neither ${m.neither}` +
+      (m.errors ? ` (${m.errors} could not be run)` : "") +
+      ` \u00b7 P(climbed in both engines) = ${pct(m.both_probability)} (95 % Wilson interval ${pct(m.both_wilson95[0])} to ${pct(m.both_wilson95[1])})` });
+}
+
 // kind "robustness" (robust/summary.hpp): probability, outcomes, margins,
 // sensitivity and the outcome map over two inputs (an HTML table heat map).
 function robustnessView(app, p, meta) {
@@ -281,7 +291,8 @@ function robustnessView(app, p, meta) {
     el("p", { class: "ss-prob", "data-probability": String(p.probability),
       text: `P(climbed) = ${pct(p.probability)} (${p.climbed} of ${p.samples} samples; 95 % Wilson interval ${pct(p.wilson95[0])} to ${pct(p.wilson95[1])}), seed ${p.seed}` +
         (p.interrupted ? " \u00b7 INTERRUPTED" : "") }),
-    el("p", { text: `nominal design: ${p.nominal ? p.nominal.outcome : "?"}` })]);
+    el("p", { text: `nominal design: ${p.nominal ? p.nominal.outcome : "?"}` }),
+    ...(p.mujoco_check ? [mujocoCheckLine(p.mujoco_check, pct)] : [])]);
   const table = (head, rows, cls) => {
     const t = el("table", { class: "ss-table " + (cls || "") });
     t.appendChild(el("tr", {}, ...head.map((x) => el("th", { text: x }))));

@@ -4,7 +4,8 @@
 //
 // Generates reports with the real CLI (simulate --report for a climbing and a
 // failing scenario; `stepsynth report` for hand-made compare, sweep and
-// optimise payloads built from those results), opens each in Debian's Chromium
+// optimise payloads built from those results; `robustness --mujoco 2 --report`),
+// opens each in Debian's Chromium
 // through playwright-core and checks: no console errors, no network requests,
 // the plots hold the expected number of points and event markers, pressing play
 // advances the animation and moves the plots' time cursor, the scrubber seeks;
@@ -113,6 +114,16 @@ const clockVsTriggered = compareCli("clock_vs_triggered", [
   "[common]", "robustness_samples = 16", 'gap_sweep = ["0.37 m", "0.6 m", "10 mm"]',
   "[[design]]", 'name = "clock"', `scenario = ${JSON.stringify(path.resolve(examples, "climbing.toml"))}`,
   "[[design]]", 'name = "triggered"', `scenario = ${JSON.stringify(path.resolve(examples, "climbing_triggered.toml"))}`, ""].join("\n"));
+
+// `stepsynth robustness --mujoco 2 --report`: the probability and MuJoCo's
+// verdicts on the first samples.
+const robustness = (() => {
+  const json = path.join(out, "robustness.json");
+  const html = path.join(out, "robustness.html");
+  execFileSync(stepsynth, ["robustness", path.join(examples, "climbing.toml"), "--samples", "8", "--threads", "1",
+                           "--mujoco", "2", "--quiet", "--json", json, "--report", html], { stdio: "pipe" });
+  return { name: "robustness", html, data: JSON.parse(fs.readFileSync(json, "utf8")) };
+})();
 
 // --- The browser ------------------------------------------------------------
 const userDataDir = fs.mkdtempSync(path.join(out, "chromium-profile-"));
@@ -284,6 +295,22 @@ for (const report of [climbing, failing]) {
   check(movedRows.includes("slider.height") && movedRows.includes("slider.stiffness"), `optimise: design table marks the moved parameters (${movedRows})`);
   await checkClimbPage(o.page, "optimise design", [optimise.payload.designs[1].result]);
   await finish(optimise, o, "optimise");
+}
+
+{
+  const o = await open(robustness);
+  const shown = await o.page.evaluate(() => {
+    const prob = document.querySelector(".ss-prob");
+    const m = document.querySelector(".ss-mujoco-check");
+    return { probability: prob && Number(prob.dataset.probability), both: m && Number(m.dataset.bothClimbed),
+             samples: m && Number(m.dataset.samples), outcomeRows: document.querySelectorAll(".ss-outcomes tr").length };
+  });
+  const d = robustness.data;
+  check(shown.probability === d.probability, `robustness: P(climbed) ${d.probability} shown`);
+  check(shown.samples === 2 && shown.both === d.mujoco_check.both_climbed,
+        `robustness: MuJoCo's verdicts on the first 2 samples shown (${shown.both} of ${shown.samples} climbed in both)`);
+  check(shown.outcomeRows === 1 + Object.keys(d.outcomes).length, `robustness: one row per outcome (${shown.outcomeRows - 1})`);
+  await finish(robustness, o, "robustness");
 }
 
 await context.close();
