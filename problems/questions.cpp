@@ -54,7 +54,6 @@ std::string ConfirmationClause(const Answer& a) {
                      std::isfinite(m) ? fmt::format(", climb margin {:+.2f} mm", 1e3 * m) : "");
 }
 
-/// How many of the synthesis's candidates were tried, for an answer MuJoCo did not confirm.
 /// "; climbs in 94.1 % of 2000 fresh samples (95 % interval 93.0 to 95.1 %)".
 std::string RobustClause(const robust::RobustMargin& m) {
   return fmt::format("; climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %)", 100 * m.probability,
@@ -69,6 +68,7 @@ std::string EngineClause(const robust::EngineAgreement& e) {
                      100 * w.second);
 }
 
+/// How many of the synthesis's candidates were tried, for an answer MuJoCo did not confirm.
 std::string CandidatesClause(const Answer& a) {
   if (a.spec.strategy != Strategy::kSynthesis) return "";
   return fmt::format("; {} feasible candidate(s) re-simulated, {} asked MuJoCo, none confirmed", a.synthesis.verifications,
@@ -162,6 +162,7 @@ Answer SolveProblem(const ProblemSpec& given) {
                             ToString(a.unverified), why);
   } else {
     a.verdict = fmt::format("the optimum ({}) is not verified ({}): {}", objective, ToString(a.unverified), why);
+    if (a.robust_engine) a.verdict += EngineClause(*a.robust_engine);
   }
   return a;
 }
