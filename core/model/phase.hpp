@@ -2,7 +2,9 @@
 // whether the slider rests against an end stop.
 #pragma once
 
+#include <cstring>
 #include <string>
+#include <type_traits>
 
 namespace stepsynth {
 
@@ -47,7 +49,10 @@ struct Phase {
     if (front == Surface::kCorner || front == Surface::kFace) return 1;
     return -1;
   }
-  bool operator==(const Phase&) const = default;
+  /// Field by field, in one comparison of the bytes: the memos of the hot
+  /// path (core/model/dynamics_cache.hpp, phase_dynamics.cpp) compare phases
+  /// at every call, and a phase is seven ints with no padding.
+  bool operator==(const Phase& other) const { return std::memcmp(this, &other, sizeof(Phase)) == 0; }
 
   /// MODEL.md's names: BOTH_DOWN, REAR_PIVOT, STRADDLE, FRONT_PIVOT, AIRBORNE,
   /// TOP; a wheel on the step's corner or face names it (REAR_CORNER+FRONT_TOP,
@@ -56,5 +61,8 @@ struct Phase {
   /// The contact part only (no slider suffix).
   std::string ContactName() const;
 };
+
+static_assert(std::has_unique_object_representations_v<Phase>,
+              "Phase::operator== compares bytes: every field must be an int-sized enum, no padding");
 
 }  // namespace stepsynth

@@ -59,6 +59,11 @@ AccelerationProfile AccelerationProfile::FromLevels(const std::vector<Level>& le
   return AccelerationProfile(std::move(knots));
 }
 
+double AccelerationProfile::Interpolate(const Knot& a, const Knot& b, double t) {
+  const double s = (t - a.time_s) / (b.time_s - a.time_s);
+  return a.accel_mps2 + s * (b.accel_mps2 - a.accel_mps2);
+}
+
 double AccelerationProfile::Acceleration(double t) const {
   if (knots_.empty()) return 0.0;
   if (t <= knots_.front().time_s) return knots_.front().accel_mps2;
@@ -66,10 +71,21 @@ double AccelerationProfile::Acceleration(double t) const {
   // First knot with time > t; exists and is not the first one.
   const auto hi = std::upper_bound(knots_.begin(), knots_.end(), t,
                                    [](double x, const Knot& k) { return x < k.time_s; });
-  const Knot& b = *hi;
-  const Knot& a = *(hi - 1);
-  const double s = (t - a.time_s) / (b.time_s - a.time_s);
-  return a.accel_mps2 + s * (b.accel_mps2 - a.accel_mps2);
+  return Interpolate(*(hi - 1), *hi, t);
+}
+
+double AccelerationProfile::Acceleration(double t, std::size_t* segment) const {
+  if (knots_.empty() || t <= knots_.front().time_s || t >= knots_.back().time_s) return Acceleration(t);
+  // *segment = i names the interval [knot i - 1, knot i), whose knot i is the
+  // first later than t, as Acceleration(t) finds it; re-found when t left it.
+  std::size_t i = *segment;
+  if (!(i > 0 && i < knots_.size() && knots_[i - 1].time_s <= t && t < knots_[i].time_s)) {
+    i = static_cast<std::size_t>(
+        std::upper_bound(knots_.begin(), knots_.end(), t, [](double x, const Knot& k) { return x < k.time_s; }) -
+        knots_.begin());
+    *segment = i;
+  }
+  return Interpolate(knots_[i - 1], knots_[i], t);
 }
 
 namespace {

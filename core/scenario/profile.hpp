@@ -47,6 +47,10 @@ class AccelerationProfile {
 
   /// a(t) in m/s^2.
   double Acceleration(double t) const;
+  /// The same value, looked up from the knot interval `*segment` (a
+  /// caller-held hint, updated to t's interval): a simulation asks for
+  /// nearby times over and over, so the search is skipped almost always.
+  double Acceleration(double t, std::size_t* segment) const;
   /// Integral of a from 0 to t in m/s (the velocity change since t = 0).
   double VelocityChange(double t) const;
   /// Peak |a| over the knots, m/s^2.
@@ -60,6 +64,8 @@ class AccelerationProfile {
   bool operator==(const AccelerationProfile&) const = default;
 
  private:
+  /// a(t) on the knot interval [a, b].
+  static double Interpolate(const Knot& a, const Knot& b, double t);
   std::vector<Knot> knots_;
 };
 

@@ -42,11 +42,16 @@ bool PivotOnFlat(const Mode& mode) {
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
   // Slipping tyres: the drive's power follows from the rims' speed (not cached).
-  const Dynamics d = m.phase.StepContactWheel() >= 0
-                         ? SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_))
-                     : m.phase.slip != Slip::kNone
-                         ? SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t))
-                         : dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
+  // The cached solve is read in place: a copy of Dynamics per call is measurable.
+  Dynamics uncached;
+  const Dynamics* solved = &uncached;
+  if (m.phase.StepContactWheel() >= 0)
+    uncached = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
+  else if (m.phase.slip != Slip::kNone)
+    uncached = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t));
+  else
+    solved = &dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
+  const Dynamics& d = *solved;
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
   for (int i = 0; i < 4; ++i) ydot[4 + i] = d.qdd(i);

@@ -133,6 +133,7 @@ class RigidRun final : public HybridSystem {
   const Scenario& sc_;
   const RigidModel model_;
   const AccelerationProfile& profile_;
+  mutable std::size_t accel_segment_ = 0;  ///< PlannedAccel's hint into profile_'s knots
   SimState state_;
   DynamicsCache dynamics_cache_;  ///< one contact solve shared by the rhs and the guards
   /// (t, friction required) at each guard evaluation since the last accepted

@@ -65,6 +65,23 @@ TEST(Profile, InterpolatesLinearlyBetweenKnots) {
   EXPECT_DOUBLE_EQ(p.Acceleration(3.0), -2.0);
 }
 
+TEST(Profile, TheLookupFromAHintIsBitIdenticalWhereverTheHintPoints) {
+  // The simulator's hot path keeps a hint into the knots; a stale, wrong or
+  // out-of-range hint must still give exactly the plain lookup's value.
+  const AccelerationProfile p = Thesis();
+  const double times[] = {-1.0, 0.0, 1e-9, 0.3, 0.63, 0.6305, 0.631, 0.7, 0.94, 0.9405, 0.941, 2.0,
+                          0.6299999999, 0.0001, 0.94099999};
+  for (std::size_t start_hint : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{4}, std::size_t{99}}) {
+    std::size_t hint = start_hint;
+    for (double t : times) {
+      const double from_hint = p.Acceleration(t, &hint);
+      EXPECT_EQ(from_hint, p.Acceleration(t)) << "t = " << t << ", hint started at " << start_hint;
+    }
+  }
+  std::size_t hint = 0;
+  EXPECT_EQ(AccelerationProfile().Acceleration(0.5, &hint), 0.0);  // no knots: no drive
+}
+
 TEST(Profile, HoldsTheEndValuesOutsideTheKnots) {
   const AccelerationProfile p({{0.5, 1.0}, {1.0, 3.0}});
   EXPECT_DOUBLE_EQ(p.Acceleration(-10.0), 1.0);
