@@ -85,6 +85,7 @@ add_library(stepsynth_core
   core/sim/rigid_step_resets.cpp
   core/sim/rigid_slip_resets.cpp
   core/sim/rigid_triggers.cpp
+  core/sim/rigid_rail_resets.cpp
   core/sim/trigger_guards.cpp
   core/sim/phase_replay.cpp
   core/sim/rigid_run.cpp

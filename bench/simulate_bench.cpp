@@ -89,7 +89,13 @@ void RunSimulation(benchmark::State& state, const Scenario& scenario, bool basel
     RunSimulation(st, Base(example, IntegratorKind::kCvode, CvodeMethod::kBdf));                      \
   }                                                                                                   \
   void BM_##Example##_Dopri5(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kDopri5)); } \
-  void BM_##Example##_Euler1ms(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kEuler)); }
+  void BM_##Example##_Euler1ms(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kEuler)); } \
+  /* DOPRI5 with the exact Coulomb rail friction (simulation.rail_friction_model). */               \
+  void BM_##Example##_Dopri5Coulomb(benchmark::State& st) {                                         \
+    Scenario s = Base(example, IntegratorKind::kDopri5);                                              \
+    s.simulation.rail_friction_model = stepsynth::RailFriction::kCoulomb;                              \
+    RunSimulation(st, s);                                                                             \
+  }
 
 STEPSYNTH_EXAMPLE_CASES(ThesisFinal, "thesis_final")
 STEPSYNTH_EXAMPLE_CASES(Climbing, "climbing")
@@ -136,11 +142,13 @@ STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Euler1ms);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_CvodeBdf);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Cvode_Sampled200Hz);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5_Rtol1e6);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5Coulomb);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Baseline);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Cvode);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Euler1ms);
 STEPSYNTH_SIM_BENCH(BM_Climbing_CvodeBdf);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5Coulomb);
 BENCHMARK(BM_Batch)
     ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(3)->ReportAggregatesOnly(true);

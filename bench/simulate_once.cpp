@@ -7,7 +7,8 @@
 // the output of two builds).
 //   simulate_once SCENARIO.toml CASE [RTOL]
 // CASE: baseline (CVODE Adams, HotPathOptions::Baseline()), cvode, dopri5,
-// euler (dt 1 ms), or asis (the file's own simulation settings). Except for
+// euler (dt 1 ms), asis (the file's own simulation settings), or dopri5_coulomb
+// and cvode_coulomb (simulation.rail_friction_model = "coulomb"). Except for
 // asis: no sampling, rtol RTOL (default 1e-8) and atol RTOL / 100, as in
 // bench/simulate_bench.cpp.
 #include <cstdio>
@@ -43,7 +44,7 @@ void Print(const Result& r) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: simulate_once SCENARIO.toml baseline|cvode|dopri5|euler|asis [RTOL]\n");
+    std::fprintf(stderr, "usage: simulate_once SCENARIO.toml baseline|cvode|dopri5|euler|asis|dopri5_coulomb|cvode_coulomb [RTOL]\n");
     return 2;
   }
   try {
@@ -55,10 +56,14 @@ int main(int argc, char** argv) {
       s.simulation.atol = s.simulation.rtol * 1e-2;
       s.simulation.dt_s = 1e-3;
       s.simulation.method = CvodeMethod::kAdams;
-      if (kind == "dopri5") s.simulation.integrator = IntegratorKind::kDopri5;
+      const bool coulomb = kind == "dopri5_coulomb" || kind == "cvode_coulomb";
+      if (coulomb) s.simulation.rail_friction_model = RailFriction::kCoulomb;
+      if (kind == "dopri5" || kind == "dopri5_coulomb") s.simulation.integrator = IntegratorKind::kDopri5;
       else if (kind == "euler") s.simulation.integrator = IntegratorKind::kEuler;
-      else if (kind == "cvode" || kind == "baseline") s.simulation.integrator = IntegratorKind::kCvode;
-      else throw std::invalid_argument("CASE must be baseline, cvode, dopri5, euler or asis, not '" + kind + "'");
+      else if (kind == "cvode" || kind == "baseline" || kind == "cvode_coulomb") s.simulation.integrator = IntegratorKind::kCvode;
+      else
+        throw std::invalid_argument("CASE must be baseline, cvode, dopri5, euler, asis, dopri5_coulomb or cvode_coulomb, not '" +
+                                    kind + "'");
       if (kind == "baseline") HotPath() = HotPathOptions::Baseline();
     }
     Print(Simulate(s));

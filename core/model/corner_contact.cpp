@@ -193,10 +193,7 @@ StepContactDynamics SolveStepContactDynamicsAt(const RigidModel& model, const Ph
 
   // Coulomb rail friction, as in SolveDynamics: the rail's normal force
   // depends on the accelerations, so it enters the delta row.
-  const bool slider_moves = phase.slider == SliderState::kFree;
-  const double fric_t = (model.rail_friction > 0.0 && slider_moves)
-                            ? std::tanh(y[4 + kDelta] / model.friction_smoothing)
-                            : 0.0;
+  const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
   ConstrainedSolution sol;
   double sigma = 1.0;
   for (int pass = 0; pass < 2; ++pass) {
@@ -305,7 +302,7 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
       row.target = rim;  // the motor holds the rim speed
       p.drive = p.rows.Add(row);
     }
-    if (after.slider != SliderState::kFree) p.stop = p.rows.Add(StopRow(0.0));
+    if (HeldByStopOrLock(after.slider)) p.stop = p.rows.Add(StopRow(0.0));
     return p;
   };
 

@@ -329,7 +329,7 @@ std::vector<ImpactContact> WheelContacts(const RigidModel& model, Pivot pivot, c
     }
     out.push_back(ct);
   }
-  if (slider != SliderState::kFree) {
+  if (HeldByStopOrLock(slider)) {
     ImpactContact ct;
     ct.name = "slider_stop";
     // delta grows towards the rear stop: leaving it means delta' < 0.

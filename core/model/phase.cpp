@@ -38,6 +38,7 @@ std::string Phase::Name() const {
   std::string name = ContactName();
   if (slider == SliderState::kAtRearStop) name += "+REAR_STOP";
   if (slider == SliderState::kAtFrontStop) name += "+FRONT_STOP";
+  if (slider == SliderState::kStuck) name += "+SLIDER_STUCK";
   if (skid == Skid::kRear) name += "+REAR_SKID";
   if (skid == Skid::kFront) name += "+FRONT_SKID";
   if (slip == Slip::kForward) name += "+SLIP_FORWARD";

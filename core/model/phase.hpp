@@ -12,7 +12,21 @@ namespace stepsynth {
 /// normal through its centre; kFace: it presses against the riser face
 /// (centre below the corner's height), a horizontal normal (docs/model.md, 9).
 enum class Surface { kNone, kGround, kTop, kCorner, kFace };
-enum class SliderState { kFree, kAtRearStop, kAtFrontStop, kLocked };
+/// kStuck: held on the rail by its static friction (simulation.rail_friction =
+/// "coulomb" only): fixed like a locked slider while the holding force stays
+/// within mu |N|; unlike a stop or the lock it holds no impulse (impacts act
+/// on it as on a free slider, as the smoothed friction does).
+enum class SliderState { kFree, kAtRearStop, kAtFrontStop, kLocked, kStuck };
+/// Direction of a free slider's rail friction: kSmoothed, the sign smoothed
+/// by tanh(delta' / friction_smoothing) (rail_friction = "smooth"); kForward
+/// (delta' > 0) or kBackward (delta' < 0), the exact Coulomb friction's sign
+/// held by the mode until delta' reaches 0 (rail_friction = "coulomb").
+enum class RailSlide { kSmoothed, kForward, kBackward };
+
+/// A stop or the lock: a constraint that also takes impulses.
+inline bool HeldByStopOrLock(SliderState s) {
+  return s == SliderState::kAtRearStop || s == SliderState::kAtFrontStop || s == SliderState::kLocked;
+}
 /// Which driven wheel, if any, is held in a zero-load sliding contact.
 enum class Skid { kNone, kRear, kFront };
 /// Tyre slip of the driven wheels in contact (robot.traction = "slip"): the
@@ -39,6 +53,8 @@ struct Phase {
   Slip slip = Slip::kNone;
   /// Only meaningful while a wheel is on the corner or the face.
   CornerSlip corner_slip = CornerSlip::kStick;
+  /// Only meaningful for a free slider.
+  RailSlide rail = RailSlide::kSmoothed;
 
   bool RearTouches() const { return rear != Surface::kNone; }
   bool FrontTouches() const { return front != Surface::kNone; }
@@ -51,7 +67,7 @@ struct Phase {
   }
   /// Field by field, in one comparison of the bytes: the memos of the hot
   /// path (core/model/dynamics_cache.hpp, phase_dynamics.cpp) compare phases
-  /// at every call, and a phase is seven ints with no padding.
+  /// at every call, and a phase is eight ints with no padding.
   bool operator==(const Phase& other) const { return std::memcmp(this, &other, sizeof(Phase)) == 0; }
 
   /// MODEL.md's names: BOTH_DOWN, REAR_PIVOT, STRADDLE, FRONT_PIVOT, AIRBORNE,

@@ -330,9 +330,7 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
 
   Vector4d h = mb.bias;
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
-  const double fric_t = (model.rail_friction > 0.0 && !pc.slider_fixed)
-                            ? std::tanh(y[4 + kDelta] / model.friction_smoothing)
-                            : 0.0;
+  const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
   Dynamics d;
   const Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
   DecodeContactForces(model, phase, pc, eq, residual, c, s, d);

@@ -52,6 +52,7 @@ RigidModel::RigidModel(const Scenario& sc)
       delta_rear_stop(sc.slider.DeltaAtRearStop()),
       delta_front_stop(sc.slider.DeltaAtFrontStop()),
       friction_smoothing(sc.simulation.friction_smoothing_mps),
+      coulomb_rail(sc.simulation.rail_friction_model == RailFriction::kCoulomb),
       tire_friction(sc.robot.tire_friction),
       traction_arm(sc.simulation.traction_torque == TractionTorque::kExact ? sc.robot.wheel_radius_m : 0.0),
       simple_torque(sc.simulation.traction_torque == TractionTorque::kSimple),
@@ -194,7 +195,7 @@ ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pi
       target[n] = qd.dot(J[n]), drive_row = n, role[n++] = 2;
     }
   }
-  if (after.slider != SliderState::kFree) {
+  if (HeldByStopOrLock(after.slider)) {
     B[n] = J[n] = Vec(0, 0, 0, 1);
     target[n] = 0.0, role[n++] = 3;
   }

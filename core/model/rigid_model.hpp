@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include <Eigen/Dense>
 
@@ -36,6 +37,7 @@ struct RigidModel {
   double slider_rest, slider_height;           ///< b_x0, b_y (m)
   double delta_rear_stop, delta_front_stop;    ///< delta at the end stops (m)
   double friction_smoothing;                   ///< m/s
+  bool coulomb_rail;                           ///< simulation.rail_friction_model = "coulomb"
   double tire_friction;                        ///< mu of the tyres on the ground and the step
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
@@ -94,6 +96,20 @@ struct Dynamics {
 /// power and the slip loss follow from the rims' speed.
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                        const double* y, double rim_speed_mps = 0.0);
+
+/// The rail friction's factor f in the friction force -mu |N| f on delta: 0
+/// for a slider held (stop, lock, stuck) or without friction; for a free
+/// slider tanh(delta' / friction_smoothing) (RailSlide::kSmoothed) or the
+/// sliding direction, +1 or -1, that the mode holds (exact Coulomb).
+inline double RailFrictionFactor(const RigidModel& model, const Phase& phase, double delta_dot) {
+  if (!(model.rail_friction > 0.0) || phase.slider != SliderState::kFree) return 0.0;
+  switch (phase.rail) {
+    case RailSlide::kForward: return 1.0;
+    case RailSlide::kBackward: return -1.0;
+    case RailSlide::kSmoothed: break;
+  }
+  return std::tanh(delta_dot / model.friction_smoothing);
+}
 
 /// Kinetic + gravitational + spring energy (J).
 double MechanicalEnergy(const RigidModel& model, Pivot pivot, const double* y);

@@ -310,6 +310,14 @@ const char* ToString(ImpactModel m) {
   return "?";
 }
 
+const char* ToString(RailFriction r) {
+  switch (r) {
+    case RailFriction::kSmooth: return "smooth";
+    case RailFriction::kCoulomb: return "coulomb";
+  }
+  return "?";
+}
+
 const char* ToString(TractionTorque t) {
   switch (t) {
     case TractionTorque::kExact: return "exact";

@@ -94,6 +94,12 @@ enum class ImpactModel { kComplementarity, kSimple, kFrictional };
 /// Reaction torque of the traction on the body: r times the exact horizontal
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
+/// The slider's rail friction, mu |N| against its motion on the rail:
+/// kSmooth, the sign of delta' smoothed by tanh(delta' / friction_smoothing)
+/// (default); kCoulomb, exact stick/slip: the sign is held by the mode while
+/// the slider slides, and a slider whose speed reaches 0 sticks while the force
+/// that holds it stays within mu |N| (docs/model.md, "Rail friction").
+enum class RailFriction { kSmooth, kCoulomb };
 
 /// How the `thesis` model computes the moments of inertia J1 (about the rear
 /// axle) and J2 (about the front axle) of Appendix B. kBy7: the program's
@@ -141,8 +147,9 @@ struct SimulationOptions {
   double sample_rate_hz = 200.0;             ///< trajectory samples per second (0: events only)
   ImpactModel impact = ImpactModel::kFrictional;
   TractionTorque traction_torque = TractionTorque::kExact;
-  /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s.
+  /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s (kSmooth only).
   double friction_smoothing_mps = 1e-4;
+  RailFriction rail_friction_model = RailFriction::kSmooth;
   int max_events = 1000;                     ///< guard against Zeno chattering
   /// A landing whose impulse would throw the other wheel up slower than this
   /// keeps both wheels down instead (ends a rocking sequence in contact), m/s.
@@ -220,6 +227,7 @@ const char* ToString(IntegratorKind i);
 const char* ToString(CvodeMethod m);
 const char* ToString(ImpactModel m);
 const char* ToString(TractionTorque t);
+const char* ToString(RailFriction r);
 const char* ToString(ThesisInertia i);
 
 }  // namespace stepsynth

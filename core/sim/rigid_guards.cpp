@@ -1,6 +1,7 @@
 #include "core/sim/rigid_guards.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/model/tyre_slip.hpp"
 #include "core/sim/rigid_run.hpp"
@@ -116,6 +117,18 @@ double TyreSlipEnd(const GuardContext& c, int) {
   return DrivenAxleSpeed(c.model, ph, c.state.mode.pivot, c.y) - c.slip_rim_speed;
 }
 int TyreSlipEndDirection(const Mode& m) { return m.phase.slip == Slip::kBackward ? +1 : -1; }
+/// Exact Coulomb rail friction: while the slider slides (the friction's sign
+/// held by the mode), its speed, whose zero is approached from above in a
+/// forward slide; while it is stuck, the friction left, mu |N| - |holding force|.
+double RailReversal(const GuardContext& c, int) {
+  const Phase& ph = c.state.mode.phase;
+  return ph.slider == SliderState::kFree && ph.rail != RailSlide::kSmoothed ? c.y[kIdeltaDot] : kOff;
+}
+int RailReversalDirection(const Mode& m) { return m.phase.rail == RailSlide::kBackward ? +1 : -1; }
+double RailBreakaway(const GuardContext& c, int) {
+  if (c.state.mode.phase.slider != SliderState::kStuck || !c.has_dynamics) return kOff;
+  return c.model.rail_friction * std::abs(c.dynamics.rail_normal) - std::abs(c.dynamics.stop_force);
+}
 double DriveTrigger(const GuardContext& c, int) {
   return TriggerValue(c.model, c.state.drive, c.state.mode.pivot, c.y, kOff);
 }
@@ -156,6 +169,9 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      &R::EndStepSlide},
     {G::kTyreSlipStart, "tyre_slip_start", kNoWheel, 26, Decreasing, TyreSlipStart, &R::StartTyreSlip},
     {G::kTyreSlipEnd, "tyre_slip_end", kNoWheel, 27, TyreSlipEndDirection, TyreSlipEnd, &R::EndTyreSlip},
+    // After delta_extremum, which records the peak at the same root.
+    {G::kRailReversal, "rail_reversal", kNoWheel, 28, RailReversalDirection, RailReversal, &R::ReverseRail},
+    {G::kRailBreakaway, "rail_breakaway", kNoWheel, 29, Decreasing, RailBreakaway, &R::BreakAwayRail},
     // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
     {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger},
 }};
@@ -168,7 +184,7 @@ bool GuardNeedsDynamics(GuardId id) {
   switch (id) {
     case G::kRearLoad: case G::kFrontLoad: case G::kSkidLift: case G::kStopRelease:
     case G::kStepRollOver: case G::kStepArcStop: case G::kStepBelowTop: case G::kStepSlideStart:
-    case G::kStepSlipEnd: case G::kTyreSlipStart:
+    case G::kStepSlipEnd: case G::kTyreSlipStart: case G::kRailBreakaway:
       return true;
     default:
       return false;

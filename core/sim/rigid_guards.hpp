@@ -46,6 +46,9 @@ enum class GuardId : int {
   // Tyre slip on the ground or the top (robot.traction = "slip", core/model/tyre_slip.hpp):
   kTyreSlipStart,     // rolling: mu N - |F| at the driven tyres reaches 0
   kTyreSlipEnd,       // slipping: the axle's speed meets the rims' (slip velocity 0)
+  // Exact Coulomb rail friction (simulation.rail_friction_model = "coulomb"):
+  kRailReversal,      // a sliding slider's delta' reaches 0: it sticks or slides back
+  kRailBreakaway,     // a stuck slider's holding force reaches mu |N|: it slides
   kDriveTrigger,      // the current drive phase's trigger condition becomes true (trigger_guards.hpp)
   kCount
 };

@@ -83,6 +83,7 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
       p.front = (mask & 2) ? candidate.front : Surface::kNone;
       p.slider = ss;
       if (p.StepContactWheel() >= 0) p.corner_slip = candidate.corner_slip;
+      if (ss == candidate.slider) p.rail = candidate.rail;  // the rail friction's sign, while it slides
       options.push_back(p);
     }
   }
@@ -384,6 +385,7 @@ ResetResult RigidRun::HitStop(double t, StateVector& y, int stop) {
   state_.tracker.Travel(-overtravel);
   if (sc_.slider.stop_restitution > 0.0 && std::abs(y[kIdeltaDot]) > 1e-9) {
     state_.mode.phase.slider = SliderState::kFree;
+    SettleRail(t, y);  // it bounces off the stop: sliding away from it
   } else {
     SelectConsistentMode(y, p, -1, true);
   }

@@ -111,6 +111,7 @@ void RigidRun::BeforeRestart(double t, double* y) {
   AdvanceDrivePhases(t, state_.y);
   UpdateHold(t, state_.y);
   SettleTyreSlip(t, state_.y, RimSpeedNow(t, state_.y));  // a profile knot can change the friction need
+  SettleRail(t, state_.y);  // likewise the force that holds a stuck slider
   std::copy(state_.y.begin(), state_.y.end(), y);
 }
 
@@ -292,6 +293,7 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
   if (ph.slider == SliderState::kAtFrontStop) y[kIdelta] = model_.delta_front_stop, y[kIdeltaDot] = 0.0;
   if (ph.slider == SliderState::kLocked) y[kIdeltaDot] = 0.0;
   if (ph.ContactCount() == 2 && ph.rear == Surface::kTop && !state_.top_time) state_.top_time = state_.t;
+  SettleRail(state_.t, y);
 }
 
 void RigidRun::LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,

@@ -70,6 +70,9 @@ class RigidRun final : public HybridSystem {
   ResetResult StartTyreSlip(double t, StateVector& y, int wheel);
   ResetResult EndTyreSlip(double t, StateVector& y, int wheel);
   ResetResult FireTrigger(double t, StateVector& y, int wheel);  // rigid_triggers.cpp
+  // exact Coulomb rail friction (rigid_rail_resets.cpp)
+  ResetResult ReverseRail(double t, StateVector& y, int wheel);
+  ResetResult BreakAwayRail(double t, StateVector& y, int wheel);
 
  private:
   // rigid_resets.cpp
@@ -93,6 +96,16 @@ class RigidRun final : public HybridSystem {
   /// there is no slip velocity, from the rolling phase's friction need.
   void SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps);
   int SkidWheel(const Phase& candidate) const;
+  // rigid_rail_resets.cpp (simulation.rail_friction_model = "coulomb"; no-ops otherwise)
+  /// After every mode change: a free or stuck slider's rail state from its
+  /// speed (sliding with the sign of delta', or, at rest on the rail with no
+  /// direction chosen, RailAtRest); a slider at a stop or locked has none.
+  void SettleRail(double t, StateVector& y);
+  /// `p` with the slider at rest on the rail (delta' = 0): stuck if the force
+  /// that holds it stays within mu |N| (and `allow_stick`), else sliding the
+  /// way the rest of the forces push it; with the drive's a(t) at `t`.
+  Phase RailAtRest(const Phase& p, Pivot pivot, const StateVector& y, bool allow_stick, double t) const;
+  bool CoulombRail() const { return model_.coulomb_rail && model_.rail_friction > 0.0; }
 
   // rigid_triggers.cpp: the phased profile (profile.phases)
   double PlannedAccel(double t) const;

@@ -52,6 +52,7 @@ SS.SCENARIO_UNITS = {
   "simulation.impact": "",
   "simulation.traction_torque": "",
   "simulation.friction_smoothing": "m/s",
+  "simulation.rail_friction_model": "",
   "simulation.max_events": "",
   "simulation.zeno_velocity": "m/s",
   "simulation.rest_pitch": "rad",
