@@ -18,8 +18,9 @@ struct HotPathOptions {
   /// false: a general pivoted LU of a dynamic-size matrix. Read when a RigidModel is built.
   bool closed_form_solve = true;
   /// SolveDynamics keeps the set-up of the phase it solved last (its case and
-  /// reduced equations, core/model/phase_dynamics.cpp) for the next call.
-  /// false: set up at every call. Read when a RigidModel is built.
+  /// reduced equations, core/model/phase_dynamics.cpp) for the next call, and
+  /// the model's kinematics keep cos and sin of the last theta (rigid_model.cpp).
+  /// false: set up and computed at every call. Read when a RigidModel is built.
   bool memo_phase_equations = true;
 
   /// Every switch off: the hot path of before issue 13.

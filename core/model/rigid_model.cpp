@@ -13,6 +13,23 @@ using Eigen::Vector4d;
 
 enum Coordinate { kX = 0, kZ = 1, kTheta = 2, kDelta = 3 };
 
+/// cos and sin of theta, kept from the last call on this thread: the guards
+/// at a step's end see the state of its last right-hand side, and theta stays
+/// exactly constant while both wheels touch, so most calls repeat the last
+/// angle (issue 13). Same values as computing them anew, which the baseline
+/// case (memo_phase_equations off, hot_path.hpp) does.
+[[gnu::always_inline]] inline void CosSin(const RigidModel& model, double theta, double& c, double& s) {
+  // glibc's sincos, which the compiler calls for a std::cos and std::sin of
+  // one angle anyway (the same values as the two separately).
+  if (!model.memo_phase_equations) {
+    ::sincos(theta, &s, &c);
+    return;
+  }
+  thread_local double last_theta = std::numeric_limits<double>::quiet_NaN(), last_c = 1.0, last_s = 0.0;
+  if (theta != last_theta) ::sincos(theta, &last_s, &last_c), last_theta = theta;
+  c = last_c, s = last_s;
+}
+
 /// Body-frame geometry relative to the pivot axle.
 struct PivotGeometry {
   double c, s;     // cos, sin theta
@@ -23,8 +40,7 @@ struct PivotGeometry {
 PivotGeometry Geometry(const RigidModel& model, Pivot pivot, const double* y) {
   const double p = model.PivotOffset(pivot);
   PivotGeometry g;
-  g.c = std::cos(y[kTheta]);
-  g.s = std::sin(y[kTheta]);
+  CosSin(model, y[kTheta], g.c, g.s);
   g.gx = model.cog_x - p;
   g.gz = model.cog_y;
   g.sx = model.slider_rest - y[kDelta] - p;
@@ -120,7 +136,8 @@ double MechanicalEnergy(const RigidModel& model, Pivot pivot, const double* y) {
 }
 
 BothWheels ComputeWheels(const RigidModel& model, Pivot pivot, const double* y) {
-  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  double c, s;
+  CosSin(model, y[kTheta], c, s);
   const double Lo = model.OtherOffset(pivot);
   const double w = y[4 + kTheta];
   WheelKinematics p{y[kX], y[kZ], y[4 + kX], y[4 + kZ]};
@@ -146,7 +163,8 @@ WheelKinematics ComputeCentreOfMass(const RigidModel& model, Pivot pivot, const 
 void ChangePivot(const RigidModel& model, Pivot from, Pivot to, double* y) {
   if (from == to) return;
   const double Lo = model.OtherOffset(from);  // body x of the new pivot relative to the old
-  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  double c, s;
+  CosSin(model, y[kTheta], c, s);
   const double w = y[4 + kTheta];
   y[kX] += Lo * c;
   y[kZ] += Lo * s;
@@ -157,7 +175,8 @@ void ChangePivot(const RigidModel& model, Pivot from, Pivot to, double* y) {
 ImpactSolution SolveImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
                            int drive_wheel) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
-  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  double c, s;
+  CosSin(model, y[kTheta], c, s);
   const double Lo = model.OtherOffset(pivot);
   const double rt = model.traction_arm;
   const bool pivot_is_rear = pivot == Pivot::kRear;

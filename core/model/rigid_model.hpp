@@ -47,8 +47,9 @@ struct RigidModel {
   /// SolveDynamics solves its reduced system in closed form (small_linear_solve.hpp);
   /// false: a general pivoted LU, the pre-issue-13 path (HotPath(), the baseline benchmark).
   bool closed_form_solve;
-  /// SolveDynamics keeps a phase's set-up from one call to the next (phase_dynamics.cpp);
-  /// false: set up at every call, the pre-issue-13 path (HotPath(), the baseline benchmark).
+  /// SolveDynamics keeps a phase's set-up from one call to the next (phase_dynamics.cpp),
+  /// and cos/sin of the last theta are kept (rigid_model.cpp); false: set up and
+  /// computed at every call, the pre-issue-13 path (HotPath(), the baseline benchmark).
   bool memo_phase_equations;
   StepGeometry step;
 
