@@ -6,6 +6,10 @@
 //   WP_Cvode/rtol:1e-NN     CVODE Adams, rtol 1e-4 ... 1e-11, atol = rtol * 1e-2
 //   WP_CvodeBdf/rtol:1e-NN  CVODE BDF, same tolerances
 //   WP_Dopri5/rtol:1e-NN    Dormand-Prince 5(4), same tolerances
+//   WP_Dopri5Coulomb/rtol:1e-NN  DOPRI5 with the exact Coulomb rail friction
+//                           (simulation.rail_friction_model = "coulomb"), same
+//                           tolerances; its errors are against a reference of
+//                           the same law (CVODE Adams, rtol 1e-12, atol 1e-14)
 //   WP_Euler/dt:X         fixed-step explicit Euler, dt 2e-3 ... 1e-5 s
 //
 // Counters (deterministic, identical in every repetition):
@@ -49,8 +53,10 @@ Scenario ThesisFinalUnsampled() {
 }
 
 Scenario CvodeScenario(double rtol, double atol, IntegratorKind kind = IntegratorKind::kCvode,
-                       CvodeMethod method = CvodeMethod::kAdams) {
+                       CvodeMethod method = CvodeMethod::kAdams,
+                       stepsynth::RailFriction rail = stepsynth::RailFriction::kSmooth) {
   Scenario s = ThesisFinalUnsampled();
+  s.simulation.rail_friction_model = rail;
   s.simulation.integrator = kind;
   s.simulation.method = method;
   s.simulation.rtol = rtol;
@@ -71,22 +77,26 @@ const Event* FirstEvent(const Result& r) {
   return nullptr;
 }
 
-/// The reference run, computed once (on first use, outside any timing).
-const Result& Reference() {
-  static const Result ref = [] {
-    Result r = stepsynth::Simulate(CvodeScenario(1e-12, 1e-14));
-    const Event* first = FirstEvent(r);
-    std::fprintf(stderr, "reference (CVODE Adams rtol 1e-12 atol 1e-14): outcome %s, theta_max %.15g rad, %zu events, first %s at %.15g s\n",
-                 stepsynth::ToString(r.outcome), r.peaks.theta_max_rad, r.events.size(),
-                 first ? stepsynth::ToString(*first).c_str() : "(none)", first ? first->t_s : std::nan(""));
-    for (const Event& e : r.events) std::fprintf(stderr, "  ref event %.12f %s\n", e.t_s, stepsynth::ToString(e).c_str());
-    return r;
-  }();
-  return ref;
+/// The reference run of one rail-friction law, computed once (on first use,
+/// outside any timing).
+Result ComputeReference(stepsynth::RailFriction rail) {
+  Result r = stepsynth::Simulate(CvodeScenario(1e-12, 1e-14, IntegratorKind::kCvode, CvodeMethod::kAdams, rail));
+  const Event* first = FirstEvent(r);
+  std::fprintf(stderr, "reference (CVODE Adams rtol 1e-12 atol 1e-14, %s rail friction): outcome %s, theta_max %.15g rad, %zu events, first %s at %.15g s\n",
+               stepsynth::ToString(rail), stepsynth::ToString(r.outcome), r.peaks.theta_max_rad, r.events.size(),
+               first ? stepsynth::ToString(*first).c_str() : "(none)", first ? first->t_s : std::nan(""));
+  for (const Event& e : r.events) std::fprintf(stderr, "  ref event %.12f %s\n", e.t_s, stepsynth::ToString(e).c_str());
+  return r;
+}
+const Result& Reference(stepsynth::RailFriction rail) {
+  static const Result smooth = ComputeReference(stepsynth::RailFriction::kSmooth);
+  if (rail == stepsynth::RailFriction::kSmooth) return smooth;
+  static const Result coulomb = ComputeReference(stepsynth::RailFriction::kCoulomb);
+  return coulomb;
 }
 
 void RunPoint(benchmark::State& state, const Scenario& scenario) {
-  const Result& ref = Reference();
+  const Result& ref = Reference(scenario.simulation.rail_friction_model);
   for (auto _ : state) {
     Result r = stepsynth::Simulate(scenario);
     benchmark::DoNotOptimize(r);
@@ -117,16 +127,19 @@ int RegisterAll() {
     const char* name;
     IntegratorKind kind;
     CvodeMethod method;
+    stepsynth::RailFriction rail = stepsynth::RailFriction::kSmooth;
   };
   for (const Family& f : {Family{"Cvode", IntegratorKind::kCvode, CvodeMethod::kAdams},
                           Family{"CvodeBdf", IntegratorKind::kCvode, CvodeMethod::kBdf},
-                          Family{"Dopri5", IntegratorKind::kDopri5, CvodeMethod::kAdams}}) {
+                          Family{"Dopri5", IntegratorKind::kDopri5, CvodeMethod::kAdams},
+                          Family{"Dopri5Coulomb", IntegratorKind::kDopri5, CvodeMethod::kAdams,
+                                 stepsynth::RailFriction::kCoulomb}}) {
     for (int e = 4; e <= 11; ++e) {
       const double rtol = std::pow(10.0, -e);
       char name[64];
       std::snprintf(name, sizeof name, "WP_%s/rtol:1e-%02d", f.name, e);
       benchmark::RegisterBenchmark(name, [rtol, f](benchmark::State& st) {
-        RunPoint(st, CvodeScenario(rtol, rtol * 1e-2, f.kind, f.method));
+        RunPoint(st, CvodeScenario(rtol, rtol * 1e-2, f.kind, f.method, f.rail));
         st.counters["rtol"] = rtol;
       })->Unit(benchmark::kMicrosecond)->Repetitions(kRepetitions)->ReportAggregatesOnly(true);
     }
