@@ -18,7 +18,7 @@ enum Coordinate { kX = 0, kZ = 1, kTheta = 2, kDelta = 3 };
 /// exactly constant while both wheels touch, so most calls repeat the last
 /// angle (issue 13). Same values as computing them anew, which the baseline
 /// case (memo_phase_equations off, hot_path.hpp) does.
-[[gnu::always_inline]] inline void CosSin(const RigidModel& model, double theta, double& c, double& s) {
+void CosSin(const RigidModel& model, double theta, double& c, double& s) {
   // glibc's sincos, which the compiler calls for a std::cos and std::sin of
   // one angle anyway (the same values as the two separately).
   if (!model.memo_phase_equations) {
