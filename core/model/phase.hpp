@@ -12,15 +12,15 @@ namespace stepsynth {
 /// normal through its centre; kFace: it presses against the riser face
 /// (centre below the corner's height), a horizontal normal (docs/model.md, 9).
 enum class Surface { kNone, kGround, kTop, kCorner, kFace };
-/// kStuck: held on the rail by its static friction (simulation.rail_friction =
+/// kStuck: held on the rail by its static friction (simulation.rail_friction_model =
 /// "coulomb" only): fixed like a locked slider while the holding force stays
 /// within mu |N|; unlike a stop or the lock it holds no impulse (impacts act
 /// on it as on a free slider, as the smoothed friction does).
 enum class SliderState { kFree, kAtRearStop, kAtFrontStop, kLocked, kStuck };
 /// Direction of a free slider's rail friction: kSmoothed, the sign smoothed
-/// by tanh(delta' / friction_smoothing) (rail_friction = "smooth"); kForward
+/// by tanh(delta' / friction_smoothing) (rail_friction_model = "smooth"); kForward
 /// (delta' > 0) or kBackward (delta' < 0), the exact Coulomb friction's sign
-/// held by the mode until delta' reaches 0 (rail_friction = "coulomb").
+/// held by the mode until delta' reaches 0 (rail_friction_model = "coulomb").
 enum class RailSlide { kSmoothed, kForward, kBackward };
 
 /// A stop or the lock: a constraint that also takes impulses.

@@ -98,7 +98,7 @@ enum class TractionTorque { kExact, kSimple };
 /// kSmooth, the sign of delta' smoothed by tanh(delta' / friction_smoothing)
 /// (default); kCoulomb, exact stick/slip: the sign is held by the mode while
 /// the slider slides, and a slider whose speed reaches 0 sticks while the force
-/// that holds it stays within mu |N| (docs/model.md, "Rail friction").
+/// that holds it stays within mu |N| (docs/model.md, "Exact Coulomb rail friction").
 enum class RailFriction { kSmooth, kCoulomb };
 
 /// How the `thesis` model computes the moments of inertia J1 (about the rear
@@ -149,7 +149,7 @@ struct SimulationOptions {
   TractionTorque traction_torque = TractionTorque::kExact;
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s (kSmooth only).
   double friction_smoothing_mps = 1e-4;
-  RailFriction rail_friction_model = RailFriction::kSmooth;
+  RailFriction rail_friction_model = RailFriction::kSmooth;  ///< the rail friction law (RailFriction)
   int max_events = 1000;                     ///< guard against Zeno chattering
   /// A landing whose impulse would throw the other wheel up slower than this
   /// keeps both wheels down instead (ends a rocking sequence in contact), m/s.

@@ -1,5 +1,5 @@
 // Exact Coulomb friction of the slider on its rail (simulation.rail_friction_model
-// = "coulomb", docs/model.md "Rail friction"): the resets of the guard table's
+// = "coulomb", docs/model.md "Exact Coulomb rail friction"): the resets of the guard table's
 // rail_reversal and rail_breakaway, and the rail state every mode change
 // settles. With the default smoothed friction all of this is inactive.
 //
