@@ -68,10 +68,15 @@ double AccelerationProfile::Acceleration(double t) const {
   if (knots_.empty()) return 0.0;
   if (t <= knots_.front().time_s) return knots_.front().accel_mps2;
   if (t >= knots_.back().time_s) return knots_.back().accel_mps2;
-  // First knot with time > t; exists and is not the first one.
-  const auto hi = std::upper_bound(knots_.begin(), knots_.end(), t,
-                                   [](double x, const Knot& k) { return x < k.time_s; });
-  return Interpolate(*(hi - 1), *hi, t);
+  const std::size_t i = FirstKnotAfter(t);
+  return Interpolate(knots_[i - 1], knots_[i], t);
+}
+
+std::size_t AccelerationProfile::FirstKnotAfter(double t) const {
+  // Inside the knots it exists and is not the first one.
+  return static_cast<std::size_t>(
+      std::upper_bound(knots_.begin(), knots_.end(), t, [](double x, const Knot& k) { return x < k.time_s; }) -
+      knots_.begin());
 }
 
 double AccelerationProfile::Acceleration(double t, std::size_t* segment) const {
@@ -79,12 +84,8 @@ double AccelerationProfile::Acceleration(double t, std::size_t* segment) const {
   // *segment = i names the interval [knot i - 1, knot i), whose knot i is the
   // first later than t, as Acceleration(t) finds it; re-found when t left it.
   std::size_t i = *segment;
-  if (!(i > 0 && i < knots_.size() && knots_[i - 1].time_s <= t && t < knots_[i].time_s)) {
-    i = static_cast<std::size_t>(
-        std::upper_bound(knots_.begin(), knots_.end(), t, [](double x, const Knot& k) { return x < k.time_s; }) -
-        knots_.begin());
-    *segment = i;
-  }
+  if (!(i > 0 && i < knots_.size() && knots_[i - 1].time_s <= t && t < knots_[i].time_s))
+    *segment = i = FirstKnotAfter(t);
   return Interpolate(knots_[i - 1], knots_[i], t);
 }
 

@@ -66,6 +66,8 @@ class AccelerationProfile {
  private:
   /// a(t) on the knot interval [a, b].
   static double Interpolate(const Knot& a, const Knot& b, double t);
+  /// Index of the first knot later than t.
+  std::size_t FirstKnotAfter(double t) const;
   std::vector<Knot> knots_;
 };
 
