@@ -32,6 +32,8 @@ constexpr double kSafety = 0.9, kBeta = 0.04, kExpo1 = 0.2 - kBeta * 0.75;
 constexpr double kShrinkMax = 5.0;   // h_new >= h / 5
 constexpr double kGrowMax = 10.0;    // h_new <= 10 h
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+// The previous error enters the PI controller as at least 1e-4 (Hairer's facold).
+const double kLogErrorFloor = std::log(1e-4);
 
 // The state size of the rigid and of the thesis model (kStateSize, thesis
 // kN): their stage loops are compiled for it (2 % fewer instructions in a
@@ -72,6 +74,7 @@ void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections&
   std::fill(fired_.begin(), fired_.end(), 0);
   root_stage_missing_ = false;
   if (started_) ++stats_.restarts;
+  else h_ = 0.0;  // the first start: the starting-step heuristic
   started_ = true;
   ++stats_.rhs_evals;
   if (system_->Rhs(t_, y_.data(), k_[0].data()) != 0) {
@@ -80,7 +83,12 @@ void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections&
     return;
   }
   EvaluateGuards(t_, y_.data(), g_old_);
-  h_ = InitialStep();
+  // After an event the step size the controller last proposed is kept: the
+  // dynamics rarely change their time scale at a reset, and the heuristic's
+  // cautious first step, one right-hand side dearer, then took several steps
+  // to grow back (5 % of thesis_final's instructions, docs/performance.md).
+  // A step that is too large is rejected and cut like any other.
+  if (!(h_ > 0.0)) h_ = InitialStep();
 }
 
 double Dopri5Integrator::InitialStep() {
@@ -278,6 +286,7 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
     root_stage_missing_ = false;
   }
   double h = std::min(h_, options_.max_step);
+  const double h_planned = h;
   bool rejected_before = false;
   for (;;) {
     // Stretch a step by up to 1 % onto the stop rather than leave a sliver,
@@ -303,12 +312,17 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
     }
     ++stats_.steps;
     // Next step from the PI controller; no growth right after a rejection.
-    const double err_c = std::max(err, 1e-16);
-    double fac = std::pow(err_c, kExpo1) / std::pow(error_old_, kBeta) / kSafety;
+    // err^kExpo1 / err_old^kBeta as one exp, with log(err_old) kept from the
+    // last accepted step: one log and one exp per step instead of two pows.
+    const double log_err = std::log(std::max(err, 1e-16));
+    double fac = std::exp(kExpo1 * log_err - kBeta * log_error_old_) / kSafety;
     fac = std::clamp(fac, 1.0 / kGrowMax, kShrinkMax);
     double h_next = h / fac;
     if (rejected_before) h_next = std::min(h_next, h);
-    error_old_ = std::max(err, 1e-4);
+    // A step cut short to land on a stop (a profile knot) says nothing of the
+    // dynamics: the next one, often a restart's first, may take the planned size.
+    else if (reaches_stop) h_next = std::max(h_next, h_planned);
+    log_error_old_ = std::max(log_err, kLogErrorFloor);
     // The dense output is built when it is needed: by LocateRoot on a sign
     // change, or by Interpolate (most steps need neither).
     dense_ready_ = false;
@@ -324,12 +338,12 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
       // Continue from the root: f and the guards there, fired ones held at zero.
       t_ = t_root;
       y_ = y_root_;
-      // The old mode's right-hand side can be singular exactly at its guard
-      // (a wheel on the riser face reaching the corner's height: the face's
-      // and the drive's horizontal forces fall on one line): defer it to the
-      // next step, which a reset replaces by a restart.
-      ++stats_.rhs_evals;
-      root_stage_missing_ = system_->Rhs(t_, y_.data(), k_[0].data()) != 0;
+      // f at the root is left to the next step: a reset usually follows, and
+      // the restart evaluates f in the new mode. The old mode's right-hand
+      // side can also be singular exactly at its guard (a wheel on the riser
+      // face reaching the corner's height: the face's and the drive's
+      // horizontal forces fall on one line).
+      root_stage_missing_ = true;
       g_old_ = g_new_;
       for (int i = 0; i < guards_; ++i)
         if (fired_[i]) g_old_[i] = 0.0;

@@ -83,13 +83,14 @@ class Dopri5Integrator final : public Integrator {
   std::vector<int> fired_;
   std::vector<int> bracketing_;  ///< the guards with a counted sign change over the step
   std::vector<int> all_guards_;  ///< 0 .. guards_ - 1
-  double error_old_ = 1e-4;     ///< previous accepted error norm (step-size controller)
+  /// log of the previous accepted error norm, at least log(1e-4) (step-size controller)
+  double log_error_old_ = -9.210340371976184;
   std::string error_;
   SolverStats stats_;
   bool started_ = false;
-  /// The right-hand side failed at a located root: the FSAL stage there is
-  /// missing. A reset usually follows (Restart evaluates it anew); only a
-  /// step without one needs it, and fails if it still cannot be evaluated.
+  /// At a located root the FSAL stage f(t_root, y_root) is not evaluated: a
+  /// reset usually follows (Restart evaluates f in the new mode); only a step
+  /// without one needs it, and fails if it cannot be evaluated.
   bool root_stage_missing_ = false;
 };
 
