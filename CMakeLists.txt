@@ -78,7 +78,7 @@ add_library(stepsynth_core
   core/model/tyre_slip.cpp
   core/sim/cvode_integrator.cpp
   core/sim/euler_integrator.cpp
-  core/sim/dopri5_integrator.cpp
+  core/sim/rk54_integrator.cpp
   core/sim/event_loop.cpp
   core/sim/rigid_guards.cpp
   core/sim/rigid_resets.cpp

@@ -6,7 +6,9 @@
 //   Cvode      - CVODE Adams, optimised hot path (the default),
 //   CvodeBdf   - CVODE BDF,
 //   Dopri5     - Dormand-Prince 5(4) with dense-output root finding,
+//   Tsit5      - Tsitouras 5(4), the same integrator with other coefficients,
 //   Euler1ms   - the thesis's method: fixed-step explicit Euler, 1 ms,
+//   *Coulomb   - the same with the exact Coulomb rail friction,
 // plus thesis_final with CVODE sampled at 200 Hz, DOPRI5 at rtol 1e-6 (the
 // thesis-program comparison), and SimulateBatch throughput on 2 threads.
 //
@@ -95,6 +97,12 @@ void RunSimulation(benchmark::State& state, const Scenario& scenario, bool basel
     Scenario s = Base(example, IntegratorKind::kDopri5);                                              \
     s.simulation.rail_friction_model = stepsynth::RailFriction::kCoulomb;                              \
     RunSimulation(st, s);                                                                             \
+  }                                                                                                   \
+  void BM_##Example##_Tsit5(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kTsit5)); } \
+  void BM_##Example##_Tsit5Coulomb(benchmark::State& st) {                                          \
+    Scenario s = Base(example, IntegratorKind::kTsit5);                                               \
+    s.simulation.rail_friction_model = stepsynth::RailFriction::kCoulomb;                              \
+    RunSimulation(st, s);                                                                             \
   }
 
 STEPSYNTH_EXAMPLE_CASES(ThesisFinal, "thesis_final")
@@ -116,10 +124,12 @@ void BM_ThesisFinal_Dopri5_Rtol1e6(benchmark::State& st) {
 
 /// SimulateBatch throughput: 64 variants of thesis_final and climbing (slider
 /// mass +-10 %), on range(0) threads, with range(1) = the integrator (0 CVODE,
-/// 1 DOPRI5). items/s = simulations per second (wall clock: threads).
+/// 1 DOPRI5, 2 TSIT5). items/s = simulations per second (wall clock: threads).
 void BM_Batch(benchmark::State& st) {
   std::vector<Scenario> batch;
-  const IntegratorKind kind = st.range(1) == 0 ? IntegratorKind::kCvode : IntegratorKind::kDopri5;
+  const IntegratorKind kind = st.range(1) == 0   ? IntegratorKind::kCvode
+                              : st.range(1) == 1 ? IntegratorKind::kDopri5
+                                                 : IntegratorKind::kTsit5;
   for (int i = 0; i < 64; ++i) {
     Scenario s = Base(i % 2 ? "climbing" : "thesis_final", kind);
     s.slider.mass_kg *= 0.9 + 0.2 * (i / 2) / 31.0;
@@ -143,14 +153,18 @@ STEPSYNTH_SIM_BENCH(BM_ThesisFinal_CvodeBdf);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Cvode_Sampled200Hz);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5_Rtol1e6);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5Coulomb);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5Coulomb);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Baseline);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Cvode);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Euler1ms);
 STEPSYNTH_SIM_BENCH(BM_Climbing_CvodeBdf);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5Coulomb);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Tsit5);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Tsit5Coulomb);
 BENCHMARK(BM_Batch)
-    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(3)->ReportAggregatesOnly(true);
 
 }  // namespace

@@ -44,7 +44,7 @@ void Print(const Result& r) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: simulate_once SCENARIO.toml baseline|cvode|dopri5|euler|asis|dopri5_coulomb|cvode_coulomb [RTOL]\n");
+    std::fprintf(stderr, "usage: simulate_once SCENARIO.toml baseline|cvode|dopri5|tsit5|euler|asis|dopri5_coulomb|tsit5_coulomb|cvode_coulomb [RTOL]\n");
     return 2;
   }
   try {
@@ -56,13 +56,14 @@ int main(int argc, char** argv) {
       s.simulation.atol = s.simulation.rtol * 1e-2;
       s.simulation.dt_s = 1e-3;
       s.simulation.method = CvodeMethod::kAdams;
-      const bool coulomb = kind == "dopri5_coulomb" || kind == "cvode_coulomb";
+      const bool coulomb = kind == "dopri5_coulomb" || kind == "tsit5_coulomb" || kind == "cvode_coulomb";
       if (coulomb) s.simulation.rail_friction_model = RailFriction::kCoulomb;
       if (kind == "dopri5" || kind == "dopri5_coulomb") s.simulation.integrator = IntegratorKind::kDopri5;
+      else if (kind == "tsit5" || kind == "tsit5_coulomb") s.simulation.integrator = IntegratorKind::kTsit5;
       else if (kind == "euler") s.simulation.integrator = IntegratorKind::kEuler;
       else if (kind == "cvode" || kind == "baseline" || kind == "cvode_coulomb") s.simulation.integrator = IntegratorKind::kCvode;
       else
-        throw std::invalid_argument("CASE must be baseline, cvode, dopri5, euler, asis, dopri5_coulomb or cvode_coulomb, not '" +
+        throw std::invalid_argument("CASE must be baseline, cvode, dopri5, tsit5, euler, asis, dopri5_coulomb, tsit5_coulomb or cvode_coulomb, not '" +
                                     kind + "'");
       if (kind == "baseline") HotPath() = HotPathOptions::Baseline();
     }

@@ -10,6 +10,7 @@
 //                           (simulation.rail_friction_model = "coulomb"), same
 //                           tolerances; its errors are against a reference of
 //                           the same law (CVODE Adams, rtol 1e-12, atol 1e-14)
+//   WP_Tsit5/rtol:1e-NN, WP_Tsit5Coulomb/rtol:1e-NN  the same two with Tsitouras 5(4)
 //   WP_Euler/dt:X         fixed-step explicit Euler, dt 2e-3 ... 1e-5 s
 //
 // Counters (deterministic, identical in every repetition):
@@ -133,6 +134,9 @@ int RegisterAll() {
                           Family{"CvodeBdf", IntegratorKind::kCvode, CvodeMethod::kBdf},
                           Family{"Dopri5", IntegratorKind::kDopri5, CvodeMethod::kAdams},
                           Family{"Dopri5Coulomb", IntegratorKind::kDopri5, CvodeMethod::kAdams,
+                                 stepsynth::RailFriction::kCoulomb},
+                          Family{"Tsit5", IntegratorKind::kTsit5, CvodeMethod::kAdams},
+                          Family{"Tsit5Coulomb", IntegratorKind::kTsit5, CvodeMethod::kAdams,
                                  stepsynth::RailFriction::kCoulomb}}) {
     for (int e = 4; e <= 11; ++e) {
       const double rtol = std::pow(10.0, -e);

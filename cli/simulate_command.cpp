@@ -39,7 +39,7 @@ struct SimulateArgs {
 
   double rate_hz = 0.0;
   std::string model_name;       ///< "rigid" | "thesis" (checked by CLI11)
-  std::string integrator_name;  ///< "cvode" | "euler" | "dopri5" (checked by CLI11)
+  std::string integrator_name;  ///< "cvode" | "euler" | "dopri5" | "tsit5" (checked by CLI11)
   double dt_s = 0.0;
   double rtol = 0.0;
   double atol = 0.0;
@@ -97,6 +97,7 @@ bool ApplyOverrides(const SimulateArgs& a, Scenario& s) {
   if (given(a.integrator_opt)) {
     sim.integrator = a.integrator_name == "euler"    ? IntegratorKind::kEuler
                      : a.integrator_name == "dopri5" ? IntegratorKind::kDopri5
+                     : a.integrator_name == "tsit5"  ? IntegratorKind::kTsit5
                                                      : IntegratorKind::kCvode;
   }
   if (given(a.dt)) sim.dt_s = a.dt_s;
@@ -198,7 +199,7 @@ Command AddSimulateCommand(CLI::App& parent) {
   a.integrator_opt =
       sub->add_option("--integrator", a.integrator_name,
                       "Integrator (overrides simulation.integrator)")
-          ->check(CLI::IsMember({"cvode", "euler", "dopri5"}));
+          ->check(CLI::IsMember({"cvode", "euler", "dopri5", "tsit5"}));
   a.dt = sub->add_option("--dt", a.dt_s, "Euler step in s (overrides simulation.dt)")
              ->type_name("S");
   a.rtol_opt = sub->add_option("--rtol", a.rtol, "CVODE relative tolerance (overrides simulation.rtol)")

@@ -200,9 +200,10 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   const int strategy = t.Choice("strategy", {"synthesis", "backend"}, spec.strategy == Strategy::kSynthesis ? 0 : 1);
   spec.strategy = strategy == 0 ? Strategy::kSynthesis : Strategy::kBackend;
   ReadLanding(t, spec);
-  const int search = t.Choice("search_integrator", {"dopri5", "cvode", "scenario"}, 0);
+  const int search = t.Choice("search_integrator", {"dopri5", "cvode", "scenario", "tsit5"}, 0);
   spec.search_integrator = search == 0   ? std::optional(IntegratorKind::kDopri5)
                            : search == 1 ? std::optional(IntegratorKind::kCvode)
+                           : search == 3 ? std::optional(IntegratorKind::kTsit5)
                                          : std::nullopt;
   const int backend = t.Choice("backend", {"nlopt", "ipopt"}, o.backend == optimize::Backend::kNlopt ? 0 : 1);
   o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;

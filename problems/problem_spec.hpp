@@ -39,8 +39,8 @@ struct ProblemSpec {
   Strategy strategy = Strategy::kSynthesis;
   SynthesisOptions synthesis;
   /// solver.search_integrator: "dopri5" (the default: about 4x cheaper per
-  /// run than CVODE, docs/performance.md), "cvode", or "scenario" (unset:
-  /// the base scenario's simulation.integrator). The answer is verified with
+  /// run than CVODE, docs/performance.md), "tsit5", "cvode", or "scenario"
+  /// (unset: the base scenario's simulation.integrator). The answer is verified with
   /// CVODE at tolerances 100x tighter whatever this says.
   std::optional<IntegratorKind> search_integrator = IntegratorKind::kDopri5;
   std::vector<std::vector<double>> seeds;  ///< synthesis: extra start points (SI, the free variables), e.g. a continuation's last answer

@@ -175,7 +175,7 @@ if sim_path:
 # ---------------------------------------------------------------- work precision
 points = []
 for name, r in medians(wp).items():
-    m = re.match(r"WP_(Cvode|CvodeBdf|Dopri5|Dopri5Coulomb|Euler)/(rtol|dt):(.*)$", name)
+    m = re.match(r"WP_(Cvode|CvodeBdf|Dopri5|Dopri5Coulomb|Tsit5|Tsit5Coulomb|Euler)/(rtol|dt):(.*)$", name)
     if not m:
         continue
     if r.get("error_occurred"):
@@ -192,10 +192,11 @@ for name, r in medians(wp).items():
 points.sort(key=lambda p: (p["kind"], -(p.get("param") or 0)))
 
 NAMES = {"Cvode": "CVODE Adams", "CvodeBdf": "CVODE BDF", "Dopri5": "DOPRI5",
-         "Dopri5Coulomb": "DOPRI5, exact Coulomb rail", "Euler": "Euler"}
+         "Dopri5Coulomb": "DOPRI5, exact Coulomb rail", "Tsit5": "TSIT5",
+         "Tsit5Coulomb": "TSIT5, exact Coulomb rail", "Euler": "Euler"}
 # A different friction law, measured against its own reference: not compared
 # with the others in the derived table.
-OWN_REFERENCE = {"Dopri5Coulomb"}
+OWN_REFERENCE = {"Dopri5Coulomb", "Tsit5Coulomb"}
 wp_block = [context_line, ""]
 wp_block.append("| integrator | setting | median time (us) | median CPU time (us) | CPU cv | err theta_max (rad) | err first event (s) | rhs evals |")
 wp_block.append("|---|---|---:|---:|---:|---:|---:|---:|")
@@ -212,7 +213,7 @@ for p in points:
         flag += " (outcome differs)"; any_mismatch = True
     wp_block.append(f"| {integ} | {p['setting']} | {fmt_us(p['real'])} | {fmt_us(p['cpu'])} | {cv(p['cv_cpu'])} | "
                     f"{fmt_err(p['err_theta'])} | {fmt_err(p['err_event'])}{flag} | {p['rhs']:.0f} |")
-ref_note = ("Reference: CVODE Adams, rtol 1e-12, atol 1e-14 (for \"DOPRI5, exact Coulomb rail\": the same "
+ref_note = ("Reference: CVODE Adams, rtol 1e-12, atol 1e-14 (for the \"exact Coulomb rail\" rows: the same "
             "with simulation.rail_friction_model = \"coulomb\"). Times are medians over the repetitions; "
             "errors and rhs evals are deterministic.")
 wp_block += ["", ref_note + ("" if any_mismatch else " Every setting has the reference's first event kind and outcome.")]
@@ -296,7 +297,7 @@ if plot_path:
     for ax, key, title in ((axes[0], "err_theta", "theta_max error (rad)"),
                            (axes[1], "err_event", "first event time error (s)")):
         for kind, style in (("Cvode", "o-"), ("CvodeBdf", "v-"), ("Dopri5", "D-"), ("Dopri5Coulomb", "x-"),
-                            ("Euler", "s--")):
+                            ("Tsit5", "^-"), ("Tsit5Coulomb", "+-"), ("Euler", "s--")):
             ps = [p for p in good if p["kind"] == kind and ok(p[key]) and p[key] > 0]
             ax.loglog([p["cpu"] for p in ps], [p[key] for p in ps], style,
                       label=f"{NAMES[kind]} (rtol 1e-4..1e-11)" if kind != "Euler" else "explicit Euler (dt 2e-3..1e-5 s)")

@@ -289,6 +289,7 @@ const char* ToString(IntegratorKind i) {
     case IntegratorKind::kCvode: return "cvode";
     case IntegratorKind::kEuler: return "euler";
     case IntegratorKind::kDopri5: return "dopri5";
+    case IntegratorKind::kTsit5: return "tsit5";
   }
   return "?";
 }

@@ -84,7 +84,7 @@ struct InitialState {
 };
 
 enum class ModelFamily { kRigid, kThesis };
-enum class IntegratorKind { kCvode, kEuler, kDopri5 };
+enum class IntegratorKind { kCvode, kEuler, kDopri5, kTsit5 };
 enum class CvodeMethod { kAdams, kBdf };
 /// Landing impulse: the complementarity impulse over all contacts without
 /// friction limits (default), the thesis's simple "theta_dot -> 0, slider rail

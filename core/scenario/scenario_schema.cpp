@@ -159,7 +159,7 @@ void AddStepProfileAndInitial(std::vector<FieldSpec>& t) {
 void AddSimulation(std::vector<FieldSpec>& t) {
   // [simulation]
   t.push_back(ENUM(ModelFamily, 2, simulation.model, "simulation.model", "\"rigid\"", "model family"));
-  t.push_back(ENUM(IntegratorKind, 3, simulation.integrator, "simulation.integrator", "\"cvode\"", "integrator"));
+  t.push_back(ENUM(IntegratorKind, 4, simulation.integrator, "simulation.integrator", "\"cvode\"", "integrator"));
   t.push_back(ENUM(CvodeMethod, 2, simulation.method, "simulation.method", "\"adams\"", "CVODE method"));
   t.push_back(Quantity("simulation.rtol", D::kDimensionless, NUM(simulation.rtol), "1e-8", "CVODE relative tolerance", {kMinTolerance, 1.0, false, true, "must be in (0, 1) and >= 1e-14 (a tighter tolerance never finishes)"}));
   t.push_back(Quantity("simulation.atol", D::kDimensionless, NUM(simulation.atol), "1e-10", "CVODE absolute tolerance", {kMinTolerance, 1.0, false, true, "must be in (0, 1) and >= 1e-14 (a tighter tolerance never finishes)"}));

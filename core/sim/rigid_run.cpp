@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/sim/cvode_integrator.hpp"
-#include "core/sim/dopri5_integrator.hpp"
+#include "core/sim/rk54_integrator.hpp"
 #include "core/sim/euler_integrator.hpp"
 #include "core/model/hot_path.hpp"
 #include "core/model/rest_criterion.hpp"
@@ -445,10 +445,11 @@ Result RigidRun::Execute() {
     CvodeIntegrator cv(kStateSize, kGuardCount, this, opt);
     RunEventLoop(*this, cv, limits, t, y);
     result_.solver = cv.Stats();
-  } else if (o.integrator == IntegratorKind::kDopri5) {
-    Dopri5Integrator dopri(kStateSize, kGuardCount, this, Dopri5Options{o.rtol, o.atol, o.max_step_s});
-    RunEventLoop(*this, dopri, limits, t, y);
-    result_.solver = dopri.Stats();
+  } else if (o.integrator == IntegratorKind::kDopri5 || o.integrator == IntegratorKind::kTsit5) {
+    const Rk54Pair pair = o.integrator == IntegratorKind::kTsit5 ? Rk54Pair::kTsitouras : Rk54Pair::kDormandPrince;
+    Rk54Integrator rk(kStateSize, kGuardCount, this, Rk54Options{o.rtol, o.atol, o.max_step_s, pair});
+    RunEventLoop(*this, rk, limits, t, y);
+    result_.solver = rk.Stats();
   } else {
     EulerIntegrator euler(kStateSize, kGuardCount, this, o.dt_s);
     RunEventLoop(*this, euler, limits, t, y);

@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/sim/cvode_integrator.hpp"
-#include "core/sim/dopri5_integrator.hpp"
+#include "core/sim/rk54_integrator.hpp"
 #include "core/sim/event_loop.hpp"
 #include "core/thesis/thesis_ode.hpp"
 #include "core/thesis/thesis_recorder.hpp"
@@ -185,9 +185,10 @@ Result RunCvode(const Scenario& s, const Params& p) {
   co.max_step = o.max_step_s;
   ThesisRun run(s, p);
   const LoopLimits limits{o.max_events, o.max_steps, o.max_wall_time_s, o.sample_rate_hz, true};
-  if (o.integrator == IntegratorKind::kDopri5) {
-    Dopri5Integrator dopri(kN, kGuards, &run, Dopri5Options{o.rtol, o.atol, o.max_step_s});
-    return run.Execute(dopri, limits, p);
+  if (o.integrator == IntegratorKind::kDopri5 || o.integrator == IntegratorKind::kTsit5) {
+    const Rk54Pair pair = o.integrator == IntegratorKind::kTsit5 ? Rk54Pair::kTsitouras : Rk54Pair::kDormandPrince;
+    Rk54Integrator rk(kN, kGuards, &run, Rk54Options{o.rtol, o.atol, o.max_step_s, pair});
+    return run.Execute(rk, limits, p);
   }
   CvodeIntegrator cv(kN, kGuards, &run, co);
   return run.Execute(cv, limits, p);

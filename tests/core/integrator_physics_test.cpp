@@ -126,13 +126,15 @@ TEST_P(IntegratorPhysics, ExampleEventsAgreeWithTheCvodeReference) {
   }
 }
 
-TEST(IntegratorChoice, Dopri5IsReadAndWrittenAsSimulationIntegrator) {
-  Scenario sc = testing::ThesisFinal();
-  sc.simulation.integrator = IntegratorKind::kDopri5;
-  const std::string text = ScenarioToToml(sc);
-  EXPECT_NE(text.find("\"dopri5\""), std::string::npos) << text;
-  EXPECT_EQ(ParseScenarioToml(text).simulation.integrator, IntegratorKind::kDopri5);
-  EXPECT_STREQ(ToString(IntegratorKind::kDopri5), "dopri5");
+TEST(IntegratorChoice, Dopri5AndTsit5AreReadAndWrittenAsSimulationIntegrator) {
+  for (const auto& [kind, name] : {std::pair{IntegratorKind::kDopri5, "dopri5"}, std::pair{IntegratorKind::kTsit5, "tsit5"}}) {
+    Scenario sc = testing::ThesisFinal();
+    sc.simulation.integrator = kind;
+    const std::string text = ScenarioToToml(sc);
+    EXPECT_NE(text.find(std::string("\"") + name + "\""), std::string::npos) << text;
+    EXPECT_EQ(ParseScenarioToml(text).simulation.integrator, kind);
+    EXPECT_STREQ(ToString(kind), name);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -140,6 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(IntegratorCase{"CvodeAdams", IntegratorKind::kCvode, CvodeMethod::kAdams, 1e-3},
                       IntegratorCase{"CvodeBdf", IntegratorKind::kCvode, CvodeMethod::kBdf, 1e-3},
                       IntegratorCase{"Dopri5", IntegratorKind::kDopri5, CvodeMethod::kAdams, 1e-3},
+                      IntegratorCase{"Tsit5", IntegratorKind::kTsit5, CvodeMethod::kAdams, 1e-3},
                       IntegratorCase{"Euler", IntegratorKind::kEuler, CvodeMethod::kAdams, 2e-5}),
     CaseName);
 

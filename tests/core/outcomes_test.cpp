@@ -166,16 +166,19 @@ TEST(Outcomes, DopriGivesCvodesVerdictThroughTheFaceToCornerSingularity) {
   // force and the front wheel's traction are collinear and the face phase's
   // contact solve is singular. DOPRI5 evaluated that right-hand side at the
   // root and ended solver_failure; it now defers it to the restart.
+  // TSIT5 shares that event handling.
   Scenario sc = Climber(/*brake_time=*/0.08);
   const Result cvode = Simulate(sc);
-  sc.simulation.integrator = IntegratorKind::kDopri5;
-  const Result dopri = Simulate(sc);
-  EXPECT_TRUE(HasEvent(dopri, "rear_landing_face")) << dopri.FullReport();
-  bool left_the_face = false;  // CVODE names it rear_face_to_corner, DOPRI5 rear_liftoff (same root)
-  for (const Event& e : dopri.events) left_the_face |= e.from.rear == Surface::kFace && !e.to.RearTouches();
-  EXPECT_TRUE(left_the_face) << dopri.FullReport();
-  EXPECT_EQ(ToString(dopri.outcome), std::string(ToString(cvode.outcome))) << dopri.FullReport();
   EXPECT_EQ(cvode.outcome, Outcome::kFlippedForward) << cvode.FullReport();
+  for (IntegratorKind kind : {IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
+    sc.simulation.integrator = kind;
+    const Result rk = Simulate(sc);
+    EXPECT_TRUE(HasEvent(rk, "rear_landing_face")) << rk.FullReport();
+    bool left_the_face = false;  // CVODE names it rear_face_to_corner, DOPRI5 rear_liftoff (same root)
+    for (const Event& e : rk.events) left_the_face |= e.from.rear == Surface::kFace && !e.to.RearTouches();
+    EXPECT_TRUE(left_the_face) << rk.FullReport();
+    EXPECT_EQ(ToString(rk.outcome), std::string(ToString(cvode.outcome))) << rk.FullReport();
+  }
 }
 
 TEST(Outcomes, StalledWhenBrakingStopsTheRobotBeforeTheStep) {

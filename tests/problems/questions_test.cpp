@@ -241,6 +241,7 @@ TEST(ProblemFiles, TheSearchIntegratorIsDopri5UnlessTheFileSaysOtherwise) {
   };
   EXPECT_EQ(load(""), std::optional(IntegratorKind::kDopri5));
   EXPECT_EQ(load("[solver]\nsearch_integrator = \"cvode\"\n"), std::optional(IntegratorKind::kCvode));
+  EXPECT_EQ(load("[solver]\nsearch_integrator = \"tsit5\"\n"), std::optional(IntegratorKind::kTsit5));
   EXPECT_EQ(load("[solver]\nsearch_integrator = \"scenario\"\n"), std::nullopt);
 }
 

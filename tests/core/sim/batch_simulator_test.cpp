@@ -19,6 +19,8 @@ std::vector<Scenario> Designs() {
   Scenario d = testing::ThesisFinal();
   d.simulation.integrator = IntegratorKind::kDopri5;
   v.push_back(d);
+  d.simulation.integrator = IntegratorKind::kTsit5;
+  v.push_back(d);
   return v;
 }
 

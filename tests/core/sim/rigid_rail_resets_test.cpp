@@ -104,7 +104,7 @@ TEST_P(CoulombOscillator, KeepsTheEnergyBalanceThroughEverySlideAndStick) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, CoulombOscillator,
-                         ::testing::Values(IntegratorKind::kCvode, IntegratorKind::kDopri5),
+                         ::testing::Values(IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5),
                          [](const auto& info) { return std::string(ToString(info.param)); });
 
 TEST(CoulombRail, TheSmoothedFrictionApproachesItAsItsSmoothingShrinks) {

@@ -1,7 +1,14 @@
-// Dormand-Prince 5(4) with its standard 4th-order continuous extension
-// (Hairer, Norsett & Wanner, "Solving ODEs I", DOPRI5 / CONTD5) behind the
-// Integrator interface: an explicit embedded Runge-Kutta pair for small,
-// non-stiff states such as the rigid model's 10 entries. Guard roots are
+// Explicit embedded Runge-Kutta 5(4) pairs with a 4th-order continuous
+// extension, behind the Integrator interface, for small non-stiff states such
+// as the rigid model's 10 entries. Two sets of coefficients (Rk54Pair):
+// Dormand-Prince (Hairer, Norsett & Wanner, "Solving ODEs I", DOPRI5 / CONTD5)
+// and Tsitouras (Ch. Tsitouras, "Runge-Kutta pairs of order 5(4) satisfying
+// only the first column simplifying assumption", Comput. Math. Appl. 62
+// (2011) 770-775, with its interpolant). Both have 7 stages, the last one
+// the next step's first (FSAL). Tsitouras's pair has smaller error
+// coefficients: on the rigid model's runs it takes about 10 % fewer steps at
+// the same tolerances and is several times more accurate (docs/performance.md).
+// Everything but the coefficients is shared. Guard roots are
 // located on the dense output of each accepted step by the Illinois method
 // over all counted sign changes at once (CVODE's rootfinding scheme; the
 // inner points evaluate only the guards that changed sign, every guard is
@@ -17,17 +24,24 @@
 
 namespace stepsynth {
 
-struct Dopri5Options {
+/// The coefficients of an Rk54Integrator.
+enum class Rk54Pair {
+  kDormandPrince,  ///< DOPRI5 (simulation.integrator = "dopri5")
+  kTsitouras,      ///< TSIT5 (simulation.integrator = "tsit5")
+};
+
+struct Rk54Options {
   double rtol = 1e-8;      ///< relative tolerance (per component, mixed with atol)
   double atol = 1e-10;     ///< absolute tolerance, SI units of each state
   double max_step = 0.05;  ///< s, largest step
+  Rk54Pair pair = Rk54Pair::kDormandPrince;  ///< the method's coefficients
 };
 
-class Dopri5Integrator final : public Integrator {
+class Rk54Integrator final : public Integrator {
  public:
   /// The system must outlive the integrator. All storage is allocated here,
   /// none per step or per restart.
-  Dopri5Integrator(int state_size, int guard_count, OdeSystem* system, const Dopri5Options& options);
+  Rk54Integrator(int state_size, int guard_count, OdeSystem* system, const Rk54Options& options);
 
   void Restart(double t, const double* y, const GuardDirections& directions, double t_stop) override;
   StepStatus Step(double* t, double* y) override;
@@ -36,6 +50,8 @@ class Dopri5Integrator final : public Integrator {
   std::vector<int> FiredGuards() const override { return fired_; }
   const std::string& error() const override { return error_; }
   SolverStats Stats() const override { return stats_; }
+  /// "DOPRI5" or "TSIT5", as error messages name the method.
+  const char* MethodName() const;
 
  private:
   /// Hairer's starting-step heuristic from f(t0, y0) (one extra rhs).
@@ -43,12 +59,13 @@ class Dopri5Integrator final : public Integrator {
   /// One trial step of size h from (t_, y_) into y_trial_; returns the scaled
   /// error norm (<= 1 accepts), or a negative value if the rhs failed.
   double TrialStep(double h, int* rhs_flag);
-  /// TrialStep for a state of kSize entries (0: n_, known at run time only).
-  template <int kSize>
+  /// TrialStep with the coefficients `Pair` (rk54_integrator.cpp) for a state
+  /// of kSize entries (0: n_, known at run time only).
+  template <class Pair, int kSize>
   double TrialStepOf(double h, int* rhs_flag);
   /// Fills the dense-output coefficients of the last accepted step (size
   /// h_old_) from its start y0, end y1, first and last stages k1, k7 and the
-  /// inner stages k_[2..5].
+  /// inner stages k_[1..5].
   void BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,
                         const std::vector<double>& k1, const std::vector<double>& k7) const;
   int EvaluateGuards(double t, const double* y, std::vector<double>& g);
@@ -67,14 +84,16 @@ class Dopri5Integrator final : public Integrator {
 
   int n_, guards_;
   OdeSystem* system_;
-  Dopri5Options options_;
+  Rk54Options options_;
   double t_ = 0.0, t_stop_ = 0.0;
   double h_ = 0.0;              ///< proposed next step (0: none yet)
   double t_old_ = 0.0, h_old_ = 0.0;  ///< the last accepted step (dense output)
   std::vector<double> y_, y_trial_, y_stage_, y_root_;
   std::array<std::vector<double>, 7> k_;      ///< stage derivatives; k_[0] = f(t_, y_) (FSAL)
   /// Continuous-extension coefficients of the last accepted step, built on
-  /// first use (LocateRoot, Interpolate): a cache, hence mutable.
+  /// first use (LocateRoot, Interpolate): a cache, hence mutable. Dormand-
+  /// Prince: Hairer's CONTD5 form; Tsitouras: dense_[0] = y0 and dense_[j] the
+  /// coefficient of s^j, s = (t - t_old) / h_old.
   mutable std::array<std::vector<double>, 5> dense_;
   mutable bool dense_ready_ = false;
   std::vector<double> g_old_, g_new_, g_mid_, g_lo_;

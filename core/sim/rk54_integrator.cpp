@@ -1,4 +1,4 @@
-#include "core/sim/dopri5_integrator.hpp"
+#include "core/sim/rk54_integrator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,26 +6,15 @@
 
 #include <fmt/format.h>
 
+#include "core/sim/rk54_pairs.hpp"
+
 namespace stepsynth {
 namespace {
 
-// Dormand-Prince 5(4) tableau (Hairer's DOPRI5).
-constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
-constexpr double a21 = 1.0 / 5;
-constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
-constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
-constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
-constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
-                 a65 = -5103.0 / 18656;
-constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784,
-                 a76 = 11.0 / 84;
-// Difference of the 5th- and 4th-order weights: the local error estimate.
-constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
-                 e6 = 22.0 / 525, e7 = -1.0 / 40;
-// Continuous extension (CONTD5).
-constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
-                 d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
-                 d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+using rk54::DormandPrince;
+using rk54::Tsitouras;
+using rk54::kTsitourasDense;
+using namespace rk54::contd5;
 
 // Step-size controller (Hairer's PI controller and its default constants).
 constexpr double kSafety = 0.9, kBeta = 0.04, kExpo1 = 0.2 - kBeta * 0.75;
@@ -42,8 +31,12 @@ constexpr int kCompiledSize = 10;
 
 }  // namespace
 
-Dopri5Integrator::Dopri5Integrator(int state_size, int guard_count, OdeSystem* system,
-                                   const Dopri5Options& options)
+const char* Rk54Integrator::MethodName() const {
+  return options_.pair == Rk54Pair::kTsitouras ? "TSIT5" : "DOPRI5";
+}
+
+Rk54Integrator::Rk54Integrator(int state_size, int guard_count, OdeSystem* system,
+                               const Rk54Options& options)
     : n_(state_size), guards_(guard_count), system_(system), options_(options),
       y_(state_size), y_trial_(state_size), y_stage_(state_size), y_root_(state_size),
       g_old_(guard_count), g_new_(guard_count), g_mid_(guard_count), g_lo_(guard_count),
@@ -55,12 +48,12 @@ Dopri5Integrator::Dopri5Integrator(int state_size, int guard_count, OdeSystem* s
   for (auto& d : dense_) d.assign(state_size, 0.0);
 }
 
-int Dopri5Integrator::EvaluateGuards(double t, const double* y, std::vector<double>& g) {
+int Rk54Integrator::EvaluateGuards(double t, const double* y, std::vector<double>& g) {
   ++stats_.root_evals;
   return system_->Guards(t, y, g.data());
 }
 
-void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections& directions,
+void Rk54Integrator::Restart(double t, const double* y, const GuardDirections& directions,
                                double t_stop) {
   t_ = t_old_ = t;
   h_old_ = 0.0;
@@ -78,7 +71,7 @@ void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections&
   started_ = true;
   ++stats_.rhs_evals;
   if (system_->Rhs(t_, y_.data(), k_[0].data()) != 0) {
-    error_ = fmt::format("DOPRI5: the right-hand side fails at the restart, t = {:.9g} s", t);
+    error_ = fmt::format("{}: the right-hand side fails at the restart, t = {:.9g} s", MethodName(), t);
     h_ = -1.0;  // Step reports the failure
     return;
   }
@@ -91,7 +84,7 @@ void Dopri5Integrator::Restart(double t, const double* y, const GuardDirections&
   if (!(h_ > 0.0)) h_ = InitialStep();
 }
 
-double Dopri5Integrator::InitialStep() {
+double Rk54Integrator::InitialStep() {
   const std::vector<double>& f0 = k_[0];
   double dnf = 0.0, dny = 0.0;
   for (int i = 0; i < n_; ++i) {
@@ -116,12 +109,16 @@ double Dopri5Integrator::InitialStep() {
   return std::min({100.0 * h, h1, options_.max_step});
 }
 
-double Dopri5Integrator::TrialStep(double h, int* rhs_flag) {
-  return n_ == kCompiledSize ? TrialStepOf<kCompiledSize>(h, rhs_flag) : TrialStepOf<0>(h, rhs_flag);
+double Rk54Integrator::TrialStep(double h, int* rhs_flag) {
+  if (options_.pair == Rk54Pair::kTsitouras)
+    return n_ == kCompiledSize ? TrialStepOf<Tsitouras, kCompiledSize>(h, rhs_flag)
+                               : TrialStepOf<Tsitouras, 0>(h, rhs_flag);
+  return n_ == kCompiledSize ? TrialStepOf<DormandPrince, kCompiledSize>(h, rhs_flag)
+                             : TrialStepOf<DormandPrince, 0>(h, rhs_flag);
 }
 
-template <int kSize>
-double Dopri5Integrator::TrialStepOf(double h, int* rhs_flag) {
+template <class P, int kSize>
+double Rk54Integrator::TrialStepOf(double h, int* rhs_flag) {
   const int n = kSize > 0 ? kSize : n_;
   const double* y = y_.data();
   double* ys = y_stage_.data();
@@ -133,34 +130,52 @@ double Dopri5Integrator::TrialStepOf(double h, int* rhs_flag) {
     *rhs_flag = system_->Rhs(t, yy, k);
     return *rhs_flag == 0;
   };
-  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * a21 * k1[i];
-  if (!rhs(t_ + c2 * h, ys, k2)) return -1.0;
-  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
-  if (!rhs(t_ + c3 * h, ys, k3)) return -1.0;
-  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
-  if (!rhs(t_ + c4 * h, ys, k4)) return -1.0;
-  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
-  if (!rhs(t_ + c5 * h, ys, k5)) return -1.0;
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * P::a21 * k1[i];
+  if (!rhs(t_ + P::c2 * h, ys, k2)) return -1.0;
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (P::a31 * k1[i] + P::a32 * k2[i]);
+  if (!rhs(t_ + P::c3 * h, ys, k3)) return -1.0;
+  for (int i = 0; i < n; ++i) ys[i] = y[i] + h * (P::a41 * k1[i] + P::a42 * k2[i] + P::a43 * k3[i]);
+  if (!rhs(t_ + P::c4 * h, ys, k4)) return -1.0;
   for (int i = 0; i < n; ++i)
-    ys[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
+    ys[i] = y[i] + h * (P::a51 * k1[i] + P::a52 * k2[i] + P::a53 * k3[i] + P::a54 * k4[i]);
+  if (!rhs(t_ + P::c5 * h, ys, k5)) return -1.0;
+  for (int i = 0; i < n; ++i)
+    ys[i] = y[i] + h * (P::a61 * k1[i] + P::a62 * k2[i] + P::a63 * k3[i] + P::a64 * k4[i] + P::a65 * k5[i]);
   if (!rhs(t_ + h, ys, k6)) return -1.0;
   double* y1 = y_trial_.data();
-  for (int i = 0; i < n; ++i)
-    y1[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
+  for (int i = 0; i < n; ++i) {
+    double sum = P::a71 * k1[i] + P::a73 * k3[i] + P::a74 * k4[i] + P::a75 * k5[i] + P::a76 * k6[i];
+    if constexpr (P::a72 != 0.0) sum += P::a72 * k2[i];
+    y1[i] = y[i] + h * sum;
+  }
   if (!rhs(t_ + h, y1, k7)) return -1.0;
   double err = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
+    double sum = P::e1 * k1[i] + P::e3 * k3[i] + P::e4 * k4[i] + P::e5 * k5[i] + P::e6 * k6[i] + P::e7 * k7[i];
+    if constexpr (P::e2 != 0.0) sum += P::e2 * k2[i];
+    const double e = h * sum;
     const double sk = options_.atol + options_.rtol * std::max(std::abs(y[i]), std::abs(y1[i]));
     err += (e / sk) * (e / sk);
   }
   return std::sqrt(err / n);
 }
 
-void Dopri5Integrator::BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,
+void Rk54Integrator::BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,
                                         const std::vector<double>& k1, const std::vector<double>& k7) const {
   const double h = h_old_;
-  const auto &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5];
+  const auto &k2 = k_[1], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5];
+  if (options_.pair == Rk54Pair::kTsitouras) {
+    const double* k[7] = {k1.data(), k2.data(), k3.data(), k4.data(), k5.data(), k6.data(), k7.data()};
+    for (int i = 0; i < n_; ++i) {
+      dense_[0][i] = y0[i];
+      for (int j = 0; j < 4; ++j) {
+        double sum = 0.0;
+        for (int stage = 0; stage < 7; ++stage) sum += kTsitourasDense[stage][j] * k[stage][i];
+        dense_[j + 1][i] = h * sum;
+      }
+    }
+    return;
+  }
   for (int i = 0; i < n_; ++i) {
     const double ydiff = y1[i] - y0[i];
     const double bspl = h * k1[i] - ydiff;
@@ -172,7 +187,7 @@ void Dopri5Integrator::BuildDenseOutput(const std::vector<double>& y0, const std
   }
 }
 
-void Dopri5Integrator::Interpolate(double t, double* y) const {
+void Rk54Integrator::Interpolate(double t, double* y) const {
   if (!dense_ready_) {
     // The last step was accepted without a root: its start is in y_trial_ and
     // its first stage in k_[6] since the FSAL swap (Step).
@@ -180,13 +195,18 @@ void Dopri5Integrator::Interpolate(double t, double* y) const {
     dense_ready_ = true;
   }
   const double s = h_old_ > 0.0 ? (t - t_old_) / h_old_ : 1.0;
+  if (options_.pair == Rk54Pair::kTsitouras) {
+    for (int i = 0; i < n_; ++i)
+      y[i] = dense_[0][i] + s * (dense_[1][i] + s * (dense_[2][i] + s * (dense_[3][i] + s * dense_[4][i])));
+    return;
+  }
   const double s1 = 1.0 - s;
   for (int i = 0; i < n_; ++i)
     y[i] = dense_[0][i] +
            s * (dense_[1][i] + s1 * (dense_[2][i] + s * (dense_[3][i] + s1 * dense_[4][i])));
 }
 
-bool Dopri5Integrator::Counted(int i, double a, double b) const {
+bool Rk54Integrator::Counted(int i, double a, double b) const {
   // a == 0 (sitting at its zero: fired already, or starts there) counts
   // neither way. One test of a's sign picks the only direction that can
   // count: this runs for every guard at every step and rarely finds a crossing.
@@ -195,7 +215,7 @@ bool Dopri5Integrator::Counted(int i, double a, double b) const {
   return false;
 }
 
-bool Dopri5Integrator::LocateRoot(double* t_root) {
+bool Rk54Integrator::LocateRoot(double* t_root) {
   std::fill(fired_.begin(), fired_.end(), 0);
   bracketing_.clear();
   for (int i = 0; i < guards_; ++i)
@@ -212,7 +232,7 @@ bool Dopri5Integrator::LocateRoot(double* t_root) {
   return true;
 }
 
-bool Dopri5Integrator::Bracket(const std::vector<int>& which, double* t_root) {
+bool Rk54Integrator::Bracket(const std::vector<int>& which, double* t_root) {
   const bool every_guard = static_cast<int>(which.size()) == guards_;
   auto counted_in = [&](const std::vector<double>& lo, const std::vector<double>& hi) {
     for (int i : which)
@@ -275,12 +295,12 @@ bool Dopri5Integrator::Bracket(const std::vector<int>& which, double* t_root) {
   return true;
 }
 
-StepStatus Dopri5Integrator::Step(double* t, double* y) {
+StepStatus Rk54Integrator::Step(double* t, double* y) {
   if (h_ < 0.0) return StepStatus::kFailed;  // the restart failed
   if (root_stage_missing_) {  // continuing through a root without a reset
     ++stats_.rhs_evals;
     if (system_->Rhs(t_, y_.data(), k_[0].data()) != 0) {
-      error_ = fmt::format("DOPRI5: the right-hand side fails at the root, t = {:.9g} s", t_);
+      error_ = fmt::format("{}: the right-hand side fails at the root, t = {:.9g} s", MethodName(), t_);
       return StepStatus::kFailed;
     }
     root_stage_missing_ = false;
@@ -294,13 +314,13 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
     const bool reaches_stop = t_ + 1.01 * h >= t_stop_ && t_stop_ - t_ <= options_.max_step;
     if (reaches_stop) h = t_stop_ - t_;
     if (h <= 16.0 * kEps * std::max(1.0, std::abs(t_))) {
-      error_ = fmt::format("DOPRI5: step size {:.3g} s too small at t = {:.9g} s", h, t_);
+      error_ = fmt::format("{}: step size {:.3g} s too small at t = {:.9g} s", MethodName(), h, t_);
       return StepStatus::kFailed;
     }
     int rhs_flag = 0;
     const double err = TrialStep(h, &rhs_flag);
     if (rhs_flag < 0) {
-      error_ = fmt::format("DOPRI5: the right-hand side failed at t = {:.9g} s", t_);
+      error_ = fmt::format("{}: the right-hand side failed at t = {:.9g} s", MethodName(), t_);
       return StepStatus::kFailed;
     }
     if (rhs_flag > 0 || !(err <= 1.0)) {  // a recoverable rhs failure or a too-large error
@@ -330,7 +350,7 @@ StepStatus Dopri5Integrator::Step(double* t, double* y) {
     t_ = reaches_stop ? t_stop_ : t_ + h;
     if (h_next > 0.0) h_ = h_next;
     if (EvaluateGuards(t_, y_trial_.data(), g_new_) != 0) {
-      error_ = fmt::format("DOPRI5: the guards failed at t = {:.9g} s", t_);
+      error_ = fmt::format("{}: the guards failed at t = {:.9g} s", MethodName(), t_);
       return StepStatus::kFailed;
     }
     double t_root = t_;

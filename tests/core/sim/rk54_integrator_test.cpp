@@ -1,20 +1,117 @@
-// The Dormand-Prince 5(4) integrator: accuracy and order on exponential
-// decay, dense output, root location on the interpolant, direction
-// filtering, continuing past a root, restarts, stop times and the harmonic
-// oscillator's energy.
-#include "core/sim/dopri5_integrator.hpp"
+// The Runge-Kutta 5(4) integrator with each of its pairs (Dormand-Prince,
+// Tsitouras): the order conditions of the coefficients, accuracy and order
+// on exponential decay, dense output, root location on the interpolant,
+// direction filtering, continuing past a root, restarts, stop times and the
+// harmonic oscillator's energy.
+#include "core/sim/rk54_integrator.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "core/sim/rk54_pairs.hpp"
 #include "tests/core/sim/integrator_test_systems.hpp"
 
 namespace stepsynth {
 namespace {
 
 using testing::StepUntilEvent;
+
+/// A pair's Butcher tableau as arrays: nodes c, weights a (row 7 = the
+/// 5th-order solution b, FSAL), and the embedded 4th-order weights b - e.
+struct Tableau {
+  std::array<double, 7> c{};
+  std::array<std::array<double, 7>, 7> a{};
+  std::array<double, 7> b{}, embedded{};
+};
+template <class P>
+Tableau TableauOf() {
+  Tableau t;
+  t.c = {0.0, P::c2, P::c3, P::c4, P::c5, 1.0, 1.0};
+  t.a[1] = {P::a21};
+  t.a[2] = {P::a31, P::a32};
+  t.a[3] = {P::a41, P::a42, P::a43};
+  t.a[4] = {P::a51, P::a52, P::a53, P::a54};
+  t.a[5] = {P::a61, P::a62, P::a63, P::a64, P::a65};
+  t.a[6] = {P::a71, P::a72, P::a73, P::a74, P::a75, P::a76};
+  t.b = t.a[6];
+  const std::array<double, 7> e = {P::e1, P::e2, P::e3, P::e4, P::e5, P::e6, P::e7};
+  for (int i = 0; i < 7; ++i) t.embedded[i] = t.b[i] - e[i];
+  return t;
+}
+
+/// The residuals of the order conditions up to `order` (the 1, 1, 2, 4, 9
+/// rooted trees of orders 1 to 5) for weights w of the tableau's stages,
+/// integrated over [0, s]: sum w_i Phi_i(tree) - s^order(tree) / gamma(tree).
+/// s = 1 gives the conditions of a step's solution, s < 1 those of an
+/// interpolant b(s).
+std::vector<double> OrderResiduals(const Tableau& t, const std::array<double, 7>& w, int order, double s = 1.0) {
+  using V = std::array<double, 7>;
+  auto times = [](const V& x, const V& y) { V z{}; for (int i = 0; i < 7; ++i) z[i] = x[i] * y[i]; return z; };
+  auto A = [&](const V& x) { V z{}; for (int i = 0; i < 7; ++i) for (int j = 0; j < 7; ++j) z[i] += t.a[i][j] * x[j]; return z; };
+  auto dot = [&](const V& x) { double d = 0.0; for (int i = 0; i < 7; ++i) d += w[i] * x[i]; return d; };
+  const V one = {1, 1, 1, 1, 1, 1, 1}, c = t.c;
+  const V c2 = times(c, c), c3 = times(c2, c), Ac = A(c), Ac2 = A(c2), AAc = A(Ac);
+  std::vector<double> r = {dot(one) - s};
+  if (order >= 2) r.push_back(dot(c) - s * s / 2);
+  if (order >= 3) r.insert(r.end(), {dot(c2) - std::pow(s, 3) / 3, dot(Ac) - std::pow(s, 3) / 6});
+  if (order >= 4)
+    r.insert(r.end(), {dot(c3) - std::pow(s, 4) / 4, dot(times(c, Ac)) - std::pow(s, 4) / 8,
+                       dot(Ac2) - std::pow(s, 4) / 12, dot(AAc) - std::pow(s, 4) / 24});
+  if (order >= 5)
+    r.insert(r.end(), {dot(times(c3, c)) - 1.0 / 5, dot(times(c2, Ac)) - 1.0 / 10, dot(times(Ac, Ac)) - 1.0 / 20,
+                       dot(times(c, Ac2)) - 1.0 / 15, dot(times(c, AAc)) - 1.0 / 30, dot(A(c3)) - 1.0 / 20,
+                       dot(A(times(c, Ac))) - 1.0 / 40, dot(A(Ac2)) - 1.0 / 60, dot(A(AAc)) - 1.0 / 120});
+  return r;
+}
+
+double MaxAbs(const std::vector<double>& r) {
+  double m = 0.0;
+  for (double x : r) m = std::max(m, std::abs(x));
+  return m;
+}
+
+template <class P>
+void ExpectPairOrders(const char* name) {
+  const Tableau t = TableauOf<P>();
+  for (int i = 1; i < 7; ++i) {
+    double row = 0.0;
+    for (double a : t.a[i]) row += a;
+    EXPECT_NEAR(row, t.c[i], 1e-15) << name << " row " << i << ": c_i = sum_j a_ij";
+  }
+  EXPECT_LT(MaxAbs(OrderResiduals(t, t.b, 5)), 2e-15) << name << ": the solution is of order 5";
+  EXPECT_LT(MaxAbs(OrderResiduals(t, t.embedded, 4)), 2e-15) << name << ": the embedded solution of order 4";
+  EXPECT_GT(MaxAbs(OrderResiduals(t, t.embedded, 5)), 1e-5) << name << ": ... and not of order 5 (else no estimate)";
+}
+
+TEST(Rk54Pairs, DormandPrinceSatisfiesTheOrderConditions) { ExpectPairOrders<rk54::DormandPrince>("DOPRI5"); }
+
+TEST(Rk54Pairs, TsitourasSatisfiesTheOrderConditionsAndItsInterpolantIsOfOrderFour) {
+  ExpectPairOrders<rk54::Tsitouras>("TSIT5");
+  const Tableau t = TableauOf<rk54::Tsitouras>();
+  for (double s : {0.0, 0.25, 0.5, 0.8, 1.0}) {
+    std::array<double, 7> w{};
+    for (int i = 0; i < 7; ++i)
+      for (int j = 0; j < 4; ++j) w[i] += rk54::kTsitourasDense[i][j] * std::pow(s, j + 1);
+    // The interpolant's coefficients reach 88 in magnitude: 16 digits of them
+    // leave residuals of ~1e-14.
+    EXPECT_LT(MaxAbs(OrderResiduals(t, w, 4, s)), 5e-14) << "b(s) at s = " << s;
+    if (s == 1.0) {
+      for (int i = 0; i < 7; ++i) EXPECT_NEAR(w[i], t.b[i], 5e-14) << "b_" << i + 1 << "(1) = b_" << i + 1;
+    }
+  }
+}
+
+/// Every behaviour below holds for both pairs.
+class EachPair : public ::testing::TestWithParam<Rk54Pair> {
+ protected:
+  Rk54Options Options(double rtol = 1e-8, double atol = 1e-10, double max_step = 0.05) const {
+    return Rk54Options{rtol, atol, max_step, GetParam()};
+  }
+};
 
 /// x'' = -x as (x, v); guard g0 = x (both directions).
 class Oscillator final : public OdeSystem {
@@ -30,19 +127,19 @@ class Oscillator final : public OdeSystem {
   }
 };
 
-TEST(Dopri5Integrator, IntegratesExponentialDecayToTolerance) {
+TEST_P(EachPair, IntegratesExponentialDecayToTolerance) {
   testing::Decay sys;
-  Dopri5Integrator dp(1, 3, &sys, Dopri5Options{});
+  Rk54Integrator dp(1, 3, &sys, Options());
   // No guard crosses before 0.2 (g1 does at 0.25): none fires.
   ASSERT_NO_FATAL_FAILURE(testing::ExpectDecayAndDenseOutput(dp, 0.2, 1e-9));
   EXPECT_EQ(sys.rhs, dp.Stats().rhs_evals);
 }
 
-TEST(Dopri5Integrator, ErrorShrinksWithTheTolerance) {
+TEST_P(EachPair, ErrorShrinksWithTheTolerance) {
   double previous = 1.0;
   for (double rtol : {1e-4, 1e-7, 1e-10}) {
     testing::Decay sys;
-    Dopri5Integrator dp(1, 3, &sys, Dopri5Options{rtol, rtol * 1e-2, 0.05});
+    Rk54Integrator dp(1, 3, &sys, Options(rtol, rtol * 1e-2, 0.05));
     double y = 1.0, t = 0.0;
     dp.Restart(0.0, &y, {0, 0, 0}, 0.2);
     ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kReachedStop);
@@ -53,9 +150,9 @@ TEST(Dopri5Integrator, ErrorShrinksWithTheTolerance) {
   }
 }
 
-TEST(Dopri5Integrator, LocatesRootsAccuratelyAndFiltersDirections) {
+TEST_P(EachPair, LocatesRootsAccuratelyAndFiltersDirections) {
   testing::Decay sys;
-  Dopri5Integrator dp(1, 3, &sys, Dopri5Options{});
+  Rk54Integrator dp(1, 3, &sys, Options());
   double y = 1.0, t = 0.0;
   dp.Restart(0.0, &y, {-1, -1, -1}, 2.0);  // g1 increases at 0.25: hidden
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
@@ -73,9 +170,9 @@ TEST(Dopri5Integrator, LocatesRootsAccuratelyAndFiltersDirections) {
   EXPECT_NEAR(y, std::exp(-2.0), 1e-9);
 }
 
-TEST(Dopri5Integrator, ReportsIncreasingRootsWhenAllowed) {
+TEST_P(EachPair, ReportsIncreasingRootsWhenAllowed) {
   testing::Decay sys;
-  Dopri5Integrator dp(1, 3, &sys, Dopri5Options{});
+  Rk54Integrator dp(1, 3, &sys, Options());
   double y = 1.0, t = 0.0;
   dp.Restart(0.0, &y, {0, +1, 0}, 2.0);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
@@ -83,9 +180,9 @@ TEST(Dopri5Integrator, ReportsIncreasingRootsWhenAllowed) {
   EXPECT_EQ(dp.FiredGuards()[1], +1);
 }
 
-TEST(Dopri5Integrator, OscillatorZeroCrossingsAndEnergy) {
+TEST_P(EachPair, OscillatorZeroCrossingsAndEnergy) {
   Oscillator sys;
-  Dopri5Integrator dp(2, 1, &sys, Dopri5Options{1e-10, 1e-12, 0.05});
+  Rk54Integrator dp(2, 1, &sys, Options(1e-10, 1e-12, 0.05));
   double y[2] = {1.0, 0.0}, t = 0.0;
   dp.Restart(0.0, y, {0}, 10.0);
   const double pi = std::acos(-1.0);
@@ -97,9 +194,9 @@ TEST(Dopri5Integrator, OscillatorZeroCrossingsAndEnergy) {
   EXPECT_NEAR(y[0] * y[0] + y[1] * y[1], 1.0, 1e-8);
 }
 
-TEST(Dopri5Integrator, SumsCountersOverRestarts) {
+TEST_P(EachPair, SumsCountersOverRestarts) {
   testing::Decay sys;
-  Dopri5Integrator dp(1, 3, &sys, Dopri5Options{});
+  Rk54Integrator dp(1, 3, &sys, Options());
   double y = 1.0, t = 0.0;
   dp.Restart(0.0, &y, {0, 0, 0}, 0.1);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kReachedStop);
@@ -113,9 +210,9 @@ TEST(Dopri5Integrator, SumsCountersOverRestarts) {
   EXPECT_NEAR(y, 2.0 * std::exp(-0.2), 1e-9);
 }
 
-TEST(Dopri5Integrator, NeverStepsPastTheStopOrTheMaxStep) {
+TEST_P(EachPair, NeverStepsPastTheStopOrTheMaxStep) {
   Oscillator sys;
-  Dopri5Integrator dp(2, 1, &sys, Dopri5Options{1e-6, 1e-8, 0.01});
+  Rk54Integrator dp(2, 1, &sys, Options(1e-6, 1e-8, 0.01));
   double y[2] = {1.0, 0.0}, t = 0.0;
   dp.Restart(0.0, y, {+1}, 0.37);
   double t_prev = 0.0;
@@ -129,12 +226,12 @@ TEST(Dopri5Integrator, NeverStepsPastTheStopOrTheMaxStep) {
   EXPECT_DOUBLE_EQ(t, 0.37);
 }
 
-TEST(Dopri5Integrator, DenseOutputOfEveryKindOfStepAndAfterARestart) {
+TEST_P(EachPair, DenseOutputOfEveryKindOfStepAndAfterARestart) {
   // The dense output is built on first use: after a plain step (from the
   // buffers the FSAL swap left), after a root (by the root search) and, before
   // any step, it is the restart state.
   Oscillator sys;
-  Dopri5Integrator dp(2, 1, &sys, Dopri5Options{1e-10, 1e-12, 0.05});
+  Rk54Integrator dp(2, 1, &sys, Options(1e-10, 1e-12, 0.05));
   double y[2] = {1.0, 0.0}, t = 0.0, yi[2];
   dp.Restart(0.0, y, {0}, 10.0);
   dp.Interpolate(0.0, yi);
@@ -204,9 +301,9 @@ class HiddenCrossing final : public OdeSystem {
   double last_ = 0.0;
 };
 
-TEST(Dopri5Integrator, SearchesARootOverTheGuardsThatChangeSignAndEvaluatesEveryGuardAtIt) {
+TEST_P(EachPair, SearchesARootOverTheGuardsThatChangeSignAndEvaluatesEveryGuardAtIt) {
   HiddenCrossing sys(false);
-  Dopri5Integrator dp(1, 2, &sys, Dopri5Options{1e-8, 1e-10, 0.5});
+  Rk54Integrator dp(1, 2, &sys, Options(1e-8, 1e-10, 0.5));
   double y = 0.0, t = 0.0;
   dp.Restart(0.0, &y, {+1, -1}, 1.0);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
@@ -219,9 +316,9 @@ TEST(Dopri5Integrator, SearchesARootOverTheGuardsThatChangeSignAndEvaluatesEvery
   EXPECT_EQ(dp.Stats().root_evals, sys.every + sys.some);
 }
 
-TEST(Dopri5Integrator, FindsAnEarlierRootOfAGuardThatCrossesAndReturnsWithinTheStep) {
+TEST_P(EachPair, FindsAnEarlierRootOfAGuardThatCrossesAndReturnsWithinTheStep) {
   HiddenCrossing sys(true);
-  Dopri5Integrator dp(1, 2, &sys, Dopri5Options{1e-8, 1e-10, 0.5});
+  Rk54Integrator dp(1, 2, &sys, Options(1e-8, 1e-10, 0.5));
   double y = 0.0, t = 0.0;
   dp.Restart(0.0, &y, {+1, -1}, 1.0);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
@@ -236,6 +333,12 @@ TEST(Dopri5Integrator, FindsAnEarlierRootOfAGuardThatCrossesAndReturnsWithinTheS
   EXPECT_NEAR(t, 0.3, 1e-12);
   EXPECT_EQ(dp.FiredGuards()[0], +1);
 }
+
+INSTANTIATE_TEST_SUITE_P(Rk54Integrator, EachPair,
+                         ::testing::Values(Rk54Pair::kDormandPrince, Rk54Pair::kTsitouras),
+                         [](const ::testing::TestParamInfo<Rk54Pair>& info) {
+                           return info.param == Rk54Pair::kTsitouras ? "Tsitouras" : "DormandPrince";
+                         });
 
 }  // namespace
 }  // namespace stepsynth
