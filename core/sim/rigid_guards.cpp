@@ -12,7 +12,7 @@ namespace {
 
 using G = GuardId;
 constexpr double kOff = kInactiveGuard;
-constexpr double kStepTouchSlack_m = 1e-9;  ///< m, see StepContact
+constexpr double kTouchSlack_m = 1e-9;  ///< m, see Ground and StepContact
 
 int Decreasing(const Mode&) { return -1; }
 int Increasing(const Mode&) { return +1; }
@@ -55,7 +55,15 @@ double ThetaExtremum(const GuardContext& c, int) {
   return c.state.mode.phase.ContactCount() < 2 ? c.y[kIthetaDot] : kOff;
 }
 double Ground(const GuardContext& c, int w) {
-  return SurfaceOf(c.state.mode.phase, w) == Surface::kNone ? c.Wheel(w).z - c.model.wheel_radius : kOff;
+  // The slack, as for StepContact: a wheel that an impact throws up starts
+  // at ground height, and its clearance came out of the pivot change as
+  // -7e-18 m, on the side a landing ends on, so a hop that ended within the
+  // first step after the restart gave no sign change and the wheel passed
+  // through the ground unseen (the Runge-Kutta pairs, whose first step can
+  // span a hop of a few milliseconds; issue 13). It lands after 1 nm of
+  // penetration, and SetMode puts it back on the ground.
+  return SurfaceOf(c.state.mode.phase, w) == Surface::kNone ? c.Wheel(w).z - c.model.wheel_radius + kTouchSlack_m
+                                                            : kOff;
 }
 double StepContact(const GuardContext& c, int w) {
   const WheelKinematics& k = c.Wheel(w);
@@ -66,7 +74,7 @@ double StepContact(const GuardContext& c, int w) {
   // restart until it moves away from 0, so a wheel moving back into the
   // block from there gave no sign change and passed through the riser
   // unseen. With the slack it meets the step after 1 nm of penetration.
-  return applies ? c.model.step.GapToStep(k.x, k.z) + kStepTouchSlack_m : kOff;
+  return applies ? c.model.step.GapToStep(k.x, k.z) + kTouchSlack_m : kOff;
 }
 /// The ON_CORNER guards: the wheel on the step (the table's `wheel` is unused).
 template <CornerGuard G>

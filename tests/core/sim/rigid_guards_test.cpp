@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -139,6 +140,52 @@ TEST(RigidGuards, TheClimbingExampleHeldOnTheCornerEndsInAnOutcomeNotASolverFail
     });
     EXPECT_TRUE(reached_corner) << "gap " << gap_m << ": the run no longer holds the front wheel on the corner";
     EXPECT_LT(r.margins.front_clearance_m, 0.0) << "gap " << gap_m << ": it touched the riser";
+  }
+}
+
+// Regression (issue 13): two scattered variants of examples/climbing.toml
+// (samples 53 and 83 of `stepsynth robustness` with seed 1 and the exact rail
+// friction) land the front wheel on the corner and the impact throws the
+// rear wheel up for 0.6 ms and 3.8 ms. The rear wheel's ground guard started
+// the flight at -7e-18 m, on the side a landing ends on, so a Runge-Kutta
+// step that spanned the whole hop saw no sign change: the wheel passed
+// through the ground and the run went on to land it on the riser face, with
+// a climb margin 46 mm off CVODE's. With the guard's 1 nm slack every
+// integrator sees the hop and they agree.
+TEST(RigidGuards, TheRearWheelsHopAfterTheFrontLandsOnTheCornerIsSeenByEveryIntegrator) {
+  struct Variant {
+    double gap_m, switch1_s, switch2_s, switch3_s, level1, level2, level3, tire_friction;
+  };
+  for (const Variant& v : {Variant{0.38289992913835014, 0.2661765087068137, 0.4886798463304508, 0.6775327692286885,
+                                   6.938295167884596, -6.6725765985861365, 4.83595404739971, 0.9403893759127075},
+                           Variant{0.38445799476013615, 0.27480712696202364, 0.4776135753797518, 0.6881323750142893,
+                                   6.721656591384197, -6.5552129522058165, 5.235879780607904, 0.808310929276413}}) {
+    Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/climbing.toml");
+    sc.step.gap_m = v.gap_m;
+    sc.robot.tire_friction = v.tire_friction;
+    sc.profile = AccelerationProfile({{0.0, v.level1}, {v.switch1_s, v.level1}, {v.switch1_s + 0.001, v.level2},
+                                      {v.switch2_s, v.level2}, {v.switch2_s + 0.001, v.level3},
+                                      {v.switch3_s, v.level3}, {v.switch3_s + 0.001, 0.0}});
+    sc.simulation.rail_friction_model = RailFriction::kCoulomb;
+    sc.simulation.sample_rate_hz = 0.0;
+    std::vector<double> margins;
+    for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
+      sc.simulation.integrator = kind;
+      const Result r = Simulate(sc);
+      const auto corner = std::find_if(r.events.begin(), r.events.end(), [](const Event& e) {
+        return e.Is(EventKind::kLandingCorner, Side::kFront);
+      });
+      ASSERT_NE(corner, r.events.end()) << ToString(kind) << " gap " << v.gap_m << "\n" << r.FullReport();
+      const bool hop_seen = std::any_of(corner, r.events.end(), [&](const Event& e) {
+        return e.Is(EventKind::kLandingGround, Side::kRear) && e.t_s < corner->t_s + 0.01;
+      });
+      EXPECT_TRUE(hop_seen) << ToString(kind) << " gap " << v.gap_m << ": the rear wheel's hop went unseen\n"
+                            << r.FullReport();
+      EXPECT_EQ(r.outcome, Outcome::kFlippedForward) << ToString(kind) << " gap " << v.gap_m;
+      margins.push_back(r.margins.climb_margin_m);
+    }
+    EXPECT_NEAR(margins[1], margins[0], 1e-6) << "DOPRI5 against CVODE, gap " << v.gap_m;
+    EXPECT_NEAR(margins[2], margins[0], 1e-6) << "TSIT5 against CVODE, gap " << v.gap_m;
   }
 }
 
