@@ -6,8 +6,9 @@
 // only the first column simplifying assumption", Comput. Math. Appl. 62
 // (2011) 770-775, with its interpolant). Both have 7 stages, the last one
 // the next step's first (FSAL). Tsitouras's pair has smaller error
-// coefficients: on the rigid model's runs it takes about 10 % fewer steps at
-// the same tolerances and is several times more accurate (docs/performance.md).
+// coefficients: at rtol 1e-8 it is 2x to 8x more accurate on thesis_final
+// than Dormand-Prince, and with the exact Coulomb rail friction it takes about
+// 10 % fewer steps (with the smoothed one about as many; docs/performance.md).
 // Everything but the coefficients is shared. Guard roots are
 // located on the dense output of each accepted step by the Illinois method
 // over all counted sign changes at once (CVODE's rootfinding scheme; the
