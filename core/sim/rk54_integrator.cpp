@@ -54,7 +54,7 @@ int Rk54Integrator::EvaluateGuards(double t, const double* y, std::vector<double
 }
 
 void Rk54Integrator::Restart(double t, const double* y, const GuardDirections& directions,
-                               double t_stop) {
+                             double t_stop) {
   t_ = t_old_ = t;
   h_old_ = 0.0;
   std::copy(y, y + n_, y_.begin());
@@ -161,7 +161,7 @@ double Rk54Integrator::TrialStepOf(double h, int* rhs_flag) {
 }
 
 void Rk54Integrator::BuildDenseOutput(const std::vector<double>& y0, const std::vector<double>& y1,
-                                        const std::vector<double>& k1, const std::vector<double>& k7) const {
+                                      const std::vector<double>& k1, const std::vector<double>& k7) const {
   const double h = h_old_;
   const auto &k2 = k_[1], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5];
   if (options_.pair == Rk54Pair::kTsitouras) {
