@@ -22,9 +22,13 @@ struct HotPathOptions {
   /// the model's kinematics keep cos and sin of the last theta (rigid_model.cpp).
   /// false: set up and computed at every call. Read when a RigidModel is built.
   bool memo_phase_equations = true;
+  /// The guards are evaluated, and scanned for sign changes, only where they
+  /// apply in the current mode (GuardSpec::applies, core/sim/rigid_guards.hpp).
+  /// false: every guard at every evaluation.
+  bool active_guards = true;
 
   /// Every switch off: the hot path of before issue 13.
-  static HotPathOptions Baseline() { return HotPathOptions{false, false, false, false}; }
+  static HotPathOptions Baseline() { return HotPathOptions{false, false, false, false, false}; }
 };
 
 /// The process-wide switches (defaults: the optimised path).

@@ -168,6 +168,9 @@ SolverStats CvodeIntegrator::Stats() const {
 
 void CvodeIntegrator::SetGuardDirections(const std::vector<int>& directions) {
   impl_->directions = directions;
+  // CVODE knows -1, 0 and +1 only; an inactive guard is constant, so any of them would do.
+  for (int& d : impl_->directions)
+    if (d == kGuardInactive) d = 0;
   Check(CVodeSetRootDirection(impl_->memory, impl_->directions.data()), "CVodeSetRootDirection");
 }
 

@@ -31,6 +31,7 @@ double EulerIntegrator::LocateRoot(const std::vector<double>& g_new) {
   auto counted = [&](int i, bool* up) {
     const double a = g_old_[i], b = g_new[i];
     if (a == 0.0) return false;  // a guard sitting at its zero fired already
+    if (directions_[i] == kGuardInactive) return false;
     *up = a < 0.0 && b >= 0.0;
     const bool down = a > 0.0 && b <= 0.0;
     return (*up && directions_[i] >= 0) || (down && directions_[i] <= 0);

@@ -32,8 +32,12 @@ class OdeSystem {
 };
 
 /// Which sign changes of a guard count: +1 increasing only, -1 decreasing
-/// only, 0 both.
+/// only, 0 both, or kGuardInactive.
 using GuardDirections = std::vector<int>;
+/// A direction meaning: this guard cannot fire before the next restart (its
+/// value stays constant in the current mode), so an integrator may leave it
+/// out of its sign-change scans (issue 13: most guards apply in a few modes only).
+inline constexpr int kGuardInactive = 2;
 
 enum class StepStatus {
   kStepped,      ///< an ordinary step

@@ -141,52 +141,104 @@ double DriveTrigger(const GuardContext& c, int) {
   return TriggerValue(c.model, c.state.drive, c.state.mode.pivot, c.y, kOff);
 }
 
+// ---- applies: the mode-only part of each value's conditions ---------------
+using ModelRef = const RigidModel&;
+using StateRef = const SimState&;
+const Phase& PhaseOf(StateRef s) { return s.mode.phase; }
+bool Always(ModelRef, StateRef, int) { return true; }
+bool HasStepAndNotOnCorner(ModelRef m, StateRef s, int w) {
+  return m.step.HasStep() && SurfaceOf(PhaseOf(s), w) != Surface::kCorner;
+}
+bool HasStepBlock(ModelRef m, StateRef, int) { return m.step.HasStep(); }
+bool OffTheStep(ModelRef m, StateRef s, int w) {
+  const Surface f = SurfaceOf(PhaseOf(s), w);
+  return m.step.HasStep() && f != Surface::kTop && f != Surface::kCorner && f != Surface::kFace;
+}
+bool Airborne(ModelRef, StateRef s, int w) { return SurfaceOf(PhaseOf(s), w) == Surface::kNone; }
+bool OnTop(ModelRef m, StateRef s, int w) { return m.step.HasStep() && SurfaceOf(PhaseOf(s), w) == Surface::kTop; }
+bool Rolling(ModelRef m, StateRef s, int) { return !s.held && RollingDrivenWheel(m, PhaseOf(s)) >= 0; }
+bool SliderIsFree(ModelRef, StateRef s, int) { return PhaseOf(s).slider == SliderState::kFree; }
+bool Loaded(ModelRef, StateRef s, int w) {
+  return PhaseOf(s).skid == SkidOf(w) || SurfaceOf(PhaseOf(s), w) != Surface::kNone;
+}
+bool Skidding(ModelRef, StateRef s, int) { return PhaseOf(s).skid != Skid::kNone; }
+bool AtAStop(ModelRef, StateRef s, int) {
+  return PhaseOf(s).slider == SliderState::kAtRearStop || PhaseOf(s).slider == SliderState::kAtFrontStop;
+}
+bool NotBothDown(ModelRef, StateRef s, int) { return PhaseOf(s).ContactCount() < 2; }
+bool OnTheStep(ModelRef, StateRef s, int) { return PhaseOf(s).StepContactWheel() >= 0; }
+/// MakeGuardContext solves the dynamics in these modes (has_dynamics).
+bool SolvesDynamics(const Phase& ph) {
+  return ph.StepContactWheel() >= 0 || ph.ContactCount() > 0 || ph.slider != SliderState::kFree;
+}
+bool MaySlip(ModelRef m, StateRef s, int) {
+  const Phase& ph = PhaseOf(s);
+  return ph.slip == Slip::kNone && !s.held && SolvesDynamics(ph) && TyreSlipApplies(m, ph);
+}
+bool Slipping(ModelRef m, StateRef s, int) {
+  return PhaseOf(s).slip != Slip::kNone && TyreSlipApplies(m, PhaseOf(s));
+}
+bool RailSliding(ModelRef, StateRef s, int) {
+  return PhaseOf(s).slider == SliderState::kFree && PhaseOf(s).rail != RailSlide::kSmoothed;
+}
+bool RailStuck(ModelRef, StateRef s, int) { return PhaseOf(s).slider == SliderState::kStuck; }
+
 using R = RigidRun;
 constexpr int kNoWheel = -1;
 const std::array<GuardSpec, kGuardCount> kTable = {{
-    {G::kRearClearanceMin, "rear_clearance_min", kRearWheel, 0, Increasing, ClearanceMin, &R::RecordClearance},
-    {G::kRearCross, "rear_cross", kRearWheel, 1, Increasing, Cross, &R::CrossRiser},
-    {G::kFrontClearanceMin, "front_clearance_min", kFrontWheel, 2, Increasing, ClearanceMin, &R::RecordClearance},
-    {G::kFrontCross, "front_cross", kFrontWheel, 3, Increasing, Cross, &R::CrossRiser},
-    {G::kTip, "tip", kNoWheel, 4, Decreasing, Tip, &R::TipOver},
-    {G::kNose, "nose", kNoWheel, 5, Decreasing, Nose, &R::NoseOver},
-    {G::kRearStep, "rear_step", kRearWheel, 6, Decreasing, StepContact, &R::MeetStep},
-    {G::kFrontStep, "front_step", kFrontWheel, 7, Decreasing, StepContact, &R::MeetStep},
-    {G::kRearGround, "rear_ground", kRearWheel, 8, Decreasing, Ground, &R::LandOnGround},
-    {G::kFrontGround, "front_ground", kFrontWheel, 9, Decreasing, Ground, &R::LandOnGround},
-    {G::kRearEdge, "rear_edge", kRearWheel, 10, Decreasing, Edge, &R::RollOffEdge},
-    {G::kFrontEdge, "front_edge", kFrontWheel, 11, Decreasing, Edge, &R::RollOffEdge},
-    {G::kStall, "stall", kNoWheel, 12, Decreasing, Stall, &R::BrakeHold},
-    {G::kRearStopHit, "rear_stop_hit", kRearWheel, 13, Decreasing, RearStopHit, &R::HitStop},
-    {G::kFrontStopHit, "front_stop_hit", kFrontWheel, 14, Decreasing, FrontStopHit, &R::HitStop},
-    {G::kRearLoad, "rear_load", kRearWheel, 15, RearLoadDirection, Load, &R::LoadZero},
-    {G::kFrontLoad, "front_load", kFrontWheel, 16, FrontLoadDirection, Load, &R::LoadZero},
-    {G::kSkidLift, "skid_lift", kNoWheel, 17, Increasing, SkidLift, &R::SkidLift},
-    {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop},
-    {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaExtremum, &R::RecordOnly},
-    {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaExtremum, &R::RecordOnly},
+    {G::kRearClearanceMin, "rear_clearance_min", kRearWheel, 0, Increasing, ClearanceMin,
+     &R::RecordClearance, HasStepAndNotOnCorner},
+    {G::kRearCross, "rear_cross", kRearWheel, 1, Increasing, Cross, &R::CrossRiser, HasStepBlock},
+    {G::kFrontClearanceMin, "front_clearance_min", kFrontWheel, 2, Increasing, ClearanceMin,
+     &R::RecordClearance, HasStepAndNotOnCorner},
+    {G::kFrontCross, "front_cross", kFrontWheel, 3, Increasing, Cross, &R::CrossRiser, HasStepBlock},
+    {G::kTip, "tip", kNoWheel, 4, Decreasing, Tip, &R::TipOver, Always},
+    {G::kNose, "nose", kNoWheel, 5, Decreasing, Nose, &R::NoseOver, Always},
+    {G::kRearStep, "rear_step", kRearWheel, 6, Decreasing, StepContact, &R::MeetStep, OffTheStep},
+    {G::kFrontStep, "front_step", kFrontWheel, 7, Decreasing, StepContact, &R::MeetStep, OffTheStep},
+    {G::kRearGround, "rear_ground", kRearWheel, 8, Decreasing, Ground, &R::LandOnGround, Airborne},
+    {G::kFrontGround, "front_ground", kFrontWheel, 9, Decreasing, Ground, &R::LandOnGround, Airborne},
+    {G::kRearEdge, "rear_edge", kRearWheel, 10, Decreasing, Edge, &R::RollOffEdge, OnTop},
+    {G::kFrontEdge, "front_edge", kFrontWheel, 11, Decreasing, Edge, &R::RollOffEdge, OnTop},
+    {G::kStall, "stall", kNoWheel, 12, Decreasing, Stall, &R::BrakeHold, Rolling},
+    {G::kRearStopHit, "rear_stop_hit", kRearWheel, 13, Decreasing, RearStopHit, &R::HitStop, SliderIsFree},
+    {G::kFrontStopHit, "front_stop_hit", kFrontWheel, 14, Decreasing, FrontStopHit, &R::HitStop, SliderIsFree},
+    {G::kRearLoad, "rear_load", kRearWheel, 15, RearLoadDirection, Load, &R::LoadZero, Loaded},
+    {G::kFrontLoad, "front_load", kFrontWheel, 16, FrontLoadDirection, Load, &R::LoadZero, Loaded},
+    {G::kSkidLift, "skid_lift", kNoWheel, 17, Increasing, SkidLift, &R::SkidLift, Skidding},
+    {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop, AtAStop},
+    {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaExtremum, &R::RecordOnly, NotBothDown},
+    {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaExtremum, &R::RecordOnly, SliderIsFree},
     {G::kStepRollOver, "step_roll_over", kNoWheel, 21, StepDirection<kCornerRollOver>,
-     StepGuard<kCornerRollOver>, &R::RollOverStep},
+     StepGuard<kCornerRollOver>, &R::RollOverStep, OnTheStep},
     {G::kStepArcStop, "step_arc_stop", kNoWheel, 22, StepDirection<kCornerArcStop>, StepGuard<kCornerArcStop>,
-     &R::StopOnStep},
+     &R::StopOnStep, OnTheStep},
     {G::kStepBelowTop, "step_below_top", kNoWheel, 23, StepDirection<kCornerBelowTop>,
-     StepGuard<kCornerBelowTop>, &R::StopOnStep},
+     StepGuard<kCornerBelowTop>, &R::StopOnStep, OnTheStep},
     {G::kStepSlideStart, "step_slide_start", kNoWheel, 24, StepDirection<kCornerSlideStart>,
-     StepGuard<kCornerSlideStart>, &R::StartStepSlide},
+     StepGuard<kCornerSlideStart>, &R::StartStepSlide, OnTheStep},
     {G::kStepSlipEnd, "step_slip_end", kNoWheel, 25, StepDirection<kCornerSlipEnd>, StepGuard<kCornerSlipEnd>,
-     &R::EndStepSlide},
-    {G::kTyreSlipStart, "tyre_slip_start", kNoWheel, 26, Decreasing, TyreSlipStart, &R::StartTyreSlip},
-    {G::kTyreSlipEnd, "tyre_slip_end", kNoWheel, 27, TyreSlipEndDirection, TyreSlipEnd, &R::EndTyreSlip},
+     &R::EndStepSlide, OnTheStep},
+    {G::kTyreSlipStart, "tyre_slip_start", kNoWheel, 26, Decreasing, TyreSlipStart, &R::StartTyreSlip, MaySlip},
+    {G::kTyreSlipEnd, "tyre_slip_end", kNoWheel, 27, TyreSlipEndDirection, TyreSlipEnd, &R::EndTyreSlip, Slipping},
     // After delta_extremum, which records the peak at the same root.
-    {G::kRailReversal, "rail_reversal", kNoWheel, 28, RailReversalDirection, RailReversal, &R::ReverseRail},
-    {G::kRailBreakaway, "rail_breakaway", kNoWheel, 29, Decreasing, RailBreakaway, &R::BreakAwayRail},
+    {G::kRailReversal, "rail_reversal", kNoWheel, 28, RailReversalDirection, RailReversal,
+     &R::ReverseRail, RailSliding},
+    {G::kRailBreakaway, "rail_breakaway", kNoWheel, 29, Decreasing, RailBreakaway, &R::BreakAwayRail, RailStuck},
     // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
-    {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger},
+    {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger, Always},
 }};
 
 }  // namespace
 
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable() { return kTable; }
+
+ActiveGuards ActiveGuardsFor(const RigidModel& model, const SimState& state) {
+  ActiveGuards a;
+  for (const GuardSpec& spec : kTable)
+    if (spec.applies(model, state, spec.wheel)) a.index[a.count++] = static_cast<int>(spec.id);
+  return a;
+}
 
 bool GuardNeedsDynamics(GuardId id) {
   switch (id) {

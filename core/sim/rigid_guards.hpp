@@ -1,8 +1,8 @@
 // The rigid model's events as ONE table of guard/reset pairs. Each entry:
 // a name, the wheel it concerns, a priority (resets of guards that fire
 // together run in priority order, lowest first, until one handles the event),
-// a direction, a value function and a reset. Adding an event is adding one
-// GuardId and one entry.
+// a direction, a value function, a reset, and the modes it applies in (the
+// others leave it out). Adding an event is adding one GuardId and one entry.
 #pragma once
 
 #include <array>
@@ -92,10 +92,25 @@ struct GuardSpec {
   int (*direction)(const Mode& mode);
   double (*value)(const GuardContext& c, int wheel);
   ResetResult (RigidRun::*reset)(double t, StateVector& y, int wheel);
+  /// False if `value` is kInactiveGuard at every state of the run's current
+  /// mode, hold and model (the parts of its conditions that depend on
+  /// neither t nor y): the guard cannot fire before the next restart, and
+  /// the run leaves it out (RigidRun::Guards, kGuardInactive). True when in
+  /// doubt. Tested against `value` on the examples' runs
+  /// (RigidGuards.AGuardThatDoesNotApplyInAModeIsInactiveThroughout).
+  bool (*applies)(const RigidModel& model, const SimState& state, int wheel);
 };
 
 /// The table, indexed by GuardId.
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable();
+
+/// The guards that apply in the current mode and hold (GuardSpec::applies),
+/// in table order.
+struct ActiveGuards {
+  std::array<int, kGuardCount> index{};
+  int count = 0;
+};
+ActiveGuards ActiveGuardsFor(const RigidModel& model, const SimState& state);
 
 /// True if the guard's value reads the contact solve of the context
 /// (dynamics, driven, lifted or step); the others need only the state, the

@@ -31,6 +31,7 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
 
 RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {
   dynamics_cache_.Enable(HotPath().share_dynamics);
+  filter_guards_ = HotPath().active_guards;
   state_.drive.phases = &sc_.drive_phases;
 }
 
@@ -76,8 +77,26 @@ int RigidRun::Guards(double t, const double* y, double* g) {
   // rather than solving the dynamics once more per step; AfterStep keeps the
   // evaluations up to the accepted time.
   if (c.has_dynamics) friction_seen_.emplace_back(t, c.dynamics.friction_required);
-  for (const GuardSpec& spec : RigidGuardTable()) g[static_cast<int>(spec.id)] = spec.value(c, spec.wheel);
+  const auto& table = RigidGuardTable();
+  if (!filter_guards_) {
+    for (const GuardSpec& spec : table) g[static_cast<int>(spec.id)] = spec.value(c, spec.wheel);
+    return 0;
+  }
+  std::fill_n(g, kGuardCount, kInactiveGuard);
+  const ActiveGuards& active = CurrentActiveGuards();
+  for (int k = 0; k < active.count; ++k) {
+    const GuardSpec& spec = table[active.index[k]];
+    g[active.index[k]] = spec.value(c, spec.wheel);
+  }
   return 0;
+}
+
+const ActiveGuards& RigidRun::CurrentActiveGuards() const {
+  if (!(active_.valid && active_.held == state_.held && active_.phase == state_.mode.phase)) {
+    active_.guards = ActiveGuardsFor(model_, state_);
+    active_.phase = state_.mode.phase, active_.held = state_.held, active_.valid = true;
+  }
+  return active_.guards;
 }
 
 int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) {
@@ -93,8 +112,16 @@ int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which,
 }
 
 GuardDirections RigidRun::Directions() const {
-  GuardDirections dir(kGuardCount);
-  for (const GuardSpec& spec : RigidGuardTable()) dir[static_cast<int>(spec.id)] = spec.direction(state_.mode);
+  GuardDirections dir(kGuardCount, kGuardInactive);
+  if (!filter_guards_) {
+    for (const GuardSpec& spec : RigidGuardTable()) dir[static_cast<int>(spec.id)] = spec.direction(state_.mode);
+    return dir;
+  }
+  const ActiveGuards& active = CurrentActiveGuards();
+  for (int k = 0; k < active.count; ++k) {
+    const GuardSpec& spec = RigidGuardTable()[active.index[k]];
+    dir[active.index[k]] = spec.direction(state_.mode);
+  }
   return dir;
 }
 

@@ -149,6 +149,18 @@ class RigidRun final : public HybridSystem {
   mutable std::size_t accel_segment_ = 0;  ///< PlannedAccel's hint into profile_'s knots
   SimState state_;
   DynamicsCache dynamics_cache_;  ///< one contact solve shared by the rhs and the guards
+  /// The guards that apply in the phase and hold they were listed for
+  /// (ActiveGuardsFor): Guards evaluates only these and Directions marks the
+  /// others kGuardInactive. Listed anew when the phase or the hold changes.
+  struct ActiveGuardList {
+    ActiveGuards guards;
+    Phase phase;
+    bool held = false;
+    bool valid = false;
+  };
+  mutable ActiveGuardList active_;
+  bool filter_guards_ = true;  ///< false: every guard at every evaluation (HotPathOptions)
+  const ActiveGuards& CurrentActiveGuards() const;
   /// (t, friction required) at each guard evaluation since the last accepted
   /// step. The integrators evaluate the guards past a root too (the end of the
   /// step in which they locate it): those states are the old phase continued

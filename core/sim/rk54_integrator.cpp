@@ -40,9 +40,8 @@ Rk54Integrator::Rk54Integrator(int state_size, int guard_count, OdeSystem* syste
     : n_(state_size), guards_(guard_count), system_(system), options_(options),
       y_(state_size), y_trial_(state_size), y_stage_(state_size), y_root_(state_size),
       g_old_(guard_count), g_new_(guard_count), g_mid_(guard_count), g_lo_(guard_count),
-      g_step_end_(guard_count), directions_(guard_count, 0), fired_(guard_count, 0),
-      all_guards_(guard_count) {
-  for (int i = 0; i < guard_count; ++i) all_guards_[i] = i;
+      g_step_end_(guard_count), directions_(guard_count, 0), fired_(guard_count, 0) {
+  active_guards_.reserve(guard_count);
   bracketing_.reserve(guard_count);
   for (auto& k : k_) k.assign(state_size, 0.0);
   for (auto& d : dense_) d.assign(state_size, 0.0);
@@ -63,6 +62,9 @@ void Rk54Integrator::Restart(double t, const double* y, const GuardDirections& d
   std::copy(y, y + n_, dense_[0].begin());
   dense_ready_ = true;
   directions_ = directions;
+  active_guards_.clear();
+  for (int i = 0; i < guards_; ++i)
+    if (directions_[i] != kGuardInactive) active_guards_.push_back(i);
   t_stop_ = t_stop;
   std::fill(fired_.begin(), fired_.end(), 0);
   root_stage_missing_ = false;
@@ -218,22 +220,21 @@ bool Rk54Integrator::Counted(int i, double a, double b) const {
 bool Rk54Integrator::LocateRoot(double* t_root) {
   std::fill(fired_.begin(), fired_.end(), 0);
   bracketing_.clear();
-  for (int i = 0; i < guards_; ++i)
+  for (int i : active_guards_)
     if (Counted(i, g_old_[i], g_new_[i])) bracketing_.push_back(i);
   if (bracketing_.empty()) return false;
   BuildDenseOutput(y_, y_trial_, k_[0], k_[6]);  // the step as TrialStep left it
   dense_ready_ = true;
   g_step_end_ = g_new_;
-  if (Bracket(bracketing_, t_root)) return true;
+  if (Bracket(bracketing_, /*every_guard=*/false, t_root)) return true;
   // A guard that did not change sign over the step did inside it (it crossed
   // and, before the step's end, crossed back): search again over every guard.
   g_new_ = g_step_end_;
-  Bracket(all_guards_, t_root);
+  Bracket(active_guards_, /*every_guard=*/true, t_root);
   return true;
 }
 
-bool Rk54Integrator::Bracket(const std::vector<int>& which, double* t_root) {
-  const bool every_guard = static_cast<int>(which.size()) == guards_;
+bool Rk54Integrator::Bracket(const std::vector<int>& which, bool every_guard, double* t_root) {
   auto counted_in = [&](const std::vector<double>& lo, const std::vector<double>& hi) {
     for (int i : which)
       if (Counted(i, lo[i], hi[i])) return true;
@@ -286,7 +287,7 @@ bool Rk54Integrator::Bracket(const std::vector<int>& which, double* t_root) {
     // Every guard at the root (the next step starts from these values), and
     // none of the others may have changed sign before it.
     EvaluateGuards(t_hi, y_root_.data(), g_hi);
-    for (int i = 0; i < guards_; ++i)
+    for (int i : active_guards_)
       if (Counted(i, g_old_[i], g_hi[i]) && std::find(which.begin(), which.end(), i) == which.end()) return false;
   }
   for (int i : which)

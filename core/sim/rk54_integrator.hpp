@@ -80,8 +80,9 @@ class Rk54Integrator final : public Integrator {
   /// sign over the step: the others are evaluated at the root alone, which
   /// spares the contact solves of most searches). False if another guard
   /// changed sign before the root found (the caller then searches again
-  /// over every guard).
-  bool Bracket(const std::vector<int>& which, double* t_root);
+  /// over every active guard). `every_guard`: evaluate the inner points with
+  /// the system's Guards (every guard) rather than GuardsOf(which).
+  bool Bracket(const std::vector<int>& which, bool every_guard, double* t_root);
 
   int n_, guards_;
   OdeSystem* system_;
@@ -102,7 +103,9 @@ class Rk54Integrator final : public Integrator {
   GuardDirections directions_;
   std::vector<int> fired_;
   std::vector<int> bracketing_;  ///< the guards with a counted sign change over the step
-  std::vector<int> all_guards_;  ///< 0 .. guards_ - 1
+  /// The guards whose direction is not kGuardInactive (set at Restart): the
+  /// only ones the scans for sign changes visit.
+  std::vector<int> active_guards_;
   /// log of the previous accepted error norm, at least log(1e-4) (step-size controller)
   double log_error_old_ = -9.210340371976184;
   std::string error_;

@@ -10,13 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "core/model/hot_path.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 
 namespace stepsynth {
 namespace {
 
-TEST(RigidGuards, EveryGuardHasANameAValueADirectionAndAReset) {
+TEST(RigidGuards, EveryGuardHasANameAValueADirectionAResetAndWhereItApplies) {
   const auto& table = RigidGuardTable();
   std::set<std::string> names;
   for (int i = 0; i < kGuardCount; ++i) {
@@ -28,6 +29,7 @@ TEST(RigidGuards, EveryGuardHasANameAValueADirectionAndAReset) {
     EXPECT_NE(g.value, nullptr) << g.name;
     EXPECT_NE(g.direction, nullptr) << g.name;
     EXPECT_NE(g.reset, nullptr) << g.name;
+    EXPECT_NE(g.applies, nullptr) << g.name;
     EXPECT_GE(g.wheel, -1) << g.name;
     EXPECT_LE(g.wheel, 1) << g.name;
   }
@@ -119,6 +121,97 @@ TEST(RigidGuards, TheGuardsThatNeedNoContactSolveGiveTheSameValuesWithoutOne) {
   EXPECT_TRUE(GuardNeedsDynamics(load.id));
   EXPECT_NE(load.value(MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0, 0.0), kRearWheel),
             load.value(MakeStateGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0), kRearWheel));
+}
+
+// The run evaluates, and the integrators scan, only the guards that apply in
+// the current mode (GuardSpec::applies; issue 13). That is sound only if a
+// guard that does not apply is kInactiveGuard at every state of the mode:
+// checked over every phase (at most one wheel on the step's corner or face),
+// hold, drive layout and traction model, with and without a step, at states
+// spread over the plausible range.
+TEST(RigidGuards, AGuardThatDoesNotApplyInAModeIsInactiveThroughout) {
+  const auto& table = RigidGuardTable();
+  const Surface surfaces[] = {Surface::kNone, Surface::kGround, Surface::kTop, Surface::kCorner, Surface::kFace};
+  long checked = 0, inactive = 0;
+  for (bool has_step : {true, false}) {
+    for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
+      for (Traction traction : {Traction::kRolling, Traction::kSlip}) {
+        Scenario sc;  // the thesis's final robot
+        sc.profile = AccelerationProfile({{0.0, 2.0}, {1.0, -3.0}});
+        if (!has_step) sc.step.height_m = 0.0;
+        sc.robot.drive = drive;
+        sc.robot.traction = traction;
+        const RigidModel m(sc);
+        for (Surface rear : surfaces) for (Surface front : surfaces) {
+          Phase phase{rear, front};
+          if (phase.StepContactWheel() >= 0 && (rear == Surface::kCorner || rear == Surface::kFace) &&
+              (front == Surface::kCorner || front == Surface::kFace))
+            continue;  // one wheel on the step's corner or face at most
+          for (SliderState slider : {SliderState::kFree, SliderState::kAtRearStop, SliderState::kAtFrontStop,
+                                     SliderState::kLocked, SliderState::kStuck})
+          for (Skid skid : {Skid::kNone, Skid::kRear, Skid::kFront})
+          for (Slip slip : {Slip::kNone, Slip::kForward, Slip::kBackward})
+          for (RailSlide rail : {RailSlide::kSmoothed, RailSlide::kForward, RailSlide::kBackward})
+          for (bool held : {false, true}) {
+            phase.slider = slider, phase.skid = skid, phase.slip = slip, phase.rail = rail;
+            SimState state;
+            state.mode.phase = phase;
+            state.held = held;
+            for (int k = 0; k < 3; ++k) {
+              StateVector y{};
+              y[kIx] = 0.1 + 0.2 * k, y[kIz] = m.wheel_radius + 0.02 * k, y[kItheta] = -0.2 + 0.3 * k;
+              y[kIdelta] = -0.05 + 0.05 * k, y[kIxDot] = 0.8 - 0.8 * k, y[kIzDot] = 0.1 - 0.2 * k;
+              y[kIthetaDot] = -0.5 + 0.6 * k, y[kIdeltaDot] = 0.4 - 0.4 * k;
+              const double accel = 2.0 - 2.5 * k;
+              const GuardContext c = MakeGuardContext(m, sc.simulation, state, 0.3 * k, y.data(), accel, 0.1);
+              for (const GuardSpec& g : table) {
+                ++checked;
+                if (g.applies(m, state, g.wheel)) continue;
+                ++inactive;
+                EXPECT_EQ(g.value(c, g.wheel), kInactiveGuard)
+                    << g.name << " in " << phase.Name() << (held ? " held" : "") << ", state " << k;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(inactive, checked / 3) << "most guards apply in a few modes only";
+}
+
+// End to end: leaving out the guards that do not apply changes no result, to
+// the last bit, for any integrator (HotPathOptions::active_guards off
+// evaluates every guard everywhere, the pre-issue-13 way).
+TEST(RigidGuards, LeavingOutTheGuardsThatDoNotApplyChangesNoResult) {
+  const HotPathOptions saved = HotPath();
+  for (const char* name : {"thesis_final", "climbing", "climbing_triggered", "optimum_0.5g_triggered",
+                           "robust_optimum_0.5g"}) {
+    for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
+      for (RailFriction law : {RailFriction::kSmooth, RailFriction::kCoulomb}) {
+        Scenario sc = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name + ".toml");
+        sc.simulation.integrator = kind;
+        sc.simulation.rail_friction_model = law;
+        sc.simulation.sample_rate_hz = 0.0;
+        HotPath().active_guards = false;
+        const Result every = Simulate(sc);
+        HotPath().active_guards = true;
+        const Result active = Simulate(sc);
+        SCOPED_TRACE(std::string(name) + " " + ToString(kind) + (law == RailFriction::kCoulomb ? " coulomb" : ""));
+        EXPECT_EQ(active.outcome, every.outcome);
+        EXPECT_EQ(active.end_time_s, every.end_time_s);
+        EXPECT_EQ(active.margins.climb_margin_m, every.margins.climb_margin_m);
+        EXPECT_EQ(active.peaks.theta_max_rad, every.peaks.theta_max_rad);
+        ASSERT_EQ(active.events.size(), every.events.size());
+        for (std::size_t i = 0; i < active.events.size(); ++i) {
+          EXPECT_EQ(active.events[i].kind, every.events[i].kind) << i;
+          EXPECT_EQ(active.events[i].t_s, every.events[i].t_s) << i;
+        }
+        EXPECT_EQ(active.solver.rhs_evals, every.solver.rhs_evals);
+      }
+    }
+  }
+  HotPath() = saved;
 }
 
 // Regression, end to end: examples/climbing.toml started 0.48 m from the riser
