@@ -19,7 +19,8 @@ struct HotPathOptions {
   bool closed_form_solve = true;
   /// SolveDynamics keeps the set-up of the phase it solved last (its case and
   /// reduced equations, core/model/phase_dynamics.cpp) for the next call, and
-  /// the model's kinematics keep cos and sin of the last theta (rigid_model.cpp).
+  /// the model's kinematics keep cos and sin of the last theta (rigid_model.cpp),
+  /// and the reduced system is summed over the nonzero weights only.
   /// false: set up and computed at every call. Read when a RigidModel is built.
   bool memo_phase_equations = true;
   /// The guards are evaluated, and scanned for sign changes, only where they

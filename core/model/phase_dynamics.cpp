@@ -85,7 +85,34 @@ struct Equations {
   int n = 0;
   Matrix4d weights = Matrix4d::Zero();
   Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> slip_dirs;  ///< force directions while slipping
+  /// The rows of `weights` as their nonzero entries, if none has more than
+  /// two (every phase but the tyre slip's): the reduced system is then summed
+  /// over those alone (SolveAccelerations).
+  struct SparseRow {
+    int count = 0;
+    int column[2] = {0, 0};
+    double weight[2] = {0.0, 0.0};
+  };
+  SparseRow rows[4];
+  bool sparse = false;
 };
+
+/// Fills eq.rows and eq.sparse from eq.weights.
+void FindSparseRows(Equations& eq) {
+  eq.sparse = true;
+  for (int k = 0; k < eq.n; ++k) {
+    Equations::SparseRow& row = eq.rows[k];
+    row.count = 0;
+    for (int j = 0; j < 4; ++j) {
+      if (eq.weights(k, j) == 0.0) continue;
+      if (row.count == 2) {
+        eq.sparse = false;
+        return;
+      }
+      row.column[row.count] = j, row.weight[row.count] = eq.weights(k, j), ++row.count;
+    }
+  }
+}
 
 Equations BuildEquations(const RigidModel& model, const Phase& phase, Pivot pivot, const PhaseCase& pc,
                          double accel, const double* y, double c, double s) {
@@ -143,6 +170,7 @@ Equations BuildEquations(const RigidModel& model, const Phase& phase, Pivot pivo
         Eigen::HouseholderQR<Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3>>(eq.slip_dirs).householderQ();
     for (int k = 0; k < n; ++k) weights.row(k) = Q.col(eq.slip_dirs.cols() + k).transpose();
   }
+  FindSparseRows(eq);
   return eq;
 }
 
@@ -201,12 +229,30 @@ Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb
     }
     Vector4d qdd = eq.qdd_known;
     if (n > 0) {
-      const Vector4d rhs_full = hh - A * eq.qdd_known;
       Matrix4d Ar;
       Vector4d br, sol = Vector4d::Zero();  // zero: SolveSmallSystem writes the first n only
-      for (int i = 0; i < n; ++i) {
-        br(i) = eq.weights.row(i).dot(rhs_full);
-        for (int j = 0; j < n; ++j) Ar(i, j) = eq.weights.row(i).dot(A.col(eq.free_index[j]));
+      if (eq.sparse && model.memo_phase_equations) {
+        // The dense sums below without their zero terms, which add nothing
+        // (qdd_known is zero but for X): the same values.
+        const double known_x = eq.qdd_known(kX);
+        for (int i = 0; i < n; ++i) {
+          const Equations::SparseRow& row = eq.rows[i];
+          const int c0 = row.column[0], c1 = row.column[1];
+          const double w0 = row.weight[0], w1 = row.weight[1];
+          if (row.count == 1) {
+            br(i) = w0 * (hh(c0) - A(c0, kX) * known_x);
+            for (int j = 0; j < n; ++j) Ar(i, j) = w0 * A(c0, eq.free_index[j]);
+          } else {
+            br(i) = w0 * (hh(c0) - A(c0, kX) * known_x) + w1 * (hh(c1) - A(c1, kX) * known_x);
+            for (int j = 0; j < n; ++j) Ar(i, j) = w0 * A(c0, eq.free_index[j]) + w1 * A(c1, eq.free_index[j]);
+          }
+        }
+      } else {
+        const Vector4d rhs_full = hh - A * eq.qdd_known;
+        for (int i = 0; i < n; ++i) {
+          br(i) = eq.weights.row(i).dot(rhs_full);
+          for (int j = 0; j < n; ++j) Ar(i, j) = eq.weights.row(i).dot(A.col(eq.free_index[j]));
+        }
       }
       if (model.closed_form_solve) {
         SolveSmallSystem(n, Ar, br, sol);

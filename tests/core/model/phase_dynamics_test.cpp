@@ -1,7 +1,8 @@
 // SolveDynamics (core/model/phase_dynamics.cpp) keeps the set-up of the phase
-// it solved last on the thread: its results must be those of a fresh set-up,
-// bit for bit, whether the memo holds or the phase, pivot, drive layout or
-// traction arm changed in between.
+// it solved last on the thread and sums the reduced system over its nonzero
+// weights only: its results must be those of a fresh set-up and the dense
+// sums, bit for bit, whether the memo holds or the phase, pivot, drive
+// layout or traction arm changed in between, with either rail friction law.
 #include <cstring>
 #include <random>
 #include <vector>
@@ -18,16 +19,19 @@ std::vector<Phase> FlatPhases() {
   const Surface surfaces[] = {Surface::kNone, Surface::kGround, Surface::kTop};
   for (Surface rear : surfaces)
     for (Surface front : surfaces)
-      for (SliderState slider : {SliderState::kFree, SliderState::kAtRearStop, SliderState::kLocked})
+      for (SliderState slider :
+           {SliderState::kFree, SliderState::kAtRearStop, SliderState::kLocked, SliderState::kStuck})
         for (Skid skid : {Skid::kNone, Skid::kRear, Skid::kFront})
-          for (Slip slip : {Slip::kNone, Slip::kForward}) {
-            Phase p;
-            p.rear = rear, p.front = front, p.slider = slider, p.skid = skid, p.slip = slip;
-            if (skid == Skid::kRear && rear == Surface::kNone) continue;
-            if (skid == Skid::kFront && front == Surface::kNone) continue;
-            if (skid != Skid::kNone && slip != Slip::kNone) continue;
-            out.push_back(p);
-          }
+          for (Slip slip : {Slip::kNone, Slip::kForward})
+            for (RailSlide rail : {RailSlide::kSmoothed, RailSlide::kForward, RailSlide::kBackward}) {
+              Phase p;
+              p.rear = rear, p.front = front, p.slider = slider, p.skid = skid, p.slip = slip, p.rail = rail;
+              if (skid == Skid::kRear && rear == Surface::kNone) continue;
+              if (skid == Skid::kFront && front == Surface::kNone) continue;
+              if (skid != Skid::kNone && slip != Slip::kNone) continue;
+              if (slider != SliderState::kFree && rail != RailSlide::kSmoothed) continue;  // a free slider's only
+              out.push_back(p);
+            }
   return out;
 }
 
