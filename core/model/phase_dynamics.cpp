@@ -11,6 +11,12 @@
 #include "core/model/rigid_model.hpp"
 #include "core/model/small_linear_solve.hpp"
 
+// The contact solve is one body per instantiation of SolveDynamicsWith, its
+// pieces inlined: left to itself, GCC's inliner moved pieces out of line as
+// the file grew, and each move cost the hot path and the baseline case's path
+// 1 % - 4 % of a run's instructions (issue 13, docs/performance.md).
+#define STEPSYNTH_ALWAYS_INLINE [[gnu::always_inline]] inline
+
 namespace stepsynth {
 namespace {
 
@@ -61,6 +67,7 @@ struct PhaseCase {
   bool two = false, skid = false, slipping = false, prescribed = false, slider_fixed = false;
 };
 
+STEPSYNTH_ALWAYS_INLINE
 PhaseCase Classify(const RigidModel& model, const Phase& phase, Pivot pivot) {
   PhaseCase pc;
   pc.contacts = phase.ContactCount();
@@ -98,6 +105,7 @@ struct Equations {
 };
 
 /// Fills eq.rows and eq.sparse from eq.weights.
+STEPSYNTH_ALWAYS_INLINE
 void FindSparseRows(Equations& eq) {
   eq.sparse = true;
   for (int k = 0; k < eq.n; ++k) {
@@ -114,6 +122,7 @@ void FindSparseRows(Equations& eq) {
   }
 }
 
+STEPSYNTH_ALWAYS_INLINE
 Equations BuildEquations(const RigidModel& model, const Phase& phase, Pivot pivot, const PhaseCase& pc,
                          double accel, const double* y, double c, double s) {
   const double L = model.wheelbase;
@@ -170,7 +179,7 @@ Equations BuildEquations(const RigidModel& model, const Phase& phase, Pivot pivo
         Eigen::HouseholderQR<Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3>>(eq.slip_dirs).householderQ();
     for (int k = 0; k < n; ++k) weights.row(k) = Q.col(eq.slip_dirs.cols() + k).transpose();
   }
-  FindSparseRows(eq);
+  if (model.memo_phase_equations) FindSparseRows(eq);  // the sums the memo's path takes
   return eq;
 }
 
@@ -192,6 +201,7 @@ struct EquationsMemo {
 
 /// The memo's entry for (phase, pivot) at this state and drive acceleration
 /// (filled anew if it does not hold); valid until the next call on the thread.
+STEPSYNTH_ALWAYS_INLINE
 const EquationsMemo& PhaseEquations(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                                     const double* y, double c, double s) {
   thread_local EquationsMemo memo;
@@ -209,11 +219,43 @@ const EquationsMemo& PhaseEquations(const RigidModel& model, const Phase& phase,
   return memo;
 }
 
+/// The reduced system of N equations (eq.sparse) summed over the nonzero
+/// weights only and solved in closed form: the dense sums of
+/// SolveAccelerations without their zero terms, which add nothing (qdd_known
+/// is zero but for X), so the same values. Writes the free accelerations.
+template <int N>
+STEPSYNTH_ALWAYS_INLINE
+void SolveSparseReduced(const Equations& eq, const Matrix4d& A, const Vector4d& hh, Vector4d& qdd,
+                        Dynamics& d) {
+  Matrix4d Ar;
+  Vector4d br, sol = Vector4d::Zero();  // zero: SolveSmallSystem writes the first N only
+  const double known_x = eq.qdd_known(kX);
+  for (int i = 0; i < N; ++i) {
+    const Equations::SparseRow& row = eq.rows[i];
+    const int c0 = row.column[0], c1 = row.column[1];
+    const double w0 = row.weight[0], w1 = row.weight[1];
+    if (row.count == 1) {
+      br(i) = w0 * (hh(c0) - A(c0, kX) * known_x);
+      for (int j = 0; j < N; ++j) Ar(i, j) = w0 * A(c0, eq.free_index[j]);
+    } else {
+      br(i) = w0 * (hh(c0) - A(c0, kX) * known_x) + w1 * (hh(c1) - A(c1, kX) * known_x);
+      for (int j = 0; j < N; ++j) Ar(i, j) = w0 * A(c0, eq.free_index[j]) + w1 * A(c1, eq.free_index[j]);
+    }
+  }
+  SolveSmallSystem(N, Ar, br, sol);
+  for (int j = 0; j < N; ++j) qdd(eq.free_index[j]) = sol(j);
+  if (!sol.template head<N>().allFinite()) d.ok = false;
+}
+
 /// Solves the reduced system for the accelerations, with the Coulomb rail
 /// friction -mu |N| sign(delta') (sign smoothed by tanh, `fric_t`): N depends
 /// on the accelerations, so it enters the delta row, and a second pass flips
 /// the sign when N comes out negative. Returns the residual A qdd - h: the
 /// generalised contact forces.
+/// kSparse: the memo's path (model.memo_phase_equations and closed_form_solve),
+/// which sums over the nonzero weights where the rows allow (eq.sparse).
+template <bool kSparse>
+STEPSYNTH_ALWAYS_INLINE
 Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb, const Equations& eq,
                             const Vector4d& h, double fric_t, Dynamics& d) {
   const int n = eq.n;
@@ -228,31 +270,20 @@ Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb
       hh(kDelta) -= f * mb.rail_normal_offset;
     }
     Vector4d qdd = eq.qdd_known;
-    if (n > 0) {
+    if (kSparse && eq.sparse && n > 0) {
+      switch (n) {
+        case 1: SolveSparseReduced<1>(eq, A, hh, qdd, d); break;
+        case 2: SolveSparseReduced<2>(eq, A, hh, qdd, d); break;
+        case 3: SolveSparseReduced<3>(eq, A, hh, qdd, d); break;
+        default: SolveSparseReduced<4>(eq, A, hh, qdd, d); break;
+      }
+    } else if (n > 0) {
       Matrix4d Ar;
       Vector4d br, sol = Vector4d::Zero();  // zero: SolveSmallSystem writes the first n only
-      if (eq.sparse && model.memo_phase_equations) {
-        // The dense sums below without their zero terms, which add nothing
-        // (qdd_known is zero but for X): the same values.
-        const double known_x = eq.qdd_known(kX);
-        for (int i = 0; i < n; ++i) {
-          const Equations::SparseRow& row = eq.rows[i];
-          const int c0 = row.column[0], c1 = row.column[1];
-          const double w0 = row.weight[0], w1 = row.weight[1];
-          if (row.count == 1) {
-            br(i) = w0 * (hh(c0) - A(c0, kX) * known_x);
-            for (int j = 0; j < n; ++j) Ar(i, j) = w0 * A(c0, eq.free_index[j]);
-          } else {
-            br(i) = w0 * (hh(c0) - A(c0, kX) * known_x) + w1 * (hh(c1) - A(c1, kX) * known_x);
-            for (int j = 0; j < n; ++j) Ar(i, j) = w0 * A(c0, eq.free_index[j]) + w1 * A(c1, eq.free_index[j]);
-          }
-        }
-      } else {
-        const Vector4d rhs_full = hh - A * eq.qdd_known;
-        for (int i = 0; i < n; ++i) {
-          br(i) = eq.weights.row(i).dot(rhs_full);
-          for (int j = 0; j < n; ++j) Ar(i, j) = eq.weights.row(i).dot(A.col(eq.free_index[j]));
-        }
+      const Vector4d rhs_full = hh - A * eq.qdd_known;
+      for (int i = 0; i < n; ++i) {
+        br(i) = eq.weights.row(i).dot(rhs_full);
+        for (int j = 0; j < n; ++j) Ar(i, j) = eq.weights.row(i).dot(A.col(eq.free_index[j]));
       }
       if (model.closed_form_solve) {
         SolveSmallSystem(n, Ar, br, sol);
@@ -273,6 +304,7 @@ Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb
 
 /// Decodes the wheels' loads and tractions, the end stop's force and the
 /// friction requirement from the residuals (generalised constraint forces).
+STEPSYNTH_ALWAYS_INLINE
 void DecodeContactForces(const RigidModel& model, const Phase& phase, const PhaseCase& pc, const Equations& eq,
                          const Vector4d& residual, double c, double s, Dynamics& d) {
   const double L = model.wheelbase;
@@ -338,6 +370,7 @@ void DecodeContactForces(const RigidModel& model, const Phase& phase, const Phas
 
 /// The drive's and the dissipative forces' powers, and both axles' vertical
 /// accelerations (for the separation checks).
+STEPSYNTH_ALWAYS_INLINE
 void PowersAndAxleAccelerations(const RigidModel& model, const PhaseCase& pc, Pivot pivot, double accel,
                                 const double* y, double rim_speed_mps, double fric_t, double c, double s,
                                 Dynamics& d) {
@@ -364,10 +397,10 @@ void PowersAndAxleAccelerations(const RigidModel& model, const PhaseCase& pc, Pi
   d.front_vertical_accel = pc.pivot_is_rear ? zdd_other : zdd_pivot;
 }
 
-}  // namespace
-
-Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
-                       const double* y, double rim_speed_mps) {
+template <bool kSparse>
+STEPSYNTH_ALWAYS_INLINE
+Dynamics SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
+                           double rim_speed_mps) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const double c = mb.cos_theta, s = mb.sin_theta;
   const EquationsMemo& memo = PhaseEquations(model, phase, pivot, accel, y, c, s);
@@ -378,11 +411,23 @@ Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot,
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
   const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
   Dynamics d;
-  const Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
+  const Vector4d residual = SolveAccelerations<kSparse>(model, mb, eq, h, fric_t, d);
   DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
   if (!d.ok || !d.qdd.allFinite()) d.ok = false;
   return d;
+}
+
+}  // namespace
+
+// Two instantiations rather than one body with the switches tested inside: the
+// baseline case's path (HotPathOptions::Baseline) keeps the code, and the
+// compiler's inlining, it had before the memo's sparse sums.
+Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
+                       const double* y, double rim_speed_mps) {
+  if (model.memo_phase_equations && model.closed_form_solve)
+    return SolveDynamicsWith<true>(model, phase, pivot, accel, y, rim_speed_mps);
+  return SolveDynamicsWith<false>(model, phase, pivot, accel, y, rim_speed_mps);
 }
 
 }  // namespace stepsynth
