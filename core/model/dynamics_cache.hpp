@@ -17,11 +17,12 @@ class DynamicsCache {
   /// every argument is the same (the model is fixed per cache).
   const Dynamics& Solve(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                         const double* y) {
-    if (!(valid_ && pivot == pivot_ && accel == accel_ && phase == phase_ &&
-          std::equal(y, y + kCoordinates, y_))) {
+    // The horizontal position first: it differs between the stages of a step.
+    if (!(valid_ && y[0] == y_[0] && accel == accel_ && pivot == pivot_ && phase == phase_ &&
+          std::equal(y + 1, y + kCoordinates, y_ + 1))) {
       dynamics_ = SolveDynamics(model, phase, pivot, accel, y);
       phase_ = phase, pivot_ = pivot, accel_ = accel;
-      std::copy(y, y + kCoordinates, y_);
+      for (int i = 0; i < kCoordinates; ++i) y_[i] = y[i];  // a loop the compiler unrolls, not a memcpy call
       valid_ = enabled_;
       ++solves_;
     } else {

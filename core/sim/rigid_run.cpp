@@ -43,13 +43,13 @@ bool PivotOnFlat(const Mode& mode) {
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
   // Slipping tyres: the drive's power follows from the rims' speed (not cached).
-  // The cached solve is read in place: a copy of Dynamics per call is measurable.
-  Dynamics uncached;
-  const Dynamics* solved = &uncached;
+  // The cached solve is read in place, and the others go to a member: a copy,
+  // or a zeroed local, of Dynamics per call is measurable.
+  const Dynamics* solved = &uncached_;
   if (m.phase.StepContactWheel() >= 0)
-    uncached = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
+    uncached_ = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
   else if (m.phase.slip != Slip::kNone)
-    uncached = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t));
+    uncached_ = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t));
   else
     solved = &dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
   const Dynamics& d = *solved;

@@ -149,6 +149,7 @@ class RigidRun final : public HybridSystem {
   mutable std::size_t accel_segment_ = 0;  ///< PlannedAccel's hint into profile_'s knots
   SimState state_;
   DynamicsCache dynamics_cache_;  ///< one contact solve shared by the rhs and the guards
+  Dynamics uncached_;             ///< Rhs's solve of a phase the cache does not keep
   /// The guards that apply in the phase and hold they were listed for
   /// (ActiveGuardsFor): Guards evaluates only these and Directions marks the
   /// others kGuardInactive. Listed anew when the phase or the hold changes.
