@@ -78,7 +78,16 @@ RigidModel::RigidModel(const Scenario& sc)
       drive(sc.robot.drive),
       closed_form_solve(HotPath().closed_form_solve),
       memo_phase_equations(HotPath().memo_phase_equations),
-      step{sc.RiserX(), sc.step.height_m, sc.robot.wheel_radius_m} {}
+      step{sc.RiserX(), sc.step.height_m, sc.robot.wheel_radius_m} {
+  const double M = base_mass, m = slider_mass;
+  for (Pivot pivot : {Pivot::kRear, Pivot::kFront}) {
+    const double gx = cog_x - PivotOffset(pivot), gz = cog_y;
+    mass_terms.inertia_about_pivot[static_cast<int>(pivot)] = base_inertia + slider_inertia + M * (gx * gx + gz * gz);
+  }
+  mass_terms.base_weight_neg = -M * kGravity;
+  mass_terms.slider_weight = m * kGravity;
+  mass_terms.total_weight_neg = -(M + m) * kGravity;
+}
 
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y) {
   const PivotGeometry g = Geometry(model, pivot, y);
@@ -97,8 +106,8 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
   A(kZ, kTheta) = A(kTheta, kZ) = M * ugz + m * usz;
   A(kX, kDelta) = A(kDelta, kX) = -m * c;
   A(kZ, kDelta) = A(kDelta, kZ) = -m * s;
-  A(kTheta, kTheta) = model.base_inertia + model.slider_inertia + M * (g.gx * g.gx + g.gz * g.gz) +
-                      m * (g.sx * g.sx + g.sz * g.sz);
+  const RigidModel::MassTerms& terms = model.mass_terms;
+  A(kTheta, kTheta) = terms.inertia_about_pivot[static_cast<int>(pivot)] + m * (g.sx * g.sx + g.sz * g.sz);
   A(kTheta, kDelta) = A(kDelta, kTheta) = m * g.sz;
   A(kDelta, kDelta) = m;
 
@@ -114,10 +123,11 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
 
   Vector4d& h = out.bias;
   h(kX) = -(M * abgx + m * absx);
-  h(kZ) = -(M + m) * grav - (M * abgz + m * absz);
-  h(kTheta) = -M * grav * ugz - m * grav * usz - (M * (ugx * abgx + ugz * abgz) + m * (usx * absx + usz * absz));
+  h(kZ) = terms.total_weight_neg - (M * abgz + m * absz);
+  h(kTheta) = terms.base_weight_neg * ugz - terms.slider_weight * usz -
+              (M * (ugx * abgx + ugz * abgz) + m * (usx * absx + usz * absz));
   // Along the rail: gravity, spring, damper and the centrifugal pull m w^2 s_x.
-  h(kDelta) = m * grav * s - model.stiffness * y[kDelta] - model.damping * dd - m * w2 * g.sx;
+  h(kDelta) = terms.slider_weight * s - model.stiffness * y[kDelta] - model.damping * dd - m * w2 * g.sx;
 
   out.rail_normal_row = Vector4d(-m * s, m * c, m * g.sx, 0.0);
   out.rail_normal_offset = m * (-w2 * g.sz - 2.0 * w * dd + grav * c);

@@ -52,6 +52,15 @@ struct RigidModel {
   /// computed at every call, the pre-issue-13 path (HotPath(), the baseline benchmark).
   bool memo_phase_equations;
   StepGeometry step;
+  /// Terms of the mass matrix and bias that depend on the design alone
+  /// (ComputeMassMatrixAndBias), computed here once in the order that
+  /// function sums them, so that it gives the same values bit for bit.
+  struct MassTerms {
+    double inertia_about_pivot[2];  ///< I_G + I_m + M |base COG - pivot|^2 (kg m^2), per Pivot
+    double base_weight_neg;         ///< -M g (N)
+    double slider_weight;           ///< m g (N)
+    double total_weight_neg;        ///< -(M + m) g (N)
+  } mass_terms;
 
   /// Body-frame x of the pivot axle and of the other axle relative to it.
   double PivotOffset(Pivot p) const { return p == Pivot::kRear ? 0.0 : wheelbase; }
