@@ -20,7 +20,7 @@ class DynamicsCache {
     // The horizontal position first: it differs between the stages of a step.
     if (!(valid_ && y[0] == y_[0] && accel == accel_ && pivot == pivot_ && phase == phase_ &&
           std::equal(y + 1, y + kCoordinates, y_ + 1))) {
-      dynamics_ = SolveDynamics(model, phase, pivot, accel, y);
+      SolveDynamics(model, phase, pivot, accel, y, dynamics_);
       phase_ = phase, pivot_ = pivot, accel_ = accel;
       for (int i = 0; i < kCoordinates; ++i) y_[i] = y[i];  // a loop the compiler unrolls, not a memcpy call
       valid_ = enabled_;

@@ -397,10 +397,11 @@ void PowersAndAxleAccelerations(const RigidModel& model, const PhaseCase& pc, Pi
   d.front_vertical_accel = pc.pivot_is_rear ? zdd_other : zdd_pivot;
 }
 
+/// SolveDynamics into d, which must be as a default Dynamics has it.
 template <bool kSparse>
 STEPSYNTH_ALWAYS_INLINE
-Dynamics SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
-                           double rim_speed_mps) {
+void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
+                       double rim_speed_mps, Dynamics& d) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const double c = mb.cos_theta, s = mb.sin_theta;
   const EquationsMemo& memo = PhaseEquations(model, phase, pivot, accel, y, c, s);
@@ -410,12 +411,10 @@ Dynamics SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pi
   Vector4d h = mb.bias;
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
   const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
-  Dynamics d;
   const Vector4d residual = SolveAccelerations<kSparse>(model, mb, eq, h, fric_t, d);
   DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
   if (!d.ok || !d.qdd.allFinite()) d.ok = false;
-  return d;
 }
 
 }  // namespace
@@ -425,9 +424,21 @@ Dynamics SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pi
 // compiler's inlining, it had before the memo's sparse sums.
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                        const double* y, double rim_speed_mps) {
+  Dynamics d;
   if (model.memo_phase_equations && model.closed_form_solve)
-    return SolveDynamicsWith<true>(model, phase, pivot, accel, y, rim_speed_mps);
-  return SolveDynamicsWith<false>(model, phase, pivot, accel, y, rim_speed_mps);
+    SolveDynamicsWith<true>(model, phase, pivot, accel, y, rim_speed_mps, d);
+  else
+    SolveDynamicsWith<false>(model, phase, pivot, accel, y, rim_speed_mps, d);
+  return d;
+}
+
+void SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
+                   Dynamics& out) {
+  out = Dynamics{};
+  if (model.memo_phase_equations && model.closed_form_solve)
+    SolveDynamicsWith<true>(model, phase, pivot, accel, y, 0.0, out);
+  else
+    SolveDynamicsWith<false>(model, phase, pivot, accel, y, 0.0, out);
 }
 
 }  // namespace stepsynth

@@ -99,8 +99,8 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
   const double usx = -c * g.sz - s * g.sx, usz = -s * g.sz + c * g.sx;
 
   MassMatrixAndBias out;
-  Matrix4d& A = out.mass;
-  A.setZero();
+  Matrix4d& A = out.mass;  // every entry is set below
+  A(kX, kZ) = A(kZ, kX) = 0.0;
   A(kX, kX) = A(kZ, kZ) = M + m;
   A(kX, kTheta) = A(kTheta, kX) = M * ugx + m * usx;
   A(kZ, kTheta) = A(kTheta, kZ) = M * ugz + m * usz;

@@ -106,6 +106,10 @@ struct Dynamics {
 /// power and the slip loss follow from the rims' speed.
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                        const double* y, double rim_speed_mps = 0.0);
+/// The same (rims' speed 0) into `out`, for a caller that keeps the result:
+/// the contact-solve cache (dynamics_cache.hpp) spares a copy per call.
+void SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
+                   Dynamics& out);
 
 /// The rail friction's factor f in the friction force -mu |N| f on delta: 0
 /// for a slider held (stop, lock, stuck) or without friction; for a free
