@@ -20,8 +20,9 @@ struct HotPathOptions {
   /// SolveDynamics keeps the set-up of the phase it solved last (its case and
   /// reduced equations, core/model/phase_dynamics.cpp) for the next call, and
   /// the model's kinematics keep cos and sin of the last theta (rigid_model.cpp),
-  /// and the reduced system is summed over the nonzero weights only.
-  /// false: set up and computed at every call. Read when a RigidModel is built.
+  /// and (with closed_form_solve) the reduced system is summed over its
+  /// nonzero weights only. false: set up and computed at every call, summed
+  /// in full. Read when a RigidModel is built.
   bool memo_phase_equations = true;
   /// The guards are evaluated, and scanned for sign changes, only where they
   /// apply in the current mode (GuardSpec::applies, core/sim/rigid_guards.hpp).
