@@ -228,7 +228,8 @@ bool Rk54Integrator::LocateRoot(double* t_root) {
   g_step_end_ = g_new_;
   if (Bracket(bracketing_, /*every_guard=*/false, t_root)) return true;
   // A guard that did not change sign over the step did inside it (it crossed
-  // and, before the step's end, crossed back): search again over every guard.
+  // and, before the step's end, crossed back): search again over every
+  // active guard, evaluating all of them at the inner points.
   g_new_ = g_step_end_;
   Bracket(active_guards_, /*every_guard=*/true, t_root);
   return true;

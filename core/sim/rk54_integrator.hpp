@@ -15,6 +15,8 @@
 // inner points evaluate only the guards that changed sign, every guard is
 // evaluated at the root), with CVODE's direction filtering: a guard that
 // fired sits at zero and is not reported again until it has moved away.
+// Guards whose direction is kGuardInactive are left out of every scan until
+// the next restart.
 #pragma once
 
 #include <array>

@@ -3,6 +3,7 @@
 #include "core/sim/euler_integrator.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -59,6 +60,18 @@ TEST(EulerIntegrator, IgnoresCrossingsAgainstTheGuardDirection) {
   ASSERT_EQ(s, StepStatus::kRoot);
   EXPECT_NEAR(t, 0.75, 1e-12);  // only g2 = 0.75 - t (decreasing) counts
   EXPECT_EQ(e.FiredGuards()[2], -1);
+}
+
+TEST(EulerIntegrator, NeverReportsAGuardMarkedInactive) {
+  testing::Decay sys;
+  EulerIntegrator e(1, 3, &sys, 0.1);
+  double y = 1.0, t = 0.0;
+  e.Restart(0.0, &y, {kGuardInactive, kGuardInactive, -1}, 1.0);  // g1 at 0.25, g0 near ln 2: left out
+  StepStatus s = StepStatus::kStepped;
+  while (s == StepStatus::kStepped) s = e.Step(&t, &y);
+  ASSERT_EQ(s, StepStatus::kRoot);
+  EXPECT_NEAR(t, 0.75, 1e-12);
+  EXPECT_EQ(e.FiredGuards(), (std::vector<int>{0, 0, -1}));
 }
 
 TEST(EulerIntegrator, RestartsAreCounted) {

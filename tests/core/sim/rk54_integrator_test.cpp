@@ -180,6 +180,25 @@ TEST_P(EachPair, ReportsIncreasingRootsWhenAllowed) {
   EXPECT_EQ(dp.FiredGuards()[1], +1);
 }
 
+// A guard whose direction is kGuardInactive is left out of the scans until
+// the next restart. The system promises such a guard stays constant; Decay's
+// do not, which shows they are not looked at. A restart that marks them
+// active scans them again.
+TEST_P(EachPair, LeavesOutAGuardMarkedInactiveUntilTheNextRestart) {
+  testing::Decay sys;
+  Rk54Integrator dp(1, 3, &sys, Options());
+  double y = 1.0, t = 0.0;
+  dp.Restart(0.0, &y, {kGuardInactive, kGuardInactive, -1}, 2.0);  // g0 (at ln 2) and g1 (0.25) left out
+  ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
+  EXPECT_NEAR(t, 0.75, 1e-12);
+  EXPECT_EQ(dp.FiredGuards(), (std::vector<int>{0, 0, -1}));
+  y = 1.0, t = 0.0;
+  dp.Restart(0.0, &y, {-1, kGuardInactive, kGuardInactive}, 2.0);
+  ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
+  EXPECT_NEAR(t, std::log(2.0), 1e-9);
+  EXPECT_EQ(dp.FiredGuards(), (std::vector<int>{-1, 0, 0}));
+}
+
 TEST_P(EachPair, OscillatorZeroCrossingsAndEnergy) {
   Oscillator sys;
   Rk54Integrator dp(2, 1, &sys, Options(1e-10, 1e-12, 0.05));
