@@ -96,7 +96,8 @@ struct GuardSpec {
   /// mode, hold and model (the parts of its conditions that depend on
   /// neither t nor y): the guard cannot fire before the next restart, and
   /// the run leaves it out (RigidRun::Guards, kGuardInactive). True when in
-  /// doubt. Tested against `value` on the examples' runs
+  /// doubt. Tested against `value` over the phases, holds, drive layouts and
+  /// traction models at spread states
   /// (RigidGuards.AGuardThatDoesNotApplyInAModeIsInactiveThroughout).
   bool (*applies)(const RigidModel& model, const SimState& state, int wheel);
 };
