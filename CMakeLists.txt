@@ -108,6 +108,7 @@ target_link_libraries(stepsynth_core PUBLIC
 # simulator: problems/ adapts simulations to optimize::Problem.
 add_library(stepsynth_optimize
   optimize/solver.cpp
+  optimize/stop.cpp
   optimize/report.cpp
   optimize/thread_pool.cpp
   optimize/evaluator.cpp
@@ -138,6 +139,7 @@ add_library(stepsynth_problems
   problems/climb_problem.cpp
   problems/problem_spec.cpp
   problems/questions.cpp
+  problems/input_files.cpp
   problems/report_payloads.cpp
   problems/progress.cpp
   problems/synthesis.cpp
@@ -198,6 +200,7 @@ add_executable(stepsynth
   cli/export_mjcf_command.cpp
   cli/crosscheck_command.cpp
   cli/output_paths.cpp
+  cli/output_plan.cpp
   cli/mujoco_opinion.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust

@@ -14,6 +14,11 @@ namespace stepsynth::cli {
 inline constexpr int kExitOk = 0;        ///< the command ran (whatever the outcome of the run)
 inline constexpr int kExitFailure = 1;   ///< it could not finish, e.g. an output not writable
 inline constexpr int kExitBadInput = 2;  ///< bad command line or scenario; nothing was written
+/// A long command (optimise, compare, robustness) stopped by SIGINT or SIGTERM
+/// exits 128 + the signal (130, 143) after writing what it has: the best point
+/// so far, an incomplete summary or shard marked as such
+/// (optimize::InterruptedExitStatus(); main() applies it to every command).
+inline constexpr int kExitInterruptedBase = 128;
 
 /// Bad input from the user (unreadable scenario, out-of-range override).
 /// main() prints "stepsynth: error: <what>" and exits with kExitBadInput, as

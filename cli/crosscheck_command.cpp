@@ -10,8 +10,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "cli/output_file.hpp"
-#include "cli/output_paths.hpp"
+#include "cli/output_plan.hpp"
 #include "cli/scenario_input.hpp"
 #include "io/atomic_file.hpp"
 #include "core/scenario/scenario_toml.hpp"
@@ -35,7 +34,7 @@ int RunCrosscheckCommand(const CrosscheckArgs& a) {
   std::vector<NamedPath> outputs;
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.mjcf, "--mjcf", a.mjcf_path);
-  CheckOutputPaths({{"the scenario file", a.scenario_path}}, outputs);
+  OutputPlan plan({{"the scenario file", a.scenario_path}}, outputs);
   Scenario scenario = LoadScenarioInput(a.scenario_path);
   if (a.duration->count() > 0) {
     scenario.simulation.duration_s = a.duration_s;
@@ -46,20 +45,13 @@ int RunCrosscheckCommand(const CrosscheckArgs& a) {
     }
   }
   const mujoco::Crosscheck c = mujoco::RunCrosscheck(scenario);
-  const std::string json = a.json->count() > 0 ? mujoco::CrosscheckToJson(c).dump(2) + "\n" : "";
-  const std::string mjcf = a.mjcf->count() > 0 ? mujoco::ExportMjcf(scenario).xml : "";
+  if (plan.Has("--json")) plan.Set("--json", mujoco::CrosscheckToJson(c).dump(2) + "\n");
+  if (plan.Has("--mjcf")) plan.Set("--mjcf", mujoco::ExportMjcf(scenario).xml);
 
-  std::ostream& out = MessageStream(outputs);
+  std::ostream& out = plan.messages();
   out << fmt::format("scenario: {} ({})\n", scenario.name, a.scenario_path) << mujoco::CrosscheckTable(c);
   out.flush();
-  if (a.json->count() > 0) {
-    WriteOutput(a.json_path, json);
-    out << "wrote " << a.json_path << '\n';
-  }
-  if (a.mjcf->count() > 0) {
-    WriteOutput(a.mjcf_path, mjcf);
-    out << "wrote " << a.mjcf_path << '\n';
-  }
+  plan.Commit();
   return kExitOk;
 }
 

@@ -9,8 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "cli/output_file.hpp"
-#include "cli/output_paths.hpp"
+#include "cli/output_plan.hpp"
 #include "cli/scenario_input.hpp"
 #include "io/atomic_file.hpp"
 #include "core/scenario/scenario_toml.hpp"
@@ -26,14 +25,14 @@ struct ExportArgs {
 };
 
 int RunExport(const ExportArgs& a) {
-  CheckOutputPaths({{"the scenario file", a.scenario_path}}, {{"--output", a.output_path}});
+  OutputPlan plan({{"the scenario file", a.scenario_path}}, {{"-o/--output", a.output_path}});
   Scenario scenario = LoadScenarioInput(a.scenario_path);
   const mujoco::MjcfExport exported = mujoco::ExportMjcf(scenario);
-  WriteOutput(a.output_path, exported.xml);
-  MessageStream({{"--output", a.output_path}}) << fmt::format(
-      "wrote {} (tyres K = {} N/m, B = {:.1f} / {:.1f} N s/m rear / front; drive kv = {:.4g} N m s/rad)\n",
-      a.output_path, exported.rear.stiffness_npm, exported.rear.damping_nspm, exported.front.damping_nspm,
-      exported.drive_gain);
+  plan.Set("-o/--output", exported.xml,
+           fmt::format(" (tyres K = {} N/m, B = {:.1f} / {:.1f} N s/m rear / front; drive kv = {:.4g} N m s/rad)",
+                       exported.rear.stiffness_npm, exported.rear.damping_nspm, exported.front.damping_nspm,
+                       exported.drive_gain));
+  plan.Commit();
   return kExitOk;
 }
 

@@ -11,6 +11,7 @@
 
 #include "cli/command.hpp"
 #include "core/version.hpp"
+#include "optimize/stop.hpp"
 
 namespace {
 
@@ -68,7 +69,15 @@ int main(int argc, char** argv) {
 
   try {
     for (const Command& command : commands) {
-      if (command.app->parsed()) return command.run();
+      if (!command.app->parsed()) continue;
+      const int code = command.run();
+      // Stopped by SIGINT / SIGTERM: the outputs hold the partial result.
+      if (const int interrupted = stepsynth::optimize::InterruptedExitStatus(); interrupted != 0 && code == kExitOk) {
+        std::cerr << "stepsynth: stopped by signal " << stepsynth::optimize::StopSignal()
+                  << "; the outputs hold the result so far (exit " << interrupted << ")\n";
+        return interrupted;
+      }
+      return code;
     }
     return Fail(kExitBadInput, "no subcommand given (run 'stepsynth --help')");
   } catch (const InputError& e) {

@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "cli/output_paths.hpp"
+#include "cli/output_plan.hpp"
 #include "cli/robustness_outputs.hpp"
 #include "robust/shards.hpp"
 #include "robust/summary.hpp"
@@ -28,11 +28,9 @@ struct MergeArgs {
 
 int RunMerge(const MergeArgs& a) {
   std::vector<std::string> texts;
-  std::vector<NamedPath> inputs, outputs;
+  std::vector<NamedPath> inputs;
   for (const std::string& path : a.shard_paths) inputs.push_back({"shard file", path});
-  if (!a.outputs.json_path.empty()) outputs.push_back({"--json", a.outputs.json_path});
-  if (!a.outputs.report_path.empty()) outputs.push_back({"--report", a.outputs.report_path});
-  CheckOutputPaths(inputs, outputs);
+  OutputPlan plan = PlanRobustnessOutputs(inputs, a.outputs);
   for (const std::string& path : a.shard_paths) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("shard file '{}': not a regular file", path));
@@ -43,7 +41,7 @@ int RunMerge(const MergeArgs& a) {
     texts.push_back(text.str());
   }
   const robust::MergedRun run = robust::MergeShards(texts, a.shard_paths);
-  WriteRobustnessOutputs(robust::Summarize(run.header, run.records, run.worst_toml, false), a.outputs);
+  WriteRobustnessOutputs(robust::Summarize(run.header, run.records, run.worst_toml, false), a.outputs, plan);
   return kExitOk;
 }
 

@@ -13,12 +13,11 @@
 
 #include "cli/command.hpp"
 #include "cli/mujoco_opinion.hpp"
-#include "cli/output_file.hpp"
-#include "cli/output_paths.hpp"
-#include "io/atomic_file.hpp"
+#include "cli/output_plan.hpp"
 #include "core/sim/result_io.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "optimize/solver.hpp"
+#include "problems/input_files.hpp"
 #include "problems/continuation.hpp"
 #include "optimize/thread_pool.hpp"
 #include "problems/questions.hpp"
@@ -54,9 +53,10 @@ int RunOptimise(const OptimiseArgs& a) {
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.scenario, "--scenario-out", a.scenario_out);
   AddIfGiven(outputs, a.report, "--report", a.report_path);
-  const fs::path base = fs::path(a.problem_path).parent_path() / spec.base_path;
-  CheckOutputPaths({{"the problem file", a.problem_path}, {"the base scenario", base.string()}}, outputs);
-  std::ostream& out = MessageStream(outputs);
+  std::vector<NamedPath> inputs;
+  for (const problems::InputFile& in : problems::ProblemFileInputs(a.problem_path)) inputs.push_back({in.role, in.path.string()});
+  OutputPlan plan(inputs, outputs);
+  std::ostream& out = plan.messages();
   if (a.threads_opt->count() && (a.threads < 0 || a.threads > optimize::ThreadPool::kMaxWorkers))
     throw InputError(fmt::format("--threads {}: must be 0 (all cores) to {}", a.threads, optimize::ThreadPool::kMaxWorkers));
   optimize::Options& o = spec.solver;
@@ -90,27 +90,18 @@ int RunOptimise(const OptimiseArgs& a) {
   if (a.sweep_opt->count()) {
     const std::vector<problems::Answer> answers = problems::Sweep(spec, sweep);
     out << problems::SweepTable(answers);
-    const nlohmann::json json = problems::SweepToJson(answers, sweep);
-    if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), out << "wrote " << a.json_path << '\n';
-    if (a.report->count()) {
-      WriteReportHtml(a.report_path, problems::SweepReportPayload(answers, spec.objective, spec.name));
-      out << "wrote " << a.report_path << '\n';
-    }
+    if (plan.Has("--json")) plan.Set("--json", problems::SweepToJson(answers, sweep).dump(2) + "\n");
+    if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(answers, spec.objective, spec.name)));
+    plan.Commit();
     return kExitOk;
   }
 
   const problems::Answer answer = problems::SolveWithContinuation(spec);
   out << answer.Report();
-  const nlohmann::json json = problems::AnswerToJson(answer);
-  if (a.scenario->count()) {
-    WriteOutput(a.scenario_out, "# " + answer.verdict + "\n" + ScenarioToToml(answer.best));
-    out << "wrote " << a.scenario_out << '\n';
-  }
-  if (a.json->count()) WriteOutput(a.json_path, json.dump(2) + "\n"), out << "wrote " << a.json_path << '\n';
-  if (a.report->count()) {
-    WriteReportHtml(a.report_path, problems::OptimiseReportPayload(answer));
-    out << "wrote " << a.report_path << '\n';
-  }
+  if (plan.Has("--scenario-out")) plan.Set("--scenario-out", "# " + answer.verdict + "\n" + ScenarioToToml(answer.best));
+  if (plan.Has("--json")) plan.Set("--json", problems::AnswerToJson(answer).dump(2) + "\n");
+  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::OptimiseReportPayload(answer)));
+  plan.Commit();
   return kExitOk;
 }
 
@@ -150,30 +141,22 @@ int RunCompare(const CompareArgs& a) {
   std::vector<NamedPath> outputs;
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.report, "--report", a.report_path);
-  std::vector<NamedPath> inputs = {{"the designs file", a.designs_path}};
-  CheckOutputPaths(inputs, outputs);
-  std::ostream& out = MessageStream(outputs);
+  std::vector<NamedPath> inputs;
+  for (const problems::InputFile& in : problems::DesignsFileInputs(a.designs_path)) inputs.push_back({in.role, in.path.string()});
+  OutputPlan plan(inputs, outputs);
+  std::ostream& out = plan.messages();
   std::vector<problems::ComparedDesign> designs;
+  optimize::ResetStop();
+  optimize::InstallInterruptHandler();  // a method design's search stops with its best point
   try {
     designs = problems::LoadAndCompare(a.designs_path, a.no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion());
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
-  for (const auto& d : designs) {  // the scenarios it read: "FILE" or "hand-tuned from FILE"
-    const std::string file = d.source.starts_with("hand-tuned from ") ? d.source.substr(16) : d.source;
-    inputs.push_back({fmt::format("the scenario of design '{}'", d.name),
-                      (fs::path(a.designs_path).parent_path() / file).string()});
-  }
-  CheckOutputPaths(inputs, outputs);
   out << problems::CompareTable(designs);
-  if (a.json->count()) {
-    WriteOutput(a.json_path, problems::CompareToJson(designs).dump(2) + "\n");
-    out << "wrote " << a.json_path << '\n';
-  }
-  if (a.report->count()) {
-    WriteReportHtml(a.report_path, problems::CompareReportPayload(designs, "compare: " + a.designs_path));
-    out << "wrote " << a.report_path << '\n';
-  }
+  if (plan.Has("--json")) plan.Set("--json", problems::CompareToJson(designs).dump(2) + "\n");
+  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(designs, "compare: " + a.designs_path)));
+  plan.Commit();
   return kExitOk;
 }
 

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
-#include "cli/output_paths.hpp"
+#include "cli/output_plan.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_input.hpp"
 #include "report/svg_plot.hpp"
@@ -40,6 +40,8 @@ Command AddPlotCommand(CLI::App& parent) {
       ->type_name("DIR");
   return Command{sub, [args] {
                    if (args->svg_dir == "-") throw InputError("--svg names a directory; '-' (standard output) cannot hold several figures");
+                   auto figure_name = [](std::string_view n) { return n.ends_with(".svg"); };
+                   OutputPlan plan({{"the result file", args->input_path}}, {}, {{"--svg", args->svg_dir, figure_name}});
                    const nlohmann::json payload = ReadJsonFile(args->input_path);  // depth- and size-bounded
                    std::vector<std::pair<std::string, std::string>> figures;
                    try {
@@ -49,15 +51,8 @@ Command AddPlotCommand(CLI::App& parent) {
                    } catch (const nlohmann::json::exception& e) {
                      throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
                    }
-                   const std::filesystem::path dir(args->svg_dir);
-                   std::vector<NamedPath> outputs;
-                   for (const auto& figure : figures) outputs.push_back({"--svg", (dir / figure.first).string()});
-                   CheckOutputPaths({{"the result file", args->input_path}}, outputs);
-                   std::filesystem::create_directories(dir);
-                   for (const auto& [name, svg] : figures) {
-                     WriteFileAtomically(dir / name, svg);
-                     std::cout << "wrote " << (dir / name).string() << '\n';
-                   }
+                   for (auto& [name, svg] : figures) plan.AddToDirectory("--svg", name, std::move(svg));
+                   plan.Commit();
                    return kExitOk;
                  }};
 }

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
-#include "cli/output_paths.hpp"
+#include "cli/output_plan.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_input.hpp"
 #include "report/report_html.hpp"
@@ -39,8 +39,7 @@ Command AddReportCommand(CLI::App& parent) {
       ->required()
       ->type_name("FILE.html");
   return Command{sub, [args] {
-                   const std::vector<NamedPath> outputs = {{"-o/--output", args->output_path}};
-                   CheckOutputPaths({{"the payload", args->input_path}}, outputs);
+                   OutputPlan plan({{"the payload", args->input_path}}, {{"-o/--output", args->output_path}});
                    const nlohmann::json payload = ReadJsonFile(args->input_path);  // depth- and size-bounded
                    std::string html;
                    try {
@@ -50,10 +49,9 @@ Command AddReportCommand(CLI::App& parent) {
                    } catch (const nlohmann::json::exception& e) {  // a key of the wrong type
                      throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
                    }
-                   const std::filesystem::path out(args->output_path);
-                   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
-                   WriteFileAtomically(out, html);
-                   MessageStream(outputs) << "wrote " << args->output_path << " (" << html.size() << " bytes)\n";
+                   const std::size_t bytes = html.size();
+                   plan.Set("-o/--output", std::move(html), fmt::format(" ({} bytes)", bytes));
+                   plan.Commit();
                    return kExitOk;
                  }};
 }

@@ -4,6 +4,8 @@
 // writes the summary (robust/summary.hpp), or with --shard K/N one slice of
 // the samples as JSON Lines for `stepsynth merge` (robust/shards.hpp).
 #include <algorithm>
+#include <charconv>
+#include <new>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -21,8 +23,7 @@
 
 #include "cli/command.hpp"
 #include "cli/mujoco_opinion.hpp"
-#include "cli/output_file.hpp"
-#include "cli/output_paths.hpp"
+#include "cli/output_plan.hpp"
 #include "cli/robustness_outputs.hpp"
 #include "io/atomic_file.hpp"
 #include "core/sim/hybrid_simulator.hpp"
@@ -44,8 +45,8 @@ namespace fs = std::filesystem;
 
 struct RobustnessArgs {
   std::string scenario_path;
-  long samples = 0;
-  std::uint64_t seed = 0;
+  std::string samples;  ///< --samples, checked by ParseSamples
+  std::string seed;     ///< --seed, checked by ParseSeed
   int threads = 0;
   std::string shard;
   std::string map;
@@ -126,18 +127,50 @@ std::map<long, std::string> WorstScenarios(const robust::SampleSpace& space, con
   return out;
 }
 
+/// The largest --samples: every sample's record is kept (about 200 bytes
+/// each), so a run this large is only possible in shards.
+constexpr long kMaxSamples = 1000000000000L;
+
+/// --samples and --seed, read as exact decimal integers in their range (a
+/// seed of -1 or above 2^64 - 1, "1e12" as a seed, are errors, never wrapped
+/// or clamped).
+long ParseSamples(const std::string& text) {
+  long v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || v < 1 || v > kMaxSamples) {
+    throw InputError(fmt::format("--samples {}: must be an integer in [1, {}] (split large runs with --shard K/N)",
+                                 text.substr(0, 40), kMaxSamples));
+  }
+  return v;
+}
+std::uint64_t ParseSeed(const std::string& text) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || ec != std::errc() || end != text.data() + text.size()) {
+    throw InputError(fmt::format("--seed {}: must be an integer in [0, 2^64 - 1 = 18446744073709551615]",
+                                 text.substr(0, 40)));
+  }
+  return v;
+}
+
 int RunRobustness(const RobustnessArgs& a) {
-  std::vector<NamedPath> outputs;
-  if (!a.outputs.json_path.empty()) outputs.push_back({"--json", a.outputs.json_path});
-  if (!a.outputs.report_path.empty()) outputs.push_back({"--report", a.outputs.report_path});
-  CheckOutputPaths({{"the scenario file", a.scenario_path}}, outputs);
+  const long samples_arg = a.samples_opt->count() ? ParseSamples(a.samples) : 0;
+  const std::uint64_t seed_arg = a.seed_opt->count() ? ParseSeed(a.seed) : 0;
+  if (a.shard_opt->count()) {
+    if (a.outputs.json_path.empty()) throw InputError("--shard needs --json FILE (the shard's JSON Lines)");
+    if (!a.outputs.report_path.empty() || !a.outputs.worst_dir.empty()) {
+      throw InputError("--report and --worst-dir belong to the merged run: give them to 'stepsynth merge'");
+    }
+  }
+  OutputPlan plan = PlanRobustnessOutputs({{"the scenario file", a.scenario_path}}, a.outputs);
   bool defaulted = false;
   auto inputs = LoadInputs(a.scenario_path, defaulted);
   const Scenario& scenario = inputs.first;
   const robust::UncertaintyModel& model = inputs.second;
-  const long samples = a.samples_opt->count() ? a.samples : model.samples;
-  const std::uint64_t seed = a.seed_opt->count() ? a.seed : model.seed;
-  if (samples < 1) throw InputError(fmt::format("--samples {}: must be >= 1", samples));
+  const long samples = a.samples_opt->count() ? samples_arg : model.samples;
+  const std::uint64_t seed = a.seed_opt->count() ? seed_arg : model.seed;
+  if (samples < 1 || samples > kMaxSamples)
+    throw InputError(fmt::format("samples {}: must be in [1, {}]", samples, kMaxSamples));
   if (a.worst < 0) throw InputError(fmt::format("--worst {}: must be >= 0", a.worst));
   if (a.mujoco < 0 || a.mujoco > samples)
     throw InputError(fmt::format("--mujoco {}: must be in [0, --samples = {}]", a.mujoco, samples));
@@ -158,10 +191,6 @@ int RunRobustness(const RobustnessArgs& a) {
       std::tie(shard, shards) = robust::ParseShard(a.shard);
     } catch (const std::invalid_argument& e) {
       throw InputError(e.what());
-    }
-    if (a.outputs.json_path.empty()) throw InputError("--shard needs --json FILE (the shard's JSON Lines)");
-    if (!a.outputs.report_path.empty() || !a.outputs.worst_dir.empty()) {
-      throw InputError("--report and --worst-dir belong to the merged run: give them to 'stepsynth merge'");
     }
     if (a.mujoco > 0) throw InputError("--mujoco belongs to an unsharded run: run it without --shard");
   }
@@ -184,7 +213,16 @@ int RunRobustness(const RobustnessArgs& a) {
   eo.progress = ProgressLine(a.quiet);
   optimize::ResetStop();
   optimize::InstallInterruptHandler();
-  const robust::Evaluation ev = robust::EvaluateSamples(space, scenario, eo);
+  const robust::Evaluation ev = [&] {
+    try {
+      return robust::EvaluateSamples(space, scenario, eo);
+    } catch (const std::bad_alloc&) {
+      throw std::runtime_error(fmt::format(
+          "out of memory evaluating {} samples: the run keeps every sample's record; lower --samples or split "
+          "the run with --shard K/N (then 'stepsynth merge')",
+          end - first));
+    }
+  }();
   const auto worst = WorstScenarios(space, scenario, seed, ev.records, a.worst);
 
   const double rate = ev.wall_time_s > 0 ? ev.records.size() / ev.wall_time_s : 0.0;
@@ -192,10 +230,9 @@ int RunRobustness(const RobustnessArgs& a) {
                                         ev.records.size(), ev.wall_time_s,
                                         a.threads > 0 ? a.threads : optimize::ThreadPool::HardwareThreads(), rate);
   if (a.shard_opt->count()) {
-    WriteOutput(a.outputs.json_path, robust::ShardToJsonLines(header, shard, shards, first, end, !ev.interrupted,
-                                                              ev.records, worst));
-    std::cout << fmt::format("shard {}/{}: samples {} to {}; {}\nwrote {}\n", shard, shards, first, end - 1, speed,
-                             a.outputs.json_path);
+    plan.Set("--json", robust::ShardToJsonLines(header, shard, shards, first, end, !ev.interrupted, ev.records, worst));
+    plan.messages() << fmt::format("shard {}/{}: samples {} to {}; {}\n", shard, shards, first, end - 1, speed);
+    plan.Commit();
   } else {
     nlohmann::json summary = robust::Summarize(header, ev.records, worst, ev.interrupted);
     std::string extra;
@@ -208,45 +245,48 @@ int RunRobustness(const RobustnessArgs& a) {
       summary["mujoco_check"] = robust::ToJson(agreement);
       extra = robust::AgreementText(agreement);
     }
-    WriteRobustnessOutputs(summary, a.outputs, extra);
-    std::cout << speed << '\n';
+    WriteRobustnessOutputs(summary, a.outputs, plan, extra);
+    plan.messages() << speed << '\n';
   }
   if (ev.interrupted) {
     std::cerr << fmt::format("stepsynth: interrupted after {} of {} samples; the outputs hold those\n",
                              ev.records.size(), end - first);
-    return kExitFailure;
   }
   return kExitOk;
 }
 
 }  // namespace
 
-void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs,
+bool IsWorstSampleName(std::string_view name) {
+  return name.starts_with("worst_") && name.find("_sample_") != std::string_view::npos && name.ends_with(".toml");
+}
+
+OutputPlan PlanRobustnessOutputs(const std::vector<NamedPath>& inputs, const RobustnessOutputs& outputs) {
+  std::vector<NamedPath> files;
+  if (!outputs.json_path.empty()) files.push_back({"--json", outputs.json_path});
+  if (!outputs.report_path.empty()) files.push_back({"--report", outputs.report_path});
+  std::vector<OutputDirectory> dirs;
+  if (!outputs.worst_dir.empty()) dirs.push_back({"--worst-dir", outputs.worst_dir, IsWorstSampleName});
+  return OutputPlan(inputs, files, dirs);
+}
+
+void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs, OutputPlan& plan,
                             const std::string& extra_text) {
-  std::cout << robust::SummaryText(summary) << extra_text;
-  // Render everything first: a bad payload writes nothing.
-  const std::string json_text = summary.dump(2) + "\n";
-  const std::string html = outputs.report_path.empty() ? "" : RenderReportHtml(summary);
-  if (!outputs.json_path.empty()) {
-    WriteOutput(outputs.json_path, json_text);
-    std::cout << "wrote " << outputs.json_path << '\n';
-  }
-  if (!outputs.report_path.empty()) {
-    WriteOutput(outputs.report_path, html);
-    std::cout << "wrote " << outputs.report_path << '\n';
-  }
+  plan.messages() << robust::SummaryText(summary) << extra_text;
+  if (!outputs.json_path.empty()) plan.Set("--json", summary.dump(2) + "\n");
+  if (!outputs.report_path.empty()) plan.Set("--report", RenderReportHtml(summary));
   if (!outputs.worst_dir.empty()) {
     int rank = 0;
     for (const nlohmann::json& w : summary["worst"]) {
       ++rank;
       if (!w["scenario_toml"].is_string()) continue;
-      const fs::path file = fs::path(outputs.worst_dir) /
-                            fmt::format("worst_{}_sample_{}_{}.toml", rank, w["sample"].get<long>(),
-                                        w["outcome"].get<std::string>());
-      WriteOutput(file, w["scenario_toml"].get<std::string>());
-      std::cout << "wrote " << file.string() << '\n';
+      plan.AddToDirectory("--worst-dir",
+                          fmt::format("worst_{}_sample_{}_{}.toml", rank, w["sample"].get<long>(),
+                                      w["outcome"].get<std::string>()),
+                          w["scenario_toml"].get<std::string>());
     }
   }
+  plan.Commit();
 }
 
 Command AddRobustnessCommand(CLI::App& parent) {

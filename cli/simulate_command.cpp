@@ -13,8 +13,7 @@
 
 #include "cli/command.hpp"
 #include "cli/mujoco_opinion.hpp"
-#include "cli/output_file.hpp"
-#include "cli/output_paths.hpp"
+#include "cli/output_plan.hpp"
 #include "io/atomic_file.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
@@ -112,8 +111,8 @@ int RunSimulate(const SimulateArgs& a) {
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.csv, "--csv", a.csv_path);
   AddIfGiven(outputs, a.report, "--report", a.report_path);
-  CheckOutputPaths({{"the scenario file", a.scenario_path}}, outputs);
-  std::ostream& out = MessageStream(outputs);
+  OutputPlan plan({{"the scenario file", a.scenario_path}}, outputs);
+  std::ostream& out = plan.messages();
 
   Scenario scenario = LoadScenario(a.scenario_path);  // validated by the loader
   const bool overridden = ApplyOverrides(a, scenario);
@@ -131,18 +130,16 @@ int RunSimulate(const SimulateArgs& a) {
     mujoco = problems::AskSecondOpinion({.required = true, .engine = MujocoSecondOpinion()}, scenario);
 
   // Render everything before writing anything.
-  std::string json;
-  if (a.json->count() > 0) {
+  if (plan.Has("--json")) {
     nlohmann::json j = ResultToJson(result, scenario);
     j["mujoco_check"] = problems::SecondOpinionToJson(mujoco);
-    json = j.dump(2) + "\n";
+    plan.Set("--json", j.dump(2) + "\n");
   }
-  const std::string csv = a.csv->count() > 0 ? TrajectoryCsv(result) : "";
-  std::string report;
-  if (a.report->count() > 0) {
+  if (plan.Has("--csv")) plan.Set("--csv", TrajectoryCsv(result));
+  if (plan.Has("--report")) {
     nlohmann::json payload = ResultToJson(result, scenario);
     payload["kind"] = "simulate";
-    report = RenderReportHtml(payload);
+    plan.Set("--report", RenderReportHtml(payload));
   }
 
   out << fmt::format("scenario: {} ({}; model {}, integrator {})\n", scenario.name,
@@ -152,19 +149,7 @@ int RunSimulate(const SimulateArgs& a) {
   if (mujoco) out << "second opinion " << problems::SecondOpinionLine(*mujoco) << '\n';
   else if (result.Climbed()) out << "second opinion: MuJoCo not asked (--no-mujoco)\n";
   out.flush();
-
-  if (a.json->count() > 0) {
-    WriteOutput(a.json_path, json);
-    out << "wrote " << a.json_path << '\n';
-  }
-  if (a.csv->count() > 0) {
-    WriteOutput(a.csv_path, csv);
-    out << "wrote " << a.csv_path << '\n';
-  }
-  if (a.report->count() > 0) {
-    WriteOutput(a.report_path, report);
-    out << "wrote " << a.report_path << '\n';
-  }
+  plan.Commit();
   return kExitOk;
 }
 

@@ -91,18 +91,69 @@ std::optional<int> StreamDescriptor(const fs::path& path) {
   return std::nullopt;
 }
 
-/// A device or FIFO that exists: written in place through a new descriptor.
-void WriteInPlace(const fs::path& path, std::string_view content, bool sync) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
-  if (fd < 0) Fail(path, "opening", errno);
-  try {
-    WriteAll(fd, content, path);
-  } catch (...) {
-    ::close(fd);
-    throw;
+/// Opens an existing device or FIFO for writing without blocking: a FIFO
+/// with no reader fails (ENXIO) instead of waiting for one. The descriptor is
+/// then made blocking again, so that a slow reader is waited for.
+int OpenInPlace(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    if (errno == ENXIO) {
+      throw std::runtime_error(fmt::format(
+          "{}: cannot write the file (it is a FIFO with no reader: start the reader first)", path.string()));
+    }
+    Fail(path, "opening", errno);
   }
-  if (sync) ::fsync(fd);  // EINVAL on a pipe or device: nothing to make durable
-  if (::close(fd) != 0) Fail(path, "closing", errno);
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  return fd;
+}
+
+/// A zero-byte write: what the target says to a write (ENOSPC for
+/// /dev/full, EBADF for a closed stream), without writing anything.
+void ProbeWrite(int fd, const fs::path& path) {
+  if (::write(fd, "", 0) < 0) Fail(path, "writing", errno);
+}
+
+/// Whether a file can be created in the existing directory `dir`: an unnamed
+/// O_TMPFILE file is created and closed (nothing is left); where the file
+/// system has no O_TMPFILE, a named temporary is created and removed.
+void ProbeDirectory(const fs::path& dir, const fs::path& path) {
+#ifdef O_TMPFILE
+  const int fd = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    ::close(fd);
+    return;
+  }
+  if (errno != EOPNOTSUPP && errno != EISDIR && errno != EINVAL) Fail(path, "creating a file in its directory", errno);
+#endif
+  const fs::path probe = TempPathFor(dir / path.filename());
+  const int named = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (named < 0) Fail(path, "creating a file in its directory", errno);
+  ::close(named);
+  ::unlink(probe.c_str());
+}
+
+/// The directory checks of a regular (or new) target: the nearest existing
+/// ancestor of its directory must be a directory one can create files in.
+void CheckDirectoryOf(const fs::path& target, const fs::path& path, bool create_directories) {
+  fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  for (;;) {
+    struct stat st {};
+    if (::stat(dir.c_str(), &st) == 0) {
+      if (!S_ISDIR(st.st_mode)) {
+        throw std::runtime_error(fmt::format("{}: cannot write the file ({} is not a directory)", path.string(),
+                                             dir.string()));
+      }
+      ProbeDirectory(dir, path);
+      return;
+    }
+    if (errno != ENOENT && errno != ENOTDIR) Fail(path, fmt::format("stat {}", dir.string()), errno);
+    if (!create_directories) Fail(path, fmt::format("its directory {} does not exist", dir.string()), errno);
+    if (!dir.has_parent_path() || dir.parent_path() == dir) {
+      Fail(path, "no existing directory above it", ENOENT);
+    }
+    dir = dir.parent_path();
+  }
 }
 
 void SyncDirectory(const fs::path& target) {
@@ -156,44 +207,6 @@ int OpenTemporary(const fs::path& target, bool unnamed, fs::path* temp) {
   Fail(target, "creating a temporary file", EEXIST);
 }
 
-/// The temporary-and-rename write of a regular (or new) file. Returns false
-/// (nothing left behind) if an unnamed temporary could not be linked in.
-bool TryReplace(const fs::path& target, std::string_view content, bool sync, bool unnamed) {
-  fs::path temp;
-  int fd = OpenTemporary(target, unnamed, &temp);
-  auto abandon = [&](std::string_view what, int err) {
-    if (fd >= 0) ::close(fd);
-    if (!temp.empty()) ::unlink(temp.c_str());
-    Fail(target, what, err);
-  };
-  try {
-    WriteAll(fd, content, target);
-  } catch (...) {
-    ::close(fd);
-    if (!temp.empty()) ::unlink(temp.c_str());
-    throw;
-  }
-  if (sync && ::fsync(fd) != 0) abandon("fsync", errno);
-  if (temp.empty() && !LinkUnnamed(fd, target, &temp)) {
-    temp.clear();
-    ::close(fd);
-    return false;
-  }
-  const int closed = ::close(fd);
-  fd = -1;
-  if (closed != 0) abandon("closing", errno);
-  if (::rename(temp.c_str(), target.c_str()) != 0) abandon("renaming the temporary file", errno);
-  if (sync) SyncDirectory(target);  // makes the rename itself durable
-  return true;
-}
-
-void ReplaceAtomically(const fs::path& target, std::string_view content, bool sync) {
-  RemoveStaleTemporaries(target);
-  if (!TryReplace(target, content, sync, /*unnamed=*/true)) {
-    TryReplace(target, content, sync, /*unnamed=*/false);
-  }
-}
-
 }  // namespace
 
 bool IsStandardOutputPath(const fs::path& path) { return path.string() == "-"; }
@@ -215,20 +228,38 @@ int RemoveStaleTemporaries(const fs::path& path) {
 }
 
 void WriteFileAtomically(const fs::path& path, std::string_view content, bool sync) {
+  PendingOutput out(path, sync, /*create_directories=*/false);
+  out.Stage(content);
+  out.Commit();
+}
+
+PendingOutput::PendingOutput(const fs::path& path, bool sync, bool create_directories)
+    : path_(path), target_(path), sync_(sync), create_directories_(create_directories) {
   if (const std::optional<int> fd = StreamDescriptor(path)) {
-    WriteAll(*fd, content, path);
+    in_place_ = true;
+    fd_ = *fd;
+    ProbeWrite(fd_, path);
     return;
   }
   if (path.filename().empty()) Fail(path, "no file name", EINVAL);
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
-    if (errno != ENOENT) Fail(path, "stat", errno);
-    ReplaceAtomically(path, content, sync);  // new file (or a dangling link: replaced)
+    // ENOTDIR: a parent is a file, which CheckDirectoryOf names.
+    if (errno != ENOENT && errno != ENOTDIR) Fail(path, "stat", errno);
+    CheckDirectoryOf(path, path, create_directories_);  // a new file (or a dangling link: replaced)
     return;
   }
   if (S_ISDIR(st.st_mode)) Fail(path, "it is a directory", EISDIR);
   if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
-    WriteInPlace(path, content, sync);
+    in_place_ = true;
+    own_fd_ = true;
+    fd_ = OpenInPlace(path);
+    try {
+      ProbeWrite(fd_, path);
+    } catch (...) {
+      ::close(fd_);
+      throw;
+    }
     return;
   }
   if (!S_ISREG(st.st_mode)) {
@@ -240,7 +271,82 @@ void WriteFileAtomically(const fs::path& path, std::string_view content, bool sy
   // A symlink to a regular file: replace its target and keep the link.
   std::error_code ec;
   const fs::path resolved = fs::canonical(path, ec);
-  ReplaceAtomically(ec ? path : resolved, content, sync);
+  if (!ec) target_ = resolved;
+  CheckDirectoryOf(target_, path, create_directories_);
+}
+
+PendingOutput::PendingOutput(PendingOutput&& other) noexcept
+    : path_(std::move(other.path_)),
+      target_(std::move(other.target_)),
+      sync_(other.sync_),
+      create_directories_(other.create_directories_),
+      in_place_(other.in_place_),
+      own_fd_(other.own_fd_),
+      fd_(other.fd_),
+      temp_(std::move(other.temp_)),
+      content_(std::move(other.content_)),
+      staged_(other.staged_),
+      committed_(other.committed_) {
+  other.fd_ = -1;
+  other.own_fd_ = false;
+  other.in_place_ = false;
+  other.temp_.clear();
+}
+
+PendingOutput::~PendingOutput() {
+  if (in_place_) {
+    if (own_fd_ && fd_ >= 0) ::close(fd_);
+    return;
+  }
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void PendingOutput::Stage(std::string_view content) {
+  if (staged_) throw std::logic_error("PendingOutput::Stage called twice");
+  staged_ = true;
+  content_.assign(content);
+  if (in_place_) return;
+  const fs::path parent = target_.parent_path();
+  if (create_directories_ && !parent.empty()) {
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (ec) Fail(path_, fmt::format("creating the directory {}", parent.string()), ec.value());
+  }
+  RemoveStaleTemporaries(target_);
+  fd_ = OpenTemporary(target_, /*unnamed=*/true, &temp_);
+  WriteAll(fd_, content_, path_);
+  if (sync_ && ::fsync(fd_) != 0) Fail(path_, "fsync", errno);
+}
+
+void PendingOutput::Commit() {
+  if (!staged_ || committed_) throw std::logic_error("PendingOutput::Commit: not staged, or committed twice");
+  if (in_place_) {
+    WriteAll(fd_, content_, path_);
+    if (sync_) ::fsync(fd_);  // EINVAL on a pipe or device: nothing to make durable
+    if (own_fd_) {
+      const int closed = ::close(fd_);
+      fd_ = -1;
+      if (closed != 0) Fail(path_, "closing", errno);
+    }
+    committed_ = true;
+    return;
+  }
+  if (temp_.empty() && !LinkUnnamed(fd_, target_, &temp_)) {
+    // No way to name an unnamed file here: write a named temporary instead.
+    temp_.clear();
+    ::close(fd_);
+    fd_ = OpenTemporary(target_, /*unnamed=*/false, &temp_);
+    WriteAll(fd_, content_, path_);
+    if (sync_ && ::fsync(fd_) != 0) Fail(path_, "fsync", errno);
+  }
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) Fail(path_, "closing", errno);
+  if (::rename(temp_.c_str(), target_.c_str()) != 0) Fail(path_, "renaming the temporary file", errno);
+  committed_ = true;
+  temp_.clear();
+  if (sync_) SyncDirectory(target_);  // makes the rename itself durable
 }
 
 void WriteFileAtomically(const fs::path& path, std::string_view content) {

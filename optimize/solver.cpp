@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <memory>
 #include <random>
 #include <thread>
@@ -16,34 +15,6 @@
 #include "optimize/thread_pool.hpp"
 
 namespace stepsynth::optimize {
-
-// ---- stop request ----------------------------------------------------------
-
-namespace {
-std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set from a signal handler");
-
-extern "C" void HandleSigint(int) {
-  if (g_stop.load()) {  // a second Ctrl-C: do what Ctrl-C normally does
-    std::signal(SIGINT, SIG_DFL);
-    std::raise(SIGINT);
-    return;
-  }
-  g_stop.store(true);
-}
-}  // namespace
-
-bool StopRequested() noexcept { return g_stop.load(std::memory_order_relaxed); }
-void RequestStop() { g_stop.store(true); }
-void ResetStop() { g_stop.store(false); }
-
-void InstallInterruptHandler() {
-  struct sigaction action {};
-  action.sa_handler = HandleSigint;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &action, nullptr);
-}
 
 // ---- options ----------------------------------------------------------------
 

@@ -96,8 +96,9 @@ Summary Solve(const Options& options, const Problem& problem);
 /// point so far (safe to call from a signal handler). The request stays until
 /// ResetStop(): a Solve started meanwhile returns kInterrupted at once.
 void RequestStop();
-/// Installs a SIGINT handler that calls RequestStop() (the CLI does this); a
-/// second SIGINT while the request is pending terminates as usual.
+/// Installs a SIGINT and SIGTERM handler that calls RequestStop() and records
+/// the signal (optimize/stop.hpp; the CLI does this); a second signal while the
+/// request is pending terminates as usual.
 void InstallInterruptHandler();
 /// Clears a previous stop request.
 void ResetStop();

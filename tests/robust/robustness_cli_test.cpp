@@ -116,7 +116,7 @@ TEST(RobustnessCli, CtrlCStopsCleanlyAndWritesTheSamplesDone) {
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal, not a clean stop";
-  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(WEXITSTATUS(status), 130);  // 128 + SIGINT (cli/command.hpp)
   EXPECT_NE(Slurp(err).find("interrupted after"), std::string::npos) << Slurp(err);
   const nlohmann::json s = nlohmann::json::parse(Slurp(json));
   EXPECT_TRUE(s["interrupted"].get<bool>());
