@@ -33,7 +33,14 @@ class InputError : public std::runtime_error {
 struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
+  /// What sizes the command's memory, for the message when it runs out
+  /// (std::bad_alloc): the limits to lower.
+  const char* memory_limits = "";
 };
+
+/// The memory limits of a command that runs one scenario.
+inline constexpr const char* kTrajectoryLimits =
+    "simulation.sample_rate x simulation.duration (trajectory samples, at most simulation.max_samples)";
 
 /// `stepsynth simulate SCENARIO.toml [...]` (cli/simulate_command.cpp).
 Command AddSimulateCommand(CLI::App& parent);

@@ -71,7 +71,7 @@ Command AddCrosscheckCommand(CLI::App& parent) {
                ->type_name("FILE.xml");
   a.duration = sub->add_option("--duration", a.duration_s, "Simulated time, s (overrides simulation.duration)")
                    ->type_name("S");
-  return {sub, [args] { return RunCrosscheckCommand(*args); }};
+  return {sub, [args] { return RunCrosscheckCommand(*args); }, kTrajectoryLimits};
 }
 
 }  // namespace stepsynth::cli

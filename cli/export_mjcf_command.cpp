@@ -46,7 +46,7 @@ Command AddExportMjcfCommand(CLI::App& parent) {
       "(docs/physics-crosscheck.md).");
   sub->add_option("scenario", args->scenario_path, "Scenario file (TOML)")->required();
   sub->add_option("-o,--output", args->output_path, "MJCF file to write")->required()->type_name("FILE.xml");
-  return {sub, [args] { return RunExport(*args); }};
+  return {sub, [args] { return RunExport(*args); }, "the scenario (MuJoCo's model of it)"};
 }
 
 }  // namespace stepsynth::cli

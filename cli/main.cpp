@@ -1,6 +1,7 @@
 // stepsynth's command line: parses, dispatches to one subcommand, and turns
 // exceptions into the exit codes of cli/command.hpp with a one-line message.
 #include <exception>
+#include <new>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "cli/command.hpp"
 #include "core/version.hpp"
@@ -26,6 +28,9 @@ std::string OneLine(std::string_view text) {
     }
   }
   while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+  // A last bound on what is echoed (the readers quote input with ShownText).
+  constexpr std::size_t kMaxMessage = 4000;
+  if (out.size() > kMaxMessage) out = out.substr(0, kMaxMessage) + fmt::format("... ({} characters)", out.size());
   return out;
 }
 
@@ -67,9 +72,11 @@ int main(int argc, char** argv) {
     return Fail(kExitBadInput, std::string(e.what()) + " (run 'stepsynth --help')");
   }
 
+  const Command* chosen = nullptr;
   try {
     for (const Command& command : commands) {
       if (!command.app->parsed()) continue;
+      chosen = &command;
       const int code = command.run();
       // Stopped by SIGINT / SIGTERM: the outputs hold the partial result.
       if (const int interrupted = stepsynth::optimize::InterruptedExitStatus(); interrupted != 0 && code == kExitOk) {
@@ -84,6 +91,13 @@ int main(int argc, char** argv) {
     return Fail(kExitBadInput, e.what());
   } catch (const std::invalid_argument& e) {
     return Fail(kExitBadInput, e.what());
+  } catch (const std::bad_alloc&) {
+    // Never "std::bad_alloc": what ran out, and the limits that size the run.
+    const std::string name = chosen ? chosen->app->get_name() : std::string("stepsynth");
+    return Fail(kExitFailure, std::string("out of memory in 'stepsynth ") + name +
+                                  "': the run needs more memory than the process may use; lower " +
+                                  (chosen && *chosen->memory_limits ? chosen->memory_limits : "the size of the run") +
+                                  ", or raise the memory limit (ulimit -v, the scheduler's memory request)");
   } catch (const std::exception& e) {
     return Fail(kExitFailure, e.what());
   }

@@ -54,7 +54,7 @@ Command AddMergeCommand(CLI::App& parent) {
   sub->add_option("--json", args->outputs.json_path, "Write the summary JSON (identical to an unsharded run's)")->type_name("FILE");
   sub->add_option("--report", args->outputs.report_path, "Write a self-contained HTML report")->type_name("FILE");
   sub->add_option("--worst-dir", args->outputs.worst_dir, "Write the worst samples as scenario TOML files")->type_name("DIR");
-  return {sub, [args] { return RunMerge(*args); }};
+  return {sub, [args] { return RunMerge(*args); }, "the shards' sample count (every record is held): merge fewer samples"};
 }
 
 }  // namespace stepsynth::cli

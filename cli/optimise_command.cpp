@@ -176,7 +176,8 @@ Command AddOptimiseCommand(CLI::App& parent) {
                    OptimiseArgs& a = *chosen == problems::Question::kShortestSlider ? *args : *args2;
                    a.question = *chosen;
                    return RunOptimise(a);
-                 }};
+                 },
+                 "solver.max_evaluations (every evaluation is kept in the history), --threads, simulation.max_samples"};
 }
 
 Command AddCompareCommand(CLI::App& parent) {
@@ -188,7 +189,9 @@ Command AddCompareCommand(CLI::App& parent) {
   sub->add_flag("--no-mujoco", args->no_mujoco,
                 "Do not ask MuJoCo about the climbing designs (method designs: solver.confirm_with_mujoco still applies, "
                 "and with no engine they are not verified)");
-  return Command{sub, [args] { return RunCompare(*args); }};
+  return Command{sub, [args] { return RunCompare(*args); },
+                 "common.robustness_samples, common.gap_sweep, the method designs' solver.max_evaluations, "
+                 "simulation.max_samples"};
 }
 
 }  // namespace stepsynth::cli

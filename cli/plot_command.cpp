@@ -54,7 +54,8 @@ Command AddPlotCommand(CLI::App& parent) {
                    for (auto& [name, svg] : figures) plan.AddToDirectory("--svg", name, std::move(svg));
                    plan.Commit();
                    return kExitOk;
-                 }};
+                 },
+                 "the result file's size (trajectory samples)"};
 }
 
 }  // namespace stepsynth::cli

@@ -53,7 +53,8 @@ Command AddReportCommand(CLI::App& parent) {
                    plan.Set("-o/--output", std::move(html), fmt::format(" ({} bytes)", bytes));
                    plan.Commit();
                    return kExitOk;
-                 }};
+                 },
+                 "the payload's size (trajectory samples)"};
 }
 
 }  // namespace stepsynth::cli

@@ -306,7 +306,7 @@ Command AddRobustnessCommand(CLI::App& parent) {
   sub->add_option("--map", a.map, "The two inputs of the outcome map, e.g. step.gap,profile.knot_time[1] (default: the two most sensitive)")->type_name("X,Y");
   sub->add_option("--mujoco", a.mujoco, "Also run the first N samples in MuJoCo: agreement and P(climbed in both) (default 0: none)")->type_name("N");
   sub->add_flag("--quiet", a.quiet, "No progress on stderr");
-  return {sub, [args] { return RunRobustness(*args); }};
+  return {sub, [args] { return RunRobustness(*args); }, "--samples (every sample's record is held: split the run with --shard K/N), --threads"};
 }
 
 }  // namespace stepsynth::cli

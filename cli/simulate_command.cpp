@@ -198,7 +198,7 @@ Command AddSimulateCommand(CLI::App& parent) {
   sub->add_flag("--no-mujoco", a.no_mujoco,
                 "Skip MuJoCo's second opinion, which a rigid `climbed` otherwise gets (text and JSON mujoco_check)");
 
-  return Command{sub, [args] { return RunSimulate(*args); }};
+  return Command{sub, [args] { return RunSimulate(*args); }, kTrajectoryLimits};
 }
 
 }  // namespace stepsynth::cli

@@ -71,6 +71,14 @@ std::string Locator::Where(const toml::source_region* region) const {
 std::string Locator::Where(const toml::node* node) const {
   return node == nullptr ? Where(static_cast<const toml::source_region*>(nullptr)) : Where(&node->source());
 }
+std::string ShownText(std::string_view text, std::size_t limit) {
+  if (text.size() <= limit) return std::string(text);
+  // Cut at a UTF-8 character boundary.
+  std::size_t cut = limit;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return fmt::format("{}... ({} characters)", text.substr(0, cut), text.size());
+}
+
 void Locator::Fail(const toml::node* at, std::string_view message) const {
   throw std::invalid_argument(Where(at) + std::string(message));
 }
@@ -116,7 +124,7 @@ Section::Section(const Locator& loc, const toml::table* table, std::string name,
     bool known = false;
     for (std::string_view a : allowed) known = known || (k.str() == a);
     if (!known) {
-      loc_.Fail(k.source(), fmt::format("{}: unknown key; allowed: {}", Key(k.str()), JoinNames(allowed)));
+      loc_.Fail(k.source(), fmt::format("{}: unknown key; allowed: {}", Key(ShownText(k.str())), JoinNames(allowed)));
     }
   }
 }
@@ -194,7 +202,7 @@ int Section::Choice(std::string_view key, const std::vector<std::string>& names,
   for (size_t i = 0; i < names.size(); ++i) {
     if (s->get() == names[i]) return static_cast<int>(i);
   }
-  loc_.Fail(n, fmt::format("{} = \"{}\": unknown value; allowed: {}", Key(key), s->get(), list));
+  loc_.Fail(n, fmt::format("{} = \"{}\": unknown value; allowed: {}", Key(key), ShownText(s->get()), list));
 }
 
 const toml::table* Section::SubTable(std::string_view key) const {

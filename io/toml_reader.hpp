@@ -21,6 +21,11 @@ namespace stepsynth {
 /// Largest input file read, bytes (16 MiB: far beyond any real scenario).
 inline constexpr std::uintmax_t kMaxInputFileBytes = 16u << 20;
 
+/// A piece of the user's input as a message quotes it: whole up to `limit`
+/// characters, else its first `limit` and "... (N characters)", so that a
+/// 100,000-character key is not echoed whole.
+std::string ShownText(std::string_view text, std::size_t limit = 64);
+
 /// The text of an input file. Throws std::runtime_error naming the path if it
 /// is not a regular file (a device, a FIFO, a directory), is larger than
 /// kMaxInputFileBytes, or cannot be read; `what` ("scenario file") names it.

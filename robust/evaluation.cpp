@@ -75,7 +75,8 @@ Evaluation EvaluateSamples(const SampleSpace& space, const Scenario& nominal,
   optimize::ThreadPool pool(threads - 1);
   const long total = options.end - options.first;
   Evaluation ev;
-  ev.records.resize(static_cast<std::size_t>(total));
+  // Records grow batch by batch (never all allocated up front): memory
+  // follows the samples done, and an interrupted run holds only those.
   // Batches bound the latency of Ctrl-C and of the progress line.
   const long batch = std::max<long>(16, 4L * threads);
   long done = 0;
@@ -85,6 +86,7 @@ Evaluation EvaluateSamples(const SampleSpace& space, const Scenario& nominal,
       break;
     }
     const long n = std::min(batch, total - done);
+    ev.records.resize(static_cast<std::size_t>(done + n));
     pool.ParallelFor(static_cast<int>(n), [&](int k) {
       // Per-thread storage reused across samples: the scenario's knot vector
       // and name keep their capacity.

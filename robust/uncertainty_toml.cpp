@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "io/toml_reader.hpp"
 #include "io/units.hpp"
 
 namespace stepsynth::robust {
@@ -100,7 +101,7 @@ UncertainInput Reader::Input(Target target, const toml::table& t, const std::str
   for (auto&& [k, v] : t) {
     bool known = false;
     for (std::string_view s : kSpecKeys) known = known || k.str() == s;
-    if (!known) Fail(k.source(), key + "." + std::string(k.str()), "unknown key; allowed: uniform, normal, values, truncate, mode");
+    if (!known) Fail(k.source(), key + "." + ShownText(k.str()), "unknown key; allowed: uniform, normal, values, truncate, mode");
   }
   if (const auto* m = t.get("mode")) {
     const auto* s = m->as_string();
@@ -168,7 +169,7 @@ void Reader::Inputs(const toml::table& t, const std::string& prefix, Uncertainty
   for (auto&& [k, v] : t) {
     const std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     const std::string key = "uncertainty." + (name.find('.') != std::string::npos && prefix.empty()
-                                                  ? "\"" + name + "\"" : name);
+                                                  ? "\"" + ShownText(name) + "\"" : ShownText(name));
     if (prefix.empty() && (name == "samples" || name == "seed" || name == "knot_group")) {
       if (name == "knot_group") {
         model.knot_group_s = Quantity(v, Dimension::kTime, key);

@@ -41,8 +41,10 @@ std::string RunBudget::Spend(double t) {
   if (limits_.max_wall_time_s > 0.0 && steps_ % 64 == 0) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (elapsed > limits_.max_wall_time_s) {
-      return fmt::format("simulation.max_wall_time_s = {} s exhausted at t = {:.6g} s after {} steps{}",
-                         limits_.max_wall_time_s, t, steps_, Hint());
+      // Wall-clock time says nothing of stiffness: the budget itself is the advice.
+      return fmt::format("simulation.max_wall_time = {} s of wall-clock time exhausted at t = {:.6g} s after {} "
+                         "steps: try a larger simulation.max_wall_time (0: no limit)",
+                         limits_.max_wall_time_s, t, steps_);
     }
   }
   return {};
@@ -75,7 +77,6 @@ void RunEventLoop(HybridSystem& system, Integrator& integrator, const LoopLimits
   Sampler sampler(limits.sample_rate_hz);
   RunBudget budget(limits);
   std::vector<double> y_new(y.size()), y_sample(y.size());
-  int events = 0;
   restart();
   while (!system.Done()) {
     double t_new = t;
@@ -100,14 +101,20 @@ void RunEventLoop(HybridSystem& system, Integrator& integrator, const LoopLimits
     bool reset = false;
     if (status == StepStatus::kRoot) {
       reset = system.HandleRoots(t, y.data(), integrator.FiredGuards());
-      if (++events > limits.max_events) {
-        const std::string why =
-            fmt::format("more than {} events: chattering contact (Zeno) suspected", limits.max_events);
+      // The Zeno guard counts the events the run logged (impacts, lift-offs,
+      // switches), not the roots of the guards that only measure (peaks,
+      // clearance minima), which a fast-varying profile has many of.
+      const std::size_t events = system.result().events.size();
+      const bool zeno = events > static_cast<std::size_t>(limits.max_events);
+      if (zeno) {
+        const std::string why = fmt::format("more than simulation.max_events = {} events ({} logged by t = {:.6g} s): "
+                                            "chattering contact (Zeno) suspected",
+                                            limits.max_events, events, t);
         system.result().AddWarning(WarningKind::kEventLimit, t, why);
         system.result().Fail(why);
       }
       if (reset) system.AfterReset(t, y.data());
-      if (events > limits.max_events) break;
+      if (zeno) break;
     }
     if (system.Done()) break;
     if (status == StepStatus::kReachedStop) reset = system.HandleStop(t, y.data()) || reset;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -63,9 +64,38 @@ TEST(EventLoopBudget, WallClockBudget) {
   sc.simulation.max_step_s = 1e-9;  // the least the schema allows: 3e9 steps for the run  // would run for ever
   sc.simulation.max_steps = 1000000000000L;  // the most the schema allows
   sc.simulation.max_wall_time_s = 0.2;
-  ExpectBudgetFailure(sc, "simulation.max_wall_time_s");
+  ExpectBudgetFailure(sc, "simulation.max_wall_time = 0.2 s");
   sc.simulation.model = ModelFamily::kThesis;
-  ExpectBudgetFailure(sc, "simulation.max_wall_time_s");
+  ExpectBudgetFailure(sc, "simulation.max_wall_time = 0.2 s");
+}
+
+// The wall-clock budget names the key of the scenario file and advises
+// raising it: wall time says nothing of stiffness (no "bdf" advice).
+TEST(EventLoopBudget, TheWallClockMessageNamesTheFileKeyAndPointsAtTheBudget) {
+  Scenario sc = ThesisFinal();
+  sc.simulation.max_step_s = 1e-9;
+  sc.simulation.max_steps = 1000000000000L;
+  sc.simulation.max_wall_time_s = 1e-9;
+  const Result r = Simulate(sc);
+  ASSERT_EQ(r.outcome, Outcome::kSolverFailure);
+  EXPECT_EQ(r.message.find("max_wall_time_s"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find("bdf"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("try a larger simulation.max_wall_time"), std::string::npos) << r.message;
+}
+
+// A profile of many knots makes many roots of the measuring guards (peaks of
+// theta and delta) and few events: the Zeno guard counts events only.
+TEST(EventLoopBudget, ManyKnotsWithFewEventsAreNotZeno) {
+  Scenario sc = ThesisFinal();
+  sc.step.height_m = 0.0;  // flat ground: no contact events from the step
+  std::vector<AccelerationProfile::Knot> knots;
+  for (int i = 0; i < 4000; ++i) knots.push_back({i * 5e-4, (i / 2) % 2 == 0 ? 0.3 : -0.3});
+  sc.profile = AccelerationProfile(knots);
+  sc.simulation.duration_s = 2.0;
+  sc.simulation.sample_rate_hz = 0.0;
+  const Result r = Simulate(sc);
+  EXPECT_EQ(r.message.find("Zeno"), std::string::npos) << r.message << " (" << r.events.size() << " events)";
+  EXPECT_LT(r.events.size(), 1000u);
 }
 
 TEST(EventLoopBudget, TooManySamplesAreRefusedBeforeTheRun) {
