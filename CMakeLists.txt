@@ -90,6 +90,7 @@ add_library(stepsynth_core
   core/sim/phase_replay.cpp
   core/sim/rigid_run.cpp
   core/sim/hybrid_simulator.cpp
+  core/sim/failure_margins.cpp
   core/sim/batch_simulator.cpp
   core/sim/result.cpp
   core/sim/result_io.cpp

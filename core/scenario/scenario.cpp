@@ -3,6 +3,8 @@
 #include "core/scenario/scenario_schema.hpp"
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <numbers>
 #include <stdexcept>
 #include <string_view>
@@ -75,10 +77,21 @@ constexpr double kMassRatioMin = 1e-4;   // slider.mass / robot.mass
 constexpr double kMassRatioMax = 1e4;
 constexpr double kMaxKnotAccel = 1e4;    // m/s^2, |a| of every profile knot
 
+constexpr double kMinMass = 1e-6;        // kg: the physical lower bound of robot.mass and slider.mass
+
 void CheckSlider(Checker& c, const Scenario& s) {
   const Slider& sl = s.slider;
+  // Physical lower bounds (a denormal mass passes "> 0" and makes every
+  // ratio infinite); the schema's own range reports non-finite values.
+  bool masses_finite = true;
+  for (const auto& [key, mass] : {std::pair{"robot.mass", s.robot.mass_kg}, std::pair{"slider.mass", sl.mass_kg}}) {
+    masses_finite = masses_finite && std::isfinite(mass) && mass > 0.0;
+    if (mass > 0.0 && mass < kMinMass) {
+      c.Add(key, fmt::format("{} = {:.6g} kg: below the physical lower bound {:g} kg", key, mass, kMinMass));
+    }
+  }
   const double ratio = sl.mass_kg / s.robot.mass_kg;
-  if (std::isfinite(ratio) && !(ratio >= kMassRatioMin && ratio <= kMassRatioMax)) {
+  if (masses_finite && !(ratio >= kMassRatioMin && ratio <= kMassRatioMax)) {
     c.Add("slider.mass", fmt::format("slider.mass = {:.6g} kg: is {:.3g} times robot.mass = {:.6g} kg; "
                                      "the ratio must be in [{:g}, {:g}]",
                                      sl.mass_kg, ratio, s.robot.mass_kg, kMassRatioMin, kMassRatioMax));
@@ -220,6 +233,21 @@ void CheckThesis(Checker& c, const Scenario& s) {
   }
   if (th.inertia == ThesisInertia::kGiven && !(th.inertia_rear_kgm2 && th.inertia_front_kgm2)) {
     c.Add("thesis.inertia", "thesis.inertia = \"given\": needs both thesis.inertia_rear and thesis.inertia_front");
+  }
+  // The parallel-axis theorem: a body's inertia about an axle is at least its
+  // mass times its COG's squared distance from that axle.
+  const Robot& r = s.robot;
+  const double ay2 = r.cog_y_m * r.cog_y_m;
+  const double least_rear = r.mass_kg * (r.cog_x_m * r.cog_x_m + ay2);
+  const double least_front = r.mass_kg * ((r.wheelbase_m - r.cog_x_m) * (r.wheelbase_m - r.cog_x_m) + ay2);
+  for (const auto& [key, value, least, axle] :
+       {std::tuple{"thesis.inertia_rear", th.inertia_rear_kgm2, least_rear, "rear"},
+        std::tuple{"thesis.inertia_front", th.inertia_front_kgm2, least_front, "front"}}) {
+    if (th.inertia == ThesisInertia::kGiven && value && std::isfinite(least) && *value < least) {
+      c.Add(key, fmt::format("{} = {:.6g} kg m^2: below the parallel-axis minimum robot.mass x (the COG's distance "
+                             "from the {} axle)^2 = {:.6g} kg m^2",
+                             key, *value, axle, least));
+    }
   }
 }
 

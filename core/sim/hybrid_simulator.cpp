@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/sim/event_loop.hpp"
+#include "core/sim/failure_margins.hpp"
 #include "core/sim/rigid_run.hpp"
 #include "core/thesis/thesis_model.hpp"
 #include <fmt/format.h>
@@ -36,10 +37,15 @@ Result Simulate(const Scenario& scenario) {
   Validate(scenario);
   CheckSampleBudget(scenario.simulation);
   // The thesis family (Appendix B's equations) lives in core/thesis/thesis_model.cpp.
-  if (scenario.simulation.model == ModelFamily::kThesis) return SimulateThesis(scenario);
+  if (scenario.simulation.model == ModelFamily::kThesis) {
+    Result r = SimulateThesis(scenario);
+    MarkFailedMargins(r);
+    return r;
+  }
   RigidRun run(scenario);
   Result r = ResultOrFailure([&] { return run.Execute(); });
   WarnIfTheClimbNeedsMoreFriction(scenario, r);
+  MarkFailedMargins(r);  // a failed run's margin of its failure is negative
   return r;
 }
 

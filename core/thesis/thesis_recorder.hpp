@@ -134,6 +134,13 @@ class Recorder {
       Phase top;
       top.rear = top.front = Surface::kTop;
       Log(v.t, EventKind::kPopUpComplete, Side::kNone, top);
+      if (!geo_.HasStep()) {
+        // Flat ground: nothing to climb. As the rigid model and MuJoCo say
+        // there, the run ends neither climbed nor failed.
+        return End(v, Outcome::kTimeout,
+                   "flat ground (step.height = 0): nothing to climb; the pop-up completed (theta back to 0 about "
+                   "the front axle), where the thesis model's run ends");
+      }
       if (p_.step_geometry && ax.xr < geo_.riser_x_m) {
         return End(v, Outcome::kFellBack,
                    "the rear axle came level with the front before it reached the step");

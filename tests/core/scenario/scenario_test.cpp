@@ -112,6 +112,32 @@ TEST(Scenario, SimulationOptions) {
   EXPECT_NO_THROW(Validate(right_angle));
 }
 
+// Physical lower bounds, each with its bound in the message: masses (a
+// denormal passes "> 0" and makes the mass ratio infinite) and the thesis's
+// given inertias (the parallel-axis minimum about each axle).
+TEST(Scenario, PhysicalLowerBoundsAreCheckedWithTheBoundInTheMessage) {
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.robot.mass_kg = 5e-324; }), "robot.mass = 4.94066e-324 kg: below the physical lower bound 1e-06 kg");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.robot.mass_kg = 5e-324, s.slider.mass_kg = 5e-324; }), "1e-06 kg");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.mass_kg = 1e-300; }), "slider.mass");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) {
+                    s.simulation.model = ModelFamily::kThesis;
+                    s.thesis.inertia = ThesisInertia::kGiven;
+                    s.thesis.inertia_rear_kgm2 = 1e-300;
+                    s.thesis.inertia_front_kgm2 = 1.0;
+                  }),
+                  "thesis.inertia_rear = 1e-300 kg m^2: below the parallel-axis minimum");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) {
+                    s.thesis.inertia = ThesisInertia::kGiven;
+                    s.thesis.inertia_rear_kgm2 = 1.0;
+                    s.thesis.inertia_front_kgm2 = 1e-300;
+                  }),
+                  "thesis.inertia_front");
+  Scenario heavy_enough;
+  heavy_enough.thesis.inertia = ThesisInertia::kGiven;
+  heavy_enough.thesis.inertia_rear_kgm2 = heavy_enough.thesis.inertia_front_kgm2 = 0.1;
+  EXPECT_NO_THROW(Validate(heavy_enough));
+}
+
 TEST(Scenario, EnumNamesAreTheFileSpellings) {
   EXPECT_STREQ(ToString(DriveLayout::kAll), "all");
   EXPECT_STREQ(ToString(ModelFamily::kThesis), "thesis");

@@ -154,5 +154,16 @@ TEST(ThesisModel, IssueCommandWritesTheProgramsTrajectory) {
   EXPECT_NEAR(theta_at_half, r.trajectory[500].theta_rad, 1e-12);
 }
 
+// On flat ground there is nothing to climb: the pop-up completing (theta back
+// to 0) is not a climb, and the run says why (as the rigid model does there).
+TEST(ThesisModel, FlatGroundIsNeverClimbed) {
+  Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  s.step.height_m = 0.0;
+  s.simulation.model = ModelFamily::kThesis;
+  const Result r = Simulate(s);
+  EXPECT_NE(r.outcome, Outcome::kClimbed) << r.message;
+  EXPECT_NE(r.message.find("flat ground"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace stepsynth
