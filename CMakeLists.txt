@@ -51,6 +51,8 @@ add_library(stepsynth_io
   io/toml_reader.cpp
   io/json_input.cpp
   io/atomic_file.cpp
+  io/digest.cpp
+  io/xml_text.cpp
 )
 target_include_directories(stepsynth_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_io PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)

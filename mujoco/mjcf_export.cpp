@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/model/rigid_model.hpp"
+#include "io/xml_text.hpp"
 #include "mujoco/mujoco_model.hpp"
 
 namespace stepsynth::mujoco {
@@ -59,7 +60,7 @@ std::string Header(const Scenario& s, const MjcfOptions& o) {
       "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
       "  <option timestep=\"{}\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"{}\" "
       "noslip_iterations=\"{}\" gravity=\"0 0 {}\"/>\n",
-      s.name, o.timestep_s, o.impratio, o.noslip_iterations, -kGravity);
+      XmlAttribute(s.name), o.timestep_s, o.impratio, o.noslip_iterations, -kGravity);
 }
 
 std::string Custom(const Scenario& s) {

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "core/sim/result.hpp"
+#include "io/digest.hpp"
 #include "robust/summary.hpp"
 
 namespace stepsynth::robust {
@@ -15,6 +17,10 @@ namespace stepsynth::robust {
 namespace {
 
 using nlohmann::json;
+
+/// The shard format this stepsynth writes and reads (2: the header's digest
+/// and the records_digest).
+constexpr int kShardFormat = 2;
 
 json RecordToJson(const SampleRecord& r) {
   json values = json::array();
@@ -25,7 +31,24 @@ json RecordToJson(const SampleRecord& r) {
   return j;
 }
 
-SampleRecord RecordFromJson(const json& j) {
+/// True for an outcome name a record may hold: an Outcome or kInvalidSample.
+bool KnownOutcome(const std::string& name) {
+  if (name == kInvalidSample) return true;
+  for (int o = 0; o <= static_cast<int>(Outcome::kSolverFailure); ++o) {
+    if (name == ToString(static_cast<Outcome>(o))) return true;
+  }
+  return false;
+}
+
+/// A record, checked to be one a run writes: a known outcome, `climbed`
+/// exactly for "climbed", one value per parameter, a message exactly for an
+/// invalid sample. Throws std::invalid_argument saying what is wrong.
+SampleRecord RecordFromJson(const json& j, std::size_t parameters) {
+  static const std::set<std::string> kKeys = {"sample", "values", "outcome", "climbed", "margins", "message",
+                                              "scenario_toml"};
+  for (const auto& [key, value] : j.items()) {
+    if (!kKeys.contains(key)) throw std::invalid_argument(fmt::format("unknown key \"{}\" in a sample record", key.substr(0, 64)));
+  }
   SampleRecord r;
   r.index = j.at("sample").get<long>();
   for (const json& v : j.at("values")) r.values.push_back(NumberFromJson(v));
@@ -34,6 +57,20 @@ SampleRecord RecordFromJson(const json& j) {
   r.margins = MarginsFromJson(j.at("margins"));
   r.valid = r.outcome != kInvalidSample;
   if (j.contains("message")) r.message = j["message"].get<std::string>();
+  if (!KnownOutcome(r.outcome)) {
+    throw std::invalid_argument(fmt::format("sample {}: unknown outcome \"{}\"", r.index, r.outcome.substr(0, 64)));
+  }
+  if (r.climbed != (r.outcome == ToString(Outcome::kClimbed))) {
+    throw std::invalid_argument(fmt::format("sample {}: \"climbed\": {} with outcome \"{}\"", r.index, r.climbed, r.outcome));
+  }
+  if (r.values.size() != parameters) {
+    throw std::invalid_argument(
+        fmt::format("sample {}: {} values for {} parameters", r.index, r.values.size(), parameters));
+  }
+  if (r.valid == j.contains("message")) {
+    throw std::invalid_argument(fmt::format("sample {}: a \"message\" belongs to an invalid sample, and only to one",
+                                            r.index));
+  }
   return r;
 }
 
@@ -61,15 +98,16 @@ std::pair<int, int> ParseShard(const std::string& text) {
 std::string ShardToJsonLines(const json& header, int shard, int shards, long first, long end,
                              bool complete, const std::vector<SampleRecord>& records,
                              const std::map<long, std::string>& worst_toml) {
-  std::string out = json{{"stepsynth_robustness_shard", 1}, {"shard", shard}, {"shards", shards},
-                         {"first", first}, {"end", end}, {"complete", complete}, {"header", header}}
-                        .dump() + "\n";
+  std::string lines;
   for (const SampleRecord& r : records) {
     json j = RecordToJson(r);
     if (const auto it = worst_toml.find(r.index); it != worst_toml.end()) j["scenario_toml"] = it->second;
-    out += j.dump() + "\n";
+    lines += j.dump() + "\n";
   }
-  return out;
+  return json{{"stepsynth_robustness_shard", kShardFormat}, {"shard", shard}, {"shards", shards},
+              {"first", first}, {"end", end}, {"complete", complete}, {"header", header},
+              {"records_digest", DigestHex(Fnv1a64(lines))}}
+             .dump() + "\n" + lines;
 }
 
 MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<std::string>& names) {
@@ -85,6 +123,8 @@ MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<s
     };
     json first_line;
     long expect = 0, end = 0;
+    std::uint64_t digest = Fnv1a64("");
+    std::size_t parameters = 0;
     while (std::getline(in, line)) {
       ++line_no;
       if (line.empty()) continue;
@@ -97,6 +137,10 @@ MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<s
       try {
         if (first_line.is_null()) {
           if (!j.contains("stepsynth_robustness_shard")) fail("not a robustness shard (first line has no \"stepsynth_robustness_shard\")");
+          if (j.at("stepsynth_robustness_shard") != kShardFormat) {
+            fail(fmt::format("shard format {}, this stepsynth reads format {}: rerun the shard with it",
+                             j.at("stepsynth_robustness_shard").dump(), kShardFormat));
+          }
           first_line = j;
           if (!j.at("complete").get<bool>()) fail("the shard is incomplete (its run was interrupted)");
           const int k = j.at("shard").get<int>();
@@ -107,19 +151,28 @@ MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<s
           const auto [a, b] = ShardRange(run.header.at("samples").get<long>(), k, shards);
           if (j.at("first").get<long>() != a || j.at("end").get<long>() != b) fail("sample range does not match its shard number");
           expect = a, end = b;
+          parameters = run.header.at("parameters").size();
           continue;
         }
-        SampleRecord r = RecordFromJson(j);
+        digest = Fnv1a64(line + "\n", digest);
+        SampleRecord r = RecordFromJson(j, parameters);
         if (r.index != expect) fail(fmt::format("sample {} where sample {} was expected", r.index, expect));
         ++expect;
         if (j.contains("scenario_toml")) run.worst_toml[r.index] = j["scenario_toml"].get<std::string>();
         run.records.push_back(std::move(r));
       } catch (const json::exception& e) {
         fail(fmt::format("malformed shard line: {}", e.what()));
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        if (what.starts_with(names[f] + ":")) throw;
+        fail(fmt::format("malformed sample record: {}", what));
       }
     }
     if (first_line.is_null()) fail("empty shard file");
     if (expect != end) fail(fmt::format("holds samples up to {}, the shard ends at {}", expect, end));
+    if (first_line.value("records_digest", std::string()) != DigestHex(digest)) {
+      fail("the records do not match the shard's records_digest: the file was edited or damaged after it was written");
+    }
   }
   if (static_cast<int>(seen.size()) != shards) {
     std::string missing;

@@ -2,8 +2,9 @@
 //
 // `stepsynth robustness --shard K/N` (K in 1..N) evaluates the samples
 // [floor((K-1) S / N), floor(K S / N)) of S and writes one JSON object per line:
-//   line 1: {"stepsynth_robustness_shard": 1, "shard": K, "shards": N,
-//            "first": i0, "end": i1, "complete": bool, "header": MakeRunHeader(...)}
+//   line 1: {"stepsynth_robustness_shard": 2, "shard": K, "shards": N,
+//            "first": i0, "end": i1, "complete": bool, "header": MakeRunHeader(...),
+//            "records_digest": FNV-1a 64 (io/digest.hpp) of every following line, newlines included}
 //   then one line per sample, by index:
 //            {"sample": i, "values": [...], "outcome": s, "climbed": b,
 //             "margins": {...}, "message": s (invalid samples only),
@@ -44,8 +45,12 @@ struct MergedRun {
 };
 
 /// Merges shard texts (`names` for messages). Throws std::invalid_argument
-/// naming the file and line when a shard is malformed, incomplete, from
-/// another run (header differs), repeated, or when samples are missing.
+/// naming the file and line when a shard is malformed, of another format,
+/// incomplete, from another run (its header, with the digest of the whole
+/// scenario and uncertainty set, differs), repeated, when samples are missing,
+/// when a record is not one a run writes (an unknown outcome, `climbed`
+/// disagreeing with the outcome, a value count other than the parameters'),
+/// or when the records do not match the shard's records_digest.
 MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<std::string>& names);
 
 }  // namespace stepsynth::robust

@@ -8,7 +8,9 @@
 
 #include <fmt/format.h>
 
+#include "core/scenario/scenario_json.hpp"
 #include "core/version.hpp"
+#include "io/digest.hpp"
 #include "robust/statistics.hpp"
 
 namespace stepsynth::robust {
@@ -185,7 +187,13 @@ json MakeRunHeader(const SampleSpace& space, const Scenario& nominal, const Resu
     }
     params.push_back(std::move(entry));
   }
+  // The digest of everything the samples depend on: the whole effective
+  // scenario (a different duration under the same name is another run) and
+  // the uncertainty set as sampled.
+  const std::string digest =
+      DigestHex(Fnv1a64(params.dump(), Fnv1a64(ScenarioToJson(nominal).dump())));
   return {{"scenario", nominal.name},
+          {"digest", digest},
           {"seed", seed},
           {"samples", samples},
           {"parameters", params},

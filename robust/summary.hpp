@@ -48,8 +48,9 @@ double NumberFromJson(const nlohmann::json& j);
 nlohmann::json MarginsToJson(const Margins& m);
 Margins MarginsFromJson(const nlohmann::json& j);
 
-/// What every shard of a run shares: the nominal scenario and its result, the
-/// parameters, seed, requested sample count and summary options.
+/// What every shard of a run shares: the nominal scenario's name and the
+/// digest of the whole scenario and uncertainty set ("digest"), its result,
+/// the parameters, seed, requested sample count and summary options.
 nlohmann::json MakeRunHeader(const SampleSpace& space, const Scenario& nominal,
                              const Result& nominal_result, std::uint64_t seed, long samples,
                              const SummaryOptions& options);

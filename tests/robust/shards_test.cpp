@@ -96,5 +96,69 @@ TEST(Shards, MergeRejectsMissingRepeatedForeignAndTruncatedShards) {
   EXPECT_NE(message({s1, "{\"x\": 1}\n"}).find("not a robustness shard"), std::string::npos);
 }
 
+/// The merge error for `texts`, or "" when they merge.
+std::string MergeError(const std::vector<std::string>& texts) {
+  try {
+    MergeShards(texts, std::vector<std::string>(texts.size(), "shard.jsonl"));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// A shard with every occurrence of `from` in its records (not its header
+/// line) replaced by `to`.
+std::string Replaced(const std::string& shard, const std::string& from, const std::string& to) {
+  const std::size_t body = shard.find('\n') + 1;
+  std::string text = shard.substr(body);
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return shard.substr(0, body) + text;
+}
+
+/// Shards are checked by their header's digest of the whole scenario, not its
+/// name: another duration under the same name is another run.
+TEST(Shards, MergeRejectsAShardOfAnotherScenarioWithTheSameName) {
+  const Fixture f;
+  Fixture g;
+  g.sc.simulation.duration_s += 1.0;
+  g.header = MakeRunHeader(*g.space, g.sc, Simulate(g.sc), g.seed, g.n, SummaryOptions{.worst_count = 3});
+  ASSERT_EQ(g.header["scenario"], f.header["scenario"]);
+  EXPECT_NE(MergeError({f.Shard(1, 2), g.Shard(2, 2)}).find("another run"), std::string::npos);
+}
+
+/// Every record is validated, and the records are checksummed: an unknown
+/// outcome, "climbed" disagreeing with the outcome, or every outcome
+/// rewritten to climbed is refused, never counted.
+TEST(Shards, MergeValidatesEveryRecordAndItsChecksum) {
+  const Fixture f;
+  const std::string s1 = f.Shard(1, 2), s2 = f.Shard(2, 2);
+  ASSERT_EQ(MergeError({s1, s2}), "");
+  ASSERT_NE(s2.find("\"outcome\":\""), std::string::npos);
+  // Tampered records (the digest is left as written).
+  const std::size_t body = s2.find('\n') + 1;
+  const std::size_t at = s2.find("\"outcome\":\"", body);
+  const std::string outcome = s2.substr(at, s2.find('"', at + 11) + 1 - at);  // "outcome":"NAME"
+  const std::string unknown = MergeError({s1, Replaced(s2, outcome, "\"outcome\":\"teleported\"")});
+  EXPECT_NE(unknown.find("unknown outcome"), std::string::npos) << unknown << " / " << outcome;
+  const std::string mixed = Replaced(s2, "\"climbed\":false", "\"climbed\":true");
+  ASSERT_NE(mixed, s2) << "the fixture needs a failed sample";
+  const std::string disagreeing = MergeError({s1, mixed});
+  EXPECT_NE(disagreeing.find("\"climbed\": true with outcome"), std::string::npos) << disagreeing;
+  // Every outcome rewritten to climbed, consistently: only the checksum sees it.
+  std::string all_climbed = mixed;
+  for (const char* o : {"flipped_backward", "flipped_forward", "front_blocked", "rear_blocked", "stalled", "fell_back",
+                        "airborne", "timeout"}) {
+    all_climbed = Replaced(all_climbed, std::string("\"outcome\":\"") + o + "\"", "\"outcome\":\"climbed\"");
+  }
+  const std::string checksum = MergeError({s1, all_climbed});
+  EXPECT_NE(checksum.find("records_digest"), std::string::npos) << checksum;
+  // A record with a value count other than the parameters'.
+  const std::string values = s2.substr(s2.find("\"values\":[", s2.find('\n')));
+  const std::string list = values.substr(0, values.find(']') + 1);
+  EXPECT_NE(MergeError({s1, Replaced(s2, list, "\"values\":[1]")}).find("values for 2 parameters"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace stepsynth::robust

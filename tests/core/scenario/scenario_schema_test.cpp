@@ -158,7 +158,8 @@ TEST(ScenarioSchema, StepsAndTolerancesThatNeverFinishAreRejected) {
 
 TEST(ScenarioSchema, MassesAndMagnitudesOutsideTheirWindowsAreRejected) {
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.mass_kg = 1e-6; }), "the ratio must be in [0.0001, 10000]");
-  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.robot.mass_kg = 1e-9 * 0.45359237; }), "slider.mass");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.robot.mass_kg = 1e-9 * 0.45359237; }), "robot.mass = 4.53592e-10 kg: below the physical lower bound 1e-06 kg");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.robot.mass_kg = 1e-5; }), "slider.mass");  // the ratio
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.mass_kg = 1e9 * 0.45359237; }), "slider.mass");
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.damping_nspm = 2147483647; }), "slider.damping");
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.height_m = 2147483648 * 0.0254; }), "must be <= 100 m");
