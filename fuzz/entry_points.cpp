@@ -3,15 +3,20 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "io/json_input.hpp"
+#include "mujoco/mjcf_export.hpp"
+#include "robust/shards.hpp"
+#include "robust/summary.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "problems/problem_spec.hpp"
 #include "problems/questions.hpp"
@@ -112,11 +117,46 @@ void ReadReportPayload(std::string_view data) {
   });
 }
 
+void ReadShards(std::string_view data) {
+  std::vector<std::string> texts(1);
+  std::size_t start = 0;
+  while (start <= data.size()) {
+    const std::size_t end = data.find("\n---\n", start);
+    texts.back() = std::string(data.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
+    if (end == std::string_view::npos) break;
+    texts.emplace_back();
+    start = end + 5;
+  }
+  Cleanly([&] {
+    const robust::MergedRun run = robust::MergeShards(texts, std::vector<std::string>(texts.size(), "fuzz.jsonl"));
+    const nlohmann::json summary = robust::Summarize(run.header, run.records, run.worst_toml, false);
+    (void)robust::SummaryText(summary);
+  });
+}
+
+void ExportMjcfNamed(std::string_view data) {
+  static const Scenario climbing = LoadScenarioToml(fs::path(STEPSYNTH_SOURCE_DIR) / "examples" / "climbing.toml");
+  Scenario s = climbing;
+  s.name = std::string(data);
+  try {
+    const mujoco::MjcfExport out = mujoco::ExportMjcf(s);
+    if (out.xml.find("<include") != std::string::npos) {
+      std::fprintf(stderr, "fuzz mjcf: the scenario name wrote an <include>\n");
+      std::abort();
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fuzz mjcf: the scenario name broke the model: %s\n", e.what());
+    std::abort();
+  }
+}
+
 EntryPoint EntryPointNamed(std::string_view target) {
   if (target == "scenario") return &ReadScenario;
   if (target == "problem") return &ReadProblem;
   if (target == "designs") return &ReadDesigns;
   if (target == "payload") return &ReadReportPayload;
+  if (target == "merge") return &ReadShards;
+  if (target == "mjcf") return &ExportMjcfNamed;
   return nullptr;
 }
 

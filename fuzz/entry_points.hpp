@@ -23,9 +23,18 @@ void ReadDesigns(std::string_view data);
 /// and the SVG figures (what `stepsynth report` and `stepsynth plot` do).
 void ReadReportPayload(std::string_view data);
 
+/// Robustness shard texts through MergeShards and the summary of what merged
+/// (what `stepsynth merge` does): the header and every record. The input is
+/// one shard, or several separated by a line holding only "---".
+void ReadShards(std::string_view data);
+/// The input as the scenario name of examples/climbing.toml through
+/// ExportMjcf, which compiles the written model in MuJoCo: any name must write
+/// well-formed XML that loads and includes nothing (a failure aborts).
+void ExportMjcfNamed(std::string_view data);
+
 using EntryPoint = void (*)(std::string_view);
-/// The entry point of a target: "scenario", "problem", "designs" or "payload"
-/// (the names of fuzz/corpus/*); nullptr for another name.
+/// The entry point of a target: "scenario", "problem", "designs", "payload",
+/// "merge" or "mjcf" (the names of fuzz/corpus/*); nullptr for another name.
 EntryPoint EntryPointNamed(std::string_view target);
 
 }  // namespace stepsynth::fuzz

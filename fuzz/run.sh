@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan + UBSan) in build-fuzz/ and runs
-# each for FUZZ_SECONDS (default 25 s: about 2 minutes for the four), seeded
+# each for FUZZ_SECONDS (default 20 s: about 2 minutes for the six), seeded
 # with examples/ and the committed corpus fuzz/corpus/<target>/.
-#   fuzz/run.sh [TARGET...]      targets: scenario problem designs payload
+#   fuzz/run.sh [TARGET...]      targets: scenario problem designs payload merge mjcf
 # Every crash, leak, timeout (> 10 s for one input) or out-of-memory input
 # (> 2048 MB) is saved into fuzz/corpus/<target>/ (crash-*, leak-*, timeout-*,
 # oom-*) and the script exits 1; inputs that reached new code are merged into
@@ -14,10 +14,10 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
-seconds="${FUZZ_SECONDS:-25}"
+seconds="${FUZZ_SECONDS:-20}"
 jobs="${JOBS:-2}"
 targets=("$@")
-[ "${#targets[@]}" -gt 0 ] || targets=(scenario problem designs payload)
+[ "${#targets[@]}" -gt 0 ] || targets=(scenario problem designs payload merge mjcf)
 
 # clang and its fuzzer runtime (clang, libclang-rt-14-dev) come with the other
 # Debian packages: install them if either is missing.
@@ -44,6 +44,8 @@ seeds_for() {
     problem) echo "$root/examples/problems" ;;
     designs) echo "$root/examples/problems" ;;
     payload) echo "" ;;
+    merge) echo "" ;;
+    mjcf) echo "" ;;
   esac
 }
 

@@ -1,5 +1,6 @@
 #include "mujoco/mjcf_export.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -77,12 +78,39 @@ std::string Custom(const Scenario& s) {
   return out + "  </custom>\n";
 }
 
+/// Integral of |a| over [0, t_end] for a piecewise-linear profile, bounded
+/// from above (each interval by its larger end): what the drive can add to
+/// the speed, m/s.
+double AbsVelocityChangeBound(const AccelerationProfile& p, double t_end) {
+  const auto& k = p.knots();
+  if (k.empty()) return 0.0;
+  double sum = std::abs(k.front().accel_mps2) * std::max(0.0, std::min(k.front().time_s, t_end));
+  for (std::size_t i = 1; i < k.size() && k[i - 1].time_s < t_end; ++i) {
+    const double dt = std::min(k[i].time_s, t_end) - k[i - 1].time_s;
+    sum += std::max(std::abs(k[i - 1].accel_mps2), std::abs(k[i].accel_mps2)) * dt;
+  }
+  if (k.back().time_s < t_end) sum += std::abs(k.back().accel_mps2) * (t_end - k.back().time_s);
+  return sum;
+}
+
+/// The step's top must hold the whole run: at least options.step_length_m,
+/// and at least the distance the drive can take the robot in
+/// simulation.duration (|v0| + the integral of |a|, times the duration;
+/// a phased profile: its largest level over the whole run), plus a wheelbase.
+double StepLength(const Scenario& s, const MjcfOptions& o) {
+  const double t = s.simulation.duration_s;
+  double dv = AbsVelocityChangeBound(s.profile, t);
+  for (const DrivePhase& ph : s.drive_phases) dv = std::max(dv, ph.level.PeakAbsAcceleration() * t);
+  const double reach = (std::abs(s.start_speed_mps) + dv) * t + 2.0 * s.robot.wheelbase_m;
+  return std::max(o.step_length_m, reach);
+}
+
 std::string Terrain(const Scenario& s, const MjcfOptions& o) {
   std::string out = "  <worldbody>\n";
   out += fmt::format("    <geom name=\"{}\" type=\"plane\" size=\"0 0 1\" contype=\"0\" conaffinity=\"0\"/>\n",
                      names::kFloor);
   if (s.step.height_m > 0.0) {
-    const double half_length = 0.5 * o.step_length_m;
+    const double half_length = 0.5 * StepLength(s, o);
     const double half_height = 0.5 * s.step.height_m;
     out += fmt::format(
         "    <!-- the step: riser at x_s = {}, height H = {} -->\n"

@@ -52,7 +52,9 @@ struct MjcfOptions {
   /// Velocity loop of each driven wheel: kv = (M + m) r^2 / (n_driven * this), s.
   double drive_time_constant_s = 0.005;
   double wheel_mass_fraction = 0.005;   ///< each wheel's share of M (taken out of the base: totals kept)
-  double step_length_m = 50.0;          ///< length of the step's top, m
+  /// Least length of the step's top, m: the export makes it longer when the
+  /// drive can take the robot further within simulation.duration.
+  double step_length_m = 50.0;
   /// Drop-test fixture (thesis Table 3.1): the rear axle pinned in the air at
   /// z = 1 m, only the pitch hinge and the slider free.
   bool pin_rear_axle = false;

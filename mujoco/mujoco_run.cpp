@@ -9,6 +9,7 @@
 
 #include "core/model/rigid_model.hpp"
 #include "core/model/step_geometry.hpp"
+#include "core/sim/failure_margins.hpp"
 #include "mujoco/mujoco_model.hpp"
 
 namespace stepsynth::mujoco {
@@ -202,6 +203,30 @@ void Track(const Scenario& s, const MujocoRunOptions& o, const mjModel* m, const
   tr.travel = std::min({tr.travel, b_x - s.slider.rail_min_m, s.slider.rail_max_m - b_x});
 }
 
+/// Both axles on the step top (within on_top_tolerance of H + r, past the riser).
+bool BothOnTop(const Scenario& s, const MujocoRunOptions& o, const State& st) {
+  const double top_z = s.step.height_m + s.robot.wheel_radius_m;
+  auto on_top = [&](double x, double z) {
+    return s.step.height_m > 0.0 && x > s.RiserX() && std::abs(z - top_z) <= o.on_top_tolerance_m;
+  };
+  return on_top(st.front_x, st.front_z) && on_top(st.rear_x, st.rear_z);
+}
+
+/// At rest in pitch and slider: |theta|, |theta_dot| and |delta_dot| below
+/// the options' thresholds (the robot may still roll on).
+bool AtRest(const MujocoRunOptions& o, const State& st) {
+  return std::abs(st.theta) < o.rest_theta_rad && std::abs(st.theta_dot) < o.rest_theta_dot_radps &&
+         std::abs(st.delta_dot) < o.rest_delta_dot_mps;
+}
+
+/// No acceleration left in a clock-timed profile at t (a phased one is
+/// replayed by RunCrosscheck: decided at the end of the run).
+bool DriveDone(const Scenario& s, double t) {
+  if (!s.drive_phases.empty()) return false;
+  const auto& k = s.profile.knots();
+  return k.empty() || (t >= k.back().time_s && k.back().accel_mps2 == 0.0);
+}
+
 /// The outcome of a run that reached its duration without tipping over.
 void Classify(const Scenario& s, const MujocoRunOptions& o, const State& st, const Tracker& tr, MujocoRun& run) {
   const double top_z = s.step.height_m + s.robot.wheel_radius_m;
@@ -210,8 +235,7 @@ void Classify(const Scenario& s, const MujocoRunOptions& o, const State& st, con
   };
   const bool front_top = on_top(st.front_x, st.front_z);
   const bool rear_top = on_top(st.rear_x, st.rear_z);
-  const bool at_rest = std::abs(st.theta) < o.rest_theta_rad && std::abs(st.theta_dot) < o.rest_theta_dot_radps &&
-                       std::abs(st.delta_dot) < o.rest_delta_dot_mps;
+  const bool at_rest = AtRest(o, st);
   if (!(s.step.height_m > 0.0)) {
     run.outcome = Outcome::kTimeout;  // as the rigid model: nothing to climb, nothing failed
     run.message = "flat ground: the run ended without climbing or failing";
@@ -271,6 +295,7 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
   State st = ReadState(d, ids);
   Track(s, o, m, d, ids, st, tr);
   bool finished = false;
+  std::optional<double> rest_since;  // at rest on the top since
   while (!finished && d->time < s.simulation.duration_s - 0.5 * m->opt.timestep) {
     Command(s, d, ids, st, tr);
     mj_step(m, d);
@@ -294,6 +319,20 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
                                 backward ? "tip" : "nose", st.t);
       finished = true;
     }
+    // `climbed` is decided where it happens, as in the rigid model: both
+    // axles on the top, at rest in pitch and slider, the drive done, held
+    // for simulation.settle_time. The run stops there (what follows, the
+    // robot rolling on along the top, is not the climb being judged).
+    if (!finished && BothOnTop(s, o, st) && AtRest(o, st) && DriveDone(s, st.t)) {
+      if (!rest_since) rest_since = st.t;
+      if (st.t >= *rest_since + s.simulation.settle_time_s - 1e-9) {
+        run.outcome = Outcome::kClimbed;
+        run.message = fmt::format("both axles on the top and at rest from {:.3f} s", *rest_since);
+        finished = true;
+      }
+    } else {
+      rest_since.reset();
+    }
   }
   if (!finished) Classify(s, o, st, tr, run);
   run.end_time_s = st.t;
@@ -309,6 +348,7 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
   mg.nose_margin_rad = s.simulation.nose_limit_rad + tr.peaks.theta_min_rad;
   mg.travel_margin_m = tr.travel;
   mg.traction_margin = s.robot.tire_friction - tr.peaks.friction_required_max;
+  MarkFailedMargins(run.outcome, run.events.front_on_top_s.has_value(), mg);  // as the rigid model's
   run.warnings = mj.WarningCount();
   run.warning_summary = mj.WarningSummary();
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -24,7 +24,7 @@ namespace stepsynth::problems {
 struct SecondOpinion {
   std::string engine;            ///< e.g. "MuJoCo 2.2.2"
   Outcome outcome = Outcome::kSolverFailure;
-  Margins margins;               ///< as the engine measured them (stepsynth's definitions)
+  Margins margins = UnknownMargins();  ///< as the engine measured them (stepsynth's definitions); unknown if it did not run
   std::string message;           ///< why, in the engine's words
   double wall_time_s = 0.0;      ///< the engine's run, s
   bool confirmed() const { return outcome == Outcome::kClimbed; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -63,6 +64,9 @@ SampleRecord RecordFromJson(const json& j, std::size_t parameters) {
   if (r.climbed != (r.outcome == ToString(Outcome::kClimbed))) {
     throw std::invalid_argument(fmt::format("sample {}: \"climbed\": {} with outcome \"{}\"", r.index, r.climbed, r.outcome));
   }
+  for (const double v : r.values) {
+    if (!std::isfinite(v)) throw std::invalid_argument(fmt::format("sample {}: a value is not a finite number", r.index));
+  }
   if (r.values.size() != parameters) {
     throw std::invalid_argument(
         fmt::format("sample {}: {} values for {} parameters", r.index, r.values.size(), parameters));
@@ -72,6 +76,43 @@ SampleRecord RecordFromJson(const json& j, std::size_t parameters) {
                                             r.index));
   }
   return r;
+}
+
+/// The run header as the summary reads it (robust/summary.hpp MakeRunHeader):
+/// every key it uses present and of its type, so that a hostile header is an
+/// error here, never a missing key in Summarize.
+void CheckRunHeader(const json& h) {
+  auto need = [](bool ok, std::string_view what) {
+    if (!ok) throw std::invalid_argument(fmt::format("malformed run header: {}", what));
+  };
+  need(h.is_object(), "not an object");
+  auto has = [&](const json& j, const char* key, bool (json::*is)() const noexcept) {
+    return j.is_object() && j.contains(key) && (j[key].*is)();
+  };
+  need(has(h, "scenario", &json::is_string), "\"scenario\" is not a string");
+  need(has(h, "digest", &json::is_string), "\"digest\" is not a string");
+  need(has(h, "seed", &json::is_number_unsigned), "\"seed\" is not an integer >= 0");
+  need(has(h, "samples", &json::is_number_unsigned), "\"samples\" is not an integer >= 0");
+  need(has(h, "worst_count", &json::is_number_unsigned), "\"worst_count\" is not an integer >= 0");
+  need(has(h, "map_bins", &json::is_number_unsigned) && h["map_bins"].get<std::uint64_t>() >= 1 &&
+           h["map_bins"].get<std::uint64_t>() <= 1000,
+       "\"map_bins\" is not an integer in [1, 1000]");
+  need(has(h, "nominal", &json::is_object) && has(h["nominal"], "outcome", &json::is_string) &&
+           has(h["nominal"], "climbed", &json::is_boolean) && has(h["nominal"], "margins", &json::is_object),
+       "\"nominal\" is not {outcome, climbed, margins}");
+  need(has(h, "parameters", &json::is_array), "\"parameters\" is not an array");
+  std::set<std::string> names;
+  for (const json& p : h["parameters"]) {
+    need(has(p, "name", &json::is_string) && has(p, "distribution", &json::is_object) &&
+             has(p["distribution"], "kind", &json::is_string),
+         "a parameter is not {name, distribution: {kind, ...}, ...}");
+    names.insert(p["name"].get<std::string>());
+  }
+  need(has(h, "map_inputs", &json::is_array) && h["map_inputs"].size() <= 2, "\"map_inputs\" is not a list of two names");
+  for (const json& n : h["map_inputs"]) {
+    need(n.is_string() && names.contains(n.get<std::string>()), "\"map_inputs\" names no parameter");
+  }
+  MarginsFromJson(h["nominal"]["margins"]);
 }
 
 }  // namespace
@@ -144,7 +185,12 @@ MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<s
           first_line = j;
           if (!j.at("complete").get<bool>()) fail("the shard is incomplete (its run was interrupted)");
           const int k = j.at("shard").get<int>();
-          if (f == 0) shards = j.at("shards").get<int>(), run.header = j.at("header");
+          if (k < 1 || k > j.at("shards").get<int>()) fail("\"shard\" is not in 1..shards");
+          if (f == 0) {
+            shards = j.at("shards").get<int>(), run.header = j.at("header");
+            CheckRunHeader(run.header);
+            if (shards < 1) fail("\"shards\" must be >= 1");
+          }
           if (j.at("shards").get<int>() != shards) fail(fmt::format("shard of {} shards, the first file has {}", j.at("shards").get<int>(), shards));
           if (j.at("header") != run.header) fail("the shard is from another run (scenario, parameters, seed or sample count differ)");
           if (!seen.insert(k).second) fail(fmt::format("shard {}/{} given twice", k, shards));

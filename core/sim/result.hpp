@@ -3,6 +3,8 @@
 // JSON and CSV.
 #pragma once
 
+#include <limits>
+
 #include <optional>
 #include <exception>
 #include <new>
@@ -111,6 +113,13 @@ struct Margins {
   double travel_margin_m = 0.0;    ///< rail left before the end stops (negative: see docs)
   double traction_margin = 0.0;    ///< tire_friction - peak required friction
 };
+
+/// Every margin NaN (unknown): the margins of a run that did not happen
+/// (a model that failed to load); null in the JSON, "unknown" in reports.
+inline Margins UnknownMargins() {
+  const double n = std::numeric_limits<double>::quiet_NaN();
+  return {n, n, n, n, n, n, n};
+}
 
 struct Peaks {
   double theta_max_rad = 0.0;

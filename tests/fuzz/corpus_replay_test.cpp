@@ -73,6 +73,10 @@ TEST(CorpusReplay, Designs) { Replay("designs", {"examples/problems/compare.toml
 
 TEST(CorpusReplay, Payload) { Replay("payload", {}); }
 
+TEST(CorpusReplay, Merge) { Replay("merge", {}); }
+
+TEST(CorpusReplay, Mjcf) { Replay("mjcf", {}); }
+
 TEST(CorpusReplay, UnknownTargetHasNoEntryPoint) { EXPECT_EQ(EntryPointNamed("nope"), nullptr); }
 
 }  // namespace

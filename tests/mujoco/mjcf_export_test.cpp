@@ -27,6 +27,34 @@ std::string MessageOf(const std::function<void()>& f) {
   return "";
 }
 
+// The scenario name is the one string of the scenario in the model: escaped,
+// a name with quotes, markup or an include writes well-formed XML that MuJoCo
+// loads, and includes nothing.
+TEST(MjcfExport, AnyScenarioNameWritesWellFormedXml) {
+  for (const std::string name : {std::string("a \"quoted\" name"), std::string("x\"><include file=\"/etc/passwd\"/><x y=\""),
+                                 std::string("<!-- & ' > \t\n\x01\xff"), std::string("\0", 1)}) {
+    Scenario s = ThesisFinal();
+    s.name = name;
+    const MjcfExport out = ExportMjcf(s);  // compiles the model through MuJoCo
+    EXPECT_EQ(out.xml.find("<include"), std::string::npos) << name;
+    EXPECT_NO_THROW(MujocoModel::FromXml(out.xml)) << name;
+  }
+}
+
+// The step's top holds the whole run: a long run gets a longer step.
+TEST(MjcfExport, TheStepIsLongEnoughForTheRun) {
+  Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  const std::string six = ExportMjcf(s).xml;
+  s.simulation.duration_s = 40.0;
+  const std::string forty = ExportMjcf(s).xml;
+  auto half_length = [](const std::string& xml) {
+    const std::size_t at = xml.find("size=\"", xml.find("name=\"step\""));
+    return std::stod(xml.substr(at + 6));
+  };
+  EXPECT_DOUBLE_EQ(half_length(six), 25.0);  // the 50 m default holds a 6 s run
+  EXPECT_GT(2.0 * half_length(forty), 40.0 * 4.4);  // |v0| + the integral of |a|, over 40 s
+}
+
 TEST(MjcfExport, ThesisFinalLoadsWithoutMujocoErrorsOrWarnings) {
   const MjcfExport out = ExportMjcf(ThesisFinal());
   const MujocoModel mj = MujocoModel::FromXml(out.xml);

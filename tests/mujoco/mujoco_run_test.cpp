@@ -73,6 +73,16 @@ TEST(MujocoRun, BrakingStopsTheRobotAndNeverDrivesItBackwards) {
   EXPECT_NEAR(rigid.trajectory.back().x_m - rigid.trajectory.front().x_m, 0.08, 0.005);
 }
 
+// `climbed` is decided where it happens (at rest on the top for
+// settle_time), so a long run is not judged on the robot rolling on.
+TEST(MujocoRun, ALongRunOfTheClimbingExampleClimbsAndStopsWhereItIsDecided) {
+  Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  s.simulation.duration_s = 40.0;
+  const MujocoRun run = RunMujoco(s);
+  EXPECT_EQ(run.outcome, Outcome::kClimbed) << run.message;
+  EXPECT_LT(run.end_time_s, 6.0);
+}
+
 TEST(MujocoRun, PinnedFixtureIsRefused) {
   MujocoRunOptions o;
   o.mjcf.pin_rear_axle = true;

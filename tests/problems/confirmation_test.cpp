@@ -34,6 +34,12 @@ TEST(SecondOpinion, AnEngineThatThrowsIsAnUnconfirmedFailureWithItsMessage) {
   EXPECT_EQ(o.outcome, Outcome::kSolverFailure);
   EXPECT_FALSE(o.confirmed());
   EXPECT_NE(o.message.find("no tyres"), std::string::npos) << o.message;
+  // A model that did not run measured nothing: its margins are unknown (null
+  // in the JSON, no "+0.00 mm" in the line), never zeros.
+  EXPECT_TRUE(std::isnan(o.margins.climb_margin_m));
+  EXPECT_TRUE(std::isnan(o.margins.tip_margin_rad));
+  EXPECT_TRUE(SecondOpinionToJson(o)["margins"]["climb_margin"].is_null());
+  EXPECT_EQ(SecondOpinionLine(o).find("mm"), std::string::npos) << SecondOpinionLine(o);
   EXPECT_THROW(AskSecondOpinion(ConfirmPolicy{}, testing::Climber()), std::logic_error);
 }
 
