@@ -3,11 +3,14 @@
 // same file or an input, "-" as standard output, non-regular targets, the JSON
 // depth limit and the --threads bound. Every refusal is exit 2, one line, and
 // nothing written.
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -157,8 +160,24 @@ TEST_F(OutputPaths, OnlyOneOutputMayBeStandardOutput) {
 TEST_F(OutputPaths, FifoTargetIsWrittenInPlace) {
   const fs::path fifo = dir_ / "out" / "pipe";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // The reader is there before the writer (which refuses a FIFO with no
+  // reader rather than wait): opened without blocking, read until the writer
+  // has come and gone.
   std::string got;
-  std::thread reader([&] { got = ReadFile(fifo); });
+  const int rd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(rd, 0);
+  std::thread reader([&] {
+    char buffer[65536];
+    for (;;) {
+      pollfd p{rd, POLLIN, 0};
+      if (::poll(&p, 1, 60000) <= 0) break;
+      const ssize_t n = ::read(rd, buffer, sizeof buffer);
+      if (n > 0) got.append(buffer, static_cast<size_t>(n));
+      else if (n == 0 && (p.revents & POLLHUP)) break;
+      else if (n < 0 && errno != EAGAIN) break;
+    }
+    ::close(rd);
+  });
   const CliRun r = Run("simulate " + Quote(scenario_) + " --csv out/pipe");
   reader.join();
   EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -1,6 +1,7 @@
 // Atomic file writes: readers see the old file or the whole new one.
 #include "io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
@@ -133,13 +134,28 @@ TEST_F(AtomicFile, ManyWritesToOneFileLeaveOneFile) {
 TEST_F(AtomicFile, FifoIsWrittenInPlace) {
   const fs::path p = dir_ / "pipe";
   ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0);
-  std::string got;
-  std::thread reader([&] { got = Read(p); });  // opening blocks until the writer opens
+  // The reader is there first (the writer never waits for one: below).
+  const int rd = ::open(p.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(rd, 0);
   WriteFileAtomically(p, "through the pipe");
-  reader.join();
-  EXPECT_EQ(got, "through the pipe");
+  char buffer[64] = {};
+  const ssize_t n = ::read(rd, buffer, sizeof buffer);
+  ::close(rd);
+  EXPECT_EQ(std::string(buffer, n > 0 ? static_cast<size_t>(n) : 0), "through the pipe");
   EXPECT_TRUE(fs::is_fifo(p));
   EXPECT_EQ(Entries(), 1u);
+}
+
+TEST_F(AtomicFile, AFifoWithNoReaderIsAnErrorNotAWait) {
+  const fs::path p = dir_ / "pipe";
+  ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0);
+  try {
+    WriteFileAtomically(p, "nobody listens");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("FIFO with no reader"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_fifo(p));
 }
 
 TEST_F(AtomicFile, CharacterDeviceIsWrittenInPlaceNotReplaced) {
