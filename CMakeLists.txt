@@ -143,9 +143,13 @@ add_library(stepsynth_problems
   problems/problem_spec.cpp
   problems/questions.cpp
   problems/input_files.cpp
+  problems/answer_io.cpp
+  problems/compare_designs.cpp
   problems/report_payloads.cpp
   problems/progress.cpp
   problems/synthesis.cpp
+  problems/synthesis_phases.cpp
+  problems/robust_synthesis.cpp
   problems/thesis_procedure.cpp
   problems/method_designs.cpp
   problems/gap_parametrisation.cpp

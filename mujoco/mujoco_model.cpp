@@ -1,6 +1,7 @@
 #include "mujoco/mujoco_model.hpp"
 
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -34,7 +35,14 @@ MujocoModel MujocoModel::FromXml(std::string_view mjcf) {
 
   char error[1000] = "";
   MujocoModel out;
-  out.model_.reset(mj_loadXML(kVirtualName, files.vfs.get(), error, sizeof error));
+  {
+    // MuJoCo 2.2.2 does not document its XML parser and model compiler as
+    // thread-safe: one load at a time. The model and data made here are this
+    // run's own, so the simulations themselves run in parallel.
+    static std::mutex load_mutex;
+    std::lock_guard lock(load_mutex);
+    out.model_.reset(mj_loadXML(kVirtualName, files.vfs.get(), error, sizeof error));
+  }
   if (!out.model_) {
     throw std::runtime_error(fmt::format("MuJoCo rejected the model: {}", error[0] ? error : "unknown error"));
   }

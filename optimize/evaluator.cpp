@@ -250,6 +250,17 @@ std::vector<PointPtr> Evaluator::EvaluateMany(const std::vector<std::vector<doub
   return out;
 }
 
+std::vector<PointPtr> Evaluator::Points() const {
+  std::vector<PointPtr> out;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    out.reserve(cache_.size());
+    for (const auto& [x, p] : cache_) out.push_back(p);
+  }
+  std::sort(out.begin(), out.end(), [](const PointPtr& a, const PointPtr& b) { return Better(*a, *b); });
+  return out;
+}
+
 PointPtr Evaluator::best() const {
   std::lock_guard lock(mutex_);
   return best_;

@@ -91,6 +91,9 @@ class Evaluator {
   double ElapsedSeconds() const;
   double RemainingSeconds() const;
   PointPtr best() const;
+  /// Every point evaluated so far, best first by merit (Better): an order
+  /// that does not depend on the threads or the order of completion.
+  std::vector<PointPtr> Points() const;
   int evaluations() const;
   std::vector<HistoryEntry> history() const;
   /// One progress line now (if options.progress), e.g. at the end.

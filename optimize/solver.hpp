@@ -70,6 +70,10 @@ struct HistoryEntry {
 struct Summary {
   Status status = Status::kFailed;
   std::string message;           ///< why it stopped, in words (incl. the back-end's own code)
+  /// What ended the search: "time" (max_time), "evaluations" (max_evaluations),
+  /// "convergence" (the method's own criterion), "interrupt" (Ctrl-C or
+  /// SIGTERM); empty when the back-end does not say.
+  std::string stopped_by;
   std::string backend;           ///< "nlopt GN_ISRES + LN_COBYLA", "ipopt 3.11.9"...
   std::vector<std::string> variable_names;
   std::vector<Variable> variables;  ///< the problem's variables (units, bounds, scales), for FullReport

@@ -45,12 +45,18 @@ std::vector<std::string> ClimbStagesReached(const Result& r) {
 }
 
 double RobustProbabilityConstraint(const robust::RobustMargin& m, double required_probability) {
-  // A failed sample scores at most -c whatever made it fail, so while more
-  // than 1 - P of the samples fail the quantile sits among the failures'
-  // scores: the probability shortfall (one sample = 1 / samples) keeps a
-  // slope there.
-  const double shortfall = std::max(0.0, required_probability - m.probability);
-  return m.quantile_score_m / 0.01 - shortfall;
+  if (m.samples <= 0) return -required_probability;
+  const double n = static_cast<double>(m.samples);
+  // Feasible exactly when the count of climbing samples reaches P: the
+  // smooth term lies in [-0.49, 0.49] samples (tanh rounds to +-1 in floating
+  // point, so not +-0.5), so it orders designs with the
+  // same count (by how deep their quantile sample climbs or fails) and never
+  // crosses a count. A quantile alone is no test of P: the scores of climbs
+  // over the corner approach 0 from above, and a failure's weight in a
+  // smoothed quantile is never quite 0.
+  const double required = std::ceil(required_probability * n - 1e-9);
+  const double smooth = 0.49 * std::tanh(m.quantile_score_m / robust::RobustMarginOptions{}.failure_offset_m);
+  return (static_cast<double>(m.climbed) - required + 0.5 + smooth) / n;
 }
 
 double ClimbProgressConstraint(const Result& r) {
@@ -125,6 +131,7 @@ optimize::Evaluation ClimbProblem::Assess(const std::vector<double>& x, const Re
 Scenario ClimbProblem::SearchScenario(const std::vector<double>& x) const {
   Scenario design = space_.Apply(x);
   if (search_integrator_) design.simulation.integrator = *search_integrator_;
+  if (search_rail_friction_) design.simulation.rail_friction_model = *search_rail_friction_;
   return design;
 }
 
@@ -146,9 +153,11 @@ optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const 
   }
 }
 
-void ClimbProblem::SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability) {
+void ClimbProblem::SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability,
+                                    std::vector<std::pair<long, double>> race) {
   robust_samples_ = std::move(samples);
   robust_probability_ = probability;
+  robust_race_ = std::move(race);
 }
 
 robust::RobustMargin ClimbProblem::NoSampleClimbs() const {
@@ -169,7 +178,9 @@ void ClimbProblem::ApplyRobust(const Scenario& design, const Result& nominal, op
   robust::RobustMarginOptions options;
   options.success_probability = robust_probability_;
   options.threads = 1;  // the optimiser already evaluates designs in parallel
+  options.race = robust_race_;
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *robust_samples_, options);
+  sample_runs_->fetch_add(m.samples);
   const double value = RobustProbabilityConstraint(m, robust_probability_);
   e->constraints.back() = std::isfinite(value) ? value : -10.0;
   e->message += fmt::format(" (P(climbed) {:.3f} on {} samples)", m.probability, m.samples);

@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include <atomic>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "core/sim/result.hpp"
 #include "optimize/problem.hpp"
@@ -37,11 +39,13 @@ struct Requirements {
 std::vector<std::string> ClimbStagesReached(const Result& result);
 double ClimbProgressConstraint(const Result& result);
 /// The success_probability constraint of a robust requirement (success
-/// probability P): the sample set's (1 - P) quantile of the sample scores
-/// (robust::SampleScore: > 0 exactly for a sample that climbed) / 1 cm, minus
-/// the shortfall max(0, P - fraction climbed), so that it still rises with
-/// every further sample that climbs while the quantile sits among the
-/// failures' scores. Feasible (>= 0) about when P(climbed) >= P on the set.
+/// probability P) on a set of n samples of which k climbed:
+/// (k - ceil(P n) + 1/2 + 0.49 tanh(q / c)) / n, with q the set's (1 - P)
+/// Harrell-Davis quantile of the sample scores (robust::SampleScore, > 0
+/// exactly for a sample that climbed) and c the score's failure offset.
+/// Feasible (>= 0) exactly when k >= ceil(P n); one more climbing sample
+/// always raises it by 1 / n, and among designs with the same k the quantile
+/// sample's score decides, so the search has a slope on both sides.
 double RobustProbabilityConstraint(const robust::RobustMargin& m, double required_probability);
 
 /// Constraint names, in order. Each value is normalised to O(1) and feasible when >= 0:
@@ -75,6 +79,9 @@ class ClimbProblem final : public optimize::Problem {
   /// CVODE, the reference, so a faster search integrator only changes the
   /// cost of the search, never the verdict on an answer.
   void SetSearchIntegrator(std::optional<IntegratorKind> kind) { search_integrator_ = kind; }
+  /// The rail friction law of every search evaluation (the design's own when
+  /// unset); Verify() keeps the design's own law.
+  void SetSearchRailFriction(std::optional<RailFriction> law) { search_rail_friction_ = law; }
   /// The scenario a search evaluation simulates: space().Apply(x), with the
   /// search integrator.
   Scenario SearchScenario(const std::vector<double>& x) const;
@@ -88,7 +95,13 @@ class ClimbProblem final : public optimize::Problem {
   /// nominally is not run on the samples (its N extra runs would be wasted);
   /// it scores as a design climbing in none of them. Call before the
   /// optimiser asks for ConstraintNames().
-  void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability);
+  /// `race`: robust::RobustMarginOptions::race (empty: every sample of the
+  /// set runs for every nominal climber).
+  void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability,
+                        std::vector<std::pair<long, double>> race = {});
+  bool robust() const { return robust_samples_ != nullptr; }
+  /// Sampled runs made by ApplyRobust so far (all threads).
+  long SampleRuns() const { return sample_runs_->load(); }
   /// Applies the robust requirement to `e`, the nominal assessment of `design`.
   void ApplyRobust(const Scenario& design, const Result& nominal, optimize::Evaluation* e) const;
 
@@ -100,7 +113,10 @@ class ClimbProblem final : public optimize::Problem {
   Requirements requirements_;
   std::shared_ptr<const robust::RobustSampleSet> robust_samples_;
   double robust_probability_ = 0.0;
+  std::vector<std::pair<long, double>> robust_race_;
+  std::shared_ptr<std::atomic<long>> sample_runs_ = std::make_shared<std::atomic<long>>(0);
   std::optional<IntegratorKind> search_integrator_;
+  std::optional<RailFriction> search_rail_friction_;
 };
 
 }  // namespace stepsynth::problems

@@ -20,6 +20,8 @@ const char* ToString(Unverified u) {
     case Unverified::kNotConfirmed: return "not_confirmed_by_mujoco";
     case Unverified::kNoEngine: return "no_mujoco_engine";
     case Unverified::kRobustProbability: return "robust_probability";
+    case Unverified::kEngineProbability: return "mujoco_probability";
+    case Unverified::kInterrupted: return "interrupted";
   }
   return "unknown";
 }

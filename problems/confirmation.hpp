@@ -52,6 +52,8 @@ enum class Unverified {
   kNotConfirmed,         ///< "not_confirmed_by_mujoco": the second opinion is not climbed
   kNoEngine,             ///< "no_mujoco_engine": confirmation required, no engine attached
   kRobustProbability,    ///< "robust_probability": below requirements.success_probability on fresh samples
+  kEngineProbability,    ///< "mujoco_probability": MuJoCo's P(climbed) on fresh samples below P - requirements.mujoco_allowance
+  kInterrupted,          ///< "interrupted": a stop request cut the verification short
 };
 const char* ToString(Unverified u);
 

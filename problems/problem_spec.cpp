@@ -35,20 +35,25 @@ void Bounded(const Section& sec, std::string_view key, Dimension dim, double min
 
 void ReadRobust(const Section& t, RobustRequirement& robust) {
   if (const toml::node* n = t.Find("success_probability")) {
-    robust.success_probability = t.Number("success_probability", 0.0);
-    if (!(robust.success_probability > 0.0 && robust.success_probability < 1.0))
-      t.locator().Fail(n, fmt::format("requirements.success_probability = {:.6g}: must be in (0, 1)",
+    robust.success_probability = t.Number("success_probability", robust.success_probability);
+    if (!(robust.success_probability >= 0.0 && robust.success_probability < 1.0))
+      t.locator().Fail(n, fmt::format("requirements.success_probability = {:.6g}: must be in [0, 1) (0: the nominal design only)",
                                       robust.success_probability));
   }
   robust.search_samples = t.Integer("robust_samples", robust.search_samples, 8, 100000);
   robust.verification_samples = t.Integer("verification_samples", robust.verification_samples, 100, 10000000);
   robust.engine_samples = t.Integer("mujoco_samples", robust.engine_samples, 0, 100000);
+  if (const toml::node* n = t.Find("mujoco_allowance")) {
+    robust.engine_allowance = t.Number("mujoco_allowance", robust.engine_allowance);
+    if (!(robust.engine_allowance >= 0.0 && robust.engine_allowance <= 1.0))
+      t.locator().Fail(n, fmt::format("requirements.mujoco_allowance = {:.6g}: must be in [0, 1]", robust.engine_allowance));
+  }
 }
 
 void ReadRequirements(const Section& top, Requirements& req, RobustRequirement& robust) {
   const Section t(top.locator(), top.SubTable("requirements"), "requirements",
                   {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction", "success_probability",
-                   "robust_samples", "verification_samples", "mujoco_samples"});
+                   "robust_samples", "verification_samples", "mujoco_samples", "mujoco_allowance"});
   // Ranges: a requirement beyond these would overflow the normalised constraints.
   Bounded(t, "climb_margin", Dimension::kLength, 0.0, 1.0, &req.climb_margin_m);
   const double g = kStandardGravity;
@@ -191,32 +196,46 @@ void ReadLanding(const Section& t, ProblemSpec& spec) {
     t.locator().Fail(n, "solver.landing: needs step.gap free in [variables] (its bounds bound the gap that follows)");
 }
 
+/// solver.max_evaluations when the file gives none: no cap below the wall time.
+constexpr long kUnboundedEvaluations = 100000000;
+/// solver.max_time when the file gives none, s: a robust question (the
+/// default) has its four stages and the verification in MuJoCo to fit.
+constexpr double kDefaultMaxTimeRobust = 300.0;
+constexpr double kDefaultMaxTimeNominal = 120.0;
+
 void ReadSolver(const Section& top, ProblemSpec& spec) {
   optimize::Options& o = spec.solver;
   const Section t(top.locator(), top.SubTable("solver"), "solver",
                   {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts", "seed",
                    "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing", "search_integrator",
-                   "confirm_with_mujoco"});
+                   "search_rail_friction", "confirm_with_mujoco"});
   const int strategy = t.Choice("strategy", {"synthesis", "backend"}, spec.strategy == Strategy::kSynthesis ? 0 : 1);
   spec.strategy = strategy == 0 ? Strategy::kSynthesis : Strategy::kBackend;
   ReadLanding(t, spec);
-  const int search = t.Choice("search_integrator", {"dopri5", "cvode", "scenario", "tsit5"}, 0);
-  spec.search_integrator = search == 0   ? std::optional(IntegratorKind::kDopri5)
-                           : search == 1 ? std::optional(IntegratorKind::kCvode)
-                           : search == 3 ? std::optional(IntegratorKind::kTsit5)
+  const int search = t.Choice("search_integrator", {"tsit5", "dopri5", "cvode", "scenario"}, 0);
+  spec.search_integrator = search == 0   ? std::optional(IntegratorKind::kTsit5)
+                           : search == 1 ? std::optional(IntegratorKind::kDopri5)
+                           : search == 2 ? std::optional(IntegratorKind::kCvode)
                                          : std::nullopt;
+  const int friction = t.Choice("search_rail_friction", {"coulomb", "smooth", "scenario"}, 0);
+  spec.search_rail_friction = friction == 0   ? std::optional(RailFriction::kCoulomb)
+                              : friction == 1 ? std::optional(RailFriction::kSmooth)
+                                              : std::nullopt;
   const int backend = t.Choice("backend", {"nlopt", "ipopt"}, o.backend == optimize::Backend::kNlopt ? 0 : 1);
   o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;
   o.algorithm = t.String("algorithm").value_or(o.algorithm);
   o.local_algorithm = t.String("local_algorithm").value_or(o.local_algorithm);
   o.polish = t.Bool("polish", o.polish);
   // Integers are range-checked before narrowing (no wrap-around).
-  o.max_evaluations = static_cast<int>(t.Integer("max_evaluations", o.max_evaluations, 1, 100000000));
+  // The budget is the wall clock: with no max_evaluations the evaluation cap
+  // is out of reach (a search bounded by a hidden count would end in seconds),
+  // and max_time defaults to what the question needs (kDefaultMaxTime*).
+  o.max_evaluations = static_cast<int>(t.Integer("max_evaluations", kUnboundedEvaluations, 1, kUnboundedEvaluations));
   o.starts = static_cast<int>(t.Integer("starts", o.starts, 1, 10000));
   o.seed = static_cast<unsigned>(t.Integer("seed", o.seed, 0, std::numeric_limits<unsigned>::max()));
   o.threads = static_cast<int>(t.Integer("threads", o.threads, 0, 256));
   o.ipopt_max_iterations = static_cast<int>(t.Integer("ipopt_max_iterations", o.ipopt_max_iterations, 1, 1000000));
-  o.max_time_s = t.Number("max_time", o.max_time_s);
+  o.max_time_s = t.Number("max_time", spec.robust.enabled() ? kDefaultMaxTimeRobust : kDefaultMaxTimeNominal);
   if (!(o.max_time_s >= 1e-3 && o.max_time_s <= 1e7))
     t.locator().Fail(t.Find("max_time"), fmt::format("solver.max_time = {:.6g} s: must be in [0.001, 1e7] s", o.max_time_s));
   o.xtol_rel = t.Number("xtol_rel", o.xtol_rel);
@@ -249,14 +268,18 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
     if (!IsValid(spec.base, &error)) loc.Fail(n, "step_height: " + error.message);
   }
   ReadRequirements(top, spec.requirements, spec.robust);
-  if (spec.robust.enabled()) {
-    // The scatter: this file's [uncertainty], else the base scenario's, else the default set.
-    std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(path);
-    if (!model) model = robust::LoadUncertaintyToml(path.parent_path() / *base);
-    if (model) spec.robust.uncertainty = *model;
-  } else if (top.Has("uncertainty")) {
-    loc.Fail(top.Find("uncertainty"), "uncertainty: needs requirements.success_probability (the probability of climbing to require)");
+  // The scatter: this file's [uncertainty], else the base scenario's, else the
+  // default set. Read even for a nominal problem, so that a bad table is an
+  // error whatever success_probability says.
+  std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(path);
+  if (!model) model = robust::LoadUncertaintyToml(path.parent_path() / *base);
+  if (model) {
+    spec.robust.uncertainty = *model;
+    spec.robust.uncertainty_from_file = true;
   }
+  if (!spec.robust.enabled() && top.Has("uncertainty"))
+    loc.Fail(top.Find("uncertainty"), "uncertainty: has no effect with requirements.success_probability = 0 (the nominal "
+                                      "design); remove the table or require a probability");
   spec.parameters = ReadVariables(top, spec.base);
   CheckVariables(top, spec);
   ReadObjective(top, spec);

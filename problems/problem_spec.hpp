@@ -38,11 +38,16 @@ struct ProblemSpec {
   optimize::Options solver;
   Strategy strategy = Strategy::kSynthesis;
   SynthesisOptions synthesis;
-  /// solver.search_integrator: "dopri5" (the default: about 4x cheaper per
-  /// run than CVODE, docs/performance.md), "tsit5", "cvode", or "scenario"
-  /// (unset: the base scenario's simulation.integrator). The answer is verified with
+  /// solver.search_integrator: "tsit5" (the default: with the exact Coulomb
+  /// rail friction about ten times cheaper per run than CVODE at the same
+  /// accuracy, docs/performance.md), "dopri5", "cvode", or "scenario" (unset:
+  /// the base scenario's simulation.integrator). The answer is verified with
   /// CVODE at tolerances 100x tighter whatever this says.
-  std::optional<IntegratorKind> search_integrator = IntegratorKind::kDopri5;
+  std::optional<IntegratorKind> search_integrator = IntegratorKind::kTsit5;
+  /// solver.search_rail_friction: "coulomb" (the default, the exact law),
+  /// "smooth", or "scenario" (unset: the base scenario's
+  /// simulation.rail_friction_model). The verification keeps the design's own.
+  std::optional<RailFriction> search_rail_friction = RailFriction::kCoulomb;
   std::vector<std::vector<double>> seeds;  ///< synthesis: extra start points (SI, the free variables), e.g. a continuation's last answer
   /// solver.confirm_with_mujoco (default true): the answer is verified only when
   /// MuJoCo also says climbed. The engine is attached by the caller (the cli:

@@ -59,6 +59,13 @@ SweepSpec ParseSweep(const std::string& text);
 std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep);
 
 nlohmann::json AnswerToJson(const Answer& answer);
+/// `success_probability` of the answer JSON: {"required", "mujoco_allowance",
+/// "uncertainty", "rigid": {p, low, high, samples, climbed} | null, "mujoco": ... | null}.
+nlohmann::json SuccessProbabilityJson(const Answer& answer);
+/// A free variable within this share of its range from a bound is flagged in the answer.
+inline constexpr double kNearBoundShare = 0.02;
+/// "lower" or "upper" when `value` is within kNearBoundShare of that bound of p, else null.
+const char* NearBound(double value, const DesignParameter& p);
 nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& sweep);
 std::string SweepTable(const std::vector<Answer>& answers);
 

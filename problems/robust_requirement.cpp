@@ -1,6 +1,9 @@
 #include "problems/robust_requirement.hpp"
 
 #include <algorithm>
+#include <functional>
+
+#include "robust/statistics.hpp"
 
 namespace stepsynth::problems {
 
@@ -20,14 +23,29 @@ robust::RobustMargin VerifyRobust(const RobustRequirement& req, const Scenario& 
 }
 
 robust::EngineAgreement CheckRobustWithEngine(const RobustRequirement& req, const Scenario& design,
-                                              const std::string& engine_name, const robust::OutcomeEngine& engine) {
+                                              const std::string& engine_name, const robust::OutcomeEngine& engine,
+                                              long max_engine_failures) {
   const robust::SampleSpace space(design, req.uncertainty);
   robust::EvaluationOptions options;
   options.seed = req.seed + 1;  // the verification set's draws
   options.end = std::min(req.engine_samples, req.verification_samples);
   options.threads = 0;
   const robust::Evaluation rigid = robust::EvaluateSamples(space, design, options);
-  return robust::CompareWithEngine(space, design, options.seed, rigid.records, options.end, engine_name, engine);
+  std::function<bool(const robust::EngineAgreement&)> give_up;
+  if (max_engine_failures >= 0)
+    give_up = [max_engine_failures](const robust::EngineAgreement& a) {
+      return a.samples - a.engine_climbed() > max_engine_failures;
+    };
+  return robust::CompareWithEngine(space, design, options.seed, rigid.records, options.end, engine_name, engine, {},
+                                   /*threads=*/0, give_up);
+}
+
+long MaxEngineFailures(const RobustRequirement& req, long samples) {
+  long failures = -1;
+  while (failures + 1 <= samples &&
+         robust::WilsonInterval(samples - (failures + 1), samples).first >= req.success_probability - req.engine_allowance)
+    ++failures;
+  return failures;
 }
 
 }  // namespace stepsynth::problems

@@ -6,8 +6,11 @@
 // the answer is re-checked on a fresh, larger sample set.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "robust/engine_agreement.hpp"
 #include "robust/robust_margin.hpp"
@@ -15,20 +18,39 @@
 
 namespace stepsynth::problems {
 
-/// Problem-file settings of the robust requirement (all off by default).
+/// Problem-file settings of the robust requirement. On by default: a design
+/// question means "what should I build so that it climbs", so the answer must
+/// climb with probability >= 0.95 under the default scatter unless the
+/// problem asks otherwise (requirements.success_probability = 0: the nominal
+/// design only).
 struct RobustRequirement {
-  double success_probability = 0.0;  ///< P in (0, 1); 0 = the nominal requirement only
-  long search_samples = 64;          ///< samples per design during the search (requirements.robust_samples)
+  double success_probability = 0.95; ///< P in [0, 1); 0 = the nominal requirement only
+  /// Samples per design during the search (requirements.robust_samples); with
+  /// `race`, only the designs that stay near P run them all.
+  long search_samples = 256;
+  /// The search's racing checkpoints {n, slack} (robust::RobustMarginOptions::race):
+  /// after 16 samples a design more than 25 points below P stops there, after
+  /// 64 one below P; the others run all search_samples.
+  std::vector<std::pair<long, double>> race = {{16, 0.25}, {64, 0.0}};
+  /// The search requires P + this on its samples, so that the answer keeps
+  /// P on fresh ones (the best design of a search sits at its constraint's edge).
+  double search_margin = 0.01;
   long verification_samples = 2000;  ///< fresh samples of the final check (requirements.verification_samples)
   /// The first this many fresh samples also run in the second engine (MuJoCo,
   /// when the answer is confirmed with it): requirements.mujoco_samples.
-  long engine_samples = 100;
+  long engine_samples = 200;
+  /// The second engine's 95 % Wilson lower bound may sit this far below P
+  /// (its sample is ten times smaller): requirements.mujoco_allowance.
+  double engine_allowance = 0.05;
   std::uint64_t seed = 1;            ///< seed of the search set; the verification set uses seed + 1
   /// The scatter: the problem file's [uncertainty], else its base scenario's,
   /// else robust::DefaultUncertainty().
   robust::UncertaintyModel uncertainty = robust::DefaultUncertainty();
+  bool uncertainty_from_file = false;  ///< the scatter came from an [uncertainty] table (else the default set)
 
   bool enabled() const { return success_probability > 0.0; }
+  /// The probability the search requires on its samples.
+  double search_probability() const { return std::min(0.999, success_probability + search_margin); }
 };
 
 /// The sample set of the search, made once per problem (null when disabled).
@@ -40,7 +62,16 @@ robust::RobustMargin VerifyRobust(const RobustRequirement& req, const Scenario& 
 
 /// The second engine's verdicts on the first engine_samples of those fresh
 /// samples, beside the rigid model's (robust/engine_agreement.hpp).
+/// Runs on all hardware threads: `engine` must be safe to call from several
+/// threads at once (the cli's MuJoCo engine is: one model and data per run).
+/// With max_engine_failures >= 0 the run ends once the engine has failed on
+/// more samples than that (the requirement cannot hold any more).
 robust::EngineAgreement CheckRobustWithEngine(const RobustRequirement& req, const Scenario& design,
-                                              const std::string& engine_name, const robust::OutcomeEngine& engine);
+                                              const std::string& engine_name, const robust::OutcomeEngine& engine,
+                                              long max_engine_failures = -1);
+
+/// The most samples of `samples` the second engine may fail on while the 95 %
+/// Wilson lower bound of its P(climbed) still reaches P - engine_allowance (-1: none).
+long MaxEngineFailures(const RobustRequirement& req, long samples);
 
 }  // namespace stepsynth::problems

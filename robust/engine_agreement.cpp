@@ -1,11 +1,15 @@
 #include "robust/engine_agreement.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
+#include <mutex>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "optimize/stop.hpp"
+#include "optimize/thread_pool.hpp"
 #include "robust/statistics.hpp"
 
 namespace stepsynth::robust {
@@ -14,32 +18,66 @@ std::pair<double, double> EngineAgreement::both_wilson95() const {
   return samples > 0 ? WilsonInterval(both_climbed, samples) : std::pair<double, double>{0.0, 1.0};
 }
 
+std::pair<double, double> EngineAgreement::engine_wilson95() const {
+  return samples > 0 ? WilsonInterval(engine_climbed(), samples) : std::pair<double, double>{0.0, 1.0};
+}
+
 EngineAgreement CompareWithEngine(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
                                   std::span<const SampleRecord> records, long count, const std::string& engine_name,
-                                  const OutcomeEngine& engine, const std::function<void(long, long)>& progress) {
+                                  const OutcomeEngine& engine, const std::function<void(long, long)>& progress,
+                                  int threads, const std::function<bool(const EngineAgreement&)>& give_up) {
   EngineAgreement a;
   a.engine = engine_name;
   const auto start = std::chrono::steady_clock::now();
-  long asked = 0;
+  std::vector<const SampleRecord*> asked;  // the first `count` valid records, by index
   for (const SampleRecord& r : records) {
-    if (asked >= count || optimize::StopRequested()) break;
-    if (!r.valid) continue;  // no run to compare
-    if (asked == 0) a.first_sample = r.index;
-    a.last_sample = r.index;
-    ++asked;
-    Scenario sc = SampleScenario(space, nominal, seed, r.index);
-    sc.simulation.sample_rate_hz = 0.0;
-    try {
-      const bool other = engine(sc) == Outcome::kClimbed;
+    if (static_cast<long>(asked.size()) >= count) break;
+    if (r.valid) asked.push_back(&r);  // an invalid sample has no run to compare
+  }
+  // Each slot: 1 climbed, 0 did not, -1 the engine threw, -2 not run (stop requested).
+  std::vector<int> verdicts(asked.size(), -2);
+  std::mutex progress_mutex;
+  long done = 0;
+  optimize::ThreadPool pool((threads <= 0 ? optimize::ThreadPool::HardwareThreads() : threads) - 1);
+  for (std::size_t begin = 0; begin < asked.size(); begin += kEngineChunk) {
+    const std::size_t end = std::min(asked.size(), begin + static_cast<std::size_t>(kEngineChunk));
+    pool.ParallelFor(static_cast<int>(end - begin), [&](int j) {
+      const std::size_t k = begin + static_cast<std::size_t>(j);
+      if (optimize::StopRequested()) return;
+      Scenario sc = SampleScenario(space, nominal, seed, asked[k]->index);
+      sc.simulation.sample_rate_hz = 0.0;
+      int verdict = -1;
+      try {
+        verdict = engine(sc) == Outcome::kClimbed ? 1 : 0;
+      } catch (const std::exception&) {
+      }
+      verdicts[k] = verdict;
+      std::lock_guard lock(progress_mutex);
+      ++done;
+      if (progress) progress(done, count);
+    });
+    bool stopped = false;
+    for (std::size_t k = begin; k < end; ++k) {
+      const int v = verdicts[k];
+      if (v == -2) {  // not run (stop requested): the counts end at the first sample not run
+        stopped = true;
+        break;
+      }
+      const SampleRecord& r = *asked[k];
+      if (a.samples + a.errors == 0) a.first_sample = r.index;
+      a.last_sample = r.index;
+      if (v == -1) {
+        ++a.errors;
+        continue;
+      }
       ++a.samples;
+      const bool other = v == 1;
       if (r.climbed && other) ++a.both_climbed;
       else if (r.climbed) ++a.rigid_only;
       else if (other) ++a.engine_only;
       else ++a.neither;
-    } catch (const std::exception&) {
-      ++a.errors;
     }
-    if (progress) progress(asked, count);
+    if (stopped || (give_up && give_up(a))) break;
   }
   a.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return a;
@@ -59,6 +97,9 @@ nlohmann::json ToJson(const EngineAgreement& a) {
           {"errors", a.errors},
           {"both_probability", a.both_probability()},
           {"both_wilson95", {w.first, w.second}},
+          {"engine_climbed", a.engine_climbed()},
+          {"engine_probability", a.engine_probability()},
+          {"engine_wilson95", {a.engine_wilson95().first, a.engine_wilson95().second}},
           {"wall_time", a.wall_time_s}};
 }
 

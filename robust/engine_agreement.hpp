@@ -42,16 +42,28 @@ struct EngineAgreement {
   /// Fraction of the asked samples that climb in both engines, with its 95 % Wilson interval.
   double both_probability() const { return samples > 0 ? static_cast<double>(both_climbed) / samples : 0.0; }
   std::pair<double, double> both_wilson95() const;
+  /// The engine's own P(climbed) on the asked samples (whatever the rigid
+  /// model said), with its 95 % Wilson interval.
+  long engine_climbed() const { return both_climbed + engine_only; }
+  double engine_probability() const { return samples > 0 ? static_cast<double>(engine_climbed()) / samples : 0.0; }
+  std::pair<double, double> engine_wilson95() const;
 };
 
 /// Runs `engine` on the scenario of each of the first `count` valid records
-/// (by index; records from EvaluateSamples on `space`, `nominal`, `seed`), one
-/// at a time: MuJoCo's XML loader is not known to be thread-safe. Stops early,
-/// with the samples done, when optimize::StopRequested(). `progress` (may be
-/// empty) is called with (done, count).
+/// (by index; records from EvaluateSamples on `space`, `nominal`, `seed`) on
+/// `threads` threads (the caller included; 0: all hardware threads; more than
+/// one needs an engine that is safe to call concurrently). Stops early, with
+/// the samples done, when optimize::StopRequested(). `progress` (may be empty)
+/// is called with (done, count), one call at a time. The samples run in
+/// chunks of kEngineChunk, in order; after each chunk, `give_up` (may be
+/// empty) sees the counts so far and may end the run (e.g. once the engine
+/// has failed too often for a requirement to hold). The counts do not depend
+/// on the threads.
 EngineAgreement CompareWithEngine(const SampleSpace& space, const Scenario& nominal, std::uint64_t seed,
                                   std::span<const SampleRecord> records, long count, const std::string& engine_name,
-                                  const OutcomeEngine& engine, const std::function<void(long, long)>& progress = {});
+                                  const OutcomeEngine& engine, const std::function<void(long, long)>& progress = {},
+                                  int threads = 1, const std::function<bool(const EngineAgreement&)>& give_up = {});
+inline constexpr long kEngineChunk = 20;
 
 /// {"engine", "samples", "first_sample", "last_sample", "both_climbed", "rigid_only",
 ///  "engine_only", "neither", "agree", "errors", "both_probability", "both_wilson95", "wall_time"}

@@ -29,20 +29,39 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
   std::vector<SampleRecord> records(static_cast<std::size_t>(n));
   const int threads = options.threads <= 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
   optimize::ThreadPool pool(threads - 1);
-  pool.ParallelFor(static_cast<int>(n), [&](int i) {
-    thread_local Scenario scratch;
-    records[static_cast<std::size_t>(i)] = EvaluateDraws(set.space(), design, set.draws(i), i, scratch);
-  });
+  // Run the set in the race's prefixes (the whole set when there is none).
+  long done = 0, climbed = 0;
+  bool raced = false;
+  auto run_to = [&](long end) {
+    pool.ParallelFor(static_cast<int>(end - done), [&](int k) {
+      thread_local Scenario scratch;
+      const long i = done + k;
+      records[static_cast<std::size_t>(i)] = EvaluateDraws(set.space(), design, set.draws(i), i, scratch);
+    });
+    for (long i = done; i < end; ++i) climbed += records[static_cast<std::size_t>(i)].climbed ? 1 : 0;
+    done = end;
+  };
+  for (const auto& [checkpoint, slack] : options.race) {
+    if (checkpoint <= done || checkpoint >= n) continue;
+    run_to(checkpoint);
+    if (static_cast<double>(climbed) / static_cast<double>(done) < options.success_probability - slack) {
+      raced = true;
+      break;
+    }
+  }
+  if (!raced) run_to(n);
+  records.resize(static_cast<std::size_t>(done));
   RobustMargin out;
-  out.samples = n;
+  out.samples = done;
+  out.raced = raced;
   std::vector<double> scores;
   for (const SampleRecord& r : records) {
     out.climbed += r.climbed ? 1 : 0;
     out.invalid += r.valid ? 0 : 1;
     scores.push_back(SampleScore(r, options.failure_offset_m));
   }
-  out.probability = static_cast<double>(out.climbed) / static_cast<double>(n);
-  out.wilson95 = WilsonInterval(out.climbed, n);
+  out.probability = static_cast<double>(out.climbed) / static_cast<double>(done);
+  out.wilson95 = WilsonInterval(out.climbed, done);
   std::sort(scores.begin(), scores.end());
   // An invalid sample (-inf) did not climb: it scores as a failure, so both
   // surrogates stay finite and a design climbing in no sample stays the floor.
@@ -53,7 +72,7 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
   const double lowest = scores.front();
   double sum = 0.0;
   for (double s : scores) sum += std::exp(-(s - lowest) / tau);
-  out.soft_min_score_m = lowest - tau * std::log(sum / static_cast<double>(n));
+  out.soft_min_score_m = lowest - tau * std::log(sum / static_cast<double>(done));
   return out;
 }
 

@@ -40,6 +40,15 @@ struct RobustMarginOptions {
   double softmin_temperature_m = 0.002;  ///< tau of the soft minimum, m
   double failure_offset_m = 0.001;    ///< SampleScore's c: a failure scores -c, a climb > 0, m
   int threads = 1;                    ///< including the caller; 0 = all hardware threads
+  /// Racing (sequential sampling): each entry {n, slack} is a checkpoint.
+  /// Once the first n samples of the set have run, the rest are skipped when
+  /// the fraction climbed among them is below success_probability - slack:
+  /// such a design cannot plausibly reach P, and its estimate on n samples
+  /// is enough to rank it below the designs that can. Checkpoints in
+  /// increasing n; an n >= the set's size is never a checkpoint. Empty (the
+  /// default): every sample runs. The samples run are always a prefix of the
+  /// set, so a raced result is still a deterministic function of the design.
+  std::vector<std::pair<long, double>> race;
 };
 
 struct RobustMargin {
@@ -50,8 +59,9 @@ struct RobustMargin {
   double soft_min_score_m = 0.0;
   double probability = 0.0;           ///< fraction of samples that climbed
   std::pair<double, double> wilson95{0.0, 1.0};
-  long samples = 0;
+  long samples = 0;                   ///< samples run (the whole set, or the prefix a race stopped at)
   long climbed = 0;
+  bool raced = false;                 ///< a racing checkpoint stopped the run before the end of the set
   long invalid = 0;                   ///< sampled scenarios Validate rejected (scored as failures)
 };
 

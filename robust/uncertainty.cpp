@@ -17,7 +17,7 @@ namespace {
 constexpr Target kTargets[] = {
     Target::kStepGap,      Target::kStartSpeed,      Target::kStepHeight,
     Target::kKnotTime,     Target::kKnotLevel,       Target::kSliderMass,
-    Target::kSliderStiffness, Target::kSliderDamping, Target::kSliderRest,
+    Target::kSliderStiffness, Target::kSliderDamping, Target::kSliderRest, Target::kSliderHeight,
     Target::kTireFriction, Target::kImpactLaw,      Target::kTriggerNoise,
     Target::kTriggerDelay};
 
@@ -79,6 +79,7 @@ double NominalValue(const Parameter& p, const Scenario& s) {
     case Target::kSliderStiffness: return s.slider.stiffness_npm;
     case Target::kSliderDamping: return s.slider.damping_nspm;
     case Target::kSliderRest: return s.slider.rest_m;
+    case Target::kSliderHeight: return s.slider.height_m;
     case Target::kTireFriction: return s.robot.tire_friction;
     case Target::kImpactLaw: {
       const auto it = std::find(std::begin(kImpactLaws), std::end(kImpactLaws), s.simulation.impact);
@@ -132,6 +133,7 @@ const char* KeyOf(Target t) {
     case Target::kSliderStiffness: return "slider.stiffness";
     case Target::kSliderDamping: return "slider.damping";
     case Target::kSliderRest: return "slider.rest";
+    case Target::kSliderHeight: return "slider.height";
     case Target::kTireFriction: return "robot.tire_friction";
     case Target::kImpactLaw: return "simulation.impact";
     case Target::kTriggerNoise: return "trigger.noise";
@@ -145,6 +147,7 @@ Dimension DimensionOf(Target t) {
     case Target::kStepGap:
     case Target::kStepHeight:
     case Target::kSliderRest: return Dimension::kLength;
+    case Target::kSliderHeight: return Dimension::kLength;
     case Target::kStartSpeed: return Dimension::kSpeed;
     case Target::kKnotTime:
     case Target::kTriggerDelay: return Dimension::kTime;
@@ -337,6 +340,7 @@ void SampleSpace::Apply(const Scenario& nominal, std::span<const double> applied
       case Target::kSliderStiffness: out.slider.stiffness_npm = v; break;
       case Target::kSliderDamping: out.slider.damping_nspm = v; break;
       case Target::kSliderRest: out.slider.rest_m = v; break;
+      case Target::kSliderHeight: out.slider.height_m = v; break;
       case Target::kTireFriction: out.robot.tire_friction = v; break;
       case Target::kImpactLaw:
         out.simulation.impact = kImpactLaws[std::clamp<std::size_t>(static_cast<std::size_t>(v), 0,

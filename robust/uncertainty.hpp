@@ -26,6 +26,7 @@ enum class Target {
   kSliderStiffness,  ///< slider.stiffness, N/m
   kSliderDamping,    ///< slider.damping, N s/m
   kSliderRest,       ///< slider.rest, m
+  kSliderHeight,     ///< slider.height, m (the rail's mounting height)
   kTireFriction,     ///< robot.tire_friction, 1
   kImpactLaw,        ///< simulation.impact, the index in ImpactLaws()
   /// trigger.noise: each drive phase's trigger with a `noise` > 0 (profile.phases):

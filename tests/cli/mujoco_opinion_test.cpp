@@ -74,7 +74,7 @@ TEST_F(MujocoOpinionTest, AnOptimiseAnswerIsVerifiedOnlyWithMujocosConfirmation)
   // The slider height around the climbing example's, everything else fixed.
   const fs::path problem = dir_ / "tiny.toml";
   std::ofstream(problem) << "name = \"tiny\"\nbase = \"" << Example("climbing.toml")
-                         << "\"\n[requirements]\naccel_limit = \"0.7 g\"\nbrake_limit = \"0.7 g\"\n"
+                         << "\"\n[requirements]\nsuccess_probability = 0\naccel_limit = \"0.7 g\"\nbrake_limit = \"0.7 g\"\n"
                             "[variables]\n\"slider.height\" = [\"9.7 in\", \"9.8 in\", \"9.743 in\"]\n"
                             "[solver]\nstrategy = \"backend\"\nalgorithm = \"LN_COBYLA\"\nmax_evaluations = 6\n";
   const fs::path json = dir_ / "a.json";

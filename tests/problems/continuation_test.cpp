@@ -20,6 +20,7 @@ ProblemSpec Spec(double height_lower, double height_upper) {
   spec.strategy = Strategy::kSynthesis;
   spec.solver.progress = false;
   spec.solver.threads = 1;
+  spec.robust.success_probability = 0.0;  // the nominal question
   return spec;
 }
 

@@ -35,6 +35,7 @@ ProblemSpec HeightGapSlice() {
   spec.solver.progress = false;
   spec.strategy = Strategy::kBackend;  // these tests are of the back-ends; tests/problems/synthesis_test.cpp of the default
   spec.confirm.required = false;  // the rigid search; MuJoCo's confirmation is tested with fake engines below
+  spec.robust.success_probability = 0.0;  // the nominal question
   return spec;
 }
 
@@ -231,7 +232,7 @@ TEST(ProblemFiles, BadContentNamesTheKey) {
                "solver.search_integrator");
 }
 
-TEST(ProblemFiles, TheSearchIntegratorIsDopri5UnlessTheFileSaysOtherwise) {
+TEST(ProblemFiles, TheSearchIntegratorIsTsit5UnlessTheFileSaysOtherwise) {
   const std::string dir = ::testing::TempDir();
   const std::string base = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
   auto load = [&](const std::string& solver) {
@@ -239,7 +240,8 @@ TEST(ProblemFiles, TheSearchIntegratorIsDopri5UnlessTheFileSaysOtherwise) {
     WriteText(path, "base = \"" + base + "\"\n[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n" + solver);
     return LoadProblemToml(path, Question::kShortestSlider).search_integrator;
   };
-  EXPECT_EQ(load(""), std::optional(IntegratorKind::kDopri5));
+  EXPECT_EQ(load(""), std::optional(IntegratorKind::kTsit5));
+  EXPECT_EQ(load("[solver]\nsearch_integrator = \"dopri5\"\n"), std::optional(IntegratorKind::kDopri5));
   EXPECT_EQ(load("[solver]\nsearch_integrator = \"cvode\"\n"), std::optional(IntegratorKind::kCvode));
   EXPECT_EQ(load("[solver]\nsearch_integrator = \"tsit5\"\n"), std::optional(IntegratorKind::kTsit5));
   EXPECT_EQ(load("[solver]\nsearch_integrator = \"scenario\"\n"), std::nullopt);

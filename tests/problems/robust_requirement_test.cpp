@@ -32,14 +32,19 @@ const std::string kVariables = R"(
 "slider.height" = ["8 in", "12 in"]
 )";
 
-TEST(RobustRequirement, IsOffUnlessAProbabilityIsRequired) {
-  const ProblemSpec spec = LoadProblemToml(WriteProblem("off.toml", kVariables), Question::kShortestSlider);
-  EXPECT_FALSE(spec.robust.enabled());
-  EXPECT_EQ(MakeSearchSamples(spec.robust, spec.base), nullptr);
+TEST(RobustRequirement, IsOnByDefaultAndProbabilityZeroTurnsItOff) {
+  const ProblemSpec on = LoadProblemToml(WriteProblem("default.toml", kVariables), Question::kShortestSlider);
+  EXPECT_TRUE(on.robust.enabled());
+  EXPECT_DOUBLE_EQ(on.robust.success_probability, 0.95);
+  EXPECT_NE(MakeSearchSamples(on.robust, on.base), nullptr);
+  const ProblemSpec off =
+      LoadProblemToml(WriteProblem("off.toml", "[requirements]\nsuccess_probability = 0\n" + kVariables), Question::kShortestSlider);
+  EXPECT_FALSE(off.robust.enabled());
+  EXPECT_EQ(MakeSearchSamples(off.robust, off.base), nullptr);
 }
 
-TEST(RobustRequirement, ProbabilityOutsideTheOpenUnitIntervalIsAnError) {
-  for (const char* p : {"0", "1", "1.5", "-0.1", "nan"}) {
+TEST(RobustRequirement, ProbabilityOutsideTheHalfOpenUnitIntervalIsAnError) {
+  for (const char* p : {"1", "1.5", "-0.1", "nan"}) {
     const fs::path file = WriteProblem("bad.toml", std::string("[requirements]\nsuccess_probability = ") + p + "\n" + kVariables);
     try {
       LoadProblemToml(file, Question::kShortestSlider);
@@ -50,8 +55,20 @@ TEST(RobustRequirement, ProbabilityOutsideTheOpenUnitIntervalIsAnError) {
   }
 }
 
-TEST(RobustRequirement, AnUncertaintyTableWithoutARequiredProbabilityIsAnError) {
-  const fs::path file = WriteProblem("orphan.toml", "[uncertainty]\n\"step.gap\" = { uniform = [\"-5 mm\", \"5 mm\"] }\n" + kVariables);
+TEST(RobustRequirement, AProblemsUncertaintyTableReplacesTheDefaultSet) {
+  const ProblemSpec spec = LoadProblemToml(
+      WriteProblem("own.toml", "[uncertainty]\n\"step.gap\" = { uniform = [\"-5 mm\", \"5 mm\"] }\n" + kVariables),
+      Question::kShortestSlider);
+  EXPECT_TRUE(spec.robust.uncertainty_from_file);
+  const robust::SampleSpace space(spec.base, spec.robust.uncertainty);
+  ASSERT_EQ(space.parameters().size(), 1u);
+  EXPECT_EQ(space.parameters()[0].name, "step.gap");
+}
+
+TEST(RobustRequirement, AnUncertaintyTableOfANominalProblemIsAnError) {
+  const fs::path file = WriteProblem("orphan.toml", "[requirements]\nsuccess_probability = 0\n"
+                                                    "[uncertainty]\n\"step.gap\" = { uniform = [\"-5 mm\", \"5 mm\"] }\n" +
+                                                        kVariables);
   EXPECT_THROW(LoadProblemToml(file, Question::kShortestSlider), std::invalid_argument);
 }
 
@@ -87,18 +104,31 @@ TEST(RobustRequirement, ASuccessProbabilityConstraintIsAddedFromTheQuantileOverT
   EXPECT_LT(e_robust.constraints.back(), 0.0);
 }
 
-TEST(RobustRequirement, TheConstraintKeepsASlopeWhileTheQuantileSitsOnTheFailures) {
-  // Two designs whose quantile is the failures' flat score: the one with more
-  // climbing samples must be less violated; at or above P only the quantile counts.
-  robust::RobustMargin few, more, enough;
+TEST(RobustRequirement, TheConstraintIsFeasibleExactlyWhenEnoughSamplesClimb) {
+  // 100 samples at P = 0.95: 95 climbing samples are enough whatever the
+  // quantile says (deep corner climbs score just above 0, a failure's weight
+  // in the smoothed quantile is never 0), 94 are not however good the rest.
+  robust::RobustMargin at, below;
+  at.samples = below.samples = 100;
+  at.climbed = 95;
+  at.quantile_score_m = -1e-9;
+  below.climbed = 94;
+  below.quantile_score_m = 0.05;
+  EXPECT_GE(RobustProbabilityConstraint(at, 0.95), 0.0);
+  EXPECT_LT(RobustProbabilityConstraint(below, 0.95), 0.0);
+}
+
+TEST(RobustRequirement, TheConstraintRisesWithEveryClimbingSampleAndWithTheQuantileBetween) {
+  robust::RobustMargin few, more;
+  few.samples = more.samples = 64;
   few.quantile_score_m = more.quantile_score_m = -0.001;
-  few.probability = 0.30;
-  more.probability = 0.60;
-  EXPECT_LT(RobustProbabilityConstraint(few, 0.95), RobustProbabilityConstraint(more, 0.95));
-  EXPECT_NEAR(RobustProbabilityConstraint(more, 0.95) - RobustProbabilityConstraint(few, 0.95), 0.30, 1e-12);
-  enough.quantile_score_m = 0.003;
-  enough.probability = 0.97;
-  EXPECT_NEAR(RobustProbabilityConstraint(enough, 0.95), 0.3, 1e-12);
+  few.climbed = 20;
+  more.climbed = 21;
+  EXPECT_NEAR(RobustProbabilityConstraint(more, 0.95) - RobustProbabilityConstraint(few, 0.95), 1.0 / 64, 1e-12);
+  robust::RobustMargin deeper = few;
+  deeper.quantile_score_m = -0.0005;  // same count, its quantile sample fails less deeply
+  EXPECT_GT(RobustProbabilityConstraint(deeper, 0.95), RobustProbabilityConstraint(few, 0.95));
+  EXPECT_LT(RobustProbabilityConstraint(deeper, 0.95), RobustProbabilityConstraint(more, 0.95));
 }
 
 TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
@@ -114,6 +144,7 @@ TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
   ASSERT_TRUE(e.ok) << e.message;
   robust::RobustMargin none;
   none.quantile_score_m = -0.001;
+  none.samples = 8;
   EXPECT_NEAR(e.constraints.back(), RobustProbabilityConstraint(none, 0.9), 1e-12);
 }
 

@@ -29,6 +29,7 @@ ProblemSpec Slice() {
   spec.solver.max_evaluations = 500;
   spec.solver.threads = 1;
   spec.confirm.required = false;  // the rigid search; MuJoCo's confirmation is tested with fake engines below
+  spec.robust.success_probability = 0.0;  // the nominal synthesis (tests/problems/robust_synthesis_test.cpp: the robust one)
   return spec;
 }
 

@@ -41,7 +41,7 @@ TEST(RobustClimbMargin, CommonRandomNumbersMakeItDeterministicAndSmallScatterNea
   UncertaintyModel m;
   m.inputs = {Uniform(Target::kStepGap, -0.0001, 0.0001)};
   const RobustSampleSet set(SampleSpace(sc, m), 6, 1);
-  const RobustMargin a = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 1});
+  const RobustMargin a = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 1, {}});
   const RobustMargin b = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 2});
   EXPECT_EQ(a.quantile_score_m, b.quantile_score_m);
   EXPECT_EQ(a.soft_min_score_m, b.soft_min_score_m);
@@ -56,8 +56,8 @@ TEST(RobustClimbMargin, CommonRandomNumbersMakeItDeterministicAndSmallScatterNea
   // A design change is seen through the same draws: a lower slider changes the margin.
   Scenario lower = sc;
   lower.slider.height_m -= 0.005;
-  EXPECT_NE(RobustClimbMargin(lower, set, {0.95, 0.002, 0.001, 1}).quantile_score_m, a.quantile_score_m);
-  EXPECT_THROW(RobustClimbMargin(sc, set, {1.0, 0.002, 0.001, 1}), std::invalid_argument);
+  EXPECT_NE(RobustClimbMargin(lower, set, {0.95, 0.002, 0.001, 1, {}}).quantile_score_m, a.quantile_score_m);
+  EXPECT_THROW(RobustClimbMargin(sc, set, {1.0, 0.002, 0.001, 1, {}}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,221 @@
+#include "problems/questions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/scenario/scenario_json.hpp"
+#include "core/scenario/scenario_toml.hpp"
+#include "core/sim/result_io.hpp"
+#include "io/units.hpp"
+#include "problems/phase_parameters.hpp"
+
+namespace stepsynth::problems {
+
+namespace {
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json BriefResult(const Result& r) {
+  return {{"outcome", ToString(r.outcome)},
+          {"message", r.message},
+          {"margins", MarginsToJson(r.margins)}};
+}
+}  // namespace
+
+namespace {
+/// The answer's MuJoCo opinion (null when not asked), with the synthesis's count of candidates asked.
+nlohmann::json MujocoCheckJson(const Answer& a) {
+  nlohmann::json j = SecondOpinionToJson(a.mujoco);
+  if (!j.is_null() && a.spec.strategy == Strategy::kSynthesis) {
+    j["candidates_verified"] = a.synthesis.verifications;
+    j["candidates_asked"] = a.synthesis.confirmations;
+  }
+  return j;
+}
+}  // namespace
+
+namespace {
+
+/// {p, low, high, samples, climbed} of one engine's P(climbed).
+nlohmann::json Probability(double p, std::pair<double, double> w, long samples, long climbed) {
+  return {{"p", p}, {"low", w.first}, {"high", w.second}, {"samples", samples}, {"climbed", climbed}};
+}
+
+}  // namespace
+
+const char* NearBound(double value, const DesignParameter& p) {
+  const double span = p.upper - p.lower;
+  if (!(span > 0.0)) return nullptr;
+  if (value - p.lower <= kNearBoundShare * span) return "lower";
+  if (p.upper - value <= kNearBoundShare * span) return "upper";
+  return nullptr;
+}
+
+nlohmann::json SuccessProbabilityJson(const Answer& a) {
+  const RobustRequirement& r = a.spec.robust;
+  nlohmann::json j = {{"required", r.success_probability},
+                      {"mujoco_allowance", r.engine_allowance},
+                      {"uncertainty", r.uncertainty_from_file ? "the problem's [uncertainty] table" : "the default set"},
+                      {"rigid", nullptr},
+                      {"mujoco", nullptr}};
+  if (a.robust) j["rigid"] = Probability(a.robust->probability, a.robust->wilson95, a.robust->samples, a.robust->climbed);
+  if (a.robust_engine)
+    j["mujoco"] = Probability(a.robust_engine->engine_probability(), a.robust_engine->engine_wilson95(),
+                              a.robust_engine->samples, a.robust_engine->engine_climbed());
+  return j;
+}
+
+nlohmann::json AnswerToJson(const Answer& a) {
+  const optimize::Summary& s = a.summary;
+  nlohmann::json vars = nlohmann::json::array();
+  const auto free = a.spec.Space().free();
+  for (size_t i = 0; i < free.size() && i < s.x.size(); ++i) {
+    const DesignParameter& p = free[i];
+    const double span = p.upper - p.lower;
+    vars.push_back({{"name", p.key},
+                    {"unit", SiUnit(FindParameter(p.key)->dimension)},
+                    {"value", s.x[i]},
+                    {"initial", p.initial},
+                    {"lower", p.lower},
+                    {"upper", p.upper},
+                    {"moved", std::abs(s.x[i] - p.initial) > 1e-6 * span},
+                    {"near_bound", NearBound(s.x[i], p) ? nlohmann::json(NearBound(s.x[i], p)) : nlohmann::json(nullptr)},
+                    {"at_bound", std::abs(s.x[i] - p.lower) < 1e-6 * span || std::abs(s.x[i] - p.upper) < 1e-6 * span}});
+  }
+  nlohmann::json fixed = nlohmann::json::array();
+  for (const DesignParameter& p : a.spec.parameters)
+    if (!p.free()) fixed.push_back({{"name", p.key}, {"value", p.initial}});
+  nlohmann::json cons = nlohmann::json::array();
+  for (size_t i = 0; i < s.constraints.size() && i < s.constraint_names.size(); ++i)
+    cons.push_back({{"name", s.constraint_names[i]}, {"value", Finite(s.constraints[i])},
+                    {"active", std::abs(s.constraints[i]) < 1e-3}, {"satisfied", s.constraints[i] >= -1e-7}});
+  nlohmann::json history = nlohmann::json::array();
+  for (const optimize::HistoryEntry& h : s.history)
+    history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(h.objective)},
+                       {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok}});
+  const Requirements& req = a.spec.requirements;
+  const optimize::Options& o = a.spec.solver;
+  nlohmann::json robust = nullptr;
+  if (a.robust)
+    robust = {{"required_probability", a.spec.robust.success_probability},
+              {"probability", a.robust->probability},
+              {"wilson95", {a.robust->wilson95.first, a.robust->wilson95.second}},
+              {"samples", a.robust->samples},
+              {"climbed", a.robust->climbed},
+              {"quantile_score", Finite(a.robust->quantile_score_m)},
+              {"search_samples", a.spec.robust.search_samples},
+              {"seed", a.spec.robust.seed},
+              {"mujoco_check", a.robust_engine ? robust::ToJson(*a.robust_engine) : nlohmann::json(nullptr)}};
+  return {{"question", ToString(a.spec.question)},
+          {"name", a.spec.name},
+          {"success_probability", SuccessProbabilityJson(a)},
+          {"robust", robust},
+          {"objective", {{"kind", ToString(a.spec.objective)}, {"value", Finite(s.objective)}}},
+          {"status", optimize::ToString(s.status)},
+          {"message", s.message},
+          {"stopped_by", s.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.stopped_by)},
+          {"backend", s.backend},
+          {"feasible", s.feasible},
+          {"verified", a.verified},
+          {"unverified_reason", a.verified ? nlohmann::json(nullptr) : nlohmann::json(ToString(a.unverified))},
+          {"mujoco_check", MujocoCheckJson(a)},
+          {"verdict", a.verdict},
+          {"evaluations", s.evaluations},
+          {"wall_time", s.wall_time_s},
+          {"variables", vars},
+          {"fixed", fixed},
+          {"constraints", cons},
+          {"history", history},
+          {"problem",
+           {{"base", a.spec.base_path},
+            {"requirements",
+             {{"climb_margin", req.climb_margin_m}, {"accel_limit", req.accel_limit_mps2},
+              {"brake_limit", req.brake_limit_mps2}, {"rail_length", req.rail_length_m}, {"traction", req.traction}}},
+            {"solver",
+             {{"strategy", ToString(a.spec.strategy)},
+              {"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
+              {"local_algorithm", o.local_algorithm}, {"polish", o.polish}, {"max_evaluations", o.max_evaluations},
+              {"max_time", o.max_time_s}, {"starts", o.starts}, {"seed", o.seed}, {"threads", o.threads},
+              {"confirm_with_mujoco", a.spec.confirm.required}}}}},
+          {"scenario", ScenarioToJson(a.best)},
+          {"scenario_toml", ScenarioToToml(a.best)},
+          {"result", ResultToJson(a.result, a.best)},
+          {"verification", BriefResult(a.verification)}};
+}
+
+std::string Answer::Report() const {
+  std::string out = fmt::format("{} - {}\n{}\n", ToString(spec.question), spec.name, summary.BriefReport());
+  const auto free = spec.Space().free();
+  out += "design:\n";
+  for (size_t i = 0; i < free.size() && i < summary.x.size(); ++i) {
+    const DesignParameter& p = free[i];
+    const char* near = NearBound(summary.x[i], p);
+    out += fmt::format("  {:22s} {:12.6g} {:6s} in [{:.4g}, {:.4g}]{}\n", p.key, summary.x[i],
+                       SiUnit(FindParameter(p.key)->dimension), p.lower, p.upper,
+                       near ? fmt::format("  (within {:.0f} % of its {} bound)", 100 * kNearBoundShare, near) : "");
+  }
+  out += fmt::format("simulation: {}; climb margin {:.2f} mm\n", ToString(result.outcome), result.margins.climb_margin_m * 1e3);
+  out += fmt::format("verification (tolerances / 100): {}; climb margin {:.2f} mm -> {}\n", ToString(verification.outcome),
+                     verification.margins.climb_margin_m * 1e3,
+                     rigid_verified ? "passed" : "NOT passed");
+  if (mujoco) out += "second opinion " + SecondOpinionLine(*mujoco) + "\n";
+  else if (!spec.confirm.required) out += "MuJoCo (second opinion): not asked (solver.confirm_with_mujoco = false)\n";
+  if (spec.robust.enabled()) {
+    const double p = spec.robust.success_probability;
+    out += fmt::format("P(climbed) required >= {:.3f} under {}:\n", p,
+                       spec.robust.uncertainty_from_file ? "the problem's [uncertainty] table" : "the default scatter");
+    if (robust)
+      out += fmt::format("  rigid model {:.3f} ({} of {} fresh samples; 95 % interval {:.3f} .. {:.3f}) -> {}\n",
+                         robust->probability, robust->climbed, robust->samples, robust->wilson95.first,
+                         robust->wilson95.second, robust->probability >= p ? "meets it" : "does NOT meet it");
+    else
+      out += "  rigid model: not measured\n";
+    if (robust_engine) {
+      const auto w = robust_engine->engine_wilson95();
+      out += fmt::format("  {} {:.3f} ({} of the first {}; 95 % interval {:.3f} .. {:.3f}) -> {} (lower bound >= {:.3f})\n",
+                         robust_engine->engine, robust_engine->engine_probability(), robust_engine->engine_climbed(),
+                         robust_engine->samples, w.first, w.second,
+                         w.first >= p - spec.robust.engine_allowance ? "meets it" : "does NOT meet it",
+                         p - spec.robust.engine_allowance);
+    } else {
+      out += spec.confirm.required ? "  MuJoCo: not measured\n" : "  MuJoCo: not asked (solver.confirm_with_mujoco = false)\n";
+    }
+  }
+  out += verified ? "verified\n" : fmt::format("NOT verified ({})\n", ToString(unverified));
+  out += "verdict: " + verdict + "\n";
+  return out;
+}
+
+nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& sweep) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const Answer& a : answers) {
+    points.push_back({{"step_height", a.spec.base.step.height_m},
+                      {"feasible", a.summary.feasible},
+                      {"verified", a.verified},
+                      {"mujoco_confirmed", a.mujoco ? nlohmann::json(a.mujoco->confirmed()) : nlohmann::json(nullptr)},
+                      {"objective", a.summary.x.empty() ? nlohmann::json(nullptr) : Finite(a.summary.objective)},
+                      {"verdict", a.verdict},
+                      {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});
+  }
+  return {{"sweep", {{"key", sweep.key}, {"from", sweep.from}, {"to", sweep.to}, {"step", sweep.step}}}, {"frontier", points}};
+}
+
+std::string SweepTable(const std::vector<Answer>& answers) {
+  std::string out = fmt::format("{:>12s}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", "step [in]", "objective", "feasible",
+                                "MuJoCo", "verified", "verdict");
+  for (const Answer& a : answers) {
+    const bool height = a.spec.objective == Objective::kSliderHeight;
+    const std::string obj = a.summary.x.empty() ? "-"
+                            : height ? fmt::format("{:.3f} in", a.summary.objective / 0.0254)
+                                     : fmt::format("{:.3f} m/s^2", a.summary.objective);
+    out += fmt::format("{:12.3f}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", a.spec.base.step.height_m / 0.0254, obj,
+                       a.summary.feasible ? "yes" : "no", a.mujoco ? ToString(a.mujoco->outcome) : "-",
+                       a.verified ? "yes" : "no", a.verdict);
+  }
+  return out;
+}
+
+}  // namespace stepsynth::problems

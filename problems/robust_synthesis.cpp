@@ -1,0 +1,347 @@
+#include "problems/robust_synthesis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/sim/hybrid_simulator.hpp"
+#include "optimize/differential_evolution.hpp"
+#include "optimize/evaluator.hpp"
+#include "optimize/stop.hpp"
+#include "optimize/thread_pool.hpp"
+#include "problems/questions.hpp"
+#include "problems/robust_requirement.hpp"
+#include "problems/synthesis_phases.hpp"
+
+namespace stepsynth::problems {
+
+using optimize::PointPtr;
+using namespace synthesis_phases;
+
+RobustCheck CheckRobustDesign(const ProblemSpec& spec, const Scenario& design) {
+  RobustCheck c;
+  if (!VerifyAndConfirm(design, spec.requirements, spec.confirm, &c.verification, &c.mujoco, &c.reason, &c.why)) return c;
+  const double p = spec.robust.success_probability;
+  c.rigid = VerifyRobust(spec.robust, design);
+  if (optimize::StopRequested()) {
+    c.reason = Unverified::kInterrupted;
+    c.why = "stop requested during the verification on fresh samples";
+    return c;
+  }
+  if (c.rigid->probability < p) {
+    c.reason = Unverified::kRobustProbability;
+    c.why = fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
+                        100 * c.rigid->probability, c.rigid->samples, 100 * c.rigid->wilson95.first,
+                        100 * c.rigid->wilson95.second, 100 * p);
+    return c;
+  }
+  if (spec.confirm.required && spec.robust.engine_samples > 0) {
+    if (!spec.confirm.engine) {
+      c.reason = Unverified::kNoEngine;
+      c.why = "MuJoCo's P(climbed) is required but no engine is attached";
+      return c;
+    }
+    const SecondOpinionEngine& engine = spec.confirm.engine;
+    // Ends early once MuJoCo has failed too often for its lower bound to reach the requirement.
+    c.engine = CheckRobustWithEngine(spec.robust, design, c.mujoco ? c.mujoco->engine : "the second engine",
+                                     [&engine](const Scenario& s) { return engine(s).outcome; },
+                                     MaxEngineFailures(spec.robust, spec.robust.engine_samples));
+    const double low = c.engine->engine_wilson95().first;
+    if (optimize::StopRequested()) {
+      c.reason = Unverified::kInterrupted;
+      c.why = fmt::format("stop requested after {} of {} MuJoCo samples", c.engine->samples, spec.robust.engine_samples);
+      return c;
+    }
+    if (low < p - spec.robust.engine_allowance) {
+      c.reason = Unverified::kEngineProbability;
+      c.why = fmt::format("{} climbs in {} of {} fresh samples ({:.1f} %, 95 % interval {:.1f} to {:.1f} %): the lower bound "
+                          "is below {:.1f} % (the required {:.1f} % less the allowance of {:.0f} points)",
+                          c.engine->engine, c.engine->engine_climbed(), c.engine->samples,
+                          100 * c.engine->engine_probability(), 100 * low, 100 * c.engine->engine_wilson95().second,
+                          100 * (p - spec.robust.engine_allowance), 100 * p, 100 * spec.robust.engine_allowance);
+      return c;
+    }
+  }
+  c.passed = true;
+  return c;
+}
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+/// The least normalised nominal margin of an evaluated design, the progress
+/// constraint left out: how far its nominal climb is from each failure. The
+/// screen ranks nominal climbers by it (a design with room on every side
+/// is the likelier to keep climbing under scatter).
+double LeastMargin(const optimize::Point& p) {
+  const auto& g = p.evaluation.constraints;
+  double least = INFINITY;
+  for (std::size_t i = 1; i < g.size(); ++i) least = std::min(least, g[i]);
+  return least;
+}
+
+/// The designs of `points` that climb nominally with every requirement met,
+/// most room first, at least `spacing` apart.
+std::vector<PointPtr> NominalClimbers(const std::vector<PointPtr>& points, const std::vector<optimize::Variable>& vars,
+                                      double spacing) {
+  std::vector<PointPtr> climbers;
+  for (const PointPtr& p : points)
+    if (p->feasible) climbers.push_back(p);
+  std::stable_sort(climbers.begin(), climbers.end(), [](const PointPtr& a, const PointPtr& b) {
+    const double ma = LeastMargin(*a), mb = LeastMargin(*b);
+    return ma != mb ? ma > mb : optimize::Better(*a, *b);
+  });
+  return Distinct(climbers, vars, INT_MAX, spacing);
+}
+
+/// "P(climbed) 0.965 on 256 samples" of a point evaluated on the robust problem.
+std::string ProbabilityOf(const PointPtr& p) {
+  if (!p) return "none";
+  const auto at = p->evaluation.message.find("P(climbed)");
+  return at == std::string::npos ? p->evaluation.message : p->evaluation.message.substr(at);
+}
+
+}  // namespace
+
+RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vector<std::vector<double>>& seeds,
+                                       const RobustSynthesisOptions& tuning) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RobustSynthesisResult out;
+  optimize::Summary& s = out.summary;
+  SynthesisTrace& trace = out.trace;
+  const optimize::Options& o = spec.solver;
+  const RobustRequirement& req = spec.robust;
+  s.backend = fmt::format("robust synthesis (nominal climbing region, screen, differential evolution on P(climbed) >= {:.3g} "
+                          "over {} search samples with racing, then verification on {} fresh samples and {} in MuJoCo)",
+                          req.search_probability(), req.search_samples, req.verification_samples,
+                          spec.confirm.required ? req.engine_samples : 0);
+  ClimbProblem nominal(spec.Space(), spec.objective, spec.requirements);
+  nominal.SetSearchIntegrator(spec.search_integrator);
+  nominal.SetSearchRailFriction(spec.search_rail_friction);
+  ClimbProblem robust_problem(spec.Space(), spec.objective, spec.requirements);
+  robust_problem.SetSearchIntegrator(spec.search_integrator);
+  robust_problem.SetSearchRailFriction(spec.search_rail_friction);
+  robust_problem.SetRobustSamples(MakeSearchSamples(req, spec.base), req.search_probability(), req.race);
+  std::unique_ptr<SynthesisProblem> nominal_synthesis, robust_synthesis;
+  try {
+    nominal_synthesis = std::make_unique<SynthesisProblem>(nominal, spec.synthesis.landing_m);
+    robust_synthesis = std::make_unique<SynthesisProblem>(robust_problem, spec.synthesis.landing_m);
+  } catch (const std::invalid_argument& e) {
+    s.status = optimize::Status::kInvalidOptions;
+    s.message = e.what();
+    return out;
+  }
+  s.variables = nominal.Variables();
+  for (const auto& v : s.variables) s.variable_names.push_back(v.name);
+  s.constraint_names = robust_synthesis->ConstraintNames();
+  std::string error;
+  if (!o.IsValid(&error)) {
+    s.status = optimize::Status::kInvalidOptions;
+    s.message = error;
+    return out;
+  }
+  const int threads = o.threads == 0 ? optimize::ThreadPool::HardwareThreads() : o.threads;
+  optimize::ThreadPool pool(threads - 1);
+  const SynthesisOptions& synth = spec.synthesis;
+
+  // Stage 1: the climbing region, nominally. Rounds of a bounded budget
+  // (Sobol sample, evolution, polish of the best), each from a fresh sample
+  // with the next seed, gather climbers of several basins until there are
+  // enough to screen or stage 1's share of the time is used; while none has
+  // been found the share grows to nominal_time_share_without_climbers (the
+  // later stages have nothing to work on without one).
+  const int population = AutoPopulation(synth, static_cast<int>(s.variables.size()));
+  const int screen_count = tuning.screen_points > 0 ? tuning.screen_points : population;
+  const int stage1_evaluations = std::max(100, static_cast<int>(tuning.nominal_evaluation_share * o.max_evaluations));
+  std::vector<PointPtr> nominal_points, population1;
+  std::vector<optimize::Variable> variables = s.variables;
+  int found = 0;
+  for (int round = 0; !optimize::StopRequested(); ++round) {
+    const double share = found > 0 ? tuning.nominal_time_share : tuning.nominal_time_share_without_climbers;
+    optimize::Options o1 = o;
+    o1.max_time_s = share * o.max_time_s - Seconds(t0);
+    o1.max_evaluations = std::min(tuning.nominal_round_evaluations, stage1_evaluations - out.stage_evaluations[0]);
+    o1.seed = round == 0 ? o.seed : RoundSeed(o.seed, round);
+    if (round > 0 && (o1.max_time_s < 0.5 || o1.max_evaluations < 100)) break;
+    optimize::Evaluator ev1(*nominal_synthesis, o1, &pool);
+    Run run1{ev1, o1, synth, trace};
+    const int global = std::max(8, static_cast<int>(synth.global_fraction * o1.max_evaluations));
+    const std::vector<PointPtr> final_population =
+        GlobalPhase(run1, round == 0 ? seeds : std::vector<std::vector<double>>{}, global);
+    if (run1.stop == optimize::StopReason::kNone && !optimize::StopRequested())
+      PolishPhase(run1, final_population, std::max(8, o1.max_evaluations - ev1.evaluations()));
+    if (round == 0) population1 = final_population;
+    const std::vector<PointPtr> points = ev1.Points();
+    nominal_points.insert(nominal_points.end(), points.begin(), points.end());
+    out.stage_evaluations[0] += ev1.evaluations();
+    ++trace.rounds;
+    found = static_cast<int>(NominalClimbers(nominal_points, variables, tuning.screen_spacing).size());
+    Phase(trace, o, fmt::format("stage 1 round {}: {} evaluations, {} distinct nominal climbers so far ({:.1f} s)", round + 1,
+                                ev1.evaluations(), found, Seconds(t0)));
+    if (run1.stop == optimize::StopReason::kInterrupted || found >= screen_count) break;
+  }
+  std::sort(nominal_points.begin(), nominal_points.end(), ByMerit);
+  const std::vector<PointPtr> climbers = NominalClimbers(nominal_points, variables, tuning.screen_spacing);
+  out.nominal_climbers = static_cast<int>(climbers.size());
+  out.stage_seconds[0] = Seconds(t0);
+  Phase(trace, o, fmt::format("stage 1 (nominal climbing region): {} round(s), {} evaluations in {:.1f} s, {} distinct designs "
+                              "climb nominally", trace.rounds, out.stage_evaluations[0], out.stage_seconds[0], climbers.size()));
+
+  // Stages 2 and 3 share one evaluator on the robust problem, with the time
+  // up to the verification's share.
+  const auto t1 = std::chrono::steady_clock::now();
+  optimize::Options o2 = o;
+  o2.max_time_s = std::max(1.0, (1.0 - tuning.verify_time_share) * o.max_time_s - Seconds(t0));
+  o2.max_evaluations = std::max(8, o.max_evaluations - out.stage_evaluations[0]);
+  optimize::Evaluator ev2(*robust_synthesis, o2, &pool);
+  optimize::StartContext ctx;
+  ctx.limit = o2.max_evaluations;
+  std::vector<std::vector<double>> screen_x;
+  for (int k = 0; k < static_cast<int>(climbers.size()) && k < screen_count; ++k) screen_x.push_back(climbers[k]->x);
+  // Fill the population from stage 1's best (the evolution needs at least 4).
+  for (const PointPtr& p : population1)
+    if (static_cast<int>(screen_x.size()) < population && p && p->ok &&
+        std::find(screen_x.begin(), screen_x.end(), p->x) == screen_x.end())
+      screen_x.push_back(p->x);
+  std::vector<PointPtr> initial;
+  if (!optimize::StopRequested()) initial = ev2.EvaluateMany(screen_x, ctx);
+  initial.erase(std::remove(initial.begin(), initial.end(), nullptr), initial.end());
+  std::sort(initial.begin(), initial.end(), ByMerit);
+  out.screened = static_cast<int>(std::min<std::size_t>(climbers.size(), static_cast<std::size_t>(screen_count)));
+  for (const PointPtr& p : initial) out.screened_feasible += p->feasible ? 1 : 0;
+  out.stage_seconds[1] = Seconds(t1);
+  out.stage_samples[1] = robust_problem.SampleRuns();
+  Phase(trace, o, fmt::format("stage 2 (screen): {} nominal climbers run on up to {} search samples in {:.1f} s ({} sampled runs); "
+                              "{} meet P >= {:.3g}; best {}",
+                              out.screened, req.search_samples, out.stage_seconds[1], out.stage_samples[1],
+                              out.screened_feasible, req.search_probability(),
+                              initial.empty() ? "none" : ProbabilityOf(initial.front())));
+
+  // Stage 3: the evolution on the robust problem.
+  const auto t2 = std::chrono::steady_clock::now();
+  optimize::StopReason stop = ctx.stop;
+  if (static_cast<int>(initial.size()) >= 4 && stop == optimize::StopReason::kNone) {
+    optimize::DeOptions de = synth.de;
+    de.seed = o.seed;
+    de.on_generation = [&] { NoteFeasible(ev2, trace, o); };
+    const optimize::DeResult r = optimize::RunDifferentialEvolution(ev2, ctx, initial, de);
+    trace.generations += r.generations;
+    stop = r.stop;
+    const PointPtr best = r.population.front();
+    Phase(trace, o, fmt::format("stage 3 (robust evolution): population {}, {} generations ({} partial restarts) in {:.1f} s, {}; "
+                                "best {} objective {:.6g}, {}",
+                                initial.size(), r.generations, r.restarts, Seconds(t2),
+                                r.stop == optimize::StopReason::kNone ? "stalled" : "budget reached",
+                                best->feasible ? "feasible" : "infeasible", best->evaluation.objective, ProbabilityOf(best)));
+  } else {
+    Phase(trace, o, fmt::format("stage 3 (robust evolution): skipped ({} designs to evolve)", initial.size()));
+  }
+  NoteFeasible(ev2, trace, o);
+  out.stage_seconds[2] = Seconds(t2);
+  out.stage_evaluations[1] = static_cast<int>(screen_x.size());
+  out.stage_evaluations[2] = ev2.evaluations() - out.stage_evaluations[1];
+  out.stage_samples[2] = robust_problem.SampleRuns() - out.stage_samples[1];
+
+  // Stage 4: the candidates, best objective first, until one passes.
+  const auto t3 = std::chrono::steady_clock::now();
+  std::vector<PointPtr> ranked = ev2.Points();
+  if (!ranked.empty()) out.search_best = robust_synthesis->ToDesign(ranked.front()->x);
+  std::vector<PointPtr> feasible;
+  for (const PointPtr& p : ranked)
+    if (p->feasible) feasible.push_back(p);
+  const std::vector<PointPtr> candidates = Distinct(feasible, ev2.variables(), tuning.verify_candidates, 0.02);
+  PointPtr chosen;
+  RobustCheck check;
+  double last_check_s = 0.0;
+  int tried = 0;
+  for (const PointPtr& c : candidates) {
+    if (optimize::StopRequested()) break;
+    if (tried > 0 && Seconds(t0) + last_check_s > o.max_time_s) break;  // the first candidate is always verified
+    const auto tc = std::chrono::steady_clock::now();
+    ++tried;
+    ++trace.verifications;
+    RobustCheck k = CheckRobustDesign(spec, nominal.space().Apply(robust_synthesis->ToDesign(c->x)));
+    last_check_s = Seconds(tc);
+    trace.confirmations += k.mujoco.has_value();
+    trace.confirmed += k.mujoco && k.mujoco->confirmed();
+    Phase(trace, o, fmt::format("stage 4 (verification): candidate objective {:.6g} ({}) {} in {:.1f} s{}", c->evaluation.objective,
+                                ProbabilityOf(c), k.passed ? "passes" : fmt::format("fails ({})", ToString(k.reason)),
+                                last_check_s, k.passed ? "" : ": " + k.why));
+    if (!chosen || k.passed) chosen = c, check = k;
+    if (k.passed) break;
+    if (k.reason == Unverified::kNoEngine) break;  // the same for every candidate
+  }
+  if (!chosen) {
+    chosen = ranked.empty() ? nullptr : ranked.front();
+    if (chosen && chosen->ok && !optimize::StopRequested()) {
+      // No robust-feasible design: the best one still says how far it is.
+      check = CheckRobustDesign(spec, nominal.space().Apply(robust_synthesis->ToDesign(chosen->x)));
+      ++trace.verifications;
+    }
+  }
+  out.check = check;
+  out.stage_seconds[3] = Seconds(t3);
+
+  s.evaluations = out.stage_evaluations[0] + ev2.evaluations();
+  s.starts_completed = 1;
+  s.wall_time_s = Seconds(t0);
+  for (auto h : ev2.history()) {  // the robust problem's (stage 1's points are of another problem)
+    h.evaluation += out.stage_evaluations[0];
+    s.history.push_back(h);
+  }
+  if (!chosen || !chosen->ok) {
+    for (const auto& v : s.variables) s.x.push_back(v.initial);
+    s.objective = NAN;
+    s.status = optimize::StopRequested() ? optimize::Status::kInterrupted : optimize::Status::kFailed;
+    s.message = "no design could be evaluated on the samples" + (chosen ? ": " + chosen->evaluation.message : std::string());
+    return out;
+  }
+  trace.answer_evaluation = chosen->evaluation_index + out.stage_evaluations[0];
+  s.x = robust_synthesis->ToDesign(chosen->x);
+  s.objective = chosen->evaluation.objective;
+  s.constraints = chosen->evaluation.constraints;
+  s.feasible = chosen->feasible;
+  if (chosen->worst_index >= 0 && chosen->worst_index < static_cast<int>(s.constraint_names.size()))
+    s.worst_constraint_name = s.constraint_names[static_cast<std::size_t>(chosen->worst_index)];
+  const std::string counts = fmt::format(
+      "stage 1 {} evaluations ({:.1f} s, {} nominal climbers), screen {} ({:.1f} s), evolution {} evaluations ({:.1f} s), "
+      "{} sampled runs, {} candidate(s) verified ({:.1f} s)",
+      out.stage_evaluations[0], out.stage_seconds[0], out.nominal_climbers, out.screened, out.stage_seconds[1],
+      out.stage_evaluations[2], out.stage_seconds[2], out.stage_samples[1] + out.stage_samples[2], trace.verifications,
+      out.stage_seconds[3]);
+  if (optimize::StopRequested()) {
+    s.status = optimize::Status::kInterrupted;
+    s.message = fmt::format("stop requested after {} evaluations; best {} design so far returned", s.evaluations,
+                            check.passed ? "verified" : s.feasible ? "robust-feasible (not verified)" : "infeasible");
+  } else if (!s.feasible) {
+    s.status = optimize::Status::kInfeasible;
+    s.message = fmt::format("no evaluated design met every requirement; the best violates '{}' by {:.6g}",
+                            s.worst_constraint_name, -chosen->worst_constraint);
+  } else if (stop == optimize::StopReason::kMaxTime) {
+    s.status = optimize::Status::kMaxTime;
+    s.message = fmt::format("wall-time budget of {:g} s used up in the search; best {} design returned", o.max_time_s,
+                            check.passed ? "verified" : "robust-feasible");
+  } else {
+    s.status = stop == optimize::StopReason::kMaxEvaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
+    s.message = fmt::format("{} design returned", check.passed ? "best verified" : "best robust-feasible (none verified)");
+  }
+  s.message += "; " + counts;
+  s.stopped_by = optimize::StopRequested()                         ? "interrupt"
+                 : stop == optimize::StopReason::kMaxTime         ? "time"
+                 : stop == optimize::StopReason::kMaxEvaluations  ? "evaluations"
+                                                                  : "convergence";
+  if (o.progress)
+    std::fputs(fmt::format("[optimize] {:5d} evaluations {:8.2f} s  done objective {:.10g} ({})\n", s.evaluations,
+                           s.wall_time_s, s.objective, s.feasible ? "feasible" : "infeasible").c_str(), stderr);
+  return out;
+}
+
+}  // namespace stepsynth::problems
