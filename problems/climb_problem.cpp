@@ -132,6 +132,10 @@ Scenario ClimbProblem::SearchScenario(const std::vector<double>& x) const {
   Scenario design = space_.Apply(x);
   if (search_integrator_) design.simulation.integrator = *search_integrator_;
   if (search_rail_friction_) design.simulation.rail_friction_model = *search_rail_friction_;
+  if (search_rtol_) {
+    design.simulation.rtol = *search_rtol_;
+    design.simulation.atol = *search_rtol_ / 100.0;
+  }
   return design;
 }
 
@@ -154,10 +158,11 @@ optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const 
 }
 
 void ClimbProblem::SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability,
-                                    std::vector<std::pair<long, double>> race) {
+                                    std::vector<std::pair<long, double>> race, double min_climb_margin_m) {
   robust_samples_ = std::move(samples);
   robust_probability_ = probability;
   robust_race_ = std::move(race);
+  robust_min_climb_margin_m_ = min_climb_margin_m;
 }
 
 robust::RobustMargin ClimbProblem::NoSampleClimbs() const {
@@ -179,6 +184,7 @@ void ClimbProblem::ApplyRobust(const Scenario& design, const Result& nominal, op
   options.success_probability = robust_probability_;
   options.threads = 1;  // the optimiser already evaluates designs in parallel
   options.race = robust_race_;
+  options.min_climb_margin_m = robust_min_climb_margin_m_;
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *robust_samples_, options);
   sample_runs_->fetch_add(m.samples);
   const double value = RobustProbabilityConstraint(m, robust_probability_);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -82,6 +83,9 @@ class ClimbProblem final : public optimize::Problem {
   /// The rail friction law of every search evaluation (the design's own when
   /// unset); Verify() keeps the design's own law.
   void SetSearchRailFriction(std::optional<RailFriction> law) { search_rail_friction_ = law; }
+  /// The relative tolerance of every search evaluation (absolute: rtol / 100),
+  /// the design's own when unset; Verify() re-simulates at the design's / 100.
+  void SetSearchTolerance(std::optional<double> rtol) { search_rtol_ = rtol; }
   /// The scenario a search evaluation simulates: space().Apply(x), with the
   /// search integrator.
   Scenario SearchScenario(const std::vector<double>& x) const;
@@ -98,7 +102,8 @@ class ClimbProblem final : public optimize::Problem {
   /// `race`: robust::RobustMarginOptions::race (empty: every sample of the
   /// set runs for every nominal climber).
   void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability,
-                        std::vector<std::pair<long, double>> race = {});
+                        std::vector<std::pair<long, double>> race = {},
+                        double min_climb_margin_m = -std::numeric_limits<double>::infinity());
   bool robust() const { return robust_samples_ != nullptr; }
   /// Sampled runs made by ApplyRobust so far (all threads).
   long SampleRuns() const { return sample_runs_->load(); }
@@ -114,9 +119,11 @@ class ClimbProblem final : public optimize::Problem {
   std::shared_ptr<const robust::RobustSampleSet> robust_samples_;
   double robust_probability_ = 0.0;
   std::vector<std::pair<long, double>> robust_race_;
+  double robust_min_climb_margin_m_ = -std::numeric_limits<double>::infinity();
   std::shared_ptr<std::atomic<long>> sample_runs_ = std::make_shared<std::atomic<long>>(0);
   std::optional<IntegratorKind> search_integrator_;
   std::optional<RailFriction> search_rail_friction_;
+  std::optional<double> search_rtol_;
 };
 
 }  // namespace stepsynth::problems

@@ -74,12 +74,13 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, cons
   const Locator loc(designs_path);
   const Section top(loc, &root, "", {"common", "design"});
   const Section common(loc, top.SubTable("common"), "common",
-                       {"step_height", "robustness_samples", "robustness_seed", "uncertainty", "gap_sweep"});
+                       {"step_height", "robustness_samples", "robustness_seed", "uncertainty", "gap_sweep", "mujoco_samples"});
   const std::optional<double> step_height = common.OptionalQuantity("step_height", Dimension::kLength);
   const std::filesystem::path dir = std::filesystem::path(designs_path).parent_path();
   CompareRobustnessSpec robustness;
   robustness.samples = common.Integer("robustness_samples", 0, 0, 10000000);
   robustness.seed = static_cast<std::uint64_t>(common.Integer("robustness_seed", 2, 0, 1LL << 62));
+  robustness.engine_samples = common.Integer("mujoco_samples", robustness.engine_samples, 0, 100000);
   if (const auto file = common.String("uncertainty")) {
     const std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(dir / *file);
     if (!model) loc.Fail(common.Find("uncertainty"), "common.uncertainty = \"" + *file + "\": that file has no [uncertainty] table");
@@ -97,7 +98,9 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, cons
     // MuJoCo's opinion of every rigid climb (a method design may bring its own).
     if (engine && d.result.Climbed() && !d.mujoco) d.mujoco = AskSecondOpinion({.required = true, .engine = engine}, d.scenario);
   }
-  AddRobustness(out, robustness);
+  robust::OutcomeEngine outcome_engine;
+  if (engine) outcome_engine = [&engine](const Scenario& s) { return engine(s).outcome; };
+  AddRobustness(out, robustness, outcome_engine, "MuJoCo");
   AddGapSweeps(out, gap_sweep);
   return out;
 }
@@ -123,8 +126,14 @@ std::string CompareTable(const std::vector<ComparedDesign>& designs) {
   out += "\nprobability of climbing under scatter (the same samples for every design; 95 % Wilson interval):\n";
   for (const ComparedDesign& d : designs)
     if (d.robust)
-      out += fmt::format("{:34.34s} b_y {:6.3f} in  P(climbed) {}  ({} of {})\n", d.name, d.scenario.slider.height_m / 0.0254,
-                         ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples);
+      out += fmt::format("{:34.34s} b_y {:6.3f} in  P(climbed) rigid {}  ({} of {}){}\n", d.name,
+                         d.scenario.slider.height_m / 0.0254, ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples,
+                         d.robust_engine ? fmt::format("  MuJoCo {:.3f} [{:.3f}, {:.3f}] ({} of the first {})",
+                                                       d.robust_engine->engine_probability(),
+                                                       d.robust_engine->engine_wilson95().first,
+                                                       d.robust_engine->engine_wilson95().second,
+                                                       d.robust_engine->engine_climbed(), d.robust_engine->samples)
+                                         : std::string());
   return out + GapSweepTable(designs);
 }
 
@@ -145,6 +154,19 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"peak_accel", PeakDriveAccel(d.scenario)},
                    {"simulations", d.simulations},
                    {"robust", RobustToJson(d.robust)},
+                   {"success_probability",
+                    {{"rigid", d.robust ? nlohmann::json{{"p", d.robust->probability},
+                                                         {"low", d.robust->wilson95.first},
+                                                         {"high", d.robust->wilson95.second},
+                                                         {"samples", d.robust->samples},
+                                                         {"climbed", d.robust->climbed}}
+                                        : nlohmann::json(nullptr)},
+                     {"mujoco", d.robust_engine ? nlohmann::json{{"p", d.robust_engine->engine_probability()},
+                                                                 {"low", d.robust_engine->engine_wilson95().first},
+                                                                 {"high", d.robust_engine->engine_wilson95().second},
+                                                                 {"samples", d.robust_engine->samples},
+                                                                 {"climbed", d.robust_engine->engine_climbed()}}
+                                                : nlohmann::json(nullptr)}}},
                    {"gap_sweep", d.gap_sweep ? GapSweepToJson(*d.gap_sweep) : nlohmann::json(nullptr)},
                    {"mujoco_check", SecondOpinionToJson(d.mujoco)},
                    {"method_verified", d.method_verified ? nlohmann::json(*d.method_verified) : nlohmann::json(nullptr)},

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "robust/engine_agreement.hpp"
 #include "robust/robust_margin.hpp"
 #include "robust/uncertainty.hpp"
 
@@ -23,6 +24,11 @@ struct CompareRobustnessSpec {
   std::uint64_t seed = 2;      ///< robustness_seed (2: the verification seed of a problem with solver.seed = 1)
   /// uncertainty = "FILE.toml": that file's [uncertainty]; else robust::DefaultUncertainty().
   robust::UncertaintyModel uncertainty = robust::DefaultUncertainty();
+  /// mujoco_samples: the first this many of the samples also run in MuJoCo
+  /// (when an engine is attached), as an optimise answer's are.
+  long engine_samples = 200;
+  /// robust_climb_margin: a sampled climb counts with at least this climb margin, m (RobustRequirement's).
+  double sample_climb_margin_m = -0.002;
   bool enabled() const { return samples > 0; }
 };
 
@@ -30,7 +36,10 @@ struct CompareRobustnessSpec {
 /// spec.samples draws of spec.uncertainty (seed spec.seed; the draws are the
 /// same for every design, offsets and fractions apply to each design's own
 /// values). Threads: all cores.
-void AddRobustness(std::vector<ComparedDesign>& designs, const CompareRobustnessSpec& spec);
+/// With an `engine`, each design's `robust_engine` gets its P(climbed) on the
+/// first spec.engine_samples of the same samples (in parallel).
+void AddRobustness(std::vector<ComparedDesign>& designs, const CompareRobustnessSpec& spec,
+                   const robust::OutcomeEngine& engine = {}, const std::string& engine_name = "");
 
 /// "0.953 [0.943, 0.962]": a probability with its 95 % Wilson interval.
 std::string ProbabilityText(const robust::RobustMargin& m);

@@ -22,8 +22,12 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
   Answer first = SolveProblem(spec);
   long evaluations = first.summary.evaluations;  // of the whole run: target, rungs, target again
   const double H = spec.base.step.height_m, r = spec.base.robot.wheel_radius_m;
+  // The ladder finds designs that climb nominally; a robust answer whose
+  // nominal run climbs has found that region already (its search fell short
+  // of the probability, which easier steps would not tell).
+  const bool climbing_region_found = spec.robust.enabled() && first.result.Climbed();
   if (first.summary.feasible || spec.strategy != Strategy::kSynthesis || optimize::StopRequested() || !(H > r) ||
-      o.rungs < 1)
+      o.rungs < 1 || climbing_region_found)
     return first;
   std::vector<std::vector<double>> seeds;
   std::string ladder;

@@ -12,8 +12,9 @@ struct ContinuationOptions {
   int rungs = 3;  ///< easier step heights below the target: wheel_radius + (H - wheel_radius) k / rungs, k = 0..rungs-1
 };
 
-/// SolveProblem; if the synthesis ends infeasible (not interrupted) and the
-/// step is above the wheel radius, the ladder above, each rung with
+/// SolveProblem; if the synthesis ends infeasible (not interrupted), the
+/// step is above the wheel radius and (for a robust requirement) the answer
+/// does not even climb nominally, the ladder above, each rung with
 /// spec.solver.max_evaluations / 2 evaluations and the target again with the
 /// full budget, seeded. The answer's verdict says which rungs climbed.
 /// spec.solver.max_time_s bounds the whole run: each solve after the first

@@ -43,6 +43,8 @@ void ReadRobust(const Section& t, RobustRequirement& robust) {
   robust.search_samples = t.Integer("robust_samples", robust.search_samples, 8, 100000);
   robust.verification_samples = t.Integer("verification_samples", robust.verification_samples, 100, 10000000);
   robust.engine_samples = t.Integer("mujoco_samples", robust.engine_samples, 0, 100000);
+  Bounded(t, "robust_climb_margin", Dimension::kLength, -1.0, 1.0, &robust.sample_climb_margin_m,
+          " (-1 m: every sampled climb counts)");
   if (const toml::node* n = t.Find("mujoco_allowance")) {
     robust.engine_allowance = t.Number("mujoco_allowance", robust.engine_allowance);
     if (!(robust.engine_allowance >= 0.0 && robust.engine_allowance <= 1.0))
@@ -53,7 +55,8 @@ void ReadRobust(const Section& t, RobustRequirement& robust) {
 void ReadRequirements(const Section& top, Requirements& req, RobustRequirement& robust) {
   const Section t(top.locator(), top.SubTable("requirements"), "requirements",
                   {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction", "success_probability",
-                   "robust_samples", "verification_samples", "mujoco_samples", "mujoco_allowance"});
+                   "robust_samples", "verification_samples", "mujoco_samples", "mujoco_allowance",
+                   "robust_climb_margin"});
   // Ranges: a requirement beyond these would overflow the normalised constraints.
   Bounded(t, "climb_margin", Dimension::kLength, 0.0, 1.0, &req.climb_margin_m);
   const double g = kStandardGravity;
@@ -208,7 +211,7 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   const Section t(top.locator(), top.SubTable("solver"), "solver",
                   {"backend", "algorithm", "local_algorithm", "polish", "max_evaluations", "max_time", "starts", "seed",
                    "threads", "xtol_rel", "ipopt_max_iterations", "strategy", "landing", "search_integrator",
-                   "search_rail_friction", "confirm_with_mujoco"});
+                   "search_rail_friction", "search_rtol", "confirm_with_mujoco"});
   const int strategy = t.Choice("strategy", {"synthesis", "backend"}, spec.strategy == Strategy::kSynthesis ? 0 : 1);
   spec.strategy = strategy == 0 ? Strategy::kSynthesis : Strategy::kBackend;
   ReadLanding(t, spec);
@@ -221,6 +224,12 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   spec.search_rail_friction = friction == 0   ? std::optional(RailFriction::kCoulomb)
                               : friction == 1 ? std::optional(RailFriction::kSmooth)
                                               : std::nullopt;
+  if (const toml::node* n = t.Find("search_rtol")) {
+    const double rtol = t.Number("search_rtol", 0.0);
+    if (!(rtol == 0.0 || (rtol >= 1e-12 && rtol <= 1e-3)))
+      t.locator().Fail(n, fmt::format("solver.search_rtol = {:.6g}: must be 0 (the design's own) or in [1e-12, 1e-3]", rtol));
+    spec.search_rtol = rtol == 0.0 ? std::nullopt : std::optional(rtol);
+  }
   const int backend = t.Choice("backend", {"nlopt", "ipopt"}, o.backend == optimize::Backend::kNlopt ? 0 : 1);
   o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;
   o.algorithm = t.String("algorithm").value_or(o.algorithm);

@@ -48,6 +48,12 @@ struct ProblemSpec {
   /// "smooth", or "scenario" (unset: the base scenario's
   /// simulation.rail_friction_model). The verification keeps the design's own.
   std::optional<RailFriction> search_rail_friction = RailFriction::kCoulomb;
+  /// solver.search_rtol: the relative tolerance of the robust synthesis's
+  /// search runs (absolute: / 100); 0 in the file: the design's own. TSIT5 with
+  /// the exact friction at 1e-6 gives the same P(climbed) as at 1e-8 within a
+  /// sample in 600 at 1.75x the speed (docs/robustness.md); the verification
+  /// runs at the design's tolerances.
+  std::optional<double> search_rtol = 1e-6;
   std::vector<std::vector<double>> seeds;  ///< synthesis: extra start points (SI, the free variables), e.g. a continuation's last answer
   /// solver.confirm_with_mujoco (default true): the answer is verified only when
   /// MuJoCo also says climbed. The engine is attached by the caller (the cli:

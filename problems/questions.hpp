@@ -85,6 +85,8 @@ struct ComparedDesign {
   int simulations = 0;         ///< spent finding the design (thesis_procedure / synthesis entries; 0 for a given one)
   /// P(climbed) under scatter ([common] robustness_samples; problems/compare_robustness.hpp), else unset.
   std::optional<robust::RobustMargin> robust;
+  /// MuJoCo's P(climbed) on the first [common] mujoco_samples of the same samples (with an engine), else unset.
+  std::optional<robust::EngineAgreement> robust_engine;
   /// Outcome at every start gap of [common] gap_sweep (problems/compare_gap_sweep.hpp), else unset.
   std::optional<GapSweep> gap_sweep;
   /// MuJoCo's opinion of a design whose rigid outcome is climbed (when an engine was given), else unset.

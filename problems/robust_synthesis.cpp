@@ -126,10 +126,13 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   ClimbProblem nominal(spec.Space(), spec.objective, spec.requirements);
   nominal.SetSearchIntegrator(spec.search_integrator);
   nominal.SetSearchRailFriction(spec.search_rail_friction);
+  nominal.SetSearchTolerance(spec.search_rtol);
   ClimbProblem robust_problem(spec.Space(), spec.objective, spec.requirements);
   robust_problem.SetSearchIntegrator(spec.search_integrator);
   robust_problem.SetSearchRailFriction(spec.search_rail_friction);
-  robust_problem.SetRobustSamples(MakeSearchSamples(req, spec.base), req.search_probability(), req.race);
+  robust_problem.SetSearchTolerance(spec.search_rtol);
+  robust_problem.SetRobustSamples(MakeSearchSamples(req, spec.base), req.search_probability(), req.race,
+                                  req.sample_climb_margin_m);
   std::unique_ptr<SynthesisProblem> nominal_synthesis, robust_synthesis;
   try {
     nominal_synthesis = std::make_unique<SynthesisProblem>(nominal, spec.synthesis.landing_m);

@@ -46,7 +46,7 @@ struct RobustSynthesisOptions {
   /// Stage 4 starts at the latest when this share of solver.max_time is left
   /// (a candidate's verification, MuJoCo's samples included, takes about a
   /// minute on 2 cores); it always verifies at least one candidate.
-  double verify_time_share = 0.25;
+  double verify_time_share = 0.2;
   int verify_candidates = 4;         ///< robust-feasible designs verified at most, best first
 };
 

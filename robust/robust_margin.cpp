@@ -29,6 +29,9 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
   std::vector<SampleRecord> records(static_cast<std::size_t>(n));
   const int threads = options.threads <= 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
   optimize::ThreadPool pool(threads - 1);
+  auto counts = [&options](const SampleRecord& r) {
+    return r.climbed && r.margins.climb_margin_m >= options.min_climb_margin_m;
+  };
   // Run the set in the race's prefixes (the whole set when there is none).
   long done = 0, climbed = 0;
   bool raced = false;
@@ -38,7 +41,7 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
       const long i = done + k;
       records[static_cast<std::size_t>(i)] = EvaluateDraws(set.space(), design, set.draws(i), i, scratch);
     });
-    for (long i = done; i < end; ++i) climbed += records[static_cast<std::size_t>(i)].climbed ? 1 : 0;
+    for (long i = done; i < end; ++i) climbed += counts(records[static_cast<std::size_t>(i)]) ? 1 : 0;
     done = end;
   };
   for (const auto& [checkpoint, slack] : options.race) {
@@ -56,9 +59,10 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
   out.raced = raced;
   std::vector<double> scores;
   for (const SampleRecord& r : records) {
-    out.climbed += r.climbed ? 1 : 0;
+    const bool success = counts(r);
+    out.climbed += success ? 1 : 0;
     out.invalid += r.valid ? 0 : 1;
-    scores.push_back(SampleScore(r, options.failure_offset_m));
+    scores.push_back(success || !r.climbed ? SampleScore(r, options.failure_offset_m) : -options.failure_offset_m);
   }
   out.probability = static_cast<double>(out.climbed) / static_cast<double>(done);
   out.wilson95 = WilsonInterval(out.climbed, done);

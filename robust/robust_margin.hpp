@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -49,6 +50,11 @@ struct RobustMarginOptions {
   /// default): every sample runs. The samples run are always a prefix of the
   /// set, so a raced result is still a deterministic function of the design.
   std::vector<std::pair<long, double>> race;
+  /// A sample counts as climbed only when it climbed with a climb margin of
+  /// at least this, m (-inf: every climb counts). A climb below it scores as a
+  /// failure. The rigid model and MuJoCo agree on clear crossings and grazes
+  /// and disagree on deeper climbs over the step's corner (docs/robustness.md).
+  double min_climb_margin_m = -std::numeric_limits<double>::infinity();
 };
 
 struct RobustMargin {
@@ -57,7 +63,7 @@ struct RobustMargin {
   double quantile_score_m = 0.0;
   /// -tau log(mean exp(-score / tau)), m: a smooth lower bound on the mean score.
   double soft_min_score_m = 0.0;
-  double probability = 0.0;           ///< fraction of samples that climbed
+  double probability = 0.0;           ///< fraction of samples that climbed (with min_climb_margin_m)
   std::pair<double, double> wilson95{0.0, 1.0};
   long samples = 0;                   ///< samples run (the whole set, or the prefix a race stopped at)
   long climbed = 0;

@@ -54,8 +54,11 @@ TEST(CompareRobustness, EachDesignIsMeasuredOnTheSameSeededDraws) {
   EXPECT_EQ(designs[1].robust->climbed, 0);
   EXPECT_EQ(designs[1].robust->samples, 40);
   // The same as the robust library's own count on a set drawn with that seed.
+  // A sampled climb counts with a climb margin >= spec.sample_climb_margin_m (-2 mm), as in an optimise answer.
   const robust::RobustSampleSet set(robust::SampleSpace(climbing, spec.uncertainty), 40, 5);
-  const robust::RobustMargin direct = robust::RobustClimbMargin(climbing, set);
+  robust::RobustMarginOptions counting;
+  counting.min_climb_margin_m = spec.sample_climb_margin_m;
+  const robust::RobustMargin direct = robust::RobustClimbMargin(climbing, set, counting);
   EXPECT_EQ(designs[0].robust->climbed, direct.climbed);
   EXPECT_GT(designs[0].robust->climbed, 0) << "the example climbs for part of the default scatter";
   EXPECT_LT(designs[0].robust->climbed, 40) << "the example is fragile: some samples fail";
@@ -63,7 +66,7 @@ TEST(CompareRobustness, EachDesignIsMeasuredOnTheSameSeededDraws) {
   EXPECT_LE(lo, designs[0].robust->probability);
   EXPECT_GE(hi, designs[0].robust->probability);
   // Reported in the table, the JSON and the report payload.
-  EXPECT_NE(CompareTable(designs).find("P(climbed) " + ProbabilityText(*designs[0].robust)), std::string::npos);
+  EXPECT_NE(CompareTable(designs).find("P(climbed) rigid " + ProbabilityText(*designs[0].robust)), std::string::npos);
   EXPECT_EQ(CompareToJson(designs)["designs"][1]["robust"]["climbed"], 0);
   const nlohmann::json payload = CompareReportPayload(designs, "t");
   ASSERT_TRUE(payload.contains("robustness"));

@@ -47,6 +47,7 @@ const std::string kRobustHeight = R"(
 [requirements]
 climb_margin = 0
 success_probability = 0.9
+robust_climb_margin = "-1 m"
 robust_samples = 64
 verification_samples = 400
 [variables]
@@ -73,6 +74,7 @@ double LowerClimbingEdge(const ProblemSpec& spec) {
   ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
   problem.SetSearchIntegrator(spec.search_integrator);
   problem.SetSearchRailFriction(spec.search_rail_friction);
+  problem.SetSearchTolerance(spec.search_rtol);
   auto climbs = [&](double h) { return Simulate(problem.SearchScenario({h})).Climbed(); };
   double lo = 0.23, hi = 0.25;
   EXPECT_FALSE(climbs(lo));

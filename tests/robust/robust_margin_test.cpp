@@ -9,8 +9,35 @@
 namespace stepsynth::robust {
 namespace {
 
+RobustMarginOptions Options(double p, int threads) {
+  RobustMarginOptions o;
+  o.success_probability = p;
+  o.threads = threads;
+  return o;
+}
+
 using testing::ClimbingExample;
 using testing::Uniform;
+
+TEST(RobustClimbMargin, CountsOnlyTheClimbsThatReachTheSampleClimbMargin) {
+  const Scenario sc = ClimbingExample();
+  UncertaintyModel m;
+  m.inputs = {Uniform(Target::kStepGap, -0.020, 0.020)};  // climbs with margins on both sides of 2 mm
+  const RobustSampleSet set(SampleSpace(sc, m), 32, 7);
+  EvaluationOptions o;
+  o.seed = 7, o.end = 32, o.threads = 1;
+  const auto records = EvaluateSamples(set.space(), sc, o).records;
+  RobustMarginOptions clear = Options(0.9, 1);
+  clear.min_climb_margin_m = 0.002;
+  long climbed = 0, clean = 0;
+  for (const SampleRecord& r : records) climbed += r.climbed, clean += r.climbed && r.margins.climb_margin_m >= 0.002;
+  ASSERT_LT(clean, climbed) << "this test needs climbs below 2 mm among the samples";
+  ASSERT_GT(clean, 0);
+  EXPECT_EQ(RobustClimbMargin(sc, set, Options(0.9, 1)).climbed, climbed);
+  const RobustMargin strict = RobustClimbMargin(sc, set, clear);
+  EXPECT_EQ(strict.climbed, clean);
+  EXPECT_DOUBLE_EQ(strict.probability, clean / 32.0);
+}
 
 TEST(RobustClimbMargin, AgreesWithTheSampledRunAndOrdersTheSurrogates) {
   const Scenario sc = ClimbingExample();
@@ -18,7 +45,7 @@ TEST(RobustClimbMargin, AgreesWithTheSampledRunAndOrdersTheSurrogates) {
   // +/- 20 mm: with the corner as a contact the example climbs from -12 to +14 mm.
   m.inputs = {Uniform(Target::kStepGap, -0.020, 0.020)};
   const RobustSampleSet set(SampleSpace(sc, m), 16, 7);
-  const RobustMargin rm = RobustClimbMargin(sc, set, {0.9, 0.002, 0.001, 2});
+  const RobustMargin rm = RobustClimbMargin(sc, set, Options(0.9, 2));
   EvaluationOptions o;
   o.seed = 7, o.end = 16, o.threads = 1;
   const auto records = EvaluateSamples(set.space(), sc, o).records;
@@ -41,8 +68,8 @@ TEST(RobustClimbMargin, CommonRandomNumbersMakeItDeterministicAndSmallScatterNea
   UncertaintyModel m;
   m.inputs = {Uniform(Target::kStepGap, -0.0001, 0.0001)};
   const RobustSampleSet set(SampleSpace(sc, m), 6, 1);
-  const RobustMargin a = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 1, {}});
-  const RobustMargin b = RobustClimbMargin(sc, set, {0.95, 0.002, 0.001, 2});
+  const RobustMargin a = RobustClimbMargin(sc, set, Options(0.95, 1));
+  const RobustMargin b = RobustClimbMargin(sc, set, Options(0.95, 2));
   EXPECT_EQ(a.quantile_score_m, b.quantile_score_m);
   EXPECT_EQ(a.soft_min_score_m, b.soft_min_score_m);
   Scenario nominal = sc;
@@ -56,8 +83,8 @@ TEST(RobustClimbMargin, CommonRandomNumbersMakeItDeterministicAndSmallScatterNea
   // A design change is seen through the same draws: a lower slider changes the margin.
   Scenario lower = sc;
   lower.slider.height_m -= 0.005;
-  EXPECT_NE(RobustClimbMargin(lower, set, {0.95, 0.002, 0.001, 1, {}}).quantile_score_m, a.quantile_score_m);
-  EXPECT_THROW(RobustClimbMargin(sc, set, {1.0, 0.002, 0.001, 1, {}}), std::invalid_argument);
+  EXPECT_NE(RobustClimbMargin(lower, set, Options(0.95, 1)).quantile_score_m, a.quantile_score_m);
+  EXPECT_THROW(RobustClimbMargin(sc, set, Options(1.0, 1)), std::invalid_argument);
 }
 
 }  // namespace
