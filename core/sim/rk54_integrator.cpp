@@ -315,7 +315,16 @@ StepStatus Rk54Integrator::Step(double* t, double* y) {
     // but never beyond max_step.
     const bool reaches_stop = t_ + 1.01 * h >= t_stop_ && t_stop_ - t_ <= options_.max_step;
     if (reaches_stop) h = t_stop_ - t_;
-    if (h <= 16.0 * kEps * std::max(1.0, std::abs(t_))) {
+    const double h_min = 16.0 * kEps * std::max(1.0, std::abs(t_));
+    if (reaches_stop && h <= h_min) {
+      // A root located on the stop (or within round-off of it) and handled
+      // without a restart leaves no step to take: the stop is reached here.
+      t_ = t_stop_;
+      *t = t_;
+      std::copy(y_.begin(), y_.end(), y);
+      return StepStatus::kReachedStop;
+    }
+    if (h <= h_min) {
       error_ = fmt::format("{}: step size {:.3g} s too small at t = {:.9g} s", MethodName(), h, t_);
       return StepStatus::kFailed;
     }

@@ -346,5 +346,24 @@ TEST(HybridSimulator, AClimbThatNeedsMoreFrictionThanTheTyresHaveIsFlagged) {
   EXPECT_EQ(enough.WarningCount(WarningKind::kTractionExceeded), 0);
 }
 
+TEST(HybridSimulator, TheRungeKuttaPairsGoOnFromARootLocatedOnAProfileKnot) {
+  // With max_step 1 ms the climber's steps put a guard's root (handled
+  // without a restart) on its profile knot at 0.275 s, or within 1e-16 s of
+  // it: the next step has no length left before the stop. The stop counts as
+  // reached there; the run goes on as CVODE's does.
+  Scenario sc = testing::Climber();
+  sc.start_speed_mps = 0.0;
+  sc.simulation.duration_s = 0.6;
+  sc.simulation.max_step_s = 1e-3;
+  sc.simulation.integrator = IntegratorKind::kCvode;
+  const Result reference = Simulate(sc);
+  for (IntegratorKind kind : {IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
+    sc.simulation.integrator = kind;
+    const Result r = Simulate(sc);
+    EXPECT_EQ(r.outcome, reference.outcome) << ToString(kind) << ": " << r.message;
+    EXPECT_NEAR(r.peaks.friction_required_max, reference.peaks.friction_required_max, 1e-5) << ToString(kind);
+  }
+}
+
 }  // namespace
 }  // namespace stepsynth
