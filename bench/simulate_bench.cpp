@@ -9,6 +9,9 @@
 //   Tsit5      - Tsitouras 5(4), the same integrator with other coefficients,
 //   Euler1ms   - the thesis's method: fixed-step explicit Euler, 1 ms,
 //   *Coulomb   - the same with the exact Coulomb rail friction,
+//   Default    - exactly what `stepsynth simulate EXAMPLE` runs: the example as
+//                read (the schema's defaults: TSIT5, exact Coulomb rail friction,
+//                rtol 1e-8, sampled at 200 Hz), no MuJoCo second opinion,
 // plus thesis_final with CVODE sampled at 200 Hz, DOPRI5 at rtol 1e-6 (the
 // thesis-program comparison), and SimulateBatch throughput on 2 threads.
 //
@@ -44,9 +47,11 @@ const Scenario& Example(const std::string& name) {
   return name == "climbing" ? climbing : thesis;
 }
 
-/// The example at the default tolerances (rtol 1e-8, atol 1e-10), no sampling.
+/// The example at the default tolerances (rtol 1e-8, atol 1e-10), no sampling,
+/// with the smoothed rail friction (the *Coulomb cases set the exact law).
 Scenario Base(const std::string& example, IntegratorKind kind, CvodeMethod method = CvodeMethod::kAdams) {
   Scenario s = Example(example);
+  s.simulation.rail_friction_model = stepsynth::RailFriction::kSmooth;
   s.simulation.sample_rate_hz = 0.0;
   s.simulation.rtol = 1e-8;
   s.simulation.atol = 1e-10;
@@ -108,6 +113,11 @@ void RunSimulation(benchmark::State& state, const Scenario& scenario, bool basel
 STEPSYNTH_EXAMPLE_CASES(ThesisFinal, "thesis_final")
 STEPSYNTH_EXAMPLE_CASES(Climbing, "climbing")
 
+/// What `stepsynth simulate examples/thesis_final.toml --no-mujoco` simulates.
+void BM_ThesisFinal_Default(benchmark::State& st) { RunSimulation(st, Example("thesis_final")); }
+/// What `stepsynth simulate examples/climbing.toml --no-mujoco` simulates.
+void BM_Climbing_Default(benchmark::State& st) { RunSimulation(st, Example("climbing")); }
+
 void BM_ThesisFinal_Cvode_Sampled200Hz(benchmark::State& st) {
   Scenario s = Base("thesis_final", IntegratorKind::kCvode);
   s.simulation.sample_rate_hz = 200.0;
@@ -119,6 +129,17 @@ void BM_ThesisFinal_Dopri5_Rtol1e6(benchmark::State& st) {
   Scenario s = Base("thesis_final", IntegratorKind::kDopri5);
   s.simulation.rtol = 1e-6;
   s.simulation.atol = 1e-8;
+  RunSimulation(st, s);
+}
+
+/// TSIT5 + exact Coulomb rail friction at rtol 1e-4, atol 1e-6: the fastest
+/// configuration that stays within 1e-6 of the converged theta_max and event
+/// times (docs/performance.md, work precision), against the thesis program.
+void BM_ThesisFinal_Tsit5Coulomb_Rtol1e4(benchmark::State& st) {
+  Scenario s = Base("thesis_final", IntegratorKind::kTsit5);
+  s.simulation.rail_friction_model = stepsynth::RailFriction::kCoulomb;
+  s.simulation.rtol = 1e-4;
+  s.simulation.atol = 1e-6;
   RunSimulation(st, s);
 }
 
@@ -145,6 +166,7 @@ void BM_Batch(benchmark::State& st) {
 #define STEPSYNTH_SIM_BENCH(fn) \
   BENCHMARK(fn)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true)
 
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Default);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Baseline);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Cvode);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5);
@@ -155,6 +177,8 @@ STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5_Rtol1e6);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5Coulomb);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5Coulomb);
+STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5Coulomb_Rtol1e4);
+STEPSYNTH_SIM_BENCH(BM_Climbing_Default);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Baseline);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Cvode);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5);

@@ -7,8 +7,9 @@
 // the output of two builds).
 //   simulate_once SCENARIO.toml CASE [RTOL]
 // CASE: baseline (CVODE Adams, HotPathOptions::Baseline()), cvode, dopri5,
-// euler (dt 1 ms), asis (the file's own simulation settings), or dopri5_coulomb
-// and cvode_coulomb (simulation.rail_friction_model = "coulomb"). Except for
+// euler (dt 1 ms), asis (the file's own simulation settings: what `stepsynth
+// simulate` runs), or dopri5_coulomb, tsit5_coulomb and cvode_coulomb
+// (simulation.rail_friction_model = "coulomb"; the other cases set "smooth"). Except for
 // asis: no sampling, rtol RTOL (default 1e-8) and atol RTOL / 100, as in
 // bench/simulate_bench.cpp.
 #include <cstdio>
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
       s.simulation.dt_s = 1e-3;
       s.simulation.method = CvodeMethod::kAdams;
       const bool coulomb = kind == "dopri5_coulomb" || kind == "tsit5_coulomb" || kind == "cvode_coulomb";
-      if (coulomb) s.simulation.rail_friction_model = RailFriction::kCoulomb;
+      s.simulation.rail_friction_model = coulomb ? RailFriction::kCoulomb : RailFriction::kSmooth;
       if (kind == "dopri5" || kind == "dopri5_coulomb") s.simulation.integrator = IntegratorKind::kDopri5;
       else if (kind == "tsit5" || kind == "tsit5_coulomb") s.simulation.integrator = IntegratorKind::kTsit5;
       else if (kind == "euler") s.simulation.integrator = IntegratorKind::kEuler;

@@ -134,7 +134,7 @@ struct ThesisOptions {
 
 struct SimulationOptions {
   ModelFamily model = ModelFamily::kRigid;
-  IntegratorKind integrator = IntegratorKind::kCvode;
+  IntegratorKind integrator = IntegratorKind::kTsit5;  ///< docs/performance.md "The default configuration"
   CvodeMethod method = CvodeMethod::kAdams;
   double rtol = 1e-8;                        ///< CVODE relative tolerance
   double atol = 1e-10;                       ///< CVODE absolute tolerance (SI units of each state)
@@ -149,7 +149,7 @@ struct SimulationOptions {
   TractionTorque traction_torque = TractionTorque::kExact;
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s (kSmooth only).
   double friction_smoothing_mps = 1e-4;
-  RailFriction rail_friction_model = RailFriction::kSmooth;  ///< the rail friction law (RailFriction)
+  RailFriction rail_friction_model = RailFriction::kCoulomb;  ///< the rail friction law (RailFriction)
   int max_events = 1000;                     ///< guard against Zeno chattering
   /// A landing whose impulse would throw the other wheel up slower than this
   /// keeps both wheels down instead (ends a rocking sequence in contact), m/s.

@@ -159,7 +159,7 @@ void AddStepProfileAndInitial(std::vector<FieldSpec>& t) {
 void AddSimulation(std::vector<FieldSpec>& t) {
   // [simulation]
   t.push_back(ENUM(ModelFamily, 2, simulation.model, "simulation.model", "\"rigid\"", "model family"));
-  t.push_back(ENUM(IntegratorKind, 4, simulation.integrator, "simulation.integrator", "\"cvode\"", "integrator"));
+  t.push_back(ENUM(IntegratorKind, 4, simulation.integrator, "simulation.integrator", "\"tsit5\"", "integrator"));
   t.push_back(ENUM(CvodeMethod, 2, simulation.method, "simulation.method", "\"adams\"", "CVODE method"));
   t.push_back(Quantity("simulation.rtol", D::kDimensionless, NUM(simulation.rtol), "1e-8", "CVODE relative tolerance", {kMinTolerance, 1.0, false, true, "must be in (0, 1) and >= 1e-14 (a tighter tolerance never finishes)"}));
   t.push_back(Quantity("simulation.atol", D::kDimensionless, NUM(simulation.atol), "1e-10", "CVODE absolute tolerance", {kMinTolerance, 1.0, false, true, "must be in (0, 1) and >= 1e-14 (a tighter tolerance never finishes)"}));
@@ -174,7 +174,7 @@ void AddSimulation(std::vector<FieldSpec>& t) {
   t.push_back(ENUM(ImpactModel, 3, simulation.impact, "simulation.impact", "\"frictional\"", "landing impulse: \"frictional\" (Coulomb friction at every driven contact), \"complementarity\" (no friction limit) or \"simple\" (thesis)"));
   t.push_back(ENUM(TractionTorque, 2, simulation.traction_torque, "simulation.traction_torque", "\"exact\"", "reaction torque of the traction"));
   t.push_back(Quantity("simulation.friction_smoothing", D::kSpeed, NUM(simulation.friction_smoothing_mps), "1e-4 m/s", "rail-friction sign smoothing tanh(v / this)", Positive(kMaxSpeed)));
-  t.push_back(ENUM(RailFriction, 2, simulation.rail_friction_model, "simulation.rail_friction_model", "\"smooth\"", "slider's rail friction: \"smooth\" (the sign of delta' smoothed by friction_smoothing) or \"coulomb\" (exact stick/slip)"));
+  t.push_back(ENUM(RailFriction, 2, simulation.rail_friction_model, "simulation.rail_friction_model", "\"coulomb\"", "slider's rail friction: \"smooth\" (the sign of delta' smoothed by friction_smoothing) or \"coulomb\" (exact stick/slip)"));
   t.push_back(INTEGER(int, simulation.max_events, "simulation.max_events", "1000", "guard against Zeno chattering", Between(1.0, 1e9)));
   t.push_back(Quantity("simulation.zeno_velocity", D::kSpeed, NUM(simulation.zeno_velocity_mps), "0.01 m/s", "a landing that would throw the other wheel up slower keeps both down", NonNegative(kMaxSpeed)));
   t.push_back(Quantity("simulation.rest_pitch", D::kAngle, NUM(simulation.rest_pitch_rad), "1 deg", "at rest on the top: largest abs(pitch)", NonNegative(kHalfPi)));
