@@ -76,7 +76,6 @@ add_library(stepsynth_core
   core/model/phase_dynamics.cpp
   core/model/impact.cpp
   core/model/rest_criterion.cpp
-  core/model/hot_path.cpp
   core/model/tyre_slip.cpp
   core/sim/cvode_integrator.cpp
   core/sim/euler_integrator.cpp

@@ -1,9 +1,7 @@
 // Time of one full simulation, per simulated second, of examples/thesis_final.toml
 // and examples/climbing.toml at the default tolerances (rtol 1e-8, atol 1e-10),
 // events only (no trajectory sampling):
-//   Baseline   - CVODE Adams with the hot path of before issue 13 (no shared
-//                contact solve, no fused vector ops: core/model/hot_path.hpp),
-//   Cvode      - CVODE Adams, optimised hot path (the default),
+//   Cvode      - CVODE Adams,
 //   CvodeBdf   - CVODE BDF,
 //   Dopri5     - Dormand-Prince 5(4) with dense-output root finding,
 //   Tsit5      - Tsitouras 5(4), the same integrator with other coefficients,
@@ -18,14 +16,14 @@
 // Counters: sim_s (simulated seconds of one run: the end time), steps, rhs and
 // root evaluations of one (deterministic) untimed run. Divide the CPU time by
 // sim_s for the time per simulated second; docs/performance.md gives the
-// commands and the measured numbers.
+// commands and the measured numbers. The pre-issue-13 baseline is an older
+// build (docs/performance.md "The baseline: a pinned build"), not a case here.
 #include <benchmark/benchmark.h>
 
 #include <string>
 #include <vector>
 
 #include "core/sim/batch_simulator.hpp"
-#include "core/model/hot_path.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result.hpp"
 #include "core/scenario/scenario.hpp"
@@ -61,10 +59,8 @@ Scenario Base(const std::string& example, IntegratorKind kind, CvodeMethod metho
   return s;
 }
 
-/// Times Simulate(scenario) with the given hot-path switches.
-void RunSimulation(benchmark::State& state, const Scenario& scenario, bool baseline = false) {
-  const stepsynth::HotPathOptions saved = stepsynth::HotPath();
-  if (baseline) stepsynth::HotPath() = stepsynth::HotPathOptions::Baseline();
+/// Times Simulate(scenario).
+void RunSimulation(benchmark::State& state, const Scenario& scenario) {
   for (auto _ : state) {
     Result r = stepsynth::Simulate(scenario);
     benchmark::DoNotOptimize(r);
@@ -73,7 +69,6 @@ void RunSimulation(benchmark::State& state, const Scenario& scenario, bool basel
   // One more run after the timed loop (untimed) for the counters: the run is
   // deterministic, so its statistics are those of every timed run.
   const Result last = stepsynth::Simulate(scenario);
-  stepsynth::HotPath() = saved;
   if (last.outcome == stepsynth::Outcome::kSolverFailure) {
     state.SkipWithError(("solver failure: " + last.message).c_str());
     return;
@@ -88,9 +83,6 @@ void RunSimulation(benchmark::State& state, const Scenario& scenario, bool basel
 }
 
 #define STEPSYNTH_EXAMPLE_CASES(Example, example)                                                      \
-  void BM_##Example##_Baseline(benchmark::State& st) {                                                \
-    RunSimulation(st, Base(example, IntegratorKind::kCvode), true);                                   \
-  }                                                                                                   \
   void BM_##Example##_Cvode(benchmark::State& st) { RunSimulation(st, Base(example, IntegratorKind::kCvode)); } \
   void BM_##Example##_CvodeBdf(benchmark::State& st) {                                                \
     RunSimulation(st, Base(example, IntegratorKind::kCvode, CvodeMethod::kBdf));                      \
@@ -167,7 +159,6 @@ void BM_Batch(benchmark::State& st) {
   BENCHMARK(fn)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true)
 
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Default);
-STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Baseline);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Cvode);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Dopri5);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Euler1ms);
@@ -179,7 +170,6 @@ STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5Coulomb);
 STEPSYNTH_SIM_BENCH(BM_ThesisFinal_Tsit5Coulomb_Rtol1e4);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Default);
-STEPSYNTH_SIM_BENCH(BM_Climbing_Baseline);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Cvode);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Euler1ms);

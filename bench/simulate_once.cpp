@@ -6,7 +6,7 @@
 // and for checking that an optimisation leaves the results unchanged (diff
 // the output of two builds).
 //   simulate_once SCENARIO.toml CASE [RTOL]
-// CASE: baseline (CVODE Adams, HotPathOptions::Baseline()), cvode, dopri5,
+// CASE: cvode (CVODE Adams), dopri5, tsit5,
 // euler (dt 1 ms), asis (the file's own simulation settings: what `stepsynth
 // simulate` runs), or dopri5_coulomb, tsit5_coulomb and cvode_coulomb
 // (simulation.rail_friction_model = "coulomb"; the other cases set "smooth"). Except for
@@ -17,7 +17,6 @@
 #include <exception>
 #include <string>
 
-#include "core/model/hot_path.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/scenario/scenario_toml.hpp"
 
@@ -45,7 +44,7 @@ void Print(const Result& r) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: simulate_once SCENARIO.toml baseline|cvode|dopri5|tsit5|euler|asis|dopri5_coulomb|tsit5_coulomb|cvode_coulomb [RTOL]\n");
+    std::fprintf(stderr, "usage: simulate_once SCENARIO.toml cvode|dopri5|tsit5|euler|asis|dopri5_coulomb|tsit5_coulomb|cvode_coulomb [RTOL]\n");
     return 2;
   }
   try {
@@ -62,11 +61,10 @@ int main(int argc, char** argv) {
       if (kind == "dopri5" || kind == "dopri5_coulomb") s.simulation.integrator = IntegratorKind::kDopri5;
       else if (kind == "tsit5" || kind == "tsit5_coulomb") s.simulation.integrator = IntegratorKind::kTsit5;
       else if (kind == "euler") s.simulation.integrator = IntegratorKind::kEuler;
-      else if (kind == "cvode" || kind == "baseline" || kind == "cvode_coulomb") s.simulation.integrator = IntegratorKind::kCvode;
+      else if (kind == "cvode" || kind == "cvode_coulomb") s.simulation.integrator = IntegratorKind::kCvode;
       else
-        throw std::invalid_argument("CASE must be baseline, cvode, dopri5, tsit5, euler, asis, dopri5_coulomb, tsit5_coulomb or cvode_coulomb, not '" +
+        throw std::invalid_argument("CASE must be cvode, dopri5, tsit5, euler, asis, dopri5_coulomb, tsit5_coulomb or cvode_coulomb, not '" +
                                     kind + "'");
-      if (kind == "baseline") HotPath() = HotPathOptions::Baseline();
     }
     Print(Simulate(s));
   } catch (const std::exception& e) {

@@ -150,7 +150,7 @@ if sim_path:
     sim = medians(load(sim_path))
     sim_block.append(context_line)
     sim_block.append("")
-    sim_block.append("| example | case | median wall time (us) | median CPU time (us) | CPU cv | CPU us per simulated s | speed-up vs Baseline (CPU) | steps | rhs evals | root evals | events | outcome |")
+    sim_block.append("| example | case | median wall time (us) | median CPU time (us) | CPU cv | CPU us per simulated s | vs the thesis program (140 us per simulated s) | steps | rhs evals | root evals | events | outcome |")
     sim_block.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for name in sorted(sim):
         m = re.match(r"BM_(ThesisFinal|Climbing)_(.*)$", name)
@@ -160,9 +160,8 @@ if sim_path:
         if r.get("error_occurred"):
             sim_block.append(f"| {m.group(1)} | {m.group(2)} | error: {r.get('error_message', '')} | | | | | | | | | |")
             continue
-        base = sim.get(f"BM_{m.group(1)}_Baseline")
-        ratio = to_us(base, "cpu_time") / to_us(r, "cpu_time") if base and not base.get("error_occurred") else float("nan")
         per_s = to_us(r, "cpu_time") / r["sim_s"] if r.get("sim_s") else float("nan")
+        ratio = 140.0 / per_s  # the thesis program's 0.14 ms per simulated second (docs/performance.md, Goals)
         sim_block.append(
             f"| {m.group(1)} | {m.group(2)} | {fmt_us(to_us(r, 'real_time'))} | {fmt_us(to_us(r, 'cpu_time'))} | "
             f"{cv(r['cv_cpu'])} | {fmt_us(per_s)} | {ratio:.2f}x | {r.get('steps', 0):.0f} | {r.get('rhs_evals', 0):.0f} | "

@@ -33,8 +33,13 @@ StepContactOptions StepContactOptionsFor(const RigidModel& model) {
 }
 
 Dynamics SolvePhaseDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
-                            const StepContactOptions& options) {
-  if (phase.StepContactWheel() < 0) return SolveDynamics(model, phase, pivot, accel, y);
+                            const StepContactOptions& options, SolveWorkspace* workspace) {
+  if (phase.StepContactWheel() < 0) {
+    if (!workspace) return SolveDynamics(model, phase, pivot, accel, y);
+    Dynamics d;
+    SolveDynamics(model, phase, pivot, accel, y, 0.0, *workspace, d);
+    return d;
+  }
   return AsDynamics(SolveStepContactDynamics(model, phase, pivot, accel, y, options));
 }
 

@@ -21,8 +21,9 @@ StepContactOptions StepContactOptionsFor(const RigidModel& model);
 /// the corner or face go through the multiplier solver (their loads along the
 /// contact normals, the vertical accelerations being each wheel's normal
 /// accelerations), the others through SolveDynamics unchanged.
+/// With `workspace`, the flat phases' solve keeps its set-up there (SolveDynamics).
 Dynamics SolvePhaseDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
-                            const StepContactOptions& options);
+                            const StepContactOptions& options, SolveWorkspace* workspace = nullptr);
 /// The multiplier solver's answer in SolveDynamics's terms (as above).
 Dynamics AsDynamics(const StepContactDynamics& s);
 

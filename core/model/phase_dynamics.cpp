@@ -8,13 +8,12 @@
 #include <cmath>
 #include <limits>
 
+#include "core/model/phase_equations.hpp"
 #include "core/model/rigid_model.hpp"
 #include "core/model/small_linear_solve.hpp"
 
-// The contact solve is one body per instantiation of SolveDynamicsWith, its
-// pieces inlined: left to itself, GCC's inliner moved pieces out of line as
-// the file grew, and each move cost the hot path and the baseline case's path
-// 1 % - 4 % of a run's instructions (issue 13, docs/performance.md).
+// The contact solve is one body, its pieces inlined (docs/performance.md:
+// the inliner's choices here move a run's instruction count by 1 % - 4 %).
 #define STEPSYNTH_ALWAYS_INLINE [[gnu::always_inline]] inline
 
 namespace stepsynth {
@@ -22,8 +21,7 @@ namespace {
 
 using Eigen::Matrix4d;
 using Eigen::Vector4d;
-using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
-using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+using Equations = PhaseEquations;
 
 enum Coordinate { kX = 0, kZ = 1, kTheta = 2, kDelta = 3 };
 
@@ -58,15 +56,6 @@ Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> SlipForceDirections(const Rigi
   return W;
 }
 
-/// The shape of a phase for the solve: which wheels touch and drive, and how
-/// the axle's horizontal motion is set (prescribed by the profile, skidding
-/// at zero load, or sliding under mu N).
-struct PhaseCase {
-  int contacts = 0;
-  bool pivot_is_rear = false, pivot_touches = false, pivot_driven = false;
-  bool two = false, skid = false, slipping = false, prescribed = false, slider_fixed = false;
-};
-
 STEPSYNTH_ALWAYS_INLINE
 PhaseCase Classify(const RigidModel& model, const Phase& phase, Pivot pivot) {
   PhaseCase pc;
@@ -82,27 +71,6 @@ PhaseCase Classify(const RigidModel& model, const Phase& phase, Pivot pivot) {
   pc.slider_fixed = SliderFixed(phase);
   return pc;
 }
-
-/// The reduced system: the known accelerations, and one equation per free
-/// coordinate, each a combination (a row of `weights`) of the dynamics rows
-/// in which the unknown contact forces cancel.
-struct Equations {
-  Vector4d qdd_known = Vector4d::Zero();
-  int free_index[4] = {0, 0, 0, 0};
-  int n = 0;
-  Matrix4d weights = Matrix4d::Zero();
-  Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> slip_dirs;  ///< force directions while slipping
-  /// The rows of `weights` as their nonzero entries, if none has more than
-  /// two (every phase but the tyre slip's): the reduced system is then summed
-  /// over those alone (SolveAccelerations).
-  struct SparseRow {
-    int count = 0;
-    int column[2] = {0, 0};
-    double weight[2] = {0.0, 0.0};
-  };
-  SparseRow rows[4];
-  bool sparse = false;
-};
 
 /// Fills eq.rows and eq.sparse from eq.weights.
 STEPSYNTH_ALWAYS_INLINE
@@ -179,44 +147,27 @@ Equations BuildEquations(const RigidModel& model, const Phase& phase, Pivot pivo
         Eigen::HouseholderQR<Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3>>(eq.slip_dirs).householderQ();
     for (int k = 0; k < n; ++k) weights.row(k) = Q.col(eq.slip_dirs.cols() + k).transpose();
   }
-  if (model.memo_phase_equations) FindSparseRows(eq);  // the sums the memo's path takes
+  FindSparseRows(eq);
   return eq;
 }
 
-/// Classify and BuildEquations of the last phase solved on this thread.
-/// They depend on the state and the drive only through qdd_known(kX) =
-/// accel, and, in a skid or a tyre slip, through theta and the contact
-/// directions: outside those two the memo holds until the phase, the pivot
-/// or the model's drive layout or traction arm change. The right-hand side
-/// solves one phase many times in a row, so this spares most of the set-up.
-struct EquationsMemo {
-  bool valid = false;
-  Phase phase;
-  Pivot pivot = Pivot::kRear;
-  bool rear_driven = false, front_driven = false;
-  double traction_arm = 0.0;
-  PhaseCase pc;
-  Equations eq;
-};
-
-/// The memo's entry for (phase, pivot) at this state and drive acceleration
-/// (filled anew if it does not hold); valid until the next call on the thread.
+/// The set-up for (phase, pivot) at this state and drive acceleration: the
+/// workspace's, if it holds one for them (phase_equations.hpp), else made anew
+/// there. Valid until the workspace's next use.
 STEPSYNTH_ALWAYS_INLINE
-const EquationsMemo& PhaseEquations(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
-                                    const double* y, double c, double s) {
-  thread_local EquationsMemo memo;
-  if (!(model.memo_phase_equations && memo.valid && memo.pivot == pivot && memo.rear_driven == model.rear_driven &&
-        memo.front_driven == model.front_driven && memo.traction_arm == model.traction_arm &&
-        memo.phase == phase)) {
-    memo.pc = Classify(model, phase, pivot);
-    memo.eq = BuildEquations(model, phase, pivot, memo.pc, accel, y, c, s);
-    memo.phase = phase, memo.pivot = pivot;
-    memo.rear_driven = model.rear_driven, memo.front_driven = model.front_driven;
-    memo.traction_arm = model.traction_arm;
-    memo.valid = !memo.pc.skid && !memo.pc.slipping;
+const SolveWorkspace& PhaseSetUp(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
+                                 const double* y, double c, double s, SolveWorkspace& ws) {
+  if (!(ws.valid && ws.pivot == pivot && ws.rear_driven == model.rear_driven &&
+        ws.front_driven == model.front_driven && ws.traction_arm == model.traction_arm && ws.phase == phase)) {
+    ws.pc = Classify(model, phase, pivot);
+    ws.eq = BuildEquations(model, phase, pivot, ws.pc, accel, y, c, s);
+    ws.phase = phase, ws.pivot = pivot;
+    ws.rear_driven = model.rear_driven, ws.front_driven = model.front_driven;
+    ws.traction_arm = model.traction_arm;
+    ws.valid = !ws.pc.skid && !ws.pc.slipping;  // theta enters those set-ups
   }
-  memo.eq.qdd_known(kX) = memo.pc.prescribed ? accel : 0.0;
-  return memo;
+  ws.eq.qdd_known(kX) = ws.pc.prescribed ? accel : 0.0;
+  return ws;
 }
 
 /// The reduced system of N equations (eq.sparse) summed over the nonzero
@@ -251,10 +202,8 @@ void SolveSparseReduced(const Equations& eq, const Matrix4d& A, const Vector4d& 
 /// friction -mu |N| sign(delta') (sign smoothed by tanh, `fric_t`): N depends
 /// on the accelerations, so it enters the delta row, and a second pass flips
 /// the sign when N comes out negative. Returns the residual A qdd - h: the
-/// generalised contact forces.
-/// kSparse: the memo's path (model.memo_phase_equations and closed_form_solve),
-/// which sums over the nonzero weights where the rows allow (eq.sparse).
-template <bool kSparse>
+/// generalised contact forces. Summed over the nonzero weights where the rows
+/// allow (eq.sparse), in full otherwise (a tyre slip).
 STEPSYNTH_ALWAYS_INLINE
 Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb, const Equations& eq,
                             const Vector4d& h, double fric_t, Dynamics& d) {
@@ -270,7 +219,7 @@ Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb
       hh(kDelta) -= f * mb.rail_normal_offset;
     }
     Vector4d qdd = eq.qdd_known;
-    if (kSparse && eq.sparse && n > 0) {
+    if (eq.sparse && n > 0) {
       switch (n) {
         case 1: SolveSparseReduced<1>(eq, A, hh, qdd, d); break;
         case 2: SolveSparseReduced<2>(eq, A, hh, qdd, d); break;
@@ -285,11 +234,7 @@ Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb
         br(i) = eq.weights.row(i).dot(rhs_full);
         for (int j = 0; j < n; ++j) Ar(i, j) = eq.weights.row(i).dot(A.col(eq.free_index[j]));
       }
-      if (model.closed_form_solve) {
-        SolveSmallSystem(n, Ar, br, sol);
-      } else {
-        sol.head(n) = SmallMatrix(Ar.topLeftCorner(n, n)).partialPivLu().solve(SmallVector(br.head(n)));
-      }
+      SolveSmallSystem(n, Ar, br, sol);
       for (int j = 0; j < n; ++j) qdd(eq.free_index[j]) = sol(j);
       if (!sol.head(n).allFinite()) d.ok = false;
     }
@@ -398,20 +343,20 @@ void PowersAndAxleAccelerations(const RigidModel& model, const PhaseCase& pc, Pi
 }
 
 /// SolveDynamics into d, which must be as a default Dynamics has it.
-template <bool kSparse>
 STEPSYNTH_ALWAYS_INLINE
 void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
-                       double rim_speed_mps, Dynamics& d) {
-  const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
-  const double c = mb.cos_theta, s = mb.sin_theta;
-  const EquationsMemo& memo = PhaseEquations(model, phase, pivot, accel, y, c, s);
-  const PhaseCase& pc = memo.pc;
-  const Equations& eq = memo.eq;
+                       double rim_speed_mps, SolveWorkspace& ws, Dynamics& d) {
+  double c, s;
+  ws.CosSin(y[kTheta], c, s);
+  const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y, c, s);
+  const SolveWorkspace& setup = PhaseSetUp(model, phase, pivot, accel, y, c, s, ws);
+  const PhaseCase& pc = setup.pc;
+  const Equations& eq = setup.eq;
 
   Vector4d h = mb.bias;
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
   const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
-  const Vector4d residual = SolveAccelerations<kSparse>(model, mb, eq, h, fric_t, d);
+  const Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
   DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
   if (!d.ok || !d.qdd.allFinite()) d.ok = false;
@@ -419,26 +364,26 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
 
 }  // namespace
 
-// Two instantiations rather than one body with the switches tested inside: the
-// baseline case's path (HotPathOptions::Baseline) keeps the code, and the
-// compiler's inlining, it had before the memo's sparse sums.
+void SetUpPhaseEquations(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
+                         PhaseCase* pc, PhaseEquations* eq) {
+  double c, s;
+  ::sincos(y[kTheta], &s, &c);  // as ComputeMassMatrixAndBias
+  *pc = Classify(model, phase, pivot);
+  *eq = BuildEquations(model, phase, pivot, *pc, accel, y, c, s);
+}
+
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                        const double* y, double rim_speed_mps) {
   Dynamics d;
-  if (model.memo_phase_equations && model.closed_form_solve)
-    SolveDynamicsWith<true>(model, phase, pivot, accel, y, rim_speed_mps, d);
-  else
-    SolveDynamicsWith<false>(model, phase, pivot, accel, y, rim_speed_mps, d);
+  SolveWorkspace fresh;
+  SolveDynamicsWith(model, phase, pivot, accel, y, rim_speed_mps, fresh, d);
   return d;
 }
 
 void SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
-                   Dynamics& out) {
+                   double rim_speed_mps, SolveWorkspace& workspace, Dynamics& out) {
   out = Dynamics{};
-  if (model.memo_phase_equations && model.closed_form_solve)
-    SolveDynamicsWith<true>(model, phase, pivot, accel, y, 0.0, out);
-  else
-    SolveDynamicsWith<false>(model, phase, pivot, accel, y, 0.0, out);
+  SolveDynamicsWith(model, phase, pivot, accel, y, rim_speed_mps, workspace, out);
 }
 
 }  // namespace stepsynth

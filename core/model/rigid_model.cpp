@@ -3,7 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include "core/model/hot_path.hpp"
 
 namespace stepsynth {
 namespace {
@@ -13,22 +12,9 @@ using Eigen::Vector4d;
 
 enum Coordinate { kX = 0, kZ = 1, kTheta = 2, kDelta = 3 };
 
-/// cos and sin of theta, kept from the last call on this thread: the guards
-/// at a step's end see the state of its last right-hand side, and theta stays
-/// exactly constant while both wheels touch, so most calls repeat the last
-/// angle (issue 13). Same values as computing them anew, which the baseline
-/// case (memo_phase_equations off, hot_path.hpp) does.
-void CosSin(const RigidModel& model, double theta, double& c, double& s) {
-  // glibc's sincos, which the compiler calls for a std::cos and std::sin of
-  // one angle anyway (the same values as the two separately).
-  if (!model.memo_phase_equations) {
-    ::sincos(theta, &s, &c);
-    return;
-  }
-  thread_local double last_theta = std::numeric_limits<double>::quiet_NaN(), last_c = 1.0, last_s = 0.0;
-  if (theta != last_theta) ::sincos(theta, &last_s, &last_c), last_theta = theta;
-  c = last_c, s = last_s;
-}
+/// cos and sin of theta: glibc's sincos, which the compiler calls for a
+/// std::cos and std::sin of one angle anyway (the same values as the two).
+void CosSin(const RigidModel&, double theta, double& c, double& s) { ::sincos(theta, &s, &c); }
 
 /// Body-frame geometry relative to the pivot axle.
 struct PivotGeometry {
@@ -37,15 +23,21 @@ struct PivotGeometry {
   double sx, sz;   // slider
 };
 
-PivotGeometry Geometry(const RigidModel& model, Pivot pivot, const double* y) {
+PivotGeometry GeometryWith(const RigidModel& model, Pivot pivot, const double* y, double c, double s) {
   const double p = model.PivotOffset(pivot);
   PivotGeometry g;
-  CosSin(model, y[kTheta], g.c, g.s);
+  g.c = c, g.s = s;
   g.gx = model.cog_x - p;
   g.gz = model.cog_y;
   g.sx = model.slider_rest - y[kDelta] - p;
   g.sz = model.slider_height;
   return g;
+}
+
+PivotGeometry Geometry(const RigidModel& model, Pivot pivot, const double* y) {
+  double c, s;
+  CosSin(model, y[kTheta], c, s);
+  return GeometryWith(model, pivot, y, c, s);
 }
 
 }  // namespace
@@ -76,8 +68,6 @@ RigidModel::RigidModel(const Scenario& sc)
       front_driven(sc.robot.drive != DriveLayout::kRear),
       tyre_slip(sc.robot.traction == Traction::kSlip),
       drive(sc.robot.drive),
-      closed_form_solve(HotPath().closed_form_solve),
-      memo_phase_equations(HotPath().memo_phase_equations),
       step{sc.RiserX(), sc.step.height_m, sc.robot.wheel_radius_m} {
   const double M = base_mass, m = slider_mass;
   for (Pivot pivot : {Pivot::kRear, Pivot::kFront}) {
@@ -90,7 +80,14 @@ RigidModel::RigidModel(const Scenario& sc)
 }
 
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y) {
-  const PivotGeometry g = Geometry(model, pivot, y);
+  double c, s;
+  CosSin(model, y[kTheta], c, s);
+  return ComputeMassMatrixAndBias(model, pivot, y, c, s);
+}
+
+MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y, double cos_theta,
+                                           double sin_theta) {
+  const PivotGeometry g = GeometryWith(model, pivot, y, cos_theta, sin_theta);
   const double M = model.base_mass, m = model.slider_mass;
   const double w = y[4 + kTheta], dd = y[4 + kDelta];
   const double c = g.c, s = g.s;

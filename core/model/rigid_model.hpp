@@ -25,6 +25,8 @@ inline constexpr int kStateSize = 10;
 using StateVector = std::array<double, kStateSize>;
 inline constexpr double kGravity = 9.80665;  ///< m/s^2
 
+struct SolveWorkspace;  // phase_equations.hpp
+
 /// Constants of the rigid model, derived once from a validated Scenario.
 struct RigidModel {
   explicit RigidModel(const Scenario& scenario);
@@ -44,13 +46,6 @@ struct RigidModel {
   bool rear_driven, front_driven;
   bool tyre_slip;                              ///< robot.traction = "slip" (core/model/tyre_slip.hpp)
   DriveLayout drive;
-  /// SolveDynamics solves its reduced system in closed form (small_linear_solve.hpp);
-  /// false: a general pivoted LU, the pre-issue-13 path (HotPath(), the baseline benchmark).
-  bool closed_form_solve;
-  /// SolveDynamics keeps a phase's set-up from one call to the next (phase_dynamics.cpp),
-  /// and cos/sin of the last theta are kept (rigid_model.cpp); false: set up and
-  /// computed at every call, the pre-issue-13 path (HotPath(), the baseline benchmark).
-  bool memo_phase_equations;
   StepGeometry step;
   /// Terms of the mass matrix and bias that depend on the design alone
   /// (ComputeMassMatrixAndBias), computed here once in the order that
@@ -79,6 +74,9 @@ struct MassMatrixAndBias {
   double cos_theta, sin_theta;  ///< of y[2], for callers that need them too
 };
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y);
+/// The same with cos and sin of y[2] given (the same values as sincos's).
+MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y, double cos_theta,
+                                           double sin_theta);
 
 /// Everything the phase's constrained dynamics give at one instant.
 struct Dynamics {
@@ -106,10 +104,12 @@ struct Dynamics {
 /// power and the slip loss follow from the rims' speed.
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                        const double* y, double rim_speed_mps = 0.0);
-/// The same (rims' speed 0) into `out`, for a caller that keeps the result:
-/// the contact-solve cache (dynamics_cache.hpp) spares a copy per call.
+/// The same into `out`, keeping the phase's set-up in
+/// `workspace` for the next call (phase_equations.hpp): the same values as a
+/// fresh set-up. For the contact-solve cache (dynamics_cache.hpp), which
+/// keeps the result and owns the workspace.
 void SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
-                   Dynamics& out);
+                   double rim_speed_mps, SolveWorkspace& workspace, Dynamics& out);
 
 /// The rail friction's factor f in the friction force -mu |N| f on delta: 0
 /// for a slider held (stop, lock, stuck) or without friction; for a free

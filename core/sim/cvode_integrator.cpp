@@ -1,6 +1,5 @@
 #include "core/sim/cvode_integrator.hpp"
 
-#include "core/model/hot_path.hpp"
 
 #include <cstdlib>
 #include <stdexcept>
@@ -91,7 +90,7 @@ CvodeIntegrator::CvodeIntegrator(int state_size, int guard_count, OdeSystem* sys
   if (!s.y || !s.scratch || !s.memory) throw std::runtime_error("CVODE allocation failed");
   // Fused vector operations: fewer calls per step on the small state (CVODE
   // clones its work vectors from y, so they inherit the setting).
-  if (HotPath().cvode_fused_ops) N_VEnableFusedOps_Serial(s.y, SUNTRUE);
+  N_VEnableFusedOps_Serial(s.y, SUNTRUE);
 }
 
 CvodeIntegrator::~CvodeIntegrator() {

@@ -1,8 +1,10 @@
 // The one interface the event loop (event_loop.hpp) drives: restart at a
 // state, step to the next stop or guard root, dense output inside the last
-// step, which guards fired, counters. CVODE (cvode_integrator.hpp) and
-// fixed-step Euler (euler_integrator.hpp) implement it; another method is one
-// more class.
+// step, which guards fired, counters. Three classes implement it: CVODE
+// (cvode_integrator.hpp, Adams or BDF), fixed-step Euler
+// (euler_integrator.hpp) and the embedded Runge-Kutta 5(4) integrator
+// (rk54_integrator.hpp) with Dormand-Prince's or Tsitouras's pair
+// (rk54_pairs.hpp): four methods.
 #pragma once
 
 #include <string>

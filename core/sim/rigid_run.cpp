@@ -11,7 +11,6 @@
 #include "core/sim/cvode_integrator.hpp"
 #include "core/sim/rk54_integrator.hpp"
 #include "core/sim/euler_integrator.hpp"
-#include "core/model/hot_path.hpp"
 #include "core/model/rest_criterion.hpp"
 
 namespace stepsynth {
@@ -30,8 +29,6 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
 }
 
 RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {
-  dynamics_cache_.Enable(HotPath().share_dynamics);
-  filter_guards_ = HotPath().active_guards;
   state_.drive.phases = &sc_.drive_phases;
 }
 
@@ -78,10 +75,6 @@ int RigidRun::Guards(double t, const double* y, double* g) {
   // evaluations up to the accepted time.
   if (c.has_dynamics) friction_seen_.emplace_back(t, c.dynamics.friction_required);
   const auto& table = RigidGuardTable();
-  if (!filter_guards_) {
-    for (const GuardSpec& spec : table) g[static_cast<int>(spec.id)] = spec.value(c, spec.wheel);
-    return 0;
-  }
   std::fill_n(g, kGuardCount, kInactiveGuard);
   const ActiveGuards& active = CurrentActiveGuards();
   for (int k = 0; k < active.count; ++k) {
@@ -113,10 +106,6 @@ int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which,
 
 GuardDirections RigidRun::Directions() const {
   GuardDirections dir(kGuardCount, kGuardInactive);
-  if (!filter_guards_) {
-    for (const GuardSpec& spec : RigidGuardTable()) dir[static_cast<int>(spec.id)] = spec.direction(state_.mode);
-    return dir;
-  }
   const ActiveGuards& active = CurrentActiveGuards();
   for (int k = 0; k < active.count; ++k) {
     const GuardSpec& spec = RigidGuardTable()[active.index[k]];
@@ -353,12 +342,13 @@ void RigidRun::Track(double t, const StateVector& y) {
     state_.rear_rose_above_top = true;
 }
 
-Sample RigidRun::MakeSample(double t, const StateVector& y) const {
+Sample RigidRun::MakeSample(double t, const StateVector& y) {
   const Mode& m = state_.mode;
   StateVector yr = y;
   ChangePivot(model_, m.pivot, Pivot::kRear, yr.data());
   const double a = DriveAccel(t);
-  const Dynamics d = SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), StepContactOptionsFor(model_));
+  const Dynamics d =
+      SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), StepContactOptionsFor(model_), &dynamics_cache_.workspace());
   const BothWheels wh = ComputeWheels(model_, m.pivot, y.data());
   constexpr double kInf = RunTracker::kInf;
   stepsynth::Sample s;

@@ -140,7 +140,7 @@ class RigidRun final : public HybridSystem {
   /// Takes the friction requirements of the guard evaluations at or before
   /// the accepted time t into the peak (and the capped-friction warning).
   void CommitFriction(double t);
-  stepsynth::Sample MakeSample(double t, const StateVector& y) const;
+  stepsynth::Sample MakeSample(double t, const StateVector& y);
   void Finish();
 
   const Scenario& sc_;
@@ -160,7 +160,6 @@ class RigidRun final : public HybridSystem {
     bool valid = false;
   };
   mutable ActiveGuardList active_;
-  bool filter_guards_ = true;  ///< false: every guard at every evaluation (HotPathOptions)
   const ActiveGuards& CurrentActiveGuards() const;
   /// (t, friction required) at each guard evaluation since the last accepted
   /// step. The integrators evaluate the guards past a root too (the end of the

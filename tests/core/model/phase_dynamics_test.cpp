@@ -1,14 +1,15 @@
 // SolveDynamics (core/model/phase_dynamics.cpp) keeps the set-up of the phase
-// it solved last on the thread and sums the reduced system over its nonzero
-// weights only: its results must be those of a fresh set-up and the dense
-// sums, bit for bit, whether the memo holds or the phase, pivot, drive
-// layout or traction arm changed in between, with either rail friction law.
+// it solved last in the caller's SolveWorkspace (phase_equations.hpp): its
+// results must be those of a fresh set-up, bit for bit, whether the kept
+// set-up holds or the phase, pivot, drive layout or traction arm changed in
+// between, with either rail friction law.
 #include <cstring>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "core/model/phase_equations.hpp"
 #include "core/model/rigid_model.hpp"
 
 namespace stepsynth {
@@ -49,7 +50,15 @@ void ExpectIdentical(const Dynamics& a, const Dynamics& b, const std::string& wh
   EXPECT_EQ(a.ok, b.ok) << what;
 }
 
-TEST(PhaseDynamics, TheMemoOfAPhaseSetUpGivesTheResultsOfAFreshSetUp) {
+/// SolveDynamics through a workspace.
+Dynamics Kept(SolveWorkspace& ws, const RigidModel& model, const Phase& p, Pivot pivot, double a, const double* y,
+              double rim) {
+  Dynamics d;
+  SolveDynamics(model, p, pivot, a, y, rim, ws, d);
+  return d;
+}
+
+TEST(PhaseDynamics, AKeptPhaseSetUpGivesTheResultsOfAFreshSetUp) {
   Scenario rear_sc;  // the thesis's final robot, with rail friction
   rear_sc.profile = AccelerationProfile({{0.0, 0.0}});
   Scenario front_sc = rear_sc;
@@ -57,9 +66,8 @@ TEST(PhaseDynamics, TheMemoOfAPhaseSetUpGivesTheResultsOfAFreshSetUp) {
   Scenario simple_sc = rear_sc;
   simple_sc.simulation.traction_torque = TractionTorque::kSimple;  // traction arm 0
   const RigidModel rear(rear_sc), front(front_sc), simple(simple_sc);
-  RigidModel rear_fresh = rear, front_fresh = front, simple_fresh = simple;
-  rear_fresh.memo_phase_equations = front_fresh.memo_phase_equations = simple_fresh.memo_phase_equations = false;
-  ASSERT_TRUE(rear.memo_phase_equations) << "the default path keeps the set-up";
+  const RigidModel &rear_fresh = rear, &front_fresh = front, &simple_fresh = simple;
+  SolveWorkspace ws;  // one workspace across the models, to test its keys
 
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> angle(-1.0, 1.0), speed(-2.0, 2.0), accel(-5.0, 5.0);
@@ -75,8 +83,8 @@ TEST(PhaseDynamics, TheMemoOfAPhaseSetUpGivesTheResultsOfAFreshSetUp) {
     const Pivot pivot = p.RearTouches() || !p.FrontTouches() ? Pivot::kRear : Pivot::kFront;
     const std::vector<double> y1 = state(), y2 = state(), y3 = state();
     const double a1 = accel(rng), a2 = accel(rng), a3 = accel(rng), rim = speed(rng);
-    // Fresh set-ups first (they leave the memo empty), then the memo's
-    // sequence: a miss, a hit, other models and another phase, and the phase again.
+    // Fresh set-ups first, then the workspace's sequence: a miss, a hit,
+    // other models and another phase, and the phase again.
     const Dynamics f1 = SolveDynamics(rear_fresh, p, pivot, a1, y1.data(), rim);
     const Dynamics f2 = SolveDynamics(rear_fresh, p, pivot, a2, y2.data(), rim);
     const Dynamics f_front = SolveDynamics(front_fresh, p, pivot, a2, y2.data(), rim);
@@ -85,13 +93,13 @@ TEST(PhaseDynamics, TheMemoOfAPhaseSetUpGivesTheResultsOfAFreshSetUp) {
     const Dynamics f_rear_pivot = SolveDynamics(rear_fresh, p, Pivot::kRear, a3, y3.data(), rim);
     const Dynamics f3 = SolveDynamics(rear_fresh, p, pivot, a3, y3.data(), rim);
     const std::string name = p.Name();
-    ExpectIdentical(SolveDynamics(rear, p, pivot, a1, y1.data(), rim), f1, name + " first");
-    ExpectIdentical(SolveDynamics(rear, p, pivot, a2, y2.data(), rim), f2, name + " again");
-    ExpectIdentical(SolveDynamics(simple, p, pivot, a3, y3.data(), rim), f_simple, name + " simple torque");
-    ExpectIdentical(SolveDynamics(front, p, pivot, a2, y2.data(), rim), f_front, name + " front drive");
-    ExpectIdentical(SolveDynamics(rear, other, Pivot::kRear, a1, y1.data(), rim), f_other, other.Name());
-    ExpectIdentical(SolveDynamics(rear, p, Pivot::kRear, a3, y3.data(), rim), f_rear_pivot, name + " rear pivot");
-    ExpectIdentical(SolveDynamics(rear, p, pivot, a3, y3.data(), rim), f3, name + " after the others");
+    ExpectIdentical(Kept(ws, rear, p, pivot, a1, y1.data(), rim), f1, name + " first");
+    ExpectIdentical(Kept(ws, rear, p, pivot, a2, y2.data(), rim), f2, name + " again");
+    ExpectIdentical(Kept(ws, simple, p, pivot, a3, y3.data(), rim), f_simple, name + " simple torque");
+    ExpectIdentical(Kept(ws, front, p, pivot, a2, y2.data(), rim), f_front, name + " front drive");
+    ExpectIdentical(Kept(ws, rear, other, Pivot::kRear, a1, y1.data(), rim), f_other, other.Name());
+    ExpectIdentical(Kept(ws, rear, p, Pivot::kRear, a3, y3.data(), rim), f_rear_pivot, name + " rear pivot");
+    ExpectIdentical(Kept(ws, rear, p, pivot, a3, y3.data(), rim), f3, name + " after the others");
     compared += 7;
   }
   EXPECT_GT(compared, 300);

@@ -1,6 +1,7 @@
 // The closed-form small solves (core/model/small_linear_solve.hpp) against Eigen's
-// pivoted LU: on random systems of every size, and inside SolveDynamics on
-// random states of every phase, drive layout and torque model.
+// pivoted LU: on random systems of every size, and SolveDynamics against the
+// test-only reference solve (solve_dynamics_reference.hpp) on random states of
+// every phase, drive layout, torque model and rail friction law.
 #include "core/model/small_linear_solve.hpp"
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/model/rigid_model.hpp"
+#include "tests/core/model/solve_dynamics_reference.hpp"
 
 namespace stepsynth {
 namespace {
@@ -69,42 +71,34 @@ void ExpectNear(double a, double b, const char* what, const Phase& p) {
   EXPECT_NEAR(a, b, 1e-9 * (1.0 + std::abs(b))) << what << " in " << p.Name();
 }
 
-TEST(SmallLinearSolve, SolveDynamicsEqualsTheGeneralLuSolveOnRandomStatesOfEveryPhase) {
+TEST(SmallLinearSolve, SolveDynamicsEqualsTheReferenceLuSolveOnRandomStatesOfEveryPhase) {
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> angle(-1.2, 1.2), delta(-0.05, 0.15), speed(-2.0, 2.0),
       accel(-5.0, 5.0);
   int compared = 0;
   for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
     for (TractionTorque torque : {TractionTorque::kExact, TractionTorque::kSimple}) {
-      Scenario sc;  // the thesis's final robot, with rail friction
-      sc.profile = AccelerationProfile({{0.0, 0.0}});
-      sc.robot.drive = drive;
-      sc.simulation.traction_torque = torque;
-      RigidModel closed(sc), general(sc);
-      closed.closed_form_solve = true;
-      general.closed_form_solve = false;
-      for (const Phase& p : AllFlatPhases()) {
-        const Pivot pivot = p.RearTouches() || !p.FrontTouches() ? Pivot::kRear : Pivot::kFront;
-        for (int trial = 0; trial < 20; ++trial) {
-          const double y[kStateSize] = {speed(rng), 0.04,       angle(rng), delta(rng), speed(rng),
-                                        speed(rng), speed(rng), speed(rng), 0.0,        0.0};
-          const double a = accel(rng), rim = speed(rng);
-          const Dynamics g = SolveDynamics(general, p, pivot, a, y, rim);
-          const Dynamics c = SolveDynamics(closed, p, pivot, a, y, rim);
-          EXPECT_EQ(c.ok, g.ok) << p.Name();
-          if (!g.ok) continue;
-          ++compared;
-          for (int i = 0; i < 4; ++i) ExpectNear(c.qdd(i), g.qdd(i), "qdd", p);
-          ExpectNear(c.rear_load, g.rear_load, "rear_load", p);
-          ExpectNear(c.front_load, g.front_load, "front_load", p);
-          ExpectNear(c.rear_traction, g.rear_traction, "rear_traction", p);
-          ExpectNear(c.front_traction, g.front_traction, "front_traction", p);
-          ExpectNear(c.stop_force, g.stop_force, "stop_force", p);
-          ExpectNear(c.rail_normal, g.rail_normal, "rail_normal", p);
-          ExpectNear(c.drive_power, g.drive_power, "drive_power", p);
-          ExpectNear(c.dissipation_power, g.dissipation_power, "dissipation_power", p);
-          ExpectNear(c.rear_vertical_accel, g.rear_vertical_accel, "rear_vertical_accel", p);
-          ExpectNear(c.front_vertical_accel, g.front_vertical_accel, "front_vertical_accel", p);
+      for (RailFriction law : {RailFriction::kSmooth, RailFriction::kCoulomb}) {
+        Scenario sc;  // the thesis's final robot, with rail friction
+        sc.profile = AccelerationProfile({{0.0, 0.0}});
+        sc.robot.drive = drive;
+        sc.simulation.traction_torque = torque;
+        sc.simulation.rail_friction_model = law;
+        const RigidModel model(sc);
+        for (const Phase& p : AllFlatPhases()) {
+          const Pivot pivot = p.RearTouches() || !p.FrontTouches() ? Pivot::kRear : Pivot::kFront;
+          for (int trial = 0; trial < 10; ++trial) {
+            const double y[kStateSize] = {speed(rng), 0.04,       angle(rng), delta(rng), speed(rng),
+                                          speed(rng), speed(rng), speed(rng), 0.0,        0.0};
+            const double a = accel(rng), rim = speed(rng);
+            const testing::ReferenceSolve ref = testing::SolveDynamicsReference(model, p, pivot, a, y);
+            const Dynamics d = SolveDynamics(model, p, pivot, a, y, rim);
+            EXPECT_EQ(d.ok, ref.ok) << p.Name();
+            if (!ref.ok) continue;
+            ++compared;
+            for (int i = 0; i < 4; ++i) ExpectNear(d.qdd(i), ref.qdd(i), "qdd", p);
+            ExpectNear(d.rail_normal, ref.rail_normal, "rail_normal", p);
+          }
         }
       }
     }

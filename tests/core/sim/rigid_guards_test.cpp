@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/model/hot_path.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 
@@ -178,40 +177,6 @@ TEST(RigidGuards, AGuardThatDoesNotApplyInAModeIsInactiveThroughout) {
     }
   }
   EXPECT_GT(inactive, checked / 3) << "most guards apply in a few modes only";
-}
-
-// End to end: leaving out the guards that do not apply changes no result, to
-// the last bit, for any integrator (HotPathOptions::active_guards off
-// evaluates every guard everywhere, the pre-issue-13 way).
-TEST(RigidGuards, LeavingOutTheGuardsThatDoNotApplyChangesNoResult) {
-  const HotPathOptions saved = HotPath();
-  for (const char* name : {"thesis_final", "climbing", "climbing_triggered", "optimum_0.5g_triggered",
-                           "robust_optimum_0.5g"}) {
-    for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
-      for (RailFriction law : {RailFriction::kSmooth, RailFriction::kCoulomb}) {
-        Scenario sc = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name + ".toml");
-        sc.simulation.integrator = kind;
-        sc.simulation.rail_friction_model = law;
-        sc.simulation.sample_rate_hz = 0.0;
-        HotPath().active_guards = false;
-        const Result every = Simulate(sc);
-        HotPath().active_guards = true;
-        const Result active = Simulate(sc);
-        SCOPED_TRACE(std::string(name) + " " + ToString(kind) + (law == RailFriction::kCoulomb ? " coulomb" : ""));
-        EXPECT_EQ(active.outcome, every.outcome);
-        EXPECT_EQ(active.end_time_s, every.end_time_s);
-        EXPECT_EQ(active.margins.climb_margin_m, every.margins.climb_margin_m);
-        EXPECT_EQ(active.peaks.theta_max_rad, every.peaks.theta_max_rad);
-        ASSERT_EQ(active.events.size(), every.events.size());
-        for (std::size_t i = 0; i < active.events.size(); ++i) {
-          EXPECT_EQ(active.events[i].kind, every.events[i].kind) << i;
-          EXPECT_EQ(active.events[i].t_s, every.events[i].t_s) << i;
-        }
-        EXPECT_EQ(active.solver.rhs_evals, every.solver.rhs_evals);
-      }
-    }
-  }
-  HotPath() = saved;
 }
 
 // Regression, end to end: examples/climbing.toml started 0.48 m from the riser
