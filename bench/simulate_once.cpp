@@ -1,6 +1,6 @@
 // simulate_once: one Simulate() of an example in one of simulate_bench's
 // cases, printing the outcome, margins, peaks, events and solver counters
-// with 12 digits. For instruction counts (issue 13, docs/performance.md):
+// with 12 digits. For instruction counts (docs/performance.md):
 //   valgrind --tool=callgrind --toggle-collect='stepsynth::Simulate(*'
 //            build/bench/simulate_once examples/thesis_final.toml dopri5
 // and for checking that an optimisation leaves the results unchanged (diff

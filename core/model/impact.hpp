@@ -1,4 +1,4 @@
-// The frictional impact law of the rigid model (issue 9, item 1): a plastic
+// The frictional impact law of the rigid model: a plastic
 // impact at every contact that is closed or closing, each with a normal impulse
 // (>= 0, complementary to a separating normal velocity >= 0) and, at a driven
 // wheel, a tangential impulse inside the Coulomb cone (sticking: no slip after

@@ -1,5 +1,5 @@
-// When a climb is over: `climbed` means at rest on the step top (issue 9,
-// MODEL.md "TOP"), not merely "both wheels reached it". A robot that reaches
+// When a climb is over: `climbed` means at rest on the step top (MODEL.md
+// "TOP"), not merely "both wheels reached it". A robot that reaches
 // the top while its slider still swings, or while the profile still drives,
 // can pitch up again and tip over; the run goes on until the robot is at rest
 // or the run's duration ends.
@@ -35,8 +35,7 @@ RestCheck CheckAtRest(const Scenario& scenario, const Phase& phase, bool drive_f
                       double theta_dot, double delta, double delta_dot);
 
 /// The arguments of one CheckAtRest, kept so that the words of an unmet
-/// condition are written only when a result needs them (formatting them at
-/// every step was ~7 % of a climb's simulation, issue 13).
+/// condition are written only when a result needs them, not at every step.
 struct RestQuery {
   Phase phase;
   bool drive_finished = false;

@@ -1,5 +1,5 @@
 // Closed-form solves of the small dense systems of the rigid model's contact
-// dynamics (issue 13). SolveDynamics reduces each phase to n <= 4 equations
+// dynamics. SolveDynamics reduces each phase to n <= 4 equations
 // in the free accelerations; a general pivoted LU of a dynamic-size matrix
 // costs ~700 instructions for them, more than all the physics around it.
 // Here n = 1, 2, 3 are solved by Cramer's rule with the cofactors written out

@@ -1,5 +1,5 @@
-// A drive profile made of phases that end on what the robot senses (issue
-// 12): each phase drives an acceleration level (or a short knot list, times
+// A drive profile made of phases that end on what the robot senses
+// (profile.phases): each phase drives an acceleration level (or a short knot list, times
 // relative to the phase start) and ends on a trigger, a time-out, or never
 // (the last phase). The simulator side is core/sim/trigger_guards.hpp and
 // core/sim/rigid_triggers.cpp; the README's scenario reference has the syntax.

@@ -163,7 +163,7 @@ struct SimulationOptions {
   /// The slider's remaining swing about its equilibrium,
   /// sqrt((delta - delta_eq)^2 + delta_dot^2 m / k), m.
   double rest_slider_swing_m = 0.005;
-  /// Budgets that bound every run (issue 14). An exhausted budget ends the run
+  /// Budgets that bound every run. An exhausted budget ends the run
   /// as Outcome::kSolverFailure with a message naming the budget.
   long max_steps = 1000000;                  ///< integrator steps per run, summed over restarts
   double max_wall_time_s = 0.0;              ///< wall-clock time per run, s; 0 = no wall-clock budget

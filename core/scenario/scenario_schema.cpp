@@ -11,7 +11,7 @@ using D = Dimension;
 constexpr double kInf = 1e300;
 constexpr double kHalfPi = std::numbers::pi / 2.0;
 
-// Absolute windows (issue 14): beyond these a run has no physical meaning and
+// Absolute windows: beyond these a run has no physical meaning and
 // the integrator only burns time. Relative windows are cross checks in scenario.cpp.
 constexpr double kMaxLength = 100.0;        // m
 constexpr double kMaxMass = 1e4;            // kg

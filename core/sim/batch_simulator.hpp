@@ -1,6 +1,6 @@
 // Many simulations at once: SimulateBatch runs Simulate (hybrid_simulator.hpp)
-// over a list of scenarios on a pool of threads, for robust sampling and
-// global search (issue 13). Each scenario is independent; the results come
+// over a list of scenarios on threads it starts for the batch (each takes the
+// next scenario), for robust sampling and global search. Each scenario is independent; the results come
 // back in the scenarios' order and are exactly those of Simulate one by one.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The phased drive profile in the rigid model's run (issue 12): which phase
+// The phased drive profile in the rigid model's run (profile.phases): which phase
 // drives, when its trigger fires, and the exact switch after the delay.
 // A continuous trigger is the guard GuardId::kDriveTrigger (root finding);
 // a contact trigger fires on the contact event itself; the switch (crossing

@@ -1,4 +1,4 @@
-// The drive-phase trigger as a guard of the rigid model (issue 12): the value
+// The drive-phase trigger as a guard of the rigid model (profile.phases): the value
 // whose increasing zero crossing is the trigger condition becoming true.
 #pragma once
 
