@@ -80,6 +80,7 @@ add_library(stepsynth_core
   core/sim/cvode_integrator.cpp
   core/sim/euler_integrator.cpp
   core/sim/rk54_integrator.cpp
+  core/sim/integrator_factory.cpp
   core/sim/event_loop.cpp
   core/sim/rigid_guards.cpp
   core/sim/rigid_resets.cpp

@@ -32,7 +32,7 @@ struct CvodeIntegrator::Impl {
   // settings a CVodeReInit there must keep.
   double last_t = 0.0;
   std::vector<double> last_y;
-  std::vector<int> directions;
+  std::vector<int> directions;  // CVODE's form of the guard directions (SetGuardDirections)
   double t_stop = 0.0;
   bool has_stop = false;
   long close_root_restarts = 0;
@@ -165,11 +165,14 @@ SolverStats CvodeIntegrator::Stats() const {
   return s;
 }
 
-void CvodeIntegrator::SetGuardDirections(const std::vector<int>& directions) {
-  impl_->directions = directions;
-  // CVODE knows -1, 0 and +1 only; an inactive guard is constant, so any of them would do.
-  for (int& d : impl_->directions)
-    if (d == kGuardInactive) d = 0;
+void CvodeIntegrator::SetGuardDirections(const GuardDirections& directions) {
+  // CVODE knows -1, 0 (both) and +1 only, and has no way to leave a guard
+  // out: a kNone guard is constant in the mode, so "both" sees no crossing.
+  impl_->directions.resize(directions.size());
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    const GuardDirection d = directions[i];
+    impl_->directions[i] = d == GuardDirection::kRising ? 1 : d == GuardDirection::kFalling ? -1 : 0;
+  }
   Check(CVodeSetRootDirection(impl_->memory, impl_->directions.data()), "CVodeSetRootDirection");
 }
 
@@ -189,7 +192,8 @@ bool CvodeIntegrator::RestartAtCloseRoots() {
   // until it moves away from zero (CVODE's own treatment of zeros at t0).
   if (s.last_function != "cvRcheck2") return false;
   Restart(s.last_t, s.last_y.data());
-  if (!s.directions.empty()) SetGuardDirections(std::vector<int>(s.directions));
+  if (!s.directions.empty())
+    Check(CVodeSetRootDirection(s.memory, s.directions.data()), "CVodeSetRootDirection");
   if (s.has_stop) SetStopTime(s.t_stop);
   s.close_root_restarts += 1;
   return true;

@@ -40,7 +40,7 @@ class CvodeIntegrator final : public Integrator {
   void Restart(double t, const double* y, const GuardDirections& directions, double t_stop) override;
   /// Direction of each guard: +1 only increasing crossings, -1 only
   /// decreasing, 0 both. Must be called after every Restart (CVODE resets them).
-  void SetGuardDirections(const std::vector<int>& directions);
+  void SetGuardDirections(const GuardDirections& directions);
   void SetStopTime(double t_stop);
   /// One internal step towards t_stop: writes the new (t, y).
   StepStatus Step(double* t, double* y) override;

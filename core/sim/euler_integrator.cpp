@@ -7,7 +7,7 @@ namespace stepsynth {
 EulerIntegrator::EulerIntegrator(int state_size, int guard_count, OdeSystem* system, double dt_s)
     : n_(state_size), guards_(guard_count), system_(system), dt_(dt_s),
       y_(state_size), y_prev_(state_size), f_(state_size), g_old_(guard_count),
-      g_new_(guard_count), directions_(guard_count, 0), fired_(guard_count, 0) {}
+      g_new_(guard_count), directions_(guard_count, GuardDirection::kBoth), fired_(guard_count, 0) {}
 
 void EulerIntegrator::EvaluateGuards(double t, const double* y, std::vector<double>& g) {
   system_->Guards(t, y, g.data());
@@ -30,11 +30,9 @@ void EulerIntegrator::Restart(double t, const double* y, const GuardDirections& 
 double EulerIntegrator::LocateRoot(const std::vector<double>& g_new) {
   auto counted = [&](int i, bool* up) {
     const double a = g_old_[i], b = g_new[i];
-    if (a == 0.0) return false;  // a guard sitting at its zero fired already
-    if (directions_[i] == kGuardInactive) return false;
-    *up = a < 0.0 && b >= 0.0;
-    const bool down = a > 0.0 && b <= 0.0;
-    return (*up && directions_[i] >= 0) || (down && directions_[i] <= 0);
+    if (!Crosses(directions_[i], a, b)) return false;
+    *up = a < 0.0;
+    return true;
   };
   double first = 2.0;
   bool up = false;

@@ -33,13 +33,32 @@ class OdeSystem {
   }
 };
 
-/// Which sign changes of a guard count: +1 increasing only, -1 decreasing
-/// only, 0 both, or kGuardInactive.
-using GuardDirections = std::vector<int>;
-/// A direction meaning: this guard cannot fire before the next restart (its
-/// value stays constant in the current mode), so an integrator may leave it
-/// out of its sign-change scans (issue 13: most guards apply in a few modes only).
-inline constexpr int kGuardInactive = 2;
+/// Which sign changes of a guard count (Drake's WitnessFunctionDirection).
+enum class GuardDirection : signed char {
+  kNone,     ///< none: the guard cannot fire before the next restart (its value
+             ///< stays constant in the current mode); integrators leave it out
+             ///< of their scans (CVODE, which cannot, is told "both" and sees none)
+  kRising,   ///< from < 0 to >= 0
+  kFalling,  ///< from > 0 to <= 0
+  kBoth,     ///< either of the two
+};
+using GuardDirections = std::vector<GuardDirection>;
+
+/// The one crossing test of every integrator: true if a guard going from a
+/// (the start of a step or search interval) to b crosses zero in a direction
+/// `d` counts. A guard sitting at zero (a == 0: it fired already, or starts
+/// there) crosses neither way. One test of a's sign picks the only direction
+/// that can count: this runs for every guard at every step.
+inline bool Crosses(GuardDirection d, double a, double b) {
+  if (a < 0.0) return b >= 0.0 && (d == GuardDirection::kRising || d == GuardDirection::kBoth);
+  if (a > 0.0) return b <= 0.0 && (d == GuardDirection::kFalling || d == GuardDirection::kBoth);
+  return false;
+}
+
+/// The direction of a guard that fires increasing (sign > 0), decreasing (< 0) or both (0).
+constexpr GuardDirection DirectionOfSign(int sign) {
+  return sign > 0 ? GuardDirection::kRising : sign < 0 ? GuardDirection::kFalling : GuardDirection::kBoth;
+}
 
 enum class StepStatus {
   kStepped,      ///< an ordinary step

@@ -14,14 +14,16 @@ using G = GuardId;
 constexpr double kOff = kInactiveGuard;
 constexpr double kTouchSlack_m = 1e-9;  ///< m, see Ground and StepContact
 
-int Decreasing(const Mode&) { return -1; }
-int Increasing(const Mode&) { return +1; }
-int Both(const Mode&) { return 0; }
+GuardDirection Decreasing(const Mode&) { return GuardDirection::kFalling; }
+GuardDirection Increasing(const Mode&) { return GuardDirection::kRising; }
+GuardDirection Both(const Mode&) { return GuardDirection::kBoth; }
 /// A load guard: lift-off when the load falls to zero; in that wheel's skid,
 /// the end of the skid when the driven-phase load rises back to zero.
-int LoadDirection(const Mode& m, Skid own) { return m.phase.skid == own ? +1 : -1; }
-int RearLoadDirection(const Mode& m) { return LoadDirection(m, Skid::kRear); }
-int FrontLoadDirection(const Mode& m) { return LoadDirection(m, Skid::kFront); }
+GuardDirection LoadDirection(const Mode& m, Skid own) {
+  return m.phase.skid == own ? GuardDirection::kRising : GuardDirection::kFalling;
+}
+GuardDirection RearLoadDirection(const Mode& m) { return LoadDirection(m, Skid::kRear); }
+GuardDirection FrontLoadDirection(const Mode& m) { return LoadDirection(m, Skid::kFront); }
 
 Skid SkidOf(int w) { return w == kRearWheel ? Skid::kRear : Skid::kFront; }
 double LoadOf(const Dynamics& d, int w) { return w == kRearWheel ? d.rear_load : d.front_load; }
@@ -56,12 +58,11 @@ double ThetaExtremum(const GuardContext& c, int) {
 }
 double Ground(const GuardContext& c, int w) {
   // The slack, as for StepContact: a wheel that an impact throws up starts
-  // at ground height, and its clearance came out of the pivot change as
-  // -7e-18 m, on the side a landing ends on, so a hop that ended within the
-  // first step after the restart gave no sign change and the wheel passed
-  // through the ground unseen (the Runge-Kutta pairs, whose first step can
-  // span a hop of a few milliseconds; issue 13). It lands after 1 nm of
-  // penetration, and SetMode puts it back on the ground.
+  // at ground height, with a clearance from the pivot change that round-off
+  // can leave on the landing side (-7e-18 m); with the slack the guard starts
+  // positive, so a hop inside one Runge-Kutta step still changes its sign
+  // (test RigidGuards.TheRearWheelsHopAfterTheFrontLandsOnTheCornerIsSeenByEveryIntegrator).
+  // It lands after 1 nm of penetration, and SetMode puts it back on the ground.
   return SurfaceOf(c.state.mode.phase, w) == Surface::kNone ? c.Wheel(w).z - c.model.wheel_radius + kTouchSlack_m
                                                             : kOff;
 }
@@ -80,7 +81,7 @@ double StepContact(const GuardContext& c, int w) {
 template <CornerGuard G>
 double StepGuard(const GuardContext& c, int) { return c.step.value[G]; }
 template <CornerGuard G>
-int StepDirection(const Mode&) { return CornerGuardValues::kDirection[G]; }
+GuardDirection StepDirection(const Mode&) { return DirectionOfSign(CornerGuardValues::kDirection[G]); }
 double Edge(const GuardContext& c, int w) {
   const bool applies = c.model.step.HasStep() && SurfaceOf(c.state.mode.phase, w) == Surface::kTop;
   return applies ? c.Wheel(w).x - c.model.step.riser_x_m : kOff;
@@ -124,7 +125,9 @@ double TyreSlipEnd(const GuardContext& c, int) {
   if (ph.slip == Slip::kNone || !TyreSlipApplies(c.model, ph)) return kOff;
   return DrivenAxleSpeed(c.model, ph, c.state.mode.pivot, c.y) - c.slip_rim_speed;
 }
-int TyreSlipEndDirection(const Mode& m) { return m.phase.slip == Slip::kBackward ? +1 : -1; }
+GuardDirection TyreSlipEndDirection(const Mode& m) {
+  return m.phase.slip == Slip::kBackward ? GuardDirection::kRising : GuardDirection::kFalling;
+}
 /// Exact Coulomb rail friction: while the slider slides (the friction's sign
 /// held by the mode), its speed, whose zero is approached from above in a
 /// forward slide; while it is stuck, the friction left, mu |N| - |holding force|.
@@ -132,7 +135,9 @@ double RailReversal(const GuardContext& c, int) {
   const Phase& ph = c.state.mode.phase;
   return ph.slider == SliderState::kFree && ph.rail != RailSlide::kSmoothed ? c.y[kIdeltaDot] : kOff;
 }
-int RailReversalDirection(const Mode& m) { return m.phase.rail == RailSlide::kBackward ? +1 : -1; }
+GuardDirection RailReversalDirection(const Mode& m) {
+  return m.phase.rail == RailSlide::kBackward ? GuardDirection::kRising : GuardDirection::kFalling;
+}
 double RailBreakaway(const GuardContext& c, int) {
   if (c.state.mode.phase.slider != SliderState::kStuck || !c.has_dynamics) return kOff;
   return c.model.rail_friction * std::abs(c.dynamics.rail_normal) - std::abs(c.dynamics.stop_force);

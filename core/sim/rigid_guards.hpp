@@ -88,14 +88,14 @@ struct GuardSpec {
   const char* name;
   int wheel;      ///< kRearWheel, kFrontWheel or -1
   int priority;   ///< unique; lower runs first
-  /// +1 increasing crossings only, -1 decreasing only, 0 both.
-  int (*direction)(const Mode& mode);
+  /// The crossings that count in this mode (never kNone: `applies` says that).
+  GuardDirection (*direction)(const Mode& mode);
   double (*value)(const GuardContext& c, int wheel);
   ResetResult (RigidRun::*reset)(double t, StateVector& y, int wheel);
   /// False if `value` is kInactiveGuard at every state of the run's current
   /// mode, hold and model (the parts of its conditions that depend on
   /// neither t nor y): the guard cannot fire before the next restart, and
-  /// the run leaves it out (RigidRun::Guards, kGuardInactive). True when in
+  /// the run leaves it out (RigidRun::Guards, GuardDirection::kNone). True when in
   /// doubt. Tested against `value` over the phases, holds, drive layouts and
   /// traction models at spread states
   /// (RigidGuards.AGuardThatDoesNotApplyInAModeIsInactiveThroughout).

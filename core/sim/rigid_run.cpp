@@ -8,9 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "core/sim/cvode_integrator.hpp"
-#include "core/sim/rk54_integrator.hpp"
-#include "core/sim/euler_integrator.hpp"
+#include "core/sim/integrator_factory.hpp"
 #include "core/model/rest_criterion.hpp"
 
 namespace stepsynth {
@@ -40,8 +38,8 @@ bool PivotOnFlat(const Mode& mode) {
 int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Mode& m = state_.mode;
   // Slipping tyres: the drive's power follows from the rims' speed (not cached).
-  // The cached solve is read in place, and the others go to a member: a copy,
-  // or a zeroed local, of Dynamics per call is measurable.
+  // The cached solve is read in place, and the others go to a member (no
+  // Dynamics is copied or zeroed per call).
   const Dynamics* solved = &uncached_;
   if (m.phase.StepContactWheel() >= 0)
     uncached_ = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
@@ -105,7 +103,7 @@ int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which,
 }
 
 GuardDirections RigidRun::Directions() const {
-  GuardDirections dir(kGuardCount, kGuardInactive);
+  GuardDirections dir(kGuardCount, GuardDirection::kNone);
   const ActiveGuards& active = CurrentActiveGuards();
   for (int k = 0; k < active.count; ++k) {
     const GuardSpec& spec = RigidGuardTable()[active.index[k]];
@@ -162,10 +160,10 @@ void RigidRun::CheckHaltedBeforeStep(double t, const StateVector& y) {
   // Both wheels rolling on the ground with no drive left: the driven
   // axle's acceleration is the profile's, 0, so its speed stays what it is
   // whatever the slider does (and with both wheels down the pitch is fixed).
-  // A robot at rest or rolling away from the step (issue 11: a sample bounced
-  // off the step and coasted back at 0.19 m/s until the 6 s duration,
-  // `timeout`) never reaches it again. Only on the ground: a robot rolling
-  // back in STRADDLE rolls its front wheel off the top's edge, `fell_back`.
+  // A robot at rest or rolling away from the step never reaches it again: it
+  // has stalled (test RigidRun.ARobotRollingBackFromTheStepWithNoDriveLeftHasStalled).
+  // Only on the ground: a robot rolling back in STRADDLE rolls its front
+  // wheel off the top's edge, `fell_back`.
   const bool flat = ph.rear == Surface::kGround && ph.front == Surface::kGround && ph.skid == Skid::kNone &&
                     ph.slip == Slip::kNone;
   const bool halted = !state_.decided && !state_.top_time && model_.step.HasStep() && flat &&
@@ -279,12 +277,11 @@ void RigidRun::UpdateHold(double t, StateVector& y) {
   } else if (ph.ContactCount() > 0 && PivotOnFlat(state_.mode)) {
     // The pivot's X' is a free coordinate only on a flat surface. On the
     // step's corner or face its velocity is tied to that contact: zeroing X'
-    // there drove the wheel into the corner at the tangent's slope times its
-    // speed, and near the corner's height (where the corner's force and the
-    // held tyre's become collinear and grow without bound) that drift made
-    // the bookkept drive work diverge and CVODE stall (issue 11's
-    // solver_failure samples). A step contact of the other wheel depends on
-    // X' too, so it is re-projected.
+    // there would drive the wheel into the corner at the tangent's slope
+    // times its speed, and near the corner's height (where the corner's force
+    // and the held tyre's become collinear and grow without bound) the drift
+    // makes the bookkept drive work diverge. A step contact of the other
+    // wheel depends on X' too, so it is re-projected.
     y[kIxDot] = 0.0;
     ProjectOntoStepContact(model_, ph, state_.mode.pivot, y.data());
   }
@@ -453,25 +450,9 @@ Result RigidRun::Execute() {
                     o.integrator != IntegratorKind::kEuler};
   std::vector<double> y(state_.y.begin(), state_.y.end());
   double t = 0.0;
-  if (o.integrator == IntegratorKind::kCvode) {
-    CvodeOptions opt;
-    opt.method = o.method;
-    opt.rtol = o.rtol;
-    opt.atol = o.atol;
-    opt.max_step = o.max_step_s;
-    CvodeIntegrator cv(kStateSize, kGuardCount, this, opt);
-    RunEventLoop(*this, cv, limits, t, y);
-    result_.solver = cv.Stats();
-  } else if (o.integrator == IntegratorKind::kDopri5 || o.integrator == IntegratorKind::kTsit5) {
-    const Rk54Pair pair = o.integrator == IntegratorKind::kTsit5 ? Rk54Pair::kTsitouras : Rk54Pair::kDormandPrince;
-    Rk54Integrator rk(kStateSize, kGuardCount, this, Rk54Options{o.rtol, o.atol, o.max_step_s, pair});
-    RunEventLoop(*this, rk, limits, t, y);
-    result_.solver = rk.Stats();
-  } else {
-    EulerIntegrator euler(kStateSize, kGuardCount, this, o.dt_s);
-    RunEventLoop(*this, euler, limits, t, y);
-    result_.solver = euler.Stats();
-  }
+  const std::unique_ptr<Integrator> integrator = MakeIntegrator(o, kStateSize, kGuardCount, this);
+  RunEventLoop(*this, *integrator, limits, t, y);
+  result_.solver = integrator->Stats();
   state_.t = t;
   std::copy(y.begin(), y.end(), state_.y.begin());
   Finish();

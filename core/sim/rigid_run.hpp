@@ -152,7 +152,7 @@ class RigidRun final : public HybridSystem {
   Dynamics uncached_;             ///< Rhs's solve of a phase the cache does not keep
   /// The guards that apply in the phase and hold they were listed for
   /// (ActiveGuardsFor): Guards evaluates only these and Directions marks the
-  /// others kGuardInactive. Listed anew when the phase or the hold changes.
+  /// others GuardDirection::kNone. Listed anew when the phase or the hold changes.
   struct ActiveGuardList {
     ActiveGuards guards;
     Phase phase;

@@ -25,8 +25,8 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 const double kLogErrorFloor = std::log(1e-4);
 
 // The state size of the rigid and of the thesis model (kStateSize, thesis
-// kN): their stage loops are compiled for it (2 % fewer instructions in a
-// run); any other size takes the same code with the size at run time.
+// kN): their stage loops are compiled for it; any other size takes the same
+// code with the size at run time.
 constexpr int kCompiledSize = 10;
 
 }  // namespace
@@ -40,7 +40,7 @@ Rk54Integrator::Rk54Integrator(int state_size, int guard_count, OdeSystem* syste
     : n_(state_size), guards_(guard_count), system_(system), options_(options),
       y_(state_size), y_trial_(state_size), y_stage_(state_size), y_root_(state_size),
       g_old_(guard_count), g_new_(guard_count), g_mid_(guard_count), g_lo_(guard_count),
-      g_step_end_(guard_count), directions_(guard_count, 0), fired_(guard_count, 0) {
+      g_step_end_(guard_count), directions_(guard_count, GuardDirection::kBoth), fired_(guard_count, 0) {
   active_guards_.reserve(guard_count);
   bracketing_.reserve(guard_count);
   for (auto& k : k_) k.assign(state_size, 0.0);
@@ -64,7 +64,7 @@ void Rk54Integrator::Restart(double t, const double* y, const GuardDirections& d
   directions_ = directions;
   active_guards_.clear();
   for (int i = 0; i < guards_; ++i)
-    if (directions_[i] != kGuardInactive) active_guards_.push_back(i);
+    if (directions_[i] != GuardDirection::kNone) active_guards_.push_back(i);
   t_stop_ = t_stop;
   std::fill(fired_.begin(), fired_.end(), 0);
   root_stage_missing_ = false;
@@ -79,10 +79,9 @@ void Rk54Integrator::Restart(double t, const double* y, const GuardDirections& d
   }
   EvaluateGuards(t_, y_.data(), g_old_);
   // After an event the step size the controller last proposed is kept: the
-  // dynamics rarely change their time scale at a reset, and the heuristic's
-  // cautious first step, one right-hand side dearer, then took several steps
-  // to grow back (5 % of thesis_final's instructions, docs/performance.md).
-  // A step that is too large is rejected and cut like any other.
+  // dynamics rarely change their time scale at a reset (docs/performance.md).
+  // The starting-step heuristic runs only at the first start. A step that is
+  // too large is rejected and cut like any other.
   if (!(h_ > 0.0)) h_ = InitialStep();
 }
 
@@ -208,14 +207,7 @@ void Rk54Integrator::Interpolate(double t, double* y) const {
            s * (dense_[1][i] + s1 * (dense_[2][i] + s * (dense_[3][i] + s1 * dense_[4][i])));
 }
 
-bool Rk54Integrator::Counted(int i, double a, double b) const {
-  // a == 0 (sitting at its zero: fired already, or starts there) counts
-  // neither way. One test of a's sign picks the only direction that can
-  // count: this runs for every guard at every step and rarely finds a crossing.
-  if (a < 0.0) return b >= 0.0 && directions_[i] >= 0;
-  if (a > 0.0) return b <= 0.0 && directions_[i] <= 0;
-  return false;
-}
+bool Rk54Integrator::Counted(int i, double a, double b) const { return Crosses(directions_[i], a, b); }
 
 bool Rk54Integrator::LocateRoot(double* t_root) {
   std::fill(fired_.begin(), fired_.end(), 0);

@@ -15,7 +15,7 @@
 // inner points evaluate only the guards that changed sign, every guard is
 // evaluated at the root), with CVODE's direction filtering: a guard that
 // fired sits at zero and is not reported again until it has moved away.
-// Guards whose direction is kGuardInactive are left out of every scan until
+// Guards whose direction is GuardDirection::kNone are left out of every scan until
 // the next restart.
 #pragma once
 
@@ -105,7 +105,7 @@ class Rk54Integrator final : public Integrator {
   GuardDirections directions_;
   std::vector<int> fired_;
   std::vector<int> bracketing_;  ///< the guards with a counted sign change over the step
-  /// The guards whose direction is not kGuardInactive (set at Restart): the
+  /// The guards whose direction is not kNone (set at Restart): the
   /// only ones the scans for sign changes visit.
   std::vector<int> active_guards_;
   /// log of the previous accepted error norm, at least log(1e-4) (step-size controller)

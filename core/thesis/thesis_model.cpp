@@ -14,8 +14,7 @@
 
 #include <fmt/format.h>
 
-#include "core/sim/cvode_integrator.hpp"
-#include "core/sim/rk54_integrator.hpp"
+#include "core/sim/integrator_factory.hpp"
 #include "core/sim/event_loop.hpp"
 #include "core/thesis/thesis_ode.hpp"
 #include "core/thesis/thesis_recorder.hpp"
@@ -110,7 +109,7 @@ class ThesisRun final : public HybridSystem {
 
   int Rhs(double t, const double* y, double* ydot) override { return ode_.Rhs(t, y, ydot); }
   int Guards(double t, const double* y, double* g) override { return ode_.Guards(t, y, g); }
-  GuardDirections Directions() const override { return GuardDirections(kGuards, 0); }
+  GuardDirections Directions() const override { return GuardDirections(kGuards, GuardDirection::kBoth); }
   double NextStop(double t) const override {
     for (double st : stops_)
       if (st > t + 1e-12) return st;
@@ -176,22 +175,13 @@ class ThesisRun final : public HybridSystem {
   bool stopped_ = false;
 };
 
-Result RunCvode(const Scenario& s, const Params& p) {
+/// The thesis model through the event loop with CVODE or a Runge-Kutta pair.
+Result RunOnEventLoop(const Scenario& s, const Params& p) {
   const SimulationOptions& o = s.simulation;
-  CvodeOptions co;
-  co.method = o.method;
-  co.rtol = o.rtol;
-  co.atol = o.atol;
-  co.max_step = o.max_step_s;
   ThesisRun run(s, p);
   const LoopLimits limits{o.max_events, o.max_steps, o.max_wall_time_s, o.sample_rate_hz, true};
-  if (o.integrator == IntegratorKind::kDopri5 || o.integrator == IntegratorKind::kTsit5) {
-    const Rk54Pair pair = o.integrator == IntegratorKind::kTsit5 ? Rk54Pair::kTsitouras : Rk54Pair::kDormandPrince;
-    Rk54Integrator rk(kN, kGuards, &run, Rk54Options{o.rtol, o.atol, o.max_step_s, pair});
-    return run.Execute(rk, limits, p);
-  }
-  CvodeIntegrator cv(kN, kGuards, &run, co);
-  return run.Execute(cv, limits, p);
+  const std::unique_ptr<Integrator> integrator = MakeIntegrator(o, kN, kGuards, &run);
+  return run.Execute(*integrator, limits, p);
 }
 
 }  // namespace
@@ -201,7 +191,7 @@ Result SimulateThesis(const Scenario& scenario) {
   CheckSampleBudget(scenario.simulation);
   const Params p = Params::From(scenario);
   return ResultOrFailure([&] {
-    return scenario.simulation.integrator == IntegratorKind::kEuler ? RunEuler(scenario, p) : RunCvode(scenario, p);
+    return scenario.simulation.integrator == IntegratorKind::kEuler ? RunEuler(scenario, p) : RunOnEventLoop(scenario, p);
   });
 }
 

@@ -23,7 +23,7 @@ TEST(CvodeIntegrator, LocatesRootsAccuratelyAndFiltersDirections) {
   testing::Decay sys;
   CvodeIntegrator cv(1, 3, &sys, CvodeOptions{});
   double y = 1.0, t = 0.0;
-  cv.Restart(0.0, &y, {-1, -1, -1}, 2.0);  // g1 increases: hidden
+  cv.Restart(0.0, &y, {GuardDirection::kFalling, GuardDirection::kFalling, GuardDirection::kFalling}, 2.0);  // g1 increases: hidden
   ASSERT_EQ(StepUntilEvent(cv, &t, &y), StepStatus::kRoot);
   EXPECT_NEAR(t, std::log(2.0), 1e-7);
   EXPECT_EQ(cv.FiredGuards()[0], -1);
@@ -37,10 +37,10 @@ TEST(CvodeIntegrator, SumsCountersOverRestarts) {
   testing::Decay sys;
   CvodeIntegrator cv(1, 3, &sys, CvodeOptions{});
   double y = 1.0, t = 0.0;
-  cv.Restart(0.0, &y, {0, 0, 0}, 0.1);
+  cv.Restart(0.0, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.1);
   ASSERT_EQ(StepUntilEvent(cv, &t, &y), StepStatus::kReachedStop);
   const long first = cv.Stats().steps;
-  cv.Restart(t, &y, {0, 0, 0}, 0.2);
+  cv.Restart(t, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.2);
   ASSERT_EQ(StepUntilEvent(cv, &t, &y), StepStatus::kReachedStop);
   EXPECT_EQ(cv.Stats().restarts, 1);
   EXPECT_GT(cv.Stats().steps, first);
@@ -72,7 +72,7 @@ TEST(CvodeIntegrator, AGuardThatStaysExactlyAtZeroAfterItsRootDoesNotStopTheRun)
   StuckAtZero sys;
   CvodeIntegrator cv(1, 2, &sys, CvodeOptions{});
   double y = 1.0, t = 0.0;
-  cv.Restart(0.0, &y, {0, 0}, 2.0);
+  cv.Restart(0.0, &y, {GuardDirection::kBoth, GuardDirection::kBoth}, 2.0);
   ASSERT_EQ(StepUntilEvent(cv, &t, &y), StepStatus::kRoot);
   EXPECT_GE(t, 0.3) << "an exact zero at a step's end is reported there";
   EXPECT_LT(t, std::log(2.0));

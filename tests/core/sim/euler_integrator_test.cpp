@@ -17,7 +17,7 @@ TEST(EulerIntegrator, ReproducesTheEulerIteratesOfExponentialDecay) {
   const double h = 1e-2;
   EulerIntegrator e(1, 3, &sys, h);
   double y = 1.0, t = 0.0;
-  e.Restart(0.0, &y, {0, 0, 0}, 0.2);  // no root before t = 0.2
+  e.Restart(0.0, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.2);  // no root before t = 0.2
   for (int n = 1; n <= 20; ++n) {
     ASSERT_NE(e.Step(&t, &y), StepStatus::kFailed);
     EXPECT_NEAR(y, std::pow(1.0 - h, n), 1e-15) << n;  // y_n = (1 - h)^n exactly
@@ -31,7 +31,7 @@ TEST(EulerIntegrator, LocatesARootByLinearInterpolationWithinTheStep) {
   testing::Decay sys;
   EulerIntegrator e(1, 3, &sys, 0.1);
   double y = 1.0, t = 0.0;
-  e.Restart(0.0, &y, {-1, +1, -1}, 1.0);
+  e.Restart(0.0, &y, {GuardDirection::kFalling, GuardDirection::kRising, GuardDirection::kFalling}, 1.0);
   StepStatus s = StepStatus::kStepped;
   while (s == StepStatus::kStepped) s = e.Step(&t, &y);
   ASSERT_EQ(s, StepStatus::kRoot);
@@ -54,7 +54,7 @@ TEST(EulerIntegrator, IgnoresCrossingsAgainstTheGuardDirection) {
   EulerIntegrator e(1, 3, &sys, 0.1);
   double y = 1.0, t = 0.0;
   // g0 decreases and g1 increases: asking for the opposite directions hides both.
-  e.Restart(0.0, &y, {+1, -1, -1}, 1.0);
+  e.Restart(0.0, &y, {GuardDirection::kRising, GuardDirection::kFalling, GuardDirection::kFalling}, 1.0);
   StepStatus s = StepStatus::kStepped;
   while (s == StepStatus::kStepped) s = e.Step(&t, &y);
   ASSERT_EQ(s, StepStatus::kRoot);
@@ -66,7 +66,7 @@ TEST(EulerIntegrator, NeverReportsAGuardMarkedInactive) {
   testing::Decay sys;
   EulerIntegrator e(1, 3, &sys, 0.1);
   double y = 1.0, t = 0.0;
-  e.Restart(0.0, &y, {kGuardInactive, kGuardInactive, -1}, 1.0);  // g1 at 0.25, g0 near ln 2: left out
+  e.Restart(0.0, &y, {GuardDirection::kNone, GuardDirection::kNone, GuardDirection::kFalling}, 1.0);  // g1 at 0.25, g0 near ln 2: left out
   StepStatus s = StepStatus::kStepped;
   while (s == StepStatus::kStepped) s = e.Step(&t, &y);
   ASSERT_EQ(s, StepStatus::kRoot);
@@ -78,9 +78,9 @@ TEST(EulerIntegrator, RestartsAreCounted) {
   testing::Decay sys;
   EulerIntegrator e(1, 3, &sys, 0.1);
   double y = 1.0, t = 0.0;
-  e.Restart(0.0, &y, {0, 0, 0}, 0.1);
+  e.Restart(0.0, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.1);
   EXPECT_EQ(e.Step(&t, &y), StepStatus::kReachedStop);
-  e.Restart(t, &y, {0, 0, 0}, 0.2);
+  e.Restart(t, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.2);
   EXPECT_EQ(e.Step(&t, &y), StepStatus::kReachedStop);
   EXPECT_EQ(e.Stats().restarts, 1);
   EXPECT_EQ(e.Stats().steps, 2);

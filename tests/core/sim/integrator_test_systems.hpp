@@ -39,7 +39,7 @@ inline StepStatus StepUntilEvent(Integrator& in, double* t, double* y) {
 /// against exp(-t) within `tolerance`. Call through ASSERT_NO_FATAL_FAILURE.
 inline void ExpectDecayAndDenseOutput(Integrator& in, double t_end, double tolerance) {
   double y = 1.0, t = 0.0;
-  in.Restart(0.0, &y, {0, 0, 0}, t_end);
+  in.Restart(0.0, &y, GuardDirections(3, GuardDirection::kBoth), t_end);
   double t_before = t;
   StepStatus s = StepStatus::kStepped;
   while (s == StepStatus::kStepped) {

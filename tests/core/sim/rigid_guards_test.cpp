@@ -39,17 +39,16 @@ TEST(RigidGuards, PrioritiesAreUnique) {
   for (const GuardSpec& g : RigidGuardTable()) EXPECT_TRUE(priorities.insert(g.priority).second) << g.name;
 }
 
-TEST(RigidGuards, DirectionsAreOneOfTheThree) {
+TEST(RigidGuards, DirectionsAreNeverNone) {
+  // kNone is the run's mark for a guard that does not apply (GuardSpec::applies).
   Mode m;
   for (Skid skid : {Skid::kNone, Skid::kRear, Skid::kFront}) {
     m.phase.skid = skid;
-    for (const GuardSpec& g : RigidGuardTable()) {
-      const int d = g.direction(m);
-      EXPECT_TRUE(d == -1 || d == 0 || d == 1) << g.name;
-    }
+    for (const GuardSpec& g : RigidGuardTable()) EXPECT_NE(g.direction(m), GuardDirection::kNone) << g.name;
   }
   m.phase.skid = Skid::kRear;
-  EXPECT_EQ(RigidGuardTable()[static_cast<int>(GuardId::kRearLoad)].direction(m), +1) << "skid end: load rises";
+  EXPECT_EQ(RigidGuardTable()[static_cast<int>(GuardId::kRearLoad)].direction(m), GuardDirection::kRising)
+      << "skid end: load rises";
 }
 
 // A wheel on the step's corner is held at distance r from it: its clearance is

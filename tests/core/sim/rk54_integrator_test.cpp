@@ -141,7 +141,7 @@ TEST_P(EachPair, ErrorShrinksWithTheTolerance) {
     testing::Decay sys;
     Rk54Integrator dp(1, 3, &sys, Options(rtol, rtol * 1e-2, 0.05));
     double y = 1.0, t = 0.0;
-    dp.Restart(0.0, &y, {0, 0, 0}, 0.2);
+    dp.Restart(0.0, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.2);
     ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kReachedStop);
     const double err = std::abs(y - std::exp(-0.2));
     EXPECT_LT(err, 10.0 * rtol) << "rtol " << rtol;
@@ -154,7 +154,7 @@ TEST_P(EachPair, LocatesRootsAccuratelyAndFiltersDirections) {
   testing::Decay sys;
   Rk54Integrator dp(1, 3, &sys, Options());
   double y = 1.0, t = 0.0;
-  dp.Restart(0.0, &y, {-1, -1, -1}, 2.0);  // g1 increases at 0.25: hidden
+  dp.Restart(0.0, &y, {GuardDirection::kFalling, GuardDirection::kFalling, GuardDirection::kFalling}, 2.0);  // g1 increases at 0.25: hidden
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
   EXPECT_NEAR(t, std::log(2.0), 1e-9);
   EXPECT_NEAR(y, 0.5, 1e-9);
@@ -174,13 +174,13 @@ TEST_P(EachPair, ReportsIncreasingRootsWhenAllowed) {
   testing::Decay sys;
   Rk54Integrator dp(1, 3, &sys, Options());
   double y = 1.0, t = 0.0;
-  dp.Restart(0.0, &y, {0, +1, 0}, 2.0);
+  dp.Restart(0.0, &y, {GuardDirection::kBoth, GuardDirection::kRising, GuardDirection::kBoth}, 2.0);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
   EXPECT_NEAR(t, 0.25, 1e-12);
   EXPECT_EQ(dp.FiredGuards()[1], +1);
 }
 
-// A guard whose direction is kGuardInactive is left out of the scans until
+// A guard whose direction is GuardDirection::kNone is left out of the scans until
 // the next restart. The system promises such a guard stays constant; Decay's
 // do not, which shows they are not looked at. A restart that marks them
 // active scans them again.
@@ -188,12 +188,12 @@ TEST_P(EachPair, LeavesOutAGuardMarkedInactiveUntilTheNextRestart) {
   testing::Decay sys;
   Rk54Integrator dp(1, 3, &sys, Options());
   double y = 1.0, t = 0.0;
-  dp.Restart(0.0, &y, {kGuardInactive, kGuardInactive, -1}, 2.0);  // g0 (at ln 2) and g1 (0.25) left out
+  dp.Restart(0.0, &y, {GuardDirection::kNone, GuardDirection::kNone, GuardDirection::kFalling}, 2.0);  // g0 (at ln 2) and g1 (0.25) left out
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
   EXPECT_NEAR(t, 0.75, 1e-12);
   EXPECT_EQ(dp.FiredGuards(), (std::vector<int>{0, 0, -1}));
   y = 1.0, t = 0.0;
-  dp.Restart(0.0, &y, {-1, kGuardInactive, kGuardInactive}, 2.0);
+  dp.Restart(0.0, &y, {GuardDirection::kFalling, GuardDirection::kNone, GuardDirection::kNone}, 2.0);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
   EXPECT_NEAR(t, std::log(2.0), 1e-9);
   EXPECT_EQ(dp.FiredGuards(), (std::vector<int>{-1, 0, 0}));
@@ -203,7 +203,7 @@ TEST_P(EachPair, OscillatorZeroCrossingsAndEnergy) {
   Oscillator sys;
   Rk54Integrator dp(2, 1, &sys, Options(1e-10, 1e-12, 0.05));
   double y[2] = {1.0, 0.0}, t = 0.0;
-  dp.Restart(0.0, y, {0}, 10.0);
+  dp.Restart(0.0, y, {GuardDirection::kBoth}, 10.0);
   const double pi = std::acos(-1.0);
   for (int k = 0; k < 3; ++k) {
     ASSERT_EQ(StepUntilEvent(dp, &t, y), StepStatus::kRoot);
@@ -217,11 +217,11 @@ TEST_P(EachPair, SumsCountersOverRestarts) {
   testing::Decay sys;
   Rk54Integrator dp(1, 3, &sys, Options());
   double y = 1.0, t = 0.0;
-  dp.Restart(0.0, &y, {0, 0, 0}, 0.1);
+  dp.Restart(0.0, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.1);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kReachedStop);
   const long first = dp.Stats().steps;
   y = 2.0 * y;  // a reset: the restart starts from the new state
-  dp.Restart(t, &y, {0, 0, 0}, 0.2);
+  dp.Restart(t, &y, {GuardDirection::kBoth, GuardDirection::kBoth, GuardDirection::kBoth}, 0.2);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kReachedStop);
   EXPECT_EQ(dp.Stats().restarts, 1);
   EXPECT_GT(dp.Stats().steps, first);
@@ -233,7 +233,7 @@ TEST_P(EachPair, NeverStepsPastTheStopOrTheMaxStep) {
   Oscillator sys;
   Rk54Integrator dp(2, 1, &sys, Options(1e-6, 1e-8, 0.01));
   double y[2] = {1.0, 0.0}, t = 0.0;
-  dp.Restart(0.0, y, {+1}, 0.37);
+  dp.Restart(0.0, y, {GuardDirection::kRising}, 0.37);
   double t_prev = 0.0;
   StepStatus s = StepStatus::kStepped;
   while (s == StepStatus::kStepped) {
@@ -252,7 +252,7 @@ TEST_P(EachPair, DenseOutputOfEveryKindOfStepAndAfterARestart) {
   Oscillator sys;
   Rk54Integrator dp(2, 1, &sys, Options(1e-10, 1e-12, 0.05));
   double y[2] = {1.0, 0.0}, t = 0.0, yi[2];
-  dp.Restart(0.0, y, {0}, 10.0);
+  dp.Restart(0.0, y, {GuardDirection::kBoth}, 10.0);
   dp.Interpolate(0.0, yi);
   EXPECT_EQ(yi[0], 1.0);
   EXPECT_EQ(yi[1], 0.0);
@@ -273,7 +273,7 @@ TEST_P(EachPair, DenseOutputOfEveryKindOfStepAndAfterARestart) {
   }
   EXPECT_NEAR(t, 1.5 * pi, 1e-8);
   EXPECT_GT(steps, 2 * roots);  // plain steps were checked, too
-  dp.Restart(t, y, {0}, 10.0);
+  dp.Restart(t, y, {GuardDirection::kBoth}, 10.0);
   dp.Interpolate(t, yi);
   EXPECT_EQ(yi[0], y[0]);
   EXPECT_EQ(yi[1], y[1]);
@@ -324,7 +324,7 @@ TEST_P(EachPair, SearchesARootOverTheGuardsThatChangeSignAndEvaluatesEveryGuardA
   HiddenCrossing sys(false);
   Rk54Integrator dp(1, 2, &sys, Options(1e-8, 1e-10, 0.5));
   double y = 0.0, t = 0.0;
-  dp.Restart(0.0, &y, {+1, -1}, 1.0);
+  dp.Restart(0.0, &y, {GuardDirection::kRising, GuardDirection::kFalling}, 1.0);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
   EXPECT_NEAR(t, 0.3, 1e-12);
   EXPECT_EQ(dp.FiredGuards()[0], +1);
@@ -339,7 +339,7 @@ TEST_P(EachPair, FindsAnEarlierRootOfAGuardThatCrossesAndReturnsWithinTheStep) {
   HiddenCrossing sys(true);
   Rk54Integrator dp(1, 2, &sys, Options(1e-8, 1e-10, 0.5));
   double y = 0.0, t = 0.0;
-  dp.Restart(0.0, &y, {+1, -1}, 1.0);
+  dp.Restart(0.0, &y, {GuardDirection::kRising, GuardDirection::kFalling}, 1.0);
   ASSERT_EQ(StepUntilEvent(dp, &t, &y), StepStatus::kRoot);
   ASSERT_GT(sys.a, 0.0);  // the step that holds 0.3 also held a and b
   ASSERT_LT(sys.a, 0.3);
