@@ -190,6 +190,7 @@ bool RailStuck(ModelRef, StateRef s, int) { return PhaseOf(s).slider == SliderSt
 
 using R = RigidRun;
 constexpr int kNoWheel = -1;
+constexpr bool kNeedsDynamics = true;  ///< GuardSpec::needs_dynamics
 const std::array<GuardSpec, kGuardCount> kTable = {{
     {G::kRearClearanceMin, "rear_clearance_min", kRearWheel, 0, Increasing, ClearanceMin,
      &R::RecordClearance, HasStepAndNotOnCorner},
@@ -208,28 +209,30 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
     {G::kStall, "stall", kNoWheel, 12, Decreasing, Stall, &R::BrakeHold, Rolling},
     {G::kRearStopHit, "rear_stop_hit", kRearWheel, 13, Decreasing, RearStopHit, &R::HitStop, SliderIsFree},
     {G::kFrontStopHit, "front_stop_hit", kFrontWheel, 14, Decreasing, FrontStopHit, &R::HitStop, SliderIsFree},
-    {G::kRearLoad, "rear_load", kRearWheel, 15, RearLoadDirection, Load, &R::LoadZero, Loaded},
-    {G::kFrontLoad, "front_load", kFrontWheel, 16, FrontLoadDirection, Load, &R::LoadZero, Loaded},
-    {G::kSkidLift, "skid_lift", kNoWheel, 17, Increasing, SkidLift, &R::SkidLift, Skidding},
-    {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop, AtAStop},
+    {G::kRearLoad, "rear_load", kRearWheel, 15, RearLoadDirection, Load, &R::LoadZero, Loaded, kNeedsDynamics},
+    {G::kFrontLoad, "front_load", kFrontWheel, 16, FrontLoadDirection, Load, &R::LoadZero, Loaded, kNeedsDynamics},
+    {G::kSkidLift, "skid_lift", kNoWheel, 17, Increasing, SkidLift, &R::SkidLift, Skidding, kNeedsDynamics},
+    {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop, AtAStop, kNeedsDynamics},
     {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaExtremum, &R::RecordOnly, NotBothDown},
     {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaExtremum, &R::RecordOnly, SliderIsFree},
     {G::kStepRollOver, "step_roll_over", kNoWheel, 21, StepDirection<kCornerRollOver>,
-     StepGuard<kCornerRollOver>, &R::RollOverStep, OnTheStep},
+     StepGuard<kCornerRollOver>, &R::RollOverStep, OnTheStep, kNeedsDynamics},
     {G::kStepArcStop, "step_arc_stop", kNoWheel, 22, StepDirection<kCornerArcStop>, StepGuard<kCornerArcStop>,
-     &R::StopOnStep, OnTheStep},
+     &R::StopOnStep, OnTheStep, kNeedsDynamics},
     {G::kStepBelowTop, "step_below_top", kNoWheel, 23, StepDirection<kCornerBelowTop>,
-     StepGuard<kCornerBelowTop>, &R::StopOnStep, OnTheStep},
+     StepGuard<kCornerBelowTop>, &R::StopOnStep, OnTheStep, kNeedsDynamics},
     {G::kStepSlideStart, "step_slide_start", kNoWheel, 24, StepDirection<kCornerSlideStart>,
-     StepGuard<kCornerSlideStart>, &R::StartStepSlide, OnTheStep},
+     StepGuard<kCornerSlideStart>, &R::StartStepSlide, OnTheStep, kNeedsDynamics},
     {G::kStepSlipEnd, "step_slip_end", kNoWheel, 25, StepDirection<kCornerSlipEnd>, StepGuard<kCornerSlipEnd>,
-     &R::EndStepSlide, OnTheStep},
-    {G::kTyreSlipStart, "tyre_slip_start", kNoWheel, 26, Decreasing, TyreSlipStart, &R::StartTyreSlip, MaySlip},
+     &R::EndStepSlide, OnTheStep, kNeedsDynamics},
+    {G::kTyreSlipStart, "tyre_slip_start", kNoWheel, 26, Decreasing, TyreSlipStart, &R::StartTyreSlip, MaySlip,
+     kNeedsDynamics},
     {G::kTyreSlipEnd, "tyre_slip_end", kNoWheel, 27, TyreSlipEndDirection, TyreSlipEnd, &R::EndTyreSlip, Slipping},
     // After delta_extremum, which records the peak at the same root.
     {G::kRailReversal, "rail_reversal", kNoWheel, 28, RailReversalDirection, RailReversal,
      &R::ReverseRail, RailSliding},
-    {G::kRailBreakaway, "rail_breakaway", kNoWheel, 29, Decreasing, RailBreakaway, &R::BreakAwayRail, RailStuck},
+    {G::kRailBreakaway, "rail_breakaway", kNoWheel, 29, Decreasing, RailBreakaway, &R::BreakAwayRail, RailStuck,
+     kNeedsDynamics},
     // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
     {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger, Always},
 }};
@@ -243,17 +246,6 @@ ActiveGuards ActiveGuardsFor(const RigidModel& model, const SimState& state) {
   for (const GuardSpec& spec : kTable)
     if (spec.applies(model, state, spec.wheel)) a.index[a.count++] = static_cast<int>(spec.id);
   return a;
-}
-
-bool GuardNeedsDynamics(GuardId id) {
-  switch (id) {
-    case G::kRearLoad: case G::kFrontLoad: case G::kSkidLift: case G::kStopRelease:
-    case G::kStepRollOver: case G::kStepArcStop: case G::kStepBelowTop: case G::kStepSlideStart:
-    case G::kStepSlipEnd: case G::kTyreSlipStart: case G::kRailBreakaway:
-      return true;
-    default:
-      return false;
-  }
 }
 
 GuardContext MakeStateGuardContext(const RigidModel& model, const SimulationOptions& options,

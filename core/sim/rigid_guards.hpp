@@ -100,6 +100,12 @@ struct GuardSpec {
   /// traction models at spread states
   /// (RigidGuards.AGuardThatDoesNotApplyInAModeIsInactiveThroughout).
   bool (*applies)(const RigidModel& model, const SimState& state, int wheel);
+  /// True if `value` reads the contact solve of the context (dynamics,
+  /// driven, lifted or step); the others need only the state, the wheels'
+  /// kinematics and the mode (MakeStateGuardContext). Tested: without it a
+  /// guard gives the same value from a bare context
+  /// (RigidGuards.TheGuardsThatNeedNoContactSolveGiveTheSameValuesWithoutOne).
+  bool needs_dynamics = false;
 };
 
 /// The table, indexed by GuardId.
@@ -113,13 +119,8 @@ struct ActiveGuards {
 };
 ActiveGuards ActiveGuardsFor(const RigidModel& model, const SimState& state);
 
-/// True if the guard's value reads the contact solve of the context
-/// (dynamics, driven, lifted or step); the others need only the state, the
-/// wheels' kinematics and the mode.
-bool GuardNeedsDynamics(GuardId id);
-
 /// A context without any contact solve (has_dynamics false): enough for the
-/// guards for which GuardNeedsDynamics is false.
+/// guards whose entry has needs_dynamics false.
 GuardContext MakeStateGuardContext(const RigidModel& model, const SimulationOptions& options,
                                    const SimState& state, double t, const double* y, double accel);
 

@@ -93,7 +93,7 @@ const ActiveGuards& RigidRun::CurrentActiveGuards() const {
 int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) {
   const auto& table = RigidGuardTable();
   for (int i : which)
-    if (GuardNeedsDynamics(table[i].id)) return Guards(t, y, g);
+    if (table[i].needs_dynamics) return Guards(t, y, g);
   // No contact solve, so no friction requirement is noted here: the root
   // search's inner points add nothing to the step ends' and the roots'.
   GuardContext c = MakeStateGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t));

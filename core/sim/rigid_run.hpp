@@ -34,7 +34,7 @@ class RigidRun final : public HybridSystem {
   // ---- OdeSystem / HybridSystem (rigid_run.cpp) ---------------------------
   int Rhs(double t, const double* y, double* ydot) override;
   int Guards(double t, const double* y, double* g) override;
-  /// Without a contact solve when none of `which` needs one (GuardNeedsDynamics).
+  /// Without a contact solve when none of `which` needs one (GuardSpec::needs_dynamics).
   int GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) override;
   GuardDirections Directions() const override;
   double NextStop(double t) const override;

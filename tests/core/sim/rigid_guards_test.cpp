@@ -104,7 +104,7 @@ TEST(RigidGuards, TheGuardsThatNeedNoContactSolveGiveTheSameValuesWithoutOne) {
     const GuardContext bare = MakeStateGuardContext(m, sc.simulation, state, 0.1, y.data(), 0.5);
     EXPECT_FALSE(bare.has_dynamics);
     for (const GuardSpec& g : table) {
-      if (GuardNeedsDynamics(g.id)) continue;
+      if (g.needs_dynamics) continue;
       const double a = g.value(full, g.wheel), b = g.value(bare, g.wheel);
       EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << g.name << " in " << phase.Name();
       ++compared;
@@ -116,7 +116,7 @@ TEST(RigidGuards, TheGuardsThatNeedNoContactSolveGiveTheSameValuesWithoutOne) {
   StateVector y{};
   y[kIz] = m.wheel_radius;
   const GuardSpec& load = table[static_cast<int>(GuardId::kRearLoad)];
-  EXPECT_TRUE(GuardNeedsDynamics(load.id));
+  EXPECT_TRUE(load.needs_dynamics);
   EXPECT_NE(load.value(MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0, 0.0), kRearWheel),
             load.value(MakeStateGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0), kRearWheel));
 }
