@@ -4,6 +4,8 @@
 // Validate() checks a hand-built value the same way the loader does.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +19,9 @@ namespace stepsynth {
 /// Which wheels the motors drive. An undriven wheel rolls freely: it passes no
 /// horizontal force to the body.
 enum class DriveLayout { kRear, kFront, kAll };
+/// The names of DriveLayout, by value: the one list ToString and the schema read.
+inline constexpr std::array kDriveLayoutNames{"rear", "front", "all"};
+constexpr const auto& EnumNames(DriveLayout) { return kDriveLayoutNames; }
 
 /// Traction of the driven tyres in the continuous phases (docs/model.md, 3):
 /// kRolling, ideal traction (the axle always follows the profile; a friction
@@ -25,6 +30,9 @@ enum class DriveLayout { kRear, kFront, kAll };
 /// the slip while the motor keeps turning the rims at the profile's speed,
 /// until the axle's speed meets the rims' again.
 enum class Traction { kRolling, kSlip };
+/// The names of Traction, by value: the one list ToString and the schema read.
+inline constexpr std::array kTractionNames{"rolling", "slip"};
+constexpr const auto& EnumNames(Traction) { return kTractionNames; }
 
 /// The base robot (without the slider). Body frame: origin at the rear axle,
 /// x_b towards the front axle, z_b up.
@@ -84,22 +92,41 @@ struct InitialState {
 };
 
 enum class ModelFamily { kRigid, kThesis };
+/// The names of ModelFamily, by value: the one list ToString and the schema read.
+inline constexpr std::array kModelFamilyNames{"rigid", "thesis"};
+constexpr const auto& EnumNames(ModelFamily) { return kModelFamilyNames; }
 enum class IntegratorKind { kCvode, kEuler, kDopri5, kTsit5 };
+/// The names of IntegratorKind, by value: the one list ToString and the schema read.
+inline constexpr std::array kIntegratorKindNames{"cvode", "euler", "dopri5", "tsit5"};
+constexpr const auto& EnumNames(IntegratorKind) { return kIntegratorKindNames; }
 enum class CvodeMethod { kAdams, kBdf };
+/// The names of CvodeMethod, by value: the one list ToString and the schema read.
+inline constexpr std::array kCvodeMethodNames{"adams", "bdf"};
+constexpr const auto& EnumNames(CvodeMethod) { return kCvodeMethodNames; }
 /// Landing impulse: the complementarity impulse over all contacts without
-/// friction limits (default), the thesis's simple "theta_dot -> 0, slider rail
-/// momentum kept", or the frictional complementarity law of core/model/impact.hpp
-/// (Coulomb friction at every driven contact, the landing wheel included).
+/// friction limits, the thesis's simple "theta_dot -> 0, slider rail momentum
+/// kept", or (the default) the frictional complementarity law of
+/// core/model/impact.hpp (Coulomb friction at every driven contact, the
+/// landing wheel included).
 enum class ImpactModel { kComplementarity, kSimple, kFrictional };
+/// The names of ImpactModel, by value: the one list ToString and the schema read.
+inline constexpr std::array kImpactModelNames{"complementarity", "simple", "frictional"};
+constexpr const auto& EnumNames(ImpactModel) { return kImpactModelNames; }
 /// Reaction torque of the traction on the body: r times the exact horizontal
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
+/// The names of TractionTorque, by value: the one list ToString and the schema read.
+inline constexpr std::array kTractionTorqueNames{"exact", "simple"};
+constexpr const auto& EnumNames(TractionTorque) { return kTractionTorqueNames; }
 /// The slider's rail friction, mu |N| against its motion on the rail:
-/// kSmooth, the sign of delta' smoothed by tanh(delta' / friction_smoothing)
-/// (default); kCoulomb, exact stick/slip: the sign is held by the mode while
+/// kSmooth, the sign of delta' smoothed by tanh(delta' / friction_smoothing);
+/// kCoulomb (default), exact stick/slip: the sign is held by the mode while
 /// the slider slides, and a slider whose speed reaches 0 sticks while the force
 /// that holds it stays within mu |N| (docs/model.md, "Exact Coulomb rail friction").
 enum class RailFriction { kSmooth, kCoulomb };
+/// The names of RailFriction, by value: the one list ToString and the schema read.
+inline constexpr std::array kRailFrictionNames{"smooth", "coulomb"};
+constexpr const auto& EnumNames(RailFriction) { return kRailFrictionNames; }
 
 /// How the `thesis` model computes the moments of inertia J1 (about the rear
 /// axle) and J2 (about the front axle) of Appendix B. kBy7: the program's
@@ -108,6 +135,9 @@ enum class RailFriction { kSmooth, kCoulomb };
 /// J1 = M L_a^2 + m L_b^2 + M (L^2 + h^2) / 12 (no I_m). kGiven: I_M1 and I_M2
 /// from thesis.inertia_rear / thesis.inertia_front, J = I_M + I_m + m L_b^2.
 enum class ThesisInertia { kBy7, kBox, kGiven };
+/// The names of ThesisInertia, by value: the one list ToString and the schema read.
+inline constexpr std::array kThesisInertiaNames{"by7", "box", "given"};
+constexpr const auto& EnumNames(ThesisInertia) { return kThesisInertiaNames; }
 
 /// The `thesis` model family's own parameters (the [thesis] table). Defaults
 /// are the Appendix B program's. The switches after `sign_deadband_mps` take
@@ -220,14 +250,13 @@ class ScenarioError : public std::invalid_argument {
 /// Throws ScenarioError (the first problem) if the scenario is not physically possible.
 void Validate(const Scenario& scenario);
 
-const char* ToString(DriveLayout d);
-const char* ToString(Traction t);
-const char* ToString(ModelFamily m);
-const char* ToString(IntegratorKind i);
-const char* ToString(CvodeMethod m);
-const char* ToString(ImpactModel m);
-const char* ToString(TractionTorque t);
-const char* ToString(RailFriction r);
-const char* ToString(ThesisInertia i);
+/// The name of a scenario enum value, from its EnumNames list ("?" if out of range).
+template <class E>
+  requires requires(E e) { EnumNames(e); }
+constexpr const char* ToString(E e) {
+  const auto& names = EnumNames(e);
+  const auto i = static_cast<std::size_t>(e);
+  return i < names.size() ? names[i] : "?";
+}
 
 }  // namespace stepsynth

@@ -78,16 +78,16 @@ FieldSpec Template(std::string_view key, D dim, const char* def, const char* doc
 
 /// An enum member whose values are 0..count-1, named by ToString.
 template <class E>
-FieldSpec Enum(std::string_view key, int count, int (*get)(const Scenario&),
-               void (*set)(Scenario&, int), const char* def, const char* doc) {
+FieldSpec Enum(std::string_view key, int (*get)(const Scenario&), void (*set)(Scenario&, int), const char* def,
+               const char* doc) {
   FieldSpec f = Make(key, FieldKind::kEnum, D::kDimensionless, def, doc);
   f.get_enum = get;
   f.set_enum = set;
-  for (int i = 0; i < count; ++i) f.enum_names.emplace_back(ToString(static_cast<E>(i)));
+  for (const char* name : EnumNames(E{})) f.enum_names.emplace_back(name);
   return f;
 }
-#define ENUM(E, count, path, key, def, doc)                                               \
-  Enum<E>(key, count, [](const Scenario& s) { return static_cast<int>(s.path); },          \
+#define ENUM(E, path, key, def, doc)                                                      \
+  Enum<E>(key, [](const Scenario& s) { return static_cast<int>(s.path); },                 \
           [](Scenario& s, int v) { s.path = static_cast<E>(v); }, def, doc)
 
 FieldSpec Integer(std::string_view key, long long (*get)(const Scenario&),
@@ -114,9 +114,9 @@ void AddRobotAndSlider(std::vector<FieldSpec>& t) {
   t.push_back(Pair("robot.cog", NUM(robot.cog_x_m), NUM(robot.cog_y_m), "required", "[a_x, a_y], base COG from the rear axle", Symmetric(kMaxLength), true));
   t.push_back(Quantity("robot.height", D::kLength, NUM(robot.body_height_m), "2 a_y", "h, body box (drawing, default inertia)", Positive(kMaxLength)));
   t.push_back(Optional("robot.inertia", D::kInertia, OPT(robot.inertia_kgm2), "box M (L^2 + h^2) / 12", "about the base's own COG", Positive(kMaxInertia)));
-  t.push_back(ENUM(DriveLayout, 3, robot.drive, "robot.drive", "\"rear\"", "the driven wheels"));
+  t.push_back(ENUM(DriveLayout, robot.drive, "robot.drive", "\"rear\"", "the driven wheels"));
   t.push_back(Quantity("robot.tire_friction", D::kDimensionless, NUM(robot.tire_friction), "0.8", "mu tire/ground, for the traction margin", Positive(kMaxFriction)));
-  t.push_back(ENUM(Traction, 2, robot.traction, "robot.traction", "\"rolling\"", "driven tyres in the continuous phases: \"rolling\" (ideal traction, the profile always obeyed) or \"slip\" (Coulomb: they slide at mu N once the profile needs more)"));
+  t.push_back(ENUM(Traction, robot.traction, "robot.traction", "\"rolling\"", "driven tyres in the continuous phases: \"rolling\" (ideal traction, the profile always obeyed) or \"slip\" (Coulomb: they slide at mu N once the profile needs more)"));
 
   // [slider]
   t.push_back(Quantity("slider.mass", D::kMass, NUM(slider.mass_kg), "required", "m", Positive(kMaxMass), true));
@@ -158,9 +158,9 @@ void AddStepProfileAndInitial(std::vector<FieldSpec>& t) {
 
 void AddSimulation(std::vector<FieldSpec>& t) {
   // [simulation]
-  t.push_back(ENUM(ModelFamily, 2, simulation.model, "simulation.model", "\"rigid\"", "model family"));
-  t.push_back(ENUM(IntegratorKind, 4, simulation.integrator, "simulation.integrator", "\"tsit5\"", "integrator"));
-  t.push_back(ENUM(CvodeMethod, 2, simulation.method, "simulation.method", "\"adams\"", "CVODE method"));
+  t.push_back(ENUM(ModelFamily, simulation.model, "simulation.model", "\"rigid\"", "model family"));
+  t.push_back(ENUM(IntegratorKind, simulation.integrator, "simulation.integrator", "\"tsit5\"", "integrator"));
+  t.push_back(ENUM(CvodeMethod, simulation.method, "simulation.method", "\"adams\"", "CVODE method"));
   t.push_back(Quantity("simulation.rtol", D::kDimensionless, NUM(simulation.rtol), "1e-8", "CVODE relative tolerance", {kMinTolerance, 1.0, false, true, "must be in (0, 1) and >= 1e-14 (a tighter tolerance never finishes)"}));
   t.push_back(Quantity("simulation.atol", D::kDimensionless, NUM(simulation.atol), "1e-10", "CVODE absolute tolerance", {kMinTolerance, 1.0, false, true, "must be in (0, 1) and >= 1e-14 (a tighter tolerance never finishes)"}));
   t.push_back(Quantity("simulation.max_step", D::kTime, NUM(simulation.max_step_s), "0.05 s", "CVODE largest step", {kMinStep, kMaxTime, false, false}));
@@ -171,10 +171,10 @@ void AddSimulation(std::vector<FieldSpec>& t) {
   t.push_back(Quantity("simulation.nose_limit", D::kAngle, NUM(simulation.nose_limit_rad), "80 deg", "-theta beyond which it flipped forward", {0.0, kHalfPi, true, false, "must be in (0, pi/2] rad (0 to 90 deg]"}));
   t.push_back(Quantity("simulation.sample_rate", D::kDimensionless, NUM(simulation.sample_rate_hz), "200", "trajectory samples per second, Hz (0: events only)", NonNegative(1e9)));
   t.back().unit = "Hz";
-  t.push_back(ENUM(ImpactModel, 3, simulation.impact, "simulation.impact", "\"frictional\"", "landing impulse: \"frictional\" (Coulomb friction at every driven contact), \"complementarity\" (no friction limit) or \"simple\" (thesis)"));
-  t.push_back(ENUM(TractionTorque, 2, simulation.traction_torque, "simulation.traction_torque", "\"exact\"", "reaction torque of the traction"));
+  t.push_back(ENUM(ImpactModel, simulation.impact, "simulation.impact", "\"frictional\"", "landing impulse: \"frictional\" (Coulomb friction at every driven contact), \"complementarity\" (no friction limit) or \"simple\" (thesis)"));
+  t.push_back(ENUM(TractionTorque, simulation.traction_torque, "simulation.traction_torque", "\"exact\"", "reaction torque of the traction"));
   t.push_back(Quantity("simulation.friction_smoothing", D::kSpeed, NUM(simulation.friction_smoothing_mps), "1e-4 m/s", "rail-friction sign smoothing tanh(v / this)", Positive(kMaxSpeed)));
-  t.push_back(ENUM(RailFriction, 2, simulation.rail_friction_model, "simulation.rail_friction_model", "\"coulomb\"", "slider's rail friction: \"smooth\" (the sign of delta' smoothed by friction_smoothing) or \"coulomb\" (exact stick/slip)"));
+  t.push_back(ENUM(RailFriction, simulation.rail_friction_model, "simulation.rail_friction_model", "\"coulomb\"", "slider's rail friction: \"smooth\" (the sign of delta' smoothed by friction_smoothing) or \"coulomb\" (exact stick/slip)"));
   t.push_back(INTEGER(int, simulation.max_events, "simulation.max_events", "1000", "guard against Zeno chattering", Between(1.0, 1e9)));
   t.push_back(Quantity("simulation.zeno_velocity", D::kSpeed, NUM(simulation.zeno_velocity_mps), "0.01 m/s", "a landing that would throw the other wheel up slower keeps both down", NonNegative(kMaxSpeed)));
   t.push_back(Quantity("simulation.rest_pitch", D::kAngle, NUM(simulation.rest_pitch_rad), "1 deg", "at rest on the top: largest abs(pitch)", NonNegative(kHalfPi)));
@@ -191,7 +191,7 @@ void AddThesis(std::vector<FieldSpec>& t) {
   // [thesis]
   t.push_back(Quantity("thesis.tire_stiffness", D::kStiffness, NUM(thesis.tire_stiffness_npm), "2500 N/m", "K_tire", Positive(1e8)));
   t.push_back(Quantity("thesis.tire_damping", D::kDamping, NUM(thesis.tire_damping_nspm), "50 N s/m", "B_tire", NonNegative(1e6)));
-  t.push_back(ENUM(ThesisInertia, 3, thesis.inertia, "thesis.inertia", "\"by7\"", "how J1 and J2 are computed"));
+  t.push_back(ENUM(ThesisInertia, thesis.inertia, "thesis.inertia", "\"by7\"", "how J1 and J2 are computed"));
   t.push_back(Optional("thesis.inertia_rear", D::kInertia, OPT(thesis.inertia_rear_kgm2), "required with \"given\"", "I_M1 about the rear axle", Positive(kMaxInertia)));
   t.push_back(Optional("thesis.inertia_front", D::kInertia, OPT(thesis.inertia_front_kgm2), "required with \"given\"", "I_M2 about the front axle", Positive(kMaxInertia)));
   t.push_back(Optional("thesis.pop_theta", D::kAngle, OPT(thesis.pop_theta_rad), "asin(step.height / wheelbase)", "track_pop_theta", {0.0, kHalfPi, true, true, "must be in (0, pi/2) rad"}));
