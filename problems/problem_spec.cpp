@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "core/scenario/scenario_schema.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "io/toml_reader.hpp"
 #include "io/units.hpp"
@@ -147,8 +148,16 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
     if (p.key == "profile.reaccel") clip(-req.brake_limit_mps2, req.accel_limit_mps2);
     if (const ParameterInfo* info = FindParameter(p.key); info && info->phase == PhaseMember::kLevel)
       clip(-req.brake_limit_mps2, req.accel_limit_mps2);
-    if ((p.key.find("_time") != std::string::npos || p.key == "slider.mass" || p.key == "slider.height") && p.lower < 0)
+    // A scenario-file key's bounds lie in its range in the schema (the one
+    // source of it); the template's and the phases' times are durations.
+    if (const FieldSpec* f = FindField(p.key); f != nullptr && f->kind == FieldKind::kQuantity) {
+      for (double v : {p.lower, p.upper})
+        if (!f->range.Contains(v))
+          loc.Fail(at, fmt::format("variables.{}: bound {:.6g} {}: {}", p.key, v, SiUnit(f->dimension),
+                                   RangeRequirement(f->range, v, SiUnit(f->dimension))));
+    } else if (p.key.find("_time") != std::string::npos && p.lower < 0) {
       loc.Fail(at, "variables." + p.key + ": must be >= 0");
+    }
   }
   bool any_profile = false, all_profile = true;
   for (const char* key : {"profile.accel", "profile.accel_time", "profile.brake", "profile.brake_time",

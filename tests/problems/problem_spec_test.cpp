@@ -70,5 +70,13 @@ TEST(ProblemSpec, ANegativeBrakeInAProblemNamesTheConvention) {
                   "brake is a magnitude");
 }
 
+TEST(ProblemSpec, AVariablesBoundsAreCheckedAgainstItsSchemaRange) {
+  // The scenario schema says what a key may be (FieldSpec::range): a slider
+  // mass > 0, a slider height anywhere finite (below the axles too).
+  EXPECT_CONTAINS(ErrorOf(kVariables + "\"slider.mass\" = [0, 2, 1]\n"), "variables.slider.mass: bound 0 kg: must be > 0");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "\"slider.stiffness\" = [-1, 100, 25]\n"), "variables.slider.stiffness: bound -1");
+  EXPECT_EQ(ErrorOf("[variables]\n\"slider.height\" = [\"-2 in\", \"12 in\", \"5 in\"]\n"), "no error");
+}
+
 }  // namespace
 }  // namespace stepsynth::problems
