@@ -107,8 +107,8 @@ class ThesisRun final : public HybridSystem {
     stops_.push_back(s.simulation.duration_s);
   }
 
-  int Rhs(double t, const double* y, double* ydot) override { return ode_.Rhs(t, y, ydot); }
-  int Guards(double t, const double* y, double* g) override { return ode_.Guards(t, y, g); }
+  int Rhs(double t, const double* y, double* ydot) override { return ode_.Rhs(state_.mode, t, y, ydot); }
+  int Guards(double t, const double* y, double* g) override { return ode_.Guards(state_.mode, t, y, g); }
   GuardDirections Directions() const override { return GuardDirections(kGuards, GuardDirection::kBoth); }
   double NextStop(double t) const override {
     for (double st : stops_)
@@ -117,7 +117,7 @@ class ThesisRun final : public HybridSystem {
   }
   void BeforeRestart(double, double*) override {}
   void AfterStep(double t, const double* y, StepStatus status) override {
-    if (status == StepStatus::kStepped) rec_.Observe(ode_.ViewAt(t, y));
+    if (status == StepStatus::kStepped) rec_.Observe(ode_.ViewAt(state_.mode, t, y));
   }
   bool HandleRoots(double t, double* y, const std::vector<int>& fired) override {
     Reselect(t, y, fired);
@@ -125,12 +125,12 @@ class ThesisRun final : public HybridSystem {
   }
   bool HandleStop(double t, double* y) override {
     Reselect(t, y, std::vector<int>(kGuards, 0));
-    if (t >= s_.simulation.duration_s) stopped_ = true;
+    if (t >= s_.simulation.duration_s) state_.stopped = true;
     return true;
   }
   void AfterReset(double, const double*) override {}
-  void Sample(double t, const double* y) override { rec_.Sample(ode_.ViewAt(t, y)); }
-  bool Done() const override { return rec_.done() || stopped_ || !rec_.result().margins_known; }
+  void Sample(double t, const double* y) override { rec_.Sample(ode_.ViewAt(state_.mode, t, y)); }
+  bool Done() const override { return rec_.done() || state_.stopped || !rec_.result().margins_known; }
   Result& result() override { return rec_.result(); }
 
   /// The program's initial condition (main()) and the run.
@@ -140,39 +140,46 @@ class ThesisRun final : public HybridSystem {
     y[kX] = d0.x, y[kV] = d0.v, y[kTheta] = d0.theta, y[kOmega] = d0.thetadot;
     y[kDelta] = d0.deflect, y[kDeltaDot] = d0.mass_vel, y[kD1] = d0.d_T1, y[kD1Dot] = d0.d_T1_dot;
     if (!p.tire_compliance) y[kD1] = 0.0, y[kTheta] = s_.initial.theta_rad;
-    ode_.SelectMode(0.0, y.data(), std::vector<int>(kGuards, 0));
+    ode_.SelectMode(state_.mode, 0.0, y.data(), std::vector<int>(kGuards, 0));
     if (!p.tire_compliance) {
       // Rigid tires: the robot starts standing on both wheels unless it lifts at once.
-      ode_.mode.grounded = y[kTheta] <= 0.0 && ode_.Evaluate(0.0, y.data()).alpha_free <= 0.0;
+      state_.mode.grounded = y[kTheta] <= 0.0 && ode_.Evaluate(state_.mode, 0.0, y.data()).alpha_free <= 0.0;
     }
     double t = 0.0;
-    rec_.Observe(ode_.ViewAt(t, y.data()));
+    rec_.Observe(ode_.ViewAt(state_.mode, t, y.data()));
     RunEventLoop(*this, integrator, limits, t, y);
     // The terminal instant is a sample too (the CSV ends where the run ends).
     const Result& r = rec_.result();
     if (rec_.done() && limits.sample_rate_hz > 0 && (r.trajectory.empty() || r.trajectory.back().t_s < t))
-      rec_.Sample(ode_.ViewAt(t, y.data()));
+      rec_.Sample(ode_.ViewAt(state_.mode, t, y.data()));
     return rec_.Finish(t, integrator.Stats());
   }
 
  private:
   /// At a root or stop: re-select the mode, maybe switch to the pop-up.
   void Reselect(double t, double* y, const std::vector<int>& dir) {
-    const bool over = rec_.FrontOverStep(ode_.ViewAt(t, y));
-    ode_.SelectMode(t, y, dir);
-    if (ode_.PopUpDue(y, dir, over)) {
-      rec_.Observe(ode_.ViewAt(t, y));  // the last lift-off instant
-      ode_.SwitchToPopUp(t, y);
-      ode_.SelectMode(t, y, std::vector<int>(kGuards, 0));
+    Mode& mode = state_.mode;
+    const bool over = rec_.FrontOverStep(ode_.ViewAt(mode, t, y));
+    ode_.SelectMode(mode, t, y, dir);
+    if (ode_.PopUpDue(mode, y, dir, over)) {
+      rec_.Observe(ode_.ViewAt(mode, t, y));  // the last lift-off instant
+      ode_.SwitchToPopUp(mode, t, y);
+      ode_.SelectMode(mode, t, y, std::vector<int>(kGuards, 0));
     }
-    rec_.Observe(ode_.ViewAt(t, y));
+    rec_.Observe(ode_.ViewAt(mode, t, y));
   }
+
+  /// The run's mutable state beside the integrator's (t, y) and the recorder's.
+  struct RunState {
+    Mode mode;             ///< lift-off or pop-up, friction sign, held contacts
+    bool stopped = false;  ///< the run reached simulation.duration
+  };
 
   const Scenario& s_;
   Recorder rec_;
-  ThesisOde ode_;
+  const ThesisOde ode_;  ///< the equations, guards and resets (thesis_ode.hpp)
   std::vector<double> stops_;
-  bool stopped_ = false;
+  RunState state_;
 };
 
 /// The thesis model through the event loop with CVODE or a Runge-Kutta pair.

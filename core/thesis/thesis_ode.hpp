@@ -3,10 +3,10 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
-#include "core/sim/integrator.hpp"
 #include "core/scenario/scenario.hpp"
 #include "core/model/step_geometry.hpp"
 #include "core/thesis/thesis_equations.hpp"
@@ -48,6 +48,9 @@ enum G {
   kGuards
 };
 
+/// The thesis run's discrete state: which phase (lift-off or pop-up), the
+/// friction sign and the held contacts. The run owns it (ThesisRun); the
+/// functions below read it, and the resets (SelectMode, SwitchToPopUp) write it.
 struct Mode {
   bool pop_up = false;
   double pop_theta = 0;
@@ -64,12 +67,26 @@ struct Eval {
   double alpha_free = 0;  // alpha were theta not held (rigid tires; = alpha otherwise)
 };
 
-class ThesisOde final : public OdeSystem {
+/// The thesis model's equations, guards and resets as functions of (the
+/// model, the mode, t, y): immutable, the mode is the caller's.
+class ThesisOde {
  public:
   ThesisOde(const Scenario& s, const Params& p) : s_(s), p_(p), geo_{s.RiserX(), s.step.height_m, s.robot.wheel_radius_m} {}
-  Mode mode;
 
-  Eval Evaluate(double t, const double* y) const {
+  /// The tyre contact guard: in lift-off the front tyre's deflection
+  /// d_T1 - L sin(theta), in the pop-up the rear's L sin(theta - pop) + d_T2.
+  double ContactGap(const Mode& mode, const double* y) const {
+    return !mode.pop_up ? y[kD1] - p_.L * std::sin(y[kTheta]) : p_.L * std::sin(y[kTheta] - mode.pop_theta) + y[kD2];
+  }
+  /// The pop-up window's three guards (kPopUpper, kPopLower, kPopRate): the
+  /// program starts the pop-up where all three are positive (the rate's >= 0).
+  std::array<double, 3> PopWindow(const double* y) const {
+    const double th = y[kTheta];
+    return {p_.pop_theta_track + p_.pop_tolerance - th, th - (p_.pop_theta_track - p_.pop_tolerance),
+            p_.pop_rate - y[kOmega]};
+  }
+
+  Eval Evaluate(const Mode& mode, double t, const double* y) const {
     Eval e;
     e.a = s_.profile.Acceleration(t);
     const double th = y[kTheta], om = y[kOmega], de = y[kDelta], dd = y[kDeltaDot];
@@ -126,8 +143,8 @@ class ThesisOde final : public OdeSystem {
     return e;
   }
 
-  int Rhs(double t, const double* y, double* ydot) override {
-    const Eval e = Evaluate(t, y);
+  int Rhs(const Mode& mode, double t, const double* y, double* ydot) const {
+    const Eval e = Evaluate(mode, t, y);
     ydot[kX] = y[kV];
     ydot[kV] = e.a;
     ydot[kTheta] = e.theta_rate;
@@ -141,21 +158,19 @@ class ThesisOde final : public OdeSystem {
     return std::isfinite(e.alpha) && std::isfinite(e.delta_acc) ? 0 : 1;
   }
 
-  int Guards(double t, const double* y, double* g) override {
+  int Guards(const Mode& mode, double t, const double* y, double* g) const {
     const double th = y[kTheta];
     for (int i = 0; i < kGuards; ++i) g[i] = 1.0;
     g[kSignHi] = y[kDeltaDot] - p_.sign_deadband;
     g[kSignLo] = y[kDeltaDot] + p_.sign_deadband;
     if (p_.tire_compliance) {
-      g[kContact] = !mode.pop_up ? y[kD1] - p_.L * std::sin(th)
-                                 : p_.L * std::sin(th - mode.pop_theta) + y[kD2];
+      g[kContact] = ContactGap(mode, y);
       if (mode.pop_up) g[kClamp] = mode.clamped ? y[kD2Dot] : y[kD2];
       if (!mode.pop_up) g[kRearTire] = y[kD1];
     }
     if (!mode.pop_up) {
-      g[kPopUpper] = p_.pop_theta_track + p_.pop_tolerance - th;
-      g[kPopLower] = th - (p_.pop_theta_track - p_.pop_tolerance);
-      g[kPopRate] = p_.pop_rate - y[kOmega];
+      const std::array<double, 3> w = PopWindow(y);
+      g[kPopUpper] = w[0], g[kPopLower] = w[1], g[kPopRate] = w[2];
     } else {
       g[kLevel] = th;
     }
@@ -164,7 +179,7 @@ class ThesisOde final : public OdeSystem {
     g[kOmegaZero] = y[kOmega];
     if (!p_.tire_compliance) {
       if (mode.grounded) {
-        g[kGround] = Evaluate(t, y).alpha_free * (mode.pop_up ? -1.0 : 1.0);
+        g[kGround] = Evaluate(mode, t, y).alpha_free * (mode.pop_up ? -1.0 : 1.0);
       } else {
         g[kGround] = mode.pop_up ? mode.pop_theta - th : th;
       }
@@ -183,8 +198,8 @@ class ThesisOde final : public OdeSystem {
     return 0;
   }
 
-  View ViewAt(double t, const double* y) const {
-    const Eval e = Evaluate(t, y);
+  View ViewAt(const Mode& mode, double t, const double* y) const {
+    const Eval e = Evaluate(mode, t, y);
     View v;
     v.t = t, v.x = y[kX], v.v = y[kV], v.a = e.a;
     v.theta = y[kTheta], v.omega = y[kOmega], v.alpha = e.alpha;
@@ -204,7 +219,7 @@ class ThesisOde final : public OdeSystem {
 
   /// Sets the locked parts of the mode from the state; `dir[i]` (+1 / -1 / 0)
   /// breaks ties at a guard's zero.
-  void SelectMode(double t, double* y, const std::vector<int>& dir) {
+  void SelectMode(Mode& mode, double t, double* y, const std::vector<int>& dir) const {
     auto positive = [&](int i, double value) { return dir[i] != 0 ? dir[i] > 0 : value > 0; };
     // Friction sign: sign_mv = +1 above the deadband, -1 below -deadband, 0 between.
     const double dd = y[kDeltaDot];
@@ -212,9 +227,7 @@ class ThesisOde final : public OdeSystem {
     const bool lo = positive(kSignLo, dd + p_.sign_deadband);
     mode.sign = hi ? 1 : (lo ? 0 : -1);
     if (p_.tire_compliance) {
-      const double c = !mode.pop_up ? y[kD1] - p_.L * std::sin(y[kTheta])
-                                    : p_.L * std::sin(y[kTheta] - mode.pop_theta) + y[kD2];
-      mode.contact = positive(kContact, c);
+      mode.contact = positive(kContact, ContactGap(mode, y));
       if (mode.pop_up) {
         if (mode.clamped) {
           if (dir[kClamp] > 0 || y[kD2Dot] > 0) mode.clamped = false;
@@ -233,7 +246,7 @@ class ThesisOde final : public OdeSystem {
       }
       if (mode.grounded) {
         // Released as soon as the free alpha points away from the contact.
-        const double af = Evaluate(t, y).alpha_free;
+        const double af = Evaluate(mode, t, y).alpha_free;
         if ((mode.pop_up ? -af : af) > 0 && dir[kGround] == 0) mode.grounded = false;
       }
     }
@@ -245,7 +258,7 @@ class ThesisOde final : public OdeSystem {
   /// becomes geometric. The jump of d_T1 across the switch makes the program's
   /// (d_T1 - last d_T1) B_tire L / dt an impulse; its converged effect is
   /// applied here (docs/thesis-reproduction.md).
-  void SwitchToPopUp(double t, double* y) {
+  void SwitchToPopUp(Mode& mode, double t, double* y) const {
     const double d1_before = p_.tire_compliance ? y[kD1] : 0.0;
     const double d2_geo = (mode.contact && p_.tire_compliance) ? y[kD1] - p_.L * std::sin(y[kTheta]) : 0.0;
     mode.pop_up = true;
@@ -291,20 +304,17 @@ class ThesisOde final : public OdeSystem {
       if (!(std::fabs(r) < 1.0)) passed = std::max(0.0, front_coef * d_omega);  // no geometric spread
       y[kD2Dot] += passed / (p_.m + p_.M);
     }
-    impulse_ = d_omega;
   }
 
   /// The pop-up condition of the program, closed at the guards' zeros.
-  bool PopUpDue(const double* y, const std::vector<int>& dir, bool front_over) const {
+  bool PopUpDue(const Mode& mode, const double* y, const std::vector<int>& dir, bool front_over) const {
     if (mode.pop_up) return false;
-    const double th = y[kTheta];
-    const bool upper = dir[kPopUpper] > 0 || p_.pop_theta_track + p_.pop_tolerance - th > 0;
-    const bool lower = dir[kPopLower] > 0 || th - (p_.pop_theta_track - p_.pop_tolerance) > 0;
-    const bool rate = dir[kPopRate] > 0 || p_.pop_rate - y[kOmega] >= 0;
+    const std::array<double, 3> w = PopWindow(y);
+    const bool upper = dir[kPopUpper] > 0 || w[0] > 0;
+    const bool lower = dir[kPopLower] > 0 || w[1] > 0;
+    const bool rate = dir[kPopRate] > 0 || w[2] >= 0;
     return upper && lower && rate && (!p_.step_geometry || front_over);
   }
-
-  double impulse_ = 0;
 
  private:
   const Scenario& s_;
