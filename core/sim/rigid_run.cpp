@@ -40,13 +40,14 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
   // Slipping tyres: the drive's power follows from the rims' speed (not cached).
   // The cached solve is read in place, and the others go to a member (no
   // Dynamics is copied or zeroed per call).
-  const Dynamics* solved = &uncached_;
+  const Dynamics* solved = &scratch_.uncached;
   if (m.phase.StepContactWheel() >= 0)
-    uncached_ = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
+    scratch_.uncached =
+        SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
   else if (m.phase.slip != Slip::kNone)
-    uncached_ = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t));
+    scratch_.uncached = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t));
   else
-    solved = &dynamics_cache_.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
+    solved = &scratch_.dynamics.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
   const Dynamics& d = *solved;
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
@@ -65,13 +66,13 @@ int RigidRun::Guards(double t, const double* y, double* g) {
   // The rim speed matters only to a driven wheel on the step's corner or face.
   const double step_rim = state_.mode.phase.StepContactWheel() >= 0 ? StepRimSpeed(t) : 0.0;
   GuardContext c =
-      MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), step_rim, &dynamics_cache_);
+      MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), step_rim, &scratch_.dynamics);
   if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
   // The integrator evaluates the guards at every step's end (and at points
   // inside steps while locating roots): note the friction requirement here
   // rather than solving the dynamics once more per step; AfterStep keeps the
   // evaluations up to the accepted time.
-  if (c.has_dynamics) friction_seen_.emplace_back(t, c.dynamics.friction_required);
+  if (c.has_dynamics) state_.friction_seen.emplace_back(t, c.dynamics.friction_required);
   const auto& table = RigidGuardTable();
   std::fill_n(g, kGuardCount, kInactiveGuard);
   const ActiveGuards& active = CurrentActiveGuards();
@@ -83,11 +84,12 @@ int RigidRun::Guards(double t, const double* y, double* g) {
 }
 
 const ActiveGuards& RigidRun::CurrentActiveGuards() const {
-  if (!(active_.valid && active_.held == state_.held && active_.phase == state_.mode.phase)) {
-    active_.guards = ActiveGuardsFor(model_, state_);
-    active_.phase = state_.mode.phase, active_.held = state_.held, active_.valid = true;
+  Scratch& s = scratch_;
+  if (!(s.active_valid && s.active_held == state_.held && s.active_phase == state_.mode.phase)) {
+    s.active = ActiveGuardsFor(model_, state_);
+    s.active_phase = state_.mode.phase, s.active_held = state_.held, s.active_valid = true;
   }
-  return active_.guards;
+  return s.active;
 }
 
 int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) {
@@ -130,7 +132,7 @@ void RigidRun::BeforeRestart(double t, double* y) {
 }
 
 void RigidRun::CommitFriction(double t) {
-  for (const auto& [ts, required] : friction_seen_) {
+  for (const auto& [ts, required] : state_.friction_seen) {
     if (ts > t + 1e-12) continue;  // past the root that ended the step
     if (required > kFrictionCap) {
       result_.AddWarning(WarningKind::kFrictionCapped, ts,
@@ -140,7 +142,7 @@ void RigidRun::CommitFriction(double t) {
     }
     state_.friction_max = std::max(state_.friction_max, std::min(required, kFrictionCap));
   }
-  friction_seen_.clear();
+  state_.friction_seen.clear();
 }
 
 void RigidRun::AfterStep(double t, const double* y, StepStatus) {
@@ -339,13 +341,14 @@ void RigidRun::Track(double t, const StateVector& y) {
     state_.rear_rose_above_top = true;
 }
 
-Sample RigidRun::MakeSample(double t, const StateVector& y) {
+Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   const Mode& m = state_.mode;
   StateVector yr = y;
   ChangePivot(model_, m.pivot, Pivot::kRear, yr.data());
   const double a = DriveAccel(t);
   const Dynamics d =
-      SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), StepContactOptionsFor(model_), &dynamics_cache_.workspace());
+      SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), StepContactOptionsFor(model_),
+                         &scratch_.dynamics.workspace());
   const BothWheels wh = ComputeWheels(model_, m.pivot, y.data());
   constexpr double kInf = RunTracker::kInf;
   stepsynth::Sample s;

@@ -140,32 +140,31 @@ class RigidRun final : public HybridSystem {
   /// Takes the friction requirements of the guard evaluations at or before
   /// the accepted time t into the peak (and the capped-friction warning).
   void CommitFriction(double t);
-  stepsynth::Sample MakeSample(double t, const StateVector& y);
+  stepsynth::Sample MakeSample(double t, const StateVector& y) const;
   void Finish();
 
   const Scenario& sc_;
   const RigidModel model_;
   const AccelerationProfile& profile_;
-  mutable std::size_t accel_segment_ = 0;  ///< PlannedAccel's hint into profile_'s knots
   SimState state_;
-  DynamicsCache dynamics_cache_;  ///< one contact solve shared by the rhs and the guards
-  Dynamics uncached_;             ///< Rhs's solve of a phase the cache does not keep
-  /// The guards that apply in the phase and hold they were listed for
-  /// (ActiveGuardsFor): Guards evaluates only these and Directions marks the
-  /// others GuardDirection::kNone. Listed anew when the phase or the hold changes.
-  struct ActiveGuardList {
-    ActiveGuards guards;
-    Phase phase;
-    bool held = false;
-    bool valid = false;
+  /// The run's lazily evaluated scratch (mjData's lazy fields): caches whose
+  /// contents are functions of the model and state_, kept only to spare work.
+  /// Mutable because the const step functions fill them.
+  struct Scratch {
+    DynamicsCache dynamics;  ///< one contact solve shared by the rhs, the guards and the samples
+    Dynamics uncached;       ///< Rhs's solve of a phase the cache does not keep
+    /// The guards that apply in the phase and hold they were listed for
+    /// (ActiveGuardsFor): Guards evaluates only these and Directions marks
+    /// the others GuardDirection::kNone. Listed anew when the phase or the
+    /// hold changes.
+    ActiveGuards active;
+    Phase active_phase;
+    bool active_held = false;
+    bool active_valid = false;
+    std::size_t accel_segment = 0;  ///< PlannedAccel's hint into profile_'s knots
   };
-  mutable ActiveGuardList active_;
+  mutable Scratch scratch_;
   const ActiveGuards& CurrentActiveGuards() const;
-  /// (t, friction required) at each guard evaluation since the last accepted
-  /// step. The integrators evaluate the guards past a root too (the end of the
-  /// step in which they locate it): those states are the old phase continued
-  /// beyond its event, not the robot's, and must not set the peak.
-  std::vector<std::pair<double, double>> friction_seen_;
   Result result_;
 };
 

@@ -36,7 +36,7 @@ bool ContactMatches(TriggerKind trigger, EventKind kind, Side side) {
 }  // namespace
 
 double RigidRun::PlannedAccel(double t) const {
-  return state_.drive.Active() ? state_.drive.Acceleration(t) : profile_.Acceleration(t, &accel_segment_);
+  return state_.drive.Active() ? state_.drive.Acceleration(t) : profile_.Acceleration(t, &scratch_.accel_segment);
 }
 
 bool RigidRun::PlannedDriveFinished(double t) const {

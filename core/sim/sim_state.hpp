@@ -6,6 +6,8 @@
 
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/model/corner_phase.hpp"
 #include "core/model/phase.hpp"
@@ -56,6 +58,12 @@ struct SimState {
   double friction_max = 0.0;   ///< peak friction requirement (capped)
   double impact_loss = 0.0;    ///< J, energy removed by impacts so far
   DriveProgress drive;         ///< phased profile (profile.phases): current phase, armed trigger
+  /// (t, friction required) at each guard evaluation since the last accepted
+  /// step: the integrators evaluate the guards past a root too (the end of
+  /// the step in which they locate it); those states are the old phase
+  /// continued beyond its event, not the robot's, and must not set the peak
+  /// (RigidRun::CommitFriction keeps those up to the accepted time).
+  std::vector<std::pair<double, double>> friction_seen;
 
   double x() const { return y[kIx]; }
   double z() const { return y[kIz]; }
