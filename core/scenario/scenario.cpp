@@ -51,15 +51,14 @@ class Checker {
 };
 
 void Checker::Field(const FieldSpec& f, const Scenario& s) {
-  Scenario& m = const_cast<Scenario&>(s);  // the accessors only read here
   switch (f.kind) {
-    case FieldKind::kQuantity: Number(f.key, *f.number(m), f); break;
+    case FieldKind::kQuantity: Number(f.key, *f.read_number(s), f); break;
     case FieldKind::kOptionalQuantity:
-      if (const auto& v = *f.optional(m)) Number(f.key, *v, f);
+      if (const auto& v = *f.read_optional(s)) Number(f.key, *v, f);
       break;
     case FieldKind::kPair:
-      Number(fmt::format("{}[0]", f.key), *f.number(m), f);
-      Number(fmt::format("{}[1]", f.key), *f.second(m), f);
+      Number(fmt::format("{}[0]", f.key), *f.read_number(s), f);
+      Number(fmt::format("{}[1]", f.key), *f.read_second(s), f);
       break;
     case FieldKind::kInteger: {
       const long long v = f.get_integer(s);

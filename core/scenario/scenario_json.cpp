@@ -13,16 +13,15 @@ namespace stepsynth {
 // The profile is always written as knots.
 nlohmann::json ScenarioToJson(const Scenario& s) {
   using nlohmann::json;
-  Scenario& m = const_cast<Scenario&>(s);  // the accessors only read here
   json j;
   for (const FieldSpec& f : ScenarioFields()) {
     json value;
     switch (f.kind) {
-      case FieldKind::kString: value = *f.text(m); break;
-      case FieldKind::kQuantity: value = *f.number(m); break;
-      case FieldKind::kOptionalQuantity: value = *f.optional(m) ? json(**f.optional(m)) : json(nullptr); break;
-      case FieldKind::kPair: value = json::array({*f.number(m), *f.second(m)}); break;
-      case FieldKind::kBool: value = *f.flag(m); break;
+      case FieldKind::kString: value = *f.read_text(s); break;
+      case FieldKind::kQuantity: value = *f.read_number(s); break;
+      case FieldKind::kOptionalQuantity: value = *f.read_optional(s) ? json(**f.read_optional(s)) : json(nullptr); break;
+      case FieldKind::kPair: value = json::array({*f.read_number(s), *f.read_second(s)}); break;
+      case FieldKind::kBool: value = *f.read_flag(s); break;
       case FieldKind::kInteger: value = f.get_integer(s); break;
       case FieldKind::kEnum: value = f.enum_names.at(static_cast<size_t>(f.get_enum(s))); break;
       case FieldKind::kKnots:

@@ -44,32 +44,48 @@ FieldSpec Make(std::string_view key, FieldKind kind, D dim, const char* def, con
   return f;
 }
 
-#define NUM(path) [](Scenario& s) -> double* { return &s.path; }
-#define OPT(path) [](Scenario& s) -> std::optional<double>* { return &s.path; }
-#define FLAG(path) [](Scenario& s) -> bool* { return &s.path; }
+// A member's two accessors, from one path: to write it, and to read it from a
+// const Scenario (FieldSpec's Read* functions).
+#define NUM(path) \
+  [](Scenario& s) -> double* { return &s.path; }, [](const Scenario& s) -> const double* { return &s.path; }
+#define OPT(path)                                                 \
+  [](Scenario& s) -> std::optional<double>* { return &s.path; }, \
+      [](const Scenario& s) -> const std::optional<double>* { return &s.path; }
+#define FLAG(path) \
+  [](Scenario& s) -> bool* { return &s.path; }, [](const Scenario& s) -> const bool* { return &s.path; }
 
-FieldSpec Quantity(std::string_view key, D dim, double* (*member)(Scenario&), const char* def,
+template <class T>
+using Mutable = T* (*)(Scenario&);
+template <class T>
+using Reader = const T* (*)(const Scenario&);
+
+FieldSpec Quantity(std::string_view key, D dim, Mutable<double> member, Reader<double> reader, const char* def,
                    const char* doc, FieldRange range, bool required = false) {
   FieldSpec f = Make(key, FieldKind::kQuantity, dim, def, doc, range, required);
   f.number = member;
+  f.read_number = reader;
   return f;
 }
-FieldSpec Optional(std::string_view key, D dim, std::optional<double>* (*member)(Scenario&),
-                   const char* def, const char* doc, FieldRange range) {
+FieldSpec Optional(std::string_view key, D dim, Mutable<std::optional<double>> member,
+                   Reader<std::optional<double>> reader, const char* def, const char* doc, FieldRange range) {
   FieldSpec f = Make(key, FieldKind::kOptionalQuantity, dim, def, doc, range);
   f.optional = member;
+  f.read_optional = reader;
   return f;
 }
-FieldSpec Pair(std::string_view key, double* (*first)(Scenario&), double* (*second)(Scenario&),
-               const char* def, const char* doc, FieldRange range, bool required) {
+FieldSpec Pair(std::string_view key, Mutable<double> first, Reader<double> read_first, Mutable<double> second,
+               Reader<double> read_second, const char* def, const char* doc, FieldRange range, bool required) {
   FieldSpec f = Make(key, FieldKind::kPair, D::kLength, def, doc, range, required);
   f.number = first;
+  f.read_number = read_first;
   f.second = second;
+  f.read_second = read_second;
   return f;
 }
-FieldSpec Bool(std::string_view key, bool* (*member)(Scenario&), const char* def, const char* doc) {
+FieldSpec Bool(std::string_view key, Mutable<bool> member, Reader<bool> reader, const char* def, const char* doc) {
   FieldSpec f = Make(key, FieldKind::kBool, D::kDimensionless, def, doc);
   f.flag = member;
+  f.read_flag = reader;
   return f;
 }
 FieldSpec Template(std::string_view key, D dim, const char* def, const char* doc, FieldRange range) {
@@ -105,6 +121,7 @@ FieldSpec Integer(std::string_view key, long long (*get)(const Scenario&),
 void AddRobotAndSlider(std::vector<FieldSpec>& t) {
   FieldSpec name = Make("name", FieldKind::kString, D::kDimensionless, "\"unnamed\"", "scenario name");
   name.text = [](Scenario& s) { return &s.name; };
+  name.read_text = [](const Scenario& s) { return &s.name; };
   t.push_back(name);
 
   // [robot]

@@ -51,12 +51,18 @@ struct FieldSpec {
   bool required = false;
   const char* unit = nullptr;  ///< display unit when the dimension has none that fits ("Hz")
 
-  // Member access: the one matching `kind` is set.
+  // Member access: the ones matching `kind` are set, each to write the
+  // member and (read_*) to read it from a const Scenario.
   double* (*number)(Scenario&) = nullptr;                 ///< kQuantity; kPair element 0
   double* (*second)(Scenario&) = nullptr;                 ///< kPair element 1
   std::optional<double>* (*optional)(Scenario&) = nullptr;
   bool* (*flag)(Scenario&) = nullptr;
   std::string* (*text)(Scenario&) = nullptr;
+  const double* (*read_number)(const Scenario&) = nullptr;
+  const double* (*read_second)(const Scenario&) = nullptr;
+  const std::optional<double>* (*read_optional)(const Scenario&) = nullptr;
+  const bool* (*read_flag)(const Scenario&) = nullptr;
+  const std::string* (*read_text)(const Scenario&) = nullptr;
   long long (*get_integer)(const Scenario&) = nullptr;
   void (*set_integer)(Scenario&, long long) = nullptr;
   int (*get_enum)(const Scenario&) = nullptr;             ///< index into enum_names
@@ -65,7 +71,7 @@ struct FieldSpec {
 
   std::string_view Section() const;  ///< "slider" ("" for `name`)
   std::string_view Name() const;     ///< "height"
-  double Number(const Scenario& s) const { return *number(const_cast<Scenario&>(s)); }
+  double Number(const Scenario& s) const { return *read_number(s); }
 };
 
 /// Every key, in file order (the README's order).

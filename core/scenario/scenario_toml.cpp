@@ -268,13 +268,12 @@ Scenario LoadScenarioToml(const std::filesystem::path& path) {
 namespace {
 /// The value of one table entry as TOML text, or "" if the file omits it.
 std::string ValueText(const FieldSpec& f, const Scenario& s) {
-  Scenario& m = const_cast<Scenario&>(s);  // the accessors only read here
   switch (f.kind) {
-    case FieldKind::kString: return Quoted(*f.text(m));
-    case FieldKind::kQuantity: return Num(*f.number(m));
-    case FieldKind::kOptionalQuantity: return *f.optional(m) ? Num(**f.optional(m)) : "";
-    case FieldKind::kPair: return fmt::format("[{}, {}]", Num(*f.number(m)), Num(*f.second(m)));
-    case FieldKind::kBool: return *f.flag(m) ? "true" : "false";
+    case FieldKind::kString: return Quoted(*f.read_text(s));
+    case FieldKind::kQuantity: return Num(*f.read_number(s));
+    case FieldKind::kOptionalQuantity: return *f.read_optional(s) ? Num(**f.read_optional(s)) : "";
+    case FieldKind::kPair: return fmt::format("[{}, {}]", Num(*f.read_number(s)), Num(*f.read_second(s)));
+    case FieldKind::kBool: return *f.read_flag(s) ? "true" : "false";
     case FieldKind::kInteger: return fmt::format("{}", f.get_integer(s));
     case FieldKind::kEnum: return Quoted(f.enum_names.at(static_cast<size_t>(f.get_enum(s))));
     case FieldKind::kKnots: {

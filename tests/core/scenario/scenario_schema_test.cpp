@@ -70,6 +70,24 @@ TEST(ScenarioSchema, EveryKeyIsUniqueAndResolves) {
   EXPECT_EQ(FindField("slider.colour"), nullptr);
 }
 
+TEST(ScenarioSchema, EveryMemberIsReadThroughAConstAccessorToTheSameMember) {
+  Scenario s;
+  const Scenario& c = s;
+  for (const FieldSpec& f : ScenarioFields()) {
+    switch (f.kind) {
+      case FieldKind::kString: EXPECT_EQ(f.read_text(c), f.text(s)) << f.key; break;
+      case FieldKind::kQuantity: EXPECT_EQ(f.read_number(c), f.number(s)) << f.key; break;
+      case FieldKind::kOptionalQuantity: EXPECT_EQ(f.read_optional(c), f.optional(s)) << f.key; break;
+      case FieldKind::kPair:
+        EXPECT_EQ(f.read_number(c), f.number(s)) << f.key;
+        EXPECT_EQ(f.read_second(c), f.second(s)) << f.key;
+        break;
+      case FieldKind::kBool: EXPECT_EQ(f.read_flag(c), f.flag(s)) << f.key; break;
+      default: break;  // integers and enums have get/set functions; knots, template and phases none
+    }
+  }
+}
+
 TEST(ScenarioSchema, DefaultScenarioIsInsideEveryRange) {
   const Scenario s;
   for (const FieldSpec& f : ScenarioFields()) {
