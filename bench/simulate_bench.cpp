@@ -137,14 +137,17 @@ void BM_ThesisFinal_Tsit5Coulomb_Rtol1e4(benchmark::State& st) {
 
 /// SimulateBatch throughput: 64 variants of thesis_final and climbing (slider
 /// mass +-10 %), on range(0) threads, with range(1) = the integrator (0 CVODE,
-/// 1 DOPRI5, 2 TSIT5). items/s = simulations per second (wall clock: threads).
+/// 1 DOPRI5, 2 TSIT5, all with the smoothed rail friction, unsampled; 3 the
+/// examples as read: the default configuration, sampled at 200 Hz).
+/// items/s = simulations per second (wall clock: threads).
 void BM_Batch(benchmark::State& st) {
   std::vector<Scenario> batch;
   const IntegratorKind kind = st.range(1) == 0   ? IntegratorKind::kCvode
                               : st.range(1) == 1 ? IntegratorKind::kDopri5
                                                  : IntegratorKind::kTsit5;
   for (int i = 0; i < 64; ++i) {
-    Scenario s = Base(i % 2 ? "climbing" : "thesis_final", kind);
+    const char* name = i % 2 ? "climbing" : "thesis_final";
+    Scenario s = st.range(1) == 3 ? Example(name) : Base(name, kind);
     s.slider.mass_kg *= 0.9 + 0.2 * (i / 2) / 31.0;
     batch.push_back(s);
   }
@@ -178,7 +181,7 @@ STEPSYNTH_SIM_BENCH(BM_Climbing_Dopri5Coulomb);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Tsit5);
 STEPSYNTH_SIM_BENCH(BM_Climbing_Tsit5Coulomb);
 BENCHMARK(BM_Batch)
-    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})
+    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})->Args({1, 3})->Args({2, 3})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(3)->ReportAggregatesOnly(true);
 
 }  // namespace

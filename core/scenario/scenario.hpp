@@ -16,12 +16,17 @@
 
 namespace stepsynth {
 
+/// The names of an enum's values, in the order of its enumerators (index =
+/// value): the one list its ToString and the schema's enum fields (allowed
+/// values and their count) read, as EnumNames(E{}).
+#define STEPSYNTH_ENUM_NAMES(E, ...)                 \
+  inline constexpr std::array k##E##Names{__VA_ARGS__}; \
+  constexpr const auto& EnumNames(E) { return k##E##Names; }
+
 /// Which wheels the motors drive. An undriven wheel rolls freely: it passes no
 /// horizontal force to the body.
 enum class DriveLayout { kRear, kFront, kAll };
-/// The names of DriveLayout, by value: the one list ToString and the schema read.
-inline constexpr std::array kDriveLayoutNames{"rear", "front", "all"};
-constexpr const auto& EnumNames(DriveLayout) { return kDriveLayoutNames; }
+STEPSYNTH_ENUM_NAMES(DriveLayout, "rear", "front", "all")
 
 /// Traction of the driven tyres in the continuous phases (docs/model.md, 3):
 /// kRolling, ideal traction (the axle always follows the profile; a friction
@@ -30,9 +35,7 @@ constexpr const auto& EnumNames(DriveLayout) { return kDriveLayoutNames; }
 /// the slip while the motor keeps turning the rims at the profile's speed,
 /// until the axle's speed meets the rims' again.
 enum class Traction { kRolling, kSlip };
-/// The names of Traction, by value: the one list ToString and the schema read.
-inline constexpr std::array kTractionNames{"rolling", "slip"};
-constexpr const auto& EnumNames(Traction) { return kTractionNames; }
+STEPSYNTH_ENUM_NAMES(Traction, "rolling", "slip")
 
 /// The base robot (without the slider). Body frame: origin at the rear axle,
 /// x_b towards the front axle, z_b up.
@@ -92,41 +95,29 @@ struct InitialState {
 };
 
 enum class ModelFamily { kRigid, kThesis };
-/// The names of ModelFamily, by value: the one list ToString and the schema read.
-inline constexpr std::array kModelFamilyNames{"rigid", "thesis"};
-constexpr const auto& EnumNames(ModelFamily) { return kModelFamilyNames; }
+STEPSYNTH_ENUM_NAMES(ModelFamily, "rigid", "thesis")
 enum class IntegratorKind { kCvode, kEuler, kDopri5, kTsit5 };
-/// The names of IntegratorKind, by value: the one list ToString and the schema read.
-inline constexpr std::array kIntegratorKindNames{"cvode", "euler", "dopri5", "tsit5"};
-constexpr const auto& EnumNames(IntegratorKind) { return kIntegratorKindNames; }
+STEPSYNTH_ENUM_NAMES(IntegratorKind, "cvode", "euler", "dopri5", "tsit5")
 enum class CvodeMethod { kAdams, kBdf };
-/// The names of CvodeMethod, by value: the one list ToString and the schema read.
-inline constexpr std::array kCvodeMethodNames{"adams", "bdf"};
-constexpr const auto& EnumNames(CvodeMethod) { return kCvodeMethodNames; }
+STEPSYNTH_ENUM_NAMES(CvodeMethod, "adams", "bdf")
 /// Landing impulse: the complementarity impulse over all contacts without
 /// friction limits, the thesis's simple "theta_dot -> 0, slider rail momentum
 /// kept", or (the default) the frictional complementarity law of
 /// core/model/impact.hpp (Coulomb friction at every driven contact, the
 /// landing wheel included).
 enum class ImpactModel { kComplementarity, kSimple, kFrictional };
-/// The names of ImpactModel, by value: the one list ToString and the schema read.
-inline constexpr std::array kImpactModelNames{"complementarity", "simple", "frictional"};
-constexpr const auto& EnumNames(ImpactModel) { return kImpactModelNames; }
+STEPSYNTH_ENUM_NAMES(ImpactModel, "complementarity", "simple", "frictional")
 /// Reaction torque of the traction on the body: r times the exact horizontal
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
-/// The names of TractionTorque, by value: the one list ToString and the schema read.
-inline constexpr std::array kTractionTorqueNames{"exact", "simple"};
-constexpr const auto& EnumNames(TractionTorque) { return kTractionTorqueNames; }
+STEPSYNTH_ENUM_NAMES(TractionTorque, "exact", "simple")
 /// The slider's rail friction, mu |N| against its motion on the rail:
 /// kSmooth, the sign of delta' smoothed by tanh(delta' / friction_smoothing);
 /// kCoulomb (default), exact stick/slip: the sign is held by the mode while
 /// the slider slides, and a slider whose speed reaches 0 sticks while the force
 /// that holds it stays within mu |N| (docs/model.md, "Exact Coulomb rail friction").
 enum class RailFriction { kSmooth, kCoulomb };
-/// The names of RailFriction, by value: the one list ToString and the schema read.
-inline constexpr std::array kRailFrictionNames{"smooth", "coulomb"};
-constexpr const auto& EnumNames(RailFriction) { return kRailFrictionNames; }
+STEPSYNTH_ENUM_NAMES(RailFriction, "smooth", "coulomb")
 
 /// How the `thesis` model computes the moments of inertia J1 (about the rear
 /// axle) and J2 (about the front axle) of Appendix B. kBy7: the program's
@@ -135,9 +126,7 @@ constexpr const auto& EnumNames(RailFriction) { return kRailFrictionNames; }
 /// J1 = M L_a^2 + m L_b^2 + M (L^2 + h^2) / 12 (no I_m). kGiven: I_M1 and I_M2
 /// from thesis.inertia_rear / thesis.inertia_front, J = I_M + I_m + m L_b^2.
 enum class ThesisInertia { kBy7, kBox, kGiven };
-/// The names of ThesisInertia, by value: the one list ToString and the schema read.
-inline constexpr std::array kThesisInertiaNames{"by7", "box", "given"};
-constexpr const auto& EnumNames(ThesisInertia) { return kThesisInertiaNames; }
+STEPSYNTH_ENUM_NAMES(ThesisInertia, "by7", "box", "given")
 
 /// The `thesis` model family's own parameters (the [thesis] table). Defaults
 /// are the Appendix B program's. The switches after `sign_deadband_mps` take
