@@ -67,6 +67,14 @@ struct Eval {
   double alpha_free = 0;  // alpha were theta not held (rigid tires; = alpha otherwise)
 };
 
+/// alpha from J alpha = torque(alpha), the torque affine in alpha (the
+/// continuous-time limit of the program's lagged alpha, above).
+template <class Torque>
+double SolveAlpha(const Torque& torque, double J) {
+  const double t0 = torque(0.0), t1 = torque(1.0);
+  return t0 / (J - (t1 - t0));
+}
+
 /// The thesis model's equations, guards and resets as functions of (the
 /// model, the mode, t, y): immutable, the mode is the caller's.
 class ThesisOde {
@@ -107,8 +115,7 @@ class ThesisOde {
         return thesis::Eq27TorqueLiftoff(p_, th, e.a, de, dd, b_x, b_y, n, sg, e.R2,
                                          p_.B_tire * L * e.d2_rate, al);
       };
-      const double t0 = torque(0.0), t1 = torque(1.0);
-      e.alpha_free = t0 / (J - (t1 - t0));
+      e.alpha_free = SolveAlpha(torque, J);
       e.alpha = e.alpha_free;  // held theta: the program still feeds alpha to the slider
       const double n = thesis::NormalForceLiftoff(p_, th, om, e.alpha, e.a, b_x, b_y, dd);
       e.delta_acc = thesis::Eq25SliderLiftoff(p_, th, om, e.alpha, e.a, de, dd, b_x, b_y, sg);
@@ -132,8 +139,7 @@ class ThesisOde {
         return thesis::Eq211TorquePopup(p_, th, e.a, de, dd, d_x, d_y, n, sg, e.R1,
                                         p_.B_tire * L * e.d1_rate, al);
       };
-      const double t0 = torque(0.0), t1 = torque(1.0);
-      e.alpha_free = t0 / (J - (t1 - t0));
+      e.alpha_free = SolveAlpha(torque, J);
       e.alpha = e.alpha_free;  // held theta: the program still feeds alpha to the slider
       const double n = thesis::NormalForcePopup(p_, th, om, e.alpha, e.a, d_x, d_y, dd);
       e.delta_acc = thesis::Eq29SliderPopup(p_, th, om, e.alpha, e.a, de, dd, d_x, d_y, sg);
