@@ -241,7 +241,7 @@ int RunRobustness(const RobustnessArgs& a) {
       // first samples (robust/engine_agreement.hpp).
       const robust::EngineAgreement agreement = robust::CompareWithEngine(
           space, scenario, seed, ev.records, a.mujoco, fmt::format("MuJoCo {}", mj_versionString()),
-          [](const Scenario& s) { return MujocoOpinion(s).outcome; }, ProgressLine(a.quiet, "MuJoCo "));
+          [](const Scenario& s) { return MujocoOpinion(s).outcome; }, ProgressLine(a.quiet, "MuJoCo "), a.threads);
       summary["mujoco_check"] = robust::ToJson(agreement);
       extra = robust::AgreementText(agreement);
     }

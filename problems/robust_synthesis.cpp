@@ -320,30 +320,9 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
       out.stage_evaluations[0], out.stage_seconds[0], out.nominal_climbers, out.screened, out.stage_seconds[1],
       out.stage_evaluations[2], out.stage_seconds[2], out.stage_samples[1] + out.stage_samples[2], trace.verifications,
       out.stage_seconds[3]);
-  if (optimize::StopRequested()) {
-    s.status = optimize::Status::kInterrupted;
-    s.message = fmt::format("stop requested after {} evaluations; best {} design so far returned", s.evaluations,
-                            check.passed ? "verified" : s.feasible ? "robust-feasible (not verified)" : "infeasible");
-  } else if (!s.feasible) {
-    s.status = optimize::Status::kInfeasible;
-    s.message = fmt::format("no evaluated design met every requirement; the best violates '{}' by {:.6g}",
-                            s.worst_constraint_name, -chosen->worst_constraint);
-  } else if (stop == optimize::StopReason::kMaxTime) {
-    s.status = optimize::Status::kMaxTime;
-    s.message = fmt::format("wall-time budget of {:g} s used up in the search; best {} design returned", o.max_time_s,
-                            check.passed ? "verified" : "robust-feasible");
-  } else {
-    s.status = stop == optimize::StopReason::kMaxEvaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
-    s.message = fmt::format("{} design returned", check.passed ? "best verified" : "best robust-feasible (none verified)");
-  }
+  Conclude(s, o, stop, stop == optimize::StopReason::kMaxEvaluations, check.passed, "robust-feasible",
+           chosen->worst_constraint);
   s.message += "; " + counts;
-  s.stopped_by = optimize::StopRequested()                         ? "interrupt"
-                 : stop == optimize::StopReason::kMaxTime         ? "time"
-                 : stop == optimize::StopReason::kMaxEvaluations  ? "evaluations"
-                                                                  : "convergence";
-  if (o.progress)
-    std::fputs(fmt::format("[optimize] {:5d} evaluations {:8.2f} s  done objective {:.10g} ({})\n", s.evaluations,
-                           s.wall_time_s, s.objective, s.feasible ? "feasible" : "infeasible").c_str(), stderr);
   return out;
 }
 

@@ -293,30 +293,8 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
                                          first, 1 + trace.rounds, trace.sobol_points, trace.generations, trace.polishes,
                                          trace.verifications);
   const std::string answer_at = fmt::format("; the answer is evaluation {}", trace.answer_evaluation);
-  if (optimize::StopRequested()) {
-    s.status = optimize::Status::kInterrupted;
-    s.message = fmt::format("stop requested after {} evaluations; best {} design so far returned", s.evaluations,
-                            verified ? "verified" : s.feasible ? "feasible (not verified)" : "infeasible");
-  } else if (!s.feasible) {
-    s.status = optimize::Status::kInfeasible;
-    s.message = fmt::format("no evaluated design met every requirement; the best violates '{}' by {:.6g}",
-                            s.worst_constraint_name, -chosen->worst_constraint);
-  } else if (stop == optimize::StopReason::kMaxTime) {
-    s.status = optimize::Status::kMaxTime;
-    s.message = fmt::format("wall-time budget of {:g} s used up; best {} design returned", options.max_time_s,
-                            verified ? "verified" : "feasible");
-  } else {
-    s.status = evaluations >= options.max_evaluations ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
-    s.message = fmt::format("{} design returned", verified ? "best verified" : "best feasible (none verified)");
-  }
+  Conclude(s, options, stop, evaluations >= options.max_evaluations, verified, "feasible", chosen->worst_constraint);
   s.message += "; " + counts + answer_at;
-  s.stopped_by = optimize::StopRequested()                         ? "interrupt"
-                 : stop == optimize::StopReason::kMaxTime         ? "time"
-                 : evaluations >= options.max_evaluations         ? "evaluations"
-                                                                  : "convergence";
-  if (options.progress)
-    std::fputs(fmt::format("[optimize] {:5d} evaluations {:8.2f} s  done objective {:.10g} ({})\n", s.evaluations,
-                           s.wall_time_s, s.objective, s.feasible ? "feasible" : "infeasible").c_str(), stderr);
   return s;
 }
 

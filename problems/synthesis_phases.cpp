@@ -12,6 +12,7 @@
 #include "optimize/differential_evolution.hpp"
 #include "optimize/local_polish.hpp"
 #include "optimize/sobol.hpp"
+#include "optimize/stop.hpp"
 
 namespace stepsynth::problems::synthesis_phases {
 
@@ -165,5 +166,33 @@ unsigned RoundSeed(unsigned seed, int k) {
   return static_cast<unsigned>((z ^ (z >> 31)) >> 32);
 }
 
+
+void Conclude(optimize::Summary& s, const optimize::Options& o, optimize::StopReason stop, bool evaluations_used_up,
+              bool verified, const char* feasible, double worst_constraint) {
+  const bool interrupted = optimize::StopRequested();
+  if (interrupted) {
+    s.status = optimize::Status::kInterrupted;
+    s.message = fmt::format("stop requested after {} evaluations; best {} design so far returned", s.evaluations,
+                            verified ? "verified" : s.feasible ? fmt::format("{} (not verified)", feasible) : "infeasible");
+  } else if (!s.feasible) {
+    s.status = optimize::Status::kInfeasible;
+    s.message = fmt::format("no evaluated design met every requirement; the best violates '{}' by {:.6g}",
+                            s.worst_constraint_name, -worst_constraint);
+  } else if (stop == optimize::StopReason::kMaxTime) {
+    s.status = optimize::Status::kMaxTime;
+    s.message = fmt::format("wall-time budget of {:g} s used up; best {} design returned", o.max_time_s,
+                            verified ? "verified" : feasible);
+  } else {
+    s.status = evaluations_used_up ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
+    s.message = fmt::format("{} design returned", verified ? "best verified" : fmt::format("best {} (none verified)", feasible));
+  }
+  s.stopped_by = interrupted                               ? "interrupt"
+                 : stop == optimize::StopReason::kMaxTime ? "time"
+                 : evaluations_used_up                     ? "evaluations"
+                                                           : "convergence";
+  if (o.progress)
+    std::fputs(fmt::format("[optimize] {:5d} evaluations {:8.2f} s  done objective {:.10g} ({})\n", s.evaluations,
+                           s.wall_time_s, s.objective, s.feasible ? "feasible" : "infeasible").c_str(), stderr);
+}
 
 }  // namespace stepsynth::problems::synthesis_phases

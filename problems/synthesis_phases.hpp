@@ -54,4 +54,12 @@ std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& populat
 /// seed + k, seed 1's second round was seed 2's first, and the runs shared answers).
 unsigned RoundSeed(unsigned seed, int k);
 
+/// How a synthesis ended, written into `s` (whose evaluations, feasible and
+/// worst_constraint_name are set): the status, the message's first clause and
+/// stopped_by, from what stopped the search and whether the evaluation budget
+/// was used up; `feasible` names a feasible answer ("feasible",
+/// "robust-feasible"). With o.progress, the last progress line on stderr.
+void Conclude(optimize::Summary& s, const optimize::Options& o, optimize::StopReason stop, bool evaluations_used_up,
+              bool verified, const char* feasible, double worst_constraint);
+
 }  // namespace stepsynth::problems::synthesis_phases
