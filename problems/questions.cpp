@@ -17,6 +17,7 @@
 #include "problems/compare_robustness.hpp"
 #include "problems/method_designs.hpp"
 #include "problems/phase_parameters.hpp"
+#include "optimize/stop.hpp"
 #include "problems/progress.hpp"
 #include "problems/robust_synthesis.hpp"
 #include "robust/uncertainty_toml.hpp"
@@ -138,6 +139,7 @@ void SolveNominally(const ProblemSpec& spec, Answer& a, std::string& why) {
   if (a.summary.x.empty() || a.summary.evaluations == 0) return;
   SetBest(spec, a);
   a.verified = VerifyAndConfirm(a.best, spec.requirements, spec.confirm, &a.verification, &a.mujoco, &a.unverified, &why);
+  a.rigid_verified = a.unverified != Unverified::kTighterTolerances;
   if (spec.strategy == Strategy::kSynthesis && spec.confirm.required)
     a.summary.message += a.synthesis.confirmed > 0 ? fmt::format("; {} candidate(s) asked MuJoCo ({} confirmed)",
                                                                  a.synthesis.confirmations, a.synthesis.confirmed)
@@ -177,6 +179,11 @@ void SolveRobustly(const ProblemSpec& spec, Answer& a, std::string& why) {
   a.verified = r.check.passed;
   a.unverified = r.check.reason;
   why = r.check.why;
+  a.rigid_verified = r.check.ran && r.check.reason != Unverified::kTighterTolerances;
+  if (!r.check.ran) {  // no candidate was checked: say why, never leave the reason empty
+    a.unverified = optimize::StopRequested() ? Unverified::kInterrupted : Unverified::kInfeasible;
+    why = optimize::StopRequested() ? "stop requested before the verification" : "no candidate to verify";
+  }
 }
 
 }  // namespace
@@ -200,7 +207,6 @@ Answer SolveProblem(const ProblemSpec& given) {
     a.unverified = Unverified::kNoPoint;
     return a;
   }
-  a.rigid_verified = a.unverified != Unverified::kTighterTolerances;
   if (a.mujoco) a.summary.message += "; second opinion " + SecondOpinionLine(*a.mujoco);
   if (!a.summary.feasible) {
     // An infeasible answer is never verified, whatever its re-simulation and

@@ -25,6 +25,7 @@ using namespace synthesis_phases;
 
 RobustCheck CheckRobustDesign(const ProblemSpec& spec, const Scenario& design) {
   RobustCheck c;
+  c.ran = true;
   if (!VerifyAndConfirm(design, spec.requirements, spec.confirm, &c.verification, &c.mujoco, &c.reason, &c.why)) return c;
   const double p = spec.robust.success_probability;
   c.rigid = VerifyRobust(spec.robust, design);

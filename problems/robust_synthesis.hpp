@@ -52,6 +52,7 @@ struct RobustSynthesisOptions {
 
 /// Stage 4's checks of one design.
 struct RobustCheck {
+  bool ran = false;      ///< CheckRobustDesign ran (false: no candidate was checked, e.g. after a stop request)
   bool passed = false;
   Unverified reason = Unverified::kNone;  ///< the first check that failed (kNone: passed)
   std::string why;                        ///< in words
