@@ -205,6 +205,7 @@ int RunRobustness(const RobustnessArgs& a) {
   const nlohmann::json header = robust::MakeRunHeader(space, scenario, nominal, seed, samples, summary_options);
 
   const auto [first, end] = robust::ShardRange(samples, shard, shards);
+  const long count = end - first;  // a lambda cannot capture a structured binding (C++17, clang)
   robust::EvaluationOptions eo;
   eo.seed = seed;
   eo.first = first;
@@ -220,7 +221,7 @@ int RunRobustness(const RobustnessArgs& a) {
       throw std::runtime_error(fmt::format(
           "out of memory evaluating {} samples: the run keeps every sample's record; lower --samples or split "
           "the run with --shard K/N (then 'stepsynth merge')",
-          end - first));
+          count));
     }
   }();
   const auto worst = WorstScenarios(space, scenario, seed, ev.records, a.worst);
