@@ -305,7 +305,10 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
     for (const auto& v : s.variables) s.x.push_back(v.initial);
     s.objective = NAN;
     s.status = optimize::StopRequested() ? optimize::Status::kInterrupted : optimize::Status::kFailed;
-    s.message = "no design could be evaluated on the samples" + (chosen ? ": " + chosen->evaluation.message : std::string());
+    s.stopped_by = optimize::StopRequested() ? "interrupt" : "";
+    s.message = (optimize::StopRequested() ? "stop requested before any design was run on the samples; the initial point returned"
+                                           : "no design could be evaluated on the samples") +
+                (chosen ? ": " + chosen->evaluation.message : std::string());
     return out;
   }
   trace.answer_evaluation = chosen->evaluation_index + out.stage_evaluations[0];
