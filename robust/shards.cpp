@@ -172,7 +172,7 @@ MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<s
       json j;
       try {
         j = json::parse(line);
-      } catch (const json::parse_error& e) {
+      } catch (const json::exception& e) {  // parse_error, or out_of_range for a number too large for a double
         fail(fmt::format("not JSON: {}", e.what()));
       }
       try {
