@@ -117,8 +117,7 @@ std::string Verdict(const Answer& a, const std::string& why) {
 
 namespace {
 
-/// The answer's scenario, nominal run and, for the nominal strategies, the
-/// verification (the robust strategy verifies its candidates itself).
+/// The answer's scenario and its nominal run at the scenario's tolerances.
 void SetBest(const ProblemSpec& spec, Answer& a) {
   a.best = a.spec.Space().Apply(a.summary.x);
   a.best.name = spec.name + " (optimised)";
@@ -127,7 +126,8 @@ void SetBest(const ProblemSpec& spec, Answer& a) {
 
 /// The nominal strategies: the synthesis or the back-end, then Verify and
 /// MuJoCo's opinion of the nominal run; with a robust requirement (the
-/// back-end strategy), the fresh samples afterwards.
+/// back-end strategy), the fresh samples afterwards, judged as the robust
+/// synthesis judges its candidates (CheckRobustDesign).
 void SolveNominally(const ProblemSpec& spec, Answer& a, std::string& why) {
   ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
   problem.SetSearchIntegrator(spec.search_integrator);
@@ -160,6 +160,14 @@ void SolveNominally(const ProblemSpec& spec, Answer& a, std::string& why) {
       const SecondOpinionEngine& engine = spec.confirm.engine;
       a.robust_engine = CheckRobustWithEngine(spec.robust, a.best, a.mujoco ? a.mujoco->engine : "the second engine",
                                               [&engine](const Scenario& s) { return engine(s).outcome; });
+      const double low = a.robust_engine->engine_wilson95().first;
+      if (a.verified && low < spec.robust.success_probability - spec.robust.engine_allowance) {
+        why = fmt::format("{} climbs in {} of {} fresh samples: its 95 % lower bound {:.1f} % is below {:.1f} %",
+                          a.robust_engine->engine, a.robust_engine->engine_climbed(), a.robust_engine->samples, 100 * low,
+                          100 * (spec.robust.success_probability - spec.robust.engine_allowance));
+        a.unverified = Unverified::kEngineProbability;
+        a.verified = false;
+      }
     }
   }
 }
