@@ -149,10 +149,8 @@ void SolveNominally(const ProblemSpec& spec, Answer& a, std::string& why) {
   // infeasible one then says how far its probability is from the requirement.
   if (spec.robust.enabled() && a.result.Climbed()) {
     a.robust = VerifyRobust(spec.robust, a.best);
-    if (a.robust->probability < spec.robust.success_probability) {
-      why = fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
-                        100 * a.robust->probability, a.robust->samples, 100 * a.robust->wilson95.first,
-                        100 * a.robust->wilson95.second, 100 * spec.robust.success_probability);
+    if (const std::string shortfall = RigidShortfall(spec.robust, *a.robust); !shortfall.empty()) {
+      why = shortfall;
       if (a.verified) a.unverified = Unverified::kRobustProbability;
       a.verified = false;
     }
@@ -160,11 +158,8 @@ void SolveNominally(const ProblemSpec& spec, Answer& a, std::string& why) {
       const SecondOpinionEngine& engine = spec.confirm.engine;
       a.robust_engine = CheckRobustWithEngine(spec.robust, a.best, a.mujoco ? a.mujoco->engine : "the second engine",
                                               [&engine](const Scenario& s) { return engine(s).outcome; });
-      const double low = a.robust_engine->engine_wilson95().first;
-      if (a.verified && low < spec.robust.success_probability - spec.robust.engine_allowance) {
-        why = fmt::format("{} climbs in {} of {} fresh samples: its 95 % lower bound {:.1f} % is below {:.1f} %",
-                          a.robust_engine->engine, a.robust_engine->engine_climbed(), a.robust_engine->samples, 100 * low,
-                          100 * (spec.robust.success_probability - spec.robust.engine_allowance));
+      if (const std::string shortfall = EngineShortfall(spec.robust, *a.robust_engine); a.verified && !shortfall.empty()) {
+        why = shortfall;
         a.unverified = Unverified::kEngineProbability;
         a.verified = false;
       }

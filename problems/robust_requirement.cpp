@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <functional>
 
+#include <fmt/format.h>
+
 #include "robust/statistics.hpp"
 
 namespace stepsynth::problems {
@@ -39,6 +41,23 @@ robust::EngineAgreement CheckRobustWithEngine(const RobustRequirement& req, cons
     };
   return robust::CompareWithEngine(space, design, options.seed, rigid.records, options.end, engine_name, engine, {},
                                    /*threads=*/0, give_up);
+}
+
+std::string RigidShortfall(const RobustRequirement& req, const robust::RobustMargin& m) {
+  if (m.probability >= req.success_probability) return "";
+  return fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
+                     100 * m.probability, m.samples, 100 * m.wilson95.first, 100 * m.wilson95.second,
+                     100 * req.success_probability);
+}
+
+std::string EngineShortfall(const RobustRequirement& req, const robust::EngineAgreement& e) {
+  const auto [low, high] = e.engine_wilson95();
+  const double p = req.success_probability, floor = p - req.engine_allowance;
+  if (low >= floor) return "";
+  return fmt::format("{} climbs in {} of {} fresh samples ({:.1f} %, 95 % interval {:.1f} to {:.1f} %): the lower bound "
+                     "is below {:.1f} % (the required {:.1f} % less the allowance of {:.0f} points)",
+                     e.engine, e.engine_climbed(), e.samples, 100 * e.engine_probability(), 100 * low, 100 * high,
+                     100 * floor, 100 * p, 100 * req.engine_allowance);
 }
 
 long MaxEngineFailures(const RobustRequirement& req, long samples) {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <string>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -74,6 +75,12 @@ robust::RobustMargin VerifyRobust(const RobustRequirement& req, const Scenario& 
 robust::EngineAgreement CheckRobustWithEngine(const RobustRequirement& req, const Scenario& design,
                                               const std::string& engine_name, const robust::OutcomeEngine& engine,
                                               long max_engine_failures = -1);
+
+/// Why `rigid` (VerifyRobust) misses the requirement, in words; empty when P(climbed) >= P.
+std::string RigidShortfall(const RobustRequirement& req, const robust::RobustMargin& rigid);
+/// Why `engine` (CheckRobustWithEngine) misses it: its 95 % Wilson lower bound
+/// below P - engine_allowance; empty when it meets it.
+std::string EngineShortfall(const RobustRequirement& req, const robust::EngineAgreement& engine);
 
 /// The most samples of `samples` the second engine may fail on while the 95 %
 /// Wilson lower bound of its P(climbed) still reaches P - engine_allowance (-1: none).

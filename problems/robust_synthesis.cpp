@@ -27,18 +27,15 @@ RobustCheck CheckRobustDesign(const ProblemSpec& spec, const Scenario& design) {
   RobustCheck c;
   c.ran = true;
   if (!VerifyAndConfirm(design, spec.requirements, spec.confirm, &c.verification, &c.mujoco, &c.reason, &c.why)) return c;
-  const double p = spec.robust.success_probability;
   c.rigid = VerifyRobust(spec.robust, design);
   if (optimize::StopRequested()) {
     c.reason = Unverified::kInterrupted;
     c.why = "stop requested during the verification on fresh samples";
     return c;
   }
-  if (c.rigid->probability < p) {
+  if (const std::string why = RigidShortfall(spec.robust, *c.rigid); !why.empty()) {
     c.reason = Unverified::kRobustProbability;
-    c.why = fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
-                        100 * c.rigid->probability, c.rigid->samples, 100 * c.rigid->wilson95.first,
-                        100 * c.rigid->wilson95.second, 100 * p);
+    c.why = why;
     return c;
   }
   if (spec.confirm.required && spec.robust.engine_samples > 0) {
@@ -52,19 +49,14 @@ RobustCheck CheckRobustDesign(const ProblemSpec& spec, const Scenario& design) {
     c.engine = CheckRobustWithEngine(spec.robust, design, c.mujoco ? c.mujoco->engine : "the second engine",
                                      [&engine](const Scenario& s) { return engine(s).outcome; },
                                      MaxEngineFailures(spec.robust, spec.robust.engine_samples));
-    const double low = c.engine->engine_wilson95().first;
     if (optimize::StopRequested()) {
       c.reason = Unverified::kInterrupted;
       c.why = fmt::format("stop requested after {} of {} MuJoCo samples", c.engine->samples, spec.robust.engine_samples);
       return c;
     }
-    if (low < p - spec.robust.engine_allowance) {
+    if (const std::string why = EngineShortfall(spec.robust, *c.engine); !why.empty()) {
       c.reason = Unverified::kEngineProbability;
-      c.why = fmt::format("{} climbs in {} of {} fresh samples ({:.1f} %, 95 % interval {:.1f} to {:.1f} %): the lower bound "
-                          "is below {:.1f} % (the required {:.1f} % less the allowance of {:.0f} points)",
-                          c.engine->engine, c.engine->engine_climbed(), c.engine->samples,
-                          100 * c.engine->engine_probability(), 100 * low, 100 * c.engine->engine_wilson95().second,
-                          100 * (p - spec.robust.engine_allowance), 100 * p, 100 * spec.robust.engine_allowance);
+      c.why = why;
       return c;
     }
   }
