@@ -28,34 +28,24 @@ GuardDirection FrontLoadDirection(const Mode& m) { return LoadDirection(m, Skid:
 Skid SkidOf(int w) { return w == kRearWheel ? Skid::kRear : Skid::kFront; }
 double LoadOf(const Dynamics& d, int w) { return w == kRearWheel ? d.rear_load : d.front_load; }
 
+// ---- values: each is evaluated only where its entry's `applies` holds --------
+// (GuardValue; the run's active list), so none tests the mode again. What a
+// value still tests depends on t or y (a wheel before the riser, a braking
+// a(t)) or on whether the context carries a contact solve.
 double Load(const GuardContext& c, int w) {
-  const Phase& ph = c.state.mode.phase;
-  if (ph.skid == SkidOf(w)) return LoadOf(c.driven, w);
-  if (SurfaceOf(ph, w) != Surface::kNone && c.has_dynamics) return LoadOf(c.dynamics, w);
-  return kOff;
+  if (c.state.mode.phase.skid == SkidOf(w)) return LoadOf(c.driven, w);
+  return c.has_dynamics ? LoadOf(c.dynamics, w) : kOff;
 }
 double SkidLift(const GuardContext& c, int) {
-  const Skid s = c.state.mode.phase.skid;
-  if (s == Skid::kNone) return kOff;
-  return s == Skid::kRear ? c.lifted.rear_vertical_accel : c.lifted.front_vertical_accel;
+  return c.state.mode.phase.skid == Skid::kRear ? c.lifted.rear_vertical_accel : c.lifted.front_vertical_accel;
 }
 double StopRelease(const GuardContext& c, int) {
-  const SliderState s = c.state.mode.phase.slider;
-  if (s == SliderState::kAtRearStop) return -c.dynamics.stop_force;
-  if (s == SliderState::kAtFrontStop) return c.dynamics.stop_force;
-  return kOff;
+  return c.state.mode.phase.slider == SliderState::kAtRearStop ? -c.dynamics.stop_force : c.dynamics.stop_force;
 }
-bool SliderFree(const GuardContext& c) { return c.state.mode.phase.slider == SliderState::kFree; }
-double RearStopHit(const GuardContext& c, int) {
-  return SliderFree(c) ? c.model.delta_rear_stop - c.y[kIdelta] : kOff;
-}
-double FrontStopHit(const GuardContext& c, int) {
-  return SliderFree(c) ? c.y[kIdelta] - c.model.delta_front_stop : kOff;
-}
-double DeltaExtremum(const GuardContext& c, int) { return SliderFree(c) ? c.y[kIdeltaDot] : kOff; }
-double ThetaExtremum(const GuardContext& c, int) {
-  return c.state.mode.phase.ContactCount() < 2 ? c.y[kIthetaDot] : kOff;
-}
+double RearStopHit(const GuardContext& c, int) { return c.model.delta_rear_stop - c.y[kIdelta]; }
+double FrontStopHit(const GuardContext& c, int) { return c.y[kIdelta] - c.model.delta_front_stop; }
+double DeltaRate(const GuardContext& c, int) { return c.y[kIdeltaDot]; }
+double ThetaRate(const GuardContext& c, int) { return c.y[kIthetaDot]; }
 double Ground(const GuardContext& c, int w) {
   // The slack, as for StepContact: a wheel that an impact throws up starts
   // at ground height, with a clearance from the pivot change that round-off
@@ -63,40 +53,32 @@ double Ground(const GuardContext& c, int w) {
   // positive, so a hop inside one Runge-Kutta step still changes its sign
   // (test RigidGuards.TheRearWheelsHopAfterTheFrontLandsOnTheCornerIsSeenByEveryIntegrator).
   // It lands after 1 nm of penetration, and SetMode puts it back on the ground.
-  return SurfaceOf(c.state.mode.phase, w) == Surface::kNone ? c.Wheel(w).z - c.model.wheel_radius + kTouchSlack_m
-                                                            : kOff;
+  return c.Wheel(w).z - c.model.wheel_radius + kTouchSlack_m;
 }
 double StepContact(const GuardContext& c, int w) {
-  const WheelKinematics& k = c.Wheel(w);
-  const Surface s = SurfaceOf(c.state.mode.phase, w);
-  const bool applies = c.model.step.HasStep() && s != Surface::kTop && s != Surface::kCorner && s != Surface::kFace;
   // The slack: a wheel that has just left the step's corner or face starts
   // this guard at exactly 0, and CVODE deactivates a guard that is 0 at a
   // restart until it moves away from 0, so a wheel moving back into the
   // block from there gave no sign change and passed through the riser
   // unseen. With the slack it meets the step after 1 nm of penetration.
-  return applies ? c.model.step.GapToStep(k.x, k.z) + kTouchSlack_m : kOff;
+  const WheelKinematics& k = c.Wheel(w);
+  return c.model.step.GapToStep(k.x, k.z) + kTouchSlack_m;
 }
 /// The ON_CORNER guards: the wheel on the step (the table's `wheel` is unused).
 template <CornerGuard G>
 double StepGuard(const GuardContext& c, int) { return c.step.value[G]; }
 template <CornerGuard G>
 GuardDirection StepDirection(const Mode&) { return DirectionOfSign(CornerGuardValues::kDirection[G]); }
-double Edge(const GuardContext& c, int w) {
-  const bool applies = c.model.step.HasStep() && SurfaceOf(c.state.mode.phase, w) == Surface::kTop;
-  return applies ? c.Wheel(w).x - c.model.step.riser_x_m : kOff;
-}
-bool BeforeRiser(const GuardContext& c, int w) {
-  return c.model.step.HasStep() && c.Wheel(w).x < c.model.step.riser_x_m;
-}
+double Edge(const GuardContext& c, int w) { return c.Wheel(w).x - c.model.step.riser_x_m; }
+bool BeforeRiser(const GuardContext& c, int w) { return c.Wheel(w).x < c.model.step.riser_x_m; }
 /// The clearance's rate, whose increasing zero is an exact clearance minimum.
-/// Off for a wheel on the corner: its centre is held at distance r from the
-/// corner, so its clearance is 0 throughout and the rate is round-off noise
-/// around 0, which the root finder takes for minima; two exact zeros in a row
-/// stop CVODE ("cvRcheck2: Root found at and very near t", CV_ILL_INPUT).
-/// The contact's clearance is recorded at its landing and at every step.
+/// Off for a wheel on the corner (HasStepAndNotOnCorner): its centre is held
+/// at distance r from the corner, so its clearance is 0 throughout and the
+/// rate is round-off noise around 0, which the root finder takes for minima;
+/// two exact zeros in a row stop CVODE ("cvRcheck2: Root found at and very
+/// near t", CV_ILL_INPUT). The contact's clearance is recorded at its landing
+/// and at every step.
 double ClearanceMin(const GuardContext& c, int w) {
-  if (SurfaceOf(c.state.mode.phase, w) == Surface::kCorner) return kOff;
   const WheelKinematics& k = c.Wheel(w);
   return BeforeRiser(c, w) ? c.model.step.ClearanceRate(k.x, k.z, k.vx, k.vz) : kOff;
 }
@@ -106,24 +88,17 @@ double Cross(const GuardContext& c, int w) {
 double Tip(const GuardContext& c, int) { return c.options.tip_limit_rad - c.y[kItheta]; }
 double Nose(const GuardContext& c, int) { return c.options.nose_limit_rad + c.y[kItheta]; }
 /// A brake stops the driven axle but does not drive it backwards.
-double Stall(const GuardContext& c, int) {
-  const bool braking = !c.state.held && RollingDrivenWheel(c.model, c.state.mode.phase) >= 0 && c.accel < 0.0;
-  return braking ? c.y[kIxDot] : kOff;
-}
+double Stall(const GuardContext& c, int) { return c.accel < 0.0 ? c.y[kIxDot] : kOff; }
 
 /// Tyre slip (core/model/tyre_slip.hpp): while rolling, the friction left at the
 /// driven tyres; while slipping, the slip velocity (axle minus rims), whose
 /// zero is approached from above in a forward slip and from below in a
 /// backward one.
 double TyreSlipStart(const GuardContext& c, int) {
-  const Phase& ph = c.state.mode.phase;
-  if (ph.slip != Slip::kNone || c.state.held || !c.has_dynamics || !TyreSlipApplies(c.model, ph)) return kOff;
-  return TractionReserve(c.model, ph, c.dynamics);
+  return c.has_dynamics ? TractionReserve(c.model, c.state.mode.phase, c.dynamics) : kOff;
 }
 double TyreSlipEnd(const GuardContext& c, int) {
-  const Phase& ph = c.state.mode.phase;
-  if (ph.slip == Slip::kNone || !TyreSlipApplies(c.model, ph)) return kOff;
-  return DrivenAxleSpeed(c.model, ph, c.state.mode.pivot, c.y) - c.slip_rim_speed;
+  return DrivenAxleSpeed(c.model, c.state.mode.phase, c.state.mode.pivot, c.y) - c.slip_rim_speed;
 }
 GuardDirection TyreSlipEndDirection(const Mode& m) {
   return m.phase.slip == Slip::kBackward ? GuardDirection::kRising : GuardDirection::kFalling;
@@ -131,62 +106,65 @@ GuardDirection TyreSlipEndDirection(const Mode& m) {
 /// Exact Coulomb rail friction: while the slider slides (the friction's sign
 /// held by the mode), its speed, whose zero is approached from above in a
 /// forward slide; while it is stuck, the friction left, mu |N| - |holding force|.
-double RailReversal(const GuardContext& c, int) {
-  const Phase& ph = c.state.mode.phase;
-  return ph.slider == SliderState::kFree && ph.rail != RailSlide::kSmoothed ? c.y[kIdeltaDot] : kOff;
-}
 GuardDirection RailReversalDirection(const Mode& m) {
   return m.phase.rail == RailSlide::kBackward ? GuardDirection::kRising : GuardDirection::kFalling;
 }
 double RailBreakaway(const GuardContext& c, int) {
-  if (c.state.mode.phase.slider != SliderState::kStuck || !c.has_dynamics) return kOff;
+  if (!c.has_dynamics) return kOff;
   return c.model.rail_friction * std::abs(c.dynamics.rail_normal) - std::abs(c.dynamics.stop_force);
 }
+/// The drive's progress (armed, the current phase's trigger kind) changes
+/// inside a reset that need not restart the integrator, so its conditions
+/// stay in the value and the guard applies always.
 double DriveTrigger(const GuardContext& c, int) {
   return TriggerValue(c.model, c.state.drive, c.state.mode.pivot, c.y, kOff);
 }
 
-// ---- applies: the mode-only part of each value's conditions ---------------
+// ---- applies: the mode condition of each guard ------------------------------
+// A function of the model, the mode and the hold (never of t, y or the drive's
+// progress): the run lists the guards that apply once per mode and hold
+// (ActiveGuardsFor).
 using ModelRef = const RigidModel&;
-using StateRef = const SimState&;
-const Phase& PhaseOf(StateRef s) { return s.mode.phase; }
-bool Always(ModelRef, StateRef, int) { return true; }
-bool HasStepAndNotOnCorner(ModelRef m, StateRef s, int w) {
-  return m.step.HasStep() && SurfaceOf(PhaseOf(s), w) != Surface::kCorner;
+using ModeRef = const Mode&;
+bool Always(ModelRef, ModeRef, bool, int) { return true; }
+bool HasStepAndNotOnCorner(ModelRef m, ModeRef md, bool, int w) {
+  return m.step.HasStep() && SurfaceOf(md.phase, w) != Surface::kCorner;
 }
-bool HasStepBlock(ModelRef m, StateRef, int) { return m.step.HasStep(); }
-bool OffTheStep(ModelRef m, StateRef s, int w) {
-  const Surface f = SurfaceOf(PhaseOf(s), w);
+bool HasStepBlock(ModelRef m, ModeRef, bool, int) { return m.step.HasStep(); }
+bool OffTheStep(ModelRef m, ModeRef md, bool, int w) {
+  const Surface f = SurfaceOf(md.phase, w);
   return m.step.HasStep() && f != Surface::kTop && f != Surface::kCorner && f != Surface::kFace;
 }
-bool Airborne(ModelRef, StateRef s, int w) { return SurfaceOf(PhaseOf(s), w) == Surface::kNone; }
-bool OnTop(ModelRef m, StateRef s, int w) { return m.step.HasStep() && SurfaceOf(PhaseOf(s), w) == Surface::kTop; }
-bool Rolling(ModelRef m, StateRef s, int) { return !s.held && RollingDrivenWheel(m, PhaseOf(s)) >= 0; }
-bool SliderIsFree(ModelRef, StateRef s, int) { return PhaseOf(s).slider == SliderState::kFree; }
-bool Loaded(ModelRef, StateRef s, int w) {
-  return PhaseOf(s).skid == SkidOf(w) || SurfaceOf(PhaseOf(s), w) != Surface::kNone;
+bool Airborne(ModelRef, ModeRef md, bool, int w) { return SurfaceOf(md.phase, w) == Surface::kNone; }
+bool OnTop(ModelRef m, ModeRef md, bool, int w) {
+  return m.step.HasStep() && SurfaceOf(md.phase, w) == Surface::kTop;
 }
-bool Skidding(ModelRef, StateRef s, int) { return PhaseOf(s).skid != Skid::kNone; }
-bool AtAStop(ModelRef, StateRef s, int) {
-  return PhaseOf(s).slider == SliderState::kAtRearStop || PhaseOf(s).slider == SliderState::kAtFrontStop;
+bool Rolling(ModelRef m, ModeRef md, bool held, int) { return !held && RollingDrivenWheel(m, md.phase) >= 0; }
+bool SliderIsFree(ModelRef, ModeRef md, bool, int) { return md.phase.slider == SliderState::kFree; }
+bool Loaded(ModelRef, ModeRef md, bool, int w) {
+  return md.phase.skid == SkidOf(w) || SurfaceOf(md.phase, w) != Surface::kNone;
 }
-bool NotBothDown(ModelRef, StateRef s, int) { return PhaseOf(s).ContactCount() < 2; }
-bool OnTheStep(ModelRef, StateRef s, int) { return PhaseOf(s).StepContactWheel() >= 0; }
+bool Skidding(ModelRef, ModeRef md, bool, int) { return md.phase.skid != Skid::kNone; }
+bool AtAStop(ModelRef, ModeRef md, bool, int) {
+  return md.phase.slider == SliderState::kAtRearStop || md.phase.slider == SliderState::kAtFrontStop;
+}
+bool NotBothDown(ModelRef, ModeRef md, bool, int) { return md.phase.ContactCount() < 2; }
+bool OnTheStep(ModelRef, ModeRef md, bool, int) { return md.phase.StepContactWheel() >= 0; }
 /// MakeGuardContext solves the dynamics in these modes (has_dynamics).
 bool SolvesDynamics(const Phase& ph) {
   return ph.StepContactWheel() >= 0 || ph.ContactCount() > 0 || ph.slider != SliderState::kFree;
 }
-bool MaySlip(ModelRef m, StateRef s, int) {
-  const Phase& ph = PhaseOf(s);
-  return ph.slip == Slip::kNone && !s.held && SolvesDynamics(ph) && TyreSlipApplies(m, ph);
+bool MaySlip(ModelRef m, ModeRef md, bool held, int) {
+  const Phase& ph = md.phase;
+  return ph.slip == Slip::kNone && !held && SolvesDynamics(ph) && TyreSlipApplies(m, ph);
 }
-bool Slipping(ModelRef m, StateRef s, int) {
-  return PhaseOf(s).slip != Slip::kNone && TyreSlipApplies(m, PhaseOf(s));
+bool Slipping(ModelRef m, ModeRef md, bool, int) {
+  return md.phase.slip != Slip::kNone && TyreSlipApplies(m, md.phase);
 }
-bool RailSliding(ModelRef, StateRef s, int) {
-  return PhaseOf(s).slider == SliderState::kFree && PhaseOf(s).rail != RailSlide::kSmoothed;
+bool RailSliding(ModelRef, ModeRef md, bool, int) {
+  return md.phase.slider == SliderState::kFree && md.phase.rail != RailSlide::kSmoothed;
 }
-bool RailStuck(ModelRef, StateRef s, int) { return PhaseOf(s).slider == SliderState::kStuck; }
+bool RailStuck(ModelRef, ModeRef md, bool, int) { return md.phase.slider == SliderState::kStuck; }
 
 using R = RigidRun;
 constexpr int kNoWheel = -1;
@@ -213,8 +191,8 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
     {G::kFrontLoad, "front_load", kFrontWheel, 16, FrontLoadDirection, Load, &R::LoadZero, Loaded, kNeedsDynamics},
     {G::kSkidLift, "skid_lift", kNoWheel, 17, Increasing, SkidLift, &R::SkidLift, Skidding, kNeedsDynamics},
     {G::kStopRelease, "stop_release", kNoWheel, 18, Decreasing, StopRelease, &R::ReleaseStop, AtAStop, kNeedsDynamics},
-    {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaExtremum, &R::RecordOnly, NotBothDown},
-    {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaExtremum, &R::RecordOnly, SliderIsFree},
+    {G::kThetaExtremum, "theta_extremum", kNoWheel, 19, Both, ThetaRate, &R::RecordOnly, NotBothDown},
+    {G::kDeltaExtremum, "delta_extremum", kNoWheel, 20, Both, DeltaRate, &R::RecordOnly, SliderIsFree},
     {G::kStepRollOver, "step_roll_over", kNoWheel, 21, StepDirection<kCornerRollOver>,
      StepGuard<kCornerRollOver>, &R::RollOverStep, OnTheStep, kNeedsDynamics},
     {G::kStepArcStop, "step_arc_stop", kNoWheel, 22, StepDirection<kCornerArcStop>, StepGuard<kCornerArcStop>,
@@ -229,7 +207,7 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      kNeedsDynamics},
     {G::kTyreSlipEnd, "tyre_slip_end", kNoWheel, 27, TyreSlipEndDirection, TyreSlipEnd, &R::EndTyreSlip, Slipping},
     // After delta_extremum, which records the peak at the same root.
-    {G::kRailReversal, "rail_reversal", kNoWheel, 28, RailReversalDirection, RailReversal,
+    {G::kRailReversal, "rail_reversal", kNoWheel, 28, RailReversalDirection, DeltaRate,
      &R::ReverseRail, RailSliding},
     {G::kRailBreakaway, "rail_breakaway", kNoWheel, 29, Decreasing, RailBreakaway, &R::BreakAwayRail, RailStuck,
      kNeedsDynamics},
@@ -241,10 +219,14 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
 
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable() { return kTable; }
 
+double GuardValue(const GuardSpec& spec, const GuardContext& c) {
+  return spec.applies(c.model, c.state.mode, c.state.held, spec.wheel) ? spec.value(c, spec.wheel) : kOff;
+}
+
 ActiveGuards ActiveGuardsFor(const RigidModel& model, const SimState& state) {
   ActiveGuards a;
   for (const GuardSpec& spec : kTable)
-    if (spec.applies(model, state, spec.wheel)) a.index[a.count++] = static_cast<int>(spec.id);
+    if (spec.applies(model, state.mode, state.held, spec.wheel)) a.index[a.count++] = static_cast<int>(spec.id);
   return a;
 }
 

@@ -90,16 +90,17 @@ struct GuardSpec {
   int priority;   ///< unique; lower runs first
   /// The crossings that count in this mode (never kNone: `applies` says that).
   GuardDirection (*direction)(const Mode& mode);
+  /// The guard's value where `applies` holds; elsewhere it means nothing
+  /// (GuardValue gives kInactiveGuard there).
   double (*value)(const GuardContext& c, int wheel);
   ResetResult (RigidRun::*reset)(double t, StateVector& y, int wheel);
-  /// False if `value` is kInactiveGuard at every state of the run's current
-  /// mode, hold and model (the parts of its conditions that depend on
-  /// neither t nor y): the guard cannot fire before the next restart, and
-  /// the run leaves it out (RigidRun::Guards, GuardDirection::kNone). True when in
-  /// doubt. Tested against `value` over the phases, holds, drive layouts and
-  /// traction models at spread states
-  /// (RigidGuards.AGuardThatDoesNotApplyInAModeIsInactiveThroughout).
-  bool (*applies)(const RigidModel& model, const SimState& state, int wheel);
+  /// The mode condition: false if the guard cannot fire in this mode and
+  /// hold with this model (the parts of its conditions that depend on neither
+  /// t, y nor the drive's progress). The run leaves such a guard out while
+  /// the mode and hold last (RigidRun::Guards: value kInactiveGuard,
+  /// direction GuardDirection::kNone) and evaluates `value` only where this
+  /// holds, so no value function tests the mode again.
+  bool (*applies)(const RigidModel& model, const Mode& mode, bool held, int wheel);
   /// True if `value` reads the contact solve of the context (dynamics,
   /// driven, lifted or step); the others need only the state, the wheels'
   /// kinematics and the mode (MakeStateGuardContext). Tested: without it a
@@ -111,8 +112,12 @@ struct GuardSpec {
 /// The table, indexed by GuardId.
 const std::array<GuardSpec, kGuardCount>& RigidGuardTable();
 
+/// The guard's value at `c`: `value` where `applies` holds in the context's
+/// mode and hold, else kInactiveGuard.
+double GuardValue(const GuardSpec& spec, const GuardContext& c);
+
 /// The guards that apply in the current mode and hold (GuardSpec::applies),
-/// in table order.
+/// in table order: the only ones whose `value` the run evaluates.
 struct ActiveGuards {
   std::array<int, kGuardCount> index{};
   int count = 0;

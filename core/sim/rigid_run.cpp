@@ -62,17 +62,24 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
   return 0;
 }
 
-int RigidRun::Guards(double t, const double* y, double* g) {
+GuardContext RigidRun::ContextAt(double t, const double* y, bool solve) const {
+  const double accel = DriveAccel(t);
   // The rim speed matters only to a driven wheel on the step's corner or face.
-  const double step_rim = state_.mode.phase.StepContactWheel() >= 0 ? StepRimSpeed(t) : 0.0;
-  GuardContext c =
-      MakeGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t), step_rim, &scratch_.dynamics);
+  const double step_rim = solve && state_.mode.phase.StepContactWheel() >= 0 ? StepRimSpeed(t) : 0.0;
+  GuardContext c = solve ? MakeGuardContext(model_, sc_.simulation, state_, t, y, accel, step_rim, &scratch_.dynamics)
+                         : MakeStateGuardContext(model_, sc_.simulation, state_, t, y, accel);
   if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
+  return c;
+}
+
+int RigidRun::Guards(double t, const double* y, double* g) {
+  const GuardContext c = ContextAt(t, y, true);
   // The integrator evaluates the guards at every step's end (and at points
   // inside steps while locating roots): note the friction requirement here
   // rather than solving the dynamics once more per step; AfterStep keeps the
   // evaluations up to the accepted time.
   if (c.has_dynamics) state_.friction_seen.emplace_back(t, c.dynamics.friction_required);
+  // The others do not apply in this mode and hold: their value is off.
   const auto& table = RigidGuardTable();
   std::fill_n(g, kGuardCount, kInactiveGuard);
   const ActiveGuards& active = CurrentActiveGuards();
@@ -98,8 +105,8 @@ int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which,
     if (table[i].needs_dynamics) return Guards(t, y, g);
   // No contact solve, so no friction requirement is noted here: the root
   // search's inner points add nothing to the step ends' and the roots'.
-  GuardContext c = MakeStateGuardContext(model_, sc_.simulation, state_, t, y, DriveAccel(t));
-  if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
+  // `which` holds guards the integrator scans, so guards that apply.
+  const GuardContext c = ContextAt(t, y, false);
   for (int i : which) g[i] = table[i].value(c, table[i].wheel);
   return 0;
 }
@@ -446,15 +453,15 @@ void RigidRun::Finish() {
   result_.margins.traction_margin = sc_.robot.tire_friction - state_.friction_max;
 }
 
-Result RigidRun::Execute() {
+Result RigidRun::Execute(HybridSystem& system) {
   SetInitialState();
   const SimulationOptions& o = sc_.simulation;
   LoopLimits limits{o.max_events, o.max_steps, o.max_wall_time_s, o.sample_rate_hz,
                     o.integrator != IntegratorKind::kEuler};
   std::vector<double> y(state_.y.begin(), state_.y.end());
   double t = 0.0;
-  const std::unique_ptr<Integrator> integrator = MakeIntegrator(o, kStateSize, kGuardCount, this);
-  RunEventLoop(*this, *integrator, limits, t, y);
+  const std::unique_ptr<Integrator> integrator = MakeIntegrator(o, kStateSize, kGuardCount, &system);
+  RunEventLoop(system, *integrator, limits, t, y);
   result_.solver = integrator->Stats();
   state_.t = t;
   std::copy(y.begin(), y.end(), state_.y.begin());

@@ -29,7 +29,20 @@ class RigidRun final : public HybridSystem {
  public:
   explicit RigidRun(const Scenario& scenario);
   /// The whole run: initial state, the event loop with the scenario's integrator, the result.
-  Result Execute();
+  Result Execute() { return Execute(*this); }
+  /// The same with `system` in the loop in place of this run: a system that
+  /// forwards every call to it (tests/core/sim/every_guard_oracle.hpp).
+  Result Execute(HybridSystem& system);
+
+  const RigidModel& model() const { return model_; }
+  const SimState& state() const { return state_; }
+  /// The guards' context at (t, y) in the current mode: with the contact
+  /// solve (through the run's cache) if `solve`, else without one
+  /// (MakeStateGuardContext); with the drive's a(t) and the rim speeds.
+  GuardContext ContextAt(double t, const double* y, bool solve) const;
+  /// The guards that apply in the current mode and hold, listed anew when
+  /// either changes (ActiveGuardsFor): the ones Guards evaluates.
+  const ActiveGuards& CurrentActiveGuards() const;
 
   // ---- OdeSystem / HybridSystem (rigid_run.cpp) ---------------------------
   int Rhs(double t, const double* y, double* ydot) override;
@@ -164,7 +177,6 @@ class RigidRun final : public HybridSystem {
     std::size_t accel_segment = 0;  ///< PlannedAccel's hint into profile_'s knots
   };
   mutable Scratch scratch_;
-  const ActiveGuards& CurrentActiveGuards() const;
   Result result_;
 };
 

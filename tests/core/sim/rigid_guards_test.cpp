@@ -68,11 +68,11 @@ TEST(RigidGuards, TheClearanceMinimumIsOffForAWheelOnTheCorner) {
   const GuardContext c = MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0, 0.0);
   const auto& table = RigidGuardTable();
   const GuardSpec& front = table[static_cast<int>(GuardId::kFrontClearanceMin)];
-  EXPECT_EQ(front.value(c, kFrontWheel), kInactiveGuard);
+  EXPECT_EQ(GuardValue(front, c), kInactiveGuard);
   // The rear wheel, on the ground before the riser, keeps its exact minimum.
   const GuardSpec& rear = table[static_cast<int>(GuardId::kRearClearanceMin)];
-  EXPECT_NE(rear.value(c, kRearWheel), kInactiveGuard);
-  EXPECT_LT(std::abs(rear.value(c, kRearWheel)), 10.0) << "a clearance rate in m/s";
+  EXPECT_NE(GuardValue(rear, c), kInactiveGuard);
+  EXPECT_LT(std::abs(GuardValue(rear, c)), 10.0) << "a clearance rate in m/s";
 }
 
 // The root search of DOPRI5 evaluates the guards that change sign inside a
@@ -105,7 +105,7 @@ TEST(RigidGuards, TheGuardsThatNeedNoContactSolveGiveTheSameValuesWithoutOne) {
     EXPECT_FALSE(bare.has_dynamics);
     for (const GuardSpec& g : table) {
       if (g.needs_dynamics) continue;
-      const double a = g.value(full, g.wheel), b = g.value(bare, g.wheel);
+      const double a = GuardValue(g, full), b = GuardValue(g, bare);
       EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << g.name << " in " << phase.Name();
       ++compared;
     }
@@ -117,17 +117,17 @@ TEST(RigidGuards, TheGuardsThatNeedNoContactSolveGiveTheSameValuesWithoutOne) {
   y[kIz] = m.wheel_radius;
   const GuardSpec& load = table[static_cast<int>(GuardId::kRearLoad)];
   EXPECT_TRUE(load.needs_dynamics);
-  EXPECT_NE(load.value(MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0, 0.0), kRearWheel),
-            load.value(MakeStateGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0), kRearWheel));
+  EXPECT_NE(GuardValue(load, MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0, 0.0)),
+            GuardValue(load, MakeStateGuardContext(m, sc.simulation, state, 0.0, y.data(), 0.0)));
 }
 
-// The run evaluates, and the integrators scan, only the guards that apply in
-// the current mode (GuardSpec::applies; issue 13). That is sound only if a
-// guard that does not apply is kInactiveGuard at every state of the mode:
-// checked over every phase (at most one wheel on the step's corner or face),
-// hold, drive layout and traction model, with and without a step, at states
-// spread over the plausible range.
-TEST(RigidGuards, AGuardThatDoesNotApplyInAModeIsInactiveThroughout) {
+// GuardValue is the entry's value where its mode condition holds and
+// kInactiveGuard elsewhere, over every phase (at most one wheel on the step's
+// corner or face), hold, drive layout and traction model, with and without a
+// step; ActiveGuardsFor lists exactly the guards whose condition holds. (That
+// the run's kept list is current is tested end to end through
+// testing::EveryGuardOracle, rigid_run_test.cpp.)
+TEST(RigidGuards, AGuardIsOffWhereItsModeConditionFailsAndListedWhereItHolds) {
   const auto& table = RigidGuardTable();
   const Surface surfaces[] = {Surface::kNone, Surface::kGround, Surface::kTop, Surface::kCorner, Surface::kFace};
   long checked = 0, inactive = 0;
@@ -155,20 +155,19 @@ TEST(RigidGuards, AGuardThatDoesNotApplyInAModeIsInactiveThroughout) {
             SimState state;
             state.mode.phase = phase;
             state.held = held;
-            for (int k = 0; k < 3; ++k) {
-              StateVector y{};
-              y[kIx] = 0.1 + 0.2 * k, y[kIz] = m.wheel_radius + 0.02 * k, y[kItheta] = -0.2 + 0.3 * k;
-              y[kIdelta] = -0.05 + 0.05 * k, y[kIxDot] = 0.8 - 0.8 * k, y[kIzDot] = 0.1 - 0.2 * k;
-              y[kIthetaDot] = -0.5 + 0.6 * k, y[kIdeltaDot] = 0.4 - 0.4 * k;
-              const double accel = 2.0 - 2.5 * k;
-              const GuardContext c = MakeGuardContext(m, sc.simulation, state, 0.3 * k, y.data(), accel, 0.1);
-              for (const GuardSpec& g : table) {
-                ++checked;
-                if (g.applies(m, state, g.wheel)) continue;
-                ++inactive;
-                EXPECT_EQ(g.value(c, g.wheel), kInactiveGuard)
-                    << g.name << " in " << phase.Name() << (held ? " held" : "") << ", state " << k;
-              }
+            const ActiveGuards active = ActiveGuardsFor(m, state);
+            std::set<int> listed(active.index.begin(), active.index.begin() + active.count);
+            StateVector y{};
+            y[kIx] = 0.3, y[kIz] = m.wheel_radius + 0.02, y[kItheta] = 0.1, y[kIdelta] = 0.05;
+            y[kIxDot] = 0.4, y[kIzDot] = -0.1, y[kIthetaDot] = 0.1, y[kIdeltaDot] = 0.2;
+            const GuardContext c = MakeGuardContext(m, sc.simulation, state, 0.3, y.data(), -0.5, 0.1);
+            for (const GuardSpec& g : table) {
+              ++checked;
+              const bool applies = g.applies(m, state.mode, state.held, g.wheel);
+              EXPECT_EQ(listed.count(static_cast<int>(g.id)) == 1, applies) << g.name << " in " << phase.Name();
+              if (applies) continue;
+              ++inactive;
+              EXPECT_EQ(GuardValue(g, c), kInactiveGuard) << g.name << " in " << phase.Name();
             }
           }
         }

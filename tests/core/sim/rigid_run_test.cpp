@@ -9,12 +9,15 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/model/rigid_model.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/hybrid_simulator.hpp"
+#include "tests/core/sim/every_guard_oracle.hpp"
 
 namespace stepsynth {
 namespace {
@@ -110,6 +113,52 @@ TEST(RigidRun, ARobotRollingBackFromTheStepWithNoDriveLeftHasStalled) {
   EXPECT_LT(r.trajectory.back().speed_mps, 0.0);
   EXPECT_LE(r.end_time_s, last.t_s + sc.simulation.settle_time_s + 0.01);
   EXPECT_LT(r.end_time_s, sc.simulation.duration_s);
+}
+
+// The run evaluates, and the integrators scan, only the guards of its kept
+// active list. Through testing::EveryGuardOracle, which evaluates every guard
+// of the table at each evaluation and lets the integrators scan all of them,
+// no guard value differs from the run's, and the run ends to the last bit
+// where it ends alone, for every integrator and rail friction law.
+TEST(RigidRun, EvaluatingEveryGuardChangesNoGuardValueAndNoResult) {
+  std::vector<std::pair<std::string, Scenario>> cases;
+  for (const char* name : {"thesis_final", "climbing", "climbing_triggered", "optimum_0.5g_triggered",
+                           "optimum_0.5g_clock", "robust_optimum_0.5g"})
+    cases.emplace_back(name, LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/" + name + ".toml"));
+  // A brake hold (the list is kept per phase and hold): the first test's sample.
+  cases.emplace_back("brake_hold", OptimumClockSample(0.8517789670423053, 0.36658758757897203, 0.8726292062469829,
+                                                      1.0309147186632905, 5.074873084726883, -4.382097206104572,
+                                                      2.625134482616103, 0.9382396107135946));
+  for (const auto& [name, base] : cases) {
+    for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5,
+                                IntegratorKind::kEuler}) {
+      for (RailFriction law : {RailFriction::kSmooth, RailFriction::kCoulomb}) {
+        Scenario sc = base;
+        sc.simulation.integrator = kind;
+        sc.simulation.rail_friction_model = law;
+        sc.simulation.sample_rate_hz = 0.0;
+        SCOPED_TRACE(std::string(name) + " " + ToString(kind) + (law == RailFriction::kCoulomb ? " coulomb" : ""));
+        const Result alone = RigidRun(sc).Execute();
+        RigidRun run(sc);
+        testing::EveryGuardOracle oracle(run);
+        const Result every = run.Execute(oracle);
+        EXPECT_GT(oracle.evaluations(), 0);
+        EXPECT_EQ(oracle.mismatches(), 0);
+        EXPECT_EQ(every.outcome, alone.outcome);
+        EXPECT_EQ(every.end_time_s, alone.end_time_s);
+        EXPECT_EQ(every.margins.climb_margin_m, alone.margins.climb_margin_m);
+        EXPECT_EQ(every.peaks.theta_max_rad, alone.peaks.theta_max_rad);
+        EXPECT_EQ(every.peaks.friction_required_max, alone.peaks.friction_required_max);
+        ASSERT_EQ(every.events.size(), alone.events.size());
+        for (std::size_t i = 0; i < every.events.size(); ++i) {
+          EXPECT_EQ(every.events[i].kind, alone.events[i].kind) << i;
+          EXPECT_EQ(every.events[i].t_s, alone.events[i].t_s) << i;
+        }
+        EXPECT_EQ(every.solver.rhs_evals, alone.solver.rhs_evals);
+        EXPECT_EQ(every.solver.steps, alone.solver.steps);
+      }
+    }
+  }
 }
 
 }  // namespace
