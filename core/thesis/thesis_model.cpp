@@ -97,8 +97,8 @@ Result RunEuler(const Scenario& s, const Params& p) {
   return rec.Finish(last.time, stats);
 }
 
-/// The thesis ODE and its recorder as a HybridSystem. Guards count in both
-/// directions; every root and stop re-selects the mode and restarts.
+/// The thesis ODE and its recorder as a HybridSystem: the guards of the table
+/// (ThesisGuardTable); every root and stop re-selects the mode and restarts.
 class ThesisRun final : public HybridSystem {
  public:
   ThesisRun(const Scenario& s, const Params& p) : s_(s), rec_(s, p), ode_(s, p) {
@@ -109,7 +109,11 @@ class ThesisRun final : public HybridSystem {
 
   int Rhs(double t, const double* y, double* ydot) override { return ode_.Rhs(state_.mode, t, y, ydot); }
   int Guards(double t, const double* y, double* g) override { return ode_.Guards(state_.mode, t, y, g); }
-  GuardDirections Directions() const override { return GuardDirections(kGuards, GuardDirection::kBoth); }
+  GuardDirections Directions() const override {
+    GuardDirections dir(kGuards, GuardDirection::kNone);
+    for (const thesis::GuardSpec& spec : ThesisGuardTable()) dir[spec.id] = spec.direction;
+    return dir;
+  }
   double NextStop(double t) const override {
     for (double st : stops_)
       if (st > t + 1e-12) return st;

@@ -9,6 +9,7 @@
 
 #include "core/scenario/scenario.hpp"
 #include "core/model/step_geometry.hpp"
+#include "core/sim/integrator.hpp"
 #include "core/thesis/thesis_equations.hpp"
 #include "core/thesis/thesis_recorder.hpp"
 
@@ -164,44 +165,47 @@ class ThesisOde {
     return std::isfinite(e.alpha) && std::isfinite(e.delta_acc) ? 0 : 1;
   }
 
-  int Guards(const Mode& mode, double t, const double* y, double* g) const {
-    const double th = y[kTheta];
-    for (int i = 0; i < kGuards; ++i) g[i] = 1.0;
-    g[kSignHi] = y[kDeltaDot] - p_.sign_deadband;
-    g[kSignLo] = y[kDeltaDot] + p_.sign_deadband;
-    if (p_.tire_compliance) {
-      g[kContact] = ContactGap(mode, y);
-      if (mode.pop_up) g[kClamp] = mode.clamped ? y[kD2Dot] : y[kD2];
-      if (!mode.pop_up) g[kRearTire] = y[kD1];
-    }
-    if (!mode.pop_up) {
-      const std::array<double, 3> w = PopWindow(y);
-      g[kPopUpper] = w[0], g[kPopLower] = w[1], g[kPopRate] = w[2];
-    } else {
-      g[kLevel] = th;
-    }
-    g[kTip] = s_.simulation.tip_limit_rad - th;
-    g[kNose] = s_.simulation.nose_limit_rad + th;
-    g[kOmegaZero] = y[kOmega];
-    if (!p_.tire_compliance) {
-      if (mode.grounded) {
-        g[kGround] = Evaluate(mode, t, y).alpha_free * (mode.pop_up ? -1.0 : 1.0);
-      } else {
-        g[kGround] = mode.pop_up ? mode.pop_theta - th : th;
-      }
-    }
-    if (p_.step_geometry && geo_.HasStep()) {
-      View v;
-      v.x = y[kX], v.theta = th, v.pop_up = mode.pop_up, v.pop_theta = mode.pop_theta;
-      const Axles ax = AxlesOf(p_, v);
-      if (!mode.pop_up) {
-        g[kFrontGap] = geo_.GapToStep(ax.xf, ax.zf);
-        g[kOverStep] = ax.xf - geo_.riser_x_m;
-      } else if (ax.xr < geo_.riser_x_m) {
-        g[kRearGap] = geo_.GapToStep(ax.xr, ax.zr);
-      }
-    }
-    return 0;
+  /// Every guard's value (GuardSpec::value where its `applies` holds, else
+  /// the inactive constant 1.0), from the table.
+  int Guards(const Mode& mode, double t, const double* y, double* g) const;
+
+  // ---- the guards' mode conditions and values (the table: ThesisGuardTable) --
+  bool Always(const Mode&) const { return true; }
+  bool Compliant(const Mode&) const { return p_.tire_compliance; }
+  bool CompliantPopUp(const Mode& m) const { return p_.tire_compliance && m.pop_up; }
+  bool CompliantLiftOff(const Mode& m) const { return p_.tire_compliance && !m.pop_up; }
+  bool LiftOff(const Mode& m) const { return !m.pop_up; }
+  bool PopUp(const Mode& m) const { return m.pop_up; }
+  bool RigidTires(const Mode&) const { return !p_.tire_compliance; }
+  bool StepLiftOff(const Mode& m) const { return p_.step_geometry && geo_.HasStep() && !m.pop_up; }
+  bool StepPopUp(const Mode& m) const { return p_.step_geometry && geo_.HasStep() && m.pop_up; }
+
+  double SignHi(const Mode&, double, const double* y) const { return y[kDeltaDot] - p_.sign_deadband; }
+  double SignLo(const Mode&, double, const double* y) const { return y[kDeltaDot] + p_.sign_deadband; }
+  double Contact(const Mode& m, double, const double* y) const { return ContactGap(m, y); }
+  double Clamp(const Mode& m, double, const double* y) const { return m.clamped ? y[kD2Dot] : y[kD2]; }
+  double PopUpper(const Mode&, double, const double* y) const { return PopWindow(y)[0]; }
+  double PopLower(const Mode&, double, const double* y) const { return PopWindow(y)[1]; }
+  double PopRate(const Mode&, double, const double* y) const { return PopWindow(y)[2]; }
+  double Level(const Mode&, double, const double* y) const { return y[kTheta]; }
+  double Tip(const Mode&, double, const double* y) const { return s_.simulation.tip_limit_rad - y[kTheta]; }
+  double Nose(const Mode&, double, const double* y) const { return s_.simulation.nose_limit_rad + y[kTheta]; }
+  double OmegaZero(const Mode&, double, const double* y) const { return y[kOmega]; }
+  double RearTire(const Mode&, double, const double* y) const { return y[kD1]; }
+  /// Held: the free alpha, signed to rise where it points away from the
+  /// contact; free: the contact angle's constraint.
+  double Ground(const Mode& m, double t, const double* y) const {
+    if (m.grounded) return Evaluate(m, t, y).alpha_free * (m.pop_up ? -1.0 : 1.0);
+    return m.pop_up ? m.pop_theta - y[kTheta] : y[kTheta];
+  }
+  double FrontGap(const Mode& m, double, const double* y) const {
+    const Axles ax = AxlesAt(m, y);
+    return geo_.GapToStep(ax.xf, ax.zf);
+  }
+  double OverStep(const Mode& m, double, const double* y) const { return AxlesAt(m, y).xf - geo_.riser_x_m; }
+  double RearGap(const Mode& m, double, const double* y) const {
+    const Axles ax = AxlesAt(m, y);
+    return ax.xr < geo_.riser_x_m ? geo_.GapToStep(ax.xr, ax.zr) : 1.0;
   }
 
   View ViewAt(const Mode& mode, double t, const double* y) const {
@@ -223,38 +227,47 @@ class ThesisOde {
     return v;
   }
 
-  /// Sets the locked parts of the mode from the state; `dir[i]` (+1 / -1 / 0)
-  /// breaks ties at a guard's zero.
-  void SelectMode(Mode& mode, double t, double* y, const std::vector<int>& dir) const {
-    auto positive = [&](int i, double value) { return dir[i] != 0 ? dir[i] > 0 : value > 0; };
-    // Friction sign: sign_mv = +1 above the deadband, -1 below -deadband, 0 between.
+  /// Sets the locked parts of the mode from the state: the table's resets in
+  /// priority order (each once); `dir[i]` (+1 / -1 / 0) breaks ties at a
+  /// guard's zero.
+  void SelectMode(Mode& mode, double t, double* y, const std::vector<int>& dir) const;
+
+  // ---- resets: each re-selects one part of the mode -------------------------
+  /// Friction sign: sign_mv = +1 above the deadband, -1 below -deadband, 0 between.
+  void SelectSign(Mode& mode, double, double* y, const std::vector<int>& dir) const {
     const double dd = y[kDeltaDot];
-    const bool hi = positive(kSignHi, dd - p_.sign_deadband);
-    const bool lo = positive(kSignLo, dd + p_.sign_deadband);
+    const bool hi = Positive(dir, kSignHi, dd - p_.sign_deadband);
+    const bool lo = Positive(dir, kSignLo, dd + p_.sign_deadband);
     mode.sign = hi ? 1 : (lo ? 0 : -1);
-    if (p_.tire_compliance) {
-      mode.contact = positive(kContact, ContactGap(mode, y));
-      if (mode.pop_up) {
-        if (mode.clamped) {
-          if (dir[kClamp] > 0 || y[kD2Dot] > 0) mode.clamped = false;
-        } else if (dir[kClamp] < 0 || (y[kD2] <= 0 && y[kD2Dot] < 0)) {
-          mode.clamped = true;
-          y[kD2] = 0.0;
-        }
-      }
-    } else {
-      if (mode.grounded) {
-        if (dir[kGround] > 0) mode.grounded = false;
-      } else if (dir[kGround] < 0) {
-        mode.grounded = true;
-        y[kOmega] = 0.0;
-        y[kTheta] = mode.pop_up ? mode.pop_theta : 0.0;
-      }
-      if (mode.grounded) {
-        // Released as soon as the free alpha points away from the contact.
-        const double af = Evaluate(mode, t, y).alpha_free;
-        if ((mode.pop_up ? -af : af) > 0 && dir[kGround] == 0) mode.grounded = false;
-      }
+  }
+  /// Compliant tyres: whether the other axle's tyre touches.
+  void SelectContact(Mode& mode, double, double* y, const std::vector<int>& dir) const {
+    if (p_.tire_compliance) mode.contact = Positive(dir, kContact, ContactGap(mode, y));
+  }
+  /// Compliant tyres in the pop-up: d_T2 held at 0 while d_T2_dot < 0.
+  void SelectClamp(Mode& mode, double, double* y, const std::vector<int>& dir) const {
+    if (!p_.tire_compliance || !mode.pop_up) return;
+    if (mode.clamped) {
+      if (dir[kClamp] > 0 || y[kD2Dot] > 0) mode.clamped = false;
+    } else if (dir[kClamp] < 0 || (y[kD2] <= 0 && y[kD2Dot] < 0)) {
+      mode.clamped = true;
+      y[kD2] = 0.0;
+    }
+  }
+  /// Rigid tyres: theta held at its contact angle, released as soon as the
+  /// free alpha points away from the contact.
+  void SelectGround(Mode& mode, double t, double* y, const std::vector<int>& dir) const {
+    if (p_.tire_compliance) return;
+    if (mode.grounded) {
+      if (dir[kGround] > 0) mode.grounded = false;
+    } else if (dir[kGround] < 0) {
+      mode.grounded = true;
+      y[kOmega] = 0.0;
+      y[kTheta] = mode.pop_up ? mode.pop_theta : 0.0;
+    }
+    if (mode.grounded) {
+      const double af = Evaluate(mode, t, y).alpha_free;
+      if ((mode.pop_up ? -af : af) > 0 && dir[kGround] == 0) mode.grounded = false;
     }
   }
 
@@ -323,9 +336,78 @@ class ThesisOde {
   }
 
  private:
+  static bool Positive(const std::vector<int>& dir, int i, double value) {
+    return dir[i] != 0 ? dir[i] > 0 : value > 0;
+  }
+  Axles AxlesAt(const Mode& m, const double* y) const {
+    View v;
+    v.x = y[kX], v.theta = y[kTheta], v.pop_up = m.pop_up, v.pop_theta = m.pop_theta;
+    return AxlesOf(p_, v);
+  }
+
   const Scenario& s_;
   const Params& p_;
   StepGeometry geo_;
 };
+
+/// One guard of the thesis model: its witness (value) where its mode
+/// condition holds, the crossings that count, the reset its root runs (a part
+/// of the mode re-selected; none for the guards the recorder reads, or the
+/// pop-up window, which the run's pop-up switch reads after the resets) and
+/// the resets' order.
+struct GuardSpec {
+  G id;
+  const char* name;
+  GuardDirection direction;
+  int priority;  ///< the order of the resets at a root (lower first); unique
+  void (ThesisOde::*reset)(Mode& mode, double t, double* y, const std::vector<int>& dir) const;
+  bool (ThesisOde::*applies)(const Mode& mode) const;
+  double (ThesisOde::*value)(const Mode& mode, double t, const double* y) const;
+};
+
+/// The table, indexed by G.
+inline const std::array<GuardSpec, kGuards>& ThesisGuardTable() {
+  using O = ThesisOde;
+  constexpr GuardDirection kBoth = GuardDirection::kBoth;
+  static const std::array<GuardSpec, kGuards> table = {{
+      {kSignHi, "sign_hi", kBoth, 0, &O::SelectSign, &O::Always, &O::SignHi},
+      {kSignLo, "sign_lo", kBoth, 1, &O::SelectSign, &O::Always, &O::SignLo},
+      {kContact, "contact", kBoth, 2, &O::SelectContact, &O::Compliant, &O::Contact},
+      {kClamp, "clamp", kBoth, 3, &O::SelectClamp, &O::CompliantPopUp, &O::Clamp},
+      {kPopUpper, "pop_upper", kBoth, 5, nullptr, &O::LiftOff, &O::PopUpper},
+      {kPopLower, "pop_lower", kBoth, 6, nullptr, &O::LiftOff, &O::PopLower},
+      {kPopRate, "pop_rate", kBoth, 7, nullptr, &O::LiftOff, &O::PopRate},
+      {kLevel, "level", kBoth, 8, nullptr, &O::PopUp, &O::Level},
+      {kTip, "tip", kBoth, 9, nullptr, &O::Always, &O::Tip},
+      {kNose, "nose", kBoth, 10, nullptr, &O::Always, &O::Nose},
+      {kOmegaZero, "omega_zero", kBoth, 11, nullptr, &O::Always, &O::OmegaZero},
+      {kRearTire, "rear_tire", kBoth, 12, nullptr, &O::CompliantLiftOff, &O::RearTire},
+      {kGround, "ground", kBoth, 4, &O::SelectGround, &O::RigidTires, &O::Ground},
+      {kFrontGap, "front_gap", kBoth, 13, nullptr, &O::StepLiftOff, &O::FrontGap},
+      {kRearGap, "rear_gap", kBoth, 14, nullptr, &O::StepPopUp, &O::RearGap},
+      {kOverStep, "over_step", kBoth, 15, nullptr, &O::StepLiftOff, &O::OverStep},
+  }};
+  return table;
+}
+
+inline int ThesisOde::Guards(const Mode& mode, double t, const double* y, double* g) const {
+  for (const GuardSpec& spec : ThesisGuardTable())
+    g[spec.id] = (this->*spec.applies)(mode) ? (this->*spec.value)(mode, t, y) : 1.0;
+  return 0;
+}
+
+inline void ThesisOde::SelectMode(Mode& mode, double t, double* y, const std::vector<int>& dir) const {
+  // The resets in priority order, each once (the sign's two guards share one).
+  static const std::vector<decltype(GuardSpec::reset)> order = [] {
+    std::vector<const GuardSpec*> by_priority;
+    for (const GuardSpec& spec : ThesisGuardTable()) by_priority.push_back(&spec);
+    std::sort(by_priority.begin(), by_priority.end(), [](auto* a, auto* b) { return a->priority < b->priority; });
+    std::vector<decltype(GuardSpec::reset)> o;
+    for (const GuardSpec* spec : by_priority)
+      if (spec->reset && std::find(o.begin(), o.end(), spec->reset) == o.end()) o.push_back(spec->reset);
+    return o;
+  }();
+  for (const auto reset : order) (this->*reset)(mode, t, y, dir);
+}
 
 }  // namespace stepsynth::thesis
