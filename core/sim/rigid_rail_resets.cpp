@@ -48,7 +48,7 @@ Phase RigidRun::RailAtRest(const Phase& p, Pivot pivot, const StateVector& y, bo
 }
 
 void RigidRun::SettleRail(double t, StateVector& y) {
-  if (!CoulombRail()) return;
+  if (!CoulombRail(model_)) return;
   Phase& ph = state_.mode.phase;
   if (ph.slider != SliderState::kFree && ph.slider != SliderState::kStuck) {
     ph.rail = RailSlide::kSmoothed;

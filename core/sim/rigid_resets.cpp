@@ -15,21 +15,18 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 }  // namespace
 
-/// The wheel that would skid in the drive trap of this contact set: the only
-/// driven wheel among the touching ones, if releasing it leaves no drive.
-int RigidRun::SkidWheel(const Phase& candidate) const {
+int SkidWheel(const RigidModel& model, const Phase& candidate) {
   const bool touch[2] = {candidate.RearTouches(), candidate.FrontTouches()};
-  const bool driven[2] = {touch[kRearWheel] && model_.rear_driven, touch[kFrontWheel] && model_.front_driven};
+  const bool driven[2] = {touch[kRearWheel] && model.rear_driven, touch[kFrontWheel] && model.front_driven};
   if (driven[kRearWheel] && driven[kFrontWheel]) return -1;  // the other axle keeps driving
   if (driven[kRearWheel]) return kRearWheel;
   if (driven[kFrontWheel]) return kFrontWheel;
   return -1;
 }
 
-/// True if the contact and stop forces of `d` (dynamics of `phase`) all push.
-bool RigidRun::LoadsConsistent(const Phase& phase, const Dynamics& d) const {
+bool LoadsConsistent(const RigidModel& model, const Phase& phase, const Dynamics& d) {
   if (!d.ok) return false;
-  const double tol_force = 1e-9 * model_.total_mass * kGravity;
+  const double tol_force = 1e-9 * model.total_mass * kGravity;
   if (phase.RearTouches() && phase.skid != Skid::kRear && d.rear_load < -tol_force) return false;
   if (phase.FrontTouches() && phase.skid != Skid::kFront && d.front_load < -tol_force) return false;
   if (phase.slider == SliderState::kAtRearStop && d.stop_force > tol_force) return false;
@@ -37,22 +34,20 @@ bool RigidRun::LoadsConsistent(const Phase& phase, const Dynamics& d) const {
   return true;
 }
 
-/// Released wheels (touching in `candidate`, open in `p`) must not accelerate
-/// into their surface; likewise a slider released from its stop.
-bool RigidRun::ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pivot pivot, const double* y,
-                                      const Dynamics& d, int exclude_wheel, bool allow_skid) const {
+bool ReleasedWheelsSeparate(const RigidModel& model, const Phase& candidate, const Phase& p, Pivot pivot,
+                            const double* y, const Dynamics& d, int exclude_wheel, bool allow_skid) {
   const double tol_accel = 1e-9 * kGravity;
   const bool touch[2] = {candidate.RearTouches(), candidate.FrontTouches()};
   // Acceleration away from the surface the wheel touched in `candidate`
   // (vertical on flat ground; along the contact normal on the corner or face).
-  auto vertical = [&](int w) { return GapAcceleration(model_, SurfaceOf(candidate, w), pivot, w, y, d.qdd); };
+  auto vertical = [&](int w) { return GapAcceleration(model, SurfaceOf(candidate, w), pivot, w, y, d.qdd); };
   for (int w = 0; w < 2; ++w)
     if (touch[w] && SurfaceOf(p, w) == Surface::kNone && w != exclude_wheel && vertical(w) < -tol_accel) return false;
   if (candidate.slider == SliderState::kAtRearStop && p.slider == SliderState::kFree && d.qdd(3) > tol_accel) return false;
   if (candidate.slider == SliderState::kAtFrontStop && p.slider == SliderState::kFree && d.qdd(3) < -tol_accel) return false;
   // Releasing the driven wheel removes its drive and it would fall back: skid instead.
   if (exclude_wheel >= 0 && touch[exclude_wheel] && vertical(exclude_wheel) < -tol_accel && allow_skid &&
-      SkidWheel(candidate) == exclude_wheel)
+      SkidWheel(model, candidate) == exclude_wheel)
     return false;
   return true;
 }
@@ -93,23 +88,24 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
     const Pivot pp = PivotFor(p, state_.mode.pivot);
     ChangePivot(model_, state_.mode.pivot, pp, yp.data());
     const Dynamics d = SolvePhaseDynamics(model_, p, pp, a, yp.data(), StepContactOptionsFor(model_));
-    if (!LoadsConsistent(p, d) || !ReleasedWheelsSeparate(candidate, p, pp, yp.data(), d, exclude_wheel, allow_skid))
+    if (!LoadsConsistent(model_, p, d) ||
+        !ReleasedWheelsSeparate(model_, candidate, p, pp, yp.data(), d, exclude_wheel, allow_skid))
       continue;
     SetMode(y, Mode{p, pp});
     return !(state_.mode.phase == before);
   }
   // No consistent set: a driven wheel at zero load that can neither push nor
   // lift (the rear-drive braking trap) skids.
-  if (allow_skid && SkidWheel(candidate) >= 0 && candidate.StepContactWheel() < 0) {
+  if (allow_skid && SkidWheel(model_, candidate) >= 0 && candidate.StepContactWheel() < 0) {
     Phase p = candidate;
-    p.skid = SkidWheel(candidate) == kRearWheel ? Skid::kRear : Skid::kFront;
+    p.skid = SkidWheel(model_, candidate) == kRearWheel ? Skid::kRear : Skid::kFront;
     SetMode(y, Mode{p, PivotFor(p, state_.mode.pivot)});
     return !(state_.mode.phase == before);
   }
   // Fall back to the largest admissible set (reported as an event and a warning).
   if (!options.empty()) {
     SetMode(y, Mode{options.front(), PivotFor(options.front(), state_.mode.pivot)});
-    LogEvent(state_.t, EventKind::kInconsistentContact, Side::kNone, before, state_.mode.phase);
+    log_.Event(state_.t, EventKind::kInconsistentContact, Side::kNone, before, state_.mode.phase);
     result_.AddWarning(WarningKind::kNoConsistentContactSet, state_.t,
                        fmt::format("no contact set of {} is consistent; kept {}", candidate.Name(),
                                    state_.mode.phase.Name()));
@@ -222,7 +218,7 @@ bool RigidRun::Land(double t, StateVector& y, int wheel, Surface surface, EventK
   // E_after = E_before + drive impulse work - loss.
   y[kIdriveWork] += drive_work;
   state_.impact_loss += e_before + drive_work - e_after;
-  LogEvent(t, kind, SideOf(wheel), before, state_.mode.phase, e_before + drive_work - e_after);
+  log_.Event(t, kind, SideOf(wheel), before, state_.mode.phase, e_before + drive_work - e_after);
   return true;
 }
 
@@ -236,7 +232,7 @@ bool RigidRun::LandFrictional(double t, StateVector& y, int wheel, const Phase& 
   const BothWheels wb = ComputeWheels(model_, state_.mode.pivot, y.data());
   const int rim_wheel = rolling >= 0 ? rolling : wheel;
   // With robot.traction = "slip" the rims turn at the speed servo's reference.
-  const double rim = model_.tyre_slip           ? RimSpeedNow(t, y)
+  const double rim = model_.tyre_slip           ? RimSpeedNow(state_, profile_, t)
                      : rim_wheel == kRearWheel  ? wb.rear.vx
                                                 : wb.front.vx;
   const FrictionalLanding fl =
@@ -253,7 +249,7 @@ bool RigidRun::LandFrictional(double t, StateVector& y, int wheel, const Phase& 
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   y[kIdriveWork] += fl.drive_work_j;
   state_.impact_loss += e_before + fl.drive_work_j - e_after;
-  LogEvent(t, kind, SideOf(wheel), before, state_.mode.phase, e_before + fl.drive_work_j - e_after);
+  log_.Event(t, kind, SideOf(wheel), before, state_.mode.phase, e_before + fl.drive_work_j - e_after);
   return true;
 }
 
@@ -263,42 +259,41 @@ bool RigidRun::Lift(double t, StateVector& y, int wheel) {
   candidate.skid = Skid::kNone;
   SelectConsistentMode(y, candidate, wheel, true);
   const EventKind kind = state_.mode.phase.skid != Skid::kNone ? EventKind::kSkidStart : EventKind::kLiftoff;
-  LogEvent(t, kind, SideOf(wheel), before, state_.mode.phase);
+  log_.Event(t, kind, SideOf(wheel), before, state_.mode.phase);
   return !(state_.mode.phase == before);
 }
 
 // ---- the resets of the guard table -----------------------------------------
 
-ResetResult RigidRun::RecordOnly(double, StateVector&, int) { return ResetResult::kPass; }
+ResetResult RecordOnly(ResetScope&, double, StateVector&, int) { return ResetResult::kPass; }
 
-/// An exact clearance minimum (or the riser crossing): record it.
-ResetResult RigidRun::RecordClearance(double, StateVector& y, int w) {
-  const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+ResetResult RecordClearance(ResetScope& s, double, StateVector& y, int w) {
+  const BothWheels wh = ComputeWheels(s.model, s.state.mode.pivot, y.data());
   const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
-  state_.tracker.Clearance(w, model_.step.Clearance(k.x, k.z));
+  s.state.tracker.Clearance(w, s.model.step.Clearance(k.x, k.z));
   return ResetResult::kPass;
 }
 
-ResetResult RigidRun::CrossRiser(double t, StateVector& y, int w) {
-  if (RecordClearance(t, y, w) != ResetResult::kPass) return ResetResult::kHandled;
-  const Phase& ph = state_.mode.phase;
-  LogEvent(t, EventKind::kOverRiser, SideOf(w), ph, ph);
+ResetResult CrossRiser(ResetScope& s, double t, StateVector& y, int w) {
+  if (RecordClearance(s, t, y, w) != ResetResult::kPass) return ResetResult::kHandled;
+  const Phase& ph = s.state.mode.phase;
+  s.log.Event(t, EventKind::kOverRiser, SideOf(w), ph, ph);
   return ResetResult::kPass;
 }
 
-ResetResult RigidRun::TipOver(double t, StateVector&, int) {
-  const Phase& ph = state_.mode.phase;
-  LogEvent(t, EventKind::kTipLimit, Side::kNone, ph, ph);
-  Terminate(Outcome::kFlippedBackward,
-            fmt::format("theta reached the tip limit {:.1f} deg", sc_.simulation.tip_limit_rad * kDeg));
+ResetResult TipOver(ResetScope& s, double t, StateVector&, int) {
+  const Phase& ph = s.state.mode.phase;
+  s.log.Event(t, EventKind::kTipLimit, Side::kNone, ph, ph);
+  s.log.Terminate(Outcome::kFlippedBackward,
+                  fmt::format("theta reached the tip limit {:.1f} deg", s.options.tip_limit_rad * kDeg));
   return ResetResult::kHandled;
 }
 
-ResetResult RigidRun::NoseOver(double t, StateVector&, int) {
-  const Phase& ph = state_.mode.phase;
-  LogEvent(t, EventKind::kNoseLimit, Side::kNone, ph, ph);
-  Terminate(Outcome::kFlippedForward,
-            fmt::format("-theta reached the nose limit {:.1f} deg", sc_.simulation.nose_limit_rad * kDeg));
+ResetResult NoseOver(ResetScope& s, double t, StateVector&, int) {
+  const Phase& ph = s.state.mode.phase;
+  s.log.Event(t, EventKind::kNoseLimit, Side::kNone, ph, ph);
+  s.log.Terminate(Outcome::kFlippedForward,
+                  fmt::format("-theta reached the nose limit {:.1f} deg", s.options.nose_limit_rad * kDeg));
   return ResetResult::kHandled;
 }
 
@@ -320,11 +315,11 @@ ResetResult RigidRun::MeetStep(double t, StateVector& y, int w) {
   // TouchMargin), the same function as for a landing on the corner or the
   // face, so the margin is continuous across both borders.
   const Phase& ph = state_.mode.phase;
-  LogEvent(t, EventKind::kBlocked, SideOf(w), ph, ph);
+  log_.Event(t, EventKind::kBlocked, SideOf(w), ph, ph);
   state_.tracker.Clearance(w, step.TouchMargin(k.x, k.z, k.vx, k.vz));
-  Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
-            fmt::format("{} wheel met the step's {} at x = {:.4f} m, {:.1f} mm below the corner", WheelName(w),
-                        s == Surface::kCorner ? "corner" : "riser", k.x, 1e3 * (step.height_m - k.z)));
+  log_.Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
+                 fmt::format("{} wheel met the step's {} at x = {:.4f} m, {:.1f} mm below the corner", WheelName(w),
+                             s == Surface::kCorner ? "corner" : "riser", k.x, 1e3 * (step.height_m - k.z)));
   return ResetResult::kHandled;
 }
 
@@ -333,17 +328,17 @@ ResetResult RigidRun::LandOnGround(double t, StateVector& y, int w) {
     // The pop-up lifted the rear wheel clear of the step height and it
     // dropped back below it: the attempt is over.
     Land(t, y, w, Surface::kGround, EventKind::kLandingGround);
-    Terminate(Outcome::kFellBack, "the rear wheels rose above the step top but dropped back to the ground");
+    log_.Terminate(Outcome::kFellBack, "the rear wheels rose above the step top but dropped back to the ground");
     return ResetResult::kHandled;
   }
   return Land(t, y, w, Surface::kGround, EventKind::kLandingGround) ? ResetResult::kHandledRestart
                                                                     : ResetResult::kHandled;
 }
 
-ResetResult RigidRun::RollOffEdge(double t, StateVector&, int w) {
-  const Phase& ph = state_.mode.phase;
-  LogEvent(t, EventKind::kOffEdge, SideOf(w), ph, ph);
-  Terminate(Outcome::kFellBack, fmt::format("the {} wheel rolled back off the step's edge", WheelName(w)));
+ResetResult RollOffEdge(ResetScope& s, double t, StateVector&, int w) {
+  const Phase& ph = s.state.mode.phase;
+  s.log.Event(t, EventKind::kOffEdge, SideOf(w), ph, ph);
+  s.log.Terminate(Outcome::kFellBack, fmt::format("the {} wheel rolled back off the step's edge", WheelName(w)));
   return ResetResult::kHandled;
 }
 
@@ -351,11 +346,12 @@ ResetResult RigidRun::BrakeHold(double t, StateVector& y, int) {
   state_.held = true;
   y[kIxDot] = 0.0;
   const Phase& ph = state_.mode.phase;
-  LogEvent(t, EventKind::kBrakeHold, Side::kNone, ph, ph);
+  log_.Event(t, EventKind::kBrakeHold, Side::kNone, ph, ph);
   // Standing on both wheels with no forward drive left in the profile: it
   // will not move again.
   if (ph.ContactCount() == 2 && !state_.top_time && !DriveAheadAfter(t)) {
-    Terminate(Outcome::kStalled, "braking stopped the robot before it climbed, and the profile never drives again");
+    log_.Terminate(Outcome::kStalled,
+                   "braking stopped the robot before it climbed, and the profile never drives again");
     return ResetResult::kHandled;
   }
   return ResetResult::kHandledRestart;
@@ -368,7 +364,7 @@ ResetResult RigidRun::HitStop(double t, StateVector& y, int stop) {
   const double speed = std::abs(y[kIdeltaDot]);
   Phase p = before;
   p.slider = rear_stop ? SliderState::kAtRearStop : SliderState::kAtFrontStop;
-  const ImpactSolution imp = StopImpact(p, y);
+  const ImpactSolution imp = StopImpact(model_, p, state_.mode.pivot, y);
   double drive_work = 0.0;
   if (imp.ok) {
     const double e = sc_.slider.stop_restitution;
@@ -392,7 +388,7 @@ ResetResult RigidRun::HitStop(double t, StateVector& y, int stop) {
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   y[kIdriveWork] += drive_work;
   state_.impact_loss += e_before + drive_work - e_after;
-  LogEvent(t, EventKind::kStopImpact, rear_stop ? Side::kRear : Side::kFront, before, state_.mode.phase,
+  log_.Event(t, EventKind::kStopImpact, rear_stop ? Side::kRear : Side::kFront, before, state_.mode.phase,
            e_before + drive_work - e_after);
   return ResetResult::kHandledRestart;
 }
@@ -404,7 +400,7 @@ ResetResult RigidRun::LoadZero(double t, StateVector& y, int w) {
     Phase p = before;
     p.skid = Skid::kNone;
     SetMode(y, Mode{p, PivotFor(p, state_.mode.pivot)});
-    LogEvent(t, EventKind::kSkidEnd, SideOf(w), before, state_.mode.phase);
+    log_.Event(t, EventKind::kSkidEnd, SideOf(w), before, state_.mode.phase);
     return ResetResult::kHandledRestart;
   }
   return Lift(t, y, w) ? ResetResult::kHandledRestart : ResetResult::kHandled;
@@ -417,7 +413,7 @@ ResetResult RigidRun::SkidLift(double t, StateVector& y, int) {
   p.skid = Skid::kNone;
   SurfaceOf(p, w) = Surface::kNone;
   SetMode(y, Mode{p, PivotFor(p, state_.mode.pivot)});
-  LogEvent(t, EventKind::kLiftoff, SideOf(w), before, state_.mode.phase);
+  log_.Event(t, EventKind::kLiftoff, SideOf(w), before, state_.mode.phase);
   return ResetResult::kHandledRestart;
 }
 
@@ -426,7 +422,7 @@ ResetResult RigidRun::ReleaseStop(double t, StateVector& y, int) {
   Phase p = before;
   p.slider = SliderState::kFree;
   SetMode(y, Mode{p, state_.mode.pivot});
-  LogEvent(t, EventKind::kSliderRelease, Side::kNone, before, state_.mode.phase);
+  log_.Event(t, EventKind::kSliderRelease, Side::kNone, before, state_.mode.phase);
   return ResetResult::kHandledRestart;
 }
 

@@ -133,7 +133,7 @@ void RigidRun::BeforeRestart(double t, double* y) {
   std::copy(y, y + kStateSize, state_.y.begin());
   AdvanceDrivePhases(t, state_.y);
   UpdateHold(t, state_.y);
-  SettleTyreSlip(t, state_.y, RimSpeedNow(t, state_.y));  // a profile knot can change the friction need
+  SettleTyreSlip(t, state_.y, RimSpeedNow(state_, profile_, t));  // a profile knot can change the friction need
   SettleRail(t, state_.y);  // likewise the force that holds a stuck slider
   std::copy(state_.y.begin(), state_.y.end(), y);
 }
@@ -175,7 +175,7 @@ void RigidRun::CheckHaltedBeforeStep(double t, const StateVector& y) {
   // wheel off the top's edge, `fell_back`.
   const bool flat = ph.rear == Surface::kGround && ph.front == Surface::kGround && ph.skid == Skid::kNone &&
                     ph.slip == Slip::kNone;
-  const bool halted = !state_.decided && !state_.top_time && model_.step.HasStep() && flat &&
+  const bool halted = !state_.top_time && model_.step.HasStep() && flat &&
                       (PlannedDriveFinished(t) || (state_.held && !DriveAheadAfter(t))) && yr[kIxDot] <= 0.0;
   if (!halted) {
     state_.halt_since.reset();
@@ -187,19 +187,19 @@ void RigidRun::CheckHaltedBeforeStep(double t, const StateVector& y) {
   const WheelKinematics* wk[2] = {&wh.rear, &wh.front};
   for (int w = 0; w < 2; ++w) {
     if (wk[w]->x >= model_.step.riser_x_m || model_.step.GapToStep(wk[w]->x, wk[w]->z) > 1e-6) continue;
-    Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
-              fmt::format("the drive finished and the robot is at rest from t = {:.3f} s with its {} wheel "
-                          "against the riser",
-                          *state_.halt_since, WheelName(w)));
+    log_.Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
+                   fmt::format("the drive finished and the robot is at rest from t = {:.3f} s with its {} wheel "
+                               "against the riser",
+                               *state_.halt_since, WheelName(w)));
     return;
   }
-  Terminate(Outcome::kStalled,
-            fmt::format("the drive finished and from t = {:.3f} s the robot {} before the step", *state_.halt_since,
-                        yr[kIxDot] < 0.0 ? "rolls back, away from it," : "is at rest"));
+  log_.Terminate(Outcome::kStalled,
+                 fmt::format("the drive finished and from t = {:.3f} s the robot {} before the step",
+                             *state_.halt_since, yr[kIxDot] < 0.0 ? "rolls back, away from it," : "is at rest"));
 }
 
 bool RigidRun::AtRestLongEnough(double t, const StateVector& y) {
-  if (state_.decided || !state_.top_time) return false;
+  if (!state_.top_time) return false;
   StateVector yr = y;
   ChangePivot(model_, state_.mode.pivot, Pivot::kRear, yr.data());
   const bool drive_done = PlannedDriveFinished(t) || (state_.held && !DriveAheadAfter(t));
@@ -229,7 +229,7 @@ const std::vector<const GuardSpec*>& ByPriority() {
 bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
   state_.t = t;
   std::copy(y, y + kStateSize, state_.y.begin());
-  const double rim_before = RimSpeedNow(t, state_.y);  // an impact can change the axle's speed, not the rims'
+  const double rim_before = RimSpeedNow(state_, profile_, t);  // an impact can change the axle's speed, not the rims'
   bool restart = false;
   for (const GuardSpec* spec : ByPriority()) {
     if (!fired[static_cast<int>(spec->id)]) continue;
@@ -240,7 +240,7 @@ bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
   }
   // A trigger whose root came with another event that was reset first fires
   // now; one that fired inside a reset (a contact event) changes the stop times.
-  if (fired[static_cast<int>(GuardId::kDriveTrigger)] && state_.drive.armed) TriggerNow(t);
+  if (fired[static_cast<int>(GuardId::kDriveTrigger)] && state_.drive.armed) TriggerNow(state_.drive, t);
   restart = std::exchange(state_.drive.needs_restart, false) || restart;
   if (restart && !state_.finished) SettleTyreSlip(t, state_.y, rim_before);
   std::copy(state_.y.begin(), state_.y.end(), y);
@@ -282,7 +282,7 @@ void RigidRun::UpdateHold(double t, StateVector& y) {
   if (PlannedAccel(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
     state_.held = false;
     state_.slip_rim = RimSpeed{t, 0.0};  // the rims start again from rest
-    LogEvent(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
+    log_.Event(t, EventKind::kBrakeRelease, Side::kNone, ph, ph);
   } else if (ph.ContactCount() > 0 && PivotOnFlat(state_.mode)) {
     // The pivot's X' is a free coordinate only on a flat surface. On the
     // step's corner or face its velocity is tied to that contact: zeroing X'
@@ -318,20 +318,15 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
   SettleRail(state_.t, y);
 }
 
-void RigidRun::LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,
-                        double energy_loss) {
-  result_.events.push_back(Event{t, kind, side, from, to, energy_loss, {}});
-  NoteEventForTriggers(t, kind, side);
+void RunLog::Event(double t, EventKind kind, Side side, const Phase& from, const Phase& to, double energy_loss) {
+  result.events.push_back(stepsynth::Event{t, kind, side, from, to, energy_loss, {}});
+  NoteEventForTriggers(state.drive, t, kind, side);
 }
 
-void RigidRun::Terminate(Outcome outcome, const std::string& message) {
-  if (state_.finished) return;
-  if (!state_.decided) result_.outcome = outcome, result_.message = message;
-  state_.finished = true;
-}
-
-void RigidRun::Decide(Outcome outcome, const std::string& message) {
-  if (!state_.decided) result_.outcome = outcome, result_.message = message, state_.decided = true;
+void RunLog::Terminate(Outcome outcome, const std::string& message) {
+  if (state.finished) return;
+  result.outcome = outcome, result.message = message;
+  state.finished = true;
 }
 
 void RigidRun::Track(double t, const StateVector& y) {
@@ -410,7 +405,7 @@ void RigidRun::SetInitialState() {
   const Phase start = state_.mode.phase;
   SelectConsistentMode(y, start, -1, true);
   if (!(state_.mode.phase == start))
-    LogEvent(0.0, EventKind::kInitialContact, Side::kNone, start, state_.mode.phase);
+    log_.Event(0.0, EventKind::kInitialContact, Side::kNone, start, state_.mode.phase);
   if (state_.drive.Active()) EnterDrivePhase(0, 0.0, y);
   Track(0.0, y);
 }
@@ -422,28 +417,26 @@ void RigidRun::Finish() {
   result_.end_time_s = t;
   if (!state_.finished && result_.margins_known) {
     state_.finished = true;
-    if (!state_.decided) {
-      const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
-      const bool over = wh.rear.x >= model_.step.riser_x_m && wh.front.x >= model_.step.riser_x_m;
-      const auto& top = state_.top_time;
-      const auto& rest = state_.rest_since;
-      if (top && over && rest && t >= *rest + sc_.simulation.settle_time_s - 1e-9) {
-        result_.outcome = Outcome::kClimbed;
-        result_.rest_time_s = *rest;
-        result_.message = fmt::format("at rest on the step top from t = {:.3f} s (on the top since t = {:.3f} s)",
-                                      *rest, *top);
-      } else if (top && over) {
-        result_.outcome = Outcome::kTimeout;
-        result_.message = fmt::format(
-            "on the step top since t = {:.3f} s but not at rest when the run ended at {:.3f} s ({})", *top, t,
-            state_.rest_unmet ? CheckAtRest(sc_, *state_.rest_unmet).unmet : "not both wheels on the step top");
-      } else if (state_.held) {
-        result_.outcome = Outcome::kStalled, result_.message = "the brake holds the robot at rest before the step";
-      } else if (state_.mode.phase.ContactCount() == 0) {
-        result_.outcome = Outcome::kAirborne, result_.message = "no wheel touches at the end of the run";
-      } else {
-        result_.outcome = Outcome::kTimeout, result_.message = "the run ended without climbing or failing";
-      }
+    const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+    const bool over = wh.rear.x >= model_.step.riser_x_m && wh.front.x >= model_.step.riser_x_m;
+    const auto& top = state_.top_time;
+    const auto& rest = state_.rest_since;
+    if (top && over && rest && t >= *rest + sc_.simulation.settle_time_s - 1e-9) {
+      result_.outcome = Outcome::kClimbed;
+      result_.rest_time_s = *rest;
+      result_.message = fmt::format("at rest on the step top from t = {:.3f} s (on the top since t = {:.3f} s)",
+                                    *rest, *top);
+    } else if (top && over) {
+      result_.outcome = Outcome::kTimeout;
+      result_.message = fmt::format(
+          "on the step top since t = {:.3f} s but not at rest when the run ended at {:.3f} s ({})", *top, t,
+          state_.rest_unmet ? CheckAtRest(sc_, *state_.rest_unmet).unmet : "not both wheels on the step top");
+    } else if (state_.held) {
+      result_.outcome = Outcome::kStalled, result_.message = "the brake holds the robot at rest before the step";
+    } else if (state_.mode.phase.ContactCount() == 0) {
+      result_.outcome = Outcome::kAirborne, result_.message = "no wheel touches at the end of the run";
+    } else {
+      result_.outcome = Outcome::kTimeout, result_.message = "the run ended without climbing or failing";
     }
   }
   if (result_.trajectory.empty() || result_.trajectory.back().t_s < t) result_.trajectory.push_back(MakeSample(t, y));

@@ -25,6 +25,71 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase);
 /// Drive force at zero load makes the friction requirement infinite; it is reported as this.
 inline constexpr double kFrictionCap = 100.0;
 
+// ---- the parts of the resets that are functions of the model and state ----
+// rigid_resets.cpp: the consistent-contact selection's tests
+/// The wheel that would skid in the drive trap of this contact set: the only
+/// driven wheel among the touching ones, if releasing it leaves no drive; or -1.
+int SkidWheel(const RigidModel& model, const Phase& candidate);
+/// True if the contact and stop forces of `d` (dynamics of `phase`) all push.
+bool LoadsConsistent(const RigidModel& model, const Phase& phase, const Dynamics& d);
+/// Released wheels (touching in `candidate`, open in `p`) do not accelerate
+/// into their surface; likewise a slider released from its stop; and a driven
+/// wheel that must be released (`exclude_wheel`) and would fall back skids
+/// instead if `allow_skid`.
+bool ReleasedWheelsSeparate(const RigidModel& model, const Phase& candidate, const Phase& p, Pivot pivot,
+                            const double* y, const Dynamics& d, int exclude_wheel, bool allow_skid);
+/// The end-stop impulse of `p` (SolveImpact, or the step-contact solver while
+/// a wheel is on the step; rigid_step_resets.cpp).
+ImpactSolution StopImpact(const RigidModel& model, const Phase& p, Pivot pivot, const StateVector& y);
+/// The speed the drive turns the driven rims at now (m/s, robot.traction =
+/// "slip"; rigid_slip_resets.cpp): the servo's reference, 0 while held.
+double RimSpeedNow(const SimState& state, const AccelerationProfile& profile, double t);
+/// The exact Coulomb rail friction is on (simulation.rail_friction_model =
+/// "coulomb" with a friction): the rail resets and states apply.
+inline bool CoulombRail(const RigidModel& model) { return model.coulomb_rail && model.rail_friction > 0.0; }
+// rigid_triggers.cpp: the phased drive's trigger
+/// The trigger fired at t: disarm it (it never fires twice) and schedule the switch.
+void TriggerNow(DriveProgress& drive, double t);
+/// A logged contact event fires an armed contact trigger it matches.
+void NoteEventForTriggers(DriveProgress& drive, double t, EventKind kind, Side side);
+
+/// The run's record as it goes: the events (a phased drive's contact trigger
+/// fires on the event it matches), the warnings and the outcome.
+struct RunLog {
+  SimState& state;
+  Result& result;
+  void Event(double t, EventKind kind, Side side, const Phase& from, const Phase& to, double energy_loss = 0.0);
+  /// Ends the run with this outcome; a run already finished keeps its own.
+  void Terminate(Outcome outcome, const std::string& message);
+};
+
+/// What the resets that record or end the run read and write: the model, the
+/// options, the state and the log (they change no mode).
+struct ResetScope {
+  const RigidModel& model;
+  const SimulationOptions& options;
+  SimState& state;
+  RunLog& log;
+};
+using FreeReset = ResetResult (*)(ResetScope& s, double t, StateVector& y, int wheel);
+
+// rigid_resets.cpp
+ResetResult RecordOnly(ResetScope& s, double t, StateVector& y, int wheel);
+/// An exact clearance minimum: record it.
+ResetResult RecordClearance(ResetScope& s, double t, StateVector& y, int wheel);
+/// The wheel's centre crosses the riser line: its clearance, and the event.
+ResetResult CrossRiser(ResetScope& s, double t, StateVector& y, int wheel);
+ResetResult TipOver(ResetScope& s, double t, StateVector& y, int wheel);
+ResetResult NoseOver(ResetScope& s, double t, StateVector& y, int wheel);
+ResetResult RollOffEdge(ResetScope& s, double t, StateVector& y, int wheel);
+// rigid_step_resets.cpp
+/// The wheel on the step came to rest against it (its speed along the contact
+/// tangent reached zero) or fell back below the corner: stopped by the step.
+ResetResult StopOnStep(ResetScope& s, double t, StateVector& y, int wheel);
+// rigid_triggers.cpp
+/// The drive's continuous trigger crossed: it fires (if still armed).
+ResetResult FireTrigger(ResetScope& s, double t, StateVector& y, int wheel);
+
 class RigidRun final : public HybridSystem {
  public:
   explicit RigidRun(const Scenario& scenario);
@@ -60,29 +125,27 @@ class RigidRun final : public HybridSystem {
   bool Done() const override { return state_.finished || state_.stopped || !result_.margins_known; }
   Result& result() override { return result_; }
 
-  // ---- resets of the guard table (rigid_resets.cpp) ------------------------
-  ResetResult RecordClearance(double t, StateVector& y, int wheel);
-  ResetResult CrossRiser(double t, StateVector& y, int wheel);
-  ResetResult TipOver(double t, StateVector& y, int wheel);
-  ResetResult NoseOver(double t, StateVector& y, int wheel);
+  // ---- resets of the guard table that change the mode (rigid_resets.cpp) ----
+  /// A reset that is a free function of (model, options, state, log), for the table.
+  template <FreeReset F>
+  ResetResult Free(double t, StateVector& y, int wheel) {
+    ResetScope s{model_, sc_.simulation, state_, log_};
+    return F(s, t, y, wheel);
+  }
   ResetResult MeetStep(double t, StateVector& y, int wheel);
   ResetResult LandOnGround(double t, StateVector& y, int wheel);
-  ResetResult RollOffEdge(double t, StateVector& y, int wheel);
   ResetResult BrakeHold(double t, StateVector& y, int wheel);
   ResetResult HitStop(double t, StateVector& y, int wheel);
   ResetResult LoadZero(double t, StateVector& y, int wheel);
   ResetResult SkidLift(double t, StateVector& y, int wheel);
   ResetResult ReleaseStop(double t, StateVector& y, int wheel);
-  ResetResult RecordOnly(double t, StateVector& y, int wheel);
   // the wheel on the step's corner or face (rigid_step_resets.cpp)
   ResetResult RollOverStep(double t, StateVector& y, int wheel);
-  ResetResult StopOnStep(double t, StateVector& y, int wheel);
   ResetResult StartStepSlide(double t, StateVector& y, int wheel);
   ResetResult EndStepSlide(double t, StateVector& y, int wheel);
   // tyre slip on the ground or the top (rigid_slip_resets.cpp)
   ResetResult StartTyreSlip(double t, StateVector& y, int wheel);
   ResetResult EndTyreSlip(double t, StateVector& y, int wheel);
-  ResetResult FireTrigger(double t, StateVector& y, int wheel);  // rigid_triggers.cpp
   // exact Coulomb rail friction (rigid_rail_resets.cpp)
   ResetResult ReverseRail(double t, StateVector& y, int wheel);
   ResetResult BreakAwayRail(double t, StateVector& y, int wheel);
@@ -95,20 +158,12 @@ class RigidRun final : public HybridSystem {
   bool Lift(double t, StateVector& y, int wheel);
   // rigid_step_resets.cpp: a wheel meeting the step's corner or riser face
   bool LandOnStepReset(double t, StateVector& y, int wheel, Surface surface);
-  /// The end-stop impulse of `p` (SolveImpact, or the step-contact solver while a wheel is on the step).
-  ImpactSolution StopImpact(const Phase& p, const StateVector& y) const;
   bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
-  bool ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pivot pivot, const double* y,
-                              const Dynamics& d, int exclude_wheel, bool allow_skid) const;
-  bool LoadsConsistent(const Phase& phase, const Dynamics& d) const;
   // rigid_slip_resets.cpp
-  /// The speed the drive turns the driven rims at now (m/s, robot.traction = "slip").
-  double RimSpeedNow(double t, const StateVector& y) const;
   /// After a reset or at a restart: the tyre slip the current contact set
   /// takes, from the rims' speed before the reset (`rim_speed_mps`) and, if
   /// there is no slip velocity, from the rolling phase's friction need.
   void SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps);
-  int SkidWheel(const Phase& candidate) const;
   // rigid_rail_resets.cpp (simulation.rail_friction_model = "coulomb"; no-ops otherwise)
   /// After every mode change: a free or stuck slider's rail state from its
   /// speed (sliding with the sign of delta', or, at rest on the rail with no
@@ -118,7 +173,6 @@ class RigidRun final : public HybridSystem {
   /// that holds it stays within mu |N| (and `allow_stick`), else sliding the
   /// way the rest of the forces push it; with the drive's a(t) at `t`.
   Phase RailAtRest(const Phase& p, Pivot pivot, const StateVector& y, bool allow_stick, double t) const;
-  bool CoulombRail() const { return model_.coulomb_rail && model_.rail_friction > 0.0; }
 
   // rigid_triggers.cpp: the phased profile (profile.phases)
   double PlannedAccel(double t) const;
@@ -129,8 +183,6 @@ class RigidRun final : public HybridSystem {
   double StepRimSpeed(double t) const;
   void EnterDrivePhase(int index, double t, const StateVector& y);
   void AdvanceDrivePhases(double t, StateVector& y);
-  void TriggerNow(double t);
-  void NoteEventForTriggers(double t, EventKind kind, Side side);
 
   // rigid_run.cpp
   void SetInitialState();
@@ -145,10 +197,6 @@ class RigidRun final : public HybridSystem {
   void CheckHaltedBeforeStep(double t, const StateVector& y);
   void UpdateHold(double t, StateVector& y);
   void SetMode(StateVector& y, const Mode& next);
-  void LogEvent(double t, EventKind kind, Side side, const Phase& from, const Phase& to,
-                double energy_loss = 0.0);
-  void Terminate(Outcome outcome, const std::string& message);
-  void Decide(Outcome outcome, const std::string& message);
   void Track(double t, const StateVector& y);
   /// Takes the friction requirements of the guard evaluations at or before
   /// the accepted time t into the peak (and the capped-friction warning).
@@ -178,6 +226,7 @@ class RigidRun final : public HybridSystem {
   };
   mutable Scratch scratch_;
   Result result_;
+  RunLog log_{state_, result_};
 };
 
 }  // namespace stepsynth

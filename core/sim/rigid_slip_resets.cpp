@@ -26,8 +26,8 @@ Side DrivenSide(const RigidModel& model, const Phase& phase) {
 /// The speed servo's reference: the rims turn at the profile's speed from the
 /// start speed (or from rest since the brake last let go), in the air and
 /// through impacts alike; held by the brake they stand still.
-double RigidRun::RimSpeedNow(double t, const StateVector&) const {
-  return state_.held ? 0.0 : state_.slip_rim.At(profile_, t);
+double RimSpeedNow(const SimState& state, const AccelerationProfile& profile, double t) {
+  return state.held ? 0.0 : state.slip_rim.At(profile, t);
 }
 
 void RigidRun::SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps) {
@@ -51,14 +51,14 @@ void RigidRun::SettleTyreSlip(double t, const StateVector& y, double rim_speed_m
   if (next == before.slip) return;
   ph.slip = next;
   const EventKind kind = next == Slip::kNone ? EventKind::kSlipEnd : EventKind::kSlipStart;
-  LogEvent(t, kind, DrivenSide(model_, next == Slip::kNone ? before : ph), before, ph);
+  log_.Event(t, kind, DrivenSide(model_, next == Slip::kNone ? before : ph), before, ph);
 }
 
 ResetResult RigidRun::StartTyreSlip(double t, StateVector& y, int) {
   const Phase before = state_.mode.phase;
   const Dynamics d = SolveDynamics(model_, before, state_.mode.pivot, DriveAccel(t), y.data());
   state_.mode.phase.slip = SlipFor(d);  // rolling, the axle had its rims' speed: the slip grows from zero
-  LogEvent(t, EventKind::kSlipStart, DrivenSide(model_, before), before, state_.mode.phase);
+  log_.Event(t, EventKind::kSlipStart, DrivenSide(model_, before), before, state_.mode.phase);
   return ResetResult::kHandledRestart;
 }
 
@@ -77,7 +77,7 @@ ResetResult RigidRun::EndTyreSlip(double t, StateVector& y, int) {
     // opposes): the guard crossed only numerically; keep slipping.
     return ResetResult::kHandled;
   }
-  LogEvent(t, short_of_friction ? EventKind::kSlipStart : EventKind::kSlipEnd, DrivenSide(model_, before), before,
+  log_.Event(t, short_of_friction ? EventKind::kSlipStart : EventKind::kSlipEnd, DrivenSide(model_, before), before,
            state_.mode.phase);
   return ResetResult::kHandledRestart;
 }

@@ -46,15 +46,15 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   y[kIdriveWork] += l.drive_work;
   state_.impact_loss += e_before + l.drive_work - e_after;
-  LogEvent(t, surface == Surface::kCorner ? EventKind::kLandingCorner : EventKind::kLandingFace, SideOf(wheel),
+  log_.Event(t, surface == Surface::kCorner ? EventKind::kLandingCorner : EventKind::kLandingFace, SideOf(wheel),
            before, state_.mode.phase, e_before + l.drive_work - e_after);
   return true;
 }
 
-ImpactSolution RigidRun::StopImpact(const Phase& p, const StateVector& y) const {
-  const int drive = RollingDrivenWheel(model_, p);
-  if (p.StepContactWheel() < 0) return SolveImpact(model_, p, state_.mode.pivot, y.data(), drive);
-  const StepImpactSolution s = SolveStepImpact(model_, p, state_.mode.pivot, y.data(), drive, model_.tire_friction);
+ImpactSolution StopImpact(const RigidModel& model, const Phase& p, Pivot pivot, const StateVector& y) {
+  const int drive = RollingDrivenWheel(model, p);
+  if (p.StepContactWheel() < 0) return SolveImpact(model, p, pivot, y.data(), drive);
+  const StepImpactSolution s = SolveStepImpact(model, p, pivot, y.data(), drive, model.tire_friction);
   ImpactSolution out;
   out.ok = s.ok;
   out.qd_after = s.qd_after;
@@ -81,25 +81,22 @@ ResetResult RigidRun::RollOverStep(double t, StateVector& y, int) {
   }
   SetMode(y, Mode{p, PivotFor(p, state_.mode.pivot)});
   SelectConsistentMode(y, state_.mode.phase, -1, true);
-  LogEvent(t, on_corner ? EventKind::kRolledOver : EventKind::kFaceToCorner, SideOf(w), before, state_.mode.phase);
+  log_.Event(t, on_corner ? EventKind::kRolledOver : EventKind::kFaceToCorner, SideOf(w), before, state_.mode.phase);
   return ResetResult::kHandledRestart;
 }
 
-/// The wheel on the step came to rest against it (its speed along the
-/// contact tangent reached zero) or fell back below the corner: it was
-/// stopped by the step.
-ResetResult RigidRun::StopOnStep(double t, StateVector& y, int) {
-  const Phase& ph = state_.mode.phase;
+ResetResult StopOnStep(ResetScope& s, double t, StateVector& y, int) {
+  const Phase& ph = s.state.mode.phase;
   const int w = ph.StepContactWheel();
   if (w < 0) return ResetResult::kPass;
-  const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+  const BothWheels wh = ComputeWheels(s.model, s.state.mode.pivot, y.data());
   const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
-  const bool below = k.z <= model_.step.height_m + 1e-12 && SurfaceOf(ph, w) == Surface::kCorner;
-  LogEvent(t, below ? EventKind::kFellOffCorner : EventKind::kStoppedOnStep, SideOf(w), ph, ph);
-  Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
-            fmt::format("the {} wheel {} the step's {} at t = {:.3f} s", WheelName(w),
-                        below ? "fell back off" : "came to rest against",
-                        SurfaceOf(ph, w) == Surface::kCorner ? "corner" : "riser face", t));
+  const bool below = k.z <= s.model.step.height_m + 1e-12 && SurfaceOf(ph, w) == Surface::kCorner;
+  s.log.Event(t, below ? EventKind::kFellOffCorner : EventKind::kStoppedOnStep, SideOf(w), ph, ph);
+  s.log.Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
+                  fmt::format("the {} wheel {} the step's {} at t = {:.3f} s", WheelName(w),
+                              below ? "fell back off" : "came to rest against",
+                              SurfaceOf(ph, w) == Surface::kCorner ? "corner" : "riser face", t));
   return ResetResult::kHandled;
 }
 
@@ -115,7 +112,7 @@ ResetResult RigidRun::StartStepSlide(double t, StateVector& y, int) {
   p.corner_slip = SlideFor(sd, w);
   state_.step_rim = RimSpeed{t, StepSlipVelocity(model_, before, state_.mode.pivot, y.data(), 0.0)};
   SetMode(y, Mode{p, state_.mode.pivot});
-  LogEvent(t, EventKind::kStepSlideStart, SideOf(w), before, state_.mode.phase);
+  log_.Event(t, EventKind::kStepSlideStart, SideOf(w), before, state_.mode.phase);
   return ResetResult::kHandledRestart;
 }
 
@@ -128,7 +125,7 @@ ResetResult RigidRun::EndStepSlide(double t, StateVector& y, int) {
   Phase p = before;
   p.corner_slip = CornerSlip::kStick;
   SetMode(y, Mode{p, state_.mode.pivot});
-  LogEvent(t, EventKind::kStepSlideEnd, SideOf(w), before, state_.mode.phase);
+  log_.Event(t, EventKind::kStepSlideEnd, SideOf(w), before, state_.mode.phase);
   return ResetResult::kHandledRestart;
 }
 

@@ -64,23 +64,20 @@ void RigidRun::EnterDrivePhase(int index, double t, const StateVector& y) {
   if (until && until->kind == TriggerKind::kElapsed) d.switch_at = t + until->threshold + until->delay_s;
 }
 
-/// The trigger fired at t: disarm it (it never fires twice) and schedule the switch.
-void RigidRun::TriggerNow(double t) {
-  DriveProgress& d = state_.drive;
+void TriggerNow(DriveProgress& d, double t) {
   d.armed = false;
   d.switch_at = t + d.Current().until->delay_s;
   d.needs_restart = true;
 }
 
-ResetResult RigidRun::FireTrigger(double t, StateVector&, int) {
-  if (!state_.drive.armed) return ResetResult::kPass;
-  TriggerNow(t);
+ResetResult FireTrigger(ResetScope& s, double t, StateVector&, int) {
+  if (!s.state.drive.armed) return ResetResult::kPass;
+  TriggerNow(s.state.drive, t);
   return ResetResult::kHandledRestart;
 }
 
-void RigidRun::NoteEventForTriggers(double t, EventKind kind, Side side) {
-  const DriveProgress& d = state_.drive;
-  if (d.Active() && d.armed && ContactMatches(d.Current().until->kind, kind, side)) TriggerNow(t);
+void NoteEventForTriggers(DriveProgress& d, double t, EventKind kind, Side side) {
+  if (d.Active() && d.armed && ContactMatches(d.Current().until->kind, kind, side)) TriggerNow(d, t);
 }
 
 /// At every restart: a condition that already holds (value >= 0) fires now; a switch or a
@@ -94,7 +91,7 @@ void RigidRun::AdvanceDrivePhases(double t, StateVector& y) {
   while (true) {
     // Inclusive, like a controller's `range <= threshold`: a guard exactly at
     // zero at a restart is not reported by the integrator, so it is caught here.
-    if (d.armed && TriggerValue(model_, d, state_.mode.pivot, y.data(), -1.0) >= 0.0) TriggerNow(t);
+    if (d.armed && TriggerValue(model_, d, state_.mode.pivot, y.data(), -1.0) >= 0.0) TriggerNow(d, t);
     const DrivePhase& p = d.Current();
     std::string reason;
     if (d.switch_at && t >= *d.switch_at - kTimeTolerance) {
@@ -112,7 +109,7 @@ void RigidRun::AdvanceDrivePhases(double t, StateVector& y) {
     Phase candidate = before;
     candidate.skid = Skid::kNone;
     if (!state_.held) SelectConsistentMode(y, candidate, -1, true);
-    LogEvent(t, EventKind::kTrigger, Side::kNone, before, state_.mode.phase);
+    log_.Event(t, EventKind::kTrigger, Side::kNone, before, state_.mode.phase);
     result_.events.back().detail = detail;
   }
   d.needs_restart = false;

@@ -43,7 +43,6 @@ struct SimState {
   Mode mode;
 
   bool held = false;           ///< the brake holds the driven axle at rest
-  bool decided = false;        ///< outcome fixed (a failure seen); the run may go on
   bool finished = false;       ///< terminal: nothing more to record
   bool stopped = false;        ///< reached the end of the run (duration or settle time)
   std::optional<double> top_time;   ///< first time both wheels stood on the top
