@@ -20,9 +20,13 @@ ParameterInfo ScenarioParameter(const char* key, const char* meaning) {
   return {key, f->dimension, meaning, f->number, nullptr};
 }
 
-ParameterInfo ProfileParameter(const char* key, Dimension dim, const char* meaning,
-                               double FourLevelProfile::*level) {
-  return {key, dim, meaning, nullptr, level};
+/// A level of the four-level profile: a scenario template key, its dimension from the field table.
+ParameterInfo ProfileParameter(const char* key, const char* meaning, double FourLevelProfile::*level) {
+  const FieldSpec* f = FindField(key);
+  if (f == nullptr || f->kind != FieldKind::kTemplate) {
+    throw std::logic_error(std::string("profile parameter without a template key: ") + key);
+  }
+  return {key, f->dimension, meaning, nullptr, level};
 }
 
 }  // namespace
@@ -35,15 +39,31 @@ const std::vector<ParameterInfo>& KnownParameters() {
       ScenarioParameter("slider.rest", "rest position b_x0 ahead of the rear axle"),
       ScenarioParameter("slider.height", "slider height b_y above the axles"),
       ScenarioParameter("profile.start_speed", "speed at t = 0"),
-      ProfileParameter("profile.accel", Dimension::kAcceleration, "first level: acceleration (>= 0)", &FourLevelProfile::accel),
-      ProfileParameter("profile.accel_time", Dimension::kTime, "duration of the acceleration", &FourLevelProfile::accel_time),
-      ProfileParameter("profile.brake", Dimension::kAcceleration, "second level: braking deceleration, a magnitude (>= 0)", &FourLevelProfile::brake),
-      ProfileParameter("profile.brake_time", Dimension::kTime, "duration of the braking", &FourLevelProfile::brake_time),
-      ProfileParameter("profile.reaccel", Dimension::kAcceleration, "third level: acceleration after braking (signed)", &FourLevelProfile::reaccel),
-      ProfileParameter("profile.reaccel_time", Dimension::kTime, "duration of the third level, then coast", &FourLevelProfile::reaccel_time),
+      ProfileParameter("profile.accel", "first level: acceleration (>= 0)", &FourLevelProfile::accel),
+      ProfileParameter("profile.accel_time", "duration of the acceleration", &FourLevelProfile::accel_time),
+      ProfileParameter("profile.brake", "second level: braking deceleration, a magnitude (>= 0)", &FourLevelProfile::brake),
+      ProfileParameter("profile.brake_time", "duration of the braking", &FourLevelProfile::brake_time),
+      ProfileParameter("profile.after", "third level: acceleration after braking (signed)", &FourLevelProfile::after),
+      ProfileParameter("profile.after_time", "duration of the third level, then coast", &FourLevelProfile::after_time),
       ScenarioParameter("step.gap", "front wheel to riser at t = 0"),
   };
   return kParams;
+}
+
+const std::vector<std::string>& ProfileParameterKeys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (std::string_view name : ProfileTemplateKeys())
+      if (name != "ramp_time") k.push_back("profile." + std::string(name));
+    return k;
+  }();
+  return keys;
+}
+
+const char* RenamedParameter(const std::string& key) {
+  if (key == "profile.reaccel") return "profile.after";
+  if (key == "profile.reaccel_time") return "profile.after_time";
+  return nullptr;
 }
 
 const ParameterInfo* FindParameter(const std::string& key) {
@@ -57,19 +77,19 @@ AccelerationProfile FourLevelProfile::ToProfile() const {
   constexpr double kRamp = 1e-3;
   const double t1 = std::max(accel_time, kRamp);
   const double t2 = t1 + std::max(brake_time, 2 * kRamp);
-  const double t3 = t2 + std::max(reaccel_time, 2 * kRamp);
-  return AccelerationProfile::FromLevels({{accel, t1}, {-brake, t2}, {reaccel, t3}}, 0.0, kRamp);
+  const double t3 = t2 + std::max(after_time, 2 * kRamp);
+  return AccelerationProfile::FromLevels({{accel, t1}, {-brake, t2}, {after, t3}}, 0.0, kRamp);
 }
 
 double FourLevelProfile::PeakAbs() const {
   double peak = std::abs(accel);
   if (brake_time > 0) peak = std::max(peak, std::abs(brake));
-  if (reaccel_time > 0) peak = std::max(peak, std::abs(reaccel));
+  if (after_time > 0) peak = std::max(peak, std::abs(after));
   return peak;
 }
 
 double FourLevelProfile::IntegralOfSquare() const {
-  return accel * accel * accel_time + brake * brake * brake_time + reaccel * reaccel * reaccel_time;
+  return accel * accel * accel_time + brake * brake * brake_time + after * after * after_time;
 }
 
 DesignSpace::DesignSpace(Scenario base, std::vector<DesignParameter> parameters, RailRule rail)

@@ -17,9 +17,11 @@ struct FourLevelProfile;
 /// table (core/scenario/scenario_schema.hpp; its member resolved once, here) or a level
 /// of the four-level drive profile: accelerate `profile.accel` for
 /// `profile.accel_time`, brake `profile.brake` (a magnitude, as in scenario
-/// files) for `profile.brake_time`, accelerate `profile.reaccel` (signed) for
-/// `profile.reaccel_time`, then coast; 1 ms ramps between levels, as in the thesis;
-/// or a member of a drive phase (problems/phase_parameters.hpp).
+/// files) for `profile.brake_time`, accelerate `profile.after` (signed) for
+/// `profile.after_time`, then coast; 1 ms ramps between levels, as in the thesis
+/// (the scenario template's keys but ramp_time: ProfileTemplateKeys, their
+/// dimensions from the field table); or a member of a drive phase
+/// (problems/phase_parameters.hpp).
 struct ParameterInfo {
   const char* key;        ///< "slider.height"
   Dimension dimension;
@@ -31,6 +33,12 @@ struct ParameterInfo {
 const std::vector<ParameterInfo>& KnownParameters();
 /// The known parameter `key`, or a phase parameter ("phases.<name>.<suffix>"), or null.
 const ParameterInfo* FindParameter(const std::string& key);
+/// The four-level profile's keys ("profile.accel", ..., "profile.after_time"):
+/// the scenario template's keys but ramp_time.
+const std::vector<std::string>& ProfileParameterKeys();
+/// The key that replaced a former spelling of a design parameter
+/// ("profile.reaccel" -> "profile.after"), or null.
+const char* RenamedParameter(const std::string& key);
 
 /// One design parameter in a problem: free within [lower, upper] from
 /// `initial`, or fixed at `initial` (lower = upper = initial).
@@ -42,7 +50,7 @@ struct DesignParameter {
 
 /// The four-level drive profile (see ParameterInfo).
 struct FourLevelProfile {
-  double accel = 0.0, accel_time = 0.0, brake = 0.0, brake_time = 0.0, reaccel = 0.0, reaccel_time = 0.0;
+  double accel = 0.0, accel_time = 0.0, brake = 0.0, brake_time = 0.0, after = 0.0, after_time = 0.0;
   AccelerationProfile ToProfile() const;
   double PeakAbs() const;
   double IntegralOfSquare() const;  ///< integral of a^2 dt, m^2/s^3

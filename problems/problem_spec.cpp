@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "core/scenario/scenario_schema.hpp"
@@ -96,6 +97,9 @@ std::vector<DesignParameter> ReadVariables(const Section& top, const Scenario& b
   for (const auto& [k, node] : *vars) {
     const std::string key(k.str());
     const std::string full = "variables." + key;
+    if (const char* renamed = RenamedParameter(key))
+      loc.Fail(k.source(), fmt::format("{}: renamed {}, the name scenario files use; write \"{}\"", full, renamed,
+                                       renamed));
     const ParameterInfo* info = FindParameter(key);
     if (!info) {
       std::string list;
@@ -145,7 +149,7 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
     };
     if (p.key == "profile.accel") clip(0.0, req.accel_limit_mps2);
     if (p.key == "profile.brake") clip(0.0, req.brake_limit_mps2);
-    if (p.key == "profile.reaccel") clip(-req.brake_limit_mps2, req.accel_limit_mps2);
+    if (p.key == "profile.after") clip(-req.brake_limit_mps2, req.accel_limit_mps2);
     if (const ParameterInfo* info = FindParameter(p.key); info && info->phase == PhaseMember::kLevel)
       clip(-req.brake_limit_mps2, req.accel_limit_mps2);
     // A scenario-file key's bounds lie in its range in the schema (the one
@@ -160,15 +164,14 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
     }
   }
   bool any_profile = false, all_profile = true;
-  for (const char* key : {"profile.accel", "profile.accel_time", "profile.brake", "profile.brake_time",
-                          "profile.reaccel", "profile.reaccel_time"}) {
+  for (const std::string& key : ProfileParameterKeys()) {
     const bool has = std::any_of(spec.parameters.begin(), spec.parameters.end(), [&](auto& p) { return p.key == key; });
     any_profile |= has;
     all_profile &= has;
   }
   if (any_profile && !all_profile)
-    loc.Fail(vars, "variables: the profile template needs all six of profile.accel, accel_time, brake, brake_time, "
-                   "reaccel, reaccel_time (fixed or free)");
+    loc.Fail(vars, fmt::format("variables: the profile template needs all six of {} (fixed or free)",
+                               fmt::join(ProfileParameterKeys(), ", ")));
   const bool any_phase_level = std::any_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) {
     const ParameterInfo* info = FindParameter(p.key);
     return info && info->phase == PhaseMember::kLevel && p.free();

@@ -54,7 +54,7 @@ std::vector<Change> Rules(Verdict v, const ThesisProcedureOptions& o) {
       return {{"profile.start_speed", [&o](double v) { return v + o.speed_step_mps; }}};
     case Verdict::kFlipsForward:
       return {{"profile.brake_time", [&o](double t) { return t * o.brake_factor; }},
-              {"profile.reaccel", [&o](double a) { return a + o.reaccel_step_mps2; }}};
+              {"profile.after", [&o](double a) { return a + o.after_step_mps2; }}};
   }
   return {};
 }

@@ -10,7 +10,7 @@
 //     over backwards
 //   rear up but not onto the step (stages 4-6)       more start speed (+ speed_step)
 //   climbs the step but flips forward (stage 7, or   brake less (brake_time x brake_factor), or accelerate
-//     flipped_forward)                               again on the top (reaccel + reaccel_step)
+//     flipped_forward)                               again on the top (after + after_step)
 //
 // A change to a parameter the problem fixes, or one its bounds stop, is
 // skipped for the next in turn. It stops at the first climb that meets every
@@ -34,7 +34,7 @@ struct ThesisProcedureOptions {
   double rest_step_m = 0.0127;       ///< move the rest position forward by 0.5 in ("moderately")
   double speed_step_mps = 0.05;      ///< more start speed
   double brake_factor = 0.9;         ///< brake less: braking time x this
-  double reaccel_step_mps2 = 0.05 * kStandardGravity;  ///< accelerate again on the top: reaccel + this
+  double after_step_mps2 = 0.05 * kStandardGravity;  ///< accelerate again on the top: after + this
 };
 
 struct ThesisProcedureStep {

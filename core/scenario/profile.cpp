@@ -30,7 +30,7 @@ AccelerationProfile::AccelerationProfile(std::vector<Knot> knots) : knots_(std::
 
 AccelerationProfile AccelerationProfile::FromTemplate(double accel, double accel_time,
                                                       double brake, double brake_time,
-                                                      double after, double ramp_time) {
+                                                      double after, double ramp_time, double after_time) {
   auto require = [](bool ok, const char* what, double value, const char* range) {
     if (!ok) {
       throw std::invalid_argument(fmt::format("profile.{} = {}: must be {}", what, value, range));
@@ -43,7 +43,11 @@ AccelerationProfile AccelerationProfile::FromTemplate(double accel, double accel
   require(std::isfinite(accel_time) && accel_time > 0.0, "accel_time", accel_time, "> 0 s");
   require(std::isfinite(brake_time) && brake_time > ramp_time, "brake_time", brake_time,
           "> ramp_time s");
-  return FromLevels({{accel, accel_time}, {brake, accel_time + brake_time}}, after, ramp_time);
+  if (after_time == std::numeric_limits<double>::infinity())
+    return FromLevels({{accel, accel_time}, {brake, accel_time + brake_time}}, after, ramp_time);
+  require(std::isfinite(after_time) && after_time > ramp_time, "after_time", after_time, "> ramp_time s");
+  return FromLevels({{accel, accel_time}, {brake, accel_time + brake_time}, {after, accel_time + brake_time + after_time}},
+                    0.0, ramp_time);
 }
 
 AccelerationProfile AccelerationProfile::FromLevels(const std::vector<Level>& levels, double final_accel,

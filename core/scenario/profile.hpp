@@ -3,6 +3,7 @@
 
 #include <string>
 #include <utility>
+#include <limits>
 #include <vector>
 
 namespace stepsynth {
@@ -39,11 +40,13 @@ class AccelerationProfile {
 
   /// The compact template of MODEL.md: accelerate `accel` for `accel_time`,
   /// brake `brake` (the signed level; scenario files give its magnitude) for
-  /// `brake_time`, then hold `after`. Steps between levels
+  /// `brake_time`, then hold `after`: to the end, or, with a finite
+  /// `after_time`, for that long and then coast (0). Steps between levels
   /// are ramps of `ramp_time` seconds (the thesis used 1 ms).
   static AccelerationProfile FromTemplate(double accel, double accel_time, double brake,
                                           double brake_time, double after,
-                                          double ramp_time = 1e-3);
+                                          double ramp_time = 1e-3,
+                                          double after_time = std::numeric_limits<double>::infinity());
 
   /// a(t) in m/s^2.
   double Acceleration(double t) const;

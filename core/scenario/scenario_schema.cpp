@@ -163,6 +163,7 @@ void AddStepProfileAndInitial(std::vector<FieldSpec>& t) {
   t.push_back(Template("profile.brake", D::kAcceleration, "required with the template", "braking deceleration, a magnitude: the level is -brake", NonNegative(kMaxSpeed * 100)));
   t.push_back(Template("profile.brake_time", D::kTime, "required with the template", "duration of the braking", Positive(kMaxTime)));
   t.push_back(Template("profile.after", D::kAcceleration, "0", "held after the braking (signed)", Symmetric(kMaxSpeed * 100)));
+  t.push_back(Template("profile.after_time", D::kTime, "(to the end)", "duration of `after`, then coast at 0", Positive(kMaxTime)));
   t.push_back(Template("profile.ramp_time", D::kTime, "0.001 s", "ramp between levels", Positive(kMaxTime)));
 
   // [initial]
@@ -246,6 +247,16 @@ std::string_view FieldSpec::Name() const {
 const std::vector<FieldSpec>& ScenarioFields() {
   static const std::vector<FieldSpec> kTable = BuildTable();
   return kTable;
+}
+
+const std::vector<std::string_view>& ProfileTemplateKeys() {
+  static const std::vector<std::string_view> keys = [] {
+    std::vector<std::string_view> k;
+    for (const FieldSpec& f : ScenarioFields())
+      if (f.kind == FieldKind::kTemplate) k.push_back(f.Name());
+    return k;
+  }();
+  return keys;
 }
 
 const FieldSpec* FindField(std::string_view key) {

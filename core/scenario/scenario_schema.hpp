@@ -80,6 +80,11 @@ const std::vector<FieldSpec>& ScenarioFields();
 const FieldSpec* FindField(std::string_view key);
 /// The tables of a scenario file, in order.
 const std::vector<std::string_view>& ScenarioSections();
+/// The profile template's keys in [profile] ("accel", "accel_time", ...,
+/// "ramp_time"), in table order: the one list of them (the entries of kind
+/// kTemplate). Problem files' design variables "profile.KEY" are the same
+/// keys but ramp_time (problems/design_space.hpp).
+const std::vector<std::string_view>& ProfileTemplateKeys();
 
 /// The unit the report shows for the key (report/web/format.js SCENARIO_UNITS):
 /// the SI unit of its dimension, "1" for a plain number, "" for text, booleans,

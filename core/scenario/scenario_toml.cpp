@@ -9,17 +9,20 @@
 // constant before the first and after the last knot) or the template keys
 // (accelerate `accel` for `accel_time`, ramp to -`brake` over `ramp_time`
 // (brake is a magnitude), brake until accel_time + brake_time, ramp to
-// `after`); giving both or neither is an error.
+// `after`, held to the end or for `after_time` and then 0); giving both or
+// neither is an error.
 #include "core/scenario/scenario_toml.hpp"
 
 #include "core/scenario/drive_phases_toml.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "core/scenario/scenario_schema.hpp"
@@ -116,25 +119,28 @@ AccelerationProfile ReadTemplate(const Locator& loc, const Section& p, const tom
   const double brake_time = p.RequiredQuantity("brake_time", Dimension::kTime);
   const double after = p.Quantity("after", Dimension::kAcceleration, 0.0);
   const double ramp_time = p.Quantity("ramp_time", Dimension::kTime, 1e-3);
+  const double after_time =
+      p.Quantity("after_time", Dimension::kTime, std::numeric_limits<double>::infinity());
   // One sign convention in every file: `brake` is the braking deceleration, a magnitude.
   if (brake < 0.0) {
     loc.Fail(p.Find("brake"), fmt::format("profile.brake = {:.6g} m/s^2: is the braking deceleration, a "
                                           "magnitude >= 0 (the template brakes at -brake); write {:.6g}",
                                           brake, -brake));
   }
-  for (std::string_view k : {"accel", "accel_time", "brake", "brake_time", "after", "ramp_time"}) {
+  for (std::string_view k : ProfileTemplateKeys()) {
     const FieldSpec* f = FindField(fmt::format("profile.{}", k));
-    const double v = p.Quantity(k, f->dimension, k == "ramp_time" ? 1e-3 : 0.0);
-    if (p.Has(k) && !f->range.Contains(v)) {
+    if (!p.Has(k)) continue;
+    const double v = p.Quantity(k, f->dimension, 0.0);
+    if (!f->range.Contains(v)) {
       loc.Fail(p.Find(k), fmt::format("profile.{} = {:.6g} {}: {}", k, v, SiUnit(f->dimension),
                                       RangeRequirement(f->range, v, SiUnit(f->dimension))));
     }
   }
   try {
-    return AccelerationProfile::FromTemplate(accel, accel_time, -brake, brake_time, after, ramp_time);
+    return AccelerationProfile::FromTemplate(accel, accel_time, -brake, brake_time, after, ramp_time, after_time);
   } catch (const std::invalid_argument& e) {
     const toml::node* at = first_template;
-    for (std::string_view k : {"accel", "accel_time", "brake", "brake_time", "after", "ramp_time"}) {
+    for (std::string_view k : ProfileTemplateKeys()) {
       if (std::string_view(e.what()).starts_with(fmt::format("profile.{} ", k)) && p.Has(k)) at = p.Find(k);
     }
     loc.Fail(at, e.what());
@@ -144,7 +150,7 @@ AccelerationProfile ReadTemplate(const Locator& loc, const Section& p, const tom
 AccelerationProfile ReadProfile(const Locator& loc, const Section& p) {
   const toml::node* knots = p.Find("knots");
   const toml::node* first_template = nullptr;
-  for (std::string_view k : {"accel", "accel_time", "brake", "brake_time", "after", "ramp_time"}) {
+  for (std::string_view k : ProfileTemplateKeys()) {
     if (first_template == nullptr) first_template = p.Find(k);
   }
   if (p.Has("phases")) {
@@ -154,13 +160,13 @@ AccelerationProfile ReadProfile(const Locator& loc, const Section& p) {
   }
   if (knots != nullptr && first_template != nullptr) {
     loc.Fail(first_template,
-             "profile: give either `knots` or the template keys (accel, accel_time, brake, "
-             "brake_time, after, ramp_time), not both");
+             fmt::format("profile: give either `knots` or the template keys ({}), not both",
+                         fmt::join(ProfileTemplateKeys(), ", ")));
   }
   if (knots == nullptr && first_template == nullptr) {
     loc.Fail(p.table(),
              "profile: missing the drive profile; give `knots = [[t, a], ...]` or the template "
-             "keys accel, accel_time, brake, brake_time (and optionally after, ramp_time)");
+             "keys accel, accel_time, brake, brake_time (and optionally after, after_time, ramp_time)");
   }
   return knots != nullptr ? ReadKnots(loc, *knots) : ReadTemplate(loc, p, first_template);
 }

@@ -144,8 +144,8 @@ TEST(PhaseParameters, ProblemFileErrorsNameTheKey) {
   EXPECT_CONTAINS(error("[variables]\n\"phases.accelerate.accel\" = [\"0 g\", \"0.9 g\"]\n"),
                   "exceeds the requirements' limits");
   EXPECT_CONTAINS(error("[variables]\n\"profile.accel\" = [0, 1, 0.5]\n\"profile.accel_time\" = 0.2\n"
-                        "\"profile.brake\" = 1\n\"profile.brake_time\" = 0.2\n\"profile.reaccel\" = 0\n"
-                        "\"profile.reaccel_time\" = 0.2\n"),
+                        "\"profile.brake\" = 1\n\"profile.brake_time\" = 0.2\n\"profile.after\" = 0\n"
+                        "\"profile.after_time\" = 0.2\n"),
                   "profile.phases would be lost");
   EXPECT_CONTAINS(error("[variables]\n\"phases.approach.range_below\" = [0.3, 0.4]\n", Question::kMinAccel),
                   "min-accel moves the profile");

@@ -66,8 +66,19 @@ TEST(ProblemSpec, TheBaseMustBeARegularFile) {
 TEST(ProblemSpec, ANegativeBrakeInAProblemNamesTheConvention) {
   EXPECT_CONTAINS(ErrorOf("[variables]\n\"slider.height\" = [\"5 in\", \"12 in\"]\n\"profile.accel\" = 3\n"
                           "\"profile.accel_time\" = 0.3\n\"profile.brake\" = [\"-0.5 g\", 0, -1]\n"
-                          "\"profile.brake_time\" = 0.2\n\"profile.reaccel\" = 0\n\"profile.reaccel_time\" = 0.1\n"),
+                          "\"profile.brake_time\" = 0.2\n\"profile.after\" = 0\n\"profile.after_time\" = 0.1\n"),
                   "brake is a magnitude");
+}
+
+// The four-level profile's keys are the scenario template's (but ramp_time):
+// the former spellings are errors that name the key to write.
+TEST(ProblemSpec, TheFormerProfileSpellingsNameTheScenarioKeys) {
+  EXPECT_CONTAINS(ErrorOf(kVariables + "\"profile.reaccel\" = 0\n"),
+                  "variables.profile.reaccel: renamed profile.after, the name scenario files use");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "\"profile.reaccel_time\" = 0.1\n"), "write \"profile.after_time\"");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "\"profile.accel\" = 3\n"),
+                  "needs all six of profile.accel, profile.accel_time, profile.brake, profile.brake_time, "
+                  "profile.after, profile.after_time");
 }
 
 TEST(ProblemSpec, AVariablesBoundsAreCheckedAgainstItsSchemaRange) {

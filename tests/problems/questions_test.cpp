@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -50,7 +51,7 @@ TEST(DesignSpace, AppliesFreeAndFixedParametersAndTheFourLevelProfile) {
   std::vector<DesignParameter> ps = {{"slider.height", 0.1, 0.3, 0.2},   {"slider.mass", 1.0, 1.0, 1.0},
                                      {"profile.accel", 0, 5, 4},         {"profile.accel_time", 0.1, 0.5, 0.3},
                                      {"profile.brake", 3, 3, 3},         {"profile.brake_time", 0.2, 0.2, 0.2},
-                                     {"profile.reaccel", -1, 1, 0.5},    {"profile.reaccel_time", 0.4, 0.4, 0.4}};
+                                     {"profile.after", -1, 1, 0.5},    {"profile.after_time", 0.4, 0.4, 0.4}};
   const DesignSpace space(testing::ThesisFinal(), ps, RailRule{0.4});
   ASSERT_EQ(space.free().size(), 4u);
   const Scenario sc = space.Apply({0.25, 4.5, 0.3, 0.5});
@@ -62,6 +63,39 @@ TEST(DesignSpace, AppliesFreeAndFixedParametersAndTheFourLevelProfile) {
   EXPECT_DOUBLE_EQ(sc.profile.Acceleration(2.0), 0.0);
   EXPECT_DOUBLE_EQ(sc.slider.rail_max_m - sc.slider.rail_min_m, 0.4);
   EXPECT_NEAR(space.ProfileAt({0.25, 4.5, 0.3, 0.5}).PeakAbs(), 4.5, 1e-12);
+}
+
+// One list of profile keys: a problem file's four-level profile is the
+// scenario template with after_time, key for key, knot for knot.
+TEST(DesignSpace, TheFourLevelProfileIsTheScenarioTemplateWithTheSameKeys) {
+  ASSERT_EQ(ProfileParameterKeys().size(), 6u);
+  for (const std::string& key : ProfileParameterKeys()) {
+    const ParameterInfo* info = FindParameter(key);
+    ASSERT_NE(info, nullptr) << key;
+    EXPECT_NE(info->level, nullptr) << key;
+  }
+  const FourLevelProfile four{3.0, 0.3, 4.0, 0.2, 1.5, 0.25};
+  const std::string path = ::testing::TempDir() + "/four_level_template.toml";
+  std::string text;
+  {
+    std::ifstream in(STEPSYNTH_SOURCE_DIR "/examples/thesis_final.toml");
+    for (std::string line; std::getline(in, line);) text += line + "\n";
+  }
+  const std::size_t at = text.find("[profile]");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = text.find("\n[", at + 1);
+  text.replace(at, end == std::string::npos ? std::string::npos : end - at,
+               "[profile]\naccel = 3.0\naccel_time = 0.3\nbrake = 4.0\nbrake_time = 0.2\nafter = 1.5\n"
+               "after_time = 0.25\n");
+  std::ofstream(path) << text;
+  const AccelerationProfile from_scenario = LoadScenarioToml(path).profile;
+  const AccelerationProfile from_problem = four.ToProfile();
+  ASSERT_EQ(from_scenario.knots().size(), from_problem.knots().size());
+  for (std::size_t i = 0; i < from_problem.knots().size(); ++i) {
+    EXPECT_EQ(from_scenario.knots()[i].time_s, from_problem.knots()[i].time_s) << i;
+    EXPECT_EQ(from_scenario.knots()[i].accel_mps2, from_problem.knots()[i].accel_mps2) << i;
+  }
+  EXPECT_EQ(from_problem.knots().back().accel_mps2, 0.0) << "then coast";
 }
 
 TEST(ClimbProblem, TheClimbingDesignIsFeasibleAndTheThesisDesignIsNot) {
