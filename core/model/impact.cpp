@@ -222,17 +222,6 @@ bool Consistent(const std::vector<ImpactContact>& contacts, const FrictionalImpa
 
 }  // namespace
 
-const char* ToString(ContactMode mode) {
-  switch (mode) {
-    case ContactMode::kOpen: return "open";
-    case ContactMode::kClosed: return "closed";
-    case ContactMode::kStick: return "stick";
-    case ContactMode::kSlipForward: return "slip_forward";
-    case ContactMode::kSlipBackward: return "slip_backward";
-  }
-  return "?";
-}
-
 FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4d& qd_before,
                                              const std::vector<ImpactContact>& contacts) {
   const Tolerances tol = ScalesOf(mass, qd_before, contacts);

@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 
 #include "core/model/phase.hpp"
+#include "core/scenario/enum_names.hpp"
 #include "core/model/rigid_model.hpp"
 
 namespace stepsynth {
@@ -52,7 +53,7 @@ enum class ContactMode {
   kSlipForward,    ///< closed, axle faster than its rim after: tangential = -mu normal
   kSlipBackward,   ///< closed, axle slower than its rim after: tangential = +mu normal
 };
-const char* ToString(ContactMode mode);
+STEPSYNTH_ENUM_NAMES(ContactMode, "open", "closed", "stick", "slip_forward", "slip_backward")
 
 struct ContactImpulse {
   ContactMode mode = ContactMode::kOpen;

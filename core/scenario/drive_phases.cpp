@@ -9,23 +9,6 @@
 
 namespace stepsynth {
 
-const char* ToString(TriggerKind kind) {
-  switch (kind) {
-    case TriggerKind::kElapsed: return "elapsed";
-    case TriggerKind::kPitchAbove: return "pitch_above";
-    case TriggerKind::kPitchBelow: return "pitch_below";
-    case TriggerKind::kPitchRateAbove: return "pitch_rate_above";
-    case TriggerKind::kPitchRateBelow: return "pitch_rate_below";
-    case TriggerKind::kRangeBelow: return "range_below";
-    case TriggerKind::kEncoderDistance: return "encoder_distance";
-    case TriggerKind::kFrontTouchdown: return "front_touchdown";
-    case TriggerKind::kRearTouchdown: return "rear_touchdown";
-    case TriggerKind::kFrontLiftoff: return "front_liftoff";
-    case TriggerKind::kRearLiftoff: return "rear_liftoff";
-  }
-  return "?";
-}
-
 bool IsContactTrigger(TriggerKind kind) {
   return kind == TriggerKind::kFrontTouchdown || kind == TriggerKind::kRearTouchdown ||
          kind == TriggerKind::kFrontLiftoff || kind == TriggerKind::kRearLiftoff;

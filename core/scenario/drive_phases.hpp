@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scenario/enum_names.hpp"
 #include "core/scenario/profile.hpp"
 
 namespace stepsynth {
@@ -31,7 +32,9 @@ enum class TriggerKind {
   kFrontLiftoff,    ///< the front wheel unloads (lift-off or zero-load skid)
   kRearLiftoff,
 };
-const char* ToString(TriggerKind kind);
+STEPSYNTH_ENUM_NAMES(TriggerKind, "elapsed", "pitch_above", "pitch_below", "pitch_rate_above", "pitch_rate_below",
+                     "range_below", "encoder_distance", "front_touchdown", "rear_touchdown", "front_liftoff",
+                     "rear_liftoff")
 /// True for the kinds sensed from contact events, not from a continuous guard.
 bool IsContactTrigger(TriggerKind kind);
 

@@ -12,16 +12,10 @@
 #include <vector>
 
 #include "core/scenario/drive_phases.hpp"
+#include "core/scenario/enum_names.hpp"
 #include "core/scenario/profile.hpp"
 
 namespace stepsynth {
-
-/// The names of an enum's values, in the order of its enumerators (index =
-/// value): the one list its ToString and the schema's enum fields (allowed
-/// values and their count) read, as EnumNames(E{}).
-#define STEPSYNTH_ENUM_NAMES(E, ...)                 \
-  inline constexpr std::array k##E##Names{__VA_ARGS__}; \
-  constexpr const auto& EnumNames(E) { return k##E##Names; }
 
 /// Which wheels the motors drive. An undriven wheel rolls freely: it passes no
 /// horizontal force to the body.
@@ -238,14 +232,5 @@ class ScenarioError : public std::invalid_argument {
 
 /// Throws ScenarioError (the first problem) if the scenario is not physically possible.
 void Validate(const Scenario& scenario);
-
-/// The name of a scenario enum value, from its EnumNames list ("?" if out of range).
-template <class E>
-  requires requires(E e) { EnumNames(e); }
-constexpr const char* ToString(E e) {
-  const auto& names = EnumNames(e);
-  const auto i = static_cast<std::size_t>(e);
-  return i < names.size() ? names[i] : "?";
-}
 
 }  // namespace stepsynth

@@ -10,85 +10,11 @@
 
 namespace stepsynth {
 
-const char* ToString(Outcome o) {
-  switch (o) {
-    case Outcome::kClimbed: return "climbed";
-    case Outcome::kFlippedBackward: return "flipped_backward";
-    case Outcome::kFlippedForward: return "flipped_forward";
-    case Outcome::kFrontBlocked: return "front_blocked";
-    case Outcome::kRearBlocked: return "rear_blocked";
-    case Outcome::kStalled: return "stalled";
-    case Outcome::kFellBack: return "fell_back";
-    case Outcome::kAirborne: return "airborne";
-    case Outcome::kTimeout: return "timeout";
-    case Outcome::kSolverFailure: return "solver_failure";
-  }
-  return "unknown";
-}
-
 bool IsSuccess(Outcome o) { return o == Outcome::kClimbed; }
-
-const char* ToString(EventKind kind) {
-  switch (kind) {
-    case EventKind::kLiftoff: return "liftoff";
-    case EventKind::kTouchdown: return "touchdown";
-    case EventKind::kLandingGround: return "landing_ground";
-    case EventKind::kLandingTop: return "landing_top";
-    case EventKind::kBlocked: return "blocked";
-    case EventKind::kOverRiser: return "over_riser";
-    case EventKind::kOffEdge: return "off_edge";
-    case EventKind::kSkidStart: return "skid_start";
-    case EventKind::kSkidEnd: return "skid_end";
-    case EventKind::kStopImpact: return "stop_impact";
-    case EventKind::kSliderRelease: return "slider_release";
-    case EventKind::kBrakeHold: return "brake_hold";
-    case EventKind::kBrakeRelease: return "brake_release";
-    case EventKind::kTipLimit: return "tip_limit";
-    case EventKind::kNoseLimit: return "nose_limit";
-    case EventKind::kInitialContact: return "initial_contact";
-    case EventKind::kInconsistentContact: return "inconsistent_contact";
-    case EventKind::kPopUpStart: return "pop_up_start";
-    case EventKind::kPopUpComplete: return "pop_up_complete";
-    case EventKind::kLandingCorner: return "landing_corner";
-    case EventKind::kLandingFace: return "landing_face";
-    case EventKind::kRolledOver: return "rolled_over";
-    case EventKind::kFaceToCorner: return "face_to_corner";
-    case EventKind::kStoppedOnStep: return "stopped_on_step";
-    case EventKind::kFellOffCorner: return "fell_off_corner";
-    case EventKind::kStepSlideStart: return "step_slide_start";
-    case EventKind::kStepSlideEnd: return "step_slide_end";
-    case EventKind::kSlipStart: return "slip_start";
-    case EventKind::kSlipEnd: return "slip_end";
-    case EventKind::kTrigger: return "trigger";
-  }
-  return "unknown";
-}
-
-const char* ToString(Side side) {
-  switch (side) {
-    case Side::kNone: return "";
-    case Side::kRear: return "rear";
-    case Side::kFront: return "front";
-  }
-  return "";
-}
 
 std::string ToString(const Event& event) {
   if (event.side == Side::kNone) return ToString(event.kind);
   return fmt::format("{}_{}", ToString(event.side), ToString(event.kind));
-}
-
-const char* ToString(WarningKind kind) {
-  switch (kind) {
-    case WarningKind::kInconsistentImpact: return "inconsistent_impact";
-    case WarningKind::kNoConsistentContactSet: return "no_consistent_contact_set";
-    case WarningKind::kFrictionCapped: return "friction_capped";
-    case WarningKind::kZenoStop: return "zeno_stop";
-    case WarningKind::kEventLimit: return "event_limit";
-    case WarningKind::kBudgetExhausted: return "budget_exhausted";
-    case WarningKind::kTractionExceeded: return "traction_exceeded";
-  }
-  return "unknown";
 }
 
 void Result::AddWarning(WarningKind kind, double t_s, std::string text) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/model/phase.hpp"
+#include "core/scenario/enum_names.hpp"
 
 namespace stepsynth {
 
@@ -28,7 +29,8 @@ enum class Outcome {
   kTimeout,
   kSolverFailure,
 };
-const char* ToString(Outcome o);
+STEPSYNTH_ENUM_NAMES(Outcome, "climbed", "flipped_backward", "flipped_forward", "front_blocked", "rear_blocked",
+                     "stalled", "fell_back", "airborne", "timeout", "solver_failure")
 bool IsSuccess(Outcome o);
 
 /// What happened at an event. The text form (ToString(const Event&), e.g.
@@ -65,10 +67,15 @@ enum class EventKind {
   kSlipEnd,              ///< ... roll again ("<side>_slip_end")
   kTrigger,              ///< a drive phase ended on its trigger or time-out ("trigger"; detail: the phases)
 };
+STEPSYNTH_ENUM_NAMES(EventKind, "liftoff", "touchdown", "landing_ground", "landing_top", "blocked", "over_riser",
+                     "off_edge", "skid_start", "skid_end", "stop_impact", "slider_release", "brake_hold",
+                     "brake_release", "tip_limit", "nose_limit", "initial_contact", "inconsistent_contact",
+                     "pop_up_start", "pop_up_complete", "landing_corner", "landing_face", "rolled_over",
+                     "face_to_corner", "stopped_on_step", "fell_off_corner", "step_slide_start", "step_slide_end",
+                     "slip_start", "slip_end", "trigger")
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };
-const char* ToString(EventKind kind);
-const char* ToString(Side side);
+STEPSYNTH_ENUM_NAMES(Side, "", "rear", "front")
 
 struct Event {
   double t_s = 0.0;
@@ -94,7 +101,8 @@ enum class WarningKind {
   kBudgetExhausted,        ///< simulation.max_steps or simulation.max_wall_time_s ran out
   kTractionExceeded,       ///< `climbed`, but the drive needs more friction than robot.tire_friction (traction_margin < 0)
 };
-const char* ToString(WarningKind kind);
+STEPSYNTH_ENUM_NAMES(WarningKind, "inconsistent_impact", "no_consistent_contact_set", "friction_capped", "zeno_stop",
+                     "event_limit", "budget_exhausted", "traction_exceeded")
 
 struct Warning {
   WarningKind kind = WarningKind::kInconsistentImpact;
