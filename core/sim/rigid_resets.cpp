@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -281,20 +282,24 @@ ResetResult CrossRiser(ResetScope& s, double t, StateVector& y, int w) {
   return ResetResult::kPass;
 }
 
-ResetResult TipOver(ResetScope& s, double t, StateVector&, int) {
+namespace {
+/// A terminal event in the current phase: logged, and the run ends with `outcome`.
+ResetResult EndRun(ResetScope& s, double t, EventKind kind, Side side, Outcome outcome, const std::string& message) {
   const Phase& ph = s.state.mode.phase;
-  s.log.Event(t, EventKind::kTipLimit, Side::kNone, ph, ph);
-  s.log.Terminate(Outcome::kFlippedBackward,
-                  fmt::format("theta reached the tip limit {:.1f} deg", s.options.tip_limit_rad * kDeg));
+  s.log.Event(t, kind, side, ph, ph);
+  s.log.Terminate(outcome, message);
   return ResetResult::kHandled;
+}
+}  // namespace
+
+ResetResult TipOver(ResetScope& s, double t, StateVector&, int) {
+  return EndRun(s, t, EventKind::kTipLimit, Side::kNone, Outcome::kFlippedBackward,
+                fmt::format("theta reached the tip limit {:.1f} deg", s.options.tip_limit_rad * kDeg));
 }
 
 ResetResult NoseOver(ResetScope& s, double t, StateVector&, int) {
-  const Phase& ph = s.state.mode.phase;
-  s.log.Event(t, EventKind::kNoseLimit, Side::kNone, ph, ph);
-  s.log.Terminate(Outcome::kFlippedForward,
-                  fmt::format("-theta reached the nose limit {:.1f} deg", s.options.nose_limit_rad * kDeg));
-  return ResetResult::kHandled;
+  return EndRun(s, t, EventKind::kNoseLimit, Side::kNone, Outcome::kFlippedForward,
+                fmt::format("-theta reached the nose limit {:.1f} deg", s.options.nose_limit_rad * kDeg));
 }
 
 /// A wheel meets the step block: beyond the riser line it lands on the top;
@@ -336,10 +341,8 @@ ResetResult RigidRun::LandOnGround(double t, StateVector& y, int w) {
 }
 
 ResetResult RollOffEdge(ResetScope& s, double t, StateVector&, int w) {
-  const Phase& ph = s.state.mode.phase;
-  s.log.Event(t, EventKind::kOffEdge, SideOf(w), ph, ph);
-  s.log.Terminate(Outcome::kFellBack, fmt::format("the {} wheel rolled back off the step's edge", WheelName(w)));
-  return ResetResult::kHandled;
+  return EndRun(s, t, EventKind::kOffEdge, SideOf(w), Outcome::kFellBack,
+                fmt::format("the {} wheel rolled back off the step's edge", WheelName(w)));
 }
 
 ResetResult RigidRun::BrakeHold(double t, StateVector& y, int) {
