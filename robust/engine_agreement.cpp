@@ -36,6 +36,7 @@ EngineAgreement CompareWithEngine(const SampleSpace& space, const Scenario& nomi
   }
   // Each slot: 1 climbed, 0 did not, -1 the engine threw, -2 not run (stop requested).
   std::vector<int> verdicts(asked.size(), -2);
+  std::vector<Outcome> outcomes(asked.size(), Outcome::kTimeout);
   std::mutex progress_mutex;
   long done = 0;
   optimize::ThreadPool pool((threads <= 0 ? optimize::ThreadPool::HardwareThreads() : threads) - 1);
@@ -48,7 +49,8 @@ EngineAgreement CompareWithEngine(const SampleSpace& space, const Scenario& nomi
       sc.simulation.sample_rate_hz = 0.0;
       int verdict = -1;
       try {
-        verdict = engine(sc) == Outcome::kClimbed ? 1 : 0;
+        outcomes[k] = engine(sc);
+        verdict = outcomes[k] == Outcome::kClimbed ? 1 : 0;
       } catch (const std::exception&) {
       }
       verdicts[k] = verdict;
@@ -76,12 +78,22 @@ EngineAgreement CompareWithEngine(const SampleSpace& space, const Scenario& nomi
       else if (r.climbed) ++a.rigid_only;
       else if (other) ++a.engine_only;
       else ++a.neither;
+      if (r.climbed != other) a.disagreements.push_back({r.index, r.outcome, ToString(outcomes[k]), r.margins.climb_margin_m});
     }
     if (stopped || (give_up && give_up(a))) break;
   }
   a.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return a;
 }
+
+namespace {
+nlohmann::json Disagreements(const EngineAgreement& a) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& d : a.disagreements)
+    list.push_back({{"sample", d.sample}, {"rigid", d.rigid}, {"engine", d.engine}, {"rigid_climb_margin_m", d.rigid_climb_margin}});
+  return list;
+}
+}  // namespace
 
 nlohmann::json ToJson(const EngineAgreement& a) {
   const auto w = a.both_wilson95();
@@ -100,7 +112,8 @@ nlohmann::json ToJson(const EngineAgreement& a) {
           {"engine_climbed", a.engine_climbed()},
           {"engine_probability", a.engine_probability()},
           {"engine_wilson95", {a.engine_wilson95().first, a.engine_wilson95().second}},
-          {"wall_time", a.wall_time_s}};
+          {"wall_time", a.wall_time_s},
+          {"disagreements", Disagreements(a)}};
 }
 
 std::string AgreementText(const EngineAgreement& a) {

@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -37,6 +38,14 @@ struct EngineAgreement {
   long first_sample = 0;     ///< index of the first sample asked
   long last_sample = -1;     ///< index of the last sample asked
   double wall_time_s = 0.0;  ///< the engine's runs, s
+  /// The samples whose verdicts differ, by index: which ones to look at.
+  struct Disagreement {
+    long sample = 0;
+    std::string rigid;   ///< the rigid outcome, ToString(Outcome)
+    std::string engine;  ///< the engine's outcome
+    double rigid_climb_margin = 0.0;  ///< m
+  };
+  std::vector<Disagreement> disagreements;
 
   long agree() const { return both_climbed + neither; }
   /// Fraction of the asked samples that climb in both engines, with its 95 % Wilson interval.
@@ -66,7 +75,8 @@ EngineAgreement CompareWithEngine(const SampleSpace& space, const Scenario& nomi
 inline constexpr long kEngineChunk = 20;
 
 /// {"engine", "samples", "first_sample", "last_sample", "both_climbed", "rigid_only",
-///  "engine_only", "neither", "agree", "errors", "both_probability", "both_wilson95", "wall_time"}
+///  "engine_only", "neither", "agree", "errors", "both_probability", "both_wilson95", "wall_time",
+///  "disagreements": [{"sample", "rigid", "engine", "rigid_climb_margin_m"}]}
 nlohmann::json ToJson(const EngineAgreement& a);
 
 /// Two lines for the terminal.

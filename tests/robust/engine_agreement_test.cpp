@@ -19,6 +19,7 @@ std::vector<SampleRecord> Records(const std::vector<bool>& climbed) {
     SampleRecord r;
     r.index = static_cast<long>(i);
     r.climbed = climbed[i];
+    r.outcome = climbed[i] ? "climbed" : "rear_blocked";
     out.push_back(r);
   }
   return out;
@@ -48,6 +49,15 @@ TEST_F(EngineAgreementTest, CountsEachSampleInOneCellOfTheTwoByTwoTable) {
   EXPECT_GE(a.both_wilson95().second, 0.4);
   EXPECT_EQ(a.first_sample, 0);
   EXPECT_EQ(a.last_sample, 4);
+  // The two samples whose verdicts differ are listed with both outcomes.
+  ASSERT_EQ(a.disagreements.size(), 2u);
+  EXPECT_EQ(a.disagreements[0].sample, 1);
+  EXPECT_EQ(a.disagreements[0].rigid, "climbed");
+  EXPECT_EQ(a.disagreements[0].engine, "flipped_forward");
+  EXPECT_EQ(a.disagreements[1].sample, 2);
+  EXPECT_EQ(a.disagreements[1].rigid, "rear_blocked");
+  EXPECT_EQ(a.disagreements[1].engine, "climbed");
+  EXPECT_EQ(ToJson(a).at("disagreements").size(), 2u);
 }
 
 TEST_F(EngineAgreementTest, AsksOnlyTheFirstValidSamplesAndCountsAnEngineFailureApart) {
