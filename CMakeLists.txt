@@ -111,6 +111,7 @@ target_link_libraries(stepsynth_core PUBLIC
 # simulator: problems/ adapts simulations to optimize::Problem.
 add_library(stepsynth_optimize
   optimize/solver.cpp
+  optimize/history.cpp
   optimize/stop.cpp
   optimize/report.cpp
   optimize/thread_pool.cpp

@@ -10,6 +10,7 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/result_io.hpp"
+#include "optimize/history.hpp"
 #include "io/units.hpp"
 #include "problems/phase_parameters.hpp"
 
@@ -94,10 +95,16 @@ nlohmann::json AnswerToJson(const Answer& a) {
   for (size_t i = 0; i < s.constraints.size() && i < s.constraint_names.size(); ++i)
     cons.push_back({{"name", s.constraint_names[i]}, {"value", Finite(s.constraints[i])},
                     {"active", std::abs(s.constraints[i]) < 1e-3}, {"satisfied", s.constraints[i] >= -1e-7}});
+  // Thinned (optimize/history.hpp): the best so far and an even sample, not
+  // every evaluation of a long search.
   nlohmann::json history = nlohmann::json::array();
-  for (const optimize::HistoryEntry& h : s.history)
+  for (const optimize::ThinnedEntry& t : optimize::ThinHistory(s.history, optimize::kHistoryEntriesKept)) {
+    const optimize::HistoryEntry& h = t.entry;
     history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(h.objective)},
-                       {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok}});
+                       {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok},
+                       {"best_objective", Finite(t.best_feasible_objective)},
+                       {"best_worst_constraint", Finite(t.best_worst_constraint)}});
+  }
   const Requirements& req = a.spec.requirements;
   const optimize::Options& o = a.spec.solver;
   nlohmann::json robust = nullptr;
@@ -131,6 +138,7 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"fixed", fixed},
           {"constraints", cons},
           {"history", history},
+          {"history_evaluations", s.history.size()},
           {"problem",
            {{"base", a.spec.base_path},
             {"requirements",

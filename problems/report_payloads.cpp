@@ -12,6 +12,8 @@ nlohmann::json OptimiseReportPayload(const Answer& a) {
   for (const auto& h : answer["history"])
     history.push_back({{"evaluation", h["evaluation"]}, {"objective", h["objective"]},
                        {"worst_constraint", h["worst_constraint"]},
+                       {"best_objective", h["best_objective"]},
+                       {"best_worst_constraint", h["best_worst_constraint"]},
                        {"feasible", h["worst_constraint"].is_number() && h["worst_constraint"].get<double>() >= 0}});
   nlohmann::json result = answer["result"];
   result["label"] = a.best.name;
@@ -22,6 +24,8 @@ nlohmann::json OptimiseReportPayload(const Answer& a) {
           {"verified", a.verified},
           {"verdict", a.verdict},
           {"mujoco_check", answer["mujoco_check"]},
+          {"success_probability", answer["success_probability"]},
+          {"evaluations", answer["evaluations"]},
           {"history", history},
           {"designs", {{{"label", a.best.name}, {"result", result}, {"variables", answer["variables"]},
                         {"constraints", answer["constraints"]}}}}};

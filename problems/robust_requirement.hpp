@@ -40,7 +40,7 @@ struct RobustRequirement {
   /// (requirements.robust_climb_margin; -inf: every climb): a clear crossing
   /// or a graze of the corner, on which the rigid model and MuJoCo agree, not
   /// a deep climb over the corner, which MuJoCo often refuses.
-  double sample_climb_margin_m = -0.002;
+  double sample_climb_margin_m = robust::kDefaultSampleClimbMargin;
   long verification_samples = 2000;  ///< fresh samples of the final check (requirements.verification_samples)
   /// The first this many fresh samples also run in the second engine (MuJoCo,
   /// when the answer is confirmed with it): requirements.mujoco_samples.

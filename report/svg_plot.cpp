@@ -310,17 +310,22 @@ std::vector<std::pair<std::string, std::string>> ResultFigures(const json& paylo
     plot.x_label = "evaluation";
     plot.y_label = objective;
     plot.y2_label = "worst constraint (>= 0 feasible)";
-    SvgSeries obj{objective, {}, {}, true, false};
-    SvgSeries worst{"worst constraint", {}, {}, true, true};
+    // An answer's history carries the best so far (optimize/history.hpp):
+    // convergence is drawn as best so far against evaluations; an older
+    // history without it is drawn point by point.
+    const json& history = payload.at("history");
+    const bool best_so_far = !history.empty() && history[0].is_object() && history[0].contains("best_worst_constraint");
+    SvgSeries obj{best_so_far ? "best feasible " + objective : objective, {}, {}, true, false};
+    SvgSeries worst{best_so_far ? "best worst constraint" : "worst constraint", {}, {}, true, true};
     std::size_t i = 0;
-    for (const json& h : payload.at("history")) {
+    for (const json& h : history) {
       const double e = h.contains("evaluation") && h["evaluation"].is_number() ? h["evaluation"].get<double>()
                                                                               : static_cast<double>(i);
       auto num = [&](const char* key) {
         return h.contains(key) && h[key].is_number() ? h[key].get<double>() : std::numeric_limits<double>::quiet_NaN();
       };
-      obj.x.push_back(e); obj.y.push_back(num("objective"));
-      worst.x.push_back(e); worst.y.push_back(num("worst_constraint"));
+      obj.x.push_back(e); obj.y.push_back(num(best_so_far ? "best_objective" : "objective"));
+      worst.x.push_back(e); worst.y.push_back(num(best_so_far ? "best_worst_constraint" : "worst_constraint"));
       ++i;
     }
     plot.series = {obj, worst};

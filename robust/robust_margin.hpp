@@ -57,6 +57,11 @@ struct RobustMarginOptions {
   double min_climb_margin_m = -std::numeric_limits<double>::infinity();
 };
 
+/// The design questions' default min_climb_margin_m
+/// (requirements.robust_climb_margin): a clear crossing or a graze of the
+/// corner counts, a deeper climb over it does not (docs/robustness.md).
+inline constexpr double kDefaultSampleClimbMargin = -0.002;
+
 struct RobustMargin {
   /// Harrell-Davis (1 - P) quantile of the sample scores (SampleScore), m:
   /// continuous in every sample's margin; >= 0 roughly means P(climbed) >= P.

@@ -11,6 +11,7 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/version.hpp"
 #include "io/digest.hpp"
+#include "robust/robust_margin.hpp"
 #include "robust/statistics.hpp"
 
 namespace stepsynth::robust {
@@ -227,14 +228,16 @@ json Summarize(const json& header, std::span<const SampleRecord> records,
                const std::map<long, std::string>& worst_toml, bool interrupted) {
   std::vector<SampleRecord> valid;
   std::map<std::string, long> outcomes;
-  long climbed = 0;
+  long climbed = 0, clear = 0;
   for (const SampleRecord& r : records) {
     ++outcomes[r.outcome];
     climbed += r.climbed ? 1 : 0;
+    clear += r.climbed && r.margins.climb_margin_m >= kDefaultSampleClimbMargin ? 1 : 0;
     if (r.valid) valid.push_back(r);
   }
   const long n = static_cast<long>(records.size());
   const auto [lo, hi] = WilsonInterval(climbed, n);
+  const auto [clear_lo, clear_hi] = WilsonInterval(clear, n);
   json margins = json::object();
   for (const MarginField& f : kMarginFields) {
     std::vector<double> v;
@@ -269,6 +272,13 @@ json Summarize(const json& header, std::span<const SampleRecord> records,
           {"climbed", climbed},
           {"probability", n > 0 ? static_cast<double>(climbed) / n : 0.0},
           {"wilson95", {lo, hi}},
+          // What the design questions count (problems/robust_requirement.hpp):
+          // the climbs with a climb margin of at least kDefaultSampleClimbMargin.
+          {"clear_climbs",
+           {{"min_climb_margin", kDefaultSampleClimbMargin},
+            {"climbed", clear},
+            {"probability", n > 0 ? static_cast<double>(clear) / n : 0.0},
+            {"wilson95", {clear_lo, clear_hi}}}},
           {"outcomes", outcomes},
           {"invalid_samples", outcomes.contains(kInvalidSample) ? outcomes[kInvalidSample] : 0},
           {"invalid_examples", invalid},
@@ -287,6 +297,12 @@ std::string SummaryText(const json& s) {
   out += fmt::format("P(climbed) = {:.4f}  ({} of {}; 95 % Wilson interval {:.4f} .. {:.4f})\n",
                      s["probability"].get<double>(), s["climbed"].get<long>(), s["samples"].get<long>(),
                      s["wilson95"][0].get<double>(), s["wilson95"][1].get<double>());
+  if (s.contains("clear_climbs")) {
+    const json& c = s["clear_climbs"];
+    out += fmt::format("P(climbed, climb margin >= {:.0f} mm) = {:.4f}  ({} of {}; 95 % {:.4f} .. {:.4f}; what optimise counts)\n",
+                       1e3 * c["min_climb_margin"].get<double>(), c["probability"].get<double>(), c["climbed"].get<long>(),
+                       s["samples"].get<long>(), c["wilson95"][0].get<double>(), c["wilson95"][1].get<double>());
+  }
   out += "outcomes:";
   for (const auto& [k, v] : s["outcomes"].items()) out += fmt::format(" {} {}", k, v.get<long>());
   out += "\nclimb_margin (mm): ";

@@ -434,20 +434,32 @@ function main() {
     const hist = payload.history || [];
     const designs = payload.designs || [];
     const objName = payload.objective_name || "objective";
-    const lines = [meta, el("p", { text: `${hist.length} evaluations, ${designs.length} design(s)` })];
+    const evaluations = typeof payload.evaluations === "number" ? payload.evaluations : hist.length;
+    const lines = [meta, el("p", { text: `${evaluations} evaluations, ${designs.length} design(s)` })];
     if (typeof payload.verdict === "string") {
       // problems/confirmation.hpp: verified only when MuJoCo also climbs.
       const mj = payload.mujoco_check;
       const second = mj ? ` \u00b7 MuJoCo: ${mj.outcome} (${mj.confirmed ? "confirmed" : "NOT confirmed"})` : "";
       lines.push(el("p", { class: "ss-verdict", text: `${payload.verified ? "verified" : "NOT verified"}${second}: ${payload.verdict}` }));
     }
+    // The probability of climbing under the scatter, in both engines (robust answers).
+    const sp = payload.success_probability;
+    if (sp && (sp.rigid || sp.mujoco)) {
+      const one = (name, e) => e ? `${name} ${SS.fmt(e.p, 3)} (${e.climbed} of ${e.samples}, 95 % ${SS.fmt(e.low, 3)} .. ${SS.fmt(e.high, 3)})` : `${name} not run`;
+      lines.push(el("p", { class: "ss-probability", text: `P(climbed) under ${sp.uncertainty}, required ${SS.fmt(sp.required, 3)}: ` +
+        `${one("rigid", sp.rigid)} \u00b7 ${one("MuJoCo", sp.mujoco)}` }));
+    }
     header(app, payload, payload.title || `optimisation: ${objName}`, lines);
     const plotBox = el("div", { class: "ss-plots" });
     app.appendChild(plotBox);
-    const pts = hist.map((h, i) => ({ x: typeof h.evaluation === "number" ? h.evaluation : i, y1: h.objective, y2: h.worst_constraint }));
-    const cp = SS.makePointPlot(plotBox, pts, { id: "convergence", title: "convergence: objective and worst constraint per evaluation",
+    // Best so far against evaluations (the answer's history is thinned: optimize/history.hpp).
+    const best = hist.length > 0 && "best_worst_constraint" in hist[0];
+    const pts = hist.map((h, i) => ({ x: typeof h.evaluation === "number" ? h.evaluation : i,
+      y1: best ? h.best_objective : h.objective, y2: best ? h.best_worst_constraint : h.worst_constraint }));
+    const cp = SS.makePointPlot(plotBox, pts, { id: "convergence",
+      title: best ? "convergence: best feasible objective and best worst constraint so far" : "convergence: objective and worst constraint per evaluation",
       xLabel: "evaluation", y1Label: objName, y2Label: "worst constraint (\u2265 0 feasible)",
-      y1Name: objName, y2Name: "worst constraint", zeroY2: true });
+      y1Name: best ? `best feasible ${objName}` : objName, y2Name: best ? "best worst constraint" : "worst constraint", zeroY2: true });
     API.convergence = { points: () => cp.u.data[0].length };
     const picker = el("div", { class: "ss-controls" }, el("span", { text: "design: " }));
     app.appendChild(picker);
