@@ -303,10 +303,12 @@ for (const report of [climbing, failing]) {
     const prob = document.querySelector(".ss-prob");
     const m = document.querySelector(".ss-mujoco-check");
     return { probability: prob && Number(prob.dataset.probability), both: m && Number(m.dataset.bothClimbed),
-             samples: m && Number(m.dataset.samples), outcomeRows: document.querySelectorAll(".ss-outcomes tr").length };
+             samples: m && Number(m.dataset.samples), outcomeRows: document.querySelectorAll(".ss-outcomes tr").length,
+             clear: document.querySelector(".ss-prob-clear") && Number(document.querySelector(".ss-prob-clear").dataset.climbed) };
   });
   const d = robustness.data;
   check(shown.probability === d.probability, `robustness: P(climbed) ${d.probability} shown`);
+  check(shown.clear === d.clear_climbs.climbed, `robustness: the climbs optimise counts (margin >= -2 mm) shown (${shown.clear})`);
   check(shown.samples === 2 && shown.both === d.mujoco_check.both_climbed,
         `robustness: MuJoCo's verdicts on the first 2 samples shown (${shown.both} of ${shown.samples} climbed in both)`);
   check(shown.outcomeRows === 1 + Object.keys(d.outcomes).length, `robustness: one row per outcome (${shown.outcomeRows - 1})`);
