@@ -1,4 +1,4 @@
-// `stepsynth optimise shortest-slider|min-accel PROBLEM.toml` and
+// `stepsynth optimise shortest-slider|min-accel|tallest-step PROBLEM.toml` and
 // `stepsynth compare DESIGNS.toml`: the design questions of problems/, with
 // progress on stderr, Ctrl-C keeping the best point, and every answer written
 // as a scenario, JSON and an optional HTML report (all atomically).
@@ -111,6 +111,9 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   CLI::App* sub = parent->add_subcommand(
       ToString(q), q == problems::Question::kShortestSlider
                        ? "The lowest slider (least slider.height) that climbs with every requirement met"
+                   : q == problems::Question::kTallestStep
+                       ? "The tallest step (greatest step.height, a variable of the problem) that the robot climbs "
+                         "with every requirement met"
                        : "The profile with the least peak |acceleration| (objective.kind = \"squared\": least "
                          "integral of a^2) that climbs");
   sub->callback([chosen, q] { *chosen = q; });
@@ -165,15 +168,19 @@ int RunCompare(const CompareArgs& a) {
 Command AddOptimiseCommand(CLI::App& parent) {
   auto args = std::make_shared<OptimiseArgs>();
   auto chosen = std::make_shared<problems::Question>(problems::Question::kShortestSlider);
-  CLI::App* sub = parent.add_subcommand("optimise", "Design optimisation: shortest-slider or min-accel");
+  CLI::App* sub = parent.add_subcommand("optimise", "Design optimisation: shortest-slider, min-accel or tallest-step");
   sub->alias("optimize");
   sub->require_subcommand(1);
   // Both questions share one argument block: only one is parsed per run.
   AddOptimiseQuestion(sub, problems::Question::kShortestSlider, args, chosen);
   auto args2 = std::make_shared<OptimiseArgs>();
   AddOptimiseQuestion(sub, problems::Question::kMinAccel, args2, chosen);
-  return Command{sub, [args, args2, chosen] {
-                   OptimiseArgs& a = *chosen == problems::Question::kShortestSlider ? *args : *args2;
+  auto args3 = std::make_shared<OptimiseArgs>();
+  AddOptimiseQuestion(sub, problems::Question::kTallestStep, args3, chosen);
+  return Command{sub, [args, args2, args3, chosen] {
+                   OptimiseArgs& a = *chosen == problems::Question::kShortestSlider ? *args
+                                     : *chosen == problems::Question::kMinAccel     ? *args2
+                                                                                    : *args3;
                    a.question = *chosen;
                    return RunOptimise(a);
                  },

@@ -100,9 +100,9 @@ nlohmann::json AnswerToJson(const Answer& a) {
   nlohmann::json history = nlohmann::json::array();
   for (const optimize::ThinnedEntry& t : optimize::ThinHistory(s.history, optimize::kHistoryEntriesKept)) {
     const optimize::HistoryEntry& h = t.entry;
-    history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(h.objective)},
+    history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(ShownObjective(a.spec.objective, h.objective))},
                        {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok},
-                       {"best_objective", Finite(t.best_feasible_objective)},
+                       {"best_objective", Finite(ShownObjective(a.spec.objective, t.best_feasible_objective))},
                        {"best_worst_constraint", Finite(t.best_worst_constraint)}});
   }
   const Requirements& req = a.spec.requirements;
@@ -122,7 +122,9 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"name", a.spec.name},
           {"success_probability", SuccessProbabilityJson(a)},
           {"robust", robust},
-          {"objective", {{"kind", ToString(a.spec.objective)}, {"value", Finite(s.objective)}}},
+          {"objective", {{"kind", ToString(a.spec.objective)},
+                         {"value", Finite(ShownObjective(a.spec.objective, s.objective))},
+                         {"sense", Maximised(a.spec.objective) ? "maximise" : "minimise"}}},
           {"status", optimize::ToString(s.status)},
           {"message", s.message},
           {"stopped_by", s.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.stopped_by)},
@@ -207,7 +209,8 @@ nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& 
                       {"feasible", a.summary.feasible},
                       {"verified", a.verified},
                       {"mujoco_confirmed", a.mujoco ? nlohmann::json(a.mujoco->confirmed()) : nlohmann::json(nullptr)},
-                      {"objective", a.summary.x.empty() ? nlohmann::json(nullptr) : Finite(a.summary.objective)},
+                      {"objective", a.summary.x.empty() ? nlohmann::json(nullptr)
+                                                        : Finite(ShownObjective(a.spec.objective, a.summary.objective))},
                       {"verdict", a.verdict},
                       {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});
   }

@@ -15,6 +15,7 @@ const char* ToString(Objective o) {
     case Objective::kSliderHeight: return "slider_height";
     case Objective::kPeakAccel: return "peak_accel";
     case Objective::kAccelSquared: return "accel_squared";
+    case Objective::kStepHeight: return "step_height";
   }
   return "?";
 }
@@ -92,6 +93,7 @@ std::vector<std::string> ClimbProblem::ConstraintNames() const {
 double ClimbProblem::ObjectiveAt(const std::vector<double>& x) const {
   switch (objective_) {
     case Objective::kSliderHeight: return space_.Apply(x).slider.height_m;
+    case Objective::kStepHeight: return -space_.Apply(x).step.height_m;
     case Objective::kPeakAccel:
       return space_.has_phases() ? PhasesPeakAbs(space_.Apply(x).drive_phases) : space_.ProfileAt(x).PeakAbs();
     case Objective::kAccelSquared:

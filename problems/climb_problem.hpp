@@ -23,8 +23,15 @@ enum class Objective {
   kSliderHeight,    ///< b_y, m: "the shortest (lowest) slider that climbs"
   kPeakAccel,       ///< max |a| of the profile, m/s^2: "the minimum acceleration profile"
   kAccelSquared,    ///< integral of a^2 dt, m^2/s^3
+  kStepHeight,      ///< H, m, maximised: "the tallest step it climbs" (minimised as -H)
 };
 const char* ToString(Objective o);
+/// True for an objective the question maximises (the optimisers minimise
+/// its negative: Summary::objective and the history hold -H).
+inline bool Maximised(Objective o) { return o == Objective::kStepHeight; }
+/// The objective as the user reads it (H for the tallest step) from the
+/// minimised value.
+inline double ShownObjective(Objective o, double minimised) { return Maximised(o) ? -minimised : minimised; }
 
 /// What "climbs the step" must mean at the answer.
 struct Requirements {

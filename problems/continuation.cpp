@@ -26,8 +26,10 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
   // nominal run climbs has found that region already (its search fell short
   // of the probability, which easier steps would not tell).
   const bool climbing_region_found = spec.robust.enabled() && first.result.Climbed();
+  // The tallest step moves the step height itself: a ladder of fixed lower
+  // steps has nothing to add (its own search starts at the lower bound).
   if (first.summary.feasible || spec.strategy != Strategy::kSynthesis || optimize::StopRequested() || !(H > r) ||
-      o.rungs < 1 || climbing_region_found)
+      o.rungs < 1 || climbing_region_found || spec.question == Question::kTallestStep)
     return first;
   std::vector<std::vector<double>> seeds;
   std::string ladder;

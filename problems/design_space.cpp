@@ -42,6 +42,7 @@ const std::vector<ParameterInfo>& KnownParameters() {
       ProfileParameter("profile.reaccel", Dimension::kAcceleration, "third level: acceleration after braking (signed)", &FourLevelProfile::reaccel),
       ProfileParameter("profile.reaccel_time", Dimension::kTime, "duration of the third level, then coast", &FourLevelProfile::reaccel_time),
       ScenarioParameter("step.gap", "front wheel to riser at t = 0"),
+      ScenarioParameter("step.height", "step height H (tallest-step maximises it)"),
   };
   return kParams;
 }

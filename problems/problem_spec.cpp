@@ -16,7 +16,14 @@
 
 namespace stepsynth::problems {
 
-const char* ToString(Question q) { return q == Question::kShortestSlider ? "shortest-slider" : "min-accel"; }
+const char* ToString(Question q) {
+  switch (q) {
+    case Question::kShortestSlider: return "shortest-slider";
+    case Question::kMinAccel: return "min-accel";
+    case Question::kTallestStep: return "tallest-step";
+  }
+  return "?";
+}
 const char* ToString(Strategy s) { return s == Strategy::kSynthesis ? "synthesis" : "backend"; }
 
 namespace {
@@ -179,6 +186,10 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
   if (any_profile && !spec.base.drive_phases.empty())
     loc.Fail(vars, "variables: the profile.* template parameters replace the profile: the base scenario's "
                    "profile.phases would be lost; move phases.<name>.* parameters instead");
+  if (spec.question == Question::kTallestStep &&
+      std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.key == "step.height" && p.free(); }))
+    loc.Fail(vars, "variables: tallest-step maximises the step height: give \"step.height\" a range [lower, upper] "
+                   "(from robot.wheel_radius up)");
   if (std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.free(); }))
     loc.Fail(vars, "variables: every design parameter is fixed; give at least one a range [lower, upper]");
 }
@@ -274,7 +285,9 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
                     {"name", "base", "step_height", "requirements", "variables", "solver", "objective", "uncertainty"});
   ProblemSpec spec;
   spec.question = question;
-  spec.objective = question == Question::kShortestSlider ? Objective::kSliderHeight : Objective::kPeakAccel;
+  spec.objective = question == Question::kShortestSlider ? Objective::kSliderHeight
+                   : question == Question::kTallestStep  ? Objective::kStepHeight
+                                                          : Objective::kPeakAccel;
   spec.name = top.String("name").value_or(path.stem().string());
   const auto base = top.String("base");
   if (!base) loc.Fail(&root, "base: missing: the scenario file with the robot and the step (a path relative to this file)");

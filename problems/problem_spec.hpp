@@ -18,7 +18,9 @@
 
 namespace stepsynth::problems {
 
-enum class Question { kShortestSlider, kMinAccel };
+/// The design questions: the lowest slider, the least acceleration, or the
+/// tallest step (step.height free and maximised) that the robot climbs.
+enum class Question { kShortestSlider, kMinAccel, kTallestStep };
 const char* ToString(Question q);
 
 /// solver.strategy: "synthesis" (problems/synthesis.hpp, the default) or

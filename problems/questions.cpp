@@ -81,10 +81,12 @@ std::string CandidatesClause(const Answer& a) {
 /// One sentence: what was found, or what could not be met and by how much.
 std::string Verdict(const Answer& a, const std::string& why) {
   const ProblemSpec& spec = a.spec;
-  const std::string objective = spec.objective == Objective::kSliderHeight
-                                    ? fmt::format("slider height {:.2f} mm ({:.3f} in)", a.summary.objective * 1e3,
-                                                  a.summary.objective / 0.0254)
-                                    : fmt::format("{} {:.4g}", ToString(spec.objective), a.summary.objective);
+  const double shown = ShownObjective(spec.objective, a.summary.objective);
+  const std::string objective =
+      spec.objective == Objective::kSliderHeight  ? fmt::format("slider height {:.2f} mm ({:.3f} in)", shown * 1e3, shown / 0.0254)
+      : spec.objective == Objective::kStepHeight ? fmt::format("step height {:.2f} mm ({:.3f} in, {:.3f} wheel radii)", shown * 1e3,
+                                                               shown / 0.0254, shown / spec.base.robot.wheel_radius_m)
+                                                 : fmt::format("{} {:.4g}", ToString(spec.objective), shown);
   const std::string probabilities =
       (a.robust ? RobustClause(*a.robust) : std::string()) + (a.robust_engine ? EngineClause(*a.robust_engine) : std::string());
   if (!a.summary.feasible) {
@@ -240,6 +242,9 @@ SweepSpec ParseSweep(const std::string& text) {
 }
 
 std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep) {
+  if (spec.question == Question::kTallestStep)
+    throw std::invalid_argument("--sweep step.height: tallest-step has the step height as its objective; sweep the "
+                                "shortest-slider or min-accel question instead");
   std::vector<Answer> out;
   const int n = static_cast<int>(std::floor((sweep.to - sweep.from) / sweep.step + 1e-9)) + 1;
   for (int i = 0; i < n; ++i) {

@@ -1,6 +1,7 @@
 // The example problem files start where their comments say: the local
 // refinement of examples/problems/shortest_slider.toml starts from the
 // climbing design of examples/climbing.toml, so its start point climbs.
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -27,6 +28,22 @@ TEST(ExampleProblems, ShortestSliderStartsFromTheClimbingDesign) {
     EXPECT_NEAR(start.profile.knots()[i].time_s, climbing.profile.knots()[i].time_s, 1e-12) << i;
     EXPECT_NEAR(start.profile.knots()[i].accel_mps2, climbing.profile.knots()[i].accel_mps2, 1e-6) << i;
   }
+}
+
+TEST(ExampleProblems, EveryProblemFileLoadsWithTheQuestionItsNameAsks) {
+  const std::filesystem::path dir = std::filesystem::path(STEPSYNTH_SOURCE_DIR) / "examples" / "problems";
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    Question q;
+    if (name.starts_with("shortest_slider") || name.starts_with("robust_shortest_slider")) q = Question::kShortestSlider;
+    else if (name.starts_with("min_accel")) q = Question::kMinAccel;
+    else if (name.starts_with("tallest_step")) q = Question::kTallestStep;
+    else continue;  // designs files (compare*, ...) are read by `compare`
+    EXPECT_NO_THROW(LoadProblemToml(entry.path(), q)) << name;
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 10);
 }
 
 }  // namespace
