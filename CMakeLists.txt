@@ -155,6 +155,7 @@ add_library(stepsynth_problems
   problems/method_designs.cpp
   problems/gap_parametrisation.cpp
   problems/continuation.cpp
+  problems/multi_start.cpp
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
   problems/compare_gap_sweep.cpp

@@ -19,6 +19,7 @@
 #include "optimize/solver.hpp"
 #include "problems/input_files.hpp"
 #include "problems/continuation.hpp"
+#include "problems/multi_start.hpp"
 #include "optimize/thread_pool.hpp"
 #include "problems/questions.hpp"
 #include "problems/report_payloads.hpp"
@@ -96,7 +97,7 @@ int RunOptimise(const OptimiseArgs& a) {
     return kExitOk;
   }
 
-  const problems::Answer answer = problems::SolveWithContinuation(spec);
+  const problems::Answer answer = problems::SolveWithStarts(spec);
   out << answer.Report();
   if (plan.Has("--scenario-out")) plan.Set("--scenario-out", "# " + answer.verdict + "\n" + ScenarioToToml(answer.best));
   if (plan.Has("--json")) plan.Set("--json", problems::AnswerToJson(answer).dump(2) + "\n");
@@ -126,7 +127,7 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
   a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(CLI::Range(1, 100000000));
-  a.starts_opt = sub->add_option("--starts", a.starts, "Multi-start count")->check(CLI::Range(1, 10000));
+  a.starts_opt = sub->add_option("--starts", a.starts, "Independent starts (synthesis: K whole searches from seeds seed .. seed + K - 1, each with the full budget, the best answer and the spread of the K; backend: multi-start per solve)")->check(CLI::Range(1, 10000));
   a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(CLI::Range(0, 256));
   a.seed_opt = sub->add_option("--seed", a.seed, "Random seed");
   a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(CLI::Range(1e-3, 1e7));

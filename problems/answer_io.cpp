@@ -11,6 +11,7 @@
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/result_io.hpp"
 #include "optimize/history.hpp"
+#include "problems/multi_start.hpp"
 #include "io/units.hpp"
 #include "problems/phase_parameters.hpp"
 
@@ -70,6 +71,17 @@ nlohmann::json SuccessProbabilityJson(const Answer& a) {
                               a.robust_engine->samples, a.robust_engine->engine_climbed());
   return j;
 }
+
+namespace {
+nlohmann::json StartsJson(const std::vector<StartOutcome>& starts) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const StartOutcome& s : starts)
+    list.push_back({{"seed", s.seed}, {"status", s.status}, {"feasible", s.feasible}, {"verified", s.verified},
+                    {"objective", Finite(s.objective)}, {"evaluations", s.evaluations}, {"wall_time", s.wall_time_s},
+                    {"rigid_probability", Finite(s.rigid_probability)}, {"mujoco_probability", Finite(s.engine_probability)}});
+  return list;
+}
+}  // namespace
 
 nlohmann::json AnswerToJson(const Answer& a) {
   const optimize::Summary& s = a.summary;
@@ -141,6 +153,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"constraints", cons},
           {"history", history},
           {"history_evaluations", s.history.size()},
+          {"starts", StartsJson(a.starts)},
+          {"start_spread", a.starts.empty() ? nlohmann::json(nullptr) : nlohmann::json(StartSpread(a.starts))},
           {"problem",
            {{"base", a.spec.base_path},
             {"requirements",
@@ -196,6 +210,18 @@ std::string Answer::Report() const {
     } else {
       out += spec.confirm.required ? "  MuJoCo: not measured\n" : "  MuJoCo: not asked (solver.confirm_with_mujoco = false)\n";
     }
+  }
+  if (!starts.empty()) {
+    long verified_starts = 0;
+    for (const StartOutcome& s : starts) verified_starts += s.verified ? 1 : 0;
+    out += fmt::format("starts: {} (seeds {} to {}), {} verified; spread of the feasible answers {:.1f} % ((max - min) / median):\n",
+                       starts.size(), starts.front().seed, starts.back().seed, verified_starts, 100 * StartSpread(starts));
+    for (const StartOutcome& s : starts)
+      out += fmt::format("  seed {:<4d} {:12s} {:14s} {} {:12.6g}{}{}  {:.0f} s\n", s.seed, s.status,
+                         s.verified ? "verified" : "not verified", ToString(spec.objective), s.objective,
+                         std::isfinite(s.rigid_probability) ? fmt::format("  P rigid {:.3f}", s.rigid_probability) : "",
+                         std::isfinite(s.engine_probability) ? fmt::format(" MuJoCo {:.3f}", s.engine_probability) : "",
+                         s.wall_time_s);
   }
   out += verified ? "verified\n" : fmt::format("NOT verified ({})\n", ToString(unverified));
   out += "verdict: " + verdict + "\n";

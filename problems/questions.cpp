@@ -51,9 +51,14 @@ namespace {
 /// The verdict's clause on MuJoCo for a verified answer.
 std::string ConfirmationClause(const Answer& a) {
   if (!a.mujoco) return "; not run in MuJoCo (solver.confirm_with_mujoco = false)";
-  const double m = a.mujoco->margins.climb_margin_m;
-  return fmt::format(" and confirmed by MuJoCo (climbed{})",
-                     std::isfinite(m) ? fmt::format(", climb margin {:+.2f} mm", 1e3 * m) : "");
+  // MuJoCo confirms the outcome; whether its margin also meets the
+  // requirement is said, since soft contacts read a corner touch as a few
+  // tenths of a millimetre of penetration (docs/physics-crosscheck.md).
+  const double m = a.mujoco->margins.climb_margin_m, required = a.spec.requirements.climb_margin_m;
+  const std::string held = !std::isfinite(m)       ? ""
+                           : m >= required - 1e-9 ? fmt::format(", climb margin {:+.2f} mm, meets the {:.2f} mm required", 1e3 * m, 1e3 * required)
+                                                  : fmt::format(", climb margin {:+.2f} mm, below the {:.2f} mm required", 1e3 * m, 1e3 * required);
+  return fmt::format(" and confirmed by MuJoCo (climbed{})", held);
 }
 
 /// "; climbs in 94.1 % of 2000 fresh samples (95 % interval 93.0 to 95.1 %)".

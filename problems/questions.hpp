@@ -4,6 +4,7 @@
 // by re-simulating at tolerances 100x tighter and carries its scenario.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,19 @@
 #include "problems/problem_spec.hpp"
 
 namespace stepsynth::problems {
+
+/// One start of a multi-start synthesis (problems/multi_start.hpp).
+struct StartOutcome {
+  unsigned seed = 0;
+  std::string status;                   ///< optimize::ToString(Status)
+  bool feasible = false;
+  bool verified = false;
+  double objective = 0.0;               ///< as shown (ShownObjective), SI; NaN without a point
+  long evaluations = 0;
+  double wall_time_s = 0.0;
+  double rigid_probability = NAN;       ///< the robust answer's P on fresh samples, NaN when not measured
+  double engine_probability = NAN;      ///< MuJoCo's, NaN when not measured
+};
 
 struct Answer {
   ProblemSpec spec;
@@ -39,6 +53,8 @@ struct Answer {
   /// first RobustRequirement::engine_samples of the same fresh samples.
   std::optional<robust::EngineAgreement> robust_engine;
   SynthesisTrace synthesis;    ///< the synthesis strategy's phases and first feasible design (empty for the backend strategy)
+  /// With solver.starts > 1 (the synthesis strategy): every start, this answer among them.
+  std::vector<StartOutcome> starts;
 
   std::string Report() const;
 };
