@@ -102,6 +102,62 @@ std::string ProbabilityOf(const PointPtr& p) {
   return at == std::string::npos ? p->evaluation.message : p->evaluation.message.substr(at);
 }
 
+/// The free variable that is the objective (minimised as it is, or as its
+/// negative for a maximised one), or -1.
+int ObjectiveVariable(const std::vector<optimize::Variable>& vars, Objective objective) {
+  const char* key = objective == Objective::kSliderHeight ? "slider.height"
+                    : objective == Objective::kStepHeight ? "step.height"
+                                                          : nullptr;
+  if (key == nullptr) return -1;
+  for (std::size_t i = 0; i < vars.size(); ++i)
+    if (vars[i].name == key) return static_cast<int>(i);
+  return -1;
+}
+
+/// Stage 3b (RobustSynthesisOptions::objective_line_rounds): from the best
+/// robust-feasible point, the objective's own variable alone, towards its
+/// better bound: each round evaluates two points evenly inside the interval
+/// between the best feasible value and the nearest infeasible one (first the
+/// bound), and keeps the farthest feasible. The evolution moves every
+/// variable at once and stalls a few per cent above the edge of the
+/// constraint; along the objective's variable the edge is one-dimensional.
+void ObjectiveLineSearch(optimize::Evaluator& ev, optimize::StartContext& ctx, Objective objective, int rounds,
+                         SynthesisTrace& trace, const optimize::Options& o) {
+  const int k = ObjectiveVariable(ev.variables(), objective);
+  if (k < 0 || rounds <= 0) return;
+  PointPtr best;
+  for (const PointPtr& p : ev.Points())
+    if (p->feasible && (!best || p->evaluation.objective < best->evaluation.objective)) best = p;
+  if (!best) return;
+  const optimize::Variable& v = ev.variables()[static_cast<std::size_t>(k)];
+  const double start = best->x[static_cast<std::size_t>(k)];
+  double feasible = start, infeasible = Maximised(objective) ? v.upper : v.lower;
+  int evaluated = 0;
+  for (int round = 0; round < rounds && std::abs(infeasible - feasible) > 1e-6 * (v.upper - v.lower); ++round) {
+    std::vector<std::vector<double>> xs;
+    for (int j = 1; j <= 2; ++j) {
+      std::vector<double> x = best->x;
+      x[static_cast<std::size_t>(k)] = feasible + (infeasible - feasible) * (round == 0 ? j / 2.0 : j / 3.0);
+      xs.push_back(x);
+    }
+    const std::vector<PointPtr> got = ev.EvaluateMany(xs, ctx);
+    evaluated += static_cast<int>(xs.size());
+    if (ctx.stop != optimize::StopReason::kNone || got.size() != 2 || !got[0] || !got[1]) break;
+    // In order from the current feasible value towards the bound: the
+    // farthest feasible one moves `feasible`, the first infeasible beyond it `infeasible`.
+    if (got[1]->feasible) {
+      feasible = xs[1][static_cast<std::size_t>(k)];
+    } else if (got[0]->feasible) {
+      feasible = xs[0][static_cast<std::size_t>(k)];
+      infeasible = xs[1][static_cast<std::size_t>(k)];
+    } else {
+      infeasible = xs[0][static_cast<std::size_t>(k)];
+    }
+  }
+  Phase(trace, o, fmt::format("stage 3b (line search along {}): {} evaluations, {:.6g} -> {:.6g} {}", v.name, evaluated, start,
+                              feasible, v.unit));
+}
+
 }  // namespace
 
 RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vector<std::vector<double>>& seeds,
@@ -240,6 +296,8 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   } else {
     Phase(trace, o, fmt::format("stage 3 (robust evolution): skipped ({} designs to evolve)", initial.size()));
   }
+  if (stop == optimize::StopReason::kNone && !optimize::StopRequested())
+    ObjectiveLineSearch(ev2, ctx, spec.objective, tuning.objective_line_rounds, trace, o);
   NoteFeasible(ev2, trace, o);
   out.stage_seconds[2] = Seconds(t2);
   out.stage_evaluations[1] = static_cast<int>(screen_x.size());

@@ -48,6 +48,12 @@ struct RobustSynthesisOptions {
   /// minute on 2 cores); it always verifies at least one candidate.
   double verify_time_share = 0.2;
   int verify_candidates = 4;         ///< robust-feasible designs verified at most, best first
+  /// Stage 3b: when the objective is one free variable (slider.height for the
+  /// shortest slider, step.height for the tallest step), the best
+  /// robust-feasible design is moved along that variable alone towards its
+  /// better bound, in this many rounds of two points each (the interval to
+  /// the nearest infeasible point shrinks threefold per round); 0: off.
+  int objective_line_rounds = 6;
 };
 
 /// Stage 4's checks of one design.
