@@ -121,14 +121,18 @@ int ObjectiveVariable(const std::vector<optimize::Variable>& vars, Objective obj
 /// bound), and keeps the farthest feasible. The evolution moves every
 /// variable at once and stalls a few per cent above the edge of the
 /// constraint; along the objective's variable the edge is one-dimensional.
-void ObjectiveLineSearch(optimize::Evaluator& ev, optimize::StartContext& ctx, Objective objective, int rounds,
+/// `from`: the evolution's points; `ev`: an evaluator of the same robust
+/// problem with a budget of its own (the evolution's may be used up).
+void ObjectiveLineSearch(const std::vector<PointPtr>& from, optimize::Evaluator& ev, Objective objective, int rounds,
                          SynthesisTrace& trace, const optimize::Options& o) {
   const int k = ObjectiveVariable(ev.variables(), objective);
   if (k < 0 || rounds <= 0) return;
   PointPtr best;
-  for (const PointPtr& p : ev.Points())
+  for (const PointPtr& p : from)
     if (p->feasible && (!best || p->evaluation.objective < best->evaluation.objective)) best = p;
   if (!best) return;
+  optimize::StartContext ctx;
+  ctx.limit = 2 * rounds;
   const optimize::Variable& v = ev.variables()[static_cast<std::size_t>(k)];
   const double start = best->x[static_cast<std::size_t>(k)];
   double feasible = start, infeasible = Maximised(objective) ? v.upper : v.lower;
@@ -142,7 +146,7 @@ void ObjectiveLineSearch(optimize::Evaluator& ev, optimize::StartContext& ctx, O
     }
     const std::vector<PointPtr> got = ev.EvaluateMany(xs, ctx);
     evaluated += static_cast<int>(xs.size());
-    if (ctx.stop != optimize::StopReason::kNone || got.size() != 2 || !got[0] || !got[1]) break;
+    if (got.size() != 2 || !got[0] || !got[1]) break;  // out of time, or a stop request
     // In order from the current feasible value towards the bound: the
     // farthest feasible one moves `feasible`, the first infeasible beyond it `infeasible`.
     if (got[1]->feasible) {
@@ -296,8 +300,13 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   } else {
     Phase(trace, o, fmt::format("stage 3 (robust evolution): skipped ({} designs to evolve)", initial.size()));
   }
-  if (stop == optimize::StopReason::kNone && !optimize::StopRequested())
-    ObjectiveLineSearch(ev2, ctx, spec.objective, tuning.objective_line_rounds, trace, o);
+  // Stage 3b on its own small budget: the evolution's may be used up.
+  optimize::Options o3 = o2;
+  o3.max_time_s = std::max(5.0, 0.05 * o.max_time_s);
+  o3.max_evaluations = 2 * tuning.objective_line_rounds + 2;
+  optimize::Evaluator ev3(*robust_synthesis, o3, &pool);
+  if (!optimize::StopRequested())
+    ObjectiveLineSearch(ev2.Points(), ev3, spec.objective, tuning.objective_line_rounds, trace, o);
   NoteFeasible(ev2, trace, o);
   out.stage_seconds[2] = Seconds(t2);
   out.stage_evaluations[1] = static_cast<int>(screen_x.size());
@@ -307,6 +316,8 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   // Stage 4: the candidates, best objective first, until one passes.
   const auto t3 = std::chrono::steady_clock::now();
   std::vector<PointPtr> ranked = ev2.Points();
+  for (const PointPtr& p : ev3.Points()) ranked.push_back(p);
+  std::stable_sort(ranked.begin(), ranked.end(), ByMerit);
   if (!ranked.empty()) out.search_best = robust_synthesis->ToDesign(ranked.front()->x);
   std::vector<PointPtr> feasible;
   for (const PointPtr& p : ranked)
@@ -344,11 +355,15 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   out.check = check;
   out.stage_seconds[3] = Seconds(t3);
 
-  s.evaluations = out.stage_evaluations[0] + ev2.evaluations();
+  s.evaluations = out.stage_evaluations[0] + ev2.evaluations() + ev3.evaluations();
   s.starts_completed = 1;
   s.wall_time_s = Seconds(t0);
   for (auto h : ev2.history()) {  // the robust problem's (stage 1's points are of another problem)
     h.evaluation += out.stage_evaluations[0];
+    s.history.push_back(h);
+  }
+  for (auto h : ev3.history()) {
+    h.evaluation += out.stage_evaluations[0] + ev2.evaluations();
     s.history.push_back(h);
   }
   if (!chosen || !chosen->ok) {
