@@ -10,6 +10,8 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/result_io.hpp"
+#include "optimize/history.hpp"
+#include "problems/multi_start.hpp"
 #include "io/units.hpp"
 #include "problems/phase_parameters.hpp"
 
@@ -70,6 +72,17 @@ nlohmann::json SuccessProbabilityJson(const Answer& a) {
   return j;
 }
 
+namespace {
+nlohmann::json StartsJson(const std::vector<StartOutcome>& starts) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const StartOutcome& s : starts)
+    list.push_back({{"seed", s.seed}, {"status", s.status}, {"feasible", s.feasible}, {"verified", s.verified},
+                    {"objective", Finite(s.objective)}, {"evaluations", s.evaluations}, {"wall_time", s.wall_time_s},
+                    {"rigid_probability", Finite(s.rigid_probability)}, {"mujoco_probability", Finite(s.engine_probability)}});
+  return list;
+}
+}  // namespace
+
 nlohmann::json AnswerToJson(const Answer& a) {
   const optimize::Summary& s = a.summary;
   nlohmann::json vars = nlohmann::json::array();
@@ -94,10 +107,16 @@ nlohmann::json AnswerToJson(const Answer& a) {
   for (size_t i = 0; i < s.constraints.size() && i < s.constraint_names.size(); ++i)
     cons.push_back({{"name", s.constraint_names[i]}, {"value", Finite(s.constraints[i])},
                     {"active", std::abs(s.constraints[i]) < 1e-3}, {"satisfied", s.constraints[i] >= -1e-7}});
+  // Thinned (optimize/history.hpp): the best so far and an even sample, not
+  // every evaluation of a long search.
   nlohmann::json history = nlohmann::json::array();
-  for (const optimize::HistoryEntry& h : s.history)
-    history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(h.objective)},
-                       {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok}});
+  for (const optimize::ThinnedEntry& t : optimize::ThinHistory(s.history, optimize::kHistoryEntriesKept)) {
+    const optimize::HistoryEntry& h = t.entry;
+    history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(ShownObjective(a.spec.objective, h.objective))},
+                       {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok},
+                       {"best_objective", Finite(ShownObjective(a.spec.objective, t.best_feasible_objective))},
+                       {"best_worst_constraint", Finite(t.best_worst_constraint)}});
+  }
   const Requirements& req = a.spec.requirements;
   const optimize::Options& o = a.spec.solver;
   nlohmann::json robust = nullptr;
@@ -115,7 +134,9 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"name", a.spec.name},
           {"success_probability", SuccessProbabilityJson(a)},
           {"robust", robust},
-          {"objective", {{"kind", ToString(a.spec.objective)}, {"value", Finite(s.objective)}}},
+          {"objective", {{"kind", ToString(a.spec.objective)},
+                         {"value", Finite(ShownObjective(a.spec.objective, s.objective))},
+                         {"sense", Maximised(a.spec.objective) ? "maximise" : "minimise"}}},
           {"status", optimize::ToString(s.status)},
           {"message", s.message},
           {"stopped_by", s.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.stopped_by)},
@@ -131,6 +152,9 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"fixed", fixed},
           {"constraints", cons},
           {"history", history},
+          {"history_evaluations", s.history.size()},
+          {"starts", StartsJson(a.starts)},
+          {"start_spread", a.starts.empty() ? nlohmann::json(nullptr) : nlohmann::json(StartSpread(a.starts))},
           {"problem",
            {{"base", a.spec.base_path},
             {"requirements",
@@ -187,6 +211,18 @@ std::string Answer::Report() const {
       out += spec.confirm.required ? "  MuJoCo: not measured\n" : "  MuJoCo: not asked (solver.confirm_with_mujoco = false)\n";
     }
   }
+  if (!starts.empty()) {
+    long verified_starts = 0;
+    for (const StartOutcome& s : starts) verified_starts += s.verified ? 1 : 0;
+    out += fmt::format("starts: {} (seeds {} to {}), {} verified; spread of the feasible answers {:.1f} % ((max - min) / median):\n",
+                       starts.size(), starts.front().seed, starts.back().seed, verified_starts, 100 * StartSpread(starts));
+    for (const StartOutcome& s : starts)
+      out += fmt::format("  seed {:<4d} {:12s} {:14s} {} {:12.6g}{}{}  {:.0f} s\n", s.seed, s.status,
+                         s.verified ? "verified" : "not verified", ToString(spec.objective), s.objective,
+                         std::isfinite(s.rigid_probability) ? fmt::format("  P rigid {:.3f}", s.rigid_probability) : "",
+                         std::isfinite(s.engine_probability) ? fmt::format(" MuJoCo {:.3f}", s.engine_probability) : "",
+                         s.wall_time_s);
+  }
   out += verified ? "verified\n" : fmt::format("NOT verified ({})\n", ToString(unverified));
   out += "verdict: " + verdict + "\n";
   return out;
@@ -199,7 +235,8 @@ nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& 
                       {"feasible", a.summary.feasible},
                       {"verified", a.verified},
                       {"mujoco_confirmed", a.mujoco ? nlohmann::json(a.mujoco->confirmed()) : nlohmann::json(nullptr)},
-                      {"objective", a.summary.x.empty() ? nlohmann::json(nullptr) : Finite(a.summary.objective)},
+                      {"objective", a.summary.x.empty() ? nlohmann::json(nullptr)
+                                                        : Finite(ShownObjective(a.spec.objective, a.summary.objective))},
                       {"verdict", a.verdict},
                       {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});
   }

@@ -46,6 +46,7 @@ const std::vector<ParameterInfo>& KnownParameters() {
       ProfileParameter("profile.after", "third level: acceleration after braking (signed)", &FourLevelProfile::after),
       ProfileParameter("profile.after_time", "duration of the third level, then coast", &FourLevelProfile::after_time),
       ScenarioParameter("step.gap", "front wheel to riser at t = 0"),
+      ScenarioParameter("step.height", "step height H (tallest-step maximises it)"),
   };
   return kParams;
 }
