@@ -72,6 +72,7 @@ add_library(stepsynth_core
   core/model/step_geometry.cpp
   core/model/corner_contact.cpp
   core/model/corner_phase.cpp
+  core/model/foot_contact.cpp
   core/model/rigid_model.cpp
   core/model/phase_dynamics.cpp
   core/model/impact.cpp

@@ -1,5 +1,7 @@
 #include "core/model/corner_contact.hpp"
 
+#include "core/model/foot_contact.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -136,6 +138,7 @@ StepContactFrame SurfaceFrame(const StepGeometry& step, Surface surface, double 
       return f;
     }
     case Surface::kGround:
+    case Surface::kFoot:  // its ground contact; the face one is FaceFrame (foot_contact.cpp)
     case Surface::kNone: break;
   }
   StepContactFrame f;
@@ -144,6 +147,7 @@ StepContactFrame SurfaceFrame(const StepGeometry& step, Surface surface, double 
 }
 
 int ProfileWheel(const RigidModel& model, const Phase& phase) {
+  if (phase.FootWheel() >= 0) return -1;  // wedged: every axle is at rest, the tyres slide (foot_contact.hpp)
   for (int pass = 0; pass < 2; ++pass) {
     for (int w = 0; w < 2; ++w) {
       const Surface s = SurfaceOfWheel(phase, w);
@@ -246,6 +250,7 @@ StepContactDynamics SolveStepContactDynamicsAt(const RigidModel& model, const Ph
 
 StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                                              const double* y, const StepContactOptions& options) {
+  if (phase.FootWheel() >= 0 && phase.skid == Skid::kNone) return SolveFootDynamics(model, phase, pivot, y, options);
   StepContactDynamics d = SolveStepContactDynamicsAt(model, phase, pivot, accel, y, options);
   if (d.ok || phase.skid != Skid::kNone || phase.StepContactWheel() < 0) return d;
   // A wheel on the step's corner or face with its centre exactly at the

@@ -80,6 +80,11 @@ struct StepContactOptions {
   double tire_friction = 0.8;         ///< mu between tyre and step (robot.tire_friction)
   double stabilisation_rate = 0.0;    ///< 1/s: Baumgarte rate beta pulling a contact's
                                       ///< drift back (gap'' = -2 beta gap' - beta^2 gap); 0 = none
+  /// m/s, the driven rims' ground speed in a phase with a wheel wedged in the
+  /// step's foot (foot_contact.hpp): it splits the motor's power into the work
+  /// on the body and the slip loss; it does not change the motion (the sign
+  /// of the friction is the phase's).
+  double rim_speed_mps = 0.0;
 };
 
 /// Everything a phase's constrained dynamics give at one instant. Forces on
@@ -96,6 +101,8 @@ struct StepContactDynamics {
   double contact_power = 0.0;      ///< W, power of the tangential (drive or sliding) forces on the body
   double dissipation_power = 0.0;  ///< W, damper + rail friction (>= 0)
   int drive_wheel = -1;            ///< the wheel whose axle follows the profile, or -1
+  double foot_ground_load = 0.0;   ///< N, a wheel wedged in the step's foot: the ground's push (load = ground + face)
+  double foot_face_load = 0.0;     ///< N, ... and the riser face's
   bool ok = true;                  ///< false: singular system or unsupported phase (skid)
 };
 

@@ -1,5 +1,7 @@
 #include "core/model/corner_phase.hpp"
 
+#include "core/model/foot_contact.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -74,6 +76,7 @@ double GapAcceleration(const RigidModel& model, Surface surface, Pivot pivot, in
 }
 
 void ProjectOntoStepContact(const RigidModel& model, const Phase& phase, Pivot pivot, double* y) {
+  if (phase.FootWheel() >= 0) return ProjectOntoFoot(model, phase, pivot, y);
   const int w = phase.StepContactWheel();
   if (w < 0) return;
   const double r = model.wheel_radius, xs = model.step.riser_x_m, H = model.step.height_m;
@@ -130,6 +133,10 @@ double StepSlipVelocity(const RigidModel& model, const Phase& phase, Pivot pivot
 CornerGuardValues EvaluateCornerGuards(const RigidModel& model, const Phase& phase, Pivot pivot, const double* y,
                                        const StepContactDynamics& d, double rim_speed, double tire_friction) {
   CornerGuardValues g;
+  if (phase.FootWheel() >= 0) {
+    EvaluateFootGuards(model, phase, d, rim_speed, g);
+    return g;
+  }
   const int w = phase.StepContactWheel();
   if (w < 0) return g;
   const AxlePoint a = ComputeAxlePoint(model, pivot, w, y);
@@ -141,9 +148,11 @@ CornerGuardValues EvaluateCornerGuards(const RigidModel& model, const Phase& pha
     g.value[kCornerArcStop] = arc;
     g.value[kCornerBelowTop] = a.position.y() - model.step.height_m;
   } else {
-    // On the face, reaching the corner's height moving up puts it on the corner.
+    // On the face, reaching the corner's height moving up puts it on the corner;
+    // coming down to the ground's height, it lands in the step's foot.
     g.value[kCornerRollOver] = a.position.y() - model.step.height_m;
     g.value[kCornerArcStop] = arc;
+    g.value[kFaceDescent] = a.position.y() - model.wheel_radius;
   }
   if (model.Driven(w == 0) && d.drive_wheel == w) {
     g.value[kCornerSlideStart] = tire_friction * d.load[w] - std::abs(d.tangential[w]);

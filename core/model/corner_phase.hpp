@@ -47,11 +47,16 @@ enum CornerGuard : int {
   kCornerBelowTop,    // the centre comes down to the corner's height: it fell back to the face
   kCornerSlideStart,  // sticking: mu N - |F| reaches 0
   kCornerSlipEnd,     // sliding: the slip velocity reaches 0
+  // The wheel wedged in the step's foot (foot_contact.hpp), and the face's way into it:
+  kFootGroundLift,    // the ground's load on the wedged wheel reaches 0: it rises up the face
+  kFootFaceRelease,   // the face's load reaches 0: it leaves the face, back on the ground
+  kFootRimReversal,   // the driven rims' speed reaches 0 (changes sign, or starts from rest)
+  kFaceDescent,       // on the face, the centre comes down to z = r: it lands in the foot
   kCornerGuardCount
 };
 struct CornerGuardValues {
-  std::array<double, kCornerGuardCount> value{1.0, 1.0, 1.0, 1.0, 1.0};
-  static constexpr std::array<int, kCornerGuardCount> kDirection{+1, -1, -1, -1, -1};
+  std::array<double, kCornerGuardCount> value{1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  static constexpr std::array<int, kCornerGuardCount> kDirection{+1, -1, -1, -1, -1, -1, -1, -1, -1};
 };
 
 /// The rim speed of a driven wheel that slides on the step: its

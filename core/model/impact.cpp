@@ -14,9 +14,10 @@ using Eigen::Matrix4d;
 using Eigen::Vector4d;
 // The unknowns of one case: a normal impulse per closed contact and a
 // tangential one per sticking contact, at most two per contact. The rigid
-// model has at most three contacts (two wheels and the slider's end stop);
+// model has at most four contacts (a wheel wedged in the step's foot has two,
+// foot_contact.cpp; the other wheel; the slider's end stop): up to 7 impulses;
 // fixed-capacity types keep the enumeration free of heap allocation.
-constexpr int kMaxUnknowns = 6;
+constexpr int kMaxUnknowns = 8;
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
 using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
 using ColumnMatrix = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxUnknowns>;  // 4 x m
@@ -244,7 +245,7 @@ FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4
   for (const ImpactContact& c : contacts) total *= ModeCount(c), max_unknowns += c.frictional ? 2 : 1;
   if (max_unknowns > kMaxUnknowns) {
     throw std::invalid_argument(fmt::format("SolveFrictionalImpact: {} contacts need up to {} impulses, more than "
-                                            "the {} it supports (two wheels and the slider's end stop)",
+                                            "the {} it supports (a wedged wheel's two contacts, the other wheel's and the slider's end stop)",
                                             contacts.size(), max_unknowns, kMaxUnknowns));
   }
   std::vector<ContactMode> modes(contacts.size());

@@ -10,6 +10,7 @@ const char* SurfaceName(Surface s) {
     case Surface::kTop: return "TOP";
     case Surface::kCorner: return "CORNER";
     case Surface::kFace: return "FACE";
+    case Surface::kFoot: return "FOOT";
   }
   return "?";
 }

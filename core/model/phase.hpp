@@ -10,8 +10,11 @@ namespace stepsynth {
 
 /// kCorner: the wheel rests or rolls on the step's corner point, the contact
 /// normal through its centre; kFace: it presses against the riser face
-/// (centre below the corner's height), a horizontal normal (docs/model.md, 9).
-enum class Surface { kNone, kGround, kTop, kCorner, kFace };
+/// (centre below the corner's height), a horizontal normal (docs/model.md, 9);
+/// kFoot: it is wedged in the step's foot, touching the ground and the riser
+/// face at once, its axle held at (riser - r, r) by the two unilateral
+/// contacts (core/model/foot_contact.hpp, docs/model.md section 9).
+enum class Surface { kNone, kGround, kTop, kCorner, kFace, kFoot };
 /// kStuck: held on the rail by its static friction (simulation.rail_friction_model =
 /// "coulomb" only): fixed like a locked slider while the holding force stays
 /// within mu |N|; unlike a stop or the lock it holds no impulse (impacts act
@@ -51,7 +54,11 @@ struct Phase {
   /// docs/model.md.
   Skid skid = Skid::kNone;
   Slip slip = Slip::kNone;
-  /// Only meaningful while a wheel is on the corner or the face.
+  /// Only meaningful while a wheel is on the corner, the face or the foot. In
+  /// the foot (axles at rest) it is the sign of the rims' speed: kSlideBackward
+  /// while the rims turn forward (friction +mu N along every driven contact's
+  /// tangent), kSlideForward while they turn backward, kStick with the rims at
+  /// rest or no driven wheel touching (no tangential force).
   CornerSlip corner_slip = CornerSlip::kStick;
   /// Only meaningful for a free slider.
   RailSlide rail = RailSlide::kSmoothed;
@@ -59,10 +66,16 @@ struct Phase {
   bool RearTouches() const { return rear != Surface::kNone; }
   bool FrontTouches() const { return front != Surface::kNone; }
   int ContactCount() const { return RearTouches() + FrontTouches(); }
-  /// The wheel on the step's corner or face (0 rear, 1 front), or -1.
+  /// The wheel on the step's corner, face or foot (0 rear, 1 front), or -1.
   int StepContactWheel() const {
-    if (rear == Surface::kCorner || rear == Surface::kFace) return 0;
-    if (front == Surface::kCorner || front == Surface::kFace) return 1;
+    if (rear == Surface::kCorner || rear == Surface::kFace || rear == Surface::kFoot) return 0;
+    if (front == Surface::kCorner || front == Surface::kFace || front == Surface::kFoot) return 1;
+    return -1;
+  }
+  /// The wheel wedged in the step's foot (0 rear, 1 front), or -1.
+  int FootWheel() const {
+    if (rear == Surface::kFoot) return 0;
+    if (front == Surface::kFoot) return 1;
     return -1;
   }
   /// Field by field, in one comparison of the bytes: the memos of the hot

@@ -21,6 +21,14 @@ double SliderSwing(const Slider& slider, double theta, double delta, double delt
   return std::sqrt(offset * offset + delta_dot * delta_dot * slider.mass_kg / slider.stiffness_npm);
 }
 
+bool WedgedAtRest(const Scenario& sc, bool drive_finished, double theta, double theta_dot, double delta,
+                  double delta_dot) {
+  const SimulationOptions& o = sc.simulation;
+  return drive_finished && std::abs(theta_dot) <= o.rest_pitch_rate_radps &&
+         std::abs(delta_dot) <= o.rest_slider_speed_mps &&
+         SliderSwing(sc.slider, theta, delta, delta_dot) <= o.rest_slider_swing_m;
+}
+
 RestCheck CheckAtRest(const Scenario& sc, const Phase& phase, bool drive_finished, double theta, double theta_dot,
                       double delta, double delta_dot) {
   return CheckAtRest(sc, RestQuery{phase, drive_finished, theta, theta_dot, delta, delta_dot});

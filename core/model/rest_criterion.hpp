@@ -34,6 +34,13 @@ struct RestCheck {
 RestCheck CheckAtRest(const Scenario& scenario, const Phase& phase, bool drive_finished, double theta,
                       double theta_dot, double delta, double delta_dot);
 
+/// A wheel wedged in the step's foot (core/model/foot_contact.hpp) at rest:
+/// the drive finished (as for CheckAtRest), |theta_dot|, |delta_dot| and the
+/// slider's swing within the rest_* thresholds; the pitch is the wedge's, so
+/// |theta| is not a condition.
+bool WedgedAtRest(const Scenario& scenario, bool drive_finished, double theta, double theta_dot, double delta,
+                  double delta_dot);
+
 /// The arguments of one CheckAtRest, kept so that the words of an unmet
 /// condition are written only when a result needs them, not at every step.
 struct RestQuery {

@@ -440,8 +440,10 @@ TEST(FrictionalImpact, ClimbingExampleFrontLandingOnTheTop) {
 }
 
 TEST(FrictionalImpact, RefusesMoreContactsThanItsFixedCapacity) {
-  // Three frictional contacts (6 impulses) are the most the allocation-free
-  // solver holds; a fourth is a clear error, not an overrun.
+  // Four frictional contacts (8 impulses) are the most the allocation-free
+  // solver holds (a wheel wedged in the step's foot has two contacts, issue
+  // 26: with the other wheel and the slider's stop, 7); a fifth is a clear
+  // error, not an overrun.
   ImpactContact wheel;
   wheel.name = "wheel";
   wheel.normal = Eigen::Vector4d(0.0, 1.0, 0.0, 0.0);
@@ -450,8 +452,8 @@ TEST(FrictionalImpact, RefusesMoreContactsThanItsFixedCapacity) {
   wheel.mu = 0.5;
   const Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
   const Eigen::Vector4d qd(0.1, -0.2, 0.0, 0.0);
-  EXPECT_NO_THROW(SolveFrictionalImpact(M, qd, std::vector<ImpactContact>(3, wheel)));
-  EXPECT_THROW(SolveFrictionalImpact(M, qd, std::vector<ImpactContact>(4, wheel)), std::invalid_argument);
+  EXPECT_NO_THROW(SolveFrictionalImpact(M, qd, std::vector<ImpactContact>(4, wheel)));
+  EXPECT_THROW(SolveFrictionalImpact(M, qd, std::vector<ImpactContact>(5, wheel)), std::invalid_argument);
 }
 
 }  // namespace
