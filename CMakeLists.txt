@@ -86,6 +86,7 @@ add_library(stepsynth_core
   core/sim/rigid_guards.cpp
   core/sim/rigid_resets.cpp
   core/sim/rigid_step_resets.cpp
+  core/sim/rigid_foot_resets.cpp
   core/sim/rigid_slip_resets.cpp
   core/sim/rigid_triggers.cpp
   core/sim/rigid_rail_resets.cpp

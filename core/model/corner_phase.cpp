@@ -212,8 +212,11 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
       if (SurfaceOf(p, w) == Surface::kNone && NormalVelocity(model, l.pivot, w, sw, l.y_after.data()) < -tol)
         tr.valid = false;
     }
-    // On the face the wheel has left the ground: it must move up.
-    if (surface == Surface::kFace && SurfaceOf(p, wheel) == Surface::kFace) {
+    // On the face a wheel that rolled in on the ground has left it: it must
+    // move up (else it is wedged in the step's foot, foot_contact.hpp). One
+    // that arrives from the air, above the ground, may slide down the face.
+    if (surface == Surface::kFace && SurfaceOf(p, wheel) == Surface::kFace &&
+        SurfaceOf(before, wheel) == Surface::kGround) {
       const AxlePoint a = ComputeAxlePoint(model, l.pivot, wheel, l.y_after.data());
       if (a.velocity.y() <= tol) tr.valid = false;
     }

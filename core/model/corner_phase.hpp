@@ -101,9 +101,10 @@ struct CornerLanding {
   bool ok = true;
 };
 /// `rim_speed_mps` as in SolveStepImpact (NaN: the axle's own tangent speed).
-/// On the face the wheel leaves the ground (one surface per wheel): the set is
-/// consistent only if the impulse sends it up (a driven wheel climbing the face
-/// at its rim speed, or thrown up by friction).
+/// On the face a wheel that was on the ground leaves it (one surface per
+/// wheel): the set is consistent only if the impulse sends it up (a driven
+/// wheel climbing the face at its rim speed, or thrown up by friction); one
+/// arriving from the air may slide either way (down to the step's foot).
 CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
                          Surface surface, int drive_wheel, double tire_friction,
                          double rim_speed_mps = std::numeric_limits<double>::quiet_NaN());

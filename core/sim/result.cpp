@@ -60,6 +60,10 @@ const char* ToString(EventKind kind) {
     case EventKind::kSlipStart: return "slip_start";
     case EventKind::kSlipEnd: return "slip_end";
     case EventKind::kTrigger: return "trigger";
+    case EventKind::kWedged: return "wedged";
+    case EventKind::kFootToFace: return "foot_to_face";
+    case EventKind::kFootToGround: return "foot_to_ground";
+    case EventKind::kFootRimReversal: return "foot_rim_reversal";
   }
   return "unknown";
 }

@@ -64,6 +64,11 @@ enum class EventKind {
   kSlipStart,            ///< the driven tyres on the ground or top start to slide ("<side>_slip_start")
   kSlipEnd,              ///< ... roll again ("<side>_slip_end")
   kTrigger,              ///< a drive phase ended on its trigger or time-out ("trigger"; detail: the phases)
+  // The wheel wedged in the step's foot (core/model/foot_contact.hpp):
+  kWedged,               ///< a wheel came down or rolled into the step's foot ("<side>_wedged")
+  kFootToFace,           ///< its ground load reached 0: it rises up the face ("<side>_foot_to_face")
+  kFootToGround,         ///< its face load reached 0: back on the ground ("<side>_foot_to_ground")
+  kFootRimReversal,      ///< the driven rims' speed changed sign while wedged ("<side>_foot_rim_reversal")
 };
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };

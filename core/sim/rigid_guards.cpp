@@ -31,6 +31,8 @@ double LoadOf(const Dynamics& d, int w) { return w == kRearWheel ? d.rear_load :
 double Load(const GuardContext& c, int w) {
   const Phase& ph = c.state.mode.phase;
   if (ph.skid == SkidOf(w)) return LoadOf(c.driven, w);
+  // A wheel wedged in the step's foot has two loads, each with its own guard.
+  if (SurfaceOf(ph, w) == Surface::kFoot) return kOff;
   if (SurfaceOf(ph, w) != Surface::kNone && c.has_dynamics) return LoadOf(c.dynamics, w);
   return kOff;
 }
@@ -69,7 +71,8 @@ double Ground(const GuardContext& c, int w) {
 double StepContact(const GuardContext& c, int w) {
   const WheelKinematics& k = c.Wheel(w);
   const Surface s = SurfaceOf(c.state.mode.phase, w);
-  const bool applies = c.model.step.HasStep() && s != Surface::kTop && s != Surface::kCorner && s != Surface::kFace;
+  const bool applies = c.model.step.HasStep() && s != Surface::kTop && s != Surface::kCorner &&
+                       s != Surface::kFace && s != Surface::kFoot;
   // The slack: a wheel that has just left the step's corner or face starts
   // this guard at exactly 0, and CVODE deactivates a guard that is 0 at a
   // restart until it moves away from 0, so a wheel moving back into the
@@ -96,7 +99,9 @@ bool BeforeRiser(const GuardContext& c, int w) {
 /// stop CVODE ("cvRcheck2: Root found at and very near t", CV_ILL_INPUT).
 /// The contact's clearance is recorded at its landing and at every step.
 double ClearanceMin(const GuardContext& c, int w) {
-  if (SurfaceOf(c.state.mode.phase, w) == Surface::kCorner) return kOff;
+  // Likewise a wheel wedged in the step's foot (at rest, its clearance fixed).
+  const Surface s = SurfaceOf(c.state.mode.phase, w);
+  if (s == Surface::kCorner || s == Surface::kFoot) return kOff;
   const WheelKinematics& k = c.Wheel(w);
   return BeforeRiser(c, w) ? c.model.step.ClearanceRate(k.x, k.z, k.vx, k.vz) : kOff;
 }
@@ -152,19 +157,22 @@ using StateRef = const SimState&;
 const Phase& PhaseOf(StateRef s) { return s.mode.phase; }
 bool Always(ModelRef, StateRef, int) { return true; }
 bool HasStepAndNotOnCorner(ModelRef m, StateRef s, int w) {
-  return m.step.HasStep() && SurfaceOf(PhaseOf(s), w) != Surface::kCorner;
+  const Surface f = SurfaceOf(PhaseOf(s), w);
+  return m.step.HasStep() && f != Surface::kCorner && f != Surface::kFoot;
 }
 bool HasStepBlock(ModelRef m, StateRef, int) { return m.step.HasStep(); }
 bool OffTheStep(ModelRef m, StateRef s, int w) {
   const Surface f = SurfaceOf(PhaseOf(s), w);
-  return m.step.HasStep() && f != Surface::kTop && f != Surface::kCorner && f != Surface::kFace;
+  return m.step.HasStep() && f != Surface::kTop && f != Surface::kCorner && f != Surface::kFace &&
+         f != Surface::kFoot;
 }
 bool Airborne(ModelRef, StateRef s, int w) { return SurfaceOf(PhaseOf(s), w) == Surface::kNone; }
 bool OnTop(ModelRef m, StateRef s, int w) { return m.step.HasStep() && SurfaceOf(PhaseOf(s), w) == Surface::kTop; }
 bool Rolling(ModelRef m, StateRef s, int) { return !s.held && RollingDrivenWheel(m, PhaseOf(s)) >= 0; }
 bool SliderIsFree(ModelRef, StateRef s, int) { return PhaseOf(s).slider == SliderState::kFree; }
 bool Loaded(ModelRef, StateRef s, int w) {
-  return PhaseOf(s).skid == SkidOf(w) || SurfaceOf(PhaseOf(s), w) != Surface::kNone;
+  const Surface f = SurfaceOf(PhaseOf(s), w);
+  return PhaseOf(s).skid == SkidOf(w) || (f != Surface::kNone && f != Surface::kFoot);
 }
 bool Skidding(ModelRef, StateRef s, int) { return PhaseOf(s).skid != Skid::kNone; }
 bool AtAStop(ModelRef, StateRef s, int) {
@@ -172,6 +180,11 @@ bool AtAStop(ModelRef, StateRef s, int) {
 }
 bool NotBothDown(ModelRef, StateRef s, int) { return PhaseOf(s).ContactCount() < 2; }
 bool OnTheStep(ModelRef, StateRef s, int) { return PhaseOf(s).StepContactWheel() >= 0; }
+bool InTheFoot(ModelRef, StateRef s, int) { return PhaseOf(s).FootWheel() >= 0; }
+bool OnTheFace(ModelRef, StateRef s, int) {
+  const Phase& p = PhaseOf(s);
+  return p.rear == Surface::kFace || p.front == Surface::kFace;
+}
 /// MakeGuardContext solves the dynamics in these modes (has_dynamics).
 bool SolvesDynamics(const Phase& ph) {
   return ph.StepContactWheel() >= 0 || ph.ContactCount() > 0 || ph.slider != SliderState::kFree;
@@ -235,6 +248,15 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      kNeedsDynamics},
     // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
     {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::FireTrigger, Always},
+    // The wheel wedged in the step's foot (core/model/foot_contact.hpp, rigid_foot_resets.cpp).
+    {G::kFootGroundLift, "foot_ground_lift", kNoWheel, 30, StepDirection<kFootGroundLift>,
+     StepGuard<kFootGroundLift>, &R::LiftOutOfFoot, InTheFoot, kNeedsDynamics},
+    {G::kFootFaceRelease, "foot_face_release", kNoWheel, 31, StepDirection<kFootFaceRelease>,
+     StepGuard<kFootFaceRelease>, &R::LeaveFace, InTheFoot, kNeedsDynamics},
+    {G::kFootRimReversal, "foot_rim_reversal", kNoWheel, 32, StepDirection<kFootRimReversal>,
+     StepGuard<kFootRimReversal>, &R::ReverseFootRims, InTheFoot, kNeedsDynamics},
+    {G::kFaceDescent, "face_descent", kNoWheel, 33, StepDirection<kFaceDescent>, StepGuard<kFaceDescent>,
+     &R::DescendIntoFoot, OnTheFace, kNeedsDynamics},
 }};
 
 }  // namespace

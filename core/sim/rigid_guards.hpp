@@ -50,6 +50,11 @@ enum class GuardId : int {
   kRailReversal,      // a sliding slider's delta' reaches 0: it sticks or slides back
   kRailBreakaway,     // a stuck slider's holding force reaches mu |N|: it slides
   kDriveTrigger,      // the current drive phase's trigger condition becomes true (trigger_guards.hpp)
+  // The wheel wedged in the step's foot (core/model/foot_contact.hpp, rigid_foot_resets.cpp):
+  kFootGroundLift,    // its ground load reaches 0: it slides up the face
+  kFootFaceRelease,   // its face load reaches 0: back on the ground
+  kFootRimReversal,   // the driven rims' speed reaches 0: the friction's sign changes
+  kFaceDescent,       // a wheel on the face comes down to z = r: it lands in the foot
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);

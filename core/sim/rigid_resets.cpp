@@ -64,6 +64,7 @@ bool RigidRun::ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pi
 /// consistent and exactly one driven wheel is involved, that wheel skids at
 /// zero load (the Filippov sliding mode). Returns true if the mode changed.
 bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid) {
+  if (candidate.FootWheel() >= 0) return SelectFootMode(y, candidate, exclude_wheel);  // rigid_foot_resets.cpp
   const double a = DriveAccel(state_.t);
   std::vector<Phase> options;
   const bool touch[2] = {candidate.RearTouches(), candidate.FrontTouches()};
@@ -155,6 +156,10 @@ ImpactTrial TryImpact(const RigidModel& model, Pivot pivot, const Phase& all, co
 
 bool RigidRun::Land(double t, StateVector& y, int wheel, Surface surface, EventKind kind) {
   const Phase before = state_.mode.phase;
+  // The other wheel lands while one is wedged in the step's foot or on the
+  // riser face: that wheel's contacts in their own frames (rigid_foot_resets.cpp).
+  if (const int sw = before.StepContactWheel(); sw >= 0 && SurfaceOf(before, sw) != Surface::kCorner)
+    return LandInFoot(t, y, wheel, surface, StepWheelRimSpeed(t, y), kind);
   const Pivot pivot = state_.mode.pivot;
   const double e_before = MechanicalEnergy(model_, pivot, y.data());
   Phase all = before;
@@ -314,7 +319,21 @@ ResetResult RigidRun::MeetStep(double t, StateVector& y, int w) {
                                                                 : ResetResult::kHandled;
   }
   const Surface s = k.z > step.height_m ? Surface::kCorner : Surface::kFace;
-  if (LandOnStepReset(t, y, w, s)) return ResetResult::kHandledRestart;
+  const Phase& now = state_.mode.phase;
+  // A wheel on the ground that rolls into the riser and is not sent up the
+  // face is wedged in the step's foot (entry (a), rigid_foot_resets.cpp).
+  const bool into_foot = s == Surface::kFace && SurfaceOf(now, w) == Surface::kGround && now.StepContactWheel() < 0;
+  if (now.FootWheel() < 0 && LandOnStepReset(t, y, w, s)) return ResetResult::kHandledRestart;
+  if (into_foot) {
+    state_.tracker.Clearance(w, step.TouchMargin(k.x, k.z, k.vx, k.vz));
+    const int rolling = RollingDrivenWheel(model_, now);
+    const double rim = state_.held            ? 0.0
+                       : model_.tyre_slip     ? RimSpeedNow(t, y)
+                       : rolling == kRearWheel ? wh.rear.vx
+                       : rolling == kFrontWheel ? wh.front.vx
+                                               : 0.0;
+    if (LandInFoot(t, y, w, Surface::kFoot, rim, EventKind::kWedged)) return ResetResult::kHandledRestart;
+  }
   // Stopped by the face: the robot, standing or pivoting on its other wheel,
   // cannot move on. Its clearance is the touch margin (StepGeometry::
   // TouchMargin), the same function as for a landing on the corner or the
@@ -329,6 +348,15 @@ ResetResult RigidRun::MeetStep(double t, StateVector& y, int w) {
 }
 
 ResetResult RigidRun::LandOnGround(double t, StateVector& y, int w) {
+  // Coming down against the riser face: into the step's foot (rigid_foot_resets.cpp).
+  if (const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
+      model_.step.HasStep() && state_.mode.phase.StepContactWheel() < 0) {
+    const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
+    const double face_gap = model_.step.riser_x_m - k.x - model_.wheel_radius;
+    if (k.x < model_.step.riser_x_m && face_gap < 1e-6 &&
+        LandInFoot(t, y, w, Surface::kFoot, StepWheelRimSpeed(t, y), EventKind::kWedged))
+      return ResetResult::kHandledRestart;
+  }
   if (w == kRearWheel && state_.mode.phase.front == Surface::kTop && state_.rear_rose_above_top) {
     // The pop-up lifted the rear wheel clear of the step height and it
     // dropped back below it: the attempt is over.

@@ -20,7 +20,8 @@ Pivot PivotFor(const Phase& phase, Pivot current) {
 }
 
 int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
-  if (phase.skid != Skid::kNone) return -1;
+  // Wedged in the step's foot, every axle is at rest and the driven tyres slide.
+  if (phase.skid != Skid::kNone || phase.FootWheel() >= 0) return -1;
   for (int w = 0; w < 2; ++w)
     if (SurfaceOf(phase, w) != Surface::kNone && model.Driven(w == kRearWheel)) return w;
   return -1;
@@ -41,9 +42,11 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
   // The cached solve is read in place, and the others go to a member (no
   // Dynamics is copied or zeroed per call).
   const Dynamics* solved = &scratch_.uncached;
-  if (m.phase.StepContactWheel() >= 0)
-    scratch_.uncached =
-        SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, StepContactOptionsFor(model_));
+  if (m.phase.StepContactWheel() >= 0) {
+    StepContactOptions o = StepContactOptionsFor(model_);
+    if (m.phase.FootWheel() >= 0) o.rim_speed_mps = StepRimSpeed(t);  // the motor's power and the slip loss
+    scratch_.uncached = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, o);
+  }
   else if (m.phase.slip != Slip::kNone)
     scratch_.uncached = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t));
   else
@@ -57,6 +60,12 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
   if (PivotOnFlat(m)) ydot[kIz] = ydot[kIzDot] = 0.0;
   if (m.phase.ContactCount() == 2 && m.phase.StepContactWheel() < 0) ydot[kItheta] = ydot[kIthetaDot] = 0.0;
   if (m.phase.slider != SliderState::kFree) ydot[kIdelta] = ydot[kIdeltaDot] = 0.0;
+  if (const int fw = m.phase.FootWheel(); fw >= 0) {
+    // Wedged: the wedged axle is at rest; with both wheels touching, every axle.
+    const bool locked = m.phase.ContactCount() == 2;
+    if (locked || (fw == kRearWheel) == (m.pivot == Pivot::kRear)) ydot[kIx] = ydot[kIz] = ydot[kIxDot] = ydot[kIzDot] = 0.0;
+    if (locked) ydot[kItheta] = ydot[kIthetaDot] = 0.0;
+  }
   ydot[kIdriveWork] = d.drive_power;
   ydot[kIdissipated] = d.dissipation_power;
   return 0;
@@ -152,6 +161,7 @@ void RigidRun::AfterStep(double t, const double* y, StepStatus) {
   Track(t, state_.y);
   if (AtRestLongEnough(t, state_.y)) state_.stopped = true;
   CheckHaltedBeforeStep(t, state_.y);
+  CheckWedgedAtRest(t, state_.y);
 }
 
 void RigidRun::CheckHaltedBeforeStep(double t, const StateVector& y) {
@@ -270,6 +280,21 @@ bool RigidRun::DriveAheadAfter(double t) const {
 
 /// Releases the brake hold when the profile drives forward again or no driven wheel touches.
 void RigidRun::UpdateHold(double t, StateVector& y) {
+  // A brake stops the driven axle but does not drive it backwards: a driven
+  // pivot on the step top that an impact left at rest or rolling back while
+  // the profile brakes is held at once (the stall guard sees only a forward
+  // speed falling through 0); without this, the braking profile drove the
+  // front off the top's edge (`fell_back`) in 4 of the 0.5 g design's
+  // sampled wedge runs that MuJoCo climbs (docs/physics-crosscheck.md). On
+  // the ground the rule is not applied: it would change runs that roll back
+  // and stall (RigidRun.ARobotRollingBackFromTheStepWithNoDriveLeftHasStalled).
+  const Surface pivot_surface = state_.mode.pivot == Pivot::kRear ? state_.mode.phase.rear : state_.mode.phase.front;
+  if (!state_.held && !state_.finished && PlannedAccel(t) < 0.0 && pivot_surface == Surface::kTop &&
+      RollingDrivenWheel(model_, state_.mode.phase) >= 0 && y[kIxDot] <= 0.0 &&
+      model_.Driven(state_.mode.pivot == Pivot::kRear)) {
+    state_.held = true;
+    LogEvent(t, EventKind::kBrakeHold, Side::kNone, state_.mode.phase, state_.mode.phase);
+  }
   if (!state_.held) return;
   const Phase& ph = state_.mode.phase;
   if (PlannedAccel(t) > 0.0 || RollingDrivenWheel(model_, ph) < 0) {
@@ -283,9 +308,14 @@ void RigidRun::UpdateHold(double t, StateVector& y) {
     // times its speed, and near the corner's height (where the corner's force
     // and the held tyre's become collinear and grow without bound) the drift
     // makes the bookkept drive work diverge. A step contact of the other
-    // wheel depends on X' too, so it is re-projected.
+    // wheel depends on X' too, so it is re-projected. The energy the held
+    // brake takes out (or puts in) by that is its work: booked as drive work,
+    // so E - W + D stays constant (an axle that an impact left moving while
+    // held, e.g. the front on the top after the rear's face landing, issue 26).
+    const double e_before = MechanicalEnergy(model_, state_.mode.pivot, y.data());
     y[kIxDot] = 0.0;
     ProjectOntoStepContact(model_, ph, state_.mode.pivot, y.data());
+    y[kIdriveWork] += MechanicalEnergy(model_, state_.mode.pivot, y.data()) - e_before;
   }
 }
 
@@ -430,6 +460,7 @@ void RigidRun::Finish() {
         result_.message = fmt::format(
             "on the step top since t = {:.3f} s but not at rest when the run ended at {:.3f} s ({})", *top, t,
             state_.rest_unmet ? CheckAtRest(sc_, *state_.rest_unmet).unmet : "not both wheels on the step top");
+      } else if (FinishWedged()) {
       } else if (state_.held) {
         result_.outcome = Outcome::kStalled, result_.message = "the brake holds the robot at rest before the step";
       } else if (state_.mode.phase.ContactCount() == 0) {

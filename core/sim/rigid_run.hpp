@@ -66,6 +66,11 @@ class RigidRun final : public HybridSystem {
   ResetResult StopOnStep(double t, StateVector& y, int wheel);
   ResetResult StartStepSlide(double t, StateVector& y, int wheel);
   ResetResult EndStepSlide(double t, StateVector& y, int wheel);
+  // the wheel wedged in the step's foot (rigid_foot_resets.cpp)
+  ResetResult LiftOutOfFoot(double t, StateVector& y, int wheel);
+  ResetResult LeaveFace(double t, StateVector& y, int wheel);
+  ResetResult ReverseFootRims(double t, StateVector& y, int wheel);
+  ResetResult DescendIntoFoot(double t, StateVector& y, int wheel);
   // tyre slip on the ground or the top (rigid_slip_resets.cpp)
   ResetResult StartTyreSlip(double t, StateVector& y, int wheel);
   ResetResult EndTyreSlip(double t, StateVector& y, int wheel);
@@ -84,6 +89,22 @@ class RigidRun final : public HybridSystem {
   bool LandOnStepReset(double t, StateVector& y, int wheel, Surface surface);
   /// The end-stop impulse of `p` (SolveImpact, or the step-contact solver while a wheel is on the step).
   ImpactSolution StopImpact(const Phase& p, const StateVector& y) const;
+  // rigid_foot_resets.cpp: the wheel wedged in the step's foot
+  /// The plastic impact of `wheel` into the foot (entry (a): rolling into the
+  /// riser on the ground; entry (b): sliding down the face to the ground), or
+  /// of the other wheel landing while one is wedged (`wheel` then lands on
+  /// `surface`). The rims turn at `rim_speed_mps`. False if no consistent impulse.
+  bool LandInFoot(double t, StateVector& y, int wheel, Surface surface, double rim_speed_mps, EventKind kind);
+  /// The rims' speed of the drive while a wheel is wedged or on the face: the
+  /// sliding rims' (StepRimSpeed), or a rolling face wheel's own speed up it.
+  double StepWheelRimSpeed(double t, const StateVector& y) const;
+  /// SelectConsistentMode for a candidate with a wedged wheel: its two
+  /// contacts are released one by one (foot -> face, foot -> ground).
+  bool SelectFootMode(StateVector& y, const Phase& candidate, int exclude_wheel);
+  /// Wedged with the drive done and pitch and slider at rest for settle_time:
+  /// `*_blocked` (AfterStep); at the end of the run, wedged: `*_blocked` too.
+  void CheckWedgedAtRest(double t, const StateVector& y);
+  bool FinishWedged();
   bool SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid);
   bool ReleasedWheelsSeparate(const Phase& candidate, const Phase& p, Pivot pivot, const double* y,
                               const Dynamics& d, int exclude_wheel, bool allow_skid) const;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/model/corner_phase.hpp"
+#include "core/model/foot_contact.hpp"
 #include "core/sim/rigid_run.hpp"
 
 namespace stepsynth {
@@ -52,6 +53,7 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
 }
 
 ImpactSolution RigidRun::StopImpact(const Phase& p, const StateVector& y) const {
+  if (p.FootWheel() >= 0) return FootStopImpact(model_, p, state_.mode.pivot, y, StepRimSpeed(state_.t));
   const int drive = RollingDrivenWheel(model_, p);
   if (p.StepContactWheel() < 0) return SolveImpact(model_, p, state_.mode.pivot, y.data(), drive);
   const StepImpactSolution s = SolveStepImpact(model_, p, state_.mode.pivot, y.data(), drive, model_.tire_friction);
@@ -95,6 +97,13 @@ ResetResult RigidRun::StopOnStep(double t, StateVector& y, int) {
   const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
   const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
   const bool below = k.z <= model_.step.height_m + 1e-12 && SurfaceOf(ph, w) == Surface::kCorner;
+  if (SurfaceOf(ph, w) == Surface::kFace) {
+    // On the face the wheel is not stopped: friction still acts, and it slides
+    // back down (or is lifted later); at the ground it lands in the step's
+    // foot (guard face_descent, rigid_foot_resets.cpp).
+    LogEvent(t, EventKind::kStoppedOnStep, SideOf(w), ph, ph);
+    return ResetResult::kHandled;
+  }
   LogEvent(t, below ? EventKind::kFellOffCorner : EventKind::kStoppedOnStep, SideOf(w), ph, ph);
   Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
             fmt::format("the {} wheel {} the step's {} at t = {:.3f} s", WheelName(w),

@@ -50,6 +50,7 @@ struct SimState {
   std::optional<double> rest_since; ///< start of the current at-rest interval on the top (rest_criterion.hpp)
   std::optional<RestQuery> rest_unmet;  ///< the last rest check that failed (its words: CheckAtRest)
   std::optional<double> halt_since; ///< start of the current interval halted before the step (RigidRun::HaltedBeforeStep)
+  std::optional<double> wedge_rest_since; ///< start of the current interval wedged in the step's foot at rest (RigidRun::CheckWedgedAtRest)
   bool rear_rose_above_top = false; ///< rear wheel bottom above the step top during a pop-up
 
   RimSpeed step_rim;           ///< rim speed of a driven wheel sliding on the step (core/model/corner_phase.hpp)

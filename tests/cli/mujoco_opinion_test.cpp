@@ -65,7 +65,7 @@ TEST_F(MujocoOpinionTest, NoMujocoSkipsItAndARunThatDoesNotClimbIsNotSent) {
   EXPECT_TRUE(skipped["mujoco_check"].is_null());
   EXPECT_NE(text.find("not asked (--no-mujoco)"), std::string::npos) << text;
   const nlohmann::json blocked = Simulate("thesis_final.toml", "", &text);
-  EXPECT_EQ(blocked["outcome"], "front_blocked");
+  EXPECT_EQ(blocked["outcome"], "flipped_forward");  // tripped over its wedged front wheel (issue 26)
   EXPECT_TRUE(blocked["mujoco_check"].is_null());
   EXPECT_EQ(text.find("second opinion"), std::string::npos) << text;
 }

@@ -82,12 +82,16 @@ TEST(Outcomes, FlippedForwardUnderHardBrakingFromSpeed) {
   EXPECT_LE(r.margins.nose_margin_rad, 1e-9);
 }
 
-TEST(Outcomes, FrontBlockedWhenTheFrontNeverLifts) {
+// The front wheel, never lifted, rolls into the riser at 1.43 m/s and is
+// wedged in the step's foot (issue 26); the robot trips over it and passes the
+// nose limit at 1.671 s. Before issue 26 the run ended at the touch
+// (front_blocked); MuJoCo (`stepsynth crosscheck`) flips it forward at 1.682 s.
+TEST(Outcomes, AFrontWheelDrivenIntoTheRiserWithoutLiftingTripsTheRobotOverIt) {
   Scenario sc = ThesisFinal();
   sc.profile = AccelerationProfile({{0.0, 1.0}});
   const Result r = Simulate(sc);
-  EXPECT_EQ(r.outcome, Outcome::kFrontBlocked) << r.FullReport();
-  EXPECT_TRUE(HasEvent(r, "front_blocked"));
+  EXPECT_EQ(r.outcome, Outcome::kFlippedForward) << r.FullReport();
+  EXPECT_TRUE(HasEvent(r, "front_wedged"));
   EXPECT_LT(r.margins.front_clearance_m, 0.0);
 }
 

@@ -67,10 +67,9 @@ TEST(Crosscheck, RigidEventTimesReadLiftsAndArrivalsFromThePhases) {
 const std::map<std::string, std::pair<Outcome, Outcome>> kExpectedDifferences = {
     // (examples/climbing.toml, re-tuned for the frictional impacts and the
     // at-rest rule, climbs and comes to rest in both engines: no entry.)
-    // the front wheel meets the riser (rigid: blocked at the touch); the
-    // speed-held drive keeps pushing and MuJoCo's robot tips over the front wheel.
-    {"thesis_final", {Outcome::kFrontBlocked, Outcome::kFlippedForward}},
-    {"thesis_prelim", {Outcome::kFrontBlocked, Outcome::kFlippedForward}},
+    // (thesis_final, thesis_prelim: the front wheel meets the riser; since
+    // issue 26 it is wedged in the step's foot and the robot tips over it,
+    // flipped_forward in both engines: no entry.)
     // A synthesis answer under the default (acceleration-prescribed) drive:
     // climbed in the rigid model, not in MuJoCo's speed servo
     // (docs/physics-crosscheck.md, "The synthesised designs").

@@ -134,11 +134,11 @@ TEST(RobustRequirement, TheConstraintRisesWithEveryClimbingSampleAndWithTheQuant
 TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
   const ProblemSpec spec = LoadProblemToml(
       WriteProblem("fail.toml", "[requirements]\nsuccess_probability = 0.9\nrobust_samples = 8\n"
-                                "[variables]\n\"slider.height\" = [\"4 in\", \"12 in\"]\n"),
+                                "[variables]\n\"slider.height\" = [\"1 in\", \"12 in\"]\n"),
       Question::kShortestSlider);
   ClimbProblem robust(spec.Space(), spec.objective, spec.requirements);
   robust.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), 0.9);
-  const std::vector<double> x{0.1016};  // 4 in: too low a slider for the example to climb
+  const std::vector<double> x{0.0254};  // 1 in: too low a slider for the example to climb (4 in climbs since issue 26)
   ASSERT_FALSE(Simulate(robust.space().Apply(x)).Climbed()) << "this test needs a design that fails nominally";
   const optimize::Evaluation e = robust.Evaluate(x);
   ASSERT_TRUE(e.ok) << e.message;

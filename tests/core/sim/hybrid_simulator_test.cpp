@@ -245,8 +245,12 @@ TEST(HybridSimulator, NoImpactCreatesEnergyBeyondTheDriveWork) {
         const Result r = Simulate(sc);
         int impacts = 0;
         for (const Event& e : r.events) {
-          EXPECT_GE(e.energy_loss_j, -1e-9) << ToString(e) << " at " << e.t_s << " s";
-          const bool landing = e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop;
+          // -1e-7 J: a landing that puts a wheel back onto the step's face or
+          // foot after the guards' 1 nm slack moves the body by up to 1 nm
+          // (M g 1 nm ~ 3e-8 J); measured -5.8e-9 J (issue 26).
+          EXPECT_GE(e.energy_loss_j, -1e-7) << ToString(e) << " at " << e.t_s << " s";
+          const bool landing = e.kind == EventKind::kLandingGround || e.kind == EventKind::kLandingTop ||
+                               e.kind == EventKind::kWedged;  // a plastic impact into the step's foot
           landings += landing;
           impacts += landing || e.kind == EventKind::kStopImpact;
         }
