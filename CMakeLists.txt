@@ -72,6 +72,7 @@ add_library(stepsynth_core
   core/model/step_geometry.cpp
   core/model/corner_contact.cpp
   core/model/corner_phase.cpp
+  core/model/foot_contact.cpp
   core/model/rigid_model.cpp
   core/model/phase_dynamics.cpp
   core/model/impact.cpp
@@ -85,6 +86,7 @@ add_library(stepsynth_core
   core/sim/rigid_guards.cpp
   core/sim/rigid_resets.cpp
   core/sim/rigid_step_resets.cpp
+  core/sim/rigid_foot_resets.cpp
   core/sim/rigid_slip_resets.cpp
   core/sim/rigid_triggers.cpp
   core/sim/rigid_rail_resets.cpp

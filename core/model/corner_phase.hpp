@@ -47,11 +47,16 @@ enum CornerGuard : int {
   kCornerBelowTop,    // the centre comes down to the corner's height: it fell back to the face
   kCornerSlideStart,  // sticking: mu N - |F| reaches 0
   kCornerSlipEnd,     // sliding: the slip velocity reaches 0
+  // The wheel wedged in the step's foot (foot_contact.hpp), and the face's way into it:
+  kFootGroundLift,    // the ground's load on the wedged wheel reaches 0: it rises up the face
+  kFootFaceRelease,   // the face's load reaches 0: it leaves the face, back on the ground
+  kFootRimReversal,   // the driven rims' speed reaches 0 (changes sign, or starts from rest)
+  kFaceDescent,       // on the face, the centre comes down to z = r: it lands in the foot
   kCornerGuardCount
 };
 struct CornerGuardValues {
-  std::array<double, kCornerGuardCount> value{1.0, 1.0, 1.0, 1.0, 1.0};
-  static constexpr std::array<int, kCornerGuardCount> kDirection{+1, -1, -1, -1, -1};
+  std::array<double, kCornerGuardCount> value{1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  static constexpr std::array<int, kCornerGuardCount> kDirection{+1, -1, -1, -1, -1, -1, -1, -1, -1};
 };
 
 /// The rim speed of a driven wheel that slides on the step: its
@@ -96,9 +101,10 @@ struct CornerLanding {
   bool ok = true;
 };
 /// `rim_speed_mps` as in SolveStepImpact (NaN: the axle's own tangent speed).
-/// On the face the wheel leaves the ground (one surface per wheel): the set is
-/// consistent only if the impulse sends it up (a driven wheel climbing the face
-/// at its rim speed, or thrown up by friction).
+/// On the face a wheel that was on the ground leaves it (one surface per
+/// wheel): the set is consistent only if the impulse sends it up (a driven
+/// wheel climbing the face at its rim speed, or thrown up by friction); one
+/// arriving from the air may slide either way (down to the step's foot).
 CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
                          Surface surface, int drive_wheel, double tire_friction,
                          double rim_speed_mps = std::numeric_limits<double>::quiet_NaN());

@@ -66,13 +66,19 @@ enum class EventKind {
   kSlipStart,            ///< the driven tyres on the ground or top start to slide ("<side>_slip_start")
   kSlipEnd,              ///< ... roll again ("<side>_slip_end")
   kTrigger,              ///< a drive phase ended on its trigger or time-out ("trigger"; detail: the phases)
+  // The wheel wedged in the step's foot (core/model/foot_contact.hpp):
+  kWedged,               ///< a wheel came down or rolled into the step's foot ("<side>_wedged")
+  kFootToFace,           ///< its ground load reached 0: it rises up the face ("<side>_foot_to_face")
+  kFootToGround,         ///< its face load reached 0: back on the ground ("<side>_foot_to_ground")
+  kFootRimReversal,      ///< the driven rims' speed changed sign while wedged ("<side>_foot_rim_reversal")
 };
 STEPSYNTH_ENUM_NAMES(EventKind, "liftoff", "touchdown", "landing_ground", "landing_top", "blocked", "over_riser",
                      "off_edge", "skid_start", "skid_end", "stop_impact", "slider_release", "brake_hold",
                      "brake_release", "tip_limit", "nose_limit", "initial_contact", "inconsistent_contact",
                      "pop_up_start", "pop_up_complete", "landing_corner", "landing_face", "rolled_over",
                      "face_to_corner", "stopped_on_step", "fell_off_corner", "step_slide_start", "step_slide_end",
-                     "slip_start", "slip_end", "trigger")
+                     "slip_start", "slip_end", "trigger", "wedged", "foot_to_face", "foot_to_ground",
+                     "foot_rim_reversal")
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };
 STEPSYNTH_ENUM_NAMES(Side, "", "rear", "front")

@@ -128,12 +128,15 @@ using ModelRef = const RigidModel&;
 using ModeRef = const Mode&;
 bool Always(ModelRef, ModeRef, bool, int) { return true; }
 bool HasStepAndNotOnCorner(ModelRef m, ModeRef md, bool, int w) {
-  return m.step.HasStep() && SurfaceOf(md.phase, w) != Surface::kCorner;
+  // Nor wedged in the step's foot: there its clearance is fixed too.
+  const Surface f = SurfaceOf(md.phase, w);
+  return m.step.HasStep() && f != Surface::kCorner && f != Surface::kFoot;
 }
 bool HasStepBlock(ModelRef m, ModeRef, bool, int) { return m.step.HasStep(); }
 bool OffTheStep(ModelRef m, ModeRef md, bool, int w) {
   const Surface f = SurfaceOf(md.phase, w);
-  return m.step.HasStep() && f != Surface::kTop && f != Surface::kCorner && f != Surface::kFace;
+  return m.step.HasStep() && f != Surface::kTop && f != Surface::kCorner && f != Surface::kFace &&
+         f != Surface::kFoot;
 }
 bool Airborne(ModelRef, ModeRef md, bool, int w) { return SurfaceOf(md.phase, w) == Surface::kNone; }
 bool OnTop(ModelRef m, ModeRef md, bool, int w) {
@@ -141,8 +144,10 @@ bool OnTop(ModelRef m, ModeRef md, bool, int w) {
 }
 bool Rolling(ModelRef m, ModeRef md, bool held, int) { return !held && RollingDrivenWheel(m, md.phase) >= 0; }
 bool SliderIsFree(ModelRef, ModeRef md, bool, int) { return md.phase.slider == SliderState::kFree; }
+/// A wheel wedged in the step's foot has two loads, each with its own guard.
 bool Loaded(ModelRef, ModeRef md, bool, int w) {
-  return md.phase.skid == SkidOf(w) || SurfaceOf(md.phase, w) != Surface::kNone;
+  const Surface f = SurfaceOf(md.phase, w);
+  return md.phase.skid == SkidOf(w) || (f != Surface::kNone && f != Surface::kFoot);
 }
 bool Skidding(ModelRef, ModeRef md, bool, int) { return md.phase.skid != Skid::kNone; }
 bool AtAStop(ModelRef, ModeRef md, bool, int) {
@@ -150,6 +155,10 @@ bool AtAStop(ModelRef, ModeRef md, bool, int) {
 }
 bool NotBothDown(ModelRef, ModeRef md, bool, int) { return md.phase.ContactCount() < 2; }
 bool OnTheStep(ModelRef, ModeRef md, bool, int) { return md.phase.StepContactWheel() >= 0; }
+bool InTheFoot(ModelRef, ModeRef md, bool, int) { return md.phase.FootWheel() >= 0; }
+bool OnTheFace(ModelRef, ModeRef md, bool, int) {
+  return md.phase.rear == Surface::kFace || md.phase.front == Surface::kFace;
+}
 /// MakeGuardContext solves the dynamics in these modes (has_dynamics).
 bool SolvesDynamics(const Phase& ph) {
   return ph.StepContactWheel() >= 0 || ph.ContactCount() > 0 || ph.slider != SliderState::kFree;
@@ -213,6 +222,15 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      kNeedsDynamics},
     // Last: a landing at the same instant is reset first; the trigger then fires at the restart.
     {G::kDriveTrigger, "drive_trigger", kNoWheel, 90, Increasing, DriveTrigger, &R::Free<FireTrigger>, Always},
+    // The wheel wedged in the step's foot (core/model/foot_contact.hpp, rigid_foot_resets.cpp).
+    {G::kFootGroundLift, "foot_ground_lift", kNoWheel, 30, StepDirection<kFootGroundLift>,
+     StepGuard<kFootGroundLift>, &R::LiftOutOfFoot, InTheFoot, kNeedsDynamics},
+    {G::kFootFaceRelease, "foot_face_release", kNoWheel, 31, StepDirection<kFootFaceRelease>,
+     StepGuard<kFootFaceRelease>, &R::LeaveFace, InTheFoot, kNeedsDynamics},
+    {G::kFootRimReversal, "foot_rim_reversal", kNoWheel, 32, StepDirection<kFootRimReversal>,
+     StepGuard<kFootRimReversal>, &R::ReverseFootRims, InTheFoot, kNeedsDynamics},
+    {G::kFaceDescent, "face_descent", kNoWheel, 33, StepDirection<kFaceDescent>, StepGuard<kFaceDescent>,
+     &R::DescendIntoFoot, OnTheFace, kNeedsDynamics},
 }};
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/model/corner_phase.hpp"
+#include "core/model/foot_contact.hpp"
 #include "core/sim/rigid_run.hpp"
 
 namespace stepsynth {
@@ -51,7 +52,10 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
   return true;
 }
 
-ImpactSolution StopImpact(const RigidModel& model, const Phase& p, Pivot pivot, const StateVector& y) {
+/// `foot_rim_speed_mps`: the driven rims' speed while a wheel is wedged in the step's foot.
+ImpactSolution StopImpact(const RigidModel& model, const Phase& p, Pivot pivot, const StateVector& y,
+                          double foot_rim_speed_mps) {
+  if (p.FootWheel() >= 0) return FootStopImpact(model, p, pivot, y, foot_rim_speed_mps);
   const int drive = RollingDrivenWheel(model, p);
   if (p.StepContactWheel() < 0) return SolveImpact(model, p, pivot, y.data(), drive);
   const StepImpactSolution s = SolveStepImpact(model, p, pivot, y.data(), drive, model.tire_friction);
@@ -92,6 +96,13 @@ ResetResult StopOnStep(ResetScope& s, double t, StateVector& y, int) {
   const BothWheels wh = ComputeWheels(s.model, s.state.mode.pivot, y.data());
   const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;
   const bool below = k.z <= s.model.step.height_m + 1e-12 && SurfaceOf(ph, w) == Surface::kCorner;
+  if (SurfaceOf(ph, w) == Surface::kFace) {
+    // On the face the wheel is not stopped: friction still acts, and it slides
+    // back down (or is lifted later); at the ground it lands in the step's
+    // foot (guard face_descent, rigid_foot_resets.cpp).
+    s.log.Event(t, EventKind::kStoppedOnStep, SideOf(w), ph, ph);
+    return ResetResult::kHandled;
+  }
   s.log.Event(t, below ? EventKind::kFellOffCorner : EventKind::kStoppedOnStep, SideOf(w), ph, ph);
   s.log.Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
                   fmt::format("the {} wheel {} the step's {} at t = {:.3f} s", WheelName(w),
