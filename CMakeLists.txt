@@ -52,6 +52,7 @@ add_library(stepsynth_io
   io/json_input.cpp
   io/atomic_file.cpp
   io/digest.cpp
+  io/suggest.cpp
   io/xml_text.cpp
 )
 target_include_directories(stepsynth_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

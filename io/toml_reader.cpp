@@ -1,5 +1,7 @@
 #include "io/toml_reader.hpp"
 
+#include "io/suggest.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -124,7 +126,9 @@ Section::Section(const Locator& loc, const toml::table* table, std::string name,
     bool known = false;
     for (std::string_view a : allowed) known = known || (k.str() == a);
     if (!known) {
-      loc_.Fail(k.source(), fmt::format("{}: unknown key; allowed: {}", Key(ShownText(k.str())), JoinNames(allowed)));
+      loc_.Fail(k.source(), fmt::format("{}: unknown key{}; allowed: {}", Key(ShownText(k.str())),
+                                        DidYouMean(k.str(), allowed, name_.empty() ? "" : name_ + "."),
+                                        JoinNames(allowed)));
     }
   }
 }

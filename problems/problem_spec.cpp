@@ -10,6 +10,7 @@
 
 #include "core/scenario/scenario_schema.hpp"
 #include "core/scenario/scenario_toml.hpp"
+#include "io/suggest.hpp"
 #include "io/toml_reader.hpp"
 #include "io/units.hpp"
 #include "robust/uncertainty_toml.hpp"
@@ -99,9 +100,13 @@ std::vector<DesignParameter> ReadVariables(const Section& top, const Scenario& b
     const ParameterInfo* info = FindParameter(key);
     if (!info) {
       std::string list;
-      for (const ParameterInfo& p : KnownParameters()) list += (list.empty() ? "" : ", ") + std::string(p.key);
+      std::vector<std::string_view> keys;
+      for (const ParameterInfo& p : KnownParameters()) {
+        list += (list.empty() ? "" : ", ") + std::string(p.key);
+        keys.push_back(p.key);
+      }
       list += std::string(", ") + PhaseParameterForms();
-      loc.Fail(k.source(), full + ": unknown design parameter; allowed: " + list);
+      loc.Fail(k.source(), full + ": unknown design parameter" + DidYouMean(key, keys) + "; allowed: " + list);
     }
     DesignParameter p;
     p.key = key;

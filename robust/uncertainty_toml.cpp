@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "io/suggest.hpp"
 #include "io/toml_reader.hpp"
 #include "io/units.hpp"
 
@@ -101,7 +102,11 @@ UncertainInput Reader::Input(Target target, const toml::table& t, const std::str
   for (auto&& [k, v] : t) {
     bool known = false;
     for (std::string_view s : kSpecKeys) known = known || k.str() == s;
-    if (!known) Fail(k.source(), key + "." + ShownText(k.str()), "unknown key; allowed: uniform, normal, values, truncate, mode");
+    if (!known) {
+      Fail(k.source(), key + "." + ShownText(k.str()),
+           fmt::format("unknown key{}; allowed: uniform, normal, values, truncate, mode",
+                       DidYouMean(k.str(), {std::begin(kSpecKeys), std::end(kSpecKeys)})));
+    }
   }
   if (const auto* m = t.get("mode")) {
     const auto* s = m->as_string();

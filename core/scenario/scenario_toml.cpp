@@ -23,6 +23,7 @@
 #include <toml++/toml.h>
 
 #include "core/scenario/scenario_schema.hpp"
+#include "io/suggest.hpp"
 #include "io/toml_reader.hpp"
 #include "io/units.hpp"
 
@@ -180,11 +181,30 @@ void CheckTopLevel(const Locator& loc, const toml::table& root) {
       }
       continue;
     }
+    std::vector<std::string_view> names = tables;
+    names.push_back("name");
+    names.push_back("uncertainty");
     if (v.is_table()) {
-      loc.Fail(k.source(), fmt::format("[{}]: unknown table; allowed tables: {}", k.str(), list));
+      loc.Fail(k.source(), fmt::format("[{}]: unknown table{}; allowed tables: {}", ShownText(k.str()),
+                                       DidYouMean(k.str(), names), list));
     }
-    loc.Fail(k.source(),
-             fmt::format("{}: unknown key; allowed at the top level: name and the tables {}", k.str(), list));
+    // A table's key written at the top level (`tire_friction = 1` for robot.tire_friction).
+    std::string hint = DidYouMean(k.str(), names);
+    if (hint.empty()) {
+      std::vector<std::string_view> members;
+      for (const FieldSpec& f : ScenarioFields()) {
+        if (!f.Section().empty()) members.push_back(f.Name());
+      }
+      const std::string member = Nearest(k.str(), members);
+      for (const FieldSpec& f : ScenarioFields()) {
+        if (!member.empty() && !f.Section().empty() && f.Name() == member) {
+          hint = fmt::format(" (did you mean `{}`, in [{}]?)", f.key, f.Section());
+          break;
+        }
+      }
+    }
+    loc.Fail(k.source(), fmt::format("{}: unknown key{}; allowed at the top level: name and the tables {}",
+                                     ShownText(k.str()), hint, list));
   }
 }
 
@@ -260,6 +280,7 @@ Scenario ParseScenarioToml(std::string_view text, std::string_view source) {
   const toml::table root = ParseTomlText(text, source);
   return ReadScenario(loc, root);
 }
+
 
 Scenario LoadScenarioToml(const std::filesystem::path& path) {
   return ParseScenarioToml(ReadInputFile(path, "scenario file"), path.string());

@@ -43,6 +43,15 @@ TEST(ProblemSpec, WrongTypesInTheSolverTableAreErrors) {
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nbackend = 3\n"), "solver.backend");
 }
 
+TEST(ProblemSpec, UnknownKeysSayWhatTheyMayMean) {
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_evaluation = 10\n"),
+                  "solver.max_evaluation: unknown key (did you mean `solver.max_evaluations`?)");
+  EXPECT_CONTAINS(ErrorOf("[requirements]\ntractoin = true\n" + kVariables),
+                  "requirements.tractoin: unknown key (did you mean `requirements.traction`?)");
+  EXPECT_CONTAINS(ErrorOf("[variables]\n\"slider.hieght\" = [\"5 in\", \"12 in\"]\n"),
+                  "variables.slider.hieght: unknown design parameter (did you mean `slider.height`?)");
+}
+
 TEST(ProblemSpec, IntegersDoNotWrap) {
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nstarts = 4294967297\n"), "solver.starts = 4294967297: out of range");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nseed = -1\n"), "solver.seed = -1: out of range");

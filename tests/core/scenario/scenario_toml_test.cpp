@@ -214,8 +214,23 @@ TEST(ScenarioToml, NaN) {
 
 TEST(ScenarioToml, UnknownKey) {
   const std::string msg = ErrorOf(With("stiffness = 25", "stiffness = 25\nstifness = 25"));
-  EXPECT_CONTAINS(msg, "slider.stifness: unknown key; allowed: mass, stiffness, damping");
+  EXPECT_CONTAINS(msg, "slider.stifness: unknown key (did you mean `slider.stiffness`?); allowed: mass, stiffness, damping");
   EXPECT_EQ(msg.rfind("bad.toml:", 0), 0u) << msg;
+}
+
+TEST(ScenarioToml, UnknownKeysSayWhatTheyMayMean) {
+  // British spelling: tyre for tire.
+  EXPECT_CONTAINS(ErrorOf(With("[robot]", "[robot]\ntyre_friction = 0.9")),
+                  "robot.tyre_friction: unknown key (did you mean `robot.tire_friction`?)");
+  EXPECT_CONTAINS(ErrorOf(With("stiffness = 25", "stiffness = 25\nMass_ = 1")), "(did you mean `slider.mass`?)");
+  // A table misspelt, a table's key at the top level.
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulaton]\nduration = 1")), "[simulaton]: unknown table (did you mean `simulation`?)");
+  EXPECT_CONTAINS(ErrorOf("tire_friction = 0.9\n" + kMinimal),
+                  "tire_friction: unknown key (did you mean `robot.tire_friction`, in [robot]?)");
+  // Nothing near: no guess.
+  const std::string far = ErrorOf(With("stiffness = 25", "stiffness = 25\ncolour = 1"));
+  EXPECT_CONTAINS(far, "slider.colour: unknown key; allowed:");
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
 }
 
 TEST(ScenarioToml, UnknownTopLevelKey) {
