@@ -193,6 +193,19 @@ target_include_directories(stepsynth_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(stepsynth_mujoco SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(stepsynth_mujoco PUBLIC stepsynth_core ${MUJOCO_LIBRARY})
 
+# The subcommands' work as library functions, without flags or files: what
+# cli/ runs. The one library that joins
+# problems/ and mujoco/ (MuJoCo as the second-opinion engine).
+add_library(stepsynth_commands
+  commands/mujoco_opinion.cpp
+  commands/scenario_overrides.cpp
+  commands/simulate_run.cpp
+  commands/robustness_run.cpp
+  commands/optimise_run.cpp
+)
+target_include_directories(stepsynth_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stepsynth_commands PUBLIC stepsynth_problems stepsynth_robust stepsynth_mujoco)
+
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
 
@@ -209,10 +222,9 @@ add_executable(stepsynth
   cli/crosscheck_command.cpp
   cli/output_paths.cpp
   cli/output_plan.cpp
-  cli/mujoco_opinion.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
-  stepsynth_report stepsynth_mujoco CLI11::CLI11)
+  stepsynth_report stepsynth_mujoco stepsynth_commands CLI11::CLI11)
 
 # apps/thesis_validation: the numbers and plots of docs/validation.md
 # (scripts/validation.py runs it). An application over the core (it reads

@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "commands/input_error.hpp"
+
 namespace stepsynth::cli {
 
 inline constexpr int kExitOk = 0;        ///< the command ran (whatever the outcome of the run)
@@ -20,13 +22,11 @@ inline constexpr int kExitBadInput = 2;  ///< bad command line or scenario; noth
 /// (optimize::InterruptedExitStatus(); main() applies it to every command).
 inline constexpr int kExitInterruptedBase = 128;
 
-/// Bad input from the user (unreadable scenario, out-of-range override).
-/// main() prints "stepsynth: error: <what>" and exits with kExitBadInput, as
-/// for std::invalid_argument.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// Bad input from the user (unreadable scenario, out-of-range override;
+/// commands/input_error.hpp, shared with the library's commands and the
+/// Python module). main() prints "stepsynth: error: <what>" and exits with
+/// kExitBadInput, as for std::invalid_argument.
+using InputError = commands::InputError;
 
 /// A registered subcommand: its CLI11 app, and what to run when it was chosen.
 /// `run` is called after parsing and returns the exit code; it may throw.

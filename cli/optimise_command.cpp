@@ -12,13 +12,12 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "cli/mujoco_opinion.hpp"
+#include "commands/optimise_run.hpp"
 #include "cli/output_plan.hpp"
 #include "core/sim/result_io.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "optimize/solver.hpp"
 #include "problems/input_files.hpp"
-#include "problems/continuation.hpp"
 #include "optimize/thread_pool.hpp"
 #include "problems/questions.hpp"
 #include "problems/report_payloads.hpp"
@@ -42,13 +41,26 @@ struct OptimiseArgs {
               *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr;
 };
 
+/// The flags that were given, as the library's options (commands/optimise_run.hpp).
+commands::OptimiseOptions OptionsOf(const OptimiseArgs& a) {
+  commands::OptimiseOptions o;
+  if (a.strategy_opt->count()) o.strategy = a.strategy;
+  if (a.backend_opt->count()) o.backend = a.backend;
+  if (a.algorithm_opt->count()) o.algorithm = a.algorithm;
+  if (a.evals_opt->count()) o.max_evaluations = a.max_evaluations;
+  if (a.starts_opt->count()) o.starts = a.starts;
+  if (a.threads_opt->count()) o.threads = a.threads;
+  if (a.seed_opt->count()) o.seed = a.seed;
+  if (a.time_opt->count()) o.max_time = a.max_time;
+  if (a.sweep_opt->count()) o.sweep = a.sweep;
+  o.quiet = a.quiet;
+  o.no_mujoco = a.no_mujoco;
+  return o;
+}
+
 int RunOptimise(const OptimiseArgs& a) {
-  problems::ProblemSpec spec;
-  try {
-    spec = problems::LoadProblemToml(a.problem_path, a.question);
-  } catch (const std::runtime_error& e) {  // unreadable file, not TOML (bad content is std::invalid_argument)
-    throw InputError(e.what());
-  }
+  const commands::OptimiseOptions options = OptionsOf(a);
+  const problems::ProblemSpec spec = commands::LoadOptimiseProblem(a.problem_path, a.question, options);
   std::vector<NamedPath> outputs;
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.scenario, "--scenario-out", a.scenario_out);
@@ -57,49 +69,19 @@ int RunOptimise(const OptimiseArgs& a) {
   for (const problems::InputFile& in : problems::ProblemFileInputs(a.problem_path)) inputs.push_back({in.role, in.path.string()});
   OutputPlan plan(inputs, outputs);
   std::ostream& out = plan.messages();
-  if (a.threads_opt->count() && (a.threads < 0 || a.threads > optimize::ThreadPool::kMaxWorkers))
-    throw InputError(fmt::format("--threads {}: must be 0 (all cores) to {}", a.threads, optimize::ThreadPool::kMaxWorkers));
-  optimize::Options& o = spec.solver;
-  // --backend / --algorithm name the backend strategy's solver: giving one selects it.
-  if (a.backend_opt->count() || a.algorithm_opt->count()) spec.strategy = problems::Strategy::kBackend;
-  if (a.strategy_opt->count())
-    spec.strategy = a.strategy == "backend" ? problems::Strategy::kBackend : problems::Strategy::kSynthesis;
-  if (a.backend_opt->count()) o.backend = a.backend == "ipopt" ? optimize::Backend::kIpopt : optimize::Backend::kNlopt;
-  if (a.algorithm_opt->count()) o.algorithm = a.algorithm;
-  if (a.evals_opt->count()) o.max_evaluations = a.max_evaluations;
-  if (a.starts_opt->count()) o.starts = a.starts;
-  if (a.threads_opt->count()) o.threads = a.threads;
-  if (a.seed_opt->count()) o.seed = a.seed;
-  if (a.time_opt->count()) o.max_time_s = a.max_time;
-  o.progress = !a.quiet;
-  if (a.no_mujoco) spec.confirm.required = false;
-  spec.confirm.engine = MujocoSecondOpinion();  // asked when solver.confirm_with_mujoco (problems/confirmation.hpp)
-  std::string error;
-  if (!o.IsValid(&error)) throw InputError("invalid solver option: " + error);
-  problems::SweepSpec sweep;
-  if (a.sweep_opt->count()) {
-    try {
-      sweep = problems::ParseSweep(a.sweep);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
-  }
 
   optimize::ResetStop();
   optimize::InstallInterruptHandler();
-  if (a.sweep_opt->count()) {
-    const std::vector<problems::Answer> answers = problems::Sweep(spec, sweep);
-    out << problems::SweepTable(answers);
-    if (plan.Has("--json")) plan.Set("--json", problems::SweepToJson(answers, sweep).dump(2) + "\n");
-    if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(answers, spec.objective, spec.name)));
+  const commands::OptimiseRun run = commands::RunOptimise(spec, options);
+  out << run.text;
+  if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
+  if (run.swept) {
+    if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(run.answers, spec.objective, spec.name)));
     plan.Commit();
     return kExitOk;
   }
-
-  const problems::Answer answer = problems::SolveWithContinuation(spec);
-  out << answer.Report();
+  const problems::Answer& answer = run.answers.front();
   if (plan.Has("--scenario-out")) plan.Set("--scenario-out", "# " + answer.verdict + "\n" + ScenarioToToml(answer.best));
-  if (plan.Has("--json")) plan.Set("--json", problems::AnswerToJson(answer).dump(2) + "\n");
   if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::OptimiseReportPayload(answer)));
   plan.Commit();
   return kExitOk;
@@ -145,17 +127,12 @@ int RunCompare(const CompareArgs& a) {
   for (const problems::InputFile& in : problems::DesignsFileInputs(a.designs_path)) inputs.push_back({in.role, in.path.string()});
   OutputPlan plan(inputs, outputs);
   std::ostream& out = plan.messages();
-  std::vector<problems::ComparedDesign> designs;
   optimize::ResetStop();
   optimize::InstallInterruptHandler();  // a method design's search stops with its best point
-  try {
-    designs = problems::LoadAndCompare(a.designs_path, a.no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion());
-  } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
-  }
-  out << problems::CompareTable(designs);
-  if (plan.Has("--json")) plan.Set("--json", problems::CompareToJson(designs).dump(2) + "\n");
-  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(designs, "compare: " + a.designs_path)));
+  const commands::CompareRun run = commands::RunCompare(a.designs_path, a.no_mujoco);
+  out << run.text;
+  if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
+  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(run.designs, "compare: " + a.designs_path)));
   plan.Commit();
   return kExitOk;
 }

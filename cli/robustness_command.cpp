@@ -3,13 +3,11 @@
 // table (or the default set), simulates them on a thread pool and prints and
 // writes the summary (robust/summary.hpp), or with --shard K/N one slice of
 // the samples as JSON Lines for `stepsynth merge` (robust/shards.hpp).
-#include <algorithm>
 #include <charconv>
 #include <new>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,23 +17,19 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <mujoco/mujoco.h>
 
 #include "cli/command.hpp"
-#include "cli/mujoco_opinion.hpp"
+#include "commands/robustness_run.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/robustness_outputs.hpp"
 #include "io/atomic_file.hpp"
-#include "core/sim/hybrid_simulator.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "optimize/solver.hpp"
 #include "optimize/thread_pool.hpp"
 #include "report/report_html.hpp"
-#include "robust/engine_agreement.hpp"
 #include "robust/evaluation.hpp"
 #include "robust/shards.hpp"
 #include "robust/summary.hpp"
-#include "robust/uncertainty_toml.hpp"
 
 namespace stepsynth::cli {
 
@@ -60,45 +54,6 @@ struct RobustnessArgs {
   CLI::Option* shard_opt = nullptr;
 };
 
-/// The scenario and its uncertainty model; failures are the user's input.
-std::pair<Scenario, robust::UncertaintyModel> LoadInputs(const std::string& path, bool& defaulted) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw InputError(fmt::format("cannot read scenario file '{}': no such file", path));
-  }
-  auto named = [&](const char* what) {
-    const std::string m = what;
-    return m.find(path) == std::string::npos ? fmt::format("{}: {}", path, m) : m;
-  };
-  try {
-    Scenario s = LoadScenarioToml(path);
-    std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(path);
-    defaulted = !model.has_value();
-    return {std::move(s), model ? *model : robust::DefaultUncertainty()};
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(named(e.what()));
-  } catch (const std::runtime_error& e) {
-    throw InputError(named(e.what()));
-  }
-}
-
-std::vector<std::string> ParseMap(const std::string& text, const robust::SampleSpace& space) {
-  if (text.empty()) return {};
-  const auto comma = text.find(',');
-  std::vector<std::string> names = {text.substr(0, comma),
-                                    comma == std::string::npos ? "" : text.substr(comma + 1)};
-  std::string all;
-  for (const auto& p : space.parameters()) all += (all.empty() ? "" : ", ") + p.name;
-  for (const std::string& n : names) {
-    const bool known = std::any_of(space.parameters().begin(), space.parameters().end(),
-                                   [&](const robust::Parameter& p) { return p.name == n; });
-    if (!known || names[0] == names[1]) {
-      throw InputError(fmt::format("--map {}: expected two different parameters X,Y among: {}", text, all));
-    }
-  }
-  return names;
-}
-
 /// Progress on stderr, at most once a second and at the end; `engine` names
 /// the runs that are not the rigid model's ("MuJoCo "), else empty.
 std::function<void(long, long)> ProgressLine(bool quiet, std::string engine = "") {
@@ -117,19 +72,7 @@ std::function<void(long, long)> ProgressLine(bool quiet, std::string engine = ""
   };
 }
 
-std::map<long, std::string> WorstScenarios(const robust::SampleSpace& space, const Scenario& nominal,
-                                           std::uint64_t seed, const std::vector<robust::SampleRecord>& records,
-                                           long count) {
-  std::map<long, std::string> out;
-  for (long i : robust::WorstIndices(records, count)) {
-    out[i] = ScenarioToToml(robust::SampleScenario(space, nominal, seed, i));
-  }
-  return out;
-}
-
-/// The largest --samples: every sample's record is kept (about 200 bytes
-/// each), so a run this large is only possible in shards.
-constexpr long kMaxSamples = 1000000000000L;
+constexpr long kMaxSamples = commands::kMaxRobustnessSamples;
 
 /// --samples and --seed, read as exact decimal integers in their range (a
 /// seed of -1 or above 2^64 - 1, "1e12" as a seed, are errors, never wrapped
@@ -163,95 +106,47 @@ int RunRobustness(const RobustnessArgs& a) {
     }
   }
   OutputPlan plan = PlanRobustnessOutputs({{"the scenario file", a.scenario_path}}, a.outputs);
-  bool defaulted = false;
-  auto inputs = LoadInputs(a.scenario_path, defaulted);
-  const Scenario& scenario = inputs.first;
-  const robust::UncertaintyModel& model = inputs.second;
-  const long samples = a.samples_opt->count() ? samples_arg : model.samples;
-  const std::uint64_t seed = a.seed_opt->count() ? seed_arg : model.seed;
-  if (samples < 1 || samples > kMaxSamples)
-    throw InputError(fmt::format("samples {}: must be in [1, {}]", samples, kMaxSamples));
-  if (a.worst < 0) throw InputError(fmt::format("--worst {}: must be >= 0", a.worst));
-  if (a.mujoco < 0 || a.mujoco > samples)
-    throw InputError(fmt::format("--mujoco {}: must be in [0, --samples = {}]", a.mujoco, samples));
-  const robust::SampleSpace space = [&] {
-    try {
-      return robust::SampleSpace(scenario, model);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("{}: {}", a.scenario_path, e.what()));
-    }
-  }();
-  robust::SummaryOptions summary_options;
-  summary_options.worst_count = a.worst;
-  summary_options.map_inputs = ParseMap(a.map, space);
-
-  int shard = 1, shards = 1;
+  commands::RobustnessRequest request;
+  request.scenario_path = a.scenario_path;
+  if (a.samples_opt->count()) request.samples = samples_arg;
+  if (a.seed_opt->count()) request.seed = seed_arg;
+  request.threads = a.threads;
+  request.worst = a.worst;
+  request.map = a.map;
+  request.mujoco = a.mujoco;
   if (a.shard_opt->count()) {
     try {
-      std::tie(shard, shards) = robust::ParseShard(a.shard);
+      std::tie(request.shard, request.shards) = robust::ParseShard(a.shard);
     } catch (const std::invalid_argument& e) {
       throw InputError(e.what());
     }
     if (a.mujoco > 0) throw InputError("--mujoco belongs to an unsharded run: run it without --shard");
   }
-  if (!a.quiet) {
-    std::cerr << fmt::format("robustness: {} uncertain parameters ({}), seed {}\n", space.parameters().size(),
-                             defaulted ? "the default set: the scenario has no [uncertainty]" : "[uncertainty]", seed);
-  }
-
-  Scenario nominal_run = scenario;
-  nominal_run.simulation.sample_rate_hz = 0.0;
-  const Result nominal = Simulate(nominal_run);
-  const nlohmann::json header = robust::MakeRunHeader(space, scenario, nominal, seed, samples, summary_options);
-
-  const auto [first, end] = robust::ShardRange(samples, shard, shards);
-  const long count = end - first;  // a lambda cannot capture a structured binding (C++17, clang)
-  robust::EvaluationOptions eo;
-  eo.seed = seed;
-  eo.first = first;
-  eo.end = end;
-  eo.threads = a.threads;
-  eo.progress = ProgressLine(a.quiet);
+  request.progress = ProgressLine(a.quiet);
+  request.mujoco_progress = [quiet = a.quiet] { return ProgressLine(quiet, "MuJoCo "); };
+  if (!a.quiet) request.note = [](const std::string& line) { std::cerr << line; };
   optimize::ResetStop();
   optimize::InstallInterruptHandler();
-  const robust::Evaluation ev = [&] {
-    try {
-      return robust::EvaluateSamples(space, scenario, eo);
-    } catch (const std::bad_alloc&) {
-      throw std::runtime_error(fmt::format(
-          "out of memory evaluating {} samples: the run keeps every sample's record; lower --samples or split "
-          "the run with --shard K/N (then 'stepsynth merge')",
-          count));
-    }
-  }();
-  const auto worst = WorstScenarios(space, scenario, seed, ev.records, a.worst);
+  const commands::RobustnessRun run = commands::RunRobustness(request);
+  const robust::Evaluation& ev = run.evaluation;
 
   const double rate = ev.wall_time_s > 0 ? ev.records.size() / ev.wall_time_s : 0.0;
   const std::string speed = fmt::format("{} samples in {:.2f} s on {} thread(s): {:.1f} samples/s",
                                         ev.records.size(), ev.wall_time_s,
                                         a.threads > 0 ? a.threads : optimize::ThreadPool::HardwareThreads(), rate);
   if (a.shard_opt->count()) {
-    plan.Set("--json", robust::ShardToJsonLines(header, shard, shards, first, end, !ev.interrupted, ev.records, worst));
-    plan.messages() << fmt::format("shard {}/{}: samples {} to {}; {}\n", shard, shards, first, end - 1, speed);
+    plan.Set("--json", robust::ShardToJsonLines(run.header, request.shard, request.shards, run.first, run.end,
+                                                !ev.interrupted, ev.records, run.worst));
+    plan.messages() << fmt::format("shard {}/{}: samples {} to {}; {}\n", request.shard, request.shards, run.first,
+                                   run.end - 1, speed);
     plan.Commit();
   } else {
-    nlohmann::json summary = robust::Summarize(header, ev.records, worst, ev.interrupted);
-    std::string extra;
-    if (a.mujoco > 0 && !ev.interrupted) {
-      // The rigid model's probability checked by an independent engine on the
-      // first samples (robust/engine_agreement.hpp).
-      const robust::EngineAgreement agreement = robust::CompareWithEngine(
-          space, scenario, seed, ev.records, a.mujoco, fmt::format("MuJoCo {}", mj_versionString()),
-          [](const Scenario& s) { return MujocoOpinion(s).outcome; }, ProgressLine(a.quiet, "MuJoCo "), a.threads);
-      summary["mujoco_check"] = robust::ToJson(agreement);
-      extra = robust::AgreementText(agreement);
-    }
-    WriteRobustnessOutputs(summary, a.outputs, plan, extra);
+    WriteRobustnessOutputs(run.summary, a.outputs, plan, run.mujoco_text);
     plan.messages() << speed << '\n';
   }
   if (ev.interrupted) {
     std::cerr << fmt::format("stepsynth: interrupted after {} of {} samples; the outputs hold those\n",
-                             ev.records.size(), end - first);
+                             ev.records.size(), run.end - run.first);
   }
   return kExitOk;
 }

@@ -12,10 +12,10 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "cli/mujoco_opinion.hpp"
+#include "commands/scenario_overrides.hpp"
+#include "commands/simulate_run.hpp"
 #include "cli/output_plan.hpp"
 #include "io/atomic_file.hpp"
-#include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
 #include "core/scenario/scenario.hpp"
 #include "core/scenario/scenario_toml.hpp"
@@ -24,8 +24,6 @@
 namespace stepsynth::cli {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 /// Values of the options; the CLI::Option pointers tell which were given.
 struct SimulateArgs {
@@ -55,30 +53,6 @@ struct SimulateArgs {
   CLI::Option* atol_opt = nullptr;
   CLI::Option* duration = nullptr;
 };
-
-/// Loads the scenario; every failure is the user's input: InputError or
-/// std::invalid_argument, with the file named.
-Scenario LoadScenario(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    throw InputError(fmt::format("cannot read scenario file '{}': no such file", path));
-  }
-  if (fs::is_directory(path, ec)) {
-    throw InputError(fmt::format("cannot read scenario file '{}': it is a directory", path));
-  }
-  auto named = [&](const char* what) {
-    const std::string message = what;
-    return message.find(path) == std::string::npos ? fmt::format("{}: {}", path, message)
-                                                   : message;
-  };
-  try {
-    return LoadScenarioToml(path);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(named(e.what()));
-  } catch (const std::runtime_error& e) {
-    throw InputError(named(e.what()));
-  }
-}
 
 /// Applies the options that were given; returns whether any was.
 bool ApplyOverrides(const SimulateArgs& a, Scenario& s) {
@@ -114,7 +88,7 @@ int RunSimulate(const SimulateArgs& a) {
   OutputPlan plan({{"the scenario file", a.scenario_path}}, outputs);
   std::ostream& out = plan.messages();
 
-  Scenario scenario = LoadScenario(a.scenario_path);  // validated by the loader
+  Scenario scenario = commands::LoadScenarioWithOverrides(a.scenario_path, {});  // validated by the loader
   const bool overridden = ApplyOverrides(a, scenario);
   try {
     Validate(scenario);
@@ -123,31 +97,18 @@ int RunSimulate(const SimulateArgs& a) {
     throw InputError(fmt::format("invalid command-line override: {}", e.what()));
   }
 
-  const Result result = Simulate(scenario);
-  // A rigid `climbed` gets MuJoCo's second opinion (problems/confirmation.hpp).
-  std::optional<problems::SecondOpinion> mujoco;
-  if (result.Climbed() && !a.no_mujoco)
-    mujoco = problems::AskSecondOpinion({.required = true, .engine = MujocoSecondOpinion()}, scenario);
+  const commands::SimulateRun run = commands::RunSimulate(scenario, !a.no_mujoco);
 
   // Render everything before writing anything.
-  if (plan.Has("--json")) {
-    nlohmann::json j = ResultToJson(result, scenario);
-    j["mujoco_check"] = problems::SecondOpinionToJson(mujoco);
-    plan.Set("--json", j.dump(2) + "\n");
-  }
-  if (plan.Has("--csv")) plan.Set("--csv", TrajectoryCsv(result));
+  if (plan.Has("--json")) plan.Set("--json", commands::SimulateRunToJson(run, scenario).dump(2) + "\n");
+  if (plan.Has("--csv")) plan.Set("--csv", TrajectoryCsv(run.result));
   if (plan.Has("--report")) {
-    nlohmann::json payload = ResultToJson(result, scenario);
+    nlohmann::json payload = ResultToJson(run.result, scenario);
     payload["kind"] = "simulate";
     plan.Set("--report", RenderReportHtml(payload));
   }
 
-  out << fmt::format("scenario: {} ({}; model {}, integrator {})\n", scenario.name,
-                     a.scenario_path, ToString(scenario.simulation.model),
-                     ToString(scenario.simulation.integrator))
-      << (a.full ? result.FullReport() : result.BriefReport());
-  if (mujoco) out << "second opinion " << problems::SecondOpinionLine(*mujoco) << '\n';
-  else if (result.Climbed()) out << "second opinion: MuJoCo not asked (--no-mujoco)\n";
+  out << commands::SimulateRunText(run, scenario, a.scenario_path, a.full);
   out.flush();
   plan.Commit();
   return kExitOk;

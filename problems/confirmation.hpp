@@ -5,7 +5,7 @@
 // problems/ does not link MuJoCo (docs/architecture.md: mujoco/ depends on the
 // core only, problems/ on core, optimize and robust): the engine is a function
 // object the caller attaches, which the cli layer builds from
-// mujoco::RunCrosscheck (cli/mujoco_opinion.hpp). Tests attach fakes.
+// mujoco::RunCrosscheck (commands/mujoco_opinion.hpp). Tests attach fakes.
 #pragma once
 
 #include <functional>

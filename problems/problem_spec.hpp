@@ -57,7 +57,7 @@ struct ProblemSpec {
   std::vector<std::vector<double>> seeds;  ///< synthesis: extra start points (SI, the free variables), e.g. a continuation's last answer
   /// solver.confirm_with_mujoco (default true): the answer is verified only when
   /// MuJoCo also says climbed. The engine is attached by the caller (the cli:
-  /// cli/mujoco_opinion.hpp); problems/ does not link MuJoCo.
+  /// commands/mujoco_opinion.hpp); problems/ does not link MuJoCo.
   ConfirmPolicy confirm;
 
   DesignSpace Space() const { return DesignSpace(base, parameters, RailRule{requirements.rail_length_m}); }

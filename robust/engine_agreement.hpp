@@ -5,7 +5,7 @@
 // independent one (`stepsynth robustness --mujoco N`).
 //
 // robust/ does not link MuJoCo (docs/architecture.md): the engine is a
-// function object the cli attaches (cli/mujoco_opinion.hpp).
+// function object the cli attaches (commands/mujoco_opinion.hpp).
 #pragma once
 
 #include <functional>

@@ -281,6 +281,9 @@ Scenario ParseScenarioToml(std::string_view text, std::string_view source) {
   return ReadScenario(loc, root);
 }
 
+Scenario ReadScenarioTable(const toml::table& root, std::string_view source) {
+  return ReadScenario(Locator(source), root);
+}
 
 Scenario LoadScenarioToml(const std::filesystem::path& path) {
   return ParseScenarioToml(ReadInputFile(path, "scenario file"), path.string());

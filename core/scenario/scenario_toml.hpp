@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include <toml++/toml.h>
+
 #include "core/scenario/scenario.hpp"
 
 namespace stepsynth {
@@ -15,6 +17,9 @@ namespace stepsynth {
 Scenario LoadScenarioToml(const std::filesystem::path& path);
 /// Same, from text; `source` names it in messages.
 Scenario ParseScenarioToml(std::string_view text, std::string_view source = "<string>");
+/// Same, from a parsed document (nodes without a source region, e.g. inserted
+/// by a caller, are named by `source` alone in messages).
+Scenario ReadScenarioTable(const toml::table& root, std::string_view source);
 /// A TOML text that ParseScenarioToml reads back to an equal scenario (SI numbers).
 std::string ScenarioToToml(const Scenario& scenario);
 

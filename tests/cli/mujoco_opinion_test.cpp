@@ -1,4 +1,4 @@
-// cli/mujoco_opinion.cpp through the stepsynth binary: MuJoCo's second opinion
+// commands/mujoco_opinion.cpp through the stepsynth binary: MuJoCo's second opinion
 // on a rigid `climbed` in `simulate` (text and JSON mujoco_check, --no-mujoco
 // skips it), in `optimise` (an answer is verified only when MuJoCo also climbs)
 // and in `compare`. The examples are docs/physics-crosscheck.md's: climbing

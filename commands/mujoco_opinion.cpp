@@ -1,4 +1,4 @@
-#include "cli/mujoco_opinion.hpp"
+#include "commands/mujoco_opinion.hpp"
 
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
@@ -6,7 +6,7 @@
 #include "mujoco/crosscheck.hpp"
 #include "mujoco/mujoco_run.hpp"
 
-namespace stepsynth::cli {
+namespace stepsynth::commands {
 
 problems::SecondOpinion MujocoOpinion(const Scenario& scenario) {
   const mujoco::MujocoRun run =
@@ -22,4 +22,4 @@ problems::SecondOpinion MujocoOpinion(const Scenario& scenario) {
 
 problems::SecondOpinionEngine MujocoSecondOpinion() { return [](const Scenario& s) { return MujocoOpinion(s); }; }
 
-}  // namespace stepsynth::cli
+}  // namespace stepsynth::commands

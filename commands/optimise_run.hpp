@@ -1,0 +1,65 @@
+// The work of `stepsynth optimise QUESTION PROBLEM.toml` and `stepsynth
+// compare DESIGNS.toml`, without flags or files: the problem file read, the
+// command-line options applied over its [solver] table, the question solved
+// (or swept over the step height), rendered as the CLI prints and writes it.
+// cli/optimise_command.cpp and the Python module (python/) both call these.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "problems/problem_spec.hpp"
+#include "problems/questions.hpp"
+
+namespace stepsynth::commands {
+
+/// The command-line options of `optimise` (unset: the problem file's value).
+/// Values are checked as CLI11 checks the flags, with the flag's name in the message.
+struct OptimiseOptions {
+  std::optional<std::string> strategy;   ///< --strategy synthesis|backend
+  std::optional<std::string> backend;    ///< --backend nlopt|ipopt (selects the backend strategy)
+  std::optional<std::string> algorithm;  ///< --algorithm NAME (selects the backend strategy)
+  std::optional<long> max_evaluations;   ///< --max-evaluations, [1, 1e8]
+  std::optional<long> starts;            ///< --starts, [1, 1e4]
+  std::optional<long> threads;           ///< --threads, [0, 256]
+  std::optional<long long> seed;         ///< --seed, [0, 2^32 - 1]
+  std::optional<double> max_time;        ///< --max-time, s, [1e-3, 1e7]
+  std::optional<std::string> sweep;      ///< --sweep step.height=FROM:TO:STEP
+  bool quiet = false;                    ///< --quiet: no progress on stderr
+  bool no_mujoco = false;                ///< --no-mujoco: verify in the rigid model only
+};
+
+/// "shortest-slider" or "min-accel" (also "min_accel"); else InputError.
+problems::Question ParseQuestion(const std::string& name);
+
+/// The problem file with the options applied and MuJoCo attached as the
+/// confirming engine. Throws InputError / std::invalid_argument on bad input.
+problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Question question,
+                                          const OptimiseOptions& options);
+
+/// An answer (or a sweep's answers) as the CLI renders it.
+struct OptimiseRun {
+  bool swept = false;
+  std::vector<problems::Answer> answers;  ///< one unless swept
+  std::string text;                       ///< what the CLI prints (Answer::Report or the sweep table)
+  nlohmann::json json;                    ///< what --json writes
+};
+
+/// Solves the problem (problems::SolveWithContinuation, or problems::Sweep
+/// when options.sweep is set). Stops with the best point so far on
+/// optimize::StopRequested().
+OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions& options);
+
+/// `compare`: the designs file simulated side by side, MuJoCo asked unless
+/// `no_mujoco`. Throws InputError / std::invalid_argument on bad input.
+struct CompareRun {
+  std::vector<problems::ComparedDesign> designs;
+  std::string text;     ///< the table the CLI prints
+  nlohmann::json json;  ///< what --json writes
+};
+CompareRun RunCompare(const std::string& designs_path, bool no_mujoco);
+
+}  // namespace stepsynth::commands
