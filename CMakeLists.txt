@@ -222,6 +222,7 @@ add_executable(stepsynth
   cli/crosscheck_command.cpp
   cli/output_paths.cpp
   cli/output_plan.cpp
+  cli/number_option.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
   stepsynth_report stepsynth_mujoco stepsynth_commands CLI11::CLI11)

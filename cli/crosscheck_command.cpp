@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/number_option.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/scenario_input.hpp"
 #include "io/atomic_file.hpp"
@@ -70,6 +71,7 @@ Command AddCrosscheckCommand(CLI::App& parent) {
   a.mjcf = sub->add_option("--mjcf", a.mjcf_path, "Also write the MJCF model that was run to FILE")
                ->type_name("FILE.xml");
   a.duration = sub->add_option("--duration", a.duration_s, "Simulated time, s (overrides simulation.duration)")
+                   ->check(Number("seconds, a plain number such as 6"))
                    ->type_name("S");
   return {sub, [args] { return RunCrosscheckCommand(*args); }, kTrajectoryLimits};
 }

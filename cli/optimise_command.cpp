@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/number_option.hpp"
 #include "commands/optimise_run.hpp"
 #include "cli/output_plan.hpp"
 #include "core/sim/result_io.hpp"
@@ -104,11 +105,11 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.strategy_opt = sub->add_option("--strategy", a.strategy, "synthesis (default) | backend: the NLopt/Ipopt back-end alone (overrides solver.strategy)")->check(CLI::IsMember({"synthesis", "backend"}));
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
-  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(CLI::Range(1, 100000000));
-  a.starts_opt = sub->add_option("--starts", a.starts, "Multi-start count")->check(CLI::Range(1, 10000));
-  a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(CLI::Range(0, 256));
-  a.seed_opt = sub->add_option("--seed", a.seed, "Random seed");
-  a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(CLI::Range(1e-3, 1e7));
+  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(IntegerIn(1, 100000000, "a number of simulations, e.g. 5000"));
+  a.starts_opt = sub->add_option("--starts", a.starts, "Multi-start count")->check(IntegerIn(1, 10000, "a number of starts, e.g. 4"));
+  a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(IntegerIn(0, 256, "a number of threads, 0 = all cores"));
+  a.seed_opt = sub->add_option("--seed", a.seed, "Random seed")->check(IntegerIn(0, 4294967295LL, "an integer seed in [0, 2^32 - 1]"));
+  a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(NumberIn(1e-3, 1e7, "seconds, a plain number such as 120"));
   sub->add_flag("--quiet", a.quiet, "No progress lines on stderr");
   sub->add_flag("--no-mujoco", a.no_mujoco, "Verify in the rigid model only (sets solver.confirm_with_mujoco = false)");
 }

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/number_option.hpp"
 #include "commands/robustness_run.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/robustness_outputs.hpp"
@@ -193,14 +194,14 @@ Command AddRobustnessCommand(CLI::App& parent) {
   sub->add_option("scenario", a.scenario_path, "Scenario file (TOML), optionally with an [uncertainty] table")->required();
   a.samples_opt = sub->add_option("--samples", a.samples, "Number of samples (default: uncertainty.samples, else 1000)");
   a.seed_opt = sub->add_option("--seed", a.seed, "Seed of the draws (default: uncertainty.seed, else 1)");
-  sub->add_option("--threads", a.threads, "Threads, 0 = all cores (default 0, at most 256)")->check(CLI::Range(0, 256));
+  sub->add_option("--threads", a.threads, "Threads, 0 = all cores (default 0, at most 256)")->check(IntegerIn(0, 256, "a number of threads, 0 = all cores"));
   a.shard_opt = sub->add_option("--shard", a.shard, "Evaluate only slice K of N (1-based) and write JSON Lines to --json")->type_name("K/N");
   sub->add_option("--json", a.outputs.json_path, "Write the summary JSON (with --shard: the shard's JSON Lines)")->type_name("FILE");
   sub->add_option("--report", a.outputs.report_path, "Write a self-contained HTML report")->type_name("FILE");
   sub->add_option("--worst-dir", a.outputs.worst_dir, "Write the worst samples as scenario TOML files")->type_name("DIR");
-  sub->add_option("--worst", a.worst, "How many worst samples to keep (default 5)");
+  sub->add_option("--worst", a.worst, "How many worst samples to keep (default 5)")->check(IntegerIn(0, 1000000000000LL, "a number of samples, e.g. 5"));
   sub->add_option("--map", a.map, "The two inputs of the outcome map, e.g. step.gap,profile.knot_time[1] (default: the two most sensitive)")->type_name("X,Y");
-  sub->add_option("--mujoco", a.mujoco, "Also run the first N samples in MuJoCo: agreement and P(climbed in both) (default 0: none)")->type_name("N");
+  sub->add_option("--mujoco", a.mujoco, "Also run the first N samples in MuJoCo: agreement and P(climbed in both) (default 0: none)")->check(IntegerIn(0, 1000000000000LL, "a number of samples, e.g. 200"))->type_name("N");
   sub->add_flag("--quiet", a.quiet, "No progress on stderr");
   return {sub, [args] { return RunRobustness(*args); }, "--samples (every sample's record is held: split the run with --shard K/N), --threads"};
 }

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
+#include "cli/number_option.hpp"
 #include "commands/scenario_overrides.hpp"
 #include "commands/simulate_run.hpp"
 #include "cli/output_plan.hpp"
@@ -138,6 +139,7 @@ Command AddSimulateCommand(CLI::App& parent) {
   a.rate = sub->add_option("--rate", a.rate_hz,
                            "Trajectory samples per second, 0 = events only "
                            "(overrides simulation.sample_rate)")
+               ->check(Number("samples per second, a plain number such as 200"))
                ->type_name("HZ");
 
   a.model_opt = sub->add_option("--model", a.model_name, "Model family (overrides simulation.model)")
@@ -147,13 +149,17 @@ Command AddSimulateCommand(CLI::App& parent) {
                       "Integrator (overrides simulation.integrator)")
           ->check(CLI::IsMember({"cvode", "euler", "dopri5", "tsit5"}));
   a.dt = sub->add_option("--dt", a.dt_s, "Euler step in s (overrides simulation.dt)")
+             ->check(Number("seconds, a plain number such as 0.001"))
              ->type_name("S");
   a.rtol_opt = sub->add_option("--rtol", a.rtol, "CVODE relative tolerance (overrides simulation.rtol)")
+                   ->check(Number("a plain number such as 1e-8"))
                    ->type_name("X");
   a.atol_opt = sub->add_option("--atol", a.atol, "CVODE absolute tolerance (overrides simulation.atol)")
+                   ->check(Number("a plain number such as 1e-10"))
                    ->type_name("X");
   a.duration = sub->add_option("--duration", a.duration_s,
                                "Simulated time in s (overrides simulation.duration)")
+                   ->check(Number("seconds, a plain number such as 6"))
                    ->type_name("S");
   sub->add_flag("--full", a.full, "Print the full report: every event and peak");
   sub->add_flag("--no-mujoco", a.no_mujoco,

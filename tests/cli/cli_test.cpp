@@ -235,6 +235,35 @@ TEST_F(CliTest, ThesisFinalRunsAndWritesParsableResults) {
 
 }  // namespace
 // Issue 14: optimiser overrides are bounded (100000 threads aborted the program).
+TEST_F(CliTest, OptionValuesThatDoNotParseSayParseErrorAndWhatIsExpected) {
+  const std::string problem = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/shortest_slider.toml";
+  const std::string climbing = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml";
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {"optimise shortest-slider " + Quote(problem) + " --max-time 2min",
+       "--max-time: parse error: '2min' is not a number; expected seconds, a plain number such as 120"},
+      {"optimise shortest-slider " + Quote(problem) + " --starts 1.5", "--starts: parse error: '1.5' is not an integer"},
+      {"optimise shortest-slider " + Quote(problem) + " --seed x", "--seed: parse error: 'x' is not an integer"},
+      {"robustness " + Quote(climbing) + " --threads two", "--threads: parse error: 'two' is not an integer"},
+      {"robustness " + Quote(climbing) + " --mujoco 1e3", "--mujoco: parse error: '1e3' is not an integer"},
+      {"simulate " + Quote(climbing) + " --duration 3s", "--duration: parse error: '3s' is not a number"},
+      {"simulate " + Quote(climbing) + " --rate fast", "--rate: parse error: 'fast' is not a number"},
+      {"crosscheck " + Quote(climbing) + " --duration 3s", "--duration: parse error: '3s' is not a number"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = RunCli(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find("not in range"), std::string::npos) << r.err;
+  }
+  // A number that parses but is out of range says the range, not "parse error".
+  const CliRun r = RunCli("optimise shortest-slider " + Quote(problem) + " --max-time 1e-300");
+  EXPECT_NE(r.err.find("--max-time: 1e-300: must be in [0.001, 10000000]"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("parse error"), std::string::npos) << r.err;
+}
+
 TEST_F(CliTest, OptimiseOverridesOutOfRangeAreBadInput) {
   const std::string problem = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/shortest_slider.toml";
   for (const char* option : {"--threads 100000", "--starts 0", "--max-evaluations 0", "--max-time 1e-300"}) {
