@@ -13,6 +13,21 @@ option(STEPSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(STEPSYNTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEPSYNTH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(STEPSYNTH_BUILD_FUZZ "Build the libFuzzer targets (clang only; fuzz/run.sh)" OFF)
+# The Python module `import stepsynth` (python/): ON by default when pybind11
+# and Python's headers are found (python/CMakeLists.txt says where it is).
+# Off in sanitizer builds: an instrumented extension cannot load into the
+# uninstrumented Debian python3 without preloading the sanitizer runtime.
+if(STEPSYNTH_SANITIZE OR STEPSYNTH_BUILD_FUZZ)
+  set(STEPSYNTH_PYTHON_DEFAULT OFF)
+else()
+  set(STEPSYNTH_PYTHON_DEFAULT ON)
+endif()
+option(STEPSYNTH_BUILD_PYTHON "Build the Python module (pybind11; skipped with a message when not found)"
+       ${STEPSYNTH_PYTHON_DEFAULT})
+if(STEPSYNTH_BUILD_PYTHON)
+  # The static libraries are linked into the module, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(STEPSYNTH_SANITIZE)
@@ -194,7 +209,7 @@ target_include_directories(stepsynth_mujoco SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(stepsynth_mujoco PUBLIC stepsynth_core ${MUJOCO_LIBRARY})
 
 # The subcommands' work as library functions, without flags or files: what
-# cli/ runs. The one library that joins
+# cli/ and the Python module (python/) both run. The one library that joins
 # problems/ and mujoco/ (MuJoCo as the second-opinion engine).
 add_library(stepsynth_commands
   commands/mujoco_opinion.cpp
@@ -244,6 +259,12 @@ endif()
 
 if(STEPSYNTH_BUILD_TESTS)
   enable_testing()
+endif()
+if(STEPSYNTH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(STEPSYNTH_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

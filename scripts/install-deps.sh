@@ -34,6 +34,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libmujoco-dev
+  pybind11-dev python3-dev python3-numpy python3-matplotlib
   clang libclang-rt-14-dev
   chromium
   parallel
