@@ -217,6 +217,7 @@ add_library(stepsynth_commands
   commands/simulate_run.cpp
   commands/robustness_run.cpp
   commands/optimise_run.cpp
+  commands/drive_export.cpp
 )
 target_include_directories(stepsynth_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_commands PUBLIC stepsynth_problems stepsynth_robust stepsynth_mujoco)
@@ -234,6 +235,7 @@ add_executable(stepsynth
   cli/robustness_command.cpp
   cli/merge_command.cpp
   cli/export_mjcf_command.cpp
+  cli/export_profile_command.cpp
   cli/crosscheck_command.cpp
   cli/output_paths.cpp
   cli/output_plan.cpp

@@ -58,6 +58,8 @@ Command AddRobustnessCommand(CLI::App& parent);
 Command AddMergeCommand(CLI::App& parent);
 /// `stepsynth export-mjcf SCENARIO.toml -o model.xml` (cli/export_mjcf_command.cpp).
 Command AddExportMjcfCommand(CLI::App& parent);
+/// `stepsynth export-profile SCENARIO.toml -o FILE` (cli/export_profile_command.cpp).
+Command AddExportProfileCommand(CLI::App& parent);
 /// `stepsynth crosscheck SCENARIO.toml` (cli/crosscheck_command.cpp).
 Command AddCrosscheckCommand(CLI::App& parent);
 

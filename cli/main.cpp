@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
       AddRobustnessCommand(app),
       AddMergeCommand(app),
       AddExportMjcfCommand(app),
+      AddExportProfileCommand(app),
       AddCrosscheckCommand(app),
   };
 
