@@ -161,13 +161,16 @@ std::string DriveCommandCHeader(const DriveCommand& c, const std::string& name, 
   std::string upper = name;
   for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   const char* type = use_double ? "double" : "float";
+  // The scenario's name goes into a comment: it must not end it.
+  std::string title = c.scenario_name;
+  for (std::size_t at = title.find("*/"); at != std::string::npos; at = title.find("*/", at)) title.replace(at, 2, "* /");
   std::string out = fmt::format(
       "/* Drive command of scenario \"{}\", written by stepsynth export-profile.\n"
       " * {} rows; SI units: t s, accel m/s^2, speed m/s, wheel speed rad/s and rpm, torque N m per axle.\n"
       " * Linear interpolation between rows reproduces the profile exactly. Wheel radius {} m.\n"
       " * The simulated run this command comes from ended {} at t = {} s. */\n"
       "#ifndef {}_H\n#define {}_H\n\n#define {}_ROWS {}\n\n",
-      c.scenario_name, c.rows.size(), Shortest(c.wheel_radius_m), c.outcome, Shortest(c.end_time_s), upper, upper,
+      title, c.rows.size(), Shortest(c.wheel_radius_m), c.outcome, Shortest(c.end_time_s), upper, upper,
       upper, c.rows.size());
   for (std::size_t col = 0; col < c.columns.size(); ++col) {
     out += fmt::format("static const {} {}_{}[{}_ROWS] = {{\n", type, name, c.columns[col], upper);

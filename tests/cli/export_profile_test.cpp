@@ -161,8 +161,12 @@ TEST_F(ExportProfileTest, TheCHeaderCompilesAndHoldsTheSameNumbers) {
   ASSERT_EQ(rows, t.rows.size());
   EXPECT_EQ(last_speed, t.rows.back()[t.Column("speed")]);
   EXPECT_EQ(torque, t.rows[rows / 2][t.Column("rear_torque_nm")]);
-  // The default float arrays compile too.
-  ASSERT_EQ(Run("export-profile '" + scenario_path + "' --format c-header -o '" + header.string() + "'").exit_code, 0);
+  // The default float arrays compile too, whatever the scenario's name holds.
+  const fs::path named = dir_ / "named.toml";
+  std::string text = ReadFile(scenario_path);
+  text.replace(text.find("name = \"thesis_final\""), 21, "name = \"a */ name \\\" with */ a quote\"");
+  std::ofstream(named) << text;
+  ASSERT_EQ(Run("export-profile '" + named.string() + "' --format c-header -o '" + header.string() + "'").exit_code, 0);
   std::ofstream(program) << "#include \"drive.h\"\nint main(void) { return stepsynth_drive_t[0] != 0.0f; }\n";
   ASSERT_EQ(std::system(compile.c_str()), 0) << ReadFile(dir_ / "cc.log");
 }
