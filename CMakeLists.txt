@@ -127,6 +127,7 @@ target_link_libraries(stepsynth_core PUBLIC
 # simulator: problems/ adapts simulations to optimize::Problem.
 add_library(stepsynth_optimize
   optimize/solver.cpp
+  optimize/history.cpp
   optimize/stop.cpp
   optimize/report.cpp
   optimize/thread_pool.cpp
@@ -170,6 +171,7 @@ add_library(stepsynth_problems
   problems/method_designs.cpp
   problems/gap_parametrisation.cpp
   problems/continuation.cpp
+  problems/multi_start.cpp
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
   problems/compare_gap_sweep.cpp

@@ -1,4 +1,4 @@
-// `stepsynth optimise shortest-slider|min-accel PROBLEM.toml` and
+// `stepsynth optimise shortest-slider|min-accel|tallest-step PROBLEM.toml` and
 // `stepsynth compare DESIGNS.toml`: the design questions of problems/, with
 // progress on stderr, Ctrl-C keeping the best point, and every answer written
 // as a scenario, JSON and an optional HTML report (all atomically).
@@ -94,6 +94,9 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   CLI::App* sub = parent->add_subcommand(
       ToString(q), q == problems::Question::kShortestSlider
                        ? "The lowest slider (least slider.height) that climbs with every requirement met"
+                   : q == problems::Question::kTallestStep
+                       ? "The tallest step (greatest step.height, a variable of the problem) that the robot climbs "
+                         "with every requirement met"
                        : "The profile with the least peak |acceleration| (objective.kind = \"squared\": least "
                          "integral of a^2) that climbs");
   sub->callback([chosen, q] { *chosen = q; });
@@ -106,7 +109,7 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
   a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(IntegerIn(1, 100000000, "a number of simulations, e.g. 5000"));
-  a.starts_opt = sub->add_option("--starts", a.starts, "Multi-start count")->check(IntegerIn(1, 10000, "a number of starts, e.g. 4"));
+  a.starts_opt = sub->add_option("--starts", a.starts, "Independent starts (synthesis: K whole searches from seeds seed .. seed + K - 1, each with the full budget, the best answer and the spread of the K; backend: multi-start per solve)")->check(IntegerIn(1, 10000, "a number of starts, e.g. 4"));
   a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(IntegerIn(0, 256, "a number of threads, 0 = all cores"));
   a.seed_opt = sub->add_option("--seed", a.seed, "Random seed")->check(IntegerIn(0, 4294967295LL, "an integer seed in [0, 2^32 - 1]"));
   a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(NumberIn(1e-3, 1e7, "seconds, a plain number such as 120"));
@@ -143,15 +146,19 @@ int RunCompare(const CompareArgs& a) {
 Command AddOptimiseCommand(CLI::App& parent) {
   auto args = std::make_shared<OptimiseArgs>();
   auto chosen = std::make_shared<problems::Question>(problems::Question::kShortestSlider);
-  CLI::App* sub = parent.add_subcommand("optimise", "Design optimisation: shortest-slider or min-accel");
+  CLI::App* sub = parent.add_subcommand("optimise", "Design optimisation: shortest-slider, min-accel or tallest-step");
   sub->alias("optimize");
   sub->require_subcommand(1);
   // Both questions share one argument block: only one is parsed per run.
   AddOptimiseQuestion(sub, problems::Question::kShortestSlider, args, chosen);
   auto args2 = std::make_shared<OptimiseArgs>();
   AddOptimiseQuestion(sub, problems::Question::kMinAccel, args2, chosen);
-  return Command{sub, [args, args2, chosen] {
-                   OptimiseArgs& a = *chosen == problems::Question::kShortestSlider ? *args : *args2;
+  auto args3 = std::make_shared<OptimiseArgs>();
+  AddOptimiseQuestion(sub, problems::Question::kTallestStep, args3, chosen);
+  return Command{sub, [args, args2, args3, chosen] {
+                   OptimiseArgs& a = *chosen == problems::Question::kShortestSlider ? *args
+                                     : *chosen == problems::Question::kMinAccel     ? *args2
+                                                                                    : *args3;
                    a.question = *chosen;
                    return RunOptimise(a);
                  },

@@ -8,7 +8,7 @@
 #include "commands/mujoco_opinion.hpp"
 #include "optimize/solver.hpp"
 #include "optimize/thread_pool.hpp"
-#include "problems/continuation.hpp"
+#include "problems/multi_start.hpp"
 
 namespace stepsynth::commands {
 
@@ -32,7 +32,8 @@ void CheckMember(const char* flag, const std::string& value, std::initializer_li
 problems::Question ParseQuestion(const std::string& name) {
   if (name == "shortest-slider" || name == "shortest_slider") return problems::Question::kShortestSlider;
   if (name == "min-accel" || name == "min_accel") return problems::Question::kMinAccel;
-  throw InputError(fmt::format("question {}: must be shortest-slider or min-accel", name));
+  if (name == "tallest-step" || name == "tallest_step") return problems::Question::kTallestStep;
+  throw InputError(fmt::format("question {}: must be shortest-slider, min-accel or tallest-step", name));
 }
 
 problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Question question,
@@ -89,7 +90,7 @@ OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions
     run.json = problems::SweepToJson(run.answers, sweep);
     return run;
   }
-  run.answers.push_back(problems::SolveWithContinuation(spec));
+  run.answers.push_back(problems::SolveWithStarts(spec));
   run.text = run.answers.front().Report();
   run.json = problems::AnswerToJson(run.answers.front());
   return run;

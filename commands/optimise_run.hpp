@@ -32,7 +32,7 @@ struct OptimiseOptions {
   bool no_mujoco = false;                ///< --no-mujoco: verify in the rigid model only
 };
 
-/// "shortest-slider" or "min-accel" (also "min_accel"); else InputError.
+/// "shortest-slider", "min-accel" or "tallest-step" (also with '_'); else InputError.
 problems::Question ParseQuestion(const std::string& name);
 
 /// The problem file with the options applied and MuJoCo attached as the
@@ -48,7 +48,7 @@ struct OptimiseRun {
   nlohmann::json json;                    ///< what --json writes
 };
 
-/// Solves the problem (problems::SolveWithContinuation, or problems::Sweep
+/// Solves the problem (problems::SolveWithStarts, or problems::Sweep
 /// when options.sweep is set). Stops with the best point so far on
 /// optimize::StopRequested().
 OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions& options);

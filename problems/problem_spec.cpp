@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "core/scenario/scenario_schema.hpp"
@@ -17,7 +18,14 @@
 
 namespace stepsynth::problems {
 
-const char* ToString(Question q) { return q == Question::kShortestSlider ? "shortest-slider" : "min-accel"; }
+const char* ToString(Question q) {
+  switch (q) {
+    case Question::kShortestSlider: return "shortest-slider";
+    case Question::kMinAccel: return "min-accel";
+    case Question::kTallestStep: return "tallest-step";
+  }
+  return "?";
+}
 const char* ToString(Strategy s) { return s == Strategy::kSynthesis ? "synthesis" : "backend"; }
 
 namespace {
@@ -97,6 +105,9 @@ std::vector<DesignParameter> ReadVariables(const Section& top, const Scenario& b
   for (const auto& [k, node] : *vars) {
     const std::string key(k.str());
     const std::string full = "variables." + key;
+    if (const char* renamed = RenamedParameter(key))
+      loc.Fail(k.source(), fmt::format("{}: renamed {}, the name scenario files use; write \"{}\"", full, renamed,
+                                       renamed));
     const ParameterInfo* info = FindParameter(key);
     if (!info) {
       std::string list;
@@ -150,7 +161,7 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
     };
     if (p.key == "profile.accel") clip(0.0, req.accel_limit_mps2);
     if (p.key == "profile.brake") clip(0.0, req.brake_limit_mps2);
-    if (p.key == "profile.reaccel") clip(-req.brake_limit_mps2, req.accel_limit_mps2);
+    if (p.key == "profile.after") clip(-req.brake_limit_mps2, req.accel_limit_mps2);
     if (const ParameterInfo* info = FindParameter(p.key); info && info->phase == PhaseMember::kLevel)
       clip(-req.brake_limit_mps2, req.accel_limit_mps2);
     // A scenario-file key's bounds lie in its range in the schema (the one
@@ -165,15 +176,14 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
     }
   }
   bool any_profile = false, all_profile = true;
-  for (const char* key : {"profile.accel", "profile.accel_time", "profile.brake", "profile.brake_time",
-                          "profile.reaccel", "profile.reaccel_time"}) {
+  for (const std::string& key : ProfileParameterKeys()) {
     const bool has = std::any_of(spec.parameters.begin(), spec.parameters.end(), [&](auto& p) { return p.key == key; });
     any_profile |= has;
     all_profile &= has;
   }
   if (any_profile && !all_profile)
-    loc.Fail(vars, "variables: the profile template needs all six of profile.accel, accel_time, brake, brake_time, "
-                   "reaccel, reaccel_time (fixed or free)");
+    loc.Fail(vars, fmt::format("variables: the profile template needs all six of {} (fixed or free)",
+                               fmt::join(ProfileParameterKeys(), ", ")));
   const bool any_phase_level = std::any_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) {
     const ParameterInfo* info = FindParameter(p.key);
     return info && info->phase == PhaseMember::kLevel && p.free();
@@ -184,6 +194,10 @@ void CheckVariables(const Section& top, const ProblemSpec& spec) {
   if (any_profile && !spec.base.drive_phases.empty())
     loc.Fail(vars, "variables: the profile.* template parameters replace the profile: the base scenario's "
                    "profile.phases would be lost; move phases.<name>.* parameters instead");
+  if (spec.question == Question::kTallestStep &&
+      std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.key == "step.height" && p.free(); }))
+    loc.Fail(vars, "variables: tallest-step maximises the step height: give \"step.height\" a range [lower, upper] "
+                   "(from robot.wheel_radius up)");
   if (std::none_of(spec.parameters.begin(), spec.parameters.end(), [](auto& p) { return p.free(); }))
     loc.Fail(vars, "variables: every design parameter is fixed; give at least one a range [lower, upper]");
 }
@@ -279,7 +293,9 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
                     {"name", "base", "step_height", "requirements", "variables", "solver", "objective", "uncertainty"});
   ProblemSpec spec;
   spec.question = question;
-  spec.objective = question == Question::kShortestSlider ? Objective::kSliderHeight : Objective::kPeakAccel;
+  spec.objective = question == Question::kShortestSlider ? Objective::kSliderHeight
+                   : question == Question::kTallestStep  ? Objective::kStepHeight
+                                                          : Objective::kPeakAccel;
   spec.name = top.String("name").value_or(path.stem().string());
   const auto base = top.String("base");
   if (!base) loc.Fail(&root, "base: missing: the scenario file with the robot and the step (a path relative to this file)");

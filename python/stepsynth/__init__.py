@@ -128,7 +128,7 @@ def robustness(scenario, *, samples=None, seed=None, threads=0, worst=5, map=Non
 def optimise(question, problem, *, strategy=None, backend=None, algorithm=None, max_evaluations=None,
              starts=None, threads=None, seed=None, max_time=None, sweep=None, quiet=False, no_mujoco=False):
     """``stepsynth optimise QUESTION PROBLEM``: ``question`` is
-    ``"shortest-slider"`` or ``"min-accel"``; the options are the CLI's
+    ``"shortest-slider"``, ``"min-accel"`` or ``"tallest-step"``; the options are the CLI's
     (``None``: the problem file's). Progress goes to stderr unless ``quiet``.
     ``json`` is the answer (``json["scenario_toml"]`` the optimum as a scenario)."""
     return Run(*_core.optimise(question, _os.fspath(problem), strategy, backend, algorithm, max_evaluations,
