@@ -13,6 +13,21 @@ option(STEPSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(STEPSYNTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEPSYNTH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(STEPSYNTH_BUILD_FUZZ "Build the libFuzzer targets (clang only; fuzz/run.sh)" OFF)
+# The Python module `import stepsynth` (python/): ON by default when pybind11
+# and Python's headers are found (python/CMakeLists.txt says where it is).
+# Off in sanitizer builds: an instrumented extension cannot load into the
+# uninstrumented Debian python3 without preloading the sanitizer runtime.
+if(STEPSYNTH_SANITIZE OR STEPSYNTH_BUILD_FUZZ)
+  set(STEPSYNTH_PYTHON_DEFAULT OFF)
+else()
+  set(STEPSYNTH_PYTHON_DEFAULT ON)
+endif()
+option(STEPSYNTH_BUILD_PYTHON "Build the Python module (pybind11; skipped with a message when not found)"
+       ${STEPSYNTH_PYTHON_DEFAULT})
+if(STEPSYNTH_BUILD_PYTHON)
+  # The static libraries are linked into the module, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(STEPSYNTH_SANITIZE)
@@ -52,6 +67,7 @@ add_library(stepsynth_io
   io/json_input.cpp
   io/atomic_file.cpp
   io/digest.cpp
+  io/suggest.cpp
   io/xml_text.cpp
 )
 target_include_directories(stepsynth_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -196,6 +212,20 @@ target_include_directories(stepsynth_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(stepsynth_mujoco SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(stepsynth_mujoco PUBLIC stepsynth_core ${MUJOCO_LIBRARY})
 
+# The subcommands' work as library functions, without flags or files: what
+# cli/ and the Python module (python/) both run. The one library that joins
+# problems/ and mujoco/ (MuJoCo as the second-opinion engine).
+add_library(stepsynth_commands
+  commands/mujoco_opinion.cpp
+  commands/scenario_overrides.cpp
+  commands/simulate_run.cpp
+  commands/robustness_run.cpp
+  commands/optimise_run.cpp
+  commands/drive_export.cpp
+)
+target_include_directories(stepsynth_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stepsynth_commands PUBLIC stepsynth_problems stepsynth_robust stepsynth_mujoco)
+
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
 
@@ -209,13 +239,14 @@ add_executable(stepsynth
   cli/robustness_command.cpp
   cli/merge_command.cpp
   cli/export_mjcf_command.cpp
+  cli/export_profile_command.cpp
   cli/crosscheck_command.cpp
   cli/output_paths.cpp
   cli/output_plan.cpp
-  cli/mujoco_opinion.cpp
+  cli/number_option.cpp
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
-  stepsynth_report stepsynth_mujoco CLI11::CLI11)
+  stepsynth_report stepsynth_mujoco stepsynth_commands CLI11::CLI11)
 
 # apps/thesis_validation: the numbers and plots of docs/validation.md
 # (scripts/validation.py runs it). An application over the core (it reads
@@ -234,6 +265,12 @@ endif()
 
 if(STEPSYNTH_BUILD_TESTS)
   enable_testing()
+endif()
+if(STEPSYNTH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(STEPSYNTH_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

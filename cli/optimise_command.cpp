@@ -12,14 +12,13 @@
 #include <fmt/format.h>
 
 #include "cli/command.hpp"
-#include "cli/mujoco_opinion.hpp"
+#include "cli/number_option.hpp"
+#include "commands/optimise_run.hpp"
 #include "cli/output_plan.hpp"
 #include "core/sim/result_io.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "optimize/solver.hpp"
 #include "problems/input_files.hpp"
-#include "problems/continuation.hpp"
-#include "problems/multi_start.hpp"
 #include "optimize/thread_pool.hpp"
 #include "problems/questions.hpp"
 #include "problems/report_payloads.hpp"
@@ -43,13 +42,26 @@ struct OptimiseArgs {
               *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr;
 };
 
+/// The flags that were given, as the library's options (commands/optimise_run.hpp).
+commands::OptimiseOptions OptionsOf(const OptimiseArgs& a) {
+  commands::OptimiseOptions o;
+  if (a.strategy_opt->count()) o.strategy = a.strategy;
+  if (a.backend_opt->count()) o.backend = a.backend;
+  if (a.algorithm_opt->count()) o.algorithm = a.algorithm;
+  if (a.evals_opt->count()) o.max_evaluations = a.max_evaluations;
+  if (a.starts_opt->count()) o.starts = a.starts;
+  if (a.threads_opt->count()) o.threads = a.threads;
+  if (a.seed_opt->count()) o.seed = a.seed;
+  if (a.time_opt->count()) o.max_time = a.max_time;
+  if (a.sweep_opt->count()) o.sweep = a.sweep;
+  o.quiet = a.quiet;
+  o.no_mujoco = a.no_mujoco;
+  return o;
+}
+
 int RunOptimise(const OptimiseArgs& a) {
-  problems::ProblemSpec spec;
-  try {
-    spec = problems::LoadProblemToml(a.problem_path, a.question);
-  } catch (const std::runtime_error& e) {  // unreadable file, not TOML (bad content is std::invalid_argument)
-    throw InputError(e.what());
-  }
+  const commands::OptimiseOptions options = OptionsOf(a);
+  const problems::ProblemSpec spec = commands::LoadOptimiseProblem(a.problem_path, a.question, options);
   std::vector<NamedPath> outputs;
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.scenario, "--scenario-out", a.scenario_out);
@@ -58,49 +70,19 @@ int RunOptimise(const OptimiseArgs& a) {
   for (const problems::InputFile& in : problems::ProblemFileInputs(a.problem_path)) inputs.push_back({in.role, in.path.string()});
   OutputPlan plan(inputs, outputs);
   std::ostream& out = plan.messages();
-  if (a.threads_opt->count() && (a.threads < 0 || a.threads > optimize::ThreadPool::kMaxWorkers))
-    throw InputError(fmt::format("--threads {}: must be 0 (all cores) to {}", a.threads, optimize::ThreadPool::kMaxWorkers));
-  optimize::Options& o = spec.solver;
-  // --backend / --algorithm name the backend strategy's solver: giving one selects it.
-  if (a.backend_opt->count() || a.algorithm_opt->count()) spec.strategy = problems::Strategy::kBackend;
-  if (a.strategy_opt->count())
-    spec.strategy = a.strategy == "backend" ? problems::Strategy::kBackend : problems::Strategy::kSynthesis;
-  if (a.backend_opt->count()) o.backend = a.backend == "ipopt" ? optimize::Backend::kIpopt : optimize::Backend::kNlopt;
-  if (a.algorithm_opt->count()) o.algorithm = a.algorithm;
-  if (a.evals_opt->count()) o.max_evaluations = a.max_evaluations;
-  if (a.starts_opt->count()) o.starts = a.starts;
-  if (a.threads_opt->count()) o.threads = a.threads;
-  if (a.seed_opt->count()) o.seed = a.seed;
-  if (a.time_opt->count()) o.max_time_s = a.max_time;
-  o.progress = !a.quiet;
-  if (a.no_mujoco) spec.confirm.required = false;
-  spec.confirm.engine = MujocoSecondOpinion();  // asked when solver.confirm_with_mujoco (problems/confirmation.hpp)
-  std::string error;
-  if (!o.IsValid(&error)) throw InputError("invalid solver option: " + error);
-  problems::SweepSpec sweep;
-  if (a.sweep_opt->count()) {
-    try {
-      sweep = problems::ParseSweep(a.sweep);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
-  }
 
   optimize::ResetStop();
   optimize::InstallInterruptHandler();
-  if (a.sweep_opt->count()) {
-    const std::vector<problems::Answer> answers = problems::Sweep(spec, sweep);
-    out << problems::SweepTable(answers);
-    if (plan.Has("--json")) plan.Set("--json", problems::SweepToJson(answers, sweep).dump(2) + "\n");
-    if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(answers, spec.objective, spec.name)));
+  const commands::OptimiseRun run = commands::RunOptimise(spec, options);
+  out << run.text;
+  if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
+  if (run.swept) {
+    if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(run.answers, spec.objective, spec.name)));
     plan.Commit();
     return kExitOk;
   }
-
-  const problems::Answer answer = problems::SolveWithStarts(spec);
-  out << answer.Report();
+  const problems::Answer& answer = run.answers.front();
   if (plan.Has("--scenario-out")) plan.Set("--scenario-out", "# " + answer.verdict + "\n" + ScenarioToToml(answer.best));
-  if (plan.Has("--json")) plan.Set("--json", problems::AnswerToJson(answer).dump(2) + "\n");
   if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::OptimiseReportPayload(answer)));
   plan.Commit();
   return kExitOk;
@@ -126,11 +108,11 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.strategy_opt = sub->add_option("--strategy", a.strategy, "synthesis (default) | backend: the NLopt/Ipopt back-end alone (overrides solver.strategy)")->check(CLI::IsMember({"synthesis", "backend"}));
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
-  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(CLI::Range(1, 100000000));
-  a.starts_opt = sub->add_option("--starts", a.starts, "Independent starts (synthesis: K whole searches from seeds seed .. seed + K - 1, each with the full budget, the best answer and the spread of the K; backend: multi-start per solve)")->check(CLI::Range(1, 10000));
-  a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(CLI::Range(0, 256));
-  a.seed_opt = sub->add_option("--seed", a.seed, "Random seed");
-  a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(CLI::Range(1e-3, 1e7));
+  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(IntegerIn(1, 100000000, "a number of simulations, e.g. 5000"));
+  a.starts_opt = sub->add_option("--starts", a.starts, "Independent starts (synthesis: K whole searches from seeds seed .. seed + K - 1, each with the full budget, the best answer and the spread of the K; backend: multi-start per solve)")->check(IntegerIn(1, 10000, "a number of starts, e.g. 4"));
+  a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(IntegerIn(0, 256, "a number of threads, 0 = all cores"));
+  a.seed_opt = sub->add_option("--seed", a.seed, "Random seed")->check(IntegerIn(0, 4294967295LL, "an integer seed in [0, 2^32 - 1]"));
+  a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(NumberIn(1e-3, 1e7, "seconds, a plain number such as 120"));
   sub->add_flag("--quiet", a.quiet, "No progress lines on stderr");
   sub->add_flag("--no-mujoco", a.no_mujoco, "Verify in the rigid model only (sets solver.confirm_with_mujoco = false)");
 }
@@ -149,17 +131,12 @@ int RunCompare(const CompareArgs& a) {
   for (const problems::InputFile& in : problems::DesignsFileInputs(a.designs_path)) inputs.push_back({in.role, in.path.string()});
   OutputPlan plan(inputs, outputs);
   std::ostream& out = plan.messages();
-  std::vector<problems::ComparedDesign> designs;
   optimize::ResetStop();
   optimize::InstallInterruptHandler();  // a method design's search stops with its best point
-  try {
-    designs = problems::LoadAndCompare(a.designs_path, a.no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion());
-  } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
-  }
-  out << problems::CompareTable(designs);
-  if (plan.Has("--json")) plan.Set("--json", problems::CompareToJson(designs).dump(2) + "\n");
-  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(designs, "compare: " + a.designs_path)));
+  const commands::CompareRun run = commands::RunCompare(a.designs_path, a.no_mujoco);
+  out << run.text;
+  if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
+  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(run.designs, "compare: " + a.designs_path)));
   plan.Commit();
   return kExitOk;
 }
