@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "core/sim/hybrid_simulator.hpp"
@@ -29,7 +31,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path WriteProblem(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / "stepsynth_robust_synthesis_test";
+  // One directory per process: two builds running the suite at once must not share it.
+  const fs::path dir = fs::temp_directory_path() / ("stepsynth_robust_synthesis_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / name;
   std::ofstream(p) << "base = \"" << STEPSYNTH_SOURCE_DIR << "/examples/climbing.toml\"\n" << body;
