@@ -6,26 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/core/test_scenarios.hpp"
+#include "tests/problems/climber_slice.hpp"
 
 namespace stepsynth::problems {
 namespace {
 
-ProblemSpec Slice() {
-  ProblemSpec spec;
-  spec.name = "height/gap slice";
-  spec.base = testing::Climber();
-  spec.parameters = {{"slider.height", 0.20, 0.28, 0.20}, {"step.gap", 0.30, 0.50, 0.30}};
-  spec.requirements.accel_limit_mps2 = spec.requirements.brake_limit_mps2 = 0.7 * kStandardGravity;
-  spec.objective = Objective::kSliderHeight;
-  spec.strategy = Strategy::kSynthesis;
-  spec.solver.progress = false;
-  spec.solver.max_evaluations = 300;
-  spec.solver.threads = 1;
-  spec.confirm.required = false;
-  spec.robust.success_probability = 0.0;
-  return spec;
-}
+ProblemSpec Slice() { return testing::HeightGapSlice(300); }
 
 TEST(MultiStart, RunsOneSearchPerSeedAndAnswersWithTheBest) {
   ProblemSpec spec = Slice();

@@ -13,32 +13,13 @@
 #include "problems/progress.hpp"
 #include "problems/questions.hpp"
 #include "tests/core/test_scenarios.hpp"
+#include "tests/problems/climber_slice.hpp"
 
 namespace stepsynth::problems {
 namespace {
 
-ProblemSpec Slice() {
-  ProblemSpec spec;
-  spec.name = "height/gap slice from an infeasible start";
-  spec.base = testing::Climber();
-  spec.parameters = {{"slider.height", 0.20, 0.28, 0.20}, {"step.gap", 0.30, 0.50, 0.30}};
-  spec.requirements.accel_limit_mps2 = spec.requirements.brake_limit_mps2 = 0.7 * kStandardGravity;
-  spec.objective = Objective::kSliderHeight;
-  spec.strategy = Strategy::kSynthesis;
-  spec.solver.progress = false;
-  spec.solver.max_evaluations = 500;
-  spec.solver.threads = 1;
-  spec.confirm.required = false;  // the rigid search; MuJoCo's confirmation is tested with fake engines below
-  spec.robust.success_probability = 0.0;  // the nominal synthesis (tests/problems/robust_synthesis_test.cpp: the robust one)
-  return spec;
-}
-
-bool Feasible(const optimize::Evaluation& e) {
-  if (!e.ok) return false;
-  for (double c : e.constraints)
-    if (c < 0) return false;
-  return true;
-}
+using testing::Feasible;
+ProblemSpec Slice() { return testing::HeightGapSlice(500); }
 
 class SynthesisOnASlice : public ::testing::Test {
  protected:

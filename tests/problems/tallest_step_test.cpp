@@ -12,6 +12,7 @@
 #include "core/sim/hybrid_simulator.hpp"
 #include "problems/questions.hpp"
 #include "tests/core/test_scenarios.hpp"
+#include "tests/problems/climber_slice.hpp"
 
 namespace stepsynth::problems {
 namespace {
@@ -24,7 +25,7 @@ ProblemSpec Slice() {
   spec.name = "tallest step of the climber, step height and gap free";
   spec.question = Question::kTallestStep;
   spec.objective = Objective::kStepHeight;
-  spec.base = testing::Climber();
+  spec.base = stepsynth::testing::Climber();
   spec.parameters = {{"step.height", kLowest, kHighest, kLowest}, {"step.gap", kGapLow, kGapHigh, 0.40}};
   spec.requirements.accel_limit_mps2 = spec.requirements.brake_limit_mps2 = 0.7 * kStandardGravity;
   spec.strategy = Strategy::kSynthesis;
@@ -36,12 +37,7 @@ ProblemSpec Slice() {
   return spec;
 }
 
-bool Feasible(const optimize::Evaluation& e) {
-  if (!e.ok) return false;
-  for (double c : e.constraints)
-    if (c < 0) return false;
-  return true;
-}
+using testing::Feasible;
 
 class TallestStepOnASlice : public ::testing::Test {
  protected:
