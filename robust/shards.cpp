@@ -1,6 +1,7 @@
 #include "robust/shards.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -184,14 +185,22 @@ MergedRun MergeShards(const std::vector<std::string>& texts, const std::vector<s
           }
           first_line = j;
           if (!j.at("complete").get<bool>()) fail("the shard is incomplete (its run was interrupted)");
-          const int k = j.at("shard").get<int>();
-          if (k < 1 || k > j.at("shards").get<int>()) fail("\"shard\" is not in 1..shards");
+          // An integer that fits an int: a number out of range (or a float) is
+          // a clean error, never a conversion with undefined behaviour.
+          auto small_integer = [&](const char* key) {
+            const json& v = j.at(key);
+            if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > std::numeric_limits<int>::max())
+              fail(fmt::format("\"{}\" must be an integer in 1..{}", key, std::numeric_limits<int>::max()));
+            return static_cast<int>(v.get<long long>());
+          };
+          const int k = small_integer("shard");
+          const int of = small_integer("shards");
+          if (k > of) fail("\"shard\" is not in 1..shards");
           if (f == 0) {
-            shards = j.at("shards").get<int>(), run.header = j.at("header");
+            shards = of, run.header = j.at("header");
             CheckRunHeader(run.header);
-            if (shards < 1) fail("\"shards\" must be >= 1");
           }
-          if (j.at("shards").get<int>() != shards) fail(fmt::format("shard of {} shards, the first file has {}", j.at("shards").get<int>(), shards));
+          if (of != shards) fail(fmt::format("shard of {} shards, the first file has {}", of, shards));
           if (j.at("header") != run.header) fail("the shard is from another run (scenario, parameters, seed or sample count differ)");
           if (!seen.insert(k).second) fail(fmt::format("shard {}/{} given twice", k, shards));
           const auto [a, b] = ShardRange(run.header.at("samples").get<long>(), k, shards);
