@@ -111,6 +111,7 @@ add_library(stepsynth_core
   core/sim/rigid_run.cpp
   core/sim/hybrid_simulator.cpp
   core/sim/failure_margins.cpp
+  core/sim/step_touch.cpp
   core/sim/batch_simulator.cpp
   core/sim/result.cpp
   core/sim/result_io.cpp
@@ -193,6 +194,7 @@ add_library(stepsynth_robust
   robust/summary.cpp
   robust/shards.cpp
   robust/robust_margin.cpp
+  robust/climb_counting.cpp
   robust/engine_agreement.cpp
 )
 target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -60,8 +60,7 @@ nlohmann::json SuccessProbabilityJson(const Answer& a) {
   const RobustRequirement& r = a.spec.robust;
   nlohmann::json j = {{"required", r.success_probability},
                       {"mujoco_allowance", r.engine_allowance},
-                      {"sample_climb_margin", std::isfinite(r.sample_climb_margin_m) ? nlohmann::json(r.sample_climb_margin_m)
-                                                                                     : nlohmann::json(nullptr)},
+                      {"counting", robust::ClimbCountingToJson(r.counting)},
                       {"uncertainty", r.uncertainty_from_file ? "the problem's [uncertainty] table" : "the default set"},
                       {"rigid", nullptr},
                       {"mujoco", nullptr}};
@@ -191,9 +190,9 @@ std::string Answer::Report() const {
   else if (!spec.confirm.required) out += "MuJoCo (second opinion): not asked (solver.confirm_with_mujoco = false)\n";
   if (spec.robust.enabled()) {
     const double p = spec.robust.success_probability;
-    out += fmt::format("P(climbed) required >= {:.3f} under {} (rigid model: a sampled climb counts with a climb margin >= {:+.1f} mm):\n",
+    out += fmt::format("P(climbed) required >= {:.3f} under {} (rigid model: a sampled climb counts with {}):\n",
                        p, spec.robust.uncertainty_from_file ? "the problem's [uncertainty] table" : "the default scatter",
-                       1e3 * spec.robust.sample_climb_margin_m);
+                       spec.robust.counting.Describe());
     if (robust)
       out += fmt::format("  rigid model {:.3f} ({} of {} fresh samples; 95 % interval {:.3f} .. {:.3f}) -> {}\n",
                          robust->probability, robust->climbed, robust->samples, robust->wilson95.first,

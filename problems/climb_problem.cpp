@@ -160,11 +160,11 @@ optimize::Evaluation ClimbProblem::Evaluate(const std::vector<double>& x) const 
 }
 
 void ClimbProblem::SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability,
-                                    std::vector<std::pair<long, double>> race, double min_climb_margin_m) {
+                                    std::vector<std::pair<long, double>> race, robust::ClimbCounting counting) {
   robust_samples_ = std::move(samples);
   robust_probability_ = probability;
   robust_race_ = std::move(race);
-  robust_min_climb_margin_m_ = min_climb_margin_m;
+  robust_counting_ = counting;
 }
 
 robust::RobustMargin ClimbProblem::NoSampleClimbs() const {
@@ -186,7 +186,7 @@ void ClimbProblem::ApplyRobust(const Scenario& design, const Result& nominal, op
   options.success_probability = robust_probability_;
   options.threads = 1;  // the optimiser already evaluates designs in parallel
   options.race = robust_race_;
-  options.min_climb_margin_m = robust_min_climb_margin_m_;
+  options.counting = robust_counting_;
   const robust::RobustMargin m = robust::RobustClimbMargin(design, *robust_samples_, options);
   sample_runs_->fetch_add(m.samples);
   const double value = RobustProbabilityConstraint(m, robust_probability_);

@@ -110,7 +110,7 @@ class ClimbProblem final : public optimize::Problem {
   /// set runs for every nominal climber).
   void SetRobustSamples(std::shared_ptr<const robust::RobustSampleSet> samples, double probability,
                         std::vector<std::pair<long, double>> race = {},
-                        double min_climb_margin_m = -std::numeric_limits<double>::infinity());
+                        robust::ClimbCounting counting = {});
   bool robust() const { return robust_samples_ != nullptr; }
   /// Sampled runs made by ApplyRobust so far (all threads).
   long SampleRuns() const { return sample_runs_->load(); }
@@ -126,7 +126,7 @@ class ClimbProblem final : public optimize::Problem {
   std::shared_ptr<const robust::RobustSampleSet> robust_samples_;
   double robust_probability_ = 0.0;
   std::vector<std::pair<long, double>> robust_race_;
-  double robust_min_climb_margin_m_ = -std::numeric_limits<double>::infinity();
+  robust::ClimbCounting robust_counting_;
   std::shared_ptr<std::atomic<long>> sample_runs_ = std::make_shared<std::atomic<long>>(0);
   std::optional<IntegratorKind> search_integrator_;
   std::optional<RailFriction> search_rail_friction_;

@@ -13,7 +13,7 @@ void AddRobustness(std::vector<ComparedDesign>& designs, const CompareRobustness
   if (!spec.enabled()) return;
   robust::RobustMarginOptions options;
   options.threads = 0;
-  options.min_climb_margin_m = spec.sample_climb_margin_m;
+  options.counting = spec.counting;
   for (ComparedDesign& d : designs) {
     // One set per design (the profile's knot count shapes the space), the same
     // seed for all: sample i of every design draws the same uniforms.

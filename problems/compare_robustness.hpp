@@ -27,8 +27,8 @@ struct CompareRobustnessSpec {
   /// mujoco_samples: the first this many of the samples also run in MuJoCo
   /// (when an engine is attached), as an optimise answer's are.
   long engine_samples = 200;
-  /// robust_climb_margin: a sampled climb counts with at least this climb margin, m (RobustRequirement's).
-  double sample_climb_margin_m = -0.002;
+  /// Which sampled climbs count: RobustRequirement's default.
+  robust::ClimbCounting counting = robust::DefaultClimbCounting();
   bool enabled() const { return samples > 0; }
 };
 

@@ -53,7 +53,9 @@ void ReadRobust(const Section& t, RobustRequirement& robust) {
   robust.search_samples = t.Integer("robust_samples", robust.search_samples, 8, 100000);
   robust.verification_samples = t.Integer("verification_samples", robust.verification_samples, 100, 10000000);
   robust.engine_samples = t.Integer("mujoco_samples", robust.engine_samples, 0, 100000);
-  Bounded(t, "robust_climb_margin", Dimension::kLength, -1.0, 1.0, &robust.sample_climb_margin_m,
+  Bounded(t, "robust_climb_margin", Dimension::kLength, -1.0, 1.0, &robust.counting.min_climb_margin_m,
+          " (-1 m: no condition on it)");
+  Bounded(t, "robust_front_clearance", Dimension::kLength, -1.0, 1.0, &robust.counting.min_front_clearance_m,
           " (-1 m: every sampled climb counts)");
   if (const toml::node* n = t.Find("mujoco_allowance")) {
     robust.engine_allowance = t.Number("mujoco_allowance", robust.engine_allowance);
@@ -66,7 +68,7 @@ void ReadRequirements(const Section& top, Requirements& req, RobustRequirement& 
   const Section t(top.locator(), top.SubTable("requirements"), "requirements",
                   {"climb_margin", "accel_limit", "brake_limit", "rail_length", "traction", "success_probability",
                    "robust_samples", "verification_samples", "mujoco_samples", "mujoco_allowance",
-                   "robust_climb_margin"});
+                   "robust_climb_margin", "robust_front_clearance"});
   // Ranges: a requirement beyond these would overflow the normalised constraints.
   Bounded(t, "climb_margin", Dimension::kLength, 0.0, 1.0, &req.climb_margin_m);
   const double g = kStandardGravity;

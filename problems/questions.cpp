@@ -140,7 +140,7 @@ void SolveNominally(const ProblemSpec& spec, Answer& a, std::string& why) {
   problem.SetSearchIntegrator(spec.search_integrator);
   problem.SetSearchRailFriction(spec.search_rail_friction);
   problem.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), spec.robust.success_probability, spec.robust.race,
-                           spec.robust.sample_climb_margin_m);
+                           spec.robust.counting);
   a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
                                                     : optimize::Solve(spec.solver, problem);
   if (a.summary.x.empty() || a.summary.evaluations == 0) return;

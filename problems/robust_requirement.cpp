@@ -20,7 +20,7 @@ robust::RobustMargin VerifyRobust(const RobustRequirement& req, const Scenario& 
                                       req.seed + 1);
   robust::RobustMarginOptions options;
   options.success_probability = req.success_probability;
-  options.min_climb_margin_m = req.sample_climb_margin_m;
+  options.counting = req.counting;
   options.threads = 0;
   return robust::RobustClimbMargin(design, fresh, options);
 }

@@ -36,11 +36,12 @@ struct RobustRequirement {
   /// The search requires P + this on its samples, so that the answer keeps
   /// P on fresh ones (the best design of a search sits at its constraint's edge).
   double search_margin = 0.01;
-  /// A sampled climb counts only with a climb margin of at least this, m
-  /// (requirements.robust_climb_margin; -inf: every climb): a clear crossing
-  /// or a graze of the corner, on which the rigid model and MuJoCo agree, not
-  /// a deep climb over the corner, which MuJoCo often refuses.
-  double sample_climb_margin_m = robust::kDefaultSampleClimbMargin;
+  /// Which sampled climbs count (requirements.robust_front_clearance, default
+  /// -2 mm, and requirements.robust_climb_margin, default off): those whose
+  /// front wheel clears the corner or grazes it, on which the rigid model and
+  /// MuJoCo agree, not a deep front landing on the corner, which MuJoCo
+  /// refuses (robust/climb_counting.hpp).
+  robust::ClimbCounting counting = robust::DefaultClimbCounting();
   long verification_samples = 2000;  ///< fresh samples of the final check (requirements.verification_samples)
   /// The first this many fresh samples also run in the second engine (MuJoCo,
   /// when the answer is confirmed with it): requirements.mujoco_samples.

@@ -185,7 +185,7 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   robust_problem.SetSearchRailFriction(spec.search_rail_friction);
   robust_problem.SetSearchTolerance(spec.search_rtol);
   robust_problem.SetRobustSamples(MakeSearchSamples(req, spec.base), req.search_probability(), req.race,
-                                  req.sample_climb_margin_m);
+                                  req.counting);
   std::unique_ptr<SynthesisProblem> nominal_synthesis, robust_synthesis;
   try {
     nominal_synthesis = std::make_unique<SynthesisProblem>(nominal, spec.synthesis.landing_m);

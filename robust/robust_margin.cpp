@@ -30,7 +30,7 @@ RobustMargin RobustClimbMargin(const Scenario& design, const RobustSampleSet& se
   const int threads = options.threads <= 0 ? optimize::ThreadPool::HardwareThreads() : options.threads;
   optimize::ThreadPool pool(threads - 1);
   auto counts = [&options](const SampleRecord& r) {
-    return r.climbed && r.margins.climb_margin_m >= options.min_climb_margin_m;
+    return options.counting.Counts(r.climbed, r.margins);
   };
   // Run the set in the race's prefixes (the whole set when there is none).
   long done = 0, climbed = 0;

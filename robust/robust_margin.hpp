@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/scenario/scenario.hpp"
+#include "robust/climb_counting.hpp"
 #include "robust/uncertainty.hpp"
 
 namespace stepsynth::robust {
@@ -50,17 +51,10 @@ struct RobustMarginOptions {
   /// default): every sample runs. The samples run are always a prefix of the
   /// set, so a raced result is still a deterministic function of the design.
   std::vector<std::pair<long, double>> race;
-  /// A sample counts as climbed only when it climbed with a climb margin of
-  /// at least this, m (-inf: every climb counts). A climb below it scores as a
-  /// failure. The rigid model and MuJoCo agree on clear crossings and grazes
-  /// and disagree on deeper climbs over the step's corner (docs/robustness.md).
-  double min_climb_margin_m = -std::numeric_limits<double>::infinity();
+  /// Which climbs count as climbed (climb_counting.hpp; default: every
+  /// climb). A climb it does not count scores as a failure.
+  ClimbCounting counting;
 };
-
-/// The design questions' default min_climb_margin_m
-/// (requirements.robust_climb_margin): a clear crossing or a graze of the
-/// corner counts, a deeper climb over it does not (docs/robustness.md).
-inline constexpr double kDefaultSampleClimbMargin = -0.002;
 
 struct RobustMargin {
   /// Harrell-Davis (1 - P) quantile of the sample scores (SampleScore), m:
@@ -68,7 +62,7 @@ struct RobustMargin {
   double quantile_score_m = 0.0;
   /// -tau log(mean exp(-score / tau)), m: a smooth lower bound on the mean score.
   double soft_min_score_m = 0.0;
-  double probability = 0.0;           ///< fraction of samples that climbed (with min_climb_margin_m)
+  double probability = 0.0;           ///< fraction of samples that climbed (as `counting` counts)
   std::pair<double, double> wilson95{0.0, 1.0};
   long samples = 0;                   ///< samples run (the whole set, or the prefix a race stopped at)
   long climbed = 0;

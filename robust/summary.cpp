@@ -229,10 +229,11 @@ json Summarize(const json& header, std::span<const SampleRecord> records,
   std::vector<SampleRecord> valid;
   std::map<std::string, long> outcomes;
   long climbed = 0, clear = 0;
+  const ClimbCounting counting = DefaultClimbCounting();
   for (const SampleRecord& r : records) {
     ++outcomes[r.outcome];
     climbed += r.climbed ? 1 : 0;
-    clear += r.climbed && r.margins.climb_margin_m >= kDefaultSampleClimbMargin ? 1 : 0;
+    clear += counting.Counts(r.climbed, r.margins) ? 1 : 0;
     if (r.valid) valid.push_back(r);
   }
   const long n = static_cast<long>(records.size());
@@ -272,10 +273,9 @@ json Summarize(const json& header, std::span<const SampleRecord> records,
           {"climbed", climbed},
           {"probability", n > 0 ? static_cast<double>(climbed) / n : 0.0},
           {"wilson95", {lo, hi}},
-          // What the design questions count (problems/robust_requirement.hpp):
-          // the climbs with a climb margin of at least kDefaultSampleClimbMargin.
+          // What the design questions count by default (robust/climb_counting.hpp).
           {"clear_climbs",
-           {{"min_climb_margin", kDefaultSampleClimbMargin},
+           {{"counting", ClimbCountingToJson(counting)},
             {"climbed", clear},
             {"probability", n > 0 ? static_cast<double>(clear) / n : 0.0},
             {"wilson95", {clear_lo, clear_hi}}}},
@@ -299,8 +299,8 @@ std::string SummaryText(const json& s) {
                      s["wilson95"][0].get<double>(), s["wilson95"][1].get<double>());
   if (s.contains("clear_climbs")) {
     const json& c = s["clear_climbs"];
-    out += fmt::format("P(climbed, climb margin >= {:.0f} mm) = {:.4f}  ({} of {}; 95 % {:.4f} .. {:.4f}; what optimise counts)\n",
-                       1e3 * c["min_climb_margin"].get<double>(), c["probability"].get<double>(), c["climbed"].get<long>(),
+    out += fmt::format("P(climbed, {}) = {:.4f}  ({} of {}; 95 % {:.4f} .. {:.4f}; what optimise counts)\n",
+                       c["counting"]["rule"].get<std::string>(), c["probability"].get<double>(), c["climbed"].get<long>(),
                        s["samples"].get<long>(), c["wilson95"][0].get<double>(), c["wilson95"][1].get<double>());
   }
   out += "outcomes:";

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "core/sim/step_touch.hpp"
+
 namespace stepsynth {
 
 bool IsSuccess(Outcome o) { return o == Outcome::kClimbed; }
@@ -94,6 +96,9 @@ void AppendBrief(Buffer& out, const Result& r) {
   MarginLine(out, "nose_margin", m.nose_margin_rad, kDegPerRad, "deg", r.margins_known);
   MarginLine(out, "travel_margin", m.travel_margin_m, kMmPerM, "mm", r.margins_known);
   MarginLine(out, "traction_margin", m.traction_margin, 1.0, "", r.margins_known);
+  const StepTouches touches = ClassifyStepTouches(r.events);
+  fmt::format_to(it, "step touches (clear, corner, face, foot): front {}, rear {}\n", ToString(touches.front),
+                 ToString(touches.rear));
 
   const Peaks& p = r.peaks;
   fmt::format_to(it,

@@ -10,6 +10,7 @@
 #include "io/atomic_file.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/version.hpp"
+#include "core/sim/step_touch.hpp"
 
 namespace stepsynth {
 
@@ -140,6 +141,8 @@ nlohmann::json ResultToJson(const Result& result, const Scenario& scenario) {
   j["end_time"] = Num(result.end_time_s);
   if (result.rest_time_s) j["rest_time"] = Num(*result.rest_time_s);
   j["margins"] = MarginsToJson(result.margins, result.margins_known);
+  const StepTouches touches = ClassifyStepTouches(result.events);
+  j["step_touches"] = {{"front", ToString(touches.front)}, {"rear", ToString(touches.rear)}};
   j["peaks"] = PeaksToJson(result.peaks);
   j["events"] = EventsToJson(result.events);
   j["solver"] = SolverToJson(result.solver);

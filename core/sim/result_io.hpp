@@ -8,6 +8,8 @@
 //   peaks{theta_max, theta_max_time, theta_min, theta_min_time, delta_max,
 //         delta_min, friction_required_max},
 //   (margins are all null when the run failed: Result::margins_known false),
+//   step_touches{front, rear}: how each wheel crossed the step, "clear",
+//     "corner", "face" or "foot" (core/sim/step_touch.hpp),
 //   events[]{t, kind, from, to, energy_loss},
 //   warnings[]{kind, count, first_time, message} (WarningKind names),
 //   solver{steps, rhs_evals, root_evals, restarts, error_test_failures,

@@ -292,7 +292,7 @@ function robustnessView(app, p, meta) {
       text: `P(climbed) = ${pct(p.probability)} (${p.climbed} of ${p.samples} samples; 95 % Wilson interval ${pct(p.wilson95[0])} to ${pct(p.wilson95[1])}), seed ${p.seed}` +
         (p.interrupted ? " \u00b7 INTERRUPTED" : "") }),
     ...(p.clear_climbs ? [el("p", { class: "ss-prob-clear", "data-climbed": String(p.clear_climbs.climbed),
-      text: `P(climbed with climb margin \u2265 ${SS.fmt(1000 * p.clear_climbs.min_climb_margin, 3)} mm) = ${pct(p.clear_climbs.probability)} ` +
+      text: `P(climbed, ${p.clear_climbs.counting.rule}) = ${pct(p.clear_climbs.probability)} ` +
         `(${p.clear_climbs.climbed} of ${p.samples}; 95 % ${pct(p.clear_climbs.wilson95[0])} to ${pct(p.clear_climbs.wilson95[1])}): what optimise counts` })] : []),
     el("p", { text: `nominal design: ${p.nominal ? p.nominal.outcome : "?"}` }),
     ...(p.mujoco_check ? [mujocoCheckLine(p.mujoco_check, pct)] : [])]);

@@ -182,9 +182,11 @@ async function checkClimbPage(page, name, results) {
   const before = await api(() => window.stepsynthReport.plots()[0].cursorLeft);
   await page.click("#ss-play");
   await page.waitForTimeout(700);
-  const t1 = await api(() => window.stepsynthReport.time());
+  // The clock and the cursors read in one call: under load the time between
+  // two calls can be more than the check's 0.05 s of animation time.
+  const snapshot = await api(() => ({ t: window.stepsynthReport.time(), plots: window.stepsynthReport.plots() }));
+  const t1 = snapshot.t, after = snapshot.plots;
   const playing = await api(() => window.stepsynthReport.playing());
-  const after = await api(() => window.stepsynthReport.plots());
   const views1 = await api(() => window.stepsynthReport.animations());
   await page.click("#ss-play");  // pause
   const t2 = await api(() => window.stepsynthReport.time());
@@ -308,7 +310,7 @@ for (const report of [climbing, failing]) {
   });
   const d = robustness.data;
   check(shown.probability === d.probability, `robustness: P(climbed) ${d.probability} shown`);
-  check(shown.clear === d.clear_climbs.climbed, `robustness: the climbs optimise counts (margin >= -2 mm) shown (${shown.clear})`);
+  check(shown.clear === d.clear_climbs.climbed, `robustness: the climbs optimise counts (front clearance >= -2 mm) shown (${shown.clear})`);
   check(shown.samples === 2 && shown.both === d.mujoco_check.both_climbed,
         `robustness: MuJoCo's verdicts on the first 2 samples shown (${shown.both} of ${shown.samples} climbed in both)`);
   check(shown.outcomeRows === 1 + Object.keys(d.outcomes).length, `robustness: one row per outcome (${shown.outcomeRows - 1})`);

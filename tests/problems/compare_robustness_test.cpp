@@ -54,10 +54,10 @@ TEST(CompareRobustness, EachDesignIsMeasuredOnTheSameSeededDraws) {
   EXPECT_EQ(designs[1].robust->climbed, 0);
   EXPECT_EQ(designs[1].robust->samples, 40);
   // The same as the robust library's own count on a set drawn with that seed.
-  // A sampled climb counts with a climb margin >= spec.sample_climb_margin_m (-2 mm), as in an optimise answer.
+  // A sampled climb counts as an optimise answer counts it (front clearance >= -2 mm).
   const robust::RobustSampleSet set(robust::SampleSpace(climbing, spec.uncertainty), 40, 5);
   robust::RobustMarginOptions counting;
-  counting.min_climb_margin_m = spec.sample_climb_margin_m;
+  counting.counting = spec.counting;
   const robust::RobustMargin direct = robust::RobustClimbMargin(climbing, set, counting);
   EXPECT_EQ(designs[0].robust->climbed, direct.climbed);
   EXPECT_GT(designs[0].robust->climbed, 0) << "the example climbs for part of the default scatter";

@@ -50,7 +50,7 @@ const std::string kRobustHeight = R"(
 [requirements]
 climb_margin = 0
 success_probability = 0.9
-robust_climb_margin = "-1 m"
+robust_front_clearance = "-1 m"
 robust_samples = 64
 verification_samples = 400
 [variables]

@@ -28,7 +28,7 @@ TEST(RobustClimbMargin, CountsOnlyTheClimbsThatReachTheSampleClimbMargin) {
   o.seed = 7, o.end = 32, o.threads = 1;
   const auto records = EvaluateSamples(set.space(), sc, o).records;
   RobustMarginOptions clear = Options(0.9, 1);
-  clear.min_climb_margin_m = 0.002;
+  clear.counting.min_climb_margin_m = 0.002;
   long climbed = 0, clean = 0;
   for (const SampleRecord& r : records) climbed += r.climbed, clean += r.climbed && r.margins.climb_margin_m >= 0.002;
   ASSERT_LT(clean, climbed) << "this test needs climbs below 2 mm among the samples";
