@@ -10,13 +10,17 @@ they are drawn (docs/physics-crosscheck.md, "The agreement benchmark"):
    brake / after levels and durations, each scaled by a uniform factor (RANGES below).
 2. Its start gap is scanned over the robot's gap +/- 60 mm in 6 mm steps in the rigid
    model; at each change between climbed and not climbed the gap is bisected to 0.25 mm
-   and the two designs 1 mm either side of the border are kept: one climbs, one does not.
+   (the rigid border), and the designs 1, 4 and 10 mm either side of it are kept.
 3. Every kept design runs in both engines (`stepsynth crosscheck`).
 
-Reported per robot and drive and in total: the designs, the outcome agreement (climbed
-or not in both; and the same outcome name), and on the designs both engines call
-climbed the median and 90th percentile of |rigid - MuJoCo climb margin|. Each
-disagreement is listed with the rigid model's step touches (how each wheel crossed).
+Reported per robot and drive and per distance from the rigid border: the designs, the
+outcome agreement (climbed or not in both; and the same outcome name), the agreement when
+a rigid climb counts only as the design questions count sampled climbs (front clearance
+>= -2 mm, robust/climb_counting.hpp), and on the designs both engines call climbed the
+median and 90th percentile of |rigid - MuJoCo climb margin|. At 1 mm the rigid verdicts
+of a pair differ by construction, so a MuJoCo border more than 1 mm away from the rigid
+one disagrees on exactly one of the two. Each disagreement is listed (--rows) with the
+rigid model's step touches (how each wheel crossed).
 
   scripts/agreement_benchmark.py [--pairs N] [--seed S] [--json FILE] [--rows]
 
@@ -60,7 +64,9 @@ RANGES = {
     ("profile", "after"): (0.7, 1.3),
     ("profile", "after_time"): (0.8, 1.2),
 }
-GAP_SPAN_M, GAP_STEP_M, BISECT_TO_M, BORDER_OFFSET_M = 0.060, 0.006, 0.00025, 0.001
+GAP_SPAN_M, GAP_STEP_M, BISECT_TO_M = 0.060, 0.006, 0.00025
+BORDER_OFFSETS_M = (0.001, 0.004, 0.010)  # the judged designs' distances from the rigid border
+COUNTED_FRONT_CLEARANCE_M = -0.002  # robust::kDefaultSampleFrontClearance
 
 
 def scaled(value, factor):
@@ -104,8 +110,8 @@ def climbs(sc, gap):
         return None  # outside the valid ranges (e.g. a gap the robot starts past)
 
 
-def border_pairs(sc, gap0):
-    """The gaps 1 mm either side of each climbed / not-climbed change along the gap."""
+def borders(sc, gap0):
+    """The gaps of the climbed / not-climbed changes along the gap, to BISECT_TO_M."""
     n = int(round(GAP_SPAN_M / GAP_STEP_M))
     gaps = [gap0 + GAP_STEP_M * i for i in range(-n, n + 1)]
     verdicts = [climbs(sc, g) for g in gaps]
@@ -120,8 +126,7 @@ def border_pairs(sc, gap0):
             if vm is None:
                 break
             lo, hi = (mid, hi) if vm == va else (lo, mid)
-        border = 0.5 * (lo + hi)
-        pairs.append((border - BORDER_OFFSET_M, border + BORDER_OFFSET_M))
+        pairs.append(0.5 * (lo + hi))
     return pairs
 
 
@@ -135,6 +140,7 @@ def judge(sc, gap):
     rigid = stepsynth.simulate(sc, no_mujoco=True).json
     cross = stepsynth.crosscheck(sc).json
     return {"gap": gap, "rigid": rigid["outcome"], "mujoco": cross["mujoco"]["outcome"],
+            "rigid_front_clearance": nan_if_none(rigid["margins"]["front_clearance"]),
             "rigid_margin": nan_if_none(rigid["margins"]["climb_margin"]),
             "mujoco_margin": nan_if_none(cross["mujoco"]["margins"]["climb_margin"]),
             "touches": rigid.get("step_touches"), "scenario": sc}
@@ -142,7 +148,7 @@ def judge(sc, gap):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--pairs", type=int, default=15, help="border pairs per robot and drive (default 15)")
+    ap.add_argument("--pairs", type=int, default=8, help="borders per robot and drive (default 8: 6 designs each)")
     ap.add_argument("--attempts", type=int, default=80, help="random designs tried per robot and drive (default 80)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--json", help="write every judged design here")
@@ -159,11 +165,12 @@ def main():
             while found < args.pairs and attempts < args.attempts:
                 attempts += 1
                 sc = random_design(base, rng)
-                for pair in border_pairs(sc, gap0)[: args.pairs - found]:
-                    for gap in pair:
-                        judged.append({"robot": robot, "drive": drive, **judge(sc, gap)})
+                for border in borders(sc, gap0)[: args.pairs - found]:
+                    for offset in BORDER_OFFSETS_M:
+                        for gap in (border - offset, border + offset):
+                            judged.append({"robot": robot, "drive": drive, "offset": offset, **judge(sc, gap)})
                     found += 1
-                print(f"{robot}, {drive} drive: {found} border pairs after {attempts} designs", file=sys.stderr)
+                print(f"{robot}, {drive} drive: {found} borders after {attempts} designs", file=sys.stderr)
     report(judged, args.rows)
     if args.json:
         with open(args.json + ".tmp", "w") as f:
@@ -174,22 +181,27 @@ def main():
 def summary_row(label, rows):
     n = len(rows)
     agree = sum((r["rigid"] == "climbed") == (r["mujoco"] == "climbed") for r in rows)
+    counted = sum((r["rigid"] == "climbed" and r["rigid_front_clearance"] >= COUNTED_FRONT_CLEARANCE_M)
+                  == (r["mujoco"] == "climbed") for r in rows)
     same = sum(r["rigid"] == r["mujoco"] for r in rows)
     both = [abs(r["rigid_margin"] - r["mujoco_margin"]) * 1e3 for r in rows
             if r["rigid"] == "climbed" and r["mujoco"] == "climbed"]
     med = f"{statistics.median(both):.2f}" if both else "-"
     p90 = f"{sorted(both)[int(0.9 * (len(both) - 1))]:.2f}" if both else "-"
     return (f"| {label} | {n} | {sum(r['rigid'] == 'climbed' for r in rows)} | {sum(r['mujoco'] == 'climbed' for r in rows)} "
-            f"| {agree} ({100.0 * agree / n:.1f} %) | {same} | {len(both)} | {med} | {p90} |" if n else f"| {label} | 0 | | | | | | | |")
+            f"| {agree} ({100.0 * agree / n:.1f} %) | {same} | {counted} ({100.0 * counted / n:.1f} %) | {len(both)} | {med} | {p90} |"
+            if n else f"| {label} | 0 | | | | | | | | |")
 
 
 def report(judged, rows):
     print("| robot, drive | designs | rigid climbs | MuJoCo climbs | climbed-or-not agree | same outcome "
-          "| both climbed | median abs margin diff mm | 90 % mm |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| agree, rigid climbs counted | both climbed | median abs margin diff mm | 90 % mm |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for robot in ROBOTS:
         for drive in DRIVES:
             print(summary_row(f"{robot}, {drive}", [r for r in judged if r["robot"] == robot and r["drive"] == drive]))
+    for offset in BORDER_OFFSETS_M:
+        print(summary_row(f"all, {1e3 * offset:.0f} mm from the rigid border", [r for r in judged if r["offset"] == offset]))
     print(summary_row("all", judged))
     if rows:
         for r in judged:
