@@ -2,6 +2,7 @@
 // its surrogate constraint and its verification on fresh samples.
 #include "problems/robust_requirement.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -52,6 +53,25 @@ TEST(RobustRequirement, ProbabilityOutsideTheHalfOpenUnitIntervalIsAnError) {
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("requirements.success_probability"), std::string::npos) << e.what();
     }
+  }
+}
+
+TEST(RobustRequirement, SampledClimbsCountByTheFrontWheelsClearanceUnlessTheProblemSaysOtherwise) {
+  const ProblemSpec by_default = LoadProblemToml(WriteProblem("count.toml", kVariables), Question::kShortestSlider);
+  EXPECT_DOUBLE_EQ(by_default.robust.counting.min_front_clearance_m, -0.002);
+  EXPECT_FALSE(std::isfinite(by_default.robust.counting.min_climb_margin_m));
+  const ProblemSpec both = LoadProblemToml(
+      WriteProblem("count2.toml", "[requirements]\nrobust_front_clearance = \"-5 mm\"\nrobust_climb_margin = \"1 mm\"\n" + kVariables),
+      Question::kShortestSlider);
+  EXPECT_DOUBLE_EQ(both.robust.counting.min_front_clearance_m, -0.005);
+  EXPECT_DOUBLE_EQ(both.robust.counting.min_climb_margin_m, 0.001);
+  EXPECT_EQ(both.robust.counting.Describe(), "climb margin >= +1.0 mm and front clearance >= -5.0 mm");
+  try {
+    LoadProblemToml(WriteProblem("count3.toml", "[requirements]\nrobust_front_clearance = \"2 m\"\n" + kVariables),
+                    Question::kShortestSlider);
+    ADD_FAILURE() << "accepted robust_front_clearance = 2 m";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("requirements.robust_front_clearance"), std::string::npos) << e.what();
   }
 }
 
