@@ -175,6 +175,7 @@ add_library(stepsynth_problems
   problems/gap_parametrisation.cpp
   problems/continuation.cpp
   problems/multi_start.cpp
+  problems/frontier.cpp
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
   problems/compare_gap_sweep.cpp

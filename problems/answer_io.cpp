@@ -237,6 +237,7 @@ nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& 
                       {"objective", a.summary.x.empty() ? nlohmann::json(nullptr)
                                                         : Finite(ShownObjective(a.spec.objective, a.summary.objective))},
                       {"verdict", a.verdict},
+                      {"frontier_note", a.frontier_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.frontier_note)},
                       {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});
   }
   return {{"sweep", {{"key", sweep.key}, {"from", sweep.from}, {"to", sweep.to}, {"step", sweep.step}}}, {"frontier", points}};
@@ -254,6 +255,9 @@ std::string SweepTable(const std::vector<Answer>& answers) {
                        a.summary.feasible ? "yes" : "no", a.mujoco ? ToString(a.mujoco->outcome) : "-",
                        a.verified ? "yes" : "no", a.verdict);
   }
+  for (const Answer& a : answers)
+    if (!a.frontier_note.empty())
+      out += fmt::format("  {:.3f} in: {}\n", a.spec.base.step.height_m / 0.0254, a.frontier_note);
   return out;
 }
 

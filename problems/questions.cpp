@@ -15,6 +15,7 @@
 #include "io/toml_reader.hpp"
 #include "io/units.hpp"
 #include "problems/compare_robustness.hpp"
+#include "problems/frontier.hpp"
 #include "problems/method_designs.hpp"
 #include "problems/phase_parameters.hpp"
 #include "optimize/stop.hpp"
@@ -271,8 +272,9 @@ std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep) {
     for (auto it = out.rbegin(); it != out.rend(); ++it)
       if (it->summary.feasible && !it->summary.x.empty()) s.seeds.push_back(it->summary.x);
     out.push_back(SolveProblem(s));
-    if (out.back().summary.status == optimize::Status::kInterrupted) break;
+    if (out.back().summary.status == optimize::Status::kInterrupted) return out;
   }
+  RepairFrontier(out, SolveProblem, {}, [] { return optimize::StopRequested(); });
   return out;
 }
 

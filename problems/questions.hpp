@@ -55,6 +55,8 @@ struct Answer {
   SynthesisTrace synthesis;    ///< the synthesis strategy's phases and first feasible design (empty for the backend strategy)
   /// With solver.starts > 1 (the synthesis strategy): every start, this answer among them.
   std::vector<StartOutcome> starts;
+  /// In a sweep: what the frontier's repair did with this point (problems/frontier.hpp), else empty.
+  std::string frontier_note;
 
   std::string Report() const;
 };
@@ -66,7 +68,10 @@ Answer SolveProblem(const ProblemSpec& spec);
 bool Verify(const Scenario& scenario, const Requirements& req, Result* verification, std::string* why);
 /// (VerifyAndConfirm, the rigid verification and MuJoCo's: problems/confirmation.hpp.)
 
-/// `--sweep step.height=FROM:TO:STEP`: one answer per step height.
+/// `--sweep step.height=FROM:TO:STEP`: one answer per step height, each
+/// seeded with the answers below it, then made monotone (RepairFrontier,
+/// problems/frontier.hpp: a lower step that needs more than a taller one is
+/// searched again from the taller one's design).
 struct SweepSpec {
   std::string key = "step.height";
   double from = 0.0, to = 0.0, step = 0.0;  ///< SI
