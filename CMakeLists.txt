@@ -114,6 +114,12 @@ add_library(stepsynth_core
   core/sim/batch_simulator.cpp
   core/sim/result.cpp
   core/sim/result_io.cpp
+  core/sensitivity/run_recording.cpp
+  core/sensitivity/discrete_values.cpp
+  core/sensitivity/run_family.cpp
+  core/sensitivity/margin_functions.cpp
+  core/sensitivity/trajectory_sensitivity.cpp
+  core/sensitivity/difference_check.cpp
   core/thesis/thesis_model.cpp
   core/thesis/thesis_equations.cpp
 )

@@ -101,7 +101,19 @@ class RigidRun final : public HybridSystem {
   Result Execute(HybridSystem& system);
 
   const RigidModel& model() const { return model_; }
+  const Scenario& scenario() const { return sc_; }
   const SimState& state() const { return state_; }
+  // ---- hooks of the sensitivity replay (core/sensitivity/) ------------------
+  /// The initial state and mode (what Execute starts from), without running.
+  void Initialise() { SetInitialState(); }
+  /// Puts the run into `state` (a snapshot of this or of another run of the
+  /// same model family): the step functions then continue from it. The
+  /// phased drive is re-pointed at this run's own scenario.
+  void RestoreState(const SimState& state) {
+    state_ = state;
+    state_.drive.phases = &sc_.drive_phases;
+    scratch_.active_valid = false;
+  }
   /// The guards' context at (t, y) in the current mode: with the contact
   /// solve (through the run's cache) if `solve`, else without one
   /// (MakeStateGuardContext); with the drive's a(t) and the rim speeds.

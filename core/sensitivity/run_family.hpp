@@ -1,0 +1,58 @@
+// The nominal run and, per parameter, two runs of the scenario with that
+// parameter moved by +h and -h: what every directional difference of the
+// replay evaluates the model, the guards and the resets on. Each run is an
+// ordinary RigidRun put into a snapshot of the nominal run's state
+// (RigidRun::RestoreState), with the discrete state's continuous values
+// (discrete_values.hpp) moved along their sensitivities, so no model,
+// guard or reset is written twice: a change of the model needs none here.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/sensitivity/discrete_values.hpp"
+#include "core/sensitivity/parameter.hpp"
+#include "core/sim/rigid_run.hpp"
+
+namespace stepsynth {
+
+/// One column of the sensitivity matrix: d(state vector)/dp_k and
+/// d(discrete values)/dp_k, per SI unit of the parameter.
+struct SensitivityColumn {
+  StateVector y{};
+  DiscreteValues d{};
+};
+
+class RunFamily {
+ public:
+  /// `relative_step`: h_k = relative_step * parameter.scale.
+  RunFamily(const Scenario& base, const std::vector<SensitivityParameter>& parameters, double relative_step);
+  RunFamily(const RunFamily&) = delete;
+  RunFamily& operator=(const RunFamily&) = delete;
+
+  int size() const { return static_cast<int>(steps_.size()); }
+  double step(int k) const { return steps_[k]; }
+  RigidRun& nominal() { return *nominal_; }
+  /// Parameter k moved by offset(k, sign) * h_k (sign +1 or -1).
+  RigidRun& moved(int k, int sign) { return *runs_[2 * k + (sign > 0 ? 0 : 1)]; }
+  /// The side's offset in steps: +1 and -1 (central differences), or +1 and
+  /// 0 for a key within a step of its lower bound (forward differences: the
+  /// -1 side is the nominal scenario). Every difference of the replay is
+  /// (F(offset +1) - F(offset -1)) / ((offset(+1) - offset(-1)) h).
+  double offset(int k, int sign) const { return sign > 0 ? 1.0 : forward_[k] ? 0.0 : -1.0; }
+  /// The difference's denominator, (offset(+1) - offset(-1)) h_k.
+  double span(int k) const { return (forward_[k] ? 1.0 : 2.0) * steps_[k]; }
+
+  /// Puts every run into `snapshot`; run (k, sign) with its discrete values
+  /// moved by offset(k, sign) * h_k * columns[k].d.
+  void Restore(const SimState& snapshot, const std::vector<SensitivityColumn>& columns);
+
+ private:
+  std::vector<std::unique_ptr<Scenario>> scenarios_;  ///< the runs hold references to these
+  std::unique_ptr<RigidRun> nominal_;
+  std::vector<std::unique_ptr<RigidRun>> runs_;
+  std::vector<double> steps_;
+  std::vector<bool> forward_;
+};
+
+}  // namespace stepsynth

@@ -1,0 +1,543 @@
+#include "core/sensitivity/trajectory_sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/sensitivity/margin_functions.hpp"
+#include "core/sensitivity/run_family.hpp"
+#include "core/sensitivity/run_recording.hpp"
+#include "core/sim/failure_margins.hpp"
+#include "core/sim/rk54_pairs.hpp"
+
+namespace stepsynth {
+namespace {
+
+using Columns = std::vector<SensitivityColumn>;
+using Kind = RecordedNode::Kind;
+/// The guards of a point that is no guard root.
+const std::vector<int> kNoRoot;
+
+/// The mode a reset must end in on every moved run for its difference to be
+/// one branch's derivative.
+bool SameMode(const SimState& a, const SimState& b) {
+  return a.mode.phase == b.mode.phase && a.mode.pivot == b.mode.pivot && a.held == b.held &&
+         a.drive.index == b.drive.index && a.finished == b.finished;
+}
+
+/// True if a node's resets changed nothing the dynamics read.
+bool Unchanged(const RecordedNode& n) {
+  return n.y_pre == n.y_post && SameMode(n.pre, n.post) && DiscreteValuesOf(n.pre) == DiscreteValuesOf(n.post) &&
+         n.pre.drive.switch_at.has_value() == n.post.drive.switch_at.has_value() &&
+         n.pre.drive.armed == n.post.drive.armed;
+}
+
+/// Where a margin's least value lies: the replay's point, its sensitivities
+/// and, at an event, the event time's sensitivity.
+struct Argument {
+  double value = std::numeric_limits<double>::infinity();
+  double t = 0.0;
+  StateVector y{};
+  Columns columns;
+  const SimState* snapshot = nullptr;
+  std::vector<double> dt;  ///< empty: an interior point (the envelope rule: no time term)
+  const std::vector<int>* fired = nullptr;  ///< at a guard root: its guards (MarginExpression)
+  bool found = false;
+};
+
+class Replay {
+ public:
+  Replay(const Scenario& sc, const std::vector<SensitivityParameter>& params, const SensitivityOptions& o,
+         const RunRecording& rec, const Margins& raw, SensitivityResult& out)
+      : opt_(o), rec_(rec), raw_(raw), out_(out), fam_(sc, params, o.relative_step), n_(fam_.size()) {}
+
+  void Run();
+
+ private:
+  // ---- evaluations ---------------------------------------------------------
+  StateVector Rhs(RigidRun& run, double t, const StateVector& y) {
+    StateVector f{};
+    ++out_.rhs_evaluations;
+    if (run.Rhs(t, y.data(), f.data()) != 0) failed_rhs_ = true;
+    return f;
+  }
+  double Guard(RigidRun& run, int i, double t, const StateVector& y) {
+    std::vector<double> g(kGuardCount);
+    run.Guards(t, y.data(), g.data());
+    return g[i];
+  }
+  /// The derivative from values at +step, 0 and -step: central, or one-sided
+  /// where one side reads the guard's inactive constant (a guard gated by
+  /// the very condition whose root it is: a wheel's riser crossing is
+  /// x - riser_x only before the riser).
+  static double Derivative(double plus, double mid, double minus, double step, bool forward = false) {
+    if (forward) return (plus - mid) / step;  // minus is mid
+    const bool p_off = plus == kInactiveGuard, m_off = minus == kInactiveGuard;
+    if (p_off && !m_off) return (mid - minus) / step;
+    if (m_off && !p_off) return (plus - mid) / step;
+    return (plus - minus) / (2 * step);
+  }
+  /// y + s h_k (v): a moved state along one column.
+  static StateVector Along(const StateVector& y, double step, const StateVector& v) {
+    StateVector r = y;
+    for (int i = 0; i < kStateSize; ++i) r[i] += step * v[i];
+    return r;
+  }
+  /// dS_k/dt at a stage: f_y S_k + f_p e_k, the directional difference of the
+  /// moved runs' right-hand sides. `sides[k]`: 0 central, +1 / -1 one-sided
+  /// (a stage at a profile knot that the moved run has on the other side).
+  void SensitivityRhs(double t, const StateVector& y, const StateVector& f, const Columns& s,
+                      const std::vector<int>& sides, Columns& ds) {
+    for (int k = 0; k < n_; ++k) {
+      const double h = fam_.step(k);
+      if (sides[k] == 0) {
+        const StateVector fp = Rhs(fam_.moved(k, +1), t, Along(y, fam_.offset(k, +1) * h, s[k].y));
+        const StateVector fm = fam_.offset(k, -1) == 0.0 ? f : Rhs(fam_.moved(k, -1), t, Along(y, -h, s[k].y));
+        for (int i = 0; i < kStateSize; ++i) ds[k].y[i] = (fp[i] - fm[i]) / fam_.span(k);
+      } else {
+        const double sh = fam_.offset(k, sides[k]) * h;
+        const StateVector fs = Rhs(fam_.moved(k, sides[k]), t, Along(y, sh, s[k].y));
+        for (int i = 0; i < kStateSize; ++i) ds[k].y[i] = (fs[i] - f[i]) / sh;
+      }
+      ds[k].d.fill(0.0);  // the discrete values are constant between events
+    }
+  }
+  /// Which difference each parameter takes at stage time ts of the segment
+  /// [ta, tb]: a moved run whose profile knot at a segment end is moved past
+  /// ts would evaluate the neighbouring piece of a(t).
+  std::vector<int> Sides(double ts) const {
+    std::vector<int> sides(n_, 0);
+    for (int k = 0; k < n_; ++k) {
+      bool ok[2] = {true, true};  // + and -
+      if (fam_.offset(k, -1) == 0.0) continue;  // forward differences: the - side is the nominal run
+      for (int j = 0; j < 2; ++j) {
+        const double s = j == 0 ? 1.0 : -1.0, h = fam_.step(k);
+        if (seg_start_is_stop_ && seg_t0_ + s * h * seg_dt0_[k] > ts) ok[j] = false;
+        if (seg_end_is_stop_ && seg_t1_ + s * h * seg_dt1_[k] < ts) ok[j] = false;
+      }
+      if (ok[0] && !ok[1]) sides[k] = +1;
+      if (!ok[0] && ok[1]) sides[k] = -1;
+    }
+    return sides;
+  }
+  /// One Dormand-Prince 5th-order step of (y, S) from t to t + dt (its
+  /// solution weights, no error control: the nominal run chose the steps).
+  void Step(double t, double dt, StateVector& y, Columns& s);
+
+  // ---- events --------------------------------------------------------------
+  /// dt_e/dp_k at root node b (the nominal and moved runs in b.pre).
+  std::vector<double> RootTimeSensitivity(const RecordedNode& b, const Columns& s, const StateVector& f_minus);
+  /// The stop time NextStop(t0) of the moved runs, differenced.
+  std::vector<double> StopTimeSensitivity(double t0, const std::vector<double>& dt0);
+  /// The jump through node b's resets: s is S- on entry, S+ on exit.
+  void Jump(const RecordedNode& b, const std::vector<double>& dt, const StateVector& f_minus, Columns& s);
+  /// The node's resets on `run` at (t, y): y and the discrete values after.
+  std::pair<StateVector, DiscreteValues> ApplyReset(RigidRun& run, const RecordedNode& b, double t, StateVector y);
+
+  // ---- margins -------------------------------------------------------------
+  void Consider(const SimState* snapshot, double t, const StateVector& y, const Columns& s,
+                const std::vector<double>* dt, const std::vector<int>& fired = kNoRoot);
+  /// d(expression)/dp at an argument (or at any point with its sensitivities).
+  std::vector<double> ExpressionGradient(const std::function<std::optional<double>(const RigidRun&, double,
+                                                                                   const StateVector&)>& e,
+                                         const Argument& a);
+  void WriteOutputs(const StateVector& y_end, const Columns& s_end, const SimState& end_snapshot,
+                    const std::vector<double>& dt_end, double t_end);
+
+  const SensitivityOptions opt_;
+  const RunRecording& rec_;
+  const Margins raw_;  ///< the tracker's margins, before the failure rule (failure_margins.hpp)
+  SensitivityResult& out_;
+  RunFamily fam_;
+  int n_;
+  std::vector<std::vector<double>> node_dt_;
+  Argument args_[kMarginFunctionCount];
+  bool failed_rhs_ = false;
+  // the current segment
+  double seg_t0_ = 0.0, seg_t1_ = 0.0;
+  bool seg_start_is_stop_ = false, seg_end_is_stop_ = false;
+  std::vector<double> seg_dt0_, seg_dt1_;
+};
+
+void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
+  using DP = rk54::DormandPrince;
+  static constexpr double c[6] = {0.0, DP::c2, DP::c3, DP::c4, DP::c5, 1.0};
+  static constexpr double a[6][5] = {{},
+                                     {DP::a21},
+                                     {DP::a31, DP::a32},
+                                     {DP::a41, DP::a42, DP::a43},
+                                     {DP::a51, DP::a52, DP::a53, DP::a54},
+                                     {DP::a61, DP::a62, DP::a63, DP::a64, DP::a65}};
+  static constexpr double b[6] = {DP::a71, DP::a72, DP::a73, DP::a74, DP::a75, DP::a76};
+  StateVector ky[6];
+  std::vector<Columns> ks(6, Columns(n_));
+  RigidRun& nominal = fam_.nominal();
+  for (int st = 0; st < 6; ++st) {
+    StateVector ys = y;
+    Columns ss = s;
+    for (int j = 0; j < st; ++j) {
+      for (int i = 0; i < kStateSize; ++i) ys[i] += dt * a[st][j] * ky[j][i];
+      for (int k = 0; k < n_; ++k)
+        for (int i = 0; i < kStateSize; ++i) ss[k].y[i] += dt * a[st][j] * ks[j][k].y[i];
+    }
+    const double ts = st == 5 ? t + dt : t + c[st] * dt;
+    ky[st] = Rhs(nominal, ts, ys);
+    SensitivityRhs(ts, ys, ky[st], ss, Sides(ts), ks[st]);
+  }
+  for (int st = 0; st < 6; ++st) {
+    for (int i = 0; i < kStateSize; ++i) y[i] += dt * b[st] * ky[st][i];
+    for (int k = 0; k < n_; ++k)
+      for (int i = 0; i < kStateSize; ++i) s[k].y[i] += dt * b[st] * ks[st][k].y[i];
+  }
+}
+
+std::vector<double> Replay::RootTimeSensitivity(const RecordedNode& b, const Columns& s, const StateVector& f) {
+  RigidRun& nominal = fam_.nominal();
+  const double tau = opt_.time_step_s;
+  // The guard that located the root: of those that fired, the one whose own
+  // crossing, by its value and rate, lies nearest.
+  int guard = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kGuardCount; ++i) {
+    if (b.fired[i] == 0) continue;
+    // A guard that reads its inactive constant at the root (gated, below) is
+    // judged from a point just before it.
+    double t0 = b.t;
+    StateVector y0 = b.y_pre;
+    if (Guard(nominal, i, t0, y0) == kInactiveGuard) t0 -= tau, y0 = Along(b.y_pre, -tau, f);
+    const double g0 = Guard(nominal, i, t0, y0);
+    const double gp = Guard(nominal, i, t0 + tau, Along(y0, tau, f));
+    const double gm = Guard(nominal, i, t0 - tau, Along(y0, -tau, f));
+    const double gdot = Derivative(gp, g0, gm, tau);
+    const double offset = g0 != kInactiveGuard && gdot != 0.0 ? std::abs(g0 / gdot) + (b.t - t0)
+                                                              : std::numeric_limits<double>::infinity();
+    if (guard < 0 || offset < best) guard = i, best = offset;
+  }
+  std::vector<double> dt(n_, 0.0);
+  if (guard < 0) return dt;
+  // The guard's derivatives at the root, or, for a guard that reads its
+  // inactive constant there (gated by the very condition whose root it is:
+  // a wheel's riser crossing is x - riser_x only before the riser), at a
+  // point on the trajectory just before it, moved back until no difference
+  // reads the constant (an O(offset) error, offset <= 1e-3 s).
+  for (double back = 0.0; back <= 1e-3; back = back == 0.0 ? tau : 2 * back) {
+    const double t0 = b.t - back;
+    const StateVector y0 = Along(b.y_pre, -back, f);
+    const double g0 = Guard(nominal, guard, t0, y0);
+    const double gp = Guard(nominal, guard, t0 + tau, Along(y0, tau, f));
+    const double gm = Guard(nominal, guard, t0 - tau, Along(y0, -tau, f));
+    if (g0 == kInactiveGuard || gm == kInactiveGuard) continue;
+    const double rate = Derivative(gp, g0, gm, tau);
+    bool gated = false;
+    for (int k = 0; k < n_ && !gated; ++k) {
+      const double h = fam_.step(k);
+      const bool forward = fam_.offset(k, -1) == 0.0;
+      const double vp = Guard(fam_.moved(k, +1), guard, t0, Along(y0, h, s[k].y));
+      const double vm = forward ? g0 : Guard(fam_.moved(k, -1), guard, t0, Along(y0, -h, s[k].y));
+      if (back > 0.0 && (vp == kInactiveGuard || vm == kInactiveGuard)) gated = true;
+      dt[k] = -Derivative(vp, g0, vm, h, forward) / rate;
+    }
+    if (gated) continue;
+    if (rate == 0.0 || !std::isfinite(rate)) break;
+    return dt;
+  }
+  out_.warnings.push_back(fmt::format("t = {:.6g} s: the root of {} has no usable rate; its time is taken as fixed",
+                                      b.t, RigidGuardTable()[guard].name));
+  std::fill(dt.begin(), dt.end(), 0.0);
+  return dt;
+}
+
+std::vector<double> Replay::StopTimeSensitivity(double t0, const std::vector<double>& dt0) {
+  const double stop = fam_.nominal().NextStop(t0);
+  std::vector<double> dt(n_, 0.0);
+  for (int k = 0; k < n_; ++k) {
+    const double h = fam_.step(k);
+    const double tp = fam_.moved(k, +1).NextStop(t0 + h * dt0[k]);
+    const double tm = fam_.moved(k, -1).NextStop(t0 + fam_.offset(k, -1) * h * dt0[k]);
+    dt[k] = (tp - tm) / fam_.span(k);
+    // A moved stop that is another stop (a knot past the next one) is no derivative.
+    if (!std::isfinite(dt[k]) || std::abs(tp - stop) > 1e3 * h * (1.0 + std::abs(stop))) {
+      out_.warnings.push_back(fmt::format("t = {:.6g} s: the stop time moves onto another stop with {}; "
+                                          "taken as fixed",
+                                          stop, out_.keys[k]));
+      dt[k] = 0.0;
+    }
+  }
+  return dt;
+}
+
+std::pair<StateVector, DiscreteValues> Replay::ApplyReset(RigidRun& run, const RecordedNode& b, double t,
+                                                          StateVector y) {
+  if (b.kind == Kind::kRoot) run.HandleRoots(t, y.data(), b.fired);
+  else if (b.kind == Kind::kStop) run.HandleStop(t, y.data());
+  if (b.restarted) run.BeforeRestart(t, y.data());
+  return {y, DiscreteValuesOf(run.state())};
+}
+
+void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const StateVector& f_minus, Columns& s) {
+  if (Unchanged(b)) return;  // S+ = S-: nothing moved and f+ = f-
+  fam_.Restore(b.post, s);
+  const StateVector f_plus = Rhs(fam_.nominal(), b.t, b.y_post);
+  for (int k = 0; k < n_; ++k) {
+    const double h = fam_.step(k);
+    StateVector v = s[k].y;
+    for (int i = 0; i < kStateSize; ++i) v[i] += f_minus[i] * dt[k];
+    std::pair<StateVector, DiscreteValues> r[2];
+    bool same[2];
+    for (int j = 0; j < 2; ++j) {
+      const int sign = j == 0 ? +1 : -1;
+      const double o = fam_.offset(k, sign);
+      // The moved run restored to b.pre with its discrete values moved.
+      SimState pre = b.pre;
+      DiscreteValues d = DiscreteValuesOf(b.pre);
+      for (int i = 0; i < kDiscreteValueCount; ++i) d[i] += o * h * s[k].d[i];
+      SetDiscreteValues(pre, d);
+      RigidRun& run = fam_.moved(k, sign);
+      run.RestoreState(pre);
+      r[j] = ApplyReset(run, b, b.t + o * h * dt[k], Along(b.y_pre, o * h, v));
+      same[j] = SameMode(run.state(), b.post);
+    }
+    double denom = fam_.span(k);
+    std::pair<StateVector, DiscreteValues> lo = r[1], hi = r[0];
+    if (!(same[0] && same[1]) && fam_.offset(k, -1) != 0.0) {
+      // One side takes another branch: the one-sided difference of the side that keeps it.
+      RigidRun& run = fam_.nominal();
+      run.RestoreState(b.pre);
+      const auto mid = ApplyReset(run, b, b.t, b.y_pre);
+      out_.warnings.push_back(fmt::format("t = {:.6g} s: the reset takes another branch when {} moves by {}h: {}",
+                                          b.t, out_.keys[k], same[0] ? "-" : "+",
+                                          same[0] || same[1] ? "one-sided difference" : "no derivative"));
+      if (same[0]) lo = mid, denom = h;
+      else if (same[1]) hi = mid, denom = h;
+    }
+    for (int i = 0; i < kStateSize; ++i) s[k].y[i] = (hi.first[i] - lo.first[i]) / denom - f_plus[i] * dt[k];
+    for (int i = 0; i < kDiscreteValueCount; ++i) s[k].d[i] = (hi.second[i] - lo.second[i]) / denom;
+  }
+}
+
+void Replay::Consider(const SimState* snapshot, double t, const StateVector& y, const Columns& s,
+                      const std::vector<double>* dt, const std::vector<int>& fired) {
+  RigidRun& nominal = fam_.nominal();
+  for (int m = 0; m < kMarginFunctionCount; ++m) {
+    const auto id = static_cast<MarginId>(m);
+    const std::optional<double> v = MarginExpression(id, nominal, t, y.data(), &fired);
+    if (!v || !(*v < args_[m].value)) continue;
+    Argument& a = args_[m];
+    a.value = *v, a.t = t, a.y = y, a.columns = s, a.snapshot = snapshot, a.found = true;
+    a.fired = &fired;
+    a.dt = dt ? *dt : std::vector<double>{};
+  }
+}
+
+std::vector<double> Replay::ExpressionGradient(
+    const std::function<std::optional<double>(const RigidRun&, double, const StateVector&)>& e, const Argument& a) {
+  fam_.Restore(*a.snapshot, a.columns);
+  std::vector<double> grad(n_, std::numeric_limits<double>::quiet_NaN());
+  double rate = 0.0;
+  if (!a.dt.empty()) {
+    const StateVector f = Rhs(fam_.nominal(), a.t, a.y);
+    const double tau = opt_.time_step_s;
+    const auto ep = e(fam_.nominal(), a.t + tau, Along(a.y, tau, f));
+    const auto em = e(fam_.nominal(), a.t - tau, Along(a.y, -tau, f));
+    if (ep && em) rate = (*ep - *em) / (2 * tau);
+  }
+  for (int k = 0; k < n_; ++k) {
+    const double h = fam_.step(k);
+    const double o = fam_.offset(k, -1);
+    const auto vp = e(fam_.moved(k, +1), a.t, Along(a.y, h, a.columns[k].y));
+    const auto vm = e(fam_.moved(k, -1), a.t, Along(a.y, o * h, a.columns[k].y));
+    if (!vp || !vm) continue;
+    grad[k] = (*vp - *vm) / fam_.span(k) + (a.dt.empty() ? 0.0 : rate * a.dt[k]);
+  }
+  return grad;
+}
+
+void Replay::Run() {
+  const std::vector<RecordedNode>& nodes = rec_.nodes;
+  Columns s(n_);
+  // The start: the initial state and the first restart as functions of the parameters.
+  {
+    const RecordedNode& a = nodes.front();
+    for (int k = 0; k < n_; ++k) {
+      std::pair<StateVector, DiscreteValues> r[2];
+      for (int j = 0; j < 2; ++j) {
+        RigidRun& run = fam_.moved(k, j == 0 ? +1 : -1);
+        run.RestoreState(SimState{});
+        run.Initialise();
+        StateVector y = run.state().y;
+        run.BeforeRestart(0.0, y.data());
+        r[j] = {y, DiscreteValuesOf(run.state())};
+        if (!SameMode(run.state(), a.post))
+          out_.warnings.push_back(fmt::format("t = 0: the initial contact set changes when {} moves", out_.keys[k]));
+      }
+      const double h = fam_.step(k);
+      for (int i = 0; i < kStateSize; ++i) s[k].y[i] = (r[0].first[i] - r[1].first[i]) / fam_.span(k);
+      for (int i = 0; i < kDiscreteValueCount; ++i) s[k].d[i] = (r[0].second[i] - r[1].second[i]) / fam_.span(k);
+    }
+  }
+  node_dt_.assign(nodes.size(), std::vector<double>(n_, 0.0));
+  StateVector y{};
+  double t = 0.0;
+  std::size_t i = 0;
+  for (;; ++i) {
+    const RecordedNode& a = nodes[i];
+    y = a.y_post;
+    t = a.t;
+    fam_.Restore(a.post, s);
+    Consider(&a.post, t, y, s, &node_dt_[i]);
+    const bool last = i + 1 == nodes.size();
+    seg_t0_ = t;
+    seg_dt0_ = node_dt_[i];
+    seg_start_is_stop_ = a.kind == Kind::kStop;
+    seg_end_is_stop_ = !last && nodes[i + 1].kind == Kind::kStop;
+    seg_t1_ = last ? t : nodes[i + 1].t;
+    seg_dt1_ = seg_end_is_stop_ ? StopTimeSensitivity(t, node_dt_[i]) : std::vector<double>(n_, 0.0);
+    for (std::size_t j = 0; j < a.steps.size(); ++j) {
+      Step(t, a.steps[j] - t, y, s);
+      t = a.steps[j];
+      if (!(j + 1 == a.steps.size() && !last)) Consider(&a.post, t, y, s, nullptr);
+    }
+    if (last) break;
+    const RecordedNode& b = nodes[i + 1];
+    // The recorded state at the node (the replay's y differs from it by the
+    // nominal integration's error): the reset is applied where the run applied it.
+    y = b.y_pre;
+    fam_.Restore(b.pre, s);
+    const StateVector f_minus = Rhs(fam_.nominal(), b.t, y);
+    node_dt_[i + 1] = b.kind == Kind::kRoot ? RootTimeSensitivity(b, s, f_minus) : seg_dt1_;
+    Consider(&b.pre, b.t, y, s, &node_dt_[i + 1], b.fired);
+    Jump(b, node_dt_[i + 1], f_minus, s);
+  }
+  // The end: at the last node (a terminal event or the duration) or at the
+  // step that found the robot at rest (a fixed time: the rest criterion is no guard).
+  const RecordedNode& last = nodes.back();
+  const bool at_node = last.steps.empty();
+  const std::vector<double> dt_end = at_node ? node_dt_.back() : std::vector<double>(n_, 0.0);
+  WriteOutputs(y, s, last.post, dt_end, t);
+  if (failed_rhs_) out_.warnings.push_back("a right-hand side of the replay failed (no contact solution)");
+}
+
+void Replay::WriteOutputs(const StateVector& y_end, const Columns& s_end, const SimState& end_snapshot,
+                          const std::vector<double>& dt_end, double t_end) {
+  const Result& r = out_.run;
+  // Margins: the tracker's least value (before the failure rule) against the replay's.
+  std::vector<OutputSensitivity> m(kMarginFunctionCount);
+  for (int j = 0; j < kMarginFunctionCount; ++j) {
+    const auto id = static_cast<MarginId>(j);
+    OutputSensitivity& o = m[j];
+    o.name = MarginName(id);
+    o.value = MarginOf(id, r.margins);
+    o.gradient.assign(n_, std::numeric_limits<double>::quiet_NaN());
+    const Argument& a = args_[j];
+    if (!std::isfinite(o.value) || !a.found) {
+      o.known = false;
+      o.note = "no value (nothing to clear: flat ground, or never evaluated)";
+      continue;
+    }
+    if (id == MarginId::kTraction && a.value == MarginOf(id, raw_) && r.peaks.friction_required_max >= kFrictionCap) {
+      o.note = "the friction requirement is capped at its argument";
+    }
+    o.gradient = ExpressionGradient(
+        [id, &a](const RigidRun& run, double t, const StateVector& y) {
+          return MarginExpression(id, run, t, y.data(), a.fired);
+        },
+        a);
+    o.note += fmt::format("{}argument at t = {:.6g} s{}", o.note.empty() ? "" : "; ", a.t,
+                          a.dt.empty() ? "" : " (an event)");
+    const double tol = 1e-6 + 1e-4 * std::abs(o.value);
+    if (std::abs(a.value - o.value) > tol) {
+      // The failure rule (failure_margins.hpp) set it, or the replay's least value is elsewhere.
+      o.known = false;
+      o.note = fmt::format("the run's value {:.6g} is not the replay's least value {:.6g} (t = {:.6g} s){}", o.value,
+                           a.value, a.t,
+                           MarginOf(id, r.margins) != MarginOf(id, raw_) ? ": set by the failure rule" : "");
+    }
+  }
+  // climb_margin: the smaller clearance's.
+  const OutputSensitivity& front = m[static_cast<int>(MarginId::kFrontClearance)];
+  const OutputSensitivity& rear = m[static_cast<int>(MarginId::kRearClearance)];
+  OutputSensitivity climb = r.margins.climb_margin_m == front.value ? front : rear;
+  climb.name = "climb_margin";
+  climb.value = r.margins.climb_margin_m;
+  if (climb.value != front.value && climb.value != rear.value) {
+    climb.known = false;
+    climb.note = "neither clearance's value";
+  }
+  out_.margins.push_back(climb);
+  for (auto& o : m) out_.margins.push_back(o);
+
+  // Event times.
+  for (std::size_t i = 0; i < rec_.nodes.size(); ++i) {
+    const RecordedNode& nd = rec_.nodes[i];
+    for (std::size_t e = nd.events_begin; e < nd.events_end && e < r.events.size(); ++e) {
+      OutputSensitivity o;
+      o.name = fmt::format("event.{}.{}", e, ToString(r.events[e]));
+      o.value = r.events[e].t_s;
+      o.gradient = node_dt_[i];
+      out_.events.push_back(std::move(o));
+    }
+  }
+
+  // The end time and state (rear-axle frame, as the trajectory's samples).
+  OutputSensitivity end_time;
+  end_time.name = "end_time";
+  end_time.value = t_end;
+  end_time.gradient = dt_end;
+  if (!rec_.nodes.back().steps.empty()) {
+    // Ended by the at-rest test (or the halt test) at an accepted step: a
+    // step of the nominal integration, not an event; the end state is at that fixed time.
+    end_time.known = false;
+    end_time.note = "decided by the at-rest test at a step end, not by an event: no derivative";
+  }
+  out_.end_state.push_back(end_time);
+  Argument a;
+  a.t = t_end, a.y = y_end, a.columns = s_end, a.snapshot = &end_snapshot, a.dt = dt_end;
+  static constexpr const char* kNames[kStateSize] = {"x", "z", "theta", "delta", "x_dot", "z_dot", "theta_dot",
+                                                     "delta_dot", "drive_work", "dissipated"};
+  for (int c = 0; c < kStateSize; ++c) {
+    OutputSensitivity o;
+    o.name = std::string("end.") + kNames[c];
+    if (!end_time.known) o.note = "at the fixed end time (the end time itself has no derivative)";
+    StateVector yr = y_end;
+    ChangePivot(fam_.nominal().model(), end_snapshot.mode.pivot, Pivot::kRear, yr.data());
+    o.value = yr[c];
+    o.gradient = ExpressionGradient(
+        [c](const RigidRun& run, double, const StateVector& y) -> std::optional<double> {
+          StateVector v = y;
+          ChangePivot(run.model(), run.state().mode.pivot, Pivot::kRear, v.data());
+          return v[c];
+        },
+        a);
+    out_.end_state.push_back(std::move(o));
+  }
+}
+
+}  // namespace
+
+SensitivityResult ComputeSensitivities(const Scenario& scenario, const std::vector<SensitivityParameter>& parameters,
+                                       const SensitivityOptions& options) {
+  Validate(scenario);
+  if (scenario.simulation.model != ModelFamily::kRigid)
+    throw std::invalid_argument("sensitivities: simulation.model must be \"rigid\" (the thesis model has none)");
+  SensitivityResult out;
+  for (const SensitivityParameter& p : parameters) out.keys.push_back(p.key);
+  RigidRun run(scenario);
+  RunRecording rec;
+  out.run = ResultOrFailure([&] { return RecordRun(run, rec); });
+  const Margins raw = out.run.margins;
+  MarkFailedMargins(out.run);
+  if (!out.run.margins_known || rec.nodes.empty()) {
+    out.warnings.push_back("the run failed (" + out.run.message + "): no sensitivities");
+    return out;
+  }
+  Replay replay(scenario, parameters, options, rec, raw, out);
+  replay.Run();
+  return out;
+}
+
+}  // namespace stepsynth
