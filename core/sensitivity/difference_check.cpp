@@ -8,8 +8,12 @@
 namespace stepsynth {
 
 double DifferenceCheck::RelativeError() const {
-  if (!difference) return std::nan("");
-  return std::abs(gradient - *difference) / std::max({std::abs(*difference), 10 * spread, kAbsoluteFloor});
+  if (!difference || !(std::abs(*difference) >= 100 * kAbsoluteFloor)) return std::nan("");
+  return std::abs(gradient - *difference) / std::abs(*difference);
+}
+
+bool DifferenceCheck::Agrees(double rel_tol, double abs_tol) const {
+  return difference && std::abs(gradient - *difference) <= rel_tol * std::abs(*difference) + abs_tol + 10 * spread;
 }
 
 std::optional<double> OutputValue(const Result& r, const std::string& n) {

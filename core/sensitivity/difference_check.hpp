@@ -26,9 +26,13 @@ struct DifferenceCheck {
   /// Both steps keep the sequence and agree to 1e-3 relative (or
   /// kAbsoluteFloor): the difference is converged enough to judge the gradient by.
   bool stable = false;
-  /// |gradient - difference| / max(|difference|, 10 spread, kAbsoluteFloor):
-  /// below the difference's own noise and the floor, errors are judged absolutely.
+  /// |gradient - difference| / |difference| where |difference| >= 100
+  /// kAbsoluteFloor (a relative error means something there), else NaN.
   double RelativeError() const;
+  /// |gradient - difference| <= rel_tol |difference| + abs_tol + 10 spread:
+  /// relative where the derivative is large, absolute near 0 and within the
+  /// difference's own noise.
+  bool Agrees(double rel_tol, double abs_tol = kAbsoluteFloor) const;
 };
 
 /// The value of a named output ("climb_margin", "event.3.front_liftoff",

@@ -34,7 +34,7 @@ struct SensitivityOptions {
   /// differences, truncation ~ step^2, round-off ~ 1e-16 / step; 1e-6 keeps
   /// both near 1e-10 and a moved profile knot (1e-6 * scale seconds) inside
   /// the first Runge-Kutta stage of the step after it.
-  double relative_step = 1e-6;
+  double relative_step = 1e-7;
   /// s: the step of the time derivatives along the trajectory (dg/dt of a
   /// guard at its root, a margin's rate at an event).
   double time_step_s = 1e-7;
