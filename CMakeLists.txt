@@ -228,6 +228,7 @@ add_library(stepsynth_commands
   commands/robustness_run.cpp
   commands/optimise_run.cpp
   commands/drive_export.cpp
+  commands/sensitivity_run.cpp
 )
 target_include_directories(stepsynth_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_commands PUBLIC stepsynth_problems stepsynth_robust stepsynth_mujoco)
@@ -247,6 +248,7 @@ add_executable(stepsynth
   cli/export_mjcf_command.cpp
   cli/export_profile_command.cpp
   cli/crosscheck_command.cpp
+  cli/sensitivities_command.cpp
   cli/output_paths.cpp
   cli/output_plan.cpp
   cli/number_option.cpp

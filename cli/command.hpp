@@ -62,5 +62,7 @@ Command AddExportMjcfCommand(CLI::App& parent);
 Command AddExportProfileCommand(CLI::App& parent);
 /// `stepsynth crosscheck SCENARIO.toml` (cli/crosscheck_command.cpp).
 Command AddCrosscheckCommand(CLI::App& parent);
+/// `stepsynth sensitivities SCENARIO.toml` (cli/sensitivities_command.cpp).
+Command AddSensitivitiesCommand(CLI::App& parent);
 
 }  // namespace stepsynth::cli

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
       AddExportMjcfCommand(app),
       AddExportProfileCommand(app),
       AddCrosscheckCommand(app),
+      AddSensitivitiesCommand(app),
   };
 
   try {
