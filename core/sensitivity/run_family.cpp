@@ -5,14 +5,14 @@
 namespace stepsynth {
 
 RunFamily::RunFamily(const Scenario& base, const std::vector<SensitivityParameter>& parameters,
-                     double relative_step) {
+                     double relative_step, bool central) {
   scenarios_.push_back(std::make_unique<Scenario>(base));
   nominal_ = std::make_unique<RigidRun>(*scenarios_.back());
   for (const SensitivityParameter& p : parameters) {
     if (!(p.scale > 0.0)) throw std::invalid_argument(p.key + ": the difference scale must be > 0");
     const double h = relative_step * p.scale;
     steps_.push_back(h);
-    forward_.push_back(p.value - h < p.lower);
+    forward_.push_back(!central || p.value - h < p.lower);
     for (int sign : {+1, -1}) {
       auto sc = std::make_unique<Scenario>(base);
       p.set(*sc, p.value + offset(static_cast<int>(steps_.size()) - 1, sign) * h);

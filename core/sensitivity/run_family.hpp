@@ -25,8 +25,10 @@ struct SensitivityColumn {
 
 class RunFamily {
  public:
-  /// `relative_step`: h_k = relative_step * parameter.scale.
-  RunFamily(const Scenario& base, const std::vector<SensitivityParameter>& parameters, double relative_step);
+  /// `relative_step`: h_k = relative_step * parameter.scale; `central`
+  /// false: every key is differenced forward.
+  RunFamily(const Scenario& base, const std::vector<SensitivityParameter>& parameters, double relative_step,
+            bool central = true);
   RunFamily(const RunFamily&) = delete;
   RunFamily& operator=(const RunFamily&) = delete;
 

@@ -54,7 +54,7 @@ class Replay {
  public:
   Replay(const Scenario& sc, const std::vector<SensitivityParameter>& params, const SensitivityOptions& o,
          const RunRecording& rec, const Margins& raw, SensitivityResult& out)
-      : opt_(o), rec_(rec), raw_(raw), out_(out), fam_(sc, params, o.relative_step), n_(fam_.size()) {}
+      : opt_(o), rec_(rec), raw_(raw), out_(out), fam_(sc, params, o.relative_step, o.central), n_(fam_.size()) {}
 
   void Run();
 

@@ -38,6 +38,10 @@ struct SensitivityOptions {
   /// s: the step of the time derivatives along the trajectory (dg/dt of a
   /// guard at its root, a margin's rate at an event).
   double time_step_s = 1e-7;
+  /// Central differences (two moved runs per key, error ~ step^2); false:
+  /// forward differences (one moved run, about half the cost, error ~ step,
+  /// so ~1e-7 relative; bench/sensitivity_bench.cpp measures both).
+  bool central = true;
 };
 
 /// One output and its gradient.
