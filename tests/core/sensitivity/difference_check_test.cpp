@@ -89,5 +89,21 @@ TEST(DifferenceCheck, EveryExamplesGradientsMatchCentralDifferencesOfWholeRuns) 
     EXPECT_TRUE(crossed.count(g)) << g;
 }
 
+TEST(DifferenceCheck, AKeyWhoseStepChangesTheEventSequenceIsReportedNotDifferenced) {
+  // climbing.toml's rocking landings on the top: 1e-4 of the slider's mass
+  // takes one landing away on one side (the Zeno rule ends the rocking sooner).
+  Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/climbing.toml");
+  sc.simulation.rtol = 1e-10, sc.simulation.atol = 1e-12, sc.simulation.sample_rate_hz = 0;
+  const std::vector<SensitivityParameter> ps = {Key("slider.mass", sc, [](Scenario& s) { return &s.slider.mass_kg; })};
+  const SensitivityResult r = ComputeSensitivities(sc, ps);
+  const std::vector<DifferenceCheck> checks = CheckAgainstDifferences(sc, ps, r, 1e-4);
+  ASSERT_FALSE(checks.empty());
+  for (const DifferenceCheck& c : checks) {
+    EXPECT_FALSE(c.difference.has_value()) << c.output;
+    EXPECT_FALSE(c.stable) << c.output;
+    EXPECT_TRUE(std::isfinite(c.gradient)) << c.output;  // the derivative of the nominal sequence stays
+  }
+}
+
 }  // namespace
 }  // namespace stepsynth

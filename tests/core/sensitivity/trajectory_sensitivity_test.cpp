@@ -57,6 +57,29 @@ TEST(TrajectorySensitivity, TheFreeSlidersPhaseMovesWithStiffnessAndMassAsTheClo
   EXPECT_NEAR(travel->gradient[0], 0.0, 1e-9);
 }
 
+TEST(TrajectorySensitivity, ForwardDifferencesAndAKeyAtItsLowerBoundGiveTheClosedFormToo) {
+  // SensitivityOptions::central = false: every key forward; and the damping
+  // at its lower bound 0 (a central difference would leave its domain) is
+  // differenced forward in any case.
+  Scenario sc = FreeSlider();
+  sc.slider.damping_nspm = 0.0;
+  SensitivityParameter damping = Key("slider.damping", sc, [](Scenario& s) { return &s.slider.damping_nspm; });
+  damping.lower = 0.0;
+  const std::vector<SensitivityParameter> ps = {
+      Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }), damping};
+  SensitivityOptions o;
+  o.central = false;
+  const SensitivityResult r = ComputeSensitivities(sc, ps, o);
+  const double k = sc.slider.stiffness_npm, m = sc.slider.mass_kg, d0 = sc.initial.delta_m;
+  const double w = std::sqrt(k / m), T = sc.simulation.duration_s;
+  const double expected = -d0 * std::sin(w * T) * T * w / (2 * k);
+  EXPECT_NEAR(Output(r, "end.delta")->gradient[0], expected, 1e-5 * std::abs(expected));
+  // With a damper b: delta = d0 exp(-g t) (cos(wd t) + g / wd sin(wd t)), g = b / 2m, wd^2 = w^2 - g^2,
+  // so at b = 0 (dwd/db = 0): d delta(T)/db = d0 (sin(w T) / w - T cos(w T)) / (2 m).
+  const double decay = d0 * (std::sin(w * T) / w - T * std::cos(w * T)) / (2 * m);
+  EXPECT_NEAR(Output(r, "end.delta")->gradient[1], decay, 1e-4 * std::abs(decay) + 1e-9);
+}
+
 TEST(TrajectorySensitivity, TheWheeliesOnsetTimeUnderARampMovesWithTheRampsLevelAndTime) {
   // a(t) = A t / T, and the front lifts when a reaches the threshold a*,
   // which the geometry alone sets (slider locked, both wheels down: no motion
