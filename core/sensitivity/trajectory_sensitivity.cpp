@@ -375,7 +375,6 @@ void Replay::Run() {
         if (!SameMode(run.state(), a.post))
           out_.warnings.push_back(fmt::format("t = 0: the initial contact set changes when {} moves", out_.keys[k]));
       }
-      const double h = fam_.step(k);
       for (int i = 0; i < kStateSize; ++i) s[k].y[i] = (r[0].first[i] - r[1].first[i]) / fam_.span(k);
       for (int i = 0; i < kDiscreteValueCount; ++i) s[k].d[i] = (r[0].second[i] - r[1].second[i]) / fam_.span(k);
     }
