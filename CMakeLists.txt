@@ -115,6 +115,12 @@ add_library(stepsynth_core
   core/sim/batch_simulator.cpp
   core/sim/result.cpp
   core/sim/result_io.cpp
+  core/sensitivity/run_recording.cpp
+  core/sensitivity/discrete_values.cpp
+  core/sensitivity/run_family.cpp
+  core/sensitivity/margin_functions.cpp
+  core/sensitivity/trajectory_sensitivity.cpp
+  core/sensitivity/difference_check.cpp
   core/thesis/thesis_model.cpp
   core/thesis/thesis_equations.cpp
 )
@@ -225,6 +231,7 @@ add_library(stepsynth_commands
   commands/robustness_run.cpp
   commands/optimise_run.cpp
   commands/drive_export.cpp
+  commands/sensitivity_run.cpp
 )
 target_include_directories(stepsynth_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_commands PUBLIC stepsynth_problems stepsynth_robust stepsynth_mujoco)
@@ -244,6 +251,7 @@ add_executable(stepsynth
   cli/export_mjcf_command.cpp
   cli/export_profile_command.cpp
   cli/crosscheck_command.cpp
+  cli/sensitivities_command.cpp
   cli/output_paths.cpp
   cli/output_plan.cpp
   cli/number_option.cpp
