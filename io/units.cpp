@@ -65,6 +65,10 @@ constexpr std::array kUnits = {
     UnitDef{Dimension::kAngularSpeed, "rad/s", "rad/s", 1.0},
     UnitDef{Dimension::kAngularSpeed, "deg/s", "deg/s", kPi / 180.0},
     UnitDef{Dimension::kAngularSpeed, "rpm", "rpm", 2.0 * kPi / 60.0},
+    UnitDef{Dimension::kTorque, "N m", "Nm", 1.0},
+    UnitDef{Dimension::kTorque, "mN m", "mNm", 0.001},
+    UnitDef{Dimension::kTorque, "N cm", "Ncm", 0.01},
+    UnitDef{Dimension::kTorque, "oz in", "ozin", kOunce * kStandardGravity * kInch},  // ounce-force inch
 };
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -116,6 +120,7 @@ const char* ToString(Dimension d) {
     case Dimension::kTime: return "time";
     case Dimension::kInertia: return "inertia";
     case Dimension::kAngularSpeed: return "angular speed";
+    case Dimension::kTorque: return "torque";
     case Dimension::kDimensionless: return "dimensionless number";
   }
   return "?";

@@ -1,7 +1,7 @@
 // Quantities with units in scenario files. A quantity is either a plain number,
 // already SI, or a string "<number> <unit>" ("6.75 in", "1.69 lb", "80 deg",
 // "0.5 g"). The dimension of the key decides which units are allowed; every
-// result is SI (m, kg, rad, N/m, N s/m, m/s, m/s^2, s, kg m^2).
+// result is SI (m, kg, rad, N/m, N s/m, m/s, m/s^2, s, kg m^2, rad/s, N m).
 #pragma once
 
 #include <string>
@@ -21,6 +21,7 @@ enum class Dimension {
   kTime,           ///< s
   kInertia,        ///< kg m^2
   kAngularSpeed,   ///< rad/s
+  kTorque,         ///< N m
   kDimensionless,  ///< plain number
 };
 

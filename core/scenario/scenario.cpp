@@ -250,6 +250,34 @@ void CheckThesis(Checker& c, const Scenario& s) {
   }
 }
 
+/// The drivetrain's relations: the limits that need each other, and the
+/// models and traction laws it is not modelled with (docs/model.md section 10).
+void CheckDrivetrain(Checker& c, const Scenario& s) {
+  const Drivetrain& dt = s.drivetrain;
+  if (dt.free_speed_radps && !dt.stall_torque_nm)
+    c.Add("drivetrain.free_speed", "drivetrain.free_speed: needs drivetrain.stall_torque (the torque-speed line "
+                                   "runs from the stall torque at rest to 0 at the free speed)");
+  if (dt.current_limit_a.has_value() != dt.torque_constant_nmpa.has_value()) {
+    const char* given = dt.current_limit_a ? "drivetrain.current_limit" : "drivetrain.torque_constant";
+    const char* other = dt.current_limit_a ? "drivetrain.torque_constant" : "drivetrain.current_limit";
+    c.Add(given, fmt::format("{}: needs {} (the current limit caps the torque at torque_constant * "
+                             "current_limit)", given, other));
+  }
+  if (std::isfinite(dt.wheel_mass_kg) && !(2.0 * dt.wheel_mass_kg < s.robot.mass_kg))
+    c.Fail("drivetrain.wheel_mass", dt.wheel_mass_kg, "kg",
+           fmt::format("both axles' wheels (2 wheel_mass = {:.6g} kg) must weigh less than robot.mass = {:.6g} kg, "
+                       "which includes them",
+                       2.0 * dt.wheel_mass_kg, s.robot.mass_kg));
+  const bool ideal = dt.IsIdeal(s.robot.wheel_radius_m);
+  if (!ideal && s.simulation.model == ModelFamily::kThesis)
+    c.Add("drivetrain", "drivetrain: supported by simulation.model = \"rigid\" only (the thesis's equations "
+                        "have massless wheels and an ideal drive)");
+  if (dt.TorqueLimited() && s.robot.traction == Traction::kSlip)
+    c.Add("drivetrain.stall_torque",
+          "drivetrain: a motor torque limit is not modelled with robot.traction = \"slip\" (the slip model's "
+          "rims follow the profile's speed); use robot.traction = \"rolling\" or no torque limit");
+}
+
 }  // namespace
 
 std::vector<FieldError> CheckScenario(const Scenario& s) {
@@ -262,6 +290,7 @@ std::vector<FieldError> CheckScenario(const Scenario& s) {
     if (done == "initial") CheckInitial(c, s);
     if (done == "simulation") CheckSimulation(c, s);
     if (done == "thesis") CheckThesis(c, s);
+    if (done == "drivetrain") CheckDrivetrain(c, s);
   };
   for (const FieldSpec& f : ScenarioFields()) {
     if (f.Section() != section) {

@@ -145,6 +145,45 @@ struct ThesisOptions {
   bool operator==(const ThesisOptions&) const = default;
 };
 
+/// The drivetrain (the [drivetrain] table, docs/model.md section 10): the
+/// wheels' spin inertia and, per driven axle, a motor with a gear. Every
+/// default is today's ideal drive (massless wheels, a motor without a torque
+/// limit), and with all of them the rigid model computes exactly what it did
+/// without a drivetrain (IsIdeal; tests/core/sim/drivetrain_run_test.cpp).
+/// The same motor and gear drive each driven axle. Torques are at the motor
+/// shaft, speeds the shaft's relative to the body; the gear multiplies the
+/// torque by gear_ratio and divides the speed by it at the wheel.
+struct Drivetrain {
+  /// Both wheels of one axle, kg: part of robot.mass (it moves with the
+  /// body); sets the default spin inertia only.
+  double wheel_mass_kg = 0.0;
+  /// Spin inertia of both wheels of one axle about the axle, kg m^2; unset:
+  /// solid discs, wheel_mass r^2 / 2.
+  std::optional<double> wheel_inertia_kgm2;
+  double gear_ratio = 1.0;                   ///< motor turns per wheel turn (> 0)
+  double rotor_inertia_kgm2 = 0.0;           ///< the motor's rotor (one motor per driven axle), kg m^2
+  /// Motor torque-speed line tau_stall (1 -+ omega / omega_free) at the shaft.
+  /// Unset stall torque: no torque-speed limit; unset free speed: the stall
+  /// torque at every speed.
+  std::optional<double> stall_torque_nm;
+  std::optional<double> free_speed_radps;
+  /// Optional current limit: |tau| <= torque_constant * current_limit (A, N m/A; both or neither).
+  std::optional<double> current_limit_a;
+  std::optional<double> torque_constant_nmpa;
+
+  /// The axle's wheels' spin inertia (kg m^2) for wheels of radius r.
+  double WheelInertia(double wheel_radius_m) const {
+    return wheel_inertia_kgm2 ? *wheel_inertia_kgm2 : 0.5 * wheel_mass_kg * wheel_radius_m * wheel_radius_m;
+  }
+  /// True if the motor has a torque limit (a stall torque or a current limit).
+  bool TorqueLimited() const { return stall_torque_nm.has_value() || current_limit_a.has_value(); }
+  /// True if nothing differs from the ideal drive: no spin inertia, no limit.
+  bool IsIdeal(double wheel_radius_m) const {
+    return WheelInertia(wheel_radius_m) == 0.0 && rotor_inertia_kgm2 == 0.0 && !TorqueLimited();
+  }
+  bool operator==(const Drivetrain&) const = default;
+};
+
 struct SimulationOptions {
   ModelFamily model = ModelFamily::kRigid;
   IntegratorKind integrator = IntegratorKind::kTsit5;  ///< docs/performance.md "The default configuration"
@@ -195,6 +234,7 @@ struct Scenario {
   InitialState initial;
   SimulationOptions simulation;
   ThesisOptions thesis;                      ///< used only by simulation.model = "thesis"
+  Drivetrain drivetrain;                     ///< wheels' spin inertia, motors and gears (rigid model only)
 
   /// World x of the riser, with the rear axle at x = 0 at t = 0.
   double RiserX() const { return robot.wheelbase_m + robot.wheel_radius_m + step.gap_m; }

@@ -223,12 +223,29 @@ void AddThesis(std::vector<FieldSpec>& t) {
   t.push_back(Bool("thesis.step_geometry", FLAG(thesis.step_geometry), "false", "pop-up only over the step top"));
 }
 
+void AddDrivetrain(std::vector<FieldSpec>& t) {
+  // [drivetrain] (docs/model.md section 10): every default is the ideal drive.
+  constexpr double kMaxTorque = 1e4;       // N m
+  constexpr double kMaxMotorSpeed = 1e5;   // rad/s (about 950,000 rpm)
+  t.push_back(Quantity("drivetrain.wheel_mass", D::kMass, NUM(drivetrain.wheel_mass_kg), "0", "both wheels of one axle, part of robot.mass; sets the default wheel_inertia", NonNegative(kMaxMass)));
+  t.push_back(Optional("drivetrain.wheel_inertia", D::kInertia, OPT(drivetrain.wheel_inertia_kgm2), "wheel_mass r^2 / 2", "spin inertia of both wheels of one axle about the axle", NonNegative(kMaxInertia)));
+  t.push_back(Quantity("drivetrain.gear_ratio", D::kDimensionless, NUM(drivetrain.gear_ratio), "1", "motor turns per wheel turn", Positive(1e4)));
+  t.push_back(Quantity("drivetrain.rotor_inertia", D::kInertia, NUM(drivetrain.rotor_inertia_kgm2), "0", "motor rotor, one motor per driven axle (reflected: gear_ratio^2 times)", NonNegative(kMaxInertia)));
+  t.push_back(Optional("drivetrain.stall_torque", D::kTorque, OPT(drivetrain.stall_torque_nm), "(no torque limit)", "motor stall torque at the shaft", Positive(kMaxTorque)));
+  t.push_back(Optional("drivetrain.free_speed", D::kAngularSpeed, OPT(drivetrain.free_speed_radps), "(stall torque at every speed)", "motor no-load speed at the shaft", Positive(kMaxMotorSpeed)));
+  t.push_back(Optional("drivetrain.current_limit", D::kDimensionless, OPT(drivetrain.current_limit_a), "(none)", "motor current limit, A (with torque_constant)", Positive(1e5)));
+  t.back().unit = "A";
+  t.push_back(Optional("drivetrain.torque_constant", D::kDimensionless, OPT(drivetrain.torque_constant_nmpa), "(none)", "motor torque constant, N m/A (with current_limit)", Positive(1e3)));
+  t.back().unit = "N m/A";
+}
+
 std::vector<FieldSpec> BuildTable() {
   std::vector<FieldSpec> t;
   AddRobotAndSlider(t);
   AddStepProfileAndInitial(t);
   AddSimulation(t);
   AddThesis(t);
+  AddDrivetrain(t);
   return t;
 }
 
@@ -268,7 +285,8 @@ const FieldSpec* FindField(std::string_view key) {
 
 const std::vector<std::string_view>& ScenarioSections() {
   static const std::vector<std::string_view> kSections = {"robot",   "slider",     "step",  "profile",
-                                                          "initial", "simulation", "thesis"};
+                                                          "initial", "simulation", "thesis",
+                                                          "drivetrain"};
   return kSections;
 }
 

@@ -76,6 +76,14 @@ SS.SCENARIO_UNITS = {
   "thesis.coriolis": "",
   "thesis.tire_compliance": "",
   "thesis.step_geometry": "",
+  "drivetrain.wheel_mass": "kg",
+  "drivetrain.wheel_inertia": "kg m^2",
+  "drivetrain.gear_ratio": "1",
+  "drivetrain.rotor_inertia": "kg m^2",
+  "drivetrain.stall_torque": "N m",
+  "drivetrain.free_speed": "rad/s",
+  "drivetrain.current_limit": "A",
+  "drivetrain.torque_constant": "N m/A",
 };
 
 // Margins: label, SI unit, display scale and unit.

@@ -122,11 +122,15 @@ Scenario EveryKeyChanged() {
 }
 
 TEST(ScenarioSchema, EveryKeyIsWrittenAndReadBackEqual) {
-  const Scenario s = EveryKeyChanged();
+  Scenario s = EveryKeyChanged();
+  // A drivetrain is refused with the thesis model and its limit with tyre
+  // slip (both changed here): its keys' round trip is the next test's.
+  s.drivetrain = Drivetrain{};
   const std::string text = ScenarioToToml(s);
   for (const FieldSpec& f : ScenarioFields()) {
     // Phases exclude knots: their round trip is tests/core/scenario/drive_phases_toml_test.cpp.
     if (f.kind == FieldKind::kTemplate || f.kind == FieldKind::kPhases || f.Section().empty()) continue;
+    if (f.Section() == "drivetrain") continue;
     EXPECT_NE(text.find(std::string("\n") + std::string(f.Name()) + " = "), std::string::npos) << f.key;
   }
   Scenario back;
@@ -135,6 +139,24 @@ TEST(ScenarioSchema, EveryKeyIsWrittenAndReadBackEqual) {
   } catch (const std::invalid_argument& e) {
     FAIL() << "the changed scenario is not valid: " << e.what();
   }
+  EXPECT_EQ(back, s) << text;
+}
+
+TEST(ScenarioSchema, EveryDrivetrainKeyIsWrittenAndReadBackEqual) {
+  Scenario s = EveryKeyChanged();
+  s.simulation.model = ModelFamily::kRigid;
+  s.robot.traction = Traction::kRolling;
+  const std::string text = ScenarioToToml(s);
+  for (const FieldSpec& f : ScenarioFields())
+    if (f.Section() == "drivetrain")
+      EXPECT_NE(text.find(std::string("\n") + std::string(f.Name()) + " = "), std::string::npos) << f.key;
+  Scenario back;
+  try {
+    back = ParseScenarioToml(text, "every_drivetrain_key.toml");
+  } catch (const std::invalid_argument& e) {
+    FAIL() << "the changed scenario is not valid: " << e.what();
+  }
+  EXPECT_FALSE(back.drivetrain.IsIdeal(back.robot.wheel_radius_m));
   EXPECT_EQ(back, s) << text;
 }
 

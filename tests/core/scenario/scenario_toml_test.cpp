@@ -438,6 +438,46 @@ TEST(ScenarioToml, BudgetKeysAreRead) {
   EXPECT_EQ(s.simulation.max_samples, 999);
 }
 
+// The [drivetrain] table (docs/model.md section 10): its keys with units, and
+// every bad value an error naming the key and what is allowed.
+TEST(ScenarioToml, TheDrivetrainTableIsReadWithUnits) {
+  const Scenario s = ParseScenarioToml(Plus(
+      "[drivetrain]\nwheel_mass = \"60 g\"\ngear_ratio = 18\nrotor_inertia = \"8 g cm^2\"\n"
+      "stall_torque = \"60 mN m\"\nfree_speed = \"16000 rpm\"\ncurrent_limit = 30\ntorque_constant = 0.002"));
+  EXPECT_DOUBLE_EQ(s.drivetrain.wheel_mass_kg, 0.06);
+  EXPECT_DOUBLE_EQ(s.drivetrain.WheelInertia(1.5 * kIn), 0.5 * 0.06 * 1.5 * kIn * 1.5 * kIn);
+  EXPECT_DOUBLE_EQ(s.drivetrain.gear_ratio, 18.0);
+  EXPECT_DOUBLE_EQ(s.drivetrain.rotor_inertia_kgm2, 8e-7);
+  EXPECT_DOUBLE_EQ(*s.drivetrain.stall_torque_nm, 0.06);
+  EXPECT_NEAR(*s.drivetrain.free_speed_radps, 16000.0 * 2.0 * M_PI / 60.0, 1e-9);
+  EXPECT_DOUBLE_EQ(*s.drivetrain.current_limit_a, 30.0);
+  EXPECT_DOUBLE_EQ(*s.drivetrain.torque_constant_nmpa, 0.002);
+  EXPECT_DOUBLE_EQ(ParseScenarioToml(Plus("[drivetrain]\nstall_torque = \"10 oz in\"")).drivetrain.stall_torque_nm.value(),
+                   10.0 * kLb / 16.0 * 9.80665 * kIn);
+  // No table: the ideal drive.
+  EXPECT_TRUE(ParseScenarioToml(kMinimal).drivetrain.IsIdeal(1.5 * kIn));
+  EXPECT_TRUE(ParseScenarioToml(kMinimal).drivetrain == Drivetrain{});
+}
+
+TEST(ScenarioToml, BadDrivetrainInputNamesTheKeyAndTheRange) {
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nwheel_inertia = \"-1 g cm^2\"")),
+                  "drivetrain.wheel_inertia = -1e-07 kg m^2: must be >= 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nrotor_inertia = -1e-6")), "drivetrain.rotor_inertia = -1e-06 kg m^2: must be >= 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\ngear_ratio = 0")), "drivetrain.gear_ratio = 0: must be > 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nstall_torque = nan")), "drivetrain.stall_torque");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nstall_torque = nan")), "finite");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nstall_torque = \"0.5 kg\"")), "N m, mN m, N cm, oz in");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nstall_torqe = 0.1")),
+                  "drivetrain.stall_torqe: unknown key (did you mean `drivetrain.stall_torque`?)");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nfree_speed = \"1000 rpm\"")),
+                  "drivetrain.free_speed: needs drivetrain.stall_torque");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\ncurrent_limit = 10")),
+                  "drivetrain.current_limit: needs drivetrain.torque_constant");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nwheel_mass = \"1 kg\"")), "drivetrain.wheel_mass = 1 kg");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nstall_torque = 0.1\n[simulation]\nmodel = \"thesis\"")),
+                  "supported by simulation.model = \"rigid\" only");
+}
+
 // The scenario loader goes through the one input reader (io/toml_reader),
 // so a device is refused before anything is read from it.
 TEST(ScenarioToml, LoadingADeviceIsAnErrorNotAHang) {
