@@ -90,6 +90,7 @@ add_library(stepsynth_core
   core/model/corner_phase.cpp
   core/model/foot_contact.cpp
   core/model/rigid_model.cpp
+  core/model/drivetrain.cpp
   core/model/phase_dynamics.cpp
   core/model/impact.cpp
   core/model/rest_criterion.cpp
@@ -104,6 +105,7 @@ add_library(stepsynth_core
   core/sim/rigid_step_resets.cpp
   core/sim/rigid_foot_resets.cpp
   core/sim/rigid_slip_resets.cpp
+  core/sim/rigid_motor_resets.cpp
   core/sim/rigid_triggers.cpp
   core/sim/rigid_rail_resets.cpp
   core/sim/trigger_guards.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -27,7 +28,10 @@ struct BaseWithoutWheels {
 BaseWithoutWheels SplitWheels(const Scenario& s, const MjcfOptions& o) {
   const Robot& rb = s.robot;
   BaseWithoutWheels b{};
-  b.wheel_mass = o.wheel_mass_fraction * rb.mass_kg;
+  // The drivetrain's wheels when it gives a mass (both wheels of an axle are
+  // one wheel in this planar model), else the small default share.
+  const Drivetrain& dt = s.drivetrain;
+  b.wheel_mass = dt.wheel_mass_kg > 0.0 ? dt.wheel_mass_kg : o.wheel_mass_fraction * rb.mass_kg;
   b.mass = rb.mass_kg - 2.0 * b.wheel_mass;
   b.cog_x = (rb.mass_kg * rb.cog_x_m - b.wheel_mass * rb.wheelbase_m) / b.mass;
   b.cog_z = rb.mass_kg * rb.cog_y_m / b.mass;
@@ -42,9 +46,21 @@ BaseWithoutWheels SplitWheels(const Scenario& s, const MjcfOptions& o) {
         o.wheel_mass_fraction, rb.InertiaAboutCog()));
   }
   b.inertia = std::max(b.inertia, kTinyInertia);
-  b.wheel_inertia = std::max(0.4 * b.wheel_mass * rb.wheel_radius_m * rb.wheel_radius_m, kTinyInertia);
+  const double spin = dt.WheelInertia(rb.wheel_radius_m);
+  b.wheel_inertia = spin > 0.0 ? spin : std::max(0.4 * b.wheel_mass * rb.wheel_radius_m * rb.wheel_radius_m, kTinyInertia);
   return b;
 }
+
+}  // namespace
+
+double WheelTorqueEnvelope(const Drivetrain& dt) {
+  double t = std::numeric_limits<double>::infinity();
+  if (dt.stall_torque_nm) t = std::min(t, dt.gear_ratio * *dt.stall_torque_nm);
+  if (dt.current_limit_a) t = std::min(t, dt.gear_ratio * *dt.torque_constant_nmpa * *dt.current_limit_a);
+  return t;
+}
+
+namespace {
 
 int DrivenWheelCount(DriveLayout d) { return d == DriveLayout::kAll ? 2 : 1; }
 bool RearDriven(DriveLayout d) { return d != DriveLayout::kFront; }
@@ -123,14 +139,19 @@ std::string Terrain(const Scenario& s, const MjcfOptions& o) {
 }
 
 std::string Wheel(const char* body, const char* joint, const char* tyre, double x, const Scenario& s,
-                  const BaseWithoutWheels& b) {
+                  const BaseWithoutWheels& b, bool driven) {
+  // A driven axle's motor rotor, reflected through the gear: the hinge's
+  // armature G^2 I_rotor (MuJoCo's own model of a geared rotor).
+  const Drivetrain& dt = s.drivetrain;
+  const double armature = driven ? dt.gear_ratio * dt.gear_ratio * dt.rotor_inertia_kgm2 : 0.0;
+  const std::string armature_attr = armature > 0.0 ? fmt::format(" armature=\"{}\"", armature) : "";
   return fmt::format(
       "      <body name=\"{}\" pos=\"{} 0 0\">\n"
-      "        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\"/>\n"
+      "        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\"{}/>\n"
       "        <inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"{} {} {}\"/>\n"
       "        <geom name=\"{}\" type=\"sphere\" size=\"{}\" contype=\"0\" conaffinity=\"0\" rgba=\"0.1 0.1 0.1 1\"/>\n"
       "      </body>\n",
-      body, x, joint, b.wheel_mass, b.wheel_inertia, b.wheel_inertia, b.wheel_inertia, tyre,
+      body, x, joint, armature_attr, b.wheel_mass, b.wheel_inertia, b.wheel_inertia, b.wheel_inertia, tyre,
       s.robot.wheel_radius_m);
 }
 
@@ -174,8 +195,9 @@ std::string RobotXml(const Scenario& s, const MjcfOptions& o) {
       s.robot.mass_kg, s.robot.InertiaAboutCog(), names::kBase, z0, joints, b.cog_x, b.cog_z, b.mass, b.inertia,
       b.inertia, b.inertia, 0.5 * s.robot.wheelbase_m, 0.5 * s.robot.body_height_m, 0.5 * s.robot.wheelbase_m,
       0.5 * s.robot.body_height_m);
-  out += Wheel("rear_wheel", names::kJointRearSpin, names::kRearTyre, 0.0, s, b);
-  out += Wheel("front_wheel", names::kJointFrontSpin, names::kFrontTyre, s.robot.wheelbase_m, s, b);
+  out += Wheel("rear_wheel", names::kJointRearSpin, names::kRearTyre, 0.0, s, b, RearDriven(s.robot.drive));
+  out += Wheel("front_wheel", names::kJointFrontSpin, names::kFrontTyre, s.robot.wheelbase_m, s, b,
+               FrontDriven(s.robot.drive));
   out += SliderXml(s);
   return out + "    </body>\n  </worldbody>\n";
 }
@@ -205,14 +227,20 @@ std::string Contacts(const Scenario& s, const MjcfOptions& o, const TyreContact&
 
 std::string Actuators(const Scenario& s, const MjcfOptions& o) {
   const double kv = DriveGain(s, o);
+  // The motor's torque envelope at the wheel (stall torque, current limit) as
+  // the actuator's force range; its fall with speed is the runner's
+  // (mujoco_run.cpp, LimitToMotor).
+  const double envelope = WheelTorqueEnvelope(s.drivetrain);
+  const std::string limit =
+      std::isfinite(envelope) ? fmt::format(" forcelimited=\"true\" forcerange=\"{} {}\"", -envelope, envelope) : "";
   std::string out = "  <actuator>\n";
   if (RearDriven(s.robot.drive)) {
-    out += fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{}\"/>\n", names::kRearDrive,
-                       names::kJointRearSpin, kv);
+    out += fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{}\"{}/>\n", names::kRearDrive,
+                       names::kJointRearSpin, kv, limit);
   }
   if (FrontDriven(s.robot.drive)) {
-    out += fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{}\"/>\n", names::kFrontDrive,
-                       names::kJointFrontSpin, kv);
+    out += fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{}\"{}/>\n", names::kFrontDrive,
+                       names::kJointFrontSpin, kv, limit);
   }
   return out + "  </actuator>\n";
 }

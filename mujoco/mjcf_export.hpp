@@ -77,6 +77,11 @@ struct MjcfExport {
   double drive_gain = 0.0;    ///< kv of each velocity actuator, N m s/rad
 };
 
+/// The motor's largest torque at one wheel, N m (gear ratio times the lesser
+/// of the stall torque and the current-limited torque; infinite without a
+/// limit): the drive actuators' force range.
+double WheelTorqueEnvelope(const Drivetrain& drivetrain);
+
 /// Writes the model for the given tyre contacts (pure; no MuJoCo call).
 /// Throws std::invalid_argument for a scenario or options it cannot express.
 std::string WriteMjcf(const Scenario& scenario, const MjcfOptions& options, const TyreContact& rear,

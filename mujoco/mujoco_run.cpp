@@ -141,7 +141,28 @@ State ReadState(const mjData* d, const Ids& ids) {
 /// stops and is held, never driven backwards; docs/model.md). Tracking
 /// start + integral of a instead reversed the wheels after a hard brake and
 /// pulled the body over its front wheel.
-void Command(const Scenario& s, mjData* d, const Ids& ids, const State& st, Tracker& tr) {
+/// The drivetrain's motor at the wheel (docs/physics-crosscheck.md,
+/// "Drivetrain"): a DC motor at full voltage either way gives at most
+/// T_s (1 - omega / W_f) forward and -T_s (1 + omega / W_f) backward, within
+/// +-T_c of a current limit (T_s, W_f, T_c through the gear, omega the
+/// hinge's speed relative to the body). The velocity actuator's force
+/// kv (ctrl - omega) is kept in that window by limiting its command; the
+/// constant envelope is also the actuator's forcerange (mjcf_export.cpp).
+void LimitToMotor(const Drivetrain& dt, const mjModel* m, mjData* d, int actuator, int spin_dof) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  const double G = dt.gear_ratio;
+  const double stall = dt.stall_torque_nm ? G * *dt.stall_torque_nm : kNone;
+  const double free = dt.free_speed_radps ? *dt.free_speed_radps / G : kNone;
+  const double current = dt.current_limit_a ? G * *dt.torque_constant_nmpa * *dt.current_limit_a : kNone;
+  const double omega = d->qvel[spin_dof];
+  const double hi = std::min(stall * (1.0 - omega / free), current);
+  const double lo = std::max(-stall * (1.0 + omega / free), -current);
+  const double kv = m->actuator_gainprm[actuator * mjNGAIN];
+  const double force = kv * (d->ctrl[actuator] - omega);
+  d->ctrl[actuator] = omega + std::clamp(force, lo, hi) / kv;
+}
+
+void Command(const Scenario& s, const mjModel* m, mjData* d, const Ids& ids, const State& st, Tracker& tr) {
   if (std::isnan(tr.drive_speed_mps)) tr.drive_speed_mps = s.start_speed_mps, tr.drive_time_s = st.t;
   tr.drive_speed_mps += s.profile.VelocityChange(st.t) - s.profile.VelocityChange(tr.drive_time_s);
   tr.drive_time_s = st.t;
@@ -150,6 +171,9 @@ void Command(const Scenario& s, mjData* d, const Ids& ids, const State& st, Trac
   const double r = s.robot.wheel_radius_m;
   if (ids.rear_act >= 0) d->ctrl[ids.rear_act] = v_ref / (r - 0.5 * tr.rear_now.penetration_m) + st.theta_dot;
   if (ids.front_act >= 0) d->ctrl[ids.front_act] = v_ref / (r - 0.5 * tr.front_now.penetration_m) + st.theta_dot;
+  if (!s.drivetrain.TorqueLimited()) return;
+  if (ids.rear_act >= 0) LimitToMotor(s.drivetrain, m, d, ids.rear_act, ids.rear_spin_v);
+  if (ids.front_act >= 0) LimitToMotor(s.drivetrain, m, d, ids.front_act, ids.front_spin_v);
 }
 
 void Track(const Scenario& s, const MujocoRunOptions& o, const mjModel* m, const mjData* d, const Ids& ids,
@@ -297,7 +321,7 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
   bool finished = false;
   std::optional<double> rest_since;  // at rest on the top since
   while (!finished && d->time < s.simulation.duration_s - 0.5 * m->opt.timestep) {
-    Command(s, d, ids, st, tr);
+    Command(s, m, d, ids, st, tr);
     mj_step(m, d);
     ++run.steps;
     st = ReadState(d, ids);

@@ -20,6 +20,38 @@ namespace stepsynth::problems {
 namespace {
 nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+/// "1,900": a whole number with thousands separators (the answer's text).
+std::string Grouped(double v) {
+  std::string digits = fmt::format("{:.0f}", std::abs(v));
+  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(static_cast<size_t>(i), ",");
+  return v < 0 ? "-" + digits : digits;
+}
+
+/// What the motors must do in a run, per driven axle at the wheels: the
+/// larger axle's peak torque and wheel speed, and the peak drive power
+/// (docs/model.md section 10: what to size a motor and gear for).
+nlohmann::json MotorRequirementJson(const Result& r) {
+  const Peaks& p = r.peaks;
+  const double speed = std::max(p.rear_wheel_speed_max_radps, p.front_wheel_speed_max_radps);
+  return {{"torque", Finite(std::max(p.rear_torque_max_nm, p.front_torque_max_nm))},
+          {"wheel_speed", Finite(speed)},
+          {"wheel_speed_rpm", Finite(speed * 60.0 / (2.0 * 3.14159265358979323846))},
+          {"power", Finite(p.drive_power_max_w)},
+          {"torque_margin", r.margins.torque_margin_nm ? Finite(*r.margins.torque_margin_nm) : nlohmann::json(nullptr)}};
+}
+
+std::string MotorRequirementLine(const Result& r) {
+  const Peaks& p = r.peaks;
+  const double rpm = std::max(p.rear_wheel_speed_max_radps, p.front_wheel_speed_max_radps) * 60.0 /
+                     (2.0 * 3.14159265358979323846);
+  std::string line = fmt::format("motor requirement (verification, per driven axle at the wheels): peak {:.2f} N m, "
+                                 "{} rpm, {:.1f} W",
+                                 std::max(p.rear_torque_max_nm, p.front_torque_max_nm), Grouped(rpm),
+                                 p.drive_power_max_w);
+  if (r.margins.torque_margin_nm) line += fmt::format("; torque margin {:+.3f} N m", *r.margins.torque_margin_nm);
+  return line + "\n";
+}
+
 nlohmann::json BriefResult(const Result& r) {
   return {{"outcome", ToString(r.outcome)},
           {"message", r.message},
@@ -144,6 +176,7 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"feasible", s.feasible},
           {"verified", a.verified},
           {"unverified_reason", a.verified ? nlohmann::json(nullptr) : nlohmann::json(ToString(a.unverified))},
+          {"motor_requirement", MotorRequirementJson(a.verification)},
           {"mujoco_check", MujocoCheckJson(a)},
           {"verdict", a.verdict},
           {"evaluations", s.evaluations},
@@ -187,6 +220,7 @@ std::string Answer::Report() const {
   out += fmt::format("verification (tolerances / 100): {}; climb margin {:.2f} mm -> {}\n", ToString(verification.outcome),
                      verification.margins.climb_margin_m * 1e3,
                      rigid_verified ? "passed" : "NOT passed");
+  out += MotorRequirementLine(verification);
   if (mujoco) out += "second opinion " + SecondOpinionLine(*mujoco) + "\n";
   else if (!spec.confirm.required) out += "MuJoCo (second opinion): not asked (solver.confirm_with_mujoco = false)\n";
   if (spec.robust.enabled()) {

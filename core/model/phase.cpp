@@ -44,6 +44,8 @@ std::string Phase::Name() const {
   if (skid == Skid::kFront) name += "+FRONT_SKID";
   if (slip == Slip::kForward) name += "+SLIP_FORWARD";
   if (slip == Slip::kBackward) name += "+SLIP_BACKWARD";
+  if (saturation == Saturation::kForward) name += "+MOTOR_MAX";
+  if (saturation == Saturation::kBackward) name += "+MOTOR_MIN";
   if (StepContactWheel() >= 0 && corner_slip == CornerSlip::kSlideForward) name += "+SLIDE_FWD";
   if (StepContactWheel() >= 0 && corner_slip == CornerSlip::kSlideBackward) name += "+SLIDE_BACK";
   return name;

@@ -37,6 +37,13 @@ enum class Skid { kNone, kRear, kFront };
 /// sliding friction mu N, against the slip. kForward: the axles move faster
 /// than the rims (friction pulls back); kBackward: slower (wheelspin).
 enum class Slip { kNone, kForward, kBackward };
+/// The drive's motor at its torque limit (drivetrain with a stall torque or a
+/// current limit, core/model/drivetrain.hpp): the profile needs more torque
+/// than the motors give at the wheels' speed, so the driven axle is no
+/// longer prescribed; the motors pass their limit torque (kForward: the most
+/// forward torque, kBackward: the most braking torque) until the profile is
+/// achievable again. Only on flat contacts (ground, top) without skid or slip.
+enum class Saturation { kNone, kForward, kBackward };
 /// Tangential state of the wheel on the step's corner or face: rolling
 /// without slip, or sliding with its contact point moving forward (over the
 /// corner / up the face) or backward relative to the step; friction mu N
@@ -62,6 +69,7 @@ struct Phase {
   CornerSlip corner_slip = CornerSlip::kStick;
   /// Only meaningful for a free slider.
   RailSlide rail = RailSlide::kSmoothed;
+  Saturation saturation = Saturation::kNone;
 
   bool RearTouches() const { return rear != Surface::kNone; }
   bool FrontTouches() const { return front != Surface::kNone; }
@@ -80,7 +88,7 @@ struct Phase {
   }
   /// Field by field, in one comparison of the bytes: the memos of the hot
   /// path (core/model/dynamics_cache.hpp, phase_dynamics.cpp) compare phases
-  /// at every call, and a phase is eight ints with no padding.
+  /// at every call, and a phase is nine ints with no padding.
   bool operator==(const Phase& other) const { return std::memcmp(this, &other, sizeof(Phase)) == 0; }
 
   /// MODEL.md's names: BOTH_DOWN, REAR_PIVOT, STRADDLE, FRONT_PIVOT, AIRBORNE,

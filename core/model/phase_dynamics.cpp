@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/model/drivetrain.hpp"
 #include "core/model/phase_equations.hpp"
 #include "core/model/rigid_model.hpp"
 #include "core/model/small_linear_solve.hpp"
@@ -68,6 +69,10 @@ PhaseCase Classify(const RigidModel& model, const Phase& phase, Pivot pivot) {
   pc.slipping = !pc.skid && phase.slip != Slip::kNone && pc.contacts > 0;
   // A driven wheel in contact whose axle follows the profile (not skidding or slipping).
   pc.prescribed = !pc.skid && !pc.slipping && (pc.two || (pc.contacts == 1 && pc.pivot_touches && pc.pivot_driven));
+  // The motors at their limit (SaturationApplies holds where the run sets it):
+  // the axle that would be prescribed moves under the limit torque instead.
+  pc.saturated = pc.prescribed && phase.saturation != Saturation::kNone && model.drivetrain.torque_limited;
+  if (pc.saturated) pc.prescribed = false;
   pc.slider_fixed = SliderFixed(phase);
   return pc;
 }
@@ -255,7 +260,7 @@ void DecodeContactForces(const RigidModel& model, const Phase& phase, const Phas
   const double L = model.wheelbase;
   const double rt = model.traction_arm;
   double pivot_load = 0.0, other_load = 0.0, pivot_traction = 0.0, other_traction = 0.0;
-  double F = (pc.prescribed || pc.skid) ? residual(kX) : 0.0;
+  double F = (pc.prescribed || pc.skid || pc.saturated) ? residual(kX) : 0.0;
   if (pc.slipping) {
     // residual = W N: the normal forces, and each driven tyre's friction.
     const Eigen::VectorXd N = eq.slip_dirs.colPivHouseholderQr().solve(residual);
@@ -356,7 +361,19 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
   Vector4d h = mb.bias;
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
   const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
-  const Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
+  // Saturated motors: their limit torque is a known generalised force along
+  // the drive's direction (1, 0, r, 0) (docs/model.md section 10), in the rows
+  // that are equations (theta's only with one wheel down); the residual is
+  // then the contact forces plus that force, as in a prescribed phase.
+  Vector4d added = Vector4d::Zero();
+  if (pc.saturated) {
+    const double F = SaturatedTorque(model, phase, pivot, y) / model.wheel_radius;
+    added(kX) = F;
+    if (!pc.two) added(kTheta) = model.traction_arm * F;
+    h += added;
+  }
+  Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
+  if (pc.saturated) residual += added;
   DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
   if (!d.ok || !d.qdd.allFinite()) d.ok = false;

@@ -24,6 +24,9 @@ struct PhaseCase {
   int contacts = 0;
   bool pivot_is_rear = false, pivot_touches = false, pivot_driven = false;
   bool two = false, skid = false, slipping = false, prescribed = false, slider_fixed = false;
+  /// The driven axle the profile would prescribe, with its motors at their
+  /// torque limit (Phase::saturation): X is free and the limit torque acts.
+  bool saturated = false;
 };
 
 /// The reduced system: the known accelerations, and one equation per free

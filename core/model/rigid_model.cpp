@@ -40,6 +40,41 @@ PivotGeometry Geometry(const RigidModel& model, Pivot pivot, const double* y) {
   return GeometryWith(model, pivot, y, c, s);
 }
 
+/// Adds T_k = 1/2 I (b . q')^2 to the mass matrix and bias, for a row b(theta)
+/// whose derivative d b / d theta has only its theta component, db_theta:
+/// Lagrange's equations give I b b^T q'' + I b (db . q') theta' on the left
+/// (the d/dq term cancels the part of d/dt(b) along theta), so
+/// h -= I db_theta theta'^2 b (docs/model.md section 10).
+void AddRollingTerm(double inertia, const Vector4d& b, double db_theta, double theta_dot,
+                    MassMatrixAndBias& out) {
+  if (inertia == 0.0) return;
+  out.mass += inertia * b * b.transpose();
+  out.bias -= inertia * db_theta * theta_dot * theta_dot * b;
+}
+
+/// The wheels' and rotors' spin energy under rolling (docs/model.md section
+/// 10): each axle's wheels turn at -v_x / r (v_x its horizontal speed, rigid
+/// wheels rolling without slip), and a driven axle's rotor at
+/// theta' + G (wheel rate - theta') (the motor is fixed to the body). Rows in
+/// q' of the pivot frame: the pivot axle's v_x is X', the other's
+/// X' - Lo sin(theta) theta'.
+void AddSpinInertia(const RigidModel& model, Pivot pivot, double c, double s, double theta_dot,
+                    MassMatrixAndBias& out) {
+  const RigidModel::DrivetrainTerms& dt = model.drivetrain;
+  const double r = model.wheel_radius, G = dt.gear_ratio;
+  for (int axle = 0; axle < 2; ++axle) {
+    const bool is_pivot = (axle == 0) == (pivot == Pivot::kRear);
+    const double Lo = is_pivot ? 0.0 : model.OtherOffset(pivot);
+    const Vector4d vx(1.0, 0.0, -Lo * s, 0.0);  // d v_x / d q'
+    const double dvx = -Lo * c;                  // its theta derivative's theta component
+    // Wheel rate -v_x / r (the sign of b does not matter to the quadratic form).
+    AddRollingTerm(dt.wheel_inertia, vx / r, dvx / r, theta_dot, out);
+    // Rotor rate -(G / r) v_x - (G - 1) theta', negated.
+    const Vector4d rotor = (G / r) * vx + Vector4d(0.0, 0.0, G - 1.0, 0.0);
+    AddRollingTerm(dt.rotor_inertia[axle], rotor, (G / r) * dvx, theta_dot, out);
+  }
+}
+
 }  // namespace
 
 RigidModel::RigidModel(const Scenario& sc)
@@ -77,6 +112,20 @@ RigidModel::RigidModel(const Scenario& sc)
   mass_terms.base_weight_neg = -M * kGravity;
   mass_terms.slider_weight = m * kGravity;
   mass_terms.total_weight_neg = -(M + m) * kGravity;
+
+  const Drivetrain& dt = sc.drivetrain;
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  DrivetrainTerms& t = drivetrain;
+  t.wheel_inertia = dt.WheelInertia(wheel_radius);
+  t.gear_ratio = dt.gear_ratio;
+  t.rotor_inertia[0] = rear_driven ? dt.rotor_inertia_kgm2 : 0.0;
+  t.rotor_inertia[1] = front_driven ? dt.rotor_inertia_kgm2 : 0.0;
+  t.spin_inertia = t.wheel_inertia != 0.0 || dt.rotor_inertia_kgm2 != 0.0;
+  t.torque_limited = dt.TorqueLimited();
+  t.stall_torque_wheel = dt.stall_torque_nm ? dt.gear_ratio * *dt.stall_torque_nm : kNone;
+  t.free_speed_wheel = dt.free_speed_radps ? *dt.free_speed_radps / dt.gear_ratio : kNone;
+  t.current_torque_wheel =
+      dt.current_limit_a ? dt.gear_ratio * *dt.torque_constant_nmpa * *dt.current_limit_a : kNone;
 }
 
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y) {
@@ -129,6 +178,7 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
   out.rail_normal_row = Vector4d(-m * s, m * c, m * g.sx, 0.0);
   out.rail_normal_offset = m * (-w2 * g.sz - 2.0 * w * dd + grav * c);
   out.cos_theta = c, out.sin_theta = s;
+  if (model.drivetrain.spin_inertia) AddSpinInertia(model, pivot, c, s, w, out);
   return out;
 }
 

@@ -47,6 +47,22 @@ struct RigidModel {
   bool tyre_slip;                              ///< robot.traction = "slip" (core/model/tyre_slip.hpp)
   DriveLayout drive;
   StepGeometry step;
+  /// The drivetrain ([drivetrain], docs/model.md section 10), at the wheels.
+  /// With every default (Drivetrain::IsIdeal) both flags are false and no
+  /// function of the model reads the rest: the ideal drive, bit for bit.
+  struct DrivetrainTerms {
+    /// Wheel or rotor spin inertia: the rolling terms of the mass matrix
+    /// (ComputeMassMatrixAndBias) are added.
+    bool spin_inertia = false;
+    /// A motor torque limit: the saturation guards apply (core/model/drivetrain.hpp).
+    bool torque_limited = false;
+    double wheel_inertia = 0.0;              ///< I_w, kg m^2, both wheels of one axle
+    double rotor_inertia[2] = {0.0, 0.0};    ///< I_rotor of the rear / front axle's motor (0 undriven), kg m^2
+    double gear_ratio = 1.0;                 ///< G, motor turns per wheel turn
+    double stall_torque_wheel = 0.0;         ///< G tau_stall per axle, N m at the wheel (inf: none)
+    double free_speed_wheel = 0.0;           ///< omega_free / G, rad/s of the wheel (inf: none)
+    double current_torque_wheel = 0.0;       ///< G k_t I_max per axle, N m at the wheel (inf: none)
+  } drivetrain;
   /// Terms of the mass matrix and bias that depend on the design alone
   /// (ComputeMassMatrixAndBias), computed here once in the order that
   /// function sums them, so that it gives the same values bit for bit.

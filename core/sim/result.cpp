@@ -94,6 +94,7 @@ void AppendBrief(Buffer& out, const Result& r) {
   MarginLine(out, "nose_margin", m.nose_margin_rad, kDegPerRad, "deg", r.margins_known);
   MarginLine(out, "travel_margin", m.travel_margin_m, kMmPerM, "mm", r.margins_known);
   MarginLine(out, "traction_margin", m.traction_margin, 1.0, "", r.margins_known);
+  if (m.torque_margin_nm) MarginLine(out, "torque_margin", *m.torque_margin_nm, 1.0, "N m", r.margins_known);
 
   const Peaks& p = r.peaks;
   fmt::format_to(it,
@@ -102,6 +103,12 @@ void AppendBrief(Buffer& out, const Result& r) {
                  p.theta_max_rad * kDegPerRad, p.theta_max_time_s, p.theta_min_rad * kDegPerRad,
                  p.theta_min_time_s, p.delta_min_m * kMmPerM, p.delta_max_m * kMmPerM,
                  p.friction_required_max);
+  constexpr double kRpmPerRadps = 60.0 / (2.0 * 3.14159265358979323846);
+  fmt::format_to(it,
+                 "drive at the wheels: peak torque rear {:.3f} N m, front {:.3f} N m; peak wheel speed "
+                 "rear {:.0f} rpm, front {:.0f} rpm; peak power {:.1f} W\n",
+                 p.rear_torque_max_nm, p.front_torque_max_nm, p.rear_wheel_speed_max_radps * kRpmPerRadps,
+                 p.front_wheel_speed_max_radps * kRpmPerRadps, p.drive_power_max_w);
 
   const SolverStats& s = r.solver;
   fmt::format_to(it,

@@ -71,6 +71,9 @@ enum class EventKind {
   kFootToFace,           ///< its ground load reached 0: it rises up the face ("<side>_foot_to_face")
   kFootToGround,         ///< its face load reached 0: back on the ground ("<side>_foot_to_ground")
   kFootRimReversal,      ///< the driven rims' speed changed sign while wedged ("<side>_foot_rim_reversal")
+  // The drivetrain's motors (core/model/drivetrain.hpp, docs/model.md section 10):
+  kMotorSaturated,       ///< the profile needs more torque than the motors give ("motor_saturated")
+  kMotorUnsaturated,     ///< ... the profile is achievable again ("motor_unsaturated")
 };
 STEPSYNTH_ENUM_NAMES(EventKind, "liftoff", "touchdown", "landing_ground", "landing_top", "blocked", "over_riser",
                      "off_edge", "skid_start", "skid_end", "stop_impact", "slider_release", "brake_hold",
@@ -78,7 +81,7 @@ STEPSYNTH_ENUM_NAMES(EventKind, "liftoff", "touchdown", "landing_ground", "landi
                      "pop_up_start", "pop_up_complete", "landing_corner", "landing_face", "rolled_over",
                      "face_to_corner", "stopped_on_step", "fell_off_corner", "step_slide_start", "step_slide_end",
                      "slip_start", "slip_end", "trigger", "wedged", "foot_to_face", "foot_to_ground",
-                     "foot_rim_reversal")
+                     "foot_rim_reversal", "motor_saturated", "motor_unsaturated")
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };
 STEPSYNTH_ENUM_NAMES(Side, "", "rear", "front")
@@ -106,9 +109,10 @@ enum class WarningKind {
   kEventLimit,             ///< more than simulation.max_events events (chattering, Zeno)
   kBudgetExhausted,        ///< simulation.max_steps or simulation.max_wall_time_s ran out
   kTractionExceeded,       ///< `climbed`, but the drive needs more friction than robot.tire_friction (traction_margin < 0)
+  kMotorSaturated,         ///< the motors could not give the torque the profile needs (drivetrain limits)
 };
 STEPSYNTH_ENUM_NAMES(WarningKind, "inconsistent_impact", "no_consistent_contact_set", "friction_capped", "zeno_stop",
-                     "event_limit", "budget_exhausted", "traction_exceeded")
+                     "event_limit", "budget_exhausted", "traction_exceeded", "motor_saturated")
 
 struct Warning {
   WarningKind kind = WarningKind::kInconsistentImpact;
@@ -126,13 +130,18 @@ struct Margins {
   double nose_margin_rad = 0.0;    ///< nose_limit + theta_min
   double travel_margin_m = 0.0;    ///< rail left before the end stops (negative: see docs)
   double traction_margin = 0.0;    ///< tire_friction - peak required friction
+  /// N m at the wheels: the least, over the run, of the motors' torque left
+  /// over the profile's need, min(forward limit - need, need - backward
+  /// limit), all driven axles together; negative while saturated. Only with a
+  /// drivetrain torque limit (docs/model.md section 10); unset otherwise.
+  std::optional<double> torque_margin_nm;
 };
 
 /// Every margin NaN (unknown): the margins of a run that did not happen
 /// (a model that failed to load); null in the JSON, "unknown" in reports.
 inline Margins UnknownMargins() {
   const double n = std::numeric_limits<double>::quiet_NaN();
-  return {n, n, n, n, n, n, n};
+  return {n, n, n, n, n, n, n, std::nullopt};
 }
 
 struct Peaks {
@@ -143,6 +152,13 @@ struct Peaks {
   double delta_max_m = 0.0;
   double delta_min_m = 0.0;
   double friction_required_max = 0.0;  ///< peak |traction| / load on driven wheels
+  /// Over the samples: peak |drive torque| of each axle at the wheel (N m),
+  /// peak |wheel speed| relative to the body (rad/s) and peak drive power (W).
+  double rear_torque_max_nm = 0.0;
+  double front_torque_max_nm = 0.0;
+  double rear_wheel_speed_max_radps = 0.0;
+  double front_wheel_speed_max_radps = 0.0;
+  double drive_power_max_w = 0.0;
 };
 
 struct SolverStats {
@@ -175,6 +191,10 @@ struct Sample {
   double energy_j = 0.0;       ///< total mechanical energy (kinetic + gravity + spring)
   double drive_work_j = 0.0;   ///< work done by the drive since t = 0
   double dissipated_j = 0.0;   ///< damper + rail friction + impacts since t = 0
+  double rear_torque_nm = 0.0;   ///< drive torque of the rear axle at the wheel, r F_rear (+ forward)
+  double front_torque_nm = 0.0;
+  double rear_wheel_speed_radps = 0.0;   ///< rear wheels' speed relative to the body, v_x / r + theta' (+ forward)
+  double front_wheel_speed_radps = 0.0;
 };
 
 struct Result {

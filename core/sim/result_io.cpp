@@ -69,7 +69,9 @@ constexpr std::array<NumericField, kTrajectoryColumns.size()> kFields = {
     &Sample::traction_n,    &Sample::friction_required,
     &Sample::front_clearance_m, &Sample::rear_clearance_m,
     &Sample::energy_j,      &Sample::drive_work_j,
-    &Sample::dissipated_j,
+    &Sample::dissipated_j,  &Sample::front_torque_nm,
+    &Sample::rear_torque_nm, &Sample::front_wheel_speed_radps,
+    &Sample::rear_wheel_speed_radps,
 };
 static_assert(kTrajectoryColumns[kPhaseColumn] == "phase");
 
@@ -107,9 +109,10 @@ json MarginsToJson(const Margins& m, bool known) {
     for (const char* key : {"climb_margin", "front_clearance", "rear_clearance", "tip_margin",
                             "nose_margin", "travel_margin", "traction_margin"})
       out[key] = nullptr;
+    if (m.torque_margin_nm) out["torque_margin"] = nullptr;
     return out;
   }
-  return {
+  json out = {
       {"climb_margin", Num(m.climb_margin_m)},
       {"front_clearance", Num(m.front_clearance_m)},
       {"rear_clearance", Num(m.rear_clearance_m)},
@@ -118,6 +121,9 @@ json MarginsToJson(const Margins& m, bool known) {
       {"travel_margin", Num(m.travel_margin_m)},
       {"traction_margin", Num(m.traction_margin)},
   };
+  // Only with a drivetrain torque limit: without one there is no limit to keep a margin to.
+  if (m.torque_margin_nm) out["torque_margin"] = Num(*m.torque_margin_nm);
+  return out;
 }
 
 json PeaksToJson(const Peaks& p) {
@@ -129,6 +135,11 @@ json PeaksToJson(const Peaks& p) {
       {"delta_max", Num(p.delta_max_m)},
       {"delta_min", Num(p.delta_min_m)},
       {"friction_required_max", Num(p.friction_required_max)},
+      {"rear_torque_max", Num(p.rear_torque_max_nm)},
+      {"front_torque_max", Num(p.front_torque_max_nm)},
+      {"rear_wheel_speed_max", Num(p.rear_wheel_speed_max_radps)},
+      {"front_wheel_speed_max", Num(p.front_wheel_speed_max_radps)},
+      {"drive_power_max", Num(p.drive_power_max_w)},
   };
 }
 

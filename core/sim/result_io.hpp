@@ -35,11 +35,12 @@
 namespace stepsynth {
 
 /// The trajectory columns, in CSV order and as JSON trajectory keys.
-inline constexpr std::array<std::string_view, 19> kTrajectoryColumns = {
+inline constexpr std::array<std::string_view, 23> kTrajectoryColumns = {
     "t",        "x",         "z",          "theta",      "thetadot",
     "delta",    "deltadot",  "speed",      "accel",      "phase",
     "rear_load", "front_load", "traction", "friction_required", "front_clearance",
-    "rear_clearance", "energy", "drive_work", "dissipated"};
+    "rear_clearance", "energy", "drive_work", "dissipated", "front_torque",
+    "rear_torque", "front_wheel_speed", "rear_wheel_speed"};
 
 nlohmann::json ResultToJson(const Result& result, const Scenario& scenario);
 /// The "margins" object of ResultToJson (SI; non-finite numbers null; every

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/model/drivetrain.hpp"
 #include "core/model/tyre_slip.hpp"
 #include "core/sim/rigid_run.hpp"
 #include "core/sim/trigger_guards.hpp"
@@ -120,6 +121,22 @@ double DriveTrigger(const GuardContext& c, int) {
   return TriggerValue(c.model, c.state.drive, c.state.mode.pivot, c.y, kOff);
 }
 
+/// The motors' torque limit (core/model/drivetrain.hpp): prescribed, the
+/// headroom of the torque the profile takes; saturated, the headroom of the
+/// profile's need (the phase prescribed again) on the saturated side, which
+/// rises through 0 when the profile is achievable again.
+double MotorSaturate(const GuardContext& c, int) {
+  if (!c.has_dynamics) return kOff;
+  const TorqueWindow w = MotorWindow(c.model, c.state.mode.phase, c.state.mode.pivot, c.y);
+  return TorqueHeadroom(w, DriveTorque(c.model, c.dynamics));
+}
+double MotorUnsaturate(const GuardContext& c, int) {
+  if (!c.has_dynamics) return kOff;
+  const TorqueWindow w = MotorWindow(c.model, c.state.mode.phase, c.state.mode.pivot, c.y);
+  const double need = DriveTorque(c.model, c.unsaturated);
+  return c.state.mode.phase.saturation == Saturation::kForward ? w.forward_nm - need : need - w.backward_nm;
+}
+
 // ---- applies: the mode condition of each guard ------------------------------
 // A function of the model, the mode and the hold (never of t, y or the drive's
 // progress): the run lists the guards that apply once per mode and hold
@@ -174,6 +191,13 @@ bool RailSliding(ModelRef, ModeRef md, bool, int) {
   return md.phase.slider == SliderState::kFree && md.phase.rail != RailSlide::kSmoothed;
 }
 bool RailStuck(ModelRef, ModeRef md, bool, int) { return md.phase.slider == SliderState::kStuck; }
+/// The brake hold is not the motor: while it holds, no motor limit applies.
+bool MaySaturate(ModelRef m, ModeRef md, bool held, int) {
+  return !held && md.phase.saturation == Saturation::kNone && SaturationApplies(m, md.phase);
+}
+bool MotorSaturated(ModelRef m, ModeRef md, bool held, int) {
+  return !held && md.phase.saturation != Saturation::kNone && SaturationApplies(m, md.phase);
+}
 
 using R = RigidRun;
 constexpr int kNoWheel = -1;
@@ -231,6 +255,11 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      StepGuard<kFootRimReversal>, &R::ReverseFootRims, InTheFoot, kNeedsDynamics},
     {G::kFaceDescent, "face_descent", kNoWheel, 33, StepDirection<kFaceDescent>, StepGuard<kFaceDescent>,
      &R::DescendIntoFoot, OnTheFace, kNeedsDynamics},
+    // The drivetrain's motor limit (core/model/drivetrain.hpp, rigid_motor_resets.cpp).
+    {G::kMotorSaturate, "motor_saturate", kNoWheel, 34, Decreasing, MotorSaturate, &R::SaturateMotors,
+     MaySaturate, kNeedsDynamics},
+    {G::kMotorUnsaturate, "motor_unsaturate", kNoWheel, 35, Increasing, MotorUnsaturate, &R::UnsaturateMotors,
+     MotorSaturated, kNeedsDynamics},
 }};
 
 }  // namespace
@@ -251,7 +280,7 @@ ActiveGuards ActiveGuardsFor(const RigidModel& model, const SimState& state) {
 GuardContext MakeStateGuardContext(const RigidModel& model, const SimulationOptions& options,
                                    const SimState& state, double t, const double* y, double accel) {
   return GuardContext{model, options, state, t, y, accel, ComputeWheels(model, state.mode.pivot, y), {}, {}, {},
-                      false, {}, 0.0};
+                      false, {}, 0.0, {}};
 }
 
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
@@ -270,6 +299,11 @@ GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& 
     c.dynamics = cache ? cache->Solve(model, ph, state.mode.pivot, accel, y)
                        : SolveDynamics(model, ph, state.mode.pivot, accel, y);
     c.has_dynamics = true;
+  }
+  if (ph.saturation != Saturation::kNone && ph.StepContactWheel() < 0) {
+    Phase prescribed = ph;
+    prescribed.saturation = Saturation::kNone;
+    c.unsaturated = SolveDynamics(model, prescribed, state.mode.pivot, accel, y);
   }
   if (ph.skid != Skid::kNone) {
     const int w = ph.skid == Skid::kRear ? kRearWheel : kFrontWheel;

@@ -55,6 +55,9 @@ enum class GuardId : int {
   kFootFaceRelease,   // its face load reaches 0: back on the ground
   kFootRimReversal,   // the driven rims' speed reaches 0: the friction's sign changes
   kFaceDescent,       // a wheel on the face comes down to z = r: it lands in the foot
+  // The drivetrain's motor limit (core/model/drivetrain.hpp, rigid_motor_resets.cpp):
+  kMotorSaturate,     // prescribed: the torque headroom of the motors reaches 0 (the profile needs more)
+  kMotorUnsaturate,   // saturated: the profile's need comes back within the limit
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);
@@ -75,6 +78,7 @@ struct GuardContext {
   bool has_dynamics = false;
   CornerGuardValues step;  ///< guards of the wheel on the step's corner or face (if any)
   double slip_rim_speed = 0.0;  ///< m/s, rim speed of slipping driven tyres (set by the caller)
+  Dynamics unsaturated;    ///< with the motors saturated: the phase with the profile prescribed again
   const WheelKinematics& Wheel(int w) const { return w == kRearWheel ? wheels.rear : wheels.front; }
 };
 

@@ -85,15 +85,23 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
     }
   }
   const Phase before = state_.mode.phase;
-  for (const Phase& p : options) {
+  for (const Phase& option : options) {
     StateVector yp = y;
-    const Pivot pp = PivotFor(p, state_.mode.pivot);
+    const Pivot pp = PivotFor(option, state_.mode.pivot);
     ChangePivot(model_, state_.mode.pivot, pp, yp.data());
+    // With a drivetrain torque limit each set is judged with the motors at
+    // their limit where its need exceeds it (rigid_motor_resets.cpp).
+    Phase p = option;
+    if (model_.drivetrain.torque_limited) {
+      p.saturation = before.saturation;
+      p = WithMotorLimit(p, pp, yp.data(), a);
+    }
     const Dynamics d = SolvePhaseDynamics(model_, p, pp, a, yp.data(), StepContactOptionsFor(model_));
     if (!LoadsConsistent(model_, p, d) ||
         !ReleasedWheelsSeparate(model_, candidate, p, pp, yp.data(), d, exclude_wheel, allow_skid))
       continue;
     SetMode(y, Mode{p, pp});
+    NoteMotorChange(state_.t, before, state_.mode.phase);
     return !(state_.mode.phase == before);
   }
   // No consistent set: a driven wheel at zero load that can neither push nor

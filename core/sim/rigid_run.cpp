@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/drivetrain.hpp"
 #include "core/sim/integrator_factory.hpp"
 #include "core/model/rest_criterion.hpp"
 
@@ -88,6 +89,13 @@ int RigidRun::Guards(double t, const double* y, double* g) {
   // rather than solving the dynamics once more per step; AfterStep keeps the
   // evaluations up to the accepted time.
   if (c.has_dynamics) state_.friction_seen.emplace_back(t, c.dynamics.friction_required);
+  NoteTorqueHeadroom(t, c);  // drivetrain torque limit only
+  if (c.has_dynamics) {
+    const double r = model_.wheel_radius;
+    // Wheel speeds relative to the body as WheelSpeed gives them, from the context's kinematics.
+    state_.drive_seen.push_back({t, r * c.dynamics.rear_traction, r * c.dynamics.front_traction,
+                                 c.wheels.rear.vx / r + y[kIthetaDot], c.wheels.front.vx / r + y[kIthetaDot]});
+  }
   // The others do not apply in this mode and hold: their value is off.
   const auto& table = RigidGuardTable();
   std::fill_n(g, kGuardCount, kInactiveGuard);
@@ -144,6 +152,7 @@ void RigidRun::BeforeRestart(double t, double* y) {
   UpdateHold(t, state_.y);
   SettleTyreSlip(t, state_.y, RimSpeedNow(state_, profile_, t));  // a profile knot can change the friction need
   SettleRail(t, state_.y);  // likewise the force that holds a stuck slider
+  SettleMotors(t, state_.y);  // and the torque the motors must give (drivetrain torque limit only)
   std::copy(state_.y.begin(), state_.y.end(), y);
 }
 
@@ -159,6 +168,19 @@ void RigidRun::CommitFriction(double t) {
     state_.friction_max = std::max(state_.friction_max, std::min(required, kFrictionCap));
   }
   state_.friction_seen.clear();
+  for (const auto& [ts, headroom] : state_.torque_seen)
+    if (ts <= t + 1e-12) state_.torque_headroom_min = std::min(state_.torque_headroom_min, headroom);
+  state_.torque_seen.clear();
+  Peaks& pk = result_.peaks;
+  for (const SimState::DriveSeen& d : state_.drive_seen) {
+    if (d.t > t + 1e-12) continue;
+    pk.rear_torque_max_nm = std::max(pk.rear_torque_max_nm, std::abs(d.rear_torque));
+    pk.front_torque_max_nm = std::max(pk.front_torque_max_nm, std::abs(d.front_torque));
+    pk.rear_wheel_speed_max_radps = std::max(pk.rear_wheel_speed_max_radps, std::abs(d.rear_speed));
+    pk.front_wheel_speed_max_radps = std::max(pk.front_wheel_speed_max_radps, std::abs(d.front_speed));
+    pk.drive_power_max_w = std::max(pk.drive_power_max_w, d.rear_torque * d.rear_speed + d.front_torque * d.front_speed);
+  }
+  state_.drive_seen.clear();
 }
 
 void RigidRun::AfterStep(double t, const double* y, StepStatus) {
@@ -253,6 +275,7 @@ bool RigidRun::HandleRoots(double t, double* y, const std::vector<int>& fired) {
   if (fired[static_cast<int>(GuardId::kDriveTrigger)] && state_.drive.armed) TriggerNow(state_.drive, t);
   restart = std::exchange(state_.drive.needs_restart, false) || restart;
   if (restart && !state_.finished) SettleTyreSlip(t, state_.y, rim_before);
+  if (restart && !state_.finished) SettleMotors(t, state_.y);
   std::copy(state_.y.begin(), state_.y.end(), y);
   return restart;
 }
@@ -397,6 +420,10 @@ Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   s.energy_j = MechanicalEnergy(model_, m.pivot, y.data());
   s.drive_work_j = y[kIdriveWork];
   s.dissipated_j = y[kIdissipated] + state_.impact_loss;
+  s.rear_torque_nm = model_.wheel_radius * d.rear_traction;
+  s.front_torque_nm = model_.wheel_radius * d.front_traction;
+  s.rear_wheel_speed_radps = WheelSpeed(model_, m.pivot, y.data(), kRearWheel);
+  s.front_wheel_speed_radps = WheelSpeed(model_, m.pivot, y.data(), kFrontWheel);
   return s;
 }
 
@@ -431,6 +458,10 @@ void RigidRun::SetInitialState() {
   state_.slip_rim = RimSpeed{0.0, sc_.start_speed_mps};
   SetMode(y, state_.mode);
   state_.tracker.Pose(0.0, y[kItheta], y[kIdelta]);
+  // A motor that cannot give the profile's start: saturated before the
+  // contacts are chosen (at its limit the front need not lift; a drivetrain
+  // torque limit only).
+  SettleMotors(0.0, y);
   // A start that is already inconsistent (e.g. a wheelie at t = 0).
   const Phase start = state_.mode.phase;
   SelectConsistentMode(y, start, -1, true);
@@ -472,9 +503,16 @@ void RigidRun::Finish() {
   }
   if (result_.trajectory.empty() || result_.trajectory.back().t_s < t) result_.trajectory.push_back(MakeSample(t, y));
   state_.tracker.WriteMargins(sc_.simulation, result_.margins);
+  const Peaks drive_peaks = result_.peaks;  // the motors' peaks, kept by CommitFriction
   result_.peaks = state_.tracker.peaks;
   result_.peaks.friction_required_max = state_.friction_max;
+  result_.peaks.rear_torque_max_nm = drive_peaks.rear_torque_max_nm;
+  result_.peaks.front_torque_max_nm = drive_peaks.front_torque_max_nm;
+  result_.peaks.rear_wheel_speed_max_radps = drive_peaks.rear_wheel_speed_max_radps;
+  result_.peaks.front_wheel_speed_max_radps = drive_peaks.front_wheel_speed_max_radps;
+  result_.peaks.drive_power_max_w = drive_peaks.drive_power_max_w;
   result_.margins.traction_margin = sc_.robot.tire_friction - state_.friction_max;
+  if (model_.drivetrain.torque_limited) result_.margins.torque_margin_nm = state_.torque_headroom_min;
 }
 
 Result RigidRun::Execute(HybridSystem& system) {

@@ -155,6 +155,9 @@ class RigidRun final : public HybridSystem {
   // exact Coulomb rail friction (rigid_rail_resets.cpp)
   ResetResult ReverseRail(double t, StateVector& y, int wheel);
   ResetResult BreakAwayRail(double t, StateVector& y, int wheel);
+  // the drivetrain's motor limit (rigid_motor_resets.cpp)
+  ResetResult SaturateMotors(double t, StateVector& y, int wheel);
+  ResetResult UnsaturateMotors(double t, StateVector& y, int wheel);
 
  private:
   // rigid_resets.cpp
@@ -186,6 +189,18 @@ class RigidRun final : public HybridSystem {
   /// takes, from the rims' speed before the reset (`rim_speed_mps`) and, if
   /// there is no slip velocity, from the rolling phase's friction need.
   void SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps);
+  // rigid_motor_resets.cpp (a drivetrain torque limit; a no-op otherwise)
+  /// After a reset or at a restart: the saturation the current mode takes,
+  /// from the torque the profile needs there (a knot can raise it at once, a
+  /// contact change can end the phases where the limit applies).
+  void SettleMotors(double t, const StateVector& y);
+  /// `p` with the saturation its own need takes at (pivot, y) under the drive
+  /// a (SettleMotors' rule; the contact selection's candidates use it too).
+  Phase WithMotorLimit(const Phase& p, Pivot pivot, const double* y, double accel) const;
+  /// Logs a change of saturation (and warns once per saturation).
+  void NoteMotorChange(double t, const Phase& before, const Phase& after);
+  /// The guard evaluation's torque headroom at (t, c), for torque_margin.
+  void NoteTorqueHeadroom(double t, const GuardContext& c);
   // rigid_rail_resets.cpp (simulation.rail_friction_model = "coulomb"; no-ops otherwise)
   /// After every mode change: a free or stuck slider's rail state from its
   /// speed (sliding with the sign of delta', or, at rest on the rail with no

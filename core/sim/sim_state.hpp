@@ -4,6 +4,7 @@
 // functions of rigid_run.hpp read and write, and nothing else.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -64,6 +65,17 @@ struct SimState {
   /// continued beyond its event, not the robot's, and must not set the peak
   /// (RigidRun::CommitFriction keeps those up to the accepted time).
   std::vector<std::pair<double, double>> friction_seen;
+  /// The same for the motors' torque headroom (N m, drivetrain torque limit
+  /// only; core/model/drivetrain.hpp), and its least value over the run.
+  std::vector<std::pair<double, double>> torque_seen;
+  double torque_headroom_min = std::numeric_limits<double>::infinity();
+  /// What the motors do at each guard evaluation since the last accepted
+  /// step (as friction_seen): t, each axle's drive torque at the wheel (N m)
+  /// and wheel speed relative to the body (rad/s); Result::peaks keeps the largest.
+  struct DriveSeen {
+    double t, rear_torque, front_torque, rear_speed, front_speed;
+  };
+  std::vector<DriveSeen> drive_seen;
 
   double x() const { return y[kIx]; }
   double z() const { return y[kIz]; }

@@ -22,6 +22,11 @@ SS.TIME_PLOTS = [
     clamp: true },
   { id: "energy", title: "energy: mechanical, drive work, dissipated", unit: "J",
     series: [{ col: "energy", label: "energy" }, { col: "drive_work", label: "drive work" }, { col: "dissipated", label: "dissipated" }] },
+  // What the motors must do (docs/model.md section 10); the phases' +MOTOR_MAX / +MOTOR_MIN shade saturation.
+  { id: "motors", title: "drive torque at the wheels and wheel speed (relative to the body)", unit: "N m", unit2: "rpm",
+    series: [{ col: "rear_torque", label: "rear torque" }, { col: "front_torque", label: "front torque" },
+             { col: "rear_wheel_speed", label: "rear speed", scale: 60 / (2 * Math.PI), axis2: true },
+             { col: "front_wheel_speed", label: "front speed", scale: 60 / (2 * Math.PI), axis2: true }] },
 ];
 
 const DASHES = [[], [6, 3], [2, 3], [8, 3, 2, 3]];

@@ -163,7 +163,7 @@ async function checkClimbPage(page, name, results) {
   const api = (fn, arg) => page.evaluate(fn, arg);
   const expected = trajectoryStats(results);
   const plots = await api(() => window.stepsynthReport.plots());
-  check(plots.length === 7, `${name}: 7 time plots (got ${plots.length})`);
+  check(plots.length === 8, `${name}: 8 time plots (got ${plots.length})`);
   for (const p of plots) {
     check(p.points === expected.points, `${name}: plot ${p.id} holds ${expected.points} points (got ${p.points})`);
     check(p.events === expected.events, `${name}: plot ${p.id} marks ${expected.events} events (got ${p.events})`);

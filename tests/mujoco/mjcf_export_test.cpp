@@ -90,6 +90,40 @@ TEST(MjcfExport, BaseAndWheelsKeepTheRobotsMassCogAndInertia) {
   EXPECT_NEAR(d->xipos[3 * slider + 2] - s.robot.wheel_radius_m, s.slider.height_m, 1e-12);
 }
 
+TEST(MjcfExport, TheDrivetrainsWheelsRotorAndTorqueLimitAreInTheModel) {
+  // docs/physics-crosscheck.md, "Drivetrain": the wheels' mass and spin
+  // inertia, the rotor as the driven hinge's armature G^2 I_rotor, the motor's
+  // torque envelope as the actuator's force range.
+  Scenario s = ThesisFinal();
+  s.drivetrain.wheel_mass_kg = 0.08;
+  s.drivetrain.gear_ratio = 10.0;
+  s.drivetrain.rotor_inertia_kgm2 = 4e-6;
+  s.drivetrain.stall_torque_nm = 0.1;
+  s.drivetrain.free_speed_radps = 1675.0;
+  const MujocoModel mj = MujocoModel::FromXml(ExportMjcf(s).xml);
+  const mjModel* m = mj.model();
+  const double r = s.robot.wheel_radius_m;
+  for (const char* wheel : {"rear_wheel", "front_wheel"}) {
+    const int id = mj.Id(mjOBJ_BODY, wheel);
+    EXPECT_NEAR(m->body_mass[id], 0.08, 1e-12) << wheel;
+    EXPECT_NEAR(m->body_inertia[3 * id + 1], 0.5 * 0.08 * r * r, 1e-12) << wheel;  // about the spin axis y
+  }
+  EXPECT_NEAR(m->dof_armature[m->jnt_dofadr[mj.Id(mjOBJ_JOINT, names::kJointRearSpin)]], 100.0 * 4e-6, 1e-15);
+  EXPECT_EQ(m->dof_armature[m->jnt_dofadr[mj.Id(mjOBJ_JOINT, names::kJointFrontSpin)]], 0.0);  // undriven
+  const int act = mj.Id(mjOBJ_ACTUATOR, names::kRearDrive);
+  EXPECT_EQ(m->actuator_forcelimited[act], 1);
+  EXPECT_NEAR(m->actuator_forcerange[2 * act + 1], 1.0, 1e-12);
+  EXPECT_NEAR(m->actuator_forcerange[2 * act], -1.0, 1e-12);
+  // The robot's mass and COG are kept with the heavier wheels.
+  double mass = 0.0;
+  for (const char* b : {names::kBase, "rear_wheel", "front_wheel"}) mass += m->body_mass[mj.Id(mjOBJ_BODY, b)];
+  EXPECT_NEAR(mass, s.robot.mass_kg, 1e-12);
+  // Without a drivetrain the model is the one of before: no armature, no force range.
+  const std::string ideal = ExportMjcf(ThesisFinal()).xml;
+  EXPECT_EQ(ideal.find("armature"), std::string::npos);
+  EXPECT_EQ(ideal.find("forcerange"), std::string::npos);
+}
+
 TEST(MjcfExport, TyresSinkByTheirLoadOverTheChosenStiffness) {
   Scenario s = ThesisFinal();
   s.start_speed_mps = 0.0;

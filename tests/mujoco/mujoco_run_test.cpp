@@ -42,6 +42,31 @@ TEST(MujocoRun, ThesisWheelieOnFlatGroundAgreesWithTheRigidModel) {
   EXPECT_NEAR(*mj.events.front_liftoff_s, *rigid_events.front_liftoff_s, 0.030);
 }
 
+TEST(MujocoRun, ASaturatedMotorAcceleratesTheRobotAsTheRigidModelSays) {
+  // Flat ground, the slider locked, the profile asks 20 m/s^2: in both
+  // engines the motor's torque-speed line sets the acceleration, through the
+  // same wheels and rotor (MuJoCo: bodies, armature and the actuator's
+  // clamped command; the rigid model: the rolling terms of its mass matrix).
+  Scenario s = FlatThesisFinal(0.5);
+  s.slider.locked = true;
+  s.start_speed_mps = 0.1;
+  s.profile = AccelerationProfile({{0.0, 20.0}});
+  s.drivetrain.wheel_mass_kg = 0.08;
+  s.drivetrain.gear_ratio = 10.0;
+  s.drivetrain.rotor_inertia_kgm2 = 4e-6;
+  s.drivetrain.stall_torque_nm = 0.05;
+  s.drivetrain.free_speed_radps = 1675.0;
+  const Result rigid = Simulate(s);
+  const MujocoRun mj = RunMujoco(s);
+  EXPECT_EQ(mj.warnings, 0) << mj.warning_summary;
+  ASSERT_FALSE(mj.trajectory.empty());
+  ASSERT_FALSE(rigid.trajectory.empty());
+  const double v_rigid = rigid.trajectory.back().speed_mps, v_mj = mj.trajectory.back().speed_mps;
+  EXPECT_GT(v_rigid, 0.5);                       // it did accelerate ...
+  EXPECT_LT(v_rigid, 0.1 + 20.0 * 0.5 * 0.25);   // ... far below the profile's 10 m/s
+  EXPECT_NEAR(v_mj, v_rigid, 0.03 * v_rigid);
+}
+
 TEST(MujocoRun, SteadyCruiseStaysDownAtItsSpeed) {
   Scenario s = FlatThesisFinal(0.5);
   s.profile = AccelerationProfile({{0.0, 0.0}});

@@ -85,7 +85,7 @@ TEST(ResultToJson, HasEveryKeyWithItsType) {
     EXPECT_TRUE(j.at("peaks").at(key).is_number()) << key;
   }
   EXPECT_DOUBLE_EQ(j["peaks"]["theta_min_time"].get<double>(), 0.9);
-  EXPECT_EQ(j.at("peaks").size(), 7u);
+  EXPECT_EQ(j.at("peaks").size(), 12u);  // and the motors': rear/front torque and wheel speed, drive power
 
   ASSERT_TRUE(j.at("events").is_array());
   ASSERT_EQ(j["events"].size(), 2u);
@@ -116,7 +116,8 @@ TEST(ResultToJson, TrajectoryIsAnObjectOfEqualLengthColumns) {
       "t",          "x",          "z",          "theta",          "thetadot",
       "delta",      "deltadot",   "speed",      "accel",          "phase",
       "rear_load",  "front_load", "traction",   "friction_required", "front_clearance",
-      "rear_clearance", "energy", "drive_work", "dissipated"};
+      "rear_clearance", "energy", "drive_work", "dissipated", "front_torque",
+      "rear_torque", "front_wheel_speed", "rear_wheel_speed"};
   EXPECT_EQ(t.size(), columns.size());
   for (const std::string& c : columns) {
     ASSERT_TRUE(t.contains(c)) << c;
@@ -174,10 +175,11 @@ TEST(TrajectoryCsv, HeaderThenOneRowPerSample) {
   ASSERT_EQ(lines.size(), r.trajectory.size() + 1);
   EXPECT_EQ(lines[0],
             "t,x,z,theta,thetadot,delta,deltadot,speed,accel,phase,rear_load,front_load,traction,"
-            "friction_required,front_clearance,rear_clearance,energy,drive_work,dissipated");
+            "friction_required,front_clearance,rear_clearance,energy,drive_work,dissipated,"
+            "front_torque,rear_torque,front_wheel_speed,rear_wheel_speed");
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string> f = Fields(lines[i]);
-    ASSERT_EQ(f.size(), 19u) << lines[i];
+    ASSERT_EQ(f.size(), 23u) << lines[i];
     EXPECT_EQ(f[9], r.trajectory[i - 1].phase.Name());
     EXPECT_EQ(std::stod(f[0]), r.trajectory[i - 1].t_s);
     EXPECT_EQ(std::stod(f[1]), r.trajectory[i - 1].x_m);  // full precision
