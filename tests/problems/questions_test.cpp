@@ -7,7 +7,10 @@
 #include <fstream>
 #include <string>
 
+#include <algorithm>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <fmt/format.h>
 
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/scenario/scenario_toml.hpp"
@@ -173,6 +176,17 @@ TEST_F(BackendsOnASliceOfTheRealProblem, NloptGlobalSearchFindsTheGridOptimumWit
   EXPECT_TRUE(a.verified) << a.verdict;
   EXPECT_LT(a.summary.objective, grid_best_ * 1.01) << a.Report();
   EXPECT_GT(a.summary.objective, grid_best_ * 0.97) << "below the grid's optimum by more than its spacing";
+  // The answer says what the motors must do in the verified run (docs/model.md section 10).
+  const double torque = std::max(a.verification.peaks.rear_torque_max_nm, a.verification.peaks.front_torque_max_nm);
+  EXPECT_GT(torque, 0.0);
+  EXPECT_NE(a.Report().find(fmt::format("motor requirement (verification, per driven axle at the wheels): peak {:.2f} N m, ",
+                                        torque)),
+            std::string::npos)
+      << a.Report();
+  const nlohmann::json j = AnswerToJson(a);
+  EXPECT_DOUBLE_EQ(j.at("motor_requirement").at("torque").get<double>(), torque);
+  EXPECT_GT(j["motor_requirement"]["wheel_speed_rpm"].get<double>(), 0.0);
+  EXPECT_TRUE(j["motor_requirement"]["torque_margin"].is_null());  // no drivetrain limit
 }
 
 TEST_F(BackendsOnASliceOfTheRealProblem, IpoptFromAFeasibleStartStaysFeasibleAndDoesNotGetWorse) {
