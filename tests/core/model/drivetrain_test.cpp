@@ -14,8 +14,8 @@ namespace stepsynth {
 namespace {
 
 /// The thesis's final robot (the Scenario defaults), slider locked, with a
-/// drivetrain: wheels of 40 g cm^2... chosen large enough that the terms
-/// are far above round-off (I_w = 2e-4 kg m^2 per axle, G = 12, I_rotor = 1e-6 kg m^2).
+/// drivetrain whose terms are far above round-off: I_w = 2e-4 kg m^2 per
+/// axle, G = 12, I_rotor = 1e-6 kg m^2 (G^2 I_rotor = 1.44e-4 kg m^2).
 constexpr double kWheelInertia = 2e-4, kGear = 12.0, kRotor = 1e-6;
 
 Scenario Robot(DriveLayout drive = DriveLayout::kRear) {
