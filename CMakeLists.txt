@@ -63,6 +63,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # reader with file:line:column errors, bounded JSON input, atomic files.
 add_library(stepsynth_io
   io/units.cpp
+  io/unit_system.cpp
   io/toml_reader.cpp
   io/json_input.cpp
   io/atomic_file.cpp
@@ -219,6 +220,8 @@ add_library(stepsynth_commands
   commands/mujoco_opinion.cpp
   commands/scenario_overrides.cpp
   commands/simulate_run.cpp
+  commands/result_text.cpp
+  commands/output_units.cpp
   commands/robustness_run.cpp
   commands/optimise_run.cpp
   commands/drive_export.cpp

@@ -13,6 +13,8 @@
 #include "cli/number_option.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/scenario_input.hpp"
+#include "cli/units_option.hpp"
+#include "commands/output_units.hpp"
 #include "io/atomic_file.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "mujoco/crosscheck.hpp"
@@ -29,6 +31,7 @@ struct CrosscheckArgs {
   CLI::Option* json = nullptr;
   CLI::Option* mjcf = nullptr;
   CLI::Option* duration = nullptr;
+  UnitsFlag units;
 };
 
 int RunCrosscheckCommand(const CrosscheckArgs& a) {
@@ -50,7 +53,7 @@ int RunCrosscheckCommand(const CrosscheckArgs& a) {
   if (plan.Has("--mjcf")) plan.Set("--mjcf", mujoco::ExportMjcf(scenario).xml);
 
   std::ostream& out = plan.messages();
-  out << fmt::format("scenario: {} ({})\n", scenario.name, a.scenario_path) << mujoco::CrosscheckTable(c);
+  out << fmt::format("scenario: {} ({})\n", scenario.name, a.scenario_path) << mujoco::CrosscheckTable(c, commands::OutputUnits(a.units.Given(), {a.scenario_path}));
   out.flush();
   plan.Commit();
   return kExitOk;
@@ -73,6 +76,7 @@ Command AddCrosscheckCommand(CLI::App& parent) {
   a.duration = sub->add_option("--duration", a.duration_s, "Simulated time, s (overrides simulation.duration)")
                    ->check(Number("seconds, a plain number such as 6"))
                    ->type_name("S");
+  AddUnitsOption(sub, a.units);
   return {sub, [args] { return RunCrosscheckCommand(*args); }, kTrajectoryLimits};
 }
 

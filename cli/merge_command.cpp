@@ -14,6 +14,7 @@
 #include "cli/command.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/robustness_outputs.hpp"
+#include "commands/output_units.hpp"
 #include "robust/shards.hpp"
 #include "robust/summary.hpp"
 
@@ -41,7 +42,9 @@ int RunMerge(const MergeArgs& a) {
     texts.push_back(text.str());
   }
   const robust::MergedRun run = robust::MergeShards(texts, a.shard_paths);
-  WriteRobustnessOutputs(robust::Summarize(run.header, run.records, run.worst_toml, false), a.outputs, plan);
+  // Shards carry no input file to tell the system by: SI unless --units says.
+  WriteRobustnessOutputs(robust::Summarize(run.header, run.records, run.worst_toml, false), a.outputs, plan,
+                         commands::OutputUnits(a.outputs.units.Given(), {}));
   return kExitOk;
 }
 
@@ -54,6 +57,7 @@ Command AddMergeCommand(CLI::App& parent) {
   sub->add_option("--json", args->outputs.json_path, "Write the summary JSON (identical to an unsharded run's)")->type_name("FILE");
   sub->add_option("--report", args->outputs.report_path, "Write a self-contained HTML report")->type_name("FILE");
   sub->add_option("--worst-dir", args->outputs.worst_dir, "Write the worst samples as scenario TOML files")->type_name("DIR");
+  AddUnitsOption(sub, args->outputs.units);
   return {sub, [args] { return RunMerge(*args); }, "the shards' sample count (every record is held): merge fewer samples"};
 }
 

@@ -15,6 +15,7 @@
 #include "cli/number_option.hpp"
 #include "commands/optimise_run.hpp"
 #include "cli/output_plan.hpp"
+#include "cli/units_option.hpp"
 #include "core/sim/result_io.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "optimize/solver.hpp"
@@ -37,6 +38,7 @@ struct OptimiseArgs {
   double max_time = 0.0;
   bool quiet = false;
   bool no_mujoco = false;
+  UnitsFlag units;
   CLI::Option *json = nullptr, *scenario = nullptr, *report = nullptr, *sweep_opt = nullptr, *backend_opt = nullptr,
               *algorithm_opt = nullptr, *evals_opt = nullptr, *starts_opt = nullptr, *threads_opt = nullptr,
               *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr;
@@ -56,6 +58,7 @@ commands::OptimiseOptions OptionsOf(const OptimiseArgs& a) {
   if (a.sweep_opt->count()) o.sweep = a.sweep;
   o.quiet = a.quiet;
   o.no_mujoco = a.no_mujoco;
+  o.units = a.units.Given();
   return o;
 }
 
@@ -77,13 +80,13 @@ int RunOptimise(const OptimiseArgs& a) {
   out << run.text;
   if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
   if (run.swept) {
-    if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(run.answers, spec.objective, spec.name)));
+    if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(run.json)));
     plan.Commit();
     return kExitOk;
   }
   const problems::Answer& answer = run.answers.front();
   if (plan.Has("--scenario-out")) plan.Set("--scenario-out", "# " + answer.verdict + "\n" + ScenarioToToml(answer.best));
-  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::OptimiseReportPayload(answer)));
+  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::OptimiseReportPayload(run.json)));
   plan.Commit();
   return kExitOk;
 }
@@ -115,11 +118,13 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(NumberIn(1e-3, 1e7, "seconds, a plain number such as 120"));
   sub->add_flag("--quiet", a.quiet, "No progress lines on stderr");
   sub->add_flag("--no-mujoco", a.no_mujoco, "Verify in the rigid model only (sets solver.confirm_with_mujoco = false)");
+  AddUnitsOption(sub, a.units);
 }
 
 struct CompareArgs {
   std::string designs_path, json_path, report_path;
   bool no_mujoco = false;
+  UnitsFlag units;
   CLI::Option *json = nullptr, *report = nullptr;
 };
 
@@ -133,10 +138,10 @@ int RunCompare(const CompareArgs& a) {
   std::ostream& out = plan.messages();
   optimize::ResetStop();
   optimize::InstallInterruptHandler();  // a method design's search stops with its best point
-  const commands::CompareRun run = commands::RunCompare(a.designs_path, a.no_mujoco);
+  const commands::CompareRun run = commands::RunCompare(a.designs_path, a.no_mujoco, a.units.Given());
   out << run.text;
   if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
-  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(run.designs, "compare: " + a.designs_path)));
+  if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(run.json, "compare: " + a.designs_path)));
   plan.Commit();
   return kExitOk;
 }
@@ -174,6 +179,7 @@ Command AddCompareCommand(CLI::App& parent) {
   sub->add_flag("--no-mujoco", args->no_mujoco,
                 "Do not ask MuJoCo about the climbing designs (method designs: solver.confirm_with_mujoco still applies, "
                 "and with no engine they are not verified)");
+  AddUnitsOption(sub, args->units);
   return Command{sub, [args] { return RunCompare(*args); },
                  "common.robustness_samples, common.gap_sweep, the method designs' solver.max_evaluations, "
                  "simulation.max_samples"};

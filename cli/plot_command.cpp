@@ -15,6 +15,7 @@
 #include "cli/output_plan.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_input.hpp"
+#include "problems/report_payloads.hpp"
 #include "report/svg_plot.hpp"
 
 namespace stepsynth::cli {
@@ -45,7 +46,7 @@ Command AddPlotCommand(CLI::App& parent) {
                    const nlohmann::json payload = ReadJsonFile(args->input_path);  // depth- and size-bounded
                    std::vector<std::pair<std::string, std::string>> figures;
                    try {
-                     figures = ResultFigures(payload);
+                     figures = ResultFigures(problems::ReportPayloadOf(payload, args->input_path));
                    } catch (const std::invalid_argument& e) {
                      throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
                    } catch (const nlohmann::json::exception& e) {

@@ -1,7 +1,8 @@
-// `stepsynth report PAYLOAD.json -o FILE.html`: renders a result file or any
-// report payload (report/report_html.hpp) as a self-contained HTML page. The
-// commands write their own reports with --report; this one serves payloads
-// made by scripts (and the browser test's hand-made compare/sweep/optimise pages).
+// `stepsynth report FILE.json -o FILE.html`: renders any JSON stepsynth writes
+// (simulate, optimise, optimise --sweep, compare, robustness, merge,
+// crosscheck; problems/report_payloads.hpp ReportPayloadOf) or a report
+// payload made by a script (report/report_html.hpp) as a self-contained HTML
+// page, the same page the command's own --report writes.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 #include "cli/output_plan.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_input.hpp"
+#include "problems/report_payloads.hpp"
 #include "report/report_html.hpp"
 
 namespace stepsynth::cli {
@@ -32,9 +34,9 @@ Command AddReportCommand(CLI::App& parent) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* sub = parent.add_subcommand(
       "report",
-      "Render a result JSON file or a report payload (kind simulate, compare, sweep or "
-      "optimise; see report/report_html.hpp) as one self-contained HTML file.");
-  sub->add_option("payload", args->input_path, "Result or payload JSON file")->required();
+      "Render any JSON stepsynth writes (simulate, optimise, sweep, compare, robustness, merge, "
+      "crosscheck) or a report payload (report/report_html.hpp) as one self-contained HTML file.");
+  sub->add_option("payload", args->input_path, "A JSON file stepsynth wrote, or a report payload")->required();
   sub->add_option("-o,--output", args->output_path, "The HTML file to write")
       ->required()
       ->type_name("FILE.html");
@@ -43,7 +45,7 @@ Command AddReportCommand(CLI::App& parent) {
                    const nlohmann::json payload = ReadJsonFile(args->input_path);  // depth- and size-bounded
                    std::string html;
                    try {
-                     html = RenderReportHtml(payload);
+                     html = RenderReportHtml(problems::ReportPayloadOf(payload, args->input_path));
                    } catch (const std::invalid_argument& e) {
                      throw InputError(fmt::format("{}: {}", args->input_path, e.what()));
                    } catch (const nlohmann::json::exception& e) {  // a key of the wrong type

@@ -20,6 +20,7 @@
 
 #include "cli/command.hpp"
 #include "cli/number_option.hpp"
+#include "commands/output_units.hpp"
 #include "commands/robustness_run.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/robustness_outputs.hpp"
@@ -142,7 +143,8 @@ int RunRobustness(const RobustnessArgs& a) {
                                    run.end - 1, speed);
     plan.Commit();
   } else {
-    WriteRobustnessOutputs(run.summary, a.outputs, plan, run.mujoco_text);
+    WriteRobustnessOutputs(run.summary, a.outputs, plan, commands::OutputUnits(a.outputs.units.Given(), {a.scenario_path}),
+                           run.mujoco_text);
     plan.messages() << speed << '\n';
   }
   if (ev.interrupted) {
@@ -168,8 +170,8 @@ OutputPlan PlanRobustnessOutputs(const std::vector<NamedPath>& inputs, const Rob
 }
 
 void WriteRobustnessOutputs(const nlohmann::json& summary, const RobustnessOutputs& outputs, OutputPlan& plan,
-                            const std::string& extra_text) {
-  plan.messages() << robust::SummaryText(summary) << extra_text;
+                            UnitSystem units, const std::string& extra_text) {
+  plan.messages() << robust::SummaryText(summary, units) << extra_text;
   if (!outputs.json_path.empty()) plan.Set("--json", summary.dump(2) + "\n");
   if (!outputs.report_path.empty()) plan.Set("--report", RenderReportHtml(summary));
   if (!outputs.worst_dir.empty()) {
@@ -203,6 +205,7 @@ Command AddRobustnessCommand(CLI::App& parent) {
   sub->add_option("--map", a.map, "The two inputs of the outcome map, e.g. step.gap,profile.knot_time[1] (default: the two most sensitive)")->type_name("X,Y");
   sub->add_option("--mujoco", a.mujoco, "Also run the first N samples in MuJoCo: agreement and P(climbed in both) (default 0: none)")->check(IntegerIn(0, 1000000000000LL, "a number of samples, e.g. 200"))->type_name("N");
   sub->add_flag("--quiet", a.quiet, "No progress on stderr");
+  AddUnitsOption(sub, a.outputs.units);
   return {sub, [args] { return RunRobustness(*args); }, "--samples (every sample's record is held: split the run with --shard K/N), --threads"};
 }
 

@@ -16,6 +16,8 @@
 #include "commands/scenario_overrides.hpp"
 #include "commands/simulate_run.hpp"
 #include "cli/output_plan.hpp"
+#include "cli/units_option.hpp"
+#include "commands/output_units.hpp"
 #include "io/atomic_file.hpp"
 #include "core/sim/result_io.hpp"
 #include "core/scenario/scenario.hpp"
@@ -34,6 +36,7 @@ struct SimulateArgs {
   std::string report_path;
   bool full = false;
   bool no_mujoco = false;  ///< --no-mujoco: no second opinion on a climb
+  UnitsFlag units;         ///< --units si|imperial
 
   double rate_hz = 0.0;
   std::string model_name;       ///< "rigid" | "thesis" (checked by CLI11)
@@ -104,12 +107,13 @@ int RunSimulate(const SimulateArgs& a) {
   if (plan.Has("--json")) plan.Set("--json", commands::SimulateRunToJson(run, scenario).dump(2) + "\n");
   if (plan.Has("--csv")) plan.Set("--csv", TrajectoryCsv(run.result));
   if (plan.Has("--report")) {
-    nlohmann::json payload = ResultToJson(run.result, scenario);
+    nlohmann::json payload = commands::SimulateRunToJson(run, scenario);  // MuJoCo's opinion included
     payload["kind"] = "simulate";
     plan.Set("--report", RenderReportHtml(payload));
   }
 
-  out << commands::SimulateRunText(run, scenario, a.scenario_path, a.full);
+  out << commands::SimulateRunText(run, scenario, a.scenario_path, a.full,
+                                   commands::OutputUnits(a.units.Given(), {a.scenario_path}));
   out.flush();
   plan.Commit();
   return kExitOk;
@@ -164,6 +168,8 @@ Command AddSimulateCommand(CLI::App& parent) {
   sub->add_flag("--full", a.full, "Print the full report: every event and peak");
   sub->add_flag("--no-mujoco", a.no_mujoco,
                 "Skip MuJoCo's second opinion, which a rigid `climbed` otherwise gets (text and JSON mujoco_check)");
+
+  AddUnitsOption(sub, a.units);
 
   return Command{sub, [args] { return RunSimulate(*args); }, kTrajectoryLimits};
 }

@@ -6,8 +6,10 @@
 
 #include "commands/input_error.hpp"
 #include "commands/mujoco_opinion.hpp"
+#include "commands/output_units.hpp"
 #include "optimize/solver.hpp"
 #include "optimize/thread_pool.hpp"
+#include "problems/input_files.hpp"
 #include "problems/multi_start.hpp"
 
 namespace stepsynth::commands {
@@ -67,6 +69,7 @@ problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Que
   if (a.max_time) o.max_time_s = *a.max_time;
   o.progress = !a.quiet;
   if (a.no_mujoco) spec.confirm.required = false;
+  if (a.units) spec.units = OutputUnits(a.units, {});
   spec.confirm.engine = MujocoSecondOpinion();  // asked when solver.confirm_with_mujoco (problems/confirmation.hpp)
   std::string error;
   if (!o.IsValid(&error)) throw InputError("invalid solver option: " + error);
@@ -96,7 +99,10 @@ OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions
   return run;
 }
 
-CompareRun RunCompare(const std::string& designs_path, bool no_mujoco) {
+CompareRun RunCompare(const std::string& designs_path, bool no_mujoco, const std::optional<std::string>& units_flag) {
+  std::vector<std::filesystem::path> inputs;
+  for (const problems::InputFile& in : problems::DesignsFileInputs(designs_path)) inputs.push_back(in.path);
+  const UnitSystem units = OutputUnits(units_flag, inputs);
   CompareRun run;
   try {
     run.designs = problems::LoadAndCompare(designs_path, no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion());
@@ -105,7 +111,7 @@ CompareRun RunCompare(const std::string& designs_path, bool no_mujoco) {
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
-  run.text = problems::CompareTable(run.designs);
+  run.text = problems::CompareTable(run.designs, units);
   run.json = problems::CompareToJson(run.designs);
   return run;
 }

@@ -30,6 +30,7 @@ struct OptimiseOptions {
   std::optional<std::string> sweep;      ///< --sweep step.height=FROM:TO:STEP
   bool quiet = false;                    ///< --quiet: no progress on stderr
   bool no_mujoco = false;                ///< --no-mujoco: verify in the rigid model only
+  std::optional<std::string> units;      ///< --units si|imperial (unset: the problem files' system)
 };
 
 /// "shortest-slider", "min-accel" or "tallest-step" (also with '_'); else InputError.
@@ -60,6 +61,7 @@ struct CompareRun {
   std::string text;     ///< the table the CLI prints
   nlohmann::json json;  ///< what --json writes
 };
-CompareRun RunCompare(const std::string& designs_path, bool no_mujoco);
+/// The table is printed in `units` (unset: the designs file's and its files' system).
+CompareRun RunCompare(const std::string& designs_path, bool no_mujoco, const std::optional<std::string>& units);
 
 }  // namespace stepsynth::commands

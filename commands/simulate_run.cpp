@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "commands/mujoco_opinion.hpp"
+#include "commands/result_text.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
 
@@ -24,11 +25,13 @@ nlohmann::json SimulateRunToJson(const SimulateRun& run, const Scenario& scenari
   return j;
 }
 
-std::string SimulateRunText(const SimulateRun& run, const Scenario& scenario, const std::string& source, bool full) {
-  std::string out = fmt::format("scenario: {} ({}; model {}, integrator {})\n", scenario.name, source,
-                                ToString(scenario.simulation.model), ToString(scenario.simulation.integrator));
-  out += full ? run.result.FullReport() : run.result.BriefReport();
-  if (run.mujoco) out += "second opinion " + problems::SecondOpinionLine(*run.mujoco) + "\n";
+std::string SimulateRunText(const SimulateRun& run, const Scenario& scenario, const std::string& source, bool full,
+                            UnitSystem units) {
+  std::string out = fmt::format("scenario: {} ({}; model {}, integrator {}; printed in {} units)\n", scenario.name, source,
+                                ToString(scenario.simulation.model), ToString(scenario.simulation.integrator),
+                                units == UnitSystem::kImperial ? "imperial" : "SI");
+  out += ResultText(run.result, units, full);
+  if (run.mujoco) out += "second opinion " + problems::SecondOpinionLine(*run.mujoco, units) + "\n";
   else if (run.mujoco_skipped) out += "second opinion: MuJoCo not asked (--no-mujoco)\n";
   return out;
 }

@@ -27,7 +27,10 @@ SimulateRun RunSimulate(const Scenario& scenario, bool ask_mujoco);
 /// ResultToJson plus "mujoco_check" (null when not asked): `simulate --json`.
 nlohmann::json SimulateRunToJson(const SimulateRun& run, const Scenario& scenario);
 
-/// The report `simulate` prints: scenario line, Brief (or Full) report, the second-opinion line.
-std::string SimulateRunText(const SimulateRun& run, const Scenario& scenario, const std::string& source, bool full);
+/// The report `simulate` prints in `units` (commands/output_units.hpp):
+/// scenario line, the run's report (commands/result_text.hpp; `full`: every
+/// event and peak), the second-opinion line.
+std::string SimulateRunText(const SimulateRun& run, const Scenario& scenario, const std::string& source, bool full,
+                            UnitSystem units);
 
 }  // namespace stepsynth::commands

@@ -18,6 +18,7 @@
 #include "robust/shards.hpp"
 #include "robust/summary.hpp"
 #include "core/scenario/scenario_toml.hpp"
+#include "problems/report_payloads.hpp"
 #include "problems/problem_spec.hpp"
 #include "problems/questions.hpp"
 #include "report/report_html.hpp"
@@ -108,7 +109,8 @@ void ReadDesigns(std::string_view data) {
 void ReadReportPayload(std::string_view data) {
   Cleanly([&] {
     try {
-      const nlohmann::json payload = ParseJsonInput(data, "fuzz.json");
+      // As `stepsynth report` and `plot` read it: any JSON stepsynth writes.
+      const nlohmann::json payload = problems::ReportPayloadOf(ParseJsonInput(data, "fuzz.json"), "fuzz.json");
       (void)PrepareReportPayload(payload);
       (void)ResultFigures(payload);
     } catch (const nlohmann::json::exception&) {
@@ -130,7 +132,7 @@ void ReadShards(std::string_view data) {
   Cleanly([&] {
     const robust::MergedRun run = robust::MergeShards(texts, std::vector<std::string>(texts.size(), "fuzz.jsonl"));
     const nlohmann::json summary = robust::Summarize(run.header, run.records, run.worst_toml, false);
-    (void)robust::SummaryText(summary);
+    (void)robust::SummaryText(summary, UnitSystem::kSi);
   });
 }
 

@@ -3,6 +3,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -12,11 +13,16 @@
 namespace stepsynth {
 namespace {
 
+/// The family a unit belongs to, for telling what system a file is written
+/// in (UnitSystemOf): angles, times and g are written alike in both.
+enum class Family { kMetric, kImperial, kEither };
+
 struct UnitDef {
   Dimension dim;
   const char* shown;   ///< spelling in messages
   const char* packed;  ///< spelling with spaces and '*' removed, as matched
   double to_si;        ///< SI value of one unit
+  Family family = Family::kEither;
 };
 
 constexpr double kInch = 0.0254;
@@ -28,40 +34,40 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The first unit of each dimension is its SI unit.
 constexpr std::array kUnits = {
-    UnitDef{Dimension::kLength, "m", "m", 1.0},
-    UnitDef{Dimension::kLength, "cm", "cm", 0.01},
-    UnitDef{Dimension::kLength, "mm", "mm", 0.001},
-    UnitDef{Dimension::kLength, "in", "in", kInch},
-    UnitDef{Dimension::kLength, "ft", "ft", kFoot},
-    UnitDef{Dimension::kMass, "kg", "kg", 1.0},
-    UnitDef{Dimension::kMass, "g", "g", 0.001},
-    UnitDef{Dimension::kMass, "lb", "lb", kPound},
-    UnitDef{Dimension::kMass, "oz", "oz", kOunce},
+    UnitDef{Dimension::kLength, "m", "m", 1.0, Family::kMetric},
+    UnitDef{Dimension::kLength, "cm", "cm", 0.01, Family::kMetric},
+    UnitDef{Dimension::kLength, "mm", "mm", 0.001, Family::kMetric},
+    UnitDef{Dimension::kLength, "in", "in", kInch, Family::kImperial},
+    UnitDef{Dimension::kLength, "ft", "ft", kFoot, Family::kImperial},
+    UnitDef{Dimension::kMass, "kg", "kg", 1.0, Family::kMetric},
+    UnitDef{Dimension::kMass, "g", "g", 0.001, Family::kMetric},
+    UnitDef{Dimension::kMass, "lb", "lb", kPound, Family::kImperial},
+    UnitDef{Dimension::kMass, "oz", "oz", kOunce, Family::kImperial},
     UnitDef{Dimension::kAngle, "rad", "rad", 1.0},
     UnitDef{Dimension::kAngle, "deg", "deg", kPi / 180.0},
-    UnitDef{Dimension::kStiffness, "N/m", "N/m", 1.0},
-    UnitDef{Dimension::kStiffness, "N/mm", "N/mm", 1000.0},
-    UnitDef{Dimension::kStiffness, "lbf/in", "lbf/in", kPoundForce / kInch},
-    UnitDef{Dimension::kDamping, "N s/m", "Ns/m", 1.0},
-    UnitDef{Dimension::kDamping, "kg/s", "kg/s", 1.0},
-    UnitDef{Dimension::kSpeed, "m/s", "m/s", 1.0},
-    UnitDef{Dimension::kSpeed, "cm/s", "cm/s", 0.01},
-    UnitDef{Dimension::kSpeed, "mm/s", "mm/s", 0.001},
-    UnitDef{Dimension::kSpeed, "in/s", "in/s", kInch},
-    UnitDef{Dimension::kSpeed, "ft/s", "ft/s", kFoot},
-    UnitDef{Dimension::kSpeed, "km/h", "km/h", 1000.0 / 3600.0},
-    UnitDef{Dimension::kAcceleration, "m/s^2", "m/s^2", 1.0},
-    UnitDef{Dimension::kAcceleration, "m/s2", "m/s2", 1.0},
-    UnitDef{Dimension::kAcceleration, "cm/s^2", "cm/s^2", 0.01},
-    UnitDef{Dimension::kAcceleration, "in/s^2", "in/s^2", kInch},
-    UnitDef{Dimension::kAcceleration, "ft/s^2", "ft/s^2", kFoot},
+    UnitDef{Dimension::kStiffness, "N/m", "N/m", 1.0, Family::kMetric},
+    UnitDef{Dimension::kStiffness, "N/mm", "N/mm", 1000.0, Family::kMetric},
+    UnitDef{Dimension::kStiffness, "lbf/in", "lbf/in", kPoundForce / kInch, Family::kImperial},
+    UnitDef{Dimension::kDamping, "N s/m", "Ns/m", 1.0, Family::kMetric},
+    UnitDef{Dimension::kDamping, "kg/s", "kg/s", 1.0, Family::kMetric},
+    UnitDef{Dimension::kSpeed, "m/s", "m/s", 1.0, Family::kMetric},
+    UnitDef{Dimension::kSpeed, "cm/s", "cm/s", 0.01, Family::kMetric},
+    UnitDef{Dimension::kSpeed, "mm/s", "mm/s", 0.001, Family::kMetric},
+    UnitDef{Dimension::kSpeed, "in/s", "in/s", kInch, Family::kImperial},
+    UnitDef{Dimension::kSpeed, "ft/s", "ft/s", kFoot, Family::kImperial},
+    UnitDef{Dimension::kSpeed, "km/h", "km/h", 1000.0 / 3600.0, Family::kMetric},
+    UnitDef{Dimension::kAcceleration, "m/s^2", "m/s^2", 1.0, Family::kMetric},
+    UnitDef{Dimension::kAcceleration, "m/s2", "m/s2", 1.0, Family::kMetric},
+    UnitDef{Dimension::kAcceleration, "cm/s^2", "cm/s^2", 0.01, Family::kMetric},
+    UnitDef{Dimension::kAcceleration, "in/s^2", "in/s^2", kInch, Family::kImperial},
+    UnitDef{Dimension::kAcceleration, "ft/s^2", "ft/s^2", kFoot, Family::kImperial},
     UnitDef{Dimension::kAcceleration, "g", "g", kStandardGravity},
     UnitDef{Dimension::kTime, "s", "s", 1.0},
     UnitDef{Dimension::kTime, "ms", "ms", 0.001},
-    UnitDef{Dimension::kInertia, "kg m^2", "kgm^2", 1.0},
-    UnitDef{Dimension::kInertia, "kg m2", "kgm2", 1.0},
-    UnitDef{Dimension::kInertia, "g cm^2", "gcm^2", 1e-7},
-    UnitDef{Dimension::kInertia, "lb in^2", "lbin^2", kPound * kInch * kInch},
+    UnitDef{Dimension::kInertia, "kg m^2", "kgm^2", 1.0, Family::kMetric},
+    UnitDef{Dimension::kInertia, "kg m2", "kgm2", 1.0, Family::kMetric},
+    UnitDef{Dimension::kInertia, "g cm^2", "gcm^2", 1e-7, Family::kMetric},
+    UnitDef{Dimension::kInertia, "lb in^2", "lbin^2", kPound * kInch * kInch, Family::kImperial},
     UnitDef{Dimension::kAngularSpeed, "rad/s", "rad/s", 1.0},
     UnitDef{Dimension::kAngularSpeed, "deg/s", "deg/s", kPi / 180.0},
     UnitDef{Dimension::kAngularSpeed, "rpm", "rpm", 2.0 * kPi / 60.0},
@@ -193,6 +199,26 @@ double ParseQuantity(std::string_view text, Dimension dim, std::string_view key)
   }
   if (split_wrongly) throw fail(fmt::format("unit \"{}\" is split by a space (a unit is one token)", unit));
   throw fail(fmt::format("unknown unit \"{}\"", unit));
+}
+
+std::optional<UnitSystem> UnitSystemOf(std::string_view quantity) {
+  std::string_view s = Trim(quantity);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec != std::errc() || end == s.data()) return std::nullopt;
+  const std::vector<std::string> words = Words(Trim(std::string_view(end, static_cast<size_t>(s.data() + s.size() - end))));
+  if (words.empty()) return std::nullopt;
+  // A spelling of two dimensions ("g": a mass and an acceleration) counts
+  // only if both are of one family; "0.7 g" is said in either system.
+  std::optional<Family> family;
+  for (const UnitDef& u : kUnits) {
+    if (!Spells(words, u)) continue;
+    if (family && *family != u.family) return std::nullopt;
+    family = u.family;
+  }
+  if (!family || *family == Family::kEither) return std::nullopt;
+  return *family == Family::kImperial ? UnitSystem::kImperial : UnitSystem::kSi;
 }
 
 }  // namespace stepsynth

@@ -4,6 +4,7 @@
 // result is SI (m, kg, rad, N/m, N s/m, m/s, m/s^2, s, kg m^2).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,6 +43,17 @@ std::string AllowedUnitsList(Dimension d);
 /// text is not a number, the unit is missing or of another dimension, or the
 /// value is not finite.
 double ParseQuantity(std::string_view text, Dimension dim, std::string_view key);
+
+/// The two systems stepsynth prints in (io/unit_system.hpp says how).
+enum class UnitSystem {
+  kSi,        ///< m, kg, N/m, m/s, m/s^2
+  kImperial,  ///< the thesis's files: lengths in inches, masses in pounds, the rest SI
+};
+
+/// The system the unit of a quantity string belongs to ("20 cm": SI, "6.75
+/// in": imperial); nullopt for a plain number, a unit used alike in both
+/// (deg, s, rpm, "0.7 g") or text that is no quantity.
+std::optional<UnitSystem> UnitSystemOf(std::string_view quantity);
 
 /// Returns `value` (already SI) if finite, else throws std::invalid_argument
 /// naming `key`.

@@ -8,6 +8,7 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/phase_replay.hpp"
+#include "io/unit_system.hpp"
 
 namespace stepsynth::mujoco {
 
@@ -16,7 +17,7 @@ namespace {
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 std::string Time(const std::optional<double>& t) { return t ? fmt::format("{:.3f} s", *t) : "-"; }
-std::string Mm(double m) { return std::isfinite(m) ? fmt::format("{:+.2f} mm", 1000.0 * m) : "-"; }
+std::string Length(double m, UnitSystem u) { return std::isfinite(m) ? ShowLength(m, u, true) : "-"; }
 std::string Deg(double rad) { return fmt::format("{:.2f} deg", rad * kDeg); }
 
 nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -83,7 +84,7 @@ Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& optio
   return c;
 }
 
-std::string CrosscheckTable(const Crosscheck& c) {
+std::string CrosscheckTable(const Crosscheck& c, UnitSystem units) {
   const Result& r = c.rigid;
   const MujocoRun& j = c.mujoco;
   const std::string ours = fmt::format("stepsynth ({})", ToString(c.scenario.simulation.model));
@@ -101,10 +102,10 @@ std::string CrosscheckTable(const Crosscheck& c) {
   row("  at", fmt::format("{:.3f} s", r.peaks.theta_max_time_s), fmt::format("{:.3f} s", j.peaks.theta_max_time_s));
   row("theta min", Deg(r.peaks.theta_min_rad), Deg(j.peaks.theta_min_rad));
   row("  at", fmt::format("{:.3f} s", r.peaks.theta_min_time_s), fmt::format("{:.3f} s", j.peaks.theta_min_time_s));
-  row("delta max", Mm(r.peaks.delta_max_m), Mm(j.peaks.delta_max_m));
-  row("climb margin", Mm(r.margins.climb_margin_m), Mm(j.margins.climb_margin_m));
-  row("front clearance", Mm(r.margins.front_clearance_m), Mm(j.margins.front_clearance_m));
-  row("rear clearance", Mm(r.margins.rear_clearance_m), Mm(j.margins.rear_clearance_m));
+  row("delta max", Length(r.peaks.delta_max_m, units), Length(j.peaks.delta_max_m, units));
+  row("climb margin", Length(r.margins.climb_margin_m, units), Length(j.margins.climb_margin_m, units));
+  row("front clearance", Length(r.margins.front_clearance_m, units), Length(j.margins.front_clearance_m, units));
+  row("rear clearance", Length(r.margins.rear_clearance_m, units), Length(j.margins.rear_clearance_m, units));
   row("required friction", fmt::format("{:.3f}", r.peaks.friction_required_max),
       fmt::format("{:.3f}", j.peaks.friction_required_max));
   out += fmt::format("stepsynth: {}\nMuJoCo:    {}\n", r.message, j.message);

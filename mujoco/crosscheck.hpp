@@ -8,6 +8,7 @@
 
 #include "core/sim/result.hpp"
 #include "core/scenario/scenario.hpp"
+#include "io/units.hpp"
 #include "mujoco/mujoco_run.hpp"
 
 namespace stepsynth::mujoco {
@@ -32,8 +33,9 @@ Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& optio
 /// rear_liftoff, rear_landing_top).
 ClimbEventTimes RigidEventTimes(const Result& result);
 
-/// The two verdicts as a table of rows "quantity | stepsynth | MuJoCo".
-std::string CrosscheckTable(const Crosscheck& c);
+/// The two verdicts as a table of rows "quantity | stepsynth | MuJoCo", the
+/// lengths in `units` (io/unit_system.hpp).
+std::string CrosscheckTable(const Crosscheck& c, UnitSystem units);
 
 /// {"kind": "crosscheck", "scenario_name", "same_outcome", "stepsynth_model",
 /// "rigid": {...} (stepsynth's run, of simulation.model), "mujoco": {...}, "scenario"}; SI,

@@ -12,6 +12,7 @@
 #include "core/sim/result_io.hpp"
 #include "optimize/history.hpp"
 #include "problems/multi_start.hpp"
+#include "io/unit_system.hpp"
 #include "io/units.hpp"
 #include "problems/phase_parameters.hpp"
 
@@ -130,7 +131,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
               {"search_samples", a.spec.robust.search_samples},
               {"seed", a.spec.robust.seed},
               {"mujoco_check", a.robust_engine ? robust::ToJson(*a.robust_engine) : nlohmann::json(nullptr)}};
-  return {{"question", ToString(a.spec.question)},
+  return {{"kind", "optimise"},
+          {"question", ToString(a.spec.question)},
           {"name", a.spec.name},
           {"success_probability", SuccessProbabilityJson(a)},
           {"robust", robust},
@@ -173,27 +175,48 @@ nlohmann::json AnswerToJson(const Answer& a) {
 }
 
 std::string Answer::Report() const {
-  std::string out = fmt::format("{} - {}\n{}\n", ToString(spec.question), spec.name, summary.BriefReport());
+  // The summary's line with the objective in its unit (Summary::BriefReport
+  // knows no units: it prints the minimised number alone).
+  std::string out = fmt::format("{} - {}\n{}: ", ToString(spec.question), spec.name, optimize::ToString(summary.status));
+  if (summary.x.empty()) {
+    out += "no point evaluated";
+  } else {
+    out += fmt::format("{} {} at {} point", ToString(spec.objective),
+                       ObjectiveText(spec.objective, ShownObjective(spec.objective, summary.objective), spec.units),
+                       summary.feasible ? "a feasible" : "an infeasible");
+    for (size_t i = 0; i < summary.constraint_names.size() && i < summary.constraints.size(); ++i)
+      if (summary.constraint_names[i] == summary.worst_constraint_name)
+        out += fmt::format(" (worst constraint {} = {:.4g}, normalised)", summary.worst_constraint_name, summary.constraints[i]);
+  }
+  out += fmt::format("; {} evaluations, {} start{}, {:.3f} s wall. {}\n", summary.evaluations, summary.starts_completed,
+                     summary.starts_completed == 1 ? "" : "s", summary.wall_time_s, summary.message);
   const auto free = spec.Space().free();
   out += "design:\n";
   for (size_t i = 0; i < free.size() && i < summary.x.size(); ++i) {
     const DesignParameter& p = free[i];
     const char* near = NearBound(summary.x[i], p);
-    out += fmt::format("  {:22s} {:12.6g} {:6s} in [{:.4g}, {:.4g}]{}\n", p.key, summary.x[i],
-                       SiUnit(FindParameter(p.key)->dimension), p.lower, p.upper,
-                       near ? fmt::format("  (within {:.0f} % of its {} bound)", 100 * kNearBoundShare, near) : "");
+    const Dimension dim = FindParameter(p.key)->dimension;
+    // The SI value (what the JSON and a scenario file hold), and a length (or,
+    // in pounds, a mass) also as the printed system reads it.
+    const std::string shown =
+        dim == Dimension::kLength                                     ? " (" + ShowLength(summary.x[i], spec.units) + ")"
+        : dim == Dimension::kMass && spec.units == UnitSystem::kImperial ? " (" + ShowMass(summary.x[i], spec.units) + ")"
+                                                                       : "";
+    out += fmt::format("  {:22s} {:12.6g} {:6s}{} in [{:.4g}, {:.4g}]{}\n", p.key, summary.x[i], SiUnit(dim), shown, p.lower,
+                       p.upper, near ? fmt::format("  (within {:.0f} % of its {} bound)", 100 * kNearBoundShare, near) : "");
   }
-  out += fmt::format("simulation: {}; climb margin {:.2f} mm\n", ToString(result.outcome), result.margins.climb_margin_m * 1e3);
-  out += fmt::format("verification (tolerances / 100): {}; climb margin {:.2f} mm -> {}\n", ToString(verification.outcome),
-                     verification.margins.climb_margin_m * 1e3,
+  out += fmt::format("simulation: {}; climb margin {}\n", ToString(result.outcome),
+                     ShowLength(result.margins.climb_margin_m, spec.units, true));
+  out += fmt::format("verification (tolerances / 100): {}; climb margin {} -> {}\n", ToString(verification.outcome),
+                     ShowLength(verification.margins.climb_margin_m, spec.units, true),
                      rigid_verified ? "passed" : "NOT passed");
-  if (mujoco) out += "second opinion " + SecondOpinionLine(*mujoco) + "\n";
+  if (mujoco) out += "second opinion " + SecondOpinionLine(*mujoco, spec.units) + "\n";
   else if (!spec.confirm.required) out += "MuJoCo (second opinion): not asked (solver.confirm_with_mujoco = false)\n";
   if (spec.robust.enabled()) {
     const double p = spec.robust.success_probability;
-    out += fmt::format("P(climbed) required >= {:.3f} under {} (rigid model: a sampled climb counts with a climb margin >= {:+.1f} mm):\n",
+    out += fmt::format("P(climbed) required >= {:.3f} under {} (rigid model: a sampled climb counts with a climb margin >= {}):\n",
                        p, spec.robust.uncertainty_from_file ? "the problem's [uncertainty] table" : "the default scatter",
-                       1e3 * spec.robust.sample_climb_margin_m);
+                       ShowLength(spec.robust.sample_climb_margin_m, spec.units, true));
     if (robust)
       out += fmt::format("  rigid model {:.3f} ({} of {} fresh samples; 95 % interval {:.3f} .. {:.3f}) -> {}\n",
                          robust->probability, robust->climbed, robust->samples, robust->wilson95.first,
@@ -217,8 +240,9 @@ std::string Answer::Report() const {
     out += fmt::format("starts: {} (seeds {} to {}), {} verified; spread of the feasible answers {:.1f} % ((max - min) / median):\n",
                        starts.size(), starts.front().seed, starts.back().seed, verified_starts, 100 * StartSpread(starts));
     for (const StartOutcome& s : starts)
-      out += fmt::format("  seed {:<4d} {:12s} {:14s} {} {:12.6g}{}{}  {:.0f} s\n", s.seed, s.status,
-                         s.verified ? "verified" : "not verified", ToString(spec.objective), s.objective,
+      out += fmt::format("  seed {:<4d} {:12s} {:14s} {} {:>14s}{}{}  {:.0f} s\n", s.seed, s.status,
+                         s.verified ? "verified" : "not verified", ToString(spec.objective),
+                         std::isfinite(s.objective) ? ObjectiveText(spec.objective, s.objective, spec.units) : "-",
                          std::isfinite(s.rigid_probability) ? fmt::format("  P rigid {:.3f}", s.rigid_probability) : "",
                          std::isfinite(s.engine_probability) ? fmt::format(" MuJoCo {:.3f}", s.engine_probability) : "",
                          s.wall_time_s);
@@ -240,18 +264,24 @@ nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& 
                       {"verdict", a.verdict},
                       {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});
   }
-  return {{"sweep", {{"key", sweep.key}, {"from", sweep.from}, {"to", sweep.to}, {"step", sweep.step}}}, {"frontier", points}};
+  const bool any = !answers.empty();
+  return {{"kind", "sweep"},
+          {"name", any ? answers.front().spec.name : std::string()},
+          {"objective", any ? ToString(answers.front().spec.objective) : "?"},
+          {"sweep", {{"key", sweep.key}, {"from", sweep.from}, {"to", sweep.to}, {"step", sweep.step}}},
+          {"frontier", points}};
 }
 
 std::string SweepTable(const std::vector<Answer>& answers) {
-  std::string out = fmt::format("{:>12s}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", "step [in]", "objective", "feasible",
-                                "MuJoCo", "verified", "verdict");
+  const UnitSystem u = answers.empty() ? UnitSystem::kSi : answers.front().spec.units;
+  std::string out = fmt::format("{:>12s}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", fmt::format("step [{}]", LengthUnit(u)),
+                                "objective", "feasible", "MuJoCo", "verified", "verdict");
   for (const Answer& a : answers) {
     const bool height = a.spec.objective == Objective::kSliderHeight;
     const std::string obj = a.summary.x.empty() ? "-"
-                            : height ? fmt::format("{:.3f} in", a.summary.objective / 0.0254)
+                            : height ? ShowLength(a.summary.objective, u)
                                      : fmt::format("{:.3f} m/s^2", a.summary.objective);
-    out += fmt::format("{:12.3f}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", a.spec.base.step.height_m / 0.0254, obj,
+    out += fmt::format("{:12.3f}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", LengthIn(a.spec.base.step.height_m, u), obj,
                        a.summary.feasible ? "yes" : "no", a.mujoco ? ToString(a.mujoco->outcome) : "-",
                        a.verified ? "yes" : "no", a.verdict);
   }

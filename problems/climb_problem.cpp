@@ -7,8 +7,19 @@
 #include <exception>
 
 #include "core/sim/hybrid_simulator.hpp"
+#include "io/unit_system.hpp"
 
 namespace stepsynth::problems {
+
+std::string ObjectiveText(Objective o, double shown, UnitSystem units) {
+  switch (o) {
+    case Objective::kSliderHeight:
+    case Objective::kStepHeight: return ShowLength(shown, units);
+    case Objective::kPeakAccel: return fmt::format("{:.3f} m/s^2 ({:.3f} g)", shown, shown / kStandardGravity);
+    case Objective::kAccelSquared: return fmt::format("{:.4g} m^2/s^3", shown);
+  }
+  return fmt::format("{:.6g}", shown);
+}
 
 const char* ToString(Objective o) {
   switch (o) {

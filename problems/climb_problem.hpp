@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/sim/result.hpp"
+#include "io/units.hpp"
 #include "optimize/problem.hpp"
 #include "problems/design_space.hpp"
 #include "robust/robust_margin.hpp"
@@ -32,6 +33,10 @@ inline bool Maximised(Objective o) { return o == Objective::kStepHeight; }
 /// The objective as the user reads it (H for the tallest step) from the
 /// minimised value.
 inline double ShownObjective(Objective o, double minimised) { return Maximised(o) ? -minimised : minimised; }
+/// A shown objective as printed, with its unit: a height in the unit system's
+/// length ("298.50 mm", "11.752 in"), a peak acceleration in m/s^2 and g, the
+/// integral of a^2 in m^2/s^3.
+std::string ObjectiveText(Objective o, double shown, UnitSystem units);
 
 /// What "climbs the step" must mean at the answer.
 struct Requirements {

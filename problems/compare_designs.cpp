@@ -13,6 +13,7 @@
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
 #include "io/toml_reader.hpp"
+#include "io/unit_system.hpp"
 #include "io/units.hpp"
 #include "problems/compare_robustness.hpp"
 #include "problems/method_designs.hpp"
@@ -105,19 +106,22 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, cons
   return out;
 }
 
-std::string CompareTable(const std::vector<ComparedDesign>& designs) {
+std::string CompareTable(const std::vector<ComparedDesign>& designs, UnitSystem units) {
+  const std::string length = fmt::format("[{}]", LengthUnit(units));
+  const bool inches = units == UnitSystem::kImperial;  // margins: 0.01 mm or 0.001 in
   std::string out = fmt::format("{:34s} {:>16s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "design",
-                                "outcome", "MuJoCo", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
+                                "outcome", "MuJoCo", fmt::format("b_y{}", length), fmt::format("m[{}]", MassUnit(units)), "k[N/m]",
+                                "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
   out += fmt::format("{:34s} {:>16s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "", "", "", "", "", "",
-                     "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "", "");
+                     "[m/s^2]", length, "[deg]", "[deg]", length, "", "");
   for (const ComparedDesign& d : designs) {
     const Margins& m = d.result.margins;
-    out += fmt::format("{:34.34s} {:>16s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f} {:>6s}\n",
+    out += fmt::format("{:34.34s} {:>16s} {:>16s} {:8.{}f} {:7.2f} {:7.1f} {:8.2f} {:8.{}f} {:7.1f} {:7.1f} {:8.{}f} {:8.2f} {:>6s}\n",
                        d.name, ToString(d.result.outcome), d.mujoco ? ToString(d.mujoco->outcome) : "-",
-                       d.scenario.slider.height_m / 0.0254,
-                       d.scenario.slider.mass_kg / 0.45359237, d.scenario.slider.stiffness_npm,
-                       PeakDriveAccel(d.scenario), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
-                       m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin,
+                       LengthIn(d.scenario.slider.height_m, units), inches ? 2 : 1,
+                       MassIn(d.scenario.slider.mass_kg, units), d.scenario.slider.stiffness_npm,
+                       PeakDriveAccel(d.scenario), LengthIn(m.climb_margin_m, units), inches ? 3 : 2, m.tip_margin_rad * 180 / M_PI,
+                       m.nose_margin_rad * 180 / M_PI, LengthIn(m.travel_margin_m, units), inches ? 2 : 1, m.traction_margin,
                        d.simulations > 0 ? std::to_string(d.simulations) : "-");
   }
   bool any_robust = false;
@@ -126,8 +130,8 @@ std::string CompareTable(const std::vector<ComparedDesign>& designs) {
   out += "\nprobability of climbing under scatter (the same samples for every design; 95 % Wilson interval):\n";
   for (const ComparedDesign& d : designs)
     if (d.robust)
-      out += fmt::format("{:34.34s} b_y {:6.3f} in  P(climbed) rigid {}  ({} of {}){}\n", d.name,
-                         d.scenario.slider.height_m / 0.0254, ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples,
+      out += fmt::format("{:34.34s} b_y {}  P(climbed) rigid {}  ({} of {}){}\n", d.name,
+                         ShowLength(d.scenario.slider.height_m, units), ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples,
                          d.robust_engine ? fmt::format("  MuJoCo {:.3f} [{:.3f}, {:.3f}] ({} of the first {})",
                                                        d.robust_engine->engine_probability(),
                                                        d.robust_engine->engine_wilson95().first,
@@ -172,7 +176,7 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"method_verified", d.method_verified ? nlohmann::json(*d.method_verified) : nlohmann::json(nullptr)},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }
-  return {{"designs", arr}};
+  return {{"kind", "compare"}, {"designs", arr}};
 }
 
 }  // namespace stepsynth::problems

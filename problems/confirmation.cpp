@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/sim/result_io.hpp"
+#include "io/unit_system.hpp"
 #include "problems/questions.hpp"
 
 namespace stepsynth::problems {
@@ -61,9 +62,9 @@ bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const C
   return false;
 }
 
-std::string SecondOpinionLine(const SecondOpinion& o) {
+std::string SecondOpinionLine(const SecondOpinion& o, UnitSystem units) {
   const std::string margin =
-      std::isfinite(o.margins.climb_margin_m) ? fmt::format(", climb margin {:+.2f} mm", 1e3 * o.margins.climb_margin_m) : "";
+      std::isfinite(o.margins.climb_margin_m) ? ", climb margin " + ShowLength(o.margins.climb_margin_m, units, true) : "";
   return fmt::format("{}: {}{} ({:.2f} s) -> {}", o.engine, ToString(o.outcome), margin, o.wall_time_s,
                      o.confirmed() ? "confirmed" : "NOT confirmed");
 }

@@ -16,6 +16,7 @@
 
 #include "core/scenario/scenario.hpp"
 #include "core/sim/result.hpp"
+#include "io/units.hpp"
 #include "problems/climb_problem.hpp"
 
 namespace stepsynth::problems {
@@ -68,8 +69,9 @@ SecondOpinion AskSecondOpinion(const ConfirmPolicy& policy, const Scenario& scen
 bool VerifyAndConfirm(const Scenario& scenario, const Requirements& req, const ConfirmPolicy& policy, Result* verification,
                       std::optional<SecondOpinion>* opinion, Unverified* reason, std::string* why);
 
-/// One line: "MuJoCo 2.2.2: climbed, climb margin -0.77 mm (0.85 s) -> confirmed".
-std::string SecondOpinionLine(const SecondOpinion& opinion);
+/// One line: "MuJoCo 2.2.2: climbed, climb margin -0.77 mm (0.85 s) -> confirmed"
+/// (the margin in the printed unit system, io/unit_system.hpp).
+std::string SecondOpinionLine(const SecondOpinion& opinion, UnitSystem units);
 
 /// {"engine", "outcome", "confirmed", "message", "wall_time", "margins": {...}}
 /// (SI, non-finite numbers null); null when there is no opinion.

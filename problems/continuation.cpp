@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "io/unit_system.hpp"
 #include "optimize/stop.hpp"
 
 namespace stepsynth::problems {
@@ -46,10 +47,10 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
     rung.seeds = seeds;
     rung.confirm.required = false;  // a rung's answer is only a seed; the target's answer is confirmed
     if (spec.solver.progress)
-      std::cerr << fmt::format("[continuation] rung {}/{}: step height {:.3f} in\n", k + 1, o.rungs, rung.base.step.height_m / 0.0254);
+      std::cerr << fmt::format("[continuation] rung {}/{}: step height {}\n", k + 1, o.rungs, ShowLength(rung.base.step.height_m, spec.units));
     const Answer a = SolveProblem(rung);
     evaluations += a.summary.evaluations;
-    ladder += fmt::format("{}{:.3f} in {}", ladder.empty() ? "" : ", ", rung.base.step.height_m / 0.0254,
+    ladder += fmt::format("{}{} {}", ladder.empty() ? "" : ", ", ShowLength(rung.base.step.height_m, spec.units),
                           a.summary.feasible ? "climbs" : "infeasible");
     if (a.summary.feasible) seeds.insert(seeds.begin(), a.summary.x);
   }

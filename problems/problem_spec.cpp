@@ -13,6 +13,7 @@
 #include "core/scenario/scenario_toml.hpp"
 #include "io/suggest.hpp"
 #include "io/toml_reader.hpp"
+#include "io/unit_system.hpp"
 #include "io/units.hpp"
 #include "robust/uncertainty_toml.hpp"
 
@@ -301,6 +302,7 @@ ProblemSpec LoadProblemToml(const std::filesystem::path& path, Question question
   if (!base) loc.Fail(&root, "base: missing: the scenario file with the robot and the step (a path relative to this file)");
   spec.base_path = *base;
   spec.base = LoadScenarioToml(path.parent_path() / *base);
+  spec.units = DetectUnitSystem({path, path.parent_path() / *base});
   if (const toml::node* n = top.Find("step_height")) {
     spec.base.step.height_m = QuantityOf(loc, *n, Dimension::kLength, "step_height");
     FieldError error;

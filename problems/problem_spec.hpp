@@ -61,6 +61,9 @@ struct ProblemSpec {
   /// MuJoCo also says climbed. The engine is attached by the caller (the cli:
   /// commands/mujoco_opinion.hpp); problems/ does not link MuJoCo.
   ConfirmPolicy confirm;
+  /// The system the answer's text is printed in (io/unit_system.hpp): that of
+  /// the problem file and its base scenario, or the caller's (`--units`).
+  UnitSystem units = UnitSystem::kSi;
 
   DesignSpace Space() const { return DesignSpace(base, parameters, RailRule{requirements.rail_length_m}); }
 };

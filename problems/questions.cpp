@@ -13,6 +13,7 @@
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
 #include "io/toml_reader.hpp"
+#include "io/unit_system.hpp"
 #include "io/units.hpp"
 #include "problems/compare_robustness.hpp"
 #include "problems/method_designs.hpp"
@@ -88,10 +89,10 @@ std::string Verdict(const Answer& a, const std::string& why) {
   const ProblemSpec& spec = a.spec;
   const double shown = ShownObjective(spec.objective, a.summary.objective);
   const std::string objective =
-      spec.objective == Objective::kSliderHeight  ? fmt::format("slider height {:.2f} mm ({:.3f} in)", shown * 1e3, shown / 0.0254)
-      : spec.objective == Objective::kStepHeight ? fmt::format("step height {:.2f} mm ({:.3f} in, {:.3f} wheel radii)", shown * 1e3,
-                                                               shown / 0.0254, shown / spec.base.robot.wheel_radius_m)
-                                                 : fmt::format("{} {:.4g}", ToString(spec.objective), shown);
+      spec.objective == Objective::kSliderHeight  ? "slider height " + ShowLength(shown, spec.units)
+      : spec.objective == Objective::kStepHeight ? fmt::format("step height {} ({:.3f} wheel radii)", ShowLength(shown, spec.units),
+                                                               shown / spec.base.robot.wheel_radius_m)
+                                                 : fmt::format("{} {}", ToString(spec.objective), ObjectiveText(spec.objective, shown, spec.units));
   const std::string probabilities =
       (a.robust ? RobustClause(*a.robust) : std::string()) + (a.robust_engine ? EngineClause(*a.robust_engine) : std::string());
   if (!a.summary.feasible) {
@@ -217,7 +218,7 @@ Answer SolveProblem(const ProblemSpec& given) {
     a.unverified = Unverified::kNoPoint;
     return a;
   }
-  if (a.mujoco) a.summary.message += "; second opinion " + SecondOpinionLine(*a.mujoco);
+  if (a.mujoco) a.summary.message += "; second opinion " + SecondOpinionLine(*a.mujoco, spec.units);
   if (!a.summary.feasible) {
     // An infeasible answer is never verified, whatever its re-simulation and
     // MuJoCo said of its nominal run (a robust requirement can fail alone).
@@ -255,8 +256,8 @@ std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep) {
   for (int i = 0; i < n; ++i) {
     ProblemSpec s = spec;
     s.base.step.height_m = sweep.from + i * sweep.step;
-    s.name = fmt::format("{} (step {:.3f} in)", spec.name, s.base.step.height_m / 0.0254);
-    std::cerr << fmt::format("sweep {}/{}: step height {:.3f} in\n", i + 1, n, s.base.step.height_m / 0.0254);
+    s.name = fmt::format("{} (step {})", spec.name, ShowLength(s.base.step.height_m, spec.units));
+    std::cerr << fmt::format("sweep {}/{}: step height {}\n", i + 1, n, ShowLength(s.base.step.height_m, spec.units));
     try {
       Validate(s.base);
     } catch (const std::invalid_argument& e) {

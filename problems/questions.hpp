@@ -115,7 +115,9 @@ struct ComparedDesign {
 /// rigid outcome is climbed, and attached to the method designs' problems
 /// (their solver.confirm_with_mujoco decides whether `met` needs it).
 std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine = {});
-std::string CompareTable(const std::vector<ComparedDesign>& designs);
+/// The comparison as printed: slider height and mass in the unit system
+/// (io/unit_system.hpp), the margins in its length unit and deg.
+std::string CompareTable(const std::vector<ComparedDesign>& designs, UnitSystem units);
 nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs);
 /// A design's probability of climbing as JSON (null when not measured).
 nlohmann::json RobustToJson(const std::optional<robust::RobustMargin>& m);

@@ -1,5 +1,7 @@
 // The report payloads (report/report_html.hpp: kind optimise, sweep, compare)
-// of the design questions, built from their answers. cli/ only writes them.
+// of the design questions, built from the JSON their commands write, so that
+// `--report` and `stepsynth report FILE.json` (any JSON stepsynth writes)
+// draw the same page. cli/ only writes them.
 #pragma once
 
 #include <string>
@@ -11,11 +13,20 @@
 
 namespace stepsynth::problems {
 
-/// kind "optimise": the convergence history and the optimum's result.
-nlohmann::json OptimiseReportPayload(const Answer& answer);
-/// kind "sweep": the frontier over the step height (`name`: the problem's name).
-nlohmann::json SweepReportPayload(const std::vector<Answer>& answers, Objective objective, const std::string& name);
-/// kind "compare": the designs' results side by side (`title`: what is compared).
-nlohmann::json CompareReportPayload(const std::vector<ComparedDesign>& designs, const std::string& title);
+/// kind "optimise" from an answer's JSON (AnswerToJson: `optimise --json`):
+/// the convergence history and the optimum's result.
+nlohmann::json OptimiseReportPayload(const nlohmann::json& answer);
+/// kind "sweep" from SweepToJson (`optimise --sweep --json`): the frontier over the step height.
+nlohmann::json SweepReportPayload(const nlohmann::json& sweep);
+/// kind "compare" from CompareToJson (`compare --json`): the designs' results side by side.
+nlohmann::json CompareReportPayload(const nlohmann::json& compare, const std::string& title);
+
+/// The payload of any JSON stepsynth writes: an answer, a sweep or a
+/// comparison becomes its report payload (above); a simulate result, a
+/// robustness or merge summary, a crosscheck and a payload already made are
+/// returned as they are (report_html.hpp reads them directly). Files without a
+/// "kind" (written before it was added) are recognised by their keys.
+/// `source` names the file in the title of a comparison.
+nlohmann::json ReportPayloadOf(const nlohmann::json& written, const std::string& source);
 
 }  // namespace stepsynth::problems

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/sim/hybrid_simulator.hpp"
+#include "io/unit_system.hpp"
 #include "optimize/stop.hpp"
 #include "problems/progress.hpp"
 #include "problems/questions.hpp"
@@ -120,10 +121,10 @@ ThesisProcedureResult RunThesisProcedure(const ProblemSpec& spec, const ThesisPr
   return out;
 }
 
-std::string ThesisProcedureResult::Report() const {
-  std::string s = fmt::format("thesis procedure: {} after {} simulations; slider height {:.3f} in\n",
+std::string ThesisProcedureResult::Report(UnitSystem units) const {
+  std::string s = fmt::format("thesis procedure: {} after {} simulations; slider height {}\n",
                               met ? "climbs with every requirement met" : "no climb meeting the requirements",
-                              simulations, design.slider.height_m / 0.0254);
+                              simulations, ShowLength(design.slider.height_m, units));
   for (const ThesisProcedureStep& st : steps)
     s += fmt::format("  {:3d} {:16s} progress {:5.2f}  {}{}\n", st.simulation, stepsynth::ToString(st.outcome),
                      st.progress, st.verdict, st.change.empty() ? "" : ": " + st.change);

@@ -51,7 +51,8 @@ struct ThesisProcedureResult {
   bool met = false;          ///< climbed with every requirement met (Verify)
   int simulations = 0;
   std::vector<ThesisProcedureStep> steps;
-  std::string Report() const;
+  /// The steps as printed, the slider height in `units` (io/unit_system.hpp).
+  std::string Report(UnitSystem units) const;
 };
 
 /// Runs the procedure on `spec`'s robot, step and free parameters (their

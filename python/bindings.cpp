@@ -26,6 +26,7 @@
 
 #include "commands/input_error.hpp"
 #include "commands/optimise_run.hpp"
+#include "commands/output_units.hpp"
 #include "commands/robustness_run.hpp"
 #include "commands/scenario_overrides.hpp"
 #include "commands/simulate_run.hpp"
@@ -130,6 +131,12 @@ auto RunInterruptible(Work work) -> decltype(work()) {
   return done.get();
 }
 
+/// The printed text's unit system: a file's own (commands/output_units.hpp); SI for a dict.
+UnitSystem UnitsOf(const py::object& source) {
+  if (py::isinstance<py::dict>(source)) return UnitSystem::kSi;
+  return commands::OutputUnits(std::nullopt, {py::str(source).cast<std::string>()});
+}
+
 py::tuple JsonAndText(const nlohmann::json& json, const std::string& text) {
   return py::make_tuple(json.dump(), text);
 }
@@ -142,7 +149,8 @@ py::tuple Simulate(const py::object& source, const py::dict& overrides, bool muj
     py::gil_scoped_release release;
     run = commands::RunSimulate(scenario, mujoco);
   }
-  return JsonAndText(commands::SimulateRunToJson(run, scenario), commands::SimulateRunText(run, scenario, name, full));
+  return JsonAndText(commands::SimulateRunToJson(run, scenario),
+                     commands::SimulateRunText(run, scenario, name, full, UnitsOf(source)));
 }
 
 py::tuple Crosscheck(const py::object& source, const py::dict& overrides) {
@@ -151,7 +159,7 @@ py::tuple Crosscheck(const py::object& source, const py::dict& overrides) {
     py::gil_scoped_release release;
     return mujoco::RunCrosscheck(scenario);
   }();
-  return JsonAndText(mujoco::CrosscheckToJson(c), mujoco::CrosscheckTable(c));
+  return JsonAndText(mujoco::CrosscheckToJson(c), mujoco::CrosscheckTable(c, UnitsOf(source)));
 }
 
 py::tuple Robustness(const std::string& path, std::optional<long> samples, std::optional<std::uint64_t> seed,
@@ -165,7 +173,8 @@ py::tuple Robustness(const std::string& path, std::optional<long> samples, std::
   request.map = map;
   request.mujoco = mujoco;
   const commands::RobustnessRun run = RunInterruptible([request] { return commands::RunRobustness(request); });
-  return JsonAndText(run.summary, robust::SummaryText(run.summary) + run.mujoco_text);
+  return JsonAndText(run.summary,
+                     robust::SummaryText(run.summary, commands::OutputUnits(std::nullopt, {path})) + run.mujoco_text);
 }
 
 py::tuple Optimise(const std::string& question, const std::string& path, const commands::OptimiseOptions& options) {
@@ -175,7 +184,7 @@ py::tuple Optimise(const std::string& question, const std::string& path, const c
 }
 
 py::tuple Compare(const std::string& path, bool mujoco) {
-  const commands::CompareRun run = RunInterruptible([path, mujoco] { return commands::RunCompare(path, !mujoco); });
+  const commands::CompareRun run = RunInterruptible([path, mujoco] { return commands::RunCompare(path, !mujoco, std::nullopt); });
   return JsonAndText(run.json, run.text);
 }
 

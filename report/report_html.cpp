@@ -216,7 +216,7 @@ std::string ReportKind(const json& payload) {
   if (!payload.is_object()) Bad("not a JSON object");
   if (!payload.contains("kind")) {
     if (payload.contains("outcome")) return "simulate";
-    Bad("no \"kind\" (one of simulate, compare, sweep, optimise)");
+    Bad("no \"kind\" (one of simulate, compare, sweep, optimise, robustness, crosscheck)");
   }
   if (!payload["kind"].is_string()) Bad("\"kind\" is not a string");
   const std::string kind = payload["kind"].get<std::string>();

@@ -19,6 +19,12 @@
 // kind "simulate": the result's own keys at the top level, i.e.
 //   ResultToJson(result, scenario) plus "kind": "simulate". A payload without a
 //   "kind" but with an "outcome" (a plain result file) is read as "simulate".
+//   A result may hold "mujoco_check" (problems/confirmation.hpp
+//   SecondOpinionToJson: {"engine", "outcome", "confirmed", "margins", ...} or
+//   null): MuJoCo's opinion, shown on the result's card beside its verdict.
+// Every result's card, animation and plots come first; its parameter table
+// follows collapsed, without the keys of the model family it did not run
+// (thesis.* for a rigid run) and without keys whose value is null.
 // kind "compare":  "results": [result, ...] (at least one). Plots overlay the
 //   designs; the animations run side by side on one clock. Optional
 //   "robustness": [{"label": string, "slider_height": m, "robust":

@@ -205,6 +205,46 @@ std::string RenderSvgPlot(const SvgPlot& p) {
   return o;
 }
 
+
+std::string RenderSvgBars(const SvgBars& c) {
+  // Rows of 22 px under a title; labels in a left column sized to the longest.
+  std::size_t longest = 4;
+  for (const auto& [label, value] : c.bars) longest = std::max(longest, label.size());
+  const double row = 22, top = 52, left = 16 + 7.0 * static_cast<double>(longest), right = 70;
+  const double height = top + row * static_cast<double>(std::max<std::size_t>(1, c.bars.size())) + 44;
+  const double w = c.width - left - right;
+  double lo = 0, hi = 0;
+  for (const auto& [label, value] : c.bars) {
+    if (std::isfinite(value)) { lo = std::min(lo, value); hi = std::max(hi, value); }
+  }
+  if (hi - lo < 1e-12) hi = lo + 1;
+  auto X = [&](double v) { return left + (v - lo) / (hi - lo) * w; };
+  std::string o = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      "<text x=\"16\" y=\"20\" font-size=\"14\" font-weight=\"bold\">{2}</text>\n",
+      c.width, height, XmlEscape(c.title));
+  for (std::size_t i = 0; i < c.bars.size(); ++i) {
+    const auto& [label, value] = c.bars[i];
+    const double y = top + row * static_cast<double>(i);
+    o += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>\n", left - 6, y + 15, XmlEscape(label));
+    if (!std::isfinite(value)) continue;
+    const double x0 = X(std::min(0.0, value)), x1 = X(std::max(0.0, value));
+    o += fmt::format("<rect class=\"bar\" x=\"{:.2f}\" y=\"{:.1f}\" width=\"{:.2f}\" height=\"{:.1f}\" fill=\"{}\"/>"
+                     "<text x=\"{:.2f}\" y=\"{:.1f}\">{}</text>\n",
+                     x0, y + 3, std::max(x1 - x0, 0.5), row - 6, kColors[0], x1 + 4, y + 15, Num(value));
+  }
+  const double bottom = top + row * static_cast<double>(std::max<std::size_t>(1, c.bars.size()));
+  o += fmt::format("<line x1=\"{0:.2f}\" x2=\"{0:.2f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#333\"/>\n", X(0), top - 4, bottom);
+  for (double v : Ticks(lo, hi)) {
+    o += fmt::format("<text x=\"{:.2f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", X(v), bottom + 16, Num(v));
+  }
+  o += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n</svg>\n", left + w / 2,
+                   height - 8, XmlEscape(c.value_label));
+  return o;
+}
+
 namespace {
 
 std::vector<double> Column(const json& traj, const char* name, double scale) {
@@ -303,6 +343,44 @@ std::vector<std::pair<std::string, std::string>> ResultFigures(const json& paylo
     }
     plot.series = {height, accel};
     out.emplace_back("frontier.svg", RenderSvgPlot(plot));
+  } else if (kind == "robustness") {
+    // The summary holds no per-sample margins, only counts and quantiles:
+    // the histogram is of outcomes.
+    SvgBars outcomes;
+    const long samples = payload.value("samples", 0L);
+    outcomes.title = fmt::format("{}: outcomes of {} samples, P(climbed) = {:.3f}", payload.value("scenario", std::string("robustness")),
+                                 samples, payload.value("probability", 0.0));
+    outcomes.value_label = "samples";
+    for (const auto& [name, count] : payload.at("outcomes").items()) {
+      outcomes.bars.emplace_back(name, count.is_number() ? count.get<double>() : std::numeric_limits<double>::quiet_NaN());
+    }
+    out.emplace_back("outcomes.svg", RenderSvgBars(outcomes));
+    if (payload.contains("sensitivity") && payload["sensitivity"].is_array() && !payload["sensitivity"].empty()) {
+      SvgBars sens;
+      sens.title = "sensitivity: Spearman rank correlation with the climb margin";
+      sens.value_label = "rank correlation (1: a larger input, a larger margin)";
+      for (const json& e : payload["sensitivity"]) {
+        const json& v = e.contains("spearman_climb_margin") ? e["spearman_climb_margin"] : json(nullptr);
+        sens.bars.emplace_back(e.value("parameter", std::string("?")),
+                               v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN());
+      }
+      out.emplace_back("sensitivity.svg", RenderSvgBars(sens));
+    }
+  } else if (kind == "crosscheck") {
+    const json& m = payload.at("mujoco");
+    const json& r = payload.at("rigid");
+    if (!m.contains("trajectory") || !m["trajectory"].is_object() || !m["trajectory"].contains("t")) {
+      throw std::invalid_argument("plot: a crosscheck without MuJoCo's trajectory");
+    }
+    json run = {{"trajectory", m["trajectory"]}, {"events", json::array()}};
+    // The rigid model's event times (an object of named times) as markers.
+    if (r.contains("events") && r["events"].is_object()) {
+      for (const auto& [name, t] : r["events"].items()) {
+        if (t.is_number()) run["events"].push_back({{"t", t}, {"kind", name}});
+      }
+    }
+    TimeFigures({&run}, fmt::format("{}: MuJoCo {} (stepsynth {}; its events dashed)", payload.value("scenario_name", std::string("crosscheck")),
+                                    m.value("outcome", "?"), r.value("outcome", "?")), out);
   } else {  // optimise
     SvgPlot plot;
     const std::string objective = payload.value("objective_name", std::string("objective"));

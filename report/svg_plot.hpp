@@ -34,11 +34,27 @@ struct SvgPlot {
 /// The plot as a standalone SVG document.
 std::string RenderSvgPlot(const SvgPlot& plot);
 
-/// The figures of a result file or report payload (report_html.hpp), as
-/// (file name, SVG text): theta.svg and delta.svg for a result, a compare
-/// payload (overlaid) or an optimisation's designs; frontier.svg for a sweep;
-/// convergence.svg for an optimisation. Throws std::invalid_argument for a
-/// payload of none of these forms.
+/// A horizontal bar chart: one labelled bar per entry, from a zero line (a
+/// negative value to its left), its value written beside it.
+struct SvgBars {
+  std::string title, value_label;                 ///< value_label: what the bars measure, with its unit
+  std::vector<std::pair<std::string, double>> bars;  ///< (label, value); a non-finite value draws no bar
+  double width = 720;
+};
+
+/// The chart as a standalone SVG document (its height grows with the bars).
+std::string RenderSvgBars(const SvgBars& chart);
+
+/// The figures of a report payload (report_html.hpp; any JSON stepsynth
+/// writes through problems/report_payloads.hpp ReportPayloadOf), as (file
+/// name, SVG text): theta.svg and delta.svg for a result, a compare payload
+/// (overlaid) or an optimisation's designs; frontier.svg for a sweep;
+/// convergence.svg (best so far against evaluations) for an optimisation;
+/// outcomes.svg (samples per outcome) and sensitivity.svg (rank correlation
+/// of each scattered input with the climb margin) for a robustness or merge
+/// summary; theta.svg and delta.svg of MuJoCo's run, the rigid model's event
+/// times marked, for a crosscheck. Throws std::invalid_argument for a payload
+/// of none of these forms.
 std::vector<std::pair<std::string, std::string>> ResultFigures(const nlohmann::json& payload);
 
 }  // namespace stepsynth

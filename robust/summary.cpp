@@ -11,6 +11,7 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/version.hpp"
 #include "io/digest.hpp"
+#include "io/unit_system.hpp"
 #include "robust/robust_margin.hpp"
 #include "robust/statistics.hpp"
 
@@ -289,7 +290,7 @@ json Summarize(const json& header, std::span<const SampleRecord> records,
           {"stepsynth_version", kVersion}};
 }
 
-std::string SummaryText(const json& s) {
+std::string SummaryText(const json& s, UnitSystem units) {
   std::string out = fmt::format("{}: {} samples (seed {}){}\n", s["title"].get<std::string>(),
                                 s["samples"].get<long>(), s["seed"].get<std::uint64_t>(),
                                 s["interrupted"].get<bool>() ? ", INTERRUPTED" : "");
@@ -299,16 +300,17 @@ std::string SummaryText(const json& s) {
                      s["wilson95"][0].get<double>(), s["wilson95"][1].get<double>());
   if (s.contains("clear_climbs")) {
     const json& c = s["clear_climbs"];
-    out += fmt::format("P(climbed, climb margin >= {:.0f} mm) = {:.4f}  ({} of {}; 95 % {:.4f} .. {:.4f}; what optimise counts)\n",
-                       1e3 * c["min_climb_margin"].get<double>(), c["probability"].get<double>(), c["climbed"].get<long>(),
+    out += fmt::format("P(climbed, climb margin >= {}) = {:.4f}  ({} of {}; 95 % {:.4f} .. {:.4f}; what optimise counts)\n",
+                       ShowLength(c["min_climb_margin"].get<double>(), units, true), c["probability"].get<double>(), c["climbed"].get<long>(),
                        s["samples"].get<long>(), c["wilson95"][0].get<double>(), c["wilson95"][1].get<double>());
   }
   out += "outcomes:";
   for (const auto& [k, v] : s["outcomes"].items()) out += fmt::format(" {} {}", k, v.get<long>());
-  out += "\nclimb_margin (mm): ";
+  out += fmt::format("\nclimb_margin ({}): ", LengthUnit(units));
   const json& q = s["margins"]["climb_margin"];
+  const int digits = units == UnitSystem::kImperial ? 3 : 2;
   for (const char* k : {"min", "q05", "q25", "q50", "q75", "q95", "max"}) {
-    out += q[k].is_number() ? fmt::format(" {} {:.2f}", k, 1e3 * q[k].get<double>()) : fmt::format(" {} -", k);
+    out += q[k].is_number() ? fmt::format(" {} {:.{}f}", k, LengthIn(q[k].get<double>(), units), digits) : fmt::format(" {} -", k);
   }
   out += "\nsensitivity (Spearman rho with climb_margin, with climbed):\n";
   for (const json& e : s["sensitivity"]) {
@@ -319,7 +321,7 @@ std::string SummaryText(const json& s) {
   for (const json& w : s["worst"]) {
     out += fmt::format("  #{:<6} {:<16} climb_margin {}\n", w["sample"].get<long>(),
                        w["outcome"].get<std::string>(),
-                       w["climb_margin"].is_number() ? fmt::format("{:.2f} mm", 1e3 * w["climb_margin"].get<double>())
+                       w["climb_margin"].is_number() ? ShowLength(w["climb_margin"].get<double>(), units, true)
                                                      : w["climb_margin"].dump());
   }
   return out;

@@ -27,6 +27,7 @@
 
 #include "core/sim/result.hpp"
 #include "core/scenario/scenario.hpp"
+#include "io/units.hpp"
 #include "robust/evaluation.hpp"
 #include "robust/uncertainty.hpp"
 
@@ -64,7 +65,8 @@ std::vector<long> WorstIndices(std::span<const SampleRecord> records, long count
 nlohmann::json Summarize(const nlohmann::json& header, std::span<const SampleRecord> records,
                          const std::map<long, std::string>& worst_toml, bool interrupted);
 
-/// The summary as text for the terminal.
-std::string SummaryText(const nlohmann::json& summary);
+/// The summary as text for the terminal, the climb margins in `units`'
+/// length (io/unit_system.hpp).
+std::string SummaryText(const nlohmann::json& summary, UnitSystem units);
 
 }  // namespace stepsynth::robust

@@ -53,6 +53,11 @@ foreach(src ${STEPSYNTH_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The design questions' payloads are checked rendered too (the size of the
+# page of a 100,000-evaluation answer, issue 27): the one test that joins
+# problems/ and report/.
+target_link_libraries(report_payloads_test PRIVATE stepsynth_report)
+
 # Robustness: two shards through GNU parallel, merged, equal one run byte for byte.
 add_test(NAME robustness_shard_merge_parallel
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robust/shard_merge_parallel.sh $<TARGET_FILE:stepsynth>

@@ -37,6 +37,26 @@ function marginsTable(result, req) {
   return t;
 }
 
+// MuJoCo's second opinion of a rigid climb (simulate's and compare's
+// "mujoco_check", problems/confirmation.hpp): its outcome and climb margin,
+// confirmed or not; null when the result holds none.
+function mujocoOpinion(result) {
+  const m = result.mujoco_check;
+  if (!m || typeof m !== "object" || !m.outcome) return null;
+  const margin = m.margins && typeof m.margins.climb_margin === "number" ? `, climb margin ${SS.fmt(m.margins.climb_margin * 1000, 4)} mm` : "";
+  return el("p", { class: "ss-opinion " + (m.confirmed ? "ss-good" : "ss-bad"), "data-confirmed": String(!!m.confirmed),
+    text: `second opinion ${m.engine || "MuJoCo"}: ${m.outcome}${margin} \u2192 ${m.confirmed ? "confirmed" : "NOT confirmed"}` });
+}
+
+// What the design table leaves out: the other model family's keys (thesis.*
+// for a rigid run: the rigid model never reads them) and keys without a
+// value in every design (null: not set, not used).
+function shownKey(key, results) {
+  const rigid = results.every((r) => !r.scenario || !r.scenario.simulation || r.scenario.simulation.model !== "thesis");
+  if (rigid && key.startsWith("thesis.")) return false;
+  return true;
+}
+
 function summaryCard(result, k, payload, color) {
   const card = el("div", { class: "ss-card" });
   const label = SS.resultLabel(result, k);
@@ -49,6 +69,8 @@ function summaryCard(result, k, payload, color) {
     `end ${SS.fmt(result.end_time, 4)} s \u00b7 \u03b8 ${deg(p.theta_min)} .. ${deg(p.theta_max)} \u00b7 ` +
     `\u03b4 ${mm(p.delta_min)} .. ${mm(p.delta_max)} \u00b7 peak \u03bc ${SS.fmt(p.friction_required_max, 3)} \u00b7 ` +
     `${(result.events || []).length} events`));
+  const mj = mujocoOpinion(result);
+  if (mj) card.appendChild(mj);
   card.appendChild(marginsTable(result, requirementsOf(result, payload)));
   if (result.report_samples) {
     card.appendChild(el("p", { class: "ss-note", text: `trajectory thinned for the report: ${result.report_samples.embedded} of ${result.report_samples.original} samples (events exact)` }));
@@ -66,9 +88,11 @@ function designTable(results, moved) {
   results.forEach((r, k) => head.appendChild(el("th", { text: results.length > 1 ? SS.resultLabel(r, k) : "value" })));
   if (results.length === 1) head.appendChild(el("th", { text: "reads" }));
   t.appendChild(head);
+  let hidden = 0;
   for (const key of keys) {
     const unit = key in SS.SCENARIO_UNITS ? SS.SCENARIO_UNITS[key] : "?";
     const vals = rowsPer.map((m) => m.get(key));
+    if (!shownKey(key, results) || vals.every((v) => v === null || v === undefined)) { hidden += 1; continue; }
     const differs = vals.some((v) => JSON.stringify(v) !== JSON.stringify(vals[0]));
     const isMoved = moved && moved.has(key);
     const row = el("tr", { class: (differs ? "ss-differs " : "") + (isMoved ? "ss-moved" : ""), "data-key": key },
@@ -77,7 +101,8 @@ function designTable(results, moved) {
     if (results.length === 1) row.appendChild(el("td", { class: "ss-num ss-dim", text: SS.display(vals[0], unit) }));
     t.appendChild(row);
   }
-  return el("details", { class: "ss-details", open: "" }, el("summary", { text: "design: every parameter (SI units)" }), t);
+  const note = hidden ? ` (${hidden} not shown: the other model's keys and unset ones)` : "";
+  return el("details", { class: "ss-details ss-design-details" }, el("summary", { text: `design: every parameter, SI units${note}` }), t);
 }
 
 // One design's events: time, kind, the trigger's phases and cause (its
@@ -128,11 +153,12 @@ class Climb {
     container.appendChild(this.root);
     const compare = results.length > 1;
 
+    // The climb first: verdict and margins (with MuJoCo's opinion), the
+    // animation and the plots; then what the optimiser moved, every parameter
+    // (collapsed) and the events.
     const cards = el("div", { class: "ss-cards" });
     results.forEach((r, k) => cards.appendChild(summaryCard(r, k, payload, compare ? SS.COLORS[k % SS.COLORS.length] : null)));
     this.root.appendChild(cards);
-    if (opts.before) this.root.appendChild(opts.before);
-    this.root.appendChild(designTable(results, opts.moved));
 
     // Controls.
     this.playBtn = el("button", { id: "ss-play", class: "ss-btn", onclick: () => (this.playing ? this.pause() : this.play()) }, "\u25b6 play");
@@ -162,6 +188,8 @@ class Climb {
     const plotBox = el("div", { class: "ss-plots" });
     this.root.appendChild(plotBox);
     this.plots = SS.makeTimePlots(plotBox, results, { onSeek: (t) => { this.pause(); this.seek(t); }, syncKey: "ss-" + Math.random() });
+    if (opts.before) this.root.appendChild(opts.before);
+    this.root.appendChild(designTable(results, opts.moved));
     this.root.appendChild(eventsTable(results, (t) => { this.pause(); this.seek(t); }));
 
     this.raf = null;

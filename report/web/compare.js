@@ -12,12 +12,12 @@ const el = SS.el;
 SS.robustnessComparison = function (rows) {
   const pct = (x) => (typeof x === "number" ? (100 * x).toFixed(1) + " %" : "\u2014");
   const t = el("table", { class: "ss-table ss-robust-compare" });
-  t.appendChild(el("tr", {}, ...["design", "slider height, in", "P(climbed)", "95 % Wilson interval", "climbed / samples"].map((x) => el("th", { text: x }))));
+  t.appendChild(el("tr", {}, ...["design", "slider height, mm", "P(climbed)", "95 % Wilson interval", "climbed / samples"].map((x) => el("th", { text: x }))));
   for (const r of rows) {
     const m = r.robust || {};
     t.appendChild(el("tr", { "data-probability": String(m.probability) },
       el("td", { text: r.label }),
-      el("td", { class: "ss-num", text: SS.fmt(r.slider_height / 0.0254, 4) }),
+      el("td", { class: "ss-num", text: SS.fmt(r.slider_height * 1000, 4) }),
       el("td", { class: "ss-num", text: pct(m.probability) }),
       el("td", { class: "ss-num", text: m.wilson95 ? `${pct(m.wilson95[0])} to ${pct(m.wilson95[1])}` : "\u2014" }),
       el("td", { class: "ss-num", text: `${m.climbed} / ${m.samples}` })));

@@ -125,6 +125,25 @@ const robustness = (() => {
   return { name: "robustness", html, data: JSON.parse(fs.readFileSync(json, "utf8")) };
 })();
 
+// `stepsynth report` of the JSON every other command writes (issue 27): the
+// page of each kind renders without errors.
+const reportOf = (name, command, kind) => {
+  const json = path.join(out, name + ".cli.json");
+  const html = path.join(out, name + ".cli.html");
+  execFileSync(stepsynth, [...command, "--json", json], { stdio: "pipe" });
+  execFileSync(stepsynth, ["report", json, "-o", html], { stdio: "pipe" });
+  return { name, html, kind };
+};
+const myProblem = path.join(examples, "problems", "my_robot.toml");
+const cheap = ["--max-evaluations", "30", "--threads", "1", "--no-mujoco", "--quiet"];
+const everyKind = [
+  reportOf("optimise-json", ["optimise", "shortest-slider", myProblem, ...cheap], "optimise"),
+  reportOf("sweep-json", ["optimise", "shortest-slider", myProblem, ...cheap, "--sweep", "step.height=4cm:5cm:1cm"], "sweep"),
+  reportOf("compare-json", ["compare", path.join(examples, "problems", "compare.toml")], "compare"),
+  reportOf("robustness-json", ["robustness", path.join(examples, "climbing.toml"), "--samples", "6", "--threads", "1", "--quiet"], "robustness"),
+  reportOf("crosscheck-json", ["crosscheck", path.join(examples, "climbing.toml")], "crosscheck"),
+];
+
 // --- The browser ------------------------------------------------------------
 const userDataDir = fs.mkdtempSync(path.join(out, "chromium-profile-"));
 const context = await chromium.launchPersistentContext(userDataDir, {
@@ -221,6 +240,19 @@ for (const report of [climbing, failing]) {
   console.log(`${report.name}: ${report.html}`);
   const o = await open(report);
   check((await o.page.evaluate(() => window.stepsynthReport.kind)) === "simulate", `${report.name}: kind simulate`);
+  // The climb first: the animation above the parameter table, which is
+  // collapsed and holds no thesis.* row for a rigid run.
+  const layout = await o.page.evaluate(() => {
+    const stage = document.querySelector(".ss-stage"), design = document.querySelector(".ss-design-details");
+    return { before: !!(stage && design && (stage.compareDocumentPosition(design) & Node.DOCUMENT_POSITION_FOLLOWING)),
+             open: design ? design.open : null, thesisRows: document.querySelectorAll('tr[data-key^="thesis."]').length,
+             opinion: document.querySelector(".ss-opinion") ? document.querySelector(".ss-opinion").dataset.confirmed : null };
+  });
+  check(layout.before && layout.open === false, `${report.name}: animation first, the parameter table collapsed after it`);
+  check(layout.thesisRows === 0, `${report.name}: no thesis.* rows for a rigid run (got ${layout.thesisRows})`);
+  const asked = report.result.mujoco_check;
+  check(asked ? layout.opinion === String(asked.confirmed) : layout.opinion === null,
+        `${report.name}: MuJoCo's opinion shown as the JSON holds it (${asked ? asked.outcome : "not asked"})`);
   await checkClimbPage(o.page, report.name, [report.result]);
   await finish(report, o, report.name);
 }
@@ -313,6 +345,14 @@ for (const report of [climbing, failing]) {
         `robustness: MuJoCo's verdicts on the first 2 samples shown (${shown.both} of ${shown.samples} climbed in both)`);
   check(shown.outcomeRows === 1 + Object.keys(d.outcomes).length, `robustness: one row per outcome (${shown.outcomeRows - 1})`);
   await finish(robustness, o, "robustness");
+}
+
+for (const report of everyKind) {
+  console.log(`${report.name}: ${report.html}`);
+  const o = await open(report);
+  const kind = await o.page.evaluate(() => window.stepsynthReport.kind);
+  check(kind === report.kind, `${report.name}: \`stepsynth report\` of the command's JSON draws a ${report.kind} page (got ${kind})`);
+  await finish(report, o, report.name);
 }
 
 await context.close();

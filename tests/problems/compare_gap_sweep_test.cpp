@@ -74,13 +74,13 @@ TEST(CompareGapSweep, DesignsFileTurnsItOnForEveryDesignAndReportsIt) {
   EXPECT_EQ(designs[0].gap_sweep->gaps_m, (std::vector<double>{0.38, 0.40, 0.42}));
   EXPECT_EQ(designs[1].gap_sweep->climbed, 3) << GapRangesText(*designs[1].gap_sweep);
   EXPECT_EQ(GapRangesText(*designs[1].gap_sweep), "0.380-0.420 m");
-  const std::string table = CompareTable(designs);
+  const std::string table = CompareTable(designs, UnitSystem::kSi);
   EXPECT_NE(table.find("start gaps that climb"), std::string::npos) << table;
   EXPECT_NE(table.find("0.380-0.420 m"), std::string::npos) << table;
   const nlohmann::json json = CompareToJson(designs);
   EXPECT_EQ(json["designs"][1]["gap_sweep"]["climbed"], 3);
   EXPECT_EQ(json["designs"][1]["gap_sweep"]["outcomes"].size(), 3u);
-  const nlohmann::json payload = CompareReportPayload(designs, "t");
+  const nlohmann::json payload = CompareReportPayload(CompareToJson(designs), "t");
   ASSERT_TRUE(payload.contains("gap_sweep"));
   EXPECT_EQ(payload["gap_sweep"][1]["label"], "triggered");
   EXPECT_DOUBLE_EQ(payload["gap_sweep"][1]["gap"].get<double>(), 0.5);
@@ -88,8 +88,8 @@ TEST(CompareGapSweep, DesignsFileTurnsItOnForEveryDesignAndReportsIt) {
   // Off: no column, no payload key.
   const std::vector<ComparedDesign> off = LoadAndCompare(WriteFile("off.toml", Designs()).string());
   EXPECT_FALSE(off[0].gap_sweep.has_value());
-  EXPECT_EQ(CompareTable(off).find("start gaps that climb"), std::string::npos);
-  EXPECT_FALSE(CompareReportPayload(off, "t").contains("gap_sweep"));
+  EXPECT_EQ(CompareTable(off, UnitSystem::kSi).find("start gaps that climb"), std::string::npos);
+  EXPECT_FALSE(CompareReportPayload(CompareToJson(off), "t").contains("gap_sweep"));
 }
 
 TEST(CompareGapSweep, BadGridsAreErrorsNamingTheKeyAndTheRange) {

@@ -66,9 +66,9 @@ TEST(CompareRobustness, EachDesignIsMeasuredOnTheSameSeededDraws) {
   EXPECT_LE(lo, designs[0].robust->probability);
   EXPECT_GE(hi, designs[0].robust->probability);
   // Reported in the table, the JSON and the report payload.
-  EXPECT_NE(CompareTable(designs).find("P(climbed) rigid " + ProbabilityText(*designs[0].robust)), std::string::npos);
+  EXPECT_NE(CompareTable(designs, UnitSystem::kSi).find("P(climbed) rigid " + ProbabilityText(*designs[0].robust)), std::string::npos);
   EXPECT_EQ(CompareToJson(designs)["designs"][1]["robust"]["climbed"], 0);
-  const nlohmann::json payload = CompareReportPayload(designs, "t");
+  const nlohmann::json payload = CompareReportPayload(CompareToJson(designs), "t");
   ASSERT_TRUE(payload.contains("robustness"));
   EXPECT_EQ(payload["robustness"].size(), 2u);
   EXPECT_EQ(payload["robustness"][0]["robust"]["samples"], 40);

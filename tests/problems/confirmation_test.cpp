@@ -39,7 +39,7 @@ TEST(SecondOpinion, AnEngineThatThrowsIsAnUnconfirmedFailureWithItsMessage) {
   EXPECT_TRUE(std::isnan(o.margins.climb_margin_m));
   EXPECT_TRUE(std::isnan(o.margins.tip_margin_rad));
   EXPECT_TRUE(SecondOpinionToJson(o)["margins"]["climb_margin"].is_null());
-  EXPECT_EQ(SecondOpinionLine(o).find("mm"), std::string::npos) << SecondOpinionLine(o);
+  EXPECT_EQ(SecondOpinionLine(o, UnitSystem::kSi).find("mm"), std::string::npos) << SecondOpinionLine(o, UnitSystem::kSi);
   EXPECT_THROW(AskSecondOpinion(ConfirmPolicy{}, testing::Climber()), std::logic_error);
 }
 
@@ -71,10 +71,12 @@ TEST(SecondOpinion, JsonCarriesOutcomeConfirmationAndMarginsAndIsNullWhenNotAske
   EXPECT_EQ(j["engine"], "MuJoCo 2.2.2");
   EXPECT_DOUBLE_EQ(j["margins"]["climb_margin"].get<double>(), -0.0008);
   EXPECT_TRUE(j["margins"]["tip_margin"].is_null());
-  const std::string line = SecondOpinionLine(o);
+  const std::string line = SecondOpinionLine(o, UnitSystem::kSi);
   EXPECT_NE(line.find("flipped_forward"), std::string::npos) << line;
   EXPECT_NE(line.find("NOT confirmed"), std::string::npos) << line;
   EXPECT_NE(line.find("-0.80 mm"), std::string::npos) << line;
+  EXPECT_NE(SecondOpinionLine(o, UnitSystem::kImperial).find("-0.031 in"), std::string::npos)
+      << SecondOpinionLine(o, UnitSystem::kImperial);
 }
 
 Requirements ClimberLimits() {

@@ -304,7 +304,7 @@ TEST(Compare, TheBundledComparisonSetsTheDesignsSideBySide) {
   ASSERT_EQ(designs.size(), 3u);
   EXPECT_FALSE(designs[0].result.Climbed());  // the thesis's design, as built
   EXPECT_TRUE(designs[2].result.Climbed());   // the searched design
-  const std::string table = CompareTable(designs);
+  const std::string table = CompareTable(designs, UnitSystem::kSi);
   EXPECT_NE(table.find("thesis final"), std::string::npos);
   EXPECT_EQ(CompareToJson(designs)["designs"].size(), 3u);
 }
@@ -433,7 +433,7 @@ TEST(Compare, EveryRigidClimbIsSentToTheEngineAndItsOpinionIsInTheTableAndJson) 
   EXPECT_FALSE(designs[0].mujoco.has_value());  // no rigid climb: not asked
   ASSERT_TRUE(designs[2].mujoco.has_value());
   EXPECT_EQ(calls, 1);
-  EXPECT_NE(CompareTable(designs).find("flipped_backward"), std::string::npos) << CompareTable(designs);
+  EXPECT_NE(CompareTable(designs, UnitSystem::kSi).find("flipped_backward"), std::string::npos) << CompareTable(designs, UnitSystem::kSi);
   const nlohmann::json j = CompareToJson(designs);
   EXPECT_TRUE(j["designs"][0]["mujoco_check"].is_null());
   EXPECT_EQ(j["designs"][2]["mujoco_check"]["confirmed"], false);

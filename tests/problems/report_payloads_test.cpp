@@ -1,9 +1,13 @@
 // The report payloads of the design questions carry what the report needs.
 #include "problems/report_payloads.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/sim/hybrid_simulator.hpp"
+#include "optimize/history.hpp"
+#include "report/report_html.hpp"
 #include "tests/core/test_scenarios.hpp"
 
 namespace stepsynth::problems {
@@ -14,7 +18,7 @@ TEST(ReportPayloads, CompareHasOneLabelledResultPerDesign) {
   d.name = "climber";
   d.scenario = stepsynth::testing::Climber();
   d.result = Simulate(d.scenario);
-  const nlohmann::json p = CompareReportPayload({d, d}, "compare: x");
+  const nlohmann::json p = CompareReportPayload(CompareToJson({d, d}), "compare: x");
   EXPECT_EQ(p["kind"], "compare");
   EXPECT_EQ(p["title"], "compare: x");
   ASSERT_EQ(p["results"].size(), 2u);
@@ -26,7 +30,7 @@ TEST(ReportPayloads, SweepPointsWithoutAnAnswerHaveNoValue) {
   Answer a;
   a.spec.base.step.height_m = 0.05;
   a.verdict = "invalid at this step height";
-  const nlohmann::json p = SweepReportPayload({a}, Objective::kSliderHeight, "p");
+  const nlohmann::json p = SweepReportPayload(SweepToJson({a}, SweepSpec{}));
   EXPECT_EQ(p["kind"], "sweep");
   ASSERT_EQ(p["frontier"].size(), 1u);
   EXPECT_DOUBLE_EQ(p["frontier"][0]["step_height"].get<double>(), 0.05);
@@ -44,12 +48,87 @@ TEST(ReportPayloads, OptimiseCarriesTheVerdictAndMujocosOpinion) {
   o.engine = "MuJoCo 2.2.2";
   o.outcome = Outcome::kFlippedForward;
   a.mujoco = o;
-  const nlohmann::json p = OptimiseReportPayload(a);
+  const nlohmann::json p = OptimiseReportPayload(AnswerToJson(a));
   EXPECT_EQ(p["kind"], "optimise");
   EXPECT_EQ(p["verified"], false);
   EXPECT_EQ(p["verdict"], a.verdict);
   EXPECT_EQ(p["mujoco_check"]["outcome"], "flipped_forward");
   EXPECT_EQ(p["mujoco_check"]["confirmed"], false);
+}
+
+/// An answer with a result and `evaluations` evaluations in its history: a
+/// falling objective, infeasible for the first tenth of the search.
+Answer LongSearch(int evaluations) {
+  Answer a;
+  a.spec.name = "long search";
+  a.best = stepsynth::testing::Climber();
+  a.result = Simulate(a.best);
+  a.verification = a.result;
+  a.summary.x = {a.best.slider.height_m};
+  a.summary.objective = a.best.slider.height_m;
+  a.summary.feasible = true;
+  a.summary.evaluations = evaluations;
+  for (int i = 1; i <= evaluations; ++i) {
+    const double progress = static_cast<double>(i) / evaluations;
+    a.summary.history.push_back({i, 0.2 + 0.1 * std::exp(-5 * progress) + 0.01 * ((i * 7919) % 13) / 13.0,
+                                 progress < 0.1 ? -1.0 + progress : 0.001 * ((i * 104729) % 7), true});
+  }
+  return a;
+}
+
+// Issue 27: a 100,000-evaluation run wrote a 14 MB JSON and a 10 MB report.
+// Both go through the writers (AnswerToJson thins the history; the page
+// thins the trajectories): each must stay under 1 MB.
+TEST(ReportPayloads, AHundredThousandEvaluationAnswerWritesUnderAMegabyteOfJsonAndOfReport) {
+  const Answer a = LongSearch(100000);
+  const nlohmann::json json = AnswerToJson(a);
+  const std::string written = json.dump(2) + "\n";  // as `optimise --json` writes it
+  const std::string page = RenderReportHtml(OptimiseReportPayload(json));
+  RecordProperty("json_bytes", static_cast<int>(written.size()));
+  RecordProperty("report_bytes", static_cast<int>(page.size()));
+  EXPECT_LT(written.size(), 1000000u);
+  EXPECT_LT(page.size(), 1000000u);
+  EXPECT_EQ(json["history_evaluations"], 100000);
+  EXPECT_LE(json["history"].size(), optimize::kHistoryEntriesKept + 2);
+  // The convergence the page draws ends at the last evaluation, at the best.
+  const nlohmann::json payload = ExtractReportPayload(page);
+  EXPECT_EQ(payload["history"].back()["evaluation"], 100000);
+  EXPECT_EQ(payload["designs"][0]["label"], a.best.name);
+}
+
+TEST(ReportPayloads, EveryJsonTheDesignCommandsWriteBecomesItsPayloadWithOrWithoutAKind) {
+  const Answer a = LongSearch(50);
+  nlohmann::json answer = AnswerToJson(a);
+  EXPECT_EQ(answer["kind"], "optimise");
+  EXPECT_EQ(ReportPayloadOf(answer, "a.json")["designs"][0]["result"]["outcome"], "climbed");
+  answer.erase("kind");  // a file written before the key was added
+  EXPECT_EQ(ReportPayloadOf(answer, "a.json")["kind"], "optimise");
+
+  SweepSpec spec;
+  spec.from = spec.to = 0.04;
+  nlohmann::json sweep = SweepToJson({a}, spec);
+  EXPECT_EQ(sweep["kind"], "sweep");
+  sweep.erase("kind");
+  const nlohmann::json frontier = ReportPayloadOf(sweep, "s.json");
+  EXPECT_EQ(frontier["kind"], "sweep");
+  EXPECT_DOUBLE_EQ(frontier["frontier"][0]["slider_height"].get<double>(), a.best.slider.height_m);
+  EXPECT_EQ(frontier["frontier"][0]["result"]["outcome"], "climbed");
+
+  ComparedDesign d;
+  d.name = "climber";
+  d.scenario = a.best;
+  d.result = a.result;
+  nlohmann::json compare = CompareToJson({d});
+  EXPECT_EQ(compare["kind"], "compare");
+  compare.erase("kind");
+  const nlohmann::json side_by_side = ReportPayloadOf(compare, "designs.json");
+  EXPECT_EQ(side_by_side["kind"], "compare");
+  EXPECT_EQ(side_by_side["title"], "compare: designs.json");
+  EXPECT_EQ(side_by_side["results"][0]["label"], "climber");
+
+  // What the page reads as it is passes unchanged.
+  const nlohmann::json robustness = {{"kind", "robustness"}, {"probability", 0.5}};
+  EXPECT_EQ(ReportPayloadOf(robustness, "r.json"), robustness);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ TEST(ThesisProcedure, AppliesTheRuleOfEachVerdictWithinBoundsAndBudget) {
   EXPECT_GE(r.design.slider.height_m, 0.1016 - 1e-12);  // the problem's lower bound, 4 in
   EXPECT_LE(r.design.slider.height_m, 0.3048 + 1e-12);
   EXPECT_GT(start.slider.mass_kg, 0.0);
-  EXPECT_FALSE(r.Report().empty());
+  EXPECT_NE(r.Report(UnitSystem::kImperial).find(" in\n"), std::string::npos) << r.Report(UnitSystem::kImperial);
 }
 
 }  // namespace
