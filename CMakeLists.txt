@@ -244,6 +244,7 @@ add_executable(stepsynth
   cli/export_mjcf_command.cpp
   cli/export_profile_command.cpp
   cli/crosscheck_command.cpp
+  cli/draw_command.cpp
   cli/output_paths.cpp
   cli/output_plan.cpp
   cli/number_option.cpp

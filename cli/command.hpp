@@ -60,6 +60,8 @@ Command AddMergeCommand(CLI::App& parent);
 Command AddExportMjcfCommand(CLI::App& parent);
 /// `stepsynth export-profile SCENARIO.toml -o FILE` (cli/export_profile_command.cpp).
 Command AddExportProfileCommand(CLI::App& parent);
+/// `stepsynth draw SCENARIO.toml -o FILE.svg` (cli/draw_command.cpp).
+Command AddDrawCommand(CLI::App& parent);
 /// `stepsynth crosscheck SCENARIO.toml` (cli/crosscheck_command.cpp).
 Command AddCrosscheckCommand(CLI::App& parent);
 

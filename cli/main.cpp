@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
       AddMergeCommand(app),
       AddExportMjcfCommand(app),
       AddExportProfileCommand(app),
+      AddDrawCommand(app),
       AddCrosscheckCommand(app),
   };
 

@@ -56,9 +56,10 @@ std::string ConfirmationClause(const Answer& a) {
   // requirement is said, since soft contacts read a corner touch as a few
   // tenths of a millimetre of penetration (docs/physics-crosscheck.md).
   const double m = a.mujoco->margins.climb_margin_m, required = a.spec.requirements.climb_margin_m;
-  const std::string held = !std::isfinite(m)       ? ""
-                           : m >= required - 1e-9 ? fmt::format(", climb margin {:+.2f} mm, meets the {:.2f} mm required", 1e3 * m, 1e3 * required)
-                                                  : fmt::format(", climb margin {:+.2f} mm, below the {:.2f} mm required", 1e3 * m, 1e3 * required);
+  const UnitSystem u = a.spec.units;
+  const std::string held = !std::isfinite(m) ? ""
+                           : fmt::format(", climb margin {}, {} the {} required", ShowLength(m, u, true),
+                                         m >= required - 1e-9 ? "meets" : "below", ShowLength(required, u));
   return fmt::format(" and confirmed by MuJoCo (climbed{})", held);
 }
 

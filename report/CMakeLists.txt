@@ -32,6 +32,7 @@ add_custom_command(
 add_library(stepsynth_report
   report_html.cpp
   svg_plot.cpp
+  design_drawing.cpp
   "${assets_cpp}"
 )
 target_link_libraries(stepsynth_report PUBLIC stepsynth_core)

@@ -14,6 +14,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/json_input.hpp"
+#include "report/design_drawing.hpp"
 #include "report/report_assets.hpp"
 
 namespace stepsynth {
@@ -279,7 +280,14 @@ json PrepareReportPayload(const json& payload, const ReportOptions& options) {
   const std::size_t share = results.empty() ? options.max_samples
                                             : std::max<std::size_t>(300, options.total_samples / results.size());
   const std::size_t cap = std::min(options.max_samples, share);
-  for (json* r : results) ShrinkResult(*r, cap, options.digits);
+  for (json* r : results) {
+    ShrinkResult(*r, cap, options.digits);
+    try {
+      (*r)["drawing"] = DesignDrawingSvg((*r)["scenario"], UnitSystem::kSi);
+    } catch (const std::invalid_argument&) {
+      // A hand-made result without the robot's geometry: the page shows no drawing.
+    }
+  }
   return p;
 }
 

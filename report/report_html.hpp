@@ -77,7 +77,9 @@
 // rest evenly), and (2) its columns other than t and phase are rounded to
 // ReportOptions::digits significant digits (t, events, margins, peaks and the
 // scenario stay exact). Each thinned result gets "report_samples":
-// {"original": n, "embedded": m}. Several results share a budget of
+// {"original": n, "embedded": m}, and each result whose scenario has the robot's
+// geometry gets "drawing": its dimensioned SVG (report/design_drawing.hpp, in
+// mm), shown beside its parameter table. Several results share a budget of
 // ReportOptions::total_samples so that a sweep or an optimisation with many
 // climbs stays small.
 #pragma once

@@ -189,6 +189,14 @@ class Climb {
     this.root.appendChild(plotBox);
     this.plots = SS.makeTimePlots(plotBox, results, { onSeek: (t) => { this.pause(); this.seek(t); }, syncKey: "ss-" + Math.random() });
     if (opts.before) this.root.appendChild(opts.before);
+    const drawings = results.filter((r) => typeof r.drawing === "string");
+    if (drawings.length) {
+      // report/design_drawing.hpp: SVG text the writer made (labels escaped), no script.
+      const box = el("div", { class: "ss-drawings" });
+      drawings.forEach((r) => { const d = el("div", { class: "ss-drawing" }); d.innerHTML = r.drawing; box.appendChild(d); });
+      this.root.appendChild(el("details", { class: "ss-details ss-drawing-details", open: "" },
+        el("summary", { text: "the design drawn to scale, with its dimensions" }), box));
+    }
     this.root.appendChild(designTable(results, opts.moved));
     this.root.appendChild(eventsTable(results, (t) => { this.pause(); this.seek(t); }));
 
