@@ -124,6 +124,7 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
 struct CompareArgs {
   std::string designs_path, json_path, report_path;
   bool no_mujoco = false;
+  bool quiet = false;
   UnitsFlag units;
   CLI::Option *json = nullptr, *report = nullptr;
 };
@@ -138,7 +139,7 @@ int RunCompare(const CompareArgs& a) {
   std::ostream& out = plan.messages();
   optimize::ResetStop();
   optimize::InstallInterruptHandler();  // a method design's search stops with its best point
-  const commands::CompareRun run = commands::RunCompare(a.designs_path, a.no_mujoco, a.units.Given());
+  const commands::CompareRun run = commands::RunCompare(a.designs_path, a.no_mujoco, a.units.Given(), !a.quiet);
   out << run.text;
   if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
   if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::CompareReportPayload(run.json, "compare: " + a.designs_path)));
@@ -179,6 +180,7 @@ Command AddCompareCommand(CLI::App& parent) {
   sub->add_flag("--no-mujoco", args->no_mujoco,
                 "Do not ask MuJoCo about the climbing designs (method designs: solver.confirm_with_mujoco still applies, "
                 "and with no engine they are not verified)");
+  sub->add_flag("--quiet", args->quiet, "No progress lines on stderr");
   AddUnitsOption(sub, args->units);
   return Command{sub, [args] { return RunCompare(*args); },
                  "common.robustness_samples, common.gap_sweep, the method designs' solver.max_evaluations, "

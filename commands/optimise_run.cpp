@@ -1,5 +1,7 @@
 #include "commands/optimise_run.hpp"
 
+#include <functional>
+#include <iostream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -99,13 +101,17 @@ OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions
   return run;
 }
 
-CompareRun RunCompare(const std::string& designs_path, bool no_mujoco, const std::optional<std::string>& units_flag) {
+CompareRun RunCompare(const std::string& designs_path, bool no_mujoco, const std::optional<std::string>& units_flag,
+                      bool progress) {
   std::vector<std::filesystem::path> inputs;
   for (const problems::InputFile& in : problems::DesignsFileInputs(designs_path)) inputs.push_back(in.path);
   const UnitSystem units = OutputUnits(units_flag, inputs);
   CompareRun run;
   try {
-    run.designs = problems::LoadAndCompare(designs_path, no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion());
+    std::function<void(const std::string&)> note;
+    if (progress) note = [](const std::string& line) { std::cerr << line << std::flush; };
+    run.designs =
+        problems::LoadAndCompare(designs_path, no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion(), note);
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::runtime_error& e) {

@@ -61,7 +61,9 @@ struct CompareRun {
   std::string text;     ///< the table the CLI prints
   nlohmann::json json;  ///< what --json writes
 };
-/// The table is printed in `units` (unset: the designs file's and its files' system).
-CompareRun RunCompare(const std::string& designs_path, bool no_mujoco, const std::optional<std::string>& units);
+/// The table is printed in `units` (unset: the designs file's and its files' system);
+/// `progress`: a line on stderr per stage of each design (LoadAndCompare).
+CompareRun RunCompare(const std::string& designs_path, bool no_mujoco, const std::optional<std::string>& units,
+                      bool progress);
 
 }  // namespace stepsynth::commands

@@ -1,7 +1,10 @@
 #include "problems/questions.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <functional>
+#include <span>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -26,7 +29,8 @@ namespace {
 
 /// One [[design]] table of a designs file, loaded (not yet simulated).
 ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index, const std::filesystem::path& dir,
-                          std::optional<double> step_height, const SecondOpinionEngine& engine) {
+                          std::optional<double> step_height, const SecondOpinionEngine& engine,
+                          const std::function<void(const std::string&)>& note) {
   const std::string where = fmt::format("design[{}]", index);
   const toml::table* t = node.as_table();
   if (!t) loc.Fail(&node, where + ": expected a table");
@@ -41,8 +45,12 @@ ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index,
   if (procedure || synthesis) {
     // A design found by a method on a problem file, on the problem's own step:
     // common.step_height does not apply.
-    const MethodDesign m =
-        DesignByMethod(procedure ? "thesis_procedure" : "synthesis", dir / (procedure ? *procedure : *synthesis), engine);
+    const std::string method = procedure ? "thesis_procedure" : "synthesis";
+    const std::string problem = procedure ? *procedure : *synthesis;
+    note(fmt::format("{}: {} on {} ...", where, method, problem));
+    const MethodDesign m = DesignByMethod(method, dir / problem, engine);
+    note(fmt::format("{}: {} on {}: {} simulations, {}", where, method, problem, m.simulations,
+                     m.met ? "met the requirements" : "did NOT meet the requirements"));
     d.scenario = m.scenario;
     d.source = m.source;
     d.simulations = m.simulations;
@@ -70,7 +78,14 @@ ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index,
 
 }  // namespace
 
-std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine) {
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine,
+                                           const std::function<void(const std::string&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  auto note = [&](const std::string& line) {
+    if (!progress) return;
+    progress(fmt::format("compare: {} [{:.1f} s]\n", line,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+  };
   const toml::table root = ParseTomlText(ReadInputFile(designs_path, "designs file"), designs_path);
   const Locator loc(designs_path);
   const Section top(loc, &root, "", {"common", "design"});
@@ -93,16 +108,24 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, cons
   if (!designs || designs->empty()) loc.Fail(designs_node, "design: at least one [[design]] table is needed");
   std::vector<ComparedDesign> out;
   int index = 0;
-  for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height, engine));
+  for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height, engine, note));
   for (ComparedDesign& d : out) {
     d.result = Simulate(d.scenario);
     // MuJoCo's opinion of every rigid climb (a method design may bring its own).
     if (engine && d.result.Climbed() && !d.mujoco) d.mujoco = AskSecondOpinion({.required = true, .engine = engine}, d.scenario);
+    note(fmt::format("{}: {}{}", d.name, ToString(d.result.outcome),
+                     d.mujoco ? fmt::format(", MuJoCo {}", ToString(d.mujoco->outcome)) : std::string()));
   }
   robust::OutcomeEngine outcome_engine;
   if (engine) outcome_engine = [&engine](const Scenario& s) { return engine(s).outcome; };
-  AddRobustness(out, robustness, outcome_engine, "MuJoCo");
-  AddGapSweeps(out, gap_sweep);
+  for (ComparedDesign& d : out) {
+    if (robustness.enabled()) note(fmt::format("{}: P(climbed) on {} samples ...", d.name, robustness.samples));
+    AddRobustness(std::span(&d, 1), robustness, outcome_engine, "MuJoCo");
+    if (d.robust) note(fmt::format("{}: P(climbed) {}", d.name, ProbabilityText(*d.robust)));
+    if (gap_sweep.enabled()) note(fmt::format("{}: outcome at each start gap ...", d.name));
+    AddGapSweeps(std::span(&d, 1), gap_sweep);
+    if (d.gap_sweep) note(fmt::format("{}: climbs at {} of {} start gaps", d.name, d.gap_sweep->climbed, d.gap_sweep->gaps_m.size()));
+  }
   return out;
 }
 

@@ -78,7 +78,7 @@ GapSweep SweepStartGap(const Scenario& design, const GapSweepSpec& spec, int thr
   return s;
 }
 
-void AddGapSweeps(std::vector<ComparedDesign>& designs, const GapSweepSpec& spec) {
+void AddGapSweeps(std::span<ComparedDesign> designs, const GapSweepSpec& spec) {
   if (!spec.enabled()) return;
   for (ComparedDesign& d : designs) d.gap_sweep = SweepStartGap(d.scenario, spec);
 }

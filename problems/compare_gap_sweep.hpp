@@ -7,6 +7,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,7 +63,7 @@ struct GapSweep {
 GapSweep SweepStartGap(const Scenario& design, const GapSweepSpec& spec, int threads = 0);
 
 /// Fills each design's `gap_sweep` (nothing when the spec is disabled).
-void AddGapSweeps(std::vector<ComparedDesign>& designs, const GapSweepSpec& spec);
+void AddGapSweeps(std::span<ComparedDesign> designs, const GapSweepSpec& spec);
 
 /// "0.380-0.790 m, 0.830-0.835 m" (a single gap: "0.435 m"; "none" if none climbs).
 std::string GapRangesText(const GapSweep& sweep);

@@ -8,7 +8,7 @@
 
 namespace stepsynth::problems {
 
-void AddRobustness(std::vector<ComparedDesign>& designs, const CompareRobustnessSpec& spec,
+void AddRobustness(std::span<ComparedDesign> designs, const CompareRobustnessSpec& spec,
                    const robust::OutcomeEngine& engine, const std::string& engine_name) {
   if (!spec.enabled()) return;
   robust::RobustMarginOptions options;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,7 @@ struct CompareRobustnessSpec {
 /// values). Threads: all cores.
 /// With an `engine`, each design's `robust_engine` gets its P(climbed) on the
 /// first spec.engine_samples of the same samples (in parallel).
-void AddRobustness(std::vector<ComparedDesign>& designs, const CompareRobustnessSpec& spec,
+void AddRobustness(std::span<ComparedDesign> designs, const CompareRobustnessSpec& spec,
                    const robust::OutcomeEngine& engine = {}, const std::string& engine_name = "");
 
 /// "0.953 [0.943, 0.962]": a probability with its 95 % Wilson interval.

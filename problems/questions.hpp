@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -114,7 +115,10 @@ struct ComparedDesign {
 /// `engine` (MuJoCo from the cli; empty: none): asked about every design whose
 /// rigid outcome is climbed, and attached to the method designs' problems
 /// (their solver.confirm_with_mujoco decides whether `met` needs it).
-std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine = {});
+/// `progress` (empty: silent) gets a line as each design's search, run,
+/// probability and gap sweep starts and ends, with the time since the start.
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine = {},
+                                           const std::function<void(const std::string&)>& progress = {});
 /// The comparison as printed: slider height and mass in the unit system
 /// (io/unit_system.hpp), the margins in its length unit and deg.
 std::string CompareTable(const std::vector<ComparedDesign>& designs, UnitSystem units);

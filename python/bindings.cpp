@@ -184,7 +184,7 @@ py::tuple Optimise(const std::string& question, const std::string& path, const c
 }
 
 py::tuple Compare(const std::string& path, bool mujoco) {
-  const commands::CompareRun run = RunInterruptible([path, mujoco] { return commands::RunCompare(path, !mujoco, std::nullopt); });
+  const commands::CompareRun run = RunInterruptible([path, mujoco] { return commands::RunCompare(path, !mujoco, std::nullopt, false); });
   return JsonAndText(run.json, run.text);
 }
 

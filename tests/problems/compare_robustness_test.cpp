@@ -77,9 +77,14 @@ TEST(CompareRobustness, EachDesignIsMeasuredOnTheSameSeededDraws) {
 TEST(CompareRobustness, DesignsFileCommonKeysTurnItOnAndNameTheirErrors) {
   const std::string design = "[[design]]\nname = \"c\"\nscenario = \"" + kClimbing.string() + "\"\n";
   const fs::path on = WriteFile("on.toml", "[common]\nrobustness_samples = 16\nrobustness_seed = 3\n" + design);
-  const std::vector<ComparedDesign> designs = LoadAndCompare(on.string());
+  std::string progress;
+  const std::vector<ComparedDesign> designs =
+      LoadAndCompare(on.string(), {}, [&](const std::string& line) { progress += line; });
   ASSERT_TRUE(designs[0].robust.has_value());
   EXPECT_EQ(designs[0].robust->samples, 16);
+  // The long stage says when it starts and what it found, with the time so far.
+  EXPECT_NE(progress.find("compare: c: P(climbed) on 16 samples ..."), std::string::npos) << progress;
+  EXPECT_NE(progress.find("compare: c: P(climbed) " + ProbabilityText(*designs[0].robust) + " ["), std::string::npos) << progress;
   const fs::path negative = WriteFile("neg.toml", "[common]\nrobustness_samples = -1\n" + design);
   try {
     LoadAndCompare(negative.string());
