@@ -72,6 +72,9 @@ problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Que
   o.progress = !a.quiet;
   if (a.no_mujoco) spec.confirm.required = false;
   if (a.units) spec.units = OutputUnits(a.units, {});
+  o.objective_text = [objective = spec.objective, units = spec.units](double minimised) {
+    return problems::ObjectiveText(objective, problems::ShownObjective(objective, minimised), units);
+  };
   spec.confirm.engine = MujocoSecondOpinion();  // asked when solver.confirm_with_mujoco (problems/confirmation.hpp)
   std::string error;
   if (!o.IsValid(&error)) throw InputError("invalid solver option: " + error);

@@ -288,8 +288,9 @@ void Evaluator::PrintLocked(const char* tag) const {
   if (!best_ || !best_->ok) {
     line += " (no point evaluated yet)";
   } else {
-    line += fmt::format(" objective {:.10g} ({})", best_->evaluation.objective,
-                        best_->feasible ? "feasible" : "infeasible");
+    const double v = best_->evaluation.objective;
+    line += fmt::format(" objective {} ({})", options_.objective_text ? options_.objective_text(v) : fmt::format("{:.10g}", v),
+                        best_->feasible ? "feasible" : "infeasible");  // 10 digits when bare: the CLI's tests read it
     if (best_->worst_index >= 0)
       line += fmt::format("  worst constraint {} = {:.4g}",
                           constraint_names_[static_cast<std::size_t>(best_->worst_index)],

@@ -31,6 +31,10 @@ const char* ToString(Status s) {
   return "UNKNOWN";
 }
 
+std::string Options::ShowObjective(double minimised) const {
+  return objective_text ? objective_text(minimised) : fmt::format("{:.6g}", minimised);
+}
+
 bool Options::IsValid(std::string* error) const {
   auto fail = [&](std::string message) {
     if (error) *error = std::move(message);

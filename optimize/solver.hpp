@@ -2,6 +2,7 @@
 // style of Ceres's Solver::Options / Solver::Summary.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct Options {
   double fd_relative_step = 1e-6;  ///< finite-difference step, relative to each variable's scale (SLSQP, Ipopt)
   bool fd_central = true;          ///< central differences (2n simulations per gradient); false: forward (n)
   bool progress = true;            ///< one line per improvement on stderr (at most two a second, and a last one)
+  /// How the progress lines print an objective (the minimised value): with
+  /// its unit, as the question reads it (set by commands/optimise_run.cpp);
+  /// empty: the bare number.
+  std::function<std::string(double)> objective_text;
+  /// A minimised objective as the progress lines print it (objective_text, or "%.6g").
+  std::string ShowObjective(double minimised) const;
   /// Bound-only methods (GN_CRS2_LM, GN_DIRECT_L, G_MLSL_LDS, LN_BOBYQA)
   /// minimise objective + penalty * sum_i max(0, -g_i)^2; the reported best
   /// point is still the best feasible one evaluated.

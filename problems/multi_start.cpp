@@ -61,8 +61,10 @@ Answer SolveWithStarts(const ProblemSpec& spec) {
     if (a.robust_engine) o.engine_probability = a.robust_engine->engine_probability();
     outcomes.push_back(o);
     if (spec.solver.progress)
-      std::cerr << fmt::format("[starts] start {}/{}: {} {}, objective {:.6g}, {:.1f} s\n", i + 1, k, o.status,
-                               o.verified ? "verified" : "not verified", o.objective, o.wall_time_s);
+      std::cerr << fmt::format("[starts] start {}/{}: {} {}, objective {}, {:.1f} s\n", i + 1, k, o.status,
+                               o.verified ? "verified" : "not verified",
+                               std::isfinite(o.objective) ? ObjectiveText(spec.objective, o.objective, spec.units) : "-",
+                               o.wall_time_s);
     if (!have || Better(a, best)) {
       best = std::move(a);
       have = true;

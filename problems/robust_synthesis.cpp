@@ -293,10 +293,11 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
     stop = r.stop;
     const PointPtr best = r.population.front();
     Phase(trace, o, fmt::format("stage 3 (robust evolution): population {}, {} generations ({} partial restarts) in {:.1f} s, {}; "
-                                "best {} objective {:.6g}, {}",
+                                "best {} objective {}, {}",
                                 initial.size(), r.generations, r.restarts, Seconds(t2),
                                 r.stop == optimize::StopReason::kNone ? "stalled" : "budget reached",
-                                best->feasible ? "feasible" : "infeasible", best->evaluation.objective, ProbabilityOf(best)));
+                                best->feasible ? "feasible" : "infeasible", o.ShowObjective(best->evaluation.objective),
+                                ProbabilityOf(best)));
   } else {
     Phase(trace, o, fmt::format("stage 3 (robust evolution): skipped ({} designs to evolve)", initial.size()));
   }
@@ -337,7 +338,7 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
     last_check_s = Seconds(tc);
     trace.confirmations += k.mujoco.has_value();
     trace.confirmed += k.mujoco && k.mujoco->confirmed();
-    Phase(trace, o, fmt::format("stage 4 (verification): candidate objective {:.6g} ({}) {} in {:.1f} s{}", c->evaluation.objective,
+    Phase(trace, o, fmt::format("stage 4 (verification): candidate objective {} ({}) {} in {:.1f} s{}", o.ShowObjective(c->evaluation.objective),
                                 ProbabilityOf(c), k.passed ? "passes" : fmt::format("fails ({})", ToString(k.reason)),
                                 last_check_s, k.passed ? "" : ": " + k.why));
     if (!chosen || k.passed) chosen = c, check = k;

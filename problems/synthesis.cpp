@@ -111,7 +111,7 @@ PointPtr ChooseVerified(Run& run, const SynthesisProblem& synthesis, const Climb
       *verified = true;
       return c;
     }
-    Phase(run.trace, run.options, fmt::format("candidate objective {:.6g} does not verify ({}): {}", c->evaluation.objective,
+    Phase(run.trace, run.options, fmt::format("candidate objective {} does not verify ({}): {}", run.options.ShowObjective(c->evaluation.objective),
                                               ToString(reason), why));
     if (reason == Unverified::kNoEngine) break;  // the same for every candidate
   }

@@ -121,10 +121,11 @@ std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double
   NoteFeasible(ev, run.trace, run.options);
   const PointPtr best = r.population.front();
   Phase(run.trace, run.options,
-        fmt::format("differential evolution: population {}, {} generations ({} partial restarts), {}; best {} objective {:.6g} "
+        fmt::format("differential evolution: population {}, {} generations ({} partial restarts), {}; best {} objective {} "
                     "(worst constraint {:.4g})", population, r.generations, r.restarts,
                     r.stop == optimize::StopReason::kNone ? "stalled" : "budget reached",
-                    best->feasible ? "feasible" : "infeasible", best->evaluation.objective, best->worst_constraint));
+                    best->feasible ? "feasible" : "infeasible", run.options.ShowObjective(best->evaluation.objective),
+                    best->worst_constraint));
   return r.population;
 }
 
@@ -150,9 +151,9 @@ std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& populat
     if (ctx.best) out.push_back(ctx.best);
     NoteFeasible(run.ev, run.trace, run.options);
     Phase(run.trace, run.options,
-          fmt::format("polish {} of {} ({} evaluations): {}; objective {:.6g} -> {:.6g} ({})", k + 1, from.size(),
-                      ctx.used, p.message, from[k]->evaluation.objective,
-                      ctx.best ? ctx.best->evaluation.objective : NAN,
+          fmt::format("polish {} of {} ({} evaluations): {}; objective {} -> {} ({})", k + 1, from.size(),
+                      ctx.used, p.message, run.options.ShowObjective(from[k]->evaluation.objective),
+                      ctx.best ? run.options.ShowObjective(ctx.best->evaluation.objective) : std::string("-"),
                       ctx.best && ctx.best->feasible ? "feasible" : "infeasible"));
   }
   return out;
@@ -191,8 +192,9 @@ void Conclude(optimize::Summary& s, const optimize::Options& o, optimize::StopRe
                  : evaluations_used_up                     ? "evaluations"
                                                            : "convergence";
   if (o.progress)
-    std::fputs(fmt::format("[optimize] {:5d} evaluations {:8.2f} s  done objective {:.10g} ({})\n", s.evaluations,
-                           s.wall_time_s, s.objective, s.feasible ? "feasible" : "infeasible").c_str(), stderr);
+    std::fputs(fmt::format("[optimize] {:5d} evaluations {:8.2f} s  done objective {} ({})\n", s.evaluations, s.wall_time_s,
+                           o.objective_text ? o.objective_text(s.objective) : fmt::format("{:.10g}", s.objective),
+                           s.feasible ? "feasible" : "infeasible").c_str(), stderr);
 }
 
 }  // namespace stepsynth::problems::synthesis_phases
