@@ -4,12 +4,15 @@
 //
 // Generates reports with the real CLI (simulate --report for a climbing and a
 // failing scenario; `stepsynth report` for hand-made compare, sweep and
-// optimise payloads built from those results; `robustness --mujoco 2 --report`),
-// opens each in Debian's Chromium
+// optimise payloads built from those results; `robustness --mujoco 2 --report`;
+// `stepsynth report` of the JSON of optimise, optimise --sweep, compare,
+// robustness and crosscheck), opens each in Debian's Chromium
 // through playwright-core and checks: no console errors, no network requests,
 // the plots hold the expected number of points and event markers, pressing play
 // advances the animation and moves the plots' time cursor, the scrubber seeks;
-// and saves a screenshot of each page to DIR. Exits 1 if any check fails, 77
+// the simulate page shows the climb first (the parameter table collapsed after
+// the animation, no thesis.* rows for a rigid run, MuJoCo's opinion as its JSON
+// holds it); and saves a screenshot of each page to DIR. Exits 1 if any check fails, 77
 // (ctest's skip code here) if playwright-core is not installed (npm ci).
 import { execFileSync } from "node:child_process";
 import fs from "node:fs";
