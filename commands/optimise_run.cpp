@@ -1,13 +1,17 @@
 #include "commands/optimise_run.hpp"
 
+#include <functional>
+#include <iostream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "commands/input_error.hpp"
 #include "commands/mujoco_opinion.hpp"
+#include "commands/output_units.hpp"
 #include "optimize/solver.hpp"
 #include "optimize/thread_pool.hpp"
+#include "problems/input_files.hpp"
 #include "problems/multi_start.hpp"
 
 namespace stepsynth::commands {
@@ -67,6 +71,10 @@ problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Que
   if (a.max_time) o.max_time_s = *a.max_time;
   o.progress = !a.quiet;
   if (a.no_mujoco) spec.confirm.required = false;
+  if (a.units) spec.units = OutputUnits(a.units, {});
+  o.objective_text = [objective = spec.objective, units = spec.units](double minimised) {
+    return problems::ObjectiveText(objective, problems::ShownObjective(objective, minimised), units);
+  };
   spec.confirm.engine = MujocoSecondOpinion();  // asked when solver.confirm_with_mujoco (problems/confirmation.hpp)
   std::string error;
   if (!o.IsValid(&error)) throw InputError("invalid solver option: " + error);
@@ -96,16 +104,23 @@ OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions
   return run;
 }
 
-CompareRun RunCompare(const std::string& designs_path, bool no_mujoco) {
+CompareRun RunCompare(const std::string& designs_path, bool no_mujoco, const std::optional<std::string>& units_flag,
+                      bool progress) {
+  std::vector<std::filesystem::path> inputs;
+  for (const problems::InputFile& in : problems::DesignsFileInputs(designs_path)) inputs.push_back(in.path);
+  const UnitSystem units = OutputUnits(units_flag, inputs);
   CompareRun run;
   try {
-    run.designs = problems::LoadAndCompare(designs_path, no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion());
+    std::function<void(const std::string&)> note;
+    if (progress) note = [](const std::string& line) { std::cerr << line << std::flush; };
+    run.designs =
+        problems::LoadAndCompare(designs_path, no_mujoco ? problems::SecondOpinionEngine{} : MujocoSecondOpinion(), note);
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
-  run.text = problems::CompareTable(run.designs);
+  run.text = problems::CompareTable(run.designs, units);
   run.json = problems::CompareToJson(run.designs);
   return run;
 }

@@ -1,7 +1,10 @@
 #include "problems/questions.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <functional>
+#include <span>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -13,6 +16,7 @@
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
 #include "io/toml_reader.hpp"
+#include "io/unit_system.hpp"
 #include "io/units.hpp"
 #include "problems/compare_robustness.hpp"
 #include "problems/method_designs.hpp"
@@ -25,7 +29,8 @@ namespace {
 
 /// One [[design]] table of a designs file, loaded (not yet simulated).
 ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index, const std::filesystem::path& dir,
-                          std::optional<double> step_height, const SecondOpinionEngine& engine) {
+                          std::optional<double> step_height, const SecondOpinionEngine& engine,
+                          const std::function<void(const std::string&)>& note) {
   const std::string where = fmt::format("design[{}]", index);
   const toml::table* t = node.as_table();
   if (!t) loc.Fail(&node, where + ": expected a table");
@@ -40,8 +45,12 @@ ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index,
   if (procedure || synthesis) {
     // A design found by a method on a problem file, on the problem's own step:
     // common.step_height does not apply.
-    const MethodDesign m =
-        DesignByMethod(procedure ? "thesis_procedure" : "synthesis", dir / (procedure ? *procedure : *synthesis), engine);
+    const std::string method = procedure ? "thesis_procedure" : "synthesis";
+    const std::string problem = procedure ? *procedure : *synthesis;
+    note(fmt::format("{}: {} on {} ...", where, method, problem));
+    const MethodDesign m = DesignByMethod(method, dir / problem, engine);
+    note(fmt::format("{}: {} on {}: {} simulations, {}", where, method, problem, m.simulations,
+                     m.met ? "met the requirements" : "did NOT meet the requirements"));
     d.scenario = m.scenario;
     d.source = m.source;
     d.simulations = m.simulations;
@@ -69,7 +78,14 @@ ComparedDesign ReadDesign(const Locator& loc, const toml::node& node, int index,
 
 }  // namespace
 
-std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine) {
+std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, const SecondOpinionEngine& engine,
+                                           const std::function<void(const std::string&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  auto note = [&](const std::string& line) {
+    if (!progress) return;
+    progress(fmt::format("compare: {} [{:.1f} s]\n", line,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+  };
   const toml::table root = ParseTomlText(ReadInputFile(designs_path, "designs file"), designs_path);
   const Locator loc(designs_path);
   const Section top(loc, &root, "", {"common", "design"});
@@ -92,32 +108,43 @@ std::vector<ComparedDesign> LoadAndCompare(const std::string& designs_path, cons
   if (!designs || designs->empty()) loc.Fail(designs_node, "design: at least one [[design]] table is needed");
   std::vector<ComparedDesign> out;
   int index = 0;
-  for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height, engine));
+  for (const toml::node& node : *designs) out.push_back(ReadDesign(loc, node, ++index, dir, step_height, engine, note));
   for (ComparedDesign& d : out) {
     d.result = Simulate(d.scenario);
     // MuJoCo's opinion of every rigid climb (a method design may bring its own).
     if (engine && d.result.Climbed() && !d.mujoco) d.mujoco = AskSecondOpinion({.required = true, .engine = engine}, d.scenario);
+    note(fmt::format("{}: {}{}", d.name, ToString(d.result.outcome),
+                     d.mujoco ? fmt::format(", MuJoCo {}", ToString(d.mujoco->outcome)) : std::string()));
   }
   robust::OutcomeEngine outcome_engine;
   if (engine) outcome_engine = [&engine](const Scenario& s) { return engine(s).outcome; };
-  AddRobustness(out, robustness, outcome_engine, "MuJoCo");
-  AddGapSweeps(out, gap_sweep);
+  for (ComparedDesign& d : out) {
+    if (robustness.enabled()) note(fmt::format("{}: P(climbed) on {} samples ...", d.name, robustness.samples));
+    AddRobustness(std::span(&d, 1), robustness, outcome_engine, "MuJoCo");
+    if (d.robust) note(fmt::format("{}: P(climbed) {}", d.name, ProbabilityText(*d.robust)));
+    if (gap_sweep.enabled()) note(fmt::format("{}: outcome at each start gap ...", d.name));
+    AddGapSweeps(std::span(&d, 1), gap_sweep);
+    if (d.gap_sweep) note(fmt::format("{}: climbs at {} of {} start gaps", d.name, d.gap_sweep->climbed, d.gap_sweep->gaps_m.size()));
+  }
   return out;
 }
 
-std::string CompareTable(const std::vector<ComparedDesign>& designs) {
+std::string CompareTable(const std::vector<ComparedDesign>& designs, UnitSystem units) {
+  const std::string length = fmt::format("[{}]", LengthUnit(units));
+  const bool inches = units == UnitSystem::kImperial;  // margins: 0.01 mm or 0.001 in
   std::string out = fmt::format("{:34s} {:>16s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "design",
-                                "outcome", "MuJoCo", "b_y[in]", "m[lb]", "k[N/m]", "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
+                                "outcome", "MuJoCo", fmt::format("b_y{}", length), fmt::format("m[{}]", MassUnit(units)), "k[N/m]",
+                                "|a|max", "climb", "tip", "nose", "travel", "traction", "sims");
   out += fmt::format("{:34s} {:>16s} {:>16s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>7s} {:>7s} {:>8s} {:>8s} {:>6s}\n", "", "", "", "", "", "",
-                     "[m/s^2]", "[mm]", "[deg]", "[deg]", "[mm]", "", "");
+                     "[m/s^2]", length, "[deg]", "[deg]", length, "", "");
   for (const ComparedDesign& d : designs) {
     const Margins& m = d.result.margins;
-    out += fmt::format("{:34.34s} {:>16s} {:>16s} {:8.2f} {:7.2f} {:7.1f} {:8.2f} {:8.2f} {:7.1f} {:7.1f} {:8.1f} {:8.2f} {:>6s}\n",
+    out += fmt::format("{:34.34s} {:>16s} {:>16s} {:8.{}f} {:7.2f} {:7.1f} {:8.2f} {:8.{}f} {:7.1f} {:7.1f} {:8.{}f} {:8.2f} {:>6s}\n",
                        d.name, ToString(d.result.outcome), d.mujoco ? ToString(d.mujoco->outcome) : "-",
-                       d.scenario.slider.height_m / 0.0254,
-                       d.scenario.slider.mass_kg / 0.45359237, d.scenario.slider.stiffness_npm,
-                       PeakDriveAccel(d.scenario), m.climb_margin_m * 1e3, m.tip_margin_rad * 180 / M_PI,
-                       m.nose_margin_rad * 180 / M_PI, m.travel_margin_m * 1e3, m.traction_margin,
+                       LengthIn(d.scenario.slider.height_m, units), inches ? 2 : 1,
+                       MassIn(d.scenario.slider.mass_kg, units), d.scenario.slider.stiffness_npm,
+                       PeakDriveAccel(d.scenario), LengthIn(m.climb_margin_m, units), inches ? 3 : 2, m.tip_margin_rad * 180 / M_PI,
+                       m.nose_margin_rad * 180 / M_PI, LengthIn(m.travel_margin_m, units), inches ? 2 : 1, m.traction_margin,
                        d.simulations > 0 ? std::to_string(d.simulations) : "-");
   }
   bool any_robust = false;
@@ -126,8 +153,8 @@ std::string CompareTable(const std::vector<ComparedDesign>& designs) {
   out += "\nprobability of climbing under scatter (the same samples for every design; 95 % Wilson interval):\n";
   for (const ComparedDesign& d : designs)
     if (d.robust)
-      out += fmt::format("{:34.34s} b_y {:6.3f} in  P(climbed) rigid {}  ({} of {}){}\n", d.name,
-                         d.scenario.slider.height_m / 0.0254, ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples,
+      out += fmt::format("{:34.34s} b_y {}  P(climbed) rigid {}  ({} of {}){}\n", d.name,
+                         ShowLength(d.scenario.slider.height_m, units), ProbabilityText(*d.robust), d.robust->climbed, d.robust->samples,
                          d.robust_engine ? fmt::format("  MuJoCo {:.3f} [{:.3f}, {:.3f}] ({} of the first {})",
                                                        d.robust_engine->engine_probability(),
                                                        d.robust_engine->engine_wilson95().first,
@@ -172,7 +199,7 @@ nlohmann::json CompareToJson(const std::vector<ComparedDesign>& designs) {
                    {"method_verified", d.method_verified ? nlohmann::json(*d.method_verified) : nlohmann::json(nullptr)},
                    {"result", ResultToJson(d.result, d.scenario)}});
   }
-  return {{"designs", arr}};
+  return {{"kind", "compare"}, {"designs", arr}};
 }
 
 }  // namespace stepsynth::problems

@@ -19,6 +19,12 @@
 // kind "simulate": the result's own keys at the top level, i.e.
 //   ResultToJson(result, scenario) plus "kind": "simulate". A payload without a
 //   "kind" but with an "outcome" (a plain result file) is read as "simulate".
+//   A result may hold "mujoco_check" (problems/confirmation.hpp
+//   SecondOpinionToJson: {"engine", "outcome", "confirmed", "margins", ...} or
+//   null): MuJoCo's opinion, shown on the result's card beside its verdict.
+// Every result's card, animation and plots come first; its parameter table
+// follows collapsed, without the keys of the model family it did not run
+// (thesis.* for a rigid run) and without keys whose value is null.
 // kind "compare":  "results": [result, ...] (at least one). Plots overlay the
 //   designs; the animations run side by side on one clock. Optional
 //   "robustness": [{"label": string, "slider_height": m, "robust":
@@ -71,7 +77,9 @@
 // rest evenly), and (2) its columns other than t and phase are rounded to
 // ReportOptions::digits significant digits (t, events, margins, peaks and the
 // scenario stay exact). Each thinned result gets "report_samples":
-// {"original": n, "embedded": m}. Several results share a budget of
+// {"original": n, "embedded": m}, and each result whose scenario has the robot's
+// geometry gets "drawing": its dimensioned SVG (report/design_drawing.hpp, in
+// mm), shown beside its parameter table. Several results share a budget of
 // ReportOptions::total_samples so that a sweep or an optimisation with many
 // climbs stays small.
 #pragma once

@@ -10,12 +10,12 @@ bool ClimbCounting::CountsEveryClimb() const {
   return !std::isfinite(min_climb_margin_m) && !std::isfinite(min_front_clearance_m);
 }
 
-std::string ClimbCounting::Describe() const {
+std::string ClimbCounting::Describe(UnitSystem units) const {
   std::string out;
-  if (std::isfinite(min_climb_margin_m)) out = fmt::format("climb margin >= {:+.1f} mm", 1e3 * min_climb_margin_m);
+  if (std::isfinite(min_climb_margin_m)) out = "climb margin >= " + ShowLength(min_climb_margin_m, units, true);
   if (std::isfinite(min_front_clearance_m)) {
     if (!out.empty()) out += " and ";
-    out += fmt::format("front clearance >= {:+.1f} mm", 1e3 * min_front_clearance_m);
+    out += "front clearance >= " + ShowLength(min_front_clearance_m, units, true);
   }
   return out.empty() ? "every climb" : out;
 }
@@ -25,6 +25,16 @@ nlohmann::json ClimbCountingToJson(const ClimbCounting& counting) {
   return {{"rule", counting.Describe()},
           {"min_climb_margin", bound(counting.min_climb_margin_m)},
           {"min_front_clearance", bound(counting.min_front_clearance_m)}};
+}
+
+ClimbCounting ClimbCountingFromJson(const nlohmann::json& j) {
+  ClimbCounting c;
+  auto bound = [&j](const char* key, double& out) {
+    if (j.contains(key) && j[key].is_number()) out = j[key].get<double>();
+  };
+  bound("min_climb_margin", c.min_climb_margin_m);
+  bound("min_front_clearance", c.min_front_clearance_m);
+  return c;
 }
 
 }  // namespace stepsynth::robust

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/sim/result.hpp"
+#include "io/unit_system.hpp"
 
 namespace stepsynth::robust {
 
@@ -35,9 +36,9 @@ struct ClimbCounting {
   }
   /// Every climb counts (both conditions off).
   bool CountsEveryClimb() const;
-  /// "every climb", "front clearance >= -2.0 mm", "climb margin >= -2.0 mm and
-  /// front clearance >= ..." (for reports).
-  std::string Describe() const;
+  /// "every climb", "front clearance >= -2.00 mm", "climb margin >= +1.00 mm and
+  /// front clearance >= ..." (for reports, lengths in `units`).
+  std::string Describe(UnitSystem units = UnitSystem::kSi) const;
 
  private:
   static bool Meets(double margin, double bound) {
@@ -48,6 +49,8 @@ struct ClimbCounting {
 /// {"rule": Describe(), "min_climb_margin": m or null (off),
 ///  "min_front_clearance": m or null}: the JSON of answers and robustness summaries.
 nlohmann::json ClimbCountingToJson(const ClimbCounting& counting);
+/// Its inverse (a null or missing bound: off).
+ClimbCounting ClimbCountingFromJson(const nlohmann::json& j);
 
 /// The design questions' default: front_clearance >= -2 mm, nothing on the rear.
 inline constexpr double kDefaultSampleFrontClearance = -0.002;

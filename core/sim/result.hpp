@@ -13,6 +13,7 @@
 
 #include "core/model/phase.hpp"
 #include "core/scenario/enum_names.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth {
 
@@ -222,10 +223,13 @@ struct Result {
   void Fail(std::string why);
 
   bool Climbed() const { return outcome == Outcome::kClimbed; }
-  /// One paragraph: outcome, margins, counts.
-  std::string BriefReport() const;
+  /// One paragraph: outcome, every margin flagged OK / VIOLATED / unknown, how
+  /// each wheel crossed the step, the peaks, the solver's counters and the
+  /// warnings; lengths in `units` (mm or inches: io/unit_system.hpp), every
+  /// number with its unit. What `stepsynth simulate` prints.
+  std::string BriefReport(UnitSystem units = UnitSystem::kSi) const;
   /// BriefReport plus every event and peak.
-  std::string FullReport() const;
+  std::string FullReport(UnitSystem units = UnitSystem::kSi) const;
 };
 
 /// run() (a simulation returning its Result), with an exception from it

@@ -66,9 +66,9 @@ TEST(CompareRobustness, EachDesignIsMeasuredOnTheSameSeededDraws) {
   EXPECT_LE(lo, designs[0].robust->probability);
   EXPECT_GE(hi, designs[0].robust->probability);
   // Reported in the table, the JSON and the report payload.
-  EXPECT_NE(CompareTable(designs).find("P(climbed) rigid " + ProbabilityText(*designs[0].robust)), std::string::npos);
+  EXPECT_NE(CompareTable(designs, UnitSystem::kSi).find("P(climbed) rigid " + ProbabilityText(*designs[0].robust)), std::string::npos);
   EXPECT_EQ(CompareToJson(designs)["designs"][1]["robust"]["climbed"], 0);
-  const nlohmann::json payload = CompareReportPayload(designs, "t");
+  const nlohmann::json payload = CompareReportPayload(CompareToJson(designs), "t");
   ASSERT_TRUE(payload.contains("robustness"));
   EXPECT_EQ(payload["robustness"].size(), 2u);
   EXPECT_EQ(payload["robustness"][0]["robust"]["samples"], 40);
@@ -77,9 +77,14 @@ TEST(CompareRobustness, EachDesignIsMeasuredOnTheSameSeededDraws) {
 TEST(CompareRobustness, DesignsFileCommonKeysTurnItOnAndNameTheirErrors) {
   const std::string design = "[[design]]\nname = \"c\"\nscenario = \"" + kClimbing.string() + "\"\n";
   const fs::path on = WriteFile("on.toml", "[common]\nrobustness_samples = 16\nrobustness_seed = 3\n" + design);
-  const std::vector<ComparedDesign> designs = LoadAndCompare(on.string());
+  std::string progress;
+  const std::vector<ComparedDesign> designs =
+      LoadAndCompare(on.string(), {}, [&](const std::string& line) { progress += line; });
   ASSERT_TRUE(designs[0].robust.has_value());
   EXPECT_EQ(designs[0].robust->samples, 16);
+  // The long stage says when it starts and what it found, with the time so far.
+  EXPECT_NE(progress.find("compare: c: P(climbed) on 16 samples ..."), std::string::npos) << progress;
+  EXPECT_NE(progress.find("compare: c: P(climbed) " + ProbabilityText(*designs[0].robust) + " ["), std::string::npos) << progress;
   const fs::path negative = WriteFile("neg.toml", "[common]\nrobustness_samples = -1\n" + design);
   try {
     LoadAndCompare(negative.string());

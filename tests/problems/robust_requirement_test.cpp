@@ -65,7 +65,7 @@ TEST(RobustRequirement, SampledClimbsCountByTheFrontWheelsClearanceUnlessTheProb
       Question::kShortestSlider);
   EXPECT_DOUBLE_EQ(both.robust.counting.min_front_clearance_m, -0.005);
   EXPECT_DOUBLE_EQ(both.robust.counting.min_climb_margin_m, 0.001);
-  EXPECT_EQ(both.robust.counting.Describe(), "climb margin >= +1.0 mm and front clearance >= -5.0 mm");
+  EXPECT_EQ(both.robust.counting.Describe(), "climb margin >= +1.00 mm and front clearance >= -5.00 mm");
   try {
     LoadProblemToml(WriteProblem("count3.toml", "[requirements]\nrobust_front_clearance = \"2 m\"\n" + kVariables),
                     Question::kShortestSlider);

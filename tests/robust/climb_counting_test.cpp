@@ -33,7 +33,7 @@ TEST(ClimbCounting, ByDefaultEveryClimbCountsAndNoFailureDoes) {
 TEST(ClimbCounting, TheDesignQuestionsLookAtTheFrontWheelOnly) {
   const ClimbCounting c = DefaultClimbCounting();
   EXPECT_FALSE(c.CountsEveryClimb());
-  EXPECT_EQ(c.Describe(), "front clearance >= -2.0 mm");
+  EXPECT_EQ(c.Describe(), "front clearance >= -2.00 mm");
   EXPECT_TRUE(c.Counts(true, WithClearances(0.004, 0.010)));     // clear crossing
   EXPECT_TRUE(c.Counts(true, WithClearances(-0.0019, 0.010)));   // a graze of the corner
   EXPECT_FALSE(c.Counts(true, WithClearances(-0.0021, 0.010)));  // a front landing deep on the corner
@@ -45,14 +45,14 @@ TEST(ClimbCounting, TheDesignQuestionsLookAtTheFrontWheelOnly) {
 TEST(ClimbCounting, BothConditionsTogether) {
   ClimbCounting c = DefaultClimbCounting();
   c.min_climb_margin_m = 0.0;
-  EXPECT_EQ(c.Describe(), "climb margin >= +0.0 mm and front clearance >= -2.0 mm");
+  EXPECT_EQ(c.Describe(), "climb margin >= +0.00 mm and front clearance >= -2.00 mm");
   EXPECT_FALSE(c.Counts(true, WithClearances(0.004, -0.001)));
   EXPECT_TRUE(c.Counts(true, WithClearances(0.004, 0.001)));
 }
 
 TEST(ClimbCounting, Json) {
   const nlohmann::json j = ClimbCountingToJson(DefaultClimbCounting());
-  EXPECT_EQ(j["rule"], "front clearance >= -2.0 mm");
+  EXPECT_EQ(j["rule"], "front clearance >= -2.00 mm");
   EXPECT_TRUE(j["min_climb_margin"].is_null());
   EXPECT_DOUBLE_EQ(j["min_front_clearance"].get<double>(), -0.002);
 }
