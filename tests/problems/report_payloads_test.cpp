@@ -70,8 +70,8 @@ Answer LongSearch(int evaluations) {
   a.summary.evaluations = evaluations;
   for (int i = 1; i <= evaluations; ++i) {
     const double progress = static_cast<double>(i) / evaluations;
-    a.summary.history.push_back({i, 0.2 + 0.1 * std::exp(-5 * progress) + 0.01 * ((i * 7919) % 13) / 13.0,
-                                 progress < 0.1 ? -1.0 + progress : 0.001 * ((i * 104729) % 7), true});
+    a.summary.history.push_back({i, 0.2 + 0.1 * std::exp(-5 * progress) + 0.01 * ((static_cast<long>(i) * 7919) % 13) / 13.0,
+                                 progress < 0.1 ? -1.0 + progress : 0.001 * ((static_cast<long>(i) * 104729) % 7), true});
   }
   return a;
 }
