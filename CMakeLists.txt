@@ -231,7 +231,6 @@ add_library(stepsynth_commands
   commands/mujoco_opinion.cpp
   commands/scenario_overrides.cpp
   commands/simulate_run.cpp
-  commands/result_text.cpp
   commands/output_units.cpp
   commands/robustness_run.cpp
   commands/optimise_run.cpp

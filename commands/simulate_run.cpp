@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "commands/mujoco_opinion.hpp"
-#include "commands/result_text.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
 
@@ -30,7 +29,7 @@ std::string SimulateRunText(const SimulateRun& run, const Scenario& scenario, co
   std::string out = fmt::format("scenario: {} ({}; model {}, integrator {}; printed in {} units)\n", scenario.name, source,
                                 ToString(scenario.simulation.model), ToString(scenario.simulation.integrator),
                                 units == UnitSystem::kImperial ? "imperial" : "SI");
-  out += ResultText(run.result, units, full);
+  out += full ? run.result.FullReport(units) : run.result.BriefReport(units);
   if (run.mujoco) out += "second opinion " + problems::SecondOpinionLine(*run.mujoco, units) + "\n";
   else if (run.mujoco_skipped) out += "second opinion: MuJoCo not asked (--no-mujoco)\n";
   return out;

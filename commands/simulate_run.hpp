@@ -28,7 +28,7 @@ SimulateRun RunSimulate(const Scenario& scenario, bool ask_mujoco);
 nlohmann::json SimulateRunToJson(const SimulateRun& run, const Scenario& scenario);
 
 /// The report `simulate` prints in `units` (commands/output_units.hpp):
-/// scenario line, the run's report (commands/result_text.hpp; `full`: every
+/// scenario line, the run's report (Result::BriefReport, core/sim/result.hpp; `full`: every
 /// event and peak), the second-opinion line.
 std::string SimulateRunText(const SimulateRun& run, const Scenario& scenario, const std::string& source, bool full,
                             UnitSystem units);

@@ -6,10 +6,6 @@
 
 namespace stepsynth::robust {
 
-bool ClimbCounting::CountsEveryClimb() const {
-  return !std::isfinite(min_climb_margin_m) && !std::isfinite(min_front_clearance_m);
-}
-
 std::string ClimbCounting::Describe(UnitSystem units) const {
   std::string out;
   if (std::isfinite(min_climb_margin_m)) out = "climb margin >= " + ShowLength(min_climb_margin_m, units, true);

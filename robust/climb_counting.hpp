@@ -34,8 +34,6 @@ struct ClimbCounting {
   bool Counts(bool climbed, const Margins& m) const {
     return climbed && Meets(m.climb_margin_m, min_climb_margin_m) && Meets(m.front_clearance_m, min_front_clearance_m);
   }
-  /// Every climb counts (both conditions off).
-  bool CountsEveryClimb() const;
   /// "every climb", "front clearance >= -2.00 mm", "climb margin >= +1.00 mm and
   /// front clearance >= ..." (for reports, lengths in `units`).
   std::string Describe(UnitSystem units = UnitSystem::kSi) const;

@@ -21,7 +21,6 @@ Margins WithClearances(double front_m, double rear_m) {
 
 TEST(ClimbCounting, ByDefaultEveryClimbCountsAndNoFailureDoes) {
   const ClimbCounting every;
-  EXPECT_TRUE(every.CountsEveryClimb());
   EXPECT_EQ(every.Describe(), "every climb");
   EXPECT_TRUE(every.Counts(true, WithClearances(-0.04, -0.04)));
   EXPECT_FALSE(every.Counts(false, WithClearances(0.01, 0.01)));
@@ -32,7 +31,6 @@ TEST(ClimbCounting, ByDefaultEveryClimbCountsAndNoFailureDoes) {
 
 TEST(ClimbCounting, TheDesignQuestionsLookAtTheFrontWheelOnly) {
   const ClimbCounting c = DefaultClimbCounting();
-  EXPECT_FALSE(c.CountsEveryClimb());
   EXPECT_EQ(c.Describe(), "front clearance >= -2.00 mm");
   EXPECT_TRUE(c.Counts(true, WithClearances(0.004, 0.010)));     // clear crossing
   EXPECT_TRUE(c.Counts(true, WithClearances(-0.0019, 0.010)));   // a graze of the corner
