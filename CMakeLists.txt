@@ -217,6 +217,7 @@ find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 add_library(stepsynth_mujoco
   mujoco/mujoco_model.cpp
   mujoco/mjcf_export.cpp
+  mujoco/mjcf_option_set.cpp
   mujoco/mujoco_run.cpp
   mujoco/crosscheck.cpp
 )

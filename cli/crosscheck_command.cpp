@@ -5,9 +5,11 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/command.hpp"
 #include "cli/number_option.hpp"
@@ -18,6 +20,7 @@
 #include "io/atomic_file.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "mujoco/crosscheck.hpp"
+#include "mujoco/mjcf_option_set.hpp"
 
 namespace stepsynth::cli {
 
@@ -28,6 +31,7 @@ struct CrosscheckArgs {
   std::string json_path;
   std::string mjcf_path;
   double duration_s = 0.0;
+  std::vector<std::string> mujoco_options;  ///< NAME=VALUE, in order
   CLI::Option* json = nullptr;
   CLI::Option* mjcf = nullptr;
   CLI::Option* duration = nullptr;
@@ -48,9 +52,17 @@ int RunCrosscheckCommand(const CrosscheckArgs& a) {
       throw InputError(fmt::format("invalid command-line override: {}", e.what()));
     }
   }
-  const mujoco::Crosscheck c = mujoco::RunCrosscheck(scenario);
+  mujoco::MujocoRunOptions options;
+  for (const std::string& assignment : a.mujoco_options) {
+    try {
+      mujoco::SetMjcfOption(options.mjcf, assignment);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("--mujoco-option: {}", e.what()));
+    }
+  }
+  const mujoco::Crosscheck c = mujoco::RunCrosscheck(scenario, options);
   if (plan.Has("--json")) plan.Set("--json", mujoco::CrosscheckToJson(c).dump(2) + "\n");
-  if (plan.Has("--mjcf")) plan.Set("--mjcf", mujoco::ExportMjcf(scenario).xml);
+  if (plan.Has("--mjcf")) plan.Set("--mjcf", mujoco::ExportMjcf(scenario, options.mjcf).xml);
 
   std::ostream& out = plan.messages();
   out << fmt::format("scenario: {} ({})\n", scenario.name, a.scenario_path) << mujoco::CrosscheckTable(c, commands::OutputUnits(a.units.Given(), {a.scenario_path}));
@@ -76,6 +88,10 @@ Command AddCrosscheckCommand(CLI::App& parent) {
   a.duration = sub->add_option("--duration", a.duration_s, "Simulated time, s (overrides simulation.duration)")
                    ->check(Number("seconds, a plain number such as 6"))
                    ->type_name("S");
+  sub->add_option("--mujoco-option", a.mujoco_options,
+                  "Set one of the MuJoCo model's numerical features, NAME=VALUE in SI (repeatable; for experiments "
+                  "that switch them one at a time): " + fmt::format("{}", fmt::join(mujoco::MjcfOptionNames(), ", ")))
+      ->type_name("NAME=VALUE");
   AddUnitsOption(sub, a.units);
   return {sub, [args] { return RunCrosscheckCommand(*args); }, kTrajectoryLimits};
 }

@@ -1,4 +1,5 @@
 #include "mujoco/crosscheck.hpp"
+#include "mujoco/mjcf_option_set.hpp"
 
 #include <cmath>
 
@@ -69,6 +70,7 @@ ClimbEventTimes RigidEventTimes(const Result& result) {
 Crosscheck RunCrosscheck(const Scenario& scenario, const MujocoRunOptions& options) {
   Crosscheck c;
   c.scenario = scenario;
+  c.mujoco_options = options;
   if (scenario.drive_phases.empty()) {
     c.mujoco = RunMujoco(scenario, options);  // validates the scenario first
     c.rigid = Simulate(scenario);
@@ -124,6 +126,7 @@ nlohmann::json CrosscheckToJson(const Crosscheck& c) {
   mujoco["warnings"] = j.warnings;
   mujoco["warning_summary"] = j.warning_summary;
   mujoco["drive_gain"] = Number(j.drive_gain);
+  mujoco["options"] = MjcfOptionsToJson(c.mujoco_options.mjcf);
   mujoco["tyres"] = {
       {"rear", {{"diag_approx", Number(j.rear_contact.diag_approx)}, {"stiffness", Number(j.rear_contact.stiffness_npm)}, {"damping", Number(j.rear_contact.damping_nspm)}}},
       {"front", {{"diag_approx", Number(j.front_contact.diag_approx)}, {"stiffness", Number(j.front_contact.stiffness_npm)}, {"damping", Number(j.front_contact.damping_nspm)}}}};

@@ -18,6 +18,7 @@ struct Crosscheck {
   Result rigid;                 ///< Simulate(scenario)
   ClimbEventTimes rigid_events; ///< RigidEventTimes(rigid)
   MujocoRun mujoco;
+  MujocoRunOptions mujoco_options;  ///< what MuJoCo ran with (echoed in the JSON)
   bool SameOutcome() const { return rigid.outcome == mujoco.outcome; }
 };
 

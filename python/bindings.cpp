@@ -34,6 +34,7 @@
 #include "core/sim/result_io.hpp"
 #include "core/version.hpp"
 #include "mujoco/crosscheck.hpp"
+#include "mujoco/mjcf_option_set.hpp"
 #include "optimize/solver.hpp"
 #include "optimize/stop.hpp"
 #include "robust/summary.hpp"
@@ -153,11 +154,20 @@ py::tuple Simulate(const py::object& source, const py::dict& overrides, bool muj
                      commands::SimulateRunText(run, scenario, name, full, UnitsOf(source)));
 }
 
-py::tuple Crosscheck(const py::object& source, const py::dict& overrides) {
+py::tuple Crosscheck(const py::object& source, const py::dict& overrides, const py::dict& mujoco_options) {
   const Scenario scenario = ScenarioOf(source, overrides);
+  mujoco::MujocoRunOptions options;
+  for (const auto& [name, value] : mujoco_options) {
+    const std::string key = py::str(name);
+    try {
+      mujoco::SetMjcfOption(options.mjcf, key, py::cast<double>(value));
+    } catch (const py::cast_error&) {
+      throw std::invalid_argument("mujoco option " + key + ": not a number");
+    }
+  }
   const mujoco::Crosscheck c = [&] {
     py::gil_scoped_release release;
-    return mujoco::RunCrosscheck(scenario);
+    return mujoco::RunCrosscheck(scenario, options);
   }();
   return JsonAndText(mujoco::CrosscheckToJson(c), mujoco::CrosscheckTable(c, UnitsOf(source)));
 }
@@ -214,7 +224,7 @@ PYBIND11_MODULE(_stepsynth, m) {
   m.attr("TRAJECTORY_COLUMNS") = columns;
 
   m.def("simulate", &Simulate, py::arg("source"), py::arg("overrides"), py::arg("mujoco"), py::arg("full"));
-  m.def("crosscheck", &Crosscheck, py::arg("source"), py::arg("overrides"));
+  m.def("crosscheck", &Crosscheck, py::arg("source"), py::arg("overrides"), py::arg("mujoco_options"));
   m.def("robustness", &Robustness, py::arg("path"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
         py::arg("worst"), py::arg("map"), py::arg("mujoco"));
   m.def(

@@ -109,11 +109,13 @@ def simulate(source, *, no_mujoco=False, full=False, **overrides):
     return Result(json_text, text)
 
 
-def crosscheck(source, **overrides):
+def crosscheck(source, *, mujoco_options=None, **overrides):
     """``stepsynth crosscheck``: the scenario in the rigid model and in MuJoCo;
     ``json`` holds both verdicts. Overrides as for :func:`simulate`
-    (``duration=`` is the CLI's ``--duration``)."""
-    return Run(*_core.crosscheck(_source(source), _overrides(overrides)))
+    (``duration=`` is the CLI's ``--duration``). ``mujoco_options`` is the
+    CLI's ``--mujoco-option``: ``{"tyre_stiffness": 1e6, ...}``, SI values
+    (``json["mujoco"]["options"]`` echoes every one)."""
+    return Run(*_core.crosscheck(_source(source), _overrides(overrides), dict(mujoco_options or {})))
 
 
 def robustness(scenario, *, samples=None, seed=None, threads=0, worst=5, map=None, mujoco=0):

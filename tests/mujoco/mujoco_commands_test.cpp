@@ -63,6 +63,20 @@ TEST_F(MujocoCommandsTest, CrosscheckExitsZeroAndWritesBothVerdicts) {
   EXPECT_TRUE(j["mujoco"]["events"].contains("front_liftoff"));
   EXPECT_TRUE(fs::exists(xml));
   EXPECT_EQ(Run("crosscheck '" + Example("thesis_final.toml") + "' --duration -1").exit_code, 2);
+  EXPECT_EQ(j["mujoco"]["options"]["tyre_stiffness"], 1e5);  // the default, echoed
+}
+
+TEST_F(MujocoCommandsTest, CrosscheckRunsMujocoWithTheGivenOptionsAndRefusesUnknownOnes) {
+  const CliRun r = Run("crosscheck '" + Example("thesis_final.toml") +
+                       "' --duration 0.3 --mujoco-option tyre_stiffness=4e5 --mujoco-option wheel_mass_fraction=0.001 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mujoco"]["options"]["tyre_stiffness"], 4e5);
+  EXPECT_EQ(j["mujoco"]["options"]["wheel_mass_fraction"], 0.001);
+  EXPECT_EQ(j["mujoco"]["tyres"]["front"]["stiffness"], 4e5);  // the model that ran has it
+  const CliRun bad = Run("crosscheck '" + Example("thesis_final.toml") + "' --mujoco-option tyre_softness=1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--mujoco-option: unknown mujoco option 'tyre_softness'"), std::string::npos) << bad.err;
 }
 
 }  // namespace

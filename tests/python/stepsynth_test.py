@@ -169,6 +169,21 @@ class OtherCommands(unittest.TestCase):
         self.assertEqual(r.json["rigid"]["outcome"], cli_json["rigid"]["outcome"])
         self.assertEqual(r.json["mujoco"]["outcome"], cli_json["mujoco"]["outcome"])
 
+    def test_crosscheck_mujoco_options_are_the_clis_and_are_echoed(self):
+        r = stepsynth.crosscheck(CLIMBING, duration=1, mujoco_options={"tyre_stiffness": 2e5, "drive_time_constant": 0.01})
+        code, out, err = cli("crosscheck", CLIMBING, "--duration", "1", "--mujoco-option", "tyre_stiffness=2e5",
+                             "--mujoco-option", "drive_time_constant=0.01", "--json", "-")
+        self.assertEqual(code, 0, err)
+        cli_json = json.loads(out)
+        self.assertEqual(r.json["mujoco"]["options"], cli_json["mujoco"]["options"])
+        self.assertEqual(r.json["mujoco"]["options"]["tyre_stiffness"], 2e5)
+        self.assertEqual(r.json["mujoco"]["tyres"]["rear"]["stiffness"], 2e5)
+        self.assertEqual(r.json["mujoco"]["outcome"], cli_json["mujoco"]["outcome"])
+        with self.assertRaisesRegex(stepsynth.InputError, r"unknown mujoco option 'tyre_softness'"):
+            stepsynth.crosscheck(CLIMBING, duration=1, mujoco_options={"tyre_softness": 1.0})
+        with self.assertRaisesRegex(stepsynth.InputError, r"wheel_mass_fraction = 0.5: must be in \(0, 0.25\)"):
+            stepsynth.crosscheck(CLIMBING, duration=1, mujoco_options={"wheel_mass_fraction": 0.5})
+
     def test_optimise_option_errors_are_the_cli_checks(self):
         problem = os.path.join(SOURCE, "examples", "problems", "shortest_slider.toml")
         with self.assertRaisesRegex(stepsynth.InputError, r"--max-time 0: must be in"):
