@@ -311,6 +311,8 @@ bool MjcfOptions::IsValid(std::string* error) const {
     return fail(fmt::format("noslip_iterations = {}: must be in [0, 1000]", noslip_iterations));
   if (!(drive_time_constant_s > 0.0) || !std::isfinite(drive_time_constant_s))
     return fail(fmt::format("drive_time_constant = {} s: must be > 0 and finite", drive_time_constant_s));
+  if (!(drive_feedforward >= 0.0 && drive_feedforward <= 2.0))
+    return fail(fmt::format("drive_feedforward = {}: must be in [0, 2]", drive_feedforward));
   if (!(wheel_mass_fraction > 0.0 && wheel_mass_fraction < 0.25))
     return fail(fmt::format("wheel_mass_fraction = {}: must be in (0, 0.25)", wheel_mass_fraction));
   if (!(impratio > 0.0 && impratio <= 1.0))

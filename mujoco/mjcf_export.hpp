@@ -51,6 +51,18 @@ struct MjcfOptions {
   double impratio = 0.01;
   /// Velocity loop of each driven wheel: kv = (M + m) r^2 / (n_driven * this), s.
   double drive_time_constant_s = 0.005;
+  /// Share of the ideal drive's acceleration fed forward into each velocity
+  /// servo's command (0: none, the default; 1: full). A pure velocity loop
+  /// lags a ramp: at a constant acceleration a its hinge speed trails the
+  /// command by a tau / r (tau = drive_time_constant). Leading the command by
+  /// a tau / r makes the servo's force kv (v_ref / r - omega) + (M + m) r a /
+  /// n_driven on flat ground: the ideal drive's torque plus a feedback.
+  /// Measured on the agreement benchmark's 192 border designs (issue 26,
+  /// docs/physics-crosscheck.md "What makes the engines differ"): it moves 14
+  /// MuJoCo verdicts, leaves the agreement at 51.6 % and the climb-margin
+  /// difference at 3.6 against 3.9 mm; the servo's stiffness, not its lag, is
+  /// what the margins differ by. So it stays off: an experiment's switch.
+  double drive_feedforward = 0.0;
   double wheel_mass_fraction = 0.005;   ///< each wheel's share of M (taken out of the base: totals kept)
   /// Least length of the step's top, m: the export makes it longer when the
   /// drive can take the robot further within simulation.duration.

@@ -28,6 +28,7 @@ constexpr NamedOption kOptions[] = {
     {"noslip_iterations", "count", nullptr, &MjcfOptions::noslip_iterations},
     {"impratio", "1", &MjcfOptions::impratio, nullptr},
     {"drive_time_constant", "s", &MjcfOptions::drive_time_constant_s, nullptr},
+    {"drive_feedforward", "1", &MjcfOptions::drive_feedforward, nullptr},
     {"wheel_mass_fraction", "1", &MjcfOptions::wheel_mass_fraction, nullptr},
 };
 

@@ -162,15 +162,19 @@ void LimitToMotor(const Drivetrain& dt, const mjModel* m, mjData* d, int actuato
   d->ctrl[actuator] = omega + std::clamp(force, lo, hi) / kv;
 }
 
-void Command(const Scenario& s, const mjModel* m, mjData* d, const Ids& ids, const State& st, Tracker& tr) {
+void Command(const Scenario& s, const MujocoRunOptions& o, const mjModel* m, mjData* d, const Ids& ids,
+             const State& st, Tracker& tr) {
   if (std::isnan(tr.drive_speed_mps)) tr.drive_speed_mps = s.start_speed_mps, tr.drive_time_s = st.t;
   tr.drive_speed_mps += s.profile.VelocityChange(st.t) - s.profile.VelocityChange(tr.drive_time_s);
   tr.drive_time_s = st.t;
+  const bool held = tr.drive_speed_mps <= 0.0;  // braked to rest: held there, nothing fed forward
   tr.drive_speed_mps = std::max(tr.drive_speed_mps, 0.0);
-  const double v_ref = tr.drive_speed_mps;
+  // The servo's lead: the speed it would lag by at this acceleration (MjcfOptions::drive_feedforward).
+  const double lead_mps = held ? 0.0 : o.mjcf.drive_feedforward * s.profile.Acceleration(st.t) * o.mjcf.drive_time_constant_s;
+  const double v_cmd = tr.drive_speed_mps + lead_mps;
   const double r = s.robot.wheel_radius_m;
-  if (ids.rear_act >= 0) d->ctrl[ids.rear_act] = v_ref / (r - 0.5 * tr.rear_now.penetration_m) + st.theta_dot;
-  if (ids.front_act >= 0) d->ctrl[ids.front_act] = v_ref / (r - 0.5 * tr.front_now.penetration_m) + st.theta_dot;
+  if (ids.rear_act >= 0) d->ctrl[ids.rear_act] = v_cmd / (r - 0.5 * tr.rear_now.penetration_m) + st.theta_dot;
+  if (ids.front_act >= 0) d->ctrl[ids.front_act] = v_cmd / (r - 0.5 * tr.front_now.penetration_m) + st.theta_dot;
   if (!s.drivetrain.TorqueLimited()) return;
   if (ids.rear_act >= 0) LimitToMotor(s.drivetrain, m, d, ids.rear_act, ids.rear_spin_v);
   if (ids.front_act >= 0) LimitToMotor(s.drivetrain, m, d, ids.front_act, ids.front_spin_v);
@@ -321,7 +325,7 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
   bool finished = false;
   std::optional<double> rest_since;  // at rest on the top since
   while (!finished && d->time < s.simulation.duration_s - 0.5 * m->opt.timestep) {
-    Command(s, m, d, ids, st, tr);
+    Command(s, o, m, d, ids, st, tr);
     mj_step(m, d);
     ++run.steps;
     st = ReadState(d, ids);

@@ -68,18 +68,25 @@ def set_key(section, key, value):
 # name: (what it switches, scenario edit or None, MuJoCo options)
 VARIANTS = {
     "default": ("every feature at its default", None, {}),
-    "mj_massless_wheels": ("MuJoCo: wheels 1e-5 of M each (the rigid model's are massless)", None,
-                           {"wheel_mass_fraction": 1e-5}),
+    "mj_light_wheels": ("MuJoCo: wheels 0.05 % of M each, 10x lighter (the rigid model's are massless; "
+                        "1e-5 of M makes MuJoCo unstable)", None, {"wheel_mass_fraction": 5e-4}),
     "wheels_in_both": ("both: MuJoCo's default wheels (0.5 % of M per axle, 0.4 m r^2) in the rigid model too",
                        wheels_in_both, {}),
     "mj_tyre_stiff_x10": ("MuJoCo: tyre stiffness 1e6 N/m (default 1e5)", None, {"tyre_stiffness": 1e6}),
     "mj_tyre_soft_x0.3": ("MuJoCo: tyre stiffness 3e4 N/m", None, {"tyre_stiffness": 3e4}),
     "mj_tyre_damping_0.3": ("MuJoCo: tyre damping 0.3 of critical (default 1)", None, {"tyre_damping_ratio": 0.3}),
-    "mj_servo_1ms": ("MuJoCo: drive servo time constant 1 ms (default 5 ms)", None, {"drive_time_constant": 0.001}),
+    "mj_feedforward": ("MuJoCo: the drive servo's command led by its lag at the profile's acceleration "
+                       "(MjcfOptions::drive_feedforward = 1; default 0, a pure velocity loop)", None,
+                       {"drive_feedforward": 1.0}),
+    "mj_servo_0.5ms": ("MuJoCo: drive servo time constant 0.5 ms (default 5 ms)", None, {"drive_time_constant": 0.0005}),
+    "mj_servo_1ms": ("MuJoCo: drive servo time constant 1 ms", None, {"drive_time_constant": 0.001}),
+    "mj_servo_2ms": ("MuJoCo: drive servo time constant 2 ms", None, {"drive_time_constant": 0.002}),
     "mj_servo_20ms": ("MuJoCo: drive servo time constant 20 ms", None, {"drive_time_constant": 0.02}),
     "mj_step_half": ("MuJoCo: step 5e-5 s (default 1e-4 s; convergence, not a feature)", None, {"timestep": 5e-5}),
     "rigid_slip_drive": ("rigid: speed-servo drive, robot.traction = \"slip\" (MuJoCo's drive)",
                          set_key("robot", "traction", "slip"), {}),
+    "slip_and_servo_1ms": ("rigid \"slip\" drive and MuJoCo's servo at 1 ms together",
+                           set_key("robot", "traction", "slip"), {"drive_time_constant": 0.001}),
     "rigid_impact_complementarity": ("rigid: impact law \"complementarity\" (default \"frictional\")",
                                      set_key("simulation", "impact", "complementarity"), {}),
     "no_rail_friction": ("both: rail friction 0", set_key("slider", "rail_friction", 0.0), {}),
@@ -146,7 +153,7 @@ def summary(rows, base):
             continue
         moved_rigid += climbed(r["rigid"]) != climbed(b["rigid"])
         moved_mujoco += climbed(r["mujoco"]) != climbed(b["mujoco"])
-    return {"n": n, "errors": len(rows) - n, "rigid_climbs": sum(climbed(r["rigid"]) for r in ok),
+    return {"n": n, "errors": len(rows) - n + sum(r["mujoco"] == "solver_failure" for r in ok), "rigid_climbs": sum(climbed(r["rigid"]) for r in ok),
             "mujoco_climbs": sum(climbed(r["mujoco"]) for r in ok), "agree": agree, "same_outcome": same,
             "both_climbed": len(both), "median_margin_diff_mm": statistics.median(both) if both else None,
             "median_pitch_diff_deg": statistics.median(pitch) if pitch else None,
@@ -170,7 +177,7 @@ def report(results, kinds, variants):
             if s is None:
                 print(f"| {v} | 0 | | | | | | | | |")
                 continue
-            err = f" ({s['errors']} errors)" if s["errors"] else ""
+            err = f" ({s['errors']} errors or MuJoCo failures)" if s["errors"] else ""
             print(f"| {v} | {s['n']}{err} | {s['rigid_climbs']} | {s['mujoco_climbs']} | {s['agree']} "
                   f"({100.0 * s['agree'] / s['n']:.1f} %) | {s['same_outcome']} | {s['both_climbed']} "
                   f"| {fmt(s['median_margin_diff_mm'], '.2f')} | {fmt(s['median_pitch_diff_deg'], '.2f')} "

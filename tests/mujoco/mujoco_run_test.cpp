@@ -79,6 +79,27 @@ TEST(MujocoRun, SteadyCruiseStaysDownAtItsSpeed) {
   EXPECT_NEAR(mj.trajectory.back().speed_mps, s.start_speed_mps, 0.01 * s.start_speed_mps);
 }
 
+TEST(MujocoRun, TheDriveFeedforwardRemovesTheServosLagBehindAConstantAcceleration) {
+  // Flat ground, slider locked, 2 m/s^2 from 0.1 m/s for 0.3 s: a pure
+  // velocity loop with time constant tau trails by a tau (here 10 mm/s at
+  // tau = 5 ms); the fed-forward command (MjcfOptions::drive_feedforward)
+  // removes that lag, leaving the tyre's own transient.
+  Scenario s = FlatThesisFinal(0.3);
+  s.slider.locked = true;
+  s.start_speed_mps = 0.1;
+  s.profile = AccelerationProfile({{0.0, 2.0}});
+  MujocoRunOptions plain, led;
+  led.mjcf.drive_feedforward = 1.0;
+  const MujocoRun a = RunMujoco(s, plain), b = RunMujoco(s, led);
+  ASSERT_FALSE(a.trajectory.empty());
+  ASSERT_FALSE(b.trajectory.empty());
+  // The lag at the last sample, against the profile's speed at its own time.
+  auto lag = [](const MujocoSample& x) { return 0.1 + 2.0 * x.t_s - x.speed_mps; };
+  const double lag_plain = lag(a.trajectory.back()), lag_led = lag(b.trajectory.back());
+  EXPECT_NEAR(lag_plain, 2.0 * plain.mjcf.drive_time_constant_s, 0.3 * 2.0 * plain.mjcf.drive_time_constant_s);
+  EXPECT_LT(std::abs(lag_led), 0.2 * lag_plain);
+}
+
 TEST(MujocoRun, BrakingStopsTheRobotAndNeverDrivesItBackwards) {
   // The profile's integral would reach -0.6 m/s (0.4 m/s, then -1 m/s^2 for
   // 1 s): the drive, like the rigid model's brake hold, stops at 0 and holds.
