@@ -24,6 +24,10 @@ pitch|, and against the default variant how many verdicts moved in each engine.
 
   scripts/engine_features.py --designs BENCH.json [--examples] [--variants A,B,...]
                              [--jobs N] [--json OUT] [--limit N]
+  scripts/engine_features.py --from-json OUT [OUT...] [--variants A,B,...]
+
+--from-json reports the rows of earlier --json files (a variant's rows from the last file
+that has it; the runs are deterministic, so a variant run alone gives the same rows).
 
 Uses the Python module (build/python). About 1-2 s per design and variant on one core.
 """
@@ -211,6 +215,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--limit", type=int, default=0, help="only the first N designs")
     ap.add_argument("--json", help="write every judged row here")
+    ap.add_argument("--from-json", nargs="+", help="report earlier --json files instead of running")
     args = ap.parse_args()
     variants = args.variants.split(",")
     for v in variants:
@@ -218,6 +223,17 @@ def main():
             sys.exit(f"unknown variant '{v}' (known: {', '.join(VARIANTS)})")
     if "default" not in variants:
         variants.insert(0, "default")
+    if args.from_json:
+        found = {}
+        for path in args.from_json:
+            with open(path) as f:
+                rows = json.load(f)
+            for v in {r["variant"] for r in rows}:
+                found[v] = [r for r in rows if r["variant"] == v]
+        variants = [v for v in variants if v in found]
+        results = [r for v in variants for r in found[v]]
+        report(results, [k for k in ("border", "example") if any(r["kind"] == k for r in results)], variants)
+        return
     designs = load_designs(args)
     if not designs:
         sys.exit("no designs: give --designs FILE and/or --examples")
