@@ -16,7 +16,8 @@ bool DriveFinished(const AccelerationProfile& profile, double t) {
 
 double SliderSwing(const Slider& slider, double theta, double delta, double delta_dot) {
   if (slider.locked || slider.stiffness_npm <= 0.0) return 0.0;
-  const double delta_eq = slider.mass_kg * kGravity * std::sin(theta) / slider.stiffness_npm;
+  // Gravity along a rail pitched by theta + phi (phi = slider.inclination).
+  const double delta_eq = slider.mass_kg * kGravity * std::sin(theta + slider.inclination_rad) / slider.stiffness_npm;
   const double offset = delta - delta_eq;
   return std::sqrt(offset * offset + delta_dot * delta_dot * slider.mass_kg / slider.stiffness_npm);
 }

@@ -18,7 +18,7 @@ bool DriveFinished(const AccelerationProfile& profile, double t);
 
 /// The slider's remaining swing about its static equilibrium on a rail
 /// pitched by theta: sqrt((delta - delta_eq)^2 + delta_dot^2 m / k), with
-/// delta_eq = m g sin(theta) / k (m). Without a spring (k = 0) there is no
+/// delta_eq = m g sin(theta + phi) / k (m), phi = slider.inclination. Without a spring (k = 0) there is no
 /// equilibrium to swing about: the swing is 0 and only |delta_dot| counts.
 double SliderSwing(const Slider& slider, double theta, double delta, double delta_dot);
 

@@ -21,6 +21,9 @@ struct PivotGeometry {
   double c, s;     // cos, sin theta
   double gx, gz;   // base COG
   double sx, sz;   // slider
+  double rc, rs;   // the rail's direction in the world: cos, sin (theta + phi)
+  double along;    // the slider's position along the rail, (s_x, s_z) . (cos phi, sin phi)
+  double across;   // and across it, (s_x, s_z) . (-sin phi, cos phi)
 };
 
 PivotGeometry GeometryWith(const RigidModel& model, Pivot pivot, const double* y, double c, double s) {
@@ -29,8 +32,15 @@ PivotGeometry GeometryWith(const RigidModel& model, Pivot pivot, const double* y
   g.c = c, g.s = s;
   g.gx = model.cog_x - p;
   g.gz = model.cog_y;
-  g.sx = model.slider_rest - y[kDelta] - p;
-  g.sz = model.slider_height;
+  // Along the rail e = (cos phi, sin phi) from its rest point (b_x0, b_y).
+  const double cp = model.rail_cos, sp = model.rail_sin;
+  g.sx = model.slider_rest - y[kDelta] * cp - p;
+  g.sz = model.slider_height - y[kDelta] * sp;
+  // R(theta) e; with phi = 0, c * 1 - s * 0 is c exactly (and s likewise).
+  g.rc = c * cp - s * sp;
+  g.rs = s * cp + c * sp;
+  g.along = g.sx * cp + g.sz * sp;
+  g.across = g.sz * cp - g.sx * sp;
   return g;
 }
 
@@ -92,6 +102,8 @@ RigidModel::RigidModel(const Scenario& sc)
       rail_friction(sc.slider.rail_friction),
       slider_rest(sc.slider.rest_m),
       slider_height(sc.slider.height_m),
+      rail_cos(std::cos(sc.slider.inclination_rad)),
+      rail_sin(std::sin(sc.slider.inclination_rad)),
       delta_rear_stop(sc.slider.DeltaAtRearStop()),
       delta_front_stop(sc.slider.DeltaAtFrontStop()),
       friction_smoothing(sc.simulation.friction_smoothing_mps),
@@ -150,19 +162,22 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
   A(kX, kX) = A(kZ, kZ) = M + m;
   A(kX, kTheta) = A(kTheta, kX) = M * ugx + m * usx;
   A(kZ, kTheta) = A(kTheta, kZ) = M * ugz + m * usz;
-  A(kX, kDelta) = A(kDelta, kX) = -m * c;
-  A(kZ, kDelta) = A(kDelta, kZ) = -m * s;
+  // dS/d(delta) = -R(theta) e, e the rail's body-frame direction.
+  A(kX, kDelta) = A(kDelta, kX) = -m * g.rc;
+  A(kZ, kDelta) = A(kDelta, kZ) = -m * g.rs;
   const RigidModel::MassTerms& terms = model.mass_terms;
   A(kTheta, kTheta) = terms.inertia_about_pivot[static_cast<int>(pivot)] + m * (g.sx * g.sx + g.sz * g.sz);
-  A(kTheta, kDelta) = A(kDelta, kTheta) = m * g.sz;
+  // dS/d(theta) . dS/d(delta) = -(J s) . e: the slider's offset across the rail.
+  A(kTheta, kDelta) = A(kDelta, kTheta) = m * g.across;
   A(kDelta, kDelta) = m;
 
   // Velocity-dependent accelerations at ddq = 0: the base COG's centripetal
   // term, and the slider's centripetal plus Coriolis 2 theta' b_x' e_n with
-  // b_x' = -delta' (the term the thesis's rail normal force leaves out).
+  // b_x' = -delta' (the term the thesis's rail normal force leaves out) and
+  // e_n = R(theta) J e the rail's normal.
   const double w2 = w * w;
   const double abgx = -w2 * (c * g.gx - s * g.gz), abgz = -w2 * (s * g.gx + c * g.gz);
-  const double enx = -s, enz = c;
+  const double enx = -g.rs, enz = g.rc;
   const double absx = -w2 * (c * g.sx - s * g.sz) - 2.0 * w * dd * enx;
   const double absz = -w2 * (s * g.sx + c * g.sz) - 2.0 * w * dd * enz;
   const double grav = kGravity;
@@ -172,11 +187,13 @@ MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot,
   h(kZ) = terms.total_weight_neg - (M * abgz + m * absz);
   h(kTheta) = terms.base_weight_neg * ugz - terms.slider_weight * usz -
               (M * (ugx * abgx + ugz * abgz) + m * (usx * absx + usz * absz));
-  // Along the rail: gravity, spring, damper and the centrifugal pull m w^2 s_x.
-  h(kDelta) = terms.slider_weight * s - model.stiffness * y[kDelta] - model.damping * dd - m * w2 * g.sx;
+  // Along the rail: gravity m g sin(theta + phi), spring, damper and the
+  // centrifugal pull m w^2 (s . e) outward along the rail.
+  h(kDelta) = terms.slider_weight * g.rs - model.stiffness * y[kDelta] - model.damping * dd - m * w2 * g.along;
 
-  out.rail_normal_row = Vector4d(-m * s, m * c, m * g.sx, 0.0);
-  out.rail_normal_offset = m * (-w2 * g.sz - 2.0 * w * dd + grav * c);
+  // Newton across the rail: N = m (S'' . e_n + g e_n,z).
+  out.rail_normal_row = Vector4d(-m * g.rs, m * g.rc, m * g.along, 0.0);
+  out.rail_normal_offset = m * (-w2 * g.across - 2.0 * w * dd + grav * g.rc);
   out.cos_theta = c, out.sin_theta = s;
   if (model.drivetrain.spin_inertia) AddSpinInertia(model, pivot, c, s, w, out);
   return out;
@@ -212,8 +229,8 @@ WheelKinematics ComputeCentreOfMass(const RigidModel& model, Pivot pivot, const 
   com.x = y[kX] + (M * gxw + m * sxw) / Mt;
   com.z = y[kZ] + (M * gzw + m * szw) / Mt;
   // d/dt R v = w R J v; slider also moves along the rail at -dd.
-  com.vx = y[4 + kX] + (M * (-w * gzw) + m * (-w * szw - dd * g.c)) / Mt;
-  com.vz = y[4 + kZ] + (M * (w * gxw) + m * (w * sxw - dd * g.s)) / Mt;
+  com.vx = y[4 + kX] + (M * (-w * gzw) + m * (-w * szw - dd * g.rc)) / Mt;
+  com.vz = y[4 + kZ] + (M * (w * gxw) + m * (w * sxw - dd * g.rs)) / Mt;
   return com;
 }
 

@@ -36,7 +36,12 @@ struct RigidModel {
   double cog_x, cog_y;                         ///< a_x, a_y (m)
   double base_inertia, slider_inertia;         ///< I_G, I_m (kg m^2)
   double stiffness, damping, rail_friction;    ///< k (N/m), b (N s/m), mu
-  double slider_rest, slider_height;           ///< b_x0, b_y (m)
+  double slider_rest, slider_height;           ///< b_x0, b_y (m): the slider at delta = 0, body frame
+  /// cos and sin of the rail's inclination phi (slider.inclination): the
+  /// slider sits at (b_x0, b_y) - delta (rail_cos, rail_sin) in the body frame.
+  /// Exactly 1 and 0 for a horizontal rail, so that every term reduces to the
+  /// horizontal rail's bit for bit (docs/model.md section 11).
+  double rail_cos, rail_sin;
   double delta_rear_stop, delta_front_stop;    ///< delta at the end stops (m)
   double friction_smoothing;                   ///< m/s
   bool coulomb_rail;                           ///< simulation.rail_friction_model = "coulomb"

@@ -38,7 +38,8 @@ class Checker {
   bool Number(std::string_view key, double v, const FieldSpec& f) {
     const char* unit = SiUnit(f.dimension);
     if (!std::isfinite(v)) {
-      Fail(key, v, unit, "must be a finite number");
+      // A field with a stated range says it too.
+      Fail(key, v, unit, f.range.text ? fmt::format("must be a finite number; {}", f.range.text) : "must be a finite number");
       return false;
     }
     if (!f.range.Contains(v)) {
@@ -102,6 +103,13 @@ void CheckSlider(Checker& c, const Scenario& s) {
   } else if (sl.rest_m < sl.rail_min_m || sl.rest_m > sl.rail_max_m) {
     c.Add("slider.rest", fmt::format("slider.rest = {:.6g} m: must be within slider.rail = [{:.6g}, {:.6g}] m",
                                      sl.rest_m, sl.rail_min_m, sl.rail_max_m));
+  }
+  // The thesis's equations have a horizontal rail; reproducing them with an
+  // inclined one would be a model the thesis never wrote.
+  if (s.simulation.model == ModelFamily::kThesis && sl.inclination_rad != 0.0) {
+    c.Add("slider.inclination", fmt::format("slider.inclination = {:.6g} rad: must be 0 with simulation.model = "
+                                            "\"thesis\" (the thesis's rail is horizontal); use the rigid model",
+                                            sl.inclination_rad));
   }
 }
 

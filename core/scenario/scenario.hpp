@@ -51,8 +51,12 @@ struct Robot {
   bool operator==(const Robot&) const = default;
 };
 
-/// The passive sliding mass on its rail at height b_y above the axle line.
-/// Rail position b_x = rest - delta; delta > 0: slider moved back, spring compressed.
+/// The passive sliding mass on its rail through (b_x0, b_y) in the body frame.
+/// Rail position b_x = rest - delta, measured along the rail; delta > 0: slider
+/// moved back, spring compressed. The rail is inclined by `inclination_rad`
+/// (phi) to the body's x axis, positive when it rises toward the front: the
+/// slider sits at (b_x0, b_y) - delta (cos phi, sin phi) in the body frame
+/// (docs/model.md section 11). With phi = 0 b_x is the body-frame x.
 struct Slider {
   double mass_kg = 1.69 * 0.45359237;       ///< m
   double stiffness_npm = 25.0;              ///< k, N/m
@@ -60,8 +64,9 @@ struct Slider {
   double rail_friction = 0.005;             ///< Coulomb coefficient slider/rail
   double rest_m = 6.0 * 0.0254;             ///< b_x0, spring unstretched
   double height_m = 7.0 * 0.0254;           ///< b_y
-  double rail_min_m = -3.0 * 0.0254;        ///< rear end stop on b_x
-  double rail_max_m = 9.0 * 0.0254;         ///< front end stop on b_x
+  double rail_min_m = -3.0 * 0.0254;        ///< rear end stop on b_x (along the rail)
+  double rail_max_m = 9.0 * 0.0254;         ///< front end stop on b_x (along the rail)
+  double inclination_rad = 0.0;             ///< phi, rail to body x, + rising toward the front; |phi| < 90 deg
   double inertia_kgm2 = 0.0;                ///< I_m about its own centre
   bool locked = false;                      ///< welded at rest to the body
   /// Coefficient of restitution at an end stop (0 = plastic).

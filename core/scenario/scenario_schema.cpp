@@ -142,7 +142,8 @@ void AddRobotAndSlider(std::vector<FieldSpec>& t) {
   t.push_back(Quantity("slider.rail_friction", D::kDimensionless, NUM(slider.rail_friction), "0.005", "Coulomb mu slider/rail", NonNegative(kMaxFriction)));
   t.push_back(Quantity("slider.rest", D::kLength, NUM(slider.rest_m), "required", "b_x0, spring unstretched", Symmetric(kMaxLength), true));
   t.push_back(Quantity("slider.height", D::kLength, NUM(slider.height_m), "required", "b_y, rail above the axle line", Symmetric(kMaxLength), true));
-  t.push_back(Pair("slider.rail", NUM(slider.rail_min_m), NUM(slider.rail_max_m), "[-wheelbase, 2 wheelbase]", "end stops on b_x", Symmetric(kMaxLength), false));
+  t.push_back(Pair("slider.rail", NUM(slider.rail_min_m), NUM(slider.rail_max_m), "[-wheelbase, 2 wheelbase]", "end stops on b_x (along the rail)", Symmetric(kMaxLength), false));
+  t.push_back(Quantity("slider.inclination", D::kAngle, NUM(slider.inclination_rad), "0", "phi, the rail's angle to the body's x axis, positive rising toward the front", {-kHalfPi, kHalfPi, true, true, "must be in (-90, 90) deg (-pi/2, pi/2) rad: a rail at 90 deg or beyond is no rail that runs front to back"}));
   t.push_back(Quantity("slider.inertia", D::kInertia, NUM(slider.inertia_kgm2), "0", "about its own centre", NonNegative(kMaxInertia)));
   t.push_back(Bool("slider.locked", FLAG(slider.locked), "false", "welded at rest to the body"));
   t.push_back(Quantity("slider.stop_restitution", D::kDimensionless, NUM(slider.stop_restitution), "0 (plastic)", "restitution at an end stop", {0.0, 1.0, false, false, "must be in [0, 1]"}));

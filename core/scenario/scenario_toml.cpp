@@ -62,7 +62,12 @@ void ReadField(const Section& sec, const FieldSpec& f, Scenario& s) {
   if (n == nullptr) return;
   switch (f.kind) {
     case FieldKind::kString: *f.text(s) = *sec.String(name); break;
-    case FieldKind::kQuantity: *f.number(s) = sec.RequiredQuantity(name, f.dimension); break;
+    case FieldKind::kQuantity:
+      // A non-finite number of a field with a stated range says the range too.
+      if (const auto* fp = n->as_floating_point(); fp != nullptr && !std::isfinite(fp->get()) && f.range.text)
+        sec.locator().Fail(n, fmt::format("{} = {}: must be a finite number; {}", f.key, fp->get(), f.range.text));
+      *f.number(s) = sec.RequiredQuantity(name, f.dimension);
+      break;
     case FieldKind::kOptionalQuantity: *f.optional(s) = sec.OptionalQuantity(name, f.dimension); break;
     case FieldKind::kPair: {
       const auto [first, second] = ReadPair(sec, f, *n);

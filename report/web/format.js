@@ -25,6 +25,7 @@ SS.SCENARIO_UNITS = {
   "slider.rest": "m",
   "slider.height": "m",
   "slider.rail": "m",
+  "slider.inclination": "rad",
   "slider.inertia": "kg m^2",
   "slider.locked": "",
   "slider.stop_restitution": "1",

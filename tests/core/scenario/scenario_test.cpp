@@ -112,6 +112,21 @@ TEST(Scenario, SimulationOptions) {
   EXPECT_NO_THROW(Validate(right_angle));
 }
 
+TEST(Scenario, AnInclinedRailNeedsTheRigidModelAndAFiniteAngle) {
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) {
+                    s.simulation.model = ModelFamily::kThesis;
+                    s.slider.inclination_rad = 0.1;
+                  }),
+                  "slider.inclination = 0.1 rad: must be 0 with simulation.model = \"thesis\"");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.inclination_rad = std::nan(""); }),
+                  "slider.inclination = nan rad: must be a finite number; must be in (-90, 90) deg");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.inclination_rad = -std::acos(-1.0) / 2; }),
+                  "slider.inclination = -1.5708 rad: must be in (-90, 90) deg");
+  Scenario inclined;
+  inclined.slider.inclination_rad = -1.5;
+  EXPECT_NO_THROW(Validate(inclined));
+}
+
 // Physical lower bounds, each with its bound in the message: masses (a
 // denormal passes "> 0" and makes the mass ratio infinite) and the thesis's
 // given inertias (the parallel-axis minimum about each axle).

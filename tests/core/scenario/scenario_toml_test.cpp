@@ -380,6 +380,26 @@ TEST(ScenarioToml, RoundTripOfEveryExampleIsExact) {
   }
 }
 
+TEST(ScenarioToml, SliderInclinationIsAnAngleInDegreesOrRadiansAndDefaultsToAHorizontalRail) {
+  EXPECT_EQ(ParseScenarioToml(kMinimal).slider.inclination_rad, 0.0);
+  EXPECT_DOUBLE_EQ(ParseScenarioToml(With("rest = \"6 in\"", "rest = \"6 in\"\ninclination = \"10 deg\"")).slider.inclination_rad,
+                   10.0 * M_PI / 180.0);
+  EXPECT_EQ(ParseScenarioToml(With("rest = \"6 in\"", "rest = \"6 in\"\ninclination = \"-0.25 rad\"")).slider.inclination_rad,
+            -0.25);
+  Scenario s = ParseScenarioToml(kMinimal);
+  s.slider.inclination_rad = 0.1 + 0.2;  // not a short decimal
+  EXPECT_EQ(ParseScenarioToml(ScenarioToToml(s)).slider.inclination_rad, s.slider.inclination_rad);
+}
+
+TEST(ScenarioToml, SliderInclinationOfAVerticalRailOrBeyondOrNaNIsRejectedNamingTheFieldAndTheRange) {
+  for (const char* bad : {"\"90 deg\"", "\"-90 deg\"", "\"120 deg\"", "2.0", "nan"}) {
+    const std::string msg = ErrorOf(With("rest = \"6 in\"", std::string("rest = \"6 in\"\ninclination = ") + bad));
+    EXPECT_CONTAINS(msg, "slider.inclination");
+    EXPECT_CONTAINS(msg, "(-90, 90) deg");
+  }
+  EXPECT_NO_THROW(ParseScenarioToml(With("rest = \"6 in\"", "rest = \"6 in\"\ninclination = \"89 deg\"")));
+}
+
 TEST(ScenarioToml, RoundTripKeepsEveryNonDefaultField) {
   Scenario s = ParseScenarioToml(kMinimal);
   s.name = "quote \" and \\ backslash";
