@@ -160,12 +160,18 @@ std::string SliderXml(const Scenario& s) {
   const double inertia = std::max(sl.inertia_kgm2, kTinyInertia);
   std::string joint;
   if (!sl.locked) {
-    // qpos = b_x - b_x0 = -delta; the joint spring is the slider spring.
+    // qpos = b_x - b_x0 = -delta along the rail, whose direction in the body
+    // frame (x forward, z up) is (cos phi, 0, sin phi): "1 0 0" for a
+    // horizontal rail. The joint spring is the slider spring; the friction
+    // loss is the Coulomb force at the rail's static normal load m g cos phi
+    // (MuJoCo's frictionloss is a constant force, not mu times the normal).
     joint = fmt::format(
-        "        <joint name=\"{}\" type=\"slide\" axis=\"1 0 0\" stiffness=\"{}\" damping=\"{}\" springref=\"0\" "
+        "        <joint name=\"{}\" type=\"slide\" axis=\"{} 0 {}\" stiffness=\"{}\" damping=\"{}\" springref=\"0\" "
         "frictionloss=\"{}\" limited=\"true\" range=\"{} {}\"/>\n",
-        names::kJointSlider, sl.stiffness_npm, sl.damping_nspm, sl.rail_friction * sl.mass_kg * kGravity,
-        sl.rail_min_m - sl.rest_m, sl.rail_max_m - sl.rest_m);
+        names::kJointSlider, std::cos(sl.inclination_rad), std::sin(sl.inclination_rad), sl.stiffness_npm,
+        sl.damping_nspm, sl.rail_friction * sl.mass_kg * kGravity * std::cos(sl.inclination_rad),
+        sl.rail_min_m - sl.rest_m,
+        sl.rail_max_m - sl.rest_m);
   }
   return fmt::format(
       "      <body name=\"slider\" pos=\"{} 0 {}\">\n{}"

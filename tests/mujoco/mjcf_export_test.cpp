@@ -16,6 +16,8 @@
 namespace stepsynth::mujoco {
 namespace {
 
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
 Scenario ThesisFinal() { return LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/thesis_final.toml"); }
 
 std::string MessageOf(const std::function<void()>& f) {
@@ -195,6 +197,51 @@ TEST_P(MujocoDropTest, EffectiveInertiaMatchesTable31) {
     EXPECT_NEAR(inertia, expected, 0.01 * expected) << (locked ? "locked" : "free") << " b_x = " << c.b_x;
   }
 }
+// The same drop on an inclined rail (docs/model.md section 11): MuJoCo's
+// slide joint along (cos phi, 0, sin phi) gives the rigid model's closed form,
+// a free slider resisting with m (s . e)^2 against gravity's part across the
+// rail m g cos(phi) at the arm s . e, and sliding off at
+// delta'' = g sin(phi) - (s across e) theta''; a locked one m L_B^2.
+TEST_P(MujocoDropTest, OnAnInclinedRailTheSlideJointFollowsTheRail) {
+  const DropCase c = GetParam();
+  const double b_y = std::sqrt(c.l_b * c.l_b - c.b_x * c.b_x);
+  for (double phi : {-20.0 * kDeg, 10.0 * kDeg, 35.0 * kDeg}) {
+    for (bool locked : {false, true}) {
+      Scenario s = ThesisFinal();
+      s.robot.mass_kg = 2.5e-4;
+      s.robot.inertia_kgm2 = 1e-7;
+      s.slider.mass_kg = 2.0;
+      s.slider.rest_m = c.b_x;
+      s.slider.height_m = b_y;
+      s.slider.rail_min_m = c.b_x - 1.0;
+      s.slider.rail_max_m = c.b_x + 1.0;
+      s.slider.rail_friction = 0.0;
+      s.slider.inertia_kgm2 = 0.0;
+      s.slider.locked = locked;
+      s.slider.inclination_rad = phi;
+      MjcfOptions o;
+      o.pin_rear_axle = true;
+      const MujocoModel mj = MujocoModel::FromXml(ExportMjcf(s, o).xml);
+      mj.ResetToKey(names::kInitialKey);
+      const int pitch = mj.model()->jnt_dofadr[mj.Id(mjOBJ_JOINT, names::kJointPitch)];
+      const double theta_dd = mj.data()->qacc[pitch];
+      if (locked) {
+        EXPECT_NEAR(s.slider.mass_kg * kGravity * c.b_x / -theta_dd, c.locked_inertia, 0.01 * c.locked_inertia);
+        continue;
+      }
+      const double along = c.b_x * std::cos(phi) + b_y * std::sin(phi);
+      const double across = b_y * std::cos(phi) - c.b_x * std::sin(phi);
+      const double inertia = s.slider.mass_kg * kGravity * std::cos(phi) * along / -theta_dd;
+      EXPECT_NEAR(inertia, s.slider.mass_kg * along * along, 0.01 * s.slider.mass_kg * along * along)
+          << "phi " << phi / kDeg << " b_x = " << c.b_x;
+      const int slide = mj.model()->jnt_dofadr[mj.Id(mjOBJ_JOINT, names::kJointSlider)];
+      const double delta_dd = -mj.data()->qacc[slide];  // qpos = -delta
+      const double expected = kGravity * std::sin(phi) - across * theta_dd;
+      EXPECT_NEAR(delta_dd, expected, 0.01 * std::abs(expected) + 1e-3) << "phi " << phi / kDeg;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Table31, MujocoDropTest,
                          ::testing::Values(DropCase{0.1, 2.00, 0.02, 8.06}, DropCase{0.38, 2.04, 0.289, 8.35},
                                            DropCase{0.999, 2.24, 1.99, 10.0}),

@@ -42,6 +42,37 @@ TEST(MujocoRun, ThesisWheelieOnFlatGroundAgreesWithTheRigidModel) {
   EXPECT_NEAR(*mj.events.front_liftoff_s, *rigid_events.front_liftoff_s, 0.030);
 }
 
+// The same wheelie with the rail inclined (docs/model.md section 11). The
+// thesis robot's soft spring (25 N/m) makes a few degrees decisive: gravity's
+// offset m g sin(phi) / k is 0.6 in at 3 deg. Tilted 3 deg down toward the
+// front (the slider rests further forward) the wheelie peaks at 11 deg; 2 deg
+// up toward the front, at 43 deg; 5 deg up, it tips over backward. MuJoCo's
+// inclined slide joint gives the same in each.
+TEST(MujocoRun, ThesisWheelieOnFlatGroundWithAnInclinedRailAgreesWithTheRigidModel) {
+  for (double phi : {-3.0 * kDeg, 2.0 * kDeg}) {
+    Scenario s = FlatThesisFinal(1.0);
+    s.slider.inclination_rad = phi;
+    const Result rigid = Simulate(s);
+    const MujocoRun mj = RunMujoco(s);
+    EXPECT_EQ(mj.warnings, 0) << mj.warning_summary;
+    EXPECT_EQ(mj.outcome, rigid.outcome) << "phi " << phi / kDeg;
+    ASSERT_GT(rigid.peaks.theta_max_rad, 10.0 * kDeg) << "phi " << phi / kDeg;
+    EXPECT_NEAR(mj.peaks.theta_max_rad, rigid.peaks.theta_max_rad, 1.5 * kDeg) << "phi " << phi / kDeg;
+    EXPECT_NEAR(mj.peaks.theta_max_time_s, rigid.peaks.theta_max_time_s, 0.030) << "phi " << phi / kDeg;
+    const ClimbEventTimes rigid_events = RigidEventTimes(rigid);
+    ASSERT_TRUE(rigid_events.front_liftoff_s.has_value());
+    ASSERT_TRUE(mj.events.front_liftoff_s.has_value());
+    EXPECT_NEAR(*mj.events.front_liftoff_s, *rigid_events.front_liftoff_s, 0.030) << "phi " << phi / kDeg;
+  }
+  Scenario s = FlatThesisFinal(1.0);
+  s.slider.inclination_rad = 5.0 * kDeg;
+  const Result rigid = Simulate(s);
+  const MujocoRun mj = RunMujoco(s);
+  ASSERT_EQ(rigid.outcome, Outcome::kFlippedBackward);
+  EXPECT_EQ(mj.outcome, rigid.outcome);
+  EXPECT_NEAR(mj.end_time_s, rigid.end_time_s, 0.030);
+}
+
 TEST(MujocoRun, ASaturatedMotorAcceleratesTheRobotAsTheRigidModelSays) {
   // Flat ground, the slider locked, the profile asks 20 m/s^2: in both
   // engines the motor's torque-speed line sets the acceleration, through the
