@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -64,6 +66,15 @@ std::string DesignDrawingSvg(const json& s, UnitSystem u) {
   const double h = s["robot"].contains("height") && s["robot"]["height"].is_number() ? s["robot"]["height"].get<double>() : 2 * ay;
   const double rest = Number(s, "slider", "rest"), by = Number(s, "slider", "height");
   const double rail0 = Number(s, "slider", "rail", 0), rail1 = Number(s, "slider", "rail", 1);
+  // The rail through (rest, by) at its inclination phi (0 when the echo has
+  // none): its stops at rail positions rail0, rail1 along (cos phi, sin phi).
+  const double phi = s["slider"].contains("inclination") && s["slider"]["inclination"].is_number()
+                         ? s["slider"]["inclination"].get<double>()
+                         : 0.0;
+  const double cp = std::cos(phi), sp = std::sin(phi);
+  // rail * cos + rest * (1 - cos): exactly rail0 and by for a horizontal rail.
+  const double rail0_x = rail0 * cp + rest * (1.0 - cp), rail0_z = by + (rail0 - rest) * sp;
+  const double rail1_x = rail1 * cp + rest * (1.0 - cp), rail1_z = by + (rail1 - rest) * sp;
   const double H = Number(s, "step", "height"), gap = Number(s, "step", "gap");
   const std::string name = s.contains("name") && s["name"].is_string() ? s["name"].get<std::string>() : "design";
   auto len = [u](double m) { return ShowLength(m, u); };
@@ -74,9 +85,9 @@ std::string DesignDrawingSvg(const json& s, UnitSystem u) {
   const bool shortened = drawn_gap < gap;
   const double riser = L + r + drawn_gap;
   const double ground = -r;
-  const double left = std::min({rail0, -r, 0.0}) - 0.55 * L;  // room for the height dimension and labels
-  const double right = std::max({rail1, riser + 1.1 * L, L + r}) + 0.15 * L;
-  const double top = std::max({by, h, ay, H + ground}) + 0.6 * L;  // the rail dimension and the title
+  const double left = std::min({rail0_x, -r, 0.0}) - 0.55 * L;  // room for the height dimension and labels
+  const double right = std::max({rail1_x, riser + 1.1 * L, L + r}) + 0.15 * L;
+  const double top = std::max({by, rail0_z, rail1_z, h, ay, H + ground}) + 0.6 * L;  // the rail dimension and the title
   const double bottom = ground - 0.35 * L;
   const double width_px = 960;
   Canvas c;
@@ -112,8 +123,9 @@ std::string DesignDrawingSvg(const json& s, UnitSystem u) {
   c.out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" class=\"body\" opacity=\"0.8\"/>\n",
                        c.X(0), c.Y(h), L * c.scale, h * c.scale);
   c.Line(L / 2, std::min(h, by), L / 2, by, "g");
-  c.Line(rail0, by, rail1, by, "rail");
-  for (double x : {rail0, rail1}) c.Line(x, by - 0.04 * L, x, by + 0.04 * L, "g");
+  c.Line(rail0_x, rail0_z, rail1_x, rail1_z, "rail");
+  for (auto [x, z] : {std::pair{rail0_x, rail0_z}, std::pair{rail1_x, rail1_z}})  // stops across the rail
+    c.Line(x + 0.04 * L * sp, z - 0.04 * L * cp, x - 0.04 * L * sp, z + 0.04 * L * cp, "g");
   const double block = 0.09 * L;
   c.out += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#f0c040\" stroke=\"#222\"/>\n",
                        c.X(rest - block), c.Y(by + 0.6 * block), 2 * block * c.scale, 1.2 * block * c.scale);
@@ -139,9 +151,13 @@ std::string DesignDrawingSvg(const json& s, UnitSystem u) {
   c.Witness(rest, by + 0.14 * L, rest, by);
   c.Witness(0, by + 0.14 * L, 0, 0);
   c.VDim(rest + block + 0.12 * L, 0, by, "slider height " + len(by));
-  c.HDim(rail0, rail1, by + 0.3 * L, fmt::format("rail {} to {}", len(rail0), len(rail1)));
-  c.Witness(rail0, by + 0.3 * L, rail0, by);
-  c.Witness(rail1, by + 0.3 * L, rail1, by);
+  const double rail_dim_z = std::max({by, rail0_z, rail1_z}) + 0.3 * L;
+  c.HDim(rail0_x, rail1_x, rail_dim_z,
+         phi == 0.0 ? fmt::format("rail {} to {}", len(rail0), len(rail1))
+                    : fmt::format("rail {} to {} along it, inclined {:.3g} deg", len(rail0), len(rail1),
+                                  phi * 180.0 / std::numbers::pi));
+  c.Witness(rail0_x, rail_dim_z, rail0_x, rail0_z);
+  c.Witness(rail1_x, rail_dim_z, rail1_x, rail1_z);
   c.HDim(L + r, riser, ground + 0.08 * L, "step gap " + len(gap) + (shortened ? " (not to scale)" : ""));
   c.Witness(L + r, 0, L + r, ground + 0.08 * L);
   if (H > 0) c.VDim(riser + 0.25 * L, ground, ground + H, "step height " + len(H));

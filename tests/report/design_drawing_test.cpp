@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -42,6 +43,29 @@ TEST(DesignDrawing, EveryGeometricKeyIsDimensionedInTheUnitsAsked) {
   }
   EXPECT_EQ(imperial.find(" mm"), std::string::npos);
   EXPECT_TRUE(si.starts_with("<svg") && si.ends_with("</svg>\n"));
+}
+
+/// The rail's line (class rail): x1, y1, x2, y2 in pixels, y down.
+std::vector<double> RailLine(const std::string& svg) {
+  static const std::regex rail(
+      R"re(<line x1="([-0-9.]+)" y1="([-0-9.]+)" x2="([-0-9.]+)" y2="([-0-9.]+)" class="rail")re");
+  std::smatch m;
+  if (!std::regex_search(svg, m, rail)) return {};
+  return {std::stod(m[1]), std::stod(m[2]), std::stod(m[3]), std::stod(m[4])};
+}
+
+TEST(DesignDrawing, AnInclinedRailIsDrawnAtItsAngleAndLabelledAlongIt) {
+  nlohmann::json s = Example("thesis_final.toml");
+  const std::vector<double> flat = RailLine(DesignDrawingSvg(s, UnitSystem::kImperial));
+  ASSERT_EQ(flat.size(), 4u);
+  EXPECT_EQ(flat[1], flat[3]);  // horizontal
+  s["slider"]["inclination"] = 20.0 * M_PI / 180.0;  // rising toward the front
+  const std::string svg = DesignDrawingSvg(s, UnitSystem::kImperial);
+  const std::vector<double> tilted = RailLine(svg);
+  ASSERT_EQ(tilted.size(), 4u);
+  // The front end (x2) is higher on the page (smaller y), at the rail's angle.
+  EXPECT_NEAR(std::atan2(tilted[1] - tilted[3], tilted[2] - tilted[0]) * 180.0 / M_PI, 20.0, 0.5);
+  EXPECT_NE(svg.find("rail -3.000 in to 9.000 in along it, inclined 20 deg"), std::string::npos);
 }
 
 /// The x of a wheel centre (cx of the circles of class wheel), in drawing order.
