@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -93,8 +94,13 @@ std::vector<SensitivityKey> SensitivityKeysFor(const Scenario& sc) {
     if (info.field != nullptr) {
       Scenario copy = sc;
       auto field = info.field;
+      // The rail's inclination is a default key of an inclined rail only: a
+      // horizontal rail's default keys stay the thesis design's (the
+      // accuracy tables of docs/sensitivities.md count them); --wrt
+      // slider.inclination asks for it at 0.
+      const bool by_default = std::string_view(info.key) != "slider.inclination" || sc.slider.inclination_rad != 0.0;
       keys.push_back(MakeKey(info.key, *field(copy), info.dimension, [field](Scenario& s, double v) { *field(s) = v; },
-                             true, LowerOf(info.key)));
+                             by_default, LowerOf(info.key)));
     } else if (info.level != nullptr && shape) {
       TemplateShape t = *shape;
       const std::string key = info.key;

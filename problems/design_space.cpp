@@ -38,6 +38,7 @@ const std::vector<ParameterInfo>& KnownParameters() {
       ScenarioParameter("slider.damping", "damper b"),
       ScenarioParameter("slider.rest", "rest position b_x0 ahead of the rear axle"),
       ScenarioParameter("slider.height", "slider height b_y above the axles"),
+      ScenarioParameter("slider.inclination", "rail inclination phi to the body's x axis, + rising toward the front"),
       ScenarioParameter("profile.start_speed", "speed at t = 0"),
       ProfileParameter("profile.accel", "first level: acceleration (>= 0)", &FourLevelProfile::accel),
       ProfileParameter("profile.accel_time", "duration of the acceleration", &FourLevelProfile::accel_time),

@@ -3,6 +3,7 @@
 // naming the file, the line and the key.
 #include "problems/problem_spec.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -96,6 +97,26 @@ TEST(ProblemSpec, AVariablesBoundsAreCheckedAgainstItsSchemaRange) {
   EXPECT_CONTAINS(ErrorOf(kVariables + "\"slider.mass\" = [0, 2, 1]\n"), "variables.slider.mass: bound 0 kg: must be > 0");
   EXPECT_CONTAINS(ErrorOf(kVariables + "\"slider.stiffness\" = [-1, 100, 25]\n"), "variables.slider.stiffness: bound -1");
   EXPECT_EQ(ErrorOf("[variables]\n\"slider.height\" = [\"-2 in\", \"12 in\", \"5 in\"]\n"), "no error");
+}
+
+TEST(ProblemSpec, TheRailsInclinationIsADesignVariableGivenInDegrees) {
+  EXPECT_CONTAINS(ErrorOf(kVariables + "\"slider.inclination\" = [\"-90 deg\", \"30 deg\", \"0 deg\"]\n"),
+                  "variables.slider.inclination: bound -1.5708 rad: must be in (-90, 90) deg");
+  const std::string dir = ::testing::TempDir() + "/problem_spec_test_inclination";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/inclined.toml";
+  std::ofstream(path) << "base = \"" << kBase << "\"\n" << kVariables
+                      << "\"slider.inclination\" = [\"-30 deg\", \"30 deg\", \"10 deg\"]\n";
+  const ProblemSpec spec = LoadProblemToml(path, Question::kShortestSlider);
+  const DesignSpace space = spec.Space();
+  std::vector<double> x = space.InitialPoint();
+  ASSERT_EQ(x.size(), 2u);
+  EXPECT_NEAR(space.Apply(x).slider.inclination_rad, 10.0 * M_PI / 180.0, 1e-15);
+  const int slot = space.free()[0].key == "slider.inclination" ? 0 : 1;
+  ASSERT_EQ(space.free()[slot].key, "slider.inclination");
+  EXPECT_NEAR(space.free()[slot].lower, -M_PI / 6, 1e-15);
+  x[slot] = -0.4;
+  EXPECT_EQ(space.Apply(x).slider.inclination_rad, -0.4);
 }
 
 }  // namespace
