@@ -30,6 +30,11 @@ class Track {
     this.by = sl.height;
     this.railMin = sl.rail[0];
     this.railMax = sl.rail[1];
+    // The rail's inclination phi (docs/model.md section 11; older results have none):
+    // rail positions are measured along it from the rest point (bx0, by).
+    const phi = isFinite(num(sl.inclination)) ? num(sl.inclination) : 0;
+    this.railCos = Math.cos(phi);
+    this.railSin = Math.sin(phi);
     this.locked = !!sl.locked;
     this.drive = rb.drive;
     this.H = sc.step.height;
@@ -80,21 +85,28 @@ class Track {
     return [s.x + bx * c - bz * sn, s.z + bx * sn + bz * c];
   }
 
+  // Rail position of the slider, b_x = b_x0 - delta (along the rail).
   sliderX(s) {
     return this.bx0 - (isFinite(s.delta) ? s.delta : 0);
   }
 
+  // Body-frame point at rail position u, offset v across the rail (toward its upper side).
+  railPoint(u, v = 0) {
+    const d = u - this.bx0;
+    return [this.bx0 + d * this.railCos - v * this.railSin, this.by + d * this.railSin + v * this.railCos];
+  }
+
   // System centre of gravity (base + slider) in the body frame.
   cogBody(s) {
-    const bx = this.sliderX(s);
+    const [bx, bz] = this.railPoint(this.sliderX(s));
     const mt = this.M + this.m;
-    return [(this.M * this.ax + this.m * bx) / mt, (this.M * this.ay + this.m * this.by) / mt];
+    return [(this.M * this.ax + this.m * bx) / mt, (this.M * this.ay + this.m * bz) / mt];
   }
 
   // The world box that holds the whole run (robot at every sample and the step corner).
   computeBBox() {
     let x0 = Math.min(0, this.xs) - this.r, x1 = this.xs + this.r, z0 = 0, z1 = this.H;
-    const pts = [[0, 0], [this.L, 0], [0, this.h], [this.L, this.h], [this.railMin, this.by], [this.railMax, this.by]];
+    const pts = [[0, 0], [this.L, 0], [0, this.h], [this.L, this.h], this.railPoint(this.railMin), this.railPoint(this.railMax)];
     const step = Math.max(1, Math.floor(this.n / 400));
     for (let i = 0; i < this.n; i += step) {
       const s = { x: num(this.cols.x[i]), z: num(this.cols.z[i]), theta: num(this.cols.theta[i]) };
@@ -110,7 +122,7 @@ class Track {
 
   // Body-frame extent of the robot itself (for the riding view).
   span() {
-    const xa = Math.min(-this.r, this.railMin), xb = Math.max(this.L + this.r, this.railMax);
+    const xa = Math.min(-this.r, this.railPoint(this.railMin)[0]), xb = Math.max(this.L + this.r, this.railPoint(this.railMax)[0]);
     return xb - xa;
   }
 }
@@ -238,37 +250,40 @@ class ClimbView {
       const from = tk.by > tk.h ? tk.h : 0;
       ctx.strokeStyle = "#7f8c8d";
       ctx.lineWidth = 2;
-      for (const bx of [Math.max(tk.railMin, 0), Math.min(tk.railMax, tk.L)]) {
-        path([B(bx, from), B(bx, tk.by)]);
+      for (const u of [Math.max(tk.railMin, 0), Math.min(tk.railMax, tk.L)]) {
+        const [bx, bz] = tk.railPoint(u);
+        path([B(bx, from), B(bx, bz)]);
         ctx.stroke();
       }
     }
     // Rail with its end stops.
     ctx.strokeStyle = "#2c3e50";
     ctx.lineWidth = 2;
-    path([B(tk.railMin, tk.by), B(tk.railMax, tk.by)]);
+    // R: a point on the rail (position u along it, offset v across it) on the canvas.
+    const R = (u, v = 0) => B(...tk.railPoint(u, v));
+    path([R(tk.railMin), R(tk.railMax)]);
     ctx.stroke();
     const side = Math.max(0.45 * tk.r, 6 / scale);
-    for (const bx of [tk.railMin, tk.railMax]) {
-      path([B(bx, tk.by - side * 0.6), B(bx, tk.by + side * 0.6)]);
+    for (const u of [tk.railMin, tk.railMax]) {
+      path([R(u, -side * 0.6), R(u, side * 0.6)]);
       ctx.stroke();
     }
     // Spring from the rear stop to the slider, then the slider block.
     const sx = tk.sliderX(s);
     const a = tk.railMin, b = sx - side / 2;
     const coils = 12;
-    const pts = [B(a, tk.by)];
+    const pts = [R(a)];
     for (let k = 1; k < 2 * coils; k++) {
       const u = a + ((b - a) * k) / (2 * coils);
-      pts.push(B(u, tk.by + (k % 2 ? 1 : -1) * side * 0.35));
+      pts.push(R(u, (k % 2 ? 1 : -1) * side * 0.35));
     }
-    pts.push(B(b, tk.by));
+    pts.push(R(b));
     path(pts);
     ctx.strokeStyle = "#16a085";
     ctx.lineWidth = 1.3;
     ctx.stroke();
-    path([B(sx - side / 2, tk.by - side / 2), B(sx + side / 2, tk.by - side / 2), B(sx + side / 2, tk.by + side / 2),
-          B(sx - side / 2, tk.by + side / 2)], true);
+    path([R(sx - side / 2, -side / 2), R(sx + side / 2, -side / 2), R(sx + side / 2, side / 2),
+          R(sx - side / 2, side / 2)], true);
     const atStop = /STOP/.test(s.phase || "");
     ctx.fillStyle = atStop ? "#c0392b" : "#e67e22";
     ctx.fill();
