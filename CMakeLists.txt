@@ -185,6 +185,9 @@ add_library(stepsynth_problems
   problems/continuation.cpp
   problems/multi_start.cpp
   problems/frontier.cpp
+  problems/no_slider.cpp
+  problems/sweep_pass.cpp
+  problems/sweep_shards.cpp
   problems/robust_requirement.cpp
   problems/compare_robustness.cpp
   problems/compare_gap_sweep.cpp
@@ -234,6 +237,7 @@ add_library(stepsynth_commands
   commands/output_units.cpp
   commands/robustness_run.cpp
   commands/optimise_run.cpp
+  commands/sweep_shard_run.cpp
   commands/drive_export.cpp
   commands/sensitivity_run.cpp
 )

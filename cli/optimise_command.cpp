@@ -13,6 +13,7 @@
 
 #include "cli/command.hpp"
 #include "cli/number_option.hpp"
+#include "commands/input_error.hpp"
 #include "commands/optimise_run.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/units_option.hpp"
@@ -38,8 +39,11 @@ struct OptimiseArgs {
   double max_time = 0.0;
   bool quiet = false;
   bool no_mujoco = false;
+  bool no_slider = false;
+  std::string shard;
+  std::vector<std::string> seed_from;
   UnitsFlag units;
-  CLI::Option *json = nullptr, *scenario = nullptr, *report = nullptr, *sweep_opt = nullptr, *backend_opt = nullptr,
+  CLI::Option *shard_opt = nullptr, *json = nullptr, *scenario = nullptr, *report = nullptr, *sweep_opt = nullptr, *backend_opt = nullptr,
               *algorithm_opt = nullptr, *evals_opt = nullptr, *starts_opt = nullptr, *threads_opt = nullptr,
               *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr;
 };
@@ -58,6 +62,9 @@ commands::OptimiseOptions OptionsOf(const OptimiseArgs& a) {
   if (a.sweep_opt->count()) o.sweep = a.sweep;
   o.quiet = a.quiet;
   o.no_mujoco = a.no_mujoco;
+  o.no_slider = a.no_slider;
+  if (a.shard_opt->count()) o.shard = a.shard;
+  o.seed_from = a.seed_from;
   o.units = a.units.Given();
   return o;
 }
@@ -65,18 +72,25 @@ commands::OptimiseOptions OptionsOf(const OptimiseArgs& a) {
 int RunOptimise(const OptimiseArgs& a) {
   const commands::OptimiseOptions options = OptionsOf(a);
   const problems::ProblemSpec spec = commands::LoadOptimiseProblem(a.problem_path, a.question, options);
+  if (options.shard && !a.json->count())
+    throw commands::InputError(fmt::format("--shard {}: give --json FILE, the shard file `stepsynth merge` reads", a.shard));
+  if (options.shard && (a.report->count() || a.scenario->count()))
+    throw commands::InputError(fmt::format("--shard {}: a shard is part of a sweep; --report and --scenario-out belong "
+                                           "to `stepsynth merge` of every shard (--report)",
+                                           a.shard));
   std::vector<NamedPath> outputs;
   AddIfGiven(outputs, a.json, "--json", a.json_path);
   AddIfGiven(outputs, a.scenario, "--scenario-out", a.scenario_out);
   AddIfGiven(outputs, a.report, "--report", a.report_path);
   std::vector<NamedPath> inputs;
   for (const problems::InputFile& in : problems::ProblemFileInputs(a.problem_path)) inputs.push_back({in.role, in.path.string()});
+  for (const std::string& path : a.seed_from) inputs.push_back({"--seed-from file", path});
   OutputPlan plan(inputs, outputs);
   std::ostream& out = plan.messages();
 
   optimize::ResetStop();
   optimize::InstallInterruptHandler();
-  const commands::OptimiseRun run = commands::RunOptimise(spec, options);
+  const commands::OptimiseRun run = commands::RunOptimise(spec, options, a.problem_path);
   out << run.text;
   if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
   if (run.swept) {
@@ -118,6 +132,9 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(NumberIn(1e-3, 1e7, "seconds, a plain number such as 120"));
   sub->add_flag("--quiet", a.quiet, "No progress lines on stderr");
   sub->add_flag("--no-mujoco", a.no_mujoco, "Verify in the rigid model only (sets solver.confirm_with_mujoco = false)");
+  sub->add_flag("--no-slider", a.no_slider, "The robot without its slider: slider.locked = true with a negligible mass (1e-3 of robot.mass), every slider.* variable removed; not with shortest-slider (default: off)");
+  a.shard_opt = sub->add_option("--shard", a.shard, "With --sweep: solve only shard K of N, the heights [floor((K-1) n / N), floor(K n / N)) of the n, written by --json for `stepsynth merge` (default: every height)")->type_name("K/N");
+  sub->add_option("--seed-from", a.seed_from, "With --shard: seed each height with the feasible designs below it in these shard, sweep or answer JSON files (default: none)")->type_name("FILE...");
   AddUnitsOption(sub, a.units);
 }
 

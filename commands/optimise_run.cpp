@@ -13,6 +13,9 @@
 #include "optimize/thread_pool.hpp"
 #include "problems/input_files.hpp"
 #include "problems/multi_start.hpp"
+#include "problems/no_slider.hpp"
+#include "robust/shards.hpp"
+#include "commands/sweep_shard_run.hpp"
 
 namespace stepsynth::commands {
 
@@ -71,6 +74,25 @@ problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Que
   if (a.max_time) o.max_time_s = *a.max_time;
   o.progress = !a.quiet;
   if (a.no_mujoco) spec.confirm.required = false;
+  if (!a.seed_from.empty() && !a.shard)
+    throw InputError("--seed-from: seeds the heights of a sharded sweep; give --sweep and --shard K/N with it");
+  if (a.shard && !a.sweep)
+    throw InputError(fmt::format("--shard {}: a shard is a share of a sweep's heights; give --sweep step.height=FROM:TO:STEP",
+                                 *a.shard));
+  if (a.shard) {
+    try {
+      (void)robust::ParseShard(*a.shard);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
+  if (a.no_slider) {
+    try {
+      problems::LockSlider(spec);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
   if (a.units) spec.units = OutputUnits(a.units, {});
   o.objective_text = [objective = spec.objective, units = spec.units](double minimised) {
     return problems::ObjectiveText(objective, problems::ShownObjective(objective, minimised), units);
@@ -88,7 +110,17 @@ problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Que
   return spec;
 }
 
-OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions& options) {
+namespace {
+
+/// What --no-slider did, as the first line of the text.
+std::string NoSliderLine(const problems::ProblemSpec& spec) {
+  return fmt::format("--no-slider: the slider is locked (slider.locked = true, welded at rest, mass {:.3g} g: the "
+                     "robot without it); no slider.* variable is searched\n",
+                     spec.base.slider.mass_kg * 1000.0);
+}
+
+OptimiseRun Solve(const problems::ProblemSpec& spec, const OptimiseOptions& options, const std::string& problem_path) {
+  if (options.shard) return RunSweepShard(spec, options, problem_path);
   OptimiseRun run;
   if (options.sweep) {
     const problems::SweepSpec sweep = problems::ParseSweep(*options.sweep);  // checked by LoadOptimiseProblem
@@ -101,6 +133,18 @@ OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions
   run.answers.push_back(problems::SolveWithStarts(spec));
   run.text = run.answers.front().Report();
   run.json = problems::AnswerToJson(run.answers.front());
+  return run;
+}
+
+}  // namespace
+
+OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions& options,
+                        const std::string& problem_path) {
+  OptimiseRun run = Solve(spec, options, problem_path);
+  if (options.no_slider) {
+    run.text = NoSliderLine(spec) + run.text;
+    run.json["no_slider"] = true;
+  }
   return run;
 }
 

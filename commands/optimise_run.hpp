@@ -31,6 +31,15 @@ struct OptimiseOptions {
   bool quiet = false;                    ///< --quiet: no progress on stderr
   bool no_mujoco = false;                ///< --no-mujoco: verify in the rigid model only
   std::optional<std::string> units;      ///< --units si|imperial (unset: the problem files' system)
+  /// --no-slider: the robot without its slider (problems/no_slider.hpp:
+  /// slider.locked, a negligible mass, no slider.* variable); not with shortest-slider.
+  bool no_slider = false;
+  /// --shard K/N (with --sweep): only the heights [floor((K-1) n / N), floor(K n / N))
+  /// of the sweep's n, written as a shard for `stepsynth merge` (commands/sweep_shard_run.hpp).
+  std::optional<std::string> shard;
+  /// --seed-from FILE... (with --shard): the feasible designs of earlier shards,
+  /// sweeps or answers seed every taller height of the shard.
+  std::vector<std::string> seed_from;
 };
 
 /// "shortest-slider", "min-accel" or "tallest-step" (also with '_'); else InputError.
@@ -50,9 +59,12 @@ struct OptimiseRun {
 };
 
 /// Solves the problem (problems::SolveWithStarts, or problems::Sweep
-/// when options.sweep is set). Stops with the best point so far on
-/// optimize::StopRequested().
-OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions& options);
+/// when options.sweep is set, or one shard of the sweep when options.shard is:
+/// RunSweepShard, which digests the files of `problem_path`). Stops with the
+/// best point so far on optimize::StopRequested(). With options.no_slider the
+/// text begins, and the JSON has "no_slider": true, to say the slider is locked.
+OptimiseRun RunOptimise(const problems::ProblemSpec& spec, const OptimiseOptions& options,
+                        const std::string& problem_path = {});
 
 /// `compare`: the designs file simulated side by side, MuJoCo asked unless
 /// `no_mujoco`. Throws InputError / std::invalid_argument on bad input.

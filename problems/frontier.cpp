@@ -84,6 +84,7 @@ FrontierRepair RepairFrontier(std::vector<Answer>& frontier, const std::function
                                           upper.spec.base.step.height_m / kInchM, before, ObjectiveText(again));
         lower = std::move(again);
         ++repair.improved;
+        repair.replaced.push_back(k - 1);
         changed = true;
       } else {
         lower.frontier_note = fmt::format("searched again from the {:.3f} in step's design: nothing better ({})",

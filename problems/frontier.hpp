@@ -31,6 +31,7 @@ struct FrontierRepairOptions {
 struct FrontierRepair {
   int searches = 0;   ///< SolveProblem calls made
   int improved = 0;   ///< points whose answer they replaced
+  std::vector<std::size_t> replaced;            ///< those points' indices, in the order replaced
   std::vector<std::size_t> still_non_monotone;  ///< NonMonotonePoints after the repair
 };
 

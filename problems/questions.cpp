@@ -22,6 +22,7 @@
 #include "optimize/stop.hpp"
 #include "problems/progress.hpp"
 #include "problems/robust_synthesis.hpp"
+#include "problems/sweep_pass.hpp"
 #include "robust/uncertainty_toml.hpp"
 
 namespace stepsynth::problems {
@@ -253,29 +254,9 @@ std::vector<Answer> Sweep(const ProblemSpec& spec, const SweepSpec& sweep) {
   if (spec.question == Question::kTallestStep)
     throw std::invalid_argument("--sweep step.height: tallest-step has the step height as its objective; sweep the "
                                 "shortest-slider or min-accel question instead");
-  std::vector<Answer> out;
-  const int n = static_cast<int>(std::floor((sweep.to - sweep.from) / sweep.step + 1e-9)) + 1;
-  for (int i = 0; i < n; ++i) {
-    ProblemSpec s = spec;
-    s.base.step.height_m = sweep.from + i * sweep.step;
-    s.name = fmt::format("{} (step {})", spec.name, ShowLength(s.base.step.height_m, spec.units));
-    std::cerr << fmt::format("sweep {}/{}: step height {}\n", i + 1, n, ShowLength(s.base.step.height_m, spec.units));
-    try {
-      Validate(s.base);
-    } catch (const std::invalid_argument& e) {
-      Answer a;
-      a.spec = s;
-      a.best = s.base;
-      a.verdict = std::string("invalid at this step height: ") + e.what();
-      out.push_back(a);
-      continue;
-    }
-    // Continuation: seed each step height with the answers found so far, the last first.
-    for (auto it = out.rbegin(); it != out.rend(); ++it)
-      if (it->summary.feasible && !it->summary.x.empty()) s.seeds.push_back(it->summary.x);
-    out.push_back(SolveProblem(s));
-    if (out.back().summary.status == optimize::Status::kInterrupted) return out;
-  }
+  const std::vector<double> heights = SweepHeights(sweep);
+  std::vector<Answer> out = SweepUpward(spec, heights, 0, heights.size());
+  if (!out.empty() && out.back().summary.status == optimize::Status::kInterrupted) return out;
   RepairFrontier(out, SolveProblem, {}, [] { return optimize::StopRequested(); });
   return out;
 }

@@ -64,5 +64,11 @@ add_test(NAME robustness_shard_merge_parallel
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/robust_shard_merge)
 set_tests_properties(robustness_shard_merge_parallel PROPERTIES TIMEOUT 600)
 
+# Sweeps: shards chained and through GNU parallel, merged, against one sweep (issue 25).
+add_test(NAME sweep_shard_merge_parallel
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/problems/sweep_shard_merge_parallel.sh $<TARGET_FILE:stepsynth>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_shard_merge)
+set_tests_properties(sweep_shard_merge_parallel PROPERTIES TIMEOUT 600)
+
 # The report's end-to-end test in headless Chromium.
 add_subdirectory(browser)

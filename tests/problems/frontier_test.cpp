@@ -52,6 +52,7 @@ TEST(Frontier, RepairSearchesAgainFromTheUpperDesignTopDownAndKeepsOnlyBetterAns
   ASSERT_EQ(first_seeds, (std::vector<double>{7.0, 6.5, 6.5}));
   EXPECT_EQ(r.searches, 3);
   EXPECT_EQ(r.improved, 1);
+  EXPECT_EQ(r.replaced, (std::vector<std::size_t>{1}));
   EXPECT_NEAR(frontier[1].summary.objective / kInch, 6.5, 1e-12);
   EXPECT_NEAR(frontier[0].summary.objective / kInch, 9.0, 1e-12);
   EXPECT_EQ(r.still_non_monotone, (std::vector<std::size_t>{0}));
