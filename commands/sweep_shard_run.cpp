@@ -179,7 +179,8 @@ MergeSweepRun RunMergeSweep(const std::vector<json>& shards, const std::vector<s
     const std::string hint = "`stepsynth merge --repair PROBLEM.toml" + files +
                              "` searches it again from that design, as one sweep does";
     run.non_monotone = problems::NoteNonMonotone(merged, hint);
-    if (!run.non_monotone.empty())
+    if (run.non_monotone.empty()) summary += "the frontier is monotone: nothing to repair\n";
+    else
       summary += fmt::format("{} point(s) not monotone (a lower step needs more than the one above it); the merge "
                              "searches nothing again: {}\n",
                              run.non_monotone.size(), hint);
