@@ -205,6 +205,9 @@ add_library(stepsynth_robust
   robust/shards.cpp
   robust/robust_margin.cpp
   robust/climb_counting.cpp
+  robust/standard_space.cpp
+  robust/form.cpp
+  robust/climb_reliability.cpp
   robust/engine_agreement.cpp
 )
 target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -233,6 +236,7 @@ add_library(stepsynth_commands
   commands/simulate_run.cpp
   commands/output_units.cpp
   commands/robustness_run.cpp
+  commands/reliability_run.cpp
   commands/optimise_run.cpp
   commands/drive_export.cpp
   commands/sensitivity_run.cpp

@@ -21,6 +21,7 @@
 #include "cli/command.hpp"
 #include "cli/number_option.hpp"
 #include "commands/output_units.hpp"
+#include "commands/reliability_run.hpp"
 #include "commands/robustness_run.hpp"
 #include "cli/output_plan.hpp"
 #include "cli/robustness_outputs.hpp"
@@ -49,11 +50,16 @@ struct RobustnessArgs {
   long worst = 5;
   long mujoco = 0;  ///< --mujoco N: samples also run in MuJoCo (0: none)
   bool quiet = false;
+  bool form = false;              ///< --form: first-order reliability instead of sampling
+  std::string form_rule = "clear";
+  int form_max_iterations = robust::FormOptions{}.max_iterations;
   RobustnessOutputs outputs;
 
   CLI::Option* samples_opt = nullptr;
   CLI::Option* seed_opt = nullptr;
   CLI::Option* shard_opt = nullptr;
+  CLI::Option* map_opt = nullptr;
+  CLI::Option* worst_opt = nullptr;
 };
 
 /// Progress on stderr, at most once a second and at the end; `engine` names
@@ -98,7 +104,42 @@ std::uint64_t ParseSeed(const std::string& text) {
   return v;
 }
 
+/// --form: FORM (robust/climb_reliability.hpp), with --samples N the Monte
+/// Carlo of the same failure event beside it; --json writes the reliability JSON.
+int RunForm(const RobustnessArgs& a) {
+  for (const auto& [given, name] : {std::pair{a.shard_opt->count() > 0, "--shard"},
+                                    std::pair{!a.outputs.report_path.empty(), "--report"},
+                                    std::pair{!a.outputs.worst_dir.empty(), "--worst-dir"},
+                                    std::pair{a.map_opt->count() > 0, "--map"},
+                                    std::pair{a.worst_opt->count() > 0, "--worst"},
+                                    std::pair{a.mujoco > 0, "--mujoco"}}) {
+    if (given) throw InputError(fmt::format("{} belongs to the sampled run: run it without --form", name));
+  }
+  commands::ReliabilityRequest request;
+  request.scenario_path = a.scenario_path;
+  request.rule = commands::ParseFormRule(a.form_rule);
+  request.max_iterations = a.form_max_iterations;
+  if (a.samples_opt->count()) request.check_samples = ParseSamples(a.samples);
+  if (a.seed_opt->count()) request.seed = ParseSeed(a.seed);
+  request.threads = a.threads;
+  request.units = a.outputs.units.Given();
+  std::vector<NamedPath> files;
+  if (!a.outputs.json_path.empty()) files.push_back({"--json", a.outputs.json_path});
+  OutputPlan plan({{"the scenario file", a.scenario_path}}, files, {});
+  const commands::ReliabilityRun run = commands::RunReliability(request);
+  plan.messages() << run.text;
+  if (!a.outputs.json_path.empty()) plan.Set("--json", run.json.dump(2) + "\n");
+  plan.Commit();
+  return kExitOk;
+}
+
 int RunRobustness(const RobustnessArgs& a) {
+  if (a.form) return RunForm(a);
+  for (const auto& [given, name] : {std::pair{a.form_rule != "clear", "--form-rule"},
+                                    std::pair{a.form_max_iterations != robust::FormOptions{}.max_iterations,
+                                              "--form-max-iterations"}}) {
+    if (given) throw InputError(fmt::format("{} needs --form", name));
+  }
   const long samples_arg = a.samples_opt->count() ? ParseSamples(a.samples) : 0;
   const std::uint64_t seed_arg = a.seed_opt->count() ? ParseSeed(a.seed) : 0;
   if (a.shard_opt->count()) {
@@ -201,10 +242,21 @@ Command AddRobustnessCommand(CLI::App& parent) {
   sub->add_option("--json", a.outputs.json_path, "Write the summary JSON (with --shard: the shard's JSON Lines)")->type_name("FILE");
   sub->add_option("--report", a.outputs.report_path, "Write a self-contained HTML report")->type_name("FILE");
   sub->add_option("--worst-dir", a.outputs.worst_dir, "Write the worst samples as scenario TOML files")->type_name("DIR");
-  sub->add_option("--worst", a.worst, "How many worst samples to keep (default 5)")->check(IntegerIn(0, 1000000000000LL, "a number of samples, e.g. 5"));
-  sub->add_option("--map", a.map, "The two inputs of the outcome map, e.g. step.gap,profile.knot_time[1] (default: the two most sensitive)")->type_name("X,Y");
+  a.worst_opt = sub->add_option("--worst", a.worst, "How many worst samples to keep (default 5)")->check(IntegerIn(0, 1000000000000LL, "a number of samples, e.g. 5"));
+  a.map_opt = sub->add_option("--map", a.map, "The two inputs of the outcome map, e.g. step.gap,profile.knot_time[1] (default: the two most sensitive)")->type_name("X,Y");
   sub->add_option("--mujoco", a.mujoco, "Also run the first N samples in MuJoCo: agreement and P(climbed in both) (default 0: none)")->check(IntegerIn(0, 1000000000000LL, "a number of samples, e.g. 200"))->type_name("N");
   sub->add_flag("--quiet", a.quiet, "No progress on stderr");
+  sub->add_flag("--form", a.form,
+                "First-order reliability instead of sampling: beta, P_f ~ Phi(-beta), the most probable failure point "
+                "and the inputs' importance, from the exact gradients (docs/robustness.md, FORM); with --samples N "
+                "also N Monte Carlo samples scored by the same rule");
+  sub->add_option("--form-rule", a.form_rule,
+                  "With --form, what fails: clear (climb_margin >= 0: both wheels clear the corner; default) or "
+                  "counted (the design questions' rule, front_clearance >= -2 mm)")
+      ->type_name("clear|counted");
+  sub->add_option("--form-max-iterations", a.form_max_iterations, "With --form, the iterations' limit (default 40)")
+      ->check(IntegerIn(1, 10000, "a number of iterations, e.g. 40"))
+      ->type_name("N");
   AddUnitsOption(sub, a.outputs.units);
   return {sub, [args] { return RunRobustness(*args); }, "--samples (every sample's record is held: split the run with --shard K/N), --threads"};
 }

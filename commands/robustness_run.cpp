@@ -25,28 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The scenario and its uncertainty model; failures are the user's input.
-std::pair<Scenario, robust::UncertaintyModel> LoadInputs(const std::string& path, bool& defaulted) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw InputError(fmt::format("cannot read scenario file '{}': no such file", path));
-  }
-  auto named = [&](const char* what) {
-    const std::string m = what;
-    return m.find(path) == std::string::npos ? fmt::format("{}: {}", path, m) : m;
-  };
-  try {
-    Scenario s = LoadScenarioToml(path);
-    std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(path);
-    defaulted = !model.has_value();
-    return {std::move(s), model ? *model : robust::DefaultUncertainty()};
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(named(e.what()));
-  } catch (const std::runtime_error& e) {
-    throw InputError(named(e.what()));
-  }
-}
-
 std::vector<std::string> ParseMap(const std::string& text, const robust::SampleSpace& space) {
   if (text.empty()) return {};
   const auto comma = text.find(',');
@@ -76,12 +54,33 @@ std::map<long, std::string> WorstScenarios(const robust::SampleSpace& space, con
 
 }  // namespace
 
+std::pair<Scenario, robust::UncertaintyModel> LoadScenarioAndUncertainty(const std::string& path, bool& defaulted) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError(fmt::format("cannot read scenario file '{}': no such file", path));
+  }
+  auto named = [&](const char* what) {
+    const std::string m = what;
+    return m.find(path) == std::string::npos ? fmt::format("{}: {}", path, m) : m;
+  };
+  try {
+    Scenario s = LoadScenarioToml(path);
+    std::optional<robust::UncertaintyModel> model = robust::LoadUncertaintyToml(path);
+    defaulted = !model.has_value();
+    return {std::move(s), model ? *model : robust::DefaultUncertainty()};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(named(e.what()));
+  } catch (const std::runtime_error& e) {
+    throw InputError(named(e.what()));
+  }
+}
+
 RobustnessRun RunRobustness(const RobustnessRequest& r) {
   if (r.threads < 0 || r.threads > 256) throw InputError(fmt::format("--threads {}: must be in [0, 256]", r.threads));
   if (r.shards < 1 || r.shard < 1 || r.shard > r.shards)
     throw InputError(fmt::format("--shard {}/{}: K must be in [1, N]", r.shard, r.shards));
   bool defaulted = false;
-  auto inputs = LoadInputs(r.scenario_path, defaulted);
+  auto inputs = LoadScenarioAndUncertainty(r.scenario_path, defaulted);
   RobustnessRun run;
   run.scenario = std::move(inputs.first);
   const robust::UncertaintyModel& model = inputs.second;

@@ -16,6 +16,7 @@
 
 #include "core/scenario/scenario.hpp"
 #include "robust/evaluation.hpp"
+#include "robust/uncertainty.hpp"
 
 namespace stepsynth::commands {
 
@@ -51,6 +52,11 @@ struct RobustnessRun {
   nlohmann::json summary;
   std::string mujoco_text;
 };
+
+/// The scenario file and its [uncertainty] table (`defaulted`: it has none,
+/// so DefaultUncertainty()'s). Throws InputError (unreadable file) or
+/// std::invalid_argument (bad content; the message names the file).
+std::pair<Scenario, robust::UncertaintyModel> LoadScenarioAndUncertainty(const std::string& path, bool& defaulted);
 
 /// Runs the request. Throws InputError or std::invalid_argument (bad input,
 /// the message names the file or the option as the CLI spells it),

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,28 @@ TEST(RobustnessCli, BadInputExitsTwoNamingTheProblem) {
   std::ofstream(junk) << "{\"x\": 1}\n";
   EXPECT_EQ(RunCli("merge " + junk.string() + " --json m.json", &err), 2);
   EXPECT_NE(err.find("not a robustness shard"), std::string::npos) << err;
+}
+
+// --form: first-order reliability, its JSON, and its options checked by name.
+TEST(RobustnessCli, FormWritesTheReliabilityJsonAndChecksItsOptions) {
+  const fs::path json = Scratch("form.json");
+  std::string err;
+  ASSERT_EQ(RunCli("robustness " + kClimbing + " --form --samples 16 --seed 2 --threads 1 --json " + json.string(), &err),
+            0)
+      << err;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(json));
+  EXPECT_EQ(j.at("kind"), "reliability");
+  EXPECT_NEAR(j.at("failure_probability").get<double>(),
+              0.5 * std::erfc(j.at("beta").get<double>() / std::sqrt(2.0)), 1e-12);
+  EXPECT_EQ(j.at("monte_carlo").at("samples"), 16);
+  EXPECT_EQ(j.at("inputs").size(), 8u);  // the default set on climbing.toml
+  EXPECT_EQ(j.at("counting").at("min_climb_margin"), 0.0);
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --form --form-rule nope", &err), 2);
+  EXPECT_NE(err.find("--form-rule nope"), std::string::npos) << err;
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --form --shard 1/2 --json x.jsonl", &err), 2);
+  EXPECT_NE(err.find("--shard belongs to the sampled run"), std::string::npos) << err;
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --form-max-iterations 5", &err), 2);
+  EXPECT_NE(err.find("--form-max-iterations needs --form"), std::string::npos) << err;
 }
 
 TEST(RobustnessCli, MujocoChecksTheFirstSamplesAndCountsEveryOneOnce) {

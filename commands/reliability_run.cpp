@@ -1,0 +1,58 @@
+#include "commands/reliability_run.hpp"
+
+#include <fmt/format.h>
+
+#include "commands/input_error.hpp"
+#include "commands/output_units.hpp"
+#include "commands/robustness_run.hpp"
+#include "robust/climb_counting.hpp"
+
+namespace stepsynth::commands {
+
+FormRule ParseFormRule(const std::string& text) {
+  if (text == "clear") return FormRule::kClear;
+  if (text == "counted") return FormRule::kCounted;
+  throw InputError(fmt::format("--form-rule {}: must be 'clear' (climb_margin >= 0, both wheels clear the corner) or "
+                               "'counted' (the design questions' rule: front_clearance >= -2 mm)",
+                               text.substr(0, 40)));
+}
+
+ReliabilityRun RunReliability(const ReliabilityRequest& r) {
+  if (r.threads < 0 || r.threads > 256) throw InputError(fmt::format("--threads {}: must be in [0, 256]", r.threads));
+  if (r.max_iterations < 1 || r.max_iterations > 10000)
+    throw InputError(fmt::format("--form-max-iterations {}: must be in [1, 10000]", r.max_iterations));
+  if (r.check_samples < 0 || r.check_samples > 100000000)
+    throw InputError(fmt::format("--samples {}: must be in [1, 100000000] with --form", r.check_samples));
+  bool defaulted = false;
+  auto [scenario, model] = LoadScenarioAndUncertainty(r.scenario_path, defaulted);
+  const robust::SampleSpace space = [&] {
+    try {
+      return robust::SampleSpace(scenario, model);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("{}: {}", r.scenario_path, e.what()));
+    }
+  }();
+  robust::ClimbReliabilityOptions options;
+  options.counting = r.rule == FormRule::kClear ? robust::ClearClimbCounting() : robust::DefaultClimbCounting();
+  options.form.max_iterations = r.max_iterations;
+  ReliabilityRun run;
+  try {
+    run.reliability = robust::AnalyseClimbReliability(scenario, space, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: {}", r.scenario_path, e.what()));
+  }
+  if (r.check_samples > 0) {
+    run.monte_carlo = robust::EstimateFailureByMonteCarlo(scenario, space, options.counting, r.check_samples,
+                                                          r.seed ? *r.seed : model.seed, r.threads);
+  }
+  run.json = robust::ClimbReliabilityToJson(run.reliability);
+  run.json["scenario"] = scenario.name;
+  run.json["uncertainty"] = defaulted ? "default" : "[uncertainty]";
+  if (run.monte_carlo) run.json["monte_carlo"] = robust::MonteCarloFailureToJson(*run.monte_carlo);
+  run.text = fmt::format("{}: {} uncertain inputs ({})\n", r.scenario_path, space.parameters().size(),
+                         defaulted ? "the default set: the scenario has no [uncertainty]" : "[uncertainty]") +
+             robust::ClimbReliabilityText(run.reliability, OutputUnits(r.units, {r.scenario_path}), run.monte_carlo);
+  return run;
+}
+
+}  // namespace stepsynth::commands
