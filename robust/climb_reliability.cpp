@@ -340,6 +340,31 @@ ClimbReliability AnalyseClimbReliability(const Scenario& nominal, const SampleSp
                                       out.jump_m, options.check_step, out.predicted_jump_m, out.safe_side->outcome,
                                       out.failure_side->outcome));
   }
+  // The second failure mode, behind the first design point.
+  out.series_failure_probability = f.failure_probability;
+  const bool has_direction = gn > 0.0;
+  if (options.second_mode && has_direction && !out.points.empty() && out.points.front().valid && f.g_start > 0.0) {
+    // From -alpha; a start without a limit state (a failed run whose margin
+    // has no gradient) is moved halfway back to the origin, up to four times.
+    FormSummary second;
+    std::size_t offset = 0;
+    for (double distance = 1.0; distance >= 0.125; distance *= 0.5) {
+      offset = out.points.size();
+      std::vector<double> behind(f.alpha.size());
+      for (std::size_t i = 0; i < behind.size(); ++i) behind[i] = -distance * f.alpha[i];
+      SolveForm(options.form, behind, limit_state, &second);
+      if (second.termination != FormTermination::kEvaluationFailed) break;
+    }
+    out.second_design_index = offset + (second.iterates.empty() ? 0 : static_cast<std::size_t>(second.iterates.back().evaluation));
+    for (std::size_t i = 0; i < second.alpha.size(); ++i) out.mode_correlation += second.alpha[i] * f.alpha[i];
+    out.second_mode_distinct = second.converged() && out.mode_correlation < 0.99;
+    double p = 0.0;
+    bool any = false;
+    if (f.converged()) p += f.failure_probability, any = true;
+    if (out.second_mode_distinct) p += second.failure_probability, any = true;
+    out.series_failure_probability = any ? std::min(1.0, p) : f.failure_probability;
+    out.second_mode = std::move(second);
+  }
   out.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return out;
 }
@@ -406,7 +431,24 @@ nlohmann::json ClimbReliabilityToJson(const ClimbReliability& r) {
                       {"predicted_jump", r.predicted_jump_m},
                       {"check_step", r.check_step},
                       {"iterates", iterates},
-                      {"notes", r.notes}};
+                      {"notes", r.notes},
+                      {"series_failure_probability", r.series_failure_probability}};
+  if (r.second_mode) {
+    const FormSummary& m = *r.second_mode;
+    j["second_mode"] = {{"termination", ToString(m.termination)},
+                        {"message", m.message},
+                        {"beta", m.beta},
+                        {"failure_probability", m.failure_probability},
+                        {"distinct", r.second_mode_distinct},
+                        {"correlation", r.mode_correlation},
+                        {"alpha", m.alpha},
+                        {"iterations", m.iterates.empty() ? 0 : m.iterates.size() - 1},
+                        {"evaluations", m.evaluations},
+                        {"design_point", r.second_design_index < r.points.size() ? PointJson(r.points[r.second_design_index])
+                                                                                 : nlohmann::json(nullptr)}};
+  } else {
+    j["second_mode"] = nullptr;
+  }
   return j;
 }
 
@@ -448,6 +490,13 @@ std::string ClimbReliabilityText(const ClimbReliability& r, UnitSystem units, co
                      r.counting.Describe(units));
   out << fmt::format("  beta {:+.4f}   P_f(FORM) = Phi(-beta) = {:.4g}   ({}{}{})\n", f.beta, f.failure_probability,
                      ToString(f.termination), f.message.empty() ? "" : ": ", f.message);
+  if (r.second_mode) {
+    const FormSummary& m = *r.second_mode;
+    out << fmt::format("  second mode (searched from -alpha): beta {:+.4f}, P_f {:.4g} ({}{}{}), alpha1 . alpha2 = {:+.3f}: {}\n",
+                       m.beta, m.failure_probability, ToString(m.termination), m.message.empty() ? "" : ": ", m.message,
+                       r.mode_correlation, r.second_mode_distinct ? "a distinct design point" : "not counted (not converged or the same point)");
+    out << fmt::format("  P_f(FORM, series of the converged modes, P1 + P2) = {:.4g}\n", r.series_failure_probability);
+  }
   if (mc) {
     out << fmt::format("  Monte Carlo, same rule: {} of {} failed = {:.4f} (95 % {:.4f} .. {:.4f}) in {:.2f} s\n",
                        mc->failures, mc->samples, mc->probability, mc->wilson95.first, mc->wilson95.second,
@@ -455,7 +504,7 @@ std::string ClimbReliabilityText(const ClimbReliability& r, UnitSystem units, co
   }
   out << fmt::format("  {} iterations, {} limit-state evaluations, {} simulations ({} right-hand sides in the "
                      "sensitivity replays), {:.3f} s\n",
-                     f.iterates.empty() ? 0 : f.iterates.size() - 1, f.evaluations, r.simulations, r.rhs_evaluations,
+                     f.iterates.empty() ? 0 : f.iterates.size() - 1, r.points.size(), r.simulations, r.rhs_evaluations,
                      r.wall_time_s);
   if (!r.points.empty()) {
     out << "  start (u = 0, every input at its median): " << Describe(r.points.front(), units) << "\n";

@@ -61,6 +61,13 @@ struct ClimbReliabilityOptions {
   /// g is called continuous at u* when the two sides' values differ by at
   /// most this many times the linearisation's 2 check_step |grad g| (plus 1 um).
   double jump_factor = 10.0;
+  /// Also search for a second failure mode behind the first design point:
+  /// iHL-RF from u = -alpha (one standard deviation on the other side of the
+  /// origin; -alpha/2, ... -alpha/8 when the run there has no gradient), when
+  /// the origin is safe. A climb that fails on both sides of a
+  /// band (a gap too short and too long, a level too low and too high) has
+  /// two design points; the first alone misses half the failures.
+  bool second_mode = true;
 
   bool IsValid(std::string* error) const;
 };
@@ -113,6 +120,17 @@ struct ClimbReliability {
   long rhs_evaluations = 0;                 ///< right-hand-side calls of the sensitivity replays
   double wall_time_s = 0.0;
   std::vector<std::string> notes;           ///< the discontinuities and sequence changes met, in words
+
+  /// The second search (options.second_mode), when it ran.
+  std::optional<FormSummary> second_mode;
+  std::size_t second_design_index = 0;      ///< points[second_design_index] is its design point
+  double mode_correlation = 0.0;            ///< alpha1 . alpha2: -1 for two parallel planes on both sides
+  /// It converged to another point than the first (alpha1 . alpha2 < 0.99).
+  bool second_mode_distinct = false;
+  /// The series system of the converged, distinct modes to first order:
+  /// P1 + P2 (an upper bound, exact for opposite parallel planes, where the
+  /// joint failure probability is 0); the first mode's P_f when only it counts.
+  double series_failure_probability = 0.0;
 };
 
 /// FORM on `nominal`'s uncertainty `space`. Throws std::invalid_argument for
@@ -128,7 +146,9 @@ ClimbReliability AnalyseClimbReliability(const Scenario& nominal, const SampleSp
 ///  "start", "design_point", "safe_side", "failure_side": {outcome, counted, g, term,
 ///  g_replaced, event_sequence, warnings}, "sequence_changes",
 ///  "design_point_on_sequence_border", "continuous_at_design_point", "jump", "predicted_jump",
-///  "iterates": [{u, g, step}], "notes", "monte_carlo" (when given)}.
+///  "iterates": [{u, g, step}], "notes", "second_mode": {termination, beta,
+///  failure_probability, distinct, correlation, design_point, iterations} or null,
+///  "series_failure_probability", "monte_carlo" (added by commands/reliability_run)}.
 nlohmann::json ClimbReliabilityToJson(const ClimbReliability& r);
 
 /// Monte Carlo of the same failure event: samples [0, samples) of `space`

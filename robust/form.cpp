@@ -57,6 +57,12 @@ std::string FormSummary::BriefReport() const {
 }
 
 void SolveForm(const FormOptions& options, int dimension, const LimitState& limit_state, FormSummary* summary) {
+  const std::vector<double> origin(static_cast<std::size_t>(std::max(dimension, 0)), 0.0);
+  SolveForm(options, origin, limit_state, summary);
+}
+
+void SolveForm(const FormOptions& options, std::span<const double> start, const LimitState& limit_state,
+               FormSummary* summary) {
   FormSummary& s = *summary;
   s = FormSummary{};
   std::string error;
@@ -65,7 +71,7 @@ void SolveForm(const FormOptions& options, int dimension, const LimitState& limi
     s.message = error;
     return;
   }
-  const std::size_t n = static_cast<std::size_t>(std::max(dimension, 0));
+  const std::size_t n = start.size();
   auto evaluate = [&](const std::vector<double>& u) {
     ++s.evaluations;
     LimitStateValue v = limit_state(u);
@@ -76,11 +82,11 @@ void SolveForm(const FormOptions& options, int dimension, const LimitState& limi
     return v;
   };
 
-  std::vector<double> u(n, 0.0);
+  std::vector<double> u(start.begin(), start.end());
   LimitStateValue v = evaluate(u);
   if (!v.ok) {
     s.termination = FormTermination::kEvaluationFailed;
-    s.message = "no limit state at the origin: " + v.message;
+    s.message = "no limit state at the start: " + v.message;
     s.design_point = u;
     return;
   }

@@ -78,7 +78,7 @@ struct FormSummary {
   double failure_probability = 0.0;  ///< Phi(-beta)
   std::vector<double> design_point;  ///< u*, the last accepted point
   std::vector<double> alpha;         ///< -grad g / |grad g| at u*: alpha_i^2 are the importance factors (sum 1)
-  double g_start = 0.0;              ///< g(0)
+  double g_start = 0.0;              ///< g at the start (0 unless another start was given)
   double g_design = 0.0;             ///< g(u*)
   std::vector<FormIterate> iterates; ///< the start and every accepted point
   int evaluations = 0;               ///< limit-state calls (accepted and rejected points)
@@ -87,5 +87,11 @@ struct FormSummary {
 
 /// Runs iHL-RF from u = 0 in `dimension` standard normal variables.
 void SolveForm(const FormOptions& options, int dimension, const LimitState& limit_state, FormSummary* summary);
+/// Runs it from `start` (its size is the dimension): a search for another
+/// design point than the origin's nearest, e.g. behind the first one
+/// (robust/climb_reliability.hpp). g_start is then g(start), and the
+/// tolerance on g is relative to it.
+void SolveForm(const FormOptions& options, std::span<const double> start, const LimitState& limit_state,
+               FormSummary* summary);
 
 }  // namespace stepsynth::robust

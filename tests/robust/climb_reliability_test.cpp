@@ -86,11 +86,50 @@ TEST(ClimbReliability, OneInputLandsOnTheBisectedBorder) {
   // Just past the border the rear wheel touches the corner (a touch is an
   // event): the sequence changes there, and that is reported.
   EXPECT_TRUE(r.design_point_on_sequence_border);
-  EXPECT_EQ(r.simulations, r.form.evaluations + 2);
+  EXPECT_EQ(r.simulations, static_cast<long>(r.points.size()) + 2);
+  // Nothing fails above the median within +4 mm: no second design point counts.
+  EXPECT_FALSE(r.second_mode_distinct);
+  EXPECT_DOUBLE_EQ(r.series_failure_probability, r.form.failure_probability);
 
   const MonteCarloFailure mc = EstimateFailureByMonteCarlo(s, space, ClearClimbCounting(), 400, 1, 2);
   EXPECT_GE(r.form.failure_probability, mc.wilson95.first);
   EXPECT_LE(r.form.failure_probability, mc.wilson95.second);
+}
+
+// The gap -10 to +10 mm: at the median the front wheel's clearance sets
+// climb_margin (it falls with the gap), so the first search runs towards
+// longer gaps, where nothing fails within the support, and does not converge;
+// the flip lies behind it, below the median. The second search, from -alpha,
+// finds that border: the series estimate is then the exact P_f.
+TEST(ClimbReliability, SecondModeFindsTheBorderBehindTheGradient) {
+  const Scenario s = ClimbingExample();
+  UncertaintyModel m;
+  m.inputs = {testing::Uniform(Target::kStepGap, -0.010, 0.010)};
+  const SampleSpace space(s, m);
+  auto clear = [&](double gap) {
+    Scenario t = s;
+    t.step.gap_m = gap;
+    t.simulation.sample_rate_hz = 0.0;
+    const Result r = Simulate(t);
+    return ClearClimbCounting().Counts(r.Climbed(), r.margins);
+  };
+  ASSERT_TRUE(clear(s.step.gap_m + 0.010));  // the long side climbs clear
+  double lo = s.step.gap_m - 0.010, hi = s.step.gap_m;
+  while (hi - lo > 1e-7) (clear(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
+  const double pf_exact = (0.5 * (lo + hi) - (s.step.gap_m - 0.010)) / 0.020;
+
+  const ClimbReliability r = AnalyseClimbReliability(s, space);
+  EXPECT_FALSE(r.form.converged());
+  EXPECT_GT(r.inputs[0].alpha, 0.0);  // the first search went to longer gaps
+  ASSERT_TRUE(r.second_mode.has_value());
+  ASSERT_TRUE(r.second_mode->converged()) << r.second_mode->BriefReport();
+  EXPECT_TRUE(r.second_mode_distinct);
+  EXPECT_NEAR(r.mode_correlation, -1.0, 1e-12);
+  EXPECT_NEAR(r.second_mode->failure_probability, pf_exact, 2e-4);
+  EXPECT_NEAR(r.series_failure_probability, pf_exact, 2e-4);  // the first, unconverged, does not count
+  ClimbReliabilityOptions one;
+  one.second_mode = false;
+  EXPECT_FALSE(AnalyseClimbReliability(s, space, one).second_mode.has_value());
 }
 
 // A discrete input is held at its nominal value and reported as held.
