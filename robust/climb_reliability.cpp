@@ -411,8 +411,8 @@ nlohmann::json ClimbReliabilityToJson(const ClimbReliability& r) {
                       {"termination", ToString(f.termination)},
                       {"converged", f.converged()},
                       {"message", f.message},
-                      {"beta", f.beta},
-                      {"failure_probability", f.failure_probability},
+                      {"beta", NumberToJson(f.beta)},
+                      {"failure_probability", NumberToJson(f.failure_probability)},
                       {"counting", ClimbCountingToJson(r.counting)},
                       {"iterations", f.iterates.empty() ? 0 : f.iterates.size() - 1},
                       {"evaluations", f.evaluations},
@@ -432,13 +432,13 @@ nlohmann::json ClimbReliabilityToJson(const ClimbReliability& r) {
                       {"check_step", r.check_step},
                       {"iterates", iterates},
                       {"notes", r.notes},
-                      {"series_failure_probability", r.series_failure_probability}};
+                      {"series_failure_probability", NumberToJson(r.series_failure_probability)}};
   if (r.second_mode) {
     const FormSummary& m = *r.second_mode;
     j["second_mode"] = {{"termination", ToString(m.termination)},
                         {"message", m.message},
-                        {"beta", m.beta},
-                        {"failure_probability", m.failure_probability},
+                        {"beta", NumberToJson(m.beta)},
+                        {"failure_probability", NumberToJson(m.failure_probability)},
                         {"distinct", r.second_mode_distinct},
                         {"correlation", r.mode_correlation},
                         {"alpha", m.alpha},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -65,6 +66,9 @@ void SolveForm(const FormOptions& options, std::span<const double> start, const 
                FormSummary* summary) {
   FormSummary& s = *summary;
   s = FormSummary{};
+  // No index until the iteration has a point with a direction: a start
+  // without a limit state is not "beta 0, P_f 1/2".
+  s.beta = s.failure_probability = std::numeric_limits<double>::quiet_NaN();
   std::string error;
   if (!options.IsValid(&error)) {
     s.termination = FormTermination::kInvalidOptions;

@@ -73,9 +73,10 @@ struct FormSummary {
   std::string message;
   bool converged() const { return termination == FormTermination::kConverged; }
   /// alpha . u at the last point, alpha = -grad g / |grad g| (the signed
-  /// distance: negative when the origin itself fails, g(0) < 0).
+  /// distance: negative when the origin itself fails, g(0) < 0); NaN when
+  /// the start had no limit state or the options were invalid.
   double beta = 0.0;
-  double failure_probability = 0.0;  ///< Phi(-beta)
+  double failure_probability = 0.0;  ///< Phi(-beta), NaN with beta
   std::vector<double> design_point;  ///< u*, the last accepted point
   std::vector<double> alpha;         ///< -grad g / |grad g| at u*: alpha_i^2 are the importance factors (sum 1)
   double g_start = 0.0;              ///< g at the start (0 unless another start was given)

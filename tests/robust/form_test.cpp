@@ -141,6 +141,7 @@ TEST(Form, ZeroGradientAndFailedStartAreReported) {
   SolveForm({}, 1, [](std::span<const double>) { return LimitStateValue{false, 0, {}, "no run"}; }, &s);
   EXPECT_EQ(s.termination, FormTermination::kEvaluationFailed);
   EXPECT_NE(s.message.find("no run"), std::string::npos);
+  EXPECT_TRUE(std::isnan(s.failure_probability));  // no index, not P_f = 1/2 or 0
 }
 
 }  // namespace
