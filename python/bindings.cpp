@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -27,8 +28,10 @@
 #include "commands/input_error.hpp"
 #include "commands/optimise_run.hpp"
 #include "commands/output_units.hpp"
+#include "commands/reliability_run.hpp"
 #include "commands/robustness_run.hpp"
 #include "commands/scenario_overrides.hpp"
+#include "commands/sensitivity_run.hpp"
 #include "commands/simulate_run.hpp"
 #include "core/scenario/scenario.hpp"
 #include "core/sim/result_io.hpp"
@@ -177,6 +180,32 @@ py::tuple Robustness(const std::string& path, std::optional<long> samples, std::
                      robust::SummaryText(run.summary, commands::OutputUnits(std::nullopt, {path})) + run.mujoco_text);
 }
 
+py::tuple Sensitivities(const py::object& source, const py::dict& overrides, const std::vector<std::string>& wrt,
+                        bool check) {
+  const Scenario scenario = ScenarioOf(source, overrides);
+  const std::string name = py::isinstance<py::dict>(source) ? "<dict>" : py::str(source).cast<std::string>();
+  const std::vector<commands::SensitivityKey> keys = commands::SelectSensitivityKeys(scenario, wrt, {});
+  commands::SensitivityRun run;
+  {
+    py::gil_scoped_release release;
+    run = commands::RunSensitivities(scenario, keys, check);
+  }
+  return JsonAndText(commands::SensitivityRunToJson(run, scenario), commands::SensitivityRunText(run, name));
+}
+
+py::tuple Reliability(const std::string& path, const std::string& rule, int max_iterations, long samples,
+                      std::optional<std::uint64_t> seed, int threads) {
+  commands::ReliabilityRequest request;
+  request.scenario_path = path;
+  request.rule = commands::ParseFormRule(rule);
+  request.max_iterations = max_iterations;
+  request.check_samples = samples;
+  request.seed = seed;
+  request.threads = threads;
+  const commands::ReliabilityRun run = RunInterruptible([request] { return commands::RunReliability(request); });
+  return JsonAndText(run.json, run.text);
+}
+
 py::tuple Optimise(const std::string& question, const std::string& path, const commands::OptimiseOptions& options) {
   const problems::ProblemSpec spec = commands::LoadOptimiseProblem(path, commands::ParseQuestion(question), options);
   const commands::OptimiseRun run = RunInterruptible([spec, options] { return commands::RunOptimise(spec, options); });
@@ -241,4 +270,7 @@ PYBIND11_MODULE(_stepsynth, m) {
       py::arg("max_evaluations"), py::arg("starts"), py::arg("threads"), py::arg("seed"), py::arg("max_time"),
       py::arg("sweep"), py::arg("quiet"), py::arg("mujoco"));
   m.def("compare", &Compare, py::arg("path"), py::arg("mujoco"));
+  m.def("sensitivities", &Sensitivities, py::arg("source"), py::arg("overrides"), py::arg("wrt"), py::arg("check"));
+  m.def("reliability", &Reliability, py::arg("path"), py::arg("rule"), py::arg("max_iterations"), py::arg("samples"),
+        py::arg("seed"), py::arg("threads"));
 }

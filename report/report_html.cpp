@@ -123,6 +123,19 @@ void CheckPayload(const json& p, const std::string& kind) {
     for (const char* key : {"probability", "wilson95", "outcomes", "samples"}) {
       if (!p.contains(key)) Bad(fmt::format("kind \"robustness\" needs \"{}\"", key));
     }
+  } else if (kind == "sensitivities") {
+    // commands/sensitivity_run.hpp: the keys and each output's gradient by them.
+    if (!p.contains("keys") || !p["keys"].is_array()) Bad("kind \"sensitivities\" needs an array \"keys\"");
+    for (std::size_t i = 0; i < p["keys"].size(); ++i) {
+      const json& k = p["keys"][i];
+      if (!k.is_object() || !k.contains("key") || !k["key"].is_string() || !k.contains("range") || !k["range"].is_number())
+        Bad(fmt::format("keys[{}] needs a string \"key\" and a numeric \"range\"", i));
+    }
+    if (!p.contains("outputs") || !p["outputs"].is_object()) Bad("kind \"sensitivities\" needs an object \"outputs\"");
+    for (const auto& [name, o] : p["outputs"].items()) {
+      if (!o.is_object() || !o.contains("gradient") || !o["gradient"].is_object())
+        Bad(fmt::format("outputs.{} needs an object \"gradient\"", name));
+    }
   } else if (kind == "optimise") {
     const json& history = array_of("history");
     for (std::size_t i = 0; i < history.size(); ++i) {
@@ -217,14 +230,15 @@ std::string ReportKind(const json& payload) {
   if (!payload.is_object()) Bad("not a JSON object");
   if (!payload.contains("kind")) {
     if (payload.contains("outcome")) return "simulate";
-    Bad("no \"kind\" (one of simulate, compare, sweep, optimise, robustness, crosscheck)");
+    Bad("no \"kind\" (one of simulate, compare, sweep, optimise, robustness, crosscheck, sensitivities)");
   }
   if (!payload["kind"].is_string()) Bad("\"kind\" is not a string");
   const std::string kind = payload["kind"].get<std::string>();
   if (kind == "optimize") return "optimise";
   if (kind != "simulate" && kind != "compare" && kind != "sweep" && kind != "optimise" &&
-      kind != "robustness" && kind != "crosscheck") {
-    Bad(fmt::format("unknown kind \"{}\" (one of simulate, compare, sweep, optimise, robustness, crosscheck)",
+      kind != "robustness" && kind != "crosscheck" && kind != "sensitivities") {
+    Bad(fmt::format("unknown kind \"{}\" (one of simulate, compare, sweep, optimise, robustness, crosscheck, "
+                    "sensitivities)",
                     kind));
   }
   return kind;

@@ -13,7 +13,8 @@
 //                   below. Missing requirements are 0 (margins are negative
 //                   when violated).
 // Top level, every kind:
-//   "kind":         "simulate" | "compare" | "sweep" | "optimise" | "robustness" | "crosscheck" (required),
+//   "kind":         "simulate" | "compare" | "sweep" | "optimise" | "robustness" | "crosscheck" |
+//                   "sensitivities" (required),
 //   "title":        string (optional; default from the kind and scenario name),
 //   "requirements": as above, the default for every result of the payload.
 // kind "simulate": the result's own keys at the top level, i.e.
@@ -69,6 +70,13 @@
 //   end_time, events, peaks, margins; "mujoco" also its trajectory); the page
 //   shows both verdicts side by side and MuJoCo's pitch and speed. Embedded as
 //   given (no result trajectories to thin).
+// kind "sensitivities": the JSON of `stepsynth sensitivities --json`
+//   (commands/sensitivity_run.hpp: "keys": [{"key", "value", "unit", "range"}],
+//   "outputs": {NAME: {"value", "unit", "gradient": {KEY: d/dKEY or null},
+//   "unknown", "note"}}, "event_sequence": [{"index", "name", "t"}], "outcome",
+//   "warnings"); the page ranks, per margin, the keys by |d margin / d key| x
+//   range (which key moves it most across its range) beside the derivative per
+//   unit, and lists the event sequence the derivatives hold for.
 //
 // WHAT IS EMBEDDED (PrepareReportPayload): the payload as given, except that
 // each result's trajectory is (1) thinned to at most

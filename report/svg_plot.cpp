@@ -366,6 +366,22 @@ std::vector<std::pair<std::string, std::string>> ResultFigures(const json& paylo
       }
       out.emplace_back("sensitivity.svg", RenderSvgBars(sens));
     }
+  } else if (kind == "sensitivities") {
+    // One bar chart per margin with a gradient: how far each key moves it
+    // across the key's range (|d margin / d key| x range ranks the keys).
+    for (const auto& [margin, o] : payload.at("outputs").items()) {
+      if (margin.rfind("event.", 0) == 0 || margin.rfind("end", 0) == 0 || o.value("unknown", false)) continue;
+      SvgBars bars;
+      bars.title = fmt::format("{} = {:.4g} {}: change across each key's range", margin, o.value("value", 0.0),
+                               o.value("unit", std::string()));
+      bars.value_label = fmt::format("d {} / d key x range, {}", margin, o.value("unit", std::string()));
+      for (const json& k : payload.at("keys")) {
+        const json& g = o.at("gradient").contains(k.at("key").get<std::string>()) ? o.at("gradient")[k.at("key").get<std::string>()] : json(nullptr);
+        bars.bars.emplace_back(k.at("key").get<std::string>(), g.is_number() ? g.get<double>() * k.at("range").get<double>()
+                                                                              : std::numeric_limits<double>::quiet_NaN());
+      }
+      out.emplace_back(fmt::format("sensitivity_{}.svg", margin), RenderSvgBars(bars));
+    }
   } else if (kind == "crosscheck") {
     const json& m = payload.at("mujoco");
     const json& r = payload.at("rigid");

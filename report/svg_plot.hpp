@@ -53,7 +53,9 @@ std::string RenderSvgBars(const SvgBars& chart);
 /// outcomes.svg (samples per outcome) and sensitivity.svg (rank correlation
 /// of each scattered input with the climb margin) for a robustness or merge
 /// summary; theta.svg and delta.svg of MuJoCo's run, the rigid model's event
-/// times marked, for a crosscheck. Throws std::invalid_argument for a payload
+/// times marked, for a crosscheck; sensitivity_<margin>.svg (each key's
+/// d margin / d key x range) for each margin with a gradient of a
+/// sensitivities JSON. Throws std::invalid_argument for a payload
 /// of none of these forms.
 std::vector<std::pair<std::string, std::string>> ResultFigures(const nlohmann::json& payload);
 

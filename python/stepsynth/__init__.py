@@ -27,7 +27,7 @@ import numpy as _np
 from . import _stepsynth as _core
 from ._stepsynth import Error, InputError
 
-__all__ = ["simulate", "robustness", "optimise", "optimize", "compare", "crosscheck",
+__all__ = ["simulate", "robustness", "reliability", "sensitivities", "optimise", "optimize", "compare", "crosscheck",
            "Result", "Run", "InputError", "Error", "TRAJECTORY_COLUMNS", "__version__"]
 
 __version__ = _core.VERSION
@@ -123,6 +123,27 @@ def robustness(scenario, *, samples=None, seed=None, threads=0, worst=5, map=Non
     ``mujoco=N`` also runs the first N samples in MuJoCo. Sharded runs are the
     CLI's (``--shard``, ``merge``)."""
     return Run(*_core.robustness(_os.fspath(scenario), samples, seed, threads, worst, map or "", mujoco))
+
+
+def sensitivities(source, *, wrt=None, check=False, **overrides):
+    """``stepsynth sensitivities``: the exact derivative of every margin, event
+    time and the end state by scenario keys, through the run's events.
+    ``wrt`` is a list of keys (default: every key a problem can free that applies);
+    ``check=True`` also compares with central differences of whole runs.
+    ``json["outputs"][NAME]["gradient"][KEY]`` is dNAME/dKEY in SI units;
+    ``json["event_sequence"]`` the events they hold for. Overrides as for :func:`simulate`."""
+    return Run(*_core.sensitivities(_source(source), _overrides(overrides), list(wrt or []), check))
+
+
+def reliability(scenario, *, rule="clear", max_iterations=40, samples=0, seed=None, threads=0):
+    """``stepsynth robustness SCENARIO --form``: first-order reliability (FORM)
+    under the scenario's ``[uncertainty]`` (or the default set): ``json["beta"]``,
+    ``json["failure_probability"]`` (Phi(-beta)), the design point
+    (``json["inputs"]``: each input's value there and its importance alpha^2)
+    and the checks across it. ``rule``: ``"clear"`` (climb_margin >= 0) or
+    ``"counted"`` (front_clearance >= -2 mm). ``samples=N`` also runs N Monte
+    Carlo samples scored by the same rule (``json["monte_carlo"]``)."""
+    return Run(*_core.reliability(_os.fspath(scenario), rule, max_iterations, samples, seed, threads))
 
 
 def optimise(question, problem, *, strategy=None, backend=None, algorithm=None, max_evaluations=None,

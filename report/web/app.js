@@ -410,6 +410,71 @@ function crosscheckView(app, p, meta) {
   [tr.t, tr.theta.map((x) => x * deg), tr.speed], box);
 }
 
+// kind "sensitivities" (`stepsynth sensitivities --json`, commands/sensitivity_run.hpp):
+// per margin, the keys ranked by how far each moves it across its range
+// (|d margin / d key| x range), with the derivative per unit beside it; the
+// run's event sequence (the derivatives hold for this sequence only).
+function sensitivitiesView(app, p, meta) {
+  const keys = p.keys || [];
+  const outputs = p.outputs || {};
+  const margins = SS.MARGINS.map((m) => m[0]).filter((k) => outputs[k]);
+  header(app, p, p.title || `${(p.scenario && p.scenario.name) || "scenario"}: sensitivities (${p.outcome})`, [meta,
+    el("p", { class: "ss-sens-summary", "data-keys": String(keys.length),
+      text: `${p.outcome}${p.message ? " (" + p.message + ")" : ""} \u00b7 derivatives by ${keys.length} keys, carried through ` +
+        `${(p.event_sequence || []).length} events (exact trajectory sensitivities; valid for this event sequence only)` }),
+    ...(p.warnings || []).map((w) => el("p", { class: "ss-bad ss-sens-warning", text: "warning: " + w }))]);
+  const ranked = (o) => keys.map((k, i) => {
+    const g = o.gradient ? o.gradient[k.key] : null;
+    const d = typeof g === "number" ? g : null;
+    return { key: k.key, unit: k.unit, range: k.range, value: k.value, per_unit: d, over_range: d === null ? null : d * k.range, index: i };
+  }).sort((a, b) => (b.over_range === null ? -1 : Math.abs(b.over_range)) - (a.over_range === null ? -1 : Math.abs(a.over_range)));
+  // The summary: which key moves each margin most.
+  const top = el("table", { class: "ss-table ss-sens-top" });
+  top.appendChild(el("tr", {}, ...["margin", "value", "moved most by (across its range)", "change over the range", "moved most per unit", "d/dkey"].map((x) => el("th", { text: x }))));
+  for (const m of margins) {
+    const o = outputs[m];
+    const unit = o.unit || "";
+    if (o.unknown) {
+      top.appendChild(el("tr", { "data-margin": m, class: "ss-unknown" }, el("td", { text: m }),
+        el("td", { class: "ss-num", text: typeof o.value === "number" ? SS.fmt(o.value, 5) + " " + unit : "\u2014" }),
+        el("td", { colspan: "4", text: "no gradient: " + (o.note || "") })));
+      continue;
+    }
+    const r = ranked(o);
+    const perUnit = r.filter((x) => x.per_unit !== null).slice().sort((a, b) => Math.abs(b.per_unit) - Math.abs(a.per_unit))[0];
+    const best = r[0];
+    top.appendChild(el("tr", { "data-margin": m, "data-top-key": best ? best.key : "" },
+      el("td", { text: m }), el("td", { class: "ss-num", text: SS.fmt(o.value, 5) + " " + unit }),
+      el("td", { text: best ? best.key : "\u2014" }),
+      el("td", { class: "ss-num", text: best && best.over_range !== null ? `${SS.fmt(best.over_range, 4)} ${unit} over ${SS.fmt(best.range, 4)} ${best.unit}` : "\u2014" }),
+      el("td", { text: perUnit ? perUnit.key : "\u2014" }),
+      el("td", { class: "ss-num", text: perUnit ? `${SS.fmt(perUnit.per_unit, 4)} ${unit}/${perUnit.unit}` : "\u2014" })));
+  }
+  app.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "which key moves each margin most" }), top));
+  // Every margin's full ranking.
+  const cards = el("div", { class: "ss-cards" });
+  for (const m of margins) {
+    const o = outputs[m];
+    if (o.unknown) continue;
+    const unit = o.unit || "";
+    const t = el("table", { class: "ss-table ss-sens-ranked", "data-margin": m });
+    t.appendChild(el("tr", {}, ...["rank", "key", `d ${m} / d key`, "range", "change over the range"].map((x) => el("th", { text: x }))));
+    ranked(o).forEach((x, i) => t.appendChild(el("tr", { "data-key": x.key },
+      el("td", { class: "ss-num", text: String(i + 1) }), el("td", { text: x.key }),
+      el("td", { class: "ss-num", text: x.per_unit === null ? "\u2014" : `${SS.fmt(x.per_unit, 4)} ${unit}/${x.unit}` }),
+      el("td", { class: "ss-num", text: `${SS.fmt(x.range, 4)} ${x.unit}` }),
+      el("td", { class: "ss-num", text: x.over_range === null ? "\u2014" : `${SS.fmt(x.over_range, 4)} ${unit}` }))));
+    cards.appendChild(el("div", { class: "ss-card", style: "overflow-x: auto" }, el("h3", { text: `${m} = ${SS.fmt(o.value, 5)} ${unit}` }), t));
+  }
+  app.appendChild(cards);
+  const seq = el("table", { class: "ss-table ss-sens-events" });
+  seq.appendChild(el("tr", {}, ...["#", "event", "t, s"].map((x) => el("th", { text: x }))));
+  for (const e of p.event_sequence || []) seq.appendChild(el("tr", {}, el("td", { class: "ss-num", text: String(e.index) }),
+    el("td", { text: e.name }), el("td", { class: "ss-num", text: SS.fmt(e.t, 6) })));
+  app.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "the event sequence the derivatives hold for" }), seq));
+  API.sensitivities = () => margins.map((m) => ({ margin: m, top: outputs[m].unknown ? null : ranked(outputs[m])[0].key }));
+}
+
 function main() {
   const app = document.getElementById("app");
   app.innerHTML = "";
@@ -529,6 +594,8 @@ function main() {
     robustnessView(app, payload, meta);
   } else if (kind === "crosscheck") {
     crosscheckView(app, payload, meta);
+  } else if (kind === "sensitivities") {
+    sensitivitiesView(app, payload, meta);
   } else {
     app.appendChild(el("p", { text: "unknown report kind: " + kind }));
   }

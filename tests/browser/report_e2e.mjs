@@ -145,6 +145,7 @@ const everyKind = [
   reportOf("compare-json", ["compare", path.join(examples, "problems", "compare.toml")], "compare"),
   reportOf("robustness-json", ["robustness", path.join(examples, "climbing.toml"), "--samples", "6", "--threads", "1", "--quiet"], "robustness"),
   reportOf("crosscheck-json", ["crosscheck", path.join(examples, "climbing.toml")], "crosscheck"),
+  reportOf("sensitivities-json", ["sensitivities", path.join(examples, "climbing.toml")], "sensitivities"),
 ];
 
 // --- The browser ------------------------------------------------------------
@@ -357,6 +358,13 @@ for (const report of everyKind) {
   const o = await open(report);
   const kind = await o.page.evaluate(() => window.stepsynthReport.kind);
   check(kind === report.kind, `${report.name}: \`stepsynth report\` of the command's JSON draws a ${report.kind} page (got ${kind})`);
+  if (kind === "sensitivities") {
+    // The ranked table: one row per margin, each naming the key that moves it most.
+    const rows = await o.page.$$eval("table.ss-sens-top tr[data-margin]", (els) => els.map((e) => [e.dataset.margin, e.dataset.topKey]));
+    check(rows.length === 7, `${report.name}: 7 margin rows in the ranked table (got ${rows.length})`);
+    const cm = rows.find((r) => r[0] === "climb_margin");
+    check(cm && cm[1], `${report.name}: climb_margin's top key shown (${cm && cm[1]})`);
+  }
   await finish(report, o, report.name);
 }
 

@@ -88,6 +88,19 @@ TEST_F(ReportKinds, Crosscheck) {
             {"theta.svg", "delta.svg"});
 }
 
+// The sensitivities' JSON: its page, and a bar chart per margin with a
+// gradient (climbing.toml's seven margins all have one).
+TEST_F(ReportKinds, SensitivitiesRankTheKeysOfEachMargin) {
+  RendersAs("sensitivities '" + Example("climbing.toml") + "' --wrt step.gap,slider.mass --json '" + Out("g.json") + "'",
+            Out("g.json"), "sensitivities",
+            {"sensitivity_climb_margin.svg", "sensitivity_front_clearance.svg", "sensitivity_rear_clearance.svg",
+             "sensitivity_tip_margin.svg", "sensitivity_nose_margin.svg", "sensitivity_travel_margin.svg",
+             "sensitivity_traction_margin.svg"});
+  const std::string html = ReadFile(dir_ / "sensitivities.html");
+  EXPECT_NE(html.find("\"event_sequence\""), std::string::npos);
+  EXPECT_NE(ReadFile(dir_ / "svg_sensitivities" / "sensitivity_climb_margin.svg").find("step.gap"), std::string::npos);
+}
+
 TEST_F(ReportKinds, AJsonOfNoKindNamesTheKindsItKnows) {
   std::ofstream(dir_ / "other.json") << "{\"answer\": 42}";
   const CliRun r = Run("report '" + Out("other.json") + "' -o '" + Out("o.html") + "'");

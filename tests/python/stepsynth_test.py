@@ -2,6 +2,7 @@
 PYTHONPATH=<build>/python, STEPSYNTH_CLI the program, STEPSYNTH_SOURCE_DIR the tree)."""
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -156,6 +157,64 @@ class Robustness(unittest.TestCase):
         self.assertLess(time.monotonic() - sent, 30.0)
         self.assertTrue(out.startswith("interrupted"), out)
         self.assertEqual(p.returncode, 0)
+
+
+def without(d, *keys):
+    """The dict without the keys that hold wall times."""
+    return {k: v for k, v in d.items() if k not in keys}
+
+
+class Sensitivities(unittest.TestCase):
+    def test_equals_the_cli_json(self):
+        r = stepsynth.sensitivities(CLIMBING, wrt=["step.gap", "slider.mass"])
+        code, out, err = cli("sensitivities", CLIMBING, "--wrt", "step.gap,slider.mass", "--json", "-")
+        self.assertEqual(code, 0, err)
+        self.assertEqual(without(r.json, "seconds"), without(json.loads(out), "seconds"))
+        self.assertEqual([k["key"] for k in r["keys"]], ["step.gap", "slider.mass"])
+        g = r["outputs"]["climb_margin"]["gradient"]
+        self.assertEqual(set(g), {"step.gap", "slider.mass"})
+        self.assertTrue(all(isinstance(v, float) for v in g.values()), g)
+        self.assertEqual(len(r["event_sequence"]), len([e for e in stepsynth.simulate(CLIMBING, no_mujoco=True).events]))
+        self.assertIn("Which key moves each margin most", r.text)
+
+    def test_an_override_moves_the_margin_by_its_gradient(self):
+        # First order: the margin at gap + 0.1 mm is the margin plus 0.1 mm times the gradient.
+        base = stepsynth.sensitivities(CLIMBING, wrt=["step.gap"])
+        m0 = base["outputs"]["climb_margin"]["value"]
+        dm = base["outputs"]["climb_margin"]["gradient"]["step.gap"]
+        gap = base["keys"][0]["value"]
+        moved = stepsynth.simulate(CLIMBING, no_mujoco=True, rate=0, **{"step.gap": gap + 1e-4})
+        self.assertAlmostEqual(moved.margins["climb_margin"], m0 + dm * 1e-4, delta=2e-3 * abs(dm * 1e-4) + 1e-8)
+
+    def test_an_unknown_key_raises_the_cli_message(self):
+        with self.assertRaises(stepsynth.InputError) as caught:
+            stepsynth.sensitivities(CLIMBING, wrt=["slider.mas"])
+        self.assertEqual(str(caught.exception), cli_error("sensitivities", CLIMBING, "--wrt", "slider.mas"))
+
+
+class Reliability(unittest.TestCase):
+    def test_equals_the_cli_json(self):
+        r = stepsynth.reliability(CLIMBING, max_iterations=6)
+        code, out, err = cli("robustness", CLIMBING, "--form", "--form-max-iterations", "6", "--json", "-")
+        self.assertEqual(code, 0, err)
+        self.assertEqual(without(r.json, "wall_time_s"), without(json.loads(out), "wall_time_s"))
+        self.assertEqual(r["kind"], "reliability")
+        self.assertAlmostEqual(r["failure_probability"], 0.5 * math.erfc(r["beta"] / math.sqrt(2)), places=12)
+        importance = sum(i["importance"] for i in r["inputs"] if not i["held"])
+        self.assertAlmostEqual(importance, 1.0, places=9)
+        self.assertIn("beta", r.text)
+
+    def test_monte_carlo_of_the_same_rule(self):
+        r = stepsynth.reliability(CLIMBING, max_iterations=2, samples=8, seed=3, threads=1)
+        mc = r["monte_carlo"]
+        self.assertEqual((mc["samples"], mc["seed"]), (8, 3))
+        self.assertLessEqual(mc["wilson95"][0], mc["probability"])
+        self.assertLessEqual(mc["probability"], mc["wilson95"][1])
+
+    def test_a_bad_rule_raises_the_cli_message(self):
+        with self.assertRaises(stepsynth.InputError) as caught:
+            stepsynth.reliability(CLIMBING, rule="clean")
+        self.assertEqual(str(caught.exception), cli_error("robustness", CLIMBING, "--form", "--form-rule", "clean"))
 
 
 class OtherCommands(unittest.TestCase):

@@ -274,6 +274,38 @@ TEST(ReportHtml, CrosscheckRendersBothVerdicts) {
   }
 }
 
+TEST(ReportHtml, SensitivitiesRenderTheirRankedTable) {
+  // The shape of `stepsynth sensitivities --json` (commands/sensitivity_run.hpp), trimmed.
+  const json s = {{"kind", "sensitivities"},
+                  {"outcome", "climbed"},
+                  {"keys", {{{"key", "step.gap"}, {"value", 0.3825}, {"unit", "m"}, {"range", 0.0765}},
+                            {{"key", "slider.mass"}, {"value", 1.2}, {"unit", "kg"}, {"range", 0.24}}}},
+                  {"outputs", {{"climb_margin", {{"value", 0.0024}, {"unit", "m"},
+                                                 {"gradient", {{"step.gap", -0.11}, {"slider.mass", 0.004}}}}},
+                               {"tip_margin", {{"value", 1.13}, {"unit", "rad"}, {"unknown", true},
+                                               {"gradient", {{"step.gap", nullptr}, {"slider.mass", nullptr}}}}}}},
+                  {"event_sequence", {{{"index", 0}, {"name", "front_liftoff"}, {"t", 0.13}}}},
+                  {"warnings", json::array()}};
+  const std::string html = RenderReportHtml(s);
+  const json e = ExtractReportPayload(html);
+  EXPECT_EQ(e.at("kind"), "sensitivities");
+  EXPECT_EQ(e.at("outputs"), s.at("outputs"));
+  EXPECT_NE(html.find("sensitivitiesView"), std::string::npos);  // the page's view of this kind
+  for (const char* key : {"keys", "outputs"}) {
+    json bad = s;
+    bad.erase(key);
+    try {
+      RenderReportHtml(bad);
+      ADD_FAILURE() << "a sensitivities payload without " << key << " rendered";
+    } catch (const std::invalid_argument& err) {
+      EXPECT_NE(std::string(err.what()).find(key), std::string::npos) << err.what();
+    }
+  }
+  json no_gradient = s;
+  no_gradient["outputs"]["climb_margin"].erase("gradient");
+  EXPECT_THROW(RenderReportHtml(no_gradient), std::invalid_argument);
+}
+
 TEST(ReportHtml, RejectsMalformedPayloads) {
   const json a = ExampleResult("climbing");
   json no_traj = a;
