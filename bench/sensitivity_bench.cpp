@@ -1,15 +1,21 @@
 // The cost of the sensitivities of a run (core/sensitivity/) against the run
 // itself, measured in the same process: examples/climbing.toml and
-// examples/thesis_final.toml as read (TSIT5, rtol 1e-8, exact Coulomb rail
-// friction), no trajectory sampling:
-//   Simulate           - one simulation (Simulate),
-//   Sensitivities15    - all seven margins', every event time's and the end
-//                        state's gradients with respect to 15 keys, central
-//                        directional differences (the default),
-//   Sensitivities15Fwd - the same with forward differences (SensitivityOptions::central = false).
-// Counters: rhs (right-hand-side calls of one untimed run or replay), steps.
-// The target is at most 5x one simulation; docs/sensitivities.md
-// quotes the measured ratio and what would cut it.
+// examples/thesis_final.toml (TSIT5) and examples/optimum_0.5g_seed2.toml
+// (CVODE), as read (rtol 1e-8), no trajectory sampling:
+//   Simulate               - one simulation (Simulate),
+//   Sensitivities/default  - all seven margins', every event time's and the end
+//                            state's gradients with respect to 15 keys with
+//                            the default SensitivityOptions (the replay on a
+//                            second run's grid at replay_rtol),
+//   Sensitivities/grid_central - the replay grid, central differences,
+//   Sensitivities/grid_forward - the replay grid, forward differences,
+//   Sensitivities/exact_central - the exact run's own steps, central differences
+//                            (the default before the replay grid),
+//   Sensitivities/exact_forward - the exact run's own steps, forward differences.
+// Counters (of one untimed call): rhs (right-hand-side calls: the run's, the
+// replay grid's run's and the replay's), rhs_x (rhs over the simulation's),
+// steps (of the run whose grid the replay took). The target is at
+// most 5x one simulation; docs/sensitivities.md quotes the measured ratios.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -30,7 +36,9 @@ const Scenario& Example(const std::string& name) {
       stepsynth::LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/thesis_final.toml");
   static const Scenario climbing =
       stepsynth::LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
-  Scenario& s = const_cast<Scenario&>(name == "climbing" ? climbing : thesis);
+  static const Scenario seed2 =
+      stepsynth::LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/optimum_0.5g_seed2.toml");
+  Scenario& s = const_cast<Scenario&>(name == "climbing" ? climbing : name == "seed2" ? seed2 : thesis);
   s.simulation.sample_rate_hz = 0.0;
   return s;
 }
@@ -77,22 +85,54 @@ void Simulate(benchmark::State& state, const std::string& example) {
   state.counters["steps"] = static_cast<double>(r.solver.steps);
 }
 
-void Sensitivities(benchmark::State& state, const std::string& example, bool central) {
-  const Scenario& sc = Example(example);
-  const std::vector<SensitivityParameter> keys = FifteenKeys(sc);
+enum class Variant { kDefault, kGridCentral, kGridForward, kExactCentral, kExactForward };
+
+stepsynth::SensitivityOptions OptionsOf(Variant v) {
   stepsynth::SensitivityOptions o;
-  o.central = central;
-  const stepsynth::SensitivityResult r = stepsynth::ComputeSensitivities(sc, keys, o);
-  for (auto _ : state) benchmark::DoNotOptimize(stepsynth::ComputeSensitivities(sc, keys, o));
-  state.counters["rhs"] = static_cast<double>(r.rhs_evaluations + r.run.solver.rhs_evals);
-  state.counters["steps"] = static_cast<double>(r.run.solver.steps);
+  if (v == Variant::kDefault) return o;
+  o.central = v == Variant::kGridCentral || v == Variant::kExactCentral;
+  if (v == Variant::kExactCentral || v == Variant::kExactForward) o.replay_rtol = 0.0;
+  return o;
 }
 
-BENCHMARK_CAPTURE(Simulate, climbing, std::string("climbing"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Sensitivities, climbing15, std::string("climbing"), true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Sensitivities, climbing15Fwd, std::string("climbing"), false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Simulate, thesis_final, std::string("thesis"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Sensitivities, thesis_final15, std::string("thesis"), true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Sensitivities, thesis_final15Fwd, std::string("thesis"), false)->Unit(benchmark::kMillisecond);
+void Sensitivities(benchmark::State& state, const std::string& example, Variant variant) {
+  const Scenario& sc = Example(example);
+  const std::vector<SensitivityParameter> keys = FifteenKeys(sc);
+  const stepsynth::SensitivityOptions o = OptionsOf(variant);
+  const stepsynth::SensitivityResult r = stepsynth::ComputeSensitivities(sc, keys, o);
+  for (auto _ : state) benchmark::DoNotOptimize(stepsynth::ComputeSensitivities(sc, keys, o));
+  const double rhs = static_cast<double>(r.rhs_evaluations + r.grid_rhs_evaluations + r.run.solver.rhs_evals);
+  state.counters["rhs"] = rhs;
+  state.counters["rhs_x"] = rhs / static_cast<double>(stepsynth::Simulate(sc).solver.rhs_evals);
+  long steps = 0;
+  if (r.replay_rtol != sc.simulation.rtol) {
+    Scenario loose = sc;
+    loose.simulation.atol *= r.replay_rtol / sc.simulation.rtol;
+    loose.simulation.rtol = r.replay_rtol;
+    loose.simulation.integrator = stepsynth::IntegratorKind::kTsit5;
+    steps = stepsynth::Simulate(loose).solver.steps;
+  } else {
+    steps = r.run.solver.steps;
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  if (!r.warnings.empty()) state.SetLabel(std::to_string(r.warnings.size()) + " warnings: " + r.warnings.front());
+}
+
+#define SENSITIVITY_BENCHES(name, example)                                                                     \
+  BENCHMARK_CAPTURE(Simulate, name, std::string(example))->Unit(benchmark::kMillisecond);                     \
+  BENCHMARK_CAPTURE(Sensitivities, name##_default, std::string(example), Variant::kDefault)                   \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_grid_central, std::string(example), Variant::kGridCentral)          \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_grid_forward, std::string(example), Variant::kGridForward)          \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_exact_central, std::string(example), Variant::kExactCentral)        \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_exact_forward, std::string(example), Variant::kExactForward)        \
+      ->Unit(benchmark::kMillisecond)
+
+SENSITIVITY_BENCHES(climbing, "climbing");
+SENSITIVITY_BENCHES(thesis_final, "thesis");
+SENSITIVITY_BENCHES(optimum_seed2, "seed2");
 
 }  // namespace

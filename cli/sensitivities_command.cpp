@@ -25,6 +25,9 @@ struct SensitivitiesArgs {
   std::string problem_path;
   std::vector<std::string> wrt;
   bool check = false;
+  SensitivityOptions options;
+  bool exact_central = false;
+  std::string differences;
   CLI::Option* json = nullptr;
   CLI::Option* problem = nullptr;
 };
@@ -45,7 +48,10 @@ int RunSensitivitiesCommand(const SensitivitiesArgs& a) {
     for (const problems::DesignParameter& p : spec.parameters) bounds[p.key] = {p.lower, p.upper};
   }
   const std::vector<commands::SensitivityKey> keys = commands::SelectSensitivityKeys(scenario, a.wrt, bounds);
-  const commands::SensitivityRun run = commands::RunSensitivities(scenario, keys, a.check);
+  SensitivityOptions options = a.options;
+  if (!a.differences.empty()) options.central = a.differences == "central";
+  if (a.exact_central) options.replay_rtol = 0.0, options.central = true;
+  const commands::SensitivityRun run = commands::RunSensitivities(scenario, keys, a.check, 1e-5, options);
 
   if (plan.Has("--json")) plan.Set("--json", commands::SensitivityRunToJson(run, scenario).dump(2) + "\n");
   out << commands::SensitivityRunText(run, a.scenario_path);
@@ -81,6 +87,18 @@ Command AddSensitivitiesCommand(CLI::App& parent) {
   sub->add_flag("--check", a.check,
                 "Also compare every gradient with central differences of whole simulations (two steps, only where "
                 "the event sequence is the same on both sides) and print the median and worst relative error");
+  sub->add_option("--replay-rtol", a.options.replay_rtol,
+                  "The relative tolerance of the run whose steps carry the sensitivities (0: the run's own "
+                  "steps; docs/sensitivities.md, Cost)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--differences", a.differences,
+                  "The directional differences of the right-hand side: central or forward (default: "
+                  "SensitivityOptions::central)")
+      ->check(CLI::IsMember({"central", "forward"}));
+  sub->add_flag("--exact-grid-central", a.exact_central,
+                "The replay on the run's own steps with central differences (the slower reference of "
+                "docs/sensitivities.md)");
   return Command{sub, [args] { return RunSensitivitiesCommand(*args); }, kTrajectoryLimits};
 }
 

@@ -176,13 +176,13 @@ std::vector<SensitivityKey> SelectSensitivityKeys(const Scenario& sc, const std:
 }
 
 SensitivityRun RunSensitivities(const Scenario& scenario, std::vector<SensitivityKey> keys, bool check,
-                                double check_step) {
+                                double check_step, const SensitivityOptions& options) {
   SensitivityRun run;
   run.keys = std::move(keys);
   std::vector<SensitivityParameter> params;
   for (const SensitivityKey& k : run.keys) params.push_back(k.parameter);
   const auto start = std::chrono::steady_clock::now();
-  run.result = ComputeSensitivities(scenario, params);
+  run.result = ComputeSensitivities(scenario, params, options);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (check) run.checks = CheckAgainstDifferences(scenario, params, run.result, check_step);
   return run;

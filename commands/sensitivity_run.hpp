@@ -48,7 +48,7 @@ struct SensitivityRun {
 };
 
 SensitivityRun RunSensitivities(const Scenario& scenario, std::vector<SensitivityKey> keys, bool check,
-                                double check_step = 1e-5);
+                                double check_step = 1e-5, const SensitivityOptions& options = {});
 
 /// {"outputs": {NAME: {"value", "unit", "gradient": {KEY: d/dKEY}}}, "event_sequence": [...],
 ///  "keys": [...], "outcome", "warnings", "check", "scenario": the echo}.

@@ -10,6 +10,7 @@ within 1e-6 + their noise) and how many disagree beyond 2e-3 relative + 1e-6. Th
 figure of docs/sensitivities.md ("Accuracy").
 
   scripts/sensitivity_check.py --cli build/stepsynth
+  scripts/sensitivity_check.py --cli build/stepsynth --options=--exact-grid-central   # the reference replay
 """
 import argparse
 import glob
@@ -26,6 +27,8 @@ def main():
     ap.add_argument("--cli", default="build/stepsynth", help="the stepsynth program")
     ap.add_argument("--examples", default="examples", help="directory of the example scenarios")
     ap.add_argument("--wrt", default="", help="keys to differentiate by (default: the command's default)")
+    ap.add_argument("--options", default="", help="more options of `stepsynth sensitivities`, space-separated "
+                    "(e.g. --options='--replay-rtol 0 --differences central')")
     args = ap.parse_args()
     print("| example | outcome | events | keys | stable | median rel. error | worst rel. error | near 0 | disagree | not stable |")
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -35,6 +38,7 @@ def main():
             cmd = [args.cli, "sensitivities", path, "--check", "--json", out]
             if args.wrt:
                 cmd += ["--wrt", args.wrt]
+            cmd += args.options.split()
             run = subprocess.run(cmd, capture_output=True, text=True)
             name = os.path.basename(path)
             if run.returncode != 0:

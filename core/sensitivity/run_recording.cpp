@@ -34,6 +34,8 @@ class RecordingSystem final : public HybridSystem {
   void AfterStep(double t, const double* y, StepStatus status) override {
     run_.AfterStep(t, y, status);
     rec_.nodes.back().steps.push_back(t);
+    rec_.nodes.back().step_y.emplace_back();
+    Copy(y, rec_.nodes.back().step_y.back());
   }
   bool HandleRoots(double t, double* y, const std::vector<int>& fired) override {
     RecordedNode& n = Open(RecordedNode::Kind::kRoot, t, y);

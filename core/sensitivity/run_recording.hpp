@@ -30,6 +30,7 @@ struct RecordedNode {
   /// The accepted step ends after this node, in order; the last is the next
   /// node's time (when there is a next node).
   std::vector<double> steps;
+  std::vector<StateVector> step_y;  ///< the state vector at each of `steps` (pivot frame of post)
 };
 
 struct RunRecording {

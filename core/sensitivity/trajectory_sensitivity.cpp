@@ -50,11 +50,47 @@ struct Argument {
   bool found = false;
 };
 
+/// Where a margin's least value lies on the exact run, as its tracker takes
+/// it: node `node` after its resets (kPost), before them (kPre), or the
+/// accepted step end at time t in the segment after node `node` (kStep).
+struct ArgumentPlace {
+  enum class At { kNone, kPost, kStep, kPre };
+  At at = At::kNone;
+  std::size_t node = 0;
+  double t = 0.0;
+  double value = std::numeric_limits<double>::infinity();
+};
+
+/// Empty if `grid` (the replay grid's run) has the exact run's event
+/// sequence: the same nodes (kind, fired guards, restart, modes before and
+/// after, events logged) and the same events; else what differs.
+std::string SequenceMismatch(const RunRecording& exact, const Result& er, const RunRecording& grid,
+                             const Result& gr) {
+  if (er.outcome != gr.outcome) return "another outcome";
+  if (exact.nodes.size() != grid.nodes.size())
+    return fmt::format("{} nodes against {}", grid.nodes.size(), exact.nodes.size());
+  if (er.events.size() != gr.events.size()) return fmt::format("{} events against {}", gr.events.size(), er.events.size());
+  for (std::size_t e = 0; e < er.events.size(); ++e)
+    if (ToString(er.events[e]) != ToString(gr.events[e]) || !(er.events[e].to == gr.events[e].to))
+      return fmt::format("event {} is {} against {}", e, ToString(gr.events[e]), ToString(er.events[e]));
+  for (std::size_t i = 0; i < exact.nodes.size(); ++i) {
+    const RecordedNode &a = exact.nodes[i], &b = grid.nodes[i];
+    if (a.kind != b.kind || a.fired != b.fired || a.restarted != b.restarted || !SameMode(a.pre, b.pre) ||
+        !SameMode(a.post, b.post) || a.events_begin != b.events_begin || a.events_end != b.events_end ||
+        a.steps.empty() != b.steps.empty())
+      return fmt::format("node {} (t = {:.6g} s) differs", i, a.t);
+  }
+  return {};
+}
+
 class Replay {
  public:
+  /// `exact`: the reported run's record; `grid`: the record whose steps the
+  /// replay integrates over (the same, or a looser run of the same event sequence).
   Replay(const Scenario& sc, const std::vector<SensitivityParameter>& params, const SensitivityOptions& o,
-         const RunRecording& rec, const Margins& raw, SensitivityResult& out)
-      : opt_(o), rec_(rec), raw_(raw), out_(out), fam_(sc, params, o.relative_step, o.central), n_(fam_.size()) {}
+         const RunRecording& exact, const RunRecording& grid, const Margins& raw, SensitivityResult& out)
+      : opt_(o), exact_(exact), rec_(grid), raw_(raw), out_(out), fam_(sc, params, o.relative_step, o.central),
+        n_(fam_.size()) {}
 
   void Run();
 
@@ -140,8 +176,16 @@ class Replay {
   std::pair<StateVector, DiscreteValues> ApplyReset(RigidRun& run, const RecordedNode& b, double t, StateVector y);
 
   // ---- margins -------------------------------------------------------------
-  void Consider(const SimState* snapshot, double t, const StateVector& y, const Columns& s,
-                const std::vector<double>* dt, const std::vector<int>& fired = kNoRoot);
+  /// Each margin's argument on the exact run's own points (its nodes and
+  /// accepted step ends, where its tracker takes the margins).
+  void FindArguments();
+  /// The replay's point at place (at, node, t): the arguments that lie there.
+  void Take(ArgumentPlace::At at, std::size_t node, double t, const SimState* snapshot, const StateVector& y,
+            const Columns& s, const std::vector<double>* dt, const std::vector<int>& fired = kNoRoot);
+  /// The times the replay steps to in the segment after grid node i: the
+  /// grid's steps, the exact run's step ends that are arguments, and at the
+  /// end of a run ended at a step end, up to the exact run's end time.
+  std::vector<double> SegmentTimes(std::size_t i) const;
   /// d(expression)/dp at an argument (or at any point with its sensitivities).
   std::vector<double> ExpressionGradient(const std::function<std::optional<double>(const RigidRun&, double,
                                                                                    const StateVector&)>& e,
@@ -150,13 +194,15 @@ class Replay {
                     const std::vector<double>& dt_end, double t_end);
 
   const SensitivityOptions opt_;
-  const RunRecording& rec_;
+  const RunRecording& exact_;
+  const RunRecording& rec_;  ///< the replay grid's
   const Margins raw_;  ///< the tracker's margins, before the failure rule (failure_margins.hpp)
   SensitivityResult& out_;
   RunFamily fam_;
   int n_;
   std::vector<std::vector<double>> node_dt_;
   Argument args_[kMarginFunctionCount];
+  ArgumentPlace places_[kMarginFunctionCount];
   bool failed_rhs_ = false;
   // the current segment
   double seg_t0_ = 0.0, seg_t1_ = 0.0;
@@ -320,18 +366,68 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
   }
 }
 
-void Replay::Consider(const SimState* snapshot, double t, const StateVector& y, const Columns& s,
-                      const std::vector<double>* dt, const std::vector<int>& fired) {
-  RigidRun& nominal = fam_.nominal();
+void Replay::FindArguments() {
+  using At = ArgumentPlace::At;
+  RigidRun& run = fam_.nominal();
+  auto consider = [&](At at, std::size_t node, double t, const StateVector& y, const std::vector<int>& fired) {
+    for (int m = 0; m < kMarginFunctionCount; ++m) {
+      const std::optional<double> v = MarginExpression(static_cast<MarginId>(m), run, t, y.data(), &fired);
+      if (v && *v < places_[m].value) places_[m] = {at, node, t, *v};
+    }
+  };
+  const std::vector<RecordedNode>& nodes = exact_.nodes;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const RecordedNode& a = nodes[i];
+    const bool last = i + 1 == nodes.size();
+    run.RestoreState(a.post);
+    consider(At::kPost, i, a.t, a.y_post, kNoRoot);
+    // The last step end of a segment is the next node's time: taken there, before its resets.
+    for (std::size_t j = 0; j < a.steps.size(); ++j)
+      if (!(j + 1 == a.steps.size() && !last)) consider(At::kStep, i, a.steps[j], a.step_y[j], kNoRoot);
+    if (last) break;
+    const RecordedNode& b = nodes[i + 1];
+    run.RestoreState(b.pre);
+    consider(At::kPre, i + 1, b.t, b.y_pre, b.fired);
+  }
+}
+
+void Replay::Take(ArgumentPlace::At at, std::size_t node, double t, const SimState* snapshot, const StateVector& y,
+                  const Columns& s, const std::vector<double>* dt, const std::vector<int>& fired) {
   for (int m = 0; m < kMarginFunctionCount; ++m) {
-    const auto id = static_cast<MarginId>(m);
-    const std::optional<double> v = MarginExpression(id, nominal, t, y.data(), &fired);
-    if (!v || !(*v < args_[m].value)) continue;
+    const ArgumentPlace& p = places_[m];
+    if (p.at != at || p.node != node || (at == ArgumentPlace::At::kStep && p.t != t)) continue;
     Argument& a = args_[m];
-    a.value = *v, a.t = t, a.y = y, a.columns = s, a.snapshot = snapshot, a.found = true;
+    a.value = p.value, a.t = p.t, a.y = y, a.columns = s, a.snapshot = snapshot, a.found = true;
     a.fired = &fired;
     a.dt = dt ? *dt : std::vector<double>{};
   }
+}
+
+std::vector<double> Replay::SegmentTimes(std::size_t i) const {
+  const RecordedNode& g = rec_.nodes[i];
+  const RecordedNode& e = exact_.nodes[i];
+  const bool last = i + 1 == rec_.nodes.size();
+  std::vector<double> times;
+  if (last && !e.steps.empty()) {
+    // Ended by the at-rest test at the exact run's step end t_end, which the
+    // grid's run need not share: the grid's steps before it, then the exact
+    // run's from there to t_end.
+    const double t_end = e.steps.back();
+    for (double t : g.steps)
+      if (t < t_end) times.push_back(t);
+    const double from = times.empty() ? g.t : times.back();
+    for (double t : e.steps)
+      if (t > from) times.push_back(t);
+  } else {
+    times = g.steps;
+  }
+  // The exact run's step ends where a margin's argument lies (the same times on the exact grid).
+  for (const ArgumentPlace& p : places_)
+    if (p.at == ArgumentPlace::At::kStep && p.node == i && p.t > g.t && (times.empty() || p.t < times.back()))
+      times.push_back(p.t);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
 }
 
 std::vector<double> Replay::ExpressionGradient(
@@ -380,6 +476,8 @@ void Replay::Run() {
     }
   }
   node_dt_.assign(nodes.size(), std::vector<double>(n_, 0.0));
+  FindArguments();
+  using At = ArgumentPlace::At;
   StateVector y{};
   double t = 0.0;
   std::size_t i = 0;
@@ -388,7 +486,7 @@ void Replay::Run() {
     y = a.y_post;
     t = a.t;
     fam_.Restore(a.post, s);
-    Consider(&a.post, t, y, s, &node_dt_[i]);
+    Take(At::kPost, i, t, &a.post, y, s, &node_dt_[i]);
     const bool last = i + 1 == nodes.size();
     seg_t0_ = t;
     seg_dt0_ = node_dt_[i];
@@ -396,10 +494,10 @@ void Replay::Run() {
     seg_end_is_stop_ = !last && nodes[i + 1].kind == Kind::kStop;
     seg_t1_ = last ? t : nodes[i + 1].t;
     seg_dt1_ = seg_end_is_stop_ ? StopTimeSensitivity(t, node_dt_[i]) : std::vector<double>(n_, 0.0);
-    for (std::size_t j = 0; j < a.steps.size(); ++j) {
-      Step(t, a.steps[j] - t, y, s);
-      t = a.steps[j];
-      if (!(j + 1 == a.steps.size() && !last)) Consider(&a.post, t, y, s, nullptr);
+    for (double ts : SegmentTimes(i)) {
+      Step(t, ts - t, y, s);
+      t = ts;
+      Take(At::kStep, i, t, &a.post, y, s, nullptr);
     }
     if (last) break;
     const RecordedNode& b = nodes[i + 1];
@@ -409,13 +507,13 @@ void Replay::Run() {
     fam_.Restore(b.pre, s);
     const StateVector f_minus = Rhs(fam_.nominal(), b.t, y);
     node_dt_[i + 1] = b.kind == Kind::kRoot ? RootTimeSensitivity(b, s, f_minus) : seg_dt1_;
-    Consider(&b.pre, b.t, y, s, &node_dt_[i + 1], b.fired);
+    Take(At::kPre, i + 1, b.t, &b.pre, y, s, &node_dt_[i + 1], b.fired);
     Jump(b, node_dt_[i + 1], f_minus, s);
   }
   // The end: at the last node (a terminal event or the duration) or at the
   // step that found the robot at rest (a fixed time: the rest criterion is no guard).
   const RecordedNode& last = nodes.back();
-  const bool at_node = last.steps.empty();
+  const bool at_node = exact_.nodes.back().steps.empty();
   const std::vector<double> dt_end = at_node ? node_dt_.back() : std::vector<double>(n_, 0.0);
   WriteOutputs(y, s, last.post, dt_end, t);
   if (failed_rhs_) out_.warnings.push_back("a right-hand side of the replay failed (no contact solution)");
@@ -470,9 +568,9 @@ void Replay::WriteOutputs(const StateVector& y_end, const Columns& s_end, const 
   out_.margins.push_back(climb);
   for (auto& o : m) out_.margins.push_back(o);
 
-  // Event times.
-  for (std::size_t i = 0; i < rec_.nodes.size(); ++i) {
-    const RecordedNode& nd = rec_.nodes[i];
+  // Event times (the grid's nodes are the exact run's, one for one).
+  for (std::size_t i = 0; i < exact_.nodes.size(); ++i) {
+    const RecordedNode& nd = exact_.nodes[i];
     for (std::size_t e = nd.events_begin; e < nd.events_end && e < r.events.size(); ++e) {
       OutputSensitivity o;
       o.name = fmt::format("event.{}.{}", e, ToString(r.events[e]));
@@ -485,9 +583,12 @@ void Replay::WriteOutputs(const StateVector& y_end, const Columns& s_end, const 
   // The end time and state (rear-axle frame, as the trajectory's samples).
   OutputSensitivity end_time;
   end_time.name = "end_time";
-  end_time.value = t_end;
+  // The values are the exact run's (its end time and state); the gradients the replay's.
+  const RecordedNode& exact_end = exact_.nodes.back();
+  end_time.value = exact_end.steps.empty() ? exact_end.t : exact_end.steps.back();
+  (void)t_end;
   end_time.gradient = dt_end;
-  if (!rec_.nodes.back().steps.empty()) {
+  if (!exact_end.steps.empty()) {
     // Ended by the at-rest test (or the halt test) at an accepted step: a
     // step of the nominal integration, not an event; the end state is at that fixed time.
     end_time.known = false;
@@ -502,8 +603,8 @@ void Replay::WriteOutputs(const StateVector& y_end, const Columns& s_end, const 
     OutputSensitivity o;
     o.name = std::string("end.") + kNames[c];
     if (!end_time.known) o.note = "at the fixed end time (the end time itself has no derivative)";
-    StateVector yr = y_end;
-    ChangePivot(fam_.nominal().model(), end_snapshot.mode.pivot, Pivot::kRear, yr.data());
+    StateVector yr = exact_end.steps.empty() ? exact_end.y_post : exact_end.step_y.back();
+    ChangePivot(fam_.nominal().model(), exact_end.post.mode.pivot, Pivot::kRear, yr.data());
     o.value = yr[c];
     o.gradient = ExpressionGradient(
         [c](const RigidRun& run, double, const StateVector& y) -> std::optional<double> {
@@ -534,7 +635,34 @@ SensitivityResult ComputeSensitivities(const Scenario& scenario, const std::vect
     out.warnings.push_back("the run failed (" + out.run.message + "): no sensitivities");
     return out;
   }
-  Replay replay(scenario, parameters, options, rec, raw, out);
+  // The replay grid: a looser run of the same event sequence, or the exact run's own.
+  out.replay_rtol = scenario.simulation.rtol;
+  RunRecording grid_rec;
+  const RunRecording* grid = &rec;
+  const IntegratorKind kind = scenario.simulation.integrator;
+  if (options.replay_rtol > scenario.simulation.rtol && kind != IntegratorKind::kEuler) {
+    Scenario loose = scenario;
+    loose.simulation.atol *= options.replay_rtol / scenario.simulation.rtol;
+    loose.simulation.rtol = options.replay_rtol;
+    // The replay's steps are Dormand-Prince's: an explicit 5(4) pair sizes
+    // them (CVODE's BDF steps are many and cheap: 1.6 right-hand sides each
+    // on optimum_0.5g_seed2.toml, against the replay's 6 stages).
+    loose.simulation.integrator = IntegratorKind::kTsit5;
+    RigidRun grid_run(loose);
+    const Result gr = ResultOrFailure([&] { return RecordRun(grid_run, grid_rec); });
+    out.grid_rhs_evaluations = gr.solver.rhs_evals;
+    const std::string mismatch = grid_rec.nodes.empty() ? std::string("no record")
+                                                        : SequenceMismatch(rec, out.run, grid_rec, gr);
+    if (mismatch.empty()) {
+      grid = &grid_rec;
+      out.replay_rtol = options.replay_rtol;
+    } else {
+      out.warnings.push_back(fmt::format("the replay grid's run (rtol {:g}) has another event sequence ({}): "
+                                         "the exact run's steps are used",
+                                         options.replay_rtol, mismatch));
+    }
+  }
+  Replay replay(scenario, parameters, options, rec, *grid, raw, out);
   replay.Run();
   return out;
 }

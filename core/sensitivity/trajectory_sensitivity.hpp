@@ -42,6 +42,19 @@ struct SensitivityOptions {
   /// forward differences (one moved run, about half the cost, error ~ step,
   /// so ~1e-7 relative; bench/sensitivity_bench.cpp measures both).
   bool central = true;
+  /// The relative tolerance of the run whose accepted steps the replay
+  /// integrates S over (docs/sensitivities.md, "Cost"): a second run of the
+  /// scenario at this rtol (its atol scaled alike) with TSIT5 (an explicit
+  /// 5(4) pair, as the replay's Dormand-Prince weights), recorded, if it is
+  /// looser than the scenario's own; 0 (or not looser, or Euler): the exact
+  /// run's own steps.
+  /// The second run must have the exact run's event sequence, or the exact
+  /// run's grid is used with a warning. The reported run, the margins' values
+  /// and where their arguments lie stay the exact run's. Default 0 (the exact
+  /// run's steps), by measurement (docs/sensitivities.md, "Cost"): 1e-5 takes
+  /// about 3x fewer steps than rtol 1e-8 but its medians reach 6.5e-4 on the
+  /// examples, and 1e-6 errs by up to 5.5e-3 against runs at rtol 1e-11.
+  double replay_rtol = 0.0;
 };
 
 /// One output and its gradient.
@@ -64,6 +77,10 @@ struct SensitivityResult {
   /// onto another, a margin whose argument the replay does not find).
   std::vector<std::string> warnings;
   long rhs_evaluations = 0;             ///< right-hand-side calls of the replay (nominal and moved)
+  /// The replay grid's own run (SensitivityOptions::replay_rtol): its
+  /// right-hand-side calls, 0 when the replay ran on the exact run's steps.
+  long grid_rhs_evaluations = 0;
+  double replay_rtol = 0.0;  ///< the rtol of the run whose steps the replay took (the scenario's: the exact grid)
 };
 
 /// The sensitivities of `scenario`'s run (rigid model only; validated first:
