@@ -5,12 +5,12 @@
 //   Simulate               - one simulation (Simulate),
 //   Sensitivities/default  - all seven margins', every event time's and the end
 //                            state's gradients with respect to 15 keys with
-//                            the default SensitivityOptions (the replay on a
-//                            second run's grid at replay_rtol),
-//   Sensitivities/grid_central - the replay grid, central differences,
-//   Sensitivities/grid_forward - the replay grid, forward differences,
-//   Sensitivities/exact_central - the exact run's own steps, central differences
-//                            (the default before the replay grid),
+//                            the default SensitivityOptions (the exact run's
+//                            own steps, central differences),
+//   Sensitivities/grid1e5_central, grid1e6_central - the replay on a second
+//                            (TSIT5) run's steps at replay_rtol 1e-5 / 1e-6,
+//   Sensitivities/grid1e5_forward - the same at 1e-5 with forward differences
+//                            (wrong for profile knot times: docs/sensitivities.md),
 //   Sensitivities/exact_forward - the exact run's own steps, forward differences.
 // Counters (of one untimed call): rhs (right-hand-side calls: the run's, the
 // replay grid's run's and the replay's), rhs_x (rhs over the simulation's),
@@ -85,13 +85,17 @@ void Simulate(benchmark::State& state, const std::string& example) {
   state.counters["steps"] = static_cast<double>(r.solver.steps);
 }
 
-enum class Variant { kDefault, kGridCentral, kGridForward, kExactCentral, kExactForward };
+enum class Variant { kDefault, kGrid5Central, kGrid6Central, kGrid5Forward, kExactForward };
 
 stepsynth::SensitivityOptions OptionsOf(Variant v) {
   stepsynth::SensitivityOptions o;
-  if (v == Variant::kDefault) return o;
-  o.central = v == Variant::kGridCentral || v == Variant::kExactCentral;
-  if (v == Variant::kExactCentral || v == Variant::kExactForward) o.replay_rtol = 0.0;
+  switch (v) {
+    case Variant::kDefault: break;
+    case Variant::kGrid5Central: o.central = true, o.replay_rtol = 1e-5; break;
+    case Variant::kGrid6Central: o.central = true, o.replay_rtol = 1e-6; break;
+    case Variant::kGrid5Forward: o.central = false, o.replay_rtol = 1e-5; break;
+    case Variant::kExactForward: o.central = false, o.replay_rtol = 0.0; break;
+  }
   return o;
 }
 
@@ -122,11 +126,11 @@ void Sensitivities(benchmark::State& state, const std::string& example, Variant 
   BENCHMARK_CAPTURE(Simulate, name, std::string(example))->Unit(benchmark::kMillisecond);                     \
   BENCHMARK_CAPTURE(Sensitivities, name##_default, std::string(example), Variant::kDefault)                   \
       ->Unit(benchmark::kMillisecond);                                                                         \
-  BENCHMARK_CAPTURE(Sensitivities, name##_grid_central, std::string(example), Variant::kGridCentral)          \
+  BENCHMARK_CAPTURE(Sensitivities, name##_grid1e5_central, std::string(example), Variant::kGrid5Central)      \
       ->Unit(benchmark::kMillisecond);                                                                         \
-  BENCHMARK_CAPTURE(Sensitivities, name##_grid_forward, std::string(example), Variant::kGridForward)          \
+  BENCHMARK_CAPTURE(Sensitivities, name##_grid1e6_central, std::string(example), Variant::kGrid6Central)      \
       ->Unit(benchmark::kMillisecond);                                                                         \
-  BENCHMARK_CAPTURE(Sensitivities, name##_exact_central, std::string(example), Variant::kExactCentral)        \
+  BENCHMARK_CAPTURE(Sensitivities, name##_grid1e5_forward, std::string(example), Variant::kGrid5Forward)      \
       ->Unit(benchmark::kMillisecond);                                                                         \
   BENCHMARK_CAPTURE(Sensitivities, name##_exact_forward, std::string(example), Variant::kExactForward)        \
       ->Unit(benchmark::kMillisecond)
