@@ -40,7 +40,10 @@ struct SensitivityOptions {
   double time_step_s = 1e-7;
   /// Central differences (two moved runs per key, error ~ step^2); false:
   /// forward differences (one moved run, about half the cost, error ~ step,
-  /// so ~1e-7 relative; bench/sensitivity_bench.cpp measures both).
+  /// so ~1e-7 relative; bench/sensitivity_bench.cpp measures both), but wrong
+  /// for a key that moves a profile knot: a stage the moved knot has passed
+  /// reads the other piece of a(t) and has no other side to fall back on
+  /// (docs/sensitivities.md, "The replay grid's accuracy").
   bool central = true;
   /// The relative tolerance of the run whose accepted steps the replay
   /// integrates S over (docs/sensitivities.md, "Cost"): a second run of the
