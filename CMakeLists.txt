@@ -150,6 +150,9 @@ add_library(stepsynth_optimize
   optimize/sobol.cpp
   optimize/differential_evolution.cpp
   optimize/local_polish.cpp
+  optimize/gradient_polish.cpp
+  optimize/kkt_check.cpp
+  optimize/nonnegative_least_squares.cpp
   optimize/nlopt_call.cpp
 )
 target_include_directories(stepsynth_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -160,7 +163,7 @@ else()
 endif()
 target_link_libraries(stepsynth_optimize
   PUBLIC fmt::fmt Threads::Threads
-  PRIVATE ${STEPSYNTH_NLOPT_TARGET} PkgConfig::IPOPT)
+  PRIVATE ${STEPSYNTH_NLOPT_TARGET} PkgConfig::IPOPT Eigen3::Eigen)
 
 # The design questions (shortest slider, least acceleration, frontier,
 # comparison) as optimize::Problem instances over simulations.
@@ -178,6 +181,7 @@ add_library(stepsynth_problems
   problems/progress.cpp
   problems/synthesis.cpp
   problems/synthesis_phases.cpp
+  problems/design_gradients.cpp
   problems/robust_synthesis.cpp
   problems/thesis_procedure.cpp
   problems/method_designs.cpp

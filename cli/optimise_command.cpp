@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 
 struct OptimiseArgs {
   problems::Question question = problems::Question::kShortestSlider;
-  std::string problem_path, json_path, scenario_out, report_path, sweep, backend, algorithm, strategy;
+  std::string problem_path, json_path, scenario_out, report_path, sweep, backend, algorithm, strategy, polish;
   int max_evaluations = 0, starts = 0, threads = -1;
   unsigned seed = 0;
   double max_time = 0.0;
@@ -41,13 +41,14 @@ struct OptimiseArgs {
   UnitsFlag units;
   CLI::Option *json = nullptr, *scenario = nullptr, *report = nullptr, *sweep_opt = nullptr, *backend_opt = nullptr,
               *algorithm_opt = nullptr, *evals_opt = nullptr, *starts_opt = nullptr, *threads_opt = nullptr,
-              *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr;
+              *seed_opt = nullptr, *time_opt = nullptr, *strategy_opt = nullptr, *polish_opt = nullptr;
 };
 
 /// The flags that were given, as the library's options (commands/optimise_run.hpp).
 commands::OptimiseOptions OptionsOf(const OptimiseArgs& a) {
   commands::OptimiseOptions o;
   if (a.strategy_opt->count()) o.strategy = a.strategy;
+  if (a.polish_opt->count()) o.polish = a.polish;
   if (a.backend_opt->count()) o.backend = a.backend;
   if (a.algorithm_opt->count()) o.algorithm = a.algorithm;
   if (a.evals_opt->count()) o.max_evaluations = a.max_evaluations;
@@ -109,6 +110,7 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.report = sub->add_option("--report", a.report_path, "Write a self-contained HTML report")->type_name("FILE");
   a.sweep_opt = sub->add_option("--sweep", a.sweep, "Frontier over the step height: step.height=FROM:TO:STEP (units allowed, e.g. 1.5in:3.5in:0.25in)")->type_name("SPEC");
   a.strategy_opt = sub->add_option("--strategy", a.strategy, "synthesis (default) | backend: the NLopt/Ipopt back-end alone (overrides solver.strategy)")->check(CLI::IsMember({"synthesis", "backend"}));
+  a.polish_opt = sub->add_option("--polish", a.polish, "gradient (default): SLSQP on the climb's exact gradients, held to each candidate's event sequence | cobyla (overrides solver.polish)")->check(CLI::IsMember({"gradient", "cobyla"}));
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
   a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(IntegerIn(1, 100000000, "a number of simulations, e.g. 5000"));

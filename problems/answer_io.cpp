@@ -115,6 +115,22 @@ nlohmann::json StartsJson(const std::vector<StartOutcome>& starts) {
 }
 }  // namespace
 
+namespace {
+
+/// {"kkt_residual", "active_bounds", "active_constraints", "multipliers", "local_optimum", "verdict"}, or null.
+nlohmann::json OptimalityJson(const std::optional<optimize::KktCheck>& k) {
+  if (!k) return nullptr;
+  return {{"kkt_residual", k->checked ? Finite(k->residual) : nlohmann::json(nullptr)},
+          {"tolerance", k->tolerance},
+          {"active_bounds", k->active_bounds},
+          {"active_constraints", k->active_constraints},
+          {"multipliers", k->multipliers},
+          {"local_optimum", k->local_optimum},
+          {"verdict", k->Verdict()}};
+}
+
+}  // namespace
+
 nlohmann::json AnswerToJson(const Answer& a) {
   const optimize::Summary& s = a.summary;
   nlohmann::json vars = nlohmann::json::array();
@@ -180,6 +196,7 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"motor_requirement", MotorRequirementJson(a.verification)},
           {"mujoco_check", MujocoCheckJson(a)},
           {"verdict", a.verdict},
+          {"optimality", OptimalityJson(a.optimality)},
           {"evaluations", s.evaluations},
           {"wall_time", s.wall_time_s},
           {"variables", vars},
@@ -197,7 +214,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
             {"solver",
              {{"strategy", ToString(a.spec.strategy)},
               {"backend", o.backend == optimize::Backend::kNlopt ? "nlopt" : "ipopt"}, {"algorithm", o.algorithm},
-              {"local_algorithm", o.local_algorithm}, {"polish", o.polish}, {"max_evaluations", o.max_evaluations},
+              {"local_algorithm", o.local_algorithm}, {"polish", o.polish},
+              {"synthesis_polish", ToString(a.spec.synthesis.polish)}, {"max_evaluations", o.max_evaluations},
               {"max_time", o.max_time_s}, {"starts", o.starts}, {"seed", o.seed}, {"threads", o.threads},
               {"confirm_with_mujoco", a.spec.confirm.required}}}}},
           {"scenario", ScenarioToJson(a.best)},
@@ -205,6 +223,21 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"result", ResultToJson(a.result, a.best)},
           {"verification", BriefResult(a.verification)}};
 }
+
+namespace {
+
+/// "optimality: VERDICT; active bounds ...; active constraints ...".
+std::string OptimalityLine(const optimize::KktCheck& k) {
+  auto list = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s.empty() ? std::string("none") : s;
+  };
+  return fmt::format("optimality: {}; active bounds: {}; active constraints: {}\n", k.Verdict(), list(k.active_bounds),
+                     list(k.active_constraints));
+}
+
+}  // namespace
 
 std::string Answer::Report() const {
   // The summary's line with the objective in its unit (Summary::BriefReport
@@ -243,6 +276,7 @@ std::string Answer::Report() const {
                      ShowLength(verification.margins.climb_margin_m, spec.units, true),
                      rigid_verified ? "passed" : "NOT passed");
   out += MotorRequirementLine(verification);
+  if (optimality) out += OptimalityLine(*optimality);
   if (mujoco) out += "second opinion " + SecondOpinionLine(*mujoco, spec.units) + "\n";
   else if (!spec.confirm.required) out += "MuJoCo (second opinion): not asked (solver.confirm_with_mujoco = false)\n";
   if (spec.robust.enabled()) {

@@ -230,6 +230,27 @@ void ReadLanding(const Section& t, ProblemSpec& spec) {
     t.locator().Fail(n, "solver.landing: needs step.gap free in [variables] (its bounds bound the gap that follows)");
 }
 
+/// solver.polish: "gradient" | "cobyla", the synthesis's local polish
+/// (SynthesisOptions::polish, default "gradient"); or true | false, the
+/// backend strategy's polish after a global NLopt method (Options::polish).
+void ReadPolish(const Section& t, ProblemSpec& spec) {
+  const toml::node* n = t.Find("polish");
+  if (n == nullptr) return;
+  if (const auto* b = n->as_boolean()) {
+    spec.solver.polish = b->get();
+    return;
+  }
+  const auto* str = n->as_string();
+  const std::string v = str ? str->get() : std::string();
+  if (v == "gradient") spec.synthesis.polish = PolishMethod::kGradient;
+  else if (v == "cobyla") spec.synthesis.polish = PolishMethod::kCobyla;
+  else
+    t.locator().Fail(n, fmt::format("solver.polish = {}: must be \"gradient\" (SLSQP on the climb's exact gradients, the "
+                                    "default) or \"cobyla\" (the synthesis's polish), or true / false (the backend "
+                                    "strategy's polish after a global method)",
+                                    str ? "\"" + v + "\"" : std::string("a non-string value")));
+}
+
 /// solver.max_evaluations when the file gives none: no cap below the wall time.
 constexpr long kUnboundedEvaluations = 100000000;
 /// solver.max_time when the file gives none, s: a robust question (the
@@ -265,7 +286,7 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   o.backend = backend == 0 ? optimize::Backend::kNlopt : optimize::Backend::kIpopt;
   o.algorithm = t.String("algorithm").value_or(o.algorithm);
   o.local_algorithm = t.String("local_algorithm").value_or(o.local_algorithm);
-  o.polish = t.Bool("polish", o.polish);
+  ReadPolish(t, spec);
   // Integers are range-checked before narrowing (no wrap-around).
   // The budget is the wall clock: with no max_evaluations the evaluation cap
   // is out of reach (a search bounded by a hidden count would end in seconds),

@@ -16,6 +16,7 @@
 #include "io/unit_system.hpp"
 #include "io/units.hpp"
 #include "problems/compare_robustness.hpp"
+#include "problems/design_gradients.hpp"
 #include "problems/frontier.hpp"
 #include "problems/method_designs.hpp"
 #include "problems/phase_parameters.hpp"
@@ -199,6 +200,20 @@ void SolveRobustly(const ProblemSpec& spec, Answer& a, std::string& why) {
   }
 }
 
+/// The KKT check of the answer on the nominal problem as the search ran it
+/// (its integrator, friction law and tolerance): a robust requirement has no
+/// gradient and is named in the verdict instead.
+optimize::KktCheck AnswerOptimality(const ProblemSpec& spec, const std::vector<double>& x) {
+  ClimbProblem nominal(spec.Space(), spec.objective, spec.requirements);
+  nominal.SetSearchIntegrator(spec.search_integrator);
+  nominal.SetSearchRailFriction(spec.search_rail_friction);
+  // The robust synthesis's searches run at solver.search_rtol, the nominal one at the design's own.
+  if (spec.robust.enabled() && spec.strategy == Strategy::kSynthesis) nominal.SetSearchTolerance(spec.search_rtol);
+  optimize::KktOptions k;
+  k.feasibility = spec.solver.constraint_tolerance;
+  return CheckDesignOptimality(nominal, x, spec.robust.enabled() ? spec.robust.success_probability : 0.0, k);
+}
+
 }  // namespace
 
 Answer SolveProblem(const ProblemSpec& given) {
@@ -228,6 +243,7 @@ Answer SolveProblem(const ProblemSpec& given) {
     a.verified = false;
   }
   a.verdict = Verdict(a, why);
+  a.optimality = AnswerOptimality(spec, a.summary.x);
   return a;
 }
 

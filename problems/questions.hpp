@@ -14,6 +14,7 @@
 
 #include "core/sim/result.hpp"
 #include "core/scenario/scenario.hpp"
+#include "optimize/kkt_check.hpp"
 #include "optimize/solver.hpp"
 #include "problems/compare_gap_sweep.hpp"
 #include "problems/confirmation.hpp"
@@ -56,6 +57,10 @@ struct Answer {
   SynthesisTrace synthesis;    ///< the synthesis strategy's phases and first feasible design (empty for the backend strategy)
   /// With solver.starts > 1 (the synthesis strategy): every start, this answer among them.
   std::vector<StartOutcome> starts;
+  /// The first-order optimality check of the answer (problems/design_gradients.hpp:
+  /// the KKT residual from exact gradients, the active bounds and
+  /// constraints, the verdict); unset when no point was evaluated.
+  std::optional<optimize::KktCheck> optimality;
   /// In a sweep: what the frontier's repair did with this point (problems/frontier.hpp), else empty.
   std::string frontier_note;
 

@@ -14,6 +14,7 @@
 #include "optimize/evaluator.hpp"
 #include "optimize/stop.hpp"
 #include "optimize/thread_pool.hpp"
+#include "problems/design_gradients.hpp"
 #include "problems/questions.hpp"
 #include "problems/robust_requirement.hpp"
 #include "problems/synthesis_phases.hpp"
@@ -229,6 +230,10 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
     if (round > 0 && (o1.max_time_s < 0.5 || o1.max_evaluations < 100)) break;
     optimize::Evaluator ev1(*nominal_synthesis, o1, &pool);
     Run run1{ev1, o1, synth, trace};
+    if (synth.landing_m.first < synth.landing_m.second)
+      run1.no_gradients_reason = "solver.landing: the landing parametrisation's gap follows from a probe run, which has no gradient";
+    else
+      run1.gradients = MakeGradientOracle(nominal, ev1.constraint_names());
     const int global = std::max(8, static_cast<int>(synth.global_fraction * o1.max_evaluations));
     const std::vector<PointPtr> final_population =
         GlobalPhase(run1, round == 0 ? seeds : std::vector<std::vector<double>>{}, global);

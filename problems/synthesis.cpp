@@ -17,12 +17,15 @@
 #include "optimize/sobol.hpp"
 #include "optimize/stop.hpp"
 #include "optimize/thread_pool.hpp"
+#include "problems/design_gradients.hpp"
 #include "problems/gap_parametrisation.hpp"
 #include "problems/progress.hpp"
 #include "problems/questions.hpp"
 #include "problems/synthesis_phases.hpp"
 
 namespace stepsynth::problems {
+
+const char* ToString(PolishMethod m) { return m == PolishMethod::kGradient ? "gradient" : "cobyla"; }
 
 SynthesisProblem::SynthesisProblem(const ClimbProblem& climb, std::pair<double, double> landing_m)
     : climb_(climb), landing_m_(landing_m) {
@@ -143,6 +146,17 @@ class ObjectiveBoundProblem final : public optimize::Problem {
   double bound_;
 };
 
+/// The gradient polish's oracle for a round's evaluator (its constraints:
+/// the synthesis problem's, plus the objective bound of a later round).
+void SetGradients(Run& run, const ClimbProblem& problem, const SynthesisOptions& tuning,
+                  std::optional<double> objective_bound) {
+  if (tuning.landing_m.first < tuning.landing_m.second) {
+    run.no_gradients_reason = "solver.landing: the landing parametrisation's gap follows from a probe run, which has no gradient";
+    return;
+  }
+  run.gradients = MakeGradientOracle(problem, run.ev.constraint_names(), objective_bound);
+}
+
 /// One round: phases 1 to 4 on `p` (the synthesis problem, or it with an
 /// objective bound) within `o`'s budget.
 struct Round {
@@ -157,9 +171,11 @@ struct Round {
 
 Round RunRound(const optimize::Problem& p, const SynthesisProblem& synthesis, const ClimbProblem& problem,
                const optimize::Options& o, const SynthesisOptions& tuning, const std::vector<std::vector<double>>& seeds,
-               SynthesisTrace& trace, optimize::ThreadPool* pool, int evaluation_offset, double time_offset_s) {
+               SynthesisTrace& trace, optimize::ThreadPool* pool, int evaluation_offset, double time_offset_s,
+               std::optional<double> objective_bound = std::nullopt) {
   optimize::Evaluator ev(p, o, pool);
   Run run{ev, o, tuning, trace};
+  SetGradients(run, problem, tuning, objective_bound);
   const int global_budget = std::max(8, static_cast<int>(tuning.global_fraction * o.max_evaluations));
   const int first_before = trace.first_feasible_evaluation;
   std::vector<PointPtr> candidates = GlobalPhase(run, seeds, global_budget);
@@ -190,8 +206,11 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
                              const std::vector<std::vector<double>>& seeds, SynthesisTrace* trace_out) {
   const auto t0 = std::chrono::steady_clock::now();
   optimize::Summary s;
+  const char* local = options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA";
   s.backend = fmt::format("synthesis (scrambled Sobol, differential evolution on progress then objective, {} polish)",
-                          options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA");
+                          tuning.polish == PolishMethod::kGradient
+                              ? fmt::format("{} on exact gradients (else {})", tuning.gradient_polish.algorithm, local)
+                              : std::string(local));
   if (tuning.landing_m.first < tuning.landing_m.second)
     s.backend += fmt::format("; searching the front wheel's landing past the riser in [{:.3g}, {:.3g}] m, the gap follows",
                              tuning.landing_m.first, tuning.landing_m.second);
@@ -240,7 +259,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
       Phase(trace, options, fmt::format("round {}: searching for a design with objective <= {:.6g} ({} evaluations, "
                                         "{:.1f} s left)", k + 1, bound, o.max_evaluations, o.max_time_s));
       const ObjectiveBoundProblem bounded(synthesis, bound);
-      r = RunRound(bounded, synthesis, problem, o, tuning, {best.chosen->x}, trace, &pool, evaluations, elapsed);
+      r = RunRound(bounded, synthesis, problem, o, tuning, {best.chosen->x}, trace, &pool, evaluations, elapsed, bound);
     } else {
       Phase(trace, options, fmt::format("round {}: no verified design yet; searching again from a fresh sample (seed {}, "
                                         "{} evaluations, {:.1f} s left)", k + 1, o.seed, o.max_evaluations, o.max_time_s));
@@ -289,8 +308,10 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
                                 ? fmt::format("first feasible design at evaluation {} ({:.1f} s)",
                                               trace.first_feasible_evaluation, trace.first_feasible_time_s)
                                 : "no feasible design";
-  const std::string counts = fmt::format("{}; {} round(s), {} Sobol points, {} generations, {} polishes, {} verifications",
+  const std::string counts = fmt::format("{}; {} round(s), {} Sobol points, {} generations, {} polishes ({} on gradients, "
+                                         "{} of them fell back to {}), {} verifications",
                                          first, 1 + trace.rounds, trace.sobol_points, trace.generations, trace.polishes,
+                                         trace.gradient_polishes - trace.polish_fallbacks, trace.polish_fallbacks, local,
                                          trace.verifications);
   const std::string answer_at = fmt::format("; the answer is evaluation {}", trace.answer_evaluation);
   Conclude(s, options, stop, evaluations >= options.max_evaluations, verified, "feasible", chosen->worst_constraint);

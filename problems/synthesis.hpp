@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "optimize/differential_evolution.hpp"
+#include "optimize/gradient_polish.hpp"
 #include "optimize/problem.hpp"
 #include "optimize/solver.hpp"
 #include "problems/climb_problem.hpp"
@@ -53,6 +54,10 @@ class SynthesisProblem final : public optimize::Problem {
   std::pair<double, double> landing_m_;
 };
 
+/// The synthesis's local polish (SynthesisOptions::polish, solver.polish).
+enum class PolishMethod { kGradient, kCobyla };
+const char* ToString(PolishMethod m);
+
 /// Tuning of the strategy; every default is meant for any problem file (none
 /// is tuned to one landscape). The budget and the seed are optimize::Options'.
 struct SynthesisOptions {
@@ -63,6 +68,13 @@ struct SynthesisOptions {
   int sobol_points = 0;          ///< 0: 32 per free variable, in [128, 1024], rounded up to a power of 2
   int population = 0;            ///< 0: 5 per free variable, in [20, 60]
   int polish_starts = 4;         ///< distinct points polished (best first)
+  /// solver.polish: the local polish of phase 3. kGradient: LD_SLSQP on the
+  /// climb's exact gradients, held to each candidate's event sequence
+  /// (optimize/gradient_polish.hpp), falling back to COBYLA for a candidate
+  /// it cannot start from (no climb, a margin with no gradient, the landing
+  /// parametrisation); kCobyla: COBYLA alone (the polish until issue 24).
+  PolishMethod polish = PolishMethod::kGradient;
+  optimize::GradientPolishOptions gradient_polish;  ///< the gradient polish's tuning
   double polish_step = 0.02;     ///< COBYLA's initial step, share of each range
   int verify_candidates = 8;     ///< feasible designs tried per round, best first, until one verifies
   /// Rounds of the whole strategy, each with what is left of the budget:
@@ -87,6 +99,8 @@ struct SynthesisTrace {
   int answer_evaluation = 0;           ///< the evaluation (1-based) that found the answer
   int confirmations = 0, confirmed = 0; ///< verified candidates asked MuJoCo (SynthesisOptions::confirm), and confirmed by it
   int sobol_points = 0, generations = 0, polishes = 0, verifications = 0;
+  int gradient_polishes = 0;           ///< polishes on exact gradients (SynthesisOptions::polish)
+  int polish_fallbacks = 0;            ///< of them, fallen back to COBYLA (the phase line says why)
   int rounds = 0;                      ///< later rounds run (SynthesisOptions::max_rounds)
   std::string phases;                  ///< one line per phase
 };

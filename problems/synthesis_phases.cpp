@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "optimize/differential_evolution.hpp"
+#include "optimize/gradient_polish.hpp"
 #include "optimize/local_polish.hpp"
 #include "optimize/sobol.hpp"
 #include "optimize/stop.hpp"
@@ -129,7 +131,7 @@ std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double
   return r.population;
 }
 
-/// Phase 3: COBYLA from several distinct points of the population.
+/// Phase 3: the polish from several distinct points of the population.
 std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& population, int budget) {
   std::vector<PointPtr> ranked = population;
   std::sort(ranked.begin(), ranked.end(), ByMerit);
@@ -138,21 +140,43 @@ std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& populat
   optimize::PolishOptions po;
   po.algorithm = run.options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA";
   po.initial_step = run.tuning.polish_step;
+  const bool gradient = run.tuning.polish == PolishMethod::kGradient;
   int left = budget;
   for (std::size_t k = 0; k < from.size() && left > 0 && run.stop == optimize::StopReason::kNone; ++k) {
     optimize::StartContext ctx;
     ctx.index = static_cast<int>(k) + 1;
     ctx.limit = left / static_cast<int>(from.size() - k);
     ctx.best = from[k];
-    const optimize::PolishOutcome p = optimize::Polish(run.ev, ctx, from[k]->x, po);
+    std::string how;
+    bool done = false;
+    const auto started = std::chrono::steady_clock::now();
+    if (gradient && run.gradients) {
+      ++run.trace.gradient_polishes;
+      const optimize::GradientPolishOutcome g =
+          optimize::GradientPolish(run.ev, ctx, from[k]->x, run.gradients, run.tuning.gradient_polish);
+      done = g.proceeded;
+      how = g.message;
+      if (!done) {
+        ++run.trace.polish_fallbacks;
+        how = fmt::format("gradient polish cannot proceed ({}), fell back to {}", g.message, po.algorithm);
+      }
+    } else if (gradient) {
+      ++run.trace.gradient_polishes;
+      ++run.trace.polish_fallbacks;
+      how = fmt::format("gradient polish cannot proceed ({}), fell back to {}", run.no_gradients_reason, po.algorithm);
+    }
+    if (!done) {
+      const optimize::PolishOutcome p = optimize::Polish(run.ev, ctx, from[k]->x, po);
+      how = how.empty() ? p.message : how + ": " + p.message;
+    }
     left -= ctx.used;
     ++run.trace.polishes;
     if (ctx.stop == optimize::StopReason::kInterrupted || ctx.stop == optimize::StopReason::kMaxTime) run.stop = ctx.stop;
     if (ctx.best) out.push_back(ctx.best);
     NoteFeasible(run.ev, run.trace, run.options);
     Phase(run.trace, run.options,
-          fmt::format("polish {} of {} ({} evaluations): {}; objective {} -> {} ({})", k + 1, from.size(),
-                      ctx.used, p.message, run.options.ShowObjective(from[k]->evaluation.objective),
+          fmt::format("polish {} of {} ({} evaluations, {:.2f} s): {}; objective {} -> {} ({})", k + 1, from.size(),
+                      ctx.used, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), how, run.options.ShowObjective(from[k]->evaluation.objective),
                       ctx.best ? run.options.ShowObjective(ctx.best->evaluation.objective) : std::string("-"),
                       ctx.best && ctx.best->feasible ? "feasible" : "infeasible"));
   }

@@ -38,6 +38,10 @@ struct Run {
   const SynthesisOptions& tuning;
   SynthesisTrace& trace;
   optimize::StopReason stop = optimize::StopReason::kNone;  ///< set when the budget, the time or a stop request ended a phase
+  /// The exact gradients of ev's problem (problems/design_gradients.hpp) for
+  /// the gradient polish; empty: none (the polish is COBYLA, and says why).
+  optimize::GradientOracle gradients = {};
+  std::string no_gradients_reason = "no gradients for this problem";  ///< said when `gradients` is empty
 };
 
 /// Phases 1 and 2: a scrambled Sobol sample (after `seeds` and the
@@ -45,8 +49,10 @@ struct Run {
 /// within `budget` evaluations. Returns the final population, best first.
 std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double>>& seeds, int budget);
 
-/// Phase 3: COBYLA (or BOBYQA) from up to tuning.polish_starts distinct good
-/// points of `population`, sharing `budget`. Returns the best point of each.
+/// Phase 3: from up to tuning.polish_starts distinct good points of
+/// `population`, sharing `budget`, the polish of tuning.polish: the gradient
+/// polish on run.gradients, falling back to COBYLA (or BOBYQA) for a start it
+/// cannot proceed from; or COBYLA alone. Returns the best point of each.
 std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& population, int budget);
 
 /// The seed of round k (k >= 1) of a run seeded `seed`: a SplitMix64 mix, so

@@ -38,7 +38,8 @@ TEST(ProblemSpec, WrongTypesInTheSolverTableAreErrors) {
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_evaluations = \"10\"\n"),
                   "hostile_problem.toml:5:19: solver.max_evaluations: expected an integer");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nseed = \"abc\"\n"), "solver.seed: expected an integer");
-  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\npolish = \"no\"\n"), "solver.polish: expected a boolean");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\npolish = \"no\"\n"), "solver.polish = \"no\": must be \"gradient\"");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\npolish = 3\n"), "solver.polish = a non-string value: must be");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_time = \"5 s\"\n"), "solver.max_time: expected a number");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nbackend = 3\n"), "solver.backend");
 }
