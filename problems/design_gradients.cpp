@@ -213,8 +213,13 @@ std::string SequenceNote(const ClimbProblem& problem, const std::vector<double>&
       return fmt::format("; a step of {:g} of the ranges down the feasible descent direction changes the event sequence: "
                          "the answer sits where the sequence changes, beyond the gradients' reach", kDescentProbe);
     const optimize::Evaluation e = problem.Assess(y, r);
-    return fmt::format("; a step of {:g} of the ranges down the feasible descent direction keeps the sequence (objective "
-                       "{:+.3g}): not converged", kDescentProbe, e.objective - problem.ObjectiveAt(x));
+    double worst = 0.0;
+    for (double g : e.constraints) worst = std::min(worst, g);
+    if (worst >= -1e-7)
+      return fmt::format("; a step of {:g} of the ranges down the feasible descent direction keeps the sequence and is "
+                         "feasible, objective {:+.3g}: not converged", kDescentProbe, e.objective - problem.ObjectiveAt(x));
+    return fmt::format("; a step of {:g} of the ranges down the feasible descent direction keeps the sequence but "
+                       "violates a constraint by {:.3g} (curvature or a constraint near active)", kDescentProbe, -worst);
   } catch (const std::exception& e) {
     return std::string("; the descent probe failed: ") + e.what();
   }
