@@ -51,6 +51,7 @@ json OptimiseReportPayload(const json& answer) {
           {"verdict", At(answer, "verdict")},
           {"mujoco_check", At(answer, "mujoco_check")},
           {"success_probability", At(answer, "success_probability")},
+          {"optimality", At(answer, "optimality")},
           {"evaluations", At(answer, "evaluations")},
           {"history", history},
           {"designs", json::array({design})}};

@@ -481,6 +481,13 @@ function main() {
       const second = mj ? ` \u00b7 MuJoCo: ${mj.outcome} (${mj.confirmed ? "confirmed" : "NOT confirmed"})` : "";
       lines.push(el("p", { class: "ss-verdict", text: `${payload.verified ? "verified" : "NOT verified"}${second}: ${payload.verdict}` }));
     }
+    // The KKT check of the answer on exact gradients (optimize/kkt_check.hpp).
+    const opt = payload.optimality;
+    if (opt && typeof opt.verdict === "string") {
+      const list = (v) => (v && v.length ? v.join(", ") : "none");
+      lines.push(el("p", { class: "ss-optimality", text: `optimality: ${opt.verdict} \u00b7 active bounds: ${list(opt.active_bounds)}` +
+        ` \u00b7 active constraints: ${list(opt.active_constraints)}` }));
+    }
     // The probability of climbing under the scatter, in both engines (robust answers).
     const sp = payload.success_probability;
     if (sp && (sp.rigid || sp.mujoco)) {

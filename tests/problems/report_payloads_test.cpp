@@ -54,6 +54,30 @@ TEST(ReportPayloads, OptimiseCarriesTheVerdictAndMujocosOpinion) {
   EXPECT_EQ(p["verdict"], a.verdict);
   EXPECT_EQ(p["mujoco_check"]["outcome"], "flipped_forward");
   EXPECT_EQ(p["mujoco_check"]["confirmed"], false);
+  EXPECT_TRUE(p["optimality"].is_null());  // no check was made
+}
+
+TEST(ReportPayloads, OptimiseCarriesTheKktCheck) {
+  Answer a;
+  a.best = stepsynth::testing::Climber();
+  a.result = Simulate(a.best);
+  optimize::KktCheck k;
+  k.checked = true;
+  k.feasible = true;
+  k.local_optimum = true;
+  k.tolerance = 1e-3;
+  k.residual = 2e-9;
+  k.active_bounds = {"slider.height (lower)"};
+  a.optimality = k;
+  const nlohmann::json j = AnswerToJson(a);
+  EXPECT_EQ(j["optimality"]["kkt_residual"], 2e-9);
+  EXPECT_EQ(j["optimality"]["active_bounds"][0], "slider.height (lower)");
+  EXPECT_EQ(j["optimality"]["verdict"], "local optimum (KKT residual 2e-09 <= 1e-03)");
+  const nlohmann::json p = OptimiseReportPayload(j);
+  EXPECT_EQ(p["optimality"], j["optimality"]);
+  EXPECT_NE(a.Report().find("optimality: local optimum (KKT residual 2e-09 <= 1e-03); active bounds: slider.height (lower); "
+                            "active constraints: none"),
+            std::string::npos) << a.Report();
 }
 
 /// An answer with a result and `evaluations` evaluations in its history: a
