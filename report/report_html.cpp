@@ -136,6 +136,17 @@ void CheckPayload(const json& p, const std::string& kind) {
       if (!o.is_object() || !o.contains("gradient") || !o["gradient"].is_object())
         Bad(fmt::format("outputs.{} needs an object \"gradient\"", name));
     }
+  } else if (kind == "reliability") {
+    // commands/reliability_run.hpp: the index and the design point's inputs.
+    for (const char* key : {"beta", "failure_probability", "inputs"}) {
+      if (!p.contains(key)) Bad(fmt::format("kind \"reliability\" needs \"{}\"", key));
+    }
+    if (!p["inputs"].is_array()) Bad("kind \"reliability\" needs an array \"inputs\"");
+    for (std::size_t i = 0; i < p["inputs"].size(); ++i) {
+      const json& x = p["inputs"][i];
+      if (!x.is_object() || !x.contains("name") || !x["name"].is_string())
+        Bad(fmt::format("inputs[{}] needs a string \"name\"", i));
+    }
   } else if (kind == "optimise") {
     const json& history = array_of("history");
     for (std::size_t i = 0; i < history.size(); ++i) {
@@ -230,15 +241,15 @@ std::string ReportKind(const json& payload) {
   if (!payload.is_object()) Bad("not a JSON object");
   if (!payload.contains("kind")) {
     if (payload.contains("outcome")) return "simulate";
-    Bad("no \"kind\" (one of simulate, compare, sweep, optimise, robustness, crosscheck, sensitivities)");
+    Bad("no \"kind\" (one of simulate, compare, sweep, optimise, robustness, crosscheck, sensitivities, reliability)");
   }
   if (!payload["kind"].is_string()) Bad("\"kind\" is not a string");
   const std::string kind = payload["kind"].get<std::string>();
   if (kind == "optimize") return "optimise";
   if (kind != "simulate" && kind != "compare" && kind != "sweep" && kind != "optimise" &&
-      kind != "robustness" && kind != "crosscheck" && kind != "sensitivities") {
+      kind != "robustness" && kind != "crosscheck" && kind != "sensitivities" && kind != "reliability") {
     Bad(fmt::format("unknown kind \"{}\" (one of simulate, compare, sweep, optimise, robustness, crosscheck, "
-                    "sensitivities)",
+                    "sensitivities, reliability)",
                     kind));
   }
   return kind;

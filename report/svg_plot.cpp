@@ -382,6 +382,17 @@ std::vector<std::pair<std::string, std::string>> ResultFigures(const json& paylo
       }
       out.emplace_back(fmt::format("sensitivity_{}.svg", margin), RenderSvgBars(bars));
     }
+  } else if (kind == "reliability") {
+    // FORM's design point: each input's alpha, signed (alpha^2 is its share of beta^2).
+    SvgBars bars;
+    bars.title = fmt::format("{}: FORM design point, beta = {:.4g}", payload.value("scenario", std::string("scenario")),
+                             payload.at("beta").is_number() ? payload["beta"].get<double>() : std::numeric_limits<double>::quiet_NaN());
+    bars.value_label = "alpha (> 0: raising the input leads to failure; alpha^2 its share of beta^2)";
+    for (const json& x : payload.at("inputs")) {
+      const json& a = x.contains("alpha") ? x["alpha"] : json(nullptr);
+      bars.bars.emplace_back(x.at("name").get<std::string>(), a.is_number() ? a.get<double>() : std::numeric_limits<double>::quiet_NaN());
+    }
+    out.emplace_back("reliability.svg", RenderSvgBars(bars));
   } else if (kind == "crosscheck") {
     const json& m = payload.at("mujoco");
     const json& r = payload.at("rigid");

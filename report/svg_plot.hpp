@@ -55,7 +55,8 @@ std::string RenderSvgBars(const SvgBars& chart);
 /// summary; theta.svg and delta.svg of MuJoCo's run, the rigid model's event
 /// times marked, for a crosscheck; sensitivity_<margin>.svg (each key's
 /// d margin / d key x range) for each margin with a gradient of a
-/// sensitivities JSON. Throws std::invalid_argument for a payload
+/// sensitivities JSON; reliability.svg (each input's alpha at FORM's design
+/// point) for a reliability JSON. Throws std::invalid_argument for a payload
 /// of none of these forms.
 std::vector<std::pair<std::string, std::string>> ResultFigures(const nlohmann::json& payload);
 

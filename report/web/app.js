@@ -475,6 +475,47 @@ function sensitivitiesView(app, p, meta) {
   API.sensitivities = () => margins.map((m) => ({ margin: m, top: outputs[m].unknown ? null : ranked(outputs[m])[0].key }));
 }
 
+// kind "reliability" (`stepsynth robustness --form --json`, commands/reliability_run.hpp):
+// beta and FORM's failure probability (and Monte Carlo's beside it when it
+// ran), the design point by importance (alpha^2), and the checks across it
+// that say whether FORM's linearisation holds there.
+function reliabilityView(app, p, meta) {
+  const num = (x, d) => (typeof x === "number" && isFinite(x) ? SS.fmt(x, d) : "\u2014");
+  const mc = p.monte_carlo || null;
+  const lines = [meta,
+    el("p", { class: "ss-rel-summary", "data-beta": String(p.beta), "data-pf": String(p.failure_probability),
+      text: `${p.method || "FORM"} \u00b7 failure: not counted by the rule ${(p.counting && p.counting.rule) || ""} \u00b7 ` +
+        `beta ${num(p.beta, 4)}, P_f(FORM) ${num(p.failure_probability, 4)} (${p.termination || ""})` +
+        (typeof p.series_failure_probability === "number" ? `, series of the two modes ${num(p.series_failure_probability, 4)}` : "") +
+        ` \u00b7 ${p.simulations} simulations, ${num(p.wall_time_s, 3)} s` }),
+    ...(p.notes || []).map((n) => el("p", { class: "ss-bad ss-rel-note", text: "note: " + n }))];
+  if (mc) lines.push(el("p", { class: "ss-rel-mc", text: `Monte Carlo of the same rule: P_f ${num(mc.probability, 4)}` +
+    (mc.wilson95 ? ` (95 % ${num(mc.wilson95[0], 4)} .. ${num(mc.wilson95[1], 4)})` : "") + (mc.samples ? ` over ${mc.samples} samples` : "") }));
+  header(app, p, p.title || `${p.scenario || "scenario"}: first-order reliability`, lines);
+  const t = el("table", { class: "ss-table ss-rel-inputs" });
+  t.appendChild(el("tr", {}, ...["input", "alpha^2", "alpha", "median", "at the design point", "u*", "unit"].map((x) => el("th", { text: x }))));
+  const inputs = (p.inputs || []).slice().sort((a, b) => (b.importance || 0) - (a.importance || 0));
+  for (const x of inputs) t.appendChild(el("tr", { "data-input": x.name },
+    el("td", { text: x.name + (x.held ? " (held at nominal)" : "") }), el("td", { class: "ss-num", text: num(x.importance, 4) }),
+    el("td", { class: "ss-num", text: num(x.alpha, 3) }), el("td", { class: "ss-num", text: num(x.median, 6) }),
+    el("td", { class: "ss-num", text: num(x.design_value, 6) }), el("td", { class: "ss-num", text: num(x.u, 3) }),
+    el("td", { text: x.unit || "" })));
+  app.appendChild(el("div", { class: "ss-card", style: "overflow-x: auto" },
+    el("h3", { text: "the design point by importance (alpha > 0: raising the input leads to failure)" }), t));
+  const pt = (name, q) => (q ? el("tr", {}, el("td", { text: name }), el("td", { text: q.outcome || "" }),
+    el("td", { class: "ss-num", text: num(typeof q.g === "number" ? 1e3 * q.g : null, 3) + " mm" }), el("td", { text: q.term || "" }),
+    el("td", { text: q.counted ? "counted" : "not counted" }), el("td", { class: "ss-num", text: String((q.event_sequence || []).length) })) : null);
+  const checks = el("table", { class: "ss-table ss-rel-checks" });
+  checks.appendChild(el("tr", {}, ...["point", "outcome", "g", "term", "rule", "events"].map((x) => el("th", { text: x }))));
+  for (const [n, q] of [["start (u = 0)", p.start], ["design point u*", p.design_point], ["safe side", p.safe_side], ["failure side", p.failure_side]]) {
+    const row = pt(n, q);
+    if (row) checks.appendChild(row);
+  }
+  app.appendChild(el("div", { class: "ss-card" }, el("h3", { text: "across the design point" +
+    (p.continuous_at_design_point === false ? ": g is NOT continuous there (FORM's linearisation does not hold)" : "") }), checks));
+  API.reliability = () => ({ beta: p.beta, top: inputs.length ? inputs[0].name : null });
+}
+
 function main() {
   const app = document.getElementById("app");
   app.innerHTML = "";
@@ -603,6 +644,8 @@ function main() {
     crosscheckView(app, payload, meta);
   } else if (kind === "sensitivities") {
     sensitivitiesView(app, payload, meta);
+  } else if (kind === "reliability") {
+    reliabilityView(app, payload, meta);
   } else {
     app.appendChild(el("p", { text: "unknown report kind: " + kind }));
   }

@@ -135,7 +135,7 @@ const reportOf = (name, command, kind) => {
   const html = path.join(out, name + ".cli.html");
   execFileSync(stepsynth, [...command, "--json", json], { stdio: "pipe" });
   execFileSync(stepsynth, ["report", json, "-o", html], { stdio: "pipe" });
-  return { name, html, kind };
+  return { name, html, kind, data: JSON.parse(fs.readFileSync(json, "utf8")) };
 };
 const myProblem = path.join(examples, "problems", "my_robot.toml");
 const cheap = ["--max-evaluations", "30", "--threads", "1", "--no-mujoco", "--quiet"];
@@ -146,6 +146,7 @@ const everyKind = [
   reportOf("robustness-json", ["robustness", path.join(examples, "climbing.toml"), "--samples", "6", "--threads", "1", "--quiet"], "robustness"),
   reportOf("crosscheck-json", ["crosscheck", path.join(examples, "climbing.toml")], "crosscheck"),
   reportOf("sensitivities-json", ["sensitivities", path.join(examples, "climbing.toml")], "sensitivities"),
+  reportOf("reliability-json", ["robustness", path.join(examples, "optimum_0.5g_seed2.toml"), "--form", "--quiet"], "reliability"),
 ];
 
 // --- The browser ------------------------------------------------------------
@@ -364,6 +365,13 @@ for (const report of everyKind) {
     check(rows.length === 7, `${report.name}: 7 margin rows in the ranked table (got ${rows.length})`);
     const cm = rows.find((r) => r[0] === "climb_margin");
     check(cm && cm[1], `${report.name}: climb_margin's top key shown (${cm && cm[1]})`);
+  }
+  if (kind === "reliability") {
+    // The design point's inputs by importance, and beta in the summary.
+    const rows = await o.page.$$eval("table.ss-rel-inputs tr[data-input]", (els) => els.map((e) => e.dataset.input));
+    check(rows.length === report.data.inputs.length, `${report.name}: one row per uncertain input (got ${rows.length})`);
+    const top = await o.page.evaluate(() => window.stepsynthReport.reliability());
+    check(Number.isFinite(top.beta) && top.top === rows[0], `${report.name}: beta ${top.beta}, most important input ${top.top} first`);
   }
   await finish(report, o, report.name);
 }

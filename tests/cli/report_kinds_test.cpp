@@ -1,6 +1,6 @@
 // `stepsynth report` and `stepsynth plot` read every JSON stepsynth writes
 // (issue 27): simulate, optimise, optimise --sweep, compare, robustness,
-// merge, crosscheck. Each kind is made from the examples by the command that
+// merge, crosscheck, sensitivities, robustness --form. Each kind is made from the examples by the command that
 // writes it, then rendered; the page must embed that kind and `plot` must
 // draw the figures of that kind.
 #include <filesystem>
@@ -99,6 +99,15 @@ TEST_F(ReportKinds, SensitivitiesRankTheKeysOfEachMargin) {
   const std::string html = ReadFile(dir_ / "sensitivities.html");
   EXPECT_NE(html.find("\"event_sequence\""), std::string::npos);
   EXPECT_NE(ReadFile(dir_ / "svg_sensitivities" / "sensitivity_climb_margin.svg").find("step.gap"), std::string::npos);
+}
+
+TEST_F(ReportKinds, ReliabilityShowsTheDesignPointByImportance) {
+  RendersAs("robustness '" + Example("optimum_0.5g_seed2.toml") + "' --form --json '" + Out("r.json") + "'", Out("r.json"),
+            "reliability", {"reliability.svg"});
+  const std::string html = ReadFile(dir_ / "reliability.html");
+  EXPECT_NE(html.find("reliabilityView"), std::string::npos);  // the page's view of this kind
+  EXPECT_NE(html.find("\"design_point\""), std::string::npos);
+  EXPECT_NE(ReadFile(dir_ / "svg_reliability" / "reliability.svg").find("step.gap"), std::string::npos);
 }
 
 TEST_F(ReportKinds, AJsonOfNoKindNamesTheKindsItKnows) {
