@@ -24,7 +24,11 @@ ReliabilityRun RunReliability(const ReliabilityRequest& r) {
   if (r.check_samples < 0 || r.check_samples > 100000000)
     throw InputError(fmt::format("--samples {}: must be in [1, 100000000] with --form", r.check_samples));
   bool defaulted = false;
-  auto [scenario, model] = LoadScenarioAndUncertainty(r.scenario_path, defaulted);
+  // Named values, not a structured binding: clang (Debian's) refuses to
+  // capture a binding in the lambda below.
+  const auto loaded = LoadScenarioAndUncertainty(r.scenario_path, defaulted);
+  const Scenario& scenario = loaded.first;
+  const robust::UncertaintyModel& model = loaded.second;
   const robust::SampleSpace space = [&] {
     try {
       return robust::SampleSpace(scenario, model);
