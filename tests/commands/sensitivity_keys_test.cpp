@@ -20,7 +20,8 @@ const SensitivityKey* Find(const std::vector<SensitivityKey>& keys, const std::s
 
 TEST(SensitivityKeys, TheRailsInclinationIsADefaultKeyOfAnInclinedRailAndOnRequestForAHorizontalOne) {
   Scenario horizontal;
-  const SensitivityKey* at_zero = Find(SensitivityKeysFor(horizontal), "slider.inclination");
+  const std::vector<SensitivityKey> horizontal_keys = SensitivityKeysFor(horizontal);  // Find points into it
+  const SensitivityKey* at_zero = Find(horizontal_keys, "slider.inclination");
   ASSERT_NE(at_zero, nullptr);
   EXPECT_FALSE(at_zero->by_default);
   EXPECT_STREQ(at_zero->unit, "rad");
