@@ -72,10 +72,11 @@ FrontierRepair RepairFrontier(std::vector<Answer>& frontier, const std::function
       if (k >= 2 && frontier[k - 2].summary.feasible && !frontier[k - 2].summary.x.empty())
         s.seeds.push_back(frontier[k - 2].summary.x);
       if (!lower.summary.x.empty()) s.seeds.push_back(lower.summary.x);
-      std::cerr << fmt::format("sweep repair: the {:.3f} in step needs more than the {:.3f} in step above it ({} "
-                               "against {}): searching it again from that design\n",
-                               lower.spec.base.step.height_m / kInchM, upper.spec.base.step.height_m / kInchM,
-                               ObjectiveText(lower), ObjectiveText(upper));
+      if (lower.spec.solver.progress)
+        std::cerr << fmt::format("sweep repair: the {:.3f} in step needs more than the {:.3f} in step above it ({} "
+                                 "against {}): searching it again from that design\n",
+                                 lower.spec.base.step.height_m / kInchM, upper.spec.base.step.height_m / kInchM,
+                                 ObjectiveText(lower), ObjectiveText(upper));
       Answer again = solve(s);
       ++repair.searches;
       const std::string before = ObjectiveText(lower);

@@ -32,8 +32,9 @@ std::vector<Answer> SweepUpward(const ProblemSpec& spec, const std::vector<doubl
   std::vector<Answer> out;
   for (std::size_t i = first; i < end; ++i) {
     ProblemSpec s = SpecAtHeight(spec, heights[i]);
-    std::cerr << fmt::format("sweep {}/{}: step height {}\n", i + 1, heights.size(),
-                             ShowLength(s.base.step.height_m, spec.units));
+    if (spec.solver.progress)
+      std::cerr << fmt::format("sweep {}/{}: step height {}\n", i + 1, heights.size(),
+                               ShowLength(s.base.step.height_m, spec.units));
     try {
       Validate(s.base);
     } catch (const std::invalid_argument& e) {

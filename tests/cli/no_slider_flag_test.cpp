@@ -50,6 +50,14 @@ TEST_F(NoSliderFlag, WorksWithASweep) {
     if (!p.at("answer").is_null()) EXPECT_EQ(p.at("answer").at("scenario").at("slider").at("locked"), true);
 }
 
+// --quiet silences the sweep's own lines ("sweep i/n: step height ..."), not only the searches'.
+TEST_F(NoSliderFlag, AQuietSweepWritesNothingOnStderr) {
+  const CliRun r = Run(MinAccel() + " --no-slider --sweep step.height=1.6in:1.65in:0.05in");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("1.650"), std::string::npos) << r.out;
+}
+
 TEST_F(NoSliderFlag, ShortestSliderIsRefusedWithTheReason) {
   const CliRun r = Run("optimise shortest-slider '" + Example("problems/shortest_slider.toml") + "' --no-slider --quiet");
   EXPECT_EQ(r.exit_code, 2);
