@@ -62,7 +62,8 @@ int MergeSweep(const MergeArgs& a, const std::vector<nlohmann::json>& shards) {
   optimize::InstallInterruptHandler();  // a repair's search stops with its best point
   const commands::MergeSweepRun run = commands::RunMergeSweep(
       shards, a.shard_paths, a.repair->count() ? std::optional(a.repair_problem) : std::nullopt,
-      a.threads_opt->count() ? std::optional<long>(a.threads) : std::nullopt, a.quiet);
+      a.threads_opt->count() ? std::optional<long>(a.threads) : std::nullopt, a.quiet,
+      a.outputs.units.Given() ? std::optional(commands::OutputUnits(a.outputs.units.Given(), {})) : std::nullopt);
   plan.messages() << run.text;
   if (plan.Has("--json")) plan.Set("--json", run.json.dump(2) + "\n");
   if (plan.Has("--report")) plan.Set("--report", RenderReportHtml(problems::SweepReportPayload(run.json)));

@@ -139,7 +139,8 @@ OptimiseRun RunSweepShard(const problems::ProblemSpec& spec, const OptimiseOptio
 }
 
 MergeSweepRun RunMergeSweep(const std::vector<json>& shards, const std::vector<std::string>& names,
-                            const std::optional<std::string>& repair_problem, std::optional<long> threads, bool quiet) {
+                            const std::optional<std::string>& repair_problem, std::optional<long> threads, bool quiet,
+                            std::optional<UnitSystem> units) {
   problems::MergedSweep merged = problems::MergeSweepShards(shards, names);
   MergeSweepRun run;
   std::string summary = fmt::format("merged {} shard file{}: {} heights\n", shards.size(), shards.size() == 1 ? "" : "s",
@@ -186,7 +187,7 @@ MergeSweepRun RunMergeSweep(const std::vector<json>& shards, const std::vector<s
                              run.non_monotone.size(), hint);
   }
   run.json = problems::MergedSweepJson(merged);
-  run.text = problems::MergedSweepTable(merged) + summary;
+  run.text = problems::MergedSweepTable(merged, units) + summary;
   if (merged.header.at("options").at("no_slider").get<bool>()) {  // as RunOptimise says of one sweep
     run.json["no_slider"] = true;
     run.text = "--no-slider: the shards ran with the slider locked (slider.locked = true: the robot without it)\n" + run.text;

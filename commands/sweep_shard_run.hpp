@@ -53,7 +53,9 @@ struct MergeSweepRun {
 /// so and give the command that searches it again. With it (the problem file
 /// the shards ran, checked against their header), RepairFrontier searches
 /// them again as one sweep does, with the shards' options and `threads`.
+/// The table's lengths are in `units` (`--units`), else in the shards' own.
 MergeSweepRun RunMergeSweep(const std::vector<nlohmann::json>& shards, const std::vector<std::string>& names,
-                            const std::optional<std::string>& repair_problem, std::optional<long> threads, bool quiet);
+                            const std::optional<std::string>& repair_problem, std::optional<long> threads, bool quiet,
+                            std::optional<UnitSystem> units = std::nullopt);
 
 }  // namespace stepsynth::commands

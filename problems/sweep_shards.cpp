@@ -215,8 +215,8 @@ std::vector<std::size_t> NoteNonMonotone(MergedSweep& merged, const std::string&
   return points;
 }
 
-std::string MergedSweepTable(const MergedSweep& merged) {
-  const UnitSystem u = UnitsOfHeader(merged.header);
+std::string MergedSweepTable(const MergedSweep& merged, std::optional<UnitSystem> units) {
+  const UnitSystem u = units.value_or(UnitsOfHeader(merged.header));
   const Objective objective = ObjectiveNamed(merged.header.at("objective").get<std::string>());
   std::string out = fmt::format("{:>12s}  {:>14s}  {:>9s}  {:>16s}  {:>9s}  {}\n", fmt::format("step [{}]", LengthUnit(u)),
                                 "objective", "feasible", "MuJoCo", "verified", "verdict");

@@ -17,12 +17,14 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "io/units.hpp"
 #include "problems/questions.hpp"
 #include "problems/sweep_pass.hpp"
 
@@ -81,8 +83,10 @@ Objective ObjectiveOfHeader(const nlohmann::json& header);
 std::vector<std::size_t> NoteNonMonotone(MergedSweep& merged, const std::string& repair_hint);
 
 /// The merged table: step height, objective, feasible, MuJoCo, verified,
-/// verdict (SweepTable's columns, from the JSON), then the frontier notes.
-std::string MergedSweepTable(const MergedSweep& merged);
+/// verdict (SweepTable's columns, from the JSON), then the frontier notes;
+/// lengths in `units`, or (unset) in the system the shards' problem file was
+/// written in (their header's).
+std::string MergedSweepTable(const MergedSweep& merged, std::optional<UnitSystem> units = std::nullopt);
 
 /// The feasible designs a file holds, for `--seed-from`: a sweep shard's or a
 /// sweep's points, or an optimise answer (its scenario's step height). Throws

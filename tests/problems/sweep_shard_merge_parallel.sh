@@ -106,6 +106,11 @@ for p in noted:
     assert "stepsynth merge --repair" in p["frontier_note"], p["frontier_note"]
 assert ("not monotone" in text) == bool(noted), text
 PY
+# --units: the merged table in the system asked for (the shards' problem is imperial).
+"$cli" merge "$work/par1.json" "$work/par2.json" --units si >"$work/merged_si.txt"
+grep -q "step \[mm\]" "$work/merged_si.txt"
+if grep -q "step \[in\]" "$work/merged_si.txt"; then echo "merge --units si printed inches" >&2; exit 1; fi
+grep -q "step \[in\]" "$work/merged.txt"
 "$cli" merge "$work/par1.json" "$work/par2.json" --repair "$problem" --threads 1 --quiet --json "$work/repaired.json" >"$work/repaired.txt"
 grep -q "^repair (--repair" "$work/repaired.txt"
 

@@ -115,6 +115,18 @@ TEST(SweepShards, MergedShardsInAnyOrderAreTheSweepsJson) {
   EXPECT_NE(MergedSweepTable(merged).find("nothing"), std::string::npos);
 }
 
+// `stepsynth merge --units`: the table in the system asked for, else in the shards' own.
+TEST(SweepShards, TheMergedTableIsInTheUnitsAskedForElseInTheShards) {
+  const ShardSet set;  // a default ProblemSpec's shards: SI
+  const MergedSweep merged = MergeSweepShards({set.Shard(1, 2), set.Shard(2, 2)}, {"a", "b"});
+  const std::string own = MergedSweepTable(merged), imperial = MergedSweepTable(merged, UnitSystem::kImperial);
+  EXPECT_NE(own.find("step [mm]"), std::string::npos) << own;
+  EXPECT_NE(own.find("38.100"), std::string::npos) << own;  // 1.5 in
+  EXPECT_NE(imperial.find("step [in]"), std::string::npos) << imperial;
+  EXPECT_NE(imperial.find("1.500"), std::string::npos) << imperial;
+  EXPECT_EQ(MergedSweepTable(merged, UnitSystem::kSi), own);
+}
+
 TEST(SweepShards, MergeRejectsOverlappingMissingAndMismatchedShardsNamingTheFile) {
   const ShardSet set;
   EXPECT_NE(MergeError({set.Shard(1, 2), set.Shard(1, 2)}, {"one.json", "again.json"})
