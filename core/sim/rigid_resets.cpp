@@ -2,12 +2,14 @@
 // lift-offs, the consistent-contact selection after every event, and the
 // terminal events. docs/model.md section 4 is the reference.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
 
 #include <fmt/format.h>
 
+#include "core/model/corner_phase.hpp"
 #include "core/model/impact.hpp"
 #include "core/sim/rigid_run.hpp"
 
@@ -228,6 +230,7 @@ bool RigidRun::Land(double t, StateVector& y, int wheel, Surface surface, EventK
   for (int w = 0; w < 2; ++w)
     if (SurfaceOf(closed, w) != Surface::kNone && vz[w] > 1e-9) SurfaceOf(closed, w) = Surface::kNone;
   SelectConsistentMode(y, closed, -1, true);
+  PlaceReleasedWheel(y, wheel, all);
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   // E_after = E_before + drive impulse work - loss.
   y[kIdriveWork] += drive_work;
@@ -260,11 +263,34 @@ bool RigidRun::LandFrictional(double t, StateVector& y, int wheel, const Phase& 
   }
   y = fl.y;
   SelectConsistentMode(y, fl.closed, -1, true);
+  PlaceReleasedWheel(y, wheel, all);
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   y[kIdriveWork] += fl.drive_work_j;
   state_.impact_loss += e_before + fl.drive_work_j - e_after;
   log_.Event(t, kind, SideOf(wheel), before, state_.mode.phase, e_before + fl.drive_work_j - e_after);
   return true;
+}
+
+void RigidRun::PlaceReleasedWheel(StateVector& y, int wheel, const Phase& landing) {
+  if (SurfaceOf(state_.mode.phase, wheel) != Surface::kNone) return;  // kept: SetMode placed it
+  const Surface s = SurfaceOf(landing, wheel);
+  const Pivot pivot = state_.mode.pivot;
+  const std::array<double, 4> qd{y[4], y[5], y[6], y[7]};
+  if (s == Surface::kCorner || s == Surface::kFace) {
+    ProjectOntoStepContact(model_, landing, pivot, y.data());
+  } else if (s == Surface::kGround || s == Surface::kTop) {
+    const BothWheels wh = ComputeWheels(model_, pivot, y.data());
+    const double z = wheel == kRearWheel ? wh.rear.z : wh.front.z;
+    const double dz = model_.wheel_radius + (s == Surface::kTop ? model_.step.height_m : 0.0) - z;
+    const bool is_pivot = (wheel == kRearWheel) == (pivot == Pivot::kRear);
+    if (is_pivot || state_.mode.phase.ContactCount() == 0) {
+      y[kIz] += dz;  // the body moved up with it (nothing else touches)
+    } else {
+      // The pivot stands: the body turns about it, d(lo sin theta) = dz.
+      y[kItheta] += dz / (model_.OtherOffset(pivot) * std::cos(y[kItheta]));
+    }
+  }
+  std::copy(qd.begin(), qd.end(), y.begin() + 4);
 }
 
 bool RigidRun::Lift(double t, StateVector& y, int wheel) {

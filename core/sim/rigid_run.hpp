@@ -177,6 +177,12 @@ class RigidRun final : public HybridSystem {
   bool LandFrictional(double t, StateVector& y, int wheel, const Phase& all, int rolling, EventKind kind,
                       double e_before);
   bool Lift(double t, StateVector& y, int wheel);
+  /// After a landing of `wheel` on `surface` and the consistent-set choice:
+  /// a wheel the choice released (a plastic impact leaves it touching,
+  /// airborne) is put on the surface exactly instead of at the located
+  /// root's 1 nm inside it, positions only, so that its landing guard starts
+  /// at +slack again and a push back into the surface is seen (rigid_resets.cpp).
+  void PlaceReleasedWheel(StateVector& y, int wheel, const Phase& landing);
   // rigid_step_resets.cpp: a wheel meeting the step's corner or riser face
   bool LandOnStepReset(double t, StateVector& y, int wheel, Surface surface);
   // rigid_foot_resets.cpp: the wheel wedged in the step's foot

@@ -44,6 +44,9 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
   }
   state_.tracker.Clearance(wheel, model_.step.TouchMargin(k.x, k.z, k.vx, k.vz));
   SelectConsistentMode(y, l.phase, -1, true);
+  // From the located root a released wheel's step guard started at 0 or
+  // below, and a push back into the step went through it unseen.
+  PlaceReleasedWheel(y, wheel, l.phase);
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   y[kIdriveWork] += l.drive_work;
   state_.impact_loss += e_before + l.drive_work - e_after;
