@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/rest_criterion.hpp"
 #include "core/model/rigid_model.hpp"
 #include "core/model/step_geometry.hpp"
 #include "core/sim/failure_margins.hpp"
@@ -240,9 +241,18 @@ bool BothOnTop(const Scenario& s, const MujocoRunOptions& o, const State& st) {
   return on_top(st.front_x, st.front_z) && on_top(st.rear_x, st.rear_z);
 }
 
-/// At rest in pitch and slider: |theta|, |theta_dot| and |delta_dot| below
-/// the options' thresholds (the robot may still roll on).
-bool AtRest(const MujocoRunOptions& o, const State& st) {
+/// At rest in pitch and slider (the robot may still roll on): the rigid
+/// model's conditions on theta, theta_dot, delta_dot and the slider's swing
+/// (CheckAtRest with both wheels on the top and the drive finished: the
+/// caller checks those itself), or with kLoose the options' own thresholds.
+bool AtRest(const Scenario& s, const MujocoRunOptions& o, const State& st) {
+  if (o.rest_test == MujocoRestTest::kScenario) {
+    RestQuery q;
+    q.phase.rear = q.phase.front = Surface::kTop;
+    q.drive_finished = true;
+    q.theta = st.theta, q.theta_dot = st.theta_dot, q.delta = st.delta, q.delta_dot = st.delta_dot;
+    return CheckAtRest(s, q, /*describe=*/false).at_rest;
+  }
   return std::abs(st.theta) < o.rest_theta_rad && std::abs(st.theta_dot) < o.rest_theta_dot_radps &&
          std::abs(st.delta_dot) < o.rest_delta_dot_mps;
 }
@@ -263,7 +273,7 @@ void Classify(const Scenario& s, const MujocoRunOptions& o, const State& st, con
   };
   const bool front_top = on_top(st.front_x, st.front_z);
   const bool rear_top = on_top(st.rear_x, st.rear_z);
-  const bool at_rest = AtRest(o, st);
+  const bool at_rest = AtRest(s, o, st);
   if (!(s.step.height_m > 0.0)) {
     run.outcome = Outcome::kTimeout;  // as the rigid model: nothing to climb, nothing failed
     run.message = "flat ground: the run ended without climbing or failing";
@@ -351,7 +361,7 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
     // axles on the top, at rest in pitch and slider, the drive done, held
     // for simulation.settle_time. The run stops there (what follows, the
     // robot rolling on along the top, is not the climb being judged).
-    if (!finished && BothOnTop(s, o, st) && AtRest(o, st) && DriveDone(s, st.t)) {
+    if (!finished && BothOnTop(s, o, st) && AtRest(s, o, st) && DriveDone(s, st.t)) {
       if (!rest_since) rest_since = st.t;
       if (st.t >= *rest_since + s.simulation.settle_time_s - 1e-9) {
         run.outcome = Outcome::kClimbed;

@@ -21,6 +21,19 @@ struct ClimbEventTimes {
   std::optional<double> rear_on_top_s;    ///< rear tyre first touches the step top (or its corner from above)
 };
 
+/// Which "at rest" a MuJoCo run's `climbed` needs (docs/physics-crosscheck.md,
+/// "How a MuJoCo run is read").
+enum class MujocoRestTest {
+  /// The rigid model's test (core/model/rest_criterion.hpp, CheckAtRest) with
+  /// the scenario's simulation.rest_* thresholds: |theta|, |theta_dot|,
+  /// |delta_dot| and the slider's swing about its equilibrium. The default:
+  /// the two engines then call the same state at rest.
+  kScenario,
+  /// The reader's own looser thresholds below (rest_theta_rad and the
+  /// others), no swing condition: the test of the rounds before issue 26.
+  kLoose,
+};
+
 /// How a MuJoCo run is read. Defaults are those docs/physics-crosscheck.md used.
 struct MujocoRunOptions {
   MjcfOptions mjcf;
@@ -28,7 +41,8 @@ struct MujocoRunOptions {
   double contact_force_fraction = 0.01;
   /// Lift-off: no contact for at least this long (soft contacts chatter), s.
   double liftoff_hold_s = 0.003;
-  /// "At rest" at the end: |theta|, |theta_dot| and |delta_dot| below these.
+  MujocoRestTest rest_test = MujocoRestTest::kScenario;
+  /// With rest_test = kLoose, "at rest": |theta|, |theta_dot| and |delta_dot| below these.
   double rest_theta_rad = 2.0 * 3.14159265358979323846 / 180.0;
   double rest_theta_dot_radps = 0.2;
   double rest_delta_dot_mps = 0.05;

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/model/rest_criterion.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "mujoco/crosscheck.hpp"
@@ -158,6 +159,45 @@ TEST(MujocoRun, ALongRunOfTheClimbingExampleClimbsAndStopsWhereItIsDecided) {
   const MujocoRun run = RunMujoco(s);
   EXPECT_EQ(run.outcome, Outcome::kClimbed) << run.message;
   EXPECT_LT(run.end_time_s, 6.0);
+}
+
+// Both engines call the same state at rest (MujocoRestTest::kScenario, the
+// default): the rigid model's test with the scenario's rest_* thresholds,
+// the slider's swing included, held for settle_time. The reader's old test
+// (kLoose: 2 deg, 0.2 rad/s, 0.05 m/s, no swing) calls the climb earlier,
+// while the body or the slider still moves by more than the scenario allows.
+TEST(MujocoRun, ClimbedMeansAtRestAsTheRigidModelDefinesIt) {
+  const Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  const MujocoRun run = RunMujoco(s);
+  ASSERT_EQ(run.outcome, Outcome::kClimbed) << run.message;
+  const SimulationOptions& o = s.simulation;
+  // Every sample over the last settle_time (less one sample period) is at rest by the rigid model's test.
+  int checked = 0;
+  for (const MujocoSample& x : run.trajectory) {
+    if (x.t_s < run.end_time_s - o.settle_time_s + 0.005) continue;
+    ++checked;
+    EXPECT_LE(std::abs(x.theta_rad), o.rest_pitch_rad) << x.t_s;
+    EXPECT_LE(std::abs(x.theta_dot_radps), o.rest_pitch_rate_radps) << x.t_s;
+    EXPECT_LE(std::abs(x.delta_dot_mps), o.rest_slider_speed_mps) << x.t_s;
+    EXPECT_LE(SliderSwing(s.slider, x.theta_rad, x.delta_m, x.delta_dot_mps), o.rest_slider_swing_m) << x.t_s;
+  }
+  EXPECT_GT(checked, 10);
+  MujocoRunOptions loose;
+  loose.rest_test = MujocoRestTest::kLoose;
+  const MujocoRun early = RunMujoco(s, loose);
+  ASSERT_EQ(early.outcome, Outcome::kClimbed) << early.message;
+  EXPECT_LT(early.end_time_s, run.end_time_s - 0.2);
+  // Over the loose test's settle_time some sample fails the rigid model's test.
+  RestQuery q;
+  q.phase.rear = q.phase.front = Surface::kTop;
+  q.drive_finished = true;
+  std::string unmet;
+  for (const MujocoSample& x : early.trajectory) {
+    if (x.t_s < early.end_time_s - o.settle_time_s) continue;
+    q.theta = x.theta_rad, q.theta_dot = x.theta_dot_radps, q.delta = x.delta_m, q.delta_dot = x.delta_dot_mps;
+    if (const RestCheck c = CheckAtRest(s, q); !c.at_rest && unmet.empty()) unmet = c.unmet;
+  }
+  EXPECT_NE(unmet, "") << "the loose test's climb was at rest by the rigid model's test too";
 }
 
 TEST(MujocoRun, PinnedFixtureIsRefused) {
