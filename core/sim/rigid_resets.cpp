@@ -11,6 +11,7 @@
 
 #include "core/model/corner_phase.hpp"
 #include "core/model/impact.hpp"
+#include "core/model/tyre_slip.hpp"
 #include "core/sim/rigid_run.hpp"
 
 namespace stepsynth {
@@ -83,6 +84,11 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
       p.slider = ss;
       if (p.StepContactWheel() >= 0) p.corner_slip = candidate.corner_slip;
       if (ss == candidate.slider) p.rail = candidate.rail;  // the rail friction's sign, while it slides
+      // The driven tyres' slip (robot.traction = "slip") is part of the
+      // dynamics a set is judged by: a set judged rolling, with the slip
+      // then settled by SettleTyreSlip, could release a wheel that the
+      // slipping drive pushes straight back down (a chatter of landings).
+      if (TyreSlipApplies(model_, p)) p.slip = candidate.slip;
       options.push_back(p);
     }
   }
@@ -262,7 +268,12 @@ bool RigidRun::LandFrictional(double t, StateVector& y, int wheel, const Phase& 
                                    sc_.simulation.zeno_velocity_mps));
   }
   y = fl.y;
-  SelectConsistentMode(y, fl.closed, -1, true);
+  // The sets are judged with the tyres' slip as it was (SettleTyreSlip
+  // corrects it from the speeds at the restart): SolveFrictionalLanding's
+  // closed set says which contacts are closed, not how the drive acts.
+  Phase closed = fl.closed;
+  closed.slip = before.slip;
+  SelectConsistentMode(y, closed, -1, true);
   PlaceReleasedWheel(y, wheel, all);
   const double e_after = MechanicalEnergy(model_, state_.mode.pivot, y.data());
   y[kIdriveWork] += fl.drive_work_j;

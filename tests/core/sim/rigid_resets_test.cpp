@@ -86,5 +86,18 @@ TEST(RigidResets, AWheelALandingReleasesNeverPassesThroughTheStepLater) {
   }
 }
 
+// With robot.traction = "slip" a landing's contact sets are judged with the
+// tyres' slip as it was: climbing_triggered.toml's front lifts as the rear
+// tyres start to slip, and the slipping drive pushes it straight back down;
+// judged rolling, each landing released the front again, a chatter of 1000
+// landings in 0.5 s that ended the run as a solver failure (Zeno).
+TEST(RigidResets, ALandingsContactSetIsJudgedWithTheTyresSlip) {
+  Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing_triggered.toml");
+  s.robot.traction = Traction::kSlip;
+  const Result r = Simulate(s);
+  EXPECT_NE(r.outcome, Outcome::kSolverFailure) << r.message;
+  EXPECT_LT(r.events.size(), 100u);
+}
+
 }  // namespace
 }  // namespace stepsynth

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Does any run put a wheel inside the step? A check of the rigid model's contact guards.
+
+For every border design of the agreement benchmark (scripts/agreement_benchmark.py --json
+FILE) and, with --examples, every examples/*.toml, the rigid model's run is sampled at
+--rate Hz and each wheel centre's distance to the step block {x >= riser, z <= H} is
+taken (StepGeometry::GapToStep: negative inside the block, less the radius). A run whose
+deepest sample is more than --tolerance inside is listed with the wheel, the time and the
+phase, and the count is printed: 0 is what a rigid model must give (docs/model.md,
+section 4, "Zeno": the guards' 1 nm slack and the released wheel's placement).
+
+    /usr/bin/python3 scripts/step_penetration.py --designs bench.json [--traction slip] [--examples]
+
+Needs the Python module (build/python, built by the default build).
+"""
+import argparse
+import glob
+import json
+import math
+import multiprocessing
+import os
+import sys
+import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "build", "python"))
+import stepsynth  # noqa: E402
+
+
+def deepest_inside(task):
+    """(label, outcome, depth m, (wheel, t, phase)) of one run: the deepest sample inside the step."""
+    label, scenario, traction, rate = task
+    sc = json.loads(json.dumps(scenario))
+    if traction:
+        sc.setdefault("robot", {})["traction"] = traction
+    sc.setdefault("simulation", {})["sample_rate"] = rate
+    r = stepsynth.simulate(sc, no_mujoco=True).json
+    s = r["scenario"]  # SI, as the run used it
+    length, radius = s["robot"]["wheelbase"], s["robot"]["wheel_radius"]
+    height = s["step"]["height"]
+    riser = length + radius + s["step"]["gap"]
+    tr = r["trajectory"]
+    deepest, where = 0.0, None
+    if not height > 0.0:
+        return label, r["outcome"], 0.0, None
+    for k in range(len(tr["t"])):
+        x, z, th = tr["x"][k], tr["z"][k], tr["theta"][k]
+        for wheel, cx, cz in (("rear", x, z), ("front", x + length * math.cos(th), z + length * math.sin(th))):
+            if cx >= riser and cz <= height:
+                distance = -min(cx - riser, height - cz)
+            else:
+                distance = math.hypot(max(riser - cx, 0.0), max(cz - height, 0.0))
+            depth = radius - distance
+            if depth > deepest:
+                deepest, where = depth, (wheel, tr["t"][k], tr["phase"][k])
+    return label, r["outcome"], deepest, where
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--designs", help="the agreement benchmark's --json file")
+    ap.add_argument("--examples", action="store_true", help="also every examples/*.toml")
+    ap.add_argument("--traction", choices=["rolling", "slip"], help="robot.traction for every run (default: each file's)")
+    ap.add_argument("--rate", type=float, default=500.0, help="samples per second (default 500)")
+    ap.add_argument("--tolerance", type=float, default=1e-3, help="m inside the step that count (default 1 mm)")
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    tasks = []
+    if args.designs:
+        with open(args.designs) as f:
+            for i, row in enumerate(json.load(f)):
+                tasks.append((f"{row['robot']}, {row['drive']}, #{i}", row["scenario"], args.traction, args.rate))
+    if args.examples:
+        for path in sorted(glob.glob(os.path.join(ROOT, "examples", "*.toml"))):
+            with open(path, "rb") as f:
+                sc = tomllib.load(f)
+            tasks.append((os.path.basename(path)[:-5], sc, args.traction, args.rate))
+    if not tasks:
+        ap.error("nothing to run: give --designs and/or --examples")
+    inside = 0
+    with multiprocessing.Pool(args.jobs) as pool:
+        for label, outcome, depth, where in pool.imap(deepest_inside, tasks):
+            if depth > args.tolerance:
+                inside += 1
+                wheel, t, phase = where
+                print(f"{label}: {outcome}, the {wheel} wheel {1e3 * depth:.1f} mm inside the step at {t:.3f} s ({phase})")
+    print(f"runs with a wheel more than {1e3 * args.tolerance:g} mm inside the step: {inside} of {len(tasks)}")
+    return 1 if inside else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
