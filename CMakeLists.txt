@@ -123,6 +123,7 @@ add_library(stepsynth_core
   core/sensitivity/run_family.cpp
   core/sensitivity/margin_functions.cpp
   core/sensitivity/trajectory_sensitivity.cpp
+  core/sensitivity/variational_segment.cpp
   core/sensitivity/difference_check.cpp
   core/thesis/thesis_model.cpp
   core/thesis/thesis_equations.cpp

@@ -5,8 +5,13 @@
 //   Simulate               - one simulation (Simulate),
 //   Sensitivities/default  - all seven margins', every event time's and the end
 //                            state's gradients with respect to 15 keys with
-//                            the default SensitivityOptions (the exact run's
-//                            own steps, central differences),
+//                            the default SensitivityOptions,
+//   Sensitivities/stages_central - the exact run's own steps, a central
+//                            directional difference per key at every
+//                            Runge-Kutta stage (VariationalRoute::kStageDifferences),
+//   Sensitivities/jacobians_central, jacobians_forward - the exact run's own
+//                            steps, the Jacobians once per step point,
+//                            interpolated in time (VariationalRoute::kStepJacobians),
 //   Sensitivities/grid1e5_central, grid1e6_central - the replay on a second
 //                            (TSIT5) run's steps at replay_rtol 1e-5 / 1e-6,
 //   Sensitivities/grid1e5_forward - the same at 1e-5 with forward differences
@@ -85,12 +90,27 @@ void Simulate(benchmark::State& state, const std::string& example) {
   state.counters["steps"] = static_cast<double>(r.solver.steps);
 }
 
-enum class Variant { kDefault, kGrid5Central, kGrid6Central, kGrid5Forward, kExactForward };
+enum class Variant {
+  kDefault,
+  kStagesCentral,
+  kJacobiansCentral,
+  kJacobiansForward,
+  kGrid5Central,
+  kGrid6Central,
+  kGrid5Forward,
+  kExactForward
+};
 
 stepsynth::SensitivityOptions OptionsOf(Variant v) {
   stepsynth::SensitivityOptions o;
+  // The grid variants and exact_forward are the stage route's (as measured before kStepJacobians).
+  o.route = stepsynth::VariationalRoute::kStageDifferences;
+  if (v == Variant::kDefault) o = stepsynth::SensitivityOptions{};
   switch (v) {
     case Variant::kDefault: break;
+    case Variant::kStagesCentral: o.route = stepsynth::VariationalRoute::kStageDifferences, o.central = true; break;
+    case Variant::kJacobiansCentral: o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = true; break;
+    case Variant::kJacobiansForward: o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = false; break;
     case Variant::kGrid5Central: o.central = true, o.replay_rtol = 1e-5; break;
     case Variant::kGrid6Central: o.central = true, o.replay_rtol = 1e-6; break;
     case Variant::kGrid5Forward: o.central = false, o.replay_rtol = 1e-5; break;
@@ -125,6 +145,12 @@ void Sensitivities(benchmark::State& state, const std::string& example, Variant 
 #define SENSITIVITY_BENCHES(name, example)                                                                     \
   BENCHMARK_CAPTURE(Simulate, name, std::string(example))->Unit(benchmark::kMillisecond);                     \
   BENCHMARK_CAPTURE(Sensitivities, name##_default, std::string(example), Variant::kDefault)                   \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_stages_central, std::string(example), Variant::kStagesCentral)      \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_jacobians_central, std::string(example), Variant::kJacobiansCentral) \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_jacobians_forward, std::string(example), Variant::kJacobiansForward) \
       ->Unit(benchmark::kMillisecond);                                                                         \
   BENCHMARK_CAPTURE(Sensitivities, name##_grid1e5_central, std::string(example), Variant::kGrid5Central)      \
       ->Unit(benchmark::kMillisecond);                                                                         \

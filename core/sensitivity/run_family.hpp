@@ -26,9 +26,11 @@ struct SensitivityColumn {
 class RunFamily {
  public:
   /// `relative_step`: h_k = relative_step * parameter.scale; `central`
-  /// false: every key is differenced forward.
+  /// false: every key is differenced forward. `backward_runs` (with central
+  /// false): a run at -h_k per key too (backward()), for a difference that
+  /// must not take the + side (a profile knot the + run has moved past).
   RunFamily(const Scenario& base, const std::vector<SensitivityParameter>& parameters, double relative_step,
-            bool central = true);
+            bool central = true, bool backward_runs = false);
   RunFamily(const RunFamily&) = delete;
   RunFamily& operator=(const RunFamily&) = delete;
 
@@ -44,6 +46,11 @@ class RunFamily {
   double offset(int k, int sign) const { return sign > 0 ? 1.0 : forward_[k] ? 0.0 : -1.0; }
   /// The difference's denominator, (offset(+1) - offset(-1)) h_k.
   double span(int k) const { return (forward_[k] ? 1.0 : 2.0) * steps_[k]; }
+  /// True if a run with parameter k at -h_k exists: a central key, or a
+  /// forward one with backward_runs (not a key within a step of its lower bound).
+  bool has_backward(int k) const { return !forward_[k] || backward_index_[k] >= 0; }
+  /// That run (has_backward(k)).
+  RigidRun& backward(int k) { return forward_[k] ? *backward_runs_[backward_index_[k]] : moved(k, -1); }
 
   /// Puts every run into `snapshot`; run (k, sign) with its discrete values
   /// moved by offset(k, sign) * h_k * columns[k].d.
@@ -53,6 +60,8 @@ class RunFamily {
   std::vector<std::unique_ptr<Scenario>> scenarios_;  ///< the runs hold references to these
   std::unique_ptr<RigidRun> nominal_;
   std::vector<std::unique_ptr<RigidRun>> runs_;
+  std::vector<std::unique_ptr<RigidRun>> backward_runs_;  ///< forward keys' -h runs (backward_runs)
+  std::vector<int> backward_index_;                       ///< into backward_runs_, or -1
   std::vector<double> steps_;
   std::vector<bool> forward_;
 };

@@ -12,6 +12,7 @@
 #include "core/sensitivity/margin_functions.hpp"
 #include "core/sensitivity/run_family.hpp"
 #include "core/sensitivity/run_recording.hpp"
+#include "core/sensitivity/variational_segment.hpp"
 #include "core/sim/failure_margins.hpp"
 #include "core/sim/rk54_pairs.hpp"
 
@@ -89,7 +90,8 @@ class Replay {
   /// replay integrates over (the same, or a looser run of the same event sequence).
   Replay(const Scenario& sc, const std::vector<SensitivityParameter>& params, const SensitivityOptions& o,
          const RunRecording& exact, const RunRecording& grid, const Margins& raw, SensitivityResult& out)
-      : opt_(o), exact_(exact), rec_(grid), raw_(raw), out_(out), fam_(sc, params, o.relative_step, o.central),
+      : opt_(o), exact_(exact), rec_(grid), raw_(raw), out_(out), fam_(sc, params, o.relative_step, o.central,
+             /*backward_runs=*/o.route == VariationalRoute::kStepJacobians),
         n_(fam_.size()) {}
 
   void Run();
@@ -136,8 +138,9 @@ class Replay {
         const StateVector fm = fam_.offset(k, -1) == 0.0 ? f : Rhs(fam_.moved(k, -1), t, Along(y, -h, s[k].y));
         for (int i = 0; i < kStateSize; ++i) ds[k].y[i] = (fp[i] - fm[i]) / fam_.span(k);
       } else {
-        const double sh = fam_.offset(k, sides[k]) * h;
-        const StateVector fs = Rhs(fam_.moved(k, sides[k]), t, Along(y, sh, s[k].y));
+        const double sh = sides[k] * h;
+        RigidRun& run = sides[k] > 0 ? fam_.moved(k, +1) : fam_.backward(k);
+        const StateVector fs = Rhs(run, t, Along(y, sh, s[k].y));
         for (int i = 0; i < kStateSize; ++i) ds[k].y[i] = (fs[i] - f[i]) / sh;
       }
       ds[k].d.fill(0.0);  // the discrete values are constant between events
@@ -150,7 +153,7 @@ class Replay {
     std::vector<int> sides(n_, 0);
     for (int k = 0; k < n_; ++k) {
       bool ok[2] = {true, true};  // + and -
-      if (fam_.offset(k, -1) == 0.0) continue;  // forward differences: the - side is the nominal run
+      if (!fam_.has_backward(k)) continue;  // forward differences without a -h run: the + side
       for (int j = 0; j < 2; ++j) {
         const double s = j == 0 ? 1.0 : -1.0, h = fam_.step(k);
         if (seg_start_is_stop_ && seg_t0_ + s * h * seg_dt0_[k] > ts) ok[j] = false;
@@ -164,6 +167,17 @@ class Replay {
   /// One Dormand-Prince 5th-order step of (y, S) from t to t + dt (its
   /// solution weights, no error control: the nominal run chose the steps).
   void Step(double t, double dt, StateVector& y, Columns& s);
+  /// VariationalRoute::kStepJacobians: [f_y | f_p] at (t, y) in the current
+  /// segment (the runs restored to its start, the moved runs' discrete
+  /// values moved along S: B's column k is f_p e_k + f_d S_k.d).
+  JacobianPoint JacobianAt(double t, const StateVector& y);
+  /// The recorded state at step time ts of the segment after node i: the
+  /// grid's, else (an argument's or the end's step time) the exact run's.
+  const StateVector& RecordedStateAt(std::size_t i, double ts) const;
+  /// VariationalRoute::kStepJacobians: S over the segment after node i from
+  /// (t, s) at its start to its last step time, the arguments taken at each
+  /// step point; t, y and s are left at the last step time.
+  void JacobianSegment(std::size_t i, const std::vector<double>& times, double& t, StateVector& y, Columns& s);
 
   // ---- events --------------------------------------------------------------
   /// dt_e/dp_k at root node b (the nominal and moved runs in b.pre).
@@ -239,6 +253,87 @@ void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
     for (int i = 0; i < kStateSize; ++i) y[i] += dt * b[st] * ky[st][i];
     for (int k = 0; k < n_; ++k)
       for (int i = 0; i < kStateSize; ++i) s[k].y[i] += dt * b[st] * ks[st][k].y[i];
+  }
+}
+
+JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
+  JacobianPoint p;
+  p.t = t;
+  p.b.resize(kStateSize, n_);
+  RigidRun& nominal = fam_.nominal();
+  const bool central = opt_.central;
+  const StateVector f = central ? StateVector{} : Rhs(nominal, t, y);
+  // f_y: the right-hand side reads y[0..7] only (RigidRun::Rhs: the drive work
+  // and the dissipated energy never feed back), so their columns stay 0.
+  constexpr int kReadCoordinates = 8;
+  for (int c = 0; c < kReadCoordinates; ++c) {
+    const double h = opt_.state_relative_step * std::max(1.0, std::abs(y[c]));
+    StateVector yp = y;
+    yp[c] += h;
+    const StateVector fp = Rhs(nominal, t, yp);
+    if (central) {
+      StateVector ym = y;
+      ym[c] -= h;
+      const StateVector fm = Rhs(nominal, t, ym);
+      for (int i = 0; i < kStateSize; ++i) p.a(i, c) = (fp[i] - fm[i]) / (2 * h);
+    } else {
+      for (int i = 0; i < kStateSize; ++i) p.a(i, c) = (fp[i] - f[i]) / h;
+    }
+  }
+  // f_p: the moved runs at the nominal state; a side whose moved profile
+  // knot lies past t is not used (Sides).
+  const std::vector<int> sides = Sides(t);
+  for (int k = 0; k < n_; ++k) {
+    if (central && sides[k] == 0) {
+      const StateVector fp = Rhs(fam_.moved(k, +1), t, y);
+      const bool lower = fam_.offset(k, -1) == 0.0;  // at its lower bound: the - side is the nominal
+      const StateVector fm = lower ? Rhs(nominal, t, y) : Rhs(fam_.moved(k, -1), t, y);
+      for (int i = 0; i < kStateSize; ++i) p.b(i, k) = (fp[i] - fm[i]) / fam_.span(k);
+    } else {
+      const int side = sides[k] == -1 ? -1 : +1;
+      const StateVector base = central ? Rhs(nominal, t, y) : f;
+      const StateVector fs = Rhs(side > 0 ? fam_.moved(k, +1) : fam_.backward(k), t, y);
+      const double sh = side * fam_.step(k);
+      for (int i = 0; i < kStateSize; ++i) p.b(i, k) = (fs[i] - base[i]) / sh;
+    }
+  }
+  return p;
+}
+
+const StateVector& Replay::RecordedStateAt(std::size_t i, double ts) const {
+  for (const RunRecording* r : {&rec_, &exact_}) {
+    const RecordedNode& nd = r->nodes[i];
+    const auto it = std::lower_bound(nd.steps.begin(), nd.steps.end(), ts);
+    if (it != nd.steps.end() && *it == ts) return nd.step_y[static_cast<std::size_t>(it - nd.steps.begin())];
+  }
+  throw std::logic_error(fmt::format("sensitivities: no recorded state at t = {:.17g} s", ts));
+}
+
+void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, double& t, StateVector& y,
+                             Columns& s) {
+  if (times.empty()) return;
+  std::vector<double> all;  // the segment's start and its step times
+  all.reserve(times.size() + 1);
+  all.push_back(t);
+  all.insert(all.end(), times.begin(), times.end());
+  const std::size_t last = all.size() - 1;
+  std::vector<JacobianPoint> points;
+  points.reserve(last / static_cast<std::size_t>(opt_.jacobian_stride) + 2);
+  for (std::size_t j = 0; j <= last; ++j)
+    if (j % static_cast<std::size_t>(opt_.jacobian_stride) == 0 || j == last)
+      points.push_back(JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j])));
+  SensitivityMatrix sm(kStateSize, n_);
+  for (int k = 0; k < n_; ++k)
+    for (int r = 0; r < kStateSize; ++r) sm(r, k) = s[k].y[r];
+  std::vector<SensitivityMatrix> s_at;
+  IntegrateVariationalSegment(points, all, opt_.interpolation_points, sm, s_at);
+  const RecordedNode& a = rec_.nodes[i];
+  for (std::size_t j = 1; j <= last; ++j) {
+    for (int k = 0; k < n_; ++k)
+      for (int r = 0; r < kStateSize; ++r) s[k].y[r] = s_at[j](r, k);
+    t = all[j];
+    y = RecordedStateAt(i, t);
+    Take(ArgumentPlace::At::kStep, i, t, &a.post, y, s, nullptr);
   }
 }
 
@@ -329,6 +424,8 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
   if (Unchanged(b)) return;  // S+ = S-: nothing moved and f+ = f-
   fam_.Restore(b.post, s);
   const StateVector f_plus = Rhs(fam_.nominal(), b.t, b.y_post);
+  // A forward key's - side is the nominal run's own reset: taken once.
+  std::optional<std::pair<std::pair<StateVector, DiscreteValues>, bool>> nominal_reset;
   for (int k = 0; k < n_; ++k) {
     const double h = fam_.step(k);
     StateVector v = s[k].y;
@@ -338,6 +435,17 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
     for (int j = 0; j < 2; ++j) {
       const int sign = j == 0 ? +1 : -1;
       const double o = fam_.offset(k, sign);
+      if (o == 0.0) {
+        if (!nominal_reset) {
+          RigidRun& run = fam_.nominal();
+          run.RestoreState(b.pre);
+          const auto r0 = ApplyReset(run, b, b.t, b.y_pre);
+          nominal_reset.emplace(r0, SameMode(run.state(), b.post));
+        }
+        r[j] = nominal_reset->first;
+        same[j] = nominal_reset->second;
+        continue;
+      }
       // The moved run restored to b.pre with its discrete values moved.
       SimState pre = b.pre;
       DiscreteValues d = DiscreteValuesOf(b.pre);
@@ -494,10 +602,17 @@ void Replay::Run() {
     seg_end_is_stop_ = !last && nodes[i + 1].kind == Kind::kStop;
     seg_t1_ = last ? t : nodes[i + 1].t;
     seg_dt1_ = seg_end_is_stop_ ? StopTimeSensitivity(t, node_dt_[i]) : std::vector<double>(n_, 0.0);
-    for (double ts : SegmentTimes(i)) {
-      Step(t, ts - t, y, s);
-      t = ts;
-      Take(At::kStep, i, t, &a.post, y, s, nullptr);
+    const std::vector<double> times = SegmentTimes(i);
+    // A segment of fewer steps than min_jacobian_steps (a 1 ms profile ramp)
+    // has too few points for the interpolant: the stage differences.
+    if (opt_.route == VariationalRoute::kStepJacobians && static_cast<int>(times.size()) >= opt_.min_jacobian_steps) {
+      JacobianSegment(i, times, t, y, s);
+    } else {
+      for (double ts : times) {
+        Step(t, ts - t, y, s);
+        t = ts;
+        Take(At::kStep, i, t, &a.post, y, s, nullptr);
+      }
     }
     if (last) break;
     const RecordedNode& b = nodes[i + 1];
@@ -622,6 +737,18 @@ void Replay::WriteOutputs(const StateVector& y_end, const Columns& s_end, const 
 SensitivityResult ComputeSensitivities(const Scenario& scenario, const std::vector<SensitivityParameter>& parameters,
                                        const SensitivityOptions& options) {
   Validate(scenario);
+  if (options.interpolation_points < 2 || options.interpolation_points > 8)
+    throw std::invalid_argument(fmt::format("sensitivities: interpolation_points must be in [2, 8], got {}",
+                                            options.interpolation_points));
+  if (!(options.state_relative_step > 0.0 && options.state_relative_step < 1e-2))
+    throw std::invalid_argument(fmt::format("sensitivities: state_relative_step must be in (0, 1e-2), got {:g}",
+                                            options.state_relative_step));
+  if (options.jacobian_stride < 1 || options.jacobian_stride > 8)
+    throw std::invalid_argument(
+        fmt::format("sensitivities: jacobian_stride must be in [1, 8], got {}", options.jacobian_stride));
+  if (options.min_jacobian_steps < 1)
+    throw std::invalid_argument(
+        fmt::format("sensitivities: min_jacobian_steps must be >= 1, got {}", options.min_jacobian_steps));
   if (scenario.simulation.model != ModelFamily::kRigid)
     throw std::invalid_argument("sensitivities: simulation.model must be \"rigid\" (the thesis model has none)");
   SensitivityResult out;

@@ -29,6 +29,23 @@
 
 namespace stepsynth {
 
+/// How the replay integrates dS/dt = f_y S + f_p between events
+/// (docs/sensitivities.md, "Method" and "Cost").
+enum class VariationalRoute {
+  /// At every Dormand-Prince stage of every step, f_y S_k + f_p e_k as one
+  /// directional difference of the right-hand side per key: 1 + 2 per key
+  /// per stage (central), 6 stages per step. The reference.
+  kStageDifferences,
+  /// The Jacobians [f_y | f_p] once per step point (the end of one step is
+  /// the start of the next), at the recorded state, by one difference per
+  /// state coordinate that f reads (y[0..7]: f never reads the two energy
+  /// components) and one per key; A(t), B(t) at the stages in between are
+  /// their Lagrange interpolant in time over the segment's step points
+  /// (variational_segment.hpp). Forward: 1 + 8 + keys right-hand sides per
+  /// step; central: 2 (8 + keys).
+  kStepJacobians,
+};
+
 struct SensitivityOptions {
   /// Directional-difference step relative to each parameter's scale: central
   /// differences, truncation ~ step^2, round-off ~ 1e-16 / step; 1e-6 keeps
@@ -40,10 +57,11 @@ struct SensitivityOptions {
   double time_step_s = 1e-7;
   /// Central differences (two moved runs per key, error ~ step^2); false:
   /// forward differences (one moved run, about half the cost, error ~ step,
-  /// so ~1e-7 relative; bench/sensitivity_bench.cpp measures both), but wrong
-  /// for a key that moves a profile knot: a stage the moved knot has passed
-  /// reads the other piece of a(t) and has no other side to fall back on
-  /// (docs/sensitivities.md, "The replay grid's accuracy").
+  /// so ~1e-7 relative; bench/sensitivity_bench.cpp measures both). With
+  /// kStageDifferences, forward differences are wrong for a key that moves a
+  /// profile knot: a stage the moved knot has passed reads the other piece of
+  /// a(t) and has no other side to fall back on (docs/sensitivities.md, "The
+  /// replay grid's accuracy"); kStepJacobians builds the -h runs for that.
   bool central = true;
   /// The relative tolerance of the run whose accepted steps the replay
   /// integrates S over (docs/sensitivities.md, "Cost"): a second run of the
@@ -58,6 +76,29 @@ struct SensitivityOptions {
   /// about 3x fewer steps than rtol 1e-8 but its medians reach 6.5e-4 on the
   /// examples, and 1e-6 errs by up to 5.5e-3 against runs at rtol 1e-11.
   double replay_rtol = 0.0;
+  /// How S is integrated between events (VariationalRoute). With
+  /// kStepJacobians and `central` false, every difference is forward (the
+  /// Jacobians and the events: guard roots, resets, margins' arguments), and
+  /// a run at -h per key is built too, so that a key whose profile knot the
+  /// + run has moved past a point is differenced backward there (what plain
+  /// forward differences get wrong: docs/sensitivities.md).
+  VariationalRoute route = VariationalRoute::kStageDifferences;
+  /// kStepJacobians: the number of step points A(t) and B(t) are
+  /// interpolated through (2: linear, 4: cubic, error O(h^4)); in [2, 8].
+  int interpolation_points = 4;
+  /// kStepJacobians: the Jacobians are taken at every `jacobian_stride`-th
+  /// step point of a segment (and at its ends); in [1, 8].
+  int jacobian_stride = 1;
+  /// kStepJacobians: a segment between events of fewer accepted steps than
+  /// this takes the stage differences (kStageDifferences, central), since its
+  /// few points would make the interpolant linear: measured on
+  /// thesis_final.toml, a 1 ms profile ramp of one step errs by 4e-3 relative
+  /// on the ramp's knot time with the interpolant, 2e-5 with the stages
+  /// (docs/sensitivities.md, "Cost"). >= 1 (1: every segment interpolated).
+  int min_jacobian_steps = 2;
+  /// kStepJacobians: the state coordinates' difference step, relative to
+  /// max(1, |y_i|) in SI units (m, rad, m/s, rad/s).
+  double state_relative_step = 1e-7;
 };
 
 /// One output and its gradient.

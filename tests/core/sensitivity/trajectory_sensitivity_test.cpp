@@ -3,11 +3,17 @@
 // onset, a drop onto the ground; and the sensitivities' own contracts.
 #include "core/sensitivity/trajectory_sensitivity.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
 #include "core/sensitivity/difference_check.hpp"
+#include "core/scenario/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 #include "tests/core/sensitivity/sensitivity_check.hpp"
 #include "tests/core/test_scenarios.hpp"
 
@@ -150,6 +156,209 @@ TEST(TrajectorySensitivity, AnUnknownMarginHasNoGradientAndSaysWhy) {
   ASSERT_NE(climb, nullptr);
   EXPECT_FALSE(climb->known);
   EXPECT_FALSE(climb->note.empty());
+}
+
+/// The step route against the stage route on the examples: within
+/// kRouteRelative of the larger plus kRouteAbsolute SI per SI (measured
+/// worst: 7.8e-4 on climbing.toml, 8.8e-4 central and 3.7e-3 forward on
+/// thesis_final.toml, 1.0e-4 on optimum_0.5g_seed2.toml).
+constexpr double kRouteRelative = 5e-3, kRouteAbsolute = 1e-5;
+
+SensitivityOptions StepJacobians(bool central) {
+  SensitivityOptions o;
+  o.route = VariationalRoute::kStepJacobians;
+  o.central = central;
+  return o;
+}
+
+TEST(TrajectorySensitivity, TheStepJacobianRouteGivesTheFreeSlidersClosedFormToo) {
+  const Scenario sc = FreeSlider();
+  const std::vector<SensitivityParameter> ps = {
+      Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
+      Key("slider.mass", sc, [](Scenario& s) { return &s.slider.mass_kg; }),
+      Key("initial.delta", sc, [](Scenario& s) { return &s.initial.delta_m; }),
+  };
+  const double k = sc.slider.stiffness_npm, m = sc.slider.mass_kg, d0 = sc.initial.delta_m;
+  const double w = std::sqrt(k / m), T = sc.simulation.duration_s;
+  const double dd_dw = -d0 * std::sin(w * T) * T;
+  for (bool central : {true, false}) {
+    const SensitivityResult r = ComputeSensitivities(sc, ps, StepJacobians(central));
+    ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
+    const OutputSensitivity* delta = Output(r, "end.delta");
+    ASSERT_TRUE(delta && delta->known);
+    const double tol = central ? 1e-6 : 1e-5;
+    EXPECT_NEAR(delta->gradient[0], dd_dw * w / (2 * k), tol * std::abs(dd_dw * w / (2 * k))) << central;
+    EXPECT_NEAR(delta->gradient[1], -dd_dw * w / (2 * m), tol * std::abs(dd_dw * w / (2 * m))) << central;
+    EXPECT_NEAR(delta->gradient[2], std::cos(w * T), tol) << central;
+  }
+}
+
+TEST(TrajectorySensitivity, TheStepJacobianRouteMovesARampsKnotWithoutReadingTheOtherPiece) {
+  // a(t) rises at 12 m/s^3 to 6 m/s^2 at the knot T = 0.5 s, then at
+  // 2.4 m/s^3; the front lifts at the threshold a* on the second ramp:
+  // t* = T + (a* - 6) / 2.4 whatever the first ramp, so dt*/dT = 1 and
+  // dt*/dA = -(t* - 3) / (A ... ) by the closed form of the second piece
+  // through (T, A) and (3, 12): t* = T + (a* - A) (3 - T) / (12 - A).
+  // A forward-moved knot lies after the stop's own step point, so there
+  // the knot's time is differenced backward.
+  Scenario sc = testing::LevelCruise(0.0);
+  sc.slider.locked = true;
+  sc.simulation.duration_s = 2.0;
+  sc.simulation.rtol = 1e-11, sc.simulation.atol = 1e-13;
+  const double A = 6.0, T = 0.5;
+  const auto profile = [](double t_knot, double a_knot) {
+    return AccelerationProfile({{0.0, 0.0}, {t_knot, a_knot}, {3.0, 12.0}});
+  };
+  sc.profile = profile(T, A);
+  const std::vector<SensitivityParameter> ps = {
+      {"ramp.level", A, A, [profile, T](Scenario& s, double a) { s.profile = profile(T, a); }},
+      {"ramp.time", T, T, [profile, A](Scenario& s, double t) { s.profile = profile(t, A); }},
+  };
+  const SensitivityResult reference = ComputeSensitivities(sc, ps);
+  const OutputSensitivity* lift0 = testing::FirstEvent(reference, "front_liftoff");
+  ASSERT_NE(lift0, nullptr);
+  const double t = lift0->value;
+  ASSERT_GT(t, T + 0.1) << "the lift-off must be on the second ramp";
+  const double a_star = A + (t - T) * (12.0 - A) / (3.0 - T);
+  // d/dT of T + (a* - A)(3 - T)/(12 - A) = 1 - (a* - A)/(12 - A); d/dA = -(3 - T)/(12 - A) + (a* - A)(3 - T)/(12 - A)^2.
+  const double dT = 1.0 - (a_star - A) / (12.0 - A);
+  const double dA = -(3.0 - T) / (12.0 - A) + (a_star - A) * (3.0 - T) / ((12.0 - A) * (12.0 - A));
+  EXPECT_NEAR(lift0->gradient[0], dA, 1e-6 * std::abs(dA));
+  EXPECT_NEAR(lift0->gradient[1], dT, 1e-6 * std::abs(dT));
+  for (bool central : {true, false}) {
+    const SensitivityResult r = ComputeSensitivities(sc, ps, StepJacobians(central));
+    const OutputSensitivity* lift = testing::FirstEvent(r, "front_liftoff");
+    ASSERT_NE(lift, nullptr);
+    EXPECT_NEAR(lift->gradient[0], dA, 1e-5 * std::abs(dA)) << (central ? "central" : "forward");
+    EXPECT_NEAR(lift->gradient[1], dT, 1e-5 * std::abs(dT)) << (central ? "central" : "forward");
+  }
+}
+
+TEST(TrajectorySensitivity, ForwardStepJacobiansGetTheKnotTimeThatPlainForwardDifferencesGetWrong) {
+  // climbing.toml's tip margin by the acceleration's duration (every knot
+  // from the first moves with it): docs/sensitivities.md measured -3.33 rad/s
+  // central and -5.07 with plain forward differences at every stage, whose
+  // moved knot passes a stage. The forward Jacobians take the -h run there.
+  Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/climbing.toml");
+  sc.simulation.sample_rate_hz = 0;
+  const std::vector<AccelerationProfile::Knot> knots = sc.profile.knots();
+  const double t1 = knots[1].time_s;
+  const std::vector<SensitivityParameter> ps = {{"accel_time", t1, t1, [knots, t1](Scenario& s, double t) {
+                                                   std::vector<AccelerationProfile::Knot> k = knots;
+                                                   for (std::size_t i = 1; i < k.size(); ++i) k[i].time_s += t - t1;
+                                                   s.profile = AccelerationProfile(k);
+                                                 }}};
+  const SensitivityResult central = ComputeSensitivities(sc, ps);
+  SensitivityOptions plain_forward;
+  plain_forward.route = VariationalRoute::kStageDifferences;
+  plain_forward.central = false;
+  const SensitivityResult plain = ComputeSensitivities(sc, ps, plain_forward);
+  const SensitivityResult forward = ComputeSensitivities(sc, ps, StepJacobians(false));
+  const double g0 = Output(central, "tip_margin")->gradient[0];
+  EXPECT_NEAR(g0, -3.33, 0.01);
+  EXPECT_GT(std::abs(Output(plain, "tip_margin")->gradient[0] - g0), 0.1 * std::abs(g0));
+  EXPECT_NEAR(Output(forward, "tip_margin")->gradient[0], g0, 1e-3 * std::abs(g0));
+}
+
+TEST(TrajectorySensitivity, TheStepJacobianRouteCostsFewerRightHandSidesThanTheStageRoute) {
+  // Per step: forward 1 + 8 + keys, central 2 (8 + keys), against 6 (1 + 2 keys).
+  const Scenario sc = FreeSlider();
+  const std::vector<SensitivityParameter> ps = {
+      Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
+      Key("slider.mass", sc, [](Scenario& s) { return &s.slider.mass_kg; }),
+      Key("slider.damping", sc, [](Scenario& s) { return &s.slider.damping_nspm; }),
+      Key("initial.delta", sc, [](Scenario& s) { return &s.initial.delta_m; }),
+  };
+  SensitivityOptions stages;
+  stages.route = VariationalRoute::kStageDifferences;
+  const long n_stages = ComputeSensitivities(sc, ps, stages).rhs_evaluations;
+  const long n_central = ComputeSensitivities(sc, ps, StepJacobians(true)).rhs_evaluations;
+  const long n_forward = ComputeSensitivities(sc, ps, StepJacobians(false)).rhs_evaluations;
+  const long steps = Simulate(sc).solver.steps;
+  EXPECT_NEAR(static_cast<double>(n_stages) / steps, 6.0 * (1 + 2 * 4), 3.0);
+  EXPECT_NEAR(static_cast<double>(n_central) / steps, 2.0 * (8 + 4), 3.0);
+  EXPECT_NEAR(static_cast<double>(n_forward) / steps, 1.0 + 8 + 4, 3.0);
+}
+
+/// The worst difference of every known gradient of `b` from `a`'s, relative
+/// to the larger where that is above 1e-3 SI per SI, and the count compared.
+std::pair<double, int> WorstRelativeDifference(const SensitivityResult& a, const SensitivityResult& b,
+                                               double relative, double absolute, const std::string& what) {
+  double worst = 0.0;
+  int compared = 0;
+  for (const auto& lists : {std::make_pair(&a.margins, &b.margins), std::make_pair(&a.events, &b.events),
+                            std::make_pair(&a.end_state, &b.end_state)}) {
+    EXPECT_EQ(lists.first->size(), lists.second->size()) << what;
+    for (std::size_t i = 0; i < std::min(lists.first->size(), lists.second->size()); ++i) {
+      const OutputSensitivity &x = (*lists.first)[i], &y = (*lists.second)[i];
+      EXPECT_EQ(x.name, y.name) << what;
+      EXPECT_EQ(x.value, y.value) << what << ": " << x.name;
+      if (!x.known || !y.known) continue;
+      for (std::size_t k = 0; k < x.gradient.size(); ++k) {
+        const double g0 = x.gradient[k], g1 = y.gradient[k];
+        if (!std::isfinite(g0) || !std::isfinite(g1)) continue;
+        ++compared;
+        const double scale = std::max(std::abs(g0), std::abs(g1));
+        if (scale > 1e-3) worst = std::max(worst, std::abs(g1 - g0) / scale);
+        EXPECT_NEAR(g1, g0, relative * scale + absolute) << what << ": " << x.name << " by " << a.keys[k];
+      }
+    }
+  }
+  return {worst, compared};
+}
+
+TEST(TrajectorySensitivity, OnTheExamplesTheStepJacobianRouteAgreesWithTheStageRoute) {
+  // Both on the run's own steps (rtol 1e-8): the stage route differences the
+  // right-hand side at every stage, the step route interpolates the
+  // Jacobians of the step points (kRouteRelative).
+  for (const char* name : {"climbing.toml", "thesis_final.toml", "optimum_0.5g_seed2.toml"}) {
+    Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/" + std::string(name));
+    sc.simulation.sample_rate_hz = 0;
+    std::vector<SensitivityParameter> ps = {
+        Key("slider.mass", sc, [](Scenario& s) { return &s.slider.mass_kg; }),
+        Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
+        Key("slider.rest", sc, [](Scenario& s) { return &s.slider.rest_m; }),
+        Key("slider.height", sc, [](Scenario& s) { return &s.slider.height_m; }),
+        Key("step.gap", sc, [](Scenario& s) { return &s.step.gap_m; }),
+        Key("step.height", sc, [](Scenario& s) { return &s.step.height_m; }),
+        Key("profile.start_speed", sc, [](Scenario& s) { return &s.start_speed_mps; }),
+        Key("robot.cog_x", sc, [](Scenario& s) { return &s.robot.cog_x_m; }),
+    };
+    // The first knot's time (a profile knot moves: the backward fallback).
+    const std::vector<AccelerationProfile::Knot> knots = sc.profile.knots();
+    ps.push_back({"profile.knot1_time", knots[1].time_s, knots[1].time_s, [knots](Scenario& s, double t) {
+                    std::vector<AccelerationProfile::Knot> k = knots;
+                    k[1].time_s = t;
+                    s.profile = AccelerationProfile(k);
+                  }});
+    SensitivityOptions stages;
+    stages.route = VariationalRoute::kStageDifferences;
+    const SensitivityResult r0 = ComputeSensitivities(sc, ps, stages);
+    for (bool central : {true, false}) {
+      const SensitivityResult r1 = ComputeSensitivities(sc, ps, StepJacobians(central));
+      EXPECT_EQ(r1.warnings.size(), r0.warnings.size()) << name;
+      const auto [worst, compared] =
+          WorstRelativeDifference(r0, r1, kRouteRelative, kRouteAbsolute, std::string(name) + (central ? " central" : " forward"));
+      EXPECT_GT(compared, 100) << name;
+      std::printf("%-26s %s: %4d gradients, worst relative difference (|g| > 1e-3) %.2g\n", name,
+                  central ? "central" : "forward", compared, worst);
+    }
+  }
+}
+
+TEST(TrajectorySensitivity, BadRouteOptionsAreRefusedNamingTheField) {
+  const Scenario sc = FreeSlider();
+  SensitivityOptions o;
+  o.interpolation_points = 1;
+  try {
+    ComputeSensitivities(sc, {}, o);
+    FAIL() << "interpolation_points = 1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("interpolation_points must be in [2, 8]"), std::string::npos) << e.what();
+  }
+  o = {};
+  o.state_relative_step = 0.0;
+  EXPECT_THROW(ComputeSensitivities(sc, {}, o), std::invalid_argument);
 }
 
 TEST(TrajectorySensitivity, TheThesisModelIsRefused) {
