@@ -28,6 +28,7 @@ struct SensitivitiesArgs {
   SensitivityOptions options;
   bool exact_central = false;
   std::string differences;
+  std::string variational;
   CLI::Option* json = nullptr;
   CLI::Option* problem = nullptr;
 };
@@ -50,7 +51,10 @@ int RunSensitivitiesCommand(const SensitivitiesArgs& a) {
   const std::vector<commands::SensitivityKey> keys = commands::SelectSensitivityKeys(scenario, a.wrt, bounds);
   SensitivityOptions options = a.options;
   if (!a.differences.empty()) options.central = a.differences == "central";
-  if (a.exact_central) options.replay_rtol = 0.0, options.central = true;
+  if (a.variational == "stages") options.route = VariationalRoute::kStageDifferences;
+  if (a.variational == "step-jacobians") options.route = VariationalRoute::kStepJacobians;
+  if (a.exact_central)
+    options.replay_rtol = 0.0, options.central = true, options.route = VariationalRoute::kStageDifferences;
   const commands::SensitivityRun run = commands::RunSensitivities(scenario, keys, a.check, 1e-5, options);
 
   if (plan.Has("--json")) plan.Set("--json", commands::SensitivityRunToJson(run, scenario).dump(2) + "\n");
@@ -96,9 +100,14 @@ Command AddSensitivitiesCommand(CLI::App& parent) {
                   "The directional differences of the right-hand side: central or forward (default: "
                   "SensitivityOptions::central)")
       ->check(CLI::IsMember({"central", "forward"}));
+  sub->add_option("--variational", a.variational,
+                  "How the sensitivities are integrated between events: stages (a directional difference per "
+                  "key at every Runge-Kutta stage) or step-jacobians (the Jacobians once per step, interpolated "
+                  "in time) (default: SensitivityOptions::route)")
+      ->check(CLI::IsMember({"stages", "step-jacobians"}));
   sub->add_flag("--exact-grid-central", a.exact_central,
-                "The replay on the run's own steps with central differences (the slower reference of "
-                "docs/sensitivities.md)");
+                "The replay on the run's own steps with central differences at every stage (the slower "
+                "reference of docs/sensitivities.md)");
   return Command{sub, [args] { return RunSensitivitiesCommand(*args); }, kTrajectoryLimits};
 }
 
