@@ -30,7 +30,8 @@
 namespace stepsynth {
 
 /// How the replay integrates dS/dt = f_y S + f_p between events
-/// (docs/sensitivities.md, "Method" and "Cost").
+/// (docs/sensitivities.md, "Method"; the step-Jacobian route's cost and
+/// accuracy: "Cost").
 enum class VariationalRoute {
   /// At every Dormand-Prince stage of every step, f_y S_k + f_p e_k as one
   /// directional difference of the right-hand side per key: 1 + 2 per key
@@ -81,7 +82,11 @@ struct SensitivityOptions {
   /// Jacobians and the events: guard roots, resets, margins' arguments), and
   /// a run at -h per key is built too, so that a key whose profile knot the
   /// + run has moved past a point is differenced backward there (what plain
-  /// forward differences get wrong: docs/sensitivities.md).
+  /// forward differences get wrong: docs/sensitivities.md). Default
+  /// kStageDifferences, by measurement (docs/sensitivities.md, "Cost"): the
+  /// step Jacobians cost 2.5x to 9.3x one simulation forward on the bench's
+  /// three examples against the stages' 5.7x to 20x, but their medians
+  /// against differences of whole runs grow by up to 30x.
   VariationalRoute route = VariationalRoute::kStageDifferences;
   /// kStepJacobians: the number of step points A(t) and B(t) are
   /// interpolated through (2: linear, 4: cubic, error O(h^4)); in [2, 8].
@@ -90,11 +95,12 @@ struct SensitivityOptions {
   /// step point of a segment (and at its ends); in [1, 8].
   int jacobian_stride = 1;
   /// kStepJacobians: a segment between events of fewer accepted steps than
-  /// this takes the stage differences (kStageDifferences, central), since its
-  /// few points would make the interpolant linear: measured on
-  /// thesis_final.toml, a 1 ms profile ramp of one step errs by 4e-3 relative
-  /// on the ramp's knot time with the interpolant, 2e-5 with the stages
-  /// (docs/sensitivities.md, "Cost"). >= 1 (1: every segment interpolated).
+  /// this takes the stage differences (with the route's differences), since
+  /// its few points would make the interpolant linear: measured on
+  /// thesis_final.toml (central differences), a 1 ms profile ramp of one
+  /// step erred by 4e-3 relative on the traction margin by the ramp's knot
+  /// time with the interpolant, 2e-5 with the stages (docs/sensitivities.md,
+  /// "Cost"). >= 1 (1: every segment interpolated).
   int min_jacobian_steps = 2;
   /// kStepJacobians: the state coordinates' difference step, relative to
   /// max(1, |y_i|) in SI units (m, rad, m/s, rad/s).
