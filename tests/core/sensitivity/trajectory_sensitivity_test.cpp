@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "core/sensitivity/difference_check.hpp"
+#include "core/sensitivity/run_recording.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "tests/core/sensitivity/sensitivity_check.hpp"
@@ -343,6 +344,33 @@ TEST(TrajectorySensitivity, OnTheExamplesTheStepJacobianRouteAgreesWithTheStageR
       std::printf("%-26s %s: %4d gradients, worst relative difference (|g| > 1e-3) %.2g\n", name,
                   central ? "central" : "forward", compared, worst);
     }
+  }
+}
+
+TEST(TrajectorySensitivity, TheRightHandSideNeverReadsTheEnergyComponentsTheStepJacobiansLeaveOut) {
+  // kStepJacobians differences f by y[0..7] only: at every recorded step
+  // point of two examples' runs, in every mode they pass through, moving the
+  // drive work and the dissipated energy changes no bit of f.
+  for (const char* name : {"climbing.toml", "thesis_final.toml"}) {
+    Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/" + std::string(name));
+    sc.simulation.sample_rate_hz = 0;
+    RigidRun run(sc);
+    RunRecording rec;
+    RecordRun(run, rec);
+    int points = 0;
+    for (const RecordedNode& n : rec.nodes)
+      for (std::size_t j = 0; j < n.steps.size(); ++j) {
+        run.RestoreState(n.post);
+        const StateVector& y = n.step_y[j];
+        StateVector f{}, g{};
+        StateVector moved = y;
+        moved[8] += 123.0, moved[9] -= 45.0;
+        ASSERT_EQ(run.Rhs(n.steps[j], y.data(), f.data()), 0);
+        ASSERT_EQ(run.Rhs(n.steps[j], moved.data(), g.data()), 0);
+        EXPECT_EQ(f, g) << name << " at t = " << n.steps[j];
+        ++points;
+      }
+    EXPECT_GT(points, 100) << name;
   }
 }
 
