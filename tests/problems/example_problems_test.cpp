@@ -1,14 +1,21 @@
 // The example problem files start where their comments say: the local
 // refinement of examples/problems/shortest_slider.toml starts from the
-// climbing design of examples/climbing.toml, so its start point climbs.
+// climbing design of examples/climbing.toml, so its start point climbs; the
+// rear-drive problems of issue 25 start from the thesis's coasting experiment.
+// A robust problem's search samples (built from its base scenario) fit the
+// designs its variables make.
+#include <cmath>
 #include <filesystem>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "problems/problem_spec.hpp"
+#include "robust/uncertainty.hpp"
 
 namespace stepsynth::problems {
 namespace {
@@ -28,6 +35,64 @@ TEST(ExampleProblems, ShortestSliderStartsFromTheClimbingDesign) {
     EXPECT_NEAR(start.profile.knots()[i].time_s, climbing.profile.knots()[i].time_s, 1e-12) << i;
     EXPECT_NEAR(start.profile.knots()[i].accel_mps2, climbing.profile.knots()[i].accel_mps2, 1e-6) << i;
   }
+}
+
+TEST(ExampleProblems, TheRearDriveProblemsStartFromTheThesisCoastingExperiment) {
+  const std::string examples = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/";
+  for (const char* name : {"shortest_slider_thesis_final.toml", "shortest_slider_thesis_final_triggered.toml"}) {
+    const ProblemSpec spec = LoadProblemToml(examples + "problems/" + name, Question::kShortestSlider);
+    EXPECT_EQ(spec.base.robot.drive, DriveLayout::kRear) << name;
+    const DesignSpace space = spec.Space();
+    Scenario start = space.Apply(space.InitialPoint());
+    start.simulation.sample_rate_hz = 0.0;
+    const Result r = Simulate(start);
+    // docs/model.md, section 9: at the thesis's gap the coasting robot tips backward.
+    EXPECT_EQ(r.outcome, Outcome::kFlippedBackward) << name << ": " << r.message;
+    // The thesis's 3.65 m/s^2 and nothing stronger: the brake and the third level are 0.
+    if (start.drive_phases.empty()) {
+      ASSERT_EQ(start.profile.knots().size(), spec.base.profile.knots().size()) << name;
+      for (const auto& k : start.profile.knots()) EXPECT_LE(std::abs(k.accel_mps2), 3.65 + 1e-9) << name;
+    } else {
+      ASSERT_EQ(start.drive_phases.size(), spec.base.drive_phases.size()) << name;
+      for (const DrivePhase& ph : start.drive_phases)
+        for (const auto& k : ph.level.knots()) EXPECT_LE(std::abs(k.accel_mps2), 3.65 + 1e-9) << name << " " << ph.name;
+    }
+  }
+}
+
+TEST(ExampleProblems, EveryRobustProblemsSearchSamplesFitTheDesignsItsVariablesMake) {
+  // The robust search draws its samples from the base scenario, one switch
+  // time and level per knot (problems/robust_requirement.cpp); a design whose
+  // profile has another knot count cannot be sampled. Known exception, not
+  // fixed (docs/synthesis.md, "Rear-wheel drive: the thesis robot as built"):
+  // min_accel_thesis_final's base has five knots, the template seven.
+  const std::set<std::string> known_mismatch = {"min_accel_thesis_final.toml"};
+  const std::filesystem::path dir = std::filesystem::path(STEPSYNTH_SOURCE_DIR) / "examples" / "problems";
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    Question q;
+    if (name.starts_with("shortest_slider") || name.starts_with("robust_shortest_slider")) q = Question::kShortestSlider;
+    else if (name.starts_with("min_accel")) q = Question::kMinAccel;
+    else if (name.starts_with("tallest_step")) q = Question::kTallestStep;
+    else continue;
+    const ProblemSpec spec = LoadProblemToml(entry.path(), q);
+    if (!spec.robust.enabled()) continue;
+    const DesignSpace space = spec.Space();
+    const Scenario design = space.Apply(space.InitialPoint());
+    const robust::SampleSpace samples(spec.base, spec.robust.uncertainty);
+    std::vector<double> draws, applied;
+    samples.Draw(1, 0, draws);
+    samples.AppliedValues(design, draws, applied);
+    Scenario out;
+    if (known_mismatch.contains(name)) {
+      EXPECT_THROW(samples.Apply(design, applied, out), std::invalid_argument) << name;
+    } else {
+      EXPECT_NO_THROW(samples.Apply(design, applied, out)) << name;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
 }
 
 TEST(ExampleProblems, EveryProblemFileLoadsWithTheQuestionItsNameAsks) {
