@@ -144,7 +144,7 @@ void SolveNominally(const ProblemSpec& spec, Answer& a, std::string& why) {
   ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
   problem.SetSearchIntegrator(spec.search_integrator);
   problem.SetSearchRailFriction(spec.search_rail_friction);
-  problem.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), spec.robust.success_probability, spec.robust.race,
+  problem.SetRobustSamples(MakeSearchSamples(spec.robust, problem.space()), spec.robust.success_probability, spec.robust.race,
                            spec.robust.counting);
   a.summary = spec.strategy == Strategy::kSynthesis ? Synthesise(problem, spec.solver, spec.synthesis, spec.seeds, &a.synthesis)
                                                     : optimize::Solve(spec.solver, problem);

@@ -9,10 +9,17 @@
 
 namespace stepsynth::problems {
 
-std::shared_ptr<const robust::RobustSampleSet> MakeSearchSamples(const RobustRequirement& req, const Scenario& base) {
+std::shared_ptr<const robust::RobustSampleSet> MakeSearchSamples(const RobustRequirement& req,
+                                                                 const DesignSpace& space) {
   if (!req.enabled()) return nullptr;
-  return std::make_shared<const robust::RobustSampleSet>(robust::SampleSpace(base, req.uncertainty), req.search_samples,
-                                                         req.seed);
+  // About a design the space makes, not the base scenario: the samples carry
+  // one switch time and level per knot of the profile they were drawn from,
+  // and the designs' profile (the template's seven knots) need not have the
+  // base's knots (min_accel_thesis_final's base has five: every sampled run
+  // threw, and the search ran on no samples at all).
+  const Scenario designs = space.Apply(space.InitialPoint());
+  return std::make_shared<const robust::RobustSampleSet>(robust::SampleSpace(designs, req.uncertainty),
+                                                         req.search_samples, req.seed);
 }
 
 robust::RobustMargin VerifyRobust(const RobustRequirement& req, const Scenario& design) {

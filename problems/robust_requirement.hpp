@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "problems/design_space.hpp"
 #include "robust/engine_agreement.hpp"
 #include "robust/robust_margin.hpp"
 #include "robust/uncertainty.hpp"
@@ -60,8 +61,11 @@ struct RobustRequirement {
   double search_probability() const { return std::min(0.999, success_probability + search_margin); }
 };
 
-/// The sample set of the search, made once per problem (null when disabled).
-std::shared_ptr<const robust::RobustSampleSet> MakeSearchSamples(const RobustRequirement& req, const Scenario& base);
+/// The sample set of the search, made once per problem (null when disabled),
+/// drawn about the design `space` makes at its initial point (a profile with
+/// the designs' knots, which need not be the base scenario's).
+std::shared_ptr<const robust::RobustSampleSet> MakeSearchSamples(const RobustRequirement& req,
+                                                                 const DesignSpace& space);
 
 /// The probability of climbing of `design` on a fresh set of
 /// verification_samples samples (seed + 1).

@@ -185,7 +185,7 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   robust_problem.SetSearchIntegrator(spec.search_integrator);
   robust_problem.SetSearchRailFriction(spec.search_rail_friction);
   robust_problem.SetSearchTolerance(spec.search_rtol);
-  robust_problem.SetRobustSamples(MakeSearchSamples(req, spec.base), req.search_probability(), req.race,
+  robust_problem.SetRobustSamples(MakeSearchSamples(req, robust_problem.space()), req.search_probability(), req.race,
                                   req.counting);
   std::unique_ptr<SynthesisProblem> nominal_synthesis, robust_synthesis;
   try {

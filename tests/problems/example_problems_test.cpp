@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "problems/robust_requirement.hpp"
+
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "problems/problem_spec.hpp"
@@ -61,14 +63,15 @@ TEST(ExampleProblems, TheRearDriveProblemsStartFromTheThesisCoastingExperiment) 
 }
 
 TEST(ExampleProblems, EveryRobustProblemsSearchSamplesFitTheDesignsItsVariablesMake) {
-  // The robust search draws its samples from the base scenario, one switch
-  // time and level per knot (problems/robust_requirement.cpp); a design whose
-  // profile has another knot count cannot be sampled. Known exception, not
-  // fixed (docs/synthesis.md, "Rear-wheel drive: the thesis robot as built"):
-  // min_accel_thesis_final's base has five knots, the template seven.
-  const std::set<std::string> known_mismatch = {"min_accel_thesis_final.toml"};
+  // The robust search's samples carry one switch time and level per knot of
+  // the profile they are drawn from (problems/robust_requirement.cpp); they
+  // are drawn about a design the problem's variables make, so a base whose
+  // profile has other knots (min_accel_thesis_final's five against the
+  // template's seven: before, every sampled run threw and the search ran on
+  // no samples) is no exception.
   const std::filesystem::path dir = std::filesystem::path(STEPSYNTH_SOURCE_DIR) / "examples" / "problems";
   int checked = 0;
+  bool saw_other_knots = false;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     Question q;
@@ -80,19 +83,17 @@ TEST(ExampleProblems, EveryRobustProblemsSearchSamplesFitTheDesignsItsVariablesM
     if (!spec.robust.enabled()) continue;
     const DesignSpace space = spec.Space();
     const Scenario design = space.Apply(space.InitialPoint());
-    const robust::SampleSpace samples(spec.base, spec.robust.uncertainty);
-    std::vector<double> draws, applied;
-    samples.Draw(1, 0, draws);
-    samples.AppliedValues(design, draws, applied);
+    saw_other_knots = saw_other_knots || design.profile.knots().size() != spec.base.profile.knots().size();
+    const auto set = MakeSearchSamples(spec.robust, space);
+    ASSERT_NE(set, nullptr) << name;
+    std::vector<double> applied;
+    set->space().AppliedValues(design, set->draws(0), applied);
     Scenario out;
-    if (known_mismatch.contains(name)) {
-      EXPECT_THROW(samples.Apply(design, applied, out), std::invalid_argument) << name;
-    } else {
-      EXPECT_NO_THROW(samples.Apply(design, applied, out)) << name;
-    }
+    EXPECT_NO_THROW(set->space().Apply(design, applied, out)) << name;
     ++checked;
   }
   EXPECT_GE(checked, 5);
+  EXPECT_TRUE(saw_other_knots) << "no problem whose base has other knots than its designs: the case is not covered";
 }
 
 TEST(ExampleProblems, EveryProblemFileLoadsWithTheQuestionItsNameAsks) {

@@ -37,11 +37,11 @@ TEST(RobustRequirement, IsOnByDefaultAndProbabilityZeroTurnsItOff) {
   const ProblemSpec on = LoadProblemToml(WriteProblem("default.toml", kVariables), Question::kShortestSlider);
   EXPECT_TRUE(on.robust.enabled());
   EXPECT_DOUBLE_EQ(on.robust.success_probability, 0.95);
-  EXPECT_NE(MakeSearchSamples(on.robust, on.base), nullptr);
+  EXPECT_NE(MakeSearchSamples(on.robust, on.Space()), nullptr);
   const ProblemSpec off =
       LoadProblemToml(WriteProblem("off.toml", "[requirements]\nsuccess_probability = 0\n" + kVariables), Question::kShortestSlider);
   EXPECT_FALSE(off.robust.enabled());
-  EXPECT_EQ(MakeSearchSamples(off.robust, off.base), nullptr);
+  EXPECT_EQ(MakeSearchSamples(off.robust, off.Space()), nullptr);
 }
 
 TEST(RobustRequirement, ProbabilityOutsideTheHalfOpenUnitIntervalIsAnError) {
@@ -99,7 +99,7 @@ TEST(RobustRequirement, ASuccessProbabilityConstraintIsAddedFromTheQuantileOverT
   ASSERT_TRUE(spec.robust.enabled());
   ClimbProblem nominal(spec.Space(), spec.objective, spec.requirements);
   ClimbProblem robust(spec.Space(), spec.objective, spec.requirements);
-  const auto samples = MakeSearchSamples(spec.robust, spec.base);
+  const auto samples = MakeSearchSamples(spec.robust, spec.Space());
   ASSERT_NE(samples, nullptr);
   EXPECT_EQ(samples->size(), 16);
   robust.SetRobustSamples(samples, 0.9);
@@ -157,7 +157,7 @@ TEST(RobustRequirement, ADesignThatFailsNominallyCountsAsClimbingInNoSample) {
                                 "[variables]\n\"slider.height\" = [\"1 in\", \"12 in\"]\n"),
       Question::kShortestSlider);
   ClimbProblem robust(spec.Space(), spec.objective, spec.requirements);
-  robust.SetRobustSamples(MakeSearchSamples(spec.robust, spec.base), 0.9);
+  robust.SetRobustSamples(MakeSearchSamples(spec.robust, spec.Space()), 0.9);
   const std::vector<double> x{0.0254};  // 1 in: too low a slider for the example to climb (4 in climbs since issue 26)
   ASSERT_FALSE(Simulate(robust.space().Apply(x)).Climbed()) << "this test needs a design that fails nominally";
   const optimize::Evaluation e = robust.Evaluate(x);

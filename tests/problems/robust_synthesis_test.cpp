@@ -115,7 +115,7 @@ TEST(RobustSynthesis, FindsTheClosedFormRobustOptimumOfOneUncertainHeight) {
   // On the search's own samples the optimum is exact: at least ceil(0.9 n) of
   // the n draws u must reach h + u >= h_lo, so h* = h_lo - u_(k) with u_(k)
   // the (n - ceil(0.9 n) + 1)-th smallest draw.
-  const auto set = MakeSearchSamples(spec.robust, spec.base);
+  const auto set = MakeSearchSamples(spec.robust, spec.Space());
   ASSERT_EQ(set->space().parameters().size(), 1u);
   std::vector<double> u;  // the draws are offsets: u itself
   for (long i = 0; i < set->size(); ++i) u.push_back(set->draws(i)[0]);
@@ -160,7 +160,7 @@ TEST(RobustSynthesis, GivesTheSameAnswerWithOneAndTwoThreads) {
 
 TEST(RobustSynthesis, VerifiesOnDrawsTheSearchNeverSaw) {
   const ProblemSpec spec = RobustHeightSpec(1);
-  const auto search = MakeSearchSamples(spec.robust, spec.base);
+  const auto search = MakeSearchSamples(spec.robust, spec.Space());
   const robust::RobustSampleSet fresh(robust::SampleSpace(spec.base, spec.robust.uncertainty),
                                       spec.robust.verification_samples, spec.robust.seed + 1);
   std::set<std::vector<double>> seen;
