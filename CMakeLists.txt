@@ -189,6 +189,7 @@ add_library(stepsynth_problems
   problems/continuation.cpp
   problems/multi_start.cpp
   problems/frontier.cpp
+  problems/frontier_curves.cpp
   problems/no_slider.cpp
   problems/sweep_pass.cpp
   problems/sweep_shards.cpp

@@ -61,7 +61,8 @@ json SweepReportPayload(const json& sweep) {
   const std::string objective = StringAt(sweep, "objective", "");
   json frontier = json::array();
   for (const json& pt : At(sweep, "frontier")) {
-    json point = {{"step_height", At(pt, "step_height")}, {"label", At(pt, "verdict")}};
+    json point = {{"step_height", At(pt, "step_height")}, {"label", At(pt, "verdict")},
+                  {"verified", At(pt, "verified")}, {"mujoco_confirmed", At(pt, "mujoco_confirmed")}};
     const json& answer = At(pt, "answer");
     const json& value = At(pt, "objective");
     const bool ok = At(pt, "feasible") == true && !answer.is_null() && value.is_number();

@@ -40,8 +40,12 @@
 //     {"step_height": m, "slider_height": m or null (lowest slider height that
 //      climbs), "peak_accel": m/s^2 or null (least peak |drive acceleration|),
 //      "label": string (optional), "result": result (optional: the climb of
-//      that point; a point with one opens it when clicked)}.
+//      that point; a point with one opens it when clicked), "verified": bool
+//      and "mujoco_confirmed": bool or null (optional)}.
 //   The page plots slider_height and peak_accel against step_height.
+//   `stepsynth plot` of several sweeps (problems/frontier_curves.hpp) draws
+//   a payload of "curves": [{"label", "frontier": [point, ...]}, ...] instead
+//   of "frontier" as one frontier.svg; the page does not read it.
 // kind "optimise": "history": [{"evaluation": integer, "objective": number or
 //     null, "worst_constraint": number or null (the smallest constraint margin:
 //     feasible when >= 0), "feasible": bool (optional)}, ...],

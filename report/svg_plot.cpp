@@ -149,6 +149,12 @@ void AppendSeries(std::string& o, const Frame& f, const SvgPlot& p) {
     if (s.points) {
       for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
         if (!std::isfinite(s.y[i])) continue;
+        if (i < s.hollow.size() && s.hollow[i]) {
+          o += fmt::format("<circle class=\"hollow\" cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3.5\" fill=\"white\" stroke=\"{}\" "
+                           "stroke-width=\"1.5\"/>\n",
+                           f.X(s.x[i]), f.Y(s.y[i], s.right_axis), color);
+          continue;
+        }
         o += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", f.X(s.x[i]),
                          f.Y(s.y[i], s.right_axis), color);
       }
@@ -166,6 +172,9 @@ void AppendLegend(std::string& o, const Frame& f, const SvgPlot& p, const std::v
     legend += fmt::format("<g transform=\"translate({:.1f},{})\">{}<text x=\"18\" y=\"4\">{}</text></g>\n", lx,
                           f.top - 12, swatch, XmlEscape(label));
   };
+  if (!p.hollow_note.empty()) {
+    item("<circle class=\"legend-open\" cx=\"7\" cy=\"0\" r=\"3.5\" fill=\"white\" stroke=\"#333\" stroke-width=\"1.5\"/>", p.hollow_note);
+  }
   for (auto it = phase_names.rbegin(); it != phase_names.rend(); ++it) {
     item(fmt::format("<rect x=\"0\" y=\"-5\" width=\"14\" height=\"10\" fill=\"{}\" stroke=\"#999\"/>", PhaseColor(*it)), *it);
   }
@@ -278,7 +287,7 @@ void TimeFigures(const std::vector<const json*>& results, const std::string& wha
     for (std::size_t i = 0; i < results.size(); ++i) {
       const json& traj = (*results[i])["trajectory"];
       plot.series.push_back({results.size() > 1 ? Label(*results[i], i) : "", Column(traj, "t", 1.0),
-                             Column(traj, spec.column, spec.scale)});
+                             Column(traj, spec.column, spec.scale), false, false, {}});
     }
     const json& first = *results.front();
     const json& traj = first["trajectory"];
@@ -301,6 +310,44 @@ void TimeFigures(const std::vector<const json*>& results, const std::string& wha
   }
 }
 
+double NumberAt(const json& pt, const char* key, double scale) {
+  return pt.contains(key) && pt[key].is_number() ? pt[key].get<double>() * scale
+                                                 : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// frontier.svg of several sweeps (problems/frontier_curves.hpp): one curve
+/// per sweep, its points in increasing step height; a point not verified, or
+/// not confirmed by MuJoCo, drawn open.
+std::string FrontierCurvesFigure(const json& payload) {
+  const bool height = payload.value("objective", std::string("slider_height")) == "slider_height";
+  SvgPlot plot;
+  plot.title = payload.value("title", std::string("frontier"));
+  plot.x_label = "step height H, mm";
+  plot.y_label = height ? "lowest slider height b_y, mm" : "least peak acceleration, m/s^2";
+  const json& curves = payload.at("curves");
+  if (!curves.is_array() || curves.empty()) throw std::invalid_argument("plot: a sweep payload with no curves");
+  bool any_hollow = false;
+  for (const json& c : curves) {
+    std::vector<json> points(c.at("frontier").begin(), c.at("frontier").end());
+    std::stable_sort(points.begin(), points.end(), [](const json& a, const json& b) {
+      return a.at("step_height").get<double>() < b.at("step_height").get<double>();
+    });
+    SvgSeries s{c.value("label", std::string("sweep")), {}, {}, true, false, {}};
+    for (const json& pt : points) {
+      s.x.push_back(NumberAt(pt, "step_height", 1000.0));
+      s.y.push_back(height ? NumberAt(pt, "slider_height", 1000.0) : NumberAt(pt, "peak_accel", 1.0));
+      const bool confirmed = pt.value("verified", false) && pt.contains("mujoco_confirmed") &&
+                             pt["mujoco_confirmed"].is_boolean() && pt["mujoco_confirmed"].get<bool>();
+      s.hollow.push_back(!confirmed);
+      any_hollow = any_hollow || (!confirmed && std::isfinite(s.y.back()));
+    }
+    if (std::none_of(s.y.begin(), s.y.end(), [](double y) { return std::isfinite(y); })) s.label += ": none found";
+    plot.series.push_back(std::move(s));
+  }
+  if (any_hollow) plot.hollow_note = "open: not verified or not confirmed by MuJoCo";
+  return RenderSvgPlot(plot);
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> ResultFigures(const json& payload) {
@@ -320,14 +367,16 @@ std::vector<std::pair<std::string, std::string>> ResultFigures(const json& paylo
     for (const json& r : payload.at("results")) results.push_back(need(r));
     if (results.empty()) throw std::invalid_argument("plot: compare payload with no results");
     TimeFigures(results, "compare", out);
+  } else if (kind == "sweep" && payload.contains("curves")) {
+    out.emplace_back("frontier.svg", FrontierCurvesFigure(payload));
   } else if (kind == "sweep") {
     SvgPlot plot;
     plot.title = "frontier: what it takes to climb a step";
     plot.x_label = "step height H, mm";
     plot.y_label = "lowest slider height b_y, mm";
     plot.y2_label = "least peak acceleration, m/s^2";
-    SvgSeries height{"lowest slider height", {}, {}, true, false};
-    SvgSeries accel{"least peak acceleration", {}, {}, true, true};
+    SvgSeries height{"lowest slider height", {}, {}, true, false, {}};
+    SvgSeries accel{"least peak acceleration", {}, {}, true, true, {}};
     std::vector<json> points(payload.at("frontier").begin(), payload.at("frontier").end());
     std::stable_sort(points.begin(), points.end(), [](const json& a, const json& b) {
       return a.at("step_height").get<double>() < b.at("step_height").get<double>();
@@ -420,8 +469,8 @@ std::vector<std::pair<std::string, std::string>> ResultFigures(const json& paylo
     // history without it is drawn point by point.
     const json& history = payload.at("history");
     const bool best_so_far = !history.empty() && history[0].is_object() && history[0].contains("best_worst_constraint");
-    SvgSeries obj{best_so_far ? "best feasible " + objective : objective, {}, {}, true, false};
-    SvgSeries worst{best_so_far ? "best worst constraint" : "worst constraint", {}, {}, true, true};
+    SvgSeries obj{best_so_far ? "best feasible " + objective : objective, {}, {}, true, false, {}};
+    SvgSeries worst{best_so_far ? "best worst constraint" : "worst constraint", {}, {}, true, true, {}};
     std::size_t i = 0;
     for (const json& h : history) {
       const double e = h.contains("evaluation") && h["evaluation"].is_number() ? h["evaluation"].get<double>()

@@ -15,6 +15,7 @@ struct SvgSeries {
   std::vector<double> x, y;  ///< equal length; a non-finite y breaks the line
   bool points = false;       ///< draw markers (and a line through them)
   bool right_axis = false;   ///< use the plot's second y axis
+  std::vector<bool> hollow;  ///< with `points`: per point, an open marker (empty: every marker filled)
 };
 
 /// A shaded interval of x (a contact phase), labelled in the legend by name.
@@ -28,6 +29,7 @@ struct SvgPlot {
   std::vector<SvgSeries> series;
   std::vector<SvgSpan> spans;     ///< phase shading
   std::vector<double> markers;    ///< vertical dashed lines (events)
+  std::string hollow_note;        ///< the legend's entry for open markers (empty: none)
   double width = 720, height = 360;
 };
 
@@ -48,7 +50,11 @@ std::string RenderSvgBars(const SvgBars& chart);
 /// The figures of a report payload (report_html.hpp; any JSON stepsynth
 /// writes through problems/report_payloads.hpp ReportPayloadOf), as (file
 /// name, SVG text): theta.svg and delta.svg for a result, a compare payload
-/// (overlaid) or an optimisation's designs; frontier.svg for a sweep;
+/// (overlaid) or an optimisation's designs; frontier.svg for a sweep (for a
+/// payload of "curves", problems/frontier_curves.hpp: one labelled curve per
+/// sweep of its question against the step height, a point not verified or
+/// not confirmed by MuJoCo an open circle, a curve with no feasible point
+/// labelled "LABEL: none found");
 /// convergence.svg (best so far against evaluations) for an optimisation;
 /// outcomes.svg (samples per outcome) and sensitivity.svg (rank correlation
 /// of each scattered input with the climb margin) for a robustness or merge

@@ -66,6 +66,54 @@ TEST(SvgPlot, SweepGivesTheFrontierAndOptimiseTheConvergence) {
   EXPECT_EQ(Count(o[0].second, "<circle"), 4u);
 }
 
+// Several sweeps (problems/frontier_curves.hpp): one curve per sweep with its
+// label in the legend; a point not verified or not confirmed by MuJoCo is an
+// open circle, and the legend says what open means.
+TEST(SvgPlot, SweepCurvesAreOneLabelledCurveEachWithOpenMarkersForUnconfirmedPoints) {
+  auto point = [](double h, json slider, bool verified, json confirmed) {
+    return json{{"step_height", h}, {"slider_height", slider}, {"peak_accel", nullptr},
+                {"verified", verified}, {"mujoco_confirmed", confirmed}};
+  };
+  const json payload = {
+      {"kind", "sweep"},
+      {"objective", "slider_height"},
+      {"title", "frontier: the lowest slider that climbs each step"},
+      {"curves",
+       {{{"label", "0.3 g"}, {"frontier", {point(0.04, 0.20, true, true), point(0.045, nullptr, false, nullptr)}}},
+        {{"label", "0.5 g"}, {"frontier", {point(0.045, 0.10, true, true), point(0.04, 0.05, false, false)}}},
+        {{"label", "0.7 g"}, {"frontier", {point(0.04, 0.03, true, nullptr), point(0.05, 0.06, true, true)}}}}}};
+  const auto f = ResultFigures(payload);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].first, "frontier.svg");
+  const std::string& svg = f[0].second;
+  EXPECT_EQ(Count(svg, "class=\"series\""), 3u);
+  for (const char* label : {">0.3 g<", ">0.5 g<", ">0.7 g<"}) EXPECT_NE(svg.find(label), std::string::npos) << label;
+  // Open: 0.5 g at 0.04 m (neither), 0.7 g at 0.04 m (verified without MuJoCo's
+  // opinion); the infeasible 0.3 g point is not drawn at all.
+  EXPECT_EQ(Count(svg, "class=\"hollow\""), 2u);
+  EXPECT_EQ(Count(svg, "<circle"), 5u + 1u);  // 5 drawn points and the legend's open marker
+  EXPECT_NE(svg.find("open: not verified or not confirmed by MuJoCo"), std::string::npos);
+  EXPECT_NE(svg.find("lowest slider height b_y, mm"), std::string::npos);
+  EXPECT_EQ(svg.find("least peak acceleration"), std::string::npos) << "one question, one axis";
+}
+
+TEST(SvgPlot, SweepCurvesOfConfirmedPointsHaveNoOpenMarkerAndAnEmptyCurveSaysNoneFound) {
+  const json payload = {
+      {"kind", "sweep"},
+      {"objective", "peak_accel"},
+      {"curves",
+       {{{"label", "min-accel"},
+         {"frontier", {{{"step_height", 0.04}, {"peak_accel", 5.0}, {"verified", true}, {"mujoco_confirmed", true}}}}},
+        {{"label", "0.3 g"},
+         {"frontier", {{{"step_height", 0.04}, {"peak_accel", nullptr}, {"verified", false}, {"mujoco_confirmed", nullptr}}}}}}}};
+  const std::string svg = ResultFigures(payload)[0].second;
+  EXPECT_NE(svg.find(">0.3 g: none found<"), std::string::npos) << "a curve with no feasible point says so";
+  EXPECT_NE(svg.find(">min-accel<"), std::string::npos);
+  EXPECT_EQ(Count(svg, "class=\"hollow\""), 0u);
+  EXPECT_EQ(svg.find("open: not verified"), std::string::npos);
+  EXPECT_NE(svg.find("least peak acceleration, m/s^2"), std::string::npos);
+}
+
 TEST(SvgPlot, CompareOverlaysTheDesigns) {
   const json compare = {{"kind", "compare"}, {"results", {Example("climbing"), Example("thesis_final")}}};
   const auto f = ResultFigures(compare);
