@@ -3,6 +3,7 @@
 // climbing design of examples/climbing.toml, so its start point climbs.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -44,6 +45,44 @@ TEST(ExampleProblems, EveryProblemFileLoadsWithTheQuestionItsNameAsks) {
     ++loaded;
   }
   EXPECT_GE(loaded, 10);
+}
+
+}  // namespace
+}  // namespace stepsynth::problems
+
+namespace stepsynth::problems {
+namespace {
+
+/// The events of a run but its drive-phase switches.
+std::vector<Event> ContactEvents(const Result& r) {
+  std::vector<Event> out;
+  for (const Event& e : r.events)
+    if (e.kind != EventKind::kTrigger) out.push_back(e);
+  return out;
+}
+
+// tallest_step_0.5g_five_phases.toml (issue 25, "more phases") holds the
+// three-level template's designs at a second brake of 0: its initial point
+// and tallest_step_0.5g.toml's are the same drive (the same levels, switched
+// at the same instants), so the two runs have the same contact events.
+TEST(ExampleProblems, TheFivePhaseTallestStepStartsFromTheTemplatesDesign) {
+  const std::string problems = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/problems/";
+  const ProblemSpec five = LoadProblemToml(problems + "tallest_step_0.5g_five_phases.toml", Question::kTallestStep);
+  const ProblemSpec three = LoadProblemToml(problems + "tallest_step_0.5g.toml", Question::kTallestStep);
+  ASSERT_EQ(five.Space().free().size(), three.Space().free().size() + 2) << "a level and a duration more";
+  Scenario a = five.Space().Apply(five.Space().InitialPoint());
+  Scenario b = three.Space().Apply(three.Space().InitialPoint());
+  a.simulation.sample_rate_hz = b.simulation.sample_rate_hz = 0.0;
+  ASSERT_EQ(a.drive_phases.size(), 5u);
+  const Result ra = Simulate(a), rb = Simulate(b);
+  EXPECT_EQ(ra.outcome, rb.outcome) << ra.message << " / " << rb.message;
+  const std::vector<Event> ea = ContactEvents(ra), eb = ContactEvents(rb);
+  EXPECT_GE(ea.size(), 2u) << "a run with contact events to compare";
+  ASSERT_EQ(ea.size(), eb.size());
+  for (std::size_t i = 0; i < ea.size(); ++i) {
+    EXPECT_EQ(ToString(ea[i]), ToString(eb[i])) << i;
+    EXPECT_NEAR(ea[i].t_s, eb[i].t_s, 1e-6) << ToString(ea[i]);
+  }
 }
 
 }  // namespace
