@@ -147,10 +147,14 @@ add_library(stepsynth_optimize
   optimize/finite_difference.cpp
   optimize/nlopt_backend.cpp
   optimize/ipopt_backend.cpp
+  optimize/ipopt_application.cpp
+  optimize/ipopt_tnlp.cpp
   optimize/sobol.cpp
   optimize/differential_evolution.cpp
   optimize/local_polish.cpp
   optimize/gradient_polish.cpp
+  optimize/polish_trials.cpp
+  optimize/ipopt_subsolve.cpp
   optimize/kkt_check.cpp
   optimize/nonnegative_least_squares.cpp
   optimize/nlopt_call.cpp

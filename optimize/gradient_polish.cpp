@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <map>
 
 #include <fmt/format.h>
 #include <nlopt.hpp>
 
+#include "optimize/ipopt_subsolve.hpp"
 #include "optimize/nlopt_call.hpp"
+#include "optimize/polish_trials.hpp"
 
 namespace stepsynth::optimize {
 
@@ -17,117 +18,93 @@ bool GradientPolishOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (algorithm != "LD_SLSQP" && algorithm != "LD_MMA")
-    return fail(fmt::format("gradient polish algorithm \"{}\": must be \"LD_SLSQP\" or \"LD_MMA\"", algorithm));
+  if (algorithm != "LD_SLSQP" && algorithm != "LD_MMA" && algorithm != "ipopt")
+    return fail(fmt::format("gradient polish algorithm \"{}\": must be \"LD_SLSQP\", \"LD_MMA\" or \"ipopt\"", algorithm));
   if (!(initial_region > 0.0 && initial_region <= 1.0)) return fail("gradient polish initial_region: must be in (0, 1]");
   if (!(shrink > 0.0 && shrink < 1.0)) return fail("gradient polish shrink: must be in (0, 1)");
   if (!(grow >= 1.0)) return fail("gradient polish grow: must be >= 1");
   if (!(min_region > 0.0 && min_region < initial_region)) return fail("gradient polish min_region: must be in (0, initial_region)");
   if (max_subproblems < 1) return fail("gradient polish max_subproblems: must be >= 1");
+  if (!(ipopt_tol > 0.0)) return fail("gradient polish ipopt_tol: must be > 0");
+  if (ipopt_max_iterations < 1) return fail("gradient polish ipopt_max_iterations: must be >= 1");
   return true;
 }
 
 namespace {
 
-/// An accepted point: the evaluator's point and its gradients.
-struct Accepted {
-  PointPtr point;
-  PointGradients gradients;
-};
-
-/// One sub-solve's state, shared by NLopt's callbacks.
-struct SubSolve {
-  Evaluator* ev = nullptr;
-  StartContext* ctx = nullptr;
-  const GradientOracle* oracle = nullptr;
-  const std::string* sequence = nullptr;
+/// NLopt's callbacks' data: the record and the run to stop.
+struct NloptSubSolve {
+  PolishTrials* trials = nullptr;
   nlopt::opt* opt = nullptr;
-  std::vector<double> scales;
-  std::map<std::vector<double>, std::optional<Accepted>> seen;  ///< x (SI) -> accepted, or rejected (nullopt)
-  std::optional<Accepted> best;  ///< best accepted by merit
-  int gradient_evaluations = 0, rejected = 0;
-  std::string stop_reason;       ///< why a callback stopped NLopt ("" none)
-  std::string first_rejection;
 
-  /// The accepted point at u (scaled), or null: rejected or refused (then NLopt is stopped).
-  const Accepted* At(const double* u) {
-    const std::vector<double> x = ev->ToSi(u);
-    auto it = seen.find(x);
-    if (it == seen.end()) {
-      const PointPtr p = ev->Evaluate(x, *ctx);
-      if (!p) {
-        stop_reason = "budget";
-        opt->force_stop();
-        return nullptr;
-      }
-      std::optional<Accepted> a;
-      if (!p->ok) {
-        Reject(fmt::format("the trial did not evaluate ({})", p->evaluation.message));
-      } else {
-        PointGradients g = (*oracle)(x, *p);
-        ++gradient_evaluations;
-        if (g.sequence != *sequence) {
-          Reject("a trial left the start's event sequence");
-        } else if (!g.ok) {
-          Reject("no gradients at a trial: " + g.why);
-        } else {
-          a = Accepted{p, std::move(g)};
-          if (!best || Better(*p, *best->point)) best = a;
-        }
-      }
-      it = seen.emplace(x, std::move(a)).first;
+  /// The accepted trial at u, or null (then NLopt is stopped).
+  const AcceptedTrial* At(const double* u) {
+    const AcceptedTrial* a = nullptr;
+    try {
+      a = trials->At(u);
+    } catch (const std::exception& e) {
+      trials->Fail(std::string("callback: ") + e.what());
     }
-    if (!it->second) {
-      opt->force_stop();
-      return nullptr;
-    }
-    return &*it->second;
-  }
-
-  void Reject(const std::string& why) {
-    ++rejected;
-    if (first_rejection.empty()) first_rejection = why;
-    stop_reason = "rejected";
+    if (!a || trials->stop() != TrialStop::kNone) opt->force_stop();
+    return a;
   }
 };
 
 double Objective(unsigned n, const double* u, double* grad, void* data) {
-  auto* s = static_cast<SubSolve*>(data);
-  try {
-    const Accepted* a = s->At(u);
-    if (!a) {
-      if (grad) std::fill(grad, grad + n, 0.0);
-      return HUGE_VAL;
-    }
-    if (grad)
-      for (unsigned j = 0; j < n; ++j) grad[j] = a->gradients.objective[j] * s->scales[j];
-    return a->point->evaluation.objective;
-  } catch (const std::exception& e) {
-    s->stop_reason = std::string("callback: ") + e.what();
-    s->opt->force_stop();
+  auto* s = static_cast<NloptSubSolve*>(data);
+  const AcceptedTrial* a = s->At(u);
+  if (!a) {
+    if (grad) std::fill(grad, grad + n, 0.0);
     return HUGE_VAL;
   }
+  if (grad)
+    for (unsigned j = 0; j < n; ++j) grad[j] = a->gradients.objective[j] * s->trials->scales()[j];
+  return a->point->evaluation.objective;
 }
 
 /// NLopt's constraints are c(u) <= 0: c_i = -g_i.
 void Constraints(unsigned m, double* result, unsigned n, const double* u, double* grad, void* data) {
-  auto* s = static_cast<SubSolve*>(data);
-  try {
-    const Accepted* a = s->At(u);
-    for (unsigned i = 0; i < m; ++i) {
-      result[i] = a ? -a->point->evaluation.constraints[i] : 1.0;
-      if (grad)
-        for (unsigned j = 0; j < n; ++j)
-          grad[i * n + j] = a && a->gradients.known[i] ? -a->gradients.constraints[i][j] * s->scales[j] : 0.0;
-    }
-  } catch (const std::exception& e) {
-    s->stop_reason = std::string("callback: ") + e.what();
-    s->opt->force_stop();
-    for (unsigned i = 0; i < m; ++i) result[i] = 1.0;
+  auto* s = static_cast<NloptSubSolve*>(data);
+  const AcceptedTrial* a = s->At(u);
+  for (unsigned i = 0; i < m; ++i) {
+    result[i] = a ? -a->point->evaluation.constraints[i] : 1.0;
+    if (grad)
+      for (unsigned j = 0; j < n; ++j)
+        grad[i * n + j] = a && a->gradients.known[i] ? -a->gradients.constraints[i][j] * s->trials->scales()[j] : 0.0;
   }
 }
 
-KktInput KktInputOf(const Evaluator& ev, const Accepted& a) {
+/// One NLopt sub-solve (LD_SLSQP or LD_MMA) in [lo, hi] from u0.
+SubSolveEnd RunNloptSubSolve(PolishTrials& trials, const Evaluator& ev, const StartContext& ctx,
+                             const GradientPolishOptions& o, const std::vector<double>& lo,
+                             const std::vector<double>& hi, std::vector<double> u0) {
+  const int m = ev.m();
+  nlopt::opt opt(o.algorithm == "LD_MMA" ? nlopt::LD_MMA : nlopt::LD_SLSQP, static_cast<unsigned>(ev.n()));
+  NloptSubSolve s{&trials, &opt};
+  nlopt::result code = nlopt::FAILURE;
+  try {
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(Objective, &s);
+    if (m > 0) opt.add_inequality_mconstraint(Constraints, &s, std::vector<double>(static_cast<std::size_t>(m), 1e-9));
+    opt.set_xtol_rel(o.xtol_rel);
+    opt.set_ftol_rel(o.ftol_rel);
+    opt.set_maxeval(std::max(1, ctx.limit - ctx.used));
+    opt.set_maxtime(std::max(1e-3, ev.RemainingSeconds()));
+    double f = 0.0;
+    code = opt.optimize(u0, f);
+  } catch (const nlopt::forced_stop&) {
+    code = nlopt::FORCED_STOP;
+  } catch (const nlopt::roundoff_limited&) {
+    code = nlopt::ROUNDOFF_LIMITED;
+  } catch (const std::exception& e) {
+    code = nlopt::FAILURE;
+    trials.Fail(e.what());
+  }
+  return SubSolveEnd{NloptResultName(code), code < 0};
+}
+
+KktInput KktInputOf(const Evaluator& ev, const AcceptedTrial& a) {
   KktInput k;
   k.variables = ev.variables();
   k.x = a.point->x;
@@ -169,25 +146,19 @@ GradientPolishOutcome GradientPolish(Evaluator& ev, StartContext& ctx, const std
   }
   out.proceeded = true;
   const std::string sequence = g0.sequence;
-  Accepted best{p0, g0};
+  AcceptedTrial best{p0, g0};
   const int n = ev.n();
-  const int m = ev.m();
   const std::vector<double> lower = ev.ScaledLower(), upper = ev.ScaledUpper();
+  const bool ipopt = o.algorithm == "ipopt";
   double region = o.initial_region;
   std::string last_code = "none", first_rejection;
   bool converged = false;
   for (int k = 0; k < o.max_subproblems && region >= o.min_region; ++k) {
     if (ev.CheckStop(ctx) != StopReason::kNone) break;
-    nlopt::opt opt(o.algorithm == "LD_MMA" ? nlopt::LD_MMA : nlopt::LD_SLSQP, static_cast<unsigned>(n));
-    SubSolve s;
-    s.ev = &ev;
-    s.ctx = &ctx;
-    s.oracle = &oracle;
-    s.sequence = &sequence;
-    s.opt = &opt;
-    s.scales = ev.scales();
-    s.seen.emplace(ev.ToSi(ev.ToScaled(best.point->x).data()), best);
-    s.best = best;
+    // NLopt's SLSQP and MMA cannot be told a point is refused: a rejected
+    // trial stops them. Ipopt's line search backs off from it, unless
+    // ipopt_backtracks is off.
+    PolishTrials trials(ev, ctx, oracle, sequence, best, !ipopt || !o.ipopt_backtracks);
     const std::vector<double> ub = ev.ToScaled(best.point->x);
     std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
     for (int j = 0; j < n; ++j) {
@@ -195,41 +166,20 @@ GradientPolishOutcome GradientPolish(Evaluator& ev, StartContext& ctx, const std
       lo[j] = std::max(lower[j], ub[j] - r);
       hi[j] = std::min(upper[j], ub[j] + r);
     }
-    std::vector<double> u = ub;
-    nlopt::result code = nlopt::FAILURE;
-    try {
-      opt.set_lower_bounds(lo);
-      opt.set_upper_bounds(hi);
-      opt.set_min_objective(Objective, &s);
-      if (m > 0) opt.add_inequality_mconstraint(Constraints, &s, std::vector<double>(static_cast<std::size_t>(m), 1e-9));
-      opt.set_xtol_rel(o.xtol_rel);
-      opt.set_ftol_rel(o.ftol_rel);
-      opt.set_maxeval(std::max(1, ctx.limit - ctx.used));
-      opt.set_maxtime(std::max(1e-3, ev.RemainingSeconds()));
-      double f = 0.0;
-      code = opt.optimize(u, f);
-    } catch (const nlopt::forced_stop&) {
-      code = nlopt::FORCED_STOP;
-    } catch (const nlopt::roundoff_limited&) {
-      code = nlopt::ROUNDOFF_LIMITED;
-    } catch (const std::exception& e) {
-      code = nlopt::FAILURE;
-      if (s.stop_reason.empty()) s.stop_reason = e.what();
-    }
+    const SubSolveEnd end = ipopt ? RunIpoptSubSolve(trials, lo, hi, ub, {o.ipopt_tol, o.ipopt_max_iterations})
+                                  : RunNloptSubSolve(trials, ev, ctx, o, lo, hi, ub);
     ++out.subproblems;
-    out.gradient_evaluations += s.gradient_evaluations;
-    out.rejected += s.rejected;
-    if (first_rejection.empty()) first_rejection = s.first_rejection;
-    last_code = NloptResultName(code);
-    const bool improved = s.best && Better(*s.best->point, *best.point);
-    if (improved) best = *s.best;
-    if (s.stop_reason == "budget") break;
-    if (s.stop_reason == "rejected") {
-      region *= o.shrink;  // backtrack: the sequence holds nearer the best point only
-      continue;
-    }
-    if (!s.stop_reason.empty() || code < 0) {
-      // NLopt itself failed (e.g. SLSQP's "more than 3 times" line searches): try a smaller region once more.
+    out.gradient_evaluations += trials.gradient_evaluations();
+    out.rejected += trials.rejected();
+    if (first_rejection.empty()) first_rejection = trials.first_rejection();
+    last_code = end.code;
+    const bool improved = trials.best() && Better(*trials.best()->point, *best.point);
+    if (improved) best = *trials.best();
+    if (trials.stop() == TrialStop::kBudget) break;
+    if (trials.stop() != TrialStop::kNone || end.failed) {
+      // A rejected trial: the sequence holds nearer the best point only. The
+      // solver failed (e.g. SLSQP's "more than 3 times" line searches, Ipopt's
+      // restoration after refused trials): a smaller region once more.
       region *= o.shrink;
       continue;
     }
@@ -250,6 +200,7 @@ GradientPolishOutcome GradientPolish(Evaluator& ev, StartContext& ctx, const std
   }
   out.best = best.point;
   out.kkt = CheckKkt(KktInputOf(ev, best), o.kkt);
+  out.solver_status = last_code;
   out.message = fmt::format("{} on exact gradients: {} ({} sub-solve(s), last {}; {} gradient run(s); {} trial(s) rejected{}); {}",
                             o.algorithm, converged ? "converged" : region < o.min_region ? "trust region collapsed" : "stopped",
                             out.subproblems, last_code, out.gradient_evaluations, out.rejected,

@@ -72,3 +72,8 @@ set_tests_properties(sweep_shard_merge_parallel PROPERTIES TIMEOUT 600)
 
 # The report's end-to-end test in headless Chromium.
 add_subdirectory(browser)
+
+# The tests of the Ipopt adapters' own pieces include Ipopt's headers, which
+# need its compile definitions (-DHAVE_CSTDDEF); stepsynth_optimize links Ipopt privately.
+target_link_libraries(ipopt_application_test PRIVATE PkgConfig::IPOPT)
+target_link_libraries(ipopt_tnlp_test PRIVATE PkgConfig::IPOPT)

@@ -1,4 +1,5 @@
-// The gradient polish on crafted smooth problems with exact gradients: it
+// The gradient polish on crafted smooth problems with exact gradients: each
+// algorithm (NLopt's LD_SLSQP and LD_MMA, Ipopt with either rejection rule)
 // converges to the known optimum (on a constraint, on a bound) and says so by
 // the KKT check; a trial in another "event sequence" is rejected and never
 // becomes its answer; with no gradients at the start it does not proceed.
@@ -35,31 +36,49 @@ GradientOracle QuadraticGradients(std::function<std::string(const std::vector<do
   };
 }
 
-TEST(GradientPolish, ConvergesToTheKnownConstrainedOptimum) {
+/// One algorithm of the polish: GradientPolishOptions::algorithm and, for
+/// Ipopt, its rejection rule.
+struct Algorithm {
+  std::string name;
+  bool ipopt_backtracks = true;
+};
+
+GradientPolishOptions OptionsOf(const Algorithm& a) {
+  GradientPolishOptions o;
+  o.algorithm = a.name;
+  o.ipopt_backtracks = a.ipopt_backtracks;
+  return o;
+}
+
+class EveryAlgorithm : public ::testing::TestWithParam<Algorithm> {};
+
+TEST_P(EveryAlgorithm, ConvergesToTheKnownConstrainedOptimum) {
   testing::ConstrainedQuadratic problem;
   const Options o = Quiet();
   Evaluator ev(problem, o, nullptr);
   StartContext ctx;
   ctx.limit = 2000;
-  const GradientPolishOutcome out = GradientPolish(ev, ctx, {-0.5, -0.5}, QuadraticGradients());
+  GradientPolishOptions po = OptionsOf(GetParam());
+  po.max_subproblems = 40;  // MMA's conservative steps grow the region a few times
+  const GradientPolishOutcome out = GradientPolish(ev, ctx, {-0.5, -0.5}, QuadraticGradients(), po);
   ASSERT_TRUE(out.proceeded) << out.message;
-  ASSERT_TRUE(out.best);
-  EXPECT_NEAR(out.best->x[0], 0.5, 1e-5);
-  EXPECT_NEAR(out.best->x[1], 1.5, 1e-5);
+  EXPECT_NEAR(out.best->x[0], 0.5, 1e-5) << out.message;
+  EXPECT_NEAR(out.best->x[1], 1.5, 1e-5) << out.message;
   EXPECT_EQ(out.rejected, 0);
   ASSERT_TRUE(out.kkt);
   EXPECT_TRUE(out.kkt->local_optimum) << out.message;
   EXPECT_EQ(out.kkt->active_constraints, std::vector<std::string>{"sum_limit"});
   EXPECT_EQ(ctx.best, out.best);
-  EXPECT_NE(out.message.find("LD_SLSQP on exact gradients: converged"), std::string::npos) << out.message;
+  EXPECT_NE(out.message.find(GetParam().name + " on exact gradients: converged"), std::string::npos) << out.message;
+  EXPECT_FALSE(out.solver_status.empty());
 }
 
-TEST(GradientPolish, ConvergesOntoAnActiveBound) {
+TEST_P(EveryAlgorithm, ConvergesOntoAnActiveBound) {
   testing::BoundedRosenbrock problem;  // optimum (0.8, 0.64) on x's upper bound
   const Options o = Quiet();
   Evaluator ev(problem, o, nullptr);
   StartContext ctx;
-  ctx.limit = 2000;
+  ctx.limit = 4000;
   const GradientOracle rosenbrock = [](const std::vector<double>& x, const Point&) {
     PointGradients g;
     g.ok = true;
@@ -67,35 +86,73 @@ TEST(GradientPolish, ConvergesOntoAnActiveBound) {
     g.sequence = "smooth";
     return g;
   };
-  GradientPolishOptions po;
+  GradientPolishOptions po = OptionsOf(GetParam());
   po.max_subproblems = 40;
   const GradientPolishOutcome out = GradientPolish(ev, ctx, {0.5, 0.3}, rosenbrock, po);
   ASSERT_TRUE(out.proceeded);
-  EXPECT_NEAR(out.best->x[0], 0.8, 1e-6);
-  EXPECT_NEAR(out.best->x[1], 0.64, 1e-4);
+  EXPECT_NEAR(out.best->x[0], 0.8, 1e-6) << out.message;
+  EXPECT_NEAR(out.best->x[1], 0.64, 1e-4) << out.message;
   ASSERT_TRUE(out.kkt);
   EXPECT_TRUE(out.kkt->local_optimum) << out.message;
   EXPECT_EQ(out.kkt->active_bounds, std::vector<std::string>{"x (upper)"});
 }
 
-TEST(GradientPolish, ATrialThatChangesTheEventSequenceIsRejected) {
-  // The gradients hold only for x <= 0.25 ("mode A"); the optimum (0.5, 1.5) lies in mode B.
+/// The polish of testing::ConstrainedQuadratic from (-0.5, -0.5) when its
+/// gradients hold only for x <= 0.25 ("mode A"): the optimum (0.5, 1.5) lies
+/// in mode B, and the first sub-solve (region 0.5) reaches into it.
+struct AcrossASequenceBoundary {
   testing::ConstrainedQuadratic problem;
-  const Options o = Quiet();
-  Evaluator ev(problem, o, nullptr);
+  Options o = Quiet();
+  Evaluator ev{problem, o, nullptr};
   StartContext ctx;
-  ctx.limit = 2000;
-  auto mode = [](const std::vector<double>& x) { return std::string(x[0] <= 0.25 ? "A" : "B"); };
-  GradientPolishOptions po;
-  po.initial_region = 0.5;  // the first sub-solve reaches into mode B
-  const GradientPolishOutcome out = GradientPolish(ev, ctx, {-0.5, -0.5}, QuadraticGradients(mode), po);
+  GradientPolishOutcome out;
+
+  explicit AcrossASequenceBoundary(GradientPolishOptions po) {
+    ctx.limit = 2000;
+    auto mode = [](const std::vector<double>& x) { return std::string(x[0] <= 0.25 ? "A" : "B"); };
+    po.initial_region = 0.5;
+    out = GradientPolish(ev, ctx, {-0.5, -0.5}, QuadraticGradients(mode), po);
+  }
+};
+
+TEST_P(EveryAlgorithm, RejectsATrialThatChangesTheEventSequence) {
+  const AcrossASequenceBoundary run(OptionsOf(GetParam()));
+  const GradientPolishOutcome& out = run.out;
   ASSERT_TRUE(out.proceeded);
   EXPECT_GE(out.rejected, 1);
   EXPECT_LE(out.best->x[0], 0.25);  // never an answer in another sequence
-  EXPECT_LE(ctx.best->x[0], 0.25);
+  EXPECT_LE(run.ctx.best->x[0], 0.25);
   const double start = std::pow(-0.5 - 1.0, 2) + std::pow(-0.5 - 2.0, 2);
   EXPECT_LT(out.best->evaluation.objective, start);
   EXPECT_NE(out.message.find("a trial left the start's event sequence"), std::string::npos) << out.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(GradientPolish, EveryAlgorithm,
+                         ::testing::Values(Algorithm{"LD_SLSQP"}, Algorithm{"LD_MMA"}, Algorithm{"ipopt", true},
+                                           Algorithm{"ipopt", false}),
+                         [](const ::testing::TestParamInfo<Algorithm>& info) {
+                           std::string n = info.param.name == "ipopt"
+                                               ? (info.param.ipopt_backtracks ? "ipopt_backtracking" : "ipopt_shrinking")
+                                               : info.param.name;
+                           return n;
+                         });
+
+TEST(GradientPolish, ShrinkingCostsIpoptLessThanBacktrackingOnASequenceBoundary) {
+  // Why ipopt_backtracks is off by default: the sequence's boundary x = 0.25
+  // is a constraint Ipopt does not know; backtracking from it every iteration
+  // spends the budget where stopping and shrinking the region does not.
+  GradientPolishOptions po;
+  po.algorithm = "ipopt";
+  po.ipopt_backtracks = false;
+  const AcrossASequenceBoundary shrunk(po);
+  po.ipopt_backtracks = true;
+  const AcrossASequenceBoundary backtracked(po);
+  const int shrinking = shrunk.ctx.used, backtracking = backtracked.ctx.used;
+  const double shrunk_x = shrunk.out.best->x[0], backtracked_x = backtracked.out.best->x[0];
+  EXPECT_LT(4 * shrinking, backtracking);
+  EXPECT_NEAR(shrunk_x, 0.25, 1e-3);  // both end at the boundary
+  EXPECT_NEAR(backtracked_x, 0.25, 1e-3);
+  EXPECT_FALSE(GradientPolishOptions{}.ipopt_backtracks);
 }
 
 TEST(GradientPolish, WithoutGradientsAtTheStartItDoesNotProceed) {
@@ -122,6 +179,16 @@ TEST(GradientPolish, DefaultOptionsAreValidAndBadOnesNamed) {
   bad.algorithm = "LN_COBYLA";
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_NE(error.find("LN_COBYLA"), std::string::npos);
+  EXPECT_NE(error.find("\"LD_SLSQP\", \"LD_MMA\" or \"ipopt\""), std::string::npos) << error;
+  for (const char* ok : {"LD_MMA", "ipopt"}) {
+    GradientPolishOptions good;
+    good.algorithm = ok;
+    EXPECT_TRUE(good.IsValid(&error)) << ok << ": " << error;
+  }
+  GradientPolishOptions no_iterations;
+  no_iterations.ipopt_max_iterations = 0;
+  EXPECT_FALSE(no_iterations.IsValid(&error));
+  EXPECT_NE(error.find("ipopt_max_iterations"), std::string::npos) << error;
 }
 
 }  // namespace
