@@ -124,7 +124,7 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.report = sub->add_option("--report", a.report_path, "Write a self-contained HTML report")->type_name("FILE");
   a.sweep_opt = sub->add_option("--sweep", a.sweep, "Frontier over the step height: step.height=FROM:TO:STEP (units allowed, e.g. 1.5in:3.5in:0.25in)")->type_name("SPEC");
   a.strategy_opt = sub->add_option("--strategy", a.strategy, "synthesis (default) | backend: the NLopt/Ipopt back-end alone (overrides solver.strategy)")->check(CLI::IsMember({"synthesis", "backend"}));
-  a.polish_opt = sub->add_option("--polish", a.polish, "gradient (default): SLSQP on the climb's exact gradients, held to each candidate's event sequence | cobyla (overrides solver.polish)")->check(CLI::IsMember({"gradient", "cobyla"}));
+  a.polish_opt = sub->add_option("--polish", a.polish, "gradient (default): SLSQP on the climb's exact gradients, held to each candidate's event sequence | ipopt: Ipopt on them | mma: MMA on them | cobyla (overrides solver.polish)")->check(CLI::IsMember({"gradient", "ipopt", "mma", "cobyla"}));
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
   a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(IntegerIn(1, 100000000, "a number of simulations, e.g. 5000"));

@@ -56,7 +56,7 @@ problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Que
   optimize::Options& o = spec.solver;
   if (a.strategy) CheckMember("--strategy", *a.strategy, {"synthesis", "backend"});
   if (a.backend) CheckMember("--backend", *a.backend, {"nlopt", "ipopt"});
-  if (a.polish) CheckMember("--polish", *a.polish, {"gradient", "cobyla"});
+  if (a.polish) CheckMember("--polish", *a.polish, {"gradient", "ipopt", "mma", "cobyla"});
   if (a.max_evaluations) CheckRange("--max-evaluations", *a.max_evaluations, 1, 100000000);
   if (a.starts) CheckRange("--starts", *a.starts, 1, 10000);
   if (a.threads) CheckRange("--threads", *a.threads, 0, optimize::ThreadPool::kMaxWorkers);
@@ -68,7 +68,7 @@ problems::ProblemSpec LoadOptimiseProblem(const std::string& path, problems::Que
   if (a.strategy) spec.strategy = *a.strategy == "backend" ? problems::Strategy::kBackend : problems::Strategy::kSynthesis;
   if (a.backend) o.backend = *a.backend == "ipopt" ? optimize::Backend::kIpopt : optimize::Backend::kNlopt;
   if (a.algorithm) o.algorithm = *a.algorithm;
-  if (a.polish) spec.synthesis.polish = *a.polish == "cobyla" ? problems::PolishMethod::kCobyla : problems::PolishMethod::kGradient;
+  if (a.polish) spec.synthesis.polish = *problems::PolishMethodNamed(*a.polish);  // a member, checked above
   if (a.max_evaluations) o.max_evaluations = static_cast<int>(*a.max_evaluations);
   if (a.starts) o.starts = static_cast<int>(*a.starts);
   if (a.threads) o.threads = static_cast<int>(*a.threads);

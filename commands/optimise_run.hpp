@@ -20,7 +20,7 @@ namespace stepsynth::commands {
 /// Values are checked as CLI11 checks the flags, with the flag's name in the message.
 struct OptimiseOptions {
   std::optional<std::string> strategy;   ///< --strategy synthesis|backend
-  std::optional<std::string> polish;     ///< --polish gradient|cobyla (solver.polish: the synthesis's polish)
+  std::optional<std::string> polish;     ///< --polish gradient|ipopt|mma|cobyla (solver.polish: the synthesis's polish)
   std::optional<std::string> backend;    ///< --backend nlopt|ipopt (selects the backend strategy)
   std::optional<std::string> algorithm;  ///< --algorithm NAME (selects the backend strategy)
   std::optional<long> max_evaluations;   ///< --max-evaluations, [1, 1e8]

@@ -230,9 +230,9 @@ void ReadLanding(const Section& t, ProblemSpec& spec) {
     t.locator().Fail(n, "solver.landing: needs step.gap free in [variables] (its bounds bound the gap that follows)");
 }
 
-/// solver.polish: "gradient" | "cobyla", the synthesis's local polish
-/// (SynthesisOptions::polish, default "gradient"); or true | false, the
-/// backend strategy's polish after a global NLopt method (Options::polish).
+/// solver.polish: "gradient" | "ipopt" | "mma" | "cobyla", the synthesis's
+/// local polish (SynthesisOptions::polish, default "gradient"); or true |
+/// false, the backend strategy's polish after a global NLopt method (Options::polish).
 void ReadPolish(const Section& t, ProblemSpec& spec) {
   const toml::node* n = t.Find("polish");
   if (n == nullptr) return;
@@ -241,14 +241,14 @@ void ReadPolish(const Section& t, ProblemSpec& spec) {
     return;
   }
   const auto* str = n->as_string();
-  const std::string v = str ? str->get() : std::string();
-  if (v == "gradient") spec.synthesis.polish = PolishMethod::kGradient;
-  else if (v == "cobyla") spec.synthesis.polish = PolishMethod::kCobyla;
-  else
-    t.locator().Fail(n, fmt::format("solver.polish = {}: must be \"gradient\" (SLSQP on the climb's exact gradients, the "
-                                    "default) or \"cobyla\" (the synthesis's polish), or true / false (the backend "
-                                    "strategy's polish after a global method)",
-                                    str ? "\"" + v + "\"" : std::string("a non-string value")));
+  const std::optional<PolishMethod> method = str ? PolishMethodNamed(str->get()) : std::nullopt;
+  if (!method)
+    t.locator().Fail(n, fmt::format("solver.polish = {}: must be {} (the synthesis's polish: \"gradient\", the default, "
+                                    "is SLSQP on the climb's exact gradients, \"ipopt\" Ipopt and \"mma\" MMA on them, "
+                                    "\"cobyla\" COBYLA), or true / false (the backend strategy's polish after a global method)",
+                                    str ? "\"" + str->get() + "\"" : std::string("a non-string value"),
+                                    PolishMethodChoices()));
+  spec.synthesis.polish = *method;
 }
 
 /// solver.max_evaluations when the file gives none: no cap below the wall time.

@@ -397,7 +397,7 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
       out.stage_seconds[3]);
   Conclude(s, o, stop, stop == optimize::StopReason::kMaxEvaluations, check.passed, "robust-feasible",
            chosen->worst_constraint);
-  s.message += "; " + counts;
+  s.message += "; " + counts + PolishEnds(trace);
   return out;
 }
 

@@ -25,7 +25,32 @@
 
 namespace stepsynth::problems {
 
-const char* ToString(PolishMethod m) { return m == PolishMethod::kGradient ? "gradient" : "cobyla"; }
+const char* ToString(PolishMethod m) { return stepsynth::ToString(m); }
+
+std::optional<PolishMethod> PolishMethodNamed(std::string_view name) {
+  const auto& names = EnumNames(PolishMethod{});
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (name == names[i]) return static_cast<PolishMethod>(i);
+  return std::nullopt;
+}
+
+std::string PolishMethodChoices() {
+  std::string out;
+  const auto& names = EnumNames(PolishMethod{});
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += fmt::format("{}\"{}\"", i == 0 ? "" : i + 1 == names.size() ? " or " : ", ", names[i]);
+  return out;
+}
+
+const char* GradientAlgorithm(PolishMethod m) {
+  switch (m) {
+    case PolishMethod::kGradient: return "LD_SLSQP";
+    case PolishMethod::kIpopt: return "ipopt";
+    case PolishMethod::kMma: return "LD_MMA";
+    case PolishMethod::kCobyla: return nullptr;
+  }
+  return nullptr;
+}
 
 SynthesisProblem::SynthesisProblem(const ClimbProblem& climb, std::pair<double, double> landing_m)
     : climb_(climb), landing_m_(landing_m) {
@@ -208,8 +233,8 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
   optimize::Summary s;
   const char* local = options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA";
   s.backend = fmt::format("synthesis (scrambled Sobol, differential evolution on progress then objective, {} polish)",
-                          tuning.polish == PolishMethod::kGradient
-                              ? fmt::format("{} on exact gradients (else {})", tuning.gradient_polish.algorithm, local)
+                          GradientAlgorithm(tuning.polish)
+                              ? fmt::format("{} on exact gradients (else {})", GradientAlgorithm(tuning.polish), local)
                               : std::string(local));
   if (tuning.landing_m.first < tuning.landing_m.second)
     s.backend += fmt::format("; searching the front wheel's landing past the riser in [{:.3g}, {:.3g}] m, the gap follows",
@@ -315,7 +340,7 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
                                          trace.verifications);
   const std::string answer_at = fmt::format("; the answer is evaluation {}", trace.answer_evaluation);
   Conclude(s, options, stop, evaluations >= options.max_evaluations, verified, "feasible", chosen->worst_constraint);
-  s.message += "; " + counts + answer_at;
+  s.message += "; " + counts + PolishEnds(trace) + answer_at;
   return s;
 }
 

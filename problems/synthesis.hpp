@@ -18,10 +18,13 @@
 // Seeded: the same seed gives the same answer with any number of threads.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "core/scenario/enum_names.hpp"
 #include "optimize/differential_evolution.hpp"
 #include "optimize/gradient_polish.hpp"
 #include "optimize/problem.hpp"
@@ -54,9 +57,21 @@ class SynthesisProblem final : public optimize::Problem {
   std::pair<double, double> landing_m_;
 };
 
-/// The synthesis's local polish (SynthesisOptions::polish, solver.polish).
-enum class PolishMethod { kGradient, kCobyla };
+/// The synthesis's local polish (SynthesisOptions::polish, solver.polish,
+/// --polish), by the names of PolishMethodNames: on exact gradients, held to
+/// each candidate's event sequence (optimize/gradient_polish.hpp), kGradient
+/// with NLopt's LD_SLSQP, kIpopt with Ipopt (limited-memory Hessian), kMma
+/// with NLopt's LD_MMA; kCobyla: COBYLA alone (the polish until issue 24).
+enum class PolishMethod { kGradient, kIpopt, kMma, kCobyla };
+STEPSYNTH_ENUM_NAMES(PolishMethod, "gradient", "ipopt", "mma", "cobyla")
 const char* ToString(PolishMethod m);
+/// The method of a name of EnumNames(PolishMethod{}); nullopt for any other.
+std::optional<PolishMethod> PolishMethodNamed(std::string_view name);
+/// "gradient", "ipopt", "mma" or "cobyla", quoted, for error messages.
+std::string PolishMethodChoices();
+/// The gradient polish's algorithm (GradientPolishOptions::algorithm) of a
+/// method on gradients: "LD_SLSQP", "ipopt" or "LD_MMA"; nullptr for kCobyla.
+const char* GradientAlgorithm(PolishMethod m);
 
 /// Tuning of the strategy; every default is meant for any problem file (none
 /// is tuned to one landscape). The budget and the seed are optimize::Options'.
@@ -68,13 +83,14 @@ struct SynthesisOptions {
   int sobol_points = 0;          ///< 0: 32 per free variable, in [128, 1024], rounded up to a power of 2
   int population = 0;            ///< 0: 5 per free variable, in [20, 60]
   int polish_starts = 4;         ///< distinct points polished (best first)
-  /// solver.polish: the local polish of phase 3. kGradient: LD_SLSQP on the
-  /// climb's exact gradients, held to each candidate's event sequence
-  /// (optimize/gradient_polish.hpp), falling back to COBYLA for a candidate
-  /// it cannot start from (no climb, a margin with no gradient, the landing
-  /// parametrisation); kCobyla: COBYLA alone (the polish until issue 24).
+  /// solver.polish: the local polish of phase 3. kGradient (LD_SLSQP),
+  /// kIpopt, kMma (LD_MMA): on the climb's exact gradients, held to each
+  /// candidate's event sequence (optimize/gradient_polish.hpp), falling back
+  /// to COBYLA for a candidate it cannot start from (no climb, a margin with
+  /// no gradient, the landing parametrisation); kCobyla: COBYLA alone.
   PolishMethod polish = PolishMethod::kGradient;
-  optimize::GradientPolishOptions gradient_polish;  ///< the gradient polish's tuning
+  /// The gradient polish's tuning; its `algorithm` is GradientAlgorithm(polish).
+  optimize::GradientPolishOptions gradient_polish;
   double polish_step = 0.02;     ///< COBYLA's initial step, share of each range
   int verify_candidates = 8;     ///< feasible designs tried per round, best first, until one verifies
   /// Rounds of the whole strategy, each with what is left of the budget:
@@ -101,6 +117,9 @@ struct SynthesisTrace {
   int sobol_points = 0, generations = 0, polishes = 0, verifications = 0;
   int gradient_polishes = 0;           ///< polishes on exact gradients (SynthesisOptions::polish)
   int polish_fallbacks = 0;            ///< of them, fallen back to COBYLA (the phase line says why)
+  /// Each gradient polish's last sub-solve status, in order: NLopt's result
+  /// name or Ipopt's ApplicationReturnStatus name (GradientPolishOutcome::solver_status).
+  std::vector<std::string> polish_ends;
   int rounds = 0;                      ///< later rounds run (SynthesisOptions::max_rounds)
   std::string phases;                  ///< one line per phase
 };

@@ -140,7 +140,10 @@ std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& populat
   optimize::PolishOptions po;
   po.algorithm = run.options.local_algorithm == "LN_BOBYQA" ? "LN_BOBYQA" : "LN_COBYLA";
   po.initial_step = run.tuning.polish_step;
-  const bool gradient = run.tuning.polish == PolishMethod::kGradient;
+  const char* algorithm = GradientAlgorithm(run.tuning.polish);
+  const bool gradient = algorithm != nullptr;
+  optimize::GradientPolishOptions gradient_options = run.tuning.gradient_polish;
+  if (gradient) gradient_options.algorithm = algorithm;
   int left = budget;
   for (std::size_t k = 0; k < from.size() && left > 0 && run.stop == optimize::StopReason::kNone; ++k) {
     optimize::StartContext ctx;
@@ -153,8 +156,9 @@ std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& populat
     if (gradient && run.gradients) {
       ++run.trace.gradient_polishes;
       const optimize::GradientPolishOutcome g =
-          optimize::GradientPolish(run.ev, ctx, from[k]->x, run.gradients, run.tuning.gradient_polish);
+          optimize::GradientPolish(run.ev, ctx, from[k]->x, run.gradients, gradient_options);
       done = g.proceeded;
+      if (done) run.trace.polish_ends.push_back(g.solver_status);
       how = g.message;
       if (!done) {
         ++run.trace.polish_fallbacks;
@@ -183,6 +187,19 @@ std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& populat
   return out;
 }
 
+std::string PolishEnds(const SynthesisTrace& trace) {
+  std::vector<std::pair<std::string, int>> counts;
+  for (const std::string& end : trace.polish_ends) {
+    auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == end; });
+    if (it == counts.end()) counts.emplace_back(end, 1);
+    else ++it->second;
+  }
+  if (counts.empty()) return "";
+  std::string out = "; the gradient polishes' solvers ended: ";
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    out += (i ? ", " : "") + counts[i].first + (counts[i].second > 1 ? fmt::format(" x {}", counts[i].second) : "");
+  return out;
+}
 
 unsigned RoundSeed(unsigned seed, int k) {
   std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + static_cast<std::uint64_t>(k) + 0x9E3779B97F4A7C15ULL;

@@ -55,6 +55,11 @@ std::vector<PointPtr> GlobalPhase(Run& run, const std::vector<std::vector<double
 /// cannot proceed from; or COBYLA alone. Returns the best point of each.
 std::vector<PointPtr> PolishPhase(Run& run, const std::vector<PointPtr>& population, int budget);
 
+/// "; the gradient polishes' solvers ended: Solve_Succeeded x 2, XTOL_REACHED"
+/// (trace.polish_ends, counted in order of first appearance), "" when no
+/// gradient polish proceeded: the tail of an answer's message.
+std::string PolishEnds(const SynthesisTrace& trace);
+
 /// The seed of round k (k >= 1) of a run seeded `seed`: a SplitMix64 mix, so
 /// that no round of one seed's run repeats a round of another seed's (with
 /// seed + k, seed 1's second round was seed 2's first, and the runs shared answers).

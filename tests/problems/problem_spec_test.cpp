@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -41,8 +42,21 @@ TEST(ProblemSpec, WrongTypesInTheSolverTableAreErrors) {
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nseed = \"abc\"\n"), "solver.seed: expected an integer");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\npolish = \"no\"\n"), "solver.polish = \"no\": must be \"gradient\"");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\npolish = 3\n"), "solver.polish = a non-string value: must be");
+  EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\npolish = \"slsqp\"\n"),
+                  "solver.polish = \"slsqp\": must be \"gradient\", \"ipopt\", \"mma\" or \"cobyla\"");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_time = \"5 s\"\n"), "solver.max_time: expected a number");
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nbackend = 3\n"), "solver.backend");
+}
+
+TEST(ProblemSpec, EveryPolishNameSelectsItsMethod) {
+  const std::string dir = ::testing::TempDir() + "/problem_spec_test_polish";
+  std::filesystem::create_directories(dir);
+  for (const auto& [name, method] : {std::pair{"gradient", PolishMethod::kGradient}, std::pair{"ipopt", PolishMethod::kIpopt},
+                                     std::pair{"mma", PolishMethod::kMma}, std::pair{"cobyla", PolishMethod::kCobyla}}) {
+    const std::string path = dir + "/" + name + ".toml";
+    std::ofstream(path) << "base = \"" << kBase << "\"\n" << kVariables << "[solver]\npolish = \"" << name << "\"\n";
+    EXPECT_EQ(LoadProblemToml(path, Question::kShortestSlider).synthesis.polish, method) << name;
+  }
 }
 
 TEST(ProblemSpec, UnknownKeysSayWhatTheyMayMean) {

@@ -1,10 +1,14 @@
 // Phase 3 of the synthesis (problems/synthesis_phases.hpp): with
 // solver.polish = "gradient" the polish runs on the given gradients; when it
 // cannot proceed from a start (no gradients there, or none for the problem)
-// it falls back to COBYLA, and the trace says so; "cobyla" runs COBYLA alone.
+// it falls back to COBYLA, and the trace says so; "ipopt" and "mma" run the
+// same polish with Ipopt and LD_MMA, and the solvers' own end statuses reach
+// the answer's message; "cobyla" runs COBYLA alone.
 #include "problems/synthesis_phases.hpp"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -70,6 +74,48 @@ TEST_F(PolishFixture, TheGradientPolishRunsOnTheGivenGradients) {
   EXPECT_EQ(trace.polish_fallbacks, 0);
   EXPECT_NE(trace.phases.find("LD_SLSQP on exact gradients: converged"), std::string::npos) << trace.phases;
   EXPECT_NE(trace.phases.find("local optimum (KKT residual"), std::string::npos) << trace.phases;
+}
+
+TEST_F(PolishFixture, IpoptAndMmaRunTheSamePolishWithTheirOwnSolver) {
+  for (const auto& [method, name] : {std::pair{PolishMethod::kIpopt, "ipopt"}, std::pair{PolishMethod::kMma, "LD_MMA"}}) {
+    SynthesisTrace t;
+    SynthesisOptions tuned = tuning;
+    tuned.polish = method;
+    tuned.gradient_polish.max_subproblems = 40;
+    optimize::Evaluator ev(problem, options, nullptr);
+    synthesis_phases::Run run{ev, options, tuned, t};
+    run.gradients = Exact;
+    const std::vector<PointPtr> out = PolishFrom(run, {-0.5, -0.5});
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_NEAR(out[0]->x[0], 0.5, 1e-5) << t.phases;
+    EXPECT_EQ(t.gradient_polishes, 1);
+    EXPECT_EQ(t.polish_fallbacks, 0);
+    EXPECT_NE(t.phases.find(std::string(name) + " on exact gradients: converged"), std::string::npos) << t.phases;
+    ASSERT_EQ(t.polish_ends.size(), 1u);
+    EXPECT_NE(t.phases.find("last " + t.polish_ends[0]), std::string::npos) << t.phases;
+    EXPECT_EQ(PolishEnds(t), "; the gradient polishes' solvers ended: " + t.polish_ends[0]);
+  }
+}
+
+TEST(PolishEnds, CountsEachSolverStatusInOrderOfFirstAppearance) {
+  SynthesisTrace t;
+  EXPECT_EQ(PolishEnds(t), "");
+  t.polish_ends = {"Solve_Succeeded", "User_Requested_Stop", "Solve_Succeeded"};
+  EXPECT_EQ(PolishEnds(t), "; the gradient polishes' solvers ended: Solve_Succeeded x 2, User_Requested_Stop");
+}
+
+TEST(PolishMethodNames, EveryNameReadsBackAndEveryGradientMethodHasItsAlgorithm) {
+  for (const char* name : EnumNames(PolishMethod{})) {
+    const std::optional<PolishMethod> m = PolishMethodNamed(name);
+    ASSERT_TRUE(m) << name;
+    EXPECT_STREQ(ToString(*m), name);
+  }
+  EXPECT_FALSE(PolishMethodNamed("slsqp"));
+  EXPECT_STREQ(GradientAlgorithm(PolishMethod::kGradient), "LD_SLSQP");
+  EXPECT_STREQ(GradientAlgorithm(PolishMethod::kIpopt), "ipopt");
+  EXPECT_STREQ(GradientAlgorithm(PolishMethod::kMma), "LD_MMA");
+  EXPECT_EQ(GradientAlgorithm(PolishMethod::kCobyla), nullptr);
+  EXPECT_EQ(PolishMethodChoices(), "\"gradient\", \"ipopt\", \"mma\" or \"cobyla\"");
 }
 
 TEST_F(PolishFixture, NoGradientsAtTheStartFallBackToCobylaAndSaySo) {

@@ -147,6 +147,26 @@ TEST(Synthesis, WhenNoCandidateIsConfirmedTheAnswerSaysSoAndHowManyWereTried) {
   EXPECT_EQ(j["mujoco_check"]["candidates_asked"], a.synthesis.confirmations);
 }
 
+TEST(Synthesis, ThePolishChosenIsEchoedInTheAnswerAndItsSolverStatusInTheMessage) {
+  ProblemSpec spec = Slice();
+  spec.solver.seed = 1;
+  spec.solver.max_evaluations = 300;
+  spec.synthesis.max_rounds = 1;
+  spec.synthesis.polish = PolishMethod::kIpopt;
+  const Answer a = SolveProblem(spec);
+  const nlohmann::json j = AnswerToJson(a);
+  EXPECT_EQ(j["problem"]["solver"]["synthesis_polish"], "ipopt");
+  EXPECT_NE(a.summary.backend.find("ipopt on exact gradients"), std::string::npos) << a.summary.backend;
+  // The slice's candidates climb, so the polishes proceed on gradients; each
+  // ends with one of Ipopt's own statuses, named in the message.
+  ASSERT_GT(a.synthesis.gradient_polishes, a.synthesis.polish_fallbacks) << a.synthesis.phases;
+  EXPECT_NE(a.synthesis.phases.find("ipopt on exact gradients: "), std::string::npos) << a.synthesis.phases;
+  EXPECT_NE(a.summary.message.find("the gradient polishes' solvers ended: "), std::string::npos) << a.summary.message;
+  EXPECT_NE(a.summary.message.find(a.synthesis.polish_ends.front()), std::string::npos) << a.summary.message;
+  spec.synthesis.polish = PolishMethod::kMma;
+  EXPECT_EQ(AnswerToJson(SolveProblem(spec))["problem"]["solver"]["synthesis_polish"], "mma");
+}
+
 TEST(Synthesis, AnImpossibleProblemEndsInfeasibleWithTheStageReachedAndTheWorstConstraint) {
   ProblemSpec spec = Slice();
   spec.parameters = {{"slider.height", 0.03, 0.06, 0.05}, {"step.gap", 0.30, 0.50, 0.30}};  // a 1-2 in slider cannot climb
