@@ -156,8 +156,9 @@ GradientPolishOutcome GradientPolish(Evaluator& ev, StartContext& ctx, const std
   for (int k = 0; k < o.max_subproblems && region >= o.min_region; ++k) {
     if (ev.CheckStop(ctx) != StopReason::kNone) break;
     // NLopt's SLSQP and MMA cannot be told a point is refused: a rejected
-    // trial stops them. Ipopt's line search backs off from it, unless
-    // ipopt_backtracks is off.
+    // trial stops them. Ipopt's line search could back off from it instead
+    // (ipopt_backtracks), which measured worse (gradient_polish.hpp): by
+    // default it stops Ipopt too.
     PolishTrials trials(ev, ctx, oracle, sequence, best, !ipopt || !o.ipopt_backtracks);
     const std::vector<double> ub = ev.ToScaled(best.point->x);
     std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
