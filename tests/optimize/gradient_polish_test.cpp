@@ -23,18 +23,8 @@ Options Quiet() {
   return o;
 }
 
-/// Exact gradients of testing::ConstrainedQuadratic; `sequence_of` names the mode at x.
-GradientOracle QuadraticGradients(std::function<std::string(const std::vector<double>&)> sequence_of = {}) {
-  return [sequence_of](const std::vector<double>& x, const Point&) {
-    PointGradients g;
-    g.ok = true;
-    g.objective = {2 * (x[0] - 1.0), 2 * (x[1] - 2.0)};
-    g.constraints = {{-1.0, -1.0}};
-    g.known = {true};
-    g.sequence = sequence_of ? sequence_of(x) : "one mode";
-    return g;
-  };
-}
+using testing::ConstrainedQuadraticGradients;
+using testing::ModesSplitAt;
 
 /// One algorithm of the polish: GradientPolishOptions::algorithm and, for
 /// Ipopt, its rejection rule.
@@ -60,7 +50,7 @@ TEST_P(EveryAlgorithm, ConvergesToTheKnownConstrainedOptimum) {
   ctx.limit = 2000;
   GradientPolishOptions po = OptionsOf(GetParam());
   po.max_subproblems = 40;  // MMA's conservative steps grow the region a few times
-  const GradientPolishOutcome out = GradientPolish(ev, ctx, {-0.5, -0.5}, QuadraticGradients(), po);
+  const GradientPolishOutcome out = GradientPolish(ev, ctx, {-0.5, -0.5}, ConstrainedQuadraticGradients(), po);
   ASSERT_TRUE(out.proceeded) << out.message;
   EXPECT_NEAR(out.best->x[0], 0.5, 1e-5) << out.message;
   EXPECT_NEAR(out.best->x[1], 1.5, 1e-5) << out.message;
@@ -109,9 +99,8 @@ struct AcrossASequenceBoundary {
 
   explicit AcrossASequenceBoundary(GradientPolishOptions po) {
     ctx.limit = 2000;
-    auto mode = [](const std::vector<double>& x) { return std::string(x[0] <= 0.25 ? "A" : "B"); };
     po.initial_region = 0.5;
-    out = GradientPolish(ev, ctx, {-0.5, -0.5}, QuadraticGradients(mode), po);
+    out = GradientPolish(ev, ctx, {-0.5, -0.5}, ConstrainedQuadraticGradients(ModesSplitAt(0.25)), po);
   }
 };
 

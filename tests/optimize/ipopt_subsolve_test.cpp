@@ -19,15 +19,7 @@ namespace {
 
 /// Exact gradients of testing::ConstrainedQuadratic; its mode is "A" for x <= boundary, else "B".
 GradientOracle Exact(double boundary) {
-  return [boundary](const std::vector<double>& x, const Point&) {
-    PointGradients g;
-    g.ok = true;
-    g.objective = {2 * (x[0] - 1.0), 2 * (x[1] - 2.0)};
-    g.constraints = {{-1.0, -1.0}};
-    g.known = {true};
-    g.sequence = x[0] <= boundary ? "A" : "B";
-    return g;
-  };
+  return testing::ConstrainedQuadraticGradients(testing::ModesSplitAt(boundary));
 }
 
 struct SubSolveFixture : ::testing::Test {

@@ -15,14 +15,10 @@ namespace stepsynth::optimize {
 namespace {
 
 /// Gradients of testing::ConstrainedQuadratic; mode "A" for x <= 0.25, "B" beyond; none for y > 2.
-PointGradients Oracle(const std::vector<double>& x, const Point&) {
-  PointGradients g;
+PointGradients Oracle(const std::vector<double>& x, const Point& p) {
+  PointGradients g = testing::ConstrainedQuadraticGradients(testing::ModesSplitAt(0.25))(x, p);
   g.ok = x[1] <= 2.0;
   g.why = g.ok ? "" : "a margin near 0 has no gradient";
-  g.objective = {2 * (x[0] - 1.0), 2 * (x[1] - 2.0)};
-  g.constraints = {{-1.0, -1.0}};
-  g.known = {true};
-  g.sequence = x[0] <= 0.25 ? "A" : "B";
   return g;
 }
 

@@ -7,6 +7,10 @@
 #include <thread>
 #include <vector>
 
+#include <functional>
+#include <string>
+
+#include "optimize/gradient_polish.hpp"
 #include "optimize/problem.hpp"
 #include "optimize/solver.hpp"
 
@@ -89,6 +93,25 @@ class SlowQuadratic : public ConstrainedQuadratic {
 };
 
 /// Options for quick, quiet tests.
+/// Exact gradients of ConstrainedQuadratic for the gradient polish;
+/// `sequence_of` names the "event sequence" at x (default: one mode everywhere).
+inline GradientOracle ConstrainedQuadraticGradients(std::function<std::string(const std::vector<double>&)> sequence_of = {}) {
+  return [sequence_of](const std::vector<double>& x, const Point&) {
+    PointGradients g;
+    g.ok = true;
+    g.objective = {2 * (x[0] - 1.0), 2 * (x[1] - 2.0)};
+    g.constraints = {{-1.0, -1.0}};
+    g.known = {true};
+    g.sequence = sequence_of ? sequence_of(x) : "one mode";
+    return g;
+  };
+}
+
+/// Mode "A" for x <= boundary, else "B".
+inline std::function<std::string(const std::vector<double>&)> ModesSplitAt(double boundary) {
+  return [boundary](const std::vector<double>& x) { return std::string(x[0] <= boundary ? "A" : "B"); };
+}
+
 inline Options QuietOptions() {
   Options o;
   o.progress = false;
