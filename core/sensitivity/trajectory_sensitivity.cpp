@@ -225,15 +225,9 @@ class Replay {
 };
 
 void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
-  using DP = rk54::DormandPrince;
-  static constexpr double c[6] = {0.0, DP::c2, DP::c3, DP::c4, DP::c5, 1.0};
-  static constexpr double a[6][5] = {{},
-                                     {DP::a21},
-                                     {DP::a31, DP::a32},
-                                     {DP::a41, DP::a42, DP::a43},
-                                     {DP::a51, DP::a52, DP::a53, DP::a54},
-                                     {DP::a61, DP::a62, DP::a63, DP::a64, DP::a65}};
-  static constexpr double b[6] = {DP::a71, DP::a72, DP::a73, DP::a74, DP::a75, DP::a76};
+  const auto& c = rk54::DormandPrinceStages::c;
+  const auto& a = rk54::DormandPrinceStages::a;
+  const auto& b = rk54::DormandPrinceStages::b;
   StateVector ky[6];
   std::vector<Columns> ks(6, Columns(n_));
   RigidRun& nominal = fam_.nominal();

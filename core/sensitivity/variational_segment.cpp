@@ -54,15 +54,9 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   if (times.size() == 1) return;
   if (points.size() < 2 || points.front().t != times.front() || points.back().t != times.back())
     throw std::invalid_argument("IntegrateVariationalSegment: the Jacobians must include both ends of the segment");
-  using DP = rk54::DormandPrince;
-  static constexpr double c[6] = {0.0, DP::c2, DP::c3, DP::c4, DP::c5, 1.0};
-  static constexpr double a[6][5] = {{},
-                                     {DP::a21},
-                                     {DP::a31, DP::a32},
-                                     {DP::a41, DP::a42, DP::a43},
-                                     {DP::a51, DP::a52, DP::a53, DP::a54},
-                                     {DP::a61, DP::a62, DP::a63, DP::a64, DP::a65}};
-  static constexpr double b[6] = {DP::a71, DP::a72, DP::a73, DP::a74, DP::a75, DP::a76};
+  const auto& c = rk54::DormandPrinceStages::c;
+  const auto& a = rk54::DormandPrinceStages::a;
+  const auto& b = rk54::DormandPrinceStages::b;
   const Eigen::Index n = s.cols();
   // The columns of A that are nonzero somewhere: the product skips the rest.
   Eigen::Index used = 0;

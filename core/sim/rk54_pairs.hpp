@@ -22,6 +22,22 @@ struct DormandPrince {
   static constexpr double e1 = 71.0 / 57600, e2 = 0.0, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
                           e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
 };
+// Dormand-Prince's six stages as arrays, for integrations that take a step
+// of their own alongside a run's (the sensitivities' replay and variational
+// segments, core/sensitivity/): nodes c, stage weights a (row i: the weights
+// of stages 0..i-1) and the 5th-order solution's weights b.
+struct DormandPrinceStages {
+  static constexpr double c[6] = {0.0, DormandPrince::c2, DormandPrince::c3, DormandPrince::c4, DormandPrince::c5, 1.0};
+  static constexpr double a[6][5] = {
+      {},
+      {DormandPrince::a21},
+      {DormandPrince::a31, DormandPrince::a32},
+      {DormandPrince::a41, DormandPrince::a42, DormandPrince::a43},
+      {DormandPrince::a51, DormandPrince::a52, DormandPrince::a53, DormandPrince::a54},
+      {DormandPrince::a61, DormandPrince::a62, DormandPrince::a63, DormandPrince::a64, DormandPrince::a65}};
+  static constexpr double b[6] = {DormandPrince::a71, DormandPrince::a72, DormandPrince::a73,
+                                  DormandPrince::a74, DormandPrince::a75, DormandPrince::a76};
+};
 // Dormand-Prince's continuous extension (Hairer's CONTD5 form).
 namespace contd5 {
 constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,

@@ -6,6 +6,7 @@
 // designs its variables make.
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,6 +22,15 @@
 
 namespace stepsynth::problems {
 namespace {
+
+/// The question a problem file's name asks (shortest_slider*, min_accel*,
+/// tallest_step*); none for the designs files (compare*, ...).
+std::optional<Question> QuestionOfProblemFile(const std::string& name) {
+  if (name.starts_with("shortest_slider") || name.starts_with("robust_shortest_slider")) return Question::kShortestSlider;
+  if (name.starts_with("min_accel")) return Question::kMinAccel;
+  if (name.starts_with("tallest_step")) return Question::kTallestStep;
+  return std::nullopt;
+}
 
 TEST(ExampleProblems, ShortestSliderStartsFromTheClimbingDesign) {
   const std::string examples = std::string(STEPSYNTH_SOURCE_DIR) + "/examples/";
@@ -74,12 +84,9 @@ TEST(ExampleProblems, EveryRobustProblemsSearchSamplesFitTheDesignsItsVariablesM
   bool saw_other_knots = false;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    Question q;
-    if (name.starts_with("shortest_slider") || name.starts_with("robust_shortest_slider")) q = Question::kShortestSlider;
-    else if (name.starts_with("min_accel")) q = Question::kMinAccel;
-    else if (name.starts_with("tallest_step")) q = Question::kTallestStep;
-    else continue;
-    const ProblemSpec spec = LoadProblemToml(entry.path(), q);
+    const std::optional<Question> q = QuestionOfProblemFile(name);
+    if (!q) continue;
+    const ProblemSpec spec = LoadProblemToml(entry.path(), *q);
     if (!spec.robust.enabled()) continue;
     const DesignSpace space = spec.Space();
     const Scenario design = space.Apply(space.InitialPoint());
@@ -101,12 +108,9 @@ TEST(ExampleProblems, EveryProblemFileLoadsWithTheQuestionItsNameAsks) {
   int loaded = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    Question q;
-    if (name.starts_with("shortest_slider") || name.starts_with("robust_shortest_slider")) q = Question::kShortestSlider;
-    else if (name.starts_with("min_accel")) q = Question::kMinAccel;
-    else if (name.starts_with("tallest_step")) q = Question::kTallestStep;
-    else continue;  // designs files (compare*, ...) are read by `compare`
-    EXPECT_NO_THROW(LoadProblemToml(entry.path(), q)) << name;
+    const std::optional<Question> q = QuestionOfProblemFile(name);
+    if (!q) continue;  // designs files (compare*, ...) are read by `compare`
+    EXPECT_NO_THROW(LoadProblemToml(entry.path(), *q)) << name;
     ++loaded;
   }
   EXPECT_GE(loaded, 10);
