@@ -34,7 +34,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication(const IpoptSetting
   return app;
 }
 
-const char* IpoptStatusName(Ipopt::ApplicationReturnStatus s) {
+const char* IpoptStatusName(int s) {
   switch (s) {
     case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
     case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";

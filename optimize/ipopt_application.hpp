@@ -36,6 +36,9 @@ struct IpoptSettings {
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication(const IpoptSettings& settings, std::string* error);
 
 /// Ipopt's name of a return status ("Solve_Succeeded").
-const char* IpoptStatusName(Ipopt::ApplicationReturnStatus status);
+/// Takes the status as an int (an ApplicationReturnStatus converts to it), so
+/// that a value outside the enum, e.g. a newer Ipopt's, is named "unknown"
+/// instead of being loaded as the enum (undefined behaviour, UBSan).
+const char* IpoptStatusName(int status);
 
 }  // namespace stepsynth::optimize

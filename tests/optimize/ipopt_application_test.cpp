@@ -30,7 +30,7 @@ TEST(IpoptApplication, StatusNamesAreIpopts) {
   EXPECT_STREQ(IpoptStatusName(Ipopt::Solve_Succeeded), "Solve_Succeeded");
   EXPECT_STREQ(IpoptStatusName(Ipopt::User_Requested_Stop), "User_Requested_Stop");
   EXPECT_STREQ(IpoptStatusName(Ipopt::Restoration_Failed), "Restoration_Failed");
-  EXPECT_STREQ(IpoptStatusName(static_cast<Ipopt::ApplicationReturnStatus>(12345)), "unknown ApplicationReturnStatus");
+  EXPECT_STREQ(IpoptStatusName(12345), "unknown ApplicationReturnStatus");
 }
 
 }  // namespace
