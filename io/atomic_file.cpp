@@ -150,6 +150,12 @@ void CheckDirectoryOf(const fs::path& target, const fs::path& path, bool create_
     if (errno != ENOENT && errno != ENOTDIR) Fail(path, fmt::format("stat {}", dir.string()), errno);
     if (!create_directories) Fail(path, fmt::format("its directory {} does not exist", dir.string()), errno);
     if (!dir.has_parent_path() || dir.parent_path() == dir) {
+      // A relative directory's last ancestor is the working directory ("new/"
+      // of "new/frontier.svg" has no parent path of its own).
+      if (dir.is_relative() && dir != ".") {
+        dir = ".";
+        continue;
+      }
       Fail(path, "no existing directory above it", ENOENT);
     }
     dir = dir.parent_path();

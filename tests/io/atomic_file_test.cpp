@@ -86,6 +86,24 @@ TEST_F(AtomicFile, MissingDirectoryThrowsNamingThePath) {
   EXPECT_EQ(Entries(), 0u);
 }
 
+// `stepsynth plot ... -o new/` from a working directory: the missing
+// directories of a relative target are created below it (they were refused:
+// "no existing directory above it").
+TEST_F(AtomicFile, ARelativeTargetsMissingDirectoriesAreCreatedBelowTheWorkingDirectory) {
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir_);
+  try {
+    PendingOutput out(fs::path("new") / "dir" / "file.txt");
+    out.Stage("x");
+    out.Commit();
+  } catch (...) {
+    fs::current_path(cwd);
+    throw;
+  }
+  fs::current_path(cwd);
+  EXPECT_EQ(Read(dir_ / "new" / "dir" / "file.txt"), "x");
+}
+
 TEST_F(AtomicFile, UnwritableDirectoryThrowsAndLeavesNoTempFile) {
   fs::permissions(dir_, fs::perms::owner_read | fs::perms::owner_exec);
   if (::access(dir_.c_str(), W_OK) == 0) {
