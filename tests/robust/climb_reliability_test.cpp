@@ -18,6 +18,16 @@ using testing::ClimbingExample;
 /// range the rear wheel's clearance sets climb_margin at the median (the
 /// front wheel's takes over above +1 mm, where nothing fails within +4 mm).
 constexpr double kGapLow = -0.010, kGapHigh = 0.004;
+/// Whether `s` with its start gap set to `gap_m` climbs clear of the corner
+/// (the `clear` rule FORM's limit state follows).
+bool ClimbsClearAtGap(const Scenario& s, double gap_m) {
+  Scenario t = s;
+  t.step.gap_m = gap_m;
+  t.simulation.sample_rate_hz = 0.0;
+  const Result r = Simulate(t);
+  return ClearClimbCounting().Counts(r.Climbed(), r.margins);
+}
+
 UncertaintyModel GapOnly() {
   UncertaintyModel m;
   m.inputs = {testing::Uniform(Target::kStepGap, kGapLow, kGapHigh)};
@@ -58,13 +68,7 @@ TEST(ClimbReliability, InvalidOptionsNameTheField) {
 TEST(ClimbReliability, OneInputLandsOnTheBisectedBorder) {
   const Scenario s = ClimbingExample();
   const SampleSpace space(s, GapOnly());
-  auto clear = [&](double gap) {
-    Scenario t = s;
-    t.step.gap_m = gap;
-    t.simulation.sample_rate_hz = 0.0;
-    const Result r = Simulate(t);
-    return ClearClimbCounting().Counts(r.Climbed(), r.margins);
-  };
+  auto clear = [&](double gap) { return ClimbsClearAtGap(s, gap); };
   double lo = s.step.gap_m + kGapLow, hi = s.step.gap_m;  // fails at lo, climbs clear at the nominal gap
   ASSERT_FALSE(clear(lo));
   ASSERT_TRUE(clear(hi));
@@ -106,13 +110,7 @@ TEST(ClimbReliability, SecondModeFindsTheBorderBehindTheGradient) {
   UncertaintyModel m;
   m.inputs = {testing::Uniform(Target::kStepGap, -0.010, 0.010)};
   const SampleSpace space(s, m);
-  auto clear = [&](double gap) {
-    Scenario t = s;
-    t.step.gap_m = gap;
-    t.simulation.sample_rate_hz = 0.0;
-    const Result r = Simulate(t);
-    return ClearClimbCounting().Counts(r.Climbed(), r.margins);
-  };
+  auto clear = [&](double gap) { return ClimbsClearAtGap(s, gap); };
   ASSERT_TRUE(clear(s.step.gap_m + 0.010));  // the long side climbs clear
   double lo = s.step.gap_m - 0.010, hi = s.step.gap_m;
   while (hi - lo > 1e-7) (clear(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
