@@ -9,8 +9,10 @@
 //      the climb (problems/progress.hpp), so that runs that get further, and
 //      then runs with larger margins, win until designs climb, after which
 //      the objective decides;
-//   3. local polishing (NLopt COBYLA, small initial step) of the objective
-//      under the constraints from several distinct good points;
+//   3. local polishing of the objective under the constraints from several
+//      distinct good points: by default a gradient method (SLSQP, or Ipopt or
+//      MMA, SynthesisOptions::polish) on the climb's exact gradients, held to
+//      each point's event sequence, with COBYLA where a point has none;
 //   4. the best design that survives re-simulation at tolerances 100x
 //      tighter (Verify) and, with SynthesisOptions::confirm, MuJoCo's second
 //      opinion (VerifyAndConfirm) is the answer: feasible candidates are tried
