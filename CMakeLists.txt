@@ -221,6 +221,7 @@ add_library(stepsynth_robust
   robust/standard_space.cpp
   robust/form.cpp
   robust/climb_reliability.cpp
+  robust/importance_sampling.cpp
   robust/engine_agreement.cpp
 )
 target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -53,6 +53,7 @@ struct RobustnessArgs {
   bool form = false;              ///< --form: first-order reliability instead of sampling
   std::string form_rule = "clear";
   int form_max_iterations = robust::FormOptions{}.max_iterations;
+  long importance_samples = 0;    ///< --importance-samples N (with --form): draws about the design points
   RobustnessOutputs outputs;
 
   CLI::Option* samples_opt = nullptr;
@@ -119,6 +120,7 @@ int RunForm(const RobustnessArgs& a) {
   request.scenario_path = a.scenario_path;
   request.rule = commands::ParseFormRule(a.form_rule);
   request.max_iterations = a.form_max_iterations;
+  request.importance_samples = a.importance_samples;
   if (a.samples_opt->count()) request.check_samples = ParseSamples(a.samples);
   if (a.seed_opt->count()) request.seed = ParseSeed(a.seed);
   request.threads = a.threads;
@@ -137,7 +139,8 @@ int RunRobustness(const RobustnessArgs& a) {
   if (a.form) return RunForm(a);
   for (const auto& [given, name] : {std::pair{a.form_rule != "clear", "--form-rule"},
                                     std::pair{a.form_max_iterations != robust::FormOptions{}.max_iterations,
-                                              "--form-max-iterations"}}) {
+                                              "--form-max-iterations"},
+                                    std::pair{a.importance_samples != 0, "--importance-samples"}}) {
     if (given) throw InputError(fmt::format("{} needs --form", name));
   }
   const long samples_arg = a.samples_opt->count() ? ParseSamples(a.samples) : 0;
@@ -256,6 +259,11 @@ Command AddRobustnessCommand(CLI::App& parent) {
       ->type_name("clear|counted");
   sub->add_option("--form-max-iterations", a.form_max_iterations, "With --form, the iterations' limit (default 40)")
       ->check(IntegerIn(1, 10000, "a number of iterations, e.g. 40"))
+      ->type_name("N");
+  sub->add_option("--importance-samples", a.importance_samples,
+                  "With --form, also N draws of importance sampling about the design points, scored by the same "
+                  "rule: an unbiased P_f where FORM's is an approximation (default 0: none)")
+      ->check(IntegerIn(1, 100000000, "a number of draws, e.g. 500"))
       ->type_name("N");
   AddUnitsOption(sub, a.outputs.units);
   return {sub, [args] { return RunRobustness(*args); }, "--samples (every sample's record is held: split the run with --shard K/N), --threads"};

@@ -23,6 +23,8 @@ ReliabilityRun RunReliability(const ReliabilityRequest& r) {
     throw InputError(fmt::format("--form-max-iterations {}: must be in [1, 10000]", r.max_iterations));
   if (r.check_samples < 0 || r.check_samples > 100000000)
     throw InputError(fmt::format("--samples {}: must be in [1, 100000000] with --form", r.check_samples));
+  if (r.importance_samples < 0 || r.importance_samples > 100000000)
+    throw InputError(fmt::format("--importance-samples {}: must be in [1, 100000000]", r.importance_samples));
   bool defaulted = false;
   // Named values, not a structured binding: clang (Debian's) refuses to
   // capture a binding in the lambda below.
@@ -49,13 +51,24 @@ ReliabilityRun RunReliability(const ReliabilityRequest& r) {
     run.monte_carlo = robust::EstimateFailureByMonteCarlo(scenario, space, options.counting, r.check_samples,
                                                           r.seed ? *r.seed : model.seed, r.threads);
   }
+  if (r.importance_samples > 0) {
+    robust::ImportanceSamplingOptions io;
+    io.samples = r.importance_samples;
+    io.seed = r.seed ? *r.seed : model.seed;
+    io.threads = r.threads;
+    run.importance_sampling =
+        robust::EstimateFailureByImportanceSampling(scenario, space, options.counting, run.reliability, io);
+  }
   run.json = robust::ClimbReliabilityToJson(run.reliability);
   run.json["scenario"] = scenario.name;
   run.json["uncertainty"] = defaulted ? "default" : "[uncertainty]";
   if (run.monte_carlo) run.json["monte_carlo"] = robust::MonteCarloFailureToJson(*run.monte_carlo);
+  if (run.importance_sampling)
+    run.json["importance_sampling"] = robust::ImportanceSamplingToJson(*run.importance_sampling);
   run.text = fmt::format("{}: {} uncertain inputs ({})\n", r.scenario_path, space.parameters().size(),
                          defaulted ? "the default set: the scenario has no [uncertainty]" : "[uncertainty]") +
-             robust::ClimbReliabilityText(run.reliability, OutputUnits(r.units, {r.scenario_path}), run.monte_carlo);
+             robust::ClimbReliabilityText(run.reliability, OutputUnits(r.units, {r.scenario_path}), run.monte_carlo) +
+             (run.importance_sampling ? robust::ImportanceSamplingText(*run.importance_sampling) : std::string());
   return run;
 }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robust/climb_reliability.hpp"
+#include "robust/importance_sampling.hpp"
 
 namespace stepsynth::commands {
 
@@ -29,6 +30,9 @@ struct ReliabilityRequest {
   FormRule rule = FormRule::kClear;
   int max_iterations = robust::FormOptions{}.max_iterations;  ///< --form-max-iterations, >= 1
   long check_samples = 0;                ///< > 0: also this many Monte Carlo samples scored by the same rule
+  /// > 0: also this many draws of importance sampling about FORM's design
+  /// points (robust/importance_sampling.hpp), scored by the same rule.
+  long importance_samples = 0;
   std::optional<std::uint64_t> seed;     ///< the Monte Carlo's seed; unset: uncertainty.seed (default 1)
   int threads = 0;                       ///< the Monte Carlo's threads, 0: all cores
   std::optional<std::string> units;      ///< --units of the printed text; unset: the scenario file's system
@@ -37,8 +41,9 @@ struct ReliabilityRequest {
 struct ReliabilityRun {
   robust::ClimbReliability reliability;
   std::optional<robust::MonteCarloFailure> monte_carlo;
+  std::optional<robust::ImportanceSamplingEstimate> importance_sampling;
   nlohmann::json json;   ///< ClimbReliabilityToJson plus "scenario" (its name), "uncertainty" ("default" or
-                         ///< "[uncertainty]") and "monte_carlo" when run
+                         ///< "[uncertainty]"), "monte_carlo" and "importance_sampling" when run
   std::string text;      ///< what the command prints
 };
 

@@ -204,12 +204,13 @@ py::tuple Sensitivities(const py::object& source, const py::dict& overrides, con
 }
 
 py::tuple Reliability(const std::string& path, const std::string& rule, int max_iterations, long samples,
-                      std::optional<std::uint64_t> seed, int threads) {
+                      long importance_samples, std::optional<std::uint64_t> seed, int threads) {
   commands::ReliabilityRequest request;
   request.scenario_path = path;
   request.rule = commands::ParseFormRule(rule);
   request.max_iterations = max_iterations;
   request.check_samples = samples;
+  request.importance_samples = importance_samples;
   request.seed = seed;
   request.threads = threads;
   const commands::ReliabilityRun run = RunInterruptible([request] { return commands::RunReliability(request); });
@@ -282,5 +283,5 @@ PYBIND11_MODULE(_stepsynth, m) {
   m.def("compare", &Compare, py::arg("path"), py::arg("mujoco"));
   m.def("sensitivities", &Sensitivities, py::arg("source"), py::arg("overrides"), py::arg("wrt"), py::arg("check"));
   m.def("reliability", &Reliability, py::arg("path"), py::arg("rule"), py::arg("max_iterations"), py::arg("samples"),
-        py::arg("seed"), py::arg("threads"));
+        py::arg("importance_samples"), py::arg("seed"), py::arg("threads"));
 }

@@ -137,15 +137,19 @@ def sensitivities(source, *, wrt=None, check=False, **overrides):
     return Run(*_core.sensitivities(_source(source), _overrides(overrides), list(wrt or []), check))
 
 
-def reliability(scenario, *, rule="clear", max_iterations=40, samples=0, seed=None, threads=0):
+def reliability(scenario, *, rule="clear", max_iterations=40, samples=0, importance_samples=0, seed=None,
+                threads=0):
     """``stepsynth robustness SCENARIO --form``: first-order reliability (FORM)
     under the scenario's ``[uncertainty]`` (or the default set): ``json["beta"]``,
     ``json["failure_probability"]`` (Phi(-beta)), the design point
     (``json["inputs"]``: each input's value there and its importance alpha^2)
     and the checks across it. ``rule``: ``"clear"`` (climb_margin >= 0) or
     ``"counted"`` (front_clearance >= -2 mm). ``samples=N`` also runs N Monte
-    Carlo samples scored by the same rule (``json["monte_carlo"]``)."""
-    return Run(*_core.reliability(_os.fspath(scenario), rule, max_iterations, samples, seed, threads))
+    Carlo samples scored by the same rule (``json["monte_carlo"]``);
+    ``importance_samples=N`` N draws of importance sampling about the design
+    points (``json["importance_sampling"]``: an unbiased P_f)."""
+    return Run(*_core.reliability(_os.fspath(scenario), rule, max_iterations, samples, importance_samples, seed,
+                                  threads))
 
 
 def optimise(question, problem, *, strategy=None, backend=None, algorithm=None, max_evaluations=None,

@@ -491,6 +491,11 @@ function reliabilityView(app, p, meta) {
     ...(p.notes || []).map((n) => el("p", { class: "ss-bad ss-rel-note", text: "note: " + n }))];
   if (mc) lines.push(el("p", { class: "ss-rel-mc", text: `Monte Carlo of the same rule: P_f ${num(mc.probability, 4)}` +
     (mc.wilson95 ? ` (95 % ${num(mc.wilson95[0], 4)} .. ${num(mc.wilson95[1], 4)})` : "") + (mc.samples ? ` over ${mc.samples} samples` : "") }));
+  const is = p.importance_sampling || null;
+  if (is) lines.push(el("p", { class: "ss-rel-is", "data-pf": String(is.probability),
+    text: `importance sampling about ${(is.centres || []).length} design point(s): P_f ${num(is.probability, 4)}` +
+      (is.interval95 ? ` (95 % ${num(is.interval95[0], 4)} .. ${num(is.interval95[1], 4)})` : "") +
+      ` over ${is.samples} draws, ${is.failing_draws} failing` }));
   header(app, p, p.title || `${p.scenario || "scenario"}: first-order reliability`, lines);
   const t = el("table", { class: "ss-table ss-rel-inputs" });
   t.appendChild(el("tr", {}, ...["input", "alpha^2", "alpha", "median", "at the design point", "u*", "unit"].map((x) => el("th", { text: x }))));

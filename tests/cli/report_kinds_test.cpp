@@ -102,11 +102,13 @@ TEST_F(ReportKinds, SensitivitiesRankTheKeysOfEachMargin) {
 }
 
 TEST_F(ReportKinds, ReliabilityShowsTheDesignPointByImportance) {
-  RendersAs("robustness '" + Example("optimum_0.5g_seed2.toml") + "' --form --json '" + Out("r.json") + "'", Out("r.json"),
-            "reliability", {"reliability.svg"});
+  RendersAs("robustness '" + Example("optimum_0.5g_seed2.toml") + "' --form --importance-samples 8 --threads 1 --json '" +
+                Out("r.json") + "'",
+            Out("r.json"), "reliability", {"reliability.svg"});
   const std::string html = ReadFile(dir_ / "reliability.html");
   EXPECT_NE(html.find("reliabilityView"), std::string::npos);  // the page's view of this kind
   EXPECT_NE(html.find("\"design_point\""), std::string::npos);
+  EXPECT_NE(html.find("\"importance_sampling\""), std::string::npos);  // the estimate's line reads it
   EXPECT_NE(ReadFile(dir_ / "svg_reliability" / "reliability.svg").find("step.gap"), std::string::npos);
 }
 

@@ -211,6 +211,19 @@ class Reliability(unittest.TestCase):
         self.assertLessEqual(mc["wilson95"][0], mc["probability"])
         self.assertLessEqual(mc["probability"], mc["wilson95"][1])
 
+    def test_importance_sampling_beside_form(self):
+        r = stepsynth.reliability(CLIMBING, max_iterations=4, importance_samples=16, seed=2, threads=1)
+        code, out, err = cli("robustness", CLIMBING, "--form", "--form-max-iterations", "4", "--importance-samples",
+                             "16", "--seed", "2", "--threads", "1", "--json", "-")
+        self.assertEqual(code, 0, err)
+        self.assertEqual(without(r["importance_sampling"], "wall_time_s"),
+                         without(json.loads(out)["importance_sampling"], "wall_time_s"))
+        im = r["importance_sampling"]
+        self.assertEqual((im["samples"], im["seed"]), (16, 2))
+        self.assertLessEqual(im["interval95"][0], im["probability"])
+        self.assertLessEqual(im["probability"], im["interval95"][1])
+        self.assertIn("importance sampling", r.text)
+
     def test_a_bad_rule_raises_the_cli_message(self):
         with self.assertRaises(stepsynth.InputError) as caught:
             stepsynth.reliability(CLIMBING, rule="clean")

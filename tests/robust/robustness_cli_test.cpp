@@ -91,6 +91,28 @@ TEST(RobustnessCli, FormWritesTheReliabilityJsonAndChecksItsOptions) {
   EXPECT_NE(err.find("--shard belongs to the sampled run"), std::string::npos) << err;
   EXPECT_EQ(RunCli("robustness " + kClimbing + " --form-max-iterations 5", &err), 2);
   EXPECT_NE(err.find("--form-max-iterations needs --form"), std::string::npos) << err;
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --importance-samples 5", &err), 2);
+  EXPECT_NE(err.find("--importance-samples needs --form"), std::string::npos) << err;
+  EXPECT_EQ(RunCli("robustness " + kClimbing + " --form --importance-samples 0", &err), 2);
+  EXPECT_NE(err.find("--importance-samples"), std::string::npos) << err;
+}
+
+TEST(RobustnessCli, FormWithImportanceSamplingWritesItsEstimate) {
+  const fs::path json = Scratch("form_is.json");
+  std::string err;
+  ASSERT_EQ(RunCli("robustness " + kClimbing + " --form --form-max-iterations 4 --importance-samples 24 --seed 2 " +
+                       "--threads 1 --json " + json.string(), &err),
+            0)
+      << err;
+  const nlohmann::json im = nlohmann::json::parse(Slurp(json)).at("importance_sampling");
+  EXPECT_EQ(im.at("samples"), 24);
+  EXPECT_EQ(im.at("seed"), 2);
+  EXPECT_LE(im.at("failing_draws").get<long>(), 24);
+  const double p = im.at("probability").get<double>();
+  EXPECT_GE(p, 0.0);
+  EXPECT_LE(p, 1.0);
+  EXPECT_LE(im.at("interval95").at(0).get<double>(), p);
+  EXPECT_GE(im.at("interval95").at(1).get<double>(), p);
 }
 
 TEST(RobustnessCli, MujocoChecksTheFirstSamplesAndCountsEveryOneOnce) {
