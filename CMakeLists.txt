@@ -44,6 +44,33 @@ if(STEPSYNTH_BUILD_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Precompiled headers: the standard and third-party headers nearly every test
+# and command source includes (Eigen, fmt and nlohmann/json alone take 1.3-2.8 s
+# each to parse) are parsed once per group of sources instead of once per
+# source. Measured (2026-12-24, g++ 12, CPU time): a test source compiles in
+# 0.63-0.66 of its time, a library source in 0.87-0.91, and a header set costs
+# about 9.5 s to precompile. So the tests share one per library they test
+# (tests/CMakeLists.txt: 12 sets for 134 sources) and the program's 15
+# sources one; a library gets its own with clang only (below).
+option(STEPSYNTH_PRECOMPILE_HEADERS "Precompile the common headers of the tests and the program" ON)
+set(STEPSYNTH_PCH_HEADERS <algorithm> <cmath> <filesystem> <functional> <map> <memory> <optional>
+    <sstream> <stdexcept> <string> <vector> <fmt/format.h> <nlohmann/json.hpp>)
+# stepsynth_precompile(TARGET [HEADER...]): the common headers and these.
+function(stepsynth_precompile target)
+  if(STEPSYNTH_PRECOMPILE_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${STEPSYNTH_PCH_HEADERS} ${ARGN})
+  endif()
+endfunction()
+# The same for a library, with clang only: clang reads a precompiled set
+# lazily (a test source compiles in 0.48-0.49 of its time with one, where
+# g++ 12 needs 0.63-0.66), so there a set pays for a library's sources too
+# (their own headers are 28 % of their time); with g++ it does not.
+function(stepsynth_precompile_library target)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    stepsynth_precompile(${target} ${ARGN})
+  endif()
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -73,6 +100,7 @@ add_library(stepsynth_io
 )
 target_include_directories(stepsynth_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_io PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+stepsynth_precompile_library(stepsynth_io <toml++/toml.h>)
 
 # The simulator: core/scenario (the immutable input and its schema), core/model
 # (dynamics, contacts, impacts), core/sim (integrators, the event loop, the
@@ -135,6 +163,7 @@ target_link_libraries(stepsynth_core PUBLIC
   Eigen3::Eigen
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   stepsynth_io)
+stepsynth_precompile_library(stepsynth_core <Eigen/Dense> <toml++/toml.h>)
 
 # Optimisation back-ends (NLopt, Ipopt) behind optimize/solver.hpp; knows no
 # simulator: problems/ adapts simulations to optimize::Problem.
@@ -169,6 +198,7 @@ endif()
 target_link_libraries(stepsynth_optimize
   PUBLIC fmt::fmt Threads::Threads
   PRIVATE ${STEPSYNTH_NLOPT_TARGET} PkgConfig::IPOPT Eigen3::Eigen)
+stepsynth_precompile_library(stepsynth_optimize <Eigen/Dense>)
 
 # The design questions (shortest slider, least acceleration, frontier,
 # comparison) as optimize::Problem instances over simulations.
@@ -204,6 +234,7 @@ add_library(stepsynth_problems
 )
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize stepsynth_robust)
+stepsynth_precompile_library(stepsynth_problems <Eigen/Dense> <toml++/toml.h>)
 
 # Robustness under uncertainty: the [uncertainty] model, deterministic
 # sampling, evaluation on a thread pool, summaries, shards and robust margins.
@@ -226,6 +257,7 @@ add_library(stepsynth_robust
 )
 target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_robust PUBLIC stepsynth_core stepsynth_optimize)
+stepsynth_precompile_library(stepsynth_robust <Eigen/Dense> <toml++/toml.h>)
 # MuJoCo 2.2.2 (Debian's libmujoco-dev) as a second opinion: export-mjcf and
 # crosscheck. find_path/find_library, not find_package: the Debian config
 # names libqhull_r's include directory, which breaks without libqhull-dev.
@@ -241,6 +273,7 @@ add_library(stepsynth_mujoco
 target_include_directories(stepsynth_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(stepsynth_mujoco SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(stepsynth_mujoco PUBLIC stepsynth_core ${MUJOCO_LIBRARY})
+stepsynth_precompile_library(stepsynth_mujoco <Eigen/Dense>)
 
 # The subcommands' work as library functions, without flags or files: what
 # cli/ and the Python module (python/) both run. The one library that joins
@@ -259,6 +292,7 @@ add_library(stepsynth_commands
 )
 target_include_directories(stepsynth_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_commands PUBLIC stepsynth_problems stepsynth_robust stepsynth_mujoco)
+stepsynth_precompile_library(stepsynth_commands <Eigen/Dense> <toml++/toml.h>)
 
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
@@ -283,6 +317,7 @@ add_executable(stepsynth
 )
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
   stepsynth_report stepsynth_mujoco stepsynth_commands CLI11::CLI11)
+stepsynth_precompile(stepsynth <Eigen/Dense> <toml++/toml.h> <CLI/CLI.hpp>)
 
 # apps/thesis_validation: the numbers and plots of docs/validation.md
 # (scripts/validation.py runs it). An application over the core (it reads

@@ -36,3 +36,4 @@ add_library(stepsynth_report
   "${assets_cpp}"
 )
 target_link_libraries(stepsynth_report PUBLIC stepsynth_core)
+stepsynth_precompile_library(stepsynth_report <Eigen/Dense>)

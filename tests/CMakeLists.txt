@@ -51,6 +51,8 @@ foreach(src ${STEPSYNTH_TEST_SOURCES})
     add_dependencies(${name} stepsynth)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  list(APPEND STEPSYNTH_TESTS_OF_${lib} ${name})
+  list(APPEND STEPSYNTH_TEST_LIBRARIES ${lib})
 endforeach()
 
 # The design questions' payloads are checked rendered too (the size of the
@@ -77,3 +79,34 @@ add_subdirectory(browser)
 # need its compile definitions (-DHAVE_CSTDDEF); stepsynth_optimize links Ipopt privately.
 target_link_libraries(ipopt_application_test PRIVATE PkgConfig::IPOPT)
 target_link_libraries(ipopt_tnlp_test PRIVATE PkgConfig::IPOPT)
+
+# Precompiled headers (STEPSYNTH_PRECOMPILE_HEADERS, CMakeLists.txt): the tests
+# of one library share its first test's, since their flags and definitions are
+# the same; the three tests above that link more than their library (other
+# definitions) parse the headers themselves.
+if(STEPSYNTH_PRECOMPILE_HEADERS)
+  set(own_flags report_payloads_test ipopt_application_test ipopt_tnlp_test)
+  list(REMOVE_DUPLICATES STEPSYNTH_TEST_LIBRARIES)
+  foreach(lib ${STEPSYNTH_TEST_LIBRARIES})
+    set(owner "")
+    foreach(name ${STEPSYNTH_TESTS_OF_${lib}})
+      if(name IN_LIST own_flags)
+        continue()
+      elseif(owner STREQUAL "")
+        set(owner ${name})
+        # Only what the library's own link brings: optimize/ has neither
+        # toml++'s definitions nor Eigen's path, io/ no Eigen.
+        if(lib STREQUAL "stepsynth_optimize")
+          set(extra "")
+        elseif(lib STREQUAL "stepsynth_io")
+          set(extra <toml++/toml.h>)
+        else()
+          set(extra <toml++/toml.h> <Eigen/Dense>)
+        endif()
+        target_precompile_headers(${name} PRIVATE ${STEPSYNTH_PCH_HEADERS} <gtest/gtest.h> ${extra})
+      else()
+        target_precompile_headers(${name} REUSE_FROM ${owner})
+      endif()
+    endforeach()
+  endforeach()
+endif()
