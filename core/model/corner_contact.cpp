@@ -153,6 +153,8 @@ int ProfileWheel(const RigidModel& model, const Phase& phase) {
       const Surface s = SurfaceOfWheel(phase, w);
       if (s == Surface::kNone || !model.Driven(w == 0)) continue;
       if (pass == 0 && OnStep(s)) continue;  // flat surfaces first
+      // A slipping flat tyre (robot.traction = "slip") passes mu N, not the profile's force.
+      if (!OnStep(s) && phase.slip != Slip::kNone) continue;
       if (OnStep(s) && phase.corner_slip != CornerSlip::kStick) continue;  // sliding: no speed held
       return w;
     }
@@ -175,6 +177,15 @@ StepContactDynamics SolveStepContactDynamicsAt(const RigidModel& model, const Ph
   const int step_wheel = phase.StepContactWheel();
   const double slide = SlideSign(phase.corner_slip);
   d.drive_wheel = ProfileWheel(model, phase);
+  // The flat driven tyre's slip (robot.traction = "slip", tyre_slip.hpp):
+  // friction mu N against it rides on that wheel's normal multiplier.
+  const double flat_slip = phase.slip == Slip::kForward ? 1.0 : phase.slip == Slip::kBackward ? -1.0 : 0.0;
+  auto slips = [&](int w) {
+    const Surface s = SurfaceOfWheel(phase, w);
+    if (!model.Driven(w == 0) || s == Surface::kNone) return 0.0;
+    if (w == step_wheel) return slide;
+    return OnStep(s) ? 0.0 : flat_slip;
+  };
 
   std::array<WheelContact, 2> wc;
   std::array<int, 2> normal_index{-1, -1};
@@ -185,10 +196,9 @@ StepContactDynamics SolveStepContactDynamicsAt(const RigidModel& model, const Ph
     wc[w] = MakeWheelContact(model, pivot, w, s == Surface::kNone ? Surface::kGround : s, y);
     if (s == Surface::kNone) continue;
     ConstraintRow row = NormalAccelRow(wc[w], r, options.stabilisation_rate);
-    // A sliding driven wheel on the step: friction mu N against the slip
-    // rides on the normal multiplier.
-    if (w == step_wheel && slide != 0.0 && model.Driven(w == 0))
-      row.direction -= slide * options.tire_friction * wc[w].force_dir;
+    // A sliding driven wheel on the step (or a slipping flat one): friction
+    // mu N against the slip rides on the normal multiplier.
+    if (slips(w) != 0.0) row.direction -= slips(w) * options.tire_friction * wc[w].force_dir;
     normal_index[w] = rows.Add(row);
   }
   if (d.drive_wheel >= 0) drive_index = rows.Add(DriveAccelRow(wc[d.drive_wheel], accel));
@@ -226,9 +236,19 @@ StepContactDynamics SolveStepContactDynamicsAt(const RigidModel& model, const Ph
     }
     d.load[w] = sol.multipliers[normal_index[w]];
     d.normal_accel[w] = c.n.dot(a) + c.frame.curvature_per_m * c.tangent_speed * c.tangent_speed;
-    if (w == step_wheel && slide != 0.0 && model.Driven(w == 0))
-      d.tangential[w] = -slide * options.tire_friction * d.load[w];
-    d.contact_power += d.tangential[w] * c.force_dir.dot(qd);
+    if (slips(w) == 0.0) continue;
+    d.tangential[w] = -slips(w) * options.tire_friction * d.load[w];
+    if (model.tyre_slip) {
+      // The speed servo turns the rims at options.rim_speed_mps: the motor
+      // does F (v_rim + r theta'), of which F (v_rim - t . v_axle) >= 0 is
+      // lost in the slip (as on flat ground, phase_dynamics.cpp).
+      const double motor = d.tangential[w] * (options.rim_speed_mps + model.traction_arm * qd(kTheta));
+      const double loss = d.tangential[w] * (options.rim_speed_mps - c.tangent_speed);
+      d.contact_power += motor;
+      d.slip_power += loss;
+    } else {
+      d.contact_power += d.tangential[w] * c.force_dir.dot(qd);
+    }
   }
   if (drive_index >= 0) {
     const int w = d.drive_wheel;
@@ -242,7 +262,7 @@ StepContactDynamics SolveStepContactDynamicsAt(const RigidModel& model, const Ph
   }
   if (stop_index >= 0) d.stop_force = sol.multipliers[stop_index];
   d.dissipation_power = model.damping * qd(kDelta) * qd(kDelta) +
-                        model.rail_friction * std::abs(d.rail_normal) * fric_t * qd(kDelta);
+                        model.rail_friction * std::abs(d.rail_normal) * fric_t * qd(kDelta) + d.slip_power;
   if (!d.qdd.allFinite()) d.ok = false;
   return d;
 }

@@ -13,7 +13,8 @@
 //
 // Tangential forces: a driven wheel passes the force its speed-controlled
 // axle needs (rolling without slip) while |F| <= mu N, and mu N against the
-// slip otherwise; an undriven wheel is massless and free on its bearing, so
+// slip otherwise (the step wheel's CornerSlip; with robot.traction = "slip"
+// also the flat driven wheel's Phase::slip); an undriven wheel is massless and free on its bearing, so
 // it passes no tangential force at all (only the normal, through its centre).
 #pragma once
 
@@ -81,9 +82,10 @@ struct StepContactOptions {
   double stabilisation_rate = 0.0;    ///< 1/s: Baumgarte rate beta pulling a contact's
                                       ///< drift back (gap'' = -2 beta gap' - beta^2 gap); 0 = none
   /// m/s, the driven rims' ground speed in a phase with a wheel wedged in the
-  /// step's foot (foot_contact.hpp): it splits the motor's power into the work
-  /// on the body and the slip loss; it does not change the motion (the sign
-  /// of the friction is the phase's).
+  /// step's foot (foot_contact.hpp), or of the speed servo (robot.traction =
+  /// "slip") in a phase with a slipping or sliding driven tyre: it splits the
+  /// motor's power into the work on the body and the slip loss; it does not
+  /// change the motion (the sign of the friction is the phase's).
   double rim_speed_mps = 0.0;
 };
 
@@ -99,7 +101,11 @@ struct StepContactDynamics {
   double stop_force = 0.0;         ///< N, end-stop force on delta
   double rail_normal = 0.0;        ///< N
   double contact_power = 0.0;      ///< W, power of the tangential (drive or sliding) forces on the body
-  double dissipation_power = 0.0;  ///< W, damper + rail friction (>= 0)
+  double dissipation_power = 0.0;  ///< W, damper + rail friction + slip_power (>= 0)
+  /// W, lost in the slip of driven tyres sliding at the speed servo's rims
+  /// (robot.traction = "slip" only; >= 0). contact_power is then the motors'
+  /// power F (v_rim + r theta') at those tyres.
+  double slip_power = 0.0;
   int drive_wheel = -1;            ///< the wheel whose axle follows the profile, or -1
   double foot_ground_load = 0.0;   ///< N, a wheel wedged in the step's foot: the ground's push (load = ground + face)
   double foot_face_load = 0.0;     ///< N, ... and the riser face's
@@ -107,8 +113,8 @@ struct StepContactDynamics {
 };
 
 /// The wheel whose axle follows the profile in `phase`: a driven wheel in
-/// contact, one on a flat surface first (rear first), then a rolling one on
-/// the corner or face; -1 if none. With both wheels touching only one axle
+/// contact, one on a flat surface first (rear first; not while its tyre
+/// slips, Phase::slip), then a rolling one on the corner or face; -1 if none. With both wheels touching only one axle
 /// can follow the profile (the other's motor passes no force): rigid wheels
 /// make the split between two driven axles statically indeterminate.
 int ProfileWheel(const RigidModel& model, const Phase& phase);

@@ -61,6 +61,7 @@ Dynamics AsDynamics(const StepContactDynamics& s) {
   d.rail_normal = s.rail_normal;
   d.drive_power = s.contact_power;
   d.dissipation_power = s.dissipation_power;
+  d.slip_power = s.slip_power;
   d.rear_vertical_accel = s.normal_accel[0];
   d.front_vertical_accel = s.normal_accel[1];
   return d;
@@ -195,7 +196,7 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
     ChangePivot(model, pivot, l.pivot, l.y_after.data());
     const int dw = drive_wheel >= 0 && SurfaceOf(p, drive_wheel) != Surface::kNone ? drive_wheel : -1;
     const StepImpactSolution imp =
-        SolveStepImpact(model, p, l.pivot, l.y_after.data(), dw, tire_friction, dw == wheel ? rim_speed_mps : NAN);
+        SolveStepImpact(model, p, l.pivot, l.y_after.data(), dw, tire_friction, dw >= 0 ? rim_speed_mps : NAN);
     l.ok = imp.ok;
     if (!imp.ok) return tr;
     for (int i = 0; i < 4; ++i) l.y_after[4 + i] = imp.qd_after(i);

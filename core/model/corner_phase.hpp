@@ -100,7 +100,10 @@ struct CornerLanding {
   bool consistent = true;
   bool ok = true;
 };
-/// `rim_speed_mps` as in SolveStepImpact (NaN: the axle's own tangent speed).
+/// `rim_speed_mps` as in SolveStepImpact (NaN: the axle's own tangent speed),
+/// for the rolling driven wheel `drive_wheel` wherever it stands (the caller
+/// passes one only for the wheel rolling into the face, or with
+/// robot.traction = "slip" the speed servo's).
 /// On the face a wheel that was on the ground leaves it (one surface per
 /// wheel): the set is consistent only if the impulse sends it up (a driven
 /// wheel climbing the face at its rim speed, or thrown up by friction); one

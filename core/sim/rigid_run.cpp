@@ -45,7 +45,9 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
   const Dynamics* solved = &scratch_.uncached;
   if (m.phase.StepContactWheel() >= 0) {
     StepContactOptions o = StepContactOptionsFor(model_);
-    if (m.phase.FootWheel() >= 0) o.rim_speed_mps = StepRimSpeed(t);  // the motor's power and the slip loss
+    // The rims' speed splits the motor's power from the slip loss (wedged in
+    // the foot; with robot.traction = "slip", of any slipping driven tyre).
+    if (m.phase.FootWheel() >= 0 || model_.tyre_slip) o.rim_speed_mps = StepSlideRimSpeed(t);
     scratch_.uncached = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, o);
   }
   else if (m.phase.slip != Slip::kNone)
@@ -75,7 +77,7 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
 GuardContext RigidRun::ContextAt(double t, const double* y, bool solve) const {
   const double accel = DriveAccel(t);
   // The rim speed matters only to a driven wheel on the step's corner or face.
-  const double step_rim = solve && state_.mode.phase.StepContactWheel() >= 0 ? StepRimSpeed(t) : 0.0;
+  const double step_rim = solve && state_.mode.phase.StepContactWheel() >= 0 ? StepSlideRimSpeed(t) : 0.0;
   GuardContext c = solve ? MakeGuardContext(model_, sc_.simulation, state_, t, y, accel, step_rim, &scratch_.dynamics)
                          : MakeStateGuardContext(model_, sc_.simulation, state_, t, y, accel);
   if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);

@@ -207,6 +207,10 @@ class RigidRun final : public HybridSystem {
   /// takes, from the rims' speed before the reset (`rim_speed_mps`) and, if
   /// there is no slip velocity, from the rolling phase's friction need.
   void SettleTyreSlip(double t, const StateVector& y, double rim_speed_mps);
+  /// The part of SettleTyreSlip for a driven wheel on the step's corner or
+  /// face (robot.traction = "slip"): sliding in the direction of its slip
+  /// velocity against the servo's rims, if it has one.
+  void SettleStepSlide(double t, const StateVector& y, double rim_speed_mps);
   // rigid_motor_resets.cpp (a drivetrain torque limit; a no-op otherwise)
   /// After a reset or at a restart: the saturation the current mode takes,
   /// from the torque the profile needs there (a knot can raise it at once, a
@@ -236,6 +240,12 @@ class RigidRun final : public HybridSystem {
   /// Rim speed of a driven wheel sliding on the step (m/s): state_.step_rim
   /// carried forward by the planned drive.
   double StepRimSpeed(double t) const;
+  /// The rims' speed a driven wheel on the step's corner or face slides
+  /// against (m/s): with robot.traction = "slip" the speed servo's
+  /// (RimSpeedNow, the same as the flat driven wheel's: one reference turns
+  /// every driven rim), else StepRimSpeed; wedged in the foot, StepRimSpeed
+  /// (foot_contact.hpp keeps its own). rigid_slip_resets.cpp.
+  double StepSlideRimSpeed(double t) const;
   void EnterDrivePhase(int index, double t, const StateVector& y);
   void AdvanceDrivePhases(double t, StateVector& y);
 

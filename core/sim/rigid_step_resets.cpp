@@ -23,9 +23,13 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
   const int rolling = RollingDrivenWheel(model_, before);
   const BothWheels wh = ComputeWheels(model_, pivot, y.data());
   const WheelKinematics& k = wheel == kRearWheel ? wh.rear : wh.front;
-  // A driven wheel rolling on the ground into the face spins at its rolling speed.
+  // A driven wheel rolling on the ground into the face spins at its rolling
+  // speed; with robot.traction = "slip" the rolling driven wheel's rims turn
+  // at the speed servo's reference, whichever wheel lands.
   const bool rolls_in = rolling == wheel && surface == Surface::kFace;
-  const double rim = rolls_in ? k.vx : std::numeric_limits<double>::quiet_NaN();
+  const double rim = model_.tyre_slip && rolling >= 0 ? RimSpeedNow(state_, profile_, t)
+                     : rolls_in                       ? k.vx
+                                                      : std::numeric_limits<double>::quiet_NaN();
   const double e_before = MechanicalEnergy(model_, pivot, y.data());
   const CornerLanding l =
       LandOnStep(model_, before, pivot, y.data(), wheel, surface, rolling, model_.tire_friction, rim);
@@ -131,13 +135,25 @@ ResetResult RigidRun::StartStepSlide(double t, StateVector& y, int) {
 }
 
 /// The slip stopped: the wheel rolls again (if friction then suffices; if
-/// not, the slide-start guard fires at once the other way).
+/// not, the slide-start guard fires at once the other way). With
+/// robot.traction = "slip" (the rims at the speed servo's reference, as the
+/// flat tyres' EndTyreSlip) a wheel that rolling would ask more than mu N of
+/// slides the other way at once.
 ResetResult RigidRun::EndStepSlide(double t, StateVector& y, int) {
   const Phase before = state_.mode.phase;
   const int w = before.StepContactWheel();
   if (w < 0) return ResetResult::kPass;
   Phase p = before;
   p.corner_slip = CornerSlip::kStick;
+  if (model_.tyre_slip) {
+    const StepContactDynamics sd =
+        SolveStepContactDynamics(model_, p, state_.mode.pivot, DriveAccel(t), y.data(), StepContactOptionsFor(model_));
+    const double tol_force = 1e-9 * model_.total_mass * kGravity;
+    if (sd.ok && sd.drive_wheel == w && model_.tire_friction * sd.load[w] - std::abs(sd.tangential[w]) < -tol_force) {
+      p.corner_slip = SlideFor(sd, w);
+      if (p.corner_slip == before.corner_slip) return ResetResult::kHandled;  // crossed only numerically
+    }
+  }
   SetMode(y, Mode{p, state_.mode.pivot});
   log_.Event(t, EventKind::kStepSlideEnd, SideOf(w), before, state_.mode.phase);
   return ResetResult::kHandledRestart;

@@ -397,5 +397,141 @@ TEST(CornerContact, IntegratedOnTheCornerEnergyIsConservedOrEqualsTheDriveWork) 
   }
 }
 
+// robot.traction = "slip" (core/model/tyre_slip.hpp): a flat driven tyre
+// that slips passes mu N against its slip. On flat ground the multiplier
+// solver's rows reproduce SolveDynamics's other derivation (the equations
+// orthogonal to the contact forces' span), the power split included.
+TEST(CornerContact, WithAFlatTyreSlippingItReproducesSolveDynamicsSlipPath) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kFront, DriveLayout::kAll}) {
+    Scenario sc = Robot(drive);
+    sc.robot.traction = Traction::kSlip;
+    sc.slider.rail_friction = 0.3;
+    const RigidModel m(sc);
+    StepContactOptions opt;
+    opt.tire_friction = m.tire_friction;
+    const double straddle = std::asin(m.step.height_m / m.wheelbase);
+    struct Case {
+      Phase phase;
+      Pivot pivot;
+    };
+    const Case cases[] = {
+        {{Surface::kGround, Surface::kGround}, Pivot::kRear},
+        {{Surface::kGround, Surface::kNone}, Pivot::kRear},
+        {{Surface::kNone, Surface::kTop}, Pivot::kFront},
+        {{Surface::kGround, Surface::kTop}, Pivot::kRear},
+        {{Surface::kGround, Surface::kGround, SliderState::kAtRearStop}, Pivot::kRear},
+    };
+    for (const Case& base : cases) {
+      for (Slip slip : {Slip::kForward, Slip::kBackward}) {
+        Case c = base;
+        c.phase.slip = slip;
+        for (int i = 0; i < 10; ++i) {
+          StateVector y{};
+          y[0] = 0.1 * u(rng), y[1] = 0.05, y[2] = 0.5 * u(rng), y[3] = 0.03 * u(rng);
+          for (int k = 4; k < 8; ++k) y[k] = u(rng);
+          y[5] = 0.0;
+          if (c.phase.ContactCount() == 2) y[2] = c.phase.front == c.phase.rear ? 0.0 : straddle, y[6] = 0.0;
+          if (c.phase.slider != SliderState::kFree) y[7] = 0.0;
+          const double a = 2.0 * u(rng);
+          opt.rim_speed_mps = 1.5 * u(rng);
+          const Dynamics ref = SolveDynamics(m, c.phase, c.pivot, a, y.data(), opt.rim_speed_mps);
+          const StepContactDynamics d = SolveStepContactDynamics(m, c.phase, c.pivot, a, y.data(), opt);
+          ASSERT_TRUE(d.ok && ref.ok);
+          const std::string what = c.phase.Name() + " drive " + std::to_string(static_cast<int>(drive));
+          EXPECT_EQ(d.drive_wheel, -1) << what;  // no axle follows the profile while its tyre slips
+          EXPECT_LT((d.qdd - ref.qdd).norm(), 1e-9 * (1.0 + ref.qdd.norm())) << what;
+          const double tol = 1e-9 * m.total_mass * kGravity;
+          EXPECT_NEAR(d.load[0], ref.rear_load, tol) << what;
+          EXPECT_NEAR(d.load[1], ref.front_load, tol) << what;
+          EXPECT_NEAR(d.tangential[0], ref.rear_traction, tol) << what;
+          EXPECT_NEAR(d.tangential[1], ref.front_traction, tol) << what;
+          EXPECT_NEAR(d.contact_power, ref.drive_power, 1e-9) << what;
+          EXPECT_NEAR(d.slip_power, ref.slip_power, 1e-9) << what;
+          EXPECT_NEAR(d.dissipation_power, ref.dissipation_power, 1e-9) << what;
+        }
+      }
+    }
+  }
+}
+
+// Beside a wheel on the corner, the slipping ground tyre passes mu N against
+// its slip, the forces still balance the momentum rates, and the motor's
+// power splits into the work on the body and a slip loss >= 0. With
+// all-wheel drive the driven wheel on the corner then follows the profile.
+TEST(CornerContact, ASlippingGroundTyreBesideTheCornerPassesMuNAgainstItsSlip) {
+  for (DriveLayout drive : {DriveLayout::kRear, DriveLayout::kAll}) {
+    Scenario sc = Robot(drive);
+    sc.robot.traction = Traction::kSlip;
+    const RigidModel m(sc);
+    StepContactOptions opt;  // mu 0.8, as ExpectBalance's
+    Phase ph{Surface::kGround, Surface::kCorner};
+    ph.slip = Slip::kBackward;  // the rims spin ahead of the rear axle
+    const StateVector y = FrontOnCorner(m, 0.9, 0.5);
+    opt.rim_speed_mps = y[4] + 0.7;
+    const StepContactDynamics d = SolveStepContactDynamics(m, ph, Pivot::kRear, 1.5, y.data(), opt);
+    ASSERT_TRUE(d.ok);
+    EXPECT_EQ(d.drive_wheel, drive == DriveLayout::kAll ? 1 : -1);
+    EXPECT_GT(d.load[0], 0.0);
+    EXPECT_NEAR(d.tangential[0], opt.tire_friction * d.load[0], 1e-12);  // forward, against the wheelspin
+    if (drive == DriveLayout::kRear) EXPECT_EQ(d.tangential[1], 0.0);
+    ExpectBalance(m, ph, Pivot::kRear, 1.5, y);
+    // F (v_rim + r theta') by the motor, F (v_rim - v_axle) of it lost in the slip.
+    const double F = d.tangential[0];
+    const double on_body_rear = F * (y[4] + m.traction_arm * y[6]);
+    EXPECT_NEAR(d.slip_power, F * (opt.rim_speed_mps - y[4]), 1e-12);
+    EXPECT_GT(d.slip_power, 0.0);
+    if (drive == DriveLayout::kRear) EXPECT_NEAR(d.contact_power - d.slip_power, on_body_rear, 1e-12);
+    // Without the slip the rear follows the profile, as before.
+    Phase rolling = ph;
+    rolling.slip = Slip::kNone;
+    const StepContactDynamics dr = SolveStepContactDynamics(m, rolling, Pivot::kRear, 1.5, y.data(), opt);
+    EXPECT_EQ(dr.drive_wheel, 0);
+    EXPECT_NEAR(dr.qdd(0), 1.5, 1e-12);
+  }
+}
+
+/// RK4 with the multiplier solver, the rear tyre slipping beside the front
+/// on the corner (no damper, no rail friction): the energy change equals the
+/// motors' work minus the slip loss, and the loss is positive.
+TEST(CornerContact, IntegratedWithTheGroundTyreSlippingEnergyIsTheDriveWorkLessTheSlipLoss) {
+  Scenario sc = Robot(DriveLayout::kRear);
+  sc.robot.traction = Traction::kSlip;
+  sc.slider.damping_nspm = 0.0;
+  sc.slider.rail_friction = 0.0;
+  sc.slider.rail_min_m = -1.0, sc.slider.rail_max_m = 1.0;
+  const RigidModel m(sc);
+  StepContactOptions opt;
+  opt.stabilisation_rate = 0.0;
+  Phase ph{Surface::kGround, Surface::kCorner};
+  ph.slip = Slip::kBackward;
+  StateVector y = FrontOnCorner(m, 0.9, 0.4);
+  const double accel = 1.0, rim0 = y[4] + 1.0;  // the rims far ahead: it slips throughout
+  const double e0 = MechanicalEnergy(m, Pivot::kRear, y.data());
+  const double dt = 1e-4;
+  double t = 0.0;
+  auto derivative = [&](double ts, const StateVector& ys) {
+    opt.rim_speed_mps = rim0 + accel * ts;
+    return Derivative(m, ph, Pivot::kRear, accel, ys, opt);
+  };
+  for (int step = 0; step < 500; ++step, t += dt) {
+    const StateVector k1 = derivative(t, y);
+    StateVector tmp;
+    auto add = [&](const StateVector& k, double c) {
+      for (int i = 0; i < kStateSize; ++i) tmp[i] = y[i] + c * k[i];
+      return tmp;
+    };
+    const StateVector k2 = derivative(t + dt / 2, add(k1, dt / 2));
+    const StateVector k3 = derivative(t + dt / 2, add(k2, dt / 2));
+    const StateVector k4 = derivative(t + dt, add(k3, dt));
+    for (int i = 0; i < kStateSize; ++i) y[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+  ASSERT_LT(y[4], rim0 + accel * t);  // still slipping
+  const double e1 = MechanicalEnergy(m, Pivot::kRear, y.data());
+  EXPECT_NEAR(e1 - e0, y[8] - y[9], 1e-8);
+  EXPECT_GT(y[9], 1e-3);  // the slip loss
+}
+
 }  // namespace
 }  // namespace stepsynth

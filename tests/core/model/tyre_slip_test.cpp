@@ -163,5 +163,42 @@ TEST(TyreSlip, SlipDirectionsAndApplicability) {
   EXPECT_DOUBLE_EQ(TractionReserve(model, both, d), 0.3 * 10.0 - 2.0);
 }
 
+// With a wheel on the step's corner or face the flat driven wheel slips
+// (its own load and force decide); a driven wheel on the step has its own
+// slide (CornerSlip), and the foot's tyres slide by construction.
+TEST(TyreSlip, WithAWheelOnTheStepTheFlatDrivenWheelSlips) {
+  Scenario sc = SlipRamp(DriveLayout::kRear, Traction::kSlip);
+  const RigidModel rear(sc);
+  const Phase ground_corner{Surface::kGround, Surface::kCorner};
+  const Phase corner_top{Surface::kCorner, Surface::kTop};
+  const Phase ground_face{Surface::kGround, Surface::kFace};
+  const Phase foot_ground{Surface::kGround, Surface::kFoot};
+  EXPECT_TRUE(TyreSlipApplies(rear, ground_corner));
+  EXPECT_TRUE(TyreSlipApplies(rear, ground_face));
+  EXPECT_FALSE(TyreSlipApplies(rear, corner_top));  // the driven rear is the corner wheel
+  EXPECT_FALSE(TyreSlipApplies(rear, foot_ground));
+  EXPECT_EQ(FlatDrivenWheel(rear, ground_corner), 0);
+  EXPECT_EQ(FlatDrivenWheel(rear, corner_top), -1);
+  sc.robot.drive = DriveLayout::kFront;
+  const RigidModel front(sc);
+  EXPECT_TRUE(TyreSlipApplies(front, corner_top));
+  EXPECT_FALSE(TyreSlipApplies(front, ground_corner));
+  EXPECT_EQ(FlatDrivenWheel(front, corner_top), 1);
+  sc.robot.traction = Traction::kRolling;
+  EXPECT_FALSE(TyreSlipApplies(RigidModel(sc), corner_top));
+  // Only the flat wheel's load and force count, not the step wheel's slide.
+  Dynamics d;
+  d.rear_load = 4.0, d.front_load = 10.0, d.rear_traction = -3.0, d.front_traction = 1.0, d.traction = -2.0;
+  EXPECT_DOUBLE_EQ(TractionReserve(front, corner_top, d), 0.3 * 10.0 - 1.0);
+  EXPECT_EQ(SlipFor(front, corner_top, d), Slip::kBackward);  // the front pushes: wheelspin
+  EXPECT_EQ(SlipFor(d), Slip::kForward);                      // by the sum it would brake
+  // The axle whose slip counts is the flat driven one.
+  StateVector y{};
+  y[0] = 0.0, y[1] = 0.05, y[2] = 0.2, y[4] = 0.4, y[6] = -1.0;  // X, Z, theta, X', theta'
+  const BothWheels w = ComputeWheels(front, Pivot::kRear, y.data());
+  EXPECT_DOUBLE_EQ(DrivenAxleSpeed(front, corner_top, Pivot::kRear, y.data()), w.front.vx);
+  EXPECT_NE(w.front.vx, w.rear.vx);
+}
+
 }  // namespace
 }  // namespace stepsynth

@@ -245,5 +245,50 @@ TEST(RigidGuards, TheRearWheelsHopAfterTheFrontLandsOnTheCornerIsSeenByEveryInte
   }
 }
 
+// robot.traction = "slip": beside a wheel on the step's corner the flat
+// driven tyre has the two tyre-slip guards, with the flat ones' directions
+// (start: the friction left falls through 0; end: the slip velocity, axle
+// minus rims, falls through 0 in a forward slip and rises in a backward one),
+// and their values are that wheel's own (its load and force; its axle's
+// speed against the servo's rims).
+TEST(RigidGuards, BesideAWheelOnTheCornerTheTyreSlipGuardsApplyWithTheirDirections) {
+  Scenario sc;  // the thesis's final robot, rear drive
+  sc.robot.drive = DriveLayout::kRear;
+  sc.robot.traction = Traction::kSlip;
+  sc.profile = AccelerationProfile({{0.0, 1.0}});
+  const RigidModel m(sc);
+  const auto& table = RigidGuardTable();
+  const GuardSpec& start = table[static_cast<int>(GuardId::kTyreSlipStart)];
+  const GuardSpec& end = table[static_cast<int>(GuardId::kTyreSlipEnd)];
+  SimState state;
+  state.mode.phase = Phase{Surface::kGround, Surface::kCorner};
+  StateVector y{};
+  y[kIz] = m.wheel_radius, y[kItheta] = 0.1, y[kIxDot] = 0.5, y[kIthetaDot] = 0.3;
+  ProjectOntoStepContact(m, state.mode.phase, Pivot::kRear, y.data());
+  EXPECT_TRUE(start.applies(m, state.mode, false, start.wheel));
+  EXPECT_FALSE(start.applies(m, state.mode, true, start.wheel)) << "held by the brake: it rolls";
+  EXPECT_FALSE(end.applies(m, state.mode, false, end.wheel));
+  EXPECT_EQ(start.direction(state.mode), GuardDirection::kFalling);
+  const GuardContext rolling = MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 1.0, 0.0);
+  EXPECT_NEAR(GuardValue(start, rolling),
+              m.tire_friction * rolling.dynamics.rear_load - std::abs(rolling.dynamics.rear_traction), 1e-12);
+  for (Slip slip : {Slip::kForward, Slip::kBackward}) {
+    state.mode.phase.slip = slip;
+    EXPECT_FALSE(start.applies(m, state.mode, false, start.wheel));
+    EXPECT_TRUE(end.applies(m, state.mode, false, end.wheel));
+    EXPECT_EQ(end.direction(state.mode), slip == Slip::kForward ? GuardDirection::kFalling : GuardDirection::kRising);
+    GuardContext c = MakeGuardContext(m, sc.simulation, state, 0.0, y.data(), 1.0, 0.0);
+    c.slip_rim_speed = 0.8;
+    EXPECT_NEAR(GuardValue(end, c), c.wheels.rear.vx - 0.8, 1e-12);
+  }
+  // The driven rear on the corner is not a flat tyre: its slide is the step's guards'.
+  state.mode.phase = Phase{Surface::kCorner, Surface::kTop};
+  EXPECT_FALSE(start.applies(m, state.mode, false, start.wheel));
+  // And with the default traction none of this applies.
+  sc.robot.traction = Traction::kRolling;
+  state.mode.phase = Phase{Surface::kGround, Surface::kCorner};
+  EXPECT_FALSE(start.applies(RigidModel(sc), state.mode, false, start.wheel));
+}
+
 }  // namespace
 }  // namespace stepsynth
