@@ -34,7 +34,10 @@ def deepest_inside(task):
     if traction:
         sc.setdefault("robot", {})["traction"] = traction
     sc.setdefault("simulation", {})["sample_rate"] = rate
-    r = stepsynth.simulate(sc, no_mujoco=True).json
+    try:
+        r = stepsynth.simulate(sc, no_mujoco=True).json
+    except stepsynth.InputError as e:  # e.g. a motor torque limit with --traction slip
+        return label, f"not run: {e}", 0.0, None
     s = r["scenario"]  # SI, as the run used it
     length, radius = s["robot"]["wheelbase"], s["robot"]["wheel_radius"]
     height = s["step"]["height"]
@@ -77,14 +80,18 @@ def main():
             tasks.append((os.path.basename(path)[:-5], sc, args.traction, args.rate))
     if not tasks:
         ap.error("nothing to run: give --designs and/or --examples")
-    inside = 0
+    inside = not_run = 0
     with multiprocessing.Pool(args.jobs) as pool:
         for label, outcome, depth, where in pool.imap(deepest_inside, tasks):
+            if outcome.startswith("not run"):
+                not_run += 1
+                print(f"{label}: {outcome}")
             if depth > args.tolerance:
                 inside += 1
                 wheel, t, phase = where
                 print(f"{label}: {outcome}, the {wheel} wheel {1e3 * depth:.1f} mm inside the step at {t:.3f} s ({phase})")
-    print(f"runs with a wheel more than {1e3 * args.tolerance:g} mm inside the step: {inside} of {len(tasks)}")
+    print(f"runs with a wheel more than {1e3 * args.tolerance:g} mm inside the step: {inside} of "
+          f"{len(tasks) - not_run} ({not_run} not run: the scenario is invalid with these options)")
     return 1 if inside else 0
 
 
