@@ -12,6 +12,12 @@
 //   Sensitivities/jacobians_central, jacobians_forward - the exact run's own
 //                            steps, the Jacobians once per step point,
 //                            interpolated in time (VariationalRoute::kStepJacobians),
+//   Sensitivities/jacobians_forward_per_key - the same forward, every key's
+//                            column of f_p its own difference (accel_chain_rule
+//                            off: the route before the chain rule),
+//   Sensitivities/jacobians_central_rk4, jacobians_forward_rk4 - step
+//                            Jacobians with S integrated by the classic RK4
+//                            (SegmentScheme::kRungeKutta4),
 //   Sensitivities/grid1e5_central, grid1e6_central - the replay on a second
 //                            (TSIT5) run's steps at replay_rtol 1e-5 / 1e-6,
 //   Sensitivities/grid1e5_forward - the same at 1e-5 with forward differences
@@ -95,6 +101,9 @@ enum class Variant {
   kStagesCentral,
   kJacobiansCentral,
   kJacobiansForward,
+  kJacobiansForwardPerKey,
+  kJacobiansCentralRk4,
+  kJacobiansForwardRk4,
   kGrid5Central,
   kGrid6Central,
   kGrid5Forward,
@@ -111,6 +120,17 @@ stepsynth::SensitivityOptions OptionsOf(Variant v) {
     case Variant::kStagesCentral: o.route = stepsynth::VariationalRoute::kStageDifferences, o.central = true; break;
     case Variant::kJacobiansCentral: o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = true; break;
     case Variant::kJacobiansForward: o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = false; break;
+    case Variant::kJacobiansForwardPerKey:
+      o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = false, o.accel_chain_rule = false;
+      break;
+    case Variant::kJacobiansCentralRk4:
+      o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = true;
+      o.segment_scheme = stepsynth::SegmentScheme::kRungeKutta4;
+      break;
+    case Variant::kJacobiansForwardRk4:
+      o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = false;
+      o.segment_scheme = stepsynth::SegmentScheme::kRungeKutta4;
+      break;
     case Variant::kGrid5Central: o.central = true, o.replay_rtol = 1e-5; break;
     case Variant::kGrid6Central: o.central = true, o.replay_rtol = 1e-6; break;
     case Variant::kGrid5Forward: o.central = false, o.replay_rtol = 1e-5; break;
@@ -151,6 +171,15 @@ void Sensitivities(benchmark::State& state, const std::string& example, Variant 
   BENCHMARK_CAPTURE(Sensitivities, name##_jacobians_central, std::string(example), Variant::kJacobiansCentral) \
       ->Unit(benchmark::kMillisecond);                                                                         \
   BENCHMARK_CAPTURE(Sensitivities, name##_jacobians_forward, std::string(example), Variant::kJacobiansForward) \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_jacobians_forward_per_key, std::string(example),                    \
+                    Variant::kJacobiansForwardPerKey)                                                          \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_jacobians_central_rk4, std::string(example),                        \
+                    Variant::kJacobiansCentralRk4)                                                             \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Sensitivities, name##_jacobians_forward_rk4, std::string(example),                        \
+                    Variant::kJacobiansForwardRk4)                                                             \
       ->Unit(benchmark::kMillisecond);                                                                         \
   BENCHMARK_CAPTURE(Sensitivities, name##_grid1e5_central, std::string(example), Variant::kGrid5Central)      \
       ->Unit(benchmark::kMillisecond);                                                                         \

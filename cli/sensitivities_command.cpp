@@ -29,6 +29,7 @@ struct SensitivitiesArgs {
   bool exact_central = false;
   std::string differences;
   std::string variational;
+  std::string segment_scheme;
   CLI::Option* json = nullptr;
   CLI::Option* problem = nullptr;
 };
@@ -53,6 +54,8 @@ int RunSensitivitiesCommand(const SensitivitiesArgs& a) {
   if (!a.differences.empty()) options.central = a.differences == "central";
   if (a.variational == "stages") options.route = VariationalRoute::kStageDifferences;
   if (a.variational == "step-jacobians") options.route = VariationalRoute::kStepJacobians;
+  if (a.segment_scheme == "dormand-prince") options.segment_scheme = SegmentScheme::kDormandPrince;
+  if (a.segment_scheme == "rk4") options.segment_scheme = SegmentScheme::kRungeKutta4;
   if (a.exact_central)
     options.replay_rtol = 0.0, options.central = true, options.route = VariationalRoute::kStageDifferences;
   const commands::SensitivityRun run = commands::RunSensitivities(scenario, keys, a.check, 1e-5, options);
@@ -105,6 +108,11 @@ Command AddSensitivitiesCommand(CLI::App& parent) {
                   "key at every Runge-Kutta stage) or step-jacobians (the Jacobians once per step, interpolated "
                   "in time) (default: SensitivityOptions::route)")
       ->check(CLI::IsMember({"stages", "step-jacobians"}));
+  sub->add_option("--segment-scheme", a.segment_scheme,
+                  "With step-jacobians, how the sensitivities are integrated over each step on the interpolated "
+                  "Jacobians: dormand-prince (six stages) or rk4 (four, one interpolation per step) (default: "
+                  "SensitivityOptions::segment_scheme)")
+      ->check(CLI::IsMember({"dormand-prince", "rk4"}));
   sub->add_flag("--exact-grid-central", a.exact_central,
                 "The replay on the run's own steps with central differences at every stage (the slower "
                 "reference of docs/sensitivities.md)");

@@ -1,6 +1,7 @@
 #include "core/model/rigid_model.hpp"
 
 #include <cmath>
+#include <tuple>
 #include <limits>
 
 
@@ -138,6 +139,32 @@ RigidModel::RigidModel(const Scenario& sc)
   t.free_speed_wheel = dt.free_speed_radps ? *dt.free_speed_radps / dt.gear_ratio : kNone;
   t.current_torque_wheel =
       dt.current_limit_a ? dt.gear_ratio * *dt.torque_constant_nmpa * *dt.current_limit_a : kNone;
+}
+
+namespace {
+
+/// Every constant of the model but the step's geometry, for SameConstantsBesidesStep.
+auto ConstantsBesidesStep(const RigidModel& m) {
+  const RigidModel::DrivetrainTerms& d = m.drivetrain;
+  const RigidModel::MassTerms& t = m.mass_terms;
+  return std::tie(m.base_mass, m.slider_mass, m.total_mass, m.wheelbase, m.wheel_radius, m.cog_x, m.cog_y,
+                  m.base_inertia, m.slider_inertia, m.stiffness, m.damping, m.rail_friction, m.slider_rest,
+                  m.slider_height, m.rail_cos, m.rail_sin, m.delta_rear_stop, m.delta_front_stop,
+                  m.friction_smoothing, m.coulomb_rail, m.tire_friction, m.traction_arm, m.simple_torque,
+                  m.rear_driven, m.front_driven, m.tyre_slip, m.drive, d.spin_inertia, d.torque_limited,
+                  d.wheel_inertia, d.rotor_inertia[0], d.rotor_inertia[1], d.gear_ratio, d.stall_torque_wheel,
+                  d.free_speed_wheel, d.current_torque_wheel, t.inertia_about_pivot[0], t.inertia_about_pivot[1],
+                  t.base_weight_neg, t.slider_weight, t.total_weight_neg);
+}
+
+}  // namespace
+
+bool SameConstantsBesidesStep(const RigidModel& a, const RigidModel& b) {
+  // 312 bytes: the fields compared above and `step`. A new field changes the
+  // size: add it to ConstantsBesidesStep (or to the step's exception), then here.
+  static_assert(sizeof(RigidModel) == 312 && sizeof(StepGeometry) == 24 && sizeof(RigidModel::DrivetrainTerms) == 64,
+                "RigidModel changed: update ConstantsBesidesStep");
+  return ConstantsBesidesStep(a) == ConstantsBesidesStep(b);
 }
 
 MassMatrixAndBias ComputeMassMatrixAndBias(const RigidModel& model, Pivot pivot, const double* y) {

@@ -84,6 +84,16 @@ struct RigidModel {
   bool Driven(bool rear_wheel) const { return rear_wheel ? rear_driven : front_driven; }
 };
 
+/// True if a and b have the same constants apart from the step's geometry
+/// (`step`): then SolveDynamics, which reads no step geometry (only a wheel
+/// on the step's corner or face does: corner_phase.hpp, foot_contact.hpp),
+/// gives the same values for both at every (phase, pivot, accel, y). For the
+/// sensitivities' chain rule through the drive acceleration
+/// (core/sensitivity/trajectory_sensitivity.cpp); a field added to
+/// RigidModel must be added to the comparison (a static_assert on the
+/// struct's size holds that).
+bool SameConstantsBesidesStep(const RigidModel& a, const RigidModel& b);
+
 /// M(q) (symmetric positive definite) and h(q, dq) = generalised forces minus
 /// Coriolis/centripetal terms, so that free motion is M ddq = h.
 struct MassMatrixAndBias {

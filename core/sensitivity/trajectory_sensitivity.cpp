@@ -92,7 +92,17 @@ class Replay {
          const RunRecording& exact, const RunRecording& grid, const Margins& raw, SensitivityResult& out)
       : opt_(o), exact_(exact), rec_(grid), raw_(raw), out_(out), fam_(sc, params, o.relative_step, o.central,
              /*backward_runs=*/o.route == VariationalRoute::kStepJacobians),
-        n_(fam_.size()) {}
+        n_(fam_.size()) {
+    // The keys whose every run has the nominal's constants but the step's
+    // geometry (a profile level or time, the start speed, the gap): their
+    // f_p columns go through the drive acceleration (JacobianAt).
+    accel_keys_.assign(n_, false);
+    const RigidModel& m = fam_.nominal().model();
+    for (int k = 0; k < n_; ++k)
+      accel_keys_[k] = SameConstantsBesidesStep(m, fam_.moved(k, +1).model()) &&
+                       SameConstantsBesidesStep(m, fam_.moved(k, -1).model()) &&
+                       (!fam_.has_backward(k) || SameConstantsBesidesStep(m, fam_.backward(k).model()));
+  }
 
   void Run();
 
@@ -102,6 +112,12 @@ class Replay {
     StateVector f{};
     ++out_.rhs_evaluations;
     if (run.Rhs(t, y.data(), f.data()) != 0) failed_rhs_ = true;
+    return f;
+  }
+  StateVector RhsAtAccel(RigidRun& run, double t, double accel, const StateVector& y) {
+    StateVector f{};
+    ++out_.rhs_evaluations;
+    if (run.RhsAtAccel(t, accel, y.data(), f.data()) != 0) failed_rhs_ = true;
     return f;
   }
   double Guard(RigidRun& run, int i, double t, const StateVector& y) {
@@ -215,6 +231,7 @@ class Replay {
   RunFamily fam_;
   int n_;
   std::vector<std::vector<double>> node_dt_;
+  std::vector<bool> accel_keys_;  ///< key k's runs differ from the nominal only in u(t) and the step (JacobianAt)
   Argument args_[kMarginFunctionCount];
   ArgumentPlace places_[kMarginFunctionCount];
   bool failed_rhs_ = false;
@@ -277,7 +294,42 @@ JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
   // f_p: the moved runs at the nominal state; a side whose moved profile
   // knot lies past t is not used (Sides).
   const std::vector<int> sides = Sides(t);
+  // A key whose runs have the nominal's constants (the step's geometry
+  // aside) reaches f here only through the drive acceleration u(t), where f
+  // reads time and the profile only through it: f_p e_k = f_u du_k/dp, with
+  // du_k/dp the runs' own u(t) differenced (no right-hand side) and one
+  // column f_u for every such key.
+  const bool through_accel = opt_.accel_chain_rule && nominal.RhsReadsTimeOnlyThroughAccel();
+  std::optional<StateVector> f_u;
+  const auto accel_column = [&]() -> const StateVector& {
+    if (f_u) return *f_u;
+    const double u = nominal.DriveAccelAt(t), h = opt_.state_relative_step * std::max(1.0, std::abs(u));
+    const StateVector fp = RhsAtAccel(nominal, t, u + h, y);
+    const StateVector fm = central ? RhsAtAccel(nominal, t, u - h, y) : f;
+    f_u.emplace();
+    for (int i = 0; i < kStateSize; ++i) (*f_u)[i] = (fp[i] - fm[i]) / (central ? 2 * h : h);
+    return *f_u;
+  };
   for (int k = 0; k < n_; ++k) {
+    if (through_accel && accel_keys_[k]) {
+      double du = 0.0;
+      if (central && sides[k] == 0) {
+        const bool lower = fam_.offset(k, -1) == 0.0;
+        const double um = lower ? nominal.DriveAccelAt(t) : fam_.moved(k, -1).DriveAccelAt(t);
+        du = (fam_.moved(k, +1).DriveAccelAt(t) - um) / fam_.span(k);
+      } else {
+        const int side = sides[k] == -1 ? -1 : +1;
+        RigidRun& run = side > 0 ? fam_.moved(k, +1) : fam_.backward(k);
+        du = (run.DriveAccelAt(t) - nominal.DriveAccelAt(t)) / (side * fam_.step(k));
+      }
+      if (du == 0.0) {
+        p.b.col(k).setZero();
+      } else {
+        const StateVector& fu = accel_column();
+        for (int i = 0; i < kStateSize; ++i) p.b(i, k) = fu[i] * du;
+      }
+      continue;
+    }
     if (central && sides[k] == 0) {
       const StateVector fp = Rhs(fam_.moved(k, +1), t, y);
       const bool lower = fam_.offset(k, -1) == 0.0;  // at its lower bound: the - side is the nominal
@@ -320,7 +372,7 @@ void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, do
   for (int k = 0; k < n_; ++k)
     for (int r = 0; r < kStateSize; ++r) sm(r, k) = s[k].y[r];
   std::vector<SensitivityMatrix> s_at;
-  IntegrateVariationalSegment(points, all, opt_.interpolation_points, sm, s_at);
+  IntegrateVariationalSegment(points, all, opt_.interpolation_points, sm, s_at, opt_.segment_scheme);
   const RecordedNode& a = rec_.nodes[i];
   for (std::size_t j = 1; j <= last; ++j) {
     for (int k = 0; k < n_; ++k)

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/sensitivity/parameter.hpp"
+#include "core/sensitivity/variational_segment.hpp"
 #include "core/sim/result.hpp"
 #include "core/scenario/scenario.hpp"
 
@@ -102,6 +103,20 @@ struct SensitivityOptions {
   /// time with the interpolant, 2e-5 with the stages (docs/sensitivities.md,
   /// "Cost"). >= 1 (1: every segment interpolated).
   int min_jacobian_steps = 2;
+  /// kStepJacobians: how S is integrated over each step on the interpolant
+  /// (SegmentScheme): Dormand-Prince's six stages, or the classic 4th-order
+  /// Runge-Kutta, whose stages need one interpolation per step and four
+  /// products A S. Default kDormandPrince (docs/sensitivities.md, "Cost").
+  SegmentScheme segment_scheme = SegmentScheme::kDormandPrince;
+  /// kStepJacobians: a key whose runs have the nominal run's model constants
+  /// (the step's geometry aside: a profile level or knot time, the start
+  /// speed, the gap) takes its column of f_p by the chain rule through the
+  /// drive acceleration, f_u du/dp, wherever f reads time only through u(t)
+  /// (no wheel on the step's corner or face, no slipping tyres): du/dp is
+  /// the runs' own u(t) differenced, f_u one difference column for all such
+  /// keys (RigidRun::RhsAtAccel). Elsewhere, and for every other key, its own
+  /// column. Default true (docs/sensitivities.md, "Cost").
+  bool accel_chain_rule = true;
   /// kStepJacobians: the state coordinates' difference step, relative to
   /// max(1, |y_i|) in SI units (m, rad, m/s, rad/s).
   double state_relative_step = 1e-7;

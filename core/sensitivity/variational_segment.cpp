@@ -1,5 +1,6 @@
 #include "core/sensitivity/variational_segment.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -41,7 +42,8 @@ int ChooseStencil(const std::vector<JacobianPoint>& p, std::size_t q, int wanted
 }  // namespace
 
 void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const std::vector<double>& times,
-                                 int interpolation_points, SensitivityMatrix& s, std::vector<SensitivityMatrix>& s_at) {
+                                 int interpolation_points, SensitivityMatrix& s, std::vector<SensitivityMatrix>& s_at,
+                                 SegmentScheme scheme) {
   if (interpolation_points < 2 || interpolation_points > 8)
     throw std::invalid_argument("SensitivityOptions::interpolation_points must be in [2, 8], got " +
                                 std::to_string(interpolation_points));
@@ -54,9 +56,17 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   if (times.size() == 1) return;
   if (points.size() < 2 || points.front().t != times.front() || points.back().t != times.back())
     throw std::invalid_argument("IntegrateVariationalSegment: the Jacobians must include both ends of the segment");
-  const auto& c = rk54::DormandPrinceStages::c;
-  const auto& a = rk54::DormandPrinceStages::a;
-  const auto& b = rk54::DormandPrinceStages::b;
+  // The scheme's tableau: nodes c, stage weights a (row i: stages 0..i-1), solution weights b.
+  static constexpr double kRk4C[4] = {0.0, 0.5, 0.5, 1.0};
+  static constexpr double kRk4A[4][3] = {{}, {0.5}, {0.0, 0.5}, {0.0, 0.0, 1.0}};
+  static constexpr double kRk4B[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+  const bool rk4 = scheme == SegmentScheme::kRungeKutta4;
+  const int stages = rk4 ? 4 : 6;
+  const double* c = rk4 ? kRk4C : rk54::DormandPrinceStages::c;
+  const auto stage_weight = [rk4](int st, int r) {
+    return rk4 ? kRk4A[st][r] : rk54::DormandPrinceStages::a[st][r];
+  };
+  const double* b = rk4 ? kRk4B : rk54::DormandPrinceStages::b;
   const Eigen::Index n = s.cols();
   // The columns of A that are nonzero somewhere: the product skips the rest.
   Eigen::Index used = 0;
@@ -69,7 +79,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   Eigen::Matrix<double, kStateSize, kStateSize> as;
   SensitivityMatrix bs(kStateSize, n), ss(kStateSize, n);
   SensitivityMatrix k[6];
-  for (auto& m : k) m.resize(kStateSize, n);
+  for (int st = 0; st < stages; ++st) k[st].resize(kStateSize, n);
   std::size_t stencil[8];
   std::size_t q = 0;  // points[q].t <= times[j] < points[q + 1].t
   int count = 0;
@@ -80,11 +90,13 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
     if (points[q].t > t0 || points[q + 1].t < times[j + 1])
       throw std::invalid_argument("IntegrateVariationalSegment: a Jacobian point is not a step time");
     if (j == 0 || q != q_before) count = ChooseStencil(points, q, interpolation_points, stencil);
-    for (int st = 0; st < 6; ++st) {
-      const double ts = st == 5 ? times[j + 1] : t0 + c[st] * h;
+    double interpolated_at = std::numeric_limits<double>::quiet_NaN();  // as, bs hold A, B there
+    for (int st = 0; st < stages; ++st) {
+      const double ts = st == stages - 1 ? times[j + 1] : t0 + c[st] * h;
       // A stage on a Jacobian point takes that point's own Jacobians.
       const JacobianPoint* at_point = ts == points[q].t ? &points[q] : ts == points[q + 1].t ? &points[q + 1] : nullptr;
-      if (!at_point) {
+      if (!at_point && ts != interpolated_at) {
+        interpolated_at = ts;
         as.setZero();
         bs.setZero();
         for (int l = 0; l < count; ++l) {
@@ -100,11 +112,16 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
       const SensitivityMatrix& b_st = at_point ? at_point->b : bs;
       ss = s;
       for (int r = 0; r < st; ++r)
-        if (a[st][r] != 0.0) ss += (h * a[st][r]) * k[r];
-      k[st].noalias() = a_st.leftCols(used).lazyProduct(ss.topRows(used));
+        if (stage_weight(st, r) != 0.0) ss += (h * stage_weight(st, r)) * k[r];
+      // The rigid model's f reads y[0..7] (8 columns): a product of fixed
+      // size there, which the compiler unrolls and vectorises.
+      if (used == 8)
+        k[st].noalias() = a_st.template leftCols<8>().lazyProduct(ss.template topRows<8>());
+      else
+        k[st].noalias() = a_st.leftCols(used).lazyProduct(ss.topRows(used));
       k[st] += b_st;
     }
-    for (int st = 0; st < 6; ++st)
+    for (int st = 0; st < stages; ++st)
       if (b[st] != 0.0) s += (h * b[st]) * k[st];
     s_at[j + 1] = s;
   }

@@ -7,7 +7,8 @@
 // (docs/sensitivities.md, "Method"). Within a segment the right-hand side is
 // smooth in t (events and profile knots are nodes), so the interpolant's error
 // is O(H^P) for P points H apart; the integration itself is Dormand-Prince's
-// 5th-order solution weights over each step [t_j, t_{j+1}] of the segment.
+// 5th-order solution weights over each step [t_j, t_{j+1}] of the segment, or
+// the classic 4th-order Runge-Kutta (SegmentScheme).
 #pragma once
 
 #include <vector>
@@ -27,6 +28,18 @@ struct JacobianPoint {
   Eigen::Matrix<double, kStateSize, Eigen::Dynamic> b;
 };
 
+/// How S is integrated over each step of the segment.
+enum class SegmentScheme {
+  /// Dormand-Prince's six stages and 5th-order weights: four stages between
+  /// the step's ends take the interpolant.
+  kDormandPrince,
+  /// The classic 4th-order Runge-Kutta (1/6, 1/3, 1/3, 1/6): its stages lie
+  /// at the step's ends and its midpoint, so one interpolation per step and
+  /// four products A S instead of six. 4th order, as the cubic interpolant's
+  /// error (O(H^4) per unit time) already is (docs/sensitivities.md, "Cost").
+  kRungeKutta4,
+};
+
 /// S at times[0] is `s` (kStateSize x parameters); S is integrated over each
 /// step [times[j], times[j+1]] and on return `s_at[j]` is S at times[j]
 /// (s_at[0] the initial S) and `s` is S at times.back(). `points` hold the
@@ -44,6 +57,7 @@ struct JacobianPoint {
 /// include both ends.
 using SensitivityMatrix = Eigen::Matrix<double, kStateSize, Eigen::Dynamic>;
 void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const std::vector<double>& times,
-                                 int interpolation_points, SensitivityMatrix& s, std::vector<SensitivityMatrix>& s_at);
+                                 int interpolation_points, SensitivityMatrix& s, std::vector<SensitivityMatrix>& s_at,
+                                 SegmentScheme scheme = SegmentScheme::kDormandPrince);
 
 }  // namespace stepsynth

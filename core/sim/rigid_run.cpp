@@ -37,7 +37,9 @@ bool PivotOnFlat(const Mode& mode) {
   return s == Surface::kGround || s == Surface::kTop;
 }
 
-int RigidRun::Rhs(double t, const double* y, double* ydot) {
+int RigidRun::Rhs(double t, const double* y, double* ydot) { return RhsAtAccel(t, DriveAccel(t), y, ydot); }
+
+int RigidRun::RhsAtAccel(double t, double accel, const double* y, double* ydot) {
   const Mode& m = state_.mode;
   // Slipping tyres: the drive's power follows from the rims' speed (not cached).
   // The cached solve is read in place, and the others go to a member (no
@@ -46,12 +48,12 @@ int RigidRun::Rhs(double t, const double* y, double* ydot) {
   if (m.phase.StepContactWheel() >= 0) {
     StepContactOptions o = StepContactOptionsFor(model_);
     if (m.phase.FootWheel() >= 0) o.rim_speed_mps = StepRimSpeed(t);  // the motor's power and the slip loss
-    scratch_.uncached = SolvePhaseDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, o);
+    scratch_.uncached = SolvePhaseDynamics(model_, m.phase, m.pivot, accel, y, o);
   }
   else if (m.phase.slip != Slip::kNone)
-    scratch_.uncached = SolveDynamics(model_, m.phase, m.pivot, DriveAccel(t), y, state_.slip_rim.At(profile_, t));
+    scratch_.uncached = SolveDynamics(model_, m.phase, m.pivot, accel, y, state_.slip_rim.At(profile_, t));
   else
-    solved = &scratch_.dynamics.Solve(model_, m.phase, m.pivot, DriveAccel(t), y);
+    solved = &scratch_.dynamics.Solve(model_, m.phase, m.pivot, accel, y);
   const Dynamics& d = *solved;
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];

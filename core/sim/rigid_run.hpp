@@ -121,6 +121,20 @@ class RigidRun final : public HybridSystem {
   /// The guards that apply in the current mode and hold, listed anew when
   /// either changes (ActiveGuardsFor): the ones Guards evaluates.
   const ActiveGuards& CurrentActiveGuards() const;
+  /// m/s^2: the drive acceleration Rhs reads at t (0 while the drive holds,
+  /// else the planned profile's, drive phases included).
+  double DriveAccelAt(double t) const { return DriveAccel(t); }
+  /// True if, in the current mode, Rhs reads time, the profile and the
+  /// discrete state only through DriveAccelAt(t): no wheel on the step's
+  /// corner or face (their rim speeds) and no slipping tyres (the slip rim's
+  /// speed). Then Rhs(t, y) = RhsAtAccel(t, DriveAccelAt(t), y), and the
+  /// sensitivities' chain rule through the drive acceleration holds
+  /// (core/sensitivity/trajectory_sensitivity.cpp; tests/core/sim/rigid_run_accel_test.cpp).
+  bool RhsReadsTimeOnlyThroughAccel() const {
+    return state_.mode.phase.StepContactWheel() < 0 && state_.mode.phase.slip == Slip::kNone;
+  }
+  /// Rhs with the drive acceleration `accel_mps2` in place of DriveAccelAt(t).
+  int RhsAtAccel(double t, double accel_mps2, const double* y, double* ydot);
 
   // ---- OdeSystem / HybridSystem (rigid_run.cpp) ---------------------------
   int Rhs(double t, const double* y, double* ydot) override;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +43,33 @@ double AngularMomentumAbout(const RigidModel& m, Pivot pivot, const double* y, c
   const Points pt = WorldPoints(m, pivot, y);
   return (m.base_inertia + m.slider_inertia) * y[6] + m.base_mass * Cross(pt.g - point, pt.vg) +
          m.slider_mass * Cross(pt.s - point, pt.vs);
+}
+
+TEST(RigidModel, SameConstantsBesidesStepTellsTheStepProfileAndStartFromTheRobotsConstants) {
+  // The chain rule through the drive acceleration (trajectory_sensitivity.hpp,
+  // accel_chain_rule) takes a key's model as the nominal's on this test alone.
+  const Scenario base = ThesisFinalRobot();
+  const RigidModel m(base);
+  const auto moved = [&base](void (*change)(Scenario&)) {
+    Scenario s = base;
+    change(s);
+    return RigidModel(s);
+  };
+  // The step's geometry, the profile and the start are no constants of the flat-contact dynamics.
+  EXPECT_TRUE(SameConstantsBesidesStep(m, moved([](Scenario& s) { s.step.gap_m += 0.01; })));
+  EXPECT_TRUE(SameConstantsBesidesStep(m, moved([](Scenario& s) { s.step.height_m += 0.01; })));
+  EXPECT_TRUE(SameConstantsBesidesStep(m, moved([](Scenario& s) { s.start_speed_mps += 0.1; })));
+  EXPECT_TRUE(SameConstantsBesidesStep(m, moved([](Scenario& s) { s.profile = AccelerationProfile({{0.0, 1.0}}); })));
+  // Every robot, slider and drivetrain constant is.
+  for (auto change : std::vector<void (*)(Scenario&)>{
+           [](Scenario& s) { s.robot.mass_kg *= 1.01; }, [](Scenario& s) { s.robot.cog_x_m *= 1.01; },
+           [](Scenario& s) { s.robot.cog_y_m *= 1.01; }, [](Scenario& s) { s.robot.wheelbase_m *= 1.01; },
+           [](Scenario& s) { s.robot.wheel_radius_m *= 1.01; }, [](Scenario& s) { s.robot.tire_friction *= 1.01; },
+           [](Scenario& s) { s.slider.mass_kg *= 1.01; }, [](Scenario& s) { s.slider.stiffness_npm *= 1.01; },
+           [](Scenario& s) { s.slider.damping_nspm *= 1.01; }, [](Scenario& s) { s.slider.rest_m *= 1.01; },
+           [](Scenario& s) { s.slider.height_m *= 1.01; }, [](Scenario& s) { s.slider.rail_friction += 0.01; },
+           [](Scenario& s) { s.drivetrain.gear_ratio *= 1.01; }})
+    EXPECT_FALSE(SameConstantsBesidesStep(m, moved(change)));
 }
 
 TEST(RigidModel, MassMatrixIsSymmetricPositiveDefiniteOverRandomStates) {

@@ -164,6 +164,11 @@ TEST(TrajectorySensitivity, AnUnknownMarginHasNoGradientAndSaysWhy) {
 /// worst: 7.8e-4 on climbing.toml, 8.8e-4 central and 3.7e-3 forward on
 /// thesis_final.toml, 1.0e-4 on optimum_0.5g_seed2.toml).
 constexpr double kRouteRelative = 5e-3, kRouteAbsolute = 1e-5;
+/// With SegmentScheme::kRungeKutta4 on CVODE's irregular steps the absolute
+/// part is 5e-5: optimum_0.5g_seed2.toml's end.delta by step.height, -5.0e-4
+/// m/m by the stages, was measured at -5.23e-4 (2.3e-5 off) with RK4 and
+/// -5.0e-4 with Dormand-Prince on the same interpolant.
+constexpr double kRouteAbsoluteRk4 = 5e-5;
 
 SensitivityOptions StepJacobians(bool central) {
   SensitivityOptions o;
@@ -262,7 +267,10 @@ TEST(TrajectorySensitivity, ForwardStepJacobiansGetTheKnotTimeThatPlainForwardDi
 }
 
 TEST(TrajectorySensitivity, TheStepJacobianRouteCostsFewerRightHandSidesThanTheStageRoute) {
-  // Per step: forward 1 + 8 + keys, central 2 (8 + keys), against 6 (1 + 2 keys).
+  // Per step: forward 1 + 8 + keys, central 2 (8 + keys), against 6 (1 + 2 keys);
+  // initial.delta does not enter f (its runs' models are the nominal's and
+  // u(t) does not move with it: accel_chain_rule), so the step Jacobians
+  // count three keys' columns.
   const Scenario sc = FreeSlider();
   const std::vector<SensitivityParameter> ps = {
       Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
@@ -277,8 +285,8 @@ TEST(TrajectorySensitivity, TheStepJacobianRouteCostsFewerRightHandSidesThanTheS
   const long n_forward = ComputeSensitivities(sc, ps, StepJacobians(false)).rhs_evaluations;
   const long steps = Simulate(sc).solver.steps;
   EXPECT_NEAR(static_cast<double>(n_stages) / steps, 6.0 * (1 + 2 * 4), 3.0);
-  EXPECT_NEAR(static_cast<double>(n_central) / steps, 2.0 * (8 + 4), 3.0);
-  EXPECT_NEAR(static_cast<double>(n_forward) / steps, 1.0 + 8 + 4, 3.0);
+  EXPECT_NEAR(static_cast<double>(n_central) / steps, 2.0 * (8 + 3), 1.5);
+  EXPECT_NEAR(static_cast<double>(n_forward) / steps, 1.0 + 8 + 3, 1.5);
 }
 
 /// The worst difference of every known gradient of `b` from `a`'s, relative
@@ -335,14 +343,120 @@ TEST(TrajectorySensitivity, OnTheExamplesTheStepJacobianRouteAgreesWithTheStageR
     SensitivityOptions stages;
     stages.route = VariationalRoute::kStageDifferences;
     const SensitivityResult r0 = ComputeSensitivities(sc, ps, stages);
+    for (SegmentScheme scheme : {SegmentScheme::kDormandPrince, SegmentScheme::kRungeKutta4})
+      for (bool central : {true, false}) {
+        SensitivityOptions o = StepJacobians(central);
+        o.segment_scheme = scheme;
+        const char* scheme_name = scheme == SegmentScheme::kRungeKutta4 ? "rk4" : "dormand-prince";
+        const SensitivityResult r1 = ComputeSensitivities(sc, ps, o);
+        EXPECT_EQ(r1.warnings.size(), r0.warnings.size()) << name;
+        const auto [worst, compared] = WorstRelativeDifference(
+            r0, r1, kRouteRelative, scheme == SegmentScheme::kRungeKutta4 ? kRouteAbsoluteRk4 : kRouteAbsolute,
+            std::string(name) + (central ? " central " : " forward ") + scheme_name);
+        EXPECT_GT(compared, 100) << name;
+        std::printf("%-26s %s %s: %4d gradients, worst relative difference (|g| > 1e-3) %.2g\n", name,
+                    central ? "central" : "forward", scheme_name, compared, worst);
+      }
+  }
+}
+
+/// A profile-level key: the first level (its first two knots) of sc's profile.
+SensitivityParameter FirstLevel(const Scenario& sc) {
+  const std::vector<AccelerationProfile::Knot> knots = sc.profile.knots();
+  const double a = knots[0].accel_mps2;
+  return {"profile.accel", a, std::abs(a), [knots](Scenario& s, double v) {
+            std::vector<AccelerationProfile::Knot> k = knots;
+            k[0].accel_mps2 = k[1].accel_mps2 = v;
+            s.profile = AccelerationProfile(k);
+          }};
+}
+
+TEST(TrajectorySensitivity, TheDriveAccelerationsChainRuleColumnIsThePerKeyColumnItReplaces) {
+  // accel_chain_rule: a profile level reaches f only through u(t) where the
+  // run reads time only through it, so its column of f_p, (f(p + h) - f(p)) / h
+  // from the moved run, is f_u du/dp: checked at every recorded step point
+  // of climbing.toml in such a mode, and the moved run's f is the nominal's
+  // at the moved u bit for bit.
+  Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/climbing.toml");
+  sc.simulation.sample_rate_hz = 0;
+  const SensitivityParameter key = FirstLevel(sc);
+  const double h = 1e-7 * key.scale;
+  Scenario moved_sc = sc;
+  key.set(moved_sc, key.value + h);
+  RigidRun nominal(sc), moved(moved_sc), recorder(sc);
+  ASSERT_TRUE(SameConstantsBesidesStep(nominal.model(), moved.model()));
+  RunRecording rec;
+  RecordRun(recorder, rec);
+  int checked = 0, moving = 0, other_modes = 0;
+  double worst = 0.0;
+  for (const RecordedNode& node : rec.nodes) {
+    nominal.RestoreState(node.post);
+    moved.RestoreState(node.post);
+    if (!nominal.RhsReadsTimeOnlyThroughAccel()) {
+      other_modes += static_cast<int>(node.steps.size());
+      continue;
+    }
+    for (std::size_t j = 0; j < node.steps.size(); ++j) {
+      const double t = node.steps[j];
+      const StateVector& y = node.step_y[j];
+      StateVector f0{}, f1{}, f1_at_u{}, fp{}, fm{};
+      ASSERT_EQ(nominal.Rhs(t, y.data(), f0.data()), 0);
+      ASSERT_EQ(moved.Rhs(t, y.data(), f1.data()), 0);
+      ASSERT_EQ(nominal.RhsAtAccel(t, moved.DriveAccelAt(t), y.data(), f1_at_u.data()), 0);
+      EXPECT_EQ(f1, f1_at_u) << "t = " << t;
+      const double u = nominal.DriveAccelAt(t), du = (moved.DriveAccelAt(t) - u) / h, e = 1e-7 * std::max(1.0, std::abs(u));
+      nominal.RhsAtAccel(t, u + e, y.data(), fp.data());
+      nominal.RhsAtAccel(t, u - e, y.data(), fm.data());
+      double size = 0.0, error = 0.0;
+      for (int i = 0; i < kStateSize; ++i) {
+        const double per_key = (f1[i] - f0[i]) / h, chained = (fp[i] - fm[i]) / (2 * e) * du;
+        size = std::max(size, std::abs(per_key));
+        error = std::max(error, std::abs(chained - per_key));
+      }
+      EXPECT_LE(error, 1e-6 * size + 1e-6) << "t = " << t;
+      if (size > 0) worst = std::max(worst, error / size);
+      ++checked;
+      if (du != 0.0) ++moving;
+    }
+  }
+  std::printf("%d step points (%d where the level moves u, %d in other modes), worst relative %.2g\n", checked,
+              moving, other_modes, worst);
+  EXPECT_GT(moving, 20);
+  EXPECT_GT(checked, moving);  // and points where u does not move with the level (its column is 0)
+}
+
+TEST(TrajectorySensitivity, WithTheChainRuleTheStepJacobiansGiveThePerKeyColumnsGradientsForFewerRightHandSides) {
+  // The keys of the profile, the start and the step share one column f_u (or
+  // none where u does not move); slider.mass keeps its own.
+  for (const char* name : {"climbing.toml", "thesis_final.toml", "optimum_0.5g_seed2.toml"}) {
+    Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/" + std::string(name));
+    sc.simulation.sample_rate_hz = 0;
+    const std::vector<AccelerationProfile::Knot> knots = sc.profile.knots();
+    const std::vector<SensitivityParameter> ps = {
+        FirstLevel(sc),
+        {"profile.knot1_time", knots[1].time_s, knots[1].time_s,
+         [knots](Scenario& s, double t) {
+           std::vector<AccelerationProfile::Knot> k = knots;
+           k[1].time_s = t;
+           s.profile = AccelerationProfile(k);
+         }},
+        Key("profile.start_speed", sc, [](Scenario& s) { return &s.start_speed_mps; }),
+        Key("step.gap", sc, [](Scenario& s) { return &s.step.gap_m; }),
+        Key("step.height", sc, [](Scenario& s) { return &s.step.height_m; }),
+        Key("slider.mass", sc, [](Scenario& s) { return &s.slider.mass_kg; }),
+    };
     for (bool central : {true, false}) {
-      const SensitivityResult r1 = ComputeSensitivities(sc, ps, StepJacobians(central));
-      EXPECT_EQ(r1.warnings.size(), r0.warnings.size()) << name;
-      const auto [worst, compared] =
-          WorstRelativeDifference(r0, r1, kRouteRelative, kRouteAbsolute, std::string(name) + (central ? " central" : " forward"));
-      EXPECT_GT(compared, 100) << name;
-      std::printf("%-26s %s: %4d gradients, worst relative difference (|g| > 1e-3) %.2g\n", name,
-                  central ? "central" : "forward", compared, worst);
+      SensitivityOptions per_key = StepJacobians(central), chained = StepJacobians(central);
+      per_key.accel_chain_rule = false;
+      const SensitivityResult r0 = ComputeSensitivities(sc, ps, per_key);
+      const SensitivityResult r1 = ComputeSensitivities(sc, ps, chained);
+      const std::string what = std::string(name) + (central ? " central" : " forward");
+      EXPECT_EQ(r1.warnings.size(), r0.warnings.size()) << what;
+      const auto [worst, compared] = WorstRelativeDifference(r0, r1, 1e-5, 1e-8, what);
+      EXPECT_GT(compared, 50) << what;
+      EXPECT_LT(r1.rhs_evaluations, r0.rhs_evaluations * 0.8) << what;
+      std::printf("%-26s %s: %4d gradients, worst relative difference %.2g, rhs %ld against %ld\n", name,
+                  central ? "central" : "forward", compared, worst, r1.rhs_evaluations, r0.rhs_evaluations);
     }
   }
 }

@@ -45,7 +45,8 @@ std::vector<double> GrowingSteps(int n) {
 }
 
 /// The worst error over the steps with the Jacobians at every `stride`-th step time.
-double WorstError(int steps, int interpolation_points, int stride = 1) {
+double WorstError(int steps, int interpolation_points, int stride = 1,
+                  SegmentScheme scheme = SegmentScheme::kDormandPrince) {
   const std::vector<double> times = GrowingSteps(steps);
   std::vector<double> at;
   for (std::size_t j = 0; j < times.size(); ++j)
@@ -54,7 +55,7 @@ double WorstError(int steps, int interpolation_points, int stride = 1) {
   SensitivityMatrix s = SensitivityMatrix::Zero(kStateSize, 1);
   s(0, 0) = S0(0.0);
   std::vector<SensitivityMatrix> s_at;
-  IntegrateVariationalSegment(p, times, interpolation_points, s, s_at);
+  IntegrateVariationalSegment(p, times, interpolation_points, s, s_at, scheme);
   EXPECT_EQ(s_at.size(), times.size());
   double worst = 0.0;
   for (std::size_t j = 0; j < times.size(); ++j) {
@@ -116,6 +117,43 @@ TEST(VariationalSegment, AConstantJacobianIsIntegratedToTheMethodsOwnOrder) {
   EXPECT_NEAR(s(1, 0), -w * std::sin(w * T), 1e-6);
   EXPECT_NEAR(s(0, 1), std::sin(w * T) / w, 1e-7);
   EXPECT_NEAR(s(1, 1), std::cos(w * T), 1e-7);
+}
+
+TEST(VariationalSegment, TheClassicRungeKuttaOnTheCubicInterpolantIsFourthOrderToo) {
+  // Its stages lie at the step's ends and midpoint: one interpolation per
+  // step. Fourth order as the cubic interpolant is, so the error stays near
+  // Dormand-Prince's on the same interpolant.
+  const SegmentScheme rk4 = SegmentScheme::kRungeKutta4;
+  const double coarse = WorstError(20, 4, 1, rk4), fine = WorstError(40, 4, 1, rk4);
+  const double dp_fine = WorstError(40, 4);
+  std::printf("rk4, cubic: %.3g at 20 steps, %.3g at 40 (Dormand-Prince %.3g)\n", coarse, fine, dp_fine);
+  EXPECT_GT(coarse / fine, 11.0) << coarse << " " << fine;
+  EXPECT_LT(fine, 3 * dp_fine);
+}
+
+TEST(VariationalSegment, AConstantJacobianIsIntegratedToTheClassicRungeKuttasOwnOrder) {
+  // s'' = -w^2 s: exact interpolation, RK4's error alone, fourth order in h.
+  const double w = 3.0, T = 1.5;
+  const auto error = [w, T](int steps) {
+    std::vector<JacobianPoint> p(steps + 1);
+    std::vector<double> times;
+    for (int j = 0; j <= steps; ++j) {
+      p[j].t = T * j / steps;
+      p[j].a(0, 1) = 1.0;
+      p[j].a(1, 0) = -w * w;
+      p[j].b = SensitivityMatrix::Zero(kStateSize, 1);
+      times.push_back(p[j].t);
+    }
+    SensitivityMatrix s = SensitivityMatrix::Zero(kStateSize, 1);
+    s(0, 0) = 1.0;
+    std::vector<SensitivityMatrix> s_at;
+    IntegrateVariationalSegment(p, times, 4, s, s_at, SegmentScheme::kRungeKutta4);
+    return std::abs(s(0, 0) - std::cos(w * T));
+  };
+  const double coarse = error(30), fine = error(60);
+  std::printf("rk4, constant Jacobian: %.3g at 30 steps, %.3g at 60\n", coarse, fine);
+  EXPECT_NEAR(coarse / fine, 16.0, 3.0);
+  EXPECT_LT(coarse, 1e-4);
 }
 
 TEST(VariationalSegment, ATinyStepBesideLongOnesDoesNotAmplifyTheJacobiansNoise) {
