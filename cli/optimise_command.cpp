@@ -127,11 +127,11 @@ void AddOptimiseQuestion(CLI::App* parent, problems::Question q, std::shared_ptr
   a.polish_opt = sub->add_option("--polish", a.polish, "gradient (default): SLSQP on the climb's exact gradients, held to each candidate's event sequence | ipopt: Ipopt on them | mma: MMA on them | cobyla (overrides solver.polish)")->check(CLI::IsMember({"gradient", "ipopt", "mma", "cobyla"}));
   a.backend_opt = sub->add_option("--backend", a.backend, "nlopt | ipopt (overrides solver.backend)")->check(CLI::IsMember({"nlopt", "ipopt"}));
   a.algorithm_opt = sub->add_option("--algorithm", a.algorithm, "NLopt algorithm, e.g. GN_ISRES, LN_COBYLA (overrides solver.algorithm)");
-  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all; backend: per start)")->check(IntegerIn(1, 100000000, "a number of simulations, e.g. 5000"));
+  a.evals_opt = sub->add_option("--max-evaluations", a.max_evaluations, "Simulation budget (synthesis: in all, replacing a robust question's stage counts; backend: per start; default: solver.max_evaluations)")->check(IntegerIn(1, 100000000, "a number of simulations, e.g. 5000"));
   a.starts_opt = sub->add_option("--starts", a.starts, "Independent starts (synthesis: K whole searches from seeds seed .. seed + K - 1, each with the full budget, the best answer and the spread of the K; backend: multi-start per solve)")->check(IntegerIn(1, 10000, "a number of starts, e.g. 4"));
   a.threads_opt = sub->add_option("--threads", a.threads, "Worker threads, 0 = all cores (at most 256)")->check(IntegerIn(0, 256, "a number of threads, 0 = all cores"));
   a.seed_opt = sub->add_option("--seed", a.seed, "Random seed")->check(IntegerIn(0, 4294967295LL, "an integer seed in [0, 2^32 - 1]"));
-  a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock budget, s")->check(NumberIn(1e-3, 1e7, "seconds, a plain number such as 120"));
+  a.time_opt = sub->add_option("--max-time", a.max_time, "Wall-clock cap, s (default: solver.max_time, 7200 s; the counts are the budget, and an answer the cap ended says it is not reproducible)")->check(NumberIn(1e-3, 1e7, "seconds, a plain number such as 120"));
   sub->add_flag("--quiet", a.quiet, "No progress lines on stderr");
   sub->add_flag("--no-mujoco", a.no_mujoco, "Verify in the rigid model only (sets solver.confirm_with_mujoco = false)");
   sub->add_flag("--no-slider", a.no_slider, "The robot without its slider: slider.locked = true with a negligible mass (1e-3 of robot.mass), every slider.* variable removed; not with shortest-slider (default: off)");

@@ -189,6 +189,8 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"status", optimize::ToString(s.status)},
           {"message", s.message},
           {"stopped_by", s.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.stopped_by)},
+          // false when the wall-clock cap or a stop request, not counts or convergence, ended the search
+          {"reproducible", s.stopped_by != "time" && s.stopped_by != "interrupt"},
           {"backend", s.backend},
           {"feasible", s.feasible},
           {"verified", a.verified},

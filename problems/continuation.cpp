@@ -13,8 +13,9 @@
 namespace stepsynth::problems {
 
 Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions& o) {
-  // solver.max_time is the wall-clock budget of the whole run, the ladder
+  // solver.max_time is the wall-clock cap of the whole run, the ladder
   // included: each later solve gets what is left (below 1 ms, none is run).
+  // The counts (solver.max_evaluations, halved for a rung) are the budget.
   const auto start = std::chrono::steady_clock::now();
   auto time_left = [&] {
     return spec.solver.max_time_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -56,7 +57,7 @@ Answer SolveWithContinuation(const ProblemSpec& spec, const ContinuationOptions&
   }
   if (seeds.empty() || optimize::StopRequested() || time_left() < kLeastTime) {
     if (out_of_time || time_left() < kLeastTime)
-      first.verdict += fmt::format("; continuation: the wall-time budget of {:g} s (solver.max_time) ran out{}",
+      first.verdict += fmt::format("; continuation: the wall-clock cap of {:g} s (solver.max_time) ran out{}: not reproducible",
                                    spec.solver.max_time_s, ladder.empty() ? "" : " after " + ladder);
     else
       first.verdict += "; continuation: no easier rung climbed either (" + ladder + ")";

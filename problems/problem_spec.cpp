@@ -251,12 +251,19 @@ void ReadPolish(const Section& t, ProblemSpec& spec) {
   spec.synthesis.polish = *method;
 }
 
-/// solver.max_evaluations when the file gives none: no cap below the wall time.
-constexpr long kUnboundedEvaluations = 100000000;
-/// solver.max_time when the file gives none, s: a robust question (the
-/// default) has its four stages and the verification in MuJoCo to fit.
-constexpr double kDefaultMaxTimeRobust = 300.0;
-constexpr double kDefaultMaxTimeNominal = 120.0;
+/// solver.max_evaluations when the file gives none, for a nominal question
+/// (success_probability = 0): the synthesis's evaluations in all, chosen so
+/// that the default 0.5 g problem takes about the 120 s of the former time
+/// budget on an idle 2-core machine (docs/robustness.md, "A budget of counts"). A
+/// robust question has no cap in all (kUnboundedEvaluations): its stages end
+/// by their own counts (ProblemSpec::robust_synthesis).
+constexpr long kDefaultNominalEvaluations = 250000;
+/// solver.max_time when the file gives none, s: a safety cap, not the budget,
+/// 24 times what the counts take on an idle machine (300 s robust): the
+/// project's shared 2 cores run at load 10-15 (a robust run there took six
+/// times its idle time, so 1800 s cut stage 3 short: docs/robustness.md, "A
+/// budget of counts"). A search it ends says so and is not reproducible.
+constexpr double kDefaultMaxTimeCap = 7200.0;
 
 void ReadSolver(const Section& top, ProblemSpec& spec) {
   optimize::Options& o = spec.solver;
@@ -288,15 +295,16 @@ void ReadSolver(const Section& top, ProblemSpec& spec) {
   o.local_algorithm = t.String("local_algorithm").value_or(o.local_algorithm);
   ReadPolish(t, spec);
   // Integers are range-checked before narrowing (no wrap-around).
-  // The budget is the wall clock: with no max_evaluations the evaluation cap
-  // is out of reach (a search bounded by a hidden count would end in seconds),
-  // and max_time defaults to what the question needs (kDefaultMaxTime*).
-  o.max_evaluations = static_cast<int>(t.Integer("max_evaluations", kUnboundedEvaluations, 1, kUnboundedEvaluations));
+  // The budget is counted (a default answer depends on the seed, not on the
+  // machine's load): a nominal question's in evaluations, a robust one's in
+  // its stages' counts; max_time is only the cap above them.
+  o.max_evaluations = static_cast<int>(t.Integer(
+      "max_evaluations", spec.robust.enabled() ? kUnboundedEvaluations : kDefaultNominalEvaluations, 1, kUnboundedEvaluations));
   o.starts = static_cast<int>(t.Integer("starts", o.starts, 1, 10000));
   o.seed = static_cast<unsigned>(t.Integer("seed", o.seed, 0, std::numeric_limits<unsigned>::max()));
   o.threads = static_cast<int>(t.Integer("threads", o.threads, 0, 256));
   o.ipopt_max_iterations = static_cast<int>(t.Integer("ipopt_max_iterations", o.ipopt_max_iterations, 1, 1000000));
-  o.max_time_s = t.Number("max_time", spec.robust.enabled() ? kDefaultMaxTimeRobust : kDefaultMaxTimeNominal);
+  o.max_time_s = t.Number("max_time", kDefaultMaxTimeCap);
   if (!(o.max_time_s >= 1e-3 && o.max_time_s <= 1e7))
     t.locator().Fail(t.Find("max_time"), fmt::format("solver.max_time = {:.6g} s: must be in [0.001, 1e7] s", o.max_time_s));
   o.xtol_rel = t.Number("xtol_rel", o.xtol_rel);

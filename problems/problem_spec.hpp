@@ -14,6 +14,7 @@
 #include "problems/confirmation.hpp"
 #include "problems/design_space.hpp"
 #include "problems/robust_requirement.hpp"
+#include "problems/robust_synthesis_options.hpp"
 #include "problems/synthesis.hpp"
 
 namespace stepsynth::problems {
@@ -40,6 +41,9 @@ struct ProblemSpec {
   optimize::Options solver;
   Strategy strategy = Strategy::kSynthesis;
   SynthesisOptions synthesis;
+  /// The robust synthesis's stage budgets (counts) and tuning, used when
+  /// robust.enabled() with the synthesis strategy.
+  RobustSynthesisOptions robust_synthesis;
   /// solver.search_integrator: "tsit5" (the default: with the exact Coulomb
   /// rail friction about ten times cheaper per run than CVODE at the same
   /// accuracy, docs/performance.md), "dopri5", "cvode", or "scenario" (unset:

@@ -244,6 +244,10 @@ Answer SolveProblem(const ProblemSpec& given) {
     a.verified = false;
   }
   a.verdict = Verdict(a, why);
+  // A search the cap ended depends on the machine's speed and load: say so in the sentence a user reads.
+  if (a.summary.stopped_by == "time")
+    a.verdict += fmt::format("; the search was ended by the wall-clock cap (solver.max_time = {:g} s), not by its evaluation "
+                             "counts: not reproducible from the seed", spec.solver.max_time_s);
   a.optimality = AnswerOptimality(spec, a.summary.x);
   return a;
 }

@@ -124,14 +124,15 @@ int ObjectiveVariable(const std::vector<optimize::Variable>& vars, Objective obj
 /// constraint; along the objective's variable the edge is one-dimensional.
 /// `from`: the evolution's points; `ev`: an evaluator of the same robust
 /// problem with a budget of its own (the evolution's may be used up).
-void ObjectiveLineSearch(const std::vector<PointPtr>& from, optimize::Evaluator& ev, Objective objective, int rounds,
-                         SynthesisTrace& trace, const optimize::Options& o) {
+/// Returns what refused an evaluation (kNone: the rounds ran).
+optimize::StopReason ObjectiveLineSearch(const std::vector<PointPtr>& from, optimize::Evaluator& ev, Objective objective,
+                                         int rounds, SynthesisTrace& trace, const optimize::Options& o) {
   const int k = ObjectiveVariable(ev.variables(), objective);
-  if (k < 0 || rounds <= 0) return;
+  if (k < 0 || rounds <= 0) return optimize::StopReason::kNone;
   PointPtr best;
   for (const PointPtr& p : from)
     if (p->feasible && (!best || p->evaluation.objective < best->evaluation.objective)) best = p;
-  if (!best) return;
+  if (!best) return optimize::StopReason::kNone;
   optimize::StartContext ctx;
   ctx.limit = 2 * rounds;
   const optimize::Variable& v = ev.variables()[static_cast<std::size_t>(k)];
@@ -147,7 +148,7 @@ void ObjectiveLineSearch(const std::vector<PointPtr>& from, optimize::Evaluator&
     }
     const std::vector<PointPtr> got = ev.EvaluateMany(xs, ctx);
     evaluated += static_cast<int>(xs.size());
-    if (got.size() != 2 || !got[0] || !got[1]) break;  // out of time, or a stop request
+    if (got.size() != 2 || !got[0] || !got[1]) break;  // the cap, or a stop request (ctx.stop says which)
     // In order from the current feasible value towards the bound: the
     // farthest feasible one moves `feasible`, the first infeasible beyond it `infeasible`.
     if (got[1]->feasible) {
@@ -161,12 +162,19 @@ void ObjectiveLineSearch(const std::vector<PointPtr>& from, optimize::Evaluator&
   }
   Phase(trace, o, fmt::format("stage 3b (line search along {}): {} evaluations, {:.6g} -> {:.6g} {}", v.name, evaluated, start,
                               feasible, v.unit));
+  return ctx.stop;
+}
+
+/// Notes in `capped` that the wall-clock cap ended `stage` when `stop` says so.
+void NoteCap(optimize::StopReason stop, const char* stage, std::string& capped) {
+  if (stop != optimize::StopReason::kMaxTime || capped.find(stage) != std::string::npos) return;
+  capped += (capped.empty() ? "" : ", ") + std::string(stage);
 }
 
 }  // namespace
 
-RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vector<std::vector<double>>& seeds,
-                                       const RobustSynthesisOptions& tuning) {
+RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vector<std::vector<double>>& seeds) {
+  const RobustSynthesisOptions& tuning = spec.robust_synthesis;
   const auto t0 = std::chrono::steady_clock::now();
   RobustSynthesisResult out;
   optimize::Summary& s = out.summary;
@@ -212,22 +220,30 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   // Stage 1: the climbing region, nominally. Rounds of a bounded budget
   // (Sobol sample, evolution, polish of the best), each from a fresh sample
   // with the next seed, gather climbers of several basins until there are
-  // enough to screen or stage 1's share of the time is used; while none has
-  // been found the share grows to nominal_time_share_without_climbers (the
-  // later stages have nothing to work on without one).
+  // enough to screen or stage 1's count is used; while none has been found
+  // the count is nominal_evaluations_without_climbers (the later stages have
+  // nothing to work on without one). The cap's share is a safety net only.
   const int population = AutoPopulation(synth, static_cast<int>(s.variables.size()));
   const int screen_count = tuning.screen_points > 0 ? tuning.screen_points : population;
-  const int stage1_evaluations = std::max(100, static_cast<int>(tuning.nominal_evaluation_share * o.max_evaluations));
+  const bool counted = o.max_evaluations >= kUnboundedEvaluations;  // no explicit solver.max_evaluations: the counts
+  const int stage1_given = std::max(100, static_cast<int>(tuning.nominal_evaluation_share * o.max_evaluations));
   std::vector<PointPtr> nominal_points, population1;
   std::vector<optimize::Variable> variables = s.variables;
   int found = 0;
   for (int round = 0; !optimize::StopRequested(); ++round) {
     const double share = found > 0 ? tuning.nominal_time_share : tuning.nominal_time_share_without_climbers;
+    const int stage1_evaluations = !counted          ? stage1_given
+                                   : found > 0       ? tuning.nominal_evaluations
+                                                     : tuning.nominal_evaluations_without_climbers;
     optimize::Options o1 = o;
     o1.max_time_s = share * o.max_time_s - Seconds(t0);
     o1.max_evaluations = std::min(tuning.nominal_round_evaluations, stage1_evaluations - out.stage_evaluations[0]);
     o1.seed = round == 0 ? o.seed : RoundSeed(o.seed, round);
-    if (round > 0 && (o1.max_time_s < 0.5 || o1.max_evaluations < 100)) break;
+    if (round > 0 && o1.max_evaluations < 100) break;
+    if (round > 0 && o1.max_time_s < 0.5) {
+      NoteCap(optimize::StopReason::kMaxTime, "stage 1 (nominal climbing region)", out.time_capped);
+      break;
+    }
     optimize::Evaluator ev1(*nominal_synthesis, o1, &pool);
     Run run1{ev1, o1, synth, trace};
     if (synth.landing_m.first < synth.landing_m.second)
@@ -240,6 +256,7 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
     if (run1.stop == optimize::StopReason::kNone && !optimize::StopRequested())
       PolishPhase(run1, final_population, std::max(8, o1.max_evaluations - ev1.evaluations()));
     if (round == 0) population1 = final_population;
+    NoteCap(run1.stop, "stage 1 (nominal climbing region)", out.time_capped);
     const std::vector<PointPtr> points = ev1.Points();
     nominal_points.insert(nominal_points.end(), points.begin(), points.end());
     out.stage_evaluations[0] += ev1.evaluations();
@@ -256,12 +273,12 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   Phase(trace, o, fmt::format("stage 1 (nominal climbing region): {} round(s), {} evaluations in {:.1f} s, {} distinct designs "
                               "climb nominally", trace.rounds, out.stage_evaluations[0], out.stage_seconds[0], climbers.size()));
 
-  // Stages 2 and 3 share one evaluator on the robust problem, with the time
-  // up to the verification's share.
+  // Stages 2 and 3 share one evaluator on the robust problem and its count
+  // (robust_evaluations), under the cap up to the verification's share.
   const auto t1 = std::chrono::steady_clock::now();
   optimize::Options o2 = o;
   o2.max_time_s = std::max(1.0, (1.0 - tuning.verify_time_share) * o.max_time_s - Seconds(t0));
-  o2.max_evaluations = std::max(8, o.max_evaluations - out.stage_evaluations[0]);
+  o2.max_evaluations = counted ? tuning.robust_evaluations : std::max(8, o.max_evaluations - out.stage_evaluations[0]);
   optimize::Evaluator ev2(*robust_synthesis, o2, &pool);
   optimize::StartContext ctx;
   ctx.limit = o2.max_evaluations;
@@ -289,6 +306,7 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   // Stage 3: the evolution on the robust problem.
   const auto t2 = std::chrono::steady_clock::now();
   optimize::StopReason stop = ctx.stop;
+  NoteCap(stop, "stage 2 (screen)", out.time_capped);
   if (static_cast<int>(initial.size()) >= 4 && stop == optimize::StopReason::kNone) {
     optimize::DeOptions de = synth.de;
     de.seed = o.seed;
@@ -296,6 +314,7 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
     const optimize::DeResult r = optimize::RunDifferentialEvolution(ev2, ctx, initial, de);
     trace.generations += r.generations;
     stop = r.stop;
+    NoteCap(stop, "stage 3 (robust evolution)", out.time_capped);
     const PointPtr best = r.population.front();
     Phase(trace, o, fmt::format("stage 3 (robust evolution): population {}, {} generations ({} partial restarts) in {:.1f} s, {}; "
                                 "best {} objective {}, {}",
@@ -306,13 +325,15 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   } else {
     Phase(trace, o, fmt::format("stage 3 (robust evolution): skipped ({} designs to evolve)", initial.size()));
   }
-  // Stage 3b on its own small budget: the evolution's may be used up.
+  // Stage 3b on its own small, fixed budget (the evolution's may be used
+  // up), under what is left of the cap.
   optimize::Options o3 = o2;
-  o3.max_time_s = std::max(5.0, 0.05 * o.max_time_s);
+  o3.max_time_s = std::max(1.0, o.max_time_s - Seconds(t0));
   o3.max_evaluations = 2 * tuning.objective_line_rounds + 2;
   optimize::Evaluator ev3(*robust_synthesis, o3, &pool);
   if (!optimize::StopRequested())
-    ObjectiveLineSearch(ev2.Points(), ev3, spec.objective, tuning.objective_line_rounds, trace, o);
+    NoteCap(ObjectiveLineSearch(ev2.Points(), ev3, spec.objective, tuning.objective_line_rounds, trace, o),
+            "stage 3b (line search)", out.time_capped);
   NoteFeasible(ev2, trace, o);
   out.stage_seconds[2] = Seconds(t2);
   out.stage_evaluations[1] = static_cast<int>(screen_x.size());
@@ -335,7 +356,10 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
   int tried = 0;
   for (const PointPtr& c : candidates) {
     if (optimize::StopRequested()) break;
-    if (tried > 0 && Seconds(t0) + last_check_s > o.max_time_s) break;  // the first candidate is always verified
+    if (tried > 0 && Seconds(t0) + last_check_s > o.max_time_s) {  // the first candidate is always verified
+      NoteCap(optimize::StopReason::kMaxTime, "stage 4 (verification: later candidates not tried)", out.time_capped);
+      break;
+    }
     const auto tc = std::chrono::steady_clock::now();
     ++tried;
     ++trace.verifications;
@@ -395,8 +419,8 @@ RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vecto
       out.stage_evaluations[0], out.stage_seconds[0], out.nominal_climbers, out.screened, out.stage_seconds[1],
       out.stage_evaluations[2], out.stage_seconds[2], out.stage_samples[1] + out.stage_samples[2], trace.verifications,
       out.stage_seconds[3]);
-  Conclude(s, o, stop, stop == optimize::StopReason::kMaxEvaluations, check.passed, "robust-feasible",
-           chosen->worst_constraint);
+  Conclude(s, o, out.time_capped.empty() ? stop : optimize::StopReason::kMaxTime, stop == optimize::StopReason::kMaxEvaluations,
+           check.passed, "robust-feasible", chosen->worst_constraint, out.time_capped);
   s.message += "; " + counts + PolishEnds(trace);
   return out;
 }

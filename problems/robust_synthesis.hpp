@@ -17,8 +17,10 @@
 //      search's) in the rigid model and on the first engine_samples of them in
 //      MuJoCo (in parallel). The first candidate that passes all of them is the
 //      answer; if none does, the best candidate, not verified, with the reason.
-// Seeded: the same seed gives the same answer with any number of threads as
-// long as evaluations or convergence, not the wall clock, end the stages.
+// Seeded: the same seed gives the same answer with any number of threads and
+// on any machine, since counts of evaluations (problems/robust_synthesis_options.hpp)
+// or convergence end the stages; only solver.max_time, a safety cap, can
+// end one by the wall clock, and then the answer says so.
 #pragma once
 
 #include <optional>
@@ -29,32 +31,12 @@
 #include "problems/climb_problem.hpp"
 #include "problems/confirmation.hpp"
 #include "problems/problem_spec.hpp"
+#include "problems/robust_synthesis_options.hpp"
 #include "problems/synthesis.hpp"
 #include "robust/engine_agreement.hpp"
 #include "robust/robust_margin.hpp"
 
 namespace stepsynth::problems {
-
-/// Tuning of the robust strategy (none of it is fitted to one problem).
-struct RobustSynthesisOptions {
-  double nominal_time_share = 0.2;   ///< stage 1 ends at this share of solver.max_time, once it has found a climber ...
-  double nominal_time_share_without_climbers = 0.5;  ///< ... else at this share
-  double nominal_evaluation_share = 0.5;  ///< ... or at this share of solver.max_evaluations
-  int nominal_round_evaluations = 20000;  ///< the budget of each of stage 1's rounds (evolution and polish)
-  int screen_points = 0;             ///< stage 2: distinct nominal climbers run on the samples; 0: the population size
-  double screen_spacing = 0.05;      ///< their least distance in the unit cube of the variables
-  /// Stage 4 starts at the latest when this share of solver.max_time is left
-  /// (a candidate's verification, MuJoCo's samples included, takes about a
-  /// minute on 2 cores); it always verifies at least one candidate.
-  double verify_time_share = 0.2;
-  int verify_candidates = 4;         ///< robust-feasible designs verified at most, best first
-  /// Stage 3b: when the objective is one free variable (slider.height for the
-  /// shortest slider, step.height for the tallest step), the best
-  /// robust-feasible design is moved along that variable alone towards its
-  /// better bound, in this many rounds of two points each (the interval to
-  /// the nearest infeasible point shrinks threefold per round); 0: off.
-  int objective_line_rounds = 6;
-};
 
 /// Stage 4's checks of one design.
 struct RobustCheck {
@@ -87,12 +69,16 @@ struct RobustSynthesisResult {
   double stage_seconds[4] = {0, 0, 0, 0};   ///< wall time of each stage
   int stage_evaluations[3] = {0, 0, 0};     ///< designs evaluated in stages 1-3
   long stage_samples[3] = {0, 0, 0};        ///< sampled runs in stages 2-3 (index 1, 2) and verification (0 unused)
+  /// The stages the wall-clock cap (solver.max_time) ended, in words ("stage
+  /// 3 (robust evolution)"); empty: counts or convergence ended every stage,
+  /// and the answer is reproducible from its seed.
+  std::string time_capped;
 };
 
 /// Runs the four stages for `spec` (with spec.robust.enabled()) from `seeds`
 /// (SI points of the free variables) and the problem's initial point, within
-/// spec.solver's budget (max_time_s in all, max_evaluations in all).
-RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vector<std::vector<double>>& seeds,
-                                       const RobustSynthesisOptions& tuning = {});
+/// spec.robust_synthesis's counts (or an explicit spec.solver.max_evaluations
+/// in all) under the cap spec.solver.max_time_s.
+RobustSynthesisResult RobustSynthesise(const ProblemSpec& spec, const std::vector<std::vector<double>>& seeds);
 
 }  // namespace stepsynth::problems

@@ -275,7 +275,11 @@ optimize::Summary Synthesise(const ClimbProblem& problem, const optimize::Option
     o.max_evaluations = options.max_evaluations - evaluations;
     o.max_time_s = options.max_time_s - elapsed;
     o.seed = RoundSeed(options.seed, k);
-    if (o.max_evaluations < 100 || o.max_time_s < 1.0 || optimize::StopRequested()) break;
+    if (o.max_evaluations < 100 || optimize::StopRequested()) break;
+    if (o.max_time_s < 1.0) {  // the cap, not the count, ends the rounds
+      stop = optimize::StopReason::kMaxTime;
+      break;
+    }
     Round r;
     if (best.verified) {
       const double objective = best.chosen->evaluation.objective;

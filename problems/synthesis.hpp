@@ -17,7 +17,11 @@
 //      tighter (Verify) and, with SynthesisOptions::confirm, MuJoCo's second
 //      opinion (VerifyAndConfirm) is the answer: feasible candidates are tried
 //      in order of merit, at most SynthesisOptions::verify_candidates of them.
-// Seeded: the same seed gives the same answer with any number of threads.
+// Seeded: the same seed gives the same answer with any number of threads and
+// on any machine while options.max_evaluations (a problem file's default:
+// problems/problem_spec.cpp) or convergence ends the search; when
+// options.max_time_s, the cap, ends it, the summary says so (stopped_by
+// "time", "ended by the wall-clock cap ...: not reproducible").
 #pragma once
 
 #include <optional>

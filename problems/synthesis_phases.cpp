@@ -209,8 +209,13 @@ unsigned RoundSeed(unsigned seed, int k) {
 }
 
 
+std::string CapClause(const optimize::Options& o, const std::string& where) {
+  return fmt::format("ended by the wall-clock cap (solver.max_time = {:g} s{}): not reproducible", o.max_time_s,
+                     where.empty() ? "" : ", in " + where);
+}
+
 void Conclude(optimize::Summary& s, const optimize::Options& o, optimize::StopReason stop, bool evaluations_used_up,
-              bool verified, const char* feasible, double worst_constraint) {
+              bool verified, const char* feasible, double worst_constraint, const std::string& where) {
   const bool interrupted = optimize::StopRequested();
   if (interrupted) {
     s.status = optimize::Status::kInterrupted;
@@ -220,10 +225,10 @@ void Conclude(optimize::Summary& s, const optimize::Options& o, optimize::StopRe
     s.status = optimize::Status::kInfeasible;
     s.message = fmt::format("no evaluated design met every requirement; the best violates '{}' by {:.6g}",
                             s.worst_constraint_name, -worst_constraint);
+    if (stop == optimize::StopReason::kMaxTime) s.message += "; " + CapClause(o, where);
   } else if (stop == optimize::StopReason::kMaxTime) {
     s.status = optimize::Status::kMaxTime;
-    s.message = fmt::format("wall-time budget of {:g} s used up; best {} design returned", o.max_time_s,
-                            verified ? "verified" : feasible);
+    s.message = fmt::format("{}; best {} design returned", CapClause(o, where), verified ? "verified" : feasible);
   } else {
     s.status = evaluations_used_up ? optimize::Status::kMaxEvaluations : optimize::Status::kConverged;
     s.message = fmt::format("{} design returned", verified ? "best verified" : fmt::format("best {} (none verified)", feasible));

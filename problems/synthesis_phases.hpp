@@ -69,8 +69,15 @@ unsigned RoundSeed(unsigned seed, int k);
 /// worst_constraint_name are set): the status, the message's first clause and
 /// stopped_by, from what stopped the search and whether the evaluation budget
 /// was used up; `feasible` names a feasible answer ("feasible",
-/// "robust-feasible"). With o.progress, the last progress line on stderr.
+/// "robust-feasible"). A stop by kMaxTime is the wall-clock cap: the message
+/// says "ended by the wall-clock cap (solver.max_time = X s[, in WHERE]): not
+/// reproducible" (CapClause), whatever else it says. With o.progress, the last
+/// progress line on stderr.
 void Conclude(optimize::Summary& s, const optimize::Options& o, optimize::StopReason stop, bool evaluations_used_up,
-              bool verified, const char* feasible, double worst_constraint);
+              bool verified, const char* feasible, double worst_constraint, const std::string& where = "");
+
+/// "ended by the wall-clock cap (solver.max_time = 60 s, in stage 3 (robust
+/// evolution)): not reproducible" (`where` may be empty).
+std::string CapClause(const optimize::Options& o, const std::string& where);
 
 }  // namespace stepsynth::problems::synthesis_phases

@@ -40,7 +40,7 @@ TEST(Continuation, AFeasibleTargetNeedsNoLadder) {
   EXPECT_EQ(a.verdict.find("continuation"), std::string::npos) << a.verdict;
 }
 
-TEST(Continuation, TheWallTimeBudgetBoundsTheWholeLadder) {
+TEST(Continuation, TheWallClockCapBoundsTheWholeLadder) {
   // Before: every rung and the target again had the full solver.max_time
   // (`optimise --max-time 5` ran for more than a minute).
   ProblemSpec spec = Spec(0.03, 0.06);
@@ -51,7 +51,8 @@ TEST(Continuation, TheWallTimeBudgetBoundsTheWholeLadder) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(seconds, 3.0) << a.verdict;  // 1 s, plus the last evaluations and the verification
   EXPECT_FALSE(a.summary.feasible);
-  EXPECT_NE(a.verdict.find("wall-time budget"), std::string::npos) << a.verdict;
+  EXPECT_NE(a.verdict.find("wall-clock cap of 1 s (solver.max_time) ran out"), std::string::npos) << a.verdict;
+  EXPECT_NE(a.verdict.find("not reproducible"), std::string::npos) << a.verdict;
 }
 
 }  // namespace

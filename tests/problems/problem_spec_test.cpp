@@ -36,6 +36,33 @@ std::string ErrorOf(const std::string& body, const std::string& base = kBase) {
 #define EXPECT_CONTAINS(haystack, needle) \
   EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "expected \"" << (needle) << "\" in: " << (haystack)
 
+ProblemSpec Load(const std::string& body) {
+  const std::string dir = ::testing::TempDir() + "/problem_spec_test_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/problem.toml";
+  std::ofstream(path) << "base = \"" << kBase << "\"\n" << body;
+  return LoadProblemToml(path, Question::kShortestSlider);
+}
+
+TEST(ProblemSpec, TheDefaultBudgetIsCountedAndTheWallClockOnlyACap) {
+  // Robust (the default question): no cap in all, the stages' own counts.
+  const ProblemSpec robust = Load(kVariables);
+  ASSERT_TRUE(robust.robust.enabled());
+  EXPECT_EQ(robust.solver.max_evaluations, kUnboundedEvaluations);
+  EXPECT_GT(robust.robust_synthesis.nominal_evaluations, 0);
+  EXPECT_GT(robust.robust_synthesis.robust_evaluations, 0);
+  EXPECT_DOUBLE_EQ(robust.solver.max_time_s, 7200.0) << "a cap far above the counts' 300 s";
+  // Nominal: a count of evaluations in all, under the same cap.
+  const ProblemSpec nominal = Load("[requirements]\nsuccess_probability = 0\n" + kVariables);
+  EXPECT_EQ(nominal.solver.max_evaluations, 250000);
+  EXPECT_DOUBLE_EQ(nominal.solver.max_time_s, 7200.0);
+  // What a file says is kept, as before.
+  const ProblemSpec given = Load(kVariables + "[solver]\nmax_evaluations = 500\nmax_time = 60\n");
+  EXPECT_EQ(given.solver.max_evaluations, 500);
+  EXPECT_DOUBLE_EQ(given.solver.max_time_s, 60.0);
+}
+
 TEST(ProblemSpec, WrongTypesInTheSolverTableAreErrors) {
   EXPECT_CONTAINS(ErrorOf(kVariables + "[solver]\nmax_evaluations = \"10\"\n"),
                   "hostile_problem.toml:5:19: solver.max_evaluations: expected an integer");

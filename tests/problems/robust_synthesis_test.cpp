@@ -1,10 +1,12 @@
 // The robust synthesis (problems/robust_synthesis.hpp): robust by default,
 // the robust optimum of a problem whose answer is known in closed form,
 // reproducible with any number of threads, verified on draws the search never
-// saw, bounded by time, and stoppable with the best design so far.
+// saw, bounded by counts whatever the machine's load, capped by time (and
+// then saying so), and stoppable with the best design so far.
 #include "problems/robust_synthesis.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -94,9 +96,13 @@ TEST(RobustSynthesis, IsTheDefaultAnswerOfAProblemThatSaysNothing) {
   EXPECT_FALSE(spec.robust.uncertainty_from_file) << "the default scatter of docs/robustness.md";
   EXPECT_EQ(spec.robust.verification_samples, 2000);
   EXPECT_EQ(spec.robust.engine_samples, 200);
-  // Bounded by the wall clock, not by a hidden evaluation count.
-  EXPECT_DOUBLE_EQ(spec.solver.max_time_s, 300.0);
-  EXPECT_GE(spec.solver.max_evaluations, 100000000);
+  // Bounded by counts, stage by stage (no cap in all), with the wall clock a
+  // safety cap far above what the counts take (about 300 s on 2 idle cores).
+  EXPECT_GE(spec.solver.max_evaluations, kUnboundedEvaluations);
+  EXPECT_EQ(spec.robust_synthesis.nominal_evaluations, 100000);
+  EXPECT_EQ(spec.robust_synthesis.robust_evaluations, 12000);
+  EXPECT_EQ(spec.robust_synthesis.verify_candidates, 4);
+  EXPECT_DOUBLE_EQ(spec.solver.max_time_s, 7200.0);
 }
 
 TEST(RobustSynthesis, ProbabilityZeroAsksForTheNominalDesignWithTheNominalBudget) {
@@ -104,8 +110,9 @@ TEST(RobustSynthesis, ProbabilityZeroAsksForTheNominalDesignWithTheNominalBudget
       WriteProblem("nominal.toml", "[requirements]\nsuccess_probability = 0\n[variables]\n\"slider.height\" = [0.23, 0.30]\n"),
       Question::kShortestSlider);
   EXPECT_FALSE(spec.robust.enabled());
-  EXPECT_DOUBLE_EQ(spec.solver.max_time_s, 120.0);
-  EXPECT_GE(spec.solver.max_evaluations, 100000000);
+  // The nominal synthesis's count (about 120 s on 2 idle cores) under the same cap.
+  EXPECT_EQ(spec.solver.max_evaluations, 250000);
+  EXPECT_DOUBLE_EQ(spec.solver.max_time_s, 7200.0);
 }
 
 TEST(RobustSynthesis, FindsTheClosedFormRobustOptimumOfOneUncertainHeight) {
@@ -156,6 +163,93 @@ TEST(RobustSynthesis, GivesTheSameAnswerWithOneAndTwoThreads) {
   EXPECT_EQ(a.summary.evaluations, b.summary.evaluations);
   ASSERT_TRUE(a.check.rigid && b.check.rigid);
   EXPECT_EQ(a.check.rigid->climbed, b.check.rigid->climbed);
+}
+
+/// The robust height problem with the default, counted budget (no explicit
+/// max_evaluations), its counts scaled down to a test's size.
+ProblemSpec CountedSpec(int threads) {
+  ProblemSpec spec = RobustHeightSpec(threads);
+  spec.solver.max_evaluations = kUnboundedEvaluations;
+  spec.robust_synthesis.nominal_evaluations = 200;
+  spec.robust_synthesis.nominal_evaluations_without_climbers = 400;
+  spec.robust_synthesis.nominal_round_evaluations = 100;
+  spec.robust_synthesis.robust_evaluations = 120;
+  return spec;
+}
+
+/// Two threads that keep both cores busy while alive: the machine's load.
+class Load {
+ public:
+  Load() {
+    for (auto& t : burners_)
+      t = std::thread([this] {
+        volatile double x = 1.0;
+        while (!stop_.load()) x = x * 1.0000001 + 1e-9;
+      });
+  }
+  ~Load() {
+    stop_ = true;
+    for (auto& t : burners_) t.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread burners_[2];
+};
+
+TEST(RobustSynthesis, TheCountsNotTheClockEndEveryStage) {
+  const ProblemSpec spec = CountedSpec(2);
+  const RobustSynthesisResult r = RobustSynthesise(spec, {});
+  ASSERT_EQ(r.summary.x.size(), 1u) << r.summary.message;
+  EXPECT_TRUE(r.time_capped.empty()) << r.time_capped;
+  EXPECT_NE(r.summary.stopped_by, "time") << r.summary.message;
+  EXPECT_EQ(r.summary.message.find("wall-clock cap"), std::string::npos) << r.summary.message;
+  EXPECT_LE(r.stage_evaluations[0], spec.robust_synthesis.nominal_evaluations_without_climbers) << r.trace.phases;
+  EXPECT_LE(r.stage_evaluations[1] + r.stage_evaluations[2], spec.robust_synthesis.robust_evaluations) << r.trace.phases;
+}
+
+TEST(RobustSynthesis, GivesTheSameAnswerOnAnIdleAndOnALoadedMachine) {
+  // The same seed and counts: one thread on an idle machine, then two threads
+  // while two more keep both cores busy (each evaluation takes longer, the
+  // order of completion changes); the answer must not move.
+  const RobustSynthesisResult idle = RobustSynthesise(CountedSpec(1), {});
+  RobustSynthesisResult loaded;
+  {
+    const Load load;
+    loaded = RobustSynthesise(CountedSpec(2), {});
+  }
+  ASSERT_EQ(idle.summary.x.size(), 1u) << idle.summary.message;
+  ASSERT_EQ(loaded.summary.x.size(), 1u) << loaded.summary.message;
+  EXPECT_EQ(idle.summary.x[0], loaded.summary.x[0]);
+  EXPECT_EQ(idle.summary.evaluations, loaded.summary.evaluations);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(idle.stage_evaluations[k], loaded.stage_evaluations[k]) << "stage " << k + 1;
+    EXPECT_EQ(idle.stage_samples[k], loaded.stage_samples[k]) << "stage " << k + 1;
+  }
+  EXPECT_EQ(idle.check.passed, loaded.check.passed);
+  ASSERT_TRUE(idle.check.rigid && loaded.check.rigid);
+  EXPECT_EQ(idle.check.rigid->climbed, loaded.check.rigid->climbed);
+}
+
+TEST(RobustSynthesis, AnAnswerTheWallClockCapEndedSaysItIsNotReproducible) {
+  ProblemSpec spec = CountedSpec(1);
+  spec.robust_synthesis.nominal_evaluations = spec.robust_synthesis.nominal_evaluations_without_climbers = 10000000;
+  spec.robust_synthesis.nominal_round_evaluations = 10000000;
+  spec.robust_synthesis.robust_evaluations = 10000000;
+  spec.solver.max_time_s = 0.5;  // far below what these counts take
+  const RobustSynthesisResult r = RobustSynthesise(spec, {});
+  ASSERT_EQ(r.summary.x.size(), 1u) << r.summary.message;
+  EXPECT_FALSE(r.time_capped.empty());
+  EXPECT_EQ(r.summary.stopped_by, "time");
+  EXPECT_NE(r.summary.message.find("ended by the wall-clock cap (solver.max_time = 0.5 s, in stage "), std::string::npos)
+      << r.summary.message;
+  EXPECT_NE(r.summary.message.find("not reproducible"), std::string::npos) << r.summary.message;
+  // The sentence a user reads says it too.
+  const Answer a = SolveProblem(spec);
+  EXPECT_NE(a.verdict.find("ended by the wall-clock cap (solver.max_time = 0.5 s), not by its evaluation counts: not "
+                           "reproducible"),
+            std::string::npos)
+      << a.verdict;
 }
 
 TEST(RobustSynthesis, VerifiesOnDrawsTheSearchNeverSaw) {

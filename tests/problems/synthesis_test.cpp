@@ -91,6 +91,23 @@ TEST_F(SynthesisOnASlice, SameSeedSameAnswerWithOneAndTwoThreads) {
   EXPECT_EQ(one.feasible, two.feasible);
 }
 
+TEST_F(SynthesisOnASlice, ASearchTheWallClockCapEndsSaysItIsNotReproducible) {
+  ProblemSpec spec = Slice();
+  spec.solver.max_evaluations = 10000000;  // a count the cap ends long before
+  spec.solver.max_time_s = 0.05;
+  const ClimbProblem problem(spec.Space(), spec.objective, spec.requirements);
+  const optimize::Summary s = Synthesise(problem, spec.solver, spec.synthesis, {});
+  EXPECT_EQ(s.stopped_by, "time") << s.message;
+  EXPECT_NE(s.message.find("ended by the wall-clock cap (solver.max_time = 0.05 s): not reproducible"), std::string::npos)
+      << s.message;
+  // A count that ends first is no cap: nothing said.
+  spec.solver.max_evaluations = 300;
+  spec.solver.max_time_s = 600;
+  const optimize::Summary counted = Synthesise(problem, spec.solver, spec.synthesis, {});
+  EXPECT_NE(counted.stopped_by, "time") << counted.message;
+  EXPECT_EQ(counted.message.find("wall-clock cap"), std::string::npos) << counted.message;
+}
+
 /// A stand-in for MuJoCo that climbs only designs with a slider at least
 /// `min_height_m` tall, counting its calls.
 ConfirmPolicy TallSlidersOnly(double min_height_m, int* calls) {
