@@ -259,7 +259,7 @@ void ReadPolish(const Section& t, ProblemSpec& spec) {
 /// by their own counts (ProblemSpec::robust_synthesis).
 constexpr long kDefaultNominalEvaluations = 250000;
 /// solver.max_time when the file gives none, s: a safety cap, not the budget,
-/// 24 times what the counts take on an idle machine (300 s robust): the
+/// 16 times what the counts take on an idle machine (about 450 s robust): the
 /// project's shared 2 cores run at load 10-15 (a robust run there took six
 /// times its idle time, so 1800 s cut stage 3 short: docs/robustness.md, "A
 /// budget of counts"). A search it ends says so and is not reproducible.

@@ -8,10 +8,10 @@
 // is only a safety cap above it (ProblemSpec: kDefaultMaxTimeCap); the time
 // shares below apply to that cap, and an answer whose search the cap ended
 // says so ("ended by the wall-clock cap ...: not reproducible").
-// The default counts are chosen so that the default 0.5 g problem
-// (examples/problems/shortest_slider_0.5g.toml) takes about the 300 s of the
-// former time budget on an idle 2-core machine: docs/robustness.md,
-// "A budget of counts", has the measurement.
+// The default counts were chosen for the default 0.5 g problem
+// (examples/problems/shortest_slider_0.5g.toml) to take about the 300 s of
+// the former time budget on an idle 2-core machine; measured, they take
+// about 450 s (half their CPU time): docs/robustness.md, "A budget of counts".
 #pragma once
 
 namespace stepsynth::problems {

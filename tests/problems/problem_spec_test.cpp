@@ -52,7 +52,7 @@ TEST(ProblemSpec, TheDefaultBudgetIsCountedAndTheWallClockOnlyACap) {
   EXPECT_EQ(robust.solver.max_evaluations, kUnboundedEvaluations);
   EXPECT_GT(robust.robust_synthesis.nominal_evaluations, 0);
   EXPECT_GT(robust.robust_synthesis.robust_evaluations, 0);
-  EXPECT_DOUBLE_EQ(robust.solver.max_time_s, 7200.0) << "a cap far above the counts' 300 s";
+  EXPECT_DOUBLE_EQ(robust.solver.max_time_s, 7200.0) << "a cap far above the counts' 450 s";
   // Nominal: a count of evaluations in all, under the same cap.
   const ProblemSpec nominal = Load("[requirements]\nsuccess_probability = 0\n" + kVariables);
   EXPECT_EQ(nominal.solver.max_evaluations, 250000);

@@ -97,7 +97,7 @@ TEST(RobustSynthesis, IsTheDefaultAnswerOfAProblemThatSaysNothing) {
   EXPECT_EQ(spec.robust.verification_samples, 2000);
   EXPECT_EQ(spec.robust.engine_samples, 200);
   // Bounded by counts, stage by stage (no cap in all), with the wall clock a
-  // safety cap far above what the counts take (about 300 s on 2 idle cores).
+  // safety cap far above what the counts take (about 450 s on 2 idle cores).
   EXPECT_GE(spec.solver.max_evaluations, kUnboundedEvaluations);
   EXPECT_EQ(spec.robust_synthesis.nominal_evaluations, 100000);
   EXPECT_EQ(spec.robust_synthesis.robust_evaluations, 12000);
