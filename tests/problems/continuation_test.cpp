@@ -42,16 +42,21 @@ TEST(Continuation, AFeasibleTargetNeedsNoLadder) {
 
 TEST(Continuation, TheWallClockCapBoundsTheWholeLadder) {
   // Before: every rung and the target again had the full solver.max_time
-  // (`optimise --max-time 5` ran for more than a minute).
+  // (`optimise --max-time 5` ran for more than a minute): here 6 rungs and the
+  // target at 2 s each would take at least 14 s. With the cap on the whole
+  // ladder it is 2 s plus the last evaluations and the verification, which
+  // take up to about 3 s under the sanitizers on a loaded machine (3.6 s in
+  // all at a 1 s cap in CI, 2026-12-25): the bound leaves room for that and
+  // still fails the old behaviour.
   ProblemSpec spec = Spec(0.03, 0.06);
   spec.solver.max_evaluations = 100000;
-  spec.solver.max_time_s = 1.0;
+  spec.solver.max_time_s = 2.0;
   const auto t0 = std::chrono::steady_clock::now();
-  const Answer a = SolveWithContinuation(spec, {3});
+  const Answer a = SolveWithContinuation(spec, {6});
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 3.0) << a.verdict;  // 1 s, plus the last evaluations and the verification
+  EXPECT_LT(seconds, 10.0) << a.verdict;
   EXPECT_FALSE(a.summary.feasible);
-  EXPECT_NE(a.verdict.find("wall-clock cap of 1 s (solver.max_time) ran out"), std::string::npos) << a.verdict;
+  EXPECT_NE(a.verdict.find("wall-clock cap of 2 s (solver.max_time) ran out"), std::string::npos) << a.verdict;
   EXPECT_NE(a.verdict.find("not reproducible"), std::string::npos) << a.verdict;
 }
 
