@@ -83,11 +83,8 @@ std::vector<std::string> SequenceOf(const Result& r) {
 /// The space's continuous parameters (the coordinates of u) and the map from u.
 class StandardSpace {
  public:
-  StandardSpace(const Scenario& nominal, const SampleSpace& space) : nominal_(nominal), space_(space) {
-    const auto& ps = space.parameters();
-    for (std::size_t p = 0; p < ps.size(); ++p)
-      if (HasStandardMap(ps[p].distribution)) coordinates_.push_back(p);
-  }
+  StandardSpace(const Scenario& nominal, const SampleSpace& space)
+      : nominal_(nominal), space_(space), coordinates_(StandardCoordinates(space.parameters())) {}
   int dimension() const { return static_cast<int>(coordinates_.size()); }
   std::size_t parameter(int i) const { return coordinates_[static_cast<std::size_t>(i)]; }
 

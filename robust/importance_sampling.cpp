@@ -1,6 +1,7 @@
 #include "robust/importance_sampling.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -140,12 +141,9 @@ ImportanceSamplingEstimate EstimateFailureByImportanceSampling(const Scenario& n
                                                                const ClimbCounting& counting,
                                                                const ClimbReliability& form,
                                                                const ImportanceSamplingOptions& options) {
-  // The coordinates of u are the continuous inputs in the space's order,
-  // as in the reliability analysis.
+  // The coordinates of u are the reliability analysis's (StandardCoordinates).
   const std::vector<Parameter>& ps = space.parameters();
-  std::vector<std::size_t> coordinates;
-  for (std::size_t p = 0; p < ps.size(); ++p)
-    if (HasStandardMap(ps[p].distribution)) coordinates.push_back(p);
+  const std::vector<std::size_t> coordinates = StandardCoordinates(ps);
   const int dimension = static_cast<int>(coordinates.size());
   auto usable = [&](const FormSummary& f) {
     return std::isfinite(f.beta) && static_cast<int>(f.design_point.size()) == dimension &&
@@ -155,7 +153,7 @@ ImportanceSamplingEstimate EstimateFailureByImportanceSampling(const Scenario& n
   if (usable(form.form)) centres.push_back(form.form.design_point);
   if (form.second_mode && form.second_mode_distinct && form.second_mode->converged() && usable(*form.second_mode))
     centres.push_back(form.second_mode->design_point);
-  std::vector<long> invalid_by_draw(static_cast<std::size_t>(options.samples), 0);
+  std::atomic<long> invalid{0};  // a sum: the same on any number of threads
   ImportanceSamplingEstimate e = EstimateByImportanceSampling(
       dimension, centres, options, [&](std::span<const double> u, long index) {
         thread_local Scenario scratch;
@@ -166,10 +164,10 @@ ImportanceSamplingEstimate EstimateFailureByImportanceSampling(const Scenario& n
           draws[coordinates[static_cast<std::size_t>(j)]] =
               DrawOfStandard(ps[coordinates[static_cast<std::size_t>(j)]].distribution, u[static_cast<std::size_t>(j)]);
         const SampleRecord rec = EvaluateDraws(space, nominal, draws, index, scratch);
-        if (!rec.valid) invalid_by_draw[static_cast<std::size_t>(index)] = 1;
+        if (!rec.valid) invalid.fetch_add(1, std::memory_order_relaxed);
         return !(rec.valid && counting.Counts(rec.climbed, rec.margins));
       });
-  for (long i = 0; i < e.samples; ++i) e.invalid += invalid_by_draw[static_cast<std::size_t>(i)];
+  e.invalid = invalid.load();
   return e;
 }
 

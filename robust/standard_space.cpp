@@ -73,4 +73,11 @@ double StandardOfDraw(const Distribution& d, double draw) {
   return NormalQuantile(p);
 }
 
+std::vector<std::size_t> StandardCoordinates(const std::vector<Parameter>& parameters) {
+  std::vector<std::size_t> coordinates;
+  for (std::size_t p = 0; p < parameters.size(); ++p)
+    if (HasStandardMap(parameters[p].distribution)) coordinates.push_back(p);
+  return coordinates;
+}
+
 }  // namespace stepsynth::robust

@@ -6,6 +6,9 @@
 // such map and is held at its nominal value by the reliability analysis.
 #pragma once
 
+#include <cstddef>
+#include <vector>
+
 #include "robust/uncertainty.hpp"
 
 namespace stepsynth::robust {
@@ -26,6 +29,13 @@ double DrawDerivative(const Distribution& d, double u);
 /// The inverse: u = Phi^-1(F(draw)), for a draw inside the support
 /// (a bound itself maps to -inf or +inf).
 double StandardOfDraw(const Distribution& d, double draw);
+
+/// The coordinates of u: the indices, in the parameters' order, of the inputs
+/// the map covers (HasStandardMap). The reliability analysis
+/// (robust/climb_reliability.hpp) and importance sampling about its design
+/// points (robust/importance_sampling.hpp) share this order, so a design point
+/// of the one is a centre of the other.
+std::vector<std::size_t> StandardCoordinates(const std::vector<Parameter>& parameters);
 
 /// Standard normal density.
 double NormalDensity(double z);
