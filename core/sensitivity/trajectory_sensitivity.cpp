@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/sensitivity/margin_functions.hpp"
+#include "core/sensitivity/rhs_structure.hpp"
 #include "core/sensitivity/run_family.hpp"
 #include "core/sensitivity/run_recording.hpp"
 #include "core/sensitivity/variational_segment.hpp"
@@ -166,7 +167,13 @@ class Replay {
   /// [ta, tb]: a moved run whose profile knot at a segment end is moved past
   /// ts would evaluate the neighbouring piece of a(t).
   std::vector<int> Sides(double ts) const {
-    std::vector<int> sides(n_, 0);
+    std::vector<int> sides;
+    Sides(ts, sides);
+    return sides;
+  }
+  /// The same into `sides` (no allocation once it has n_ entries).
+  void Sides(double ts, std::vector<int>& sides) const {
+    sides.assign(n_, 0);
     for (int k = 0; k < n_; ++k) {
       bool ok[2] = {true, true};  // + and -
       if (!fam_.has_backward(k)) continue;  // forward differences without a -h run: the + side
@@ -178,7 +185,6 @@ class Replay {
       if (ok[0] && !ok[1]) sides[k] = +1;
       if (!ok[0] && ok[1]) sides[k] = -1;
     }
-    return sides;
   }
   /// One Dormand-Prince 5th-order step of (y, S) from t to t + dt (its
   /// solution weights, no error control: the nominal run chose the steps).
@@ -186,7 +192,8 @@ class Replay {
   /// VariationalRoute::kStepJacobians: [f_y | f_p] at (t, y) in the current
   /// segment (the runs restored to its start, the moved runs' discrete
   /// values moved along S: B's column k is f_p e_k + f_d S_k.d).
-  JacobianPoint JacobianAt(double t, const StateVector& y);
+  /// Into p (its storage reused from one point to the next).
+  void JacobianAt(double t, const StateVector& y, JacobianPoint& p);
   /// The recorded state at step time ts of the segment after node i: the
   /// grid's, else (an argument's or the end's step time) the exact run's.
   const StateVector& RecordedStateAt(std::size_t i, double ts) const;
@@ -239,6 +246,10 @@ class Replay {
   double seg_t0_ = 0.0, seg_t1_ = 0.0;
   bool seg_start_is_stop_ = false, seg_end_is_stop_ = false;
   std::vector<double> seg_dt0_, seg_dt1_;
+  // scratch of JacobianSegment, kept from one segment to the next (no allocation per point or step)
+  std::vector<JacobianPoint> points_;
+  std::vector<SensitivityMatrix> s_at_;
+  std::vector<int> sides_;
 };
 
 void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
@@ -267,17 +278,22 @@ void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
   }
 }
 
-JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
-  JacobianPoint p;
+void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p) {
   p.t = t;
+  p.a.setZero();
   p.b.resize(kStateSize, n_);
   RigidRun& nominal = fam_.nominal();
   const bool central = opt_.central;
   const StateVector f = central ? StateVector{} : Rhs(nominal, t, y);
   // f_y: the right-hand side reads y[0..7] only (RigidRun::Rhs: the drive work
-  // and the dissipated energy never feed back), so their columns stay 0.
+  // and the dissipated energy never feed back), so their columns stay 0; and
+  // with no wheel on the step's corner, face or foot not the position (x, z)
+  // either (RhsReadsPosition): those columns are exactly 0 (the difference
+  // would give 0 bit for bit).
   constexpr int kReadCoordinates = 8;
+  const bool reads_position = RhsReadsPosition(nominal.state().mode);
   for (int c = 0; c < kReadCoordinates; ++c) {
+    if (!reads_position && (c == kIx || c == kIz)) continue;
     const double h = opt_.state_relative_step * std::max(1.0, std::abs(y[c]));
     StateVector yp = y;
     yp[c] += h;
@@ -293,7 +309,8 @@ JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
   }
   // f_p: the moved runs at the nominal state; a side whose moved profile
   // knot lies past t is not used (Sides).
-  const std::vector<int> sides = Sides(t);
+  Sides(t, sides_);
+  const std::vector<int>& sides = sides_;
   // A key whose runs have the nominal's constants (the step's geometry
   // aside) reaches f here only through the drive acceleration u(t), where f
   // reads time and the profile only through it: f_p e_k = f_u du_k/dp, with
@@ -343,7 +360,6 @@ JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
       for (int i = 0; i < kStateSize; ++i) p.b(i, k) = (fs[i] - base[i]) / sh;
     }
   }
-  return p;
 }
 
 const StateVector& Replay::RecordedStateAt(std::size_t i, double ts) const {
@@ -363,15 +379,18 @@ void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, do
   all.push_back(t);
   all.insert(all.end(), times.begin(), times.end());
   const std::size_t last = all.size() - 1;
-  std::vector<JacobianPoint> points;
-  points.reserve(last / static_cast<std::size_t>(opt_.jacobian_stride) + 2);
+  std::vector<JacobianPoint>& points = points_;
+  std::size_t count = 0;
   for (std::size_t j = 0; j <= last; ++j)
-    if (j % static_cast<std::size_t>(opt_.jacobian_stride) == 0 || j == last)
-      points.push_back(JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j])));
+    if (j % static_cast<std::size_t>(opt_.jacobian_stride) == 0 || j == last) {
+      if (points.size() <= count) points.emplace_back();
+      JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j]), points[count++]);
+    }
+  points.resize(count);  // shrinking keeps the others' storage
   SensitivityMatrix sm(kStateSize, n_);
   for (int k = 0; k < n_; ++k)
     for (int r = 0; r < kStateSize; ++r) sm(r, k) = s[k].y[r];
-  std::vector<SensitivityMatrix> s_at;
+  std::vector<SensitivityMatrix>& s_at = s_at_;
   IntegrateVariationalSegment(points, all, opt_.interpolation_points, sm, s_at, opt_.segment_scheme);
   const RecordedNode& a = rec_.nodes[i];
   for (std::size_t j = 1; j <= last; ++j) {

@@ -50,7 +50,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   for (std::size_t j = 1; j < times.size(); ++j)
     if (!(times[j] > times[j - 1]))
       throw std::invalid_argument("IntegrateVariationalSegment: the step times must be strictly increasing");
-  s_at.assign(times.size(), SensitivityMatrix());
+  s_at.resize(times.size());  // the entries' storage is kept from a previous call (same size: no allocation)
   if (times.empty()) return;
   s_at[0] = s;
   if (times.size() == 1) return;
@@ -76,6 +76,22 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
         used = col + 1;
         break;
       }
+  // The product's shape (exact zeros skipped, so the same sums):
+  // `kinematic`, if rows 0..3 of A are zero but at (i, 4 + i) at every point
+  // (the positions' rows, dq/dt = q'); `first`, the first column nonzero
+  // somewhere (2 where f reads neither x nor z: rhs_structure.hpp).
+  Eigen::Index first = used;
+  bool kinematic = kStateSize >= 8 && used == 8;
+  for (const JacobianPoint& p : points) {
+    for (Eigen::Index col = 0; col < first; ++col)
+      if (!p.a.col(col).isZero(0.0)) {
+        first = col;
+        break;
+      }
+    for (int r = 0; r < 4 && kinematic; ++r)
+      for (int col = 0; col < kStateSize; ++col)
+        if (col != 4 + r && p.a(r, col) != 0.0) kinematic = false;
+  }
   Eigen::Matrix<double, kStateSize, kStateSize> as;
   SensitivityMatrix bs(kStateSize, n), ss(kStateSize, n);
   SensitivityMatrix k[6];
@@ -115,7 +131,15 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
         if (stage_weight(st, r) != 0.0) ss += (h * stage_weight(st, r)) * k[r];
       // The rigid model's f reads y[0..7] (8 columns): a product of fixed
       // size there, which the compiler unrolls and vectorises.
-      if (used == 8)
+      if (kinematic && first == 2) {
+        for (int r = 0; r < 4; ++r) k[st].row(r).noalias() = a_st(r, 4 + r) * ss.row(4 + r);
+        k[st].template bottomRows<kStateSize - 4>().noalias() =
+            a_st.template block<kStateSize - 4, 6>(4, 2).lazyProduct(ss.template middleRows<6>(2));
+      } else if (kinematic) {
+        for (int r = 0; r < 4; ++r) k[st].row(r).noalias() = a_st(r, 4 + r) * ss.row(4 + r);
+        k[st].template bottomRows<kStateSize - 4>().noalias() =
+            a_st.template block<kStateSize - 4, 8>(4, 0).lazyProduct(ss.template topRows<8>());
+      } else if (used == 8)
         k[st].noalias() = a_st.template leftCols<8>().lazyProduct(ss.template topRows<8>());
       else
         k[st].noalias() = a_st.leftCols(used).lazyProduct(ss.topRows(used));

@@ -175,6 +175,56 @@ TEST(VariationalSegment, ATinyStepBesideLongOnesDoesNotAmplifyTheJacobiansNoise)
   EXPECT_NEAR(s(0, 0), S0(p.back().t), 1e-5);
 }
 
+/// A rigid-model-like segment: the positions' rows are dq/dt = q' (A(i, 4 + i)
+/// alone in rows 0..3), the columns of x and z are 0 (a run on flat contacts:
+/// core/sensitivity/rhs_structure.hpp), the rest smooth in t; 15 columns.
+std::vector<JacobianPoint> RigidLikePoints(const std::vector<double>& times, bool structured) {
+  std::vector<JacobianPoint> p(times.size());
+  for (std::size_t j = 0; j < times.size(); ++j) {
+    const double t = times[j];
+    p[j].t = t;
+    for (int r = 0; r < 4; ++r) p[j].a(r, 4 + r) = 1.0 + 1e-9 * std::sin(t + r);
+    for (int r = 4; r < kStateSize; ++r)
+      for (int c = 2; c < 8; ++c) p[j].a(r, c) = std::cos(0.7 * r + 1.3 * c + t) / (1 + r + c);
+    p[j].b.resize(kStateSize, 15);
+    for (int r = 0; r < kStateSize; ++r)
+      for (int k = 0; k < 15; ++k) p[j].b(r, k) = r < 4 ? 0.0 : std::sin(0.3 * r + 0.9 * k + 2 * t);
+    // A value far below every product's rounding breaks both shapes: the
+    // general product then runs over the same numbers.
+    if (!structured && j == 1) p[j].a(0, 0) = p[j].a(1, 1) = 1e-300;
+  }
+  return p;
+}
+
+TEST(VariationalSegment, TheProductsShapeSkipsExactZerosOnlyTheSameSBitForBit) {
+  // The integration skips the positions' rows' zeros and the columns of x
+  // and z where every point has them 0; against the general product on the
+  // same numbers (the structure broken by a 1e-300 entry) S is the same to
+  // the bit, with either scheme.
+  const std::vector<double> times = GrowingSteps(25);
+  for (SegmentScheme scheme : {SegmentScheme::kDormandPrince, SegmentScheme::kRungeKutta4}) {
+    SensitivityMatrix s0(kStateSize, 15);
+    for (int r = 0; r < kStateSize; ++r)
+      for (int k = 0; k < 15; ++k) s0(r, k) = std::cos(r + 0.5 * k);
+    SensitivityMatrix fast = s0, general = s0;
+    std::vector<SensitivityMatrix> fast_at, general_at;
+    IntegrateVariationalSegment(RigidLikePoints(times, true), times, 4, fast, fast_at, scheme);
+    IntegrateVariationalSegment(RigidLikePoints(times, false), times, 4, general, general_at, scheme);
+    ASSERT_EQ(fast_at.size(), general_at.size());
+    for (std::size_t j = 0; j < fast_at.size(); ++j)
+      for (int r = 0; r < kStateSize; ++r)
+        for (int k = 0; k < 15; ++k) ASSERT_EQ(fast_at[j](r, k), general_at[j](r, k)) << j << " " << r << " " << k;
+    EXPECT_TRUE((fast.array() != s0.array()).any());  // S moved
+    // The columns of x and z do matter where they are not 0: the broken
+    // shape with a real entry there gives another S.
+    std::vector<JacobianPoint> other = RigidLikePoints(times, true);
+    for (JacobianPoint& p : other) p.a(5, 0) = 0.5;
+    SensitivityMatrix moved = s0;
+    IntegrateVariationalSegment(other, times, 4, moved, general_at, scheme);
+    EXPECT_GT((moved - fast).cwiseAbs().maxCoeff(), 1e-3);
+  }
+}
+
 TEST(VariationalSegment, RefusesTooFewInterpolationPointsStepsOutOfOrderAndMissingEnds) {
   std::vector<JacobianPoint> p = Points({0.0, 0.1, 0.2});
   std::vector<double> times = {0.0, 0.05, 0.1, 0.2};

@@ -1,0 +1,21 @@
+// What the rigid run's right-hand side (RigidRun::Rhs, core/sim/rigid_run.cpp)
+// reads of the state, by mode: the step-Jacobian route (trajectory_sensitivity.cpp)
+// skips the columns of f_y it does not read, which are exactly 0.
+// tests/core/sensitivity/rhs_structure_test.cpp holds these against the
+// right-hand side itself, bit for bit, at every step point of runs through
+// every phase type of the examples.
+#pragma once
+
+#include "core/sim/sim_state.hpp"
+
+namespace stepsynth {
+
+/// False if, in `mode`, the right-hand side does not read the position
+/// (y[kIx], y[kIz]): every contact is on flat ground or the step's top (or
+/// none), so the contact solve sees only theta, delta and the velocities (the
+/// flat world and uniform gravity are invariant under a translation), and
+/// the kinematic rows copy velocities. A wheel on the step's corner, face or
+/// foot reads its place relative to the step.
+inline bool RhsReadsPosition(const Mode& mode) { return mode.phase.StepContactWheel() >= 0; }
+
+}  // namespace stepsynth

@@ -1,0 +1,91 @@
+// What the rigid run's right-hand side reads of the state, by mode
+// (core/sensitivity/rhs_structure.hpp), held against RigidRun::Rhs itself:
+// the step-Jacobian route skips the columns of f_y it claims are exactly 0.
+#include "core/sensitivity/rhs_structure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/sensitivity/run_recording.hpp"
+#include "core/scenario/scenario_toml.hpp"
+#include "core/sim/rigid_run.hpp"
+
+namespace stepsynth {
+namespace {
+
+/// A name for a phase's contact set (the surfaces of rear and front, the slider's state).
+std::string PhaseName(const Mode& m) {
+  return std::to_string(static_cast<int>(m.phase.rear)) + "/" + std::to_string(static_cast<int>(m.phase.front)) +
+         "/" + std::to_string(static_cast<int>(m.phase.slider)) + "/" +
+         std::to_string(static_cast<int>(m.phase.slip)) + "/" + std::to_string(static_cast<int>(m.phase.skid)) +
+         "/" + std::to_string(static_cast<int>(m.pivot));
+}
+
+TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOfIt) {
+  // At every recorded step point of every rigid example's run (through
+  // every phase type the examples have: flat contacts, the wheelie, the
+  // pop-up, the straddle, the wheel on the corner, the face and the foot,
+  // the stop impacts), with the run in the node's mode: where
+  // RhsReadsPosition is false, f(y + h e) == f(y) for e = e_x, e_z, with the
+  // steps the replay takes (1e-7 relative) and a large one (1 cm, 1 m).
+  // Where it is true the difference is nonzero somewhere (the check can fail).
+  long flat_points = 0, step_points = 0, step_points_moved = 0;
+  std::set<std::string> flat_modes, step_modes;
+  for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    Scenario sc = LoadScenarioToml(entry.path());
+    if (sc.simulation.model != ModelFamily::kRigid) continue;
+    sc.simulation.sample_rate_hz = 0;
+    RigidRun recorded(sc);
+    RunRecording rec;
+    RecordRun(recorded, rec);
+    RigidRun run(sc);
+    for (const RecordedNode& n : rec.nodes) {
+      run.RestoreState(n.post);
+      const bool reads = RhsReadsPosition(n.post.mode);
+      for (std::size_t j = 0; j < n.steps.size(); ++j) {
+        const double t = n.steps[j];
+        const StateVector& y = n.step_y[j];
+        StateVector f{};
+        if (run.Rhs(t, y.data(), f.data()) != 0) continue;
+        bool moved = false;
+        for (int c : {kIx, kIz})
+          for (double h : {1e-7 * std::max(1.0, std::abs(y[c])), 1e-2, 1.0}) {
+            StateVector yp = y, fp{};
+            yp[c] += h;
+            const int failed = run.Rhs(t, yp.data(), fp.data());
+            if (!reads) {
+              ASSERT_EQ(failed, 0) << entry.path().filename() << " t = " << t;
+              for (int i = 0; i < kStateSize; ++i)
+                ASSERT_EQ(fp[i], f[i]) << entry.path().filename() << " t = " << t << " mode "
+                                       << PhaseName(n.post.mode) << ": f[" << i << "] moves with y[" << c << "]";
+            } else if (failed != 0 || fp != f) {
+              moved = true;
+            }
+          }
+        // Run again at y: the difference above is against a fresh solve, not a cached one.
+        StateVector f2{};
+        ASSERT_EQ(run.Rhs(t, y.data(), f2.data()), 0);
+        ASSERT_EQ(f2, f);
+        if (reads) ++step_points, step_points_moved += moved, step_modes.insert(PhaseName(n.post.mode));
+        else ++flat_points, flat_modes.insert(PhaseName(n.post.mode));
+      }
+    }
+  }
+  std::printf("%ld step points in %zu modes without position reads, %ld in %zu modes with (%ld of them moved)\n",
+              flat_points, flat_modes.size(), step_points, step_modes.size(), step_points_moved);
+  EXPECT_GT(flat_points, 1000);
+  EXPECT_GE(flat_modes.size(), 6u);  // both down, wheelie, pop-up, straddle, top, the stops...
+  EXPECT_GE(step_modes.size(), 3u);  // a wheel on the corner, the face, the foot
+  // A wheel on the step reads its place: moving x or z moves f at most of those points.
+  EXPECT_GT(step_points_moved, step_points / 2);
+}
+
+}  // namespace
+}  // namespace stepsynth
