@@ -6,6 +6,7 @@
 // every phase type of the examples.
 #pragma once
 
+#include "core/model/rigid_model.hpp"
 #include "core/sim/sim_state.hpp"
 
 namespace stepsynth {
@@ -17,5 +18,19 @@ namespace stepsynth {
 /// the kinematic rows copy velocities. A wheel on the step's corner, face or
 /// foot reads its place relative to the step.
 inline bool RhsReadsPosition(const Mode& mode) { return mode.phase.StepContactWheel() >= 0; }
+
+/// True if a and b have the same constants apart from the step's geometry
+/// and the tyres' friction coefficient: then, in a mode where the run reads
+/// time only through the drive acceleration (RigidRun::RhsReadsTimeOnlyThroughAccel:
+/// no tyre slipping, no wheel on the step's corner, face or foot), their
+/// right-hand sides are the same at every (t, accel, y). The coefficient
+/// enters only a slipping tyre's force and a wheel on the step (and the
+/// impacts, which are resets); the friction a phase requires is a guard's
+/// value, not a force.
+inline bool SameRhsConstantsWithoutSlip(const RigidModel& a, const RigidModel& b) {
+  RigidModel c = b;
+  c.tire_friction = a.tire_friction;
+  return SameConstantsBesidesStep(a, c);
+}
 
 }  // namespace stepsynth

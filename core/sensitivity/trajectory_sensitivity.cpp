@@ -95,14 +95,15 @@ class Replay {
              /*backward_runs=*/o.route == VariationalRoute::kStepJacobians),
         n_(fam_.size()) {
     // The keys whose every run has the nominal's constants but the step's
-    // geometry (a profile level or time, the start speed, the gap): their
-    // f_p columns go through the drive acceleration (JacobianAt).
+    // geometry (a profile level or time, the start speed, the gap) and the
+    // tyre friction: their f_p columns go through the drive acceleration
+    // (JacobianAt) where the rhs reads neither (rhs_structure.hpp).
     accel_keys_.assign(n_, false);
     const RigidModel& m = fam_.nominal().model();
     for (int k = 0; k < n_; ++k)
-      accel_keys_[k] = SameConstantsBesidesStep(m, fam_.moved(k, +1).model()) &&
-                       SameConstantsBesidesStep(m, fam_.moved(k, -1).model()) &&
-                       (!fam_.has_backward(k) || SameConstantsBesidesStep(m, fam_.backward(k).model()));
+      accel_keys_[k] = SameRhsConstantsWithoutSlip(m, fam_.moved(k, +1).model()) &&
+                       SameRhsConstantsWithoutSlip(m, fam_.moved(k, -1).model()) &&
+                       (!fam_.has_backward(k) || SameRhsConstantsWithoutSlip(m, fam_.backward(k).model()));
   }
 
   void Run();
@@ -238,7 +239,7 @@ class Replay {
   RunFamily fam_;
   int n_;
   std::vector<std::vector<double>> node_dt_;
-  std::vector<bool> accel_keys_;  ///< key k's runs differ from the nominal only in u(t) and the step (JacobianAt)
+  std::vector<bool> accel_keys_;  ///< key k's runs differ from the nominal only in u(t), the step and mu (JacobianAt)
   Argument args_[kMarginFunctionCount];
   ArgumentPlace places_[kMarginFunctionCount];
   bool failed_rhs_ = false;
@@ -311,9 +312,10 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p) {
   // knot lies past t is not used (Sides).
   Sides(t, sides_);
   const std::vector<int>& sides = sides_;
-  // A key whose runs have the nominal's constants (the step's geometry
-  // aside) reaches f here only through the drive acceleration u(t), where f
-  // reads time and the profile only through it: f_p e_k = f_u du_k/dp, with
+  // A key whose runs have the nominal's constants (the step's geometry and
+  // the tyre friction aside: SameRhsConstantsWithoutSlip) reaches f here only
+  // through the drive acceleration u(t), where f reads time and the profile
+  // only through it: f_p e_k = f_u du_k/dp (0 for mu), with
   // du_k/dp the runs' own u(t) differenced (no right-hand side) and one
   // column f_u for every such key.
   const bool through_accel = opt_.accel_chain_rule && nominal.RhsReadsTimeOnlyThroughAccel();

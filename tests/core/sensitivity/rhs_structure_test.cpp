@@ -87,5 +87,50 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
   EXPECT_GT(step_points_moved, step_points / 2);
 }
 
+TEST(RhsStructure, WhereTheRunReadsTimeOnlyThroughTheDriveTheTyreFrictionChangesNoBitOfTheRhs) {
+  // SameRhsConstantsWithoutSlip: at every recorded step point of every rigid
+  // example's run in a mode where RhsReadsTimeOnlyThroughAccel, runs with
+  // robot.tire_friction moved (by the replay's 1e-7 relative, and doubled)
+  // give the nominal's f bit for bit; the keys that move any other constant
+  // are told apart.
+  long checked = 0;
+  int examples = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    Scenario sc = LoadScenarioToml(entry.path());
+    if (sc.simulation.model != ModelFamily::kRigid) continue;
+    sc.simulation.sample_rate_hz = 0;
+    ++examples;
+    Scenario small = sc, doubled = sc, other = sc;
+    small.robot.tire_friction *= 1 + 1e-7;
+    doubled.robot.tire_friction *= 2;
+    other.slider.damping_nspm += 1e-3;
+    RigidRun recorded(sc), nominal(sc), moved_small(small), moved_doubled(doubled), moved_other(other);
+    ASSERT_TRUE(SameRhsConstantsWithoutSlip(nominal.model(), moved_small.model()));
+    ASSERT_TRUE(SameRhsConstantsWithoutSlip(nominal.model(), moved_doubled.model()));
+    ASSERT_FALSE(SameRhsConstantsWithoutSlip(nominal.model(), moved_other.model()));
+    ASSERT_FALSE(SameConstantsBesidesStep(nominal.model(), moved_small.model()));
+    RunRecording rec;
+    RecordRun(recorded, rec);
+    for (const RecordedNode& n : rec.nodes) {
+      for (RigidRun* r : {&nominal, &moved_small, &moved_doubled}) r->RestoreState(n.post);
+      if (!nominal.RhsReadsTimeOnlyThroughAccel()) continue;
+      for (std::size_t j = 0; j < n.steps.size(); ++j) {
+        const double t = n.steps[j];
+        const StateVector& y = n.step_y[j];
+        StateVector f{}, fs{}, fd{};
+        if (nominal.Rhs(t, y.data(), f.data()) != 0) continue;
+        ASSERT_EQ(moved_small.Rhs(t, y.data(), fs.data()), 0);
+        ASSERT_EQ(moved_doubled.Rhs(t, y.data(), fd.data()), 0);
+        ASSERT_EQ(fs, f) << entry.path().filename() << " t = " << t << " mode " << PhaseName(n.post.mode);
+        ASSERT_EQ(fd, f) << entry.path().filename() << " t = " << t << " mode " << PhaseName(n.post.mode);
+        ++checked;
+      }
+    }
+  }
+  std::printf("%ld step points of %d examples\n", checked, examples);
+  EXPECT_GT(checked, 1000);
+}
+
 }  // namespace
 }  // namespace stepsynth
