@@ -16,7 +16,11 @@ namespace stepsynth {
 /// none), so the contact solve sees only theta, delta and the velocities (the
 /// flat world and uniform gravity are invariant under a translation), and
 /// the kinematic rows copy velocities. A wheel on the step's corner, face or
-/// foot reads its place relative to the step.
+/// foot reads its place relative to the step. Where it is false, the
+/// vertical velocity y[kIzDot] is read only by its own kinematic row,
+/// f[kIz] = y[kIzDot] (0 where the pivot stands on flat ground: PivotOnFlat):
+/// no force depends on it (uniform gravity, rigid tyres; the drive's and the
+/// motors' speeds are horizontal).
 inline bool RhsReadsPosition(const Mode& mode) { return mode.phase.StepContactWheel() >= 0; }
 
 /// True if a and b have the same constants apart from the step's geometry

@@ -290,12 +290,19 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p) {
   // and the dissipated energy never feed back), so their columns stay 0; and
   // with no wheel on the step's corner, face or foot not the position (x, z)
   // either (RhsReadsPosition): those columns are exactly 0 (the difference
-  // would give 0 bit for bit).
+  // would give 0 bit for bit); the vertical velocity's column is then its
+  // kinematic row's alone (z' = Zd, or 0 where the pivot stands on flat
+  // ground), taken as the difference takes it (the same bits).
   constexpr int kReadCoordinates = 8;
   const bool reads_position = RhsReadsPosition(nominal.state().mode);
+  const bool z_pinned = PivotOnFlat(nominal.state().mode);
   for (int c = 0; c < kReadCoordinates; ++c) {
     if (!reads_position && (c == kIx || c == kIz)) continue;
     const double h = opt_.state_relative_step * std::max(1.0, std::abs(y[c]));
+    if (!reads_position && c == kIzDot) {
+      if (!z_pinned) p.a(kIz, c) = central ? ((y[c] + h) - (y[c] - h)) / (2 * h) : ((y[c] + h) - y[c]) / h;
+      continue;
+    }
     StateVector yp = y;
     yp[c] += h;
     const StateVector fp = Rhs(nominal, t, yp);

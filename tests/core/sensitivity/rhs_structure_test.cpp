@@ -27,7 +27,7 @@ std::string PhaseName(const Mode& m) {
          "/" + std::to_string(static_cast<int>(m.pivot));
 }
 
-TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOfIt) {
+TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOfItAndZdOnlyItsRow) {
   // At every recorded step point of every rigid example's run (through
   // every phase type the examples have: flat contacts, the wheelie, the
   // pop-up, the straddle, the wheel on the corner, the face and the foot,
@@ -35,7 +35,7 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
   // RhsReadsPosition is false, f(y + h e) == f(y) for e = e_x, e_z, with the
   // steps the replay takes (1e-7 relative) and a large one (1 cm, 1 m).
   // Where it is true the difference is nonzero somewhere (the check can fail).
-  long flat_points = 0, step_points = 0, step_points_moved = 0;
+  long flat_points = 0, step_points = 0, step_points_moved = 0, z_free_points = 0;
   std::set<std::string> flat_modes, step_modes;
   for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
     if (entry.path().extension() != ".toml") continue;
@@ -69,6 +69,20 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
               moved = true;
             }
           }
+        if (!reads) {
+          // The vertical velocity: its kinematic row alone, z' = Zd or 0 (PivotOnFlat).
+          for (double h : {1e-7 * std::max(1.0, std::abs(y[kIzDot])), 1e-2, 1.0}) {
+            StateVector yp = y, fp{};
+            yp[kIzDot] += h;
+            ASSERT_EQ(run.Rhs(t, yp.data(), fp.data()), 0);
+            for (int i = 0; i < kStateSize; ++i) {
+              const double expected = i != kIz ? f[i] : PivotOnFlat(n.post.mode) ? 0.0 : yp[kIzDot];
+              ASSERT_EQ(fp[i], expected) << entry.path().filename() << " t = " << t << " mode "
+                                         << PhaseName(n.post.mode) << ": f[" << i << "] with y[kIzDot] moved";
+            }
+            if (!PivotOnFlat(n.post.mode)) ++z_free_points;
+          }
+        }
         // Run again at y: the difference above is against a fresh solve, not a cached one.
         StateVector f2{};
         ASSERT_EQ(run.Rhs(t, y.data(), f2.data()), 0);
@@ -78,9 +92,10 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
       }
     }
   }
-  std::printf("%ld step points in %zu modes without position reads, %ld in %zu modes with (%ld of them moved)\n",
-              flat_points, flat_modes.size(), step_points, step_modes.size(), step_points_moved);
+  std::printf("%ld step points in %zu modes without position reads (%ld moves of Zd with z free), %ld in %zu modes with (%ld of them moved)\n",
+              flat_points, flat_modes.size(), z_free_points, step_points, step_modes.size(), step_points_moved);
   EXPECT_GT(flat_points, 1000);
+  EXPECT_GT(z_free_points, 0);  // a pivot off the ground (airborne, or the pivot lifted), where z' = Zd
   EXPECT_GE(flat_modes.size(), 6u);  // both down, wheelie, pop-up, straddle, top, the stops...
   EXPECT_GE(step_modes.size(), 3u);  // a wheel on the corner, the face, the foot
   // A wheel on the step reads its place: moving x or z moves f at most of those points.
