@@ -25,29 +25,32 @@ RunFamily::RunFamily(const Scenario& base, const std::vector<SensitivityParamete
       p.set(*sc, p.value - h);
       backward_index_.back() = static_cast<int>(backward_runs_.size());
       backward_runs_.push_back(std::make_unique<RigidRun>(*sc));
+      key_of_backward_.push_back(static_cast<int>(steps_.size()) - 1);
       scenarios_.push_back(std::move(sc));
     }
   }
+  stale_.assign(runs_.size() + backward_runs_.size(), false);
 }
 
 void RunFamily::Restore(const SimState& snapshot, const std::vector<SensitivityColumn>& columns) {
   nominal_->RestoreState(snapshot);
-  const DiscreteValues d0 = DiscreteValuesOf(snapshot);
-  SimState moved = snapshot;
-  for (int k = 0; k < size(); ++k) {
-    for (int sign : {+1, -1}) {
-      DiscreteValues d = d0;
-      for (int i = 0; i < kDiscreteValueCount; ++i) d[i] += offset(k, sign) * steps_[k] * columns[k].d[i];
-      SetDiscreteValues(moved, d);
-      this->moved(k, sign).RestoreState(moved);
-    }
-    if (backward_index_[k] >= 0) {
-      DiscreteValues d = d0;
-      for (int i = 0; i < kDiscreteValueCount; ++i) d[i] -= steps_[k] * columns[k].d[i];
-      SetDiscreteValues(moved, d);
-      backward_runs_[backward_index_[k]]->RestoreState(moved);
-    }
-  }
+  pending_ = snapshot;
+  pending_d_.resize(steps_.size());
+  for (int k = 0; k < size(); ++k) pending_d_[k] = columns[k].d;
+  stale_.assign(runs_.size() + backward_runs_.size(), true);
+}
+
+void RunFamily::Refresh(std::size_t i) {
+  // Run (k, sign), or backward run j: its parameter and its offset in steps.
+  const bool backward = i >= runs_.size();
+  const int k = backward ? key_of_backward_[i - runs_.size()] : static_cast<int>(i / 2);
+  const double o = backward ? -1.0 : offset(k, i % 2 == 0 ? +1 : -1);
+  DiscreteValues d = DiscreteValuesOf(pending_);
+  for (int j = 0; j < kDiscreteValueCount; ++j) d[j] += o * steps_[k] * pending_d_[k][j];
+  scratch_ = pending_;
+  SetDiscreteValues(scratch_, d);
+  (backward ? *backward_runs_[i - runs_.size()] : *runs_[i]).RestoreState(scratch_);
+  stale_[i] = false;
 }
 
 }  // namespace stepsynth

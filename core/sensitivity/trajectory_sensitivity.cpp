@@ -1,6 +1,7 @@
 #include "core/sensitivity/trajectory_sensitivity.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <functional>
@@ -123,7 +124,7 @@ class Replay {
     return f;
   }
   double Guard(RigidRun& run, int i, double t, const StateVector& y) {
-    std::vector<double> g(kGuardCount);
+    std::array<double, kGuardCount> g;
     run.Guards(t, y.data(), g.data());
     return g[i];
   }
@@ -251,6 +252,7 @@ class Replay {
   std::vector<JacobianPoint> points_;
   std::vector<SensitivityMatrix> s_at_;
   std::vector<int> sides_;
+  SimState jump_pre_;  ///< scratch of Jump
 };
 
 void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
@@ -521,11 +523,12 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
         continue;
       }
       // The moved run restored to b.pre with its discrete values moved.
-      SimState pre = b.pre;
+      SimState& pre = jump_pre_;  // a member: its vectors keep their capacity
+      pre = b.pre;
       DiscreteValues d = DiscreteValuesOf(b.pre);
       for (int i = 0; i < kDiscreteValueCount; ++i) d[i] += o * h * s[k].d[i];
       SetDiscreteValues(pre, d);
-      RigidRun& run = fam_.moved(k, sign);
+      RigidRun& run = fam_.Detached(k, sign);  // put into pre here, not into b.post first
       run.RestoreState(pre);
       r[j] = ApplyReset(run, b, b.t + o * h * dt[k], Along(b.y_pre, o * h, v));
       same[j] = SameMode(run.state(), b.post);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/sensitivity/discrete_values.hpp"
+
 #include "tests/core/sensitivity/sensitivity_check.hpp"
 #include "tests/core/test_scenarios.hpp"
 
@@ -49,6 +51,52 @@ TEST(RunFamily, ForwardRunsWithBackwardRunsHaveAMinusStepRunBesideTheNominalSide
   EXPECT_EQ(fam.backward(0).scenario().slider.mass_kg, m - h);
   // No backward run below a lower bound.
   EXPECT_FALSE(fam.has_backward(1));
+}
+
+TEST(RunFamily, EveryRunIsInTheLastRestoresStateAtItsFirstUseAndADetachedRunIsLeftToItsCaller) {
+  // Restore puts the nominal run into the snapshot at once and each moved
+  // run at its first use: each then holds the snapshot with its discrete
+  // values moved by offset * h * columns[k].d (the backward run by -h), as
+  // an eager restore of every run gave; a run not used between two Restores
+  // holds the second's state; a Detached run keeps the state its caller gives it.
+  Scenario sc = testing::LevelCruise(0.0);
+  sc.slider.damping_nspm = 0.0;
+  for (bool central : {true, false}) {
+    RunFamily fam(sc, MassAndDamping(sc), 1e-6, central, /*backward_runs=*/true);
+    RigidRun start(sc);
+    start.Initialise();
+    std::vector<SensitivityColumn> columns(2);
+    columns[0].d = {0.5, -2.0, 0.0, 1.0, 3.0, -1.0, 0.25};
+    columns[1].d = {-1.5, 4.0, 0.0, 2.0, -3.0, 1.0, 0.75};
+    SimState first = start.state(), second = start.state();
+    first.t = 0.1, second.t = 0.2;
+    first.y[kIx] = 0.01, second.y[kIx] = 0.02;
+    SetDiscreteValues(first, {0.05, 0.001, 0.0, 0.07, 0.3, 0.09, 0.2});
+    SetDiscreteValues(second, {0.15, 0.002, 0.0, 0.17, 0.4, 0.19, 0.1});
+    const auto expect_in = [&](RigidRun& run, const SimState& snapshot, int k, double o, const char* what) {
+      EXPECT_EQ(run.state().t, snapshot.t) << what;
+      EXPECT_EQ(run.state().y, snapshot.y) << what;
+      DiscreteValues d = DiscreteValuesOf(snapshot);
+      for (int i = 0; i < kDiscreteValueCount; ++i) d[i] += o * fam.step(k) * columns[k].d[i];
+      EXPECT_EQ(DiscreteValuesOf(run.state()), d) << what << " k = " << k << " offset " << o;
+    };
+    fam.Restore(first, columns);
+    EXPECT_EQ(fam.nominal().state().y, first.y);
+    expect_in(fam.moved(0, +1), first, 0, +1.0, "first, +");
+    fam.Restore(second, columns);  // moved(0, -1) and the backward runs were not used since the first
+    for (int k = 0; k < 2; ++k) {
+      expect_in(fam.moved(k, +1), second, k, fam.offset(k, +1), "second, +");
+      expect_in(fam.moved(k, -1), second, k, fam.offset(k, -1), "second, -");
+      if (fam.has_backward(k)) expect_in(fam.backward(k), second, k, -1.0, "second, backward");
+    }
+    // A Detached run is not put into the pending state after its caller's.
+    fam.Restore(first, columns);
+    RigidRun& detached = fam.Detached(0, +1);
+    detached.RestoreState(second);
+    EXPECT_EQ(fam.moved(0, +1).state().t, second.t);
+    EXPECT_EQ(&fam.moved(0, +1), &detached);
+    expect_in(fam.moved(1, +1), first, 1, +1.0, "after a detached one");
+  }
 }
 
 }  // namespace
