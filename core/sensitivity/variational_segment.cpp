@@ -92,6 +92,11 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
       for (int col = 0; col < kStateSize; ++col)
         if (col != 4 + r && p.a(r, col) != 0.0) kinematic = false;
   }
+  // `b_kinematic`, if rows 0..3 of B are 0 at every point (no parameter
+  // enters dq/dt = q'): those rows of B are not added.
+  bool b_kinematic = kStateSize >= 8;
+  for (const JacobianPoint& p : points)
+    if (b_kinematic && !p.b.topRows(4).isZero(0.0)) b_kinematic = false;
   Eigen::Matrix<double, kStateSize, kStateSize> as;
   SensitivityMatrix bs(kStateSize, n), ss(kStateSize, n);
   SensitivityMatrix k[6];
@@ -120,8 +125,14 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
           double w = 1.0;
           for (int m = 0; m < count; ++m)
             if (m != l) w *= (ts - points[stencil[m]].t) / (pl.t - points[stencil[m]].t);
-          as.leftCols(used) += w * pl.a.leftCols(used);
-          bs += w * pl.b;
+          if (kinematic && first == 2) {  // the entries that are not 0 (the others stay 0, as summed)
+            for (int r = 0; r < 4; ++r) as(r, 4 + r) += w * pl.a(r, 4 + r);
+            as.template block<kStateSize - 4, 6>(4, 2) += w * pl.a.template block<kStateSize - 4, 6>(4, 2);
+          } else {
+            as.leftCols(used) += w * pl.a.leftCols(used);
+          }
+          if (b_kinematic) bs.bottomRows(kStateSize - 4) += w * pl.b.bottomRows(kStateSize - 4);
+          else bs += w * pl.b;
         }
       }
       const auto& a_st = at_point ? at_point->a : as;
@@ -143,7 +154,8 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
         k[st].noalias() = a_st.template leftCols<8>().lazyProduct(ss.template topRows<8>());
       else
         k[st].noalias() = a_st.leftCols(used).lazyProduct(ss.topRows(used));
-      k[st] += b_st;
+      if (b_kinematic) k[st].bottomRows(kStateSize - 4) += b_st.bottomRows(kStateSize - 4);
+      else k[st] += b_st;
     }
     for (int st = 0; st < stages; ++st)
       if (b[st] != 0.0) s += (h * b[st]) * k[st];

@@ -191,14 +191,14 @@ std::vector<JacobianPoint> RigidLikePoints(const std::vector<double>& times, boo
       for (int k = 0; k < 15; ++k) p[j].b(r, k) = r < 4 ? 0.0 : std::sin(0.3 * r + 0.9 * k + 2 * t);
     // A value far below every product's rounding breaks both shapes: the
     // general product then runs over the same numbers.
-    if (!structured && j == 1) p[j].a(0, 0) = p[j].a(1, 1) = 1e-300;
+    if (!structured && j == 1) p[j].a(0, 0) = p[j].a(1, 1) = p[j].b(0, 3) = 1e-300;
   }
   return p;
 }
 
 TEST(VariationalSegment, TheProductsShapeSkipsExactZerosOnlyTheSameSBitForBit) {
-  // The integration skips the positions' rows' zeros and the columns of x
-  // and z where every point has them 0; against the general product on the
+  // The integration skips the positions' rows' zeros (in A and B) and the
+  // columns of x and z where every point has them 0; against the general product on the
   // same numbers (the structure broken by a 1e-300 entry) S is the same to
   // the bit, with either scheme.
   const std::vector<double> times = GrowingSteps(25);
