@@ -1,5 +1,7 @@
 #include "core/sensitivity/run_recording.hpp"
 
+#include <algorithm>
+
 namespace stepsynth {
 namespace {
 
@@ -8,7 +10,13 @@ class RecordingSystem final : public HybridSystem {
  public:
   RecordingSystem(RigidRun& run, RunRecording& rec) : run_(run), rec_(rec) {}
 
-  int Rhs(double t, const double* y, double* ydot) override { return run_.Rhs(t, y, ydot); }
+  int Rhs(double t, const double* y, double* ydot) override {
+    const int status = run_.Rhs(t, y, ydot);
+    last_t_ = t, last_ok_ = status == 0;
+    Copy(y, last_y_);
+    Copy(ydot, last_f_);
+    return status;
+  }
   int Guards(double t, const double* y, double* g) override { return run_.Guards(t, y, g); }
   int GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) override {
     return run_.GuardsOf(t, y, which, g);
@@ -16,6 +24,7 @@ class RecordingSystem final : public HybridSystem {
   GuardDirections Directions() const override { return run_.Directions(); }
   double NextStop(double t) const override { return run_.NextStop(t); }
   void BeforeRestart(double t, double* y) override {
+    last_ok_ = false;
     if (rec_.nodes.empty()) {
       RecordedNode n;
       n.kind = RecordedNode::Kind::kStart;
@@ -36,8 +45,11 @@ class RecordingSystem final : public HybridSystem {
     rec_.nodes.back().steps.push_back(t);
     rec_.nodes.back().step_y.emplace_back();
     Copy(y, rec_.nodes.back().step_y.back());
+    const bool same = last_ok_ && last_t_ == t && std::equal(y, y + kStateSize, last_y_.begin());
+    rec_.nodes.back().step_f.push_back(same ? std::optional<StateVector>(last_f_) : std::nullopt);
   }
   bool HandleRoots(double t, double* y, const std::vector<int>& fired) override {
+    last_ok_ = false;  // the mode may change: an evaluation before is not of the steps after
     RecordedNode& n = Open(RecordedNode::Kind::kRoot, t, y);
     n.fired = fired;
     const bool restart = run_.HandleRoots(t, y, fired);
@@ -45,12 +57,16 @@ class RecordingSystem final : public HybridSystem {
     return restart;
   }
   bool HandleStop(double t, double* y) override {
+    last_ok_ = false;
     Open(RecordedNode::Kind::kStop, t, y);
     const bool restart = run_.HandleStop(t, y);
     Close(y);
     return restart;
   }
-  void AfterReset(double t, const double* y) override { run_.AfterReset(t, y); }
+  void AfterReset(double t, const double* y) override {
+    last_ok_ = false;
+    run_.AfterReset(t, y);
+  }
   void Sample(double t, const double* y) override { run_.Sample(t, y); }
   bool Done() const override { return run_.Done(); }
   Result& result() override { return run_.result(); }
@@ -77,6 +93,10 @@ class RecordingSystem final : public HybridSystem {
 
   RigidRun& run_;
   RunRecording& rec_;
+  // The last right-hand side evaluated (for RecordedNode::step_f).
+  double last_t_ = 0.0;
+  bool last_ok_ = false;
+  StateVector last_y_{}, last_f_{};
 };
 
 }  // namespace

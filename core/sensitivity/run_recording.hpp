@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "core/sim/rigid_run.hpp"
@@ -31,6 +32,12 @@ struct RecordedNode {
   /// node's time (when there is a next node).
   std::vector<double> steps;
   std::vector<StateVector> step_y;  ///< the state vector at each of `steps` (pivot frame of post)
+  /// The run's right-hand side at each of `steps`, where the integrator's
+  /// last evaluation before accepting the step was at exactly (t, y) (a
+  /// first-same-as-last pair's last stage: TSIT5, Dormand-Prince) and
+  /// succeeded; else none. Rhs in the node's mode there, as the replay's
+  /// nominal run computes it (tests/core/sensitivity/rhs_structure_test.cpp).
+  std::vector<std::optional<StateVector>> step_f;
 };
 
 struct RunRecording {

@@ -194,11 +194,15 @@ class Replay {
   /// VariationalRoute::kStepJacobians: [f_y | f_p] at (t, y) in the current
   /// segment (the runs restored to its start, the moved runs' discrete
   /// values moved along S: B's column k is f_p e_k + f_d S_k.d).
-  /// Into p (its storage reused from one point to the next).
-  void JacobianAt(double t, const StateVector& y, JacobianPoint& p);
+  /// Into p (its storage reused from one point to the next); `f_known`, if
+  /// not null, is the nominal f at (t, y) (the recording's: RecordedNode::step_f).
+  void JacobianAt(double t, const StateVector& y, JacobianPoint& p, const StateVector* f_known = nullptr);
   /// The recorded state at step time ts of the segment after node i: the
   /// grid's, else (an argument's or the end's step time) the exact run's.
   const StateVector& RecordedStateAt(std::size_t i, double ts) const;
+  /// The recorded right-hand side there, from the record RecordedStateAt
+  /// reads, or null (RecordedNode::step_f).
+  const StateVector* RecordedRhsAt(std::size_t i, double ts) const;
   /// VariationalRoute::kStepJacobians: S over the segment after node i from
   /// (t, s) at its start to its last step time, the arguments taken at each
   /// step point; t, y and s are left at the last step time.
@@ -281,13 +285,13 @@ void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
   }
 }
 
-void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p) {
+void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const StateVector* f_known) {
   p.t = t;
   p.a.setZero();
   p.b.resize(kStateSize, n_);
   RigidRun& nominal = fam_.nominal();
   const bool central = opt_.central;
-  const StateVector f = central ? StateVector{} : Rhs(nominal, t, y);
+  const StateVector f = central ? StateVector{} : f_known ? *f_known : Rhs(nominal, t, y);
   // f_y: the right-hand side reads y[0..7] only (RigidRun::Rhs: the drive work
   // and the dissipated energy never feed back), so their columns stay 0; and
   // with no wheel on the step's corner, face or foot not the position (x, z)
@@ -382,6 +386,19 @@ const StateVector& Replay::RecordedStateAt(std::size_t i, double ts) const {
   throw std::logic_error(fmt::format("sensitivities: no recorded state at t = {:.17g} s", ts));
 }
 
+const StateVector* Replay::RecordedRhsAt(std::size_t i, double ts) const {
+  for (const RunRecording* r : {&rec_, &exact_}) {
+    const RecordedNode& nd = r->nodes[i];
+    const auto it = std::lower_bound(nd.steps.begin(), nd.steps.end(), ts);
+    if (it == nd.steps.end() || *it != ts) continue;
+    const std::size_t j = static_cast<std::size_t>(it - nd.steps.begin());
+    if (j >= nd.step_f.size()) return nullptr;
+    const std::optional<StateVector>& f = nd.step_f[j];
+    return f ? &*f : nullptr;
+  }
+  return nullptr;
+}
+
 void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, double& t, StateVector& y,
                              Columns& s) {
   if (times.empty()) return;
@@ -395,7 +412,8 @@ void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, do
   for (std::size_t j = 0; j <= last; ++j)
     if (j % static_cast<std::size_t>(opt_.jacobian_stride) == 0 || j == last) {
       if (points.size() <= count) points.emplace_back();
-      JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j]), points[count++]);
+      JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j]), points[count++],
+                 j == 0 ? nullptr : RecordedRhsAt(i, all[j]));
     }
   points.resize(count);  // shrinking keeps the others' storage
   SensitivityMatrix sm(kStateSize, n_);

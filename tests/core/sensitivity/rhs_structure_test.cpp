@@ -35,7 +35,8 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
   // RhsReadsPosition is false, f(y + h e) == f(y) for e = e_x, e_z, with the
   // steps the replay takes (1e-7 relative) and a large one (1 cm, 1 m).
   // Where it is true the difference is nonzero somewhere (the check can fail).
-  long flat_points = 0, step_points = 0, step_points_moved = 0, z_free_points = 0;
+  long flat_points = 0, step_points = 0, step_points_moved = 0, z_free_points = 0, recorded_f = 0;
+  long tsit5_steps = 0, tsit5_f = 0;
   std::set<std::string> flat_modes, step_modes;
   for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
     if (entry.path().extension() != ".toml") continue;
@@ -46,6 +47,14 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
     RunRecording rec;
     RecordRun(recorded, rec);
     RigidRun run(sc);
+    long example_steps = 0, example_f = 0;
+    for (const RecordedNode& n : rec.nodes) {
+      example_steps += static_cast<long>(n.steps.size());
+      for (const auto& f : n.step_f) example_f += f.has_value();
+    }
+    std::printf("%-40s %s: %ld of %ld step ends with the recording's rhs\n", entry.path().filename().c_str(),
+                ToString(sc.simulation.integrator), example_f, example_steps);
+    if (sc.simulation.integrator == IntegratorKind::kTsit5) tsit5_steps += example_steps, tsit5_f += example_f;
     for (const RecordedNode& n : rec.nodes) {
       run.RestoreState(n.post);
       const bool reads = RhsReadsPosition(n.post.mode);
@@ -54,6 +63,12 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
         const StateVector& y = n.step_y[j];
         StateVector f{};
         if (run.Rhs(t, y.data(), f.data()) != 0) continue;
+        // The recording's own rhs at the step end, where it kept one, is this one.
+        ASSERT_EQ(n.step_f.size(), n.steps.size());
+        if (n.step_f[j]) {
+          ++recorded_f;
+          ASSERT_EQ(*n.step_f[j], f) << entry.path().filename() << " t = " << t << " mode " << PhaseName(n.post.mode);
+        }
         bool moved = false;
         for (int c : {kIx, kIz})
           for (double h : {1e-7 * std::max(1.0, std::abs(y[c])), 1e-2, 1.0}) {
@@ -95,6 +110,11 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOf
   std::printf("%ld step points in %zu modes without position reads (%ld moves of Zd with z free), %ld in %zu modes with (%ld of them moved)\n",
               flat_points, flat_modes.size(), z_free_points, step_points, step_modes.size(), step_points_moved);
   EXPECT_GT(flat_points, 1000);
+  std::printf("%ld step ends with the recording's own rhs (RecordedNode::step_f)\n", recorded_f);
+  // TSIT5's last stage is at the step's end (first same as last): measured
+  // 91 % of its step ends (the others end at a root or a stop); CVODE's
+  // last evaluation is rarely at its step's end.
+  EXPECT_GT(tsit5_f, 0.8 * tsit5_steps);
   EXPECT_GT(z_free_points, 0);  // a pivot off the ground (airborne, or the pivot lifted), where z' = Zd
   EXPECT_GE(flat_modes.size(), 6u);  // both down, wheelie, pop-up, straddle, top, the stops...
   EXPECT_GE(step_modes.size(), 3u);  // a wheel on the corner, the face, the foot

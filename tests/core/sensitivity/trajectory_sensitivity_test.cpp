@@ -267,10 +267,13 @@ TEST(TrajectorySensitivity, ForwardStepJacobiansGetTheKnotTimeThatPlainForwardDi
 }
 
 TEST(TrajectorySensitivity, TheStepJacobianRouteCostsFewerRightHandSidesThanTheStageRoute) {
-  // Per step: forward 1 + 8 + keys, central 2 (8 + keys), against 6 (1 + 2 keys);
-  // initial.delta does not enter f (its runs' models are the nominal's and
-  // u(t) does not move with it: accel_chain_rule), so the step Jacobians
-  // count three keys' columns.
+  // Per step: forward 5 + keys, central 2 (5 + keys), against 6 (1 + 2 keys):
+  // of the 8 state columns f reads, x, z and z' take no right-hand side
+  // with both wheels on level ground (rhs_structure.hpp), and forward
+  // differences take f at a step end from the recording (RecordedNode::step_f,
+  // TSIT5's last stage); initial.delta does not enter f (its runs' models
+  // are the nominal's and u(t) does not move with it: accel_chain_rule), so
+  // the step Jacobians count three keys' columns.
   const Scenario sc = FreeSlider();
   const std::vector<SensitivityParameter> ps = {
       Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
@@ -285,8 +288,8 @@ TEST(TrajectorySensitivity, TheStepJacobianRouteCostsFewerRightHandSidesThanTheS
   const long n_forward = ComputeSensitivities(sc, ps, StepJacobians(false)).rhs_evaluations;
   const long steps = Simulate(sc).solver.steps;
   EXPECT_NEAR(static_cast<double>(n_stages) / steps, 6.0 * (1 + 2 * 4), 3.0);
-  EXPECT_NEAR(static_cast<double>(n_central) / steps, 2.0 * (8 + 3), 1.5);
-  EXPECT_NEAR(static_cast<double>(n_forward) / steps, 1.0 + 8 + 3, 1.5);
+  EXPECT_NEAR(static_cast<double>(n_central) / steps, 2.0 * (5 + 3), 1.5);
+  EXPECT_NEAR(static_cast<double>(n_forward) / steps, 5.0 + 3, 1.0);
 }
 
 /// The worst difference of every known gradient of `b` from `a`'s, relative
