@@ -1,6 +1,7 @@
 #include "core/sensitivity/trajectory_sensitivity.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/sensitivity/margin_functions.hpp"
+#include "core/sensitivity/rhs_structure.hpp"
 #include "core/sensitivity/run_family.hpp"
 #include "core/sensitivity/run_recording.hpp"
 #include "core/sensitivity/variational_segment.hpp"
@@ -94,14 +96,15 @@ class Replay {
              /*backward_runs=*/o.route == VariationalRoute::kStepJacobians),
         n_(fam_.size()) {
     // The keys whose every run has the nominal's constants but the step's
-    // geometry (a profile level or time, the start speed, the gap): their
-    // f_p columns go through the drive acceleration (JacobianAt).
+    // geometry (a profile level or time, the start speed, the gap) and the
+    // tyre friction: their f_p columns go through the drive acceleration
+    // (JacobianAt) where the rhs reads neither (rhs_structure.hpp).
     accel_keys_.assign(n_, false);
     const RigidModel& m = fam_.nominal().model();
     for (int k = 0; k < n_; ++k)
-      accel_keys_[k] = SameConstantsBesidesStep(m, fam_.moved(k, +1).model()) &&
-                       SameConstantsBesidesStep(m, fam_.moved(k, -1).model()) &&
-                       (!fam_.has_backward(k) || SameConstantsBesidesStep(m, fam_.backward(k).model()));
+      accel_keys_[k] = SameRhsConstantsWithoutSlip(m, fam_.moved(k, +1).model()) &&
+                       SameRhsConstantsWithoutSlip(m, fam_.moved(k, -1).model()) &&
+                       (!fam_.has_backward(k) || SameRhsConstantsWithoutSlip(m, fam_.backward(k).model()));
   }
 
   void Run();
@@ -121,7 +124,7 @@ class Replay {
     return f;
   }
   double Guard(RigidRun& run, int i, double t, const StateVector& y) {
-    std::vector<double> g(kGuardCount);
+    std::array<double, kGuardCount> g;
     run.Guards(t, y.data(), g.data());
     return g[i];
   }
@@ -166,7 +169,13 @@ class Replay {
   /// [ta, tb]: a moved run whose profile knot at a segment end is moved past
   /// ts would evaluate the neighbouring piece of a(t).
   std::vector<int> Sides(double ts) const {
-    std::vector<int> sides(n_, 0);
+    std::vector<int> sides;
+    Sides(ts, sides);
+    return sides;
+  }
+  /// The same into `sides` (no allocation once it has n_ entries).
+  void Sides(double ts, std::vector<int>& sides) const {
+    sides.assign(n_, 0);
     for (int k = 0; k < n_; ++k) {
       bool ok[2] = {true, true};  // + and -
       if (!fam_.has_backward(k)) continue;  // forward differences without a -h run: the + side
@@ -178,7 +187,6 @@ class Replay {
       if (ok[0] && !ok[1]) sides[k] = +1;
       if (!ok[0] && ok[1]) sides[k] = -1;
     }
-    return sides;
   }
   /// One Dormand-Prince 5th-order step of (y, S) from t to t + dt (its
   /// solution weights, no error control: the nominal run chose the steps).
@@ -186,10 +194,15 @@ class Replay {
   /// VariationalRoute::kStepJacobians: [f_y | f_p] at (t, y) in the current
   /// segment (the runs restored to its start, the moved runs' discrete
   /// values moved along S: B's column k is f_p e_k + f_d S_k.d).
-  JacobianPoint JacobianAt(double t, const StateVector& y);
+  /// Into p (its storage reused from one point to the next); `f_known`, if
+  /// not null, is the nominal f at (t, y) (the recording's: RecordedNode::step_f).
+  void JacobianAt(double t, const StateVector& y, JacobianPoint& p, const StateVector* f_known = nullptr);
   /// The recorded state at step time ts of the segment after node i: the
   /// grid's, else (an argument's or the end's step time) the exact run's.
   const StateVector& RecordedStateAt(std::size_t i, double ts) const;
+  /// The recorded right-hand side there, from the record RecordedStateAt
+  /// reads, or null (RecordedNode::step_f).
+  const StateVector* RecordedRhsAt(std::size_t i, double ts) const;
   /// VariationalRoute::kStepJacobians: S over the segment after node i from
   /// (t, s) at its start to its last step time, the arguments taken at each
   /// step point; t, y and s are left at the last step time.
@@ -231,7 +244,7 @@ class Replay {
   RunFamily fam_;
   int n_;
   std::vector<std::vector<double>> node_dt_;
-  std::vector<bool> accel_keys_;  ///< key k's runs differ from the nominal only in u(t) and the step (JacobianAt)
+  std::vector<bool> accel_keys_;  ///< key k's runs differ from the nominal only in u(t), the step and mu (JacobianAt)
   Argument args_[kMarginFunctionCount];
   ArgumentPlace places_[kMarginFunctionCount];
   bool failed_rhs_ = false;
@@ -239,6 +252,11 @@ class Replay {
   double seg_t0_ = 0.0, seg_t1_ = 0.0;
   bool seg_start_is_stop_ = false, seg_end_is_stop_ = false;
   std::vector<double> seg_dt0_, seg_dt1_;
+  // scratch of JacobianSegment, kept from one segment to the next (no allocation per point or step)
+  std::vector<JacobianPoint> points_;
+  std::vector<SensitivityMatrix> s_at_;
+  std::vector<int> sides_;
+  SimState jump_pre_;  ///< scratch of Jump
 };
 
 void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
@@ -267,18 +285,30 @@ void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
   }
 }
 
-JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
-  JacobianPoint p;
+void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const StateVector* f_known) {
   p.t = t;
+  p.a.setZero();
   p.b.resize(kStateSize, n_);
   RigidRun& nominal = fam_.nominal();
   const bool central = opt_.central;
-  const StateVector f = central ? StateVector{} : Rhs(nominal, t, y);
+  const StateVector f = central ? StateVector{} : f_known ? *f_known : Rhs(nominal, t, y);
   // f_y: the right-hand side reads y[0..7] only (RigidRun::Rhs: the drive work
-  // and the dissipated energy never feed back), so their columns stay 0.
+  // and the dissipated energy never feed back), so their columns stay 0; and
+  // with no wheel on the step's corner, face or foot not the position (x, z)
+  // either (RhsReadsPosition): those columns are exactly 0 (the difference
+  // would give 0 bit for bit); the vertical velocity's column is then its
+  // kinematic row's alone (z' = Zd, or 0 where the pivot stands on flat
+  // ground), taken as the difference takes it (the same bits).
   constexpr int kReadCoordinates = 8;
+  const bool reads_position = RhsReadsPosition(nominal.state().mode);
+  const bool z_pinned = PivotOnFlat(nominal.state().mode);
   for (int c = 0; c < kReadCoordinates; ++c) {
+    if (!reads_position && (c == kIx || c == kIz)) continue;
     const double h = opt_.state_relative_step * std::max(1.0, std::abs(y[c]));
+    if (!reads_position && c == kIzDot) {
+      if (!z_pinned) p.a(kIz, c) = central ? ((y[c] + h) - (y[c] - h)) / (2 * h) : ((y[c] + h) - y[c]) / h;
+      continue;
+    }
     StateVector yp = y;
     yp[c] += h;
     const StateVector fp = Rhs(nominal, t, yp);
@@ -293,10 +323,12 @@ JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
   }
   // f_p: the moved runs at the nominal state; a side whose moved profile
   // knot lies past t is not used (Sides).
-  const std::vector<int> sides = Sides(t);
-  // A key whose runs have the nominal's constants (the step's geometry
-  // aside) reaches f here only through the drive acceleration u(t), where f
-  // reads time and the profile only through it: f_p e_k = f_u du_k/dp, with
+  Sides(t, sides_);
+  const std::vector<int>& sides = sides_;
+  // A key whose runs have the nominal's constants (the step's geometry and
+  // the tyre friction aside: SameRhsConstantsWithoutSlip) reaches f here only
+  // through the drive acceleration u(t), where f reads time and the profile
+  // only through it: f_p e_k = f_u du_k/dp (0 for mu), with
   // du_k/dp the runs' own u(t) differenced (no right-hand side) and one
   // column f_u for every such key.
   const bool through_accel = opt_.accel_chain_rule && nominal.RhsReadsTimeOnlyThroughAccel();
@@ -343,7 +375,6 @@ JacobianPoint Replay::JacobianAt(double t, const StateVector& y) {
       for (int i = 0; i < kStateSize; ++i) p.b(i, k) = (fs[i] - base[i]) / sh;
     }
   }
-  return p;
 }
 
 const StateVector& Replay::RecordedStateAt(std::size_t i, double ts) const {
@@ -355,6 +386,19 @@ const StateVector& Replay::RecordedStateAt(std::size_t i, double ts) const {
   throw std::logic_error(fmt::format("sensitivities: no recorded state at t = {:.17g} s", ts));
 }
 
+const StateVector* Replay::RecordedRhsAt(std::size_t i, double ts) const {
+  for (const RunRecording* r : {&rec_, &exact_}) {
+    const RecordedNode& nd = r->nodes[i];
+    const auto it = std::lower_bound(nd.steps.begin(), nd.steps.end(), ts);
+    if (it == nd.steps.end() || *it != ts) continue;
+    const std::size_t j = static_cast<std::size_t>(it - nd.steps.begin());
+    if (j >= nd.step_f.size()) return nullptr;
+    const std::optional<StateVector>& f = nd.step_f[j];
+    return f ? &*f : nullptr;
+  }
+  return nullptr;
+}
+
 void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, double& t, StateVector& y,
                              Columns& s) {
   if (times.empty()) return;
@@ -363,15 +407,19 @@ void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, do
   all.push_back(t);
   all.insert(all.end(), times.begin(), times.end());
   const std::size_t last = all.size() - 1;
-  std::vector<JacobianPoint> points;
-  points.reserve(last / static_cast<std::size_t>(opt_.jacobian_stride) + 2);
+  std::vector<JacobianPoint>& points = points_;
+  std::size_t count = 0;
   for (std::size_t j = 0; j <= last; ++j)
-    if (j % static_cast<std::size_t>(opt_.jacobian_stride) == 0 || j == last)
-      points.push_back(JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j])));
+    if (j % static_cast<std::size_t>(opt_.jacobian_stride) == 0 || j == last) {
+      if (points.size() <= count) points.emplace_back();
+      JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j]), points[count++],
+                 j == 0 ? nullptr : RecordedRhsAt(i, all[j]));
+    }
+  points.resize(count);  // shrinking keeps the others' storage
   SensitivityMatrix sm(kStateSize, n_);
   for (int k = 0; k < n_; ++k)
     for (int r = 0; r < kStateSize; ++r) sm(r, k) = s[k].y[r];
-  std::vector<SensitivityMatrix> s_at;
+  std::vector<SensitivityMatrix>& s_at = s_at_;
   IntegrateVariationalSegment(points, all, opt_.interpolation_points, sm, s_at, opt_.segment_scheme);
   const RecordedNode& a = rec_.nodes[i];
   for (std::size_t j = 1; j <= last; ++j) {
@@ -493,11 +541,12 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
         continue;
       }
       // The moved run restored to b.pre with its discrete values moved.
-      SimState pre = b.pre;
+      SimState& pre = jump_pre_;  // a member: its vectors keep their capacity
+      pre = b.pre;
       DiscreteValues d = DiscreteValuesOf(b.pre);
       for (int i = 0; i < kDiscreteValueCount; ++i) d[i] += o * h * s[k].d[i];
       SetDiscreteValues(pre, d);
-      RigidRun& run = fam_.moved(k, sign);
+      RigidRun& run = fam_.Detached(k, sign);  // put into pre here, not into b.post first
       run.RestoreState(pre);
       r[j] = ApplyReset(run, b, b.t + o * h * dt[k], Along(b.y_pre, o * h, v));
       same[j] = SameMode(run.state(), b.post);

@@ -1,0 +1,40 @@
+// What the rigid run's right-hand side (RigidRun::Rhs, core/sim/rigid_run.cpp)
+// reads of the state, by mode: the step-Jacobian route (trajectory_sensitivity.cpp)
+// skips the columns of f_y it does not read, which are exactly 0.
+// tests/core/sensitivity/rhs_structure_test.cpp holds these against the
+// right-hand side itself, bit for bit, at every step point of runs through
+// every phase type of the examples.
+#pragma once
+
+#include "core/model/rigid_model.hpp"
+#include "core/sim/sim_state.hpp"
+
+namespace stepsynth {
+
+/// False if, in `mode`, the right-hand side does not read the position
+/// (y[kIx], y[kIz]): every contact is on flat ground or the step's top (or
+/// none), so the contact solve sees only theta, delta and the velocities (the
+/// flat world and uniform gravity are invariant under a translation), and
+/// the kinematic rows copy velocities. A wheel on the step's corner, face or
+/// foot reads its place relative to the step. Where it is false, the
+/// vertical velocity y[kIzDot] is read only by its own kinematic row,
+/// f[kIz] = y[kIzDot] (0 where the pivot stands on flat ground: PivotOnFlat):
+/// no force depends on it (uniform gravity, rigid tyres; the drive's and the
+/// motors' speeds are horizontal).
+inline bool RhsReadsPosition(const Mode& mode) { return mode.phase.StepContactWheel() >= 0; }
+
+/// True if a and b have the same constants apart from the step's geometry
+/// and the tyres' friction coefficient: then, in a mode where the run reads
+/// time only through the drive acceleration (RigidRun::RhsReadsTimeOnlyThroughAccel:
+/// no tyre slipping, no wheel on the step's corner, face or foot), their
+/// right-hand sides are the same at every (t, accel, y). The coefficient
+/// enters only a slipping tyre's force and a wheel on the step (and the
+/// impacts, which are resets); the friction a phase requires is a guard's
+/// value, not a force.
+inline bool SameRhsConstantsWithoutSlip(const RigidModel& a, const RigidModel& b) {
+  RigidModel c = b;
+  c.tire_friction = a.tire_friction;
+  return SameConstantsBesidesStep(a, c);
+}
+
+}  // namespace stepsynth
