@@ -32,6 +32,7 @@ struct CrosscheckArgs {
   std::string mjcf_path;
   double duration_s = 0.0;
   std::vector<std::string> mujoco_options;  ///< NAME=VALUE, in order
+  bool contact_log = false;                 ///< --contact-log
   CLI::Option* json = nullptr;
   CLI::Option* mjcf = nullptr;
   CLI::Option* duration = nullptr;
@@ -53,6 +54,7 @@ int RunCrosscheckCommand(const CrosscheckArgs& a) {
     }
   }
   mujoco::MujocoRunOptions options;
+  options.contact_log = a.contact_log;
   for (const std::string& assignment : a.mujoco_options) {
     try {
       mujoco::SetMjcfOption(options.mjcf, assignment);
@@ -92,6 +94,9 @@ Command AddCrosscheckCommand(CLI::App& parent) {
                   "Set one of the MuJoCo model's numerical features, NAME=VALUE in SI (repeatable; for experiments "
                   "that switch them one at a time): " + fmt::format("{}", fmt::join(mujoco::MjcfOptionNames(), ", ")))
       ->type_name("NAME=VALUE");
+  sub->add_flag("--contact-log", a.contact_log,
+               "A diagnostic: with --json, also write MuJoCo's step-box contacts at every step they act "
+               "(mujoco.contact_log: forces on each tyre, the base's velocities)");
   AddUnitsOption(sub, a.units);
   return {sub, [args] { return RunCrosscheckCommand(*args); }, kTrajectoryLimits};
 }

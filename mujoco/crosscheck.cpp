@@ -138,6 +138,24 @@ nlohmann::json CrosscheckToJson(const Crosscheck& c) {
     for (const char* key : {"t", "x", "z", "theta", "thetadot", "delta", "deltadot", "speed"}) trajectory[key].push_back(Number(values[i++]));
   }
   mujoco["trajectory"] = std::move(trajectory);
+  if (c.mujoco_options.contact_log) {
+    // Column arrays, one entry per logged step (MujocoRunOptions::contact_log).
+    static constexpr const char* kColumns[] = {
+        "t", "x", "z", "theta", "xdot", "zdot", "thetadot", "deltadot", "rear_spin", "front_spin",
+        "rear_step_fx", "rear_step_fz", "rear_floor_n", "rear_step_penetration",
+        "front_step_fx", "front_step_fz", "front_floor_n", "front_step_penetration"};
+    nlohmann::json log = nlohmann::json::object();
+    for (const char* key : kColumns) log[key] = nlohmann::json::array();
+    for (const ContactLogSample& s : j.contact_log) {
+      const double values[] = {s.t_s, s.x_m, s.z_m, s.theta_rad, s.x_dot_mps, s.z_dot_mps, s.theta_dot_radps,
+                               s.delta_dot_mps, s.rear_spin_radps, s.front_spin_radps, s.rear_step_fx_n,
+                               s.rear_step_fz_n, s.rear_floor_n, s.rear_step_penetration_m, s.front_step_fx_n,
+                               s.front_step_fz_n, s.front_floor_n, s.front_step_penetration_m};
+      int i = 0;
+      for (const char* key : kColumns) log[key].push_back(Number(values[i++]));
+    }
+    mujoco["contact_log"] = std::move(log);
+  }
   return {{"kind", "crosscheck"},
           {"scenario_name", c.scenario.name},
           {"same_outcome", c.SameOutcome()},

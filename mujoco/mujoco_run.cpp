@@ -21,7 +21,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Addresses of what the runner reads and writes in the exported model.
 struct Ids {
-  int x_q, x_v, pitch_q, pitch_v, rear_spin_v, front_spin_v;
+  int x_q, x_v, z_v, pitch_q, pitch_v, rear_spin_v, front_spin_v;
   int slider_q = -1, slider_v = -1;
   int rear_body, front_body, rear_tyre, front_tyre, floor, step = -1;
   int rear_act = -1, front_act = -1;
@@ -34,6 +34,7 @@ Ids FindIds(const MujocoModel& mj, const Scenario& s) {
   Ids ids{};
   ids.x_q = qpos(names::kJointX);
   ids.x_v = dof(names::kJointX);
+  ids.z_v = dof(names::kJointZ);
   ids.pitch_q = qpos(names::kJointPitch);
   ids.pitch_v = dof(names::kJointPitch);
   ids.rear_spin_v = dof(names::kJointRearSpin);
@@ -306,6 +307,53 @@ void Classify(const Scenario& s, const MujocoRunOptions& o, const State& st, con
   }
 }
 
+/// The step box's force on one tyre, world x and z (N), the floor's normal
+/// force on it and its deepest sinkage into the box: every contact counts.
+struct StepForce {
+  double fx = 0.0, fz = 0.0, floor_n = 0.0, penetration_m = 0.0;
+  bool touching = false;
+};
+
+StepForce ReadStepForce(const mjModel* m, const mjData* d, const Ids& ids, int tyre) {
+  StepForce out;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != tyre && c.geom2 != tyre) continue;
+    const int other = c.geom1 == tyre ? c.geom2 : c.geom1;
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    if (other == ids.floor) {
+      out.floor_n += f[0];
+      continue;
+    }
+    if (other != ids.step) continue;
+    // f is in the contact frame (rows of c.frame: normal, two tangents) and
+    // acts on geom2 (the normal points from geom1 to geom2).
+    const double sign = c.geom2 == tyre ? 1.0 : -1.0;
+    for (int k = 0; k < 3; ++k) {
+      out.fx += sign * f[k] * c.frame[3 * k + 0];
+      out.fz += sign * f[k] * c.frame[3 * k + 2];
+    }
+    out.penetration_m = std::max(out.penetration_m, -c.dist);
+    out.touching = out.touching || c.dist < 0.0 || f[0] > 0.0;
+  }
+  return out;
+}
+
+/// One step of the contact log, if a tyre touches the step box or touched it
+/// within the tail.
+void LogContacts(const MujocoRunOptions& o, const mjModel* m, const mjData* d, const Ids& ids, const State& st,
+                 double riser_x, double& last_touch_s, std::vector<ContactLogSample>& log) {
+  if (ids.step < 0) return;
+  const StepForce rear = ReadStepForce(m, d, ids, ids.rear_tyre);
+  const StepForce front = ReadStepForce(m, d, ids, ids.front_tyre);
+  if ((rear.touching && st.rear_x < riser_x) || (front.touching && st.front_x < riser_x)) last_touch_s = st.t;
+  if (!(st.t - last_touch_s <= o.contact_log_tail_s)) return;
+  log.push_back({st.t, st.x, st.z, st.theta, st.speed, d->qvel[ids.z_v], st.theta_dot, st.delta_dot,
+                 d->qvel[ids.rear_spin_v], d->qvel[ids.front_spin_v], rear.fx, rear.fz, rear.floor_n,
+                 rear.penetration_m, front.fx, front.fz, front.floor_n, front.penetration_m});
+}
+
 bool BadState(const mjData* d) {
   return d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQPOS].number > 0 ||
          d->warning[mjWARN_BADQVEL].number > 0;
@@ -334,6 +382,7 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
   Track(s, o, m, d, ids, st, tr);
   bool finished = false;
   std::optional<double> rest_since;  // at rest on the top since
+  double last_step_touch_s = -kInf;  // the contact log's last step-box touch
   while (!finished && d->time < s.simulation.duration_s - 0.5 * m->opt.timestep) {
     Command(s, o, m, d, ids, st, tr);
     mj_step(m, d);
@@ -346,6 +395,7 @@ MujocoRun RunMujoco(const Scenario& s, const MujocoRunOptions& o) {
       break;
     }
     Track(s, o, m, d, ids, st, tr);
+    if (o.contact_log) LogContacts(o, m, d, ids, st, s.RiserX(), last_step_touch_s, run.contact_log);
     if (st.t >= next_sample) {
       run.trajectory.push_back({st.t, st.x, st.z, st.theta, st.theta_dot, st.delta, st.delta_dot, st.speed});
       next_sample += sample_period;

@@ -49,6 +49,25 @@ struct MujocoRunOptions {
   /// An axle is on the top when its height is within this of H + r, m.
   double on_top_tolerance_m = 0.005;
   double sample_rate_hz = 200.0;   ///< trajectory samples kept, Hz
+  /// A diagnostic, off by default: record every step at which a tyre touches
+  /// the step box (any force) with its centre before the riser line (on the
+  /// corner or the face, not the top), and the steps up to
+  /// contact_log_tail_s after the last such contact (MujocoRun::contact_log).
+  bool contact_log = false;
+  double contact_log_tail_s = 0.02;  ///< s
+};
+
+/// One MuJoCo step of the contact log (MujocoRunOptions::contact_log): the
+/// base's generalised velocities and, per tyre, the step box's force on it
+/// (world frame, summed over its contacts with the box), the floor's normal
+/// force and the deepest sinkage into the box. SI units.
+struct ContactLogSample {
+  double t_s;
+  double x_m, z_m, theta_rad;            ///< rear axle, pitch
+  double x_dot_mps, z_dot_mps, theta_dot_radps, delta_dot_mps;
+  double rear_spin_radps, front_spin_radps;  ///< hinge speeds relative to the body
+  double rear_step_fx_n, rear_step_fz_n, rear_floor_n, rear_step_penetration_m;
+  double front_step_fx_n, front_step_fz_n, front_floor_n, front_step_penetration_m;
 };
 
 struct MujocoSample {
@@ -69,6 +88,7 @@ struct MujocoRun {
   TyreContact rear_contact, front_contact;
   double drive_gain = 0.0;
   std::vector<MujocoSample> trajectory;
+  std::vector<ContactLogSample> contact_log;  ///< empty unless MujocoRunOptions::contact_log
 };
 
 /// Exports the scenario (ExportMjcf) and runs it for simulation.duration.

@@ -162,6 +162,10 @@ py::tuple Crosscheck(const py::object& source, const py::dict& overrides, const 
   mujoco::MujocoRunOptions options;
   for (const auto& [name, value] : mujoco_options) {
     const std::string key = py::str(name);
+    if (key == "contact_log") {  // the run's diagnostic (MujocoRunOptions::contact_log), not a model feature
+      options.contact_log = py::cast<bool>(value);
+      continue;
+    }
     try {
       mujoco::SetMjcfOption(options.mjcf, key, py::cast<double>(value));
     } catch (const py::cast_error&) {
