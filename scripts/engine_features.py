@@ -10,8 +10,9 @@ default:
 - MuJoCo's numerical features (`stepsynth crosscheck --mujoco-option`): its wheels'
   mass and spin inertia (`wheel_mass_fraction`), the tyres' stiffness and damping, the
   drive servo's time constant, MuJoCo's own step (a convergence check, not a feature);
-- the rigid model's choices: the speed-servo drive (`robot.traction = "slip"`) and the
-  impact law (`simulation.impact`);
+- the rigid model's choices: the speed-servo drive (`robot.traction = "slip"`), the
+  impact law (`simulation.impact`) and the corner landing's restitution
+  (`simulation.corner_restitution`);
 - physics put into both: wheels with MuJoCo's default mass and spin inertia in the rigid
   model too (`[drivetrain] wheel_mass`, `wheel_inertia`), rail friction switched off in
   both (MuJoCo's is a constant mu m g, the rigid model's mu |N_rail|).
@@ -94,6 +95,13 @@ VARIANTS = {
     "rigid_impact_complementarity": ("rigid: impact law \"complementarity\" (default \"frictional\")",
                                      set_key("simulation", "impact", "complementarity"), {}),
     "no_rail_friction": ("both: rail friction 0", set_key("slider", "rail_friction", 0.0), {}),
+    "rigid_corner_restitution_0.2": ("rigid: a wheel landing on the corner rebounds at 0.2 of its normal approach "
+                                     "speed (simulation.corner_restitution = 0.2, MuJoCo's tyre's median measured "
+                                     "by scripts/corner_landing.py; default 0, plastic)",
+                                     set_key("simulation", "corner_restitution", 0.2), {}),
+    "slip_and_corner_restitution_0.2": ("rigid \"slip\" drive and corner restitution 0.2 together",
+                                        lambda sc: set_key("simulation", "corner_restitution", 0.2)(
+                                            set_key("robot", "traction", "slip")(sc)), {}),
 }
 
 

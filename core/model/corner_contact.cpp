@@ -291,7 +291,8 @@ StepContactDynamics SolveStepContactDynamics(const RigidModel& model, const Phas
 }
 
 StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
-                                   int drive_wheel, double tire_friction, double rim_speed_mps) {
+                                   int drive_wheel, double tire_friction, double rim_speed_mps,
+                                   const std::array<double, 2>& separation_mps) {
   const MassMatrixAndBias mb = ComputeMassMatrixAndBias(model, pivot, y);
   const Eigen::Map<const Vector4d> qd(y + 4);
   std::array<WheelContact, 2> wc;
@@ -317,6 +318,7 @@ StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, 
       if (SurfaceOfWheel(after, w) == Surface::kNone) continue;
       ConstraintRow row;
       row.jacobian = row.direction = wc[w].normal_row;  // plastic: normal velocity 0 after
+      row.target = separation_mps[w];                   // or the restitution's rebound
       if (w == drive_wheel && slide != 0.0) row.direction += slide * tire_friction * wc[w].force_dir;
       p.normal[w] = p.rows.Add(row);
     }

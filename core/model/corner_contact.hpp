@@ -151,9 +151,13 @@ struct StepImpactSolution {
 /// NaN (the default) holds the axle's own speed along it (a wheel rolling on
 /// through the impact). A wheel rolling on the ground into the riser face
 /// holds its rolling speed, now directed up the face.
+/// `separation_mps[w]`: the normal velocity wheel w's contact leaves with
+/// (>= 0; Newton's restitution, simulation.corner_restitution); 0, the
+/// default, is the plastic impact.
 StepImpactSolution SolveStepImpact(const RigidModel& model, const Phase& after, Pivot pivot, const double* y,
                                    int drive_wheel, double tire_friction,
-                                   double rim_speed_mps = std::numeric_limits<double>::quiet_NaN());
+                                   double rim_speed_mps = std::numeric_limits<double>::quiet_NaN(),
+                                   const std::array<double, 2>& separation_mps = {0.0, 0.0});
 
 /// A second derivation, for checking: the pivot axle on the corner described
 /// by its polar angle psi about the corner (X = x_s - d sin psi, Z = H + d cos

@@ -177,7 +177,8 @@ Phase RollOntoTop(const Phase& phase) {
 }
 
 CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
-                         Surface surface, int drive_wheel, double tire_friction, double rim_speed_mps) {
+                         Surface surface, int drive_wheel, double tire_friction, double rim_speed_mps,
+                         double min_rebound_mps) {
   Phase all = before;
   all.skid = Skid::kNone;
   all.corner_slip = CornerSlip::kStick;
@@ -195,8 +196,20 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
     std::copy(y, y + kStateSize, l.y_after.begin());
     ChangePivot(model, pivot, l.pivot, l.y_after.data());
     const int dw = drive_wheel >= 0 && SurfaceOf(p, drive_wheel) != Surface::kNone ? drive_wheel : -1;
-    const StepImpactSolution imp =
-        SolveStepImpact(model, p, l.pivot, l.y_after.data(), dw, tire_friction, dw >= 0 ? rim_speed_mps : NAN);
+    // Restitution at the corner: the landing wheel leaves at e times its
+    // approach speed along the normal (a rebound below min_rebound_mps is
+    // plastic: a rocking sequence of ever smaller bounces ends in contact).
+    std::array<double, 2> separation{0.0, 0.0};
+    if (model.corner_restitution > 0.0 && surface == Surface::kCorner && SurfaceOf(p, wheel) == Surface::kCorner) {
+      const double approach = -NormalVelocity(model, l.pivot, wheel, surface, l.y_after.data());
+      const double rebound = model.corner_restitution * approach;
+      if (approach > 0.0 && rebound >= min_rebound_mps) {
+        separation[wheel] = rebound;
+        l.bounced = true, l.rebound_mps = rebound;
+      }
+    }
+    const StepImpactSolution imp = SolveStepImpact(model, p, l.pivot, l.y_after.data(), dw, tire_friction,
+                                                   dw >= 0 ? rim_speed_mps : NAN, separation);
     l.ok = imp.ok;
     if (!imp.ok) return tr;
     for (int i = 0; i < 4; ++i) l.y_after[4 + i] = imp.qd_after(i);

@@ -99,6 +99,10 @@ struct CornerLanding {
   bool slid = false;
   bool consistent = true;
   bool ok = true;
+  /// The landing wheel rebounds off the corner (restitution > 0): it leaves
+  /// at `rebound_mps` along the corner's normal, so the caller releases it.
+  bool bounced = false;
+  double rebound_mps = 0.0;
 };
 /// `rim_speed_mps` as in SolveStepImpact (NaN: the axle's own tangent speed),
 /// for the rolling driven wheel `drive_wheel` wherever it stands (the caller
@@ -108,8 +112,13 @@ struct CornerLanding {
 /// wheel): the set is consistent only if the impulse sends it up (a driven
 /// wheel climbing the face at its rim speed, or thrown up by friction); one
 /// arriving from the air may slide either way (down to the step's foot).
+/// On the corner with model.corner_restitution = e > 0 the landing wheel's
+/// contact leaves at e times its approach speed along the corner's normal
+/// (the other contacts stay plastic), unless that rebound is slower than
+/// `min_rebound_mps` (simulation.zeno_velocity): then the landing is plastic.
 CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
                          Surface surface, int drive_wheel, double tire_friction,
-                         double rim_speed_mps = std::numeric_limits<double>::quiet_NaN());
+                         double rim_speed_mps = std::numeric_limits<double>::quiet_NaN(),
+                         double min_rebound_mps = 0.0);
 
 }  // namespace stepsynth

@@ -46,6 +46,7 @@ struct RigidModel {
   double friction_smoothing;                   ///< m/s
   bool coulomb_rail;                           ///< simulation.rail_friction_model = "coulomb"
   double tire_friction;                        ///< mu of the tyres on the ground and the step
+  double corner_restitution;                   ///< simulation.corner_restitution (0: plastic corner landings)
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
   bool rear_driven, front_driven;

@@ -203,6 +203,12 @@ struct SimulationOptions {
   double nose_limit_rad = 80.0 * 3.14159265358979323846 / 180.0;  ///< -theta beyond which it flipped forward
   double sample_rate_hz = 200.0;             ///< trajectory samples per second (0: events only)
   ImpactModel impact = ImpactModel::kFrictional;
+  /// Newton's restitution of a wheel landing on the step's corner: it leaves
+  /// the corner at this fraction of its approach speed along the corner's
+  /// normal (0, the default: the plastic impact; docs/model.md section 9,
+  /// "Restitution at the corner"). A rebound slower than zeno_velocity ends
+  /// in contact, as a plastic one.
+  double corner_restitution = 0.0;
   TractionTorque traction_torque = TractionTorque::kExact;
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s (kSmooth only).
   double friction_smoothing_mps = 1e-4;

@@ -31,8 +31,8 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
                      : rolls_in                       ? k.vx
                                                       : std::numeric_limits<double>::quiet_NaN();
   const double e_before = MechanicalEnergy(model_, pivot, y.data());
-  const CornerLanding l =
-      LandOnStep(model_, before, pivot, y.data(), wheel, surface, rolling, model_.tire_friction, rim);
+  const CornerLanding l = LandOnStep(model_, before, pivot, y.data(), wheel, surface, rolling, model_.tire_friction,
+                                     rim, sc_.simulation.zeno_velocity_mps);
   if (!l.ok) return false;
   if (surface == Surface::kFace && (!l.consistent || SurfaceOf(l.phase, wheel) != Surface::kFace)) return false;
   StateVector ya = l.y_after;
@@ -47,7 +47,9 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
                                    WheelName(wheel), surface == Surface::kCorner ? "corner" : "face", before.Name()));
   }
   state_.tracker.Clearance(wheel, model_.step.TouchMargin(k.x, k.z, k.vx, k.vz));
-  SelectConsistentMode(y, l.phase, -1, true);
+  // A wheel that rebounds off the corner (simulation.corner_restitution)
+  // leaves it: the contact sets are chosen without it.
+  SelectConsistentMode(y, l.phase, l.bounced ? wheel : -1, !l.bounced);
   // From the located root a released wheel's step guard started at 0 or
   // below, and a push back into the step went through it unseen.
   PlaceReleasedWheel(y, wheel, l.phase);

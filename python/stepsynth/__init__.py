@@ -114,7 +114,8 @@ def crosscheck(source, *, mujoco_options=None, **overrides):
     ``json`` holds both verdicts. Overrides as for :func:`simulate`
     (``duration=`` is the CLI's ``--duration``). ``mujoco_options`` is the
     CLI's ``--mujoco-option``: ``{"tyre_stiffness": 1e6, ...}``, SI values
-    (``json["mujoco"]["options"]`` echoes every one)."""
+    (``json["mujoco"]["options"]`` echoes every one); ``"contact_log": 1`` is the
+    CLI's ``--contact-log`` (``json["mujoco"]["contact_log"]``)."""
     return Run(*_core.crosscheck(_source(source), _overrides(overrides), dict(mujoco_options or {})))
 
 

@@ -51,6 +51,7 @@ SS.SCENARIO_UNITS = {
   "simulation.nose_limit": "rad",
   "simulation.sample_rate": "Hz",
   "simulation.impact": "",
+  "simulation.corner_restitution": "1",
   "simulation.traction_torque": "",
   "simulation.friction_smoothing": "m/s",
   "simulation.rail_friction_model": "",

@@ -332,6 +332,58 @@ TEST(CornerContact, LandingOnTheCornerKeepsAngularMomentumAboutItAndLosesEnergy)
   EXPECT_NEAR((M * imp.qd_after)(3), (M * Vector4d(y[4], y[5], y[6], y[7]))(3), 1e-12);
 }
 
+// Restitution at the corner (simulation.corner_restitution, docs/model.md
+// section 9): one frictionless contact with normal row n (n . qd the normal
+// velocity) and mass matrix M. By hand: the plastic impulse is
+// P0 = -m_eff v_n with m_eff = 1 / (n^T M^-1 n); with restitution e the
+// contact leaves at -e v_n, so P = (1 + e) P0, qd+ = qd + M^-1 n P, and the
+// energy lost is (1 - e^2) m_eff v_n^2 / 2 (none at e = 1). No tangential
+// impulse: the angular momentum about the corner is kept.
+TEST(CornerContact, RestitutionAtTheCornerMatchesTheClosedForm) {
+  const RigidModel m(Robot(DriveLayout::kRear));  // the front passes no tangential impulse
+  const Phase after{Surface::kNone, Surface::kCorner};
+  StateVector y = FrontOnCorner(m, 0.7, 0.0);  // the front on the corner, the rear in the air
+  y[1] += 0.004;                               // (the rear axle lifted, the front kept on the corner)
+  y[2] = std::asin((m.step.height_m + m.wheel_radius * std::cos(0.7) - y[1]) / m.wheelbase);
+  y[0] = m.step.riser_x_m - m.wheel_radius * std::sin(0.7) - m.wheelbase * std::cos(y[2]);
+  y[4] = 1.3, y[5] = 0.05, y[6] = -0.4, y[7] = 0.2;  // forward into the corner, nose down
+  const AxlePoint axle = ComputeAxlePoint(m, Pivot::kRear, 1, y.data());
+  const StepContactFrame f = m.step.CornerFrame(axle.position.x(), axle.position.y());
+  ASSERT_NEAR(f.distance_m, m.wheel_radius, 1e-12);
+  const Vector4d n = axle.jacobian.transpose() * Vector2d(f.normal_x, f.normal_z);
+  const Vector4d qd(y[4], y[5], y[6], y[7]);
+  const double vn = n.dot(qd);
+  ASSERT_LT(vn, -0.5);
+  const Matrix4d M = ComputeMassMatrixAndBias(m, Pivot::kRear, y.data()).mass;
+  const Vector4d Minv_n = M.ldlt().solve(n);
+  const double m_eff = 1.0 / n.dot(Minv_n);
+  const Vector2d corner(m.step.riser_x_m, m.step.height_m);
+  const double e_before = MechanicalEnergy(m, Pivot::kRear, y.data());
+  for (double e : {0.0, 0.2, 0.5, 1.0}) {
+    const StepImpactSolution imp =
+        SolveStepImpact(m, after, Pivot::kRear, y.data(), -1, 0.8, std::nan(""), {0.0, -e * vn});
+    ASSERT_TRUE(imp.ok) << e;
+    const double p = -(1.0 + e) * m_eff * vn;
+    EXPECT_NEAR(imp.normal_impulse[1], p, 1e-12 * p) << e;
+    EXPECT_NEAR(imp.normal_velocity[1], -e * vn, 1e-12) << e;
+    EXPECT_LT((imp.qd_after - (qd + Minv_n * p)).norm(), 1e-12) << e;
+    EXPECT_EQ(imp.tangential_impulse[1], 0.0) << e;
+    StateVector ya = y;
+    for (int i = 0; i < 4; ++i) ya[4 + i] = imp.qd_after(i);
+    const double loss = e_before - MechanicalEnergy(m, Pivot::kRear, ya.data());
+    EXPECT_NEAR(loss, 0.5 * (1.0 - e * e) * m_eff * vn * vn, 1e-12) << e;
+    EXPECT_GE(loss, -1e-12) << e;  // never gained
+    EXPECT_NEAR(AngularMomentumAbout(m, Pivot::kRear, ya.data(), corner),
+                AngularMomentumAbout(m, Pivot::kRear, y.data(), corner), 1e-12)
+        << e;
+  }
+  // e = 0 is the plastic impact, bit for bit (the default path).
+  const StepImpactSolution plastic = SolveStepImpact(m, after, Pivot::kRear, y.data(), -1, 0.8);
+  const StepImpactSolution zero = SolveStepImpact(m, after, Pivot::kRear, y.data(), -1, 0.8, std::nan(""), {0.0, 0.0});
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(plastic.qd_after(i), zero.qd_after(i));
+  EXPECT_EQ(plastic.normal_impulse[1], zero.normal_impulse[1]);
+}
+
 TEST(CornerContact, ADrivenWheelHoldingItsSpeedSlidesBeyondTheFrictionCone) {
   const Phase after{Surface::kGround, Surface::kCorner};
   // A front-drive robot: the corner wheel holds its rim speed if friction allows.

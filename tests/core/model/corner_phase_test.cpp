@@ -76,6 +76,53 @@ TEST(CornerPhase, LandingTheFrontOnTheCornerFromAWheelie) {
   EXPECT_LE(MechanicalEnergy(m, l.pivot, l.y_after.data()), e_before + l.drive_work + 1e-12);
 }
 
+// simulation.corner_restitution: the landing wheel leaves the corner at e
+// times its normal approach speed and LandOnStep says so (the caller then
+// releases it); a rebound slower than min_rebound_mps (zeno_velocity) is a
+// plastic landing, as with e = 0; e = 0 is the default, bit for bit.
+TEST(CornerPhase, ALandingWithRestitutionReboundsOffTheCorner) {
+  Scenario sc;
+  sc.robot.drive = DriveLayout::kRear;
+  sc.profile = AccelerationProfile({{0.0, 0.0}});
+  const RigidModel plastic_model(sc);
+  sc.simulation.corner_restitution = 0.3;
+  const RigidModel m(sc);
+  const double r = m.wheel_radius, H = m.step.height_m, L = m.wheelbase;
+  const double psi = 0.5;
+  StateVector y{};
+  y[1] = r + 0.01;  // the whole robot in the air
+  y[2] = std::asin((H + r * std::cos(psi) - y[1]) / L);
+  y[0] = m.step.riser_x_m - r * std::sin(psi) - L * std::cos(y[2]);
+  y[4] = 1.2, y[5] = -0.1, y[6] = -0.5, y[7] = 0.2;
+  const Phase before{Surface::kNone, Surface::kNone};
+  const double approach = -CornerNormalVelocity(m, Pivot::kRear, 1, y);
+  ASSERT_GT(approach, 0.3);
+  const double e_before = MechanicalEnergy(m, Pivot::kRear, y.data());
+
+  const CornerLanding bounce = LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.8, NAN, 0.01);
+  ASSERT_TRUE(bounce.ok);
+  EXPECT_TRUE(bounce.consistent);
+  EXPECT_TRUE(bounce.bounced);
+  EXPECT_NEAR(bounce.rebound_mps, 0.3 * approach, 1e-15);
+  EXPECT_NEAR(CornerNormalVelocity(m, bounce.pivot, 1, bounce.y_after), 0.3 * approach, 1e-12);
+  const double e_bounce = MechanicalEnergy(m, bounce.pivot, bounce.y_after.data());
+  EXPECT_LE(e_bounce, e_before + 1e-12);
+
+  const CornerLanding plastic =
+      LandOnStep(plastic_model, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.8, NAN, 0.01);
+  const CornerLanding plain = LandOnStep(plastic_model, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.8);
+  EXPECT_FALSE(plastic.bounced);
+  EXPECT_NEAR(CornerNormalVelocity(m, plastic.pivot, 1, plastic.y_after), 0.0, 1e-12);
+  EXPECT_LT(MechanicalEnergy(m, plastic.pivot, plastic.y_after.data()), e_bounce);  // a plastic impact loses more
+  for (int i = 0; i < kStateSize; ++i) EXPECT_EQ(plastic.y_after[i], plain.y_after[i]) << i;
+
+  // A rebound below min_rebound_mps ends in contact: the plastic landing.
+  const CornerLanding slow =
+      LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.8, NAN, 0.3 * approach + 1e-6);
+  EXPECT_FALSE(slow.bounced);
+  for (int i = 0; i < kStateSize; ++i) EXPECT_EQ(slow.y_after[i], plastic.y_after[i]) << i;
+}
+
 TEST(CornerPhase, ADrivenWheelRollingIntoTheFaceClimbsItOnlyWithFriction) {
   const RigidModel m = Robot(DriveLayout::kRear);
   const double r = m.wheel_radius;

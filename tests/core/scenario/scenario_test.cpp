@@ -105,6 +105,10 @@ TEST(Scenario, SimulationOptions) {
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.simulation.sample_rate_hz = -1; }),
                   "simulation.sample_rate");
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.slider.stop_restitution = -0.1; }), "[0, 1]");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.simulation.corner_restitution = 1.2; }),
+                  "simulation.corner_restitution = 1.2: must be in [0, 1] (0 plastic, 1 elastic)");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.simulation.corner_restitution = -0.1; }),
+                  "simulation.corner_restitution");
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.simulation.max_events = 0; }),
                   "simulation.max_events");
   Scenario right_angle;
