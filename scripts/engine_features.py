@@ -99,6 +99,13 @@ VARIANTS = {
                                      "speed (simulation.corner_restitution = 0.2, MuJoCo's tyre's median measured "
                                      "by scripts/corner_landing.py; default 0, plastic)",
                                      set_key("simulation", "corner_restitution", 0.2), {}),
+    "rigid_corner_landing_held": ("rigid: a driven wheel landing on the corner from the air holds its rims' speed "
+                                  "with Coulomb friction (simulation.corner_landing_drive = \"held\"; default "
+                                  "\"free\": no tangential impulse)",
+                                  set_key("simulation", "corner_landing_drive", "held"), {}),
+    "slip_and_corner_landing_held": ("rigid \"slip\" drive and corner_landing_drive = \"held\" together",
+                                     lambda sc: set_key("simulation", "corner_landing_drive", "held")(
+                                         set_key("robot", "traction", "slip")(sc)), {}),
     "slip_and_corner_restitution_0.2": ("rigid \"slip\" drive and corner restitution 0.2 together",
                                         lambda sc: set_key("simulation", "corner_restitution", 0.2)(
                                             set_key("robot", "traction", "slip")(sc)), {}),

@@ -178,7 +178,7 @@ Phase RollOntoTop(const Phase& phase) {
 
 CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
                          Surface surface, int drive_wheel, double tire_friction, double rim_speed_mps,
-                         double min_rebound_mps) {
+                         double min_rebound_mps, double landing_rim_mps) {
   Phase all = before;
   all.skid = Skid::kNone;
   all.corner_slip = CornerSlip::kStick;
@@ -195,7 +195,16 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
     l.pivot = PivotOf(p, pivot);
     std::copy(y, y + kStateSize, l.y_after.begin());
     ChangePivot(model, pivot, l.pivot, l.y_after.data());
-    const int dw = drive_wheel >= 0 && SurfaceOf(p, drive_wheel) != Surface::kNone ? drive_wheel : -1;
+    int dw = drive_wheel >= 0 && SurfaceOf(p, drive_wheel) != Surface::kNone ? drive_wheel : -1;
+    double rim = rim_speed_mps;
+    // simulation.corner_landing_drive = "held": a driven wheel landing on the
+    // corner from the air, with no rolling driven wheel closed, holds its rims.
+    if (dw < 0 && std::isfinite(landing_rim_mps) && surface == Surface::kCorner &&
+        SurfaceOf(p, wheel) == Surface::kCorner && model.Driven(wheel == 0)) {
+      dw = wheel;
+      rim = landing_rim_mps;
+      l.landing_held = true;
+    }
     // Restitution at the corner: the landing wheel leaves at e times its
     // approach speed along the normal (a rebound below min_rebound_mps is
     // plastic: a rocking sequence of ever smaller bounces ends in contact).
@@ -209,7 +218,7 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
       }
     }
     const StepImpactSolution imp = SolveStepImpact(model, p, l.pivot, l.y_after.data(), dw, tire_friction,
-                                                   dw >= 0 ? rim_speed_mps : NAN, separation);
+                                                   dw >= 0 ? rim : NAN, separation);
     l.ok = imp.ok;
     if (!imp.ok) return tr;
     for (int i = 0; i < 4; ++i) l.y_after[4 + i] = imp.qd_after(i);

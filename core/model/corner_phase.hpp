@@ -103,6 +103,8 @@ struct CornerLanding {
   /// at `rebound_mps` along the corner's normal, so the caller releases it.
   bool bounced = false;
   double rebound_mps = 0.0;
+  /// The landing wheel held its rims' speed (landing_rim_mps) in the impact.
+  bool landing_held = false;
 };
 /// `rim_speed_mps` as in SolveStepImpact (NaN: the axle's own tangent speed),
 /// for the rolling driven wheel `drive_wheel` wherever it stands (the caller
@@ -112,6 +114,10 @@ struct CornerLanding {
 /// wheel): the set is consistent only if the impulse sends it up (a driven
 /// wheel climbing the face at its rim speed, or thrown up by friction); one
 /// arriving from the air may slide either way (down to the step's foot).
+/// `landing_rim_mps` (finite only with simulation.corner_landing_drive =
+/// "held", for a driven landing wheel): in a trial set without the rolling
+/// driven wheel, the landing wheel on the corner holds this rim speed along
+/// its tangent as far as friction allows (the held wheel of SolveStepImpact).
 /// On the corner with model.corner_restitution = e > 0 the landing wheel's
 /// contact leaves at e times its approach speed along the corner's normal
 /// (the other contacts stay plastic), unless that rebound is slower than
@@ -119,6 +125,7 @@ struct CornerLanding {
 CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot pivot, const double* y, int wheel,
                          Surface surface, int drive_wheel, double tire_friction,
                          double rim_speed_mps = std::numeric_limits<double>::quiet_NaN(),
-                         double min_rebound_mps = 0.0);
+                         double min_rebound_mps = 0.0,
+                         double landing_rim_mps = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace stepsynth

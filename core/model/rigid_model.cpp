@@ -109,6 +109,7 @@ RigidModel::RigidModel(const Scenario& sc)
       delta_front_stop(sc.slider.DeltaAtFrontStop()),
       friction_smoothing(sc.simulation.friction_smoothing_mps),
       coulomb_rail(sc.simulation.rail_friction_model == RailFriction::kCoulomb),
+      corner_landing_held(sc.simulation.corner_landing_drive == CornerLandingDrive::kHeld),
       tire_friction(sc.robot.tire_friction),
       corner_restitution(sc.simulation.corner_restitution),
       traction_arm(sc.simulation.traction_torque == TractionTorque::kExact ? sc.robot.wheel_radius_m : 0.0),
@@ -152,7 +153,7 @@ auto ConstantsBesidesStep(const RigidModel& m) {
                   m.base_inertia, m.slider_inertia, m.stiffness, m.damping, m.rail_friction, m.slider_rest,
                   m.slider_height, m.rail_cos, m.rail_sin, m.delta_rear_stop, m.delta_front_stop,
                   m.friction_smoothing, m.coulomb_rail, m.tire_friction, m.traction_arm, m.simple_torque,
-                  m.rear_driven, m.front_driven, m.tyre_slip, m.corner_restitution, m.drive, d.spin_inertia, d.torque_limited,
+                  m.rear_driven, m.front_driven, m.tyre_slip, m.corner_landing_held, m.corner_restitution, m.drive, d.spin_inertia, d.torque_limited,
                   d.wheel_inertia, d.rotor_inertia[0], d.rotor_inertia[1], d.gear_ratio, d.stall_torque_wheel,
                   d.free_speed_wheel, d.current_torque_wheel, t.inertia_about_pivot[0], t.inertia_about_pivot[1],
                   t.base_weight_neg, t.slider_weight, t.total_weight_neg);

@@ -45,6 +45,7 @@ struct RigidModel {
   double delta_rear_stop, delta_front_stop;    ///< delta at the end stops (m)
   double friction_smoothing;                   ///< m/s
   bool coulomb_rail;                           ///< simulation.rail_friction_model = "coulomb"
+  bool corner_landing_held;                    ///< simulation.corner_landing_drive = "held"
   double tire_friction;                        ///< mu of the tyres on the ground and the step
   double corner_restitution;                   ///< simulation.corner_restitution (0: plastic corner landings)
   double traction_arm;                         ///< r (exact torque) or 0 (simple)

@@ -106,6 +106,16 @@ STEPSYNTH_ENUM_NAMES(CvodeMethod, "adams", "bdf")
 /// landing wheel included).
 enum class ImpactModel { kComplementarity, kSimple, kFrictional };
 STEPSYNTH_ENUM_NAMES(ImpactModel, "complementarity", "simple", "frictional")
+/// A driven wheel landing on the step's corner from the air: kFree (the
+/// default) takes no tangential impulse (its rims' speed is not modelled in
+/// the air); kHeld turns at the drive's rim speed (the speed servo's
+/// reference with robot.traction = "slip", else the rolling driven axle's
+/// speed) and the impact gives it Coulomb friction against that speed
+/// (sticking within mu times the normal impulse, else sliding on the cone's
+/// edge), when no rolling driven wheel stays closed in the impact
+/// (docs/model.md section 9, "A driven wheel landing on the corner").
+enum class CornerLandingDrive { kFree, kHeld };
+STEPSYNTH_ENUM_NAMES(CornerLandingDrive, "free", "held")
 /// Reaction torque of the traction on the body: r times the exact horizontal
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
@@ -209,6 +219,7 @@ struct SimulationOptions {
   /// "Restitution at the corner"). A rebound slower than zeno_velocity ends
   /// in contact, as a plastic one.
   double corner_restitution = 0.0;
+  CornerLandingDrive corner_landing_drive = CornerLandingDrive::kFree;  ///< CornerLandingDrive
   TractionTorque traction_torque = TractionTorque::kExact;
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s (kSmooth only).
   double friction_smoothing_mps = 1e-4;

@@ -192,6 +192,7 @@ void AddSimulation(std::vector<FieldSpec>& t) {
   t.back().unit = "Hz";
   t.push_back(ENUM(ImpactModel, simulation.impact, "simulation.impact", "\"frictional\"", "landing impulse: \"frictional\" (Coulomb friction at every driven contact), \"complementarity\" (no friction limit) or \"simple\" (thesis)"));
   t.push_back(Quantity("simulation.corner_restitution", D::kDimensionless, NUM(simulation.corner_restitution), "0", "a wheel landing on the step's corner leaves it at this fraction of its normal approach speed (0: plastic)", {0.0, 1.0, false, false, "must be in [0, 1] (0 plastic, 1 elastic)"}));
+  t.push_back(ENUM(CornerLandingDrive, simulation.corner_landing_drive, "simulation.corner_landing_drive", "\"free\"", "a driven wheel landing on the step's corner from the air: \"free\" (no tangential impulse) or \"held\" (its rims at the drive's speed, Coulomb friction in the impact)"));
   t.push_back(ENUM(TractionTorque, simulation.traction_torque, "simulation.traction_torque", "\"exact\"", "reaction torque of the traction"));
   t.push_back(Quantity("simulation.friction_smoothing", D::kSpeed, NUM(simulation.friction_smoothing_mps), "1e-4 m/s", "rail-friction sign smoothing tanh(v / this)", Positive(kMaxSpeed)));
   t.push_back(ENUM(RailFriction, simulation.rail_friction_model, "simulation.rail_friction_model", "\"coulomb\"", "slider's rail friction: \"smooth\" (the sign of delta' smoothed by friction_smoothing) or \"coulomb\" (exact stick/slip)"));

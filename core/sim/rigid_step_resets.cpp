@@ -31,15 +31,28 @@ bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surf
                      : rolls_in                       ? k.vx
                                                       : std::numeric_limits<double>::quiet_NaN();
   const double e_before = MechanicalEnergy(model_, pivot, y.data());
+  // simulation.corner_landing_drive = "held": a driven wheel landing from the
+  // air turns at the drive's rim speed (the servo's reference with "slip",
+  // else the rolling driven axle's speed; unknown with no wheel rolling).
+  double landing_rim = std::numeric_limits<double>::quiet_NaN();
+  if (model_.corner_landing_held && model_.Driven(wheel == kRearWheel) && rolling != wheel) {
+    if (model_.tyre_slip) {
+      landing_rim = RimSpeedNow(state_, profile_, t);
+    } else if (rolling >= 0) {
+      landing_rim = (rolling == kRearWheel ? wh.rear : wh.front).vx;
+    }
+  }
   const CornerLanding l = LandOnStep(model_, before, pivot, y.data(), wheel, surface, rolling, model_.tire_friction,
-                                     rim, sc_.simulation.zeno_velocity_mps);
+                                     rim, sc_.simulation.zeno_velocity_mps, landing_rim);
   if (!l.ok) return false;
   if (surface == Surface::kFace && (!l.consistent || SurfaceOf(l.phase, wheel) != Surface::kFace)) return false;
   StateVector ya = l.y_after;
   ChangePivot(model_, l.pivot, pivot, ya.data());
   y = ya;
   if (l.phase.corner_slip != CornerSlip::kStick)
-    state_.step_rim = RimSpeed{t, rolls_in ? k.vx : StepSlipVelocity(model_, l.phase, pivot, y.data(), 0.0)};
+    state_.step_rim = RimSpeed{t, l.landing_held ? landing_rim
+                                  : rolls_in     ? k.vx
+                                                 : StepSlipVelocity(model_, l.phase, pivot, y.data(), 0.0)};
   if (!l.consistent) {
     result_.AddWarning(WarningKind::kInconsistentImpact, t,
                        fmt::format("no complementary impulse for the {} wheel meeting the step's {} in {}: all "

@@ -52,6 +52,7 @@ SS.SCENARIO_UNITS = {
   "simulation.sample_rate": "Hz",
   "simulation.impact": "",
   "simulation.corner_restitution": "1",
+  "simulation.corner_landing_drive": "",
   "simulation.traction_torque": "",
   "simulation.friction_smoothing": "m/s",
   "simulation.rail_friction_model": "",

@@ -123,6 +123,61 @@ TEST(CornerPhase, ALandingWithRestitutionReboundsOffTheCorner) {
   for (int i = 0; i < kStateSize; ++i) EXPECT_EQ(slow.y_after[i], plastic.y_after[i]) << i;
 }
 
+// simulation.corner_landing_drive = "held": a driven front landing on the
+// corner from the air (nothing else touching) holds its rims' speed along the
+// corner's tangent as far as friction allows: with ample mu it sticks (its
+// tangential velocity after is the rim speed), with a small mu it slides on
+// the cone's edge (|P_t| = mu P_n); energy is never gained beyond the held
+// drive's work. Without a rim speed (NaN, the default "free") the landing is
+// the frictionless one, bit for bit.
+TEST(CornerPhase, ADrivenWheelLandingFromTheAirHoldsItsRimsWithFriction) {
+  Scenario sc;
+  sc.robot.drive = DriveLayout::kAll;
+  sc.profile = AccelerationProfile({{0.0, 0.0}});
+  sc.simulation.corner_landing_drive = CornerLandingDrive::kHeld;
+  const RigidModel m(sc);
+  const double r = m.wheel_radius, H = m.step.height_m, L = m.wheelbase;
+  const double psi = 0.6;
+  StateVector y{};
+  y[1] = r + 0.01;  // the whole robot in the air
+  y[2] = std::asin((H + r * std::cos(psi) - y[1]) / L);
+  y[0] = m.step.riser_x_m - r * std::sin(psi) - L * std::cos(y[2]);
+  y[4] = 1.2, y[5] = -0.1, y[6] = -0.5, y[7] = 0.2;
+  const Phase before{Surface::kNone, Surface::kNone};
+  const double rim = 1.4;  // the rims turn faster than the wheel moves along the tangent
+  auto tangent_speed = [&](const CornerLanding& l) {
+    const AxlePoint a = ComputeAxlePoint(m, l.pivot, 1, l.y_after.data());
+    const StepContactFrame f = m.step.CornerFrame(a.position.x(), a.position.y());
+    return f.tangent_x * a.velocity.x() + f.tangent_z * a.velocity.y();
+  };
+  const double e_before = MechanicalEnergy(m, Pivot::kRear, y.data());
+
+  const CornerLanding grip = LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 100.0, NAN, 0.01, rim);
+  ASSERT_TRUE(grip.ok);
+  EXPECT_TRUE(grip.landing_held);
+  EXPECT_FALSE(grip.slid);
+  EXPECT_NEAR(tangent_speed(grip), rim, 1e-12);
+  EXPECT_NEAR(CornerNormalVelocity(m, grip.pivot, 1, grip.y_after), 0.0, 1e-12);
+  EXPECT_LE(MechanicalEnergy(m, grip.pivot, grip.y_after.data()), e_before + grip.drive_work + 1e-12);
+
+  const double fast_rim = 4.0;  // sticking would need far more than 0.1 times the normal impulse
+  const CornerLanding slide =
+      LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.1, NAN, 0.01, fast_rim);
+  ASSERT_TRUE(slide.ok);
+  EXPECT_TRUE(slide.landing_held);
+  EXPECT_TRUE(slide.slid);
+  EXPECT_EQ(slide.phase.corner_slip, CornerSlip::kSlideBackward);  // the axle slower than its rims
+  EXPECT_LT(tangent_speed(slide), fast_rim);
+  EXPECT_GT(tangent_speed(slide), tangent_speed(
+      LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.1)));  // friction pulled it forward
+  EXPECT_NEAR(CornerNormalVelocity(m, slide.pivot, 1, slide.y_after), 0.0, 1e-12);
+
+  const CornerLanding free = LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.1, NAN, 0.01);
+  const CornerLanding plain = LandOnStep(m, before, Pivot::kRear, y.data(), 1, Surface::kCorner, -1, 0.1);
+  EXPECT_FALSE(free.landing_held);
+  for (int i = 0; i < kStateSize; ++i) EXPECT_EQ(free.y_after[i], plain.y_after[i]) << i;
+}
+
 TEST(CornerPhase, ADrivenWheelRollingIntoTheFaceClimbsItOnlyWithFriction) {
   const RigidModel m = Robot(DriveLayout::kRear);
   const double r = m.wheel_radius;

@@ -212,6 +212,18 @@ TEST(ScenarioToml, NaN) {
   EXPECT_CONTAINS(ErrorOf(With("[0.63, 3.65]", "[0.63, -nan]")), "profile.knots[1][1]");
 }
 
+TEST(ScenarioToml, TheCornerLandingOptionsAreCheckedNamingTheField) {
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_restitution = 1.5")),
+                  "simulation.corner_restitution = 1.5: must be in [0, 1] (0 plastic, 1 elastic)");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_landing_drive = \"sticky\"")), "simulation.corner_landing_drive");
+  const Scenario s = ParseScenarioToml(Plus("[simulation]\ncorner_restitution = 0.2\ncorner_landing_drive = \"held\""));
+  EXPECT_EQ(s.simulation.corner_restitution, 0.2);
+  EXPECT_EQ(s.simulation.corner_landing_drive, CornerLandingDrive::kHeld);
+  const Scenario d = ParseScenarioToml(kMinimal);
+  EXPECT_EQ(d.simulation.corner_restitution, 0.0);
+  EXPECT_EQ(d.simulation.corner_landing_drive, CornerLandingDrive::kFree);
+}
+
 TEST(ScenarioToml, UnknownKey) {
   const std::string msg = ErrorOf(With("stiffness = 25", "stiffness = 25\nstifness = 25"));
   EXPECT_CONTAINS(msg, "slider.stifness: unknown key (did you mean `slider.stiffness`?); allowed: mass, stiffness, damping");
