@@ -200,6 +200,33 @@ TEST(MujocoRun, ClimbedMeansAtRestAsTheRigidModelDefinesIt) {
   EXPECT_NE(unmet, "") << "the loose test's climb was at rest by the rigid model's test too";
 }
 
+// The contact log (MujocoRunOptions::contact_log, a diagnostic): empty by
+// default; on, every step while a tyre touches the step box before the riser
+// line (and the tail after it), in time order, and the run itself unchanged.
+// In the climbing example a wheel touches the corner (its climb margin < 0).
+TEST(MujocoRun, TheContactLogRecordsTheStepBoxsForcesOnlyWhenAsked) {
+  const Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  const MujocoRun plain = RunMujoco(s);
+  EXPECT_TRUE(plain.contact_log.empty());
+  MujocoRunOptions o;
+  o.contact_log = true;
+  const MujocoRun logged = RunMujoco(s, o);
+  ASSERT_FALSE(logged.contact_log.empty());
+  EXPECT_EQ(logged.outcome, plain.outcome);
+  EXPECT_EQ(logged.end_time_s, plain.end_time_s);
+  EXPECT_EQ(logged.margins.climb_margin_m, plain.margins.climb_margin_m);
+  int pushing = 0;
+  for (std::size_t i = 0; i < logged.contact_log.size(); ++i) {
+    const ContactLogSample& c = logged.contact_log[i];
+    if (i > 0) EXPECT_GT(c.t_s, logged.contact_log[i - 1].t_s);
+    pushing += std::hypot(c.front_step_fx_n, c.front_step_fz_n) + std::hypot(c.rear_step_fx_n, c.rear_step_fz_n) > 0.0;
+    EXPECT_GE(c.front_step_penetration_m, 0.0);
+    EXPECT_GE(c.rear_step_penetration_m, 0.0);
+  }
+  EXPECT_GT(pushing, 10);
+  EXPECT_LT(logged.contact_log.size(), logged.steps / 2);  // only around the corner contacts
+}
+
 TEST(MujocoRun, PinnedFixtureIsRefused) {
   MujocoRunOptions o;
   o.mjcf.pin_rear_axle = true;
