@@ -60,9 +60,12 @@ json FrontierCurvesPayload(const std::vector<std::pair<std::string, json>>& swee
   for (const auto& [file, sweep] : sweeps) {
     if (!IsSweepJson(sweep)) {
       throw std::invalid_argument(fmt::format(
-          "{}: not a sweep (the JSON of `optimise --sweep` or `merge`); several files are drawn together only as "
+          "{}: not a sweep{} (the JSON of `optimise --sweep` or `merge`); several files are drawn together only as "
           "one frontier, each a sweep",
-          file));
+          file,
+          sweep.is_object() && sweep.contains("kind") && sweep["kind"].is_string()
+              ? fmt::format(" but of kind \"{}\"", sweep["kind"].get<std::string>())
+              : std::string()));
     }
     const std::string asked = sweep.value("objective", std::string("?"));
     if (objective_file.empty()) {
@@ -75,7 +78,12 @@ json FrontierCurvesPayload(const std::vector<std::pair<std::string, json>>& swee
     }
     const std::string label = FrontierCurveLabel(sweep);
     ++uses[label];
-    curves.push_back({{"label", label}, {"source", file}, {"frontier", SweepReportPayload(sweep)["frontier"]}});
+    json points = SweepReportPayload(sweep)["frontier"];
+    for (std::size_t i = 0; i < points.size(); ++i) {  // the report's table of points shows it
+      const json& written = sweep["frontier"][i];
+      points[i]["feasible"] = written.is_object() && written.value("feasible", false) == true;
+    }
+    curves.push_back({{"label", label}, {"source", file}, {"frontier", std::move(points)}});
   }
   for (json& c : curves)
     if (uses[c["label"].get<std::string>()] > 1)

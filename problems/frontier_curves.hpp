@@ -23,9 +23,13 @@ std::string FrontierCurveLabel(const nlohmann::json& sweep);
 /// (file name, contents) in the order drawn:
 ///   {"kind": "sweep", "title", "objective": "slider_height" | "peak_accel",
 ///    "curves": [{"label", "source": file name, "frontier": [the points of
-///    SweepReportPayload, with "verified" and "mujoco_confirmed"]}, ...]}.
+///    SweepReportPayload, with "verified", "mujoco_confirmed" and "feasible"]},
+///    ...]}.
+/// `stepsynth plot` draws it as one frontier.svg, `stepsynth report` as one
+/// page (report/report_html.hpp, kind "sweep" with "curves").
 /// Two curves of the same label get their file names appended. Throws
-/// std::invalid_argument naming the file for a JSON that is not a sweep, and
+/// std::invalid_argument naming the file (and its "kind", when it has one) for
+/// a JSON that is not a sweep, and
 /// naming the files of both questions when the sweeps ask different ones
 /// (lowest slider against least acceleration: one figure has one y axis).
 nlohmann::json FrontierCurvesPayload(const std::vector<std::pair<std::string, nlohmann::json>>& sweeps);

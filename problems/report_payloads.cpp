@@ -1,6 +1,10 @@
 #include "problems/report_payloads.hpp"
 
+#include <stdexcept>
+
 #include <fmt/format.h>
+
+#include "problems/frontier_curves.hpp"
 
 namespace stepsynth::problems {
 
@@ -103,6 +107,12 @@ json ReportPayloadOf(const json& written, const std::string& source) {
   if ((kind == "sweep" || kind.empty()) && IsSweep(written)) return SweepReportPayload(written);
   if ((kind == "compare" || kind.empty()) && IsCompare(written)) return CompareReportPayload(written, "compare: " + source);
   return written;
+}
+
+json ReportPayloadOfFiles(const std::vector<std::pair<std::string, json>>& files) {
+  if (files.empty()) throw std::invalid_argument("no file to report");
+  if (files.size() == 1) return ReportPayloadOf(files[0].second, files[0].first);
+  return FrontierCurvesPayload(files);  // refuses a file that is not a sweep, naming it
 }
 
 }  // namespace stepsynth::problems

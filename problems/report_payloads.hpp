@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -28,5 +29,14 @@ nlohmann::json CompareReportPayload(const nlohmann::json& compare, const std::st
 /// "kind" (written before it was added) are recognised by their keys.
 /// `source` names the file in the title of a comparison.
 nlohmann::json ReportPayloadOf(const nlohmann::json& written, const std::string& source);
+
+/// The payload of `stepsynth report FILE.json...`, given (file name, contents)
+/// in the order given: one file is ReportPayloadOf(contents, name); several
+/// must all be sweeps (`optimise --sweep` or `merge` of a sweep) of one
+/// question and become one frontier, a curve per file labelled by its
+/// acceleration limit (problems/frontier_curves.hpp FrontierCurvesPayload).
+/// Throws std::invalid_argument naming the file that is not a sweep (a
+/// robustness summary among sweeps, say), or the files of two questions.
+nlohmann::json ReportPayloadOfFiles(const std::vector<std::pair<std::string, nlohmann::json>>& files);
 
 }  // namespace stepsynth::problems

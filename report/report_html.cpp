@@ -77,8 +77,15 @@ std::vector<json*> Results(json& p, const std::string& kind) {
   } else if (kind == "compare") {
     for (json& r : p["results"]) out.push_back(&r);
   } else if (kind == "sweep") {
-    for (json& point : p["frontier"]) {
-      if (point.contains("result") && !point["result"].is_null()) out.push_back(&point["result"]);
+    auto points_of = [&](json& frontier) {
+      for (json& point : frontier) {
+        if (point.contains("result") && !point["result"].is_null()) out.push_back(&point["result"]);
+      }
+    };
+    if (p.contains("curves")) {
+      for (json& c : p["curves"]) points_of(c["frontier"]);
+    } else {
+      points_of(p["frontier"]);
     }
   } else if (kind == "optimise") {
     for (json& d : p["designs"]) {
@@ -101,15 +108,29 @@ void CheckPayload(const json& p, const std::string& kind) {
     const json& results = array_of("results");
     for (std::size_t i = 0; i < results.size(); ++i) CheckResult(results[i], fmt::format("results[{}]", i));
   } else if (kind == "sweep") {
-    const json& frontier = array_of("frontier");
-    for (std::size_t i = 0; i < frontier.size(); ++i) {
-      const json& pt = frontier[i];
-      if (!pt.is_object() || !pt.contains("step_height") || !pt["step_height"].is_number()) {
-        Bad(fmt::format("frontier[{}] has no numeric \"step_height\"", i));
+    auto check_points = [](const json& frontier, const std::string& where) {
+      for (std::size_t i = 0; i < frontier.size(); ++i) {
+        const json& pt = frontier[i];
+        if (!pt.is_object() || !pt.contains("step_height") || !pt["step_height"].is_number()) {
+          Bad(fmt::format("{}[{}] has no numeric \"step_height\"", where, i));
+        }
+        if (pt.contains("result") && !pt["result"].is_null()) {
+          CheckResult(pt["result"], fmt::format("{}[{}].result", where, i));
+        }
       }
-      if (pt.contains("result") && !pt["result"].is_null()) {
-        CheckResult(pt["result"], fmt::format("frontier[{}].result", i));
+    };
+    if (p.contains("curves")) {  // several sweeps (problems/frontier_curves.hpp)
+      const json& curves = array_of("curves");
+      for (std::size_t c = 0; c < curves.size(); ++c) {
+        const json& curve = curves[c];
+        if (!curve.is_object() || !curve.contains("label") || !curve["label"].is_string() || !curve.contains("frontier") ||
+            !curve["frontier"].is_array() || curve["frontier"].empty()) {
+          Bad(fmt::format("curves[{}] needs a string \"label\" and a non-empty array \"frontier\"", c));
+        }
+        check_points(curve["frontier"], fmt::format("curves[{}].frontier", c));
       }
+    } else {
+      check_points(array_of("frontier"), "frontier");
     }
   } else if (kind == "crosscheck") {
     // mujoco/crosscheck.hpp: both verdicts side by side.

@@ -43,9 +43,14 @@
 //      that point; a point with one opens it when clicked), "verified": bool
 //      and "mujoco_confirmed": bool or null (optional)}.
 //   The page plots slider_height and peak_accel against step_height.
-//   `stepsynth plot` of several sweeps (problems/frontier_curves.hpp) draws
-//   a payload of "curves": [{"label", "frontier": [point, ...]}, ...] instead
-//   of "frontier" as one frontier.svg; the page does not read it.
+//   Several sweeps (problems/frontier_curves.hpp FrontierCurvesPayload) are
+//   "curves": [{"label": string, "source": file name (optional), "frontier":
+//   [point, ...] (at least one), a point also holding "feasible": bool
+//   (optional)}, ...] (at least one) instead of "frontier", with
+//   "objective": "slider_height" (the curves plot slider_height) or another
+//   (they plot peak_accel). `stepsynth plot` draws them as one frontier.svg;
+//   the page plots one series per curve (a point drawn open when not verified
+//   or not confirmed by MuJoCo) and a table of each curve's points.
 // kind "optimise": "history": [{"evaluation": integer, "objective": number or
 //     null, "worst_constraint": number or null (the smallest constraint margin:
 //     feasible when >= 0), "feasible": bool (optional)}, ...],

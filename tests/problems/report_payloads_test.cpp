@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/sim/hybrid_simulator.hpp"
+#include "io/units.hpp"
 #include "optimize/history.hpp"
 #include "report/report_html.hpp"
 #include "tests/core/test_scenarios.hpp"
@@ -153,6 +154,82 @@ TEST(ReportPayloads, EveryJsonTheDesignCommandsWriteBecomesItsPayloadWithOrWitho
   // What the page reads as it is passes unchanged.
   const nlohmann::json robustness = {{"kind", "robustness"}, {"probability", 0.5}};
   EXPECT_EQ(ReportPayloadOf(robustness, "r.json"), robustness);
+}
+
+/// A sweep at `accel_g` (accel and brake) of two heights, each with the
+/// climber's climb: at 40 mm a verified, MuJoCo-confirmed slider of `low_m`;
+/// at 50 mm a feasible `high_m` that MuJoCo did not confirm.
+nlohmann::json TwoHeightSweep(double accel_g, double low_m, double high_m) {
+  static const Result climb = Simulate(stepsynth::testing::Climber());
+  auto point = [&](double step_m, double slider_m, bool confirmed) {
+    Answer a;
+    a.spec.name = "two heights";
+    a.spec.base.step.height_m = step_m;
+    a.spec.requirements.accel_limit_mps2 = a.spec.requirements.brake_limit_mps2 = accel_g * kStandardGravity;
+    a.best = stepsynth::testing::Climber();
+    a.result = a.verification = climb;
+    a.summary.x = {slider_m};
+    a.summary.objective = slider_m;
+    a.summary.feasible = true;
+    a.verified = confirmed;
+    SecondOpinion o;
+    o.engine = "MuJoCo 2.2.2";
+    o.outcome = confirmed ? Outcome::kClimbed : Outcome::kFlippedForward;
+    a.mujoco = o;
+    return a;
+  };
+  SweepSpec spec;
+  spec.from = 0.04, spec.to = 0.05, spec.step = 0.01;
+  return SweepToJson({point(0.04, low_m, true), point(0.05, high_m, false)}, spec);
+}
+
+// Issue 25: `stepsynth report SWEEP.json SWEEP.json` draws one frontier, a
+// curve per sweep labelled as frontier.svg labels it, each with its points.
+TEST(ReportPayloads, TwoSweepsAreTwoLabelledCurvesWithTheirPoints) {
+  const nlohmann::json p = ReportPayloadOfFiles({{"f05.json", TwoHeightSweep(0.5, 0.10, 0.16)},
+                                                 {"f07.json", TwoHeightSweep(0.7, 0.06, 0.09)}});
+  EXPECT_EQ(p["kind"], "sweep");
+  EXPECT_EQ(p["objective"], "slider_height");
+  EXPECT_FALSE(p.contains("frontier"));
+  ASSERT_EQ(p["curves"].size(), 2u);
+  const double want[2][2] = {{0.10, 0.16}, {0.06, 0.09}};
+  for (int c = 0; c < 2; ++c) {
+    const nlohmann::json& curve = p["curves"][c];
+    EXPECT_EQ(curve["label"], c == 0 ? "0.5 g" : "0.7 g");
+    EXPECT_EQ(curve["source"], c == 0 ? "f05.json" : "f07.json");
+    ASSERT_EQ(curve["frontier"].size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      const nlohmann::json& pt = curve["frontier"][i];
+      EXPECT_DOUBLE_EQ(pt["step_height"].get<double>(), i == 0 ? 0.04 : 0.05);
+      EXPECT_DOUBLE_EQ(pt["slider_height"].get<double>(), want[c][i]);
+      EXPECT_EQ(pt["feasible"], true);
+      EXPECT_EQ(pt["verified"], i == 0);  // the filled marker and the open one
+      EXPECT_EQ(pt["mujoco_confirmed"], i == 0);
+      EXPECT_EQ(pt["result"]["outcome"], "climbed");
+    }
+  }
+  // The page embeds both curves, their climbs thinned and drawn.
+  const nlohmann::json embedded = ExtractReportPayload(RenderReportHtml(p));
+  ASSERT_EQ(embedded["curves"].size(), 2u);
+  EXPECT_EQ(embedded["curves"][1]["label"], "0.7 g");
+  EXPECT_TRUE(embedded["curves"][1]["frontier"][0]["result"].contains("drawing"));
+}
+
+TEST(ReportPayloads, OneFileIsTheSinglePageAsBefore) {
+  const nlohmann::json sweep = TwoHeightSweep(0.5, 0.10, 0.16);
+  EXPECT_EQ(ReportPayloadOfFiles({{"s.json", sweep}}), ReportPayloadOf(sweep, "s.json"));
+  EXPECT_TRUE(ReportPayloadOfFiles({{"s.json", sweep}}).contains("frontier"));
+}
+
+TEST(ReportPayloads, ASweepAndARobustnessSummaryAreRefusedNamingTheFile) {
+  const nlohmann::json robustness = {{"kind", "robustness"}, {"probability", 0.5}, {"wilson95", {0.4, 0.6}},
+                                     {"outcomes", nlohmann::json::object()}, {"samples", 8}};
+  try {
+    ReportPayloadOfFiles({{"s.json", TwoHeightSweep(0.5, 0.10, 0.16)}, {"p.json", robustness}});
+    FAIL() << "a robustness summary was drawn as a frontier curve";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("p.json: not a sweep but of kind \"robustness\""), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
