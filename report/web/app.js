@@ -521,6 +521,62 @@ function reliabilityView(app, p, meta) {
   API.reliability = () => ({ beta: p.beta, top: inputs.length ? inputs[0].name : null });
 }
 
+// kind "sweep" with "curves" (`stepsynth report SWEEP.json SWEEP.json ...`,
+// problems/frontier_curves.hpp): one series per sweep, labelled by its
+// acceleration limit, a point drawn open when not verified or not confirmed
+// by MuJoCo (as frontier.svg); per curve the table of its points; a click on
+// a point or a row opens its climb below.
+function frontierCurvesView(app, payload, meta, setClimb) {
+  const height = (payload.objective || "slider_height") === "slider_height";
+  header(app, payload, payload.title || "frontier: what it takes to climb a step", [meta,
+    el("p", { text: `${payload.curves.length} sweeps, one curve each; click a point (or a row of its table) that has a climb to open it below.` })]);
+  const answer = (p) => (height ? (typeof p.slider_height === "number" ? p.slider_height * 1000 : null)
+                                : (typeof p.peak_accel === "number" ? p.peak_accel : null));
+  const filled = (p) => p.verified === true && p.mujoco_confirmed === true;
+  const curves = payload.curves.map((c) => ({ label: c.label,
+    points: c.frontier.map((p) => ({ x: p.step_height * 1000, y: answer(p), filled: filled(p) })) }));
+  const plotBox = el("div", { class: "ss-plots" });
+  app.appendChild(plotBox);
+  const tables = el("div", { class: "ss-cards ss-curve-tables" });
+  app.appendChild(tables);
+  const area = el("div", { id: "ss-opened" });
+  const open = (k, i) => {
+    const p = payload.curves[k].frontier[i];
+    area.innerHTML = "";
+    area.setAttribute("data-curve", String(k));
+    area.setAttribute("data-point", String(i));
+    API.openedPoint = [k, i];
+    area.appendChild(el("h2", { text: `${payload.curves[k].label} · step height ${SS.fmt(p.step_height * 1000, 4)} mm` + (p.label ? ` · ${p.label}` : "") }));
+    if (!p.result) { setClimb(null); area.appendChild(el("p", { text: "no climb stored for this point" })); return; }
+    setClimb(new Climb(area, [Object.assign({ label: p.label }, p.result)], payload, {}));
+  };
+  const fp = SS.makeCurvesPlot(plotBox, curves, { id: "frontier",
+    title: height ? "lowest slider height vs step height, one curve per sweep" : "least peak acceleration vs step height, one curve per sweep",
+    xLabel: "step height H, mm", yLabel: height ? "slider height b_y, mm" : "peak |a|, m/s²", onPick: open });
+  const yes = (v) => (v === true ? "yes" : v === false ? "no" : "—");
+  payload.curves.forEach((c, k) => {
+    const t = el("table", { class: "ss-table ss-curve-points", "data-curve": String(k) });
+    t.appendChild(el("tr", {}, ...["step height, mm", height ? "slider height, mm" : "peak |a|, m/s²", "feasible", "verified", "MuJoCo", "verdict"]
+      .map((x) => el("th", { text: x }))));
+    const order = c.frontier.map((p, i) => i).sort((a, b) => c.frontier[a].step_height - c.frontier[b].step_height);
+    for (const i of order) {
+      const p = c.frontier[i], y = answer(p);
+      const mj = p.mujoco_confirmed === true ? "confirmed" : p.mujoco_confirmed === false ? "not confirmed" : "—";
+      t.appendChild(el("tr", { class: (p.result ? "ss-clickable " : "") + (filled(p) ? "ss-good" : ""), "data-point": String(i),
+        "data-filled": String(filled(p)), onclick: () => open(k, i) },
+        el("td", { class: "ss-num", text: SS.fmt(p.step_height * 1000, 4) }),
+        el("td", { class: "ss-num", text: y === null ? "—" : SS.fmt(y, 4) }),
+        el("td", { text: yes(p.feasible) }), el("td", { text: yes(p.verified) }), el("td", { text: mj }),
+        el("td", { text: p.label || "" })));
+    }
+    const title = el("h3", { style: "color:" + SS.COLORS[k % SS.COLORS.length], text: c.label + (c.source && !c.label.includes(c.source) ? ` (${c.source})` : "") });
+    tables.appendChild(el("div", { class: "ss-card", style: "overflow-x: auto" }, title, t));
+  });
+  app.appendChild(area);
+  API.frontier = { curves: () => fp.series(), position: (k, i) => fp.position(k, i), open };
+  API.openedPoint = null;
+}
+
 function main() {
   const app = document.getElementById("app");
   app.innerHTML = "";
@@ -553,6 +609,8 @@ function main() {
     if (payload.robustness) app.appendChild(SS.robustnessComparison(payload.robustness));
     if (payload.gap_sweep) app.appendChild(SS.gapSweepComparison(payload.gap_sweep));
     setClimb(new Climb(app, payload.results, payload, {}));
+  } else if (kind === "sweep" && Array.isArray(payload.curves)) {
+    frontierCurvesView(app, payload, meta, setClimb);
   } else if (kind === "sweep") {
     header(app, payload, payload.title || "frontier: what it takes to climb a step", [meta,
       el("p", { text: "Each point is a step height; click one that has a climb to open it below." })]);

@@ -252,4 +252,86 @@ SS.makePointPlot = function (container, points, spec) {
     destroy() { window.removeEventListener("resize", onResize); u.destroy(); },
   };
 };
+
+// Several frontiers in one plot (a report of several sweeps): one series per
+// curve, each curve's points [{x, y, filled}] in its own color; a marker is
+// drawn filled when `filled` (verified and confirmed by MuJoCo) and open
+// otherwise, as `stepsynth plot` draws frontier.svg (report/svg_plot.cpp).
+// spec: {id, title, xLabel, yLabel, onPick(curve, index)}.
+SS.makeCurvesPlot = function (container, curves, spec) {
+  const xs = [...new Set(curves.flatMap((c) => c.points.map((p) => p.x)))].sort((a, b) => a - b);
+  // Per curve: the y at each x (null where the curve has no point there) and
+  // the point's index in the curve.
+  const at = curves.map((c) => {
+    const ys = xs.map(() => null), index = xs.map(() => -1);
+    c.points.forEach((p, i) => { const k = xs.indexOf(p.x); ys[k] = val(p.y); index[k] = i; });
+    return { ys, index };
+  });
+  const box = SS.el("div", { class: "ss-plot", "data-plot-id": spec.id });
+  box.appendChild(SS.el("div", { class: "ss-plot-title", text: spec.title }));
+  container.appendChild(box);
+  const width = () => Math.max(300, box.clientWidth - 8);
+  const color = (k) => SS.COLORS[k % SS.COLORS.length];
+  const series = [{ label: spec.xLabel, value: (u, v) => (v == null ? "--" : SS.fmt(v, 5)) }];
+  curves.forEach((c, k) => series.push({ label: c.label, stroke: color(k), width: 1.5, scale: "y", spanGaps: true,
+    points: { show: false }, value: (u, v) => (v == null ? "--" : SS.fmt(v, 4)) }));
+  const drawMarkers = (u) => {
+    const ctx = u.ctx;
+    ctx.save();
+    ctx.lineWidth = 1.5 * devicePixelRatio;
+    curves.forEach((c, k) => at[k].ys.forEach((y, j) => {
+      if (y === null || !u.series[k + 1].show) return;
+      const px = u.valToPos(xs[j], "x", true), py = u.valToPos(y, "y", true);
+      ctx.beginPath();
+      ctx.arc(px, py, 4 * devicePixelRatio, 0, 2 * Math.PI);
+      ctx.fillStyle = c.points[at[k].index[j]].filled ? color(k) : "#fff";
+      ctx.strokeStyle = color(k);
+      ctx.fill();
+      ctx.stroke();
+    }));
+    ctx.restore();
+  };
+  const u = new uPlot({
+    width: width(), height: 300,
+    scales: { x: { time: false }, y: {} },
+    axes: [Object.assign(axisCommon(), { label: spec.xLabel, size: 40, labelSize: 18 }),
+           Object.assign(axisCommon(), { label: spec.yLabel, scale: "y", size: 60, labelSize: 18 })],
+    series,
+    cursor: { drag: { x: false, y: false } },
+    hooks: { draw: [drawMarkers] },
+  }, [xs, ...at.map((a) => a.ys)], box);
+  box.setAttribute("data-series", String(curves.length));
+  if (curves.some((c) => c.points.some((p) => !p.filled && val(p.y) !== null))) {
+    box.appendChild(SS.el("div", { class: "ss-note ss-open-note", text: "open markers: not verified or not confirmed by MuJoCo" }));
+  }
+  // A click picks the curve whose point at the cursor's step height is nearest.
+  u.over.addEventListener("click", () => {
+    const j = u.cursor.idx;
+    if (j == null || !spec.onPick) return;
+    let best = -1, dist = Infinity;
+    at.forEach((a, k) => {
+      if (a.ys[j] === null || !u.series[k + 1].show) return;
+      const d = Math.abs(u.valToPos(a.ys[j], "y") - u.cursor.top);
+      if (d < dist) { dist = d; best = k; }
+    });
+    if (best >= 0) spec.onPick(best, at[best].index[j]);
+  });
+  const onResize = () => u.setSize({ width: width(), height: 300 });
+  window.addEventListener("resize", onResize);
+  return {
+    u,
+    // The drawn series: label and, per point in the curve's order, its marker.
+    series: () => curves.map((c, k) => ({ label: u.series[k + 1].label, points: at[k].ys.filter((y) => y !== null).length,
+      filled: c.points.filter((p) => p.filled && val(p.y) !== null).length,
+      open: c.points.filter((p) => !p.filled && val(p.y) !== null).length })),
+    // Page coordinates of point i of curve k (null when it has no value).
+    position(k, i) {
+      const j = xs.indexOf(curves[k].points[i].x), y = at[k].ys[j];
+      if (y === null) return null;
+      const rect = u.over.getBoundingClientRect();
+      return { x: rect.left + u.valToPos(xs[j], "x"), y: rect.top + u.valToPos(y, "y") };
+    },
+    destroy() { window.removeEventListener("resize", onResize); u.destroy(); },
+  };
+};
 })(window.SS);

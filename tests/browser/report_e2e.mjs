@@ -6,7 +6,8 @@
 // failing scenario; `stepsynth report` for hand-made compare, sweep and
 // optimise payloads built from those results; `robustness --mujoco 2 --report`;
 // `stepsynth report` of the JSON of optimise, optimise --sweep, compare,
-// robustness and crosscheck), opens each in Debian's Chromium
+// robustness and crosscheck; of two sweeps together, one frontier with a
+// curve each), opens each in Debian's Chromium
 // through playwright-core and checks: no console errors, no network requests,
 // the plots hold the expected number of points and event markers, pressing play
 // advances the animation and moves the plots' time cursor, the scrubber seeks;
@@ -148,6 +149,30 @@ const everyKind = [
   reportOf("sensitivities-json", ["sensitivities", path.join(examples, "climbing.toml")], "sensitivities"),
   reportOf("reliability-json", ["robustness", path.join(examples, "optimum_0.5g_seed2.toml"), "--form", "--quiet"], "reliability"),
 ];
+
+// `stepsynth report SWEEP.json SWEEP.json -o FILE.html` (issue 25): two tiny
+// sweeps (the keys SweepToJson writes), at 0.5 and 0.7 g, drawn as one
+// frontier with a curve each. A point is filled when verified and confirmed
+// by MuJoCo, open otherwise; a point with no answer is not drawn.
+const G = 9.80665;
+function tinySweep(name, accelG, points) {
+  const answer = (result) => ({ problem: { requirements: { accel_limit: accelG * G, brake_limit: accelG * G } }, result });
+  const json = path.join(out, name + ".sweep.json");
+  fs.writeFileSync(json, JSON.stringify({ kind: "sweep", name, objective: "slider_height",
+    sweep: { key: "step.height", from: 0.04, to: 0.05, step: 0.005 },
+    frontier: points.map(([h, slider, verified, confirmed, result]) => ({ step_height: h, feasible: slider !== null, verified,
+      mujoco_confirmed: confirmed, objective: slider, verdict: verified ? "verified" : "not verified", frontier_note: null,
+      answer: slider === null ? null : answer(result) })) }));
+  return json;
+}
+const curves = (() => {
+  const a = tinySweep("at_0.5g", 0.5, [[0.04, 0.21, true, true, climbing.result], [0.045, 0.25, false, null, failing.result], [0.05, null, false, null]]);
+  const b = tinySweep("at_0.7g", 0.7, [[0.04, 0.15, true, true, failing.result], [0.05, 0.2, true, false, climbing.result]]);
+  const html = path.join(out, "frontier_curves.html");
+  execFileSync(stepsynth, ["report", a, b, "-o", html], { stdio: "pipe" });
+  return { name: "frontier_curves", html, want: [{ label: "0.5 g", points: 2, filled: 1, open: 1, rows: 3 },
+                                                 { label: "0.7 g", points: 2, filled: 1, open: 1, rows: 2 }] };
+})();
 
 // --- The browser ------------------------------------------------------------
 const userDataDir = fs.mkdtempSync(path.join(out, "chromium-profile-"));
@@ -318,6 +343,35 @@ for (const report of [climbing, failing]) {
   }
   await checkClimbPage(o.page, "sweep point 0", [sweep.payload.frontier[0].result]);
   await finish(sweep, o, "sweep");
+}
+
+{
+  console.log(`frontier curves: ${curves.html}`);
+  const o = await open(curves);
+  check((await o.page.evaluate(() => window.stepsynthReport.kind)) === "sweep", "frontier curves: kind sweep");
+  const drawn = await o.page.evaluate(() => window.stepsynthReport.frontier.curves());
+  check(JSON.stringify(drawn) === JSON.stringify(curves.want.map(({ rows, ...c }) => c)),
+        `frontier curves: two series, labelled and marked as the sweeps say (${JSON.stringify(drawn)})`);
+  const legend = await o.page.$$eval('.ss-plot[data-plot-id=frontier] .u-legend .u-series .u-label', (els) => els.map((e) => e.textContent));
+  check(JSON.stringify(legend.slice(1)) === JSON.stringify(["0.5 g", "0.7 g"]), `frontier curves: the legend names both curves (${legend.join(", ")})`);
+  const note = await o.page.$$eval(".ss-open-note", (els) => els.length);
+  check(note === 1, "frontier curves: the legend says what an open marker means");
+  const rows = await o.page.$$eval("table.ss-curve-points", (ts) => ts.map((t) => ({
+    rows: t.querySelectorAll("tr[data-point]").length, filled: t.querySelectorAll('tr[data-filled="true"]').length,
+    heads: [...t.querySelectorAll("th")].map((h) => h.textContent) })));
+  check(rows.length === 2 && rows.every((r, k) => r.rows === curves.want[k].rows && r.filled === curves.want[k].filled),
+        `frontier curves: a table of points per curve (${rows.map((r) => r.rows + " rows").join(", ")})`);
+  check(rows.length && JSON.stringify(rows[0].heads) === JSON.stringify(["step height, mm", "slider height, mm", "feasible", "verified", "MuJoCo", "verdict"]),
+        `frontier curves: the table's columns (${rows.length ? rows[0].heads.join(", ") : ""})`);
+  for (const [k, i] of [[1, 0], [0, 0]]) {
+    const pos = await o.page.evaluate(([c, j]) => window.stepsynthReport.frontier.position(c, j), [k, i]);
+    await o.page.mouse.move(pos.x, pos.y);
+    await o.page.mouse.click(pos.x, pos.y);
+    const opened = await o.page.evaluate(() => window.stepsynthReport.openedPoint);
+    check(JSON.stringify(opened) === JSON.stringify([k, i]), `frontier curves: clicking point ${i} of curve ${k} opens its climb (opened ${JSON.stringify(opened)})`);
+  }
+  await checkClimbPage(o.page, "frontier curves point 0 of 0.5 g", [climbing.result]);
+  await finish(curves, o, "frontier_curves");
 }
 
 {
