@@ -291,9 +291,15 @@ SS.makeCurvesPlot = function (container, curves, spec) {
     }));
     ctx.restore();
   };
+  const pad = (u, lo, hi) => {
+    if (lo == null || hi == null) return [0, 1];
+    const m = 0.05 * (hi - lo || Math.abs(hi) || 1);
+    return [lo - m, hi + m];
+  };
   const u = new uPlot({
     width: width(), height: 300,
-    scales: { x: { time: false }, y: {} },
+    // A margin around the points, so that a marker at the ends is drawn whole.
+    scales: { x: { time: false, range: pad }, y: { range: pad } },
     axes: [Object.assign(axisCommon(), { label: spec.xLabel, size: 40, labelSize: 18 }),
            Object.assign(axisCommon(), { label: spec.yLabel, scale: "y", size: 60, labelSize: 18 })],
     series,
