@@ -43,6 +43,12 @@ foreach(src ${STEPSYNTH_TEST_SOURCES})
   stepsynth_library_for(${rel} lib)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ${lib} GTest::gtest_main)
+  # A test's own code (GoogleTest's macros, set-ups) does little of the work:
+  # the libraries it tests do, at the build type's level. -O1 compiles the
+  # tests' sources in 0.86 of -O3's CPU time (seven of them measured,
+  # 2026-12-25); all tests take the same level, so they still share one
+  # precompiled header per library.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   target_compile_definitions(${name} PRIVATE
     STEPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STEPSYNTH_CLI="$<TARGET_FILE:stepsynth>")

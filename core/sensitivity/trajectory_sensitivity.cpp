@@ -846,6 +846,18 @@ SensitivityResult ComputeSensitivities(const Scenario& scenario, const std::vect
         fmt::format("sensitivities: min_jacobian_steps must be >= 1, got {}", options.min_jacobian_steps));
   if (scenario.simulation.model != ModelFamily::kRigid)
     throw std::invalid_argument("sensitivities: simulation.model must be \"rigid\" (the thesis model has none)");
+  // The corner landing's options change its reset (a rebound, a held rim),
+  // whose Jacobian and event-time sensitivity are derived for the plastic,
+  // free landing only: refused rather than differentiated wrongly.
+  if (scenario.simulation.corner_restitution != 0.0)
+    throw std::invalid_argument(fmt::format(
+        "sensitivities: simulation.corner_restitution must be 0 (got {:g}): a rebounding corner landing's reset is "
+        "not differentiated",
+        scenario.simulation.corner_restitution));
+  if (scenario.simulation.corner_landing_drive != CornerLandingDrive::kFree)
+    throw std::invalid_argument(
+        "sensitivities: simulation.corner_landing_drive must be \"free\": a held corner landing's reset is not "
+        "differentiated");
   SensitivityResult out;
   for (const SensitivityParameter& p : parameters) out.keys.push_back(p.key);
   RigidRun run(scenario);

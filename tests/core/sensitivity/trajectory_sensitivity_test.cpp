@@ -506,6 +506,28 @@ TEST(TrajectorySensitivity, BadRouteOptionsAreRefusedNamingTheField) {
   EXPECT_THROW(ComputeSensitivities(sc, {}, o), std::invalid_argument);
 }
 
+TEST(TrajectorySensitivity, TheCornerLandingOptionsAreRefusedNamingTheField) {
+  // Their resets are not differentiated: no gradient rather than a wrong one.
+  Scenario sc = FreeSlider();
+  sc.simulation.corner_restitution = 0.2;
+  try {
+    ComputeSensitivities(sc, {});
+    FAIL() << "corner_restitution = 0.2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.corner_restitution must be 0"), std::string::npos) << e.what();
+  }
+  sc = FreeSlider();
+  sc.simulation.corner_landing_drive = CornerLandingDrive::kHeld;
+  try {
+    ComputeSensitivities(sc, {});
+    FAIL() << "corner_landing_drive = held accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.corner_landing_drive must be \"free\""), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(ComputeSensitivities(FreeSlider(), {}));
+}
+
 TEST(TrajectorySensitivity, TheThesisModelIsRefused) {
   Scenario sc = FreeSlider();
   sc.simulation.model = ModelFamily::kThesis;
