@@ -61,22 +61,31 @@ struct TyreTouch {
   bool Any() const { return floor || top || riser; }
 };
 
-TyreTouch ReadTyre(const mjModel* m, const mjData* d, const Ids& ids, int tyre, double centre_z, double step_h,
-                   double threshold_n) {
-  TyreTouch out;
+/// Calls visit(contact, other geom, force in the contact frame) for every
+/// contact of geom `tyre` this step (the force from mj_contactForce: normal,
+/// two tangents, then torques).
+template <class Visit>
+void ForEachContactOf(const mjModel* m, const mjData* d, int tyre, Visit&& visit) {
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
     if (c.geom1 != tyre && c.geom2 != tyre) continue;
-    const int other = c.geom1 == tyre ? c.geom2 : c.geom1;
     mjtNum f[6];
     mj_contactForce(m, d, i, f);
-    if (f[0] <= threshold_n) continue;
+    visit(c, c.geom1 == tyre ? c.geom2 : c.geom1, f);
+  }
+}
+
+TyreTouch ReadTyre(const mjModel* m, const mjData* d, const Ids& ids, int tyre, double centre_z, double step_h,
+                   double threshold_n) {
+  TyreTouch out;
+  ForEachContactOf(m, d, tyre, [&](const mjContact& c, int other, const mjtNum* f) {
+    if (f[0] <= threshold_n) return;
     out.penetration_m = std::max(out.penetration_m, -c.dist);
     out.normal_n += f[0];
     out.tangential_n += std::hypot(f[1], f[2]);
     if (other == ids.floor) out.floor = true;
     if (other == ids.step) (centre_z >= step_h ? out.top : out.riser) = true;
-  }
+  });
   return out;
 }
 
@@ -316,17 +325,12 @@ struct StepForce {
 
 StepForce ReadStepForce(const mjModel* m, const mjData* d, const Ids& ids, int tyre) {
   StepForce out;
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& c = d->contact[i];
-    if (c.geom1 != tyre && c.geom2 != tyre) continue;
-    const int other = c.geom1 == tyre ? c.geom2 : c.geom1;
-    mjtNum f[6];
-    mj_contactForce(m, d, i, f);
+  ForEachContactOf(m, d, tyre, [&](const mjContact& c, int other, const mjtNum* f) {
     if (other == ids.floor) {
       out.floor_n += f[0];
-      continue;
+      return;
     }
-    if (other != ids.step) continue;
+    if (other != ids.step) return;
     // f is in the contact frame (rows of c.frame: normal, two tangents) and
     // acts on geom2 (the normal points from geom1 to geom2).
     const double sign = c.geom2 == tyre ? 1.0 : -1.0;
@@ -336,7 +340,7 @@ StepForce ReadStepForce(const mjModel* m, const mjData* d, const Ids& ids, int t
     }
     out.penetration_m = std::max(out.penetration_m, -c.dist);
     out.touching = out.touching || c.dist < 0.0 || f[0] > 0.0;
-  }
+  });
   return out;
 }
 

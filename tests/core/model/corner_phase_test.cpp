@@ -20,6 +20,18 @@ double CornerDistance(const RigidModel& m, Pivot pivot, int wheel, const StateVe
   const AxlePoint a = ComputeAxlePoint(m, pivot, wheel, y.data());
   return m.step.CornerFrame(a.position.x(), a.position.y()).distance_m;
 }
+/// The whole robot 1 cm above the floor at the rear, the front wheel touching
+/// the corner at angle psi (rad, from the vertical), moving forward and down
+/// and pitching nose-down: the moment of a landing on the corner from the air.
+StateVector FrontTouchingTheCornerInTheAir(const RigidModel& m, double psi) {
+  const double r = m.wheel_radius, H = m.step.height_m, L = m.wheelbase;
+  StateVector y{};
+  y[1] = r + 0.01;
+  y[2] = std::asin((H + r * std::cos(psi) - y[1]) / L);
+  y[0] = m.step.riser_x_m - r * std::sin(psi) - L * std::cos(y[2]);
+  y[4] = 1.2, y[5] = -0.1, y[6] = -0.5, y[7] = 0.2;
+  return y;
+}
 double CornerNormalVelocity(const RigidModel& m, Pivot pivot, int wheel, const StateVector& y) {
   const AxlePoint a = ComputeAxlePoint(m, pivot, wheel, y.data());
   const StepContactFrame f = m.step.CornerFrame(a.position.x(), a.position.y());
@@ -87,13 +99,7 @@ TEST(CornerPhase, ALandingWithRestitutionReboundsOffTheCorner) {
   const RigidModel plastic_model(sc);
   sc.simulation.corner_restitution = 0.3;
   const RigidModel m(sc);
-  const double r = m.wheel_radius, H = m.step.height_m, L = m.wheelbase;
-  const double psi = 0.5;
-  StateVector y{};
-  y[1] = r + 0.01;  // the whole robot in the air
-  y[2] = std::asin((H + r * std::cos(psi) - y[1]) / L);
-  y[0] = m.step.riser_x_m - r * std::sin(psi) - L * std::cos(y[2]);
-  y[4] = 1.2, y[5] = -0.1, y[6] = -0.5, y[7] = 0.2;
+  const StateVector y = FrontTouchingTheCornerInTheAir(m, 0.5);
   const Phase before{Surface::kNone, Surface::kNone};
   const double approach = -CornerNormalVelocity(m, Pivot::kRear, 1, y);
   ASSERT_GT(approach, 0.3);
@@ -136,13 +142,7 @@ TEST(CornerPhase, ADrivenWheelLandingFromTheAirHoldsItsRimsWithFriction) {
   sc.profile = AccelerationProfile({{0.0, 0.0}});
   sc.simulation.corner_landing_drive = CornerLandingDrive::kHeld;
   const RigidModel m(sc);
-  const double r = m.wheel_radius, H = m.step.height_m, L = m.wheelbase;
-  const double psi = 0.6;
-  StateVector y{};
-  y[1] = r + 0.01;  // the whole robot in the air
-  y[2] = std::asin((H + r * std::cos(psi) - y[1]) / L);
-  y[0] = m.step.riser_x_m - r * std::sin(psi) - L * std::cos(y[2]);
-  y[4] = 1.2, y[5] = -0.1, y[6] = -0.5, y[7] = 0.2;
+  const StateVector y = FrontTouchingTheCornerInTheAir(m, 0.6);
   const Phase before{Surface::kNone, Surface::kNone};
   const double rim = 1.4;  // the rims turn faster than the wheel moves along the tangent
   auto tangent_speed = [&](const CornerLanding& l) {
