@@ -66,10 +66,11 @@ std::string ConfirmationClause(const Answer& a) {
   return fmt::format(" and confirmed by MuJoCo (climbed{})", held);
 }
 
-/// "; climbs in 94.1 % of 2000 fresh samples (95 % interval 93.0 to 95.1 %)".
+/// "; climbs in 1882 of 2000 fresh samples (94.10 %, 95 % interval 93.0 to 95.1 %)": the
+/// count and two decimals, so that 0.9495 does not read as the required 95.0 %.
 std::string RobustClause(const robust::RobustMargin& m) {
-  return fmt::format("; climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %)", 100 * m.probability,
-                     m.samples, 100 * m.wilson95.first, 100 * m.wilson95.second);
+  return fmt::format("; climbs in {} of {} fresh samples ({:.2f} %, 95 % interval {:.1f} to {:.1f} %)", m.climbed,
+                     m.samples, 100 * m.probability, 100 * m.wilson95.first, 100 * m.wilson95.second);
 }
 
 /// "; MuJoCo 2.2.2 climbs in 190 of the first 200 of them (95.0 %, 95 % interval 91.0 to 97.3 %; both engines 93.5 %)".

@@ -52,9 +52,11 @@ robust::EngineAgreement CheckRobustWithEngine(const RobustRequirement& req, cons
 
 std::string RigidShortfall(const RobustRequirement& req, const robust::RobustMargin& m) {
   if (m.probability >= req.success_probability) return "";
-  return fmt::format("it climbs in {:.1f} % of {} fresh samples (95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
-                     100 * m.probability, m.samples, 100 * m.wilson95.first, 100 * m.wilson95.second,
-                     100 * req.success_probability);
+  // The count and two decimals: 0.9495 would read "95.0 %, below the required 95.0 %".
+  return fmt::format(
+      "it climbs in {} of {} fresh samples ({:.2f} %, 95 % interval {:.1f} to {:.1f} %), below the required {:.1f} %",
+      m.climbed, m.samples, 100 * m.probability, 100 * m.wilson95.first, 100 * m.wilson95.second,
+      100 * req.success_probability);
 }
 
 std::string EngineShortfall(const RobustRequirement& req, const robust::EngineAgreement& e) {

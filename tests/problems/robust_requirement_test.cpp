@@ -192,6 +192,20 @@ TEST(RobustRequirement, AnInfeasibleAnswerIsNeverVerifiedAndSaysItsFreshSamplePr
   EXPECT_EQ(AnswerToJson(a).at("verified"), false);
 }
 
+TEST(RobustRequirement, AShortfallJustBelowTheRequirementDoesNotReadAsMeetingIt) {
+  // 1899 of 2000 is 0.9495: one decimal would print "95.0 %, below the
+  // required 95.0 %"; the count and two decimals say how far short it is.
+  RobustRequirement req;
+  req.success_probability = 0.95;
+  robust::RobustMargin m;
+  m.samples = 2000, m.climbed = 1899, m.probability = 0.9495, m.wilson95 = {0.939, 0.958};
+  const std::string s = RigidShortfall(req, m);
+  EXPECT_NE(s.find("1899 of 2000 fresh samples (94.95 %"), std::string::npos) << s;
+  EXPECT_NE(s.find("below the required 95.0 %"), std::string::npos) << s;
+  m.climbed = 1900, m.probability = 0.95;
+  EXPECT_EQ(RigidShortfall(req, m), "");
+}
+
 TEST(RobustRequirement, TheSecondEngineRunsTheFirstFreshSamplesBesideTheRigidModel) {
   ProblemSpec spec = LoadProblemToml(
       WriteProblem("engine.toml", "[requirements]\nclimb_margin = \"0 mm\"\naccel_limit = \"0.7 g\"\nbrake_limit = \"0.7 g\"\n"
