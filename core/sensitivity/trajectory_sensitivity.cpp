@@ -415,7 +415,7 @@ void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, do
       JacobianAt(all[j], j == 0 ? y : RecordedStateAt(i, all[j]), points[count++],
                  j == 0 ? nullptr : RecordedRhsAt(i, all[j]));
     }
-  points.resize(count);  // shrinking keeps the others' storage
+  points.resize(count);  // the first `count` keep their storage for the next segment
   SensitivityMatrix sm(kStateSize, n_);
   for (int k = 0; k < n_; ++k)
     for (int r = 0; r < kStateSize; ++r) sm(r, k) = s[k].y[r];

@@ -10,6 +10,7 @@
 #include "optimize/history.hpp"
 #include "report/report_html.hpp"
 #include "tests/core/test_scenarios.hpp"
+#include "tests/problems/sweep_point_answer.hpp"
 
 namespace stepsynth::problems {
 namespace {
@@ -162,20 +163,9 @@ TEST(ReportPayloads, EveryJsonTheDesignCommandsWriteBecomesItsPayloadWithOrWitho
 nlohmann::json TwoHeightSweep(double accel_g, double low_m, double high_m) {
   static const Result climb = Simulate(stepsynth::testing::Climber());
   auto point = [&](double step_m, double slider_m, bool confirmed) {
-    Answer a;
+    Answer a = testing::SweepPointAnswer(step_m, slider_m, accel_g, accel_g, confirmed, confirmed);
     a.spec.name = "two heights";
-    a.spec.base.step.height_m = step_m;
-    a.spec.requirements.accel_limit_mps2 = a.spec.requirements.brake_limit_mps2 = accel_g * kStandardGravity;
-    a.best = stepsynth::testing::Climber();
     a.result = a.verification = climb;
-    a.summary.x = {slider_m};
-    a.summary.objective = slider_m;
-    a.summary.feasible = true;
-    a.verified = confirmed;
-    SecondOpinion o;
-    o.engine = "MuJoCo 2.2.2";
-    o.outcome = confirmed ? Outcome::kClimbed : Outcome::kFlippedForward;
-    a.mujoco = o;
     return a;
   };
   SweepSpec spec;
