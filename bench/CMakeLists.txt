@@ -9,3 +9,7 @@ endforeach()
 # Not a benchmark: one simulation, for callgrind and for diffing results (see its header).
 add_executable(simulate_once simulate_once.cpp)
 target_link_libraries(simulate_once PRIVATE stepsynth_core)
+
+# Not a benchmark: one sensitivity run, for callgrind and for diffing gradients (see its header).
+add_executable(sensitivities_once sensitivities_once.cpp)
+target_link_libraries(sensitivities_once PRIVATE stepsynth_core)

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/sensitivity_setup.hpp"
 #include "core/sensitivity/trajectory_sensitivity.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/scenario/scenario_toml.hpp"
@@ -41,6 +42,9 @@ namespace {
 
 using stepsynth::Scenario;
 using stepsynth::SensitivityParameter;
+using stepsynth::bench::FifteenKeys;
+using stepsynth::bench::OptionsOf;
+using stepsynth::bench::Variant;
 
 const Scenario& Example(const std::string& name) {
   static const Scenario thesis =
@@ -54,89 +58,12 @@ const Scenario& Example(const std::string& name) {
   return s;
 }
 
-SensitivityParameter Key(const char* name, const Scenario& sc, double* (*member)(Scenario&)) {
-  Scenario copy = sc;
-  const double v = *member(copy);
-  return {name, v, std::abs(v) > 0 ? std::abs(v) : 1e-2, [member](Scenario& s, double x) { *member(s) = x; }};
-}
-
-/// 15 keys: the slider's six, the step's two, the start speed, five of the
-/// robot's, and the first level of the profile (its first two knots).
-std::vector<SensitivityParameter> FifteenKeys(const Scenario& sc) {
-  std::vector<SensitivityParameter> k = {
-      Key("slider.mass", sc, [](Scenario& s) { return &s.slider.mass_kg; }),
-      Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
-      Key("slider.damping", sc, [](Scenario& s) { return &s.slider.damping_nspm; }),
-      Key("slider.rest", sc, [](Scenario& s) { return &s.slider.rest_m; }),
-      Key("slider.height", sc, [](Scenario& s) { return &s.slider.height_m; }),
-      Key("slider.rail_friction", sc, [](Scenario& s) { return &s.slider.rail_friction; }),
-      Key("step.gap", sc, [](Scenario& s) { return &s.step.gap_m; }),
-      Key("step.height", sc, [](Scenario& s) { return &s.step.height_m; }),
-      Key("profile.start_speed", sc, [](Scenario& s) { return &s.start_speed_mps; }),
-      Key("robot.mass", sc, [](Scenario& s) { return &s.robot.mass_kg; }),
-      Key("robot.cog_x", sc, [](Scenario& s) { return &s.robot.cog_x_m; }),
-      Key("robot.cog_y", sc, [](Scenario& s) { return &s.robot.cog_y_m; }),
-      Key("robot.wheelbase", sc, [](Scenario& s) { return &s.robot.wheelbase_m; }),
-      Key("robot.tire_friction", sc, [](Scenario& s) { return &s.robot.tire_friction; }),
-  };
-  const double a = sc.profile.knots().front().accel_mps2;
-  k.push_back({"profile.accel", a, std::abs(a), [](Scenario& s, double v) {
-                 auto knots = s.profile.knots();
-                 knots[0].accel_mps2 = knots[1].accel_mps2 = v;
-                 s.profile = stepsynth::AccelerationProfile(knots);
-               }});
-  return k;
-}
-
 void Simulate(benchmark::State& state, const std::string& example) {
   const Scenario& sc = Example(example);
   const stepsynth::Result r = stepsynth::Simulate(sc);
   for (auto _ : state) benchmark::DoNotOptimize(stepsynth::Simulate(sc));
   state.counters["rhs"] = static_cast<double>(r.solver.rhs_evals);
   state.counters["steps"] = static_cast<double>(r.solver.steps);
-}
-
-enum class Variant {
-  kDefault,
-  kStagesCentral,
-  kJacobiansCentral,
-  kJacobiansForward,
-  kJacobiansForwardPerKey,
-  kJacobiansCentralRk4,
-  kJacobiansForwardRk4,
-  kGrid5Central,
-  kGrid6Central,
-  kGrid5Forward,
-  kExactForward
-};
-
-stepsynth::SensitivityOptions OptionsOf(Variant v) {
-  stepsynth::SensitivityOptions o;
-  // The grid variants and exact_forward are the stage route's (as measured before kStepJacobians).
-  o.route = stepsynth::VariationalRoute::kStageDifferences;
-  if (v == Variant::kDefault) o = stepsynth::SensitivityOptions{};
-  switch (v) {
-    case Variant::kDefault: break;
-    case Variant::kStagesCentral: o.route = stepsynth::VariationalRoute::kStageDifferences, o.central = true; break;
-    case Variant::kJacobiansCentral: o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = true; break;
-    case Variant::kJacobiansForward: o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = false; break;
-    case Variant::kJacobiansForwardPerKey:
-      o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = false, o.accel_chain_rule = false;
-      break;
-    case Variant::kJacobiansCentralRk4:
-      o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = true;
-      o.segment_scheme = stepsynth::SegmentScheme::kRungeKutta4;
-      break;
-    case Variant::kJacobiansForwardRk4:
-      o.route = stepsynth::VariationalRoute::kStepJacobians, o.central = false;
-      o.segment_scheme = stepsynth::SegmentScheme::kRungeKutta4;
-      break;
-    case Variant::kGrid5Central: o.central = true, o.replay_rtol = 1e-5; break;
-    case Variant::kGrid6Central: o.central = true, o.replay_rtol = 1e-6; break;
-    case Variant::kGrid5Forward: o.central = false, o.replay_rtol = 1e-5; break;
-    case Variant::kExactForward: o.central = false, o.replay_rtol = 0.0; break;
-  }
-  return o;
 }
 
 void Sensitivities(benchmark::State& state, const std::string& example, Variant variant) {
