@@ -195,6 +195,20 @@ struct Candidate {
   int closed = 0, sticking = 0;
 };
 
+/// This thread's open ImpactCaseScope: its mode, trace and the next call's rank.
+struct CaseScopeState {
+  ImpactCaseScope::Mode mode = ImpactCaseScope::Mode::kRecord;
+  ImpactCaseTrace* trace = nullptr;
+  std::size_t next = 0;
+};
+thread_local CaseScopeState g_case_scope;
+
+unsigned SignatureOf(const std::vector<ImpactContact>& contacts) {
+  unsigned s = static_cast<unsigned>(contacts.size());
+  for (const ImpactContact& c : contacts) s = s * 4u + (c.frictional ? 1u : 0u) + (c.bilateral ? 2u : 0u);
+  return s;
+}
+
 /// True if the case's solution satisfies every complementarity condition.
 bool Consistent(const std::vector<ImpactContact>& contacts, const FrictionalImpactResult& r, const Tolerances& tol) {
   for (size_t k = 0; k < contacts.size(); ++k) {
@@ -240,8 +254,21 @@ FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4
   std::vector<ContactMode> modes(contacts.size());
   Candidate best, cand;  // reused across the cases: no allocation per case
   bool have_best = false;
+  int best_code = -1;
   int consistent_cases = 0;
-  for (int code = 0; code < total; ++code) {
+  // An open ImpactCaseScope: the case to replay (-1: none) and this call's rank.
+  CaseScopeState& scope = g_case_scope;
+  const unsigned signature = scope.trace ? SignatureOf(contacts) : 0u;
+  int replayed = -1;
+  if (scope.trace && scope.mode == ImpactCaseScope::Mode::kReplay) {
+    const std::size_t rank = scope.next++;
+    const std::vector<ImpactCaseTrace::Entry>& entries = scope.trace->entries;
+    if (rank < entries.size() && entries[rank].signature == signature && entries[rank].code >= 0 &&
+        entries[rank].code < total)
+      replayed = entries[rank].code;
+  }
+  // One case of the enumeration, solved and checked; kept if the best so far.
+  auto consider = [&](int code) {
     int rest = code;
     for (size_t k = 0; k < contacts.size(); ++k) {
       modes[k] = ModeOf(contacts[k], rest % ModeCount(contacts[k]));
@@ -252,7 +279,7 @@ FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4
     if (cs.W.cols() > 0) {
       const Matrix G = cs.C * Minv * cs.W;
       const Vector e = cs.target - cs.C * qd_before;
-      if (!SolveCase(contacts, modes, cs, G, e, tol, lambda)) continue;
+      if (!SolveCase(contacts, modes, cs, G, e, tol, lambda)) return;
     }
     cand.closed = cand.sticking = 0;
     FrictionalImpactResult& r = cand.r;
@@ -274,14 +301,20 @@ FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4
       if (ci.mode == ContactMode::kStick) ++cand.sticking;
     }
     r.loss_j = t_before + r.drive_work_j - 0.5 * r.qd_after.dot(mass * r.qd_after);
-    if (!Consistent(contacts, r, tol)) continue;
+    if (!Consistent(contacts, r, tol)) return;
     ++consistent_cases;
     const bool better =
         !have_best || r.loss_j > best.r.loss_j + tol.energy ||
         (r.loss_j >= best.r.loss_j - tol.energy &&
          (cand.closed > best.closed || (cand.closed == best.closed && cand.sticking > best.sticking)));
-    if (better) best = cand, have_best = true;
-  }
+    if (better) best = cand, have_best = true, best_code = code;
+  };
+  // The replayed case alone first; the whole enumeration if it is not
+  // consistent here, or with no case to replay.
+  if (replayed >= 0) consider(replayed);
+  const bool kept_replayed = have_best;
+  if (!have_best)
+    for (int code = 0; code < total; ++code) consider(code);
   FrictionalImpactResult out;
   if (have_best) {
     out = best.r;
@@ -291,9 +324,17 @@ FrictionalImpactResult SolveFrictionalImpact(const Matrix4d& mass, const Vector4
     out.contacts.assign(contacts.size(), ContactImpulse{});
   }
   out.consistent_cases = consistent_cases;
-  out.cases_tried = total;
+  out.cases_tried = kept_replayed ? 1 : total;
+  if (scope.trace && scope.mode == ImpactCaseScope::Mode::kRecord)
+    scope.trace->entries.push_back({signature, have_best ? best_code : -1});
   return out;
 }
+
+ImpactCaseScope::ImpactCaseScope(Mode mode, ImpactCaseTrace* trace) {
+  g_case_scope = CaseScopeState{mode, trace, 0};
+}
+
+ImpactCaseScope::~ImpactCaseScope() { g_case_scope = CaseScopeState{}; }
 
 std::vector<ImpactContact> WheelContacts(const RigidModel& model, Pivot pivot, const double* y,
                                          const WheelAtImpact& rear, const WheelAtImpact& front,

@@ -91,6 +91,38 @@ struct FrictionalImpactResult {
 FrictionalImpactResult SolveFrictionalImpact(const Eigen::Matrix4d& mass, const Eigen::Vector4d& qd_before,
                                              const std::vector<ImpactContact>& contacts);
 
+/// The case each SolveFrictionalImpact call picked, in call order: its
+/// contacts' signature (count, frictional and bilateral flags) and the case's
+/// index in the enumeration (-1: none consistent).
+struct ImpactCaseTrace {
+  struct Entry {
+    unsigned signature = 0;
+    int code = -1;
+  };
+  std::vector<Entry> entries;
+};
+
+/// While alive, the SolveFrictionalImpact calls on this thread either append
+/// the case they pick to `trace` (kRecord), or (kReplay) solve first the case
+/// the call of the same rank in `trace` picked, if its contacts have the same
+/// signature, and return it if it is consistent (consistent_cases and
+/// cases_tried then 1); otherwise they enumerate as always. For the
+/// trajectory sensitivities (core/sensitivity/trajectory_sensitivity.cpp):
+/// a reset differenced on a state moved by ~1e-7 keeps the nominal impact's
+/// case, the branch whose derivative they take, and need not enumerate the
+/// up to 32 cases again per key. The enumeration's own pick is the same
+/// whenever that case still wins: each case is solved from the same inputs
+/// by the same operations, so the replayed result has the same bits. Scopes
+/// do not nest; the simulation itself never opens one.
+class ImpactCaseScope {
+ public:
+  enum class Mode { kRecord, kReplay };
+  ImpactCaseScope(Mode mode, ImpactCaseTrace* trace);
+  ~ImpactCaseScope();
+  ImpactCaseScope(const ImpactCaseScope&) = delete;
+  ImpactCaseScope& operator=(const ImpactCaseScope&) = delete;
+};
+
 /// A wheel's part in an impact, as the simulator sees it.
 struct WheelAtImpact {
   bool in_contact = false;   ///< closed or closing (touching its surface)

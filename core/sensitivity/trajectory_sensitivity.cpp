@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/impact.hpp"
 #include "core/sensitivity/margin_functions.hpp"
 #include "core/sensitivity/rhs_structure.hpp"
 #include "core/sensitivity/run_family.hpp"
@@ -123,11 +124,7 @@ class Replay {
     if (run.RhsAtAccel(t, accel, y.data(), f.data()) != 0) failed_rhs_ = true;
     return f;
   }
-  double Guard(RigidRun& run, int i, double t, const StateVector& y) {
-    std::array<double, kGuardCount> g;
-    run.Guards(t, y.data(), g.data());
-    return g[i];
-  }
+  double Guard(RigidRun& run, int i, double t, const StateVector& y) { return run.GuardValue(i, t, y.data()); }
   /// The derivative from values at +step, 0 and -step: central, or one-sided
   /// where one side reads the guard's inactive constant (a guard gated by
   /// the very condition whose root it is: a wheel's riser crossing is
@@ -518,8 +515,20 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
   if (Unchanged(b)) return;  // S+ = S-: nothing moved and f+ = f-
   fam_.Restore(b.post, s);
   const StateVector f_plus = Rhs(fam_.nominal(), b.t, b.y_post);
-  // A forward key's - side is the nominal run's own reset: taken once.
+  // The nominal run's own reset, taken once, with the case each of its
+  // frictional impacts picks recorded: a forward key's - side, and the
+  // branch every moved run's impacts solve first (ImpactCaseScope: the
+  // derivative is the active branch's, and the moved resets need not
+  // enumerate every case again).
   std::optional<std::pair<std::pair<StateVector, DiscreteValues>, bool>> nominal_reset;
+  ImpactCaseTrace cases;
+  {
+    const ImpactCaseScope record(ImpactCaseScope::Mode::kRecord, &cases);
+    RigidRun& run = fam_.nominal();
+    run.RestoreState(b.pre);
+    const auto r0 = ApplyReset(run, b, b.t, b.y_pre);
+    nominal_reset.emplace(r0, SameMode(run.state(), b.post));
+  }
   for (int k = 0; k < n_; ++k) {
     const double h = fam_.step(k);
     StateVector v = s[k].y;
@@ -530,12 +539,6 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
       const int sign = j == 0 ? +1 : -1;
       const double o = fam_.offset(k, sign);
       if (o == 0.0) {
-        if (!nominal_reset) {
-          RigidRun& run = fam_.nominal();
-          run.RestoreState(b.pre);
-          const auto r0 = ApplyReset(run, b, b.t, b.y_pre);
-          nominal_reset.emplace(r0, SameMode(run.state(), b.post));
-        }
         r[j] = nominal_reset->first;
         same[j] = nominal_reset->second;
         continue;
@@ -548,6 +551,7 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
       SetDiscreteValues(pre, d);
       RigidRun& run = fam_.Detached(k, sign);  // put into pre here, not into b.post first
       run.RestoreState(pre);
+      const ImpactCaseScope replay(ImpactCaseScope::Mode::kReplay, &cases);
       r[j] = ApplyReset(run, b, b.t + o * h * dt[k], Along(b.y_pre, o * h, v));
       same[j] = SameMode(run.state(), b.post);
     }
@@ -555,9 +559,7 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
     std::pair<StateVector, DiscreteValues> lo = r[1], hi = r[0];
     if (!(same[0] && same[1]) && fam_.offset(k, -1) != 0.0) {
       // One side takes another branch: the one-sided difference of the side that keeps it.
-      RigidRun& run = fam_.nominal();
-      run.RestoreState(b.pre);
-      const auto mid = ApplyReset(run, b, b.t, b.y_pre);
+      const auto& mid = nominal_reset->first;
       out_.warnings.push_back(fmt::format("t = {:.6g} s: the reset takes another branch when {} moves by {}h: {}",
                                           b.t, out_.keys[k], same[0] ? "-" : "+",
                                           same[0] || same[1] ? "one-sided difference" : "no derivative"));

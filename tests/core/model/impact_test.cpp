@@ -8,6 +8,7 @@
 #include "core/scenario/scenario_toml.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <iostream>
 #include <optional>
@@ -457,4 +458,110 @@ TEST(FrictionalImpact, RefusesMoreContactsThanItsFixedCapacity) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------
+// ImpactCaseScope: the sensitivities' moved resets keep the nominal's case.
+
+namespace {
+
+/// An all-wheel-drive landing with both wheels and the slider stop (4 x 4 x 2 cases).
+struct CaseScopeLanding {
+  Scenario sc = Robot(DriveLayout::kAll);
+  RigidModel model{sc};
+  double q[kStateSize] = {0.2, model.wheel_radius, 0.0, 0.01, 0, 0, 0, 0, 0, 0};
+  std::vector<ImpactContact> Contacts(const double* y) const {
+    return WheelContacts(model, Pivot::kRear, y, WheelAtImpact{true, true, 0.5}, WheelAtImpact{true, true, 0.5},
+                         SliderState::kAtRearStop, 0.8);
+  }
+  FrictionalImpactResult Solve(const Eigen::Vector4d& qd) const {
+    return SolveFrictionalImpact(ComputeMassMatrixAndBias(model, Pivot::kRear, q).mass, qd, Contacts(q));
+  }
+};
+
+bool SameBits(const FrictionalImpactResult& a, const FrictionalImpactResult& b) {
+  if (a.consistent != b.consistent || a.contacts.size() != b.contacts.size()) return false;
+  for (int i = 0; i < 4; ++i)
+    if (std::memcmp(&a.qd_after(i), &b.qd_after(i), sizeof(double)) != 0) return false;
+  for (std::size_t k = 0; k < a.contacts.size(); ++k)
+    if (a.contacts[k].mode != b.contacts[k].mode ||
+        std::memcmp(&a.contacts[k].normal_impulse_ns, &b.contacts[k].normal_impulse_ns, sizeof(double)) != 0 ||
+        std::memcmp(&a.contacts[k].tangent_impulse_ns, &b.contacts[k].tangent_impulse_ns, sizeof(double)) != 0)
+      return false;
+  return std::memcmp(&a.loss_j, &b.loss_j, sizeof(double)) == 0 &&
+         std::memcmp(&a.drive_work_j, &b.drive_work_j, sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST(ImpactCaseScope, AReplayedCaseThatStillWinsGivesTheEnumerationsBitsAfterSolvingOneCase) {
+  const CaseScopeLanding f;
+  const Eigen::Vector4d qd(0.4, -0.3, -1.5, 0.2);
+  ImpactCaseTrace trace;
+  FrictionalImpactResult recorded;
+  {
+    const ImpactCaseScope record(ImpactCaseScope::Mode::kRecord, &trace);
+    recorded = f.Solve(qd);
+  }
+  ASSERT_TRUE(recorded.consistent);
+  ASSERT_EQ(trace.entries.size(), 1u);
+  EXPECT_GE(trace.entries[0].code, 0);
+  EXPECT_EQ(recorded.cases_tried, 32);  // recording enumerates as always
+  // A state moved as a difference moves it: the same case wins.
+  const Eigen::Vector4d moved = qd * (1.0 + 1e-7);
+  const FrictionalImpactResult enumerated = f.Solve(moved);
+  FrictionalImpactResult replayed;
+  {
+    const ImpactCaseScope replay(ImpactCaseScope::Mode::kReplay, &trace);
+    replayed = f.Solve(moved);
+  }
+  EXPECT_TRUE(SameBits(replayed, enumerated));
+  EXPECT_EQ(replayed.cases_tried, 1);
+  EXPECT_EQ(enumerated.cases_tried, 32);
+  // No scope open: the enumeration again (the scope closed with its block).
+  EXPECT_EQ(f.Solve(moved).cases_tried, 32);
+}
+
+TEST(ImpactCaseScope, AReplayedCaseThatIsNotConsistentThereFallsBackToTheEnumeration) {
+  const CaseScopeLanding f;
+  const Eigen::Vector4d down(0.4, -0.3, -1.5, 0.2), up(0.4, 0.3, 1.5, -0.2);
+  ImpactCaseTrace trace;
+  {
+    const ImpactCaseScope record(ImpactCaseScope::Mode::kRecord, &trace);
+    ASSERT_TRUE(f.Solve(down).consistent);
+  }
+  // Separating velocities: every contact opens, not the landing's case.
+  const FrictionalImpactResult enumerated = f.Solve(up);
+  FrictionalImpactResult replayed;
+  {
+    const ImpactCaseScope replay(ImpactCaseScope::Mode::kReplay, &trace);
+    replayed = f.Solve(up);
+  }
+  ASSERT_TRUE(enumerated.consistent);
+  EXPECT_TRUE(SameBits(replayed, enumerated));
+  EXPECT_EQ(replayed.cases_tried, 32);
+  for (const ContactImpulse& c : replayed.contacts) EXPECT_EQ(c.mode, ContactMode::kOpen);
+}
+
+TEST(ImpactCaseScope, ACallWhoseContactsDifferFromTheRecordedOnesEnumerates) {
+  const CaseScopeLanding f;
+  const Eigen::Vector4d qd(0.4, -0.3, -1.5, 0.2);
+  ImpactCaseTrace trace;
+  {
+    const ImpactCaseScope record(ImpactCaseScope::Mode::kRecord, &trace);
+    ASSERT_TRUE(f.Solve(qd).consistent);
+  }
+  // One wheel only (another signature): the recorded case is not used.
+  const std::vector<ImpactContact> one = WheelContacts(f.model, Pivot::kRear, f.q, WheelAtImpact{true, true, 0.5},
+                                                       WheelAtImpact{}, SliderState::kFree, 0.8);
+  const Eigen::Matrix4d M = ComputeMassMatrixAndBias(f.model, Pivot::kRear, f.q).mass;
+  const FrictionalImpactResult enumerated = SolveFrictionalImpact(M, qd, one);
+  FrictionalImpactResult replayed;
+  {
+    const ImpactCaseScope replay(ImpactCaseScope::Mode::kReplay, &trace);
+    replayed = SolveFrictionalImpact(M, qd, one);
+  }
+  EXPECT_TRUE(SameBits(replayed, enumerated));
+  EXPECT_EQ(replayed.cases_tried, 4);
+}
+
 }  // namespace stepsynth
