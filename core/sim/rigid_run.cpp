@@ -119,6 +119,15 @@ const ActiveGuards& RigidRun::CurrentActiveGuards() const {
   return s.active;
 }
 
+double RigidRun::GuardValue(int guard, double t, const double* y) const {
+  const ActiveGuards& active = CurrentActiveGuards();
+  bool applies = false;
+  for (int k = 0; k < active.count && !applies; ++k) applies = active.index[k] == guard;
+  if (!applies) return kInactiveGuard;
+  const GuardSpec& spec = RigidGuardTable()[guard];
+  return spec.value(ContextAt(t, y, spec.needs_dynamics), spec.wheel);
+}
+
 int RigidRun::GuardsOf(double t, const double* y, const std::vector<int>& which, double* g) {
   const auto& table = RigidGuardTable();
   for (int i : which)

@@ -121,6 +121,14 @@ class RigidRun final : public HybridSystem {
   /// The guards that apply in the current mode and hold, listed anew when
   /// either changes (ActiveGuardsFor): the ones Guards evaluates.
   const ActiveGuards& CurrentActiveGuards() const;
+  /// Guard `guard`'s value at (t, y) in the current mode, as Guards gives it
+  /// (kInactiveGuard where it does not apply), with a contact solve only if
+  /// it reads one (GuardSpec::needs_dynamics, as GuardsOf) and without
+  /// Guards' notes of the friction, the drive and the torque headroom: for
+  /// the sensitivities' event times (core/sensitivity/), which read one
+  /// guard at a time on moved states. tests/core/sim/every_guard_oracle.hpp
+  /// holds it to Guards bit for bit at every guard evaluation of its runs.
+  double GuardValue(int guard, double t, const double* y) const;
   /// m/s^2: the drive acceleration Rhs reads at t (0 while the drive holds,
   /// else the planned profile's, drive phases included).
   double DriveAccelAt(double t) const { return DriveAccel(t); }
@@ -129,7 +137,7 @@ class RigidRun final : public HybridSystem {
   /// corner or face (their rim speeds) and no slipping tyres (the slip rim's
   /// speed). Then Rhs(t, y) = RhsAtAccel(t, DriveAccelAt(t), y), and the
   /// sensitivities' chain rule through the drive acceleration holds
-  /// (core/sensitivity/trajectory_sensitivity.cpp; tests/core/sim/rigid_run_accel_test.cpp).
+  /// (core/sensitivity/trajectory_sensitivity.cpp; TrajectorySensitivity.TheDriveAccelerationsChainRuleColumnIsThePerKeyColumnItReplaces).
   bool RhsReadsTimeOnlyThroughAccel() const {
     return state_.mode.phase.StepContactWheel() < 0 && state_.mode.phase.slip == Slip::kNone;
   }

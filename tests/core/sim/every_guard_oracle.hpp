@@ -6,7 +6,8 @@
 // (RigidRun::CurrentActiveGuards); the oracle counts every evaluation where
 // the two disagree, so a stale list or a mode condition that reads more than
 // the mode and hold shows up as a mismatch, and a run through it must end
-// bit for bit where the run alone does.
+// bit for bit where the run alone does. It also reads each guard alone
+// through RigidRun::GuardValue and counts where that differs from Guards.
 #pragma once
 
 #include <cmath>
@@ -30,6 +31,8 @@ class EveryGuardOracle final : public HybridSystem {
       const double every = GuardValue(spec, c);
       ++evaluations_;
       if (!SameBits(every, g[i])) ++mismatches_;
+      // One guard alone, as the sensitivities read it (RigidRun::GuardValue).
+      if (!SameBits(run_.GuardValue(i, t, y), g[i])) ++single_mismatches_;
     }
     return rc;
   }
@@ -57,12 +60,16 @@ class EveryGuardOracle final : public HybridSystem {
   long evaluations() const { return evaluations_; }
   /// Guard values where the run's active list and every guard's own mode condition disagree.
   long mismatches() const { return mismatches_; }
+  /// Guard values where RigidRun::GuardValue (one guard, a contact solve only
+  /// if it reads one, no notes) and the run's Guards disagree.
+  long single_mismatches() const { return single_mismatches_; }
 
  private:
   static bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
   RigidRun& run_;
   long evaluations_ = 0;
   long mismatches_ = 0;
+  long single_mismatches_ = 0;
 };
 
 }  // namespace stepsynth::testing

@@ -120,7 +120,7 @@ TEST(RigidRun, ARobotRollingBackFromTheStepWithNoDriveLeftHasStalled) {
 // of the table at each evaluation and lets the integrators scan all of them,
 // no guard value differs from the run's, and the run ends to the last bit
 // where it ends alone, for every integrator and rail friction law.
-TEST(RigidRun, EvaluatingEveryGuardChangesNoGuardValueAndNoResult) {
+TEST(RigidRun, EvaluatingEveryGuardChangesNoGuardValueAndNoResultAndEachGuardAloneReadsTheSame) {
   std::vector<std::pair<std::string, Scenario>> cases;
   for (const char* name : {"thesis_final", "climbing", "climbing_triggered", "optimum_0.5g_triggered",
                            "optimum_0.5g_clock", "robust_optimum_0.5g"})
@@ -144,6 +144,7 @@ TEST(RigidRun, EvaluatingEveryGuardChangesNoGuardValueAndNoResult) {
         const Result every = run.Execute(oracle);
         EXPECT_GT(oracle.evaluations(), 0);
         EXPECT_EQ(oracle.mismatches(), 0);
+        EXPECT_EQ(oracle.single_mismatches(), 0);
         EXPECT_EQ(every.outcome, alone.outcome);
         EXPECT_EQ(every.end_time_s, alone.end_time_s);
         EXPECT_EQ(every.margins.climb_margin_m, alone.margins.climb_margin_m);
