@@ -97,10 +97,22 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   bool b_kinematic = kStateSize >= 8;
   for (const JacobianPoint& p : points)
     if (b_kinematic && !p.b.topRows(4).isZero(0.0)) b_kinematic = false;
-  Eigen::Matrix<double, kStateSize, kStateSize> as;
-  SensitivityMatrix bs(kStateSize, n), ss(kStateSize, n);
-  SensitivityMatrix k[6];
-  for (int st = 0; st < stages; ++st) k[st].resize(kStateSize, n);
+  // Per step: each stage's A and B (a Jacobian point's own, or the
+  // interpolant's at each distinct stage time: RK4's midpoint, or
+  // Dormand-Prince's four inner nodes, and the ends too where the Jacobians
+  // are taken every `stride` steps), then every column of S
+  // (one key) stepped through the stages on fixed-size vectors, which the
+  // compiler keeps in registers (the products on blocks of S's dynamic
+  // columns spent most of their time in loop set-up: docs/sensitivities.md,
+  // "Cost"). Each entry is summed in the same order as before: the same bits.
+  using Column = Eigen::Matrix<double, kStateSize, 1>;
+  using Square = Eigen::Matrix<double, kStateSize, kStateSize>;
+  constexpr int kMaxInterpolated = 6;  // distinct stage times of a step off the Jacobian points (at most one per stage)
+  Square as[kMaxInterpolated];
+  SensitivityMatrix bs[kMaxInterpolated];
+  for (SensitivityMatrix& m : bs) m.resize(kStateSize, n);
+  const Square* a_of[6];
+  const SensitivityMatrix* b_of[6];
   std::size_t stencil[8];
   std::size_t q = 0;  // points[q].t <= times[j] < points[q + 1].t
   int count = 0;
@@ -111,54 +123,78 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
     if (points[q].t > t0 || points[q + 1].t < times[j + 1])
       throw std::invalid_argument("IntegrateVariationalSegment: a Jacobian point is not a step time");
     if (j == 0 || q != q_before) count = ChooseStencil(points, q, interpolation_points, stencil);
-    double interpolated_at = std::numeric_limits<double>::quiet_NaN();  // as, bs hold A, B there
+    int interpolated = 0;
+    double interpolated_at[kMaxInterpolated];
     for (int st = 0; st < stages; ++st) {
       const double ts = st == stages - 1 ? times[j + 1] : t0 + c[st] * h;
       // A stage on a Jacobian point takes that point's own Jacobians.
       const JacobianPoint* at_point = ts == points[q].t ? &points[q] : ts == points[q + 1].t ? &points[q + 1] : nullptr;
-      if (!at_point && ts != interpolated_at) {
-        interpolated_at = ts;
-        as.setZero();
-        bs.setZero();
+      if (at_point) {
+        a_of[st] = &at_point->a;
+        b_of[st] = &at_point->b;
+        continue;
+      }
+      int slot = 0;
+      while (slot < interpolated && interpolated_at[slot] != ts) ++slot;
+      if (slot == interpolated) {
+        if (slot == kMaxInterpolated) throw std::logic_error("IntegrateVariationalSegment: too many stage times");
+        interpolated_at[interpolated++] = ts;
+        Square& ai = as[slot];
+        SensitivityMatrix& bi = bs[slot];
+        ai.setZero();
+        bi.setZero();
         for (int l = 0; l < count; ++l) {
           const JacobianPoint& pl = points[stencil[l]];
           double w = 1.0;
           for (int m = 0; m < count; ++m)
             if (m != l) w *= (ts - points[stencil[m]].t) / (pl.t - points[stencil[m]].t);
           if (kinematic && first == 2) {  // the entries that are not 0 (the others stay 0, as summed)
-            for (int r = 0; r < 4; ++r) as(r, 4 + r) += w * pl.a(r, 4 + r);
-            as.template block<kStateSize - 4, 6>(4, 2) += w * pl.a.template block<kStateSize - 4, 6>(4, 2);
+            for (int r = 0; r < 4; ++r) ai(r, 4 + r) += w * pl.a(r, 4 + r);
+            ai.template block<kStateSize - 4, 6>(4, 2) += w * pl.a.template block<kStateSize - 4, 6>(4, 2);
           } else {
-            as.leftCols(used) += w * pl.a.leftCols(used);
+            ai.leftCols(used) += w * pl.a.leftCols(used);
           }
-          if (b_kinematic) bs.bottomRows(kStateSize - 4) += w * pl.b.bottomRows(kStateSize - 4);
-          else bs += w * pl.b;
+          for (Eigen::Index col = 0; col < n; ++col) {
+            if (b_kinematic) bi.col(col).template tail<kStateSize - 4>() += w * pl.b.col(col).template tail<kStateSize - 4>();
+            else bi.col(col) += w * pl.b.col(col);
+          }
         }
       }
-      const auto& a_st = at_point ? at_point->a : as;
-      const SensitivityMatrix& b_st = at_point ? at_point->b : bs;
-      ss = s;
-      for (int r = 0; r < st; ++r)
-        if (stage_weight(st, r) != 0.0) ss += (h * stage_weight(st, r)) * k[r];
-      // The rigid model's f reads y[0..7] (8 columns): a product of fixed
-      // size there, which the compiler unrolls and vectorises.
-      if (kinematic && first == 2) {
-        for (int r = 0; r < 4; ++r) k[st].row(r).noalias() = a_st(r, 4 + r) * ss.row(4 + r);
-        k[st].template bottomRows<kStateSize - 4>().noalias() =
-            a_st.template block<kStateSize - 4, 6>(4, 2).lazyProduct(ss.template middleRows<6>(2));
-      } else if (kinematic) {
-        for (int r = 0; r < 4; ++r) k[st].row(r).noalias() = a_st(r, 4 + r) * ss.row(4 + r);
-        k[st].template bottomRows<kStateSize - 4>().noalias() =
-            a_st.template block<kStateSize - 4, 8>(4, 0).lazyProduct(ss.template topRows<8>());
-      } else if (used == 8)
-        k[st].noalias() = a_st.template leftCols<8>().lazyProduct(ss.template topRows<8>());
-      else
-        k[st].noalias() = a_st.leftCols(used).lazyProduct(ss.topRows(used));
-      if (b_kinematic) k[st].bottomRows(kStateSize - 4) += b_st.bottomRows(kStateSize - 4);
-      else k[st] += b_st;
+      a_of[st] = &as[slot];
+      b_of[st] = &bs[slot];
     }
-    for (int st = 0; st < stages; ++st)
-      if (b[st] != 0.0) s += (h * b[st]) * k[st];
+    for (Eigen::Index col = 0; col < n; ++col) {
+      Column k[6];
+      const Column s0 = s.col(col);
+      for (int st = 0; st < stages; ++st) {
+        Column ss = s0;
+        for (int r = 0; r < st; ++r)
+          if (stage_weight(st, r) != 0.0) ss += (h * stage_weight(st, r)) * k[r];
+        const Square& a_st = *a_of[st];
+        // The rigid model's f reads y[0..7] (8 columns): a product of fixed
+        // size there.
+        if (kinematic && first == 2) {
+          for (int r = 0; r < 4; ++r) k[st](r) = a_st(r, 4 + r) * ss(4 + r);
+          k[st].template tail<kStateSize - 4>().noalias() =
+              a_st.template block<kStateSize - 4, 6>(4, 2).lazyProduct(ss.template segment<6>(2));
+        } else if (kinematic) {
+          for (int r = 0; r < 4; ++r) k[st](r) = a_st(r, 4 + r) * ss(4 + r);
+          k[st].template tail<kStateSize - 4>().noalias() =
+              a_st.template block<kStateSize - 4, 8>(4, 0).lazyProduct(ss.template head<8>());
+        } else if (used == 8) {
+          k[st].noalias() = a_st.template leftCols<8>().lazyProduct(ss.template head<8>());
+        } else {
+          k[st].noalias() = a_st.leftCols(used).lazyProduct(ss.head(used));
+        }
+        const auto b_col = b_of[st]->col(col);
+        if (b_kinematic) k[st].template tail<kStateSize - 4>() += b_col.template tail<kStateSize - 4>();
+        else k[st] += b_col;
+      }
+      Column s1 = s0;
+      for (int st = 0; st < stages; ++st)
+        if (b[st] != 0.0) s1 += (h * b[st]) * k[st];
+      s.col(col) = s1;
+    }
     s_at[j + 1] = s;
   }
 }
