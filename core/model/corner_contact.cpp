@@ -2,7 +2,9 @@
 
 #include "core/model/foot_contact.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace stepsynth {
@@ -83,13 +85,49 @@ ConstraintRow StopRow(double target) {
   return row;
 }
 
+using KktMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxConstraintRows, 4 + kMaxConstraintRows>;
+
+/// The last few KKT matrices factorised on this thread and their
+/// factorisations. The trajectory sensitivities (core/sensitivity/) evaluate
+/// the right-hand side at one state of the run along many directions, some of
+/// which leave the matrix as it is (a velocity, a spring's stiffness, a
+/// profile level, the start speed: the nominal's matrix again): those calls
+/// reuse its factorisation. A hit needs the same matrix bit for bit, so it
+/// gives the bits a new factorisation would; the simulation's own calls
+/// rarely hit, and a miss compares a few entries per slot.
+struct Factorisation {
+  KktMatrix K;
+  Eigen::FullPivLU<KktMatrix> lu;
+  long used = -1;  ///< when last used (-1: empty)
+};
+
+const Eigen::FullPivLU<KktMatrix>& FactorisationOf(const KktMatrix& K) {
+  constexpr int kSlots = 4;
+  thread_local std::array<Factorisation, kSlots> slots;
+  thread_local long clock = 0;
+  ++clock;
+  Factorisation* oldest = &slots[0];
+  for (Factorisation& f : slots) {
+    if (f.used >= 0 && f.K.rows() == K.rows() &&
+        std::memcmp(f.K.data(), K.data(), sizeof(double) * static_cast<std::size_t>(K.size())) == 0) {
+      f.used = clock;
+      return f.lu;
+    }
+    if (f.used < oldest->used) oldest = &f;
+  }
+  oldest->K = K;
+  oldest->lu.compute(K);
+  oldest->used = clock;
+  return oldest->lu;
+}
+
 }  // namespace
 
 ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, const ConstraintSet& rows) {
   const int n = rows.count;
   const int size = 4 + n;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxConstraintRows, 4 + kMaxConstraintRows> K(size,
-                                                                                                             size);
+  KktMatrix K(size, size);
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxConstraintRows, 1> b(size);
   K.setZero();
   K.topLeftCorner<4, 4>() = mass;
@@ -99,7 +137,7 @@ ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, 
     K.block<1, 4>(4 + k, 0) = rows.rows[k].jacobian.transpose();
     b(4 + k) = rows.rows[k].target;
   }
-  const auto lu = K.fullPivLu();
+  const Eigen::FullPivLU<KktMatrix>& lu = FactorisationOf(K);
   ConstrainedSolution out;
   // A rank-deficient system (contradicting or redundant constraints, e.g. a
   // wheel on the ground and against the face with the axle driven into it)
