@@ -88,8 +88,9 @@ struct SensitivityOptions {
   /// step Jacobians cost 2.5x to 9.3x one simulation forward on the bench's
   /// three examples against the stages' 5.7x to 20x, but their medians
   /// against differences of whole runs grow by up to 30x; with
-  /// accel_chain_rule and kRungeKutta4 still 5.1x to 9.5x on the TSIT5
-  /// examples, above issue 24's 5x ("Cost", the subsection of 2026-12-24 23:00).
+  /// accel_chain_rule and kRungeKutta4 5.5x and 6.0x on the TSIT5 examples
+  /// by instruction counts, above issue 24's 5x ("Cost", the subsection of
+  /// 2026-12-25 05:00).
   VariationalRoute route = VariationalRoute::kStageDifferences;
   /// kStepJacobians: the number of step points A(t) and B(t) are
   /// interpolated through (2: linear, 4: cubic, error O(h^4)); in [2, 8].
