@@ -253,6 +253,17 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
       const Trial t = trial(p);
       if (t.valid) {
         chosen = t;
+        // Zeno (docs/model.md section 4): the other wheel, standing before
+        // the landing, that the impact would throw up slower than
+        // min_rebound_mps (simulation.zeno_velocity) is not released by the
+        // impact; the consistent-contact selection that follows decides at
+        // the acceleration level whether it stays. Released at ~1e-8 m/s it
+        // came back at once, an endless series of events (the "slip" drive's
+        // rear landing on the corner beside a slipping front tyre).
+        if (open == 1 - wheel && SurfaceOf(before, open) != Surface::kNone &&
+            NormalVelocity(model, t.landing.pivot, open, SurfaceOf(all, open), t.landing.y_after.data()) <
+                min_rebound_mps)
+          SurfaceOf(chosen.landing.phase, open) = SurfaceOf(all, open);
         break;
       }
     }

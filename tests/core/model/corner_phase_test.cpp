@@ -2,9 +2,13 @@
 #include "core/model/corner_phase.hpp"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "core/scenario/scenario_toml.hpp"
+#include "core/sim/hybrid_simulator.hpp"
 
 namespace stepsynth {
 namespace {
@@ -238,6 +242,38 @@ TEST(CornerPhase, GuardsSignalRollOverStopAndSlide) {
   EXPECT_NEAR(slip, 0.4 - 0.5, 1e-12);
   EXPECT_GT(gs.value[kCornerSlipEnd], 0.0);
   EXPECT_EQ(RollOntoTop(ph).rear, Surface::kTop);
+}
+
+
+// Zeno at a landing on the step (LandOnStep): the other wheel, standing before
+// the impact, that the impact would throw up slower than simulation.zeno_velocity
+// is not released. The grid design of docs/physics-crosscheck.md ("Which drive
+// agrees with MuJoCo": climbing.toml at gap 0.375 m, braking 0.19 s, 5 m/s^2 for
+// 0.2 s) with robot.traction = "slip": the rear lands on the corner beside the
+// front tyre slipping on the top; the impact released the front at 8e-9 m/s, it
+// landed again 16 us later, its tyre slipped, the rear met the corner again:
+// 1000 events by t = 0.499 s and a solver failure (Zeno). Now the run goes on in
+// contact, and no wheel lands again within 1 ms of a landing on the corner.
+TEST(CornerPhase, ALandingOnTheCornerDoesNotReleaseTheOtherWheelAtAZenoSpeed) {
+  Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
+  s.robot.traction = Traction::kSlip;
+  s.step.gap_m = 0.375;
+  s.profile = AccelerationProfile({{0.0, 6.864655},
+                                   {0.274, 6.864655},
+                                   {0.275, -6.864655},
+                                   {0.465, -6.864655},
+                                   {0.466, 5.0},
+                                   {0.666, 5.0},
+                                   {0.667, 0.0}});
+  const Result r = Simulate(s);
+  EXPECT_NE(r.outcome, Outcome::kSolverFailure) << r.message;
+  EXPECT_LT(r.events.size(), 100u);
+  for (size_t i = 0; i + 1 < r.events.size(); ++i) {
+    if (r.events[i].kind != EventKind::kLandingCorner) continue;
+    for (size_t j = i + 1; j < r.events.size() && r.events[j].t_s < r.events[i].t_s + 1e-3; ++j)
+      EXPECT_NE(r.events[j].kind, EventKind::kLandingTop) << "a landing on the top " << r.events[j].t_s - r.events[i].t_s
+                                                          << " s after a landing on the corner";
+  }
 }
 
 }  // namespace
