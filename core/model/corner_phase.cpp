@@ -262,8 +262,20 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
         // rear landing on the corner beside a slipping front tyre).
         if (open == 1 - wheel && SurfaceOf(before, open) != Surface::kNone &&
             NormalVelocity(model, t.landing.pivot, open, SurfaceOf(all, open), t.landing.y_after.data()) <
-                min_rebound_mps)
-          SurfaceOf(chosen.landing.phase, open) = SurfaceOf(all, open);
+                min_rebound_mps) {
+          // Kept closed by a frictionless plastic impulse on top of the
+          // impact's (both normal velocities 0): small, of the order of the
+          // opening speed, and it takes energy out (a projection in the
+          // mass metric, not a reset of coordinates).
+          CornerLanding& l = chosen.landing;
+          SurfaceOf(l.phase, open) = SurfaceOf(all, open);
+          const Pivot kept = PivotOf(l.phase, l.pivot);
+          ChangePivot(model, l.pivot, kept, l.y_after.data());
+          l.pivot = kept;
+          const StepImpactSolution close = SolveStepImpact(model, l.phase, l.pivot, l.y_after.data(), -1, tire_friction);
+          if (close.ok)
+            for (int i = 0; i < 4; ++i) l.y_after[4 + i] = close.qd_after(i);
+        }
         break;
       }
     }

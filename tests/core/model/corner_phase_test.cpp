@@ -247,25 +247,31 @@ TEST(CornerPhase, GuardsSignalRollOverStopAndSlide) {
 
 // Zeno at a landing on the step (LandOnStep): the other wheel, standing before
 // the impact, that the impact would throw up slower than simulation.zeno_velocity
-// is not released. The grid design of docs/physics-crosscheck.md ("Which drive
-// agrees with MuJoCo": climbing.toml at gap 0.375 m, braking 0.19 s, 5 m/s^2 for
+// is not released. The grid designs of docs/physics-crosscheck.md ("Which drive
+// agrees with MuJoCo": climbing.toml at gap 0.375 m, braking T_b, 5 m/s^2 for
 // 0.2 s) with robot.traction = "slip": the rear lands on the corner beside the
-// front tyre slipping on the top; the impact released the front at 8e-9 m/s, it
-// landed again 16 us later, its tyre slipped, the rear met the corner again:
-// 1000 events by t = 0.499 s and a solver failure (Zeno). Now the run goes on in
-// contact, and no wheel lands again within 1 ms of a landing on the corner.
-TEST(CornerPhase, ALandingOnTheCornerDoesNotReleaseTheOtherWheelAtAZenoSpeed) {
+// front tyre slipping on the top. At T_b = 0.19 s the impact released the front
+// at 8e-9 m/s, it landed again 16 us later, its tyre slipped, the rear met the
+// corner again: 1000 events by t = 0.499 s and a solver failure (Zeno). Now the
+// run goes on in contact, and no wheel lands on the top within 1 ms of a landing
+// on the corner.
+Scenario GridDesign(double brake_time_s) {
   Scenario s = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR) + "/examples/climbing.toml");
   s.robot.traction = Traction::kSlip;
   s.step.gap_m = 0.375;
+  const double t2 = 0.275 + brake_time_s;
   s.profile = AccelerationProfile({{0.0, 6.864655},
                                    {0.274, 6.864655},
                                    {0.275, -6.864655},
-                                   {0.465, -6.864655},
-                                   {0.466, 5.0},
-                                   {0.666, 5.0},
-                                   {0.667, 0.0}});
-  const Result r = Simulate(s);
+                                   {t2, -6.864655},
+                                   {t2 + 0.001, 5.0},
+                                   {t2 + 0.201, 5.0},
+                                   {t2 + 0.202, 0.0}});
+  return s;
+}
+
+TEST(CornerPhase, ALandingOnTheCornerDoesNotReleaseTheOtherWheelAtAZenoSpeed) {
+  const Result r = Simulate(GridDesign(0.19));
   EXPECT_NE(r.outcome, Outcome::kSolverFailure) << r.message;
   EXPECT_LT(r.events.size(), 100u);
   for (size_t i = 0; i + 1 < r.events.size(); ++i) {
@@ -274,6 +280,23 @@ TEST(CornerPhase, ALandingOnTheCornerDoesNotReleaseTheOtherWheelAtAZenoSpeed) {
       EXPECT_NE(r.events[j].kind, EventKind::kLandingTop) << "a landing on the top " << r.events[j].t_s - r.events[i].t_s
                                                           << " s after a landing on the corner";
   }
+}
+
+// The wheel kept closed is held by a frictionless plastic impulse (its opening
+// speed, up to zeno_velocity, taken out in the mass metric), so the landing
+// takes energy out. At T_b = 0.2075 s the front opened faster than at 0.19 s;
+// setting its coordinates instead (the pivot's vertical speed to 0) had added
+// 9.5 mJ at the rear's landing.
+TEST(CornerPhase, AWheelKeptClosedAtALandingOnTheCornerTakesNoEnergyIn) {
+  const Result r = Simulate(GridDesign(0.2075));
+  EXPECT_NE(r.outcome, Outcome::kSolverFailure) << r.message;
+  int kept = 0;
+  for (const Event& e : r.events) {
+    if (e.kind != EventKind::kLandingCorner) continue;
+    EXPECT_GE(e.energy_loss_j, -1e-9) << "at t = " << e.t_s << " s";
+    kept += e.to.RearTouches() && e.to.FrontTouches();
+  }
+  EXPECT_GE(kept, 1);
 }
 
 }  // namespace
