@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""The climb-margin difference between the rigid model and MuJoCo, and where the approaches part.
+
+Issue 26 (docs/physics-crosscheck.md, "The climb-margin difference and the approach"). For
+each design of an agreement benchmark file (scripts/agreement_benchmark.py --json):
+
+- both engines' outcome and front / rear clearance (`stepsynth.crosscheck`), so that on the
+  designs both call climbed the difference rigid - MuJoCo can be split by robot and drive,
+  by its sign and by which wheel sets each engine's margin (the front's touch margin or the
+  rear's);
+- where the rigid front wheel lands on the corner (`front_landing_corner`), the state of
+  MuJoCo's run at that time against the rigid run's just before it: how far MuJoCo's rear
+  axle is behind (dx, mm), its pitch below (deg), how much later its front lifted off (ms),
+  and the front clearance difference (mm).
+
+  scripts/margin_difference.py --designs BENCH.json [--traction rolling|slip]
+                               [--mujoco-option NAME=VALUE ...] [--jobs N] [--json OUT]
+  scripts/margin_difference.py --from-json OUT
+
+Medians with [10 %, 90 %]. Uses the Python module (build/python); about 1 s per design.
+"""
+import argparse
+import json
+import math
+import multiprocessing
+import os
+import statistics
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "build", "python"))
+import stepsynth  # noqa: E402
+
+
+def judge(task):
+    i, row, traction, mj = task
+    sc = json.loads(json.dumps(row["scenario"]))
+    if traction:
+        sc.setdefault("robot", {})["traction"] = traction
+    c = stepsynth.crosscheck(sc, mujoco_options=mj).json
+    out = {"i": i, "robot": row["robot"], "drive": row["drive"], "offset": row["offset"]}
+    for e in ("rigid", "mujoco"):
+        m = c[e]["margins"]
+        out[e] = c[e]["outcome"]
+        out[e + "_front"] = m.get("front_clearance")
+        out[e + "_rear"] = m.get("rear_clearance")
+        out[e + "_margin"] = m.get("climb_margin")
+    r = stepsynth.simulate(sc, no_mujoco=True, rate=1000)
+    landing = [e for e in r.events if e["kind"] == "front_landing_corner"]
+    lift_r = next((e["t"] for e in r.events if e["kind"] == "front_liftoff"), None)
+    lift_m = c["mujoco"]["events"].get("front_liftoff")
+    if landing:
+        t = landing[0]["t"]
+        tr, tm = r.trajectory, c["mujoco"]["trajectory"]
+        j = max(q for q in range(len(tr["t"])) if tr["t"][q] < t)
+        k = min(range(len(tm["t"])), key=lambda q: abs(tm["t"][q] - t))
+        out.update({"landing_t": t, "dx_mm": 1e3 * (tr["x"][j] - tm["x"][k]),
+                    "dtheta_deg": math.degrees(tr["theta"][j] - tm["theta"][k])})
+    if lift_r is not None and lift_m is not None:
+        out["liftoff_delay_ms"] = 1e3 * (lift_m - lift_r)
+    return out
+
+
+def q(values, spec=".2f"):
+    v = sorted(x for x in values if x is not None)
+    if not v:
+        return "-"
+    n = len(v)
+    return f"{format(statistics.median(v), spec)} [{format(v[int(0.1 * (n - 1))], spec)}, " \
+           f"{format(v[int(0.9 * (n - 1))], spec)}]"
+
+
+def mm(x):
+    return 1e3 * x
+
+
+def report(rows):
+    climbed = lambda o: o == "climbed"  # noqa: E731
+    agree = sum(climbed(r["rigid"]) == climbed(r["mujoco"]) for r in rows)
+    both = [r for r in rows if climbed(r["rigid"]) and climbed(r["mujoco"])]
+    print(f"{len(rows)} designs, climbed-or-not agree {agree} ({100.0 * agree / len(rows):.1f} %), "
+          f"both climbed {len(both)}\n")
+    groups = sorted({(r["robot"], r["drive"]) for r in rows})
+    print("Designs both engines call climbed:\n")
+    print("| robot, drive | both climbed | rigid - MuJoCo climb margin, mm | abs, median | rigid > MuJoCo "
+          "| front clearance diff, mm | margin is the front's in both / the rear's in MuJoCo |")
+    print("|---|---|---|---|---|---|---|")
+    for g in groups + [None]:
+        rs = [r for r in both if g is None or (r["robot"], r["drive"]) == g]
+        if not rs:
+            continue
+        d = [mm(r["rigid_margin"] - r["mujoco_margin"]) for r in rs]
+        fd = [mm(r["rigid_front"] - r["mujoco_front"]) for r in rs]
+        front = sum(r["rigid_front"] <= r["rigid_rear"] and r["mujoco_front"] <= r["mujoco_rear"] for r in rs)
+        rear = sum(r["mujoco_rear"] < r["mujoco_front"] for r in rs)
+        name = "all" if g is None else f"{g[0]}, {g[1]}"
+        print(f"| {name} | {len(rs)} | {q(d, '+.2f')} | {statistics.median(abs(x) for x in d):.2f} "
+              f"| {sum(x > 0 for x in d)} | {q(fd, '+.2f')} | {front} / {rear} |")
+    print("\nThe approach, every design whose rigid front wheel lands on the corner (MuJoCo's state at the "
+          "rigid landing's time; rigid minus MuJoCo):\n")
+    print("| drive | n | MuJoCo's rear axle behind, mm | pitch below, deg | front lift-off later, ms "
+          "| front clearance diff, mm |")
+    print("|---|---|---|---|---|---|")
+    for drive in sorted({r["drive"] for r in rows}):
+        rs = [r for r in rows if r["drive"] == drive and "dx_mm" in r]
+        print(f"| {drive} | {len(rs)} | {q([r['dx_mm'] for r in rs], '.1f')} | {q([r['dtheta_deg'] for r in rs])} "
+              f"| {q([r.get('liftoff_delay_ms') for r in rs], '.1f')} "
+              f"| {q([mm(r['rigid_front'] - r['mujoco_front']) for r in rs])} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--designs", help="the agreement benchmark's --json file")
+    ap.add_argument("--traction", choices=("rolling", "slip"), help="robot.traction for the rigid runs")
+    ap.add_argument("--mujoco-option", action="append", default=[], help="NAME=VALUE, repeatable")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--limit", type=int, default=0)
+    ap.add_argument("--json", help="write every row here")
+    ap.add_argument("--from-json", help="report an earlier --json file instead of running")
+    args = ap.parse_args()
+    if args.from_json:
+        with open(args.from_json) as f:
+            report(json.load(f))
+        return
+    if not args.designs:
+        sys.exit("give --designs FILE (or --from-json FILE)")
+    with open(args.designs) as f:
+        designs = json.load(f)
+    if args.limit:
+        designs = designs[: args.limit]
+    mj = {}
+    for o in args.mujoco_option:
+        k, v = o.split("=", 1)
+        mj[k] = float(v)
+    tasks = [(i, row, args.traction, mj) for i, row in enumerate(designs)]
+    with multiprocessing.Pool(args.jobs) as pool:
+        rows = pool.map(judge, tasks, chunksize=4)
+    report(rows)
+    if args.json:
+        with open(args.json + ".tmp", "w") as f:
+            json.dump(rows, f, indent=1)
+        os.replace(args.json + ".tmp", args.json)
+
+
+if __name__ == "__main__":
+    main()
