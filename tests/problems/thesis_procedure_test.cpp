@@ -27,8 +27,18 @@ TEST(ThesisProcedure, AppliesTheRuleOfEachVerdictWithinBoundsAndBudget) {
     const bool known = st.change.rfind("slider.", 0) == 0 || st.change.rfind("profile.", 0) == 0;
     EXPECT_TRUE(known) << st.change;
   }
-  EXPECT_GE(r.design.slider.height_m, 0.1016 - 1e-12);  // the problem's lower bound, 4 in
-  EXPECT_LE(r.design.slider.height_m, 0.3048 + 1e-12);
+  // Within the problem's own bounds on the height (1 in to 12 in since efe82e8;
+  // the 4 in lower bound this test once wrote out was the problem's before).
+  const int h = [&] {
+    for (std::size_t j = 0; j < spec.Space().free().size(); ++j)
+      if (spec.Space().free()[j].key == "slider.height") return static_cast<int>(j);
+    return -1;
+  }();
+  ASSERT_GE(h, 0);
+  const DesignParameter& height = spec.Space().free()[static_cast<std::size_t>(h)];
+  EXPECT_GE(r.design.slider.height_m, height.lower - 1e-12) << r.Report(UnitSystem::kImperial);
+  EXPECT_LE(r.design.slider.height_m, height.upper + 1e-12) << r.Report(UnitSystem::kImperial);
+  EXPECT_NEAR(height.lower, 0.0254, 1e-12);  // 1 in
   EXPECT_GT(start.slider.mass_kg, 0.0);
   EXPECT_NE(r.Report(UnitSystem::kImperial).find(" in\n"), std::string::npos) << r.Report(UnitSystem::kImperial);
 }

@@ -207,15 +207,20 @@ TEST(RigidGuards, TheClimbingExampleHeldOnTheCornerEndsInAnOutcomeNotASolverFail
 // step that spanned the whole hop saw no sign change: the wheel passed
 // through the ground and the run went on to land it on the riser face, with
 // a climb margin 46 mm off CVODE's. With the guard's 1 nm slack every
-// integrator sees the hop and they agree.
+// integrator sees the hop and they agree. Since issue 26 the landing on the
+// corner keeps a wheel that it would throw up slower than
+// simulation.zeno_velocity on its surface (LandOnStep's Zeno rule,
+// docs/model.md section 4): the first variant's 0.6 ms hop (below 0.01 m/s) is
+// gone, the rear stays on the ground, and the integrators still agree.
 TEST(RigidGuards, TheRearWheelsHopAfterTheFrontLandsOnTheCornerIsSeenByEveryIntegrator) {
   struct Variant {
     double gap_m, switch1_s, switch2_s, switch3_s, level1, level2, level3, tire_friction;
+    bool hops;
   };
   for (const Variant& v : {Variant{0.38289992913835014, 0.2661765087068137, 0.4886798463304508, 0.6775327692286885,
-                                   6.938295167884596, -6.6725765985861365, 4.83595404739971, 0.9403893759127075},
+                                   6.938295167884596, -6.6725765985861365, 4.83595404739971, 0.9403893759127075, false},
                            Variant{0.38445799476013615, 0.27480712696202364, 0.4776135753797518, 0.6881323750142893,
-                                   6.721656591384197, -6.5552129522058165, 5.235879780607904, 0.808310929276413}}) {
+                                   6.721656591384197, -6.5552129522058165, 5.235879780607904, 0.808310929276413, true}}) {
     Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/climbing.toml");
     sc.step.gap_m = v.gap_m;
     sc.robot.tire_friction = v.tire_friction;
@@ -235,8 +240,10 @@ TEST(RigidGuards, TheRearWheelsHopAfterTheFrontLandsOnTheCornerIsSeenByEveryInte
       const bool hop_seen = std::any_of(corner, r.events.end(), [&](const Event& e) {
         return e.Is(EventKind::kLandingGround, Side::kRear) && e.t_s < corner->t_s + 0.01;
       });
-      EXPECT_TRUE(hop_seen) << ToString(kind) << " gap " << v.gap_m << ": the rear wheel's hop went unseen\n"
-                            << r.FullReport();
+      EXPECT_EQ(hop_seen, v.hops) << ToString(kind) << " gap " << v.gap_m
+                                  << (v.hops ? ": the rear wheel's hop went unseen\n"
+                                             : ": the rear wheel hopped slower than zeno_velocity\n")
+                                  << r.FullReport();
       EXPECT_EQ(r.outcome, Outcome::kFlippedForward) << ToString(kind) << " gap " << v.gap_m;
       margins.push_back(r.margins.climb_margin_m);
     }
