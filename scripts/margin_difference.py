@@ -11,7 +11,9 @@ each design of an agreement benchmark file (scripts/agreement_benchmark.py --jso
 - where the rigid front wheel lands on the corner (`front_landing_corner`), the state of
   MuJoCo's run at that time against the rigid run's just before it: how far MuJoCo's rear
   axle is behind (dx, mm), its pitch below (deg), how much later its front lifted off (ms),
-  and the front clearance difference (mm).
+  and the front clearance difference (mm);
+- MuJoCo's deepest sinkage of the front tyre into the step box (its contact log), and its
+  correlation with the front clearance difference where the margin is the front's in both.
 
   scripts/margin_difference.py --designs BENCH.json [--traction rolling|slip]
                                [--mujoco-option NAME=VALUE ...] [--jobs N] [--json OUT]
@@ -37,8 +39,9 @@ def judge(task):
     sc = json.loads(json.dumps(row["scenario"]))
     if traction:
         sc.setdefault("robot", {})["traction"] = traction
-    c = stepsynth.crosscheck(sc, mujoco_options=mj).json
-    out = {"i": i, "robot": row["robot"], "drive": row["drive"], "offset": row["offset"]}
+    c = stepsynth.crosscheck(sc, mujoco_options=dict(mj, contact_log=1)).json
+    log = c["mujoco"].get("contact_log", {})
+    out = {"i": i, "front_sinkage": max(log.get("front_step_penetration") or [0.0]), "robot": row["robot"], "drive": row["drive"], "offset": row["offset"]}
     for e in ("rigid", "mujoco"):
         m = c[e]["margins"]
         out[e] = c[e]["outcome"]
@@ -96,6 +99,22 @@ def report(rows):
         name = "all" if g is None else f"{g[0]}, {g[1]}"
         print(f"| {name} | {len(rs)} | {q(d, '+.2f')} | {statistics.median(abs(x) for x in d):.2f} "
               f"| {sum(x > 0 for x in d)} | {q(fd, '+.2f')} | {front} / {rear} |")
+    print("\nFront clearance difference against MuJoCo's deepest front sinkage into the step, designs both "
+          "climb whose margin is the front's in both:\n")
+    print("| drive | n | sinkage, mm | front clearance diff, mm | correlation |")
+    print("|---|---|---|---|---|")
+    for drive in sorted({r["drive"] for r in rows}) + [None]:
+        rs = [r for r in both if (drive is None or r["drive"] == drive) and r["rigid_front"] <= r["rigid_rear"]
+              and r["mujoco_front"] <= r["mujoco_rear"]]
+        if len(rs) < 3:
+            continue
+        x = [mm(r["front_sinkage"]) for r in rs]
+        y = [mm(r["rigid_front"] - r["mujoco_front"]) for r in rs]
+        mx, my = statistics.fmean(x), statistics.fmean(y)
+        sxy = sum((a - mx) * (b - my) for a, b in zip(x, y))
+        sxx, syy = sum((a - mx) ** 2 for a in x), sum((b - my) ** 2 for b in y)
+        corr = sxy / math.sqrt(sxx * syy) if sxx > 0 and syy > 0 else float("nan")
+        print(f"| {drive or 'every drive'} | {len(rs)} | {q(x)} | {q(y, '+.2f')} | {corr:+.2f} |")
     print("\nThe approach, every design whose rigid front wheel lands on the corner (MuJoCo's state at the "
           "rigid landing's time; rigid minus MuJoCo):\n")
     print("| drive | n | MuJoCo's rear axle behind, mm | pitch below, deg | front lift-off later, ms "
