@@ -253,6 +253,29 @@ CornerLanding LandOnStep(const RigidModel& model, const Phase& before, Pivot piv
       const Trial t = trial(p);
       if (t.valid) {
         chosen = t;
+        // Zeno (docs/model.md section 4): the other wheel, standing before
+        // the landing, that the impact would throw up slower than
+        // min_rebound_mps (simulation.zeno_velocity) is not released by the
+        // impact; the consistent-contact selection that follows decides at
+        // the acceleration level whether it stays. Released at ~1e-8 m/s it
+        // came back at once, an endless series of events (the "slip" drive's
+        // rear landing on the corner beside a slipping front tyre).
+        if (open == 1 - wheel && SurfaceOf(before, open) != Surface::kNone &&
+            NormalVelocity(model, t.landing.pivot, open, SurfaceOf(all, open), t.landing.y_after.data()) <
+                min_rebound_mps) {
+          // Kept closed by a frictionless plastic impulse on top of the
+          // impact's (both normal velocities 0): small, of the order of the
+          // opening speed, and it takes energy out (a projection in the
+          // mass metric, not a reset of coordinates).
+          CornerLanding& l = chosen.landing;
+          SurfaceOf(l.phase, open) = SurfaceOf(all, open);
+          const Pivot kept = PivotOf(l.phase, l.pivot);
+          ChangePivot(model, l.pivot, kept, l.y_after.data());
+          l.pivot = kept;
+          const StepImpactSolution close = SolveStepImpact(model, l.phase, l.pivot, l.y_after.data(), -1, tire_friction);
+          if (close.ok)
+            for (int i = 0; i < 4; ++i) l.y_after[4 + i] = close.qd_after(i);
+        }
         break;
       }
     }
