@@ -216,4 +216,10 @@ const toml::table* Section::SubTable(std::string_view key) const {
   loc_.Fail(n, fmt::format("{}: expected a table [{}], got {}", Key(key), Key(key), TypeName(*n)));
 }
 
+std::string TomlFloat(double v) {
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
 }  // namespace stepsynth

@@ -91,4 +91,9 @@ class Section {
   std::string name_;
 };
 
+/// The shortest text that reads back to exactly `v`, always a TOML float
+/// ("2.0", not "2"): how the writers of TOML files (scenarios, drive phases)
+/// spell a number.
+std::string TomlFloat(double v);
+
 }  // namespace stepsynth

@@ -10,9 +10,6 @@ namespace stepsynth {
 
 namespace {
 
-constexpr double kInch = 0.0254;
-constexpr double kPound = 0.45359237;
-
 void Count(const toml::node& node, UnitHints& hints) {
   if (const toml::table* t = node.as_table()) {
     for (const auto& [key, value] : *t) Count(value, hints);

@@ -25,9 +25,7 @@ struct UnitDef {
   Family family = Family::kEither;
 };
 
-constexpr double kInch = 0.0254;
 constexpr double kFoot = 0.3048;
-constexpr double kPound = 0.45359237;
 constexpr double kOunce = kPound / 16.0;
 constexpr double kPoundForce = kPound * kStandardGravity;
 constexpr double kPi = 3.14159265358979323846;

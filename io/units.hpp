@@ -28,6 +28,9 @@ enum class Dimension {
 
 /// Standard gravity, m/s^2 (the unit "g" of an acceleration).
 inline constexpr double kStandardGravity = 9.80665;
+/// The international inch and pound, in m and kg (the imperial units' bases).
+inline constexpr double kInch = 0.0254;
+inline constexpr double kPound = 0.45359237;
 
 /// "length", "mass", ... (for messages).
 const char* ToString(Dimension d);

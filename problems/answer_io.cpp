@@ -12,6 +12,7 @@
 #include "core/sim/result_io.hpp"
 #include "optimize/history.hpp"
 #include "problems/multi_start.hpp"
+#include "io/json_number.hpp"
 #include "io/unit_system.hpp"
 #include "io/units.hpp"
 #include "problems/phase_parameters.hpp"
@@ -19,8 +20,6 @@
 namespace stepsynth::problems {
 
 namespace {
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 /// "1,900": a whole number with thousands separators (the answer's text).
 std::string Grouped(double v) {
   std::string digits = fmt::format("{:.0f}", std::abs(v));
@@ -34,11 +33,11 @@ std::string Grouped(double v) {
 nlohmann::json MotorRequirementJson(const Result& r) {
   const Peaks& p = r.peaks;
   const double speed = std::max(p.rear_wheel_speed_max_radps, p.front_wheel_speed_max_radps);
-  return {{"torque", Finite(std::max(p.rear_torque_max_nm, p.front_torque_max_nm))},
-          {"wheel_speed", Finite(speed)},
-          {"wheel_speed_rpm", Finite(speed * 60.0 / (2.0 * 3.14159265358979323846))},
-          {"power", Finite(p.drive_power_max_w)},
-          {"torque_margin", r.margins.torque_margin_nm ? Finite(*r.margins.torque_margin_nm) : nlohmann::json(nullptr)}};
+  return {{"torque", FiniteOrNull(std::max(p.rear_torque_max_nm, p.front_torque_max_nm))},
+          {"wheel_speed", FiniteOrNull(speed)},
+          {"wheel_speed_rpm", FiniteOrNull(speed * 60.0 / (2.0 * 3.14159265358979323846))},
+          {"power", FiniteOrNull(p.drive_power_max_w)},
+          {"torque_margin", r.margins.torque_margin_nm ? FiniteOrNull(*r.margins.torque_margin_nm) : nlohmann::json(nullptr)}};
 }
 
 std::string MotorRequirementLine(const Result& r) {
@@ -109,8 +108,8 @@ nlohmann::json StartsJson(const std::vector<StartOutcome>& starts) {
   nlohmann::json list = nlohmann::json::array();
   for (const StartOutcome& s : starts)
     list.push_back({{"seed", s.seed}, {"status", s.status}, {"feasible", s.feasible}, {"verified", s.verified},
-                    {"objective", Finite(s.objective)}, {"evaluations", s.evaluations}, {"wall_time", s.wall_time_s},
-                    {"rigid_probability", Finite(s.rigid_probability)}, {"mujoco_probability", Finite(s.engine_probability)}});
+                    {"objective", FiniteOrNull(s.objective)}, {"evaluations", s.evaluations}, {"wall_time", s.wall_time_s},
+                    {"rigid_probability", FiniteOrNull(s.rigid_probability)}, {"mujoco_probability", FiniteOrNull(s.engine_probability)}});
   return list;
 }
 }  // namespace
@@ -120,7 +119,7 @@ namespace {
 /// {"kkt_residual", "active_bounds", "active_constraints", "multipliers", "local_optimum", "verdict"}, or null.
 nlohmann::json OptimalityJson(const std::optional<optimize::KktCheck>& k) {
   if (!k) return nullptr;
-  return {{"kkt_residual", k->checked ? Finite(k->residual) : nlohmann::json(nullptr)},
+  return {{"kkt_residual", k->checked ? FiniteOrNull(k->residual) : nlohmann::json(nullptr)},
           {"tolerance", k->tolerance},
           {"active_bounds", k->active_bounds},
           {"active_constraints", k->active_constraints},
@@ -153,17 +152,17 @@ nlohmann::json AnswerToJson(const Answer& a) {
     if (!p.free()) fixed.push_back({{"name", p.key}, {"value", p.initial}});
   nlohmann::json cons = nlohmann::json::array();
   for (size_t i = 0; i < s.constraints.size() && i < s.constraint_names.size(); ++i)
-    cons.push_back({{"name", s.constraint_names[i]}, {"value", Finite(s.constraints[i])},
+    cons.push_back({{"name", s.constraint_names[i]}, {"value", FiniteOrNull(s.constraints[i])},
                     {"active", std::abs(s.constraints[i]) < 1e-3}, {"satisfied", s.constraints[i] >= -1e-7}});
   // Thinned (optimize/history.hpp): the best so far and an even sample, not
   // every evaluation of a long search.
   nlohmann::json history = nlohmann::json::array();
   for (const optimize::ThinnedEntry& t : optimize::ThinHistory(s.history, optimize::kHistoryEntriesKept)) {
     const optimize::HistoryEntry& h = t.entry;
-    history.push_back({{"evaluation", h.evaluation}, {"objective", Finite(ShownObjective(a.spec.objective, h.objective))},
-                       {"worst_constraint", Finite(h.worst_constraint)}, {"ok", h.ok},
-                       {"best_objective", Finite(ShownObjective(a.spec.objective, t.best_feasible_objective))},
-                       {"best_worst_constraint", Finite(t.best_worst_constraint)}});
+    history.push_back({{"evaluation", h.evaluation}, {"objective", FiniteOrNull(ShownObjective(a.spec.objective, h.objective))},
+                       {"worst_constraint", FiniteOrNull(h.worst_constraint)}, {"ok", h.ok},
+                       {"best_objective", FiniteOrNull(ShownObjective(a.spec.objective, t.best_feasible_objective))},
+                       {"best_worst_constraint", FiniteOrNull(t.best_worst_constraint)}});
   }
   const Requirements& req = a.spec.requirements;
   const optimize::Options& o = a.spec.solver;
@@ -174,7 +173,7 @@ nlohmann::json AnswerToJson(const Answer& a) {
               {"wilson95", {a.robust->wilson95.first, a.robust->wilson95.second}},
               {"samples", a.robust->samples},
               {"climbed", a.robust->climbed},
-              {"quantile_score", Finite(a.robust->quantile_score_m)},
+              {"quantile_score", FiniteOrNull(a.robust->quantile_score_m)},
               {"search_samples", a.spec.robust.search_samples},
               {"seed", a.spec.robust.seed},
               {"mujoco_check", a.robust_engine ? robust::ToJson(*a.robust_engine) : nlohmann::json(nullptr)}};
@@ -184,7 +183,7 @@ nlohmann::json AnswerToJson(const Answer& a) {
           {"success_probability", SuccessProbabilityJson(a)},
           {"robust", robust},
           {"objective", {{"kind", ToString(a.spec.objective)},
-                         {"value", Finite(ShownObjective(a.spec.objective, s.objective))},
+                         {"value", FiniteOrNull(ShownObjective(a.spec.objective, s.objective))},
                          {"sense", Maximised(a.spec.objective) ? "maximise" : "minimise"}}},
           {"status", optimize::ToString(s.status)},
           {"message", s.message},
@@ -329,7 +328,7 @@ nlohmann::json SweepToJson(const std::vector<Answer>& answers, const SweepSpec& 
                       {"verified", a.verified},
                       {"mujoco_confirmed", a.mujoco ? nlohmann::json(a.mujoco->confirmed()) : nlohmann::json(nullptr)},
                       {"objective", a.summary.x.empty() ? nlohmann::json(nullptr)
-                                                        : Finite(ShownObjective(a.spec.objective, a.summary.objective))},
+                                                        : FiniteOrNull(ShownObjective(a.spec.objective, a.summary.objective))},
                       {"verdict", a.verdict},
                       {"frontier_note", a.frontier_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.frontier_note)},
                       {"answer", a.summary.x.empty() ? nlohmann::json(nullptr) : AnswerToJson(a)}});

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/sim/result_io.hpp"
+#include "io/json_number.hpp"
 #include "io/unit_system.hpp"
 #include "problems/questions.hpp"
 
@@ -69,17 +70,13 @@ std::string SecondOpinionLine(const SecondOpinion& o, UnitSystem units) {
                      o.confirmed() ? "confirmed" : "NOT confirmed");
 }
 
-namespace {
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-}  // namespace
-
 nlohmann::json SecondOpinionToJson(const std::optional<SecondOpinion>& opinion) {
   if (!opinion) return nullptr;
   return {{"engine", opinion->engine},
           {"outcome", ToString(opinion->outcome)},
           {"confirmed", opinion->confirmed()},
           {"message", opinion->message},
-          {"wall_time", Finite(opinion->wall_time_s)},
+          {"wall_time", FiniteOrNull(opinion->wall_time_s)},
           {"margins", MarginsToJson(opinion->margins)}};
 }
 

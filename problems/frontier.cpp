@@ -18,7 +18,7 @@ bool NeedsMoreThan(const Answer& lower, const Answer& upper) {
   return lower.summary.objective > upper.summary.objective * (1.0 + kFrontierTolerance);
 }
 
-bool Better(const Answer& candidate, const Answer& current) {
+bool Improves(const Answer& candidate, const Answer& current) {
   if (!candidate.summary.feasible || candidate.summary.x.empty()) return false;
   if (!current.summary.feasible) return true;
   return candidate.summary.objective < current.summary.objective * (1.0 - kFrontierTolerance);
@@ -80,7 +80,7 @@ FrontierRepair RepairFrontier(std::vector<Answer>& frontier, const std::function
       Answer again = solve(s);
       ++repair.searches;
       const std::string before = ObjectiveText(lower);
-      if (Better(again, lower)) {
+      if (Improves(again, lower)) {
         again.frontier_note = fmt::format("searched again from the {:.3f} in step's design: {} -> {}",
                                           upper.spec.base.step.height_m / kInchM, before, ObjectiveText(again));
         lower = std::move(again);

@@ -7,16 +7,12 @@
 #include <fmt/format.h>
 
 #include "robust/sampling.hpp"
+#include "robust/standard_space.hpp"
 
 namespace stepsynth::robust {
 
 namespace {
 
-double Dot(std::span<const double> a, std::span<const double> b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
-}
 double Norm(std::span<const double> a) { return std::sqrt(Dot(a, a)); }
 
 }  // namespace

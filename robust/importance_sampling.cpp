@@ -44,12 +44,6 @@ void MixtureDraw(const std::vector<std::vector<double>>& centres, double defensi
   }
 }
 
-double Dot(std::span<const double> a, std::span<const double> b) {
-  double s = 0.0;
-  for (std::size_t j = 0; j < a.size(); ++j) s += a[j] * b[j];
-  return s;
-}
-
 }  // namespace
 
 bool ImportanceSamplingOptions::IsValid(std::string* error) const {

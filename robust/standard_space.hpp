@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "robust/uncertainty.hpp"
@@ -39,5 +40,13 @@ std::vector<std::size_t> StandardCoordinates(const std::vector<Parameter>& param
 
 /// Standard normal density.
 double NormalDensity(double z);
+
+/// The dot product of two points (or a point and a direction) of the standard
+/// space, summed in index order.
+inline double Dot(std::span<const double> a, std::span<const double> b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
 
 }  // namespace stepsynth::robust

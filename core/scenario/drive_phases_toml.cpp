@@ -25,12 +25,6 @@ const std::vector<KindKey>& ContinuousKinds() {
 const std::vector<TriggerKind> kContactKinds = {TriggerKind::kFrontTouchdown, TriggerKind::kRearTouchdown,
                                                 TriggerKind::kFrontLiftoff, TriggerKind::kRearLiftoff};
 
-/// Shortest text that reads back to exactly `v`, always a TOML float.
-std::string Num(double v) {
-  std::string s = fmt::format("{}", v);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
 
 Trigger ReadTrigger(const Locator& loc, const toml::table& t, const std::string& name) {
   std::vector<std::string_view> allowed = {"delay", "noise", "contact"};
@@ -116,17 +110,17 @@ std::string DrivePhasesToToml(const std::vector<DrivePhase>& phases) {
   std::string out = "[\n";
   for (const DrivePhase& p : phases) {
     std::string knots;
-    for (const auto& k : p.level.knots()) knots += fmt::format("{}[{}, {}]", knots.empty() ? "" : ", ", Num(k.time_s), Num(k.accel_mps2));
+    for (const auto& k : p.level.knots()) knots += fmt::format("{}[{}, {}]", knots.empty() ? "" : ", ", TomlFloat(k.time_s), TomlFloat(k.accel_mps2));
     std::string name;
     for (char c : p.name) name += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
     std::string line = fmt::format("  {{name = \"{}\", knots = [{}]", name, knots);
     if (p.until) {
       const Trigger& tr = *p.until;
       const std::string what = IsContactTrigger(tr.kind) ? fmt::format("contact = \"{}\"", ToString(tr.kind))
-                                                         : fmt::format("{} = {}", ToString(tr.kind), Num(tr.threshold));
-      line += fmt::format(", until = {{{}, delay = {}, noise = {}}}", what, Num(tr.delay_s), Num(tr.noise));
+                                                         : fmt::format("{} = {}", ToString(tr.kind), TomlFloat(tr.threshold));
+      line += fmt::format(", until = {{{}, delay = {}, noise = {}}}", what, TomlFloat(tr.delay_s), TomlFloat(tr.noise));
     }
-    if (std::isfinite(p.timeout_s)) line += fmt::format(", timeout = {}", Num(p.timeout_s));
+    if (std::isfinite(p.timeout_s)) line += fmt::format(", timeout = {}", TomlFloat(p.timeout_s));
     out += line + "},\n";
   }
   return out + "]";

@@ -257,12 +257,6 @@ Scenario ReadScenario(const Locator& loc, const toml::table& root) {
   return s;
 }
 
-/// Shortest text that reads back to exactly `v`, always a TOML float.
-std::string Num(double v) {
-  std::string s = fmt::format("{}", v);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
 
 std::string Quoted(std::string_view text) {
   std::string out = "\"";
@@ -305,9 +299,9 @@ namespace {
 std::string ValueText(const FieldSpec& f, const Scenario& s) {
   switch (f.kind) {
     case FieldKind::kString: return Quoted(*f.read_text(s));
-    case FieldKind::kQuantity: return Num(*f.read_number(s));
-    case FieldKind::kOptionalQuantity: return *f.read_optional(s) ? Num(**f.read_optional(s)) : "";
-    case FieldKind::kPair: return fmt::format("[{}, {}]", Num(*f.read_number(s)), Num(*f.read_second(s)));
+    case FieldKind::kQuantity: return TomlFloat(*f.read_number(s));
+    case FieldKind::kOptionalQuantity: return *f.read_optional(s) ? TomlFloat(**f.read_optional(s)) : "";
+    case FieldKind::kPair: return fmt::format("[{}, {}]", TomlFloat(*f.read_number(s)), TomlFloat(*f.read_second(s)));
     case FieldKind::kBool: return *f.read_flag(s) ? "true" : "false";
     case FieldKind::kInteger: return fmt::format("{}", f.get_integer(s));
     case FieldKind::kEnum: return Quoted(f.enum_names.at(static_cast<size_t>(f.get_enum(s))));
@@ -318,7 +312,7 @@ std::string ValueText(const FieldSpec& f, const Scenario& s) {
       if (s.profile.knots().empty() && !s.drive_phases.empty()) return "";  // written as phases
       if (s.profile.knots().empty()) knots += "  [0.0, 0.0],\n";
       for (const AccelerationProfile::Knot& k : s.profile.knots()) {
-        knots += fmt::format("  [{}, {}],\n", Num(k.time_s), Num(k.accel_mps2));
+        knots += fmt::format("  [{}, {}],\n", TomlFloat(k.time_s), TomlFloat(k.accel_mps2));
       }
       return knots + "]";
     }
@@ -341,7 +335,7 @@ std::string ScenarioToToml(const Scenario& s) {
     if (!value.empty()) {
       out += fmt::format("{} = {}\n", f.Name(), value);
     } else if (f.key == "robot.inertia") {
-      out += fmt::format("# inertia: default uniform box M (L^2 + h^2) / 12 = {}\n", Num(s.robot.InertiaAboutCog()));
+      out += fmt::format("# inertia: default uniform box M (L^2 + h^2) / 12 = {}\n", TomlFloat(s.robot.InertiaAboutCog()));
     } else if (f.key == "thesis.pop_theta") {
       out += "# pop_theta: default asin(step.height / robot.wheelbase)\n";
     }

@@ -162,7 +162,7 @@ class ThesisRun final : public HybridSystem {
  private:
   /// At a root or stop: re-select the mode, maybe switch to the pop-up.
   void Reselect(double t, double* y, const std::vector<int>& dir) {
-    Mode& mode = state_.mode;
+    thesis::Mode& mode = state_.mode;
     const bool over = rec_.FrontOverStep(ode_.ViewAt(mode, t, y));
     ode_.SelectMode(mode, t, y, dir);
     if (ode_.PopUpDue(mode, y, dir, over)) {
@@ -175,7 +175,7 @@ class ThesisRun final : public HybridSystem {
 
   /// The run's mutable state beside the integrator's (t, y) and the recorder's.
   struct RunState {
-    Mode mode;             ///< lift-off or pop-up, friction sign, held contacts
+    thesis::Mode mode;     ///< lift-off or pop-up, friction sign, held contacts
     bool stopped = false;  ///< the run reached simulation.duration
   };
 

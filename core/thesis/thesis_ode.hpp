@@ -71,7 +71,7 @@ struct Eval {
 /// alpha from J alpha = torque(alpha), the torque affine in alpha (the
 /// continuous-time limit of the program's lagged alpha, above).
 template <class Torque>
-double SolveAlpha(const Torque& torque, double J) {
+inline double SolveAlpha(const Torque& torque, double J) {
   const double t0 = torque(0.0), t1 = torque(1.0);
   return t0 / (J - (t1 - t0));
 }

@@ -39,7 +39,7 @@ struct View {
 struct Axles {
   double xr, zr, xf, zf;
 };
-Axles AxlesOf(const Params& p, const View& v) {
+inline Axles AxlesOf(const Params& p, const View& v) {
   if (!v.pop_up) {
     return {v.x, p.r, v.x + p.L * std::cos(v.theta), p.r + p.L * std::sin(v.theta)};
   }
@@ -47,7 +47,7 @@ Axles AxlesOf(const Params& p, const View& v) {
   return {xf - p.L * std::cos(v.theta), zf - p.L * std::sin(v.theta), xf, zf};
 }
 
-Phase PhaseOf(const View& v) {
+inline Phase PhaseOf(const View& v) {
   Phase ph;
   if (!v.pop_up) {
     ph.rear = v.d1 > 0 ? Surface::kGround : Surface::kNone;
