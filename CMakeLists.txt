@@ -71,6 +71,25 @@ function(stepsynth_precompile_library target)
   endif()
 endfunction()
 
+# Unity builds: each library's sources are compiled in batches of
+# STEPSYNTH_UNITY_BATCH, one translation unit per batch, so the headers and
+# templates they share are parsed and instantiated once per batch instead of
+# once per source (CMake's UNITY_BUILD). A source that cannot join a batch (a
+# name it shares with another source in an anonymous namespace) is marked
+# SKIP_UNITY_BUILD_INCLUSION beside its library. OFF compiles one source at a
+# time, the faster choice when editing and rebuilding one file.
+option(STEPSYNTH_UNITY_BUILD "Compile the libraries' sources in batches (unity build)" ON)
+set(STEPSYNTH_UNITY_BATCH 8 CACHE STRING "Sources per unity batch (STEPSYNTH_UNITY_BUILD)")
+# stepsynth_unity(TARGET [SOURCE...]): TARGET in batches, each SOURCE on its own.
+function(stepsynth_unity target)
+  if(STEPSYNTH_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${STEPSYNTH_UNITY_BATCH})
+    if(ARGN)
+      set_source_files_properties(${ARGN} TARGET_DIRECTORY ${target} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+    endif()
+  endif()
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -101,6 +120,7 @@ add_library(stepsynth_io
 target_include_directories(stepsynth_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_io PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 stepsynth_precompile_library(stepsynth_io <toml++/toml.h>)
+stepsynth_unity(stepsynth_io)
 
 # The simulator: core/scenario (the immutable input and its schema), core/model
 # (dynamics, contacts, impacts), core/sim (integrators, the event loop, the
@@ -164,6 +184,10 @@ target_link_libraries(stepsynth_core PUBLIC
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   stepsynth_io)
 stepsynth_precompile_library(stepsynth_core <Eigen/Dense> <toml++/toml.h>)
+# core/model/: the contact sources each keep their own Coordinate enum and
+# SurfaceOfWheel and Flat helpers (anonymous namespaces), so four of them compile alone.
+stepsynth_unity(stepsynth_core core/model/corner_contact.cpp core/model/foot_contact.cpp core/model/rigid_model.cpp
+  core/model/tyre_slip.cpp)
 
 # Optimisation back-ends (NLopt, Ipopt) behind optimize/solver.hpp; knows no
 # simulator: problems/ adapts simulations to optimize::Problem.
@@ -199,6 +223,7 @@ target_link_libraries(stepsynth_optimize
   PUBLIC fmt::fmt Threads::Threads
   PRIVATE ${STEPSYNTH_NLOPT_TARGET} PkgConfig::IPOPT Eigen3::Eigen)
 stepsynth_precompile_library(stepsynth_optimize <Eigen/Dense>)
+stepsynth_unity(stepsynth_optimize)
 
 # The design questions (shortest slider, least acceleration, frontier,
 # comparison) as optimize::Problem instances over simulations.
@@ -235,6 +260,7 @@ add_library(stepsynth_problems
 target_include_directories(stepsynth_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_problems PUBLIC stepsynth_core stepsynth_optimize stepsynth_robust)
 stepsynth_precompile_library(stepsynth_problems <Eigen/Dense> <toml++/toml.h>)
+stepsynth_unity(stepsynth_problems)
 
 # Robustness under uncertainty: the [uncertainty] model, deterministic
 # sampling, evaluation on a thread pool, summaries, shards and robust margins.
@@ -258,6 +284,7 @@ add_library(stepsynth_robust
 target_include_directories(stepsynth_robust PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_robust PUBLIC stepsynth_core stepsynth_optimize)
 stepsynth_precompile_library(stepsynth_robust <Eigen/Dense> <toml++/toml.h>)
+stepsynth_unity(stepsynth_robust)
 # MuJoCo 2.2.2 (Debian's libmujoco-dev) as a second opinion: export-mjcf and
 # crosscheck. find_path/find_library, not find_package: the Debian config
 # names libqhull_r's include directory, which breaks without libqhull-dev.
@@ -274,6 +301,7 @@ target_include_directories(stepsynth_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(stepsynth_mujoco SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(stepsynth_mujoco PUBLIC stepsynth_core ${MUJOCO_LIBRARY})
 stepsynth_precompile_library(stepsynth_mujoco <Eigen/Dense>)
+stepsynth_unity(stepsynth_mujoco)
 
 # The subcommands' work as library functions, without flags or files: what
 # cli/ and the Python module (python/) both run. The one library that joins
@@ -293,6 +321,7 @@ add_library(stepsynth_commands
 target_include_directories(stepsynth_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stepsynth_commands PUBLIC stepsynth_problems stepsynth_robust stepsynth_mujoco)
 stepsynth_precompile_library(stepsynth_commands <Eigen/Dense> <toml++/toml.h>)
+stepsynth_unity(stepsynth_commands)
 
 # The HTML report writer and SVG figures (report/CMakeLists.txt).
 add_subdirectory(report)
@@ -318,6 +347,7 @@ add_executable(stepsynth
 target_link_libraries(stepsynth PRIVATE stepsynth_core stepsynth_optimize stepsynth_problems stepsynth_robust
   stepsynth_report stepsynth_mujoco stepsynth_commands CLI11::CLI11)
 stepsynth_precompile(stepsynth <Eigen/Dense> <toml++/toml.h> <CLI/CLI.hpp>)
+stepsynth_unity(stepsynth)
 
 # apps/thesis_validation: the numbers and plots of docs/validation.md
 # (scripts/validation.py runs it). An application over the core (it reads

@@ -37,3 +37,4 @@ add_library(stepsynth_report
 )
 target_link_libraries(stepsynth_report PUBLIC stepsynth_core)
 stepsynth_precompile_library(stepsynth_report <Eigen/Dense>)
+stepsynth_unity(stepsynth_report)
