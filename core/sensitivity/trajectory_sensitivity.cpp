@@ -520,14 +520,15 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
   // branch every moved run's impacts solve first (ImpactCaseScope: the
   // derivative is the active branch's, and the moved resets need not
   // enumerate every case again).
-  std::optional<std::pair<std::pair<StateVector, DiscreteValues>, bool>> nominal_reset;
   ImpactCaseTrace cases;
+  std::pair<StateVector, DiscreteValues> nominal_reset;
+  bool nominal_same = false;
   {
     const ImpactCaseScope record(ImpactCaseScope::Mode::kRecord, &cases);
     RigidRun& run = fam_.nominal();
     run.RestoreState(b.pre);
-    const auto r0 = ApplyReset(run, b, b.t, b.y_pre);
-    nominal_reset.emplace(r0, SameMode(run.state(), b.post));
+    nominal_reset = ApplyReset(run, b, b.t, b.y_pre);
+    nominal_same = SameMode(run.state(), b.post);
   }
   for (int k = 0; k < n_; ++k) {
     const double h = fam_.step(k);
@@ -539,8 +540,8 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
       const int sign = j == 0 ? +1 : -1;
       const double o = fam_.offset(k, sign);
       if (o == 0.0) {
-        r[j] = nominal_reset->first;
-        same[j] = nominal_reset->second;
+        r[j] = nominal_reset;
+        same[j] = nominal_same;
         continue;
       }
       // The moved run restored to b.pre with its discrete values moved.
@@ -559,7 +560,7 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
     std::pair<StateVector, DiscreteValues> lo = r[1], hi = r[0];
     if (!(same[0] && same[1]) && fam_.offset(k, -1) != 0.0) {
       // One side takes another branch: the one-sided difference of the side that keeps it.
-      const auto& mid = nominal_reset->first;
+      const auto& mid = nominal_reset;
       out_.warnings.push_back(fmt::format("t = {:.6g} s: the reset takes another branch when {} moves by {}h: {}",
                                           b.t, out_.keys[k], same[0] ? "-" : "+",
                                           same[0] || same[1] ? "one-sided difference" : "no derivative"));
