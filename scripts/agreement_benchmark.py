@@ -40,6 +40,7 @@ import tomllib
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "build", "python"))
 import stepsynth  # noqa: E402
+import border_rows  # noqa: E402  (scripts/, beside this file)
 
 # The robots: their scenario files, and a thesis-base profile in the accelerate /
 # brake / after form (climbing.toml's knots: 0.7 g for 0.274 s, -0.7 g for 0.2075 s,
@@ -173,9 +174,7 @@ def main():
                 print(f"{robot}, {drive} drive: {found} borders after {attempts} designs", file=sys.stderr)
     report(judged, args.rows)
     if args.json:
-        with open(args.json + ".tmp", "w") as f:
-            json.dump(judged, f, indent=1)
-        os.replace(args.json + ".tmp", args.json)
+        border_rows.write_json(args.json, judged)
 
 
 def summary_row(label, rows):

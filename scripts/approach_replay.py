@@ -28,6 +28,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "build", "python"))
 import stepsynth  # noqa: E402
+import border_rows  # noqa: E402  (scripts/, beside this file)
 
 
 def judge(task):
@@ -88,7 +89,7 @@ def report(rows):
               if climbed(r["rigid_outcome"]) and climbed(r["mujoco_outcome"])]
         m1 = [abs(1e3 * (r["replay_margin"] - r["mujoco_margin"])) for r in rs
               if climbed(r["replay_outcome"]) and climbed(r["mujoco_outcome"])]
-        fm = lambda v: f"{statistics.median(v):.2f} ({len(v)})" if v else f"- (0)"  # noqa: E731
+        fm = lambda v: f"{statistics.median(v):.2f} ({len(v)})" if v else "- (0)"  # noqa: E731
         print(f"| {name} | {len(rs)} | {med(f0)} / {med(f1)} | {a0} / {a1} | {fm(m0)} / {fm(m1)} |")
 
 
@@ -100,18 +101,13 @@ def main():
     ap.add_argument("--limit", type=int, default=0)
     ap.add_argument("--json", help="write every row here")
     args = ap.parse_args()
-    with open(args.designs) as f:
-        designs = json.load(f)
-    if args.limit:
-        designs = designs[: args.limit]
+    designs = border_rows.load_designs(args.designs, args.limit)
     tasks = [(i, row, 1e-3 * args.cut) for i, row in enumerate(designs)]
     with multiprocessing.Pool(args.jobs) as pool:
         rows = [r for r in pool.map(judge, tasks, chunksize=2) if r]
     report(rows)
     if args.json:
-        with open(args.json + ".tmp", "w") as f:
-            json.dump(rows, f, indent=1)
-        os.replace(args.json + ".tmp", args.json)
+        border_rows.write_json(args.json, rows)
 
 
 if __name__ == "__main__":

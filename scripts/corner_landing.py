@@ -36,12 +36,12 @@ import json
 import math
 import multiprocessing
 import os
-import statistics
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "build", "python"))
 import stepsynth  # noqa: E402
+import border_rows  # noqa: E402  (scripts/, beside this file)
 
 G = 9.80665
 HOLD_S = 0.003  # contact lost this long ends an episode (mujoco_run.hpp's liftoff_hold_s)
@@ -323,10 +323,7 @@ def main():
         return
     if not args.designs:
         sys.exit("give --designs FILE (or --from-json FILE)")
-    with open(args.designs) as f:
-        designs = json.load(f)
-    if args.limit:
-        designs = designs[: args.limit]
+    designs = border_rows.load_designs(args.designs, args.limit)
     overrides = {}
     if args.traction:
         overrides["robot.traction"] = args.traction
@@ -351,9 +348,8 @@ def main():
     rows.sort(key=lambda r: r["index"])
     report(rows, args.after)
     if args.json:
-        with open(args.json + ".tmp", "w") as f:
-            json.dump({"after_ms": args.after, "overrides": overrides, "mujoco_options": mj, "rows": rows}, f, indent=1)
-        os.replace(args.json + ".tmp", args.json)
+        border_rows.write_json(args.json, {"after_ms": args.after, "overrides": overrides, "mujoco_options": mj,
+                                           "rows": rows})
 
 
 if __name__ == "__main__":

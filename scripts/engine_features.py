@@ -45,6 +45,7 @@ import tomllib
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "build", "python"))
 import stepsynth  # noqa: E402
+import border_rows  # noqa: E402  (scripts/, beside this file)
 
 # MuJoCo's default wheel: each axle's wheel body takes this share of the robot's mass,
 # with a solid sphere's spin inertia 0.4 m r^2 (mujoco/mjcf_export.cpp).
@@ -263,9 +264,7 @@ def main():
                 print(f"{i} of {len(tasks)} runs", file=sys.stderr)
     report(results, [k for k in ("border", "example") if any(d[0] == k for d in designs)], variants)
     if args.json:
-        with open(args.json + ".tmp", "w") as f:
-            json.dump(results, f, indent=1)
-        os.replace(args.json + ".tmp", args.json)
+        border_rows.write_json(args.json, results)
 
 
 if __name__ == "__main__":

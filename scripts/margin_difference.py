@@ -32,6 +32,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "build", "python"))
 import stepsynth  # noqa: E402
+import border_rows  # noqa: E402  (scripts/, beside this file)
 
 
 def judge(task):
@@ -143,10 +144,7 @@ def main():
         return
     if not args.designs:
         sys.exit("give --designs FILE (or --from-json FILE)")
-    with open(args.designs) as f:
-        designs = json.load(f)
-    if args.limit:
-        designs = designs[: args.limit]
+    designs = border_rows.load_designs(args.designs, args.limit)
     mj = {}
     for o in args.mujoco_option:
         k, v = o.split("=", 1)
@@ -156,9 +154,7 @@ def main():
         rows = pool.map(judge, tasks, chunksize=4)
     report(rows)
     if args.json:
-        with open(args.json + ".tmp", "w") as f:
-            json.dump(rows, f, indent=1)
-        os.replace(args.json + ".tmp", args.json)
+        border_rows.write_json(args.json, rows)
 
 
 if __name__ == "__main__":
