@@ -62,12 +62,7 @@ def judge(task):
 
 
 def med(values, spec="+.2f"):
-    v = sorted(values)
-    if not v:
-        return "-"
-    n = len(v)
-    return f"{format(statistics.median(v), spec)} [{format(v[int(0.1 * (n - 1))], spec)}, " \
-           f"{format(v[int(0.9 * (n - 1))], spec)}]"
+    return border_rows.median_range(values, spec)
 
 
 def report(rows):

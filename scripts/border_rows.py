@@ -6,6 +6,7 @@ and approach_replay.py read a JSON list of border designs (scripts/agreement_ben
 """
 import json
 import os
+import statistics
 
 
 def load_designs(path, limit=0):
@@ -20,3 +21,34 @@ def write_json(path, value):
     with open(path + ".tmp", "w") as f:
         json.dump(value, f, indent=1)
     os.replace(path + ".tmp", path)
+
+
+def median_range(values, spec=".2f"):
+    """"median [10 %, 90 %]" of the values that are not None, each formatted by spec; "-" if none."""
+    v = sorted(x for x in values if x is not None)
+    if not v:
+        return "-"
+    n = len(v)
+    return f"{format(statistics.median(v), spec)} [{format(v[int(0.1 * (n - 1))], spec)}, " \
+           f"{format(v[int(0.9 * (n - 1))], spec)}]"
+
+
+def add_arguments(ap):
+    """The options every border-set script takes: the designs, the rigid drive, MuJoCo's
+    options, the jobs, a limit, where to write the rows and an earlier file to report."""
+    ap.add_argument("--designs", help="the agreement benchmark's --json file")
+    ap.add_argument("--traction", choices=("rolling", "slip"), help="robot.traction for the rigid runs")
+    ap.add_argument("--mujoco-option", action="append", default=[], help="NAME=VALUE, repeatable")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--limit", type=int, default=0)
+    ap.add_argument("--json", help="write every row here")
+    ap.add_argument("--from-json", help="report an earlier --json file instead of running")
+
+
+def mujoco_options(args):
+    """--mujoco-option NAME=VALUE, ... as a dict of floats."""
+    out = {}
+    for item in args.mujoco_option:
+        k, v = item.split("=", 1)
+        out[k] = float(v)
+    return out

@@ -305,16 +305,10 @@ def report(rows, after_ms):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--designs", help="the agreement benchmark's --json file")
-    ap.add_argument("--traction", choices=("rolling", "slip"), help="robot.traction for the rigid runs")
+    border_rows.add_arguments(ap)
     ap.add_argument("--overrides", default="", help="SECTION.KEY=VALUE,... scenario edits (strings as given)")
-    ap.add_argument("--mujoco-option", action="append", default=[], help="NAME=VALUE, repeatable")
     ap.add_argument("--rate", type=float, default=5000.0, help="rigid trajectory samples per second")
     ap.add_argument("--after", type=float, default=20.0, help="ms after the first touch to compare states")
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--limit", type=int, default=0)
-    ap.add_argument("--json", help="write every row here")
-    ap.add_argument("--from-json", help="report an earlier --json file instead of running")
     args = ap.parse_args()
     if args.from_json:
         with open(args.from_json) as f:
@@ -334,10 +328,7 @@ def main():
         except ValueError:
             pass
         overrides[k] = v
-    mj = {}
-    for item in args.mujoco_option:
-        k, v = item.split("=", 1)
-        mj[k] = float(v)
+    mj = border_rows.mujoco_options(args)
     tasks = [(i, row, args.rate, args.after * 1e-3, overrides, mj) for i, row in enumerate(designs)]
     rows = []
     with multiprocessing.Pool(args.jobs) as pool:

@@ -65,13 +65,7 @@ def judge(task):
     return out
 
 
-def q(values, spec=".2f"):
-    v = sorted(x for x in values if x is not None)
-    if not v:
-        return "-"
-    n = len(v)
-    return f"{format(statistics.median(v), spec)} [{format(v[int(0.1 * (n - 1))], spec)}, " \
-           f"{format(v[int(0.9 * (n - 1))], spec)}]"
+q = border_rows.median_range
 
 
 def mm(x):
@@ -130,13 +124,7 @@ def report(rows):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--designs", help="the agreement benchmark's --json file")
-    ap.add_argument("--traction", choices=("rolling", "slip"), help="robot.traction for the rigid runs")
-    ap.add_argument("--mujoco-option", action="append", default=[], help="NAME=VALUE, repeatable")
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--limit", type=int, default=0)
-    ap.add_argument("--json", help="write every row here")
-    ap.add_argument("--from-json", help="report an earlier --json file instead of running")
+    border_rows.add_arguments(ap)
     args = ap.parse_args()
     if args.from_json:
         with open(args.from_json) as f:
@@ -145,10 +133,7 @@ def main():
     if not args.designs:
         sys.exit("give --designs FILE (or --from-json FILE)")
     designs = border_rows.load_designs(args.designs, args.limit)
-    mj = {}
-    for o in args.mujoco_option:
-        k, v = o.split("=", 1)
-        mj[k] = float(v)
+    mj = border_rows.mujoco_options(args)
     tasks = [(i, row, args.traction, mj) for i, row in enumerate(designs)]
     with multiprocessing.Pool(args.jobs) as pool:
         rows = pool.map(judge, tasks, chunksize=4)
