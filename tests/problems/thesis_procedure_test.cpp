@@ -29,13 +29,15 @@ TEST(ThesisProcedure, AppliesTheRuleOfEachVerdictWithinBoundsAndBudget) {
   }
   // Within the problem's own bounds on the height (1 in to 12 in since efe82e8;
   // the 4 in lower bound this test once wrote out was the problem's before).
+  // Space() makes the space anew (a value): keep it while its parameters are read.
+  const DesignSpace space = spec.Space();
   const int h = [&] {
-    for (std::size_t j = 0; j < spec.Space().free().size(); ++j)
-      if (spec.Space().free()[j].key == "slider.height") return static_cast<int>(j);
+    for (std::size_t j = 0; j < space.free().size(); ++j)
+      if (space.free()[j].key == "slider.height") return static_cast<int>(j);
     return -1;
   }();
   ASSERT_GE(h, 0);
-  const DesignParameter& height = spec.Space().free()[static_cast<std::size_t>(h)];
+  const DesignParameter& height = space.free()[static_cast<std::size_t>(h)];
   EXPECT_GE(r.design.slider.height_m, height.lower - 1e-12) << r.Report(UnitSystem::kImperial);
   EXPECT_LE(r.design.slider.height_m, height.upper + 1e-12) << r.Report(UnitSystem::kImperial);
   EXPECT_NEAR(height.lower, 0.0254, 1e-12);  // 1 in
