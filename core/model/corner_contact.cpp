@@ -2,6 +2,7 @@
 
 #include "core/model/foot_contact.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -88,38 +89,142 @@ ConstraintRow StopRow(double target) {
 using KktMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxConstraintRows, 4 + kMaxConstraintRows>;
 
-/// The last few KKT matrices factorised on this thread and their
-/// factorisations. The trajectory sensitivities (core/sensitivity/) evaluate
-/// the right-hand side at one state of the run along many directions, some of
-/// which leave the matrix as it is (a velocity, a spring's stiffness, a
-/// profile level, the start speed: the nominal's matrix again): those calls
-/// reuse its factorisation. A hit needs the same matrix bit for bit, so it
-/// gives the bits a new factorisation would; the simulation's own calls
-/// rarely hit, and a miss compares a few entries per slot.
+/// The last few KKT matrices factorised on this thread, their factorisations
+/// and the solution of the system solved with each. The trajectory
+/// sensitivities (core/sensitivity/) evaluate the right-hand side at one
+/// state of the run along many directions, some of which leave the matrix as
+/// it is (a velocity, a spring's stiffness, a profile level, the start speed:
+/// the nominal's matrix again): those calls reuse its factorisation. A hit
+/// needs the same matrix bit for bit, so it gives the bits a new
+/// factorisation would; the simulation's own calls rarely hit, and a miss
+/// compares a few entries per slot. Inside a PerturbedSolveScope a matrix
+/// close to a slot's is solved by refinement on that slot (SolveNear).
+using KktVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxConstraintRows, 1>;
+constexpr int kMaxKkt = 4 + kMaxConstraintRows;
+
+/// A factorisation's factors as plain arrays (P K Q = L U, L unit lower and U
+/// upper in `lu`), solved by plain loops: a refinement step's solve costs a
+/// fifth of Eigen's general triangular solves at these sizes.
+struct PlainLu {
+  int n = 0;
+  double lu[kMaxKkt][kMaxKkt];
+  int p[kMaxKkt], q[kMaxKkt];
+  void From(const Eigen::FullPivLU<KktMatrix>& f) {
+    n = static_cast<int>(f.rows());
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) lu[i][j] = f.matrixLU()(i, j);
+      p[i] = f.permutationP().indices()(i);
+      q[i] = f.permutationQ().indices()(i);
+    }
+  }
+  /// x = K^-1 b.
+  void Solve(const double* b, double* x) const {
+    double c[kMaxKkt];
+    for (int i = 0; i < n; ++i) c[p[i]] = b[i];
+    for (int i = 1; i < n; ++i) {
+      double v = c[i];
+      for (int j = 0; j < i; ++j) v -= lu[i][j] * c[j];
+      c[i] = v;
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      double v = c[i];
+      for (int j = i + 1; j < n; ++j) v -= lu[i][j] * c[j];
+      c[i] = v / lu[i][i];
+    }
+    for (int i = 0; i < n; ++i) x[q[i]] = c[i];
+  }
+};
+
 struct Factorisation {
   KktMatrix K;
   Eigen::FullPivLU<KktMatrix> lu;
+  KktVector x;         ///< the solution of the last system solved with lu (near solves start from it)
+  PlainLu plain;       ///< lu's factors, filled when a near solve first uses this slot
+  bool plain_ready = false;
   long used = -1;  ///< when last used (-1: empty)
 };
+constexpr int kFactorisationSlots = 4;
+thread_local std::array<Factorisation, kFactorisationSlots> tl_slots;
+thread_local long tl_clock = 0;
+thread_local bool tl_perturbed_scope = false;
 
-const Eigen::FullPivLU<KktMatrix>& FactorisationOf(const KktMatrix& K) {
-  constexpr int kSlots = 4;
-  thread_local std::array<Factorisation, kSlots> slots;
-  thread_local long clock = 0;
-  ++clock;
-  Factorisation* oldest = &slots[0];
-  for (Factorisation& f : slots) {
+/// The slot holding K bit for bit, or null.
+Factorisation* FactorisedSlot(const KktMatrix& K) {
+  for (Factorisation& f : tl_slots)
     if (f.used >= 0 && f.K.rows() == K.rows() &&
         std::memcmp(f.K.data(), K.data(), sizeof(double) * static_cast<std::size_t>(K.size())) == 0) {
-      f.used = clock;
-      return f.lu;
+      f.used = ++tl_clock;
+      return &f;
     }
+  return nullptr;
+}
+
+/// The least recently used slot, refactorised with K.
+Factorisation& Refactorise(const KktMatrix& K) {
+  Factorisation* oldest = &tl_slots[0];
+  for (Factorisation& f : tl_slots)
     if (f.used < oldest->used) oldest = &f;
-  }
   oldest->K = K;
   oldest->lu.compute(K);
-  oldest->used = clock;
-  return oldest->lu;
+  oldest->plain_ready = false;
+  oldest->used = ++tl_clock;
+  return *oldest;
+}
+
+/// Inside a PerturbedSolveScope: K x = b by iterative refinement on the
+/// closest factorisation of a matrix of K's size, from the solution of
+/// that slot's own system: each step x += LU_slot^-1 (b - K x) shrinks the
+/// error by about |K_slot^-1 (K - K_slot)| (small for the 1e-7 differences
+/// of the sensitivities' columns). The result is kept once the residual is
+/// within 64 eps (|K| |x| + |b|) (max norms), a direct solve's backward
+/// error, in at most three steps; false (the caller factorises K) if there
+/// is no such slot, it is singular, or the steps do not get there.
+bool SolveNear(const KktMatrix& K, const KktVector& b, KktVector& x) {
+  const int n = static_cast<int>(K.rows());
+  const double* k = K.data();  // column-major: K(i, j) = k[i + n j]
+  double k_max = 0.0;
+  for (int i = 0; i < n * n; ++i) k_max = std::max(k_max, std::abs(k[i]));
+  // The closest slot within 1e-5 k_max in every entry (a slot out of reach
+  // usually shows it in its first entries).
+  Factorisation* base = nullptr;
+  double base_distance = 1e-5 * k_max;
+  for (Factorisation& f : tl_slots) {
+    if (f.used < 0 || f.K.rows() != n || f.x.size() != n) continue;
+    const double* fk = f.K.data();
+    double distance = 0.0;
+    for (int i = 0; i < n * n && distance <= base_distance; ++i) distance = std::max(distance, std::abs(fk[i] - k[i]));
+    if (distance <= base_distance) base = &f, base_distance = distance;
+  }
+  if (base == nullptr || !base->lu.isInvertible()) return false;
+  if (!base->plain_ready) base->plain.From(base->lu), base->plain_ready = true;
+  double xx[kMaxKkt], r[kMaxKkt], dx[kMaxKkt];
+  double b_max = 0.0;
+  for (int i = 0; i < n; ++i) xx[i] = base->x(i), b_max = std::max(b_max, std::abs(b(i)));
+  const auto residual = [&]() {  // r = b - K x, column by column; returns max |r|
+    for (int i = 0; i < n; ++i) r[i] = b(i);
+    for (int j = 0; j < n; ++j) {
+      const double xj = xx[j];
+      const double* col = k + n * j;
+      for (int i = 0; i < n; ++i) r[i] -= col[i] * xj;
+    }
+    double worst = 0.0;
+    for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(r[i]));
+    return worst;
+  };
+  residual();
+  for (int step = 0; step < 3; ++step) {
+    base->plain.Solve(r, dx);
+    double x_max = 0.0;
+    for (int i = 0; i < n; ++i) xx[i] += dx[i], x_max = std::max(x_max, std::abs(xx[i]));
+    const double worst = residual();
+    if (!std::isfinite(worst)) return false;
+    if (worst <= 64 * std::numeric_limits<double>::epsilon() * (k_max * x_max + b_max)) {
+      base->used = ++tl_clock;
+      for (int i = 0; i < n; ++i) x(i) = xx[i];
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -128,7 +233,7 @@ ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, 
   const int n = rows.count;
   const int size = 4 + n;
   KktMatrix K(size, size);
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxConstraintRows, 1> b(size);
+  KktVector b(size);
   K.setZero();
   K.topLeftCorner<4, 4>() = mass;
   b.head<4>() = rhs;
@@ -137,21 +242,29 @@ ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, 
     K.block<1, 4>(4 + k, 0) = rows.rows[k].jacobian.transpose();
     b(4 + k) = rows.rows[k].target;
   }
-  const Eigen::FullPivLU<KktMatrix>& lu = FactorisationOf(K);
   ConstrainedSolution out;
-  // A rank-deficient system (contradicting or redundant constraints, e.g. a
-  // wheel on the ground and against the face with the axle driven into it)
-  // has no unique solution: report it rather than return one of many.
-  if (!lu.isInvertible()) {
-    out.ok = false;
-    return out;
+  KktVector sol(size);
+  Factorisation* same = FactorisedSlot(K);
+  if (same != nullptr || !(tl_perturbed_scope && SolveNear(K, b, sol))) {
+    Factorisation& f = same != nullptr ? *same : Refactorise(K);
+    // A rank-deficient system (contradicting or redundant constraints, e.g. a
+    // wheel on the ground and against the face with the axle driven into it)
+    // has no unique solution: report it rather than return one of many.
+    if (!f.lu.isInvertible()) {
+      out.ok = false;
+      return out;
+    }
+    sol = f.lu.solve(b);
+    f.x = sol;
   }
-  const auto sol = lu.solve(b).eval();
   out.ok = sol.allFinite();
   out.x = sol.head<4>();
   for (int k = 0; k < n; ++k) out.multipliers[k] = sol(4 + k);
   return out;
 }
+
+PerturbedSolveScope::PerturbedSolveScope() { tl_perturbed_scope = true; }
+PerturbedSolveScope::~PerturbedSolveScope() { tl_perturbed_scope = false; }
 
 AxlePoint ComputeAxlePoint(const RigidModel& model, Pivot pivot, int wheel, const double* y) {
   const bool is_pivot = (wheel == 0) == (pivot == Pivot::kRear);

@@ -62,6 +62,25 @@ struct ConstrainedSolution {
 ConstrainedSolution SolveConstrained(const Eigen::Matrix4d& mass, const Eigen::Vector4d& rhs,
                                      const ConstraintSet& rows);
 
+/// While one is open on a thread, SolveConstrained may solve a system that is
+/// a small perturbation of one it factorised recently on that thread (the
+/// same size, every entry within 1e-5 of the largest) by iterative refinement
+/// on the old factorisation instead of a new one, and keeps the refined
+/// solution only once its residual is as small as a direct solve's (else it
+/// factorises). The trajectory sensitivities' difference columns open one:
+/// they evaluate the right-hand side at states and parameters moved by 1e-7,
+/// whose KKT matrices differ from each other by that much, and the refined
+/// solution differs from a new factorisation's by rounding only. The
+/// simulation never opens one, so its bits do not depend on it. Scopes do not
+/// nest.
+class PerturbedSolveScope {
+ public:
+  PerturbedSolveScope();
+  ~PerturbedSolveScope();
+  PerturbedSolveScope(const PerturbedSolveScope&) = delete;
+  PerturbedSolveScope& operator=(const PerturbedSolveScope&) = delete;
+};
+
 /// An axle's world kinematics in the pivot frame (wheel 0 rear, 1 front).
 struct AxlePoint {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();          ///< m

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/corner_contact.hpp"
 #include "core/model/impact.hpp"
 #include "core/sensitivity/margin_functions.hpp"
 #include "core/sensitivity/rhs_structure.hpp"
@@ -147,6 +148,9 @@ class Replay {
   /// (a stage at a profile knot that the moved run has on the other side).
   void SensitivityRhs(double t, const StateVector& y, const StateVector& f, const Columns& s,
                       const std::vector<int>& sides, Columns& ds) {
+    // Each key's system is the nominal's moved by h S_k: solved by refinement
+    // on a neighbour's factorisation (SolveConstrained).
+    const PerturbedSolveScope near_solves;
     for (int k = 0; k < n_; ++k) {
       const double h = fam_.step(k);
       if (sides[k] == 0) {
@@ -257,25 +261,34 @@ class Replay {
 };
 
 void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
-  const auto& c = rk54::DormandPrinceStages::c;
-  const auto& a = rk54::DormandPrinceStages::a;
-  const auto& b = rk54::DormandPrinceStages::b;
+  // Dormand-Prince's six stages, or with SegmentScheme::kRungeKutta4 (the
+  // step-Jacobian route's S integration) the classic RK4's four: a segment of
+  // a single step takes 4 (1 + n) right-hand sides instead of 6 (1 + n).
+  static constexpr double kRk4C[6] = {0.0, 0.5, 0.5, 1.0};
+  static constexpr double kRk4A[6][5] = {{}, {0.5}, {0.0, 0.5}, {0.0, 0.0, 1.0}};
+  static constexpr double kRk4B[6] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+  const bool rk4 = opt_.route == VariationalRoute::kStepJacobians && opt_.segment_scheme == SegmentScheme::kRungeKutta4;
+  const int stages = rk4 ? 4 : 6;
+  const auto& c = rk4 ? kRk4C : rk54::DormandPrinceStages::c;
+  const auto& a = rk4 ? kRk4A : rk54::DormandPrinceStages::a;
+  const auto& b = rk4 ? kRk4B : rk54::DormandPrinceStages::b;
   StateVector ky[6];
-  std::vector<Columns> ks(6, Columns(n_));
+  std::vector<Columns> ks(stages, Columns(n_));
   RigidRun& nominal = fam_.nominal();
-  for (int st = 0; st < 6; ++st) {
+  for (int st = 0; st < stages; ++st) {
     StateVector ys = y;
     Columns ss = s;
     for (int j = 0; j < st; ++j) {
+      if (a[st][j] == 0.0) continue;
       for (int i = 0; i < kStateSize; ++i) ys[i] += dt * a[st][j] * ky[j][i];
       for (int k = 0; k < n_; ++k)
         for (int i = 0; i < kStateSize; ++i) ss[k].y[i] += dt * a[st][j] * ks[j][k].y[i];
     }
-    const double ts = st == 5 ? t + dt : t + c[st] * dt;
+    const double ts = st == stages - 1 ? t + dt : t + c[st] * dt;
     ky[st] = Rhs(nominal, ts, ys);
     SensitivityRhs(ts, ys, ky[st], ss, Sides(ts), ks[st]);
   }
-  for (int st = 0; st < 6; ++st) {
+  for (int st = 0; st < stages; ++st) {
     for (int i = 0; i < kStateSize; ++i) y[i] += dt * b[st] * ky[st][i];
     for (int k = 0; k < n_; ++k)
       for (int i = 0; i < kStateSize; ++i) s[k].y[i] += dt * b[st] * ks[st][k].y[i];
@@ -289,6 +302,9 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const 
   RigidRun& nominal = fam_.nominal();
   const bool central = opt_.central;
   const StateVector f = central ? StateVector{} : f_known ? *f_known : Rhs(nominal, t, y);
+  // The columns' systems are the nominal's moved by 1e-7: solved by
+  // refinement on a factorisation of a neighbour's (SolveConstrained).
+  const PerturbedSolveScope near_solves;
   // f_y: the right-hand side reads y[0..7] only (RigidRun::Rhs: the drive work
   // and the dissipated energy never feed back), so their columns stay 0; and
   // with no wheel on the step's corner, face or foot not the position (x, z)
@@ -452,6 +468,9 @@ std::vector<double> Replay::RootTimeSensitivity(const RecordedNode& b, const Col
   }
   std::vector<double> dt(n_, 0.0);
   if (guard < 0) return dt;
+  // The guards' contact solves at states moved by tau f or h S_k: refinement
+  // on a neighbour's factorisation (SolveConstrained).
+  const PerturbedSolveScope near_solves;
   // The guard's derivatives at the root, or, for a guard that reads its
   // inactive constant there (gated by the very condition whose root it is:
   // a wheel's riser crossing is x - riser_x only before the riser), at a
@@ -530,6 +549,9 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
     nominal_reset = ApplyReset(run, b, b.t, b.y_pre);
     nominal_same = SameMode(run.state(), b.post);
   }
+  // The moved resets' contact solves (a corner or foot impact, the contact
+  // set after it): refinement on a neighbour's factorisation (SolveConstrained).
+  const PerturbedSolveScope near_solves;
   for (int k = 0; k < n_; ++k) {
     const double h = fam_.step(k);
     StateVector v = s[k].y;
@@ -648,6 +670,7 @@ std::vector<double> Replay::ExpressionGradient(
     const auto em = e(fam_.nominal(), a.t - tau, Along(a.y, -tau, f));
     if (ep && em) rate = (*ep - *em) / (2 * tau);
   }
+  const PerturbedSolveScope near_solves;  // the moved runs' solves: SolveConstrained
   for (int k = 0; k < n_; ++k) {
     const double h = fam_.step(k);
     const double o = fam_.offset(k, -1);

@@ -97,6 +97,16 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   bool b_kinematic = kStateSize >= 8;
   for (const JacobianPoint& p : points)
     if (b_kinematic && !p.b.topRows(4).isZero(0.0)) b_kinematic = false;
+  // A key whose S is 0 at the segment's start and whose B is 0 at every
+  // point keeps S = 0 over the segment (A 0 + 0 = 0 exactly): its column is
+  // not stepped (a step's height or gap, the tyre friction before a wheel
+  // meets the step, a profile level past its knots).
+  std::vector<char> active(static_cast<std::size_t>(n), 1);
+  for (Eigen::Index col = 0; col < n; ++col) {
+    bool zero = s.col(col).isZero(0.0);
+    for (std::size_t i = 0; zero && i < points.size(); ++i) zero = points[i].b.col(col).isZero(0.0);
+    if (zero) active[static_cast<std::size_t>(col)] = 0;
+  }
   // Per step: each stage's A and B (a Jacobian point's own, or the
   // interpolant's at each distinct stage time: RK4's midpoint, or
   // Dormand-Prince's four inner nodes, and the ends too where the Jacobians
@@ -155,6 +165,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
             ai.leftCols(used) += w * pl.a.leftCols(used);
           }
           for (Eigen::Index col = 0; col < n; ++col) {
+            if (!active[static_cast<std::size_t>(col)]) continue;
             if (b_kinematic) bi.col(col).template tail<kStateSize - 4>() += w * pl.b.col(col).template tail<kStateSize - 4>();
             else bi.col(col) += w * pl.b.col(col);
           }
@@ -164,6 +175,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
       b_of[st] = &bs[slot];
     }
     for (Eigen::Index col = 0; col < n; ++col) {
+      if (!active[static_cast<std::size_t>(col)]) continue;
       Column k[6];
       const Column s0 = s.col(col);
       for (int st = 0; st < stages; ++st) {
