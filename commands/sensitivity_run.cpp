@@ -18,6 +18,7 @@
 #include "io/suggest.hpp"
 #include "problems/design_space.hpp"
 #include "problems/phase_parameters.hpp"
+#include "io/json_number.hpp"
 
 namespace stepsynth::commands {
 namespace {
@@ -206,12 +207,11 @@ const char* OutputUnit(const std::string& name) {
   return "m";
 }
 
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json OutputJson(const OutputSensitivity& o, const std::vector<SensitivityKey>& keys) {
   nlohmann::json g = nlohmann::json::object();
-  for (std::size_t k = 0; k < keys.size(); ++k) g[keys[k].parameter.key] = o.known ? Number(o.gradient[k]) : nullptr;
-  nlohmann::json j = {{"value", Number(o.value)}, {"unit", OutputUnit(o.name)}, {"gradient", g}};
+  for (std::size_t k = 0; k < keys.size(); ++k) g[keys[k].parameter.key] = o.known ? FiniteOrNull(o.gradient[k]) : nullptr;
+  nlohmann::json j = {{"value", FiniteOrNull(o.value)}, {"unit", OutputUnit(o.name)}, {"gradient", g}};
   if (!o.known) j["unknown"] = true;
   if (!o.note.empty()) j["note"] = o.note;
   return j;
@@ -246,9 +246,9 @@ nlohmann::json SensitivityRunToJson(const SensitivityRun& run, const Scenario& s
   if (!run.checks.empty()) {
     nlohmann::json c = nlohmann::json::array();
     for (const DifferenceCheck& d : run.checks)
-      c.push_back({{"output", d.output}, {"key", d.key}, {"gradient", Number(d.gradient)},
-                   {"difference", d.difference ? Number(*d.difference) : nullptr}, {"spread", d.spread},
-                   {"stable", d.stable}, {"relative_error", d.difference ? Number(d.RelativeError()) : nullptr}});
+      c.push_back({{"output", d.output}, {"key", d.key}, {"gradient", FiniteOrNull(d.gradient)},
+                   {"difference", d.difference ? FiniteOrNull(*d.difference) : nullptr}, {"spread", d.spread},
+                   {"stable", d.stable}, {"relative_error", d.difference ? FiniteOrNull(d.RelativeError()) : nullptr}});
     j["check"] = c;
   }
   return j;

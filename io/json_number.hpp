@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -10,5 +11,8 @@ namespace stepsynth {
 
 /// `v` as JSON, null if it is infinite or NaN.
 inline nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+/// The same for a value that may be absent (null then too).
+inline nlohmann::json FiniteOrNull(const std::optional<double>& v) { return v ? FiniteOrNull(*v) : nlohmann::json(nullptr); }
 
 }  // namespace stepsynth

@@ -10,6 +10,7 @@
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/phase_replay.hpp"
 #include "io/unit_system.hpp"
+#include "io/json_number.hpp"
 
 namespace stepsynth::mujoco {
 
@@ -21,21 +22,18 @@ std::string Time(const std::optional<double>& t) { return t ? fmt::format("{:.3f
 std::string Length(double m, UnitSystem u) { return std::isfinite(m) ? ShowLength(m, u, true) : "-"; }
 std::string Deg(double rad) { return fmt::format("{:.2f} deg", rad * kDeg); }
 
-nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-nlohmann::json Number(const std::optional<double>& x) { return x ? Number(*x) : nlohmann::json(nullptr); }
-
 nlohmann::json EventsJson(const ClimbEventTimes& e) {
-  return {{"front_liftoff", Number(e.front_liftoff_s)},
-          {"front_on_top", Number(e.front_on_top_s)},
-          {"rear_liftoff", Number(e.rear_liftoff_s)},
-          {"rear_on_top", Number(e.rear_on_top_s)}};
+  return {{"front_liftoff", FiniteOrNull(e.front_liftoff_s)},
+          {"front_on_top", FiniteOrNull(e.front_on_top_s)},
+          {"rear_liftoff", FiniteOrNull(e.rear_liftoff_s)},
+          {"rear_on_top", FiniteOrNull(e.rear_on_top_s)}};
 }
 
 nlohmann::json VerdictJson(Outcome outcome, const std::string& message, double end_time, const ClimbEventTimes& e,
                            const Peaks& p, const Margins& m) {
   return {{"outcome", ToString(outcome)},
           {"message", message},
-          {"end_time", Number(end_time)},
+          {"end_time", FiniteOrNull(end_time)},
           {"events", EventsJson(e)},
           {"peaks", PeaksToJson(p)},
           {"margins", MarginsToJson(m)}};
@@ -122,20 +120,20 @@ nlohmann::json CrosscheckToJson(const Crosscheck& c) {
   const MujocoRun& j = c.mujoco;
   nlohmann::json mujoco = VerdictJson(j.outcome, j.message, j.end_time_s, j.events, j.peaks, j.margins);
   mujoco["steps"] = j.steps;
-  mujoco["wall_time"] = Number(j.wall_time_s);
+  mujoco["wall_time"] = FiniteOrNull(j.wall_time_s);
   mujoco["warnings"] = j.warnings;
   mujoco["warning_summary"] = j.warning_summary;
-  mujoco["drive_gain"] = Number(j.drive_gain);
+  mujoco["drive_gain"] = FiniteOrNull(j.drive_gain);
   mujoco["options"] = MjcfOptionsToJson(c.mujoco_options.mjcf);
   mujoco["tyres"] = {
-      {"rear", {{"diag_approx", Number(j.rear_contact.diag_approx)}, {"stiffness", Number(j.rear_contact.stiffness_npm)}, {"damping", Number(j.rear_contact.damping_nspm)}}},
-      {"front", {{"diag_approx", Number(j.front_contact.diag_approx)}, {"stiffness", Number(j.front_contact.stiffness_npm)}, {"damping", Number(j.front_contact.damping_nspm)}}}};
+      {"rear", {{"diag_approx", FiniteOrNull(j.rear_contact.diag_approx)}, {"stiffness", FiniteOrNull(j.rear_contact.stiffness_npm)}, {"damping", FiniteOrNull(j.rear_contact.damping_nspm)}}},
+      {"front", {{"diag_approx", FiniteOrNull(j.front_contact.diag_approx)}, {"stiffness", FiniteOrNull(j.front_contact.stiffness_npm)}, {"damping", FiniteOrNull(j.front_contact.damping_nspm)}}}};
   nlohmann::json trajectory = nlohmann::json::object();
   for (const char* key : {"t", "x", "z", "theta", "thetadot", "delta", "deltadot", "speed"}) trajectory[key] = nlohmann::json::array();
   for (const MujocoSample& s : j.trajectory) {
     const double values[] = {s.t_s, s.x_m, s.z_m, s.theta_rad, s.theta_dot_radps, s.delta_m, s.delta_dot_mps, s.speed_mps};
     int i = 0;
-    for (const char* key : {"t", "x", "z", "theta", "thetadot", "delta", "deltadot", "speed"}) trajectory[key].push_back(Number(values[i++]));
+    for (const char* key : {"t", "x", "z", "theta", "thetadot", "delta", "deltadot", "speed"}) trajectory[key].push_back(FiniteOrNull(values[i++]));
   }
   mujoco["trajectory"] = std::move(trajectory);
   if (c.mujoco_options.contact_log) {
@@ -152,7 +150,7 @@ nlohmann::json CrosscheckToJson(const Crosscheck& c) {
                                s.rear_step_fz_n, s.rear_floor_n, s.rear_step_penetration_m, s.front_step_fx_n,
                                s.front_step_fz_n, s.front_floor_n, s.front_step_penetration_m};
       int i = 0;
-      for (const char* key : kColumns) log[key].push_back(Number(values[i++]));
+      for (const char* key : kColumns) log[key].push_back(FiniteOrNull(values[i++]));
     }
     mujoco["contact_log"] = std::move(log);
   }

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "io/json_number.hpp"
+
 namespace stepsynth::robust {
 
 std::string ClimbCounting::Describe(UnitSystem units) const {
@@ -17,10 +19,9 @@ std::string ClimbCounting::Describe(UnitSystem units) const {
 }
 
 nlohmann::json ClimbCountingToJson(const ClimbCounting& counting) {
-  auto bound = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"rule", counting.Describe()},
-          {"min_climb_margin", bound(counting.min_climb_margin_m)},
-          {"min_front_clearance", bound(counting.min_front_clearance_m)}};
+          {"min_climb_margin", FiniteOrNull(counting.min_climb_margin_m)},
+          {"min_front_clearance", FiniteOrNull(counting.min_front_clearance_m)}};
 }
 
 ClimbCounting ClimbCountingFromJson(const nlohmann::json& j) {

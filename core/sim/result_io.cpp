@@ -11,6 +11,7 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/version.hpp"
 #include "core/sim/step_touch.hpp"
+#include "io/json_number.hpp"
 
 namespace stepsynth {
 
@@ -19,16 +20,15 @@ namespace {
 using nlohmann::json;
 
 /// A number, or null when it is not finite (JSON has no NaN or infinity).
-json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json EventsToJson(const std::vector<Event>& events) {
   json out = json::array();
   for (const Event& e : events) {
-    out.push_back({{"t", Num(e.t_s)},
+    out.push_back({{"t", FiniteOrNull(e.t_s)},
                    {"kind", ToString(e)},
                    {"from", e.from.Name()},
                    {"to", e.to.Name()},
-                   {"energy_loss", Num(e.energy_loss_j)}});
+                   {"energy_loss", FiniteOrNull(e.energy_loss_j)}});
     if (!e.detail.empty()) out.back()["detail"] = e.detail;
   }
   return out;
@@ -39,7 +39,7 @@ json WarningsToJson(const std::vector<Warning>& warnings) {
   for (const Warning& w : warnings) {
     out.push_back({{"kind", ToString(w.kind)},
                    {"count", w.count},
-                   {"first_time", Num(w.first_time_s)},
+                   {"first_time", FiniteOrNull(w.first_time_s)},
                    {"message", w.message}});
   }
   return out;
@@ -81,7 +81,7 @@ json TrajectoryToJson(const std::vector<Sample>& samples) {
   for (std::size_t c = 0; c < kTrajectoryColumns.size(); ++c) {
     json column = json::array();
     for (const Sample& s : samples) {
-      column.push_back(c == kPhaseColumn ? json(s.phase.Name()) : Num(s.*kFields[c]));
+      column.push_back(c == kPhaseColumn ? json(s.phase.Name()) : FiniteOrNull(s.*kFields[c]));
     }
     out[std::string(kTrajectoryColumns[c])] = std::move(column);
   }
@@ -114,33 +114,33 @@ json MarginsToJson(const Margins& m, bool known) {
     return out;
   }
   json out = {
-      {"climb_margin", Num(m.climb_margin_m)},
-      {"front_clearance", Num(m.front_clearance_m)},
-      {"rear_clearance", Num(m.rear_clearance_m)},
-      {"tip_margin", Num(m.tip_margin_rad)},
-      {"nose_margin", Num(m.nose_margin_rad)},
-      {"travel_margin", Num(m.travel_margin_m)},
-      {"traction_margin", Num(m.traction_margin)},
+      {"climb_margin", FiniteOrNull(m.climb_margin_m)},
+      {"front_clearance", FiniteOrNull(m.front_clearance_m)},
+      {"rear_clearance", FiniteOrNull(m.rear_clearance_m)},
+      {"tip_margin", FiniteOrNull(m.tip_margin_rad)},
+      {"nose_margin", FiniteOrNull(m.nose_margin_rad)},
+      {"travel_margin", FiniteOrNull(m.travel_margin_m)},
+      {"traction_margin", FiniteOrNull(m.traction_margin)},
   };
   // Only with a drivetrain torque limit: without one there is no limit to keep a margin to.
-  if (m.torque_margin_nm) out["torque_margin"] = Num(*m.torque_margin_nm);
+  if (m.torque_margin_nm) out["torque_margin"] = FiniteOrNull(*m.torque_margin_nm);
   return out;
 }
 
 json PeaksToJson(const Peaks& p) {
   return {
-      {"theta_max", Num(p.theta_max_rad)},
-      {"theta_max_time", Num(p.theta_max_time_s)},
-      {"theta_min", Num(p.theta_min_rad)},
-      {"theta_min_time", Num(p.theta_min_time_s)},
-      {"delta_max", Num(p.delta_max_m)},
-      {"delta_min", Num(p.delta_min_m)},
-      {"friction_required_max", Num(p.friction_required_max)},
-      {"rear_torque_max", Num(p.rear_torque_max_nm)},
-      {"front_torque_max", Num(p.front_torque_max_nm)},
-      {"rear_wheel_speed_max", Num(p.rear_wheel_speed_max_radps)},
-      {"front_wheel_speed_max", Num(p.front_wheel_speed_max_radps)},
-      {"drive_power_max", Num(p.drive_power_max_w)},
+      {"theta_max", FiniteOrNull(p.theta_max_rad)},
+      {"theta_max_time", FiniteOrNull(p.theta_max_time_s)},
+      {"theta_min", FiniteOrNull(p.theta_min_rad)},
+      {"theta_min_time", FiniteOrNull(p.theta_min_time_s)},
+      {"delta_max", FiniteOrNull(p.delta_max_m)},
+      {"delta_min", FiniteOrNull(p.delta_min_m)},
+      {"friction_required_max", FiniteOrNull(p.friction_required_max)},
+      {"rear_torque_max", FiniteOrNull(p.rear_torque_max_nm)},
+      {"front_torque_max", FiniteOrNull(p.front_torque_max_nm)},
+      {"rear_wheel_speed_max", FiniteOrNull(p.rear_wheel_speed_max_radps)},
+      {"front_wheel_speed_max", FiniteOrNull(p.front_wheel_speed_max_radps)},
+      {"drive_power_max", FiniteOrNull(p.drive_power_max_w)},
   };
 }
 
@@ -149,8 +149,8 @@ nlohmann::json ResultToJson(const Result& result, const Scenario& scenario) {
   j["stepsynth_version"] = kVersion;
   j["outcome"] = ToString(result.outcome);
   j["message"] = result.message;
-  j["end_time"] = Num(result.end_time_s);
-  if (result.rest_time_s) j["rest_time"] = Num(*result.rest_time_s);
+  j["end_time"] = FiniteOrNull(result.end_time_s);
+  if (result.rest_time_s) j["rest_time"] = FiniteOrNull(*result.rest_time_s);
   j["margins"] = MarginsToJson(result.margins, result.margins_known);
   const StepTouches touches = ClassifyStepTouches(result.events);
   j["step_touches"] = {{"front", ToString(touches.front)}, {"rear", ToString(touches.rear)}};
@@ -164,7 +164,7 @@ nlohmann::json ResultToJson(const Result& result, const Scenario& scenario) {
 }
 
 std::string ResultJsonText(const Result& result, const Scenario& scenario) {
-  // dump() would also print a non-finite double as null; Num() already made them null.
+  // dump() would also print a non-finite double as null; FiniteOrNull() already made them null.
   return ResultToJson(result, scenario).dump(2) + "\n";
 }
 

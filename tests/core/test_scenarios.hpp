@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/scenario/scenario.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::testing {
 
@@ -32,7 +33,6 @@ inline Scenario LevelCruise(double start_speed = 0.3) {
 /// the braking time as a parameter (0.2075 s climbs and comes to rest on the
 /// top; at 0.20 s the rear wheels are blocked, from 0.2175 s it flips forward).
 inline Scenario Climber(double brake_time = 0.2075, double reaccel = 5.0, double reaccel_time = 0.2) {
-  constexpr double kInch = 0.0254, kPound = 0.45359237;
   Scenario sc;
   sc.name = "climber";
   sc.robot.drive = DriveLayout::kAll;
@@ -70,7 +70,6 @@ inline Scenario FirstClimber() {
 /// +/- accel): slider in lb / N/m / N s/m / in, gap m, speed m/s, times s.
 inline Scenario SearchedDesign(double mass_lb, double k, double b, double rest_in, double height_in, double gap,
                                double v0, double accel, double t1, double t2, double reaccel, double t3) {
-  constexpr double kInch = 0.0254, kPound = 0.45359237;
   Scenario sc;
   sc.name = "searched";
   sc.robot.drive = DriveLayout::kAll;

@@ -5,11 +5,11 @@
 #include <gtest/gtest.h>
 
 #include "core/scenario/scenario_toml.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::problems {
 namespace {
 
-constexpr double kInch = 0.0254;
 
 /// An answer at step height `step_in` whose slider height is `slider_in` (0: none feasible).
 Answer Point(double step_in, double slider_in) {

@@ -15,11 +15,11 @@
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "tests/core/test_scenarios.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::problems {
 namespace {
 
-constexpr double kInch = 0.0254;
 
 Requirements ClimberLimits() {
   Requirements req;

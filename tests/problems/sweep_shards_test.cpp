@@ -12,12 +12,12 @@
 
 #include "problems/frontier.hpp"
 #include "tests/problems/climber_slice.hpp"
+#include "io/units.hpp"
 
 namespace stepsynth::problems {
 namespace {
 
 using nlohmann::json;
-constexpr double kInch = 0.0254;
 
 TEST(SweepShards, ShardsCutTheHeightsIntoContiguousBlocksThatCoverEveryHeightOnce) {
   for (std::size_t n = 1; n <= 9; ++n) {
