@@ -328,9 +328,13 @@ bool MjcfOptions::IsValid(std::string* error) const {
   return true;
 }
 
+double DriveTimeConstant(const Scenario& s, const MjcfOptions& o) {
+  return s.drivetrain.servo_time_constant_s.value_or(o.drive_time_constant_s);
+}
+
 double DriveGain(const Scenario& s, const MjcfOptions& o) {
   const double r = s.robot.wheel_radius_m;
-  return (s.robot.mass_kg + s.slider.mass_kg) * r * r / (DrivenWheelCount(s.robot.drive) * o.drive_time_constant_s);
+  return (s.robot.mass_kg + s.slider.mass_kg) * r * r / (DrivenWheelCount(s.robot.drive) * DriveTimeConstant(s, o));
 }
 
 std::string WriteMjcf(const Scenario& scenario, const MjcfOptions& options, const TyreContact& rear,

@@ -50,6 +50,8 @@ struct MjcfOptions {
   /// so it stays stable; noslip then makes the friction rigid again.
   double impratio = 0.01;
   /// Velocity loop of each driven wheel: kv = (M + m) r^2 / (n_driven * this), s.
+  /// A scenario that declares its drive's servo (drivetrain.servo_time_constant)
+  /// overrides it: both engines then model that drive (DriveTimeConstant).
   double drive_time_constant_s = 0.005;
   /// Share of the ideal drive's acceleration fed forward into each velocity
   /// servo's command (0: none, the default; 1: full). A pure velocity loop
@@ -106,7 +108,13 @@ std::string WriteMjcf(const Scenario& scenario, const MjcfOptions& options, cons
 /// rejects the model.
 MjcfExport ExportMjcf(const Scenario& scenario, const MjcfOptions& options = {});
 
-/// kv of each driven wheel's velocity actuator, N m s/rad.
+/// The velocity servo's time constant, s: the scenario's declared drive
+/// (drivetrain.servo_time_constant, the same servo the rigid model then
+/// has) if set, else options.drive_time_constant_s.
+double DriveTimeConstant(const Scenario& scenario, const MjcfOptions& options);
+
+/// kv of each driven wheel's velocity actuator, N m s/rad:
+/// (M + m) r^2 / (n_driven DriveTimeConstant).
 double DriveGain(const Scenario& scenario, const MjcfOptions& options);
 
 }  // namespace stepsynth::mujoco

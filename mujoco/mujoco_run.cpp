@@ -181,7 +181,7 @@ void Command(const Scenario& s, const MujocoRunOptions& o, const mjModel* m, mjD
   const bool held = tr.drive_speed_mps <= 0.0;  // braked to rest: held there, nothing fed forward
   tr.drive_speed_mps = std::max(tr.drive_speed_mps, 0.0);
   // The servo's lead: the speed it would lag by at this acceleration (MjcfOptions::drive_feedforward).
-  const double lead_mps = held ? 0.0 : o.mjcf.drive_feedforward * s.profile.Acceleration(st.t) * o.mjcf.drive_time_constant_s;
+  const double lead_mps = held ? 0.0 : o.mjcf.drive_feedforward * s.profile.Acceleration(st.t) * DriveTimeConstant(s, o.mjcf);
   const double v_cmd = tr.drive_speed_mps + lead_mps;
   const double r = s.robot.wheel_radius_m;
   if (ids.rear_act >= 0) d->ctrl[ids.rear_act] = v_cmd / (r - 0.5 * tr.rear_now.penetration_m) + st.theta_dot;

@@ -15,7 +15,8 @@ default:
   (`simulation.corner_restitution`);
 - physics put into both: wheels with MuJoCo's default mass and spin inertia in the rigid
   model too (`[drivetrain] wheel_mass`, `wheel_inertia`), rail friction switched off in
-  both (MuJoCo's is a constant mu m g, the rigid model's mu |N_rail|).
+  both (MuJoCo's is a constant mu m g, the rigid model's mu |N_rail|), and the drive a
+  speed servo of a declared time constant in both (`drivetrain.servo_time_constant`).
 
 The designs are the agreement benchmark's border designs (`scripts/agreement_benchmark.py
 --json FILE`, 192 of them with its defaults) and, with --examples, every examples/*.toml.
@@ -96,6 +97,13 @@ VARIANTS = {
     "rigid_impact_complementarity": ("rigid: impact law \"complementarity\" (default \"frictional\")",
                                      set_key("simulation", "impact", "complementarity"), {}),
     "no_rail_friction": ("both: rail friction 0", set_key("slider", "rail_friction", 0.0), {}),
+    "servo_5ms_both": ("both: the drive a 5 ms speed servo declared in the scenario (drivetrain.servo_time_constant "
+                       "= 0.005: MuJoCo's default servo, now in the rigid model's flat drive phases too)",
+                       set_key("drivetrain", "servo_time_constant", 0.005), {}),
+    "servo_2ms_both": ("both: a 2 ms speed servo (drivetrain.servo_time_constant = 0.002)",
+                       set_key("drivetrain", "servo_time_constant", 0.002), {}),
+    "servo_10ms_both": ("both: a 10 ms speed servo (drivetrain.servo_time_constant = 0.01)",
+                        set_key("drivetrain", "servo_time_constant", 0.01), {}),
     "rigid_corner_restitution_0.2": ("rigid: a wheel landing on the corner rebounds at 0.2 of its normal approach "
                                      "speed (simulation.corner_restitution = 0.2, MuJoCo's tyre's median measured "
                                      "by scripts/corner_landing.py; default 0, plastic)",

@@ -16,7 +16,11 @@ each design of an agreement benchmark file (scripts/agreement_benchmark.py --jso
   correlation with the front clearance difference where the margin is the front's in both.
 
   scripts/margin_difference.py --designs BENCH.json [--traction rolling|slip]
-                               [--mujoco-option NAME=VALUE ...] [--jobs N] [--json OUT]
+                               [--servo-time-constant TAU] [--mujoco-option NAME=VALUE ...]
+                               [--jobs N] [--json OUT]
+
+--servo-time-constant TAU declares the drive a speed servo of TAU seconds in the scenario
+(drivetrain.servo_time_constant): both engines then model it (docs/model.md section 10).
   scripts/margin_difference.py --from-json OUT
 
 Medians with [10 %, 90 %]. Uses the Python module (build/python); about 1 s per design.
@@ -36,10 +40,12 @@ import border_rows  # noqa: E402  (scripts/, beside this file)
 
 
 def judge(task):
-    i, row, traction, mj = task
+    i, row, traction, servo, mj = task
     sc = json.loads(json.dumps(row["scenario"]))
     if traction:
         sc.setdefault("robot", {})["traction"] = traction
+    if servo:
+        sc.setdefault("drivetrain", {})["servo_time_constant"] = servo
     c = stepsynth.crosscheck(sc, mujoco_options=dict(mj, contact_log=1)).json
     log = c["mujoco"].get("contact_log", {})
     out = {"i": i, "front_sinkage": max(log.get("front_step_penetration") or [0.0]), "robot": row["robot"], "drive": row["drive"], "offset": row["offset"]}
@@ -125,6 +131,8 @@ def report(rows):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     border_rows.add_arguments(ap)
+    ap.add_argument("--servo-time-constant", type=float,
+                    help="drivetrain.servo_time_constant (s) in both engines' scenario")
     args = ap.parse_args()
     if args.from_json:
         with open(args.from_json) as f:
@@ -134,7 +142,7 @@ def main():
         sys.exit("give --designs FILE (or --from-json FILE)")
     designs = border_rows.load_designs(args.designs, args.limit)
     mj = border_rows.mujoco_options(args)
-    tasks = [(i, row, args.traction, mj) for i, row in enumerate(designs)]
+    tasks = [(i, row, args.traction, args.servo_time_constant, mj) for i, row in enumerate(designs)]
     with multiprocessing.Pool(args.jobs) as pool:
         rows = pool.map(judge, tasks, chunksize=4)
     report(rows)

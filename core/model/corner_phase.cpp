@@ -37,9 +37,10 @@ StepContactOptions StepContactOptionsFor(const RigidModel& model) {
 Dynamics SolvePhaseDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
                             const StepContactOptions& options, SolveWorkspace* workspace) {
   if (phase.StepContactWheel() < 0) {
-    if (!workspace) return SolveDynamics(model, phase, pivot, accel, y);
+    // Flat phases: the rim speed is the speed servo's reference (0 without it).
+    if (!workspace) return SolveDynamics(model, phase, pivot, accel, y, options.rim_speed_mps);
     Dynamics d;
-    SolveDynamics(model, phase, pivot, accel, y, 0.0, *workspace, d);
+    SolveDynamics(model, phase, pivot, accel, y, options.rim_speed_mps, *workspace, d);
     return d;
   }
   return AsDynamics(SolveStepContactDynamics(model, phase, pivot, accel, y, options));

@@ -23,7 +23,28 @@ TorqueWindow AxleTorqueWindow(const RigidModel& model, double omega) {
 }
 
 bool SaturationApplies(const RigidModel& model, const Phase& phase) {
-  if (!model.drivetrain.torque_limited) return false;
+  return model.drivetrain.torque_limited && !model.drivetrain.servo && FlatDrivePhase(model, phase);
+}
+
+bool ServoApplies(const RigidModel& model, const Phase& phase) {
+  return model.drivetrain.servo && FlatDrivePhase(model, phase);
+}
+
+void ServoAxleForces(const RigidModel& model, const Phase& phase, Pivot pivot, const double* y, double v_ref_mps,
+                     double force[2]) {
+  const BothWheels wh = ComputeWheels(model, pivot, y);
+  const double g = model.drivetrain.servo_gain;
+  force[0] = model.rear_driven && phase.rear != Surface::kNone ? g * (v_ref_mps - wh.rear.vx) : 0.0;
+  force[1] = model.front_driven && phase.front != Surface::kNone ? g * (v_ref_mps - wh.front.vx) : 0.0;
+}
+
+double ServoTorque(const RigidModel& model, const Phase& phase, Pivot pivot, const double* y, double v_ref_mps) {
+  double force[2];
+  ServoAxleForces(model, phase, pivot, y, v_ref_mps, force);
+  return model.wheel_radius * (force[0] + force[1]);
+}
+
+bool FlatDrivePhase(const RigidModel& model, const Phase& phase) {
   if (phase.skid != Skid::kNone || phase.slip != Slip::kNone || phase.StepContactWheel() >= 0) return false;
   const bool rear = Flat(phase.rear), front = Flat(phase.front);
   if (rear && front) return true;

@@ -27,12 +27,35 @@ struct TorqueWindow {
 };
 TorqueWindow AxleTorqueWindow(const RigidModel& model, double wheel_speed_radps);
 
-/// True if the motors' limit can bind in `phase`: the model has a torque
-/// limit, no wheel is on the step's corner, face or foot, nothing skids or
-/// slips, and the phase prescribes the driven axle (both wheels down, or the
-/// only wheel down is driven): the phases whose drive SolveDynamics
-/// prescribes (phase_dynamics.cpp, `PhaseCase::prescribed`).
+/// True if the drive acts on a flat surface alone in `phase`: no wheel is on
+/// the step's corner, face or foot, nothing skids or slips, and the phase
+/// prescribes the driven axle (both wheels down, or the only wheel down is
+/// driven): the phases whose drive SolveDynamics prescribes
+/// (phase_dynamics.cpp, `PhaseCase::prescribed`).
+bool FlatDrivePhase(const RigidModel& model, const Phase& phase);
+
+/// True if the motors' limit can bind in `phase` through the saturation
+/// guards: a torque limit, no speed servo (with the servo the limit clips its
+/// torque instead, ServoApplies), and FlatDrivePhase.
 bool SaturationApplies(const RigidModel& model, const Phase& phase);
+
+/// True if the drive's speed servo (drivetrain.servo_time_constant) gives the
+/// driven axle's torque in `phase`: the servo is on and FlatDrivePhase. In
+/// the other phases (a wheel on the corner, face or foot) the profile's
+/// acceleration stays prescribed.
+bool ServoApplies(const RigidModel& model, const Phase& phase);
+
+/// The speed servo's torque at the wheels (N m, all driven axles touching in
+/// `phase` together, before any motor limit): per axle, as MuJoCo's velocity
+/// actuator with the command v_ref / r + theta' (mujoco/mujoco_run.cpp),
+/// kv (v_ref / r + theta' - omega) = (M + m) r / (n_driven tau) (v_ref - v_x),
+/// omega = WheelSpeed, v_x that axle's horizontal speed.
+double ServoTorque(const RigidModel& model, const Phase& phase, Pivot pivot, const double* y, double v_ref_mps);
+
+/// The same per axle, as forces at the rims (N, rear then front; 0 for an
+/// axle undriven or off its surface): ServoTorque is r times their sum.
+void ServoAxleForces(const RigidModel& model, const Phase& phase, Pivot pivot, const double* y, double v_ref_mps,
+                     double force[2]);
 
 /// The motors' window of the driven axles touching in `phase`, summed (their
 /// torques act together on one rigid body): N m at the wheels.

@@ -16,15 +16,16 @@ namespace stepsynth {
 
 class DynamicsCache {
  public:
-  /// SolveDynamics(model, phase, pivot, accel, y), reusing the last result if
-  /// every argument is the same (the model is fixed per cache).
+  /// SolveDynamics(model, phase, pivot, accel, y, rim_speed_mps), reusing the
+  /// last result if every argument is the same (the model is fixed per
+  /// cache). The rim speed is the speed servo's reference (0 without it).
   const Dynamics& Solve(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
-                        const double* y) {
+                        const double* y, double rim_speed_mps = 0.0) {
     // The horizontal position first: it differs between the stages of a step.
-    if (!(valid_ && y[0] == y_[0] && accel == accel_ && pivot == pivot_ && phase == phase_ &&
-          std::equal(y + 1, y + kCoordinates, y_ + 1))) {
-      SolveDynamics(model, phase, pivot, accel, y, 0.0, workspace_, dynamics_);
-      phase_ = phase, pivot_ = pivot, accel_ = accel;
+    if (!(valid_ && y[0] == y_[0] && accel == accel_ && rim_speed_mps == rim_ && pivot == pivot_ &&
+          phase == phase_ && std::equal(y + 1, y + kCoordinates, y_ + 1))) {
+      SolveDynamics(model, phase, pivot, accel, y, rim_speed_mps, workspace_, dynamics_);
+      phase_ = phase, pivot_ = pivot, accel_ = accel, rim_ = rim_speed_mps;
       for (int i = 0; i < kCoordinates; ++i) y_[i] = y[i];  // a loop the compiler unrolls, not a memcpy call
       valid_ = true;
       ++solves_;
@@ -45,6 +46,7 @@ class DynamicsCache {
   Phase phase_;
   Pivot pivot_ = Pivot::kRear;
   double accel_ = 0.0;
+  double rim_ = 0.0;
   double y_[kCoordinates] = {};
   Dynamics dynamics_;
   SolveWorkspace workspace_;  ///< the phase set-up SolveDynamics keeps between solves

@@ -4,6 +4,7 @@
 // prescribed drive fixes X, an end stop fixes delta) leave one equation per
 // free coordinate: a combination of the dynamics rows in which the unknown
 // contact forces cancel (docs/model.md §2-§4).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -73,6 +74,9 @@ PhaseCase Classify(const RigidModel& model, const Phase& phase, Pivot pivot) {
   // the axle that would be prescribed moves under the limit torque instead.
   pc.saturated = pc.prescribed && phase.saturation != Saturation::kNone && model.drivetrain.torque_limited;
   if (pc.saturated) pc.prescribed = false;
+  // The speed servo: likewise X is free under the servo's torque.
+  pc.servo = pc.prescribed && model.drivetrain.servo && FlatDrivePhase(model, phase);
+  if (pc.servo) pc.prescribed = false;
   pc.slider_fixed = SliderFixed(phase);
   return pc;
 }
@@ -260,7 +264,7 @@ void DecodeContactForces(const RigidModel& model, const Phase& phase, const Phas
   const double L = model.wheelbase;
   const double rt = model.traction_arm;
   double pivot_load = 0.0, other_load = 0.0, pivot_traction = 0.0, other_traction = 0.0;
-  double F = (pc.prescribed || pc.skid || pc.saturated) ? residual(kX) : 0.0;
+  double F = (pc.prescribed || pc.skid || pc.saturated || pc.servo) ? residual(kX) : 0.0;
   if (pc.slipping) {
     // residual = W N: the normal forces, and each driven tyre's friction.
     const Eigen::VectorXd N = eq.slip_dirs.colPivHouseholderQr().solve(residual);
@@ -347,6 +351,105 @@ void PowersAndAxleAccelerations(const RigidModel& model, const PhaseCase& pc, Pi
   d.front_vertical_accel = pc.pivot_is_rear ? zdd_other : zdd_pivot;
 }
 
+/// The drive force F (at the rims, along (1, 0, r, 0)) of a phase whose X is
+/// free under a known drive (a saturated motor, the speed servo): solved with
+/// it as a known generalised force in the rows that are equations (theta's
+/// only with one wheel down); the residual is then the contact forces plus
+/// that force, as in a prescribed phase. Writes the accelerations and the
+/// decoded forces into d.
+STEPSYNTH_ALWAYS_INLINE
+void SolveWithDriveForce(const RigidModel& model, const Phase& phase, const PhaseCase& pc, const Equations& eq,
+                         const MassMatrixAndBias& mb, const Vector4d& h, double fric_t, double F, double c, double s,
+                         Dynamics& d) {
+  Vector4d added = Vector4d::Zero();
+  added(kX) = F;
+  if (!pc.two) added(kTheta) = model.traction_arm * F;
+  Vector4d residual = SolveAccelerations(model, mb, eq, h + added, fric_t, d);
+  residual += added;
+  DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
+}
+
+/// The speed servo's drive force (docs/model.md section 10, "The speed
+/// servo"): each driven axle touching asks g (v_ref - v_x) (ServoAxleForces)
+/// and passes it as far as its tyres' friction allows, |F_w| <= mu N_w (as
+/// MuJoCo's Coulomb tyres do: with all-wheel drive a front tyre unloading
+/// towards its lift-off passes less and less, so the drive is continuous
+/// through the lift-off, where its axle's servo drops out); the loads
+/// depend on F linearly (one more solve at F = 0 gives the line), so the
+/// capped F is found in closed form. Then the motors' window clips the total.
+STEPSYNTH_ALWAYS_INLINE
+void SolveServo(const RigidModel& model, const Phase& phase, Pivot pivot, const PhaseCase& pc, const Equations& eq,
+                const MassMatrixAndBias& mb, const Vector4d& h, double fric_t, const double* y, double v_ref,
+                double c, double s, Dynamics& d) {
+  double want[2];
+  ServoAxleForces(model, phase, pivot, y, v_ref, want);
+  const bool on[2] = {model.rear_driven && phase.RearTouches(), model.front_driven && phase.FrontTouches()};
+  const double mu = model.tire_friction;
+  const double F_want = want[0] + want[1];
+  const auto load = [](const Dynamics& x, int w) { return w == 0 ? x.rear_load : x.front_load; };
+  const auto within = [&](const Dynamics& x, double tol) {
+    for (int w = 0; w < 2; ++w)
+      if (on[w] && std::abs(want[w]) > mu * std::max(load(x, w), 0.0) + tol) return false;
+    return true;
+  };
+  const double tol = 1e-12 * model.total_mass * kGravity;
+  double F = F_want;
+  bool capped = false;
+  SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, F, c, s, d);
+  if (!within(d, tol) && F_want != 0.0) {
+    // N_w(F) = n0_w + n1_w F; find F = sum_w clamp(want_w, -mu N_w+, mu N_w+) over
+    // each axle's case: free, at +mu N, at -mu N, or unloaded (N <= 0: nothing).
+    Dynamics zero;
+    SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, 0.0, c, s, zero);
+    double n0[2], n1[2];
+    for (int w = 0; w < 2; ++w) n0[w] = load(zero, w), n1[w] = (load(d, w) - n0[w]) / F_want;
+    bool found = false;
+    for (int k0 = 0; k0 < 4 && !found; ++k0)
+      for (int k1 = 0; k1 < 4 && !found; ++k1) {
+        const int kind[2] = {on[0] ? k0 : 3, on[1] ? k1 : 3};
+        if ((!on[0] && k0 != 0) || (!on[1] && k1 != 0)) continue;
+        // F = free + sum_bound sigma mu (n0 + n1 F)
+        double rhs = 0.0, lhs = 1.0;
+        for (int w = 0; w < 2; ++w) {
+          if (kind[w] == 0) rhs += want[w];
+          if (kind[w] == 1 || kind[w] == 2) {
+            const double sigma = kind[w] == 1 ? 1.0 : -1.0;
+            rhs += sigma * mu * n0[w];
+            lhs -= sigma * mu * n1[w];
+          }
+        }
+        if (lhs == 0.0) continue;
+        const double Fc = rhs / lhs;
+        bool ok = true;
+        for (int w = 0; w < 2 && ok; ++w) {
+          if (!on[w]) continue;
+          const double N = n0[w] + n1[w] * Fc, cap = mu * N;
+          switch (kind[w]) {
+            case 0: ok = N >= 0.0 && std::abs(want[w]) <= cap + tol; break;
+            case 1: ok = N >= 0.0 && want[w] > cap - tol; break;
+            case 2: ok = N >= 0.0 && want[w] < -cap + tol; break;
+            default: ok = N < 0.0; break;
+          }
+        }
+        if (ok) F = Fc, found = true;
+      }
+    if (!found) d.ok = false;  // no consistent split: reported as a failed solve, never silently
+    capped = found;
+  }
+  if (model.drivetrain.torque_limited) {
+    const TorqueWindow win = MotorWindow(model, phase, pivot, y);
+    F = std::clamp(F, win.backward_nm / model.wheel_radius, win.forward_nm / model.wheel_radius);
+  }
+  if (F != F_want) {
+    const bool ok = d.ok;
+    d = Dynamics{};
+    SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, F, c, s, d);
+    d.ok = d.ok && ok;
+  }
+  // At the tyres' limit the need is mu exactly (not mu plus the round-off of the split).
+  if (capped) d.friction_required = std::min(d.friction_required, mu);
+}
+
 /// SolveDynamics into d, which must be as a default Dynamics has it.
 STEPSYNTH_ALWAYS_INLINE
 void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
@@ -361,20 +464,18 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
   Vector4d h = mb.bias;
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
   const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
-  // Saturated motors: their limit torque is a known generalised force along
-  // the drive's direction (1, 0, r, 0) (docs/model.md section 10), in the rows
-  // that are equations (theta's only with one wheel down); the residual is
-  // then the contact forces plus that force, as in a prescribed phase.
-  Vector4d added = Vector4d::Zero();
-  if (pc.saturated) {
-    const double F = SaturatedTorque(model, phase, pivot, y) / model.wheel_radius;
-    added(kX) = F;
-    if (!pc.two) added(kTheta) = model.traction_arm * F;
-    h += added;
+  if (pc.servo) {
+    // The speed servo: X free under its force, its reference v_ref given as `rim_speed_mps`.
+    SolveServo(model, phase, pivot, pc, eq, mb, h, fric_t, y, rim_speed_mps, c, s, d);
+  } else if (pc.saturated) {
+    // Saturated motors: their limit torque is a known generalised force along
+    // the drive's direction (1, 0, r, 0) (docs/model.md section 10).
+    SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, SaturatedTorque(model, phase, pivot, y) / model.wheel_radius,
+                        c, s, d);
+  } else {
+    const Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
+    DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   }
-  Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
-  if (pc.saturated) residual += added;
-  DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
   if (!d.ok || !d.qdd.allFinite()) d.ok = false;
 }

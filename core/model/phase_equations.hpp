@@ -27,6 +27,10 @@ struct PhaseCase {
   /// The driven axle the profile would prescribe, with its motors at their
   /// torque limit (Phase::saturation): X is free and the limit torque acts.
   bool saturated = false;
+  /// The driven axle the profile would prescribe, under the speed servo
+  /// (drivetrain.servo_time_constant, ServoApplies): X is free and the
+  /// servo's torque acts.
+  bool servo = false;
 };
 
 /// The reduced system: the known accelerations, and one equation per free

@@ -141,6 +141,9 @@ RigidModel::RigidModel(const Scenario& sc)
   t.free_speed_wheel = dt.free_speed_radps ? *dt.free_speed_radps / dt.gear_ratio : kNone;
   t.current_torque_wheel =
       dt.current_limit_a ? dt.gear_ratio * *dt.torque_constant_nmpa * *dt.current_limit_a : kNone;
+  t.servo = dt.Servo();
+  const int driven_axles = (rear_driven ? 1 : 0) + (front_driven ? 1 : 0);
+  t.servo_gain = t.servo ? (sc.robot.mass_kg + sc.slider.mass_kg) / (driven_axles * *dt.servo_time_constant_s) : 0.0;
 }
 
 namespace {
@@ -153,7 +156,7 @@ auto ConstantsBesidesStep(const RigidModel& m) {
                   m.base_inertia, m.slider_inertia, m.stiffness, m.damping, m.rail_friction, m.slider_rest,
                   m.slider_height, m.rail_cos, m.rail_sin, m.delta_rear_stop, m.delta_front_stop,
                   m.friction_smoothing, m.coulomb_rail, m.tire_friction, m.traction_arm, m.simple_torque,
-                  m.rear_driven, m.front_driven, m.tyre_slip, m.corner_landing_held, m.corner_restitution, m.drive, d.spin_inertia, d.torque_limited,
+                  m.rear_driven, m.front_driven, m.tyre_slip, m.corner_landing_held, m.corner_restitution, m.drive, d.spin_inertia, d.torque_limited, d.servo, d.servo_gain,
                   d.wheel_inertia, d.rotor_inertia[0], d.rotor_inertia[1], d.gear_ratio, d.stall_torque_wheel,
                   d.free_speed_wheel, d.current_torque_wheel, t.inertia_about_pivot[0], t.inertia_about_pivot[1],
                   t.base_weight_neg, t.slider_weight, t.total_weight_neg);
@@ -162,9 +165,9 @@ auto ConstantsBesidesStep(const RigidModel& m) {
 }  // namespace
 
 bool SameConstantsBesidesStep(const RigidModel& a, const RigidModel& b) {
-  // 312 bytes: the fields compared above and `step`. A new field changes the
+  // 320 bytes: the fields compared above and `step`. A new field changes the
   // size: add it to ConstantsBesidesStep (or to the step's exception), then here.
-  static_assert(sizeof(RigidModel) == 320 && sizeof(StepGeometry) == 24 && sizeof(RigidModel::DrivetrainTerms) == 64,
+  static_assert(sizeof(RigidModel) == 328 && sizeof(StepGeometry) == 24 && sizeof(RigidModel::DrivetrainTerms) == 72,
                 "RigidModel changed: update ConstantsBesidesStep");
   return ConstantsBesidesStep(a) == ConstantsBesidesStep(b);
 }

@@ -63,12 +63,18 @@ struct RigidModel {
     bool spin_inertia = false;
     /// A motor torque limit: the saturation guards apply (core/model/drivetrain.hpp).
     bool torque_limited = false;
+    /// The speed servo (drivetrain.servo_time_constant): in the flat drive
+    /// phases X is free under the servo's torque (ServoApplies).
+    bool servo = false;
     double wheel_inertia = 0.0;              ///< I_w, kg m^2, both wheels of one axle
     double rotor_inertia[2] = {0.0, 0.0};    ///< I_rotor of the rear / front axle's motor (0 undriven), kg m^2
     double gear_ratio = 1.0;                 ///< G, motor turns per wheel turn
     double stall_torque_wheel = 0.0;         ///< G tau_stall per axle, N m at the wheel (inf: none)
     double free_speed_wheel = 0.0;           ///< omega_free / G, rad/s of the wheel (inf: none)
     double current_torque_wheel = 0.0;       ///< G k_t I_max per axle, N m at the wheel (inf: none)
+    /// The servo's force gain per driven axle at the rim, (M + m) / (n_driven tau), N s/m
+    /// (MuJoCo's kv / r^2, mujoco/mjcf_export.cpp DriveGain); 0 without the servo.
+    double servo_gain = 0.0;
   } drivetrain;
   /// Terms of the mass matrix and bias that depend on the design alone
   /// (ComputeMassMatrixAndBias), computed here once in the order that
@@ -134,7 +140,10 @@ struct Dynamics {
 /// `accel` is the drive profile a(t). `rim_speed_mps`, the speed the drive
 /// turns the rims at, matters only while the tyres slip (phase.slip): the
 /// axles then move freely under the sliding friction mu N, and the motor's
-/// power and the slip loss follow from the rims' speed.
+/// power and the slip loss follow from the rims' speed; and where the speed
+/// servo gives the drive (drivetrain.servo_time_constant, ServoApplies in
+/// core/model/drivetrain.hpp): it is then the servo's reference speed v_ref,
+/// which every caller must pass (RigidRun::ServoReference).
 Dynamics SolveDynamics(const RigidModel& model, const Phase& phase, Pivot pivot, double accel,
                        const double* y, double rim_speed_mps = 0.0);
 /// The same into `out`, keeping the phase's set-up in

@@ -284,6 +284,14 @@ void CheckDrivetrain(Checker& c, const Scenario& s) {
     c.Add("drivetrain.stall_torque",
           "drivetrain: a motor torque limit is not modelled with robot.traction = \"slip\" (the slip model's "
           "rims follow the profile's speed); use robot.traction = \"rolling\" or no torque limit");
+  if (dt.Servo() && s.robot.traction == Traction::kSlip)
+    c.Add("drivetrain.servo_time_constant",
+          "drivetrain.servo_time_constant: not modelled with robot.traction = \"slip\" (that drive is already a "
+          "stiff speed servo whose tyres slide); use robot.traction = \"rolling\"");
+  if (dt.Servo() && !s.drive_phases.empty())
+    c.Add("drivetrain.servo_time_constant",
+          "drivetrain.servo_time_constant: not modelled with a phased drive (profile.phases): the servo's reference "
+          "speed needs a clock-timed profile");
 }
 
 }  // namespace

@@ -185,6 +185,12 @@ struct Drivetrain {
   /// Optional current limit: |tau| <= torque_constant * current_limit (A, N m/A; both or neither).
   std::optional<double> current_limit_a;
   std::optional<double> torque_constant_nmpa;
+  /// The drive's speed servo (docs/model.md section 10, "The speed servo"):
+  /// unset, the ideal drive that prescribes the driven axle's acceleration
+  /// (the infinitely stiff limit); set, a first-order speed loop of this
+  /// time constant, s, whose wheel torque is (M + m) r / tau (v_ref - v) in
+  /// the flat phases, as MuJoCo's velocity actuators (both engines use it).
+  std::optional<double> servo_time_constant_s;
 
   /// The axle's wheels' spin inertia (kg m^2) for wheels of radius r.
   double WheelInertia(double wheel_radius_m) const {
@@ -192,9 +198,11 @@ struct Drivetrain {
   }
   /// True if the motor has a torque limit (a stall torque or a current limit).
   bool TorqueLimited() const { return stall_torque_nm.has_value() || current_limit_a.has_value(); }
-  /// True if nothing differs from the ideal drive: no spin inertia, no limit.
+  /// True if the drive is the speed servo (servo_time_constant set).
+  bool Servo() const { return servo_time_constant_s.has_value(); }
+  /// True if nothing differs from the ideal drive: no spin inertia, no limit, no servo.
   bool IsIdeal(double wheel_radius_m) const {
-    return WheelInertia(wheel_radius_m) == 0.0 && rotor_inertia_kgm2 == 0.0 && !TorqueLimited();
+    return WheelInertia(wheel_radius_m) == 0.0 && rotor_inertia_kgm2 == 0.0 && !TorqueLimited() && !Servo();
   }
   bool operator==(const Drivetrain&) const = default;
 };

@@ -240,6 +240,7 @@ void AddDrivetrain(std::vector<FieldSpec>& t) {
   t.back().unit = "A";
   t.push_back(Optional("drivetrain.torque_constant", D::kDimensionless, OPT(drivetrain.torque_constant_nmpa), "(none)", "motor torque constant, N m/A (with current_limit)", Positive(1e3)));
   t.back().unit = "N m/A";
+  t.push_back(Optional("drivetrain.servo_time_constant", D::kTime, OPT(drivetrain.servo_time_constant_s), "(ideal: the profile's acceleration prescribed)", "time constant of the drive's speed servo (wheel torque (M + m) r / tau (v_ref - v) in the flat phases, as MuJoCo's)", Positive(10.0)));
 }
 
 std::vector<FieldSpec> BuildTable() {

@@ -145,7 +145,7 @@ bool RigidRun::SelectFootMode(StateVector& y, const Phase& candidate, int exclud
                    !(p.slider == SliderState::kAtFrontStop && sd.stop_force < -tol_force);
       qdd = sd.qdd;
     } else {
-      const Dynamics d = SolvePhaseDynamics(model_, p, pp, a, yp.data(), StepContactOptionsFor(model_));
+      const Dynamics d = SolvePhaseDynamics(model_, p, pp, a, yp.data(), SolveOptionsFor(p, state_.t));
       consistent = LoadsConsistent(model_, p, d);
       qdd = d.qdd;
     }

@@ -285,7 +285,7 @@ GuardContext MakeStateGuardContext(const RigidModel& model, const SimulationOpti
 
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
                               const SimState& state, double t, const double* y, double accel,
-                              double step_rim_speed, DynamicsCache* cache) {
+                              double step_rim_speed, DynamicsCache* cache, double servo_ref_mps) {
   GuardContext c = MakeStateGuardContext(model, options, state, t, y, accel);
   const Phase& ph = state.mode.phase;
   if (ph.StepContactWheel() >= 0) {
@@ -296,8 +296,8 @@ GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& 
     c.has_dynamics = true;
     c.step = EvaluateCornerGuards(model, ph, state.mode.pivot, y, sd, step_rim_speed, model.tire_friction);
   } else if (ph.ContactCount() > 0 || ph.slider != SliderState::kFree) {
-    c.dynamics = cache ? cache->Solve(model, ph, state.mode.pivot, accel, y)
-                       : SolveDynamics(model, ph, state.mode.pivot, accel, y);
+    c.dynamics = cache ? cache->Solve(model, ph, state.mode.pivot, accel, y, servo_ref_mps)
+                       : SolveDynamics(model, ph, state.mode.pivot, accel, y, servo_ref_mps);
     c.has_dynamics = true;
   }
   if (ph.saturation != Saturation::kNone && ph.StepContactWheel() < 0) {
@@ -309,14 +309,14 @@ GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& 
     const int w = ph.skid == Skid::kRear ? kRearWheel : kFrontWheel;
     Phase driven = ph;
     driven.skid = Skid::kNone;
-    c.driven = SolveDynamics(model, driven, state.mode.pivot, accel, y);
+    c.driven = SolveDynamics(model, driven, state.mode.pivot, accel, y, servo_ref_mps);
     Phase lifted = driven;
     SurfaceOf(lifted, w) = Surface::kNone;
     StateVector yl;
     std::copy(y, y + kStateSize, yl.begin());
     const Pivot pl = PivotFor(lifted, state.mode.pivot);
     ChangePivot(model, state.mode.pivot, pl, yl.data());
-    c.lifted = SolveDynamics(model, lifted, pl, accel, yl.data());
+    c.lifted = SolveDynamics(model, lifted, pl, accel, yl.data(), servo_ref_mps);
   }
   return c;
 }

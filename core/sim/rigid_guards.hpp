@@ -141,8 +141,10 @@ GuardContext MakeStateGuardContext(const RigidModel& model, const SimulationOpti
 /// Fills the context's dynamics for the current mode (the shared part).
 /// `step_rim_speed`: the rim speed of a driven wheel sliding on the step (m/s);
 /// with a cache, the current phase's solve is shared with the right-hand side.
+/// `servo_ref_mps`: the speed servo's reference at t (RigidRun::ServoReference;
+/// 0 without the servo), for the flat phases' solves.
 GuardContext MakeGuardContext(const RigidModel& model, const SimulationOptions& options,
                               const SimState& state, double t, const double* y, double accel,
-                              double step_rim_speed, DynamicsCache* cache = nullptr);
+                              double step_rim_speed, DynamicsCache* cache = nullptr, double servo_ref_mps = 0.0);
 
 }  // namespace stepsynth

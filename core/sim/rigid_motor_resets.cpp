@@ -5,7 +5,13 @@
 // and the motors pass their limit torque (Phase::saturation), until the
 // profile's need comes back within the limit. After every other reset and at
 // every restart the saturation is settled again from the need there.
+// With the speed servo (drivetrain.servo_time_constant) there are no
+// saturation events: the servo's torque is clipped to the motors' window in
+// the solve (ServoTorqueWithinMotors), and its reference speed is here.
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <utility>
 
 #include "core/model/drivetrain.hpp"
 #include "core/sim/rigid_run.hpp"
@@ -22,8 +28,31 @@ Saturation SideOf(const TorqueWindow& w, double need_nm) {
 }
 }  // namespace
 
+double RigidRun::ServoReference(double t) const {
+  if (servo_minimum_.empty()) return 0.0;
+  const double w = sc_.start_speed_mps + profile_.VelocityChange(t);
+  // The last listed time at or before t (the first is 0).
+  auto it = std::upper_bound(servo_minimum_.begin(), servo_minimum_.end(), t,
+                             [](double ts, const std::pair<double, double>& e) { return ts < e.first; });
+  const double least = it == servo_minimum_.begin() ? w : std::min(w, std::prev(it)->second);
+  return least < 0.0 ? w - least : w;
+}
+
+StepContactOptions RigidRun::SolveOptionsFor(const Phase& p, double t) const {
+  StepContactOptions o = StepContactOptionsFor(model_);
+  if (model_.drivetrain.servo && p.StepContactWheel() < 0) o.rim_speed_mps = ServoReference(t);
+  return o;
+}
+
 void RigidRun::NoteTorqueHeadroom(double t, const GuardContext& c) {
   const Phase& ph = state_.mode.phase;
+  if (model_.drivetrain.servo) {
+    // The servo's torque before the motors' clip: negative headroom where it is clipped.
+    if (!model_.drivetrain.torque_limited || !c.has_dynamics || !ServoApplies(model_, ph)) return;
+    const double want = ServoTorque(model_, ph, state_.mode.pivot, c.y, ServoReference(t));
+    state_.torque_seen.emplace_back(t, TorqueHeadroom(MotorWindow(model_, ph, state_.mode.pivot, c.y), want));
+    return;
+  }
   if (!model_.drivetrain.torque_limited || !c.has_dynamics || state_.held || !SaturationApplies(model_, ph)) return;
   const double need = DriveTorque(model_, ph.saturation != Saturation::kNone ? c.unsaturated : c.dynamics);
   state_.torque_seen.emplace_back(t, TorqueHeadroom(MotorWindow(model_, ph, state_.mode.pivot, c.y), need));

@@ -25,7 +25,7 @@ RailSlide SlideOf(double delta_dot) { return delta_dot > 0.0 ? RailSlide::kForwa
 
 Phase RigidRun::RailAtRest(const Phase& p, Pivot pivot, const StateVector& y, bool allow_stick, double t) const {
   const double a = DriveAccel(t);
-  const StepContactOptions options = StepContactOptionsFor(model_);
+  const StepContactOptions options = SolveOptionsFor(p, t);
   Phase stuck = p;
   stuck.slider = SliderState::kStuck;
   stuck.rail = RailSlide::kSmoothed;

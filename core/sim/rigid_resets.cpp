@@ -104,7 +104,7 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
       p.saturation = before.saturation;
       p = WithMotorLimit(p, pp, yp.data(), a);
     }
-    const Dynamics d = SolvePhaseDynamics(model_, p, pp, a, yp.data(), StepContactOptionsFor(model_));
+    const Dynamics d = SolvePhaseDynamics(model_, p, pp, a, yp.data(), SolveOptionsFor(p, state_.t));
     if (!LoadsConsistent(model_, p, d) ||
         !ReleasedWheelsSeparate(model_, candidate, p, pp, yp.data(), d, exclude_wheel, allow_skid))
       continue;

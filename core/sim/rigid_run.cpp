@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -30,6 +31,27 @@ int RollingDrivenWheel(const RigidModel& model, const Phase& phase) {
 
 RigidRun::RigidRun(const Scenario& scenario) : sc_(scenario), model_(scenario), profile_(scenario.profile) {
   state_.drive.phases = &sc_.drive_phases;
+  if (model_.drivetrain.servo) {
+    // Where w = v0 + VelocityChange can have its least values: t = 0, the
+    // knots, and the zeros of a inside a knot interval (a is linear there).
+    std::vector<double> times{0.0};
+    const auto& knots = profile_.knots();
+    for (std::size_t i = 0; i < knots.size(); ++i) {
+      if (knots[i].time_s > 0.0) times.push_back(knots[i].time_s);
+      if (i + 1 == knots.size()) break;
+      const double a0 = knots[i].accel_mps2, a1 = knots[i + 1].accel_mps2;
+      if (a0 * a1 < 0.0) {
+        const double tz = knots[i].time_s + a0 / (a0 - a1) * (knots[i + 1].time_s - knots[i].time_s);
+        if (tz > 0.0) times.push_back(tz);
+      }
+    }
+    std::sort(times.begin(), times.end());
+    double least = std::numeric_limits<double>::infinity();
+    for (double ts : times) {
+      least = std::min(least, sc_.start_speed_mps + profile_.VelocityChange(ts));
+      servo_minimum_.emplace_back(ts, least);
+    }
+  }
 }
 
 bool PivotOnFlat(const Mode& mode) {
@@ -54,7 +76,7 @@ int RigidRun::RhsAtAccel(double t, double accel, const double* y, double* ydot) 
   } else if (m.phase.slip != Slip::kNone)
     scratch_.uncached = SolveDynamics(model_, m.phase, m.pivot, accel, y, state_.slip_rim.At(profile_, t));
   else
-    solved = &scratch_.dynamics.Solve(model_, m.phase, m.pivot, accel, y);
+    solved = &scratch_.dynamics.Solve(model_, m.phase, m.pivot, accel, y, ServoReference(t));
   const Dynamics& d = *solved;
   if (!d.ok) return 1;
   for (int i = 0; i < 4; ++i) ydot[i] = y[4 + i];
@@ -79,7 +101,8 @@ GuardContext RigidRun::ContextAt(double t, const double* y, bool solve) const {
   const double accel = DriveAccel(t);
   // The rim speed matters only to a driven wheel on the step's corner or face.
   const double step_rim = solve && state_.mode.phase.StepContactWheel() >= 0 ? StepSlideRimSpeed(t) : 0.0;
-  GuardContext c = solve ? MakeGuardContext(model_, sc_.simulation, state_, t, y, accel, step_rim, &scratch_.dynamics)
+  GuardContext c = solve ? MakeGuardContext(model_, sc_.simulation, state_, t, y, accel, step_rim, &scratch_.dynamics,
+                                            ServoReference(t))
                          : MakeStateGuardContext(model_, sc_.simulation, state_, t, y, accel);
   if (state_.mode.phase.slip != Slip::kNone) c.slip_rim_speed = state_.slip_rim.At(profile_, t);
   return c;
@@ -414,7 +437,7 @@ Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   ChangePivot(model_, m.pivot, Pivot::kRear, yr.data());
   const double a = DriveAccel(t);
   const Dynamics d =
-      SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), StepContactOptionsFor(model_),
+      SolvePhaseDynamics(model_, m.phase, m.pivot, a, y.data(), SolveOptionsFor(m.phase, t),
                          &scratch_.dynamics.workspace());
   const BothWheels wh = ComputeWheels(model_, m.pivot, y.data());
   constexpr double kInf = RunTracker::kInf;

@@ -138,9 +138,19 @@ class RigidRun final : public HybridSystem {
   /// speed). Then Rhs(t, y) = RhsAtAccel(t, DriveAccelAt(t), y), and the
   /// sensitivities' chain rule through the drive acceleration holds
   /// (core/sensitivity/trajectory_sensitivity.cpp; TrajectorySensitivity.TheDriveAccelerationsChainRuleColumnIsThePerKeyColumnItReplaces).
+  /// With the speed servo (drivetrain.servo_time_constant) never: its torque
+  /// reads time through the reference speed ServoReference(t).
   bool RhsReadsTimeOnlyThroughAccel() const {
-    return state_.mode.phase.StepContactWheel() < 0 && state_.mode.phase.slip == Slip::kNone;
+    return !model_.drivetrain.servo && state_.mode.phase.StepContactWheel() < 0 &&
+           state_.mode.phase.slip == Slip::kNone;
   }
+  /// m/s: the speed servo's reference at t (0 without the servo), as
+  /// MuJoCo's runner commands it (mujoco/mujoco_run.cpp, Command): the start
+  /// speed plus the profile's velocity change, which braking brings to 0 and
+  /// never below (a running clamp: w(t) - min(0, min over [0, t] of w),
+  /// w = start speed + VelocityChange). A function of time alone
+  /// (rigid_motor_resets.cpp).
+  double ServoReference(double t) const;
   /// Rhs with the drive acceleration `accel_mps2` in place of DriveAccelAt(t).
   int RhsAtAccel(double t, double accel_mps2, const double* y, double* ydot);
 
@@ -245,6 +255,10 @@ class RigidRun final : public HybridSystem {
   void NoteMotorChange(double t, const Phase& before, const Phase& after);
   /// The guard evaluation's torque headroom at (t, c), for torque_margin.
   void NoteTorqueHeadroom(double t, const GuardContext& c);
+  /// The contact solve's options for `p` at t: StepContactOptionsFor, with
+  /// the speed servo's reference as the rim speed of a flat phase (the one
+  /// SolvePhaseDynamics passes to SolveDynamics there; 0 without the servo).
+  StepContactOptions SolveOptionsFor(const Phase& p, double t) const;
   // rigid_rail_resets.cpp (simulation.rail_friction_model = "coulomb"; no-ops otherwise)
   /// After every mode change: a free or stuck slider's rail state from its
   /// speed (sliding with the sign of delta', or, at rest on the rail with no
@@ -312,6 +326,11 @@ class RigidRun final : public HybridSystem {
     std::size_t accel_segment = 0;  ///< PlannedAccel's hint into profile_'s knots
   };
   mutable Scratch scratch_;
+  /// ServoReference's running minimum of w = start speed + VelocityChange:
+  /// (time, min of w over [0, time]) at t = 0, at every knot and at every
+  /// zero of a(t) inside a knot interval (where w can have a minimum), in
+  /// time order; empty without the servo. Fixed at construction.
+  std::vector<std::pair<double, double>> servo_minimum_;
   Result result_;
   RunLog log_{state_, result_};
 };

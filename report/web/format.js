@@ -87,6 +87,7 @@ SS.SCENARIO_UNITS = {
   "drivetrain.free_speed": "rad/s",
   "drivetrain.current_limit": "A",
   "drivetrain.torque_constant": "N m/A",
+  "drivetrain.servo_time_constant": "s",
 };
 
 // Margins: label, SI unit, display scale and unit.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -130,6 +131,50 @@ TEST(MujocoRun, TheDriveFeedforwardRemovesTheServosLagBehindAConstantAcceleratio
   const double lag_plain = lag(a.trajectory.back()), lag_led = lag(b.trajectory.back());
   EXPECT_NEAR(lag_plain, 2.0 * plain.mjcf.drive_time_constant_s, 0.3 * 2.0 * plain.mjcf.drive_time_constant_s);
   EXPECT_LT(std::abs(lag_led), 0.2 * lag_plain);
+}
+
+TEST(MujocoRun, TheScenariosServoDrivesBothEnginesAtTheSameSpeed) {
+  // drivetrain.servo_time_constant declares the drive: MuJoCo's velocity
+  // loops take it as their time constant (not the 5 ms default) and the rigid
+  // model's flat phases the same servo law. Flat ground, slider locked,
+  // 2 m/s^2 for 0.15 s from 0.1 m/s, then 0: a 20 ms servo lags by 40 mm/s
+  // and catches up; both engines' speeds agree within 3 % at every sample.
+  Scenario s = FlatThesisFinal(0.3);
+  s.slider.locked = true;
+  s.start_speed_mps = 0.1;
+  s.profile = AccelerationProfile({{0.0, 2.0}, {0.15, 2.0}, {0.151, 0.0}});
+  s.drivetrain.servo_time_constant_s = 0.02;
+  const Result rigid = Simulate(s);
+  const MujocoRun mj = RunMujoco(s);
+  EXPECT_EQ(mj.warnings, 0) << mj.warning_summary;
+  const double r = s.robot.wheel_radius_m, m = s.robot.mass_kg + s.slider.mass_kg;
+  EXPECT_NEAR(mj.drive_gain, m * r * r / 0.02, 1e-12 * mj.drive_gain);  // rear drive: one driven axle
+  ASSERT_GT(rigid.trajectory.size(), 10u);
+  ASSERT_FALSE(mj.trajectory.empty());
+  int compared = 0;
+  double worst = 0.0;
+  for (const MujocoSample& x : mj.trajectory) {
+    if (x.t_s < 0.005) continue;  // the tyres settle
+    const auto it = std::lower_bound(rigid.trajectory.begin(), rigid.trajectory.end(), x.t_s,
+                                     [](const Sample& a, double t) { return a.t_s < t; });
+    if (it == rigid.trajectory.begin() || it == rigid.trajectory.end()) continue;
+    const Sample& b = *it;
+    const Sample& a = *std::prev(it);
+    const double v = a.speed_mps + (b.speed_mps - a.speed_mps) * (x.t_s - a.t_s) / (b.t_s - a.t_s);
+    worst = std::max(worst, std::abs(x.speed_mps - v) / v);
+    ++compared;
+  }
+  EXPECT_GT(compared, 40);
+  EXPECT_LT(worst, 0.03);
+  // The lag at the end of the ramp, against the reference 0.1 + 2 t: about a tau in both.
+  auto near = [](const auto& traj, double t) {
+    return *std::min_element(traj.begin(), traj.end(),
+                             [t](const auto& a, const auto& b) { return std::abs(a.t_s - t) < std::abs(b.t_s - t); });
+  };
+  const double lag_rigid = 0.1 + 2.0 * 0.15 - near(rigid.trajectory, 0.15).speed_mps;
+  const double lag_mj = 0.1 + 2.0 * 0.15 - near(mj.trajectory, 0.15).speed_mps;
+  EXPECT_NEAR(lag_rigid, 2.0 * 0.02 * (1.0 - std::exp(-0.15 / 0.02)), 2e-3);
+  EXPECT_NEAR(lag_mj, lag_rigid, 0.15 * lag_rigid);
 }
 
 TEST(MujocoRun, BrakingStopsTheRobotAndNeverDrivesItBackwards) {

@@ -2,6 +2,7 @@
 // names the file and the key, and writing a scenario back out reads back equal.
 #include "core/scenario/scenario_toml.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -507,6 +508,37 @@ TEST(ScenarioToml, BadDrivetrainInputNamesTheKeyAndTheRange) {
                   "drivetrain.current_limit: needs drivetrain.torque_constant");
   EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nwheel_mass = \"1 kg\"")), "drivetrain.wheel_mass = 1 kg");
   EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nstall_torque = 0.1\n[simulation]\nmodel = \"thesis\"")),
+                  "supported by simulation.model = \"rigid\" only");
+}
+
+// drivetrain.servo_time_constant (docs/model.md section 10, "The speed servo"):
+// a time in (0, 10] s with units; unset, the ideal drive; refused where it is
+// not modelled (the slip drive, a phased profile, the thesis's equations).
+TEST(ScenarioToml, TheServoTimeConstantIsReadValidatedAndRefusedWhereNotModelled) {
+  EXPECT_DOUBLE_EQ(ParseScenarioToml(Plus("[drivetrain]\nservo_time_constant = \"5 ms\"")).drivetrain.servo_time_constant_s.value(),
+                   0.005);
+  EXPECT_DOUBLE_EQ(ParseScenarioToml(Plus("[drivetrain]\nservo_time_constant = 0.02")).drivetrain.servo_time_constant_s.value(),
+                   0.02);
+  EXPECT_FALSE(ParseScenarioToml(kMinimal).drivetrain.servo_time_constant_s.has_value());
+  EXPECT_FALSE(ParseScenarioToml(Plus("[drivetrain]\nservo_time_constant = 0.005")).drivetrain.IsIdeal(1.5 * kIn));
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nservo_time_constant = 0")), "drivetrain.servo_time_constant = 0 s: must be > 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nservo_time_constant = -0.005")), "drivetrain.servo_time_constant = -0.005 s");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nservo_time_constant = nan")), "finite");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nservo_time_constant = inf")), "drivetrain.servo_time_constant");
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nservo_time_constant = \"5 kg\"")), "drivetrain.servo_time_constant");
+  Scenario slip = ParseScenarioToml(Plus("[drivetrain]\nservo_time_constant = 0.005"));
+  slip.robot.traction = Traction::kSlip;
+  FieldError error;
+  EXPECT_FALSE(IsValid(slip, &error));
+  EXPECT_EQ(error.key, "drivetrain.servo_time_constant");
+  EXPECT_CONTAINS(error.message, "drivetrain.servo_time_constant: not modelled with robot.traction = \"slip\"");
+  Scenario phased = ParseScenarioToml(Plus("[drivetrain]\nservo_time_constant = 0.005"));
+  phased.drive_phases.resize(1);
+  const std::vector<FieldError> errors = CheckScenario(phased);
+  EXPECT_TRUE(std::any_of(errors.begin(), errors.end(), [](const FieldError& e) {
+    return e.message.find("not modelled with a phased drive") != std::string::npos;
+  }));
+  EXPECT_CONTAINS(ErrorOf(Plus("[drivetrain]\nservo_time_constant = 0.005\n[simulation]\nmodel = \"thesis\"")),
                   "supported by simulation.model = \"rigid\" only");
 }
 

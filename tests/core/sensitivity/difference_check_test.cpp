@@ -89,6 +89,31 @@ TEST(DifferenceCheck, EveryExamplesGradientsMatchCentralDifferencesOfWholeRuns) 
     EXPECT_TRUE(crossed.count(g)) << g;
 }
 
+// The drive's speed servo (drivetrain.servo_time_constant, docs/model.md
+// section 10): its torque reads time through the reference speed, so the
+// sensitivities difference the moved runs' right-hand sides (no chain rule
+// through u(t)); the gradients still match whole runs.
+TEST(DifferenceCheck, WithTheSpeedServoTheGradientsMatchCentralDifferencesToo) {
+  long checked = 0;
+  for (const char* name : {"climbing.toml", "thesis_final.toml"}) {
+    Scenario sc = LoadScenarioToml(std::string(STEPSYNTH_SOURCE_DIR "/examples/") + name);
+    sc.drivetrain.servo_time_constant_s = 0.005;
+    sc.simulation.rtol = 1e-11, sc.simulation.atol = 1e-13, sc.simulation.sample_rate_hz = 0;
+    const std::vector<SensitivityParameter> ps = CoreKeys(sc);
+    const SensitivityResult r = ComputeSensitivities(sc, ps);
+    int stable = 0;
+    for (const DifferenceCheck& c : CheckAgainstDifferences(sc, ps, r, 1e-5)) {
+      if (!c.stable) continue;
+      ++stable, ++checked;
+      EXPECT_TRUE(c.Agrees(kTolerance, kAbsolute)) << name << ": " << c.output << " by " << c.key << ": gradient "
+                                               << c.gradient << ", difference " << *c.difference << " (+- "
+                                               << c.spread << ")";
+    }
+    std::printf("%-20s with a 5 ms servo: %d stable comparisons\n", name, stable);
+  }
+  EXPECT_GT(checked, 100);
+}
+
 TEST(DifferenceCheck, AKeyWhoseStepChangesTheEventSequenceIsReportedNotDifferenced) {
   // climbing.toml's rocking landings on the top: 1e-4 of the slider's mass
   // takes one landing away on one side (the Zeno rule ends the rocking sooner).
