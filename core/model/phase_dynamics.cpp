@@ -260,7 +260,8 @@ Vector4d SolveAccelerations(const RigidModel& model, const MassMatrixAndBias& mb
 /// friction requirement from the residuals (generalised constraint forces).
 STEPSYNTH_ALWAYS_INLINE
 void DecodeContactForces(const RigidModel& model, const Phase& phase, const PhaseCase& pc, const Equations& eq,
-                         const Vector4d& residual, double c, double s, Dynamics& d) {
+                         const Vector4d& residual, double c, double s, Dynamics& d,
+                         double other_traction_given = std::numeric_limits<double>::quiet_NaN()) {
   const double L = model.wheelbase;
   const double rt = model.traction_arm;
   double pivot_load = 0.0, other_load = 0.0, pivot_traction = 0.0, other_traction = 0.0;
@@ -293,6 +294,12 @@ void DecodeContactForces(const RigidModel& model, const Phase& phase, const Phas
     } else if (front_only) {
       other_load = (res_theta - (rt - L * s) * F) / (L * c);
       other_traction = F;
+    } else if (!std::isnan(other_traction_given)) {
+      // All-wheel drive with each axle's force given (the speed servo's):
+      // the moment balance L c N_o = res_theta - r F + L s F_o.
+      other_traction = other_traction_given;
+      other_load = (res_theta - rt * F + L * s * other_traction) / (L * c);
+      pivot_traction = F - other_traction;
     } else {
       // All-wheel drive: the split between the axles is statically
       // indeterminate for rigid wheels; take equal friction utilisation.
@@ -351,32 +358,32 @@ void PowersAndAxleAccelerations(const RigidModel& model, const PhaseCase& pc, Pi
   d.front_vertical_accel = pc.pivot_is_rear ? zdd_other : zdd_pivot;
 }
 
-/// The drive force F (at the rims, along (1, 0, r, 0)) of a phase whose X is
-/// free under a known drive (a saturated motor, the speed servo): solved with
-/// it as a known generalised force in the rows that are equations (theta's
-/// only with one wheel down); the residual is then the contact forces plus
-/// that force, as in a prescribed phase. Writes the accelerations and the
-/// decoded forces into d.
+/// The generalised forces (contact plus drive) of a phase whose X is free
+/// under a known drive force F (at the rims, along (1, 0, r, 0): a saturated
+/// motor, the speed servo): solved with it as a known generalised force in
+/// the rows that are equations (theta's only with one wheel down); the
+/// residual is then the contact forces plus that force, as in a prescribed
+/// phase. Writes the accelerations into d.
 STEPSYNTH_ALWAYS_INLINE
-void SolveWithDriveForce(const RigidModel& model, const Phase& phase, const PhaseCase& pc, const Equations& eq,
-                         const MassMatrixAndBias& mb, const Vector4d& h, double fric_t, double F, double c, double s,
-                         Dynamics& d) {
+Vector4d ResidualWithDriveForce(const RigidModel& model, const PhaseCase& pc, const Equations& eq,
+                                const MassMatrixAndBias& mb, const Vector4d& h, double fric_t, double F, Dynamics& d) {
   Vector4d added = Vector4d::Zero();
   added(kX) = F;
   if (!pc.two) added(kTheta) = model.traction_arm * F;
-  Vector4d residual = SolveAccelerations(model, mb, eq, h + added, fric_t, d);
-  residual += added;
-  DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
+  return SolveAccelerations(model, mb, eq, h + added, fric_t, d) + added;
 }
 
-/// The speed servo's drive force (docs/model.md section 10, "The speed
-/// servo"): each driven axle touching asks g (v_ref - v_x) (ServoAxleForces)
-/// and passes it as far as its tyres' friction allows, |F_w| <= mu N_w (as
+/// The speed servo's drive (docs/model.md section 10, "The speed servo"):
+/// each driven axle touching asks g (v_ref - v_x) (ServoAxleForces) and
+/// passes it as far as its tyre's friction allows, |F_w| <= mu N_w (as
 /// MuJoCo's Coulomb tyres do: with all-wheel drive a front tyre unloading
 /// towards its lift-off passes less and less, so the drive is continuous
-/// through the lift-off, where its axle's servo drops out); the loads
-/// depend on F linearly (one more solve at F = 0 gives the line), so the
-/// capped F is found in closed form. Then the motors' window clips the total.
+/// through the lift-off, where its axle's servo drops out). Each axle passes
+/// its own force (the loads are decoded with that split, not the equal
+/// friction utilisation of the prescribed drive). The loads are linear in
+/// the forces (the residual is linear in the total; a second solve gives
+/// the line), so the capped forces follow in closed form, case by case;
+/// then the motors' window clips the total.
 STEPSYNTH_ALWAYS_INLINE
 void SolveServo(const RigidModel& model, const Phase& phase, Pivot pivot, const PhaseCase& pc, const Equations& eq,
                 const MassMatrixAndBias& mb, const Vector4d& h, double fric_t, const double* y, double v_ref,
@@ -384,70 +391,94 @@ void SolveServo(const RigidModel& model, const Phase& phase, Pivot pivot, const 
   double want[2];
   ServoAxleForces(model, phase, pivot, y, v_ref, want);
   const bool on[2] = {model.rear_driven && phase.RearTouches(), model.front_driven && phase.FrontTouches()};
+  const bool split = on[0] && on[1] && pc.two;  // two driven axles on the ground: each passes its own
+  const int other = pc.pivot_is_rear ? 1 : 0;   // the non-pivot wheel, whose traction the decode is given
   const double mu = model.tire_friction;
-  const double F_want = want[0] + want[1];
-  const auto load = [](const Dynamics& x, int w) { return w == 0 ? x.rear_load : x.front_load; };
-  const auto within = [&](const Dynamics& x, double tol) {
-    for (int w = 0; w < 2; ++w)
-      if (on[w] && std::abs(want[w]) > mu * std::max(load(x, w), 0.0) + tol) return false;
-    return true;
-  };
   const double tol = 1e-12 * model.total_mass * kGravity;
-  double F = F_want;
-  bool capped = false;
-  SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, F, c, s, d);
-  if (!within(d, tol) && F_want != 0.0) {
-    // N_w(F) = n0_w + n1_w F; find F = sum_w clamp(want_w, -mu N_w+, mu N_w+) over
-    // each axle's case: free, at +mu N, at -mu N, or unloaded (N <= 0: nothing).
+  const auto loads_of = [&](const Vector4d& residual, const double f[2], Dynamics& out) {
+    DecodeContactForces(model, phase, pc, eq, residual, c, s, out,
+                        split ? f[other] : std::numeric_limits<double>::quiet_NaN());
+  };
+  const auto load = [](const Dynamics& x, int w) { return w == 0 ? x.rear_load : x.front_load; };
+  const auto capped = [&](const Dynamics& x, int w) {
+    const double cap = mu * std::max(load(x, w), 0.0);
+    return on[w] ? std::clamp(want[w], -cap, cap) : 0.0;
+  };
+  double f[2] = {want[0], want[1]};
+  const double F_want = f[0] + f[1];
+  const Vector4d r_want = ResidualWithDriveForce(model, pc, eq, mb, h, fric_t, F_want, d);
+  loads_of(r_want, f, d);
+  bool at_limit = false;
+  if ((std::abs(capped(d, 0) - f[0]) > tol || std::abs(capped(d, 1) - f[1]) > tol) && F_want != 0.0) {
+    at_limit = true;
+    // The loads as N_w = n0_w + n1_w[0] f_0 + n1_w[1] f_1 (the residual is
+    // linear in the total, the decode in the given split), from the solves
+    // at 0 and at F_want; then each axle's case: free (its want), at +mu N,
+    // at -mu N, or unloaded (N < 0: nothing), a 2 x 2 linear system each;
+    // the first consistent one (free first) is the answer.
     Dynamics zero;
-    SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, 0.0, c, s, zero);
-    double n0[2], n1[2];
-    for (int w = 0; w < 2; ++w) n0[w] = load(zero, w), n1[w] = (load(d, w) - n0[w]) / F_want;
+    const Vector4d r_zero = ResidualWithDriveForce(model, pc, eq, mb, h, fric_t, 0.0, zero);
+    const auto loads_at = [&](double f0, double f1, double n[2]) {
+      const double fs[2] = {f0, f1};
+      Dynamics x;
+      loads_of(r_zero + (r_want - r_zero) * ((f0 + f1) / F_want), fs, x);
+      n[0] = load(x, 0), n[1] = load(x, 1);
+    };
+    double n0[2], na[2], nb[2], n1[2][2];
+    loads_at(0.0, 0.0, n0);
+    loads_at(F_want, 0.0, na);
+    loads_at(0.0, F_want, nb);
+    for (int w = 0; w < 2; ++w) n1[w][0] = (na[w] - n0[w]) / F_want, n1[w][1] = (nb[w] - n0[w]) / F_want;
     bool found = false;
     for (int k0 = 0; k0 < 4 && !found; ++k0)
       for (int k1 = 0; k1 < 4 && !found; ++k1) {
-        const int kind[2] = {on[0] ? k0 : 3, on[1] ? k1 : 3};
-        if ((!on[0] && k0 != 0) || (!on[1] && k1 != 0)) continue;
-        // F = free + sum_bound sigma mu (n0 + n1 F)
-        double rhs = 0.0, lhs = 1.0;
+        const int kind[2] = {k0, k1};
+        if ((!on[0] && k0 != 3) || (!on[1] && k1 != 3)) continue;  // an axle off its surface passes nothing
+        Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
+        Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
         for (int w = 0; w < 2; ++w) {
-          if (kind[w] == 0) rhs += want[w];
+          if (kind[w] == 0) rhs(w) = want[w];
           if (kind[w] == 1 || kind[w] == 2) {
             const double sigma = kind[w] == 1 ? 1.0 : -1.0;
-            rhs += sigma * mu * n0[w];
-            lhs -= sigma * mu * n1[w];
+            A(w, 0) -= sigma * mu * n1[w][0];
+            A(w, 1) -= sigma * mu * n1[w][1];
+            rhs(w) = sigma * mu * n0[w];
           }
         }
-        if (lhs == 0.0) continue;
-        const double Fc = rhs / lhs;
+        if (std::abs(A.determinant()) < 1e-12) continue;
+        const Eigen::Vector2d fc = A.partialPivLu().solve(rhs);
         bool ok = true;
         for (int w = 0; w < 2 && ok; ++w) {
           if (!on[w]) continue;
-          const double N = n0[w] + n1[w] * Fc, cap = mu * N;
+          const double N = n0[w] + n1[w][0] * fc(0) + n1[w][1] * fc(1), cap = mu * N;
           switch (kind[w]) {
-            case 0: ok = N >= 0.0 && std::abs(want[w]) <= cap + tol; break;
-            case 1: ok = N >= 0.0 && want[w] > cap - tol; break;
-            case 2: ok = N >= 0.0 && want[w] < -cap + tol; break;
+            case 0: ok = N >= -tol && std::abs(want[w]) <= cap + tol; break;
+            case 1: ok = N >= -tol && want[w] >= cap - tol; break;
+            case 2: ok = N >= -tol && want[w] <= -cap + tol; break;
             default: ok = N < 0.0; break;
           }
         }
-        if (ok) F = Fc, found = true;
+        if (ok) f[0] = fc(0), f[1] = fc(1), found = true;
       }
-    if (!found) d.ok = false;  // no consistent split: reported as a failed solve, never silently
-    capped = found;
+    if (!found) d.ok = false;  // no consistent split at the tyres' limits: a failed solve, never silent
   }
+  double F = f[0] + f[1];
   if (model.drivetrain.torque_limited) {
     const TorqueWindow win = MotorWindow(model, phase, pivot, y);
-    F = std::clamp(F, win.backward_nm / model.wheel_radius, win.forward_nm / model.wheel_radius);
+    const double clipped = std::clamp(F, win.backward_nm / model.wheel_radius, win.forward_nm / model.wheel_radius);
+    if (clipped != F) {
+      const double k = F != 0.0 ? clipped / F : 0.0;
+      f[0] *= k, f[1] *= k, F = clipped;
+    }
   }
   if (F != F_want) {
     const bool ok = d.ok;
     d = Dynamics{};
-    SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, F, c, s, d);
+    loads_of(ResidualWithDriveForce(model, pc, eq, mb, h, fric_t, F, d), f, d);
     d.ok = d.ok && ok;
   }
   // At the tyres' limit the need is mu exactly (not mu plus the round-off of the split).
-  if (capped) d.friction_required = std::min(d.friction_required, mu);
+  if (at_limit) d.friction_required = std::min(d.friction_required, mu);
 }
 
 /// SolveDynamics into d, which must be as a default Dynamics has it.
@@ -470,8 +501,9 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
   } else if (pc.saturated) {
     // Saturated motors: their limit torque is a known generalised force along
     // the drive's direction (1, 0, r, 0) (docs/model.md section 10).
-    SolveWithDriveForce(model, phase, pc, eq, mb, h, fric_t, SaturatedTorque(model, phase, pivot, y) / model.wheel_radius,
-                        c, s, d);
+    const Vector4d residual = ResidualWithDriveForce(model, pc, eq, mb, h, fric_t,
+                                                     SaturatedTorque(model, phase, pivot, y) / model.wheel_radius, d);
+    DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   } else {
     const Vector4d residual = SolveAccelerations(model, mb, eq, h, fric_t, d);
     DecodeContactForces(model, phase, pc, eq, residual, c, s, d);

@@ -183,6 +183,10 @@ TEST(DriveServo, TheEnergyBalanceHoldsThroughAClimbWithTheSliderFree) {
   const Result r = Simulate(sc);
   ASSERT_FALSE(r.trajectory.empty());
   EXPECT_NE(r.outcome, Outcome::kSolverFailure) << r.message;
+  // All-wheel drive through lift-offs, corner landings and the top: each axle's
+  // own servo force, capped by its tyre, leaves a consistent contact set at every event.
+  for (const Warning& w : r.warnings) EXPECT_NE(w.kind, WarningKind::kNoConsistentContactSet) << w.message;
+  EXPECT_EQ(r.outcome, Outcome::kClimbed) << r.message;
   const double e0 = r.trajectory.front().energy_j - r.trajectory.front().drive_work_j + r.trajectory.front().dissipated_j;
   for (const Sample& s : r.trajectory)
     EXPECT_NEAR(s.energy_j - s.drive_work_j + s.dissipated_j, e0, 1e-5) << s.t_s;
