@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "core/model/rigid_model.hpp"
+#include "core/sensitivity/rhs_structure.hpp"
+#include "core/sensitivity/run_recording.hpp"
 #include "core/scenario/scenario_toml.hpp"
 #include "core/sim/hybrid_simulator.hpp"
 #include "core/sim/result_io.hpp"
@@ -190,6 +192,40 @@ TEST(DriveServo, TheEnergyBalanceHoldsThroughAClimbWithTheSliderFree) {
   const double e0 = r.trajectory.front().energy_j - r.trajectory.front().drive_work_j + r.trajectory.front().dissipated_j;
   for (const Sample& s : r.trajectory)
     EXPECT_NEAR(s.energy_j - s.drive_work_j + s.dissipated_j, e0, 1e-5) << s.t_s;
+}
+
+TEST(DriveServo, WhereTheModeSaysTheRhsReadsNoPositionTheServosRhsReadsNone) {
+  // The sensitivities' step Jacobians skip the columns of f_y that
+  // RhsReadsPosition says are not read (core/sensitivity/rhs_structure.hpp):
+  // the servo's force reads the axles' horizontal speeds only, so moving X or
+  // Z changes no bit of f at any recorded step point of a servo climb's
+  // flat-contact modes.
+  Scenario sc = LoadScenarioToml(std::filesystem::path(STEPSYNTH_SOURCE_DIR) / "examples" / "climbing.toml");
+  sc.drivetrain.servo_time_constant_s = 0.005;
+  sc.simulation.sample_rate_hz = 0;
+  RigidRun recorded(sc);
+  RunRecording rec;
+  RecordRun(recorded, rec);
+  RigidRun run(sc);
+  long checked = 0;
+  for (const RecordedNode& n : rec.nodes) {
+    if (RhsReadsPosition(n.post.mode)) continue;
+    run.RestoreState(n.post);
+    for (std::size_t j = 0; j < n.steps.size(); ++j) {
+      const double t = n.steps[j];
+      const StateVector& y = n.step_y[j];
+      StateVector f{};
+      if (run.Rhs(t, y.data(), f.data()) != 0) continue;
+      for (int c : {kIx, kIz}) {
+        StateVector yp = y, fp{};
+        yp[c] += 1e-2;
+        ASSERT_EQ(run.Rhs(t, yp.data(), fp.data()), 0);
+        ASSERT_EQ(fp, f) << "t = " << t << ", y[" << c << "] moved";
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 200);
 }
 
 TEST(DriveServo, TheRightHandSideReadsTimeBeyondTheDriveAcceleration) {
