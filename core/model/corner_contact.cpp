@@ -103,8 +103,8 @@ using KktVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxConstraint
 constexpr int kMaxKkt = 4 + kMaxConstraintRows;
 
 /// A factorisation's factors as plain arrays (P K Q = L U, L unit lower and U
-/// upper in `lu`), solved by plain loops: a refinement step's solve costs a
-/// fifth of Eigen's general triangular solves at these sizes.
+/// upper in `lu`), solved by plain loops: a refinement step's solves without
+/// the set-up of Eigen's general triangular solves at these sizes.
 struct PlainLu {
   int n = 0;
   double lu[kMaxKkt][kMaxKkt];
@@ -263,8 +263,8 @@ ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, 
   return out;
 }
 
-PerturbedSolveScope::PerturbedSolveScope() { tl_perturbed_scope = true; }
-PerturbedSolveScope::~PerturbedSolveScope() { tl_perturbed_scope = false; }
+PerturbedSolveScope::PerturbedSolveScope() : enclosing_(tl_perturbed_scope) { tl_perturbed_scope = true; }
+PerturbedSolveScope::~PerturbedSolveScope() { tl_perturbed_scope = enclosing_; }
 
 AxlePoint ComputeAxlePoint(const RigidModel& model, Pivot pivot, int wheel, const double* y) {
   const bool is_pivot = (wheel == 0) == (pivot == Pivot::kRear);

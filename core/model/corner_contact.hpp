@@ -71,14 +71,17 @@ ConstrainedSolution SolveConstrained(const Eigen::Matrix4d& mass, const Eigen::V
 /// they evaluate the right-hand side at states and parameters moved by 1e-7,
 /// whose KKT matrices differ from each other by that much, and the refined
 /// solution differs from a new factorisation's by rounding only. The
-/// simulation never opens one, so its bits do not depend on it. Scopes do not
-/// nest.
+/// simulation never opens one, so its bits do not depend on it. A scope
+/// opened inside another leaves it open when it closes.
 class PerturbedSolveScope {
  public:
   PerturbedSolveScope();
   ~PerturbedSolveScope();
   PerturbedSolveScope(const PerturbedSolveScope&) = delete;
   PerturbedSolveScope& operator=(const PerturbedSolveScope&) = delete;
+
+ private:
+  bool enclosing_;  ///< whether a scope was open on this thread when this one opened
 };
 
 /// An axle's world kinematics in the pivot frame (wheel 0 rear, 1 front).
