@@ -109,7 +109,9 @@ struct SensitivityOptions {
   /// kStepJacobians: how S is integrated over each step on the interpolant
   /// (SegmentScheme): Dormand-Prince's six stages, or the classic 4th-order
   /// Runge-Kutta, whose stages need one interpolation per step and four
-  /// products A S. Default kDormandPrince (docs/sensitivities.md, "Cost").
+  /// products A S; with it, a segment too short for the interpolant
+  /// (min_jacobian_steps) takes RK4's four stages of differences too, not
+  /// Dormand-Prince's six. Default kDormandPrince (docs/sensitivities.md, "Cost").
   SegmentScheme segment_scheme = SegmentScheme::kDormandPrince;
   /// kStepJacobians: a key whose runs have the nominal run's model constants
   /// (the step's geometry aside: a profile level or knot time, the start

@@ -100,7 +100,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   // A key whose S is 0 at the segment's start and whose B is 0 at every
   // point keeps S = 0 over the segment (A 0 + 0 = 0 exactly): its column is
   // not stepped (a step's height or gap, the tyre friction before a wheel
-  // meets the step, a profile level past its knots).
+  // meets the step, a profile level before its knots).
   std::vector<char> active(static_cast<std::size_t>(n), 1);
   for (Eigen::Index col = 0; col < n; ++col) {
     bool zero = s.col(col).isZero(0.0);
