@@ -39,6 +39,76 @@ int ChooseStencil(const std::vector<JacobianPoint>& p, std::size_t q, int wanted
   return count;
 }
 
+using Square = Eigen::Matrix<double, kStateSize, kStateSize>;
+
+/// The classic RK4's solution weights (its nodes and stage weights are
+/// written out in Rk4StructuredStep).
+constexpr double kRk4B[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+
+/// Two columns of S side by side, one in each lane: GCC's and Clang's vector
+/// extension, whose arithmetic is element by element (SSE2's mulpd and addpd
+/// here, no fused multiply-add without -mfma), so each lane's sums are the
+/// scalar ones to the bit.
+typedef double Lanes __attribute__((vector_size(2 * sizeof(double))));
+
+/// One RK4 step of every active column of S where A and B have the rigid
+/// model's shape (IntegrateVariationalSegment: `kinematic`, `b_kinematic`):
+/// A's positions' rows hold a(r, 4 + r) alone and B's are 0, A's other rows
+/// read columns C0..7 (C0 = 2 where f reads neither x nor z, else 0).
+/// `a_of[st]`, `b_of[st]` are stage st's A and B. Every entry is summed in
+/// the order the general path sums it (Eigen's lazy product column by column,
+/// the stages' and the solution's weights in stage order): the same bits,
+/// two columns at a time, without the general path's per-column set-up
+/// (Eigen's dynamic blocks and the tableau's zero tests).
+template <int C0>
+void Rk4StructuredStep(const Square* const a_of[4], const SensitivityMatrix* const b_of[4], double h,
+                       const std::vector<Eigen::Index>& columns, SensitivityMatrix& s) {
+  constexpr int kRows = kStateSize - 4;  // the rows A reads the state in: 4..kStateSize-1
+  // ss = s0 + stage_step[st] k[st - 1]: RK4's stage weights 1/2, 1/2, 1, formed as the general path forms h a.
+  const double stage_step[4] = {0.0, h * 0.5, h * 0.5, h * 1.0};
+  const double solution_step[4] = {h * kRk4B[0], h * kRk4B[1], h * kRk4B[2], h * kRk4B[3]};
+  // The stages' A entries, each in both lanes (column-major: a(r, c) at c * kStateSize + r).
+  Lanes diag[4][4], dyn[4][8][kRows];
+  for (int st = 0; st < 4; ++st) {
+    const double* a = a_of[st]->data();
+    for (int r = 0; r < 4; ++r) diag[st][r] = Lanes{a[(4 + r) * kStateSize + r], a[(4 + r) * kStateSize + r]};
+    for (int c = C0; c < 8; ++c)
+      for (int i = 0; i < kRows; ++i) dyn[st][c][i] = Lanes{a[c * kStateSize + 4 + i], a[c * kStateSize + 4 + i]};
+  }
+  for (std::size_t pair = 0; pair < columns.size(); pair += 2) {
+    // An odd last column shares its pair with a copy of itself (written once).
+    const Eigen::Index c0 = columns[pair], c1 = pair + 1 < columns.size() ? columns[pair + 1] : c0;
+    double* const out0 = s.col(c0).data();
+    double* const out1 = s.col(c1).data();
+    Lanes s0[kStateSize];
+    for (int i = 0; i < kStateSize; ++i) s0[i] = Lanes{out0[i], out1[i]};
+    Lanes k[4][kStateSize];
+    for (int st = 0; st < 4; ++st) {
+      Lanes ss[kStateSize];
+      if (st == 0) {
+        for (int i = 0; i < kStateSize; ++i) ss[i] = s0[i];
+      } else {
+        const Lanes w = {stage_step[st], stage_step[st]};
+        for (int i = 0; i < kStateSize; ++i) ss[i] = s0[i] + w * k[st - 1][i];
+      }
+      for (int r = 0; r < 4; ++r) k[st][r] = diag[st][r] * ss[4 + r];
+      Lanes acc[kRows];
+      for (int i = 0; i < kRows; ++i) acc[i] = dyn[st][C0][i] * ss[C0];
+      for (int c = C0 + 1; c < 8; ++c)
+        for (int i = 0; i < kRows; ++i) acc[i] = dyn[st][c][i] * ss[c] + acc[i];
+      const double* b0 = b_of[st]->col(c0).data();
+      const double* b1 = b_of[st]->col(c1).data();
+      for (int i = 0; i < kRows; ++i) k[st][4 + i] = acc[i] + Lanes{b0[4 + i], b1[4 + i]};
+    }
+    for (int i = 0; i < kStateSize; ++i) {
+      Lanes v = s0[i];
+      for (int st = 0; st < 4; ++st) v = v + Lanes{solution_step[st], solution_step[st]} * k[st][i];
+      out0[i] = v[0];
+      out1[i] = v[1];
+    }
+  }
+}
+
 }  // namespace
 
 void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const std::vector<double>& times,
@@ -59,7 +129,6 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   // The scheme's tableau: nodes c, stage weights a (row i: stages 0..i-1), solution weights b.
   static constexpr double kRk4C[4] = {0.0, 0.5, 0.5, 1.0};
   static constexpr double kRk4A[4][3] = {{}, {0.5}, {0.0, 0.5}, {0.0, 0.0, 1.0}};
-  static constexpr double kRk4B[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
   const bool rk4 = scheme == SegmentScheme::kRungeKutta4;
   const int stages = rk4 ? 4 : 6;
   const double* c = rk4 ? kRk4C : rk54::DormandPrinceStages::c;
@@ -107,6 +176,9 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
     for (std::size_t i = 0; zero && i < points.size(); ++i) zero = points[i].b.col(col).isZero(0.0);
     if (zero) active[static_cast<std::size_t>(col)] = 0;
   }
+  std::vector<Eigen::Index> active_columns;
+  for (Eigen::Index col = 0; col < n; ++col)
+    if (active[static_cast<std::size_t>(col)]) active_columns.push_back(col);
   // Per step: each stage's A and B (a Jacobian point's own, or the
   // interpolant's at each distinct stage time: RK4's midpoint, or
   // Dormand-Prince's four inner nodes, and the ends too where the Jacobians
@@ -116,7 +188,6 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   // columns spent most of their time in loop set-up: docs/sensitivities.md,
   // "Cost"). Each entry is summed in the same order as before: the same bits.
   using Column = Eigen::Matrix<double, kStateSize, 1>;
-  using Square = Eigen::Matrix<double, kStateSize, kStateSize>;
   constexpr int kMaxInterpolated = 6;  // distinct stage times of a step off the Jacobian points (at most one per stage)
   Square as[kMaxInterpolated];
   SensitivityMatrix bs[kMaxInterpolated];
@@ -173,6 +244,12 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
       }
       a_of[st] = &as[slot];
       b_of[st] = &bs[slot];
+    }
+    if (rk4 && kinematic && b_kinematic && (first == 2 || first == 0)) {
+      if (first == 2) Rk4StructuredStep<2>(a_of, b_of, h, active_columns, s);
+      else Rk4StructuredStep<0>(a_of, b_of, h, active_columns, s);
+      s_at[j + 1] = s;
+      continue;
     }
     for (Eigen::Index col = 0; col < n; ++col) {
       if (!active[static_cast<std::size_t>(col)]) continue;
