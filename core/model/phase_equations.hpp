@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/model/pitch_trig.hpp"
 #include "core/model/rigid_model.hpp"
 
 namespace stepsynth {
@@ -75,7 +76,10 @@ struct SolveWorkspace {
   PhaseEquations eq;
   /// cos and sin of `angle` into c and s, kept for the next call.
   void CosSin(double angle, double& c, double& s) {
-    if (angle != theta) ::sincos(angle, &sin_theta, &cos_theta), theta = angle;
+    // (By value, as since it was written: an angle equal to the last one but
+    // for a zero's sign takes the last one's values. A miss asks the
+    // thread's last angle, which gives exactly sincos's values.)
+    if (angle != theta) PitchCosSin(angle, cos_theta, sin_theta), theta = angle;
     c = cos_theta, s = sin_theta;
   }
 };

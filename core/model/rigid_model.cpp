@@ -4,6 +4,7 @@
 #include <tuple>
 #include <limits>
 
+#include "core/model/pitch_trig.hpp"
 
 namespace stepsynth {
 namespace {
@@ -14,8 +15,9 @@ using Eigen::Vector4d;
 enum Coordinate { kX = 0, kZ = 1, kTheta = 2, kDelta = 3 };
 
 /// cos and sin of theta: glibc's sincos, which the compiler calls for a
-/// std::cos and std::sin of one angle anyway (the same values as the two).
-void CosSin(const RigidModel&, double theta, double& c, double& s) { ::sincos(theta, &s, &c); }
+/// std::cos and std::sin of one angle anyway (the same values as the two),
+/// the thread's last angle's kept (pitch_trig.hpp).
+void CosSin(const RigidModel&, double theta, double& c, double& s) { PitchCosSin(theta, c, s); }
 
 /// Body-frame geometry relative to the pivot axle.
 struct PivotGeometry {
