@@ -23,6 +23,18 @@ namespace stepsynth {
 /// motors' speeds are horizontal).
 inline bool RhsReadsPosition(const Mode& mode) { return mode.phase.StepContactWheel() >= 0; }
 
+/// True if, in `mode`, the right-hand side sets the pitch's rows to 0
+/// outright, f[theta] = f[theta'] = 0 (RigidRun::RhsAtAccel): both wheels on
+/// flat surfaces, or a wheel wedged in the foot with the other touching.
+inline bool RhsPinsPitch(const Mode& mode) {
+  const Phase& p = mode.phase;
+  return p.ContactCount() == 2 && (p.StepContactWheel() < 0 || p.FootWheel() >= 0);
+}
+
+/// True if, in `mode`, the right-hand side sets the slider's rows to 0
+/// outright, f[delta] = f[delta'] = 0: the slider held at a stop.
+inline bool RhsPinsSlider(const Mode& mode) { return mode.phase.slider != SliderState::kFree; }
+
 /// True if a and b have the same constants apart from the step's geometry
 /// and the tyres' friction coefficient: then, in a mode where the run reads
 /// time only through the drive acceleration (RigidRun::RhsReadsTimeOnlyThroughAccel:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <tuple>
 #include <cmath>
 #include <limits>
 #include <functional>
@@ -107,6 +108,26 @@ class Replay {
       accel_keys_[k] = SameRhsConstantsWithoutSlip(m, fam_.moved(k, +1).model()) &&
                        SameRhsConstantsWithoutSlip(m, fam_.moved(k, -1).model()) &&
                        (!fam_.has_backward(k) || SameRhsConstantsWithoutSlip(m, fam_.backward(k).model()));
+    // The slider's stiffness and damping keys (spring_chain_rule): the + run's
+    // whole scenario is the nominal's but for that one value.
+    if (o.route == VariationalRoute::kStepJacobians && !o.central && o.spring_chain_rule) {
+      const Scenario& base = fam_.nominal().scenario();
+      for (int k = 0; k < n_; ++k) {
+        Scenario moved = fam_.moved(k, +1).scenario();
+        if (moved.slider.stiffness_npm != base.slider.stiffness_npm) {
+          moved.slider.stiffness_npm = base.slider.stiffness_npm;
+          if (moved == base && spring_key_ < 0) spring_key_ = k;
+        } else if (moved.slider.damping_nspm != base.slider.damping_nspm) {
+          moved.slider.damping_nspm = base.slider.damping_nspm;
+          if (moved == base && damper_key_ < 0) damper_key_ = k;
+        }
+      }
+      if (spring_key_ < 0 || damper_key_ < 0) spring_key_ = damper_key_ = -1;
+      if (spring_key_ >= 0) {
+        spring_step_ = fam_.moved(spring_key_, +1).model().stiffness - m.stiffness;
+        damper_step_ = fam_.moved(damper_key_, +1).model().damping - m.damping;
+      }
+    }
   }
 
   void Run();
@@ -246,6 +267,16 @@ class Replay {
   int n_;
   std::vector<std::vector<double>> node_dt_;
   std::vector<bool> accel_keys_;  ///< key k's runs differ from the nominal only in u(t), the step and mu (JacobianAt)
+  /// spring_chain_rule: the stiffness and the damping key (-1 and -1: not both
+  /// there), and whether the current segment's moved runs of both keep the
+  /// nominal's discrete values (S_k.d = 0: their f_p columns are f_p e_k alone).
+  int spring_key_ = -1, damper_key_ = -1;
+  /// The + runs' changes of k (N/m) and b (N s/m).
+  double spring_step_ = 0.0, damper_step_ = 0.0;
+  bool spring_pair_in_segment_ = false;
+  /// Per state coordinate: its column of f_y is not taken in the current
+  /// segment (JacobianSegment): a pinned pair whose S rows are 0 there.
+  std::array<bool, kStateSize> unread_column_{};
   Argument args_[kMarginFunctionCount];
   ArgumentPlace places_[kMarginFunctionCount];
   bool failed_rhs_ = false;
@@ -317,6 +348,7 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const 
   const bool z_pinned = PivotOnFlat(nominal.state().mode);
   for (int c = 0; c < kReadCoordinates; ++c) {
     if (!reads_position && (c == kIx || c == kIz)) continue;
+    if (unread_column_[c]) continue;  // multiplies S rows that are 0 through the segment
     const double h = opt_.state_relative_step * std::max(1.0, std::abs(y[c]));
     if (!reads_position && c == kIzDot) {
       if (!z_pinned) p.a(kIz, c) = central ? ((y[c] + h) - (y[c] - h)) / (2 * h) : ((y[c] + h) - y[c]) / h;
@@ -355,7 +387,20 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const 
     for (int i = 0; i < kStateSize; ++i) (*f_u)[i] = (fp[i] - fm[i]) / (central ? 2 * h : h);
     return *f_u;
   };
+  // spring_chain_rule: the key whose column follows from the other's run
+  // (`derived`), and that run's f.
+  int derived = -1, source = -1;
+  StateVector source_f{};
+  const double dk = spring_step_, db = damper_step_;
+  if (!central && spring_pair_in_segment_ && sides[spring_key_] == 0 && sides[damper_key_] == 0) {
+    // Each run moves Q by -dk delta or -db delta': the larger one's
+    // difference divided by it is f_Q with a forward difference's error.
+    const bool from_spring = std::abs(dk * y[kIdelta]) >= std::abs(db * y[kIdeltaDot]);
+    source = from_spring ? spring_key_ : damper_key_;
+    derived = from_spring ? damper_key_ : spring_key_;
+  }
   for (int k = 0; k < n_; ++k) {
+    if (k == derived) continue;
     if (through_accel && accel_keys_[k]) {
       double du = 0.0;
       if (central && sides[k] == 0) {
@@ -386,6 +431,22 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const 
       const StateVector fs = Rhs(side > 0 ? fam_.moved(k, +1) : fam_.backward(k), t, y);
       const double sh = side * fam_.step(k);
       for (int i = 0; i < kStateSize; ++i) p.b(i, k) = (fs[i] - base[i]) / sh;
+      if (k == source) source_f = fs;
+    }
+  }
+  if (derived >= 0) {
+    // f_Q = (f_source - f - the damper's own power) / dQ; the derived column
+    // is -delta f_Q (stiffness) or -delta' f_Q + delta'^2 e_dissipated
+    // (damping). dQ = 0 only with delta = delta' = 0, where both columns
+    // are 0 (Q and the power do not move with either key).
+    const double delta = y[kIdelta], rate = y[kIdeltaDot];
+    const bool from_spring = source == spring_key_;
+    const double dq = from_spring ? -dk * delta : -db * rate;
+    for (int i = 0; i < kStateSize; ++i) {
+      double df = source_f[i] - f[i];
+      if (!from_spring && i == kIdissipated) df -= db * rate * rate;
+      const double fq = dq == 0.0 ? 0.0 : df / dq;
+      p.b(i, derived) = from_spring ? -rate * fq + (i == kIdissipated ? rate * rate : 0.0) : -delta * fq;
     }
   }
 }
@@ -415,6 +476,28 @@ const StateVector* Replay::RecordedRhsAt(std::size_t i, double ts) const {
 void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, double& t, StateVector& y,
                              Columns& s) {
   if (times.empty()) return;
+  // A coordinate pair the mode pins (f's rows 0: RhsPinsPitch, RhsPinsSlider)
+  // whose S rows are exactly 0 at the segment's start keeps them 0 through it
+  // (their rows of A and B are 0): A's columns of the pair multiply only those
+  // zeros, so they are not taken (two right-hand sides fewer per point).
+  unread_column_.fill(false);
+  {
+    const Mode& mode = fam_.nominal().state().mode;
+    for (const auto& [pinned, position, rate] : {std::tuple{RhsPinsPitch(mode), kItheta, kIthetaDot},
+                                                 std::tuple{RhsPinsSlider(mode), kIdelta, kIdeltaDot}}) {
+      if (!pinned || !opt_.skip_pinned_columns) continue;
+      bool zero = true;
+      for (int k = 0; k < n_ && zero; ++k) zero = s[k].y[position] == 0.0 && s[k].y[rate] == 0.0;
+      unread_column_[position] = unread_column_[rate] = zero;
+    }
+  }
+  spring_pair_in_segment_ = false;
+  if (spring_key_ >= 0) {
+    bool moved_d = false;
+    for (const int k : {spring_key_, damper_key_})
+      for (int i = 0; i < kDiscreteValueCount; ++i) moved_d = moved_d || s[k].d[i] != 0.0;
+    spring_pair_in_segment_ = !moved_d;
+  }
   std::vector<double> all;  // the segment's start and its step times
   all.reserve(times.size() + 1);
   all.push_back(t);

@@ -122,6 +122,25 @@ struct SensitivityOptions {
   /// keys (RigidRun::RhsAtAccel). Elsewhere, and for every other key, its own
   /// column. Default true (docs/sensitivities.md, "Cost").
   bool accel_chain_rule = true;
+  /// kStepJacobians with forward differences: the slider's stiffness and
+  /// damping reach f only through the rail's spring-damper force
+  /// Q = -k delta - b delta' and, for b, the damper's power b delta'^2 in the
+  /// dissipated energy (core/model/rigid_model.cpp, the phases' dynamics):
+  /// their columns are -delta f_Q and -delta' f_Q + b-power's, one f_Q.
+  /// Where both keys are among the parameters (their runs differing from the
+  /// nominal's scenario in that key alone, no discrete value moved), a point
+  /// takes the moved run of the key that moves Q more (|dk delta| against
+  /// |db delta'|) and derives the other key's column from its f_Q: one
+  /// right-hand side fewer per point, with the error of a forward difference
+  /// (docs/sensitivities.md, "Cost"). Default true.
+  bool spring_chain_rule = true;
+  /// kStepJacobians: in a segment whose mode pins the pitch or the slider
+  /// (f's rows of the pair are 0 outright: rhs_structure.hpp) and where that
+  /// pair's S rows are 0 at its start for every key (they then stay 0), the
+  /// pair's columns of f_y are not taken: they multiply only those zeros.
+  /// The same S but for rounding (the contact solves left out change which
+  /// recent factorisation the others refine on). Default true.
+  bool skip_pinned_columns = true;
   /// kStepJacobians: the state coordinates' difference step, relative to
   /// max(1, |y_i|) in SI units (m, rad, m/s, rad/s).
   double state_relative_step = 1e-7;

@@ -150,7 +150,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
   // (the positions' rows, dq/dt = q'); `first`, the first column nonzero
   // somewhere (2 where f reads neither x nor z: rhs_structure.hpp).
   Eigen::Index first = used;
-  bool kinematic = kStateSize >= 8 && used == 8;
+  bool kinematic = kStateSize >= 8 && used <= 8;
   for (const JacobianPoint& p : points) {
     for (Eigen::Index col = 0; col < first; ++col)
       if (!p.a.col(col).isZero(0.0)) {
@@ -229,7 +229,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
           double w = 1.0;
           for (int m = 0; m < count; ++m)
             if (m != l) w *= (ts - points[stencil[m]].t) / (pl.t - points[stencil[m]].t);
-          if (kinematic && first == 2) {  // the entries that are not 0 (the others stay 0, as summed)
+          if (kinematic && first >= 2) {  // the entries that are not 0 (the others stay 0, as summed)
             for (int r = 0; r < 4; ++r) ai(r, 4 + r) += w * pl.a(r, 4 + r);
             ai.template block<kStateSize - 4, 6>(4, 2) += w * pl.a.template block<kStateSize - 4, 6>(4, 2);
           } else {
@@ -245,8 +245,8 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
       a_of[st] = &as[slot];
       b_of[st] = &bs[slot];
     }
-    if (rk4 && kinematic && b_kinematic && (first == 2 || first == 0)) {
-      if (first == 2) Rk4StructuredStep<2>(a_of, b_of, h, active_columns, s);
+    if (rk4 && kinematic && b_kinematic) {
+      if (first >= 2) Rk4StructuredStep<2>(a_of, b_of, h, active_columns, s);
       else Rk4StructuredStep<0>(a_of, b_of, h, active_columns, s);
       s_at[j + 1] = s;
       continue;
@@ -262,7 +262,7 @@ void IntegrateVariationalSegment(const std::vector<JacobianPoint>& points, const
         const Square& a_st = *a_of[st];
         // The rigid model's f reads y[0..7] (8 columns): a product of fixed
         // size there.
-        if (kinematic && first == 2) {
+        if (kinematic && first >= 2) {
           for (int r = 0; r < 4; ++r) k[st](r) = a_st(r, 4 + r) * ss(4 + r);
           k[st].template tail<kStateSize - 4>().noalias() =
               a_st.template block<kStateSize - 4, 6>(4, 2).lazyProduct(ss.template segment<6>(2));

@@ -167,5 +167,55 @@ TEST(RhsStructure, WhereTheRunReadsTimeOnlyThroughTheDriveTheTyreFrictionChanges
   EXPECT_GT(checked, 1000);
 }
 
+TEST(RhsStructure, WhereTheModePinsThePitchOrTheSliderItsRowsOfTheRhsAreZeroAtEveryMovedState) {
+  // RhsPinsPitch / RhsPinsSlider: at every recorded step point of every rigid
+  // example's run where the mode says so, f[theta] = f[theta'] = 0 (resp.
+  // f[delta] = f[delta'] = 0) exactly, at the point and with any coordinate
+  // moved by the replay's step and by a large one: the rows of A and B are 0
+  // there, so S's rows of the pair keep their values (the step Jacobians'
+  // skip_pinned_columns). Where neither says so, some point has them nonzero.
+  long pitch_points = 0, slider_points = 0, free_pitch_moving = 0, free_slider_moving = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    Scenario sc = LoadScenarioToml(entry.path());
+    if (sc.simulation.model != ModelFamily::kRigid) continue;
+    sc.simulation.sample_rate_hz = 0;
+    RigidRun recorded(sc);
+    RunRecording rec;
+    RecordRun(recorded, rec);
+    RigidRun run(sc);
+    for (const RecordedNode& n : rec.nodes) {
+      run.RestoreState(n.post);
+      const bool pitch = RhsPinsPitch(n.post.mode), slider = RhsPinsSlider(n.post.mode);
+      for (std::size_t j = 0; j < n.steps.size(); ++j) {
+        const double t = n.steps[j];
+        const StateVector& y = n.step_y[j];
+        StateVector f{};
+        if (run.Rhs(t, y.data(), f.data()) != 0) continue;
+        if (!pitch && (f[kItheta] != 0.0 || f[kIthetaDot] != 0.0)) ++free_pitch_moving;
+        if (!slider && (f[kIdelta] != 0.0 || f[kIdeltaDot] != 0.0)) ++free_slider_moving;
+        if (!pitch && !slider) continue;
+        for (int c = -1; c < 8; ++c)
+          for (double h : {1e-7 * std::max(1.0, c < 0 ? 0.0 : std::abs(y[c])), 1e-2}) {
+            StateVector yp = y, fp{};
+            if (c >= 0) yp[c] += h;
+            if (run.Rhs(t, yp.data(), fp.data()) != 0) continue;
+            const std::string where = entry.path().filename().string() + " t = " + std::to_string(t) + " mode " +
+                                      PhaseName(n.post.mode) + " y[" + std::to_string(c) + "] moved";
+            if (pitch) EXPECT_TRUE(fp[kItheta] == 0.0 && fp[kIthetaDot] == 0.0) << where;
+            if (slider) EXPECT_TRUE(fp[kIdelta] == 0.0 && fp[kIdeltaDot] == 0.0) << where;
+          }
+        pitch_points += pitch, slider_points += slider;
+      }
+    }
+  }
+  std::printf("%ld step points with the pitch pinned, %ld with the slider; free: %ld and %ld with the rows moving\n",
+              pitch_points, slider_points, free_pitch_moving, free_slider_moving);
+  EXPECT_GT(pitch_points, 500);
+  EXPECT_GT(slider_points, 50);
+  EXPECT_GT(free_pitch_moving, 500);
+  EXPECT_GT(free_slider_moving, 500);
+}
+
 }  // namespace
 }  // namespace stepsynth

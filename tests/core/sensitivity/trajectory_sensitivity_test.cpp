@@ -273,7 +273,11 @@ TEST(TrajectorySensitivity, TheStepJacobianRouteCostsFewerRightHandSidesThanTheS
   // differences take f at a step end from the recording (RecordedNode::step_f,
   // TSIT5's last stage); initial.delta does not enter f (its runs' models
   // are the nominal's and u(t) does not move with it: accel_chain_rule), so
-  // the step Jacobians count three keys' columns.
+  // the step Jacobians count three keys' columns. By default two fewer
+  // state columns (theta and theta' are pinned on level ground and their S
+  // rows 0: skip_pinned_columns), central 2 (3 + 3), and forward one key
+  // fewer too (the stiffness and the damping share one run:
+  // spring_chain_rule), 3 + 2.
   const Scenario sc = FreeSlider();
   const std::vector<SensitivityParameter> ps = {
       Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
@@ -286,10 +290,14 @@ TEST(TrajectorySensitivity, TheStepJacobianRouteCostsFewerRightHandSidesThanTheS
   const long n_stages = ComputeSensitivities(sc, ps, stages).rhs_evaluations;
   const long n_central = ComputeSensitivities(sc, ps, StepJacobians(true)).rhs_evaluations;
   const long n_forward = ComputeSensitivities(sc, ps, StepJacobians(false)).rhs_evaluations;
+  SensitivityOptions every_column = StepJacobians(false);
+  every_column.spring_chain_rule = every_column.skip_pinned_columns = false;
+  const long n_forward_all = ComputeSensitivities(sc, ps, every_column).rhs_evaluations;
   const long steps = Simulate(sc).solver.steps;
   EXPECT_NEAR(static_cast<double>(n_stages) / steps, 6.0 * (1 + 2 * 4), 3.0);
-  EXPECT_NEAR(static_cast<double>(n_central) / steps, 2.0 * (5 + 3), 1.5);
-  EXPECT_NEAR(static_cast<double>(n_forward) / steps, 5.0 + 3, 1.0);
+  EXPECT_NEAR(static_cast<double>(n_central) / steps, 2.0 * (3 + 3), 1.5);
+  EXPECT_NEAR(static_cast<double>(n_forward_all) / steps, 5.0 + 3, 1.0);
+  EXPECT_NEAR(static_cast<double>(n_forward) / steps, 3.0 + 2, 1.0);
 }
 
 /// The worst difference of every known gradient of `b` from `a`'s, relative
@@ -461,6 +469,105 @@ TEST(TrajectorySensitivity, WithTheChainRuleTheStepJacobiansGiveThePerKeyColumns
       std::printf("%-26s %s: %4d gradients, worst relative difference %.2g, rhs %ld against %ld\n", name,
                   central ? "central" : "forward", compared, worst, r1.rhs_evaluations, r0.rhs_evaluations);
     }
+  }
+}
+
+TEST(TrajectorySensitivity, TheSlidersStiffnessAndDampingReachTheRightHandSideOnlyThroughTheRailForce) {
+  // spring_chain_rule: f reads k and b only in Q = -k delta - b delta' (and
+  // b in the damper's power b delta'^2, dissipated), so one key's forward
+  // column gives f_Q and the other's column follows: at every recorded step
+  // point of five examples' runs (flat ground, a wheel on the step's corner
+  // and on its face, the slider at its stops among their phases), the
+  // derived column is the per-key one to a forward difference's error.
+  int checked = 0, from_spring = 0, from_damper = 0;
+  double worst = 0.0;
+  for (const char* name : {"climbing.toml", "thesis_final.toml", "thesis_final_reardrive_face_climb.toml",
+                           "my_robot.toml", "thesis_final_coasting.toml"}) {
+    Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/" + std::string(name));
+    sc.simulation.sample_rate_hz = 0;
+    const double hk = 1e-7 * sc.slider.stiffness_npm, hb = 1e-7 * std::max(sc.slider.damping_nspm, 1.0);
+    Scenario k_sc = sc, b_sc = sc;
+    k_sc.slider.stiffness_npm += hk;
+    b_sc.slider.damping_nspm += hb;
+    RigidRun nominal(sc), spring(k_sc), damper(b_sc), recorder(sc);
+    const double dk = spring.model().stiffness - nominal.model().stiffness;
+    const double db = damper.model().damping - nominal.model().damping;
+    RunRecording rec;
+    RecordRun(recorder, rec);
+    for (const RecordedNode& node : rec.nodes) {
+      for (RigidRun* run : {&nominal, &spring, &damper}) run->RestoreState(node.post);
+      for (std::size_t j = 0; j < node.steps.size(); ++j) {
+        const double t = node.steps[j];
+        const StateVector& y = node.step_y[j];
+        StateVector f0{}, fk{}, fb{};
+        if (nominal.Rhs(t, y.data(), f0.data()) != 0) continue;  // a contact solve that fails: no column either way
+        ASSERT_EQ(spring.Rhs(t, y.data(), fk.data()), 0) << name << " t = " << t;
+        ASSERT_EQ(damper.Rhs(t, y.data(), fb.data()), 0) << name << " t = " << t;
+        const double delta = y[kIdelta], rate = y[kIdeltaDot];
+        const bool use_spring = std::abs(dk * delta) >= std::abs(db * rate);
+        const double dq = use_spring ? -dk * delta : -db * rate;
+        double size = 0.0, error = 0.0;
+        for (int i = 0; i < kStateSize; ++i) {
+          const double k_col = (fk[i] - f0[i]) / dk, b_col = (fb[i] - f0[i]) / db;
+          double df = (use_spring ? fk[i] : fb[i]) - f0[i];
+          if (!use_spring && i == kIdissipated) df -= db * rate * rate;
+          const double fq = dq == 0.0 ? 0.0 : df / dq;
+          const double derived = use_spring ? -rate * fq + (i == kIdissipated ? rate * rate : 0.0) : -delta * fq;
+          const double per_key = use_spring ? b_col : k_col;
+          size = std::max({size, std::abs(k_col), std::abs(b_col)});
+          error = std::max(error, std::abs(derived - per_key));
+        }
+        EXPECT_LE(error, 1e-5 * size + 1e-7) << name << " t = " << t << (use_spring ? " from k" : " from b");
+        if (size > 0) worst = std::max(worst, error / size);
+        ++checked;
+        ++(use_spring ? from_spring : from_damper);
+      }
+    }
+  }
+  std::printf("%d step points (%d from the stiffness run, %d from the damping run), worst relative %.2g\n", checked,
+              from_spring, from_damper, worst);
+  EXPECT_GT(from_spring, 100);
+  EXPECT_GT(from_damper, 100);
+}
+
+TEST(TrajectorySensitivity, WithTheRailForcesChainRuleTheForwardStepJacobiansGiveThePerKeyGradientsForFewerRightHandSides) {
+  // spring_chain_rule on against off, the bench's fifteen keys but the
+  // profile's: the same values, the gradients within a forward difference's
+  // noise, one right-hand side fewer per step point.
+  for (const char* name : {"climbing.toml", "thesis_final.toml", "optimum_0.5g_seed2.toml"}) {
+    Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/" + std::string(name));
+    sc.simulation.sample_rate_hz = 0;
+    const std::vector<SensitivityParameter> ps = {
+        Key("slider.mass", sc, [](Scenario& s) { return &s.slider.mass_kg; }),
+        Key("slider.stiffness", sc, [](Scenario& s) { return &s.slider.stiffness_npm; }),
+        Key("slider.damping", sc, [](Scenario& s) { return &s.slider.damping_nspm; }),
+        Key("slider.height", sc, [](Scenario& s) { return &s.slider.height_m; }),
+        Key("robot.cog_x", sc, [](Scenario& s) { return &s.robot.cog_x_m; }),
+        Key("step.height", sc, [](Scenario& s) { return &s.step.height_m; }),
+    };
+    SensitivityOptions per_key = StepJacobians(false), chained = StepJacobians(false);
+    per_key.segment_scheme = chained.segment_scheme = SegmentScheme::kRungeKutta4;
+    per_key.spring_chain_rule = false;
+    const SensitivityResult r0 = ComputeSensitivities(sc, ps, per_key);
+    const SensitivityResult r1 = ComputeSensitivities(sc, ps, chained);
+    // skip_pinned_columns off: the same gradients but for rounding (the
+    // columns left out change which recent factorisation a contact solve
+    // refines on: PerturbedSolveScope); more right-hand sides where a segment
+    // pins the pitch or the slider.
+    SensitivityOptions every_column = chained;
+    every_column.skip_pinned_columns = false;
+    const SensitivityResult r2 = ComputeSensitivities(sc, ps, every_column);
+    const auto [pinned_worst, pinned_compared] = WorstRelativeDifference(r2, r1, 1e-6, 1e-8, name);
+    EXPECT_GT(pinned_compared, 50) << name;
+    EXPECT_LE(r1.rhs_evaluations, r2.rhs_evaluations) << name;
+    std::printf("%-26s pinned columns skipped: rhs %ld against %ld, worst difference %.2g\n", name,
+                r1.rhs_evaluations, r2.rhs_evaluations, pinned_worst);
+    EXPECT_EQ(r1.warnings.size(), r0.warnings.size()) << name;
+    const auto [worst, compared] = WorstRelativeDifference(r0, r1, 1e-5, 1e-8, name);
+    EXPECT_GT(compared, 50) << name;
+    EXPECT_LT(r1.rhs_evaluations, r0.rhs_evaluations) << name;
+    std::printf("%-26s %4d gradients, worst relative difference %.2g, rhs %ld against %ld\n", name, compared, worst,
+                r1.rhs_evaluations, r0.rhs_evaluations);
   }
 }
 
