@@ -35,6 +35,26 @@ inline bool RhsPinsPitch(const Mode& mode) {
 /// outright, f[delta] = f[delta'] = 0: the slider held at a stop.
 inline bool RhsPinsSlider(const Mode& mode) { return mode.phase.slider != SliderState::kFree; }
 
+/// False if, in `mode`, the right-hand side reads none of the body's
+/// geometry: where the centre of gravity and the slider's rail sit in the
+/// body (robot.cog_x, robot.cog_y, slider.rest, slider.height) and the
+/// wheelbase. So with both wheels rolling on flat surfaces under the ideal
+/// drive (RhsPinsPitch, no wheel on the step, no skid or slip, no speed
+/// servo, motor limit or spin inertia, docs/model.md section 10): the body
+/// then moves by the prescribed acceleration alone, without turning, and the
+/// slider along the rail by its spring, damper and rail friction and the
+/// body's acceleration, none of which depends on where in the body they
+/// act; the drive's power is the total force, the masses times their
+/// accelerations, times the speed. (The wheels' loads do depend on the
+/// geometry, but only the guards read them.)
+inline bool RhsReadsBodyGeometry(const RigidModel& model, const Mode& mode) {
+  const Phase& p = mode.phase;
+  const bool ideal_drive = !model.drivetrain.servo && !model.drivetrain.torque_limited &&
+                           !model.drivetrain.spin_inertia && !model.tyre_slip;
+  return !(RhsPinsPitch(mode) && p.StepContactWheel() < 0 && p.FootWheel() < 0 && p.skid == Skid::kNone &&
+           p.slip == Slip::kNone && ideal_drive);
+}
+
 /// True if a and b have the same constants apart from the step's geometry
 /// and the tyres' friction coefficient: then, in a mode where the run reads
 /// time only through the drive acceleration (RigidRun::RhsReadsTimeOnlyThroughAccel:

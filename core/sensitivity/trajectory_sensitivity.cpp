@@ -108,6 +108,21 @@ class Replay {
       accel_keys_[k] = SameRhsConstantsWithoutSlip(m, fam_.moved(k, +1).model()) &&
                        SameRhsConstantsWithoutSlip(m, fam_.moved(k, -1).model()) &&
                        (!fam_.has_backward(k) || SameRhsConstantsWithoutSlip(m, fam_.backward(k).model()));
+    // The keys whose every run differs from the nominal's scenario only in
+    // the body's geometry (skip_unread_keys, RhsReadsBodyGeometry).
+    geometry_keys_.assign(n_, false);
+    if (o.route == VariationalRoute::kStepJacobians && o.skip_unread_keys) {
+      const Scenario& base = fam_.nominal().scenario();
+      const auto only_geometry = [&base](Scenario s) {
+        s.robot.cog_x_m = base.robot.cog_x_m, s.robot.cog_y_m = base.robot.cog_y_m;
+        s.robot.wheelbase_m = base.robot.wheelbase_m;
+        s.slider.rest_m = base.slider.rest_m, s.slider.height_m = base.slider.height_m;
+        return s == base;
+      };
+      for (int k = 0; k < n_; ++k)
+        geometry_keys_[k] = only_geometry(fam_.moved(k, +1).scenario()) && only_geometry(fam_.moved(k, -1).scenario()) &&
+                            (!fam_.has_backward(k) || only_geometry(fam_.backward(k).scenario()));
+    }
     // The slider's stiffness and damping keys (spring_chain_rule): the + run's
     // whole scenario is the nominal's but for that one value.
     if (o.route == VariationalRoute::kStepJacobians && !o.central && o.spring_chain_rule) {
@@ -277,6 +292,11 @@ class Replay {
   /// Per state coordinate: its column of f_y is not taken in the current
   /// segment (JacobianSegment): a pinned pair whose S rows are 0 there.
   std::array<bool, kStateSize> unread_column_{};
+  /// Per key: its runs differ from the nominal's scenario only in the body's
+  /// geometry; and, in the current segment, its column of f_p is 0 without a
+  /// right-hand side (the mode reads no body geometry, its discrete values
+  /// not moved: skip_unread_keys).
+  std::vector<bool> geometry_keys_, unread_key_;
   Argument args_[kMarginFunctionCount];
   ArgumentPlace places_[kMarginFunctionCount];
   bool failed_rhs_ = false;
@@ -401,6 +421,10 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const 
   }
   for (int k = 0; k < n_; ++k) {
     if (k == derived) continue;
+    if (unread_key_[k]) {  // the moved runs' f is the nominal's bit for bit (RhsReadsBodyGeometry)
+      p.b.col(k).setZero();
+      continue;
+    }
     if (through_accel && accel_keys_[k]) {
       double du = 0.0;
       if (central && sides[k] == 0) {
@@ -491,6 +515,14 @@ void Replay::JacobianSegment(std::size_t i, const std::vector<double>& times, do
       unread_column_[position] = unread_column_[rate] = zero;
     }
   }
+  unread_key_.assign(n_, false);
+  if (!RhsReadsBodyGeometry(fam_.nominal().model(), fam_.nominal().state().mode))
+    for (int k = 0; k < n_; ++k) {
+      if (!geometry_keys_[k]) continue;
+      bool moved_d = false;
+      for (int i = 0; i < kDiscreteValueCount; ++i) moved_d = moved_d || s[k].d[i] != 0.0;
+      unread_key_[k] = !moved_d;
+    }
   spring_pair_in_segment_ = false;
   if (spring_key_ >= 0) {
     bool moved_d = false;

@@ -141,6 +141,14 @@ struct SensitivityOptions {
   /// The same S but for rounding (the contact solves left out change which
   /// recent factorisation the others refine on). Default true.
   bool skip_pinned_columns = true;
+  /// kStepJacobians: in a segment whose mode reads none of the body's
+  /// geometry (both wheels rolling on flat surfaces under the ideal drive:
+  /// RhsReadsBodyGeometry, rhs_structure.hpp), a key whose runs differ from
+  /// the nominal only there (robot.cog_x, robot.cog_y, robot.wheelbase,
+  /// slider.rest, slider.height) and whose discrete values are not moved has
+  /// f_p's column 0 without a right-hand side: the same column, bit for bit.
+  /// Default true.
+  bool skip_unread_keys = true;
   /// kStepJacobians: the state coordinates' difference step, relative to
   /// max(1, |y_i|) in SI units (m, rad, m/s, rad/s).
   double state_relative_step = 1e-7;

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -165,6 +167,68 @@ TEST(RhsStructure, WhereTheRunReadsTimeOnlyThroughTheDriveTheTyreFrictionChanges
   }
   std::printf("%ld step points of %d examples\n", checked, examples);
   EXPECT_GT(checked, 1000);
+}
+
+TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoBodyGeometryMovingItChangesNoBitOfTheRhs) {
+  // RhsReadsBodyGeometry: at every recorded step point of every rigid
+  // example's run where it is false, runs with robot.cog_x, robot.cog_y,
+  // robot.wheelbase, slider.rest or slider.height moved (by the replay's
+  // 1e-7 relative and by 1 cm) give the nominal's f bit for bit; where it is
+  // true some point's f moves with them (the check can fail).
+  using Field = double* (*)(Scenario&);
+  const Field fields[] = {[](Scenario& s) { return &s.robot.cog_x_m; }, [](Scenario& s) { return &s.robot.cog_y_m; },
+                          [](Scenario& s) { return &s.robot.wheelbase_m; }, [](Scenario& s) { return &s.slider.rest_m; },
+                          [](Scenario& s) { return &s.slider.height_m; }};
+  long unread_points = 0, read_points = 0, read_moved = 0;
+  std::set<std::string> unread_modes;
+  for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    Scenario sc = LoadScenarioToml(entry.path());
+    if (sc.simulation.model != ModelFamily::kRigid) continue;
+    sc.simulation.sample_rate_hz = 0;
+    std::vector<Scenario> moved_scenarios;
+    for (const Field field : fields)
+      for (double step : {1e-7 * std::max(1e-2, std::abs(*field(sc))), 1e-2}) {
+        Scenario m = sc;
+        *field(m) += step;
+        moved_scenarios.push_back(m);
+      }
+    RigidRun recorded(sc), nominal(sc);
+    std::vector<std::unique_ptr<RigidRun>> moved;
+    for (const Scenario& m : moved_scenarios) moved.push_back(std::make_unique<RigidRun>(m));
+    RunRecording rec;
+    RecordRun(recorded, rec);
+    for (const RecordedNode& n : rec.nodes) {
+      nominal.RestoreState(n.post);
+      for (auto& r : moved) r->RestoreState(n.post);
+      const bool reads = RhsReadsBodyGeometry(nominal.model(), n.post.mode);
+      for (std::size_t j = 0; j < n.steps.size(); ++j) {
+        const double t = n.steps[j];
+        const StateVector& y = n.step_y[j];
+        StateVector f{};
+        if (nominal.Rhs(t, y.data(), f.data()) != 0) continue;
+        bool any_moved = false;
+        for (std::size_t r = 0; r < moved.size(); ++r) {
+          StateVector fm{};
+          const int failed = moved[r]->Rhs(t, y.data(), fm.data());
+          if (!reads) {
+            ASSERT_EQ(failed, 0) << entry.path().filename() << " t = " << t;
+            ASSERT_EQ(fm, f) << entry.path().filename() << " t = " << t << " mode " << PhaseName(n.post.mode)
+                             << ": geometry field " << r / 2 << " moves f";
+          } else if (failed != 0 || fm != f) {
+            any_moved = true;
+          }
+        }
+        if (reads) ++read_points, read_moved += any_moved;
+        else ++unread_points, unread_modes.insert(PhaseName(n.post.mode));
+      }
+    }
+  }
+  std::printf("%ld step points in %zu modes without body-geometry reads, %ld with (%ld of them moved)\n",
+              unread_points, unread_modes.size(), read_points, read_moved);
+  EXPECT_GT(unread_points, 1000);
+  EXPECT_GE(unread_modes.size(), 3u);  // both on the ground, both on the top, the straddle
+  EXPECT_GT(read_moved, 0.9 * read_points);
 }
 
 TEST(RhsStructure, WhereTheModePinsThePitchOrTheSliderItsRowsOfTheRhsAreZeroAtEveryMovedState) {
