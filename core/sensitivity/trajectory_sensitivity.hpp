@@ -87,10 +87,11 @@ struct SensitivityOptions {
   /// kStageDifferences, by measurement (docs/sensitivities.md, "Cost"): the
   /// step Jacobians cost 2.5x to 9.3x one simulation forward on the bench's
   /// three examples against the stages' 5.7x to 20x, but their medians
-  /// against differences of whole runs grow by up to 30x; with
-  /// accel_chain_rule and kRungeKutta4 5.5x and 6.0x on the TSIT5 examples
-  /// by instruction counts, above issue 24's 5x ("Cost", the subsection of
-  /// 2026-12-25 05:00).
+  /// against differences of whole runs grow by up to 30x; forward with
+  /// kRungeKutta4 and the chain rules and structural zeros below, 4.72x and
+  /// 4.94x on the TSIT5 examples and 2.15x on the CVODE one by instruction
+  /// counts, under issue 24's 5x ("Cost", the subsection of 2026-12-25
+  /// 10:30).
   VariationalRoute route = VariationalRoute::kStageDifferences;
   /// kStepJacobians: the number of step points A(t) and B(t) are
   /// interpolated through (2: linear, 4: cubic, error O(h^4)); in [2, 8].
