@@ -29,6 +29,28 @@ std::string PhaseName(const Mode& m) {
          "/" + std::to_string(static_cast<int>(m.pivot));
 }
 
+/// Every rigid example (its file name, its scenario without samples) and its
+/// run recorded as the sensitivities record it.
+struct RecordedExample {
+  std::string name;
+  Scenario scenario;
+  RunRecording recording;
+};
+std::vector<RecordedExample> RecordedExamples() {
+  std::vector<RecordedExample> out;
+  for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    Scenario sc = LoadScenarioToml(entry.path());
+    if (sc.simulation.model != ModelFamily::kRigid) continue;
+    sc.simulation.sample_rate_hz = 0;
+    RecordedExample ex{entry.path().filename().string(), sc, {}};
+    RigidRun recorded(sc);
+    RecordRun(recorded, ex.recording);
+    out.push_back(std::move(ex));
+  }
+  return out;
+}
+
 TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoPositionMovingXOrZChangesNoBitOfItAndZdOnlyItsRow) {
   // At every recorded step point of every rigid example's run (through
   // every phase type the examples have: flat contacts, the wheelie, the
@@ -181,11 +203,8 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoBodyGeometryMovingItChangesNoBit
                           [](Scenario& s) { return &s.slider.height_m; }};
   long unread_points = 0, read_points = 0, read_moved = 0;
   std::set<std::string> unread_modes;
-  for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
-    if (entry.path().extension() != ".toml") continue;
-    Scenario sc = LoadScenarioToml(entry.path());
-    if (sc.simulation.model != ModelFamily::kRigid) continue;
-    sc.simulation.sample_rate_hz = 0;
+  for (const RecordedExample& ex : RecordedExamples()) {
+    Scenario sc = ex.scenario;  // a copy: the fields are read through Scenario&
     std::vector<Scenario> moved_scenarios;
     for (const Field field : fields)
       for (double step : {1e-7 * std::max(1e-2, std::abs(*field(sc))), 1e-2}) {
@@ -193,12 +212,10 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoBodyGeometryMovingItChangesNoBit
         *field(m) += step;
         moved_scenarios.push_back(m);
       }
-    RigidRun recorded(sc), nominal(sc);
+    RigidRun nominal(sc);
     std::vector<std::unique_ptr<RigidRun>> moved;
     for (const Scenario& m : moved_scenarios) moved.push_back(std::make_unique<RigidRun>(m));
-    RunRecording rec;
-    RecordRun(recorded, rec);
-    for (const RecordedNode& n : rec.nodes) {
+    for (const RecordedNode& n : ex.recording.nodes) {
       nominal.RestoreState(n.post);
       for (auto& r : moved) r->RestoreState(n.post);
       const bool reads = RhsReadsBodyGeometry(nominal.model(), n.post.mode);
@@ -212,8 +229,8 @@ TEST(RhsStructure, WhereTheModeSaysTheRhsReadsNoBodyGeometryMovingItChangesNoBit
           StateVector fm{};
           const int failed = moved[r]->Rhs(t, y.data(), fm.data());
           if (!reads) {
-            ASSERT_EQ(failed, 0) << entry.path().filename() << " t = " << t;
-            ASSERT_EQ(fm, f) << entry.path().filename() << " t = " << t << " mode " << PhaseName(n.post.mode)
+            ASSERT_EQ(failed, 0) << ex.name << " t = " << t;
+            ASSERT_EQ(fm, f) << ex.name << " t = " << t << " mode " << PhaseName(n.post.mode)
                              << ": geometry field " << r / 2 << " moves f";
           } else if (failed != 0 || fm != f) {
             any_moved = true;
@@ -239,16 +256,9 @@ TEST(RhsStructure, WhereTheModePinsThePitchOrTheSliderItsRowsOfTheRhsAreZeroAtEv
   // there, so S's rows of the pair keep their values (the step Jacobians'
   // skip_pinned_columns). Where neither says so, some point has them nonzero.
   long pitch_points = 0, slider_points = 0, free_pitch_moving = 0, free_slider_moving = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(STEPSYNTH_SOURCE_DIR "/examples")) {
-    if (entry.path().extension() != ".toml") continue;
-    Scenario sc = LoadScenarioToml(entry.path());
-    if (sc.simulation.model != ModelFamily::kRigid) continue;
-    sc.simulation.sample_rate_hz = 0;
-    RigidRun recorded(sc);
-    RunRecording rec;
-    RecordRun(recorded, rec);
-    RigidRun run(sc);
-    for (const RecordedNode& n : rec.nodes) {
+  for (const RecordedExample& ex : RecordedExamples()) {
+    RigidRun run(ex.scenario);
+    for (const RecordedNode& n : ex.recording.nodes) {
       run.RestoreState(n.post);
       const bool pitch = RhsPinsPitch(n.post.mode), slider = RhsPinsSlider(n.post.mode);
       for (std::size_t j = 0; j < n.steps.size(); ++j) {
@@ -264,7 +274,7 @@ TEST(RhsStructure, WhereTheModePinsThePitchOrTheSliderItsRowsOfTheRhsAreZeroAtEv
             StateVector yp = y, fp{};
             if (c >= 0) yp[c] += h;
             if (run.Rhs(t, yp.data(), fp.data()) != 0) continue;
-            const std::string where = entry.path().filename().string() + " t = " + std::to_string(t) + " mode " +
+            const std::string where = ex.name + " t = " + std::to_string(t) + " mode " +
                                       PhaseName(n.post.mode) + " y[" + std::to_string(c) + "] moved";
             if (pitch) EXPECT_TRUE(fp[kItheta] == 0.0 && fp[kIthetaDot] == 0.0) << where;
             if (slider) EXPECT_TRUE(fp[kIdelta] == 0.0 && fp[kIdeltaDot] == 0.0) << where;
