@@ -137,6 +137,7 @@ add_library(stepsynth_core
   core/model/step_geometry.cpp
   core/model/corner_contact.cpp
   core/model/corner_phase.cpp
+  core/model/compliant_corner.cpp
   core/model/foot_contact.cpp
   core/model/rigid_model.cpp
   core/model/drivetrain.cpp
@@ -152,6 +153,7 @@ add_library(stepsynth_core
   core/sim/rigid_guards.cpp
   core/sim/rigid_resets.cpp
   core/sim/rigid_step_resets.cpp
+  core/sim/rigid_compliant_resets.cpp
   core/sim/rigid_foot_resets.cpp
   core/sim/rigid_slip_resets.cpp
   core/sim/rigid_motor_resets.cpp

@@ -115,6 +115,14 @@ VARIANTS = {
     "slip_and_corner_landing_held": ("rigid \"slip\" drive and corner_landing_drive = \"held\" together",
                                      lambda sc: set_key("simulation", "corner_landing_drive", "held")(
                                          set_key("robot", "traction", "slip")(sc)), {}),
+    "rigid_corner_compliant": ("rigid: a wheel meeting the corner from the air is carried by a compliant tyre "
+                               "(simulation.corner_landing = \"compliant\": K = 1e5 N/m, damping ratio 1, "
+                               "MuJoCo's tyre; default \"impact\", plastic)",
+                               set_key("simulation", "corner_landing", "compliant"), {}),
+    "servo_5ms_and_corner_compliant": ("both: the 5 ms speed servo (servo_5ms_both), and the rigid model's "
+                                       "compliant corner landing",
+                                       lambda sc: set_key("simulation", "corner_landing", "compliant")(
+                                           set_key("drivetrain", "servo_time_constant", 0.005)(sc)), {}),
     "slip_and_corner_restitution_0.2": ("rigid \"slip\" drive and corner restitution 0.2 together",
                                         lambda sc: set_key("simulation", "corner_restitution", 0.2)(
                                             set_key("robot", "traction", "slip")(sc)), {}),

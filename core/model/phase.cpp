@@ -48,6 +48,8 @@ std::string Phase::Name() const {
   if (saturation == Saturation::kBackward) name += "+MOTOR_MIN";
   if (StepContactWheel() >= 0 && corner_slip == CornerSlip::kSlideForward) name += "+SLIDE_FWD";
   if (StepContactWheel() >= 0 && corner_slip == CornerSlip::kSlideBackward) name += "+SLIDE_BACK";
+  if (compliant == CompliantCorner::kRear) name += "+REAR_TYRE_ON_CORNER";
+  if (compliant == CompliantCorner::kFront) name += "+FRONT_TYRE_ON_CORNER";
   return name;
 }
 

@@ -49,6 +49,11 @@ enum class Saturation { kNone, kForward, kBackward };
 /// corner / up the face) or backward relative to the step; friction mu N
 /// then acts against the slip.
 enum class CornerSlip { kStick, kSlideForward, kSlideBackward };
+/// A wheel whose tyre is pressed against the step's corner by the finite
+/// force of simulation.corner_landing = "compliant" (core/model/compliant_corner.hpp):
+/// for the contact solve that wheel is in the air (its surface is kNone), the
+/// tyre's force a known generalised force.
+enum class CompliantCorner { kNone, kRear, kFront };
 
 struct Phase {
   Surface rear = Surface::kGround;
@@ -70,6 +75,7 @@ struct Phase {
   /// Only meaningful for a free slider.
   RailSlide rail = RailSlide::kSmoothed;
   Saturation saturation = Saturation::kNone;
+  CompliantCorner compliant = CompliantCorner::kNone;
 
   bool RearTouches() const { return rear != Surface::kNone; }
   bool FrontTouches() const { return front != Surface::kNone; }
@@ -80,6 +86,10 @@ struct Phase {
     if (front == Surface::kCorner || front == Surface::kFace || front == Surface::kFoot) return 1;
     return -1;
   }
+  /// The wheel whose tyre is on the corner under the compliant force (0 rear, 1 front), or -1.
+  int CompliantWheel() const {
+    return compliant == CompliantCorner::kRear ? 0 : compliant == CompliantCorner::kFront ? 1 : -1;
+  }
   /// The wheel wedged in the step's foot (0 rear, 1 front), or -1.
   int FootWheel() const {
     if (rear == Surface::kFoot) return 0;
@@ -88,7 +98,7 @@ struct Phase {
   }
   /// Field by field, in one comparison of the bytes: the memos of the hot
   /// path (core/model/dynamics_cache.hpp, phase_dynamics.cpp) compare phases
-  /// at every call, and a phase is nine ints with no padding.
+  /// at every call, and a phase is ten ints with no padding.
   bool operator==(const Phase& other) const { return std::memcmp(this, &other, sizeof(Phase)) == 0; }
 
   /// MODEL.md's names: BOTH_DOWN, REAR_PIVOT, STRADDLE, FRONT_PIVOT, AIRBORNE,

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/model/compliant_corner.hpp"
 #include "core/model/drivetrain.hpp"
 #include "core/model/phase_equations.hpp"
 #include "core/model/rigid_model.hpp"
@@ -495,6 +496,14 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
   Vector4d h = mb.bias;
   if (model.simple_torque && pc.prescribed) h(kTheta) += model.wheel_radius * model.total_mass * accel;
   const double fric_t = RailFrictionFactor(model, phase, y[4 + kDelta]);
+  // A tyre pressed against the step's corner (simulation.corner_landing =
+  // "compliant"): its force is known from the state, a generalised force
+  // like gravity's, so the residuals stay the rigid contacts' forces.
+  CompliantCornerForce tyre;
+  if (phase.compliant != CompliantCorner::kNone) {
+    tyre = CompliantCornerContact(model, phase, pivot, y);
+    h += tyre.generalized;
+  }
   if (pc.servo) {
     // The speed servo: X free under its force, its reference v_ref given as `rim_speed_mps`.
     SolveServo(model, phase, pivot, pc, eq, mb, h, fric_t, y, rim_speed_mps, c, s, d);
@@ -509,6 +518,7 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
     DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   }
   PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
+  if (phase.compliant != CompliantCorner::kNone) d.dissipation_power += tyre.dissipation_w;
   if (!d.ok || !d.qdd.allFinite()) d.ok = false;
 }
 

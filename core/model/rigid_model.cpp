@@ -144,6 +144,27 @@ RigidModel::RigidModel(const Scenario& sc)
   t.servo = dt.Servo();
   const int driven_axles = (rear_driven ? 1 : 0) + (front_driven ? 1 : 0);
   t.servo_gain = t.servo ? (sc.robot.mass_kg + sc.slider.mass_kg) / (driven_axles * *dt.servo_time_constant_s) : 0.0;
+
+  if (sc.simulation.corner_landing == CornerLandingLaw::kCompliant) {
+    CompliantTyre& tyre = compliant_tyre;
+    tyre.on = true;
+    tyre.stiffness_npm = sc.simulation.corner_tyre_stiffness_npm;
+    tyre.slip_smoothing_mps = sc.simulation.corner_tyre_slip_smoothing_mps;
+    // The wheel's effective mass along the vertical, 1 / (j M^-1 j^T), of the
+    // free robot at the start pose: MuJoCo's tyres are calibrated on the
+    // floor contact at its start (mujoco/mjcf_export.cpp, Calibrated), so a
+    // damping ratio means the same damping in both engines' terms.
+    StateVector y0{};
+    y0[kZ] = wheel_radius;
+    const MassMatrixAndBias mb = ComputeMassMatrixAndBias(*this, Pivot::kRear, y0.data());
+    const Eigen::Matrix4d inverse = mb.mass.inverse();
+    for (int w = 0; w < 2; ++w) {
+      // The axle's height in the rear-pivot frame: Z, or Z + L sin(theta) for the front.
+      const Eigen::Vector4d j(0.0, 1.0, w == 0 ? 0.0 : wheelbase, 0.0);
+      const double m_eff = 1.0 / j.dot(inverse * j);
+      tyre.damping_nspm[w] = sc.simulation.corner_tyre_damping_ratio * 2.0 * std::sqrt(tyre.stiffness_npm * m_eff);
+    }
+  }
 }
 
 namespace {
@@ -156,7 +177,8 @@ auto ConstantsBesidesStep(const RigidModel& m) {
                   m.base_inertia, m.slider_inertia, m.stiffness, m.damping, m.rail_friction, m.slider_rest,
                   m.slider_height, m.rail_cos, m.rail_sin, m.delta_rear_stop, m.delta_front_stop,
                   m.friction_smoothing, m.coulomb_rail, m.tire_friction, m.traction_arm, m.simple_torque,
-                  m.rear_driven, m.front_driven, m.tyre_slip, m.corner_landing_held, m.corner_restitution, m.drive, d.spin_inertia, d.torque_limited, d.servo, d.servo_gain,
+                  m.rear_driven, m.front_driven, m.tyre_slip, m.corner_landing_held, m.corner_restitution, m.compliant_tyre.on, m.compliant_tyre.stiffness_npm,
+                  m.compliant_tyre.damping_nspm[0], m.compliant_tyre.damping_nspm[1], m.compliant_tyre.slip_smoothing_mps, m.drive, d.spin_inertia, d.torque_limited, d.servo, d.servo_gain,
                   d.wheel_inertia, d.rotor_inertia[0], d.rotor_inertia[1], d.gear_ratio, d.stall_torque_wheel,
                   d.free_speed_wheel, d.current_torque_wheel, t.inertia_about_pivot[0], t.inertia_about_pivot[1],
                   t.base_weight_neg, t.slider_weight, t.total_weight_neg);
@@ -167,7 +189,7 @@ auto ConstantsBesidesStep(const RigidModel& m) {
 bool SameConstantsBesidesStep(const RigidModel& a, const RigidModel& b) {
   // 320 bytes: the fields compared above and `step`. A new field changes the
   // size: add it to ConstantsBesidesStep (or to the step's exception), then here.
-  static_assert(sizeof(RigidModel) == 328 && sizeof(StepGeometry) == 24 && sizeof(RigidModel::DrivetrainTerms) == 72,
+  static_assert(sizeof(RigidModel) == 368 && sizeof(StepGeometry) == 24 && sizeof(RigidModel::DrivetrainTerms) == 72,
                 "RigidModel changed: update ConstantsBesidesStep");
   return ConstantsBesidesStep(a) == ConstantsBesidesStep(b);
 }

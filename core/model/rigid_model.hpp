@@ -48,6 +48,16 @@ struct RigidModel {
   bool corner_landing_held;                    ///< simulation.corner_landing_drive = "held"
   double tire_friction;                        ///< mu of the tyres on the ground and the step
   double corner_restitution;                   ///< simulation.corner_restitution (0: plastic corner landings)
+  /// simulation.corner_landing = "compliant" and its tyre (core/model/compliant_corner.hpp).
+  struct CompliantTyre {
+    bool on = false;
+    double stiffness_npm = 0.0;        ///< K, N/m
+    /// B per wheel (0 rear, 1 front), N s/m: zeta 2 sqrt(K m_eff), m_eff the
+    /// wheel's effective mass along the vertical at the start pose (theta = 0,
+    /// delta = 0, no contact), as the MuJoCo export calibrates its tyres.
+    double damping_nspm[2] = {0.0, 0.0};
+    double slip_smoothing_mps = 0.0;   ///< friction mu N tanh(v_slip / this)
+  } compliant_tyre;
   double traction_arm;                         ///< r (exact torque) or 0 (simple)
   bool simple_torque;
   bool rear_driven, front_driven;

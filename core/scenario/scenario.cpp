@@ -224,6 +224,31 @@ void CheckSimulation(Checker& c, const Scenario& s) {
   }
 }
 
+/// simulation.corner_landing = "compliant": the combinations its tyre force
+/// is not modelled with (docs/model.md section 9, "A compliant corner landing").
+void CheckCornerLanding(Checker& c, const Scenario& s) {
+  const SimulationOptions& o = s.simulation;
+  if (o.corner_landing != CornerLandingLaw::kCompliant) return;
+  const char* key = "simulation.corner_landing";
+  if (o.model != ModelFamily::kRigid)
+    c.Add(key, "simulation.corner_landing = \"compliant\": supported by simulation.model = \"rigid\" only");
+  if (o.corner_restitution != 0.0)
+    c.Add(key, fmt::format("simulation.corner_landing = \"compliant\": needs simulation.corner_restitution = 0 "
+                           "(got {:.6g}; the compliant tyre's damping sets the rebound)",
+                           o.corner_restitution));
+  if (o.corner_landing_drive != CornerLandingDrive::kFree)
+    c.Add(key, "simulation.corner_landing = \"compliant\": needs simulation.corner_landing_drive = \"free\" (the "
+               "compliant tyre's friction already acts against the drive's rims)");
+  if (s.robot.traction != Traction::kRolling)
+    c.Add(key, "simulation.corner_landing = \"compliant\": not modelled with robot.traction = \"slip\"; use "
+               "robot.traction = \"rolling\"");
+  const Drivetrain& dt = s.drivetrain;
+  if (dt.WheelInertia(s.robot.wheel_radius_m) != 0.0 || dt.rotor_inertia_kgm2 != 0.0)
+    c.Add(key, "simulation.corner_landing = \"compliant\": not modelled with spinning wheels or rotors "
+               "(drivetrain.wheel_mass, drivetrain.rotor_inertia: the tyre's friction would have to spin them up); "
+               "use massless wheels");
+}
+
 void CheckThesis(Checker& c, const Scenario& s) {
   const ThesisOptions& th = s.thesis;
   // The thesis model's tire springs carry the whole weight: compressed by more
@@ -306,7 +331,7 @@ std::vector<FieldError> CheckScenario(const Scenario& s) {
     if (done == "initial") CheckInitial(c, s);
     if (done == "simulation") CheckSimulation(c, s);
     if (done == "thesis") CheckThesis(c, s);
-    if (done == "drivetrain") CheckDrivetrain(c, s);
+    if (done == "drivetrain") CheckDrivetrain(c, s), CheckCornerLanding(c, s);
   };
   for (const FieldSpec& f : ScenarioFields()) {
     if (f.Section() != section) {

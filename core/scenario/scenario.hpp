@@ -116,6 +116,15 @@ STEPSYNTH_ENUM_NAMES(ImpactModel, "complementarity", "simple", "frictional")
 /// (docs/model.md section 9, "A driven wheel landing on the corner").
 enum class CornerLandingDrive { kFree, kHeld };
 STEPSYNTH_ENUM_NAMES(CornerLandingDrive, "free", "held")
+/// A wheel meeting the step's corner from the air: kImpact (the default), the
+/// instantaneous plastic impulse at the corner point; kCompliant, a finite
+/// contact force from the corner on the wheel's tyre, a penalty spring-damper
+/// along the line from the corner to the wheel's centre with regularised
+/// Coulomb friction, carried through the rigid dynamics until the tyre leaves
+/// the corner, rolls over onto the top or drops to the riser face
+/// (docs/model.md section 9, "A compliant corner landing").
+enum class CornerLandingLaw { kImpact, kCompliant };
+STEPSYNTH_ENUM_NAMES(CornerLandingLaw, "impact", "compliant")
 /// Reaction torque of the traction on the body: r times the exact horizontal
 /// contact force (default), or the thesis's r (M + m) a.
 enum class TractionTorque { kExact, kSimple };
@@ -228,6 +237,16 @@ struct SimulationOptions {
   /// in contact, as a plastic one.
   double corner_restitution = 0.0;
   CornerLandingDrive corner_landing_drive = CornerLandingDrive::kFree;  ///< CornerLandingDrive
+  CornerLandingLaw corner_landing = CornerLandingLaw::kImpact;  ///< CornerLandingLaw
+  /// The tyre of simulation.corner_landing = "compliant": its normal stiffness
+  /// K (N/m) and damping ratio zeta, B = zeta 2 sqrt(K m_eff) with m_eff the
+  /// wheel's effective mass on the floor at the start pose; both the MuJoCo
+  /// export's defaults (mujoco/mjcf_export.hpp MjcfOptions, its tyres' K and
+  /// damping ratio), so that the two engines model the same tyre.
+  double corner_tyre_stiffness_npm = 1e5;
+  double corner_tyre_damping_ratio = 1.0;
+  /// Its friction's regularisation: mu N tanh(v_slip / this), m/s.
+  double corner_tyre_slip_smoothing_mps = 0.01;
   TractionTorque traction_torque = TractionTorque::kExact;
   /// Rail-friction sign regularisation: sign(v) ~ tanh(v / this), m/s (kSmooth only).
   double friction_smoothing_mps = 1e-4;

@@ -884,6 +884,10 @@ SensitivityResult ComputeSensitivities(const Scenario& scenario, const std::vect
     throw std::invalid_argument(
         "sensitivities: simulation.corner_landing_drive must be \"free\": a held corner landing's reset is not "
         "differentiated");
+  if (scenario.simulation.corner_landing != CornerLandingLaw::kImpact)
+    throw std::invalid_argument(
+        "sensitivities: simulation.corner_landing must be \"impact\": the compliant tyre's force is not "
+        "differentiated");
   SensitivityResult out;
   for (const SensitivityParameter& p : parameters) out.keys.push_back(p.key);
   RigidRun run(scenario);

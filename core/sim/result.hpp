@@ -75,6 +75,8 @@ enum class EventKind {
   // The drivetrain's motors (core/model/drivetrain.hpp, docs/model.md section 10):
   kMotorSaturated,       ///< the profile needs more torque than the motors give ("motor_saturated")
   kMotorUnsaturated,     ///< ... the profile is achievable again ("motor_unsaturated")
+  /// The compliant tyre (simulation.corner_landing = "compliant") left the corner ("<side>_corner_release")
+  kCornerRelease,
 };
 STEPSYNTH_ENUM_NAMES(EventKind, "liftoff", "touchdown", "landing_ground", "landing_top", "blocked", "over_riser",
                      "off_edge", "skid_start", "skid_end", "stop_impact", "slider_release", "brake_hold",
@@ -82,7 +84,7 @@ STEPSYNTH_ENUM_NAMES(EventKind, "liftoff", "touchdown", "landing_ground", "landi
                      "pop_up_start", "pop_up_complete", "landing_corner", "landing_face", "rolled_over",
                      "face_to_corner", "stopped_on_step", "fell_off_corner", "step_slide_start", "step_slide_end",
                      "slip_start", "slip_end", "trigger", "wedged", "foot_to_face", "foot_to_ground",
-                     "foot_rim_reversal", "motor_saturated", "motor_unsaturated")
+                     "foot_rim_reversal", "motor_saturated", "motor_unsaturated", "corner_release")
 /// Which wheel (or which end stop, for kStopImpact) an event concerns.
 enum class Side { kNone, kRear, kFront };
 STEPSYNTH_ENUM_NAMES(Side, "", "rear", "front")

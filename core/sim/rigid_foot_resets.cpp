@@ -123,6 +123,7 @@ bool RigidRun::SelectFootMode(StateVector& y, const Phase& candidate, int exclud
         SurfaceOf(p, ow) = so;
         p.slider = ss;
         if (ss == candidate.slider) p.rail = candidate.rail;
+        p.compliant = candidate.compliant;
         if (sf == Surface::kFoot) p.corner_slip = candidate.corner_slip;
         if (sf == Surface::kFace) p.corner_slip = FaceSlideFor(model_, p, fw, 0.0, rim, a);
         options.push_back(p);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/model/compliant_corner.hpp"
 #include "core/model/drivetrain.hpp"
 #include "core/model/tyre_slip.hpp"
 #include "core/sim/rigid_run.hpp"
@@ -137,6 +138,18 @@ double MotorUnsaturate(const GuardContext& c, int) {
   return c.state.mode.phase.saturation == Saturation::kForward ? w.forward_nm - need : need - w.backward_nm;
 }
 
+/// The compliant tyre on the corner (core/model/compliant_corner.hpp): the
+/// table's `wheel` is unused, the phase names the wheel.
+double CompliantRelease(const GuardContext& c, int) {
+  return CompliantRelease(c.model, c.state.mode.pivot, c.state.mode.phase.CompliantWheel(), c.y);
+}
+double CompliantRollOver(const GuardContext& c, int) {
+  return CompliantRollOver(c.model, c.state.mode.pivot, c.state.mode.phase.CompliantWheel(), c.y);
+}
+double CompliantBelowTop(const GuardContext& c, int) {
+  return CompliantBelowTop(c.model, c.state.mode.pivot, c.state.mode.phase.CompliantWheel(), c.y);
+}
+
 // ---- applies: the mode condition of each guard ------------------------------
 // A function of the model, the mode and the hold (never of t, y or the drive's
 // progress): the run lists the guards that apply once per mode and hold
@@ -152,9 +165,12 @@ bool HasStepAndNotOnCorner(ModelRef m, ModeRef md, bool, int w) {
 bool HasStepBlock(ModelRef m, ModeRef, bool, int) { return m.step.HasStep(); }
 bool OffTheStep(ModelRef m, ModeRef md, bool, int w) {
   const Surface f = SurfaceOf(md.phase, w);
+  // A tyre on the corner under its compliant force is already in the step
+  // (its own guards, below, end that contact).
   return m.step.HasStep() && f != Surface::kTop && f != Surface::kCorner && f != Surface::kFace &&
-         f != Surface::kFoot;
+         f != Surface::kFoot && md.phase.CompliantWheel() != w;
 }
+bool CompliantOnCorner(ModelRef, ModeRef md, bool, int) { return md.phase.CompliantWheel() >= 0; }
 bool Airborne(ModelRef, ModeRef md, bool, int w) { return SurfaceOf(md.phase, w) == Surface::kNone; }
 bool OnTop(ModelRef m, ModeRef md, bool, int w) {
   return m.step.HasStep() && SurfaceOf(md.phase, w) == Surface::kTop;
@@ -260,6 +276,13 @@ const std::array<GuardSpec, kGuardCount> kTable = {{
      MaySaturate, kNeedsDynamics},
     {G::kMotorUnsaturate, "motor_unsaturate", kNoWheel, 35, Increasing, MotorUnsaturate, &R::UnsaturateMotors,
      MotorSaturated, kNeedsDynamics},
+    // The compliant tyre on the corner (core/model/compliant_corner.hpp, rigid_compliant_resets.cpp).
+    {G::kCompliantRelease, "compliant_release", kNoWheel, 36, Increasing, CompliantRelease,
+     &R::ReleaseCompliantCorner, CompliantOnCorner},
+    {G::kCompliantRollOver, "compliant_roll_over", kNoWheel, 37, Increasing, CompliantRollOver,
+     &R::CompliantOntoTop, CompliantOnCorner},
+    {G::kCompliantBelowTop, "compliant_below_top", kNoWheel, 38, Decreasing, CompliantBelowTop,
+     &R::CompliantOntoFace, CompliantOnCorner},
 }};
 
 }  // namespace

@@ -58,6 +58,11 @@ enum class GuardId : int {
   // The drivetrain's motor limit (core/model/drivetrain.hpp, rigid_motor_resets.cpp):
   kMotorSaturate,     // prescribed: the torque headroom of the motors reaches 0 (the profile needs more)
   kMotorUnsaturate,   // saturated: the profile's need comes back within the limit
+  // A tyre on the step's corner under its compliant force (core/model/compliant_corner.hpp,
+  // rigid_compliant_resets.cpp; simulation.corner_landing = "compliant"):
+  kCompliantRelease,  // its gap |centre - corner| - r rises to 0: it leaves the corner
+  kCompliantRollOver, // its centre reaches the riser line: onto the top
+  kCompliantBelowTop, // its centre comes down to the corner's height: onto the riser face
   kCount
 };
 inline constexpr int kGuardCount = static_cast<int>(GuardId::kCount);

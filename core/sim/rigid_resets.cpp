@@ -83,6 +83,7 @@ bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int 
       p.front = (mask & 2) ? candidate.front : Surface::kNone;
       p.slider = ss;
       if (p.StepContactWheel() >= 0) p.corner_slip = candidate.corner_slip;
+      p.compliant = candidate.compliant;  // a tyre on the corner under its force is no rigid contact
       if (ss == candidate.slider) p.rail = candidate.rail;  // the rail friction's sign, while it slides
       // The driven tyres' slip (robot.traction = "slip") is part of the
       // dynamics a set is judged by: a set judged rolling, with the slip

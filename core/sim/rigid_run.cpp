@@ -404,6 +404,15 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
   if (ph.slider == SliderState::kLocked) y[kIdeltaDot] = 0.0;
   if (ph.ContactCount() == 2 && ph.rear == Surface::kTop && !state_.top_time) state_.top_time = state_.t;
   SettleRail(state_.t, y);
+  // The compliant tyre's force enters the flat phases' solve only
+  // (phase_dynamics.cpp); a wheel on the step's corner, face or foot beside it
+  // would need it in the multiplier solve too. Never met on a step up (the
+  // wheelbase exceeds 2 r): a failure, not a silent wrong force.
+  if (ph.compliant != CompliantCorner::kNone && ph.StepContactWheel() >= 0)
+    log_.Terminate(Outcome::kSolverFailure,
+                   fmt::format("simulation.corner_landing = \"compliant\": a wheel on the step ({}) while the "
+                               "other's tyre is on the corner is not modelled",
+                               ph.Name()));
 }
 
 void RunLog::Event(double t, EventKind kind, Side side, const Phase& from, const Phase& to, double energy_loss) {

@@ -202,6 +202,10 @@ class RigidRun final : public HybridSystem {
   // the drivetrain's motor limit (rigid_motor_resets.cpp)
   ResetResult SaturateMotors(double t, StateVector& y, int wheel);
   ResetResult UnsaturateMotors(double t, StateVector& y, int wheel);
+  // the compliant tyre on the step's corner (rigid_compliant_resets.cpp)
+  ResetResult ReleaseCompliantCorner(double t, StateVector& y, int wheel);
+  ResetResult CompliantOntoTop(double t, StateVector& y, int wheel);
+  ResetResult CompliantOntoFace(double t, StateVector& y, int wheel);
 
  private:
   // rigid_resets.cpp
@@ -217,6 +221,10 @@ class RigidRun final : public HybridSystem {
   void PlaceReleasedWheel(StateVector& y, int wheel, const Phase& landing);
   // rigid_step_resets.cpp: a wheel meeting the step's corner or riser face
   bool LandOnStepReset(double t, StateVector& y, int wheel, Surface surface);
+  // rigid_compliant_resets.cpp: with simulation.corner_landing = "compliant",
+  // a wheel meeting the corner from the air starts the tyre's contact there
+  // instead of the impact (true if it did).
+  bool BeginCompliantLanding(double t, StateVector& y, int wheel);
   // rigid_foot_resets.cpp: the wheel wedged in the step's foot
   /// The plastic impact of `wheel` into the foot (entry (a): rolling into the
   /// riser on the ground; entry (b): sliding down the face to the ground), or

@@ -18,6 +18,7 @@ namespace stepsynth {
 /// rolling into it keeps its rim speed, now up the face, as far as friction
 /// allows); otherwise the caller declares the wheel blocked.
 bool RigidRun::LandOnStepReset(double t, StateVector& y, int wheel, Surface surface) {
+  if (surface == Surface::kCorner && BeginCompliantLanding(t, y, wheel)) return true;
   const Phase before = state_.mode.phase;
   const Pivot pivot = state_.mode.pivot;
   const int rolling = RollingDrivenWheel(model_, before);

@@ -126,6 +126,10 @@ TEST(ScenarioSchema, EveryKeyIsWrittenAndReadBackEqual) {
   // A drivetrain is refused with the thesis model and its limit with tyre
   // slip (both changed here): its keys' round trip is the next test's.
   s.drivetrain = Drivetrain{};
+  // The compliant corner landing is refused with the thesis model, corner
+  // restitution, held landings and tyre slip (all changed here): its keys'
+  // round trip is ScenarioToml.TheCompliantCornerLandingIsChecked...'s.
+  s.simulation.corner_landing = CornerLandingLaw::kImpact;
   const std::string text = ScenarioToToml(s);
   for (const FieldSpec& f : ScenarioFields()) {
     // Phases exclude knots: their round trip is tests/core/scenario/drive_phases_toml_test.cpp.
@@ -146,6 +150,7 @@ TEST(ScenarioSchema, EveryDrivetrainKeyIsWrittenAndReadBackEqual) {
   Scenario s = EveryKeyChanged();
   s.simulation.model = ModelFamily::kRigid;
   s.robot.traction = Traction::kRolling;
+  s.simulation.corner_landing = CornerLandingLaw::kImpact;  // refused beside spinning wheels (above)
   const std::string text = ScenarioToToml(s);
   for (const FieldSpec& f : ScenarioFields())
     if (f.Section() == "drivetrain")

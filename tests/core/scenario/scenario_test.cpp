@@ -109,6 +109,21 @@ TEST(Scenario, SimulationOptions) {
                   "simulation.corner_restitution = 1.2: must be in [0, 1] (0 plastic, 1 elastic)");
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.simulation.corner_restitution = -0.1; }),
                   "simulation.corner_restitution");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) {
+                    s.simulation.corner_landing = CornerLandingLaw::kCompliant;
+                    s.robot.traction = Traction::kSlip;
+                  }),
+                  "simulation.corner_landing = \"compliant\": not modelled with robot.traction = \"slip\"");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) {
+                    s.simulation.corner_landing = CornerLandingLaw::kCompliant;
+                    s.drivetrain.rotor_inertia_kgm2 = 1e-6;
+                  }),
+                  "simulation.corner_landing = \"compliant\": not modelled with spinning wheels or rotors");
+  EXPECT_CONTAINS(ErrorOf([](Scenario& s) {
+                    s.simulation.corner_landing = CornerLandingLaw::kCompliant;
+                    s.simulation.model = ModelFamily::kThesis;
+                  }),
+                  "simulation.corner_landing = \"compliant\": supported by simulation.model = \"rigid\" only");
   EXPECT_CONTAINS(ErrorOf([](Scenario& s) { s.simulation.max_events = 0; }),
                   "simulation.max_events");
   Scenario right_angle;

@@ -225,6 +225,34 @@ TEST(ScenarioToml, TheCornerLandingOptionsAreCheckedNamingTheField) {
   EXPECT_EQ(d.simulation.corner_landing_drive, CornerLandingDrive::kFree);
 }
 
+// simulation.corner_landing = "compliant" and its tyre: each value against
+// its range, the law's name against the allowed ones, and the combinations
+// its tyre force is not modelled with, each naming the key.
+TEST(ScenarioToml, TheCompliantCornerLandingIsCheckedNamingTheKeyAndTheAllowedRange) {
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_landing = \"soft\"")), "simulation.corner_landing");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_landing = \"soft\"")), "compliant");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_tyre_stiffness = -1")),
+                  "simulation.corner_tyre_stiffness = -1 N/m: must be > 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_tyre_damping_ratio = -0.5")),
+                  "simulation.corner_tyre_damping_ratio = -0.5: must be >= 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_tyre_slip_smoothing = \"0 m/s\"")),
+                  "simulation.corner_tyre_slip_smoothing = 0 m/s: must be > 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_landing = \"compliant\"\ncorner_restitution = 0.2")),
+                  "simulation.corner_landing = \"compliant\": needs simulation.corner_restitution = 0");
+  EXPECT_CONTAINS(ErrorOf(Plus("[simulation]\ncorner_landing = \"compliant\"\ncorner_landing_drive = \"held\"")),
+                  "simulation.corner_landing = \"compliant\": needs simulation.corner_landing_drive = \"free\"");
+  const Scenario s = ParseScenarioToml(
+      Plus("[simulation]\ncorner_landing = \"compliant\"\ncorner_tyre_stiffness = \"2e5 N/m\"\n"
+           "corner_tyre_damping_ratio = 0.3"));
+  EXPECT_EQ(s.simulation.corner_landing, CornerLandingLaw::kCompliant);
+  EXPECT_EQ(s.simulation.corner_tyre_stiffness_npm, 2e5);
+  EXPECT_EQ(s.simulation.corner_tyre_damping_ratio, 0.3);
+  const Scenario d = ParseScenarioToml(kMinimal);
+  EXPECT_EQ(d.simulation.corner_landing, CornerLandingLaw::kImpact);
+  EXPECT_EQ(d.simulation.corner_tyre_stiffness_npm, 1e5) << "MuJoCo's tyre (mujoco/mjcf_export.hpp)";
+  EXPECT_EQ(d.simulation.corner_tyre_damping_ratio, 1.0) << "MuJoCo's tyre (mujoco/mjcf_export.hpp)";
+}
+
 TEST(ScenarioToml, UnknownKey) {
   const std::string msg = ErrorOf(With("stiffness = 25", "stiffness = 25\nstifness = 25"));
   EXPECT_CONTAINS(msg, "slider.stifness: unknown key (did you mean `slider.stiffness`?); allowed: mass, stiffness, damping");
