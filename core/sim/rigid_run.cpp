@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/compliant_corner.hpp"
 #include "core/model/drivetrain.hpp"
 #include "core/sim/integrator_factory.hpp"
 #include "core/model/rest_criterion.hpp"
@@ -457,6 +458,11 @@ Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   s.drive_accel_mps2 = a;
   s.phase = m.phase;
   s.rear_load_n = d.rear_load, s.front_load_n = d.front_load;
+  // A tyre on the corner under the compliant force: its load is that force
+  // (the contact solve has the wheel in the air).
+  if (const int cw = m.phase.CompliantWheel(); cw >= 0)
+    (cw == kRearWheel ? s.rear_load_n : s.front_load_n) =
+        CompliantCornerContact(model_, m.phase, m.pivot, y.data()).normal_n;
   s.traction_n = d.traction;
   s.friction_required = std::min(d.friction_required, kFrictionCap);
   s.front_clearance_m = model_.step.HasStep() ? model_.step.Clearance(wh.front.x, wh.front.z) : kInf;

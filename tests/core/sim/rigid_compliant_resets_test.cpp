@@ -71,5 +71,24 @@ TEST(RigidCompliantResets, ACompliantLandingCarriesTheWheelUntilItsTyreLeavesThe
   EXPECT_NEAR(margins[2], margins[0], 1e-5) << "TSIT5 against CVODE";
 }
 
+// A sample inside the contact reads the tyre's force as the wheel's load (the
+// contact solve has the wheel in the air, its load 0 there).
+TEST(RigidCompliantResets, TheSampledLoadOfTheWheelOnTheTyreIsTheTyresForce) {
+  Scenario sc = CompliantBorderDesign();
+  sc.simulation.corner_landing = CornerLandingLaw::kCompliant;
+  sc.simulation.sample_rate_hz = 20000.0;
+  sc.simulation.duration_s = 0.45;
+  const Result r = Simulate(sc);
+  const auto landing = FirstFrontCornerLanding(r);
+  ASSERT_NE(landing, r.events.end()) << r.FullReport();
+  int pressed = 0;
+  for (const Sample& s : r.trajectory) {
+    if (s.phase.compliant != CompliantCorner::kFront) continue;
+    EXPECT_GE(s.front_load_n, 0.0) << s.t_s;
+    pressed += s.front_load_n > 0.0;
+  }
+  EXPECT_GT(pressed, 20) << "samples with the tyre's force on the front wheel";
+}
+
 }  // namespace
 }  // namespace stepsynth
