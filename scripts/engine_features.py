@@ -123,6 +123,18 @@ VARIANTS = {
                                        "compliant corner landing",
                                        lambda sc: set_key("simulation", "corner_landing", "compliant")(
                                            set_key("drivetrain", "servo_time_constant", 0.005)(sc)), {}),
+    "servo_5ms_and_compliant_tyre_1e6_both": ("both: the 5 ms servo, the rigid compliant corner landing, and a 10x "
+                                              "stiffer tyre in both engines (simulation.corner_tyre_stiffness and "
+                                              "MuJoCo's tyre_stiffness = 1e6 N/m)",
+                                              lambda sc: set_key("simulation", "corner_tyre_stiffness", 1e6)(
+                                                  set_key("simulation", "corner_landing", "compliant")(
+                                                      set_key("drivetrain", "servo_time_constant", 0.005)(sc))),
+                                              {"tyre_stiffness": 1e6}),
+    "servo_5ms_and_compliant_tyre_3e4_both": ("both: as above with a 0.3x tyre in both engines (3e4 N/m)",
+                                              lambda sc: set_key("simulation", "corner_tyre_stiffness", 3e4)(
+                                                  set_key("simulation", "corner_landing", "compliant")(
+                                                      set_key("drivetrain", "servo_time_constant", 0.005)(sc))),
+                                              {"tyre_stiffness": 3e4}),
     "slip_and_corner_restitution_0.2": ("rigid \"slip\" drive and corner restitution 0.2 together",
                                         lambda sc: set_key("simulation", "corner_restitution", 0.2)(
                                             set_key("robot", "traction", "slip")(sc)), {}),

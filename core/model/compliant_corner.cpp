@@ -10,10 +10,11 @@ namespace {
 
 constexpr int kThetaCoordinate = 2;  // q = (X, Z, theta, delta)
 
-/// The driven wheel that rolls on the ground or the top (its rims are the
-/// drive's), or -1.
+/// The driven wheel on the ground or the top (its rims are the drive's), or
+/// -1. A driven wheel in a zero-load skid counts too, its axle's speed for its
+/// rims': dropping the tyre's friction when the skid starts would change the
+/// very load whose zero starts and ends the skid, and the two would chatter.
 int RollingDrivenFlatWheelOf(const RigidModel& model, const Phase& phase) {
-  if (phase.skid != Skid::kNone) return -1;
   for (int w = 0; w < 2; ++w) {
     const Surface s = w == 0 ? phase.rear : phase.front;
     if ((s == Surface::kGround || s == Surface::kTop) && model.Driven(w == 0)) return w;
