@@ -95,7 +95,7 @@ ResetResult RigidRun::CompliantOntoFace(double t, StateVector& y, int) {
   log_.Terminate(w == kRearWheel ? Outcome::kRearBlocked : Outcome::kFrontBlocked,
                  fmt::format("{} wheel's tyre slid off the step's corner onto the riser at x = {:.4f} m",
                              WheelName(w), k.x));
-  return ResetResult::kHandledRestart;
+  return ResetResult::kHandled;  // the run ends (as MeetStep's blocked wheel)
 }
 
 }  // namespace stepsynth

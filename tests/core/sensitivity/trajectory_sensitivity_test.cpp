@@ -525,6 +525,15 @@ TEST(TrajectorySensitivity, TheCornerLandingOptionsAreRefusedNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("simulation.corner_landing_drive must be \"free\""), std::string::npos)
         << e.what();
   }
+  sc = FreeSlider();
+  sc.simulation.corner_landing = CornerLandingLaw::kCompliant;
+  try {
+    ComputeSensitivities(sc, {});
+    FAIL() << "corner_landing = compliant accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.corner_landing must be \"impact\""), std::string::npos)
+        << e.what();
+  }
   EXPECT_NO_THROW(ComputeSensitivities(FreeSlider(), {}));
 }
 

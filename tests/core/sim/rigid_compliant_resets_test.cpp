@@ -71,6 +71,86 @@ TEST(RigidCompliantResets, ACompliantLandingCarriesTheWheelUntilItsTyreLeavesThe
   EXPECT_NEAR(margins[2], margins[0], 1e-5) << "TSIT5 against CVODE";
 }
 
+// A tyre that reaches the riser line while still pressed into the corner is
+// over the top: the rigid landing on the top takes over (compliant_roll_over),
+// an impact on the normal velocity left into the top.
+TEST(RigidCompliantResets, ATyreThatReachesTheRiserLineHandsOverToTheLandingOnTheTop) {
+  Scenario sc = LoadScenarioToml(STEPSYNTH_SOURCE_DIR "/examples/climbing.toml");
+  sc.step.gap_m = 0.40;  // the front comes down just before the riser line
+  sc.simulation.corner_landing = CornerLandingLaw::kCompliant;
+  sc.simulation.sample_rate_hz = 0.0;
+  for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kTsit5}) {
+    sc.simulation.integrator = kind;
+    const Result r = Simulate(sc);
+    ASSERT_NE(r.outcome, Outcome::kSolverFailure) << ToString(kind) << "\n" << r.FullReport();
+    const auto landing = FirstFrontCornerLanding(r);
+    ASSERT_NE(landing, r.events.end()) << ToString(kind) << "\n" << r.FullReport();
+    ASSERT_EQ(landing->to.compliant, CompliantCorner::kFront);
+    const auto next = std::find_if(landing + 1, r.events.end(), [](const Event& e) {
+      return e.side == Side::kFront && (e.kind == EventKind::kLandingTop || e.kind == EventKind::kCornerRelease);
+    });
+    ASSERT_NE(next, r.events.end()) << ToString(kind);
+    EXPECT_EQ(next->kind, EventKind::kLandingTop) << ToString(kind) << "\n" << r.FullReport();
+    EXPECT_EQ(next->from.compliant, CompliantCorner::kNone) << "the mark is gone before the top's impact";
+    EXPECT_EQ(next->to.front, Surface::kTop);
+    EXPECT_GT(next->energy_loss_j, 0.0) << "the impact on the normal velocity left";
+    EXPECT_LT(next->t_s - landing->t_s, 0.005) << ToString(kind);
+  }
+}
+
+// A tyre whose centre comes down to the corner's height while still pressed
+// in meets the riser face: the rigid face landing takes over
+// (compliant_below_top). Border design #83 of the agreement benchmark (seed
+// 1: the thesis base robot, rear drive) with the 5 ms speed servo.
+TEST(RigidCompliantResets, ATyreThatComesDownToTheCornersHeightHandsOverToTheFace) {
+  const Scenario sc = ParseScenarioToml(R"(name = "climbing"
+[robot]
+mass = "4 lb"
+wheelbase = "6.75 in"
+wheel_radius = "1.5 in"
+cog = ["3.25 in", "3 in"]
+height = "5 in"
+drive = "rear"
+tire_friction = 1.0
+[slider]
+mass = "2.568201596740663 lb"
+stiffness = 139.49693715470048
+damping = 1.763
+rail_friction = 0.005
+rest = "8.573860304634133 in"
+height = "7.889524817209997 in"
+rail = ["-6 in", "12 in"]
+locked = false
+[step]
+height = "1.625 in"
+gap = 0.44921875
+[profile]
+start_speed = 0.098
+accel = 7.166230642797844
+accel_time = 0.2671514151249293
+brake = 7.010055871758451
+brake_time = 0.17199762400901364
+after = 4.564830331058888
+after_time = 0.17106272911640785
+[simulation]
+sample_rate = 0
+corner_landing = "compliant"
+[drivetrain]
+servo_time_constant = 0.005
+)");
+  const Result r = Simulate(sc);
+  ASSERT_NE(r.outcome, Outcome::kSolverFailure) << r.FullReport();
+  const auto face = std::find_if(r.events.begin(), r.events.end(),
+                                 [](const Event& e) { return e.Is(EventKind::kLandingFace, Side::kFront); });
+  ASSERT_NE(face, r.events.end()) << r.FullReport();
+  ASSERT_NE(face, r.events.begin());
+  const Event& before = *(face - 1);
+  EXPECT_EQ(before.to.compliant, CompliantCorner::kFront) << "the tyre was on the corner up to the face\n"
+                                                           << r.FullReport();
+  EXPECT_EQ(face->from.compliant, CompliantCorner::kNone);
+  EXPECT_EQ(face->to.front, Surface::kFace);
+}
+
 // A sample inside the contact reads the tyre's force as the wheel's load (the
 // contact solve has the wheel in the air, its load 0 there).
 TEST(RigidCompliantResets, TheSampledLoadOfTheWheelOnTheTyreIsTheTyresForce) {
