@@ -10,6 +10,11 @@ phase, and the count is printed: 0 is what a rigid model must give (docs/model.m
 section 4, "Zeno": the guards' 1 nm slack and the released wheel's placement).
 
     /usr/bin/python3 scripts/step_penetration.py --designs bench.json [--traction slip] [--examples]
+                                                 [--overrides SECTION.KEY=VALUE,...]
+
+A wheel whose tyre is on the corner under simulation.corner_landing = "compliant" (its
+phase's mark `<WHEEL>_TYRE_ON_CORNER`) is pressed into it by design: those samples are not
+counted, and their deepest sinkage is printed apart.
 
 Needs the Python module (build/python, built by the default build).
 """
@@ -29,15 +34,18 @@ import stepsynth  # noqa: E402
 
 def deepest_inside(task):
     """(label, outcome, depth m, (wheel, t, phase)) of one run: the deepest sample inside the step."""
-    label, scenario, traction, rate = task
+    label, scenario, traction, rate, overrides = task
     sc = json.loads(json.dumps(scenario))
     if traction:
         sc.setdefault("robot", {})["traction"] = traction
+    for key, value in overrides.items():
+        section, name = key.split(".", 1)
+        sc.setdefault(section, {})[name] = value
     sc.setdefault("simulation", {})["sample_rate"] = rate
     try:
         r = stepsynth.simulate(sc, no_mujoco=True).json
     except stepsynth.InputError as e:  # e.g. a motor torque limit with --traction slip
-        return label, f"not run: {e}", 0.0, None
+        return label, f"not run: {e}", 0.0, None, 0.0
     s = r["scenario"]  # SI, as the run used it
     length, radius = s["robot"]["wheelbase"], s["robot"]["wheel_radius"]
     height = s["step"]["height"]
@@ -45,7 +53,8 @@ def deepest_inside(task):
     tr = r["trajectory"]
     deepest, where = 0.0, None
     if not height > 0.0:
-        return label, r["outcome"], 0.0, None
+        return label, r["outcome"], 0.0, None, 0.0
+    tyre = 0.0  # the deepest sinkage of a compliant tyre on the corner
     for k in range(len(tr["t"])):
         x, z, th = tr["x"][k], tr["z"][k], tr["theta"][k]
         for wheel, cx, cz in (("rear", x, z), ("front", x + length * math.cos(th), z + length * math.sin(th))):
@@ -54,9 +63,12 @@ def deepest_inside(task):
             else:
                 distance = math.hypot(max(riser - cx, 0.0), max(cz - height, 0.0))
             depth = radius - distance
+            if wheel.upper() + "_TYRE_ON_CORNER" in tr["phase"][k]:
+                tyre = max(tyre, depth)
+                continue
             if depth > deepest:
                 deepest, where = depth, (wheel, tr["t"][k], tr["phase"][k])
-    return label, r["outcome"], deepest, where
+    return label, r["outcome"], deepest, where, tyre
 
 
 def main():
@@ -67,22 +79,35 @@ def main():
     ap.add_argument("--rate", type=float, default=500.0, help="samples per second (default 500)")
     ap.add_argument("--tolerance", type=float, default=1e-3, help="m inside the step that count (default 1 mm)")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--overrides", default="", help="SECTION.KEY=VALUE,... scenario edits for every run")
     args = ap.parse_args()
+    overrides = {}
+    for item in filter(None, args.overrides.split(",")):
+        k, v = item.split("=", 1)
+        try:
+            v = float(v)
+        except ValueError:
+            pass
+        overrides[k] = v
     tasks = []
     if args.designs:
         with open(args.designs) as f:
             for i, row in enumerate(json.load(f)):
-                tasks.append((f"{row['robot']}, {row['drive']}, #{i}", row["scenario"], args.traction, args.rate))
+                tasks.append((f"{row['robot']}, {row['drive']}, #{i}", row["scenario"], args.traction, args.rate,
+                              overrides))
     if args.examples:
         for path in sorted(glob.glob(os.path.join(ROOT, "examples", "*.toml"))):
             with open(path, "rb") as f:
                 sc = tomllib.load(f)
-            tasks.append((os.path.basename(path)[:-5], sc, args.traction, args.rate))
+            tasks.append((os.path.basename(path)[:-5], sc, args.traction, args.rate, overrides))
     if not tasks:
         ap.error("nothing to run: give --designs and/or --examples")
     inside = not_run = 0
+    tyre_deepest, tyre_label = 0.0, None
     with multiprocessing.Pool(args.jobs) as pool:
-        for label, outcome, depth, where in pool.imap(deepest_inside, tasks):
+        for label, outcome, depth, where, tyre in pool.imap(deepest_inside, tasks):
+            if tyre > tyre_deepest:
+                tyre_deepest, tyre_label = tyre, label
             if outcome.startswith("not run"):
                 not_run += 1
                 print(f"{label}: {outcome}")
@@ -90,6 +115,8 @@ def main():
                 inside += 1
                 wheel, t, phase = where
                 print(f"{label}: {outcome}, the {wheel} wheel {1e3 * depth:.1f} mm inside the step at {t:.3f} s ({phase})")
+    if tyre_label:
+        print(f"deepest sinkage of a compliant tyre on the corner: {1e3 * tyre_deepest:.2f} mm ({tyre_label})")
     print(f"runs with a wheel more than {1e3 * args.tolerance:g} mm inside the step: {inside} of "
           f"{len(tasks) - not_run} ({not_run} not run: the scenario is invalid with these options)")
     return 1 if inside else 0
