@@ -135,6 +135,13 @@ VARIANTS = {
                                                   set_key("simulation", "corner_landing", "compliant")(
                                                       set_key("drivetrain", "servo_time_constant", 0.005)(sc))),
                                               {"tyre_stiffness": 3e4}),
+    "servo_5ms_and_compliant_smoothing_0.001": ("both: the 5 ms servo, and the rigid compliant corner landing with "
+                                                "its friction smoothed 10x less (simulation.corner_tyre_slip_smoothing "
+                                                "= 0.001 m/s, default 0.01)",
+                                                lambda sc: set_key("simulation", "corner_tyre_slip_smoothing", 0.001)(
+                                                    set_key("simulation", "corner_landing", "compliant")(
+                                                        set_key("drivetrain", "servo_time_constant", 0.005)(sc))),
+                                                {}),
     "slip_and_corner_restitution_0.2": ("rigid \"slip\" drive and corner restitution 0.2 together",
                                         lambda sc: set_key("simulation", "corner_restitution", 0.2)(
                                             set_key("robot", "traction", "slip")(sc)), {}),
