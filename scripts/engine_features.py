@@ -115,6 +115,33 @@ VARIANTS = {
     "slip_and_corner_landing_held": ("rigid \"slip\" drive and corner_landing_drive = \"held\" together",
                                      lambda sc: set_key("simulation", "corner_landing_drive", "held")(
                                          set_key("robot", "traction", "slip")(sc)), {}),
+    "rigid_corner_compliant": ("rigid: a wheel meeting the corner from the air is carried by a compliant tyre "
+                               "(simulation.corner_landing = \"compliant\": K = 1e5 N/m, damping ratio 1, "
+                               "MuJoCo's tyre; default \"impact\", plastic)",
+                               set_key("simulation", "corner_landing", "compliant"), {}),
+    "servo_5ms_and_corner_compliant": ("both: the 5 ms speed servo (servo_5ms_both), and the rigid model's "
+                                       "compliant corner landing",
+                                       lambda sc: set_key("simulation", "corner_landing", "compliant")(
+                                           set_key("drivetrain", "servo_time_constant", 0.005)(sc)), {}),
+    "servo_5ms_and_compliant_tyre_1e6_both": ("both: the 5 ms servo, the rigid compliant corner landing, and a 10x "
+                                              "stiffer tyre in both engines (simulation.corner_tyre_stiffness and "
+                                              "MuJoCo's tyre_stiffness = 1e6 N/m)",
+                                              lambda sc: set_key("simulation", "corner_tyre_stiffness", 1e6)(
+                                                  set_key("simulation", "corner_landing", "compliant")(
+                                                      set_key("drivetrain", "servo_time_constant", 0.005)(sc))),
+                                              {"tyre_stiffness": 1e6}),
+    "servo_5ms_and_compliant_tyre_3e4_both": ("both: as above with a 0.3x tyre in both engines (3e4 N/m)",
+                                              lambda sc: set_key("simulation", "corner_tyre_stiffness", 3e4)(
+                                                  set_key("simulation", "corner_landing", "compliant")(
+                                                      set_key("drivetrain", "servo_time_constant", 0.005)(sc))),
+                                              {"tyre_stiffness": 3e4}),
+    "servo_5ms_and_compliant_smoothing_0.001": ("both: the 5 ms servo, and the rigid compliant corner landing with "
+                                                "its friction smoothed 10x less (simulation.corner_tyre_slip_smoothing "
+                                                "= 0.001 m/s, default 0.01)",
+                                                lambda sc: set_key("simulation", "corner_tyre_slip_smoothing", 0.001)(
+                                                    set_key("simulation", "corner_landing", "compliant")(
+                                                        set_key("drivetrain", "servo_time_constant", 0.005)(sc))),
+                                                {}),
     "slip_and_corner_restitution_0.2": ("rigid \"slip\" drive and corner restitution 0.2 together",
                                         lambda sc: set_key("simulation", "corner_restitution", 0.2)(
                                             set_key("robot", "traction", "slip")(sc)), {}),

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "core/model/compliant_corner.hpp"
 #include "core/model/drivetrain.hpp"
 #include "core/sim/integrator_factory.hpp"
 #include "core/model/rest_criterion.hpp"
@@ -404,6 +405,15 @@ void RigidRun::SetMode(StateVector& y, const Mode& next) {
   if (ph.slider == SliderState::kLocked) y[kIdeltaDot] = 0.0;
   if (ph.ContactCount() == 2 && ph.rear == Surface::kTop && !state_.top_time) state_.top_time = state_.t;
   SettleRail(state_.t, y);
+  // The compliant tyre's force enters the flat phases' solve only
+  // (phase_dynamics.cpp); a wheel on the step's corner, face or foot beside it
+  // would need it in the multiplier solve too. Never met on a step up (the
+  // wheelbase exceeds 2 r): a failure, not a silent wrong force.
+  if (ph.compliant != CompliantCorner::kNone && ph.StepContactWheel() >= 0)
+    log_.Terminate(Outcome::kSolverFailure,
+                   fmt::format("simulation.corner_landing = \"compliant\": a wheel on the step ({}) while the "
+                               "other's tyre is on the corner is not modelled",
+                               ph.Name()));
 }
 
 void RunLog::Event(double t, EventKind kind, Side side, const Phase& from, const Phase& to, double energy_loss) {
@@ -448,6 +458,11 @@ Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   s.drive_accel_mps2 = a;
   s.phase = m.phase;
   s.rear_load_n = d.rear_load, s.front_load_n = d.front_load;
+  // A tyre on the corner under the compliant force: its load is that force
+  // (the contact solve has the wheel in the air).
+  if (const int cw = m.phase.CompliantWheel(); cw >= 0)
+    (cw == kRearWheel ? s.rear_load_n : s.front_load_n) =
+        CompliantCornerContact(model_, m.phase, m.pivot, y.data()).normal_n;
   s.traction_n = d.traction;
   s.friction_required = std::min(d.friction_required, kFrictionCap);
   s.front_clearance_m = model_.step.HasStep() ? model_.step.Clearance(wh.front.x, wh.front.z) : kInf;
