@@ -27,9 +27,18 @@
 // replay grid's run's and the replay's), rhs_x (rhs over the simulation's),
 // steps (of the run whose grid the replay took). The target is at
 // most 5x one simulation; docs/sensitivities.md quotes the measured ratios.
+//   Ratio/EXAMPLE_VARIANT - one simulation and then the sensitivities in every
+//                            iteration, each timed on the thread's CPU clock:
+//                            counters sim_ms, sens_ms and ratio = sens / sim.
+//                            The two share every moment's clock speed and
+//                            load, which on a virtual machine drift by tens
+//                            of per cent between two separate benchmarks
+//                            (docs/sensitivities.md, the 2026-12-25 10:30
+//                            subsection): the ratio to quote.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -89,6 +98,33 @@ void Sensitivities(benchmark::State& state, const std::string& example, Variant 
   if (!r.warnings.empty()) state.SetLabel(std::to_string(r.warnings.size()) + " warnings: " + r.warnings.front());
 }
 
+/// The calling thread's CPU time, s.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void Ratio(benchmark::State& state, const std::string& example, Variant variant) {
+  const Scenario& sc = Example(example);
+  const std::vector<SensitivityParameter> keys = FifteenKeys(sc);
+  const stepsynth::SensitivityOptions o = OptionsOf(variant);
+  double sim_s = 0.0, sens_s = 0.0;
+  for (auto _ : state) {
+    const double t0 = ThreadCpuSeconds();
+    benchmark::DoNotOptimize(stepsynth::Simulate(sc));
+    const double t1 = ThreadCpuSeconds();
+    benchmark::DoNotOptimize(stepsynth::ComputeSensitivities(sc, keys, o));
+    const double t2 = ThreadCpuSeconds();
+    sim_s += t1 - t0;
+    sens_s += t2 - t1;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["sim_ms"] = 1e3 * sim_s / n;
+  state.counters["sens_ms"] = 1e3 * sens_s / n;
+  state.counters["ratio"] = sim_s > 0.0 ? sens_s / sim_s : 0.0;
+}
+
 #define SENSITIVITY_BENCHES(name, example)                                                                     \
   BENCHMARK_CAPTURE(Simulate, name, std::string(example))->Unit(benchmark::kMillisecond);                     \
   BENCHMARK_CAPTURE(Sensitivities, name##_default, std::string(example), Variant::kDefault)                   \
@@ -120,5 +156,14 @@ void Sensitivities(benchmark::State& state, const std::string& example, Variant 
 SENSITIVITY_BENCHES(climbing, "climbing");
 SENSITIVITY_BENCHES(thesis_final, "thesis");
 SENSITIVITY_BENCHES(optimum_seed2, "seed2");
+
+#define RATIO_BENCHES(name, example)                                                                           \
+  BENCHMARK_CAPTURE(Ratio, name##_jacobians_forward_rk4, std::string(example), Variant::kJacobiansForwardRk4)   \
+      ->Unit(benchmark::kMillisecond);                                                                         \
+  BENCHMARK_CAPTURE(Ratio, name##_default, std::string(example), Variant::kDefault)->Unit(benchmark::kMillisecond)
+
+RATIO_BENCHES(climbing, "climbing");
+RATIO_BENCHES(thesis_final, "thesis");
+RATIO_BENCHES(optimum_seed2, "seed2");
 
 }  // namespace

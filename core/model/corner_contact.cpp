@@ -1,6 +1,7 @@
 #include "core/model/corner_contact.hpp"
 
 #include "core/model/foot_contact.hpp"
+#include "core/model/pitch_trig.hpp"
 
 #include <algorithm>
 #include <array>
@@ -269,7 +270,8 @@ PerturbedSolveScope::~PerturbedSolveScope() { tl_perturbed_scope = enclosing_; }
 AxlePoint ComputeAxlePoint(const RigidModel& model, Pivot pivot, int wheel, const double* y) {
   const bool is_pivot = (wheel == 0) == (pivot == Pivot::kRear);
   const double lo = is_pivot ? 0.0 : model.OtherOffset(pivot);
-  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  double c, s;
+  PitchCosSin(y[kTheta], c, s);
   const double w = y[4 + kTheta];
   AxlePoint a;
   a.position = Vector2d(y[kX] + lo * c, y[kZ] + lo * s);

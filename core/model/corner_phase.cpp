@@ -1,6 +1,7 @@
 #include "core/model/corner_phase.hpp"
 
 #include "core/model/foot_contact.hpp"
+#include "core/model/pitch_trig.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -110,7 +111,8 @@ void ProjectOntoStepContact(const RigidModel& model, const Phase& phase, Pivot p
   // The step wheel is the other one; the pivot stands on a flat surface (its
   // Z is exact): shift X to put the step wheel on the step, then take theta'
   // from the normal velocity keeping the pivot's X' (a driven axle's speed).
-  const double c = std::cos(y[2]), sn = std::sin(y[2]);
+  double c, sn;
+  PitchCosSin(y[2], c, sn);
   if (s == Surface::kCorner) {
     const double dz = y[1] + lo * sn - H;
     if (std::abs(dz) >= r) return;

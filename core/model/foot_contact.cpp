@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/model/impact.hpp"
+#include "core/model/pitch_trig.hpp"
 
 namespace stepsynth {
 namespace {
@@ -172,7 +173,8 @@ void ProjectOntoFoot(const RigidModel& model, const Phase& phase, Pivot pivot, d
     y[4 + kTheta] = 0.0;
   }
   const bool wedged_is_pivot = (w == 0) == (pivot == Pivot::kRear);
-  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  double c, s;
+  PitchCosSin(y[kTheta], c, s);
   const double lo = model.OtherOffset(pivot);
   if (wedged_is_pivot) {
     y[kX] = xs - r, y[kZ] = r;

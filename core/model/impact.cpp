@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "core/model/pitch_trig.hpp"
+
 namespace stepsynth {
 namespace {
 
@@ -340,7 +342,8 @@ ImpactCaseScope::~ImpactCaseScope() { g_case_scope = CaseScopeState{}; }
 std::vector<ImpactContact> WheelContacts(const RigidModel& model, Pivot pivot, const double* y,
                                          const WheelAtImpact& rear, const WheelAtImpact& front,
                                          SliderState slider, double mu) {
-  const double c = std::cos(y[2]), s = std::sin(y[2]);
+  double c, s;
+  PitchCosSin(y[2], c, s);
   const double rt = model.traction_arm;
   const bool pivot_is_rear = pivot == Pivot::kRear;
   std::vector<ImpactContact> out;

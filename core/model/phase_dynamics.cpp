@@ -12,6 +12,7 @@
 #include "core/model/compliant_corner.hpp"
 #include "core/model/drivetrain.hpp"
 #include "core/model/phase_equations.hpp"
+#include "core/model/pitch_trig.hpp"
 #include "core/model/rigid_model.hpp"
 #include "core/model/small_linear_solve.hpp"
 
@@ -36,7 +37,8 @@ bool SliderFixed(const Phase& phase) { return phase.slider != SliderState::kFree
 /// order: pivot wheel, other wheel, stop.
 Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 3> SlipForceDirections(const RigidModel& model, const Phase& phase,
                                                                       Pivot pivot, const double* y) {
-  const double c = std::cos(y[kTheta]), s = std::sin(y[kTheta]);
+  double c, s;
+  PitchCosSin(y[kTheta], c, s);
   const double sigma = phase.slip == Slip::kForward ? 1.0 : -1.0;
   const double Lo = model.OtherOffset(pivot), rt = model.traction_arm;
   const bool pivot_is_rear = pivot == Pivot::kRear;
@@ -527,7 +529,7 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
 void SetUpPhaseEquations(const RigidModel& model, const Phase& phase, Pivot pivot, double accel, const double* y,
                          PhaseCase* pc, PhaseEquations* eq) {
   double c, s;
-  ::sincos(y[kTheta], &s, &c);  // as ComputeMassMatrixAndBias
+  PitchCosSin(y[kTheta], c, s);  // as ComputeMassMatrixAndBias
   *pc = Classify(model, phase, pivot);
   *eq = BuildEquations(model, phase, pivot, *pc, accel, y, c, s);
 }
