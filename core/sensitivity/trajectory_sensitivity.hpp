@@ -88,8 +88,8 @@ struct SensitivityOptions {
   /// step Jacobians cost 2.5x to 9.3x one simulation forward on the bench's
   /// three examples against the stages' 5.7x to 20x, but their medians
   /// against differences of whole runs grow by up to 30x; forward with
-  /// kRungeKutta4 and the chain rules and structural zeros below, 4.72x and
-  /// 4.94x on the TSIT5 examples and 2.15x on the CVODE one by instruction
+  /// kRungeKutta4 and the chain rules and structural zeros below, 4.71x and
+  /// 4.93x on the TSIT5 examples and 2.14x on the CVODE one by instruction
   /// counts, under issue 24's 5x ("Cost", the subsection of 2026-12-25
   /// 10:30).
   VariationalRoute route = VariationalRoute::kStageDifferences;
