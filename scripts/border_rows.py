@@ -9,6 +9,20 @@ import os
 import statistics
 
 
+def parse_overrides(text, overrides=None):
+    """SECTION.KEY=VALUE,... (a --overrides argument) as {"SECTION.KEY": value}, a number where
+    VALUE reads as one, into `overrides` if given."""
+    out = {} if overrides is None else overrides
+    for item in filter(None, text.split(",")):
+        k, v = item.split("=", 1)
+        try:
+            v = float(v)
+        except ValueError:
+            pass
+        out[k] = v
+    return out
+
+
 def load_designs(path, limit=0):
     """The designs of a border set, the first `limit` of them if limit > 0."""
     with open(path) as f:

@@ -126,14 +126,7 @@ def main():
     ap.add_argument("--limit", type=int, default=0)
     args = ap.parse_args()
     designs = border_rows.load_designs(args.designs, args.limit)
-    overrides = {}
-    for item in filter(None, args.overrides.split(",")):
-        k, v = item.split("=", 1)
-        try:
-            v = float(v)
-        except ValueError:
-            pass
-        overrides[k] = v
+    overrides = border_rows.parse_overrides(args.overrides)
     tasks = [(i, row, args.rate, args.after * 1e-3, overrides) for i, row in enumerate(designs)]
     with multiprocessing.Pool(args.jobs) as pool:
         rows = list(pool.imap(judge, tasks, chunksize=4))

@@ -321,13 +321,7 @@ def main():
     overrides = {}
     if args.traction:
         overrides["robot.traction"] = args.traction
-    for item in filter(None, args.overrides.split(",")):
-        k, v = item.split("=", 1)
-        try:
-            v = float(v)
-        except ValueError:
-            pass
-        overrides[k] = v
+    border_rows.parse_overrides(args.overrides, overrides)
     mj = border_rows.mujoco_options(args)
     tasks = [(i, row, args.rate, args.after * 1e-3, overrides, mj) for i, row in enumerate(designs)]
     rows = []

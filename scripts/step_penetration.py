@@ -30,6 +30,8 @@ import tomllib
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "build", "python"))
 import stepsynth  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import border_rows  # noqa: E402  (scripts/, beside this file)
 
 
 def deepest_inside(task):
@@ -81,14 +83,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--overrides", default="", help="SECTION.KEY=VALUE,... scenario edits for every run")
     args = ap.parse_args()
-    overrides = {}
-    for item in filter(None, args.overrides.split(",")):
-        k, v = item.split("=", 1)
-        try:
-            v = float(v)
-        except ValueError:
-            pass
-        overrides[k] = v
+    overrides = border_rows.parse_overrides(args.overrides)
     tasks = []
     if args.designs:
         with open(args.designs) as f:

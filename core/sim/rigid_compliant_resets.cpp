@@ -40,17 +40,23 @@ bool RigidRun::BeginCompliantLanding(double t, StateVector& y, int wheel) {
   return true;
 }
 
+int RigidRun::EndCompliantContact(StateVector& y) {
+  const int w = state_.mode.phase.CompliantWheel();
+  if (w < 0) return -1;
+  Phase p = state_.mode.phase;
+  p.compliant = CompliantCorner::kNone;
+  SetMode(y, Mode{p, state_.mode.pivot});
+  return w;
+}
+
 /// The tyre's gap rose back to 0: the wheel leaves the corner and flies on.
 /// It is put on the corner's circle exactly (positions only, the located root
 /// is a hair inside), so that its step guard starts at +slack and a return
 /// onto the corner is seen.
 ResetResult RigidRun::ReleaseCompliantCorner(double t, StateVector& y, int) {
   const Phase before = state_.mode.phase;
-  const int w = before.CompliantWheel();
+  const int w = EndCompliantContact(y);
   if (w < 0) return ResetResult::kPass;
-  Phase p = before;
-  p.compliant = CompliantCorner::kNone;
-  SetMode(y, Mode{p, state_.mode.pivot});
   // The force is continuous here (0 at pen = 0 while separating), so are the
   // loads; the choice only guards against round-off at the root.
   SelectConsistentMode(y, state_.mode.phase, -1, true);
@@ -66,12 +72,8 @@ ResetResult RigidRun::ReleaseCompliantCorner(double t, StateVector& y, int) {
 /// plastic impact on the normal velocity the wheel still has into the top,
 /// with the tyre's remaining penetration projected out (SetMode).
 ResetResult RigidRun::CompliantOntoTop(double t, StateVector& y, int) {
-  const Phase before = state_.mode.phase;
-  const int w = before.CompliantWheel();
+  const int w = EndCompliantContact(y);
   if (w < 0) return ResetResult::kPass;
-  Phase p = before;
-  p.compliant = CompliantCorner::kNone;
-  SetMode(y, Mode{p, state_.mode.pivot});
   // As MeetStep's landing on the top (rigid_resets.cpp).
   return Land(t, y, w, Surface::kTop, EventKind::kLandingTop) ? ResetResult::kHandledRestart : ResetResult::kHandled;
 }
@@ -81,12 +83,8 @@ ResetResult RigidRun::CompliantOntoTop(double t, StateVector& y, int) {
 /// normal velocity into the face); a face landing that does not send the
 /// wheel up the face blocks it, as a wheel meeting the face from the air.
 ResetResult RigidRun::CompliantOntoFace(double t, StateVector& y, int) {
-  const Phase before = state_.mode.phase;
-  const int w = before.CompliantWheel();
+  const int w = EndCompliantContact(y);
   if (w < 0) return ResetResult::kPass;
-  Phase p = before;
-  p.compliant = CompliantCorner::kNone;
-  SetMode(y, Mode{p, state_.mode.pivot});
   if (LandOnStepReset(t, y, w, Surface::kFace)) return ResetResult::kHandledRestart;
   const BothWheels wh = ComputeWheels(model_, state_.mode.pivot, y.data());
   const WheelKinematics& k = w == kRearWheel ? wh.rear : wh.front;

@@ -206,6 +206,9 @@ class RigidRun final : public HybridSystem {
   ResetResult ReleaseCompliantCorner(double t, StateVector& y, int wheel);
   ResetResult CompliantOntoTop(double t, StateVector& y, int wheel);
   ResetResult CompliantOntoFace(double t, StateVector& y, int wheel);
+  /// The wheel the compliant tyre carried (-1: none), its contact ended: the
+  /// mode without it (SetMode), which each of the three resets then continues.
+  int EndCompliantContact(StateVector& y);
 
  private:
   // rigid_resets.cpp
