@@ -90,58 +90,21 @@ ConstraintRow StopRow(double target) {
 using KktMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxConstraintRows, 4 + kMaxConstraintRows>;
 
-/// The last few KKT matrices factorised on this thread, their factorisations
-/// and the solution of the system solved with each. The trajectory
-/// sensitivities (core/sensitivity/) evaluate the right-hand side at one
-/// state of the run along many directions, some of which leave the matrix as
-/// it is (a velocity, a spring's stiffness, a profile level, the start speed:
-/// the nominal's matrix again): those calls reuse its factorisation. A hit
-/// needs the same matrix bit for bit, so it gives the bits a new
-/// factorisation would; the simulation's own calls rarely hit, and a miss
-/// compares a few entries per slot. Inside a PerturbedSolveScope a matrix
-/// close to a slot's is solved by refinement on that slot (SolveNear).
+/// The last few KKT matrices factorised on this thread and their
+/// factorisations. The trajectory sensitivities (core/sensitivity/)
+/// evaluate the right-hand side at one state of the run along many
+/// directions, some of which leave the matrix as it is (a velocity, a
+/// spring's stiffness, a profile level, the start speed: the nominal's
+/// matrix again): those calls reuse its factorisation. A hit needs the same
+/// matrix bit for bit, so it gives the bits a new factorisation would; the
+/// simulation's own calls rarely hit, and a miss compares a few entries per
+/// slot. Inside a PerturbedSolveScope the system is first solved through
+/// its Schur complement (SolveBySchurComplement), without a slot.
 using KktVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxConstraintRows, 1>;
-constexpr int kMaxKkt = 4 + kMaxConstraintRows;
-
-/// A factorisation's factors as plain arrays (P K Q = L U, L unit lower and U
-/// upper in `lu`), solved by plain loops: a refinement step's solves without
-/// the set-up of Eigen's general triangular solves at these sizes.
-struct PlainLu {
-  int n = 0;
-  double lu[kMaxKkt][kMaxKkt];
-  int p[kMaxKkt], q[kMaxKkt];
-  void From(const Eigen::FullPivLU<KktMatrix>& f) {
-    n = static_cast<int>(f.rows());
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) lu[i][j] = f.matrixLU()(i, j);
-      p[i] = f.permutationP().indices()(i);
-      q[i] = f.permutationQ().indices()(i);
-    }
-  }
-  /// x = K^-1 b.
-  void Solve(const double* b, double* x) const {
-    double c[kMaxKkt];
-    for (int i = 0; i < n; ++i) c[p[i]] = b[i];
-    for (int i = 1; i < n; ++i) {
-      double v = c[i];
-      for (int j = 0; j < i; ++j) v -= lu[i][j] * c[j];
-      c[i] = v;
-    }
-    for (int i = n - 1; i >= 0; --i) {
-      double v = c[i];
-      for (int j = i + 1; j < n; ++j) v -= lu[i][j] * c[j];
-      c[i] = v / lu[i][i];
-    }
-    for (int i = 0; i < n; ++i) x[q[i]] = c[i];
-  }
-};
 
 struct Factorisation {
   KktMatrix K;
   Eigen::FullPivLU<KktMatrix> lu;
-  KktVector x;         ///< the solution of the last system solved with lu (near solves start from it)
-  PlainLu plain;       ///< lu's factors, filled when a near solve first uses this slot
-  bool plain_ready = false;
   long used = -1;  ///< when last used (-1: empty)
 };
 constexpr int kFactorisationSlots = 4;
@@ -167,70 +130,133 @@ Factorisation& Refactorise(const KktMatrix& K) {
     if (f.used < oldest->used) oldest = &f;
   oldest->K = K;
   oldest->lu.compute(K);
-  oldest->plain_ready = false;
   oldest->used = ++tl_clock;
   return *oldest;
 }
 
-/// Inside a PerturbedSolveScope: K x = b by iterative refinement on the
-/// closest factorisation of a matrix of K's size, from the solution of
-/// that slot's own system: each step x += LU_slot^-1 (b - K x) shrinks the
-/// error by about |K_slot^-1 (K - K_slot)| (small for the 1e-7 differences
-/// of the sensitivities' columns). The result is kept once the residual is
-/// within 64 eps (|K| |x| + |b|) (max norms), a direct solve's backward
-/// error, in at most three steps; false (the caller factorises K) if there
-/// is no such slot, it is singular, or the steps do not get there.
-bool SolveNear(const KktMatrix& K, const KktVector& b, KktVector& x) {
-  const int n = static_cast<int>(K.rows());
-  const double* k = K.data();  // column-major: K(i, j) = k[i + n j]
-  double k_max = 0.0;
-  for (int i = 0; i < n * n; ++i) k_max = std::max(k_max, std::abs(k[i]));
-  // The closest slot within 1e-5 k_max in every entry (a slot out of reach
-  // usually shows it in its first entries).
-  Factorisation* base = nullptr;
-  double base_distance = 1e-5 * k_max;
-  for (Factorisation& f : tl_slots) {
-    if (f.used < 0 || f.K.rows() != n || f.x.size() != n) continue;
-    const double* fk = f.K.data();
-    double distance = 0.0;
-    for (int i = 0; i < n * n && distance <= base_distance; ++i) distance = std::max(distance, std::abs(fk[i] - k[i]));
-    if (distance <= base_distance) base = &f, base_distance = distance;
-  }
-  if (base == nullptr || !base->lu.isInvertible()) return false;
-  if (!base->plain_ready) base->plain.From(base->lu), base->plain_ready = true;
-  double xx[kMaxKkt], r[kMaxKkt], dx[kMaxKkt];
-  double b_max = 0.0;
-  for (int i = 0; i < n; ++i) xx[i] = base->x(i), b_max = std::max(b_max, std::abs(b(i)));
-  const auto residual = [&]() {  // r = b - K x, column by column; returns max |r|
-    for (int i = 0; i < n; ++i) r[i] = b(i);
-    for (int j = 0; j < n; ++j) {
-      const double xj = xx[j];
-      const double* col = k + n * j;
-      for (int i = 0; i < n; ++i) r[i] -= col[i] * xj;
-    }
-    double worst = 0.0;
-    for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(r[i]));
-    return worst;
-  };
-  residual();
-  for (int step = 0; step < 3; ++step) {
-    base->plain.Solve(r, dx);
-    double x_max = 0.0;
-    for (int i = 0; i < n; ++i) xx[i] += dx[i], x_max = std::max(x_max, std::abs(xx[i]));
-    const double worst = residual();
-    if (!std::isfinite(worst)) return false;
-    if (worst <= 64 * std::numeric_limits<double>::epsilon() * (k_max * x_max + b_max)) {
-      base->used = ++tl_clock;
-      for (int i = 0; i < n; ++i) x(i) = xx[i];
-      return true;
+/// Gaussian elimination with partial pivoting of the n x n row-major `a` in
+/// place (L unit lower below the diagonal, U on and above it; rows swapped
+/// as `pivot` records). False if a pivot is not finite or within 1e-10 of
+/// the matrix's largest entry: a nearly singular matrix, left to the full
+/// pivoting's rank decision.
+template <int N>
+bool FactoriseInPlace(double (&a)[N][N], int n, int (&pivot)[N]) {
+  double largest = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) largest = std::max(largest, std::abs(a[i][j]));
+  const double floor = 1e-10 * largest;
+  for (int k = 0; k < n; ++k) {
+    int p = k;
+    for (int i = k + 1; i < n; ++i)
+      if (std::abs(a[i][k]) > std::abs(a[p][k])) p = i;
+    pivot[k] = p;
+    if (!(std::abs(a[p][k]) > floor) || !std::isfinite(a[p][k])) return false;
+    if (p != k)
+      for (int j = 0; j < n; ++j) std::swap(a[k][j], a[p][j]);
+    const double inv = 1.0 / a[k][k];
+    for (int i = k + 1; i < n; ++i) {
+      const double l = a[i][k] *= inv;
+      for (int j = k + 1; j < n; ++j) a[i][j] -= l * a[k][j];
     }
   }
-  return false;
+  return true;
+}
+
+/// x = a^-1 x in place, with a's factors from FactoriseInPlace.
+template <int N>
+void SolveInPlace(const double (&a)[N][N], int n, const int (&pivot)[N], double* x) {
+  for (int k = 0; k < n; ++k) std::swap(x[k], x[pivot[k]]);
+  for (int i = 1; i < n; ++i)
+    for (int j = 0; j < i; ++j) x[i] -= a[i][j] * x[j];
+  for (int i = n - 1; i >= 0; --i) {
+    for (int j = i + 1; j < n; ++j) x[i] -= a[i][j] * x[j];
+    x[i] /= a[i][i];
+  }
+}
+
+/// Inside a PerturbedSolveScope: mass x = rhs + D lambda, J x = target (D
+/// the rows' directions, J their Jacobians) through the Schur complement of
+/// the mass block: x = mass^-1 (rhs + D lambda), so (J mass^-1 D) lambda =
+/// target - J mass^-1 rhs, a 4 x 4 and an m x m elimination instead of the
+/// (4 + m) x (4 + m) full-pivoting one. The mass block is the mass matrix,
+/// positive definite (with the rail friction's row added to the slider's
+/// row, nearly so), so partial pivoting serves. The solution is kept only
+/// if the bordered system's residual is within 64 eps (|K| |x| + |b|) (max
+/// norms), a direct solve's backward error; false (the caller factorises
+/// the bordered system) if an elimination meets a pivot near 0 (a singular
+/// or rank-deficient system: the caller's factorisation reports it) or the
+/// residual is larger. The sensitivities' difference columns call it at
+/// states moved by 1e-7, where the rounding it differs from the direct
+/// solve by is 1e-9 of a column.
+bool SolveBySchurComplement(const Matrix4d& mass, const Vector4d& rhs, const ConstraintSet& rows,
+                            ConstrainedSolution& out) {
+  const int m = rows.count;
+  double a[4][4];
+  int pa[4];
+  double k_max = 0.0, b_max = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    b_max = std::max(b_max, std::abs(rhs(i)));
+    for (int j = 0; j < 4; ++j) a[i][j] = mass(i, j), k_max = std::max(k_max, std::abs(a[i][j]));
+  }
+  for (int k = 0; k < m; ++k) {
+    b_max = std::max(b_max, std::abs(rows.rows[k].target));
+    for (int i = 0; i < 4; ++i)
+      k_max = std::max({k_max, std::abs(rows.rows[k].direction(i)), std::abs(rows.rows[k].jacobian(i))});
+  }
+  if (!FactoriseInPlace(a, 4, pa)) return false;
+  // y[0] = mass^-1 rhs, y[1 + k] = mass^-1 direction_k.
+  double y[1 + kMaxConstraintRows][4];
+  for (int i = 0; i < 4; ++i) y[0][i] = rhs(i);
+  SolveInPlace(a, 4, pa, y[0]);
+  for (int k = 0; k < m; ++k) {
+    for (int i = 0; i < 4; ++i) y[1 + k][i] = rows.rows[k].direction(i);
+    SolveInPlace(a, 4, pa, y[1 + k]);
+  }
+  double s[kMaxConstraintRows][kMaxConstraintRows], lambda[kMaxConstraintRows];
+  int ps[kMaxConstraintRows];
+  for (int r = 0; r < m; ++r) {
+    const Vector4d& j = rows.rows[r].jacobian;
+    lambda[r] = rows.rows[r].target - (j(0) * y[0][0] + j(1) * y[0][1] + j(2) * y[0][2] + j(3) * y[0][3]);
+    for (int c = 0; c < m; ++c)
+      s[r][c] = j(0) * y[1 + c][0] + j(1) * y[1 + c][1] + j(2) * y[1 + c][2] + j(3) * y[1 + c][3];
+  }
+  if (m > 0) {
+    if (!FactoriseInPlace(s, m, ps)) return false;
+    SolveInPlace(s, m, ps, lambda);
+  }
+  double x[4];
+  double sol_max = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    x[i] = y[0][i];
+    for (int c = 0; c < m; ++c) x[i] += y[1 + c][i] * lambda[c];
+    sol_max = std::max(sol_max, std::abs(x[i]));
+  }
+  for (int c = 0; c < m; ++c) sol_max = std::max(sol_max, std::abs(lambda[c]));
+  // The bordered system's residual: rhs + D lambda - mass x, and target - J x.
+  double worst = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    double r = rhs(i);
+    for (int j = 0; j < 4; ++j) r -= mass(i, j) * x[j];
+    for (int c = 0; c < m; ++c) r += rows.rows[c].direction(i) * lambda[c];
+    worst = std::max(worst, std::abs(r));
+  }
+  for (int c = 0; c < m; ++c) {
+    const Vector4d& j = rows.rows[c].jacobian;
+    const double r = rows.rows[c].target - (j(0) * x[0] + j(1) * x[1] + j(2) * x[2] + j(3) * x[3]);
+    worst = std::max(worst, std::abs(r));
+  }
+  if (!(worst <= 64 * std::numeric_limits<double>::epsilon() * (k_max * sol_max + b_max))) return false;
+  out.ok = true;
+  out.x = Vector4d(x[0], x[1], x[2], x[3]);
+  for (int c = 0; c < m; ++c) out.multipliers[c] = lambda[c];
+  return true;
 }
 
 }  // namespace
 
 ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, const ConstraintSet& rows) {
+  ConstrainedSolution out;
+  if (tl_perturbed_scope && SolveBySchurComplement(mass, rhs, rows, out)) return out;
   const int n = rows.count;
   const int size = 4 + n;
   KktMatrix K(size, size);
@@ -243,21 +269,16 @@ ConstrainedSolution SolveConstrained(const Matrix4d& mass, const Vector4d& rhs, 
     K.block<1, 4>(4 + k, 0) = rows.rows[k].jacobian.transpose();
     b(4 + k) = rows.rows[k].target;
   }
-  ConstrainedSolution out;
-  KktVector sol(size);
   Factorisation* same = FactorisedSlot(K);
-  if (same != nullptr || !(tl_perturbed_scope && SolveNear(K, b, sol))) {
-    Factorisation& f = same != nullptr ? *same : Refactorise(K);
-    // A rank-deficient system (contradicting or redundant constraints, e.g. a
-    // wheel on the ground and against the face with the axle driven into it)
-    // has no unique solution: report it rather than return one of many.
-    if (!f.lu.isInvertible()) {
-      out.ok = false;
-      return out;
-    }
-    sol = f.lu.solve(b);
-    f.x = sol;
+  Factorisation& f = same != nullptr ? *same : Refactorise(K);
+  // A rank-deficient system (contradicting or redundant constraints, e.g. a
+  // wheel on the ground and against the face with the axle driven into it)
+  // has no unique solution: report it rather than return one of many.
+  if (!f.lu.isInvertible()) {
+    out.ok = false;
+    return out;
   }
+  const KktVector sol = f.lu.solve(b);
   out.ok = sol.allFinite();
   out.x = sol.head<4>();
   for (int k = 0; k < n; ++k) out.multipliers[k] = sol(4 + k);

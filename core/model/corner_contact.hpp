@@ -62,17 +62,17 @@ struct ConstrainedSolution {
 ConstrainedSolution SolveConstrained(const Eigen::Matrix4d& mass, const Eigen::Vector4d& rhs,
                                      const ConstraintSet& rows);
 
-/// While one is open on a thread, SolveConstrained may solve a system that is
-/// a small perturbation of one it factorised recently on that thread (the
-/// same size, every entry within 1e-5 of the largest) by iterative refinement
-/// on the old factorisation instead of a new one, and keeps the refined
-/// solution only once its residual is as small as a direct solve's (else it
-/// factorises). The trajectory sensitivities' difference columns open one:
-/// they evaluate the right-hand side at states and parameters moved by 1e-7,
-/// whose KKT matrices differ from each other by that much, and the refined
-/// solution differs from a new factorisation's by rounding only. The
-/// simulation never opens one, so its bits do not depend on it. A scope
-/// opened inside another leaves it open when it closes.
+/// While one is open on a thread, SolveConstrained solves the bordered
+/// system through the Schur complement of its mass block (a 4 x 4 and an
+/// m x m elimination with partial pivoting, instead of the (4 + m) x (4 + m)
+/// full-pivoting factorisation and its slots), and keeps that solution only
+/// if its residual is as small as a direct solve's; else (a pivot near 0, a
+/// larger residual) it factorises as outside. The trajectory sensitivities'
+/// difference columns open one: they evaluate the right-hand side at states
+/// and parameters moved by 1e-7, where the rounding the two solves differ by
+/// is 1e-9 of a column, and the elimination takes fewer operations than the
+/// factorisation (docs/sensitivities.md, "Cost"). The simulation never opens
+/// one, so its bits do not depend on it. A scope opened inside another leaves it open when it closes.
 class PerturbedSolveScope {
  public:
   PerturbedSolveScope();

@@ -1,7 +1,8 @@
 // Specification of PerturbedSolveScope (core/model/corner_contact.hpp): inside
-// one, SolveConstrained may solve a system close to one it factorised by
-// refinement on the old factorisation; the answer must be the direct
-// solve's to rounding, and outside a scope nothing changes bit for bit.
+// one, SolveConstrained may solve the bordered system another way than by the
+// full-pivoting factorisation (its Schur complement); the answer must be the
+// direct solve's to rounding, a singular system must still be reported, and
+// outside a scope nothing changes bit for bit.
 #include "core/model/corner_contact.hpp"
 
 #include <algorithm>
@@ -89,15 +90,38 @@ TEST(PerturbedSolveScope, SystemsMovedBy1e7AreSolvedToTheDirectSolvesRounding) {
   }
 }
 
-TEST(PerturbedSolveScope, ASystemFarFromEveryFactorisationIsFactorisedAfresh) {
+TEST(PerturbedSolveScope, AnySystemIsSolvedToTheDirectSolvesRoundingNotOnlyOneNearAnEarlierOne) {
   const Vector4d rhs(0.3, -25.5, 1.2, -4.0);
-  const ConstrainedSolution outside = SolveConstrained(Mass(2.0), rhs, Rows(0.5));
-  ASSERT_TRUE(SolveConstrained(Mass(), rhs, Rows()).ok);  // the slot a near solve would start from
+  ASSERT_TRUE(SolveConstrained(Mass(), rhs, Rows()).ok);
   const PerturbedSolveScope scope;
-  const ConstrainedSolution inside = SolveConstrained(Mass(2.0), rhs, Rows(0.5));
-  // The same factorisation's solve: the same bits.
+  // Far from the last system, with the slider's row carrying the rail
+  // friction's (the mass block no longer symmetric), and with no rows.
+  Matrix4d rail = Mass(2.0);
+  rail.row(3) += 0.3 * Vector4d(0.2, -1.0, 0.05, 0.0).transpose();
+  for (const Matrix4d& mass : {Mass(2.0), rail}) {
+    for (const ConstraintSet& rows : {Rows(0.5), ConstraintSet{}}) {
+      const ConstrainedSolution s = SolveConstrained(mass, rhs, rows);
+      ASSERT_TRUE(s.ok);
+      EXPECT_LT(RelativeError(s, Direct(mass, rhs, rows), rows.count), 1e-13) << "rows " << rows.count;
+    }
+  }
+}
+
+TEST(PerturbedSolveScope, ANearlyRedundantRowIsLeftToTheFullPivotingFactorisation) {
+  // Two normal rows 1e-13 apart: the Schur complement's last pivot is
+  // rounding, so the full pivoting's factorisation answers, with the bits
+  // (and the rank decision) it gives outside a scope.
+  const Vector4d rhs(0.3, -25.5, 1.2, -4.0);
+  ConstraintSet rows = Rows();
+  ConstraintRow twin = rows.rows[0];
+  twin.jacobian(0) += 1e-13;
+  twin.direction = twin.jacobian;
+  rows.Add(twin);
+  const ConstrainedSolution outside = SolveConstrained(Mass(), rhs, rows);
+  const PerturbedSolveScope scope;
+  const ConstrainedSolution inside = SolveConstrained(Mass(), rhs, rows);
+  EXPECT_EQ(inside.ok, outside.ok);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(inside.x(i), outside.x(i));
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(inside.multipliers[k], outside.multipliers[k]);
 }
 
 TEST(PerturbedSolveScope, OutsideAScopeEverySystemGetsItsOwnFactorisationBitForBit) {
