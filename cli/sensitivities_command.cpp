@@ -27,6 +27,7 @@ struct SensitivitiesArgs {
   bool check = false;
   SensitivityOptions options;
   bool exact_central = false;
+  bool fast = false;
   std::string differences;
   std::string variational;
   std::string segment_scheme;
@@ -51,6 +52,11 @@ int RunSensitivitiesCommand(const SensitivitiesArgs& a) {
   }
   const std::vector<commands::SensitivityKey> keys = commands::SelectSensitivityKeys(scenario, a.wrt, bounds);
   SensitivityOptions options = a.options;
+  if (a.fast) {
+    options.route = VariationalRoute::kStepJacobians;
+    options.central = false;
+    options.segment_scheme = SegmentScheme::kRungeKutta4;
+  }
   if (!a.differences.empty()) options.central = a.differences == "central";
   if (a.variational == "stages") options.route = VariationalRoute::kStageDifferences;
   if (a.variational == "step-jacobians") options.route = VariationalRoute::kStepJacobians;
@@ -113,9 +119,15 @@ Command AddSensitivitiesCommand(CLI::App& parent) {
                   "Jacobians: dormand-prince (six stages) or rk4 (four, one interpolation per step) (default: "
                   "SensitivityOptions::segment_scheme)")
       ->check(CLI::IsMember({"dormand-prince", "rk4"}));
-  sub->add_flag("--exact-grid-central", a.exact_central,
-                "The replay on the run's own steps with central differences at every stage (the slower "
-                "reference of docs/sensitivities.md)");
+  CLI::Option* exact = sub->add_flag("--exact-grid-central", a.exact_central,
+                                     "The replay on the run's own steps with central differences at every "
+                                     "stage (the slower reference of docs/sensitivities.md)");
+  sub->add_flag("--fast", a.fast,
+                "The fastest route, --variational step-jacobians --differences forward --segment-scheme rk4, "
+                "which those options refine when given too: about 5x one simulation's time against the "
+                "default's 15x-18x, with median errors against whole runs' differences up to 60x the "
+                "default's (docs/sensitivities.md, Cost)")
+      ->excludes(exact);
   return Command{sub, [args] { return RunSensitivitiesCommand(*args); }, kTrajectoryLimits};
 }
 

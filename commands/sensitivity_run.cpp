@@ -186,6 +186,7 @@ SensitivityRun RunSensitivities(const Scenario& scenario, std::vector<Sensitivit
                                 double check_step, const SensitivityOptions& options) {
   SensitivityRun run;
   run.keys = std::move(keys);
+  run.options = options;
   std::vector<SensitivityParameter> params;
   for (const SensitivityKey& k : run.keys) params.push_back(k.parameter);
   const auto start = std::chrono::steady_clock::now();
@@ -217,6 +218,24 @@ nlohmann::json OutputJson(const OutputSensitivity& o, const std::vector<Sensitiv
   return j;
 }
 
+/// Every field of SensitivityOptions, by its name there.
+nlohmann::json OptionsJson(const SensitivityOptions& o) {
+  return {{"relative_step", o.relative_step},
+          {"time_step_s", o.time_step_s},
+          {"central", o.central},
+          {"replay_rtol", o.replay_rtol},
+          {"route", o.route == VariationalRoute::kStepJacobians ? "step-jacobians" : "stages"},
+          {"interpolation_points", o.interpolation_points},
+          {"jacobian_stride", o.jacobian_stride},
+          {"min_jacobian_steps", o.min_jacobian_steps},
+          {"segment_scheme", o.segment_scheme == SegmentScheme::kRungeKutta4 ? "rk4" : "dormand-prince"},
+          {"accel_chain_rule", o.accel_chain_rule},
+          {"spring_chain_rule", o.spring_chain_rule},
+          {"skip_pinned_columns", o.skip_pinned_columns},
+          {"skip_unread_keys", o.skip_unread_keys},
+          {"state_relative_step", o.state_relative_step}};
+}
+
 }  // namespace
 
 nlohmann::json SensitivityRunToJson(const SensitivityRun& run, const Scenario& scenario) {
@@ -242,6 +261,7 @@ nlohmann::json SensitivityRunToJson(const SensitivityRun& run, const Scenario& s
                       {"event_sequence", sequence},
                       {"warnings", r.warnings},
                       {"seconds", run.seconds},
+                      {"options", OptionsJson(run.options)},
                       {"scenario", ScenarioToJson(scenario)}};
   if (!run.checks.empty()) {
     nlohmann::json c = nlohmann::json::array();

@@ -45,13 +45,15 @@ struct SensitivityRun {
   SensitivityResult result;
   std::vector<DifferenceCheck> checks;  ///< with --check
   double seconds = 0.0;                 ///< wall time of the sensitivities (the run and the replay)
+  SensitivityOptions options;           ///< what they were computed with (echoed in the JSON)
 };
 
 SensitivityRun RunSensitivities(const Scenario& scenario, std::vector<SensitivityKey> keys, bool check,
                                 double check_step = 1e-5, const SensitivityOptions& options = {});
 
 /// {"outputs": {NAME: {"value", "unit", "gradient": {KEY: d/dKEY}}}, "event_sequence": [...],
-///  "keys": [...], "outcome", "warnings", "check", "scenario": the echo}.
+///  "keys": [...], "outcome", "warnings", "check", "options": every SensitivityOptions field,
+///  "scenario": the echo}.
 nlohmann::json SensitivityRunToJson(const SensitivityRun& run, const Scenario& scenario);
 
 /// The ranked table: per margin, the keys that move it most per unit and per range.

@@ -64,6 +64,44 @@ TEST_F(SensitivitiesTest, TheCheckAgainstWholeRunsAgreesOnTheClimbingExample) {
   EXPECT_GT(stable, 3);
 }
 
+TEST_F(SensitivitiesTest, FastIsTheStepJacobianRouteWithForwardDifferencesAndRk4AndTheJsonSaysSo) {
+  const std::string wrt = "' --wrt slider.mass,profile.accel,step.gap";
+  const fs::path fast = dir_ / "fast.json", spelled = dir_ / "spelled.json", plain = dir_ / "plain.json";
+  ASSERT_EQ(Run("sensitivities '" + Example("climbing.toml") + "' --fast --json '" + fast.string() + wrt).exit_code, 0);
+  ASSERT_EQ(Run("sensitivities '" + Example("climbing.toml") +
+                "' --variational step-jacobians --differences forward --segment-scheme rk4 --json '" +
+                spelled.string() + wrt)
+                .exit_code,
+            0);
+  ASSERT_EQ(Run("sensitivities '" + Example("climbing.toml") + "' --json '" + plain.string() + wrt).exit_code, 0);
+  const nlohmann::json f = nlohmann::json::parse(ReadFile(fast)), s = nlohmann::json::parse(ReadFile(spelled)),
+                       p = nlohmann::json::parse(ReadFile(plain));
+  EXPECT_EQ(f["outputs"], s["outputs"]);  // the same route, so the same bits
+  EXPECT_EQ(f["options"], s["options"]);
+  EXPECT_EQ(f["options"]["route"], "step-jacobians");
+  EXPECT_EQ(f["options"]["central"], false);
+  EXPECT_EQ(f["options"]["segment_scheme"], "rk4");
+  EXPECT_EQ(p["options"]["route"], "stages");
+  EXPECT_EQ(p["options"]["central"], true);
+  EXPECT_NE(f["outputs"], p["outputs"]);  // another route: other rounding
+  // An explicit option refines the preset.
+  const fs::path central = dir_ / "central.json";
+  ASSERT_EQ(Run("sensitivities '" + Example("climbing.toml") + "' --fast --differences central --json '" +
+                central.string() + wrt)
+                .exit_code,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(central))["options"]["central"], true);
+}
+
+TEST_F(SensitivitiesTest, FastAndTheExactGridReferenceTogetherAreBadInput) {
+  const fs::path json = dir_ / "s.json";
+  const CliRun r =
+      Run("sensitivities '" + Example("climbing.toml") + "' --fast --exact-grid-central --json '" + json.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--fast"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(json));
+}
+
 TEST_F(SensitivitiesTest, AnUnknownKeyIsBadInputWithTheNearestKeyAndNothingIsWritten) {
   const fs::path json = dir_ / "s.json";
   const CliRun r = Run("sensitivities '" + Example("climbing.toml") + "' --json '" + json.string() +
