@@ -47,9 +47,9 @@ void RunFamily::Refresh(std::size_t i) {
   const double o = backward ? -1.0 : offset(k, i % 2 == 0 ? +1 : -1);
   DiscreteValues d = DiscreteValuesOf(pending_);
   for (int j = 0; j < kDiscreteValueCount; ++j) d[j] += o * steps_[k] * pending_d_[k][j];
-  scratch_ = pending_;
-  SetDiscreteValues(scratch_, d);
-  (backward ? *backward_runs_[i - runs_.size()] : *runs_[i]).RestoreState(scratch_);
+  (backward ? *backward_runs_[i - runs_.size()] : *runs_[i]).RestoreState(pending_, [&](SimState& s) {
+    SetDiscreteValues(s, d);
+  });
   stale_[i] = false;
 }
 

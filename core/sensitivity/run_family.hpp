@@ -91,7 +91,6 @@ class RunFamily {
   std::vector<DiscreteValues> pending_d_;   ///< per parameter: columns[k].d
   std::vector<int> key_of_backward_;        ///< backward_runs_[j]'s parameter
   std::vector<bool> stale_;                 ///< per run (runs_, then backward_runs_): not yet in pending_
-  SimState scratch_;                        ///< a moved state being made (keeps its vectors' capacity)
 };
 
 }  // namespace stepsynth

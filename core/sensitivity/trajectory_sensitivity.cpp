@@ -308,7 +308,6 @@ class Replay {
   std::vector<JacobianPoint> points_;
   std::vector<SensitivityMatrix> s_at_;
   std::vector<int> sides_;
-  SimState jump_pre_;  ///< scratch of Jump
 };
 
 void Replay::Step(double t, double dt, StateVector& y, Columns& s) {
@@ -682,13 +681,10 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
         continue;
       }
       // The moved run restored to b.pre with its discrete values moved.
-      SimState& pre = jump_pre_;  // a member: its vectors keep their capacity
-      pre = b.pre;
       DiscreteValues d = DiscreteValuesOf(b.pre);
       for (int i = 0; i < kDiscreteValueCount; ++i) d[i] += o * h * s[k].d[i];
-      SetDiscreteValues(pre, d);
-      RigidRun& run = fam_.Detached(k, sign);  // put into pre here, not into b.post first
-      run.RestoreState(pre);
+      RigidRun& run = fam_.Detached(k, sign);  // put into b.pre here, not into b.post first
+      run.RestoreState(b.pre, [&](SimState& pre) { SetDiscreteValues(pre, d); });
       const ImpactCaseScope replay(ImpactCaseScope::Mode::kReplay, &cases);
       r[j] = ApplyReset(run, b, b.t + o * h * dt[k], Along(b.y_pre, o * h, v));
       same[j] = SameMode(run.state(), b.post);

@@ -114,6 +114,13 @@ class RigidRun final : public HybridSystem {
     state_.drive.phases = &sc_.drive_phases;
     scratch_.active_valid = false;
   }
+  /// RestoreState, then `edit(state)` on the run's own copy (the replay's
+  /// moved discrete values): one copy of the state instead of two.
+  template <class Edit>
+  void RestoreState(const SimState& state, Edit&& edit) {
+    RestoreState(state);
+    edit(state_);
+  }
   /// The guards' context at (t, y) in the current mode: with the contact
   /// solve (through the run's cache) if `solve`, else without one
   /// (MakeStateGuardContext); with the drive's a(t) and the rim speeds.
