@@ -14,6 +14,7 @@
 
 #include "core/model/foot_contact.hpp"
 #include "core/model/rest_criterion.hpp"
+#include "core/sim/bounded_list.hpp"
 #include "core/sim/rigid_run.hpp"
 
 namespace stepsynth {
@@ -106,15 +107,15 @@ bool RigidRun::SelectFootMode(StateVector& y, const Phase& candidate, int exclud
   const int ow = 1 - fw;
   const double a = DriveAccel(state_.t);
   const double rim = StepRimSpeed(state_.t);
-  std::vector<Surface> foot_options{Surface::kFoot, Surface::kFace, Surface::kGround, Surface::kNone};
+  BoundedList<Surface, 4> foot_options{Surface::kFoot, Surface::kFace, Surface::kGround, Surface::kNone};
   if (fw == exclude_wheel) foot_options = {Surface::kNone};
-  std::vector<Surface> other_options{SurfaceOf(candidate, ow)};
+  BoundedList<Surface, 2> other_options{SurfaceOf(candidate, ow)};
   if (SurfaceOf(candidate, ow) != Surface::kNone) other_options.push_back(Surface::kNone);
   if (ow == exclude_wheel) other_options = {Surface::kNone};
-  std::vector<SliderState> slider_options{candidate.slider};
+  BoundedList<SliderState, 2> slider_options{candidate.slider};
   if (candidate.slider == SliderState::kAtRearStop || candidate.slider == SliderState::kAtFrontStop)
     slider_options.push_back(SliderState::kFree);
-  std::vector<Phase> options;
+  BoundedList<Phase, 16> options;  // other x foot x slider
   for (Surface so : other_options)
     for (Surface sf : foot_options)
       for (SliderState ss : slider_options) {

@@ -12,6 +12,7 @@
 #include "core/model/corner_phase.hpp"
 #include "core/model/impact.hpp"
 #include "core/model/tyre_slip.hpp"
+#include "core/sim/bounded_list.hpp"
 #include "core/sim/rigid_run.hpp"
 
 namespace stepsynth {
@@ -65,9 +66,9 @@ bool ReleasedWheelsSeparate(const RigidModel& model, const Phase& candidate, con
 bool RigidRun::SelectConsistentMode(StateVector& y, const Phase& candidate, int exclude_wheel, bool allow_skid) {
   if (candidate.FootWheel() >= 0) return SelectFootMode(y, candidate, exclude_wheel);  // rigid_foot_resets.cpp
   const double a = DriveAccel(state_.t);
-  std::vector<Phase> options;
+  BoundedList<Phase, 8> options;  // 4 contact subsets x 2 slider states
   const bool touch[2] = {candidate.RearTouches(), candidate.FrontTouches()};
-  std::vector<SliderState> slider_options{candidate.slider};
+  BoundedList<SliderState, 2> slider_options{candidate.slider};
   if (candidate.slider == SliderState::kAtRearStop || candidate.slider == SliderState::kAtFrontStop)
     slider_options.push_back(SliderState::kFree);
   for (int mask : {3, 1, 2, 0}) {  // contact subsets, largest first
