@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/model/corner_contact.hpp"
+#include "core/model/drivetrain.hpp"
 
 namespace stepsynth {
 namespace {
@@ -25,7 +26,7 @@ int RollingDrivenFlatWheelOf(const RigidModel& model, const Phase& phase) {
 }  // namespace
 
 CompliantCornerForce CompliantCornerContact(const RigidModel& model, const Phase& phase, Pivot pivot,
-                                            const double* y) {
+                                            const double* y, double servo_reference_mps) {
   CompliantCornerForce f;
   const int w = phase.CompliantWheel();
   if (w < 0) return f;
@@ -49,7 +50,26 @@ CompliantCornerForce CompliantCornerContact(const RigidModel& model, const Phase
     return f;
   }
   const int rolling = model.Driven(w == 0) ? RollingDrivenFlatWheelOf(model, phase) : -1;
-  if (rolling >= 0) {
+  if (model.Driven(w == 0) && model.drivetrain.servo) {
+    // The speed servo drives this wheel's own motor: its torque is the axle's
+    // servo force g (v_ref - v_t) at the rim, v_t the centre's speed along the
+    // tangent (the rolling speed of a tyre sticking to the corner), clipped to
+    // the motor's window at that wheel speed, and the massless wheel passes it
+    // to the corner as far as the tyre's friction allows, |F_t| <= mu N: the
+    // flat ground's per-axle servo (SolveServo) with the corner's tangent for
+    // the ground's. The motor does its work F_t (v_t + r theta'); no slip loss
+    // is counted (the wheel's spin is not a state, as on flat ground).
+    const double v_t = t.dot(a.velocity);
+    double want = model.drivetrain.servo_gain * (servo_reference_mps - v_t);
+    if (model.drivetrain.torque_limited) {
+      const TorqueWindow win = AxleTorqueWindow(model, v_t / model.wheel_radius + y[4 + kThetaCoordinate]);
+      want = std::clamp(want, win.backward_nm / model.wheel_radius, win.forward_nm / model.wheel_radius);
+    }
+    const double cap = model.tire_friction * f.normal_n;
+    f.tangential_n = std::clamp(want, -cap, cap);
+    f.servo_want_n = want;
+    f.drive_power_w = f.tangential_n * (v_t + model.traction_arm * y[4 + kThetaCoordinate]);
+  } else if (rolling >= 0) {
     const double rim = ComputeAxlePoint(model, pivot, rolling, y).velocity.x();
     f.slip_mps = t.dot(a.velocity) - rim;
     f.tangential_n = -model.tire_friction * f.normal_n * std::tanh(f.slip_mps / tyre.slip_smoothing_mps);

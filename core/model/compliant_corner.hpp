@@ -28,6 +28,13 @@ struct CompliantCornerForce {
   /// the tyre (>= 0): B pen'^2 while the force acts, -K pen pen' while it is
   /// clipped at 0 (the tyre's energy lost), and -F_t v_slip.
   double dissipation_w = 0.0;
+  /// With the speed servo (drivetrain.servo_time_constant) on a driven wheel:
+  /// the axle's servo force g (v_ref - v_t) the motor asks (N, after its
+  /// torque window), of which the tyre passes tangential_n = clamp(it, -mu N,
+  /// mu N); and the motor's power through the tyre, F_t (v_t + r theta') (W,
+  /// part of the drive's work). 0 otherwise.
+  double servo_want_n = 0.0;
+  double drive_power_w = 0.0;
 };
 
 /// The force on the wheel phase.CompliantWheel() (none: everything zero).
@@ -41,8 +48,16 @@ struct CompliantCornerForce {
 /// motor passes its torque to the body, traction_arm as for the ground's
 /// traction). With no driven wheel rolling the rims' speed is not modelled (a
 /// wheel in the air), and the driven tyre too passes none.
+/// With the speed servo (model.drivetrain.servo) a driven wheel's rims are its
+/// own motor's instead, in every phase (the other wheel on the ground or not):
+/// the tyre passes that axle's servo force g (v_ref - v_t), v_t = t . v_centre,
+/// as far as friction allows, F_t = clamp(g (v_ref - v_t), -mu N, mu N), the
+/// flat ground's per-axle servo law (SolveServo in phase_dynamics.cpp) at the
+/// corner. `servo_reference_mps` is then the servo's v_ref
+/// (RigidRun::ServoReference, SolveDynamics's rim_speed_mps), which every
+/// caller that reads the friction must pass; it is read nowhere else.
 CompliantCornerForce CompliantCornerContact(const RigidModel& model, const Phase& phase, Pivot pivot,
-                                            const double* y);
+                                            const double* y, double servo_reference_mps = 0.0);
 
 /// The elastic energy stored in the tyre, K pen^2 / 2 (J; 0 without a compliant contact).
 double CompliantTyreEnergy(const RigidModel& model, const Phase& phase, Pivot pivot, const double* y);

@@ -503,7 +503,7 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
   // like gravity's, so the residuals stay the rigid contacts' forces.
   CompliantCornerForce tyre;
   if (phase.compliant != CompliantCorner::kNone) {
-    tyre = CompliantCornerContact(model, phase, pivot, y);
+    tyre = CompliantCornerContact(model, phase, pivot, y, rim_speed_mps);
     h += tyre.generalized;
   }
   if (pc.servo) {
@@ -520,7 +520,10 @@ void SolveDynamicsWith(const RigidModel& model, const Phase& phase, Pivot pivot,
     DecodeContactForces(model, phase, pc, eq, residual, c, s, d);
   }
   PowersAndAxleAccelerations(model, pc, pivot, accel, y, rim_speed_mps, fric_t, c, s, d);
-  if (phase.compliant != CompliantCorner::kNone) d.dissipation_power += tyre.dissipation_w;
+  if (phase.compliant != CompliantCorner::kNone) {
+    d.dissipation_power += tyre.dissipation_w;
+    d.drive_power += tyre.drive_power_w;  // the servo's motor through the tyre (0 without the servo)
+  }
   if (!d.ok || !d.qdd.allFinite()) d.ok = false;
 }
 

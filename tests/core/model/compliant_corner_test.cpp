@@ -12,6 +12,7 @@
 
 #include "core/model/corner_contact.hpp"
 #include "core/model/corner_phase.hpp"
+#include "core/model/drivetrain.hpp"
 
 namespace stepsynth {
 namespace {
@@ -207,6 +208,140 @@ TEST(CompliantCorner, TheDampedReboundIsThePointMassOscillatorsAtTheWheelsEffect
   // The energy the damper took is the energy the robot lost.
   EXPECT_NEAR(MechanicalEnergy(m, Pivot::kRear, y.data()) - MechanicalEnergy(m, Pivot::kRear, out.data()), out[9],
               1e-6 * out[9]);
+}
+
+
+// With the speed servo (drivetrain.servo_time_constant) a driven wheel's rims
+// are its own motor's: on the corner its tyre passes that axle's servo force
+// g (v_ref - v_t) (v_t the centre's speed along the corner's tangent, the
+// rolling speed of a tyre sticking there) as far as friction allows, mu N,
+// whether or not the other wheel is on the ground: the flat ground's per-axle
+// servo (SolveServo) with the corner's tangent for the ground's.
+Scenario ServoTyreDrop(double stiffness_npm, double damping_ratio) {
+  Scenario sc = TyreDrop(stiffness_npm, damping_ratio);
+  sc.robot.drive = DriveLayout::kAll;
+  sc.drivetrain.servo_time_constant_s = 0.005;
+  return sc;
+}
+
+/// The front centre's speed along the corner's tangent (n_z, -n_x).
+double TyreTangentSpeed(const RigidModel& m, const StateVector& y) {
+  const AxlePoint a = ComputeAxlePoint(m, Pivot::kRear, 1, y.data());
+  const Eigen::Vector2d d(a.position.x() - m.step.riser_x_m, a.position.y() - m.step.height_m);
+  const Eigen::Vector2d n = d.normalized();
+  return Eigen::Vector2d(n.y(), -n.x()).dot(a.velocity);
+}
+
+/// `y` pushed `depth` into the tyre along the corner's normal.
+StateVector PressedIn(const RigidModel& m, StateVector y, double depth) {
+  const AxlePoint a = ComputeAxlePoint(m, Pivot::kRear, 1, y.data());
+  const StepContactFrame f = m.step.CornerFrame(a.position.x(), a.position.y());
+  y[0] -= depth * f.normal_x, y[1] -= depth * f.normal_z;
+  return y;
+}
+
+TEST(CompliantCorner, WithAllWheelDriveAndTheServoTheFrontTyrePassesItsAxlesServoForceUpToMuN) {
+  const RigidModel m(ServoTyreDrop(1e5, 0.5));
+  ASSERT_TRUE(m.drivetrain.servo);
+  const double g = m.drivetrain.servo_gain;
+  ASSERT_GT(g, 0.0);
+  const StateVector y = PressedIn(m, FrontOnTheTyreInTheAir(m, 0.6), 1e-3);
+  const double v_t = TyreTangentSpeed(m, y);
+  const CompliantCornerForce probe = CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), v_t);
+  const double cap = m.tire_friction * probe.normal_n;
+  ASSERT_GT(cap, 1.0);
+  // Within the tyre's friction: the servo's force itself.
+  const double small = 0.25 * cap / g;
+  for (const double dv : {small, -small}) {
+    const CompliantCornerForce f = CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), v_t + dv);
+    EXPECT_NEAR(f.tangential_n, g * dv, 1e-9 * cap) << dv;
+    EXPECT_NEAR(f.servo_want_n, g * dv, 1e-9 * cap) << dv;
+    EXPECT_EQ(f.normal_n, probe.normal_n) << "the normal force does not depend on the drive";
+  }
+  // Beyond it: mu N either way.
+  EXPECT_NEAR(CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), v_t + 4.0 * cap / g).tangential_n,
+              cap, 1e-12 * cap);
+  EXPECT_NEAR(CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), v_t - 4.0 * cap / g).tangential_n,
+              -cap, 1e-12 * cap);
+  // The generalised force is the normal and tangential force at the contact
+  // point: J^T (N n + F_t t) and the motor's reaction r F_t on theta.
+  const CompliantCornerForce f = CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), v_t + small);
+  const AxlePoint a = ComputeAxlePoint(m, Pivot::kRear, 1, y.data());
+  const StepContactFrame fr = m.step.CornerFrame(a.position.x(), a.position.y());
+  const Eigen::Vector2d n(fr.normal_x, fr.normal_z), t(n.y(), -n.x());
+  Eigen::Vector4d q = a.jacobian.transpose() * (f.normal_n * n + f.tangential_n * t);
+  q(2) += m.traction_arm * f.tangential_n;
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(f.generalized(i), q(i), 1e-9) << i;
+  EXPECT_NEAR(f.drive_power_w, f.generalized.dot(Eigen::Vector4d(y[4], y[5], y[6], y[7])) -
+                                   f.normal_n * n.dot(a.velocity), 1e-9);
+  // Rear drive: the front is free on its bearing, servo or not.
+  Scenario rear = ServoTyreDrop(1e5, 0.5);
+  rear.robot.drive = DriveLayout::kRear;
+  EXPECT_EQ(CompliantCornerContact(RigidModel(rear), kAirborneOnTheTyre, Pivot::kRear, y.data(), v_t + small).tangential_n,
+            0.0);
+}
+
+// The corner's tangent turns to the ground's as the centre comes over the
+// corner (psi -> 0): there the tyre's force is the flat ground's servo force
+// of that axle (ServoAxleForces) for the same state, below the cap.
+TEST(CompliantCorner, WithTheServoTheTyresForceIsTheFlatGroundsServoForceWhereTheTangentIsHorizontal) {
+  const RigidModel m(ServoTyreDrop(1e5, 0.5));
+  const StateVector y = PressedIn(m, FrontOnTheTyreInTheAir(m, 0.0), 1e-3);
+  const double g = m.drivetrain.servo_gain;
+  const double cap = m.tire_friction * CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), 0.0).normal_n;
+  const double v_ref = y[4] + 0.3 * cap / g;
+  double flat[2];
+  ServoAxleForces(m, Phase{Surface::kGround, Surface::kGround}, Pivot::kRear, y.data(), v_ref, flat);
+  ASSERT_GT(std::abs(flat[1]), 0.1 * cap);
+  EXPECT_NEAR(CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), v_ref).tangential_n, flat[1],
+              1e-9 * cap);
+}
+
+// Without damping, the servo's motor is the only source: the robot's and the
+// tyre's energy change by the drive's work, E + K pen^2 / 2 - W = E0, through
+// a contact on which the front tyre passes the servo's force (capped and not).
+TEST(CompliantCorner, WithTheServoAnUndampedTyreChangesTheEnergyByTheDrivesWorkOnly) {
+  for (const double dv : {0.05, 1.0}) {
+    const RigidModel m(ServoTyreDrop(1e5, 0.0));
+    StateVector y = FrontOnTheTyreInTheAir(m, 0.6);
+    const double v_ref = TyreTangentSpeed(m, y) + dv;
+    const double dt = 1e-7;
+    const double e0 = MechanicalEnergy(m, Pivot::kRear, y.data());
+    double friction_seen = 0.0, work_seen = 0.0, drift = 0.0;
+    auto rhs = [&](const StateVector& s) {
+      const Dynamics d = SolveDynamics(m, kAirborneOnTheTyre, Pivot::kRear, 0.0, s.data(), v_ref);
+      EXPECT_TRUE(d.ok);
+      StateVector f{};
+      for (int i = 0; i < 4; ++i) f[i] = s[4 + i], f[4 + i] = d.qdd(i);
+      f[8] = d.drive_power, f[9] = d.dissipation_power;
+      return f;
+    };
+    auto axpy = [](const StateVector& a, double h, const StateVector& b) {
+      StateVector out;
+      for (int i = 0; i < kStateSize; ++i) out[i] = a[i] + h * b[i];
+      return out;
+    };
+    bool in = false, left = false;
+    for (int step = 0; step < 400000 && !left; ++step) {
+      const StateVector k1 = rhs(y), k2 = rhs(axpy(y, dt / 2, k1)), k3 = rhs(axpy(y, dt / 2, k2)),
+                        k4 = rhs(axpy(y, dt, k3));
+      for (int i = 0; i < kStateSize; ++i) y[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+      const CompliantCornerForce f = CompliantCornerContact(m, kAirborneOnTheTyre, Pivot::kRear, y.data(), v_ref);
+      friction_seen = std::max(friction_seen, std::abs(f.tangential_n));
+      const double e = MechanicalEnergy(m, Pivot::kRear, y.data()) +
+                       CompliantTyreEnergy(m, kAirborneOnTheTyre, Pivot::kRear, y.data()) - y[8] + y[9];
+      drift = std::max(drift, std::abs(e - e0));
+      work_seen = std::max(work_seen, std::abs(y[8]));
+      const double gap = CompliantRelease(m, Pivot::kRear, 1, y.data());
+      if (gap < 0.0) in = true;
+      if (in && gap >= 0.0) left = true;
+    }
+    ASSERT_TRUE(left) << "the tyre never left the corner, dv " << dv;
+    EXPECT_GT(friction_seen, 1.0) << dv;
+    EXPECT_GT(work_seen, 1e-4 * e0) << "the motor does work through the tyre, dv " << dv;
+    EXPECT_LT(drift, 1e-8 * e0) << dv;
+    EXPECT_EQ(y[9], 0.0) << "nothing dissipates: no damper, no slip loss counted";
+  }
 }
 
 }  // namespace
