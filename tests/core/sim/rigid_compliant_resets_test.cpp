@@ -5,6 +5,7 @@
 // instead of the plastic impact, and the run goes on after the tyre leaves
 // the corner; the default is the impact.
 #include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -168,6 +169,81 @@ TEST(RigidCompliantResets, TheSampledLoadOfTheWheelOnTheTyreIsTheTyresForce) {
     pressed += s.front_load_n > 0.0;
   }
   EXPECT_GT(pressed, 20) << "samples with the tyre's force on the front wheel";
+}
+
+
+// With all-wheel drive and the speed servo the front tyre on the corner is
+// driven by its own axle's servo (core/model/compliant_corner.hpp): border
+// design #6 of the agreement benchmark (seed 1: the thesis base robot,
+// all-wheel drive). Its rear wheel leaves the floor during the front's
+// contact, and the motor still works through the front tyre there (where
+// the rims at the ground wheel's speed passed nothing); the three
+// integrators agree on the run through the clamp at mu N.
+TEST(RigidCompliantResets, WithAllWheelDriveAndTheServoTheFrontTyreIsDrivenAfterTheRearLeavesWithEveryIntegrator) {
+  Scenario sc = ParseScenarioToml(R"(name = "climbing"
+[robot]
+mass = "4 lb"
+wheelbase = "6.75 in"
+wheel_radius = "1.5 in"
+cog = ["3.25 in", "3 in"]
+height = "5 in"
+drive = "all"
+tire_friction = 1.0
+[slider]
+mass = "2.166317012321956 lb"
+stiffness = 120.36158293833634
+damping = 1.763
+rail_friction = 0.005
+rest = "8.372924056199622 in"
+height = "10.595845604447247 in"
+rail = ["-6 in", "12 in"]
+locked = false
+[step]
+height = "1.625 in"
+gap = 0.37015624999999996
+[profile]
+start_speed = 0.098
+accel = 6.1649288934650395
+accel_time = 0.2908185826094346
+brake = 7.231589609178061
+brake_time = 0.21222816044248063
+after = 4.16179924406803
+after_time = 0.23804756142543068
+[simulation]
+duration = 1.5
+sample_rate = 20000
+corner_landing = "compliant"
+[drivetrain]
+servo_time_constant = 0.005
+)");
+  std::vector<double> margins;
+  for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
+    sc.simulation.integrator = kind;
+    const Result r = Simulate(sc);
+    ASSERT_NE(r.outcome, Outcome::kSolverFailure) << ToString(kind) << "\n" << r.FullReport();
+    const auto landing = FirstFrontCornerLanding(r);
+    ASSERT_NE(landing, r.events.end()) << ToString(kind) << "\n" << r.FullReport();
+    ASSERT_EQ(landing->to.compliant, CompliantCorner::kFront) << ToString(kind);
+    // Samples with the front on its tyre and the rear in the air: the drive's
+    // work still changes there, by the front motor's F_t (v_t + r theta').
+    double work_airborne = 0.0;
+    int airborne = 0;
+    const Sample* last = nullptr;
+    for (const Sample& s : r.trajectory) {
+      const bool on_tyre_alone = s.phase.compliant == CompliantCorner::kFront && !s.phase.RearTouches() &&
+                                 s.front_load_n > 0.0;
+      if (on_tyre_alone && last && last->phase == s.phase) {
+        work_airborne += s.drive_work_j - last->drive_work_j;
+        ++airborne;
+      }
+      last = &s;
+    }
+    EXPECT_GT(airborne, 10) << ToString(kind) << ": samples with the rear in the air and the front on its tyre";
+    EXPECT_GT(std::abs(work_airborne), 1e-3) << ToString(kind);
+    margins.push_back(r.margins.climb_margin_m);
+  }
+  EXPECT_NEAR(margins[1], margins[0], 1e-5) << "DOPRI5 against CVODE";
+  EXPECT_NEAR(margins[2], margins[0], 1e-5) << "TSIT5 against CVODE";
 }
 
 }  // namespace
