@@ -117,11 +117,17 @@ int RigidRun::Guards(double t, const double* y, double* g) {
   // evaluations up to the accepted time.
   if (c.has_dynamics) state_.friction_seen.emplace_back(t, c.dynamics.friction_required);
   NoteTorqueHeadroom(t, c);  // drivetrain torque limit only
-  if (c.has_dynamics) {
+  const int tyre_wheel = state_.mode.phase.CompliantWheel();
+  const bool driven_tyre = tyre_wheel >= 0 && model_.Driven(tyre_wheel == kRearWheel);
+  if (c.has_dynamics || driven_tyre) {
     const double r = model_.wheel_radius;
+    double rear = c.has_dynamics ? r * c.dynamics.rear_traction : 0.0;
+    double front = c.has_dynamics ? r * c.dynamics.front_traction : 0.0;
+    // A driven wheel on its compliant tyre: its motor's torque is the tyre's.
+    if (driven_tyre) (tyre_wheel == kRearWheel ? rear : front) += r * CornerTyre(t, y).tangential_n;
     // Wheel speeds relative to the body as WheelSpeed gives them, from the context's kinematics.
-    state_.drive_seen.push_back({t, r * c.dynamics.rear_traction, r * c.dynamics.front_traction,
-                                 c.wheels.rear.vx / r + y[kIthetaDot], c.wheels.front.vx / r + y[kIthetaDot]});
+    state_.drive_seen.push_back(
+        {t, rear, front, c.wheels.rear.vx / r + y[kIthetaDot], c.wheels.front.vx / r + y[kIthetaDot]});
   }
   // The others do not apply in this mode and hold: their value is off.
   const auto& table = RigidGuardTable();
@@ -441,6 +447,12 @@ void RigidRun::Track(double t, const StateVector& y) {
     state_.rear_rose_above_top = true;
 }
 
+CompliantCornerForce RigidRun::CornerTyre(double t, const double* y) const {
+  const Mode& m = state_.mode;
+  if (m.phase.CompliantWheel() < 0) return CompliantCornerForce{};
+  return CompliantCornerContact(model_, m.phase, m.pivot, y, model_.drivetrain.servo ? ServoReference(t) : 0.0);
+}
+
 Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   const Mode& m = state_.mode;
   StateVector yr = y;
@@ -458,11 +470,8 @@ Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   s.drive_accel_mps2 = a;
   s.phase = m.phase;
   s.rear_load_n = d.rear_load, s.front_load_n = d.front_load;
-  // A tyre on the corner under the compliant force: its load is that force
-  // (the contact solve has the wheel in the air).
-  if (const int cw = m.phase.CompliantWheel(); cw >= 0)
-    (cw == kRearWheel ? s.rear_load_n : s.front_load_n) =
-        CompliantCornerContact(model_, m.phase, m.pivot, y.data()).normal_n;
+  const int tyre_wheel = m.phase.CompliantWheel();
+  const CompliantCornerForce tyre = CornerTyre(t, y.data());
   s.traction_n = d.traction;
   s.friction_required = std::min(d.friction_required, kFrictionCap);
   s.front_clearance_m = model_.step.HasStep() ? model_.step.Clearance(wh.front.x, wh.front.z) : kInf;
@@ -472,6 +481,14 @@ Sample RigidRun::MakeSample(double t, const StateVector& y) const {
   s.dissipated_j = y[kIdissipated] + state_.impact_loss;
   s.rear_torque_nm = model_.wheel_radius * d.rear_traction;
   s.front_torque_nm = model_.wheel_radius * d.front_traction;
+  // A tyre on the corner under the compliant force: its load is that force
+  // (the contact solve has the wheel in the air), and a driven wheel's motor
+  // torque is r F_t.
+  if (tyre_wheel >= 0) {
+    (tyre_wheel == kRearWheel ? s.rear_load_n : s.front_load_n) = tyre.normal_n;
+    if (model_.Driven(tyre_wheel == kRearWheel))
+      (tyre_wheel == kRearWheel ? s.rear_torque_nm : s.front_torque_nm) += model_.wheel_radius * tyre.tangential_n;
+  }
   s.rear_wheel_speed_radps = WheelSpeed(model_, m.pivot, y.data(), kRearWheel);
   s.front_wheel_speed_radps = WheelSpeed(model_, m.pivot, y.data(), kFrontWheel);
   return s;

@@ -9,6 +9,7 @@
 
 #include "core/sim/event_loop.hpp"
 #include "core/sim/rigid_guards.hpp"
+#include "core/model/compliant_corner.hpp"
 #include "core/model/rigid_model.hpp"
 #include "core/scenario/scenario.hpp"
 #include "core/sim/sim_state.hpp"
@@ -321,6 +322,12 @@ class RigidRun final : public HybridSystem {
   /// the accepted time t into the peak (and the capped-friction warning).
   void CommitFriction(double t);
   stepsynth::Sample MakeSample(double t, const StateVector& y) const;
+  /// The tyre force of the wheel on the corner under the compliant landing
+  /// (simulation.corner_landing = "compliant") at (t, y) in the current mode,
+  /// with the servo's reference where a servo drives the tyre: the wheel is in
+  /// the air in the mode's rigid contacts, so its load and its motor's torque
+  /// (r F_t, a driven wheel's) are the tyre's. Zero without such a wheel.
+  CompliantCornerForce CornerTyre(double t, const double* y) const;
   void Finish();
 
   const Scenario& sc_;

@@ -172,15 +172,10 @@ TEST(RigidCompliantResets, TheSampledLoadOfTheWheelOnTheTyreIsTheTyresForce) {
 }
 
 
-// With all-wheel drive and the speed servo the front tyre on the corner is
-// driven by its own axle's servo (core/model/compliant_corner.hpp): border
-// design #6 of the agreement benchmark (seed 1: the thesis base robot,
-// all-wheel drive). Its rear wheel leaves the floor during the front's
-// contact, and the motor still works through the front tyre there (where
-// the rims at the ground wheel's speed passed nothing); the three
-// integrators agree on the run through the clamp at mu N.
-TEST(RigidCompliantResets, WithAllWheelDriveAndTheServoTheFrontTyreIsDrivenAfterTheRearLeavesWithEveryIntegrator) {
-  Scenario sc = ParseScenarioToml(R"(name = "climbing"
+/// Border design #6 of the agreement benchmark (seed 1: the thesis base
+/// robot, all-wheel drive) with the compliant landing and the 5 ms servo.
+Scenario AllWheelServoBorderDesign() {
+  return ParseScenarioToml(R"(name = "climbing"
 [robot]
 mass = "4 lb"
 wheelbase = "6.75 in"
@@ -216,6 +211,17 @@ corner_landing = "compliant"
 [drivetrain]
 servo_time_constant = 0.005
 )");
+}
+
+// With all-wheel drive and the speed servo the front tyre on the corner is
+// driven by its own axle's servo (core/model/compliant_corner.hpp): border
+// design #6 of the agreement benchmark (seed 1: the thesis base robot,
+// all-wheel drive). Its rear wheel leaves the floor during the front's
+// contact, and the motor still works through the front tyre there (where
+// the rims at the ground wheel's speed passed nothing); the three
+// integrators agree on the run through the clamp at mu N.
+TEST(RigidCompliantResets, WithAllWheelDriveAndTheServoTheFrontTyreIsDrivenAfterTheRearLeavesWithEveryIntegrator) {
+  Scenario sc = AllWheelServoBorderDesign();
   std::vector<double> margins;
   for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
     sc.simulation.integrator = kind;
@@ -244,6 +250,25 @@ servo_time_constant = 0.005
   }
   EXPECT_NEAR(margins[1], margins[0], 1e-5) << "DOPRI5 against CVODE";
   EXPECT_NEAR(margins[2], margins[0], 1e-5) << "TSIT5 against CVODE";
+}
+
+// The motor's torque a driven tyre on the corner passes shows in the samples
+// and the peaks (the wheel is in the air in the rigid contacts there, so the
+// ground traction alone would say 0): r F_t, within r mu N of the tyre's load.
+TEST(RigidCompliantResets, TheSampledTorqueOfADrivenWheelOnItsTyreIsItsMotorsAndWithinFriction) {
+  const Scenario sc = AllWheelServoBorderDesign();
+  const Result r = Simulate(sc);
+  const double radius = sc.robot.wheel_radius_m, mu = sc.robot.tire_friction;
+  int driven = 0;
+  double largest = 0.0;
+  for (const Sample& s : r.trajectory) {
+    if (s.phase.compliant != CompliantCorner::kFront || s.phase.RearTouches() || !(s.front_load_n > 0.0)) continue;
+    EXPECT_LE(std::abs(s.front_torque_nm), radius * mu * s.front_load_n * (1.0 + 1e-12) + 1e-12) << s.t_s;
+    driven += std::abs(s.front_torque_nm) > 1e-3;
+    largest = std::max(largest, std::abs(s.front_torque_nm));
+  }
+  EXPECT_GT(driven, 10) << "samples with the rear in the air and the front motor working through its tyre";
+  EXPECT_GE(r.peaks.front_torque_max_nm, largest);
 }
 
 }  // namespace
