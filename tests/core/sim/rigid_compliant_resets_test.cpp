@@ -6,6 +6,7 @@
 // the corner; the default is the impact.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -29,9 +30,35 @@ Scenario CompliantBorderDesign() {
   return sc;
 }
 
+/// The thesis's base robot's [robot] table with the drive `drive` ("rear" or
+/// "all"), as the agreement benchmark's border designs give it.
+std::string ThesisBaseRobotToml(const std::string& drive) {
+  return "[robot]\nmass = \"4 lb\"\nwheelbase = \"6.75 in\"\nwheel_radius = \"1.5 in\"\n"
+         "cog = [\"3.25 in\", \"3 in\"]\nheight = \"5 in\"\ndrive = \"" + drive + "\"\ntire_friction = 1.0\n";
+}
+
 std::vector<Event>::const_iterator FirstFrontCornerLanding(const Result& r) {
   return std::find_if(r.events.begin(), r.events.end(),
                       [](const Event& e) { return e.Is(EventKind::kLandingCorner, Side::kFront); });
+}
+
+/// `sc` run by each integrator (CVODE, DOPRI5, TSIT5), each through its
+/// front's first landing on the corner: `check(kind, result, landing)` on
+/// every run, and their climb margins held to CVODE's within 1e-5 m.
+template <class Check>
+void EveryIntegratorThroughTheLanding(Scenario sc, Check check) {
+  std::vector<double> margins;
+  for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
+    sc.simulation.integrator = kind;
+    const Result r = Simulate(sc);
+    ASSERT_NE(r.outcome, Outcome::kSolverFailure) << ToString(kind) << "\n" << r.FullReport();
+    const auto landing = FirstFrontCornerLanding(r);
+    ASSERT_NE(landing, r.events.end()) << ToString(kind) << "\n" << r.FullReport();
+    check(kind, r, landing);
+    margins.push_back(r.margins.climb_margin_m);
+  }
+  EXPECT_NEAR(margins[1], margins[0], 1e-5) << "DOPRI5 against CVODE";
+  EXPECT_NEAR(margins[2], margins[0], 1e-5) << "TSIT5 against CVODE";
 }
 
 TEST(RigidCompliantResets, TheDefaultCornerLandingIsThePlasticImpact) {
@@ -47,13 +74,7 @@ TEST(RigidCompliantResets, TheDefaultCornerLandingIsThePlasticImpact) {
 TEST(RigidCompliantResets, ACompliantLandingCarriesTheWheelUntilItsTyreLeavesTheCornerWithEveryIntegrator) {
   Scenario sc = CompliantBorderDesign();
   sc.simulation.corner_landing = CornerLandingLaw::kCompliant;
-  std::vector<double> margins;
-  for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
-    sc.simulation.integrator = kind;
-    const Result r = Simulate(sc);
-    ASSERT_NE(r.outcome, Outcome::kSolverFailure) << ToString(kind) << "\n" << r.FullReport();
-    const auto landing = FirstFrontCornerLanding(r);
-    ASSERT_NE(landing, r.events.end()) << ToString(kind) << "\n" << r.FullReport();
+  EveryIntegratorThroughTheLanding(sc, [](IntegratorKind kind, const Result& r, std::vector<Event>::const_iterator landing) {
     EXPECT_EQ(landing->energy_loss_j, 0.0) << "no impulse";
     EXPECT_EQ(landing->to.compliant, CompliantCorner::kFront);
     EXPECT_EQ(landing->to.front, Surface::kNone) << "the wheel is no rigid contact while its tyre is pressed in";
@@ -66,10 +87,7 @@ TEST(RigidCompliantResets, ACompliantLandingCarriesTheWheelUntilItsTyreLeavesThe
     EXPECT_GT(release->t_s - landing->t_s, 0.002) << ToString(kind);
     EXPECT_LT(release->t_s - landing->t_s, 0.02) << ToString(kind);
     EXPECT_EQ(release->to.compliant, CompliantCorner::kNone);
-    margins.push_back(r.margins.climb_margin_m);
-  }
-  EXPECT_NEAR(margins[1], margins[0], 1e-5) << "DOPRI5 against CVODE";
-  EXPECT_NEAR(margins[2], margins[0], 1e-5) << "TSIT5 against CVODE";
+  });
 }
 
 // A tyre that reaches the riser line while still pressed into the corner is
@@ -104,16 +122,7 @@ TEST(RigidCompliantResets, ATyreThatReachesTheRiserLineHandsOverToTheLandingOnTh
 // (compliant_below_top). Border design #83 of the agreement benchmark (seed
 // 1: the thesis base robot, rear drive) with the 5 ms speed servo.
 TEST(RigidCompliantResets, ATyreThatComesDownToTheCornersHeightHandsOverToTheFace) {
-  const Scenario sc = ParseScenarioToml(R"(name = "climbing"
-[robot]
-mass = "4 lb"
-wheelbase = "6.75 in"
-wheel_radius = "1.5 in"
-cog = ["3.25 in", "3 in"]
-height = "5 in"
-drive = "rear"
-tire_friction = 1.0
-[slider]
+  const Scenario sc = ParseScenarioToml("name = \"climbing\"\n" + ThesisBaseRobotToml("rear") + R"([slider]
 mass = "2.568201596740663 lb"
 stiffness = 139.49693715470048
 damping = 1.763
@@ -175,16 +184,7 @@ TEST(RigidCompliantResets, TheSampledLoadOfTheWheelOnTheTyreIsTheTyresForce) {
 /// Border design #6 of the agreement benchmark (seed 1: the thesis base
 /// robot, all-wheel drive) with the compliant landing and the 5 ms servo.
 Scenario AllWheelServoBorderDesign() {
-  return ParseScenarioToml(R"(name = "climbing"
-[robot]
-mass = "4 lb"
-wheelbase = "6.75 in"
-wheel_radius = "1.5 in"
-cog = ["3.25 in", "3 in"]
-height = "5 in"
-drive = "all"
-tire_friction = 1.0
-[slider]
+  return ParseScenarioToml("name = \"climbing\"\n" + ThesisBaseRobotToml("all") + R"([slider]
 mass = "2.166317012321956 lb"
 stiffness = 120.36158293833634
 damping = 1.763
@@ -221,14 +221,8 @@ servo_time_constant = 0.005
 // the rims at the ground wheel's speed passed nothing); the three
 // integrators agree on the run through the clamp at mu N.
 TEST(RigidCompliantResets, WithAllWheelDriveAndTheServoTheFrontTyreIsDrivenAfterTheRearLeavesWithEveryIntegrator) {
-  Scenario sc = AllWheelServoBorderDesign();
-  std::vector<double> margins;
-  for (IntegratorKind kind : {IntegratorKind::kCvode, IntegratorKind::kDopri5, IntegratorKind::kTsit5}) {
-    sc.simulation.integrator = kind;
-    const Result r = Simulate(sc);
-    ASSERT_NE(r.outcome, Outcome::kSolverFailure) << ToString(kind) << "\n" << r.FullReport();
-    const auto landing = FirstFrontCornerLanding(r);
-    ASSERT_NE(landing, r.events.end()) << ToString(kind) << "\n" << r.FullReport();
+  EveryIntegratorThroughTheLanding(AllWheelServoBorderDesign(), [](IntegratorKind kind, const Result& r,
+                                                                  std::vector<Event>::const_iterator landing) {
     ASSERT_EQ(landing->to.compliant, CompliantCorner::kFront) << ToString(kind);
     // Samples with the front on its tyre and the rear in the air: the drive's
     // work still changes there, by the front motor's F_t (v_t + r theta').
@@ -246,10 +240,7 @@ TEST(RigidCompliantResets, WithAllWheelDriveAndTheServoTheFrontTyreIsDrivenAfter
     }
     EXPECT_GT(airborne, 10) << ToString(kind) << ": samples with the rear in the air and the front on its tyre";
     EXPECT_GT(std::abs(work_airborne), 1e-3) << ToString(kind);
-    margins.push_back(r.margins.climb_margin_m);
-  }
-  EXPECT_NEAR(margins[1], margins[0], 1e-5) << "DOPRI5 against CVODE";
-  EXPECT_NEAR(margins[2], margins[0], 1e-5) << "TSIT5 against CVODE";
+  });
 }
 
 // The motor's torque a driven tyre on the corner passes shows in the samples
