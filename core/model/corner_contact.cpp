@@ -91,15 +91,13 @@ using KktMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxConstraintRows, 4 + kMaxConstraintRows>;
 
 /// The last few KKT matrices factorised on this thread and their
-/// factorisations. The trajectory sensitivities (core/sensitivity/)
-/// evaluate the right-hand side at one state of the run along many
-/// directions, some of which leave the matrix as it is (a velocity, a
-/// spring's stiffness, a profile level, the start speed: the nominal's
-/// matrix again): those calls reuse its factorisation. A hit needs the same
-/// matrix bit for bit, so it gives the bits a new factorisation would; the
-/// simulation's own calls rarely hit, and a miss compares a few entries per
-/// slot. Inside a PerturbedSolveScope the system is first solved through
-/// its Schur complement (SolveBySchurComplement), without a slot.
+/// factorisations: a system whose matrix is a slot's bit for bit reuses its
+/// factorisation, which gives the bits a new one would (the sensitivities'
+/// nominal evaluations repeat the run's states; the simulation's own calls
+/// rarely hit, and a miss compares a few entries per slot). Inside a
+/// PerturbedSolveScope the system is first solved through its Schur
+/// complement (SolveBySchurComplement), without a slot; a slot serves there
+/// only the systems that elimination hands on.
 using KktVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxConstraintRows, 1>;
 
 struct Factorisation {
