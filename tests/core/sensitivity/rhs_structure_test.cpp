@@ -276,8 +276,12 @@ TEST(RhsStructure, WhereTheModePinsThePitchOrTheSliderItsRowsOfTheRhsAreZeroAtEv
             if (run.Rhs(t, yp.data(), fp.data()) != 0) continue;
             const std::string where = ex.name + " t = " + std::to_string(t) + " mode " +
                                       PhaseName(n.post.mode) + " y[" + std::to_string(c) + "] moved";
-            if (pitch) EXPECT_TRUE(fp[kItheta] == 0.0 && fp[kIthetaDot] == 0.0) << where;
-            if (slider) EXPECT_TRUE(fp[kIdelta] == 0.0 && fp[kIdeltaDot] == 0.0) << where;
+            if (pitch) {
+              EXPECT_TRUE(fp[kItheta] == 0.0 && fp[kIthetaDot] == 0.0) << where;
+            }
+            if (slider) {
+              EXPECT_TRUE(fp[kIdelta] == 0.0 && fp[kIdeltaDot] == 0.0) << where;
+            }
           }
         pitch_points += pitch, slider_points += slider;
       }
