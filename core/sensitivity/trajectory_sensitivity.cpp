@@ -184,8 +184,8 @@ class Replay {
   /// (a stage at a profile knot that the moved run has on the other side).
   void SensitivityRhs(double t, const StateVector& y, const StateVector& f, const Columns& s,
                       const std::vector<int>& sides, Columns& ds) {
-    // Each key's system is the nominal's moved by h S_k: solved by refinement
-    // on a neighbour's factorisation (SolveConstrained).
+    // Each key's system is the nominal's moved by h S_k: solved through its
+    // Schur complement (PerturbedSolveScope, SolveConstrained).
     const PerturbedSolveScope near_solves;
     for (int k = 0; k < n_; ++k) {
       const double h = fam_.step(k);
@@ -352,8 +352,8 @@ void Replay::JacobianAt(double t, const StateVector& y, JacobianPoint& p, const 
   RigidRun& nominal = fam_.nominal();
   const bool central = opt_.central;
   const StateVector f = central ? StateVector{} : f_known ? *f_known : Rhs(nominal, t, y);
-  // The columns' systems are the nominal's moved by 1e-7: solved by
-  // refinement on a factorisation of a neighbour's (SolveConstrained).
+  // The columns' systems are the nominal's moved by 1e-7: solved through
+  // their Schur complement (PerturbedSolveScope, SolveConstrained).
   const PerturbedSolveScope near_solves;
   // f_y: the right-hand side reads y[0..7] only (RigidRun::Rhs: the drive work
   // and the dissipated energy never feed back), so their columns stay 0; and
@@ -582,8 +582,8 @@ std::vector<double> Replay::RootTimeSensitivity(const RecordedNode& b, const Col
   }
   std::vector<double> dt(n_, 0.0);
   if (guard < 0) return dt;
-  // The guards' contact solves at states moved by tau f or h S_k: refinement
-  // on a neighbour's factorisation (SolveConstrained).
+  // The guards' contact solves at states moved by tau f or h S_k: through
+  // their Schur complement (PerturbedSolveScope, SolveConstrained).
   const PerturbedSolveScope near_solves;
   // The guard's derivatives at the root, or, for a guard that reads its
   // inactive constant there (gated by the very condition whose root it is:
@@ -664,7 +664,7 @@ void Replay::Jump(const RecordedNode& b, const std::vector<double>& dt, const St
     nominal_same = SameMode(run.state(), b.post);
   }
   // The moved resets' contact solves (a corner or foot impact, the contact
-  // set after it): refinement on a neighbour's factorisation (SolveConstrained).
+  // set after it): through their Schur complement (PerturbedSolveScope).
   const PerturbedSolveScope near_solves;
   for (int k = 0; k < n_; ++k) {
     const double h = fam_.step(k);

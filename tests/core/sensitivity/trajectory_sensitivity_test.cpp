@@ -551,9 +551,9 @@ TEST(TrajectorySensitivity, WithTheRailForcesChainRuleTheForwardStepJacobiansGiv
     const SensitivityResult r0 = ComputeSensitivities(sc, ps, per_key);
     const SensitivityResult r1 = ComputeSensitivities(sc, ps, chained);
     // skip_pinned_columns off: the same gradients but for rounding (the
-    // columns left out change which recent factorisation a contact solve
-    // refines on: PerturbedSolveScope); more right-hand sides where a segment
-    // pins the pitch or the slider.
+    // columns left out are exact zeros, the ones taken differ by the contact
+    // solves' rounding: PerturbedSolveScope); more right-hand sides where a
+    // segment pins the pitch or the slider.
     SensitivityOptions every_column = chained;
     every_column.skip_pinned_columns = false;
     const SensitivityResult r2 = ComputeSensitivities(sc, ps, every_column);
