@@ -1,8 +1,10 @@
-"""What the border-set scripts share: reading the designs and writing their rows.
+"""What the border-set scripts share: reading the designs, editing them, writing their rows.
 
-scripts/agreement_benchmark.py, corner_landing.py, engine_features.py, margin_difference.py
-and approach_replay.py read a JSON list of border designs (scripts/agreement_benchmark.py
---json writes one) and write their rows as JSON, whole or not at all.
+scripts/agreement_benchmark.py, corner_landing.py, engine_features.py, margin_difference.py,
+approach_replay.py, compliant_landing.py, step_penetration.py, corner_tyre_impulse.py and
+first_step_contact.py read a JSON list of border designs (scripts/agreement_benchmark.py
+--json writes one), edit their scenarios by SECTION.KEY (--overrides), and write their rows
+as JSON, whole or not at all.
 """
 import json
 import os
@@ -21,6 +23,15 @@ def parse_overrides(text, overrides=None):
             pass
         out[k] = v
     return out
+
+
+def edited(scenario, edits):
+    """A deep copy of the scenario dict with {"SECTION.KEY": value} applied in order."""
+    sc = json.loads(json.dumps(scenario))
+    for key, value in edits.items():
+        section, name = key.split(".", 1)
+        sc.setdefault(section, {})[name] = value
+    return sc
 
 
 def load_designs(path, limit=0):

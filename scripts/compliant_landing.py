@@ -37,11 +37,7 @@ ENDS = {"front_corner_release": "left the corner", "front_landing_top": "rolled 
 
 def judge(task):
     index, row, rate, after_s, overrides = task
-    sc = json.loads(json.dumps(row["scenario"]))
-    sc.setdefault("simulation", {})["corner_landing"] = "compliant"
-    for key, value in overrides.items():
-        section, name = key.split(".", 1)
-        sc.setdefault(section, {})[name] = value
+    sc = border_rows.edited(row["scenario"], {"simulation.corner_landing": "compliant", **overrides})
     out = {"index": index, "robot": row["robot"], "drive": row["drive"]}
     try:
         r = stepsynth.simulate(sc, no_mujoco=True, rate=rate)

@@ -43,9 +43,7 @@ TAU = 0.005
 
 
 def rigid_impulses(sc, law, rate):
-    sc = json.loads(json.dumps(sc))
-    sc.setdefault("simulation", {})["corner_landing"] = "compliant"
-    sc.setdefault("drivetrain", {})["servo_time_constant"] = TAU
+    sc = border_rows.edited(sc, {"simulation.corner_landing": "compliant", "drivetrain.servo_time_constant": TAU})
     r = stepsynth.simulate(sc, no_mujoco=True, rate=rate).json
     ev = [e for e in r["events"] if e.get("kind") == "front_landing_corner"]
     if not ev:

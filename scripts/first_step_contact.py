@@ -33,7 +33,6 @@ Uses the Python module (build/python). About 1 s per design on one core.
 """
 import argparse
 import bisect
-import json
 import math
 import multiprocessing
 import os
@@ -43,32 +42,17 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "build", "python"))
 import stepsynth  # noqa: E402
-from corner_landing import G, Geometry  # noqa: E402  (scripts/, beside this file)
+import border_rows  # noqa: E402  (scripts/, beside this file)
+from corner_landing import G, Geometry  # noqa: E402
 
 STEP_EVENTS = ("front_landing_corner", "rear_landing_corner", "front_landing_face", "rear_landing_face",
                "front_landing_top", "rear_landing_top", "front_blocked", "rear_blocked")
 
 
-def parse_overrides(text):
-    out = {}
-    for item in filter(None, (text or "").split(",")):
-        key, value = item.split("=", 1)
-        try:
-            value = float(value)
-        except ValueError:
-            pass
-        out[key] = value
-    return out
-
-
 def judge(task):
     index, row, rate, after_s, overrides, mujoco_options = task
-    sc = json.loads(json.dumps(row["scenario"]))
-    sc.setdefault("simulation", {})["corner_landing"] = "compliant"
-    sc.setdefault("drivetrain", {})["servo_time_constant"] = 0.005
-    for key, value in overrides.items():
-        section, name = key.split(".", 1)
-        sc.setdefault(section, {})[name] = value
+    sc = border_rows.edited(row["scenario"], {"simulation.corner_landing": "compliant",
+                                              "drivetrain.servo_time_constant": 0.005, **overrides})
     out = {"index": index, "robot": row["robot"], "drive": row["drive"]}
     try:
         r = stepsynth.simulate(sc, no_mujoco=True, rate=rate)
@@ -202,10 +186,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--json", help="write the rows here")
     args = ap.parse_args()
-    with open(args.designs) as f:
-        designs = json.load(f)
-    overrides = parse_overrides(args.overrides)
-    mujoco_options = parse_overrides(args.mujoco_option)
+    designs = border_rows.load_designs(args.designs)
+    overrides = border_rows.parse_overrides(args.overrides)
+    mujoco_options = border_rows.parse_overrides(args.mujoco_option)
     tasks = [(i, row, args.rate, args.after * 1e-3, overrides, mujoco_options) for i, row in enumerate(designs)
              if args.drive is None or row["drive"] == args.drive]
     if args.jobs > 1:
@@ -214,8 +197,7 @@ def main():
     else:
         rows = [judge(t) for t in tasks]
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(rows, f)
+        border_rows.write_json(args.json, rows)
     report(rows, args.after)
 
 

@@ -37,13 +37,8 @@ import border_rows  # noqa: E402  (scripts/, beside this file)
 def deepest_inside(task):
     """(label, outcome, depth m, (wheel, t, phase)) of one run: the deepest sample inside the step."""
     label, scenario, traction, rate, overrides = task
-    sc = json.loads(json.dumps(scenario))
-    if traction:
-        sc.setdefault("robot", {})["traction"] = traction
-    for key, value in overrides.items():
-        section, name = key.split(".", 1)
-        sc.setdefault(section, {})[name] = value
-    sc.setdefault("simulation", {})["sample_rate"] = rate
+    sc = border_rows.edited(scenario, {**({"robot.traction": traction} if traction else {}), **overrides,
+                                       "simulation.sample_rate": rate})
     try:
         r = stepsynth.simulate(sc, no_mujoco=True).json
     except stepsynth.InputError as e:  # e.g. a motor torque limit with --traction slip

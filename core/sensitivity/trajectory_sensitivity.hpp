@@ -88,10 +88,10 @@ struct SensitivityOptions {
   /// step Jacobians cost 2.5x to 9.3x one simulation forward on the bench's
   /// three examples against the stages' 5.7x to 20x, but their medians
   /// against differences of whole runs grow by up to 30x; forward with
-  /// kRungeKutta4 and the chain rules and structural zeros below, 4.71x and
-  /// 4.93x on the TSIT5 examples and 2.14x on the CVODE one by instruction
-  /// counts, under issue 24's 5x ("Cost", the subsection of 2026-12-25
-  /// 10:30).
+  /// kRungeKutta4 and the chain rules and structural zeros below, 4.63x and
+  /// 4.48x on the TSIT5 examples and 2.13x on the CVODE one by instruction
+  /// counts, every example under issue 24's 5x (`stepsynth sensitivities
+  /// --fast`; "Cost", the subsection of 2026-12-25 13:50).
   VariationalRoute route = VariationalRoute::kStageDifferences;
   /// kStepJacobians: the number of step points A(t) and B(t) are
   /// interpolated through (2: linear, 4: cubic, error O(h^4)); in [2, 8].
